@@ -1,0 +1,97 @@
+"""The ``bumpkit`` command line: one subcommand per job, thin over the library.
+
+Errors the user can fix are raised as :class:`~bumpkit.errors.BumpkitError` anywhere in
+the library and printed here as one line, ``bumpkit: <message>``, with the error's exit
+status (2 when there is no usable OpenGL, 1 otherwise).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from bumpkit import __version__
+from bumpkit.errors import BumpkitError, InputError
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    """``WxH`` -> (W, H); both sides 1..16384."""
+    try:
+        w, h = (int(part) for part in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"size {text!r} is not WxH, e.g. 640x480") from None
+    if not (1 <= w <= 16384 and 1 <= h <= 16384):
+        raise argparse.ArgumentTypeError(f"size {text!r}: each side must be 1..16384")
+    return w, h
+
+
+def parse_param(text: str) -> tuple[str, float]:
+    name, sep, value = text.partition("=")
+    try:
+        if not sep:
+            raise ValueError
+        return name.strip(), float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"parameter {text!r} is not NAME=NUMBER") from None
+
+
+def non_negative_time(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"time {text!r} is not a number") from None
+    if not (value >= 0.0) or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"time {text!r} must be a finite number of seconds >= 0")
+    return value
+
+
+def positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (0.0 < value < float("inf")):
+        raise argparse.ArgumentTypeError(f"{text!r} must be a positive number")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from bumpkit.commands import bench, demo, info, render
+
+    parser = argparse.ArgumentParser(
+        prog="bumpkit",
+        description="Real-time surface detail: material maps, alpha, per-pixel lighting and bump mapping, rendered headless with OpenGL 4.",
+    )
+    parser.add_argument("--version", action="version", version=f"bumpkit {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+    for module in (demo, render, info, bench):
+        module.register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.run(args) or 0)
+    except BumpkitError as err:
+        print(f"bumpkit: {' '.join(str(err).split())}", file=sys.stderr)
+        return err.exit_code
+    except KeyboardInterrupt:
+        print("bumpkit: interrupted", file=sys.stderr)
+        return 130
+
+
+def output_path(text: str) -> Path:
+    return Path(text)
+
+
+def require_file(path: Path | None, what: str) -> None:
+    if path is not None and not path.is_file():
+        raise InputError(f"{path}: {what} not found" if not path.exists() else f"{path}: {what} is not a file")
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

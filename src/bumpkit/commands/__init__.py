@@ -1,0 +1,1 @@
+"""One module per CLI subcommand: ``register(subparsers)`` adds it, ``run(args)`` does it."""

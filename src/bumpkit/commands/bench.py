@@ -1,0 +1,62 @@
+"""``bumpkit bench``: the benchmark suite, as a table and as JSON."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+
+def register(sub) -> None:
+    p = sub.add_parser("bench", help="measure frame times and bake throughput",
+                       description="Measure the ggsample09 frame (GPU time, wall time without and with read-back) and normal-map baking; print a table and write JSON.")
+    p.add_argument("--only", choices=("render", "bake"), default=None, help="run one part of the suite")
+    p.add_argument("--frames", type=int, default=60, help="timed frames per measurement (default 60)")
+    p.add_argument("--quick", action="store_true", help="fewer repetitions (for CI)")
+    p.add_argument("--json", type=Path, default=Path("bumpkit-bench.json"), help="JSON report (default ./bumpkit-bench.json)")
+    p.set_defaults(run=run)
+
+
+def run(args) -> int:
+    from rich.console import Console
+    from rich.table import Table
+
+    from bumpkit.bench import run_suite
+    from bumpkit.io import atomic_output
+
+    console = Console()
+    frames = max(5, args.frames if not args.quick else min(args.frames, 15))
+    with console.status("benchmarking") as status:
+        report = run_suite(only=args.only, frames=frames, warmup=3 if args.quick else 10, bake_runs=3 if args.quick else 7,
+                           quick=args.quick, progress=lambda msg: status.update(f"benchmarking: {msg}"))
+    m = report["machine"]
+    console.print(f"[bold]machine[/] {m['cpu']}, {m['cores']} cores, {m['system']}, Python {m['python']}")
+    if "render" in report:
+        gl = report["gl"]
+        console.print(f"[bold]OpenGL[/] {gl['renderer']} / {gl['version']}")
+        table = Table(title="ggsample09 frame, ms (median [min..max])")
+        for col in ("size", "technique", "GPU (timer query)", "wall, no read-back", "wall + read-back", "vs shipped", "original C++ (llvmpipe)"):
+            table.add_column(col)
+        for row in report["render"]:
+            for technique in ("ggsample09", "ggsample09-bump"):
+                t = row[technique]
+                gpu = _cell(t["gpu"]) + ("" if gl["timer_queries_reliable"] else " (unreliable on llvmpipe)")
+                ratio = f"{row['bump_vs_shipped_wall_ratio']:.2f}x" if technique == "ggsample09-bump" else "1.00x (baseline)"
+                original = f"{row['original_cpp_llvmpipe_ms']:.1f}" if row["original_cpp_llvmpipe_ms"] else "-"
+                table.add_row(row["size"], technique, gpu, _cell(t["wall"]), _cell(t["wall_readback"]), ratio, original)
+        console.print(table)
+    if "bake" in report:
+        table = Table(title="height_to_normal (ggsample09 method)")
+        for col in ("size", "fast path Mpx/s", "numpy reference Mpx/s (baseline)", "speed-up", "fast ms (median [min..max])"):
+            table.add_column(col)
+        for row in report["bake"]:
+            path = "numba" if row["accelerated"] else "numpy (numba missing)"
+            table.add_row(row["size"], f"{row['fast_mpx_s']:.0f} ({path})", f"{row['reference_mpx_s']:.0f}", f"{row['speedup']:.1f}x", _cell(row["fast"]))
+        console.print(table)
+    with atomic_output(args.json) as tmp:
+        tmp.write_text(json.dumps(report, indent=2))
+    console.print(f"wrote {args.json}")
+    return 0
+
+
+def _cell(t: dict) -> str:
+    return f"{t['median_ms']:.2f} [{t['min_ms']:.2f}..{t['max_ms']:.2f}]"

@@ -1,0 +1,95 @@
+"""``bumpkit demo``: the lecture's homework scene without and with bump mapping, as files.
+
+Writes into ``./bumpkit-demo/`` (or ``--output-dir``):
+
+* ``compare.png``: ggsample09 as shipped next to the bump-mapped answer, labelled;
+* ``turntable.mp4``: one 5 s animation cycle (two turns) at 30 fps;
+* ``turntable.gif``: the same at half size, for pages and chats.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from bumpkit.commands.scene_options import add_map_options, build_scene, input_paths
+
+COMPARE_TIME = 0.125
+"""A phase that shows both continents and open sea under the highlight."""
+
+
+def register(sub) -> None:
+    from bumpkit.cli import parse_size, positive_float
+
+    p = sub.add_parser("demo", help="render the ggsample09 scene without/with bump mapping and a turntable animation",
+                       description="Write a labelled without/with comparison and a turntable animation (MP4 + GIF) of the ggsample09 scene.")
+    p.add_argument("--output-dir", type=Path, default=Path("bumpkit-demo"), help="folder for the files (default ./bumpkit-demo)")
+    p.add_argument("--size", type=parse_size, default=(640, 480), metavar="WxH", help="frame size (default 640x480)")
+    p.add_argument("--fps", type=positive_float, default=30.0, help="animation frame rate (default 30)")
+    p.add_argument("--seconds", type=positive_float, default=5.0, help="animation length (default 5: one cycle)")
+    add_map_options(p)
+    p.set_defaults(run=run)
+
+
+def turntable_frames(renderer, scene, technique: str, *, fps: float, seconds: float, progress=None):
+    """Frames at times k / fps for k = 0 .. round(seconds * fps) - 1 (the end equals the start)."""
+    count = max(1, int(round(seconds * fps)))
+    frames = []
+    for k in range(count):
+        frames.append(renderer.render(scene, technique, k / fps))
+        if progress is not None:
+            progress()
+    return frames
+
+
+def run(args) -> int:
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+    from bumpkit.animation import write_gif, write_mp4
+    from bumpkit.cli import require_file
+    from bumpkit.compose import labelled_grid
+    from bumpkit.errors import OutputError
+    from bumpkit.io import write_png
+    from bumpkit.render import Renderer
+
+    for path, what in ((args.color, "colour map"), (args.height, "height map")):
+        require_file(path, what)
+    out_dir: Path = args.output_dir
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputError(f"{out_dir}: cannot create the output folder: {exc.strerror or exc}") from exc
+    protect = input_paths(args)
+    renderer = Renderer(size=args.size)  # first: no OpenGL should fail before any work
+    scene = build_scene(args)
+
+    without = renderer.render(scene, "ggsample09", COMPARE_TIME)
+    with_bump = renderer.render(scene, "ggsample09-bump", COMPARE_TIME)
+    sheet = labelled_grid([without, with_bump], ["without: ggsample09 as shipped", "with: bump mapping (normal map, nz = 10)"])
+    written = [write_png(out_dir / "compare.png", sheet, protect=protect)]
+
+    count = max(1, int(round(args.seconds * args.fps)))
+    columns = [TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn()]
+    with Progress(*columns, transient=True) as progress:
+        task = progress.add_task("rendering turntable", total=count)
+        frames = turntable_frames(renderer, scene, "ggsample09-bump", fps=args.fps, seconds=args.seconds,
+                                  progress=lambda: progress.advance(task))
+        progress.update(task, description="encoding MP4")
+        written.append(write_mp4(out_dir / "turntable.mp4", frames, fps=args.fps, protect=protect))
+        progress.update(task, description="encoding GIF")
+        small = [_half(f) for f in frames]
+        written.append(write_gif(out_dir / "turntable.gif", small, fps=args.fps, protect=protect))
+    print("bumpkit demo: no viewer yet in this build; wrote:")
+    for path in written:
+        print(f"  {path}")
+    return 0
+
+
+def _half(frame: np.ndarray) -> np.ndarray:
+    """2x2 box filter (GIFs are for sharing: half size keeps them a few MB)."""
+    h, w = (frame.shape[0] // 2) * 2, (frame.shape[1] // 2) * 2
+    if h == 0 or w == 0:
+        return frame
+    f = frame[:h, :w].astype(np.uint16)
+    return ((f[0::2, 0::2] + f[1::2, 0::2] + f[0::2, 1::2] + f[1::2, 1::2] + 2) // 4).astype(np.uint8)

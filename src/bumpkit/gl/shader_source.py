@@ -1,0 +1,164 @@
+"""GLSL assembly: ``#include`` resolution, a ``#define`` block after ``#version``, ``#line``.
+
+bumpkit's shaders are package data under ``bumpkit/shaders``. A program file pulls in
+chunks with ``#include "common/lighting.glsl"`` (paths relative to that folder). ``#line``
+directives number file k's line n as ``k * LINES_PER_FILE + n``, so a driver's error maps
+back to ``chunks/normal_map.frag.glsl:12``. (The line number carries the file rather than
+the GLSL source-string number because Mesa reports some errors with source string 0
+whatever ``#line`` said.) Features arrive as data (a mapping of names to
+values) and become ``#define`` lines right after ``#version``.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Mapping
+
+_INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"\s*$')
+_VERSION = re.compile(r"^\s*#\s*version\b")
+_DEFINE_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+LINES_PER_FILE = 100000
+
+
+def package_shader_text(name: str) -> str:
+    """Read ``bumpkit/shaders/<name>`` from the installed package (works from a wheel)."""
+    node = resources.files("bumpkit").joinpath("shaders")
+    for part in name.split("/"):
+        node = node.joinpath(part)
+    try:
+        return node.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise FileNotFoundError(f"bumpkit shader '{name}' is not in the package") from None
+
+
+@dataclass
+class AssembledSource:
+    """One shader stage's final text plus the file name behind each source-string number."""
+
+    text: str
+    files: list[str] = field(default_factory=list)
+
+    def locate(self, line: int) -> tuple[str, int]:
+        """The (file, line in that file) behind a driver-reported line number."""
+        number, local = divmod(line, LINES_PER_FILE)
+        name = self.files[number] if 0 <= number < len(self.files) else f"<source {number}>"
+        return name, local
+
+
+def _format_define(name: str, value) -> str:
+    if not _DEFINE_NAME.match(name):
+        raise ValueError(f"invalid GLSL define name {name!r}")
+    if value is True or value is None:
+        return f"#define {name} 1"
+    if isinstance(value, float):
+        return f"#define {name} {value!r}"
+    return f"#define {name} {value}"
+
+
+def assemble(
+    name: str,
+    *,
+    defines: Mapping[str, object] | None = None,
+    read=package_shader_text,
+) -> AssembledSource:
+    """Assemble the shader ``name`` with its includes and the given defines.
+
+    ``read(name) -> str`` loads a file; the default reads package data. Each included file is wrapped in a GLSL
+    ``#ifndef`` guard, so including it twice is harmless.
+    """
+    out = AssembledSource(text="")
+    lines: list[str] = []
+    stack: list[str] = []
+    version_seen = False
+
+    def emit_file(fname: str) -> None:
+        nonlocal version_seen
+        if fname in stack:
+            raise ValueError(f"{fname}: #include cycle through {' -> '.join(stack)}")
+        stack.append(fname)
+        number = len(out.files)
+        out.files.append(fname)
+        text = read(fname)
+        if text.count("\n") >= LINES_PER_FILE:
+            raise ValueError(f"{fname}: more than {LINES_PER_FILE - 1} lines")
+        guard = None
+        if version_seen:
+            # A GLSL-level guard, not a Python "include once": a chunk may first be
+            # included inside an #ifdef that is off and needed again later.
+            guard = "BUMPKIT_INCLUDED_" + re.sub(r"[^A-Za-z0-9]", "_", fname).upper()
+            lines.extend([f"#ifndef {guard}", f"#define {guard}", f"#line {number * LINES_PER_FILE + 1}"])
+        for lineno, line in enumerate(text.splitlines(), start=1):
+            if not version_seen and _VERSION.match(line):
+                version_seen = True
+                lines.append(line)
+                for key, value in sorted((defines or {}).items()):
+                    lines.append(_format_define(key, value))
+                lines.append(f"#line {number * LINES_PER_FILE + lineno + 1}")
+                continue
+            match = _INCLUDE.match(line)
+            if match:
+                emit_file(_resolve(fname, match.group(1)))
+                lines.append(f"#line {number * LINES_PER_FILE + lineno + 1}")
+                continue
+            lines.append(line)
+        if guard:
+            lines.append(f"#endif // {guard}")
+        stack.pop()
+        if not stack and not version_seen:
+            raise ValueError(f"{fname}: no #version line")
+
+    emit_file(name)
+    out.text = "\n".join(lines) + "\n"
+    return out
+
+
+def _resolve(current: str, target: str) -> str:
+    """Includes are relative to the shaders root unless they start with ./ or ../."""
+    if target.startswith("./") or target.startswith("../"):
+        return str((Path(current).parent / target).as_posix()).replace("/./", "/")
+    return target
+
+
+def user_shader_reader(path: Path):
+    """A ``read`` function for a user's shader file: includes resolve next to it."""
+    base = Path(path).parent
+
+    def read(name: str) -> str:
+        candidate = Path(name) if Path(name).is_absolute() else base / name
+        if name == str(path):
+            candidate = Path(path)
+        return candidate.read_text(encoding="utf-8")
+
+    return read
+
+
+_MESA_MSG = re.compile(r"^\s*(\d+):(\d+)\((\d+)\):\s*(.*)$")
+_NVIDIA_MSG = re.compile(r"^\s*(\d+)\((\d+)\)\s*:\s*(.*)$")
+
+
+def map_driver_log(log: str, source: AssembledSource) -> list[str]:
+    """Rewrite a driver's compile log into ``file:line: message`` lines.
+
+    Understands Mesa's ``0:12(5): error: ...`` and NVIDIA's ``0(12) : error C1008: ...``.
+    Lines in neither form are kept as they are.
+    """
+    mapped = []
+    for raw in log.splitlines():
+        raw = raw.strip()
+        if not raw:
+            continue
+        m = _MESA_MSG.match(raw)
+        if m:
+            name, line = source.locate(int(m.group(2)))
+            mapped.append(f"{name}:{line}: {m.group(4)}")
+            continue
+        m = _NVIDIA_MSG.match(raw)
+        if m:
+            name, line = source.locate(int(m.group(2)))
+            mapped.append(f"{name}:{line}: {m.group(3)}")
+            continue
+        mapped.append(raw)
+    return mapped

@@ -1,0 +1,49 @@
+"""The indexed triangle mesh every renderer path draws."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Mesh:
+    """Indexed triangles with per-vertex attributes (float32) and uint32 indices.
+
+    Front faces are counter-clockwise. ``tangents``, when present, are (N, 4): xyz the
+    tangent, w the handedness sign (bitangent = w * cross(n, t)).
+    """
+
+    positions: np.ndarray  # (N, 3)
+    normals: np.ndarray    # (N, 3)
+    uvs: np.ndarray        # (N, 2)
+    indices: np.ndarray    # (M, 3)
+    tangents: np.ndarray | None = None
+    name: str = "mesh"
+
+    def __post_init__(self):
+        n = len(self.positions)
+        for field, width in (("positions", 3), ("normals", 3), ("uvs", 2)):
+            arr = getattr(self, field)
+            if arr.shape != (n, width):
+                raise ValueError(f"{self.name}: {field} has shape {arr.shape}, expected ({n}, {width})")
+        if self.indices.ndim != 2 or self.indices.shape[1] != 3:
+            raise ValueError(f"{self.name}: indices must be (M, 3), got {self.indices.shape}")
+        if self.indices.size and (self.indices.min() < 0 or self.indices.max() >= n):
+            raise ValueError(f"{self.name}: an index is outside 0..{n - 1}")
+
+    @property
+    def vertex_count(self) -> int:
+        return len(self.positions)
+
+    @property
+    def triangle_count(self) -> int:
+        return len(self.indices)
+
+    def interleaved(self) -> np.ndarray:
+        """Vertex buffer rows: position (3), normal (3), uv (2) [, tangent (4)], float32."""
+        parts = [self.positions, self.normals, self.uvs]
+        if self.tangents is not None:
+            parts.append(self.tangents)
+        return np.ascontiguousarray(np.hstack(parts), dtype=np.float32)

@@ -1,0 +1,54 @@
+"""Shared fixtures: one headless EGL context per test session, checked for GL errors
+before and after every test that uses it (moderngl's own test-suite does the same)."""
+
+from __future__ import annotations
+
+import os
+
+import pytest
+
+
+@pytest.fixture(scope="session")
+def gl_context():
+    from bumpkit.errors import GLUnavailableError
+    from bumpkit.gl import create_headless_context
+
+    try:
+        ctx = create_headless_context()
+    except GLUnavailableError as err:
+        if os.environ.get("BUMPKIT_ALLOW_NO_GL"):
+            pytest.skip(str(err))
+        pytest.fail(f"{err} (set BUMPKIT_ALLOW_NO_GL=1 to skip GL tests)", pytrace=False)
+    yield ctx
+    ctx.release()
+
+
+@pytest.fixture
+def ctx(gl_context):
+    """The session context, with a GL-error check around the test."""
+    from bumpkit.gl import check_gl_error
+
+    check_gl_error(gl_context, "before the test")
+    yield gl_context
+    check_gl_error(gl_context, "after the test")
+
+
+@pytest.fixture(scope="session")
+def session_renderer(gl_context):
+    from bumpkit.render import Renderer
+
+    renderer = Renderer(gl_context, size=(160, 120))
+    yield renderer
+    renderer.release()
+
+
+@pytest.fixture
+def renderer(ctx, session_renderer):
+    return session_renderer
+
+
+def pytest_collection_modifyitems(config, items):
+    gl_fixtures = {"ctx", "gl_context", "renderer", "session_renderer"}
+    for item in items:
+        if gl_fixtures & set(getattr(item, "fixturenames", ())):
+            item.add_marker(pytest.mark.gl)
