@@ -1,0 +1,29 @@
+"""Image input and output for bumpkit.
+
+Arrays are ``(H, W, C)`` with ``C`` = 1..4 (L, LA, RGB, RGBA) and row 0 at the top of
+the image. Reading raises :class:`~bumpkit.errors.InputError`, writing
+:class:`~bumpkit.errors.OutputError`, each with a one-line message that starts with the
+path. Outputs are written atomically and never over an input file.
+"""
+
+from bumpkit.io.atomic import atomic_output
+from bumpkit.io.images import (
+    MAX_PIXELS,
+    MAX_SIDE,
+    LoadedImage,
+    load_image,
+    read_height,
+    read_image,
+)
+from bumpkit.io.png_writer import write_png
+
+__all__ = [
+    "MAX_PIXELS",
+    "MAX_SIDE",
+    "LoadedImage",
+    "atomic_output",
+    "load_image",
+    "read_height",
+    "read_image",
+    "write_png",
+]
