@@ -49,11 +49,11 @@ def quad_expected(scene: Scene, px, py, albedo, normal_ts, mask):
     l = normalize(m @ light)
     # v and h are per vertex; linear interpolation in object space = perspective-correct
     corners = np.array([[-0.6, 0.6], [-0.6, -0.6], [0.6, -0.6], [0.6, 0.6]])
-    tri = [0, 1, 2] if hit[0] - hit[1] <= 0 or True else None
     p2 = hit[:2]
     a, b, c = corners[[0, 1, 2]]
     # pick the triangle that contains the point (diagonal from corner 0 to corner 2)
-    if np.cross(c - a, p2 - a) > 0:
+    edge, rel = c - a, p2 - a
+    if edge[0] * rel[1] - edge[1] * rel[0] > 0:
         a, b, c = corners[[0, 2, 3]]
     lam = np.linalg.solve(np.array([[a[0], b[0], c[0]], [a[1], b[1], c[1]], [1, 1, 1]]), [p2[0], p2[1], 1.0])
     verts = np.column_stack([np.array([a, b, c]), np.full(3, -5.0)])

@@ -52,7 +52,7 @@ def time_render(renderer, scene, technique: str, *, frames: int, warmup: int) ->
 
     def draw():
         # advance the animation so no frame is a repeat the driver could shortcut
-        renderer.draw(program, scene, frame_index[0] / 30.0, uniforms)
+        renderer.draw(program, scene, frame_index[0] / 150.0, uniforms)
         frame_index[0] += 1
 
     def draw_finish():

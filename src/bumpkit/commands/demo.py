@@ -15,7 +15,7 @@ import numpy as np
 
 from bumpkit.commands.scene_options import add_map_options, build_scene, input_paths
 
-COMPARE_TIME = 0.125
+COMPARE_PHASE = 0.125
 """A phase that shows both continents and open sea under the highlight."""
 
 
@@ -33,11 +33,11 @@ def register(sub) -> None:
 
 
 def turntable_frames(renderer, scene, technique: str, *, fps: float, seconds: float, progress=None):
-    """Frames at times k / fps for k = 0 .. round(seconds * fps) - 1 (the end equals the start)."""
+    """Frames at k / fps seconds for k = 0 .. round(seconds * fps) - 1 (a whole cycle loops)."""
     count = max(1, int(round(seconds * fps)))
     frames = []
     for k in range(count):
-        frames.append(renderer.render(scene, technique, k / fps))
+        frames.append(renderer.render(scene, technique, scene.phase_at(k / fps)))
         if progress is not None:
             progress()
     return frames
@@ -64,8 +64,8 @@ def run(args) -> int:
     renderer = Renderer(size=args.size)  # first: no OpenGL should fail before any work
     scene = build_scene(args)
 
-    without = renderer.render(scene, "ggsample09", COMPARE_TIME)
-    with_bump = renderer.render(scene, "ggsample09-bump", COMPARE_TIME)
+    without = renderer.render(scene, "ggsample09", COMPARE_PHASE)
+    with_bump = renderer.render(scene, "ggsample09-bump", COMPARE_PHASE)
     sheet = labelled_grid([without, with_bump], ["without: ggsample09 as shipped", "with: bump mapping (normal map, nz = 10)"])
     written = [write_png(out_dir / "compare.png", sheet, protect=protect)]
 

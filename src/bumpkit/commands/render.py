@@ -14,7 +14,10 @@ def register(sub) -> None:
     p = sub.add_parser("render", help="render one frame of a preset to PNG", description="Render one frame of a preset (default ggsample09-bump) to a PNG (RGBA; the background is the clear colour (1, 1, 1, 0)).")
     p.add_argument("--preset", default="ggsample09-bump", help="preset name (see --list-presets)")
     p.add_argument("--list-presets", action="store_true", help="list the presets and exit")
-    p.add_argument("--time", type=non_negative_time, default=0.0, help="animation time in seconds (5 s cycle, two turns)")
+    when = p.add_mutually_exclusive_group()
+    when.add_argument("--time", type=non_negative_time, default=None, metavar="T",
+                      help="ggsample09's t: the fraction of the 5 s cycle, two turns per cycle (0.5 = one full turn, same picture as 0; default 0)")
+    when.add_argument("--seconds", type=non_negative_time, default=None, help="the time in seconds instead (t = fmod(seconds, 5) / 5)")
     p.add_argument("--size", type=parse_size, default=(640, 480), metavar="WxH", help="frame size (default 640x480)")
     p.add_argument("--param", type=parse_param, action="append", default=[], metavar="NAME=VALUE", help="set a technique parameter (repeatable)")
     p.add_argument("-o", "--output", type=Path, default=None, help="output PNG (default: <preset>.png)")
@@ -41,7 +44,8 @@ def run(args: argparse.Namespace) -> int:
     renderer = Renderer(size=args.size)  # first: no OpenGL should fail before any work
     scene = build_scene(args, preset.material)
     params = {**preset.params, **dict(args.param)}
-    image = renderer.render(scene, preset.technique, args.time, params)
+    phase = scene.phase_at(args.seconds) if args.seconds is not None else (args.time or 0.0)
+    image = renderer.render(scene, preset.technique, phase, params)
     write_png(output, image, protect=input_paths(args))
     print(output)
     return 0

@@ -127,8 +127,8 @@ class Renderer:
         return entry[0], entry[1]
 
     # --- drawing -----------------------------------------------------------------------
-    def draw(self, program, scene: Scene, time: float, uniforms: dict | None = None) -> None:
-        """Draw ``scene`` at ``time`` with ``program`` into the framebuffer (cleared first)."""
+    def draw(self, program, scene: Scene, phase: float, uniforms: dict | None = None) -> None:
+        """Draw ``scene`` at animation phase ``t`` with ``program`` (framebuffer cleared first)."""
         ctx = self.ctx
         self.fbo.use()
         ctx.viewport = (0, 0, *self.size)
@@ -137,7 +137,7 @@ class Renderer:
         ctx.cull_face = "back"
         self.fbo.clear(*scene.clear_color, depth=1.0)
 
-        model_view = scene.camera.view() @ scene.model(time)
+        model_view = scene.camera.view() @ scene.model(phase)
         values = {
             "mw": gl_matrix(model_view),
             "mc": gl_matrix(scene.camera.projection(self.aspect) @ model_view),
@@ -163,8 +163,9 @@ class Renderer:
         width, height = self.size
         return np.frombuffer(data, dtype=np.uint8).reshape(height, width, 4)[::-1].copy()
 
-    def render(self, scene: Scene, technique, time: float = 0.0, params: dict | None = None) -> np.ndarray:
-        """Draw a catalogue technique (name or :class:`~bumpkit.techniques.Technique`) and read back."""
+    def render(self, scene: Scene, technique, phase: float = 0.0, params: dict | None = None) -> np.ndarray:
+        """Draw a catalogue technique (name or :class:`~bumpkit.techniques.Technique`) at
+        animation phase ``t`` (see :class:`~bumpkit.render.scene.Scene`) and read back."""
         from bumpkit.techniques import get_technique
 
         tech = get_technique(technique) if isinstance(technique, str) else technique
@@ -172,7 +173,7 @@ class Renderer:
         uniforms = scene.lighting.uniforms()
         uniforms["light_eye"] = tuple(float(c) for c in scene.light_eye)
         uniforms.update(tech.uniforms(params))
-        self.draw(program, scene, time, uniforms)
+        self.draw(program, scene, phase, uniforms)
         return self.read()
 
     def release(self) -> None:

@@ -27,9 +27,10 @@ class SurfaceMaps:
 class Scene:
     """A mesh turning about y under a fixed camera and a directional light.
 
-    The model turns by ``2π · turns_per_cycle · phase`` with
-    ``phase = fmod(time, cycle_seconds) / cycle_seconds``; ggsample09 uses a 5 s cycle and
-    two turns, so ``time = 2.5`` (phase 0.5) is one full turn and equals ``time = 0``.
+    Time is given as ggsample09's phase ``t`` (the fraction of the animation cycle that has
+    passed): the model turns by ``2π · turns_per_cycle · t``. ggsample09 computes
+    ``t = fmod(seconds, 5) / 5`` and turns twice per cycle, so ``t = 0.5`` is one full turn
+    and looks like ``t = 0``. :meth:`phase_at` converts seconds.
     """
 
     mesh: Mesh
@@ -47,12 +48,13 @@ class Scene:
         if self.normal_format not in NORMAL_FORMATS:
             raise ValueError(f"normal format {self.normal_format!r}: choose from {', '.join(NORMAL_FORMATS)}")
 
-    def phase(self, time: float) -> float:
-        """ggsample09's ``t = fmod(time, 5) / 5`` in [0, 1)."""
-        return math.fmod(time, self.cycle_seconds) / self.cycle_seconds
+    def phase_at(self, seconds: float) -> float:
+        """ggsample09's ``t = fmod(seconds, 5) / 5`` in [0, 1)."""
+        return math.fmod(seconds, self.cycle_seconds) / self.cycle_seconds
 
-    def model(self, time: float) -> np.ndarray:
-        return rotate_y(2.0 * math.pi * self.turns_per_cycle * self.phase(time))
+    def model(self, phase: float) -> np.ndarray:
+        """The model matrix at phase ``t``: a turn of ``2π · turns_per_cycle · t`` about +y."""
+        return rotate_y(2.0 * math.pi * self.turns_per_cycle * math.fmod(phase, 1.0))
 
 
 def ggsample09_scene(maps: SurfaceMaps | None = None, **overrides) -> Scene:

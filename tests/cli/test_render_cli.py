@@ -1,0 +1,95 @@
+"""``bumpkit render`` end to end, and its bad-input behaviour (one line, non-zero, no file)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from bumpkit.cli import main
+
+
+def run(capsys, *args):
+    code = main(list(args))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.mark.gl
+def test_render_writes_png_and_half_phase_equals_zero(tmp_path, capsys):
+    outs = {}
+    for t in ("0", "0.5", "0.125"):
+        path = tmp_path / f"t{t}.png"
+        code, out, err = run(capsys, "render", "--preset", "ggsample09-bump", "--time", t, "--size", "160x120", "-o", str(path))
+        assert code == 0, err
+        assert out.strip() == str(path)
+        outs[t] = np.asarray(Image.open(path))
+    assert outs["0"].shape == (120, 160, 4)
+    # two turns per cycle: t = 0.5 is one full turn
+    assert np.abs(outs["0"].astype(int) - outs["0.5"].astype(int)).max() <= 1
+    assert np.abs(outs["0"].astype(int) - outs["0.125"].astype(int)).mean() > 2
+
+
+@pytest.mark.gl
+def test_seconds_option_is_the_ggsample09_clock(tmp_path, capsys):
+    a, b = tmp_path / "a.png", tmp_path / "b.png"
+    assert run(capsys, "render", "--seconds", "0.625", "--size", "96x72", "-o", str(a))[0] == 0
+    assert run(capsys, "render", "--time", "0.125", "--size", "96x72", "-o", str(b))[0] == 0
+    assert np.array_equal(np.asarray(Image.open(a)), np.asarray(Image.open(b)))
+
+
+def test_list_presets(capsys):
+    code, out, _ = run(capsys, "render", "--list-presets")
+    assert code == 0
+    names = [line.split()[0] for line in out.strip().splitlines()]
+    assert {"ggsample09", "ggsample09-bump"} <= set(names)
+
+
+@pytest.mark.gl
+def test_user_maps_are_used_and_never_overwritten(tmp_path, capsys):
+    color = tmp_path / "c.png"
+    height = tmp_path / "h.png"
+    Image.fromarray(np.full((32, 64, 3), (200, 30, 30), np.uint8)).save(color)
+    Image.fromarray(np.zeros((32, 64), np.uint8)).save(height)
+    before = color.read_bytes()
+    out = tmp_path / "o.png"
+    code, _, err = run(capsys, "render", "--color", str(color), "--height", str(height), "--size", "96x72", "-o", str(out))
+    assert code == 0, err
+    img = np.asarray(Image.open(out))
+    centre = img[36, 48]
+    assert centre[0] > 2 * centre[1]  # the red map shows
+    code, _, err = run(capsys, "render", "--color", str(color), "--size", "96x72", "-o", str(color))
+    assert code == 1 and "refusing to overwrite an input" in err
+    assert color.read_bytes() == before
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--preset", "nope"], "unknown preset 'nope'"),
+        (["--color", "{tmp}/missing.png"], "missing.png: colour map not found"),
+        (["--height", "{tmp}/trunc.png"], "trunc.png"),
+        (["--height", "{tmp}/empty.png"], "empty.png"),
+        (["-o", "{tmp}/no/such/dir/out.png"], "out.png"),
+        (["--param", "bogus=1"], "no parameter 'bogus'"),
+    ],
+)
+@pytest.mark.gl
+def test_bad_input_is_one_line_and_non_zero(tmp_path, capsys, args, message):
+    full = tmp_path / "full.png"
+    Image.fromarray((np.arange(64 * 64).reshape(64, 64) % 256).astype(np.uint8)).save(full)
+    (tmp_path / "trunc.png").write_bytes(full.read_bytes()[: len(full.read_bytes()) // 2])
+    (tmp_path / "empty.png").write_bytes(b"")
+    before = set(tmp_path.rglob("*"))
+    args = [a.replace("{tmp}", str(tmp_path)) for a in args]
+    code, out, err = run(capsys, "render", "--size", "64x48", *args, *([] if "-o" in args else ["-o", str(tmp_path / "out.png")]))
+    assert code == 1
+    assert err.count("\n") == 1 and err.startswith("bumpkit: ") and message in err, err
+    assert set(tmp_path.rglob("*")) == before  # no partial output, no temp files
+
+
+def test_bad_size_is_rejected(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["render", "--size", "0x10"])
+    assert info.value.code == 2
+    assert "each side must be 1..16384" in capsys.readouterr().err
