@@ -56,9 +56,24 @@ def positive_float(text: str) -> float:
     return value
 
 
-def build_parser() -> argparse.ArgumentParser:
-    from bumpkit.commands import bench, demo, info, render
+COMMAND_ORDER = ("demo", "render", "compare", "bake", "tangents", "view", "homework", "bench", "atlas", "info")
+"""Order in ``--help``; any other module in ``bumpkit.commands`` with ``register`` follows."""
 
+
+def command_modules() -> list:
+    """The subcommand modules: every ``bumpkit.commands`` module that defines ``register``."""
+    import importlib
+    import pkgutil
+
+    import bumpkit.commands as package
+
+    names = [m.name for m in pkgutil.iter_modules(package.__path__) if not m.name.startswith("_")]
+    names.sort(key=lambda n: (COMMAND_ORDER.index(n) if n in COMMAND_ORDER else len(COMMAND_ORDER), n))
+    modules = [importlib.import_module(f"bumpkit.commands.{name}") for name in names]
+    return [m for m in modules if hasattr(m, "register")]
+
+
+def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="bumpkit",
         description="Real-time surface detail: material maps, alpha, per-pixel lighting and bump mapping, rendered headless with OpenGL 4.",
@@ -66,7 +81,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"bumpkit {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
-    for module in (demo, render, info, bench):
+    for module in command_modules():
         module.register(sub)
     return parser
 
