@@ -7,6 +7,7 @@ All functions return float64 (4, 4) arrays for ``M @ v`` with column vectors; up
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -66,8 +67,15 @@ class Camera:
     near: float = 1.0
     far: float = 15.0
 
+    @cached_property
+    def _view(self) -> np.ndarray:
+        view = look_at(self.eye, self.target, self.up)
+        view.flags.writeable = False
+        return view
+
     def view(self) -> np.ndarray:
-        return look_at(self.eye, self.target, self.up)
+        """The look-at matrix (computed once: it sits on every frame's path)."""
+        return self._view
 
     def projection(self, aspect: float) -> np.ndarray:
         return perspective(self.fovy, aspect, self.near, self.far)

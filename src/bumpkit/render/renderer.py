@@ -43,6 +43,7 @@ class Renderer:
         self._meshes: dict[int, tuple[Mesh, _GpuMesh]] = {}
         self._vaos: dict[tuple[int, int], object] = {}
         self._textures: dict[tuple, tuple[object, object]] = {}
+        self._members: dict[int, tuple[object, frozenset]] = {}
         self.fbo = None
         self.resize(size)
 
@@ -90,6 +91,15 @@ class Renderer:
             self._meshes[id(mesh)] = entry
         return entry[1]
 
+    def members(self, program) -> frozenset:
+        """The names of a program's active uniforms and attributes (moderngl's ``in``
+        walks them all on every call, which costs more than the draw on small frames)."""
+        entry = self._members.get(id(program))
+        if entry is None or entry[0] is not program:
+            entry = (program, frozenset(program))
+            self._members[id(program)] = entry
+        return entry[1]
+
     def _vao(self, program, mesh: Mesh):
         key = (id(program), id(mesh))
         vao = self._vaos.get(key)
@@ -98,8 +108,9 @@ class Renderer:
             # Unused attributes are optimised out of a program: pad over them so that any
             # shader with a subset of ggsample09's inputs still binds.
             fmt, names, cursor = [], [], 0
+            active = self.members(program)
             for name, (count, offset) in sorted(_ATTRIBUTES.items(), key=lambda kv: kv[1][1]):
-                if name in program:
+                if name in active:
                     if offset > cursor:
                         fmt.append(f"{(offset - cursor) * 4}x")
                     fmt.append(f"{count}f")
@@ -143,17 +154,18 @@ class Renderer:
             "mc": gl_matrix(scene.camera.projection(self.aspect) @ model_view),
             "mg": gl_matrix(normal_matrix(model_view)),
         }
+        active = self.members(program)
         for name, data in values.items():
-            if name in program:
+            if name in active:
                 program[name].write(data)
         color, normal = self.scene_textures(scene)
         for name, unit in _TEXTURE_UNITS.items():
-            if name in program:
+            if name in active:
                 program[name].value = unit
         color.use(_TEXTURE_UNITS["color"])
         normal.use(_TEXTURE_UNITS["normal"])
         for name, value in (uniforms or {}).items():
-            if name in program:
+            if name in active:
                 program[name].value = value
         self._vao(program, scene.mesh).render()
 
@@ -189,5 +201,6 @@ class Renderer:
         if self.fbo is not None:
             self._release_framebuffer()
         self._vaos.clear()
+        self._members.clear()
         self._meshes.clear()
         self._textures.clear()
