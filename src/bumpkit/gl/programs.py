@@ -77,6 +77,7 @@ class ProgramCache:
         self.ctx = ctx
         self._read = read
         self._programs: dict[ProgramRecipe, object] = {}
+        self._files: dict[ProgramRecipe, tuple[str, ...]] = {}
 
     def get(self, recipe: ProgramRecipe):
         program = self._programs.get(recipe)
@@ -85,9 +86,35 @@ class ProgramCache:
             sources = {stage: assemble(name, defines=defines, read=self._read) for stage, name in recipe.stages().items()}
             program = build_program(self.ctx, sources)
             self._programs[recipe] = program
+            self._files[recipe] = tuple(sorted({f for src in sources.values() for f in src.files}))
+        return program
+
+    def files(self, recipe: ProgramRecipe) -> tuple[str, ...]:
+        """The shader files (names as ``read`` takes them) a cached program was built from."""
+        return self._files.get(recipe, ())
+
+    def recipes(self) -> tuple[ProgramRecipe, ...]:
+        return tuple(self._programs)
+
+    def rebuild(self, recipe: ProgramRecipe):
+        """Compile ``recipe`` afresh from the current files. On success the new program
+        replaces the cached one (the old is released); on a compile error the cached
+        program stays and :class:`ShaderCompileError` is raised (for hot reload)."""
+        old = self._programs.pop(recipe, None)
+        old_files = self._files.pop(recipe, ())
+        try:
+            program = self.get(recipe)
+        except Exception:
+            if old is not None:
+                self._programs[recipe] = old
+                self._files[recipe] = old_files
+            raise
+        if old is not None:
+            old.release()
         return program
 
     def release(self) -> None:
         for program in self._programs.values():
             program.release()
         self._programs.clear()
+        self._files.clear()
