@@ -102,25 +102,29 @@ class Renderer:
 
     def _vao(self, program, mesh: Mesh):
         key = (id(program), id(mesh))
-        vao = self._vaos.get(key)
-        if vao is None:
-            gpu = self._gpu_mesh(mesh)
-            # Unused attributes are optimised out of a program: pad over them so that any
-            # shader with a subset of ggsample09's inputs still binds.
-            fmt, names, cursor = [], [], 0
-            active = self.members(program)
-            for name, (count, offset) in sorted(_ATTRIBUTES.items(), key=lambda kv: kv[1][1]):
-                if name in active:
-                    if offset > cursor:
-                        fmt.append(f"{(offset - cursor) * 4}x")
-                    fmt.append(f"{count}f")
-                    names.append(name)
-                    cursor = offset + count
-            if gpu.stride_floats > cursor:
-                fmt.append(f"{(gpu.stride_floats - cursor) * 4}x")
-            content = [(gpu.vbo, " ".join(fmt), *names)] if names else []
-            vao = self.ctx.vertex_array(program, content, gpu.ibo)
-            self._vaos[key] = vao
+        entry = self._vaos.get(key)
+        # ids can be reused once a program is rebuilt (hot reload): check identity too
+        if entry is not None and entry[0] is program and entry[1] is mesh:
+            return entry[2]
+        if entry is not None:
+            entry[2].release()
+        gpu = self._gpu_mesh(mesh)
+        # Unused attributes are optimised out of a program: pad over them so that any
+        # shader with a subset of ggsample09's inputs still binds.
+        fmt, names, cursor = [], [], 0
+        active = self.members(program)
+        for name, (count, offset) in sorted(_ATTRIBUTES.items(), key=lambda kv: kv[1][1]):
+            if name in active:
+                if offset > cursor:
+                    fmt.append(f"{(offset - cursor) * 4}x")
+                fmt.append(f"{count}f")
+                names.append(name)
+                cursor = offset + count
+        if gpu.stride_floats > cursor:
+            fmt.append(f"{(gpu.stride_floats - cursor) * 4}x")
+        content = [(gpu.vbo, " ".join(fmt), *names)] if names else []
+        vao = self.ctx.vertex_array(program, content, gpu.ibo)
+        self._vaos[key] = (program, mesh, vao)
         return vao
 
     def scene_textures(self, scene: Scene):
@@ -189,7 +193,7 @@ class Renderer:
         return self.read()
 
     def release(self) -> None:
-        for vao in self._vaos.values():
+        for _, _, vao in self._vaos.values():
             vao.release()
         for _, gpu in self._meshes.values():
             gpu.vbo.release()
