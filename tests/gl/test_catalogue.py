@@ -1,52 +1,105 @@
-"""Every technique compiles with every material feature, and every USE_* the GLSL tests
-is one the catalogue can switch on (and the other way round)."""
+"""Every technique compiles with every material feature and every choice (style.md point
+3), and the defines the GLSL tests are exactly those Python can produce."""
 
+import itertools
 import re
+from dataclasses import dataclass
 from importlib import resources
 
+import numpy as np
 import pytest
 
-from bumpkit.render.scene import NORMAL_FORMATS
-from bumpkit.techniques import CATALOGUE, get_technique
 from bumpkit.errors import InputError
+from bumpkit.render.scene import NORMAL_FORMATS
+from bumpkit.techniques import CATALOGUE, Choice, get_technique
 
 
-def all_glsl_text() -> str:
+def glsl_files() -> dict[str, str]:
     root = resources.files("bumpkit").joinpath("shaders")
-    texts = []
-    stack = [root]
+    out, stack = {}, [root]
     while stack:
         node = stack.pop()
         for child in node.iterdir():
             if child.is_dir():
                 stack.append(child)
             elif child.name.endswith(".glsl"):
-                texts.append(child.read_text())
-    return "\n".join(texts)
+                out[child.name] = child.read_text()
+    return out
 
 
-class _FakeScene:
-    def __init__(self, normal_format):
-        self.normal_format = normal_format
+@dataclass
+class FakeMesh:
+    tangents: object
+
+
+@dataclass
+class FakeScene:
+    normal_format: str
+    mesh: FakeMesh
+
+
+def variants(technique):
+    """Every combination of the technique's choices x normal-map format x tangent source."""
+    choices = [p for p in technique.parameters if isinstance(p, Choice)]
+    for values in itertools.product(*[list(c.options) for c in choices]):
+        params = dict(zip([c.name for c in choices], values))
+        for fmt in ("rgba8", "rgba32f"):
+            for tangents in (None, np.zeros((1, 4))):
+                yield params, FakeScene(fmt, FakeMesh(tangents))
 
 
 @pytest.mark.parametrize("name", sorted(CATALOGUE))
-@pytest.mark.parametrize("normal_format", NORMAL_FORMATS)
-def test_every_combination_compiles(renderer, name, normal_format):
-    program = renderer.programs.get(get_technique(name).recipe(_FakeScene(normal_format)))
-    assert "fc" in program or program.glo > 0
+def test_every_combination_compiles(renderer, name):
+    technique = get_technique(name)
+    count = 0
+    for params, scene in variants(technique):
+        recipes = [technique.recipe(scene, params)] + [technique.recipe(scene, params, extra=p.defines) for p in technique.passes]
+        for recipe in recipes:
+            program = renderer.programs.get(recipe)
+            assert program.glo > 0
+            count += 1
+    assert count >= 4
 
 
 def test_defines_tested_in_glsl_are_produced_by_python_and_back():
-    tested = set(re.findall(r"#\s*if(?:n?def)?\s+(?:defined\s*\(\s*)?((?:USE|NORMAL_MAP)_[A-Z0-9_]+)", all_glsl_text()))
-    produced = {f for t in CATALOGUE.values() for f in t.features} | {"NORMAL_MAP_SIGNED"}
-    assert tested == produced
+    texts = glsl_files()
+    tested, defined = set(), set()
+    for text in texts.values():
+        tested |= set(re.findall(r"#\s*if(?:n?def)?\s+(?:defined\s*\(\s*)?([A-Z][A-Z0-9_]+)", text))
+        defined |= set(re.findall(r"#\s*define\s+([A-Z][A-Z0-9_]+)", text))
+    produced = {"NORMAL_MAP_SIGNED", "USE_VERTEX_TANGENT"}
+    for t in CATALOGUE.values():
+        produced |= set(t.features)
+        for p in t.parameters:
+            if isinstance(p, Choice):
+                for defines in p.options.values():
+                    produced |= set(defines)
+        for p in t.passes:
+            produced |= set(p.defines)
+    external = tested - defined  # what only Python can switch on
+    assert external == produced - defined
+
+
+def test_every_chunk_file_is_used_by_a_technique():
+    used = {c.rsplit("/", 1)[-1] for t in CATALOGUE.values() for c in t.chunks}
+    chunk_files = {name for name in glsl_files() if name.endswith((".frag.glsl", ".vert.glsl", ".tesc.glsl", ".tese.glsl"))}
+    programs = {"surface.frag.glsl", "surface.vert.glsl"}
+    assert chunk_files - programs <= used | {n for n in chunk_files if n.startswith(("displacement", "programs"))}
 
 
 def test_unknown_technique_and_parameter_errors():
     with pytest.raises(InputError, match="unknown technique 'nope'"):
         get_technique("nope")
-    with pytest.raises(InputError, match="no parameter 'bogus'"):
+    with pytest.raises(InputError, match="no parameter 'bogus'.*kshi"):
         get_technique("ggsample09-bump").uniforms({"bogus": 1})
     with pytest.raises(InputError, match="outside"):
         get_technique("ggsample09-bump").uniforms({"normal_scale": 100})
+    with pytest.raises(InputError, match="takes 4 numbers"):
+        get_technique("ggsample09").uniforms({"kdiff": "1,2"})
+
+
+def test_vector_parameters_accept_grey_shorthand_and_lists():
+    t = get_technique("ggsample09")
+    assert t.uniforms({"kspec": "0.5"})["kspec"] == (0.5, 0.5, 0.5, 0.5)
+    assert t.uniforms({"kdiff": "0.1,0.2,0.3,1"})["kdiff"] == (0.1, 0.2, 0.3, 1.0)
+    assert "kshi" not in t.uniforms({})  # shared lighting values come from the scene unless set

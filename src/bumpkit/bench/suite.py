@@ -39,14 +39,13 @@ def _wall(fn: Callable[[], None], *, runs: int, warmup: int) -> list[float]:
 
 def time_render(renderer, scene, technique: str, *, frames: int, warmup: int) -> dict[str, Timing]:
     """Per-frame timings of one technique at the renderer's current size."""
+    from bumpkit.render.renderer import technique_uniforms
     from bumpkit.techniques import get_technique
 
     ctx = renderer.ctx
     tech = get_technique(technique)
     program = renderer.programs.get(tech.recipe(scene))
-    uniforms = scene.lighting.uniforms()
-    uniforms["light_eye"] = tuple(float(c) for c in scene.light_eye)
-    uniforms.update(tech.uniforms())
+    uniforms = technique_uniforms(tech, scene)
 
     frame_index = [0]
 

@@ -13,18 +13,36 @@ from typing import Mapping
 from bumpkit.errors import ShaderCompileError
 from bumpkit.gl.shader_source import AssembledSource, assemble, map_driver_log, package_shader_text
 
+_STAGE_SUFFIX = {
+    "vertex_shader": ".vert.glsl",
+    "tessellation_control_shader": ".tesc.glsl",
+    "tessellation_evaluation_shader": ".tese.glsl",
+    "geometry_shader": ".geom.glsl",
+    "fragment_shader": ".frag.glsl",
+}
+
 STAGES = ("vertex_shader", "tessellation_control_shader", "tessellation_evaluation_shader", "geometry_shader", "fragment_shader")
 
 
 @dataclass(frozen=True)
 class ProgramRecipe:
-    """Which file feeds each stage, and the features that become defines."""
+    """Which file feeds each stage, the chunks each stage includes, and the defines.
+
+    ``chunks`` are files named ``*.vert.glsl``, ``*.tesc.glsl``, ``*.tese.glsl`` or
+    ``*.frag.glsl``; each goes into the stage its suffix names, in the order given, at the
+    stage file's ``#pragma bumpkit chunks`` line.
+    """
 
     vertex: str
     fragment: str
     tess_control: str | None = None
     tess_evaluation: str | None = None
     defines: tuple[tuple[str, object], ...] = ()
+    chunks: tuple[str, ...] = ()
+
+    def stage_chunks(self, stage: str) -> tuple[str, ...]:
+        suffix = _STAGE_SUFFIX[stage]
+        return tuple(c for c in self.chunks if c.endswith(suffix))
 
     def stages(self) -> dict[str, str]:
         pairs = {
@@ -83,7 +101,10 @@ class ProgramCache:
         program = self._programs.get(recipe)
         if program is None:
             defines = dict(recipe.defines)
-            sources = {stage: assemble(name, defines=defines, read=self._read) for stage, name in recipe.stages().items()}
+            sources = {
+                stage: assemble(name, defines=defines, chunks=recipe.stage_chunks(stage), read=self._read)
+                for stage, name in recipe.stages().items()
+            }
             program = build_program(self.ctx, sources)
             self._programs[recipe] = program
             self._files[recipe] = tuple(sorted({f for src in sources.values() for f in src.files}))

@@ -15,10 +15,11 @@ import re
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
-from typing import Mapping
+from typing import Mapping, Sequence
 
 _INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"\s*$')
 _VERSION = re.compile(r"^\s*#\s*version\b")
+_CHUNKS = re.compile(r"^\s*#\s*pragma\s+bumpkit\s+chunks\s*$")
 _DEFINE_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 LINES_PER_FILE = 100000
 
@@ -62,12 +63,15 @@ def assemble(
     name: str,
     *,
     defines: Mapping[str, object] | None = None,
+    chunks: Sequence[str] = (),
     read=package_shader_text,
 ) -> AssembledSource:
     """Assemble the shader ``name`` with its includes and the given defines.
 
-    ``read(name) -> str`` loads a file; the default reads package data. Each included file is wrapped in a GLSL
-    ``#ifndef`` guard, so including it twice is harmless.
+    ``read(name) -> str`` loads a file; the default reads package data. Each included file
+    is wrapped in a GLSL ``#ifndef`` guard, so including it twice is harmless. A line
+    ``#pragma bumpkit chunks`` is replaced by an include of each of ``chunks``, in order:
+    that is how a technique's recipe (an ordered list of chunk files) enters a program.
     """
     out = AssembledSource(text="")
     lines: list[str] = []
@@ -96,6 +100,11 @@ def assemble(
                 lines.append(line)
                 for key, value in sorted((defines or {}).items()):
                     lines.append(_format_define(key, value))
+                lines.append(f"#line {number * LINES_PER_FILE + lineno + 1}")
+                continue
+            if _CHUNKS.match(line):
+                for chunk in chunks:
+                    emit_file(chunk)
                 lines.append(f"#line {number * LINES_PER_FILE + lineno + 1}")
                 continue
             match = _INCLUDE.match(line)

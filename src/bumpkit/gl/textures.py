@@ -1,4 +1,5 @@
-"""Texture uploads with ggsample09's formats and sampling (ggsample09-conventions.md).
+"""Texture uploads with ggsample09's formats and sampling (ggsample09-conventions.md),
+and the sampler-name -> texture-unit table every program shares.
 
 Arrays have row 0 = top of the image; rows are uploaded in that order without flipping,
 so row 0 lands at texture coordinate t = 0, as the original program does.
@@ -10,24 +11,74 @@ import numpy as np
 
 from bumpkit.maps import encode_unorm8
 
+SAMPLER_UNITS = {
+    "color": 0,
+    "normal": 1,
+    "specular_map": 2,
+    "gloss_map": 3,
+    "decal_map": 4,
+    "height_map": 5,
+    "offset_map": 6,
+    "normalize_cube": 7,
+}
+"""The same table as ``shaders/common/samplers.glsl``: ggsample09's units 0 and 1 first."""
+
 _FLOAT_DTYPES = {"rgba16f": "f2", "rgba32f": "f4"}
 
 
-def _to_unorm8(pixels: np.ndarray) -> np.ndarray:
+def to_unorm8(pixels: np.ndarray) -> np.ndarray:
     if pixels.dtype == np.uint8:
         return pixels
     return np.round(np.clip(pixels, 0.0, 1.0) * 255.0).astype(np.uint8)
 
 
-def color_texture(ctx, rgba: np.ndarray):
-    """Colour map: RGBA8, bilinear, no mipmaps, clamp-to-edge (unit 0 in ggsample09)."""
-    if rgba.ndim != 3 or rgba.shape[2] != 4:
-        raise ValueError(f"colour map must be (H, W, 4), got {rgba.shape}")
-    h, w = rgba.shape[:2]
-    tex = ctx.texture((w, h), 4, np.ascontiguousarray(_to_unorm8(rgba)).tobytes())
-    tex.filter = (ctx.LINEAR, ctx.LINEAR)
-    tex.repeat_x = tex.repeat_y = False
+def _as_rgba(pixels: np.ndarray) -> np.ndarray:
+    if pixels.ndim == 2:
+        pixels = pixels[..., None]
+    channels = pixels.shape[2]
+    if channels == 4:
+        return pixels
+    if channels == 1:
+        return np.concatenate([np.repeat(pixels, 3, axis=2), np.ones_like(pixels)], axis=2)
+    if channels == 3:
+        return np.concatenate([pixels, np.ones_like(pixels[..., :1])], axis=2)
+    raise ValueError(f"cannot use a {channels}-channel image as a colour map")
+
+
+def _sampling(ctx, tex, *, repeat: bool, mipmaps: bool = False):
+    if mipmaps:
+        tex.build_mipmaps()
+        tex.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR)
+    else:
+        tex.filter = (ctx.LINEAR, ctx.LINEAR)
+    tex.repeat_x = tex.repeat_y = repeat
     return tex
+
+
+def color_texture(ctx, rgba: np.ndarray, *, repeat: bool = False, mipmaps: bool = False):
+    """Colour-type map as RGBA8; defaults are ggsample09's colour map: bilinear, no
+    mipmaps, clamp-to-edge. Grey and RGB arrays are expanded (alpha 1)."""
+    rgba = _as_rgba(np.asarray(rgba))
+    h, w = rgba.shape[:2]
+    tex = ctx.texture((w, h), 4, np.ascontiguousarray(to_unorm8(rgba)).tobytes())
+    return _sampling(ctx, tex, repeat=repeat, mipmaps=mipmaps)
+
+
+def scalar_texture(ctx, values: np.ndarray, *, repeat: bool = True, mipmaps: bool = True):
+    """A one-channel float32 map (R32F): heights, gloss; trilinear with mipmaps by default."""
+    values = np.ascontiguousarray(values, dtype=np.float32)
+    h, w = values.shape[:2]
+    tex = ctx.texture((w, h), 1, values.tobytes(), dtype="f4")
+    return _sampling(ctx, tex, repeat=repeat, mipmaps=mipmaps)
+
+
+def signed_texture(ctx, values: np.ndarray, *, repeat: bool = True, mipmaps: bool = False):
+    """A signed float map with 1-4 channels (RGBA16F-class data kept as float32)."""
+    values = np.ascontiguousarray(values, dtype=np.float32)
+    h, w = values.shape[:2]
+    components = 1 if values.ndim == 2 else values.shape[2]
+    tex = ctx.texture((w, h), components, values.tobytes(), dtype="f4")
+    return _sampling(ctx, tex, repeat=repeat, mipmaps=mipmaps)
 
 
 def normal_texture(ctx, normal_map: np.ndarray, fmt: str = "rgba8"):
@@ -48,6 +99,15 @@ def normal_texture(ctx, normal_map: np.ndarray, fmt: str = "rgba8"):
     else:
         raise ValueError(f"unknown normal map format {fmt!r}")
     tex = ctx.texture((w, h), 4, np.ascontiguousarray(data).tobytes(), dtype=dtype)
+    return _sampling(ctx, tex, repeat=True)
+
+
+def cube_texture(ctx, faces: np.ndarray):
+    """A cube map from (6, S, S, C) float32 faces in GL order +X, -X, +Y, -Y, +Z, -Z; float32
+    texels, bilinear, no mipmaps (the normalisation cube map of Dot3, §5.6)."""
+    faces = np.ascontiguousarray(faces, dtype=np.float32)
+    size = faces.shape[1]
+    components = faces.shape[3]
+    tex = ctx.texture_cube((size, size), components, faces.tobytes(), dtype="f4")
     tex.filter = (ctx.LINEAR, ctx.LINEAR)
-    tex.repeat_x = tex.repeat_y = True
     return tex

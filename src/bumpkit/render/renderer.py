@@ -1,11 +1,15 @@
-"""The one Renderer: CLI, demo, homework mode, benchmarks and tests all draw through it.
+"""The one Renderer: CLI, demo, homework mode, viewer, benchmarks and tests draw through it.
 
 A :class:`Renderer` owns an offscreen framebuffer (RGBA8 colour + 24-bit depth) and
-caches GPU resources per mesh, per map set and per program. :meth:`Renderer.render`
-draws a scene with a catalogue technique; :meth:`Renderer.draw` takes any linked
-program with ggsample09's interface (attributes ``pv``, ``nv``, ``tv``; uniforms ``mw``,
-``mc``, ``mg``; samplers ``color`` on unit 0 and ``normal`` on unit 1), which is how a
-student's own shaders run unchanged.
+caches GPU resources per mesh, per map set and per program.
+
+* :meth:`Renderer.render` draws a scene with a catalogue technique: the static objects
+  first, then the turning one (multi-pass techniques accumulate in a float target,
+  alpha-blended ones go after the opaque ones with depth writes off, alpha-to-coverage
+  ones into a 4x MSAA target that is resolved), and reads the picture back.
+* :meth:`Renderer.draw` takes any linked program with ggsample09's interface
+  (attributes ``pv``, ``nv``, ``tv``; uniforms ``mw``, ``mc``, ``mg``; samplers ``color``
+  on unit 0 and ``normal`` on unit 1), which is how a student's shaders run unchanged.
 """
 
 from __future__ import annotations
@@ -16,15 +20,15 @@ import numpy as np
 
 from bumpkit.gl.context import create_headless_context
 from bumpkit.gl.programs import ProgramCache
-from bumpkit.gl.textures import color_texture, normal_texture
-from bumpkit.maps import height_to_normal
+from bumpkit.gl.textures import SAMPLER_UNITS
 from bumpkit.mesh import Mesh
 from bumpkit.render.camera import gl_matrix, normal_matrix
 from bumpkit.render.scene import Scene
+from bumpkit.render.scene_textures import SceneTextures
 
 # attribute name -> (components, offset in floats) in Mesh.interleaved() rows
-_ATTRIBUTES = {"pv": (3, 0), "nv": (3, 3), "tv": (2, 6)}
-_TEXTURE_UNITS = {"color": 0, "normal": 1}
+_ATTRIBUTES = {"pv": (3, 0), "nv": (3, 3), "tv": (2, 6), "tangent": (4, 8)}
+_GL_SAMPLE_ALPHA_TO_COVERAGE = 0x809E
 
 
 @dataclass
@@ -34,6 +38,18 @@ class _GpuMesh:
     stride_floats: int
 
 
+@dataclass(frozen=True)
+class _Draw:
+    """One object to draw: its program, mesh, textures, model matrix and uniforms."""
+
+    program: object
+    mesh: Mesh
+    textures: SceneTextures
+    model: np.ndarray
+    uniforms: dict
+    texture_options: dict
+
+
 class Renderer:
     """Offscreen renderer of ``size = (width, height)`` pixels."""
 
@@ -41,43 +57,72 @@ class Renderer:
         self.ctx = ctx if ctx is not None else create_headless_context()
         self.programs = ProgramCache(self.ctx)
         self._meshes: dict[int, tuple[Mesh, _GpuMesh]] = {}
-        self._vaos: dict[tuple[int, int], object] = {}
-        self._textures: dict[tuple, tuple[object, object]] = {}
+        self._vaos: dict[tuple[int, int], tuple] = {}
+        self._textures: dict[tuple, SceneTextures] = {}
         self._members: dict[int, tuple[object, frozenset]] = {}
+        self._targets: dict[str, object] = {}
         self.fbo = None
+        self.size = (0, 0)
         self.resize(size)
 
-    # --- framebuffer -------------------------------------------------------------------
+    # --- framebuffers ------------------------------------------------------------------
     def resize(self, size: tuple[int, int]) -> None:
         width, height = int(size[0]), int(size[1])
         limit = self.ctx.info.get("GL_MAX_RENDERBUFFER_SIZE", 16384)
         if not (1 <= width <= limit and 1 <= height <= limit):
             raise ValueError(f"frame size {width}x{height} outside 1..{limit}")
-        if self.fbo is not None:
-            if self.fbo.size == (width, height):
-                return
-            self._release_framebuffer()
+        if self.fbo is not None and self.size == (width, height):
+            return
+        self._release_framebuffers()
         self.size = (width, height)
-        self.fbo = self.ctx.framebuffer(
-            color_attachments=[self.ctx.renderbuffer((width, height), 4)],
-            depth_attachment=self.ctx.depth_renderbuffer((width, height)),
+        self.fbo = self._framebuffer(samples=0, dtype="f1")
+
+    def _framebuffer(self, *, samples: int, dtype: str):
+        return self.ctx.framebuffer(
+            color_attachments=[self.ctx.renderbuffer(self.size, 4, samples=samples, dtype=dtype)],
+            depth_attachment=self.ctx.depth_renderbuffer(self.size, samples=samples),
         )
 
-    def _release_framebuffer(self) -> None:
+    def _target(self, kind: str):
+        """The framebuffer a technique draws into: the final one, a float accumulation
+        buffer (multi-pass) or a 4x MSAA one (alpha-to-coverage), made on first use."""
+        if kind == "final":
+            return self.fbo
+        fbo = self._targets.get(kind)
+        if fbo is None:
+            fbo = self._framebuffer(samples=4, dtype="f1") if kind == "msaa" else self._framebuffer(samples=0, dtype="f2")
+            self._targets[kind] = fbo
+        return fbo
+
+    def _release_framebuffers(self) -> None:
         # moderngl rebinds the last used framebuffer when it makes a new one; if that is
-        # the deleted one, GL raises GL_INVALID_OPERATION. Bind the default (0) first.
-        attachments = (*self.fbo.color_attachments, self.fbo.depth_attachment)
+        # a deleted one, GL raises GL_INVALID_OPERATION. Bind the default (0) first.
+        fbos = [f for f in (self.fbo, *self._targets.values()) if f is not None]
+        if not fbos:
+            return
         self.ctx.detect_framebuffer(0).use()
-        self.fbo.release()
-        for attachment in attachments:
-            attachment.release()
+        for fbo in fbos:
+            attachments = (*fbo.color_attachments, fbo.depth_attachment)
+            fbo.release()
+            for attachment in attachments:
+                attachment.release()
         self.fbo = None
+        self._targets.clear()
 
     @property
     def aspect(self) -> float:
         return self.size[0] / self.size[1]
 
     # --- resources ---------------------------------------------------------------------
+    def members(self, program) -> frozenset:
+        """The names of a program's active uniforms and attributes (moderngl's ``in``
+        walks them all on every call, which costs more than the draw on small frames)."""
+        entry = self._members.get(id(program))
+        if entry is None or entry[0] is not program:
+            entry = (program, frozenset(program))
+            self._members[id(program)] = entry
+        return entry[1]
+
     def _gpu_mesh(self, mesh: Mesh) -> _GpuMesh:
         entry = self._meshes.get(id(mesh))
         if entry is None or entry[0] is not mesh:
@@ -89,15 +134,6 @@ class Renderer:
             )
             entry = (mesh, gpu)
             self._meshes[id(mesh)] = entry
-        return entry[1]
-
-    def members(self, program) -> frozenset:
-        """The names of a program's active uniforms and attributes (moderngl's ``in``
-        walks them all on every call, which costs more than the draw on small frames)."""
-        entry = self._members.get(id(program))
-        if entry is None or entry[0] is not program:
-            entry = (program, frozenset(program))
-            self._members[id(program)] = entry
         return entry[1]
 
     def _vao(self, program, mesh: Mesh):
@@ -115,6 +151,8 @@ class Renderer:
         active = self.members(program)
         for name, (count, offset) in sorted(_ATTRIBUTES.items(), key=lambda kv: kv[1][1]):
             if name in active:
+                if offset + count > gpu.stride_floats:
+                    raise ValueError(f"{mesh.name}: the program needs the vertex attribute {name!r}, which the mesh lacks")
                 if offset > cursor:
                     fmt.append(f"{(offset - cursor) * 4}x")
                 fmt.append(f"{count}f")
@@ -127,51 +165,64 @@ class Renderer:
         self._vaos[key] = (program, mesh, vao)
         return vao
 
-    def scene_textures(self, scene: Scene):
-        """The (colour, normal) textures of a scene's maps, made once per maps/nz/format."""
-        key = (id(scene.maps), scene.nz, scene.normal_format)
-        entry = self._textures.get(key)
-        if entry is None:
-            normal_map = height_to_normal(scene.maps.height, nz=scene.nz)
-            entry = (
-                color_texture(self.ctx, scene.maps.color),
-                normal_texture(self.ctx, normal_map, scene.normal_format),
-            )
-            # keep the maps object alive so its id() is not reused by another
-            self._textures[key] = (*entry, scene.maps)
-        return entry[0], entry[1]
+    def textures_for(self, maps, *, nz: float, normal_format: str) -> SceneTextures:
+        """The texture set of one map set, made once per maps/nz/format."""
+        key = (id(maps), nz, normal_format)
+        textures = self._textures.get(key)
+        if textures is None or textures.maps is not maps:
+            textures = SceneTextures(self.ctx, maps, nz=nz, normal_format=normal_format)
+            self._textures[key] = textures
+        return textures
+
+    def scene_textures(self, scene: Scene) -> SceneTextures:
+        return self.textures_for(scene.maps, nz=scene.nz, normal_format=scene.normal_format)
 
     # --- drawing -----------------------------------------------------------------------
-    def draw(self, program, scene: Scene, phase: float, uniforms: dict | None = None) -> None:
-        """Draw ``scene`` at animation phase ``t`` with ``program`` (framebuffer cleared first)."""
+    def _begin(self, fbo, scene: Scene) -> None:
         ctx = self.ctx
-        self.fbo.use()
+        fbo.use()
         ctx.viewport = (0, 0, *self.size)
         ctx.enable_only(ctx.DEPTH_TEST | ctx.CULL_FACE)
         ctx.front_face = "ccw"
         ctx.cull_face = "back"
-        self.fbo.clear(*scene.clear_color, depth=1.0)
+        ctx.depth_func = "<"
+        fbo.depth_mask = True
+        fbo.clear(*scene.clear_color, depth=1.0)
 
-        model_view = scene.camera.view() @ scene.model(phase)
-        values = {
+    def _issue(self, item: _Draw, scene: Scene, phase: float) -> None:
+        program = item.program
+        model_view = scene.camera.view() @ item.model
+        active = self.members(program)
+        matrices = {
             "mw": gl_matrix(model_view),
             "mc": gl_matrix(scene.camera.projection(self.aspect) @ model_view),
             "mg": gl_matrix(normal_matrix(model_view)),
         }
-        active = self.members(program)
-        for name, data in values.items():
+        for name, data in matrices.items():
             if name in active:
                 program[name].write(data)
-        color, normal = self.scene_textures(scene)
-        for name, unit in _TEXTURE_UNITS.items():
+        for name, unit in SAMPLER_UNITS.items():
             if name in active:
                 program[name].value = unit
-        color.use(_TEXTURE_UNITS["color"])
-        normal.use(_TEXTURE_UNITS["normal"])
-        for name, value in (uniforms or {}).items():
+                item.textures.get(name, **item.texture_options.get(name, {})).use(unit)
+        clock = {"anim_phase": phase, "anim_time": phase * scene.cycle_seconds}
+        for name, value in (*clock.items(), *item.uniforms.items()):
             if name in active:
                 program[name].value = value
-        self._vao(program, scene.mesh).render()
+        self._vao(program, item.mesh).render()
+
+    def draw(self, program, scene: Scene, phase: float, uniforms: dict | None = None,
+             texture_options: dict | None = None) -> None:
+        """Draw the scene's turning object at phase ``t`` with ``program`` into the final
+        framebuffer, cleared first (no static objects: ggsample09's frame exactly).
+
+        Every sampler the program declares is bound to its unit (``SAMPLER_UNITS``) with
+        the scene's texture; ``texture_options`` maps a sampler name to build options.
+        """
+        self._begin(self.fbo, scene)
+        item = _Draw(program, scene.mesh, self.scene_textures(scene), scene.model(phase), dict(uniforms or {}),
+                     dict(texture_options or {}))
+        self._issue(item, scene, phase)
 
     def read(self) -> np.ndarray:
         """The framebuffer as (H, W, 4) uint8, row 0 = top of the picture."""
@@ -179,17 +230,63 @@ class Renderer:
         width, height = self.size
         return np.frombuffer(data, dtype=np.uint8).reshape(height, width, 4)[::-1].copy()
 
+    def read_depth(self) -> np.ndarray:
+        """The last frame's depth buffer as (H, W) float32 in [0, 1], row 0 = top."""
+        data = self.fbo.read(attachment=-1, dtype="f4")
+        width, height = self.size
+        return np.frombuffer(data, dtype=np.float32).reshape(height, width)[::-1].copy()
+
+    def _object_draws(self, scene: Scene):
+        from bumpkit.techniques import get_technique
+
+        for obj in scene.extras:
+            tech = get_technique(obj.technique)
+            params = dict(obj.params)
+            program = self.programs.get(tech.recipe(_ObjectView(obj, scene), params))
+            textures = self.textures_for(obj.maps, nz=scene.nz, normal_format="rgba8")
+            yield tech, _Draw(program, obj.mesh, textures, obj.model_matrix(), technique_uniforms(tech, scene, params),
+                              tech.texture_options(params))
+
     def render(self, scene: Scene, technique, phase: float = 0.0, params: dict | None = None) -> np.ndarray:
         """Draw a catalogue technique (name or :class:`~bumpkit.techniques.Technique`) at
         animation phase ``t`` (see :class:`~bumpkit.render.scene.Scene`) and read back."""
         from bumpkit.techniques import get_technique
 
         tech = get_technique(technique) if isinstance(technique, str) else technique
-        program = self.programs.get(tech.recipe(scene))
-        uniforms = scene.lighting.uniforms()
-        uniforms["light_eye"] = tuple(float(c) for c in scene.light_eye)
-        uniforms.update(tech.uniforms(params))
-        self.draw(program, scene, phase, uniforms)
+        kind = "float" if tech.passes else ("msaa" if tech.samples else "final")
+        target = self._target(kind)
+        self._begin(target, scene)
+
+        statics = list(self._object_draws(scene))
+        for obj_tech, item in statics:
+            if obj_tech.blend == "opaque":
+                self._issue(item, scene, phase)
+
+        uniforms = technique_uniforms(tech, scene, params)
+        options = tech.texture_options(params)
+        textures = self.scene_textures(scene)
+        model = scene.model(phase)
+        if tech.passes:
+            for p in tech.passes:
+                program = self.programs.get(tech.recipe(scene, params, extra=p.defines))
+                with _pass_state(self.ctx, target, p.blend):
+                    self._issue(_Draw(program, scene.mesh, textures, model, uniforms, options), scene, phase)
+        else:
+            main = _Draw(self.programs.get(tech.recipe(scene, params)), scene.mesh, textures, model, uniforms, options)
+            transparent = [item for t, item in statics if t.blend != "opaque"]
+            if tech.blend == "opaque":
+                with _coverage_state(self.ctx, tech.samples):
+                    self._issue(main, scene, phase)
+            else:
+                transparent.append(main)
+            # back to front: the farthest (most negative eye-space z) first
+            view = scene.camera.view()
+            transparent.sort(key=lambda item: float((view @ item.model @ np.array([0, 0, 0, 1.0]))[2]))
+            with _pass_state(self.ctx, target, "alpha"):
+                for item in transparent:
+                    self._issue(item, scene, phase)
+        if target is not self.fbo:
+            self.ctx.copy_framebuffer(self.fbo, target)
         return self.read()
 
     def release(self) -> None:
@@ -198,13 +295,86 @@ class Renderer:
         for _, gpu in self._meshes.values():
             gpu.vbo.release()
             gpu.ibo.release()
-        for color, normal, _ in self._textures.values():
-            color.release()
-            normal.release()
+        for textures in self._textures.values():
+            textures.release()
         self.programs.release()
-        if self.fbo is not None:
-            self._release_framebuffer()
+        self._release_framebuffers()
         self._vaos.clear()
         self._members.clear()
         self._meshes.clear()
         self._textures.clear()
+
+
+@dataclass(frozen=True)
+class _ObjectView:
+    """What ``Technique.recipe`` reads from a scene, for a static object."""
+
+    obj: object
+    scene: Scene
+
+    @property
+    def mesh(self):
+        return self.obj.mesh
+
+    normal_format = "rgba8"
+
+
+class _pass_state:
+    """Blending and depth state of one pass: replace, add, subtract (target - fragment),
+    or alpha (straight alpha, depth test on, depth writes off); restored on exit."""
+
+    def __init__(self, ctx, fbo, blend: str):
+        self.ctx, self.fbo, self.blend = ctx, fbo, blend
+
+    def __enter__(self):
+        import moderngl
+
+        ctx = self.ctx
+        if self.blend == "replace":
+            return self
+        ctx.enable(ctx.BLEND)
+        if self.blend == "alpha":
+            ctx.blend_func = (ctx.SRC_ALPHA, ctx.ONE_MINUS_SRC_ALPHA, ctx.ONE, ctx.ONE_MINUS_SRC_ALPHA)
+            ctx.blend_equation = moderngl.FUNC_ADD
+        else:
+            ctx.blend_func = (ctx.ONE, ctx.ONE)
+            ctx.blend_equation = moderngl.FUNC_REVERSE_SUBTRACT if self.blend == "subtract" else moderngl.FUNC_ADD
+            ctx.depth_func = "<="  # the same surface again: its own depth must pass
+        self.fbo.depth_mask = False
+        return self
+
+    def __exit__(self, *exc):
+        import moderngl
+
+        ctx = self.ctx
+        ctx.disable(ctx.BLEND)
+        ctx.blend_equation = moderngl.FUNC_ADD
+        ctx.blend_func = ctx.DEFAULT_BLENDING
+        ctx.depth_func = "<"
+        self.fbo.depth_mask = True
+        return False
+
+
+class _coverage_state:
+    """Alpha-to-coverage on for a multisampled draw."""
+
+    def __init__(self, ctx, samples: int):
+        self.ctx, self.on = ctx, samples > 0
+
+    def __enter__(self):
+        if self.on:
+            self.ctx.enable_direct(_GL_SAMPLE_ALPHA_TO_COVERAGE)
+        return self
+
+    def __exit__(self, *exc):
+        if self.on:
+            self.ctx.disable_direct(_GL_SAMPLE_ALPHA_TO_COVERAGE)
+        return False
+
+
+def technique_uniforms(tech, scene: Scene, params: dict | None = None) -> dict:
+    """The scene's lighting and light, overridden by the technique's parameter values."""
+    uniforms = scene.lighting.uniforms()
+    uniforms["light_eye"] = tuple(float(c) for c in scene.light_eye)
+    uniforms.update(tech.uniforms(params))
+    return uniforms

@@ -16,11 +16,39 @@ NORMAL_FORMATS = ("rgba8", "rgba16f", "rgba32f")
 
 @dataclass(frozen=True)
 class SurfaceMaps:
-    """The maps a scene is textured with: colour RGBA and height, float32, row 0 = top."""
+    """The maps a scene is textured with; float32 arrays, row 0 = top of the image.
 
-    color: np.ndarray   # (H, W, 4) in [0, 1]
-    height: np.ndarray  # (H, W) in [0, 1]
+    ``color`` and ``height`` are always there (ggsample09's two); the others are optional
+    and a technique that samples a missing one gets a neutral stand-in (white specular,
+    mid gloss, transparent decal). Maps need not share a size: each is sampled by its
+    own texture coordinates in [0, 1].
+    """
+
+    color: np.ndarray                   # (H, W, 4) in [0, 1]: K_diff colour, alpha = coverage
+    height: np.ndarray                  # (H, W) in [0, 1]
     name: str = "maps"
+    specular: np.ndarray | None = None  # (H, W, 4) K_spec colour map
+    gloss: np.ndarray | None = None     # (H, W) gloss in [0, 1], mapped to K_shi
+    decal: np.ndarray | None = None     # (H, W, 4) decal colour + alpha
+    normal: np.ndarray | None = None    # (H, W, 4) signed normal + height, instead of one made from ``height``
+    color_wrap: str = "clamp"           # ggsample09 clamps its colour map; tiling materials repeat
+
+
+@dataclass(frozen=True)
+class SceneObject:
+    """A static object beside the turning one: a backdrop, a crossing polygon.
+
+    Drawn with its own technique; ``model`` places it (it does not turn).
+    """
+
+    mesh: Mesh
+    maps: SurfaceMaps
+    technique: str = "phong"
+    model: tuple = tuple(np.identity(4).ravel())
+    params: tuple = ()
+
+    def model_matrix(self) -> np.ndarray:
+        return np.asarray(self.model, dtype=np.float64).reshape(4, 4)
 
 
 @dataclass(frozen=True)
@@ -43,6 +71,8 @@ class Scene:
     clear_color: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 0.0)
     nz: float = 10.0
     normal_format: str = "rgba8"
+    base_model: tuple = tuple(np.identity(4).ravel())  # placed before turning (a tilt)
+    extras: tuple[SceneObject, ...] = ()
 
     def __post_init__(self):
         if self.normal_format not in NORMAL_FORMATS:
@@ -54,7 +84,8 @@ class Scene:
 
     def model(self, phase: float) -> np.ndarray:
         """The model matrix at phase ``t``: a turn of ``2π · turns_per_cycle · t`` about +y."""
-        return rotate_y(2.0 * math.pi * self.turns_per_cycle * math.fmod(phase, 1.0))
+        spin = rotate_y(2.0 * math.pi * self.turns_per_cycle * math.fmod(phase, 1.0))
+        return spin @ np.asarray(self.base_model, dtype=np.float64).reshape(4, 4)
 
 
 def ggsample09_scene(maps: SurfaceMaps | None = None, **overrides) -> Scene:

@@ -3,22 +3,25 @@
 //   I_diff = max(N.L, 0) K_diff (x) L_diff
 //   I_spec = max(N.H, 0)^K_shi K_spec (x) L_spec
 // written term for term as ggsample09.frag does, so its frames are reproduced exactly.
+#include "common/material.glsl"
 #include "common/surface.glsl"
 
-uniform vec4 lamb = vec4(0.2, 0.2, 0.2, 1.0);   // L_amb
-uniform vec4 ldiff = vec4(1.0, 1.0, 1.0, 0.0);  // L_diff
-uniform vec4 lspec = vec4(1.0, 1.0, 1.0, 0.0);  // L_spec
-uniform vec4 kamb = vec4(0.6, 0.6, 0.6, 1.0);   // K_amb
-uniform vec4 kdiff = vec4(0.6, 0.6, 0.6, 1.0);  // K_diff
-uniform vec4 kspec = vec4(0.4, 0.4, 0.4, 1.0);  // K_spec
-uniform float kshi = 40.0;                      // K_shi
+// The intensities without the maps' colours: the per-vertex (Gouraud, §2) path uses
+// these alone; the per-pixel path multiplies in the albedo and specular maps.
+void blinn_phong_terms(vec3 nn, vec3 nl, vec3 nh, float shininess, out vec4 diffuse, out vec4 specular)
+{
+    vec4 iamb = kamb * lamb;
+    vec4 idiff = max(dot(nn, nl), 0.0) * kdiff * ldiff;
+    diffuse = iamb + idiff;
+    specular = pow(max(dot(nn, nh), 0.0), shininess) * kspec * lspec;
+}
 
-// nl, nh: unit light and half vectors in the same space as s.normal (tangent space).
+// nl, nh: unit light and half vectors in the same space as s.normal.
 vec4 shade_blinn_phong(Surface s, vec3 nl, vec3 nh)
 {
     vec3 nn = s.normal;
     vec4 iamb = kamb * lamb;
-    vec4 idiff = max(dot(nn, nl), 0.0) * kdiff * ldiff;
-    vec4 ispec = pow(max(dot(nn, nh), 0.0), kshi) * (kspec * s.specular) * lspec;
+    vec4 idiff = s.light * max(dot(nn, nl), 0.0) * kdiff * ldiff;
+    vec4 ispec = s.light * pow(max(dot(nn, nh), 0.0), s.shininess) * (kspec * s.specular) * lspec;
     return s.albedo * (iamb + idiff) + s.specular_mask * ispec;
 }

@@ -1,35 +1,47 @@
 #version 410 core
-// Fragment stage of bumpkit's surface programs: a fixed order of chunks, each switched
-// on by a USE_* define from the technique catalogue, then the shared lighting core.
+// Fragment stage of bumpkit's surface programs. A technique's recipe lists its chunks;
+// they are included at the pragma below, in order. Each chunk defines a function and
+// claims one stage slot (e.g. #define STAGE_NORMAL apply_normal_map); main() calls the
+// filled slots in this fixed order. Two chunks claiming one slot is a compile error.
 #include "common/surface.glsl"
 #include "common/lighting.glsl"
-#ifdef USE_ALBEDO_MAP
-#include "chunks/albedo_map.frag.glsl"
-#endif
-#ifdef USE_NORMAL_MAP
-#include "chunks/normal_map.frag.glsl"
-#endif
-#ifdef USE_SEA_HIGHLIGHT
-#include "chunks/sea_highlight.frag.glsl"
-#endif
-
-in vec3 l;
-in vec3 h;
-in vec2 tc;
+#include "common/shading_frame.glsl"
+#pragma bumpkit chunks
 
 layout (location = 0) out vec4 fc;
 
 void main()
 {
+    ShadingFrame f = shading_frame();
     Surface s = surface_defaults(tc);
-#ifdef USE_ALBEDO_MAP
-    apply_albedo_map(s);
+#ifdef STAGE_UV
+    STAGE_UV(s, f);         // texture animation: scrolling, flip-book (§3)
 #endif
-#ifdef USE_NORMAL_MAP
-    apply_normal_map(s);
+#ifdef STAGE_ALBEDO
+    STAGE_ALBEDO(s, f);     // diffuse colour map (§2)
 #endif
-#ifdef USE_SEA_HIGHLIGHT
-    apply_sea_highlight(s);
+#ifdef STAGE_ALPHA
+    STAGE_ALPHA(s, f);      // alpha maps: cutout, dissolve (§3)
 #endif
-    fc = shade_blinn_phong(s, normalize(l), normalize(h));
+#ifdef STAGE_SPECULAR
+    STAGE_SPECULAR(s, f);   // specular colour map (§2)
+#endif
+#ifdef STAGE_GLOSS
+    STAGE_GLOSS(s, f);      // gloss map (§2)
+#endif
+#ifdef STAGE_HIGHLIGHT
+    STAGE_HIGHLIGHT(s, f);  // where highlights may appear (ggsample09's seas)
+#endif
+#ifdef STAGE_NORMAL
+    STAGE_NORMAL(s, f);     // the bump family's shading normal (§5)
+#endif
+#ifdef STAGE_SHADE
+    vec4 color = STAGE_SHADE(s, f);  // a technique's own shading (Gouraud, Dot3, emboss)
+#else
+    vec4 color = shade_surface(s, f);
+#endif
+#ifdef STAGE_OUTPUT
+    color = STAGE_OUTPUT(s, f, color);  // decal over the shaded polygon (§3)
+#endif
+    fc = color;
 }

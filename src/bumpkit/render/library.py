@@ -1,0 +1,161 @@
+"""Named built-in maps and stages: what presets refer to as ``material`` and ``mesh``.
+
+A *material* is a :class:`SurfaceMaps` made from the procedural assets; a *stage* is a
+mesh with its placement, camera and any static objects around it (a backdrop for
+cutouts and transparency).
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+
+from bumpkit.errors import InputError
+from bumpkit.mesh import ggsample09_sphere
+from bumpkit.render.camera import Camera
+from bumpkit.render.scene import SceneObject, SurfaceMaps
+
+
+def _flat(h: int = 4, w: int = 4, value: float = 0.0) -> np.ndarray:
+    return np.full((h, w), value, np.float32)
+
+
+def _planet() -> SurfaceMaps:
+    from bumpkit.assets import builtin
+
+    m = builtin("planet")
+    return SurfaceMaps(color=m.color, height=m.height, name="planet")
+
+
+def _bricks() -> SurfaceMaps:
+    from bumpkit.assets import builtin
+
+    m = builtin("bricks")
+    return SurfaceMaps(color=m.color, height=m.height, name="bricks", color_wrap="repeat")
+
+
+def _planet_specular() -> SurfaceMaps:
+    from bumpkit.assets.lecture_maps import planet_specular
+
+    p = _planet()
+    return SurfaceMaps(color=p.color, height=p.height, specular=planet_specular(p.height), name="planet-specular")
+
+
+def _planet_decal() -> SurfaceMaps:
+    from bumpkit.assets.lecture_maps import emblem_decal
+
+    p = _planet()
+    h, w = p.height.shape
+    return SurfaceMaps(color=p.color, height=p.height, decal=emblem_decal(w, h), name="planet-decal")
+
+
+def _planet_glass() -> SurfaceMaps:
+    p = _planet()
+    color = np.array(p.color, copy=True)
+    color[..., 3] = np.where(p.height > 0, 0.8, 0.35)
+    return SurfaceMaps(color=color, height=p.height, name="planet-glass")
+
+
+def _planet_noise() -> SurfaceMaps:
+    from bumpkit.assets.lecture_maps import noise_field
+
+    p = _planet()
+    return SurfaceMaps(color=p.color, height=noise_field(), name="planet-noise")
+
+
+def _gloss_tiles() -> SurfaceMaps:
+    from bumpkit.assets.lecture_maps import gloss_tiles
+
+    color, specular, gloss = gloss_tiles()
+    return SurfaceMaps(color=color, height=_flat(), specular=specular, gloss=gloss, name="gloss-tiles", color_wrap="repeat")
+
+
+def _lattice() -> SurfaceMaps:
+    from bumpkit.assets.lecture_maps import lattice
+
+    return SurfaceMaps(color=lattice(), height=_flat(), name="lattice", color_wrap="repeat")
+
+
+def _flames() -> SurfaceMaps:
+    from bumpkit.assets.lecture_maps import flame_sheet
+
+    return SurfaceMaps(color=flame_sheet(), height=_flat(), name="flames")
+
+
+def _white() -> SurfaceMaps:
+    return SurfaceMaps(color=np.ones((4, 4, 4), np.float32), height=_flat(), name="white")
+
+
+def _backdrop() -> SurfaceMaps:
+    from bumpkit.assets.lecture_maps import checker_backdrop
+
+    return SurfaceMaps(color=checker_backdrop(), height=_flat(), name="backdrop", color_wrap="repeat")
+
+
+MATERIALS = {
+    "planet": _planet,
+    "bricks": _bricks,
+    "planet-specular": _planet_specular,
+    "planet-decal": _planet_decal,
+    "planet-glass": _planet_glass,
+    "planet-noise": _planet_noise,
+    "gloss-tiles": _gloss_tiles,
+    "lattice": _lattice,
+    "flames": _flames,
+    "white": _white,
+    "backdrop": _backdrop,
+}
+
+
+@lru_cache(maxsize=None)
+def material(name: str) -> SurfaceMaps:
+    """A built-in material by name (cached: the arrays are shared and read-only)."""
+    try:
+        factory = MATERIALS[name]
+    except KeyError:
+        raise InputError(f"unknown built-in material {name!r}; choose from: {', '.join(sorted(MATERIALS))}") from None
+    return factory()
+
+
+def _translate(x: float, y: float, z: float) -> tuple:
+    m = np.identity(4)
+    m[:3, 3] = (x, y, z)
+    return tuple(m.ravel())
+
+
+def _tilt_x(angle: float) -> tuple:
+    c, s = math.cos(angle), math.sin(angle)
+    m = np.identity(4)
+    m[1, 1], m[1, 2], m[2, 1], m[2, 2] = c, -s, s, c
+    return tuple(m.ravel())
+
+
+def _backdrop_object() -> SceneObject:
+    return SceneObject(mesh=_plane(5.0), maps=material("backdrop"), technique="phong", model=_translate(0.0, 0.0, -2.0))
+
+
+def _plane(size: float):
+    from bumpkit.mesh.primitives import plane
+
+    return plane((size, size))
+
+
+_STAGES = {
+    "sphere": lambda: {"mesh": ggsample09_sphere()},
+    "sphere-low": lambda: {"mesh": ggsample09_sphere(12, 6)},
+    "sphere-pole": lambda: {"mesh": ggsample09_sphere(), "camera": Camera(eye=(0.0, 4.0, 3.0)), "turns_per_cycle": 0.5},
+    "sphere-backdrop": lambda: {"mesh": ggsample09_sphere(), "extras": (_backdrop_object(),)},
+    "plane": lambda: {"mesh": _plane(2.2), "turns_per_cycle": 0.0, "base_model": _tilt_x(-0.5)},
+    "plane-backdrop": lambda: {"mesh": _plane(2.0), "turns_per_cycle": 0.0, "extras": (_backdrop_object(),)},
+}
+STAGES = tuple(_STAGES)
+
+
+def stage(name: str) -> dict:
+    """Scene keyword arguments for a named stage (mesh, placement, camera, extras)."""
+    try:
+        return _STAGES[name]()
+    except KeyError:
+        raise InputError(f"unknown stage {name!r}; choose from: {', '.join(STAGES)}") from None

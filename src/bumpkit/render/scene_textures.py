@@ -1,0 +1,70 @@
+"""The textures of one :class:`~bumpkit.render.scene.SurfaceMaps` on one context, made on
+first use and cached: a program binds only the samplers it declares.
+
+Missing optional maps get neutral stand-ins, so every technique runs on every map set:
+specular white (K_spec unchanged), gloss 0.5, decal fully transparent.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from bumpkit.gl.textures import color_texture, cube_texture, normal_texture, scalar_texture, signed_texture
+from bumpkit.maps import height_to_normal
+
+
+class SceneTextures:
+    def __init__(self, ctx, maps, *, nz: float, normal_format: str):
+        self.ctx = ctx
+        self.maps = maps  # held so that id(maps), the cache key, stays unique
+        self.nz = nz
+        self.normal_format = normal_format
+        self._textures: dict[tuple, object] = {}
+        self._normal_map: np.ndarray | None = None
+
+    def normal_map(self) -> np.ndarray:
+        """Signed normal + height (H, W, 4): the given one, else ggsample09's from the height."""
+        if self._normal_map is None:
+            given = self.maps.normal
+            self._normal_map = given if given is not None else height_to_normal(self.maps.height, nz=self.nz)
+        return self._normal_map
+
+    def get(self, name: str, **options):
+        key = (name, *sorted(options.items()))
+        tex = self._textures.get(key)
+        if tex is None:
+            tex = self._build(name, **options)
+            self._textures[key] = tex
+        return tex
+
+    def _build(self, name: str, **options):
+        ctx, maps = self.ctx, self.maps
+        if name == "color":
+            return color_texture(ctx, maps.color, repeat=maps.color_wrap == "repeat", mipmaps=options.get("mipmaps", False))
+        if name == "normal":
+            return normal_texture(ctx, self.normal_map(), self.normal_format)
+        if name == "specular_map":
+            spec = maps.specular if maps.specular is not None else np.ones((1, 1, 4), np.float32)
+            return color_texture(ctx, spec, repeat=True)
+        if name == "gloss_map":
+            gloss = maps.gloss if maps.gloss is not None else np.full((1, 1), 0.5, np.float32)
+            return scalar_texture(ctx, gloss, repeat=True, mipmaps=False)
+        if name == "decal_map":
+            decal = maps.decal if maps.decal is not None else np.zeros((1, 1, 4), np.float32)
+            return color_texture(ctx, decal, repeat=False)
+        if name == "height_map":
+            return scalar_texture(ctx, maps.height, repeat=True, mipmaps=True)
+        if name == "offset_map":
+            from bumpkit.maps import blinn_offsets
+
+            return signed_texture(ctx, blinn_offsets(maps.height), repeat=True)
+        if name == "normalize_cube":
+            from bumpkit.maps import normalization_cube_map
+
+            return cube_texture(ctx, normalization_cube_map(int(options.get("size", 32))))
+        raise KeyError(f"no texture for sampler {name!r}")
+
+    def release(self) -> None:
+        for tex in self._textures.values():
+            tex.release()
+        self._textures.clear()

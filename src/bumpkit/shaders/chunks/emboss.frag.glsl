@@ -1,0 +1,30 @@
+// Emboss bump mapping, multi-pass (techniques.md §5.2). The renderer accumulates three
+// passes in a float buffer:
+//   pass 1 (EMBOSS_PASS 1): the height texture, h(u, v)
+//   pass 2 (EMBOSS_PASS 2): the same shifted towards the light, h(u + l'x / r, v - l'y / r),
+//                           subtracted (the bitangent points up the image, against t)
+//   pass 3 (EMBOSS_PASS 3): the untextured surface with ordinary (diffuse) shading, added
+// so the result is  emboss_scale (h(p) - h(p + shift)) + K_amb L_amb + max(n.l, 0) K_diff L_diff.
+// Its limits are the lesson: no relief where the light is head-on (l'xy = 0, no shift),
+// diffuse only, the shift is one texel at any distance (relief fades far away), and the
+// height is read from mip level 0 only.
+#include "common/surface.glsl"
+#include "common/shading_frame.glsl"
+#include "common/samplers.glsl"
+
+uniform float emboss_scale = 4.0;
+
+vec4 shade_emboss(Surface s, ShadingFrame f)
+{
+#if EMBOSS_PASS == 1
+    return vec4(vec3(emboss_scale * textureLod(height_map, s.uv, 0.0).r), 1.0);
+#elif EMBOSS_PASS == 2
+    vec2 r = vec2(textureSize(height_map, 0));
+    vec2 shift = vec2(f.l.x, -f.l.y) / r;
+    return vec4(vec3(emboss_scale * textureLod(height_map, s.uv + shift, 0.0).r), 0.0);
+#else
+    vec3 nn = vec3(0.0, 0.0, 1.0);
+    return vec4((kamb * lamb + max(dot(nn, f.l), 0.0) * kdiff * ldiff).rgb, 0.0);
+#endif
+}
+#define STAGE_SHADE shade_emboss

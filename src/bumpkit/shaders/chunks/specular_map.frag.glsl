@@ -1,0 +1,11 @@
+// Specular colour map ("highlight map", techniques.md §2): the texel multiplies K_spec,
+// usually grey; coloured for metals. Unit 2.
+#include "common/surface.glsl"
+#include "common/shading_frame.glsl"
+#include "common/samplers.glsl"
+
+void apply_specular_map(inout Surface s, ShadingFrame f)
+{
+    s.specular = texture(specular_map, s.uv);
+}
+#define STAGE_SPECULAR apply_specular_map

@@ -1,0 +1,63 @@
+// The fragment stage's view of the tangent frame: unit light, half and view vectors in
+// tangent space for the chunks, and the space the final shading happens in.
+//
+// Lecture path (default, §5.7): l and h were transformed into tangent space per vertex
+// and are renormalised here.
+// MikkTSpace path (USE_VERTEX_TANGENT): the frame is rebuilt per pixel from the
+// interpolated, unnormalised normal and tangent, b = w (n x t), and the perturbed normal
+// n' = normalize(x t + y b + z n) is lit in eye space, as bakers that use MikkTSpace expect.
+#include "common/material.glsl"
+#include "common/surface.glsl"
+
+in vec3 l;
+in vec3 h;
+in vec3 view_ts;
+in vec3 light_ts_raw;
+in vec2 tc;
+in vec3 position_eye;
+in vec3 normal_eye;
+in vec4 tangent_eye;
+
+struct ShadingFrame {
+    vec3 l;          // tangent space, unit
+    vec3 h;          // tangent space, unit
+    vec3 view;       // tangent space, unit, surface to eye
+    vec3 light_raw;  // tangent space, interpolated and NOT normalised (Dot3, §5.6)
+    mat3 tbn;        // tangent space -> eye space (identity in the lecture path)
+};
+
+ShadingFrame shading_frame()
+{
+    ShadingFrame f;
+    f.light_raw = light_ts_raw;
+#ifdef USE_VERTEX_TANGENT
+    vec3 n = normal_eye;
+    vec3 t = tangent_eye.xyz;
+    vec3 b = tangent_eye.w * cross(n, t);
+    f.tbn = mat3(t, b, n);
+    mat3 to_tangent = transpose(mat3(normalize(t), normalize(b), normalize(n)));
+    vec3 v = normalize(-position_eye);
+    f.l = normalize(to_tangent * light_eye);
+    f.view = normalize(to_tangent * v);
+    f.h = normalize(f.l + f.view);
+#else
+    f.tbn = mat3(1.0);
+    f.l = normalize(l);
+    f.h = normalize(h);
+    f.view = normalize(view_ts);
+#endif
+    return f;
+}
+
+// Shade a finished surface in the frame's lighting space.
+vec4 shade_surface(Surface s, ShadingFrame f)
+{
+#ifdef USE_VERTEX_TANGENT
+    vec3 nl = normalize(light_eye);
+    vec3 nh = normalize(nl + normalize(-position_eye));
+    s.normal = normalize(f.tbn * s.normal);
+    return shade_blinn_phong(s, nl, nh);
+#else
+    return shade_blinn_phong(s, f.l, f.h);
+#endif
+}

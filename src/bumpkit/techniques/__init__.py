@@ -1,0 +1,39 @@
+"""The technique catalogue: what each technique is, where the lecture teaches it, which
+shader chunks make it, and the parameters it exposes (with ranges, for CLI and viewer).
+
+A technique is data: a set of ``USE_*`` features switched on in the shared surface
+programs (``shaders/programs/surface.*.glsl``), plus parameters bound to uniforms.
+Adding a technique means adding a chunk and an entry in one family module here.
+"""
+
+from __future__ import annotations
+
+from bumpkit.errors import InputError
+from bumpkit.techniques import classic_bump, ggsample09, materials
+from bumpkit.techniques.lighting import LIGHTING_PARAMETERS
+from bumpkit.techniques.model import Choice, Parameter, Pass, Preset, Technique, index, scene_defines
+
+FAMILIES = (ggsample09, materials, classic_bump)
+
+CATALOGUE: dict[str, Technique] = index([t for f in FAMILIES for t in f.TECHNIQUES], "technique")
+PRESETS: dict[str, Preset] = index([p for f in FAMILIES for p in f.PRESETS], "preset")
+
+
+def get_technique(name: str) -> Technique:
+    try:
+        return CATALOGUE[name]
+    except KeyError:
+        raise InputError(f"unknown technique {name!r}; choose from: {', '.join(sorted(CATALOGUE))}") from None
+
+
+def get_preset(name: str) -> Preset:
+    try:
+        return PRESETS[name]
+    except KeyError:
+        raise InputError(f"unknown preset {name!r}; choose from: {', '.join(sorted(PRESETS))} (or see --list-presets)") from None
+
+
+__all__ = [
+    "CATALOGUE", "PRESETS", "LIGHTING_PARAMETERS", "Choice", "Parameter", "Pass", "Preset", "Technique",
+    "get_preset", "get_technique", "scene_defines",
+]

@@ -1,0 +1,84 @@
+"""The classic bump-mapping family (techniques.md §5): each method is the method named."""
+
+from bumpkit.techniques.model import Choice, Parameter, Pass, Preset, Technique
+
+ALBEDO = "chunks/albedo_map.frag.glsl"
+Y_CONVENTION = Choice("normal_y", {"up": {}, "down": {"NORMAL_MAP_FLIP_Y": 1}}, "up",
+                      "up: green points up the image (OpenGL, glTF, Blender); down: DirectX, and ggsample09's own map")
+
+TECHNIQUES = (
+    Technique(
+        name="height-bump",
+        title="Bump mapping from the height field",
+        section="§5.1",
+        summary="the slope from neighbouring height texels at run time, no normal map",
+        chunks=(ALBEDO, "chunks/height_bump.frag.glsl"),
+        parameters=(
+            Parameter("bump_nz", 10.0, 0.1, 1000.0, "z share against height differences in 0..255 units (ggsample09's nz)"),
+            Choice("height_y", {"up": {}, "down": {"HEIGHT_BUMP_Y_DOWN": 1}}, "up", "sign of the vertical slope: up (correct for the frame) or ggsample09's"),
+            Parameter("height_blur", 0.0, 0.0, 16.0, "Gaussian pre-blur of the height map at load time, sigma in texels", texture="height_map"),
+        ),
+        family="classic-bump",
+    ),
+    Technique(
+        name="emboss",
+        title="Emboss bump mapping (multi-pass)",
+        section="§5.2",
+        summary="height minus height shifted towards the light, plus the untextured shaded surface; diffuse only",
+        chunks=("chunks/emboss.frag.glsl",),
+        parameters=(Parameter("emboss_scale", 4.0, 0.0, 64.0, "scales the height difference"),),
+        passes=(Pass({"EMBOSS_PASS": 1}), Pass({"EMBOSS_PASS": 2}, blend="subtract"), Pass({"EMBOSS_PASS": 3}, blend="add")),
+        family="classic-bump",
+    ),
+    Technique(
+        name="blinn",
+        title="Blinn's method",
+        section="§5.4",
+        summary="N' = N + b_u u + b_v v from a two-channel offset map, renormalised",
+        chunks=(ALBEDO, "chunks/blinn.frag.glsl"),
+        parameters=(Parameter("blinn_scale", 1.0, 0.0, 16.0, "scales the offsets (b_u, b_v)"),),
+        family="classic-bump",
+    ),
+    Technique(
+        name="normal-map",
+        title="Normal mapping",
+        section="§5.5, §5.7",
+        summary="the tangent-space normal from an 8-bit (x 2 - 1) or signed float texture; L and H moved to tangent space per vertex",
+        chunks=(ALBEDO, "chunks/normal_map.frag.glsl"),
+        parameters=(Parameter("normal_scale", 1.0, 0.0, 8.0, "scales x and y before renormalising (strength)"), Y_CONVENTION),
+        family="classic-bump",
+    ),
+    Technique(
+        name="dot3",
+        title="Dot3 bump mapping with a normalisation cube map",
+        section="§5.6",
+        summary="interpolated unnormalised L normalised by a cube-map lookup, N from the normal map, one dot product (diffuse)",
+        chunks=(ALBEDO, "chunks/dot3.frag.glsl"),
+        parameters=(
+            Parameter("cube_size", 32.0, 1.0, 2048.0, "edge of the normalisation cube map in texels (a power of two)", texture="normalize_cube"),
+            Choice("dot3_light", {"cube": {}, "alu": {"DOT3_ALU": 1}}, "cube", "cube: the cube-map lookup; alu: normalize(), for comparison"),
+        ),
+        family="classic-bump",
+    ),
+)
+
+PRESETS = (
+    Preset("bump-none-vs-normal", "normal-map", "the planet without and with its normal map (§5.5)", params={"normal_y": "down"},
+           compare_with="phong"),
+    Preset("height-bump", "height-bump", "bumps from height differences at run time, pre-blurred (§5.1)", params={"height_blur": 1.0},
+           compare_with="phong"),
+    Preset("emboss", "emboss", "emboss bump mapping of the bricks under a grazing light (§5.2)", material="bricks", mesh="plane",
+           params={"light_eye": (6.0, 2.0, 1.5)}),
+    Preset("emboss-limits", "emboss", "emboss with the light head-on: no shift, no relief (§5.2)", material="bricks", mesh="plane",
+           params={"light_eye": (0.0, 0.0, 1.0)}, compare_with="emboss"),
+    Preset("blinn", "blinn", "Blinn's perturbed normals from an offset map (§5.4)", material="bricks", mesh="plane",
+           params={"light_eye": (3.0, 3.0, 2.0)}),
+    Preset("normal-map", "normal-map", "an 8-bit normal map on the bricks (§5.5)", material="bricks", mesh="plane",
+           params={"light_eye": (3.0, 3.0, 2.0)}),
+    Preset("normal-map-float", "normal-map", "the same with a signed RGBA32F normal map: no x 2 - 1 (§5.7)", material="bricks",
+           mesh="plane", params={"light_eye": (3.0, 3.0, 2.0)}, compare_with="normal-map", normal_format="rgba32f"),
+    Preset("dot3", "dot3", "Dot3 with an 8x8 normalisation cube map against the ALU path (§5.6)", material="bricks", mesh="plane",
+           params={"cube_size": 8.0, "light_eye": (3.0, 3.0, 2.0)}),
+    Preset("sphere-tangent-poles", "normal-map", "the lecture's sphere tangent at the north pole: undefined there (§5.3)",
+           params={"normal_y": "down"}, mesh="sphere-pole"),
+)

@@ -1,0 +1,29 @@
+"""The homework program's two techniques (techniques.md §10)."""
+
+from bumpkit.techniques.model import Parameter, Preset, Technique
+
+NORMAL_SCALE = Parameter("normal_scale", 1.0, 0.0, 8.0, "scales the normal map's x and y before renormalising")
+
+TECHNIQUES = (
+    Technique(
+        name="ggsample09",
+        title="ggsample09 as shipped",
+        section="§10",
+        summary="the homework program before the homework: per-pixel Blinn-Phong with a flat normal, highlights only where the height is 0",
+        chunks=("chunks/albedo_map.frag.glsl", "chunks/sea_highlight.frag.glsl"),
+    ),
+    Technique(
+        name="ggsample09-bump",
+        title="ggsample09 with bump mapping (the homework answer)",
+        section="§5.5, §5.7, §10",
+        summary="the tangent-space normal from the normal map made from the height map (nz = 10), highlights only where the height is 0",
+        chunks=("chunks/albedo_map.frag.glsl", "chunks/sea_highlight.frag.glsl", "chunks/normal_map.frag.glsl"),
+        parameters=(NORMAL_SCALE,),
+    ),
+)
+
+PRESETS = (
+    Preset("ggsample09", "ggsample09", "the homework program as shipped: textured planet, flat normal, highlights on the seas"),
+    Preset("ggsample09-bump", "ggsample09-bump", "the homework answer: the planet bump-mapped from its height map (nz = 10)",
+           compare_with="ggsample09"),
+)

@@ -1,0 +1,170 @@
+"""What a technique is, as data: features (``USE_*`` defines), parameters bound to
+uniforms, choices bound to defines, and (for multi-pass methods) a list of passes.
+
+A parameter's name is the GLSL uniform it sets; its range and default serve the CLI
+(``--set``), scene files, the Python API and the viewer's widgets alike.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Mapping, Sequence
+
+from bumpkit.errors import InputError
+from bumpkit.gl.programs import ProgramRecipe
+
+Value = float | tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """A uniform a user may set: default, inclusive range per component, one-line help."""
+
+    name: str
+    default: Value
+    minimum: float
+    maximum: float
+    help: str
+    components: int = 1
+    texture: str | None = None  # set: a build option of that sampler's texture, not a uniform
+
+    def check(self, value) -> Value:
+        if isinstance(value, str):
+            try:
+                value = [float(part) for part in value.split(",")]
+            except ValueError:
+                raise InputError(f"parameter {self.name}={value!r} is not a number or a comma-separated vector") from None
+        values = [float(v) for v in (value if isinstance(value, (list, tuple)) else [value])]
+        if len(values) == 1 and self.components > 1:
+            values = values * self.components  # a grey shorthand: kspec=0.4 means (0.4, 0.4, 0.4, 0.4)
+        if len(values) != self.components:
+            raise InputError(f"parameter {self.name} takes {self.components} numbers, got {len(values)}")
+        for v in values:
+            if not (math.isfinite(v) and self.minimum <= v <= self.maximum):
+                raise InputError(f"parameter {self.name}={v:g} is outside {self.minimum:g}..{self.maximum:g}")
+        return values[0] if self.components == 1 else tuple(values)
+
+
+@dataclass(frozen=True)
+class Choice:
+    """A switch between shader variants: each option names the defines it adds."""
+
+    name: str
+    options: Mapping[str, Mapping[str, object]]
+    default: str
+    help: str
+
+    def check(self, value) -> str:
+        value = str(value)
+        if value not in self.options:
+            raise InputError(f"choice {self.name}={value!r}: choose from {', '.join(self.options)}")
+        return value
+
+
+@dataclass(frozen=True)
+class Pass:
+    """One pass of a multi-pass technique: extra defines and how it blends into the target."""
+
+    defines: Mapping[str, object]
+    blend: str = "replace"  # replace | add | subtract (target - fragment)
+
+
+@dataclass(frozen=True)
+class Technique:
+    name: str
+    title: str
+    section: str
+    summary: str
+    chunks: tuple[str, ...]
+    parameters: tuple[Parameter | Choice, ...] = ()
+    features: tuple[str, ...] = ()
+    passes: tuple[Pass, ...] = ()
+    vertex: str = "programs/surface.vert.glsl"
+    fragment: str = "programs/surface.frag.glsl"
+    family: str = "ggsample09"
+    needs_tangents: bool = True
+    blend: str = "opaque"  # opaque | alpha (straight alpha, drawn after opaque objects, no depth writes)
+    samples: int = 0       # 4: drawn into a 4x MSAA target with alpha-to-coverage, then resolved
+
+    def all_parameters(self) -> tuple[Parameter | Choice, ...]:
+        """The technique's own parameters, then the shared lighting/material ones."""
+        from bumpkit.techniques.lighting import LIGHTING_PARAMETERS
+
+        return self.parameters + LIGHTING_PARAMETERS
+
+    def parameter(self, name: str) -> Parameter | Choice:
+        for p in self.all_parameters():
+            if p.name == name:
+                return p
+        names = ", ".join(p.name for p in self.all_parameters())
+        raise InputError(f"technique {self.name} has no parameter {name!r} (parameters: {names})")
+
+    def resolve(self, params: Mapping[str, object] | None = None) -> tuple[dict[str, object], dict[str, Value]]:
+        """(defines, uniforms) for the given parameter values; unknown names are errors."""
+        params = dict(params or {})
+        for name in params:
+            self.parameter(name)
+        defines: dict[str, object] = {feature: 1 for feature in self.features}
+        uniforms: dict[str, Value] = {}
+        for p in self.all_parameters():
+            if isinstance(p, Choice):
+                defines.update(p.options[p.check(params.get(p.name, p.default))])
+            elif p.texture is None and (p.name in params or p in self.parameters):
+                uniforms[p.name] = p.check(params.get(p.name, p.default))
+        return defines, uniforms
+
+    def texture_options(self, params: Mapping[str, object] | None = None) -> dict[str, dict[str, Value]]:
+        """Build options per sampler from the parameters that shape a texture (e.g. a cube map's size)."""
+        params = dict(params or {})
+        options: dict[str, dict[str, Value]] = {}
+        for p in self.parameters:
+            if isinstance(p, Parameter) and p.texture is not None:
+                options.setdefault(p.texture, {})[p.name] = p.check(params.get(p.name, p.default))
+        return options
+
+    def recipe(self, scene=None, params: Mapping[str, object] | None = None, extra: Mapping[str, object] | None = None) -> ProgramRecipe:
+        """The program for this technique; the scene adds features its maps and mesh imply."""
+        defines, _ = self.resolve(params)
+        if scene is not None:
+            defines.update(scene_defines(scene))
+        defines.update(extra or {})
+        return ProgramRecipe(vertex=self.vertex, fragment=self.fragment, defines=tuple(sorted(defines.items())),
+                             chunks=self.chunks)
+
+    def uniforms(self, params: Mapping[str, object] | None = None) -> dict[str, Value]:
+        return self.resolve(params)[1]
+
+
+def scene_defines(scene) -> dict[str, object]:
+    """Features that follow from the scene rather than the technique."""
+    defines: dict[str, object] = {}
+    if scene.normal_format != "rgba8":
+        defines["NORMAL_MAP_SIGNED"] = 1
+    if getattr(scene.mesh, "tangents", None) is not None:
+        defines["USE_VERTEX_TANGENT"] = 1
+    return defines
+
+
+@dataclass(frozen=True)
+class Preset:
+    """A named choice of technique, built-in maps, mesh and parameter values."""
+
+    name: str
+    technique: str
+    description: str
+    material: str = "planet"
+    params: Mapping[str, object] = field(default_factory=dict)
+    compare_with: str | None = None  # a second preset: the lecture's "without" picture
+    phase: float = 0.125
+    mesh: str = "sphere"
+    normal_format: str = "rgba8"
+
+
+def index(items: Sequence, kind: str) -> dict:
+    out = {}
+    for item in items:
+        if item.name in out:
+            raise ValueError(f"duplicate {kind} {item.name!r}")
+        out[item.name] = item
+    return out
