@@ -70,16 +70,17 @@ def checker_backdrop(size: int = 256, *, cells: int = 8) -> np.ndarray:
     return _rgba(rgb)
 
 
-def gloss_tiles(size: int = 256, *, cells: int = 4) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(colour, specular, gloss) of glazed and unglazed tiles: the gloss alternates 0.9 /
-    0.15 per tile, and every tile has a matt rim; the colour is the same everywhere, so
-    only the highlight's size tells the tiles apart."""
+def gloss_tiles(size: int = 250, *, cells: int = 5) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(colour, specular, gloss) of glazed and unglazed tiles: the gloss alternates 0.95 /
+    0.45 per tile, and every tile has a rim at 0.3; the colour is the same everywhere, so
+    only the highlight's size tells the tiles apart. An odd count puts a glazed tile in
+    the middle, where the "plane" stage's mirror light puts the highlight."""
     u, v = _grid(size, size)
     tu, tv = np.floor(u * cells), np.floor(v * cells)
     glazed = (tu + tv) % 2 == 0
     fu, fv = np.abs((u * cells) % 1.0 - 0.5), np.abs((v * cells) % 1.0 - 0.5)
     rim = np.maximum(fu, fv) > 0.44
-    gloss = np.where(rim, 0.0, np.where(glazed, 0.9, 0.15))
+    gloss = np.where(rim, 0.3, np.where(glazed, 0.95, 0.45))
     color = _rgba(np.broadcast_to(np.array([0.35, 0.42, 0.55]), (size, size, 3)))
     specular = _rgba(np.ones((size, size, 3)))
     return color, specular, frozen(quantise(gloss).astype(np.float32))

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from bumpkit.commands.scene_options import add_map_options, build_scene, input_paths
+from bumpkit.commands.scene_options import add_map_options, build_scene, check_inputs, input_paths
 
 COMPARE_PHASE = 0.125
 """A phase that shows both continents and open sea under the highlight."""
@@ -32,29 +32,45 @@ def register(sub) -> None:
     p.set_defaults(run=run)
 
 
-def turntable_frames(renderer, scene, technique: str, *, fps: float, seconds: float, progress=None):
+def turntable_frames(renderer, scene, technique: str, *, fps: float, seconds: float, params=None, progress=None):
     """Frames at k / fps seconds for k = 0 .. round(seconds * fps) - 1 (a whole cycle loops)."""
     count = max(1, int(round(seconds * fps)))
     frames = []
     for k in range(count):
-        frames.append(renderer.render(scene, technique, scene.phase_at(k / fps)))
+        frames.append(renderer.render(scene, technique, scene.phase_at(k / fps), params))
         if progress is not None:
             progress()
     return frames
 
 
-def run(args) -> int:
+def _progress():
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
+    return Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn(), transient=True)
+
+
+def write_animation(renderer, scene, technique: str, path: Path, *, fps: float, params=None, protect=()) -> Path:
+    """One animation cycle of ``technique`` to ``path`` (.mp4 or .gif), with a progress bar."""
     from bumpkit.animation import write_gif, write_mp4
-    from bumpkit.cli import require_file
+
+    count = max(1, int(round(scene.cycle_seconds * fps)))
+    with _progress() as progress:
+        task = progress.add_task(f"rendering {path.name}", total=count)
+        frames = turntable_frames(renderer, scene, technique, fps=fps, seconds=scene.cycle_seconds, params=params,
+                                  progress=lambda: progress.advance(task))
+        progress.update(task, description=f"encoding {path.name}")
+        writer = write_gif if path.suffix.lower() == ".gif" else write_mp4
+        return writer(path, frames, fps=fps, protect=protect)
+
+
+def run(args) -> int:
+    from bumpkit.animation import write_gif, write_mp4
     from bumpkit.compose import labelled_grid
     from bumpkit.errors import OutputError
     from bumpkit.io import write_png
     from bumpkit.render import Renderer
 
-    for path, what in ((args.color, "colour map"), (args.height, "height map")):
-        require_file(path, what)
+    check_inputs(args)
     out_dir: Path = args.output_dir
     try:
         out_dir.mkdir(parents=True, exist_ok=True)
@@ -70,8 +86,7 @@ def run(args) -> int:
     written = [write_png(out_dir / "compare.png", sheet, protect=protect)]
 
     count = max(1, int(round(args.seconds * args.fps)))
-    columns = [TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn()]
-    with Progress(*columns, transient=True) as progress:
+    with _progress() as progress:
         task = progress.add_task("rendering turntable", total=count)
         frames = turntable_frames(renderer, scene, "ggsample09-bump", fps=args.fps, seconds=args.seconds,
                                   progress=lambda: progress.advance(task))

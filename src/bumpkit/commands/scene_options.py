@@ -1,4 +1,9 @@
-"""Options shared by the commands that draw the ggsample09 scene (render, demo, bench)."""
+"""Options shared by the commands that draw a scene (render, compare, demo, bench).
+
+A picture is chosen by a preset (technique + built-in material + stage + parameters),
+which ``--technique``, ``--material``, ``--mesh``, ``--color`` / ``--height`` and
+``--set NAME=VALUE`` override piece by piece.
+"""
 
 from __future__ import annotations
 
@@ -6,43 +11,109 @@ import argparse
 from pathlib import Path
 
 from bumpkit.errors import InputError
-from bumpkit.render.scene import NORMAL_FORMATS, Scene, SurfaceMaps, builtin_maps, ggsample09_scene
+from bumpkit.render.scene import NORMAL_FORMATS, Scene, SurfaceMaps
+
+
+def parse_setting(text: str) -> tuple[str, str]:
+    """``NAME=VALUE``; the value is checked against the parameter's range later."""
+    name, sep, value = text.partition("=")
+    if not sep or not name.strip():
+        raise argparse.ArgumentTypeError(f"setting {text!r} is not NAME=VALUE")
+    return name.strip(), value.strip()
 
 
 def add_map_options(parser: argparse.ArgumentParser) -> None:
     from bumpkit.cli import positive_float
+    from bumpkit.render.library import MATERIALS, STAGES
 
-    group = parser.add_argument_group("maps")
-    group.add_argument("--color", type=Path, metavar="IMG", help="colour map (PNG/TGA/JPEG); default: the built-in planet")
-    group.add_argument("--height", type=Path, metavar="IMG", help="height map; a colour image is read as its luminance (Rec. 709) unless R = G = B")
-    group.add_argument("--material", default=None, metavar="NAME", help="built-in maps: planet (default) or bricks")
+    group = parser.add_argument_group("maps and mesh")
+    group.add_argument("--color", type=Path, metavar="IMG", help="colour map (PNG/TGA/JPEG) instead of the material's")
+    group.add_argument("--height", type=Path, metavar="IMG",
+                       help="height map instead of the material's; a colour image is read as its luminance (Rec. 709) unless R = G = B")
+    group.add_argument("--material", default=None, metavar="NAME", help=f"built-in maps: {', '.join(MATERIALS)}")
+    group.add_argument("--mesh", default=None, metavar="STAGE", help=f"built-in stage: {', '.join(STAGES)}")
     group.add_argument("--nz", type=positive_float, default=10.0, help="z share of the normal made from the height map (default 10, as ggsample09)")
-    group.add_argument("--normal-format", choices=NORMAL_FORMATS, default="rgba8", help="internal format of the normal map texture (default rgba8)")
+    group.add_argument("--normal-format", choices=NORMAL_FORMATS, default=None, help="internal format of the normal map texture (default: the preset's, rgba8)")
+
+
+def add_technique_options(parser: argparse.ArgumentParser, *, default_preset: str = "ggsample09-bump") -> None:
+    group = parser.add_argument_group("technique")
+    group.add_argument("--preset", default=default_preset, help=f"preset name (default {default_preset}; see --list-presets)")
+    group.add_argument("--technique", default=None, help="technique instead of the preset's (see --list-techniques)")
+    group.add_argument("--set", "--param", dest="settings", type=parse_setting, action="append", default=[], metavar="NAME=VALUE",
+                       help="set a parameter (repeatable); vectors as comma lists, e.g. --set light_eye=0,0,1")
+    group.add_argument("--list-presets", action="store_true", help="list the presets and exit")
+    group.add_argument("--list-techniques", action="store_true", help="list the techniques with their lecture sections and exit")
+
+
+def print_listing(args) -> bool:
+    """Handle --list-presets / --list-techniques; True when something was printed."""
+    from bumpkit.techniques import CATALOGUE, PRESETS
+
+    if getattr(args, "list_presets", False):
+        width = max(len(name) for name in PRESETS)
+        for preset in PRESETS.values():
+            print(f"{preset.name:<{width}}  {preset.description}")
+        return True
+    if getattr(args, "list_techniques", False):
+        width = max(len(name) for name in CATALOGUE)
+        for t in CATALOGUE.values():
+            print(f"{t.name:<{width}}  {t.section:<16}  {t.title}")
+        return True
+    return False
 
 
 def input_paths(args) -> list[Path]:
     return [p for p in (args.color, args.height) if p is not None]
 
 
+def check_inputs(args) -> None:
+    from bumpkit.cli import require_file
+
+    for path, what in ((args.color, "colour map"), (args.height, "height map")):
+        require_file(path, what)
+
+
 def load_maps(args, default_material: str = "planet") -> SurfaceMaps:
     """The user's maps where given, the built-in material for the rest."""
-    from bumpkit.io import read_height, read_image
+    from dataclasses import replace
 
-    base = builtin_maps(args.material or default_material)
-    color = base.color
-    height = base.height
-    names = []
+    from bumpkit.io import read_height, read_image
+    from bumpkit.render.library import material
+
+    base = material(args.material or default_material)
+    changes, names = {}, []
     if args.color is not None:
-        color = read_image(args.color, channels=4)
+        changes["color"] = read_image(args.color, channels=4)
         names.append(args.color.name)
     if args.height is not None:
-        height = read_height(args.height)
+        changes["height"] = read_height(args.height)
+        changes["normal"] = None  # a given normal map no longer matches the new heights
         names.append(args.height.name)
-    return SurfaceMaps(color=color, height=height, name="+".join(names) or base.name)
+    if names:
+        changes["name"] = "+".join(names)
+    return replace(base, **changes) if changes else base
 
 
-def build_scene(args, default_material: str = "planet") -> Scene:
+def build_scene(args, preset=None) -> Scene:
+    """The scene for a preset (default: ggsample09's) with the command line's overrides."""
+    from bumpkit.render.library import stage
+
+    material_name = preset.material if preset is not None else "planet"
+    stage_name = args.mesh or (preset.mesh if preset is not None else "sphere")
+    normal_format = args.normal_format or (preset.normal_format if preset is not None else "rgba8")
     try:
-        return ggsample09_scene(load_maps(args, default_material), nz=args.nz, normal_format=args.normal_format)
+        return Scene(maps=load_maps(args, material_name), nz=args.nz, normal_format=normal_format, **stage(stage_name))
     except ValueError as exc:
         raise InputError(str(exc)) from exc
+
+
+def resolve_technique(args, preset) -> tuple[str, dict]:
+    """(technique name, parameter values): the preset's, overridden by the options."""
+    from bumpkit.techniques import get_technique
+
+    technique = get_technique(args.technique or preset.technique)
+    params = dict(preset.params) if args.technique in (None, preset.technique) else {}
+    params.update(dict(args.settings))
+    technique.resolve(params)  # unknown names and out-of-range values fail here, before any work
+    return technique.name, params

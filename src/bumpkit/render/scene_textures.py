@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from bumpkit.errors import InputError
 from bumpkit.gl.textures import color_texture, cube_texture, normal_texture, scalar_texture, signed_texture
 from bumpkit.maps import height_to_normal
 
@@ -53,15 +54,25 @@ class SceneTextures:
             decal = maps.decal if maps.decal is not None else np.zeros((1, 1, 4), np.float32)
             return color_texture(ctx, decal, repeat=False)
         if name == "height_map":
-            return scalar_texture(ctx, maps.height, repeat=True, mipmaps=True)
+            height = maps.height
+            sigma = float(options.get("height_blur", 0.0))
+            if sigma > 0.0:
+                # the lecture's advice (§5.1): blur the height map a little first
+                from bumpkit.maps.filters import gaussian_blur
+
+                height = gaussian_blur(height, sigma=sigma, border="wrap")
+            return scalar_texture(ctx, height, repeat=True, mipmaps=True)
         if name == "offset_map":
-            from bumpkit.maps import blinn_offsets
+            from bumpkit.maps.blinn_offsets import blinn_offsets
 
-            return signed_texture(ctx, blinn_offsets(maps.height), repeat=True)
+            return signed_texture(ctx, blinn_offsets(maps.height, nz=self.nz, y="up"), repeat=True)
         if name == "normalize_cube":
-            from bumpkit.maps import normalization_cube_map
+            from bumpkit.maps.cube_map import normalization_cube_map
 
-            return cube_texture(ctx, normalization_cube_map(int(options.get("size", 32))))
+            size = int(options.get("cube_size", 32))
+            if size < 1 or size & (size - 1) or size > 2048:
+                raise InputError(f"cube map size {size}: must be a power of two from 1 to 2048")
+            return cube_texture(ctx, normalization_cube_map(size, bits=None))
         raise KeyError(f"no texture for sampler {name!r}")
 
     def release(self) -> None:

@@ -62,6 +62,9 @@ TECHNIQUES = (
     ),
 )
 
+PLANE_NORMAL = (0.0, 0.479, 0.878)
+"""The eye-space normal of the tilted "plane" stage: a light from there is head-on."""
+
 PRESETS = (
     Preset("bump-none-vs-normal", "normal-map", "the planet without and with its normal map (§5.5)", params={"normal_y": "down"},
            compare_with="phong"),
@@ -70,7 +73,7 @@ PRESETS = (
     Preset("emboss", "emboss", "emboss bump mapping of the bricks under a grazing light (§5.2)", material="bricks", mesh="plane",
            params={"light_eye": (6.0, 2.0, 1.5)}),
     Preset("emboss-limits", "emboss", "emboss with the light head-on: no shift, no relief (§5.2)", material="bricks", mesh="plane",
-           params={"light_eye": (0.0, 0.0, 1.0)}, compare_with="emboss"),
+           params={"light_eye": PLANE_NORMAL}, compare_with="emboss"),
     Preset("blinn", "blinn", "Blinn's perturbed normals from an offset map (§5.4)", material="bricks", mesh="plane",
            params={"light_eye": (3.0, 3.0, 2.0)}),
     Preset("normal-map", "normal-map", "an 8-bit normal map on the bricks (§5.5)", material="bricks", mesh="plane",

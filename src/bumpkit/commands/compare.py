@@ -1,0 +1,73 @@
+"""``bumpkit compare``: the lecture's "without / with" layout for any two presets or
+settings, side by side with a caption over each."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from types import SimpleNamespace
+
+from bumpkit.commands.scene_options import (
+    add_map_options, build_scene, check_inputs, input_paths, parse_setting, resolve_technique,
+)
+
+
+def register(sub) -> None:
+    from bumpkit.cli import non_negative_time, parse_size
+
+    p = sub.add_parser("compare", help="render two presets (or two settings of one) side by side, labelled",
+                       description="Render A and B side by side with captions. With one preset, B is the preset's own 'without' picture (its compare_with) and A is shown on the right.")
+    p.add_argument("a", metavar="A", help="preset name (see bumpkit render --list-presets)")
+    p.add_argument("b", metavar="B", nargs="?", default=None, help="second preset (default: A's comparison preset; or A again with --set-b)")
+    p.add_argument("--set", dest="settings", type=parse_setting, action="append", default=[], metavar="NAME=VALUE", help="a parameter for both sides")
+    p.add_argument("--set-a", type=parse_setting, action="append", default=[], metavar="NAME=VALUE", help="a parameter for A only")
+    p.add_argument("--set-b", type=parse_setting, action="append", default=[], metavar="NAME=VALUE", help="a parameter for B only")
+    p.add_argument("--time", type=non_negative_time, default=None, metavar="T", help="ggsample09's t for both (default: A's preset phase)")
+    p.add_argument("--size", type=parse_size, default=(480, 360), metavar="WxH", help="size of each picture (default 480x360)")
+    p.add_argument("-o", "--output", type=Path, default=None, help="output PNG (default: compare-A-B.png)")
+    add_map_options(p)
+    p.set_defaults(run=run)
+
+
+def _side(args, preset, settings):
+    side = SimpleNamespace(**vars(args))
+    side.technique = None
+    side.settings = settings
+    technique, params = resolve_technique(side, preset)
+    return technique, params
+
+
+def _label(preset, technique: str, settings) -> str:
+    extra = ", ".join(f"{k}={v}" for k, v in settings)
+    name = preset.name if technique == preset.technique else f"{preset.name} / {technique}"
+    return f"{name} ({extra})" if extra else name
+
+
+def run(args) -> int:
+    from bumpkit.compose import labelled_grid
+    from bumpkit.errors import InputError
+    from bumpkit.io import write_png
+    from bumpkit.render import Renderer
+    from bumpkit.techniques import get_preset
+
+    first = get_preset(args.a)
+    if args.b is None and not args.set_b:
+        if first.compare_with is None:
+            raise InputError(f"preset {first.name} has no comparison preset; name B, or give --set-b")
+        left, right = get_preset(first.compare_with), first
+        left_settings, right_settings = args.settings + args.set_b, args.settings + args.set_a
+    else:
+        left, right = first, get_preset(args.b) if args.b else first
+        left_settings, right_settings = args.settings + args.set_a, args.settings + args.set_b
+    sides = [(left, *_side(args, left, left_settings), left_settings), (right, *_side(args, right, right_settings), right_settings)]
+    check_inputs(args)
+    renderer = Renderer(size=args.size)
+    images, labels = [], []
+    phase = first.phase if args.time is None else args.time
+    for preset, technique, params, settings in sides:
+        scene = build_scene(args, preset)
+        images.append(renderer.render(scene, technique, phase, params))
+        labels.append(_label(preset, technique, settings))
+    output = args.output or Path(f"compare-{left.name}-{right.name}.png")
+    write_png(output, labelled_grid(images, labels), protect=input_paths(args))
+    print(output)
+    return 0
