@@ -20,11 +20,16 @@ def sphere_basis(n):
     return np.stack([t, b, n])
 
 
-def blinn_phong(albedo, normal, l, h, mask=1.0, lighting: Lighting = Lighting()):
-    """techniques.md §1, term for term as shaders/common/lighting.glsl; returns RGBA."""
+def blinn_phong_terms(normal, l, h, shininess, lighting: Lighting = Lighting()):
+    """(I_amb + I_diff, I_spec) without the maps' colours (the Gouraud path's dc, sc)."""
     lt = lighting
     nn = normalize(normal)
-    iamb = np.multiply(lt.kamb, lt.lamb)
-    idiff = max(float(nn @ normalize(l)), 0.0) * np.multiply(lt.kdiff, lt.ldiff)
-    ispec = max(float(nn @ normalize(h)), 0.0) ** lt.kshi * np.multiply(lt.kspec, lt.lspec)
-    return np.asarray(albedo) * (iamb + idiff) + mask * ispec
+    diffuse = np.multiply(lt.kamb, lt.lamb) + max(float(nn @ normalize(l)), 0.0) * np.multiply(lt.kdiff, lt.ldiff)
+    specular = max(float(nn @ normalize(h)), 0.0) ** shininess * np.multiply(lt.kspec, lt.lspec)
+    return diffuse, specular
+
+
+def blinn_phong(albedo, normal, l, h, mask=1.0, lighting: Lighting = Lighting(), *, specular=(1.0, 1.0, 1.0, 1.0), shininess=None):
+    """techniques.md §1, term for term as shaders/common/lighting.glsl; returns RGBA."""
+    diffuse, spec = blinn_phong_terms(normal, l, h, lighting.kshi if shininess is None else shininess, lighting)
+    return np.asarray(albedo) * diffuse + mask * np.asarray(specular) * spec

@@ -9,57 +9,9 @@ from bumpkit.mesh import Mesh, ggsample09_sphere
 from bumpkit.render import Camera, Scene, SurfaceMaps
 
 from .lighting_model import blinn_phong, normalize, sphere_basis
+from .quad_scene import SIZE, constant_maps, pixel_ray, quad, quad_expected
 
 TOL = 2.0 / 255.0
-SIZE = (160, 120)
-
-
-def quad(half: float = 0.6) -> Mesh:
-    """A square in the z = 0 plane facing +z (the camera), uv (0,0) at the top-left."""
-    p = np.array([[-half, half, 0], [-half, -half, 0], [half, -half, 0], [half, half, 0]], np.float32)
-    uv = np.array([[0, 0], [0, 1], [1, 1], [1, 0]], np.float32)
-    n = np.tile(np.array([0, 0, 1], np.float32), (4, 1))
-    return Mesh(positions=p, normals=n, uvs=uv, indices=np.array([[0, 1, 2], [0, 2, 3]], np.uint32), name="quad")
-
-
-def constant_maps(rgba, height) -> SurfaceMaps:
-    color = np.broadcast_to(np.asarray(rgba, np.float32), (16, 16, 4)).copy()
-    if np.isscalar(height):
-        height = np.full((16, 16), height, np.float32)
-    return SurfaceMaps(color=color, height=np.asarray(height, np.float32))
-
-
-def pixel_ray(px, py, scene: Scene, size):
-    """Eye-space direction through the centre of pixel (px, py) (row 0 = top)."""
-    w, h = size
-    ndc = np.array([(px + 0.5) / w * 2 - 1, 1 - (py + 0.5) / h * 2])
-    f = 1.0 / np.tan(scene.camera.fovy / 2)
-    return normalize([ndc[0] * (w / h) / f, ndc[1] / f, -1.0])
-
-
-def quad_expected(scene: Scene, px, py, albedo, normal_ts, mask):
-    """Numpy model of the quad's pixel: l and h per vertex, interpolated, normalised."""
-    eye = np.array([0, 0, 5.0])
-    d = pixel_ray(px, py, scene, SIZE)
-    # the quad lies in z = 0 of the model (= z = -5 in eye space); the hit point in eye space
-    s = -5.0 / d[2]
-    hit = d * s
-    light = np.asarray(scene.light_eye, np.float64)
-    m = sphere_basis([0, 0, 1])  # identity for this quad: t = x, b = y, n = z
-    l = normalize(m @ light)
-    # v and h are per vertex; linear interpolation in object space = perspective-correct
-    corners = np.array([[-0.6, 0.6], [-0.6, -0.6], [0.6, -0.6], [0.6, 0.6]])
-    p2 = hit[:2]
-    a, b, c = corners[[0, 1, 2]]
-    # pick the triangle that contains the point (diagonal from corner 0 to corner 2)
-    edge, rel = c - a, p2 - a
-    if edge[0] * rel[1] - edge[1] * rel[0] > 0:
-        a, b, c = corners[[0, 2, 3]]
-    lam = np.linalg.solve(np.array([[a[0], b[0], c[0]], [a[1], b[1], c[1]], [1, 1, 1]]), [p2[0], p2[1], 1.0])
-    verts = np.column_stack([np.array([a, b, c]), np.full(3, -5.0)])
-    hs = [normalize(l + (-(m @ normalize(v)))) for v in verts]
-    h_interp = sum(w * hv for w, hv in zip(lam, hs))
-    return blinn_phong(albedo, normal_ts, l, h_interp, mask, scene.lighting)
 
 
 @pytest.mark.parametrize("technique", ["ggsample09", "ggsample09-bump"])

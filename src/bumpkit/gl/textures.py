@@ -64,6 +64,19 @@ def color_texture(ctx, rgba: np.ndarray, *, repeat: bool = False, mipmaps: bool 
     return _sampling(ctx, tex, repeat=repeat, mipmaps=mipmaps)
 
 
+def color_texture_levels(ctx, levels: list[np.ndarray], *, repeat: bool = True):
+    """A colour texture whose mip levels are given (e.g. coverage-preserving ones)."""
+    base = to_unorm8(_as_rgba(levels[0]))
+    h, w = base.shape[:2]
+    tex = ctx.texture((w, h), 4, np.ascontiguousarray(base).tobytes())
+    tex.build_mipmaps()  # allocates the chain; each level is then overwritten
+    for i, level in enumerate(levels[1:], start=1):
+        tex.write(np.ascontiguousarray(to_unorm8(_as_rgba(level))).tobytes(), level=i)
+    tex.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR)
+    tex.repeat_x = tex.repeat_y = repeat
+    return tex
+
+
 def scalar_texture(ctx, values: np.ndarray, *, repeat: bool = True, mipmaps: bool = True):
     """A one-channel float32 map (R32F): heights, gloss; trilinear with mipmaps by default."""
     values = np.ascontiguousarray(values, dtype=np.float32)

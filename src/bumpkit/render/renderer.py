@@ -232,7 +232,7 @@ class Renderer:
 
     def read_depth(self) -> np.ndarray:
         """The last frame's depth buffer as (H, W) float32 in [0, 1], row 0 = top."""
-        data = self.fbo.read(attachment=-1, dtype="f4")
+        data = self.fbo.read(components=1, attachment=-1, dtype="f4")
         width, height = self.size
         return np.frombuffer(data, dtype=np.float32).reshape(height, width)[::-1].copy()
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from bumpkit.errors import InputError
-from bumpkit.gl.textures import color_texture, cube_texture, normal_texture, scalar_texture, signed_texture
+from bumpkit.gl.textures import color_texture, color_texture_levels, cube_texture, normal_texture, scalar_texture, signed_texture
 from bumpkit.maps import height_to_normal
 
 
@@ -41,7 +41,16 @@ class SceneTextures:
     def _build(self, name: str, **options):
         ctx, maps = self.ctx, self.maps
         if name == "color":
-            return color_texture(ctx, maps.color, repeat=maps.color_wrap == "repeat", mipmaps=options.get("mipmaps", False))
+            repeat = maps.color_wrap == "repeat"
+            if "coverage_mips" in options:
+                # alpha-tested maps: mipmapped, and with coverage kept per level unless off
+                if options["coverage_mips"] >= 0.5:
+                    from bumpkit.maps.coverage_mips import coverage_preserving_mips
+
+                    levels = coverage_preserving_mips(maps.color, threshold=float(options.get("alpha_threshold", 0.5)))
+                    return color_texture_levels(ctx, levels, repeat=repeat)
+                return color_texture(ctx, maps.color, repeat=repeat, mipmaps=True)
+            return color_texture(ctx, maps.color, repeat=repeat)
         if name == "normal":
             return normal_texture(ctx, self.normal_map(), self.normal_format)
         if name == "specular_map":

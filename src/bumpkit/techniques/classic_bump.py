@@ -16,7 +16,7 @@ TECHNIQUES = (
         parameters=(
             Parameter("bump_nz", 10.0, 0.1, 1000.0, "z share against height differences in 0..255 units (ggsample09's nz)"),
             Choice("height_y", {"up": {}, "down": {"HEIGHT_BUMP_Y_DOWN": 1}}, "up", "sign of the vertical slope: up (correct for the frame) or ggsample09's"),
-            Parameter("height_blur", 0.0, 0.0, 16.0, "Gaussian pre-blur of the height map at load time, sigma in texels", texture="height_map"),
+            Parameter("height_blur", 0.0, 0.0, 16.0, "Gaussian pre-blur of the height map at load time, sigma in texels", texture="height_map", uniform=False),
         ),
         family="classic-bump",
     ),
@@ -55,7 +55,7 @@ TECHNIQUES = (
         summary="interpolated unnormalised L normalised by a cube-map lookup, N from the normal map, one dot product (diffuse)",
         chunks=(ALBEDO, "chunks/dot3.frag.glsl"),
         parameters=(
-            Parameter("cube_size", 32.0, 1.0, 2048.0, "edge of the normalisation cube map in texels (a power of two)", texture="normalize_cube"),
+            Parameter("cube_size", 32.0, 1.0, 2048.0, "edge of the normalisation cube map in texels (a power of two)", texture="normalize_cube", uniform=False),
             Choice("dot3_light", {"cube": {}, "alu": {"DOT3_ALU": 1}}, "cube", "cube: the cube-map lookup; alu: normalize(), for comparison"),
         ),
         family="classic-bump",

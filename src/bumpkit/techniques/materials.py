@@ -10,7 +10,8 @@ GLOSS_PARAMETERS = (
     Choice("gloss_mapping", {"log": {}, "linear": {"GLOSS_LINEAR": 1}}, "log",
            "texel to exponent: log spends 8 bits evenly over highlight sizes, linear is mix(min, max, g)"),
 )
-THRESHOLD = Parameter("alpha_threshold", 0.5, 0.0, 1.0, "cutout threshold: texels with alpha below it are discarded")
+THRESHOLD = Parameter("alpha_threshold", 0.5, 0.0, 1.0, "cutout threshold: texels with alpha below it are discarded",
+                      texture="color")
 
 TECHNIQUES = (
     Technique(
@@ -72,7 +73,7 @@ TECHNIQUES = (
         section="§3",
         summary="discard where the colour map's alpha is below the threshold: no colour, no depth, what is behind shows",
         chunks=(ALBEDO, "chunks/alpha_cutout.frag.glsl"),
-        parameters=(THRESHOLD, Parameter("coverage_mips", 1.0, 0.0, 1.0, "1: scale each mip level's alpha to keep the coverage (no thinning at distance)", texture="color")),
+        parameters=(THRESHOLD, Parameter("coverage_mips", 1.0, 0.0, 1.0, "1: scale each mip level's alpha to keep the coverage (no thinning at distance)", texture="color", uniform=False)),
         family="materials",
     ),
     Technique(
@@ -83,7 +84,7 @@ TECHNIQUES = (
         chunks=(ALBEDO, "chunks/alpha_cutout.frag.glsl"),
         features=("ALPHA_TO_COVERAGE",),
         samples=4,
-        parameters=(THRESHOLD, Parameter("coverage_mips", 1.0, 0.0, 1.0, "1: scale each mip level's alpha to keep the coverage (no thinning at distance)", texture="color")),
+        parameters=(THRESHOLD, Parameter("coverage_mips", 1.0, 0.0, 1.0, "1: scale each mip level's alpha to keep the coverage (no thinning at distance)", texture="color", uniform=False)),
         family="materials",
     ),
     Technique(

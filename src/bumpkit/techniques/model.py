@@ -27,7 +27,8 @@ class Parameter:
     maximum: float
     help: str
     components: int = 1
-    texture: str | None = None  # set: a build option of that sampler's texture, not a uniform
+    texture: str | None = None  # set: also a build option of that sampler's texture
+    uniform: bool = True        # False: only a texture option (a cube map's size, a pre-blur)
 
     def check(self, value) -> Value:
         if isinstance(value, str):
@@ -110,7 +111,7 @@ class Technique:
         for p in self.all_parameters():
             if isinstance(p, Choice):
                 defines.update(p.options[p.check(params.get(p.name, p.default))])
-            elif p.texture is None and (p.name in params or p in self.parameters):
+            elif p.uniform and (p.name in params or p in self.parameters):
                 uniforms[p.name] = p.check(params.get(p.name, p.default))
         return defines, uniforms
 
