@@ -26,3 +26,66 @@ __all__ = [
     "height_to_normal_reference",
     "warm_up",
 ]
+
+# --- the map baking toolkit (conventions in bumpkit.maps.conventions) ------------------
+
+from bumpkit.maps.blinn_offsets import blinn_offsets, offsets_to_normals
+from bumpkit.maps.conventions import (
+    BORDERS,
+    DEFAULT_STRENGTH,
+    Y_CONVENTIONS,
+    nz_to_strength,
+    strength_to_nz,
+)
+from bumpkit.maps.cube_map import (
+    FACE_NAMES,
+    cross_image,
+    cube_face_directions,
+    normalization_cube_map,
+)
+from bumpkit.maps.filters import gaussian_blur
+from bumpkit.maps.height_from_normal import (
+    NormalMapWarning,
+    height_from_normal,
+    not_unit_fraction,
+    rescale_to_unit,
+    slopes_from_normals,
+)
+from bumpkit.maps.kernels import KERNELS, METHODS, GradientKernel
+from bumpkit.maps.mips import mip_sizes, normal_mip_chain, toksvig_factor
+from bumpkit.maps.normal_from_height import ALPHA_POLICIES, normal_from_height
+from bumpkit.maps.sources import HEIGHT_CHANNELS, alpha_samples, height_from_pixels
+from bumpkit.maps.unorm import decode_map, encode_map
+
+__all__ += [
+    "ALPHA_POLICIES",
+    "BORDERS",
+    "DEFAULT_STRENGTH",
+    "FACE_NAMES",
+    "HEIGHT_CHANNELS",
+    "KERNELS",
+    "METHODS",
+    "GradientKernel",
+    "NormalMapWarning",
+    "Y_CONVENTIONS",
+    "alpha_samples",
+    "blinn_offsets",
+    "cross_image",
+    "cube_face_directions",
+    "decode_map",
+    "encode_map",
+    "gaussian_blur",
+    "height_from_normal",
+    "height_from_pixels",
+    "mip_sizes",
+    "normal_from_height",
+    "normal_mip_chain",
+    "normalization_cube_map",
+    "not_unit_fraction",
+    "nz_to_strength",
+    "offsets_to_normals",
+    "rescale_to_unit",
+    "slopes_from_normals",
+    "strength_to_nz",
+    "toksvig_factor",
+]

@@ -1,0 +1,149 @@
+r"""The conventions every map baker in :mod:`bumpkit.maps` shares, stated once.
+
+Arrays
+    A map is an ndarray of shape ``(H, W)`` or ``(H, W, C)``. **Row 0 is the top row of the
+    image as displayed** (and the first row a texture upload sends, texture coordinate
+    :math:`t = 0`); column 0 is its left edge. :math:`x` grows to the right (columns),
+    rows grow down the image.
+
+Height samples and the dtype policy
+    uint8 heights mean :math:`v / 255`, uint16 heights :math:`v / 65535` (16-bit maps
+    keep all 16 bits: nothing is quantised to 8 bits before differencing), float heights
+    are used as they are (1.0 is the full range of an integer map). Work happens in
+    float32; integer samples are differenced as integers held exactly in float32, and the
+    one scale factor to height units is applied afterwards. Encoding to 8 or 16 bits
+    happens only at the edges (:mod:`bumpkit.maps.unorm`, files, textures).
+
+Tangent-space normals and the Y convention
+    A normal :math:`(x, y, z)` has :math:`+x` towards the right of the image and
+    :math:`+z` out of the surface. ``y="up"`` (**the default**; OpenGL, glTF, Blender)
+    puts :math:`+y` towards the top of the image (row 0): a bump's upper slope has
+    :math:`y > 0`, so its green channel is bright. ``y="down"`` (DirectX, Unreal) puts
+    :math:`+y` towards the bottom; the two differ by the sign of :math:`y` only.
+
+    The ggsample09 program's own map (:func:`bumpkit.maps.height_to_normal`) computes
+    :math:`n_y = h(\text{row above}) - h(\text{row below})`, which is the ``y="down"``
+    convention in these terms; ``normal_from_height(..., method="central", nz=...,
+    y="down")`` reproduces it bit for bit.
+
+Slope scale: ``strength`` and ``nz``
+    With :math:`g_x, g_y` the kernel's estimate of the height derivative in height units
+    per texel, the normal is :math:`\operatorname{normalize}(-s\,g_x,\ -s\,g_y,\ 1)`
+    (:math:`g_y` along the Y convention's :math:`+y`) with :math:`s` = ``strength``:
+    the full height range 0..1 rises by ``strength`` texels. ggsample09 writes
+    :math:`\operatorname{normalize}(255\,(h_{x-1} - h_{x+1}),\ \ldots,\ n_z)` with
+    :math:`h` in 0..255 units, which is the same vector with
+
+    .. math::
+
+        s = \frac{2 \cdot 255}{n_z} = \frac{510}{n_z}, \qquad n_z = \frac{510}{s},
+
+    so ggsample09's :math:`n_z = 10` is ``strength = 51`` (the default).
+
+Borders
+    ``border="wrap"`` (the default) treats the map as tileable: a neighbour beyond the
+    right edge is column 0, beyond the bottom is row 0 (the texture's ``GL_REPEAT``), so
+    opposite borders join without a seam. ``border="clamp"`` repeats the edge texel
+    (``GL_CLAMP_TO_EDGE``), for maps that do not tile.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = [
+    "BORDERS",
+    "DEFAULT_STRENGTH",
+    "Y_CONVENTIONS",
+    "check_border",
+    "check_strength",
+    "check_y",
+    "height_samples",
+    "nz_to_strength",
+    "strength_to_nz",
+]
+
+BORDERS = ("wrap", "clamp")
+Y_CONVENTIONS = ("up", "down")
+
+#: 510 / 10: the slope scale of ggsample09's ``nz = 10``.
+DEFAULT_STRENGTH = 51.0
+
+_GGSAMPLE09_SCALE = 510.0  # 2 (central difference spans two texels) * 255 (its height units)
+_STRENGTH_MAX = 1e8
+
+
+def nz_to_strength(nz: float) -> float:
+    """``strength = 510 / nz`` (see the module notes); ``nz`` must be finite and > 0."""
+    value = _finite_positive(nz, "nz")
+    return _GGSAMPLE09_SCALE / value
+
+
+def strength_to_nz(strength: float) -> float:
+    """``nz = 510 / strength``, the inverse of :func:`nz_to_strength`."""
+    value = _finite_positive(strength, "strength")
+    return _GGSAMPLE09_SCALE / value
+
+
+def check_strength(strength: float) -> float:
+    """``strength`` as a float, or ValueError when it is not finite and in (0, 1e8]."""
+    value = _finite_positive(strength, "strength")
+    if value > _STRENGTH_MAX:
+        raise ValueError(f"strength must be at most {_STRENGTH_MAX:g}, got {strength!r}")
+    return value
+
+
+def check_border(border: str) -> str:
+    if border not in BORDERS:
+        raise ValueError(f"border must be one of {', '.join(BORDERS)}, got {border!r}")
+    return border
+
+
+def check_y(y: str) -> str:
+    if y not in Y_CONVENTIONS:
+        raise ValueError(f"y must be one of {', '.join(Y_CONVENTIONS)}, got {y!r}")
+    return y
+
+
+def height_samples(height: np.ndarray, *, min_side: int = 2) -> tuple[np.ndarray, float]:
+    """Validate a height map; return it (native byte order) and its full-scale value.
+
+    The full-scale value is 255 for uint8, 65535 for uint16 and 1 for float (the dtype
+    policy above). float16 and float64 become float32; NaN or infinity is refused.
+
+    Raises
+    ------
+    ValueError
+        Not 2-D, a side under ``min_side`` texels, an unsupported dtype, non-finite values.
+    """
+    height = np.asarray(height)
+    if height.ndim != 2:
+        raise ValueError(f"height map must be a 2-D (H, W) array, got shape {height.shape}")
+    rows, cols = height.shape
+    if rows < min_side or cols < min_side:
+        raise ValueError(
+            f"height map of {cols}x{rows} texels is too small (at least {min_side}x{min_side})"
+        )
+    if not height.dtype.isnative:
+        height = height.astype(height.dtype.newbyteorder("="))
+    if height.dtype == np.uint8:
+        return height, 255.0
+    if height.dtype == np.uint16:
+        return height, 65535.0
+    if height.dtype.kind == "f" and height.dtype.itemsize <= 8:
+        height = height.astype(np.float32, copy=False)
+        lo, hi = float(height.min()), float(height.max())
+        if not (np.isfinite(lo) and np.isfinite(hi)):
+            raise ValueError("height map contains non-finite values (NaN or infinity)")
+        return height, 1.0
+    raise ValueError(f"height map dtype {height.dtype} is not supported (use uint8, uint16 or float)")
+
+
+def _finite_positive(value: float, name: str) -> float:
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number, got {value!r}") from None
+    if not (np.isfinite(number) and number > 0.0):
+        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+    return number

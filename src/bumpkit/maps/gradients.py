@@ -1,0 +1,240 @@
+r"""Slopes of a height map, scaled and finished as normals or Blinn offsets.
+
+The shared core of :func:`bumpkit.maps.normal_from_height` and
+:func:`bumpkit.maps.blinn_offsets`. Per texel, with the kernel's unnormalised sums
+:math:`\Sigma_x, \Sigma_y` in sample units (:mod:`bumpkit.maps.kernels`; :math:`\Sigma_y`
+runs down the image), kernel norm :math:`N`, full-scale value :math:`T` (255, 65535 or 1)
+and ``strength`` :math:`s`:
+
+.. math::
+
+    a_x = k_x \Sigma_x, \quad a_y = k_y \Sigma_y, \qquad
+    k_x = -\sigma \frac{s}{N T}, \quad
+    k_y = \pm\sigma \frac{s}{N T}
+
+with :math:`\sigma = -1` for an inverted height (else 1) and :math:`+` for ``y="up"``
+(the slope up the image is :math:`-\Sigma_y / N`). Offsets are :math:`(a_x, a_y)`;
+normals :math:`(a_x, a_y, 1) / \sqrt{(a_x^2 + a_y^2) + 1}`, all in float32 in that order.
+
+Two implementations with the same float32 operations: numpy (the reference and the
+baseline of the benchmarks) and numba (:mod:`bumpkit.maps._gradient_accelerated`,
+bit-identical, with no image-sized temporary).
+"""
+
+from __future__ import annotations
+
+import functools
+import importlib
+from dataclasses import dataclass
+from types import ModuleType
+
+import numpy as np
+
+from bumpkit.maps.conventions import (
+    DEFAULT_STRENGTH,
+    check_border,
+    check_strength,
+    check_y,
+    height_samples,
+    nz_to_strength,
+)
+from bumpkit.maps.filters import check_blur_sigma, gaussian_blur
+from bumpkit.maps.kernels import GradientKernel
+
+__all__ = [
+    "PreparedHeight",
+    "SlopeScale",
+    "accelerated_available",
+    "prepare_height",
+    "resolve_strength",
+    "slope_output",
+    "warm_up",
+]
+
+_F32 = np.float32
+
+
+@dataclass(frozen=True)
+class SlopeScale:
+    """The per-axis factors :math:`k_x, k_y` (see the module notes)."""
+
+    kx: np.float32
+    ky: np.float32
+
+    @classmethod
+    def of(cls, kernel: GradientKernel, *, strength: float, full_scale: float, y: str, invert: bool) -> SlopeScale:
+        check_y(y)
+        k = strength / (kernel.norm * full_scale)  # float64, rounded once below
+        sign = -1.0 if invert else 1.0
+        return cls(_F32(-sign * k), _F32(sign * k if y == "up" else -sign * k))
+
+
+@dataclass(frozen=True)
+class PreparedHeight:
+    """A validated height map ready for the kernels.
+
+    Attributes
+    ----------
+    samples
+        What the kernels difference: the input samples (uint8, uint16 or float32), or
+        the blurred float32 map in [0, 1] units.
+    full_scale
+        The value of ``samples`` that means height 1 (255, 65535 or 1).
+    original
+        The validated input samples before any blur (the source of a height alpha).
+    original_scale
+        The full-scale value of ``original``.
+    """
+
+    samples: np.ndarray
+    full_scale: float
+    original: np.ndarray
+    original_scale: float
+
+
+def prepare_height(height: np.ndarray, *, blur: float, border: str) -> PreparedHeight:
+    """Validate ``height`` (at least 2x2) and apply the optional pre-blur in [0, 1] units."""
+    check_border(border)
+    sigma = check_blur_sigma(blur)
+    samples, full_scale = height_samples(height)
+    if sigma > 0.0:
+        unit = samples.astype(np.float32)
+        if full_scale != 1.0:
+            unit /= np.float32(full_scale)
+        return PreparedHeight(gaussian_blur(unit, sigma=sigma, border=border), 1.0, samples, full_scale)
+    return PreparedHeight(samples, full_scale, samples, full_scale)
+
+
+def resolve_strength(strength: float | None, nz: float | None) -> float:
+    """The slope scale from ``strength`` or ``nz`` (at most one given); the default is 51."""
+    if strength is not None and nz is not None:
+        raise ValueError("give strength or nz, not both (strength = 510 / nz)")
+    if nz is not None:
+        return check_strength(nz_to_strength(nz))
+    return check_strength(DEFAULT_STRENGTH if strength is None else strength)
+
+
+@functools.cache
+def _fast() -> ModuleType | None:
+    try:
+        return importlib.import_module("bumpkit.maps._gradient_accelerated")
+    except ImportError:
+        return None
+
+
+def accelerated_available() -> bool:
+    """True when the numba kernels can be used."""
+    return _fast() is not None
+
+
+def slope_output(
+    height: np.ndarray,
+    kernel: GradientKernel,
+    scale: SlopeScale,
+    *,
+    border: str,
+    channels: int,
+    alpha: np.ndarray | None = None,
+    alpha_offset: float = 0.0,
+    alpha_scale: float = 1.0,
+    accelerated: bool = True,
+) -> np.ndarray:
+    """``(H, W, channels)`` float32: offsets (2), normals (3) or normals + alpha (4).
+
+    ``height`` is a validated 2-D uint8, uint16 or float32 array (see
+    :func:`bumpkit.maps.conventions.height_samples`); ``alpha`` (4 channels only) an
+    ``(H, W)`` array whose samples become ``alpha_offset + alpha_scale * value``.
+    """
+    wrap = check_border(border) == "wrap"
+    if channels not in (2, 3, 4):
+        raise ValueError(f"channels must be 2, 3 or 4, got {channels}")
+    if channels == 4 and (alpha is None or alpha.shape != height.shape):
+        raise ValueError("a 4-channel output needs an alpha array of the height's shape")
+    fast = _fast() if accelerated else None
+    if fast is None:
+        return _reference(height, kernel, scale, wrap, channels, alpha, alpha_offset, alpha_scale)
+    height = np.ascontiguousarray(height)
+    # The kernels index an alpha row for every row; any array of that shape will do
+    # when there is no alpha channel.
+    alpha_rows = np.ascontiguousarray(alpha) if channels == 4 else height
+    out = np.empty(height.shape + (channels,), dtype=np.float32)
+    offset, factor = _F32(alpha_offset), _F32(alpha_scale)
+    bands = fast.band_count(height.shape[0])
+    if kernel.is_central:
+        fast.central_normals(height, wrap, bands, scale.kx, scale.ky, alpha_rows, offset, factor, out)
+    else:
+        (d1, d2), (s0, s1, s2) = kernel.derivative, kernel.smoothing
+        fast.separable_normals(
+            height, wrap, bands, kernel.radius, _F32(d1), _F32(d2), _F32(s0), _F32(s1), _F32(s2),
+            scale.kx, scale.ky, alpha_rows, offset, factor, out,
+        )
+    return out
+
+
+def gradient_sums_reference(height: np.ndarray, kernel: GradientKernel, *, wrap: bool) -> tuple[np.ndarray, np.ndarray]:
+    r"""The kernel's unnormalised sums :math:`(\Sigma_x, \Sigma_y)` in numpy, float32."""
+    p = height.astype(np.float32)
+    if kernel.is_central:
+        return _shift(p, 1, 1, wrap) - _shift(p, -1, 1, wrap), _shift(p, 1, 0, wrap) - _shift(p, -1, 0, wrap)
+    d1, d2 = (_F32(v) for v in kernel.derivative)
+    s0, s1, s2 = (_F32(v) for v in kernel.smoothing)
+
+    def along_x(k):
+        return _shift(p, k, 1, wrap)
+
+    dx = d1 * (along_x(1) - along_x(-1))
+    sx = s0 * p + s1 * (along_x(1) + along_x(-1))
+    if kernel.radius == 1:
+        gx = s0 * dx + s1 * (_shift(dx, 1, 0, wrap) + _shift(dx, -1, 0, wrap))
+        gy = d1 * (_shift(sx, 1, 0, wrap) - _shift(sx, -1, 0, wrap))
+        return gx, gy
+    dx = dx + d2 * (along_x(2) - along_x(-2))
+    sx = sx + s2 * (along_x(2) + along_x(-2))
+    gx = (
+        s0 * dx
+        + s1 * (_shift(dx, 1, 0, wrap) + _shift(dx, -1, 0, wrap))
+        + s2 * (_shift(dx, 2, 0, wrap) + _shift(dx, -2, 0, wrap))
+    )
+    gy = d1 * (_shift(sx, 1, 0, wrap) - _shift(sx, -1, 0, wrap)) + d2 * (
+        _shift(sx, 2, 0, wrap) - _shift(sx, -2, 0, wrap)
+    )
+    return gx, gy
+
+
+def _shift(a: np.ndarray, k: int, axis: int, wrap: bool) -> np.ndarray:
+    """``out[i] = a[i + k]`` along ``axis``, the index wrapped or clamped."""
+    n = a.shape[axis]
+    index = np.arange(n) + k
+    index = index % n if wrap else np.clip(index, 0, n - 1)
+    return np.take(a, index, axis=axis)
+
+
+def _reference(height, kernel, scale, wrap, channels, alpha, alpha_offset, alpha_scale) -> np.ndarray:
+    gx, gy = gradient_sums_reference(height, kernel, wrap=wrap)
+    ax = scale.kx * gx
+    ay = scale.ky * gy
+    out = np.empty(height.shape + (channels,), dtype=np.float32)
+    if channels == 2:
+        out[..., 0], out[..., 1] = ax, ay
+        return out
+    length = np.sqrt(ax * ax + ay * ay + _F32(1.0))
+    out[..., 0] = ax / length
+    out[..., 1] = ay / length
+    out[..., 2] = _F32(1.0) / length
+    if channels == 4:
+        out[..., 3] = _F32(alpha_offset) + _F32(alpha_scale) * alpha.astype(np.float32)
+    return out
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's cache) the kernels for every input dtype on tiny maps."""
+    from bumpkit.maps.kernels import KERNELS
+
+    if _fast() is None:
+        return
+    base = np.array([[0, 64, 255], [7, 200, 3], [9, 90, 30]], dtype=np.uint8)
+    scale = SlopeScale(_F32(-0.1), _F32(0.1))
+    for height in (base, base.astype(np.uint16), base.astype(np.float32)):
+        for kernel in (KERNELS["central"], KERNELS["sobel"]):
+            for channels in (2, 3, 4):
+                slope_output(height, kernel, scale, border="wrap", channels=channels, alpha=height)
