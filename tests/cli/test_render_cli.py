@@ -93,3 +93,47 @@ def test_bad_size_is_rejected(capsys):
         main(["render", "--size", "0x10"])
     assert info.value.code == 2
     assert "each side must be 1..16384" in capsys.readouterr().err
+
+
+@pytest.mark.gl
+def test_scene_file_sets_the_same_parameters_as_the_command_line(tmp_path, capsys):
+    scene = tmp_path / "s.toml"
+    scene.write_text('preset = "normal-map"\n[params]\nnormal_scale = 2.0\nlight_eye = [3.0, 3.0, 2.0]\n')
+    a, b, c = (tmp_path / f"{n}.png" for n in "abc")
+    assert run(capsys, "render", "--scene", str(scene), "--size", "96x72", "-o", str(a))[0] == 0
+    assert run(capsys, "render", "--preset", "normal-map", "--set", "normal_scale=2", "--set", "light_eye=3,3,2",
+               "--size", "96x72", "-o", str(b))[0] == 0
+    assert np.array_equal(np.asarray(Image.open(a)), np.asarray(Image.open(b)))
+    # the command line wins over the file
+    assert run(capsys, "render", "--scene", str(scene), "--set", "normal_scale=0", "--size", "96x72", "-o", str(c))[0] == 0
+    assert not np.array_equal(np.asarray(Image.open(a)), np.asarray(Image.open(c)))
+
+
+def test_scene_file_errors_are_one_line(tmp_path, capsys):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("bogus = 1\n")
+    code, _, err = run(capsys, "render", "--scene", str(bad), "-o", str(tmp_path / "x.png"))
+    assert code == 1 and "bad.toml: unknown key 'bogus'" in err and err.count("\n") == 1
+    bad.write_text("preset = [\n")
+    code, _, err = run(capsys, "render", "--scene", str(bad), "-o", str(tmp_path / "x.png"))
+    assert code == 1 and "not valid TOML" in err
+
+
+@pytest.mark.gl
+def test_compare_writes_a_labelled_pair(tmp_path, capsys):
+    out = tmp_path / "c.png"
+    code, printed, err = run(capsys, "compare", "emboss-limits", "--size", "96x72", "-o", str(out))
+    assert code == 0, err
+    sheet = np.asarray(Image.open(out))
+    assert sheet.shape[1] > 2 * 96
+    left, right = sheet[-72:, 8:104, :3].astype(int), sheet[-72:, 112:208, :3].astype(int)
+    assert np.abs(left - right).mean() > 3  # grazing vs head-on light differ
+
+
+@pytest.mark.gl
+def test_render_animate_writes_a_gif_of_one_cycle(tmp_path, capsys):
+    out = tmp_path / "a.gif"
+    code, printed, err = run(capsys, "render", "--preset", "flames", "--animate", str(out), "--fps", "4", "--size", "64x48")
+    assert code == 0, err
+    gif = Image.open(out)
+    assert gif.n_frames == 20  # 5 s at 4 fps

@@ -6,7 +6,8 @@ import argparse
 from pathlib import Path
 
 from bumpkit.commands.scene_options import (
-    add_map_options, add_technique_options, build_scene, check_inputs, input_paths, print_listing, resolve_technique,
+    add_map_options, add_technique_options, apply_scene_file, build_scene, check_inputs, input_paths, print_listing,
+    resolve_technique,
 )
 
 
@@ -36,6 +37,7 @@ def run(args: argparse.Namespace) -> int:
     from bumpkit.render import Renderer
     from bumpkit.techniques import get_preset
 
+    apply_scene_file(args)
     preset = get_preset(args.preset)
     technique, params = resolve_technique(args, preset)
     check_inputs(args)

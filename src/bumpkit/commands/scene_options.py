@@ -37,11 +37,14 @@ def add_map_options(parser: argparse.ArgumentParser) -> None:
 
 
 def add_technique_options(parser: argparse.ArgumentParser, *, default_preset: str = "ggsample09-bump") -> None:
+    parser.set_defaults(default_preset=default_preset)
     group = parser.add_argument_group("technique")
     group.add_argument("--preset", default=default_preset, help=f"preset name (default {default_preset}; see --list-presets)")
     group.add_argument("--technique", default=None, help="technique instead of the preset's (see --list-techniques)")
     group.add_argument("--set", "--param", dest="settings", type=parse_setting, action="append", default=[], metavar="NAME=VALUE",
                        help="set a parameter (repeatable); vectors as comma lists, e.g. --set light_eye=0,0,1")
+    group.add_argument("--scene", type=Path, default=None, metavar="FILE.toml",
+                       help="a scene file: preset, technique, material, mesh, and a [params] table (options given here win)")
     group.add_argument("--list-presets", action="store_true", help="list the presets and exit")
     group.add_argument("--list-techniques", action="store_true", help="list the techniques with their lecture sections and exit")
 
@@ -106,6 +109,49 @@ def build_scene(args, preset=None) -> Scene:
         return Scene(maps=load_maps(args, material_name), nz=args.nz, normal_format=normal_format, **stage(stage_name))
     except ValueError as exc:
         raise InputError(str(exc)) from exc
+
+
+SCENE_KEYS = {"preset", "technique", "material", "mesh", "normal_format", "time", "params"}
+
+
+def apply_scene_file(args) -> None:
+    """Fill options the command line left unset from ``--scene FILE.toml``::
+
+        preset = "normal-map"
+        material = "bricks"
+        [params]
+        normal_scale = 2.0
+        light_eye = [3.0, 3.0, 2.0]
+    """
+    path = getattr(args, "scene", None)
+    if path is None:
+        return
+    import tomllib
+
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise InputError(f"{path}: scene file not found") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"{path}: cannot read the scene file: {exc}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"{path}: not valid TOML: {exc}") from None
+    unknown = sorted(set(data) - SCENE_KEYS)
+    if unknown:
+        raise InputError(f"{path}: unknown key {unknown[0]!r} (keys: {', '.join(sorted(SCENE_KEYS))})")
+    params = data.get("params", {})
+    if not isinstance(params, dict):
+        raise InputError(f"{path}: [params] must be a table of NAME = value")
+    if "preset" in data and args.preset == getattr(args, "default_preset", args.preset):
+        args.preset = str(data["preset"])
+    for key in ("technique", "material", "mesh", "normal_format"):
+        if key in data and getattr(args, key, None) is None:
+            setattr(args, key, str(data[key]))
+    if "time" in data and getattr(args, "time", None) is None:
+        args.time = float(data["time"])
+    given = {name for name, _ in args.settings}
+    file_settings = [(k, ",".join(map(str, v)) if isinstance(v, list) else str(v)) for k, v in params.items() if k not in given]
+    args.settings = file_settings + list(args.settings)
 
 
 def resolve_technique(args, preset) -> tuple[str, dict]:
