@@ -12,6 +12,8 @@ GLOSS_PARAMETERS = (
 )
 THRESHOLD = Parameter("alpha_threshold", 0.5, 0.0, 1.0, "cutout threshold: texels with alpha below it are discarded",
                       texture="color")
+COVERAGE_MIPS = Parameter("coverage_mips", 1.0, 0.0, 1.0, "1: scale each mip level's alpha to keep the coverage (no thinning at distance)",
+                          texture="color", uniform=False)
 
 TECHNIQUES = (
     Technique(
@@ -73,7 +75,7 @@ TECHNIQUES = (
         section="§3",
         summary="discard where the colour map's alpha is below the threshold: no colour, no depth, what is behind shows",
         chunks=(ALBEDO, "chunks/alpha_cutout.frag.glsl"),
-        parameters=(THRESHOLD, Parameter("coverage_mips", 1.0, 0.0, 1.0, "1: scale each mip level's alpha to keep the coverage (no thinning at distance)", texture="color", uniform=False)),
+        parameters=(THRESHOLD, COVERAGE_MIPS),
         family="materials",
     ),
     Technique(
@@ -84,7 +86,7 @@ TECHNIQUES = (
         chunks=(ALBEDO, "chunks/alpha_cutout.frag.glsl"),
         features=("ALPHA_TO_COVERAGE",),
         samples=4,
-        parameters=(THRESHOLD, Parameter("coverage_mips", 1.0, 0.0, 1.0, "1: scale each mip level's alpha to keep the coverage (no thinning at distance)", texture="color", uniform=False)),
+        parameters=(THRESHOLD, COVERAGE_MIPS),
         family="materials",
     ),
     Technique(
