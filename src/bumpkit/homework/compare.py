@@ -1,0 +1,92 @@
+"""Frame against frame in numbers and pictures (numpy only), for ``homework check``.
+
+Frames are (H, W, 4) uint8 and compared on RGB (the original's window shows no alpha):
+
+* PSNR = 10 log10(255² / MSE) over all pixels and the three channels (inf if equal);
+* the maximum error, in 1/255 steps;
+* the share of *differing* pixels: some channel off by more than
+  :attr:`Thresholds.pixel_tolerance` steps.
+
+A frame matches its reference when its PSNR is at least :attr:`Thresholds.min_psnr` and
+its differing share at most :attr:`Thresholds.max_differing_share`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Thresholds:
+    """When a student's frame counts as the reference's (kept as data, as in Filament).
+
+    Measured on llvmpipe at 640x480 (and 160x120): answers written another way (``2.0 *
+    t - 1.0``, ``t - 0.5``, ``.rgb``) give identical frames; the nearest mistake, a
+    decoded normal left unnormalised, is off by more than 2/255 on 0.3 to 0.8% of the
+    pixels (PSNR about 50 dB), a flat normal on 9 to 16% (PSNR about 32 dB).
+    """
+
+    pixel_tolerance: int = 2
+    max_differing_share: float = 0.001
+    min_psnr: float = 40.0
+
+    def describe(self) -> str:
+        return (f"PSNR >= {self.min_psnr:g} dB and at most {self.max_differing_share:.1%} of the pixels "
+                f"off by more than {self.pixel_tolerance}/255")
+
+
+@dataclass(frozen=True)
+class FrameComparison:
+    """How far one frame is from another (see the module notes)."""
+
+    phase: float
+    psnr: float
+    max_error: int
+    differing_share: float
+
+    def passes(self, thresholds: Thresholds) -> bool:
+        return self.psnr >= thresholds.min_psnr and self.differing_share <= thresholds.max_differing_share
+
+
+def max_channel_error(frame: np.ndarray, reference: np.ndarray) -> np.ndarray:
+    """(H, W) int: the largest RGB difference of each pixel, in 1/255 steps."""
+    if frame.shape != reference.shape:
+        raise ValueError(f"frames differ in shape: {frame.shape} and {reference.shape}")
+    return np.abs(frame[..., :3].astype(np.int16) - reference[..., :3].astype(np.int16)).max(axis=2)
+
+
+def compare_frames(frame: np.ndarray, reference: np.ndarray, *, phase: float = 0.0, tolerance: int = Thresholds.pixel_tolerance) -> FrameComparison:
+    """Compare two (H, W, 4) uint8 frames on RGB."""
+    error = max_channel_error(frame, reference)
+    diff = frame[..., :3].astype(np.float64) - reference[..., :3].astype(np.float64)
+    mse = float(np.mean(diff * diff))
+    psnr = math.inf if mse == 0.0 else 10.0 * math.log10(255.0 ** 2 / mse)
+    return FrameComparison(phase=phase, psnr=psnr, max_error=int(error.max()), differing_share=float(np.mean(error > tolerance)))
+
+
+def heat_map(frame: np.ndarray, reference: np.ndarray, *, full_scale: int = 64) -> np.ndarray:
+    """(H, W, 4) uint8: black where equal, then red, yellow and white as the largest RGB
+    difference d grows to ``full_scale`` steps (ramp of ``s = min(d / full_scale, 1)``:
+    R = 3s, G = 3s - 1, B = 3s - 2, each clipped to [0, 1])."""
+    s = np.minimum(max_channel_error(frame, reference) / float(full_scale), 1.0)
+    ramp = np.stack([3 * s, 3 * s - 1, 3 * s - 2], axis=2)
+    out = np.empty(s.shape + (4,), dtype=np.uint8)
+    out[..., :3] = np.round(np.clip(ramp, 0.0, 1.0) * 255.0)
+    out[..., 3] = 255
+    return out
+
+
+def montage(rows: list[tuple[np.ndarray, np.ndarray]], *, gap: int = 4) -> np.ndarray:
+    """One row per phase: the student's frame, the reference, the heat map; opaque, on grey."""
+    height, width = rows[0][0].shape[:2]
+    out = np.full((len(rows) * (height + gap) - gap, 3 * width + 2 * gap, 4), 128, dtype=np.uint8)
+    out[..., 3] = 255
+    for i, (frame, reference) in enumerate(rows):
+        top = i * (height + gap)
+        for j, tile in enumerate((frame, reference, heat_map(frame, reference))):
+            left = j * (width + gap)
+            out[top : top + height, left : left + width, :3] = tile[..., :3]
+    return out

@@ -1,0 +1,165 @@
+"""Build a student's ``ggsample09.vert`` + ``ggsample09.frag`` as the original program does.
+
+The files are compiled exactly as they are. As in the original, the fragment output
+``fc`` is bound to colour attachment 0 before linking; attributes and uniforms are found
+by name when drawing, so a shader may leave any of them out (the original ignores
+missing ones too). After linking, the interface is checked against what ggsample09
+binds: ``fc`` must exist, ``color`` and ``normal`` must be ``sampler2D``, ``mw``/``mc``/
+``mg`` ``mat4``, and ``pv``/``nv``/``tv`` float vectors. Every problem is raised as one
+:class:`~bumpkit.homework.diagnostics.StudentShaderError` with all diagnostics.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from bumpkit.errors import InputError
+from bumpkit.homework.diagnostics import (
+    Diagnostic,
+    StudentShaderError,
+    StudentSource,
+    code_only,
+    declaration_line,
+    diagnostics_from_log,
+)
+
+OUTPUT = "fc"
+SAMPLERS = {"color": "the colour map, on unit 0", "normal": "the normal map, on unit 1"}
+MATRICES = {"mw": "the model-view matrix", "mc": "projection * model-view", "mg": "the normal matrix"}
+ATTRIBUTES = {"pv": "the vertex position", "nv": "the vertex normal", "tv": "the texture coordinate"}
+
+# GL type enums (glGetActiveUniform / glGetActiveAttrib) and their GLSL names
+GL_TYPE_NAMES = {
+    0x1404: "int", 0x1405: "uint", 0x1406: "float", 0x8B56: "bool",
+    0x8B50: "vec2", 0x8B51: "vec3", 0x8B52: "vec4",
+    0x8B53: "ivec2", 0x8B54: "ivec3", 0x8B55: "ivec4",
+    0x8B5A: "mat2", 0x8B5B: "mat3", 0x8B5C: "mat4",
+    0x8B5D: "sampler1D", 0x8B5E: "sampler2D", 0x8B5F: "sampler3D", 0x8B60: "samplerCube",
+    0x8B62: "sampler2DShadow", 0x8B63: "sampler2DRect", 0x8DC1: "sampler2DArray",
+    0x8DCA: "isampler2D", 0x8DD2: "usampler2D",
+}
+_SAMPLER_2D = 0x8B5E
+_MAT4 = 0x8B5C
+_FLOAT_VECTORS = {0x1406, 0x8B50, 0x8B51, 0x8B52}
+_OUT_DECLARATION = re.compile(
+    r"(?:layout\s*\([^)]*\)\s*)?(?<![\w.])out\s+(?:(?:flat|smooth|noperspective|highp|mediump|lowp|invariant)\s+)*"
+    r"([A-Za-z_]\w*)\s+([A-Za-z_]\w*)\s*(?:\[[^\]]*\])?\s*;"
+)
+
+VERTEX_FILE = "ggsample09.vert"
+FRAGMENT_FILE = "ggsample09.frag"
+
+
+def read_student_source(path: Path) -> StudentSource:
+    """A shader file's text as the driver will get it.
+
+    UTF-8 is tried first, then Shift_JIS (cp932, common for Japanese comments) and
+    Latin-1; only comments can hold such characters in GLSL, so the choice changes
+    nothing the compiler sees except inside comments.
+    """
+    path = Path(path)
+    try:
+        data = path.read_bytes()
+    except FileNotFoundError:
+        hint = " (run `bumpkit homework init DIR` for the starting files, or name the file with --vert/--frag)" if path.name in (VERTEX_FILE, FRAGMENT_FILE) else ""
+        raise InputError(f"{path}: no such shader file{hint}") from None
+    except IsADirectoryError:
+        raise InputError(f"{path}: is a folder, not a shader file") from None
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read: {(exc.strerror or str(exc)).lower()}") from exc
+    if not data.strip():
+        raise InputError(f"{path}: the shader file is empty")
+    for encoding in ("utf-8", "cp932"):
+        try:
+            return StudentSource(path, data.decode(encoding))
+        except UnicodeDecodeError:
+            continue
+    return StudentSource(path, data.decode("latin-1"))
+
+
+def fragment_outputs(source: StudentSource) -> list[tuple[str, str, int]]:
+    """The global ``out`` declarations of a fragment shader: (type, name, line)."""
+    code = code_only(source.text)
+    found = []
+    for m in _OUT_DECLARATION.finditer(code):
+        found.append((m.group(1), m.group(2), code.count("\n", 0, m.start()) + 1))
+    return found
+
+
+def _type_name(gl_type: int) -> str:
+    return GL_TYPE_NAMES.get(gl_type, f"GL type 0x{gl_type:04X}")
+
+
+def _at_declaration(source: StudentSource, name: str, qualifiers: tuple[str, ...], message: str) -> Diagnostic:
+    line = declaration_line(source, name, qualifiers)
+    return Diagnostic(message=message, file=source.path, line=line, source_line=source.line(line) if line else None)
+
+
+def interface_problems(program, vertex: StudentSource, fragment: StudentSource) -> list[Diagnostic]:
+    """What in a linked program does not fit what ggsample09 binds (empty when all fits)."""
+    problems = []
+    outputs = fragment_outputs(fragment)
+    if not any(name == OUTPUT for _, name, _ in outputs):
+        found = ", ".join(f"`out {t} {n}`" for t, n, _ in outputs)
+        line = outputs[0][2] if outputs else None
+        problems.append(Diagnostic(
+            message=f"no fragment output named `{OUTPUT}`: ggsample09 draws the colour written to `out vec4 {OUTPUT};`"
+            + (f" (this file declares {found})" if found else " (this file declares no output)"),
+            file=fragment.path, line=line, source_line=fragment.line(line) if line else None,
+        ))
+    members = set(program)
+    for name, role in SAMPLERS.items():
+        if name in members and program[name].gl_type != _SAMPLER_2D:
+            declared = _type_name(program[name].gl_type)
+            problems.append(_at_declaration(fragment if declaration_line(fragment, name, ("uniform",)) else vertex, name, ("uniform",),
+                f"uniform `{name}` is a {declared}, but ggsample09 binds a 2D texture to it ({role}): declare `uniform sampler2D {name};`"))
+    for name, role in MATRICES.items():
+        if name in members and program[name].gl_type != _MAT4:
+            declared = _type_name(program[name].gl_type)
+            problems.append(_at_declaration(vertex if declaration_line(vertex, name, ("uniform",)) else fragment, name, ("uniform",),
+                f"uniform `{name}` is a {declared}, but ggsample09 sets it to a 4x4 matrix ({role}): declare `uniform mat4 {name};`"))
+    for name, role in ATTRIBUTES.items():
+        if name in members and program[name].gl_type not in _FLOAT_VECTORS:
+            declared = _type_name(program[name].gl_type)
+            problems.append(_at_declaration(vertex, name, ("in",),
+                f"attribute `{name}` is a {declared}, but ggsample09 feeds it floats ({role}): declare it `in vec4 {name};` (or vec2 for tv)"))
+    return problems
+
+
+def build_student_program(ctx, vertex: Path, fragment: Path):
+    """Compile and link a student's two files into a moderngl program.
+
+    Raises
+    ------
+    InputError
+        A file is missing, a folder, unreadable or empty.
+    StudentShaderError
+        A compile or link error, or an interface that does not fit ggsample09 (see the
+        module notes); ``err.report()`` has every problem with its source line.
+    """
+    sources = {"vertex_shader": read_student_source(vertex), "fragment_shader": read_student_source(fragment)}
+    try:
+        program = ctx.program(
+            vertex_shader=sources["vertex_shader"].text,
+            fragment_shader=sources["fragment_shader"].text,
+            fragment_outputs={OUTPUT: 0},
+        )
+    except Exception as exc:  # moderngl.Error carries the driver's log
+        if exc.__class__.__name__ != "Error":
+            raise
+        log = str(exc)
+        what = "the shaders do not link" if "Linker" in log else f"{_failed_file(log, sources)} does not compile"
+        raise StudentShaderError(diagnostics_from_log(log, sources), what) from None
+    problems = interface_problems(program, sources["vertex_shader"], sources["fragment_shader"])
+    if problems:
+        program.release()
+        raise StudentShaderError(problems, "the shaders do not fit ggsample09's interface")
+    return program
+
+
+def _failed_file(log: str, sources) -> str:
+    for line in log.splitlines():
+        if line.strip() in sources:
+            return sources[line.strip()].path.name
+    return "a shader"
