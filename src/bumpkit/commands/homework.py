@@ -1,0 +1,213 @@
+"""``bumpkit homework``: run a student's ggsample09 shaders unchanged, and check them.
+
+``init DIR`` writes the starting folder; ``run`` draws the student's files as the
+original program does; ``check`` compares them with bumpkit's answer. ``run`` and
+``check`` take ``--watch`` to go again whenever a shader file changes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from bumpkit.errors import BumpkitError, InputError
+
+_CHECK_SIZE = (640, 480)
+
+
+def register(sub) -> None:
+    from bumpkit.cli import non_negative_time, parse_size, positive_float
+    from bumpkit.homework.maps import DEFAULT_COLOR, DEFAULT_HEIGHT
+    from bumpkit.homework.program import FRAGMENT_FILE, VERTEX_FILE
+    from bumpkit.render.scene import NORMAL_FORMATS
+
+    p = sub.add_parser("homework", help="run and check a student's own ggsample09 shaders",
+                       description="Homework mode: run your own ggsample09.vert / ggsample09.frag unchanged, "
+                                   "with the original program's scene, textures and frame, and check the result.")
+    actions = p.add_subparsers(dest="homework_command", metavar="ACTION")
+    actions.required = True
+
+    init = actions.add_parser("init", help="write the starting files into a folder",
+                              description=f"Write {VERTEX_FILE}, {FRAGMENT_FILE}, {DEFAULT_COLOR} and {DEFAULT_HEIGHT} into DIR "
+                                          "(made if missing), as the original program's folder has them.")
+    init.add_argument("dir", type=Path, metavar="DIR")
+    init.add_argument("--force", action="store_true", help="replace starting files already in DIR")
+    init.set_defaults(run=run_init)
+
+    def add_inputs(q: argparse.ArgumentParser, default_size: tuple[int, int]) -> None:
+        q.add_argument("--vert", type=Path, default=Path(VERTEX_FILE), metavar="F", help=f"vertex shader (default ./{VERTEX_FILE})")
+        q.add_argument("--frag", type=Path, default=Path(FRAGMENT_FILE), metavar="F", help=f"fragment shader (default ./{FRAGMENT_FILE})")
+        q.add_argument("--color", type=Path, default=None, metavar="IMG",
+                       help=f"colour map (default ./{DEFAULT_COLOR}, else the built-in planet); TGA is read as the original reads it")
+        q.add_argument("--height", type=Path, default=None, metavar="IMG",
+                       help=f"height map the normal map is made from (default ./{DEFAULT_HEIGHT}, else the built-in planet)")
+        q.add_argument("--nz", type=positive_float, default=10.0, help="z share of the normals made from the height map (default 10, as the original)")
+        q.add_argument("--normal-format", choices=NORMAL_FORMATS, default="rgba8", help="normal map texture format (default rgba8)")
+        q.add_argument("--size", type=parse_size, default=default_size, metavar="WxH", help=f"frame size (default {default_size[0]}x{default_size[1]}, the original's window)")
+        q.add_argument("--watch", action="store_true", help="go again whenever a shader file changes (Ctrl-C stops)")
+        q.add_argument("--watch-iterations", type=int, default=None, help=argparse.SUPPRESS)
+
+    run = actions.add_parser("run", help="draw the student's shaders as the original program does",
+                             description="Compile the shader files as they are and draw the ggsample09 frame with them.")
+    add_inputs(run, (640, 480))
+    when = run.add_mutually_exclusive_group()
+    when.add_argument("--time", type=non_negative_time, default=None, metavar="T",
+                      help="ggsample09's t: the fraction of the 5 s cycle, two turns per cycle (default 0)")
+    when.add_argument("--seconds", type=non_negative_time, default=None, help="the time in seconds instead (t = fmod(seconds, 5) / 5)")
+    run.add_argument("-o", "--output", type=Path, default=None, metavar="OUT.png", help="output PNG (default ./ggsample09.png unless --animate is given)")
+    run.add_argument("--animate", type=Path, default=None, metavar="OUT.mp4", help="also write an animation (.mp4 or .gif) of the turning sphere")
+    run.add_argument("--fps", type=positive_float, default=30.0, help="animation frames per second (default 30)")
+    run.add_argument("--duration", type=positive_float, default=5.0, metavar="SECONDS", help="animation length (default 5: one cycle, two turns)")
+    run.set_defaults(run=run_run)
+
+    check = actions.add_parser("check", help="compare the student's result with bumpkit's answer",
+                               description="Draw the student's shaders and bumpkit's answer at four phases, print PSNR, maximum error "
+                                           "and the share of differing pixels per phase, write a heat map, and exit 0 when they match "
+                                           "(PSNR >= 40 dB and at most 0.1% of the pixels off by more than 2/255 at every phase), 1 when not.")
+    add_inputs(check, _CHECK_SIZE)
+    check.add_argument("--diff", type=Path, default=Path("ggsample09-diff.png"), metavar="OUT.png",
+                       help="heat map: one row per phase with your frame, the answer and the difference (default ./ggsample09-diff.png)")
+    check.set_defaults(run=run_check)
+
+
+def run_init(args: argparse.Namespace) -> int:
+    from bumpkit.homework.starter import init_folder
+
+    for path in init_folder(args.dir, force=args.force):
+        print(path)
+    print(f"next: cd {args.dir} && bumpkit homework run   (then edit ggsample09.frag and run bumpkit homework check)", file=sys.stderr)
+    return 0
+
+
+def _map_path(given: Path | None, default: str, what: str) -> Path | None:
+    if given is not None:
+        return given
+    if Path(default).is_file():
+        return Path(default)
+    print(f"note: no ./{default} here: using the built-in planet {what}", file=sys.stderr)
+    return None
+
+
+class _Session:
+    """What one command draws with: the renderer and the scene, made once."""
+
+    def __init__(self, args: argparse.Namespace):
+        from bumpkit.homework.maps import DEFAULT_COLOR, DEFAULT_HEIGHT, homework_maps
+        from bumpkit.homework.program import read_student_source
+        from bumpkit.homework.scene import homework_scene
+        from bumpkit.render import Renderer
+
+        self.args = args
+        self.renderer = Renderer(size=args.size)  # first: no OpenGL fails before any work
+        if not args.watch:  # a missing file is worth waiting for only when watching
+            for path in (args.vert, args.frag):
+                read_student_source(path)
+        self.color = _map_path(args.color, DEFAULT_COLOR, "colour map")
+        self.height = _map_path(args.height, DEFAULT_HEIGHT, "height map")
+        self.scene = homework_scene(homework_maps(self.color, self.height), nz=args.nz, normal_format=args.normal_format)
+        self.inputs = [p for p in (args.vert, args.frag, self.color, self.height) if p is not None]
+        self.program = None
+
+    def build(self):
+        from bumpkit.homework.program import build_student_program
+
+        program = build_student_program(self.renderer.ctx, self.args.vert, self.args.frag)
+        if self.program is not None:
+            self.program.release()
+        self.program = program
+        return program
+
+
+def _go(args: argparse.Namespace, attempt) -> int:
+    """Run ``attempt()`` once, or on every change with --watch; shader errors in full."""
+    from bumpkit.homework.diagnostics import StudentShaderError
+    from bumpkit.homework.watcher import watch
+
+    status = {"code": 0}
+
+    def once() -> None:
+        try:
+            status["code"] = attempt()
+        except StudentShaderError as err:
+            print(err.report(), file=sys.stderr)
+            status["code"] = 1
+        except BumpkitError as err:
+            if not args.watch:
+                raise
+            print(f"bumpkit: {' '.join(str(err).split())}", file=sys.stderr)
+            status["code"] = err.exit_code
+        if args.watch:
+            print(f"[{time.strftime('%H:%M:%S')}] watching {args.vert} and {args.frag} (Ctrl-C stops)", file=sys.stderr)
+            sys.stderr.flush()
+        sys.stdout.flush()
+
+    if not args.watch:
+        once()
+        return status["code"]
+    if args.watch_iterations is not None and args.watch_iterations < 1:
+        raise InputError(f"--watch-iterations {args.watch_iterations}: must be at least 1")
+    watch([args.vert, args.frag], once, max_runs=args.watch_iterations)
+    return status["code"]
+
+
+def run_run(args: argparse.Namespace) -> int:
+    from bumpkit.io import write_png
+
+    if args.animate is not None and args.animate.suffix.lower() not in (".mp4", ".gif"):
+        raise InputError(f"{args.animate}: --animate writes .mp4 or .gif files")
+    if args.animate is not None and args.animate.suffix.lower() == ".mp4" and (args.size[0] % 2 or args.size[1] % 2):
+        raise InputError(f"{args.animate}: an MP4 needs an even width and height, not {args.size[0]}x{args.size[1]}")
+    session = _Session(args)
+    output = args.output if args.output is not None or args.animate is not None else Path("ggsample09.png")
+    phase = session.scene.phase_at(args.seconds) if args.seconds is not None else (args.time or 0.0)
+
+    def attempt() -> int:
+        from bumpkit.homework.scene import is_blank, render_frame
+
+        program = session.build()
+        if output is not None:
+            image = render_frame(session.renderer, program, session.scene, phase)
+            write_png(output, image, protect=session.inputs)
+            print(output)
+            if is_blank(image, session.scene):
+                print("warning: nothing was drawn (every pixel is the background): does the vertex shader set gl_Position = mc * pv?", file=sys.stderr)
+        if args.animate is not None:
+            _write_animation(session, program, args)
+            print(args.animate)
+        return 0
+
+    return _go(args, attempt)
+
+
+def _write_animation(session: _Session, program, args: argparse.Namespace) -> None:
+    from bumpkit.animation import write_gif, write_mp4
+    from bumpkit.homework.scene import cycle_phases, frames
+
+    phases = cycle_phases(args.fps, args.duration, session.scene.cycle_seconds)
+    stream = frames(session.renderer, program, session.scene, phases)
+    writer = write_gif if args.animate.suffix.lower() == ".gif" else write_mp4
+    writer(args.animate, stream, fps=args.fps, protect=session.inputs)
+
+
+def run_check(args: argparse.Namespace) -> int:
+    from bumpkit.homework.check import check_program
+    from bumpkit.io import write_png
+
+    session = _Session(args)
+
+    def attempt() -> int:
+        program = session.build()
+        result = check_program(session.renderer, program, session.scene, heat_map_name=str(args.diff))
+        write_png(args.diff, result.montage, protect=session.inputs)
+        print(result.table())
+        print(f"heat map: {args.diff} (a row per phase: yours, the answer, the difference)")
+        if result.passed:
+            print(f"PASS: your frames match the answer ({result.thresholds.describe()})")
+            return 0
+        print(f"FAIL: your frames differ from the answer (needed: {result.thresholds.describe()})")
+        print(f"hint: {result.hint}")
+        return 1
+
+    return _go(args, attempt)
