@@ -57,7 +57,7 @@ def register(sub) -> None:
                       help="ggsample09's t: the fraction of the 5 s cycle, two turns per cycle (default 0)")
     when.add_argument("--seconds", type=non_negative_time, default=None, help="the time in seconds instead (t = fmod(seconds, 5) / 5)")
     run.add_argument("-o", "--output", type=Path, default=None, metavar="OUT.png", help="output PNG (default ./ggsample09.png unless --animate is given)")
-    run.add_argument("--animate", type=Path, default=None, metavar="OUT.mp4", help="also write an animation (.mp4 or .gif) of the turning sphere")
+    run.add_argument("--animate", type=Path, default=None, metavar="OUT.mp4", help="write an animation (.mp4 or .gif) of the turning sphere (and the PNG too if -o is given)")
     run.add_argument("--fps", type=positive_float, default=30.0, help="animation frames per second (default 30)")
     run.add_argument("--duration", type=positive_float, default=5.0, metavar="SECONDS", help="animation length (default 5: one cycle, two turns)")
     run.set_defaults(run=run_run)
