@@ -1,0 +1,100 @@
+"""``bumpkit view``: the interactive viewer (a window with a panel over the Renderer).
+
+The picture is chosen as in ``bumpkit render`` (``--preset``, ``--technique``, ``--set``,
+``--scene``, maps, ``--mesh``, ``--size``, ``--time``); the panel changes everything
+afterwards. Exit
+status 0 when the window is closed or Esc is pressed; 2 when there is no display or no
+OpenGL 4.1 core context (the machine lacks what the command needs, as for every GPU
+command); 1 for bad input (an option, a map, a ``--script`` line).
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from bumpkit.commands.scene_options import (
+    add_map_options, add_technique_options, apply_scene_file, build_scene, check_inputs, input_paths, print_listing,
+    resolve_technique,
+)
+
+
+def register(sub) -> None:
+    from bumpkit.cli import non_negative_time, parse_size
+
+    p = sub.add_parser(
+        "view", help="open the interactive viewer: every technique live, split-view compare, hot-reloaded shaders",
+        description="Open a window with the scene and a panel: technique and parameters from the catalogue, maps, mesh, "
+                    "light, animation, camera (drag to orbit, right-drag to pan, wheel to zoom), split view with a "
+                    "draggable divider, shader hot reload and screenshots (F12). Esc closes it.")
+    add_technique_options(p)
+    when = p.add_mutually_exclusive_group()
+    when.add_argument("--time", type=non_negative_time, default=None, metavar="T",
+                      help="start at ggsample09's t, the fraction of the 5 s cycle (default: the preset's)")
+    when.add_argument("--seconds", type=non_negative_time, default=None, help="start at this time in seconds instead")
+    p.add_argument("--size", type=parse_size, default=(640, 480), metavar="WxH",
+                   help="size of the 3D view (default 640x480; the window adds the panel beside it)")
+    p.add_argument("--paused", action="store_true", help="start with the animation paused")
+    compare = p.add_mutually_exclusive_group()
+    compare.add_argument("--split", action="store_true",
+                         help="start in split view: the preset's 'without' picture on the left (or the same technique, "
+                              "to compare parameter sets), the chosen technique on the right")
+    compare.add_argument("--compare", metavar="TECHNIQUE", default=None,
+                         help="start in split view with TECHNIQUE on the left and the chosen technique on the right")
+    p.add_argument("--screenshot-dir", type=Path, default=Path("."), metavar="DIR",
+                   help="folder for screenshots (F12 / the panel's buttons; default: the current folder)")
+    p.add_argument("--script", type=Path, default=None, metavar="FILE",
+                   help="run the viewer from a command file (see bumpkit.viewer.script): for tests and recordings")
+    add_map_options(p)
+    p.epilog = ("--mesh also takes primitive:NAME (a bumpkit.mesh primitive) or a .gltf/.glb/.obj file. "
+                "Keys: Esc quit, F12 screenshot (Shift: the view only), Space play/pause, V split view, R reset camera, "
+                "H hide the panel. Drop image or model files on the window to load them.")
+    p.set_defaults(run=run)
+
+
+def view_options(args):
+    """The :class:`~bumpkit.viewer.app.ViewerOptions` for these arguments (checks them all)."""
+    from bumpkit.render.library import STAGES
+    from bumpkit.techniques import get_preset, get_technique
+    from bumpkit.viewer.app import ViewerOptions
+    from bumpkit.viewer.script import parse_script
+
+    apply_scene_file(args)
+    preset = get_preset(args.preset)
+    technique, params = resolve_technique(args, preset)
+    check_inputs(args)
+    script = parse_script(args.script) if args.script is not None else None
+    # a stage builds the scene; any other mesh (a primitive, a file) replaces its mesh later
+    mesh_spec = args.mesh if args.mesh is not None and args.mesh not in STAGES else None
+    if mesh_spec is not None:
+        args.mesh = None
+    scene = build_scene(args, preset)
+    stage_name = args.mesh or preset.mesh
+    partner = None
+    if preset.compare_with is not None and args.technique in (None, preset.technique):
+        without = get_preset(preset.compare_with)
+        partner = (without.technique, dict(without.params))
+    if args.compare is not None:
+        partner = (get_technique(args.compare).name, {})
+    split = args.split or args.compare is not None
+    if split:
+        left, right = partner or (technique, dict(params)), (technique, params)
+    else:
+        left, right = (technique, params), partner
+    if args.seconds is not None:
+        phase = scene.phase_at(args.seconds)
+    else:
+        phase = preset.phase if args.time is None else args.time
+    return ViewerOptions(scene=scene, left=left, right=right, split=split, view_size=tuple(args.size),
+                         stage_name=stage_name, mesh=mesh_spec, playing=not args.paused, phase=phase, script=script,
+                         screenshot_dir=args.screenshot_dir, protect=tuple(input_paths(args)))
+
+
+def run(args: argparse.Namespace) -> int:
+    if print_listing(args):
+        return 0
+    from bumpkit.viewer import run_viewer
+    from bumpkit.viewer.window import require_display
+
+    require_display()  # first: without a display nothing else matters
+    return run_viewer(view_options(args))

@@ -1,0 +1,58 @@
+"""Entry points: ``bumpkit view``, and ``bumpkit demo``'s choice between the viewer and files.
+
+The demo opens the viewer only when asked (``--view``) or when all of these hold: a display
+is available (:func:`display_available`), standard output is a terminal, and ``CI`` is not
+set. Tests and CI (no terminal, usually no display) therefore always get the files and
+never wait on a window; ``--no-view`` forces the files.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+
+from bumpkit.viewer.window import display_available, require_display
+
+__all__ = ["demo_opens_viewer", "display_available", "run_demo_viewer", "run_viewer"]
+
+DEMO_LEFT, DEMO_RIGHT = "ggsample09", "ggsample09-bump"
+"""The lecture's "without / with": ggsample09 as shipped, and with bump mapping."""
+
+
+def demo_opens_viewer(view: bool | None = None) -> tuple[bool, str]:
+    """(open the viewer?, why): ``view`` is the demo's ``--view`` (True) / ``--no-view``
+    (False) / neither (None)."""
+    if view is not None:
+        return bool(view), "--view" if view else "--no-view"
+    if not display_available():
+        return False, "no display (DISPLAY / WAYLAND_DISPLAY not set)"
+    if not sys.stdout.isatty():
+        return False, "standard output is not a terminal"
+    if os.environ.get("CI"):
+        return False, "CI is set"
+    return True, "a display is available"
+
+
+def run_viewer(options) -> int:
+    """Open the viewer window on ``options`` (:class:`~bumpkit.viewer.app.ViewerOptions`)."""
+    from bumpkit.viewer.window import run_window
+
+    return run_window(options)
+
+
+def demo_viewer_options(args):
+    """The demo's viewer: the ggsample09 scene split without / with bump mapping, turning;
+    ``args`` are ``bumpkit demo``'s (maps options, ``--size``, ``--output-dir`` for
+    screenshots)."""
+    from bumpkit.commands.scene_options import build_scene, check_inputs, input_paths
+    from bumpkit.viewer.app import ViewerOptions
+
+    check_inputs(args)
+    return ViewerOptions(scene=build_scene(args), left=(DEMO_LEFT, {}), right=(DEMO_RIGHT, {}), split=True,
+                         view_size=tuple(args.size), screenshot_dir=args.output_dir, protect=tuple(input_paths(args)))
+
+
+def run_demo_viewer(args) -> int:
+    """``bumpkit demo`` in the viewer (see :func:`demo_viewer_options`)."""
+    require_display()  # before any work, as the other commands check OpenGL first
+    return run_viewer(demo_viewer_options(args))

@@ -1,0 +1,355 @@
+"""``bumpkit view --script FILE``: a viewer session as a list of commands, one a line.
+
+Blank lines and ``#`` comments are skipped; arguments are split like a shell's (quote a
+path with spaces). The whole file is checked before the window opens: an unknown command,
+a wrong argument or an unknown technique stops with ``FILE:LINE: problem``. Commands run at
+the start of a frame, in order, until one that waits (``frames``, ``wait``, ``click``,
+``drag``, ``key``, ``close``, ``quit``); one that fails while running (a parameter out of
+range, a missing map file, a widget not on screen) also stops the viewer with
+``FILE:LINE: problem`` (exit status 1).
+
+Pacing
+    ``frames N`` (draw N frames first), ``wait SECONDS`` (wall time)
+Techniques
+    ``technique NAME``, ``param NAME VALUE`` (the left or only half; VALUE as ``--set``
+    takes it: a number, a comma list, an option name); ``right-technique``,
+    ``right-param`` for the right half; ``split on|off``, ``divider FRACTION``, ``swap``
+Scene
+    ``light AZIMUTH ELEVATION`` (degrees), ``phase T``, ``play``, ``pause``, ``speed K``,
+    ``orbit DX DY``, ``pan DX DY`` (pixels), ``zoom NOTCHES``, ``reset-camera``,
+    ``material NAME``, ``color PATH``, ``height PATH``, ``drop PATH`` (as a file dropped on
+    the window), ``mesh NAME|PATH``, ``frame-mesh``, ``panel on|off``, ``hot-reload on|off``
+The real widgets and keys
+    ``click KEY`` presses a panel widget by its key (``split``, ``technique:left:NAME``,
+    ``param:right:NAME``, ``tab:right``, ...: :class:`~bumpkit.viewer.panel.Panel` lists
+    them); ``drag KEY FRACTION`` presses a slider at that fraction of its width;
+    ``key NAME`` presses a shortcut (escape, f12, shift+f12, space, v, r, h); ``close``
+    acts as the window's close button
+Output
+    ``screenshot PATH [window|view]`` (the window as shown, panel included, or the view's
+    frame alone), ``save-state PATH`` (the state as JSON), ``quit``
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import shlex
+import time
+from collections import deque
+from dataclasses import dataclass
+from pathlib import Path
+
+from bumpkit.errors import BumpkitError, InputError
+from bumpkit.techniques import get_technique
+
+
+def _count(text: str) -> int:
+    value = int(text)
+    if value < 0:
+        raise ValueError("must be >= 0")
+    return value
+
+
+def _number(text: str) -> float:
+    value = float(text)
+    if not math.isfinite(value):
+        raise ValueError("must be finite")
+    return value
+
+
+def _seconds(text: str) -> float:
+    value = _number(text)
+    if value < 0:
+        raise ValueError("must be >= 0")
+    return value
+
+
+def _on_off(text: str) -> bool:
+    if text not in ("on", "off"):
+        raise ValueError("must be on or off")
+    return text == "on"
+
+
+def _technique(text: str) -> str:
+    get_technique(text)
+    return text
+
+
+KEYS = ("escape", "f12", "shift+f12", "space", "v", "r", "h")
+"""The viewer's shortcuts, as ``key`` takes them."""
+
+
+def _key(text: str) -> str:
+    if text not in KEYS:
+        raise ValueError(f"must be one of {', '.join(KEYS)}")
+    return text
+
+
+def _kind(text: str) -> str:
+    if text not in ("window", "view"):
+        raise ValueError("must be window or view")
+    return text
+
+
+# command -> (required argument parsers, optional argument parsers)
+COMMANDS: dict[str, tuple[tuple, tuple]] = {
+    "frames": ((_count,), ()),
+    "wait": ((_seconds,), ()),
+    "technique": ((_technique,), ()),
+    "right-technique": ((_technique,), ()),
+    "param": ((str, str), ()),          # checked by the parameter: a number, a comma list, an option
+    "right-param": ((str, str), ()),
+    "split": ((_on_off,), ()),
+    "divider": ((_number,), ()),
+    "swap": ((), ()),
+    "light": ((_number, _number), ()),
+    "phase": ((_number,), ()),
+    "play": ((), ()),
+    "pause": ((), ()),
+    "speed": ((_number,), ()),
+    "orbit": ((_number, _number), ()),
+    "pan": ((_number, _number), ()),
+    "zoom": ((_number,), ()),
+    "reset-camera": ((), ()),
+    "material": ((str,), ()),
+    "color": ((str,), ()),
+    "height": ((str,), ()),
+    "drop": ((str,), ()),
+    "mesh": ((str,), ()),
+    "frame-mesh": ((), ()),
+    "panel": ((_on_off,), ()),
+    "hot-reload": ((_on_off,), ()),
+    "click": ((str,), ()),
+    "drag": ((str, _number), ()),
+    "key": ((_key,), ()),
+    "close": ((), ()),
+    "screenshot": ((str,), (_kind,)),
+    "save-state": ((str,), ()),
+    "quit": ((), ()),
+}
+
+
+@dataclass(frozen=True)
+class Step:
+    line: int
+    command: str
+    args: tuple
+
+
+@dataclass(frozen=True)
+class Script:
+    path: Path
+    steps: tuple[Step, ...]
+
+    def outputs(self) -> list[Path]:
+        return [Path(s.args[0]) for s in self.steps if s.command in ("screenshot", "save-state")]
+
+
+def parse_script(path) -> Script:
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InputError(f"{path}: script not found") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"{path}: cannot read the script: {getattr(exc, 'strerror', None) or exc}") from None
+    steps = []
+    for number, line in enumerate(text.splitlines(), start=1):
+        try:
+            words = shlex.split(line, comments=True)
+        except ValueError as exc:
+            raise InputError(f"{path}:{number}: {exc}") from None
+        if not words:
+            continue
+        command, args = words[0], words[1:]
+        if command not in COMMANDS:
+            raise InputError(f"{path}:{number}: unknown command {command!r}; commands: {', '.join(COMMANDS)}")
+        required, optional = COMMANDS[command]
+        if not (len(required) <= len(args) <= len(required) + len(optional)):
+            count = f"{len(required)}" + (f" or {len(required) + len(optional)}" if optional else "")
+            raise InputError(f"{path}:{number}: {command} takes {count} argument(s), got {len(args)}")
+        parsed = []
+        for parser, arg in zip(required + optional, args):
+            try:
+                parsed.append(parser(arg))
+            except BumpkitError as exc:
+                raise InputError(f"{path}:{number}: {exc}") from None
+            except ValueError as exc:
+                raise InputError(f"{path}:{number}: {command}: {arg!r} {exc if str(exc).startswith('must') else 'is not valid'}") from None
+        steps.append(Step(number, command, tuple(parsed)))
+    return Script(path, tuple(steps))
+
+
+WAITS = {"frames", "wait", "click", "drag", "key", "close", "quit"}
+PRESS_PATIENCE = 10
+"""Frames a click waits for its widget to get a place on screen."""
+
+
+class ScriptRunner:
+    """Feeds a script's steps to a :class:`~bumpkit.viewer.app.ViewerApp`, frame by frame."""
+
+    def __init__(self, script: Script, *, clock=time.monotonic):
+        self.script = script
+        self._clock = clock
+        self._next = 0
+        self._frames_left = 0
+        self._until = None
+        self.inputs: deque = deque()  # per frame: a function of ImGui's io, or None
+        self._press_wanted: tuple[Step, str, float, int] | None = None
+
+    @property
+    def finished(self) -> bool:
+        return (self._next >= len(self.script.steps) and not self.inputs and self._frames_left == 0
+                and self._press_wanted is None)
+
+    def before_frame(self, app) -> None:
+        if self._press_wanted is not None:
+            step = self._press_wanted[0]
+            try:
+                self._try_press(app)
+            except BumpkitError as err:
+                raise InputError(f"{self.script.path}:{step.line}: {step.command}: {err}") from err
+        if self.inputs or self._press_wanted is not None:
+            return
+        if self._frames_left > 0:
+            self._frames_left -= 1
+            return
+        if self._until is not None:
+            if self._clock() < self._until:
+                return
+            self._until = None
+        while self._next < len(self.script.steps):
+            step = self.script.steps[self._next]
+            self._next += 1
+            try:
+                self._run(app, step)
+            except BumpkitError as err:
+                raise InputError(f"{self.script.path}:{step.line}: {step.command}: {err}") from err
+            if step.command in WAITS and step.args != (0,):
+                return  # "frames 0" waits for nothing
+
+    def feed(self, io) -> None:
+        """Give ImGui this frame's scripted input (a pointer move or button, a key)."""
+        event = self.inputs.popleft() if self.inputs else None
+        if event is not None:
+            event(io)
+
+    def _try_press(self, app) -> None:
+        """Press a widget once it has a place on screen: a widget that just appeared (a tab
+        bar's tabs) has an empty rectangle for its first frame, and one scrolled out of
+        view is scrolled in first."""
+        step, key, fraction, frames_left = self._press_wanted
+        box = app.panel.boxes.get(key) if app.state.panel_visible else None
+        if box is None or box.x1 <= box.x0 or box.y1 <= box.y0:
+            if frames_left > 0 and (box is not None or key in app.panel.hidden):
+                if box is None:
+                    app.panel.reveal(key)  # drawn but scrolled away
+                self._press_wanted = (step, key, fraction, frames_left - 1)
+                return
+            self._press_wanted = None
+            known = ", ".join(sorted(app.panel.boxes)) or "none (the panel is hidden)"
+            raise InputError(f"no panel widget {key!r} on screen; widgets: {known}")
+        self._press_wanted = None
+        x, y = box.point(fraction, 0.5)
+
+        def pointer(down):
+            def event(io):
+                io.add_mouse_pos_event(x, y)
+                io.add_mouse_button_event(0, down)
+            return event
+
+        # frame 1 moves the pointer, 2 presses, 3 releases (a button acts on release), and
+        # frame 4 lets the panel show the result before the next command looks for widgets
+        self.inputs.extend([pointer(False), pointer(True), pointer(False), None])
+
+    def _press_key(self, name: str) -> None:
+        from imgui_bundle import imgui
+
+        shift = name.startswith("shift+")
+        key = getattr(imgui.Key, name.removeprefix("shift+"))
+
+        def keys(down):
+            def event(io):
+                if shift:
+                    io.add_key_event(imgui.Key.mod_shift, down)
+                io.add_key_event(key, down)
+            return event
+
+        self.inputs.extend([keys(True), keys(False), None])
+
+    def _run(self, app, step: Step) -> None:
+        state, args, command = app.state, step.args, step.command
+        side = "right" if command.startswith("right-") else "left"
+        if command == "frames":
+            self._frames_left = max(args[0] - 1, 0)
+        elif command == "wait":
+            self._until = self._clock() + args[0]
+        elif command in ("technique", "right-technique"):
+            state.set_technique(side, args[0])
+        elif command in ("param", "right-param"):
+            state.set_param(side, args[0], args[1])
+        elif command == "split":
+            state.set_split(args[0])
+        elif command == "divider":
+            state.set_divider(args[0])
+        elif command == "swap":
+            state.swap_sides()
+        elif command == "light":
+            state.set_light_angles(math.radians(args[0]), math.radians(args[1]))
+        elif command == "phase":
+            state.clock.scrub(args[0])
+        elif command in ("play", "pause"):
+            state.clock.playing = command == "play"
+        elif command == "speed":
+            state.clock.set_speed(args[0])
+        elif command == "orbit":
+            state.orbit = state.orbit.orbited(*args)
+        elif command == "pan":
+            state.orbit = state.orbit.panned(*args, app.view_height)
+        elif command == "zoom":
+            state.orbit = state.orbit.zoomed(args[0])
+        elif command == "reset-camera":
+            state.reset_camera()
+        elif command == "material":
+            state.use_material(args[0])
+        elif command == "color":
+            state.load_color(args[0])
+        elif command == "height":
+            state.load_height(args[0])
+        elif command == "drop":
+            state.drop(args[0])
+        elif command == "mesh":
+            state.set_mesh(args[0])
+        elif command == "frame-mesh":
+            state.frame_mesh()
+        elif command == "panel":
+            state.panel_visible = args[0]
+        elif command == "hot-reload":
+            state.watch_shaders = args[0]
+        elif command == "click":
+            self._press_wanted = (step, args[0], 0.5, PRESS_PATIENCE)
+            self._try_press(app)
+        elif command == "drag":
+            self._press_wanted = (step, args[0], min(max(args[1], 0.0), 1.0), PRESS_PATIENCE)
+            self._try_press(app)
+        elif command == "key":
+            self._press_key(args[0])
+        elif command == "close":
+            app.request_close()
+        elif command == "screenshot":
+            state.request_screenshot(args[1] if len(args) > 1 else "window", args[0], strict=True)
+        elif command == "save-state":
+            write_state(app, Path(args[0]))
+        elif command == "quit":
+            state.request_quit()
+
+
+def write_state(app, path: Path) -> None:
+    from bumpkit.io import atomic_output
+
+    data = app.state.snapshot()
+    data["shader_errors"] = [line for err in app.watcher.errors.values() for line in err.lines]
+    protect = app.state.protected_paths() + ([app.script_path] if app.script_path else [])
+    with atomic_output(path, protect=protect) as tmp:
+        tmp.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")

@@ -1,0 +1,238 @@
+"""What the viewer can draw: built-in and file maps, the mesh choices and model files.
+
+Meshes come from three places, looked up when the viewer starts so that new ones appear
+without viewer changes:
+
+* the stages of :mod:`bumpkit.render.library` (``sphere``, ``plane``, ...: a mesh with its
+  placement, camera and any static objects), the names ``--mesh`` takes everywhere;
+* the shapes of ``bumpkit.mesh.primitives`` (its ``PRIMITIVES`` mapping of names to
+  functions of no arguments, or else every public function whose arguments all have
+  defaults), offered as ``primitive:NAME``, turning as the sphere does;
+* model files (``.gltf``, ``.glb``, ``.obj``) through ``bumpkit.mesh.load_model(path)``
+  when that exists; a model of several meshes is shown as one mesh (its geometry: the
+  viewer draws it with the scene's maps, not the file's materials).
+
+Primitives and models get MikkTSpace tangents (``bumpkit.mesh.tangents.ensure_tangents``,
+where present), since the sphere's tangent formula is wrong for them.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import inspect
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from bumpkit.errors import BumpkitError, InputError
+from bumpkit.mesh import Mesh
+from bumpkit.render.scene import Scene, SurfaceMaps
+
+MODEL_SUFFIXES = (".gltf", ".glb", ".obj")
+PRIMITIVE_PREFIX = "primitive:"
+STAGE_FIELDS = ("mesh", "camera", "turns_per_cycle", "base_model", "extras")
+"""The scene fields a mesh choice sets; the others (maps, light, lighting) stay."""
+
+
+def _one_line(exc: Exception) -> str:
+    return " ".join(str(exc).split())
+
+
+# --- maps ------------------------------------------------------------------------------
+def builtin_material_names() -> tuple[str, ...]:
+    from bumpkit.render.library import MATERIALS
+
+    return tuple(MATERIALS)
+
+
+def builtin_material(name: str) -> SurfaceMaps:
+    from bumpkit.render.library import material
+
+    return material(name)
+
+
+def with_color_file(maps: SurfaceMaps, path: Path) -> SurfaceMaps:
+    """``maps`` with its colour map read from ``path`` (grey is copied to R, G, B)."""
+    from bumpkit.io import read_image
+
+    return replace(maps, color=read_image(path, channels=4), name=f"{maps.name} + colour {Path(path).name}")
+
+
+def with_height_file(maps: SurfaceMaps, path: Path) -> SurfaceMaps:
+    """``maps`` with its height map read from ``path`` (colour images as their luminance);
+    a normal map given with the old heights no longer fits and is dropped."""
+    from bumpkit.io import read_height
+
+    return replace(maps, height=read_height(path), normal=None, name=f"{maps.name} + height {Path(path).name}")
+
+
+def dropped_map_kind(path: Path) -> str:
+    """``"height"`` for a grey image (L, LA, or RGB(A) with R = G = B), else ``"color"``:
+    what a map dropped on the window replaces when the panel says "auto"."""
+    from bumpkit.io import load_image
+
+    pixels = load_image(path).pixels
+    if pixels.shape[2] <= 2:
+        return "height"
+    r, g, b = pixels[..., 0], pixels[..., 1], pixels[..., 2]
+    return "height" if np.array_equal(r, g) and np.array_equal(g, b) else "color"
+
+
+# --- meshes ----------------------------------------------------------------------------
+def is_model_file(path) -> bool:
+    return Path(path).suffix.lower() in MODEL_SUFFIXES
+
+
+@dataclass(frozen=True)
+class MeshChoice:
+    name: str
+    kind: str                        # "stage" or "primitive"
+    make: Callable[[], dict]         # -> the scene fields of STAGE_FIELDS
+
+
+def stage_fields(**given) -> dict:
+    """All of :data:`STAGE_FIELDS`: those given, Scene's defaults for the rest (the default
+    camera, turning as ggsample09's sphere, no tilt, no static objects)."""
+    from bumpkit.render.camera import Camera
+
+    defaults = {"camera": Camera(), "turns_per_cycle": Scene.__dataclass_fields__["turns_per_cycle"].default,
+                "base_model": Scene.__dataclass_fields__["base_model"].default, "extras": ()}
+    return {**defaults, **given}
+
+
+def free_standing(mesh: Mesh) -> dict:
+    """Scene fields for a mesh on its own."""
+    return stage_fields(mesh=mesh)
+
+
+def with_tangents(mesh: Mesh, source=None) -> Mesh:
+    if mesh.tangents is not None or importlib.util.find_spec("bumpkit.mesh.tangents") is None:
+        return mesh
+    from bumpkit.mesh.tangents import ensure_tangents
+
+    return ensure_tangents(mesh, source=source)
+
+
+def _stage_choices() -> list[MeshChoice]:
+    from bumpkit.render.library import STAGES, stage
+
+    return [MeshChoice(name, "stage", lambda name=name: stage_fields(**stage(name))) for name in STAGES]
+
+
+def _primitive_choices() -> tuple[list[MeshChoice], str | None]:
+    if importlib.util.find_spec("bumpkit.mesh.primitives") is None:
+        return [], None
+    try:
+        module = importlib.import_module("bumpkit.mesh.primitives")
+    except Exception as exc:  # another area's module: report it and keep the viewer usable
+        return [], f"bumpkit.mesh.primitives failed to import: {_one_line(exc)}"
+    table = getattr(module, "PRIMITIVES", None)
+    if table is None:
+        table = dict(_public_functions(module))
+    choices = []
+    for name, factory in table.items():
+        label = f"{PRIMITIVE_PREFIX}{name}"
+        choices.append(MeshChoice(label, "primitive", lambda f=factory, label=label: free_standing(with_tangents(_call(f, label)))))
+    return choices, None
+
+
+def _public_functions(module):
+    names = getattr(module, "__all__", None) or [n for n in vars(module) if not n.startswith("_")]
+    for name in names:
+        obj = getattr(module, name, None)
+        if not inspect.isfunction(obj) or obj.__module__ != module.__name__:
+            continue  # re-exports (the ggsample09 sphere is a stage already)
+        parameters = inspect.signature(obj).parameters.values()
+        if all(p.default is not p.empty or p.kind in (p.VAR_POSITIONAL, p.VAR_KEYWORD) for p in parameters):
+            yield name, obj
+
+
+def _call(factory, label: str) -> Mesh:
+    try:
+        mesh = factory()
+    except BumpkitError:
+        raise
+    except Exception as exc:
+        raise InputError(f"mesh {label}: {_one_line(exc)}") from exc
+    if not isinstance(mesh, Mesh):
+        raise InputError(f"mesh {label}: its factory returned {type(mesh).__name__}, not a Mesh")
+    return mesh
+
+
+def mesh_choices() -> tuple[tuple[MeshChoice, ...], str | None]:
+    """The choices to offer, and a one-line warning when the primitives failed to import."""
+    primitives, warning = _primitive_choices()
+    return tuple(_stage_choices() + primitives), warning
+
+
+def merged(meshes: list[Mesh], name: str) -> Mesh:
+    """Several meshes as one: vertices concatenated, indices offset; tangents kept only
+    when every part has them."""
+    if len(meshes) == 1:
+        return meshes[0]
+    offsets = np.cumsum([0] + [m.vertex_count for m in meshes[:-1]])
+    tangents = None
+    if all(m.tangents is not None for m in meshes):
+        tangents = np.concatenate([m.tangents for m in meshes]).astype(np.float32)
+    extra = {}
+    if "has_uvs" in Mesh.__dataclass_fields__:
+        extra["has_uvs"] = all(m.has_uvs for m in meshes)
+    return Mesh(
+        positions=np.concatenate([m.positions for m in meshes]).astype(np.float32),
+        normals=np.concatenate([m.normals for m in meshes]).astype(np.float32),
+        uvs=np.concatenate([m.uvs for m in meshes]).astype(np.float32),
+        indices=np.concatenate([m.indices + np.uint32(o) for m, o in zip(meshes, offsets)]).astype(np.uint32),
+        tangents=tangents,
+        name=name,
+        **extra,
+    )
+
+
+def load_model_file(path) -> Mesh:
+    """A glTF / GLB / OBJ file through ``bumpkit.mesh.load_model`` (a Mesh, or a model
+    whose ``meshes`` are (mesh, material) pairs), with tangents."""
+    import bumpkit.mesh
+
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"{path}: model file not found" if not path.exists() else f"{path}: model is not a file")
+    loader = getattr(bumpkit.mesh, "load_model", None)
+    if loader is None:
+        raise InputError(f"{path}: this bumpkit cannot load model files yet (bumpkit.mesh has no load_model)")
+    try:
+        loaded = loader(path)
+    except BumpkitError:
+        raise
+    except Exception as exc:
+        raise InputError(f"{path}: cannot load the model: {_one_line(exc)}") from exc
+    if isinstance(loaded, Mesh):
+        parts = [loaded]
+    else:
+        parts = [item[0] if isinstance(item, tuple) else item for item in getattr(loaded, "meshes", ())]
+    if not parts or not all(isinstance(m, Mesh) for m in parts):
+        raise InputError(f"{path}: load_model gave no meshes")
+    return with_tangents(merged(parts, path.name), source=path)
+
+
+def resolve_mesh(spec: str, choices: tuple[MeshChoice, ...]) -> tuple[str, dict]:
+    """``--mesh`` / the panel / a script: a choice's name or a model file -> (name, scene fields)."""
+    for choice in choices:
+        if choice.name == spec:
+            return choice.name, choice.make()
+    if is_model_file(spec) or Path(spec).exists():
+        return Path(spec).name, free_standing(load_model_file(spec))
+    names = ", ".join(c.name for c in choices)
+    raise InputError(f"unknown mesh {spec!r}; choose from: {names}, or give a .gltf/.glb/.obj file")
+
+
+def bounding_sphere(mesh: Mesh) -> tuple[tuple[float, float, float], float]:
+    """Centre of the bounding box and the largest distance from it to a vertex."""
+    if not len(mesh.positions):
+        return (0.0, 0.0, 0.0), 1.0
+    lo, hi = mesh.positions.min(axis=0), mesh.positions.max(axis=0)
+    center = (lo + hi) / 2.0
+    radius = float(np.linalg.norm(mesh.positions - center, axis=1).max())
+    return tuple(float(c) for c in center), max(radius, 1e-6)

@@ -1,0 +1,149 @@
+"""The viewer's frame on a headless EGL context: the Renderer's pixels placed exactly, the
+split view, the panel drawn by ImGui, scripted clicks on the real widgets, screenshots."""
+
+import argparse
+
+import numpy as np
+import pytest
+
+from bumpkit.render import ggsample09_scene
+from bumpkit.viewer.app import ViewerApp, ViewerOptions
+from bumpkit.viewer.canvas import BACKGROUND, DIVIDER_COLOR
+from bumpkit.viewer.panel import WIDTH as PANEL_WIDTH
+from bumpkit.viewer.script import parse_script
+
+PHASE = 0.125
+
+
+@pytest.fixture(scope="module")
+def scene():
+    return ggsample09_scene()
+
+
+@pytest.fixture
+def app_for(ctx, scene):
+    apps = []
+
+    def make(**options):
+        options = {"scene": scene, "view_size": (160, 120), "playing": False, "phase": PHASE,
+                   "left": ("ggsample09-bump", {}), "right": ("ggsample09", {}), **options}
+        app = ViewerApp(ctx, ViewerOptions(**options))
+        apps.append(app)
+        return app
+
+    yield make
+    for app in apps:
+        app.release()
+
+
+def run_frames(app, count=2):
+    for _ in range(count):
+        app.frame(app.options.window_size(), 1 / 60)
+
+
+def test_view_is_the_renderers_frame_and_the_panel_is_drawn(app_for, renderer, scene):
+    from imgui_bundle import imgui
+
+    app = app_for()
+    run_frames(app)
+    assert app.layout.view_pixels == (PANEL_WIDTH, 0, 160, 120)
+    view = app.canvas.read(app.layout.view_pixels)
+    np.testing.assert_array_equal(view, renderer.render(scene, "ggsample09-bump", PHASE))  # texel for texel
+
+    window = app.canvas.read()
+    assert window.shape == (120, PANEL_WIDTH + 160, 4)
+    panel = window[:, :PANEL_WIDTH, :3].astype(int)
+    bg = imgui.get_style().color_(imgui.Col_.window_bg)
+    # ImGui blends its window background over the canvas background
+    expected = [round(255 * (c * bg.w + b * (1 - bg.w))) for c, b in zip((bg.x, bg.y, bg.z), BACKGROUND)]
+    near_bg = np.all(np.abs(panel - expected) <= 2, axis=-1).mean()
+    assert near_bg > 0.3, f"{near_bg:.0%} of the panel is its background colour {expected}"
+    text = (panel.min(axis=-1) > 170).mean()       # light text and widget labels
+    assert 0.005 < text < 0.3
+
+
+def test_split_view_takes_each_half_from_its_technique(app_for, renderer, scene):
+    app = app_for(split=True)
+    app.state.set_divider(0.5)
+    run_frames(app)
+    view = app.canvas.read(app.layout.view_pixels)
+    with_bump = renderer.render(scene, "ggsample09-bump", PHASE)
+    without = renderer.render(scene, "ggsample09", PHASE)
+    d = 80  # divider at 0.5 of 160 pixels: the line covers columns 79 and 80
+    np.testing.assert_array_equal(view[:, :d - 1], with_bump[:, :d - 1])
+    np.testing.assert_array_equal(view[:, d + 1:], without[:, d + 1:])
+    line = np.round(np.asarray(DIVIDER_COLOR) * 255).astype(np.uint8)
+    assert (view[:, d - 1:d + 1] == line).all()
+    # the two techniques differ on the sphere (bump mapping moves the shading)
+    sphere = without[..., 3] > 0
+    assert sphere.mean() > 0.2
+    assert np.abs(with_bump[sphere].astype(int) - without[sphere].astype(int))[:, :3].mean() > 2.0
+
+
+def test_script_clicks_the_real_widgets_and_keys(app_for, tmp_path):
+    script = tmp_path / "clicks.txt"
+    script.write_text("frames 2\nclick split\nclick technique:left:phong\nclick tab:right\n"
+                      "click technique:right:normal-map\ndrag param:right:normal_scale 0.0\nkey v\nkey escape\n", encoding="utf-8")
+    app = app_for(script=parse_script(script), view_size=(160, 480))
+    for _ in range(60):
+        run_frames(app, 1)
+        if app.state.quit_requested:
+            break
+    assert app.state.quit_requested                      # Esc
+    assert app.state.left.technique == "phong"
+    assert app.state.split is False                      # on by the checkbox, off by V
+    assert app.state.right.technique == "normal-map"
+    assert app.state.right.value("normal_scale") == 0.0  # the slider pressed at its left end
+
+
+def test_screenshots_take_free_names_and_never_overwrite_inputs(app_for, tmp_path):
+    from bumpkit.io import read_image
+
+    shots = tmp_path / "shots"
+    protected = tmp_path / "height.png"
+    protected.write_bytes(b"not really a PNG")
+    app = app_for(screenshot_dir=shots, protect=(protected,))
+    app.state.request_screenshot("view")
+    app.state.request_screenshot("window")
+    run_frames(app, 1)
+    assert [p.name for p in app.state.saved] == ["bumpkit-view-0001.png", "bumpkit-view-0002.png"]
+    view = read_image(shots / "bumpkit-view-0001.png", channels=4)
+    np.testing.assert_array_equal(np.round(view * 255).astype(np.uint8), app.canvas.read(app.layout.view_pixels))
+    window = read_image(shots / "bumpkit-view-0002.png", channels=4)
+    assert window.shape == (120, PANEL_WIDTH + 160, 4) and (window[..., 3] == 1.0).all()
+    app.state.request_screenshot("view", protected)
+    run_frames(app, 1)
+    assert app.state.message.error and "height.png" in app.state.message.text
+    assert protected.read_bytes() == b"not really a PNG"
+
+
+def test_a_half_whose_draw_fails_shows_the_background_and_says_why(app_for, monkeypatch):
+    from bumpkit.errors import ShaderCompileError
+
+    app = app_for(split=True)
+    real_render = app.renderer.render
+
+    def render(scene, technique, phase, params):
+        if technique.name == "ggsample09":
+            err = ShaderCompileError("chunks/x.frag.glsl:3: error: syntax error")
+            err.lines = [str(err)]
+            raise err
+        return real_render(scene, technique, phase, params)
+
+    monkeypatch.setattr(app.renderer, "render", render)
+    run_frames(app)
+    view = app.canvas.read(app.layout.view_pixels)
+    background = np.round(np.asarray(BACKGROUND) * 255).astype(np.uint8)
+    assert (view[:, 100:] == background).all()
+    assert app.draw_failure("right").lines == ["chunks/x.frag.glsl:3: error: syntax error"]
+    assert app.draw_failure("left") is None
+
+
+def test_demo_viewer_is_split_without_and_with(ctx, tmp_path):
+    from bumpkit.viewer.launch import demo_viewer_options
+
+    args = argparse.Namespace(size=(96, 72), output_dir=tmp_path, color=None, height=None, material=None, mesh=None,
+                              nz=10.0, normal_format=None)
+    options = demo_viewer_options(args)
+    assert options.split and options.left[0] == "ggsample09" and options.right[0] == "ggsample09-bump"
+    assert options.view_size == (96, 72) and options.screenshot_dir == tmp_path and options.playing

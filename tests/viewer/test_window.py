@@ -1,0 +1,129 @@
+"""``bumpkit view`` in a real window under Xvfb, driven by ``--script``; and its one-line
+errors when there is no display."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from bumpkit.cli import main
+from bumpkit.viewer.panel import WIDTH as PANEL_WIDTH
+
+VIEW = (480, 360)
+
+
+def run_viewer(args, display, cwd, timeout=90):
+    env = {k: v for k, v in os.environ.items() if k not in ("WAYLAND_DISPLAY",)}
+    env["DISPLAY"] = display
+    return subprocess.run([sys.executable, "-m", "bumpkit.cli", "view", *args], cwd=cwd, env=env,
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def read_png(path):
+    from bumpkit.io import read_image
+
+    return np.round(read_image(path, channels=4) * 255).astype(np.uint8)
+
+
+@pytest.mark.gl
+def test_scripted_session_in_a_window(xvfb_display, tmp_path, gl_context):
+    (tmp_path / "session.txt").write_text("""
+        pause
+        phase 0.125
+        frames 2
+        click technique:left:normal-map
+        drag param:left:normal_scale 0.75
+        click split
+        click tab:right
+        click technique:right:ggsample09
+        frames 2
+        screenshot window.png
+        screenshot view.png view
+        frames 1
+        save-state state.json
+        key escape
+        frames 600
+    """, encoding="utf-8")
+    done = run_viewer(["--size", f"{VIEW[0]}x{VIEW[1]}", "--script", "session.txt"], xvfb_display, tmp_path)
+    assert done.returncode == 0, done.stderr
+    state = json.loads((tmp_path / "state.json").read_text())
+    assert state["split"] is True and state["divider"] == 0.5
+    left, right = state["sides"]["left"], state["sides"]["right"]
+    assert left["technique"] == "normal-map" and right["technique"] == "ggsample09"
+    assert 5.5 < left["params"]["normal_scale"] < 6.5      # 0.75 of the slider's 0..8
+    window, view = read_png(tmp_path / "window.png"), read_png(tmp_path / "view.png")
+    assert window.shape == (VIEW[1], PANEL_WIDTH + VIEW[0], 4) and view.shape == (VIEW[1], VIEW[0], 4)
+    # the view in the window is the view screenshot (alpha aside: the window's is opaque)
+    np.testing.assert_array_equal(window[:, PANEL_WIDTH:, :3], view[..., :3])
+
+    # the panel is drawn: dark background with light text over what would be the frame's
+    # white clear colour
+    panel = window[:, :PANEL_WIDTH, :3].astype(int)
+    assert (panel.max(axis=-1) < 80).mean() > 0.5 and 0.005 < (panel.min(axis=-1) > 170).mean() < 0.3
+
+    # the sphere is there: opaque pixels round the middle, the clear colour in the corners
+    sphere = view[..., 3] > 0
+    assert sphere[VIEW[1] // 2, VIEW[0] // 2] and not sphere[:10, :10].any()
+    assert 0.25 < sphere.mean() < 0.6
+
+    # each half is what the Renderer draws for its technique (same Mesa driver: llvmpipe
+    # through GLX here and through EGL in the test process)
+    from bumpkit.render import Renderer, ggsample09_scene
+
+    renderer = Renderer(gl_context, size=VIEW)
+    try:
+        scene = ggsample09_scene()
+        with_bump = renderer.render(scene, "normal-map", 0.125, {"normal_scale": left["params"]["normal_scale"]})
+        without = renderer.render(scene, "ggsample09", 0.125)
+    finally:
+        renderer.release()
+    d = VIEW[0] // 2
+    assert_close(view[:, :d - 1], with_bump[:, :d - 1])
+    assert_close(view[:, d + 1:], without[:, d + 1:])
+    # and the halves differ: the left is not what ggsample09 draws there
+    on_sphere = sphere[:, :d - 1]
+    assert np.abs(view[:, :d - 1][on_sphere].astype(int) - without[:, :d - 1][on_sphere].astype(int))[:, :3].mean() > 5
+
+
+def assert_close(actual, expected, *, max_diff=2, max_failing=0.002):
+    """Two rasterisations of one scene: equal but for rare edge pixels (Filament-style)."""
+    diff = np.abs(actual.astype(int) - expected.astype(int)).max(axis=-1)
+    failing = (diff > max_diff).mean()
+    assert failing <= max_failing, f"{failing:.3%} of pixels differ by more than {max_diff}"
+
+
+def test_close_button_exits_cleanly(xvfb_display, tmp_path):
+    (tmp_path / "close.txt").write_text("frames 3\nclose\nframes 600\n", encoding="utf-8")
+    done = run_viewer(["--size", "64x48", "--paused", "--script", "close.txt"], xvfb_display, tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout == "" and done.stderr == ""
+
+
+def test_no_display_is_one_line_and_status_2(monkeypatch, capsys):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    if not sys.platform.startswith("linux"):
+        pytest.skip("DISPLAY decides only on Linux and the BSDs")
+    assert main(["view"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("bumpkit: no display: neither DISPLAY nor WAYLAND_DISPLAY is set") and err.count("\n") == 1
+
+
+def test_unreachable_display_is_one_line_and_status_2(tmp_path):
+    done = run_viewer(["--size", "64x48"], ":31999", tmp_path, timeout=60)  # no X server there
+    assert done.returncode == 2
+    assert done.stderr.startswith("bumpkit: cannot open a window:") and done.stderr.count("\n") == 1
+
+
+def test_bad_script_line_stops_before_any_window(monkeypatch, tmp_path, capsys):
+    monkeypatch.setenv("DISPLAY", ":31999")  # never reached: the script is checked first
+    script = tmp_path / "bad.txt"
+    script.write_text("frames 2\nsplit sideways\n", encoding="utf-8")
+    assert main(["view", "--script", str(script)]) == 1
+    err = capsys.readouterr().err
+    assert f"{script}:2: split: 'sideways' must be on or off" in err and err.count("\n") == 1
