@@ -86,3 +86,74 @@ def test_clock_advances_wraps_pauses_and_checks_speed():
     assert clock.phase == 0.0                                 # the end of the cycle is its start
     with pytest.raises(InputError, match="speed 5 is outside -4..4"):
         clock.set_speed(5.0)
+
+
+class _FakeQuery:
+    """A timer query that reports the times it is given (ns), as GL_TIME_ELAPSED would."""
+
+    def __init__(self, times_ns):
+        self._times = iter(times_ns)
+        self.elapsed = 0
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.elapsed = next(self._times)
+        return False
+
+
+class _FakeContext:
+    def __init__(self, times_ns):
+        self.times_ns = times_ns
+
+    def query(self, *, time):
+        assert time
+        return _FakeQuery(self.times_ns)
+
+
+def test_frame_rate_and_gpu_time():
+    from bumpkit.viewer.stats import RECENT, FrameStats
+
+    stats = FrameStats(_FakeContext([900_000_000] + [2_000_000] * RECENT))   # a 0.9 s compile, then 2 ms frames
+    for _ in range(10):
+        stats.tick(0.02)
+    assert stats.fps == pytest.approx(50.0) and stats.frame_ms == pytest.approx(20.0)
+    for _ in range(RECENT + 1):
+        with stats.gpu_timer():
+            pass
+    assert stats.gpu_ms_now == pytest.approx(2.0)      # the median leaves the compile out
+    np.testing.assert_allclose(stats.frame_ms_history(), [20.0] * 10, rtol=1e-6)
+
+
+def test_demo_opens_the_viewer_only_with_a_display_and_a_terminal(monkeypatch):
+    import sys
+
+    from bumpkit.viewer import launch
+
+    assert launch.demo_opens_viewer(True) == (True, "--view")
+    assert launch.demo_opens_viewer(False) == (False, "--no-view")
+    monkeypatch.setattr(launch, "display_available", lambda: False)
+    assert launch.demo_opens_viewer(None) == (False, "no display (DISPLAY / WAYLAND_DISPLAY not set)")
+    monkeypatch.setattr(launch, "display_available", lambda: True)
+    monkeypatch.setattr(sys.stdout, "isatty", lambda: False)
+    assert launch.demo_opens_viewer(None) == (False, "standard output is not a terminal")
+    monkeypatch.setattr(sys.stdout, "isatty", lambda: True)
+    monkeypatch.setenv("CI", "true")
+    assert launch.demo_opens_viewer(None) == (False, "CI is set")
+    monkeypatch.delenv("CI")
+    assert launch.demo_opens_viewer(None) == (True, "a display is available")
+
+
+def test_display_variables(monkeypatch):
+    import sys
+
+    from bumpkit.viewer.window import display_available
+
+    if not sys.platform.startswith("linux"):
+        pytest.skip("DISPLAY decides only on Linux and the BSDs")
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    assert not display_available()
+    monkeypatch.setenv("WAYLAND_DISPLAY", "wayland-0")
+    assert display_available()

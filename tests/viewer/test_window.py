@@ -71,8 +71,10 @@ def test_scripted_session_in_a_window(xvfb_display, tmp_path, gl_context):
     assert sphere[VIEW[1] // 2, VIEW[0] // 2] and not sphere[:10, :10].any()
     assert 0.25 < sphere.mean() < 0.6
 
-    # each half is what the Renderer draws for its technique (same Mesa driver: llvmpipe
-    # through GLX here and through EGL in the test process)
+    # each half is what the Renderer draws for its technique: pixel for pixel (but for rare
+    # edge pixels) when the test's EGL context has the window's driver (llvmpipe through GLX
+    # and EGL), and closer to its own technique than to the other's in any case
+    from bumpkit.gl import query_info
     from bumpkit.render import Renderer, ggsample09_scene
 
     renderer = Renderer(gl_context, size=VIEW)
@@ -83,11 +85,17 @@ def test_scripted_session_in_a_window(xvfb_display, tmp_path, gl_context):
     finally:
         renderer.release()
     d = VIEW[0] // 2
-    assert_close(view[:, :d - 1], with_bump[:, :d - 1])
-    assert_close(view[:, d + 1:], without[:, d + 1:])
-    # and the halves differ: the left is not what ggsample09 draws there
-    on_sphere = sphere[:, :d - 1]
-    assert np.abs(view[:, :d - 1][on_sphere].astype(int) - without[:, :d - 1][on_sphere].astype(int))[:, :3].mean() > 5
+    left_half, right_half = (slice(None), slice(0, d - 1)), (slice(None), slice(d + 1, None))
+    if state["renderer"].startswith(query_info(gl_context).renderer):
+        assert_close(view[left_half], with_bump[left_half])
+        assert_close(view[right_half], without[right_half])
+
+    def distance(a, b, where):
+        return np.abs(a[where][sphere[where]].astype(int) - b[where][sphere[where]].astype(int))[:, :3].mean()
+
+    # the halves differ, each towards its own technique
+    assert distance(view, with_bump, left_half) + 5 < distance(view, without, left_half)
+    assert distance(view, without, right_half) + 5 < distance(view, with_bump, right_half)
 
 
 def assert_close(actual, expected, *, max_diff=2, max_failing=0.002):
@@ -97,11 +105,15 @@ def assert_close(actual, expected, *, max_diff=2, max_failing=0.002):
     assert failing <= max_failing, f"{failing:.3%} of pixels differ by more than {max_diff}"
 
 
-def test_close_button_exits_cleanly(xvfb_display, tmp_path):
-    (tmp_path / "close.txt").write_text("frames 3\nclose\nframes 600\n", encoding="utf-8")
+def test_resized_window_and_close_button(xvfb_display, tmp_path):
+    (tmp_path / "close.txt").write_text("frames 2\nresize 500 300\nframes 3\nscreenshot shot.png\nscreenshot view.png view\n"
+                                        "frames 1\nclose\nframes 600\n", encoding="utf-8")
     done = run_viewer(["--size", "64x48", "--paused", "--script", "close.txt"], xvfb_display, tmp_path)
     assert done.returncode == 0, done.stderr
     assert done.stdout == "" and done.stderr == ""
+    # the view follows the window: all of it but the panel
+    assert read_png(tmp_path / "shot.png").shape == (300, 500, 4)
+    assert read_png(tmp_path / "view.png").shape == (300, 500 - PANEL_WIDTH, 4)
 
 
 def test_no_display_is_one_line_and_status_2(monkeypatch, capsys):

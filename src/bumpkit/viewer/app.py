@@ -155,6 +155,14 @@ class ViewerApp:
         if self.runner is not None:
             self.runner.feed(io)
 
+    def request_resize(self, width: int, height: int) -> None:
+        """Resize the window (window units); the view follows. Headless, the caller
+        chooses the canvas size, so this does nothing."""
+        if self.window is not None:
+            import glfw
+
+            glfw.set_window_size(self.window, max(int(width), 1), max(int(height), 1))
+
     def request_close(self) -> None:
         """As the window's close button: the loop ends after this frame (status 0)."""
         if self.window is not None:

@@ -67,6 +67,7 @@ class Panel:
         self.hidden: set[str] = set()
         self._reveal: set[str] = set()
         self._shown_selection: dict[tuple, str] = {}
+        self._failure_shown = False
 
     # --- helpers -----------------------------------------------------------------------
     def _mark(self, key: str, *, framed: bool = False) -> None:
@@ -110,26 +111,26 @@ class Panel:
         imgui.begin("bumpkit view", None, flags)
         imgui.push_item_width(-LABEL_WIDTH)
         self._message()
-        if imgui.collapsing_header("Technique", _OPEN):
-            self._techniques()
-        if imgui.collapsing_header("Compare", _OPEN):
-            self._compare()
-        if imgui.collapsing_header("Light", _OPEN):
-            self._light()
-        if imgui.collapsing_header("Animation", _OPEN):
-            self._animation()
-        if imgui.collapsing_header("Maps", _OPEN):
-            self._maps()
-        if imgui.collapsing_header("Mesh"):
-            self._mesh()
-        if imgui.collapsing_header("Camera"):
-            self._camera()
-        if imgui.collapsing_header("Shaders", _OPEN):
-            self._shaders()
-        if imgui.collapsing_header("Performance", _OPEN):
-            self._performance()
-        if imgui.collapsing_header("Screenshot", _OPEN):
-            self._screenshot()
+        failures = [err for err in self.app.watcher.errors.values()]
+        failures += [err for err in map(self.app.draw_failure, self.state.visible_sides()) if err is not None]
+        failing = bool(failures)
+        if failing:  # seen without scrolling; the Shaders section has the whole log
+            imgui.push_text_wrap_pos(0.0)
+            imgui.text_colored(RED, f"shader: {failures[0].lines[0] if failures[0].lines else failures[0]}")
+            imgui.pop_text_wrap_pos()
+        sections = (("Technique", True, self._techniques), ("Compare", True, self._compare),
+                    ("Light", True, self._light), ("Animation", True, self._animation), ("Maps", False, self._maps),
+                    ("Mesh", False, self._mesh), ("Camera", False, self._camera), ("Shaders", False, self._shaders),
+                    ("Performance", True, self._performance), ("Screenshot", True, self._screenshot))
+        for title, is_open, body in sections:
+            if title == "Shaders" and failing and not self._failure_shown:
+                imgui.set_next_item_open(True)  # a broken shader opens its section (once per failure)
+            if title == "Shaders":
+                self._failure_shown = failing
+            shown = imgui.collapsing_header(title, _OPEN if is_open else 0)
+            self._mark(f"header:{title.lower()}")
+            if shown:
+                body()
         imgui.pop_item_width()
         imgui.end()
 
@@ -409,7 +410,7 @@ class Panel:
     def _performance(self) -> None:
         stats = self.app.stats
         imgui.text(f"{stats.fps:6.1f} fps   {stats.frame_ms:6.2f} ms / frame")
-        imgui.text(f"GPU (scene): {stats.mean_gpu_ms:6.2f} ms")
+        imgui.text(f"GPU (scene): {stats.gpu_ms_now:6.2f} ms")
         if self.app.software:
             imgui.same_line()
             imgui.text_colored(AMBER, "(unreliable)")

@@ -24,7 +24,7 @@ The real widgets and keys
     ``param:right:NAME``, ``tab:right``, ...: :class:`~bumpkit.viewer.panel.Panel` lists
     them); ``drag KEY FRACTION`` presses a slider at that fraction of its width;
     ``key NAME`` presses a shortcut (escape, f12, shift+f12, space, v, r, h); ``close``
-    acts as the window's close button
+    acts as the window's close button; ``resize W H`` resizes the window (window units)
 Output
     ``screenshot PATH [window|view]`` (the window as shown, panel included, or the view's
     frame alone), ``save-state PATH`` (the state as JSON), ``quit``
@@ -124,6 +124,7 @@ COMMANDS: dict[str, tuple[tuple, tuple]] = {
     "drag": ((str, _number), ()),
     "key": ((_key,), ()),
     "close": ((), ()),
+    "resize": ((_count, _count), ()),
     "screenshot": ((str,), (_kind,)),
     "save-state": ((str,), ()),
     "quit": ((), ()),
@@ -181,7 +182,7 @@ def parse_script(path) -> Script:
     return Script(path, tuple(steps))
 
 
-WAITS = {"frames", "wait", "click", "drag", "key", "close", "quit"}
+WAITS = {"frames", "wait", "click", "drag", "key", "close", "resize", "quit"}
 PRESS_PATIENCE = 10
 """Frames a click waits for its widget to get a place on screen."""
 
@@ -337,6 +338,8 @@ class ScriptRunner:
             self._press_key(args[0])
         elif command == "close":
             app.request_close()
+        elif command == "resize":
+            app.request_resize(*args)
         elif command == "screenshot":
             state.request_screenshot(args[1] if len(args) > 1 else "window", args[0], strict=True)
         elif command == "save-state":
@@ -350,6 +353,7 @@ def write_state(app, path: Path) -> None:
 
     data = app.state.snapshot()
     data["shader_errors"] = [line for err in app.watcher.errors.values() for line in err.lines]
+    data["renderer"] = app.renderer_name
     protect = app.state.protected_paths() + ([app.script_path] if app.script_path else [])
     with atomic_output(path, protect=protect) as tmp:
         tmp.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")

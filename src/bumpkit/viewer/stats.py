@@ -16,6 +16,7 @@ import numpy as np
 
 HISTORY = 120
 """Frames kept for the plots and the averages (2 s at 60 fps)."""
+RECENT = 30
 
 
 class FrameStats:
@@ -48,8 +49,11 @@ class FrameStats:
         return 1000.0 / self.fps if self.fps > 0.0 else 0.0
 
     @property
-    def mean_gpu_ms(self) -> float:
-        return float(np.mean(self.gpu_ms)) if self.gpu_ms else 0.0
+    def gpu_ms_now(self) -> float:
+        """The median of the last :data:`RECENT` frames: a shader compile (a first frame, a
+        reload) inside the timed block would swamp a mean."""
+        recent = list(self.gpu_ms)[-RECENT:]
+        return float(np.median(recent)) if recent else 0.0
 
     def frame_ms_history(self) -> np.ndarray:
         return np.asarray(self.frame_seconds, dtype=np.float32) * 1000.0
