@@ -27,3 +27,21 @@ __all__ = [
     "read_image",
     "write_png",
 ]
+
+from bumpkit.io.float_images import (
+    FLOAT_SUFFIXES,
+    is_float_image_path,
+    read_float_image,
+    write_exr,
+    write_float_image,
+    write_npy,
+)
+
+__all__ += [
+    "FLOAT_SUFFIXES",
+    "is_float_image_path",
+    "read_float_image",
+    "write_exr",
+    "write_float_image",
+    "write_npy",
+]

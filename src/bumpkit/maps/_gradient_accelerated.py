@@ -45,8 +45,13 @@ def band_count(rows: int) -> int:
 
 
 @numba.njit(cache=True, inline="always")
-def _finish_row(gxr, gyr, kx, ky, alpha_row, alpha_offset, alpha_scale, dst):
-    """One row of output from its gradient sums (see :func:`central_normals`)."""
+def _finish_row(gxr, gyr, zr, kx, ky, alpha_row, alpha_offset, alpha_scale, dst):
+    """One row of output from its gradient sums (see :func:`central_normals`).
+
+    The arithmetic runs over the contiguous row buffers (``gxr``, ``gyr`` are
+    overwritten, ``zr`` is scratch), where it vectorises; only the last loop writes
+    the interleaved channels.
+    """
     cols = gxr.shape[0]
     channels = dst.shape[1]
     one = np.float32(1.0)
@@ -59,12 +64,20 @@ def _finish_row(gxr, gyr, kx, ky, alpha_row, alpha_offset, alpha_scale, dst):
         ax = kx * gxr[x]
         ay = ky * gyr[x]
         length = np.sqrt(ax * ax + ay * ay + one)
-        dst[x, 0] = ax / length
-        dst[x, 1] = ay / length
-        dst[x, 2] = one / length
-    if channels == 4:
+        gxr[x] = ax / length
+        gyr[x] = ay / length
+        zr[x] = one / length
+    if channels == 3:
         for x in range(cols):
-            dst[x, 3] = alpha_offset + alpha_scale * np.float32(alpha_row[x])
+            dst[x, 0] = gxr[x]
+            dst[x, 1] = gyr[x]
+            dst[x, 2] = zr[x]
+        return
+    for x in range(cols):
+        dst[x, 0] = gxr[x]
+        dst[x, 1] = gyr[x]
+        dst[x, 2] = zr[x]
+        dst[x, 3] = alpha_offset + alpha_scale * np.float32(alpha_row[x])
 
 
 @numba.njit(parallel=True, cache=True, nogil=True)
@@ -81,6 +94,7 @@ def central_normals(height, wrap, bands, kx, ky, alpha, alpha_offset, alpha_scal
     for band in prange(bands):
         gxr = np.empty(cols, dtype=np.float32)
         gyr = np.empty(cols, dtype=np.float32)
+        zr = np.empty(cols, dtype=np.float32)
         for r in range(band * rows // bands, (band + 1) * rows // bands):
             up = height[_source_index(r - 1, rows, wrap)]
             row = height[r]
@@ -94,7 +108,7 @@ def central_normals(height, wrap, bands, kx, ky, alpha, alpha_offset, alpha_scal
                 right = row[_source_index(x + 1, cols, wrap)]
                 left = row[_source_index(x - 1, cols, wrap)]
                 gxr[x] = np.float32(right) - np.float32(left)
-            _finish_row(gxr, gyr, kx, ky, alpha[r], alpha_offset, alpha_scale, out[r])
+            _finish_row(gxr, gyr, zr, kx, ky, alpha[r], alpha_offset, alpha_scale, out[r])
 
 
 @numba.njit(cache=True, inline="always")
@@ -137,6 +151,7 @@ def separable_normals(height, wrap, bands, radius, d1, d2, s0, s1, s2, kx, ky, a
         sx_ring = np.empty((taps, cols), dtype=np.float32)
         gxr = np.empty(cols, dtype=np.float32)
         gyr = np.empty(cols, dtype=np.float32)
+        zr = np.empty(cols, dtype=np.float32)
         for i in range(first - radius, first + radius):
             slot = i % taps
             source = height[_source_index(i, rows, wrap)]
@@ -163,4 +178,4 @@ def separable_normals(height, wrap, bands, radius, d1, d2, s0, s1, s2, kx, ky, a
                 for x in range(cols):
                     gxr[x] = s0 * d0[x] + s1 * (dp1[x] + dm1[x]) + s2 * (dp2[x] + dm2[x])
                     gyr[x] = d1 * (sp1[x] - sm1[x]) + d2 * (sp2[x] - sm2[x])
-            _finish_row(gxr, gyr, kx, ky, alpha[r], alpha_offset, alpha_scale, out[r])
+            _finish_row(gxr, gyr, zr, kx, ky, alpha[r], alpha_offset, alpha_scale, out[r])

@@ -203,10 +203,10 @@ def gradient_sums_reference(height: np.ndarray, kernel: GradientKernel, *, wrap:
 
 def _shift(a: np.ndarray, k: int, axis: int, wrap: bool) -> np.ndarray:
     """``out[i] = a[i + k]`` along ``axis``, the index wrapped or clamped."""
+    if wrap:
+        return np.roll(a, -k, axis=axis)
     n = a.shape[axis]
-    index = np.arange(n) + k
-    index = index % n if wrap else np.clip(index, 0, n - 1)
-    return np.take(a, index, axis=axis)
+    return np.take(a, np.clip(np.arange(n) + k, 0, n - 1), axis=axis)
 
 
 def _reference(height, kernel, scale, wrap, channels, alpha, alpha_offset, alpha_scale) -> np.ndarray:

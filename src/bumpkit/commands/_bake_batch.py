@@ -1,0 +1,182 @@
+"""Batch machinery behind ``bumpkit bake``: inputs to outputs, checks, jobs, progress, summary.
+
+A batch is a list of :class:`Task` objects, each one input file and the output files it
+makes, planned and checked before anything is written: no output may be an input, two
+inputs may not make the same output, and an existing output is refused unless ``--force``
+is given. Tasks then run in this process or in ``--jobs N`` worker processes (spawned, so
+numba's thread pool is never forked), each output written atomically.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import sys
+import time
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from bumpkit.errors import BumpkitError, InputError, OutputError
+
+__all__ = ["IMAGE_SUFFIXES", "Outcome", "Task", "check_outputs", "expand_inputs", "report", "run_tasks", "timed"]
+
+#: Suffixes taken from an input folder.
+IMAGE_SUFFIXES = (".png", ".tga", ".jpg", ".jpeg", ".bmp", ".gif", ".webp", ".exr", ".npy")
+
+
+@dataclass(frozen=True)
+class Task:
+    """One unit of work: ``kind`` applied to ``source`` (None for generated maps)."""
+
+    kind: str
+    source: Path | None
+    outputs: tuple[Path, ...]
+    options: dict = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What became of a task: written outputs, warnings and notes, or the one-line error."""
+
+    task: Task
+    written: tuple[Path, ...] = ()
+    megapixels: float = 0.0
+    warnings: tuple[str, ...] = ()
+    notes: tuple[str, ...] = ()
+    error: str | None = None
+
+
+def expand_inputs(paths: Sequence[Path]) -> list[Path]:
+    """Files as given; folders replaced by their image files (sorted, not recursive)."""
+    files: list[Path] = []
+    for path in paths:
+        if path.is_dir():
+            found = sorted(p for p in path.iterdir() if p.is_file() and p.suffix.lower() in IMAGE_SUFFIXES)
+            if not found:
+                raise InputError(f"{path}: folder holds no image files ({', '.join(IMAGE_SUFFIXES)})")
+            files.extend(found)
+        elif not path.exists():
+            raise InputError(f"{path}: no such file")
+        else:
+            files.append(path)
+    return files
+
+
+def check_outputs(tasks: Iterable[Task], inputs: Iterable[Path], *, force: bool) -> None:
+    """Refuse the batch, before any work, if an output is an input, is made twice, or
+    exists already and ``force`` is not set."""
+    from bumpkit.io.atomic import check_not_protected
+
+    inputs = list(inputs)
+    seen: dict[Path, Path | None] = {}
+    existing: list[Path] = []
+    for task in tasks:
+        for out in task.outputs:
+            check_not_protected(out, inputs)
+            key = out.resolve()
+            if key in seen:
+                raise OutputError(f"{out}: made from both {seen[key]} and {task.source}; give inputs distinct names")
+            seen[key] = task.source
+            if out.is_dir():
+                raise OutputError(f"{out}: is a folder, not a file")
+            if out.exists():
+                existing.append(out)
+    if existing and not force:
+        more = f" (and {len(existing) - 1} more)" if len(existing) > 1 else ""
+        raise OutputError(f"{existing[0]}: already exists{more}; pass --force to overwrite")
+
+
+def _worker_init(threads: int) -> None:
+    try:
+        import numba
+    except ImportError:
+        return
+    numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
+
+
+def _cores() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:
+        return os.cpu_count() or 1
+
+
+def run_tasks(
+    tasks: Sequence[Task],
+    work: Callable[[Task], Outcome],
+    *,
+    jobs: int,
+    label: str,
+) -> list[Outcome]:
+    """Run ``work`` on every task with a progress bar on stderr; outcomes in task order.
+
+    With ``jobs > 1`` tasks run in that many spawned processes, the CPU cores shared out
+    among them (each numba kernel gets ``cores // jobs`` threads). A task's
+    :class:`~bumpkit.errors.BumpkitError` becomes its outcome's error; other exceptions
+    are bugs and propagate.
+    """
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+    outcomes: dict[int, Outcome] = {}
+    console = Console(stderr=True)
+    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn())
+    with Progress(*columns, console=console, transient=True, disable=not console.is_terminal) as progress:
+        bar = progress.add_task(label, total=len(tasks))
+        if jobs <= 1 or len(tasks) <= 1:
+            for index, task in enumerate(tasks):
+                outcomes[index] = _guarded(work, task)
+                progress.advance(bar)
+        else:
+            workers = min(jobs, len(tasks))
+            context = multiprocessing.get_context("spawn")
+            threads = max(1, _cores() // workers)
+            with ProcessPoolExecutor(workers, mp_context=context, initializer=_worker_init, initargs=(threads,)) as pool:
+                futures = {pool.submit(_guarded, work, task): index for index, task in enumerate(tasks)}
+                try:
+                    for future in as_completed(futures):
+                        outcomes[futures[future]] = future.result()
+                        progress.advance(bar)
+                except BaseException:
+                    pool.shutdown(wait=True, cancel_futures=True)
+                    raise
+    return [outcomes[index] for index in range(len(tasks))]
+
+
+def _guarded(work: Callable[[Task], Outcome], task: Task) -> Outcome:
+    try:
+        return work(task)
+    except BumpkitError as err:
+        return Outcome(task, error=" ".join(str(err).split()))
+
+
+def report(outcomes: Sequence[Outcome], *, command: str, elapsed: float, out=None, err=None) -> int:
+    """Print warnings and errors (stderr), notes and the summary line (stdout); exit status."""
+    out = out or sys.stdout
+    err = err or sys.stderr
+    for outcome in outcomes:
+        for warning in outcome.warnings:
+            print(f"bumpkit: warning: {warning}", file=err)
+        if outcome.error:
+            print(f"bumpkit: {outcome.error}", file=err)
+        for note in outcome.notes:
+            print(note, file=out)
+    written = [path for outcome in outcomes for path in outcome.written]
+    failed = sum(1 for outcome in outcomes if outcome.error)
+    megapixels = sum(outcome.megapixels for outcome in outcomes)
+    where = f" ({written[0]})" if len(written) == 1 else (f" in {_common_folder(written)}" if written else "")
+    rate = f", {megapixels / elapsed:.3g} Mpx/s" if elapsed > 0 and megapixels else ""
+    print(f"bake {command}: {len(written)} file(s) written{where}, {failed} failed, {elapsed:.2f} s{rate}", file=out)
+    return 1 if failed else 0
+
+
+def _common_folder(paths: Sequence[Path]) -> Path:
+    return Path(os.path.commonpath([str(p.parent) for p in paths]))
+
+
+def timed(fn: Callable[[], list[Outcome]]) -> tuple[list[Outcome], float]:
+    start = time.perf_counter()
+    outcomes = fn()
+    return outcomes, time.perf_counter() - start

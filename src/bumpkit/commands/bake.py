@@ -1,0 +1,559 @@
+"""``bumpkit bake``: the maps the techniques need, from height maps, normal maps or nothing.
+
+    bumpkit bake normal  HEIGHT... -o OUT    normal map (ggsample09's method and others)
+    bumpkit bake blinn   HEIGHT... -o OUT    Blinn's two-channel (b_u, b_v) offsets
+    bumpkit bake height  NORMAL... -o OUT    height field integrated from a normal map
+    bumpkit bake mips    NORMAL... -o DIR    renormalised mip chain (+ Toksvig factor)
+    bumpkit bake cubemap --size N -o OUT     normalisation cube map
+
+One input file and an ``OUT`` with a suffix (.png, .exr, .npy) make one file; several
+inputs, or a folder, make ``<stem>_<map>.<ext>`` files in the folder ``OUT`` (created if
+missing). The work is in :mod:`bumpkit.maps`; this module reads, checks and writes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import warnings
+from pathlib import Path
+
+from bumpkit.commands._bake_batch import Outcome, Task, check_outputs, expand_inputs, report, run_tasks, timed
+from bumpkit.errors import InputError, OutputError
+
+OUTPUT_FORMATS = {"png": ".png", "exr": ".exr", "npy": ".npy"}
+_SUFFIX_FORMATS = {suffix: name for name, suffix in OUTPUT_FORMATS.items()}
+_METHODS = ("central", "sobel", "scharr", "sobel5")
+
+
+# --- the command line ----------------------------------------------------------------------
+
+
+def register(sub) -> None:
+    parser = sub.add_parser(
+        "bake",
+        help="bake normal, Blinn offset, height, mip and cube maps",
+        description="Bake the maps the techniques need. Conventions: row 0 is the top of the image; "
+        "--y up (OpenGL, glTF, Blender) puts +y towards the top; --wrap treats maps as tileable.",
+    )
+    kinds = parser.add_subparsers(dest="bake_map", metavar="MAP")
+    kinds.required = True
+    _register_normal(kinds)
+    _register_blinn(kinds)
+    _register_height(kinds)
+    _register_mips(kinds)
+    _register_cubemap(kinds)
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} must be at least 1")
+    return value
+
+
+def _non_negative_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (0.0 <= value < float("inf")):
+        raise argparse.ArgumentTypeError(f"{text!r} must be a finite number >= 0")
+    return value
+
+
+def _add_inputs(parser, what: str) -> None:
+    parser.add_argument("inputs", nargs="+", type=Path, metavar=what, help=f"{what.lower()} files or folders of them")
+
+
+def _add_output_options(parser, *, default_bits: int, folder_only: bool = False) -> None:
+    where = "output folder" if folder_only else "output file (.png, .exr, .npy) for one input, else a folder"
+    parser.add_argument("-o", "--output", type=Path, required=True, metavar="OUT", help=where)
+    group = parser.add_argument_group("output")
+    group.add_argument("--format", choices=tuple(OUTPUT_FORMATS), default=None,
+                       help="file format in an output folder (default png; a file's suffix decides otherwise)")
+    group.add_argument("--bits", type=int, choices=(8, 16), default=None,
+                       help=f"PNG sample size (default {default_bits})")
+    group.add_argument("--half", action="store_true", help="16-bit half floats in .exr/.npy instead of 32-bit")
+    group.add_argument("--force", action="store_true", help="overwrite existing outputs (never done otherwise)")
+    group.add_argument("--jobs", type=_positive_int, default=1, metavar="N", help="files baked in parallel (default 1)")
+    parser.set_defaults(default_bits=default_bits)
+
+
+def _add_slope_options(parser, *, for_normals_in: bool = False) -> None:
+    from bumpkit.cli import positive_float
+
+    group = parser.add_argument_group("slopes")
+    made = " the map was made with" if for_normals_in else ""
+    group.add_argument("--method", choices=_METHODS, default="central",
+                       help=f"derivative kernel{made}: central (ggsample09), sobel, scharr (3x3), sobel5 (5x5); default central")
+    scale = group.add_mutually_exclusive_group()
+    scale.add_argument("--strength", type=positive_float, default=None,
+                       help="slope scale s: the full height range rises by s texels (default 51 = ggsample09's nz 10)")
+    scale.add_argument("--nz", type=positive_float, default=None,
+                       help="ggsample09's z share instead (strength = 510 / nz); central + wrap + --y down is ggsample09 bit for bit")
+    group.add_argument("--invert-height", action="store_true", help="white is low (use 1 - h)")
+    border = group.add_mutually_exclusive_group()
+    border.add_argument("--wrap", dest="border", action="store_const", const="wrap", help="the map tiles (default)")
+    border.add_argument("--clamp", dest="border", action="store_const", const="clamp", help="the map does not tile: repeat the edge texel")
+    group.add_argument("--y", choices=("up", "down"), default="up",
+                       help="+y towards the top of the image (up: OpenGL, glTF, Blender; default) or the bottom (down: DirectX)")
+    parser.set_defaults(border="wrap")
+
+
+def _add_height_source_options(parser) -> None:
+    group = parser.add_argument_group("height source")
+    group.add_argument("--channel", choices=("luminance", "r", "g", "b", "a"), default="luminance",
+                       help="which value of a colour image is the height (default luminance; R exactly where R = G = B)")
+    group.add_argument("--blur", type=_non_negative_float, default=0.0, metavar="SIGMA",
+                       help="Gaussian pre-blur of the height, sigma in texels (default 0)")
+
+
+def _register_normal(kinds) -> None:
+    p = kinds.add_parser("normal", help="normal map from a height map",
+                         description="Tangent-space normal map from a height map. PNG stores 0.5 n + 0.5; "
+                         ".exr and .npy store the signed normal (RGB16F / RGB32F ready).")
+    _add_inputs(p, "HEIGHT")
+    _add_slope_options(p)
+    _add_height_source_options(p)
+    p.add_argument("--alpha", choices=("height", "none", "keep"), default="height",
+                   help="4th channel: the height (ggsample09; default), none, or the input's own alpha")
+    _add_output_options(p, default_bits=8)
+    p.set_defaults(run=run_normal)
+
+
+def _register_blinn(kinds) -> None:
+    p = kinds.add_parser("blinn", help="Blinn's (b_u, b_v) offset map from a height map",
+                         description="Blinn's two-channel map: N' = N + b_u u + b_v v gives the normal map's normal. "
+                         ".exr/.npy store (b_u, b_v) as they are; PNG stores 0.5 b / R + 0.5 in R, G (B = 0) "
+                         "and prints R.")
+    _add_inputs(p, "HEIGHT")
+    _add_slope_options(p)
+    _add_height_source_options(p)
+    from bumpkit.cli import positive_float
+
+    p.add_argument("--offset-range", type=positive_float, default=None, metavar="R",
+                   help="PNG only: offsets are stored as b / R (default: the smallest power of two >= max |b|)")
+    _add_output_options(p, default_bits=8)
+    p.set_defaults(run=run_blinn)
+
+
+def _register_height(kinds) -> None:
+    p = kinds.add_parser("height", help="height field from a normal map",
+                         description="Integrate a normal map back to a height field: a Fourier "
+                         "(Frankot-Chellappa) solve with --wrap, the same on the mirrored map with --clamp.")
+    _add_inputs(p, "NORMAL")
+    _add_slope_options(p, for_normals_in=True)
+    p.add_argument("--no-rescale", dest="rescale", action="store_false",
+                   help="keep heights in the strength's units with mean 0 (.exr/.npy only); default: rescale to 0..1")
+    _add_output_options(p, default_bits=16)
+    p.set_defaults(run=run_height)
+
+
+def _register_mips(kinds) -> None:
+    p = kinds.add_parser("mips", help="renormalised mip chain of a normal map",
+                         description="Mip levels that average the unnormalised vectors and renormalise; "
+                         "written as <stem>_mip<k>.<ext> in the output folder.")
+    _add_inputs(p, "NORMAL")
+    p.add_argument("--levels", type=_positive_int, default=None, help="number of levels, level 0 included (default: down to 1x1)")
+    p.add_argument("--toksvig", action="store_true", help="store the average length |n| (Toksvig) in alpha")
+    from bumpkit.cli import positive_float
+
+    p.add_argument("--shininess", type=positive_float, default=None, metavar="M",
+                   help="with --toksvig: store the Toksvig factor |n| / (|n| + M (1 - |n|)) instead")
+    _add_output_options(p, default_bits=8, folder_only=True)
+    p.set_defaults(run=run_mips)
+
+
+def _register_cubemap(kinds) -> None:
+    p = kinds.add_parser("cubemap", help="normalisation cube map",
+                         description="Each texel holds the encoded unit vector pointing at it; faces in the GL order "
+                         "+X -X +Y -Y +Z -Z, as posx..negz files in the folder OUT, or one horizontal cross image.")
+    p.add_argument("--size", type=_positive_int, required=True, metavar="N", help="face size in texels")
+    p.add_argument("--layout", choices=("faces", "cross"), default="faces", help="six files (default) or one cross image")
+    p.add_argument("-o", "--output", type=Path, required=True, metavar="OUT", help="folder (faces) or file (cross)")
+    group = p.add_argument_group("output")
+    group.add_argument("--format", choices=tuple(OUTPUT_FORMATS), default=None, help="face file format (default png)")
+    group.add_argument("--bits", type=int, choices=(8, 16), default=None, help="PNG sample size (default 8)")
+    group.add_argument("--half", action="store_true", help="16-bit half floats in .exr/.npy")
+    group.add_argument("--force", action="store_true", help="overwrite existing outputs")
+    p.set_defaults(run=run_cubemap, default_bits=8, jobs=1)
+
+
+# --- planning -------------------------------------------------------------------------------
+
+
+def _output_format(args, *, folder_only: bool) -> tuple[str, bool]:
+    """(suffix, single-file mode) from -o, --format and the inputs."""
+    out: Path = args.output
+    suffix = out.suffix.lower()
+    single = (
+        not folder_only
+        and suffix in _SUFFIX_FORMATS
+        and not out.is_dir()
+        and len(args.inputs) == 1
+        and not args.inputs[0].is_dir()
+    )
+    if single:
+        if args.format is not None and OUTPUT_FORMATS[args.format] != suffix:
+            raise InputError(f"{out}: --format {args.format} contradicts the file's suffix {suffix}")
+        chosen = suffix
+    else:
+        if suffix in _SUFFIX_FORMATS and not out.is_dir() and not folder_only:
+            raise OutputError(f"{out}: several inputs need an output folder, not a file name")
+        if out.exists() and not out.is_dir():
+            raise OutputError(f"{out}: is a file; the output must be a folder")
+        chosen = OUTPUT_FORMATS[args.format or "png"]
+    if args.bits is not None and chosen != ".png":
+        raise InputError(f"--bits applies to PNG output, not {chosen}")
+    if args.half and chosen == ".png":
+        raise InputError("--half applies to .exr/.npy output, not PNG")
+    return chosen, single
+
+
+def _write_options(args, suffix: str) -> dict:
+    return {"bits": args.bits or args.default_bits, "half": bool(args.half), "suffix": suffix}
+
+
+def _plan(args, kind: str, options: dict, *, name: str) -> tuple[list[Task], list[Path]]:
+    """One task per input; the output named from ``-o`` or ``<stem>_<name><ext>``."""
+    suffix, single = _output_format(args, folder_only=False)
+    inputs = expand_inputs(args.inputs)
+    options = {**options, **_write_options(args, suffix)}
+    if single:
+        return [Task(kind, inputs[0], (args.output,), options)], inputs
+    return [Task(kind, src, (args.output / f"{src.stem}_{name}{suffix}",), options) for src in inputs], inputs
+
+
+def _prepare_folder(args) -> None:
+    out: Path = args.output
+    if out.suffix.lower() in _SUFFIX_FORMATS and len(args.inputs) == 1 and not args.inputs[0].is_dir():
+        return
+    if out.is_dir():
+        return
+    if not out.parent.is_dir():
+        raise OutputError(f"{out}: cannot create the output folder: {out.parent} does not exist")
+    try:
+        out.mkdir()
+    except OSError as exc:
+        raise OutputError(f"{out}: cannot create the output folder: {(exc.strerror or str(exc)).lower()}") from exc
+
+
+def _execute(args, tasks: list[Task], inputs: list[Path], work, command: str) -> int:
+    check_outputs(tasks, inputs, force=args.force)
+    _prepare_folder(args)
+    outcomes, elapsed = timed(lambda: run_tasks(tasks, work, jobs=args.jobs, label=f"bake {command}"))
+    return report(outcomes, command=command, elapsed=elapsed)
+
+
+def _slope_options(args) -> dict:
+    return {
+        "method": args.method,
+        "strength": args.strength,
+        "nz": args.nz,
+        "invert": bool(args.invert_height),
+        "border": args.border,
+        "y": args.y,
+    }
+
+
+# --- subcommands -----------------------------------------------------------------------------
+
+
+def run_normal(args) -> int:
+    options = {**_slope_options(args), "channel": args.channel, "blur": args.blur, "alpha": args.alpha}
+    tasks, inputs = _plan(args, "normal", options, name="normal")
+    return _execute(args, tasks, inputs, work, "normal")
+
+
+def run_blinn(args) -> int:
+    options = {**_slope_options(args), "channel": args.channel, "blur": args.blur, "offset_range": args.offset_range}
+    tasks, inputs = _plan(args, "blinn", options, name="blinn")
+    if args.offset_range is not None and tasks[0].options["suffix"] != ".png":
+        raise InputError("--offset-range applies to PNG output only (.exr/.npy store the offsets as they are)")
+    return _execute(args, tasks, inputs, work, "blinn")
+
+
+def run_height(args) -> int:
+    options = {**_slope_options(args), "rescale": bool(args.rescale)}
+    tasks, inputs = _plan(args, "height", options, name="height")
+    if not args.rescale and tasks[0].options["suffix"] == ".png":
+        raise InputError("--no-rescale keeps signed heights, which PNG cannot hold: write .exr or .npy")
+    return _execute(args, tasks, inputs, work, "height")
+
+
+def run_mips(args) -> int:
+    if args.shininess is not None and not args.toksvig:
+        raise InputError("--shininess needs --toksvig")
+    suffix, _ = _output_format(args, folder_only=True)
+    inputs = expand_inputs(args.inputs)
+    options = {"levels": args.levels, "toksvig": bool(args.toksvig), "shininess": args.shininess,
+               **_write_options(args, suffix)}
+    tasks = []
+    for src in inputs:
+        count = _level_count(src, args.levels)
+        digits = len(str(max(0, count - 1)))  # mip00 .. mip12 sort in level order
+        outputs = tuple(args.output / f"{src.stem}_mip{k:0{digits}d}{suffix}" for k in range(count))
+        tasks.append(Task("mips", src, outputs, options))
+    return _execute(args, tasks, inputs, work, "mips")
+
+
+def run_cubemap(args) -> int:
+    from bumpkit.maps.cube_map import FACE_NAMES, MAX_CUBE_SIZE
+
+    if args.size > MAX_CUBE_SIZE:
+        raise InputError(f"--size {args.size}: a cube map face may be at most {MAX_CUBE_SIZE} texels")
+    out: Path = args.output
+    if args.layout == "cross":
+        suffix = out.suffix.lower()
+        if suffix not in _SUFFIX_FORMATS:
+            raise OutputError(f"{out}: the cross layout needs a file name ending in .png, .exr or .npy")
+        if args.format is not None and OUTPUT_FORMATS[args.format] != suffix:
+            raise InputError(f"{out}: --format {args.format} contradicts the file's suffix {suffix}")
+        outputs = (out,)
+    else:
+        if out.exists() and not out.is_dir():
+            raise OutputError(f"{out}: is a file; the faces layout writes six files into a folder")
+        suffix = OUTPUT_FORMATS[args.format or "png"]
+        outputs = tuple(out / f"{name}{suffix}" for name in FACE_NAMES)
+    if args.bits is not None and suffix != ".png":
+        raise InputError(f"--bits applies to PNG output, not {suffix}")
+    if args.half and suffix == ".png":
+        raise InputError("--half applies to .exr/.npy output, not PNG")
+    task = Task("cubemap", None, outputs, {"size": args.size, "layout": args.layout, **_write_options(args, suffix)})
+    check_outputs([task], [], force=args.force)
+    if args.layout == "faces" and not out.is_dir():
+        if not out.parent.is_dir():
+            raise OutputError(f"{out}: cannot create the output folder: {out.parent} does not exist")
+        out.mkdir()
+    outcomes, elapsed = timed(lambda: run_tasks([task], work, jobs=1, label="bake cubemap"))
+    return report(outcomes, command="cubemap", elapsed=elapsed)
+
+
+# --- the work (runs in worker processes too: module-level and picklable) -----------------------
+
+
+def work(task: Task) -> Outcome:
+    """Bake one task; the maps module's ValueErrors become errors naming the input."""
+    bake = {"normal": _bake_normal, "blinn": _bake_blinn, "height": _bake_height, "mips": _bake_mips,
+            "cubemap": _bake_cubemap}[task.kind]
+    try:
+        return bake(task)
+    except ValueError as exc:
+        where = task.source if task.source is not None else task.outputs[0]
+        raise InputError(f"{where}: {' '.join(str(exc).split())}") from exc
+
+
+def _read_pixels(path: Path):
+    """Samples as stored: integer ``(H, W, C)`` from image files, float32 from .exr/.npy."""
+    from bumpkit.io import is_float_image_path, load_image, read_float_image
+
+    if is_float_image_path(path):
+        return read_float_image(path)
+    return load_image(path).pixels
+
+
+def _read_height(task: Task):
+    from bumpkit.maps import alpha_samples, height_from_pixels
+
+    pixels = _read_pixels(task.source)
+    height = height_from_pixels(pixels, channel=task.options["channel"])
+    return pixels, height, alpha_samples(pixels)
+
+
+def _read_normal_map(path: Path):
+    """A normal map as signed float32 ``(H, W, 3|4)``: PNG samples decoded by 2 c / T - 1."""
+    import numpy as np
+
+    from bumpkit.maps import decode_map
+
+    pixels = _read_pixels(path)
+    if pixels.shape[2] < 3:
+        raise InputError(f"{path}: has {pixels.shape[2]} channel(s); a normal map needs RGB")
+    if pixels.dtype.kind == "f":
+        return np.ascontiguousarray(pixels)
+    return decode_map(pixels, signed=3)
+
+
+def _encoded(values, options: dict, *, signed: int):
+    """What goes into the file: integer samples for PNG, the float array otherwise."""
+    from bumpkit.maps import encode_map
+
+    if options["suffix"] == ".png":
+        return encode_map(values, bits=options["bits"], signed=signed)
+    return values
+
+
+def _write(path: Path, payload, options: dict, *, protect) -> None:
+    """Write :func:`_encoded` output. Callers drop their float map first, so an 8192 x
+    8192 bake never holds the float map and a 16-bit copy of it at once."""
+    from bumpkit.io import write_float_image, write_png
+
+    if options["suffix"] == ".png":
+        write_png(path, payload, bits=options["bits"], protect=protect)
+    else:
+        write_float_image(path, payload, half=options["half"], protect=protect)
+
+
+def _megapixels(array) -> float:
+    return array.shape[0] * array.shape[1] / 1e6
+
+
+def _bake_normal(task: Task) -> Outcome:
+    from bumpkit.maps import normal_from_height
+
+    o = task.options
+    pixels, height, own_alpha = _read_height(task)
+    alpha = o["alpha"]
+    if alpha == "keep":
+        if own_alpha is None:
+            raise InputError(f"{task.source}: has no alpha channel to keep (--alpha keep); use --alpha height or none")
+        alpha = own_alpha
+    normal = normal_from_height(
+        height, method=o["method"], strength=o["strength"], nz=o["nz"], invert=o["invert"],
+        border=o["border"], y=o["y"], blur=o["blur"], alpha=alpha,
+    )
+    payload = _encoded(normal, o, signed=3)
+    del normal
+    _write(task.outputs[0], payload, o, protect=[task.source])
+    return Outcome(task, written=task.outputs, megapixels=_megapixels(height))
+
+
+def _offset_range(offsets, requested: float | None) -> float:
+    """The PNG scale R: as requested, or the smallest power of two >= max |b| (>= 2**-10)."""
+    if requested is not None:
+        return float(requested)
+    peak = float(abs(offsets).max())
+    return 2.0 ** max(-10, math.ceil(math.log2(peak))) if peak > 0 else 1.0
+
+
+def _bake_blinn(task: Task) -> Outcome:
+    import numpy as np
+
+    from bumpkit.io import write_png
+    from bumpkit.maps import blinn_offsets, encode_map
+
+    o = task.options
+    _, height, _ = _read_height(task)
+    offsets = blinn_offsets(
+        height, method=o["method"], strength=o["strength"], nz=o["nz"], invert=o["invert"],
+        border=o["border"], y=o["y"], blur=o["blur"],
+    )
+    out = task.outputs[0]
+    if o["suffix"] != ".png":
+        _write(out, offsets, o, protect=[task.source])
+        return Outcome(task, written=task.outputs, megapixels=_megapixels(height))
+    scale = _offset_range(offsets, o["offset_range"])
+    notes_warnings = []
+    clipped = np.count_nonzero(np.abs(offsets) > scale)
+    if clipped:
+        notes_warnings.append(f"{task.source}: {clipped / offsets.size:.1%} of the offsets exceed +-{scale:g} "
+                              "and were clipped (raise --offset-range)")
+    bits = o["bits"]
+    samples = encode_map(offsets / np.float32(scale), bits=bits, signed=2)
+    rgb = np.concatenate([samples, np.zeros(samples.shape[:2] + (1,), samples.dtype)], axis=2)
+    write_png(out, rgb, bits=bits, protect=[task.source])
+    top = (1 << bits) - 1
+    note = f"{out}: b = (2 c / {top} - 1) * {scale:g}  (R = b_u, G = b_v)"
+    return Outcome(task, written=task.outputs, megapixels=_megapixels(height), warnings=tuple(notes_warnings),
+                   notes=(note,))
+
+
+def _warned(task: Task, call):
+    """Run ``call``; NormalMapWarnings become warning lines naming the input."""
+    from bumpkit.maps import NormalMapWarning
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", NormalMapWarning)
+        result = call()
+    lines = tuple(f"{task.source}: {w.message}" for w in caught if issubclass(w.category, NormalMapWarning))
+    return result, lines
+
+
+def _bake_height(task: Task) -> Outcome:
+    from bumpkit.maps import height_from_normal, rescale_to_unit
+
+    o = task.options
+    normal = _read_normal_map(task.source)
+    height, lines = _warned(task, lambda: height_from_normal(
+        normal, method=o["method"], strength=o["strength"], nz=o["nz"], border=o["border"], y=o["y"],
+        invert=o["invert"],
+    ))
+    if o["rescale"]:
+        height = rescale_to_unit(height)
+    _write(task.outputs[0], _encoded(height, o, signed=0), o, protect=[task.source])
+    return Outcome(task, written=task.outputs, megapixels=_megapixels(normal), warnings=lines)
+
+
+def _bake_mips(task: Task) -> Outcome:
+    from bumpkit.maps import normal_mip_chain, not_unit_fraction
+
+    o = task.options
+    normal = _read_normal_map(task.source)
+    lines = ()
+    fraction = not_unit_fraction(normal)
+    if fraction > 0.01:
+        lines = (f"{task.source}: {fraction:.1%} of the texels are not unit normals facing out: this does not "
+                 "look like a normal map; renormalising them anyway",)
+    chain = normal_mip_chain(normal, levels=o["levels"], toksvig=o["toksvig"], shininess=o["shininess"])
+    if len(chain) != len(task.outputs):
+        # The header gave no size (or another one) when the outputs were planned.
+        raise InputError(f"{task.source}: cannot tell the image size from its header")
+    for level, path in zip(chain, task.outputs):
+        _write(path, _encoded(level, o, signed=3), o, protect=[task.source])
+    return Outcome(task, written=task.outputs, megapixels=_megapixels(normal), warnings=lines)
+
+
+def _bake_cubemap(task: Task) -> Outcome:
+    from bumpkit.maps import cross_image, cube_face_directions
+
+    o = task.options
+    faces = cube_face_directions(o["size"])
+    if o["layout"] == "cross":
+        _write(task.outputs[0], _encoded(cross_image(faces), o, signed=3), o, protect=[])
+    else:
+        for face, path in zip(faces, task.outputs):
+            _write(path, _encoded(face, o, signed=3), o, protect=[])
+    return Outcome(task, written=task.outputs, megapixels=6 * o["size"] ** 2 / 1e6)
+
+
+def _level_count(path: Path, levels: int | None) -> int:
+    """How many mip levels an input makes, from its header only (0 if unreadable: the
+    bake then reports the file's own error)."""
+    from bumpkit.maps import mip_sizes
+
+    size = _image_size(path)
+    if size is None:
+        return 0
+    width, height = size
+    try:
+        return len(mip_sizes(height, width, levels))
+    except ValueError:
+        return 0
+
+
+def _image_size(path: Path) -> tuple[int, int] | None:
+    import numpy as np
+    from PIL import Image
+
+    try:
+        suffix = path.suffix.lower()
+        if suffix == ".npy":
+            array = np.load(path, mmap_mode="r", allow_pickle=False)
+            return int(array.shape[1]), int(array.shape[0])
+        if suffix == ".exr":
+            import OpenEXR
+
+            with OpenEXR.File(str(path), header_only=True) as exr:
+                low, high = exr.header()["dataWindow"]
+            return int(high[0] - low[0] + 1), int(high[1] - low[1] + 1)
+        with warnings.catch_warnings():
+            # Sizes above Pillow's bomb limit are refused later by bumpkit's own limit.
+            warnings.simplefilter("ignore", Image.DecompressionBombWarning)
+            with Image.open(path) as image:
+                return image.size
+    except Exception:
+        return None

@@ -1,0 +1,313 @@
+"""Float images: OpenEXR (via the ``OpenEXR`` package) and numpy ``.npy``, read and written.
+
+The signed float maps bumpkit bakes (normals without the ``0.5 n + 0.5`` bias, Blinn
+offsets, integrated heights) go to files that keep them as they are: OpenEXR, which
+image tools and engines open, as 32-bit float (or 16-bit half) channels; and ``.npy``
+for numpy users. Conventions as for :mod:`bumpkit.io.images`: arrays are
+``(H, W, C)`` with row 0 the top of the image; reading raises
+:class:`~bumpkit.errors.InputError`, writing :class:`~bumpkit.errors.OutputError`, each
+with a one-line message that starts with the path; outputs are written atomically and
+never over an input.
+
+EXR channel names: 1 channel is ``Y``, 2 are ``R, G``, 3 ``R, G, B``, 4 ``R, G, B, A``.
+Reading accepts any subset of ``R, G, B, A`` (returned in that order) or ``Y`` with an
+optional ``A``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import os
+import pathlib
+import sys
+import tempfile
+import threading
+from collections.abc import Iterable, Iterator
+
+import numpy as np
+
+from bumpkit.errors import InputError
+from bumpkit.io._text import describe, one_line, show_path
+from bumpkit.io.atomic import PathLike, atomic_output, cannot_write, os_reason
+from bumpkit.io.images import MAX_PIXELS, MAX_SIDE
+
+__all__ = [
+    "FLOAT_SUFFIXES",
+    "is_float_image_path",
+    "read_float_image",
+    "write_exr",
+    "write_float_image",
+    "write_npy",
+]
+
+#: File name suffixes of the float formats.
+FLOAT_SUFFIXES = (".exr", ".npy")
+
+_EXR_MAGIC = b"\x76\x2f\x31\x01"
+_NPY_MAGIC = b"\x93NUMPY"
+_WRITE_NAMES = {1: ("Y",), 2: ("R", "G"), 3: ("R", "G", "B"), 4: ("R", "G", "B", "A")}
+_RGBA = ("R", "G", "B", "A")
+_c_output_lock = threading.Lock()
+
+
+def is_float_image_path(path: PathLike) -> bool:
+    """True when the suffix names a float format (``.exr`` or ``.npy``)."""
+    return pathlib.Path(path).suffix.lower() in FLOAT_SUFFIXES
+
+
+def _fail(path: PathLike, what: str) -> InputError:
+    return InputError(one_line(f"{show_path(path)}: {what}"))
+
+
+def _head(path: pathlib.Path, size: int = 8) -> bytes:
+    try:
+        with open(path, "rb") as stream:
+            head = stream.read(size)
+    except FileNotFoundError:
+        raise _fail(path, "no such file") from None
+    except IsADirectoryError:
+        raise _fail(path, "is a folder, not an image file") from None
+    except PermissionError:
+        raise _fail(path, "cannot read: permission denied") from None
+    except OSError as exc:
+        raise _fail(path, f"cannot read: {exc.strerror or describe(exc)}") from exc
+    if not head:
+        raise _fail(path, "empty file (0 bytes), not an image")
+    return head
+
+
+def _check_size(path: pathlib.Path, width: int, height: int, max_pixels: int) -> None:
+    if width <= 0 or height <= 0:
+        raise _fail(path, f"zero-size image ({width}x{height} pixels)")
+    if width * height > max_pixels:
+        raise _fail(path, f"{width}x{height} pixels exceeds the limit of {max_pixels} pixels")
+    if max(width, height) > MAX_SIDE:
+        raise _fail(path, f"{width}x{height} pixels: a side exceeds the limit of {MAX_SIDE} pixels")
+
+
+def read_float_image(path: PathLike, *, max_pixels: int = MAX_PIXELS) -> np.ndarray:
+    """Read an OpenEXR or ``.npy`` image as float32 ``(H, W, C)``, C in 1..4.
+
+    Parameters
+    ----------
+    path
+        ``.exr`` (scanline or tiled, any compression, half/float/uint channels) or
+        ``.npy`` (a float array of shape ``(H, W)`` or ``(H, W, C)``; no pickles).
+    max_pixels
+        Refuse images with more pixels (or a side over :data:`MAX_SIDE`), checked from
+        the header before the pixels are read.
+
+    Raises
+    ------
+    InputError
+        Missing, empty, truncated or corrupt file; the wrong format for its suffix;
+        unsupported channels, dtype or shape; too large; non-finite values.
+    """
+    file = pathlib.Path(path)
+    suffix = file.suffix.lower()
+    if suffix == ".exr":
+        pixels = _read_exr(file, max_pixels)
+    elif suffix == ".npy":
+        pixels = _read_npy(file, max_pixels)
+    else:
+        raise _fail(file, f"not a float image file (expected {' or '.join(FLOAT_SUFFIXES)})")
+    if not np.isfinite(pixels).all():
+        raise _fail(file, "contains non-finite values (NaN or infinity)")
+    return pixels
+
+
+@contextlib.contextmanager
+def _captured_c_output() -> Iterator[list[str]]:
+    """Collect what the OpenEXR library prints into a list of lines instead.
+
+    The library reports corrupt files on the process's standard streams (from C, and
+    through Python's ``sys.stdout``) before raising; bumpkit puts the first line into its
+    own one-line error instead. Both the file descriptors and the Python streams are
+    redirected for the duration.
+    """
+    lines: list[str] = []
+    python_text = io.StringIO()
+    with _c_output_lock, tempfile.TemporaryFile(mode="w+b") as sink:
+        for stream in (sys.stdout, sys.stderr):
+            with contextlib.suppress(Exception):
+                stream.flush()
+        saved = []
+        try:
+            for fd in (1, 2):
+                try:
+                    saved.append((fd, os.dup(fd)))
+                    os.dup2(sink.fileno(), fd)
+                except OSError:
+                    continue
+            with contextlib.redirect_stdout(python_text), contextlib.redirect_stderr(python_text):
+                yield lines
+        finally:
+            for fd, copy in saved:
+                os.dup2(copy, fd)
+                os.close(copy)
+            sink.seek(0)
+            text = sink.read().decode("utf-8", "replace") + python_text.getvalue()
+            lines.extend(line.strip() for line in text.splitlines() if line.strip())
+
+
+def _read_exr(path: pathlib.Path, max_pixels: int) -> np.ndarray:
+    if _head(path, 4) != _EXR_MAGIC:
+        raise _fail(path, "not an OpenEXR file (wrong magic number)")
+    import OpenEXR
+
+    def header_window():
+        with OpenEXR.File(str(path), header_only=True) as exr:
+            return exr.header()["dataWindow"]
+
+    def pixel_planes():
+        with OpenEXR.File(str(path), separate_channels=True) as exr:
+            return {name: np.asarray(ch.pixels) for name, ch in exr.channels().items()}
+
+    low, high = _exr_call(path, header_window)
+    width, height = int(high[0] - low[0] + 1), int(high[1] - low[1] + 1)
+    _check_size(path, width, height, max_pixels)
+    channels = _exr_call(path, pixel_planes)
+    names = set(channels)
+    if names and names <= set(_RGBA):
+        order = [name for name in _RGBA if name in names]
+    elif names in ({"Y"}, {"Y", "A"}):
+        order = ["Y", "A"] if "A" in names else ["Y"]
+    else:
+        listed = ", ".join(sorted(names)) or "none"
+        raise _fail(path, f"unsupported OpenEXR channels ({listed}); expected R, G, B, A or Y")
+    planes = [channels[name] for name in order]
+    if any(plane.shape != (height, width) for plane in planes):
+        raise _fail(path, "OpenEXR channels with subsampling are not supported")
+    return np.stack([plane.astype(np.float32) for plane in planes], axis=2)
+
+
+def _exr_call(path: pathlib.Path, call):
+    """Run an OpenEXR read; a failure becomes one InputError with the library's reason."""
+    error = None
+    with _captured_c_output() as lines:
+        try:
+            result = call()
+        except MemoryError:
+            raise
+        except Exception as exc:
+            error = exc
+    if error is not None:
+        # The library's own first line is the most specific; drop the path it repeats.
+        reason = (lines[0] if lines else describe(error)).replace(f"{path}: ", "")
+        raise _fail(path, f"truncated or corrupt OpenEXR file ({reason})") from error
+    return result
+
+
+def _read_npy(path: pathlib.Path, max_pixels: int) -> np.ndarray:
+    if _head(path, 6) != _NPY_MAGIC:
+        raise _fail(path, "not a numpy .npy file (wrong magic number)")
+    try:
+        array = np.load(path, mmap_mode="r", allow_pickle=False)
+    except ValueError as exc:
+        raise _fail(path, f"truncated or corrupt .npy file ({describe(exc)})") from exc
+    except OSError as exc:
+        raise _fail(path, f"cannot read: {os_reason(exc)}") from exc
+    if array.ndim not in (2, 3) or (array.ndim == 3 and not 1 <= array.shape[2] <= 4):
+        raise _fail(path, f"expected an array of shape (H, W) or (H, W, 1..4), got {array.shape}")
+    if array.dtype.kind != "f":
+        raise _fail(path, f"expected a float array, got dtype {array.dtype}")
+    _check_size(path, array.shape[1], array.shape[0], max_pixels)
+    pixels = np.array(array, dtype=np.float32)
+    return pixels if pixels.ndim == 3 else pixels[:, :, np.newaxis]
+
+
+def _float_planes(array: np.ndarray) -> np.ndarray:
+    data = np.asarray(array)
+    if data.ndim == 2:
+        data = data[:, :, np.newaxis]
+    if data.ndim != 3 or data.shape[2] not in _WRITE_NAMES:
+        raise ValueError(f"expected an array of shape (H, W) or (H, W, 1..4), got {data.shape}")
+    if data.shape[0] == 0 or data.shape[1] == 0:
+        raise ValueError(f"cannot write an empty image of shape {data.shape}")
+    if data.dtype.kind != "f":
+        raise ValueError(f"expected a float array, got dtype {data.dtype}")
+    if not np.isfinite(data).all():
+        raise ValueError("image array contains NaN or infinite values")
+    return data
+
+
+def write_exr(
+    path: PathLike, array: np.ndarray, *, half: bool = False, protect: Iterable[PathLike] = ()
+) -> pathlib.Path:
+    """Write a float array as an OpenEXR file (ZIP compression, lossless), atomically.
+
+    Parameters
+    ----------
+    path
+        Output file; its folder must exist.
+    array
+        ``(H, W)`` or ``(H, W, C)`` float, C in 1..4; values are stored as they are
+        (signed, unbounded). Channel names as in the module notes.
+    half
+        Store 16-bit half floats (``RGB16F``-like) instead of 32-bit floats.
+    protect
+        Input files that must not be overwritten.
+
+    Raises
+    ------
+    ValueError
+        Unsupported shape or dtype, non-finite values.
+    OutputError
+        As for :func:`bumpkit.io.atomic_output`, or when the library fails to write.
+    """
+    import OpenEXR
+
+    data = _float_planes(array)
+    dtype = np.float16 if half else np.float32
+    if half and np.abs(data).max() > np.finfo(np.float16).max:
+        raise ValueError("values exceed the range of half floats (65504); write 32-bit floats")
+    # Each channel contiguous: the library misreads strided views.
+    channels = {
+        name: np.ascontiguousarray(data[:, :, index], dtype=dtype)
+        for index, name in enumerate(_WRITE_NAMES[data.shape[2]])
+    }
+    header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
+    target = pathlib.Path(path)
+    with atomic_output(target, protect=protect) as temp:
+        error = None
+        with _captured_c_output() as lines:
+            try:
+                with OpenEXR.File(header, channels) as exr:
+                    exr.write(str(temp))
+            except Exception as exc:
+                error = exc
+        if error is not None:
+            raise cannot_write(target, lines[0] if lines else describe(error)) from error
+    return target
+
+
+def write_npy(path: PathLike, array: np.ndarray, *, protect: Iterable[PathLike] = ()) -> pathlib.Path:
+    """Write a float array as a ``.npy`` file (dtype kept; float32 is usual), atomically.
+
+    Raises as :func:`write_exr`.
+    """
+    data = _float_planes(array)
+    if np.asarray(array).ndim == 2:
+        data = data[:, :, 0]
+    target = pathlib.Path(path)
+    try:
+        with atomic_output(target, protect=protect) as temp, open(temp, "wb") as stream:
+            np.save(stream, np.ascontiguousarray(data), allow_pickle=False)
+    except OSError as exc:
+        raise cannot_write(target, os_reason(exc)) from exc
+    return target
+
+
+def write_float_image(
+    path: PathLike, array: np.ndarray, *, half: bool = False, protect: Iterable[PathLike] = ()
+) -> pathlib.Path:
+    """:func:`write_exr` or :func:`write_npy`, chosen by the suffix (``half``: EXR only)."""
+    suffix = pathlib.Path(path).suffix.lower()
+    if suffix == ".exr":
+        return write_exr(path, array, half=half, protect=protect)
+    if suffix == ".npy":
+        if half:
+            array = np.asarray(array, dtype=np.float16)
+        return write_npy(path, array, protect=protect)
+    raise ValueError(f"{show_path(path)}: not a float image suffix (expected {' or '.join(FLOAT_SUFFIXES)})")

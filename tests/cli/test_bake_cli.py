@@ -1,0 +1,326 @@
+"""``bumpkit bake`` end to end: file values against the library, batches, refusals, bad input."""
+
+from __future__ import annotations
+
+import struct
+import zlib
+
+import numpy as np
+import OpenEXR
+import pytest
+from PIL import Image
+
+from bumpkit.cli import main
+from bumpkit.io import load_image, write_png
+from bumpkit.maps import (
+    blinn_offsets,
+    cube_face_directions,
+    decode_map,
+    encode_map,
+    encode_unorm8,
+    height_to_normal,
+    normal_from_height,
+)
+
+
+def run(capsys, *args):
+    code = main([str(a) for a in args])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def pixels(path):
+    return load_image(path).pixels
+
+
+def exr_channels(path):
+    with OpenEXR.File(str(path), separate_channels=True) as exr:
+        return {name: np.array(ch.pixels) for name, ch in exr.channels().items()}
+
+
+@pytest.fixture
+def height_png(tmp_path):
+    r, x = np.mgrid[0:48, 0:64]
+    height = (120 + 90 * np.sin(x / 4.0) * np.cos(r / 5.0) + 30 * (x > 40)).astype(np.uint8)
+    path = tmp_path / "rock.png"
+    write_png(path, height)
+    return path, height
+
+
+# --- values ----------------------------------------------------------------------------------
+
+
+def test_ggsample09_normal_map_bit_for_bit(tmp_path, capsys, height_png):
+    src, height = height_png
+    out = tmp_path / "n.png"
+    code, stdout, err = run(capsys, "bake", "normal", src, "-o", out, "--nz", "10", "--y", "down")
+    assert code == 0, err
+    assert stdout.strip().startswith("bake normal: 1 file(s) written (") and ", 0 failed" in stdout
+    assert np.array_equal(pixels(out), encode_unorm8(height_to_normal(height)))
+    # The default is +Y up: green mirrored, the rest the same.
+    up = tmp_path / "up.png"
+    assert run(capsys, "bake", "normal", src, "-o", up, "--nz", "10")[0] == 0
+    a, b = pixels(up).astype(int), pixels(out).astype(int)
+    assert np.array_equal(a[..., [0, 2, 3]], b[..., [0, 2, 3]])
+    assert np.abs(a[..., 1] + b[..., 1] - 255).max() <= 1  # 0.5 (-g) + 0.5 after rounding
+
+
+def test_float_outputs_are_signed_and_exact(tmp_path, capsys, height_png):
+    src, height = height_png
+    want = normal_from_height(height, method="scharr", strength=20.0)
+    exr, npy, half = tmp_path / "n.exr", tmp_path / "n.npy", tmp_path / "h.exr"
+    for path, extra in ((exr, ()), (npy, ()), (half, ("--half",))):
+        code, _, err = run(capsys, "bake", "normal", src, "-o", path, "--method", "scharr", "--strength", "20", *extra)
+        assert code == 0, err
+    channels = exr_channels(exr)
+    assert sorted(channels) == ["A", "B", "G", "R"] and channels["R"].dtype == np.float32
+    got = np.stack([channels[c] for c in "RGBA"], axis=2)
+    assert np.array_equal(got, want) and got[..., :2].min() < -0.1  # signed, no 0.5 n + 0.5
+    assert np.array_equal(np.load(npy), want)
+    halves = exr_channels(half)
+    assert halves["R"].dtype == np.float16
+    np.testing.assert_allclose(halves["G"], want[..., 1], atol=1e-3)
+
+
+def test_sixteen_bit_png_in_and_out(tmp_path, capsys):
+    fine = np.tile(np.arange(30000, 30064, dtype=np.uint16), (32, 1))  # steps below 1/255
+    src, out, out16 = tmp_path / "fine.png", tmp_path / "n.npy", tmp_path / "n16.png"
+    write_png(src, fine, bits=16)
+    assert run(capsys, "bake", "normal", src, "-o", out, "--strength", "65535", "--clamp")[0] == 0
+    normal = np.load(out)
+    np.testing.assert_allclose(normal[5, 5, :3], [-(2**-0.5), 0, 2**-0.5], atol=1e-6)
+    assert run(capsys, "bake", "normal", src, "-o", out16, "--bits", "16", "--strength", "65535", "--clamp")[0] == 0
+    stored = pixels(out16)
+    assert stored.dtype == np.uint16
+    assert np.array_equal(stored, encode_map(normal_from_height(fine, strength=65535, border="clamp"), bits=16))
+
+
+def test_every_option_changes_the_file(tmp_path, capsys):
+    r, x = np.mgrid[0:32, 0:32]
+    rgba = np.zeros((32, 32, 4), np.uint8)
+    rgba[..., 0] = (128 + 100 * np.sin(x / 3.0)).astype(np.uint8)
+    rgba[..., 1] = (128 + 100 * np.cos(r / 2.0)).astype(np.uint8)
+    rgba[..., 2] = ((x * 7 + r * 3) % 256).astype(np.uint8)
+    rgba[..., 3] = (x * 8).astype(np.uint8)
+    src = tmp_path / "c.png"
+    write_png(src, rgba)
+
+    def bake(*options):
+        out = tmp_path / f"o{len(list(tmp_path.iterdir()))}.npy"
+        code, _, err = run(capsys, "bake", "normal", src, "-o", out, *options)
+        assert code == 0, err
+        return np.load(out)
+
+    base = bake()
+    for options in (("--method", "sobel"), ("--method", "scharr"), ("--method", "sobel5"), ("--strength", "9"),
+                    ("--nz", "3"), ("--invert-height",), ("--clamp",), ("--y", "down"), ("--blur", "1.2"),
+                    ("--channel", "r"), ("--channel", "g"), ("--channel", "b"), ("--channel", "a"), ("--alpha", "keep")):
+        assert not np.array_equal(bake(*options), base), options
+    assert bake("--alpha", "none").shape == (32, 32, 3)
+    kept = bake("--alpha", "keep")
+    np.testing.assert_allclose(kept[..., 3], rgba[..., 3] / 255.0, atol=1e-7)
+    by_red = bake("--channel", "r", "--alpha", "none")
+    assert np.array_equal(by_red, normal_from_height(rgba[..., 0], alpha="none"))
+    assert not np.array_equal(bake("--wrap"), bake("--clamp"))
+
+
+def test_blinn_offsets_files(tmp_path, capsys, height_png):
+    src, height = height_png
+    exr, png = tmp_path / "b.exr", tmp_path / "b.png"
+    assert run(capsys, "bake", "blinn", src, "-o", exr, "--method", "sobel")[0] == 0
+    channels = exr_channels(exr)
+    want = blinn_offsets(height, method="sobel")
+    assert sorted(channels) == ["G", "R"]
+    assert np.array_equal(np.stack([channels["R"], channels["G"]], axis=2), want)
+    code, out, _ = run(capsys, "bake", "blinn", src, "-o", png, "--method", "sobel")
+    assert code == 0
+    scale = float(out.split("* ")[1].split()[0])
+    assert scale == 2.0 ** np.ceil(np.log2(np.abs(want).max()))
+    stored = pixels(png)
+    assert stored.shape[2] == 3 and not stored[..., 2].any()
+    decoded = decode_map(stored[..., :2], signed=2) * scale
+    assert np.abs(decoded - want).max() <= scale / 255 * (1 + 1e-4)  # half a step of 2 / 255
+    code, _, err = run(capsys, "bake", "blinn", src, "-o", tmp_path / "c.png", "--offset-range", "0.5")
+    assert code == 0 and "were clipped" in err
+
+
+def test_height_round_trip_through_files(tmp_path, capsys, height_png):
+    src, height = height_png
+    normals, back, back_png = tmp_path / "n.exr", tmp_path / "h.npy", tmp_path / "h.png"
+    assert run(capsys, "bake", "normal", src, "-o", normals, "--clamp")[0] == 0
+    code, _, err = run(capsys, "bake", "height", normals, "-o", back, "--clamp", "--no-rescale")
+    assert code == 0 and err == ""
+    recovered = np.load(back)
+    h = height / 255.0
+    np.testing.assert_allclose(recovered - recovered.mean(), h - h.mean(), atol=1e-5)
+    assert run(capsys, "bake", "height", normals, "-o", back_png, "--clamp")[0] == 0
+    stored = pixels(back_png)
+    assert stored.dtype == np.uint16 and stored.min() == 0 and stored.max() == 65535
+    want = (h - h.min()) / (h.max() - h.min())
+    assert np.abs(stored[..., 0] / 65535.0 - want).max() < 1e-4
+
+
+def test_mips_and_cubemap_files(tmp_path, capsys, height_png):
+    src, height = height_png
+    normals = tmp_path / "n.png"
+    assert run(capsys, "bake", "normal", src, "-o", normals, "--method", "sobel")[0] == 0
+    code, out, err = run(capsys, "bake", "mips", normals, "-o", tmp_path / "mips", "--toksvig")
+    assert code == 0, err
+    files = sorted((tmp_path / "mips").iterdir())
+    assert [f.name for f in files] == [f"n_mip{k}.png" for k in range(7)]  # 48x64 .. 1x1
+    assert [pixels(f).shape for f in files] == [(48, 64, 4), (24, 32, 4), (12, 16, 4), (6, 8, 4), (3, 4, 4), (1, 2, 4), (1, 1, 4)]
+    for f in files:
+        level = decode_map(pixels(f))
+        np.testing.assert_allclose(np.linalg.norm(level[..., :3], axis=-1), 1.0, atol=0.01)
+        assert (level[..., 3] > 0).all() and (level[..., 3] <= 1).all()
+    assert (pixels(files[0])[..., 3] == 255).all() and pixels(files[-1])[0, 0, 3] < 255
+
+    assert run(capsys, "bake", "cubemap", "--size", "8", "-o", tmp_path / "cube")[0] == 0
+    names = ["posx", "negx", "posy", "negy", "posz", "negz"]
+    directions = cube_face_directions(8)
+    for face, name in enumerate(names):
+        stored = pixels(tmp_path / "cube" / f"{name}.png")
+        assert stored.shape == (8, 8, 3)
+        assert np.abs(decode_map(stored) - directions[face]).max() <= 1 / 255 + 1e-6
+    assert run(capsys, "bake", "cubemap", "--size", "8", "--layout", "cross", "-o", tmp_path / "x.exr")[0] == 0
+    cross = exr_channels(tmp_path / "x.exr")
+    assert cross["R"].shape == (24, 32)
+    assert np.array_equal(cross["B"][8:16, 8:16], directions[4][..., 2])  # +Z in the centre
+
+
+# --- batches ---------------------------------------------------------------------------------
+
+
+def test_folder_batch_with_jobs_and_force(tmp_path, capsys):
+    folder = tmp_path / "in"
+    folder.mkdir()
+    rng = np.random.default_rng(0)
+    maps = {}
+    for name in ("a", "b", "c"):
+        maps[name] = rng.integers(0, 256, (16, 24), dtype=np.uint8)
+        write_png(folder / f"{name}.png", maps[name])
+    (folder / "notes.txt").write_text("not an image")
+    out = tmp_path / "out"
+    code, stdout, err = run(capsys, "bake", "normal", folder, "-o", out, "--jobs", "2", "--method", "sobel")
+    assert code == 0, err
+    assert sorted(p.name for p in out.iterdir()) == ["a_normal.png", "b_normal.png", "c_normal.png"]
+    assert "bake normal: 3 file(s) written in" in stdout and ", 0 failed" in stdout
+    for name, height in maps.items():
+        assert np.array_equal(pixels(out / f"{name}_normal.png"), encode_map(normal_from_height(height, method="sobel")))
+
+    before = (out / "a_normal.png").read_bytes()
+    code, _, err = run(capsys, "bake", "normal", folder, "-o", out)
+    assert code == 1 and err.count("\n") == 1
+    assert "already exists (and 2 more); pass --force to overwrite" in err
+    assert (out / "a_normal.png").read_bytes() == before
+    code, _, err = run(capsys, "bake", "normal", folder, "-o", out, "--force")
+    assert code == 0, err
+    assert (out / "a_normal.png").read_bytes() != before  # central now, sobel before
+
+
+def test_a_bad_file_in_a_batch_fails_alone(tmp_path, capsys, height_png):
+    src, _ = height_png
+    bad = tmp_path / "bad.png"
+    bad.write_bytes(src.read_bytes()[:60])
+    out = tmp_path / "out"
+    code, stdout, err = run(capsys, "bake", "normal", src, bad, "-o", out)
+    assert code == 1
+    assert "1 file(s) written" in stdout and "1 failed" in stdout
+    assert err.startswith(f"bumpkit: {bad}: ") and err.count("\n") == 1
+    assert sorted(p.name for p in out.iterdir()) == ["rock_normal.png"]  # no partial or temporary file
+
+
+# --- refusals and bad input ------------------------------------------------------------------
+
+
+def png_header_only(path, width, height):
+    ihdr = struct.pack(">IIBBBBB", width, height, 8, 0, 0, 0, 0)
+    chunk = struct.pack(">I", len(ihdr)) + b"IHDR" + ihdr + struct.pack(">I", zlib.crc32(b"IHDR" + ihdr))
+    path.write_bytes(b"\x89PNG\r\n\x1a\n" + chunk)
+
+
+@pytest.mark.parametrize(
+    "make, message",
+    [
+        (lambda p: p.write_text("hello"), "not a supported image file"),
+        (lambda p: p.write_bytes(b""), "empty file"),
+        (lambda p: png_header_only(p, 0, 5), "zero-size image"),
+        (lambda p: png_header_only(p, 40000, 40000), "exceeds the limit"),
+        (lambda p: Image.fromarray(np.zeros((1, 1), np.uint8)).save(p), "too small"),
+        (lambda p: Image.fromarray(np.zeros((6, 6, 3), np.uint8)).save(p), "no alpha channel to keep"),
+    ],
+)
+def test_bad_inputs_give_one_line_and_no_file(tmp_path, capsys, make, message):
+    src = tmp_path / "in.png"
+    make(src)
+    out = tmp_path / "out.png"
+    code, _, err = run(capsys, "bake", "normal", src, "-o", out, "--alpha", "keep" if "alpha" in message else "height")
+    assert code == 1
+    assert message in err and err.count("\n") == 1 and err.startswith(f"bumpkit: {src}")
+    assert not out.exists() and [p.name for p in tmp_path.iterdir()] == ["in.png"]
+
+
+def test_truncated_exr_and_npy(tmp_path, capsys, height_png):
+    src, _ = height_png
+    exr = tmp_path / "n.exr"
+    assert run(capsys, "bake", "normal", src, "-o", exr)[0] == 0
+    cut = tmp_path / "cut.exr"
+    cut.write_bytes(exr.read_bytes()[: exr.stat().st_size // 2])
+    code, _, err = run(capsys, "bake", "height", cut, "-o", tmp_path / "h.png")
+    assert code == 1 and "truncated or corrupt OpenEXR file" in err and err.count("\n") == 1
+    npy = tmp_path / "n.npy"
+    np.save(npy, np.zeros((8, 8, 3), np.float32))
+    cut = tmp_path / "cut.npy"
+    cut.write_bytes(npy.read_bytes()[:200])
+    code, _, err = run(capsys, "bake", "height", cut, "-o", tmp_path / "h2.png")
+    assert code == 1 and "truncated or corrupt .npy file" in err
+
+
+def test_output_equal_to_input_is_refused(tmp_path, capsys, height_png):
+    src, _ = height_png
+    before = src.read_bytes()
+    code, _, err = run(capsys, "bake", "normal", src, "-o", src, "--force")
+    assert code == 1 and "refusing to overwrite an input file" in err
+    assert src.read_bytes() == before
+
+
+def test_not_a_normal_map_warns_and_continues(tmp_path, capsys):
+    photo = tmp_path / "photo.png"
+    write_png(photo, np.random.default_rng(1).integers(0, 256, (16, 16, 3), dtype=np.uint8))
+    code, stdout, err = run(capsys, "bake", "height", photo, "-o", tmp_path / "h.png")
+    assert code == 0 and "1 file(s) written" in stdout
+    assert err.startswith(f"bumpkit: warning: {photo}: ") and "does not look like a normal map" in err
+    code, _, err = run(capsys, "bake", "mips", photo, "-o", tmp_path / "m")
+    assert code == 0 and "does not look like a normal map" in err
+    grey = tmp_path / "grey.png"
+    write_png(grey, np.zeros((4, 4), np.uint8))
+    code, _, err = run(capsys, "bake", "height", grey, "-o", tmp_path / "g.png")
+    assert code == 1 and "a normal map needs RGB" in err
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (("normal", "{src}", "-o", "{tmp}/o.png", "--half"), "--half applies"),
+        (("normal", "{src}", "-o", "{tmp}/o.exr", "--bits", "16"), "--bits applies"),
+        (("normal", "{src}", "-o", "{tmp}/o.png", "--format", "exr"), "contradicts"),
+        (("normal", "{src}", "{src}", "-o", "{tmp}/o.png"), "need an output folder"),
+        (("height", "{src}", "-o", "{tmp}/o.png", "--no-rescale"), "PNG cannot hold"),
+        (("mips", "{src}", "-o", "{tmp}/m", "--shininess", "8"), "needs --toksvig"),
+        (("blinn", "{src}", "-o", "{tmp}/o.exr", "--offset-range", "2"), "PNG output only"),
+        (("normal", "{src}", "-o", "{tmp}/missing/deeper/"), "does not exist"),
+    ],
+)
+def test_bad_option_combinations(tmp_path, capsys, height_png, args, message):
+    src, _ = height_png
+    filled = [a.format(src=src, tmp=tmp_path) for a in args]
+    code, _, err = run(capsys, "bake", *filled)
+    assert code == 1 and message in err and err.count("\n") == 1
+
+
+def test_cubemap_refuses_to_overwrite(tmp_path, capsys):
+    out = tmp_path / "cube"
+    assert run(capsys, "bake", "cubemap", "--size", "4", "-o", out)[0] == 0
+    code, _, err = run(capsys, "bake", "cubemap", "--size", "4", "-o", out)
+    assert code == 1 and "pass --force" in err
+    assert run(capsys, "bake", "cubemap", "--size", "4", "-o", out, "--force")[0] == 0
