@@ -28,6 +28,9 @@ def ctx(gl_context):
     """The session context, with a GL-error check around the test."""
     from bumpkit.gl import check_gl_error
 
+    # in-process CLI calls create contexts of their own, and the newest is current:
+    # make the session context current again before using it
+    gl_context.__enter__()
     check_gl_error(gl_context, "before the test")
     yield gl_context
     check_gl_error(gl_context, "after the test")
@@ -44,6 +47,8 @@ def session_renderer(gl_context):
 
 @pytest.fixture
 def renderer(ctx, session_renderer):
+    """The shared 160x120 renderer; tests may resize it, the next one gets 160x120 again."""
+    session_renderer.resize((160, 120))
     return session_renderer
 
 

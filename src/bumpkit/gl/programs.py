@@ -15,13 +15,13 @@ from bumpkit.gl.shader_source import AssembledSource, assemble, map_driver_log, 
 
 _STAGE_SUFFIX = {
     "vertex_shader": ".vert.glsl",
-    "tessellation_control_shader": ".tesc.glsl",
-    "tessellation_evaluation_shader": ".tese.glsl",
+    "tess_control_shader": ".tesc.glsl",
+    "tess_evaluation_shader": ".tese.glsl",
     "geometry_shader": ".geom.glsl",
     "fragment_shader": ".frag.glsl",
 }
 
-STAGES = ("vertex_shader", "tessellation_control_shader", "tessellation_evaluation_shader", "geometry_shader", "fragment_shader")
+STAGES = ("vertex_shader", "tess_control_shader", "tess_evaluation_shader", "geometry_shader", "fragment_shader")
 
 
 @dataclass(frozen=True)
@@ -47,8 +47,8 @@ class ProgramRecipe:
     def stages(self) -> dict[str, str]:
         pairs = {
             "vertex_shader": self.vertex,
-            "tessellation_control_shader": self.tess_control,
-            "tessellation_evaluation_shader": self.tess_evaluation,
+            "tess_control_shader": self.tess_control,
+            "tess_evaluation_shader": self.tess_evaluation,
             "fragment_shader": self.fragment,
         }
         return {k: v for k, v in pairs.items() if v}
@@ -96,6 +96,7 @@ class ProgramCache:
         self._read = read
         self._programs: dict[ProgramRecipe, object] = {}
         self._files: dict[ProgramRecipe, tuple[str, ...]] = {}
+        self.on_release = None  # called with a program before a rebuild releases it
 
     def get(self, recipe: ProgramRecipe):
         program = self._programs.get(recipe)
@@ -131,6 +132,8 @@ class ProgramCache:
                 self._files[recipe] = old_files
             raise
         if old is not None:
+            if self.on_release is not None:
+                self.on_release(old)
             old.release()
         return program
 

@@ -29,6 +29,7 @@ from bumpkit.render.scene_textures import SceneTextures
 # attribute name -> (components, offset in floats) in Mesh.interleaved() rows
 _ATTRIBUTES = {"pv": (3, 0), "nv": (3, 3), "tv": (2, 6), "tangent": (4, 8)}
 _GL_SAMPLE_ALPHA_TO_COVERAGE = 0x809E
+_GGSAMPLE09_SAMPLERS = {"color": SAMPLER_UNITS["color"], "normal": SAMPLER_UNITS["normal"]}
 
 
 @dataclass
@@ -48,6 +49,8 @@ class _Draw:
     model: np.ndarray
     uniforms: dict
     texture_options: dict
+    ggsample09_only: bool = False  # bind only ggsample09's interface (a student's program)
+    patches: bool = False  # tessellated: drawn as 3-vertex patches
 
 
 class Renderer:
@@ -56,6 +59,7 @@ class Renderer:
     def __init__(self, ctx=None, *, size: tuple[int, int] = (640, 480)):
         self.ctx = ctx if ctx is not None else create_headless_context()
         self.programs = ProgramCache(self.ctx)
+        self.programs.on_release = self.forget
         self._meshes: dict[int, tuple[Mesh, _GpuMesh]] = {}
         self._vaos: dict[tuple[int, int], tuple] = {}
         self._textures: dict[tuple, SceneTextures] = {}
@@ -123,6 +127,13 @@ class Renderer:
             self._members[id(program)] = entry
         return entry[1]
 
+    def forget(self, program) -> None:
+        """Drop what the renderer holds for ``program`` (its vertex arrays), before the
+        caller releases it: hot reload and ``--watch`` replace programs many times."""
+        for key in [k for k, entry in self._vaos.items() if entry[0] is program]:
+            self._vaos.pop(key)[2].release()
+        self._members.pop(id(program), None)
+
     def _gpu_mesh(self, mesh: Mesh) -> _GpuMesh:
         entry = self._meshes.get(id(mesh))
         if entry is None or entry[0] is not mesh:
@@ -170,6 +181,8 @@ class Renderer:
         key = (id(maps), nz, normal_format)
         textures = self._textures.get(key)
         if textures is None or textures.maps is not maps:
+            if textures is not None:  # a freed map set whose id was reused
+                textures.release()
             textures = SceneTextures(self.ctx, maps, nz=nz, normal_format=normal_format)
             self._textures[key] = textures
         return textures
@@ -205,14 +218,21 @@ class Renderer:
             if name in active:
                 program[name].value = unit
                 item.textures.get(name, **item.texture_options.get(name, {})).use(unit)
-        clock = {"anim_phase": phase, "anim_time": phase * scene.cycle_seconds}
+        clock = {"anim_phase": phase, "anim_time": phase * scene.cycle_seconds,
+                 "viewport_size": (float(self.size[0]), float(self.size[1]))}
         for name, value in (*clock.items(), *item.uniforms.items()):
             if name in active:
                 program[name].value = value
-        self._vao(program, item.mesh).render()
+        if item.patches:
+            import moderngl
+
+            self.ctx.patch_vertices = 3
+            self._vao(program, item.mesh).render(mode=moderngl.PATCHES)
+        else:
+            self._vao(program, item.mesh).render()
 
     def draw(self, program, scene: Scene, phase: float, uniforms: dict | None = None,
-             texture_options: dict | None = None) -> None:
+             texture_options: dict | None = None, patches: bool = False) -> None:
         """Draw the scene's turning object at phase ``t`` with ``program`` into the final
         framebuffer, cleared first (no static objects: ggsample09's frame exactly).
 
@@ -221,7 +241,7 @@ class Renderer:
         """
         self._begin(self.fbo, scene)
         item = _Draw(program, scene.mesh, self.scene_textures(scene), scene.model(phase), dict(uniforms or {}),
-                     dict(texture_options or {}))
+                     dict(texture_options or {}), patches)
         self._issue(item, scene, phase)
 
     def read(self) -> np.ndarray:
@@ -245,7 +265,7 @@ class Renderer:
             program = self.programs.get(tech.recipe(_ObjectView(obj, scene), params))
             textures = self.textures_for(obj.maps, nz=scene.nz, normal_format="rgba8")
             yield tech, _Draw(program, obj.mesh, textures, obj.model_matrix(), technique_uniforms(tech, scene, params),
-                              tech.texture_options(params))
+                              tech.texture_options(params), tech.patches)
 
     def render(self, scene: Scene, technique, phase: float = 0.0, params: dict | None = None) -> np.ndarray:
         """Draw a catalogue technique (name or :class:`~bumpkit.techniques.Technique`) at
@@ -270,9 +290,10 @@ class Renderer:
             for p in tech.passes:
                 program = self.programs.get(tech.recipe(scene, params, extra=p.defines))
                 with _pass_state(self.ctx, target, p.blend):
-                    self._issue(_Draw(program, scene.mesh, textures, model, uniforms, options), scene, phase)
+                    self._issue(_Draw(program, scene.mesh, textures, model, uniforms, options, tech.patches), scene, phase)
         else:
-            main = _Draw(self.programs.get(tech.recipe(scene, params)), scene.mesh, textures, model, uniforms, options)
+            main = _Draw(self.programs.get(tech.recipe(scene, params)), scene.mesh, textures, model, uniforms, options,
+                         tech.patches)
             transparent = [item for t, item in statics if t.blend != "opaque"]
             if tech.blend == "opaque":
                 with _coverage_state(self.ctx, tech.samples):
