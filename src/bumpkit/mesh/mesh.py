@@ -12,7 +12,9 @@ class Mesh:
     """Indexed triangles with per-vertex attributes (float32) and uint32 indices.
 
     Front faces are counter-clockwise. ``tangents``, when present, are (N, 4): xyz the
-    tangent, w the handedness sign (bitangent = w * cross(n, t)).
+    tangent, w the handedness sign (bitangent = w * cross(n, t)). ``has_uvs`` is false
+    for a mesh whose file gave no texture coordinates (``uvs`` are then zeros), so that
+    asking it for a tangent frame can say so.
     """
 
     positions: np.ndarray  # (N, 3)
@@ -21,6 +23,7 @@ class Mesh:
     indices: np.ndarray    # (M, 3)
     tangents: np.ndarray | None = None
     name: str = "mesh"
+    has_uvs: bool = True
 
     def __post_init__(self):
         n = len(self.positions)
@@ -28,6 +31,8 @@ class Mesh:
             arr = getattr(self, field)
             if arr.shape != (n, width):
                 raise ValueError(f"{self.name}: {field} has shape {arr.shape}, expected ({n}, {width})")
+        if self.tangents is not None and self.tangents.shape != (n, 4):
+            raise ValueError(f"{self.name}: tangents has shape {self.tangents.shape}, expected ({n}, 4)")
         if self.indices.ndim != 2 or self.indices.shape[1] != 3:
             raise ValueError(f"{self.name}: indices must be (M, 3), got {self.indices.shape}")
         if self.indices.size and (self.indices.min() < 0 or self.indices.max() >= n):

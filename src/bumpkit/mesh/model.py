@@ -1,0 +1,197 @@
+"""What the model loaders return: world-space meshes, each with a material in the lecture's terms.
+
+A :class:`MaterialDesc` holds the lecture's material maps (techniques.md §2, §3, §5, §9):
+K_diff map (``base_color_texture``), K_spec map (``specular_texture``), K_shi or gloss map
+(``gloss_texture``), alpha map (``alpha_texture``), bump (height) or normal map, and a
+displacement map. glTF's metallic-roughness values land on these fields by the rule in
+:mod:`bumpkit.mesh.pbr`; OBJ/MTL's ``map_Kd map_Ks map_Ns map_d bump norm disp`` land on
+them directly.
+
+Texture images are float32 ``(H, W, C)`` in [0, 1] with row 0 at the top of the image,
+which is texture coordinate t = 0 (the glTF convention, and bumpkit's upload order).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+
+from bumpkit.mesh.mesh import Mesh
+
+Wrap = Literal["repeat", "clamp", "mirror"]
+Filter = Literal[
+    "nearest", "linear",
+    "nearest_mipmap_nearest", "linear_mipmap_nearest",
+    "nearest_mipmap_linear", "linear_mipmap_linear",
+]
+AlphaMode = Literal["OPAQUE", "MASK", "BLEND"]
+RGB = tuple[float, float, float]
+RGBA = tuple[float, float, float, float]
+
+WRAP_MODES: tuple[str, ...] = ("repeat", "clamp", "mirror")
+FILTERS: tuple[str, ...] = (
+    "nearest", "linear",
+    "nearest_mipmap_nearest", "linear_mipmap_nearest",
+    "nearest_mipmap_linear", "linear_mipmap_linear",
+)
+ALPHA_MODES: tuple[str, ...] = ("OPAQUE", "MASK", "BLEND")
+
+
+@dataclass(frozen=True)
+class TextureRef:
+    """An image with the sampler state it is to be read with.
+
+    ``image`` is float32 ``(H, W, C)`` in [0, 1], row 0 = top of the image = t 0, ``C`` in
+    1..4 (L, LA, RGB, RGBA). The array is read-only: textures that use the same image share
+    it. ``srgb`` says the samples are sRGB-encoded colour (glTF base colour and emissive
+    maps; OBJ ``map_Kd``/``map_Ke``); everything else is linear data. Single-value maps
+    (alpha, gloss, height) read their alpha channel when they have one (LA, RGBA), else
+    their first channel.
+    """
+
+    image: np.ndarray
+    source: str
+    wrap_s: Wrap = "repeat"
+    wrap_t: Wrap = "repeat"
+    mag_filter: Filter = "linear"
+    min_filter: Filter = "linear_mipmap_linear"
+    texcoord: int = 0
+    srgb: bool = False
+
+    def __post_init__(self):
+        image = self.image
+        if image.dtype != np.float32 or image.ndim != 3 or not 1 <= image.shape[2] <= 4:
+            raise ValueError(f"{self.source}: texture image must be float32 (H, W, 1..4), got {image.dtype} {image.shape}")
+        for name in ("wrap_s", "wrap_t"):
+            if getattr(self, name) not in WRAP_MODES:
+                raise ValueError(f"{self.source}: {name} {getattr(self, name)!r} is not one of {', '.join(WRAP_MODES)}")
+        for name in ("mag_filter", "min_filter"):
+            if getattr(self, name) not in FILTERS:
+                raise ValueError(f"{self.source}: {name} {getattr(self, name)!r} is not one of {', '.join(FILTERS)}")
+        if self.mag_filter not in ("nearest", "linear"):
+            raise ValueError(f"{self.source}: mag_filter must be nearest or linear, got {self.mag_filter!r}")
+
+    @property
+    def size(self) -> tuple[int, int]:
+        """(width, height) in texels."""
+        return self.image.shape[1], self.image.shape[0]
+
+
+@dataclass(frozen=True)
+class MaterialDesc:
+    """A surface in the lecture's Blinn-Phong terms, with its maps.
+
+    Lighting reads, per fragment (techniques.md §1, §2):
+
+    * K_diff = ``diffuse`` ⊗ ``base_color_texture`` (RGB); ``diffuse`` is ``base_color``'s
+      RGB times (1 - ``metallic``) (see :mod:`bumpkit.mesh.pbr`).
+    * K_spec = ``specular`` ⊗ ``specular_texture`` (RGB).
+    * K_shi = ``shininess`` · g, g from ``gloss_texture`` (single value, [0, 1]).
+    * alpha = ``alpha`` · a, a from ``alpha_texture`` (single value). ``alpha_mode``
+      OPAQUE ignores alpha, MASK discards fragments with alpha < ``alpha_cutoff``
+      (the lecture's cutout, threshold 0.5), BLEND blends.
+    * ``normal_texture``: a tangent-space normal map (+Y up, glTF/OpenGL convention),
+      its xy scaled by ``normal_scale``. ``bump_texture``: a height map, slopes scaled by
+      ``bump_scale``. ``displacement_texture``: heights that move the geometry
+      (times ``displacement_scale``).
+    * ``occlusion_texture`` (first channel) scales ambient light:
+      ``1 + occlusion_strength · (ao - 1)``. ``emissive`` ⊗ ``emissive_texture`` is added.
+    * ``metallic``, ``roughness`` and ``metallic_roughness_texture`` (glTF: G =
+      roughness, B = metallic, both scaled by the factors) are kept as the file gives
+      them; ``specular``, ``shininess`` and ``diffuse`` already hold the factors' mapping.
+    """
+
+    name: str = "default"
+    base_color: RGBA = (0.6, 0.6, 0.6, 1.0)
+    base_color_texture: TextureRef | None = None
+    specular: RGB = (0.4, 0.4, 0.4)
+    specular_texture: TextureRef | None = None
+    shininess: float = 40.0
+    gloss_texture: TextureRef | None = None
+    alpha_texture: TextureRef | None = None
+    alpha_mode: AlphaMode = "OPAQUE"
+    alpha_cutoff: float = 0.5
+    double_sided: bool = False
+    normal_texture: TextureRef | None = None
+    normal_scale: float = 1.0
+    bump_texture: TextureRef | None = None
+    bump_scale: float = 1.0
+    displacement_texture: TextureRef | None = None
+    displacement_scale: float = 1.0
+    occlusion_texture: TextureRef | None = None
+    occlusion_strength: float = 1.0
+    emissive: RGB = (0.0, 0.0, 0.0)
+    emissive_texture: TextureRef | None = None
+    metallic: float = 0.0
+    roughness: float = 1.0
+    metallic_roughness_texture: TextureRef | None = None
+
+    def __post_init__(self):
+        if self.alpha_mode not in ALPHA_MODES:
+            raise ValueError(f"material {self.name!r}: alpha_mode {self.alpha_mode!r} is not one of {', '.join(ALPHA_MODES)}")
+
+    @property
+    def alpha(self) -> float:
+        """The constant alpha: ``base_color``'s fourth component."""
+        return self.base_color[3]
+
+    @property
+    def diffuse(self) -> RGB:
+        """K_diff without its map: ``base_color`` RGB · (1 - metallic)."""
+        keep = 1.0 - self.metallic
+        return tuple(c * keep for c in self.base_color[:3])  # type: ignore[return-value]
+
+    @property
+    def needs_tangents(self) -> bool:
+        """True when a map is expressed in tangent space (normal, bump or displacement)."""
+        return any(t is not None for t in (self.normal_texture, self.bump_texture, self.displacement_texture))
+
+    def textures(self) -> dict[str, TextureRef]:
+        """The maps that are set, by field name."""
+        names = ("base_color_texture", "specular_texture", "gloss_texture", "alpha_texture", "normal_texture",
+                 "bump_texture", "displacement_texture", "occlusion_texture", "emissive_texture",
+                 "metallic_roughness_texture")
+        return {n: getattr(self, n) for n in names if getattr(self, n) is not None}
+
+
+@dataclass(frozen=True)
+class Model:
+    """A loaded file: world-space meshes (scene graph flattened), each with a material index.
+
+    ``meshes[k] = (mesh, m)`` draws ``mesh`` with ``materials[m]``. Positions, normals and
+    tangents are in world space; front faces are counter-clockwise.
+    """
+
+    meshes: list[tuple[Mesh, int]]
+    materials: list[MaterialDesc]
+    source: Path
+    notes: list[str] = field(default_factory=list)
+
+    def __post_init__(self):
+        for mesh, index in self.meshes:
+            if not 0 <= index < len(self.materials):
+                raise ValueError(f"{self.source}: mesh {mesh.name!r} uses material {index}, which does not exist")
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Axis-aligned bounds of every vertex: ``(min xyz, max xyz)`` as float64 arrays."""
+        used = [m.positions for m, _ in self.meshes if m.vertex_count]
+        if not used:
+            raise ValueError(f"{self.source}: the model has no vertices")
+        lows = np.array([p.min(axis=0) for p in used], dtype=np.float64)
+        highs = np.array([p.max(axis=0) for p in used], dtype=np.float64)
+        return lows.min(axis=0), highs.max(axis=0)
+
+    @property
+    def triangle_count(self) -> int:
+        return sum(m.triangle_count for m, _ in self.meshes)
+
+    @property
+    def vertex_count(self) -> int:
+        return sum(m.vertex_count for m, _ in self.meshes)
+
+    def material_of(self, k: int) -> MaterialDesc:
+        """The material of ``meshes[k]``."""
+        return self.materials[self.meshes[k][1]]
