@@ -1,8 +1,6 @@
 """The viewer's frame on a headless EGL context: the Renderer's pixels placed exactly, the
 split view, the panel drawn by ImGui, scripted clicks on the real widgets, screenshots."""
 
-import argparse
-
 import numpy as np
 import pytest
 
@@ -139,11 +137,16 @@ def test_a_half_whose_draw_fails_shows_the_background_and_says_why(app_for, monk
     assert app.draw_failure("left") is None
 
 
-def test_demo_viewer_is_split_without_and_with(ctx, tmp_path):
+def test_demo_viewer_is_split_without_and_with(app_for, renderer, tmp_path):
+    from bumpkit.cli import build_parser
     from bumpkit.viewer.launch import demo_viewer_options
 
-    args = argparse.Namespace(size=(96, 72), output_dir=tmp_path, color=None, height=None, material=None, mesh=None,
-                              nz=10.0, normal_format=None)
+    args = build_parser().parse_args(["demo", "--size", "160x120", "--output-dir", str(tmp_path)])
     options = demo_viewer_options(args)
     assert options.split and options.left[0] == "ggsample09" and options.right[0] == "ggsample09-bump"
-    assert options.view_size == (96, 72) and options.screenshot_dir == tmp_path and options.playing
+    assert options.view_size == (160, 120) and options.screenshot_dir == tmp_path and options.playing
+    app = app_for(**{**vars(options), "playing": False, "phase": PHASE})
+    run_frames(app)
+    view = app.canvas.read(app.layout.view_pixels)
+    np.testing.assert_array_equal(view[:, :79], renderer.render(options.scene, "ggsample09", PHASE)[:, :79])
+    np.testing.assert_array_equal(view[:, 81:], renderer.render(options.scene, "ggsample09-bump", PHASE)[:, 81:])

@@ -142,3 +142,34 @@ def test_snapshot_is_json(scene):
     data = json.loads(json.dumps(state.snapshot()))
     assert data["sides"]["left"] == {"technique": "normal-map", "params": {"normal_y": "down"}, "light": [4.0, 5.0, 6.0]}
     assert data["camera"]["eye"] == [0.0, 0.0, 5.0] and data["mesh"] == "sphere"
+
+
+QUAD_OBJ = """v -1 -1 0
+v 1 -1 0
+v 1 1 0
+v -1 1 0
+vt 0 0
+vt 1 0
+vt 1 1
+vt 0 1
+vn 0 0 1
+f 1/1/1 2/2/1 3/3/1
+f 1/1/1 3/3/1 4/4/1
+"""
+
+
+def test_model_file_becomes_the_mesh_and_is_framed(scene, tmp_path):
+    import bumpkit.mesh
+
+    if not hasattr(bumpkit.mesh, "load_model"):
+        pytest.skip("bumpkit.mesh has no load_model")
+    path = tmp_path / "quad.obj"
+    path.write_text(QUAD_OBJ, encoding="utf-8")
+    state = initial_state(scene, left=("normal-map", {}))
+    state.drop(path)                                   # a dropped model replaces the mesh
+    assert state.mesh_name == "quad.obj" and state.mesh.triangle_count == 2
+    assert state.mesh.tangents is not None
+    np.testing.assert_allclose(state.mesh.tangents[:, :3], np.tile([1.0, 0.0, 0.0], (state.mesh.vertex_count, 1)), atol=1e-6)
+    # framed: the bounding sphere (radius sqrt 2 about the origin) fills the view's height
+    assert state.orbit.target == (0.0, 0.0, 0.0)
+    assert state.orbit.distance == pytest.approx(math.sqrt(2) / math.sin(0.25) * 1.05)

@@ -49,7 +49,8 @@ def demo_viewer_options(args):
 
     check_inputs(args)
     return ViewerOptions(scene=build_scene(args), left=(DEMO_LEFT, {}), right=(DEMO_RIGHT, {}), split=True,
-                         view_size=tuple(args.size), screenshot_dir=args.output_dir, protect=tuple(input_paths(args)))
+                         view_size=tuple(args.size), stage_name=getattr(args, "mesh", None) or "sphere",
+                         screenshot_dir=args.output_dir, protect=tuple(input_paths(args)))
 
 
 def run_demo_viewer(args) -> int:

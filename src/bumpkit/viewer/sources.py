@@ -83,7 +83,9 @@ def dropped_map_kind(path: Path) -> str:
 
 # --- meshes ----------------------------------------------------------------------------
 def is_model_file(path) -> bool:
-    return Path(path).suffix.lower() in MODEL_SUFFIXES
+    import bumpkit.mesh
+
+    return Path(path).suffix.lower() in getattr(bumpkit.mesh, "MODEL_SUFFIXES", MODEL_SUFFIXES)
 
 
 @dataclass(frozen=True)
