@@ -88,6 +88,13 @@ def _white() -> SurfaceMaps:
     return SurfaceMaps(color=np.ones((4, 4, 4), np.float32), height=_flat(), name="white")
 
 
+def _cobblestones() -> SurfaceMaps:
+    from bumpkit.assets.cobblestones import cobblestones
+
+    m = cobblestones()
+    return SurfaceMaps(color=m.color, height=m.height, name="cobblestones", color_wrap="repeat")
+
+
 def _backdrop() -> SurfaceMaps:
     from bumpkit.assets.lecture_maps import checker_backdrop
 
@@ -106,6 +113,7 @@ MATERIALS = {
     "flames": _flames,
     "white": _white,
     "backdrop": _backdrop,
+    "cobblestones": _cobblestones,
 }
 
 
@@ -142,6 +150,55 @@ def _plane(size: float):
     return plane((size, size))
 
 
+def _rotate_y(angle: float) -> np.ndarray:
+    c, s = math.cos(angle), math.sin(angle)
+    m = np.identity(4)
+    m[0, 0], m[0, 2], m[2, 0], m[2, 2] = c, s, -s, c
+    return m
+
+
+def _matrix(m) -> np.ndarray:
+    return np.asarray(m, dtype=np.float64).reshape(4, 4)
+
+
+def _tangent_plane(size: tuple[float, float], tiles: tuple[float, float] = (1.0, 1.0), segments: tuple[int, int] = (1, 1)):
+    """A plane with its exact tangent frame (t = +x, w = +1: the bitangent is +y, up the
+    image), so frames are rebuilt per pixel (the view vector the parallax family marches
+    along is exact); ``tiles`` repeats the texture across it."""
+    from dataclasses import replace
+
+    mesh = _plane_segments(size, segments)
+    tangents = np.tile(np.array([1.0, 0.0, 0.0, 1.0], np.float32), (mesh.vertex_count, 1))
+    uvs = (mesh.uvs * np.asarray(tiles, np.float32)).astype(np.float32)
+    return replace(mesh, uvs=uvs, tangents=tangents, name=f"{mesh.name}-tangents")
+
+
+def _plane_segments(size, segments):
+    from bumpkit.mesh.primitives import plane
+
+    return plane(size, segments)
+
+
+def _crossing_polygon() -> SceneObject:
+    """A white square through the relief plane of ``relief-crossing``, tilted 50 degrees
+    about x (top towards the eye), so where they meet depends on the relief's depth."""
+    model = _matrix(_tilt_x(0.87))
+    return SceneObject(mesh=_tangent_plane((1.4, 1.4)), maps=material("white"), technique="phong",
+                       model=tuple(model.ravel()))
+
+
+def _wall_stage() -> dict:
+    """A brick wall (the turning object, standing still) seen obliquely, over a cobblestone
+    street that is parallax-occlusion mapped too (techniques.md §8, the Toy Shop's look)."""
+    turn = _rotate_y(0.7)
+    street = turn @ _matrix(_translate(0.0, -1.0, 1.5)) @ _matrix(_tilt_x(-math.pi / 2))
+    street_params = (("height_scale", 0.03), ("height_bias", -0.03), ("normal_y", "down"), ("shadow", "soft"))
+    floor = SceneObject(mesh=_tangent_plane((4.0, 3.0), tiles=(4.0, 3.0)), maps=material("cobblestones"), technique="pom",
+                        model=tuple(street.ravel()), params=street_params)
+    return {"mesh": _tangent_plane((4.0, 2.0), tiles=(2.0, 1.0)), "turns_per_cycle": 0.0, "base_model": tuple(turn.ravel()),
+            "extras": (floor,), "camera": Camera(eye=(0.0, 0.4, 6.0), target=(0.0, -0.3, 0.0))}
+
+
 _STAGES = {
     "sphere": lambda: {"mesh": ggsample09_sphere()},
     "sphere-low": lambda: {"mesh": ggsample09_sphere(12, 6)},
@@ -149,6 +206,12 @@ _STAGES = {
     "sphere-backdrop": lambda: {"mesh": ggsample09_sphere(), "extras": (_backdrop_object(),)},
     "plane": lambda: {"mesh": _plane(2.2), "turns_per_cycle": 0.0, "base_model": _tilt_x(-0.5)},
     "plane-backdrop": lambda: {"mesh": _plane(2.0), "turns_per_cycle": 0.0, "extras": (_backdrop_object(),)},
+    # the parallax family (techniques.md §6-§9)
+    "plane-grazing": lambda: {"mesh": _tangent_plane((3.0, 3.0), tiles=(2.0, 2.0)), "turns_per_cycle": 0.0,
+                              "base_model": _tilt_x(-1.2), "camera": Camera(eye=(0.0, 0.0, 3.6))},
+    "relief-crossing": lambda: {"mesh": _tangent_plane((2.2, 2.2)), "turns_per_cycle": 0.0, "extras": (_crossing_polygon(),)},
+    "sphere-dense": lambda: {"mesh": ggsample09_sphere(256, 128)},
+    "wall": _wall_stage,
 }
 STAGES = tuple(_STAGES)
 

@@ -50,6 +50,7 @@ class _Draw:
     uniforms: dict
     texture_options: dict
     ggsample09_only: bool = False  # bind only ggsample09's interface (a student's program)
+    double_sided: bool = False     # no back-face culling (glTF doubleSided)
     patches: bool = False  # tessellated: drawn as 3-vertex patches
 
 
@@ -223,6 +224,8 @@ class Renderer:
         for name, value in (*clock.items(), *item.uniforms.items()):
             if name in active:
                 program[name].value = value
+        if item.double_sided:
+            self.ctx.disable(self.ctx.CULL_FACE)
         if item.patches:
             import moderngl
 
@@ -230,6 +233,8 @@ class Renderer:
             self._vao(program, item.mesh).render(mode=moderngl.PATCHES)
         else:
             self._vao(program, item.mesh).render()
+        if item.double_sided:
+            self.ctx.enable(self.ctx.CULL_FACE)
 
     def draw(self, program, scene: Scene, phase: float, uniforms: dict | None = None,
              texture_options: dict | None = None, patches: bool = False) -> None:
@@ -241,7 +246,7 @@ class Renderer:
         """
         self._begin(self.fbo, scene)
         item = _Draw(program, scene.mesh, self.scene_textures(scene), scene.model(phase), dict(uniforms or {}),
-                     dict(texture_options or {}), patches)
+                     dict(texture_options or {}), patches=patches)
         self._issue(item, scene, phase)
 
     def read(self) -> np.ndarray:
@@ -265,7 +270,7 @@ class Renderer:
             program = self.programs.get(tech.recipe(_ObjectView(obj, scene), params))
             textures = self.textures_for(obj.maps, nz=scene.nz, normal_format="rgba8")
             yield tech, _Draw(program, obj.mesh, textures, obj.model_matrix(), technique_uniforms(tech, scene, params),
-                              tech.texture_options(params), tech.patches)
+                              tech.texture_options(params), patches=tech.patches)
 
     def render(self, scene: Scene, technique, phase: float = 0.0, params: dict | None = None) -> np.ndarray:
         """Draw a catalogue technique (name or :class:`~bumpkit.techniques.Technique`) at
@@ -290,10 +295,10 @@ class Renderer:
             for p in tech.passes:
                 program = self.programs.get(tech.recipe(scene, params, extra=p.defines))
                 with _pass_state(self.ctx, target, p.blend):
-                    self._issue(_Draw(program, scene.mesh, textures, model, uniforms, options, tech.patches), scene, phase)
+                    self._issue(_Draw(program, scene.mesh, textures, model, uniforms, options, patches=tech.patches), scene, phase)
         else:
             main = _Draw(self.programs.get(tech.recipe(scene, params)), scene.mesh, textures, model, uniforms, options,
-                         tech.patches)
+                         patches=tech.patches)
             transparent = [item for t, item in statics if t.blend != "opaque"]
             if tech.blend == "opaque":
                 with _coverage_state(self.ctx, tech.samples):
@@ -336,6 +341,10 @@ class _ObjectView:
     @property
     def mesh(self):
         return self.obj.mesh
+
+    @property
+    def maps(self):
+        return self.obj.maps
 
     normal_format = "rgba8"
 

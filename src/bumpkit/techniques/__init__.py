@@ -9,11 +9,11 @@ Adding a technique means adding a chunk and an entry in one family module here.
 from __future__ import annotations
 
 from bumpkit.errors import InputError
-from bumpkit.techniques import classic_bump, ggsample09, materials
+from bumpkit.techniques import classic_bump, ggsample09, materials, parallax
 from bumpkit.techniques.lighting import LIGHTING_PARAMETERS
 from bumpkit.techniques.model import Choice, Parameter, Pass, Preset, Technique, index, scene_defines
 
-FAMILIES = (ggsample09, materials, classic_bump)
+FAMILIES = (ggsample09, materials, classic_bump, parallax)
 
 CATALOGUE: dict[str, Technique] = index([t for f in FAMILIES for t in f.TECHNIQUES], "technique")
 PRESETS: dict[str, Preset] = index([p for f in FAMILIES for p in f.PRESETS], "preset")

@@ -83,6 +83,8 @@ class Technique:
     passes: tuple[Pass, ...] = ()
     vertex: str = "programs/surface.vert.glsl"
     fragment: str = "programs/surface.frag.glsl"
+    tess_control: str | None = None     # both set: drawn as 3-vertex patches (displacement, §9)
+    tess_evaluation: str | None = None
     family: str = "ggsample09"
     needs_tangents: bool = True
     blend: str = "opaque"  # opaque | alpha (straight alpha, drawn after opaque objects, no depth writes)
@@ -130,8 +132,14 @@ class Technique:
         if scene is not None:
             defines.update(scene_defines(scene))
         defines.update(extra or {})
-        return ProgramRecipe(vertex=self.vertex, fragment=self.fragment, defines=tuple(sorted(defines.items())),
+        return ProgramRecipe(vertex=self.vertex, fragment=self.fragment, tess_control=self.tess_control,
+                             tess_evaluation=self.tess_evaluation, defines=tuple(sorted(defines.items())),
                              chunks=self.chunks)
+
+    @property
+    def patches(self) -> bool:
+        """True when the technique tessellates: its meshes are drawn as triangle patches."""
+        return self.tess_evaluation is not None
 
     def uniforms(self, params: Mapping[str, object] | None = None) -> dict[str, Value]:
         return self.resolve(params)[1]

@@ -17,6 +17,9 @@ void main()
 #ifdef STAGE_UV
     STAGE_UV(s, f);         // texture animation: scrolling, flip-book (§3)
 #endif
+#ifdef STAGE_PARALLAX
+    STAGE_PARALLAX(s, f);   // parallax family: move s.uv along the view ray (§6-§8)
+#endif
 #ifdef STAGE_ALBEDO
     STAGE_ALBEDO(s, f);     // diffuse colour map (§2)
 #endif
@@ -34,6 +37,9 @@ void main()
 #endif
 #ifdef STAGE_NORMAL
     STAGE_NORMAL(s, f);     // the bump family's shading normal (§5)
+#endif
+#ifdef STAGE_SHADOW
+    STAGE_SHADOW(s, f);     // self-shadowing by the height field (§7, §8)
 #endif
 #ifdef STAGE_SHADE
     vec4 color = STAGE_SHADE(s, f);  // a technique's own shading (Gouraud, Dot3, emboss)

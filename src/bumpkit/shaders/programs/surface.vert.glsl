@@ -31,6 +31,10 @@ out vec4 tangent_eye;   // xyz tangent, w handedness (zero without mesh tangents
 
 void main()
 {
+    vec4 position = pv;
+#ifdef STAGE_POSITION
+    position = STAGE_POSITION(pv, nv, tv);  // displacement: move the vertex by the height map (§9)
+#endif
     vec3 n = normalize((mg * nv).xyz);
 #ifdef USE_VERTEX_TANGENT
     tangent_eye = vec4(mat3(mw) * tangent.xyz, tangent.w);
@@ -39,7 +43,7 @@ void main()
     tangent_eye = vec4(0.0);
     mat3 m = sphere_tangent_basis(n);
 #endif
-    vec4 p = mw * pv;
+    vec4 p = mw * position;
     vec3 v = -m * normalize(p.xyz / p.w);
     light_ts_raw = m * light_eye;
     l = normalize(m * light_eye);
@@ -51,5 +55,5 @@ void main()
 #ifdef STAGE_VERTEX
     STAGE_VERTEX(l, h, tv);  // per-vertex work of a technique (Gouraud's intensities, §2)
 #endif
-    gl_Position = mc * pv;
+    gl_Position = mc * position;
 }

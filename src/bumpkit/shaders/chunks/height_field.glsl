@@ -1,0 +1,88 @@
+// The height field that parallax, POM and relief mapping march through (techniques.md
+// §6-§8). One geometric model for all of them and for the numpy ground truth
+// (bumpkit.analysis):
+//
+//   the surface point of texture coordinate uv lies at the elevation
+//       e(uv) = height_scale * h(uv) + height_bias
+//   above the polygon, along its normal, in texture units (1 = the texture's width on
+//   the surface). bias = -scale puts h = 1 flush with the polygon and carves the rest,
+//   (1 - h) * scale, into it (LearnOpenGL's depth-map convention); bias = -scale / 2
+//   centres the relief on the polygon (Welsh's parallax).
+//
+// Tangent space to texture space: x is +s and the bitangent y points UP the image, i.e.
+// towards t = 0, so a tangent-space step (x, y) moves uv by (x, -y). The view ray that
+// crosses the polygon at uv0 (v = unit vector from the surface to the eye) is at
+// elevation e above the point
+//       uv(e) = uv0 + e * (v.x, -v.y) / v.z.
+#include "common/samplers.glsl"
+
+uniform float height_scale = 0.05;
+uniform float height_bias = -0.05;
+
+// Below this v.z (about 89 degrees from the normal) offsets stop growing: the ray would
+// otherwise travel across the whole texture for a fragment seen exactly edge-on.
+const float HEIGHT_MIN_COS = 0.02;
+
+vec2 tangent_to_uv(vec2 xy)
+{
+    return vec2(xy.x, -xy.y);
+}
+
+float elevation(float h)
+{
+    return height_scale * h + height_bias;
+}
+
+// The uv displacement per unit of elevation along the direction d (tangent space,
+// pointing away from the surface): uv(e) = uv0 + e * uv_per_elevation(d).
+vec2 uv_per_elevation(vec3 d)
+{
+    return tangent_to_uv(d.xy) / max(d.z, HEIGHT_MIN_COS);
+}
+
+// Height lookups inside a loop must not take implicit derivatives (they are undefined in
+// non-uniform control flow and jump where neighbouring pixels stop at different layers,
+// which picks a wrong mip level: stray pixels). The gradients are taken once, before any
+// loop, at the polygon's own texture coordinate, and every lookup of the march uses them.
+// The mip level comes from the SHORTER of the two gradients,
+//   lod = log2(min(|dx|, |dy|) * size),
+// not the longer one trilinear filtering would pick (OpenGL 4.1 §3.8.11): at grazing
+// angles the pixel's footprint is long along the view direction, and the march already
+// samples densely along that direction, so blurring the heights over the long axis would
+// only move the hit (the surface it finds is the blurred one). textureGrad gets both
+// gradients shortened to that length; MARCH_TEXTURE_LOD uses textureLod at that level,
+// the same trilinear result and cheaper on software rasterisers.
+struct HeightLookup {
+    vec2 dx;
+    vec2 dy;
+    float lod;
+};
+
+HeightLookup height_lookup(vec2 uv)
+{
+    vec2 size = vec2(textureSize(height_map, 0));
+    vec2 dx = dFdx(uv);
+    vec2 dy = dFdy(uv);
+    float lx = length(dx * size);
+    float ly = length(dy * size);
+    float shorter = max(min(lx, ly), 1e-10);
+    HeightLookup q;
+    q.dx = dx * (shorter / max(lx, 1e-10));
+    q.dy = dy * (shorter / max(ly, 1e-10));
+    q.lod = max(log2(shorter), 0.0);
+    return q;
+}
+
+float height_at(HeightLookup q, vec2 uv)
+{
+#ifdef MARCH_TEXTURE_LOD
+    return textureLod(height_map, uv, q.lod).r;
+#else
+    return textureGrad(height_map, uv, q.dx, q.dy).r;
+#endif
+}
+
+float elevation_at(HeightLookup q, vec2 uv)
+{
+    return elevation(height_at(q, uv));
+}

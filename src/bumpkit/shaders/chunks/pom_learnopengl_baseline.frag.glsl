@@ -1,0 +1,39 @@
+// BASELINE, not a bumpkit technique: parallax occlusion mapping written the way the
+// LearnOpenGL tutorial ("Parallax Mapping", Joey de Vries) teaches it, restated from its
+// description for the benchmark and the accuracy report to measure bumpkit's POM against
+// (chunks/parallax_occlusion.frag.glsl). Its choices, kept on purpose:
+// - depth d = 1 - h below the polygon, scaled by height_scale (no bias);
+// - layers = mix(pom_max_layers, pom_min_layers, max(v.z, 0)), not rounded;
+// - the march steps with texture(), i.e. implicit derivatives inside the loop;
+// - the last two layers are interpolated; no shadows, no LOD fade, no depth write.
+// Tangent space to texture space is (x, -y), as everywhere in bumpkit.
+#include "common/surface.glsl"
+#include "common/shading_frame.glsl"
+#include "common/samplers.glsl"
+
+uniform float height_scale = 0.05;
+uniform float pom_min_layers = 8.0;
+uniform float pom_max_layers = 32.0;
+
+void apply_pom_learnopengl(inout Surface s, ShadingFrame f)
+{
+    vec3 v = f.view;
+    float layers = mix(pom_max_layers, pom_min_layers, max(v.z, 0.0));
+    float layer_depth = 1.0 / layers;
+    vec2 shift = vec2(v.x, -v.y) / v.z * height_scale;  // uv shift at depth 1
+    vec2 delta = shift / layers;
+    vec2 uv = s.uv;
+    float depth = 0.0;
+    float map_depth = 1.0 - texture(height_map, uv).r;
+    while (depth < map_depth) {
+        uv -= delta;
+        map_depth = 1.0 - texture(height_map, uv).r;
+        depth += layer_depth;
+    }
+    vec2 previous = uv + delta;
+    float after = map_depth - depth;
+    float before = (1.0 - texture(height_map, previous).r) - depth + layer_depth;
+    float w = after / (after - before);
+    s.uv = previous * w + uv * (1.0 - w);
+}
+#define STAGE_PARALLAX apply_pom_learnopengl

@@ -1,0 +1,59 @@
+#version 410 core
+// Tessellation evaluation of the displacement program (techniques.md §9): the new vertex
+// is interpolated from the patch, moved along its normal by the height map
+// (chunks/displacement.glsl), and given the outputs programs/surface.vert.glsl gives
+// (tangent-space l, h, v, the eye-space frame), so the usual fragment chunks shade it
+// from the normal map. "precise" keeps the interpolation free of fused multiply-adds that
+// could round differently in the two triangles sharing an edge.
+layout (triangles, equal_spacing, ccw) in;
+#include "common/tangent_space.glsl"
+#include "common/material.glsl"
+#include "chunks/displacement.glsl"
+
+uniform mat4 mw;
+uniform mat4 mc;
+uniform mat4 mg;
+
+in vec3 patch_position[];
+in vec3 patch_normal[];
+in vec2 patch_uv[];
+in vec4 patch_tangent[];
+
+out vec3 l;
+out vec3 h;
+out vec3 view_ts;
+out vec3 light_ts_raw;
+out vec2 tc;
+out vec3 position_eye;
+out vec3 normal_eye;
+out vec4 tangent_eye;
+#pragma bumpkit chunks
+
+void main()
+{
+    vec3 w = gl_TessCoord;
+    precise vec3 p = w.x * patch_position[0] + w.y * patch_position[1] + w.z * patch_position[2];
+    precise vec3 n_object = w.x * patch_normal[0] + w.y * patch_normal[1] + w.z * patch_normal[2];
+    precise vec2 uv = w.x * patch_uv[0] + w.y * patch_uv[1] + w.z * patch_uv[2];
+    vec4 position = vec4(displaced_position(p, n_object, uv), 1.0);
+
+    vec3 n = normalize((mg * vec4(n_object, 0.0)).xyz);
+#ifdef USE_VERTEX_TANGENT
+    vec4 t = w.x * patch_tangent[0] + w.y * patch_tangent[1] + w.z * patch_tangent[2];
+    tangent_eye = vec4(mat3(mw) * t.xyz, patch_tangent[0].w);
+    mat3 m = mesh_tangent_basis(n, tangent_eye);
+#else
+    tangent_eye = vec4(0.0);
+    mat3 m = sphere_tangent_basis(n);
+#endif
+    vec4 pe = mw * position;
+    vec3 v = -m * normalize(pe.xyz / pe.w);
+    light_ts_raw = m * light_eye;
+    l = normalize(m * light_eye);
+    h = normalize(l + v);
+    view_ts = v;
+    tc = uv;
+    position_eye = pe.xyz / pe.w;
+    normal_eye = n;
+    gl_Position = mc * position;
+}

@@ -1,0 +1,28 @@
+#version 410 core
+// Vertex stage of the tessellated displacement program (techniques.md §9): the object-space
+// attributes go through unchanged; the tessellation stages subdivide and displace
+// (programs/displacement.tesc.glsl, programs/displacement.tese.glsl).
+layout (location = 0) in vec4 pv;
+layout (location = 1) in vec4 nv;
+layout (location = 2) in vec2 tv;
+#ifdef USE_VERTEX_TANGENT
+layout (location = 3) in vec4 tangent;
+#endif
+
+out vec3 vertex_position;
+out vec3 vertex_normal;
+out vec2 vertex_uv;
+out vec4 vertex_tangent;
+#pragma bumpkit chunks
+
+void main()
+{
+    vertex_position = pv.xyz / pv.w;
+    vertex_normal = nv.xyz;
+    vertex_uv = tv;
+#ifdef USE_VERTEX_TANGENT
+    vertex_tangent = tangent;
+#else
+    vertex_tangent = vec4(0.0);
+#endif
+}
