@@ -7,7 +7,7 @@ import pytest
 from bumpkit.render import ggsample09_scene
 from bumpkit.viewer.app import ViewerApp, ViewerOptions
 from bumpkit.viewer.canvas import BACKGROUND, DIVIDER_COLOR
-from bumpkit.viewer.panel import WIDTH as PANEL_WIDTH
+from bumpkit.viewer.layout import PANEL_WIDTH
 from bumpkit.viewer.script import parse_script
 
 PHASE = 0.125

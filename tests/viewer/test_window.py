@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from bumpkit.cli import main
-from bumpkit.viewer.panel import WIDTH as PANEL_WIDTH
+from bumpkit.viewer.layout import PANEL_WIDTH
 
 VIEW = (480, 360)
 

@@ -47,8 +47,8 @@ def register(sub) -> None:
                    help="run the viewer from a command file (see bumpkit.viewer.script): for tests and recordings")
     add_map_options(p)
     p.epilog = ("--mesh also takes primitive:NAME (a bumpkit.mesh primitive) or a .gltf/.glb/.obj file. "
-                "Keys: Esc quit, F12 screenshot (Shift: the view only), Space play/pause, V split view, R reset camera, "
-                "H hide the panel. Drop image or model files on the window to load them.")
+                "Keys (bumpkit.viewer.view_input): Esc quit, F12 screenshot (Shift: the view only), Space play/pause, "
+                "V split view, R reset camera, H hide the panel. Drop image or model files on the window to load them.")
     p.set_defaults(run=run)
 
 

@@ -14,24 +14,24 @@ from pathlib import Path
 
 from imgui_bundle import imgui
 
-from bumpkit.errors import BumpkitError, OutputError
+from bumpkit.errors import BumpkitError
 from bumpkit.render import Renderer
 from bumpkit.render.scene import Scene
 from bumpkit.viewer import hot_reload
 from bumpkit.viewer.canvas import Canvas
 from bumpkit.viewer.imgui_layer import ImGuiLayer
-from bumpkit.viewer.panel import WIDTH as PANEL_WIDTH
+from bumpkit.viewer.layout import PANEL_WIDTH, layout
 from bumpkit.viewer.panel import Panel
+from bumpkit.viewer.screenshots import write_screenshot
 from bumpkit.viewer.script import Script, ScriptRunner
 from bumpkit.viewer.state import ViewerState, initial_state
 from bumpkit.viewer.stats import FrameStats
+from bumpkit.viewer.view_input import ViewInput
 
 DRAW_FAILURES = (BumpkitError, ValueError, OSError, KeyError)
 """What a draw can fail with that the viewer survives: shader build errors (a bad edit),
 missing files, values a texture builder rejects. The half shows nothing and the panel
 says why."""
-DIVIDER_GRAB = 6.0
-"""How close (window units) to the divider a press must be to drag it."""
 
 
 @dataclass
@@ -62,32 +62,6 @@ class ViewerOptions:
         return state
 
 
-@dataclass(frozen=True)
-class Layout:
-    """Where the panel and the view are, in window units (y down) and canvas pixels (y up)."""
-
-    panel: tuple[float, float, float, float] | None   # x, y, w, h in window units
-    view: tuple[float, float, float, float]           # x, y, w, h in window units
-    view_pixels: tuple[int, int, int, int]            # x, y, w, h in canvas pixels, y up
-
-    def contains(self, x: float, y: float) -> bool:
-        vx, vy, vw, vh = self.view
-        return vx <= x < vx + vw and vy <= y < vy + vh
-
-
-def layout(display: tuple[float, float], scale: tuple[float, float], panel_visible: bool) -> Layout:
-    """Panel on the left, full height; the view takes the rest of the window."""
-    width, height = display
-    panel_w = min(float(PANEL_WIDTH), width - 1.0) if panel_visible else 0.0
-    view = (panel_w, 0.0, max(width - panel_w, 1.0), max(height, 1.0))
-    sx, sy = scale
-    canvas_h = round(height * sy)
-    x0, x1 = round(view[0] * sx), round((view[0] + view[2]) * sx)
-    y1 = round((view[1] + view[3]) * sy)
-    pixels = (x0, canvas_h - y1, max(x1 - x0, 1), max(y1 - round(view[1] * sy), 1))
-    return Layout((0.0, 0.0, panel_w, height) if panel_visible else None, view, pixels)
-
-
 class ViewerApp:
     def __init__(self, ctx, options: ViewerOptions, *, window=None, state: ViewerState | None = None):
         from bumpkit.gl import query_info
@@ -114,7 +88,7 @@ class ViewerApp:
             imgui.get_io().config_input_trickle_event_queue = False
         self.panel = Panel(self)
         self.layout = layout(options.view_size, (1.0, 1.0), False)
-        self._drag: tuple[str, int] | None = None
+        self.input = ViewInput(self.state)
         self.draw_keys: dict[str, tuple] = {}
         self.frames = 0
 
@@ -139,9 +113,9 @@ class ViewerApp:
         if state.panel_visible:
             self.panel.draw(*self.layout.panel)
         else:
-            self.panel.boxes = {}
-        self._keys(io)
-        self._mouse(io)
+            self.panel.marks.new_frame()
+        self.input.keys(io)
+        self.input.mouse(io, self.layout)
         state.clock.advance(seconds)
 
         self.canvas.resize(canvas_size)
@@ -213,55 +187,6 @@ class ViewerApp:
             return set()
         return recipes
 
-    # --- input ---------------------------------------------------------------------------
-    def _keys(self, io) -> None:
-        if io.want_capture_keyboard:
-            return
-        state = self.state
-        if imgui.is_key_pressed(imgui.Key.escape, False):
-            state.request_quit()
-        if imgui.is_key_pressed(imgui.Key.f12, False):
-            state.request_screenshot("view" if io.key_shift else "window")
-        if imgui.is_key_pressed(imgui.Key.space, False):
-            state.toggle_play()
-        if imgui.is_key_pressed(imgui.Key.v, False):
-            state.set_split(not state.split)
-        if imgui.is_key_pressed(imgui.Key.r, False):
-            state.reset_camera()
-        if imgui.is_key_pressed(imgui.Key.h, False):
-            state.panel_visible = not state.panel_visible
-
-    def _mouse(self, io) -> None:
-        """Left-drag orbits (or moves the divider when pressed on it), right/middle-drag or
-        Shift+left pans, the wheel zooms; only when the press is in the view, not the panel."""
-        state = self.state
-        mx, my = io.mouse_pos.x, io.mouse_pos.y
-        vx, _, vw, vh = self.layout.view
-        if self._drag is None and not io.want_capture_mouse and self.layout.contains(mx, my):
-            if imgui.is_mouse_clicked(0):
-                divider_x = vx + state.divider * vw
-                if state.split and abs(mx - divider_x) <= DIVIDER_GRAB:
-                    self._drag = ("divider", 0)
-                else:
-                    self._drag = ("pan" if io.key_shift else "orbit", 0)
-            elif imgui.is_mouse_clicked(1) or imgui.is_mouse_clicked(2):
-                self._drag = ("pan", 1 if imgui.is_mouse_clicked(1) else 2)
-            if io.mouse_wheel:
-                state.orbit = state.orbit.zoomed(io.mouse_wheel)
-        if self._drag is None:
-            return
-        mode, button = self._drag
-        if not imgui.is_mouse_down(button):
-            self._drag = None
-            return
-        dx, dy = io.mouse_delta.x, io.mouse_delta.y
-        if mode == "divider":
-            state.set_divider(min(max((mx - vx) / vw, 0.0), 1.0))
-        elif mode == "orbit" and (dx or dy):
-            state.orbit = state.orbit.orbited(dx, dy)
-        elif mode == "pan" and (dx or dy):
-            state.orbit = state.orbit.panned(dx, dy, vh)
-
     # --- screenshots ---------------------------------------------------------------------
     def _screenshots(self, kind: str) -> None:
         requests = [r for r in self.state.screenshots if r.kind == kind]
@@ -271,9 +196,10 @@ class ViewerApp:
         image = self.canvas.read(self.layout.view_pixels if kind == "view" else None)
         if kind == "window":
             image[..., 3] = 255  # what the screen shows; the frame's own alpha stays in "view"
+        protect = self.state.protected_paths() + ([self.script_path] if self.script_path else [])
         for request in requests:
             try:
-                path = self._write_screenshot(request.path, image)
+                path = write_screenshot(image, request.path, folder=self.screenshot_dir, protect=protect)
             except BumpkitError as err:
                 if request.strict:
                     raise
@@ -281,26 +207,6 @@ class ViewerApp:
             else:
                 self.state.saved.append(path)
                 self.state.notify(f"saved {path}")
-
-    def _write_screenshot(self, path: Path | None, image) -> Path:
-        from bumpkit.io import write_png
-
-        if path is None:
-            path = self._next_screenshot_path()
-        protect = self.state.protected_paths() + ([self.script_path] if self.script_path else [])
-        write_png(path, image, protect=protect)
-        return Path(path)
-
-    def _next_screenshot_path(self) -> Path:
-        folder = self.screenshot_dir
-        try:
-            folder.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise OutputError(f"{folder}: cannot create the screenshot folder: {exc.strerror or exc}") from exc
-        number = 1
-        while (folder / f"bumpkit-view-{number:04d}.png").exists():
-            number += 1
-        return folder / f"bumpkit-view-{number:04d}.png"
 
     def release(self) -> None:
         self.imgui.shutdown()

@@ -1,29 +1,27 @@
 """The ImGui panel: every control is built from data (the technique catalogue, the built-in
 materials, the mesh choices), so new techniques and parameters appear without changes here.
 
-Each control also records where it was drawn under a stable key (``split``,
-``technique:left:ggsample09``, ``param:right:normal_scale``, ...): ``click`` and ``drag``
-in ``--script`` files press the real widgets through these.
+Each control records where it was drawn under a stable key (:mod:`bumpkit.viewer.marks`):
+``split``, ``swap``, ``divider``, ``play``, ``phase``, ``speed``, ``header:<section>``,
+``tab:left|right``, ``technique:<half>:<name>``, ``param:<half>:<name>``,
+``reset-params:<half>``, ``light-azimuth``, ``light-elevation``, ``light-gizmo``,
+``light-sides:both|left|right``, ``reset-light``, ``material``, ``load-color``,
+``load-height``, ``drop:auto|color|height``, ``mesh``, ``load-model``, ``frame-mesh``,
+``reset-camera``, ``hot-reload``, ``screenshot-window``, ``screenshot-view``.
 """
 
 from __future__ import annotations
 
-import math
-import re
-from dataclasses import dataclass
-
 from imgui_bundle import imgui
 
 from bumpkit.errors import BumpkitError
-from bumpkit.techniques import CATALOGUE, Choice, Technique
-from bumpkit.viewer import light as light_math
+from bumpkit.techniques import CATALOGUE
 from bumpkit.viewer import sources
 from bumpkit.viewer.clock import SPEED_RANGE
+from bumpkit.viewer.marks import Marks
 from bumpkit.viewer.state import LIGHT
+from bumpkit.viewer.widgets import ParameterWidgets, light_gizmo, section_key
 
-WIDTH = 340
-"""Panel width in window units (logical pixels)."""
-GIZMO_RADIUS = 48.0
 LABEL_WIDTH = 110.0
 """Room kept right of each slider for its label."""
 TECHNIQUE_ROWS = 10
@@ -32,61 +30,25 @@ RED = imgui.ImVec4(1.0, 0.45, 0.4, 1.0)
 AMBER = imgui.ImVec4(1.0, 0.8, 0.35, 1.0)
 GREY = imgui.ImVec4(0.7, 0.7, 0.7, 1.0)
 _OPEN = imgui.TreeNodeFlags_.default_open
-_SECTION = re.compile(r"§\s*(\d+(?:\.\d+)*)")
-
-
-def section_key(technique: Technique) -> tuple:
-    """Order techniques by their first lecture section (§5.5 before §10), keeping those of
-    one section together in catalogue order."""
-    match = _SECTION.search(technique.section)
-    numbers = tuple(int(n) for n in match.group(1).split(".")) if match else (math.inf,)
-    return numbers, technique.section, list(CATALOGUE).index(technique.name)
-
-
-@dataclass(frozen=True)
-class Box:
-    """A widget's rectangle in window units (y down, ImGui's convention)."""
-
-    x0: float
-    y0: float
-    x1: float
-    y1: float
-
-    def point(self, fx: float = 0.5, fy: float = 0.5) -> tuple[float, float]:
-        return self.x0 + fx * (self.x1 - self.x0), self.y0 + fy * (self.y1 - self.y0)
 
 
 class Panel:
     def __init__(self, app):
         self.app = app
         self.state = app.state
-        self.boxes: dict[str, Box] = {}
+        self.marks = Marks()
+        self.parameters = ParameterWidgets(self.marks)
         self._path_text = ""
         self._model_text = ""
-        self._pending: dict[str, object] = {}
-        self.hidden: set[str] = set()
-        self._reveal: set[str] = set()
         self._shown_selection: dict[tuple, str] = {}
         self._failure_shown = False
 
-    # --- helpers -----------------------------------------------------------------------
-    def _mark(self, key: str, *, framed: bool = False) -> None:
-        """Record where the last widget is, if it is on screen (a scrolled-away one is
-        listed in ``hidden``; :meth:`reveal` scrolls it into view). ``framed``: a slider or
-        combo, whose rectangle is its frame without the label beside it."""
-        if key in self._reveal:
-            self._reveal.discard(key)
-            imgui.set_scroll_here_y(0.5)
-        if imgui.is_item_visible():
-            lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
-            right = min(hi.x, lo.x + imgui.calc_item_width()) if framed else hi.x
-            self.boxes[key] = Box(lo.x, lo.y, right, hi.y)
-        else:
-            self.hidden.add(key)
+    @property
+    def boxes(self):
+        return self.marks.boxes
 
-    def reveal(self, key: str) -> None:
-        """Scroll the widget ``key`` into view in the next frame."""
-        self._reveal.add(key)
+    def _mark(self, key: str, *, framed: bool = False) -> None:
+        self.marks.mark(key, framed=framed)
 
     def _attempt(self, action, *args) -> None:
         """Run an action; a bad file or value becomes the panel's message, not a crash."""
@@ -102,8 +64,7 @@ class Panel:
 
     # --- the panel ---------------------------------------------------------------------
     def draw(self, x: float, y: float, width: float, height: float) -> None:
-        self.boxes = {}
-        self.hidden = set()
+        self.marks.new_frame()
         imgui.set_next_window_pos((x, y))
         imgui.set_next_window_size((width, height))
         flags = (imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize | imgui.WindowFlags_.no_collapse
@@ -161,12 +122,12 @@ class Panel:
         imgui.push_id(side_name)
         rows = len(CATALOGUE) + len({t.section for t in CATALOGUE.values()})
         height = min(rows, TECHNIQUE_ROWS) * imgui.get_text_line_height_with_spacing() + 8.0
-        revealing = any(key.startswith(f"technique:{side_name}:") for key in self._reveal)
+        revealing = self.marks.revealing(f"technique:{side_name}:")
         imgui.begin_child("techniques", (0.0, height), imgui.ChildFlags_.borders)
         shown = (side_name, self.state.split)  # the list is another widget in split view
         if self._shown_selection.get(shown) != side.technique:  # new or changed elsewhere: show it
             self._shown_selection[shown] = side.technique
-            self.reveal(f"technique:{side_name}:{side.technique}")
+            self.marks.reveal(f"technique:{side_name}:{side.technique}")
         last_section = None
         for tech in sorted(CATALOGUE.values(), key=section_key):
             if tech.section != last_section:
@@ -197,48 +158,9 @@ class Panel:
         imgui.pop_id()
 
     def _parameter(self, side_name: str, side, p) -> None:
-        """One widget per parameter: a combo for a choice, a slider (one per component) for a
-        number, logarithmic over wide ranges. Parameters that rebuild a texture (a blur, a
-        cube map's size) apply when the slider is let go, not at every step of a drag."""
-        key = f"param:{side_name}:{p.name}"
-        value = self._pending.get(key, side.value(p.name))
-        if isinstance(p, Choice):
-            options = list(p.options)
-            changed, index = imgui.combo(p.name, options.index(value) if value in options else 0, options)
-            self._mark(key, framed=True)
-            self._parameter_tooltip(p, f"options: {', '.join(options)}; default {p.default}")
-            if changed:
-                self._attempt(side.set_param, p.name, options[index])
-            return
-        flags = imgui.SliderFlags_.always_clamp
-        if p.minimum > 0 and p.maximum / p.minimum >= 100.0:
-            flags |= imgui.SliderFlags_.logarithmic
-        if p.components == 1:
-            changed, new = imgui.slider_float(p.name, float(value), float(p.minimum), float(p.maximum), "%.3g", flags)
-        else:
-            slider = {2: imgui.slider_float2, 3: imgui.slider_float3, 4: imgui.slider_float4}[p.components]
-            changed, new = slider(p.name, [float(v) for v in value], float(p.minimum), float(p.maximum), "%.3g", flags)
-            new = tuple(new)
-        self._mark(key, framed=True)
-        default = p.default if p.components == 1 else ", ".join(f"{v:g}" for v in p.default)
-        self._parameter_tooltip(p, f"range {p.minimum:g} .. {p.maximum:g}, default {default}")
-        if imgui.is_item_clicked(imgui.MouseButton_.right):
-            changed, new = True, p.default
-            self._pending.pop(key, None)
+        new = self.parameters.draw(f"param:{side_name}:{p.name}", p, side.value(p.name))
+        if new is not None:
             self._attempt(side.set_param, p.name, new)
-            return
-        if p.texture is None:
-            if changed:
-                self._attempt(side.set_param, p.name, new)
-            return
-        if changed:
-            self._pending[key] = new
-        if imgui.is_item_deactivated_after_edit() and key in self._pending:
-            self._attempt(side.set_param, p.name, self._pending.pop(key))
-
-    def _parameter_tooltip(self, p, facts: str) -> None:
-        if imgui.is_item_hovered():
-            imgui.set_tooltip(f"{p.help}\n{facts} (right-click: default; Ctrl+click: type a value)")
 
     def _compare(self) -> None:
         changed, on = imgui.checkbox("Split view (V)", self.state.split)
@@ -274,7 +196,9 @@ class Panel:
         self._mark("light-elevation", framed=True)
         if changed_a or changed_e:
             self._attempt(self.state.set_light_angles, azimuth, elevation)
-        self._gizmo()
+        dragged = light_gizmo(self.marks, self.state.light)
+        if dragged is not None:
+            self._attempt(self.state.set_light, dragged)
         imgui.same_line()
         imgui.begin_group()
         imgui.text_disabled("drag on the sphere;\nShift: the far side")
@@ -283,28 +207,6 @@ class Panel:
         if self._button("Reset light", "reset-light"):
             self.state.reset_light()
         imgui.end_group()
-
-    def _gizmo(self) -> None:
-        r = GIZMO_RADIUS
-        corner = imgui.get_cursor_screen_pos()
-        imgui.invisible_button("light gizmo", (2 * r, 2 * r))
-        self._mark("light-gizmo")
-        cx, cy = corner.x + r, corner.y + r
-        if imgui.is_item_active():
-            mouse = imgui.get_io().mouse_pos
-            u, v = (mouse.x - cx) / r, (cy - mouse.y) / r
-            self._attempt(self.state.set_light, light_math.direction_from_disc(u, v, back=imgui.get_io().key_shift))
-        draw = imgui.get_window_draw_list()
-        draw.add_circle_filled((cx, cy), r, imgui.IM_COL32(40, 44, 52, 255), 48)
-        draw.add_circle((cx, cy), r, imgui.IM_COL32(150, 150, 160, 255), 48)
-        draw.add_line((cx - r, cy), (cx + r, cy), imgui.IM_COL32(80, 80, 90, 255))
-        draw.add_line((cx, cy - r), (cx, cy + r), imgui.IM_COL32(80, 80, 90, 255))
-        u, v, behind = light_math.disc_of(self.state.light)
-        dot = (cx + u * r, cy - v * r)
-        if behind:
-            draw.add_circle(dot, 5.0, imgui.IM_COL32(255, 210, 80, 255), 16, 2.0)
-        else:
-            draw.add_circle_filled(dot, 5.0, imgui.IM_COL32(255, 210, 80, 255), 16)
 
     # --- animation -----------------------------------------------------------------------
     def _animation(self) -> None:
@@ -317,7 +219,8 @@ class Panel:
         changed, phase = imgui.slider_float("Time t", clock.phase, 0.0, 1.0, "%.3f")
         self._mark("phase", framed=True)
         if imgui.is_item_hovered():
-            imgui.set_tooltip(f"ggsample09's t: the fraction of the {clock.cycle_seconds:g} s cycle (two turns per cycle)")
+            turns = self.state.stage["turns_per_cycle"]
+            imgui.set_tooltip(f"ggsample09's t: the fraction of the {clock.cycle_seconds:g} s cycle ({turns:g} turns per cycle)")
         if changed:
             clock.scrub(phase)
         changed, speed = imgui.slider_float("Speed", clock.speed, *SPEED_RANGE, "%.2fx")

@@ -241,15 +241,16 @@ class ScriptRunner:
         bar's tabs) has an empty rectangle for its first frame, and one scrolled out of
         view is scrolled in first."""
         step, key, fraction, frames_left = self._press_wanted
-        box = app.panel.boxes.get(key) if app.state.panel_visible else None
-        if box is None or box.x1 <= box.x0 or box.y1 <= box.y0:
-            if frames_left > 0 and (box is not None or key in app.panel.hidden):
+        marks = app.panel.marks
+        box = marks.boxes.get(key) if app.state.panel_visible else None
+        if box is None or box.empty:
+            if frames_left > 0 and (box is not None or key in marks.hidden):
                 if box is None:
-                    app.panel.reveal(key)  # drawn but scrolled away
+                    marks.reveal(key)  # drawn but scrolled away
                 self._press_wanted = (step, key, fraction, frames_left - 1)
                 return
             self._press_wanted = None
-            known = ", ".join(sorted(app.panel.boxes)) or "none (the panel is hidden)"
+            known = ", ".join(sorted(marks.boxes)) or "none (the panel is hidden)"
             raise InputError(f"no panel widget {key!r} on screen; widgets: {known}")
         self._press_wanted = None
         x, y = box.point(fraction, 0.5)
