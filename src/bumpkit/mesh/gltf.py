@@ -1,0 +1,381 @@
+"""glTF 2.0 (``.gltf`` with external or embedded buffers, and ``.glb``) to a :class:`Model`.
+
+What is read:
+
+* **Geometry**: POSITION, NORMAL, TEXCOORD_0 and TANGENT; indices (u8/u16/u32, or none);
+  TRIANGLES, TRIANGLE_STRIP and TRIANGLE_FAN (strips and fans are turned into triangles,
+  dropping the degenerate ones a strip uses to restart); POINTS and LINES are refused.
+  A primitive without NORMAL gets flat normals (each triangle its own vertices) and its
+  TANGENT is ignored, as the specification says.
+* **Scene graph**: the default scene (else the first, else every root node) is flattened
+  into world-space meshes: positions by the node's world matrix ``M``, normals by
+  ``(M⁻¹)ᵀ``, tangents' xyz by ``M`` (renormalised). Where ``det M < 0`` (a mirroring
+  node) the triangle winding is reversed, so that front faces stay counter-clockwise, and
+  the tangents' w is negated, because ``cross(M n, M t) = det(M) M⁻ᵀ cross(n, t)``: the
+  bitangent ``w · cross(n, t)`` must keep following the texture's up direction. Nodes with
+  a singular matrix (scale 0, used to hide things) are skipped.
+* **Tangents**: supplied TANGENTs are kept as given. A primitive whose material has a
+  normal map and no TANGENT gets MikkTSpace tangents computed in the mesh's own space
+  (before the node transform), as glTF prescribes (:mod:`bumpkit.mesh.tangents`).
+* **Materials**: base colour factor and texture (its alpha channel also becomes the alpha
+  map), metallic-roughness (mapped onto Blinn-Phong by :mod:`bumpkit.mesh.pbr`), normal
+  texture and scale, occlusion and strength, emissive, alphaMode / alphaCutoff,
+  doubleSided, and each texture's sampler (wrapS/wrapT, magFilter/minFilter). Images are
+  decoded from buffer views, data URIs or external files.
+
+Texture coordinates are used as stored: glTF's (0, 0) is the top-left of the image, which
+is bumpkit's orientation too (t = 0 is image row 0).
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+from bumpkit.errors import InputError
+from bumpkit.mesh.gltf_document import GltfDocument
+from bumpkit.mesh.mesh import Mesh
+from bumpkit.mesh.model import MaterialDesc, Model, TextureRef
+from bumpkit.mesh.pbr import roughness_to_shininess, specular_from_metallic
+from bumpkit.mesh.tangents import generate_tangents
+from bumpkit.mesh.texture_images import image_from_bytes, image_from_file
+
+WRAP_NAMES = {10497: "repeat", 33071: "clamp", 33648: "mirror"}
+FILTER_NAMES = {
+    9728: "nearest", 9729: "linear",
+    9984: "nearest_mipmap_nearest", 9985: "linear_mipmap_nearest",
+    9986: "nearest_mipmap_linear", 9987: "linear_mipmap_linear",
+}
+MODE_NAMES = {0: "POINTS", 1: "LINES", 2: "LINE_LOOP", 3: "LINE_STRIP", 4: "TRIANGLES", 5: "TRIANGLE_STRIP",
+              6: "TRIANGLE_FAN"}
+SUPPORTED_EXTENSIONS = frozenset()
+"""Extensions bumpkit implements; a file that *requires* any other is refused."""
+
+DEFAULT_MATERIAL_NAME = "glTF default material"
+
+
+def load_gltf(path: str | os.PathLike[str]) -> Model:
+    """Read a ``.gltf`` or ``.glb`` file into world-space meshes and materials.
+
+    Raises
+    ------
+    InputError
+        One line naming the file and the problem: malformed JSON or GLB, a buffer shorter
+        than its accessors, an index out of range, a missing buffer or texture file (with
+        the texture and material that use it), points or lines, an unsupported required
+        extension.
+    """
+    return _GltfLoader(GltfDocument(path)).load()
+
+
+class _GltfLoader:
+    def __init__(self, doc: GltfDocument):
+        self.doc = doc
+        self.gltf = doc.gltf
+        self.notes: list[str] = []
+        self._images: dict[int, np.ndarray] = {}
+
+    # -- top level -----------------------------------------------------------------------
+    def load(self) -> Model:
+        required = set(self.gltf.extensionsRequired or []) - SUPPORTED_EXTENSIONS
+        if required:
+            raise self.doc.error(f"requires the glTF extension(s) {', '.join(sorted(required))}, "
+                                 "which bumpkit does not support")
+        unsupported = set(self.gltf.extensionsUsed or []) - SUPPORTED_EXTENSIONS
+        if unsupported:
+            self.notes.append(f"ignored optional extension(s): {', '.join(sorted(unsupported))}")
+        materials = [self._material(i, m) for i, m in enumerate(self.gltf.materials or [])]
+        default_index = None
+        meshes: list[tuple[Mesh, int]] = []
+        local_cache: dict[tuple[int, int], Mesh] = {}
+        for node_index, world in self._mesh_nodes():
+            node = self.gltf.nodes[node_index]
+            mesh_def = self.doc.item("meshes", node.mesh, f"node {node_index}")
+            for k, primitive in enumerate(mesh_def.primitives or []):
+                material_index = primitive.material
+                if material_index is None:
+                    if default_index is None:
+                        default_index = len(materials)
+                        materials.append(_default_material())
+                    material_index = default_index
+                elif not 0 <= material_index < len(materials):
+                    raise self.doc.error(f"mesh {node.mesh} primitive {k} uses material {material_index}, "
+                                         f"but the file has {len(materials)}")
+                key = (node.mesh, k)
+                if key not in local_cache:
+                    name = _primitive_name(mesh_def.name, node.mesh, k, len(mesh_def.primitives))
+                    local_cache[key] = self._primitive(primitive, name, materials[material_index])
+                meshes.append((_to_world(local_cache[key], world), material_index))
+        if not meshes:
+            raise self.doc.error("no triangle meshes in the scene")
+        return Model(meshes=meshes, materials=materials, source=self.doc.path, notes=self.notes)
+
+    # -- scene graph ---------------------------------------------------------------------
+    def _mesh_nodes(self) -> list[tuple[int, np.ndarray]]:
+        """(node, world matrix) for every node with a mesh in the scene, depth first."""
+        nodes = self.gltf.nodes or []
+        scenes = self.gltf.scenes or []
+        if scenes:
+            scene_index = self.gltf.scene if self.gltf.scene is not None else 0
+            roots = list(self.doc.item("scenes", scene_index, "the default scene").nodes or [])
+        elif nodes:
+            children = {c for n in nodes for c in (n.children or [])}
+            roots = [i for i in range(len(nodes)) if i not in children]
+        else:
+            return []
+        found: list[tuple[int, np.ndarray]] = []
+        stack = [(r, np.eye(4), ()) for r in reversed(roots)]
+        while stack:
+            index, parent, path = stack.pop()
+            node = self.doc.item("nodes", index, "the scene")
+            if index in path:
+                raise self.doc.error(f"node {index} is its own ancestor (a cycle in the node hierarchy)")
+            world = parent @ _local_matrix(node, self.doc, index)
+            if node.mesh is not None:
+                if abs(np.linalg.det(world[:3, :3])) < 1e-12:
+                    self.notes.append(f"node {index} ({node.name or 'unnamed'}): skipped, its matrix is singular")
+                else:
+                    found.append((index, world))
+            for child in reversed(node.children or []):
+                stack.append((child, world, path + (index,)))
+        return found
+
+    # -- geometry ------------------------------------------------------------------------
+    def _primitive(self, primitive, name: str, material: MaterialDesc) -> Mesh:
+        doc = self.doc
+        mode = 4 if primitive.mode is None else primitive.mode
+        where = f"mesh {name!r}"
+        if mode not in (4, 5, 6):
+            raise doc.error(f"{where} is drawn as {MODE_NAMES.get(mode, f'mode {mode}')}: "
+                            "bumpkit draws triangles only (TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN)")
+        attributes = primitive.attributes
+        if attributes.POSITION is None:
+            raise doc.error(f"{where} has no POSITION attribute")
+        positions = self._attribute(attributes.POSITION, 3, f"{where} POSITION")
+        count = len(positions)
+        normals = self._attribute(attributes.NORMAL, 3, f"{where} NORMAL", count)
+        uvs = self._attribute(attributes.TEXCOORD_0, 2, f"{where} TEXCOORD_0", count)
+        tangents = self._attribute(attributes.TANGENT, 4, f"{where} TANGENT", count)
+
+        if primitive.indices is not None:
+            raw = doc.read_accessor(primitive.indices, as_float=False)
+            if raw.dtype.kind != "u" or raw.shape[1] != 1:
+                raise doc.error(f"{where}: indices (accessor {primitive.indices}) must be unsigned integer scalars")
+            vertex_list = raw.reshape(-1).astype(np.int64)
+            if vertex_list.size and vertex_list.max() >= count:
+                raise doc.error(f"{where}: index {int(vertex_list.max())} (accessor {primitive.indices}) is out of "
+                                f"range, the primitive has {count} vertices")
+        else:
+            vertex_list = np.arange(count, dtype=np.int64)
+        if mode == 4 and len(vertex_list) % 3:
+            raise doc.error(f"{where}: {len(vertex_list)} indices is not a whole number of triangles")
+        triangles = triangulate(vertex_list, mode)
+
+        has_uvs = uvs is not None
+        uvs = uvs if has_uvs else np.zeros((count, 2), dtype=np.float32)
+        if normals is None:
+            positions, normals, uvs, triangles = _flat_shaded(positions, uvs, triangles)
+            tangents = None
+        mesh = Mesh(positions=positions, normals=normals, uvs=uvs, indices=triangles.astype(np.uint32),
+                    tangents=tangents, name=name, has_uvs=has_uvs)
+        if tangents is None and has_uvs and material.normal_texture is not None:
+            mesh = generate_tangents(mesh)
+        return mesh
+
+    def _attribute(self, accessor, width: int, what: str, count: int | None = None) -> np.ndarray | None:
+        if accessor is None:
+            return None
+        values = self.doc.read_accessor(accessor)
+        if values.shape[1] != width:
+            raise self.doc.error(f"{what} (accessor {accessor}) has {values.shape[1]} components, expected {width}")
+        if count is not None and len(values) != count:
+            raise self.doc.error(f"{what} (accessor {accessor}) has {len(values)} elements, POSITION has {count}")
+        if not np.all(np.isfinite(values)):
+            raise self.doc.error(f"{what} (accessor {accessor}) holds NaN or infinite values")
+        return np.ascontiguousarray(values, dtype=np.float32)
+
+    # -- materials -----------------------------------------------------------------------
+    def _material(self, index: int, m) -> MaterialDesc:
+        name = m.name or f"material {index}"
+        pbr = m.pbrMetallicRoughness
+        base = tuple(float(c) for c in (pbr.baseColorFactor if pbr and pbr.baseColorFactor else (1, 1, 1, 1)))
+        metallic = float(pbr.metallicFactor) if pbr and pbr.metallicFactor is not None else 1.0
+        roughness = float(pbr.roughnessFactor) if pbr and pbr.roughnessFactor is not None else 1.0
+        base_texture = self._texture(pbr.baseColorTexture if pbr else None, name, "baseColorTexture", srgb=True)
+        normal = m.normalTexture
+        occlusion = m.occlusionTexture
+        alpha_mode = m.alphaMode or "OPAQUE"
+        if alpha_mode not in ("OPAQUE", "MASK", "BLEND"):
+            raise self.doc.error(f"material {name!r}: alphaMode {alpha_mode!r} is not OPAQUE, MASK or BLEND")
+        has_alpha_channel = base_texture is not None and base_texture.image.shape[2] in (2, 4)
+        return MaterialDesc(
+            name=name,
+            base_color=base,
+            base_color_texture=base_texture,
+            specular=tuple(float(c) for c in specular_from_metallic(base[:3], metallic)),
+            shininess=roughness_to_shininess(roughness),
+            alpha_texture=base_texture if has_alpha_channel else None,
+            alpha_mode=alpha_mode,
+            alpha_cutoff=float(m.alphaCutoff) if m.alphaCutoff is not None else 0.5,
+            double_sided=bool(m.doubleSided),
+            normal_texture=self._texture(normal, name, "normalTexture"),
+            normal_scale=float(normal.scale) if normal is not None and normal.scale is not None else 1.0,
+            occlusion_texture=self._texture(occlusion, name, "occlusionTexture"),
+            occlusion_strength=float(occlusion.strength) if occlusion is not None and occlusion.strength is not None
+            else 1.0,
+            emissive=tuple(float(c) for c in (m.emissiveFactor or (0.0, 0.0, 0.0))),
+            emissive_texture=self._texture(m.emissiveTexture, name, "emissiveTexture", srgb=True),
+            metallic=metallic,
+            roughness=roughness,
+            metallic_roughness_texture=self._texture(pbr.metallicRoughnessTexture if pbr else None, name,
+                                                     "metallicRoughnessTexture"),
+        )
+
+    def _texture(self, info, material: str, slot: str, *, srgb: bool = False) -> TextureRef | None:
+        if info is None or info.index is None:
+            return None
+        where = f"material {material!r} {slot}"
+        texture = self.doc.item("textures", info.index, where)
+        if texture.source is None:
+            raise self.doc.error(f"{where}: texture {info.index} has no image source bumpkit can read")
+        sampler = self.doc.item("samplers", texture.sampler, f"texture {info.index}") \
+            if texture.sampler is not None else None
+        image = self._image(texture.source, where)
+        wrap_s = WRAP_NAMES.get(sampler.wrapS if sampler and sampler.wrapS is not None else 10497)
+        wrap_t = WRAP_NAMES.get(sampler.wrapT if sampler and sampler.wrapT is not None else 10497)
+        mag = FILTER_NAMES.get(sampler.magFilter) if sampler and sampler.magFilter is not None else "linear"
+        minf = FILTER_NAMES.get(sampler.minFilter) if sampler and sampler.minFilter is not None \
+            else "linear_mipmap_linear"
+        if None in (wrap_s, wrap_t, mag, minf) or mag not in ("nearest", "linear"):
+            raise self.doc.error(f"texture {info.index}: sampler {texture.sampler} has an invalid wrap or filter value")
+        return TextureRef(image=image, source=self._image_label(texture.source), wrap_s=wrap_s, wrap_t=wrap_t,
+                          mag_filter=mag, min_filter=minf, texcoord=int(info.texCoord or 0), srgb=srgb)
+
+    def _image_label(self, index: int) -> str:
+        image = self.gltf.images[index]
+        if image.uri and not image.uri.startswith("data:"):
+            return image.uri
+        return f"gltf image {index}" + (f" ({image.name})" if image.name else "")
+
+    def _image(self, index: int, where: str) -> np.ndarray:
+        if index in self._images:
+            return self._images[index]
+        image = self.doc.item("images", index, where)
+        what = f"{where}: image {index}"
+        if image.bufferView is not None:
+            view = self.doc.item("bufferViews", image.bufferView, what)
+            data = self.doc.buffers[view.buffer]
+            start, length = view.byteOffset or 0, view.byteLength or 0
+            if start + length > len(data):
+                raise self.doc.error(f"{what}: bufferView {image.bufferView} runs past the end of its buffer")
+            pixels = image_from_bytes(data[start:start + length], owner=self.doc.path, what=what,
+                                      mime_type=image.mimeType)
+        elif image.uri and image.uri.startswith("data:"):
+            pixels = image_from_bytes(self.doc.decode_data_uri(image.uri, what), owner=self.doc.path, what=what,
+                                      mime_type=image.mimeType)
+        elif image.uri:
+            file = self.doc.resolve_uri(image.uri)
+            if not file.is_file():
+                raise self.doc.error(f"{what}: texture file {image.uri!r} not found")
+            pixels = image_from_file(file)
+        else:
+            raise self.doc.error(f"{what} has neither a uri nor a bufferView")
+        self._images[index] = pixels
+        return pixels
+
+
+def _default_material() -> MaterialDesc:
+    """glTF's default material (base colour 1, metallic 1, roughness 1) in bumpkit terms."""
+    return MaterialDesc(name=DEFAULT_MATERIAL_NAME, base_color=(1.0, 1.0, 1.0, 1.0),
+                        specular=tuple(float(c) for c in specular_from_metallic((1.0, 1.0, 1.0), 1.0)),
+                        shininess=roughness_to_shininess(1.0), metallic=1.0, roughness=1.0)
+
+
+def _primitive_name(mesh_name: str | None, mesh_index: int, k: int, total: int) -> str:
+    base = mesh_name or f"mesh {mesh_index}"
+    return base if total == 1 else f"{base}/{k}"
+
+
+def _local_matrix(node, doc: GltfDocument, index: int) -> np.ndarray:
+    """A node's local matrix: ``matrix`` (column-major), or T · R · S."""
+    if node.matrix is not None:
+        values = np.asarray(node.matrix, dtype=np.float64)
+        if values.shape != (16,):
+            raise doc.error(f"node {index}: matrix has {values.size} numbers, expected 16")
+        return values.reshape(4, 4).T
+    out = np.eye(4)
+    if node.scale is not None:
+        out = np.diag([*map(float, node.scale), 1.0]) @ out
+    if node.rotation is not None:
+        x, y, z, w = (float(c) for c in node.rotation)
+        norm = np.sqrt(x * x + y * y + z * z + w * w) or 1.0
+        x, y, z, w = x / norm, y / norm, z / norm, w / norm
+        rotation = np.eye(4)
+        rotation[:3, :3] = [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+        out = rotation @ out
+    if node.translation is not None:
+        translation = np.eye(4)
+        translation[:3, 3] = [float(c) for c in node.translation]
+        out = translation @ out
+    return out
+
+
+def triangulate(vertex_list: np.ndarray, mode: int) -> np.ndarray:
+    """Triangles (K, 3) from an index list drawn as TRIANGLES, TRIANGLE_STRIP or FAN.
+
+    Strip triangle i is ``(v_i, v_{i+1}, v_{i+2})`` for even i and ``(v_{i+1}, v_i, v_{i+2})``
+    for odd i (keeping the winding); fan triangle i is ``(v_{i+1}, v_{i+2}, v_0)``.
+    Triangles with a repeated vertex (strip restarts) are dropped.
+    """
+    if mode == 4:
+        return vertex_list.reshape(-1, 3)
+    n = len(vertex_list) - 2
+    if n <= 0:
+        return np.zeros((0, 3), dtype=np.int64)
+    i = np.arange(n)
+    if mode == 5:
+        odd = i % 2 == 1
+        tri = np.stack([vertex_list[i + odd], vertex_list[i + 1 - odd], vertex_list[i + 2]], axis=1)
+    else:
+        tri = np.stack([vertex_list[i + 1], vertex_list[i + 2], np.full(n, vertex_list[0])], axis=1)
+    repeated = (tri[:, 0] == tri[:, 1]) | (tri[:, 1] == tri[:, 2]) | (tri[:, 0] == tri[:, 2])
+    return tri[~repeated]
+
+
+def _flat_shaded(positions, uvs, triangles):
+    """One vertex per corner, each with its triangle's normal (zero-area triangles: +z)."""
+    corners = triangles.reshape(-1)
+    p = positions[corners].reshape(-1, 3, 3)
+    normal = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    length = np.linalg.norm(normal, axis=1, keepdims=True)
+    normal = np.where(length > 0, normal / np.where(length > 0, length, 1), [0.0, 0.0, 1.0])
+    normals = np.repeat(normal, 3, axis=0).astype(np.float32)
+    return positions[corners], normals, uvs[corners], np.arange(len(corners)).reshape(-1, 3)
+
+
+def _to_world(mesh: Mesh, world: np.ndarray) -> Mesh:
+    """The mesh moved by a node's world matrix (see the module notes)."""
+    if np.array_equal(world, np.eye(4)):
+        return mesh
+    linear = world[:3, :3]
+    normal_matrix = np.linalg.inv(linear).T
+    positions = mesh.positions.astype(np.float64) @ linear.T + world[:3, 3]
+    normals = mesh.normals.astype(np.float64) @ normal_matrix.T
+    normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-30)
+    mirrored = np.linalg.det(linear) < 0
+    tangents = None
+    if mesh.tangents is not None:
+        xyz = mesh.tangents[:, :3].astype(np.float64) @ linear.T
+        xyz /= np.maximum(np.linalg.norm(xyz, axis=1, keepdims=True), 1e-30)
+        w = -mesh.tangents[:, 3:] if mirrored else mesh.tangents[:, 3:]
+        tangents = np.hstack([xyz, w]).astype(np.float32)
+    indices = mesh.indices[:, [0, 2, 1]] if mirrored else mesh.indices
+    return replace(mesh, positions=positions.astype(np.float32), normals=normals.astype(np.float32),
+                   tangents=tangents, indices=np.ascontiguousarray(indices))

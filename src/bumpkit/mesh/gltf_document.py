@@ -1,0 +1,278 @@
+"""A glTF 2.0 file opened for reading: the JSON (via pygltflib), its buffers and accessors.
+
+pygltflib parses the JSON and the GLB container; this module resolves buffers (the GLB
+binary chunk, ``data:`` URIs and external files) and turns accessors into numpy arrays,
+honouring bufferView and accessor offsets, ``byteStride``, normalised integers and sparse
+accessors. Every problem is an :class:`~bumpkit.errors.InputError` naming the file and
+the accessor, buffer view or buffer at fault.
+"""
+
+from __future__ import annotations
+
+import base64
+import binascii
+import json
+import os
+import struct
+import urllib.parse
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pygltflib
+
+from bumpkit.errors import InputError
+from bumpkit.io._text import describe, one_line, show_path
+
+COMPONENT_DTYPES = {
+    5120: np.dtype("<i1"), 5121: np.dtype("<u1"), 5122: np.dtype("<i2"),
+    5123: np.dtype("<u2"), 5125: np.dtype("<u4"), 5126: np.dtype("<f4"),
+}
+TYPE_WIDTHS = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT2": 4, "MAT3": 9, "MAT4": 16}
+GLB_MAGIC = b"glTF"
+_NORMALISED_DIVISORS = {5120: 127.0, 5121: 255.0, 5122: 32767.0, 5123: 65535.0}
+
+
+@dataclass(frozen=True)
+class AccessorLayout:
+    """Where an accessor's elements lie: ``count`` elements of ``width`` components of
+    ``dtype``, the first at byte ``offset`` of buffer ``buffer``, ``stride`` bytes apart
+    (``buffer`` is None for an accessor without a bufferView: all zeros)."""
+
+    buffer: int | None
+    offset: int
+    stride: int
+    count: int
+    width: int
+    dtype: np.dtype
+
+    @property
+    def element_size(self) -> int:
+        return self.width * self.dtype.itemsize
+
+
+class GltfDocument:
+    """A parsed ``.gltf`` or ``.glb`` file with its buffers loaded.
+
+    Attributes
+    ----------
+    path
+        The file, as given.
+    gltf
+        The pygltflib document.
+    buffers
+        The bytes of each buffer (the GLB binary chunk, a decoded data URI or an
+        external file's contents).
+    is_glb
+        Whether the file is a binary glTF container.
+    json
+        The JSON exactly as stored (a plain dict), for writers that must keep every
+        property of the file, known to pygltflib or not.
+    """
+
+    def __init__(self, path: str | os.PathLike[str]):
+        self.path = Path(path)
+        data = _read_bytes(self.path)
+        self.is_glb = data[:4] == GLB_MAGIC
+        self.gltf = self._parse(data)
+        self.json = self._raw_json(data)
+        self.buffers = [self._load_buffer(i) for i in range(len(self.gltf.buffers or []))]
+
+    # -- errors ------------------------------------------------------------------------
+    def error(self, message: str) -> InputError:
+        """An InputError ``"<file>: <message>"`` on one line."""
+        return InputError(one_line(f"{show_path(self.path)}: {message}"))
+
+    # -- parsing -----------------------------------------------------------------------
+    def _parse(self, data: bytes) -> pygltflib.GLTF2:
+        if self.is_glb:
+            if len(data) < 20:
+                raise self.error("truncated GLB file (no header and JSON chunk)")
+            _, version, length = struct.unpack_from("<4sII", data, 0)
+            if version != 2:
+                raise self.error(f"GLB container version {version}, bumpkit reads glTF 2.0 (version 2)")
+            if length > len(data):
+                raise self.error(f"truncated GLB file: the header says {length} bytes, the file has {len(data)}")
+            chunk_length, chunk_type = struct.unpack_from("<I4s", data, 12)
+            if chunk_type != b"JSON" or 20 + chunk_length > len(data):
+                raise self.error("GLB file without a complete JSON chunk")
+        try:
+            if self.is_glb:
+                gltf = pygltflib.GLTF2.load_from_bytes(data)
+            else:
+                gltf = pygltflib.GLTF2.from_json(data.decode("utf-8-sig"))
+        except UnicodeDecodeError:
+            raise self.error("not a glTF file (neither GLB nor UTF-8 JSON)") from None
+        except Exception as exc:  # pygltflib raises whatever json/dataclasses raise
+            raise self.error(f"not a valid glTF 2.0 file: {describe(exc)}") from None
+        if gltf is None or gltf.asset is None or not str(gltf.asset.version or "").startswith("2"):
+            version = getattr(getattr(gltf, "asset", None), "version", None)
+            raise self.error(f"not a glTF 2.0 file (asset.version is {version!r})")
+        return gltf
+
+    def _raw_json(self, data: bytes) -> dict:
+        if self.is_glb:
+            (length,) = struct.unpack_from("<I", data, 12)
+            text = data[20:20 + length].decode("utf-8")
+        else:
+            text = data.decode("utf-8-sig")
+        value = json.loads(text)
+        if not isinstance(value, dict):
+            raise self.error("not a valid glTF 2.0 file: the JSON is not an object")
+        return value
+
+    def _load_buffer(self, index: int) -> bytes:
+        buffer = self.gltf.buffers[index]
+        uri = buffer.uri
+        if uri is None:
+            if not self.is_glb or index != 0:
+                raise self.error(f"buffer {index} has no uri (only a GLB file's first buffer may be its binary chunk)")
+            data = self.gltf.binary_blob() or b""
+            what = "the GLB binary chunk"
+        elif uri.startswith("data:"):
+            data = self.decode_data_uri(uri, f"buffer {index}")
+            what = f"buffer {index}'s data URI"
+        else:
+            file = self.resolve_uri(uri)
+            if not file.is_file():
+                raise self.error(f"buffer {index}: file {uri!r} not found")
+            data = _read_bytes(file)
+            what = f"buffer {index} ({uri})"
+        length = buffer.byteLength or 0
+        if len(data) < length:
+            raise self.error(f"{what} has {len(data)} bytes, but the file says byteLength {length}")
+        return data
+
+    def decode_data_uri(self, uri: str, what: str) -> bytes:
+        """The bytes of a ``data:[<type>][;base64],<data>`` URI."""
+        head, sep, payload = uri.partition(",")
+        if not sep:
+            raise self.error(f"{what}: malformed data URI (no comma)")
+        try:
+            if head.endswith(";base64"):
+                return base64.b64decode(payload, validate=False)
+            return urllib.parse.unquote_to_bytes(payload)
+        except (binascii.Error, ValueError) as exc:
+            raise self.error(f"{what}: bad base64 in data URI ({describe(exc)})") from None
+
+    def resolve_uri(self, uri: str) -> Path:
+        """An external file's path: relative to the glTF file, percent-decoded."""
+        return self.path.parent / urllib.parse.unquote(uri)
+
+    # -- accessors -----------------------------------------------------------------------
+    def item(self, collection: str, index, what: str):
+        """``gltf.<collection>[index]``, or an error saying that ``what`` refers to a
+        missing one."""
+        items = getattr(self.gltf, collection) or []
+        if not isinstance(index, int) or not 0 <= index < len(items):
+            raise self.error(f"{what} refers to {collection[:-1]} {index!r}, but the file has {len(items)}")
+        return items[index]
+
+    def accessor_layout(self, index: int) -> AccessorLayout:
+        """Check an accessor against its buffer view and buffer; where its bytes lie."""
+        acc = self.item("accessors", index, f"accessor {index}")
+        name = f"accessor {index}"
+        dtype = COMPONENT_DTYPES.get(acc.componentType)
+        if dtype is None:
+            raise self.error(f"{name}: unknown componentType {acc.componentType}")
+        width = TYPE_WIDTHS.get(acc.type)
+        if width is None:
+            raise self.error(f"{name}: unknown type {acc.type!r}")
+        count = acc.count
+        if not isinstance(count, int) or count < 0:
+            raise self.error(f"{name}: count {count!r} is not a non-negative integer")
+        element = width * dtype.itemsize
+        if acc.bufferView is None:
+            return AccessorLayout(None, 0, element, count, width, dtype)
+        view = self.item("bufferViews", acc.bufferView, name)
+        buffer_index = view.buffer
+        self.item("buffers", buffer_index, f"bufferView {acc.bufferView}")
+        data = self.buffers[buffer_index]
+        view_offset = view.byteOffset or 0
+        view_length = view.byteLength or 0
+        if view_offset + view_length > len(data):
+            raise self.error(f"bufferView {acc.bufferView} (bytes {view_offset}..{view_offset + view_length}) "
+                             f"runs past the end of buffer {buffer_index} ({len(data)} bytes)")
+        stride = view.byteStride or element
+        if stride < element:
+            raise self.error(f"bufferView {acc.bufferView}: byteStride {stride} is smaller than {name}'s "
+                             f"{element}-byte elements")
+        offset = acc.byteOffset or 0
+        needed = offset + (stride * (count - 1) + element if count else 0)
+        if needed > view_length:
+            raise self.error(f"{name} needs {needed} bytes of bufferView {acc.bufferView}, which has {view_length}: "
+                             "the buffer is shorter than its accessors")
+        return AccessorLayout(buffer_index, view_offset + offset, stride, count, width, dtype)
+
+    def accessor_bytes(self, index: int) -> np.ndarray:
+        """The accessor's elements as stored: uint8 ``(count, element_size)``, stride removed
+        (sparse substitutions are not applied; see :meth:`read_accessor`)."""
+        layout = self.accessor_layout(index)
+        if layout.buffer is None:
+            return np.zeros((layout.count, layout.element_size), dtype=np.uint8)
+        raw = np.frombuffer(self.buffers[layout.buffer], dtype=np.uint8)
+        if layout.count == 0:
+            return np.zeros((0, layout.element_size), dtype=np.uint8)
+        window = raw[layout.offset: layout.offset + layout.stride * (layout.count - 1) + layout.element_size]
+        rows = np.lib.stride_tricks.as_strided(window, shape=(layout.count, layout.element_size),
+                                               strides=(layout.stride, 1), writeable=False)
+        return np.ascontiguousarray(rows)
+
+    def read_accessor(self, index: int, *, as_float: bool = True) -> np.ndarray:
+        """The accessor's values, ``(count, width)`` (sparse substitutions applied).
+
+        With ``as_float``, floats come back as float32 and normalised integers as
+        ``c / (2^bits - 1)`` (signed: ``max(c / (2^(bits-1) - 1), -1)``); other integers
+        are converted to float32 unchanged. Without it, the stored dtype is kept.
+        """
+        layout = self.accessor_layout(index)
+        values = self.accessor_bytes(index).view(layout.dtype).reshape(layout.count, layout.width)
+        acc = self.gltf.accessors[index]
+        if acc.sparse is not None and (acc.sparse.count or 0) > 0:
+            values = values.copy()
+            positions, replacements = self._sparse(index, layout)
+            values[positions] = replacements
+        if not as_float:
+            return values
+        if acc.normalized and layout.dtype.kind in "iu":
+            divisor = _NORMALISED_DIVISORS.get(acc.componentType)
+            if divisor is None:
+                raise self.error(f"accessor {index}: 32-bit integers cannot be normalized")
+            return np.maximum(values.astype(np.float32) / np.float32(divisor), np.float32(-1.0))
+        return values.astype(np.float32, copy=False)
+
+    def _sparse(self, index: int, layout: AccessorLayout) -> tuple[np.ndarray, np.ndarray]:
+        sparse = self.gltf.accessors[index].sparse
+        name = f"accessor {index} (sparse)"
+        count = sparse.count
+        idx_dtype = COMPONENT_DTYPES.get(sparse.indices.componentType)
+        if idx_dtype is None or idx_dtype.kind != "u":
+            raise self.error(f"{name}: indices componentType {sparse.indices.componentType} is not unsigned")
+        positions = self._sparse_block(sparse.indices.bufferView, sparse.indices.byteOffset, count, 1, idx_dtype, name)
+        positions = positions.reshape(-1).astype(np.int64)
+        if positions.size and positions.max() >= layout.count:
+            raise self.error(f"{name}: index {int(positions.max())} is out of range ({layout.count} elements)")
+        values = self._sparse_block(sparse.values.bufferView, sparse.values.byteOffset, count, layout.width,
+                                    layout.dtype, name)
+        return positions, values
+
+    def _sparse_block(self, view_index, offset, count, width, dtype, name) -> np.ndarray:
+        view = self.item("bufferViews", view_index, name)
+        self.item("buffers", view.buffer, f"bufferView {view_index}")
+        data = self.buffers[view.buffer]
+        start = (view.byteOffset or 0) + (offset or 0)
+        size = count * width * dtype.itemsize
+        if start + size > (view.byteOffset or 0) + (view.byteLength or 0) or start + size > len(data):
+            raise self.error(f"{name} needs {size} bytes at bufferView {view_index}, which is shorter")
+        return np.frombuffer(data, dtype=dtype, count=count * width, offset=start).reshape(count, width)
+
+
+def _read_bytes(path: Path) -> bytes:
+    try:
+        return path.read_bytes()
+    except FileNotFoundError:
+        raise InputError(one_line(f"{show_path(path)}: file not found")) from None
+    except IsADirectoryError:
+        raise InputError(one_line(f"{show_path(path)}: is a folder, not a file")) from None
+    except OSError as exc:
+        raise InputError(one_line(f"{show_path(path)}: cannot read: {(exc.strerror or str(exc)).lower()}")) from None
