@@ -157,3 +157,15 @@ def test_display_variables(monkeypatch):
     assert not display_available()
     monkeypatch.setenv("WAYLAND_DISPLAY", "wayland-0")
     assert display_available()
+
+
+def test_layout_panel_left_view_right_in_window_units_and_pixels():
+    from bumpkit.viewer.layout import PANEL_WIDTH, layout
+
+    plain = layout((PANEL_WIDTH + 640, 480), (1.0, 1.0), True)
+    assert plain.panel == (0.0, 0.0, PANEL_WIDTH, 480) and plain.view_pixels == (PANEL_WIDTH, 0, 640, 480)
+    assert plain.contains(PANEL_WIDTH, 0) and not plain.contains(PANEL_WIDTH - 1, 10)
+    hidpi = layout((PANEL_WIDTH + 640, 480), (2.0, 2.0), True)          # two pixels per window unit
+    assert hidpi.view == plain.view and hidpi.view_pixels == (2 * PANEL_WIDTH, 0, 1280, 960)
+    hidden = layout((800, 600), (1.0, 1.0), False)
+    assert hidden.panel is None and hidden.view_pixels == (0, 0, 800, 600)

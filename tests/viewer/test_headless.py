@@ -94,6 +94,24 @@ def test_script_clicks_the_real_widgets_and_keys(app_for, tmp_path):
     assert app.state.right.value("normal_scale") == 0.0  # the slider pressed at its left end
 
 
+def test_texture_parameter_applies_when_the_slider_is_let_go(app_for, tmp_path):
+    # height_blur pre-blurs the height map when its texture is built: one rebuild per release
+    script = tmp_path / "blur.txt"
+    script.write_text("frames 2\ndrag param:left:height_blur 0.5\nquit\n", encoding="utf-8")
+    app = app_for(left=("height-bump", {}), script=parse_script(script), view_size=(160, 480))
+    spec = app.state.left.spec.parameter("height_blur")
+    assert spec.texture is not None
+    held = []
+    for _ in range(30):
+        run_frames(app, 1)
+        if len(app.runner.inputs) == 2:         # the press was given, the release not yet
+            held.append(app.state.left.value("height_blur"))
+        if app.state.quit_requested:
+            break
+    assert held == [spec.default]              # not applied while the button is down
+    assert 0.3 * spec.maximum < app.state.left.value("height_blur") < 0.7 * spec.maximum
+
+
 def test_screenshots_take_free_names_and_never_overwrite_inputs(app_for, tmp_path):
     from bumpkit.io import read_image
 
