@@ -168,3 +168,41 @@ def test_demo_viewer_is_split_without_and_with(app_for, renderer, tmp_path):
     view = app.canvas.read(app.layout.view_pixels)
     np.testing.assert_array_equal(view[:, :79], renderer.render(options.scene, "ggsample09", PHASE)[:, :79])
     np.testing.assert_array_equal(view[:, 81:], renderer.render(options.scene, "ggsample09-bump", PHASE)[:, 81:])
+
+
+def test_mouse_on_the_view_orbits_zooms_and_drags_the_divider(app_for, tmp_path):
+    from bumpkit.viewer.orbit import ORBIT_RADIANS_PER_PIXEL
+
+    script = tmp_path / "idle.txt"
+    script.write_text("frames 1000\n", encoding="utf-8")
+    app = app_for(split=True, script=parse_script(script))
+    run_frames(app, 2)
+    vx, vy, vw, vh = app.layout.view
+
+    def at(x, y, down=False, wheel=0.0):
+        def event(io):
+            io.add_mouse_pos_event(x, y)
+            io.add_mouse_button_event(0, down)
+            if wheel:
+                io.add_mouse_wheel_event(0.0, wheel)
+        return event
+
+    def play(*events):
+        app.runner.inputs.extend(events)
+        run_frames(app, len(events))
+
+    # a left drag of 50 window units to the right, away from the divider: orbit
+    x0, y0 = vx + 0.2 * vw, vy + 0.5 * vh
+    play(at(x0, y0), at(x0, y0, True), at(x0 + 50, y0, True), at(x0 + 50, y0))
+    assert app.state.orbit.yaw == pytest.approx(-50 * ORBIT_RADIANS_PER_PIXEL)
+    # the wheel: one notch closer
+    play(at(x0, y0, wheel=1.0), at(x0, y0))
+    assert app.state.orbit.distance == pytest.approx(5.0 * 0.9)
+    # pressed on the divider line, dragged to a quarter of the view
+    xd = vx + 0.5 * vw
+    play(at(xd, y0), at(xd, y0, True), at(vx + 0.25 * vw, y0, True), at(vx + 0.25 * vw, y0))
+    assert app.state.divider == pytest.approx(0.25)
+    assert app.state.orbit.yaw == pytest.approx(-50 * ORBIT_RADIANS_PER_PIXEL)   # that drag did not orbit
+    # a drag that starts on the panel is the panel's
+    play(at(10, 200), at(10, 200, True), at(300, 200, True), at(300, 200))
+    assert app.state.orbit.yaw == pytest.approx(-50 * ORBIT_RADIANS_PER_PIXEL)
