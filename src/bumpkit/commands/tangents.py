@@ -1,0 +1,57 @@
+"""``bumpkit tangents IN -o OUT.gltf|.glb``: write MikkTSpace TANGENTs into a glTF file."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "tangents",
+        help="add MikkTSpace tangents to a glTF file",
+        description="Generate MikkTSpace tangents (TANGENT, w = handedness) for every triangle primitive of a "
+                    "glTF 2.0 file that has POSITION, NORMAL and texture coordinates, splitting vertices where "
+                    "corners need different tangents, and write the result as .gltf or .glb. Everything else in "
+                    "the file is kept: without a split the other attributes keep their bytes, with one they are "
+                    "copied exactly. Supplied tangents are kept unless --replace is given.",
+    )
+    p.add_argument("input", type=Path, help="input .gltf or .glb")
+    p.add_argument("-o", "--output", type=Path, required=True, help="output .gltf or .glb (never the input)")
+    p.add_argument("--replace", action="store_true", help="regenerate tangents that the file already has")
+    p.add_argument("-q", "--quiet", action="store_true", help="print only the output path")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from bumpkit.errors import InputError, OutputError
+    from bumpkit.mesh.gltf_document import GltfDocument
+    from bumpkit.mesh.gltf_tangents import add_tangents
+    from bumpkit.mesh.gltf_write import write_gltf
+
+    source: Path = args.input
+    output: Path = args.output
+    if output.suffix.lower() not in (".gltf", ".glb"):
+        raise OutputError(f"{output}: output must end in .gltf or .glb")
+    if not source.exists():
+        raise InputError(f"{source}: file not found")
+    if source.suffix.lower() not in (".gltf", ".glb"):
+        raise InputError(f"{source}: not a glTF file (expected .gltf or .glb)")
+    doc = GltfDocument(source)
+    required = doc.json.get("extensionsRequired") or []
+    if required:
+        raise InputError(f"{source}: requires the glTF extension(s) {', '.join(required)}; "
+                         "bumpkit cannot rewrite such files safely")
+    document, buffers, results = add_tangents(doc, replace=args.replace)
+    write_gltf(output, document, buffers, source=source, protect=[source, *_external_files(doc)])
+    if not args.quiet:
+        for result in results:
+            print(result.describe())
+    print(output)
+    return 0
+
+
+def _external_files(doc) -> list[Path]:
+    """Buffer and image files the input refers to: never to be overwritten either."""
+    uris = [b.get("uri") for b in doc.json.get("buffers", [])] + [i.get("uri") for i in doc.json.get("images", [])]
+    return [doc.resolve_uri(u) for u in uris if u and not u.startswith("data:") and "://" not in u]

@@ -1,0 +1,181 @@
+"""Adding MikkTSpace TANGENT attributes to a glTF file, leaving everything else as it was.
+
+For each triangle primitive with POSITION, NORMAL and the texture coordinates its normal
+map uses (TEXCOORD_0 when it has none), tangents are generated in the mesh's own space
+(:mod:`bumpkit.mesh.tangents`). If every vertex gets a single tangent, only a TANGENT
+accessor is added: the other attributes and the indices are untouched, byte for byte.
+Where corners of one vertex need different tangents (mirrored UVs, seams in the tangent
+frame), the vertex is split: the primitive gets new accessors in which each attribute's
+stored elements (morph targets included) are copied exactly, the original vertices
+first and in order, the added ones after; and new triangle indices (the primitive becomes
+TRIANGLES). Primitives that already have TANGENT keep it unless asked to replace it.
+All new data goes into one new buffer; existing buffers are not changed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from bumpkit.mesh.gltf import MODE_NAMES, triangulate
+from bumpkit.mesh.gltf_document import GltfDocument
+from bumpkit.mesh.tangents import corner_tangents, split_vertices
+
+ARRAY_BUFFER = 34962
+ELEMENT_ARRAY_BUFFER = 34963
+_FLOAT = 5126
+
+
+@dataclass(frozen=True)
+class PrimitiveResult:
+    """What happened to one primitive: ``action`` is "generated", "kept" or "skipped"."""
+
+    mesh: str
+    primitive: int
+    action: str
+    reason: str = ""
+    vertices: int = 0
+    added_vertices: int = 0
+
+    def describe(self) -> str:
+        where = f"mesh {self.mesh!r} primitive {self.primitive}"
+        if self.action == "generated":
+            extra = f", {self.added_vertices} vertices added by splitting" if self.added_vertices else ", no split"
+            return f"{where}: tangents generated for {self.vertices} vertices{extra}"
+        return f"{where}: {self.action} ({self.reason})"
+
+
+class _NewData:
+    """The buffer that receives new buffer views, 8-byte aligned."""
+
+    def __init__(self, document: dict, buffer_index: int):
+        self.document = document
+        self.buffer_index = buffer_index
+        self.data = bytearray()
+
+    def add_accessor(self, array: np.ndarray, *, component_type: int, type_: str, target: int,
+                     template: dict | None = None) -> int:
+        self.data += b"\0" * (-len(self.data) % 8)
+        raw = np.ascontiguousarray(array).tobytes()
+        views = self.document.setdefault("bufferViews", [])
+        views.append({"buffer": self.buffer_index, "byteOffset": len(self.data), "byteLength": len(raw),
+                      "target": target})
+        self.data += raw
+        accessor = {key: value for key, value in (template or {}).items()
+                    if key not in ("bufferView", "byteOffset", "sparse", "count")}
+        accessor.update({"bufferView": len(views) - 1, "componentType": component_type, "count": int(len(array)),
+                         "type": type_})
+        accessors = self.document.setdefault("accessors", [])
+        accessors.append(accessor)
+        return len(accessors) - 1
+
+
+def add_tangents(doc: GltfDocument, *, replace: bool = False) -> tuple[dict, list[bytes], list[PrimitiveResult]]:
+    """The document with TANGENTs, its buffers (one appended), and a result per primitive.
+
+    ``doc.json`` itself is not modified.
+    """
+    document = _copy_json(doc.json)
+    buffers = list(doc.buffers)
+    new = _NewData(document, len(buffers))
+    results: list[PrimitiveResult] = []
+    materials = document.get("materials", [])
+    for m, mesh in enumerate(document.get("meshes", [])):
+        name = mesh.get("name") or f"mesh {m}"
+        for k, primitive in enumerate(mesh.get("primitives", [])):
+            results.append(_primitive(doc, new, materials, name, k, primitive, replace))
+    if new.data:
+        document.setdefault("buffers", []).append({"byteLength": len(new.data)})
+        buffers.append(bytes(new.data))
+    return document, buffers, results
+
+
+def _copy_json(value):
+    if isinstance(value, dict):
+        return {k: _copy_json(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_copy_json(v) for v in value]
+    return value
+
+
+def _texcoord_set(materials: list, primitive: dict) -> int:
+    material = primitive.get("material")
+    if material is None or not 0 <= material < len(materials):
+        return 0
+    return int(materials[material].get("normalTexture", {}).get("texCoord", 0))
+
+
+def _primitive(doc: GltfDocument, new: _NewData, materials: list, name: str, k: int, primitive: dict,
+               replace: bool) -> PrimitiveResult:
+    attributes = primitive.get("attributes", {})
+    mode = primitive.get("mode", 4)
+    texcoord = f"TEXCOORD_{_texcoord_set(materials, primitive)}"
+
+    def skipped(reason: str) -> PrimitiveResult:
+        return PrimitiveResult(name, k, "skipped", reason)
+
+    if "TANGENT" in attributes and not replace:
+        return PrimitiveResult(name, k, "kept", "it has TANGENT already")
+    if mode not in (4, 5, 6):
+        return skipped(f"drawn as {MODE_NAMES.get(mode, f'mode {mode}')}, not triangles")
+    for needed in ("POSITION", "NORMAL", texcoord):
+        if needed not in attributes:
+            return skipped(f"no {needed}")
+    positions = doc.read_accessor(attributes["POSITION"])
+    normals = doc.read_accessor(attributes["NORMAL"])
+    uvs = doc.read_accessor(attributes[texcoord])
+    count = len(positions)
+    if len(normals) != count or len(uvs) != count:
+        raise doc.error(f"mesh {name!r} primitive {k}: attribute counts differ ({count} positions, {len(normals)} "
+                        f"normals, {len(uvs)} {texcoord})")
+    if "indices" in primitive:
+        vertex_list = doc.read_accessor(primitive["indices"], as_float=False).reshape(-1).astype(np.int64)
+        if vertex_list.size and vertex_list.max() >= count:
+            raise doc.error(f"mesh {name!r} primitive {k}: index {int(vertex_list.max())} is out of range "
+                            f"({count} vertices)")
+    else:
+        vertex_list = np.arange(count, dtype=np.int64)
+    if mode == 4 and len(vertex_list) % 3:
+        raise doc.error(f"mesh {name!r} primitive {k}: {len(vertex_list)} indices is not a whole number of triangles")
+    triangles = triangulate(vertex_list, mode)
+    corners = corner_tangents(positions, normals, uvs, triangles)
+    split = split_vertices(triangles, corners, count, normals)
+    tangent_template = doc.json["accessors"][attributes["TANGENT"]] if "TANGENT" in attributes else None
+    if split.added == 0:
+        attributes["TANGENT"] = new.add_accessor(split.tangents, component_type=_FLOAT, type_="VEC4",
+                                                 target=ARRAY_BUFFER, template=_plain(tangent_template))
+        return PrimitiveResult(name, k, "generated", vertices=count)
+
+    source = split.source
+    for key, accessor in list(attributes.items()):
+        if key == "TANGENT":
+            continue
+        attributes[key] = _duplicate(doc, new, accessor, source)
+    for target in primitive.get("targets", []):
+        for key, accessor in list(target.items()):
+            target[key] = _duplicate(doc, new, accessor, source)
+    attributes["TANGENT"] = new.add_accessor(split.tangents, component_type=_FLOAT, type_="VEC4",
+                                             target=ARRAY_BUFFER, template=_plain(tangent_template))
+    wide = len(source) > 65535
+    indices = split.indices.astype(np.uint32 if wide else np.uint16)
+    primitive["indices"] = new.add_accessor(indices.reshape(-1), component_type=5125 if wide else 5123,
+                                            type_="SCALAR", target=ELEMENT_ARRAY_BUFFER)
+    primitive["mode"] = 4
+    return PrimitiveResult(name, k, "generated", vertices=len(source), added_vertices=split.added)
+
+
+def _plain(template: dict | None) -> dict | None:
+    """A supplied TANGENT accessor's own properties (name, extras), without its values."""
+    if template is None:
+        return None
+    return {key: value for key, value in template.items() if key in ("name", "extras", "extensions")}
+
+
+def _duplicate(doc: GltfDocument, new: _NewData, accessor: int, source: np.ndarray) -> int:
+    """A copy of an accessor with its stored elements taken in the order ``source``."""
+    original = doc.json["accessors"][accessor]
+    values = doc.read_accessor(accessor, as_float=False)
+    type_ = original["type"]
+    return new.add_accessor(values[source], component_type=original["componentType"], type_=type_,
+                            target=ARRAY_BUFFER, template=original)
