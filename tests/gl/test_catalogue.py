@@ -33,9 +33,17 @@ class FakeMesh:
 
 
 @dataclass
+class FakeMaps:
+    color_wrap: str = "clamp"
+    color_wrap_t: str | None = None
+
+
+@dataclass
 class FakeScene:
     normal_format: str
     mesh: FakeMesh
+    maps: FakeMaps = FakeMaps()
+    double_sided: bool = False
 
 
 def variants(technique):
@@ -46,6 +54,7 @@ def variants(technique):
         for fmt in ("rgba8", "rgba32f"):
             for tangents in (None, np.zeros((1, 4))):
                 yield params, FakeScene(fmt, FakeMesh(tangents))
+        yield params, FakeScene("rgba8", FakeMesh(None), FakeMaps("mirror", "mirror"), double_sided=True)
 
 
 @pytest.mark.parametrize("name", sorted(CATALOGUE))
@@ -67,7 +76,9 @@ def test_defines_tested_in_glsl_are_produced_by_python_and_back():
     for text in texts.values():
         tested |= set(re.findall(r"#\s*if(?:n?def)?\s+(?:defined\s*\(\s*)?([A-Z][A-Z0-9_]+)", text))
         defined |= set(re.findall(r"#\s*define\s+([A-Z][A-Z0-9_]+)", text))
-    produced = {"NORMAL_MAP_SIGNED", "USE_VERTEX_TANGENT"}
+    from bumpkit.techniques.model import SCENE_DEFINES
+
+    produced = set(SCENE_DEFINES)
     for t in CATALOGUE.values():
         produced |= set(t.features)
         for p in t.parameters:

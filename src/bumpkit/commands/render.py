@@ -6,8 +6,8 @@ import argparse
 from pathlib import Path
 
 from bumpkit.commands.scene_options import (
-    add_map_options, add_technique_options, apply_scene_file, build_scene, check_inputs, input_paths, print_listing,
-    resolve_technique,
+    add_map_options, add_technique_options, apply_scene_file, build_scene, check_inputs, input_paths, model_file,
+    print_listing, resolve_technique,
 )
 
 
@@ -44,7 +44,16 @@ def run(args: argparse.Namespace) -> int:
     if args.animate is not None and args.animate.suffix.lower() not in (".mp4", ".gif"):
         raise InputError(f"{args.animate}: --animate writes .mp4 or .gif")
     renderer = Renderer(size=args.size)  # early: no OpenGL should fail before any work
-    scene = build_scene(args, preset)
+    model = model_file(args)
+    if model is not None:
+        from bumpkit.render.model_scene import model_scene
+
+        scene, material_technique, material_params = model_scene(model, aspect=args.size[0] / args.size[1])
+        if args.technique is None:
+            technique, params = material_technique, {**material_params, **dict(args.settings)}
+            material_technique.resolve(params)
+    else:
+        scene = build_scene(args, preset)
     if args.animate is not None:
         from bumpkit.commands.demo import write_animation
 
@@ -55,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
         phase = scene.phase_at(args.seconds)
     else:
         phase = preset.phase if args.time is None else args.time
-    output = args.output or Path(f"{preset.name}.png")
+    output = args.output or Path(f"{model.stem if model is not None else preset.name}.png")
     image = renderer.render(scene, technique, phase, params)
     write_png(output, image, protect=input_paths(args))
     print(output)

@@ -31,7 +31,8 @@ def add_map_options(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--height", type=Path, metavar="IMG",
                        help="height map instead of the material's; a colour image is read as its luminance (Rec. 709) unless R = G = B")
     group.add_argument("--material", default=None, metavar="NAME", help=f"built-in maps: {', '.join(MATERIALS)}")
-    group.add_argument("--mesh", default=None, metavar="STAGE", help=f"built-in stage: {', '.join(STAGES)}")
+    group.add_argument("--mesh", default=None, metavar="STAGE|FILE",
+                       help=f"built-in stage ({', '.join(STAGES)}) or a model file (.gltf, .glb, .obj) framed by the camera")
     group.add_argument("--nz", type=positive_float, default=10.0, help="z share of the normal made from the height map (default 10, as ggsample09)")
     group.add_argument("--normal-format", choices=NORMAL_FORMATS, default=None, help="internal format of the normal map texture (default: the preset's, rgba8)")
 
@@ -152,6 +153,20 @@ def apply_scene_file(args) -> None:
     given = {name for name, _ in args.settings}
     file_settings = [(k, ",".join(map(str, v)) if isinstance(v, list) else str(v)) for k, v in params.items() if k not in given]
     args.settings = file_settings + list(args.settings)
+
+
+MODEL_SUFFIXES = (".gltf", ".glb", ".obj")
+
+
+def model_file(args) -> Path | None:
+    """The model file ``--mesh`` names, if it names one (else a built-in stage)."""
+    mesh = getattr(args, "mesh", None)
+    if mesh is None or not mesh.lower().endswith(MODEL_SUFFIXES):
+        return None
+    path = Path(mesh)
+    if not path.is_file():
+        raise InputError(f"{path}: model file not found")
+    return path
 
 
 def resolve_technique(args, preset) -> tuple[str, dict]:

@@ -265,12 +265,12 @@ class Renderer:
         from bumpkit.techniques import get_technique
 
         for obj in scene.extras:
-            tech = get_technique(obj.technique)
+            tech = get_technique(obj.technique) if isinstance(obj.technique, str) else obj.technique
             params = dict(obj.params)
             program = self.programs.get(tech.recipe(_ObjectView(obj, scene), params))
             textures = self.textures_for(obj.maps, nz=scene.nz, normal_format="rgba8")
             yield tech, _Draw(program, obj.mesh, textures, obj.model_matrix(), technique_uniforms(tech, scene, params),
-                              tech.texture_options(params), patches=tech.patches)
+                              tech.texture_options(params), patches=tech.patches, double_sided=obj.double_sided)
 
     def render(self, scene: Scene, technique, phase: float = 0.0, params: dict | None = None) -> np.ndarray:
         """Draw a catalogue technique (name or :class:`~bumpkit.techniques.Technique`) at
@@ -298,7 +298,7 @@ class Renderer:
                     self._issue(_Draw(program, scene.mesh, textures, model, uniforms, options, patches=tech.patches), scene, phase)
         else:
             main = _Draw(self.programs.get(tech.recipe(scene, params)), scene.mesh, textures, model, uniforms, options,
-                         patches=tech.patches)
+                         patches=tech.patches, double_sided=scene.double_sided)
             transparent = [item for t, item in statics if t.blend != "opaque"]
             if tech.blend == "opaque":
                 with _coverage_state(self.ctx, tech.samples):
@@ -345,6 +345,10 @@ class _ObjectView:
     @property
     def maps(self):
         return self.obj.maps
+
+    @property
+    def double_sided(self):
+        return self.obj.double_sided
 
     normal_format = "rgba8"
 

@@ -31,7 +31,9 @@ class SurfaceMaps:
     gloss: np.ndarray | None = None     # (H, W) gloss in [0, 1], mapped to K_shi
     decal: np.ndarray | None = None     # (H, W, 4) decal colour + alpha
     normal: np.ndarray | None = None    # (H, W, 4) signed normal + height, instead of one made from ``height``
-    color_wrap: str = "clamp"           # ggsample09 clamps its colour map; tiling materials repeat
+    color_wrap: str = "clamp"           # s: clamp | repeat | mirror (ggsample09 clamps; tiling materials repeat)
+    color_wrap_t: str | None = None     # t, when it differs from s (glTF samplers)
+    color_filter: str = "linear"        # linear | nearest (magnification and minification)
 
 
 @dataclass(frozen=True)
@@ -43,9 +45,10 @@ class SceneObject:
 
     mesh: Mesh
     maps: SurfaceMaps
-    technique: str = "phong"
+    technique: object = "phong"  # a catalogue name or a Technique (a loaded model's own)
     model: tuple = tuple(np.identity(4).ravel())
     params: tuple = ()
+    double_sided: bool = False
 
     def model_matrix(self) -> np.ndarray:
         return np.asarray(self.model, dtype=np.float64).reshape(4, 4)
@@ -73,6 +76,7 @@ class Scene:
     normal_format: str = "rgba8"
     base_model: tuple = tuple(np.identity(4).ravel())  # placed before turning (a tilt)
     extras: tuple[SceneObject, ...] = ()
+    double_sided: bool = False
 
     def __post_init__(self):
         if self.normal_format not in NORMAL_FORMATS:

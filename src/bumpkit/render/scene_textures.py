@@ -41,16 +41,12 @@ class SceneTextures:
     def _build(self, name: str, **options):
         ctx, maps = self.ctx, self.maps
         if name == "color":
-            repeat = maps.color_wrap == "repeat"
-            if "coverage_mips" in options:
-                # alpha-tested maps: mipmapped, and with coverage kept per level unless off
-                if options["coverage_mips"] >= 0.5:
-                    from bumpkit.maps.coverage_mips import coverage_preserving_mips
-
-                    levels = coverage_preserving_mips(maps.color, threshold=float(options.get("alpha_threshold", 0.5)))
-                    return color_texture_levels(ctx, levels, repeat=repeat)
-                return color_texture(ctx, maps.color, repeat=repeat, mipmaps=True)
-            return color_texture(ctx, maps.color, repeat=repeat)
+            tex = self._color(options)
+            tex.repeat_x = maps.color_wrap != "clamp"
+            tex.repeat_y = (maps.color_wrap_t or maps.color_wrap) != "clamp"
+            if maps.color_filter == "nearest":
+                tex.filter = (ctx.NEAREST, ctx.NEAREST)
+            return tex
         if name == "normal":
             return normal_texture(ctx, self.normal_map(), self.normal_format)
         if name == "specular_map":
@@ -83,6 +79,19 @@ class SceneTextures:
                 raise InputError(f"cube map size {size}: must be a power of two from 1 to 2048")
             return cube_texture(ctx, normalization_cube_map(size, bits=None))
         raise KeyError(f"no texture for sampler {name!r}")
+
+    def _color(self, options):
+        ctx, maps = self.ctx, self.maps
+        repeat = maps.color_wrap == "repeat"
+        if "coverage_mips" in options:
+            # alpha-tested maps: mipmapped, and with coverage kept per level unless off
+            if options["coverage_mips"] >= 0.5:
+                from bumpkit.maps.coverage_mips import coverage_preserving_mips
+
+                levels = coverage_preserving_mips(maps.color, threshold=float(options.get("alpha_threshold", 0.5)))
+                return color_texture_levels(ctx, levels, repeat=repeat)
+            return color_texture(ctx, maps.color, repeat=repeat, mipmaps=True)
+        return color_texture(ctx, maps.color, repeat=repeat)
 
     def release(self) -> None:
         for tex in self._textures.values():

@@ -145,13 +145,26 @@ class Technique:
         return self.resolve(params)[1]
 
 
+SCENE_DEFINES = ("NORMAL_MAP_SIGNED", "USE_VERTEX_TANGENT", "COLOR_MIRROR_S", "COLOR_MIRROR_T", "DOUBLE_SIDED")
+"""Every define :func:`scene_defines` can produce."""
+
+
 def scene_defines(scene) -> dict[str, object]:
-    """Features that follow from the scene rather than the technique."""
+    """Features that follow from the scene (its maps, mesh, formats) rather than the technique."""
     defines: dict[str, object] = {}
     if scene.normal_format != "rgba8":
         defines["NORMAL_MAP_SIGNED"] = 1
     if getattr(scene.mesh, "tangents", None) is not None:
         defines["USE_VERTEX_TANGENT"] = 1
+    if getattr(scene, "double_sided", False):
+        defines["DOUBLE_SIDED"] = 1
+    maps = getattr(scene, "maps", None)
+    if maps is not None:
+        # GL's mirrored repeat is not in moderngl's sampler API: the colour chunk mirrors uv
+        if maps.color_wrap == "mirror":
+            defines["COLOR_MIRROR_S"] = 1
+        if (maps.color_wrap_t or maps.color_wrap) == "mirror":
+            defines["COLOR_MIRROR_T"] = 1
     return defines
 
 

@@ -4,8 +4,20 @@
 #include "common/shading_frame.glsl"
 #include "common/samplers.glsl"
 
+// Mirrored repeat (glTF's MIRRORED_REPEAT) done on the coordinate: 0..1 as is, 1..2 backwards.
+vec2 color_coordinate(vec2 uv)
+{
+#ifdef COLOR_MIRROR_S
+    uv.x = 1.0 - abs(mod(uv.x, 2.0) - 1.0);
+#endif
+#ifdef COLOR_MIRROR_T
+    uv.y = 1.0 - abs(mod(uv.y, 2.0) - 1.0);
+#endif
+    return uv;
+}
+
 void apply_albedo_map(inout Surface s, ShadingFrame f)
 {
-    s.albedo = texture(color, s.uv);
+    s.albedo = texture(color, color_coordinate(s.uv));
 }
 #define STAGE_ALBEDO apply_albedo_map

@@ -49,9 +49,14 @@ ShadingFrame shading_frame()
     return f;
 }
 
-// Shade a finished surface in the frame's lighting space.
+// Shade a finished surface in the frame's lighting space. A double-sided surface seen
+// from behind is lit as its back: the normal turns round (glTF doubleSided).
 vec4 shade_surface(Surface s, ShadingFrame f)
 {
+#ifdef DOUBLE_SIDED
+    if (!gl_FrontFacing)
+        s.normal = -s.normal;
+#endif
 #ifdef USE_VERTEX_TANGENT
     vec3 nl = normalize(light_eye);
     vec3 nh = normalize(nl + normalize(-position_eye));

@@ -1,0 +1,188 @@
+"""Scenes from model files (glTF 2.0, OBJ + MTL): each mesh with its material's maps and
+a technique assembled from the material's features, framed by the camera.
+
+Material rule (the lecture's Blinn-Phong, not glTF's PBR; the conformance checks do not
+depend on it): K_diff = base colour (times its texture), K_spec and K_shi from the
+material's specular and shininess (which ``bumpkit.mesh.pbr`` derives from metallic and
+roughness), alpha mode OPAQUE / MASK (cutout at alphaCutoff) / BLEND (straight alpha),
+normal maps in tangent space with MikkTSpace tangents (supplied ones as given, missing
+ones generated).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from bumpkit.errors import InputError
+from bumpkit.render.camera import Camera
+from bumpkit.render.scene import Scene, SceneObject, SurfaceMaps
+from bumpkit.techniques.model import Technique
+
+_LIGHT = (0.3, 0.5, 1.0)
+"""A light from the front, a little above and to the right: every cell of a test board lit."""
+
+
+def _rgba(image: np.ndarray) -> np.ndarray:
+    c = image.shape[2]
+    if c == 4:
+        return image
+    if c == 1:
+        return np.concatenate([np.repeat(image, 3, axis=2), np.ones_like(image)], axis=2)
+    if c == 2:
+        return np.concatenate([np.repeat(image[..., :1], 3, axis=2), image[..., 1:]], axis=2)
+    return np.concatenate([image, np.ones_like(image[..., :1])], axis=2)
+
+
+def _single(image: np.ndarray) -> np.ndarray:
+    """A single-value map: alpha when the image has one (LA, RGBA), else the first channel."""
+    return image[..., -1] if image.shape[2] in (2, 4) else image[..., 0]
+
+
+GLOSS_RANGE = (1.0, 1024.0)
+"""K_shi of gloss 0 and 1 for maps made from roughness (the log gloss mapping)."""
+
+
+def _resample(image: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+    """Nearest-texel resampling of a map to another map's size (maps may differ in size)."""
+    if image.shape[:2] == shape:
+        return image
+    rows = (np.arange(shape[0]) + 0.5) * image.shape[0] / shape[0]
+    cols = (np.arange(shape[1]) + 0.5) * image.shape[1] / shape[1]
+    return image[rows.astype(int)][:, cols.astype(int)]
+
+
+def _metallic_roughness(material, color: np.ndarray):
+    """Per-texel K_diff colour, K_spec map and gloss map from glTF's metallic-roughness
+    texture (G roughness, B metallic, times the factors), by ``bumpkit.mesh.pbr``'s rule;
+    the gloss is K_shi on the log scale of GLOSS_RANGE."""
+    from bumpkit.mesh.pbr import diffuse_from_metallic, roughness_to_shininess, specular_from_metallic
+
+    if color.shape[:2] == (1, 1):
+        color = np.broadcast_to(color, material.metallic_roughness_texture.image.shape[:2] + (4,))
+    mr = _resample(_rgba(material.metallic_roughness_texture.image), color.shape[:2])
+    metal = mr[..., 2] * material.metallic
+    rough = mr[..., 1] * material.roughness
+    diffuse = np.concatenate([diffuse_from_metallic(color[..., :3], metal), color[..., 3:]], axis=2)
+    specular = np.concatenate([specular_from_metallic(color[..., :3], metal), np.ones_like(color[..., 3:])], axis=2)
+    lo, hi = GLOSS_RANGE
+    gloss = np.log(roughness_to_shininess(rough) / lo) / np.log(hi / lo)
+    return diffuse.astype(np.float32), specular.astype(np.float32), gloss.astype(np.float32)
+
+
+def material_maps(material) -> SurfaceMaps:
+    """The material's maps as SurfaceMaps; factors are multiplied into the images."""
+    tex = material.base_color_texture
+    color = _rgba(tex.image) if tex is not None else np.ones((1, 1, 4), np.float32)
+    color = color * np.asarray(material.base_color, np.float32)
+    if material.alpha_texture is not None:
+        alpha = _single(material.alpha_texture.image)
+        if alpha.shape != color.shape[:2]:
+            raise InputError(f"material {material.name!r}: alpha map {material.alpha_texture.source} is {alpha.shape[1]}x{alpha.shape[0]}, "
+                             f"the colour map {color.shape[1]}x{color.shape[0]}")
+        color = color.copy()
+        color[..., 3] *= alpha
+    normal = None
+    if material.normal_texture is not None:
+        n = material.normal_texture.image[..., :3] * 2.0 - 1.0
+        normal = np.concatenate([n, np.zeros_like(n[..., :1])], axis=2).astype(np.float32)
+    specular = None
+    if material.specular_texture is not None:
+        specular = (_rgba(material.specular_texture.image) * np.asarray((*material.specular, 1.0), np.float32)).astype(np.float32)
+    gloss = _single(material.gloss_texture.image).astype(np.float32) if material.gloss_texture is not None else None
+    if material.metallic_roughness_texture is not None:
+        color, specular, gloss = _metallic_roughness(material, color)
+    elif material.metallic > 0.0:
+        color = color.copy()
+        color[..., :3] *= 1.0 - material.metallic
+    height = (_single(material.bump_texture.image).astype(np.float32) if material.bump_texture is not None
+              else np.zeros((1, 1), np.float32))
+    wrap_s, wrap_t, filt = "repeat", "repeat", "linear"
+    if tex is not None:
+        wrap_s, wrap_t, filt = tex.wrap_s, tex.wrap_t, tex.mag_filter
+    return SurfaceMaps(color=color.astype(np.float32), height=height, name=material.name, specular=specular, gloss=gloss,
+                       normal=normal, color_wrap=wrap_s, color_wrap_t=wrap_t if wrap_t != wrap_s else None, color_filter=filt)
+
+
+def material_technique(material) -> Technique:
+    """A technique made of the chunks the material's maps call for."""
+    from bumpkit.techniques.ggsample09 import NORMAL_SCALE
+    from bumpkit.techniques.materials import THRESHOLD
+
+    chunks = ["chunks/albedo_map.frag.glsl"]
+    parameters = []
+    blend = "opaque"
+    if material.alpha_mode == "MASK":
+        chunks.append("chunks/alpha_cutout.frag.glsl")
+        parameters.append(THRESHOLD)
+    elif material.alpha_mode == "BLEND":
+        blend = "alpha"
+    from bumpkit.techniques.materials import GLOSS_PARAMETERS
+
+    per_texel = material.metallic_roughness_texture is not None
+    if material.specular_texture is not None or per_texel:
+        chunks.append("chunks/specular_map.frag.glsl")
+    if material.gloss_texture is not None or per_texel:
+        chunks.append("chunks/gloss_map.frag.glsl")
+        parameters.extend(GLOSS_PARAMETERS)
+    if material.normal_texture is not None:
+        chunks.append("chunks/normal_map.frag.glsl")
+        parameters.append(NORMAL_SCALE)
+    return Technique(name=f"material:{material.name}", title=f"material {material.name}", section="§2-§5",
+                     summary="a loaded model's material", chunks=tuple(chunks), parameters=tuple(parameters),
+                     family="model", blend=blend)
+
+
+def material_params(material) -> dict:
+    params = {"kspec": (*material.specular, 1.0), "kshi": float(min(max(material.shininess, 1.0), 1024.0)),
+              "kdiff": (0.8, 0.8, 0.8, 1.0), "kamb": (0.35, 0.35, 0.35, 1.0), "light_eye": _LIGHT}
+    if material.metallic_roughness_texture is not None:
+        params.update(kspec=(1.0, 1.0, 1.0, 1.0), gloss_min=GLOSS_RANGE[0], gloss_max=GLOSS_RANGE[1])
+    if material.alpha_mode == "MASK":
+        params["alpha_threshold"] = float(material.alpha_cutoff)
+    if material.normal_texture is not None:
+        params["normal_scale"] = float(material.normal_scale)
+    return params
+
+
+def framing_camera(lo: np.ndarray, hi: np.ndarray, aspect: float, fovy: float = 0.5) -> Camera:
+    """A camera on +z looking at the box's centre from far enough to see all of it."""
+    centre = (lo + hi) / 2.0
+    half = (hi - lo) / 2.0
+    fit_y = half[1] / math.tan(fovy / 2.0)
+    fit_x = half[0] / (math.tan(fovy / 2.0) * aspect)
+    distance = max(fit_x, fit_y) * 1.08 + half[2]
+    eye = (float(centre[0]), float(centre[1]), float(centre[2] + distance))
+    near = max(distance - 2.0 * np.linalg.norm(half) - 1e-3, distance * 0.05)
+    far = distance + 2.0 * np.linalg.norm(half) + 1.0
+    return Camera(eye=eye, target=tuple(float(c) for c in centre), fovy=fovy, near=float(near), far=float(far))
+
+
+def model_scene(path: Path, *, aspect: float = 4.0 / 3.0):
+    """(scene, technique, params) for a model file; the first mesh is the scene's own
+    object, the others static extras with their own techniques."""
+    from bumpkit.mesh.load import load_model
+    from bumpkit.mesh.tangents import ensure_tangents
+
+    model = load_model(path)
+    objects = []
+    for mesh, index in model.meshes:
+        material = model.materials[index]
+        if material.needs_tangents:
+            mesh = ensure_tangents(mesh, source=path)
+        objects.append((mesh, material))
+    if not objects:
+        raise InputError(f"{path}: the model has no triangles to draw")
+    lo, hi = model.bounds()
+    camera = framing_camera(lo, hi, aspect)
+    extras = tuple(
+        SceneObject(mesh=mesh, maps=material_maps(mat), technique=material_technique(mat),
+                    params=tuple(material_params(mat).items()), double_sided=mat.double_sided)
+        for mesh, mat in objects[1:]
+    )
+    mesh, mat = objects[0]
+    scene = Scene(mesh=mesh, maps=material_maps(mat), camera=camera, turns_per_cycle=0.0, extras=extras,
+                  light_eye=_LIGHT, double_sided=mat.double_sided)
+    return scene, material_technique(mat), material_params(mat)
