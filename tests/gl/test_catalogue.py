@@ -3,7 +3,7 @@
 
 import itertools
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from importlib import resources
 
 import numpy as np
@@ -42,7 +42,7 @@ class FakeMaps:
 class FakeScene:
     normal_format: str
     mesh: FakeMesh
-    maps: FakeMaps = FakeMaps()
+    maps: FakeMaps = field(default_factory=FakeMaps)
     double_sided: bool = False
 
 

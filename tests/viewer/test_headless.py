@@ -137,7 +137,7 @@ def test_a_half_whose_draw_fails_shows_the_background_and_says_why(app_for, monk
     from bumpkit.errors import ShaderCompileError
 
     app = app_for(split=True)
-    real_render = app.renderer.render
+    real_render = app.renderer.draw_technique
 
     def render(scene, technique, phase, params):
         if technique.name == "ggsample09":
@@ -146,7 +146,7 @@ def test_a_half_whose_draw_fails_shows_the_background_and_says_why(app_for, monk
             raise err
         return real_render(scene, technique, phase, params)
 
-    monkeypatch.setattr(app.renderer, "render", render)
+    monkeypatch.setattr(app.renderer, "draw_technique", render)
     run_frames(app)
     view = app.canvas.read(app.layout.view_pixels)
     background = np.round(np.asarray(BACKGROUND) * 255).astype(np.uint8)

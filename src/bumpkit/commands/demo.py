@@ -9,6 +9,8 @@ Writes into ``./bumpkit-demo/`` (or ``--output-dir``):
 
 from __future__ import annotations
 
+import argparse
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -28,6 +30,8 @@ def register(sub) -> None:
     p.add_argument("--size", type=parse_size, default=(640, 480), metavar="WxH", help="frame size (default 640x480)")
     p.add_argument("--fps", type=positive_float, default=30.0, help="animation frame rate (default 30)")
     p.add_argument("--seconds", type=positive_float, default=5.0, help="animation length (default 5: one cycle)")
+    p.add_argument("--view", action=argparse.BooleanOptionalAction, default=None,
+                   help="open the interactive viewer (default: when a display is there, the output is a terminal and CI is unset)")
     add_map_options(p)
     p.set_defaults(run=run)
 
@@ -70,6 +74,13 @@ def run(args) -> int:
     from bumpkit.io import write_png
     from bumpkit.render import Renderer
 
+    from bumpkit.viewer import demo_opens_viewer, run_demo_viewer
+
+    opens, reason = demo_opens_viewer(args.view)
+    if opens:
+        return run_demo_viewer(args)
+    if args.view is None:
+        print(f"bumpkit demo: not opening the viewer ({reason}); writing files to {args.output_dir}", file=sys.stderr)
     check_inputs(args)
     out_dir: Path = args.output_dir
     try:
@@ -95,7 +106,7 @@ def run(args) -> int:
         progress.update(task, description="encoding GIF")
         small = [_half(f) for f in frames]
         written.append(write_gif(out_dir / "turntable.gif", small, fps=args.fps, protect=protect))
-    print("bumpkit demo: no viewer yet in this build; wrote:")
+    print("bumpkit demo wrote:")
     for path in written:
         print(f"  {path}")
     return 0

@@ -275,6 +275,12 @@ class Renderer:
     def render(self, scene: Scene, technique, phase: float = 0.0, params: dict | None = None) -> np.ndarray:
         """Draw a catalogue technique (name or :class:`~bumpkit.techniques.Technique`) at
         animation phase ``t`` (see :class:`~bumpkit.render.scene.Scene`) and read back."""
+        self.draw_technique(scene, technique, phase, params)
+        return self.read()
+
+    def draw_technique(self, scene: Scene, technique, phase: float = 0.0, params: dict | None = None) -> None:
+        """:meth:`render` without the read-back: the picture stays in :attr:`fbo` (the
+        viewer copies it to the window; a read-back would stall a real GPU every frame)."""
         from bumpkit.techniques import get_technique
 
         tech = get_technique(technique) if isinstance(technique, str) else technique
@@ -313,7 +319,6 @@ class Renderer:
                     self._issue(item, scene, phase)
         if target is not self.fbo:
             self.ctx.copy_framebuffer(self.fbo, target)
-        return self.read()
 
     def release(self) -> None:
         for _, _, vao in self._vaos.values():

@@ -160,7 +160,7 @@ class ViewerApp:
                 self.draw_keys[name] = key
                 if not self.watcher.blocked(key):
                     try:
-                        self.renderer.render(scene, side.spec, state.clock.phase, params)
+                        self.renderer.draw_technique(scene, side.spec, state.clock.phase, params)
                     except DRAW_FAILURES as exc:
                         self.watcher.record_failure(key, exc)
                     else:
