@@ -324,3 +324,37 @@ def test_cubemap_refuses_to_overwrite(tmp_path, capsys):
     code, _, err = run(capsys, "bake", "cubemap", "--size", "4", "-o", out)
     assert code == 1 and "pass --force" in err
     assert run(capsys, "bake", "cubemap", "--size", "4", "-o", out, "--force")[0] == 0
+
+
+def test_remaining_options_change_the_files(tmp_path, capsys, height_png):
+    src, _ = height_png
+    normals = tmp_path / "n.exr"
+    assert run(capsys, "bake", "normal", src, "-o", normals, "--method", "sobel")[0] == 0
+
+    def mips(folder, *options):
+        assert run(capsys, "bake", "mips", normals, "-o", tmp_path / folder, "--format", "npy", *options)[0] == 0
+        return [np.load(p) for p in sorted((tmp_path / folder).iterdir())]
+
+    full = mips("full", "--toksvig")
+    assert len(mips("three", "--levels", "3")) == 3 and len(full) == 7
+    with_factor = mips("factor", "--toksvig", "--shininess", "40")
+    length, factor = full[3][..., 3], with_factor[3][..., 3]
+    np.testing.assert_allclose(factor, length / (length + 40 * (1 - length)), rtol=1e-5)
+    plain = mips("plain")  # no --toksvig: the normal map's height alpha is averaged along
+    assert plain[3].shape[2] == 4 and not np.allclose(plain[3][..., 3], length, atol=1e-3)
+    half = mips("half", "--toksvig", "--half")
+    assert half[0].dtype == np.float16
+
+    assert run(capsys, "bake", "cubemap", "--size", "4", "-o", tmp_path / "c16", "--bits", "16")[0] == 0
+    assert pixels(tmp_path / "c16" / "posx.png").dtype == np.uint16
+    assert run(capsys, "bake", "cubemap", "--size", "4", "-o", tmp_path / "cf", "--format", "exr", "--half")[0] == 0
+    assert exr_channels(tmp_path / "cf" / "posz.exr")["B"].dtype == np.float16
+
+    heights = {}
+    for name, options in (("plain", ()), ("sobel", ("--method", "sobel")), ("down", ("--y", "down")),
+                          ("inv", ("--invert-height",)), ("strong", ("--strength", "5"))):
+        out = tmp_path / f"h_{name}.npy"
+        assert run(capsys, "bake", "height", normals, "-o", out, "--no-rescale", *options)[0] == 0
+        heights[name] = np.load(out)
+    for name, values in heights.items():
+        assert name == "plain" or not np.allclose(values, heights["plain"], atol=1e-4), name

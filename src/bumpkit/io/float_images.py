@@ -260,13 +260,17 @@ def write_exr(
 
     data = _float_planes(array)
     dtype = np.float16 if half else np.float32
-    if half and np.abs(data).max() > np.finfo(np.float16).max:
+    # max and -min rather than abs().max(): no full-size temporary.
+    if half and max(float(data.max()), -float(data.min())) > np.finfo(np.float16).max:
         raise ValueError("values exceed the range of half floats (65504); write 32-bit floats")
-    # Each channel contiguous: the library misreads strided views.
-    channels = {
-        name: np.ascontiguousarray(data[:, :, index], dtype=dtype)
-        for index, name in enumerate(_WRITE_NAMES[data.shape[2]])
-    }
+    names = _WRITE_NAMES[data.shape[2]]
+    if len(names) >= 3:
+        # The library takes RGB(A) interleaved under one key: no per-channel copies, so a
+        # float32 map is written without a second copy of it in memory.
+        channels = {"".join(names): np.ascontiguousarray(data, dtype=dtype)}
+    else:
+        # Each channel contiguous: the library misreads strided views.
+        channels = {name: np.ascontiguousarray(data[:, :, i], dtype=dtype) for i, name in enumerate(names)}
     header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
     target = pathlib.Path(path)
     with atomic_output(target, protect=protect) as temp:

@@ -174,6 +174,7 @@ def height_from_normal(
     kernel = get_kernel(method)
     check_border(border)
     regularization = _check_regularization(regularization)
+    resolve_strength(strength, nz)  # refuse a bad scale before any work or warning
     normal = np.asarray(normal)
     if normal.ndim != 3 or normal.shape[2] not in (3, 4) or normal.dtype.kind != "f":
         raise ValueError(f"normal map must be a float (H, W, 3|4) array, got {normal.dtype} {normal.shape}")
