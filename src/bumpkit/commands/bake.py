@@ -23,7 +23,6 @@ from bumpkit.errors import InputError, OutputError
 
 OUTPUT_FORMATS = {"png": ".png", "exr": ".exr", "npy": ".npy"}
 _SUFFIX_FORMATS = {suffix: name for name, suffix in OUTPUT_FORMATS.items()}
-_METHODS = ("central", "sobel", "scharr", "sobel5")
 
 
 # --- the command line ----------------------------------------------------------------------
@@ -85,10 +84,11 @@ def _add_output_options(parser, *, default_bits: int, folder_only: bool = False)
 
 def _add_slope_options(parser, *, for_normals_in: bool = False) -> None:
     from bumpkit.cli import positive_float
+    from bumpkit.maps.kernels import METHODS
 
     group = parser.add_argument_group("slopes")
     made = " the map was made with" if for_normals_in else ""
-    group.add_argument("--method", choices=_METHODS, default="central",
+    group.add_argument("--method", choices=METHODS, default="central",
                        help=f"derivative kernel{made}: central (ggsample09), sobel, scharr (3x3), sobel5 (5x5); default central")
     scale = group.add_mutually_exclusive_group()
     scale.add_argument("--strength", type=positive_float, default=None,
@@ -218,33 +218,33 @@ def _write_options(args, suffix: str) -> dict:
     return {"bits": args.bits or args.default_bits, "half": bool(args.half), "suffix": suffix}
 
 
-def _plan(args, kind: str, options: dict, *, name: str) -> tuple[list[Task], list[Path]]:
-    """One task per input; the output named from ``-o`` or ``<stem>_<name><ext>``."""
+def _plan(args, kind: str, options: dict, *, name: str) -> tuple[list[Task], list[Path], Path | None]:
+    """One task per input, and the output folder to create (None for a single file)."""
     suffix, single = _output_format(args, folder_only=False)
     inputs = expand_inputs(args.inputs)
     options = {**options, **_write_options(args, suffix)}
     if single:
-        return [Task(kind, inputs[0], (args.output,), options)], inputs
-    return [Task(kind, src, (args.output / f"{src.stem}_{name}{suffix}",), options) for src in inputs], inputs
+        return [Task(kind, inputs[0], (args.output,), options)], inputs, None
+    tasks = [Task(kind, src, (args.output / f"{src.stem}_{name}{suffix}",), options) for src in inputs]
+    return tasks, inputs, args.output
 
 
-def _prepare_folder(args) -> None:
-    out: Path = args.output
-    if out.suffix.lower() in _SUFFIX_FORMATS and len(args.inputs) == 1 and not args.inputs[0].is_dir():
+def _make_folder(folder: Path) -> None:
+    if folder.is_dir():
         return
-    if out.is_dir():
-        return
-    if not out.parent.is_dir():
-        raise OutputError(f"{out}: cannot create the output folder: {out.parent} does not exist")
+    if not folder.parent.is_dir():
+        raise OutputError(f"{folder}: cannot create the output folder: {folder.parent} does not exist")
     try:
-        out.mkdir()
+        folder.mkdir()
     except OSError as exc:
-        raise OutputError(f"{out}: cannot create the output folder: {(exc.strerror or str(exc)).lower()}") from exc
+        raise OutputError(f"{folder}: cannot create the output folder: {(exc.strerror or str(exc)).lower()}") from exc
 
 
-def _execute(args, tasks: list[Task], inputs: list[Path], work, command: str) -> int:
+def _execute(args, tasks: list[Task], inputs: list[Path], folder: Path | None, command: str) -> int:
+    """Check every output, create the folder, bake, report."""
     check_outputs(tasks, inputs, force=args.force)
-    _prepare_folder(args)
+    if folder is not None:
+        _make_folder(folder)
     outcomes, elapsed = timed(lambda: run_tasks(tasks, work, jobs=args.jobs, label=f"bake {command}"))
     return report(outcomes, command=command, elapsed=elapsed)
 
@@ -265,24 +265,24 @@ def _slope_options(args) -> dict:
 
 def run_normal(args) -> int:
     options = {**_slope_options(args), "channel": args.channel, "blur": args.blur, "alpha": args.alpha}
-    tasks, inputs = _plan(args, "normal", options, name="normal")
-    return _execute(args, tasks, inputs, work, "normal")
+    tasks, inputs, folder = _plan(args, "normal", options, name="normal")
+    return _execute(args, tasks, inputs, folder, "normal")
 
 
 def run_blinn(args) -> int:
     options = {**_slope_options(args), "channel": args.channel, "blur": args.blur, "offset_range": args.offset_range}
-    tasks, inputs = _plan(args, "blinn", options, name="blinn")
+    tasks, inputs, folder = _plan(args, "blinn", options, name="blinn")
     if args.offset_range is not None and tasks[0].options["suffix"] != ".png":
         raise InputError("--offset-range applies to PNG output only (.exr/.npy store the offsets as they are)")
-    return _execute(args, tasks, inputs, work, "blinn")
+    return _execute(args, tasks, inputs, folder, "blinn")
 
 
 def run_height(args) -> int:
     options = {**_slope_options(args), "rescale": bool(args.rescale)}
-    tasks, inputs = _plan(args, "height", options, name="height")
+    tasks, inputs, folder = _plan(args, "height", options, name="height")
     if not args.rescale and tasks[0].options["suffix"] == ".png":
         raise InputError("--no-rescale keeps signed heights, which PNG cannot hold: write .exr or .npy")
-    return _execute(args, tasks, inputs, work, "height")
+    return _execute(args, tasks, inputs, folder, "height")
 
 
 def run_mips(args) -> int:
@@ -298,7 +298,7 @@ def run_mips(args) -> int:
         digits = len(str(max(0, count - 1)))  # mip00 .. mip12 sort in level order
         outputs = tuple(args.output / f"{src.stem}_mip{k:0{digits}d}{suffix}" for k in range(count))
         tasks.append(Task("mips", src, outputs, options))
-    return _execute(args, tasks, inputs, work, "mips")
+    return _execute(args, tasks, inputs, args.output, "mips")
 
 
 def run_cubemap(args) -> int:
@@ -324,13 +324,7 @@ def run_cubemap(args) -> int:
     if args.half and suffix == ".png":
         raise InputError("--half applies to .exr/.npy output, not PNG")
     task = Task("cubemap", None, outputs, {"size": args.size, "layout": args.layout, **_write_options(args, suffix)})
-    check_outputs([task], [], force=args.force)
-    if args.layout == "faces" and not out.is_dir():
-        if not out.parent.is_dir():
-            raise OutputError(f"{out}: cannot create the output folder: {out.parent} does not exist")
-        out.mkdir()
-    outcomes, elapsed = timed(lambda: run_tasks([task], work, jobs=1, label="bake cubemap"))
-    return report(outcomes, command="cubemap", elapsed=elapsed)
+    return _execute(args, [task], [], out if args.layout == "faces" else None, "cubemap")
 
 
 # --- the work (runs in worker processes too: module-level and picklable) -----------------------

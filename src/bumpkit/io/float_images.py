@@ -261,7 +261,7 @@ def write_exr(
     data = _float_planes(array)
     dtype = np.float16 if half else np.float32
     # max and -min rather than abs().max(): no full-size temporary.
-    if half and max(float(data.max()), -float(data.min())) > np.finfo(np.float16).max:
+    if half and max(float(data.max()), -float(data.min())) > float(np.finfo(np.float16).max):
         raise ValueError("values exceed the range of half floats (65504); write 32-bit floats")
     names = _WRITE_NAMES[data.shape[2]]
     if len(names) >= 3:
