@@ -181,8 +181,9 @@ def _plane_segments(size, segments):
 
 def _crossing_polygon() -> SceneObject:
     """A white square through the relief plane of ``relief-crossing``, tilted 50 degrees
-    about x (top towards the eye), so where they meet depends on the relief's depth."""
-    model = _matrix(_tilt_x(0.87))
+    about x (top away from the eye, facing the light), so where they meet depends on the
+    relief's depth."""
+    model = _matrix(_tilt_x(-0.87))
     return SceneObject(mesh=_tangent_plane((1.4, 1.4)), maps=material("white"), technique="phong",
                        model=tuple(model.ravel()))
 
@@ -193,7 +194,7 @@ def _wall_stage() -> dict:
     turn = _rotate_y(0.7)
     street = turn @ _matrix(_translate(0.0, -1.0, 1.5)) @ _matrix(_tilt_x(-math.pi / 2))
     street_params = (("height_scale", 0.03), ("height_bias", -0.03), ("normal_y", "down"), ("shadow", "soft"))
-    floor = SceneObject(mesh=_tangent_plane((4.0, 3.0), tiles=(4.0, 3.0)), maps=material("cobblestones"), technique="pom",
+    floor = SceneObject(mesh=_tangent_plane((4.0, 3.0), tiles=(2.0, 1.5)), maps=material("cobblestones"), technique="pom",
                         model=tuple(street.ravel()), params=street_params)
     return {"mesh": _tangent_plane((4.0, 2.0), tiles=(2.0, 1.0)), "turns_per_cycle": 0.0, "base_model": tuple(turn.ravel()),
             "extras": (floor,), "camera": Camera(eye=(0.0, 0.4, 6.0), target=(0.0, -0.3, 0.0))}
@@ -208,7 +209,8 @@ _STAGES = {
     "plane-backdrop": lambda: {"mesh": _plane(2.0), "turns_per_cycle": 0.0, "extras": (_backdrop_object(),)},
     # the parallax family (techniques.md §6-§9)
     "plane-grazing": lambda: {"mesh": _tangent_plane((3.0, 3.0), tiles=(2.0, 2.0)), "turns_per_cycle": 0.0,
-                              "base_model": _tilt_x(-1.2), "camera": Camera(eye=(0.0, 0.0, 3.6))},
+                              "base_model": _tilt_x(-1.2),
+                              "camera": Camera(eye=(0.0, 0.6, 3.4), target=(0.0, -0.25, 0.0))},
     "relief-crossing": lambda: {"mesh": _tangent_plane((2.2, 2.2)), "turns_per_cycle": 0.0, "extras": (_crossing_polygon(),)},
     "sphere-dense": lambda: {"mesh": ggsample09_sphere(256, 128)},
     "wall": _wall_stage,

@@ -29,7 +29,7 @@ LOOKUP = Choice("march_lookup", {"lod": {"MARCH_TEXTURE_LOD": 1}, "grad": {}}, "
 SHADOWS = {"off": {}, "hard": {"HEIGHT_SHADOW_HARD": 1}, "soft": {"HEIGHT_SHADOW_SOFT": 1}}
 SHADOW_PARAMETERS = (
     Parameter("shadow_steps", 16.0, 1.0, 256.0, "samples along the ray towards the light"),
-    Parameter("shadow_softness", 0.05, 0.001, 1.0, "soft shadows: tan of the light's angular radius (penumbra width)"),
+    Parameter("shadow_softness", 0.05, 0.001, 0.5, "soft shadows: the light's angular radius in radians (penumbra width)"),
 )
 DEPTH_WRITE = Choice("depth_write", {"off": {}, "on": {"RELIEF_DEPTH_WRITE": 1}}, "off",
                      "on: write the hit's depth (pixel depth offset) so relief meets other geometry where the displaced surface would")
@@ -142,7 +142,8 @@ TECHNIQUES = (
 # The built-in maps' normal maps are made by ggsample09's method, whose green points down
 # the image: every preset here reads them with normal_y = down.
 _DOWN = {"normal_y": "down"}
-_GRAZING_LIGHT = (-3.0, 2.0, 1.0)
+_GRAZING_LIGHT = (-3.0, 2.0, 1.0)  # eye space: about 35 degrees over the grazing plane, from the left
+_LOW_LIGHT = (-1.0, 0.25, 0.1)      # about 13 degrees over it: long shadows
 _LIMITS = {"height_scale": 0.16, "height_bias": -0.16}
 _BRICKS = {"height_scale": 0.05, "height_bias": -0.05, **_DOWN, "light_eye": _GRAZING_LIGHT}
 
@@ -168,9 +169,9 @@ PRESETS = (
            material="bricks", mesh="plane-grazing", params={**_BRICKS, "pom_max_layers": 12.0}, compare_with="pom-no-shadows",
            phase=0.0),
     Preset("pom-shadows", "pom", "parallax occlusion mapping with soft self-shadows under a low light (§8, the Toy Shop)",
-           material="bricks", mesh="plane-grazing", params={**_BRICKS, "shadow": "soft"}, compare_with="pom-no-shadows", phase=0.0),
+           material="bricks", mesh="plane-grazing", params={**_BRICKS, "shadow": "soft", "light_eye": _LOW_LIGHT}, compare_with="pom-no-shadows", phase=0.0),
     Preset("pom-no-shadows", "pom", "parallax occlusion mapping without self-shadows", material="bricks", mesh="plane-grazing",
-           params={**_BRICKS, "shadow": "off"}, phase=0.0),
+           params={**_BRICKS, "shadow": "off", "light_eye": _LOW_LIGHT}, phase=0.0),
     Preset("relief-depth", "relief", "relief-mapped plane crossed by a polygon: with depth write they meet at the relief (§7)",
            material="bricks", mesh="relief-crossing",
            params={**_BRICKS, "height_scale": 0.1, "height_bias": -0.1, "depth_write": "on", "light_eye": (2.0, 3.0, 4.0)},
@@ -184,6 +185,6 @@ PRESETS = (
     Preset("displacement-vertex", "displacement-vertex", "the planet displaced in the vertex stage of a dense 256 x 128 sphere (§9)",
            mesh="sphere-dense", params={**_DOWN, "displacement_scale": 0.12}, compare_with="bump-vs-displacement"),
     Preset("brick-wall", "pom", "a brick wall over a cobblestone street, both parallax-occlusion mapped with soft shadows (§8)",
-           material="bricks", mesh="wall", params={**_BRICKS, "light_eye": (-4.0, 2.5, 1.0), "height_scale": 0.04,
+           material="bricks", mesh="wall", params={**_BRICKS, "light_eye": (3.0, 3.0, -1.0), "height_scale": 0.04,
                                                    "height_bias": -0.04}, phase=0.0),
 )

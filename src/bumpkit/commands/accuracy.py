@@ -1,0 +1,94 @@
+"""``bumpkit accuracy``: the parallax family against a ray-traced height field (PSNR and
+hit-texel error per technique and view angle), as a table and as JSON."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from bumpkit.errors import InputError
+
+MAX_ANGLE = 85.0
+
+
+def _angles(text: str) -> tuple[float, ...]:
+    try:
+        values = tuple(float(part) for part in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"angles {text!r} are not comma-separated numbers, e.g. 0,30,60") from None
+    if not values or any(not 0.0 <= v <= MAX_ANGLE for v in values):
+        raise argparse.ArgumentTypeError(f"angles {text!r}: each must be 0..{MAX_ANGLE:g} degrees from the normal")
+    return values
+
+
+def _layers(text: str) -> tuple[int, int]:
+    try:
+        low, high = (int(part) for part in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"layers {text!r} are not MIN,MAX, e.g. 8,32") from None
+    if not 1 <= low <= high <= 256:
+        raise argparse.ArgumentTypeError(f"layers {text!r}: need 1 <= MIN <= MAX <= 256")
+    return low, high
+
+
+def _scale(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"height scale {text!r} is not a number") from None
+    if not 0.0 < value <= 1.0:
+        raise argparse.ArgumentTypeError(f"height scale {text!r} must be in (0, 1] texture units")
+    return value
+
+
+def register(sub) -> None:
+    from bumpkit.cli import parse_size
+
+    p = sub.add_parser("accuracy", help="parallax family against a ray-traced height field (PSNR, hit-texel error)",
+                       description="Draw each parallax-family technique on a plane at several view angles and compare it "
+                                   "with the truly displaced surface ray traced in numpy: PSNR of the picture and the "
+                                   "distance, in texels, between the texel shown and the true hit.")
+    p.add_argument("--material", default="bricks", help="built-in material whose maps are used (default bricks)")
+    p.add_argument("--height", type=Path, metavar="IMG", help="height map image instead of the material's")
+    p.add_argument("--color", type=Path, metavar="IMG", help="colour map image instead of the material's")
+    p.add_argument("--size", type=parse_size, default=(640, 480), metavar="WxH", help="frame size (default 640x480)")
+    p.add_argument("--angles", type=_angles, default=(0.0, 30.0, 45.0, 60.0, 70.0), metavar="A,B,...",
+                   help="view angles from the plane's normal, degrees (default 0,30,45,60,70)")
+    p.add_argument("--height-scale", type=_scale, default=0.05, help="relief depth in texture units (default 0.05)")
+    p.add_argument("--layers", type=_layers, default=(8, 32), metavar="MIN,MAX", help="POM layer counts (default 8,32)")
+    p.add_argument("--json", type=Path, default=Path("bumpkit-accuracy.json"), help="JSON report (default ./bumpkit-accuracy.json)")
+    p.set_defaults(run=run)
+
+
+def _maps(args):
+    from bumpkit.cli import require_file
+    from bumpkit.io import read_height, read_image
+    from bumpkit.render.library import material
+    from bumpkit.render.scene import SurfaceMaps
+
+    base = material(args.material)
+    for path, what in ((args.color, "colour map"), (args.height, "height map")):
+        require_file(path, what)
+    color = read_image(args.color, channels=4) if args.color is not None else base.color
+    height = read_height(args.height) if args.height is not None else base.height
+    if height.shape[0] < 2 or height.shape[1] < 2:
+        raise InputError(f"{args.height}: a height map needs at least 2 x 2 texels")
+    return SurfaceMaps(color=color, height=height, name=base.name, color_wrap="repeat")
+
+
+def run(args: argparse.Namespace) -> int:
+    from bumpkit.analysis.accuracy import format_report, measure
+    from bumpkit.io import atomic_output
+    from bumpkit.render import Renderer
+
+    renderer = Renderer(size=args.size)  # first: no OpenGL should fail before any work
+    maps = _maps(args)
+    report = measure(renderer, maps, angles=args.angles, height_scale=args.height_scale, layers=args.layers)
+    renderer.release()
+    print(format_report(report))
+    protect = [p for p in (args.color, args.height) if p is not None]
+    with atomic_output(args.json, protect=protect) as tmp:
+        tmp.write_text(json.dumps(report, indent=2))
+    print(f"wrote {args.json}")
+    return 0
