@@ -44,6 +44,25 @@ kept. This is the cosine-transform (Neumann boundary) Poisson solution. For the 
 kernels with clamp borders it is again an exact inverse; for ``sobel5`` the two outer
 texel rows and columns differ slightly (the clamp repeats the edge texel twice, the
 mirror does not).
+
+**Round-trip error** on the built-in maps (height -> ``normal_from_height`` -> stored ->
+this function, same options; rms after fitting scale and offset, in units of the full
+height range; checked by ``tests/maps/test_height_from_normal.py``):
+
+===========  ======  =====================  =====================  ==================
+map          border  normals as float32     16-bit PNG             8-bit PNG
+===========  ======  =====================  =====================  ==================
+planet       wrap    central 2e-5, sobel    central 2e-5, sobel    central 1.4e-3,
+                     3e-4, sobel5 1.1e-3    3e-4, sobel5 1.1e-3    sobel5 2.1e-3
+planet       clamp   central 1e-8           central 8e-5           central 1.9e-2
+bricks       wrap    central 7e-5, sobel    central 7e-5, sobel    central 4.7e-3,
+                     1.1e-3, sobel5 7.9e-3  1.1e-3, sobel5 7.9e-3  sobel5 2.0e-2
+bricks       clamp   central 4e-8           central 6e-5           central 1.5e-2
+===========  ======  =====================  =====================  ==================
+
+With 8-bit maps the clamp (mirrored) solve is worse than the periodic one: a flat texel
+stores 128, which decodes to +1/255 rather than 0 (a small constant slope), and the mirror
+turns that bias into a sawtooth instead of cancelling it.
 """
 
 from __future__ import annotations
