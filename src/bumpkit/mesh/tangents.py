@@ -43,7 +43,6 @@ angle. Results agree with the reference wherever it does not depend on triangle 
 from __future__ import annotations
 
 import os
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -57,7 +56,6 @@ _FLT_MIN = np.float32(np.finfo(np.float32).tiny)
 _CHUNK = 1 << 16
 """Triangles per block of the per-corner geometry: small blocks stay in cache and reuse
 memory instead of touching fresh pages."""
-_MAX_WORKERS = 4
 
 
 @dataclass(frozen=True)
@@ -95,7 +93,8 @@ class TangentSplit:
 
 
 def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return np.einsum("...k,...k->...", a, b)
+    """Dot products along the last axis (of length 3)."""
+    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1] + a[..., 2] * b[..., 2]
 
 
 def _normalize_safe(v: np.ndarray) -> np.ndarray:
@@ -146,75 +145,88 @@ def corner_tangents(positions: np.ndarray, normals: np.ndarray, uvs: np.ndarray,
     m = len(tri)
     corners = 3 * m
 
-    p = pos[tri]                                     # (M, 3 corners, xyz)
-    good = ~((p[:, 0] == p[:, 1]).all(1) | (p[:, 0] == p[:, 2]).all(1) | (p[:, 1] == p[:, 2]).all(1))
-    face_os, preserving, usable = _face_tangents(p, uv[tri])
+    p = np.take(pos, tri, axis=0)                    # (M, 3 corners, xyz)
+    good = ~(_same_point(p[:, 0], p[:, 1]) | _same_point(p[:, 0], p[:, 2]) | _same_point(p[:, 1], p[:, 2]))
+    face_os, preserving, usable = _face_tangents(p, np.take(uv, tri, axis=0))
     del p
     contributes = good & usable
     any_group = good & ~usable
 
-    # the geometry of each corner's contribution runs in worker threads (numpy releases
-    # the GIL) while this thread works out the connectivity
+    # each corner's contribution, in blocks that stay in cache
     weighted = np.empty((m, 3, 3), dtype=np.float32)
-    chunks = [slice(lo, min(lo + _CHUNK, m)) for lo in range(0, m, _CHUNK)]
-    workers = min(_MAX_WORKERS, os.cpu_count() or 1, len(chunks))
-    pool = ThreadPoolExecutor(workers) if workers > 1 else None
-    try:
-        jobs = [(pool.submit if pool else _call)(_weighted_corner_tangents, pos, nrm, tri[c], face_os[c], contributes[c],
-                                                 weighted[c]) for c in chunks]
-        vertex_id, vertex_count = weld(positions, normals, uvs)
-        wtri = vertex_id[tri]
-        partner = pair_edges(wtri, good)
-        orientation = _resolve_any_orientation(preserving, any_group, good, partner)
-        label = _corner_groups(partner, orientation).reshape(-1)
-        for job in jobs:
-            if pool:
-                job.result()
-    finally:
-        if pool:
-            pool.shutdown()
+    for lo in range(0, m, _CHUNK):
+        block = slice(lo, lo + _CHUNK)
+        _weighted_corner_tangents(pos, nrm, tri[block], face_os[block], contributes[block], weighted[block])
 
+    vertex_id, vertex_count = weld(positions, normals, uvs)
+    wtri = np.take(vertex_id, tri)
+    partner = pair_edges(wtri, good)
+    orientation = _resolve_any_orientation(preserving, any_group, good, partner)
+    label = _corner_groups(partner, orientation).reshape(-1)
+
+    # number the groups 0..G-1 (a component's label is its smallest corner id)
+    root = label == np.arange(corners)
+    groups = int(np.count_nonzero(root))
+    group = np.take(np.cumsum(root) - 1, label)
     weighted = weighted.reshape(-1, 3)
-    total = np.empty((corners, 3), dtype=np.float32)
+    total = np.empty((groups, 3), dtype=np.float32)
     for k in range(3):
-        total[:, k] = np.bincount(label, weights=weighted[:, k], minlength=corners)
-    contributing = np.repeat(contributes, 3)
-    has_members = np.bincount(label, weights=contributing, minlength=corners) > 0
+        total[:, k] = np.bincount(group, weights=weighted[:, k], minlength=groups)
+    has_members = np.bincount(group, weights=np.repeat(contributes, 3), minlength=groups) > 0
     frame_tangent = _normalize_safe(total)
 
     # corners of a group with contributions get its frame; the others (the reference's
     # untouched placeholders, and degenerate triangles) are filled in below
-    in_group = has_members[label] & np.repeat(good, 3)
+    in_group = np.take(has_members, group) & np.repeat(good, 3)
     out = np.zeros((corners, 4), dtype=np.float32)
-    out[:, :3] = frame_tangent[label] * in_group[:, None]
+    out[:, :3] = np.take(frame_tangent, group, axis=0)
+    out[~in_group, :3] = 0.0
     # w of the placeholders is the reference's "not orientation preserving" in glTF's
     # texture orientation (the sign glTF pipelines store): +1
     out[:, 3] = np.where(np.repeat(orientation, 3) | ~in_group, 1.0, -1.0)
-    frame = np.where(in_group, label, -1)
+    frame = np.where(in_group, group, -1)
     _copy_from_good_corners(out, frame, wtri, good, vertex_count)
     # no zero vector: a unit tangent orthogonal to n, one frame per (welded vertex, w)
     empty = _dot(out[:, :3], out[:, :3]) <= _FLT_MIN
     if empty.any():
         out[empty, :3] = fallback_tangents(nrm[tri.reshape(-1)[empty]])
-        frame[empty] = corners + 2 * wtri.reshape(-1)[empty] + (out[empty, 3] > 0)
+        frame[empty] = groups + 2 * wtri.reshape(-1)[empty] + (out[empty, 3] > 0)
     return CornerTangents(out.reshape(m, 3, 4), frame.reshape(m, 3))
 
 
-def _call(fn, *args):
-    return fn(*args)
+def _same_point(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Rows of (k, 3) arrays that are exactly equal."""
+    return (a[:, 0] == b[:, 0]) & (a[:, 1] == b[:, 1]) & (a[:, 2] == b[:, 2])
 
 
 def _weighted_corner_tangents(pos, nrm, tri, face_os, contributes, out) -> None:
-    """Each corner's contribution to its group: the triangle's tangent made orthogonal to
-    the vertex normal, times the corner angle between the two edges projected onto the
-    tangent plane (zero for triangles that do not contribute). Writes ``out`` (k, 3, 3)."""
-    p = pos[tri]
-    n = nrm[tri]
-    to_next = _project(p[:, [1, 2, 0]] - p, n)
-    to_prev = _project(p[:, [2, 0, 1]] - p, n)
-    angle = np.arccos(np.clip(_dot(to_prev, to_next), -1.0, 1.0))
+    """Each corner's contribution to its group (writes ``out``, (k, 3, 3)).
+
+    The triangle's tangent made orthogonal to the vertex normal and normalised, times the
+    corner's angle between its two edges projected onto the tangent plane (zero for
+    triangles that do not contribute). With unit ``n``, projecting ``v`` gives
+    ``v' = v - n (n · v)`` and ``|v'|² = |v|² - (n · v)²``, so both normalisations come
+    from dot products: for the edges ``e`` (to the next corner) and ``b`` (from the
+    previous one), ``cos θ = ((n · b)(n · e) - b · e) / (|b'| |e'|)``; a zero projected
+    edge gives cos θ = 0, as the reference's safe normalisation does.
+    """
+    p = np.take(pos, tri, axis=0)
+    n = np.take(nrm, tri, axis=0)
+    edge = np.take(p, [1, 2, 0], axis=1) - p
+    back = np.take(edge, [2, 0, 1], axis=1)
+    ne, nb = _dot(n, edge), _dot(n, back)
+    length2 = (_dot(edge, edge) - ne * ne) * (_dot(back, back) - nb * nb)
+    cosine = np.divide(nb * ne - _dot(back, edge), np.sqrt(np.maximum(length2, 0)),
+                       out=np.zeros_like(ne), where=length2 > _FLT_MIN)
+    angle = np.arccos(np.clip(cosine, -1.0, 1.0))
     angle *= contributes[:, None]
-    np.multiply(_project(face_os[:, None, :], n), angle[..., None], out=out)
+    face = face_os[:, None, :]
+    along = _dot(n, face)
+    projected2 = _dot(face, face) - along * along
+    scale = np.divide(angle, np.sqrt(np.maximum(projected2, 0)), out=np.zeros_like(angle),
+                      where=projected2 > _FLT_MIN)
+    np.einsum("ik,ij->ijk", face_os, scale, out=out)
+    out -= n * (scale * along)[..., None]
 
 
 def _face_tangents(p: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -248,15 +260,15 @@ def _corner_groups(partner: np.ndarray, orientation: np.ndarray) -> np.ndarray:
     m = len(partner)
     edge = np.arange(3 * m, dtype=np.int64)
     other = partner.reshape(-1)
-    link = other > edge  # each shared edge once
-    link[link] = orientation[edge[link] // 3] == orientation[other[link] // 3]
+    corner_orientation = np.repeat(orientation, 3)
+    link = (other > edge) & (corner_orientation == np.take(corner_orientation, np.maximum(other, 0)))
     edge, other = edge[link], other[link]
-    # edge (f, e) runs a -> b and its partner (g, e') runs b -> a: a is g's corner
-    # (e' + 1) % 3 and b is g's corner e'; f's corners at a and b are e and (e + 1) % 3
-    e, e2 = edge % 3, other % 3
-    ends_f = np.concatenate([edge, edge - e + (e + 1) % 3])
-    ends_g = np.concatenate([other - e2 + (e2 + 1) % 3, other])
-    return connected_components(3 * m, ends_f, ends_g).reshape(m, 3)
+    # edge c of a triangle runs from its corner c to the next corner; the partner edge runs
+    # the other way, so the corners at the two ends pair up crosswise
+    next_corner = np.arange(3 * m, dtype=np.int64) + np.tile(np.array([1, 1, -2]), m)
+    ends_a = np.concatenate([edge, np.take(next_corner, edge)])
+    ends_b = np.concatenate([np.take(next_corner, other), other])
+    return connected_components(3 * m, ends_a, ends_b).reshape(m, 3)
 
 
 def _resolve_any_orientation(preserving, any_group, good, partner) -> np.ndarray:
@@ -317,6 +329,18 @@ def split_vertices(indices: np.ndarray, corners: CornerTangents, vertex_count: i
     vert = tri.reshape(-1)
     tangents = corners.tangents.reshape(-1, 4)
     frame = corners.frame.reshape(-1)
+    # the common case first: every vertex's corners share one frame, nothing splits (any
+    # corner may then write the vertex's tangent: they are all equal)
+    frame_of_vertex = np.full(vertex_count, -1, dtype=np.int64)
+    frame_of_vertex[vert] = frame
+    if np.array_equal(np.take(frame_of_vertex, vert), frame):
+        out = np.empty((vertex_count, 4), dtype=np.float32)
+        out[:] = (1.0, 0.0, 0.0, 1.0)
+        unused = np.nonzero(frame_of_vertex < 0)[0]
+        if normals is not None and len(unused):
+            out[unused, :3] = fallback_tangents(np.asarray(normals)[unused])
+        out[vert] = tangents
+        return TangentSplit(np.arange(vertex_count, dtype=np.int64), tri.astype(np.uint32), out, vertex_count)
     span = np.int64(int(frame.max()) + 1 if len(frame) else 1)
     unique_key, first_corner, inverse = np.unique(vert * span + frame, return_index=True, return_inverse=True)
     inverse = inverse.reshape(-1)

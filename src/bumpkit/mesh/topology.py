@@ -117,7 +117,7 @@ def pair_edges(triangles: np.ndarray, active: np.ndarray | None = None) -> np.nd
     run_length = np.diff(run_start, append=len(sorted_key))
     run_key = sorted_key[run_start]
     # a forward run (even key) is followed directly by its backward run (key + 1), if any
-    forward = np.flatnonzero((run_key[:-1] % 2 == 0) & (run_key[1:] == run_key[:-1] + 1))
+    forward = np.flatnonzero(((run_key[:-1] & 1) == 0) & (run_key[1:] == run_key[:-1] + 1))
     pairs = np.minimum(run_length[forward], run_length[forward + 1])
     if np.all(pairs == 1):
         a = corner[order[run_start[forward]]]
@@ -136,22 +136,22 @@ def connected_components(count: int, a: np.ndarray, b: np.ndarray) -> np.ndarray
     """Label nodes ``0..count-1`` joined by the links ``a[k] - b[k]``.
 
     Returns (count,) int64: each node's label is the smallest node id of its component.
-    Hook-and-compress (each round links every root to the smallest root it touches, then
-    jumps pointers to the roots), which takes a few rounds on mesh-like graphs.
+    Hook-and-compress: each round points every root at the smallest root it is linked to,
+    then jumps pointers until each node points at its root; mesh-like graphs take a few
+    rounds.
     """
     label = np.arange(count, dtype=np.int64)
-    a = np.asarray(a, dtype=np.int64)
-    b = np.asarray(b, dtype=np.int64)
+    la = np.asarray(a, dtype=np.int64)
+    lb = np.asarray(b, dtype=np.int64)
+    a, b = la, lb
     while len(a):
-        la, lb = label[a], label[b]
-        differ = la != lb
-        if not differ.any():
-            break
-        a, b, la, lb = a[differ], b[differ], la[differ], lb[differ]
         np.minimum.at(label, np.maximum(la, lb), np.minimum(la, lb))
         while True:
-            jumped = label[label]
+            jumped = np.take(label, label)
             if np.array_equal(jumped, label):
                 break
             label = jumped
+        la, lb = np.take(label, a), np.take(label, b)
+        differ = la != lb
+        a, b, la, lb = a[differ], b[differ], la[differ], lb[differ]
     return label
