@@ -58,7 +58,7 @@ def test_round_trip_keeps_every_other_attribute_byte_for_byte(tmp_path, capsys, 
     assert stdout.splitlines()[-1] == str(out)
     assert "tangents generated for 3983 vertices, no split" in stdout
     before, after = GltfDocument(source), GltfDocument(out)
-    p0, attrs0, idx0 = primitive_bytes(before)
+    _, attrs0, idx0 = primitive_bytes(before)
     p1, attrs1, idx1 = primitive_bytes(after)
     assert set(attrs1) == set(attrs0) | {"TANGENT"}
     for name, data in attrs0.items():
@@ -86,8 +86,8 @@ def test_split_duplicates_the_other_attributes_exactly(tmp_path, capsys):
     assert code == 0, err
     assert "2 vertices added by splitting" in stdout
     before, after = GltfDocument(source), GltfDocument(out)
-    p0, attrs0, idx0 = primitive_bytes(before)
-    p1, attrs1, idx1 = primitive_bytes(after)
+    p0, attrs0, _ = primitive_bytes(before)
+    p1, attrs1, _ = primitive_bytes(after)
     tri0 = before.read_accessor(p0["indices"], as_float=False).reshape(-1, 3)
     tri1 = after.read_accessor(p1["indices"], as_float=False).reshape(-1, 3)
     assert len(tri1) == len(tri0) and after.json["accessors"][p1["attributes"]["POSITION"]]["count"] == 8
@@ -112,8 +112,8 @@ def test_tangents_survive_a_second_pass_unchanged(tmp_path, capsys):
     code, stdout, _ = run(capsys, "tangents", first, "-o", second)
     assert code == 0 and "kept (it has TANGENT already)" in stdout
     a, b = GltfDocument(first), GltfDocument(second)
-    pa, attrs_a, _ = primitive_bytes(a)
-    pb, attrs_b, _ = primitive_bytes(b)
+    _, attrs_a, _ = primitive_bytes(a)
+    _, attrs_b, _ = primitive_bytes(b)
     assert all(np.array_equal(attrs_a[k], attrs_b[k]) for k in attrs_a)
     code, stdout, _ = run(capsys, "tangents", first, "-o", tmp_path / "c.glb", "--replace")
     assert code == 0 and "tangents generated for 8 vertices, no split" in stdout

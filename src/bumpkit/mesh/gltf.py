@@ -31,11 +31,9 @@ from __future__ import annotations
 
 import os
 from dataclasses import replace
-from pathlib import Path
 
 import numpy as np
 
-from bumpkit.errors import InputError
 from bumpkit.mesh.gltf_document import GltfDocument
 from bumpkit.mesh.mesh import Mesh
 from bumpkit.mesh.model import MaterialDesc, Model, TextureRef

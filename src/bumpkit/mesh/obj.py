@@ -3,8 +3,9 @@
 Read: ``v`` (extra colour values ignored), ``vt``, ``vn``, ``f`` with ``v``, ``v/vt``,
 ``v//vn`` or ``v/vt/vn`` corners and negative (relative) indices, polygons triangulated as
 a fan from their first corner, ``usemtl``, ``mtllib``, ``o``, ``g`` and ``s``. Points and
-lines (``p``, ``l``) and free-form geometry are skipped. Each (object, material) pair
-becomes one mesh; each distinct (v, vt, vn) corner one vertex.
+lines (``p``, ``l``) and free-form geometry are skipped. Each (name, material) pair becomes
+one mesh, the name being the latest ``o`` or ``g`` (else the file's stem); each distinct
+(v, vt, vn) corner becomes one vertex.
 
 OBJ's ``vt`` has v up (v = 0 at the bottom of the image); bumpkit's t is 0 at the top, so
 ``t = 1 - v``. Corners without ``vn`` get normals from the faces: averaged over the faces
@@ -136,8 +137,7 @@ def load_obj(path: str | os.PathLike[str]) -> Model:
             for name in _library_names(line):
                 libraries.update(load_mtl(file.parent / name))
         elif keyword in ("o", "g"):
-            if keyword == "o" or obj_name == file.stem:
-                obj_name = " ".join(parts[1:]) or file.stem
+            obj_name = " ".join(parts[1:]) or file.stem
         elif keyword == "s":
             value = parts[1].lower() if len(parts) > 1 else "off"
             smoothing = 0 if value in ("off", "0") else (int(value) if value.isdigit() else 1)

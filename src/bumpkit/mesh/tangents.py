@@ -29,15 +29,16 @@ top row) while MikkTSpace is fed the bottom-up ``v = 1 - t``, as Blender and the
 exporters do, so that the bitangent points up the image: the +Y of an OpenGL-convention
 normal map. On an upright texture ``w = +1``; where UVs are mirrored, ``w = -1``.
 
-**Where this differs from the reference**, on purpose: (a) a corner the reference
-leaves with a zero tangent (every contribution vanished) or with its placeholder (1, 0, 0)
-(a corner on no good triangle; w = +1 as glTF pipelines store it) gets a unit tangent
-orthogonal to its normal instead (the x axis made orthogonal to n, or the coordinate axis
-least aligned with n), with w = +1 for placeholders; never a zero vector or NaN; (b) the reference resolves "group with any" triangles in triangle order
-(the first group to reach one fixes its orientation); here each connected patch of such
-triangles takes the orientation of the lowest-numbered good triangle that borders it;
-(c) the angular threshold is the reference default (180°), so groups are never split by
-angle. Results agree with the reference wherever it does not depend on triangle order.
+**Where this differs from the reference**, on purpose: (a) where the reference leaves a
+corner with a zero tangent (every contribution vanished) or with its placeholder (1, 0, 0)
+(a corner on no good triangle), this gives a unit tangent orthogonal to the normal: the x
+axis made orthogonal to n, or the coordinate axis least aligned with n; never a zero
+vector or NaN. Placeholders keep the reference's handedness, which in glTF's orientation
+is w = +1. (b) The reference resolves "group with any" triangles in triangle order (the
+first group to reach one fixes its orientation); here each connected patch of them takes
+the orientation of the lowest-numbered good triangle bordering it. (c) The angular
+threshold is the reference default (180°), so groups are never split by angle. Results
+agree with the reference wherever it does not depend on triangle order.
 """
 
 from __future__ import annotations
@@ -102,11 +103,6 @@ def _normalize_safe(v: np.ndarray) -> np.ndarray:
     length = np.sqrt(_dot(v, v))
     inverse = np.divide(np.float32(1), length, out=np.ones_like(length), where=length > _FLT_MIN)
     return v * inverse[..., None]
-
-
-def _project(v: np.ndarray, n: np.ndarray) -> np.ndarray:
-    """``v - n (n · v)``, normalised safely."""
-    return _normalize_safe(v - n * _dot(n, v)[..., None])
 
 
 def fallback_tangents(normals: np.ndarray) -> np.ndarray:
