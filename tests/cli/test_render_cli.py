@@ -137,3 +137,32 @@ def test_render_animate_writes_a_gif_of_one_cycle(tmp_path, capsys):
     assert code == 0, err
     gif = Image.open(out)
     assert gif.n_frames == 20  # 5 s at 4 fps
+
+
+@pytest.mark.gl
+def test_normal_map_and_height_map_given_to_the_wrong_option(tmp_path, capsys):
+    from bumpkit.maps import encode_unorm8, height_to_normal
+
+    height = (np.add.outer(np.arange(64), np.arange(64)) % 256).astype(np.uint8)
+    normal = encode_unorm8(height_to_normal(height))
+    hpath, npath = tmp_path / "h.png", tmp_path / "n.png"
+    Image.fromarray(height).save(hpath)
+    Image.fromarray(normal[..., :3]).save(npath)
+    code, _, err = run(capsys, "render", "--height", str(npath), "-o", str(tmp_path / "o.png"))
+    assert code == 1 and "looks like a normal map" in err and "--normal" in err
+    code, _, err = run(capsys, "render", "--normal", str(hpath), "-o", str(tmp_path / "o.png"))
+    assert code == 1 and "height map rather than a normal map" in err
+    out = tmp_path / "ok.png"
+    code, _, err = run(capsys, "render", "--preset", "normal-map", "--normal", str(npath), "--size", "64x48", "-o", str(out))
+    assert code == 0, err
+
+
+def test_map_kind_detection():
+    from bumpkit.io.map_kinds import looks_like_height_map, looks_like_normal_map
+
+    flat = np.zeros((8, 8, 3)) + [0.5, 0.5, 1.0]
+    grey = np.repeat(np.linspace(0, 1, 64).reshape(8, 8, 1), 3, axis=2)
+    assert looks_like_normal_map(flat) and not looks_like_height_map(flat)
+    assert looks_like_height_map(grey) and not looks_like_normal_map(grey)
+    photo = np.random.default_rng(0).random((8, 8, 3))
+    assert not looks_like_normal_map(photo) and not looks_like_height_map(photo)

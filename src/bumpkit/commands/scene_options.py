@@ -30,6 +30,8 @@ def add_map_options(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--color", type=Path, metavar="IMG", help="colour map (PNG/TGA/JPEG) instead of the material's")
     group.add_argument("--height", type=Path, metavar="IMG",
                        help="height map instead of the material's; a colour image is read as its luminance (Rec. 709) unless R = G = B")
+    group.add_argument("--normal", type=Path, metavar="IMG",
+                       help="tangent-space normal map (0.5 n + 0.5, +Y up) instead of the one made from the height map")
     group.add_argument("--material", default=None, metavar="NAME", help=f"built-in maps: {', '.join(MATERIALS)}")
     group.add_argument("--mesh", default=None, metavar="STAGE|FILE",
                        help=f"built-in stage ({', '.join(STAGES)}) or a model file (.gltf, .glb, .obj) framed by the camera")
@@ -68,13 +70,13 @@ def print_listing(args) -> bool:
 
 
 def input_paths(args) -> list[Path]:
-    return [p for p in (args.color, args.height) if p is not None]
+    return [p for p in (args.color, args.height, getattr(args, "normal", None)) if p is not None]
 
 
 def check_inputs(args) -> None:
     from bumpkit.cli import require_file
 
-    for path, what in ((args.color, "colour map"), (args.height, "height map")):
+    for path, what in ((args.color, "colour map"), (args.height, "height map"), (getattr(args, "normal", None), "normal map")):
         require_file(path, what)
 
 
@@ -82,7 +84,10 @@ def load_maps(args, default_material: str = "planet") -> SurfaceMaps:
     """The user's maps where given, the built-in material for the rest."""
     from dataclasses import replace
 
+    import numpy as np
+
     from bumpkit.io import read_height, read_image
+    from bumpkit.io.map_kinds import looks_like_height_map, looks_like_normal_map
     from bumpkit.render.library import material
 
     base = material(args.material or default_material)
@@ -91,9 +96,27 @@ def load_maps(args, default_material: str = "planet") -> SurfaceMaps:
         changes["color"] = read_image(args.color, channels=4)
         names.append(args.color.name)
     if args.height is not None:
+        pixels = read_image(args.height)
+        if looks_like_normal_map(pixels) and not looks_like_height_map(pixels):
+            raise InputError(f"{args.height}: this looks like a normal map (bluish, unit vectors), not a height map; "
+                             f"give it with --normal, or make heights with: bumpkit bake height {args.height} -o HEIGHT.png")
         changes["height"] = read_height(args.height)
         changes["normal"] = None  # a given normal map no longer matches the new heights
         names.append(args.height.name)
+    normal_path = getattr(args, "normal", None)
+    if normal_path is not None:
+        pixels = read_image(normal_path)
+        if looks_like_height_map(pixels):
+            raise InputError(f"{normal_path}: this is a grey image, a height map rather than a normal map; "
+                             f"give it with --height, or bake one with: bumpkit bake normal {normal_path} -o NORMAL.png")
+        if pixels.shape[2] < 3:
+            raise InputError(f"{normal_path}: a normal map needs 3 channels, the file has {pixels.shape[2]}")
+        n = pixels[..., :3] * 2.0 - 1.0
+        height = changes.get("height", base.height)
+        if height.shape != n.shape[:2]:
+            height = np.zeros(n.shape[:2], np.float32)  # the alpha (sea mask) only where sizes agree
+        changes["normal"] = np.concatenate([n, height[..., None]], axis=2).astype(np.float32)
+        names.append(normal_path.name)
     if names:
         changes["name"] = "+".join(names)
     return replace(base, **changes) if changes else base
