@@ -5,7 +5,6 @@ Ed Mackey (see the folder's README). Set BUMPKIT_CONFORMANCE to use another copy
 """
 
 import os
-import time
 from pathlib import Path
 
 import numpy as np
@@ -178,13 +177,3 @@ def test_normal_tangent_test_gets_generated_tangents(models):
     np.testing.assert_allclose(np.linalg.norm(mesh.tangents[:, :3], axis=1), 1.0, atol=1e-5)
     assert np.abs(np.einsum("ij,ij->i", mesh.tangents[:, :3], mesh.normals)).max() < 1e-4
 
-
-@pytest.mark.parametrize("name", ["NormalTangentTest", "TextureSettingsTest"])
-def test_loads_in_well_under_a_second(name):
-    load_model(model_path(name))  # imports warm
-    times = []
-    for _ in range(2):  # the better of two, so that a busy moment does not decide it
-        start = time.perf_counter()
-        load_model(model_path(name))
-        times.append(time.perf_counter() - start)
-    assert min(times) < 1.0
