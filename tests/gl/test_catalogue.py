@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 
 from bumpkit.errors import InputError
-from bumpkit.render.scene import NORMAL_FORMATS
 from bumpkit.techniques import CATALOGUE, Choice, get_technique
 
 

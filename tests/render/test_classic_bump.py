@@ -8,7 +8,7 @@ import pytest
 
 from bumpkit.errors import InputError
 from bumpkit.mesh import ggsample09_sphere
-from bumpkit.render import Scene, SurfaceMaps
+from bumpkit.render import Scene
 
 from .quad_scene import SIZE, constant_maps, quad, quad_expected, quad_pixel
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from bumpkit.mesh import Mesh, ggsample09_sphere
-from bumpkit.render import Camera, Scene, SurfaceMaps
+from bumpkit.mesh import ggsample09_sphere
+from bumpkit.render import Scene
 
 from .lighting_model import blinn_phong, normalize, sphere_basis
 from .quad_scene import SIZE, constant_maps, pixel_ray, quad, quad_expected
