@@ -16,7 +16,7 @@ from bumpkit.mesh.gltf_document import GltfDocument
 from bumpkit.mesh.tangents import corner_tangents
 from tests.mesh.gltf_builder import QUAD_NORMALS, QUAD_POSITIONS, QUAD_UVS, GltfBuilder, quad_builder
 
-CONFORMANCE = Path(os.environ.get("BUMPKIT_CONFORMANCE", Path(__file__).resolve().parents[3] / "shared" / "conformance"))
+CONFORMANCE = Path(os.environ.get("BUMPKIT_CONFORMANCE", Path(__file__).resolve().parents[1] / "data" / "conformance"))
 
 
 def run(capsys, *args):

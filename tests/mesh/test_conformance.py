@@ -1,4 +1,4 @@
-"""The Khronos conformance models in ../shared/conformance load as their files say.
+"""The Khronos conformance models (a copy of ../shared/conformance in tests/data/conformance) load as their files say.
 
 Models: Copyright 2017-2018 Analytical Graphics, Inc., CC-BY 4.0, model and textures by
 Ed Mackey (see the folder's README). Set BUMPKIT_CONFORMANCE to use another copy.
@@ -14,7 +14,7 @@ from bumpkit.mesh import load_model
 from bumpkit.mesh.gltf_document import GltfDocument
 from bumpkit.mesh.tangents import corner_tangents
 
-ROOT = Path(os.environ.get("BUMPKIT_CONFORMANCE", Path(__file__).resolve().parents[3] / "shared" / "conformance"))
+ROOT = Path(os.environ.get("BUMPKIT_CONFORMANCE", Path(__file__).resolve().parents[1] / "data" / "conformance"))
 pytestmark = pytest.mark.skipif(not ROOT.is_dir(), reason=f"conformance models not found at {ROOT}")
 
 

@@ -1,9 +1,10 @@
-"""The Khronos conformance models (../shared/conformance, CC-BY 4.0), decided by measuring
+"""The Khronos conformance models (tests/data/conformance, copied from ../shared/conformance, CC-BY 4.0), decided by measuring
 the rendered pixels: normal-mapped cells shade like real geometry, alpha modes hide the red
 crosses, sampler wrap modes and UV orientation match the labels."""
 
 from __future__ import annotations
 
+import os
 from dataclasses import replace
 from functools import lru_cache
 from pathlib import Path
@@ -13,7 +14,7 @@ import pytest
 
 from bumpkit.render.model_scene import model_scene
 
-CONFORMANCE = Path(__file__).resolve().parents[3] / "shared" / "conformance"
+CONFORMANCE = Path(os.environ.get("BUMPKIT_CONFORMANCE", Path(__file__).resolve().parents[1] / "data" / "conformance"))
 SIZE = (480, 360)
 
 pytestmark = pytest.mark.skipif(not CONFORMANCE.is_dir(), reason="the shared conformance models are not present")
