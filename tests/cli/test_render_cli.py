@@ -166,3 +166,25 @@ def test_map_kind_detection():
     assert looks_like_height_map(grey) and not looks_like_normal_map(grey)
     photo = np.random.default_rng(0).random((8, 8, 3))
     assert not looks_like_normal_map(photo) and not looks_like_height_map(photo)
+
+
+@pytest.mark.gl
+def test_compare_reports_the_dot3_cube_error_falling_with_size(tmp_path, capsys):
+    means = []
+    for size in (2, 16, 128):
+        code, printed, err = run(capsys, "compare", "dot3", "dot3", "--set-a", f"cube_size={size}", "--set-b", "dot3_light=alu",
+                                 "--size", "96x72", "-o", str(tmp_path / f"d{size}.png"))
+        assert code == 0, err
+        line = printed.strip().splitlines()[-1]
+        assert line.startswith("difference (A vs B")
+        means.append(float(line.split("mean ")[1].split("/255")[0]))
+    assert means[0] > means[1] > means[2]
+
+
+@pytest.mark.gl
+def test_colour_map_without_alpha_is_opaque_with_a_note(tmp_path, capsys):
+    color = tmp_path / "rgb.png"
+    Image.fromarray(np.full((16, 16, 3), 200, np.uint8)).save(color)
+    code, _, err = run(capsys, "render", "--preset", "cutout", "--color", str(color), "--size", "64x48", "-o", str(tmp_path / "o.png"))
+    assert code == 0
+    assert "rgb.png has no alpha channel" in err

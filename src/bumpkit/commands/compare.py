@@ -70,4 +70,21 @@ def run(args) -> int:
     output = args.output or Path(f"compare-{left.name}-{right.name}.png")
     write_png(output, labelled_grid(images, labels), protect=input_paths(args))
     print(output)
+    print(difference_line(images[0], images[1]))
     return 0
+
+
+def difference_line(a, b) -> str:
+    """How far apart the two pictures are, over the pixels either one covers: the error of
+    one method against another (e.g. Dot3's cube map against the ALU path)."""
+    import numpy as np
+
+    from bumpkit.analysis.metrics import psnr
+
+    covered = (a[..., 3] > 0) | (b[..., 3] > 0)
+    if not covered.any():
+        return "difference: nothing drawn on either side"
+    diff = np.abs(a[..., :3].astype(np.int16) - b[..., :3].astype(np.int16))[covered]
+    value = psnr(a, b, covered)
+    return (f"difference (A vs B, {int(covered.sum())} covered pixels): mean {diff.mean():.2f}/255, max {int(diff.max())}/255, "
+            f"PSNR {value:.1f} dB")

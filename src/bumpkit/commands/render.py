@@ -7,7 +7,7 @@ from pathlib import Path
 
 from bumpkit.commands.scene_options import (
     add_map_options, add_technique_options, apply_scene_file, build_scene, check_inputs, input_paths, model_file,
-    print_listing, resolve_technique,
+    print_listing, resolve_technique, warn_missing_alpha,
 )
 
 
@@ -41,6 +41,8 @@ def run(args: argparse.Namespace) -> int:
     preset = get_preset(args.preset)
     technique, params = resolve_technique(args, preset)
     check_inputs(args)
+    if isinstance(technique, str):
+        warn_missing_alpha(args, technique)
     if args.animate is not None and args.animate.suffix.lower() not in (".mp4", ".gif"):
         raise InputError(f"{args.animate}: --animate writes .mp4 or .gif")
     renderer = Renderer(size=args.size)  # early: no OpenGL should fail before any work

@@ -201,3 +201,24 @@ def resolve_technique(args, preset) -> tuple[str, dict]:
     params.update(dict(args.settings))
     technique.resolve(params)  # unknown names and out-of-range values fail here, before any work
     return technique.name, params
+
+
+ALPHA_CHUNKS = ("chunks/alpha_cutout.frag.glsl",)
+
+
+def warn_missing_alpha(args, technique_name: str) -> None:
+    """A colour map without alpha is opaque (alpha 1): say so when the technique cuts out
+    or blends by alpha, since nothing will be cut or blended (the documented fallback)."""
+    import sys
+
+    from bumpkit.io import load_image
+    from bumpkit.techniques import get_technique
+
+    if args.color is None:
+        return
+    tech = get_technique(technique_name)
+    if tech.blend == "opaque" and not any(c in tech.chunks for c in ALPHA_CHUNKS):
+        return
+    if load_image(args.color).pixels.shape[2] in (1, 3):
+        print(f"bumpkit: note: {args.color} has no alpha channel; it is read as opaque (alpha 1), "
+              f"so {technique_name} cuts out or blends nothing", file=sys.stderr)
