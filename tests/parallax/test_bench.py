@@ -27,11 +27,15 @@ def test_bench_report(renderer):
     report = run_parallax_bench(sizes=((32, 24),), layer_counts=(8,), frames=2, warmup=0, renderer=renderer)
     assert len(report["rows"]) == len(cases((8,)))
     for row in report["rows"]:
-        assert row["count"] == 2 and 0 < row["min_ms"] <= row["median_ms"] <= row["max_ms"]
-        assert row["size"] == "32x24"
+        for clock in ("wall", "cpu"):
+            t = row[clock]
+            assert t["count"] == 2 and 0 <= t["min_ms"] <= t["median_ms"] <= t["max_ms"]
+        assert row["wall"]["median_ms"] > 0 and row["size"] == "32x24"
+    assert report["ratio_clock"] == ("cpu" if report["gl"]["software"] else "wall")
     (ratio,) = report["pom_vs_baseline"]
+    clock = report["ratio_clock"]
     pom = next(r for r in report["rows"] if r["label"] == "POM (textureLod)")
     base = next(r for r in report["rows"] if r["label"].startswith("baseline"))
-    assert ratio["ratio"] == pytest.approx(pom["median_ms"] / base["median_ms"])
+    assert ratio["ratio"] == pytest.approx(pom[clock]["median_ms"] / base[clock]["median_ms"])
     text = format_table(report)
     assert "baseline: LearnOpenGL POM" in text and "wall, draw + glFinish" in text

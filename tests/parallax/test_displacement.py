@@ -88,3 +88,32 @@ def test_adaptive_tessellation_leaves_no_cracks(renderer, degrees):
                                 {"displacement_scale": 0.2, "displacement_bias": -0.1, "tess_edge_pixels": edge})
         assert inner.sum() > 2000
         assert not (inner & (image[..., 3] == 0)).any()
+
+
+def _floor_below_the_view(displacement_scale: float):
+    """A plane lying flat (normal +y) just below the bottom of the view, heights 1: only a
+    displacement of about 0.5 or more lifts its far part into the picture."""
+    from dataclasses import replace
+
+    from bumpkit.analysis.scenes import tilt_about_x
+
+    model = np.asarray(tilt_about_x(90.0)).reshape(4, 4).copy()
+    model[1, 3] = -1.7
+    scene = replace(accuracy_scene(ONES, 0.0, segments=4), base_model=tuple(model.ravel()))
+    return scene, {"displacement_scale": displacement_scale}
+
+
+@pytest.mark.parametrize("scale, visible", [(0.0, False), (0.6, True)])
+def test_patches_outside_the_view_are_culled_unless_displacement_reaches_in(renderer, scale, visible):
+    scene, params = _floor_below_the_view(scale)
+    tech = get_technique("displacement")
+    renderer.resize(SIZE)
+    program = renderer.programs.get(tech.recipe(scene, params))
+    query = renderer.ctx.query(primitives=True)
+    with query:
+        renderer.draw(program, scene, 0.0, technique_uniforms(tech, scene, params), patches=True)
+    drawn = (renderer.read()[..., 3] > 0).sum()
+    if visible:
+        assert drawn > 50 and query.primitives > 0
+    else:
+        assert drawn == 0 and query.primitives == 0  # every patch culled before tessellation

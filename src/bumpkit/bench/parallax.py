@@ -6,9 +6,12 @@ The scene is the stack notes' one: the 1024 x 1024 built-in bricks on a plane th
 the frame, here turned 45 degrees from the eye, height scale 0.1 (bias -0.1, the
 baseline's depth convention). "At equal layer counts" means ``pom_min_layers =
 pom_max_layers = L`` for both POM shaders and L linear steps for relief and steep
-parallax; shadows are off unless the row says so. The clock is the wall clock around
-draw + glFinish (median of the timed frames): timer queries are wrong on llvmpipe (see
-:mod:`bumpkit.bench.suite`).
+parallax; shadows are off unless the row says so. Two clocks around draw + glFinish,
+medians of the timed frames: the wall clock, and the process's CPU time, which on a
+software rasteriser (llvmpipe renders on this process's own threads) is the work done and
+barely moves when other programs load the machine, so the ratios are taken from it
+there. Timer queries are wrong on llvmpipe (see :mod:`bumpkit.bench.suite`); on a GPU
+the CPU clock measures only the driver's side, so use the wall clock there.
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ SIZES = ((640, 480), (1280, 720))
 LAYER_COUNTS = (8, 16, 32, 64)
 HEIGHT = {"height_scale": 0.1, "height_bias": -0.1, "normal_y": "down"}
 CLOCK = "wall, draw + glFinish"
+CPU_CLOCK = "process CPU time, draw + glFinish"
 
 
 @dataclass(frozen=True)
@@ -76,37 +80,65 @@ def _scenes() -> dict:
             for mesh, segments in (("quad", 1), ("patches", 16), ("dense", 256))}
 
 
+class _Timed:
+    """One case ready to draw: its program, uniforms and scene; collects its samples."""
+
+    def __init__(self, renderer, scene, case: Case):
+        from bumpkit.render.renderer import technique_uniforms
+        from bumpkit.techniques import get_technique
+
+        tech = get_technique(case.technique)
+        self.renderer, self.scene, self.case = renderer, scene, case
+        self.program = renderer.programs.get(tech.recipe(scene, case.params))
+        self.uniforms = technique_uniforms(tech, scene, case.params)
+        self.options = tech.texture_options(case.params)
+        self.patches = tech.patches
+        self.wall: list[float] = []
+        self.cpu: list[float] = []
+
+    def frame(self) -> None:
+        self.renderer.draw(self.program, self.scene, 0.0, self.uniforms, self.options, patches=self.patches)
+        self.renderer.ctx.finish()
+
+    def timed_frame(self) -> None:
+        start, start_cpu = time.perf_counter(), time.process_time()
+        self.frame()
+        self.wall.append(time.perf_counter() - start)
+        self.cpu.append(time.process_time() - start_cpu)
+
+    def timings(self) -> dict:
+        return {"wall": summarise(self.wall, CLOCK).as_dict(), "cpu": summarise(self.cpu, CPU_CLOCK).as_dict()}
+
+
+def time_cases(renderer, scenes: dict, chosen: list[Case], *, frames: int, warmup: int,
+               progress: Callable[[str], None] | None = None) -> list[dict]:
+    """Time the cases at the renderer's current size, round-robin: frame k of every case
+    before frame k + 1 of any, so a change in the machine's load falls on all of them."""
+    note = progress or (lambda _msg: None)
+    timed = [_Timed(renderer, scenes[case.mesh], case) for case in chosen]
+    for item in timed:
+        for _ in range(warmup):
+            item.frame()
+    for k in range(frames):
+        note(f"frame {k + 1} of {frames}")
+        for item in timed:
+            item.timed_frame()
+    return [item.timings() for item in timed]
+
+
 def time_case(renderer, scene, case: Case, *, frames: int, warmup: int) -> dict:
-    """Median/min/max ms per frame of one case at the renderer's current size."""
-    from bumpkit.render.renderer import technique_uniforms
-    from bumpkit.techniques import get_technique
-
-    tech = get_technique(case.technique)
-    program = renderer.programs.get(tech.recipe(scene, case.params))
-    uniforms = technique_uniforms(tech, scene, case.params)
-    options = tech.texture_options(case.params)
-
-    def frame():
-        renderer.draw(program, scene, 0.0, uniforms, options, patches=tech.patches)
-        renderer.ctx.finish()
-
-    for _ in range(warmup):
-        frame()
-    samples = []
-    for _ in range(frames):
-        start = time.perf_counter()
-        frame()
-        samples.append(time.perf_counter() - start)
-    return summarise(samples, CLOCK).as_dict()
+    """``{"wall": ..., "cpu": ...}`` timings (median/min/max ms) of one case alone."""
+    return time_cases(renderer, {case.mesh: scene}, [case], frames=frames, warmup=warmup)[0]
 
 
 def run_parallax_bench(*, sizes=SIZES, layer_counts=LAYER_COUNTS, frames: int = 20, warmup: int = 3, renderer=None,
                        progress: Callable[[str], None] | None = None) -> dict:
     """Time every :func:`cases` row at each size; JSON-ready.
 
-    Returns ``{"gl": {...}, "clock": ..., "rows": [...], "pom_vs_baseline": [...]}``: one
-    row per (size, case) with ``median_ms``/``min_ms``/``max_ms``/``count``, and per
-    (size, layer count) the ratio of bumpkit's POM (textureLod) to the baseline.
+    Returns ``{"gl": {...}, "ratio_clock": ..., "rows": [...], "pom_vs_baseline": [...]}``:
+    one row per (size, case) with ``wall`` and ``cpu`` timings (``median_ms``, ``min_ms``,
+    ``max_ms``, ``count``), and per (size, layer count) the ratio of bumpkit's POM
+    (textureLod) to the baseline on ``ratio_clock`` (cpu on software rasterisers, else wall).
     """
     from bumpkit.gl import query_info
     from bumpkit.render import Renderer
@@ -116,40 +148,45 @@ def run_parallax_bench(*, sizes=SIZES, layer_counts=LAYER_COUNTS, frames: int = 
     renderer = renderer or Renderer(size=sizes[0])
     info = query_info(renderer.ctx)
     scenes = _scenes()
+    chosen = cases(layer_counts)
     rows = []
     try:
         for size in sizes:
             renderer.resize(size)
-            for case in cases(layer_counts):
-                note(f"{case.label} L={case.layers} {size[0]}x{size[1]}")
-                timing = time_case(renderer, scenes[case.mesh], case, frames=frames, warmup=warmup)
-                rows.append({"size": f"{size[0]}x{size[1]}", "label": case.label, "technique": case.technique,
-                             "layers": case.layers, **timing})
+            label = f"{size[0]}x{size[1]}"
+            timings = time_cases(renderer, scenes, chosen, frames=frames, warmup=warmup,
+                                 progress=lambda msg: note(f"{label}: {msg}"))
+            for case, timing in zip(chosen, timings):
+                rows.append({"size": label, "label": case.label, "technique": case.technique, "layers": case.layers,
+                             **timing})
     finally:
         if own:
             renderer.release()
+    clock = "cpu" if info.software else "wall"
     ratios = []
     for size in {r["size"]: None for r in rows}:
         for n in layer_counts:
-            pick = {r["label"]: r["median_ms"] for r in rows if r["size"] == size and r["layers"] == n}
+            pick = {r["label"]: r[clock]["median_ms"] for r in rows if r["size"] == size and r["layers"] == n}
             ratios.append({"size": size, "layers": n, "pom_ms": pick["POM (textureLod)"],
                            "baseline_ms": pick["baseline: LearnOpenGL POM"],
                            "ratio": pick["POM (textureLod)"] / pick["baseline: LearnOpenGL POM"]})
     return {"gl": {"renderer": info.renderer, "version": info.version, "software": info.software},
-            "clock": CLOCK, "frames": frames, "rows": rows, "pom_vs_baseline": ratios}
+            "ratio_clock": clock, "frames": frames, "rows": rows, "pom_vs_baseline": ratios}
 
 
 def format_table(report: dict) -> str:
     """The report as plain text, one line per row, the baseline ratios last."""
-    lines = [f"parallax family, ms per frame ({report['clock']}, median of {report['frames']}) on {report['gl']['renderer']}"]
+    lines = [f"parallax family, ms per frame (median of {report['frames']}) on {report['gl']['renderer']}",
+             f"{'size':>9}  {'technique':<46} {'L':>5}  {'wall':>8} {'cpu':>8}"]
     for r in report["rows"]:
         layers = "-" if r["layers"] is None else str(r["layers"])
-        lines.append(f"{r['size']:>9}  {r['label']:<46} L={layers:>3}  {r['median_ms']:8.2f}  "
-                     f"(min {r['min_ms']:.2f}, max {r['max_ms']:.2f})")
+        lines.append(f"{r['size']:>9}  {r['label']:<46} {layers:>5}  {r['wall']['median_ms']:8.2f} {r['cpu']['median_ms']:8.2f}")
     for r in report["pom_vs_baseline"]:
         lines.append(f"{r['size']:>9}  POM / LearnOpenGL baseline at L={r['layers']}: {r['ratio']:.2f}x "
-                     f"({r['pom_ms']:.2f} vs {r['baseline_ms']:.2f} ms)")
+                     f"({r['pom_ms']:.2f} vs {r['baseline_ms']:.2f} ms, {report['ratio_clock']})")
+    lines.append(f"wall = {CLOCK}; cpu = {CPU_CLOCK} (the steadier clock on a shared machine with llvmpipe).")
     return "\n".join(lines)
 
 
-__all__ = ["CLOCK", "Case", "LAYER_COUNTS", "SIZES", "cases", "format_table", "run_parallax_bench", "time_case"]
+__all__ = ["CLOCK", "CPU_CLOCK", "Case", "LAYER_COUNTS", "SIZES", "cases", "format_table", "run_parallax_bench", "time_case",
+           "time_cases"]

@@ -43,15 +43,18 @@ vec2 uv_per_elevation(vec3 d)
 // Height lookups inside a loop must not take implicit derivatives (they are undefined in
 // non-uniform control flow and jump where neighbouring pixels stop at different layers,
 // which picks a wrong mip level: stray pixels). The gradients are taken once, before any
-// loop, at the polygon's own texture coordinate, and every lookup of the march uses them.
-// The mip level comes from the SHORTER of the two gradients,
-//   lod = log2(min(|dx|, |dy|) * size),
-// not the longer one trilinear filtering would pick (OpenGL 4.1 §3.8.11): at grazing
-// angles the pixel's footprint is long along the view direction, and the march already
-// samples densely along that direction, so blurring the heights over the long axis would
-// only move the hit (the surface it finds is the blurred one). textureGrad gets both
-// gradients shortened to that length; MARCH_TEXTURE_LOD uses textureLod at that level,
-// the same trilinear result and cheaper on software rasterisers.
+// loop, at the polygon's own texture coordinate, and every lookup of the march uses the
+// mip level they give:
+//   lod = max(floor(log2(min(|dx|, |dy|) * size)), 0)
+// - the SHORTER gradient, not the longer one trilinear filtering would pick (OpenGL 4.1
+//   §3.8.11): at grazing angles a pixel's footprint is long along the view direction,
+//   and the march already samples densely along it, so blurring the heights over the long
+//   axis would only move the hit (the surface found would be the blurred one);
+// - rounded down to a whole level: one bilinear lookup instead of trilinear's two, and
+//   never blurrier than the pixel's footprint.
+// MARCH_TEXTURE_LOD samples with textureLod at that level (the fastest on llvmpipe);
+// otherwise textureGrad gets both gradients rescaled to 2^lod texels, which selects the
+// same level.
 struct HeightLookup {
     vec2 dx;
     vec2 dy;
@@ -61,15 +64,19 @@ struct HeightLookup {
 HeightLookup height_lookup(vec2 uv)
 {
     vec2 size = vec2(textureSize(height_map, 0));
-    vec2 dx = dFdx(uv);
-    vec2 dy = dFdy(uv);
-    float lx = length(dx * size);
-    float ly = length(dy * size);
-    float shorter = max(min(lx, ly), 1e-10);
     HeightLookup q;
-    q.dx = dx * (shorter / max(lx, 1e-10));
-    q.dy = dy * (shorter / max(ly, 1e-10));
-    q.lod = max(log2(shorter), 0.0);
+    q.dx = dFdx(uv);
+    q.dy = dFdy(uv);
+    vec2 a = q.dx * size;
+    vec2 b = q.dy * size;
+    float xx = max(dot(a, a), 1e-20);
+    float yy = max(dot(b, b), 1e-20);
+    q.lod = max(floor(0.5 * log2(min(xx, yy))), 0.0);  // log2 of the shorter length
+#ifndef MARCH_TEXTURE_LOD
+    float texels = exp2(q.lod);
+    q.dx *= texels * inversesqrt(xx);
+    q.dy *= texels * inversesqrt(yy);
+#endif
     return q;
 }
 
@@ -86,3 +93,4 @@ float elevation_at(HeightLookup q, vec2 uv)
 {
     return elevation(height_at(q, uv));
 }
+

@@ -24,7 +24,7 @@
 
 uniform float pom_min_layers = 8.0;
 uniform float pom_max_layers = 32.0;
-uniform float pom_refine_steps = 1.0;
+uniform float pom_refine_steps = 0.0;
 
 const float POM_LAYER_LIMIT = 256.0;  // the loops' hard bound (the parameters' maximum)
 
@@ -41,14 +41,19 @@ void apply_parallax_occlusion(inout Surface s, ShadingFrame f)
         float step = height_scale / layers;
         vec2 per_elevation = uv_per_elevation(f.view);
         float top = height_scale + height_bias;
+        vec2 duv = step * per_elevation;
         float ray = top;
-        float gap = ray - elevation_at(q, s.uv + ray * per_elevation);  // > 0: above the surface
+        vec2 uv = s.uv + top * per_elevation;
+        float gap = ray - elevation_at(q, uv);  // > 0: above the surface
         float previous_gap = gap;
-        int n = int(layers);
-        for (int i = 0; i < n && gap > 0.0; ++i) {
+        // the bottom of the volume (e = bias) is never above the surface, so the march
+        // stops there at the latest; the bound only guards against heights outside [0, 1]
+        float bottom = height_bias - 0.5 * step;
+        while (gap > 0.0 && ray > bottom) {
             previous_gap = gap;
             ray -= step;
-            gap = ray - elevation_at(q, s.uv + ray * per_elevation);
+            uv -= duv;
+            gap = ray - elevation_at(q, uv);
         }
         float e = ray;
 #ifdef POM_INTERPOLATE

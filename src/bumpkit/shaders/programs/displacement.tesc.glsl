@@ -7,8 +7,12 @@
 // which does not shrink for edges pointing at the eye (displacement raises them into
 // view). The level depends on the edge's two end points only, symmetrically, so the two
 // triangles that share an edge give it the same level and no crack opens between them.
-// The inner level is the largest outer one.
+// The inner level is the largest outer one. A patch that lies wholly outside one side of
+// the view frustum, at both ends of its vertices' displacement range (h = 0 and h = 1),
+// is culled (levels 0) before it is split: it cannot reach the picture, and culling a
+// whole patch opens no crack.
 layout (vertices = 3) out;
+#include "chunks/displacement.glsl"
 
 uniform mat4 mw;
 uniform mat4 mc;
@@ -35,6 +39,25 @@ float edge_level(vec3 a, vec3 b, float focal)
     return clamp(len * focal / depth / max(tess_edge_pixels, 0.25), 1.0, tess_max_level);
 }
 
+// Bit k set: the clip-space point is outside frustum side k (-x, +x, -y, +y, near, far).
+int outside(vec4 c)
+{
+    return int(c.x < -c.w) | (int(c.x > c.w) << 1) | (int(c.y < -c.w) << 2) | (int(c.y > c.w) << 3)
+        | (int(c.z < -c.w) << 4) | (int(c.z > c.w) << 5);
+}
+
+bool patch_outside_view()
+{
+    int all_sides = 63;
+    for (int k = 0; k < 3; ++k) {
+        vec3 n = normalize(vertex_normal[k]);
+        vec3 low = vertex_position[k] + n * displacement_bias;
+        vec3 high = vertex_position[k] + n * (displacement_scale + displacement_bias);
+        all_sides &= outside(mc * vec4(low, 1.0)) & outside(mc * vec4(high, 1.0));
+    }
+    return all_sides != 0;
+}
+
 void main()
 {
     patch_position[gl_InvocationID] = vertex_position[gl_InvocationID];
@@ -42,6 +65,11 @@ void main()
     patch_uv[gl_InvocationID] = vertex_uv[gl_InvocationID];
     patch_tangent[gl_InvocationID] = vertex_tangent[gl_InvocationID];
     if (gl_InvocationID == 0) {
+        if (patch_outside_view()) {
+            gl_TessLevelOuter[0] = gl_TessLevelOuter[1] = gl_TessLevelOuter[2] = 0.0;
+            gl_TessLevelInner[0] = 0.0;
+            return;
+        }
         mat4 projection = mc * inverse(mw);
         float focal = projection[1][1] * 0.5 * viewport_size.y;
         vec3 p0 = vertex_position[0];
