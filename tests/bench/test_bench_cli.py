@@ -1,35 +1,121 @@
-"""``bumpkit bench`` runs end to end and its report holds every figure with its baseline."""
+"""``bumpkit bench`` end to end: every part's documented keys, each figure with the
+baseline measured in the same run and the ratio computed from the same rows."""
 
 import json
 
 import pytest
 
+from bumpkit.bench.suite import PARTS, SuitePlan, run_suite
 from bumpkit.cli import main
+
+CLOCKS = ("gpu", "wall", "cpu", "wall_readback")
+
+
+def _check_timing(t, most):
+    assert 1 <= t["count"] <= most
+    assert 0 <= t["min_ms"] <= t["median_ms"] <= t["max_ms"]
 
 
 @pytest.mark.gl
-def test_bench_quick_render_report(tmp_path, capsys):
+def test_bench_render_part_report(tmp_path, capsys):
     out = tmp_path / "bench.json"
-    assert main(["bench", "--only", "render", "--quick", "--frames", "5", "--json", str(out)]) == 0
+    args = ["bench", "--only", "render", "--quick", "--frames", "4", "--sizes", "48x36,64x48",
+            "--techniques", "normal-map,relief", "--json", str(out)]
+    assert main(args) == 0
     report = json.loads(out.read_text())
-    assert report["machine"]["cores"] >= 1
-    assert report["gl"]["renderer"]
-    sizes = [row["size"] for row in report["render"]]
-    assert sizes == ["640x480", "1280x720"]
-    for row in report["render"]:
-        for technique in ("ggsample09", "ggsample09-bump"):
-            for clock in ("gpu", "wall", "wall_readback"):
-                t = row[technique][clock]
-                assert t["count"] == 5
-                assert 0 <= t["min_ms"] <= t["median_ms"] <= t["max_ms"]
-            assert row[technique]["wall"]["median_ms"] > 0
-        assert row["bump_vs_shipped_wall_ratio"] == pytest.approx(
-            row["ggsample09-bump"]["wall"]["median_ms"] / row["ggsample09"]["wall"]["median_ms"])
+    assert report["parts"] == ["render"] and report["machine"]["cores"] >= 1
+    gl, render = report["gl"], report["render"]
+    assert gl["renderer"] and gl["trusted_clock"] == ("wall" if gl["software"] else "gpu")
+    assert render["baseline"] == "phong" and render["trusted_clock"] == gl["trusted_clock"]
+    assert [s["size"] for s in render["sizes"]] == ["48x36", "64x48"]
+    rows = render["rows"]
+    assert [(r["size"], r["technique"]) for r in rows] == [
+        (s, t) for s in ("48x36", "64x48") for t in ("phong", "normal-map", "relief")]
+    for row in rows:
+        for clock in CLOCKS:
+            _check_timing(row["clocks"][clock], 4)
+        assert row["ms"] == row["clocks"][render["trusted_clock"]]["median_ms"] > 0
+        base = next(r for r in rows if r["size"] == row["size"] and r["technique"] == "phong")
+        assert row["baseline_ms"] == base["ms"]
+        assert row["vs_baseline"] == pytest.approx(row["ms"] / base["ms"])
+        assert row["fetches"]["pixels"] > 0
+    by_name = {r["technique"]: r["fetches"] for r in rows if r["size"] == "64x48"}
+    # phong samples the colour map once, normal mapping adds the normal map
+    assert by_name["phong"]["per_pixel_mean"] == by_name["phong"]["per_pixel_max"] == 1
+    assert by_name["normal-map"]["per_pixel_mean"] == by_name["normal-map"]["per_pixel_max"] == 2
+    # relief's defaults: 1 + up to 32 linear + 6 binary + colour + normal + up to 1 + 16 shadow lookups
+    assert 2 + 1 + 6 < by_name["relief"]["per_pixel_mean"] <= by_name["relief"]["per_pixel_max"] <= 58
     printed = capsys.readouterr().out
-    assert "ggsample09-bump" in printed and "baseline" in printed
+    assert "baseline" in printed and "relief" in printed and "fetches/px" in printed
+    assert f"ms ({render['trusted_clock']})" in printed
 
 
-def test_bake_timing_has_reference_baseline():
+def test_bench_rejects_unknown_technique(capsys):
+    assert main(["bench", "--only", "render", "--techniques", "no-such"]) == 1
+    assert "unknown technique 'no-such'" in capsys.readouterr().err
+
+
+def test_bake_part_has_reference_baselines():
+    calls = []
+    plan = SuitePlan(parts=("bake",), bake_sizes=((64, 32), (32, 16)), bake_methods=("central", "sobel"), bake_runs=2)
+    report = run_suite(plan, progress=calls.append)
+    assert len(calls) == plan.steps() == 2 * (2 + 1)
+    bake = report["bake"]
+    assert bake["baseline"] == "numpy reference"
+    assert [(r["method"], r["size"]) for r in bake["methods"]] == [
+        ("central", "64x32"), ("sobel", "64x32"), ("central", "32x16"), ("sobel", "32x16")]
+    for row in bake["methods"] + bake["ggsample09"]:
+        assert row["fast_mpx_s"] > 0 and row["reference_mpx_s"] > 0
+        assert row["speedup"] == pytest.approx(row["reference"]["median_ms"] / row["fast"]["median_ms"])
+    assert [r["size"] for r in bake["ggsample09"]] == ["64x32", "32x16"]
+
+
+def test_tangent_part_rows():
+    calls = []
+    plan = SuitePlan(parts=("tangents",), tangent_sizes=(200, 800), tangent_runs=1)
+    report = run_suite(plan, progress=calls.append)
+    assert len(calls) == plan.steps() == 2
+    rows = report["tangents"]["rows"]
+    assert len(rows) == 2 and rows[0]["triangles"] < rows[1]["triangles"]
+    for row in rows:
+        _check_timing(row["timing"], 1)
+        assert row["mtriangles_per_s"] == pytest.approx(row["triangles"] / 1e6 / (row["timing"]["median_ms"] / 1000))
+    assert "gl" not in report
+
+
+@pytest.mark.gl
+def test_parallax_part_ratio_to_its_baseline(renderer):
+    calls = []
+    plan = SuitePlan(parts=("parallax",), render_sizes=((32, 24),), parallax_layers=(8,), parallax_frames=1,
+                     parallax_warmup=0)
+    report = run_suite(plan, progress=lambda msg, steps=1: calls.append(steps), renderer=renderer)
+    assert calls  # run_parallax_bench reports its own steps
+    (ratio,) = report["parallax"]["pom_vs_baseline"]
+    assert ratio["layers"] == 8 and ratio["ratio"] == pytest.approx(ratio["pom_ms"] / ratio["baseline_ms"])
+
+
+@pytest.mark.gl
+def test_render_part_steps_add_up(renderer):
+    from bumpkit.bench.frame_timing import FramePlan
+
+    steps = []
+    plan = SuitePlan(parts=("render",), render_sizes=((32, 24),), techniques=("normal-map",),
+                     frames=FramePlan(frames=3, warmup=0, min_frames=1, budget_s=1e-6))
+    report = run_suite(plan, progress=lambda msg, steps_=1, **kw: steps.append(kw.get("steps", steps_)), renderer=renderer)
+    # the budget is spent after the first round: one frame each, the skipped rounds still count as steps
+    assert sum(steps) == plan.steps() == 2 * 3 + 2
+    assert all(r["clocks"]["wall"]["count"] == 1 for r in report["render"]["rows"])
+
+
+def test_plan_parts_are_checked():
+    with pytest.raises(ValueError, match="benchmark parts"):
+        SuitePlan(parts=("render", "nonsense"))
+    quick = SuitePlan().quick()
+    assert quick.render_sizes == ((640, 480), (1280, 720)) and set(quick.parts) == set(PARTS)
+    assert quick.frames.frames <= 15 and quick.parallax_layers == (8, 32)
+
+
+def test_time_bake_has_reference_baseline():
     from bumpkit.bench.suite import time_bake
 
     row = time_bake((256, 128), runs=2, reference_runs=1)

@@ -1,32 +1,47 @@
-"""Render and bake benchmarks, each figure with a baseline from the same run.
+"""The whole benchmark suite behind ``bumpkit bench``: four parts, each figure with a
+baseline measured in the same run, as one JSON-ready report.
 
-Render: the ggsample09-bump frame, with ggsample09 as shipped (same scene, no normal map)
-as the baseline. Three clocks per size: GPU time from timer queries (``GL_TIME_ELAPSED``;
-on llvmpipe these are wrong, as it restarts them per 64x64 tile, so the report marks
-them unreliable there), wall time of draw + ``glFinish`` without read-back, and wall time
-with ``glReadPixels`` into numpy.
+``render``
+    every catalogue technique on the ggsample09 frame at 640 x 480 and 1280 x 720
+    (:mod:`bumpkit.bench.render_suite`): median/min/max ms per frame on four clocks, the
+    trusted one named, the ratio to plain Phong, and texture fetches per pixel (measured).
+``parallax``
+    the parallax family per layer count against a LearnOpenGL-style POM shader
+    (:func:`bumpkit.bench.parallax.run_parallax_bench`).
+``bake``
+    normal-map baking throughput per method and size against the numpy reference
+    (:func:`bumpkit.bench.bake_methods.time_bake_methods`), and ggsample09's own
+    ``height_to_normal`` against its numpy reference (:func:`time_bake`).
+``tangents``
+    MikkTSpace tangent generation per mesh size (:func:`bumpkit.bench.tangents.time_tangents`).
 
-Bake: :func:`bumpkit.maps.height_to_normal` (fast path) against the numpy reference, in
-megapixels per second.
+Report keys: ``machine`` (cpu, cores, system, python), ``gl`` (renderer, version,
+software, timer_queries_reliable, trusted_clock) when a GPU part ran, ``parts`` (the parts
+run), then one key per part. :class:`SuitePlan` says what to measure and how often;
+:meth:`SuitePlan.steps` is how many steps the run reports to ``progress``.
 """
 
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass, field, replace
 from typing import Callable
 
 import numpy as np
 
+from bumpkit.bench.bake_methods import BAKE_METHOD_SIZES
+from bumpkit.bench.frame_timing import FramePlan, trusted_clock
 from bumpkit.bench.machine import machine_facts
-from bumpkit.bench.stats import Timing, summarise
+from bumpkit.bench.parallax import LAYER_COUNTS
+from bumpkit.bench.render_suite import RENDER_SIZES, render_steps
+from bumpkit.bench.stats import summarise
+from bumpkit.bench.tangents import TANGENT_SIZES
 
-RENDER_SIZES = ((640, 480), (1280, 720))
-BAKE_SIZES = ((1024, 512), (4096, 4096))
-ORIGINAL_MS = {(640, 480): 3.4, (1280, 720): 6.0}
-"""The original C++ ggsample09 per frame on 2-core llvmpipe (the issue's target)."""
+PARTS = ("render", "parallax", "bake", "tangents")
+GPU_PARTS = ("render", "parallax")
 
 
-def _wall(fn: Callable[[], None], *, runs: int, warmup: int) -> list[float]:
+def _wall(fn: Callable[[], object], *, runs: int, warmup: int) -> list[float]:
     for _ in range(warmup):
         fn()
     samples = []
@@ -37,48 +52,9 @@ def _wall(fn: Callable[[], None], *, runs: int, warmup: int) -> list[float]:
     return samples
 
 
-def time_render(renderer, scene, technique: str, *, frames: int, warmup: int) -> dict[str, Timing]:
-    """Per-frame timings of one technique at the renderer's current size."""
-    from bumpkit.render.renderer import technique_uniforms
-    from bumpkit.techniques import get_technique
-
-    ctx = renderer.ctx
-    tech = get_technique(technique)
-    program = renderer.programs.get(tech.recipe(scene))
-    uniforms = technique_uniforms(tech, scene)
-
-    frame_index = [0]
-
-    def draw():
-        # advance the animation so no frame is a repeat the driver could shortcut
-        renderer.draw(program, scene, frame_index[0] / 150.0, uniforms)
-        frame_index[0] += 1
-
-    def draw_finish():
-        draw()
-        ctx.finish()
-
-    def draw_read():
-        draw()
-        renderer.read()
-
-    query = ctx.query(time=True)
-    gpu = []
-    for i in range(warmup + frames):
-        with query:
-            draw()
-        ctx.finish()
-        if i >= warmup:
-            gpu.append(query.elapsed / 1e9)
-    return {
-        "gpu": summarise(gpu, "GL timer query"),
-        "wall": summarise(_wall(draw_finish, runs=frames, warmup=warmup), "wall, draw + glFinish"),
-        "wall_readback": summarise(_wall(draw_read, runs=frames, warmup=warmup), "wall, draw + read-back"),
-    }
-
-
 def time_bake(size: tuple[int, int], *, runs: int, reference_runs: int, seed: int = 0) -> dict:
-    """Mpx/s of the fast height_to_normal and of the numpy reference on a random uint8 map."""
+    """Mpx/s of ggsample09's ``height_to_normal`` (numba) and of its numpy reference on a
+    random 8-bit map: ``speedup`` = reference median / fast median."""
     from bumpkit.maps import accelerated_available, height_to_normal, height_to_normal_reference, warm_up
 
     w, h = size
@@ -98,38 +74,104 @@ def time_bake(size: tuple[int, int], *, runs: int, reference_runs: int, seed: in
     }
 
 
-def run_suite(*, only: str | None = None, frames: int = 60, warmup: int = 10, bake_runs: int = 7, quick: bool = False,
-              progress: Callable[[str], None] | None = None) -> dict:
-    """Run the benchmarks; returns a JSON-ready report."""
-    report: dict = {"machine": machine_facts()}
-    note = progress or (lambda _msg: None)
-    if only in (None, "render"):
-        from bumpkit.gl import query_info
-        from bumpkit.render import Renderer, ggsample09_scene
+@dataclass(frozen=True)
+class SuitePlan:
+    """What the suite measures. The defaults are the full run; :meth:`quick` is for CI."""
 
-        scene = ggsample09_scene()
-        renderer = Renderer(size=RENDER_SIZES[0])
-        info = query_info(renderer.ctx)
-        report["gl"] = {"renderer": info.renderer, "version": info.version, "software": info.software,
-                        "timer_queries_reliable": not info.software}
-        rows = []
-        for size in RENDER_SIZES:
-            renderer.resize(size)
-            entry = {"size": f"{size[0]}x{size[1]}", "original_cpp_llvmpipe_ms": ORIGINAL_MS.get(size)}
-            for technique in ("ggsample09", "ggsample09-bump"):
-                note(f"render {technique} {size[0]}x{size[1]}")
-                timings = time_render(renderer, scene, technique, frames=frames, warmup=warmup)
-                entry[technique] = {k: t.as_dict() for k, t in timings.items()}
-            base = entry["ggsample09"]["wall"]["median_ms"]
-            entry["bump_vs_shipped_wall_ratio"] = entry["ggsample09-bump"]["wall"]["median_ms"] / base
-            rows.append(entry)
-        report["render"] = rows
-        renderer.release()
-    if only in (None, "bake"):
-        report["bake"] = []
-        for size in BAKE_SIZES:
+    parts: tuple[str, ...] = PARTS
+    render_sizes: tuple[tuple[int, int], ...] = RENDER_SIZES
+    techniques: tuple[str, ...] | None = None  # None: the whole catalogue
+    frames: FramePlan = field(default_factory=FramePlan)
+    parallax_layers: tuple[int, ...] = LAYER_COUNTS
+    parallax_frames: int = 20
+    parallax_warmup: int = 3
+    bake_sizes: tuple[tuple[int, int], ...] = BAKE_METHOD_SIZES
+    bake_methods: tuple[str, ...] | None = None  # None: every kernel
+    bake_runs: int = 5
+    bake_reference_runs: int = 1
+    tangent_sizes: tuple[int, ...] = TANGENT_SIZES
+    tangent_runs: int = 3
+
+    def __post_init__(self):
+        unknown = [p for p in self.parts if p not in PARTS]
+        if unknown or not self.parts:
+            raise ValueError(f"benchmark parts must be among {', '.join(PARTS)}, got {self.parts}")
+
+    def quick(self) -> "SuitePlan":
+        """Fewer repetitions, the same sizes: every figure still has its baseline."""
+        return replace(self, frames=replace(self.frames, frames=min(self.frames.frames, 15), warmup=3, budget_s=0.5),
+                       parallax_layers=tuple(n for n in self.parallax_layers if n in (8, 32)) or self.parallax_layers[:1],
+                       parallax_frames=5, parallax_warmup=1, bake_runs=3, bake_reference_runs=1, tangent_runs=1)
+
+    def methods(self) -> tuple[str, ...]:
+        from bumpkit.maps import METHODS
+
+        return tuple(self.bake_methods or METHODS)
+
+    def steps(self) -> int:
+        """How many steps the run reports to ``progress`` (module docstring)."""
+        count = 0
+        if "render" in self.parts:
+            count += render_steps(self.render_sizes, self.techniques, self.frames)
+        if "parallax" in self.parts:
+            # run_parallax_bench reports each round-robin frame of each size
+            count += len(self.render_sizes) * self.parallax_frames
+        if "bake" in self.parts:
+            count += len(self.bake_sizes) * (len(self.methods()) + 1)
+        if "tangents" in self.parts:
+            count += len(self.tangent_sizes)
+        return count
+
+
+def _gl_section(renderer) -> dict:
+    from bumpkit.gl import query_info
+
+    info = query_info(renderer.ctx)
+    return {"renderer": info.renderer, "version": info.version, "software": info.software,
+            "timer_queries_reliable": not info.software, "trusted_clock": trusted_clock(info.software)}
+
+
+def run_suite(plan: SuitePlan = SuitePlan(), *, progress: Callable[..., None] | None = None, renderer=None) -> dict:
+    """Run the parts of ``plan``; returns the JSON-ready report (module docstring).
+
+    ``progress(message, steps=1)`` is called as the work goes: before each measurement
+    (each round of frames in the render parts), ``steps`` counting how far that moves.
+    """
+    from bumpkit.bench.bake_methods import time_bake_methods
+    from bumpkit.bench.tangents import time_tangents
+
+    note = progress or (lambda _msg, steps=1: None)
+    report: dict = {"machine": machine_facts(), "parts": list(plan.parts)}
+    if any(p in plan.parts for p in GPU_PARTS):
+        from bumpkit.bench.parallax import run_parallax_bench
+        from bumpkit.bench.render_suite import run_render_suite
+        from bumpkit.render import Renderer
+
+        own = renderer is None
+        renderer = renderer or Renderer(size=plan.render_sizes[0])
+        try:
+            report["gl"] = _gl_section(renderer)
+            if "render" in plan.parts:
+                report["render"] = run_render_suite(renderer, sizes=plan.render_sizes, techniques=plan.techniques,
+                                                    plan=plan.frames, progress=note)
+            if "parallax" in plan.parts:
+                report["parallax"] = run_parallax_bench(sizes=plan.render_sizes, layer_counts=plan.parallax_layers,
+                                                        frames=plan.parallax_frames, warmup=plan.parallax_warmup,
+                                                        renderer=renderer, progress=note)
+        finally:
+            if own:
+                renderer.release()
+    if "bake" in plan.parts:
+        methods = time_bake_methods(plan.bake_sizes, plan.methods(), runs=plan.bake_runs,
+                                    reference_runs=plan.bake_reference_runs, progress=note)
+        ggsample09 = []
+        for size in plan.bake_sizes:
             note(f"bake height_to_normal {size[0]}x{size[1]}")
-            big = size[0] * size[1] > 4_000_000
-            report["bake"].append(time_bake(size, runs=3 if (quick and big) else bake_runs,
-                                            reference_runs=1 if (quick or big) else 3))
+            ggsample09.append(time_bake(size, runs=plan.bake_runs, reference_runs=plan.bake_reference_runs))
+        report["bake"] = {"baseline": "numpy reference", "methods": methods, "ggsample09": ggsample09}
+    if "tangents" in plan.parts:
+        report["tangents"] = {"rows": time_tangents(plan.tangent_sizes, runs=plan.tangent_runs, progress=note)}
     return report
+
+
+__all__ = ["GPU_PARTS", "PARTS", "SuitePlan", "run_suite", "time_bake"]

@@ -1,67 +1,192 @@
-"""``bumpkit bench``: the benchmark suite, as a table and as JSON."""
+"""``bumpkit bench``: the benchmark suite (:mod:`bumpkit.bench.suite`) as tables and JSON."""
 
 from __future__ import annotations
 
+import argparse
 import json
+from dataclasses import replace
 from pathlib import Path
+
+from bumpkit.bench.suite import PARTS
+
+
+def _sizes(text: str) -> tuple[tuple[int, int], ...]:
+    from bumpkit.cli import parse_size
+
+    return tuple(parse_size(part) for part in text.split(","))
+
+
+def _names(text: str) -> tuple[str, ...]:
+    names = tuple(part.strip() for part in text.split(",") if part.strip())
+    if not names:
+        raise argparse.ArgumentTypeError(f"{text!r} names no technique")
+    return names
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} must be at least 1")
+    return value
 
 
 def register(sub) -> None:
-    p = sub.add_parser("bench", help="measure frame times and bake throughput",
-                       description="Measure the ggsample09 frame (GPU time, wall time without and with read-back) and normal-map baking; print a table and write JSON.")
-    p.add_argument("--only", choices=("render", "bake"), default=None, help="run one part of the suite")
-    p.add_argument("--frames", type=int, default=60, help="timed frames per measurement (default 60)")
-    p.add_argument("--quick", action="store_true", help="fewer repetitions (for CI)")
+    p = sub.add_parser("bench", help="frame time and fetches of every technique, bake and tangent throughput",
+                       description="Time every catalogue technique at 640x480 and 1280x720 against plain Phong (timer "
+                                   "query, wall and CPU clocks, fetches per pixel), the parallax family per layer count "
+                                   "against a LearnOpenGL-style POM, map baking against the numpy reference and tangent "
+                                   "generation per mesh size; print tables and write JSON.")
+    p.add_argument("--only", choices=PARTS, default=None, help="run one part of the suite")
+    p.add_argument("--frames", type=_positive_int, default=60, help="most timed frames per measurement (default 60)")
+    p.add_argument("--sizes", type=_sizes, default=None, metavar="WxH,...",
+                   help="frame sizes of the render parts (default 640x480,1280x720)")
+    p.add_argument("--techniques", type=_names, default=None, metavar="A,B,...",
+                   help="time only these techniques (phong, the baseline, is always timed)")
+    p.add_argument("--quick", action="store_true", help="fewer repetitions (for CI); the same sizes and baselines")
     p.add_argument("--json", type=Path, default=Path("bumpkit-bench.json"), help="JSON report (default ./bumpkit-bench.json)")
     p.set_defaults(run=run)
 
 
-def run(args) -> int:
-    from rich.console import Console
+def plan_from_args(args):
+    """The :class:`~bumpkit.bench.suite.SuitePlan` the options ask for."""
+    from bumpkit.bench.suite import SuitePlan
+    from bumpkit.techniques import get_technique
+
+    plan = SuitePlan()
+    if args.quick:
+        plan = plan.quick()
+    plan = replace(plan, frames=replace(plan.frames, frames=min(plan.frames.frames, args.frames)))
+    if args.only:
+        plan = replace(plan, parts=(args.only,))
+    if args.sizes:
+        plan = replace(plan, render_sizes=args.sizes)
+    if args.techniques:
+        for name in args.techniques:
+            get_technique(name)  # an unknown name fails before any work
+        plan = replace(plan, techniques=args.techniques)
+    return plan
+
+
+def _render_table(console, report: dict) -> None:
     from rich.table import Table
 
-    from bumpkit.bench import run_suite
-    from bumpkit.io import atomic_output
+    render, gl = report["render"], report["gl"]
+    clock = render["trusted_clock"]
+    mark = "" if render["timer_queries_reliable"] else "*"
+    table = Table(title=f"techniques, ms per frame ({render['scene'].split(':')[0]}), baseline {render['baseline']}")
+    columns = ("size", "technique", "§", f"ms ({clock})", "min", "max", f"vs {render['baseline']}", "fetches/px", "max",
+               f"GPU query{mark}", "wall", "cpu", "+read-back")
+    for col in columns:
+        table.add_column(col, justify="left" if col in ("size", "technique", "§") else "right")
+    previous = None
+    for row in render["rows"]:
+        c, f = row["clocks"], row["fetches"]
+        if previous is not None and row["size"] != previous:
+            table.add_section()
+        previous = row["size"]
+        ratio = "baseline" if row["technique"] == render["baseline"] else f"{row['vs_baseline']:.2f}x"
+        table.add_row(row["size"], row["technique"], row["section"], f"{row['ms']:.2f}", f"{c[clock]['min_ms']:.2f}",
+                      f"{c[clock]['max_ms']:.2f}", ratio, f"{f['per_pixel_mean']:.1f}", str(f["per_pixel_max"]),
+                      f"{c['gpu']['median_ms']:.2f}", f"{c['wall']['median_ms']:.2f}", f"{c['cpu']['median_ms']:.2f}",
+                      f"{c['wall_readback']['median_ms']:.2f}")
+    console.print(table)
+    original = ", ".join(f"{s['size']} {s['original_cpp_llvmpipe_ms']:.1f} ms" for s in render["sizes"]
+                         if s["original_cpp_llvmpipe_ms"])
+    console.print(f"ms = median of the timed frames on the {clock} clock ({render['clocks'][clock]}); min/max on the same "
+                  f"clock; wall = draw + glFinish; cpu = process CPU time; +read-back adds glReadPixels. "
+                  f"fetches/px: {render['fetch_method']}."
+                  + (f" The original C++ ggsample09 on 2-core llvmpipe: {original}." if original else ""))
+    if not render["timer_queries_reliable"]:
+        console.print(f"* timer queries are wrong on {gl['renderer']} (a software rasteriser restarts them per tile): "
+                      "trust the wall clock.")
 
-    console = Console() if Console().is_terminal else Console(width=120)
-    frames = max(5, args.frames if not args.quick else min(args.frames, 15))
-    with console.status("benchmarking") as status:
-        report = run_suite(only=args.only, frames=frames, warmup=3 if args.quick else 10, bake_runs=3 if args.quick else 7,
-                           quick=args.quick, progress=lambda msg: status.update(f"benchmarking: {msg}"))
+
+def _bake_tables(console, bake: dict) -> None:
+    from rich.table import Table
+
+    table = Table(title="normal-map baking (normal_from_height), baseline: the numpy reference")
+    for col in ("method", "size", "fast Mpx/s", "path", "numpy Mpx/s", "speed-up", "fast ms", "min", "max"):
+        table.add_column(col, justify="left" if col in ("method", "size", "path") else "right")
+    for row in bake["methods"]:
+        f = row["fast"]
+        table.add_row(row["method"], row["size"], f"{row['fast_mpx_s']:.0f}", "numba" if row["accelerated"] else "numpy",
+                      f"{row['reference_mpx_s']:.0f}", f"{row['speedup']:.1f}x", f"{f['median_ms']:.1f}",
+                      f"{f['min_ms']:.1f}", f"{f['max_ms']:.1f}")
+    console.print(table)
+    table = Table(title="ggsample09's height_to_normal, baseline: its numpy reference")
+    for col in ("size", "fast Mpx/s", "path", "numpy Mpx/s", "speed-up", "fast ms", "min", "max"):
+        table.add_column(col, justify="left" if col in ("size", "path") else "right")
+    for row in bake["ggsample09"]:
+        f = row["fast"]
+        table.add_row(row["size"], f"{row['fast_mpx_s']:.0f}", "numba" if row["accelerated"] else "numpy",
+                      f"{row['reference_mpx_s']:.0f}", f"{row['speedup']:.1f}x", f"{f['median_ms']:.1f}",
+                      f"{f['min_ms']:.1f}", f"{f['max_ms']:.1f}")
+    console.print(table)
+    console.print("wall clock, 8-bit random heights; the numpy reference is measured in the same run.")
+
+
+def _tangent_table(console, tangents: dict) -> None:
+    from rich.table import Table
+
+    table = Table(title="MikkTSpace tangents + vertex splitting (tori)")
+    for col in ("triangles", "vertices in", "vertices out", "ms", "min", "max", "Mtri/s", "target"):
+        table.add_column(col, justify="right")
+    for row in tangents["rows"]:
+        t = row["timing"]
+        target = "-"
+        if "target_ms" in row:
+            target = f"< {row['target_ms']:.0f} ms: {'yes' if row['meets_target'] else 'NO'}"
+        table.add_row(f"{row['triangles']:,}", f"{row['vertices_in']:,}", f"{row['vertices_out']:,}", f"{t['median_ms']:.1f}",
+                      f"{t['min_ms']:.1f}", f"{t['max_ms']:.1f}", f"{row['mtriangles_per_s']:.2f}", target)
+    console.print(table)
+
+
+def print_report(console, report: dict) -> None:
+    """The report's tables, header first (machine and GL renderer)."""
     m = report["machine"]
     console.print(f"[bold]machine[/] {m['cpu']}, {m['cores']} cores, {m['system']}, Python {m['python']}")
-    if "render" in report:
+    if "gl" in report:
         gl = report["gl"]
-        console.print(f"[bold]OpenGL[/] {gl['renderer']} / {gl['version']}")
-        table = Table(title="ggsample09 frame, ms per frame")
-        for col in ("size", "technique", "wall", "min", "max", "+read-back", "GPU query", "vs shipped", "C++ original"):
-            table.add_column(col, justify="left" if col in ("size", "technique") else "right")
-        for row in report["render"]:
-            for technique in ("ggsample09", "ggsample09-bump"):
-                t = row[technique]
-                ratio = f"{row['bump_vs_shipped_wall_ratio']:.2f}x" if technique == "ggsample09-bump" else "baseline"
-                original = f"{row['original_cpp_llvmpipe_ms']:.1f}" if row["original_cpp_llvmpipe_ms"] else "-"
-                table.add_row(row["size"], technique, f"{t['wall']['median_ms']:.2f}", f"{t['wall']['min_ms']:.2f}",
-                              f"{t['wall']['max_ms']:.2f}", f"{t['wall_readback']['median_ms']:.2f}",
-                              f"{t['gpu']['median_ms']:.2f}" + ("" if gl["timer_queries_reliable"] else "*"), ratio, original)
-        console.print(table)
-        console.print("wall = draw + glFinish, median of the timed frames; +read-back adds glReadPixels into numpy; "
-                      "C++ original = ggsample09 on 2-core llvmpipe.")
-        if not gl["timer_queries_reliable"]:
-            console.print("* timer queries are unreliable on software rasterisers (llvmpipe restarts them per tile): use the wall clock.")
+        console.print(f"[bold]OpenGL[/] {gl['renderer']} / {gl['version']}; trusted clock: {gl['trusted_clock']}")
+    if "render" in report:
+        _render_table(console, report)
+    if "parallax" in report:
+        from bumpkit.bench.parallax import format_table
+
+        console.print(format_table(report["parallax"]), highlight=False, markup=False)
     if "bake" in report:
-        table = Table(title="height_to_normal (ggsample09 method), 8-bit heights")
-        for col in ("size", "fast Mpx/s", "path", "numpy Mpx/s", "speed-up", "fast ms", "min", "max"):
-            table.add_column(col, justify="left" if col in ("size", "path") else "right")
-        for row in report["bake"]:
-            f = row["fast"]
-            table.add_row(row["size"], f"{row['fast_mpx_s']:.0f}", "numba" if row["accelerated"] else "numpy",
-                          f"{row['reference_mpx_s']:.0f}", f"{row['speedup']:.1f}x", f"{f['median_ms']:.1f}",
-                          f"{f['min_ms']:.1f}", f"{f['max_ms']:.1f}")
-        console.print(table)
-        console.print("numpy = the reference implementation (the baseline), measured in the same run.")
+        _bake_tables(console, report["bake"])
+    if "tangents" in report:
+        _tangent_table(console, report["tangents"])
+
+
+def run(args) -> int:
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from bumpkit.bench.suite import run_suite
+    from bumpkit.io import atomic_output
+
+    console = Console() if Console().is_terminal else Console(width=160)
+    plan = plan_from_args(args)
+    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
+    with Progress(*columns, console=console, transient=True, disable=not console.is_terminal) as bar:
+        total = plan.steps()
+        task = bar.add_task("benchmarking", total=total)
+        done = [0]
+
+        def progress(message: str, steps: int = 1) -> None:
+            # a step is announced before its work: the bar shows what is done so far
+            bar.update(task, completed=min(done[0], total), description=f"bench: {message}")
+            done[0] += steps
+
+        report = run_suite(plan, progress=progress)
+        bar.update(task, completed=total)
+    print_report(console, report)
     with atomic_output(args.json) as tmp:
         tmp.write_text(json.dumps(report, indent=2))
     console.print(f"wrote {args.json}")
     return 0
-
