@@ -126,3 +126,21 @@ def test_column_maps_shade_flat_where_asked():
     assert maps.normal.shape == (TEXELS, TEXELS, 4)
     np.testing.assert_array_equal(maps.normal[..., 2], 1.0)
     np.testing.assert_array_equal(maps.normal[..., 3], maps.height)
+
+
+def test_pom_refinement_moves_the_hit_closer_on_a_curved_field(renderer):
+    """Waves along t: between two layers the surface is curved, so the two-sample
+    interpolation misses a little and one regula-falsi step takes most of that back."""
+    t = (np.arange(TEXELS) + 0.5) / TEXELS
+    heights = (0.5 + 0.5 * np.sin(2.0 * np.pi * 4.0 * t)).astype(np.float32)
+    scene = column_scene(heights, 55.0)
+    view = plane_view(scene, SIZE)
+    expected = hit_t(heights, 0.1, -0.1, view.uv0, view.view_ts)
+    inside = interior(view.covered)
+    errors = []
+    for refine in ("off", "on"):
+        got = hit_uv(renderer, scene, "pom", {**DEEP, "shadow": "off", "pom_min_layers": 6.0, "pom_max_layers": 6.0,
+                                              "pom_refine": refine})
+        errors.append(float(np.abs(got[..., 1] - expected)[inside].mean() * TEXELS))
+    assert errors[0] > 0.02  # there is something to take back
+    assert errors[1] < 0.2 * errors[0]

@@ -57,6 +57,7 @@ def entries(height_scale: float, height_bias: float, layers: tuple[int, int] = (
         Entry("parallax (limited)", "parallax", {**height, "parallax_form": "limited"}),
         Entry("steep parallax", "steep-parallax", {**height, **lay, "shadow": "off"}, shadow="hard"),
         Entry("POM", "pom", {**height, **lay, "shadow": "off"}, shadow="soft"),
+        Entry("POM + refinement", "pom", {**height, **lay, "shadow": "off", "pom_refine": "on"}, shadow="soft"),
         Entry("baseline: LearnOpenGL POM", "pom-learnopengl", {"height_scale": height_scale, **lay}),
         Entry("relief", "relief", {**height, "shadow": "off"}, shadow="hard"),
         Entry("displacement (tessellation)", "displacement", {**object_units, "tess_edge_pixels": 2.0}, segments=32),

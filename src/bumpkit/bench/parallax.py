@@ -58,6 +58,7 @@ def cases(layer_counts=LAYER_COUNTS) -> list[Case]:
             Case("baseline: LearnOpenGL POM", "pom-learnopengl", {"height_scale": 0.1, "normal_y": "down", **layers}, n),
             Case("POM (textureLod)", "pom", {**HEIGHT, **layers, "shadow": "off"}, n),
             Case("POM (textureGrad)", "pom", {**HEIGHT, **layers, "shadow": "off", "march_lookup": "grad"}, n),
+            Case("POM + refinement", "pom", {**HEIGHT, **layers, "shadow": "off", "pom_refine": "on"}, n),
             Case("POM + soft shadows (16 steps)", "pom", {**HEIGHT, **layers, "shadow": "soft"}, n),
             Case("steep parallax", "steep-parallax", {**HEIGHT, **layers}, n),
             Case("relief (+6 binary)", "relief", {**HEIGHT, "relief_linear_steps": float(n), "shadow": "off"}, n),

@@ -85,9 +85,9 @@ TECHNIQUES = (
         chunks=("chunks/parallax_occlusion.frag.glsl", ALBEDO, NORMAL, SHADOW, HIT_UV),
         features=("LOD_FADE", "POM_INTERPOLATE"),
         parameters=(HEIGHT_SCALE, HEIGHT_BIAS, *LAYERS,
-                    Parameter("pom_refine_steps", 0.0, 0.0, 16.0,
-                              "regula-falsi refinements after the two-sample interpolation: each costs one lookup, "
-                              "about one layer, and the first gains 0.5 to 2 dB against the ground truth"),
+                    Choice("pom_refine", {"off": {}, "on": {"POM_REFINE": 1}}, "off",
+                           "on: one regula-falsi step after the two-sample interpolation, one lookup (about one layer) "
+                           "for 0.5 to 2 dB closer to the ground truth"),
                     *LOD_FADE, LOOKUP,
                     Choice("shadow", SHADOWS, "soft", "self-shadowing by marching towards the light"), *SHADOW_PARAMETERS,
                     DEPTH_WRITE, Y_CONVENTION, OUTPUT),

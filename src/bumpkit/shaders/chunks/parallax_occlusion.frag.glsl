@@ -9,11 +9,13 @@
 // g = ray - surface as linear between the last sample above (g_a > 0) and that one
 // (g_b <= 0) and puts the hit where it vanishes,
 //   e = mix(e_a, e_b, g_a / (g_a - g_b)),
-// then repeats this pom_refine_steps times on the half-bracket that still holds the
-// crossing (regula falsi: one lookup each). The gradients are taken once, before the loop
-// (HeightLookup), so the mip level cannot jump between neighbouring pixels. LOD_FADE
-// blends to plain normal mapping (no offset) from mip level lod_fade_start over
-// lod_fade_range levels, and skips the march beyond (chunks/lod_fade.glsl).
+// and POM_REFINE repeats this once on the half-bracket that still holds the crossing
+// (regula falsi: one more lookup; a compile-time switch, because software rasterisers
+// pay for a lookup under a branch or in a loop even where no pixel takes it). The
+// gradients are taken once, before the loop (HeightLookup), so the mip level cannot jump
+// between neighbouring pixels. LOD_FADE blends to plain normal mapping (no offset) from
+// mip level lod_fade_start over lod_fade_range levels, and skips the march beyond
+// (chunks/lod_fade.glsl).
 #include "common/surface.glsl"
 #include "common/shading_frame.glsl"
 #include "chunks/height_field.glsl"
@@ -24,7 +26,6 @@
 
 uniform float pom_min_layers = 8.0;
 uniform float pom_max_layers = 32.0;
-uniform float pom_refine_steps = 0.0;
 
 const float POM_LAYER_LIMIT = 256.0;  // the loops' hard bound (the parameters' maximum)
 
@@ -63,18 +64,17 @@ void apply_parallax_occlusion(inout Surface s, ShadingFrame f)
             float below = ray;
             float gap_below = gap;
             e = mix(above, below, gap_above / (gap_above - gap_below));
-            int refine = int(clamp(floor(pom_refine_steps + 0.5), 0.0, POM_LAYER_LIMIT));
-            for (int k = 0; k < refine; ++k) {
-                float g = e - elevation_at(q, s.uv + e * per_elevation);
-                if (g > 0.0) {
-                    above = e;
-                    gap_above = g;
-                } else {
-                    below = e;
-                    gap_below = g;
-                }
-                e = mix(above, below, gap_above / (gap_above - gap_below));
+#ifdef POM_REFINE
+            float g = e - elevation_at(q, s.uv + e * per_elevation);
+            if (g > 0.0) {
+                above = e;
+                gap_above = g;
+            } else {
+                below = e;
+                gap_below = g;
             }
+            e = mix(above, below, gap_above / (gap_above - gap_below));
+#endif
         }
 #endif
         e_hit = mix(e, 0.0, fade);
