@@ -56,7 +56,7 @@ def positive_float(text: str) -> float:
     return value
 
 
-COMMAND_ORDER = ("demo", "render", "compare", "bake", "tangents", "view", "homework", "bench", "atlas", "info")
+COMMAND_ORDER = ("demo", "render", "compare", "view", "bake", "tangents", "homework", "accuracy", "bench", "atlas", "info")
 """Order in ``--help``; any other module in ``bumpkit.commands`` with ``register`` follows."""
 
 

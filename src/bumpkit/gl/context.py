@@ -103,7 +103,9 @@ def query_info(ctx) -> GLInfo:
         renderer=renderer,
         version=str(info.get("GL_VERSION", "?")),
         version_code=int(ctx.version_code),
-        glsl_version=str(info.get("GL_SHADING_LANGUAGE_VERSION", "?")),
+        # moderngl does not expose GL_SHADING_LANGUAGE_VERSION; from OpenGL 3.3 on the GLSL
+        # version is the GL version (4.5 -> GLSL 4.50)
+        glsl_version=f"{ctx.version_code // 100}.{ctx.version_code % 100:02d}",
         max_texture_size=int(info.get("GL_MAX_TEXTURE_SIZE", 0)),
         max_samples=int(info.get("GL_MAX_SAMPLES", 0)),
         tessellation=ctx.version_code >= 400,
