@@ -32,7 +32,8 @@ def to_unorm8(pixels: np.ndarray) -> np.ndarray:
     return np.round(np.clip(pixels, 0.0, 1.0) * 255.0).astype(np.uint8)
 
 
-def _as_rgba(pixels: np.ndarray) -> np.ndarray:
+def as_rgba(pixels: np.ndarray) -> np.ndarray:
+    """L, LA, RGB or RGBA (H, W[, C]) float pixels as RGBA: grey spread to RGB, alpha 1 where missing."""
     if pixels.ndim == 2:
         pixels = pixels[..., None]
     channels = pixels.shape[2]
@@ -40,6 +41,8 @@ def _as_rgba(pixels: np.ndarray) -> np.ndarray:
         return pixels
     if channels == 1:
         return np.concatenate([np.repeat(pixels, 3, axis=2), np.ones_like(pixels)], axis=2)
+    if channels == 2:
+        return np.concatenate([np.repeat(pixels[..., :1], 3, axis=2), pixels[..., 1:]], axis=2)
     if channels == 3:
         return np.concatenate([pixels, np.ones_like(pixels[..., :1])], axis=2)
     raise ValueError(f"cannot use a {channels}-channel image as a colour map")
@@ -58,7 +61,7 @@ def _sampling(ctx, tex, *, repeat: bool, mipmaps: bool = False):
 def color_texture(ctx, rgba: np.ndarray, *, repeat: bool = False, mipmaps: bool = False):
     """Colour-type map as RGBA8; defaults are ggsample09's colour map: bilinear, no
     mipmaps, clamp-to-edge. Grey and RGB arrays are expanded (alpha 1)."""
-    rgba = _as_rgba(np.asarray(rgba))
+    rgba = as_rgba(np.asarray(rgba))
     h, w = rgba.shape[:2]
     tex = ctx.texture((w, h), 4, np.ascontiguousarray(to_unorm8(rgba)).tobytes())
     return _sampling(ctx, tex, repeat=repeat, mipmaps=mipmaps)
@@ -66,12 +69,12 @@ def color_texture(ctx, rgba: np.ndarray, *, repeat: bool = False, mipmaps: bool 
 
 def color_texture_levels(ctx, levels: list[np.ndarray], *, repeat: bool = True):
     """A colour texture whose mip levels are given (e.g. coverage-preserving ones)."""
-    base = to_unorm8(_as_rgba(levels[0]))
+    base = to_unorm8(as_rgba(levels[0]))
     h, w = base.shape[:2]
     tex = ctx.texture((w, h), 4, np.ascontiguousarray(base).tobytes())
     tex.build_mipmaps()  # allocates the chain; each level is then overwritten
     for i, level in enumerate(levels[1:], start=1):
-        tex.write(np.ascontiguousarray(to_unorm8(_as_rgba(level))).tobytes(), level=i)
+        tex.write(np.ascontiguousarray(to_unorm8(as_rgba(level))).tobytes(), level=i)
     tex.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR)
     tex.repeat_x = tex.repeat_y = repeat
     return tex

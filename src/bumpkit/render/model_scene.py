@@ -17,23 +17,13 @@ from pathlib import Path
 import numpy as np
 
 from bumpkit.errors import InputError
+from bumpkit.gl.textures import as_rgba
 from bumpkit.render.camera import Camera
 from bumpkit.render.scene import Scene, SceneObject, SurfaceMaps
 from bumpkit.techniques.model import Technique
 
 _LIGHT = (0.3, 0.5, 1.0)
 """A light from the front, a little above and to the right: every cell of a test board lit."""
-
-
-def _rgba(image: np.ndarray) -> np.ndarray:
-    c = image.shape[2]
-    if c == 4:
-        return image
-    if c == 1:
-        return np.concatenate([np.repeat(image, 3, axis=2), np.ones_like(image)], axis=2)
-    if c == 2:
-        return np.concatenate([np.repeat(image[..., :1], 3, axis=2), image[..., 1:]], axis=2)
-    return np.concatenate([image, np.ones_like(image[..., :1])], axis=2)
 
 
 def _single(image: np.ndarray) -> np.ndarray:
@@ -62,7 +52,7 @@ def _metallic_roughness(material, color: np.ndarray):
 
     if color.shape[:2] == (1, 1):
         color = np.broadcast_to(color, material.metallic_roughness_texture.image.shape[:2] + (4,))
-    mr = _resample(_rgba(material.metallic_roughness_texture.image), color.shape[:2])
+    mr = _resample(as_rgba(material.metallic_roughness_texture.image), color.shape[:2])
     metal = mr[..., 2] * material.metallic
     rough = mr[..., 1] * material.roughness
     diffuse = np.concatenate([diffuse_from_metallic(color[..., :3], metal), color[..., 3:]], axis=2)
@@ -75,7 +65,7 @@ def _metallic_roughness(material, color: np.ndarray):
 def material_maps(material) -> SurfaceMaps:
     """The material's maps as SurfaceMaps; factors are multiplied into the images."""
     tex = material.base_color_texture
-    color = _rgba(tex.image) if tex is not None else np.ones((1, 1, 4), np.float32)
+    color = as_rgba(tex.image) if tex is not None else np.ones((1, 1, 4), np.float32)
     color = color * np.asarray(material.base_color, np.float32)
     if material.alpha_texture is not None:
         alpha = _single(material.alpha_texture.image)
@@ -90,7 +80,7 @@ def material_maps(material) -> SurfaceMaps:
         normal = np.concatenate([n, np.zeros_like(n[..., :1])], axis=2).astype(np.float32)
     specular = None
     if material.specular_texture is not None:
-        specular = (_rgba(material.specular_texture.image) * np.asarray((*material.specular, 1.0), np.float32)).astype(np.float32)
+        specular = (as_rgba(material.specular_texture.image) * np.asarray((*material.specular, 1.0), np.float32)).astype(np.float32)
     gloss = _single(material.gloss_texture.image).astype(np.float32) if material.gloss_texture is not None else None
     if material.metallic_roughness_texture is not None:
         color, specular, gloss = _metallic_roughness(material, color)
