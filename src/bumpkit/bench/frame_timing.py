@@ -53,6 +53,7 @@ class FramePlan:
     warmup: int = 10
     min_frames: int = 5
     budget_s: float = 2.0
+    readback: bool = True  # False: no wall_readback loop
 
     def __post_init__(self):
         if self.frames < 1 or self.warmup < 0 or self.min_frames < 1 or not self.budget_s > 0:
@@ -64,8 +65,8 @@ class FramePlan:
 
     @property
     def steps(self) -> int:
-        """Progress steps of one :func:`time_jobs` call: a round is a step, two loops."""
-        return 2 * self.frames
+        """Progress steps of one :func:`time_jobs` call: a round of a loop is a step."""
+        return (2 if self.readback else 1) * self.frames
 
 
 @dataclass(frozen=True)
@@ -92,7 +93,8 @@ def _rounds(frame, count: int, plan: FramePlan, progress: Callable[..., None], w
 
 def time_jobs(renderer, jobs: Sequence[FrameJob], *, plan: FramePlan = FramePlan(), animate: bool = True,
               progress: Callable[..., None] | None = None) -> list[dict[str, Timing]]:
-    """Timings of each job at the renderer's current size, keyed as :data:`CLOCKS`.
+    """Timings of each job at the renderer's current size, keyed as :data:`CLOCKS`
+    (without ``wall_readback`` when the plan has no read-back loop).
 
     Round-robin: frame k of every job is drawn before frame k + 1 of any, so a change in
     the machine's load (other programs on a shared machine) falls on all of them alike and
@@ -134,8 +136,9 @@ def time_jobs(renderer, jobs: Sequence[FrameJob], *, plan: FramePlan = FramePlan
             out["wall_readback"].append(time.perf_counter() - start)
 
     _rounds(timed_round, len(jobs), plan, note, "timing")
-    _rounds(read_round, len(jobs), plan, note, "timing with read-back")
-    return [{name: summarise(values, CLOCKS[name]) for name, values in out.items()} for out in samples]
+    if plan.readback:
+        _rounds(read_round, len(jobs), plan, note, "timing with read-back")
+    return [{name: summarise(values, CLOCKS[name]) for name, values in out.items() if values} for out in samples]
 
 
 def time_technique(renderer, scene, technique, params: dict | None = None, *, plan: FramePlan = FramePlan(),

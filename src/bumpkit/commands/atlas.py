@@ -1,0 +1,155 @@
+"""``bumpkit atlas -o DIR``: every surface-detail technique against the truly displaced
+surface on a plane and the sphere at three view angles (:mod:`bumpkit.atlas`)."""
+
+from __future__ import annotations
+
+import argparse
+from dataclasses import replace
+from pathlib import Path
+
+from bumpkit.errors import InputError
+
+MATERIALS = ("bricks", "cobblestones")
+MAX_TEXELS = 384
+
+
+def _scale(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"height scale {text!r} is not a number") from None
+    if not 0.0 < value <= 1.0:
+        raise argparse.ArgumentTypeError(f"height scale {text!r} must be in (0, 1] texture units")
+    return value
+
+
+def _texels(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"texels {text!r} is not a whole number") from None
+    if not 16 <= value <= MAX_TEXELS:
+        raise argparse.ArgumentTypeError(f"texels {text!r} must be 16..{MAX_TEXELS} (the truth mesh grows with its square)")
+    return value
+
+
+def _names(text: str) -> tuple[str, ...]:
+    names = tuple(part.strip() for part in text.split(",") if part.strip())
+    if not names:
+        raise argparse.ArgumentTypeError(f"{text!r} names no technique")
+    return names
+
+
+def register(sub) -> None:
+    from bumpkit.cli import parse_size
+
+    p = sub.add_parser("atlas", help="every surface-detail technique against the truly displaced surface: pictures, "
+                                     "PSNR/SSIM, cost",
+                       description="Draw every bump, parallax and displacement technique on a plane and on the sphere at "
+                                   "three view angles next to the ground truth (the height field as a finely tessellated, "
+                                   "displaced mesh, same lighting); measure PSNR, SSIM, ms per frame and texture fetches; "
+                                   "write a contact sheet, a quality-against-cost chart, an HTML page and JSON into DIR.")
+    p.add_argument("-o", "--output", type=Path, required=True, metavar="DIR", help="folder for the atlas's files")
+    p.add_argument("--size", type=parse_size, default=(240, 180), metavar="WxH", help="pixels per view (default 240x180)")
+    p.add_argument("--cost-size", type=parse_size, default=(640, 480), metavar="WxH",
+                   help="frame size the cost is timed at (default 640x480)")
+    p.add_argument("--material", choices=MATERIALS, default="bricks", help="built-in tileable material (default bricks)")
+    p.add_argument("--texels", type=_texels, default=192, help="side of the built-in maps in texels (default 192)")
+    p.add_argument("--height", type=Path, metavar="IMG", help="a tileable height map instead of the material's")
+    p.add_argument("--color", type=Path, metavar="IMG", help="a tileable colour map instead of the material's")
+    p.add_argument("--height-scale", type=_scale, default=0.05, help="relief depth in texture units (default 0.05)")
+    p.add_argument("--techniques", type=_names, default=None, metavar="A,B,...",
+                   help="only these rows (technique names or row labels)")
+    p.add_argument("--chart", choices=("auto", "matplotlib", "pillow"), default="auto",
+                   help="how to draw the chart (auto: matplotlib when installed)")
+    p.add_argument("--quick", action="store_true", help="fewer timed frames (for CI); the same pictures and measures")
+    p.set_defaults(run=run)
+
+
+def _surface(args):
+    from bumpkit.atlas import surface
+    from bumpkit.cli import require_file
+    from bumpkit.io import read_height, read_image
+
+    for path, what in ((args.color, "colour map"), (args.height, "height map")):
+        require_file(path, what)
+    if args.material == "bricks":
+        from bumpkit.assets.bricks import bricks
+
+        base = bricks(width=args.texels, height=args.texels)
+    else:
+        from bumpkit.assets.cobblestones import cobblestones
+
+        base = cobblestones(size=args.texels)
+    color = read_image(args.color, channels=4) if args.color is not None else base.color
+    height = read_height(args.height) if args.height is not None else base.height
+    if height.shape[0] < 16 or height.shape[1] < 16:
+        raise InputError(f"{args.height}: the atlas needs a height map of at least 16 x 16 texels")
+    if max(height.shape) > MAX_TEXELS:
+        raise InputError(f"{args.height}: {height.shape[1]}x{height.shape[0]} texels; at most {MAX_TEXELS} a side (the "
+                         "truth sphere has 2 x 2 vertices per texel of a map repeated 4 x 2 times)")
+    name = args.height.name if args.height is not None else args.material
+    return surface(color, height, args.height_scale, name=name)
+
+
+def options_from_args(args):
+    from bumpkit.atlas import AtlasOptions, select
+
+    options = AtlasOptions(size=args.size, cost_size=args.cost_size, entries=select(args.techniques))
+    if args.quick:
+        options = replace(options, cost=replace(options.cost, frames=3, warmup=1, min_frames=1, budget_s=0.1))
+    return options
+
+
+def _print_summary(console, report: dict, paths: dict) -> None:
+    from rich.table import Table
+
+    s = report["settings"]
+    table = Table(title=f"atlas: {s['material']}, height scale {s['height_scale']:g}, {s['size']} views, "
+                        f"cost at {s['cost_size']} ({s['clock']} clock)")
+    for col in ("technique", "RMSE", "PSNR dB", "SSIM", "ms", "fetches/px", "Pareto"):
+        table.add_column(col, justify="left" if col == "technique" else "right")
+    for row in sorted(report["entries"], key=lambda r: r["summary"]["ms"]):
+        m = row["summary"]
+        table.add_row(row["label"], f"{m['rmse']:.2f}", "inf" if m["psnr_db"] is None else f"{m['psnr_db']:.1f}",
+                      f"{m['ssim']:.3f}", f"{m['ms']:.2f}", f"{m['fetches_per_pixel']:.1f}", "yes" if m["pareto"] else "")
+    console.print(table)
+    checks = ", ".join(f"{c['view']} {c['psnr_db']:.1f} dB" for c in report["truth"]["tracer_check"] if c["psnr_db"])
+    if checks:
+        console.print(f"ground truth against the ray tracer (plane): {checks}")
+    console.print(f"wrote {paths['html']} ({paths['contact_sheet'].name}, {paths['chart'].name} via "
+                  f"{report['files']['chart_backend']}, {paths['json'].name})")
+
+
+def run(args: argparse.Namespace) -> int:
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from bumpkit.atlas import build_atlas, write_atlas
+    from bumpkit.atlas.output import prepare_folder
+    from bumpkit.render import Renderer
+
+    options = options_from_args(args)
+    surface = _surface(args)
+    prepare_folder(args.output)  # a bad folder fails before minutes of drawing
+    console = Console() if Console().is_terminal else Console(width=140)
+    renderer = Renderer(size=options.size)
+    try:
+        columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
+        with Progress(*columns, console=console, transient=True, disable=not console.is_terminal) as bar:
+            total = options.steps()
+            task = bar.add_task("atlas", total=total)
+            done = [0]
+
+            def progress(message: str, steps: int = 1) -> None:
+                bar.update(task, completed=min(done[0], total), description=f"atlas: {message}")
+                done[0] += steps
+
+            atlas = build_atlas(renderer, surface, options, progress=progress)
+            bar.update(task, completed=total)
+    finally:
+        renderer.release()
+    protect = [p for p in (args.color, args.height) if p is not None]
+    paths = write_atlas(atlas, args.output, chart_backend=args.chart, protect=protect)
+    _print_summary(console, atlas.report, paths)
+    return 0

@@ -1,0 +1,71 @@
+"""The quality-against-cost chart: the same points from either backend, labels apart,
+and the schema file shipped with the package."""
+
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bumpkit.atlas.chart import FRONT, TRUTH, draw_pillow, points_of, spread_labels, write_chart
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _report():
+    def row(label, ms, error, pareto):
+        return {"label": label, "summary": {"ms": ms, "rmse": error, "pareto": pareto}}
+
+    return {
+        "settings": {"material": "blocks", "height_scale": 0.1, "cost_size": "64x48", "clock": "wall"},
+        "gl": {"renderer": "test"}, "views": [{}] * 6,
+        "entries": [row("cheap", 1.0, 30.0, True), row("middling", 3.0, 32.0, False), row("good", 10.0, 5.0, True)],
+        "truth": {"ms": 100.0},
+    }
+
+
+def test_points_carry_the_report_figures():
+    rows, truth = points_of(_report())
+    assert [(p.label, p.ms, p.error, p.pareto) for p in rows] == [
+        ("cheap", 1.0, 30.0, True), ("middling", 3.0, 32.0, False), ("good", 10.0, 5.0, True)]
+    assert (truth.ms, truth.error) == (100.0, 0.0)
+
+
+def test_pillow_chart_marks_front_and_truth():
+    image = draw_pillow(_report())
+    assert image.shape == (640, 1000, 3)
+    pixels = image.reshape(-1, 3)
+    assert (pixels == FRONT).all(axis=1).sum() > 100  # the front's markers and staircase
+    assert (pixels == TRUTH).all(axis=1).sum() > 50   # the ground truth's diamond
+
+
+def test_labels_are_spread_apart():
+    anchors = [(0.0, 100.0), (5.0, 101.0), (10.0, 102.0), (300.0, 100.0)]
+    offsets = spread_labels(anchors, [80.0] * 4, 12.0)
+    boxes = [(x, y + d - 6, x + 80, y + d + 6) for (x, y), d in zip(anchors, offsets)]
+    for i in range(4):
+        for j in range(i + 1, 4):
+            a, b = boxes[i], boxes[j]
+            assert not (a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]), (i, j)
+    assert offsets[3] == 0.0  # far from the others: not moved
+
+
+def test_chart_backends(tmp_path):
+    from PIL import Image
+
+    assert write_chart(_report(), tmp_path / "p.png", "pillow") == "pillow"
+    assert Image.open(tmp_path / "p.png").size == (1000, 640)
+    with pytest.raises(ValueError, match="backend"):
+        write_chart(_report(), tmp_path / "x.png", "svg")
+    pytest.importorskip("matplotlib")
+    assert write_chart(_report(), tmp_path / "m.png", "matplotlib") == "matplotlib"
+    image = np.asarray(Image.open(tmp_path / "m.png").convert("RGB"))
+    assert image.shape == (640, 1000, 3) and (image.reshape(-1, 3) == FRONT).all(axis=1).sum() > 20
+
+
+def test_schema_file_is_package_data():
+    config = tomllib.loads((ROOT / "pyproject.toml").read_text())
+    patterns = config["tool"]["setuptools"]["package-data"]["bumpkit"]
+    package = ROOT / "src" / "bumpkit"
+    assert package / "atlas" / "atlas.schema.json" in {p for pattern in patterns for p in package.glob(pattern)}
+    assert config["project"]["optional-dependencies"]["atlas"] == ["matplotlib>=3.7"]
