@@ -43,7 +43,8 @@ def render_steps(sizes, techniques, plan: FramePlan) -> int:
     return len(sizes) * (plan.steps + len(technique_names(techniques)))
 
 
-def _scenes() -> dict[str, object]:
+def bench_scenes() -> dict[str, object]:
+    """The benchmark's scenes by mesh kind (``sphere``, ``dense``), sharing one map set."""
     from bumpkit.mesh import ggsample09_sphere
     from bumpkit.render.scene import Scene, builtin_maps
 
@@ -52,7 +53,8 @@ def _scenes() -> dict[str, object]:
             "dense": Scene(mesh=ggsample09_sphere(*DENSE_SPHERE), maps=maps)}
 
 
-def _mesh_for(technique: str) -> str:
+def mesh_for(technique: str) -> str:
+    """The scene kind a technique is timed on (:func:`bench_scenes`)."""
     return "dense" if technique == "displacement-vertex" else "sphere"
 
 
@@ -68,14 +70,14 @@ def run_render_suite(renderer, *, sizes: Sequence[tuple[int, int]] = RENDER_SIZE
     software = query_info(renderer.ctx).software
     clock = trusted_clock(software)
     names = technique_names(techniques)
-    scenes = _scenes()
+    scenes = bench_scenes()
     counter = FetchCounter(renderer)
     rows = []
     try:
         for size in sizes:
             renderer.resize(size)
             label = f"{size[0]}x{size[1]}"
-            jobs = [FrameJob(scenes[_mesh_for(name)], name) for name in names]
+            jobs = [FrameJob(scenes[mesh_for(name)], name) for name in names]
             timings = time_jobs(renderer, jobs, plan=plan,
                                 progress=lambda msg, steps=1: note(f"render {label}, {len(jobs)} techniques, {msg}", steps=steps))
             baseline_ms = timings[0][clock].median_ms  # the baseline is first
@@ -86,7 +88,7 @@ def run_render_suite(renderer, *, sizes: Sequence[tuple[int, int]] = RENDER_SIZE
                 ms = timing[clock].median_ms
                 rows.append({
                     "size": label, "technique": tech.name, "title": tech.title, "section": tech.section, "family": tech.family,
-                    "mesh": "sphere 256 x 128" if _mesh_for(tech.name) == "dense" else "sphere 64 x 32",
+                    "mesh": "sphere 256 x 128" if mesh_for(tech.name) == "dense" else "sphere 64 x 32",
                     "clocks": {k: t.as_dict() for k, t in timing.items()},
                     "ms": ms, "baseline_ms": baseline_ms, "vs_baseline": ms / baseline_ms,
                     "fetches": fetches.as_dict(),
@@ -102,4 +104,5 @@ def run_render_suite(renderer, *, sizes: Sequence[tuple[int, int]] = RENDER_SIZE
     }
 
 
-__all__ = ["BASELINE", "ORIGINAL_MS", "RENDER_SIZES", "SCENE", "render_steps", "run_render_suite", "technique_names"]
+__all__ = ["BASELINE", "ORIGINAL_MS", "RENDER_SIZES", "SCENE", "bench_scenes", "mesh_for", "render_steps", "run_render_suite",
+           "technique_names"]
