@@ -145,3 +145,9 @@ def test_atlas_command_errors(tmp_path, capsys):
     assert "the atlas has no row 'cutout'" in capsys.readouterr().err
     assert main(["atlas", "-o", str(tmp_path / "y"), "--height", str(tmp_path / "missing.png")]) == 1
     assert "missing.png" in capsys.readouterr().err
+    from bumpkit.io import write_png
+
+    write_png(tmp_path / "wide.png", np.zeros((16, 32), np.uint8))
+    assert main(["atlas", "-o", str(tmp_path / "z"), "--height", str(tmp_path / "wide.png")]) == 1
+    err = capsys.readouterr().err
+    assert "wide.png: 32x16 texels; the atlas needs a square height map" in err and len(err.strip().splitlines()) == 1

@@ -39,7 +39,7 @@ SCHEMA_ID = "bumpkit-atlas/1"
 class AtlasOptions:
     size: tuple[int, int] = (240, 180)
     cost_size: tuple[int, int] = (640, 480)
-    cost: FramePlan = field(default_factory=lambda: FramePlan(frames=10, warmup=2, min_frames=3, budget_s=0.4,
+    cost: FramePlan = field(default_factory=lambda: FramePlan(frames=20, warmup=2, min_frames=5, budget_s=0.5,
                                                                readback=False))
     angles: tuple = ANGLES
     entries: tuple[Entry, ...] = ENTRIES

@@ -75,13 +75,15 @@ class Surface:
 
 
 def surface(color: np.ndarray, height: np.ndarray, height_scale: float, *, name: str = "atlas") -> Surface:
-    """The shared surface from a colour map (H, W, 4) and a height map (H, W) in [0, 1]
-    that tile (both are sampled with wrap-around)."""
+    """The shared surface from a colour map (H, W, 4) and a square height map (N, N) in
+    [0, 1] that tile (both are sampled with wrap-around)."""
     from bumpkit.maps import normal_from_height
 
     if not 0.0 < height_scale <= 1.0:
         raise ValueError(f"height scale must be in (0, 1] texture units, got {height_scale}")
     height = np.asarray(height, np.float32)
+    if height.ndim != 2 or height.shape[0] != height.shape[1]:
+        raise ValueError(f"the atlas needs a square height map, got shape {height.shape}")
     nz = 510.0 / (height_scale * height.shape[1])
     normal = normal_from_height(height, nz=nz, y="up")
     maps = SurfaceMaps(color=np.asarray(color, np.float32), height=height, normal=normal, name=name, color_wrap="repeat")

@@ -1,4 +1,4 @@
-"""Frame times of one catalogue technique, on four clocks, after warm-up.
+"""Frame times of catalogue techniques, on four clocks, after warm-up.
 
 Each timed frame is :meth:`Renderer.draw_technique` (so multi-pass, blended and
 alpha-to-coverage techniques are drawn the way ``bumpkit render`` draws them). The clocks:

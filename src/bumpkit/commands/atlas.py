@@ -83,7 +83,10 @@ def _surface(args):
         base = cobblestones(size=args.texels)
     color = read_image(args.color, channels=4) if args.color is not None else base.color
     height = read_height(args.height) if args.height is not None else base.height
-    if height.shape[0] < 16 or height.shape[1] < 16:
+    if height.shape[0] != height.shape[1]:
+        raise InputError(f"{args.height}: {height.shape[1]}x{height.shape[0]} texels; the atlas needs a square height map "
+                         "(one height scale and one normal-map slope for both axes)")
+    if height.shape[0] < 16:
         raise InputError(f"{args.height}: the atlas needs a height map of at least 16 x 16 texels")
     if max(height.shape) > MAX_TEXELS:
         raise InputError(f"{args.height}: {height.shape[1]}x{height.shape[0]} texels; at most {MAX_TEXELS} a side (the "
