@@ -144,3 +144,27 @@ def test_cube_size_must_be_a_power_of_two(renderer):
     renderer.resize(SIZE)
     with pytest.raises(InputError, match="power of two"):
         renderer.render(scene, "dot3", 0.0, {"cube_size": 12})
+
+
+def test_presets_read_generated_normal_maps_the_right_way_up(renderer):
+    """The normal map bumpkit makes from a material's heights is ggsample09's (y down): the
+    normal-map preset must shade the bricks like the height-field bump (which derives the
+    slope itself), not upside down."""
+    from types import SimpleNamespace
+
+    from bumpkit.commands.scene_options import build_scene, resolve_technique
+    from bumpkit.techniques import get_preset
+
+    args = SimpleNamespace(color=None, height=None, normal=None, material=None, mesh=None, nz=10.0, normal_format=None,
+                           technique=None, settings=[])
+    preset = get_preset("normal-map")
+    technique, params = resolve_technique(args, preset)
+    scene = build_scene(args, preset)
+    renderer.resize((160, 120))
+    light = {"light_eye": params["light_eye"]}
+    mapped = renderer.render(scene, technique, 0.0, params).astype(float)
+    flipped = renderer.render(scene, technique, 0.0, {**params, "normal_y": "up"}).astype(float)
+    slope = renderer.render(scene, "height-bump", 0.0, light).astype(float)
+    inside = slope[..., 3] > 0
+    right, wrong = np.abs(mapped - slope)[inside].mean(), np.abs(flipped - slope)[inside].mean()
+    assert right < 0.7 * wrong

@@ -3,7 +3,8 @@
 // (unit 7: each texel holds the unit vector pointing at it) turns it into a unit vector
 // by a lookup, as texture-combiner hardware did; N comes from the normal map; the two are
 // combined by one dot product. Diffuse only, like the combiners: no normalize() of L here.
-// DOT3_ALU replaces the cube lookup by normalize(), the shader-era path, for comparison.
+// DOT3_ALU replaces the cube lookup by normalize(), the shader-era path, for comparison;
+// NORMAL_MAP_FLIP_Y reads a map whose +Y points down the image (see normal_map.frag.glsl).
 #include "common/surface.glsl"
 #include "common/shading_frame.glsl"
 #include "common/samplers.glsl"
@@ -11,6 +12,9 @@
 vec4 shade_dot3(Surface s, ShadingFrame f)
 {
     vec3 n = texture(normal, s.uv).xyz * 2.0 - 1.0;
+#ifdef NORMAL_MAP_FLIP_Y
+    n.y = -n.y;
+#endif
 #ifdef DOT3_ALU
     vec3 light = normalize(f.light_raw);
 #else
