@@ -56,6 +56,35 @@ def positive_float(text: str) -> float:
     return value
 
 
+def positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} must be at least 1")
+    return value
+
+
+def technique_names(text: str) -> tuple[str, ...]:
+    """``A,B,...`` -> the non-empty names, stripped; at least one."""
+    names = tuple(part.strip() for part in text.split(",") if part.strip())
+    if not names:
+        raise argparse.ArgumentTypeError(f"{text!r} names no technique")
+    return names
+
+
+def height_scale(text: str) -> float:
+    """A parallax height scale in texture units, 0 < s <= 1."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"height scale {text!r} is not a number") from None
+    if not 0.0 < value <= 1.0:
+        raise argparse.ArgumentTypeError(f"height scale {text!r} must be in (0, 1] texture units")
+    return value
+
+
 COMMAND_ORDER = ("demo", "render", "compare", "view", "bake", "tangents", "homework", "accuracy", "bench", "atlas", "info")
 """Order in ``--help``; any other module in ``bumpkit.commands`` with ``register`` follows."""
 

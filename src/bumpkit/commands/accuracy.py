@@ -32,18 +32,8 @@ def _layers(text: str) -> tuple[int, int]:
     return low, high
 
 
-def _scale(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"height scale {text!r} is not a number") from None
-    if not 0.0 < value <= 1.0:
-        raise argparse.ArgumentTypeError(f"height scale {text!r} must be in (0, 1] texture units")
-    return value
-
-
 def register(sub) -> None:
-    from bumpkit.cli import parse_size
+    from bumpkit.cli import height_scale, parse_size
 
     p = sub.add_parser("accuracy", help="parallax family against a ray-traced height field (PSNR, hit-texel error)",
                        description="Draw each parallax-family technique on a plane at several view angles and compare it "
@@ -55,7 +45,7 @@ def register(sub) -> None:
     p.add_argument("--size", type=parse_size, default=(640, 480), metavar="WxH", help="frame size (default 640x480)")
     p.add_argument("--angles", type=_angles, default=(0.0, 30.0, 45.0, 60.0, 70.0), metavar="A,B,...",
                    help="view angles from the plane's normal, degrees (default 0,30,45,60,70)")
-    p.add_argument("--height-scale", type=_scale, default=0.05, help="relief depth in texture units (default 0.05)")
+    p.add_argument("--height-scale", type=height_scale, default=0.05, help="relief depth in texture units (default 0.05)")
     p.add_argument("--layers", type=_layers, default=(8, 32), metavar="MIN,MAX", help="POM layer counts (default 8,32)")
     p.add_argument("--json", type=Path, default=Path("bumpkit-accuracy.json"), help="JSON report (default ./bumpkit-accuracy.json)")
     p.set_defaults(run=run)

@@ -13,16 +13,6 @@ MATERIALS = ("bricks", "cobblestones")
 MAX_TEXELS = 384
 
 
-def _scale(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"height scale {text!r} is not a number") from None
-    if not 0.0 < value <= 1.0:
-        raise argparse.ArgumentTypeError(f"height scale {text!r} must be in (0, 1] texture units")
-    return value
-
-
 def _texels(text: str) -> int:
     try:
         value = int(text)
@@ -33,15 +23,8 @@ def _texels(text: str) -> int:
     return value
 
 
-def _names(text: str) -> tuple[str, ...]:
-    names = tuple(part.strip() for part in text.split(",") if part.strip())
-    if not names:
-        raise argparse.ArgumentTypeError(f"{text!r} names no technique")
-    return names
-
-
 def register(sub) -> None:
-    from bumpkit.cli import parse_size
+    from bumpkit.cli import height_scale, parse_size, technique_names
 
     p = sub.add_parser("atlas", help="every surface-detail technique against the truly displaced surface: pictures, "
                                      "PSNR/SSIM, cost",
@@ -57,8 +40,8 @@ def register(sub) -> None:
     p.add_argument("--texels", type=_texels, default=192, help="side of the built-in maps in texels (default 192)")
     p.add_argument("--height", type=Path, metavar="IMG", help="a tileable height map instead of the material's")
     p.add_argument("--color", type=Path, metavar="IMG", help="a tileable colour map instead of the material's")
-    p.add_argument("--height-scale", type=_scale, default=0.05, help="relief depth in texture units (default 0.05)")
-    p.add_argument("--techniques", type=_names, default=None, metavar="A,B,...",
+    p.add_argument("--height-scale", type=height_scale, default=0.05, help="relief depth in texture units (default 0.05)")
+    p.add_argument("--techniques", type=technique_names, default=None, metavar="A,B,...",
                    help="only these rows (technique names or row labels)")
     p.add_argument("--chart", choices=("auto", "matplotlib", "pillow"), default="auto",
                    help="how to draw the chart (auto: matplotlib when installed)")

@@ -44,16 +44,6 @@ def register(sub) -> None:
     _register_cubemap(kinds)
 
 
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{text!r} must be at least 1")
-    return value
-
-
 def _non_negative_float(text: str) -> float:
     try:
         value = float(text)
@@ -69,6 +59,8 @@ def _add_inputs(parser, what: str) -> None:
 
 
 def _add_output_options(parser, *, default_bits: int, folder_only: bool = False) -> None:
+    from bumpkit.cli import positive_int
+
     where = "output folder" if folder_only else "output file (.png, .exr, .npy) for one input, else a folder"
     parser.add_argument("-o", "--output", type=Path, required=True, metavar="OUT", help=where)
     group = parser.add_argument_group("output")
@@ -78,7 +70,7 @@ def _add_output_options(parser, *, default_bits: int, folder_only: bool = False)
                        help=f"PNG sample size (default {default_bits})")
     group.add_argument("--half", action="store_true", help="16-bit half floats in .exr/.npy instead of 32-bit")
     group.add_argument("--force", action="store_true", help="overwrite existing outputs (never done otherwise)")
-    group.add_argument("--jobs", type=_positive_int, default=1, metavar="N", help="files baked in parallel (default 1)")
+    group.add_argument("--jobs", type=positive_int, default=1, metavar="N", help="files baked in parallel (default 1)")
     parser.set_defaults(default_bits=default_bits)
 
 
@@ -157,11 +149,11 @@ def _register_mips(kinds) -> None:
     p = kinds.add_parser("mips", help="renormalised mip chain of a normal map",
                          description="Mip levels that average the unnormalised vectors and renormalise; "
                          "written as <stem>_mip<k>.<ext> in the output folder.")
-    _add_inputs(p, "NORMAL")
-    p.add_argument("--levels", type=_positive_int, default=None, help="number of levels, level 0 included (default: down to 1x1)")
-    p.add_argument("--toksvig", action="store_true", help="store the average length |n| (Toksvig) in alpha")
-    from bumpkit.cli import positive_float
+    from bumpkit.cli import positive_float, positive_int
 
+    _add_inputs(p, "NORMAL")
+    p.add_argument("--levels", type=positive_int, default=None, help="number of levels, level 0 included (default: down to 1x1)")
+    p.add_argument("--toksvig", action="store_true", help="store the average length |n| (Toksvig) in alpha")
     p.add_argument("--shininess", type=positive_float, default=None, metavar="M",
                    help="with --toksvig: store the Toksvig factor |n| / (|n| + M (1 - |n|)) instead")
     _add_output_options(p, default_bits=8, folder_only=True)
@@ -169,10 +161,12 @@ def _register_mips(kinds) -> None:
 
 
 def _register_cubemap(kinds) -> None:
+    from bumpkit.cli import positive_int
+
     p = kinds.add_parser("cubemap", help="normalisation cube map",
                          description="Each texel holds the encoded unit vector pointing at it; faces in the GL order "
                          "+X -X +Y -Y +Z -Z, as posx..negz files in the folder OUT, or one horizontal cross image.")
-    p.add_argument("--size", type=_positive_int, required=True, metavar="N", help="face size in texels")
+    p.add_argument("--size", type=positive_int, required=True, metavar="N", help="face size in texels")
     p.add_argument("--layout", choices=("faces", "cross"), default="faces", help="six files (default) or one cross image")
     p.add_argument("-o", "--output", type=Path, required=True, metavar="OUT", help="folder (faces) or file (cross)")
     group = p.add_argument_group("output")

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import argparse
 import json
 from dataclasses import replace
 from pathlib import Path
@@ -16,34 +15,19 @@ def _sizes(text: str) -> tuple[tuple[int, int], ...]:
     return tuple(parse_size(part) for part in text.split(","))
 
 
-def _names(text: str) -> tuple[str, ...]:
-    names = tuple(part.strip() for part in text.split(",") if part.strip())
-    if not names:
-        raise argparse.ArgumentTypeError(f"{text!r} names no technique")
-    return names
-
-
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{text!r} must be at least 1")
-    return value
-
-
 def register(sub) -> None:
+    from bumpkit.cli import positive_int, technique_names
+
     p = sub.add_parser("bench", help="frame time and fetches of every technique, bake and tangent throughput",
                        description="Time every catalogue technique at 640x480 and 1280x720 against plain Phong (timer "
                                    "query, wall and CPU clocks, fetches per pixel), the parallax family per layer count "
                                    "against a LearnOpenGL-style POM, map baking against the numpy reference and tangent "
                                    "generation per mesh size; print tables and write JSON.")
     p.add_argument("--only", choices=PARTS, default=None, help="run one part of the suite")
-    p.add_argument("--frames", type=_positive_int, default=60, help="most timed frames per measurement (default 60)")
+    p.add_argument("--frames", type=positive_int, default=60, help="most timed frames per measurement (default 60)")
     p.add_argument("--sizes", type=_sizes, default=None, metavar="WxH,...",
                    help="frame sizes of the render parts (default 640x480,1280x720)")
-    p.add_argument("--techniques", type=_names, default=None, metavar="A,B,...",
+    p.add_argument("--techniques", type=technique_names, default=None, metavar="A,B,...",
                    help="time only these techniques (phong, the baseline, is always timed)")
     p.add_argument("--quick", action="store_true", help="fewer repetitions (for CI); the same sizes and baselines")
     p.add_argument("--json", type=Path, default=Path("bumpkit-bench.json"), help="JSON report (default ./bumpkit-bench.json)")
