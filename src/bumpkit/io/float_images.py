@@ -27,10 +27,10 @@ from collections.abc import Iterable, Iterator
 
 import numpy as np
 
-from bumpkit.errors import InputError
-from bumpkit.io._text import describe, one_line, show_path
+from bumpkit.io._arrays import image_planes
+from bumpkit.io._text import describe, show_path
 from bumpkit.io.atomic import PathLike, atomic_output, cannot_write, os_reason
-from bumpkit.io.images import MAX_PIXELS, MAX_SIDE
+from bumpkit.io.images import MAX_PIXELS, check_size, input_error, read_head
 
 __all__ = [
     "FLOAT_SUFFIXES",
@@ -54,36 +54,6 @@ _c_output_lock = threading.Lock()
 def is_float_image_path(path: PathLike) -> bool:
     """True when the suffix names a float format (``.exr`` or ``.npy``)."""
     return pathlib.Path(path).suffix.lower() in FLOAT_SUFFIXES
-
-
-def _fail(path: PathLike, what: str) -> InputError:
-    return InputError(one_line(f"{show_path(path)}: {what}"))
-
-
-def _head(path: pathlib.Path, size: int = 8) -> bytes:
-    try:
-        with open(path, "rb") as stream:
-            head = stream.read(size)
-    except FileNotFoundError:
-        raise _fail(path, "no such file") from None
-    except IsADirectoryError:
-        raise _fail(path, "is a folder, not an image file") from None
-    except PermissionError:
-        raise _fail(path, "cannot read: permission denied") from None
-    except OSError as exc:
-        raise _fail(path, f"cannot read: {exc.strerror or describe(exc)}") from exc
-    if not head:
-        raise _fail(path, "empty file (0 bytes), not an image")
-    return head
-
-
-def _check_size(path: pathlib.Path, width: int, height: int, max_pixels: int) -> None:
-    if width <= 0 or height <= 0:
-        raise _fail(path, f"zero-size image ({width}x{height} pixels)")
-    if width * height > max_pixels:
-        raise _fail(path, f"{width}x{height} pixels exceeds the limit of {max_pixels} pixels")
-    if max(width, height) > MAX_SIDE:
-        raise _fail(path, f"{width}x{height} pixels: a side exceeds the limit of {MAX_SIDE} pixels")
 
 
 def read_float_image(path: PathLike, *, max_pixels: int = MAX_PIXELS) -> np.ndarray:
@@ -111,9 +81,9 @@ def read_float_image(path: PathLike, *, max_pixels: int = MAX_PIXELS) -> np.ndar
     elif suffix == ".npy":
         pixels = _read_npy(file, max_pixels)
     else:
-        raise _fail(file, f"not a float image file (expected {' or '.join(FLOAT_SUFFIXES)})")
+        raise input_error(file, f"not a float image file (expected {' or '.join(FLOAT_SUFFIXES)})")
     if not np.isfinite(pixels).all():
-        raise _fail(file, "contains non-finite values (NaN or infinity)")
+        raise input_error(file, "contains non-finite values (NaN or infinity)")
     return pixels
 
 
@@ -152,8 +122,8 @@ def _captured_c_output() -> Iterator[list[str]]:
 
 
 def _read_exr(path: pathlib.Path, max_pixels: int) -> np.ndarray:
-    if _head(path, 4) != _EXR_MAGIC:
-        raise _fail(path, "not an OpenEXR file (wrong magic number)")
+    if read_head(path, 4) != _EXR_MAGIC:
+        raise input_error(path, "not an OpenEXR file (wrong magic number)")
     import OpenEXR
 
     def header_window():
@@ -166,7 +136,7 @@ def _read_exr(path: pathlib.Path, max_pixels: int) -> np.ndarray:
 
     low, high = _exr_call(path, header_window)
     width, height = int(high[0] - low[0] + 1), int(high[1] - low[1] + 1)
-    _check_size(path, width, height, max_pixels)
+    check_size(path, width, height, max_pixels)
     channels = _exr_call(path, pixel_planes)
     names = set(channels)
     if names and names <= set(_RGBA):
@@ -175,10 +145,10 @@ def _read_exr(path: pathlib.Path, max_pixels: int) -> np.ndarray:
         order = ["Y", "A"] if "A" in names else ["Y"]
     else:
         listed = ", ".join(sorted(names)) or "none"
-        raise _fail(path, f"unsupported OpenEXR channels ({listed}); expected R, G, B, A or Y")
+        raise input_error(path, f"unsupported OpenEXR channels ({listed}); expected R, G, B, A or Y")
     planes = [channels[name] for name in order]
     if any(plane.shape != (height, width) for plane in planes):
-        raise _fail(path, "OpenEXR channels with subsampling are not supported")
+        raise input_error(path, "OpenEXR channels with subsampling are not supported")
     return np.stack([plane.astype(np.float32) for plane in planes], axis=2)
 
 
@@ -195,36 +165,30 @@ def _exr_call(path: pathlib.Path, call):
     if error is not None:
         # The library's own first line is the most specific; drop the path it repeats.
         reason = (lines[0] if lines else describe(error)).replace(f"{path}: ", "")
-        raise _fail(path, f"truncated or corrupt OpenEXR file ({reason})") from error
+        raise input_error(path, f"truncated or corrupt OpenEXR file ({reason})") from error
     return result
 
 
 def _read_npy(path: pathlib.Path, max_pixels: int) -> np.ndarray:
-    if _head(path, 6) != _NPY_MAGIC:
-        raise _fail(path, "not a numpy .npy file (wrong magic number)")
+    if read_head(path, 6) != _NPY_MAGIC:
+        raise input_error(path, "not a numpy .npy file (wrong magic number)")
     try:
         array = np.load(path, mmap_mode="r", allow_pickle=False)
     except ValueError as exc:
-        raise _fail(path, f"truncated or corrupt .npy file ({describe(exc)})") from exc
+        raise input_error(path, f"truncated or corrupt .npy file ({describe(exc)})") from exc
     except OSError as exc:
-        raise _fail(path, f"cannot read: {os_reason(exc)}") from exc
+        raise input_error(path, f"cannot read: {os_reason(exc)}") from exc
     if array.ndim not in (2, 3) or (array.ndim == 3 and not 1 <= array.shape[2] <= 4):
-        raise _fail(path, f"expected an array of shape (H, W) or (H, W, 1..4), got {array.shape}")
+        raise input_error(path, f"expected an array of shape (H, W) or (H, W, 1..4), got {array.shape}")
     if array.dtype.kind != "f":
-        raise _fail(path, f"expected a float array, got dtype {array.dtype}")
-    _check_size(path, array.shape[1], array.shape[0], max_pixels)
+        raise input_error(path, f"expected a float array, got dtype {array.dtype}")
+    check_size(path, array.shape[1], array.shape[0], max_pixels)
     pixels = np.array(array, dtype=np.float32)
     return pixels if pixels.ndim == 3 else pixels[:, :, np.newaxis]
 
 
 def _float_planes(array: np.ndarray) -> np.ndarray:
-    data = np.asarray(array)
-    if data.ndim == 2:
-        data = data[:, :, np.newaxis]
-    if data.ndim != 3 or data.shape[2] not in _WRITE_NAMES:
-        raise ValueError(f"expected an array of shape (H, W) or (H, W, 1..4), got {data.shape}")
-    if data.shape[0] == 0 or data.shape[1] == 0:
-        raise ValueError(f"cannot write an empty image of shape {data.shape}")
+    data = image_planes(array)
     if data.dtype.kind != "f":
         raise ValueError(f"expected a float array, got dtype {data.dtype}")
     if not np.isfinite(data).all():

@@ -109,11 +109,11 @@ def load_image(path: PathLike, *, max_pixels: int = MAX_PIXELS) -> LoadedImage:
     decoded by Pillow.
     """
     file = pathlib.Path(path)
-    head = _read_head(file)
+    head = read_head(file)
     png_header = None
     if head.startswith(_PNG_SIGNATURE):
         png_header = _parse_png_header(file, head)
-        _check_size(file, png_header.width, png_header.height, max_pixels)
+        check_size(file, png_header.width, png_header.height, max_pixels)
         if png_header.bit_depth == 16 and png_header.colour_type in (2, 4, 6):
             # Pillow reads these as 8-bit (and LA as RGBA), so they go through pypng.
             return LoadedImage(file, _decode_png16(file), 16)
@@ -153,7 +153,7 @@ def read_image(path: PathLike, *, channels: int | None = None) -> np.ndarray:
     if channels is None or channels == have:
         return values
     if channels <= 2 and have > 2:
-        raise _fail(
+        raise input_error(
             path,
             f"expected a greyscale image for {channels} channel(s), "
             f"but it is {image.mode} ({have} channels)",
@@ -202,14 +202,14 @@ def read_height(path: PathLike, *, channel: str = "luminance") -> np.ndarray:
     """
     name = channel.lower()
     if name not in ("luminance", "r", "g", "b", "a"):
-        raise _fail(path, f"unknown height channel {channel!r} (expected luminance, r, g, b or a)")
+        raise input_error(path, f"unknown height channel {channel!r} (expected luminance, r, g, b or a)")
     image = load_image(path)
     pixels = image.pixels
     have = pixels.shape[2]
     top = float((1 << image.bits) - 1)
     if name == "a":
         if have not in (2, 4):
-            raise _fail(path, f"has no alpha channel (it is {image.mode})")
+            raise input_error(path, f"has no alpha channel (it is {image.mode})")
         return _scaled(pixels[:, :, have - 1], top)
     if have <= 2:
         return _scaled(pixels[:, :, 0], top)
@@ -229,24 +229,26 @@ def _scaled(samples: np.ndarray, top: float) -> np.ndarray:
     return out
 
 
-def _fail(path: PathLike, what: str) -> InputError:
+def input_error(path: PathLike, what: str) -> InputError:
+    """The error for an unreadable input: ``"<path>: <what>"`` on one line."""
     return InputError(one_line(f"{show_path(path)}: {what}"))
 
 
-def _read_head(path: pathlib.Path) -> bytes:
+def read_head(path: pathlib.Path, size: int = _HEAD_BYTES) -> bytes:
+    """The first ``size`` bytes of an image file; missing, unreadable or empty files raise."""
     try:
         with open(path, "rb") as stream:
-            head = stream.read(_HEAD_BYTES)
+            head = stream.read(size)
     except FileNotFoundError:
-        raise _fail(path, "no such file") from None
+        raise input_error(path, "no such file") from None
     except IsADirectoryError:
-        raise _fail(path, "is a folder, not an image file") from None
+        raise input_error(path, "is a folder, not an image file") from None
     except PermissionError:
-        raise _fail(path, "cannot read: permission denied") from None
+        raise input_error(path, "cannot read: permission denied") from None
     except OSError as exc:
-        raise _fail(path, f"cannot read: {exc.strerror or describe(exc)}") from exc
+        raise input_error(path, f"cannot read: {exc.strerror or describe(exc)}") from exc
     if not head:
-        raise _fail(path, "empty file (0 bytes), not an image")
+        raise input_error(path, "empty file (0 bytes), not an image")
     return head
 
 
@@ -260,17 +262,18 @@ class _PngHeader(NamedTuple):
 def _parse_png_header(path: pathlib.Path, head: bytes) -> _PngHeader:
     """The IHDR fields that matter here; IHDR must be the first chunk."""
     if len(head) < 33 or head[12:16] != b"IHDR":
-        raise _fail(path, "truncated or corrupt PNG file (no IHDR header)")
+        raise input_error(path, "truncated or corrupt PNG file (no IHDR header)")
     return _PngHeader(*struct.unpack(">IIBB", head[16:26]))
 
 
-def _check_size(path: pathlib.Path, width: int, height: int, max_pixels: int) -> None:
-    if width == 0 or height == 0:
-        raise _fail(path, f"zero-size image ({width}x{height} pixels)")
+def check_size(path: pathlib.Path, width: int, height: int, max_pixels: int) -> None:
+    """Refuse a zero-size (or, from a float header, negative-size) image, or one over the limits."""
+    if width <= 0 or height <= 0:
+        raise input_error(path, f"zero-size image ({width}x{height} pixels)")
     if width * height > max_pixels:
-        raise _fail(path, f"{width}x{height} pixels exceeds the limit of {max_pixels} pixels")
+        raise input_error(path, f"{width}x{height} pixels exceeds the limit of {max_pixels} pixels")
     if max(width, height) > MAX_SIDE:
-        raise _fail(path, f"{width}x{height} pixels: a side exceeds the limit of {MAX_SIDE} pixels")
+        raise input_error(path, f"{width}x{height} pixels: a side exceeds the limit of {MAX_SIDE} pixels")
 
 
 def _decode_png16(path: pathlib.Path) -> np.ndarray:
@@ -288,7 +291,7 @@ def _decode_png16(path: pathlib.Path) -> np.ndarray:
         raise
     except Exception as exc:
         what = f"cannot decode 16-bit PNG: truncated or corrupt file ({describe(exc)})"
-        raise _fail(path, what) from exc
+        raise input_error(path, what) from exc
     pixels = out.reshape(height, width, planes)
     key = info.get("transparent")
     if key is not None and planes in (1, 3):
@@ -328,23 +331,23 @@ def _decode_with_pillow(
         except UnidentifiedImageError:
             raise _unidentified(path, head, png_header) from None
         except Image.DecompressionBombError as exc:
-            raise _fail(path, f"refused as a possible decompression bomb: {describe(exc)}") from exc
+            raise input_error(path, f"refused as a possible decompression bomb: {describe(exc)}") from exc
         except MemoryError:
             raise
         except Exception as exc:
-            raise _fail(path, f"cannot read the image header: {describe(exc)}") from exc
+            raise input_error(path, f"cannot read the image header: {describe(exc)}") from exc
     with image:
-        _check_size(path, image.width, image.height, max_pixels)
+        check_size(path, image.width, image.height, max_pixels)
         try:
             image.load()
         except Image.DecompressionBombError as exc:
-            raise _fail(path, f"refused as a possible decompression bomb: {describe(exc)}") from exc
+            raise input_error(path, f"refused as a possible decompression bomb: {describe(exc)}") from exc
         except MemoryError:
             raise
         except Exception as exc:
             # Covers truncation: ImageFile.LOAD_TRUNCATED_IMAGES is left False, so Pillow
             # raises instead of handing out a partly decoded image.
-            raise _fail(path, f"cannot decode {image.format} image: {describe(exc)}") from exc
+            raise input_error(path, f"cannot decode {image.format} image: {describe(exc)}") from exc
         return _pillow_pixels(path, image, png_header)
 
 
@@ -352,14 +355,14 @@ def _unidentified(
     path: pathlib.Path, head: bytes, png_header: _PngHeader | None
 ) -> InputError:
     if png_header is not None:
-        return _fail(path, "truncated or corrupt PNG file")
+        return input_error(path, "truncated or corrupt PNG file")
     if path.suffix.lower() in _TGA_SUFFIXES and len(head) >= 18:
         # Pillow rejects a zero-size TGA as "not a TGA file"; say what is actually wrong.
         width, height = struct.unpack("<HH", head[12:16])
         if head[1] in (0, 1) and head[2] in (1, 2, 3, 9, 10, 11) and 0 in (width, height):
-            return _fail(path, f"zero-size image ({width}x{height} pixels)")
-        return _fail(path, "not a valid TGA file")
-    return _fail(path, f"not a supported image file (expected {_FORMAT_NAMES})")
+            return input_error(path, f"zero-size image ({width}x{height} pixels)")
+        return input_error(path, "not a valid TGA file")
+    return input_error(path, f"not a supported image file (expected {_FORMAT_NAMES})")
 
 
 def _pillow_pixels(
@@ -381,10 +384,10 @@ def _pillow_pixels(
     elif mode == "I":
         pixels = np.array(image)
         if pixels.min() < 0 or pixels.max() > 65535:
-            raise _fail(path, "32-bit integer samples outside 0..65535 are not supported")
+            raise input_error(path, "32-bit integer samples outside 0..65535 are not supported")
         pixels = pixels.astype(np.uint16)
     elif mode == "F":
-        raise _fail(path, "floating-point images are not supported")
+        raise input_error(path, "floating-point images are not supported")
     else:
         # CMYK, YCbCr, LAB, RGBX, premultiplied RGBa, ...
         has_alpha = "A" in image.getbands() or "a" in image.getbands()

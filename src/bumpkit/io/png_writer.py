@@ -15,6 +15,7 @@ from typing import BinaryIO
 
 import numpy as np
 
+from bumpkit.io._arrays import image_planes
 from bumpkit.io.atomic import PathLike, atomic_output, cannot_write, os_reason
 
 _SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -72,13 +73,7 @@ def to_png_samples(array: np.ndarray, bits: int) -> np.ndarray:
     """Validate ``array`` and return it as ``(H, W, C)`` unsigned samples of ``bits`` bits."""
     if bits not in (8, 16):
         raise ValueError(f"bits must be 8 or 16, not {bits!r}")
-    data = np.asarray(array)
-    if data.ndim == 2:
-        data = data[:, :, np.newaxis]
-    if data.ndim != 3 or data.shape[2] not in _COLOUR_TYPE:
-        raise ValueError(f"expected an array of shape (H, W) or (H, W, 1..4), got {data.shape}")
-    if data.shape[0] == 0 or data.shape[1] == 0:
-        raise ValueError(f"cannot write an empty image of shape {data.shape}")
+    data = image_planes(array)
     top = (1 << bits) - 1
     dtype = np.uint8 if bits == 8 else np.uint16
     if np.issubdtype(data.dtype, np.floating):
