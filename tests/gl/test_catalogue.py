@@ -45,6 +45,12 @@ class FakeScene:
     double_sided: bool = False
 
 
+def _tiny_maps():
+    from bumpkit.render import SurfaceMaps
+
+    return SurfaceMaps(color=np.ones((2, 2, 4), np.float32), height=np.zeros((2, 2), np.float32))
+
+
 def variants(technique):
     """Every combination of the technique's choices x normal-map format x tangent source."""
     choices = [p for p in technique.parameters if isinstance(p, Choice)]
@@ -67,6 +73,13 @@ def test_every_combination_compiles(renderer, name):
             assert program.glo > 0
             count += 1
     assert count >= 4
+    # and once with the lighting compiled in, as Renderer(specialise=True) draws it
+    from bumpkit.render.renderer import lighting_constants, technique_uniforms
+    from bumpkit.render import Scene
+    from bumpkit.mesh import ggsample09_sphere
+
+    defaults = technique_uniforms(technique, Scene(mesh=ggsample09_sphere(8, 4), maps=_tiny_maps()))
+    assert renderer.programs.get(technique.recipe(None, {}, extra=lighting_constants(defaults))).glo > 0
 
 
 def test_defines_tested_in_glsl_are_produced_by_python_and_back():
@@ -77,7 +90,7 @@ def test_defines_tested_in_glsl_are_produced_by_python_and_back():
         defined |= set(re.findall(r"#\s*define\s+([A-Z][A-Z0-9_]+)", text))
     from bumpkit.techniques.model import SCENE_DEFINES
 
-    produced = set(SCENE_DEFINES)
+    produced = set(SCENE_DEFINES) | {"LIGHTING_CONSTANTS"}  # the renderer's, see render/renderer.py
     for t in CATALOGUE.values():
         produced |= set(t.features)
         for p in t.parameters:

@@ -57,8 +57,11 @@ class _Draw:
 class Renderer:
     """Offscreen renderer of ``size = (width, height)`` pixels."""
 
-    def __init__(self, ctx=None, *, size: tuple[int, int] = (640, 480)):
+    def __init__(self, ctx=None, *, size: tuple[int, int] = (640, 480), specialise: bool = True):
         self.ctx = ctx if ctx is not None else create_headless_context()
+        # compile the lighting values into the programs (faster on llvmpipe); the viewer
+        # turns this off so that moving a slider changes a uniform, not the program
+        self.specialise = specialise
         self.programs = ProgramCache(self.ctx)
         self.programs.on_release = self.forget
         self._meshes: dict[int, tuple[Mesh, _GpuMesh]] = {}
@@ -267,9 +270,10 @@ class Renderer:
         for obj in scene.extras:
             tech = get_technique(obj.technique) if isinstance(obj.technique, str) else obj.technique
             params = dict(obj.params)
-            program = self.programs.get(tech.recipe(_ObjectView(obj, scene), params))
+            uniforms = technique_uniforms(tech, scene, params)
+            program = self.programs.get(tech.recipe(_ObjectView(obj, scene), params, extra=self._constants(uniforms)))
             textures = self.textures_for(obj.maps, nz=scene.nz, normal_format="rgba8")
-            yield tech, _Draw(program, obj.mesh, textures, obj.model_matrix(), technique_uniforms(tech, scene, params),
+            yield tech, _Draw(program, obj.mesh, textures, obj.model_matrix(), uniforms,
                               tech.texture_options(params), patches=tech.patches, double_sided=obj.double_sided)
 
     def render(self, scene: Scene, technique, phase: float = 0.0, params: dict | None = None) -> np.ndarray:
@@ -299,11 +303,11 @@ class Renderer:
         model = scene.model(phase)
         if tech.passes:
             for p in tech.passes:
-                program = self.programs.get(tech.recipe(scene, params, extra=p.defines))
+                program = self.programs.get(tech.recipe(scene, params, extra={**p.defines, **self._constants(uniforms)}))
                 with _pass_state(self.ctx, target, p.blend):
                     self._issue(_Draw(program, scene.mesh, textures, model, uniforms, options, patches=tech.patches), scene, phase)
         else:
-            main = _Draw(self.programs.get(tech.recipe(scene, params)), scene.mesh, textures, model, uniforms, options,
+            main = _Draw(self.programs.get(tech.recipe(scene, params, extra=self._constants(uniforms))), scene.mesh, textures, model, uniforms, options,
                          patches=tech.patches, double_sided=scene.double_sided)
             transparent = [item for t, item in statics if t.blend != "opaque"]
             if tech.blend == "opaque":
@@ -319,6 +323,10 @@ class Renderer:
                     self._issue(item, scene, phase)
         if target is not self.fbo:
             self.ctx.copy_framebuffer(self.fbo, target)
+
+    def _constants(self, uniforms: dict) -> dict:
+        """The defines that compile the lighting values in, when specialising."""
+        return lighting_constants(uniforms) if self.specialise else {}
 
     def release(self) -> None:
         for _, _, vao in self._vaos.values():
@@ -412,8 +420,35 @@ class _coverage_state:
 
 
 def technique_uniforms(tech, scene: Scene, params: dict | None = None) -> dict:
-    """The scene's lighting and light, overridden by the technique's parameter values."""
+    """The scene's lighting and light, overridden by the technique's parameter values, with
+    the products the shaders use (:func:`lighting_products`)."""
     uniforms = scene.lighting.uniforms()
     uniforms["light_eye"] = tuple(float(c) for c in scene.light_eye)
     uniforms.update(tech.uniforms(params))
+    uniforms.update(lighting_products(uniforms))
     return uniforms
+
+
+def lighting_products(values: dict) -> dict:
+    """K_amb (x) L_amb, K_diff (x) L_diff, K_spec (x) L_spec, in float32 as the GPU would
+    multiply them (``shaders/common/material.glsl`` says why they are precomputed)."""
+    def product(k: str, l: str) -> tuple:
+        return tuple(float(v) for v in np.float32(values[k]) * np.float32(values[l]))
+
+    return {"ambient_term": product("kamb", "lamb"), "diffuse_factor": product("kdiff", "ldiff"),
+            "specular_factor": product("kspec", "lspec")}
+
+
+def _glsl_float(value: float) -> str:
+    # repr of a float32 value widened to double: parsed back as float32 it is the same value
+    return repr(float(np.float32(value)))
+
+
+def lighting_constants(uniforms: dict) -> dict:
+    """``LIGHTING_CONSTANTS`` and the values of the products and K_shi as GLSL literals."""
+    def vec4(values) -> str:
+        return "vec4(" + ", ".join(_glsl_float(v) for v in values) + ")"
+
+    return {"LIGHTING_CONSTANTS": 1, "AMBIENT_TERM": vec4(uniforms["ambient_term"]),
+            "DIFFUSE_FACTOR": vec4(uniforms["diffuse_factor"]), "SPECULAR_FACTOR": vec4(uniforms["specular_factor"]),
+            "KSHI": _glsl_float(uniforms["kshi"])}

@@ -69,7 +69,7 @@ class ViewerApp:
         self.ctx = ctx
         self.options = options
         self.state = state if state is not None else options.initial_state()
-        self.renderer = Renderer(ctx, size=options.view_size)
+        self.renderer = Renderer(ctx, size=options.view_size, specialise=False)  # sliders change uniforms, not programs
         self.canvas = Canvas(ctx)
         self.watcher = hot_reload.ShaderWatcher(self.renderer.programs)
         self.watcher.track(hot_reload.package_shader_names())

@@ -21,6 +21,6 @@ vec4 shade_dot3(Surface s, ShadingFrame f)
     vec3 light = texture(normalize_cube, f.light_raw).xyz;
 #endif
     float ndotl = max(dot(n, light), 0.0);
-    return s.albedo * (kamb * lamb + ndotl * kdiff * ldiff);
+    return s.albedo * (ambient_term + ndotl * diffuse_factor);
 }
 #define STAGE_SHADE shade_dot3

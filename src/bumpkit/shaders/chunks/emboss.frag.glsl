@@ -24,7 +24,7 @@ vec4 shade_emboss(Surface s, ShadingFrame f)
     return vec4(vec3(emboss_scale * textureLod(height_map, s.uv + shift, 0.0).r), 0.0);
 #else
     vec3 nn = vec3(0.0, 0.0, 1.0);
-    return vec4((kamb * lamb + max(dot(nn, f.l), 0.0) * kdiff * ldiff).rgb, 0.0);
+    return vec4((ambient_term + max(dot(nn, f.l), 0.0) * diffuse_factor).rgb, 0.0);
 #endif
 }
 #define STAGE_SHADE shade_emboss

@@ -1,11 +1,22 @@
 // Lighting and material constants of the Blinn-Phong core (techniques.md §1).
-// Defaults are ggsample09.frag's; the technique catalogue (techniques/lighting.py) lists
-// the same names with their ranges.
-uniform vec4 lamb = vec4(0.2, 0.2, 0.2, 1.0);   // L_amb
-uniform vec4 ldiff = vec4(1.0, 1.0, 1.0, 0.0);  // L_diff
-uniform vec4 lspec = vec4(1.0, 1.0, 1.0, 0.0);  // L_spec
-uniform vec4 kamb = vec4(0.6, 0.6, 0.6, 1.0);   // K_amb
-uniform vec4 kdiff = vec4(0.6, 0.6, 0.6, 1.0);  // K_diff
-uniform vec4 kspec = vec4(0.4, 0.4, 0.4, 1.0);  // K_spec
-uniform float kshi = 40.0;                      // K_shi
-uniform vec3 light_eye = vec3(4.0, 5.0, 6.0);   // directional light towards the light, eye space
+// The catalogue (techniques/lighting.py) holds K_amb, K_diff, K_spec, L_amb, L_diff and
+// L_spec with their ranges (defaults are ggsample09.frag's); the shaders need only their
+// products, which the renderer computes once per draw (render/renderer.py,
+// lighting_products). ggsample09 declares them const and its compiler folds the
+// products; as uniforms, llvmpipe would multiply them again for every pixel (measured:
+// about 40 % of the ggsample09-bump frame at 1280x720).
+// LIGHTING_CONSTANTS: the renderer compiled the values in (Renderer(specialise=True), the
+// default for one-off renders and benchmarks): as consts they fold further, as in the
+// original; the viewer keeps them uniforms so that sliders need no recompiling.
+#ifdef LIGHTING_CONSTANTS
+const vec4 ambient_term = AMBIENT_TERM;
+const vec4 diffuse_factor = DIFFUSE_FACTOR;
+const vec4 specular_factor = SPECULAR_FACTOR;
+const float kshi = KSHI;
+#else
+uniform vec4 ambient_term = vec4(0.12, 0.12, 0.12, 1.0);    // K_amb (x) L_amb
+uniform vec4 diffuse_factor = vec4(0.6, 0.6, 0.6, 0.0);     // K_diff (x) L_diff
+uniform vec4 specular_factor = vec4(0.4, 0.4, 0.4, 0.0);    // K_spec (x) L_spec
+uniform float kshi = 40.0;                                  // K_shi
+#endif
+uniform vec3 light_eye = vec3(4.0, 5.0, 6.0);               // direction towards the (directional) light, eye space
