@@ -6,27 +6,14 @@
 // from the normal map. "precise" keeps the interpolation free of fused multiply-adds that
 // could round differently in the two triangles sharing an edge.
 layout (triangles, equal_spacing, ccw) in;
-#include "common/tangent_space.glsl"
-#include "common/material.glsl"
+#include "common/surface_outputs.glsl"
 #include "chunks/displacement.glsl"
-
-uniform mat4 mw;
-uniform mat4 mc;
-uniform mat4 mg;
 
 in vec3 patch_position[];
 in vec3 patch_normal[];
 in vec2 patch_uv[];
 in vec4 patch_tangent[];
 
-out vec3 l;
-out vec3 h;
-out vec3 view_ts;
-out vec3 light_ts_raw;
-out vec2 tc;
-out vec3 position_eye;
-out vec3 normal_eye;
-out vec4 tangent_eye;
 #pragma bumpkit chunks
 
 void main()
@@ -40,20 +27,8 @@ void main()
     vec3 n = normalize((mg * vec4(n_object, 0.0)).xyz);
 #ifdef USE_VERTEX_TANGENT
     vec4 t = w.x * patch_tangent[0] + w.y * patch_tangent[1] + w.z * patch_tangent[2];
-    tangent_eye = vec4(mat3(mw) * t.xyz, patch_tangent[0].w);
-    mat3 m = mesh_tangent_basis(n, tangent_eye);
+    write_surface_outputs(position, n, vec4(t.xyz, patch_tangent[0].w), uv);
 #else
-    tangent_eye = vec4(0.0);
-    mat3 m = sphere_tangent_basis(n);
+    write_surface_outputs(position, n, vec4(0.0), uv);
 #endif
-    vec4 pe = mw * position;
-    vec3 v = -m * normalize(pe.xyz / pe.w);
-    light_ts_raw = m * light_eye;
-    l = normalize(m * light_eye);
-    h = normalize(l + v);
-    view_ts = v;
-    tc = uv;
-    position_eye = pe.xyz / pe.w;
-    normal_eye = n;
-    gl_Position = mc * position;
 }
