@@ -26,16 +26,6 @@ def parse_size(text: str) -> tuple[int, int]:
     return w, h
 
 
-def parse_param(text: str) -> tuple[str, float]:
-    name, sep, value = text.partition("=")
-    try:
-        if not sep:
-            raise ValueError
-        return name.strip(), float(value)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"parameter {text!r} is not NAME=NUMBER") from None
-
-
 def non_negative_time(text: str) -> float:
     try:
         value = float(text)
@@ -126,10 +116,6 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("bumpkit: interrupted", file=sys.stderr)
         return 130
-
-
-def output_path(text: str) -> Path:
-    return Path(text)
 
 
 def require_file(path: Path | None, what: str) -> None:
