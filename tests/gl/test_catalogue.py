@@ -110,6 +110,19 @@ def test_every_chunk_file_is_used_by_a_technique():
     assert chunk_files - programs <= used | {n for n in chunk_files if n.startswith(("displacement", "programs"))}
 
 
+def test_the_normal_map_is_decoded_in_one_place():
+    """Only common/normal_decode.glsl turns normal-map texels into normals; other files may
+    read the map's alpha (the height, ggsample09's highlight mask) and nothing else."""
+    sampling = re.compile(r"texture\w*\(\s*normal\s*,[^;]*")
+    for name, text in glsl_files().items():
+        if name == "normal_decode.glsl":
+            continue
+        for call in sampling.findall(text):
+            assert re.search(r"\)\s*\.\s*[wa]\b", call), f"{name} decodes the normal map itself: {call.strip()}"
+    readers = {name for name, t in CATALOGUE.items() if t.reads_normal_map}
+    assert {"normal-map", "dot3", "pom", "ggsample09-bump"} <= readers and "phong" not in readers
+
+
 def test_unknown_technique_and_parameter_errors():
     with pytest.raises(InputError, match="unknown technique 'nope'"):
         get_technique("nope")

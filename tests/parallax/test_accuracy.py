@@ -33,9 +33,9 @@ def test_reference_shading_is_the_renderers(renderer, small_bricks, degrees):
     the specular power amplifies at a few sharp mortar edges)."""
     renderer.resize((96, 72))
     scene = accuracy_scene(small_bricks, degrees)
-    params = {"normal_y": "down"}
+    params = {}
     uniforms = technique_uniforms(get_technique("normal-map"), scene, params)
-    ref = reference_image(scene, (96, 72), HeightField(small_bricks.height, 0.0, 0.0), uniforms, normal_y="down")
+    ref = reference_image(scene, (96, 72), HeightField(small_bricks.height, 0.0, 0.0), uniforms)
     image = renderer.render(scene, "normal-map", 0.0, params)
     covered = ref.view.covered
     assert np.array_equal(covered, image[..., 3] > 0)

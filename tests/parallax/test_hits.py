@@ -112,8 +112,8 @@ def test_lod_fade_turns_pom_into_normal_mapping(renderer):
 
     renderer.resize((48, 36))  # the 512 x 512 bricks minified: height map level about 3
     scene = accuracy_scene(material("bricks"), 40.0)
-    params = {**DEEP, "shadow": "soft", "normal_y": "down"}
-    bump = renderer.render(scene, "normal-map", 0.0, {"normal_y": "down"})
+    params = {**DEEP, "shadow": "soft"}
+    bump = renderer.render(scene, "normal-map", 0.0)
     faded = renderer.render(scene, "pom", 0.0, {**params, "lod_fade_start": 0.0, "lod_fade_range": 0.001})
     np.testing.assert_array_equal(faded, bump)
     kept = renderer.render(scene, "pom", 0.0, {**params, "lod_fade_start": 16.0})

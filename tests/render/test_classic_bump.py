@@ -67,15 +67,26 @@ def test_blinn_perturbs_n_by_the_offsets(renderer):
     assert b_u == pytest.approx(-6.0 / 10.0, rel=1e-5)  # central difference 2 x 3 units over nz 10
 
 
-@pytest.mark.parametrize("convention, ny", [("up", -4.0), ("down", 4.0)])
+@pytest.mark.parametrize("convention, ny", [("up", 4.0), ("down", -4.0)])
 def test_normal_map_y_convention_and_formats(renderer, convention, ny):
-    """ggsample09's map from a vertical ramp has ny = H(above) - H(below) = -4: it points
-    down the image; normal_y=down flips it back up (the frame's +b)."""
+    """The map bumpkit makes from a vertical ramp (heights growing down the image) is +Y up:
+    ny = H(below) - H(above) = +4, the slope faces up the image (the frame's +b);
+    normal_y=down reads it as a DirectX map, upside down."""
     height = ramp("y")
     for fmt in ("rgba8", "rgba16f", "rgba32f"):
         scene = Scene(mesh=quad(), maps=constant_maps(ALBEDO, height), normal_format=fmt, light_eye=(0.0, 0.8, 0.7))
         image = render(renderer, scene, "normal-map", {"normal_y": convention})
         check(image, scene, (0.0, ny, 10.0))
+
+
+def test_ggsample09_reads_the_original_programs_own_map(renderer):
+    """ggsample09-bump alone gets the original's map, ny = H(above) - H(below) = -4 on the
+    same ramp: the quirk homework mode reproduces."""
+    scene = Scene(mesh=quad(), maps=constant_maps(ALBEDO, ramp("y")), light_eye=(0.0, 0.8, 0.7))
+    renderer.resize(SIZE)
+    image = renderer.render(scene, "ggsample09-bump", 0.0, {"kspec": 0.0}).astype(np.float64) / 255.0
+    expected = renderer.render(scene, "normal-map", 0.0, {"normal_y": "down", "kspec": 0.0}).astype(np.float64) / 255.0
+    np.testing.assert_allclose(image[40:80, 60:100], expected[40:80, 60:100], atol=TOL)
 
 
 def test_normal_map_strength_scales_xy(renderer):
@@ -147,9 +158,9 @@ def test_cube_size_must_be_a_power_of_two(renderer):
 
 
 def test_presets_read_generated_normal_maps_the_right_way_up(renderer):
-    """The normal map bumpkit makes from a material's heights is ggsample09's (y down): the
-    normal-map preset must shade the bricks like the height-field bump (which derives the
-    slope itself), not upside down."""
+    """The normal map bumpkit makes from a material's heights is +Y up: the normal-map preset
+    must shade the bricks like the height-field bump (which derives the slope itself), and
+    reading it as a DirectX map (normal_y=down) must turn the relief upside down."""
     from types import SimpleNamespace
 
     from bumpkit.commands.scene_options import build_scene, resolve_technique
@@ -163,7 +174,7 @@ def test_presets_read_generated_normal_maps_the_right_way_up(renderer):
     renderer.resize((160, 120))
     light = {"light_eye": params["light_eye"]}
     mapped = renderer.render(scene, technique, 0.0, params).astype(float)
-    flipped = renderer.render(scene, technique, 0.0, {**params, "normal_y": "up"}).astype(float)
+    flipped = renderer.render(scene, technique, 0.0, {**params, "normal_y": "down"}).astype(float)
     slope = renderer.render(scene, "height-bump", 0.0, light).astype(float)
     inside = slope[..., 3] > 0
     right, wrong = np.abs(mapped - slope)[inside].mean(), np.abs(flipped - slope)[inside].mean()

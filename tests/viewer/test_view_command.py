@@ -22,7 +22,7 @@ def test_defaults_are_renders():
 def test_split_starts_without_on_the_left_and_with_on_the_right():
     opts = options("--preset", "bump-none-vs-normal", "--split")
     assert opts.split
-    assert opts.left == ("phong", {}) and opts.right == ("normal-map", {"normal_y": "down"})
+    assert opts.left == ("phong", {}) and opts.right == ("normal-map", {})
     opts = options("--technique", "normal-map", "--set", "normal_scale=2", "--compare", "ggsample09")
     assert opts.left == ("ggsample09", {}) and opts.right == ("normal-map", {"normal_scale": "2"})
     opts = options("--preset", "emboss", "--split")            # no "without": compare parameter sets

@@ -70,7 +70,7 @@ def _render(renderer, scene, technique: str, params: dict) -> np.ndarray:
 
 
 def measure(renderer, maps, *, angles=ANGLES, height_scale: float = 0.05, height_bias: float | None = None,
-            layers: tuple[int, int] = (8, 32), normal_y: str = "down",
+            layers: tuple[int, int] = (8, 32), normal_y: str = "up",
             progress: Callable[[str], None] | None = None) -> dict:
     """Run the comparison with ``maps`` at the renderer's size; returns a JSON-ready report.
 

@@ -5,7 +5,7 @@ Per pixel: the view ray's hit with the height field (:func:`~bumpkit.analysis.tr
 optionally the hard shadow of the height field at the hit
 (:func:`~bumpkit.analysis.shadowed`), then, at the hit's texture coordinate, the colour
 map (RGBA8, bilinear), the normal map (RGBA8 ``0.5 n + 0.5``, bilinear, decoded and
-normalised; the green flipped for ``normal_y = down``) turned into eye space by the
+normalised; +Y up as bumpkit makes it, the green flipped for ``normal_y = down``) turned into eye space by the
 plane's frame, and Blinn-Phong with the eye-space light and half vectors:
 
     I = albedo (K_amb L_amb + light max(n.l, 0) K_diff L_diff) + light max(n.h, 0)^K_shi K_spec L_spec
@@ -39,11 +39,12 @@ def _unorm8(x: np.ndarray) -> np.ndarray:
     return np.round(np.clip(x, 0.0, 1.0) * 255.0).astype(np.uint8)
 
 
-def normal_texels(scene) -> np.ndarray:
-    """The normal map texture's texels as the renderer uploads them (float, before decoding)."""
-    from bumpkit.maps import encode_unorm8, height_to_normal
+def normal_texels(scene, kind: str = "up") -> np.ndarray:
+    """The normal map texture's texels as the renderer uploads them (float, before decoding):
+    the scene's own, or the ``kind`` made from its heights (:func:`bumpkit.maps.material_normal_map`)."""
+    from bumpkit.maps import encode_unorm8, material_normal_map
 
-    normal = scene.maps.normal if scene.maps.normal is not None else height_to_normal(scene.maps.height, nz=scene.nz)
+    normal = scene.maps.normal if scene.maps.normal is not None else material_normal_map(scene.maps.height, nz=scene.nz, kind=kind)
     if scene.normal_format == "rgba8":
         return encode_unorm8(normal).astype(np.float64) / 255.0
     return np.asarray(normal, np.float64)

@@ -25,7 +25,7 @@ from bumpkit.bench.stats import summarise
 
 SIZES = ((640, 480), (1280, 720))
 LAYER_COUNTS = (8, 16, 32, 64)
-HEIGHT = {"height_scale": 0.1, "height_bias": -0.1, "normal_y": "down"}
+HEIGHT = {"height_scale": 0.1, "height_bias": -0.1}
 CLOCK = "wall, draw + glFinish"
 CPU_CLOCK = "process CPU time, draw + glFinish"
 
@@ -44,18 +44,18 @@ class Case:
 def cases(layer_counts=LAYER_COUNTS) -> list[Case]:
     """Every row of the benchmark: fixed-cost techniques once, the marchers per layer count."""
     out = [
-        Case("normal mapping", "normal-map", {"normal_y": "down"}),
+        Case("normal mapping", "normal-map", {}),
         Case("parallax (v.z)", "parallax", dict(HEIGHT)),
         Case("parallax (limited)", "parallax", {**HEIGHT, "parallax_form": "limited"}),
         Case("displacement, tessellation (8 px edges)", "displacement",
-             {"displacement_scale": 0.22, "displacement_bias": -0.22, "normal_y": "down"}, mesh="patches"),
+             {"displacement_scale": 0.22, "displacement_bias": -0.22}, mesh="patches"),
         Case("displacement, vertex stage (256 x 256 mesh)", "displacement-vertex",
-             {"displacement_scale": 0.22, "displacement_bias": -0.22, "normal_y": "down"}, mesh="dense"),
+             {"displacement_scale": 0.22, "displacement_bias": -0.22}, mesh="dense"),
     ]
     for n in layer_counts:
         layers = {"pom_min_layers": float(n), "pom_max_layers": float(n)}
         out += [
-            Case("baseline: LearnOpenGL POM", "pom-learnopengl", {"height_scale": 0.1, "normal_y": "down", **layers}, n),
+            Case("baseline: LearnOpenGL POM", "pom-learnopengl", {"height_scale": 0.1, **layers}, n),
             Case("POM (textureLod)", "pom", {**HEIGHT, **layers, "shadow": "off"}, n),
             Case("POM (textureGrad)", "pom", {**HEIGHT, **layers, "shadow": "off", "march_lookup": "grad"}, n),
             Case("POM + refinement", "pom", {**HEIGHT, **layers, "shadow": "off", "pom_refine": "on"}, n),

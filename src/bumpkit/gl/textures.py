@@ -98,7 +98,7 @@ def signed_texture(ctx, values: np.ndarray, *, repeat: bool = True, mipmaps: boo
 
 
 def normal_texture(ctx, normal_map: np.ndarray, fmt: str = "rgba8"):
-    """Normal map from :func:`bumpkit.maps.height_to_normal`: bilinear, no mipmaps, repeat.
+    """Normal map from :func:`bumpkit.maps.material_normal_map`: bilinear, no mipmaps, repeat.
 
     ``rgba8`` stores ``0.5 n + 0.5`` and ``height``; the float formats store the signed
     normal as is and the height in 0..255 units, as the original does.

@@ -10,6 +10,9 @@ import numpy as np
 from bumpkit.errors import InputError
 from bumpkit.render import Renderer, Scene, SurfaceMaps, ggsample09_scene
 
+# the textures the original program makes: its own normal map from the height map
+ORIGINAL_MAPS = {"normal": {"material_normal_map": "ggsample09"}}
+
 
 def homework_scene(maps: SurfaceMaps, *, nz: float = 10.0, normal_format: str = "rgba8") -> Scene:
     """ggsample09's scene (§10) with these maps, the normal map made with ``nz``."""
@@ -23,10 +26,11 @@ def render_frame(renderer: Renderer, program, scene: Scene, phase: float) -> np.
     """The frame at ggsample09's phase ``t`` as (H, W, 4) uint8, row 0 = top.
 
     No uniform is set beyond what the original sets (``mw``, ``mc``, ``mg``, the two
-    samplers): a student's constants stay the student's.
+    samplers): a student's constants stay the student's. The normal map is the original
+    program's own (y down, :func:`bumpkit.maps.ggsample09_normal_map`).
     """
     try:
-        renderer.draw(program, scene, phase)
+        renderer.draw(program, scene, phase, texture_options=ORIGINAL_MAPS)
     except ValueError as exc:  # the height map or nz cannot make a normal map
         raise InputError(f"{scene.maps.name}: {exc}") from exc
     return renderer.read()

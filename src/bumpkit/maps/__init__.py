@@ -1,7 +1,9 @@
 """Map baking in plain numpy: arrays in, arrays out, no OpenGL.
 
-* :func:`height_to_normal` — the ggsample09 normal map (numba fast path, bit-identical to
-  :func:`height_to_normal_reference`).
+* :func:`ggsample09_normal_map` (older name :func:`height_to_normal`) — the ggsample09
+  program's own normal map, y down (numba fast path, bit-identical to
+  :func:`height_to_normal_reference`); only the ggsample09 techniques and homework mode use it.
+* :func:`normal_from_height` — every other normal map bumpkit makes: +Y up by default.
 * :func:`encode_unorm8` / :func:`decode_unorm8` — normal maps to and from 8-bit RGBA.
 
 Inside bumpkit a map is float32; encoding to 8 bits happens only at the edges (files and
@@ -12,6 +14,7 @@ from bumpkit.maps.encoding import decode_unorm8, encode_unorm8
 from bumpkit.maps.ggsample09 import (
     DEFAULT_NZ,
     accelerated_available,
+    ggsample09_normal_map,
     height_to_normal,
     height_to_normal_reference,
     warm_up,
@@ -22,6 +25,7 @@ __all__ = [
     "accelerated_available",
     "decode_unorm8",
     "encode_unorm8",
+    "ggsample09_normal_map",
     "height_to_normal",
     "height_to_normal_reference",
     "warm_up",
@@ -53,7 +57,7 @@ from bumpkit.maps.height_from_normal import (
 )
 from bumpkit.maps.kernels import KERNELS, METHODS, GradientKernel
 from bumpkit.maps.mips import mip_sizes, normal_mip_chain, toksvig_factor
-from bumpkit.maps.normal_from_height import ALPHA_POLICIES, normal_from_height
+from bumpkit.maps.normal_from_height import ALPHA_POLICIES, MATERIAL_NORMAL_MAPS, material_normal_map, normal_from_height
 from bumpkit.maps.sources import HEIGHT_CHANNELS, alpha_samples, height_from_pixels
 from bumpkit.maps.unorm import decode_map, encode_map
 
@@ -64,6 +68,7 @@ __all__ += [
     "FACE_NAMES",
     "HEIGHT_CHANNELS",
     "KERNELS",
+    "MATERIAL_NORMAL_MAPS",
     "METHODS",
     "GradientKernel",
     "NormalMapWarning",
@@ -77,6 +82,7 @@ __all__ += [
     "gaussian_blur",
     "height_from_normal",
     "height_from_pixels",
+    "material_normal_map",
     "mip_sizes",
     "normal_from_height",
     "normal_mip_chain",

@@ -21,7 +21,7 @@ Tangent-space normals and the Y convention
     :math:`y > 0`, so its green channel is bright. ``y="down"`` (DirectX, Unreal) puts
     :math:`+y` towards the bottom; the two differ by the sign of :math:`y` only.
 
-    The ggsample09 program's own map (:func:`bumpkit.maps.height_to_normal`) computes
+    The ggsample09 program's own map (:func:`bumpkit.maps.ggsample09_normal_map`) computes
     :math:`n_y = h(\text{row above}) - h(\text{row below})`, which is the ``y="down"``
     convention in these terms; ``normal_from_height(..., method="central", nz=...,
     y="down")`` reproduces it bit for bit.

@@ -26,6 +26,7 @@ import numpy as np
 __all__ = [
     "DEFAULT_NZ",
     "accelerated_available",
+    "ggsample09_normal_map",
     "height_to_normal",
     "height_to_normal_reference",
     "warm_up",
@@ -172,11 +173,16 @@ def height_to_normal_reference(height: np.ndarray, *, nz: float = DEFAULT_NZ) ->
         n_y &= h_{r-1,\,x} - h_{r+1,\,x} \\
         \mathbf{n} &= \frac{(n_x,\ n_y,\ n_z)}{\sqrt{n_x^2 + n_y^2 + n_z^2}}
 
-    Sign convention: :math:`x` grows to the right and :math:`y` grows **up** the image
-    (towards row 0), so :math:`n_x > 0` where the height decreases to the right and
-    :math:`n_y > 0` where the height decreases going down the image. With the image's
-    top row at :math:`t = 0` (ggsample09 uploads rows unflipped), :math:`+y` points
-    towards decreasing :math:`t`.
+    Sign convention: :math:`x` grows to the right and :math:`y` grows **down** the image
+    (towards the last row), so :math:`n_x > 0` where the height decreases to the right and
+    :math:`n_y > 0` where the height decreases going down the image (the normal leans
+    towards the lower neighbour). This is the ``y="down"`` (DirectX) convention of
+    :mod:`bumpkit.maps.conventions`. With the image's top row at :math:`t = 0`
+    (ggsample09 uploads rows unflipped), :math:`+y` points towards increasing :math:`t`,
+    while a frame whose bitangent points up the image (the sphere's, towards the north
+    pole) expects :math:`+y` towards decreasing :math:`t`: the original program shades
+    such slopes upside down, and homework mode reproduces that. Every other map bumpkit
+    makes is +Y up (:func:`bumpkit.maps.normal_from_height`).
 
     Float32 arithmetic, in this order, each step rounded to float32 (no fused
     multiply-add): :math:`h` as above; :math:`n_x`, :math:`n_y` as float32 differences;
@@ -244,10 +250,14 @@ def accelerated_available() -> bool:
     return _fast() is not None
 
 
-def height_to_normal(
+def ggsample09_normal_map(
     height: np.ndarray, *, nz: float = DEFAULT_NZ, accelerated: bool = True
 ) -> np.ndarray:
-    r"""Tangent-space normal map from a height map, the ggsample09 method.
+    r"""The ggsample09 program's own normal map of a height map, bit for bit (y down).
+
+    Only the ggsample09 techniques and homework mode use this map; everything else gets
+    the +Y-up map of :func:`bumpkit.maps.normal_from_height` (the same vectors with the
+    green negated). :func:`height_to_normal` is the same function under its older name.
 
     Same inputs, outputs, formula, sign convention and errors as
     :func:`height_to_normal_reference`, whose Notes define the float32 arithmetic:
@@ -259,7 +269,7 @@ def height_to_normal(
         \qquad w = h / 255
 
     with indices wrapped around both axes; ``[..., :3]`` holds the signed unit normal
-    (:math:`+x` right, :math:`+y` up the image), ``[..., 3]`` the height in [0, 1].
+    (:math:`+x` right, :math:`+y` down the image), ``[..., 3]`` the height in [0, 1].
 
     Parameters
     ----------
@@ -304,6 +314,10 @@ def height_to_normal(
             height = height.astype(np.float32)  # exact, and the rules treat it alike
         fast.normals_units(np.ascontiguousarray(height), nz32, out)
     return out
+
+
+height_to_normal = ggsample09_normal_map
+"""The older name of :func:`ggsample09_normal_map` (same function)."""
 
 
 def warm_up() -> None:

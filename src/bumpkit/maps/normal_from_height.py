@@ -9,14 +9,39 @@ from __future__ import annotations
 import numpy as np
 
 from bumpkit.maps.conventions import check_border, check_y, height_samples
-from bumpkit.maps.ggsample09 import height_to_normal
+from bumpkit.maps.ggsample09 import ggsample09_normal_map as height_to_normal
 from bumpkit.maps.gradients import SlopeScale, prepare_height, resolve_strength, slope_output
 from bumpkit.maps.kernels import get_kernel
 
-__all__ = ["ALPHA_POLICIES", "normal_from_height"]
+__all__ = ["ALPHA_POLICIES", "MATERIAL_NORMAL_MAPS", "material_normal_map", "normal_from_height"]
 
 #: The named choices for ``alpha``; an array is the third ("keep").
 ALPHA_POLICIES = ("height", "none")
+
+#: The normal maps a renderer may make for a material that has only heights.
+MATERIAL_NORMAL_MAPS = ("up", "ggsample09")
+
+
+def material_normal_map(height: np.ndarray, *, nz: float, kind: str = "up") -> np.ndarray:
+    r"""The normal map a renderer makes for a material that gives only heights.
+
+    ``kind="up"`` (every technique): :func:`normal_from_height` with ggsample09's slope
+    (central differences, wrap, ``nz``) and **+Y up**, which ``normal_y=up`` reads right.
+    ``kind="ggsample09"`` (only the ggsample09 techniques and homework mode): the
+    original program's own map, :func:`bumpkit.maps.ggsample09_normal_map`, bit for bit
+    (y down). The two differ by the sign of the green component only:
+
+    .. math::
+
+        \mathbf{n}_\text{up} = \frac{(h_{r,x-1} - h_{r,x+1},\ h_{r+1,x} - h_{r-1,x},\ n_z)}{\lVert\cdot\rVert}
+
+    Returns (H, W, 4) float32: the signed unit normal and the height in alpha.
+    """
+    if kind == "ggsample09":
+        return height_to_normal(height, nz=nz)
+    if kind == "up":
+        return normal_from_height(height, nz=nz, y="up")
+    raise ValueError(f"material normal map {kind!r}: choose from {', '.join(MATERIAL_NORMAL_MAPS)}")
 
 
 def normal_from_height(
@@ -47,7 +72,7 @@ def normal_from_height(
     nz : float, keyword-only
         ggsample09's "z share" instead of ``strength`` (:math:`s = 510 / n_z`; give one
         of the two). With ``method="central"`` and ``border="wrap"`` the normals are
-        made by :func:`bumpkit.maps.height_to_normal` itself, so that
+        made by :func:`bumpkit.maps.ggsample09_normal_map` itself, so that
         ``y="down"`` reproduces it bit for bit and ``y="up"`` differs by the sign of
         the green channel only.
     invert : bool, keyword-only

@@ -193,7 +193,7 @@ def _wall_stage() -> dict:
     street that is parallax-occlusion mapped too (techniques.md §8, the Toy Shop's look)."""
     turn = _rotate_y(0.7)
     street = turn @ _matrix(_translate(0.0, -1.0, 1.5)) @ _matrix(_tilt_x(-math.pi / 2))
-    street_params = (("height_scale", 0.03), ("height_bias", -0.03), ("normal_y", "down"), ("shadow", "soft"))
+    street_params = (("height_scale", 0.03), ("height_bias", -0.03), ("shadow", "soft"))
     floor = SceneObject(mesh=_tangent_plane((4.0, 3.0), tiles=(2.0, 1.5)), maps=material("cobblestones"), technique="pom",
                         model=tuple(street.ravel()), params=street_params)
     return {"mesh": _tangent_plane((4.0, 2.0), tiles=(2.0, 1.0)), "turns_per_cycle": 0.0, "base_model": tuple(turn.ravel()),

@@ -2,7 +2,10 @@
 first use and cached: a program binds only the samplers it declares.
 
 Missing optional maps get neutral stand-ins, so every technique runs on every map set:
-specular white (K_spec unchanged), gloss 0.5, decal fully transparent.
+specular white (K_spec unchanged), gloss 0.5, decal fully transparent. A material without
+a normal map gets one made from its heights: +Y up for every technique, the original
+program's own (y-down) map for the ggsample09 family (the ``material_normal_map`` build
+option, :func:`bumpkit.maps.material_normal_map`).
 """
 
 from __future__ import annotations
@@ -11,7 +14,7 @@ import numpy as np
 
 from bumpkit.errors import InputError
 from bumpkit.gl.textures import color_texture, color_texture_levels, cube_texture, normal_texture, scalar_texture, signed_texture
-from bumpkit.maps import height_to_normal
+from bumpkit.maps import material_normal_map
 
 
 class SceneTextures:
@@ -21,16 +24,21 @@ class SceneTextures:
         self.nz = nz
         self.normal_format = normal_format
         self._textures: dict[tuple, object] = {}
-        self._normal_map: np.ndarray | None = None
+        self._normal_maps: dict[str, np.ndarray] = {}
 
-    def normal_map(self) -> np.ndarray:
-        """Signed normal + height (H, W, 4): the given one, else ggsample09's from the height."""
-        if self._normal_map is None:
-            given = self.maps.normal
-            self._normal_map = given if given is not None else height_to_normal(self.maps.height, nz=self.nz)
-        return self._normal_map
+    def normal_map(self, kind: str = "up") -> np.ndarray:
+        """Signed normal + height (H, W, 4): the given one, else the one of this ``kind``
+        made from the height (``up`` or ``ggsample09``, see :func:`material_normal_map`)."""
+        if self.maps.normal is not None:
+            return self.maps.normal
+        made = self._normal_maps.get(kind)
+        if made is None:
+            made = self._normal_maps[kind] = material_normal_map(self.maps.height, nz=self.nz, kind=kind)
+        return made
 
     def get(self, name: str, **options):
+        if name == "normal" and self.maps.normal is not None:
+            options.pop("material_normal_map", None)  # a given map is used as it is
         key = (name, *sorted(options.items()))
         tex = self._textures.get(key)
         if tex is None:
@@ -48,7 +56,7 @@ class SceneTextures:
                 tex.filter = (ctx.NEAREST, ctx.NEAREST)
             return tex
         if name == "normal":
-            return normal_texture(ctx, self.normal_map(), self.normal_format)
+            return normal_texture(ctx, self.normal_map(options.get("material_normal_map", "up")), self.normal_format)
         if name == "specular_map":
             spec = maps.specular if maps.specular is not None else np.ones((1, 1, 4), np.float32)
             return color_texture(ctx, spec, repeat=True)

@@ -4,7 +4,8 @@ from bumpkit.techniques.model import Choice, Parameter, Pass, Preset, Technique
 
 ALBEDO = "chunks/albedo_map.frag.glsl"
 Y_CONVENTION = Choice("normal_y", {"up": {}, "down": {"NORMAL_MAP_FLIP_Y": 1}}, "up",
-                      "up: green points up the image (OpenGL, glTF, Blender); down: DirectX, and ggsample09's own map")
+                      "up: green points up the image (OpenGL, glTF, Blender, and every map bumpkit makes); down: DirectX")
+NORMAL_SCALE = Parameter("normal_scale", 1.0, 0.0, 8.0, "scales the normal map's x and y before renormalising (strength)")
 
 TECHNIQUES = (
     Technique(
@@ -45,7 +46,7 @@ TECHNIQUES = (
         section="§5.5, §5.7",
         summary="the tangent-space normal from an 8-bit (x 2 - 1) or signed float texture; L and H moved to tangent space per vertex",
         chunks=(ALBEDO, "chunks/normal_map.frag.glsl"),
-        parameters=(Parameter("normal_scale", 1.0, 0.0, 8.0, "scales x and y before renormalising (strength)"), Y_CONVENTION),
+        parameters=(NORMAL_SCALE, Y_CONVENTION),
         family="classic-bump",
     ),
     Technique(
@@ -57,22 +58,17 @@ TECHNIQUES = (
         parameters=(
             Parameter("cube_size", 32.0, 1.0, 2048.0, "edge of the normalisation cube map in texels (a power of two)", texture="normalize_cube", uniform=False),
             Choice("dot3_light", {"cube": {}, "alu": {"DOT3_ALU": 1}}, "cube", "cube: the cube-map lookup; alu: normalize(), for comparison"),
-            Y_CONVENTION,
+            NORMAL_SCALE, Y_CONVENTION,
         ),
         family="classic-bump",
     ),
 )
 
-GENERATED_MAP = {"normal_y": "down"}
-"""bumpkit makes a material's normal map the ggsample09 way (y down in the bake toolkit's
-terms): the presets on built-in materials read it with normal_y = down. Maps from other
-tools (+Y up: glTF, Blender, --normal) use the default, up."""
-
 PLANE_NORMAL = (0.0, 0.479, 0.878)
 """The eye-space normal of the tilted "plane" stage: a light from there is head-on."""
 
 PRESETS = (
-    Preset("bump-none-vs-normal", "normal-map", "the planet without and with its normal map (§5.5)", params=GENERATED_MAP,
+    Preset("bump-none-vs-normal", "normal-map", "the planet without and with its normal map (§5.5)",
            compare_with="phong"),
     Preset("height-bump", "height-bump", "bumps from height differences at run time, pre-blurred (§5.1)", params={"height_blur": 1.0},
            compare_with="phong"),
@@ -83,11 +79,11 @@ PRESETS = (
     Preset("blinn", "blinn", "Blinn's perturbed normals from an offset map (§5.4)", material="bricks", mesh="plane",
            params={"light_eye": (3.0, 3.0, 2.0)}),
     Preset("normal-map", "normal-map", "an 8-bit normal map on the bricks (§5.5)", material="bricks", mesh="plane",
-           params={"light_eye": (3.0, 3.0, 2.0), **GENERATED_MAP}),
+           params={"light_eye": (3.0, 3.0, 2.0)}),
     Preset("normal-map-float", "normal-map", "the same with a signed RGBA32F normal map: no x 2 - 1 (§5.7)", material="bricks",
-           mesh="plane", params={"light_eye": (3.0, 3.0, 2.0), **GENERATED_MAP}, compare_with="normal-map", normal_format="rgba32f"),
+           mesh="plane", params={"light_eye": (3.0, 3.0, 2.0)}, compare_with="normal-map", normal_format="rgba32f"),
     Preset("dot3", "dot3", "Dot3 with an 8x8 normalisation cube map against the ALU path (§5.6)", material="bricks", mesh="plane",
-           params={"cube_size": 8.0, "light_eye": (3.0, 3.0, 2.0), **GENERATED_MAP}),
+           params={"cube_size": 8.0, "light_eye": (3.0, 3.0, 2.0)}),
     Preset("sphere-tangent-poles", "normal-map", "the lecture's sphere tangent at the north pole: undefined there (§5.3)",
-           params=GENERATED_MAP, mesh="sphere-pole"),
+           mesh="sphere-pole"),
 )

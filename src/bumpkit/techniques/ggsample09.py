@@ -11,6 +11,7 @@ TECHNIQUES = (
         section="§10",
         summary="the homework program before the homework: per-pixel Blinn-Phong with a flat normal, highlights only where the height is 0",
         chunks=("chunks/albedo_map.frag.glsl", "chunks/sea_highlight.frag.glsl"),
+        material_normal_map="ggsample09",
     ),
     Technique(
         name="ggsample09-bump",
@@ -19,6 +20,7 @@ TECHNIQUES = (
         summary="the tangent-space normal from the normal map made from the height map (nz = 10), highlights only where the height is 0",
         chunks=("chunks/albedo_map.frag.glsl", "chunks/sea_highlight.frag.glsl", "chunks/normal_map.frag.glsl"),
         parameters=(NORMAL_SCALE,),
+        material_normal_map="ggsample09",  # the original's map, quirk included (README "Which way up")
     ),
 )
 

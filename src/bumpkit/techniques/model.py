@@ -16,6 +16,9 @@ from bumpkit.gl.programs import ProgramRecipe
 
 Value = float | tuple[float, ...]
 
+NORMAL_DECODE = "sample_normal_map("
+"""What a chunk that reads the normal map calls (``shaders/common/normal_decode.glsl``)."""
+
 
 @dataclass(frozen=True)
 class Parameter:
@@ -89,6 +92,9 @@ class Technique:
     needs_tangents: bool = True
     blend: str = "opaque"  # opaque | alpha (straight alpha, drawn after opaque objects, no depth writes)
     samples: int = 0       # 4: drawn into a 4x MSAA target with alpha-to-coverage, then resolved
+    # the normal map made for a material that has only heights: "up" (+Y up, what
+    # normal_y=up reads) or "ggsample09" (the original program's own map, its quirk included)
+    material_normal_map: str = "up"
 
     def all_parameters(self) -> tuple[Parameter | Choice, ...]:
         """The technique's own parameters, then the shared lighting/material ones."""
@@ -120,7 +126,7 @@ class Technique:
     def texture_options(self, params: Mapping[str, object] | None = None) -> dict[str, dict[str, Value]]:
         """Build options per sampler from the parameters that shape a texture (e.g. a cube map's size)."""
         params = dict(params or {})
-        options: dict[str, dict[str, Value]] = {}
+        options: dict[str, dict[str, Value]] = {"normal": {"material_normal_map": self.material_normal_map}}
         for p in self.parameters:
             if isinstance(p, Parameter) and p.texture is not None:
                 options.setdefault(p.texture, {})[p.name] = p.check(params.get(p.name, p.default))
@@ -135,6 +141,13 @@ class Technique:
         return ProgramRecipe(vertex=self.vertex, fragment=self.fragment, tess_control=self.tess_control,
                              tess_evaluation=self.tess_evaluation, defines=tuple(sorted(defines.items())),
                              chunks=self.chunks)
+
+    @property
+    def reads_normal_map(self) -> bool:
+        """True when one of the technique's chunks decodes the normal map."""
+        from bumpkit.gl.shader_source import package_shader_text
+
+        return any(NORMAL_DECODE in package_shader_text(chunk) for chunk in self.chunks)
 
     @property
     def patches(self) -> bool:

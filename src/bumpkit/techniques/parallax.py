@@ -140,19 +140,16 @@ TECHNIQUES = (
     ),
 )
 
-# The built-in maps' normal maps are made by ggsample09's method, whose green points down
-# the image: every preset here reads them with normal_y = down.
-_DOWN = {"normal_y": "down"}
 _GRAZING_LIGHT = (-3.0, 2.0, 1.0)  # eye space: about 35 degrees over the grazing plane, from the left
 _LOW_LIGHT = (-1.0, 0.25, 0.1)      # about 13 degrees over it: long shadows
 _LIMITS = {"height_scale": 0.16, "height_bias": -0.16}
-_BRICKS = {"height_scale": 0.05, "height_bias": -0.05, **_DOWN, "light_eye": _GRAZING_LIGHT}
+_BRICKS = {"height_scale": 0.05, "height_bias": -0.05, "light_eye": _GRAZING_LIGHT}
 
 PRESETS = (
     Preset("parallax", "parallax", "bricks at a grazing view: parallax mapping against plain bump mapping (§6)",
            material="bricks", mesh="plane-grazing", params=_BRICKS, compare_with="parallax-bump", phase=0.0),
     Preset("parallax-bump", "normal-map", "the same grazing view with normal mapping only: the bricks look flat (§5.5)",
-           material="bricks", mesh="plane-grazing", params={**_DOWN, "light_eye": _GRAZING_LIGHT}, phase=0.0),
+           material="bricks", mesh="plane-grazing", params={"light_eye": _GRAZING_LIGHT}, phase=0.0),
     Preset("parallax-limits", "parallax", "exaggerated height: parallax mapping's errors at steep edges and no occlusion (§6)",
            material="bricks", mesh="plane-grazing", params={**_BRICKS, **_LIMITS}, compare_with="parallax-limits-relief",
            phase=0.0),
@@ -181,10 +178,10 @@ PRESETS = (
            material="bricks", mesh="relief-crossing",
            params={**_BRICKS, "height_scale": 0.1, "height_bias": -0.1, "light_eye": (2.0, 3.0, 4.0)}, phase=0.0),
     Preset("bump-vs-displacement", "displacement", "the planet displaced by tessellation: mountains on the silhouette (§9)",
-           params={**_DOWN, "displacement_scale": 0.12}, compare_with="bump-vs-displacement-bump"),
-    Preset("bump-vs-displacement-bump", "normal-map", "the planet normal-mapped: a perfectly round silhouette (§5.5)", params=_DOWN),
+           params={"displacement_scale": 0.12}, compare_with="bump-vs-displacement-bump"),
+    Preset("bump-vs-displacement-bump", "normal-map", "the planet normal-mapped: a perfectly round silhouette (§5.5)", params={}),
     Preset("displacement-vertex", "displacement-vertex", "the planet displaced in the vertex stage of a dense 256 x 128 sphere (§9)",
-           mesh="sphere-dense", params={**_DOWN, "displacement_scale": 0.12}, compare_with="bump-vs-displacement"),
+           mesh="sphere-dense", params={"displacement_scale": 0.12}, compare_with="bump-vs-displacement"),
     Preset("brick-wall", "pom", "a brick wall over a cobblestone street, both parallax-occlusion mapped with soft shadows (§8)",
            material="bricks", mesh="wall", params={**_BRICKS, "light_eye": (3.0, 3.0, -1.0), "height_scale": 0.04,
                                                    "height_bias": -0.04}, phase=0.0),

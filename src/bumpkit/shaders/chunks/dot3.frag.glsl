@@ -3,18 +3,15 @@
 // (unit 7: each texel holds the unit vector pointing at it) turns it into a unit vector
 // by a lookup, as texture-combiner hardware did; N comes from the normal map; the two are
 // combined by one dot product. Diffuse only, like the combiners: no normalize() of L here.
-// DOT3_ALU replaces the cube lookup by normalize(), the shader-era path, for comparison;
-// NORMAL_MAP_FLIP_Y reads a map whose +Y points down the image (see normal_map.frag.glsl).
+// DOT3_ALU replaces the cube lookup by normalize(), the shader-era path, for comparison.
+// N is decoded as every normal map is (common/normal_decode.glsl: formats, Y convention).
 #include "common/surface.glsl"
 #include "common/shading_frame.glsl"
-#include "common/samplers.glsl"
+#include "common/normal_decode.glsl"
 
 vec4 shade_dot3(Surface s, ShadingFrame f)
 {
-    vec3 n = texture(normal, s.uv).xyz * 2.0 - 1.0;
-#ifdef NORMAL_MAP_FLIP_Y
-    n.y = -n.y;
-#endif
+    vec3 n = sample_normal_map(s.uv);
 #ifdef DOT3_ALU
     vec3 light = normalize(f.light_raw);
 #else
