@@ -88,9 +88,9 @@ def test_defines_tested_in_glsl_are_produced_by_python_and_back():
     for text in texts.values():
         tested |= set(re.findall(r"#\s*if(?:n?def)?\s+(?:defined\s*\(\s*)?([A-Z][A-Z0-9_]+)", text))
         defined |= set(re.findall(r"#\s*define\s+([A-Z][A-Z0-9_]+)", text))
-    from bumpkit.techniques.model import SCENE_DEFINES
+    from bumpkit.techniques.model import RECIPE_DEFINES, SCENE_DEFINES
 
-    produced = set(SCENE_DEFINES) | {"LIGHTING_CONSTANTS"}  # the renderer's, see render/renderer.py
+    produced = set(SCENE_DEFINES) | set(RECIPE_DEFINES) | {"LIGHTING_CONSTANTS"}  # the renderer's, see render/renderer.py
     for t in CATALOGUE.values():
         produced |= set(t.features)
         for p in t.parameters:

@@ -29,6 +29,7 @@ from bumpkit.render.scene_textures import SceneTextures
 # attribute name -> (components, offset in floats) in Mesh.interleaved() rows
 _ATTRIBUTES = {"pv": (3, 0), "nv": (3, 3), "tv": (2, 6), "tangent": (4, 8)}
 _GL_SAMPLE_ALPHA_TO_COVERAGE = 0x809E
+_GL_SAMPLE_ALPHA_TO_ONE = 0x809F
 _GGSAMPLE09_SAMPLERS = {"color": SAMPLER_UNITS["color"], "normal": SAMPLER_UNITS["normal"]}
 
 
@@ -278,9 +279,20 @@ class Renderer:
 
     def render(self, scene: Scene, technique, phase: float = 0.0, params: dict | None = None) -> np.ndarray:
         """Draw a catalogue technique (name or :class:`~bumpkit.techniques.Technique`) at
-        animation phase ``t`` (see :class:`~bumpkit.render.scene.Scene`) and read back."""
-        self.draw_technique(scene, technique, phase, params)
-        return self.read()
+        animation phase ``t`` (see :class:`~bumpkit.render.scene.Scene`) and read back.
+
+        The picture is straight (unassociated) alpha, as PNG stores it: alpha is the share
+        of the pixel the scene covers (0 background, 1 opaque surfaces, the coverage of
+        blended ones and of multisampled edges) and the colour is the scene's own, without
+        the clear colour mixed in (:func:`straight_alpha`). Data outputs (``output=hit-uv``)
+        are returned as drawn."""
+        from bumpkit.techniques import get_technique
+
+        tech = get_technique(technique) if isinstance(technique, str) else technique
+        self.draw_technique(scene, tech, phase, params)
+        if tech.writes_data(params):  # every channel is a value (output=hit-uv)
+            return self.read()
+        return straight_alpha(self.read(), scene.clear_color)
 
     def draw_technique(self, scene: Scene, technique, phase: float = 0.0, params: dict | None = None) -> None:
         """:meth:`render` without the read-back: the picture stays in :attr:`fbo` (the
@@ -410,13 +422,45 @@ class _coverage_state:
 
     def __enter__(self):
         if self.on:
+            # alpha picks the covered samples, which then store alpha 1: the resolved
+            # alpha is the share of the pixel covered, as for any other edge
             self.ctx.enable_direct(_GL_SAMPLE_ALPHA_TO_COVERAGE)
+            self.ctx.enable_direct(_GL_SAMPLE_ALPHA_TO_ONE)
         return self
 
     def __exit__(self, *exc):
         if self.on:
             self.ctx.disable_direct(_GL_SAMPLE_ALPHA_TO_COVERAGE)
+            self.ctx.disable_direct(_GL_SAMPLE_ALPHA_TO_ONE)
         return False
+
+
+def straight_alpha(frame: np.ndarray, clear_color) -> np.ndarray:
+    r"""A frame composited over the clear colour :math:`B`, as the framebuffer holds it, as
+    straight alpha: the colour the scene put there, without :math:`B`.
+
+    Blending "over" is associative, so whatever was drawn the framebuffer holds
+    :math:`P = C + (1 - \alpha) B` with :math:`C` the premultiplied colour of everything
+    drawn and :math:`\alpha` its coverage (the alpha channel, blended with
+    ``ONE, ONE_MINUS_SRC_ALPHA``). Hence
+
+    .. math::
+
+        S = \frac{P - (1 - \alpha) B}{\alpha}, \qquad \alpha > 0,
+
+    and :math:`S = B` where :math:`\alpha = 0`. Opaque pixels (:math:`\alpha = 1`) are
+    returned unchanged. Rounding to 8 bits grows as :math:`1/\alpha` at faint pixels.
+    """
+    alpha = frame[..., 3]
+    partial = (alpha > 0) & (alpha < 255)
+    if not partial.any():
+        return frame
+    out = frame.copy()
+    a = alpha[partial].astype(np.float32)[:, None] / np.float32(255.0)
+    background = np.asarray(clear_color[:3], np.float32) * np.float32(255.0)
+    colour = (frame[partial][:, :3].astype(np.float32) - (1.0 - a) * background) / a
+    out[partial, :3] = np.clip(np.rint(colour), 0, 255).astype(np.uint8)
+    return out
 
 
 def technique_uniforms(tech, scene: Scene, params: dict | None = None) -> dict:

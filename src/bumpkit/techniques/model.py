@@ -135,12 +135,20 @@ class Technique:
     def recipe(self, scene=None, params: Mapping[str, object] | None = None, extra: Mapping[str, object] | None = None) -> ProgramRecipe:
         """The program for this technique; the scene adds features its maps and mesh imply."""
         defines, _ = self.resolve(params)
+        if self.blend == "opaque" and not self.samples and not self.passes and not DATA_OUTPUTS & set(defines):
+            # an opaque surface covers its pixel whatever alpha its maps hold (multi-pass
+            # methods write their own alpha per pass; alpha-to-coverage needs alpha)
+            defines["OUTPUT_OPAQUE"] = 1
         if scene is not None:
             defines.update(scene_defines(scene))
         defines.update(extra or {})
         return ProgramRecipe(vertex=self.vertex, fragment=self.fragment, tess_control=self.tess_control,
                              tess_evaluation=self.tess_evaluation, defines=tuple(sorted(defines.items())),
                              chunks=self.chunks)
+
+    def writes_data(self, params: Mapping[str, object] | None = None) -> bool:
+        """True when these parameters make the program write data (e.g. ``output=hit-uv``)."""
+        return bool(DATA_OUTPUTS & set(self.resolve(params)[0]))
 
     @property
     def reads_normal_map(self) -> bool:
@@ -157,6 +165,12 @@ class Technique:
     def uniforms(self, params: Mapping[str, object] | None = None) -> dict[str, Value]:
         return self.resolve(params)[1]
 
+
+DATA_OUTPUTS = frozenset({"DEBUG_HIT_UV"})
+"""Defines that make a program write data instead of a picture (every channel a value)."""
+
+RECIPE_DEFINES = ("OUTPUT_OPAQUE",)
+"""Defines :meth:`Technique.recipe` adds from the technique's kind (opaque or not)."""
 
 SCENE_DEFINES = ("NORMAL_MAP_SIGNED", "USE_VERTEX_TANGENT", "COLOR_MIRROR_S", "COLOR_MIRROR_T", "DOUBLE_SIDED")
 """Every define :func:`scene_defines` can produce."""

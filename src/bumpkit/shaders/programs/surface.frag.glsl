@@ -49,5 +49,8 @@ void main()
 #ifdef STAGE_OUTPUT
     color = STAGE_OUTPUT(s, f, color);  // decal over the shaded polygon (§3)
 #endif
+#ifdef OUTPUT_OPAQUE
+    color.a = 1.0;  // output alpha is coverage: an opaque surface covers its pixel
+#endif
     fc = color;
 }
