@@ -82,8 +82,8 @@ PRESETS = (
            params={"light_eye": (3.0, 3.0, 2.0)}),
     Preset("normal-map-float", "normal-map", "the same with a signed RGBA32F normal map: no x 2 - 1 (§5.7)", material="bricks",
            mesh="plane", params={"light_eye": (3.0, 3.0, 2.0)}, compare_with="normal-map", normal_format="rgba32f"),
-    Preset("dot3", "dot3", "Dot3 with an 8x8 normalisation cube map against the ALU path (§5.6)", material="bricks", mesh="plane",
-           params={"cube_size": 8.0, "light_eye": (3.0, 3.0, 2.0)}),
+    Preset("dot3", "dot3", "Dot3 with a coarse 4x4 normalisation cube map, whose lookup error shows, against the ALU path (§5.6)", material="bricks", mesh="plane",
+           params={"cube_size": 4.0, "light_eye": (3.0, 3.0, 2.0)}),
     Preset("sphere-tangent-poles", "normal-map", "the lecture's sphere tangent at the north pole: undefined there (§5.3)",
            mesh="sphere-pole"),
 )

@@ -58,6 +58,9 @@ class Choice:
     options: Mapping[str, Mapping[str, object]]
     default: str
     help: str
+    # why every option gives the same picture, for a choice that only changes how it is
+    # computed (speed); None: each option changes the picture (a test checks either way)
+    same_picture: str | None = None
 
     def check(self, value) -> str:
         value = str(value)

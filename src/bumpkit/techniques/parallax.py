@@ -25,7 +25,8 @@ OUTPUT = Choice("output", {"shaded": {}, "hit-uv": {"DEBUG_HIT_UV": 1}}, "shaded
                 "shaded: the picture; hit-uv: the texture coordinate found, 16 bits per axis in RGBA (accuracy checks)")
 LOOKUP = Choice("march_lookup", {"lod": {"MARCH_TEXTURE_LOD": 1}, "grad": {}}, "lod",
                 "height lookups in the march: lod = textureLod at the level the gradients give (fastest on llvmpipe), "
-                "grad = textureGrad with the gradients taken before the loop; the same trilinear result")
+                "grad = textureGrad with the gradients taken before the loop; the same trilinear result",
+                same_picture="both sample the same mip level with the same trilinear weights; only the speed differs")
 SHADOWS = {"off": {}, "hard": {"HEIGHT_SHADOW_HARD": 1}, "soft": {"HEIGHT_SHADOW_SOFT": 1}}
 SHADOW_PARAMETERS = (
     Parameter("shadow_steps", 16.0, 1.0, 256.0, "samples along the ray towards the light"),
