@@ -116,6 +116,46 @@ def test_missing_normals_give_flat_shading(tmp_path):
     np.testing.assert_allclose(mesh.normals[3:], np.tile(second / np.linalg.norm(second), (3, 1)), atol=1e-6)
 
 
+@pytest.mark.parametrize("colors, normalized, expected", [
+    (np.float32([[1, 0.5, 0.25, 0.75]] * 4), False, [1, 0.5, 0.25, 0.75]),
+    (np.uint8([[255, 0, 51, 128]] * 4), True, [1, 0, 0.2, 128 / 255]),
+    (np.uint16([[65535, 0, 13107]] * 4), True, [1, 0, 0.2, 1]),  # VEC3: alpha 1
+], ids=["float-vec4", "unorm8-vec4", "unorm16-vec3"])
+def test_color_0_is_read_as_linear_rgba(tmp_path, colors, normalized, expected):
+    b = GltfBuilder()
+    color = b.accessor(colors, normalized=normalized)
+    b.node(mesh=b.mesh({"POSITION": QUAD_POSITIONS, "NORMAL": QUAD_NORMALS, "TEXCOORD_0": QUAD_UVS, "COLOR_0": color},
+                       indices=QUAD_INDICES))
+    mesh = load_model(b.write_glb(tmp_path / "c.glb")).meshes[0][0]
+    np.testing.assert_allclose(mesh.colors, np.tile(expected, (4, 1)), atol=1e-7)
+    assert mesh.colors.dtype == np.float32
+    assert mesh.attribute_layout()["cv"] == (4, 8) and mesh.interleaved().shape == (4, 12)
+
+
+def test_color_0_follows_flat_shading_and_tangent_splits(tmp_path):
+    b = GltfBuilder()
+    colors = np.float32([[1, 0, 0, 1], [0, 1, 0, 1], [0, 0, 1, 0.5], [1, 1, 1, 0]])
+    b.node(mesh=b.mesh({"POSITION": QUAD_POSITIONS, "TEXCOORD_0": QUAD_UVS, "COLOR_0": colors}, indices=QUAD_INDICES))
+    mesh = load_model(b.write_glb(tmp_path / "flat.glb")).meshes[0][0]  # no NORMAL: one vertex per corner
+    np.testing.assert_array_equal(mesh.colors, colors[QUAD_INDICES])
+    split = generate_tangents(mesh)
+    corners = split.indices.reshape(-1)
+    np.testing.assert_array_equal(split.colors[corners], mesh.colors[mesh.indices.reshape(-1)])
+    assert split.attribute_layout() == {"pv": (3, 0), "nv": (3, 3), "tv": (2, 6), "tangent": (4, 8), "cv": (4, 12)}
+
+
+@pytest.mark.parametrize("colors, normalized, message", [
+    (np.uint8([[255, 0, 0, 255]] * 4), False, "must be float or normalized unsigned byte/short"),
+    (np.float32([[1, 0]] * 4), False, "has 2 components, expected 3 or 4"),
+])
+def test_bad_color_0_is_one_line(tmp_path, colors, normalized, message):
+    b = GltfBuilder()
+    color = b.accessor(colors, normalized=normalized)
+    b.node(mesh=b.mesh({"POSITION": QUAD_POSITIONS, "COLOR_0": color}, indices=QUAD_INDICES))
+    with pytest.raises(InputError, match=message):
+        load_model(b.write_glb(tmp_path / "bad.glb"))
+
+
 def transformed(tmp_path, **transform):
     b = GltfBuilder()
     m = b.mesh({"POSITION": QUAD_POSITIONS, "NORMAL": QUAD_NORMALS, "TEXCOORD_0": QUAD_UVS,

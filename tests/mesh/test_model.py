@@ -44,3 +44,22 @@ def test_texture_ref_validation():
         TextureRef(image, "a.png", mag_filter="linear_mipmap_linear")
     with pytest.raises(ValueError, match="float32"):
         TextureRef(image.astype(np.float64), "a.png")
+
+
+def test_alpha_is_one_product_of_factor_map_and_vertex_colour():
+    """coverage = base_color alpha · alpha map · vertex alpha; OPAQUE: 1 (MaterialDesc)."""
+    rgba = np.zeros((2, 3, 4), np.float32)
+    rgba[..., 3] = [[0.0, 0.5, 1.0], [0.25, 0.75, 1.0]]
+    texture = TextureRef(rgba, "a.png")
+    colors = np.float32([[1, 1, 1, 0.5], [0.2, 0.4, 0.6, 0.25]])
+    for mode in ("MASK", "BLEND"):
+        m = MaterialDesc(base_color=(1, 1, 1, 0.8), base_color_texture=texture, alpha_texture=texture, alpha_mode=mode)
+        np.testing.assert_allclose(m.alpha_map(), 0.8 * rgba[..., 3])  # the texture's alpha once, times the factor
+        np.testing.assert_array_equal(m.vertex_alpha(colors), colors)
+        plain = MaterialDesc(base_color=(1, 1, 1, 0.3), alpha_mode=mode)
+        np.testing.assert_allclose(plain.alpha_map(), [[0.3]])
+    opaque = MaterialDesc(base_color=(1, 1, 1, 0.3), base_color_texture=texture, alpha_texture=texture)
+    np.testing.assert_array_equal(opaque.alpha_map(), [[1.0]])
+    np.testing.assert_array_equal(opaque.vertex_alpha(colors), np.float32([[1, 1, 1, 1], [0.2, 0.4, 0.6, 1]]))
+    assert opaque.vertex_alpha(None) is None
+    assert TextureRef(np.tile(np.float32([0.1, 0.2, 0.3]), (2, 2, 1)), "rgb.png").single()[0, 0] == np.float32(0.1)

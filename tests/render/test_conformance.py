@@ -133,3 +133,77 @@ def test_texture_coordinates_read_upright(renderer):
     assert hue["top right"][0] > 2 * hue["top right"][1]                                         # red
     assert hue["bottom left"][2] > 2 * hue["bottom left"][0]                                     # blue
     assert hue["bottom right"][1] > 2 * hue["bottom right"][0]                                   # green
+
+
+# The cutoff cells' texture (the model's image 3, 1024 x 1024): a bar whose alpha ramps
+# linearly from 0 at the ".00" marker down to 1 at the "1.0" marker; the black tick lines
+# of the markers .00 .25 .50 .75 1.0 are texel rows 110-113, 310-313, 509-512, 709-712,
+# 909-912 (found below from the texture itself), the ramp's columns about 285..645.
+MARKERS = (0.0, 0.25, 0.5, 0.75, 1.0)
+
+
+def marker_rows(image) -> list[float]:
+    """Texel rows of the marker tick lines: the dark, opaque runs in the column between
+    the labels and the bar, centre of each run (5 runs, top to bottom)."""
+    column = image[:, int(0.2617 * image.shape[1])]
+    dark = np.flatnonzero((column[:, :3].max(axis=1) < 0.3) & (column[:, 3] > 0.5))
+    runs = np.split(dark, np.flatnonzero(np.diff(dark) > 1) + 1)
+    assert len(runs) == len(MARKERS), runs
+    return [float(r.mean()) + 0.5 for r in runs]
+
+
+@pytest.mark.parametrize("cell, cutoff", [("TestCutoff25Mesh", 0.25), ("TestCutoffDefaultMesh", 0.5),
+                                          ("TestCutoff75Mesh", 0.75)])
+def test_alpha_cutoff_bars_fill_to_their_marker(renderer, cell, cutoff):
+    """MASK at alphaCutoff c keeps the ramp from the c marker down: measured per column of
+    the bar, the visible part's top lies on the marker's row (within 1.5 pixels, where
+    applying alpha twice would move it by a whole marker spacing, about 40 pixels)."""
+    from bumpkit.render.model_scene import framing_camera
+
+    def cells_only(scene):
+        # the opaque bed behind the cells would show through the cut: leave it out, so that
+        # "visible" is "not the clear colour"
+        extras = tuple(o for o in scene.extras if o.mesh.name != "BedMesh")
+        meshes = [o.mesh for o in extras if o.mesh.name.startswith("TestCutoff")]
+        lo = np.min([m.positions.min(axis=0) for m in meshes], axis=0)
+        hi = np.max([m.positions.max(axis=0) for m in meshes], axis=0)
+        return replace(scene, extras=extras, camera=framing_camera(lo, hi, SIZE[0] / SIZE[1]))
+
+    image, scene = render_model(renderer, "AlphaBlendModeTest", scene_edit=cells_only)
+    obj = next(o for o in scene.extras if o.mesh.name == cell)
+    texture = obj.maps.color
+    rows = dict(zip(MARKERS, marker_rows(texture)))
+    mesh = obj.mesh
+    # the cell is an upright quad: world y is affine in t, world x in s
+    t_to_y = np.polyfit(mesh.uvs[:, 1], mesh.positions[:, 1], 1)
+    s_to_x = np.polyfit(mesh.uvs[:, 0], mesh.positions[:, 0], 1)
+    height = texture.shape[0]
+
+    def pixel(s, row):
+        return project(scene, (np.polyval(s_to_x, s), np.polyval(t_to_y, row / height), 0.0))
+
+    top = pixel(0.45, rows[0.0])[1]
+    bottom = pixel(0.45, rows[1.0])[1]
+    marker = pixel(0.45, rows[cutoff])[1]
+    left, right = pixel(0.30, rows[0.0])[0], pixel(0.62, rows[0.0])[0]
+    visible = image[int(np.ceil(top)):int(np.floor(bottom)), int(np.ceil(left)):int(np.floor(right)), 3] > 0
+    kept = visible.sum(axis=0)  # visible pixels per column between the .00 and 1.0 markers
+    expected = np.floor(bottom) - marker
+    assert np.abs(np.median(kept) - expected) <= 1.5, (np.median(kept), expected)
+    assert np.abs(kept - expected).max() <= 2.5
+    # what is kept is one run down to the 1.0 marker: nothing above the cut shows
+    first = np.argmax(visible, axis=0)
+    assert np.all(visible.sum(axis=0) == visible.shape[0] - first)
+
+
+def test_opaque_cell_is_fully_covered(renderer):
+    """OPAQUE ignores the texture's alpha: the whole cell, transparent ramp top included, is
+    drawn with alpha 1 (the bed left out, so that nothing opaque is behind it)."""
+    def no_bed(scene):
+        return replace(scene, extras=tuple(o for o in scene.extras if o.mesh.name != "BedMesh"))
+
+    image, scene = render_model(renderer, "AlphaBlendModeTest", scene_edit=no_bed)
+    mesh = next(o.mesh for o in scene.extras if o.mesh.name == "TestOpaqueMesh")
+    (x0, y0), (x1, y1) = (project(scene, mesh.positions.min(axis=0)), project(scene, mesh.positions.max(axis=0)))
+    cell = image[int(np.ceil(y1)) + 1:int(np.floor(y0)) - 1, int(np.ceil(x0)) + 1:int(np.floor(x1)) - 1]
+    assert cell.size > 0 and np.all(cell[..., 3] == 1.0)

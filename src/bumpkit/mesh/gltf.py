@@ -2,7 +2,7 @@
 
 What is read:
 
-* **Geometry**: POSITION, NORMAL, TEXCOORD_0 and TANGENT; indices (u8/u16/u32, or none);
+* **Geometry**: POSITION, NORMAL, TEXCOORD_0, TANGENT and COLOR_0; indices (u8/u16/u32, or none);
   TRIANGLES, TRIANGLE_STRIP and TRIANGLE_FAN (strips and fans are turned into triangles,
   dropping the degenerate ones a strip uses to restart); POINTS and LINES are refused.
   A primitive without NORMAL gets flat normals (each triangle its own vertices) and its
@@ -17,8 +17,9 @@ What is read:
 * **Tangents**: supplied TANGENTs are kept as given. A primitive whose material has a
   normal map and no TANGENT gets MikkTSpace tangents computed in the mesh's own space
   (before the node transform), as glTF prescribes (:mod:`bumpkit.mesh.tangents`).
-* **Materials**: base colour factor and texture (its alpha channel also becomes the alpha
-  map), metallic-roughness (mapped onto Blinn-Phong by :mod:`bumpkit.mesh.pbr`), normal
+* **Materials**: base colour factor and texture (its alpha channel, where it has one, is
+  the alpha map: coverage = factor alpha · texture alpha · COLOR_0 alpha, once, see
+  :class:`~bumpkit.mesh.model.MaterialDesc`), metallic-roughness (mapped onto Blinn-Phong by :mod:`bumpkit.mesh.pbr`), normal
   texture and scale, occlusion and strength, emissive, alphaMode / alphaCutoff,
   doubleSided, and each texture's sampler (wrapS/wrapT, magFilter/minFilter). Images are
   decoded from buffer views, data URIs or external files.
@@ -157,6 +158,7 @@ class _GltfLoader:
         normals = self._attribute(attributes.NORMAL, 3, f"{where} NORMAL", count)
         uvs = self._attribute(attributes.TEXCOORD_0, 2, f"{where} TEXCOORD_0", count)
         tangents = self._attribute(attributes.TANGENT, 4, f"{where} TANGENT", count)
+        colors = self._colors(attributes.COLOR_0, f"{where} COLOR_0", count)
 
         if primitive.indices is not None:
             raw = doc.read_accessor(primitive.indices, as_float=False)
@@ -175,10 +177,12 @@ class _GltfLoader:
         has_uvs = uvs is not None
         uvs = uvs if has_uvs else np.zeros((count, 2), dtype=np.float32)
         if normals is None:
+            corners = triangles.reshape(-1)
             positions, normals, uvs, triangles = _flat_shaded(positions, uvs, triangles)
             tangents = None
+            colors = colors[corners] if colors is not None else None
         mesh = Mesh(positions=positions, normals=normals, uvs=uvs, indices=triangles.astype(np.uint32),
-                    tangents=tangents, name=name, has_uvs=has_uvs)
+                    tangents=tangents, name=name, has_uvs=has_uvs, colors=colors)
         if tangents is None and has_uvs and material.normal_texture is not None:
             mesh = generate_tangents(mesh)
         return mesh
@@ -194,6 +198,25 @@ class _GltfLoader:
         if not np.all(np.isfinite(values)):
             raise self.doc.error(f"{what} (accessor {accessor}) holds NaN or infinite values")
         return np.ascontiguousarray(values, dtype=np.float32)
+
+    def _colors(self, accessor, what: str, count: int) -> np.ndarray | None:
+        """COLOR_0 as (N, 4) linear RGBA: VEC3 (alpha 1) or VEC4, float or normalised
+        unsigned byte / short, as the specification allows."""
+        if accessor is None:
+            return None
+        acc = self.doc.item("accessors", accessor, what)
+        if acc.componentType != 5126 and not (acc.componentType in (5121, 5123) and acc.normalized):
+            raise self.doc.error(f"{what} (accessor {accessor}) must be float or normalized unsigned byte/short")
+        values = self.doc.read_accessor(accessor)
+        if values.shape[1] not in (3, 4):
+            raise self.doc.error(f"{what} (accessor {accessor}) has {values.shape[1]} components, expected 3 or 4")
+        if len(values) != count:
+            raise self.doc.error(f"{what} (accessor {accessor}) has {len(values)} elements, POSITION has {count}")
+        if not np.all(np.isfinite(values)):
+            raise self.doc.error(f"{what} (accessor {accessor}) holds NaN or infinite values")
+        if values.shape[1] == 3:
+            values = np.hstack([values, np.ones((count, 1), np.float32)])
+        return np.ascontiguousarray(np.clip(values, 0.0, 1.0), dtype=np.float32)
 
     # -- materials -----------------------------------------------------------------------
     def _material(self, index: int, m) -> MaterialDesc:

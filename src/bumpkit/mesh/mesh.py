@@ -12,7 +12,9 @@ class Mesh:
     """Indexed triangles with per-vertex attributes (float32) and uint32 indices.
 
     Front faces are counter-clockwise. ``tangents``, when present, are (N, 4): xyz the
-    tangent, w the handedness sign (bitangent = w * cross(n, t)). ``has_uvs`` is false
+    tangent, w the handedness sign (bitangent = w * cross(n, t)). ``colors``, when
+    present, are (N, 4) linear RGBA in [0, 1] (glTF's COLOR_0): a factor of the base
+    colour, its alpha a factor of the coverage. ``has_uvs`` is false
     for a mesh whose file gave no texture coordinates (``uvs`` are then zeros), so that
     asking it for a tangent frame can say so.
     """
@@ -24,6 +26,7 @@ class Mesh:
     tangents: np.ndarray | None = None
     name: str = "mesh"
     has_uvs: bool = True
+    colors: np.ndarray | None = None  # (N, 4)
 
     def __post_init__(self):
         n = len(self.positions)
@@ -33,6 +36,8 @@ class Mesh:
                 raise ValueError(f"{self.name}: {field} has shape {arr.shape}, expected ({n}, {width})")
         if self.tangents is not None and self.tangents.shape != (n, 4):
             raise ValueError(f"{self.name}: tangents has shape {self.tangents.shape}, expected ({n}, 4)")
+        if self.colors is not None and self.colors.shape != (n, 4):
+            raise ValueError(f"{self.name}: colors has shape {self.colors.shape}, expected ({n}, 4)")
         if self.indices.ndim != 2 or self.indices.shape[1] != 3:
             raise ValueError(f"{self.name}: indices must be (M, 3), got {self.indices.shape}")
         if self.indices.size and (self.indices.min() < 0 or self.indices.max() >= n):
@@ -46,9 +51,19 @@ class Mesh:
     def triangle_count(self) -> int:
         return len(self.indices)
 
+    def attribute_layout(self) -> dict[str, tuple[int, int]]:
+        """The rows of :meth:`interleaved` by shader attribute: name -> (components, offset
+        in floats). ``pv nv tv`` are ggsample09's names, ``tangent`` and ``cv`` (the vertex
+        colour) follow when the mesh has them."""
+        layout, offset = {}, 0
+        for name, array in (("pv", self.positions), ("nv", self.normals), ("tv", self.uvs),
+                            ("tangent", self.tangents), ("cv", self.colors)):
+            if array is not None:
+                layout[name] = (array.shape[1], offset)
+                offset += array.shape[1]
+        return layout
+
     def interleaved(self) -> np.ndarray:
-        """Vertex buffer rows: position (3), normal (3), uv (2) [, tangent (4)], float32."""
-        parts = [self.positions, self.normals, self.uvs]
-        if self.tangents is not None:
-            parts.append(self.tangents)
+        """Vertex buffer rows: position (3), normal (3), uv (2) [, tangent (4)] [, colour (4)], float32."""
+        parts = [a for a in (self.positions, self.normals, self.uvs, self.tangents, self.colors) if a is not None]
         return np.ascontiguousarray(np.hstack(parts), dtype=np.float32)

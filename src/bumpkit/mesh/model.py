@@ -79,6 +79,12 @@ class TextureRef:
         """(width, height) in texels."""
         return self.image.shape[1], self.image.shape[0]
 
+    def single(self) -> np.ndarray:
+        """The image as a single-value map (H, W): alpha when it has one (LA, RGBA), else
+        its first channel."""
+        image = self.image
+        return image[..., -1] if image.shape[2] in (2, 4) else image[..., 0]
+
 
 @dataclass(frozen=True)
 class MaterialDesc:
@@ -90,9 +96,15 @@ class MaterialDesc:
       RGB times (1 - ``metallic``) (see :mod:`bumpkit.mesh.pbr`).
     * K_spec = ``specular`` ⊗ ``specular_texture`` (RGB).
     * K_shi = ``shininess`` · g, g from ``gloss_texture`` (single value, [0, 1]).
-    * alpha = ``alpha`` · a, a from ``alpha_texture`` (single value). ``alpha_mode``
-      OPAQUE ignores alpha, MASK discards fragments with alpha < ``alpha_cutoff``
-      (the lecture's cutout, threshold 0.5), BLEND blends.
+    * alpha (coverage) = ``alpha`` · a_map · a_vertex, each factor applied once: ``alpha``
+      is ``base_color``'s fourth component (glTF baseColorFactor.a, MTL ``d``), a_map
+      the single value of ``alpha_texture`` (glTF: the base colour texture's alpha
+      channel, the same image as ``base_color_texture``; MTL: ``map_d``), a_vertex the
+      mesh's vertex colour alpha (glTF COLOR_0). ``base_color_texture``'s own alpha is
+      not a factor: it counts only as ``alpha_texture``. ``alpha_mode`` OPAQUE ignores
+      alpha (coverage 1), MASK discards fragments with alpha < ``alpha_cutoff`` (the
+      lecture's cutout, threshold 0.5), BLEND blends. :meth:`alpha_map` and
+      :meth:`vertex_alpha` are the two factors the renderer multiplies.
     * ``normal_texture``: a tangent-space normal map (+Y up, glTF/OpenGL convention),
       its xy scaled by ``normal_scale``. ``bump_texture``: a height map, slopes scaled by
       ``bump_scale``. ``displacement_texture``: heights that move the geometry
@@ -137,6 +149,24 @@ class MaterialDesc:
     def alpha(self) -> float:
         """The constant alpha: ``base_color``'s fourth component."""
         return self.base_color[3]
+
+    def alpha_map(self) -> np.ndarray:
+        """The coverage's texture part, (H, W) float32: ``alpha · a_map``, or
+        ``alpha`` as a 1 x 1 map without an alpha map, or 1 for OPAQUE."""
+        if self.alpha_mode == "OPAQUE":
+            return np.ones((1, 1), np.float32)
+        if self.alpha_texture is None:
+            return np.full((1, 1), self.alpha, np.float32)
+        return (self.alpha_texture.single() * np.float32(self.alpha)).astype(np.float32)
+
+    def vertex_alpha(self, colors: np.ndarray | None) -> np.ndarray | None:
+        """Vertex colours (N, 4) with the coverage's vertex part as their alpha: as given,
+        or 1 for OPAQUE (COLOR_0's RGB still tints the base colour)."""
+        if colors is None or self.alpha_mode != "OPAQUE":
+            return colors
+        out = np.array(colors, dtype=np.float32)
+        out[:, 3] = 1.0
+        return out
 
     @property
     def diffuse(self) -> RGB:

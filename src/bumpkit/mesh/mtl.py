@@ -16,7 +16,9 @@ MTL                            :class:`~bumpkit.mesh.model.MaterialDesc`
 =============================  =========================================================
 
 Alpha: a material with ``map_d`` is a cutout (``MASK``, threshold 0.5, the lecture's §3);
-one with ``d < 1`` and no map blends (``BLEND``); else ``OPAQUE``. Keys a material does not
+one with ``d < 1`` and no map blends (``BLEND``); else ``OPAQUE``. The coverage is
+``d · map_d``, each once (``map_Kd``'s own alpha is not a factor, also where ``map_d``
+names the same image). Keys a material does not
 give keep the :class:`MaterialDesc` defaults (the lecture's K_diff 0.6, K_spec 0.4,
 K_shi 40). Single-value maps (``map_Ns``, ``map_d``, height, ``disp``) are made
 single-channel when loaded: the channel ``-imfchan`` names (``m`` = alpha), by default the

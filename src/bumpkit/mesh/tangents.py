@@ -386,7 +386,8 @@ def generate_tangents(mesh: Mesh) -> Mesh:
     split = split_vertices(mesh.indices, corners, mesh.vertex_count, mesh.normals)
     src = split.source
     return replace(mesh, positions=mesh.positions[src], normals=mesh.normals[src], uvs=mesh.uvs[src],
-                   indices=split.indices, tangents=split.tangents)
+                   indices=split.indices, tangents=split.tangents,
+                   colors=mesh.colors[src] if mesh.colors is not None else None)
 
 
 def ensure_tangents(mesh: Mesh, *, source: str | os.PathLike[str] | None = None) -> Mesh:

@@ -4,7 +4,9 @@ a technique assembled from the material's features, framed by the camera.
 Material rule (the lecture's Blinn-Phong, not glTF's PBR; the conformance checks do not
 depend on it): K_diff = base colour (times its texture), K_spec and K_shi from the
 material's specular and shininess (which ``bumpkit.mesh.pbr`` derives from metallic and
-roughness), alpha mode OPAQUE / MASK (cutout at alphaCutoff) / BLEND (straight alpha),
+roughness), K_diff and alpha multiplied by the vertex colours where the mesh has them
+(glTF COLOR_0), alpha mode OPAQUE / MASK (cutout at alphaCutoff) / BLEND (straight alpha)
+with the coverage ``MaterialDesc`` defines, applied once,
 normal maps in tangent space with MikkTSpace tangents (supplied ones as given, missing
 ones generated).
 """
@@ -12,6 +14,7 @@ ones generated).
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -24,11 +27,6 @@ from bumpkit.techniques.model import Technique
 
 _LIGHT = (0.3, 0.5, 1.0)
 """A light from the front, a little above and to the right: every cell of a test board lit."""
-
-
-def _single(image: np.ndarray) -> np.ndarray:
-    """A single-value map: alpha when the image has one (LA, RGBA), else the first channel."""
-    return image[..., -1] if image.shape[2] in (2, 4) else image[..., 0]
 
 
 GLOSS_RANGE = (1.0, 1024.0)
@@ -63,17 +61,19 @@ def _metallic_roughness(material, color: np.ndarray):
 
 
 def material_maps(material) -> SurfaceMaps:
-    """The material's maps as SurfaceMaps; factors are multiplied into the images."""
+    """The material's maps as SurfaceMaps; factors are multiplied into the images.
+
+    The colour map's RGB is K_diff's colour (base colour ⊗ its texture); its alpha is the
+    coverage's texture part, :meth:`~bumpkit.mesh.model.MaterialDesc.alpha_map`, and not
+    the texture's own alpha as well, so that alpha is applied once (the vertex part rides
+    on the mesh's colours). Maps of different sizes meet at the larger size (nearest texel).
+    """
     tex = material.base_color_texture
-    color = as_rgba(tex.image) if tex is not None else np.ones((1, 1, 4), np.float32)
-    color = color * np.asarray(material.base_color, np.float32)
-    if material.alpha_texture is not None:
-        alpha = _single(material.alpha_texture.image)
-        if alpha.shape != color.shape[:2]:
-            raise InputError(f"material {material.name!r}: alpha map {material.alpha_texture.source} is {alpha.shape[1]}x{alpha.shape[0]}, "
-                             f"the colour map {color.shape[1]}x{color.shape[0]}")
-        color = color.copy()
-        color[..., 3] *= alpha
+    rgb = as_rgba(tex.image)[..., :3] if tex is not None else np.ones((1, 1, 3), np.float32)
+    rgb = rgb * np.asarray(material.base_color[:3], np.float32)
+    alpha = material.alpha_map()[..., None]
+    shape = (max(rgb.shape[0], alpha.shape[0]), max(rgb.shape[1], alpha.shape[1]))
+    color = np.concatenate([_resample(rgb, shape), _resample(alpha, shape)], axis=2).astype(np.float32)
     normal = None
     if material.normal_texture is not None:
         n = material.normal_texture.image[..., :3] * 2.0 - 1.0
@@ -81,13 +81,13 @@ def material_maps(material) -> SurfaceMaps:
     specular = None
     if material.specular_texture is not None:
         specular = (as_rgba(material.specular_texture.image) * np.asarray((*material.specular, 1.0), np.float32)).astype(np.float32)
-    gloss = _single(material.gloss_texture.image).astype(np.float32) if material.gloss_texture is not None else None
+    gloss = material.gloss_texture.single().astype(np.float32) if material.gloss_texture is not None else None
     if material.metallic_roughness_texture is not None:
         color, specular, gloss = _metallic_roughness(material, color)
     elif material.metallic > 0.0:
         color = color.copy()
         color[..., :3] *= 1.0 - material.metallic
-    height = (_single(material.bump_texture.image).astype(np.float32) if material.bump_texture is not None
+    height = (material.bump_texture.single().astype(np.float32) if material.bump_texture is not None
               else np.zeros((1, 1), np.float32))
     wrap_s, wrap_t, filt = "repeat", "repeat", "linear"
     if tex is not None:
@@ -162,6 +162,8 @@ def model_scene(path: Path, *, aspect: float = 4.0 / 3.0):
         material = model.materials[index]
         if material.needs_tangents:
             mesh = ensure_tangents(mesh, source=path)
+        if mesh.colors is not None:
+            mesh = replace(mesh, colors=material.vertex_alpha(mesh.colors))
         objects.append((mesh, material))
     if not objects:
         raise InputError(f"{path}: the model has no triangles to draw")

@@ -26,8 +26,6 @@ from bumpkit.render.camera import gl_matrix, normal_matrix
 from bumpkit.render.scene import Scene
 from bumpkit.render.scene_textures import SceneTextures
 
-# attribute name -> (components, offset in floats) in Mesh.interleaved() rows
-_ATTRIBUTES = {"pv": (3, 0), "nv": (3, 3), "tv": (2, 6), "tangent": (4, 8)}
 _GL_SAMPLE_ALPHA_TO_COVERAGE = 0x809E
 _GGSAMPLE09_SAMPLERS = {"color": SAMPLER_UNITS["color"], "normal": SAMPLER_UNITS["normal"]}
 
@@ -164,10 +162,12 @@ class Renderer:
         # shader with a subset of ggsample09's inputs still binds.
         fmt, names, cursor = [], [], 0
         active = self.members(program)
-        for name, (count, offset) in sorted(_ATTRIBUTES.items(), key=lambda kv: kv[1][1]):
+        layout = mesh.attribute_layout()
+        for name in ("tangent", "cv"):
+            if name in active and name not in layout:
+                raise ValueError(f"{mesh.name}: the program needs the vertex attribute {name!r}, which the mesh lacks")
+        for name, (count, offset) in layout.items():
             if name in active:
-                if offset + count > gpu.stride_floats:
-                    raise ValueError(f"{mesh.name}: the program needs the vertex attribute {name!r}, which the mesh lacks")
                 if offset > cursor:
                     fmt.append(f"{(offset - cursor) * 4}x")
                 fmt.append(f"{count}f")

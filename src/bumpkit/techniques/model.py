@@ -145,7 +145,8 @@ class Technique:
         return self.resolve(params)[1]
 
 
-SCENE_DEFINES = ("NORMAL_MAP_SIGNED", "USE_VERTEX_TANGENT", "COLOR_MIRROR_S", "COLOR_MIRROR_T", "DOUBLE_SIDED")
+SCENE_DEFINES = ("NORMAL_MAP_SIGNED", "USE_VERTEX_TANGENT", "USE_VERTEX_COLOR", "COLOR_MIRROR_S", "COLOR_MIRROR_T",
+                 "DOUBLE_SIDED")
 """Every define :func:`scene_defines` can produce."""
 
 
@@ -156,6 +157,8 @@ def scene_defines(scene) -> dict[str, object]:
         defines["NORMAL_MAP_SIGNED"] = 1
     if getattr(scene.mesh, "tangents", None) is not None:
         defines["USE_VERTEX_TANGENT"] = 1
+    if getattr(scene.mesh, "colors", None) is not None:
+        defines["USE_VERTEX_COLOR"] = 1
     if getattr(scene, "double_sided", False):
         defines["DOUBLE_SIDED"] = 1
     maps = getattr(scene, "maps", None)

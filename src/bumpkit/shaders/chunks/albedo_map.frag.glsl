@@ -1,5 +1,8 @@
 // Diffuse colour map: the texel is K_diff's (and K_amb's) colour (techniques.md §2).
 // Reads the colour map (unit 0) at s.uv; writes s.albedo, whose alpha is the coverage.
+// USE_VERTEX_COLOR (a mesh with vertex colours, glTF COLOR_0): the interpolated colour
+// multiplies the texel, RGB and alpha, once: glTF's base colour = factor x texture x
+// COLOR_0 (the factor is already in the colour map, see render/model_scene.py).
 #include "common/surface.glsl"
 #include "common/shading_frame.glsl"
 #include "common/samplers.glsl"
@@ -19,5 +22,8 @@ vec2 color_coordinate(vec2 uv)
 void apply_albedo_map(inout Surface s, ShadingFrame f)
 {
     s.albedo = texture(color, color_coordinate(s.uv));
+#ifdef USE_VERTEX_COLOR
+    s.albedo *= surface_color;
+#endif
 }
 #define STAGE_ALBEDO apply_albedo_map

@@ -17,6 +17,9 @@ in vec2 tc;
 in vec3 position_eye;
 in vec3 normal_eye;
 in vec4 tangent_eye;
+#ifdef USE_VERTEX_COLOR
+in vec4 surface_color;
+#endif
 
 struct ShadingFrame {
     vec3 l;          // tangent space, unit

@@ -17,6 +17,9 @@ out vec2 tc;
 out vec3 position_eye;
 out vec3 normal_eye;
 out vec4 tangent_eye;   // xyz tangent, w handedness (zero without mesh tangents)
+#ifdef USE_VERTEX_COLOR
+out vec4 surface_color; // the vertex colour, written by the stage itself (chunks/albedo_map.frag.glsl reads it)
+#endif
 
 // n: the eye-space unit normal; object_tangent: xyz tangent + w sign in object space
 // (ignored without USE_VERTEX_TANGENT, where the lecture's sphere formula is used).

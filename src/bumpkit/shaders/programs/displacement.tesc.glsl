@@ -29,6 +29,10 @@ out vec3 patch_position[];
 out vec3 patch_normal[];
 out vec2 patch_uv[];
 out vec4 patch_tangent[];
+#ifdef USE_VERTEX_COLOR
+in vec4 vertex_color[];
+out vec4 patch_color[];
+#endif
 #pragma bumpkit chunks
 
 float edge_level(vec3 a, vec3 b, float focal)
@@ -64,6 +68,9 @@ void main()
     patch_normal[gl_InvocationID] = vertex_normal[gl_InvocationID];
     patch_uv[gl_InvocationID] = vertex_uv[gl_InvocationID];
     patch_tangent[gl_InvocationID] = vertex_tangent[gl_InvocationID];
+#ifdef USE_VERTEX_COLOR
+    patch_color[gl_InvocationID] = vertex_color[gl_InvocationID];
+#endif
     if (gl_InvocationID == 0) {
         if (patch_outside_view()) {
             gl_TessLevelOuter[0] = gl_TessLevelOuter[1] = gl_TessLevelOuter[2] = 0.0;

@@ -13,6 +13,9 @@ in vec3 patch_position[];
 in vec3 patch_normal[];
 in vec2 patch_uv[];
 in vec4 patch_tangent[];
+#ifdef USE_VERTEX_COLOR
+in vec4 patch_color[];
+#endif
 
 #pragma bumpkit chunks
 
@@ -30,5 +33,8 @@ void main()
     write_surface_outputs(position, n, vec4(t.xyz, patch_tangent[0].w), uv);
 #else
     write_surface_outputs(position, n, vec4(0.0), uv);
+#endif
+#ifdef USE_VERTEX_COLOR
+    surface_color = w.x * patch_color[0] + w.y * patch_color[1] + w.z * patch_color[2];
 #endif
 }

@@ -8,6 +8,10 @@ layout (location = 2) in vec2 tv;
 #ifdef USE_VERTEX_TANGENT
 layout (location = 3) in vec4 tangent;
 #endif
+#ifdef USE_VERTEX_COLOR
+layout (location = 4) in vec4 cv;
+out vec4 vertex_color;
+#endif
 
 out vec3 vertex_position;
 out vec3 vertex_normal;
@@ -24,5 +28,8 @@ void main()
     vertex_tangent = tangent;
 #else
     vertex_tangent = vec4(0.0);
+#endif
+#ifdef USE_VERTEX_COLOR
+    vertex_color = cv;
 #endif
 }

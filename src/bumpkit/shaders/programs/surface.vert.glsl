@@ -13,6 +13,9 @@ layout (location = 2) in vec2 tv;
 #ifdef USE_VERTEX_TANGENT
 layout (location = 3) in vec4 tangent;
 #endif
+#ifdef USE_VERTEX_COLOR
+layout (location = 4) in vec4 cv;  // vertex colour (glTF COLOR_0), a factor of the base colour
+#endif
 
 #pragma bumpkit chunks
 
@@ -27,6 +30,9 @@ void main()
     write_surface_outputs(position, n, tangent, tv);
 #else
     write_surface_outputs(position, n, vec4(0.0), tv);
+#endif
+#ifdef USE_VERTEX_COLOR
+    surface_color = cv;
 #endif
 #ifdef STAGE_VERTEX
     STAGE_VERTEX(l, h, tv);  // per-vertex work of a technique (Gouraud's intensities, §2)
