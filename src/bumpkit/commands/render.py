@@ -39,21 +39,20 @@ def run(args: argparse.Namespace) -> int:
 
     apply_scene_file(args)
     preset = get_preset(args.preset)
-    technique, params = resolve_technique(args, preset)
+    model = model_file(args)
+    # a model's --set is checked against the techniques its materials are drawn with (below)
+    technique, params = resolve_technique(args, preset) if model is None else (None, {})
     check_inputs(args)
     if isinstance(technique, str):
         warn_missing_alpha(args, technique)
     if args.animate is not None and args.animate.suffix.lower() not in (".mp4", ".gif"):
         raise InputError(f"{args.animate}: --animate writes .mp4 or .gif")
     renderer = Renderer(size=args.size)  # early: no OpenGL should fail before any work
-    model = model_file(args)
     if model is not None:
         from bumpkit.render.model_scene import model_scene
 
-        scene, material_technique, material_params = model_scene(model, aspect=args.size[0] / args.size[1])
-        if args.technique is None:
-            technique, params = material_technique, {**material_params, **dict(args.settings)}
-            material_technique.resolve(params)
+        scene, technique, params = model_scene(model, aspect=args.size[0] / args.size[1], settings=args.settings,
+                                               technique=args.technique)
     else:
         scene = build_scene(args, preset)
     if args.animate is not None:

@@ -150,31 +150,78 @@ def framing_camera(lo: np.ndarray, hi: np.ndarray, aspect: float, fovy: float = 
     return Camera(eye=eye, target=tuple(float(c) for c in centre), fovy=fovy, near=float(near), far=float(far))
 
 
-def model_scene(path: Path, *, aspect: float = 4.0 / 3.0):
+def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique: str | None = None):
     """(scene, technique, params) for a model file; the first mesh is the scene's own
-    object, the others static extras with their own techniques."""
+    object, the others static extras with their own techniques.
+
+    ``technique`` (a catalogue name) draws the first mesh instead of its material's
+    technique. ``settings`` (``(NAME, VALUE)`` pairs: ``--set``, a scene file's [params])
+    go to every object whose technique has the parameter (:func:`apply_settings`).
+    """
     from bumpkit.mesh.load import load_model
     from bumpkit.mesh.tangents import ensure_tangents
+    from bumpkit.techniques import get_technique
 
     model = load_model(path)
-    objects = []
+    drawn = []  # (mesh, material, maps, technique, params) per object
+    maps_of: dict[int, SurfaceMaps] = {}
     for mesh, index in model.meshes:
         material = model.materials[index]
         if material.needs_tangents:
             mesh = ensure_tangents(mesh, source=path)
         if mesh.colors is not None:
             mesh = replace(mesh, colors=material.vertex_alpha(mesh.colors))
-        objects.append((mesh, material))
-    if not objects:
+        if index not in maps_of:
+            maps_of[index] = material_maps(material)
+        drawn.append([mesh, material, maps_of[index], material_technique(material), material_params(material)])
+    if not drawn:
         raise InputError(f"{path}: the model has no triangles to draw")
+    if technique is not None:
+        drawn[0][3:] = [get_technique(technique), {}]
+    for entry, params in zip(drawn, apply_settings(path, [(d[3], d[4]) for d in drawn], settings)):
+        entry[4] = params
     lo, hi = model.bounds()
     camera = framing_camera(lo, hi, aspect)
     extras = tuple(
-        SceneObject(mesh=mesh, maps=material_maps(mat), technique=material_technique(mat),
-                    params=tuple(material_params(mat).items()), double_sided=mat.double_sided)
-        for mesh, mat in objects[1:]
+        SceneObject(mesh=mesh, maps=maps, technique=tech, params=tuple(params.items()), double_sided=mat.double_sided)
+        for mesh, mat, maps, tech, params in drawn[1:]
     )
-    mesh, mat = objects[0]
-    scene = Scene(mesh=mesh, maps=material_maps(mat), camera=camera, turns_per_cycle=0.0, extras=extras,
+    mesh, mat, maps, tech, params = drawn[0]
+    scene = Scene(mesh=mesh, maps=maps, camera=camera, turns_per_cycle=0.0, extras=extras,
                   light_eye=_LIGHT, double_sided=mat.double_sided)
-    return scene, material_technique(mat), material_params(mat)
+    return scene, tech, params
+
+
+def _has_parameter(technique: Technique, name: str) -> bool:
+    return any(p.name == name for p in technique.all_parameters())
+
+
+def apply_settings(path: Path, drawn: list[tuple[Technique, dict]], settings) -> list[dict]:
+    """Each object's parameter values with the settings its technique has.
+
+    A model's objects are drawn with different techniques (one per material: cutout,
+    alpha blending, normal map ...), so a setting goes to those that have it, and a name
+    that none has is a one-line :class:`InputError` naming the techniques and their
+    parameters. Values are checked against each technique's ranges.
+    """
+    from bumpkit.techniques.lighting import LIGHTING_PARAMETERS
+
+    out = [dict(params) for _, params in drawn]
+    for name, value in settings:
+        takers = [k for k, (tech, _) in enumerate(drawn) if _has_parameter(tech, name)]
+        if not takers:
+            own: dict[tuple[str, ...], list[str]] = {}
+            for tech, _ in drawn:
+                names = tuple(p.name for p in tech.parameters)
+                if tech.name not in own.setdefault(names, []):
+                    own[names].append(tech.name)
+            listing = "; ".join(f"{', '.join(techs)}: {', '.join(names) or 'no own parameters'}"
+                                for names, techs in own.items())
+            shared = ", ".join(p.name for p in LIGHTING_PARAMETERS)
+            raise InputError(f"{path}: --set {name}: none of the techniques the model is drawn with has this parameter "
+                             f"({listing}; all of them: {shared})")
+        for k in takers:
+            out[k][name] = value
+    for (tech, _), params in zip(drawn, out):
+        tech.resolve(params)  # out-of-range values fail here, before any drawing
+    return out
