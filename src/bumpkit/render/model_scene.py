@@ -163,8 +163,7 @@ def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique
     from bumpkit.techniques import get_technique
 
     model = load_model(path)
-    drawn = []  # (mesh, material, maps, technique, params) per object
-    maps_of: dict[int, SurfaceMaps] = {}
+    objects, maps_of = [], {}  # (mesh, material, maps) per object; one map set per material
     for mesh, index in model.meshes:
         material = model.materials[index]
         if material.needs_tangents:
@@ -173,23 +172,24 @@ def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique
             mesh = replace(mesh, colors=material.vertex_alpha(mesh.colors))
         if index not in maps_of:
             maps_of[index] = material_maps(material)
-        drawn.append([mesh, material, maps_of[index], material_technique(material), material_params(material)])
-    if not drawn:
+        objects.append((mesh, material, maps_of[index]))
+    if not objects:
         raise InputError(f"{path}: the model has no triangles to draw")
+    techniques = [material_technique(material) for _, material, _ in objects]
+    values = [material_params(material) for _, material, _ in objects]
     if technique is not None:
-        drawn[0][3:] = [get_technique(technique), {}]
-    for entry, params in zip(drawn, apply_settings(path, [(d[3], d[4]) for d in drawn], settings)):
-        entry[4] = params
+        techniques[0], values[0] = get_technique(technique), {}
+    values = apply_settings(path, list(zip(techniques, values)), settings)
     lo, hi = model.bounds()
     camera = framing_camera(lo, hi, aspect)
     extras = tuple(
         SceneObject(mesh=mesh, maps=maps, technique=tech, params=tuple(params.items()), double_sided=mat.double_sided)
-        for mesh, mat, maps, tech, params in drawn[1:]
+        for (mesh, mat, maps), tech, params in list(zip(objects, techniques, values))[1:]
     )
-    mesh, mat, maps, tech, params = drawn[0]
+    mesh, mat, maps = objects[0]
     scene = Scene(mesh=mesh, maps=maps, camera=camera, turns_per_cycle=0.0, extras=extras,
                   light_eye=_LIGHT, double_sided=mat.double_sided)
-    return scene, tech, params
+    return scene, techniques[0], values[0]
 
 
 def _has_parameter(technique: Technique, name: str) -> bool:
