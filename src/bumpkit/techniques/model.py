@@ -175,7 +175,8 @@ DATA_OUTPUTS = frozenset({"DEBUG_HIT_UV"})
 RECIPE_DEFINES = ("OUTPUT_OPAQUE",)
 """Defines :meth:`Technique.recipe` adds from the technique's kind (opaque or not)."""
 
-SCENE_DEFINES = ("NORMAL_MAP_SIGNED", "USE_VERTEX_TANGENT", "COLOR_MIRROR_S", "COLOR_MIRROR_T", "DOUBLE_SIDED")
+SCENE_DEFINES = ("NORMAL_MAP_SIGNED", "USE_VERTEX_TANGENT", "USE_VERTEX_COLOR", "COLOR_MIRROR_S", "COLOR_MIRROR_T",
+                 "DOUBLE_SIDED")
 """Every define :func:`scene_defines` can produce."""
 
 
@@ -186,6 +187,8 @@ def scene_defines(scene) -> dict[str, object]:
         defines["NORMAL_MAP_SIGNED"] = 1
     if getattr(scene.mesh, "tangents", None) is not None:
         defines["USE_VERTEX_TANGENT"] = 1
+    if getattr(scene.mesh, "colors", None) is not None:
+        defines["USE_VERTEX_COLOR"] = 1
     if getattr(scene, "double_sided", False):
         defines["DOUBLE_SIDED"] = 1
     maps = getattr(scene, "maps", None)
