@@ -15,16 +15,21 @@ from bumpkit.io.images import (
     read_height,
     read_image,
 )
+from bumpkit.io.pictures import PICTURE_FORMATS, picture_format, picture_note, write_picture
 from bumpkit.io.png_writer import write_png
 
 __all__ = [
     "MAX_PIXELS",
     "MAX_SIDE",
     "LoadedImage",
+    "PICTURE_FORMATS",
     "atomic_output",
     "load_image",
+    "picture_format",
+    "picture_note",
     "read_height",
     "read_image",
+    "write_picture",
     "write_png",
 ]
 
