@@ -211,7 +211,7 @@ def test_folder_batch_with_jobs_and_force(tmp_path, capsys):
     before = (out / "a_normal.png").read_bytes()
     code, _, err = run(capsys, "bake", "normal", folder, "-o", out)
     assert code == 1 and err.count("\n") == 1
-    assert "already exists (and 2 more); pass --force to overwrite" in err
+    assert "already exists (and 2 more); pass --force to replace it" in err
     assert (out / "a_normal.png").read_bytes() == before
     code, _, err = run(capsys, "bake", "normal", folder, "-o", out, "--force")
     assert code == 0, err

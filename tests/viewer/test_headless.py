@@ -206,3 +206,26 @@ def test_mouse_on_the_view_orbits_zooms_and_drags_the_divider(app_for, tmp_path)
     # a drag that starts on the panel is the panel's
     play(at(10, 200), at(10, 200, True), at(300, 200, True), at(300, 200))
     assert app.state.orbit.yaw == pytest.approx(-50 * ORBIT_RADIANS_PER_PIXEL)
+
+
+def test_named_screenshots_are_the_picture_their_name_says(app_for, tmp_path):
+    from PIL import Image
+
+    app = app_for()
+    run_frames(app, 1)
+    view = app.canvas.read(app.layout.view_pixels)
+    for name in ("v.webp", "v.tiff", "v.jpg"):
+        app.state.request_screenshot("view", tmp_path / name)
+    run_frames(app, 1)
+    assert [p.name for p in app.state.saved] == ["v.webp", "v.tiff", "v.jpg"]
+    for name, kind in (("v.webp", "WEBP"), ("v.tiff", "TIFF")):
+        with Image.open(tmp_path / name) as image:
+            assert image.format == kind
+            np.testing.assert_array_equal(np.asarray(image), view)  # lossless, alpha kept
+    with Image.open(tmp_path / "v.jpg") as image:
+        assert image.format == "JPEG" and image.mode == "RGB"
+        jpeg = np.asarray(image).astype(float)
+    a = view[..., 3:] / 255.0
+    clear = np.asarray(app.state.base_scene.clear_color[:3]) * 255.0
+    assert np.abs(jpeg - (view[..., :3] * a + clear * (1.0 - a))).mean() < 2.0
+    assert "JPEG has no alpha" in app.state.message.text and not app.state.message.error

@@ -67,11 +67,11 @@ def expand_inputs(paths: Sequence[Path]) -> list[Path]:
 def check_outputs(tasks: Iterable[Task], inputs: Iterable[Path], *, force: bool) -> None:
     """Refuse the batch, before any work, if an output is an input, is made twice, or
     exists already and ``force`` is not set."""
-    from bumpkit.io.atomic import check_not_protected
+    from bumpkit.io.atomic import check_not_protected, refuse_existing
 
     inputs = list(inputs)
     seen: dict[Path, Path | None] = {}
-    existing: list[Path] = []
+    outputs: list[Path] = []
     for task in tasks:
         for out in task.outputs:
             check_not_protected(out, inputs)
@@ -81,11 +81,8 @@ def check_outputs(tasks: Iterable[Task], inputs: Iterable[Path], *, force: bool)
             seen[key] = task.source
             if out.is_dir():
                 raise OutputError(f"{out}: is a folder, not a file")
-            if out.exists():
-                existing.append(out)
-    if existing and not force:
-        more = f" (and {len(existing) - 1} more)" if len(existing) > 1 else ""
-        raise OutputError(f"{existing[0]}: already exists{more}; pass --force to overwrite")
+            outputs.append(out)
+    refuse_existing(outputs, force=force)
 
 
 def _worker_init(threads: int) -> None:

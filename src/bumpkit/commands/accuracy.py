@@ -7,9 +7,12 @@ import argparse
 import json
 from pathlib import Path
 
+from bumpkit.commands.outputs import add_force_option, check_outputs
 from bumpkit.errors import InputError
 
 MAX_ANGLE = 85.0
+JSON_FILE = "bumpkit-accuracy.json"
+"""The default report: accuracy's own, replaced by the next run."""
 
 
 def _angles(text: str) -> tuple[float, ...]:
@@ -47,7 +50,8 @@ def register(sub) -> None:
                    help="view angles from the plane's normal, degrees (default 0,30,45,60,70)")
     p.add_argument("--height-scale", type=height_scale, default=0.05, help="relief depth in texture units (default 0.05)")
     p.add_argument("--layers", type=_layers, default=(8, 32), metavar="MIN,MAX", help="POM layer counts (default 8,32)")
-    p.add_argument("--json", type=Path, default=Path("bumpkit-accuracy.json"), help="JSON report (default ./bumpkit-accuracy.json)")
+    p.add_argument("--json", type=Path, default=None, help=f"JSON report (default ./{JSON_FILE})")
+    add_force_option(p)
     p.set_defaults(run=run)
 
 
@@ -72,13 +76,15 @@ def run(args: argparse.Namespace) -> int:
     from bumpkit.io import atomic_output
     from bumpkit.render import Renderer
 
+    protect = [p for p in (args.color, args.height) if p is not None]
+    check_outputs([args.json], force=args.force, protect=protect)
+    path = args.json if args.json is not None else Path(JSON_FILE)
     renderer = Renderer(size=args.size)  # first: no OpenGL should fail before any work
     maps = _maps(args)
     report = measure(renderer, maps, angles=args.angles, height_scale=args.height_scale, layers=args.layers)
     renderer.release()
     print(format_report(report))
-    protect = [p for p in (args.color, args.height) if p is not None]
-    with atomic_output(args.json, protect=protect) as tmp:
+    with atomic_output(path, protect=protect) as tmp:
         tmp.write_text(json.dumps(report, indent=2))
-    print(f"wrote {args.json}")
+    print(f"wrote {path}")
     return 0

@@ -19,6 +19,7 @@ import warnings
 from pathlib import Path
 
 from bumpkit.commands._bake_batch import Outcome, Task, check_outputs, expand_inputs, report, run_tasks, timed
+from bumpkit.commands.outputs import add_force_option
 from bumpkit.errors import InputError, OutputError
 
 OUTPUT_FORMATS = {"png": ".png", "exr": ".exr", "npy": ".npy"}
@@ -69,7 +70,7 @@ def _add_output_options(parser, *, default_bits: int, folder_only: bool = False)
     group.add_argument("--bits", type=int, choices=(8, 16), default=None,
                        help=f"PNG sample size (default {default_bits})")
     group.add_argument("--half", action="store_true", help="16-bit half floats in .exr/.npy instead of 32-bit")
-    group.add_argument("--force", action="store_true", help="overwrite existing outputs (never done otherwise)")
+    add_force_option(group, "replace outputs that exist already (never done otherwise; inputs never)")
     group.add_argument("--jobs", type=positive_int, default=1, metavar="N", help="files baked in parallel (default 1)")
     parser.set_defaults(default_bits=default_bits)
 
@@ -173,7 +174,7 @@ def _register_cubemap(kinds) -> None:
     group.add_argument("--format", choices=tuple(OUTPUT_FORMATS), default=None, help="face file format (default png)")
     group.add_argument("--bits", type=int, choices=(8, 16), default=None, help="PNG sample size (default 8)")
     group.add_argument("--half", action="store_true", help="16-bit half floats in .exr/.npy")
-    group.add_argument("--force", action="store_true", help="overwrite existing outputs")
+    add_force_option(group, "replace outputs that exist already")
     p.set_defaults(run=run_cubemap, default_bits=8, jobs=1)
 
 

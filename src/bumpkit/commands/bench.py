@@ -7,6 +7,10 @@ from dataclasses import replace
 from pathlib import Path
 
 from bumpkit.bench.suite import PARTS
+from bumpkit.commands.outputs import add_force_option, check_outputs
+
+JSON_FILE = "bumpkit-bench.json"
+"""The default report: bench's own, replaced by the next run."""
 
 
 def _sizes(text: str) -> tuple[tuple[int, int], ...]:
@@ -30,7 +34,8 @@ def register(sub) -> None:
     p.add_argument("--techniques", type=technique_names, default=None, metavar="A,B,...",
                    help="time only these techniques (phong, the baseline, is always timed)")
     p.add_argument("--quick", action="store_true", help="fewer repetitions (for CI); the same sizes and baselines")
-    p.add_argument("--json", type=Path, default=Path("bumpkit-bench.json"), help="JSON report (default ./bumpkit-bench.json)")
+    p.add_argument("--json", type=Path, default=None, help=f"JSON report (default ./{JSON_FILE})")
+    add_force_option(p)
     p.set_defaults(run=run)
 
 
@@ -156,6 +161,8 @@ def run(args) -> int:
 
     console = Console() if Console().is_terminal else Console(width=160)
     plan = plan_from_args(args)
+    check_outputs([args.json], force=args.force)
+    path = args.json if args.json is not None else Path(JSON_FILE)
     columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
     with Progress(*columns, console=console, transient=True, disable=not console.is_terminal) as bar:
         total = plan.steps()
@@ -170,7 +177,7 @@ def run(args) -> int:
         report = run_suite(plan, progress=progress)
         bar.update(task, completed=total)
     print_report(console, report)
-    with atomic_output(args.json) as tmp:
+    with atomic_output(path) as tmp:
         tmp.write_text(json.dumps(report, indent=2))
-    console.print(f"wrote {args.json}")
+    console.print(f"wrote {path}")
     return 0

@@ -6,6 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 from types import SimpleNamespace
 
+from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.commands.scene_options import (
     add_map_options, build_scene, check_inputs, input_paths, parse_setting, resolve_technique,
 )
@@ -23,7 +24,9 @@ def register(sub) -> None:
     p.add_argument("--set-b", type=parse_setting, action="append", default=[], metavar="NAME=VALUE", help="a parameter for B only")
     p.add_argument("--time", type=non_negative_time, default=None, metavar="T", help="ggsample09's t for both (default: A's preset phase)")
     p.add_argument("--size", type=parse_size, default=(480, 360), metavar="WxH", help="size of each picture (default 480x360)")
-    p.add_argument("-o", "--output", type=Path, default=None, help="output PNG (default: compare-A-B.png)")
+    p.add_argument("-o", "--output", type=Path, default=None, metavar="OUT",
+                   help="output picture: .png, .jpg/.jpeg, .webp or .tif/.tiff (default: compare-A-B.png)")
+    add_force_option(p)
     add_map_options(p)
     p.set_defaults(run=run)
 
@@ -45,7 +48,7 @@ def _label(preset, technique: str, settings) -> str:
 def run(args) -> int:
     from bumpkit.compose import labelled_grid
     from bumpkit.errors import InputError
-    from bumpkit.io import write_png
+    from bumpkit.io import picture_format
     from bumpkit.render import Renderer
     from bumpkit.techniques import get_preset
 
@@ -60,6 +63,9 @@ def run(args) -> int:
         left_settings, right_settings = args.settings + args.set_a, args.settings + args.set_b
     sides = [(left, *_side(args, left, left_settings), left_settings), (right, *_side(args, right, right_settings), right_settings)]
     check_inputs(args)
+    if args.output is not None:
+        picture_format(args.output)
+    check_outputs([args.output], force=args.force, protect=input_paths(args))
     renderer = Renderer(size=args.size)
     images, labels = [], []
     phase = first.phase if args.time is None else args.time
@@ -68,7 +74,7 @@ def run(args) -> int:
         images.append(renderer.render(scene, technique, phase, params))
         labels.append(_label(preset, technique, settings))
     output = args.output or Path(f"compare-{left.name}-{right.name}.png")
-    write_png(output, labelled_grid(images, labels), protect=input_paths(args))
+    save_picture(output, labelled_grid(images, labels), protect=input_paths(args))
     print(output)
     print(difference_line(images[0], images[1]))
     return 0

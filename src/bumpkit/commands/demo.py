@@ -5,6 +5,8 @@ Writes into ``./bumpkit-demo/`` (or ``--output-dir``):
 * ``compare.png``: ggsample09 as shipped next to the bump-mapped answer, labelled;
 * ``turntable.mp4``: one 5 s animation cycle (two turns) at 30 fps;
 * ``turntable.gif``: the same at half size, for pages and chats.
+
+The files are the demo's own: running it again replaces them.
 """
 
 from __future__ import annotations
@@ -15,10 +17,14 @@ from pathlib import Path
 
 import numpy as np
 
+from bumpkit.commands.outputs import check_outputs
 from bumpkit.commands.scene_options import add_map_options, build_scene, check_inputs, input_paths
 
 COMPARE_PHASE = 0.125
 """A phase that shows both continents and open sea under the highlight."""
+
+FILES = ("compare.png", "turntable.mp4", "turntable.gif")
+"""What the demo writes into its folder; a second run replaces them."""
 
 
 def register(sub) -> None:
@@ -38,7 +44,9 @@ def register(sub) -> None:
 
 def turntable_frames(renderer, scene, technique: str, *, fps: float, seconds: float, params=None, progress=None):
     """Frames at k / fps seconds for k = 0 .. round(seconds * fps) - 1 (a whole cycle loops)."""
-    count = max(1, int(round(seconds * fps)))
+    from bumpkit.animation import frame_count
+
+    count = frame_count(fps, seconds)
     frames = []
     for k in range(count):
         frames.append(renderer.render(scene, technique, scene.phase_at(k / fps), params))
@@ -54,24 +62,23 @@ def _progress():
 
 
 def write_animation(renderer, scene, technique: str, path: Path, *, fps: float, params=None, protect=()) -> Path:
-    """One animation cycle of ``technique`` to ``path`` (.mp4 or .gif), with a progress bar."""
-    from bumpkit.animation import write_gif, write_mp4
+    """One animation cycle of ``technique`` to ``path`` (.mp4 or .gif by its name), with a progress bar."""
+    from bumpkit.animation import frame_count, write_animation_file
 
-    count = max(1, int(round(scene.cycle_seconds * fps)))
+    seconds = scene.cycle_seconds
     with _progress() as progress:
-        task = progress.add_task(f"rendering {path.name}", total=count)
-        frames = turntable_frames(renderer, scene, technique, fps=fps, seconds=scene.cycle_seconds, params=params,
+        task = progress.add_task(f"rendering {path.name}", total=frame_count(fps, seconds))
+        frames = turntable_frames(renderer, scene, technique, fps=fps, seconds=seconds, params=params,
                                   progress=lambda: progress.advance(task))
         progress.update(task, description=f"encoding {path.name}")
-        writer = write_gif if path.suffix.lower() == ".gif" else write_mp4
-        return writer(path, frames, fps=fps, protect=protect)
+        return write_animation_file(path, frames, fps=fps, seconds=seconds, background=scene.clear_color, protect=protect)
 
 
 def run(args) -> int:
-    from bumpkit.animation import write_gif, write_mp4
+    from bumpkit.animation import animation_format, frame_count, write_gif, write_mp4
     from bumpkit.compose import labelled_grid
     from bumpkit.errors import OutputError
-    from bumpkit.io import write_png
+    from bumpkit.io import write_picture
     from bumpkit.render import Renderer
 
     from bumpkit.viewer import demo_opens_viewer, run_demo_viewer
@@ -83,29 +90,34 @@ def run(args) -> int:
         print(f"bumpkit demo: not opening the viewer ({reason}); writing files to {args.output_dir}", file=sys.stderr)
     check_inputs(args)
     out_dir: Path = args.output_dir
+    sheet_path, mp4_path, gif_path = (out_dir / name for name in FILES)
+    animation_format(mp4_path, size=args.size)
     try:
         out_dir.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise OutputError(f"{out_dir}: cannot create the output folder: {exc.strerror or exc}") from exc
     protect = input_paths(args)
+    # demo's files are its own: a second run replaces them (bumpkit.commands.outputs)
+    check_outputs(own=[sheet_path, mp4_path, gif_path], protect=protect)
     renderer = Renderer(size=args.size)  # first: no OpenGL should fail before any work
     scene = build_scene(args)
+    clear = scene.clear_color
 
     without = renderer.render(scene, "ggsample09", COMPARE_PHASE)
     with_bump = renderer.render(scene, "ggsample09-bump", COMPARE_PHASE)
     sheet = labelled_grid([without, with_bump], ["without: ggsample09 as shipped", "with: bump mapping (normal map, nz = 10)"])
-    written = [write_png(out_dir / "compare.png", sheet, protect=protect)]
+    written = [write_picture(sheet_path, sheet, protect=protect)]
 
-    count = max(1, int(round(args.seconds * args.fps)))
     with _progress() as progress:
-        task = progress.add_task("rendering turntable", total=count)
+        task = progress.add_task("rendering turntable", total=frame_count(args.fps, args.seconds))
         frames = turntable_frames(renderer, scene, "ggsample09-bump", fps=args.fps, seconds=args.seconds,
                                   progress=lambda: progress.advance(task))
         progress.update(task, description="encoding MP4")
-        written.append(write_mp4(out_dir / "turntable.mp4", frames, fps=args.fps, protect=protect))
+        written.append(write_mp4(mp4_path, frames, fps=args.fps, background=clear, protect=protect))
         progress.update(task, description="encoding GIF")
         small = [_half(f) for f in frames]
-        written.append(write_gif(out_dir / "turntable.gif", small, fps=args.fps, protect=protect))
+        written.append(write_gif(gif_path, small, fps=args.fps, seconds=args.seconds, background=clear,
+                                 protect=protect))
     print("bumpkit demo wrote:")
     for path in written:
         print(f"  {path}")

@@ -12,9 +12,13 @@ import sys
 import time
 from pathlib import Path
 
+from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.errors import BumpkitError, InputError
 
 _CHECK_SIZE = (640, 480)
+RUN_FILE = "ggsample09.png"
+DIFF_FILE = "ggsample09-diff.png"
+"""The default outputs of run and check: the command's own, replaced by the next run."""
 
 
 def register(sub) -> None:
@@ -33,7 +37,7 @@ def register(sub) -> None:
                               description=f"Write {VERTEX_FILE}, {FRAGMENT_FILE}, {DEFAULT_COLOR} and {DEFAULT_HEIGHT} into DIR "
                                           "(made if missing), as the original program's folder has them.")
     init.add_argument("dir", type=Path, metavar="DIR")
-    init.add_argument("--force", action="store_true", help="replace starting files already in DIR")
+    add_force_option(init, "replace starting files already in DIR (your work, once you edit them)")
     init.set_defaults(run=run_init)
 
     def add_inputs(q: argparse.ArgumentParser, default_size: tuple[int, int]) -> None:
@@ -48,6 +52,7 @@ def register(sub) -> None:
         q.add_argument("--size", type=parse_size, default=default_size, metavar="WxH", help=f"frame size (default {default_size[0]}x{default_size[1]}, the original's window)")
         q.add_argument("--watch", action="store_true", help="go again whenever a shader file changes (Ctrl-C stops)")
         q.add_argument("--watch-iterations", type=int, default=None, help=argparse.SUPPRESS)
+        add_force_option(q)
 
     run = actions.add_parser("run", help="draw the student's shaders as the original program does",
                              description="Compile the shader files as they are and draw the ggsample09 frame with them.")
@@ -56,8 +61,9 @@ def register(sub) -> None:
     when.add_argument("--time", type=non_negative_time, default=None, metavar="T",
                       help="ggsample09's t: the fraction of the 5 s cycle, two turns per cycle (default 0)")
     when.add_argument("--seconds", type=non_negative_time, default=None, help="the time in seconds instead (t = fmod(seconds, 5) / 5)")
-    run.add_argument("-o", "--output", type=Path, default=None, metavar="OUT.png", help="output PNG (default ./ggsample09.png unless --animate is given)")
-    run.add_argument("--animate", type=Path, default=None, metavar="OUT.mp4", help="write an animation (.mp4 or .gif) of the turning sphere (and the PNG too if -o is given)")
+    run.add_argument("-o", "--output", type=Path, default=None, metavar="OUT",
+                     help="output picture: .png, .jpg/.jpeg, .webp or .tif/.tiff (default ./ggsample09.png unless --animate is given)")
+    run.add_argument("--animate", type=Path, default=None, metavar="OUT.mp4", help="write an animation (.mp4 or .gif) of the turning sphere (and the picture too if -o is given)")
     run.add_argument("--fps", type=positive_float, default=30.0, help="animation frames per second (default 30)")
     run.add_argument("--duration", type=positive_float, default=5.0, metavar="SECONDS", help="animation length (default 5: one cycle, two turns)")
     run.set_defaults(run=run_run)
@@ -67,8 +73,8 @@ def register(sub) -> None:
                                            "and the share of differing pixels per phase, write a heat map, and exit 0 when they match "
                                            "(PSNR >= 40 dB and at most 0.1% of the pixels off by more than 2/255 at every phase), 1 when not.")
     add_inputs(check, _CHECK_SIZE)
-    check.add_argument("--diff", type=Path, default=Path("ggsample09-diff.png"), metavar="OUT.png",
-                       help="heat map: one row per phase with your frame, the answer and the difference (default ./ggsample09-diff.png)")
+    check.add_argument("--diff", type=Path, default=None, metavar="OUT",
+                       help=f"heat map picture: one row per phase with your frame, the answer and the difference (default ./{DIFF_FILE})")
     check.set_defaults(run=run_check)
 
 
@@ -79,6 +85,11 @@ def run_init(args: argparse.Namespace) -> int:
         print(path)
     print(f"next: cd {args.dir} && bumpkit homework run   (then edit ggsample09.frag and run bumpkit homework check)", file=sys.stderr)
     return 0
+
+
+def _given_inputs(args: argparse.Namespace) -> list[Path]:
+    """The input files named on the command line (the session adds the default maps)."""
+    return [p for p in (args.vert, args.frag, args.color, args.height) if p is not None]
 
 
 def _map_path(given: Path | None, default: str, what: str) -> Path | None:
@@ -153,14 +164,16 @@ def _go(args: argparse.Namespace, attempt) -> int:
 
 
 def run_run(args: argparse.Namespace) -> int:
-    from bumpkit.io import write_png
+    from bumpkit.animation import animation_format
+    from bumpkit.io import picture_format
 
-    if args.animate is not None and args.animate.suffix.lower() not in (".mp4", ".gif"):
-        raise InputError(f"{args.animate}: --animate writes .mp4 or .gif files")
-    if args.animate is not None and args.animate.suffix.lower() == ".mp4" and (args.size[0] % 2 or args.size[1] % 2):
-        raise InputError(f"{args.animate}: an MP4 needs an even width and height, not {args.size[0]}x{args.size[1]}")
+    if args.animate is not None:
+        animation_format(args.animate, size=args.size)
+    if args.output is not None:
+        picture_format(args.output)
+    check_outputs([args.output, args.animate], force=args.force, protect=_given_inputs(args))
     session = _Session(args)
-    output = args.output if args.output is not None or args.animate is not None else Path("ggsample09.png")
+    output = args.output if args.output is not None or args.animate is not None else Path(RUN_FILE)
     phase = session.scene.phase_at(args.seconds) if args.seconds is not None else (args.time or 0.0)
 
     def attempt() -> int:
@@ -169,7 +182,7 @@ def run_run(args: argparse.Namespace) -> int:
         program = session.build()
         if output is not None:
             image = render_frame(session.renderer, program, session.scene, phase)
-            write_png(output, image, protect=session.inputs)
+            save_picture(output, image, background=session.scene.clear_color, protect=session.inputs)
             print(output)
             if is_blank(image, session.scene):
                 print("warning: nothing was drawn (every pixel is the background): does the vertex shader set gl_Position = mc * pv?", file=sys.stderr)
@@ -182,27 +195,31 @@ def run_run(args: argparse.Namespace) -> int:
 
 
 def _write_animation(session: _Session, program, args: argparse.Namespace) -> None:
-    from bumpkit.animation import write_gif, write_mp4
+    from bumpkit.animation import write_animation_file
     from bumpkit.homework.scene import cycle_phases, frames
 
     phases = cycle_phases(args.fps, args.duration, session.scene.cycle_seconds)
     stream = frames(session.renderer, program, session.scene, phases)
-    writer = write_gif if args.animate.suffix.lower() == ".gif" else write_mp4
-    writer(args.animate, stream, fps=args.fps, protect=session.inputs)
+    write_animation_file(args.animate, stream, fps=args.fps, seconds=args.duration, background=session.scene.clear_color,
+                         protect=session.inputs)
 
 
 def run_check(args: argparse.Namespace) -> int:
     from bumpkit.homework.check import check_program
-    from bumpkit.io import write_png
+    from bumpkit.io import picture_format
 
+    if args.diff is not None:
+        picture_format(args.diff)
+    check_outputs([args.diff], force=args.force, protect=_given_inputs(args))
+    diff = args.diff if args.diff is not None else Path(DIFF_FILE)
     session = _Session(args)
 
     def attempt() -> int:
         program = session.build()
-        result = check_program(session.renderer, program, session.scene, heat_map_name=str(args.diff))
-        write_png(args.diff, result.montage, protect=session.inputs)
+        result = check_program(session.renderer, program, session.scene, heat_map_name=str(diff))
+        save_picture(diff, result.montage, protect=session.inputs)
         print(result.table())
-        print(f"heat map: {args.diff} (a row per phase: yours, the answer, the difference)")
+        print(f"heat map: {diff} (a row per phase: yours, the answer, the difference)")
         if result.passed:
             print(f"PASS: your frames match the answer ({result.thresholds.describe()})")
             return 0

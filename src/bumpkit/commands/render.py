@@ -1,10 +1,11 @@
-"""``bumpkit render``: one frame of a preset to a PNG, or an animation to MP4 / GIF."""
+"""``bumpkit render``: one frame of a preset to a picture (PNG, JPEG, WebP, TIFF), or an animation to MP4 / GIF."""
 
 from __future__ import annotations
 
 import argparse
 from pathlib import Path
 
+from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.commands.scene_options import (
     add_map_options, add_technique_options, apply_scene_file, build_scene, check_inputs, input_paths, model_file,
     print_listing, resolve_technique, warn_missing_alpha,
@@ -14,17 +15,20 @@ from bumpkit.commands.scene_options import (
 def register(sub) -> None:
     from bumpkit.cli import non_negative_time, parse_size, positive_float
 
-    p = sub.add_parser("render", help="render one frame of a preset to PNG (or an animation)",
-                       description="Render one frame of a preset (default ggsample09-bump) to a PNG (RGBA; the background is the clear colour (1, 1, 1, 0)), or with --animate one animation cycle to MP4 or GIF.")
+    p = sub.add_parser("render", help="render one frame of a preset to a picture (or an animation)",
+                       description="Render one frame of a preset (default ggsample09-bump) to a picture (PNG, WebP and TIFF keep alpha; the background is the clear colour (1, 1, 1, 0)), or with --animate one animation cycle to MP4 or GIF.")
     add_technique_options(p)
     when = p.add_mutually_exclusive_group()
     when.add_argument("--time", type=non_negative_time, default=None, metavar="T",
                       help="ggsample09's t: the fraction of the 5 s cycle, two turns per cycle (0.5 = one full turn, same picture as 0; default: the preset's)")
     when.add_argument("--seconds", type=non_negative_time, default=None, help="the time in seconds instead (t = fmod(seconds, 5) / 5)")
     p.add_argument("--size", type=parse_size, default=(640, 480), metavar="WxH", help="frame size (default 640x480)")
-    p.add_argument("-o", "--output", type=Path, default=None, help="output PNG (default: <preset>.png)")
+    p.add_argument("-o", "--output", type=Path, default=None, metavar="OUT",
+                   help="output picture, format by extension: .png, .jpg/.jpeg (over the clear colour), .webp, .tif/.tiff "
+                        "(default: <preset>.png)")
     p.add_argument("--animate", type=Path, default=None, metavar="OUT.mp4|OUT.gif", help="write one animation cycle instead of a frame")
     p.add_argument("--fps", type=positive_float, default=30.0, help="animation frame rate (default 30)")
+    add_force_option(p)
     add_map_options(p)
     p.set_defaults(run=run)
 
@@ -32,8 +36,8 @@ def register(sub) -> None:
 def run(args: argparse.Namespace) -> int:
     if print_listing(args):
         return 0
-    from bumpkit.errors import InputError
-    from bumpkit.io import write_png
+    from bumpkit.animation import animation_format
+    from bumpkit.io import picture_format
     from bumpkit.render import Renderer
     from bumpkit.techniques import get_preset
 
@@ -43,8 +47,11 @@ def run(args: argparse.Namespace) -> int:
     check_inputs(args)
     if isinstance(technique, str):
         warn_missing_alpha(args, technique)
-    if args.animate is not None and args.animate.suffix.lower() not in (".mp4", ".gif"):
-        raise InputError(f"{args.animate}: --animate writes .mp4 or .gif")
+    if args.animate is not None:
+        animation_format(args.animate, size=args.size)
+    elif args.output is not None:
+        picture_format(args.output)
+    check_outputs([args.animate if args.animate is not None else args.output], force=args.force, protect=input_paths(args))
     renderer = Renderer(size=args.size)  # early: no OpenGL should fail before any work
     model = model_file(args)
     if model is not None:
@@ -68,6 +75,6 @@ def run(args: argparse.Namespace) -> int:
         phase = preset.phase if args.time is None else args.time
     output = args.output or Path(f"{model.stem if model is not None else preset.name}.png")
     image = renderer.render(scene, technique, phase, params)
-    write_png(output, image, protect=input_paths(args))
+    save_picture(output, image, background=scene.clear_color, protect=input_paths(args))
     print(output)
     return 0

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from bumpkit.commands.outputs import add_force_option, check_outputs
+
 
 def register(sub) -> None:
     p = sub.add_parser(
@@ -19,6 +21,7 @@ def register(sub) -> None:
     p.add_argument("input", type=Path, help="input .gltf or .glb")
     p.add_argument("-o", "--output", type=Path, required=True, help="output .gltf or .glb (never the input)")
     p.add_argument("--replace", action="store_true", help="regenerate tangents that the file already has")
+    add_force_option(p)
     p.add_argument("-q", "--quiet", action="store_true", help="print only the output path")
     p.set_defaults(run=run)
 
@@ -37,6 +40,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"{source}: file not found")
     if source.suffix.lower() not in (".gltf", ".glb"):
         raise InputError(f"{source}: not a glTF file (expected .gltf or .glb)")
+    check_outputs([output], force=args.force, protect=[source])
     doc = GltfDocument(source)
     required = doc.json.get("extensionsRequired") or []
     if required:

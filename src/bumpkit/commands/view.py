@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from bumpkit.commands.outputs import add_force_option, check_outputs
 from bumpkit.commands.scene_options import (
     add_map_options, add_technique_options, apply_scene_file, build_scene, check_inputs, input_paths, print_listing,
     resolve_technique,
@@ -45,6 +46,7 @@ def register(sub) -> None:
                    help="folder for screenshots (F12 / the panel's buttons; default: the current folder)")
     p.add_argument("--script", type=Path, default=None, metavar="FILE",
                    help="run the viewer from a command file (see bumpkit.viewer.script): for tests and recordings")
+    add_force_option(p, "let the script's screenshot and save-state files replace files that exist already")
     add_map_options(p)
     p.epilog = ("--mesh also takes primitive:NAME (a bumpkit.mesh primitive) or a .gltf/.glb/.obj file. "
                 "Keys (bumpkit.viewer.view_input): Esc quit, F12 screenshot (Shift: the view only), Space play/pause, "
@@ -64,6 +66,8 @@ def view_options(args):
     technique, params = resolve_technique(args, preset)
     check_inputs(args)
     script = parse_script(args.script) if args.script is not None else None
+    if script is not None:
+        check_outputs(script.outputs(), force=args.force, protect=[*input_paths(args), script.path])
     # a stage builds the scene; any other mesh (a primitive, a file) replaces its mesh later
     mesh_spec = args.mesh if args.mesh is not None and args.mesh not in STAGES else None
     if mesh_spec is not None:

@@ -41,7 +41,9 @@ def is_blank(frame: np.ndarray, scene: Scene) -> bool:
 def cycle_phases(fps: float, seconds: float, cycle_seconds: float) -> list[float]:
     """Phases of the frames of an animation ``seconds`` long at ``fps``:
     ``t = fmod(i / fps, cycle) / cycle`` for frame i, as the original's clock gives."""
-    count = max(1, int(round(seconds * fps)))
+    from bumpkit.animation import frame_count
+
+    count = frame_count(fps, seconds)
     return [math.fmod(i / fps, cycle_seconds) / cycle_seconds for i in range(count)]
 
 

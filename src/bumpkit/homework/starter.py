@@ -52,13 +52,12 @@ def init_folder(folder: Path, *, force: bool = False) -> list[Path]:
     """
     from bumpkit.homework.tga import write_tga
     from bumpkit.io import atomic_output
+    from bumpkit.io.atomic import refuse_existing
 
     folder = Path(folder)
     if folder.exists() and not folder.is_dir():
         raise OutputError(f"{folder}: is a file, not a folder")
-    existing = [name for name in STARTER_FILES if (folder / name).exists()]
-    if existing and not force:
-        raise OutputError(f"{folder / existing[0]}: already exists; bumpkit does not overwrite homework files (use --force to replace {', '.join(existing)})")
+    refuse_existing([folder / name for name in STARTER_FILES], force=force)
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:

@@ -26,6 +26,19 @@ def check_not_protected(path: PathLike, protect: Iterable[PathLike]) -> None:
             raise OutputError(one_line(f"{show_path(path)}: refusing to overwrite an input file"))
 
 
+def refuse_existing(paths: Iterable[PathLike], *, force: bool) -> None:
+    """Raise ``"<path>: already exists (and N more); pass --force to replace it"`` when any
+    of ``paths`` exists (folders aside: writing one fails on its own), unless ``force``.
+
+    bumpkit's overwrite policy (``bumpkit.commands.outputs``): files the user named are
+    checked with this before any work.
+    """
+    existing = [pathlib.Path(p) for p in paths if pathlib.Path(p).exists() and not pathlib.Path(p).is_dir()]
+    if existing and not force:
+        more = f" (and {len(existing) - 1} more)" if len(existing) > 1 else ""
+        raise OutputError(one_line(f"{show_path(existing[0])}: already exists{more}; pass --force to replace it"))
+
+
 def _same_file(a: pathlib.Path, b: pathlib.Path) -> bool:
     try:
         return os.path.samefile(a, b)

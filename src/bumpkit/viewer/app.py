@@ -199,14 +199,15 @@ class ViewerApp:
         protect = self.state.protected_paths() + ([self.script_path] if self.script_path else [])
         for request in requests:
             try:
-                path = write_screenshot(image, request.path, folder=self.screenshot_dir, protect=protect)
+                path, note = write_screenshot(image, request.path, folder=self.screenshot_dir, protect=protect,
+                                              background=self.state.base_scene.clear_color[:3])
             except BumpkitError as err:
                 if request.strict:
                     raise
                 self.state.notify(str(err), error=True)
             else:
                 self.state.saved.append(path)
-                self.state.notify(f"saved {path}")
+                self.state.notify(f"saved {path}" + (f" ({note.removeprefix('note: ')})" if note else ""))
 
     def release(self) -> None:
         self.imgui.shutdown()

@@ -1,6 +1,8 @@
-"""Screenshots to PNG: the window as shown (panel included, opaque) or the view's frame
-alone (the Renderer's pixels, alpha as ``bumpkit render`` writes it). Written atomically,
-never over an input; unnamed ones take the next free ``bumpkit-view-NNNN.png``."""
+"""Screenshots: the window as shown (panel included, opaque) or the view's frame alone (the
+Renderer's pixels, alpha as ``bumpkit render`` writes it). Unnamed ones are PNG, under the
+next free ``bumpkit-view-NNNN.png`` (so they replace nothing); a named one (a script's
+``screenshot PATH``) is the picture its extension says (:func:`bumpkit.io.write_picture`).
+Written atomically, never over an input."""
 
 from __future__ import annotations
 
@@ -23,9 +25,11 @@ def next_free_path(folder: Path) -> Path:
     return folder / PATTERN.format(number)
 
 
-def write_screenshot(image, path: Path | None, *, folder: Path, protect) -> Path:
-    from bumpkit.io import write_png
+def write_screenshot(image, path: Path | None, *, folder: Path, protect, background=(1.0, 1.0, 1.0)) -> tuple[Path, str | None]:
+    """Write the screenshot; (its path, the note to show when its format dropped alpha)."""
+    from bumpkit.io import picture_note, write_picture
 
     path = Path(path) if path is not None else next_free_path(folder)
-    write_png(path, image, protect=list(protect))
-    return path
+    note = picture_note(path, image, background=background)
+    write_picture(path, image, background=background, protect=list(protect))
+    return path, note

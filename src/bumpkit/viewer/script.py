@@ -27,7 +27,9 @@ The real widgets and keys
     acts as the window's close button; ``resize W H`` resizes the window (window units)
 Output
     ``screenshot PATH [window|view]`` (the window as shown, panel included, or the view's
-    frame alone), ``save-state PATH`` (the state as JSON), ``quit``
+    frame alone; PNG, JPEG, WebP or TIFF as PATH's extension says), ``save-state PATH``
+    (the state as JSON), ``quit``. A PATH that exists is refused before the window opens
+    unless ``bumpkit view --force``.
 """
 
 from __future__ import annotations
@@ -86,6 +88,13 @@ def _key(text: str) -> str:
     return text
 
 
+def _picture_path(text: str) -> str:
+    from bumpkit.io import picture_format
+
+    picture_format(text)  # the format follows the name: .png, .jpg, .webp, .tif ...
+    return text
+
+
 def _kind(text: str) -> str:
     if text not in ("window", "view"):
         raise ValueError("must be window or view")
@@ -125,7 +134,7 @@ COMMANDS: dict[str, tuple[tuple, tuple]] = {
     "key": ((_key,), ()),
     "close": ((), ()),
     "resize": ((_count, _count), ()),
-    "screenshot": ((str,), (_kind,)),
+    "screenshot": ((_picture_path,), (_kind,)),
     "save-state": ((str,), ()),
     "quit": ((), ()),
 }
