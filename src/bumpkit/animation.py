@@ -197,7 +197,7 @@ def _encode(path: Path, tmp: Path, first: np.ndarray, rest, size, fps: float, ba
         process = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=messages)
     except OSError as exc:
         raise OutputError(one_line(f"{show_path(path)}: cannot start the MP4 encoder: {describe(exc)}")) from exc
-    written = 0
+    written, stopped = 0, False
     try:
         frame = first
         while frame is not None:
@@ -207,7 +207,8 @@ def _encode(path: Path, tmp: Path, first: np.ndarray, rest, size, fps: float, ba
             try:
                 process.stdin.write(frame.tobytes())
             except BrokenPipeError:
-                break  # ffmpeg quit: its exit status and message tell why
+                stopped = True  # ffmpeg quit: its exit status and message tell why
+                break
             written += 1
             following = next(rest, None)
             frame = None if following is None else _rgb(following, background)
@@ -223,6 +224,8 @@ def _encode(path: Path, tmp: Path, first: np.ndarray, rest, size, fps: float, ba
     if status != 0:
         raise OutputError(one_line(f"{show_path(path)}: the MP4 encoder failed (ffmpeg exit status {status}): "
                                    f"{_last_line(messages)}"))
+    if stopped:
+        raise OutputError(one_line(f"{show_path(path)}: the MP4 encoder stopped reading after {written} frames"))
     return written
 
 

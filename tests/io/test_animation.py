@@ -162,6 +162,20 @@ def test_an_encoder_that_loses_frames_is_an_error(tmp_path, monkeypatch):
     assert list(out.iterdir()) == []
 
 
+@pytest.mark.skipif(sys.platform == "win32", reason="a shell script stands in for ffmpeg")
+@pytest.mark.parametrize("frames", [2, 200])  # within the pipe's buffer, and beyond it
+def test_an_encoder_that_quits_with_success_unread_is_an_error(tmp_path, monkeypatch, frames):
+    out = tmp_path / "out"
+    out.mkdir()
+    script = tmp_path / "quitter"
+    script.write_text("#!/bin/sh\nexit 0\n")
+    script.chmod(script.stat().st_mode | stat.S_IEXEC)
+    monkeypatch.setattr(animation, "ffmpeg_executable", lambda: str(script))
+    with pytest.raises(OutputError, match="stopped reading|unreadable file"):
+        write_mp4(out / "a.mp4", numbered_frames(frames, size=(64, 48)), fps=30)
+    assert list(out.iterdir()) == []
+
+
 def test_a_vanished_encoder_is_an_error(tmp_path, monkeypatch):
     monkeypatch.setattr(animation, "ffmpeg_executable", lambda: str(tmp_path / "no-such-ffmpeg"))
     with pytest.raises(OutputError, match="cannot start the MP4 encoder"):

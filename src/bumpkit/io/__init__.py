@@ -3,7 +3,8 @@
 Arrays are ``(H, W, C)`` with ``C`` = 1..4 (L, LA, RGB, RGBA) and row 0 at the top of
 the image. Reading raises :class:`~bumpkit.errors.InputError`, writing
 :class:`~bumpkit.errors.OutputError`, each with a one-line message that starts with the
-path. Outputs are written atomically and never over an input file.
+path. Outputs are written atomically and never over an input file; :func:`write_picture`
+picks a picture's format from its extension (PNG, JPEG, WebP, TIFF) and refuses others.
 """
 
 from bumpkit.io.atomic import atomic_output
