@@ -188,3 +188,22 @@ def test_colour_map_without_alpha_is_opaque_with_a_note(tmp_path, capsys):
     code, _, err = run(capsys, "render", "--preset", "cutout", "--color", str(color), "--size", "64x48", "-o", str(tmp_path / "o.png"))
     assert code == 0
     assert "rgb.png has no alpha channel" in err
+
+
+@pytest.mark.parametrize("baked, setting, noted", [
+    ("up", None, False), ("down", None, True), ("down", "normal_y=down", False), ("up", "normal_y=down", True),
+])
+def test_a_normal_map_read_with_the_wrong_y_convention_gets_a_note(tmp_path, capsys, baked, setting, noted):
+    from bumpkit.maps import encode_unorm8, normal_from_height
+    from bumpkit.render.library import material
+
+    path = tmp_path / f"bricks-{baked}.png"
+    Image.fromarray(encode_unorm8(normal_from_height(material("bricks").height, y=baked))[..., :3]).save(path)
+    args = ["render", "--preset", "normal-map", "--normal", str(path), "--size", "64x48", "-o", str(tmp_path / "o.png")]
+    if setting:
+        args += ["--set", setting]
+    code, _, err = run(capsys, *args)
+    assert code == 0
+    assert ("add --set normal_y=" in err) == noted, err
+    if noted:
+        assert len(err.strip().splitlines()) == 1 and str(path) in err

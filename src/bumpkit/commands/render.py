@@ -8,7 +8,7 @@ from pathlib import Path
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.commands.scene_options import (
     add_map_options, add_technique_options, apply_scene_file, build_scene, check_inputs, input_paths, model_file,
-    print_listing, resolve_technique, warn_missing_alpha,
+    print_listing, resolve_technique, warn_missing_alpha, warn_y_convention,
 )
 
 
@@ -49,6 +49,7 @@ def run(args: argparse.Namespace) -> int:
     check_inputs(args)
     if isinstance(technique, str):
         warn_missing_alpha(args, technique)
+        warn_y_convention(args, technique, params)
     if args.animate is not None:
         animation_format(args.animate, size=args.size)
     elif args.output is not None:

@@ -222,3 +222,25 @@ def warn_missing_alpha(args, technique_name: str) -> None:
     if load_image(args.color).pixels.shape[2] in (1, 3):
         print(f"bumpkit: note: {args.color} has no alpha channel; it is read as opaque (alpha 1), "
               f"so {technique_name} cuts out or blends nothing", file=sys.stderr)
+
+
+def warn_y_convention(args, technique_name: str, params: dict) -> None:
+    """Say so when the ``--normal`` map's slopes fit the other Y convention than the one it
+    is read with (``normal_y``): the relief would be lit from the wrong side."""
+    import sys
+
+    from bumpkit.io import read_image
+    from bumpkit.maps import guess_y_convention
+    from bumpkit.techniques import get_technique
+
+    path = getattr(args, "normal", None)
+    if path is None:
+        return
+    tech = get_technique(technique_name)
+    if not tech.reads_normal_map or not any(p.name == "normal_y" for p in tech.parameters):
+        return
+    declared = str(params.get("normal_y", tech.parameter("normal_y").default))
+    evidence = guess_y_convention(read_image(path)[..., :3] * 2.0 - 1.0)
+    if evidence.convention is not None and evidence.convention != declared:
+        print(f"bumpkit: note: {path}: {evidence.describe()}, but it is read with normal_y={declared}; "
+              f"if the relief looks lit from the wrong side, add --set normal_y={evidence.convention}", file=sys.stderr)

@@ -60,6 +60,7 @@ from bumpkit.maps.mips import mip_sizes, normal_mip_chain, toksvig_factor
 from bumpkit.maps.normal_from_height import ALPHA_POLICIES, MATERIAL_NORMAL_MAPS, material_normal_map, normal_from_height
 from bumpkit.maps.sources import HEIGHT_CHANNELS, alpha_samples, height_from_pixels
 from bumpkit.maps.unorm import decode_map, encode_map
+from bumpkit.maps.y_convention import YConventionEvidence, guess_y_convention
 
 __all__ += [
     "ALPHA_POLICIES",
@@ -73,6 +74,7 @@ __all__ += [
     "GradientKernel",
     "NormalMapWarning",
     "Y_CONVENTIONS",
+    "YConventionEvidence",
     "alpha_samples",
     "blinn_offsets",
     "cross_image",
@@ -80,6 +82,7 @@ __all__ += [
     "decode_map",
     "encode_map",
     "gaussian_blur",
+    "guess_y_convention",
     "height_from_normal",
     "height_from_pixels",
     "material_normal_map",
