@@ -17,8 +17,10 @@ def assert_ccw_and_unit(mesh):
     geometric = face_normals(mesh)
     area = np.linalg.norm(geometric, axis=1)
     vertex = mesh.normals[mesh.indices.astype(int)].mean(axis=1)
-    solid = area > 1e-9
-    assert solid.sum() > 0.8 * len(area)  # the sphere has zero-area triangles at its poles
+    # the sphere's pole triangles are degenerate: zero area at the north pole, slivers at
+    # the south pole (ggsample09's 3.141593 > π leaves a ring of radius ~3e-7 there)
+    solid = area > 1e-5 * np.median(area)
+    assert solid.sum() > 0.8 * len(area)
     # every non-degenerate triangle faces the way its vertex normals point
     assert np.all(np.einsum("ij,ij->i", geometric[solid], vertex[solid]) > 0)
     np.testing.assert_allclose(np.linalg.norm(mesh.normals, axis=1), 1.0, atol=1e-6)
