@@ -86,3 +86,25 @@ def test_bottom_left_tga_lands_upside_down_as_in_the_original(renderer, tmp_path
               (("top", top), ("bottom", bottom), ("flipped", flipped))}
     assert np.array_equal(frames["bottom"], frames["flipped"])
     assert np.mean(np.abs(frames["bottom"].astype(int) - frames["top"]).max(axis=2) > 8) > 0.05
+
+
+def test_a_students_program_gets_the_originals_uniforms_and_vertices(renderer, starter_dir, starter_program):
+    """What the driver holds after a homework draw: mw, mc, mg and the sphere's pv, nv, tv
+    as the original computes them (gg.cpp and makeSphere transcribed in the render and
+    mesh tests), bit for bit."""
+    from tests.mesh.test_sphere import original_make_sphere
+    from tests.render.gg_original import frame_uniforms
+
+    scene = homework_scene(builtin_maps("planet"))
+    program = starter_program("ggsample09.frag")
+    for size in ((160, 120), (640, 480)):
+        renderer.resize(size)
+        for seconds in (0.15, 1.655, 3.999):
+            render_frame(renderer, program, scene, scene.phase_at(seconds))
+            expected = frame_uniforms(seconds, *size)
+            for name in ("mw", "mc", "mg"):
+                assert program[name].read() == expected[name], (name, size, seconds)
+    rows = np.frombuffer(renderer._gpu_mesh(scene.mesh).vbo.read(), np.float32).reshape(scene.mesh.vertex_count, -1)
+    pv, nv, tv, faces = original_make_sphere(1.0, 64, 32)
+    assert np.array_equal(rows[:, 0:8].view(np.uint32), np.hstack([pv, nv, tv]).view(np.uint32))
+    assert np.array_equal(np.frombuffer(renderer._gpu_mesh(scene.mesh).ibo.read(), np.uint32), faces.ravel())

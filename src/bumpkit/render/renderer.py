@@ -22,7 +22,7 @@ from bumpkit.gl.context import create_headless_context
 from bumpkit.gl.programs import ProgramCache
 from bumpkit.gl.textures import SAMPLER_UNITS
 from bumpkit.mesh import Mesh
-from bumpkit.render.camera import gl_matrix, normal_matrix
+from bumpkit.render.camera import aspect_ratio, gl_matrix, multiply, normal_matrix
 from bumpkit.render.scene import Scene
 from bumpkit.render.scene_textures import SceneTextures
 
@@ -118,8 +118,9 @@ class Renderer:
         self._targets.clear()
 
     @property
-    def aspect(self) -> float:
-        return self.size[0] / self.size[1]
+    def aspect(self) -> np.float32:
+        """``float(width) / float(height)``, as ggsample09's window computes it."""
+        return aspect_ratio(*self.size)
 
     # --- resources ---------------------------------------------------------------------
     def members(self, program) -> frozenset:
@@ -208,11 +209,13 @@ class Renderer:
 
     def _issue(self, item: _Draw, scene: Scene, phase: float) -> None:
         program = item.program
-        model_view = scene.camera.view() @ item.model
+        # ggsample09's products in its order and float32: mw = mv · model, mc = mp · mw,
+        # mg = mw.normal() (so a student's shader gets the original's uniforms exactly)
+        model_view = multiply(scene.camera.view(), item.model)
         active = self.members(program)
         matrices = {
             "mw": gl_matrix(model_view),
-            "mc": gl_matrix(scene.camera.projection(self.aspect) @ model_view),
+            "mc": gl_matrix(multiply(scene.camera.projection(self.aspect), model_view)),
             "mg": gl_matrix(normal_matrix(model_view)),
         }
         for name, data in matrices.items():

@@ -8,10 +8,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from bumpkit.mesh import Mesh, ggsample09_sphere
-from bumpkit.render.camera import Camera, rotate_y
+from bumpkit.render.camera import Camera, multiply, rotate_y
 from bumpkit.render.material import Lighting
 
 NORMAL_FORMATS = ("rgba8", "rgba16f", "rgba32f")
+
+TWO_TURNS = 12.56637
+"""ggsample09's angle for two turns (``12.56637f``, its literal for 4π, not ``4 · 3.141593``)."""
 
 
 @dataclass(frozen=True)
@@ -59,7 +62,8 @@ class Scene:
     """A mesh turning about y under a fixed camera and a directional light.
 
     Time is given as ggsample09's phase ``t`` (the fraction of the animation cycle that has
-    passed): the model turns by ``2π · turns_per_cycle · t``. ggsample09 computes
+    passed): the model turns by ``2π · turns_per_cycle · t`` (:meth:`spin_angle`, in
+    float32 as the original computes it). ggsample09 computes
     ``t = fmod(seconds, 5) / 5`` and turns twice per cycle, so ``t = 0.5`` is one full turn
     and looks like ``t = 0``. :meth:`phase_at` converts seconds.
     """
@@ -86,10 +90,27 @@ class Scene:
         """ggsample09's ``t = fmod(seconds, 5) / 5`` in [0, 1)."""
         return math.fmod(seconds, self.cycle_seconds) / self.cycle_seconds
 
+    @property
+    def spin_rate(self) -> np.float32:
+        """Radians per cycle as float32: ggsample09's ``12.56637f`` for its two turns,
+        scaled for other turn counts."""
+        return np.float32(TWO_TURNS * self.turns_per_cycle / 2.0)
+
+    def spin_angle(self, phase: float) -> np.float32:
+        """The turn at phase ``t`` as the original computes it: ``12.56637f * t`` with
+        ``t`` a float32 (``static_cast<float>(fmod(time, 5) / 5)``), in float32."""
+        return self.spin_rate * np.float32(math.fmod(phase, 1.0))
+
     def model(self, phase: float) -> np.ndarray:
-        """The model matrix at phase ``t``: a turn of ``2π · turns_per_cycle · t`` about +y."""
-        spin = rotate_y(2.0 * math.pi * self.turns_per_cycle * math.fmod(phase, 1.0))
-        return spin @ np.asarray(self.base_model, dtype=np.float64).reshape(4, 4)
+        """The float32 model matrix at phase ``t``: :meth:`spin_angle` about +y, after
+        ``base_model``. With no base (ggsample09) it is the rotation alone, so that
+        ``view · model`` is the original's ``mv.rotateY(12.56637f * t)`` to the bit
+        (multiplying by an identity would turn some of its -0 into +0)."""
+        spin = rotate_y(self.spin_angle(phase))
+        base = np.asarray(self.base_model, dtype=np.float64).reshape(4, 4)
+        if np.array_equal(base, np.identity(4)):
+            return spin
+        return multiply(spin, base)
 
 
 def ggsample09_scene(maps: SurfaceMaps | None = None, **overrides) -> Scene:
