@@ -10,6 +10,10 @@ caches GPU resources per mesh, per map set and per program.
 * :meth:`Renderer.draw` takes any linked program with ggsample09's interface
   (attributes ``pv``, ``nv``, ``tv``; uniforms ``mw``, ``mc``, ``mg``; samplers ``color``
   on unit 0 and ``normal`` on unit 1), which is how a student's shaders run unchanged.
+
+The framebuffers rasterise as a window's does (:mod:`bumpkit.gl.window_orientation`,
+``window_orientation=False`` turns it off): ggsample09 draws into a window, and on Mesa a
+window and a plain framebuffer object differ in the last bit.
 """
 
 from __future__ import annotations
@@ -21,6 +25,7 @@ import numpy as np
 from bumpkit.gl.context import create_headless_context
 from bumpkit.gl.programs import ProgramCache
 from bumpkit.gl.textures import SAMPLER_UNITS
+from bumpkit.gl.window_orientation import use_window_orientation
 from bumpkit.mesh import Mesh
 from bumpkit.render.camera import aspect_ratio, gl_matrix, multiply, normal_matrix
 from bumpkit.render.scene import Scene
@@ -57,8 +62,12 @@ class _Draw:
 class Renderer:
     """Offscreen renderer of ``size = (width, height)`` pixels."""
 
-    def __init__(self, ctx=None, *, size: tuple[int, int] = (640, 480), specialise: bool = True):
+    def __init__(self, ctx=None, *, size: tuple[int, int] = (640, 480), specialise: bool = True,
+                 window_orientation: bool = True):
         self.ctx = ctx if ctx is not None else create_headless_context()
+        # rasterise as into a window (gl/window_orientation.py): ggsample09 draws into its
+        # window, and on Mesa that gives other last bits than a plain framebuffer object
+        self.window_orientation = window_orientation
         # compile the lighting values into the programs (faster on llvmpipe); the viewer
         # turns this off so that moving a slider changes a uniform, not the program
         self.specialise = specialise
@@ -86,10 +95,13 @@ class Renderer:
         self.fbo = self._framebuffer(samples=0, dtype="f1")
 
     def _framebuffer(self, *, samples: int, dtype: str):
-        return self.ctx.framebuffer(
+        fbo = self.ctx.framebuffer(
             color_attachments=[self.ctx.renderbuffer(self.size, 4, samples=samples, dtype=dtype)],
             depth_attachment=self.ctx.depth_renderbuffer(self.size, samples=samples),
         )
+        if self.window_orientation:
+            use_window_orientation(self.ctx, fbo)
+        return fbo
 
     def _target(self, kind: str):
         """The framebuffer a technique draws into: the final one, a float accumulation
