@@ -10,6 +10,10 @@ caches GPU resources per mesh, per map set and per program.
 * :meth:`Renderer.draw` takes any linked program with ggsample09's interface
   (attributes ``pv``, ``nv``, ``tv``; uniforms ``mw``, ``mc``, ``mg``; samplers ``color``
   on unit 0 and ``normal`` on unit 1), which is how a student's shaders run unchanged.
+
+The framebuffers rasterise as a window's does (:mod:`bumpkit.gl.window_orientation`,
+``window_orientation=False`` turns it off): ggsample09 draws into a window, and on Mesa a
+window and a plain framebuffer object differ in the last bit.
 """
 
 from __future__ import annotations
@@ -21,8 +25,9 @@ import numpy as np
 from bumpkit.gl.context import create_headless_context
 from bumpkit.gl.programs import ProgramCache
 from bumpkit.gl.textures import SAMPLER_UNITS
+from bumpkit.gl.window_orientation import use_window_orientation
 from bumpkit.mesh import Mesh
-from bumpkit.render.camera import gl_matrix, normal_matrix
+from bumpkit.render.camera import aspect_ratio, gl_matrix, multiply, normal_matrix
 from bumpkit.render.scene import Scene
 from bumpkit.render.scene_textures import SceneTextures
 
@@ -56,8 +61,12 @@ class _Draw:
 class Renderer:
     """Offscreen renderer of ``size = (width, height)`` pixels."""
 
-    def __init__(self, ctx=None, *, size: tuple[int, int] = (640, 480), specialise: bool = True):
+    def __init__(self, ctx=None, *, size: tuple[int, int] = (640, 480), specialise: bool = True,
+                 window_orientation: bool = True):
         self.ctx = ctx if ctx is not None else create_headless_context()
+        # rasterise as into a window (gl/window_orientation.py): ggsample09 draws into its
+        # window, and on Mesa that gives other last bits than a plain framebuffer object
+        self.window_orientation = window_orientation
         # compile the lighting values into the programs (faster on llvmpipe); the viewer
         # turns this off so that moving a slider changes a uniform, not the program
         self.specialise = specialise
@@ -85,10 +94,13 @@ class Renderer:
         self.fbo = self._framebuffer(samples=0, dtype="f1")
 
     def _framebuffer(self, *, samples: int, dtype: str):
-        return self.ctx.framebuffer(
+        fbo = self.ctx.framebuffer(
             color_attachments=[self.ctx.renderbuffer(self.size, 4, samples=samples, dtype=dtype)],
             depth_attachment=self.ctx.depth_renderbuffer(self.size, samples=samples),
         )
+        if self.window_orientation:
+            use_window_orientation(self.ctx, fbo)
+        return fbo
 
     def _target(self, kind: str):
         """The framebuffer a technique draws into: the final one, a float accumulation
@@ -117,8 +129,9 @@ class Renderer:
         self._targets.clear()
 
     @property
-    def aspect(self) -> float:
-        return self.size[0] / self.size[1]
+    def aspect(self) -> np.float32:
+        """``float(width) / float(height)``, as ggsample09's window computes it."""
+        return aspect_ratio(*self.size)
 
     # --- resources ---------------------------------------------------------------------
     def members(self, program) -> frozenset:
@@ -209,11 +222,13 @@ class Renderer:
 
     def _issue(self, item: _Draw, scene: Scene, phase: float) -> None:
         program = item.program
-        model_view = scene.camera.view() @ item.model
+        # ggsample09's products in its order and float32: mw = mv · model, mc = mp · mw,
+        # mg = mw.normal() (so a student's shader gets the original's uniforms exactly)
+        model_view = multiply(scene.camera.view(), item.model)
         active = self.members(program)
         matrices = {
             "mw": gl_matrix(model_view),
-            "mc": gl_matrix(scene.camera.projection(self.aspect) @ model_view),
+            "mc": gl_matrix(multiply(scene.camera.projection(self.aspect), model_view)),
             "mg": gl_matrix(normal_matrix(model_view)),
         }
         for name, data in matrices.items():
