@@ -51,6 +51,8 @@ def animation_format(path, *, size: tuple[int, int] | None = None) -> str:
     ------
     OutputError
         Another extension, naming the file and the choices; an odd size for MP4.
+    MissingExtraError
+        MP4 without the ``video`` extra (imageio-ffmpeg, which ships ffmpeg).
     """
     suffix = Path(path).suffix
     kind = ANIMATION_FORMATS.get(suffix.lower())
@@ -58,6 +60,10 @@ def animation_format(path, *, size: tuple[int, int] | None = None) -> str:
         what = f"as {suffix!r}" if suffix else "without an extension"
         choices = ", ".join(ANIMATION_FORMATS)
         raise OutputError(one_line(f"{show_path(path)}: cannot write an animation {what} (choose {choices})"))
+    if kind == "MP4":
+        from bumpkit.errors import require_extra
+
+        require_extra("imageio_ffmpeg", "video", f"{show_path(path)}: writing MP4")
     if kind == "MP4" and size is not None and (size[0] % 2 or size[1] % 2):
         raise OutputError(one_line(f"{show_path(path)}: an MP4 (H.264, yuv420p) needs an even width and height, "
                                    f"not {size[0]}x{size[1]}"))

@@ -2,7 +2,9 @@
 
 Every error a user can cause (a bad file, a bad option, a missing driver) is raised as
 a :class:`BumpkitError` with a one-line message that names the file and the problem.
-The CLI prints ``bumpkit: <message>`` and exits with the error's ``exit_code``.
+The CLI prints ``bumpkit: <message>`` and exits with the error's ``exit_code``:
+1 the job failed (a bad input, a failed write), 3 the environment lacks something (no
+OpenGL, no display, a missing extra); argparse's usage errors exit with 2.
 """
 
 from __future__ import annotations
@@ -14,18 +16,39 @@ class BumpkitError(Exception):
     exit_code = 1
 
 
-class InputError(BumpkitError):
-    """An input file or option is unusable (missing, corrupt, wrong shape, too large)."""
+class InputError(BumpkitError, ValueError):
+    """An input file or option is unusable (missing, corrupt, wrong shape, too large).
+
+    Also a :class:`ValueError`, so library callers may catch it as one."""
 
 
 class OutputError(BumpkitError):
     """An output cannot be written (folder missing or unwritable, would overwrite an input)."""
 
 
-class GLUnavailableError(BumpkitError):
+class EnvironmentProblem(BumpkitError):
+    """The machine lacks something bumpkit needs (exit status 3); the message says what."""
+
+    exit_code = 3
+
+
+class GLUnavailableError(EnvironmentProblem):
     """No usable OpenGL 4.1 context; the message says what to install."""
 
-    exit_code = 2
+
+class MissingExtraError(EnvironmentProblem):
+    """A command needs an optional dependency that is not installed."""
+
+
+def require_extra(module: str, extra: str, what: str) -> None:
+    """Import ``module`` or raise :class:`MissingExtraError` naming ``pip install 'bumpkit[extra]'``."""
+    import importlib
+
+    try:
+        importlib.import_module(module)
+    except ImportError:
+        raise MissingExtraError(f"{what} needs the '{extra}' extra ({module} is not installed): "
+                                f"pip install 'bumpkit[{extra}]'") from None
 
 
 class ShaderCompileError(BumpkitError):

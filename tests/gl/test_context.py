@@ -28,17 +28,17 @@ def _run_cli(*args, env_extra=None):
     return subprocess.run([sys.executable, "-m", "bumpkit.cli", *args], capture_output=True, text=True, env=env, timeout=120)
 
 
-def test_missing_libegl_is_one_line_and_exit_2(tmp_path):
+def test_missing_libegl_is_one_line_and_exit_3(tmp_path):
     out = tmp_path / "x.png"
     result = _run_cli("render", "-o", str(out), env_extra={"BUMPKIT_LIBEGL": "libEGL_missing_for_test.so.1"})
-    assert result.returncode == 2, result.stderr
+    assert result.returncode == 3, result.stderr
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("bumpkit: no OpenGL")
     assert "apt install libegl1" in lines[0]
     assert not out.exists()
 
 
-def test_no_egl_device_is_one_line_and_exit_2():
+def test_no_egl_device_is_one_line_and_exit_3():
     result = _run_cli("info", env_extra={"__EGL_VENDOR_LIBRARY_FILENAMES": "/nonexistent/vendor.json"})
-    assert result.returncode == 2
+    assert result.returncode == 3
     assert result.stderr.count("\n") == 1 and "libgl1-mesa-dri" in result.stderr

@@ -250,3 +250,10 @@ def test_threshold_outside_range_and_unknown_name_are_errors():
         get_technique("cutout").resolve({"alpha_threshold": 1.5})
     with pytest.raises(InputError, match="no parameter 'treshold'.*alpha_threshold"):
         get_technique("cutout").resolve({"treshold": 0.3})
+
+
+def test_the_light_name_lists_are_the_librarys():
+    from bumpkit.render.library import MATERIALS, STAGES
+    from bumpkit.render.names import MATERIAL_NAMES, STAGE_NAMES
+
+    assert tuple(MATERIALS) == MATERIAL_NAMES and tuple(STAGES) == STAGE_NAMES

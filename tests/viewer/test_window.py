@@ -121,14 +121,14 @@ def test_no_display_is_one_line_and_status_2(monkeypatch, capsys):
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
     if not sys.platform.startswith("linux"):
         pytest.skip("DISPLAY decides only on Linux and the BSDs")
-    assert main(["view"]) == 2
+    assert main(["view"]) == 3
     err = capsys.readouterr().err
     assert err.startswith("bumpkit: no display: neither DISPLAY nor WAYLAND_DISPLAY is set") and err.count("\n") == 1
 
 
-def test_unreachable_display_is_one_line_and_status_2(tmp_path):
+def test_unreachable_display_is_one_line_and_status_3(tmp_path):
     done = run_viewer(["--size", "64x48"], ":31999", tmp_path, timeout=60)  # no X server there
-    assert done.returncode == 2
+    assert done.returncode == 3
     assert done.stderr.startswith("bumpkit: cannot open a window:") and done.stderr.count("\n") == 1
 
 

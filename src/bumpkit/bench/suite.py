@@ -37,8 +37,7 @@ from bumpkit.bench.render_suite import RENDER_SIZES, render_steps
 from bumpkit.bench.stats import summarise
 from bumpkit.bench.tangents import TANGENT_SIZES
 
-PARTS = ("render", "parallax", "bake", "tangents")
-GPU_PARTS = ("render", "parallax")
+from bumpkit.bench.parts import GPU_PARTS, PARTS
 
 
 def _wall(fn: Callable[[], object], *, runs: int, warmup: int) -> list[float]:

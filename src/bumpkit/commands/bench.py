@@ -6,7 +6,7 @@ import json
 from dataclasses import replace
 from pathlib import Path
 
-from bumpkit.bench.suite import PARTS
+from bumpkit.bench.parts import PARTS
 from bumpkit.commands.outputs import add_force_option, check_outputs
 
 JSON_FILE = "bumpkit-bench.json"

@@ -15,8 +15,6 @@ import argparse
 import sys
 from pathlib import Path
 
-import numpy as np
-
 from bumpkit.commands.outputs import check_outputs
 from bumpkit.commands.scene_options import add_map_options, build_scene, check_inputs, input_paths
 
@@ -77,7 +75,7 @@ def write_animation(renderer, scene, technique: str, path: Path, *, fps: float, 
 def run(args) -> int:
     from bumpkit.animation import animation_format, frame_count, write_gif, write_mp4
     from bumpkit.compose import labelled_grid
-    from bumpkit.errors import OutputError
+    from bumpkit.errors import MissingExtraError, OutputError
     from bumpkit.io import write_picture
     from bumpkit.render import Renderer
 
@@ -91,14 +89,18 @@ def run(args) -> int:
     check_inputs(args)
     out_dir: Path = args.output_dir
     sheet_path, mp4_path, gif_path = (out_dir / name for name in FILES)
-    animation_format(mp4_path, size=args.size)
+    try:
+        animation_format(mp4_path, size=args.size)
+    except MissingExtraError as missing:  # the core install: picture and GIF only
+        print(f"bumpkit demo: no {mp4_path.name}: {missing}", file=sys.stderr)
+        mp4_path = None
     try:
         out_dir.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise OutputError(f"{out_dir}: cannot create the output folder: {exc.strerror or exc}") from exc
     protect = input_paths(args)
     # demo's files are its own: a second run replaces them (bumpkit.commands.outputs)
-    check_outputs(own=[sheet_path, mp4_path, gif_path], protect=protect)
+    check_outputs(own=[p for p in (sheet_path, mp4_path, gif_path) if p is not None], protect=protect)
     renderer = Renderer(size=args.size)  # first: no OpenGL should fail before any work
     scene = build_scene(args)
     clear = scene.clear_color
@@ -112,8 +114,9 @@ def run(args) -> int:
         task = progress.add_task("rendering turntable", total=frame_count(args.fps, args.seconds))
         frames = turntable_frames(renderer, scene, "ggsample09-bump", fps=args.fps, seconds=args.seconds,
                                   progress=lambda: progress.advance(task))
-        progress.update(task, description="encoding MP4")
-        written.append(write_mp4(mp4_path, frames, fps=args.fps, background=clear, protect=protect))
+        if mp4_path is not None:
+            progress.update(task, description="encoding MP4")
+            written.append(write_mp4(mp4_path, frames, fps=args.fps, background=clear, protect=protect))
         progress.update(task, description="encoding GIF")
         small = [_half(f) for f in frames]
         written.append(write_gif(gif_path, small, fps=args.fps, seconds=args.seconds, background=clear,
@@ -129,5 +132,7 @@ def _half(frame: np.ndarray) -> np.ndarray:
     h, w = (frame.shape[0] // 2) * 2, (frame.shape[1] // 2) * 2
     if h == 0 or w == 0:
         return frame
+    import numpy as np
+
     f = frame[:h, :w].astype(np.uint16)
     return ((f[0::2, 0::2] + f[1::2, 0::2] + f[0::2, 1::2] + f[1::2, 1::2] + 2) // 4).astype(np.uint8)

@@ -25,7 +25,7 @@ def register(sub) -> None:
     from bumpkit.cli import non_negative_time, parse_size, positive_float
     from bumpkit.homework.maps import DEFAULT_COLOR, DEFAULT_HEIGHT
     from bumpkit.homework.program import FRAGMENT_FILE, VERTEX_FILE
-    from bumpkit.render.scene import NORMAL_FORMATS
+    from bumpkit.techniques.model import NORMAL_FORMATS
 
     p = sub.add_parser("homework", help="run and check a student's own ggsample09 shaders",
                        description="Homework mode: run your own ggsample09.vert / ggsample09.frag unchanged, "

@@ -10,8 +10,13 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from typing import TYPE_CHECKING
+
 from bumpkit.errors import InputError
-from bumpkit.render.scene import NORMAL_FORMATS, Scene, SurfaceMaps
+from bumpkit.techniques.model import NORMAL_FORMATS
+
+if TYPE_CHECKING:  # the CLI's parser must not import numpy: scenes are built in run()
+    from bumpkit.render.scene import Scene, SurfaceMaps
 
 
 def parse_setting(text: str) -> tuple[str, str]:
@@ -24,7 +29,7 @@ def parse_setting(text: str) -> tuple[str, str]:
 
 def add_map_options(parser: argparse.ArgumentParser) -> None:
     from bumpkit.cli import positive_float
-    from bumpkit.render.library import MATERIALS, STAGES
+    from bumpkit.render.names import MATERIAL_NAMES, STAGE_NAMES
 
     group = parser.add_argument_group("maps and mesh")
     group.add_argument("--color", type=Path, metavar="IMG", help="colour map (PNG/TGA/JPEG) instead of the material's")
@@ -32,9 +37,9 @@ def add_map_options(parser: argparse.ArgumentParser) -> None:
                        help="height map instead of the material's; a colour image is read as its luminance (Rec. 709) unless R = G = B")
     group.add_argument("--normal", type=Path, metavar="IMG",
                        help="tangent-space normal map (0.5 n + 0.5, +Y up) instead of the one made from the height map")
-    group.add_argument("--material", default=None, metavar="NAME", help=f"built-in maps: {', '.join(MATERIALS)}")
+    group.add_argument("--material", default=None, metavar="NAME", help=f"built-in maps: {', '.join(MATERIAL_NAMES)}")
     group.add_argument("--mesh", default=None, metavar="STAGE|FILE",
-                       help=f"built-in stage ({', '.join(STAGES)}) or a model file (.gltf, .glb, .obj) framed by the camera")
+                       help=f"built-in stage ({', '.join(STAGE_NAMES)}) or a model file (.gltf, .glb, .obj) framed by the camera")
     group.add_argument("--nz", type=positive_float, default=10.0, help="z share of the normal made from the height map (default 10, as ggsample09)")
     group.add_argument("--normal-format", choices=NORMAL_FORMATS, default=None, help="internal format of the normal map texture (default: the preset's, rgba8)")
 
@@ -125,6 +130,7 @@ def load_maps(args, default_material: str = "planet") -> SurfaceMaps:
 def build_scene(args, preset=None) -> Scene:
     """The scene for a preset (default: ggsample09's) with the command line's overrides."""
     from bumpkit.render.library import stage
+    from bumpkit.render.scene import Scene
 
     material_name = preset.material if preset is not None else "planet"
     stage_name = args.mesh or (preset.mesh if preset is not None else "sphere")

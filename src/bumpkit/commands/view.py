@@ -97,8 +97,12 @@ def view_options(args):
 def run(args: argparse.Namespace) -> int:
     if print_listing(args):
         return 0
+    from bumpkit.errors import require_extra
+
+    require_extra("imgui_bundle", "viewer", "bumpkit view")
+    require_extra("glfw", "viewer", "bumpkit view")
     from bumpkit.viewer import run_viewer
     from bumpkit.viewer.window import require_display
 
-    require_display()  # first: without a display nothing else matters
+    require_display()  # without a display nothing else matters
     return run_viewer(view_options(args))

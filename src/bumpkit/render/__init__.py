@@ -1,8 +1,19 @@
-"""Scenes, cameras, lighting and the Renderer that turns them into pixels."""
+"""Scenes, cameras, lighting and the Renderer that turns them into pixels.
 
-from bumpkit.render.camera import Camera
-from bumpkit.render.material import Lighting
-from bumpkit.render.renderer import Renderer
-from bumpkit.render.scene import Scene, SurfaceMaps, builtin_maps, ggsample09_scene
+The names below are imported on first use, so that light modules of this package (e.g.
+:mod:`bumpkit.render.names`, which the CLI's parser reads) do not pull in numpy or OpenGL.
+"""
 
 __all__ = ["Camera", "Lighting", "Renderer", "Scene", "SurfaceMaps", "builtin_maps", "ggsample09_scene"]
+
+_HOMES = {"Camera": "camera", "Lighting": "material", "Renderer": "renderer", "Scene": "scene",
+          "SurfaceMaps": "scene", "builtin_maps": "scene", "ggsample09_scene": "scene"}
+
+
+def __getattr__(name: str):
+    home = _HOMES.get(name)
+    if home is None:
+        raise AttributeError(f"module 'bumpkit.render' has no attribute {name!r}")
+    import importlib
+
+    return getattr(importlib.import_module(f"bumpkit.render.{home}"), name)

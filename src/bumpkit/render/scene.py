@@ -11,7 +11,7 @@ from bumpkit.mesh import Mesh, ggsample09_sphere
 from bumpkit.render.camera import Camera, multiply, rotate_y
 from bumpkit.render.material import Lighting
 
-NORMAL_FORMATS = ("rgba8", "rgba16f", "rgba32f")
+from bumpkit.techniques.model import NORMAL_FORMATS  # one definition, light to import
 
 TWO_TURNS = 12.56637
 """ggsample09's angle for two turns (``12.56637f``, its literal for 4π, not ``4 · 3.141593``)."""

@@ -16,6 +16,9 @@ from bumpkit.gl.programs import ProgramRecipe
 
 Value = float | tuple[float, ...]
 
+NORMAL_FORMATS = ("rgba8", "rgba16f", "rgba32f")
+"""Texture formats a normal map may be uploaded in (8-bit unorm, or signed half/float)."""
+
 NORMAL_DECODE = "sample_normal_map("
 """What a chunk that reads the normal map calls (``shaders/common/normal_decode.glsl``)."""
 

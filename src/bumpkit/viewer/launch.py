@@ -19,11 +19,27 @@ DEMO_LEFT, DEMO_RIGHT = "ggsample09", "ggsample09-bump"
 """The lecture's "without / with": ggsample09 as shipped, and with bump mapping."""
 
 
+def _viewer_installed() -> bool:
+    import importlib.util
+
+    try:
+        return all(importlib.util.find_spec(name) is not None for name in ("imgui_bundle", "glfw"))
+    except (ImportError, ValueError):
+        return False
+
+
 def demo_opens_viewer(view: bool | None = None) -> tuple[bool, str]:
     """(open the viewer?, why): ``view`` is the demo's ``--view`` (True) / ``--no-view``
     (False) / neither (None)."""
     if view is not None:
+        if view:
+            from bumpkit.errors import require_extra
+
+            require_extra("imgui_bundle", "viewer", "bumpkit demo --view")
+            require_extra("glfw", "viewer", "bumpkit demo --view")
         return bool(view), "--view" if view else "--no-view"
+    if not _viewer_installed():
+        return False, "the viewer extra is not installed: pip install 'bumpkit[viewer]'"
     if not display_available():
         return False, "no display (DISPLAY / WAYLAND_DISPLAY not set)"
     if not sys.stdout.isatty():

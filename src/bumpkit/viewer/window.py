@@ -18,7 +18,7 @@ GL_VERSION = (4, 1)
 
 
 class DisplayUnavailableError(GLUnavailableError):
-    """No display to open a window on. Exit status 2, as for a missing OpenGL: the machine
+    """No display to open a window on. Exit status 3, as for a missing OpenGL: the machine
     lacks what the command needs (status 1 is kept for bad input the user can correct)."""
 
 
