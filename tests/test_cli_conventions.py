@@ -7,6 +7,7 @@ import shlex
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from bumpkit.cli import COMMANDS, EXAMPLES, build_parser, main
@@ -128,3 +129,36 @@ def test_bash_completion_completes_commands_and_choices(tmp_path, capsys):
     assert "render" in complete("re")
     assert "--preset" in complete("render", "--pre")
     assert complete("bake", "normal", "--method", "so") == ["sobel", "sobel5"]
+
+
+CORE_ONLY = """
+import sys
+class Blocker:
+    def find_spec(self, name, path=None, target=None):
+        if name.split('.')[0] in ('numba', 'imgui_bundle', 'glfw', 'imageio_ffmpeg', 'imageio', 'matplotlib'):
+            raise ModuleNotFoundError(name)
+sys.meta_path.insert(0, Blocker())
+from bumpkit.cli import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+@pytest.mark.parametrize("argv, code", [
+    (["render", "--preset", "normal-map", "--size", "64x48", "-o", "{tmp}/a.png"], 0),
+    (["render", "--preset", "flames", "--size", "64x48", "--fps", "4", "--animate", "{tmp}/a.gif"], 0),
+    (["compare", "gouraud-vs-phong", "--size", "64x48", "-o", "{tmp}/c.png"], 0),
+    (["bake", "normal", "{tmp}/h.png", "-o", "{tmp}/n.png"], 0),
+    (["render", "--animate", "{tmp}/a.mp4", "--size", "64x48"], 3),
+    (["view"], 3),
+    (["accuracy", "--json", "{tmp}/a.json"], 3),
+])
+def test_the_core_install_without_any_extra(tmp_path, argv, code):
+    """What `pip install bumpkit` gives: rendering, baking, GIF; the rest names its extra."""
+    from PIL import Image
+
+    Image.fromarray(np.zeros((8, 8), np.uint8)).save(tmp_path / "h.png")
+    args = [a.replace("{tmp}", str(tmp_path)) for a in argv]
+    done = subprocess.run([sys.executable, "-c", CORE_ONLY, *args], capture_output=True, text=True, timeout=300)
+    assert done.returncode == code, done.stderr
+    if code == 3:
+        assert done.stderr.count("\n") == 1 and "pip install 'bumpkit[" in done.stderr

@@ -14,7 +14,7 @@ from bumpkit.assets.noise import (
 )
 from bumpkit.errors import InputError
 
-SIZES = {"planet": (512, 1024), "bricks": (512, 512)}
+SIZES = {"planet": (512, 1024), "bricks": (512, 512), "cobblestones": (512, 512)}
 
 
 @pytest.fixture(scope="module", params=sorted(BUILTIN))
@@ -82,7 +82,9 @@ def test_different_seed_gives_different_bricks() -> None:
 
 
 def test_registry_names() -> None:
-    assert BUILTIN == {"planet": planet, "bricks": bricks}
+    from bumpkit.assets import cobblestones
+
+    assert BUILTIN == {"planet": planet, "bricks": bricks, "cobblestones": cobblestones}
     for name in BUILTIN:
         assert builtin(name).name == name
 
@@ -95,7 +97,7 @@ def test_builtin_is_cached() -> None:
 def test_unknown_builtin_name() -> None:
     with pytest.raises(InputError) as info:
         builtin("x")
-    assert str(info.value) == "unknown built-in material 'x'; choose from: bricks, planet"
+    assert str(info.value) == "unknown built-in material 'x'; choose from: bricks, cobblestones, planet"
 
 
 @pytest.mark.parametrize(

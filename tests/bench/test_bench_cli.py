@@ -122,3 +122,13 @@ def test_time_bake_has_reference_baseline():
     assert row["size"] == "256x128"
     assert row["fast_mpx_s"] > 0 and row["reference_mpx_s"] > 0
     assert row["speedup"] == pytest.approx(row["reference"]["median_ms"] / row["fast"]["median_ms"])
+
+
+def test_startup_part_times_whole_processes_against_their_floors():
+    from bumpkit.bench.startup import time_startup
+
+    rows = {row["case"]: row for row in time_startup(runs=1)["rows"]}
+    assert set(rows) == {"bumpkit --help", "render --preset ggsample09-bump", "first bake normal 1024x1024"}
+    for row in rows.values():
+        assert row["seconds"] > 0 and isinstance(row["meets_target"], bool)
+    assert rows["bumpkit --help"]["vs_floor"] > 0 and "floor_seconds" in rows["render --preset ggsample09-bump"]

@@ -6,16 +6,22 @@ metrics (PSNR, hit-texel error) the accuracy report compares each technique by.
 The height model is the shaders' (``shaders/chunks/height_field.glsl``): the surface point
 of texture coordinate uv lies ``e = scale * h(uv) + bias`` texture units above the
 polygon, h bilinear between texel centres with wrap-around (GL_REPEAT, mip level 0).
+
+The ray tracer needs numba (the ``fast`` or ``atlas`` extra); the names are imported on
+first use, so that the metrics work without it.
 """
 
-from bumpkit.analysis.height_field import HeightField, bilinear
-from bumpkit.analysis.hit_uv import decode_hit_uv
-from bumpkit.analysis.metrics import psnr, uv_error_texels
-from bumpkit.analysis.plane_view import PlaneView, plane_view
-from bumpkit.analysis.reference import reference_image
-from bumpkit.analysis.trace import shadowed, trace
+_HOMES = {"HeightField": "height_field", "bilinear": "height_field", "decode_hit_uv": "hit_uv", "psnr": "metrics",
+          "uv_error_texels": "metrics", "PlaneView": "plane_view", "plane_view": "plane_view",
+          "reference_image": "reference", "shadowed": "trace", "trace": "trace"}
 
-__all__ = [
-    "HeightField", "PlaneView", "bilinear", "decode_hit_uv", "plane_view", "psnr", "reference_image", "shadowed",
-    "trace", "uv_error_texels",
-]
+__all__ = sorted(_HOMES)
+
+
+def __getattr__(name: str):
+    home = _HOMES.get(name)
+    if home is None:
+        raise AttributeError(f"module 'bumpkit.analysis' has no attribute {name!r}")
+    import importlib
+
+    return getattr(importlib.import_module(f"bumpkit.analysis.{home}"), name)

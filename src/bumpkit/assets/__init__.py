@@ -18,18 +18,21 @@ import functools
 from collections.abc import Callable
 
 from bumpkit.assets.bricks import bricks
+from bumpkit.assets.cobblestones import cobblestones
+from bumpkit.assets.disk_cache import cached_material
 from bumpkit.assets.noise import MaterialMaps
 from bumpkit.assets.planet import planet
 from bumpkit.errors import InputError
 
-__all__ = ["BUILTIN", "MaterialMaps", "bricks", "builtin", "planet"]
+__all__ = ["BUILTIN", "MaterialMaps", "bricks", "builtin", "cobblestones", "planet"]
 
-BUILTIN: dict[str, Callable[..., MaterialMaps]] = {"planet": planet, "bricks": bricks}
+BUILTIN: dict[str, Callable[..., MaterialMaps]] = {"planet": planet, "bricks": bricks, "cobblestones": cobblestones}
 
 
 @functools.lru_cache(maxsize=None)
 def builtin(name: str) -> MaterialMaps:
-    """The built-in material ``name`` at its default settings, generated once per process.
+    """The built-in material ``name`` at its default settings, generated once per process
+    and kept in the disk cache between processes (:mod:`bumpkit.assets.disk_cache`).
 
     Raises
     ------
@@ -40,4 +43,4 @@ def builtin(name: str) -> MaterialMaps:
     if factory is None:
         choices = ", ".join(sorted(BUILTIN))
         raise InputError(f"unknown built-in material {name!r}; choose from: {choices}")
-    return factory()
+    return cached_material(name, factory)

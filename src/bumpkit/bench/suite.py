@@ -90,6 +90,7 @@ class SuitePlan:
     bake_reference_runs: int = 1
     tangent_sizes: tuple[int, ...] = TANGENT_SIZES
     tangent_runs: int = 3
+    startup_runs: int = 5
 
     def __post_init__(self):
         unknown = [p for p in self.parts if p not in PARTS]
@@ -100,7 +101,8 @@ class SuitePlan:
         """Fewer repetitions, the same sizes: every figure still has its baseline."""
         return replace(self, frames=replace(self.frames, frames=min(self.frames.frames, 15), warmup=3, budget_s=0.5),
                        parallax_layers=tuple(n for n in self.parallax_layers if n in (8, 32)) or self.parallax_layers[:1],
-                       parallax_frames=5, parallax_warmup=1, bake_runs=3, bake_reference_runs=1, tangent_runs=1)
+                       parallax_frames=5, parallax_warmup=1, bake_runs=3, bake_reference_runs=1, tangent_runs=1,
+                       startup_runs=2)
 
     def methods(self) -> tuple[str, ...]:
         from bumpkit.maps import METHODS
@@ -119,6 +121,8 @@ class SuitePlan:
             count += len(self.bake_sizes) * (len(self.methods()) + 1)
         if "tangents" in self.parts:
             count += len(self.tangent_sizes)
+        if "startup" in self.parts:
+            count += 3 * self.startup_runs
         return count
 
 
@@ -170,6 +174,10 @@ def run_suite(plan: SuitePlan = SuitePlan(), *, progress: Callable[..., None] | 
         report["bake"] = {"baseline": "numpy reference", "methods": methods, "ggsample09": ggsample09}
     if "tangents" in plan.parts:
         report["tangents"] = {"rows": time_tangents(plan.tangent_sizes, runs=plan.tangent_runs, progress=note)}
+    if "startup" in plan.parts:
+        from bumpkit.bench.startup import time_startup
+
+        report["startup"] = time_startup(runs=plan.startup_runs, progress=note)
     return report
 
 

@@ -123,6 +123,10 @@ def run_tasks(
     with Progress(*columns, console=console, transient=True, disable=not console.is_terminal) as progress:
         bar = progress.add_task(label, total=len(tasks))
         if jobs <= 1 or len(tasks) <= 1:
+            from bumpkit.maps.numba_policy import BATCH_TASKS, preload
+
+            if len(tasks) >= BATCH_TASKS:
+                preload()  # one start-up for the whole batch (bumpkit.maps.numba_policy)
             for index, task in enumerate(tasks):
                 outcomes[index] = _guarded(work, task)
                 progress.advance(bar)

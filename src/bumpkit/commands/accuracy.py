@@ -72,6 +72,9 @@ def _maps(args):
 
 
 def run(args: argparse.Namespace) -> int:
+    from bumpkit.errors import require_extra
+
+    require_extra("numba", "atlas", "bumpkit accuracy (its ray tracer)")
     from bumpkit.analysis.accuracy import format_report, measure
     from bumpkit.io import atomic_output
     from bumpkit.render import Renderer

@@ -108,6 +108,9 @@ def _print_summary(console, report: dict, paths: dict) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from bumpkit.errors import require_extra
+
+    require_extra("numba", "atlas", "bumpkit atlas (its ray tracer)")
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 

@@ -133,6 +133,20 @@ def _tangent_table(console, tangents: dict) -> None:
     console.print(table)
 
 
+def _startup_table(console, startup: dict) -> None:
+    from rich.table import Table
+
+    table = Table(title="start-up: whole processes against their floor (median s)")
+    for col in ("command", "s", "min", "max", "floor", "floor s", "ratio", "target"):
+        table.add_column(col, justify="right" if col not in ("command", "floor") else "left")
+    for row in startup["rows"]:
+        ratio = f"{row['vs_floor']:.2f}x" if "vs_floor" in row else "-"
+        table.add_row(row["case"], f"{row['seconds']:.2f}", f"{row['min_s']:.2f}", f"{row['max_s']:.2f}",
+                      row.get("floor") or "-", f"{row['floor_seconds']:.2f}" if "floor_seconds" in row else "-", ratio,
+                      f"{row['target']}: {'yes' if row['meets_target'] else 'NO'}")
+    console.print(table)
+
+
 def print_report(console, report: dict) -> None:
     """The report's tables, header first (machine and GL renderer)."""
     m = report["machine"]
@@ -150,6 +164,8 @@ def print_report(console, report: dict) -> None:
         _bake_tables(console, report["bake"])
     if "tangents" in report:
         _tangent_table(console, report["tangents"])
+    if "startup" in report:
+        _startup_table(console, report["startup"])
 
 
 def run(args) -> int:

@@ -31,7 +31,7 @@ def blinn_offsets(
     border: str = "wrap",
     y: str = "up",
     blur: float = 0.0,
-    accelerated: bool = True,
+    accelerated: bool | None = None,
 ) -> np.ndarray:
     r"""The :math:`(b_u, b_v)` map of Blinn's method from a height map.
 

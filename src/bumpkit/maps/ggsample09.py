@@ -23,6 +23,8 @@ from types import ModuleType
 
 import numpy as np
 
+from bumpkit.maps.numba_policy import worth_numba
+
 __all__ = [
     "DEFAULT_NZ",
     "accelerated_available",
@@ -251,7 +253,7 @@ def accelerated_available() -> bool:
 
 
 def ggsample09_normal_map(
-    height: np.ndarray, *, nz: float = DEFAULT_NZ, accelerated: bool = True
+    height: np.ndarray, *, nz: float = DEFAULT_NZ, accelerated: bool | None = None
 ) -> np.ndarray:
     r"""The ggsample09 program's own normal map of a height map, bit for bit (y down).
 
@@ -277,8 +279,10 @@ def ggsample09_normal_map(
         Grey values (row 0 = top of the image), see :func:`height_to_normal_reference`.
     nz : float, keyword-only
         Constant z component before normalisation (ggsample09: 10).
-    accelerated : bool, keyword-only
-        Use the numba kernels when numba is importable (silently numpy otherwise).
+    accelerated : bool or None, keyword-only
+        True: the numba kernels whenever numba is importable (silently numpy otherwise);
+        False: numpy; None (default): numba only where it pays for its start-up
+        (:mod:`bumpkit.maps.numba_policy`).
         The result is bit-identical either way, for every input dtype:
 
         * uint8: the differences are integers in -255..255, so the kernel only copies
@@ -301,7 +305,7 @@ def ggsample09_normal_map(
         As :func:`height_to_normal_reference`.
     """
     height, kind, nz32 = _validate(height, nz)
-    fast = _fast() if accelerated else None
+    fast = _fast() if worth_numba(height.size, accelerated) else None
     if fast is None:
         return _reference(height, kind, nz32)
 

@@ -30,6 +30,8 @@ from types import ModuleType
 
 import numpy as np
 
+from bumpkit.maps.numba_policy import worth_numba
+
 from bumpkit.maps.conventions import (
     DEFAULT_STRENGTH,
     check_border,
@@ -137,7 +139,7 @@ def slope_output(
     alpha: np.ndarray | None = None,
     alpha_offset: float = 0.0,
     alpha_scale: float = 1.0,
-    accelerated: bool = True,
+    accelerated: bool | None = None,
 ) -> np.ndarray:
     """``(H, W, channels)`` float32: offsets (2), normals (3) or normals + alpha (4).
 
@@ -150,7 +152,7 @@ def slope_output(
         raise ValueError(f"channels must be 2, 3 or 4, got {channels}")
     if channels == 4 and (alpha is None or alpha.shape != height.shape):
         raise ValueError("a 4-channel output needs an alpha array of the height's shape")
-    fast = _fast() if accelerated else None
+    fast = _fast() if worth_numba(height.size, accelerated) else None
     if fast is None:
         return _reference(height, kernel, scale, wrap, channels, alpha, alpha_offset, alpha_scale)
     height = np.ascontiguousarray(height)

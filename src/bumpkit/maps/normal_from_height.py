@@ -55,7 +55,7 @@ def normal_from_height(
     y: str = "up",
     blur: float = 0.0,
     alpha: str | np.ndarray = "height",
-    accelerated: bool = True,
+    accelerated: bool | None = None,
 ) -> np.ndarray:
     r"""Tangent-space normal map from a height map.
 
@@ -89,9 +89,10 @@ def normal_from_height(
         The 4th channel: the height in [0, 1] (as ggsample09, default), no 4th
         channel, or these values (uint8, uint16 or float, by the same dtype policy;
         e.g. an input image's own alpha, kept).
-    accelerated : bool, keyword-only
-        Use the numba kernels (bit-identical to the numpy reference; numpy when numba
-        is missing or this is False).
+    accelerated : bool or None, keyword-only
+        The numba kernels (bit-identical to the numpy reference): True whenever numba is
+        importable, False never, None (default) where they pay for numba's start-up
+        (:mod:`bumpkit.maps.numba_policy`).
 
     Returns
     -------

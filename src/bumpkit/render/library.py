@@ -89,9 +89,9 @@ def _white() -> SurfaceMaps:
 
 
 def _cobblestones() -> SurfaceMaps:
-    from bumpkit.assets.cobblestones import cobblestones
+    from bumpkit.assets import builtin
 
-    m = cobblestones()
+    m = builtin("cobblestones")
     return SurfaceMaps(color=m.color, height=m.height, name="cobblestones", color_wrap="repeat")
 
 
