@@ -68,4 +68,4 @@ def test_schema_file_is_package_data():
     patterns = config["tool"]["setuptools"]["package-data"]["bumpkit"]
     package = ROOT / "src" / "bumpkit"
     assert package / "atlas" / "atlas.schema.json" in {p for pattern in patterns for p in package.glob(pattern)}
-    assert config["project"]["optional-dependencies"]["atlas"] == ["matplotlib>=3.7"]
+    assert "matplotlib>=3.7" in config["project"]["optional-dependencies"]["atlas"]  # the chart; numba for the tracer

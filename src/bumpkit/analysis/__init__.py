@@ -13,7 +13,7 @@ first use, so that the metrics work without it.
 
 _HOMES = {"HeightField": "height_field", "bilinear": "height_field", "decode_hit_uv": "hit_uv", "psnr": "metrics",
           "uv_error_texels": "metrics", "PlaneView": "plane_view", "plane_view": "plane_view",
-          "reference_image": "reference", "shadowed": "trace", "trace": "trace"}
+          "reference_image": "reference", "shadowed": "tracer", "trace": "tracer"}
 
 __all__ = sorted(_HOMES)
 

@@ -1,7 +1,7 @@
 r"""The reference picture: a plane truly displaced by its height field, ray traced in
 numpy and shaded the way the surface programs shade (techniques.md §1, §5.5).
 
-Per pixel: the view ray's hit with the height field (:func:`~bumpkit.analysis.trace`),
+Per pixel: the view ray's hit with the height field (:func:`~bumpkit.analysis.tracer`),
 optionally the hard shadow of the height field at the hit
 (:func:`~bumpkit.analysis.shadowed`), then, at the hit's texture coordinate, the colour
 map (RGBA8, bilinear), the normal map (RGBA8 ``0.5 n + 0.5``, bilinear, decoded and
@@ -23,7 +23,7 @@ import numpy as np
 
 from bumpkit.analysis.height_field import HeightField, bilinear
 from bumpkit.analysis.plane_view import PlaneView, plane_view
-from bumpkit.analysis.trace import shadowed, trace
+from bumpkit.analysis.tracer import shadowed, trace
 
 
 @dataclass(frozen=True)
