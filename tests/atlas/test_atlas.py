@@ -93,6 +93,30 @@ def test_report_numbers_are_consistent(atlas):
     assert {s["technique"] for s in report["skipped"]} >= {"gouraud", "cutout", "ggsample09-bump"}
 
 
+def test_each_mesh_has_its_own_summary_and_front_and_the_sphere_its_interior(atlas):
+    rows = atlas.report["entries"]
+    for mesh in ("plane", "sphere"):
+        keys = [v["key"] for v in atlas.report["views"] if v["mesh"] == mesh]
+        for row in rows:
+            figures = [f for f in row["views"] if f["view"] in keys]
+            summary = row["by_mesh"][mesh]
+            assert summary["ms"] == pytest.approx(np.mean([f["ms"] for f in figures]))
+            if mesh == "plane":
+                pooled = np.sqrt(sum(f["rmse"] ** 2 * f["pixels"] for f in figures) / sum(f["pixels"] for f in figures))
+            else:
+                pooled = np.sqrt(sum(f["interior_rmse"] ** 2 * f["interior_pixels"] for f in figures)
+                                 / sum(f["interior_pixels"] for f in figures))
+                union = np.sqrt(sum(f["rmse"] ** 2 * f["pixels"] for f in figures) / sum(f["pixels"] for f in figures))
+                assert summary["all_pixels_rmse"] == pytest.approx(union)
+                assert all(f["interior_pixels"] < f["pixels"] and 0 <= f["silhouette_share"] < 1 for f in figures)
+            assert summary["rmse"] == pytest.approx(pooled)
+        front = pareto_front([(r["by_mesh"][mesh]["ms"], r["by_mesh"][mesh]["rmse"]) for r in rows])
+        assert [r["by_mesh"][mesh]["pareto"] for r in rows] == front
+    # bump mapping keeps the sphere round: its error there is mostly the silhouette
+    bump = next(r for r in rows if r["technique"] == "normal-map")["by_mesh"]["sphere"]
+    assert bump["all_pixels_rmse"] > bump["rmse"]
+
+
 def test_files_are_written_and_the_json_follows_the_schema(atlas, tmp_path):
     from PIL import Image
 
@@ -103,7 +127,7 @@ def test_files_are_written_and_the_json_follows_the_schema(atlas, tmp_path):
     assert json.loads(paths["schema"].read_text())["$id"] == report["schema"]
     sheet = Image.open(paths["contact_sheet"])
     assert sheet.width > 6 * SIZE[0] and sheet.height > 3 * SIZE[1]  # truth + 2 rows, 6 views
-    assert Image.open(paths["chart"]).size == (1000, 640)
+    assert Image.open(paths["chart"]).size == (2000, 640)  # plane and sphere side by side
     html = paths["html"].read_text()
     assert 'src="atlas.png"' in html and 'src="quality-vs-cost.png"' in html and "relief" in html
     broken = dict(report, entries=[dict(report["entries"][0], summary={})])

@@ -53,6 +53,6 @@ def test_unsupported_keywords_are_refused():
 
 def test_the_atlas_schema_file_is_json_that_the_validator_understands():
     schema = load_schema()
-    assert schema == json.loads(schema_text()) and schema["$id"] == "bumpkit-atlas/1"
-    errors = validate({"schema": "bumpkit-atlas/1"}, schema)  # checks every keyword on the way
+    assert schema == json.loads(schema_text()) and schema["$id"] == "bumpkit-atlas/2"
+    errors = validate({"schema": "bumpkit-atlas/2"}, schema)  # checks every keyword on the way
     assert "/: missing required 'entries'" in errors

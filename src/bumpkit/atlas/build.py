@@ -17,6 +17,14 @@ other rows and the truth, :func:`bumpkit.bench.frame_timing.time_jobs`, on the t
 clock). A row's summary pools its squared errors over the six views (RMSE, PSNR),
 averages SSIM, ms and fetches, and says whether it is on the Pareto front of error
 against ms (no row is both cheaper and closer).
+
+Pooled, the sphere's silhouette swamps what the atlas is for: there every technique
+without displacement keeps a round outline, so its error is mostly outline. Each row
+therefore also has ``by_mesh``: the same figures per mesh, with its own Pareto front, and
+on the sphere the error of the interior (pixels both pictures cover, less a pixel at the
+edge) apart from the silhouette term (the share of covered pixels only one picture
+covers, and the RMSE over all of them as before). The chart draws plane and sphere side
+by side from these.
 """
 
 from __future__ import annotations
@@ -32,7 +40,7 @@ from bumpkit.atlas.scenes import ANGLES, TRUTH_VERTICES_PER_TEXEL, SceneSet, Sur
 from bumpkit.bench.frame_timing import FrameJob, FramePlan, time_jobs, trusted_clock
 
 TRUTH_TECHNIQUE = "displacement-vertex"
-SCHEMA_ID = "bumpkit-atlas/1"
+SCHEMA_ID = "bumpkit-atlas/2"
 
 
 @dataclass(frozen=True)
@@ -125,6 +133,8 @@ def build_atlas(renderer, surface: Surface, options: AtlasOptions = AtlasOptions
                 image = renderer.render(scene, entry.technique, 0.0, params)
                 mask = comparison_mask(image, truth[view.key], view.mesh)
                 figures = compare(image, truth[view.key], mask)
+                if view.mesh == "sphere":
+                    figures.update(_interior_and_silhouette(image, truth[view.key]))
                 figures["fetches_per_pixel"] = counter.count(scene, entry.technique, params).mean
                 per_view[entry.label].append({"view": view.key, **figures})
                 pictures[entry.label][view.key] = image
@@ -168,6 +178,17 @@ def build_atlas(renderer, surface: Surface, options: AtlasOptions = AtlasOptions
     front = pareto_front([(r["summary"]["ms"], r["summary"]["rmse"]) for r in rows])
     for row, on_front in zip(rows, front):
         row["summary"]["pareto"] = on_front
+    meshes = list(dict.fromkeys(v.mesh for v in all_views))
+    for row in rows:
+        row["by_mesh"] = {mesh: _mesh_summary([f for f in per_view[row["label"]] if _mesh_of(f, all_views) == mesh], mesh)
+                          for mesh in meshes}
+    for mesh in meshes:
+        mesh_front = pareto_front([(r["by_mesh"][mesh]["ms"], r["by_mesh"][mesh]["rmse"]) for r in rows])
+        for row, on_front in zip(rows, mesh_front):
+            row["by_mesh"][mesh]["pareto"] = on_front
+    for row in rows:
+        for f in row["views"]:
+            f.pop("interior_squared_error", None)
 
     w, h = surface.texels
     report = {
@@ -189,6 +210,41 @@ def build_atlas(renderer, surface: Surface, options: AtlasOptions = AtlasOptions
         "skipped": skipped(),
     }
     return Atlas(report=report, views=all_views, truth=truth, pictures=pictures, masks=masks)
+
+
+def _interior_and_silhouette(image: np.ndarray, truth: np.ndarray) -> dict:
+    """The sphere's two terms: the interior's error and the silhouette's share."""
+    a, b = covered(image), covered(truth)
+    interior = erode(a, 1) & erode(b, 1)
+    union = a | b
+    inside = compare(image, truth, interior)
+    return {"interior_rmse": inside["rmse"], "interior_pixels": inside["pixels"],
+            "interior_squared_error": inside["squared_error"],
+            "silhouette_share": float((a ^ b).sum() / max(1, union.sum()))}
+
+
+def _mesh_of(figures: dict, all_views) -> str:
+    return next(v.mesh for v in all_views if v.key == figures["view"])
+
+
+def _mesh_summary(figures: list[dict], mesh: str) -> dict:
+    """One mesh's figures pooled: on the sphere the interior's error is the one charted."""
+    def pooled(total_key: str, pixels_key: str) -> float:
+        return float(np.sqrt(sum(f[total_key] for f in figures) / (3 * sum(f[pixels_key] for f in figures))))
+
+    everything = pooled("squared_error", "pixels")
+    summary = {"ms": float(np.mean([f["ms"] for f in figures])),
+               "ssim": float(np.mean([f["ssim"] for f in figures])),
+               "fetches_per_pixel": float(np.mean([f["fetches_per_pixel"] for f in figures]))}
+    if mesh == "sphere":
+        interior = pooled("interior_squared_error", "interior_pixels")
+        summary.update(rmse=interior, all_pixels_rmse=everything,
+                       silhouette_share=float(np.mean([f["silhouette_share"] for f in figures])))
+    else:
+        summary["rmse"] = everything
+    p = psnr_from_rmse(summary["rmse"])
+    summary["psnr_db"] = None if p == float("inf") else p
+    return summary
 
 
 __all__ = ["Atlas", "AtlasOptions", "SCHEMA_ID", "TRUTH_TECHNIQUE", "build_atlas", "pareto_front"]

@@ -1,7 +1,8 @@
-"""Quality against cost: each row's pooled RMSE against the ground truth (8-bit levels,
-lower is better) over its mean ms per frame (log scale), the Pareto front drawn as a
-staircase through the rows no other row beats on both, the ground truth's own cost
-marked at error 0.
+"""Quality against cost, one panel per mesh (plane, sphere) side by side: each row's RMSE
+against the ground truth (8-bit levels, lower is better; on the sphere the interior's,
+without the silhouette term, see :mod:`bumpkit.atlas.build`) over its mean ms per frame
+(log scale), that mesh's Pareto front drawn as a staircase through the rows no other row
+beats on both, the ground truth's own cost marked at error 0.
 
 Drawn with matplotlib when it is installed (``pip install 'bumpkit[atlas]'``), otherwise
 with Pillow, so the atlas always has its chart; both draw the same points.
@@ -31,18 +32,27 @@ class Point:
     pareto: bool
 
 
-def points_of(report: dict) -> tuple[list[Point], Point]:
-    """The rows' points and the ground truth's, from an atlas report."""
-    rows = [Point(r["label"], r["summary"]["ms"], r["summary"]["rmse"], r["summary"]["pareto"]) for r in report["entries"]]
-    return rows, Point("ground truth (displaced mesh)", report["truth"]["ms"], 0.0, False)
+def meshes_of(report: dict) -> list[str]:
+    """The meshes the report's views use, in order (one chart panel each)."""
+    return list(dict.fromkeys(v["mesh"] for v in report["views"]))
 
 
-def _axis_titles(report: dict) -> tuple[str, str, str]:
+def points_of(report: dict, mesh: str) -> tuple[list[Point], Point]:
+    """The rows' points on ``mesh`` and the ground truth's, from an atlas report."""
+    rows = [Point(r["label"], r["by_mesh"][mesh]["ms"], r["by_mesh"][mesh]["rmse"], r["by_mesh"][mesh]["pareto"])
+            for r in report["entries"]]
+    keys = [v["key"] for v in report["views"] if v["mesh"] == mesh]
+    truth_ms = float(np.mean([report["truth"]["view_ms"][k] for k in keys]))
+    return rows, Point("ground truth (displaced mesh)", truth_ms, 0.0, False)
+
+
+def _axis_titles(report: dict, mesh: str) -> tuple[str, str, str]:
     s = report["settings"]
-    views = len(report["views"])
-    return (f"quality against cost: {s['material']}, height scale {s['height_scale']:g}",
+    views = sum(1 for v in report["views"] if v["mesh"] == mesh)
+    what = "interior (both cover), silhouette apart" if mesh == "sphere" else "pixels both cover"
+    return (f"{mesh}: {s['material']}, height scale {s['height_scale']:g}",
             f"ms per frame at {s['cost_size']} ({s['clock']} clock, {report['gl']['renderer']}), log scale",
-            f"RMSE against the ground truth, 8-bit levels, {views} views pooled")
+            f"RMSE against the ground truth, 8-bit levels, {views} views, {what}")
 
 
 def _ms_ticks(lo: float, hi: float) -> list[float]:
@@ -100,9 +110,13 @@ def _front_staircase(points: list[Point]) -> list[tuple[float, float]]:
 
 
 def draw_pillow(report: dict) -> np.ndarray:
-    """The chart as (H, W, 3) uint8, drawn with Pillow."""
-    rows, truth = points_of(report)
-    title, xlabel, ylabel = _axis_titles(report)
+    """The chart as (H, W, 3) uint8, drawn with Pillow: the meshes' panels side by side."""
+    return np.concatenate([_pillow_panel(report, mesh) for mesh in meshes_of(report)], axis=1)
+
+
+def _pillow_panel(report: dict, mesh: str) -> np.ndarray:
+    rows, truth = points_of(report, mesh)
+    title, xlabel, ylabel = _axis_titles(report, mesh)
     width, height = SIZE
     left, right, top, bottom = 90, 250, 50, 70
     image = Image.new("RGB", SIZE, (255, 255, 255))
@@ -163,12 +177,20 @@ def draw_matplotlib(report: dict, path: Path) -> None:
 
     matplotlib.use("Agg", force=False)
     from matplotlib.figure import Figure
+
+    meshes = meshes_of(report)
+    figure = Figure(figsize=(len(meshes) * SIZE[0] / 100, SIZE[1] / 100), dpi=100)
+    for index, mesh in enumerate(meshes):
+        _matplotlib_panel(figure.add_subplot(1, len(meshes), index + 1), report, mesh)
+    figure.tight_layout()
+    figure.savefig(path, format="png")
+
+
+def _matplotlib_panel(ax, report: dict, mesh: str) -> None:
     from matplotlib.ticker import FuncFormatter
 
-    rows, truth = points_of(report)
-    title, xlabel, ylabel = _axis_titles(report)
-    figure = Figure(figsize=(SIZE[0] / 100, SIZE[1] / 100), dpi=100)
-    ax = figure.add_subplot()
+    rows, truth = points_of(report, mesh)
+    title, xlabel, ylabel = _axis_titles(report, mesh)
     ax.set_xscale("log")
     stairs = np.array(_front_staircase(rows))
     if len(stairs) > 1:
@@ -195,8 +217,6 @@ def draw_matplotlib(report: dict, path: Path) -> None:
     ax.xaxis.set_major_formatter(FuncFormatter(lambda value, _pos: f"{value:g}"))
     ax.grid(True, which="both", alpha=0.2)
     ax.legend(loc="upper right", fontsize=8)
-    figure.tight_layout()
-    figure.savefig(path, format="png")
 
 
 def matplotlib_available() -> bool:
@@ -221,4 +241,4 @@ def write_chart(report: dict, path: Path, backend: str = "auto") -> str:
     return "pillow"
 
 
-__all__ = ["Point", "draw_matplotlib", "draw_pillow", "matplotlib_available", "points_of", "spread_labels", "write_chart"]
+__all__ = ["Point", "draw_matplotlib", "draw_pillow", "matplotlib_available", "meshes_of", "points_of", "spread_labels", "write_chart"]

@@ -26,18 +26,42 @@ def _cell(text) -> str:
     return f"<td>{escape(str(text))}</td>"
 
 
+def _mesh_cells(row: dict) -> tuple:
+    """Per mesh: RMSE (the sphere's interior) and whether on that mesh's front; the
+    sphere's silhouette share apart."""
+    cells = []
+    for mesh, figures in row.get("by_mesh", {}).items():
+        cells.append(f"{figures['rmse']:.2f}{' *' if figures['pareto'] else ''}")
+        if "silhouette_share" in figures:
+            cells.append(f"{100 * figures['silhouette_share']:.1f} %")
+    return tuple(cells)
+
+
+def _mesh_heads(report: dict) -> tuple:
+    heads = []
+    for mesh in dict.fromkeys(v["mesh"] for v in report["views"]):
+        heads.append(f"{mesh} RMSE" + (" (interior)" if mesh == "sphere" else ""))
+        if mesh == "sphere":
+            heads.append("sphere silhouette")
+    return tuple(heads)
+
+
 def _summary_table(report: dict) -> str:
-    head = ("technique", "§", "RMSE", "PSNR dB", "SSIM", "ms", "fetches/px", "Pareto")
-    lines = ["<table>", "<tr>" + "".join(f"<th>{escape(h)}</th>" for h in head) + "</tr>"]
+    head = ("technique", "§", "RMSE", "PSNR dB", "SSIM", "ms", "fetches/px", "Pareto", *_mesh_heads(report))
+    lines = ["<p>RMSE pools every view; the per-mesh columns pool that mesh's views (* on that mesh's Pareto "
+             "front); on the sphere the interior, where both pictures cover, apart from the silhouette term, "
+             "the share of pixels only one covers.</p>",
+             "<table>", "<tr>" + "".join(f"<th>{escape(h)}</th>" for h in head) + "</tr>"]
     for row in sorted(report["entries"], key=lambda r: r["summary"]["ms"]):
         s = row["summary"]
         cells = (f"{row['label']} ({row['technique']})", row["section"], f"{s['rmse']:.2f}", _db(s["psnr_db"]),
-                 f"{s['ssim']:.3f}", f"{s['ms']:.2f}", f"{s['fetches_per_pixel']:.1f}", "yes" if s["pareto"] else "")
+                 f"{s['ssim']:.3f}", f"{s['ms']:.2f}", f"{s['fetches_per_pixel']:.1f}", "yes" if s["pareto"] else "",
+                 *_mesh_cells(row))
         css = ' class="front"' if s["pareto"] else ""
         lines.append(f"<tr{css}>" + "".join(_cell(c) for c in cells) + "</tr>")
     t = report["truth"]
     lines.append("<tr>" + "".join(_cell(c) for c in ("ground truth (displaced mesh)", "§9", "0", "inf", "1", f"{t['ms']:.2f}",
-                                                      "", "")) + "</tr>")
+                                                      "", "", *([""] * len(_mesh_heads(report))))) + "</tr>")
     lines.append("</table>")
     return "\n".join(lines)
 

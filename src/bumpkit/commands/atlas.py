@@ -93,13 +93,19 @@ def _print_summary(console, report: dict, paths: dict) -> None:
     s = report["settings"]
     table = Table(title=f"atlas: {s['material']}, height scale {s['height_scale']:g}, {s['size']} views, "
                         f"cost at {s['cost_size']} ({s['clock']} clock)")
-    for col in ("technique", "RMSE", "PSNR dB", "SSIM", "ms", "fetches/px", "Pareto"):
+    for col in ("technique", "RMSE", "PSNR dB", "SSIM", "ms", "fetches/px", "plane RMSE", "sphere interior", "silhouette"):
         table.add_column(col, justify="left" if col == "technique" else "right")
     for row in sorted(report["entries"], key=lambda r: r["summary"]["ms"]):
         m = row["summary"]
+        by = row["by_mesh"]
+        plane = f"{by['plane']['rmse']:.2f}{' *' if by['plane']['pareto'] else ''}" if "plane" in by else "-"
+        sphere = f"{by['sphere']['rmse']:.2f}{' *' if by['sphere']['pareto'] else ''}" if "sphere" in by else "-"
+        silhouette = f"{100 * by['sphere']['silhouette_share']:.1f} %" if "sphere" in by else "-"
         table.add_row(row["label"], f"{m['rmse']:.2f}", "inf" if m["psnr_db"] is None else f"{m['psnr_db']:.1f}",
-                      f"{m['ssim']:.3f}", f"{m['ms']:.2f}", f"{m['fetches_per_pixel']:.1f}", "yes" if m["pareto"] else "")
+                      f"{m['ssim']:.3f}", f"{m['ms']:.2f}", f"{m['fetches_per_pixel']:.1f}", plane, sphere, silhouette)
     console.print(table)
+    console.print("per-mesh RMSE pools that mesh's views (* on its Pareto front); on the sphere the interior, "
+                  "the silhouette term apart")
     checks = ", ".join(f"{c['view']} {c['psnr_db']:.1f} dB" for c in report["truth"]["tracer_check"] if c["psnr_db"])
     if checks:
         console.print(f"ground truth against the ray tracer (plane): {checks}")
