@@ -2,6 +2,7 @@
 baseline measured in the same run and the ratio computed from the same rows."""
 
 import json
+from pathlib import Path
 
 import pytest
 
@@ -132,3 +133,31 @@ def test_startup_part_times_whole_processes_against_their_floors():
     for row in rows.values():
         assert row["seconds"] > 0 and isinstance(row["meets_target"], bool)
     assert rows["bumpkit --help"]["vs_floor"] > 0 and "floor_seconds" in rows["render --preset ggsample09-bump"]
+
+
+def test_gpu_report_writes_json_and_a_markdown_table(tmp_path, capsys):
+    import json
+
+    from bumpkit.cli import main
+
+    out = tmp_path / "gpu"
+    assert main(["bench", "--gpu-report", str(out), "--quick", "--frames", "3", "--techniques", "normal-map",
+                 "--sizes", "64x48,96x72"]) == 0
+    report = json.loads((out / "bumpkit-gpu-report.json").read_text())
+    assert report["parts"] == ["render"] and {r["size"] for r in report["render"]["rows"]} == {"64x48", "96x72"}
+    table = (out / "bumpkit-gpu-report.md").read_text()
+    assert report["gl"]["renderer"] in table and "bumpkit bench --gpu-report" in table
+    rows = [line for line in table.splitlines() if line.startswith("| `")]
+    assert [r.split("|")[1].strip() for r in rows] == ["`phong`", "`normal-map`"]
+    assert all(len(r.split("|")) == 2 + 2 + 3 * 2 for r in rows)  # two edge bars, name, section, 3 per size
+
+
+def test_gpu_report_defaults_to_1080p_and_4k():
+    from types import SimpleNamespace
+
+    from bumpkit.bench.gpu_report import GPU_SIZES
+    from bumpkit.commands.bench import plan_from_args
+
+    args = SimpleNamespace(quick=True, frames=3, only=None, sizes=None, techniques=None, gpu_report=Path("x"))
+    plan = plan_from_args(args)
+    assert plan.parts == ("render",) and plan.render_sizes == GPU_SIZES == ((1920, 1080), (3840, 2160))

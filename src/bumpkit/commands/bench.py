@@ -35,6 +35,9 @@ def register(sub) -> None:
                    help="time only these techniques (phong, the baseline, is always timed)")
     p.add_argument("--quick", action="store_true", help="fewer repetitions (for CI); the same sizes and baselines")
     p.add_argument("--json", type=Path, default=None, help=f"JSON report (default ./{JSON_FILE})")
+    p.add_argument("--gpu-report", type=Path, default=None, metavar="DIR",
+                   help="for a GPU machine: every technique at 1920x1080 and 3840x2160 on the timer query and wall "
+                        "clocks, written to DIR/bumpkit-gpu-report.json and .md (the README's GPU column)")
     add_force_option(p)
     p.set_defaults(run=run)
 
@@ -56,6 +59,10 @@ def plan_from_args(args):
         for name in args.techniques:
             get_technique(name)  # an unknown name fails before any work
         plan = replace(plan, techniques=args.techniques)
+    if getattr(args, "gpu_report", None) is not None:
+        from bumpkit.bench.gpu_report import GPU_SIZES
+
+        plan = replace(plan, parts=("render",), render_sizes=args.sizes or GPU_SIZES)
     return plan
 
 
@@ -177,8 +184,21 @@ def run(args) -> int:
 
     console = Console() if Console().is_terminal else Console(width=160)
     plan = plan_from_args(args)
-    check_outputs([args.json], force=args.force)
-    path = args.json if args.json is not None else Path(JSON_FILE)
+    markdown = None
+    if args.gpu_report is not None:
+        from bumpkit.bench import gpu_report
+
+        if args.only not in (None, "render"):
+            from bumpkit.errors import InputError
+
+            raise InputError("--gpu-report times the render part: leave out --only or give --only render")
+        args.gpu_report.mkdir(parents=True, exist_ok=True)
+        path = args.json or args.gpu_report / gpu_report.JSON_FILE
+        markdown = args.gpu_report / gpu_report.MARKDOWN_FILE
+        check_outputs([args.json], own=[path, markdown], force=args.force)
+    else:
+        check_outputs([args.json], force=args.force)
+        path = args.json if args.json is not None else Path(JSON_FILE)
     columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
     with Progress(*columns, console=console, transient=True, disable=not console.is_terminal) as bar:
         total = plan.steps()
@@ -196,4 +216,10 @@ def run(args) -> int:
     with atomic_output(path) as tmp:
         tmp.write_text(json.dumps(report, indent=2))
     console.print(f"wrote {path}")
+    if markdown is not None:
+        from bumpkit.bench.gpu_report import markdown_table
+
+        with atomic_output(markdown) as tmp:
+            tmp.write_text(markdown_table(report))
+        console.print(f"wrote {markdown}")
     return 0
