@@ -119,3 +119,30 @@ def check_gl_error(ctx, where: str = "") -> None:
     err = ctx.error
     if err != "GL_NO_ERROR":
         raise RuntimeError(f"OpenGL error {err}{' ' + where if where else ''}")
+
+
+def make_current(ctx) -> None:
+    """Make ``ctx`` this thread's current context.
+
+    GL calls go to the current context, not to the moderngl object they are made through:
+    with two contexts in a process (a renderer of its own beside a test's, a window's or
+    another renderer's), the one made last is current and would receive the other's
+    calls. Whoever keeps GL objects of a context makes it current before working on them;
+    when it already is, this costs a fraction of a microsecond.
+    """
+    ctx.__enter__()
+
+
+def release_context(ctx) -> None:
+    """Release a context this process created, with the EGL context behind it.
+
+    glcontext's release is ``eglDestroyContext``; EGL frees a context that is current
+    only once it no longer is, which happens when the next context is made current.
+    Unbinding it first (``eglMakeCurrent`` with no context) was measured to keep more
+    memory on Mesa's llvmpipe, not less (texture storage freed later), so it is not done.
+    The EGL display is one per device, shared by every context of the process and kept
+    initialised (glcontext never terminates it): a constant, not a cost per context.
+    Afterwards no live context is current: make one current before using it.
+    """
+    make_current(ctx)
+    ctx.release()

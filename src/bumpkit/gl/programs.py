@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from typing import Mapping
 
 from bumpkit.errors import ShaderCompileError
+from bumpkit.gl.lru import LruCache
 from bumpkit.gl.shader_source import AssembledSource, assemble, map_driver_log, package_shader_text
 
 _STAGE_SUFFIX = {
@@ -88,15 +89,44 @@ def build_program(ctx, sources: Mapping[str, AssembledSource]):
         raise _compile_error(exc, sources) from None
 
 
-class ProgramCache:
-    """Programs keyed by recipe: each (files, features) combination is compiled once."""
+DEFAULT_PROGRAM_BUDGET = 256
+"""Programs a cache keeps (every technique x choice of the catalogue is a few hundred)."""
 
-    def __init__(self, ctx, read=package_shader_text):
+
+class ProgramCache:
+    """Programs keyed by recipe: each (files, features) combination is compiled once, and
+    at most ``budget`` are kept, the least recently used released first.
+
+    A program from :meth:`get` stays valid until ``budget`` other programs have been asked
+    for after it; inside ``with cache.holding():`` (one frame) none is released, and at
+    its end those it used are spared. ``on_release(program)`` is called before the cache
+    releases a program (eviction, :meth:`rebuild`, :meth:`discard`, :meth:`release`), so
+    that whoever holds vertex arrays of it can drop them.
+    """
+
+    def __init__(self, ctx, read=package_shader_text, *, budget: int = DEFAULT_PROGRAM_BUDGET):
         self.ctx = ctx
         self._read = read
-        self._programs: dict[ProgramRecipe, object] = {}
+        self._programs = LruCache(budget, evict=self._release)
         self._files: dict[ProgramRecipe, tuple[str, ...]] = {}
-        self.on_release = None  # called with a program before a rebuild releases it
+        self.on_release = None  # called with a program before the cache releases it
+
+    @property
+    def budget(self) -> int:
+        return self._programs.budget
+
+    def __len__(self) -> int:
+        return len(self._programs)
+
+    def holding(self):
+        """A block in which no program is released (see :class:`~bumpkit.gl.lru.LruCache`)."""
+        return self._programs.holding()
+
+    def begin_hold(self) -> None:
+        self._programs.begin_hold()
+
+    def end_hold(self) -> None:
+        self._programs.end_hold()
 
     def get(self, recipe: ProgramRecipe):
         program = self._programs.get(recipe)
@@ -107,8 +137,8 @@ class ProgramCache:
                 for stage, name in recipe.stages().items()
             }
             program = build_program(self.ctx, sources)
-            self._programs[recipe] = program
             self._files[recipe] = tuple(sorted({f for src in sources.values() for f in src.files}))
+            self._programs.put(recipe, program)
         return program
 
     def files(self, recipe: ProgramRecipe) -> tuple[str, ...]:
@@ -116,29 +146,36 @@ class ProgramCache:
         return self._files.get(recipe, ())
 
     def recipes(self) -> tuple[ProgramRecipe, ...]:
-        return tuple(self._programs)
+        return tuple(self._programs.keys())
 
     def rebuild(self, recipe: ProgramRecipe):
         """Compile ``recipe`` afresh from the current files. On success the new program
         replaces the cached one (the old is released); on a compile error the cached
         program stays and :class:`ShaderCompileError` is raised (for hot reload)."""
-        old = self._programs.pop(recipe, None)
+        old = self._programs.pop(recipe)
         old_files = self._files.pop(recipe, ())
         try:
             program = self.get(recipe)
         except Exception:
             if old is not None:
-                self._programs[recipe] = old
+                self._programs.put(recipe, old)
                 self._files[recipe] = old_files
             raise
         if old is not None:
-            if self.on_release is not None:
-                self.on_release(old)
-            old.release()
+            self._release(recipe, old, keep_files=True)
         return program
 
+    def discard(self, recipe: ProgramRecipe) -> bool:
+        """Release the cached program of ``recipe``; False if there was none."""
+        return self._programs.discard(recipe)
+
     def release(self) -> None:
-        for program in self._programs.values():
-            program.release()
         self._programs.clear()
         self._files.clear()
+
+    def _release(self, recipe: ProgramRecipe, program, *, keep_files: bool = False) -> None:
+        if self.on_release is not None:
+            self.on_release(program)
+        program.release()
+        if not keep_files:
+            self._files.pop(recipe, None)

@@ -24,6 +24,7 @@ SAMPLER_UNITS = {
 """The same table as ``shaders/common/samplers.glsl``: ggsample09's units 0 and 1 first."""
 
 _FLOAT_DTYPES = {"rgba16f": "f2", "rgba32f": "f4"}
+_MIPMAP_FILTERS = {0x2700, 0x2701, 0x2702, 0x2703}  # GL_{NEAREST,LINEAR}_MIPMAP_{NEAREST,LINEAR}
 
 
 def to_unorm8(pixels: np.ndarray) -> np.ndarray:
@@ -127,3 +128,23 @@ def cube_texture(ctx, faces: np.ndarray):
     tex = ctx.texture_cube((size, size), components, faces.tobytes(), dtype="f4")
     tex.filter = (ctx.LINEAR, ctx.LINEAR)
     return tex
+
+
+def texture_bytes(tex) -> int:
+    r"""The bytes a texture's texels take: per face (6 for a cube map) and mip level
+    :math:`l`, :math:`\max(1, \lfloor w / 2^l \rfloor) \cdot \max(1, \lfloor h / 2^l \rfloor)
+    \cdot` components :math:`\cdot` bytes per component, summed over the levels down to
+    1x1 when the texture samples with mipmaps (bumpkit builds the whole chain whenever it
+    sets a mipmap filter), else level 0 alone. What the renderer's texture budget counts;
+    a driver may pad rows or tiles."""
+    import moderngl
+
+    width, height = tex.size
+    texel = tex.components * int(tex.dtype[1:])
+    faces = 6 if isinstance(tex, moderngl.TextureCube) else 1
+    total = width * height
+    if tex.filter[0] in _MIPMAP_FILTERS:
+        while width > 1 or height > 1:
+            width, height = max(1, width // 2), max(1, height // 2)
+            total += width * height
+    return total * texel * faces
