@@ -1,7 +1,12 @@
 """The one Renderer: CLI, demo, homework mode, viewer, benchmarks and tests draw through it.
 
 A :class:`Renderer` owns an offscreen framebuffer (RGBA8 colour + 24-bit depth) and
-caches GPU resources per mesh, per map set and per program.
+caches GPU resources per mesh, per map set and per program, each within a budget (least
+recently used out first, :mod:`bumpkit.gl.lru`): texture bytes, mesh bytes, a count of
+programs. Map sets and meshes are held by identity and weakly, so dropping them frees
+their GPU copies at the renderer's next call; :meth:`Renderer.forget` drops them at once.
+:meth:`Renderer.release` (or leaving ``with Renderer(...) as renderer:``) frees every GL
+object, and the context when the renderer made it.
 
 * :meth:`Renderer.render` draws a scene with a catalogue technique: the static objects
   first, then the turning one (multi-pass techniques accumulate in a float target,
@@ -18,17 +23,23 @@ window and a plain framebuffer object differ in the last bit.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import os
+import weakref
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from typing import Iterator
 
 import numpy as np
 
-from bumpkit.gl.context import create_headless_context
-from bumpkit.gl.programs import ProgramCache
+from bumpkit.errors import InputError
+from bumpkit.gl.context import create_headless_context, make_current, release_context
+from bumpkit.gl.lru import DeathWatch, LruCache
+from bumpkit.gl.programs import DEFAULT_PROGRAM_BUDGET, ProgramCache
 from bumpkit.gl.textures import SAMPLER_UNITS
 from bumpkit.gl.window_orientation import use_window_orientation
 from bumpkit.mesh import Mesh
 from bumpkit.render.camera import aspect_ratio, gl_matrix, multiply, normal_matrix
-from bumpkit.render.scene import Scene
+from bumpkit.render.scene import Scene, SurfaceMaps
 from bumpkit.render.scene_textures import SceneTextures
 
 _GL_SAMPLE_ALPHA_TO_COVERAGE = 0x809E
@@ -36,11 +47,63 @@ _GL_SAMPLE_ALPHA_TO_ONE = 0x809F
 _GGSAMPLE09_SAMPLERS = {"color": SAMPLER_UNITS["color"], "normal": SAMPLER_UNITS["normal"]}
 
 
+DEFAULT_TEXTURE_BUDGET = 256 * 2**20
+"""Texture bytes a renderer keeps by default (``BUMPKIT_TEXTURE_BUDGET`` in MiB overrides)."""
+
+DEFAULT_MESH_BUDGET = 128 * 2**20
+"""Vertex and index buffer bytes a renderer keeps by default."""
+
+TEXTURE_BUDGET_VARIABLE = "BUMPKIT_TEXTURE_BUDGET"
+
+
+def default_texture_budget() -> int:
+    """``BUMPKIT_TEXTURE_BUDGET`` (MiB) when set, else :data:`DEFAULT_TEXTURE_BUDGET`."""
+    text = os.environ.get(TEXTURE_BUDGET_VARIABLE, "").strip()
+    if not text:
+        return DEFAULT_TEXTURE_BUDGET
+    try:
+        mib = float(text)
+    except ValueError:
+        mib = -1.0
+    if not mib >= 0.0 or mib == float("inf"):
+        raise InputError(f"{TEXTURE_BUDGET_VARIABLE}={text!r}: must be a number of MiB >= 0")
+    return int(mib * 2**20)
+
+
 @dataclass
 class _GpuMesh:
+    mesh: object  # a weak reference: the mesh is the caller's
     vbo: object
     ibo: object
     stride_floats: int
+
+    @property
+    def nbytes(self) -> int:
+        return self.vbo.size + self.ibo.size
+
+    def release(self) -> None:
+        self.vbo.release()
+        self.ibo.release()
+
+
+@dataclass
+class _ProgramState:
+    """What the renderer keeps for a program: the names of its active inputs (moderngl's
+    ``in`` walks them all on every call) and its vertex arrays, one per mesh id."""
+
+    program: object
+    members: frozenset
+    vaos: dict = field(default_factory=dict)
+
+    def drop_mesh(self, mesh_id: int) -> None:
+        vao = self.vaos.pop(mesh_id, None)
+        if vao is not None:
+            vao.release()
+
+    def release(self) -> None:
+        for vao in self.vaos.values():
+            vao.release()
+        self.vaos.clear()
 
 
 @dataclass(frozen=True)
@@ -59,30 +122,70 @@ class _Draw:
 
 
 class Renderer:
-    """Offscreen renderer of ``size = (width, height)`` pixels."""
+    """Offscreen renderer of ``size = (width, height)`` pixels.
+
+    GPU copies are kept within budgets, least recently used out first: ``texture_budget``
+    bytes of textures (default :data:`DEFAULT_TEXTURE_BUDGET`, or
+    ``BUMPKIT_TEXTURE_BUDGET`` MiB), ``program_budget`` programs (with their vertex
+    arrays) and ``mesh_budget`` bytes of vertex and index buffers. What one frame uses is
+    never evicted during it, so between frames a cache holds at most the larger of its
+    budget and the last frame's needs. :meth:`usage` reports what is held.
+
+    Use it as a context manager, or call :meth:`release`: a renderer that made its own
+    context releases it too.
+    """
 
     def __init__(self, ctx=None, *, size: tuple[int, int] = (640, 480), specialise: bool = True,
-                 window_orientation: bool = True):
+                 window_orientation: bool = True, texture_budget: int | None = None,
+                 program_budget: int = DEFAULT_PROGRAM_BUDGET, mesh_budget: int = DEFAULT_MESH_BUDGET):
+        texture_budget = default_texture_budget() if texture_budget is None else texture_budget
+        for name, value in (("texture_budget", texture_budget), ("program_budget", program_budget),
+                            ("mesh_budget", mesh_budget)):
+            if value < 0:
+                raise ValueError(f"{name}={value}: must be >= 0")
+        self._owns_context = ctx is None
         self.ctx = ctx if ctx is not None else create_headless_context()
+        make_current(self.ctx)
         # rasterise as into a window (gl/window_orientation.py): ggsample09 draws into its
         # window, and on Mesa that gives other last bits than a plain framebuffer object
         self.window_orientation = window_orientation
         # compile the lighting values into the programs (faster on llvmpipe); the viewer
         # turns this off so that moving a slider changes a uniform, not the program
         self.specialise = specialise
-        self.programs = ProgramCache(self.ctx)
-        self.programs.on_release = self.forget
-        self._meshes: dict[int, tuple[Mesh, _GpuMesh]] = {}
-        self._vaos: dict[tuple[int, int], tuple] = {}
-        self._textures: dict[tuple, SceneTextures] = {}
-        self._members: dict[int, tuple[object, frozenset]] = {}
+        self.programs = ProgramCache(self.ctx, budget=program_budget)
+        # map sets and meshes by id, held weakly: the watch says when one has died, so
+        # that its entries go before its id can be reused
+        self._watch = DeathWatch()
+        self._textures = LruCache(texture_budget, cost=lambda textures: textures.nbytes, evict=self._drop_texture_set)
+        self._meshes = LruCache(mesh_budget, cost=lambda gpu: gpu.nbytes, evict=self._drop_mesh)
+        self._program_states = LruCache(program_budget, evict=lambda key, state: state.release())
         self._targets: dict[str, object] = {}
+        self._released = False
         self.fbo = None
         self.size = (0, 0)
         self.resize(size)
 
+    def __enter__(self) -> "Renderer":
+        return self
+
+    def __exit__(self, *exc) -> bool:
+        self.release()
+        return False
+
+    @property
+    def programs(self) -> ProgramCache:
+        """The program cache; a cache set here tells the renderer of every program it
+        releases (so that the renderer drops that program's vertex arrays first)."""
+        return self._programs
+
+    @programs.setter
+    def programs(self, cache: ProgramCache) -> None:
+        cache.on_release = self._forget_program
+        self._programs = cache
+
     # --- framebuffers ------------------------------------------------------------------
     def resize(self, size: tuple[int, int]) -> None:
+        make_current(self.ctx)
         width, height = int(size[0]), int(size[1])
         limit = self.ctx.info.get("GL_MAX_RENDERBUFFER_SIZE", 16384)
         if not (1 <= width <= limit and 1 <= height <= limit):
@@ -134,48 +237,139 @@ class Renderer:
         return aspect_ratio(*self.size)
 
     # --- resources ---------------------------------------------------------------------
+    @contextmanager
+    def _frame(self) -> Iterator[None]:
+        """One draw: this context current, the dead collected, and nothing evicted until
+        the draw is issued (a resource it has bound must stay valid until then)."""
+        if self._released:
+            raise RuntimeError("this Renderer was released")
+        make_current(self.ctx)
+        self._collect_dead()
+        caches = (self.programs, self._program_states, self._meshes, self._textures)
+        for cache in caches:
+            cache.begin_hold()
+        try:
+            yield
+        finally:
+            for cache in caches:
+                cache.end_hold()
+
+    def _collect_dead(self) -> None:
+        # before every lookup: an object that reuses an id was made after its old owner
+        # died, so by then the watch has queued the old one
+        dead = self._watch.collect()
+        if dead:
+            self._textures.discard_where(lambda key: key[0] in dead)
+            self._meshes.discard_where(lambda key: key in dead)
+
+    def usage(self) -> dict:
+        """What the renderer holds now: ``texture_bytes`` (:func:`~bumpkit.gl.textures.texture_bytes`
+        summed), ``texture_sets`` (map set x nz x normal format), ``programs`` (cached),
+        ``mesh_bytes``, ``meshes`` and ``vertex_arrays``."""
+        return {
+            "texture_bytes": int(self._textures.total),
+            "texture_sets": len(self._textures),
+            "programs": len(self.programs),
+            "mesh_bytes": int(self._meshes.total),
+            "meshes": len(self._meshes),
+            "vertex_arrays": sum(len(state.vaos) for _, state in self._program_states.items()),
+        }
+
     def members(self, program) -> frozenset:
         """The names of a program's active uniforms and attributes (moderngl's ``in``
         walks them all on every call, which costs more than the draw on small frames)."""
-        entry = self._members.get(id(program))
-        if entry is None or entry[0] is not program:
-            entry = (program, frozenset(program))
-            self._members[id(program)] = entry
-        return entry[1]
+        return self._program_state(program).members
 
-    def forget(self, program) -> None:
-        """Drop what the renderer holds for ``program`` (its vertex arrays), before the
-        caller releases it: hot reload and ``--watch`` replace programs many times."""
-        for key in [k for k, entry in self._vaos.items() if entry[0] is program]:
-            self._vaos.pop(key)[2].release()
-        self._members.pop(id(program), None)
+    def _program_state(self, program) -> _ProgramState:
+        state = self._program_states.get(id(program))
+        if state is None or state.program is not program:  # held, so its id is not reused
+            state = _ProgramState(program, frozenset(program))
+            self._program_states.put(id(program), state)
+        return state
+
+    def forget(self, what) -> None:
+        """Drop what the renderer holds for ``what`` now, rather than when the budget or
+        the garbage collector would:
+
+        * a :class:`~bumpkit.render.scene.Scene`: the textures of its map sets (its own and
+          its objects') and the buffers of its meshes;
+        * a :class:`~bumpkit.render.scene.SurfaceMaps`: its textures (every nz and normal
+          format they were made for);
+        * a :class:`~bumpkit.mesh.Mesh`: its vertex and index buffers and vertex arrays;
+        * a program: its vertex arrays, before the caller releases a program of its own
+          (hot reload and ``--watch`` replace programs many times; the renderer's own
+          programs are released by :attr:`programs`, which tells it).
+
+        Drawing ``what`` again builds it again, the same.
+        """
+        if self._released:
+            return
+        make_current(self.ctx)
+        if isinstance(what, Scene):
+            for maps in (what.maps, *(obj.maps for obj in what.extras)):
+                self._forget_maps(maps)
+            for mesh in (what.mesh, *(obj.mesh for obj in what.extras)):
+                self._forget_mesh(mesh)
+        elif isinstance(what, SurfaceMaps):
+            self._forget_maps(what)
+        elif isinstance(what, Mesh):
+            self._forget_mesh(what)
+        else:
+            self._forget_program(what)
+
+    def _forget_maps(self, maps) -> None:
+        self._textures.discard_where(lambda key: key[0] == id(maps) and self._textures.peek(key).maps is maps)
+
+    def _forget_mesh(self, mesh) -> None:
+        gpu = self._meshes.peek(id(mesh))
+        if gpu is not None and gpu.mesh() is mesh:
+            self._meshes.discard(id(mesh))
+
+    def _forget_program(self, program) -> None:
+        """Drop a program's vertex arrays and inputs (before it is released)."""
+        state = self._program_states.peek(id(program))
+        if state is not None and state.program is program:
+            self._program_states.discard(id(program))
+
+    def _drop_texture_set(self, key, textures: SceneTextures) -> None:
+        textures.release()
+        if not any(other[0] == key[0] for other in self._textures.keys()):
+            self._watch.unwatch(key[0])
+
+    def _drop_mesh(self, mesh_id: int, gpu: _GpuMesh) -> None:
+        for _, state in self._program_states.items():
+            state.drop_mesh(mesh_id)
+        gpu.release()
+        self._watch.unwatch(mesh_id)
 
     def _gpu_mesh(self, mesh: Mesh) -> _GpuMesh:
-        entry = self._meshes.get(id(mesh))
-        if entry is None or entry[0] is not mesh:
+        self._collect_dead()
+        gpu = self._meshes.get(id(mesh))
+        if gpu is not None and gpu.mesh() is not mesh:  # a dead mesh's id reused
+            self._meshes.discard(id(mesh))
+            gpu = None
+        if gpu is None:
             rows = mesh.interleaved()
             gpu = _GpuMesh(
+                mesh=weakref.ref(mesh),
                 vbo=self.ctx.buffer(rows.tobytes()),
                 ibo=self.ctx.buffer(np.ascontiguousarray(mesh.indices, dtype=np.uint32).tobytes()),
                 stride_floats=rows.shape[1],
             )
-            entry = (mesh, gpu)
-            self._meshes[id(mesh)] = entry
-        return entry[1]
+            self._meshes.put(id(mesh), gpu)
+            self._watch.watch(mesh)
+        return gpu
 
     def _vao(self, program, mesh: Mesh):
-        key = (id(program), id(mesh))
-        entry = self._vaos.get(key)
-        # ids can be reused once a program is rebuilt (hot reload): check identity too
-        if entry is not None and entry[0] is program and entry[1] is mesh:
-            return entry[2]
-        if entry is not None:
-            entry[2].release()
-        gpu = self._gpu_mesh(mesh)
+        gpu = self._gpu_mesh(mesh)  # first: it drops the vertex arrays of a stale mesh id
+        state = self._program_state(program)
+        vao = state.vaos.get(id(mesh))
+        if vao is not None:
+            return vao
         # Unused attributes are optimised out of a program: pad over them so that any
         # shader with a subset of ggsample09's inputs still binds.
         fmt, names, cursor = [], [], 0
-        active = self.members(program)
+        active = state.members
         layout = mesh.attribute_layout()
         for name in ("tangent", "cv"):
             if name in active and name not in layout:
@@ -191,18 +385,22 @@ class Renderer:
             fmt.append(f"{(gpu.stride_floats - cursor) * 4}x")
         content = [(gpu.vbo, " ".join(fmt), *names)] if names else []
         vao = self.ctx.vertex_array(program, content, gpu.ibo)
-        self._vaos[key] = (program, mesh, vao)
+        state.vaos[id(mesh)] = vao
         return vao
 
     def textures_for(self, maps, *, nz: float, normal_format: str) -> SceneTextures:
-        """The texture set of one map set, made once per maps/nz/format."""
+        """The texture set of one map set, made once per maps/nz/format (and again after
+        the budget or :meth:`forget` dropped it)."""
+        self._collect_dead()
         key = (id(maps), nz, normal_format)
         textures = self._textures.get(key)
-        if textures is None or textures.maps is not maps:
-            if textures is not None:  # a freed map set whose id was reused
-                textures.release()
+        if textures is not None and textures.maps is not maps:  # a dead map set's id reused
+            self._textures.discard(key)
+            textures = None
+        if textures is None:
             textures = SceneTextures(self.ctx, maps, nz=nz, normal_format=normal_format)
-            self._textures[key] = textures
+            self._textures.put(key, textures)
+            self._watch.watch(maps)
         return textures
 
     def scene_textures(self, scene: Scene) -> SceneTextures:
@@ -263,19 +461,22 @@ class Renderer:
         Every sampler the program declares is bound to its unit (``SAMPLER_UNITS``) with
         the scene's texture; ``texture_options`` maps a sampler name to build options.
         """
-        self._begin(self.fbo, scene)
-        item = _Draw(program, scene.mesh, self.scene_textures(scene), scene.model(phase), dict(uniforms or {}),
-                     dict(texture_options or {}), patches=patches)
-        self._issue(item, scene, phase)
+        with self._frame():
+            self._begin(self.fbo, scene)
+            item = _Draw(program, scene.mesh, self.scene_textures(scene), scene.model(phase), dict(uniforms or {}),
+                         dict(texture_options or {}), patches=patches)
+            self._issue(item, scene, phase)
 
     def read(self) -> np.ndarray:
         """The framebuffer as (H, W, 4) uint8, row 0 = top of the picture."""
+        make_current(self.ctx)
         data = self.fbo.read(components=4, alignment=1)
         width, height = self.size
         return np.frombuffer(data, dtype=np.uint8).reshape(height, width, 4)[::-1].copy()
 
     def read_depth(self) -> np.ndarray:
         """The last frame's depth buffer as (H, W) float32 in [0, 1], row 0 = top."""
+        make_current(self.ctx)
         data = self.fbo.read(components=1, attachment=-1, dtype="f4")
         width, height = self.size
         return np.frombuffer(data, dtype=np.float32).reshape(height, width)[::-1].copy()
@@ -315,6 +516,10 @@ class Renderer:
         from bumpkit.techniques import get_technique
 
         tech = get_technique(technique) if isinstance(technique, str) else technique
+        with self._frame():
+            self._draw_technique(scene, tech, phase, params)
+
+    def _draw_technique(self, scene: Scene, tech, phase: float, params: dict | None) -> None:
         kind = "float" if tech.passes else ("msaa" if tech.samples else "final")
         target = self._target(kind)
         self._begin(target, scene)
@@ -356,19 +561,20 @@ class Renderer:
         return lighting_constants(uniforms) if self.specialise else {}
 
     def release(self) -> None:
-        for _, _, vao in self._vaos.values():
-            vao.release()
-        for _, gpu in self._meshes.values():
-            gpu.vbo.release()
-            gpu.ibo.release()
-        for textures in self._textures.values():
-            textures.release()
-        self.programs.release()
-        self._release_framebuffers()
-        self._vaos.clear()
-        self._members.clear()
+        """Free every GL object the renderer made, and its context if it made that too
+        (a context passed in stays the caller's). Calling it again does nothing."""
+        if self._released:
+            return
+        self._released = True
+        make_current(self.ctx)
+        self._program_states.clear()
         self._meshes.clear()
         self._textures.clear()
+        self.programs.release()
+        self._release_framebuffers()
+        self._watch.close()
+        if self._owns_context:
+            release_context(self.ctx)
 
 
 @dataclass(frozen=True)

@@ -6,35 +6,49 @@ specular white (K_spec unchanged), gloss 0.5, decal fully transparent. A materia
 a normal map gets one made from its heights: +Y up for every technique, the original
 program's own (y-down) map for the ggsample09 family (the ``material_normal_map`` build
 option, :func:`bumpkit.maps.material_normal_map`).
+
+The maps are held weakly: the renderer caches these sets by map identity, and a cache
+that kept the maps alive would keep every map set a notebook or batch loop ever drew.
 """
 
 from __future__ import annotations
 
+import weakref
+
 import numpy as np
 
 from bumpkit.errors import InputError
-from bumpkit.gl.textures import color_texture, color_texture_levels, cube_texture, normal_texture, scalar_texture, signed_texture
+from bumpkit.gl.textures import (color_texture, color_texture_levels, cube_texture, normal_texture, scalar_texture,
+                                 signed_texture, texture_bytes)
 from bumpkit.maps import material_normal_map
 
 
 class SceneTextures:
     def __init__(self, ctx, maps, *, nz: float, normal_format: str):
         self.ctx = ctx
-        self.maps = maps  # held so that id(maps), the cache key, stays unique
+        self._maps = weakref.ref(maps)
         self.nz = nz
         self.normal_format = normal_format
         self._textures: dict[tuple, object] = {}
-        self._normal_maps: dict[str, np.ndarray] = {}
+        self._bytes: dict[tuple, int] = {}
+
+    @property
+    def maps(self):
+        """The map set, or None once it has been garbage-collected."""
+        return self._maps()
+
+    @property
+    def nbytes(self) -> int:
+        """The texel bytes of the textures made so far (:func:`~bumpkit.gl.textures.texture_bytes`)."""
+        return sum(self._bytes.values())
 
     def normal_map(self, kind: str = "up") -> np.ndarray:
         """Signed normal + height (H, W, 4): the given one, else the one of this ``kind``
-        made from the height (``up`` or ``ggsample09``, see :func:`material_normal_map`)."""
+        made from the height (``up`` or ``ggsample09``, see :func:`material_normal_map`).
+        Not kept: the texture made from it is."""
         if self.maps.normal is not None:
             return self.maps.normal
-        made = self._normal_maps.get(kind)
-        if made is None:
-            made = self._normal_maps[kind] = material_normal_map(self.maps.height, nz=self.nz, kind=kind)
-        return made
+        return material_normal_map(self.maps.height, nz=self.nz, kind=kind)
 
     def get(self, name: str, **options):
         if name == "normal" and self.maps.normal is not None:
@@ -44,6 +58,7 @@ class SceneTextures:
         if tex is None:
             tex = self._build(name, **options)
             self._textures[key] = tex
+            self._bytes[key] = texture_bytes(tex)
         return tex
 
     def _build(self, name: str, **options):
@@ -105,3 +120,4 @@ class SceneTextures:
         for tex in self._textures.values():
             tex.release()
         self._textures.clear()
+        self._bytes.clear()
