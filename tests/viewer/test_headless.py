@@ -229,3 +229,18 @@ def test_named_screenshots_are_the_picture_their_name_says(app_for, tmp_path):
     clear = np.asarray(app.state.base_scene.clear_color[:3]) * 255.0
     assert np.abs(jpeg - (view[..., :3] * a + clear * (1.0 - a))).mean() < 2.0
     assert "JPEG has no alpha" in app.state.message.text and not app.state.message.error
+
+
+def test_switching_maps_frees_the_textures_of_the_set_shown_before(app_for, scene):
+    """Browsing map sets keeps only the one shown (the renderer forgets the one before)."""
+    app = app_for()
+    run_frames(app, 1)
+    held = lambda: {key[0] for key in app.renderer._textures.keys()}  # noqa: E731
+    assert held() == {id(scene.maps)}
+    before = app.renderer.usage()["texture_bytes"]
+    assert before > 0
+    app.state.use_material("bricks")
+    run_frames(app, 1)
+    assert held() == {id(app.state.maps)} and app.state.maps is not scene.maps
+    bricks = app.renderer.textures_for(app.state.maps, nz=scene.nz, normal_format=scene.normal_format)
+    assert app.renderer.usage()["texture_bytes"] == bricks.nbytes

@@ -126,6 +126,7 @@ class _Session:
 
         program = build_student_program(self.renderer.ctx, self.args.vert, self.args.frag)
         if self.program is not None:
+            self.renderer.forget(self.program)  # its vertex arrays: --watch replaces it many times
             self.program.release()
         self.program = program
         return program

@@ -106,6 +106,7 @@ class MistakeGallery:
 
     def release(self) -> None:
         for program in self._programs.values():
+            self.renderer.forget(program)
             program.release()
         self._programs.clear()
 

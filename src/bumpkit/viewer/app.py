@@ -91,6 +91,7 @@ class ViewerApp:
         self.input = ViewInput(self.state)
         self.draw_keys: dict[str, tuple] = {}
         self.frames = 0
+        self._drawn_maps = None  # the map set the last frame drew
 
     @property
     def view_height(self) -> float:
@@ -150,6 +151,7 @@ class ViewerApp:
         state = self.state
         x, y, w, h = self.layout.view_pixels
         self.renderer.resize((w, h))
+        self._forget_replaced_maps()
         scene = state.scene()
         with self.stats.gpu_timer():
             for name in state.visible_sides():
@@ -170,6 +172,15 @@ class ViewerApp:
         self.canvas.clear()
         divider = round(state.divider * w) if state.split else None
         self.canvas.composite(self.layout.view_pixels, divider)
+
+    def _forget_replaced_maps(self) -> None:
+        """The user chose other maps: free the textures of the set shown until now at once
+        (a built-in set chosen again is uploaded again), not when the renderer's budget
+        would: a session that browses many large map files keeps only the one shown."""
+        maps = self.state.maps
+        if self._drawn_maps is not None and self._drawn_maps is not maps:
+            self.renderer.forget(self._drawn_maps)
+        self._drawn_maps = maps
 
     def draw_failure(self, side: str):
         """Why a half shows nothing (its program never built, or drawing failed), or None."""
