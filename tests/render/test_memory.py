@@ -17,7 +17,7 @@ from bumpkit.gl.programs import ProgramCache
 from bumpkit.gl.textures import color_texture, cube_texture, scalar_texture, texture_bytes
 from bumpkit.mesh import ggsample09_sphere, plane
 from bumpkit.render import Renderer, Scene, SurfaceMaps, ggsample09_scene
-from bumpkit.render.renderer import TEXTURE_BUDGET_VARIABLE, default_texture_budget
+from bumpkit.render.renderer import TEXTURE_BUDGET_VARIABLE, default_texture_budget, technique_uniforms
 from bumpkit.render.scene import SceneObject
 from bumpkit.techniques import get_technique
 
@@ -332,3 +332,19 @@ def test_two_renderers_draw_each_into_its_own_context():
             np.testing.assert_array_equal(b.render(scene_b, "normal-map"), other)
         np.testing.assert_array_equal(a.render(scene_a, "normal-map"), first)  # after b's context is gone
     assert not np.array_equal(first, other)
+
+
+def test_a_program_cache_compiles_into_its_own_context():
+    scene = scene_of(new_maps(16, 11))
+    with Renderer(size=SIZE) as a:
+        first = a.render(scene, "phong")
+        with Renderer(size=SIZE) as b:  # current now
+            recipe = get_technique("gouraud").recipe(scene, {})
+            program = a.programs.get(recipe)  # compiled while b's context was current
+            a.draw(program, scene, 0.0, uniforms=technique_uniforms(get_technique("gouraud"), scene))
+            drawn = a.read()
+            b.render(scene, "phong")
+        with Renderer(size=SIZE) as c:
+            expected = c.render(scene, "gouraud")
+    assert not np.array_equal(first, expected)
+    np.testing.assert_array_equal(drawn, expected)

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from typing import Mapping
 
 from bumpkit.errors import ShaderCompileError
+from bumpkit.gl.context import make_current
 from bumpkit.gl.lru import LruCache
 from bumpkit.gl.shader_source import AssembledSource, assemble, map_driver_log, package_shader_text
 
@@ -131,6 +132,7 @@ class ProgramCache:
     def get(self, recipe: ProgramRecipe):
         program = self._programs.get(recipe)
         if program is None:
+            make_current(self.ctx)  # GL calls go to the current context, which may be another's
             defines = dict(recipe.defines)
             sources = {
                 stage: assemble(name, defines=defines, chunks=recipe.stage_chunks(stage), read=self._read)
@@ -170,6 +172,7 @@ class ProgramCache:
         return self._programs.discard(recipe)
 
     def release(self) -> None:
+        make_current(self.ctx)
         self._programs.clear()
         self._files.clear()
 
