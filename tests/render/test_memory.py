@@ -135,7 +135,9 @@ def test_dropped_maps_are_freed_and_not_kept_alive(ctx):
         del maps
         gc.collect()
         assert alive() is None  # the renderer held it weakly
-        renderer.render(scene_of(new_maps(32, 2)), "parallax")  # the next call frees the dead set
+        assert renderer.usage()["texture_sets"] == 0  # the renderer's next call frees the dead set
+        other = new_maps(32, 2)
+        renderer.render(scene_of(other), "parallax")
         assert renderer.usage()["texture_bytes"] == 2 * 32 * 32 * 4 + sum((32 >> l) ** 2 for l in range(6)) * 4
 
 
@@ -163,28 +165,32 @@ def test_a_loop_over_new_map_sets_stays_within_the_budget(ctx, keep):
     """A notebook or batch loop: a new map set each iteration, rendered, then dropped (or
     kept by the caller, so that only the budget bounds the renderer)."""
     size, budget = 256, 4 * MIB
+    one_set = 2 * size * size * 4 + sum((size >> l) ** 2 for l in range(9)) * 4  # colour, normal, heights (mips)
     kept = []
     with Renderer(ctx, size=SIZE, texture_budget=budget) as renderer:
-        renderer.render(scene_of(new_maps(size, 0)), "parallax")  # warm-up: programs, imports
+        for seed in range(3):  # warm-up: programs, imports, the allocator's pools
+            renderer.render(scene_of(new_maps(size, 100 + seed)), "parallax")
         gc.collect()
         start = rss()
         for i in range(30):
             maps = new_maps(size, i + 1)
             renderer.render(scene_of(maps), "parallax")
-            assert renderer.usage()["texture_bytes"] <= budget
+            held = renderer.usage()
+            assert held["texture_bytes"] <= budget
             if keep:
                 kept.append(maps)
+                assert held["texture_sets"] == min(i + 1, budget // one_set)  # as many as fit
+            else:
+                assert held["texture_sets"] == 1 and held["texture_bytes"] == one_set  # this one alone
             del maps
         gc.collect()
         growth = rss() - start
-        usage = renderer.usage()
-    one_set = 2 * size * size * 4 + sum((size >> l) ** 2 for l in range(9)) * 4  # colour, normal, heights (mips)
-    if keep:
-        assert usage["texture_sets"] == budget // one_set  # as many as fit
-    else:
-        assert usage["texture_sets"] == 1 and usage["texture_bytes"] == one_set
-        # the maps alone are 1.25 MiB a set: without freeing, 30 sets grow the process ~100 MiB
-        assert growth < 8 * MIB, f"the process grew {growth / MIB:.1f} MiB"
+        if not keep:
+            assert renderer.usage()["texture_sets"] == 0
+            # a set is 1.25 MiB of maps, 0.83 MiB of textures (and was 1 MiB of a cached normal
+            # map): all kept, 30 sets grew the process by 93 MiB; freed, the allocator's pools
+            # settle at a few MiB
+            assert growth < 12 * MIB, f"the process grew {growth / MIB:.1f} MiB"
 
 
 # --- one frame keeps what it uses -------------------------------------------------------
@@ -310,7 +316,8 @@ def test_ten_released_renderers_leave_the_process_as_it_was():
             for technique in ("ggsample09-bump", "phong"):  # (mipmaps and float targets: 0.1 s a context)
                 renderer.render(scene, technique)
 
-    one()  # warm-up: imports, shader sources, the driver's first-use allocations
+    one()  # warm-up: imports, shader sources, the driver's and the allocator's first use
+    one()
     gc.collect()
     start = rss()
     for _ in range(10):

@@ -263,9 +263,13 @@ class Renderer:
             self._meshes.discard_where(lambda key: key in dead)
 
     def usage(self) -> dict:
-        """What the renderer holds now: ``texture_bytes`` (:func:`~bumpkit.gl.textures.texture_bytes`
-        summed), ``texture_sets`` (map set x nz x normal format), ``programs`` (cached),
+        """What the renderer holds now, once what belonged to dropped map sets and meshes is
+        freed: ``texture_bytes`` (:func:`~bumpkit.gl.textures.texture_bytes` summed),
+        ``texture_sets`` (map set x nz x normal format), ``programs`` (cached),
         ``mesh_bytes``, ``meshes`` and ``vertex_arrays``."""
+        if not self._released:
+            make_current(self.ctx)
+            self._collect_dead()
         return {
             "texture_bytes": int(self._textures.total),
             "texture_sets": len(self._textures),
