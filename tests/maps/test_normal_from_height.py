@@ -16,6 +16,7 @@ from bumpkit.maps import (
     strength_to_nz,
 )
 from bumpkit.maps.gradients import warm_up
+from bumpkit.maps.normal_from_height import MATERIAL_NORMAL_MAPS, material_normal_map
 
 BOTH = pytest.mark.parametrize("accelerated", [True, False], ids=["fast", "numpy"])
 
@@ -76,6 +77,32 @@ def test_flat_map_gives_straight_up(method, dtype, accelerated):
     out = normal_from_height(height, method=method, accelerated=accelerated)
     assert out.dtype == np.float32 and out.shape == (7, 9, 4)
     assert np.array_equal(out[..., :3], np.broadcast_to([0.0, 0.0, 1.0], (7, 9, 3)))
+
+
+@BOTH
+@pytest.mark.parametrize("method", METHODS)
+@pytest.mark.parametrize("border", ["wrap", "clamp"])
+@pytest.mark.parametrize("blur", [0.0, 1.5])
+def test_one_row_or_column_is_a_map_of_identical_rows(method, border, blur, accelerated):
+    """A 1xN (or Nx1, or 1x1) map is valid, the same minimum ``render --height`` takes: it
+    is the map whose rows (columns) all equal it, whose differences across them are 0
+    with either border; a single texel is flat, (0, 0, 1)."""
+    row = (np.arange(6, dtype=np.float32) ** 2) / 25.0
+    options = {"method": method, "border": border, "blur": blur, "strength": 3.0, "accelerated": accelerated}
+    for line, repeated, pick in ((row[None, :], np.repeat(row[None, :], 9, 0), np.s_[4:5]),
+                                 (row[:, None], np.repeat(row[:, None], 9, 1), np.s_[:, 4:5])):
+        np.testing.assert_allclose(normal_from_height(line, **options), normal_from_height(repeated, **options)[pick],
+                                   atol=1e-6)
+        np.testing.assert_allclose(blinn_offsets(line, **options), blinn_offsets(repeated, **options)[pick], atol=1e-6)
+    single = normal_from_height(np.full((1, 1), 0.7, np.float32), **options)
+    np.testing.assert_array_equal(single, np.array([[[0.0, 0.0, 1.0, 0.7]]], np.float32))
+
+
+@pytest.mark.parametrize("kind", MATERIAL_NORMAL_MAPS)
+def test_a_single_texel_material_makes_a_flat_normal_map(kind):
+    """What ``render --height one-texel.png`` draws with, for either material normal map."""
+    out = material_normal_map(np.full((1, 1), 0.25, np.float32), nz=10.0, kind=kind)
+    np.testing.assert_array_equal(out[..., :3], [[[0.0, 0.0, 1.0]]])
 
 
 @BOTH
@@ -255,8 +282,7 @@ def test_float_and_byte_swapped_inputs(dtype):
     [
         (np.zeros((4, 4), np.int32), "dtype"),
         (np.zeros((4, 4, 3), np.uint8), "2-D"),
-        (np.zeros((1, 1), np.uint8), "too small"),
-        (np.zeros((0, 5), np.uint8), "too small"),
+        (np.zeros((0, 5), np.uint8), "5x0 texels is empty"),
         (np.array([[0.0, np.nan], [0.0, 0.0]]), "non-finite"),
     ],
 )
@@ -342,7 +368,7 @@ def test_every_option_changes_the_output():
 @pytest.mark.parametrize("method", METHODS)
 @pytest.mark.parametrize("border", ["wrap", "clamp"])
 @pytest.mark.parametrize("dtype", [np.uint8, np.uint16, np.float32])
-@pytest.mark.parametrize("shape", [(2, 2), (3, 5), (33, 47)])
+@pytest.mark.parametrize("shape", [(1, 1), (1, 6), (5, 1), (2, 2), (3, 5), (33, 47)])
 def test_fast_path_is_bit_identical_to_numpy(method, border, dtype, shape):
     rng = np.random.default_rng(hash((method, border, shape)) % 2**32)
     if dtype == np.float32:

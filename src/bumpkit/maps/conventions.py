@@ -105,11 +105,14 @@ def check_y(y: str) -> str:
     return y
 
 
-def height_samples(height: np.ndarray, *, min_side: int = 2) -> tuple[np.ndarray, float]:
+def height_samples(height: np.ndarray, *, min_side: int = 1) -> tuple[np.ndarray, float]:
     """Validate a height map; return it (native byte order) and its full-scale value.
 
     The full-scale value is 255 for uint8, 65535 for uint16 and 1 for float (the dtype
-    policy above). float16 and float64 become float32; NaN or infinity is refused.
+    policy above). float16 and float64 become float32; NaN or infinity is refused. A
+    single texel is a valid (flat) map: every kernel's differences of it are 0 with
+    either border, so its normal is (0, 0, 1); the loaders and ``render --height`` take
+    the same 1x1 minimum.
 
     Raises
     ------
@@ -121,9 +124,8 @@ def height_samples(height: np.ndarray, *, min_side: int = 2) -> tuple[np.ndarray
         raise ValueError(f"height map must be a 2-D (H, W) array, got shape {height.shape}")
     rows, cols = height.shape
     if rows < min_side or cols < min_side:
-        raise ValueError(
-            f"height map of {cols}x{rows} texels is too small (at least {min_side}x{min_side})"
-        )
+        what = "is empty" if 0 in (rows, cols) else "is too small"
+        raise ValueError(f"height map of {cols}x{rows} texels {what} (at least {min_side}x{min_side})")
     if not height.dtype.isnative:
         height = height.astype(height.dtype.newbyteorder("="))
     if height.dtype == np.uint8:

@@ -93,7 +93,7 @@ class PreparedHeight:
 
 
 def prepare_height(height: np.ndarray, *, blur: float, border: str) -> PreparedHeight:
-    """Validate ``height`` (at least 2x2) and apply the optional pre-blur in [0, 1] units."""
+    """Validate ``height`` (at least 1x1) and apply the optional pre-blur in [0, 1] units."""
     check_border(border)
     sigma = check_blur_sigma(blur)
     samples, full_scale = height_samples(height)

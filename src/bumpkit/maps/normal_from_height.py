@@ -62,7 +62,7 @@ def normal_from_height(
     Parameters
     ----------
     height : (H, W) ndarray of uint8, uint16 or float
-        Heights, row 0 = top of the image, at least 2x2. uint8 means :math:`v/255`,
+        Heights, row 0 = top of the image, at least 1x1. uint8 means :math:`v/255`,
         uint16 :math:`v/65535` (all 16 bits are used), float is taken as is.
     method : {"central", "sobel", "scharr", "sobel5"}, keyword-only
         The derivative kernel (drawn in :mod:`bumpkit.maps.kernels`).
