@@ -246,7 +246,6 @@ def png_header_only(path, width, height):
         (lambda p: p.write_bytes(b""), "empty file"),
         (lambda p: png_header_only(p, 0, 5), "zero-size image"),
         (lambda p: png_header_only(p, 40000, 40000), "exceeds the limit"),
-        (lambda p: Image.fromarray(np.zeros((1, 1), np.uint8)).save(p), "too small"),
         (lambda p: Image.fromarray(np.zeros((6, 6, 3), np.uint8)).save(p), "no alpha channel to keep"),
     ],
 )
@@ -258,6 +257,46 @@ def test_bad_inputs_give_one_line_and_no_file(tmp_path, capsys, make, message):
     assert code == 1
     assert message in err and err.count("\n") == 1 and err.startswith(f"bumpkit: {src}")
     assert not out.exists() and [p.name for p in tmp_path.iterdir()] == ["in.png"]
+
+
+@pytest.mark.parametrize("kind", ["normal", "blinn"])
+def test_a_one_texel_height_map_bakes_flat_as_render_takes_it(tmp_path, capsys, kind):
+    """bake and ``render --height`` take the same minimum, 1x1: a single texel has no
+    slope, so the normal is (0, 0, 1) (PNG 128, 128, 255) and Blinn's offsets are 0."""
+    src = tmp_path / "one.png"
+    Image.fromarray(np.full((1, 1), 77, np.uint8)).save(src)
+    out = tmp_path / f"{kind}.png"
+    code, _, err = run(capsys, "bake", kind, src, "-o", out)
+    assert code == 0, err
+    pixels = load_image(out).pixels
+    assert pixels.shape[:2] == (1, 1)
+    assert list(pixels[0, 0, :3]) == ([128, 128, 255] if kind == "normal" else [128, 128, 0])  # blinn: b unused
+
+
+def test_an_empty_folder_says_it_has_no_images(tmp_path, capsys):
+    """Named and with the suffixes looked for, whatever -o is (a file name used to get
+    "several inputs need an output folder")."""
+    empty = tmp_path / "maps"
+    empty.mkdir()
+    (empty / "notes.txt").write_text("not an image")
+    for command, out in (("normal", "n.png"), ("normal", "out"), ("blinn", "b.png"), ("height", "h.png"), ("mips", "m")):
+        code, _, err = run(capsys, "bake", command, empty, "-o", tmp_path / out)
+        assert code == 1 and err.count("\n") == 1, err
+        assert err.startswith(f"bumpkit: {empty}: folder holds no image files (.png, .tga, .jpg"), err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["maps"]
+
+
+def test_a_pipe_is_named_as_a_pipe(tmp_path, capsys):
+    """``bake normal <(cat h.png)`` reads a pipe: said so (it is not a corrupt PNG), and a
+    named pipe with no writer is refused without waiting for one."""
+    import os
+
+    fifo = tmp_path / "h.png"
+    os.mkfifo(fifo)
+    code, _, err = run(capsys, "bake", "normal", fifo, "-o", tmp_path / "n.png")
+    assert code == 1 and err.count("\n") == 1
+    assert f"{fifo}: is a pipe, not a file" in err and "save it to a file first" in err
+    assert not (tmp_path / "n.png").exists()
 
 
 def test_truncated_exr_and_npy(tmp_path, capsys, height_png):

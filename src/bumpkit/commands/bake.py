@@ -215,8 +215,8 @@ def _write_options(args, suffix: str) -> dict:
 
 def _plan(args, kind: str, options: dict, *, name: str) -> tuple[list[Task], list[Path], Path | None]:
     """One task per input, and the output folder to create (None for a single file)."""
+    inputs = expand_inputs(args.inputs)  # first: an empty folder is the problem, not the output's name
     suffix, single = _output_format(args, folder_only=False)
-    inputs = expand_inputs(args.inputs)
     options = {**options, **_write_options(args, suffix)}
     if single:
         return [Task(kind, inputs[0], (args.output,), options)], inputs, None
@@ -283,8 +283,8 @@ def run_height(args) -> int:
 def run_mips(args) -> int:
     if args.shininess is not None and not args.toksvig:
         raise InputError("--shininess needs --toksvig")
-    suffix, _ = _output_format(args, folder_only=True)
     inputs = expand_inputs(args.inputs)
+    suffix, _ = _output_format(args, folder_only=True)
     options = {"levels": args.levels, "toksvig": bool(args.toksvig), "shininess": args.shininess,
                **_write_options(args, suffix)}
     tasks = []

@@ -19,6 +19,7 @@ from __future__ import annotations
 import contextlib
 import os
 import pathlib
+import stat
 import struct
 import threading
 from collections.abc import Iterator
@@ -234,8 +235,30 @@ def input_error(path: PathLike, what: str) -> InputError:
     return InputError(one_line(f"{show_path(path)}: {what}"))
 
 
+def not_a_file(path: PathLike) -> str | None:
+    """Why ``path`` is not a file bumpkit can read, for a pipe or a device (None otherwise).
+
+    Inputs are read more than once (their header, then their pixels; a height map is also
+    looked at as a colour image), which a pipe such as bash's ``<(cat h.png)`` cannot
+    give, and opening a named pipe with no writer would wait for ever: refused unopened.
+    """
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:
+        return None  # missing or unreadable: the open that follows says which
+    if stat.S_ISFIFO(mode):
+        return "is a pipe, not a file: bumpkit reads its inputs more than once, so save it to a file first"
+    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) or stat.S_ISSOCK(mode):
+        return "is a device or socket, not a file"
+    return None
+
+
 def read_head(path: pathlib.Path, size: int = _HEAD_BYTES) -> bytes:
-    """The first ``size`` bytes of an image file; missing, unreadable or empty files raise."""
+    """The first ``size`` bytes of an image file; missing, unreadable or empty files and
+    pipes raise."""
+    special = not_a_file(path)
+    if special is not None:
+        raise input_error(path, special)
     try:
         with open(path, "rb") as stream:
             head = stream.read(size)
