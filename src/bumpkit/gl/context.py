@@ -56,12 +56,53 @@ def create_headless_context(*, require: int = REQUIRED_GL):
     try:
         ctx = moderngl.create_standalone_context(**kwargs)
     except Exception as exc:  # glcontext raises bare Exception subclasses for loader failures
-        raise GLUnavailableError(_diagnose(exc)) from exc
+        offered = _offered_version(moderngl, kwargs, exc)
+        raise GLUnavailableError(_too_old(require, *offered) if offered else _diagnose(exc)) from exc
     if ctx.version_code < require:
-        found = ctx.info.get("GL_VERSION", str(ctx.version_code))
+        offered = _describe(ctx)
         ctx.release()
-        raise GLUnavailableError(f"no OpenGL {require // 100}.{require % 100 // 10} core context: the driver gives {found}; {INSTALL_HINT}")
+        raise GLUnavailableError(_too_old(require, *offered))
     return ctx
+
+
+PROBE_GL = 330
+"""The oldest core context moderngl can make: asked for when the required one is refused,
+to say which version the driver does offer."""
+
+
+def _describe(ctx) -> tuple[int, str]:
+    """(version code, "renderer, GL_VERSION") of a context."""
+    info = ctx.info
+    return int(ctx.version_code), f"{info.get('GL_RENDERER', '?')}, OpenGL {info.get('GL_VERSION', '?')}"
+
+
+def _offered_version(moderngl, kwargs: dict, exc: BaseException) -> tuple[int, str] | None:
+    """When EGL refused to make the context (``eglCreateContext failed``, e.g. 0x3009
+    EGL_BAD_MATCH: the driver has no context of that version), the version a
+    :data:`PROBE_GL` context gets, or None if that fails too (then the error is another)."""
+    if "eglCreateContext" not in str(exc) or kwargs["require"] <= PROBE_GL:
+        return None
+    try:
+        probe = moderngl.create_standalone_context(**{**kwargs, "require": PROBE_GL})
+    except Exception:
+        return None
+    try:
+        return _describe(probe)
+    finally:
+        probe.release()
+
+
+def _too_old(require: int, version_code: int, description: str) -> str:
+    """``needs OpenGL 4.1 core; this driver offers 3.3 (renderer, version)``, and the
+    environment variable that caps Mesa's version when it is set."""
+    def dotted(code: int) -> str:
+        return f"{code // 100}.{code % 100 // 10}"
+
+    override = os.environ.get("MESA_GL_VERSION_OVERRIDE")
+    cause = f"; MESA_GL_VERSION_OVERRIDE={override} is set, unset it" if override else (
+        "; update the driver (Mesa >= 20, or a GPU driver with OpenGL >= 4.1 core)")
+    return f"no OpenGL {dotted(require)}: bumpkit needs OpenGL {dotted(require)} core; " \
+           f"this driver offers {dotted(version_code)} ({description}){cause}"
 
 
 @dataclass(frozen=True)
