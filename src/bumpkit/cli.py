@@ -2,7 +2,10 @@
 
 Errors the user can fix are raised as :class:`~bumpkit.errors.BumpkitError` anywhere in
 the library and printed here as one line, ``bumpkit: <message>``, with the error's exit
-status (2 when there is no usable OpenGL, 1 otherwise).
+status: 2 for a usage error (argparse's, or an option's value refused once the command
+knows what it is for: :class:`~bumpkit.errors.UsageError`) and when there is no usable
+OpenGL, 1 when an input file is bad or the job failed. Option values are checked by
+:mod:`bumpkit.validation`, as scene files, the API and the viewer check them.
 """
 
 from __future__ import annotations
@@ -11,49 +14,47 @@ import argparse
 import sys
 from pathlib import Path
 
-from bumpkit import __version__
+from bumpkit import __version__, validation
 from bumpkit.errors import BumpkitError, InputError
 
 
-def parse_size(text: str) -> tuple[int, int]:
-    """``WxH`` -> (W, H); both sides 1..16384."""
-    try:
-        w, h = (int(part) for part in text.lower().split("x"))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"size {text!r} is not WxH, e.g. 640x480") from None
-    if not (1 <= w <= 16384 and 1 <= h <= 16384):
-        raise argparse.ArgumentTypeError(f"size {text!r}: each side must be 1..16384")
-    return w, h
+def option_type(check, name: str):
+    """An argparse ``type`` from a :mod:`bumpkit.validation` check: the check's one-line
+    message becomes argparse's error (exit status 2), so ``--time -1`` is refused with the
+    words a scene file's ``time = -1`` and the API's ``phase=-1`` get."""
+    def parse(text: str):
+        try:
+            return check(text)
+        except InputError as err:
+            raise argparse.ArgumentTypeError(str(err)) from None
+
+    parse.__name__ = name
+    return parse
 
 
-def non_negative_time(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"time {text!r} is not a number") from None
-    if not (value >= 0.0) or value == float("inf"):
-        raise argparse.ArgumentTypeError(f"time {text!r} must be a finite number of seconds >= 0")
-    return value
+def _lazy(module: str, function: str):
+    """A check from a module imported only when the option is given (the catalogue, the library)."""
+    def check(text: str):
+        import importlib
+
+        return getattr(importlib.import_module(module), function)(text)
+
+    return check
 
 
-def positive_float(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not (0.0 < value < float("inf")):
-        raise argparse.ArgumentTypeError(f"{text!r} must be a positive number")
-    return value
-
-
-def positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{text!r} must be at least 1")
-    return value
+parse_size = option_type(validation.frame_size, "size")
+"""``WxH`` -> (W, H); both sides 1..16384."""
+non_negative_time = option_type(validation.phase, "time")
+"""ggsample09's t: finite, >= 0."""
+non_negative_seconds = option_type(validation.seconds, "seconds")
+frame_rate = option_type(validation.fps, "fps")
+nz_value = option_type(validation.nz, "nz")
+normal_format = option_type(validation.normal_format, "normal format")
+positive_float = option_type(lambda text: validation.positive(text, "value"), "positive number")
+positive_int = option_type(lambda text: validation.whole_number(text, "value", low=1), "whole number")
+preset_name = option_type(lambda text: _lazy("bumpkit.techniques", "get_preset")(text).name, "preset")
+technique_name = option_type(lambda text: _lazy("bumpkit.techniques", "get_technique")(text).name, "technique")
+material_name = option_type(_lazy("bumpkit.render.library", "material_name"), "material")
 
 
 def technique_names(text: str) -> tuple[str, ...]:
@@ -64,15 +65,9 @@ def technique_names(text: str) -> tuple[str, ...]:
     return names
 
 
-def height_scale(text: str) -> float:
-    """A parallax height scale in texture units, 0 < s <= 1."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"height scale {text!r} is not a number") from None
-    if not 0.0 < value <= 1.0:
-        raise argparse.ArgumentTypeError(f"height scale {text!r} must be in (0, 1] texture units")
-    return value
+height_scale = option_type(lambda text: validation.number(text, "height scale", low=0.0, high=1.0, low_open=True),
+                           "height scale")
+"""A parallax height scale in texture units, 0 < s <= 1."""
 
 
 COMMAND_ORDER = ("demo", "render", "compare", "view", "bake", "tangents", "homework", "accuracy", "bench", "atlas", "info")
@@ -119,8 +114,13 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def require_file(path: Path | None, what: str) -> None:
-    if path is not None and not path.is_file():
-        raise InputError(f"{path}: {what} not found" if not path.exists() else f"{path}: {what} is not a file")
+    if path is None or path.is_file():
+        return
+    if not path.exists():
+        raise InputError(f"{path}: {what} not found")
+    from bumpkit.io.images import not_a_file
+
+    raise InputError(f"{path}: {what} {not_a_file(path) or 'is not a file'}")
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -2,7 +2,9 @@
 
 Every error a user can cause (a bad file, a bad option, a missing driver) is raised as
 a :class:`BumpkitError` with a one-line message that names the file and the problem.
-The CLI prints ``bumpkit: <message>`` and exits with the error's ``exit_code``.
+The CLI prints ``bumpkit: <message>`` and exits with the error's ``exit_code``: 2 for a
+usage error (an option's value refused, as argparse does) and for no usable OpenGL, 1 for
+everything else (a bad input file, a job that failed).
 """
 
 from __future__ import annotations
@@ -16,6 +18,13 @@ class BumpkitError(Exception):
 
 class InputError(BumpkitError):
     """An input file or option is unusable (missing, corrupt, wrong shape, too large)."""
+
+
+class UsageError(InputError):
+    """A value given on the command line is refused (a ``--set`` a technique does not take,
+    an unknown preset): a usage error, exit status 2, as argparse's own."""
+
+    exit_code = 2
 
 
 class OutputError(BumpkitError):

@@ -66,12 +66,10 @@ def test_user_maps_are_used_and_never_overwritten(tmp_path, capsys):
 @pytest.mark.parametrize(
     "args, message",
     [
-        (["--preset", "nope"], "unknown preset 'nope'"),
         (["--color", "{tmp}/missing.png"], "missing.png: colour map not found"),
         (["--height", "{tmp}/trunc.png"], "trunc.png"),
         (["--height", "{tmp}/empty.png"], "empty.png"),
         (["-o", "{tmp}/no/such/dir/out.png"], "out.png"),
-        (["--param", "bogus=1"], "no parameter 'bogus'"),
     ],
 )
 @pytest.mark.gl
@@ -93,6 +91,19 @@ def test_bad_size_is_rejected(capsys):
         main(["render", "--size", "0x10"])
     assert info.value.code == 2
     assert "each side must be 1..16384" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--preset", "nope"], "unknown preset 'nope'"),            # refused by argparse
+    (["--param", "bogus=1"], "no parameter 'bogus'"),           # refused once the technique is known
+])
+def test_a_refused_option_is_a_usage_error(tmp_path, capsys, args, message):
+    try:
+        code = main(["render", *args, "-o", str(tmp_path / "out.png")])
+    except SystemExit as exit_:
+        code = exit_.code
+    assert code == 2 and message in capsys.readouterr().err
+    assert not list(tmp_path.iterdir())
 
 
 @pytest.mark.gl
@@ -188,3 +199,47 @@ def test_colour_map_without_alpha_is_opaque_with_a_note(tmp_path, capsys):
     code, _, err = run(capsys, "render", "--preset", "cutout", "--color", str(color), "--size", "64x48", "-o", str(tmp_path / "o.png"))
     assert code == 0
     assert "rgb.png has no alpha channel" in err
+
+
+@pytest.mark.gl
+def test_a_one_texel_height_map_renders_as_bake_takes_it(tmp_path, capsys):
+    """1x1 is the one minimum of render and bake: a flat map, so every technique draws the
+    surface as with a constant height map of any size (the normal-map family used to fail)."""
+    one, flat = tmp_path / "one.png", tmp_path / "flat.png"
+    Image.fromarray(np.full((1, 1), 90, np.uint8)).save(one)
+    Image.fromarray(np.full((8, 8), 90, np.uint8)).save(flat)
+    for technique in ("ggsample09-bump", "normal-map"):
+        a, b = tmp_path / f"{technique}-1.png", tmp_path / f"{technique}-8.png"
+        for src, out in ((one, a), (flat, b)):
+            code, _, err = run(capsys, "render", "--technique", technique, "--height", str(src), "--size", "64x48",
+                               "-o", str(out))
+            assert code == 0, err
+        assert np.array_equal(np.asarray(Image.open(a)), np.asarray(Image.open(b))), technique
+
+
+def test_a_pipe_given_as_a_map_is_named_as_a_pipe(tmp_path, capsys):
+    """``--height <(cat h.png)`` is a pipe, not a corrupt PNG; refused before it is opened
+    (a named pipe without a writer would block)."""
+    import os
+
+    fifo = tmp_path / "h.png"
+    os.mkfifo(fifo)
+    code, _, err = run(capsys, "render", "--height", str(fifo), "-o", str(tmp_path / "o.png"))
+    assert code == 1 and err.count("\n") == 1
+    assert err.startswith(f"bumpkit: {fifo}: height map is a pipe, not a file") and "save it to a file first" in err
+
+
+@pytest.mark.gl
+def test_the_renderer_refuses_a_bad_time_before_drawing(renderer):
+    from bumpkit.errors import InputError
+    from bumpkit.render import ggsample09_scene
+
+    scene = ggsample09_scene()
+    renderer.render(scene, "phong", 0.25)
+    before = renderer.read()
+    for phase in (-1.0, float("nan"), "abc"):
+        with pytest.raises(InputError, match=r"^time .*: must be a finite number >= 0$"):
+            renderer.render(scene, "phong", phase)
+        with pytest.raises(InputError, match=r"^time .*: must be a finite number >= 0$"):
+            renderer.draw_technique(scene, "phong", phase)
+    assert np.array_equal(renderer.read(), before)  # nothing was drawn

@@ -87,7 +87,7 @@ def test_a_setting_no_material_takes_is_one_line(tmp_path, capsys, setting, mess
     model = two_quads(tmp_path)
     before = set(tmp_path.iterdir())
     code, out, err = run(capsys, "render", "--mesh", model, "--size", SIZE, "-o", tmp_path / "out.png", "--set", setting)
-    assert code == 1 and out == ""
+    assert code == 2 and out == ""  # an option refused: a usage error
     assert err.count("\n") == 1 and err.startswith("bumpkit: ") and message in err, err
     if "none of" in message:
         # it names the techniques the model is drawn with and their parameters
@@ -116,7 +116,7 @@ def test_technique_option_draws_the_first_mesh_and_settings_follow_it(tmp_path, 
     assert visible_columns(image, "left") / width == pytest.approx(0.7, abs=0.03)
     code, _, err = run(capsys, "render", "--mesh", two_quads(tmp_path), "--technique", "phong", "--size", SIZE,
                        "-o", tmp_path / "p.png", "--set", "cube_size=8")
-    assert code == 1 and "(phong, material:Glass: no own parameters;" in err  # techniques grouped by parameters
+    assert code == 2 and "(phong, material:Glass: no own parameters;" in err  # techniques grouped by parameters
 
 
 def test_viewer_checks_settings_against_the_technique_it_draws(tmp_path):
@@ -130,4 +130,4 @@ def test_viewer_checks_settings_against_the_technique_it_draws(tmp_path):
         view_options(build_parser().parse_args(["view", "--mesh", model, "--set", "alpha_threshold=0.3"]))
     opts = view_options(build_parser().parse_args(["view", "--mesh", model, "--technique", "cutout",
                                                    "--set", "alpha_threshold=0.3"]))
-    assert opts.left == ("cutout", {"alpha_threshold": "0.3"}) and opts.mesh == model
+    assert opts.left == ("cutout", {"alpha_threshold": 0.3}) and opts.mesh == model

@@ -84,7 +84,7 @@ def test_clock_advances_wraps_pauses_and_checks_speed():
     assert clock.advance(3.0) == pytest.approx(0.9)
     clock.scrub(1.0)
     assert clock.phase == 0.0                                 # the end of the cycle is its start
-    with pytest.raises(InputError, match="speed 5 is outside -4..4"):
+    with pytest.raises(InputError, match="animation speed 5: must be a number in -4..4"):
         clock.set_speed(5.0)
 
 

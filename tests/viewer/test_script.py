@@ -34,12 +34,17 @@ def test_a_script_parses_into_typed_steps(tmp_path):
 @pytest.mark.parametrize("line, message", [
     ("spin 3", "session.txt:2: unknown command 'spin'"),
     ("frames", "session.txt:2: frames takes 1 argument(s), got 0"),
-    ("frames -1", "session.txt:2: frames: '-1' must be >= 0"),
-    ("divider half", "session.txt:2: divider: 'half' is not valid"),
-    ("split maybe", "session.txt:2: split: 'maybe' must be on or off"),
+    ("frames -1", "session.txt:2: frames -1: must be a whole number >= 0"),
+    ("frames 1.5", "session.txt:2: frames 1.5: must be a whole number >= 0"),
+    ("divider half", "session.txt:2: divider 'half': must be a number in 0..1"),
+    ("divider 2", "session.txt:2: divider 2: must be a number in 0..1"),
+    ("split maybe", "session.txt:2: split 'maybe': must be on or off"),
+    ("phase -0.5", "session.txt:2: time -0.5: must be a finite number >= 0"),
+    ("speed 9", "session.txt:2: animation speed 9: must be a number in -4..4"),
+    ("resize 0 10", "session.txt:2: window size 0: must be a whole number in 1..16384"),
     ("technique no-such", "session.txt:2: unknown technique 'no-such'"),
-    ("screenshot a.png sideways", "session.txt:2: screenshot: 'sideways' must be window or view"),
-    ("key enter", "session.txt:2: key: 'enter' must be one of escape"),
+    ("screenshot a.png sideways", "session.txt:2: screenshot kind 'sideways': choose from window, view"),
+    ("key enter", "session.txt:2: key 'enter': choose from escape"),
     ('click "unclosed', "session.txt:2: No closing quotation"),
 ])
 def test_bad_lines_name_file_and_line(tmp_path, line, message):

@@ -71,8 +71,12 @@ def test_split_divider_and_swap(scene):
     state.set_split(True)
     assert state.visible_sides() == ("left", "right")
     state.set_divider(0.25)
-    with pytest.raises(InputError, match="outside 0..1"):
+    with pytest.raises(InputError, match="divider 1.5: must be a number in 0..1"):
         state.set_divider(1.5)
+    state.set_split("off")                                  # text as a script gives it
+    assert state.visible_sides() == ("left",)
+    with pytest.raises(InputError, match="split 'maybe': must be on or off"):
+        state.set_split("maybe")
     state.swap_sides()
     assert (state.left.technique, state.right.technique) == ("ggsample09-bump", "ggsample09")
 

@@ -24,7 +24,7 @@ def test_split_starts_without_on_the_left_and_with_on_the_right():
     assert opts.split
     assert opts.left == ("phong", {}) and opts.right == ("normal-map", {})
     opts = options("--technique", "normal-map", "--set", "normal_scale=2", "--compare", "ggsample09")
-    assert opts.left == ("ggsample09", {}) and opts.right == ("normal-map", {"normal_scale": "2"})
+    assert opts.left == ("ggsample09", {}) and opts.right == ("normal-map", {"normal_scale": 2.0})  # checked, typed
     opts = options("--preset", "emboss", "--split")            # no "without": compare parameter sets
     assert opts.left == opts.right and opts.left[1]["light_eye"] == (6.0, 2.0, 1.5)
 
@@ -39,7 +39,8 @@ def test_time_mesh_and_checks():
     assert opts.phase == 0.3 and not opts.playing and opts.stage_name == "plane" and opts.mesh is None
     opts = options("--mesh", "primitive:torus")
     assert opts.mesh == "primitive:torus" and opts.stage_name == "sphere"
-    with pytest.raises(InputError, match="unknown technique"):
+    with pytest.raises(SystemExit) as usage:  # a name the command line gives is checked as it is parsed
         options("--compare", "no-such")
+    assert usage.value.code == 2
     with pytest.raises(InputError, match="normal_scale=99 is outside"):
         options("--technique", "normal-map", "--set", "normal_scale=99")

@@ -138,4 +138,4 @@ def test_bad_script_line_stops_before_any_window(monkeypatch, tmp_path, capsys):
     script.write_text("frames 2\nsplit sideways\n", encoding="utf-8")
     assert main(["view", "--script", str(script)]) == 1
     err = capsys.readouterr().err
-    assert f"{script}:2: split: 'sideways' must be on or off" in err and err.count("\n") == 1
+    assert f"{script}:2: split 'sideways': must be on or off" in err and err.count("\n") == 1

@@ -13,12 +13,13 @@ from bumpkit.commands.scene_options import (
 
 
 def register(sub) -> None:
-    from bumpkit.cli import non_negative_time, parse_size
+    from bumpkit.cli import non_negative_time, parse_size, preset_name
 
     p = sub.add_parser("compare", help="render two presets (or two settings of one) side by side, labelled",
                        description="Render A and B side by side with captions. With one preset, B is the preset's own 'without' picture (its compare_with) and A is shown on the right.")
-    p.add_argument("a", metavar="A", help="preset name (see bumpkit render --list-presets)")
-    p.add_argument("b", metavar="B", nargs="?", default=None, help="second preset (default: A's comparison preset; or A again with --set-b)")
+    p.add_argument("a", metavar="A", type=preset_name, help="preset name (see bumpkit render --list-presets)")
+    p.add_argument("b", metavar="B", type=preset_name, nargs="?", default=None,
+                   help="second preset (default: A's comparison preset; or A again with --set-b)")
     p.add_argument("--set", dest="settings", type=parse_setting, action="append", default=[], metavar="NAME=VALUE", help="a parameter for both sides")
     p.add_argument("--set-a", type=parse_setting, action="append", default=[], metavar="NAME=VALUE", help="a parameter for A only")
     p.add_argument("--set-b", type=parse_setting, action="append", default=[], metavar="NAME=VALUE", help="a parameter for B only")

@@ -28,14 +28,16 @@ FILES = ("compare.png", "turntable.mp4", "turntable.gif")
 
 
 def register(sub) -> None:
-    from bumpkit.cli import parse_size, positive_float
+    from bumpkit import validation
+    from bumpkit.cli import frame_rate, option_type, parse_size
 
     p = sub.add_parser("demo", help="render the ggsample09 scene without/with bump mapping and a turntable animation",
                        description="Write a labelled without/with comparison and a turntable animation (MP4 + GIF) of the ggsample09 scene.")
     p.add_argument("--output-dir", type=Path, default=Path("bumpkit-demo"), help="folder for the files (default ./bumpkit-demo)")
     p.add_argument("--size", type=parse_size, default=(640, 480), metavar="WxH", help="frame size (default 640x480)")
-    p.add_argument("--fps", type=positive_float, default=30.0, help="animation frame rate (default 30)")
-    p.add_argument("--seconds", type=positive_float, default=5.0, help="animation length (default 5: one cycle)")
+    p.add_argument("--fps", type=frame_rate, default=30.0, help="animation frame rate (default 30)")
+    p.add_argument("--seconds", type=option_type(lambda text: validation.positive(text, "seconds"), "seconds"), default=5.0,
+                   help="animation length (default 5: one cycle)")
     p.add_argument("--view", action=argparse.BooleanOptionalAction, default=None,
                    help="open the interactive viewer (default: when a display is there, the output is a terminal and CI is unset)")
     add_map_options(p)
@@ -44,9 +46,10 @@ def register(sub) -> None:
 
 def turntable_frames(renderer, scene, technique: str, *, fps: float, seconds: float, params=None, progress=None):
     """Frames at k / fps seconds for k = 0 .. round(seconds * fps) - 1 (a whole cycle loops)."""
+    from bumpkit import validation
     from bumpkit.animation import frame_count
 
-    count = frame_count(fps, seconds)
+    count = frame_count(validation.fps(fps), validation.positive(seconds, "seconds"))
     frames = []
     for k in range(count):
         frames.append(renderer.render(scene, technique, scene.phase_at(k / fps), params))
@@ -63,9 +66,10 @@ def _progress():
 
 def write_animation(renderer, scene, technique: str, path: Path, *, fps: float, params=None, protect=()) -> Path:
     """One animation cycle of ``technique`` to ``path`` (.mp4 or .gif by its name), with a progress bar."""
+    from bumpkit import validation
     from bumpkit.animation import frame_count, write_animation_file
 
-    seconds = scene.cycle_seconds
+    fps, seconds = validation.fps(fps), scene.cycle_seconds
     with _progress() as progress:
         task = progress.add_task(f"rendering {path.name}", total=frame_count(fps, seconds))
         frames = turntable_frames(renderer, scene, technique, fps=fps, seconds=seconds, params=params,

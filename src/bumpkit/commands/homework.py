@@ -22,7 +22,7 @@ DIFF_FILE = "ggsample09-diff.png"
 
 
 def register(sub) -> None:
-    from bumpkit.cli import non_negative_time, parse_size, positive_float
+    from bumpkit.cli import frame_rate, non_negative_seconds, non_negative_time, normal_format, nz_value, parse_size, positive_float
     from bumpkit.homework.maps import DEFAULT_COLOR, DEFAULT_HEIGHT
     from bumpkit.homework.program import FRAGMENT_FILE, VERTEX_FILE
     from bumpkit.render.scene import NORMAL_FORMATS
@@ -47,8 +47,8 @@ def register(sub) -> None:
                        help=f"colour map (default ./{DEFAULT_COLOR}, else the built-in planet); TGA is read as the original reads it")
         q.add_argument("--height", type=Path, default=None, metavar="IMG",
                        help=f"height map the normal map is made from (default ./{DEFAULT_HEIGHT}, else the built-in planet)")
-        q.add_argument("--nz", type=positive_float, default=10.0, help="z share of the normals made from the height map (default 10, as the original)")
-        q.add_argument("--normal-format", choices=NORMAL_FORMATS, default="rgba8", help="normal map texture format (default rgba8)")
+        q.add_argument("--nz", type=nz_value, default=10.0, help="z share of the normals made from the height map (default 10, as the original)")
+        q.add_argument("--normal-format", type=normal_format, metavar="|".join(NORMAL_FORMATS), default="rgba8", help="normal map texture format (default rgba8)")
         q.add_argument("--size", type=parse_size, default=default_size, metavar="WxH", help=f"frame size (default {default_size[0]}x{default_size[1]}, the original's window)")
         q.add_argument("--watch", action="store_true", help="go again whenever a shader file changes (Ctrl-C stops)")
         q.add_argument("--watch-iterations", type=int, default=None, help=argparse.SUPPRESS)
@@ -60,11 +60,11 @@ def register(sub) -> None:
     when = run.add_mutually_exclusive_group()
     when.add_argument("--time", type=non_negative_time, default=None, metavar="T",
                       help="ggsample09's t: the fraction of the 5 s cycle, two turns per cycle (default 0)")
-    when.add_argument("--seconds", type=non_negative_time, default=None, help="the time in seconds instead (t = fmod(seconds, 5) / 5)")
+    when.add_argument("--seconds", type=non_negative_seconds, default=None, help="the time in seconds instead (t = fmod(seconds, 5) / 5)")
     run.add_argument("-o", "--output", type=Path, default=None, metavar="OUT",
                      help="output picture: .png, .jpg/.jpeg, .webp or .tif/.tiff (default ./ggsample09.png unless --animate is given)")
     run.add_argument("--animate", type=Path, default=None, metavar="OUT.mp4", help="write an animation (.mp4 or .gif) of the turning sphere (and the picture too if -o is given)")
-    run.add_argument("--fps", type=positive_float, default=30.0, help="animation frames per second (default 30)")
+    run.add_argument("--fps", type=frame_rate, default=30.0, help="animation frames per second (default 30)")
     run.add_argument("--duration", type=positive_float, default=5.0, metavar="SECONDS", help="animation length (default 5: one cycle, two turns)")
     run.set_defaults(run=run_run)
 

@@ -8,12 +8,12 @@ from pathlib import Path
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.commands.scene_options import (
     add_map_options, add_technique_options, apply_scene_file, build_scene, check_inputs, input_paths, model_file,
-    print_listing, resolve_technique, warn_missing_alpha,
+    model_scene_with_settings, print_listing, resolve_technique, warn_missing_alpha,
 )
 
 
 def register(sub) -> None:
-    from bumpkit.cli import non_negative_time, parse_size, positive_float
+    from bumpkit.cli import frame_rate, non_negative_seconds, non_negative_time, parse_size
 
     p = sub.add_parser("render", help="render one frame of a preset to a picture (or an animation)",
                        description="Render one frame of a preset (default ggsample09-bump) to a picture (PNG, WebP and TIFF keep alpha; the background is the clear colour (1, 1, 1, 0)), or with --animate one animation cycle to MP4 or GIF.")
@@ -21,13 +21,13 @@ def register(sub) -> None:
     when = p.add_mutually_exclusive_group()
     when.add_argument("--time", type=non_negative_time, default=None, metavar="T",
                       help="ggsample09's t: the fraction of the 5 s cycle, two turns per cycle (0.5 = one full turn, same picture as 0; default: the preset's)")
-    when.add_argument("--seconds", type=non_negative_time, default=None, help="the time in seconds instead (t = fmod(seconds, 5) / 5)")
+    when.add_argument("--seconds", type=non_negative_seconds, default=None, help="the time in seconds instead (t = fmod(seconds, 5) / 5)")
     p.add_argument("--size", type=parse_size, default=(640, 480), metavar="WxH", help="frame size (default 640x480)")
     p.add_argument("-o", "--output", type=Path, default=None, metavar="OUT",
                    help="output picture, format by extension: .png, .jpg/.jpeg (over the clear colour), .webp, .tif/.tiff "
                         "(default: <preset>.png)")
     p.add_argument("--animate", type=Path, default=None, metavar="OUT.mp4|OUT.gif", help="write one animation cycle instead of a frame")
-    p.add_argument("--fps", type=positive_float, default=30.0, help="animation frame rate (default 30)")
+    p.add_argument("--fps", type=frame_rate, default=30.0, help="animation frame rate (default 30)")
     add_force_option(p)
     add_map_options(p)
     p.set_defaults(run=run)
@@ -56,10 +56,7 @@ def run(args: argparse.Namespace) -> int:
     check_outputs([args.animate if args.animate is not None else args.output], force=args.force, protect=input_paths(args))
     renderer = Renderer(size=args.size)  # early: no OpenGL should fail before any work
     if model is not None:
-        from bumpkit.render.model_scene import model_scene
-
-        scene, technique, params = model_scene(model, aspect=args.size[0] / args.size[1], settings=args.settings,
-                                               technique=args.technique)
+        scene, technique, params = model_scene_with_settings(args, model, aspect=args.size[0] / args.size[1])
     else:
         scene = build_scene(args, preset)
     if args.animate is not None:

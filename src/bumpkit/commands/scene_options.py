@@ -9,9 +9,14 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
 
+from bumpkit import validation
 from bumpkit.errors import InputError
-from bumpkit.render.scene import NORMAL_FORMATS, Scene, SurfaceMaps
+from bumpkit.validation import NORMAL_FORMATS
+
+if TYPE_CHECKING:
+    from bumpkit.render.scene import Scene, SurfaceMaps
 
 
 def parse_setting(text: str) -> tuple[str, str]:
@@ -22,28 +27,47 @@ def parse_setting(text: str) -> tuple[str, str]:
     return name.strip(), value.strip()
 
 
-def add_map_options(parser: argparse.ArgumentParser) -> None:
-    from bumpkit.cli import positive_float
+def mesh_option(text: str, *, primitives: bool = False) -> str:
+    """``--mesh``: a built-in stage, a model file (by suffix), or with ``primitives`` a
+    ``primitive:NAME`` (the viewer's); the file itself is checked when it is read."""
+    from bumpkit.render.library import stage_name
+
+    if text.lower().endswith(MODEL_SUFFIXES) or (primitives and text.startswith("primitive:")):
+        return text
+    try:
+        return stage_name(text)
+    except InputError as err:
+        raise InputError(f"{err}, or a model file ({', '.join(MODEL_SUFFIXES)})") from None
+
+
+def add_map_options(parser: argparse.ArgumentParser, *, primitives: bool = False) -> None:
+    from bumpkit.cli import material_name, normal_format, nz_value, option_type
     from bumpkit.render.library import MATERIALS, STAGES
 
+    parser.set_defaults(mesh_primitives=primitives)
     group = parser.add_argument_group("maps and mesh")
     group.add_argument("--color", type=Path, metavar="IMG", help="colour map (PNG/TGA/JPEG) instead of the material's")
     group.add_argument("--height", type=Path, metavar="IMG",
                        help="height map instead of the material's; a colour image is read as its luminance (Rec. 709) unless R = G = B")
     group.add_argument("--normal", type=Path, metavar="IMG",
                        help="tangent-space normal map (0.5 n + 0.5, +Y up) instead of the one made from the height map")
-    group.add_argument("--material", default=None, metavar="NAME", help=f"built-in maps: {', '.join(MATERIALS)}")
-    group.add_argument("--mesh", default=None, metavar="STAGE|FILE",
+    group.add_argument("--material", type=material_name, default=None, metavar="NAME", help=f"built-in maps: {', '.join(MATERIALS)}")
+    group.add_argument("--mesh", type=option_type(lambda text: mesh_option(text, primitives=primitives), "mesh"),
+                       default=None, metavar="STAGE|FILE",
                        help=f"built-in stage ({', '.join(STAGES)}) or a model file (.gltf, .glb, .obj) framed by the camera")
-    group.add_argument("--nz", type=positive_float, default=10.0, help="z share of the normal made from the height map (default 10, as ggsample09)")
-    group.add_argument("--normal-format", choices=NORMAL_FORMATS, default=None, help="internal format of the normal map texture (default: the preset's, rgba8)")
+    group.add_argument("--nz", type=nz_value, default=None,
+                       help=f"z share of the normal made from the height map (default {DEFAULT_NZ:g}, as ggsample09)")
+    group.add_argument("--normal-format", type=normal_format, default=None, metavar="|".join(NORMAL_FORMATS),
+                       help="internal format of the normal map texture (default: the preset's, rgba8)")
 
 
 def add_technique_options(parser: argparse.ArgumentParser, *, default_preset: str = "ggsample09-bump") -> None:
+    from bumpkit.cli import preset_name, technique_name
+
     parser.set_defaults(default_preset=default_preset)
     group = parser.add_argument_group("technique")
-    group.add_argument("--preset", default=default_preset, help=f"preset name (default {default_preset}; see --list-presets)")
-    group.add_argument("--technique", default=None, help="technique instead of the preset's (see --list-techniques)")
+    group.add_argument("--preset", type=preset_name, default=default_preset, help=f"preset name (default {default_preset}; see --list-presets)")
+    group.add_argument("--technique", type=technique_name, default=None, help="technique instead of the preset's (see --list-techniques)")
     group.add_argument("--set", "--param", dest="settings", type=parse_setting, action="append", default=[], metavar="NAME=VALUE",
                        help="set a parameter (repeatable); vectors as comma lists, e.g. --set light_eye=0,0,1")
     group.add_argument("--scene", type=Path, default=None, metavar="FILE.toml",
@@ -125,31 +149,52 @@ def load_maps(args, default_material: str = "planet") -> SurfaceMaps:
 def build_scene(args, preset=None) -> Scene:
     """The scene for a preset (default: ggsample09's) with the command line's overrides."""
     from bumpkit.render.library import stage
+    from bumpkit.render.scene import Scene
 
     material_name = preset.material if preset is not None else "planet"
     stage_name = args.mesh or (preset.mesh if preset is not None else "sphere")
     normal_format = args.normal_format or (preset.normal_format if preset is not None else "rgba8")
+    nz = DEFAULT_NZ if getattr(args, "nz", None) is None else args.nz
     try:
-        return Scene(maps=load_maps(args, material_name), nz=args.nz, normal_format=normal_format, **stage(stage_name))
+        return Scene(maps=load_maps(args, material_name), nz=nz, normal_format=normal_format, **stage(stage_name))
     except ValueError as exc:
         raise InputError(str(exc)) from exc
 
 
-SCENE_KEYS = {"preset", "technique", "material", "mesh", "normal_format", "time", "params"}
+DEFAULT_NZ = 10.0
+"""ggsample09's z share of the normal made from the height map."""
+
+SCENE_KEYS = {"preset", "technique", "material", "mesh", "normal_format", "nz", "time", "seconds", "params"}
 
 
-def apply_scene_file(args) -> None:
-    """Fill options the command line left unset from ``--scene FILE.toml``::
+def _preset(value) -> str:
+    from bumpkit.techniques import get_preset
 
-        preset = "normal-map"
-        material = "bricks"
-        [params]
-        normal_scale = 2.0
-        light_eye = [3.0, 3.0, 2.0]
-    """
-    path = getattr(args, "scene", None)
-    if path is None:
-        return
+    return get_preset(value).name
+
+
+def _technique(value) -> str:
+    from bumpkit.techniques import get_technique
+
+    return get_technique(value).name
+
+
+def _material(value) -> str:
+    from bumpkit.render.library import material_name
+
+    return material_name(value)
+
+
+SCENE_CHECKS = {
+    "preset": _preset, "technique": _technique, "material": _material,
+    "normal_format": validation.normal_format, "nz": validation.nz, "time": validation.phase, "seconds": validation.seconds,
+}
+"""The scene file's keys and their checks: the ones the command line's options use."""
+
+
+def read_scene_file(path: Path, *, primitives: bool = False) -> dict:
+    """A scene file's settings, each checked as its option is (``[params]`` values are
+    checked against the technique later); a problem is one line naming the file."""
     import tomllib
 
     try:
@@ -163,19 +208,79 @@ def apply_scene_file(args) -> None:
     unknown = sorted(set(data) - SCENE_KEYS)
     if unknown:
         raise InputError(f"{path}: unknown key {unknown[0]!r} (keys: {', '.join(sorted(SCENE_KEYS))})")
-    params = data.get("params", {})
-    if not isinstance(params, dict):
-        raise InputError(f"{path}: [params] must be a table of NAME = value")
+    if "time" in data and "seconds" in data:
+        raise InputError(f"{path}: give time or seconds, not both")
+    checked = {}
+    try:
+        for key, value in data.items():
+            if key == "params":
+                if not isinstance(value, dict):
+                    raise InputError("[params] must be a table of NAME = value")
+                checked[key] = dict(value)
+            elif key == "mesh":
+                checked[key] = mesh_option(validation.name(value, "mesh"), primitives=primitives)
+            else:
+                checked[key] = SCENE_CHECKS[key](value)
+    except InputError as err:
+        raise InputError(f"{path}: {err}") from None
+    return checked
+
+
+def apply_scene_file(args) -> None:
+    """Fill options the command line left unset from ``--scene FILE.toml``::
+
+        preset = "normal-map"
+        material = "bricks"
+        time = 0.25
+        [params]
+        normal_scale = 2.0
+        light_eye = [3.0, 3.0, 2.0]
+
+    Values are checked as the options are (:mod:`bumpkit.validation`); the ``[params]``
+    go to :attr:`scene_settings`, checked against the technique by
+    :func:`resolve_technique` with errors naming the file.
+    """
+    path = getattr(args, "scene", None)
+    if path is None:
+        return
+    data = read_scene_file(path, primitives=getattr(args, "mesh_primitives", False))
     if "preset" in data and args.preset == getattr(args, "default_preset", args.preset):
-        args.preset = str(data["preset"])
-    for key in ("technique", "material", "mesh", "normal_format"):
+        args.preset = data["preset"]
+    for key in ("technique", "material", "mesh", "normal_format", "nz"):
         if key in data and getattr(args, key, None) is None:
-            setattr(args, key, str(data[key]))
-    if "time" in data and getattr(args, "time", None) is None:
-        args.time = float(data["time"])
+            setattr(args, key, data[key])
+    if getattr(args, "time", None) is None and getattr(args, "seconds", None) is None:
+        if "time" in data:
+            args.time = data["time"]
+        elif "seconds" in data:
+            args.seconds = data["seconds"]
     given = {name for name, _ in args.settings}
-    file_settings = [(k, ",".join(map(str, v)) if isinstance(v, list) else str(v)) for k, v in params.items() if k not in given]
-    args.settings = file_settings + list(args.settings)
+    args.scene_settings = [(k, v) for k, v in data.get("params", {}).items() if k not in given]
+
+
+def scene_settings(args) -> list[tuple[str, object]]:
+    """The scene file's ``[params]`` the command line does not override."""
+    return list(getattr(args, "scene_settings", []))
+
+
+def _checked_settings(technique, args) -> dict:
+    """The scene file's then the command line's settings, each checked by the technique's
+    parameter: a file's bad value names the file (exit status 1), an option's is a usage
+    error (exit status 2)."""
+    from bumpkit.errors import UsageError
+
+    out = {}
+    for name, value in scene_settings(args):
+        try:
+            out[name] = technique.parameter(name).check(value)
+        except InputError as err:
+            raise InputError(f"{args.scene}: {err}") from None
+    for name, value in args.settings:
+        try:
+            out[name] = technique.parameter(name).check(value)
+        except InputError as err:
+            raise UsageError(str(err)) from None
+    return out
 
 
 MODEL_SUFFIXES = (".gltf", ".glb", ".obj")
@@ -198,9 +303,32 @@ def resolve_technique(args, preset) -> tuple[str, dict]:
 
     technique = get_technique(args.technique or preset.technique)
     params = dict(preset.params) if args.technique in (None, preset.technique) else {}
-    params.update(dict(args.settings))
-    technique.resolve(params)  # unknown names and out-of-range values fail here, before any work
+    params.update(_checked_settings(technique, args))  # unknown names and bad values fail here, before any work
+    technique.resolve(params)
     return technique.name, params
+
+
+def model_scene_with_settings(args, model: Path, *, aspect: float):
+    """(scene, technique, params) for a model file, the scene file's settings then the
+    command line's applied to every object whose technique has them; a refused option is
+    a usage error (exit status 2), as for a preset."""
+    from dataclasses import replace
+
+    from bumpkit.errors import UsageError
+    from bumpkit.render.model_scene import apply_settings, model_scene
+    from bumpkit.techniques import get_technique
+
+    scene, technique, params = model_scene(model, aspect=aspect, settings=scene_settings(args), technique=args.technique)
+    if not args.settings:
+        return scene, technique, params
+    drawn = [(technique, params)] + [(get_technique(o.technique) if isinstance(o.technique, str) else o.technique, dict(o.params))
+                                     for o in scene.extras]
+    try:
+        values = apply_settings(model, drawn, args.settings)
+    except InputError as err:
+        raise UsageError(str(err)) from None
+    extras = tuple(replace(o, params=tuple(v.items())) for o, v in zip(scene.extras, values[1:]))
+    return replace(scene, extras=extras), technique, values[0]
 
 
 ALPHA_CHUNKS = ("chunks/alpha_cutout.frag.glsl",)

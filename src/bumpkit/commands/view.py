@@ -3,9 +3,10 @@
 The picture is chosen as in ``bumpkit render`` (``--preset``, ``--technique``, ``--set``,
 ``--scene``, maps, ``--mesh``, ``--size``, ``--time``); the panel changes everything
 afterwards. Exit
-status 0 when the window is closed or Esc is pressed; 2 when there is no display or no
-OpenGL 4.1 core context (the machine lacks what the command needs, as for every GPU
-command); 1 for bad input (an option, a map, a ``--script`` line).
+status 0 when the window is closed or Esc is pressed; 2 for a refused option (usage) and
+when there is no display or no OpenGL 4.1 core context (the machine lacks what the
+command needs, as for every GPU command); 1 for bad input (a scene file, a map, a
+``--script`` line).
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ from bumpkit.commands.scene_options import (
 
 
 def register(sub) -> None:
-    from bumpkit.cli import non_negative_time, parse_size
+    from bumpkit.cli import non_negative_seconds, non_negative_time, parse_size, technique_name
 
     p = sub.add_parser(
         "view", help="open the interactive viewer: every technique live, split-view compare, hot-reloaded shaders",
@@ -32,7 +33,7 @@ def register(sub) -> None:
     when = p.add_mutually_exclusive_group()
     when.add_argument("--time", type=non_negative_time, default=None, metavar="T",
                       help="start at ggsample09's t, the fraction of the 5 s cycle (default: the preset's)")
-    when.add_argument("--seconds", type=non_negative_time, default=None, help="start at this time in seconds instead")
+    when.add_argument("--seconds", type=non_negative_seconds, default=None, help="start at this time in seconds instead")
     p.add_argument("--size", type=parse_size, default=(640, 480), metavar="WxH",
                    help="size of the 3D view (default 640x480; the window adds the panel beside it)")
     p.add_argument("--paused", action="store_true", help="start with the animation paused")
@@ -40,14 +41,14 @@ def register(sub) -> None:
     compare.add_argument("--split", action="store_true",
                          help="start in split view: the preset's 'without' picture on the left (or the same technique, "
                               "to compare parameter sets), the chosen technique on the right")
-    compare.add_argument("--compare", metavar="TECHNIQUE", default=None,
+    compare.add_argument("--compare", type=technique_name, metavar="TECHNIQUE", default=None,
                          help="start in split view with TECHNIQUE on the left and the chosen technique on the right")
     p.add_argument("--screenshot-dir", type=Path, default=Path("."), metavar="DIR",
                    help="folder for screenshots (F12 / the panel's buttons; default: the current folder)")
     p.add_argument("--script", type=Path, default=None, metavar="FILE",
                    help="run the viewer from a command file (see bumpkit.viewer.script): for tests and recordings")
     add_force_option(p, "let the script's screenshot and save-state files replace files that exist already")
-    add_map_options(p)
+    add_map_options(p, primitives=True)
     p.epilog = ("--mesh also takes primitive:NAME (a bumpkit.mesh primitive) or a .gltf/.glb/.obj file. "
                 "Keys (bumpkit.viewer.view_input): Esc quit, F12 screenshot (Shift: the view only), Space play/pause, "
                 "V split view, R reset camera, H hide the panel. Drop image or model files on the window to load them.")

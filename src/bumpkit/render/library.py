@@ -16,6 +16,7 @@ from bumpkit.errors import InputError
 from bumpkit.mesh import ggsample09_sphere
 from bumpkit.render.camera import Camera
 from bumpkit.render.scene import SceneObject, SurfaceMaps
+from bumpkit.validation import shown
 
 
 def _flat(h: int = 4, w: int = 4, value: float = 0.0) -> np.ndarray:
@@ -117,14 +118,21 @@ MATERIALS = {
 }
 
 
-@lru_cache(maxsize=None)
+def material_name(name) -> str:
+    """``name`` if it names a built-in material; the one check for every way in."""
+    if not isinstance(name, str) or name not in MATERIALS:
+        raise InputError(f"unknown built-in material {shown(name)}; choose from: {', '.join(sorted(MATERIALS))}")
+    return name
+
+
 def material(name: str) -> SurfaceMaps:
     """A built-in material by name (cached: the arrays are shared and read-only)."""
-    try:
-        factory = MATERIALS[name]
-    except KeyError:
-        raise InputError(f"unknown built-in material {name!r}; choose from: {', '.join(sorted(MATERIALS))}") from None
-    return factory()
+    return _material(material_name(name))
+
+
+@lru_cache(maxsize=None)
+def _material(name: str) -> SurfaceMaps:
+    return MATERIALS[name]()
 
 
 def _translate(x: float, y: float, z: float) -> tuple:
@@ -218,9 +226,13 @@ _STAGES = {
 STAGES = tuple(_STAGES)
 
 
+def stage_name(name) -> str:
+    """``name`` if it names a built-in stage; the one check for every way in."""
+    if not isinstance(name, str) or name not in _STAGES:
+        raise InputError(f"unknown stage {shown(name)}; choose from: {', '.join(STAGES)}")
+    return name
+
+
 def stage(name: str) -> dict:
     """Scene keyword arguments for a named stage (mesh, placement, camera, extras)."""
-    try:
-        return _STAGES[name]()
-    except KeyError:
-        raise InputError(f"unknown stage {name!r}; choose from: {', '.join(STAGES)}") from None
+    return _STAGES[stage_name(name)]()

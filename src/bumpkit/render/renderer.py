@@ -25,6 +25,7 @@ from bumpkit.mesh import Mesh
 from bumpkit.render.camera import gl_matrix, normal_matrix
 from bumpkit.render.scene import Scene
 from bumpkit.render.scene_textures import SceneTextures
+from bumpkit.validation import MAX_FRAME_SIDE, frame_size
 
 _GL_SAMPLE_ALPHA_TO_COVERAGE = 0x809E
 _GL_SAMPLE_ALPHA_TO_ONE = 0x809F
@@ -57,6 +58,7 @@ class Renderer:
     """Offscreen renderer of ``size = (width, height)`` pixels."""
 
     def __init__(self, ctx=None, *, size: tuple[int, int] = (640, 480), specialise: bool = True):
+        frame_size(size)  # a bad size fails before a context is made
         self.ctx = ctx if ctx is not None else create_headless_context()
         # compile the lighting values into the programs (faster on llvmpipe); the viewer
         # turns this off so that moving a slider changes a uniform, not the program
@@ -74,10 +76,7 @@ class Renderer:
 
     # --- framebuffers ------------------------------------------------------------------
     def resize(self, size: tuple[int, int]) -> None:
-        width, height = int(size[0]), int(size[1])
-        limit = self.ctx.info.get("GL_MAX_RENDERBUFFER_SIZE", 16384)
-        if not (1 <= width <= limit and 1 <= height <= limit):
-            raise ValueError(f"frame size {width}x{height} outside 1..{limit}")
+        width, height = frame_size(size, limit=int(self.ctx.info.get("GL_MAX_RENDERBUFFER_SIZE", MAX_FRAME_SIDE)))
         if self.fbo is not None and self.size == (width, height):
             return
         self._release_framebuffers()
@@ -248,8 +247,9 @@ class Renderer:
         Every sampler the program declares is bound to its unit (``SAMPLER_UNITS``) with
         the scene's texture; ``texture_options`` maps a sampler name to build options.
         """
+        model = scene.model(phase)  # checks the time before the frame is cleared
         self._begin(self.fbo, scene)
-        item = _Draw(program, scene.mesh, self.scene_textures(scene), scene.model(phase), dict(uniforms or {}),
+        item = _Draw(program, scene.mesh, self.scene_textures(scene), model, dict(uniforms or {}),
                      dict(texture_options or {}), patches=patches)
         self._issue(item, scene, phase)
 
@@ -300,6 +300,10 @@ class Renderer:
         from bumpkit.techniques import get_technique
 
         tech = get_technique(technique) if isinstance(technique, str) else technique
+        # the time and the parameters are checked before anything is drawn
+        model = scene.model(phase)
+        uniforms = technique_uniforms(tech, scene, params)
+        options = tech.texture_options(params)
         kind = "float" if tech.passes else ("msaa" if tech.samples else "final")
         target = self._target(kind)
         self._begin(target, scene)
@@ -309,10 +313,7 @@ class Renderer:
             if obj_tech.blend == "opaque":
                 self._issue(item, scene, phase)
 
-        uniforms = technique_uniforms(tech, scene, params)
-        options = tech.texture_options(params)
         textures = self.scene_textures(scene)
-        model = scene.model(phase)
         if tech.passes:
             for p in tech.passes:
                 program = self.programs.get(tech.recipe(scene, params, extra={**p.defines, **self._constants(uniforms)}))

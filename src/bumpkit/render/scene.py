@@ -7,11 +7,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from bumpkit import validation
+from bumpkit.errors import InputError
 from bumpkit.mesh import Mesh, ggsample09_sphere
 from bumpkit.render.camera import Camera, rotate_y
 from bumpkit.render.material import Lighting
 
-NORMAL_FORMATS = ("rgba8", "rgba16f", "rgba32f")
+from bumpkit.validation import NORMAL_FORMATS  # noqa: F401 - the formats a Scene takes, named here too
 
 
 @dataclass(frozen=True)
@@ -79,17 +81,55 @@ class Scene:
     double_sided: bool = False
 
     def __post_init__(self):
-        if self.normal_format not in NORMAL_FORMATS:
-            raise ValueError(f"normal format {self.normal_format!r}: choose from {', '.join(NORMAL_FORMATS)}")
+        check_scene(self)
 
     def phase_at(self, seconds: float) -> float:
-        """ggsample09's ``t = fmod(seconds, 5) / 5`` in [0, 1)."""
-        return math.fmod(seconds, self.cycle_seconds) / self.cycle_seconds
+        """ggsample09's ``t = fmod(seconds, 5) / 5`` in [0, 1); ``seconds`` finite, >= 0."""
+        return math.fmod(validation.seconds(seconds), self.cycle_seconds) / self.cycle_seconds
 
     def model(self, phase: float) -> np.ndarray:
-        """The model matrix at phase ``t``: a turn of ``2π · turns_per_cycle · t`` about +y."""
-        spin = rotate_y(2.0 * math.pi * self.turns_per_cycle * math.fmod(phase, 1.0))
+        """The model matrix at phase ``t`` (finite, >= 0): a turn of ``2π · turns_per_cycle · t`` about +y."""
+        spin = rotate_y(2.0 * math.pi * self.turns_per_cycle * math.fmod(validation.phase(phase), 1.0))
         return spin @ np.asarray(self.base_model, dtype=np.float64).reshape(4, 4)
+
+
+def check_scene(scene: Scene) -> None:
+    """Refuse settings that cannot make a picture (one-line :class:`InputError`): a light
+    of zero length or out of range, a cycle of no length, a camera that looks nowhere,
+    lighting outside the parameters' ranges, nz out of range, an unknown normal format."""
+    from bumpkit.techniques.lighting import LIGHT_EYE, LIGHTING_PARAMETERS
+
+    validation.normal_format(scene.normal_format)
+    validation.nz(scene.nz)
+    validation.positive(scene.cycle_seconds, "cycle length")
+    validation.number(scene.turns_per_cycle, "turns per cycle")
+    LIGHT_EYE.check(scene.light_eye)
+    ranges = {p.name: p for p in LIGHTING_PARAMETERS}
+    for name, value in scene.lighting.uniforms().items():
+        ranges[name].check(value)
+    colour = validation.vector(scene.clear_color, "clear colour", 4)
+    if not all(0.0 <= c <= 1.0 for c in colour):
+        raise InputError(f"clear colour {validation.vector_text(colour)}: must be 4 numbers in 0..1")
+    check_camera(scene.camera)
+
+
+def check_camera(camera: Camera) -> None:
+    """A camera that can look: eye and target apart, ``up`` not along the line of sight,
+    ``0 < fovy < π`` and ``0 < near < far``."""
+    eye = np.asarray(validation.vector(camera.eye, "camera eye", 3))
+    target = np.asarray(validation.vector(camera.target, "camera target", 3))
+    up = np.asarray(validation.direction(camera.up, "camera up"))
+    sight = target - eye
+    if not np.any(sight):
+        raise InputError(f"camera eye {validation.vector_text(eye)}: equals its target; the camera looks nowhere")
+    cross = np.cross(sight / np.linalg.norm(sight), up / np.linalg.norm(up))
+    if np.linalg.norm(cross) < 1e-6:
+        raise InputError(f"camera up {validation.vector_text(up)}: is along the line of sight; it must point across it")
+    validation.number(camera.fovy, "camera fovy", low=0.0, high=math.pi - 1e-6, low_open=True)
+    near = validation.positive(camera.near, "camera near")
+    far = validation.number(camera.far, "camera far")
+    if not far > near:
+        raise InputError(f"camera far {far:g}: must be beyond near ({near:g})")
 
 
 def ggsample09_scene(maps: SurfaceMaps | None = None, **overrides) -> Scene:

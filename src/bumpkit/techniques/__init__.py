@@ -12,6 +12,7 @@ from bumpkit.errors import InputError
 from bumpkit.techniques import classic_bump, ggsample09, materials, parallax
 from bumpkit.techniques.lighting import LIGHTING_PARAMETERS
 from bumpkit.techniques.model import Choice, Parameter, Pass, Preset, Technique, index, scene_defines
+from bumpkit.validation import shown
 
 FAMILIES = (ggsample09, materials, classic_bump, parallax)
 
@@ -20,17 +21,17 @@ PRESETS: dict[str, Preset] = index([p for f in FAMILIES for p in f.PRESETS], "pr
 
 
 def get_technique(name: str) -> Technique:
-    try:
-        return CATALOGUE[name]
-    except KeyError:
-        raise InputError(f"unknown technique {name!r}; choose from: {', '.join(sorted(CATALOGUE))}") from None
+    """The catalogue's technique of that name; anything else (a non-name too) is refused."""
+    if not isinstance(name, str) or name not in CATALOGUE:
+        raise InputError(f"unknown technique {shown(name)}; choose from: {', '.join(sorted(CATALOGUE))}")
+    return CATALOGUE[name]
 
 
 def get_preset(name: str) -> Preset:
-    try:
-        return PRESETS[name]
-    except KeyError:
-        raise InputError(f"unknown preset {name!r}; choose from: {', '.join(sorted(PRESETS))} (or see --list-presets)") from None
+    """The preset of that name; anything else is refused."""
+    if not isinstance(name, str) or name not in PRESETS:
+        raise InputError(f"unknown preset {shown(name)}; choose from: {', '.join(sorted(PRESETS))} (or see --list-presets)")
+    return PRESETS[name]
 
 
 __all__ = [

@@ -33,20 +33,33 @@ class Parameter:
     texture: str | None = None  # set: also a build option of that sampler's texture
     uniform: bool = True        # False: only a texture option (a cube map's size, a pre-blur)
 
+    direction: bool = False     # a direction vector: all components zero points nowhere
+
     def check(self, value) -> Value:
+        """The value as the uniform takes it: a number, or a tuple of ``components``
+        numbers (text as a comma list; one number for a vector is a grey shorthand), each
+        finite and in ``minimum..maximum``; a direction must not be all zeros. The one
+        check for ``--set``, scene files, the API and the viewer."""
+        from bumpkit.validation import parse_number, shown, vector_text
+
         if isinstance(value, str):
-            try:
-                value = [float(part) for part in value.split(",")]
-            except ValueError:
-                raise InputError(f"parameter {self.name}={value!r} is not a number or a comma-separated vector") from None
-        values = [float(v) for v in (value if isinstance(value, (list, tuple)) else [value])]
+            items = value.split(",")
+        else:
+            items = value.tolist() if hasattr(value, "tolist") else value  # numpy arrays and scalars
+            if not isinstance(items, (list, tuple)):
+                items = [items]
+        values = [parse_number(v) for v in items]
+        if not values or any(v is None for v in values):
+            raise InputError(f"parameter {self.name}={shown(value)} is not a number or a comma-separated vector")
         if len(values) == 1 and self.components > 1:
             values = values * self.components  # a grey shorthand: kspec=0.4 means (0.4, 0.4, 0.4, 0.4)
         if len(values) != self.components:
             raise InputError(f"parameter {self.name} takes {self.components} numbers, got {len(values)}")
-        for v in values:
-            if not (math.isfinite(v) and self.minimum <= v <= self.maximum):
-                raise InputError(f"parameter {self.name}={v:g} is outside {self.minimum:g}..{self.maximum:g}")
+        if not all(math.isfinite(v) and self.minimum <= v <= self.maximum for v in values):
+            raise InputError(f"parameter {self.name}={vector_text(values)} is outside {self.minimum:g}..{self.maximum:g}")
+        if self.direction and not any(values):
+            raise InputError(f"parameter {self.name}={vector_text(values)} is a zero vector; "
+                             f"a direction needs a non-zero component")
         return values[0] if self.components == 1 else tuple(values)
 
 
@@ -63,10 +76,19 @@ class Choice:
     same_picture: str | None = None
 
     def check(self, value) -> str:
-        value = str(value)
-        if value not in self.options:
-            raise InputError(f"choice {self.name}={value!r}: choose from {', '.join(self.options)}")
-        return value
+        """An option's name (a number is taken as its text: ``steps=16``); an on/off
+        choice also takes what :func:`bumpkit.validation.boolean` does (TOML's true)."""
+        from bumpkit.validation import boolean, is_number, shown
+
+        if set(self.options) == {"off", "on"} and not (isinstance(value, str) and value in self.options):
+            try:
+                return "on" if boolean(value, self.name) else "off"
+            except InputError:
+                pass  # refused below, with the options
+        text = value if isinstance(value, str) else (f"{value:g}" if is_number(value) else None)
+        if text not in self.options:
+            raise InputError(f"choice {self.name}={shown(value)}: choose from {', '.join(self.options)}")
+        return text
 
 
 @dataclass(frozen=True)

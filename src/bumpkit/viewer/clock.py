@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from bumpkit.errors import InputError
+from bumpkit import validation
 
 SPEED_RANGE = (-4.0, 4.0)
 
@@ -28,12 +28,11 @@ class AnimationClock:
             self.phase = (self.phase + self.speed * seconds / self.cycle_seconds) % 1.0
         return self.phase
 
-    def scrub(self, phase: float) -> None:
-        """Jump to ``phase`` (wrapped into [0, 1)); 1.0 is the end of the cycle, shown as 0."""
-        self.phase = float(phase) % 1.0
+    def scrub(self, phase) -> None:
+        """Jump to ``phase`` (a time >= 0, as ``--time`` takes it, wrapped into [0, 1));
+        1.0 is the end of the cycle, shown as 0."""
+        self.phase = validation.phase(phase) % 1.0
 
-    def set_speed(self, speed: float) -> None:
+    def set_speed(self, speed) -> None:
         lo, hi = SPEED_RANGE
-        if not (lo <= speed <= hi):
-            raise InputError(f"animation speed {speed:g} is outside {lo:g}..{hi:g}")
-        self.speed = float(speed)
+        self.speed = validation.number(speed, "animation speed", low=lo, high=hi)

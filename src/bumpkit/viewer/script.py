@@ -42,38 +42,51 @@ from collections import deque
 from dataclasses import dataclass
 from pathlib import Path
 
+from bumpkit import validation
 from bumpkit.errors import BumpkitError, InputError
 from bumpkit.techniques import get_technique
+from bumpkit.viewer.clock import SPEED_RANGE
 
 
-def _count(text: str) -> int:
-    value = int(text)
-    if value < 0:
-        raise ValueError("must be >= 0")
-    return value
+# argument parsers: (text, the command's name) -> value; the checks are bumpkit.validation's,
+# so a value a script refuses is refused with the same message by --time, a scene file, the API
+def _count(text: str, what: str) -> int:
+    return validation.whole_number(text, what)
 
 
-def _number(text: str) -> float:
-    value = float(text)
-    if not math.isfinite(value):
-        raise ValueError("must be finite")
-    return value
+def _number(text: str, what: str) -> float:
+    return validation.number(text, what)
 
 
-def _seconds(text: str) -> float:
-    value = _number(text)
-    if value < 0:
-        raise ValueError("must be >= 0")
-    return value
+def _seconds(text: str, what: str) -> float:
+    return validation.seconds(text, what)
 
 
-def _on_off(text: str) -> bool:
-    if text not in ("on", "off"):
-        raise ValueError("must be on or off")
-    return text == "on"
+def _phase(text: str, what: str) -> float:
+    return validation.phase(text)  # ggsample09's t, the CLI's --time
 
 
-def _technique(text: str) -> str:
+def _fraction(text: str, what: str) -> float:
+    return validation.number(text, what, low=0.0, high=1.0)
+
+
+def _speed(text: str, what: str) -> float:
+    return validation.number(text, "animation speed", low=SPEED_RANGE[0], high=SPEED_RANGE[1])
+
+
+def _window_side(text: str, what: str) -> int:
+    return validation.whole_number(text, "window size", low=1, high=validation.MAX_FRAME_SIDE)
+
+
+def _on_off(text: str, what: str) -> bool:
+    return validation.boolean(text, what)
+
+
+def _text(text: str, what: str) -> str:
+    return text
+
+
+def _technique(text: str, what: str) -> str:
     get_technique(text)
     return text
 
@@ -82,23 +95,19 @@ KEYS = ("escape", "f12", "shift+f12", "space", "v", "r", "h")
 """The viewer's shortcuts, as ``key`` takes them."""
 
 
-def _key(text: str) -> str:
-    if text not in KEYS:
-        raise ValueError(f"must be one of {', '.join(KEYS)}")
-    return text
+def _key(text: str, what: str) -> str:
+    return validation.choice(text, "key", KEYS)
 
 
-def _picture_path(text: str) -> str:
+def _picture_path(text: str, what: str) -> str:
     from bumpkit.io import picture_format
 
     picture_format(text)  # the format follows the name: .png, .jpg, .webp, .tif ...
     return text
 
 
-def _kind(text: str) -> str:
-    if text not in ("window", "view"):
-        raise ValueError("must be window or view")
-    return text
+def _kind(text: str, what: str) -> str:
+    return validation.choice(text, "screenshot kind", ("window", "view"))
 
 
 # command -> (required argument parsers, optional argument parsers)
@@ -107,35 +116,35 @@ COMMANDS: dict[str, tuple[tuple, tuple]] = {
     "wait": ((_seconds,), ()),
     "technique": ((_technique,), ()),
     "right-technique": ((_technique,), ()),
-    "param": ((str, str), ()),          # checked by the parameter: a number, a comma list, an option
-    "right-param": ((str, str), ()),
+    "param": ((_text, _text), ()),      # checked by the parameter: a number, a comma list, an option
+    "right-param": ((_text, _text), ()),
     "split": ((_on_off,), ()),
-    "divider": ((_number,), ()),
+    "divider": ((_fraction,), ()),
     "swap": ((), ()),
     "light": ((_number, _number), ()),
-    "phase": ((_number,), ()),
+    "phase": ((_phase,), ()),
     "play": ((), ()),
     "pause": ((), ()),
-    "speed": ((_number,), ()),
+    "speed": ((_speed,), ()),
     "orbit": ((_number, _number), ()),
     "pan": ((_number, _number), ()),
     "zoom": ((_number,), ()),
     "reset-camera": ((), ()),
-    "material": ((str,), ()),
-    "color": ((str,), ()),
-    "height": ((str,), ()),
-    "drop": ((str,), ()),
-    "mesh": ((str,), ()),
+    "material": ((_text,), ()),
+    "color": ((_text,), ()),
+    "height": ((_text,), ()),
+    "drop": ((_text,), ()),
+    "mesh": ((_text,), ()),
     "frame-mesh": ((), ()),
     "panel": ((_on_off,), ()),
     "hot-reload": ((_on_off,), ()),
-    "click": ((str,), ()),
-    "drag": ((str, _number), ()),
+    "click": ((_text,), ()),
+    "drag": ((_text, _number), ()),
     "key": ((_key,), ()),
     "close": ((), ()),
-    "resize": ((_count, _count), ()),
+    "resize": ((_window_side, _window_side), ()),
     "screenshot": ((_picture_path,), (_kind,)),
-    "save-state": ((str,), ()),
+    "save-state": ((_text,), ()),
     "quit": ((), ()),
 }
 
@@ -182,11 +191,9 @@ def parse_script(path) -> Script:
         parsed = []
         for parser, arg in zip(required + optional, args):
             try:
-                parsed.append(parser(arg))
+                parsed.append(parser(arg, command))
             except BumpkitError as exc:
                 raise InputError(f"{path}:{number}: {exc}") from None
-            except ValueError as exc:
-                raise InputError(f"{path}:{number}: {command}: {arg!r} {exc if str(exc).startswith('must') else 'is not valid'}") from None
         steps.append(Step(number, command, tuple(parsed)))
     return Script(path, tuple(steps))
 

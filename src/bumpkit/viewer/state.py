@@ -13,10 +13,12 @@ import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+from bumpkit import validation
 from bumpkit.errors import InputError
 from bumpkit.mesh import Mesh
 from bumpkit.render.scene import Scene, SurfaceMaps
 from bumpkit.techniques import CATALOGUE, Technique, get_technique
+from bumpkit.techniques.lighting import LIGHT_EYE
 from bumpkit.viewer import light as light_math
 from bumpkit.viewer import sources
 from bumpkit.viewer.clock import AnimationClock
@@ -70,10 +72,9 @@ class Side:
             self.values.setdefault(self.technique, {})[name] = checked
 
     def set_light(self, direction) -> None:
-        direction = tuple(float(c) for c in direction)
-        if len(direction) != 3 or not all(math.isfinite(c) for c in direction) or not any(direction):
-            raise InputError(f"light direction {direction} must be three finite numbers, not all zero")
-        self.light = direction
+        """The light's direction, checked as every ``light_eye`` is (three finite numbers in
+        range, not all zero)."""
+        self.light = LIGHT_EYE.check(direction)
 
     def reset_params(self) -> None:
         self.values.pop(self.technique, None)
@@ -82,7 +83,7 @@ class Side:
 def make_side(technique: str, params: dict | None, light) -> Side:
     """A half with a technique and parameter values (a ``light_eye`` among them lights it)."""
     params = dict(params or {})
-    side = Side(technique, tuple(float(c) for c in light))
+    side = Side(technique, LIGHT_EYE.check(light))
     if LIGHT in params:
         side.set_param(LIGHT, params.pop(LIGHT))
         side.home_light = side.light
@@ -161,13 +162,12 @@ class ViewerState:
     def set_param(self, side: str, name: str, value) -> None:
         self.side(side).set_param(name, value)
 
-    def set_split(self, on: bool) -> None:
-        self.split = bool(on)
+    def set_split(self, on) -> None:
+        self.split = validation.boolean(on, "split")
 
-    def set_divider(self, fraction: float) -> None:
-        if not (0.0 <= fraction <= 1.0):
-            raise InputError(f"divider {fraction:g} is outside 0..1 (a fraction of the view's width)")
-        self.divider = float(fraction)
+    def set_divider(self, fraction) -> None:
+        """Where the halves meet, as a fraction of the view's width."""
+        self.divider = validation.number(fraction, "divider", low=0.0, high=1.0)
 
     def swap_sides(self) -> None:
         self.left, self.right = self.right, self.left

@@ -1,0 +1,206 @@
+"""Checks for the values a user gives, whichever way they come in.
+
+The command line's option types, scene files (TOML), the Python API (:class:`Scene`,
+:class:`Renderer`) and the viewer (its state and ``--script``) call these, so a value
+refused by one is refused by all, with the same one-line message::
+
+    <what> <value>: must be <requirement>
+
+Text (a command line, a script) is parsed first; any other value must already have the
+right type: a TOML or Python number, not a list, a string of digits is accepted as text
+would be, ``True`` is not a number. Every check raises :class:`~bumpkit.errors.InputError`;
+where the value came from (an option, a file, a script line) is added by the caller.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from collections.abc import Iterable
+
+from bumpkit.errors import InputError
+
+MAX_FRAME_SIDE = 16384
+"""Largest frame side before an OpenGL context is there to ask (``GL_MAX_RENDERBUFFER_SIZE``
+is at least this on every 4.1 driver bumpkit has met; the Renderer checks the real one)."""
+
+MAX_FPS = 1000.0
+"""Above this an animation is a very long render of frames no display shows."""
+
+NZ_RANGE = (1e-3, 1e6)
+"""ggsample09's "z share" of a normal made from heights: the slope scale is ``510 / nz``,
+so the range keeps the scale inside what :mod:`bumpkit.maps` accepts (and visible)."""
+
+NORMAL_FORMATS = ("rgba8", "rgba16f", "rgba32f")
+"""Internal formats of the normal map texture."""
+
+_SHOWN_LENGTH = 60
+
+
+def shown(value) -> str:
+    """A value as a message shows it: numbers as ``%g``, text quoted, lists in brackets;
+    long values are cut (a message stays one short line)."""
+    if isinstance(value, bool):
+        text = "true" if value else "false"
+    elif isinstance(value, numbers.Real):
+        text = f"{float(value):g}"
+    elif isinstance(value, str):
+        text = repr(value)
+    elif isinstance(value, (list, tuple)):
+        text = "[" + ", ".join(shown(v) for v in value) + "]"
+    else:
+        text = repr(value)
+    text = text.replace("\n", "\\n")
+    return text if len(text) <= _SHOWN_LENGTH else text[: _SHOWN_LENGTH - 3] + "..."
+
+
+def vector_text(values: Iterable[float]) -> str:
+    """Numbers as the command line writes a vector: ``0,0,1``."""
+    return ",".join(f"{v:g}" for v in values)
+
+
+def is_number(value) -> bool:
+    """A real number that is not a boolean (``True`` is an int to Python, not to a user)."""
+    return isinstance(value, numbers.Real) and not isinstance(value, bool)
+
+
+def parse_number(value) -> float | None:
+    """``value`` as a float (text is parsed), or None when it is not a number."""
+    if isinstance(value, str):
+        try:
+            return float(value.strip())
+        except ValueError:
+            return None
+    if is_number(value):
+        return float(value)
+    return None
+
+
+def _bounds_text(low: float | None, high: float | None, low_open: bool) -> str:
+    if low is not None and high is not None:
+        return f"a number > {low:g} and <= {high:g}" if low_open else f"a number in {low:g}..{high:g}"
+    if low is not None:
+        return f"a finite number {'>' if low_open else '>='} {low:g}"
+    if high is not None:
+        return f"a finite number <= {high:g}"
+    return "a finite number"
+
+
+def number(value, what: str, *, low: float | None = None, high: float | None = None, low_open: bool = False) -> float:
+    """A finite number in ``[low, high]`` (``(low, high]`` with ``low_open``); either bound
+    may be None. Anything else: ``<what> <value>: must be <a number in ...>``."""
+    v = parse_number(value)
+    ok = v is not None and math.isfinite(v)
+    if ok and low is not None:
+        ok = v > low if low_open else v >= low
+    if ok and high is not None:
+        ok = v <= high
+    if not ok:
+        raise InputError(f"{what} {shown(v) if v is not None else shown(value)}: must be {_bounds_text(low, high, low_open)}")
+    return v
+
+
+def whole_number(value, what: str, *, low: int = 0, high: int | None = None) -> int:
+    """A whole number in ``low..high`` (text is parsed; 3.0 counts, 3.5 does not)."""
+    v = parse_number(value)
+    if v is not None and math.isfinite(v) and v == int(v) and v >= low and (high is None or v <= high):
+        return int(v)
+    limit = f" in {low}..{high}" if high is not None else f" >= {low}"
+    raise InputError(f"{what} {shown(v) if v is not None else shown(value)}: must be a whole number{limit}")
+
+
+def seconds(value, what: str = "seconds") -> float:
+    """A time: finite and >= 0 (seconds, or ggsample09's phase ``t`` as ``what="time"``)."""
+    return number(value, what, low=0.0)
+
+
+def phase(value) -> float:
+    """ggsample09's ``t`` (the fraction of the cycle that has passed): a time >= 0."""
+    return seconds(value, "time")
+
+
+def fps(value) -> float:
+    """An animation's frame rate: ``0 < fps <= MAX_FPS``."""
+    return number(value, "fps", low=0.0, high=MAX_FPS, low_open=True)
+
+
+def nz(value) -> float:
+    """ggsample09's z share of a normal made from heights, in :data:`NZ_RANGE`."""
+    return number(value, "nz", low=NZ_RANGE[0], high=NZ_RANGE[1])
+
+
+def positive(value, what: str) -> float:
+    """A finite number > 0 (a length, a duration)."""
+    return number(value, what, low=0.0, low_open=True)
+
+
+def frame_size(value, *, limit: int = MAX_FRAME_SIDE) -> tuple[int, int]:
+    """A frame size, ``"WxH"`` text or a (W, H) pair of whole numbers, each side 1..limit."""
+    if isinstance(value, str):
+        parts = value.lower().strip().split("x")
+    elif isinstance(value, (list, tuple)):
+        parts = list(value)
+    else:
+        parts = None
+    sides = [parse_number(p) for p in parts] if parts is not None and len(parts) == 2 else None
+    if sides is None or any(s is None or not math.isfinite(s) or s != int(s) for s in sides):
+        raise InputError(f"size {shown(value)}: must be WxH, e.g. 640x480")
+    width, height = (int(s) for s in sides)
+    if not (1 <= width <= limit and 1 <= height <= limit):
+        raise InputError(f"size {width}x{height}: each side must be 1..{limit}")
+    return width, height
+
+
+def boolean(value, what: str) -> bool:
+    """On or off: a boolean, or the text on/off, true/false, yes/no."""
+    if isinstance(value, bool) or type(value).__name__ == "bool_":  # numpy's bool is not a bool
+        return bool(value)
+    if isinstance(value, str):
+        word = value.strip().lower()
+        if word in ("on", "true", "yes"):
+            return True
+        if word in ("off", "false", "no"):
+            return False
+    raise InputError(f"{what} {shown(value)}: must be on or off")
+
+
+def choice(value, what: str, options: Iterable[str]) -> str:
+    """One of ``options`` (names are text; anything else is refused with the list)."""
+    options = tuple(options)
+    if isinstance(value, str) and value in options:
+        return value
+    raise InputError(f"{what} {shown(value)}: choose from {', '.join(options)}")
+
+
+def normal_format(value) -> str:
+    """The normal map texture's internal format (:data:`NORMAL_FORMATS`)."""
+    return choice(value, "normal format", NORMAL_FORMATS)
+
+
+def name(value, what: str) -> str:
+    """A name (a preset, technique, material, stage): text, not a number or a list."""
+    if isinstance(value, str) and value.strip():
+        return value.strip()
+    raise InputError(f"{what} {shown(value)}: must be a name (text)")
+
+
+def vector(value, what: str, components: int) -> tuple[float, ...]:
+    """``components`` finite numbers: a comma list as text, or a list / tuple / array."""
+    if isinstance(value, str):
+        items = value.split(",")
+    elif isinstance(value, (list, tuple)) or hasattr(value, "__array__"):
+        items = list(value) if not hasattr(value, "tolist") else list(value.tolist())
+    else:
+        items = None
+    parsed = [parse_number(v) for v in items] if items is not None else None
+    if parsed is None or len(parsed) != components or any(v is None or not math.isfinite(v) for v in parsed):
+        raise InputError(f"{what} {shown(value)}: must be {components} finite numbers")
+    return tuple(parsed)
+
+
+def direction(value, what: str) -> tuple[float, float, float]:
+    """A direction: three finite numbers, not all zero (a zero vector points nowhere)."""
+    v = vector(value, what, 3)
+    if not any(v):
+        raise InputError(f"{what} {vector_text(v)}: is a zero vector; a direction needs a non-zero component")
+    return v
