@@ -112,6 +112,12 @@ CASES = {
         toml='technique = "normal-map"\n[params]\nnormal_y = "sideways"',
         api=[lambda: get_technique("normal-map").resolve({"normal_y": "sideways"})],
         viewer=[lambda s: (s.set_technique("left", "normal-map"), s.set_param("left", "normal_y", "sideways"))]),
+    "texture size not a power of two": Way(
+        "parameter cube_size=7 is not a power of two (1, 2, 4 ... 2048)",
+        cli=["--preset", "dot3", "--set", "cube_size=7"], toml='preset = "dot3"\n[params]\ncube_size = 7',
+        api=[lambda: get_technique("dot3").resolve({"cube_size": 7}),
+             lambda: get_technique("dot3").texture_options({"cube_size": 7})],
+        viewer=[lambda s: (s.set_technique("left", "dot3"), s.set_param("left", "cube_size", 7))]),
     "nz zero": Way(
         "nz 0: must be a number in 0.001..1e+06",
         cli=["--nz", "0"], toml="nz = 0", api=[lambda: replace(SCENE, nz=0)]),
@@ -377,3 +383,12 @@ def test_a_scene_file_sets_time_seconds_and_nz_as_the_options_do(tmp_path):
     scene.write_text("time = 0.25\nseconds = 1\n", encoding="utf-8")
     with pytest.raises(InputError, match="s.toml: give time or seconds, not both"):
         apply_scene_file(build_parser().parse_args(["render", "--scene", str(scene)]))
+
+
+def test_a_texture_size_must_be_a_power_of_two_when_given():
+    """Refused when the parameters are given (issue: at draw time, after the work began)."""
+    size = get_technique("dot3").parameter("cube_size")
+    assert [size.check(v) for v in (1, 8, "2048")] == [1.0, 8.0, 2048.0]
+    for bad in (3, 7.5, 1000):
+        with pytest.raises(InputError, match="is not a power of two"):
+            size.check(bad)

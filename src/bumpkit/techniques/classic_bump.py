@@ -56,7 +56,8 @@ TECHNIQUES = (
         summary="interpolated unnormalised L normalised by a cube-map lookup, N from the normal map, one dot product (diffuse)",
         chunks=(ALBEDO, "chunks/dot3.frag.glsl"),
         parameters=(
-            Parameter("cube_size", 32.0, 1.0, 2048.0, "edge of the normalisation cube map in texels (a power of two)", texture="normalize_cube", uniform=False),
+            Parameter("cube_size", 32.0, 1.0, 2048.0, "edge of the normalisation cube map in texels (a power of two)", texture="normalize_cube", uniform=False,
+                      power_of_two=True),
             Choice("dot3_light", {"cube": {}, "alu": {"DOT3_ALU": 1}}, "cube", "cube: the cube-map lookup; alu: normalize(), for comparison"),
             NORMAL_SCALE, Y_CONVENTION,
         ),

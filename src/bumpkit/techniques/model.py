@@ -34,12 +34,14 @@ class Parameter:
     uniform: bool = True        # False: only a texture option (a cube map's size, a pre-blur)
 
     direction: bool = False     # a direction vector: all components zero points nowhere
+    power_of_two: bool = False  # a texture size that must be 2^k (a cube map's edge)
 
     def check(self, value) -> Value:
         """The value as the uniform takes it: a number, or a tuple of ``components``
         numbers (text as a comma list; one number for a vector is a grey shorthand), each
-        finite and in ``minimum..maximum``; a direction must not be all zeros. The one
-        check for ``--set``, scene files, the API and the viewer."""
+        finite and in ``minimum..maximum``; a direction must not be all zeros, a texture
+        size a power of two. The one check for ``--set``, scene files, the API and the
+        viewer, so a bad texture option is refused when given, not when drawn."""
         from bumpkit.validation import parse_number, shown, vector_text
 
         if isinstance(value, str):
@@ -60,6 +62,9 @@ class Parameter:
         if self.direction and not any(values):
             raise InputError(f"parameter {self.name}={vector_text(values)} is a zero vector; "
                              f"a direction needs a non-zero component")
+        if self.power_of_two and not all(v == int(v) and int(v) & (int(v) - 1) == 0 for v in values):
+            raise InputError(f"parameter {self.name}={vector_text(values)} is not a power of two "
+                             f"(1, 2, 4 ... {self.maximum:g})")
         return values[0] if self.components == 1 else tuple(values)
 
 
@@ -146,6 +151,8 @@ class Technique:
                 defines.update(p.options[p.check(params.get(p.name, p.default))])
             elif p.uniform and (p.name in params or p in self.parameters):
                 uniforms[p.name] = p.check(params.get(p.name, p.default))
+            elif p.name in params:
+                p.check(params[p.name])  # a texture option: checked when given, used when the texture is built
         return defines, uniforms
 
     def texture_options(self, params: Mapping[str, object] | None = None) -> dict[str, dict[str, Value]]:
