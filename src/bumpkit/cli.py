@@ -2,10 +2,7 @@
 
 Errors the user can fix are raised as :class:`~bumpkit.errors.BumpkitError` anywhere in
 the library and printed here as one line, ``bumpkit: <message>``, with the error's exit
-status: 2 for a usage error (argparse's, or an option's value refused once the command
-knows what it is for: :class:`~bumpkit.errors.UsageError`) and when there is no usable
-OpenGL, 1 when an input file is bad or the job failed. Option values are checked by
-:mod:`bumpkit.validation`, as scene files, the API and the viewer check them.
+status (2 when there is no usable OpenGL, 1 otherwise).
 """
 
 from __future__ import annotations

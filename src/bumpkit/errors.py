@@ -2,9 +2,7 @@
 
 Every error a user can cause (a bad file, a bad option, a missing driver) is raised as
 a :class:`BumpkitError` with a one-line message that names the file and the problem.
-The CLI prints ``bumpkit: <message>`` and exits with the error's ``exit_code``: 2 for a
-usage error (an option's value refused, as argparse does) and for no usable OpenGL, 1 for
-everything else (a bad input file, a job that failed).
+The CLI prints ``bumpkit: <message>`` and exits with the error's ``exit_code``.
 """
 
 from __future__ import annotations
@@ -20,13 +18,6 @@ class InputError(BumpkitError):
     """An input file or option is unusable (missing, corrupt, wrong shape, too large)."""
 
 
-class UsageError(InputError):
-    """A value given on the command line is refused (a ``--set`` a technique does not take,
-    an unknown preset): a usage error, exit status 2, as argparse's own."""
-
-    exit_code = 2
-
-
 class OutputError(BumpkitError):
     """An output cannot be written (folder missing or unwritable, would overwrite an input)."""
 
@@ -39,3 +30,10 @@ class GLUnavailableError(BumpkitError):
 
 class ShaderCompileError(BumpkitError):
     """GLSL failed to compile or link; the message gives file:line and the driver's text."""
+
+
+class UsageError(InputError):
+    """A value given on the command line is refused once the command knows what it is for
+    (a ``--set`` its technique does not take): a usage error, exit status 2, as argparse's."""
+
+    exit_code = 2
