@@ -53,3 +53,10 @@ def require_extra(module: str, extra: str, what: str) -> None:
 
 class ShaderCompileError(BumpkitError):
     """GLSL failed to compile or link; the message gives file:line and the driver's text."""
+
+
+class UsageError(InputError):
+    """A value given on the command line is refused once the command knows what it is for
+    (a ``--set`` its technique does not take): a usage error, exit status 2, as argparse's."""
+
+    exit_code = 2

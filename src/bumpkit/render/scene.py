@@ -7,11 +7,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from bumpkit import validation
+from bumpkit.errors import InputError
 from bumpkit.mesh import Mesh, ggsample09_sphere
 from bumpkit.render.camera import Camera, multiply, rotate_y
 from bumpkit.render.material import Lighting
 
-from bumpkit.techniques.model import NORMAL_FORMATS  # one definition, light to import
+from bumpkit.validation import NORMAL_FORMATS  # noqa: F401 - the formats a Scene takes, named here too
 
 TWO_TURNS = 12.56637
 """ggsample09's angle for two turns (``12.56637f``, its literal for 4π, not ``4 · 3.141593``)."""
@@ -83,12 +85,11 @@ class Scene:
     double_sided: bool = False
 
     def __post_init__(self):
-        if self.normal_format not in NORMAL_FORMATS:
-            raise ValueError(f"normal format {self.normal_format!r}: choose from {', '.join(NORMAL_FORMATS)}")
+        check_scene(self)
 
     def phase_at(self, seconds: float) -> float:
-        """ggsample09's ``t = fmod(seconds, 5) / 5`` in [0, 1)."""
-        return math.fmod(seconds, self.cycle_seconds) / self.cycle_seconds
+        """ggsample09's ``t = fmod(seconds, 5) / 5`` in [0, 1); ``seconds`` finite, >= 0."""
+        return math.fmod(validation.seconds(seconds), self.cycle_seconds) / self.cycle_seconds
 
     @property
     def spin_rate(self) -> np.float32:
@@ -99,10 +100,10 @@ class Scene:
     def spin_angle(self, phase: float) -> np.float32:
         """The turn at phase ``t`` as the original computes it: ``12.56637f * t`` with
         ``t`` a float32 (``static_cast<float>(fmod(time, 5) / 5)``), in float32."""
-        return self.spin_rate * np.float32(math.fmod(phase, 1.0))
+        return self.spin_rate * np.float32(math.fmod(validation.phase(phase), 1.0))
 
     def model(self, phase: float) -> np.ndarray:
-        """The float32 model matrix at phase ``t``: :meth:`spin_angle` about +y, after
+        """The float32 model matrix at phase ``t`` (finite, >= 0): :meth:`spin_angle` about +y, after
         ``base_model``. With no base (ggsample09) it is the rotation alone, so that
         ``view · model`` is the original's ``mv.rotateY(12.56637f * t)`` to the bit
         (multiplying by an identity would turn some of its -0 into +0)."""
@@ -111,6 +112,45 @@ class Scene:
         if np.array_equal(base, np.identity(4)):
             return spin
         return multiply(spin, base)
+
+
+def check_scene(scene: Scene) -> None:
+    """Refuse settings that cannot make a picture (one-line :class:`InputError`): a light
+    of zero length or out of range, a cycle of no length, a camera that looks nowhere,
+    lighting outside the parameters' ranges, nz out of range, an unknown normal format."""
+    from bumpkit.techniques.lighting import LIGHT_EYE, LIGHTING_PARAMETERS
+
+    validation.normal_format(scene.normal_format)
+    validation.nz(scene.nz)
+    validation.positive(scene.cycle_seconds, "cycle length")
+    validation.number(scene.turns_per_cycle, "turns per cycle")
+    LIGHT_EYE.check(scene.light_eye)
+    ranges = {p.name: p for p in LIGHTING_PARAMETERS}
+    for name, value in scene.lighting.uniforms().items():
+        ranges[name].check(value)
+    colour = validation.vector(scene.clear_color, "clear colour", 4)
+    if not all(0.0 <= c <= 1.0 for c in colour):
+        raise InputError(f"clear colour {validation.vector_text(colour)}: must be 4 numbers in 0..1")
+    check_camera(scene.camera)
+
+
+def check_camera(camera: Camera) -> None:
+    """A camera that can look: eye and target apart, ``up`` not along the line of sight,
+    ``0 < fovy < π`` and ``0 < near < far``."""
+    eye = np.asarray(validation.vector(camera.eye, "camera eye", 3))
+    target = np.asarray(validation.vector(camera.target, "camera target", 3))
+    up = np.asarray(validation.direction(camera.up, "camera up"))
+    sight = target - eye
+    if not np.any(sight):
+        raise InputError(f"camera eye {validation.vector_text(eye)}: equals its target; the camera looks nowhere")
+    cross = np.cross(sight / np.linalg.norm(sight), up / np.linalg.norm(up))
+    if np.linalg.norm(cross) < 1e-6:
+        raise InputError(f"camera up {validation.vector_text(up)}: is along the line of sight; it must point across it")
+    validation.number(camera.fovy, "camera fovy", low=0.0, high=math.pi - 1e-6, low_open=True)
+    near = validation.positive(camera.near, "camera near")
+    far = validation.number(camera.far, "camera far")
+    if not far > near:
+        raise InputError(f"camera far {far:g}: must be beyond near ({near:g})")
 
 
 def ggsample09_scene(maps: SurfaceMaps | None = None, **overrides) -> Scene:

@@ -16,8 +16,7 @@ from bumpkit.gl.programs import ProgramRecipe
 
 Value = float | tuple[float, ...]
 
-NORMAL_FORMATS = ("rgba8", "rgba16f", "rgba32f")
-"""Texture formats a normal map may be uploaded in (8-bit unorm, or signed half/float)."""
+from bumpkit.validation import NORMAL_FORMATS  # noqa: E402,F401 - one definition (light to import)
 
 NORMAL_DECODE = "sample_normal_map("
 """What a chunk that reads the normal map calls (``shaders/common/normal_decode.glsl``)."""
@@ -36,20 +35,38 @@ class Parameter:
     texture: str | None = None  # set: also a build option of that sampler's texture
     uniform: bool = True        # False: only a texture option (a cube map's size, a pre-blur)
 
+    direction: bool = False     # a direction vector: all components zero points nowhere
+    power_of_two: bool = False  # a texture size that must be 2^k (a cube map's edge)
+
     def check(self, value) -> Value:
+        """The value as the uniform takes it: a number, or a tuple of ``components``
+        numbers (text as a comma list; one number for a vector is a grey shorthand), each
+        finite and in ``minimum..maximum``; a direction must not be all zeros, a texture
+        size a power of two. The one check for ``--set``, scene files, the API and the
+        viewer, so a bad texture option is refused when given, not when drawn."""
+        from bumpkit.validation import parse_number, shown, vector_text
+
         if isinstance(value, str):
-            try:
-                value = [float(part) for part in value.split(",")]
-            except ValueError:
-                raise InputError(f"parameter {self.name}={value!r} is not a number or a comma-separated vector") from None
-        values = [float(v) for v in (value if isinstance(value, (list, tuple)) else [value])]
+            items = value.split(",")
+        else:
+            items = value.tolist() if hasattr(value, "tolist") else value  # numpy arrays and scalars
+            if not isinstance(items, (list, tuple)):
+                items = [items]
+        values = [parse_number(v) for v in items]
+        if not values or any(v is None for v in values):
+            raise InputError(f"parameter {self.name}={shown(value)} is not a number or a comma-separated vector")
         if len(values) == 1 and self.components > 1:
             values = values * self.components  # a grey shorthand: kspec=0.4 means (0.4, 0.4, 0.4, 0.4)
         if len(values) != self.components:
             raise InputError(f"parameter {self.name} takes {self.components} numbers, got {len(values)}")
-        for v in values:
-            if not (math.isfinite(v) and self.minimum <= v <= self.maximum):
-                raise InputError(f"parameter {self.name}={v:g} is outside {self.minimum:g}..{self.maximum:g}")
+        if not all(math.isfinite(v) and self.minimum <= v <= self.maximum for v in values):
+            raise InputError(f"parameter {self.name}={vector_text(values)} is outside {self.minimum:g}..{self.maximum:g}")
+        if self.direction and not any(values):
+            raise InputError(f"parameter {self.name}={vector_text(values)} is a zero vector; "
+                             f"a direction needs a non-zero component")
+        if self.power_of_two and not all(v == int(v) and int(v) & (int(v) - 1) == 0 for v in values):
+            raise InputError(f"parameter {self.name}={vector_text(values)} is not a power of two "
+                             f"(1, 2, 4 ... {self.maximum:g})")
         return values[0] if self.components == 1 else tuple(values)
 
 
@@ -66,10 +83,19 @@ class Choice:
     same_picture: str | None = None
 
     def check(self, value) -> str:
-        value = str(value)
-        if value not in self.options:
-            raise InputError(f"choice {self.name}={value!r}: choose from {', '.join(self.options)}")
-        return value
+        """An option's name (a number is taken as its text: ``steps=16``); an on/off
+        choice also takes what :func:`bumpkit.validation.boolean` does (TOML's true)."""
+        from bumpkit.validation import boolean, is_number, shown
+
+        if set(self.options) == {"off", "on"} and not (isinstance(value, str) and value in self.options):
+            try:
+                return "on" if boolean(value, self.name) else "off"
+            except InputError:
+                pass  # refused below, with the options
+        text = value if isinstance(value, str) else (f"{value:g}" if is_number(value) else None)
+        if text not in self.options:
+            raise InputError(f"choice {self.name}={shown(value)}: choose from {', '.join(self.options)}")
+        return text
 
 
 @dataclass(frozen=True)
@@ -127,6 +153,8 @@ class Technique:
                 defines.update(p.options[p.check(params.get(p.name, p.default))])
             elif p.uniform and (p.name in params or p in self.parameters):
                 uniforms[p.name] = p.check(params.get(p.name, p.default))
+            elif p.name in params:
+                p.check(params[p.name])  # a texture option: checked when given, used when the texture is built
         return defines, uniforms
 
     def texture_options(self, params: Mapping[str, object] | None = None) -> dict[str, dict[str, Value]]:
