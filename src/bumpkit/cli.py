@@ -12,7 +12,7 @@ import sys
 from pathlib import Path
 
 from bumpkit import __version__
-from bumpkit.errors import BumpkitError, InputError
+from bumpkit.errors import BumpkitError, InputError, Interrupted
 
 
 def parse_size(text: str) -> tuple[int, int]:
@@ -106,16 +106,51 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    """Run one command; the exit status.
+
+    0 on success; a :class:`~bumpkit.errors.BumpkitError`'s ``exit_code`` (1, or 2 without
+    OpenGL) after its one line on stderr; 128 + N after a signal N (SIGINT, SIGTERM,
+    SIGHUP: :mod:`bumpkit.interrupts`), temporary files and child processes gone; 1,
+    silently, when the program reading standard output stops early (``| head``), as the
+    Python documentation recommends (``signal``, "Note on SIGPIPE").
+    """
+    from bumpkit import interrupts
+
+    with interrupts.handled():
+        try:
+            try:
+                return _run_command(argv)
+            finally:
+                sys.stdout.flush()  # a reader that left shows here, inside the try
+        except BrokenPipeError:
+            _stdout_to_devnull()
+            return 1
+        except KeyboardInterrupt as stop:  # Interrupted (a signal) or a plain Ctrl-C
+            print(f"bumpkit: {' '.join(str(stop).split()) if isinstance(stop, Interrupted) else 'interrupted'}",
+                  file=sys.stderr)
+            return getattr(stop, "exit_code", 130)
+
+
+def _run_command(argv: list[str] | None) -> int:
+    args = build_parser().parse_args(argv)
     try:
         return int(args.run(args) or 0)
     except BumpkitError as err:
         print(f"bumpkit: {' '.join(str(err).split())}", file=sys.stderr)
         return err.exit_code
-    except KeyboardInterrupt:
-        print("bumpkit: interrupted", file=sys.stderr)
-        return 130
+
+
+def _stdout_to_devnull() -> None:
+    """Point file descriptor 1 at the null device, so that Python's own flush at exit
+    does not fail a second time on the closed pipe."""
+    import os
+
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError):  # stdout replaced by an object without a descriptor
+        pass
 
 
 def require_file(path: Path | None, what: str) -> None:

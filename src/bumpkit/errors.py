@@ -30,3 +30,38 @@ class GLUnavailableError(BumpkitError):
 
 class ShaderCompileError(BumpkitError):
     """GLSL failed to compile or link; the message gives file:line and the driver's text."""
+
+
+class Interrupted(KeyboardInterrupt):
+    """A signal (SIGINT, SIGTERM, SIGHUP) ended the command: :mod:`bumpkit.interrupts`
+    raises it so that ``finally`` blocks and context managers remove temporary files.
+
+    A :class:`KeyboardInterrupt`, so that ``except Exception`` never swallows it. The
+    CLI exits with ``exit_code`` = 128 + the signal's number (130 for SIGINT, 143 for
+    SIGTERM, 129 for SIGHUP), the shells' convention. ``unfinished`` is the output that
+    was being written (and so was not), when there was one.
+    """
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = int(signum)
+        self.unfinished: str | None = None
+
+    @property
+    def exit_code(self) -> int:
+        return 128 + self.signum
+
+    @property
+    def signal_name(self) -> str:
+        import signal
+
+        try:
+            return signal.Signals(self.signum).name
+        except ValueError:
+            return f"signal {self.signum}"
+
+    def __str__(self) -> str:
+        message = f"interrupted by {self.signal_name}"
+        if self.unfinished:
+            message += f"; {self.unfinished} was not written"
+        return message
