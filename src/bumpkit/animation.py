@@ -18,7 +18,9 @@ each the frame nearest its time (:func:`gif_timeline`).
 
 from __future__ import annotations
 
+import errno
 import math
+import os
 import subprocess
 import tempfile
 from pathlib import Path
@@ -29,8 +31,8 @@ import numpy as np
 from bumpkit.errors import OutputError
 from bumpkit.io import atomic_output
 from bumpkit.io._text import describe, one_line, show_path
-from bumpkit.io.atomic import cannot_write, os_reason
-from bumpkit.io.pictures import over_background
+from bumpkit.io.atomic import cannot_write
+from bumpkit.io.pictures import over_background, save_with_pillow
 
 ANIMATION_FORMATS: dict[str, str] = {".mp4": "MP4", ".gif": "GIF"}
 """Animation extension (lower case) -> format."""
@@ -131,12 +133,9 @@ def write_gif(path, frames: Iterable[np.ndarray], *, fps: float = 30.0, seconds:
               for index, _ in timeline]
     # Pillow takes milliseconds and stores int(ms / 10) cs: whole centiseconds go through exactly.
     durations = [10 * delay for _, delay in timeline]
-    try:
-        with atomic_output(path, protect=protect) as tmp:
-            images[0].save(tmp, format="GIF", save_all=True, append_images=images[1:], duration=durations, loop=0,
-                           optimize=False)
-    except OSError as exc:
-        raise cannot_write(path, os_reason(exc)) from exc
+    with atomic_output(path, protect=protect) as tmp:
+        save_with_pillow(images[0], tmp, path, format="GIF", save_all=True, append_images=images[1:],
+                         duration=durations, loop=0, optimize=False)
     return path
 
 
@@ -156,6 +155,17 @@ def _encoder_command(exe: str, size: tuple[int, int], fps: float, target: Path) 
             "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", f"{width}x{height}", "-r", f"{fps:.17g}", "-i", "pipe:0",
             "-an", "-c:v", "libx264", "-crf", str(_MP4_CRF), "-pix_fmt", "yuv420p", "-movflags", "+faststart",
             "-f", "mp4", str(target)]
+
+
+_WRITE_ERRNOS = tuple(getattr(errno, name) for name in ("ENOSPC", "EDQUOT", "EFBIG", "EROFS", "EIO")
+                      if hasattr(errno, name))
+
+
+def _os_cause(message: str) -> str | None:
+    """The operating system's reason a write failed when ``message`` quotes it
+    (``"Error closing file: No space left on device"``), in lower case; else None."""
+    text = message.lower()
+    return next((os.strerror(code).lower() for code in _WRITE_ERRNOS if os.strerror(code).lower() in text), None)
 
 
 def _last_line(stream) -> str:
@@ -222,8 +232,11 @@ def _encode(path: Path, tmp: Path, first: np.ndarray, rest, size, fps: float, ba
         process.wait()
         raise
     if status != 0:
-        raise OutputError(one_line(f"{show_path(path)}: the MP4 encoder failed (ffmpeg exit status {status}): "
-                                   f"{_last_line(messages)}"))
+        said = _last_line(messages)
+        cause = _os_cause(said)
+        if cause is not None:  # ffmpeg's own words for a full disk, a quota, ...
+            raise cannot_write(path, cause)
+        raise OutputError(one_line(f"{show_path(path)}: the MP4 encoder failed (ffmpeg exit status {status}): {said}"))
     if stopped:
         raise OutputError(one_line(f"{show_path(path)}: the MP4 encoder stopped reading after {written} frames"))
     return written

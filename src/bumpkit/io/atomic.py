@@ -8,8 +8,8 @@ import pathlib
 import secrets
 from collections.abc import Iterable, Iterator
 
-from bumpkit.errors import OutputError
-from bumpkit.io._text import one_line, show_path
+from bumpkit.errors import Interrupted, OutputError
+from bumpkit.io._text import describe, one_line, show_path
 
 PathLike = str | os.PathLike[str]
 
@@ -66,8 +66,7 @@ def _create_temp(target: pathlib.Path) -> pathlib.Path:
     if target.is_dir():
         raise cannot_write(target, "it is a folder")
     while True:
-        # Hidden, and keeping the suffix so writers that pick a format from it still work.
-        temp = folder / f".{target.stem}-tmp-{secrets.token_hex(4)}{target.suffix}"
+        temp = folder / _temp_name(target, secrets.token_hex(4))
         try:
             # os.open with 0o666 lets the umask decide the final permissions, as for any
             # newly created file (tempfile.mkstemp would force 0o600).
@@ -81,6 +80,34 @@ def _create_temp(target: pathlib.Path) -> pathlib.Path:
             raise cannot_write(target, os_reason(exc)) from exc
         os.close(fd)
         return temp
+
+
+def _temp_name(target: pathlib.Path, tag: str) -> str:
+    # hidden, and keeping the suffix so writers that pick a format from it still work
+    return f".{target.stem}-tmp-{tag}{target.suffix}"
+
+
+def discard_leftovers(path: PathLike) -> list[pathlib.Path]:
+    """Remove the temporary files :func:`atomic_output` left for ``path`` in a process
+    that died without cleaning up (SIGKILL, the out-of-memory killer); the files removed.
+
+    Only for a caller that knows no writer of ``path`` still runs (``bake``'s parent,
+    once its workers are gone).
+    """
+    target = pathlib.Path(path)
+    prefix, suffix = _temp_name(target, "|").split("|")
+    try:
+        names = [entry.name for entry in target.parent.iterdir()]
+    except OSError:
+        return []
+    removed = []
+    for name in names:
+        tag = name[len(prefix):len(name) - len(suffix)]
+        if (name.startswith(prefix) and name.endswith(suffix) and len(tag) == 8
+                and all(c in "0123456789abcdef" for c in tag)):
+            _discard(target.parent / name)
+            removed.append(target.parent / name)
+    return removed
 
 
 def _discard(temp: pathlib.Path) -> None:
@@ -112,33 +139,101 @@ def atomic_output(path: PathLike, *, protect: Iterable[PathLike] = ()) -> Iterat
     Yields
     ------
     pathlib.Path
-        An empty temporary file in the same folder as ``path``, with the same suffix.
-        Write the output there (replacing it is fine).
+        An empty temporary file ``.<stem>-tmp-<8 hex digits><suffix>`` in the folder of
+        ``path``. Write the output there (replacing it is fine).
 
     Raises
     ------
     OutputError
         ``"<path>: refusing to overwrite an input file"`` if ``path`` is one of
         ``protect``; ``"<path>: cannot write: <reason>"`` if the folder is missing or
-        not writable, or the final rename fails.
+        not writable, if the block raises :class:`OSError` (a full disk: ``no space left
+        on device``; the file size limit: ``file too large``), if the block raises
+        anything else while the disk is full or the file at its size limit (a library's
+        own error about a failed write, see :func:`failure_cause`), or if the final
+        rename fails.
 
     Notes
     -----
-    If the block raises (any exception, ``KeyboardInterrupt`` included) the temporary
-    file is deleted and ``path`` is left as it was. The rename is atomic (same folder),
-    so readers see either the old file or the complete new one.
+    Whatever the block raises (:class:`KeyboardInterrupt` and
+    :class:`~bumpkit.errors.Interrupted` included) the temporary file is deleted and
+    ``path`` is left as it was. The rename is atomic (same folder), so readers see either
+    the old file or the complete new one. Creating the temporary file and renaming it
+    are :func:`bumpkit.interrupts.deferred`, so a signal can only arrive before the
+    temporary file exists, while it is being written (it is removed), or after the
+    rename (the new file is complete).
     """
+    from bumpkit.interrupts import deferred
+
     target = pathlib.Path(path)
     check_not_protected(target, protect)
-    temp = _create_temp(target)
+    temp: pathlib.Path | None = None
     try:
+        with deferred():
+            temp = _create_temp(target)
         yield temp
-    except BaseException:
-        _discard(temp)
-        raise
-    try:
         _flush_to_disk(temp)
-        os.replace(temp, target)
-    except OSError as exc:
-        _discard(temp)
-        raise cannot_write(target, os_reason(exc)) from exc
+        with deferred():
+            os.replace(temp, target)
+            temp = None
+    except BaseException as exc:
+        failure = _as_output_error(target, temp, exc)
+        if temp is not None:
+            _discard(temp)
+        if failure is None:
+            raise
+        raise failure from exc
+
+
+def _as_output_error(target: pathlib.Path, temp: pathlib.Path | None, exc: BaseException) -> OutputError | None:
+    """The one-line error to raise instead of ``exc``, or None to let ``exc`` through."""
+    if isinstance(exc, Interrupted):
+        if temp is not None and exc.unfinished is None:
+            exc.unfinished = show_path(target)
+        return None
+    if not isinstance(exc, Exception):
+        return None
+    if isinstance(exc, OSError) and exc.strerror:
+        return cannot_write(target, os_reason(exc))
+    cause = failure_cause(target.parent, temp)
+    if cause is not None:
+        return cannot_write(target, cause)
+    if isinstance(exc, OSError):
+        return cannot_write(target, describe(exc))
+    return None
+
+
+_FULL_BYTES = 64 * 1024
+"""A file system with less than this available is full for every practical purpose."""
+
+
+def failure_cause(folder: PathLike, temp: PathLike | None = None) -> str | None:
+    """Why a write into ``folder`` failed when the library that failed does not say
+    (numpy's ``"262144 requested and 5088 written"``, Pillow's ``"encoder error -2"``):
+    ``"file too large"`` when ``temp`` has reached the process's file size limit
+    (``ulimit -f``, ``RLIMIT_FSIZE``), ``"no space left on device"`` when the file
+    system of ``folder`` has less than 64 KiB left for this user; None otherwise."""
+    limit = _file_size_limit()
+    if limit is not None and temp is not None:
+        try:
+            if os.stat(temp).st_size >= limit:
+                return "file too large"
+        except OSError:
+            pass
+    try:
+        stats = os.statvfs(folder)
+    except (AttributeError, OSError):  # no statvfs (Windows), or the folder went
+        return None
+    blocks = stats.f_bfree if hasattr(os, "geteuid") and os.geteuid() == 0 else stats.f_bavail
+    if blocks * stats.f_frsize < _FULL_BYTES:
+        return "no space left on device"
+    return None
+
+
+def _file_size_limit() -> int | None:
+    try:
+        import resource
+    except ImportError:
+        return None
+    soft, _hard = resource.getrlimit(resource.RLIMIT_FSIZE)
+    return None if soft == resource.RLIM_INFINITY else soft

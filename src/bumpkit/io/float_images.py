@@ -16,18 +16,13 @@ optional ``A``.
 
 from __future__ import annotations
 
-import contextlib
-import io
-import os
 import pathlib
-import sys
-import tempfile
-import threading
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable
 
 import numpy as np
 
 from bumpkit.io._arrays import image_planes
+from bumpkit.io._c_output import captured_c_output as _captured_c_output
 from bumpkit.io._text import describe, show_path
 from bumpkit.io.atomic import PathLike, atomic_output, cannot_write, os_reason
 from bumpkit.io.images import MAX_PIXELS, check_size, input_error, read_head
@@ -48,7 +43,6 @@ _EXR_MAGIC = b"\x76\x2f\x31\x01"
 _NPY_MAGIC = b"\x93NUMPY"
 _WRITE_NAMES = {1: ("Y",), 2: ("R", "G"), 3: ("R", "G", "B"), 4: ("R", "G", "B", "A")}
 _RGBA = ("R", "G", "B", "A")
-_c_output_lock = threading.Lock()
 
 
 def is_float_image_path(path: PathLike) -> bool:
@@ -85,40 +79,6 @@ def read_float_image(path: PathLike, *, max_pixels: int = MAX_PIXELS) -> np.ndar
     if not np.isfinite(pixels).all():
         raise input_error(file, "contains non-finite values (NaN or infinity)")
     return pixels
-
-
-@contextlib.contextmanager
-def _captured_c_output() -> Iterator[list[str]]:
-    """Collect what the OpenEXR library prints into a list of lines instead.
-
-    The library reports corrupt files on the process's standard streams (from C, and
-    through Python's ``sys.stdout``) before raising; bumpkit puts the first line into its
-    own one-line error instead. Both the file descriptors and the Python streams are
-    redirected for the duration.
-    """
-    lines: list[str] = []
-    python_text = io.StringIO()
-    with _c_output_lock, tempfile.TemporaryFile(mode="w+b") as sink:
-        for stream in (sys.stdout, sys.stderr):
-            with contextlib.suppress(Exception):
-                stream.flush()
-        saved = []
-        try:
-            for fd in (1, 2):
-                try:
-                    saved.append((fd, os.dup(fd)))
-                    os.dup2(sink.fileno(), fd)
-                except OSError:
-                    continue
-            with contextlib.redirect_stdout(python_text), contextlib.redirect_stderr(python_text):
-                yield lines
-        finally:
-            for fd, copy in saved:
-                os.dup2(copy, fd)
-                os.close(copy)
-            sink.seek(0)
-            text = sink.read().decode("utf-8", "replace") + python_text.getvalue()
-            lines.extend(line.strip() for line in text.splitlines() if line.strip())
 
 
 def _read_exr(path: pathlib.Path, max_pixels: int) -> np.ndarray:
@@ -246,7 +206,9 @@ def write_exr(
             except Exception as exc:
                 error = exc
         if error is not None:
-            raise cannot_write(target, lines[0] if lines else describe(error)) from error
+            # the library names the temporary file; the user knows the output's name
+            reason = (lines[0] if lines else describe(error)).replace(str(temp), str(target))
+            raise cannot_write(target, reason) from error
     return target
 
 
@@ -259,11 +221,8 @@ def write_npy(path: PathLike, array: np.ndarray, *, protect: Iterable[PathLike] 
     if np.asarray(array).ndim == 2:
         data = data[:, :, 0]
     target = pathlib.Path(path)
-    try:
-        with atomic_output(target, protect=protect) as temp, open(temp, "wb") as stream:
-            np.save(stream, np.ascontiguousarray(data), allow_pickle=False)
-    except OSError as exc:
-        raise cannot_write(target, os_reason(exc)) from exc
+    with atomic_output(target, protect=protect) as temp, open(temp, "wb") as stream:
+        np.save(stream, np.ascontiguousarray(data), allow_pickle=False)
     return target
 
 

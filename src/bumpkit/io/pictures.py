@@ -16,14 +16,16 @@ Every picture is written atomically and never over an input (``protect``).
 
 from __future__ import annotations
 
+import io
 import pathlib
 from collections.abc import Iterable, Sequence
 
 import numpy as np
 
 from bumpkit.errors import OutputError
+from bumpkit.io._c_output import captured_c_output
 from bumpkit.io._text import one_line, show_path
-from bumpkit.io.atomic import PathLike, atomic_output, cannot_write, os_reason
+from bumpkit.io.atomic import PathLike, atomic_output
 from bumpkit.io.png_writer import to_png_samples, write_png
 
 PICTURE_FORMATS: dict[str, str] = {
@@ -95,12 +97,40 @@ def write_picture(
         samples = over_background(samples, background)
     target = pathlib.Path(path)
     picture = _pillow_image(samples)
-    try:
-        with atomic_output(target, protect=protect) as temp:
-            picture.save(temp, format=kind, **_PILLOW_OPTIONS[kind])
-    except OSError as exc:  # a full disk, a vanished folder: the user's to fix
-        raise cannot_write(target, os_reason(exc)) from exc
+    with atomic_output(target, protect=protect) as temp:
+        save_with_pillow(picture, temp, target, format=kind, **_PILLOW_OPTIONS[kind])
     return target
+
+
+def save_with_pillow(picture, temp: pathlib.Path, target: PathLike, **options) -> None:
+    """``picture.save`` into ``temp`` so that every failed write is an error.
+
+    Given a file with a descriptor, Pillow's encoders write to the descriptor from C and
+    miss short writes: on a full disk or at the file size limit a JPEG or GIF comes out
+    truncated and no error is raised. Given a file object without one, they write through
+    Python, which raises (``OSError(ENOSPC)``, ``EFBIG``). What libtiff prints about a
+    failure becomes the error's text (Pillow only says "encoder error -2").
+    """
+    with open(temp, "w+b") as stream, captured_c_output() as said:
+        try:
+            picture.save(_WithoutDescriptor(stream), **options)
+        except OSError as exc:
+            if exc.strerror or not said:
+                raise
+            raise OSError(said[0].replace(str(temp), str(target))) from exc
+
+
+class _WithoutDescriptor:
+    """A file object that hides its descriptor (``fileno`` is unsupported)."""
+
+    def __init__(self, stream):
+        self._stream = stream
+
+    def fileno(self):
+        raise io.UnsupportedOperation("fileno")
+
+    def __getattr__(self, name):
+        return getattr(self._stream, name)
 
 
 def over_background(samples: np.ndarray, background: Sequence[float]) -> np.ndarray:
@@ -135,4 +165,5 @@ def _pillow_image(samples: np.ndarray):
     return Image.fromarray(np.ascontiguousarray(planes))  # uint8: L, LA, RGB or RGBA from the shape
 
 
-__all__ = ["PICTURE_CHOICES", "PICTURE_FORMATS", "over_background", "picture_format", "picture_note", "write_picture"]
+__all__ = ["PICTURE_CHOICES", "PICTURE_FORMATS", "over_background", "picture_format", "picture_note", "save_with_pillow",
+           "write_picture"]

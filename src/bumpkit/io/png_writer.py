@@ -16,7 +16,7 @@ from typing import BinaryIO
 import numpy as np
 
 from bumpkit.io._arrays import image_planes
-from bumpkit.io.atomic import PathLike, atomic_output, cannot_write, os_reason
+from bumpkit.io.atomic import PathLike, atomic_output
 
 _SIGNATURE = b"\x89PNG\r\n\x1a\n"
 _COLOUR_TYPE = {1: 0, 2: 4, 3: 2, 4: 6}  # channel count -> PNG colour type (L, LA, RGB, RGBA)
@@ -61,11 +61,8 @@ def write_png(
     """
     pixels = to_png_samples(array, bits)
     target = pathlib.Path(path)
-    try:
-        with atomic_output(target, protect=protect) as temp, open(temp, "wb") as stream:
-            encode_png(stream, pixels, bits)
-    except OSError as exc:  # a full disk, a vanished folder: the user's to fix
-        raise cannot_write(target, os_reason(exc)) from exc
+    with atomic_output(target, protect=protect) as temp, open(temp, "wb") as stream:
+        encode_png(stream, pixels, bits)
     return target
 
 

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from bumpkit.errors import InputError
+from bumpkit.errors import InputError, OutputError
 from bumpkit.io import read_image
 from bumpkit.io._text import one_line, show_path
 
@@ -36,6 +36,13 @@ def image_from_file(path: str | os.PathLike[str]) -> np.ndarray:
     return _frozen(read_image(path))
 
 
+def _no_copy(owner, what: str, exc: OSError) -> OutputError:
+    from bumpkit.io.atomic import os_reason
+
+    return OutputError(one_line(f"{show_path(owner)}: {what}: cannot write the temporary copy it is decoded from "
+                                f"in {tempfile.gettempdir()}: {os_reason(exc)}"))
+
+
 def image_from_bytes(data: bytes, *, owner: str | os.PathLike[str], what: str, mime_type: str | None = None) -> np.ndarray:
     """Decode an image held in memory (a glTF buffer view or data URI).
 
@@ -45,11 +52,17 @@ def image_from_bytes(data: bytes, *, owner: str | os.PathLike[str], what: str, m
     if suffix is None:
         suffix = next((s for magic, s in _MAGIC_SUFFIXES if data.startswith(magic)), ".png")
     # bumpkit.io reads from files; a private temporary file keeps one decoder for all
-    handle, name = tempfile.mkstemp(suffix=suffix, prefix="bumpkit-texture-")
+    try:
+        handle, name = tempfile.mkstemp(suffix=suffix, prefix="bumpkit-texture-")
+    except OSError as exc:
+        raise _no_copy(owner, what, exc) from exc
     temp = Path(name)
     try:
-        with os.fdopen(handle, "wb") as stream:
-            stream.write(data)
+        try:
+            with os.fdopen(handle, "wb") as stream:
+                stream.write(data)
+        except OSError as exc:  # a full temporary folder
+            raise _no_copy(owner, what, exc) from exc
         try:
             return _frozen(read_image(temp))
         except InputError as err:
