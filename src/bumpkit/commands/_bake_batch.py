@@ -5,16 +5,23 @@ makes, planned and checked before anything is written: no output may be an input
 inputs may not make the same output, and an existing output is refused unless ``--force``
 is given. Tasks then run in this process or in ``--jobs N`` worker processes (spawned, so
 numba's thread pool is never forked), each output written atomically.
+
+Workers die with their parent: a signal to the parent (:mod:`bumpkit.interrupts`) stops
+them at once, each removing its task's temporary files, and a parent killed outright
+(SIGKILL) takes them along too (``PR_SET_PDEATHSIG``); with them gone, multiprocessing's
+resource tracker, which lives as long as one of them holds its pipe, ends as well.
 """
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 import os
 import sys
 import time
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -85,12 +92,62 @@ def check_outputs(tasks: Iterable[Task], inputs: Iterable[Path], *, force: bool)
     refuse_existing(outputs, force=force)
 
 
-def _worker_init(threads: int) -> None:
+def _worker_init(threads: int, parent_pid: int) -> None:
+    from bumpkit.interrupts import worker_handlers
+
+    worker_handlers(parent_pid)  # signals end it (its task's temporary files removed), and so does its parent's end
     try:
         import numba
     except ImportError:
         return
     numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
+
+
+def _worker_run(work: Callable[[Task], Outcome], task: Task) -> Outcome:
+    from bumpkit.interrupts import worker_task
+
+    with worker_task():
+        return _guarded(work, task)
+
+
+WORKER_GRACE_S = 10.0
+"""How long stopped workers get to remove their temporary files before they are killed."""
+
+
+def _wake_manager(pool: ProcessPoolExecutor) -> None:
+    """Make the pool's manager thread look at all its workers again.
+
+    ``submit`` wakes it before it starts the worker it adds (CPython 3.11); a manager
+    already waiting then never sees that worker die, and a killed worker (SIGKILL, the
+    out-of-memory killer) would hang the batch instead of breaking the pool.
+    """
+    wakeup = getattr(pool, "_executor_manager_thread_wakeup", None)
+    if wakeup is not None:
+        wakeup.wakeup()
+
+
+def _end_workers(pool: ProcessPoolExecutor, unfinished: Sequence[Task]) -> None:
+    """Stop every worker of ``pool`` now: SIGTERM (each removes its task's temporary
+    files and exits), SIGKILL for any still there after :data:`WORKER_GRACE_S`; then
+    remove what a killed worker left of the ``unfinished`` tasks' outputs."""
+    from bumpkit.io.atomic import discard_leftovers
+
+    # pid -> Process; Python 3.14's terminate_workers() is the first public way to this
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    for process in processes:
+        with contextlib.suppress(OSError, ValueError, AttributeError):
+            process.terminate()
+    deadline = time.monotonic() + WORKER_GRACE_S
+    for process in processes:
+        with contextlib.suppress(OSError, ValueError, AttributeError):
+            process.join(max(0.0, deadline - time.monotonic()))
+            if process.is_alive():
+                process.kill()
+                process.join()
+    pool.shutdown(wait=False, cancel_futures=True)
+    for task in unfinished:
+        for output in task.outputs:
+            discard_leftovers(output)
 
 
 def _cores() -> int:
@@ -112,7 +169,9 @@ def run_tasks(
     With ``jobs > 1`` tasks run in that many spawned processes, the CPU cores shared out
     among them (each numba kernel gets ``cores // jobs`` threads). A task's
     :class:`~bumpkit.errors.BumpkitError` becomes its outcome's error; other exceptions
-    are bugs and propagate.
+    are bugs and propagate, and so does :class:`~bumpkit.errors.Interrupted`, after the
+    workers have been stopped. A worker that dies (killed, out of memory) ends the batch
+    with a :class:`~bumpkit.errors.BumpkitError`.
     """
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
@@ -130,15 +189,21 @@ def run_tasks(
             workers = min(jobs, len(tasks))
             context = multiprocessing.get_context("spawn")
             threads = max(1, _cores() // workers)
-            with ProcessPoolExecutor(workers, mp_context=context, initializer=_worker_init, initargs=(threads,)) as pool:
-                futures = {pool.submit(_guarded, work, task): index for index, task in enumerate(tasks)}
-                try:
-                    for future in as_completed(futures):
-                        outcomes[futures[future]] = future.result()
-                        progress.advance(bar)
-                except BaseException:
-                    pool.shutdown(wait=True, cancel_futures=True)
-                    raise
+            pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_worker_init,
+                                       initargs=(threads, os.getpid()))
+            try:
+                futures = {pool.submit(_worker_run, work, task): index for index, task in enumerate(tasks)}
+                _wake_manager(pool)
+                for future in as_completed(futures):
+                    outcomes[futures[future]] = future.result()
+                    progress.advance(bar)
+            except BrokenProcessPool:
+                _end_workers(pool, [task for index, task in enumerate(tasks) if index not in outcomes])
+                raise BumpkitError("bake: a worker process ended unexpectedly (killed, or out of memory?)") from None
+            except BaseException:  # a signal (Interrupted), a bug: the workers go too, at once
+                _end_workers(pool, [task for index, task in enumerate(tasks) if index not in outcomes])
+                raise
+            pool.shutdown(wait=True)
     return [outcomes[index] for index in range(len(tasks))]
 
 
