@@ -22,11 +22,12 @@ import numba
 import numpy as np
 
 from bumpkit.analysis.height_field import HeightField
+from bumpkit.numba_cache import njit_cached
 
 _MIN_STEPS = 64  # elevation steps over the volume's depth even for head-on rays
 
 
-@numba.njit(cache=True, nogil=True)
+@njit_cached(nogil=True)
 def _height(heights, u, v):
     rows, cols = heights.shape
     x = u * cols - 0.5
@@ -44,7 +45,7 @@ def _height(heights, u, v):
     return top * (1.0 - fy) + bottom * fy
 
 
-@numba.njit(cache=True, nogil=True)
+@njit_cached(nogil=True)
 def _step(scale, pu, pv, cols, rows, step_texels):
     footprint = max(abs(pu) * cols, abs(pv) * rows)
     de = scale / _MIN_STEPS
@@ -53,7 +54,7 @@ def _step(scale, pu, pv, cols, rows, step_texels):
     return max(de, 1e-12)
 
 
-@numba.njit(cache=True, nogil=True)
+@njit_cached(nogil=True)
 def _trace(heights, scale, bias, uv0, per_e, step_texels, out_uv, out_e):
     rows, cols = heights.shape
     top = scale + bias
@@ -84,7 +85,7 @@ def _trace(heights, scale, bias, uv0, per_e, step_texels, out_uv, out_e):
         out_uv[k, 1] = v0 + hit * pv
 
 
-@numba.njit(cache=True, nogil=True)
+@njit_cached(nogil=True)
 def _shadowed(heights, scale, bias, uv, e0, per_e, step_texels, out):
     rows, cols = heights.shape
     top = scale + bias

@@ -20,6 +20,8 @@ import numpy as np
 from numba import prange
 from numba.extending import overload
 
+from bumpkit.numba_cache import njit_cached
+
 __all__ = ["normals_u8", "normals_units"]
 
 
@@ -57,7 +59,7 @@ def _units_overload(v):
     return None
 
 
-@numba.njit(parallel=True, cache=True, nogil=True)
+@njit_cached(parallel=True, nogil=True)
 def normals_u8(height, lut, alpha, out):
     """uint8 heights: copy table entries, ``lut[ny + 255, nx + 255]`` and ``alpha[h]``."""
     rows, cols = height.shape
@@ -77,7 +79,7 @@ def normals_u8(height, lut, alpha, out):
             dst[x, 3] = alpha[row[x]]
 
 
-@numba.njit(parallel=True, cache=True, nogil=True)
+@njit_cached(parallel=True, nogil=True)
 def normals_units(height, nz, out):
     """uint16 / float32 / float64 heights: the reference's float32 arithmetic per texel.
 

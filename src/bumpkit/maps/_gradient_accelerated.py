@@ -23,12 +23,14 @@ import numba
 import numpy as np
 from numba import prange
 
+from bumpkit.numba_cache import njit_cached
+
 __all__ = ["band_count", "central_normals", "separable_normals"]
 
 _BANDS_PER_THREAD = 4
 
 
-@numba.njit(cache=True, inline="always")
+@njit_cached(inline="always")
 def _source_index(i, n, wrap):
     if wrap:
         return i % n  # Python semantics: non-negative for negative i
@@ -44,7 +46,7 @@ def band_count(rows: int) -> int:
     return max(1, min(rows, numba.get_num_threads() * _BANDS_PER_THREAD))
 
 
-@numba.njit(cache=True, inline="always")
+@njit_cached(inline="always")
 def _finish_row(gxr, gyr, zr, kx, ky, alpha_row, alpha_offset, alpha_scale, dst):
     """One row of output from its gradient sums (see :func:`central_normals`).
 
@@ -80,7 +82,7 @@ def _finish_row(gxr, gyr, zr, kx, ky, alpha_row, alpha_offset, alpha_scale, dst)
         dst[x, 3] = alpha_offset + alpha_scale * np.float32(alpha_row[x])
 
 
-@numba.njit(parallel=True, cache=True, nogil=True)
+@njit_cached(parallel=True, nogil=True)
 def central_normals(height, wrap, bands, kx, ky, alpha, alpha_offset, alpha_scale, out):
     r"""Normals (or offsets) from central differences in sample units.
 
@@ -111,7 +113,7 @@ def central_normals(height, wrap, bands, kx, ky, alpha, alpha_offset, alpha_scal
             _finish_row(gxr, gyr, zr, kx, ky, alpha[r], alpha_offset, alpha_scale, out[r])
 
 
-@numba.njit(cache=True, inline="always")
+@njit_cached(inline="always")
 def _filter_row(source, pad, radius, wrap, d1, d2, s0, s1, s2, dx, sx):
     """Horizontal derivative ``dx`` and smoothing ``sx`` of one source row."""
     cols = source.shape[0]
@@ -132,7 +134,7 @@ def _filter_row(source, pad, radius, wrap, d1, d2, s0, s1, s2, dx, sx):
             sx[x] = s0 * pad[c] + s1 * (pad[c + 1] + pad[c - 1]) + s2 * (pad[c + 2] + pad[c - 2])
 
 
-@numba.njit(parallel=True, cache=True, nogil=True)
+@njit_cached(parallel=True, nogil=True)
 def separable_normals(height, wrap, bands, radius, d1, d2, s0, s1, s2, kx, ky, alpha, alpha_offset, alpha_scale, out):
     r"""Normals (or offsets) from a separable kernel (see :mod:`bumpkit.maps.kernels`).
 
