@@ -118,11 +118,13 @@ def worker_handlers(parent_pid: int) -> None:
     """Set a pool worker up (call it from the pool's initializer).
 
     :data:`SIGNALS` end the worker: at once when it is idle, by unwinding the task with
-    :class:`~bumpkit.errors.Interrupted` inside :func:`worker_task`. The worker also
-    ends when its parent does, see :func:`end_with_parent`.
+    :class:`~bumpkit.errors.Interrupted` inside :func:`worker_task`; one the worker
+    inherited as ignored (its parent runs under ``nohup``) stays ignored, as in the
+    parent. The worker also ends when its parent does, see :func:`end_with_parent`.
     """
     for signum in SIGNALS:
-        signal.signal(signum, _worker_signal)
+        if signal.getsignal(signum) is not signal.SIG_IGN:
+            signal.signal(signum, _worker_signal)
     end_with_parent(parent_pid)
 
 

@@ -94,9 +94,3 @@ def still_alive(processes: list[Proc], timeout: float = 10.0) -> list[Proc]:
         if not left or time.monotonic() > deadline:
             return left
         time.sleep(0.05)
-
-
-@pytest.fixture
-def needs_proc():
-    if not Path("/proc/self/stat").exists():
-        pytest.skip("child processes are looked up in /proc (Linux)")

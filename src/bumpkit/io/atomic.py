@@ -191,8 +191,8 @@ def _as_output_error(target: pathlib.Path, temp: pathlib.Path | None, exc: BaseE
         if temp is not None and exc.unfinished is None:
             exc.unfinished = show_path(target)
         return None
-    if not isinstance(exc, Exception):
-        return None
+    if temp is None or not isinstance(exc, Exception):
+        return None  # no temporary file yet (its creation failed, and said why), or not an error
     if isinstance(exc, OSError) and exc.strerror:
         return cannot_write(target, os_reason(exc))
     cause = failure_cause(target.parent, temp)
