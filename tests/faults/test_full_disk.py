@@ -225,3 +225,25 @@ def test_a_full_temporary_folder_while_decoding_an_embedded_texture(tmp_path, mo
     decoded = image_from_bytes(data, owner="model.glb", what="image 0")  # with room: as before
     assert np.array_equal(np.rint(decoded * 255).astype(np.uint8), picture)
     assert list(private.iterdir()) == []
+
+
+# --- the same through the command line: one line, status 1, nothing left ---------------------
+
+COMMANDS = {
+    "render": (lambda d: ["render", "--size", "64x48", "-o", d / "out.png"], "out.png"),
+    "tangents": (lambda d: ["tangents", REPO / "tests/data/conformance/NormalTangentTest/NormalTangentTest.glb",
+                            "-o", d / "out.glb"], "out.glb"),
+    "homework-init": (lambda d: ["homework", "init", d / "hw"], "hw/ggsample09.vert"),
+}
+
+
+@pytest.mark.parametrize("command", list(COMMANDS))
+def test_a_full_disk_through_the_command_line(tmp_path, command):
+    from tests.faults.conftest import cli
+
+    arguments, name = COMMANDS[command]
+    process = cli(arguments(tmp_path), cwd=tmp_path, faults={"BUMPKIT_FAULT_FREE": "0"})
+    out, err = process.communicate(timeout=120)
+    assert process.returncode == 1
+    assert err.decode().splitlines() == [f"bumpkit: {tmp_path / name}: cannot write: {FULL}"]
+    assert [p for p in tmp_path.rglob("*") if p.is_file()] == []
