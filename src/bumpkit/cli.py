@@ -126,8 +126,7 @@ def main(argv: list[str] | None = None) -> int:
             _stdout_to_devnull()
             return 1
         except KeyboardInterrupt as stop:  # Interrupted (a signal) or a plain Ctrl-C
-            print(f"bumpkit: {' '.join(str(stop).split()) if isinstance(stop, Interrupted) else 'interrupted'}",
-                  file=sys.stderr)
+            _say(f"bumpkit: {' '.join(str(stop).split()) if isinstance(stop, Interrupted) else 'interrupted'}")
             return getattr(stop, "exit_code", 130)
 
 
@@ -136,8 +135,16 @@ def _run_command(argv: list[str] | None) -> int:
     try:
         return int(args.run(args) or 0)
     except BumpkitError as err:
-        print(f"bumpkit: {' '.join(str(err).split())}", file=sys.stderr)
+        _say(f"bumpkit: {' '.join(str(err).split())}")
         return err.exit_code
+
+
+def _say(line: str) -> None:
+    """One line on stderr; nothing when stderr is gone (the terminal closed: SIGHUP)."""
+    try:
+        print(line, file=sys.stderr)
+    except (OSError, ValueError):
+        pass
 
 
 def _stdout_to_devnull() -> None:
