@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 
 from bumpkit import __version__, validation
-from bumpkit.errors import BumpkitError, InputError
+from bumpkit.errors import BumpkitError, InputError, Interrupted
 
 
 def option_type(check, name: str):
@@ -155,17 +155,59 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run one command; the exit status.
+
+    0 on success; a :class:`~bumpkit.errors.BumpkitError`'s ``exit_code`` (1 the job failed, 2 a usage error,
+    3 the environment) after its one line on stderr; 128 + N after a signal N (SIGINT, SIGTERM,
+    SIGHUP: :mod:`bumpkit.interrupts`), temporary files and child processes gone; 1,
+    silently, when the program reading standard output stops early (``| head``), as the
+    Python documentation recommends (``signal``, "Note on SIGPIPE").
+    """
+    from bumpkit import interrupts
+
+    with interrupts.handled():
+        try:
+            try:
+                return _run_command(argv)
+            finally:
+                sys.stdout.flush()  # a reader that left shows here, inside the try
+        except BrokenPipeError:
+            _stdout_to_devnull()
+            return 1
+        except KeyboardInterrupt as stop:  # Interrupted (a signal) or a plain Ctrl-C
+            _say(f"bumpkit: {' '.join(str(stop).split()) if isinstance(stop, Interrupted) else 'interrupted'}")
+            return getattr(stop, "exit_code", 130)
+
+
+def _run_command(argv: list[str] | None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
-    parser = build_parser(argv)
-    args = parser.parse_args(argv)
+    args = build_parser(argv).parse_args(argv)
     try:
         return int(args.run(args) or 0)
     except BumpkitError as err:
-        print(f"bumpkit: {' '.join(str(err).split())}", file=sys.stderr)
+        _say(f"bumpkit: {' '.join(str(err).split())}")
         return err.exit_code
-    except KeyboardInterrupt:
-        print("bumpkit: interrupted", file=sys.stderr)
-        return 130
+
+
+def _say(line: str) -> None:
+    """One line on stderr; nothing when stderr is gone (the terminal closed: SIGHUP)."""
+    try:
+        print(line, file=sys.stderr)
+    except (OSError, ValueError):
+        pass
+
+
+def _stdout_to_devnull() -> None:
+    """Point file descriptor 1 at the null device, so that Python's own flush at exit
+    does not fail a second time on the closed pipe."""
+    import os
+
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError):  # stdout replaced by an object without a descriptor
+        pass
 
 
 def require_file(path: Path | None, what: str) -> None:
