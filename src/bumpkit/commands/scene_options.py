@@ -86,18 +86,20 @@ def load_maps(args, default_material: str = "planet") -> SurfaceMaps:
 
     import numpy as np
 
-    from bumpkit.io import read_height, read_image
-    from bumpkit.io.map_kinds import looks_like_height_map, looks_like_normal_map
+    from bumpkit.io import load_image, read_height, read_image
+    from bumpkit.io.map_kinds import looks_like_height_map, looks_like_normal_map, preview
     from bumpkit.render.library import material
 
     base = material(args.material or default_material)
     changes, names = {}, []
+    # each map is read once into its final array and converted in place: a map needs
+    # its decoded samples and itself, never a float copy of the file beside it
     if args.color is not None:
         changes["color"] = read_image(args.color, channels=4)
         names.append(args.color.name)
     if args.height is not None:
-        pixels = read_image(args.height)
-        if looks_like_normal_map(pixels) and not looks_like_height_map(pixels):
+        probe = preview(load_image(args.height))
+        if looks_like_normal_map(probe) and not looks_like_height_map(probe):
             raise InputError(f"{args.height}: this looks like a normal map (bluish, unit vectors), not a height map; "
                              f"give it with --normal, or make heights with: bumpkit bake height {args.height} -o HEIGHT.png")
         changes["height"] = read_height(args.height)
@@ -105,17 +107,17 @@ def load_maps(args, default_material: str = "planet") -> SurfaceMaps:
         names.append(args.height.name)
     normal_path = getattr(args, "normal", None)
     if normal_path is not None:
-        pixels = read_image(normal_path)
-        if looks_like_height_map(pixels):
+        normal = read_image(normal_path, channels=4)  # grey files come back with R = G = B
+        if looks_like_height_map(normal):
             raise InputError(f"{normal_path}: this is a grey image, a height map rather than a normal map; "
                              f"give it with --height, or bake one with: bumpkit bake normal {normal_path} -o NORMAL.png")
-        if pixels.shape[2] < 3:
-            raise InputError(f"{normal_path}: a normal map needs 3 channels, the file has {pixels.shape[2]}")
-        n = pixels[..., :3] * 2.0 - 1.0
+        rgb = normal[..., :3]
+        rgb *= np.float32(2.0)
+        rgb -= np.float32(1.0)
         height = changes.get("height", base.height)
-        if height.shape != n.shape[:2]:
-            height = np.zeros(n.shape[:2], np.float32)  # the alpha (sea mask) only where sizes agree
-        changes["normal"] = np.concatenate([n, height[..., None]], axis=2).astype(np.float32)
+        # the alpha (sea mask) only where sizes agree
+        normal[..., 3] = height if height.shape == normal.shape[:2] else 0.0
+        changes["normal"] = normal
         names.append(normal_path.name)
     if names:
         changes["name"] = "+".join(names)

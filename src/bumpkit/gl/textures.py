@@ -2,13 +2,17 @@
 and the sampler-name -> texture-unit table every program shares.
 
 Arrays have row 0 = top of the image; rows are uploaded in that order without flipping,
-so row 0 lands at texture coordinate t = 0, as the original program does.
+so row 0 lands at texture coordinate t = 0, as the original program does. Arrays are
+handed to the driver as they are (no bytes copy), and 8-bit uploads are converted in
+row blocks: a colour map needs its float32 self, the 8-bit texels (a quarter of it)
+and one block.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from bumpkit.budget import row_blocks
 from bumpkit.maps import encode_unorm8
 
 SAMPLER_UNITS = {
@@ -27,9 +31,14 @@ _FLOAT_DTYPES = {"rgba16f": "f2", "rgba32f": "f4"}
 
 
 def to_unorm8(pixels: np.ndarray) -> np.ndarray:
+    """``round(clip(p, 0, 1) * 255)`` as uint8, computed in row blocks (uint8 passes through)."""
     if pixels.dtype == np.uint8:
         return pixels
-    return np.round(np.clip(pixels, 0.0, 1.0) * 255.0).astype(np.uint8)
+    out = np.empty(pixels.shape, dtype=np.uint8)
+    row_bytes = max(1, pixels[:1].size) * 8
+    for rows in row_blocks(pixels.shape[0], row_bytes):
+        out[rows] = np.round(np.clip(pixels[rows], 0.0, 1.0) * 255.0)
+    return out
 
 
 def as_rgba(pixels: np.ndarray) -> np.ndarray:
@@ -39,13 +48,28 @@ def as_rgba(pixels: np.ndarray) -> np.ndarray:
     channels = pixels.shape[2]
     if channels == 4:
         return pixels
-    if channels == 1:
-        return np.concatenate([np.repeat(pixels, 3, axis=2), np.ones_like(pixels)], axis=2)
-    if channels == 2:
-        return np.concatenate([np.repeat(pixels[..., :1], 3, axis=2), pixels[..., 1:]], axis=2)
-    if channels == 3:
-        return np.concatenate([pixels, np.ones_like(pixels[..., :1])], axis=2)
-    raise ValueError(f"cannot use a {channels}-channel image as a colour map")
+    if not 1 <= channels <= 3:
+        raise ValueError(f"cannot use a {channels}-channel image as a colour map")
+    out = np.empty(pixels.shape[:2] + (4,), dtype=pixels.dtype)
+    colour = pixels[..., :1] if channels <= 2 else pixels[..., :3]
+    out[..., :3] = colour
+    out[..., 3] = pixels[..., 1] if channels == 2 else 1
+    return out
+
+
+def rgba_unorm8(pixels: np.ndarray) -> np.ndarray:
+    """:func:`as_rgba` then :func:`to_unorm8`, in row blocks: no float RGBA copy."""
+    pixels = np.asarray(pixels)
+    if pixels.ndim == 2:
+        pixels = pixels[..., None]
+    if pixels.ndim != 3 or not 1 <= pixels.shape[2] <= 4:
+        raise ValueError(f"cannot use an image of shape {pixels.shape} as a colour map")
+    if pixels.shape[2] == 4:
+        return to_unorm8(pixels)
+    out = np.empty(pixels.shape[:2] + (4,), dtype=np.uint8)
+    for rows in row_blocks(pixels.shape[0], pixels.shape[1] * 4 * 8):
+        out[rows] = to_unorm8(as_rgba(pixels[rows]))
+    return out
 
 
 def _sampling(ctx, tex, *, repeat: bool, mipmaps: bool = False):
@@ -61,20 +85,20 @@ def _sampling(ctx, tex, *, repeat: bool, mipmaps: bool = False):
 def color_texture(ctx, rgba: np.ndarray, *, repeat: bool = False, mipmaps: bool = False):
     """Colour-type map as RGBA8; defaults are ggsample09's colour map: bilinear, no
     mipmaps, clamp-to-edge. Grey and RGB arrays are expanded (alpha 1)."""
-    rgba = as_rgba(np.asarray(rgba))
-    h, w = rgba.shape[:2]
-    tex = ctx.texture((w, h), 4, np.ascontiguousarray(to_unorm8(rgba)).tobytes())
+    texels = np.ascontiguousarray(rgba_unorm8(rgba))
+    h, w = texels.shape[:2]
+    tex = ctx.texture((w, h), 4, texels)
     return _sampling(ctx, tex, repeat=repeat, mipmaps=mipmaps)
 
 
 def color_texture_levels(ctx, levels: list[np.ndarray], *, repeat: bool = True):
     """A colour texture whose mip levels are given (e.g. coverage-preserving ones)."""
-    base = to_unorm8(as_rgba(levels[0]))
+    base = np.ascontiguousarray(rgba_unorm8(levels[0]))
     h, w = base.shape[:2]
-    tex = ctx.texture((w, h), 4, np.ascontiguousarray(base).tobytes())
+    tex = ctx.texture((w, h), 4, base)
     tex.build_mipmaps()  # allocates the chain; each level is then overwritten
     for i, level in enumerate(levels[1:], start=1):
-        tex.write(np.ascontiguousarray(to_unorm8(as_rgba(level))).tobytes(), level=i)
+        tex.write(np.ascontiguousarray(rgba_unorm8(level)), level=i)
     tex.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR)
     tex.repeat_x = tex.repeat_y = repeat
     return tex
@@ -84,7 +108,7 @@ def scalar_texture(ctx, values: np.ndarray, *, repeat: bool = True, mipmaps: boo
     """A one-channel float32 map (R32F): heights, gloss; trilinear with mipmaps by default."""
     values = np.ascontiguousarray(values, dtype=np.float32)
     h, w = values.shape[:2]
-    tex = ctx.texture((w, h), 1, values.tobytes(), dtype="f4")
+    tex = ctx.texture((w, h), 1, values, dtype="f4")
     return _sampling(ctx, tex, repeat=repeat, mipmaps=mipmaps)
 
 
@@ -93,7 +117,7 @@ def signed_texture(ctx, values: np.ndarray, *, repeat: bool = True, mipmaps: boo
     values = np.ascontiguousarray(values, dtype=np.float32)
     h, w = values.shape[:2]
     components = 1 if values.ndim == 2 else values.shape[2]
-    tex = ctx.texture((w, h), components, values.tobytes(), dtype="f4")
+    tex = ctx.texture((w, h), components, values, dtype="f4")
     return _sampling(ctx, tex, repeat=repeat, mipmaps=mipmaps)
 
 
@@ -114,7 +138,7 @@ def normal_texture(ctx, normal_map: np.ndarray, fmt: str = "rgba8"):
             data = data.astype(np.float16)
     else:
         raise ValueError(f"unknown normal map format {fmt!r}")
-    tex = ctx.texture((w, h), 4, np.ascontiguousarray(data).tobytes(), dtype=dtype)
+    tex = ctx.texture((w, h), 4, np.ascontiguousarray(data), dtype=dtype)
     return _sampling(ctx, tex, repeat=True)
 
 

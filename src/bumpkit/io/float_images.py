@@ -27,6 +27,7 @@ from collections.abc import Iterable, Iterator
 
 import numpy as np
 
+from bumpkit.budget import check_memory, row_blocks
 from bumpkit.io._arrays import image_planes
 from bumpkit.io._text import describe, show_path
 from bumpkit.io.atomic import PathLike, atomic_output, cannot_write, os_reason
@@ -72,7 +73,13 @@ def read_float_image(path: PathLike, *, max_pixels: int = MAX_PIXELS) -> np.ndar
     ------
     InputError
         Missing, empty, truncated or corrupt file; the wrong format for its suffix;
-        unsupported channels, dtype or shape; too large; non-finite values.
+        unsupported channels, dtype or shape; too large, or over the memory budget
+        (:mod:`bumpkit.budget`, estimated from the header); non-finite values.
+
+    Notes
+    -----
+    The result is filled channel by channel (EXR) or copied from a memory map (``.npy``),
+    so reading needs the result plus, for EXR, the channels as the library returns them.
     """
     file = pathlib.Path(path)
     suffix = file.suffix.lower()
@@ -82,9 +89,15 @@ def read_float_image(path: PathLike, *, max_pixels: int = MAX_PIXELS) -> np.ndar
         pixels = _read_npy(file, max_pixels)
     else:
         raise input_error(file, f"not a float image file (expected {' or '.join(FLOAT_SUFFIXES)})")
-    if not np.isfinite(pixels).all():
+    if not _all_finite(pixels):
         raise input_error(file, "contains non-finite values (NaN or infinity)")
     return pixels
+
+
+def _all_finite(pixels: np.ndarray) -> bool:
+    """No NaN or infinity, checked block by block (no full-size mask)."""
+    row_bytes = pixels.shape[1] * pixels.shape[2]
+    return all(np.isfinite(pixels[rows]).all() for rows in row_blocks(pixels.shape[0], row_bytes))
 
 
 @contextlib.contextmanager
@@ -126,18 +139,31 @@ def _read_exr(path: pathlib.Path, max_pixels: int) -> np.ndarray:
         raise input_error(path, "not an OpenEXR file (wrong magic number)")
     import OpenEXR
 
-    def header_window():
+    def header_layout():
         with OpenEXR.File(str(path), header_only=True) as exr:
-            return exr.header()["dataWindow"]
+            header = exr.header()
+            return header["dataWindow"], [channel.name for channel in header.get("channels") or ()]
 
-    def pixel_planes():
-        with OpenEXR.File(str(path), separate_channels=True) as exr:
+    def pixel_arrays():
+        # not separate_channels: the library then gives R, G, B (, A) interleaved, in that
+        # order, as one array: as float32 files store them, that is the result itself
+        with OpenEXR.File(str(path)) as exr:
             return {name: np.asarray(ch.pixels) for name, ch in exr.channels().items()}
 
-    low, high = _exr_call(path, header_window)
+    (low, high), stored = _exr_call(path, header_layout)
     width, height = int(high[0] - low[0] + 1), int(high[1] - low[1] + 1)
     check_size(path, width, height, max_pixels)
-    channels = _exr_call(path, pixel_planes)
+    # the library returns every stored channel (up to 4 bytes a sample), then up to 4
+    # float32 channels are filled from them
+    check_memory(path, width * height * 4 * (max(len(stored), 1) + min(len(stored), 4)),
+                 f"reading this {width}x{height} OpenEXR image with {len(stored)} channel(s)")
+    arrays = _exr_call(path, pixel_arrays)
+    channels = {}
+    for key, array in arrays.items():
+        if key not in stored and array.ndim == 3 and len(key) == array.shape[2] and set(key) <= set(stored):
+            channels.update({letter: array[:, :, k] for k, letter in enumerate(key)})
+        else:
+            channels[key] = array
     names = set(channels)
     if names and names <= set(_RGBA):
         order = [name for name in _RGBA if name in names]
@@ -146,10 +172,15 @@ def _read_exr(path: pathlib.Path, max_pixels: int) -> np.ndarray:
     else:
         listed = ", ".join(sorted(names)) or "none"
         raise input_error(path, f"unsupported OpenEXR channels ({listed}); expected R, G, B, A or Y")
-    planes = [channels[name] for name in order]
-    if any(plane.shape != (height, width) for plane in planes):
+    if any(channels[name].shape != (height, width) for name in order):
         raise input_error(path, "OpenEXR channels with subsampling are not supported")
-    return np.stack([plane.astype(np.float32) for plane in planes], axis=2)
+    whole = arrays.get("".join(order))
+    if len(arrays) == 1 and whole is not None and whole.ndim == 3 and whole.dtype == np.float32:
+        return np.ascontiguousarray(whole)
+    out = np.empty((height, width, len(order)), dtype=np.float32)
+    for k, name in enumerate(order):
+        out[:, :, k] = channels[name]
+    return out
 
 
 def _exr_call(path: pathlib.Path, call):
@@ -183,8 +214,16 @@ def _read_npy(path: pathlib.Path, max_pixels: int) -> np.ndarray:
     if array.dtype.kind != "f":
         raise input_error(path, f"expected a float array, got dtype {array.dtype}")
     check_size(path, array.shape[1], array.shape[0], max_pixels)
-    pixels = np.array(array, dtype=np.float32)
-    return pixels if pixels.ndim == 3 else pixels[:, :, np.newaxis]
+    planes = 1 if array.ndim == 2 else array.shape[2]
+    check_memory(path, array.shape[0] * array.shape[1] * planes * 4,
+                 f"reading this {array.shape[1]}x{array.shape[0]} .npy image as float32")
+    if array.ndim == 2:
+        array = array[:, :, np.newaxis]
+    try:
+        # copied from the memory map: the file's own bytes are never held twice
+        return np.array(array, dtype=np.float32)
+    except OSError as exc:
+        raise input_error(path, f"cannot read: {os_reason(exc)}") from exc
 
 
 def _float_planes(array: np.ndarray) -> np.ndarray:

@@ -12,6 +12,14 @@ Conventions shared by every function here:
   colour key (tRNS) adds an alpha channel. Bilevel images become L with 0/255.
 * Every problem with a file is an :class:`~bumpkit.errors.InputError` whose one-line
   message starts with the path.
+* Memory: the size and sample layout are read from the header first, and an image whose
+  decoding (and conversion to float32, for the ``read_*`` functions) would need more than
+  the memory budget (:mod:`bumpkit.budget`) is refused before any pixel is decoded.
+  Conversions write into their result channel by channel, in row blocks or in place, so
+  that reading needs at most the decoded samples plus the float32 result (1.25 times
+  the float32 result for 8-bit colour maps, at most twice it), besides the decoder's
+  own buffer: Pillow's image (up to 4 bytes a pixel); for 16-bit colour PNGs, which
+  pypng decodes, possibly the decompressed rows five times over.
 """
 
 from __future__ import annotations
@@ -29,6 +37,7 @@ import numpy as np
 import png
 from PIL import Image, UnidentifiedImageError
 
+from bumpkit.budget import check_memory, row_blocks
 from bumpkit.errors import InputError
 from bumpkit.io._text import describe, one_line, show_path
 
@@ -39,6 +48,9 @@ MAX_PIXELS: int = 16384 * 16384
 
 MAX_SIDE: int = 32768
 """Largest width or height :func:`load_image` accepts."""
+
+CONVERSION_OVERHEAD: int = 1 << 20
+"""Bytes the memory estimate adds for row blocks and small objects while converting."""
 
 _FORMATS = ("PNG", "JPEG", "BMP", "GIF", "WEBP", "TGA")  # TGA last: it has no magic number
 _FORMAT_NAMES = "PNG, JPEG, TGA, BMP, GIF or WebP"
@@ -100,7 +112,7 @@ def load_image(path: PathLike, *, max_pixels: int = MAX_PIXELS) -> LoadedImage:
     ------
     InputError
         Missing, empty or unreadable file; not a supported image; truncated or corrupt
-        data; zero-size image; image too large.
+        data; zero-size image; image too large, or over the memory budget.
 
     Notes
     -----
@@ -108,7 +120,12 @@ def load_image(path: PathLike, *, max_pixels: int = MAX_PIXELS) -> LoadedImage:
     roughly a second per megapixel for typical (filtered) files. Everything else is
     decoded by Pillow.
     """
-    file = pathlib.Path(path)
+    return _load(pathlib.Path(path), max_pixels, float_channels=0)
+
+
+def _load(file: pathlib.Path, max_pixels: int, *, float_channels: int | None) -> LoadedImage:
+    """:func:`load_image`, whose memory check also counts the float32 result the caller
+    makes next: ``float_channels`` channels (None: as many as the image has)."""
     head = read_head(file)
     png_header = None
     if head.startswith(_PNG_SIGNATURE):
@@ -116,9 +133,35 @@ def load_image(path: PathLike, *, max_pixels: int = MAX_PIXELS) -> LoadedImage:
         check_size(file, png_header.width, png_header.height, max_pixels)
         if png_header.bit_depth == 16 and png_header.colour_type in (2, 4, 6):
             # Pillow reads these as 8-bit (and LA as RGBA), so they go through pypng.
+            planes = {2: 3, 4: 2, 6: 4}[png_header.colour_type]
+            keyed = planes + (png_header.colour_type == 2)  # a tRNS colour key adds alpha
+            # pypng may hold the decompressed rows up to five times over (an IDAT chunk
+            # inflated at once, then copied into its row buffer), besides the compressed chunk
+            _check_decode_memory(file, png_header.width, png_header.height, f"{planes * 16}-bit",
+                                 decoder=10 * planes, samples=2 * keyed, floats=_float_bytes(float_channels, keyed),
+                                 extra=file.stat().st_size)
             return LoadedImage(file, _decode_png16(file), 16)
-    pixels = _decode_with_pillow(file, head, png_header, max_pixels)
+    pixels = _decode_with_pillow(file, head, png_header, max_pixels, float_channels)
     return LoadedImage(file, pixels, 16 if pixels.dtype == np.uint16 else 8)
+
+
+def _float_bytes(float_channels: int | None, channels: int) -> int:
+    return 4 * (channels if float_channels is None else float_channels)
+
+
+def _check_decode_memory(path: pathlib.Path, width: int, height: int, mode: str, *, decoder: int, samples: int,
+                         floats: int, extra: int = 0) -> None:
+    """Refuse an image whose decoding would exceed the memory budget.
+
+    Bytes per pixel: ``decoder`` held by the decoder while the samples are copied out,
+    ``samples`` for the samples, ``floats`` for the caller's float32 result; ``extra``
+    bytes besides, and :data:`CONVERSION_OVERHEAD` for the row blocks. The need is the
+    larger of the two stages:
+    ``pixels * max(decoder + samples, samples + floats) + extra + overhead``.
+    """
+    need = width * height * max(decoder + samples, samples + floats) + extra + CONVERSION_OVERHEAD
+    action = f"decoding this {width}x{height} {mode} image" + (" to float32" if floats else "")
+    check_memory(path, need, action)
 
 
 def read_image(path: PathLike, *, channels: int | None = None) -> np.ndarray:
@@ -144,33 +187,42 @@ def read_image(path: PathLike, *, channels: int | None = None) -> np.ndarray:
         As for :func:`load_image`, or a colour image where 1 or 2 channels are asked for.
     ValueError
         ``channels`` is not None or 1..4.
+
+    Notes
+    -----
+    Each result channel is ``sample / (2**bits - 1)`` written straight into the result,
+    so the only memory beyond the result is the decoded samples.
     """
     if channels not in (None, 1, 2, 3, 4):
         raise ValueError(f"channels must be None or 1..4, not {channels!r}")
-    image = load_image(path)
-    values = image.as_float()
-    have = values.shape[2]
+    image = _load(pathlib.Path(path), MAX_PIXELS, float_channels=channels)
+    have = image.pixels.shape[2]
     if channels is None or channels == have:
-        return values
+        return image.as_float()
     if channels <= 2 and have > 2:
         raise input_error(
             path,
             f"expected a greyscale image for {channels} channel(s), "
             f"but it is {image.mode} ({have} channels)",
         )
-    if channels <= 2:
-        colour = values[:, :, :1]
-    elif have <= 2:
-        colour = np.repeat(values[:, :, :1], 3, axis=2)
-    else:
-        colour = values[:, :, :3]
-    if channels in (1, 3):
-        return np.ascontiguousarray(colour)
-    if have in (2, 4):
-        alpha = values[:, :, have - 1 :]
-    else:
-        alpha = np.ones(colour.shape[:2] + (1,), dtype=np.float32)
-    return np.concatenate([colour, alpha], axis=2)
+    colour = [0] if channels <= 2 else ([0, 0, 0] if have <= 2 else [0, 1, 2])
+    alpha = [have - 1 if have in (2, 4) else None] if channels in (2, 4) else []
+    return _float_planes(image, colour + alpha)
+
+
+def _float_planes(image: LoadedImage, sources: list[int | None]) -> np.ndarray:
+    """float32 ``(H, W, len(sources))``: channel k is sample channel ``sources[k]`` scaled
+    to [0, 1], or 1 where ``sources[k]`` is None."""
+    pixels = image.pixels
+    out = np.empty(pixels.shape[:2] + (len(sources),), dtype=np.float32)
+    top = np.float32((1 << image.bits) - 1)
+    for k, source in enumerate(sources):
+        if source is None:
+            out[:, :, k] = 1.0
+        else:
+            # the samples are cast to float32 and divided in float32, as as_float does
+            np.divide(pixels[:, :, source], top, out=out[:, :, k])
+    return out
 
 
 def read_height(path: PathLike, *, channel: str = "luminance") -> np.ndarray:
@@ -199,33 +251,66 @@ def read_height(path: PathLike, *, channel: str = "luminance") -> np.ndarray:
     InputError
         As for :func:`load_image`; an unknown ``channel``; ``"a"`` on an image without
         alpha.
+
+    Notes
+    -----
+    The heights are computed in row blocks; where a pixel's samples take at least the 4
+    bytes of a float32 (RGBA8, LA16, RGB16, RGBA16) they are written over the samples'
+    own memory, so that reading needs no more than the decoded samples and a block.
     """
     name = channel.lower()
     if name not in ("luminance", "r", "g", "b", "a"):
         raise input_error(path, f"unknown height channel {channel!r} (expected luminance, r, g, b or a)")
-    image = load_image(path)
+    image = _load(pathlib.Path(path), MAX_PIXELS, float_channels=1)
     pixels = image.pixels
     have = pixels.shape[2]
-    top = float((1 << image.bits) - 1)
     if name == "a":
         if have not in (2, 4):
             raise input_error(path, f"has no alpha channel (it is {image.mode})")
-        return _scaled(pixels[:, :, have - 1], top)
-    if have <= 2:
-        return _scaled(pixels[:, :, 0], top)
-    if name != "luminance":
-        return _scaled(pixels[:, :, "rgb".index(name)], top)
-    red, green, blue = pixels[:, :, 0], pixels[:, :, 1], pixels[:, :, 2]
-    if np.array_equal(red, green) and np.array_equal(green, blue):
-        return _scaled(red, top)
-    luma = (0.2126 * red + 0.7152 * green + 0.0722 * blue) / top
-    # The weights sum to 1 only up to rounding; white must not exceed 1.
-    return np.clip(luma, 0.0, 1.0).astype(np.float32)
+        plane = have - 1
+    elif have <= 2:
+        plane = 0
+    elif name != "luminance":
+        plane = "rgb".index(name)
+    else:
+        plane = 0 if _is_grey(pixels) else None
+    return _height_plane(pixels, plane, float((1 << image.bits) - 1))
 
 
-def _scaled(samples: np.ndarray, top: float) -> np.ndarray:
-    out = samples.astype(np.float32)
-    out /= np.float32(top)
+def _is_grey(pixels: np.ndarray) -> bool:
+    """R == G == B at every pixel (checked block by block)."""
+    for rows in row_blocks(pixels.shape[0], pixels.shape[1] * 3):
+        block = pixels[rows]
+        if not (np.array_equal(block[:, :, 0], block[:, :, 1]) and np.array_equal(block[:, :, 1], block[:, :, 2])):
+            return False
+    return True
+
+
+def _height_plane(pixels: np.ndarray, plane: int | None, top: float) -> np.ndarray:
+    """float32 ``(H, W)``: sample channel ``plane`` / ``top``, or (``plane`` None) the
+    Rec. 709 luma of RGB clipped to [0, 1]; written over ``pixels`` when they are large
+    enough (see :func:`read_height`), else into a new array."""
+    height, width, channels = pixels.shape
+    row_bytes = width * channels * pixels.itemsize
+    in_place = pixels.flags.c_contiguous and pixels.flags.writeable and channels * pixels.itemsize >= 4
+    if in_place:
+        # float row y lies in bytes [4 W y, 4 W (y + 1)): never past the end of sample
+        # row y, so going forward each block overwrites only rows already read.
+        out = pixels.reshape(-1).view(np.uint8)[: height * width * 4].view(np.float32).reshape(height, width)
+    else:
+        out = np.empty((height, width), dtype=np.float32)
+    scale = np.float32(top)
+    for rows in row_blocks(height, row_bytes + width * 24):
+        block = pixels[rows].copy() if in_place else pixels[rows]
+        if plane is not None:
+            values = block[:, :, plane].astype(np.float32)
+            values /= scale
+        else:
+            red, green, blue = block[:, :, 0], block[:, :, 1], block[:, :, 2]
+            luma = (0.2126 * red + 0.7152 * green + 0.0722 * blue) / top
+            # The weights sum to 1 only up to rounding; white must not exceed 1.
+            values = np.clip(luma, 0.0, 1.0).astype(np.float32)
+        out[rows] = values
     return out
 
 
@@ -324,6 +409,7 @@ def _decode_with_pillow(
     head: bytes,
     png_header: _PngHeader | None,
     max_pixels: int,
+    float_channels: int | None,
 ) -> np.ndarray:
     with _pillow_limit_lifted():
         try:
@@ -338,6 +424,9 @@ def _decode_with_pillow(
             raise input_error(path, f"cannot read the image header: {describe(exc)}") from exc
     with image:
         check_size(path, image.width, image.height, max_pixels)
+        decoder, samples, channels = _pillow_costs(image)
+        _check_decode_memory(path, image.width, image.height, image.mode, decoder=decoder, samples=samples,
+                             floats=_float_bytes(float_channels, channels))
         try:
             image.load()
         except Image.DecompressionBombError as exc:
@@ -349,6 +438,29 @@ def _decode_with_pillow(
             # raises instead of handing out a partly decoded image.
             raise input_error(path, f"cannot decode {image.format} image: {describe(exc)}") from exc
         return _pillow_pixels(path, image, png_header)
+
+
+def _pillow_costs(image: Image.Image) -> tuple[int, int, int]:
+    """(bytes per pixel Pillow holds while the samples are copied out, bytes per pixel of
+    the samples, their channels) for an opened, not yet decoded image.
+
+    Pillow stores 1, L and P images in 1 byte per pixel, I;16 in 2, every other mode in
+    4; the samples are copied out (and converted) in row blocks. A colour key adds an
+    alpha channel.
+    """
+    mode = image.mode
+    core = 1 if mode in ("1", "L", "P") else 2 if mode.startswith("I;16") else 4
+    keyed = image.info.get("transparency") is not None
+    if mode in ("1", "L", "I") or mode.startswith("I;16"):
+        channels = 1 + keyed
+    elif mode == "LA":
+        channels = 2
+    elif mode in ("RGB", "P"):
+        channels = 3 + keyed
+    else:
+        channels = 4
+    size = 2 if mode.startswith("I") else 1
+    return core, channels * size, channels
 
 
 def _unidentified(
@@ -374,31 +486,46 @@ def _pillow_pixels(
     key = image.info.get("transparency")
     if mode in ("P", "PA"):
         target = "RGBA" if mode == "PA" or key is not None else "RGB"
-        return np.array(image.convert(target))
+        return _pillow_array(path, image, np.uint8, convert=target)
     if mode == "1":
-        pixels = np.array(image.convert("L"))
+        pixels = _pillow_array(path, image, np.uint8, convert="L")
     elif mode in ("L", "LA", "RGB", "RGBA"):
-        pixels = np.array(image)
-    elif mode.startswith("I;16"):
-        pixels = np.array(image).astype(np.uint16)  # native byte order
-    elif mode == "I":
-        pixels = np.array(image)
-        if pixels.min() < 0 or pixels.max() > 65535:
-            raise input_error(path, "32-bit integer samples outside 0..65535 are not supported")
-        pixels = pixels.astype(np.uint16)
+        pixels = _pillow_array(path, image, np.uint8)
+    elif mode.startswith("I;16") or mode == "I":
+        pixels = _pillow_array(path, image, np.uint16)  # native byte order
     elif mode == "F":
         raise input_error(path, "floating-point images are not supported")
     else:
         # CMYK, YCbCr, LAB, RGBX, premultiplied RGBa, ...
         has_alpha = "A" in image.getbands() or "a" in image.getbands()
-        pixels = np.array(image.convert("RGBA" if has_alpha else "RGB"))
+        pixels = _pillow_array(path, image, np.uint8, convert="RGBA" if has_alpha else "RGB")
         key = None
-    if pixels.ndim == 2:
-        pixels = pixels[:, :, np.newaxis]
     if key is not None and pixels.shape[2] in (1, 3):
         top = 65535 if pixels.dtype == np.uint16 else 255
         pixels = _add_colour_key_alpha(pixels, _scaled_key(key, png_header), top)
     return pixels
+
+
+def _pillow_array(path: pathlib.Path, image: Image.Image, dtype, *, convert: str | None = None) -> np.ndarray:
+    """A decoded Pillow image's samples as ``(H, W, C)`` ``dtype``, copied out (and
+    converted to mode ``convert``) in row blocks: ``np.array(image)`` would hold a
+    second copy of the samples as bytes, a full-size conversion a second image.
+    32-bit integer samples (mode I) must lie in 0..65535."""
+    width, height = image.size
+    out = None
+    for rows in row_blocks(height, width * 8):
+        block = image.crop((0, rows.start, width, rows.stop))
+        if convert is not None:
+            block = block.convert(convert)
+        values = np.asarray(block)
+        if values.ndim == 2:
+            values = values[:, :, np.newaxis]
+        if values.dtype.kind == "i" and (values.min() < 0 or values.max() > 65535):
+            raise input_error(path, "32-bit integer samples outside 0..65535 are not supported")
+        if out is None:
+            out = np.empty((height, width, values.shape[2]), dtype=dtype)
+        out[rows] = values
+    return out
 
 
 def _scaled_key(
@@ -416,10 +543,15 @@ def _scaled_key(
 def _add_colour_key_alpha(pixels: np.ndarray, key: int | tuple[int, ...], top: int) -> np.ndarray:
     """Append an alpha channel: 0 where the pixel equals the colour key, ``top`` elsewhere."""
     wanted = [int(v) for v in np.atleast_1d(key)]
-    if len(wanted) != pixels.shape[2]:
+    channels = pixels.shape[2]
+    if len(wanted) != channels:
         return pixels  # a malformed key; the pixels are still valid without it
-    transparent = np.ones(pixels.shape[:2], dtype=bool)
-    for index, value in enumerate(wanted):
-        transparent &= pixels[:, :, index] == value
-    alpha = np.where(transparent, 0, top).astype(pixels.dtype)
-    return np.concatenate([pixels, alpha[:, :, np.newaxis]], axis=2)
+    out = np.empty(pixels.shape[:2] + (channels + 1,), dtype=pixels.dtype)
+    for rows in row_blocks(pixels.shape[0], pixels.shape[1] * (channels + 1) * pixels.itemsize):
+        block = pixels[rows]
+        transparent = np.ones(block.shape[:2], dtype=bool)
+        for index, value in enumerate(wanted):
+            transparent &= block[:, :, index] == value
+        out[rows, :, :channels] = block
+        out[rows, :, channels] = np.where(transparent, 0, top)
+    return out
