@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from bumpkit.cli import main
+from bumpkit.errors import InputError
 from bumpkit.mesh import load_model
 from bumpkit.mesh.gltf_document import GltfDocument
 from bumpkit.mesh.tangents import corner_tangents
@@ -131,7 +132,11 @@ def test_external_buffers_and_images_keep_working_from_another_folder(tmp_path, 
     assert written["buffers"][0]["uri"] == "../q.bin"
     assert written["images"][0]["uri"] == "../normal%20map.png"
     assert written["buffers"][1]["uri"].startswith("data:application/octet-stream;base64,")
-    model = load_model(out)
+    # the written file refers to files outside its own folder: read only when allowed
+    with pytest.raises(InputError, match=r"buffer 0 uri '\.\./q\.bin' lies outside the model's folder .*"
+                                         r"--allow-external-files"):
+        load_model(out)
+    model = load_model(out, allow_external_files=True)
     np.testing.assert_allclose(model.meshes[0][0].tangents, np.tile([1, 0, 0, 1], (4, 1)))
     assert model.materials[0].normal_texture.image.shape == (2, 2, 3)
 

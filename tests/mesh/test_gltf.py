@@ -101,7 +101,7 @@ def test_points_and_lines_are_refused(tmp_path, mode, name):
     b = GltfBuilder()
     b.node(mesh=b.mesh({"POSITION": QUAD_POSITIONS}, mode=mode, name="Wire"))
     path = b.write_glb(tmp_path / "w.glb")
-    with pytest.raises(InputError, match=rf"w\.glb: mesh 'Wire' is drawn as {name}: bumpkit draws triangles only"):
+    with pytest.raises(InputError, match=rf"w\.glb: mesh 'Wire' primitive 0 is drawn as {name}: bumpkit draws triangles only"):
         load_model(path)
 
 
@@ -291,7 +291,7 @@ def test_error_index_out_of_range(tmp_path):
     def mutate(b):
         b.json["accessors"][3]["componentType"] = 5123
         b.blob[b.json["bufferViews"][3]["byteOffset"]] = 9  # first index -> 9
-    with pytest.raises(InputError, match=r"mesh 'mesh 0': index 9 \(accessor 3\) is out of range, the primitive has 4"):
+    with pytest.raises(InputError, match=r"mesh 'mesh 0' primitive 0: index 9 \(accessor 3\) is out of range, the primitive has 4 vertices"):
         load_model(write_bad(tmp_path, mutate))
 
 

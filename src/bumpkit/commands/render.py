@@ -7,8 +7,8 @@ from pathlib import Path
 
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.commands.scene_options import (
-    add_map_options, add_technique_options, apply_scene_file, build_scene, check_inputs, input_paths, model_file,
-    print_listing, resolve_technique, warn_missing_alpha,
+    add_external_files_option, add_map_options, add_technique_options, apply_scene_file, build_scene, check_inputs,
+    input_paths, model_file, print_listing, resolve_technique, warn_missing_alpha,
 )
 
 
@@ -30,6 +30,7 @@ def register(sub) -> None:
     p.add_argument("--fps", type=positive_float, default=30.0, help="animation frame rate (default 30)")
     add_force_option(p)
     add_map_options(p)
+    add_external_files_option(p)
     p.set_defaults(run=run)
 
 
@@ -59,7 +60,8 @@ def run(args: argparse.Namespace) -> int:
         from bumpkit.render.model_scene import model_scene
 
         scene, technique, params = model_scene(model, aspect=args.size[0] / args.size[1], settings=args.settings,
-                                               technique=args.technique)
+                                               technique=args.technique,
+                                               allow_external_files=args.allow_external_files)
     else:
         scene = build_scene(args, preset)
     if args.animate is not None:

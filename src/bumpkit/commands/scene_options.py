@@ -39,6 +39,13 @@ def add_map_options(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--normal-format", choices=NORMAL_FORMATS, default=None, help="internal format of the normal map texture (default: the preset's, rgba8)")
 
 
+def add_external_files_option(parser: argparse.ArgumentParser) -> None:
+    """``--allow-external-files``, for the commands that load model files."""
+    parser.add_argument("--allow-external-files", action="store_true",
+                        help="let a model read buffers, textures and material libraries outside its own folder "
+                             "(../ paths, absolute paths, links pointing out); refused by default")
+
+
 def add_technique_options(parser: argparse.ArgumentParser, *, default_preset: str = "ggsample09-bump") -> None:
     parser.set_defaults(default_preset=default_preset)
     group = parser.add_argument_group("technique")

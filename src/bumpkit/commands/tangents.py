@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from bumpkit.commands.outputs import add_force_option, check_outputs
+from bumpkit.commands.scene_options import add_external_files_option
 
 
 def register(sub) -> None:
@@ -21,6 +22,7 @@ def register(sub) -> None:
     p.add_argument("input", type=Path, help="input .gltf or .glb")
     p.add_argument("-o", "--output", type=Path, required=True, help="output .gltf or .glb (never the input)")
     p.add_argument("--replace", action="store_true", help="regenerate tangents that the file already has")
+    add_external_files_option(p)
     add_force_option(p)
     p.add_argument("-q", "--quiet", action="store_true", help="print only the output path")
     p.set_defaults(run=run)
@@ -41,7 +43,7 @@ def run(args: argparse.Namespace) -> int:
     if source.suffix.lower() not in (".gltf", ".glb"):
         raise InputError(f"{source}: not a glTF file (expected .gltf or .glb)")
     check_outputs([output], force=args.force, protect=[source])
-    doc = GltfDocument(source)
+    doc = GltfDocument(source, allow_external_files=args.allow_external_files)
     required = doc.json.get("extensionsRequired") or []
     if required:
         raise InputError(f"{source}: requires the glTF extension(s) {', '.join(required)}; "
@@ -58,4 +60,4 @@ def run(args: argparse.Namespace) -> int:
 def _external_files(doc) -> list[Path]:
     """Buffer and image files the input refers to: never to be overwritten either."""
     uris = [b.get("uri") for b in doc.json.get("buffers", [])] + [i.get("uri") for i in doc.json.get("images", [])]
-    return [doc.resolve_uri(u) for u in uris if u and not u.startswith("data:") and "://" not in u]
+    return [doc.uri_path(u) for u in uris if isinstance(u, str) and not u.startswith("data:") and "://" not in u]

@@ -15,8 +15,8 @@ from pathlib import Path
 
 from bumpkit.commands.outputs import add_force_option, check_outputs
 from bumpkit.commands.scene_options import (
-    add_map_options, add_technique_options, apply_scene_file, build_scene, check_inputs, input_paths, print_listing,
-    resolve_technique,
+    add_external_files_option, add_map_options, add_technique_options, apply_scene_file, build_scene, check_inputs,
+    input_paths, print_listing, resolve_technique,
 )
 
 
@@ -48,6 +48,7 @@ def register(sub) -> None:
                    help="run the viewer from a command file (see bumpkit.viewer.script): for tests and recordings")
     add_force_option(p, "let the script's screenshot and save-state files replace files that exist already")
     add_map_options(p)
+    add_external_files_option(p)
     p.epilog = ("--mesh also takes primitive:NAME (a bumpkit.mesh primitive) or a .gltf/.glb/.obj file. "
                 "Keys (bumpkit.viewer.view_input): Esc quit, F12 screenshot (Shift: the view only), Space play/pause, "
                 "V split view, R reset camera, H hide the panel. Drop image or model files on the window to load them.")
@@ -91,7 +92,8 @@ def view_options(args):
         phase = preset.phase if args.time is None else args.time
     return ViewerOptions(scene=scene, left=left, right=right, split=split, view_size=tuple(args.size),
                          stage_name=stage_name, mesh=mesh_spec, playing=not args.paused, phase=phase, script=script,
-                         screenshot_dir=args.screenshot_dir, protect=tuple(input_paths(args)))
+                         screenshot_dir=args.screenshot_dir, protect=tuple(input_paths(args)),
+                         allow_external_files=args.allow_external_files)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -36,11 +36,13 @@ from dataclasses import replace
 import numpy as np
 
 from bumpkit.mesh.gltf_document import GltfDocument
+from bumpkit.mesh.gltf_primitive import MODE_NAMES, check_mode, primitive_triangles, primitive_where, triangulate
 from bumpkit.mesh.mesh import Mesh
 from bumpkit.mesh.model import MaterialDesc, Model, TextureRef
 from bumpkit.mesh.pbr import roughness_to_shininess, specular_from_metallic
 from bumpkit.mesh.tangents import generate_tangents
 from bumpkit.mesh.texture_images import image_from_bytes, image_from_file
+from bumpkit.mesh.validate import validate_geometry, validate_mesh
 
 WRAP_NAMES = {10497: "repeat", 33071: "clamp", 33648: "mirror"}
 FILTER_NAMES = {
@@ -48,16 +50,18 @@ FILTER_NAMES = {
     9984: "nearest_mipmap_nearest", 9985: "linear_mipmap_nearest",
     9986: "nearest_mipmap_linear", 9987: "linear_mipmap_linear",
 }
-MODE_NAMES = {0: "POINTS", 1: "LINES", 2: "LINE_LOOP", 3: "LINE_STRIP", 4: "TRIANGLES", 5: "TRIANGLE_STRIP",
-              6: "TRIANGLE_FAN"}
+__all__ = ["MODE_NAMES", "load_gltf", "triangulate"]
 SUPPORTED_EXTENSIONS = frozenset()
 """Extensions bumpkit implements; a file that *requires* any other is refused."""
 
 DEFAULT_MATERIAL_NAME = "glTF default material"
 
 
-def load_gltf(path: str | os.PathLike[str]) -> Model:
+def load_gltf(path: str | os.PathLike[str], *, allow_external_files: bool = False) -> Model:
     """Read a ``.gltf`` or ``.glb`` file into world-space meshes and materials.
+
+    ``allow_external_files`` lets buffer and image URIs lead outside the file's folder
+    (refused by default, :mod:`bumpkit.mesh.external_files`).
 
     Raises
     ------
@@ -65,9 +69,11 @@ def load_gltf(path: str | os.PathLike[str]) -> Model:
         One line naming the file and the problem: malformed JSON or GLB, a buffer shorter
         than its accessors, an index out of range, a missing buffer or texture file (with
         the texture and material that use it), points or lines, an unsupported required
-        extension.
+        extension; a URI outside the folder; a primitive the geometry rules refuse
+        (:mod:`bumpkit.mesh.validate`: empty, non-finite, out of range, zero area); more
+        than the memory budget.
     """
-    return _GltfLoader(GltfDocument(path)).load()
+    return _GltfLoader(GltfDocument(path, allow_external_files=allow_external_files)).load()
 
 
 class _GltfLoader:
@@ -100,14 +106,19 @@ class _GltfLoader:
                         default_index = len(materials)
                         materials.append(_default_material())
                     material_index = default_index
-                elif not 0 <= material_index < len(materials):
-                    raise self.doc.error(f"mesh {node.mesh} primitive {k} uses material {material_index}, "
+                elif not isinstance(material_index, int) or not 0 <= material_index < len(materials):
+                    raise self.doc.error(f"mesh {node.mesh} primitive {k} uses material {material_index!r}, "
                                          f"but the file has {len(materials)}")
                 key = (node.mesh, k)
+                where = primitive_where(mesh_def.name, node.mesh, k)
                 if key not in local_cache:
                     name = _primitive_name(mesh_def.name, node.mesh, k, len(mesh_def.primitives))
-                    local_cache[key] = self._primitive(primitive, name, materials[material_index])
-                meshes.append((_to_world(local_cache[key], world), material_index))
+                    local_cache[key] = self._primitive(primitive, name, where, materials[material_index])
+                with np.errstate(over="ignore", invalid="ignore"):  # overflow is refused just below
+                    placed = _to_world(local_cache[key], world)
+                if placed is not local_cache[key]:
+                    validate_mesh(placed, source=self.doc.path, where=f"node {node_index} {where}")
+                meshes.append((placed, material_index))
         if not meshes:
             raise self.doc.error("no triangle meshes in the scene")
         return Model(meshes=meshes, materials=materials, source=self.doc.path, notes=self.notes)
@@ -143,15 +154,11 @@ class _GltfLoader:
         return found
 
     # -- geometry ------------------------------------------------------------------------
-    def _primitive(self, primitive, name: str, material: MaterialDesc) -> Mesh:
+    def _primitive(self, primitive, name: str, where: str, material: MaterialDesc) -> Mesh:
         doc = self.doc
-        mode = 4 if primitive.mode is None else primitive.mode
-        where = f"mesh {name!r}"
-        if mode not in (4, 5, 6):
-            raise doc.error(f"{where} is drawn as {MODE_NAMES.get(mode, f'mode {mode}')}: "
-                            "bumpkit draws triangles only (TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN)")
+        mode = check_mode(doc, primitive.mode, where)
         attributes = primitive.attributes
-        if attributes.POSITION is None:
+        if attributes is None or attributes.POSITION is None:
             raise doc.error(f"{where} has no POSITION attribute")
         positions = self._attribute(attributes.POSITION, 3, f"{where} POSITION")
         count = len(positions)
@@ -159,20 +166,9 @@ class _GltfLoader:
         uvs = self._attribute(attributes.TEXCOORD_0, 2, f"{where} TEXCOORD_0", count)
         tangents = self._attribute(attributes.TANGENT, 4, f"{where} TANGENT", count)
         colors = self._colors(attributes.COLOR_0, f"{where} COLOR_0", count)
-
-        if primitive.indices is not None:
-            raw = doc.read_accessor(primitive.indices, as_float=False)
-            if raw.dtype.kind != "u" or raw.shape[1] != 1:
-                raise doc.error(f"{where}: indices (accessor {primitive.indices}) must be unsigned integer scalars")
-            vertex_list = raw.reshape(-1).astype(np.int64)
-            if vertex_list.size and vertex_list.max() >= count:
-                raise doc.error(f"{where}: index {int(vertex_list.max())} (accessor {primitive.indices}) is out of "
-                                f"range, the primitive has {count} vertices")
-        else:
-            vertex_list = np.arange(count, dtype=np.int64)
-        if mode == 4 and len(vertex_list) % 3:
-            raise doc.error(f"{where}: {len(vertex_list)} indices is not a whole number of triangles")
-        triangles = triangulate(vertex_list, mode)
+        triangles = primitive_triangles(doc, primitive.indices, mode, count, where)
+        validate_geometry(positions, triangles, source=doc.path, where=where,
+                          attributes={"NORMAL": normals, "TEXCOORD_0": uvs, "TANGENT": tangents, "COLOR_0": colors})
 
         has_uvs = uvs is not None
         uvs = uvs if has_uvs else np.zeros((count, 2), dtype=np.float32)
@@ -181,6 +177,8 @@ class _GltfLoader:
             positions, normals, uvs, triangles = _flat_shaded(positions, uvs, triangles)
             tangents = None
             colors = colors[corners] if colors is not None else None
+        if colors is not None:
+            colors = np.ascontiguousarray(np.clip(colors, 0.0, 1.0), dtype=np.float32)
         mesh = Mesh(positions=positions, normals=normals, uvs=uvs, indices=triangles.astype(np.uint32),
                     tangents=tangents, name=name, has_uvs=has_uvs, colors=colors)
         if tangents is None and has_uvs and material.normal_texture is not None:
@@ -195,8 +193,6 @@ class _GltfLoader:
             raise self.doc.error(f"{what} (accessor {accessor}) has {values.shape[1]} components, expected {width}")
         if count is not None and len(values) != count:
             raise self.doc.error(f"{what} (accessor {accessor}) has {len(values)} elements, POSITION has {count}")
-        if not np.all(np.isfinite(values)):
-            raise self.doc.error(f"{what} (accessor {accessor}) holds NaN or infinite values")
         return np.ascontiguousarray(values, dtype=np.float32)
 
     def _colors(self, accessor, what: str, count: int) -> np.ndarray | None:
@@ -212,11 +208,9 @@ class _GltfLoader:
             raise self.doc.error(f"{what} (accessor {accessor}) has {values.shape[1]} components, expected 3 or 4")
         if len(values) != count:
             raise self.doc.error(f"{what} (accessor {accessor}) has {len(values)} elements, POSITION has {count}")
-        if not np.all(np.isfinite(values)):
-            raise self.doc.error(f"{what} (accessor {accessor}) holds NaN or infinite values")
         if values.shape[1] == 3:
             values = np.hstack([values, np.ones((count, 1), np.float32)])
-        return np.ascontiguousarray(np.clip(values, 0.0, 1.0), dtype=np.float32)
+        return np.ascontiguousarray(values, dtype=np.float32)  # clipped once validated: clip hides infinity
 
     # -- materials -----------------------------------------------------------------------
     def _material(self, index: int, m) -> MaterialDesc:
@@ -298,7 +292,7 @@ class _GltfLoader:
             pixels = image_from_bytes(self.doc.decode_data_uri(image.uri, what), owner=self.doc.path, what=what,
                                       mime_type=image.mimeType)
         elif image.uri:
-            file = self.doc.resolve_uri(image.uri)
+            file = self.doc.resolve_uri(image.uri, f"{what} uri")
             if not file.is_file():
                 raise self.doc.error(f"{what}: texture file {image.uri!r} not found")
             pixels = image_from_file(file)
@@ -320,18 +314,28 @@ def _primitive_name(mesh_name: str | None, mesh_index: int, k: int, total: int) 
     return base if total == 1 else f"{base}/{k}"
 
 
+def _node_numbers(doc: GltfDocument, index: int, name: str, value, count: int) -> list[float]:
+    """A node's ``matrix``/``translation``/``rotation``/``scale``: ``count`` finite numbers."""
+    try:
+        numbers = [float(c) for c in value]
+    except (TypeError, ValueError):
+        raise doc.error(f"node {index}: {name} must be a list of {count} numbers") from None
+    if len(numbers) != count:
+        raise doc.error(f"node {index}: {name} has {len(numbers)} numbers, expected {count}")
+    if not all(np.isfinite(numbers)):
+        raise doc.error(f"node {index}: {name} holds NaN or infinite values")
+    return numbers
+
+
 def _local_matrix(node, doc: GltfDocument, index: int) -> np.ndarray:
     """A node's local matrix: ``matrix`` (column-major), or T · R · S."""
     if node.matrix is not None:
-        values = np.asarray(node.matrix, dtype=np.float64)
-        if values.shape != (16,):
-            raise doc.error(f"node {index}: matrix has {values.size} numbers, expected 16")
-        return values.reshape(4, 4).T
+        return np.asarray(_node_numbers(doc, index, "matrix", node.matrix, 16), dtype=np.float64).reshape(4, 4).T
     out = np.eye(4)
     if node.scale is not None:
-        out = np.diag([*map(float, node.scale), 1.0]) @ out
+        out = np.diag([*_node_numbers(doc, index, "scale", node.scale, 3), 1.0]) @ out
     if node.rotation is not None:
-        x, y, z, w = (float(c) for c in node.rotation)
+        x, y, z, w = _node_numbers(doc, index, "rotation", node.rotation, 4)
         norm = np.sqrt(x * x + y * y + z * z + w * w) or 1.0
         x, y, z, w = x / norm, y / norm, z / norm, w / norm
         rotation = np.eye(4)
@@ -343,31 +347,9 @@ def _local_matrix(node, doc: GltfDocument, index: int) -> np.ndarray:
         out = rotation @ out
     if node.translation is not None:
         translation = np.eye(4)
-        translation[:3, 3] = [float(c) for c in node.translation]
+        translation[:3, 3] = _node_numbers(doc, index, "translation", node.translation, 3)
         out = translation @ out
     return out
-
-
-def triangulate(vertex_list: np.ndarray, mode: int) -> np.ndarray:
-    """Triangles (K, 3) from an index list drawn as TRIANGLES, TRIANGLE_STRIP or FAN.
-
-    Strip triangle i is ``(v_i, v_{i+1}, v_{i+2})`` for even i and ``(v_{i+1}, v_i, v_{i+2})``
-    for odd i (keeping the winding); fan triangle i is ``(v_{i+1}, v_{i+2}, v_0)``.
-    Triangles with a repeated vertex (strip restarts) are dropped.
-    """
-    if mode == 4:
-        return vertex_list.reshape(-1, 3)
-    n = len(vertex_list) - 2
-    if n <= 0:
-        return np.zeros((0, 3), dtype=np.int64)
-    i = np.arange(n)
-    if mode == 5:
-        odd = i % 2 == 1
-        tri = np.stack([vertex_list[i + odd], vertex_list[i + 1 - odd], vertex_list[i + 2]], axis=1)
-    else:
-        tri = np.stack([vertex_list[i + 1], vertex_list[i + 2], np.full(n, vertex_list[0])], axis=1)
-    repeated = (tri[:, 0] == tri[:, 1]) | (tri[:, 1] == tri[:, 2]) | (tri[:, 0] == tri[:, 2])
-    return tri[~repeated]
 
 
 def _flat_shaded(positions, uvs, triangles):

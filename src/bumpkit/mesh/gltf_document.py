@@ -5,6 +5,12 @@ binary chunk, ``data:`` URIs and external files) and turns accessors into numpy 
 honouring bufferView and accessor offsets, ``byteStride``, normalised integers and sparse
 accessors. Every problem is an :class:`~bumpkit.errors.InputError` naming the file and
 the accessor, buffer view or buffer at fault.
+
+Untrusted files: external buffers and images must lie under the glTF file's folder unless
+``allow_external_files`` is given (:mod:`bumpkit.mesh.external_files`), and the memory a
+file and each accessor will need is checked against the budget (:mod:`bumpkit.budget`)
+before it is read or allocated: ``count x components x`` :data:`ACCESSOR_BYTES_PER_VALUE`
+for an accessor, :data:`FILE_COPIES` times the size of the file.
 """
 
 from __future__ import annotations
@@ -21,8 +27,11 @@ from pathlib import Path
 import numpy as np
 import pygltflib
 
+from bumpkit.budget import check_memory
 from bumpkit.errors import InputError
 from bumpkit.io._text import describe, one_line, show_path
+from bumpkit.mesh.external_files import contained_path
+from bumpkit.mesh.gltf_types import type_problem
 
 COMPONENT_DTYPES = {
     5120: np.dtype("<i1"), 5121: np.dtype("<u1"), 5122: np.dtype("<i2"),
@@ -31,6 +40,12 @@ COMPONENT_DTYPES = {
 TYPE_WIDTHS = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT2": 4, "MAT3": 9, "MAT4": 16}
 GLB_MAGIC = b"glTF"
 _NORMALISED_DIVISORS = {5120: 127.0, 5121: 255.0, 5122: 32767.0, 5123: 65535.0}
+ACCESSOR_BYTES_PER_VALUE = 16
+"""Memory one accessor value needs while a model is built: as 8-byte numbers (int64
+indices, float64 transforms), twice."""
+FILE_COPIES = 5
+"""Memory a glTF file needs, in multiples of its size: the bytes, and the JSON parsed
+twice (pygltflib's objects and a plain dict, each about twice the text)."""
 
 
 @dataclass(frozen=True)
@@ -70,8 +85,9 @@ class GltfDocument:
         property of the file, known to pygltflib or not.
     """
 
-    def __init__(self, path: str | os.PathLike[str]):
+    def __init__(self, path: str | os.PathLike[str], *, allow_external_files: bool = False):
         self.path = Path(path)
+        self.allow_external_files = allow_external_files
         data = _read_bytes(self.path)
         self.is_glb = data[:4] == GLB_MAGIC
         self.gltf = self._parse(data)
@@ -108,6 +124,9 @@ class GltfDocument:
         if gltf is None or gltf.asset is None or not str(gltf.asset.version or "").startswith("2"):
             version = getattr(getattr(gltf, "asset", None), "version", None)
             raise self.error(f"not a glTF 2.0 file (asset.version is {version!r})")
+        problem = type_problem(gltf)
+        if problem:
+            raise self.error(f"not a valid glTF 2.0 file: {problem}")
         return gltf
 
     def _raw_json(self, data: bytes) -> dict:
@@ -133,10 +152,10 @@ class GltfDocument:
             data = self.decode_data_uri(uri, f"buffer {index}")
             what = f"buffer {index}'s data URI"
         else:
-            file = self.resolve_uri(uri)
+            file = self.resolve_uri(uri, f"buffer {index} uri")
             if not file.is_file():
                 raise self.error(f"buffer {index}: file {uri!r} not found")
-            data = _read_bytes(file)
+            data = _read_bytes(file, copies=1)
             what = f"buffer {index} ({uri})"
         length = buffer.byteLength or 0
         if len(data) < length:
@@ -155,9 +174,16 @@ class GltfDocument:
         except (binascii.Error, ValueError) as exc:
             raise self.error(f"{what}: bad base64 in data URI ({describe(exc)})") from None
 
-    def resolve_uri(self, uri: str) -> Path:
-        """An external file's path: relative to the glTF file, percent-decoded."""
+    def uri_path(self, uri: str) -> Path:
+        """An external file's path: relative to the glTF file, percent-decoded (unchecked)."""
         return self.path.parent / urllib.parse.unquote(uri)
+
+    def resolve_uri(self, uri: str, what: str = "uri") -> Path:
+        """The path of an external file to be read: :meth:`uri_path`, refused when it lies
+        outside the glTF file's folder and external files are not allowed (``what``, such
+        as ``"buffer 0 uri"``, names it in the message)."""
+        return contained_path(self.path.parent, urllib.parse.unquote(uri), owner=self.path, what=what,
+                              allow=self.allow_external_files)
 
     # -- accessors -----------------------------------------------------------------------
     def item(self, collection: str, index, what: str):
@@ -181,6 +207,8 @@ class GltfDocument:
         count = acc.count
         if not isinstance(count, int) or count < 0:
             raise self.error(f"{name}: count {count!r} is not a non-negative integer")
+        check_memory(self.path, count * width * ACCESSOR_BYTES_PER_VALUE,
+                     f"{name} ({count} x {acc.type}{'' if acc.bufferView is not None else ', no bufferView'})")
         element = width * dtype.itemsize
         if acc.bufferView is None:
             return AccessorLayout(None, 0, element, count, width, dtype)
@@ -245,6 +273,10 @@ class GltfDocument:
         sparse = self.gltf.accessors[index].sparse
         name = f"accessor {index} (sparse)"
         count = sparse.count
+        if count > layout.count:
+            raise self.error(f"{name}: {count} substitutions for {layout.count} elements")
+        if sparse.indices is None or sparse.values is None:
+            raise self.error(f"{name}: needs both indices and values")
         idx_dtype = COMPONENT_DTYPES.get(sparse.indices.componentType)
         if idx_dtype is None or idx_dtype.kind != "u":
             raise self.error(f"{name}: indices componentType {sparse.indices.componentType} is not unsigned")
@@ -267,8 +299,10 @@ class GltfDocument:
         return np.frombuffer(data, dtype=dtype, count=count * width, offset=start).reshape(count, width)
 
 
-def _read_bytes(path: Path) -> bytes:
+def _read_bytes(path: Path, copies: int = FILE_COPIES) -> bytes:
+    """A file's bytes, once its size times ``copies`` is found within the memory budget."""
     try:
+        check_memory(path, path.stat().st_size * copies, "reading this file")
         return path.read_bytes()
     except FileNotFoundError:
         raise InputError(one_line(f"{show_path(path)}: file not found")) from None

@@ -18,9 +18,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bumpkit.mesh.gltf import MODE_NAMES, triangulate
 from bumpkit.mesh.gltf_document import GltfDocument
+from bumpkit.mesh.gltf_primitive import MODE_NAMES, TRIANGLE_MODES, primitive_triangles, primitive_where
 from bumpkit.mesh.tangents import corner_tangents, split_vertices
+from bumpkit.mesh.validate import validate_geometry
 
 ARRAY_BUFFER = 34962
 ELEMENT_ARRAY_BUFFER = 34963
@@ -84,7 +85,7 @@ def add_tangents(doc: GltfDocument, *, replace: bool = False) -> tuple[dict, lis
     for m, mesh in enumerate(document.get("meshes", [])):
         name = mesh.get("name") or f"mesh {m}"
         for k, primitive in enumerate(mesh.get("primitives", [])):
-            results.append(_primitive(doc, new, materials, name, k, primitive, replace))
+            results.append(_primitive(doc, new, materials, name, primitive_where(name, m, k), k, primitive, replace))
     if new.data:
         document.setdefault("buffers", []).append({"byteLength": len(new.data)})
         buffers.append(bytes(new.data))
@@ -106,10 +107,11 @@ def _texcoord_set(materials: list, primitive: dict) -> int:
     return int(materials[material].get("normalTexture", {}).get("texCoord", 0))
 
 
-def _primitive(doc: GltfDocument, new: _NewData, materials: list, name: str, k: int, primitive: dict,
+def _primitive(doc: GltfDocument, new: _NewData, materials: list, name: str, where: str, k: int, primitive: dict,
                replace: bool) -> PrimitiveResult:
     attributes = primitive.get("attributes", {})
-    mode = primitive.get("mode", 4)
+    mode = primitive.get("mode")
+    mode = 4 if mode is None else mode
     texcoord = f"TEXCOORD_{_texcoord_set(materials, primitive)}"
 
     def skipped(reason: str) -> PrimitiveResult:
@@ -117,28 +119,25 @@ def _primitive(doc: GltfDocument, new: _NewData, materials: list, name: str, k: 
 
     if "TANGENT" in attributes and not replace:
         return PrimitiveResult(name, k, "kept", "it has TANGENT already")
-    if mode not in (4, 5, 6):
-        return skipped(f"drawn as {MODE_NAMES.get(mode, f'mode {mode}')}, not triangles")
+    if not isinstance(mode, int) or mode not in TRIANGLE_MODES:
+        mode_name = MODE_NAMES.get(mode) if isinstance(mode, int) else None
+        return skipped(f"drawn as {mode_name or f'mode {mode!r}'}, not triangles")
     for needed in ("POSITION", "NORMAL", texcoord):
         if needed not in attributes:
             return skipped(f"no {needed}")
     positions = doc.read_accessor(attributes["POSITION"])
     normals = doc.read_accessor(attributes["NORMAL"])
     uvs = doc.read_accessor(attributes[texcoord])
+    for what, values, width in (("POSITION", positions, 3), ("NORMAL", normals, 3), (texcoord, uvs, 2)):
+        if values.shape[1] != width:
+            raise doc.error(f"{where}: {what} has {values.shape[1]} components, expected {width}")
     count = len(positions)
     if len(normals) != count or len(uvs) != count:
-        raise doc.error(f"mesh {name!r} primitive {k}: attribute counts differ ({count} positions, {len(normals)} "
-                        f"normals, {len(uvs)} {texcoord})")
-    if "indices" in primitive:
-        vertex_list = doc.read_accessor(primitive["indices"], as_float=False).reshape(-1).astype(np.int64)
-        if vertex_list.size and vertex_list.max() >= count:
-            raise doc.error(f"mesh {name!r} primitive {k}: index {int(vertex_list.max())} is out of range "
-                            f"({count} vertices)")
-    else:
-        vertex_list = np.arange(count, dtype=np.int64)
-    if mode == 4 and len(vertex_list) % 3:
-        raise doc.error(f"mesh {name!r} primitive {k}: {len(vertex_list)} indices is not a whole number of triangles")
-    triangles = triangulate(vertex_list, mode)
+        raise doc.error(f"{where}: attribute counts differ ({count} positions, {len(normals)} normals, "
+                        f"{len(uvs)} {texcoord})")
+    triangles = primitive_triangles(doc, primitive.get("indices"), mode, count, where)
+    validate_geometry(positions, triangles, source=doc.path, where=where,
+                      attributes={"NORMAL": normals, texcoord: uvs})
     corners = corner_tangents(positions, normals, uvs, triangles)
     split = split_vertices(triangles, corners, count, normals)
     tangent_template = doc.json["accessors"][attributes["TANGENT"]] if "TANGENT" in attributes else None

@@ -12,8 +12,14 @@ from bumpkit.mesh.model import Model
 MODEL_SUFFIXES = (".gltf", ".glb", ".obj")
 
 
-def load_model(path: str | os.PathLike[str]) -> Model:
+def load_model(path: str | os.PathLike[str], *, allow_external_files: bool = False) -> Model:
     """Load a ``.gltf``, ``.glb`` or ``.obj`` file (chosen by its suffix).
+
+    Files the model names (glTF buffers and images, OBJ material libraries and their
+    textures) are read only from under the model file's folder unless
+    ``allow_external_files`` is true (:mod:`bumpkit.mesh.external_files`); ``data:`` URIs
+    and GLB chunks are always read. Every mesh passes :mod:`bumpkit.mesh.validate`, and
+    what the file would cost is checked against the memory budget (:mod:`bumpkit.budget`).
 
     Raises
     ------
@@ -31,10 +37,10 @@ def load_model(path: str | os.PathLike[str]) -> Model:
     if suffix in (".gltf", ".glb"):
         from bumpkit.mesh.gltf import load_gltf
 
-        return load_gltf(file)
+        return load_gltf(file, allow_external_files=allow_external_files)
     if suffix == ".obj":
         from bumpkit.mesh.obj import load_obj
 
-        return load_obj(file)
+        return load_obj(file, allow_external_files=allow_external_files)
     raise InputError(one_line(f"{show_path(file)}: unsupported model format {file.suffix or '(no suffix)'!r} "
                               f"(bumpkit reads {', '.join(MODEL_SUFFIXES)})"))

@@ -25,7 +25,9 @@ single-channel when loaded: the channel ``-imfchan`` names (``m`` = alpha), by d
 alpha channel for ``map_d`` when the image has one and otherwise the luminance (Rec. 709,
 or R exactly when R = G = B). ``-clamp on`` gives clamp-to-edge wrapping. ``-o``, ``-s``,
 ``-t``, ``-mm``, ``-blendu/v``, ``-boost``, ``-texres``, ``-cc`` and ``-type`` are read
-and ignored. Texture paths are relative to the MTL file; backslashes count as ``/``.
+and ignored. Texture paths are relative to the MTL file; backslashes count as ``/``; they
+must lie under the model's folder (``root``) unless ``allow_external_files`` is given
+(:mod:`bumpkit.mesh.external_files`).
 """
 
 from __future__ import annotations
@@ -38,6 +40,7 @@ import numpy as np
 
 from bumpkit.errors import InputError
 from bumpkit.io._text import one_line, show_path
+from bumpkit.mesh.external_files import refuse_outside
 from bumpkit.mesh.model import MaterialDesc, TextureRef
 from bumpkit.mesh.texture_images import image_from_file
 
@@ -64,20 +67,33 @@ class _MaterialSpec:
     maps: dict[str, _TextureSpec] = field(default_factory=dict)
 
 
-def load_mtl(path: str | os.PathLike[str]) -> dict[str, MaterialDesc]:
+def load_mtl(path: str | os.PathLike[str], *, root: str | os.PathLike[str] | None = None,
+             allow_external_files: bool = False) -> dict[str, MaterialDesc]:
     """Read an MTL file: material name -> :class:`MaterialDesc`, textures loaded.
+
+    ``root`` is the model's folder (default: the MTL file's): textures outside it are
+    refused unless ``allow_external_files``.
 
     Raises
     ------
     InputError
         ``"<file>:<line>: ..."`` for a malformed statement, ``"<file>: material 'X':
-        map_Kd texture 'a.png' not found"`` for a missing texture, or the image reader's
-        error for a bad one.
+        map_Kd texture 'a.png' not found"`` for a missing texture, a texture outside the
+        model's folder, or the image reader's error for a bad one.
     """
     file = Path(path)
     specs = _parse(file)
     cache: dict[tuple, TextureRef] = {}
-    return {spec.name: _material(file, spec, cache) for spec in specs}
+    place = _Place(Path(root) if root is not None else file.parent, allow_external_files)
+    return {spec.name: _material(file, spec, cache, place) for spec in specs}
+
+
+@dataclass(frozen=True)
+class _Place:
+    """Where textures may come from: under ``root``, or anywhere when ``allow``."""
+
+    root: Path
+    allow: bool
 
 
 def _fail(file: Path, line: int | None, message: str) -> InputError:
@@ -162,7 +178,7 @@ def _floats(file: Path, spec: _MaterialSpec, key: str, count: int) -> tuple[floa
     return tuple(numbers)
 
 
-def _material(file: Path, spec: _MaterialSpec, cache: dict) -> MaterialDesc:
+def _material(file: Path, spec: _MaterialSpec, cache: dict, place: _Place) -> MaterialDesc:
     desc = MaterialDesc(name=spec.name)
     kd = _floats(file, spec, "kd", 3)
     ks = _floats(file, spec, "ks", 3)
@@ -184,7 +200,7 @@ def _material(file: Path, spec: _MaterialSpec, cache: dict) -> MaterialDesc:
         tex = spec.maps.get(key)
         if tex is None:
             return None
-        return _load_texture(file, spec.name, key, tex, cache, srgb=srgb, scalar=scalar)
+        return _load_texture(file, spec.name, key, tex, cache, place, srgb=srgb, scalar=scalar)
 
     changes["base_color_texture"] = texture("map_kd", srgb=True)
     changes["specular_texture"] = texture("map_ks")
@@ -220,9 +236,12 @@ def _bump_multiplier(file: Path, spec: _MaterialSpec, key: str) -> float:
         raise _fail(file, spec.maps[key].line, f"material {spec.name!r}: -bm {args[0]!r} is not a number") from None
 
 
-def _load_texture(file: Path, material: str, key: str, tex: _TextureSpec, cache: dict, *, srgb: bool,
-                  scalar: str | None) -> TextureRef:
-    image_path = file.parent / tex.file
+def _load_texture(file: Path, material: str, key: str, tex: _TextureSpec, cache: dict, place: _Place, *,
+                  srgb: bool, scalar: str | None) -> TextureRef:
+    # relative to the MTL file, and under the model's folder
+    image_path = refuse_outside(place.root, file.parent / tex.file, reference=tex.file,
+                                owner=f"{show_path(file)}:{tex.line}", what=f"material {material!r}: {key} texture",
+                                allow=place.allow)
     if not image_path.is_file():
         raise _fail(file, tex.line, f"material {material!r}: {key} texture {tex.file!r} not found")
     clamp = (tex.options.get("-clamp") or ["off"])[0].lower() == "on"

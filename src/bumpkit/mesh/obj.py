@@ -12,49 +12,60 @@ OBJ's ``vt`` has v up (v = 0 at the bottom of the image); bumpkit's t is 0 at th
 of their smoothing group (``s 1``, ``s 2``, ...) around the vertex, weighted by area; with
 smoothing off (``s off`` / ``s 0``, the default) each face is flat. A mesh whose corners
 have no ``vt`` has ``has_uvs = False``. OBJ has no scene graph: positions are world space.
+
+Untrusted files: ``mtllib`` libraries (and the textures they name) must lie under the OBJ
+file's folder unless ``allow_external_files`` is given (:mod:`bumpkit.mesh.external_files`);
+each mesh passes :func:`~bumpkit.mesh.validate.validate_geometry`; the file is read line by
+line into flat arrays, and the memory the statements read so far will need is checked
+against the budget (:mod:`bumpkit.budget`) as they grow.
 """
 
 from __future__ import annotations
 
 import os
+from array import array
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
 
+from bumpkit.budget import check_memory
 from bumpkit.errors import InputError
 from bumpkit.io._text import one_line, show_path
+from bumpkit.mesh.external_files import contained_path
 from bumpkit.mesh.mesh import Mesh
 from bumpkit.mesh.model import MaterialDesc, Model
 from bumpkit.mesh.mtl import load_mtl
+from bumpkit.mesh.validate import validate_geometry
 
 DEFAULT_MATERIAL_NAME = "OBJ default material"
+BUILD_COPIES = 4
+"""Building the meshes holds the parsed numbers about this many times over (numpy
+copies, triangle corner tables, the sort that finds distinct corners)."""
+_CHECK_EVERY = 4096  # statements between two memory checks
 
 
 class _Faces:
-    """Corners of every face as flat lists, plus per-face attributes."""
+    """Corners of every face as flat int64 arrays, plus per-face attributes."""
 
     def __init__(self):
-        self.v: list[int] = []
-        self.vt: list[int] = []
-        self.vn: list[int] = []
-        self.sizes: list[int] = []
-        self.group: list[int] = []      # index into the (object, material) list
-        self.smoothing: list[int] = []
-        self.lines: list[int] = []
+        self.v = array("q")
+        self.vt = array("q")
+        self.vn = array("q")
+        self.sizes = array("q")
+        self.group = array("q")      # index into the (object, material) list
+        self.smoothing = array("q")
+        self.lines = array("q")
+
+    def nbytes(self) -> int:
+        return 8 * (3 * len(self.v) + 4 * len(self.sizes))
 
 
-def load_obj(path: str | os.PathLike[str]) -> Model:
-    """Read an OBJ file and the MTL libraries it names.
-
-    Raises
-    ------
-    InputError
-        ``"<file>:<line>: ..."`` for a malformed statement or an index out of range;
-        a missing material library or texture (naming the texture and material); no faces.
-    """
-    file = Path(path)
+def _lines(file: Path) -> Iterator[str]:
+    """The file's lines, decoded as UTF-8 (bad bytes replaced), read as they are used."""
     try:
-        text = file.read_text(encoding="utf-8", errors="replace")
+        with open(file, encoding="utf-8", errors="replace") as stream:
+            yield from stream
     except FileNotFoundError:
         raise InputError(one_line(f"{show_path(file)}: file not found")) from None
     except IsADirectoryError:
@@ -62,10 +73,35 @@ def load_obj(path: str | os.PathLike[str]) -> Model:
     except OSError as exc:
         raise InputError(one_line(f"{show_path(file)}: cannot read: {(exc.strerror or str(exc)).lower()}")) from None
 
-    positions: list[list[float]] = []
-    texcoords: list[list[float]] = []
-    normals: list[list[float]] = []
+
+def _floats(values: array, width: int) -> np.ndarray:
+    return np.frombuffer(values, dtype=np.float64).reshape(-1, width) if len(values) else np.zeros((0, width))
+
+
+def _ints(values: array) -> np.ndarray:
+    return np.frombuffer(values, dtype=np.int64) if len(values) else np.zeros(0, dtype=np.int64)
+
+
+def load_obj(path: str | os.PathLike[str], *, allow_external_files: bool = False) -> Model:
+    """Read an OBJ file and the MTL libraries it names.
+
+    ``allow_external_files`` lets ``mtllib`` and texture paths lead outside the OBJ
+    file's folder (refused by default).
+
+    Raises
+    ------
+    InputError
+        ``"<file>:<line>: ..."`` for a malformed statement or an index out of range;
+        a missing material library or texture (naming the texture and material); a
+        library or texture outside the folder; no faces; a mesh the geometry rules
+        refuse (:mod:`bumpkit.mesh.validate`); more than the memory budget.
+    """
+    file = Path(path)
+    positions = array("d")
+    texcoords = array("d")
+    normals = array("d")
     faces = _Faces()
+    smoothing_ids: dict[int, int] = {}
     libraries: dict[str, MaterialDesc] = {}
     groups: list[tuple[str, str | None]] = []
     group_index: dict[tuple[str, str | None], int] = {}
@@ -95,19 +131,26 @@ def load_obj(path: str | os.PathLike[str]) -> Model:
             raise fail(number, f"face {what} index {value} is out of range ({count} defined so far)")
         return index
 
-    for number, raw in enumerate(text.splitlines(), start=1):
+    def check_growth() -> None:
+        stored = 8 * (len(positions) + len(texcoords) + len(normals)) + faces.nbytes()
+        check_memory(file, stored * BUILD_COPIES, f"reading this OBJ file ({len(positions) // 3} vertices and "
+                                                  f"{len(faces.v)} face corners so far)")
+
+    for number, raw in enumerate(_lines(file), start=1):
+        if number % _CHECK_EVERY == 0:
+            check_growth()
         line = raw.split("#", 1)[0].strip()
         if not line:
             continue
         parts = line.split()
         keyword = parts[0]
         if keyword == "v":
-            positions.append(numbers(number, parts[1:], 3, "v")[:3])
+            positions.extend(numbers(number, parts[1:], 3, "v")[:3])
         elif keyword == "vt":
             uv = numbers(number, parts[1:], 1, "vt")
-            texcoords.append([uv[0], uv[1] if len(uv) > 1 else 0.0])
+            texcoords.extend([uv[0], uv[1] if len(uv) > 1 else 0.0])
         elif keyword == "vn":
-            normals.append(numbers(number, parts[1:], 3, "vn")[:3])
+            normals.extend(numbers(number, parts[1:], 3, "vn")[:3])
         elif keyword == "f":
             corners = parts[1:]
             if len(corners) < 3:
@@ -120,10 +163,10 @@ def load_obj(path: str | os.PathLike[str]) -> Model:
                 fields = corner.split("/")
                 if len(fields) > 3:
                     raise fail(number, f"face corner {corner!r} is not v, v/vt, v//vn or v/vt/vn")
-                faces.v.append(resolve(number, fields[0], len(positions), "vertex"))
-                faces.vt.append(resolve(number, fields[1], len(texcoords), "texture coordinate")
+                faces.v.append(resolve(number, fields[0], len(positions) // 3, "vertex"))
+                faces.vt.append(resolve(number, fields[1], len(texcoords) // 2, "texture coordinate")
                                 if len(fields) > 1 and fields[1] else -1)
-                faces.vn.append(resolve(number, fields[2], len(normals), "normal")
+                faces.vn.append(resolve(number, fields[2], len(normals) // 3, "normal")
                                 if len(fields) > 2 and fields[2] else -1)
             faces.sizes.append(len(corners))
             faces.group.append(group_index[key])
@@ -135,21 +178,25 @@ def load_obj(path: str | os.PathLike[str]) -> Model:
                 raise fail(number, f"material {material!r} is not defined in the material libraries")
         elif keyword == "mtllib":
             for name in _library_names(line):
-                libraries.update(load_mtl(file.parent / name))
+                library = contained_path(file.parent, name, owner=f"{show_path(file)}:{number}", what="mtllib",
+                                         allow=allow_external_files)
+                libraries.update(load_mtl(library, root=file.parent, allow_external_files=allow_external_files))
         elif keyword in ("o", "g"):
             obj_name = " ".join(parts[1:]) or file.stem
         elif keyword == "s":
             value = parts[1].lower() if len(parts) > 1 else "off"
-            smoothing = 0 if value in ("off", "0") else (int(value) if value.isdigit() else 1)
+            # groups numbered 1, 2, ... in order of appearance: any number in the file is fine
+            group = int(value) if value.isdigit() else 1
+            smoothing = 0 if value == "off" or group == 0 else smoothing_ids.setdefault(group, len(smoothing_ids) + 1)
     if not faces.sizes:
         raise InputError(one_line(f"{show_path(file)}: no faces (f statements) in the file"))
     for name, mat in groups:
         if mat is not None and mat not in libraries:
             raise InputError(one_line(f"{show_path(file)}: material {mat!r} is used but no material library "
                                       "defines it"))
-    return _build_model(file, np.asarray(positions, dtype=np.float64).reshape(-1, 3),
-                        np.asarray(texcoords, dtype=np.float64).reshape(-1, 2),
-                        np.asarray(normals, dtype=np.float64).reshape(-1, 3), faces, groups, libraries)
+    check_growth()
+    return _build_model(file, _floats(positions, 3), _floats(texcoords, 2), _floats(normals, 3), faces, groups,
+                        libraries)
 
 
 def _library_names(line: str) -> list[str]:
@@ -162,11 +209,11 @@ def _library_names(line: str) -> list[str]:
 
 
 def _build_model(file: Path, positions, texcoords, normals, faces: _Faces, groups, libraries) -> Model:
-    sizes = np.asarray(faces.sizes, dtype=np.int64)
+    sizes = _ints(faces.sizes)
     starts = np.cumsum(sizes) - sizes
-    v = np.asarray(faces.v, dtype=np.int64)
-    vt = np.asarray(faces.vt, dtype=np.int64)
-    vn = np.asarray(faces.vn, dtype=np.int64)
+    v = _ints(faces.v)
+    vt = _ints(faces.vt)
+    vn = _ints(faces.vn)
 
     # fan triangulation: polygon corners (0, i, i + 1) for i = 1 .. size - 2
     fans = sizes - 2
@@ -175,17 +222,20 @@ def _build_model(file: Path, positions, texcoords, normals, faces: _Faces, group
     first = starts[face_of_tri]
     tri_corners = np.stack([first, first + step + 1, first + step + 2], axis=1)
 
-    vn = _fill_missing_normals(positions, v, vn, normals, tri_corners, face_of_tri, faces)
+    with np.errstate(invalid="ignore", over="ignore"):  # non-finite input is refused below, per mesh
+        vn = _fill_missing_normals(positions, v, vn, normals, tri_corners, face_of_tri, faces)
     all_normals = np.concatenate([normals, vn.generated]) if len(vn.generated) else normals
 
     materials: list[MaterialDesc] = []
     material_slot: dict[str | None, int] = {}
     meshes: list[tuple[Mesh, int]] = []
-    tri_group = np.asarray(faces.group, dtype=np.int64)[face_of_tri]
+    tri_group = _ints(faces.group)[face_of_tri]
     for g, (obj_name, mat_name) in enumerate(groups):
         tris = tri_corners[tri_group == g]
         if not len(tris):
             continue
+        several = sum(1 for other, _ in groups if other == obj_name) > 1
+        name = f"{obj_name}/{mat_name or 'default'}" if several else obj_name
         corner_ids = tris.reshape(-1)
         keys = np.stack([v[corner_ids], vt[corner_ids], vn.index[corner_ids]], axis=1)
         unique, inverse = np.unique(keys, axis=0, return_inverse=True)
@@ -195,14 +245,16 @@ def _build_model(file: Path, positions, texcoords, normals, faces: _Faces, group
         uv[known, 0] = texcoords[unique[known, 1], 0]
         uv[known, 1] = 1.0 - texcoords[unique[known, 1], 1]
         n = all_normals[unique[:, 2]]
+        triangles = inverse.reshape(-1, 3)
+        # messages number vertices as the file does (its v statements, counted from 1)
+        validate_geometry(positions[unique[:, 0]], triangles, source=file, where=f"mesh {name!r}",
+                          attributes={"texture coordinate": uv, "normal": n}, vertex_numbers=unique[:, 0] + 1)
         n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-30)
-        several = sum(1 for other, _ in groups if other == obj_name) > 1
-        name = f"{obj_name}/{mat_name or 'default'}" if several else obj_name
         if mat_name not in material_slot:
             material_slot[mat_name] = len(materials)
             materials.append(libraries[mat_name] if mat_name is not None else MaterialDesc(name=DEFAULT_MATERIAL_NAME))
         mesh = Mesh(positions=positions[unique[:, 0]].astype(np.float32), normals=n.astype(np.float32),
-                    uvs=uv.astype(np.float32), indices=inverse.reshape(-1, 3).astype(np.uint32), name=name,
+                    uvs=uv.astype(np.float32), indices=triangles.astype(np.uint32), name=name,
                     has_uvs=has_uvs)
         meshes.append((mesh, material_slot[mat_name]))
     return Model(meshes=meshes, materials=materials, source=file)
@@ -223,10 +275,10 @@ def _fill_missing_normals(positions, v, vn, normals, tri_corners, face_of_tri, f
         return _NormalIndex(vn, np.zeros((0, 3)))
     p = positions[v[tri_corners]]
     tri_normal = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])  # length = 2 x area
-    corner_face = np.repeat(np.arange(len(faces.sizes)), faces.sizes)
+    corner_face = np.repeat(np.arange(len(faces.sizes)), _ints(faces.sizes))
     face_normal = np.zeros((len(faces.sizes), 3))
     np.add.at(face_normal, face_of_tri, tri_normal)
-    smoothing = np.asarray(faces.smoothing, dtype=np.int64)[corner_face]
+    smoothing = _ints(faces.smoothing)[corner_face]
     # a smoothing key per corner: (vertex, group) when smoothed, (face) when flat
     flat = smoothing == 0
     key = np.where(flat, -1 - corner_face, v * (int(smoothing.max()) + 1) + smoothing)

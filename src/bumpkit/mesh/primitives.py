@@ -16,6 +16,7 @@ import numpy as np
 
 from bumpkit.mesh.mesh import Mesh
 from bumpkit.mesh.sphere import ggsample09_sphere
+from bumpkit.mesh.validate import validate_mesh
 
 __all__ = ["cube", "cylinder", "ggsample09_sphere", "plane", "torus"]
 
@@ -35,13 +36,17 @@ def _grid_st(rows: int, cols: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _mesh(name: str, positions, normals, uvs, indices) -> Mesh:
-    return Mesh(
+    """The shape as a Mesh, held to the rules every mesh obeys (:mod:`bumpkit.mesh.validate`:
+    a size of 0 or NaN is refused here as it would be in a file)."""
+    mesh = Mesh(
         positions=np.ascontiguousarray(positions, dtype=np.float32),
         normals=np.ascontiguousarray(normals, dtype=np.float32),
         uvs=np.ascontiguousarray(uvs, dtype=np.float32),
         indices=np.ascontiguousarray(indices, dtype=np.uint32),
         name=name,
     )
+    validate_mesh(mesh)
+    return mesh
 
 
 def _check(name: str, **counts: int) -> None:

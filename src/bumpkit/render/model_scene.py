@@ -150,19 +150,21 @@ def framing_camera(lo: np.ndarray, hi: np.ndarray, aspect: float, fovy: float = 
     return Camera(eye=eye, target=tuple(float(c) for c in centre), fovy=fovy, near=float(near), far=float(far))
 
 
-def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique: str | None = None):
+def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique: str | None = None,
+                allow_external_files: bool = False):
     """(scene, technique, params) for a model file; the first mesh is the scene's own
     object, the others static extras with their own techniques.
 
     ``technique`` (a catalogue name) draws the first mesh instead of its material's
     technique. ``settings`` (``(NAME, VALUE)`` pairs: ``--set``, a scene file's [params])
     go to every object whose technique has the parameter (:func:`apply_settings`).
+    ``allow_external_files`` is :func:`~bumpkit.mesh.load_model`'s.
     """
     from bumpkit.mesh.load import load_model
     from bumpkit.mesh.tangents import ensure_tangents
     from bumpkit.techniques import get_technique
 
-    model = load_model(path)
+    model = load_model(path, allow_external_files=allow_external_files)
     objects, maps_of = [], {}  # (mesh, material, maps) per object; one map set per material
     for mesh, index in model.meshes:
         material = model.materials[index]

@@ -50,6 +50,7 @@ class ViewerOptions:
     script: Script | None = None
     screenshot_dir: Path = Path(".")
     protect: tuple[Path, ...] = ()
+    allow_external_files: bool = False                  # models may read files outside their folder
 
     def window_size(self) -> tuple[int, int]:
         """The window that shows a ``view_size`` frame beside the panel."""
@@ -57,7 +58,8 @@ class ViewerOptions:
 
     def initial_state(self) -> ViewerState:
         state = initial_state(self.scene, left=self.left, right=self.right, split=self.split,
-                              stage_name=self.stage_name, mesh=self.mesh, playing=self.playing, phase=self.phase)
+                              stage_name=self.stage_name, mesh=self.mesh, playing=self.playing, phase=self.phase,
+                              allow_external_files=self.allow_external_files)
         state.map_files.extend(self.protect)
         return state
 

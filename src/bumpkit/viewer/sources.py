@@ -193,9 +193,10 @@ def merged(meshes: list[Mesh], name: str) -> Mesh:
     )
 
 
-def load_model_file(path) -> Mesh:
+def load_model_file(path, *, allow_external_files: bool = False) -> Mesh:
     """A glTF / GLB / OBJ file through ``bumpkit.mesh.load_model`` (a Mesh, or a model
-    whose ``meshes`` are (mesh, material) pairs), with tangents."""
+    whose ``meshes`` are (mesh, material) pairs), with tangents; ``allow_external_files``
+    is ``load_model``'s."""
     import bumpkit.mesh
 
     path = Path(path)
@@ -205,7 +206,7 @@ def load_model_file(path) -> Mesh:
     if loader is None:
         raise InputError(f"{path}: this bumpkit cannot load model files yet (bumpkit.mesh has no load_model)")
     try:
-        loaded = loader(path)
+        loaded = loader(path, allow_external_files=allow_external_files)
     except BumpkitError:
         raise
     except Exception as exc:
@@ -219,13 +220,13 @@ def load_model_file(path) -> Mesh:
     return with_tangents(merged(parts, path.name), source=path)
 
 
-def resolve_mesh(spec: str, choices: tuple[MeshChoice, ...]) -> tuple[str, dict]:
+def resolve_mesh(spec: str, choices: tuple[MeshChoice, ...], *, allow_external_files: bool = False) -> tuple[str, dict]:
     """``--mesh`` / the panel / a script: a choice's name or a model file -> (name, scene fields)."""
     for choice in choices:
         if choice.name == spec:
             return choice.name, choice.make()
     if is_model_file(spec) or Path(spec).exists():
-        return Path(spec).name, free_standing(load_model_file(spec))
+        return Path(spec).name, free_standing(load_model_file(spec, allow_external_files=allow_external_files))
     names = ", ".join(c.name for c in choices)
     raise InputError(f"unknown mesh {spec!r}; choose from: {names}, or give a .gltf/.glb/.obj file")
 

@@ -129,6 +129,7 @@ class ViewerState:
     saved: list[Path] = field(default_factory=list)
     quit_requested: bool = False
     message: Message | None = None
+    allow_external_files: bool = False  # model files may read files outside their folder
 
     def __post_init__(self):
         self.maps: SurfaceMaps = self.base_scene.maps
@@ -248,7 +249,7 @@ class ViewerState:
     def set_mesh(self, spec: str) -> None:
         """A mesh choice's name or a model file. The camera goes to the new stage's home; a
         model is framed (files come in any size and place)."""
-        name, stage = sources.resolve_mesh(spec, self.mesh_choices)
+        name, stage = sources.resolve_mesh(spec, self.mesh_choices, allow_external_files=self.allow_external_files)
         self.mesh_name, self.stage = name, stage
         self.reset_camera()
         if name not in {c.name for c in self.mesh_choices}:
@@ -303,7 +304,7 @@ class ViewerState:
 
 def initial_state(scene: Scene, *, left: tuple[str, dict], right: tuple[str, dict] | None = None, split: bool = False,
                   stage_name: str = "sphere", mesh: str | None = None, playing: bool = True,
-                  phase: float = 0.0) -> ViewerState:
+                  phase: float = 0.0, allow_external_files: bool = False) -> ViewerState:
     """The state a viewer starts in: ``left`` / ``right`` are (technique, parameter values);
     without ``right`` the right half starts as another technique. ``scene`` was built on
     the stage ``stage_name``; ``mesh`` replaces it. Bad choices (technique,
@@ -312,7 +313,8 @@ def initial_state(scene: Scene, *, left: tuple[str, dict], right: tuple[str, dic
     left_side = make_side(*left, scene.light_eye)
     right_side = make_side(*right, scene.light_eye) if right else Side(other_technique(left[0]), left_side.light)
     state = ViewerState(base_scene=scene, left=left_side, right=right_side, mesh_choices=choices,
-                        mesh_name=stage_name, split=split, clock=AnimationClock(phase=float(phase) % 1.0, playing=playing))
+                        mesh_name=stage_name, split=split, clock=AnimationClock(phase=float(phase) % 1.0, playing=playing),
+                        allow_external_files=allow_external_files)
     if mesh is not None:
         state.set_mesh(mesh)
     if warning:
