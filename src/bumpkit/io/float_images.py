@@ -205,10 +205,14 @@ def _read_npy(path: pathlib.Path, max_pixels: int) -> np.ndarray:
         raise input_error(path, "not a numpy .npy file (wrong magic number)")
     try:
         array = np.load(path, mmap_mode="r", allow_pickle=False)
-    except ValueError as exc:
-        raise input_error(path, f"truncated or corrupt .npy file ({describe(exc)})") from exc
     except OSError as exc:
         raise input_error(path, f"cannot read: {os_reason(exc)}") from exc
+    except MemoryError:
+        raise
+    except Exception as exc:
+        # numpy evaluates the header as a Python literal: a corrupt one raises whatever
+        # its parser raises (ValueError, SyntaxError, tokenize's TokenError, ...)
+        raise input_error(path, f"truncated or corrupt .npy file ({describe(exc)})") from exc
     if array.ndim not in (2, 3) or (array.ndim == 3 and not 1 <= array.shape[2] <= 4):
         raise input_error(path, f"expected an array of shape (H, W) or (H, W, 1..4), got {array.shape}")
     if array.dtype.kind != "f":

@@ -282,6 +282,7 @@ class _GltfLoader:
         what = f"{where}: image {index}"
         if image.bufferView is not None:
             view = self.doc.item("bufferViews", image.bufferView, what)
+            self.doc.item("buffers", view.buffer, f"bufferView {image.bufferView}")
             data = self.doc.buffers[view.buffer]
             start, length = view.byteOffset or 0, view.byteLength or 0
             if start + length > len(data):

@@ -92,6 +92,9 @@ class GltfDocument:
         self.is_glb = data[:4] == GLB_MAGIC
         self.gltf = self._parse(data)
         self.json = self._raw_json(data)
+        problem = type_problem(self.json)
+        if problem:
+            raise self.error(f"not a valid glTF 2.0 file: {problem}")
         self.buffers = [self._load_buffer(i) for i in range(len(self.gltf.buffers or []))]
 
     # -- errors ------------------------------------------------------------------------
@@ -124,9 +127,6 @@ class GltfDocument:
         if gltf is None or gltf.asset is None or not str(gltf.asset.version or "").startswith("2"):
             version = getattr(getattr(gltf, "asset", None), "version", None)
             raise self.error(f"not a glTF 2.0 file (asset.version is {version!r})")
-        problem = type_problem(gltf)
-        if problem:
-            raise self.error(f"not a valid glTF 2.0 file: {problem}")
         return gltf
 
     def _raw_json(self, data: bytes) -> dict:

@@ -140,6 +140,8 @@ def _primitive(doc: GltfDocument, new: _NewData, materials: list, name: str, whe
                       attributes={"NORMAL": normals, texcoord: uvs})
     corners = corner_tangents(positions, normals, uvs, triangles)
     split = split_vertices(triangles, corners, count, normals)
+    if "TANGENT" in attributes:
+        doc.item("accessors", attributes["TANGENT"], f"{where} TANGENT")
     tangent_template = doc.json["accessors"][attributes["TANGENT"]] if "TANGENT" in attributes else None
     if split.added == 0:
         attributes["TANGENT"] = new.add_accessor(split.tangents, component_type=_FLOAT, type_="VEC4",
@@ -173,8 +175,8 @@ def _plain(template: dict | None) -> dict | None:
 
 def _duplicate(doc: GltfDocument, new: _NewData, accessor: int, source: np.ndarray) -> int:
     """A copy of an accessor with its stored elements taken in the order ``source``."""
+    values = doc.read_accessor(accessor, as_float=False)  # checks the accessor first
     original = doc.json["accessors"][accessor]
-    values = doc.read_accessor(accessor, as_float=False)
     type_ = original["type"]
     return new.add_accessor(values[source], component_type=original["componentType"], type_=type_,
                             target=ARRAY_BUFFER, template=original)

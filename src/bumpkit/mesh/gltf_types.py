@@ -1,11 +1,13 @@
-"""Every property of a parsed glTF file has the JSON type the specification gives it.
+"""Every property of a glTF file's JSON has the type the specification gives it.
 
-pygltflib parses glTF JSON into dataclasses without checking the values' types, so a file
-saying ``"count": "12"`` or ``"scale": [1, "x"]`` would reach the loaders as it is. This
-module walks the whole parsed document once, against the type annotations of pygltflib's
+pygltflib parses glTF JSON into dataclasses without checking the values' types (some it
+converts, some it passes on), so a file saying ``"count": "12"`` or ``"scale": [1, "x"]``
+would reach the loaders, or be copied by the tangents command, as it is. This module
+walks the file's JSON (the plain dict) once, against the type annotations of pygltflib's
 own dataclasses (integers, numbers, strings, booleans, lists of them, nested objects;
 vertex attributes are accessor indices; absent properties are left to the reader, which
-knows the defaults and the required ones), and finds the first property with the wrong
+knows the defaults and the required ones; a property given as null has no type and is
+refused), and finds the first property with the wrong
 type, or a negative byte offset, length, stride or count, so that the loaders can rely
 on the types and every file is refused or read as a whole.
 """
@@ -20,6 +22,7 @@ import typing
 import pygltflib
 
 _NON_NEGATIVE = frozenset({"byteOffset", "byteLength", "byteStride", "count"})
+_FREE_FORM = frozenset({"extras", "extensions"})  # application data: null is theirs to give
 _NAMES = {int: "an integer", float: "a number", str: "a string", bool: "true or false"}
 
 
@@ -37,8 +40,8 @@ def _show(value) -> str:
 
 
 def type_problem(value, annotation=pygltflib.GLTF2, where: str = "the file") -> str | None:
-    """The first property of ``value`` that does not match ``annotation``, as a phrase
-    (``"accessors[3].count is '12', expected an integer"``), or None."""
+    """The first property of the JSON ``value`` that does not match ``annotation``, as a
+    phrase (``"accessors[3].count is '12', expected an integer"``), or None."""
     if annotation is typing.Any:
         return None
     origin = typing.get_origin(annotation)
@@ -60,21 +63,23 @@ def type_problem(value, annotation=pygltflib.GLTF2, where: str = "the file") -> 
     if origin is dict or annotation is dict:
         return None if isinstance(value, dict) else f"{where} is {_show(value)}, expected an object"
     if annotation is pygltflib.Attributes:
-        # primitives' attributes come as Attributes, morph targets as plain dicts
-        entries = vars(value) if isinstance(value, pygltflib.Attributes) else value
-        if not isinstance(entries, dict):
+        if not isinstance(value, dict):
             return f"{where} is {_show(value)}, expected an object of accessor indices"
-        for name, index in entries.items():
+        for name, index in value.items():
             if index is not None and (not isinstance(index, int) or isinstance(index, bool)):
                 return f"{where}.{name} is {_show(index)}, expected an accessor index"
         return None
     if dataclasses.is_dataclass(annotation):
-        if not isinstance(value, annotation):
+        if not isinstance(value, dict):
             return f"{where} is {_show(value)}, expected an object"
         for name, hint in _hints(annotation).items():
-            field = getattr(value, name, None)
+            if name not in value:
+                continue  # absent: the reader knows the default, or that it is required
+            field = value[name]
             if field is None:
-                continue  # absent (pygltflib's default for every property): the reader decides
+                if name in _FREE_FORM:
+                    continue
+                return f"{where}.{name} is null" if where != "the file" else f"{name} is null"
             problem = type_problem(field, hint, f"{where}.{name}" if where != "the file" else name)
             if problem:
                 return problem
