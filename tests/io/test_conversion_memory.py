@@ -150,3 +150,26 @@ def test_the_budget_estimate_covers_the_measured_peak(tmp_path, monkeypatch, cha
     # and it is an estimate, not a refusal of everything: within 3x the measured peak
     # (besides the fixed allowance for row blocks)
     assert asked[0] <= 3 * max(peak, result.nbytes) + images.CONVERSION_OVERHEAD, (peak, asked)
+
+
+def test_a_model_material_becomes_maps_without_float_copies():
+    """A glTF/OBJ material's colour and normal maps are filled in place from its textures:
+    the textures (the inputs) plus the maps (the results) and nothing beside them."""
+    from bumpkit.mesh.model import MaterialDesc, TextureRef
+    from bumpkit.render.model_scene import material_maps
+
+    def texture(channels):
+        image = RNG.random((SIDE, SIDE, channels), dtype=np.float32)
+        image.flags.writeable = False
+        return TextureRef(image=image, source="t.png")
+
+    base, normal = texture(3), texture(3)
+    material = MaterialDesc(base_color=(0.5, 1.0, 0.25, 0.8), base_color_texture=base, normal_texture=normal,
+                            alpha_mode="BLEND")
+    maps, peak = peak_of(lambda: material_maps(material))
+    made = maps.color.nbytes + maps.normal.nbytes
+    assert peak <= made + made // 8, (peak, made)
+    np.testing.assert_array_equal(maps.color[..., :3], base.image * np.float32([0.5, 1.0, 0.25]))
+    np.testing.assert_array_equal(maps.color[..., 3], np.full((SIDE, SIDE), 0.8, np.float32))
+    np.testing.assert_array_equal(maps.normal[..., :3], normal.image * np.float32(2) - np.float32(1))
+    assert not maps.normal[..., 3].any()

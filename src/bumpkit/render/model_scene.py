@@ -60,6 +60,24 @@ def _metallic_roughness(material, color: np.ndarray):
     return diffuse.astype(np.float32), specular.astype(np.float32), gloss.astype(np.float32)
 
 
+def _colour_map(image: np.ndarray | None, factor, alpha: np.ndarray) -> np.ndarray:
+    """float32 (H, W, 4): RGB = the image's colour (grey spread; white without an image)
+    times ``factor``, A = ``alpha``; both at the larger of their sizes (nearest texel).
+    Written into the result, so a large texture needs no float copies beside it."""
+    size = image.shape[:2] if image is not None else (1, 1)
+    shape = (max(size[0], alpha.shape[0]), max(size[1], alpha.shape[1]))
+    color = np.empty(shape + (4,), np.float32)
+    rgb = color[..., :3]
+    if image is None:
+        rgb[...] = 1.0
+    else:
+        source = _resample(image, shape)
+        rgb[...] = source[..., :1] if source.shape[2] <= 2 else source[..., :3]
+    rgb *= np.asarray(factor, np.float32)
+    color[..., 3] = _resample(alpha, shape)
+    return color
+
+
 def material_maps(material) -> SurfaceMaps:
     """The material's maps as SurfaceMaps; factors are multiplied into the images.
 
@@ -69,18 +87,20 @@ def material_maps(material) -> SurfaceMaps:
     on the mesh's colours). Maps of different sizes meet at the larger size (nearest texel).
     """
     tex = material.base_color_texture
-    rgb = as_rgba(tex.image)[..., :3] if tex is not None else np.ones((1, 1, 3), np.float32)
-    rgb = rgb * np.asarray(material.base_color[:3], np.float32)
-    alpha = material.alpha_map()[..., None]
-    shape = (max(rgb.shape[0], alpha.shape[0]), max(rgb.shape[1], alpha.shape[1]))
-    color = np.concatenate([_resample(rgb, shape), _resample(alpha, shape)], axis=2).astype(np.float32)
+    color = _colour_map(tex.image if tex is not None else None, material.base_color[:3], material.alpha_map())
     normal = None
     if material.normal_texture is not None:
-        n = material.normal_texture.image[..., :3] * 2.0 - 1.0
-        normal = np.concatenate([n, np.zeros_like(n[..., :1])], axis=2).astype(np.float32)
+        image = material.normal_texture.image
+        # filled in place: no full-size temporaries beside the result
+        normal = np.zeros(image.shape[:2] + (4,), np.float32)
+        rgb = normal[..., :3]
+        rgb[...] = image[..., :3]
+        rgb *= np.float32(2.0)
+        rgb -= np.float32(1.0)
     specular = None
     if material.specular_texture is not None:
-        specular = (as_rgba(material.specular_texture.image) * np.asarray((*material.specular, 1.0), np.float32)).astype(np.float32)
+        specular = np.multiply(as_rgba(material.specular_texture.image),
+                               np.asarray((*material.specular, 1.0), np.float32), dtype=np.float32)
     gloss = material.gloss_texture.single().astype(np.float32) if material.gloss_texture is not None else None
     if material.metallic_roughness_texture is not None:
         color, specular, gloss = _metallic_roughness(material, color)
@@ -92,7 +112,7 @@ def material_maps(material) -> SurfaceMaps:
     wrap_s, wrap_t, filt = "repeat", "repeat", "linear"
     if tex is not None:
         wrap_s, wrap_t, filt = tex.wrap_s, tex.wrap_t, tex.mag_filter
-    return SurfaceMaps(color=color.astype(np.float32), height=height, name=material.name, specular=specular, gloss=gloss,
+    return SurfaceMaps(color=np.asarray(color, dtype=np.float32), height=height, name=material.name, specular=specular, gloss=gloss,
                        normal=normal, color_wrap=wrap_s, color_wrap_t=wrap_t if wrap_t != wrap_s else None, color_filter=filt)
 
 
