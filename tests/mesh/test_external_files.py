@@ -204,3 +204,22 @@ def test_the_commands_refuse_and_allow_with_the_option(tmp_path, capsys, command
     code, _, err = run_cli(capsys, *args, "--allow-external-files")
     assert code == 0, err
     assert out.is_file()
+
+
+def test_view_hands_the_option_to_the_viewer(tmp_path):
+    from bumpkit.cli import build_parser
+    from bumpkit.commands.view import view_options
+
+    path = obj_with_texture(tmp_path, "dotdot")
+    refused = view_options(build_parser().parse_args(["view", "--mesh", str(path)]))
+    with pytest.raises(InputError, match="lies outside the model's folder"):
+        refused.initial_state()
+    allowed = view_options(build_parser().parse_args(["view", "--mesh", str(path), "--allow-external-files"]))
+    state = allowed.initial_state()
+    assert state.mesh_name == "q.obj" and state.mesh.vertex_count == 4
+    # a model dropped on the window later follows the same choice
+    from dataclasses import replace
+
+    with pytest.raises(InputError, match="lies outside"):
+        replace(refused, mesh=None).initial_state().drop(path)
+    replace(allowed, mesh=None).initial_state().drop(path)
