@@ -7,6 +7,7 @@ from bumpkit.mesh.model import MaterialDesc, Model, TextureRef
 from bumpkit.mesh.primitives import cube, cylinder, plane, torus
 from bumpkit.mesh.sphere import ggsample09_sphere
 from bumpkit.mesh.tangents import ensure_tangents, generate_tangents
+from bumpkit.mesh.validate import validate_mesh
 
 __all__ = [
     "Mesh",
@@ -22,4 +23,5 @@ __all__ = [
     "load_model",
     "plane",
     "torus",
+    "validate_mesh",
 ]
