@@ -7,8 +7,9 @@ from pathlib import Path
 
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.commands.scene_options import (
-    add_map_options, add_technique_options, apply_scene_file, build_scene, check_inputs, input_paths, model_file,
-    model_scene_with_settings, print_listing, resolve_technique, warn_missing_alpha, warn_y_convention,
+    add_external_files_option, add_map_options, add_technique_options, apply_scene_file, build_scene, check_inputs,
+    input_paths, model_file, model_scene_with_settings, print_listing, resolve_technique, warn_missing_alpha,
+    warn_y_convention,
 )
 
 
@@ -30,6 +31,7 @@ def register(sub) -> None:
     p.add_argument("--fps", type=frame_rate, default=30.0, help="animation frame rate (default 30)")
     add_force_option(p)
     add_map_options(p)
+    add_external_files_option(p)
     p.set_defaults(run=run)
 
 
