@@ -6,7 +6,11 @@ from pathlib import Path
 
 import pytest
 
-from bumpkit.homework.starter import ANSWER_FILE, template_text
+from bumpkit.homework.starter import template_text
+
+DATA = Path(__file__).parent / "data"
+ANSWER = DATA / "ggsample09-answer.frag"
+"""The homework's answer as a student writes it: test data, never shipped in the package."""
 
 
 @pytest.fixture(scope="session")
@@ -26,7 +30,7 @@ def shipped_frag() -> str:
 
 @pytest.fixture
 def answer_frag() -> str:
-    return template_text(ANSWER_FILE)
+    return ANSWER.read_text(encoding="utf-8")
 
 
 @pytest.fixture
@@ -44,3 +48,18 @@ def with_normal(fragment: str, line: str) -> str:
     """The shipped fragment shader with its flat-normal line replaced by ``line``."""
     assert FLAT in fragment
     return fragment.replace(FLAT, line)
+
+
+ENDLESS_LOOP = FLAT + """
+  // a loop that never ends: the sum only grows (llvmpipe stops every loop after 65535
+  // rounds, but eight texture fetches a round still make a frame take minutes)
+  float sum = 1.0;
+  while (sum > 0.0) {
+""" + "\n".join(f"    sum += texture(color, tc + vec2(sum * 1e-7, {k}.0e-3)).r + 1.0;" for k in range(8)) + """
+  }
+  nn *= sign(sum);"""
+"""The shipped shader's normal line followed by a loop that never ends on a GPU."""
+
+CRASH_MARKER = "bumpkit-test: crash the drawing process here"
+"""With BUMPKIT_TEST_CRASH_MARKER set to this, a fragment shader holding it crashes the
+drawing process (SIGSEGV) as a driver would."""

@@ -90,32 +90,36 @@ def test_equivalent_answers_pass(check, shipped_frag, line):
 def test_shipped_shader_fails_with_normal_map_not_used(check, shipped_frag):
     result = check(shipped_frag)
     assert not result.passed
-    assert result.hint.startswith("your result equals the shipped shader: the normal map is not used")
+    assert result.hint.mistake == "flat"
+    assert result.hint.text(1).startswith("the planet looks smooth")
     # the flat normal changes a clear share of the sphere at every phase
     assert all(c.differing_share > 0.05 and c.psnr < 40 for c in result.comparisons)
 
 
-@pytest.mark.parametrize("line, hint", [
-    (ANSWER_LINE + " nn.y = -nn.y;", "green channel looks inverted"),
-    ("vec4 q = texture(normal, tc); q.g = 1.0 - q.g; vec3 nn = normalize(q.xyz * 2.0 - 1.0);", "green channel looks inverted"),
-    (ANSWER_LINE + " nn.x = -nn.x;", "red channel looks inverted"),
-    ("vec3 nn = normalize(texture(normal, tc).xyz);", "without decoding"),
-    ("vec3 nn = texture(normal, tc).xyz * 2.0 - 1.0;", "not normalised"),
+@pytest.mark.parametrize("line, mistake", [
+    (ANSWER_LINE + " nn.y = -nn.y;", "green-inverted"),
+    ("vec4 q = texture(normal, tc); q.g = 1.0 - q.g; vec3 nn = normalize(q.xyz * 2.0 - 1.0);", "green-inverted"),
+    (ANSWER_LINE + " nn.x = -nn.x;", "red-inverted"),
+    (ANSWER_LINE + " nn.xy = -nn.xy;", "red-green-inverted"),
+    ("vec3 nn = normalize(texture(normal, tc).xyz);", "not-decoded"),
+    ("vec3 nn = texture(normal, tc).xyz * 2.0 - 1.0;", "not-normalized"),
 ])
-def test_usual_mistakes_get_their_hint(check, shipped_frag, line, hint):
+def test_usual_mistakes_get_their_hint(check, shipped_frag, line, mistake):
     result = check(with_normal(shipped_frag, line))
     assert not result.passed
-    assert hint in result.hint
+    assert result.hint.mistake == mistake
 
 
 def test_highlight_everywhere_gets_its_hint(check, shipped_frag):
     text = with_normal(shipped_frag, ANSWER_LINE).replace("step(texture(normal, tc).w, 0.0) * ispec", "ispec")
-    assert "highlights appear on land too" in check(text).hint
+    hint = check(text).hint
+    assert hint.mistake == "highlight-everywhere" and "highlights shine on the land too" in hint.text(1)
 
 
 def test_unrecognised_result_points_at_the_heat_map(check, shipped_frag):
     result = check(with_normal(shipped_frag, "vec3 nn = normalize(texture(color, tc).xyz * 2.0 - 1.0);"))
-    assert not result.passed and "the heat map diff.png shows where" in result.hint
+    assert not result.passed and result.hint.mistake is None
+    assert "the heat map diff.png shows where" in result.hint.text(1)
 
 
 def test_nothing_drawn(check, shipped_frag, tmp_path):

@@ -11,7 +11,9 @@ from PIL import Image
 import bumpkit.homework.watcher as watch_module
 from bumpkit.cli import main
 from bumpkit.homework import FileWatcher, homework_maps, homework_scene, watch
-from bumpkit.homework.starter import ANSWER_FILE, STARTER_FILES, template_text
+from bumpkit.homework.starter import STARTER_FILES, template_text
+
+from .conftest import ANSWER
 
 
 @pytest.fixture
@@ -90,9 +92,10 @@ def test_odd_mp4_size_is_refused(homework_dir, run):
 def test_check_fails_the_shipped_shader_and_passes_the_answer(homework_dir, run):
     code, out, err = run("homework", "check", "--size", "160x120")
     assert code == 1, err
-    assert "FAIL" in out and "hint: your result equals the shipped shader: the normal map is not used" in out
+    assert "FAIL" in out and "hint: the planet looks smooth: the land shows no relief at all" in out
+    assert "hint 2:" not in out and "(more with --hint 2)" in out
     assert Image.open("ggsample09-diff.png").size == (3 * 160 + 8, 4 * 120 + 12)
-    (homework_dir / "ggsample09.frag").write_text(template_text(ANSWER_FILE))
+    (homework_dir / "ggsample09.frag").write_text(ANSWER.read_text())
     code, out, err = run("homework", "check", "--size", "160x120", "--diff", "d.png")
     assert code == 0, err
     rows = [line.split() for line in out.splitlines() if line.strip()[:1].isdigit()]
@@ -164,7 +167,7 @@ def test_cli_watch_rebuilds_after_an_edit(homework_dir, monkeypatch, run):
         if len(pauses) == 1:
             frag.write_text(good.replace("normalize(l)", "normalize(lq)"))
         elif len(pauses) == 2:
-            frag.write_text(template_text(ANSWER_FILE))
+            frag.write_text(ANSWER.read_text())
 
     monkeypatch.setattr(watch_module, "_sleep", pause)
     code, out, err = run("homework", "check", "--size", "64x48", "--watch", "--watch-iterations", "3")
@@ -172,3 +175,24 @@ def test_cli_watch_rebuilds_after_an_edit(homework_dir, monkeypatch, run):
     assert out.count("FAIL") == 1 and out.count("PASS") == 1  # first the shipped file, last the answer
     assert "`lq' undeclared" in err or "lq" in err
     assert err.count("watching ggsample09.vert and ggsample09.frag") == 3
+
+
+@pytest.mark.gl
+def test_check_hint_levels_and_the_teachers_cap(homework_dir, run):
+    from bumpkit.homework.hints import MISTAKES
+    from bumpkit.homework.settings import SETTINGS_FILE
+
+    flat = next(m for m in MISTAKES if m.name == "flat").hint("rgba8")
+    code, out, _ = run("homework", "check", "--size", "96x72", "--hint", "3")
+    assert code == 1
+    assert [line for line in out.splitlines() if line.startswith("hint")] == flat.lines(3)
+    code, out, _ = run("homework", "check", "--size", "96x72", "--hint", "3", "--max-hint", "2")
+    assert [line for line in out.splitlines() if line.startswith("hint")] == flat.lines(2)
+    assert "note: hints above level 2 are off here (--max-hint 2)" in out
+    (homework_dir / SETTINGS_FILE).write_text("max_hint = 1\n")
+    code, out, _ = run("homework", "check", "--size", "96x72", "--hint", "3", "--max-hint", "2")
+    assert [line for line in out.splitlines() if line.startswith("hint")] == flat.lines(1)
+    assert f"max_hint = 1 in {SETTINGS_FILE}" in out
+    (homework_dir / SETTINGS_FILE).write_text("max_hint = 0\n")
+    code, out, err = run("homework", "check", "--size", "96x72")
+    assert code == 1 and err.startswith(f"bumpkit: {SETTINGS_FILE}: max_hint = 0: must be 1, 2 or 3")

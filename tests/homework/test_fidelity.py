@@ -8,9 +8,11 @@ import pytest
 
 from bumpkit.homework import build_student_program, homework_maps, homework_scene, render_frame
 from bumpkit.homework.hints import MISTAKES, MistakeGallery
-from bumpkit.homework.starter import ANSWER_FILE, starter_maps
+from bumpkit.homework.starter import starter_maps
 from bumpkit.homework.tga import read_tga, write_tga
 from bumpkit.render import builtin_maps
+
+from .conftest import ANSWER
 
 PHASES = (0.0, 0.07, 0.125, 0.31, 0.5, 0.83)
 
@@ -18,15 +20,10 @@ PHASES = (0.0, 0.07, 0.125, 0.31, 0.5, 0.83)
 @pytest.fixture
 def starter_program(renderer, starter_dir, tmp_path):
     """Build the starting vertex shader with a starting fragment shader or the answer."""
-    from bumpkit.homework.starter import template_text
-
     programs = []
 
     def build(frag_name: str):
-        frag = starter_dir / frag_name
-        if frag_name == ANSWER_FILE:
-            frag = tmp_path / frag_name
-            frag.write_text(template_text(frag_name))
+        frag = ANSWER if frag_name == ANSWER.name else starter_dir / frag_name
         programs.append(build_student_program(renderer.ctx, starter_dir / "ggsample09.vert", frag))
         return programs[-1]
 
@@ -48,7 +45,7 @@ def test_starter_maps_are_the_builtin_planet(starter_dir):
     assert (height.stored[..., 1] == 255).all()
 
 
-@pytest.mark.parametrize("technique, frag", [("ggsample09", "ggsample09.frag"), ("ggsample09-bump", ANSWER_FILE)])
+@pytest.mark.parametrize("technique, frag", [("ggsample09", "ggsample09.frag"), ("ggsample09-bump", ANSWER.name)])
 def test_starter_shaders_reproduce_the_techniques_exactly(renderer, starter_dir, starter_program, technique, frag):
     scene = homework_scene(homework_maps(starter_dir / "color.tga", starter_dir / "height.tga"))
     program = starter_program(frag)
@@ -81,7 +78,7 @@ def test_bottom_left_tga_lands_upside_down_as_in_the_original(renderer, tmp_path
                            write_tga(tmp_path / "hb.tga", grey_alpha, top_origin=False, rle=True))
     flipped = homework_maps(write_tga(tmp_path / "cf.tga", color[::-1]), write_tga(tmp_path / "hf.tga", grey_alpha[::-1]))
     assert np.array_equal(bottom.color, top.color[::-1]) and np.array_equal(bottom.height, top.height[::-1])
-    program = starter_program(ANSWER_FILE)
+    program = starter_program(ANSWER.name)
     frames = {name: render_frame(renderer, program, homework_scene(maps), 0.1) for name, maps in
               (("top", top), ("bottom", bottom), ("flipped", flipped))}
     assert np.array_equal(frames["bottom"], frames["flipped"])

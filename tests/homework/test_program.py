@@ -115,3 +115,16 @@ def test_shipped_answer_line_is_a_one_line_replacement(shipped_frag, answer_frag
     expected = with_normal(shipped_body, "vec3 nn = normalize(texture(normal, tc).xyz * 2.0 - 1.0);")
     assert answer_body.replace("  // the surface normal in tangent space, decoded from the normal map\n", "") == expected.replace(
         "  // the surface normal in tangent space: still flat", "")
+
+
+def test_include_is_an_error_at_its_line_even_in_a_comment(ctx, tmp_path, vert_file, shipped_frag):
+    """The original resolves no #include; moderngl would fail on one with a KeyError."""
+    lines = shipped_frag.split("\n")
+    lines.insert(2, '#include "common/surface.glsl"')
+    lines.insert(4, '// was: #include "mine.glsl"')
+    err = build_error(ctx, vert_file, write(tmp_path, "f.frag", "\n".join(lines)))
+    first, second = err.diagnostics
+    assert (first.line, first.column, first.source_line) == (3, 1, '#include "common/surface.glsl"')
+    assert first.message.startswith('#include "common/surface.glsl": ggsample09 compiles each file as it is')
+    assert (second.line, second.column) == (5, 9) and "even in a comment" in second.message
+    assert err.report().endswith("the shaders use #include (2 errors)")

@@ -1,8 +1,11 @@
 """``bumpkit homework``: run a student's ggsample09 shaders unchanged, and check them.
 
 ``init DIR`` writes the starting folder; ``run`` draws the student's files as the
-original program does; ``check`` compares them with bumpkit's answer. ``run`` and
-``check`` take ``--watch`` to go again whenever a shader file changes.
+original program does; ``check`` compares them with bumpkit's answer, with a hint in
+levels. ``run``
+and ``check`` take ``--watch`` to go again whenever a shader file changes. Students'
+shaders are drawn only in the drawing process, under a time limit per frame
+(:mod:`bumpkit.homework.watchdog`).
 """
 
 from __future__ import annotations
@@ -24,7 +27,10 @@ DIFF_FILE = "ggsample09-diff.png"
 def register(sub) -> None:
     from bumpkit.cli import non_negative_time, parse_size, positive_float
     from bumpkit.homework.maps import DEFAULT_COLOR, DEFAULT_HEIGHT
+    from bumpkit.homework.hints import HINT_LEVELS
     from bumpkit.homework.program import FRAGMENT_FILE, VERTEX_FILE
+    from bumpkit.homework.settings import SETTINGS_FILE
+    from bumpkit.homework.watchdog import DEFAULT_TIME_LIMIT, TIME_LIMIT_ENV
     from bumpkit.render.scene import NORMAL_FORMATS
 
     p = sub.add_parser("homework", help="run and check a student's own ggsample09 shaders",
@@ -47,12 +53,21 @@ def register(sub) -> None:
                        help=f"colour map (default ./{DEFAULT_COLOR}, else the built-in planet); TGA is read as the original reads it")
         q.add_argument("--height", type=Path, default=None, metavar="IMG",
                        help=f"height map the normal map is made from (default ./{DEFAULT_HEIGHT}, else the built-in planet)")
-        q.add_argument("--nz", type=positive_float, default=10.0, help="z share of the normals made from the height map (default 10, as the original)")
-        q.add_argument("--normal-format", choices=NORMAL_FORMATS, default="rgba8", help="normal map texture format (default rgba8)")
+        add_scene_options(q)
         q.add_argument("--size", type=parse_size, default=default_size, metavar="WxH", help=f"frame size (default {default_size[0]}x{default_size[1]}, the original's window)")
+        add_time_limit(q)
         q.add_argument("--watch", action="store_true", help="go again whenever a shader file changes (Ctrl-C stops)")
         q.add_argument("--watch-iterations", type=int, default=None, help=argparse.SUPPRESS)
         add_force_option(q)
+
+    def add_time_limit(q: argparse.ArgumentParser) -> None:
+        q.add_argument("--time-limit", type=positive_float, default=None, metavar="S",
+                       help=f"seconds your shaders may take to build or to draw one frame before they are stopped "
+                            f"(default ${TIME_LIMIT_ENV}, else {DEFAULT_TIME_LIMIT:g})")
+
+    def add_scene_options(q: argparse.ArgumentParser) -> None:
+        q.add_argument("--nz", type=positive_float, default=10.0, help="z share of the normals made from the height map (default 10, as the original)")
+        q.add_argument("--normal-format", choices=NORMAL_FORMATS, default="rgba8", help="normal map texture format (default rgba8)")
 
     run = actions.add_parser("run", help="draw the student's shaders as the original program does",
                              description="Compile the shader files as they are and draw the ggsample09 frame with them.")
@@ -75,7 +90,14 @@ def register(sub) -> None:
     add_inputs(check, _CHECK_SIZE)
     check.add_argument("--diff", type=Path, default=None, metavar="OUT",
                        help=f"heat map picture: one row per phase with your frame, the answer and the difference (default ./{DIFF_FILE})")
+    check.add_argument("--hint", type=int, choices=HINT_LEVELS, default=1, metavar="N",
+                       help="how much a failing check tells: 1 what the picture shows and where (default), "
+                            "2 also the variable or step, 3 also the fix")
+    check.add_argument("--max-hint", type=int, choices=HINT_LEVELS, default=None, metavar="N",
+                       help=f"the highest level --hint may reach (a teacher's cap; so does max_hint = N in a "
+                            f"{SETTINGS_FILE} beside the fragment shader)")
     check.set_defaults(run=run_check)
+
 
 
 def run_init(args: argparse.Namespace) -> int:
@@ -102,37 +124,42 @@ def _map_path(given: Path | None, default: str, what: str) -> Path | None:
 
 
 class _Session:
-    """What one command draws with: the renderer and the scene, made once."""
+    """What one command draws with: the drawing process and the scene, made once."""
 
     def __init__(self, args: argparse.Namespace):
         from bumpkit.homework.maps import DEFAULT_COLOR, DEFAULT_HEIGHT, homework_maps
         from bumpkit.homework.program import read_student_source
         from bumpkit.homework.scene import homework_scene
-        from bumpkit.render import Renderer
+        from bumpkit.homework.watchdog import DrawingProcess, time_limit
 
         self.args = args
-        self.renderer = Renderer(size=args.size)  # first: no OpenGL fails before any work
-        if not args.watch:  # a missing file is worth waiting for only when watching
-            for path in (args.vert, args.frag):
-                read_student_source(path)
-        self.color = _map_path(args.color, DEFAULT_COLOR, "colour map")
-        self.height = _map_path(args.height, DEFAULT_HEIGHT, "height map")
-        self.scene = homework_scene(homework_maps(self.color, self.height), nz=args.nz, normal_format=args.normal_format)
+        self.drawing = DrawingProcess(time_limit=time_limit(args.time_limit))
+        self.drawing.start()  # its OpenGL context is made while the maps load here
+        try:
+            if not args.watch:  # a missing file is worth waiting for only when watching
+                for path in (args.vert, args.frag):
+                    read_student_source(path)
+            self.color = _map_path(args.color, DEFAULT_COLOR, "colour map")
+            self.height = _map_path(args.height, DEFAULT_HEIGHT, "height map")
+            self.scene = homework_scene(homework_maps(self.color, self.height), nz=args.nz, normal_format=args.normal_format)
+        except BaseException:
+            self.drawing.close()
+            raise
         self.inputs = [p for p in (args.vert, args.frag, self.color, self.height) if p is not None]
-        self.program = None
 
     def build(self):
-        from bumpkit.homework.program import build_student_program
+        """The drawing process with the student's program built and the scene ready."""
+        self.drawing.use_scene(self.scene, self.args.size)
+        self.drawing.build(self.args.vert, self.args.frag)
+        return self.drawing
 
-        program = build_student_program(self.renderer.ctx, self.args.vert, self.args.frag)
-        if self.program is not None:
-            self.program.release()
-        self.program = program
-        return program
+    def close(self) -> None:
+        self.drawing.close()
 
 
-def _go(args: argparse.Namespace, attempt) -> int:
-    """Run ``attempt()`` once, or on every change with --watch; shader errors in full."""
+def _go(args: argparse.Namespace, session: _Session, attempt) -> int:
+    """Run ``attempt()`` once, or on every change with --watch; shader errors in full.
+    The session's drawing process ends with the command."""
     from bumpkit.homework.diagnostics import StudentShaderError
     from bumpkit.homework.watcher import watch
 
@@ -154,13 +181,16 @@ def _go(args: argparse.Namespace, attempt) -> int:
             sys.stderr.flush()
         sys.stdout.flush()
 
-    if not args.watch:
-        once()
+    try:
+        if not args.watch:
+            once()
+            return status["code"]
+        if args.watch_iterations is not None and args.watch_iterations < 1:
+            raise InputError(f"--watch-iterations {args.watch_iterations}: must be at least 1")
+        watch([args.vert, args.frag], once, max_runs=args.watch_iterations)
         return status["code"]
-    if args.watch_iterations is not None and args.watch_iterations < 1:
-        raise InputError(f"--watch-iterations {args.watch_iterations}: must be at least 1")
-    watch([args.vert, args.frag], once, max_runs=args.watch_iterations)
-    return status["code"]
+    finally:
+        session.close()
 
 
 def run_run(args: argparse.Namespace) -> int:
@@ -177,35 +207,37 @@ def run_run(args: argparse.Namespace) -> int:
     phase = session.scene.phase_at(args.seconds) if args.seconds is not None else (args.time or 0.0)
 
     def attempt() -> int:
-        from bumpkit.homework.scene import is_blank, render_frame
+        from bumpkit.homework.scene import is_blank
 
-        program = session.build()
+        drawing = session.build()
         if output is not None:
-            image = render_frame(session.renderer, program, session.scene, phase)
+            image = drawing.frame(phase)
             save_picture(output, image, background=session.scene.clear_color, protect=session.inputs)
             print(output)
             if is_blank(image, session.scene):
                 print("warning: nothing was drawn (every pixel is the background): does the vertex shader set gl_Position = mc * pv?", file=sys.stderr)
         if args.animate is not None:
-            _write_animation(session, program, args)
+            _write_animation(session, drawing, args)
             print(args.animate)
         return 0
 
-    return _go(args, attempt)
+    return _go(args, session, attempt)
 
 
-def _write_animation(session: _Session, program, args: argparse.Namespace) -> None:
+def _write_animation(session: _Session, drawing, args: argparse.Namespace) -> None:
     from bumpkit.animation import write_animation_file
-    from bumpkit.homework.scene import cycle_phases, frames
+    from bumpkit.homework.scene import cycle_phases
 
     phases = cycle_phases(args.fps, args.duration, session.scene.cycle_seconds)
-    stream = frames(session.renderer, program, session.scene, phases)
+    stream = (drawing.frame(phase) for phase in phases)
     write_animation_file(args.animate, stream, fps=args.fps, seconds=args.duration, background=session.scene.clear_color,
                          protect=session.inputs)
 
 
 def run_check(args: argparse.Namespace) -> int:
-    from bumpkit.homework.check import check_program
+    from bumpkit.homework.check import CHECK_PHASES
+    from bumpkit.homework.compare import Thresholds
+    from bumpkit.homework.settings import hint_level, read_settings
     from bumpkit.io import picture_format
 
     if args.diff is not None:
@@ -215,8 +247,10 @@ def run_check(args: argparse.Namespace) -> int:
     session = _Session(args)
 
     def attempt() -> int:
-        program = session.build()
-        result = check_program(session.renderer, program, session.scene, heat_map_name=str(diff))
+        level, note = hint_level(args.hint, max_hint=args.max_hint, settings=read_settings(args.frag.parent))
+        drawing = session.build()
+        frames = [drawing.frame(phase) for phase in CHECK_PHASES]
+        result = drawing.judge(frames, CHECK_PHASES, Thresholds(), heat_map_name=str(diff))
         save_picture(diff, result.montage, protect=session.inputs)
         print(result.table())
         print(f"heat map: {diff} (a row per phase: yours, the answer, the difference)")
@@ -224,7 +258,13 @@ def run_check(args: argparse.Namespace) -> int:
             print(f"PASS: your frames match the answer ({result.thresholds.describe()})")
             return 0
         print(f"FAIL: your frames differ from the answer (needed: {result.thresholds.describe()})")
-        print(f"hint: {result.hint}")
+        for line in result.hint.lines(level):
+            print(line)
+        if note:
+            print(note)
+        elif level < 3:
+            print(f"(more with --hint {level + 1})")
         return 1
 
-    return _go(args, attempt)
+    return _go(args, session, attempt)
+

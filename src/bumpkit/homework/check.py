@@ -1,13 +1,19 @@
 """``bumpkit homework check``: the student's frames against bumpkit's answer.
 
-The reference is the catalogue technique ``ggsample09-bump`` (the same pixels as
-``templates/ggsample09-answer.frag`` with the default RGBA8 normal map; with a float
-normal map it reads the signed normal the original stores there). Both are drawn at
-:data:`CHECK_PHASES` (four quarter turns of the sphere) and compared by
+The reference is the catalogue technique ``ggsample09-bump``: bumpkit's own shaders,
+which draw the same pixels as a right student answer (``normalize(texture(normal,
+tc).xyz * 2.0 - 1.0)``) with the default RGBA8 normal map; with a float normal map it
+reads the signed normal the original stores there. No answer shader ships in the package.
+Both are drawn at :data:`CHECK_PHASES` (four quarter turns of the sphere) and compared by
 :mod:`bumpkit.homework.compare`. The check passes when every phase matches within
 :class:`~bumpkit.homework.compare.Thresholds`; those allow an answer written another
 way (another order of operations, an equivalent decode) and reject every mistake in
-:mod:`bumpkit.homework.hints`, whose hint is given when a check fails.
+:mod:`bumpkit.homework.hints`, whose :class:`~bumpkit.homework.hints.Hint` is given when
+a check fails.
+
+:func:`check_program` draws and judges in this process (trusted shaders, tests); the
+command line draws a student's frames in the drawing process
+(:mod:`bumpkit.homework.watchdog`) and judges them there with :func:`judge_frames`.
 """
 
 from __future__ import annotations
@@ -18,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bumpkit.homework.compare import FrameComparison, Thresholds, compare_frames, montage
-from bumpkit.homework.hints import diagnose
+from bumpkit.homework.hints import Hint, MistakeGallery, diagnose
 from bumpkit.homework.scene import render_frame
 from bumpkit.render import Renderer, Scene
 
@@ -35,16 +41,22 @@ def reference_frames(renderer: Renderer, scene: Scene, phases=CHECK_PHASES) -> l
 
 @dataclass(frozen=True)
 class CheckResult:
-    """The outcome of a check: per-phase numbers, pass/fail, a hint when failing."""
+    """The outcome of a check: per-phase numbers, the frames, a hint when failing."""
 
     comparisons: tuple[FrameComparison, ...]
     thresholds: Thresholds
-    hint: str | None
-    montage: np.ndarray
+    hint: Hint | None
+    frames: tuple[np.ndarray, ...]
+    references: tuple[np.ndarray, ...]
 
     @property
     def passed(self) -> bool:
         return all(c.passes(self.thresholds) for c in self.comparisons)
+
+    @property
+    def montage(self) -> np.ndarray:
+        """One row per phase: the student's frame, the answer's, the heat map."""
+        return montage(list(zip(self.frames, self.references)))
 
     def table(self) -> str:
         lines = [f"{'phase t':>8}  {'PSNR (dB)':>9}  {'max error':>9}  {'differing':>9}  result"]
@@ -55,17 +67,27 @@ class CheckResult:
         return "\n".join(lines)
 
 
-def check_program(renderer: Renderer, program, scene: Scene, *, phases=CHECK_PHASES,
-                  thresholds: Thresholds = Thresholds(), heat_map_name: str | None = None) -> CheckResult:
-    """Draw ``program`` and the reference at ``phases`` and compare them.
+def judge_frames(renderer: Renderer, student: list[np.ndarray], scene: Scene, *, phases=CHECK_PHASES,
+                 thresholds: Thresholds = Thresholds(), reference: list[np.ndarray] | None = None,
+                 gallery: MistakeGallery | None = None, heat_map_name: str | None = None) -> CheckResult:
+    """Compare the student's frames at ``phases`` with the answer's; diagnose a failure.
 
-    ``heat_map_name`` is only named in the hint (where the caller writes the montage).
+    ``reference`` are the answer's frames when already drawn; ``gallery`` a long-lived
+    :class:`~bumpkit.homework.hints.MistakeGallery`; ``heat_map_name`` is only named in
+    the hint (where the caller writes the montage).
     """
-    student = [render_frame(renderer, program, scene, phase) for phase in phases]
-    reference = reference_frames(renderer, scene, phases)
+    reference = reference if reference is not None else reference_frames(renderer, scene, phases)
     comparisons = tuple(compare_frames(s, r, phase=p, tolerance=thresholds.pixel_tolerance)
                         for s, r, p in zip(student, reference, phases))
     hint = None
     if not all(c.passes(thresholds) for c in comparisons):
-        hint = diagnose(renderer, scene, student, phases, thresholds, heat_map_name=heat_map_name)
-    return CheckResult(comparisons, thresholds, hint, montage(list(zip(student, reference))))
+        hint = diagnose(renderer, scene, student, phases, thresholds, reference=reference,
+                        heat_map_name=heat_map_name, gallery=gallery)
+    return CheckResult(comparisons, thresholds, hint, tuple(student), tuple(reference))
+
+
+def check_program(renderer: Renderer, program, scene: Scene, *, phases=CHECK_PHASES,
+                  thresholds: Thresholds = Thresholds(), heat_map_name: str | None = None) -> CheckResult:
+    """Draw ``program`` at ``phases`` in this process and judge it (:func:`judge_frames`)."""
+    student = [render_frame(renderer, program, scene, phase) for phase in phases]
+    return judge_frames(renderer, student, scene, phases=phases, thresholds=thresholds, heat_map_name=heat_map_name)

@@ -96,6 +96,10 @@ class StudentShaderError(ShaderCompileError):
         super().__init__(" ".join(text.split()))
         self.lines = [d.headline() for d in self.diagnostics]
 
+    def __reduce__(self):
+        # rebuilt from its diagnostics when it crosses from the drawing process
+        return (type(self), (self.diagnostics, self.what))
+
     def report(self) -> str:
         errors = sum(d.severity == "error" for d in self.diagnostics)
         body = "\n".join(d.format() for d in self.diagnostics)

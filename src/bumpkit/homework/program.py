@@ -50,6 +50,10 @@ _OUT_DECLARATION = re.compile(
 VERTEX_FILE = "ggsample09.vert"
 FRAGMENT_FILE = "ggsample09.frag"
 
+# moderngl replaces every match of this (comments included) from ctx.includes before the
+# driver sees the text, and fails on an unknown name: the original resolves no #include
+_INCLUDE = re.compile(r'#include\s+"([^"]+)"')
+
 
 def read_student_source(path: Path) -> StudentSource:
     """A shader file's text as the driver will get it.
@@ -139,6 +143,9 @@ def build_student_program(ctx, vertex: Path, fragment: Path):
         module notes); ``err.report()`` has every problem with its source line.
     """
     sources = {"vertex_shader": read_student_source(vertex), "fragment_shader": read_student_source(fragment)}
+    includes = [d for source in sources.values() for d in include_problems(source)]
+    if includes:
+        raise StudentShaderError(includes, "the shaders use #include")
     try:
         program = ctx.program(
             vertex_shader=sources["vertex_shader"].text,
@@ -156,6 +163,21 @@ def build_student_program(ctx, vertex: Path, fragment: Path):
         program.release()
         raise StudentShaderError(problems, "the shaders do not fit ggsample09's interface")
     return program
+
+
+def include_problems(source: StudentSource) -> list[Diagnostic]:
+    """Every ``#include "name"`` in a file: ggsample09 compiles each file as it is."""
+    code = code_only(source.text)
+    found = []
+    for m in _INCLUDE.finditer(source.text):
+        line = source.text.count("\n", 0, m.start()) + 1
+        column = m.start() - (source.text.rfind("\n", 0, m.start()) + 1) + 1
+        where = " (even in a comment: bumpkit's OpenGL binding reads such lines itself)" if code[m.start()] == " " else ""
+        found.append(Diagnostic(
+            message=f'#include "{m.group(1)}": ggsample09 compiles each file as it is, with no #include; '
+                    f"put that code in the file{where}",
+            file=source.path, line=line, column=column, source_line=source.line(line)))
+    return found
 
 
 def _failed_file(log: str, sources) -> str:

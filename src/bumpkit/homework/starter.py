@@ -17,7 +17,6 @@ from bumpkit.errors import OutputError
 from bumpkit.homework.maps import DEFAULT_COLOR, DEFAULT_HEIGHT
 from bumpkit.homework.program import FRAGMENT_FILE, VERTEX_FILE
 
-ANSWER_FILE = "ggsample09-answer.frag"
 MISTAKES_FILE = "mistakes.frag.glsl"
 STARTER_FILES = (VERTEX_FILE, FRAGMENT_FILE, DEFAULT_COLOR, DEFAULT_HEIGHT)
 

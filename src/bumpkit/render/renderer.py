@@ -195,6 +195,12 @@ class Renderer:
     def scene_textures(self, scene: Scene) -> SceneTextures:
         return self.textures_for(scene.maps, nz=scene.nz, normal_format=scene.normal_format)
 
+    def release_textures(self, maps) -> None:
+        """Free the textures made for ``maps``: a map set that will not be drawn again
+        (grading draws one per student)."""
+        for key in [k for k, textures in self._textures.items() if textures.maps is maps]:
+            self._textures.pop(key).release()
+
     # --- drawing -----------------------------------------------------------------------
     def _begin(self, fbo, scene: Scene) -> None:
         ctx = self.ctx

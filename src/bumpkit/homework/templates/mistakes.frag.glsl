@@ -1,22 +1,34 @@
 #version 410 core
 // The homework's usual mistakes, drawn by `bumpkit homework check` to recognise what a
-// student's picture shows (ggsample09-answer.frag is the right answer; techniques.md §10).
-// Same constants, interface and lighting as ggsample09.frag; the defines pick the mistake:
-//   MISTAKE_FLAT               nn stays vec3(0, 0, 1): the normal map is not used
-//   DECODE_SCALE, DECODE_BIAS  nn = texel * scale + bias (2, -1 decodes an 8-bit map;
-//                              1, 0 reads a float map, which stores n itself)
-//   NORMAL_SIGN                a vec3 the decoded normal is multiplied by (flipped axes)
-//   MISTAKE_NOT_NORMALIZED     the decoded normal used without normalize()
+// student's picture shows (techniques.md §10). Same constants, interface and lighting as
+// ggsample09.frag. Exactly one MISTAKE_* define picks the mistake; without one, or with
+// one that would be the right answer for the normal map's format, the file does not
+// compile: no way of assembling it draws the answer.
+//   SIGNED_NORMAL_MAP             the normal map is a float one storing n itself (else
+//                                 an 8-bit one storing 0.5 n + 0.5)
+//   MISTAKE_FLAT                  nn stays vec3(0, 0, 1): the normal map is not used
+//   MISTAKE_GREEN_INVERTED        the decoded normal's y has the wrong sign
+//   MISTAKE_RED_INVERTED          its x has the wrong sign
+//   MISTAKE_RED_GREEN_INVERTED    both
+//   MISTAKE_NOT_DECODED           an 8-bit texel used as the normal (no * 2.0 - 1.0)
+//   MISTAKE_DECODED_SIGNED        a float map's texel decoded as if it were 8-bit
+//   MISTAKE_NOT_NORMALIZED        the decoded normal used without normalize()
 //   MISTAKE_HIGHLIGHT_EVERYWHERE  no step(height, 0): highlights on land as well
 
-#ifndef DECODE_SCALE
-#define DECODE_SCALE 2.0
+#if defined(MISTAKE_NOT_DECODED) && defined(SIGNED_NORMAL_MAP)
+#error "MISTAKE_NOT_DECODED on a float normal map is the answer, not a mistake"
 #endif
-#ifndef DECODE_BIAS
-#define DECODE_BIAS -1.0
+#if defined(MISTAKE_DECODED_SIGNED) && !defined(SIGNED_NORMAL_MAP)
+#error "MISTAKE_DECODED_SIGNED on an 8-bit normal map is the answer, not a mistake"
 #endif
-#ifndef NORMAL_SIGN
-#define NORMAL_SIGN vec3(1.0)
+#if defined(MISTAKE_NOT_NORMALIZED) && defined(SIGNED_NORMAL_MAP)
+#error "MISTAKE_NOT_NORMALIZED on a float normal map (n is stored unit length) is the answer, not a mistake"
+#endif
+
+#ifdef SIGNED_NORMAL_MAP
+#define DECODE(texel) (texel)
+#else
+#define DECODE(texel) ((texel) * 2.0 - 1.0)
 #endif
 
 const vec4 lamb = vec4(0.2, 0.2, 0.2, 1.0);
@@ -38,12 +50,27 @@ out vec4 fc;
 
 void main(void)
 {
-#ifdef MISTAKE_FLAT
+  vec3 texel = texture(normal, tc).xyz;
+  float shine = step(texture(normal, tc).w, 0.0);
+#if defined(MISTAKE_FLAT)
   vec3 nn = vec3(0.0, 0.0, 1.0);
+#elif defined(MISTAKE_GREEN_INVERTED)
+  vec3 nn = normalize(DECODE(texel)) * vec3(1.0, -1.0, 1.0);
+#elif defined(MISTAKE_RED_INVERTED)
+  vec3 nn = normalize(DECODE(texel)) * vec3(-1.0, 1.0, 1.0);
+#elif defined(MISTAKE_RED_GREEN_INVERTED)
+  vec3 nn = normalize(DECODE(texel)) * vec3(-1.0, -1.0, 1.0);
+#elif defined(MISTAKE_NOT_DECODED)
+  vec3 nn = normalize(texel);
+#elif defined(MISTAKE_DECODED_SIGNED)
+  vec3 nn = normalize(texel * 2.0 - 1.0);
 #elif defined(MISTAKE_NOT_NORMALIZED)
-  vec3 nn = (texture(normal, tc).xyz * DECODE_SCALE + DECODE_BIAS) * NORMAL_SIGN;
+  vec3 nn = DECODE(texel);
+#elif defined(MISTAKE_HIGHLIGHT_EVERYWHERE)
+  vec3 nn = normalize(DECODE(texel));
+  shine = 1.0;
 #else
-  vec3 nn = normalize(texture(normal, tc).xyz * DECODE_SCALE + DECODE_BIAS) * NORMAL_SIGN;
+#error "define one MISTAKE_*: this file draws the homework's mistakes, never its answer"
 #endif
   vec3 nl = normalize(l);
   vec3 nh = normalize(h);
@@ -52,10 +79,5 @@ void main(void)
   vec4 idiff = max(dot(nn, nl), 0.0) * kdiff * ldiff;
   vec4 ispec = pow(max(dot(nn, nh), 0.0), kshi) * kspec * lspec;
 
-#ifdef MISTAKE_HIGHLIGHT_EVERYWHERE
-  float shine = 1.0;
-#else
-  float shine = step(texture(normal, tc).w, 0.0);
-#endif
   fc = texture(color, tc) * (iamb + idiff) + shine * ispec;
 }

@@ -1,7 +1,8 @@
 #version 410 core
 //
-// ggsample09-answer.frag: bumpkit's reference answer to the ggsample09 homework
-// (part of bumpkit, written from the program's facts in techniques.md §10).
+// ggsample09-answer.frag: the answer to the ggsample09 homework, as a student writes it.
+// Test data only: it does not ship in the package (a shipped answer would give the
+// homework away); the tests prove with it that a right answer passes `homework check`.
 //
 // The homework done: the surface normal comes from the normal map on texture unit 1,
 // whose RGB holds the tangent-space normal n as 0.5 n + 0.5 and whose alpha holds the

@@ -1,0 +1,73 @@
+"""A teacher's settings for a homework folder: ``bumpkit-homework.toml`` beside the files.
+
+The file sits in the folder of the student's ``ggsample09.frag``::
+
+    # bumpkit-homework.toml
+    max_hint = 1      # hints up to level 1 only (what the picture shows, not the fix)
+
+``max_hint`` caps the hint level of ``homework check`` (:mod:`bumpkit.homework.hints`):
+the level shown is the lowest of ``--hint``, ``--max-hint`` and ``max_hint``, so the
+teacher's file wins over a higher ``--hint``. It is a classroom convenience, not a lock:
+the student owns the folder.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+from bumpkit.errors import InputError
+from bumpkit.homework.hints import HINT_LEVELS
+
+SETTINGS_FILE = "bumpkit-homework.toml"
+_KEYS = {"max_hint": "the highest hint level homework check shows (1, 2 or 3)"}
+
+
+@dataclass(frozen=True)
+class TeacherSettings:
+    """What the teacher's file sets; ``source`` is the file (None: there is none)."""
+
+    max_hint: int = max(HINT_LEVELS)
+    source: Path | None = None
+
+
+def read_settings(folder: Path) -> TeacherSettings:
+    """The settings in ``folder/bumpkit-homework.toml``; defaults when there is no file.
+
+    Raises InputError (one line naming the file) for a file that is not TOML, an unknown
+    key or a value out of range.
+    """
+    path = Path(folder) / SETTINGS_FILE
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        return TeacherSettings()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"{path}: cannot read: {getattr(exc, 'strerror', None) or exc}") from exc
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"{path}: not valid TOML: {exc}") from exc
+    unknown = sorted(set(data) - set(_KEYS))
+    if unknown:
+        known = "; ".join(f"{k}: {v}" for k, v in _KEYS.items())
+        raise InputError(f"{path}: unknown setting {', '.join(unknown)} (known: {known})")
+    max_hint = data.get("max_hint", max(HINT_LEVELS))
+    if isinstance(max_hint, bool) or not isinstance(max_hint, int) or max_hint not in HINT_LEVELS:
+        raise InputError(f"{path}: max_hint = {max_hint!r}: must be 1, 2 or 3")
+    return TeacherSettings(max_hint=max_hint, source=path)
+
+
+def hint_level(asked: int, *, max_hint: int | None = None, settings: TeacherSettings = TeacherSettings()) -> tuple[int, str | None]:
+    """The level to show: the lowest of ``asked`` (``--hint``), ``max_hint``
+    (``--max-hint``) and the teacher's file; and, when that is below ``asked``, a note
+    saying what capped it."""
+    caps = [(settings.max_hint, f"max_hint = {settings.max_hint} in {settings.source}")] if settings.source else []
+    if max_hint is not None:
+        caps.append((max_hint, f"--max-hint {max_hint}"))
+    level, why = asked, None
+    for cap, reason in caps:
+        if cap < level:
+            level, why = cap, reason
+    if why is None:
+        return level, None
+    return level, f"note: hints above level {level} are off here ({why})"

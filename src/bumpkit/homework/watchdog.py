@@ -1,0 +1,274 @@
+"""Students' shaders drawn in a child process, with a time limit per frame.
+
+A shader that never finishes a frame (a loop that never ends) would hang the process
+that draws it, and on a real GPU possibly the desktop with it; a driver that crashes on
+a shader takes its process along. So homework mode never draws a student's program in
+its own process: :class:`DrawingProcess` starts the drawing process
+(:mod:`bumpkit.homework.worker`) once, keeps it warm (one EGL context, the scene's
+textures, the answer's frames) and sends it one request at a time over a socket pair,
+waiting at most
+
+* the time limit (:func:`time_limit`: ``--time-limit S``, else ``$BUMPKIT_TIME_LIMIT``,
+  else :data:`DEFAULT_TIME_LIMIT`) for each step of the student's: compiling and
+  linking, and each frame;
+* :data:`SETUP_SECONDS` for bumpkit's own work: starting, making the scene's textures,
+  drawing the answer and the usual mistakes.
+
+When a step takes longer the process is killed (SIGKILL) and
+:class:`ShaderTimeLimitError` is raised; when the process dies (a driver crash) it is
+:class:`DrawingCrashError`. Both are one line with exit status 1, and the next request
+starts a fresh process (about 0.5 s) and gives it the scene again. This process never
+waits on the driver, so it never hangs.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import signal
+import socket
+import subprocess
+import sys
+from pathlib import Path
+
+from bumpkit.errors import BumpkitError, InputError
+
+DEFAULT_TIME_LIMIT = 5.0
+"""Seconds a student's shaders may take to build or to draw one frame: a frame of the
+homework takes 5 to 50 ms on llvmpipe at 640x480, so 5 s is only ever reached by a
+loop that does not end."""
+
+TIME_LIMIT_ENV = "BUMPKIT_TIME_LIMIT"
+SETUP_SECONDS = 120.0
+"""Seconds bumpkit's own steps may take (a first run compiles numba's kernels)."""
+
+_REAP_SECONDS = 5.0
+
+
+def time_limit(given: float | None = None) -> float:
+    """The time limit per frame: ``given`` (``--time-limit``), else ``$BUMPKIT_TIME_LIMIT``,
+    else :data:`DEFAULT_TIME_LIMIT`. Raises InputError for a value that is not > 0."""
+    if given is not None:
+        return float(given)
+    text = os.environ.get(TIME_LIMIT_ENV, "").strip()
+    if not text:
+        return DEFAULT_TIME_LIMIT
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value > 0):
+        raise InputError(f"{TIME_LIMIT_ENV}={text!r}: must be a number of seconds greater than 0")
+    return value
+
+
+class ShaderTimeLimitError(BumpkitError):
+    """A student's shaders took longer than the time limit to build or draw a frame."""
+
+    def __init__(self, seconds: float, step: str = "finish a frame"):
+        self.seconds = seconds
+        super().__init__(f"your shader did not {step} in {seconds:g} s: look for a loop that never ends")
+
+
+class DrawingCrashError(BumpkitError):
+    """The drawing process died (a crash in the OpenGL driver, or killed from outside)."""
+
+    def __init__(self, how: str, during: str):
+        self.how = how
+        super().__init__(f"the drawing process crashed ({how}) while {during}: the OpenGL driver failed on "
+                         "these shaders; simplify the last thing you changed")
+
+
+class DrawingStuckError(BumpkitError):
+    """bumpkit's own drawing took longer than :data:`SETUP_SECONDS`."""
+
+    def __init__(self, seconds: float, during: str):
+        super().__init__(f"the drawing process did not finish {during} in {seconds:g} s: the OpenGL driver seems stuck")
+
+
+def _how_it_ended(returncode: int | None) -> str:
+    if returncode is None:
+        return "it closed its connection"
+    if returncode < 0:
+        try:
+            return f"killed by {signal.Signals(-returncode).name}"
+        except ValueError:
+            return f"killed by signal {-returncode}"
+    return f"exit status {returncode}"
+
+
+class DrawingProcess:
+    """The drawing process, seen from bumpkit: started on first use, restarted after a
+    kill or a crash (see the module notes). Use it as a context manager, or call
+    :meth:`close`.
+
+    ``kills`` counts the processes killed or lost (tests read it).
+    """
+
+    def __init__(self, *, time_limit: float = DEFAULT_TIME_LIMIT, setup_limit: float = SETUP_SECONDS):
+        if not (math.isfinite(time_limit) and time_limit > 0):
+            raise InputError(f"time limit {time_limit:g} s: must be greater than 0")
+        self.time_limit = float(time_limit)
+        self.setup_limit = float(setup_limit)
+        self.kills = 0
+        self.renderer_name: str | None = None
+        self._proc: subprocess.Popen | None = None
+        self._conn = None
+        self._ready = False
+        self._busy = False
+        self._scene = None
+        self._size: tuple[int, int] | None = None
+        self._scene_sent = False
+
+    # --- the process ---------------------------------------------------------------
+    def start(self) -> None:
+        """Start the process without waiting for it (its EGL context is made meanwhile)."""
+        if self._proc is not None:
+            return
+        from multiprocessing.connection import Connection
+
+        import bumpkit
+
+        ours, theirs = socket.socketpair()
+        env = dict(os.environ)
+        root = str(Path(bumpkit.__file__).resolve().parents[1])  # the same bumpkit in the child
+        env["PYTHONPATH"] = os.pathsep.join([root] + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
+        try:
+            self._proc = subprocess.Popen(
+                [sys.executable, "-m", "bumpkit.homework.worker", str(theirs.fileno()), str(os.getpid())],
+                pass_fds=(theirs.fileno(),), stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, env=env,
+            )
+        finally:
+            theirs.close()
+        self._conn = Connection(ours.detach())
+        self._ready = False
+        self._scene_sent = False
+
+    def _forget_process(self) -> None:
+        if self._conn is not None:
+            self._conn.close()
+        self._proc, self._conn, self._ready, self._busy, self._scene_sent = None, None, False, False, False
+
+    def _kill(self) -> None:
+        if self._proc is not None:
+            self._proc.kill()
+            try:
+                self._proc.wait(timeout=_REAP_SECONDS)
+            except subprocess.TimeoutExpired:  # stuck in the driver: leave it to the OS
+                pass
+            self.kills += 1
+        self._forget_process()
+
+    def _crashed(self, during: str):
+        proc = self._proc
+        returncode = None
+        if proc is not None:
+            try:
+                returncode = proc.wait(timeout=_REAP_SECONDS)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+        self.kills += 1
+        self._forget_process()
+        return DrawingCrashError(_how_it_ended(returncode), during)
+
+    def _receive(self, limit: float, during: str, on_timeout):
+        if not self._conn.poll(limit):
+            self._kill()
+            raise on_timeout
+        try:
+            message = self._conn.recv()
+        except (EOFError, OSError):
+            raise self._crashed(during) from None
+        self._busy = False
+        return message
+
+    def _ensure_ready(self) -> None:
+        self.start()
+        if self._ready:
+            return
+        self._busy = True
+        kind, value = self._receive(self.setup_limit, "starting", DrawingStuckError(self.setup_limit, "starting"))
+        if kind != "ready":  # no OpenGL there: the error says what to install
+            self._kill()
+            raise value
+        self._ready = True
+        self.renderer_name = value
+        if self._scene is not None and not self._scene_sent:
+            self._scene_sent = True
+            self._call(("scene", self._scene, self._size), self.setup_limit, "preparing the scene", None)
+
+    def _call(self, request: tuple, limit: float, during: str, student_step: str | None):
+        """Send one request, wait at most ``limit`` seconds for its reply, and return it."""
+        self._ensure_ready()
+        try:
+            self._conn.send(request)
+        except OSError:
+            raise self._crashed(during) from None
+        self._busy = True
+        timeout = ShaderTimeLimitError(limit, student_step) if student_step else DrawingStuckError(limit, during)
+        kind, value = self._receive(limit, during, timeout)
+        if kind == "ok":
+            return value
+        if kind == "error":
+            raise value
+        raise RuntimeError(f"the drawing process failed while {during}:\n{value}")
+
+    # --- what it draws ---------------------------------------------------------------
+    def use_scene(self, scene, size: tuple[int, int]) -> None:
+        """Draw ``scene`` at ``size`` from now on (sent again to a restarted process)."""
+        size = (int(size[0]), int(size[1]))
+        if scene is self._scene and size == self._size and self._scene_sent:
+            return
+        self._scene, self._size, self._scene_sent = scene, size, False
+        self._ensure_ready()
+        if not self._scene_sent:
+            self._scene_sent = True
+            self._call(("scene", scene, size), self.setup_limit, "preparing the scene", None)
+
+    def build(self, vert: Path, frag: Path) -> None:
+        """Compile and link the student's files (StudentShaderError, InputError)."""
+        self._need_scene()
+        self._call(("build", Path(vert), Path(frag)), self.time_limit, "compiling your shaders", "compile and link")
+
+    def frame(self, phase: float):
+        """The student's frame at ggsample09's phase ``t``: (H, W, 4) uint8, row 0 = top."""
+        self._need_scene()
+        return self._call(("frame", float(phase)), self.time_limit, "drawing your shaders", "finish a frame")
+
+    def judge(self, frames, phases, thresholds, heat_map_name: str | None = None):
+        """:func:`bumpkit.homework.check.judge_frames` in the drawing process."""
+        self._need_scene()
+        return self._call(("judge", list(frames), tuple(phases), thresholds, heat_map_name), self.setup_limit,
+                          "drawing the answer and the usual mistakes", None)
+
+    def check(self, vert: Path, frag: Path, *, phases, thresholds, heat_map_name: str | None = None):
+        """Build, draw every phase under the time limit, then judge: a CheckResult."""
+        self.build(vert, frag)
+        frames = [self.frame(phase) for phase in phases]
+        return self.judge(frames, phases, thresholds, heat_map_name)
+
+    def _need_scene(self) -> None:
+        if self._scene is None:
+            raise RuntimeError("DrawingProcess.use_scene() must come first")
+
+    # --- the end -----------------------------------------------------------------------
+    def close(self) -> None:
+        """End the process: asked to quit when idle, killed when busy or slow to go."""
+        if self._proc is None:
+            return
+        if self._busy:
+            self._kill()
+            return
+        try:
+            self._conn.send(("quit",))
+            self._proc.wait(timeout=2.0)
+        except (OSError, subprocess.TimeoutExpired):
+            self._proc.kill()
+            self._proc.wait(timeout=_REAP_SECONDS)
+        self._forget_process()
+
+    def __enter__(self) -> "DrawingProcess":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

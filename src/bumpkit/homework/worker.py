@@ -1,0 +1,167 @@
+"""The drawing process: where students' shaders are compiled and drawn, apart from bumpkit.
+
+:class:`bumpkit.homework.watchdog.DrawingProcess` starts it as ``python -m
+bumpkit.homework.worker FD PARENT_PID`` (FD: its end of a socket pair) and kills it when a request
+takes too long. It holds one EGL context, the scene's textures, the student's program,
+and the answer's and the mistakes' frames of the current scene (so that ``--watch`` and
+grading draw only the student's frames again), and answers one request at a time:
+
+=====================================================  =======================================
+request                                                reply value
+=====================================================  =======================================
+``("scene", scene, (width, height))``                  None: the scene's textures made
+``("build", vert_path, frag_path)``                    None (compile errors are errors)
+``("frame", phase)``                                   the student's frame, (H, W, 4) uint8
+``("judge", frames, phases, thresholds, heat_name)``   a :class:`~bumpkit.homework.check.CheckResult`
+``("quit",)``                                          (none: the process ends)
+=====================================================  =======================================
+
+A reply is ``("ok", value)``, ``("error", err)`` for a :class:`~bumpkit.errors.BumpkitError`
+(a :class:`~bumpkit.homework.diagnostics.StudentShaderError` among them) or ``("bug",
+traceback)``. The first message is ``("ready", renderer)`` or ``("error", err)`` when
+there is no OpenGL. The process ends when its socket closes, and with its parent
+(``PR_SET_PDEATHSIG`` on Linux), so a killed parent leaves no drawing process behind.
+
+For tests only: with ``BUMPKIT_TEST_CRASH_MARKER`` set, a fragment shader containing
+that text makes the process die of SIGSEGV while drawing, as a driver crash would.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import sys
+import traceback
+from pathlib import Path
+
+CRASH_MARKER_ENV = "BUMPKIT_TEST_CRASH_MARKER"
+
+
+def _die_with_parent() -> None:
+    """Ask Linux to SIGKILL this process when its parent ends (no-op elsewhere)."""
+    if not sys.platform.startswith("linux"):
+        return
+    import ctypes
+
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+
+
+class _Drawing:
+    """The state of the drawing process and one method per request."""
+
+    def __init__(self):
+        from bumpkit.render import Renderer
+
+        self.renderer = Renderer(size=(64, 48))
+        self.scene = None
+        self.program = None
+        self.reference: dict[tuple, list] = {}
+        self.gallery = None
+        self.crash_on_draw = False
+
+    def scene_request(self, scene, size) -> None:
+        from bumpkit.errors import InputError
+        from bumpkit.homework.hints import MistakeGallery
+        from bumpkit.homework.scene import ORIGINAL_MAPS
+
+        try:
+            self.renderer.resize(size)
+        except ValueError as exc:
+            raise InputError(f"--size {size[0]}x{size[1]}: {exc}") from None
+        if self.scene is not None and self.scene.maps is not scene.maps:
+            self.renderer.release_textures(self.scene.maps)
+        if self.gallery is not None:
+            self.gallery.release()
+        self.scene, self.reference = scene, {}
+        self.gallery = MistakeGallery(self.renderer)
+        # bumpkit's own work, done here under the generous set-up limit and not in the
+        # student's first frame: the textures, the normal map made from the height map
+        textures = self.renderer.scene_textures(scene)
+        for name in ("color", "normal"):
+            try:
+                textures.get(name, **ORIGINAL_MAPS.get(name, {}))
+            except ValueError as exc:  # the height map or nz cannot make a normal map
+                raise InputError(f"{scene.maps.name}: {exc}") from exc
+
+    def build_request(self, vert: Path, frag: Path) -> None:
+        from bumpkit.homework.program import build_student_program
+
+        if self.program is not None:
+            self.renderer.forget(self.program)
+            self.program.release()
+            self.program = None
+        self.program = build_student_program(self.renderer.ctx, vert, frag)
+        marker = os.environ.get(CRASH_MARKER_ENV)
+        self.crash_on_draw = bool(marker) and marker in Path(frag).read_text(errors="replace")
+
+    def frame_request(self, phase: float):
+        from bumpkit.homework.scene import render_frame
+
+        if self.program is None or self.scene is None:
+            raise RuntimeError("frame requested before scene and build")
+        if self.crash_on_draw:
+            os.kill(os.getpid(), signal.SIGSEGV)
+        return render_frame(self.renderer, self.program, self.scene, phase)
+
+    def judge_request(self, frames, phases, thresholds, heat_map_name):
+        from bumpkit.homework.check import judge_frames, reference_frames
+
+        key = (tuple(phases), self.renderer.size)
+        if key not in self.reference:
+            self.reference[key] = reference_frames(self.renderer, self.scene, phases)
+        return judge_frames(self.renderer, list(frames), self.scene, phases=phases, thresholds=thresholds,
+                            reference=self.reference[key], gallery=self.gallery, heat_map_name=heat_map_name)
+
+
+def serve(conn) -> None:
+    """Answer requests on ``conn`` until it closes or ``("quit",)`` comes."""
+    from bumpkit.errors import BumpkitError
+
+    try:
+        drawing = _Drawing()
+    except BumpkitError as err:
+        conn.send(("error", err))
+        return
+    conn.send(("ready", drawing.renderer.ctx.info.get("GL_RENDERER", "?")))
+    handlers = {"scene": drawing.scene_request, "build": drawing.build_request,
+                "frame": drawing.frame_request, "judge": drawing.judge_request}
+    while True:
+        try:
+            request = conn.recv()
+        except (EOFError, OSError):
+            return
+        if request[0] == "quit":
+            return
+        try:
+            reply = ("ok", handlers[request[0]](*request[1:]))
+        except BumpkitError as err:
+            reply = ("error", err)
+        except Exception:  # a bug in bumpkit: the parent shows it in full
+            reply = ("bug", traceback.format_exc())
+        try:
+            conn.send(reply)
+        except (EOFError, OSError):
+            return
+
+
+def main(argv: list[str] | None = None) -> None:
+    from multiprocessing.connection import Connection
+
+    args = sys.argv[1:] if argv is None else argv
+    _die_with_parent()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
+    if len(args) > 1 and os.getppid() != int(args[1]):
+        return  # the parent ended before the death signal was asked for
+    conn = Connection(int(args[0]))
+    try:
+        serve(conn)
+    finally:
+        conn.close()
+
+
+if __name__ == "__main__":
+    main()
