@@ -1,8 +1,8 @@
-"""``bumpkit homework``: run a student's ggsample09 shaders unchanged, and check them.
+"""``bumpkit homework``: run a student's ggsample09 shaders unchanged, check and grade them.
 
 ``init DIR`` writes the starting folder; ``run`` draws the student's files as the
 original program does; ``check`` compares them with bumpkit's answer, with a hint in
-levels. ``run``
+levels; ``grade SUBMISSIONS`` checks every student's folder and writes a report. ``run``
 and ``check`` take ``--watch`` to go again whenever a shader file changes. Students'
 shaders are drawn only in the drawing process, under a time limit per frame
 (:mod:`bumpkit.homework.watchdog`).
@@ -21,7 +21,8 @@ from bumpkit.errors import BumpkitError, InputError
 _CHECK_SIZE = (640, 480)
 RUN_FILE = "ggsample09.png"
 DIFF_FILE = "ggsample09-diff.png"
-"""The default outputs of run and check: the command's own, replaced by the next run."""
+GRADES_FOLDER = "grades"
+"""The default outputs of run, check and grade: the command's own, replaced by the next run."""
 
 
 def register(sub) -> None:
@@ -98,6 +99,23 @@ def register(sub) -> None:
                             f"{SETTINGS_FILE} beside the fragment shader)")
     check.set_defaults(run=run_check)
 
+    grade = actions.add_parser("grade", help="check every student's folder and write grades.csv and grades.html",
+                               description=f"Check each folder in SUBMISSIONS (one per student, each with its own {VERTEX_FILE} "
+                                           f"and {FRAGMENT_FILE}, and its own {DEFAULT_COLOR} / {DEFAULT_HEIGHT} if present) "
+                                           "as `homework check` does, each in the drawing process under the time limit, and "
+                                           "write grades.csv, grades.html and each student's frame and heat map into DIR. "
+                                           "A compile error, a shader that never finishes a frame or a crash is that "
+                                           "student's result. Exit 0 when every folder was graded.")
+    grade.add_argument("submissions", type=Path, metavar="SUBMISSIONS")
+    grade.add_argument("-o", "--output-dir", type=Path, default=Path(GRADES_FOLDER), metavar="DIR",
+                       help=f"where the report goes (default ./{GRADES_FOLDER}; made if missing, its files replaced)")
+    grade.add_argument("--builtin-maps", action="store_true",
+                       help="draw every student with the built-in planet maps, ignoring maps in their folders")
+    add_scene_options(grade)
+    grade.add_argument("--size", type=parse_size, default=_CHECK_SIZE, metavar="WxH",
+                       help=f"frame size (default {_CHECK_SIZE[0]}x{_CHECK_SIZE[1]}, the original's window)")
+    add_time_limit(grade)
+    grade.set_defaults(run=run_grade)
 
 
 def run_init(args: argparse.Namespace) -> int:
@@ -268,3 +286,35 @@ def run_check(args: argparse.Namespace) -> int:
 
     return _go(args, session, attempt)
 
+
+def run_grade(args: argparse.Namespace) -> int:
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+    from bumpkit.homework.grade import grade_all, student_folders, summary
+    from bumpkit.homework.report import GRADES_CSV, GRADES_HTML, ReportWriter
+    from bumpkit.homework.watchdog import DrawingProcess, time_limit
+
+    out = args.output_dir
+    folders = student_folders(args.submissions, skip=(out,))
+    check_outputs(own=[out / GRADES_CSV, out / GRADES_HTML])
+    limit = time_limit(args.time_limit)
+    report = ReportWriter(out)
+    grades = []
+    console = Console(stderr=True)
+    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn())
+    with DrawingProcess(time_limit=limit) as drawing, \
+            Progress(*columns, console=console, transient=True, disable=not console.is_terminal) as progress:
+        drawing.start()
+        bar = progress.add_task("grading", total=len(folders))
+
+        def on_student(name: str) -> None:
+            progress.update(bar, description=f"grading {name}")
+
+        for grade in grade_all(drawing, folders, size=args.size, nz=args.nz, normal_format=args.normal_format,
+                               builtin_maps=args.builtin_maps, on_student=on_student):
+            grades.append(report.add(grade))
+            progress.advance(bar)
+    written = report.finish(grades)
+    print(f"graded {summary(grades)} (time limit {limit:g} s per frame); report: {written[0]}, {written[1]}")
+    return 0

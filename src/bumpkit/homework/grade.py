@@ -1,0 +1,145 @@
+"""``bumpkit homework grade``: every student's folder checked as ``homework check`` does.
+
+A submissions folder holds one folder per student, each with its own
+``ggsample09.vert`` and ``ggsample09.frag`` (and, if the student changed them, its own
+``color.tga`` / ``height.tga``: the answer is then drawn with those maps too, unless the
+teacher asks for the built-in ones). Every student's program runs in the drawing process
+under the time limit (:mod:`bumpkit.homework.watchdog`): a shader that never finishes a
+frame, a crash of the driver, a compile error or an unreadable file is that student's
+result (:data:`RESULTS`), and grading goes on with the next one.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from bumpkit.errors import BumpkitError, GLUnavailableError, InputError
+from bumpkit.homework.compare import FrameComparison, Thresholds
+from bumpkit.homework.maps import DEFAULT_COLOR, DEFAULT_HEIGHT
+from bumpkit.homework.program import FRAGMENT_FILE, VERTEX_FILE
+
+RESULTS = ("pass", "fail", "compile error", "time limit", "crash", "missing files", "bad input")
+"""A student's result: the frames match; they do not; the shaders do not build; a step
+took longer than the time limit; the drawing process died; ggsample09.vert or .frag is
+not there; a file cannot be read (an empty shader, a corrupt map)."""
+
+
+@dataclass(frozen=True)
+class StudentGrade:
+    """One student's outcome. ``frames`` and ``references`` (the check's four phases) are
+    kept until the report has drawn its pictures from them (then ``pictures`` names them
+    and the frames are dropped: a class of students fits in memory)."""
+
+    name: str
+    folder: Path
+    result: str
+    message: str = ""
+    compiled: bool | None = None
+    maps: str = "built-in"
+    comparisons: tuple[FrameComparison, ...] = ()
+    frames: tuple[np.ndarray, ...] = field(default=(), repr=False)
+    references: tuple[np.ndarray, ...] = field(default=(), repr=False)
+    pictures: tuple[str, str] | None = None  # (thumbnail, heat map), once written
+
+    @property
+    def passed(self) -> bool:
+        return self.result == "pass"
+
+
+def student_folders(submissions: Path, *, skip: tuple[Path, ...] = ()) -> list[Path]:
+    """The student folders in ``submissions``, sorted by name (hidden ones and ``skip``,
+    the grader's own output folder, left out). Raises InputError when there are none."""
+    submissions = Path(submissions)
+    if not submissions.is_dir():
+        raise InputError(f"{submissions}: {'is a file, not' if submissions.exists() else 'no such'} folder of submissions")
+    skipped = {p.resolve() for p in skip}
+    folders = sorted((p for p in submissions.iterdir() if p.is_dir() and not p.name.startswith(".")
+                      and p.resolve() not in skipped), key=lambda p: p.name)
+    if not folders:
+        raise InputError(f"{submissions}: no student folders (one folder per student, each with {VERTEX_FILE} and {FRAGMENT_FILE})")
+    return folders
+
+
+def _own_maps(folder: Path) -> tuple[Path | None, Path | None]:
+    color, height = folder / DEFAULT_COLOR, folder / DEFAULT_HEIGHT
+    return (color if color.is_file() else None), (height if height.is_file() else None)
+
+
+def maps_label(color: Path | None, height: Path | None) -> str:
+    own = [p.name for p in (color, height) if p is not None]
+    return "built-in" if not own else "own " + " + ".join(own) + ("" if len(own) == 2 else " (the other built-in)")
+
+
+class _Scenes:
+    """The scene of each map set: the built-in one made once, a student's own per student."""
+
+    def __init__(self, nz: float, normal_format: str):
+        self.nz, self.normal_format = nz, normal_format
+        self._builtin = None
+
+    def scene(self, color: Path | None, height: Path | None):
+        from bumpkit.homework.maps import homework_maps
+        from bumpkit.homework.scene import homework_scene
+
+        if color is None and height is None:
+            if self._builtin is None:
+                self._builtin = homework_scene(homework_maps(), nz=self.nz, normal_format=self.normal_format)
+            return self._builtin
+        return homework_scene(homework_maps(color, height), nz=self.nz, normal_format=self.normal_format)
+
+
+def grade_student(drawing, folder: Path, scenes: _Scenes, *, size: tuple[int, int], builtin_maps: bool = False,
+                  thresholds: Thresholds = Thresholds()) -> StudentGrade:
+    """Check one student's folder in ``drawing`` (a :class:`~bumpkit.homework.watchdog.DrawingProcess`)."""
+    from bumpkit.homework.check import CHECK_PHASES
+    from bumpkit.homework.diagnostics import StudentShaderError
+    from bumpkit.homework.watchdog import DrawingCrashError, ShaderTimeLimitError
+
+    name = folder.name
+    vert, frag = folder / VERTEX_FILE, folder / FRAGMENT_FILE
+    missing = [p.name for p in (vert, frag) if not p.is_file()]
+    if missing:
+        return StudentGrade(name, folder, "missing files", f"no {' or '.join(missing)} in {folder}")
+    color, height = (None, None) if builtin_maps else _own_maps(folder)
+    label = maps_label(color, height)
+    compiled = None
+    try:
+        drawing.use_scene(scenes.scene(color, height), size)
+        drawing.build(vert, frag)
+        compiled = True
+        frames = [drawing.frame(phase) for phase in CHECK_PHASES]
+        result = drawing.judge(frames, CHECK_PHASES, thresholds)
+    except StudentShaderError as err:
+        return StudentGrade(name, folder, "compile error", str(err), compiled=False, maps=label)
+    except ShaderTimeLimitError as err:
+        return StudentGrade(name, folder, "time limit", str(err), compiled=compiled, maps=label)
+    except DrawingCrashError as err:
+        return StudentGrade(name, folder, "crash", str(err), compiled=compiled, maps=label)
+    except GLUnavailableError:
+        raise  # the grader's machine, not the student's work
+    except BumpkitError as err:
+        return StudentGrade(name, folder, "bad input", " ".join(str(err).split()), compiled=compiled, maps=label)
+    return StudentGrade(name, folder, "pass" if result.passed else "fail", result.hint.text(1) if result.hint else "",
+                        compiled=True, maps=label, comparisons=result.comparisons, frames=result.frames,
+                        references=result.references)
+
+
+def grade_all(drawing, folders: list[Path], *, size: tuple[int, int], nz: float = 10.0, normal_format: str = "rgba8",
+              builtin_maps: bool = False, on_student: Callable[[str], None] | None = None) -> Iterator[StudentGrade]:
+    """Grade each folder in turn (``on_student(name)`` before each); yields as it goes."""
+    scenes = _Scenes(nz, normal_format)
+    for folder in folders:
+        if on_student is not None:
+            on_student(folder.name)
+        yield grade_student(drawing, folder, scenes, size=size, builtin_maps=builtin_maps)
+
+
+def summary(grades: list[StudentGrade]) -> str:
+    """``6 students: 1 pass, 1 fail, ...`` (results in :data:`RESULTS` order, zeros left out)."""
+    counts = {result: sum(g.result == result for g in grades) for result in RESULTS}
+    parts = [f"{n} {result}" for result, n in counts.items() if n]
+    return f"{len(grades)} student{'s' if len(grades) != 1 else ''}: {', '.join(parts)}"

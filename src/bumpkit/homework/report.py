@@ -1,0 +1,188 @@
+"""The grading report: ``grades.csv``, ``grades.html`` and a picture pair per student.
+
+For each student (:class:`~bumpkit.homework.grade.StudentGrade`) the CSV has a row:
+``student, result, compiled, passed, maps``, then ``psnr_t=T`` (dB, ``inf`` when equal) and
+``max_error_t=T`` (in 1/255 steps) for each phase T of the check, then ``hint`` (the
+level-1 hint, the first compile error, or what stopped the drawing) and the two
+pictures' paths, relative to the report's folder: ``grades-images/NAME-frame.png`` (the
+student's frame at t = 0, shrunk by box averaging to at most :data:`THUMBNAIL_WIDTH`
+pixels wide) and ``grades-images/NAME-heat.png`` (the heat map of every phase side by
+side, shrunk by taking the largest difference of each box, so a single wrong pixel
+still shows). ``grades.html`` is the same table with the pictures shown. Every file is
+written atomically.
+"""
+
+from __future__ import annotations
+
+import csv
+import html
+import io
+import math
+import re
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from bumpkit.homework.check import CHECK_PHASES
+from bumpkit.homework.compare import heat_map
+from bumpkit.homework.grade import StudentGrade, summary
+
+GRADES_CSV = "grades.csv"
+GRADES_HTML = "grades.html"
+IMAGES_FOLDER = "grades-images"
+THUMBNAIL_WIDTH = 160
+
+
+def phase_columns(phases: Sequence[float] = CHECK_PHASES) -> list[str]:
+    return [f"{what}_t={phase:.4f}" for phase in phases for what in ("psnr", "max_error")]
+
+
+CSV_COLUMNS = ["student", "result", "compiled", "passed", "maps", *phase_columns(), "hint", "thumbnail", "heat_map"]
+
+
+def shrink(image: np.ndarray, factor: int, *, largest: bool = False) -> np.ndarray:
+    """(H, W, C) uint8 shrunk by an integer ``factor``: the mean of each factor x factor
+    box (rounded), or its maximum with ``largest``; edge rows/columns that do not fill a
+    box are dropped."""
+    if factor <= 1:
+        return image.copy()
+    height, width = image.shape[0] // factor, image.shape[1] // factor
+    boxes = image[: height * factor, : width * factor].reshape(height, factor, width, factor, -1)
+    if largest:
+        return boxes.max(axis=(1, 3)).astype(np.uint8)
+    return np.round(boxes.astype(np.float64).mean(axis=(1, 3))).astype(np.uint8)
+
+
+def _factor(width: int) -> int:
+    return max(1, math.ceil(width / THUMBNAIL_WIDTH))
+
+
+def student_pictures(grade: StudentGrade) -> tuple[np.ndarray, np.ndarray] | None:
+    """The thumbnail and the heat-map strip of a student who has frames (else None)."""
+    if not grade.frames:
+        return None
+    factor = _factor(grade.frames[0].shape[1])
+    thumb = shrink(grade.frames[0], factor)
+    heats = [shrink(heat_map(f, r), factor, largest=True) for f, r in zip(grade.frames, grade.references)]
+    gap = np.full((heats[0].shape[0], 2, 4), 128, np.uint8)
+    gap[..., 3] = 255
+    strip = np.concatenate([part for h in heats for part in (h, gap)][:-1], axis=1)
+    return thumb, strip
+
+
+def _safe_name(name: str, taken: set[str]) -> str:
+    """A file-name-safe stem for a student, unique among ``taken`` (which it joins)."""
+    base = re.sub(r"[^A-Za-z0-9._-]+", "_", name).strip("._") or "student"
+    stem, n = base, 2
+    while stem.lower() in taken:
+        stem, n = f"{base}-{n}", n + 1
+    taken.add(stem.lower())
+    return stem
+
+
+def _number(value: float) -> str:
+    return "inf" if math.isinf(value) else f"{value:.2f}"
+
+
+def _yes_no(value: bool | None) -> str:
+    return "" if value is None else ("yes" if value else "no")
+
+
+def spreadsheet_safe(text: str) -> str:
+    """``text`` with a leading ``'`` when a spreadsheet would read it as a formula (it
+    starts with = + - @ or a tab/CR): a folder name comes from the student."""
+    return "'" + text if text[:1] in ("=", "+", "-", "@", "\t", "\r") else text
+
+
+def csv_rows(grades: Sequence[StudentGrade]) -> list[dict]:
+    rows = []
+    for grade in grades:
+        paths = grade.pictures
+        row = {"student": spreadsheet_safe(grade.name), "result": grade.result, "compiled": _yes_no(grade.compiled),
+               "passed": "yes" if grade.passed else "no", "maps": grade.maps, "hint": spreadsheet_safe(grade.message),
+               "thumbnail": paths[0] if paths else "", "heat_map": paths[1] if paths else ""}
+        for column in phase_columns():
+            row[column] = ""
+        for c in grade.comparisons:
+            row[f"psnr_t={c.phase:.4f}"] = _number(c.psnr)
+            row[f"max_error_t={c.phase:.4f}"] = str(c.max_error)
+        rows.append(row)
+    return rows
+
+
+def _html(grades: Sequence[StudentGrade], rows: Sequence[dict]) -> str:
+    e = html.escape
+    head = "".join(f"<th>t = {p:g}<br>PSNR / max</th>" for p in CHECK_PHASES)
+    body = []
+    for grade, row in zip(grades, rows):
+        phases = "".join(
+            f"<td>{e(row[f'psnr_t={p:.4f}'])} dB<br>{e(row[f'max_error_t={p:.4f}'])}/255</td>" if row[f"psnr_t={p:.4f}"] else "<td></td>"
+            for p in CHECK_PHASES)
+        pictures = "".join(f'<td><img src="{e(row[key])}" alt="{e(key)}"></td>' if row[key] else "<td></td>"
+                           for key in ("thumbnail", "heat_map"))
+        body.append(f'<tr class="{e(grade.result.replace(" ", "-"))}"><td>{e(grade.name)}</td><td>{e(grade.result)}</td>'
+                    f"<td>{e(row['compiled'])}</td><td>{e(grade.maps)}</td>{phases}<td>{e(grade.message)}</td>{pictures}</tr>")
+    return f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>ggsample09 grades</title>
+<style>
+body {{ font-family: sans-serif; margin: 1em; }}
+table {{ border-collapse: collapse; }}
+td, th {{ border: 1px solid #bbb; padding: 4px 8px; vertical-align: top; }}
+tr.pass td:nth-child(2) {{ background: #cfc; }}
+tr.fail td:nth-child(2) {{ background: #fdc; }}
+tr:not(.pass):not(.fail) td:nth-child(2) {{ background: #fbb; }}
+td:nth-last-child(3) {{ max-width: 28em; }}
+</style></head><body>
+<h1>ggsample09 grades</h1>
+<p>{e(summary(list(grades)))}</p>
+<table>
+<tr><th>student</th><th>result</th><th>compiled</th><th>maps</th>{head}<th>hint</th><th>frame (t = 0)</th><th>heat map (every phase)</th></tr>
+{chr(10).join(body)}
+</table></body></html>
+"""
+
+
+class ReportWriter:
+    """Writes each student's pictures as soon as they are graded, then the two reports."""
+
+    def __init__(self, folder: Path):
+        from bumpkit.errors import OutputError
+
+        self.folder = Path(folder)
+        try:
+            (self.folder / IMAGES_FOLDER).mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise OutputError(f"{self.folder / IMAGES_FOLDER}: cannot make the folder: {(exc.strerror or str(exc)).lower()}") from exc
+        self._taken: set[str] = set()
+
+    def add(self, grade: StudentGrade) -> StudentGrade:
+        """Write the student's pictures; the grade without its frames, naming them."""
+        from dataclasses import replace
+
+        from bumpkit.io import write_picture
+
+        stem = _safe_name(grade.name, self._taken)
+        made = student_pictures(grade)
+        if made is None:
+            return grade
+        names = (f"{IMAGES_FOLDER}/{stem}-frame.png", f"{IMAGES_FOLDER}/{stem}-heat.png")
+        for name, image in zip(names, made):
+            write_picture(self.folder / name, image)
+        return replace(grade, frames=(), references=(), pictures=names)
+
+    def finish(self, grades: Sequence[StudentGrade]) -> list[Path]:
+        """Write ``grades.csv`` and ``grades.html``; returns their paths."""
+        from bumpkit.io import atomic_output
+
+        rows = csv_rows(grades)
+        text = io.StringIO()
+        writer = csv.DictWriter(text, fieldnames=CSV_COLUMNS, lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(rows)
+        written = []
+        for name, content in ((GRADES_CSV, text.getvalue()), (GRADES_HTML, _html(grades, rows))):
+            with atomic_output(self.folder / name) as temp:
+                Path(temp).write_text(content, encoding="utf-8")
+            written.append(self.folder / name)
+        return written
