@@ -53,30 +53,50 @@ class FrameComparison:
 
 def max_channel_error(frame: np.ndarray, reference: np.ndarray) -> np.ndarray:
     """(H, W) int: the largest RGB difference of each pixel, in 1/255 steps."""
+    return _largest(np.abs(_rgb_difference(frame, reference)))
+
+
+def _rgb_difference(frame: np.ndarray, reference: np.ndarray) -> np.ndarray:
+    """(H, W, 3) int16: frame - reference on RGB."""
     if frame.shape != reference.shape:
         raise ValueError(f"frames differ in shape: {frame.shape} and {reference.shape}")
-    return np.abs(frame[..., :3].astype(np.int16) - reference[..., :3].astype(np.int16)).max(axis=2)
+    return np.subtract(frame[..., :3], reference[..., :3], dtype=np.int16)
+
+
+def _largest(values: np.ndarray) -> np.ndarray:
+    # three whole-array maxima: numpy's reduction over a last axis of 3 is far slower
+    return np.maximum(np.maximum(values[..., 0], values[..., 1]), values[..., 2])
 
 
 def compare_frames(frame: np.ndarray, reference: np.ndarray, *, phase: float = 0.0, tolerance: int = Thresholds.pixel_tolerance) -> FrameComparison:
     """Compare two (H, W, 4) uint8 frames on RGB."""
-    error = max_channel_error(frame, reference)
-    diff = frame[..., :3].astype(np.float64) - reference[..., :3].astype(np.float64)
-    mse = float(np.mean(diff * diff))
+    diff = _rgb_difference(frame, reference)
+    error = _largest(np.abs(diff))
+    squares = np.square(diff, dtype=np.int32)
+    mse = float(squares.sum(dtype=np.int64)) / squares.size
     psnr = math.inf if mse == 0.0 else 10.0 * math.log10(255.0 ** 2 / mse)
-    return FrameComparison(phase=phase, psnr=psnr, max_error=int(error.max()), differing_share=float(np.mean(error > tolerance)))
+    return FrameComparison(phase=phase, psnr=psnr, max_error=int(error.max()), differing_share=float(np.count_nonzero(error > tolerance)) / error.size)
+
+
+def heat_ramp(full_scale: int = 64) -> np.ndarray:
+    """(256, 4) uint8: the heat map's colour for each difference d in 0..255 steps:
+    ``s = min(d / full_scale, 1)``, R = 3s, G = 3s - 1, B = 3s - 2, each clipped to
+    [0, 1]; opaque."""
+    s = np.minimum(np.arange(256) / float(full_scale), 1.0)
+    ramp = np.stack([3 * s, 3 * s - 1, 3 * s - 2], axis=1)
+    out = np.full((256, 4), 255, dtype=np.uint8)
+    out[:, :3] = np.round(np.clip(ramp, 0.0, 1.0) * 255.0)
+    return out
+
+
+_HEAT_RAMP = heat_ramp()
 
 
 def heat_map(frame: np.ndarray, reference: np.ndarray, *, full_scale: int = 64) -> np.ndarray:
     """(H, W, 4) uint8: black where equal, then red, yellow and white as the largest RGB
-    difference d grows to ``full_scale`` steps (ramp of ``s = min(d / full_scale, 1)``:
-    R = 3s, G = 3s - 1, B = 3s - 2, each clipped to [0, 1])."""
-    s = np.minimum(max_channel_error(frame, reference) / float(full_scale), 1.0)
-    ramp = np.stack([3 * s, 3 * s - 1, 3 * s - 2], axis=2)
-    out = np.empty(s.shape + (4,), dtype=np.uint8)
-    out[..., :3] = np.round(np.clip(ramp, 0.0, 1.0) * 255.0)
-    out[..., 3] = 255
-    return out
+    difference d grows to ``full_scale`` steps (:func:`heat_ramp`)."""
+    ramp = _HEAT_RAMP if full_scale == 64 else heat_ramp(full_scale)
+    return ramp[max_channel_error(frame, reference)]
 
 
 def montage(rows: list[tuple[np.ndarray, np.ndarray]], *, gap: int = 4) -> np.ndarray:

@@ -205,9 +205,12 @@ def closest_mistake(gallery: MistakeGallery, scene: Scene, student: list[np.ndar
     for mistake in MISTAKES:
         if not mistake.applies_to(scene.normal_format):
             continue
-        comparisons = [compare_frames(s, m, phase=p, tolerance=thresholds.pixel_tolerance)
-                       for s, m, p in zip(student, gallery.frames(mistake, scene, phases), phases)]
-        if all(c.passes(thresholds) for c in comparisons):
+        comparisons = []
+        for s, m, p in zip(student, gallery.frames(mistake, scene, phases), phases):
+            comparisons.append(compare_frames(s, m, phase=p, tolerance=thresholds.pixel_tolerance))
+            if not comparisons[-1].passes(thresholds):
+                break  # most mistakes differ at the first phase already: skip the rest
+        else:
             psnr = float(np.mean([min(c.psnr, 1000.0) for c in comparisons]))
             if psnr > best_psnr:
                 best, best_psnr = mistake, psnr
