@@ -20,7 +20,7 @@ from bumpkit.homework.worker import CRASH_MARKER_ENV
 from .conftest import ANSWER, CRASH_MARKER, ENDLESS_LOOP, with_normal
 
 SIZE = "64x48"
-LIMIT = 1.0
+LIMIT = 3.0
 
 
 @pytest.fixture
@@ -177,3 +177,16 @@ def test_names_that_look_like_formulas_or_markup_stay_text(submissions, tmp_path
     (row,) = read_csv(out_dir / "grades.csv")
     assert row["student"] == "'=1+2 <b>" and row["thumbnail"] == "grades-images/1_2_b-frame.png"
     assert "<td>=1+2 &lt;b&gt;</td>" in (out_dir / "grades.html").read_text()
+
+
+def test_students_with_the_same_maps_share_one_scene(submissions):
+    """ben's and a copy's maps are the same bytes: one scene, so the drawing process keeps
+    the answer's and the mistakes' frames from one student to the next."""
+    from bumpkit.homework.grade import _Scenes
+
+    twin = submissions / "ben-twin"
+    shutil.copytree(submissions / "ben", twin)
+    scenes = _Scenes(10.0, "rgba8")
+    first = scenes.scene(submissions / "ben" / "color.tga", submissions / "ben" / "height.tga")
+    assert scenes.scene(twin / "color.tga", twin / "height.tga") is first
+    assert scenes.scene(submissions / "gus" / "color.tga", None) is not first

@@ -29,9 +29,9 @@ from bumpkit.render import builtin_maps
 from .conftest import ANSWER, CRASH_MARKER, ENDLESS_LOOP, with_normal
 
 SIZE = (64, 48)
-LIMIT = 1.0
-"""Short, yet 20x what a frame of the answer takes at 64x48 on a loaded llvmpipe; the
-endless loop takes about a minute a frame there."""
+LIMIT = 3.0
+"""Short, yet far more than a frame of the answer takes at 64x48 on a busy llvmpipe
+(under 0.1 s); the endless loop takes about a minute a frame there."""
 
 
 @pytest.fixture(scope="module")

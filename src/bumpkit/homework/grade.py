@@ -11,6 +11,8 @@ result (:data:`RESULTS`), and grading goes on with the next one.
 
 from __future__ import annotations
 
+import hashlib
+from collections import OrderedDict
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -74,22 +76,37 @@ def maps_label(color: Path | None, height: Path | None) -> str:
     return "built-in" if not own else "own " + " + ".join(own) + ("" if len(own) == 2 else " (the other built-in)")
 
 
+def _digest(path: Path | None) -> str | None:
+    if path is None:
+        return None
+    try:
+        return hashlib.sha256(path.read_bytes()).hexdigest()
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read: {(exc.strerror or str(exc)).lower()}") from exc
+
+
 class _Scenes:
-    """The scene of each map set: the built-in one made once, a student's own per student."""
+    """The scene of each map set, by the files' contents: students who kept the maps
+    ``homework init`` wrote share one scene (so the drawing process keeps the answer's
+    and the mistakes' frames); the last :data:`KEPT` are kept."""
+
+    KEPT = 4
 
     def __init__(self, nz: float, normal_format: str):
         self.nz, self.normal_format = nz, normal_format
-        self._builtin = None
+        self._scenes: OrderedDict[tuple, object] = OrderedDict()
 
     def scene(self, color: Path | None, height: Path | None):
         from bumpkit.homework.maps import homework_maps
         from bumpkit.homework.scene import homework_scene
 
-        if color is None and height is None:
-            if self._builtin is None:
-                self._builtin = homework_scene(homework_maps(), nz=self.nz, normal_format=self.normal_format)
-            return self._builtin
-        return homework_scene(homework_maps(color, height), nz=self.nz, normal_format=self.normal_format)
+        key = (_digest(color), _digest(height))
+        if key not in self._scenes:
+            self._scenes[key] = homework_scene(homework_maps(color, height), nz=self.nz, normal_format=self.normal_format)
+            while len(self._scenes) > self.KEPT:
+                self._scenes.popitem(last=False)
+        self._scenes.move_to_end(key)
+        return self._scenes[key]
 
 
 def grade_student(drawing, folder: Path, scenes: _Scenes, *, size: tuple[int, int], builtin_maps: bool = False,

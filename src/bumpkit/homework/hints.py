@@ -191,6 +191,10 @@ class MistakeGallery:
             self._frames[key] = entry
         return entry[1]
 
+    def drop_frames(self) -> None:
+        """Forget the frames drawn (another scene comes); the programs stay."""
+        self._frames.clear()
+
     def release(self) -> None:
         for program in self._programs.values():
             self.renderer.forget(program)

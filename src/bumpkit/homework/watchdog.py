@@ -220,10 +220,14 @@ class DrawingProcess:
         if scene is self._scene and size == self._size and self._scene_sent:
             return
         self._scene, self._size, self._scene_sent = scene, size, False
-        self._ensure_ready()
-        if not self._scene_sent:
-            self._scene_sent = True
-            self._call(("scene", scene, size), self.setup_limit, "preparing the scene", None)
+        try:
+            self._ensure_ready()
+            if not self._scene_sent:
+                self._scene_sent = True
+                self._call(("scene", scene, size), self.setup_limit, "preparing the scene", None)
+        except BaseException:
+            self._scene_sent = False  # not set up there: the next request tries again
+            raise
 
     def build(self, vert: Path, frag: Path) -> None:
         """Compile and link the student's files (StudentShaderError, InputError)."""

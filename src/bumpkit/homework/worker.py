@@ -9,7 +9,7 @@ grading draw only the student's frames again), and answers one request at a time
 =====================================================  =======================================
 request                                                reply value
 =====================================================  =======================================
-``("scene", scene, (width, height))``                  None: the scene's textures made
+``("scene", scene, (width, height))``                  None: textures made, the answer drawn once
 ``("build", vert_path, frag_path)``                    None (compile errors are errors)
 ``("frame", phase)``                                   the student's frame, (H, W, 4) uint8
 ``("judge", frames, phases, thresholds, heat_name)``   a :class:`~bumpkit.homework.check.CheckResult`
@@ -65,6 +65,7 @@ class _Drawing:
 
     def scene_request(self, scene, size) -> None:
         from bumpkit.errors import InputError
+        from bumpkit.homework.check import REFERENCE_TECHNIQUE
         from bumpkit.homework.hints import MistakeGallery
         from bumpkit.homework.scene import ORIGINAL_MAPS
 
@@ -74,18 +75,21 @@ class _Drawing:
             raise InputError(f"--size {size[0]}x{size[1]}: {exc}") from None
         if self.scene is not None and self.scene.maps is not scene.maps:
             self.renderer.release_textures(self.scene.maps)
-        if self.gallery is not None:
-            self.gallery.release()
+        if self.gallery is None:
+            self.gallery = MistakeGallery(self.renderer)
+        self.gallery.drop_frames()
         self.scene, self.reference = scene, {}
-        self.gallery = MistakeGallery(self.renderer)
         # bumpkit's own work, done here under the generous set-up limit and not in the
-        # student's first frame: the textures, the normal map made from the height map
+        # student's time: the textures, the normal map made from the height map, and a
+        # first program compiled and drawn (a fresh context's first compile and draw set
+        # up the driver's compiler, which takes a while on a busy machine)
         textures = self.renderer.scene_textures(scene)
         for name in ("color", "normal"):
             try:
                 textures.get(name, **ORIGINAL_MAPS.get(name, {}))
             except ValueError as exc:  # the height map or nz cannot make a normal map
                 raise InputError(f"{scene.maps.name}: {exc}") from exc
+        self.renderer.render(scene, REFERENCE_TECHNIQUE, 0.0)
 
     def build_request(self, vert: Path, frag: Path) -> None:
         from bumpkit.homework.program import build_student_program
