@@ -272,6 +272,7 @@ COVERED: dict[str, tuple[str, ...]] = {
     "bumpkit.mesh.gltf_write": ("glb", "gltf"),
     "bumpkit.homework.tga": ("tga",),
     "bumpkit.homework.starter": ("json", "tga"),
+    "bumpkit.homework.report": ("json", "png-8"),
     "bumpkit.commands.bench": ("json",),
     "bumpkit.commands.accuracy": ("json",),
     "bumpkit.atlas.output": ("json", "png-8"),

@@ -21,11 +21,11 @@ ROOT = Path(__file__).resolve().parents[2]
 def test_homework_frame_is_the_windows_frame(xvfb_display, tmp_path, gl_context):
     from bumpkit.gl import query_info
     from bumpkit.homework import build_student_program, homework_maps, homework_scene, init_folder, render_frame
-    from bumpkit.homework.starter import ANSWER_FILE, template_text
+    answer = Path(__file__).resolve().parents[1] / "homework" / "data" / "ggsample09-answer.frag"
     from bumpkit.render import Renderer
 
     init_folder(tmp_path)
-    (tmp_path / "ggsample09.frag").write_text(template_text(ANSWER_FILE), encoding="utf-8")
+    (tmp_path / "ggsample09.frag").write_text(answer.read_text(encoding="utf-8"), encoding="utf-8")
     phase = 0.07
     env = {k: v for k, v in os.environ.items() if k != "WAYLAND_DISPLAY"}
     env["DISPLAY"] = xvfb_display

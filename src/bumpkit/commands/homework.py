@@ -1,8 +1,11 @@
-"""``bumpkit homework``: run a student's ggsample09 shaders unchanged, and check them.
+"""``bumpkit homework``: run a student's ggsample09 shaders unchanged, check and grade them.
 
 ``init DIR`` writes the starting folder; ``run`` draws the student's files as the
-original program does; ``check`` compares them with bumpkit's answer. ``run`` and
-``check`` take ``--watch`` to go again whenever a shader file changes.
+original program does; ``check`` compares them with bumpkit's answer, with a hint in
+levels; ``grade SUBMISSIONS`` checks every student's folder and writes a report. ``run``
+and ``check`` take ``--watch`` to go again whenever a shader file changes. Students'
+shaders are drawn only in the drawing process, under a time limit per frame
+(:mod:`bumpkit.homework.watchdog`).
 """
 
 from __future__ import annotations
@@ -18,13 +21,17 @@ from bumpkit.errors import BumpkitError, InputError
 _CHECK_SIZE = (640, 480)
 RUN_FILE = "ggsample09.png"
 DIFF_FILE = "ggsample09-diff.png"
-"""The default outputs of run and check: the command's own, replaced by the next run."""
+GRADES_FOLDER = "grades"
+"""The default outputs of run, check and grade: the command's own, replaced by the next run."""
 
 
 def register(sub) -> None:
     from bumpkit.cli import frame_rate, non_negative_seconds, non_negative_time, normal_format, nz_value, parse_size, positive_float
     from bumpkit.homework.maps import DEFAULT_COLOR, DEFAULT_HEIGHT
+    from bumpkit.homework.hints import HINT_LEVELS
     from bumpkit.homework.program import FRAGMENT_FILE, VERTEX_FILE
+    from bumpkit.homework.settings import SETTINGS_FILE
+    from bumpkit.homework.watchdog import DEFAULT_TIME_LIMIT, TIME_LIMIT_ENV
     from bumpkit.techniques.model import NORMAL_FORMATS
 
     p = sub.add_parser("homework", help="run and check a student's own ggsample09 shaders",
@@ -47,12 +54,21 @@ def register(sub) -> None:
                        help=f"colour map (default ./{DEFAULT_COLOR}, else the built-in planet); TGA is read as the original reads it")
         q.add_argument("--height", type=Path, default=None, metavar="IMG",
                        help=f"height map the normal map is made from (default ./{DEFAULT_HEIGHT}, else the built-in planet)")
-        q.add_argument("--nz", type=nz_value, default=10.0, help="z share of the normals made from the height map (default 10, as the original)")
-        q.add_argument("--normal-format", type=normal_format, metavar="|".join(NORMAL_FORMATS), default="rgba8", help="normal map texture format (default rgba8)")
+        add_scene_options(q)
         q.add_argument("--size", type=parse_size, default=default_size, metavar="WxH", help=f"frame size (default {default_size[0]}x{default_size[1]}, the original's window)")
+        add_time_limit(q)
         q.add_argument("--watch", action="store_true", help="go again whenever a shader file changes (Ctrl-C stops)")
         q.add_argument("--watch-iterations", type=int, default=None, help=argparse.SUPPRESS)
         add_force_option(q)
+
+    def add_time_limit(q: argparse.ArgumentParser) -> None:
+        q.add_argument("--time-limit", type=positive_float, default=None, metavar="S",
+                       help=f"seconds your shaders may take to build or to draw one frame before they are stopped "
+                            f"(default ${TIME_LIMIT_ENV}, else {DEFAULT_TIME_LIMIT:g})")
+
+    def add_scene_options(q: argparse.ArgumentParser) -> None:
+        q.add_argument("--nz", type=nz_value, default=10.0, help="z share of the normals made from the height map (default 10, as the original)")
+        q.add_argument("--normal-format", type=normal_format, metavar="|".join(NORMAL_FORMATS), default="rgba8", help="normal map texture format (default rgba8)")
 
     run = actions.add_parser("run", help="draw the student's shaders as the original program does",
                              description="Compile the shader files as they are and draw the ggsample09 frame with them.")
@@ -75,7 +91,31 @@ def register(sub) -> None:
     add_inputs(check, _CHECK_SIZE)
     check.add_argument("--diff", type=Path, default=None, metavar="OUT",
                        help=f"heat map picture: one row per phase with your frame, the answer and the difference (default ./{DIFF_FILE})")
+    check.add_argument("--hint", type=int, choices=HINT_LEVELS, default=1, metavar="N",
+                       help="how much a failing check tells: 1 what the picture shows and where (default), "
+                            "2 also the variable or step, 3 also the fix")
+    check.add_argument("--max-hint", type=int, choices=HINT_LEVELS, default=None, metavar="N",
+                       help=f"the highest level --hint may reach (a teacher's cap; so does max_hint = N in a "
+                            f"{SETTINGS_FILE} beside the fragment shader)")
     check.set_defaults(run=run_check)
+
+    grade = actions.add_parser("grade", help="check every student's folder and write grades.csv and grades.html",
+                               description=f"Check each folder in SUBMISSIONS (one per student, each with its own {VERTEX_FILE} "
+                                           f"and {FRAGMENT_FILE}, and its own {DEFAULT_COLOR} / {DEFAULT_HEIGHT} if present) "
+                                           "as `homework check` does, each in the drawing process under the time limit, and "
+                                           "write grades.csv, grades.html and each student's frame and heat map into DIR. "
+                                           "A compile error, a shader that never finishes a frame or a crash is that "
+                                           "student's result. Exit 0 when every folder was graded.")
+    grade.add_argument("submissions", type=Path, metavar="SUBMISSIONS")
+    grade.add_argument("-o", "--output-dir", type=Path, default=Path(GRADES_FOLDER), metavar="DIR",
+                       help=f"where the report goes (default ./{GRADES_FOLDER}; made if missing, its files replaced)")
+    grade.add_argument("--builtin-maps", action="store_true",
+                       help="draw every student with the built-in planet maps, ignoring maps in their folders")
+    add_scene_options(grade)
+    grade.add_argument("--size", type=parse_size, default=_CHECK_SIZE, metavar="WxH",
+                       help=f"frame size (default {_CHECK_SIZE[0]}x{_CHECK_SIZE[1]}, the original's window)")
+    add_time_limit(grade)
+    grade.set_defaults(run=run_grade)
 
 
 def run_init(args: argparse.Namespace) -> int:
@@ -102,38 +142,42 @@ def _map_path(given: Path | None, default: str, what: str) -> Path | None:
 
 
 class _Session:
-    """What one command draws with: the renderer and the scene, made once."""
+    """What one command draws with: the drawing process and the scene, made once."""
 
     def __init__(self, args: argparse.Namespace):
         from bumpkit.homework.maps import DEFAULT_COLOR, DEFAULT_HEIGHT, homework_maps
         from bumpkit.homework.program import read_student_source
         from bumpkit.homework.scene import homework_scene
-        from bumpkit.render import Renderer
+        from bumpkit.homework.watchdog import DrawingProcess, time_limit
 
         self.args = args
-        self.renderer = Renderer(size=args.size)  # first: no OpenGL fails before any work
-        if not args.watch:  # a missing file is worth waiting for only when watching
-            for path in (args.vert, args.frag):
-                read_student_source(path)
-        self.color = _map_path(args.color, DEFAULT_COLOR, "colour map")
-        self.height = _map_path(args.height, DEFAULT_HEIGHT, "height map")
-        self.scene = homework_scene(homework_maps(self.color, self.height), nz=args.nz, normal_format=args.normal_format)
+        self.drawing = DrawingProcess(time_limit=time_limit(args.time_limit))
+        self.drawing.start()  # its OpenGL context is made while the maps load here
+        try:
+            if not args.watch:  # a missing file is worth waiting for only when watching
+                for path in (args.vert, args.frag):
+                    read_student_source(path)
+            self.color = _map_path(args.color, DEFAULT_COLOR, "colour map")
+            self.height = _map_path(args.height, DEFAULT_HEIGHT, "height map")
+            self.scene = homework_scene(homework_maps(self.color, self.height), nz=args.nz, normal_format=args.normal_format)
+        except BaseException:
+            self.drawing.close()
+            raise
         self.inputs = [p for p in (args.vert, args.frag, self.color, self.height) if p is not None]
-        self.program = None
 
     def build(self):
-        from bumpkit.homework.program import build_student_program
+        """The drawing process with the student's program built and the scene ready."""
+        self.drawing.use_scene(self.scene, self.args.size)
+        self.drawing.build(self.args.vert, self.args.frag)
+        return self.drawing
 
-        program = build_student_program(self.renderer.ctx, self.args.vert, self.args.frag)
-        if self.program is not None:
-            self.renderer.forget(self.program)  # its vertex arrays: --watch replaces it many times
-            self.program.release()
-        self.program = program
-        return program
+    def close(self) -> None:
+        self.drawing.close()
 
 
-def _go(args: argparse.Namespace, attempt) -> int:
-    """Run ``attempt()`` once, or on every change with --watch; shader errors in full."""
+def _go(args: argparse.Namespace, session: _Session, attempt) -> int:
+    """Run ``attempt()`` once, or on every change with --watch; shader errors in full.
+    The session's drawing process ends with the command."""
     from bumpkit.homework.diagnostics import StudentShaderError
     from bumpkit.homework.watcher import watch
 
@@ -155,13 +199,16 @@ def _go(args: argparse.Namespace, attempt) -> int:
             sys.stderr.flush()
         sys.stdout.flush()
 
-    if not args.watch:
-        once()
+    try:
+        if not args.watch:
+            once()
+            return status["code"]
+        if args.watch_iterations is not None and args.watch_iterations < 1:
+            raise InputError(f"--watch-iterations {args.watch_iterations}: must be at least 1")
+        watch([args.vert, args.frag], once, max_runs=args.watch_iterations)
         return status["code"]
-    if args.watch_iterations is not None and args.watch_iterations < 1:
-        raise InputError(f"--watch-iterations {args.watch_iterations}: must be at least 1")
-    watch([args.vert, args.frag], once, max_runs=args.watch_iterations)
-    return status["code"]
+    finally:
+        session.close()
 
 
 def run_run(args: argparse.Namespace) -> int:
@@ -178,35 +225,37 @@ def run_run(args: argparse.Namespace) -> int:
     phase = session.scene.phase_at(args.seconds) if args.seconds is not None else (args.time or 0.0)
 
     def attempt() -> int:
-        from bumpkit.homework.scene import is_blank, render_frame
+        from bumpkit.homework.scene import is_blank
 
-        program = session.build()
+        drawing = session.build()
         if output is not None:
-            image = render_frame(session.renderer, program, session.scene, phase)
+            image = drawing.frame(phase)
             save_picture(output, image, background=session.scene.clear_color, protect=session.inputs)
             print(output)
             if is_blank(image, session.scene):
                 print("warning: nothing was drawn (every pixel is the background): does the vertex shader set gl_Position = mc * pv?", file=sys.stderr)
         if args.animate is not None:
-            _write_animation(session, program, args)
+            _write_animation(session, drawing, args)
             print(args.animate)
         return 0
 
-    return _go(args, attempt)
+    return _go(args, session, attempt)
 
 
-def _write_animation(session: _Session, program, args: argparse.Namespace) -> None:
+def _write_animation(session: _Session, drawing, args: argparse.Namespace) -> None:
     from bumpkit.animation import write_animation_file
-    from bumpkit.homework.scene import cycle_phases, frames
+    from bumpkit.homework.scene import cycle_phases
 
     phases = cycle_phases(args.fps, args.duration, session.scene.cycle_seconds)
-    stream = frames(session.renderer, program, session.scene, phases)
+    stream = (drawing.frame(phase) for phase in phases)
     write_animation_file(args.animate, stream, fps=args.fps, seconds=args.duration, background=session.scene.clear_color,
                          protect=session.inputs)
 
 
 def run_check(args: argparse.Namespace) -> int:
-    from bumpkit.homework.check import check_program
+    from bumpkit.homework.check import CHECK_PHASES
+    from bumpkit.homework.compare import Thresholds
+    from bumpkit.homework.settings import hint_level, read_settings
     from bumpkit.io import picture_format
 
     if args.diff is not None:
@@ -216,8 +265,10 @@ def run_check(args: argparse.Namespace) -> int:
     session = _Session(args)
 
     def attempt() -> int:
-        program = session.build()
-        result = check_program(session.renderer, program, session.scene, heat_map_name=str(diff))
+        level, note = hint_level(args.hint, max_hint=args.max_hint, settings=read_settings(args.frag.parent))
+        drawing = session.build()
+        frames = [drawing.frame(phase) for phase in CHECK_PHASES]
+        result = drawing.judge(frames, CHECK_PHASES, Thresholds(), heat_map_name=str(diff))
         save_picture(diff, result.montage, protect=session.inputs)
         print(result.table())
         print(f"heat map: {diff} (a row per phase: yours, the answer, the difference)")
@@ -225,7 +276,45 @@ def run_check(args: argparse.Namespace) -> int:
             print(f"PASS: your frames match the answer ({result.thresholds.describe()})")
             return 0
         print(f"FAIL: your frames differ from the answer (needed: {result.thresholds.describe()})")
-        print(f"hint: {result.hint}")
+        for line in result.hint.lines(level):
+            print(line)
+        if note:
+            print(note)
+        elif level < 3:
+            print(f"(more with --hint {level + 1})")
         return 1
 
-    return _go(args, attempt)
+    return _go(args, session, attempt)
+
+
+def run_grade(args: argparse.Namespace) -> int:
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+    from bumpkit.homework.grade import grade_all, student_folders, summary
+    from bumpkit.homework.report import GRADES_CSV, GRADES_HTML, ReportWriter
+    from bumpkit.homework.watchdog import DrawingProcess, time_limit
+
+    out = args.output_dir
+    folders = student_folders(args.submissions, skip=(out,))
+    check_outputs(own=[out / GRADES_CSV, out / GRADES_HTML])
+    limit = time_limit(args.time_limit)
+    report = ReportWriter(out)
+    grades = []
+    console = Console(stderr=True)
+    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn())
+    with DrawingProcess(time_limit=limit) as drawing, \
+            Progress(*columns, console=console, transient=True, disable=not console.is_terminal) as progress:
+        drawing.start()
+        bar = progress.add_task("grading", total=len(folders))
+
+        def on_student(name: str) -> None:
+            progress.update(bar, description=f"grading {name}")
+
+        for grade in grade_all(drawing, folders, size=args.size, nz=args.nz, normal_format=args.normal_format,
+                               builtin_maps=args.builtin_maps, on_student=on_student):
+            grades.append(report.add(grade))
+            progress.advance(bar)
+    written = report.finish(grades)
+    print(f"graded {summary(grades)} (time limit {limit:g} s per frame); report: {written[0]}, {written[1]}")
+    return 0
