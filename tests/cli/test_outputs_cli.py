@@ -1,5 +1,5 @@
 """Every command that writes a file by name: the file is what its name says, an unknown name
-is refused before any work, and one overwrite policy holds (README, Commands: "Outputs"):
+is refused before any work, and one overwrite policy holds (docs/conventions.md#overwriting):
 
 * a file you name that exists is refused unless ``--force``; an input never is replaced;
 * a file the command names itself (default names, demo's and atlas's folders) is replaced

@@ -1,5 +1,5 @@
-"""Every technique compiles with every material feature and every choice (style.md point
-3), and the defines the GLSL tests are exactly those Python can produce."""
+"""Every technique compiles with every material feature and every choice
+(docs/architecture.md#every-combination-compiles), and the defines the GLSL tests are exactly those Python can produce."""
 
 import itertools
 import re

@@ -1,4 +1,4 @@
-"""The ggsample09 sphere against the formulas of techniques.md §10, and against the
+"""The ggsample09 sphere against the formulas of docs/lecture/10-ggsample09.md, and against the
 original's own float32 numbers to the bit."""
 
 import math

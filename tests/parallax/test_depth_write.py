@@ -1,4 +1,4 @@
-"""Relief depth write (pixel depth offset, techniques.md §7): a relief plane whose
+"""Relief depth write (pixel depth offset, docs/lecture/07-relief-mapping.md): a relief plane whose
 surface lies height_scale below the polygon (h = 0 everywhere) and a polygon crossing it
 at 50 degrees meet where the crossing polygon meets the plane z = -height_scale * 2.2,
 not where it meets the polygon z = 0; and the depth buffer holds the relief's depth."""

@@ -1,4 +1,4 @@
-"""Displacement mapping (techniques.md §9): real geometry moves, so the silhouette
+"""Displacement mapping (docs/lecture/09-displacement-mapping.md): real geometry moves, so the silhouette
 changes; tessellation follows the screen size and leaves no cracks."""
 
 from __future__ import annotations

@@ -1,5 +1,5 @@
 """Where the parallax family lands on the height field, against closed-form hits
-(techniques.md §6-§8): step and ramp fields varying along t, seen at known angles."""
+(docs/lecture/index.md#beyond-bump-mapping, §6-§8): step and ramp fields varying along t, seen at known angles."""
 
 from __future__ import annotations
 

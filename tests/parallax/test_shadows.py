@@ -1,4 +1,4 @@
-"""Self-shadowing by the height field (techniques.md §7, §8) against the analytic shadow
+"""Self-shadowing by the height field (docs/lecture/07-relief-mapping.md, docs/lecture/08-parallax-occlusion-mapping.md) against the analytic shadow
 of a step: a plateau (h = 1, t >= 0.5) beside a floor (h = 0), lit from the plateau's
 side at 40 degrees. The floor is dark exactly where the ray towards the light passes
 below the plateau's top corner (the centre of its first texel), i.e. within

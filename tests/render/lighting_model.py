@@ -30,6 +30,6 @@ def blinn_phong_terms(normal, l, h, shininess, lighting: Lighting = Lighting()):
 
 
 def blinn_phong(albedo, normal, l, h, mask=1.0, lighting: Lighting = Lighting(), *, specular=(1.0, 1.0, 1.0, 1.0), shininess=None):
-    """techniques.md §1, term for term as shaders/common/lighting.glsl; returns RGBA."""
+    """docs/lecture/01-lighting.md, term for term as shaders/common/lighting.glsl; returns RGBA."""
     diffuse, spec = blinn_phong_terms(normal, l, h, lighting.kshi if shininess is None else shininess, lighting)
     return np.asarray(albedo) * diffuse + mask * np.asarray(specular) * spec

@@ -1,4 +1,4 @@
-"""The classic bump family (techniques.md §5) on a quad with ramp height fields, each
+"""The classic bump family (docs/lecture/05-bump-mapping.md) on a quad with ramp height fields, each
 method's shading against its own formula in numpy."""
 
 from __future__ import annotations

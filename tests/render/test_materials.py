@@ -1,4 +1,4 @@
-"""Material and alpha mapping (techniques.md §1-§4), per pixel against numpy."""
+"""Material and alpha mapping (docs/lecture/index.md#shading-and-materials, §1-§4), per pixel against numpy."""
 
 from __future__ import annotations
 

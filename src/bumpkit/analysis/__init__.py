@@ -1,4 +1,4 @@
-"""Ground truth for the parallax family (techniques.md §6-§9): where a view ray really
+"""Ground truth for the parallax family (docs/lecture/index.md#beyond-bump-mapping, §6-§9): where a view ray really
 meets a height field, whether that point sees the light, and what the picture of the
 truly displaced surface looks like, computed in numpy/numba with no OpenGL; plus the
 metrics (PSNR, hit-texel error) the accuracy report compares each technique by.

@@ -1,4 +1,4 @@
-"""Accuracy of the parallax family against ground truth (techniques.md §6-§9).
+"""Accuracy of the parallax family against ground truth (docs/lecture/index.md#beyond-bump-mapping, §6-§9).
 
 For a plane with a known height field seen at several angles, each technique is drawn
 twice on the GPU, shaded and with ``output = hit-uv``; the numpy reference

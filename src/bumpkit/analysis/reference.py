@@ -1,5 +1,5 @@
 r"""The reference picture: a plane truly displaced by its height field, ray traced in
-numpy and shaded the way the surface programs shade (techniques.md §1, §5.5).
+numpy and shaded the way the surface programs shade (docs/lecture/01-lighting.md, docs/lecture/05-bump-mapping.md#55-normal-maps).
 
 Per pixel: the view ray's hit with the height field (:func:`~bumpkit.analysis.tracer`),
 optionally the hard shadow of the height field at the hit

@@ -1,4 +1,4 @@
-"""Built-in maps for the first half of the lecture (techniques.md §2-§3): specular and
+"""Built-in maps for the first half of the lecture (docs/lecture/02-material-mapping.md, docs/lecture/03-alpha-mapping.md): specular and
 gloss maps, a decal with alpha, a cutout lattice, a flame flip-book, a noise field, a
 backdrop. Deterministic, procedural, float32, row 0 = top of the image.
 """

@@ -1,6 +1,6 @@
 """A procedural planet in the layout of the ggsample09 homework textures.
 
-The maps are equirectangular, in the sphere's own texture mapping (techniques.md §10): for
+The maps are equirectangular, in the sphere's own texture mapping (docs/lecture/10-ggsample09.md): for
 column x and row r of a W x H map, ``s = (x + 0.5) / W``, ``t = (r + 0.5) / H``,
 ``phi = pi t``, ``theta = -2 pi s`` and the texel shows the sphere point
 ``(sin phi cos theta, cos phi, sin phi sin theta)``. Row 0 is the top of the image and the

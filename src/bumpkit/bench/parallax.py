@@ -1,4 +1,4 @@
-"""Frame times of the parallax family (techniques.md §6-§9) at each layer count, with a
+"""Frame times of the parallax family (docs/lecture/index.md#beyond-bump-mapping, §6-§9) at each layer count, with a
 LearnOpenGL-style POM shader (``pom-learnopengl``, ``shaders/chunks/pom_learnopengl_baseline.frag.glsl``)
 as the baseline, measured in the same run on the same scene.
 

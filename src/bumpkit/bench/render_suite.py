@@ -1,6 +1,6 @@
 """Every catalogue technique on the ggsample09 frame, timed at each size against plain Phong.
 
-The scene is the homework's (techniques.md §10): the 64 x 32 sphere with the built-in
+The scene is the homework's (docs/lecture/10-ggsample09.md): the 64 x 32 sphere with the built-in
 planet maps under ggsample09's camera and light, turning as the animation turns it. Each
 technique runs with its catalogue defaults (so POM has its soft shadows and relief its
 hard ones); ``displacement-vertex`` alone is drawn on the 256 x 128 sphere its preset uses,

@@ -1,4 +1,4 @@
-"""Texture uploads with ggsample09's formats and sampling (ggsample09-conventions.md),
+"""Texture uploads with ggsample09's formats and sampling (docs/lecture/10-ggsample09.md#textures),
 and the sampler-name -> texture-unit table every program shares.
 
 Arrays have row 0 = top of the image; rows are uploaded in that order without flipping,

@@ -1,6 +1,6 @@
 """TGA files read the way ggsample09 reads them, and written the way its files are made.
 
-ggsample09's loader (``ggsample09-conventions.md``, "Rows" and "Channels") keeps a TGA's
+ggsample09's loader (``docs/lecture/10-ggsample09.md#rows-and-channels``) keeps a TGA's
 pixel bytes exactly as they are stored and picks the OpenGL pixel format from the pixel
 size alone:
 

@@ -1,4 +1,4 @@
-r"""Blinn's two-channel bump map (``techniques.md`` §5.4).
+r"""Blinn's two-channel bump map (``docs/lecture/05-bump-mapping.md#54-blinns-method``).
 
 Blinn's method perturbs the interpolated normal by offsets along the tangent-space
 basis, :math:`\mathbf{N}' = \mathbf{N} + b_u \mathbf{u} + b_v \mathbf{v}`, with a texture

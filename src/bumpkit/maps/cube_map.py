@@ -1,4 +1,4 @@
-r"""The normalisation cube map of Dot3 bump mapping (``techniques.md`` §5.6).
+r"""The normalisation cube map of Dot3 bump mapping (``docs/lecture/05-bump-mapping.md#56-dot3-bump-mapping``).
 
 Fixed-function Dot3 hardware interpolates the tangent-space light vector per pixel, which
 shortens it; looking it up in a cube map whose texels hold the unit vector pointing at

@@ -3,7 +3,7 @@ r"""Normal maps to and from 8-bit RGBA, the form an ``RGBA8`` texture or a PNG s
 Inside bumpkit a normal map is float32 ``(H, W, 4)``: ``[..., :3]`` the signed unit normal
 in tangent space (ggsample09 convention: :math:`+x` to the right, :math:`+y` up the image,
 :math:`+z` out of the surface), ``[..., 3]`` the height in [0, 1]. 8-bit texels store the
-normal biased into [0, 1], as in ``techniques.md`` §5.5:
+normal biased into [0, 1], as in ``docs/lecture/05-bump-mapping.md#55-normal-maps``:
 :math:`(r, g, b) = (0.5\,\mathbf{n} + 0.5) \cdot 255`, and the shader undoes it with
 ``texture(nmap, tc).xyz * 2.0 - 1.0``.
 """

@@ -1,6 +1,6 @@
 r"""Image filters the bakers share: the Gaussian pre-blur of height maps.
 
-The lecture (``techniques.md`` §5.1) recommends blurring a height map a little before
+The lecture (``docs/lecture/05-bump-mapping.md#51-height-field``) recommends blurring a height map a little before
 taking differences: it removes the staircase of 8-bit steps and single-texel noise that
 would otherwise become a pattern of sharp, aliasing normals.
 """

@@ -1,7 +1,7 @@
 r"""Normal map from a height map, exactly as the ggsample09 homework program builds it.
 
-The method (``techniques.md`` §5.5, ``ggsample09-conventions.md``, "Normal map from
-height") takes central differences of the grey value with wrap-around on both axes and
+The method (``docs/lecture/05-bump-mapping.md#55-normal-maps`` and
+``docs/lecture/10-ggsample09.md#the-normal-map-from-the-height-map``) takes central differences of the grey value with wrap-around on both axes and
 normalises ``(nx, ny, nz)`` with a constant ``nz``::
 
                  row r-1 (above)

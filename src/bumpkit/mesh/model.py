@@ -1,6 +1,6 @@
 """What the model loaders return: world-space meshes, each with a material in the lecture's terms.
 
-A :class:`MaterialDesc` holds the lecture's material maps (techniques.md §2, §3, §5, §9):
+A :class:`MaterialDesc` holds the lecture's material maps (docs/lecture/index.md):
 K_diff map (``base_color_texture``), K_spec map (``specular_texture``), K_shi or gloss map
 (``gloss_texture``), alpha map (``alpha_texture``), bump (height) or normal map, and a
 displacement map. glTF's metallic-roughness values land on these fields by the rule in
@@ -90,7 +90,7 @@ class TextureRef:
 class MaterialDesc:
     """A surface in the lecture's Blinn-Phong terms, with its maps.
 
-    Lighting reads, per fragment (techniques.md §1, §2):
+    Lighting reads, per fragment (docs/lecture/01-lighting.md, docs/lecture/02-material-mapping.md):
 
     * K_diff = ``diffuse`` ⊗ ``base_color_texture`` (RGB); ``diffuse`` is ``base_color``'s
       RGB times (1 - ``metallic``) (see :mod:`bumpkit.mesh.pbr`).

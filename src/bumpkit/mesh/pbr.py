@@ -1,4 +1,4 @@
-"""glTF metallic-roughness values in the lecture's Blinn-Phong terms (techniques.md §1).
+"""glTF metallic-roughness values in the lecture's Blinn-Phong terms (docs/lecture/01-lighting.md).
 
 bumpkit lights with Blinn-Phong, so a glTF material (base colour ``c``, metallic ``m``,
 roughness ``r``) is mapped onto K_diff, K_spec and K_shi by this rule:

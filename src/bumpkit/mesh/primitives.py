@@ -1,6 +1,6 @@
 """Built-in shapes with normals, texture coordinates and counter-clockwise front faces.
 
-Every shape follows the ggsample09 sphere's conventions (techniques.md §10): seen from
+Every shape follows the ggsample09 sphere's conventions (docs/lecture/10-ggsample09.md): seen from
 outside with +y up, the texture reads upright: s grows to the right and t grows
 downwards (t = 0 is the top row of the image). Each is a grid of quads, and quad
 ``(row, col)`` with corners ``a`` (top left), ``b`` (top right), ``c`` (bottom left) and

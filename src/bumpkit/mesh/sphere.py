@@ -1,4 +1,4 @@
-"""The ggsample09 sphere, vertex for vertex and index for index (techniques.md §10)."""
+"""The ggsample09 sphere, vertex for vertex and index for index (docs/lecture/10-ggsample09.md)."""
 
 from __future__ import annotations
 

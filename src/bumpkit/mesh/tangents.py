@@ -1,4 +1,4 @@
-"""MikkTSpace-compatible tangent frames, vectorised (techniques.md §5.3).
+"""MikkTSpace-compatible tangent frames, vectorised (docs/lecture/05-bump-mapping.md#53-tangent-space).
 
 The tangent frame of a normal map must be the one its baker used, and MikkTSpace (Morten
 S. Mikkelsen, 2011; Blender, Unity, Unreal, xNormal, and glTF 2.0 when a mesh has no

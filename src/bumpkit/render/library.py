@@ -190,7 +190,7 @@ def _crossing_polygon() -> SceneObject:
 
 def _wall_stage() -> dict:
     """A brick wall (the turning object, standing still) seen obliquely, over a cobblestone
-    street that is parallax-occlusion mapped too (techniques.md §8, the Toy Shop's look)."""
+    street that is parallax-occlusion mapped too (docs/lecture/08-parallax-occlusion-mapping.md, the Toy Shop's look)."""
     turn = _rotate_y(0.7)
     street = turn @ _matrix(_translate(0.0, -1.0, 1.5)) @ _matrix(_tilt_x(-math.pi / 2))
     street_params = (("height_scale", 0.03), ("height_bias", -0.03), ("shadow", "soft"))
@@ -207,7 +207,7 @@ _STAGES = {
     "sphere-backdrop": lambda: {"mesh": ggsample09_sphere(), "extras": (_backdrop_object(),)},
     "plane": lambda: {"mesh": _plane(2.2), "turns_per_cycle": 0.0, "base_model": _tilt_x(-0.5)},
     "plane-backdrop": lambda: {"mesh": _plane(2.0), "turns_per_cycle": 0.0, "extras": (_backdrop_object(),)},
-    # the parallax family (techniques.md §6-§9)
+    # the parallax family (docs/lecture/index.md#beyond-bump-mapping, §6-§9)
     "plane-grazing": lambda: {"mesh": _tangent_plane((3.0, 3.0), tiles=(2.0, 2.0)), "turns_per_cycle": 0.0,
                               "base_model": _tilt_x(-1.2),
                               "camera": Camera(eye=(0.0, 0.6, 3.4), target=(0.0, -0.25, 0.0))},

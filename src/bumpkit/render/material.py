@@ -1,4 +1,4 @@
-"""Lighting and material constants of the Blinn-Phong core (techniques.md §1).
+"""Lighting and material constants of the Blinn-Phong core (docs/lecture/01-lighting.md).
 
 Defaults are ggsample09.frag's: L_amb = 0.2, L_diff = L_spec = 1 (alpha 0), K_amb =
 K_diff = 0.6, K_spec = 0.4, K_shi = 40. Each field is the uniform of the same name in

@@ -1,4 +1,4 @@
-"""What is drawn: mesh, maps, camera, light and the ggsample09 animation (techniques.md §10)."""
+"""What is drawn: mesh, maps, camera, light and the ggsample09 animation (docs/lecture/10-ggsample09.md)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The classic bump-mapping family (techniques.md §5): each method is the method named."""
+"""The classic bump-mapping family (docs/lecture/05-bump-mapping.md): each method is the method named."""
 
 from bumpkit.techniques.model import Choice, Parameter, Pass, Preset, Technique
 

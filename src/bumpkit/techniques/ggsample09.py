@@ -1,4 +1,4 @@
-"""The homework program's two techniques (techniques.md §10)."""
+"""The homework program's two techniques (docs/lecture/10-ggsample09.md)."""
 
 from bumpkit.techniques.model import Parameter, Preset, Technique
 
@@ -20,7 +20,7 @@ TECHNIQUES = (
         summary="the tangent-space normal from the normal map made from the height map (nz = 10), highlights only where the height is 0",
         chunks=("chunks/albedo_map.frag.glsl", "chunks/sea_highlight.frag.glsl", "chunks/normal_map.frag.glsl"),
         parameters=(NORMAL_SCALE,),
-        material_normal_map="ggsample09",  # the original's map, quirk included (README "Which way up")
+        material_normal_map="ggsample09",  # the original's map, quirk included (docs/conventions.md#the-ggsample09-exception)
     ),
 )
 

@@ -1,4 +1,4 @@
-"""The lighting core's parameters (techniques.md §1), shared by every technique.
+"""The lighting core's parameters (docs/lecture/01-lighting.md), shared by every technique.
 
 Defaults are ggsample09.frag's constants; each is the uniform of the same name in
 ``shaders/common/lighting.glsl``.

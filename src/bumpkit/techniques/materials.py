@@ -1,4 +1,4 @@
-"""Material mapping, alpha mapping and Gouraud vs Phong (techniques.md §1-§4)."""
+"""Material mapping, alpha mapping and Gouraud vs Phong (docs/lecture/index.md#shading-and-materials, §1-§4)."""
 
 from bumpkit.techniques.model import Choice, Parameter, Preset, Technique
 

@@ -1,4 +1,4 @@
-"""Beyond bump mapping (techniques.md §6-§9): parallax mapping in both forms, steep
+"""Beyond bump mapping (docs/lecture/index.md#beyond-bump-mapping, §6-§9): parallax mapping in both forms, steep
 parallax, parallax occlusion mapping with soft self-shadows and a level-of-detail fade,
 relief mapping with binary refinement, shadows and depth write, and displacement by
 tessellation or on a dense mesh.

@@ -1,7 +1,7 @@
 #version 410 core
 //
 // ggsample09-answer.frag: bumpkit's reference answer to the ggsample09 homework
-// (part of bumpkit, written from the program's facts in techniques.md §10).
+// (part of bumpkit, written from the program's facts in docs/lecture/10-ggsample09.md).
 //
 // The homework done: the surface normal comes from the normal map on texture unit 1,
 // whose RGB holds the tangent-space normal n as 0.5 n + 0.5 and whose alpha holds the

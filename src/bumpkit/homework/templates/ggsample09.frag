@@ -1,7 +1,7 @@
 #version 410 core
 //
 // ggsample09.frag: fragment shader of the lecture's homework program ggsample09
-// (written by `bumpkit homework init` from the program's facts, techniques.md §10).
+// (written by `bumpkit homework init` from the program's facts, docs/lecture/10-ggsample09.md).
 //
 // Homework: add bump mapping. The normal map on texture unit 1 holds the tangent-space
 // normal n of the surface as 0.5 n + 0.5 in its RGB and the height in its alpha.

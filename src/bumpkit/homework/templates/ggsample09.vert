@@ -1,7 +1,7 @@
 #version 410 core
 //
 // ggsample09.vert: vertex shader of the lecture's homework program ggsample09
-// (written by `bumpkit homework init` from the program's facts, techniques.md §10).
+// (written by `bumpkit homework init` from the program's facts, docs/lecture/10-ggsample09.md).
 //
 // It builds the tangent-space basis of the sphere at each vertex and hands the light
 // and half vectors to the fragment shader in that space, so the fragment shader can

@@ -1,6 +1,6 @@
 #version 410 core
 // The homework's usual mistakes, drawn by `bumpkit homework check` to recognise what a
-// student's picture shows (ggsample09-answer.frag is the right answer; techniques.md §10).
+// student's picture shows (ggsample09-answer.frag is the right answer; docs/lecture/10-ggsample09.md).
 // Same constants, interface and lighting as ggsample09.frag; the defines pick the mistake:
 //   MISTAKE_FLAT               nn stays vec3(0, 0, 1): the normal map is not used
 //   DECODE_SCALE, DECODE_BIAS  nn = texel * scale + bias (2, -1 decodes an 8-bit map;

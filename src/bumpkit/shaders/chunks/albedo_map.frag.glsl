@@ -1,4 +1,4 @@
-// Diffuse colour map: the texel is K_diff's (and K_amb's) colour (techniques.md §2).
+// Diffuse colour map: the texel is K_diff's (and K_amb's) colour (docs/lecture/02-material-mapping.md).
 // Reads the colour map (unit 0) at s.uv; writes s.albedo, whose alpha is the coverage.
 // USE_VERTEX_COLOR (a mesh with vertex colours, glTF COLOR_0): the interpolated colour
 // multiplies the texel, RGB and alpha, once: glTF's base colour = factor x texture x

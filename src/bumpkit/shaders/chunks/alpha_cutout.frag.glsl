@@ -1,4 +1,4 @@
-// Cutout by the colour map's alpha (techniques.md §3): if (alpha < threshold) discard.
+// Cutout by the colour map's alpha (docs/lecture/03-alpha-mapping.md): if (alpha < threshold) discard.
 // A discarded fragment writes neither colour nor depth, so what is behind shows through.
 // ALPHA_TO_COVERAGE instead hands a sharpened alpha to 4x MSAA coverage for smooth
 // edges: a' = (a - threshold) / fwidth(a) + 0.5, so the edge is one pixel wide at any

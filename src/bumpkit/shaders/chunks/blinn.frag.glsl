@@ -1,4 +1,4 @@
-// Blinn's method (techniques.md §5.4, Blinn 1978): N' = N + b_u u + b_v v, renormalised,
+// Blinn's method (docs/lecture/05-bump-mapping.md#54-blinns-method, Blinn 1978): N' = N + b_u u + b_v v, renormalised,
 // with u, v the frame's tangent and bitangent (orthogonal to N) and (b_u, b_v) read from a
 // two-channel signed offset map (unit 6). Written with the frame's vectors so that the
 // method, not its normal-map equivalent, is what runs.

@@ -1,4 +1,4 @@
-// Decal (techniques.md §3): the decal texture over the shaded polygon by the decal's
+// Decal (docs/lecture/03-alpha-mapping.md): the decal texture over the shaded polygon by the decal's
 // alpha. Default: GL_DECAL's meaning, C = Cf (1 - At) + Ct At (alpha 1 shows the decal).
 // DECAL_SLIDE_ORDER: the slide's mix(vec4(color.rgb, 1), dc, color.a), operands swapped
 // (alpha 1 shows the polygon), for maps authored that way.

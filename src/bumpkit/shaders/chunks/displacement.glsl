@@ -1,4 +1,4 @@
-// Displacement mapping (techniques.md §9): the geometry itself moves along its normal by
+// Displacement mapping (docs/lecture/09-displacement-mapping.md): the geometry itself moves along its normal by
 // the height map, so silhouettes and occlusion are real (bump mapping changes only the
 // shading normal):
 //   p' = p + normalize(n) * (displacement_scale * h(uv) + displacement_bias)

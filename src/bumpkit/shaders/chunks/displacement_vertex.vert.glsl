@@ -1,4 +1,4 @@
-// Displacement in the vertex stage (techniques.md §9), for drivers without tessellation:
+// Displacement in the vertex stage (docs/lecture/09-displacement-mapping.md), for drivers without tessellation:
 // each vertex of a densely subdivided mesh moves along its normal by the height map
 // (chunks/displacement.glsl); detail finer than the mesh is lost, and the shading normal
 // still comes from the normal map.

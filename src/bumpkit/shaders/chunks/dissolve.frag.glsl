@@ -1,4 +1,4 @@
-// Animated alpha threshold (techniques.md §3, the lecture's applications: burning,
+// Animated alpha threshold (docs/lecture/03-alpha-mapping.md, the lecture's applications: burning,
 // dissolving, growing). A noise texture (the height map) is compared with a threshold
 // that sweeps 0 -> 1 over the animation cycle; texels below it are discarded and a band
 // of width edge_width above it glows in edge_color (the burning rim).

@@ -1,4 +1,4 @@
-// Dot3 bump mapping, fixed-function style (techniques.md §5.6). The tangent-space light
+// Dot3 bump mapping, fixed-function style (docs/lecture/05-bump-mapping.md#56-dot3-bump-mapping). The tangent-space light
 // vector arrives interpolated and NOT normalised (f.light_raw); a normalisation cube map
 // (unit 7: each texel holds the unit vector pointing at it) turns it into a unit vector
 // by a lookup, as texture-combiner hardware did; N comes from the normal map; the two are

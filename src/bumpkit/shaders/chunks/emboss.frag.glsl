@@ -1,4 +1,4 @@
-// Emboss bump mapping, multi-pass (techniques.md §5.2). The renderer accumulates three
+// Emboss bump mapping, multi-pass (docs/lecture/05-bump-mapping.md#52-emboss-bump-mapping). The renderer accumulates three
 // passes in a float buffer:
 //   pass 1 (EMBOSS_PASS 1): the height texture, h(u, v)
 //   pass 2 (EMBOSS_PASS 2): the same shifted towards the light, h(u + l'x / r, v - l'y / r),

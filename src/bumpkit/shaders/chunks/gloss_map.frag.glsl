@@ -1,4 +1,4 @@
-// Gloss map, per pixel (techniques.md §2, §4): K_shi from the texel at s.uv (unit 3).
+// Gloss map, per pixel (docs/lecture/02-material-mapping.md, docs/lecture/04-per-pixel-shading.md): K_shi from the texel at s.uv (unit 3).
 #include "common/surface.glsl"
 #include "common/shading_frame.glsl"
 #include "chunks/gloss_map.glsl"

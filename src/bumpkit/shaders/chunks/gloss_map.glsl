@@ -1,4 +1,4 @@
-// Gloss map ("shininess map", techniques.md §2): the texel g in [0, 1] sets K_shi.
+// Gloss map ("shininess map", docs/lecture/02-material-mapping.md): the texel g in [0, 1] sets K_shi.
 //   linear:      K_shi = mix(gloss_min, gloss_max, g)
 //   logarithmic: K_shi = gloss_min * (gloss_max / gloss_min)^g   (GLOSS_LINEAR off)
 // The logarithmic mapping spends the texel's 8 bits evenly over highlight sizes.

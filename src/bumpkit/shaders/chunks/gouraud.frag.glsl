@@ -1,4 +1,4 @@
-// Gouraud shading, fragment half (techniques.md §2): the slide's
+// Gouraud shading, fragment half (docs/lecture/02-material-mapping.md): the slide's
 //   fc = texture(dmap, tc) * dc + texture(smap, tc) * sc
 // with s.albedo and s.specular standing for the two maps.
 #include "common/surface.glsl"

@@ -1,4 +1,4 @@
-// Gouraud shading, vertex half (techniques.md §2, §4): the vertex stage computes the
+// Gouraud shading, vertex half (docs/lecture/02-material-mapping.md, docs/lecture/04-per-pixel-shading.md): the vertex stage computes the
 // diffuse and specular intensities dc, sc with the geometric normal; the fragment stage
 // only interpolates them. A gloss map, if used, is read here, per vertex.
 #include "common/lighting.glsl"

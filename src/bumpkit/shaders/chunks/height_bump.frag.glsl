@@ -1,4 +1,4 @@
-// Height-field bump mapping (techniques.md §5.1): the slope from neighbouring height
+// Height-field bump mapping (docs/lecture/05-bump-mapping.md#51-height-field): the slope from neighbouring height
 // texels at run time, no precomputed normal map. With heights H in 0..255 units read one
 // texel left/right and above/below (bilinear, so between texels too):
 //   n = normalize(H(left) - H(right), H(below) - H(above), bump_nz)

@@ -1,4 +1,4 @@
-// The height field that parallax, POM and relief mapping march through (techniques.md
+// The height field that parallax, POM and relief mapping march through (docs/lecture/index.md#beyond-bump-mapping,
 // §6-§8). One geometric model for all of them and for the numpy ground truth
 // (bumpkit.analysis):
 //

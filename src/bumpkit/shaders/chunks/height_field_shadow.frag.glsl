@@ -1,4 +1,4 @@
-// Self-shadowing by the height field (techniques.md §7, §8): from the visible point
+// Self-shadowing by the height field (docs/lecture/07-relief-mapping.md, docs/lecture/08-parallax-occlusion-mapping.md): from the visible point
 // (s.uv, on the surface at elevation e0) the surface is sampled towards the light, and the
 // highest elevation angle of the terrain seen from the point (its horizon towards the
 // light) is compared with the light's elevation theta:

@@ -1,4 +1,4 @@
-// Level-of-detail fade of the ray-marched techniques (techniques.md §8, Tatarchuk 2006):
+// Level-of-detail fade of the ray-marched techniques (docs/lecture/08-parallax-occlusion-mapping.md, Tatarchuk 2006):
 // where the height map's mip level is high the relief is smaller than a pixel, so the
 // march and the shadow are faded out towards plain normal mapping:
 //   fade = clamp((lod - lod_fade_start) / lod_fade_range, 0, 1)   (0: full effect)

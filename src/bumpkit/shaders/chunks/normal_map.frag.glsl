@@ -1,4 +1,4 @@
-// Normal mapping (techniques.md §5.5, §5.7): the tangent-space normal from a texture,
+// Normal mapping (docs/lecture/05-bump-mapping.md#55-normal-maps, docs/lecture/05-bump-mapping.md#57-normal-mapping-in-shaders): the tangent-space normal from a texture,
 // decoded by common/normal_decode.glsl (8-bit or signed float, Y convention, scale).
 #include "common/surface.glsl"
 #include "common/shading_frame.glsl"

@@ -1,4 +1,4 @@
-// Parallax mapping (techniques.md §6; Kaneko et al. 2001, Welsh 2004), tangent space.
+// Parallax mapping (docs/lecture/06-parallax-mapping.md; Kaneko et al. 2001, Welsh 2004), tangent space.
 // One height lookup at the polygon's point, then the sample point moves along the view
 // vector in proportion to the elevation e = height_scale * h + height_bias:
 //   offset = e * v.xy / v.z           (default: where the ray crosses elevation e)

@@ -1,5 +1,5 @@
 // Steep parallax mapping (McGuire and McGuire 2005) and parallax occlusion mapping
-// (Brawley and Tatarchuk 2004; Tatarchuk 2006, the ATI Toy Shop demo), techniques.md §8,
+// (Brawley and Tatarchuk 2004; Tatarchuk 2006, the ATI Toy Shop demo), docs/lecture/08-parallax-occlusion-mapping.md,
 // in tangent space. A linear search down the view ray through the relief volume
 // (chunks/height_field.glsl) in layers of equal elevation; the layer count adapts to the
 // view angle,

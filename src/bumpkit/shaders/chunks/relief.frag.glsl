@@ -1,4 +1,4 @@
-// Relief mapping (techniques.md §7; Policarpo, Oliveira and Comba 2005), tangent space:
+// Relief mapping (docs/lecture/07-relief-mapping.md; Policarpo, Oliveira and Comba 2005), tangent space:
 // ray-height-field intersection by a linear search down the view ray through the relief
 // volume (chunks/height_field.glsl) in relief_linear_steps equal steps of elevation, to
 // the first sample at or below the surface, then relief_binary_steps halvings of the

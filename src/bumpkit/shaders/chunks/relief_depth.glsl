@@ -1,4 +1,4 @@
-// Pixel depth offset (techniques.md §7; Policarpo, Oliveira and Comba 2005): write the
+// Pixel depth offset (docs/lecture/07-relief-mapping.md; Policarpo, Oliveira and Comba 2005): write the
 // depth of the point the march found instead of the polygon's, so that a relief surface
 // meets other geometry where the displaced surface would (RELIEF_DEPTH_WRITE).
 //

@@ -1,5 +1,5 @@
 // ggsample09's highlight rule: specular only where the filtered height is exactly 0
-// (the seas), step(height, 0). The height is the normal map's alpha (techniques.md §10).
+// (the seas), step(height, 0). The height is the normal map's alpha (docs/lecture/10-ggsample09.md).
 #include "common/surface.glsl"
 #include "common/shading_frame.glsl"
 #include "common/samplers.glsl"

@@ -1,4 +1,4 @@
-// Specular colour map ("highlight map", techniques.md §2): the texel multiplies K_spec,
+// Specular colour map ("highlight map", docs/lecture/02-material-mapping.md): the texel multiplies K_spec,
 // usually grey; coloured for metals. Unit 2.
 #include "common/surface.glsl"
 #include "common/shading_frame.glsl"

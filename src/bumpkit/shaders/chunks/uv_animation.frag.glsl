@@ -1,4 +1,4 @@
-// Texture animation by texture coordinates (techniques.md §3, "combined with texture
+// Texture animation by texture coordinates (docs/lecture/03-alpha-mapping.md, "combined with texture
 // animation"): UV scrolling, and a flip-book of rows x columns frames played at
 // flipbook_fps, frame 0 at the top-left of the sheet, row by row.
 //   scroll:    uv' = uv + uv_velocity * time

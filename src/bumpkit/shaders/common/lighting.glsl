@@ -1,4 +1,4 @@
-// Blinn-Phong, the lighting core every technique shares (techniques.md §1):
+// Blinn-Phong, the lighting core every technique shares (docs/lecture/01-lighting.md):
 //   I_amb  = K_amb (x) L_amb
 //   I_diff = max(N.L, 0) K_diff (x) L_diff
 //   I_spec = max(N.H, 0)^K_shi K_spec (x) L_spec

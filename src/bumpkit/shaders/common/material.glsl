@@ -1,4 +1,4 @@
-// Lighting and material constants of the Blinn-Phong core (techniques.md §1).
+// Lighting and material constants of the Blinn-Phong core (docs/lecture/01-lighting.md).
 // The catalogue (techniques/lighting.py) holds K_amb, K_diff, K_spec, L_amb, L_diff and
 // L_spec with their ranges (defaults are ggsample09.frag's); the shaders need only their
 // products, which the renderer computes once per draw (render/renderer.py,

@@ -1,6 +1,6 @@
-// The one normal-map decode (docs: README "Which way up"): a texel of the normal map
+// The one normal-map decode (docs/conventions.md#which-way-up): a texel of the normal map
 // (unit 1) -> the unit tangent-space normal, for every format and convention.
-//   8-bit maps store 0.5 n + 0.5: n = 2 texel - 1 (techniques.md §5.5);
+//   8-bit maps store 0.5 n + 0.5: n = 2 texel - 1 (docs/lecture/05-bump-mapping.md#55-normal-maps);
 //   signed float maps (RGBA16F / RGBA32F, NORMAL_MAP_SIGNED) store n itself (§5.7);
 //   NORMAL_MAP_FLIP_Y negates green: a map whose +Y points down the image (DirectX)
 //   read on a frame whose bitangent points up;

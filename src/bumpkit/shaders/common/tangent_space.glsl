@@ -1,4 +1,4 @@
-// Tangent-space bases (techniques.md §5.3, §5.7).
+// Tangent-space bases (docs/lecture/05-bump-mapping.md#53-tangent-space, docs/lecture/05-bump-mapping.md#57-normal-mapping-in-shaders).
 //
 // The lecture's sphere formula: t = normalize(n.z, 0, -n.x), b = n x t. It is undefined at
 // the poles (n.x = n.z = 0), as the lecture says; the sphere-tangent-poles preset shows it.

@@ -1,5 +1,5 @@
 #version 410 core
-// Tessellation control of the displacement program (techniques.md §9): each triangle edge
+// Tessellation control of the displacement program (docs/lecture/09-displacement-mapping.md): each triangle edge
 // is split so that its pieces are about tess_edge_pixels long on screen,
 //   level = clamp(edge pixels / tess_edge_pixels, 1, tess_max_level),
 // where an edge's size on screen is its eye-space length seen at its midpoint's depth,

@@ -1,5 +1,5 @@
 #version 410 core
-// Tessellation evaluation of the displacement program (techniques.md §9): the new vertex
+// Tessellation evaluation of the displacement program (docs/lecture/09-displacement-mapping.md): the new vertex
 // is interpolated from the patch, moved along its normal by the height map
 // (chunks/displacement.glsl), and given the outputs programs/surface.vert.glsl gives
 // (tangent-space l, h, v, the eye-space frame), so the usual fragment chunks shade it

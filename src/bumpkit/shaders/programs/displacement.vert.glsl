@@ -1,5 +1,5 @@
 #version 410 core
-// Vertex stage of the tessellated displacement program (techniques.md §9): the object-space
+// Vertex stage of the tessellated displacement program (docs/lecture/09-displacement-mapping.md): the object-space
 // attributes go through unchanged; the tessellation stages subdivide and displace
 // (programs/displacement.tesc.glsl, programs/displacement.tese.glsl).
 layout (location = 0) in vec4 pv;
