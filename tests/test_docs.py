@@ -1,0 +1,237 @@
+"""The documentation in docs/: citations resolve, anchors agree, examples run, the site
+builds strictly and a real browser finds nothing broken in it (docs/about.md#how-the-pages-are-tested)."""
+
+from __future__ import annotations
+
+import importlib.util
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from bumpkit.docs_build.sections import headings, lecture_sections, section_numbers, slugify
+from tests.doc_examples import bumpkit_shim, run_page, runnable
+
+ROOT = Path(__file__).resolve().parents[1]
+DOCS = ROOT / "docs"
+PAGES = sorted(DOCS.rglob("*.md"))
+
+# --- citations ---------------------------------------------------------------------------
+
+CITED_IN = [ROOT / "src", ROOT / "tests", ROOT / "README.md"]
+TEXT_SUFFIXES = {".py", ".glsl", ".frag", ".vert", ".json", ".md", ".toml", ".txt"}
+SKIPPED_DIRS = {"__pycache__", "data"}
+# modules whose Markdown names are data (paths they write), not citations
+NOT_CITATIONS = {ROOT / "src" / "bumpkit" / "docs_build", ROOT / "tests" / "docs_build", Path(__file__)}
+MENTION = re.compile(r"(?<![\w./-])([\w./-]*[\w-]\.md)(#[\w-]+)?(?![\w])")
+
+
+def _cited_files():
+    for base in CITED_IN:
+        candidates = [base] if base.is_file() else sorted(base.rglob("*"))
+        for path in candidates:
+            if (not path.is_file() or path.suffix not in TEXT_SUFFIXES or SKIPPED_DIRS & set(path.parts)
+                    or any(part.endswith(".egg-info") for part in path.parts)
+                    or any(path == skip or skip in path.parents for skip in NOT_CITATIONS)):
+                continue
+            yield path
+
+
+def _mentions():
+    """(file, line number, path named, anchor or None) for every ``*.md`` a file names."""
+    for path in _cited_files():
+        for number, line in enumerate(path.read_text(encoding="utf-8", errors="replace").splitlines(), start=1):
+            for m in MENTION.finditer(line):
+                yield path, number, m.group(1), (m.group(2) or "")[1:] or None
+
+
+def test_citations_name_sections_of_these_docs():
+    """Every ``docs/...md#anchor`` cited in src/, tests/ and the README is a page here with
+    that heading; any other ``*.md`` named is a file of the repository (README.md)."""
+    cited, problems = 0, []
+    for path, number, target, anchor in _mentions():
+        where = f"{path.relative_to(ROOT)}:{number}"
+        file = ROOT / target
+        if not target.startswith("docs/"):
+            if not file.is_file() or "/" in target and ".." in target.split("/"):
+                problems.append(f"{where}: {target} is not a file of this repository (cite a section of docs/)")
+            continue
+        cited += 1
+        if not file.is_file():
+            problems.append(f"{where}: {target} does not exist")
+        elif anchor is not None and anchor not in {h.anchor for h in headings(file.read_text(encoding="utf-8"))}:
+            problems.append(f"{where}: {target} has no heading with the anchor #{anchor}")
+    assert not problems, "\n".join(problems)
+    assert cited >= 60  # the comments of src/ and tests/ cite the lecture pages throughout
+
+
+def test_the_citation_check_catches_what_it_should(tmp_path):
+    """The pattern finds the citations it must judge (a check that sees nothing passes anything)."""
+    line = ("see docs/lecture/05-bump-mapping.md#55-normal-maps, ``docs/conventions.md`` and techniques.md §5; "
+            "../shared/docs/ggsample09-conventions.md too")
+    found = [(m.group(1), m.group(2)) for m in MENTION.finditer(line)]
+    assert found == [("docs/lecture/05-bump-mapping.md", "#55-normal-maps"), ("docs/conventions.md", None),
+                     ("techniques.md", None), ("../shared/docs/ggsample09-conventions.md", None)]
+
+
+def test_catalogue_sections_are_lecture_sections():
+    """Every section the catalogue names (techniques and preset descriptions) has its lecture page."""
+    from bumpkit.techniques import CATALOGUE, PRESETS
+
+    sections = lecture_sections(DOCS)
+    assert set(sections) >= {str(n) for n in range(1, 11)} | {f"5.{n}" for n in range(1, 8)}
+    named = [(t.name, n) for t in CATALOGUE.values() for n in section_numbers(t.section)]
+    named += [(p.name, n) for p in PRESETS.values() for n in section_numbers(p.description)]
+    assert len(named) > len(CATALOGUE)
+    assert [(name, n) for name, n in named if n not in sections] == []
+
+
+# --- anchors -----------------------------------------------------------------------------
+
+
+def github_slug(heading: str) -> str:
+    """GitHub's anchor for a heading: lower case, punctuation but '-' and '_' dropped, each
+    space a '-' (letters of any script are kept)."""
+    text = re.sub(r"`([^`]*)`", r"\1", heading).strip().lower()
+    text = re.sub(r"[^\w\- ]", "", text)
+    return text.replace(" ", "-")
+
+
+@pytest.mark.parametrize("page", PAGES, ids=lambda p: str(p.relative_to(DOCS)))
+def test_anchors_are_the_same_on_github_and_on_the_site(page):
+    """A citation must work on GitHub (the Markdown source) and on the built site, so
+    every heading's anchor must come out the same under both rules, once per page."""
+    found = headings(page.read_text(encoding="utf-8"))
+    assert found, "a page without headings"
+    assert [h.text for h in found if slugify(h.text) != github_slug(h.text)] == []
+    anchors = [h.anchor for h in found]
+    assert sorted(a for a in set(anchors) if anchors.count(a) > 1) == []  # a repeated heading gets a suffix
+
+
+def test_slugify_is_mkdocs_rule():
+    """Where MkDocs (Python-Markdown) is installed, its own slug function agrees on every heading."""
+    toc = pytest.importorskip("markdown.extensions.toc", reason="Python-Markdown is not installed (the docs extra)")
+    texts = [h.text for page in PAGES for h in headings(page.read_text(encoding="utf-8"))]
+    assert len(texts) > 100
+    assert [t for t in texts if "`" not in t and slugify(t) != toc.slugify(t, "-")] == []
+
+
+# --- examples ----------------------------------------------------------------------------
+
+EXAMPLE_PAGES = [p for p in PAGES if runnable(p.read_text(encoding="utf-8"))] + [ROOT / "README.md"]
+
+
+@pytest.mark.parametrize("page", [p for p in EXAMPLE_PAGES if runnable(p.read_text(encoding="utf-8"))],
+                         ids=lambda p: str(p.relative_to(ROOT)))
+def test_examples_run(page, tmp_path, gl_context):
+    """Every ``python`` and ``sh`` block of the page, in order, in a fresh folder."""
+    env = bumpkit_shim(tmp_path / "bin", ROOT / "src")
+    folder = tmp_path / "work"
+    folder.mkdir()
+    try:
+        run_page(page, folder, env)
+    finally:
+        gl_context.__enter__()  # the examples made contexts of their own; give the session's back
+
+
+def test_the_guides_have_examples():
+    """The three guides are tutorials that run, not prose about running."""
+    for name in ("student", "artist", "python"):
+        assert len(runnable((DOCS / "guides" / f"{name}.md").read_text(encoding="utf-8"))) >= 3, name
+
+
+# --- the built site -----------------------------------------------------------------------
+
+
+def _mkdocs_problem() -> str | None:
+    for module in ("mkdocs", "material"):
+        if importlib.util.find_spec(module) is None:
+            return f"{module} is not installed (pip install -e '.[docs]'; scripts/run installs it)"
+    return None
+
+
+@pytest.fixture(scope="module")
+def built_site(tmp_path_factory):
+    problem = _mkdocs_problem()
+    if problem:
+        pytest.skip(problem)
+    site = tmp_path_factory.mktemp("site") / "site"
+    done = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict", "--config-file", str(ROOT / "mkdocs.yml"),
+                           "--site-dir", str(site)], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, f"mkdocs build --strict failed:\n{done.stdout[-4000:]}\n{done.stderr[-4000:]}"
+    return site
+
+
+def test_site_builds_strictly(built_site):
+    """No warning (a broken link, anchor or image fails --strict); every page is there."""
+    built = {p.relative_to(built_site).as_posix() for p in built_site.rglob("index.html")}
+    for page in PAGES:
+        relative = page.relative_to(DOCS).with_suffix("")
+        expected = "index.html" if relative.as_posix() == "index" else (
+            (relative.parent if relative.name == "index" else relative) / "index.html").as_posix()
+        assert expected in built, page
+    assert (built_site / "images" / "presets" / "pom-shadows.png").is_file()
+
+
+def test_site_and_atlas_in_a_real_browser(built_site, tmp_path):
+    """Headless Chromium opens every page of the site and an atlas's index.html: no console
+    error, no failed load, every image decoded, every internal link and anchor there."""
+    from tests.browser import Browser, StaticServer, crawl, environment_problem, find_chromium
+
+    problem = environment_problem()
+    if problem:
+        pytest.skip(problem)
+    served = tmp_path / "served"
+    served.mkdir()
+    (served / "site").symlink_to(built_site, target_is_directory=True)
+    atlas = served / "atlas"
+    made = subprocess.run([sys.executable, "-m", "bumpkit", "atlas", "-o", str(atlas), "--quick", "--size", "96x72",
+                           "--texels", "32", "--cost-size", "96x72", "--techniques", "normal-map,pom"],
+                          capture_output=True, text=True, timeout=300)
+    assert made.returncode == 0, made.stderr[-3000:]
+    started = time.monotonic()
+    with StaticServer(served) as server, Browser(find_chromium()) as browser:
+        site, atlas_page = server.url + "site/", server.url + "atlas/index.html"
+        reports, problems = crawl(browser, [site, atlas_page], within=site)
+    assert not problems, "\n".join(problems)
+    assert len(reports) >= len(PAGES) + 1  # every page of the site, and the atlas
+    assert reports[atlas_page].title == "bumpkit technique atlas"
+    assert time.monotonic() - started < 120
+
+
+def test_the_browser_check_sees_what_a_person_would(tmp_path):
+    """A page with a console error, a thrown exception, a missing image, a link to a missing
+    page and one to a missing anchor: the check reports each of them, and nothing on a
+    clean page."""
+    from tests.browser import Browser, StaticServer, crawl, environment_problem, find_chromium
+
+    problem = environment_problem()
+    if problem:
+        pytest.skip(problem)
+    site = tmp_path / "site"
+    site.mkdir()
+    png = (DOCS / "images" / "presets" / "ggsample09.png").read_bytes()
+    (site / "ok.png").write_bytes(png)
+    (site / "clean.html").write_text('<!DOCTYPE html><html><head><title>clean</title><link rel="icon" href="data:,">'
+                                     '</head><body><h1 id="top">clean</h1><img src="ok.png"><a href="index.html#here">'
+                                     'back</a></body></html>', encoding="utf-8")
+    (site / "index.html").write_text(
+        '<!DOCTYPE html><html><head><title>broken</title><link rel="icon" href="data:,"></head><body>'
+        '<h1 id="here">broken</h1><img src="ok.png"><img src="missing.png">'
+        '<a href="clean.html">fine</a><a href="clean.html#top">fine too</a>'
+        '<a href="nowhere.html">a missing page</a><a href="clean.html#nothing">a missing anchor</a>'
+        '<script>console.error("something broke"); throw new Error("uncaught");</script></body></html>',
+        encoding="utf-8")
+    with StaticServer(site) as server, Browser(find_chromium()) as browser:
+        reports, problems = crawl(browser, [server.url + "index.html"], within=server.url)
+    text = "\n".join(problems)
+    assert set(reports) == {server.url + "index.html", server.url + "clean.html"}
+    assert reports[server.url + "clean.html"].problems == []
+    for expected in ("image not loaded: " + server.url + "missing.png", "console.error: something broke",
+                     "uncaught exception: Error: uncaught", "link to " + server.url + "nowhere.html: does not load",
+                     "link to " + server.url + "clean.html#nothing: no such anchor", "missing.png"):
+        assert expected in text, expected
+    assert "#top" not in text and "#here" not in text
