@@ -109,10 +109,20 @@ def test_the_index_lists_everything(context):
     for preset in PRESETS.values():
         assert f"[{preset.name}]({preset.technique}.md#preset-{preset.name})" in page
     rows = {row[0]: row for row in _cells(page)}
-    for p in LIGHTING_PARAMETERS:
-        assert rows[f"`{p.name}`"][3] == p.help
+    for p in LIGHTING_PARAMETERS:  # parameters and choices alike
+        assert rows[f"`{p.name}`"][3].startswith(p.help)
     anchors = {h.anchor for h in headings(page)}
     assert {"parameters-every-technique-has", "measured-cost-and-accuracy", "presets"} <= anchors
+
+
+def test_a_shared_choice_is_listed(context, monkeypatch):
+    """A choice of the lighting core (not only its parameters) shows on the index."""
+    import bumpkit.techniques
+
+    shared = Choice("lighting", {"blinn-phong": {}, "pbr": {"LIGHTING_PBR": 1}}, "blinn-phong", "which lighting core")
+    monkeypatch.setattr(bumpkit.techniques, "LIGHTING_PARAMETERS", LIGHTING_PARAMETERS + (shared,))
+    rows = {row[0]: row for row in _cells(index_page(context))}
+    assert rows["`lighting`"][1:] == ["`blinn-phong`, `pbr` (`LIGHTING_PBR`)", "`blinn-phong`", "which lighting core"]
 
 
 def test_preset_anchors_exist(context):
@@ -187,3 +197,11 @@ def test_measurements_are_the_commands_reports():
     rows = bench["render"]["rows"]
     assert rows and all({"size", "technique", "ms", "vs_baseline", "clocks", "fetches"} <= set(r) for r in rows)
     assert bench["render"]["baseline"] in {r["technique"] for r in rows}
+
+
+def test_the_command_refuses_a_folder_that_is_not_the_docs(tmp_path, capsys):
+    from bumpkit.docs_build.__main__ import main
+
+    assert main(["--docs", str(tmp_path / "docs")]) == 2
+    assert "is not bumpkit's documentation" in capsys.readouterr().err
+    assert not (tmp_path / "docs").exists()  # nothing written

@@ -34,34 +34,40 @@ def read_picture(path: Path, *, channels: int) -> np.ndarray:
 
 
 def measure(docs: Path) -> list[Path]:
-    """Run ``bumpkit bench --only render`` and ``bumpkit atlas``; keep their reports in
-    ``docs/data/`` and the atlas's sheet (scaled) and chart in ``docs/images/``."""
-    import shutil
-
-    from PIL import Image
-
+    """Run ``bumpkit bench --only render`` and ``bumpkit atlas`` (minutes), then :func:`keep_reports`."""
     from bumpkit.cli import main as bumpkit
-    from bumpkit.docs_build.figures import ATLAS_FILE, BENCH_FILE, DATA_FOLDER
+    from bumpkit.docs_build.figures import BENCH_FILE
     from bumpkit.errors import OutputError
-    from bumpkit.io import write_png
 
-    data = docs / DATA_FOLDER
-    data.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         if bumpkit(["bench", "--only", "render", "--json", str(tmp / BENCH_FILE)]) != 0:
             raise OutputError("docs_build: bumpkit bench failed (see above); nothing was changed")
         if bumpkit(["atlas", "-o", str(tmp / "atlas")]) != 0:
             raise OutputError("docs_build: bumpkit atlas failed (see above); nothing was changed")
-        written = [data / BENCH_FILE, data / ATLAS_FILE, docs / ATLAS_CHART, docs / ATLAS_SHEET]
-        shutil.copyfile(tmp / BENCH_FILE, written[0])
-        shutil.copyfile(tmp / "atlas" / "atlas.json", written[1])
-        shutil.copyfile(tmp / "atlas" / "quality-vs-cost.png", written[2])
-        sheet = Image.open(tmp / "atlas" / "atlas.png").convert("RGB")
-        if sheet.width > ATLAS_SHEET_WIDTH:
-            sheet = sheet.resize((ATLAS_SHEET_WIDTH, round(sheet.height * ATLAS_SHEET_WIDTH / sheet.width)),
-                                 Image.Resampling.LANCZOS)
-        write_png(written[3], np.asarray(sheet))
+        return keep_reports(docs, tmp / BENCH_FILE, tmp / "atlas")
+
+
+def keep_reports(docs: Path, bench_json: Path, atlas_folder: Path) -> list[Path]:
+    """Keep a bench report and an atlas folder's report in ``docs/data/``, and the atlas's
+    sheet (scaled to :data:`ATLAS_SHEET_WIDTH`) and chart in ``docs/images/``."""
+    import shutil
+
+    from PIL import Image
+
+    from bumpkit.docs_build.figures import ATLAS_FILE, BENCH_FILE, DATA_FOLDER
+    from bumpkit.io import write_png
+
+    (docs / DATA_FOLDER).mkdir(parents=True, exist_ok=True)
+    written = [docs / DATA_FOLDER / BENCH_FILE, docs / DATA_FOLDER / ATLAS_FILE, docs / ATLAS_CHART, docs / ATLAS_SHEET]
+    shutil.copyfile(bench_json, written[0])
+    shutil.copyfile(atlas_folder / "atlas.json", written[1])
+    shutil.copyfile(atlas_folder / "quality-vs-cost.png", written[2])
+    sheet = Image.open(atlas_folder / "atlas.png").convert("RGB")
+    if sheet.width > ATLAS_SHEET_WIDTH:
+        sheet = sheet.resize((ATLAS_SHEET_WIDTH, round(sheet.height * ATLAS_SHEET_WIDTH / sheet.width)),
+                             Image.Resampling.LANCZOS)
+    write_png(written[3], np.asarray(sheet))
     return written
 
 
@@ -132,5 +138,5 @@ def build(docs: Path, config: Path, renderer, *, measured: bool = False, progres
         progress(path)
 
 
-__all__ = ["ATLAS_CHART", "ATLAS_SHEET", "build", "measure", "read_picture", "stale_pages", "stale_pictures",
+__all__ = ["ATLAS_CHART", "ATLAS_SHEET", "build", "keep_reports", "measure", "read_picture", "stale_pages", "stale_pictures",
            "write_pages"]

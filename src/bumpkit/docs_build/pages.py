@@ -306,6 +306,10 @@ def index_page(context: Context) -> str:
     lines += ["", "## Parameters every technique has", "",
               "The lighting core's constants ([§1](../lecture/01-lighting.md)); defaults are the homework program's.", ""]
     lines += _table(("parameter", "default", "range", "what it does"), _parameter_rows(LIGHTING_PARAMETERS))
+    shared_choices = _choice_rows(LIGHTING_PARAMETERS)
+    if shared_choices:
+        lines += ["", "Choices every technique has:", ""]
+        lines += _table(("choice", "options (defines)", "default", "what it does"), shared_choices)
     lines += ["", "## Measured cost and accuracy", ""]
     lines += _summary_lines(context)
     lines += ["## Presets", "", "A preset is a technique with a built-in material, a stage, a phase and parameter values: "

@@ -142,7 +142,8 @@ class Difference:
 
 
 def difference(a: np.ndarray, b: np.ndarray, tolerance: Tolerance = TOLERANCE) -> Difference:
-    """How two RGBA pictures of one size differ (colour only where either covers the pixel)."""
+    """How two pictures of one size differ, in 8-bit levels. With straight alpha a colour
+    under alpha 0 is not part of the picture, so it counts as black there."""
     if a.shape != b.shape:
         raise ValueError(f"pictures of different shapes: {a.shape} and {b.shape}")
     a = a.astype(np.int16)
