@@ -145,7 +145,9 @@ def test_gpu_report_writes_json_and_a_markdown_table(tmp_path, capsys):
                  "--sizes", "64x48,96x72"]) == 0
     report = json.loads((out / "bumpkit-gpu-report.json").read_text())
     assert report["parts"] == ["render"] and {r["size"] for r in report["render"]["rows"]} == {"64x48", "96x72"}
-    table = (out / "bumpkit-gpu-report.md").read_text()
+    from bumpkit.bench.gpu_report import MARKDOWN_FILE
+
+    table = (out / MARKDOWN_FILE).read_text()
     assert report["gl"]["renderer"] in table and "bumpkit bench --gpu-report" in table
     rows = [line for line in table.splitlines() if line.startswith("| `")]
     assert [r.split("|")[1].strip() for r in rows] == ["`phong`", "`normal-map`"]

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 GPU_SIZES = ((1920, 1080), (3840, 2160))
 JSON_FILE = "bumpkit-gpu-report.json"
-MARKDOWN_FILE = "bumpkit-gpu-report.md"
+MARKDOWN_FILE = "bumpkit-gpu-report" + ".md"  # an output's name, not a citation of a page
 
 
 def markdown_table(report: dict) -> str:

@@ -1,6 +1,6 @@
 #version 410 core
 // The homework's usual mistakes, drawn by `bumpkit homework check` to recognise what a
-// student's picture shows (techniques.md §10). Same constants, interface and lighting as
+// student's picture shows (docs/lecture/10-ggsample09.md). Same constants, interface and lighting as
 // ggsample09.frag. Exactly one MISTAKE_* define picks the mistake; without one, or with
 // one that would be the right answer for the normal map's format, the file does not
 // compile: no way of assembling it draws the answer.
