@@ -104,12 +104,14 @@ class Renderer:
 
     def _target(self, kind: str):
         """The framebuffer a technique draws into: the final one, a float accumulation
-        buffer (multi-pass) or a 4x MSAA one (alpha-to-coverage), made on first use."""
+        buffer (multi-pass), a 4x MSAA one (alpha-to-coverage) or an RGBA32F one for data
+        (:meth:`draw_data`), made on first use."""
         if kind == "final":
             return self.fbo
         fbo = self._targets.get(kind)
         if fbo is None:
-            fbo = self._framebuffer(samples=4, dtype="f1") if kind == "msaa" else self._framebuffer(samples=0, dtype="f2")
+            dtype = {"msaa": "f1", "float": "f2", "data": "f4"}[kind]
+            fbo = self._framebuffer(samples=4 if kind == "msaa" else 0, dtype=dtype)
             self._targets[kind] = fbo
         return fbo
 
@@ -267,6 +269,30 @@ class Renderer:
         item = _Draw(program, scene.mesh, self.scene_textures(scene), scene.model(phase), dict(uniforms or {}),
                      dict(texture_options or {}), patches=patches)
         self._issue(item, scene, phase)
+
+    def draw_data(self, program, scene: Scene, phase: float, uniforms: dict | None = None,
+                  texture_options: dict | None = None, patches: bool = False,
+                  box: tuple[int, int, int, int] | None = None) -> np.ndarray:
+        """:meth:`draw` into an RGBA32F target cleared to zeros, read back as float32
+        (H, W, 4), row 0 = top: debug outputs (``output=explain``) whose values must be
+        neither clamped nor rounded to 8 bits. ``box = (x, row, w, h)`` (pixels, row 0 =
+        top) draws and reads only that rectangle (scissored: the fragments around it still
+        run in their quads, so derivatives are as in the whole frame)."""
+        fbo = self._target("data")
+        self._begin(fbo, scene)
+        fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        width, height = self.size
+        x, row, w, h = box if box is not None else (0, 0, width, height)
+        gl_box = (int(x), int(height - row - h), int(w), int(h))  # GL counts rows from the bottom
+        fbo.scissor = gl_box
+        try:
+            item = _Draw(program, scene.mesh, self.scene_textures(scene), scene.model(phase), dict(uniforms or {}),
+                         dict(texture_options or {}), patches=patches)
+            self._issue(item, scene, phase)
+        finally:
+            fbo.scissor = None
+        data = fbo.read(viewport=gl_box, components=4, alignment=1, dtype="f4")
+        return np.frombuffer(data, dtype=np.float32).reshape(int(h), int(w), 4)[::-1].copy()
 
     def read(self) -> np.ndarray:
         """The framebuffer as (H, W, 4) uint8, row 0 = top of the picture."""

@@ -1,11 +1,13 @@
 """The classic bump-mapping family (techniques.md §5): each method is the method named."""
 
 from bumpkit.techniques.model import Choice, Parameter, Pass, Preset, Technique
+from bumpkit.techniques.outputs import EXPLAIN, EXPLAIN_CHUNK, output_choice
 
 ALBEDO = "chunks/albedo_map.frag.glsl"
 Y_CONVENTION = Choice("normal_y", {"up": {}, "down": {"NORMAL_MAP_FLIP_Y": 1}}, "up",
                       "up: green points up the image (OpenGL, glTF, Blender, and every map bumpkit makes); down: DirectX")
 NORMAL_SCALE = Parameter("normal_scale", 1.0, 0.0, 8.0, "scales the normal map's x and y before renormalising (strength)")
+OUTPUT = output_choice(EXPLAIN)
 
 TECHNIQUES = (
     Technique(
@@ -13,11 +15,12 @@ TECHNIQUES = (
         title="Bump mapping from the height field",
         section="§5.1",
         summary="the slope from neighbouring height texels at run time, no normal map",
-        chunks=(ALBEDO, "chunks/height_bump.frag.glsl"),
+        chunks=(ALBEDO, "chunks/height_bump.frag.glsl", EXPLAIN_CHUNK),
         parameters=(
             Parameter("bump_nz", 10.0, 0.1, 1000.0, "z share against height differences in 0..255 units (ggsample09's nz)"),
             Choice("height_y", {"up": {}, "down": {"HEIGHT_BUMP_Y_DOWN": 1}}, "up", "sign of the vertical slope: up (correct for the frame) or ggsample09's"),
             Parameter("height_blur", 0.0, 0.0, 16.0, "Gaussian pre-blur of the height map at load time, sigma in texels", texture="height_map", uniform=False),
+            OUTPUT,
         ),
         family="classic-bump",
     ),
@@ -36,8 +39,8 @@ TECHNIQUES = (
         title="Blinn's method",
         section="§5.4",
         summary="N' = N + b_u u + b_v v from a two-channel offset map, renormalised",
-        chunks=(ALBEDO, "chunks/blinn.frag.glsl"),
-        parameters=(Parameter("blinn_scale", 1.0, 0.0, 16.0, "scales the offsets (b_u, b_v)"),),
+        chunks=(ALBEDO, "chunks/blinn.frag.glsl", EXPLAIN_CHUNK),
+        parameters=(Parameter("blinn_scale", 1.0, 0.0, 16.0, "scales the offsets (b_u, b_v)"), OUTPUT),
         family="classic-bump",
     ),
     Technique(
@@ -45,8 +48,8 @@ TECHNIQUES = (
         title="Normal mapping",
         section="§5.5, §5.7",
         summary="the tangent-space normal from an 8-bit (x 2 - 1) or signed float texture; L and H moved to tangent space per vertex",
-        chunks=(ALBEDO, "chunks/normal_map.frag.glsl"),
-        parameters=(NORMAL_SCALE, Y_CONVENTION),
+        chunks=(ALBEDO, "chunks/normal_map.frag.glsl", EXPLAIN_CHUNK),
+        parameters=(NORMAL_SCALE, Y_CONVENTION, OUTPUT),
         family="classic-bump",
     ),
     Technique(
@@ -54,11 +57,11 @@ TECHNIQUES = (
         title="Dot3 bump mapping with a normalisation cube map",
         section="§5.6",
         summary="interpolated unnormalised L normalised by a cube-map lookup, N from the normal map, one dot product (diffuse)",
-        chunks=(ALBEDO, "chunks/dot3.frag.glsl"),
+        chunks=(ALBEDO, "chunks/dot3.frag.glsl", EXPLAIN_CHUNK),
         parameters=(
             Parameter("cube_size", 32.0, 1.0, 2048.0, "edge of the normalisation cube map in texels (a power of two)", texture="normalize_cube", uniform=False),
             Choice("dot3_light", {"cube": {}, "alu": {"DOT3_ALU": 1}}, "cube", "cube: the cube-map lookup; alu: normalize(), for comparison"),
-            NORMAL_SCALE, Y_CONVENTION,
+            NORMAL_SCALE, Y_CONVENTION, OUTPUT,
         ),
         family="classic-bump",
     ),

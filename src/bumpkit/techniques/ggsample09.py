@@ -1,8 +1,10 @@
 """The homework program's two techniques (techniques.md §10)."""
 
 from bumpkit.techniques.model import Parameter, Preset, Technique
+from bumpkit.techniques.outputs import EXPLAIN, EXPLAIN_CHUNK, output_choice
 
 NORMAL_SCALE = Parameter("normal_scale", 1.0, 0.0, 8.0, "scales the normal map's x and y before renormalising")
+OUTPUT = output_choice(EXPLAIN)
 
 TECHNIQUES = (
     Technique(
@@ -10,7 +12,8 @@ TECHNIQUES = (
         title="ggsample09 as shipped",
         section="§10",
         summary="the homework program before the homework: per-pixel Blinn-Phong with a flat normal, highlights only where the height is 0",
-        chunks=("chunks/albedo_map.frag.glsl", "chunks/sea_highlight.frag.glsl"),
+        chunks=("chunks/albedo_map.frag.glsl", "chunks/sea_highlight.frag.glsl", EXPLAIN_CHUNK),
+        parameters=(OUTPUT,),
         material_normal_map="ggsample09",
     ),
     Technique(
@@ -18,8 +21,8 @@ TECHNIQUES = (
         title="ggsample09 with bump mapping (the homework answer)",
         section="§5.5, §5.7, §10",
         summary="the tangent-space normal from the normal map made from the height map (nz = 10), highlights only where the height is 0",
-        chunks=("chunks/albedo_map.frag.glsl", "chunks/sea_highlight.frag.glsl", "chunks/normal_map.frag.glsl"),
-        parameters=(NORMAL_SCALE,),
+        chunks=("chunks/albedo_map.frag.glsl", "chunks/sea_highlight.frag.glsl", "chunks/normal_map.frag.glsl", EXPLAIN_CHUNK),
+        parameters=(NORMAL_SCALE, OUTPUT),
         material_normal_map="ggsample09",  # the original's map, quirk included (README "Which way up")
     ),
 )

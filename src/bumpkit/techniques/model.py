@@ -172,7 +172,7 @@ class Technique:
         return self.resolve(params)[1]
 
 
-DATA_OUTPUTS = frozenset({"DEBUG_HIT_UV"})
+DATA_OUTPUTS = frozenset({"DEBUG_HIT_UV", "DEBUG_EXPLAIN"})
 """Defines that make a program write data instead of a picture (every channel a value)."""
 
 RECIPE_DEFINES = ("OUTPUT_OPAQUE",)

@@ -12,17 +12,16 @@ Displacement moves real vertices, so its scale is in object-space units instead.
 
 from bumpkit.techniques.classic_bump import Y_CONVENTION
 from bumpkit.techniques.model import Choice, Parameter, Preset, Technique
+from bumpkit.techniques.outputs import EXPLAIN, EXPLAIN_CHUNK, HIT_UV, HIT_UV_CHUNK, output_choice
 
 ALBEDO = "chunks/albedo_map.frag.glsl"
 NORMAL = "chunks/normal_map.frag.glsl"
 SHADOW = "chunks/height_field_shadow.frag.glsl"
-HIT_UV = "chunks/debug_hit_uv.frag.glsl"
 
 HEIGHT_SCALE = Parameter("height_scale", 0.05, 0.0, 1.0, "depth of the relief in texture units (1 = the texture's width on the surface)")
 HEIGHT_BIAS = Parameter("height_bias", -0.05, -1.0, 1.0,
                         "elevation of h = 0 in texture units: -height_scale carves into the polygon, -height_scale/2 centres")
-OUTPUT = Choice("output", {"shaded": {}, "hit-uv": {"DEBUG_HIT_UV": 1}}, "shaded",
-                "shaded: the picture; hit-uv: the texture coordinate found, 16 bits per axis in RGBA (accuracy checks)")
+OUTPUT = output_choice(HIT_UV, EXPLAIN)
 LOOKUP = Choice("march_lookup", {"lod": {"MARCH_TEXTURE_LOD": 1}, "grad": {}}, "lod",
                 "height lookups in the march: lod = textureLod at the level the gradients give (fastest on llvmpipe), "
                 "grad = textureGrad with the gradients taken before the loop; the same trilinear result",
@@ -57,7 +56,7 @@ TECHNIQUES = (
         title="Parallax mapping",
         section="§6",
         summary="one height lookup, the sample point moved by e v.xy / v.z (or e v.xy, offset-limited) with height scale and bias",
-        chunks=("chunks/parallax.frag.glsl", ALBEDO, NORMAL, HIT_UV),
+        chunks=("chunks/parallax.frag.glsl", ALBEDO, NORMAL, HIT_UV_CHUNK, EXPLAIN_CHUNK),
         parameters=(
             HEIGHT_SCALE, HEIGHT_BIAS,
             Choice("parallax_form", {"vz": {}, "limited": {"PARALLAX_OFFSET_LIMITED": 1}}, "vz",
@@ -71,7 +70,7 @@ TECHNIQUES = (
         title="Steep parallax mapping",
         section="§8",
         summary="a linear search in layers down the view ray; the first layer below the surface is the hit",
-        chunks=("chunks/parallax_occlusion.frag.glsl", ALBEDO, NORMAL, SHADOW, HIT_UV),
+        chunks=("chunks/parallax_occlusion.frag.glsl", ALBEDO, NORMAL, SHADOW, HIT_UV_CHUNK, EXPLAIN_CHUNK),
         features=("LOD_FADE",),
         parameters=(HEIGHT_SCALE, HEIGHT_BIAS, *LAYERS, *LOD_FADE, LOOKUP,
                     Choice("shadow", SHADOWS, "off", "self-shadowing by marching towards the light"), *SHADOW_PARAMETERS,
@@ -83,7 +82,7 @@ TECHNIQUES = (
         title="Parallax occlusion mapping",
         section="§8",
         summary="layers adapted to the view angle, the last two samples interpolated, soft self-shadows, LOD fade to normal mapping",
-        chunks=("chunks/parallax_occlusion.frag.glsl", ALBEDO, NORMAL, SHADOW, HIT_UV),
+        chunks=("chunks/parallax_occlusion.frag.glsl", ALBEDO, NORMAL, SHADOW, HIT_UV_CHUNK, EXPLAIN_CHUNK),
         features=("LOD_FADE", "POM_INTERPOLATE"),
         parameters=(HEIGHT_SCALE, HEIGHT_BIAS, *LAYERS,
                     Choice("pom_refine", {"off": {}, "on": {"POM_REFINE": 1}}, "off",
@@ -99,7 +98,7 @@ TECHNIQUES = (
         title="Relief mapping",
         section="§7",
         summary="linear search then binary refinement of the ray-height-field intersection, self-shadowing, optional depth write",
-        chunks=("chunks/relief.frag.glsl", ALBEDO, NORMAL, SHADOW, HIT_UV),
+        chunks=("chunks/relief.frag.glsl", ALBEDO, NORMAL, SHADOW, HIT_UV_CHUNK, EXPLAIN_CHUNK),
         parameters=(
             HEIGHT_SCALE, HEIGHT_BIAS,
             Parameter("relief_linear_steps", 32.0, 1.0, 256.0, "equal steps of the linear search"),
@@ -114,7 +113,7 @@ TECHNIQUES = (
         title="Baseline: POM as the LearnOpenGL tutorial writes it",
         section="§8",
         summary="the benchmark's baseline: depth 1 - h, texture() inside the loop, last two layers interpolated, no shadows",
-        chunks=("chunks/pom_learnopengl_baseline.frag.glsl", ALBEDO, NORMAL, HIT_UV),
+        chunks=("chunks/pom_learnopengl_baseline.frag.glsl", ALBEDO, NORMAL, HIT_UV_CHUNK, EXPLAIN_CHUNK),
         parameters=(HEIGHT_SCALE, *LAYERS, Y_CONVENTION, OUTPUT),
         family="parallax",
     ),
@@ -123,7 +122,7 @@ TECHNIQUES = (
         title="Displacement mapping by tessellation",
         section="§9",
         summary="triangles split to about tess_edge_pixels on screen (equal levels on shared edges), vertices moved by the height map, shaded from the normal map",
-        chunks=(ALBEDO, NORMAL, HIT_UV),
+        chunks=(ALBEDO, NORMAL, HIT_UV_CHUNK, EXPLAIN_CHUNK),
         vertex="programs/displacement.vert.glsl",
         tess_control="programs/displacement.tesc.glsl",
         tess_evaluation="programs/displacement.tese.glsl",
@@ -135,7 +134,7 @@ TECHNIQUES = (
         title="Displacement mapping in the vertex stage (dense mesh)",
         section="§9",
         summary="the fallback without tessellation: each vertex of a densely subdivided mesh moved by the height map",
-        chunks=("chunks/displacement_vertex.vert.glsl", ALBEDO, NORMAL, HIT_UV),
+        chunks=("chunks/displacement_vertex.vert.glsl", ALBEDO, NORMAL, HIT_UV_CHUNK, EXPLAIN_CHUNK),
         parameters=(*DISPLACEMENT, Y_CONVENTION, OUTPUT),
         family="parallax",
     ),

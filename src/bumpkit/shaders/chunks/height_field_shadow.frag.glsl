@@ -18,6 +18,7 @@
 #include "common/shading_frame.glsl"
 #include "chunks/height_field.glsl"
 #include "chunks/lod_fade.glsl"
+#include "chunks/explain_record.glsl"
 
 #ifdef HEIGHT_SHADOW_HARD
 #define HEIGHT_SHADOW_MARCH 1
@@ -45,6 +46,9 @@ void apply_height_field_shadow(inout Surface s, ShadingFrame f)
 #endif
     vec3 l = f.l;
     float theta = asin(clamp(l.z, -1.0, 1.0));
+#ifdef DEBUG_EXPLAIN
+    explain_shadow_light = vec4(theta, radius, 0.0, elevation_at(q, s.uv));
+#endif
     if (theta + radius <= 0.0) {
         s.light = mix(0.0, 1.0, fade);
         return;
@@ -59,9 +63,16 @@ void apply_height_field_shadow(inout Surface s, ShadingFrame f)
     vec2 across = length(l.xy) > 0.0 ? tangent_to_uv(normalize(l.xy)) : vec2(0.0);
     float step = rise / float(n);
     float horizon = 0.0;  // tan alpha; the polygon's own plane is the horizon to begin with
+#ifdef DEBUG_EXPLAIN
+    explain_shadow_ray = vec4(across, run_per_rise, step);
+#endif
     for (int i = 1; i <= n; ++i) {
         float d = float(i) * step * run_per_rise;
         horizon = max(horizon, (elevation_at(q, s.uv + d * across) - e0) / d);
+#ifdef DEBUG_EXPLAIN
+        explain_shadow_sample(s.uv + d * across, e0 + float(i) * step, elevation_at(q, s.uv + d * across));
+        explain_shadow_light.z = horizon;
+#endif
 #ifdef HEIGHT_SHADOW_HARD
         if (horizon > tan(theta))
             break;

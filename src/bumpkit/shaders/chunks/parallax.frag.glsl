@@ -9,6 +9,7 @@
 #include "common/surface.glsl"
 #include "common/shading_frame.glsl"
 #include "chunks/height_field.glsl"
+#include "chunks/explain_record.glsl"
 
 void apply_parallax(inout Surface s, ShadingFrame f)
 {
@@ -17,6 +18,14 @@ void apply_parallax(inout Surface s, ShadingFrame f)
     vec2 offset = e * tangent_to_uv(f.view.xy);
 #else
     vec2 offset = e * uv_per_elevation(f.view);
+#endif
+#ifdef DEBUG_EXPLAIN
+    // the one lookup is where the ray crosses the polygon (elevation 0); the hit is where
+    // the offset moves to, taken to lie at elevation e (on the ray in the v.z form only);
+    // lod -1: texture() picks its own level
+    explain_march_ray = vec4(uv_per_elevation(f.view), 0.0, 1.0);
+    explain_march_sample(s.uv, 0.0, e, EXPLAIN_LOOKUP);
+    explain_march_hit = vec4(s.uv + offset, e, -1.0);
 #endif
     s.uv += offset;
 }

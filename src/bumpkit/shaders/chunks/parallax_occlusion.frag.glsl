@@ -20,6 +20,7 @@
 #include "common/shading_frame.glsl"
 #include "chunks/height_field.glsl"
 #include "chunks/lod_fade.glsl"
+#include "chunks/explain_record.glsl"
 #ifdef RELIEF_DEPTH_WRITE
 #include "chunks/relief_depth.glsl"
 #endif
@@ -37,6 +38,10 @@ void apply_parallax_occlusion(inout Surface s, ShadingFrame f)
 #endif
     float fade = lod_fade(q.lod);
     float e_hit = 0.0;
+#ifdef DEBUG_EXPLAIN
+    explain_march_hit = vec4(s.uv, 0.0, q.lod);
+    explain_march_fade = fade;
+#endif
     if (fade < 1.0) {
         float layers = clamp(floor(mix(pom_max_layers, pom_min_layers, clamp(f.view.z, 0.0, 1.0)) + 0.5), 1.0, POM_LAYER_LIMIT);
         float step = height_scale / layers;
@@ -47,6 +52,10 @@ void apply_parallax_occlusion(inout Surface s, ShadingFrame f)
         vec2 uv = s.uv + top * per_elevation;
         float gap = ray - elevation_at(q, uv);  // > 0: above the surface
         float previous_gap = gap;
+#ifdef DEBUG_EXPLAIN
+        explain_march_ray = vec4(per_elevation, step, layers);
+        explain_march_sample(uv, ray, ray - gap, EXPLAIN_LAYER);
+#endif
         // the bottom of the volume (e = bias) is never above the surface, so the march
         // stops there at the latest; the bound only guards against heights outside [0, 1]
         float bottom = height_bias - 0.5 * step;
@@ -55,6 +64,9 @@ void apply_parallax_occlusion(inout Surface s, ShadingFrame f)
             ray -= step;
             uv -= duv;
             gap = ray - elevation_at(q, uv);
+#ifdef DEBUG_EXPLAIN
+            explain_march_sample(uv, ray, ray - gap, EXPLAIN_LAYER);
+#endif
         }
         float e = ray;
 #ifdef POM_INTERPOLATE
@@ -64,6 +76,9 @@ void apply_parallax_occlusion(inout Surface s, ShadingFrame f)
             float below = ray;
             float gap_below = gap;
             e = mix(above, below, gap_above / (gap_above - gap_below));
+#ifdef DEBUG_EXPLAIN
+            explain_march_sample(s.uv + e * per_elevation, e, elevation_at(q, s.uv + e * per_elevation), EXPLAIN_INTERPOLATED);
+#endif
 #ifdef POM_REFINE
             float g = e - elevation_at(q, s.uv + e * per_elevation);
             if (g > 0.0) {
@@ -74,11 +89,17 @@ void apply_parallax_occlusion(inout Surface s, ShadingFrame f)
                 gap_below = g;
             }
             e = mix(above, below, gap_above / (gap_above - gap_below));
+#ifdef DEBUG_EXPLAIN
+            explain_march_sample(s.uv + e * per_elevation, e, elevation_at(q, s.uv + e * per_elevation), EXPLAIN_REFINED);
+#endif
 #endif
         }
 #endif
         e_hit = mix(e, 0.0, fade);
         s.uv += e_hit * per_elevation;
+#ifdef DEBUG_EXPLAIN
+        explain_march_hit.xyz = vec3(s.uv, e_hit);
+#endif
     }
 #ifdef RELIEF_DEPTH_WRITE
     gl_FragDepth = relief_window_depth(e_hit, world_scale, f);

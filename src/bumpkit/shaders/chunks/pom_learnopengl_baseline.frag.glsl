@@ -10,6 +10,7 @@
 #include "common/surface.glsl"
 #include "common/shading_frame.glsl"
 #include "common/samplers.glsl"
+#include "chunks/explain_record.glsl"
 
 uniform float height_scale = 0.05;
 uniform float pom_min_layers = 8.0;
@@ -25,15 +26,28 @@ void apply_pom_learnopengl(inout Surface s, ShadingFrame f)
     vec2 uv = s.uv;
     float depth = 0.0;
     float map_depth = 1.0 - texture(height_map, uv).r;
+#ifdef DEBUG_EXPLAIN
+    // in bumpkit's height model: elevation = -depth * height_scale (bias -height_scale)
+    explain_march_ray = vec4(vec2(v.x, -v.y) / v.z, layer_depth * height_scale, layers);
+    explain_march_sample(uv, -depth * height_scale, -map_depth * height_scale, EXPLAIN_LAYER);
+#endif
     while (depth < map_depth) {
         uv -= delta;
         map_depth = 1.0 - texture(height_map, uv).r;
         depth += layer_depth;
+#ifdef DEBUG_EXPLAIN
+        explain_march_sample(uv, -depth * height_scale, -map_depth * height_scale, EXPLAIN_LAYER);
+#endif
     }
     vec2 previous = uv + delta;
     float after = map_depth - depth;
     float before = (1.0 - texture(height_map, previous).r) - depth + layer_depth;
     float w = after / (after - before);
     s.uv = previous * w + uv * (1.0 - w);
+#ifdef DEBUG_EXPLAIN
+    float hit = -(depth - w * layer_depth) * height_scale;
+    explain_march_sample(s.uv, hit, (texture(height_map, s.uv).r - 1.0) * height_scale, EXPLAIN_INTERPOLATED);
+    explain_march_hit = vec4(s.uv, hit, -1.0);
+#endif
 }
 #define STAGE_PARALLAX apply_pom_learnopengl

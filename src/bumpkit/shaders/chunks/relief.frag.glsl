@@ -10,6 +10,7 @@
 #include "common/surface.glsl"
 #include "common/shading_frame.glsl"
 #include "chunks/height_field.glsl"
+#include "chunks/explain_record.glsl"
 #ifdef RELIEF_DEPTH_WRITE
 #include "chunks/relief_depth.glsl"
 #endif
@@ -33,14 +34,24 @@ void apply_relief(inout Surface s, ShadingFrame f)
 
     float ray = top;
     bool above_surface = ray > elevation_at(q, s.uv + ray * per_elevation);
+#ifdef DEBUG_EXPLAIN
+    explain_march_ray = vec4(per_elevation, step, float(linear_steps));
+    explain_march_sample(s.uv + ray * per_elevation, ray, elevation_at(q, s.uv + ray * per_elevation), EXPLAIN_LAYER);
+#endif
     for (int i = 0; i < linear_steps && above_surface; ++i) {
         ray -= step;
         above_surface = ray > elevation_at(q, s.uv + ray * per_elevation);
+#ifdef DEBUG_EXPLAIN
+        explain_march_sample(s.uv + ray * per_elevation, ray, elevation_at(q, s.uv + ray * per_elevation), EXPLAIN_LAYER);
+#endif
     }
     float below = ray;
     float above = min(ray + step, top);
     for (int i = 0; i < binary_steps; ++i) {
         float mid = 0.5 * (above + below);
+#ifdef DEBUG_EXPLAIN
+        explain_march_sample(s.uv + mid * per_elevation, mid, elevation_at(q, s.uv + mid * per_elevation), EXPLAIN_BINARY);
+#endif
         if (mid > elevation_at(q, s.uv + mid * per_elevation))
             above = mid;
         else
@@ -48,6 +59,9 @@ void apply_relief(inout Surface s, ShadingFrame f)
     }
     float e_hit = 0.5 * (above + below);
     s.uv += e_hit * per_elevation;
+#ifdef DEBUG_EXPLAIN
+    explain_march_hit = vec4(s.uv, e_hit, q.lod);
+#endif
 #ifdef RELIEF_DEPTH_WRITE
     gl_FragDepth = relief_window_depth(e_hit, world_scale, f);
 #endif

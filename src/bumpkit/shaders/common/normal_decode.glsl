@@ -24,7 +24,13 @@ vec3 decode_normal_texel(vec4 texel)
     return normalize(n);
 }
 
+// The texel as stored, before decoding (explain mode shows both).
+vec4 normal_map_texel(vec2 uv)
+{
+    return texture(normal, uv);
+}
+
 vec3 sample_normal_map(vec2 uv)
 {
-    return decode_normal_texel(texture(normal, uv));
+    return decode_normal_texel(normal_map_texel(uv));
 }
