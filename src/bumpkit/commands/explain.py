@@ -1,0 +1,154 @@
+"""``bumpkit explain TECHNIQUE --pixel X,Y -o DIR``: what a technique computes at one pixel
+of its frame, read back from the GPU (:mod:`bumpkit.explain`), as figures and JSON."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+HELP = "what a technique computes at one pixel: tangent frame, lighting terms, the march (figures, JSON)"
+
+
+def parse_pixel(text: str) -> tuple[int, int]:
+    """``X,Y`` -> (x, y): whole numbers >= 0, x from the left, y from the top."""
+    try:
+        x, y = (int(part) for part in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"pixel {text!r} is not X,Y, e.g. 320,240") from None
+    if x < 0 or y < 0:
+        raise argparse.ArgumentTypeError(f"pixel {text!r}: x and y count from 0")
+    return x, y
+
+
+def register(sub) -> None:
+    from bumpkit.cli import non_negative_time, parse_size
+    from bumpkit.commands.scene_options import add_map_options, parse_setting
+
+    p = sub.add_parser("explain", help=HELP,
+                       description="Draw a technique's frame, then its own shader with output=explain, and write what "
+                                   "it computed at one pixel into DIR: explain.json (every number), frame.png (the "
+                                   "pixel ringed), shading.png (the tangent frame, L, V, H in eye and tangent space, "
+                                   "the normal-map texel and its decode, the Blinn-Phong terms), for the parallax "
+                                   "family march.png (the height field's cross-section along the view ray with every "
+                                   "sample, the hit against the true intersection, the shadow ray), and heat maps of "
+                                   "the whole frame (lookups, texture fetches, hit error per pixel). The files in DIR "
+                                   "are the command's own: a second run replaces them.")
+    p.add_argument("technique", metavar="TECHNIQUE", help="the technique to explain (one with output=explain: the bump "
+                                                          "and parallax families)")
+    p.add_argument("--pixel", type=parse_pixel, required=True, metavar="X,Y",
+                   help="the pixel, x from the left and y from the top of the frame (as in the written PNG)")
+    p.add_argument("-o", "--output", type=Path, required=True, metavar="DIR", help="folder for the explanation's files")
+    group = p.add_argument_group("scene")
+    group.add_argument("--preset", default=None, help="the preset whose material, stage and parameters are used "
+                                                      "(default: the technique's own first preset, else its family's)")
+    group.add_argument("--set", "--param", dest="settings", type=parse_setting, action="append", default=[],
+                       metavar="NAME=VALUE", help="set a parameter (repeatable), as for bumpkit render")
+    group.add_argument("--scene", type=Path, default=None, metavar="FILE.toml",
+                       help="a scene file: preset, material, mesh, and a [params] table (options given here win)")
+    when = p.add_mutually_exclusive_group()
+    when.add_argument("--time", type=non_negative_time, default=None, metavar="T", help="ggsample09's t (default: the preset's)")
+    when.add_argument("--seconds", type=non_negative_time, default=None, help="the time in seconds instead")
+    p.add_argument("--size", type=parse_size, default=(640, 480), metavar="WxH", help="frame size (default 640x480)")
+    p.add_argument("--no-heat-maps", dest="heat_maps", action="store_false",
+                   help="skip the per-frame heat maps (the fetch count and the ray trace of every pixel)")
+    add_map_options(p)
+    p.set_defaults(run=run, default_preset=None)
+
+
+def default_preset(technique: str) -> str:
+    """The technique's first preset, else the first of its family's, else ggsample09's scene."""
+    from bumpkit.techniques import CATALOGUE, PRESETS
+
+    family = CATALOGUE[technique].family
+    own = [p.name for p in PRESETS.values() if p.technique == technique]
+    kin = [p.name for p in PRESETS.values() if CATALOGUE[p.technique].family == family]
+    return (own + kin + ["ggsample09-bump"])[0]
+
+
+def _folder(path: Path) -> Path:
+    from bumpkit.errors import OutputError
+
+    if path.exists() and not path.is_dir():
+        raise OutputError(f"{path}: cannot write the explanation: it is a file, not a folder")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputError(f"{path}: cannot make the folder: {(exc.strerror or str(exc)).lower()}") from None
+    return path
+
+
+def _scene_and_params(args, technique):
+    from bumpkit.commands.scene_options import build_scene, model_file
+    from bumpkit.techniques import get_preset
+
+    preset = get_preset(args.preset or default_preset(technique.name))
+    model = model_file(args)
+    names = {p.name for p in technique.all_parameters()}
+    if model is not None:
+        from bumpkit.render.model_scene import model_scene
+
+        scene, _, params = model_scene(model, aspect=args.size[0] / args.size[1], settings=args.settings,
+                                       technique=technique.name)
+    else:
+        scene = build_scene(args, preset)
+        params = {k: v for k, v in preset.params.items() if k in names}
+        params.update(dict(args.settings))
+    technique.resolve(params)  # unknown names and out-of-range values fail before any drawing
+    if args.seconds is not None:
+        phase = scene.phase_at(args.seconds)
+    else:
+        phase = preset.phase if args.time is None else args.time
+    return scene, params, phase
+
+
+def run(args: argparse.Namespace) -> int:
+    from bumpkit.commands.outputs import check_outputs
+    from bumpkit.commands.scene_options import apply_scene_file, check_inputs, input_paths
+    from bumpkit.errors import InputError
+    from bumpkit.explain import explain, explainable_names, write_report
+    from bumpkit.explain.heat_figure import FILES
+    from bumpkit.explain.report import FRAME_FILE, JSON_FILE, MARCH_FILE, SHADING_FILE, check_pixel
+    from bumpkit.render import Renderer
+    from bumpkit.techniques import get_technique
+    from bumpkit.techniques.outputs import explains
+
+    apply_scene_file(args)
+    technique = get_technique(args.technique)
+    if not explains(technique):
+        raise InputError(f"technique {technique.name} has no explain output; explain one of: {', '.join(explainable_names())}")
+    check_pixel(args.pixel, args.size)
+    check_inputs(args)
+    protect = input_paths(args) + ([args.scene] if args.scene is not None else [])
+    own = [args.output / name for name in (JSON_FILE, FRAME_FILE, SHADING_FILE, MARCH_FILE, *FILES.values())]
+    check_outputs(own=own, protect=protect)
+    renderer = Renderer(size=args.size)  # early: no OpenGL should fail before any work
+    try:
+        scene, params, phase = _scene_and_params(args, technique)
+        report = explain(renderer, scene, technique, params, phase, args.pixel, heat_maps=args.heat_maps)
+        folder = _folder(args.output)
+        written = write_report(report, folder, protect=protect)
+    finally:
+        renderer.release()
+    for stale in set(own) - set(written):  # the command's own files from an earlier run
+        if stale.is_file():
+            stale.unlink()
+    print(summary(report.data))
+    for note in report.data["notes"]:
+        print(f"note: {note}")
+    print(f"wrote {len(written)} files into {args.output}: {', '.join(p.name for p in written)}")
+    return 0
+
+
+def summary(data: dict) -> str:
+    """One line: what the pixel shows and how the terms add up, and the march's result."""
+    x, y = data["pixel"]
+    picture = data["picture"]
+    line = (f"{data['technique']} at {x},{y}: pixel {tuple(picture['rgba8'])}, ambient + diffuse + specular within "
+            f"{picture['terms_sum_difference_levels']}/255 of it")
+    march = data.get("march")
+    if march and march["samples"]:
+        u, v = march["hit"]["uv"]
+        line += f"; hit ({u:.4f}, {v:.4f}) after {len(march['samples'])} samples"
+        if march["truth"] is not None:
+            line += f", {march['truth']['hit_error_texels']:.3f} texels from the true intersection"
+    return line
