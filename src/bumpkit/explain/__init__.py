@@ -12,6 +12,6 @@ at one pixel, read back from the GPU through the technique's own program with
 """
 
 from bumpkit.explain.probe import Probe, explainable_names
-from bumpkit.explain.report import Report, explain, figures, write_report
+from bumpkit.explain.report import Report, explain, explain_pixel, figures, write_report
 
-__all__ = ["Probe", "Report", "explain", "explainable_names", "figures", "write_report"]
+__all__ = ["Probe", "Report", "explain", "explain_pixel", "explainable_names", "figures", "write_report"]

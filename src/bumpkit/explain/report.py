@@ -62,6 +62,24 @@ def _where_drawn(probe) -> str:
             f"e.g. --pixel {cols[middle]},{rows[middle]}")
 
 
+def explain_pixel(probe, pixel) -> dict:
+    """What the probe's program computed at ``pixel = (x, row)``: explain.json's technique,
+    shading and march (no picture, no heat maps: what the viewer recomputes live)."""
+    tech = probe.technique
+    pixel = (int(pixel[0]), int(pixel[1]))
+    check_pixel(pixel, probe.renderer.size)
+    try:
+        shading = read_shading(probe, pixel)
+    except InputError as err:
+        raise InputError(f"{err}; {_where_drawn(probe)}") from None
+    return {
+        "schema": SCHEMA, "technique": tech.name, "title": tech.title, "section": tech.section, "family": tech.family,
+        "params": {k: (list(v) if isinstance(v, tuple) else v) for k, v in probe.params.items()},
+        "phase": probe.phase, "size": list(probe.renderer.size), "pixel": list(pixel),
+        "shading": shading, "march": read_march(probe, pixel, shading["uv"]["polygon"]), "notes": [],
+    }
+
+
 def explain(renderer, scene, technique, params: dict | None = None, phase: float = 0.0, pixel=(0, 0), *,
             heat_maps: bool = True) -> Report:
     """Explain ``pixel = (x, row)`` (row 0 = top) of ``technique`` drawn on ``scene``."""
@@ -72,32 +90,21 @@ def explain(renderer, scene, technique, params: dict | None = None, phase: float
     pixel = (int(pixel[0]), int(pixel[1]))
     check_pixel(pixel, renderer.size)
     probe = Probe(renderer, scene, tech, params, phase)
+    data = explain_pixel(probe, pixel)
     picture = renderer.render(scene, tech, phase, params)
-    try:
-        shading = read_shading(probe, pixel)
-    except InputError as err:
-        raise InputError(f"{err}; {_where_drawn(probe)}") from None
     rgba8 = [int(c) for c in picture[pixel[1], pixel[0]]]
-    terms = shading["lighting"]["terms"]
+    terms = data["shading"]["lighting"]["terms"]
     total = np.clip(np.sum([terms[name] for name in terms], axis=0), 0.0, 1.0)
-    notes = []
+    notes = data["notes"]
     over = False
     if scene.extras:
         alone = renderer.render(replace(scene, extras=()), tech, phase, params)
         over = bool(np.any(alone[pixel[1], pixel[0]] != picture[pixel[1], pixel[0]]))
         if over:
             notes.append("another object of the scene is drawn over this pixel: the picture is not this surface's alone")
-    data = {
-        "schema": SCHEMA, "technique": tech.name, "title": tech.title, "section": tech.section, "family": tech.family,
-        "params": {k: (list(v) if isinstance(v, tuple) else v) for k, v in params.items()},
-        "phase": float(phase), "size": list(renderer.size), "pixel": list(pixel),
-        "picture": {"rgba8": rgba8, "terms_sum_rgb8": [int(v) for v in np.round(total * 255.0)],
-                    "terms_sum_difference_levels": int(np.max(np.abs(np.round(total * 255.0) - rgba8[:3]))),
-                    "other_objects_over_pixel": over},
-        "shading": shading,
-        "march": read_march(probe, pixel, shading["uv"]["polygon"]),
-        "notes": notes,
-    }
+    data["picture"] = {"rgba8": rgba8, "terms_sum_rgb8": [int(v) for v in np.round(total * 255.0)],
+                       "terms_sum_difference_levels": int(np.max(np.abs(np.round(total * 255.0) - rgba8[:3]))),
+                       "other_objects_over_pixel": over}
     report = Report(data=data, picture=picture, projection=scene.camera.projection(renderer.aspect),
                     model=height_model(probe))
     if report.model is not None:
@@ -125,7 +132,7 @@ def figures(report: Report) -> dict[str, np.ndarray]:
     out = {FRAME_FILE: marked_frame(report.picture, pixel), SHADING_FILE: shading_figure(report.data, report.picture,
                                                                                          report.projection)}
     if report.data.get("march"):
-        out[MARCH_FILE] = march_figure(report.data, report.levels, report.model)
+        out[MARCH_FILE] = march_figure(report.data, report.levels)
     if report.maps is not None:
         for name, values in report.maps.maps.items():
             out[FILES[name]] = heat_figure(name, values, report.maps.drawn, pixel)
