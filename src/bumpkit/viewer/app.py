@@ -19,6 +19,8 @@ from bumpkit.render import Renderer
 from bumpkit.render.scene import Scene
 from bumpkit.viewer import hot_reload
 from bumpkit.viewer.canvas import Canvas
+from bumpkit.viewer.explain_drawing import draw_overlay
+from bumpkit.viewer.explain_view import ExplainView
 from bumpkit.viewer.imgui_layer import ImGuiLayer
 from bumpkit.viewer.layout import PANEL_WIDTH, layout
 from bumpkit.viewer.panel import Panel
@@ -86,9 +88,10 @@ class ViewerApp:
             # scripted clicks and keys arrive in consecutive frames: every event must
             # count in the frame it is given
             imgui.get_io().config_input_trickle_event_queue = False
+        self.explain = ExplainView(self.renderer)
         self.panel = Panel(self)
         self.layout = layout(options.view_size, (1.0, 1.0), False)
-        self.input = ViewInput(self.state)
+        self.input = ViewInput(self.state, self.explain)
         self.draw_keys: dict[str, tuple] = {}
         self.frames = 0
 
@@ -120,6 +123,8 @@ class ViewerApp:
 
         self.canvas.resize(canvas_size)
         self._draw_scene()
+        self.explain.update(state)  # after the frame: the Renderer has the view's size
+        draw_overlay(self.explain, self.layout)
         self._screenshots("view")
         self.imgui.render_into(self.canvas.fbo)
         self._screenshots("window")

@@ -31,11 +31,13 @@ class Marks:
     def __init__(self):
         self.boxes: dict[str, Box] = {}
         self.hidden: set[str] = set()
+        self.settling: set[str] = set()  # scrolled to this frame: where it lands shows next frame
         self._reveal: set[str] = set()
 
     def new_frame(self) -> None:
         self.boxes = {}
         self.hidden = set()
+        self.settling = set()
 
     def mark(self, key: str, *, framed: bool = False) -> None:
         """Record where the last widget is, if it is on screen (a scrolled-away one goes in
@@ -44,6 +46,8 @@ class Marks:
         if key in self._reveal:
             self._reveal.discard(key)
             imgui.set_scroll_here_y(0.5)
+            self.settling.add(key)  # ImGui scrolls at the next frame: this rectangle is the old one
+            return
         if imgui.is_item_visible():
             lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
             right = min(hi.x, lo.x + imgui.calc_item_width()) if framed else hi.x

@@ -7,7 +7,8 @@ Each control records where it was drawn under a stable key (:mod:`bumpkit.viewer
 ``reset-params:<half>``, ``light-azimuth``, ``light-elevation``, ``light-gizmo``,
 ``light-sides:both|left|right``, ``reset-light``, ``material``, ``load-color``,
 ``load-height``, ``drop:auto|color|height``, ``mesh``, ``load-model``, ``frame-mesh``,
-``reset-camera``, ``hot-reload``, ``screenshot-window``, ``screenshot-view``.
+``reset-camera``, ``hot-reload``, ``screenshot-window``, ``screenshot-view``, ``explain-mode``,
+``show-march``, ``explain-clear``.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from bumpkit.errors import BumpkitError
 from bumpkit.techniques import CATALOGUE
 from bumpkit.viewer import sources
 from bumpkit.viewer.clock import SPEED_RANGE
+from bumpkit.viewer.explain_drawing import draw_section
 from bumpkit.viewer.marks import Marks
 from bumpkit.viewer.state import LIGHT
 from bumpkit.viewer.widgets import ParameterWidgets, light_gizmo, section_key
@@ -80,7 +82,8 @@ class Panel:
             imgui.text_colored(RED, f"shader: {failures[0].lines[0] if failures[0].lines else failures[0]}")
             imgui.pop_text_wrap_pos()
         sections = (("Technique", True, self._techniques), ("Compare", True, self._compare),
-                    ("Light", True, self._light), ("Animation", True, self._animation), ("Maps", False, self._maps),
+                    ("Light", True, self._light), ("Animation", True, self._animation),
+                    ("Explain", True, self._explain), ("Maps", False, self._maps),
                     ("Mesh", False, self._mesh), ("Camera", False, self._camera), ("Shaders", False, self._shaders),
                     ("Performance", True, self._performance), ("Screenshot", True, self._screenshot))
         for title, is_open, body in sections:
@@ -227,6 +230,10 @@ class Panel:
         self._mark("speed", framed=True)
         if changed:
             self._attempt(clock.set_speed, min(max(speed, SPEED_RANGE[0]), SPEED_RANGE[1]))
+
+    # --- explain -------------------------------------------------------------------------
+    def _explain(self) -> None:
+        draw_section(self, self.app.explain)
 
     # --- maps and mesh -------------------------------------------------------------------
     def _maps(self) -> None:

@@ -24,7 +24,9 @@ The real widgets and keys
     ``param:right:NAME``, ``tab:right``, ...: :class:`~bumpkit.viewer.panel.Panel` lists
     them); ``drag KEY FRACTION`` presses a slider at that fraction of its width;
     ``key NAME`` presses a shortcut (escape, f12, shift+f12, space, v, r, h); ``close``
-    acts as the window's close button; ``resize W H`` resizes the window (window units)
+    acts as the window's close button; ``resize W H`` resizes the window (window units);
+    ``view-click X Y [ctrl]`` clicks pixel (X, Y) of the view's frame (row 0 at the top),
+    with Ctrl held if asked (which explains that pixel)
 Output
     ``screenshot PATH [window|view]`` (the window as shown, panel included, or the view's
     frame alone; PNG, JPEG, WebP or TIFF as PATH's extension says), ``save-state PATH``
@@ -95,6 +97,12 @@ def _picture_path(text: str) -> str:
     return text
 
 
+def _modifier(text: str) -> str:
+    if text != "ctrl":
+        raise ValueError("must be ctrl")
+    return text
+
+
 def _kind(text: str) -> str:
     if text not in ("window", "view"):
         raise ValueError("must be window or view")
@@ -132,6 +140,7 @@ COMMANDS: dict[str, tuple[tuple, tuple]] = {
     "click": ((str,), ()),
     "drag": ((str, _number), ()),
     "key": ((_key,), ()),
+    "view-click": ((_count, _count), (_modifier,)),
     "close": ((), ()),
     "resize": ((_count, _count), ()),
     "screenshot": ((_picture_path,), (_kind,)),
@@ -191,7 +200,7 @@ def parse_script(path) -> Script:
     return Script(path, tuple(steps))
 
 
-WAITS = {"frames", "wait", "click", "drag", "key", "close", "resize", "quit"}
+WAITS = {"frames", "wait", "click", "drag", "key", "view-click", "close", "resize", "quit"}
 PRESS_PATIENCE = 10
 """Frames a click waits for its widget to get a place on screen."""
 
@@ -253,8 +262,8 @@ class ScriptRunner:
         marks = app.panel.marks
         box = marks.boxes.get(key) if app.state.panel_visible else None
         if box is None or box.empty:
-            if frames_left > 0 and (box is not None or key in marks.hidden):
-                if box is None:
+            if frames_left > 0 and (box is not None or key in marks.hidden or key in marks.settling):
+                if box is None and key in marks.hidden:
                     marks.reveal(key)  # drawn but scrolled away
                 self._press_wanted = (step, key, fraction, frames_left - 1)
                 return
@@ -273,6 +282,30 @@ class ScriptRunner:
         # frame 1 moves the pointer, 2 presses, 3 releases (a button acts on release), and
         # frame 4 lets the panel show the result before the next command looks for widgets
         self.inputs.extend([pointer(False), pointer(True), pointer(False), None])
+
+    def _click_view(self, app, x: int, row: int, *, ctrl: bool) -> None:
+        """Press and release the left button over pixel (x, row) of the view's frame."""
+        from imgui_bundle import imgui
+
+        width, height = app.layout.view_pixels[2:]
+        if not (0 <= x < width and 0 <= row < height):
+            raise InputError(f"pixel {x},{row} is outside the {width}x{height} view")
+        vx, vy, vw, vh = app.layout.view
+        px, py = vx + (x + 0.5) * vw / width, vy + (row + 0.5) * vh / height
+
+        def pointer(down):
+            def event(io):
+                if ctrl:
+                    io.add_key_event(imgui.Key.mod_ctrl, True)
+                io.add_mouse_pos_event(px, py)
+                io.add_mouse_button_event(0, down)
+            return event
+
+        def release_ctrl(io):
+            if ctrl:
+                io.add_key_event(imgui.Key.mod_ctrl, False)
+
+        self.inputs.extend([pointer(False), pointer(True), pointer(False), release_ctrl, None])
 
     def _press_key(self, name: str) -> None:
         from imgui_bundle import imgui
@@ -346,6 +379,8 @@ class ScriptRunner:
             self._try_press(app)
         elif command == "key":
             self._press_key(args[0])
+        elif command == "view-click":
+            self._click_view(app, args[0], args[1], ctrl=len(args) > 2)
         elif command == "close":
             app.request_close()
         elif command == "resize":
@@ -364,6 +399,7 @@ def write_state(app, path: Path) -> None:
     data = app.state.snapshot()
     data["shader_errors"] = [line for err in app.watcher.errors.values() for line in err.lines]
     data["renderer"] = app.renderer_name
+    data["explain"] = app.explain.snapshot()
     protect = app.state.protected_paths() + ([app.script_path] if app.script_path else [])
     with atomic_output(path, protect=protect) as tmp:
         tmp.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")

@@ -2,7 +2,9 @@
 
 Read from ImGui's input state each frame, so the window (GLFW through ImGui's backend) and
 the scripted tests (events fed to ImGui) go through the same code. Nothing happens for
-input the panel takes (``want_capture_mouse`` / ``want_capture_keyboard``).
+input the panel takes (``want_capture_mouse`` / ``want_capture_keyboard``). A left click
+that explains (Ctrl held, or in explain mode: :mod:`bumpkit.viewer.explain_view`) picks
+the pixel under the pointer instead of starting an orbit.
 """
 
 from __future__ import annotations
@@ -14,8 +16,9 @@ DIVIDER_GRAB = 6.0
 
 
 class ViewInput:
-    def __init__(self, state):
+    def __init__(self, state, explain=None):
         self.state = state
+        self.explain = explain
         self._drag: tuple[str, int] | None = None  # (orbit | pan | divider, mouse button)
 
     def keys(self, io) -> None:
@@ -44,7 +47,11 @@ class ViewInput:
         if self._drag is None and not io.want_capture_mouse and layout.contains(mx, my):
             if imgui.is_mouse_clicked(0):
                 on_divider = state.split and abs(mx - (vx + state.divider * vw)) <= DIVIDER_GRAB
-                self._drag = ("divider" if on_divider else "pan" if io.key_shift else "orbit", 0)
+                if not on_divider and self.explain is not None and self.explain.picking(io):
+                    fx, fy = (mx - vx) / vw, (my - layout.view[1]) / vh
+                    self.explain.pick_at("right" if state.split and fx >= state.divider else "left", fx, fy)
+                else:
+                    self._drag = ("divider" if on_divider else "pan" if io.key_shift else "orbit", 0)
             elif imgui.is_mouse_clicked(1) or imgui.is_mouse_clicked(2):
                 self._drag = ("pan", 1 if imgui.is_mouse_clicked(1) else 2)
             if io.mouse_wheel:
