@@ -90,3 +90,31 @@ def test_a_file_for_the_folder_and_a_malformed_pixel(tmp_path, capsys):
     with pytest.raises(SystemExit) as info:
         main(["explain", "pom", "--pixel", "40", "-o", str(tmp_path / "x")])
     assert info.value.code == 2 and "is not X,Y" in capsys.readouterr().err
+
+
+CORE_ONLY = """
+import sys
+class Blocker:
+    def find_spec(self, name, path=None, target=None):
+        if name.split('.')[0] in ('numba', 'imgui_bundle', 'glfw', 'imageio_ffmpeg', 'imageio', 'matplotlib'):
+            raise ModuleNotFoundError(name)
+sys.meta_path.insert(0, Blocker())
+from bumpkit.cli import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+@pytest.mark.gl
+def test_without_the_tracer_everything_but_the_true_intersection(tmp_path):
+    """The core install (no numba): the march from the GPU still, a note instead of the truth."""
+    import subprocess
+    import sys
+
+    out = tmp_path / "core"
+    done = subprocess.run([sys.executable, "-c", CORE_ONLY, "explain", "relief", "--pixel", "48,50", *SMALL, "-o", str(out)],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert "the ray tracer needs numba (pip install 'bumpkit[atlas]')" in done.stdout
+    data = json.loads((out / "explain.json").read_text())
+    assert data["march"]["samples"] and data["march"]["truth"] is None
+    assert "heat-hit-error.png" not in data["files"] and "heat-march.png" in data["files"]
