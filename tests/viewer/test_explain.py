@@ -175,3 +175,17 @@ def test_a_click_on_a_widget_scrolled_out_of_the_panel_presses_that_widget(app_f
     assert key in app.panel.marks.hidden  # below the panel's fold at first
     run(app)
     assert getattr(app.explain, flag) is (not before)
+
+
+@pytest.mark.parametrize("technique, preset, turning", [("pom", "pom-shadows", False),
+                                                        ("ggsample09-bump", "ggsample09-bump", True)])
+def test_a_running_clock_explains_again_only_when_the_surface_moves(app_for, technique, preset, turning):
+    pixel = (120, 400) if not turning else (120, 240)
+    app = app_for(f"frames 2\nview-click {pixel[0]} {pixel[1]} ctrl\nframes 2\n", technique=technique, preset=preset,
+                  playing=True)
+    run(app)
+    updates = app.explain.updates
+    for _ in range(4):
+        app.frame(app.options.window_size(), 1 / 30)
+    assert (app.explain.updates > updates) is turning
+    assert app.explain.data == expected_at(app, pixel)

@@ -62,9 +62,13 @@ class ExplainView:
         side = state.side(side_name)
         scene = state.scene()
         params = side.params()
-        key = (self.pick, side_name, side.technique, repr(sorted(params.items())), state.clock.phase, repr(scene.camera),
-               id(state.maps), state.mesh_name, self.renderer.size)
+        # the model matrix rather than the time: a scene standing still is not explained again
+        # every frame while the clock runs
+        key = (self.pick, side_name, side.technique, repr(sorted(params.items())), scene.model(state.clock.phase).tobytes(),
+               repr(scene.camera), id(state.maps), state.mesh_name, self.renderer.size)
         if key == self._key:
+            if self.data is not None:
+                self.data["phase"] = float(state.clock.phase)  # the same values hold at this time
             return
         self._key = key
         self.updates += 1
