@@ -118,3 +118,16 @@ def test_without_the_tracer_everything_but_the_true_intersection(tmp_path):
     data = json.loads((out / "explain.json").read_text())
     assert data["march"]["samples"] and data["march"]["truth"] is None
     assert "heat-hit-error.png" not in data["files"] and "heat-march.png" in data["files"]
+
+
+@pytest.mark.gl
+def test_a_scene_file_chooses_the_preset_and_parameters_and_is_never_written(tmp_path):
+    scene = tmp_path / "deep.toml"
+    text = 'preset = "relief"\n[params]\nheight_scale = 0.08\nheight_bias = -0.08\n'
+    scene.write_text(text)
+    out = tmp_path / "out"
+    assert main(["explain", "pom", "--scene", str(scene), "--pixel", "48,50", *SMALL, "--no-heat-maps", "-o", str(out)]) == 0
+    data = json.loads((out / "explain.json").read_text())
+    assert data["params"]["height_scale"] == 0.08 and data["params"]["light_eye"] == [-3.0, 2.0, 1.0]  # relief's preset
+    assert data["march"]["height_scale"] == pytest.approx(0.08) and data["march"]["height_bias"] == pytest.approx(-0.08)
+    assert scene.read_text() == text

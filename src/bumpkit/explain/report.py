@@ -62,6 +62,10 @@ def _where_drawn(probe) -> str:
             f"e.g. --pixel {cols[middle]},{rows[middle]}")
 
 
+def _plain(value):
+    return list(value) if isinstance(value, tuple) else value
+
+
 def explain_pixel(probe, pixel) -> dict:
     """What the probe's program computed at ``pixel = (x, row)``: explain.json's technique,
     shading and march (no picture, no heat maps: what the viewer recomputes live)."""
@@ -74,7 +78,7 @@ def explain_pixel(probe, pixel) -> dict:
         raise InputError(f"{err}; {_where_drawn(probe)}") from None
     return {
         "schema": SCHEMA, "technique": tech.name, "title": tech.title, "section": tech.section, "family": tech.family,
-        "params": {k: (list(v) if isinstance(v, tuple) else v) for k, v in probe.params.items()},
+        "params": {k: _plain(tech.parameter(k).check(v)) for k, v in probe.params.items()},
         "phase": probe.phase, "size": list(probe.renderer.size), "pixel": list(pixel),
         "shading": shading, "march": read_march(probe, pixel, shading["uv"]["polygon"]), "notes": [],
     }
