@@ -273,6 +273,7 @@ COVERED: dict[str, tuple[str, ...]] = {
     "bumpkit.homework.tga": ("tga",),
     "bumpkit.homework.starter": ("json", "tga"),
     "bumpkit.homework.report": ("json", "png-8"),
+    "bumpkit.explain.report": ("json", "png-8"),
     # the docs' generated pages and pictures (a developer's command, through atomic_output)
     "bumpkit.docs_build.build": ("json", "png-8"),
     "bumpkit.commands.bench": ("json",),
