@@ -71,7 +71,7 @@ def test_set_reaches_the_materials_that_have_the_parameter(tmp_path, capsys, thr
 
 def test_a_shared_parameter_reaches_every_material(tmp_path, capsys):
     default = render(capsys, tmp_path, name="default.png")
-    dim = render(capsys, tmp_path, "--set", "kdiff=0.2", name="dim.png")
+    dim = render(capsys, tmp_path, "--set", "light_intensity=0.6", name="dim.png")  # the pbr core's light
     middle = dim.shape[0] // 2
     for column in (dim.shape[1] * 3 // 8, dim.shape[1] * 5 // 8):  # the kept part of the cutout, the glass
         assert dim[middle, column, :3].astype(int).sum() < default[middle, column, :3].astype(int).sum() - 40

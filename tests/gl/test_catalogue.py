@@ -82,6 +82,23 @@ def test_every_combination_compiles(renderer, name):
     assert renderer.programs.get(technique.recipe(None, {}, extra=lighting_constants(defaults))).glo > 0
 
 
+@pytest.mark.parametrize("name", sorted(CATALOGUE))
+def test_every_technique_compiles_with_the_pbr_core(renderer, name):
+    """The shared ``lighting`` choice: each option of each of the technique's choices once
+    (the others at their defaults) on the model path (mesh tangents), and the defaults on
+    every kind of scene, with glTF's BRDF."""
+    technique = get_technique(name)
+    choices = [p for p in technique.parameters if isinstance(p, Choice)]
+    one_at_a_time = [{c.name: option} for c in choices for option in c.options] or [{}]
+    scenes = [scene for _, scene in itertools.islice(variants(technique), 5)]  # the first choice set's scenes
+    cases = [(params, FakeScene("rgba8", FakeMesh(np.zeros((1, 4))))) for params in one_at_a_time]
+    cases += [({}, scene) for scene in scenes]
+    for params, scene in cases:
+        params = {**params, "lighting": "pbr"}
+        for extra in [{}] + [p.defines for p in technique.passes]:
+            assert renderer.programs.get(technique.recipe(scene, params, extra=extra)).glo > 0
+
+
 def test_defines_tested_in_glsl_are_produced_by_python_and_back():
     texts = glsl_files()
     tested, defined = set(), set()
@@ -93,7 +110,7 @@ def test_defines_tested_in_glsl_are_produced_by_python_and_back():
     produced = set(SCENE_DEFINES) | set(RECIPE_DEFINES) | {"LIGHTING_CONSTANTS"}  # the renderer's, see render/renderer.py
     for t in CATALOGUE.values():
         produced |= set(t.features)
-        for p in t.parameters:
+        for p in t.all_parameters():  # the shared lighting choices too
             if isinstance(p, Choice):
                 for defines in p.options.values():
                     produced |= set(defines)
@@ -103,8 +120,33 @@ def test_defines_tested_in_glsl_are_produced_by_python_and_back():
     assert external == produced - defined
 
 
+def material_techniques():
+    """The techniques loaded models are drawn with, one per kind of material: glTF
+    metallic-roughness and OBJ/MTL specular-gloss, opaque, cut out and blended, with and
+    without a normal map (render/model_scene.py assembles them)."""
+    from bumpkit.mesh.model import MaterialDesc, TextureRef
+    from bumpkit.render.model_scene import material_technique
+
+    tex = TextureRef(image=np.ones((2, 2, 4), np.float32), source="test")
+    for lighting in ("pbr", "blinn-phong"):
+        for mode in ("OPAQUE", "MASK", "BLEND"):
+            for normal in (None, tex):
+                maps = {"specular_texture": tex, "gloss_texture": tex} if lighting == "blinn-phong" else {}
+                yield material_technique(MaterialDesc(name=f"{lighting}-{mode}", lighting=lighting, alpha_mode=mode,
+                                                      normal_texture=normal, **maps))
+
+
+@pytest.mark.parametrize("lighting", ["blinn-phong", "pbr"])
+def test_every_material_technique_compiles_with_either_core(renderer, lighting):
+    for technique in material_techniques():
+        for tangents in (None, np.zeros((1, 4))):
+            recipe = technique.recipe(FakeScene("rgba8", FakeMesh(tangents)), {"lighting": lighting})
+            assert renderer.programs.get(recipe).glo > 0
+
+
 def test_every_chunk_file_is_used_by_a_technique():
-    used = {c.rsplit("/", 1)[-1] for t in CATALOGUE.values() for c in t.chunks}
+    techniques = [*CATALOGUE.values(), *material_techniques()]
+    used = {c.rsplit("/", 1)[-1] for t in techniques for c in t.chunks}
     chunk_files = {name for name in glsl_files() if name.endswith((".frag.glsl", ".vert.glsl", ".tesc.glsl", ".tese.glsl"))}
     programs = {"surface.frag.glsl", "surface.vert.glsl"}
     assert chunk_files - programs <= used | {n for n in chunk_files if n.startswith(("displacement", "programs"))}

@@ -21,13 +21,15 @@ pytestmark = pytest.mark.skipif(not CONFORMANCE.is_dir(), reason="the shared con
 
 
 @lru_cache(maxsize=None)
-def loaded(name: str):
-    """(scene, technique, params) of a model, loaded once per test session."""
-    return model_scene(next((CONFORMANCE / name).glob("*.glb")), aspect=SIZE[0] / SIZE[1])
+def loaded(name: str, lighting: str | None = None):
+    """(scene, technique, params) of a model, loaded once per test session (with its own
+    lighting core, or the one named)."""
+    settings = () if lighting is None else (("lighting", lighting),)
+    return model_scene(next((CONFORMANCE / name).glob("*.glb")), aspect=SIZE[0] / SIZE[1], settings=settings)
 
 
-def render_model(renderer, name: str, *, scene_edit=None, technique=None):
-    scene, tech, params = loaded(name)
+def render_model(renderer, name: str, *, scene_edit=None, technique=None, lighting=None):
+    scene, tech, params = loaded(name, lighting)
     if scene_edit is not None:
         scene = scene_edit(scene)
     renderer.resize(SIZE)
@@ -70,8 +72,9 @@ def sphere_rows(name):
 
 @pytest.mark.parametrize("name, columns", [("NormalTangentTest", 1), ("NormalTangentMirrorTest", 3)])
 def test_normal_mapped_cells_shade_like_the_geometry(renderer, name, columns):
-    image, scene = render_model(renderer, name)
-    flat, _ = render_model(renderer, name, technique="phong")  # the same board without its normal map
+    # the lecture's core: its broad highlight is what the tolerances were measured with
+    image, scene = render_model(renderer, name, lighting="blinn-phong")
+    flat, _ = render_model(renderer, name, technique="phong", lighting="blinn-phong")  # without its normal map
     centres = sphere_rows(name)
     assert len(centres) == 5
     x0, _ = project(scene, centres[0])

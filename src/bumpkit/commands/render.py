@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from bumpkit.commands.look_options import add_look_options
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.commands.scene_options import (
     add_map_options, add_technique_options, apply_scene_file, build_scene, check_inputs, input_paths, model_file,
@@ -30,6 +31,7 @@ def register(sub) -> None:
     p.add_argument("--fps", type=positive_float, default=30.0, help="animation frame rate (default 30)")
     add_force_option(p)
     add_map_options(p)
+    add_look_options(p)
     p.set_defaults(run=run)
 
 

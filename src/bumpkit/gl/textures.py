@@ -20,6 +20,7 @@ SAMPLER_UNITS = {
     "height_map": 5,
     "offset_map": 6,
     "normalize_cube": 7,
+    "metallic_roughness_map": 8,
 }
 """The same table as ``shaders/common/samplers.glsl``: ggsample09's units 0 and 1 first."""
 

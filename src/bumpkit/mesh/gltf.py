@@ -19,7 +19,7 @@ What is read:
   (before the node transform), as glTF prescribes (:mod:`bumpkit.mesh.tangents`).
 * **Materials**: base colour factor and texture (its alpha channel, where it has one, is
   the alpha map: coverage = factor alpha · texture alpha · COLOR_0 alpha, once, see
-  :class:`~bumpkit.mesh.model.MaterialDesc`), metallic-roughness (mapped onto Blinn-Phong by :mod:`bumpkit.mesh.pbr`), normal
+  :class:`~bumpkit.mesh.model.MaterialDesc`), metallic-roughness (lit by glTF's BRDF, or mapped onto Blinn-Phong by :mod:`bumpkit.mesh.pbr`), normal
   texture and scale, occlusion and strength, emissive, alphaMode / alphaCutoff,
   doubleSided, and each texture's sampler (wrapS/wrapT, magFilter/minFilter). Images are
   decoded from buffer views, data URIs or external files.
@@ -253,6 +253,7 @@ class _GltfLoader:
             roughness=roughness,
             metallic_roughness_texture=self._texture(pbr.metallicRoughnessTexture if pbr else None, name,
                                                      "metallicRoughnessTexture"),
+            lighting="pbr",
         )
 
     def _texture(self, info, material: str, slot: str, *, srgb: bool = False) -> TextureRef | None:
@@ -312,7 +313,7 @@ def _default_material() -> MaterialDesc:
     """glTF's default material (base colour 1, metallic 1, roughness 1) in bumpkit terms."""
     return MaterialDesc(name=DEFAULT_MATERIAL_NAME, base_color=(1.0, 1.0, 1.0, 1.0),
                         specular=tuple(float(c) for c in specular_from_metallic((1.0, 1.0, 1.0), 1.0)),
-                        shininess=roughness_to_shininess(1.0), metallic=1.0, roughness=1.0)
+                        shininess=roughness_to_shininess(1.0), metallic=1.0, roughness=1.0, lighting="pbr")
 
 
 def _primitive_name(mesh_name: str | None, mesh_index: int, k: int, total: int) -> str:

@@ -114,6 +114,9 @@ class MaterialDesc:
     * ``metallic``, ``roughness`` and ``metallic_roughness_texture`` (glTF: G =
       roughness, B = metallic, both scaled by the factors) are kept as the file gives
       them; ``specular``, ``shininess`` and ``diffuse`` already hold the factors' mapping.
+    * ``lighting``: the lighting core the material is authored for, and the one it is
+      drawn with unless told otherwise: ``pbr`` (glTF's metallic-roughness BRDF) for glTF
+      materials, ``blinn-phong`` (the lecture's) for OBJ/MTL ones.
     """
 
     name: str = "default"
@@ -140,8 +143,11 @@ class MaterialDesc:
     metallic: float = 0.0
     roughness: float = 1.0
     metallic_roughness_texture: TextureRef | None = None
+    lighting: str = "blinn-phong"
 
     def __post_init__(self):
+        if self.lighting not in ("blinn-phong", "pbr"):
+            raise ValueError(f"material {self.name!r}: lighting {self.lighting!r} is not blinn-phong or pbr")
         if self.alpha_mode not in ALPHA_MODES:
             raise ValueError(f"material {self.name!r}: alpha_mode {self.alpha_mode!r} is not one of {', '.join(ALPHA_MODES)}")
 

@@ -1,10 +1,12 @@
 """Scenes from model files (glTF 2.0, OBJ + MTL): each mesh with its material's maps and
 a technique assembled from the material's features, framed by the camera.
 
-Material rule (the lecture's Blinn-Phong, not glTF's PBR; the conformance checks do not
-depend on it): K_diff = base colour (times its texture), K_spec and K_shi from the
-material's specular and shininess (which ``bumpkit.mesh.pbr`` derives from metallic and
-roughness), K_diff and alpha multiplied by the vertex colours where the mesh has them
+Material rule: glTF materials are lit by glTF's own BRDF (the ``pbr`` lighting core) with
+their base colour, metallic and roughness (factors and texture); with ``lighting =
+blinn-phong`` the same chunk maps them onto the lecture's terms per pixel
+(``bumpkit.mesh.pbr``'s rule). OBJ/MTL materials are the lecture's: K_diff = base colour
+(times its texture), K_spec and K_shi from the material's specular and shininess and
+their maps. Base colour and alpha are multiplied by the vertex colours where the mesh has them
 (glTF COLOR_0), alpha mode OPAQUE / MASK (cutout at alphaCutoff) / BLEND (straight alpha)
 with the coverage ``MaterialDesc`` defines, applied once,
 normal maps in tangent space with MikkTSpace tangents (supplied ones as given, missing
@@ -29,10 +31,6 @@ _LIGHT = (0.3, 0.5, 1.0)
 """A light from the front, a little above and to the right: every cell of a test board lit."""
 
 
-GLOSS_RANGE = (1.0, 1024.0)
-"""K_shi of gloss 0 and 1 for maps made from roughness (the log gloss mapping)."""
-
-
 def _resample(image: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
     """Nearest-texel resampling of a map to another map's size (maps may differ in size)."""
     if image.shape[:2] == shape:
@@ -42,28 +40,12 @@ def _resample(image: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
     return image[rows.astype(int)][:, cols.astype(int)]
 
 
-def _metallic_roughness(material, color: np.ndarray):
-    """Per-texel K_diff colour, K_spec map and gloss map from glTF's metallic-roughness
-    texture (G roughness, B metallic, times the factors), by ``bumpkit.mesh.pbr``'s rule;
-    the gloss is K_shi on the log scale of GLOSS_RANGE."""
-    from bumpkit.mesh.pbr import diffuse_from_metallic, roughness_to_shininess, specular_from_metallic
-
-    if color.shape[:2] == (1, 1):
-        color = np.broadcast_to(color, material.metallic_roughness_texture.image.shape[:2] + (4,))
-    mr = _resample(as_rgba(material.metallic_roughness_texture.image), color.shape[:2])
-    metal = mr[..., 2] * material.metallic
-    rough = mr[..., 1] * material.roughness
-    diffuse = np.concatenate([diffuse_from_metallic(color[..., :3], metal), color[..., 3:]], axis=2)
-    specular = np.concatenate([specular_from_metallic(color[..., :3], metal), np.ones_like(color[..., 3:])], axis=2)
-    lo, hi = GLOSS_RANGE
-    gloss = np.log(roughness_to_shininess(rough) / lo) / np.log(hi / lo)
-    return diffuse.astype(np.float32), specular.astype(np.float32), gloss.astype(np.float32)
-
-
 def material_maps(material) -> SurfaceMaps:
     """The material's maps as SurfaceMaps; factors are multiplied into the images.
 
-    The colour map's RGB is K_diff's colour (base colour ⊗ its texture); its alpha is the
+    The colour map's RGB is the base colour (factor ⊗ texture): K_diff's colour, or for a
+    glTF material c, which ``chunks/metallic_roughness.frag.glsl`` lights with either core
+    (its metallic-roughness texture goes as it is, the factors as uniforms); its alpha is the
     coverage's texture part, :meth:`~bumpkit.mesh.model.MaterialDesc.alpha_map`, and not
     the texture's own alpha as well, so that alpha is applied once (the vertex part rides
     on the mesh's colours). Maps of different sizes meet at the larger size (nearest texel).
@@ -82,18 +64,15 @@ def material_maps(material) -> SurfaceMaps:
     if material.specular_texture is not None:
         specular = (as_rgba(material.specular_texture.image) * np.asarray((*material.specular, 1.0), np.float32)).astype(np.float32)
     gloss = material.gloss_texture.single().astype(np.float32) if material.gloss_texture is not None else None
-    if material.metallic_roughness_texture is not None:
-        color, specular, gloss = _metallic_roughness(material, color)
-    elif material.metallic > 0.0:
-        color = color.copy()
-        color[..., :3] *= 1.0 - material.metallic
+    mr = material.metallic_roughness_texture
+    metallic_roughness = as_rgba(mr.image).astype(np.float32) if mr is not None else None
     height = (material.bump_texture.single().astype(np.float32) if material.bump_texture is not None
               else np.zeros((1, 1), np.float32))
     wrap_s, wrap_t, filt = "repeat", "repeat", "linear"
     if tex is not None:
         wrap_s, wrap_t, filt = tex.wrap_s, tex.wrap_t, tex.mag_filter
     return SurfaceMaps(color=color.astype(np.float32), height=height, name=material.name, specular=specular, gloss=gloss,
-                       normal=normal, color_wrap=wrap_s, color_wrap_t=wrap_t if wrap_t != wrap_s else None, color_filter=filt)
+                       normal=normal, metallic_roughness=metallic_roughness, color_wrap=wrap_s, color_wrap_t=wrap_t if wrap_t != wrap_s else None, color_filter=filt)
 
 
 def material_technique(material) -> Technique:
@@ -111,12 +90,14 @@ def material_technique(material) -> Technique:
         blend = "alpha"
     from bumpkit.techniques.materials import GLOSS_PARAMETERS
 
-    per_texel = material.metallic_roughness_texture is not None
-    if material.specular_texture is not None or per_texel:
-        chunks.append("chunks/specular_map.frag.glsl")
-    if material.gloss_texture is not None or per_texel:
-        chunks.append("chunks/gloss_map.frag.glsl")
-        parameters.extend(GLOSS_PARAMETERS)
+    if material.lighting == "pbr":  # glTF metallic-roughness: one chunk for either core
+        chunks.append("chunks/metallic_roughness.frag.glsl")
+    else:
+        if material.specular_texture is not None:
+            chunks.append("chunks/specular_map.frag.glsl")
+        if material.gloss_texture is not None:
+            chunks.append("chunks/gloss_map.frag.glsl")
+            parameters.extend(GLOSS_PARAMETERS)
     if material.normal_texture is not None:
         chunks.append("chunks/normal_map.frag.glsl")
         parameters.append(NORMAL_SCALE)
@@ -125,11 +106,20 @@ def material_technique(material) -> Technique:
                      family="model", blend=blend)
 
 
+MATERIAL_CORE_VALUES = ("lighting", "metallic", "roughness")
+"""What a material gives a catalogue technique drawn in its place (``--technique``)."""
+
+
 def material_params(material) -> dict:
+    """The material's parameter values: its lighting core, and the Blinn-Phong or glTF
+    factors that are not maps."""
     params = {"kspec": (*material.specular, 1.0), "kshi": float(min(max(material.shininess, 1.0), 1024.0)),
-              "kdiff": (0.8, 0.8, 0.8, 1.0), "kamb": (0.35, 0.35, 0.35, 1.0), "light_eye": _LIGHT}
-    if material.metallic_roughness_texture is not None:
-        params.update(kspec=(1.0, 1.0, 1.0, 1.0), gloss_min=GLOSS_RANGE[0], gloss_max=GLOSS_RANGE[1])
+              "kdiff": (0.8, 0.8, 0.8, 1.0), "kamb": (0.35, 0.35, 0.35, 1.0), "light_eye": _LIGHT,
+              "lighting": material.lighting}
+    if material.lighting == "pbr":
+        # the chunk derives K_spec per pixel (bumpkit.mesh.pbr's rule): the factor is 1
+        params.update(kspec=(1.0, 1.0, 1.0, 1.0), metallic=float(material.metallic),
+                      roughness=float(material.roughness))
     if material.alpha_mode == "MASK":
         params["alpha_threshold"] = float(material.alpha_cutoff)
     if material.normal_texture is not None:
@@ -178,7 +168,9 @@ def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique
     techniques = [material_technique(material) for _, material, _ in objects]
     values = [material_params(material) for _, material, _ in objects]
     if technique is not None:
-        techniques[0], values[0] = get_technique(technique), {}
+        # a catalogue technique in the material's place keeps the material's lighting core and factors
+        core = {k: v for k, v in values[0].items() if k in MATERIAL_CORE_VALUES}
+        techniques[0], values[0] = get_technique(technique), core
     values = apply_settings(path, list(zip(techniques, values)), settings)
     lo, hi = model.bounds()
     camera = framing_camera(lo, hi, aspect)

@@ -466,7 +466,9 @@ def straight_alpha(frame: np.ndarray, clear_color) -> np.ndarray:
 def technique_uniforms(tech, scene: Scene, params: dict | None = None) -> dict:
     """The scene's lighting and light, overridden by the technique's parameter values, with
     the products the shaders use (:func:`lighting_products`)."""
-    uniforms = scene.lighting.uniforms()
+    from bumpkit.techniques.lighting import SHARED_UNIFORM_DEFAULTS
+
+    uniforms = {**SHARED_UNIFORM_DEFAULTS, **scene.lighting.uniforms()}
     uniforms["light_eye"] = tuple(float(c) for c in scene.light_eye)
     uniforms.update(tech.uniforms(params))
     uniforms.update(lighting_products(uniforms))

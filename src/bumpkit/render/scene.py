@@ -31,6 +31,7 @@ class SurfaceMaps:
     gloss: np.ndarray | None = None     # (H, W) gloss in [0, 1], mapped to K_shi
     decal: np.ndarray | None = None     # (H, W, 4) decal colour + alpha
     normal: np.ndarray | None = None    # (H, W, 4) signed normal + height, instead of one made from ``height``
+    metallic_roughness: np.ndarray | None = None  # (H, W, 4) glTF's: G roughness, B metallic (times the factors)
     color_wrap: str = "clamp"           # s: clamp | repeat | mirror (ggsample09 clamps; tiling materials repeat)
     color_wrap_t: str | None = None     # t, when it differs from s (glTF samplers)
     color_filter: str = "linear"        # linear | nearest (magnification and minification)

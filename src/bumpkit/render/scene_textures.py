@@ -2,7 +2,8 @@
 first use and cached: a program binds only the samplers it declares.
 
 Missing optional maps get neutral stand-ins, so every technique runs on every map set:
-specular white (K_spec unchanged), gloss 0.5, decal fully transparent. A material without
+specular white (K_spec unchanged), gloss 0.5, decal fully transparent, metallic-roughness
+white (the factors unchanged). A material without
 a normal map gets one made from its heights: +Y up for every technique, the original
 program's own (y-down) map for the ggsample09 family (the ``material_normal_map`` build
 option, :func:`bumpkit.maps.material_normal_map`).
@@ -63,6 +64,9 @@ class SceneTextures:
         if name == "gloss_map":
             gloss = maps.gloss if maps.gloss is not None else np.full((1, 1), 0.5, np.float32)
             return scalar_texture(ctx, gloss, repeat=True, mipmaps=False)
+        if name == "metallic_roughness_map":
+            mr = maps.metallic_roughness if maps.metallic_roughness is not None else np.ones((1, 1, 4), np.float32)
+            return color_texture(ctx, mr, repeat=True, mipmaps=True)
         if name == "decal_map":
             decal = maps.decal if maps.decal is not None else np.zeros((1, 1, 4), np.float32)
             return color_texture(ctx, decal, repeat=False)
@@ -76,9 +80,7 @@ class SceneTextures:
                 height = gaussian_blur(height, sigma=sigma, border="wrap")
             return scalar_texture(ctx, height, repeat=True, mipmaps=True)
         if name == "offset_map":
-            from bumpkit.maps.blinn_offsets import blinn_offsets
-
-            return signed_texture(ctx, blinn_offsets(maps.height, nz=self.nz, y="up"), repeat=True)
+            return signed_texture(ctx, self._blinn_offsets(), repeat=True)
         if name == "normalize_cube":
             from bumpkit.maps.cube_map import normalization_cube_map
 
@@ -87,6 +89,20 @@ class SceneTextures:
                 raise InputError(f"cube map size {size}: must be a power of two from 1 to 2048")
             return cube_texture(ctx, normalization_cube_map(size, bits=None))
         raise KeyError(f"no texture for sampler {name!r}")
+
+    def _blinn_offsets(self) -> np.ndarray:
+        """Blinn's (b_u, b_v): from a given normal map n (normalize(b_u, b_v, 1) = n, so
+        b = n.xy / n.z; a loaded model's own map), else from the heights; a height map
+        smaller than 2 x 2 (a model without one) is flat: zero offsets."""
+        maps = self.maps
+        if maps.normal is not None:
+            n = maps.normal
+            return (n[..., :2] / np.maximum(n[..., 2:3], 1e-3)).astype(np.float32)
+        if min(maps.height.shape[:2]) < 2:
+            return np.zeros((1, 1, 2), np.float32)
+        from bumpkit.maps.blinn_offsets import blinn_offsets
+
+        return blinn_offsets(maps.height, nz=self.nz, y="up")
 
     def _color(self, options):
         ctx, maps = self.ctx, self.maps

@@ -1,10 +1,22 @@
-"""The lighting core's parameters (techniques.md §1), shared by every technique.
+"""The lighting cores' parameters (techniques.md §1), shared by every technique.
 
-Defaults are ggsample09.frag's constants; each is the uniform of the same name in
-``shaders/common/lighting.glsl``.
+``lighting`` picks the core: the lecture's Blinn-Phong (``shaders/common/lighting.glsl``,
+the default: every preset is lit as the lecture lights it) or glTF 2.0's
+metallic-roughness BRDF (``shaders/common/pbr.glsl``, the default of glTF models). The
+Blinn-Phong defaults are ggsample09.frag's constants; each parameter is the uniform of
+the same name (``shaders/common/material.glsl``).
 """
 
-from bumpkit.techniques.model import Parameter
+import math
+
+from bumpkit.techniques.model import Choice, Parameter
+
+LIGHTING_CORES = {"blinn-phong": {}, "pbr": {"LIGHTING_PBR": 1}}
+"""The ``lighting`` choice's options and the defines each builds the programs with."""
+
+LIGHTING = Choice("lighting", LIGHTING_CORES, "blinn-phong",
+                  "the lighting core: blinn-phong, the lecture's (§1); pbr, glTF 2.0's metallic-roughness BRDF "
+                  "(GGX, Smith height-correlated, Schlick; the default of glTF models)")
 
 LIGHTING_PARAMETERS = (
     Parameter("lamb", (0.2, 0.2, 0.2, 1.0), 0.0, 16.0, "L_amb: ambient light colour", components=4),
@@ -15,4 +27,12 @@ LIGHTING_PARAMETERS = (
     Parameter("kspec", (0.4, 0.4, 0.4, 1.0), 0.0, 1.0, "K_spec: specular reflectance (times the specular map)", components=4),
     Parameter("kshi", 40.0, 1.0, 1024.0, "K_shi: shininess, the Blinn-Phong exponent (the gloss map overrides it)"),
     Parameter("light_eye", (4.0, 5.0, 6.0), -1000.0, 1000.0, "direction towards the (directional) light, eye space", components=3),
+    LIGHTING,
+    Parameter("metallic", 0.0, 0.0, 1.0, "pbr core: 0 dielectric, 1 metal (glTF metallicFactor; a model's own by default)"),
+    Parameter("roughness", 0.5, 0.0, 1.0, "pbr core: perceptual roughness (glTF roughnessFactor; a model's own by default)"),
+    Parameter("light_intensity", math.pi, 0.0, 100.0,
+              "pbr core: the light's irradiance E (pi: a white matte surface facing the light reflects 1)"),
 )
+
+SHARED_UNIFORM_DEFAULTS = {p.name: p.default for p in LIGHTING_PARAMETERS if isinstance(p, Parameter) and p.uniform}
+"""Every shared uniform's default, sent with every draw (the GLSL initialisers are not relied on)."""

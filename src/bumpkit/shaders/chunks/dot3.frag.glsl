@@ -5,9 +5,11 @@
 // combined by one dot product. Diffuse only, like the combiners: no normalize() of L here.
 // DOT3_ALU replaces the cube lookup by normalize(), the shader-era path, for comparison.
 // N is decoded as every normal map is (common/normal_decode.glsl: formats, Y convention).
+// LIGHTING_PBR: the glTF core's diffuse lobe, c_diff E n.l / pi, instead of Blinn-Phong's.
 #include "common/surface.glsl"
 #include "common/shading_frame.glsl"
 #include "common/normal_decode.glsl"
+#include "common/pbr.glsl"
 
 vec4 shade_dot3(Surface s, ShadingFrame f)
 {
@@ -18,6 +20,11 @@ vec4 shade_dot3(Surface s, ShadingFrame f)
     vec3 light = texture(normalize_cube, f.light_raw).xyz;
 #endif
     float ndotl = max(dot(n, light), 0.0);
+#ifdef LIGHTING_PBR
+    // the glTF core's Lambert share with the looked-up light: diffuse only, as Dot3 is
+    return vec4(pbr_lambert(pbr_diffuse_color(s), ndotl), s.albedo.a);
+#else
     return s.albedo * (ambient_term + ndotl * diffuse_factor);
+#endif
 }
 #define STAGE_SHADE shade_dot3

@@ -4,13 +4,15 @@
 //   pass 2 (EMBOSS_PASS 2): the same shifted towards the light, h(u + l'x / r, v - l'y / r),
 //                           subtracted (the bitangent points up the image, against t)
 //   pass 3 (EMBOSS_PASS 3): the untextured surface with ordinary (diffuse) shading, added
-// so the result is  emboss_scale (h(p) - h(p + shift)) + K_amb L_amb + max(n.l, 0) K_diff L_diff.
+// so the result is  emboss_scale (h(p) - h(p + shift)) + K_amb L_amb + max(n.l, 0) K_diff L_diff
+// (LIGHTING_PBR: + E max(n.l, 0) / pi, the glTF core's diffuse lobe on white).
 // Its limits are the lesson: no relief where the light is head-on (l'xy = 0, no shift),
 // diffuse only, the shift is one texel at any distance (relief fades far away), and the
 // height is read from mip level 0 only.
 #include "common/surface.glsl"
 #include "common/shading_frame.glsl"
 #include "common/samplers.glsl"
+#include "common/pbr.glsl"
 
 uniform float emboss_scale = 4.0;
 
@@ -24,7 +26,11 @@ vec4 shade_emboss(Surface s, ShadingFrame f)
     return vec4(vec3(emboss_scale * textureLod(height_map, s.uv + shift, 0.0).r), 0.0);
 #else
     vec3 nn = vec3(0.0, 0.0, 1.0);
+#ifdef LIGHTING_PBR
+    return vec4(pbr_lambert(vec3(1.0), dot(nn, f.l)), 0.0);  // the glTF core's diffuse lobe, white
+#else
     return vec4((ambient_term + max(dot(nn, f.l), 0.0) * diffuse_factor).rgb, 0.0);
+#endif
 #endif
 }
 #define STAGE_SHADE shade_emboss

@@ -1,10 +1,15 @@
-// Gloss map, per pixel (techniques.md §2, §4): K_shi from the texel at s.uv (unit 3).
+// Gloss map, per pixel (techniques.md §2, §4): K_shi from the texel at s.uv (unit 3);
+// under the glTF core, the roughness of that K_shi (common/pbr.glsl).
 #include "common/surface.glsl"
 #include "common/shading_frame.glsl"
 #include "chunks/gloss_map.glsl"
+#include "common/pbr.glsl"
 
 void apply_gloss_map(inout Surface s, ShadingFrame f)
 {
     s.shininess = gloss_to_shininess(texture(gloss_map, s.uv).r);
+#ifdef LIGHTING_PBR
+    s.roughness = pbr_roughness_from_shininess(s.shininess);
+#endif
 }
 #define STAGE_GLOSS apply_gloss_map

@@ -1,14 +1,24 @@
 // Gouraud shading, fragment half (techniques.md §2): the slide's
 //   fc = texture(dmap, tc) * dc + texture(smap, tc) * sc
 // with s.albedo and s.specular standing for the two maps.
+// LIGHTING_PBR: the glTF core's BRDF from the vertex terms (chunks/gouraud.vert.glsl):
+//   F = f0 + (1 - f0) dc.y,   fc = (1 - F) c_diff dc.x + F dc.z
 #include "common/surface.glsl"
 #include "common/shading_frame.glsl"
+#include "common/pbr.glsl"
 
 in vec4 dc;
 in vec4 sc;
 
 vec4 shade_gouraud(Surface s, ShadingFrame f)
 {
+#ifdef LIGHTING_PBR
+    vec3 f0 = pbr_f0(s);
+    vec3 F = f0 + (1.0 - f0) * dc.y;
+    vec3 color = (1.0 - F) * pbr_diffuse_color(s) * dc.x + s.specular_mask * F * dc.z;
+    return vec4(color, s.albedo.a);
+#else
     return s.albedo * dc + s.specular_mask * s.specular * sc;
+#endif
 }
 #define STAGE_SHADE shade_gouraud

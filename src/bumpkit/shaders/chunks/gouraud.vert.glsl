@@ -1,10 +1,14 @@
 // Gouraud shading, vertex half (techniques.md §2, §4): the vertex stage computes the
 // diffuse and specular intensities dc, sc with the geometric normal; the fragment stage
 // only interpolates them. A gloss map, if used, is read here, per vertex.
+// LIGHTING_PBR: the glTF core's BRDF per vertex, as the parts that do not depend on the
+// maps (the fragment stage multiplies in c_diff and f0): dc = (E n.l / pi, (1 - v.h)^5,
+// E n.l D Vis, 0), sc = 0; the gloss map gives the roughness (common/pbr.glsl).
 #include "common/lighting.glsl"
+#include "common/pbr.glsl"
 #include "chunks/gloss_map.glsl"
 
-out vec4 dc;  // I_amb + I_diff without the colour map
+out vec4 dc;  // I_amb + I_diff without the colour map (glTF core: the terms above)
 out vec4 sc;  // I_spec without the specular map
 
 void gouraud_vertex(vec3 l_ts, vec3 h_ts, vec2 uv)
@@ -14,6 +18,23 @@ void gouraud_vertex(vec3 l_ts, vec3 h_ts, vec2 uv)
 #else
     float shininess = kshi;
 #endif
+#ifdef LIGHTING_PBR
+#ifdef GOURAUD_GLOSS_MAP
+    float alpha = pbr_alpha(pbr_roughness_from_shininess(shininess));
+#else
+    float alpha = pbr_alpha(roughness);
+#endif
+    vec3 n = vec3(0.0, 0.0, 1.0);
+    vec3 v = normalize(view_ts);
+    float nl = clamp(dot(n, l_ts), 0.0, 1.0);
+    float nv = clamp(dot(n, v), 0.0, 1.0);
+    float nh = clamp(dot(n, h_ts), 0.0, 1.0);
+    float vh = clamp(dot(v, h_ts), 0.0, 1.0);
+    float lit = light_intensity * nl;
+    dc = vec4(lit / PBR_PI, pow(1.0 - vh, 5.0), lit * pbr_distribution(nh, alpha) * pbr_visibility(nl, nv, alpha), 0.0);
+    sc = vec4(0.0);
+#else
     blinn_phong_terms(vec3(0.0, 0.0, 1.0), l_ts, h_ts, shininess, dc, sc);
+#endif
 }
 #define STAGE_VERTEX gouraud_vertex

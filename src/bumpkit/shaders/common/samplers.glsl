@@ -8,3 +8,4 @@ uniform sampler2D decal_map;      // unit 4: decal with alpha
 uniform sampler2D height_map;     // unit 5: height field, red channel, mipmapped
 uniform sampler2D offset_map;     // unit 6: Blinn's (b_u, b_v), signed
 uniform samplerCube normalize_cube; // unit 7: normalisation cube map (Dot3)
+uniform sampler2D metallic_roughness_map; // unit 8: glTF metallic-roughness, G roughness, B metallic

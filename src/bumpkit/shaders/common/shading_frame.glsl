@@ -8,6 +8,9 @@
 // n' = normalize(x t + y b + z n) is lit in eye space, as bakers that use MikkTSpace expect.
 #include "common/material.glsl"
 #include "common/surface.glsl"
+#include "common/lighting.glsl"
+#include "common/pbr.glsl"
+#include "common/tangent_space.glsl"
 
 in vec3 l;
 in vec3 h;
@@ -52,15 +55,32 @@ ShadingFrame shading_frame()
     return f;
 }
 
-// Shade a finished surface in the frame's lighting space. A double-sided surface seen
-// from behind is lit as its back: the normal turns round (glTF doubleSided).
+// Tangent space -> eye space at this pixel: the interpolated mesh frame (MikkTSpace), or
+// the lecture's sphere frame rebuilt from the interpolated normal (what the vertex stage
+// built per vertex, common/tangent_space.glsl).
+mat3 tangent_to_eye(ShadingFrame f)
+{
+#ifdef USE_VERTEX_TANGENT
+    return f.tbn;
+#else
+    return transpose(sphere_tangent_basis(normalize(normal_eye)));
+#endif
+}
+
+// Shade a finished surface with the lighting core the technique was built with:
+// LIGHTING_PBR glTF's BRDF (common/pbr.glsl) in eye space, otherwise the lecture's
+// Blinn-Phong in the frame's lighting space. A double-sided surface seen from behind is
+// lit as its back: the normal turns round (glTF doubleSided).
 vec4 shade_surface(Surface s, ShadingFrame f)
 {
 #ifdef DOUBLE_SIDED
     if (!gl_FrontFacing)
         s.normal = -s.normal;
 #endif
-#ifdef USE_VERTEX_TANGENT
+#ifdef LIGHTING_PBR
+    vec3 n = normalize(tangent_to_eye(f) * s.normal);
+    return shade_pbr(s, n, normalize(light_eye), normalize(-position_eye));
+#elif defined(USE_VERTEX_TANGENT)
     vec3 nl = normalize(light_eye);
     vec3 nh = normalize(nl + normalize(-position_eye));
     s.normal = normalize(f.tbn * s.normal);

@@ -1,6 +1,7 @@
 // Surface: the one record every fragment chunk reads and writes.
 // It starts with defaults that mean "no map": flat tangent-space normal (0, 0, 1),
-// white albedo, full specular, the material's K_shi, highlights everywhere, no shadow.
+// white albedo, full specular, the material's K_shi, highlights everywhere, no shadow, and
+// for the glTF core (common/pbr.glsl) the catalogue's metallic and roughness.
 // Chunks overwrite the fields they own; none relies on a local it did not declare.
 #include "common/material.glsl"
 
@@ -12,6 +13,8 @@ struct Surface {
     float shininess;     // K_shi (gloss map, §2)
     float specular_mask; // 0 removes the highlight (ggsample09: only where height == 0)
     float light;         // 1 lit, 0 in the self-shadow of the height field (§7, §8)
+    float metallic;      // glTF core: 0 dielectric, 1 metal
+    float roughness;     // glTF core: perceptual roughness (alpha = roughness^2)
 };
 
 Surface surface_defaults(vec2 uv)
@@ -24,5 +27,7 @@ Surface surface_defaults(vec2 uv)
     s.shininess = kshi;
     s.specular_mask = 1.0;
     s.light = 1.0;
+    s.metallic = metallic;
+    s.roughness = roughness;
     return s;
 }

@@ -32,6 +32,9 @@ void main()
 #ifdef STAGE_GLOSS
     STAGE_GLOSS(s, f);      // gloss map (§2)
 #endif
+#ifdef STAGE_MATERIAL
+    STAGE_MATERIAL(s, f);   // glTF metallic-roughness, for either lighting core
+#endif
 #ifdef STAGE_HIGHLIGHT
     STAGE_HIGHLIGHT(s, f);  // where highlights may appear (ggsample09's seas)
 #endif

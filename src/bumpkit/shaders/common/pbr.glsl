@@ -1,0 +1,98 @@
+// glTF 2.0's metallic-roughness BRDF, the second lighting core beside the lecture's
+// Blinn-Phong (common/lighting.glsl); README "Lighting cores". The glTF 2.0 specification,
+// Appendix B, with base colour c, metallic m, perceptual roughness r, alpha = r^2 and unit
+// n, l, v, h = normalize(l + v), every dot product clamped to [0, 1]:
+//   c_diff = mix(c, 0, m)       f0 = mix(0.04 k_spec, c, m)   metals: no diffuse, tinted specular
+//   F   = f0 + (1 - f0) (1 - v.h)^5                                         Schlick's Fresnel
+//   D   = alpha^2 / (pi ((n.h)^2 (alpha^2 - 1) + 1)^2)                      GGX (Trowbridge-Reitz)
+//   Vis = 1 / (2 (n.l sqrt((n.v)^2 (1 - alpha^2) + alpha^2) + n.v sqrt((n.l)^2 (1 - alpha^2) + alpha^2)))
+//                                     Smith's height-correlated G / (4 n.l n.v), 0 where the sum is 0
+//   f   = (1 - F) c_diff / pi + F D Vis
+// A directional light of irradiance E (light_intensity) from l reflects f E n.l. k_spec is
+// the specular map's colour (1 without one; glTF materials have none), which scales the
+// dielectric 4 %, as KHR_materials_specular's colour does. r is clamped to PBR_MIN_ROUGHNESS
+// so that D stays finite on a perfect mirror.
+#include "common/material.glsl"
+#include "common/surface.glsl"
+
+const float PBR_PI = 3.14159265358979;
+const float PBR_DIELECTRIC_F0 = 0.04;
+const float PBR_MIN_ROUGHNESS = 0.03;
+
+float pbr_alpha(float perceptual_roughness)
+{
+    float r = clamp(perceptual_roughness, PBR_MIN_ROUGHNESS, 1.0);
+    return r * r;
+}
+
+vec3 pbr_f0(Surface s)
+{
+    return mix(min(PBR_DIELECTRIC_F0 * s.specular.rgb, vec3(1.0)), s.albedo.rgb, s.metallic);
+}
+
+vec3 pbr_diffuse_color(Surface s)
+{
+    return s.albedo.rgb * (1.0 - s.metallic);
+}
+
+vec3 pbr_fresnel(vec3 f0, float vh)
+{
+    return f0 + (1.0 - f0) * pow(1.0 - vh, 5.0);
+}
+
+float pbr_distribution(float nh, float alpha)
+{
+    float a2 = alpha * alpha;
+    float d = nh * nh * (a2 - 1.0) + 1.0;
+    return a2 / (PBR_PI * d * d);
+}
+
+float pbr_visibility(float nl, float nv, float alpha)
+{
+    float a2 = alpha * alpha;
+    float sum = nl * sqrt(nv * nv * (1.0 - a2) + a2) + nv * sqrt(nl * nl * (1.0 - a2) + a2);
+    return sum > 0.0 ? 0.5 / sum : 0.0;
+}
+
+// The BRDF's two lobes for one light direction, times n.l: (1 - F) n.l / pi (multiply by
+// c_diff) and F D Vis n.l.
+void pbr_lobes(Surface s, vec3 n, vec3 l, vec3 v, out vec3 diffuse, out vec3 specular)
+{
+    vec3 h = normalize(l + v);
+    float nl = clamp(dot(n, l), 0.0, 1.0);
+    float nv = clamp(dot(n, v), 0.0, 1.0);
+    float nh = clamp(dot(n, h), 0.0, 1.0);
+    float vh = clamp(dot(v, h), 0.0, 1.0);
+    float alpha = pbr_alpha(s.roughness);
+    vec3 F = pbr_fresnel(pbr_f0(s), vh);
+    diffuse = (1.0 - F) * nl / PBR_PI;
+    specular = F * pbr_distribution(nh, alpha) * pbr_visibility(nl, nv, alpha) * nl;
+}
+
+// The directional light's share of the picture: f E n.l, in the shadow of the height field
+// (s.light) and where highlights may be (s.specular_mask). n, l, v: unit, one space.
+vec3 pbr_punctual(Surface s, vec3 n, vec3 l, vec3 v)
+{
+    vec3 diffuse, specular;
+    pbr_lobes(s, n, l, v, diffuse, specular);
+    return light_intensity * s.light * (diffuse * pbr_diffuse_color(s) + s.specular_mask * specular);
+}
+
+// Lambert's share alone (the diffuse-only techniques, Dot3 and emboss): c_diff E n.l / pi.
+vec3 pbr_lambert(vec3 diffuse_color, float nl)
+{
+    return diffuse_color * light_intensity * max(nl, 0.0) / PBR_PI;
+}
+
+// Roughness from the lecture's K_shi by the inverse of bumpkit.mesh.pbr's rule
+// K_shi = 2 / r^4 - 2: r = (2 / (K_shi + 2))^(1/4). A gloss map drives the glTF core
+// through it.
+float pbr_roughness_from_shininess(float k_shi)
+{
+    return pow(2.0 / (max(k_shi, 0.0) + 2.0), 0.25);
+}
+
+vec4 shade_pbr(Surface s, vec3 n, vec3 l, vec3 v)
+{
+    return vec4(pbr_punctual(s, n, l, v), s.albedo.a);
+}
