@@ -4,8 +4,23 @@ before and after every test that uses it (moderngl's own test-suite does the sam
 from __future__ import annotations
 
 import os
+import shutil
+import tempfile
 
 import pytest
+
+
+def pytest_configure(config):
+    # bumpkit.cache writes to the user's cache folder; a test session gets its own, so that
+    # it computes what it checks and leaves nothing behind
+    config._bumpkit_cache = tempfile.mkdtemp(prefix="bumpkit-test-cache-")
+    os.environ["BUMPKIT_CACHE_DIR"] = config._bumpkit_cache
+
+
+def pytest_unconfigure(config):
+    folder = getattr(config, "_bumpkit_cache", None)
+    if folder:
+        shutil.rmtree(folder, ignore_errors=True)
 
 
 @pytest.fixture(scope="session")

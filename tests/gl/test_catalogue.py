@@ -148,7 +148,7 @@ def test_every_chunk_file_is_used_by_a_technique():
     techniques = [*CATALOGUE.values(), *material_techniques()]
     used = {c.rsplit("/", 1)[-1] for t in techniques for c in t.chunks}
     chunk_files = {name for name in glsl_files() if name.endswith((".frag.glsl", ".vert.glsl", ".tesc.glsl", ".tese.glsl"))}
-    programs = {"surface.frag.glsl", "surface.vert.glsl"}
+    programs = {child.name for child in resources.files("bumpkit").joinpath("shaders", "programs").iterdir()}
     assert chunk_files - programs <= used | {n for n in chunk_files if n.startswith(("displacement", "programs"))}
 
 

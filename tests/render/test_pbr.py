@@ -1,4 +1,5 @@
-"""The glTF lighting core (shaders/common/pbr.glsl): pixels of a camera-facing quad equal
+"""The glTF lighting core (shaders/common/pbr.glsl), its directional light alone
+(environment none; tests/render/test_environment.py has the rest): pixels of a camera-facing quad equal
 the specification's BRDF evaluated in numpy (tests/render/pbr_model.py), glTF's
 metallic-roughness texture reaches it through its B and G channels, the same material
 under the lecture's core follows bumpkit.mesh.pbr's rule, and every technique of the bump
@@ -50,7 +51,8 @@ def eye_view(scene, px, py) -> np.ndarray:
 @pytest.mark.parametrize("normal, light, roughness, metallic, base", SAMPLES)
 def test_brdf_equals_the_specification_at_sample_points(renderer, normal, light, roughness, metallic, base):
     renderer.resize(SIZE)
-    scene = Scene(mesh=quad(), maps=flat_normal_maps((*base, 1.0), normal), light_eye=light, normal_format="rgba32f")
+    scene = Scene(mesh=quad(), maps=flat_normal_maps((*base, 1.0), normal), light_eye=light, normal_format="rgba32f",
+                  environment=None)
     params = {"lighting": "pbr", "roughness": roughness, "metallic": metallic, "light_intensity": LIGHT}
     image = renderer.render(scene, "normal-map", 0.0, params).astype(np.float64) / 255.0
     inside = 0
@@ -66,7 +68,8 @@ def test_the_core_is_not_blinn_phong(renderer):
     """The check above can fail: the lecture's core gives other pixels at the same point."""
     renderer.resize(SIZE)
     normal, light, roughness, metallic, base = SAMPLES[0]
-    scene = Scene(mesh=quad(), maps=flat_normal_maps((*base, 1.0), normal), light_eye=light, normal_format="rgba32f")
+    scene = Scene(mesh=quad(), maps=flat_normal_maps((*base, 1.0), normal), light_eye=light, normal_format="rgba32f",
+                  environment=None)
     image = renderer.render(scene, "normal-map", 0.0, {"light_intensity": LIGHT}).astype(np.float64) / 255.0
     expected = punctual(normal, light, eye_view(scene, 32, 32), base, metallic, roughness, LIGHT)
     assert np.abs(image[32, 32, :3] - expected).max() > 0.05
@@ -85,7 +88,7 @@ TEXEL = (0.1, 0.6, 0.8, 1.0)  # R (occlusion) unused, G roughness, B metallic
 def test_metallic_roughness_texture_feeds_the_core_through_b_and_g(renderer):
     renderer.resize(SIZE)
     material, maps = metallic_roughness_material(TEXEL)
-    scene = Scene(mesh=quad(), maps=maps, light_eye=(0.2, 0.3, 1.0))
+    scene = Scene(mesh=quad(), maps=maps, light_eye=(0.2, 0.3, 1.0), environment=None)
     params = {"lighting": "pbr", "metallic": 0.9, "roughness": 0.7, "light_intensity": LIGHT}
     image = renderer.render(scene, material_technique(material), 0.0, params).astype(np.float64) / 255.0
     for px, py in PIXELS:

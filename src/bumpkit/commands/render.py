@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from bumpkit.commands.look_options import add_look_options
+from bumpkit.commands.look_options import add_look_options, apply_scene_look, environment_paths
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.commands.scene_options import (
     add_map_options, add_technique_options, apply_scene_file, build_scene, check_inputs, input_paths, model_file,
@@ -55,7 +55,8 @@ def run(args: argparse.Namespace) -> int:
         animation_format(args.animate, size=args.size)
     elif args.output is not None:
         picture_format(args.output)
-    check_outputs([args.animate if args.animate is not None else args.output], force=args.force, protect=input_paths(args))
+    check_outputs([args.animate if args.animate is not None else args.output], force=args.force,
+                  protect=[*input_paths(args), *environment_paths(args)])
     renderer = Renderer(size=args.size)  # early: no OpenGL should fail before any work
     if model is not None:
         from bumpkit.render.model_scene import model_scene
@@ -64,10 +65,11 @@ def run(args: argparse.Namespace) -> int:
                                                technique=args.technique)
     else:
         scene = build_scene(args, preset)
+    scene = apply_scene_look(args, scene)
     if args.animate is not None:
         from bumpkit.commands.demo import write_animation
 
-        path = write_animation(renderer, scene, technique, args.animate, fps=args.fps, params=params, protect=input_paths(args))
+        path = write_animation(renderer, scene, technique, args.animate, fps=args.fps, params=params, protect=[*input_paths(args), *environment_paths(args)])
         print(path)
         return 0
     if args.seconds is not None:
@@ -76,6 +78,6 @@ def run(args: argparse.Namespace) -> int:
         phase = preset.phase if args.time is None else args.time
     output = args.output or Path(f"{model.stem if model is not None else preset.name}.png")
     image = renderer.render(scene, technique, phase, params)
-    save_picture(output, image, background=scene.clear_color, protect=input_paths(args))
+    save_picture(output, image, background=scene.clear_color, protect=[*input_paths(args), *environment_paths(args)])
     print(output)
     return 0

@@ -13,7 +13,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from bumpkit.commands.look_options import add_look_options
+from bumpkit.commands.look_options import add_look_options, apply_scene_look
 from bumpkit.commands.outputs import add_force_option, check_outputs
 from bumpkit.commands.scene_options import (
     add_map_options, add_technique_options, apply_scene_file, build_scene, check_inputs, input_paths, print_listing,
@@ -74,7 +74,7 @@ def view_options(args):
     mesh_spec = args.mesh if args.mesh is not None and args.mesh not in STAGES else None
     if mesh_spec is not None:
         args.mesh = None
-    scene = build_scene(args, preset)
+    scene = apply_scene_look(args, build_scene(args, preset))
     stage_name = args.mesh or preset.mesh
     partner = None
     if preset.compare_with is not None and args.technique in (None, preset.technique):

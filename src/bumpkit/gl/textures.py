@@ -21,8 +21,14 @@ SAMPLER_UNITS = {
     "offset_map": 6,
     "normalize_cube": 7,
     "metallic_roughness_map": 8,
+    "environment_specular": 9,
+    "brdf_lut": 10,
 }
-"""The same table as ``shaders/common/samplers.glsl``: ggsample09's units 0 and 1 first."""
+"""Every sampler of every shader and its unit (``shaders/common/samplers.glsl`` and, for the
+environment's, ``shaders/common/environment.glsl``): ggsample09's units 0 and 1 first."""
+
+ENVIRONMENT_SAMPLERS = frozenset({"environment_specular", "brdf_lut"})
+"""The samplers the scene's environment fills (the renderer's, not a material's)."""
 
 _FLOAT_DTYPES = {"rgba16f": "f2", "rgba32f": "f4"}
 
@@ -117,6 +123,21 @@ def normal_texture(ctx, normal_map: np.ndarray, fmt: str = "rgba8"):
         raise ValueError(f"unknown normal map format {fmt!r}")
     tex = ctx.texture((w, h), 4, np.ascontiguousarray(data).tobytes(), dtype=dtype)
     return _sampling(ctx, tex, repeat=True)
+
+
+def float_texture_levels(ctx, levels: list[np.ndarray], *, repeat_x: bool = True, dtype: str = "f2"):
+    """A float texture (RGB or RG) whose mip levels are given, each half the last (e.g. an
+    environment's prefiltered chain); trilinear, ``repeat_x`` wraps s, t is clamped."""
+    base = np.ascontiguousarray(levels[0], dtype=np.float32)
+    h, w, components = base.shape
+    tex = ctx.texture((w, h), components, base.astype(dtype).tobytes(), dtype=dtype)
+    tex.build_mipmaps(0, len(levels) - 1)  # allocates the chain; each level is then overwritten
+    for i, level in enumerate(levels[1:], start=1):
+        tex.write(np.ascontiguousarray(level, dtype=np.float32).astype(dtype).tobytes(), level=i)
+    tex.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR) if len(levels) > 1 else (ctx.LINEAR, ctx.LINEAR)
+    tex.repeat_x = repeat_x
+    tex.repeat_y = False
+    return tex
 
 
 def cube_texture(ctx, faces: np.ndarray):

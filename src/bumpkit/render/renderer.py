@@ -20,12 +20,14 @@ import numpy as np
 
 from bumpkit.gl.context import create_headless_context
 from bumpkit.gl.programs import ProgramCache
-from bumpkit.gl.textures import SAMPLER_UNITS
+from bumpkit.gl.textures import ENVIRONMENT_SAMPLERS, SAMPLER_UNITS
 from bumpkit.mesh import Mesh
 from bumpkit.render.camera import gl_matrix, normal_matrix
 from bumpkit.render.scene import Scene
 from bumpkit.render.scene_textures import SceneTextures
 
+OUTPUT_DEFINES = ("LIGHTING_PBR",)
+"""The technique's defines the background program shares: how the picture is encoded."""
 _GL_SAMPLE_ALPHA_TO_COVERAGE = 0x809E
 _GL_SAMPLE_ALPHA_TO_ONE = 0x809F
 _GGSAMPLE09_SAMPLERS = {"color": SAMPLER_UNITS["color"], "normal": SAMPLER_UNITS["normal"]}
@@ -68,6 +70,7 @@ class Renderer:
         self._textures: dict[tuple, SceneTextures] = {}
         self._members: dict[int, tuple[object, frozenset]] = {}
         self._targets: dict[str, object] = {}
+        self._environments: dict[int, tuple[object, dict]] = {}
         self.fbo = None
         self.size = (0, 0)
         self.resize(size)
@@ -181,6 +184,36 @@ class Renderer:
         self._vaos[key] = (program, mesh, vao)
         return vao
 
+    def _environment(self, scene: Scene) -> dict:
+        """The scene environment's textures and uniforms on this context, made once per
+        environment (the prefiltered chain as one mipmapped float texture, the split-sum
+        table, the irradiance coefficients)."""
+        from bumpkit.gl.textures import float_texture_levels
+        from bumpkit.render.environment import resolve, split_sum_table
+
+        env = resolve(scene.environment)
+        if env is None:
+            raise ValueError("a program samples the environment, but the scene has none")
+        entry = self._environments.get(id(env))
+        if entry is None or entry[0] is not env:
+            lighting = env.lighting()
+            textures = {
+                "environment_specular": float_texture_levels(self.ctx, list(lighting.specular), repeat_x=True),
+                "brdf_lut": float_texture_levels(self.ctx, [split_sum_table()], repeat_x=False, dtype="f4"),
+                "sh_irradiance": np.ascontiguousarray(lighting.irradiance, np.float32).tobytes(),
+                "environment_levels": float(len(lighting.specular)),
+            }
+            if entry is not None:
+                self._release_environment(entry[1])
+            entry = (env, textures)
+            self._environments[id(env)] = entry
+        return entry[1]
+
+    @staticmethod
+    def _release_environment(textures: dict) -> None:
+        for name in ENVIRONMENT_SAMPLERS:
+            textures[name].release()
+
     def textures_for(self, maps, *, nz: float, normal_format: str) -> SceneTextures:
         """The texture set of one map set, made once per maps/nz/format."""
         key = (id(maps), nz, normal_format)
@@ -219,10 +252,22 @@ class Renderer:
         for name, data in matrices.items():
             if name in active:
                 program[name].write(data)
+        environment = self._environment(scene) if ENVIRONMENT_SAMPLERS & active else None
         for name, unit in SAMPLER_UNITS.items():
             if name in active:
                 program[name].value = unit
-                item.textures.get(name, **item.texture_options.get(name, {})).use(unit)
+                if name in ENVIRONMENT_SAMPLERS:
+                    environment[name].use(unit)
+                else:
+                    item.textures.get(name, **item.texture_options.get(name, {})).use(unit)
+        if environment is not None:
+            if "sh_irradiance" in active:
+                program["sh_irradiance"].write(environment["sh_irradiance"])
+            if "environment_levels" in active:
+                program["environment_levels"].value = environment["environment_levels"]
+            if "eye_to_world" in active:
+                # the view's rotation turned back: eye-space vectors to the environment's world
+                program["eye_to_world"].write(np.asarray(scene.camera.view()[:3, :3].T, np.float32).T.tobytes())
         clock = {"anim_phase": phase, "anim_time": phase * scene.cycle_seconds,
                  "viewport_size": (float(self.size[0]), float(self.size[1]))}
         for name, value in (*clock.items(), *item.uniforms.items()):
@@ -303,6 +348,8 @@ class Renderer:
         kind = "float" if tech.passes else ("msaa" if tech.samples else "final")
         target = self._target(kind)
         self._begin(target, scene)
+        if scene.background == "environment":
+            self._draw_background(scene, tech.resolve(params)[0], technique_uniforms(tech, scene, params))
 
         statics = list(self._object_draws(scene))
         for obj_tech, item in statics:
@@ -336,6 +383,40 @@ class Renderer:
         if target is not self.fbo:
             self.ctx.copy_framebuffer(self.fbo, target)
 
+    def _draw_background(self, scene: Scene, technique_defines: dict, technique_values: dict) -> None:
+        """The environment behind everything: a viewport-filling triangle at the far plane,
+        no depth test or writes, output encoded as the technique's (its tone map)."""
+        from bumpkit.gl.programs import ProgramRecipe
+        from bumpkit.render.environment import resolve
+
+        if resolve(scene.environment) is None:
+            raise ValueError("background 'environment' needs an environment (the scene has none)")
+        defines = {k: v for k, v in technique_defines.items() if k in OUTPUT_DEFINES}
+        program = self.programs.get(ProgramRecipe(vertex="programs/background.vert.glsl",
+                                                  fragment="programs/background.frag.glsl",
+                                                  defines=tuple(sorted({**defines, "ENVIRONMENT_LIGHT": 1}.items()))))
+        active = self.members(program)
+        environment = self._environment(scene)
+        for name in ENVIRONMENT_SAMPLERS & active:
+            program[name].value = SAMPLER_UNITS[name]
+            environment[name].use(SAMPLER_UNITS[name])
+        uniforms = {"environment_levels": environment["environment_levels"],
+                    "environment_intensity": technique_values["environment_intensity"]}
+        for name, value in uniforms.items():
+            if name in active:
+                program[name].value = value
+        if "eye_to_world" in active:
+            program["eye_to_world"].write(np.asarray(scene.camera.view()[:3, :3].T, np.float32).T.tobytes())
+        if "inverse_projection" in active:
+            program["inverse_projection"].write(gl_matrix(np.linalg.inv(scene.camera.projection(self.aspect))))
+        vao = self._vaos.get(("background", id(program)))
+        if vao is None or vao[0] is not program:
+            vao = (program, None, self.ctx.vertex_array(program, []))
+            self._vaos[("background", id(program))] = vao
+        self.ctx.disable(self.ctx.DEPTH_TEST)
+        vao[2].render(vertices=3)
+        self.ctx.enable(self.ctx.DEPTH_TEST)
+
     def _constants(self, uniforms: dict) -> dict:
         """The defines that compile the lighting values in, when specialising."""
         return lighting_constants(uniforms) if self.specialise else {}
@@ -348,6 +429,9 @@ class Renderer:
             gpu.ibo.release()
         for textures in self._textures.values():
             textures.release()
+        for _, textures in self._environments.values():
+            self._release_environment(textures)
+        self._environments.clear()
         self.programs.release()
         self._release_framebuffers()
         self._vaos.clear()
@@ -374,6 +458,10 @@ class _ObjectView:
     @property
     def double_sided(self):
         return self.obj.double_sided
+
+    @property
+    def environment(self):
+        return self.scene.environment
 
     normal_format = "rgba8"
 

@@ -12,6 +12,7 @@ from bumpkit.render.camera import Camera, rotate_y
 from bumpkit.render.material import Lighting
 
 NORMAL_FORMATS = ("rgba8", "rgba16f", "rgba32f")
+BACKGROUNDS = ("color", "environment")
 
 
 @dataclass(frozen=True)
@@ -78,8 +79,14 @@ class Scene:
     base_model: tuple = tuple(np.identity(4).ravel())  # placed before turning (a tilt)
     extras: tuple[SceneObject, ...] = ()
     double_sided: bool = False
+    # the glTF core's image-based light: "default" (the built-in studio), None (the
+    # directional light only) or a bumpkit.render.environment.Environment
+    environment: object = "default"
+    background: str = "color"  # color: the clear colour (alpha 0); environment: the environment, opaque
 
     def __post_init__(self):
+        if self.background not in BACKGROUNDS:
+            raise ValueError(f"background {self.background!r}: choose from {', '.join(BACKGROUNDS)}")
         if self.normal_format not in NORMAL_FORMATS:
             raise ValueError(f"normal format {self.normal_format!r}: choose from {', '.join(NORMAL_FORMATS)}")
 

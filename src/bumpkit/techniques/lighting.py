@@ -32,6 +32,7 @@ LIGHTING_PARAMETERS = (
     Parameter("roughness", 0.5, 0.0, 1.0, "pbr core: perceptual roughness (glTF roughnessFactor; a model's own by default)"),
     Parameter("light_intensity", math.pi, 0.0, 100.0,
               "pbr core: the light's irradiance E (pi: a white matte surface facing the light reflects 1)"),
+    Parameter("environment_intensity", 1.0, 0.0, 64.0, "pbr core: scales the environment's light (and the background)"),
 )
 
 SHARED_UNIFORM_DEFAULTS = {p.name: p.default for p in LIGHTING_PARAMETERS if isinstance(p, Parameter) and p.uniform}

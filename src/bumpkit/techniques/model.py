@@ -144,6 +144,8 @@ class Technique:
             defines["OUTPUT_OPAQUE"] = 1
         if scene is not None:
             defines.update(scene_defines(scene))
+            if "LIGHTING_PBR" not in defines:
+                defines.pop("ENVIRONMENT_LIGHT", None)  # only the glTF core samples the environment
         defines.update(extra or {})
         return ProgramRecipe(vertex=self.vertex, fragment=self.fragment, tess_control=self.tess_control,
                              tess_evaluation=self.tess_evaluation, defines=tuple(sorted(defines.items())),
@@ -176,7 +178,7 @@ RECIPE_DEFINES = ("OUTPUT_OPAQUE",)
 """Defines :meth:`Technique.recipe` adds from the technique's kind (opaque or not)."""
 
 SCENE_DEFINES = ("NORMAL_MAP_SIGNED", "USE_VERTEX_TANGENT", "USE_VERTEX_COLOR", "COLOR_MIRROR_S", "COLOR_MIRROR_T",
-                 "DOUBLE_SIDED")
+                 "DOUBLE_SIDED", "ENVIRONMENT_LIGHT")
 """Every define :func:`scene_defines` can produce."""
 
 
@@ -191,6 +193,8 @@ def scene_defines(scene) -> dict[str, object]:
         defines["USE_VERTEX_COLOR"] = 1
     if getattr(scene, "double_sided", False):
         defines["DOUBLE_SIDED"] = 1
+    if getattr(scene, "environment", None) is not None:
+        defines["ENVIRONMENT_LIGHT"] = 1  # kept by Technique.recipe for the glTF core only
     maps = getattr(scene, "maps", None)
     if maps is not None:
         # GL's mirrored repeat is not in moderngl's sampler API: the colour chunk mirrors uv

@@ -9,7 +9,9 @@
 #include "common/surface.glsl"
 #include "common/shading_frame.glsl"
 #include "common/normal_decode.glsl"
+#ifdef LIGHTING_PBR
 #include "common/pbr.glsl"
+#endif
 
 vec4 shade_dot3(Surface s, ShadingFrame f)
 {

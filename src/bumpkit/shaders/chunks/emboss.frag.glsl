@@ -12,7 +12,9 @@
 #include "common/surface.glsl"
 #include "common/shading_frame.glsl"
 #include "common/samplers.glsl"
+#ifdef LIGHTING_PBR
 #include "common/pbr.glsl"
+#endif
 
 uniform float emboss_scale = 4.0;
 

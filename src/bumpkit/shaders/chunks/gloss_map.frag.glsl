@@ -3,7 +3,9 @@
 #include "common/surface.glsl"
 #include "common/shading_frame.glsl"
 #include "chunks/gloss_map.glsl"
+#ifdef LIGHTING_PBR
 #include "common/pbr.glsl"
+#endif
 
 void apply_gloss_map(inout Surface s, ShadingFrame f)
 {

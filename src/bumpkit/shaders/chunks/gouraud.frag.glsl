@@ -5,7 +5,9 @@
 //   F = f0 + (1 - f0) dc.y,   fc = (1 - F) c_diff dc.x + F dc.z
 #include "common/surface.glsl"
 #include "common/shading_frame.glsl"
+#ifdef LIGHTING_PBR
 #include "common/pbr.glsl"
+#endif
 
 in vec4 dc;
 in vec4 sc;

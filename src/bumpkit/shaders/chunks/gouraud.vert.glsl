@@ -5,7 +5,9 @@
 // maps (the fragment stage multiplies in c_diff and f0): dc = (E n.l / pi, (1 - v.h)^5,
 // E n.l D Vis, 0), sc = 0; the gloss map gives the roughness (common/pbr.glsl).
 #include "common/lighting.glsl"
+#ifdef LIGHTING_PBR
 #include "common/pbr.glsl"
+#endif
 #include "chunks/gloss_map.glsl"
 
 out vec4 dc;  // I_amb + I_diff without the colour map (glTF core: the terms above)

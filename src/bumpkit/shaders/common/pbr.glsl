@@ -8,12 +8,16 @@
 //   Vis = 1 / (2 (n.l sqrt((n.v)^2 (1 - alpha^2) + alpha^2) + n.v sqrt((n.l)^2 (1 - alpha^2) + alpha^2)))
 //                                     Smith's height-correlated G / (4 n.l n.v), 0 where the sum is 0
 //   f   = (1 - F) c_diff / pi + F D Vis
-// A directional light of irradiance E (light_intensity) from l reflects f E n.l. k_spec is
+// A directional light of irradiance E (light_intensity) from l reflects f E n.l, and with
+// ENVIRONMENT_LIGHT the environment adds its share (pbr_environment, below). k_spec is
 // the specular map's colour (1 without one; glTF materials have none), which scales the
 // dielectric 4 %, as KHR_materials_specular's colour does. r is clamped to PBR_MIN_ROUGHNESS
 // so that D stays finite on a perfect mirror.
 #include "common/material.glsl"
 #include "common/surface.glsl"
+#ifdef ENVIRONMENT_LIGHT
+#include "common/environment.glsl"
+#endif
 
 const float PBR_PI = 3.14159265358979;
 const float PBR_DIELECTRIC_F0 = 0.04;
@@ -92,7 +96,43 @@ float pbr_roughness_from_shininess(float k_shi)
     return pow(2.0 / (max(k_shi, 0.0) + 2.0), 0.25);
 }
 
+#ifdef ENVIRONMENT_LIGHT
+// The environment's light by the split sum with Fdez-Aguera's multiple scattering
+// (JCGT 8(1), 2019), as the Khronos sample viewer lights glTF models:
+//   k_S = f0 + (max(1 - r, f0) - f0) (1 - n.v)^5,  FssEss = k_S A + B,
+//   Ems = 1 - (A + B),  F_avg = f0 + (1 - f0) / 21,  FmsEms = Ems FssEss F_avg / (1 - F_avg Ems),
+//   light = FssEss prefiltered(reflect) + (FmsEms + c_diff (1 - FssEss - FmsEms)) E(n) / pi
+// so a white dielectric in a uniform white environment reflects exactly 1 (white furnace).
+// irradiance = E(n) / pi and prefiltered come from common/environment.glsl (per pixel) or
+// from the vertex stage (Gouraud).
+vec3 pbr_environment_terms(Surface s, float nv, vec3 irradiance, vec3 prefiltered)
+{
+    vec2 ab = environment_split_sum(nv, s.roughness);
+    vec3 f0 = pbr_f0(s);
+    float r = clamp(s.roughness, 0.0, 1.0);
+    vec3 k_s = f0 + (max(vec3(1.0 - r), f0) - f0) * pow(1.0 - nv, 5.0);
+    vec3 fss_ess = k_s * ab.x + ab.y;
+    float ems = 1.0 - (ab.x + ab.y);
+    vec3 f_avg = f0 + (1.0 - f0) / 21.0;
+    vec3 fms_ems = ems * fss_ess * f_avg / (1.0 - f_avg * ems);
+    vec3 k_d = pbr_diffuse_color(s) * (1.0 - fss_ess - fms_ems);
+    return s.specular_mask * (fss_ess * prefiltered + fms_ems * irradiance) + k_d * irradiance;
+}
+
+vec3 pbr_environment(Surface s, vec3 n, vec3 v)
+{
+    float nv = clamp(dot(n, v), 0.0, 1.0);
+    vec3 r = reflect(-v, n);
+    return pbr_environment_terms(s, nv, environment_irradiance(eye_to_world * n),
+                                 environment_radiance(eye_to_world * r, s.roughness));
+}
+#endif
+
 vec4 shade_pbr(Surface s, vec3 n, vec3 l, vec3 v)
 {
-    return vec4(pbr_punctual(s, n, l, v), s.albedo.a);
+    vec3 color = pbr_punctual(s, n, l, v);
+#ifdef ENVIRONMENT_LIGHT
+    color += pbr_environment(s, n, v);
+#endif
+    return vec4(color, s.albedo.a);
 }

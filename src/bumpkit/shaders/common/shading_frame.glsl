@@ -9,7 +9,9 @@
 #include "common/material.glsl"
 #include "common/surface.glsl"
 #include "common/lighting.glsl"
+#ifdef LIGHTING_PBR
 #include "common/pbr.glsl"
+#endif
 #include "common/tangent_space.glsl"
 
 in vec3 l;

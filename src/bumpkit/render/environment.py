@@ -1,0 +1,142 @@
+"""Environments for image-based lighting: the built-in studio, files (``.hdr``, ``.exr``),
+and what the glTF core needs of them (``shaders/common/environment.glsl``).
+
+An :class:`Environment` is equirectangular linear radiance (:mod:`bumpkit.maps.environment_light`
+has the convention). Its :meth:`~Environment.lighting` (the GGX-prefiltered chain and the
+nine irradiance coefficients) and :func:`split_sum_table` are computed once per process
+and kept in the disk cache (:mod:`bumpkit.cache`), so a second run pays nothing.
+
+A scene's ``environment`` is ``"default"`` (the studio), ``None`` (punctual light only) or
+an :class:`Environment`.
+"""
+
+from __future__ import annotations
+
+import functools
+import threading
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from bumpkit.errors import InputError
+from bumpkit.maps import environment_light as ibl
+
+ENVIRONMENT_SUFFIXES = (".hdr", ".exr")
+SPECULAR_LEVELS = 6
+"""Mip levels of the prefiltered chain: level k is roughness k / (levels - 1)."""
+SPECULAR_WIDTH = 256
+LUT_SIZE = 64
+STUDIO_WIDTH = 512
+
+
+@dataclass(frozen=True)
+class EnvironmentLighting:
+    """What the shader samples: ``specular[k]`` (h, w, 3) float32 for roughness
+    k / (levels - 1), and ``irradiance`` (9, 3) float32 with E(n) / pi = sum c_i Y_i(n)."""
+
+    specular: tuple[np.ndarray, ...]
+    irradiance: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class Environment:
+    """Equirect radiance (H, W, 3) float32 (read-only), with a name for messages."""
+
+    radiance: np.ndarray
+    name: str = "environment"
+    _lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
+
+    def __post_init__(self):
+        r = self.radiance
+        if r.dtype != np.float32 or r.ndim != 3 or r.shape[2] != 3 or r.shape[0] < 2 or r.shape[1] < 4:
+            raise ValueError(f"{self.name}: radiance must be float32 (H >= 2, W >= 4, 3), got {r.dtype} {r.shape}")
+        r.flags.writeable = False
+
+    def lighting(self) -> EnvironmentLighting:
+        """The prefiltered chain and irradiance, computed (or read from the disk cache) once."""
+        with self._lock:
+            cached = getattr(self, "_lighting", None)
+            if cached is None:
+                key = ibl_cache_key(self.radiance)
+                arrays = _cached(key, lambda: _compute_lighting(self.radiance))
+                cached = EnvironmentLighting(
+                    specular=tuple(arrays[f"level{k}"] for k in range(SPECULAR_LEVELS)), irradiance=arrays["irradiance"])
+                object.__setattr__(self, "_lighting", cached)
+            return cached
+
+
+def ibl_cache_key(radiance: np.ndarray) -> str:
+    from bumpkit.cache import cache_key
+
+    return cache_key("ibl", radiance, SPECULAR_LEVELS, SPECULAR_WIDTH)
+
+
+def _cached(key, compute):
+    from bumpkit.cache import cached_arrays
+
+    return cached_arrays(key, compute)
+
+
+def _compute_lighting(radiance: np.ndarray) -> dict[str, np.ndarray]:
+    levels = ibl.prefilter_ggx(radiance, levels=SPECULAR_LEVELS, width=SPECULAR_WIDTH)
+    return {"irradiance": ibl.sh9_irradiance(radiance), **{f"level{k}": level for k, level in enumerate(levels)}}
+
+
+@functools.cache
+def split_sum_table() -> np.ndarray:
+    """:func:`bumpkit.maps.environment_light.brdf_lut`, computed once (memory and disk)."""
+    from bumpkit.cache import cache_key
+
+    arrays = _cached(cache_key("brdf-lut", LUT_SIZE), lambda: {"lut": ibl.brdf_lut(LUT_SIZE)})
+    lut = arrays["lut"]
+    lut.flags.writeable = False
+    return lut
+
+
+@functools.cache
+def studio() -> Environment:
+    """The built-in environment (:func:`bumpkit.maps.environment_light.studio_environment`)."""
+    return Environment(ibl.studio_environment(STUDIO_WIDTH), name="studio")
+
+
+def uniform(radiance: float = 1.0) -> Environment:
+    """The same radiance from every direction (a white furnace)."""
+    return Environment(np.full((8, 16, 3), radiance, np.float32), name=f"uniform {radiance:g}")
+
+
+def load_environment(path: Path) -> Environment:
+    """An equirectangular ``.hdr`` (Radiance RGBE) or ``.exr`` (RGB or RGBA, alpha ignored)
+    file, 2:1 wide; one-line :class:`InputError` otherwise."""
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix == ".hdr":
+        from bumpkit.io.radiance_hdr import read_radiance_hdr
+
+        pixels = read_radiance_hdr(path)
+    elif suffix == ".exr":
+        from bumpkit.io.float_images import read_float_image
+
+        pixels = read_float_image(path)
+        if pixels.shape[2] < 3:
+            pixels = np.repeat(pixels[..., :1], 3, axis=2)
+        pixels = pixels[..., :3]
+    else:
+        raise InputError(f"{path}: an environment must be an equirectangular .hdr or .exr file")
+    height, width = pixels.shape[:2]
+    if width != 2 * height:
+        raise InputError(f"{path}: an equirectangular environment is twice as wide as high, this one is {width}x{height}")
+    if height < 2:
+        raise InputError(f"{path}: the environment is too small ({width}x{height}; at least 4x2)")
+    if not np.isfinite(pixels).all() or (pixels < 0).any():
+        raise InputError(f"{path}: the environment holds negative or non-finite radiance")
+    return Environment(np.ascontiguousarray(pixels, dtype=np.float32), name=path.name)
+
+
+def resolve(environment):
+    """A scene's ``environment`` as an :class:`Environment` or None."""
+    if environment is None or isinstance(environment, Environment):
+        return environment
+    if environment == "default":
+        return studio()
+    raise ValueError(f"environment {environment!r}: 'default', None or an Environment")

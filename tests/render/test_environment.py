@@ -1,0 +1,126 @@
+"""Image-based lighting of the glTF core (shaders/common/environment.glsl): a white
+furnace, the split sum against numpy, metals that reflect something, the environment
+behind the scene where the equirect mapping says, and --environment none."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from bumpkit.mesh import ggsample09_sphere
+from bumpkit.mesh.model import MaterialDesc
+from bumpkit.render import Scene
+from bumpkit.render import environment as environments
+from bumpkit.render.model_scene import material_technique
+
+from .pbr_model import uniform_environment_light
+from .quad_scene import constant_maps, pixel_ray, quad
+from .test_pbr import PIXELS, SIZE, flat_normal_maps
+
+TOLERANCE = 2.0 / 255.0
+
+
+def displayed(linear):
+    """The picture's value of a linear radiance (no tone mapping)."""
+    return np.clip(linear, 0.0, 1.0)
+
+
+def sphere_scene(rgba, environment, **overrides) -> Scene:
+    return Scene(mesh=ggsample09_sphere(), maps=constant_maps(rgba, 0.0), environment=environment, turns_per_cycle=0.0,
+                 **overrides)
+
+
+def covered(image):
+    """Pixels the scene covers whole (alpha 1), in uint8 or float pictures."""
+    return image[..., 3] >= (1.0 if image.dtype.kind == "f" else 255)
+
+
+@pytest.mark.parametrize("roughness, metallic", [(1.0, 0.0), (0.5, 0.0), (0.3, 1.0)])
+def test_white_furnace(renderer, roughness, metallic):
+    """A white sphere inside a uniform environment of radiance L reflects L everywhere,
+    edges included: whatever the Fresnel and the roughness, nothing is lost or gained."""
+    renderer.resize(SIZE)
+    scene = sphere_scene((1.0, 1.0, 1.0, 1.0), environments.uniform(1.0))
+    params = {"lighting": "pbr", "roughness": roughness, "metallic": metallic, "light_intensity": 0.0,
+              "environment_intensity": 0.5}
+    image = renderer.render(scene, "phong", 0.0, params).astype(np.float64) / 255.0
+    inside = covered(image)
+    assert inside.mean() > 0.1
+    values = image[inside][:, :3]
+    np.testing.assert_allclose(values, displayed(0.5), atol=0.03 * displayed(0.5) + 1 / 255)
+
+
+@pytest.mark.parametrize("normal, roughness, metallic, base", [
+    ((0.0, 0.0, 1.0), 0.5, 1.0, (0.9, 0.6, 0.3)),
+    ((0.5, 0.3, 1.0), 0.3, 1.0, (0.5, 0.5, 0.5)),
+    ((-0.7, 0.2, 0.6), 0.7, 0.5, (0.2, 0.8, 0.4)),
+    ((0.2, -0.8, 0.5), 0.2, 0.0, (0.7, 0.3, 0.3)),
+])
+def test_split_sum_in_a_uniform_environment_equals_numpy(renderer, normal, roughness, metallic, base):
+    """Coloured metals and dielectrics at several n.v: the table is read at (n.v, roughness)."""
+    renderer.resize(SIZE)
+    radiance = 0.6
+    scene = Scene(mesh=quad(), maps=flat_normal_maps((*base, 1.0), normal), normal_format="rgba32f",
+                  environment=environments.uniform(radiance))
+    params = {"lighting": "pbr", "roughness": roughness, "metallic": metallic, "light_intensity": 0.0}
+    image = renderer.render(scene, "normal-map", 0.0, params).astype(np.float64) / 255.0
+    lut = environments.split_sum_table()
+    for px, py in PIXELS:
+        v = -pixel_ray(px, py, scene, SIZE)
+        expected = uniform_environment_light(lut, normal, v, base, metallic, roughness, radiance)
+        np.testing.assert_allclose(image[py, px, :3], displayed(expected), atol=TOLERANCE, err_msg=f"pixel {(px, py)}")
+
+
+def luminance(image) -> float:
+    rgb = image[covered(image)][:, :3].astype(np.float64) / 255.0
+    return float((rgb @ [0.2126, 0.7152, 0.0722]).mean())
+
+
+def metal_sphere(renderer, lighting, environment="default"):
+    material = MaterialDesc(name="silver", lighting="pbr", metallic=1.0, roughness=0.3)
+    scene = sphere_scene((0.95, 0.93, 0.88, 1.0), environment)
+    renderer.resize(SIZE)
+    return renderer.render(scene, material_technique(material), 0.0,
+                           {"lighting": lighting, "metallic": 1.0, "roughness": 0.3, "kspec": 1.0})
+
+
+def test_a_metal_sphere_under_the_default_environment_is_not_dark(renderer):
+    pbr = luminance(metal_sphere(renderer, "pbr"))
+    lecture = luminance(metal_sphere(renderer, "blinn-phong"))
+    assert pbr > 0.3 and pbr > 3 * lecture, (pbr, lecture)
+
+
+def test_environment_none_leaves_the_directional_light_alone(renderer):
+    with_light = luminance(metal_sphere(renderer, "pbr"))
+    punctual = luminance(metal_sphere(renderer, "pbr", environment=None))
+    assert punctual < 0.5 * with_light
+
+
+def test_the_background_shows_the_environment_where_the_mapping_says(renderer):
+    """Each background pixel is the environment's sharpest level in the direction the pixel
+    looks (the ggsample09 camera looks down -z, so eye and world agree), opaque."""
+    from bumpkit.maps.environment_light import sample_equirect
+
+    renderer.resize(SIZE)
+    env = environments.studio()
+    scene = replace(sphere_scene((1.0, 1.0, 1.0, 1.0), env), background="environment")
+    image = renderer.render(scene, "phong", 0.0, {"lighting": "pbr"}).astype(np.float64) / 255.0
+    assert np.all(image[..., 3] == 1.0)
+    level0 = env.lighting().specular[0].astype(np.float64)
+    checked = 0
+    for px, py in [(2, 2), (60, 3), (5, 60), (61, 61), (32, 1), (1, 32)]:
+        d = pixel_ray(px, py, scene, SIZE)
+        expected = sample_equirect(level0, d)
+        if expected.max() < 0.95:
+            np.testing.assert_allclose(image[py, px, :3], displayed(expected), atol=3 / 255, err_msg=f"pixel {(px, py)}")
+            checked += 1
+    assert checked >= 4
+
+
+def test_the_lecture_core_ignores_the_environment(renderer):
+    renderer.resize(SIZE)
+    lit = sphere_scene((0.8, 0.5, 0.3, 1.0), "default")
+    dark = sphere_scene((0.8, 0.5, 0.3, 1.0), None)
+    np.testing.assert_array_equal(renderer.render(lit, "phong", 0.0), renderer.render(dark, "phong", 0.0))
