@@ -43,6 +43,7 @@ class FakeScene:
     mesh: FakeMesh
     maps: FakeMaps = field(default_factory=FakeMaps)
     double_sided: bool = False
+    environment: object = None
 
 
 def _tiny_maps():
@@ -85,14 +86,14 @@ def test_every_combination_compiles(renderer, name):
 @pytest.mark.parametrize("name", sorted(CATALOGUE))
 def test_every_technique_compiles_with_the_pbr_core(renderer, name):
     """The shared ``lighting`` choice: each option of each of the technique's choices once
-    (the others at their defaults) on the model path (mesh tangents), and the defaults on
-    every kind of scene, with glTF's BRDF."""
+    (the others at their defaults) on the model path (mesh tangents) with the environment's
+    light, and the defaults on every kind of scene without it, with glTF's BRDF."""
     technique = get_technique(name)
     choices = [p for p in technique.parameters if isinstance(p, Choice)]
     one_at_a_time = [{c.name: option} for c in choices for option in c.options] or [{}]
     scenes = [scene for _, scene in itertools.islice(variants(technique), 5)]  # the first choice set's scenes
-    cases = [(params, FakeScene("rgba8", FakeMesh(np.zeros((1, 4))))) for params in one_at_a_time]
-    cases += [({}, scene) for scene in scenes]
+    cases = [(params, FakeScene("rgba8", FakeMesh(np.zeros((1, 4))), environment="default")) for params in one_at_a_time]
+    cases += [({}, scene) for scene in scenes]  # without an environment: the directional light alone
     for params, scene in cases:
         params = {**params, "lighting": "pbr"}
         for extra in [{}] + [p.defines for p in technique.passes]:
@@ -140,7 +141,7 @@ def material_techniques():
 def test_every_material_technique_compiles_with_either_core(renderer, lighting):
     for technique in material_techniques():
         for tangents in (None, np.zeros((1, 4))):
-            recipe = technique.recipe(FakeScene("rgba8", FakeMesh(tangents)), {"lighting": lighting})
+            recipe = technique.recipe(FakeScene("rgba8", FakeMesh(tangents), environment="default"), {"lighting": lighting})
             assert renderer.programs.get(recipe).glo > 0
 
 

@@ -124,3 +124,19 @@ def test_the_lecture_core_ignores_the_environment(renderer):
     lit = sphere_scene((0.8, 0.5, 0.3, 1.0), "default")
     dark = sphere_scene((0.8, 0.5, 0.3, 1.0), None)
     np.testing.assert_array_equal(renderer.render(lit, "phong", 0.0), renderer.render(dark, "phong", 0.0))
+
+
+def test_gouraud_evaluates_the_same_lighting_per_vertex(renderer):
+    """Gouraud under the glTF core (punctual and environment light per vertex) comes to
+    the per-pixel picture on the dense 64 x 32 sphere, and differs from it on a coarse one."""
+    renderer.resize(SIZE)
+    params = {"lighting": "pbr", "roughness": 0.7, "metallic": 0.5}
+    differences = []
+    for mesh in (ggsample09_sphere(), ggsample09_sphere(8, 4)):
+        scene = Scene(mesh=mesh, maps=constant_maps((0.8, 0.5, 0.3, 1.0), 0.0), turns_per_cycle=0.0)
+        gouraud = renderer.render(scene, "gouraud", 0.0, params).astype(int)
+        phong = renderer.render(scene, "phong", 0.0, params).astype(int)
+        differences.append(np.abs(gouraud - phong)[..., :3])
+    dense, coarse = differences
+    assert dense.mean() < 0.5 and np.percentile(dense, 99) <= 3
+    assert coarse.mean() > 4 * dense.mean()
