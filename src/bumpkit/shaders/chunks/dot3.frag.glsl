@@ -5,7 +5,8 @@
 // combined by one dot product. Diffuse only, like the combiners: no normalize() of L here.
 // DOT3_ALU replaces the cube lookup by normalize(), the shader-era path, for comparison.
 // N is decoded as every normal map is (common/normal_decode.glsl: formats, Y convention).
-// LIGHTING_PBR: the glTF core's diffuse lobe, c_diff E n.l / pi, instead of Blinn-Phong's.
+// LIGHTING_PBR: the glTF core's diffuse lobe, c_diff E n.l / pi, instead of Blinn-Phong's,
+// and the environment's diffuse light c_diff E_env(n) / pi in place of the ambient term.
 #include "common/surface.glsl"
 #include "common/shading_frame.glsl"
 #include "common/normal_decode.glsl"
@@ -24,7 +25,11 @@ vec4 shade_dot3(Surface s, ShadingFrame f)
     float ndotl = max(dot(n, light), 0.0);
 #ifdef LIGHTING_PBR
     // the glTF core's Lambert share with the looked-up light: diffuse only, as Dot3 is
-    return vec4(pbr_lambert(pbr_diffuse_color(s), ndotl), s.albedo.a);
+    vec3 color = pbr_lambert(pbr_diffuse_color(s), ndotl);
+#ifdef ENVIRONMENT_LIGHT
+    color += pbr_diffuse_color(s) * environment_irradiance(eye_to_world * normalize(tangent_to_eye(f) * n));
+#endif
+    return vec4(color, s.albedo.a);
 #else
     return s.albedo * (ambient_term + ndotl * diffuse_factor);
 #endif

@@ -5,7 +5,8 @@
 //                           subtracted (the bitangent points up the image, against t)
 //   pass 3 (EMBOSS_PASS 3): the untextured surface with ordinary (diffuse) shading, added
 // so the result is  emboss_scale (h(p) - h(p + shift)) + K_amb L_amb + max(n.l, 0) K_diff L_diff
-// (LIGHTING_PBR: + E max(n.l, 0) / pi, the glTF core's diffuse lobe on white).
+// (LIGHTING_PBR: + E max(n.l, 0) / pi, the glTF core's diffuse lobe on white, and the
+// environment's E_env(n) / pi in place of the ambient term).
 // Its limits are the lesson: no relief where the light is head-on (l'xy = 0, no shift),
 // diffuse only, the shift is one texel at any distance (relief fades far away), and the
 // height is read from mip level 0 only.
@@ -29,7 +30,11 @@ vec4 shade_emboss(Surface s, ShadingFrame f)
 #else
     vec3 nn = vec3(0.0, 0.0, 1.0);
 #ifdef LIGHTING_PBR
-    return vec4(pbr_lambert(vec3(1.0), dot(nn, f.l)), 0.0);  // the glTF core's diffuse lobe, white
+    vec3 color = pbr_lambert(vec3(1.0), dot(nn, f.l));  // the glTF core's diffuse lobe, white
+#ifdef ENVIRONMENT_LIGHT
+    color += environment_irradiance(eye_to_world * normalize(tangent_to_eye(f) * nn));
+#endif
+    return vec4(color, 0.0);
 #else
     return vec4((ambient_term + max(dot(nn, f.l), 0.0) * diffuse_factor).rgb, 0.0);
 #endif
