@@ -43,9 +43,11 @@ def render(capsys, tmp_path, *args, name="out.png"):
 
 def test_an_environment_file_lights_a_white_matte_sphere_with_its_colour(capsys, tmp_path):
     image = render(capsys, tmp_path, "--environment", blue_environment(tmp_path), "--color", white_map(tmp_path),
-                   "--set", "light_intensity=0", "--set", "roughness=1")
+                   "--set", "light_intensity=0", "--set", "roughness=1", "--set", "tone_map=none")
+    from bumpkit.maps.color_space import srgb_encode
+
     stored = np.round(np.array(BLUE) * 256) / 256  # RGBE with exponent 128: c / 256
-    np.testing.assert_allclose(image[24, 24, :3], stored, atol=0.02)
+    np.testing.assert_allclose(image[24, 24, :3], srgb_encode(stored), atol=0.02)
 
 
 def test_none_and_default(capsys, tmp_path):

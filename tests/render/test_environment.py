@@ -9,6 +9,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from bumpkit.maps.color_space import srgb_decode
 from bumpkit.mesh import ggsample09_sphere
 from bumpkit.mesh.model import MaterialDesc
 from bumpkit.render import Scene
@@ -17,19 +18,16 @@ from bumpkit.render.model_scene import material_technique
 
 from .pbr_model import uniform_environment_light
 from .quad_scene import constant_maps, pixel_ray, quad
-from .test_pbr import PIXELS, SIZE, flat_normal_maps
+from .test_pbr import PIXELS, SIZE, displayed, flat_normal_maps
 
 TOLERANCE = 2.0 / 255.0
 
 
-def displayed(linear):
-    """The picture's value of a linear radiance (no tone mapping)."""
-    return np.clip(linear, 0.0, 1.0)
-
-
 def sphere_scene(rgba, environment, **overrides) -> Scene:
-    return Scene(mesh=ggsample09_sphere(), maps=constant_maps(rgba, 0.0), environment=environment, turns_per_cycle=0.0,
-                 **overrides)
+    """The 64 x 32 sphere in a constant colour, given in linear light."""
+    linear = np.broadcast_to(np.float32(rgba), (4, 4, 4)).copy()
+    return Scene(mesh=ggsample09_sphere(), maps=constant_maps(rgba, 0.0, linear_color=linear), environment=environment,
+                 turns_per_cycle=0.0, **overrides)
 
 
 def covered(image):
@@ -44,12 +42,12 @@ def test_white_furnace(renderer, roughness, metallic):
     renderer.resize(SIZE)
     scene = sphere_scene((1.0, 1.0, 1.0, 1.0), environments.uniform(1.0))
     params = {"lighting": "pbr", "roughness": roughness, "metallic": metallic, "light_intensity": 0.0,
-              "environment_intensity": 0.5}
+              "environment_intensity": 0.5, "tone_map": "none"}
     image = renderer.render(scene, "phong", 0.0, params).astype(np.float64) / 255.0
     inside = covered(image)
     assert inside.mean() > 0.1
-    values = image[inside][:, :3]
-    np.testing.assert_allclose(values, displayed(0.5), atol=0.03 * displayed(0.5) + 1 / 255)
+    linear = srgb_decode(image[inside][:, :3])
+    np.testing.assert_allclose(linear, 0.5, atol=0.03 * 0.5)  # within 3 %
 
 
 @pytest.mark.parametrize("normal, roughness, metallic, base", [
@@ -64,7 +62,7 @@ def test_split_sum_in_a_uniform_environment_equals_numpy(renderer, normal, rough
     radiance = 0.6
     scene = Scene(mesh=quad(), maps=flat_normal_maps((*base, 1.0), normal), normal_format="rgba32f",
                   environment=environments.uniform(radiance))
-    params = {"lighting": "pbr", "roughness": roughness, "metallic": metallic, "light_intensity": 0.0}
+    params = {"lighting": "pbr", "roughness": roughness, "metallic": metallic, "light_intensity": 0.0, "tone_map": "none"}
     image = renderer.render(scene, "normal-map", 0.0, params).astype(np.float64) / 255.0
     lut = environments.split_sum_table()
     for px, py in PIXELS:
@@ -106,14 +104,14 @@ def test_the_background_shows_the_environment_where_the_mapping_says(renderer):
     renderer.resize(SIZE)
     env = environments.studio()
     scene = replace(sphere_scene((1.0, 1.0, 1.0, 1.0), env), background="environment")
-    image = renderer.render(scene, "phong", 0.0, {"lighting": "pbr"}).astype(np.float64) / 255.0
+    image = renderer.render(scene, "phong", 0.0, {"lighting": "pbr", "tone_map": "none"}).astype(np.float64) / 255.0
     assert np.all(image[..., 3] == 1.0)
     level0 = env.lighting().specular[0].astype(np.float64)
     checked = 0
     for px, py in [(2, 2), (60, 3), (5, 60), (61, 61), (32, 1), (1, 32)]:
         d = pixel_ray(px, py, scene, SIZE)
         expected = sample_equirect(level0, d)
-        if expected.max() < 0.95:
+        if expected.max() < 0.95:  # not clipped
             np.testing.assert_allclose(image[py, px, :3], displayed(expected), atol=3 / 255, err_msg=f"pixel {(px, py)}")
             checked += 1
     assert checked >= 4

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from bumpkit.maps.color_space import srgb_encode
 from bumpkit.mesh import pbr as pbr_rule
 from bumpkit.mesh.model import MaterialDesc, TextureRef
 from bumpkit.render import Lighting, Scene, SurfaceMaps
@@ -39,8 +40,16 @@ LIGHT = 2.0  # E, below the default so that no sample point clips at 1
 
 
 def flat_normal_maps(rgba, normal_ts) -> SurfaceMaps:
+    """Constant maps whose colour is given in linear light (the BRDF's c as it is) and a
+    constant tangent-space normal."""
     n = np.broadcast_to(np.append(unit(normal_ts), 0.0).astype(np.float32), (4, 4, 4)).copy()
-    return constant_maps(rgba, 0.0, normal=n)
+    linear = np.broadcast_to(np.float32(rgba), (4, 4, 4)).copy()
+    return constant_maps(rgba, 0.0, normal=n, linear_color=linear)
+
+
+def displayed(linear):
+    """The picture's value of a linear radiance with tone mapping off: sRGB-encoded."""
+    return srgb_encode(linear)
 
 
 def eye_view(scene, px, py) -> np.ndarray:
@@ -53,14 +62,13 @@ def test_brdf_equals_the_specification_at_sample_points(renderer, normal, light,
     renderer.resize(SIZE)
     scene = Scene(mesh=quad(), maps=flat_normal_maps((*base, 1.0), normal), light_eye=light, normal_format="rgba32f",
                   environment=None)
-    params = {"lighting": "pbr", "roughness": roughness, "metallic": metallic, "light_intensity": LIGHT}
+    params = {"lighting": "pbr", "roughness": roughness, "metallic": metallic, "light_intensity": LIGHT, "tone_map": "none"}
     image = renderer.render(scene, "normal-map", 0.0, params).astype(np.float64) / 255.0
     inside = 0
     for px, py in PIXELS:
         expected = punctual(normal, light, eye_view(scene, px, py), base, metallic, roughness, LIGHT)
         inside += int(np.all((expected > 0.02) & (expected < 0.98)))
-        np.testing.assert_allclose(image[py, px, :3], np.clip(expected, 0, 1), atol=TOLERANCE,
-                                   err_msg=f"pixel {(px, py)}")
+        np.testing.assert_allclose(image[py, px, :3], displayed(expected), atol=TOLERANCE, err_msg=f"pixel {(px, py)}")
     assert inside >= 3, "the sample points must not all clip"
 
 
@@ -72,14 +80,15 @@ def test_the_core_is_not_blinn_phong(renderer):
                   environment=None)
     image = renderer.render(scene, "normal-map", 0.0, {"light_intensity": LIGHT}).astype(np.float64) / 255.0
     expected = punctual(normal, light, eye_view(scene, 32, 32), base, metallic, roughness, LIGHT)
-    assert np.abs(image[32, 32, :3] - expected).max() > 0.05
+    assert np.abs(image[32, 32, :3] - displayed(expected)).max() > 0.05
 
 
 def metallic_roughness_material(texel) -> tuple[MaterialDesc, SurfaceMaps]:
     mr = np.broadcast_to(np.float32(texel), (4, 4, 4)).copy()
     material = MaterialDesc(name="mr", lighting="pbr", metallic=0.9, roughness=0.7,
                             metallic_roughness_texture=TextureRef(image=mr, source="mr"))
-    return material, constant_maps((0.9, 0.6, 0.3, 1.0), 0.0, metallic_roughness=mr)
+    color = np.broadcast_to(np.float32((0.9, 0.6, 0.3, 1.0)), (4, 4, 4)).copy()
+    return material, constant_maps((0.9, 0.6, 0.3, 1.0), 0.0, metallic_roughness=mr, linear_color=color)
 
 
 TEXEL = (0.1, 0.6, 0.8, 1.0)  # R (occlusion) unused, G roughness, B metallic
@@ -89,12 +98,12 @@ def test_metallic_roughness_texture_feeds_the_core_through_b_and_g(renderer):
     renderer.resize(SIZE)
     material, maps = metallic_roughness_material(TEXEL)
     scene = Scene(mesh=quad(), maps=maps, light_eye=(0.2, 0.3, 1.0), environment=None)
-    params = {"lighting": "pbr", "metallic": 0.9, "roughness": 0.7, "light_intensity": LIGHT}
+    params = {"lighting": "pbr", "metallic": 0.9, "roughness": 0.7, "light_intensity": LIGHT, "tone_map": "none"}
     image = renderer.render(scene, material_technique(material), 0.0, params).astype(np.float64) / 255.0
     for px, py in PIXELS:
         expected = punctual((0, 0, 1), scene.light_eye, eye_view(scene, px, py), (0.9, 0.6, 0.3), 0.9 * 0.8, 0.7 * 0.6,
                             LIGHT)
-        np.testing.assert_allclose(image[py, px, :3], np.clip(expected, 0, 1), atol=TOLERANCE)
+        np.testing.assert_allclose(image[py, px, :3], displayed(expected), atol=TOLERANCE)
 
 
 def test_metallic_roughness_under_the_lecture_core_follows_the_mesh_pbr_rule(renderer):

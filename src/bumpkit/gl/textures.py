@@ -65,23 +65,31 @@ def _sampling(ctx, tex, *, repeat: bool, mipmaps: bool = False):
     return tex
 
 
-def color_texture(ctx, rgba: np.ndarray, *, repeat: bool = False, mipmaps: bool = False):
-    """Colour-type map as RGBA8; defaults are ggsample09's colour map: bilinear, no
-    mipmaps, clamp-to-edge. Grey and RGB arrays are expanded (alpha 1)."""
+def _texels(rgba: np.ndarray, dtype: str) -> bytes:
+    """RGBA pixels as texel bytes: 8-bit unsigned normalised (``f1``) or half floats (``f2``)."""
+    rgba = as_rgba(np.asarray(rgba))
+    data = to_unorm8(rgba) if dtype == "f1" else np.asarray(rgba, np.float32).astype(np.float16)
+    return np.ascontiguousarray(data).tobytes()
+
+
+def color_texture(ctx, rgba: np.ndarray, *, repeat: bool = False, mipmaps: bool = False, dtype: str = "f1"):
+    """Colour-type map as RGBA8 (or RGBA16F with ``dtype="f2"``: linear-light colour);
+    defaults are ggsample09's colour map: bilinear, no mipmaps, clamp-to-edge. Grey and
+    RGB arrays are expanded (alpha 1)."""
     rgba = as_rgba(np.asarray(rgba))
     h, w = rgba.shape[:2]
-    tex = ctx.texture((w, h), 4, np.ascontiguousarray(to_unorm8(rgba)).tobytes())
+    tex = ctx.texture((w, h), 4, _texels(rgba, dtype), dtype=dtype)
     return _sampling(ctx, tex, repeat=repeat, mipmaps=mipmaps)
 
 
-def color_texture_levels(ctx, levels: list[np.ndarray], *, repeat: bool = True):
+def color_texture_levels(ctx, levels: list[np.ndarray], *, repeat: bool = True, dtype: str = "f1"):
     """A colour texture whose mip levels are given (e.g. coverage-preserving ones)."""
-    base = to_unorm8(as_rgba(levels[0]))
+    base = as_rgba(levels[0])
     h, w = base.shape[:2]
-    tex = ctx.texture((w, h), 4, np.ascontiguousarray(base).tobytes())
+    tex = ctx.texture((w, h), 4, _texels(base, dtype), dtype=dtype)
     tex.build_mipmaps()  # allocates the chain; each level is then overwritten
     for i, level in enumerate(levels[1:], start=1):
-        tex.write(np.ascontiguousarray(to_unorm8(as_rgba(level))).tobytes(), level=i)
+        tex.write(_texels(level, dtype), level=i)
     tex.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR)
     tex.repeat_x = tex.repeat_y = repeat
     return tex

@@ -43,19 +43,26 @@ def _resample(image: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
 def material_maps(material) -> SurfaceMaps:
     """The material's maps as SurfaceMaps; factors are multiplied into the images.
 
-    The colour map's RGB is the base colour (factor ⊗ texture): K_diff's colour, or for a
+    The colour map's RGB is the base colour (factor ⊗ texture as stored; in
+    ``linear_color`` factor ⊗ the sRGB-decoded texture, for the glTF core): K_diff's colour, or for a
     glTF material c, which ``chunks/metallic_roughness.frag.glsl`` lights with either core
     (its metallic-roughness texture goes as it is, the factors as uniforms); its alpha is the
     coverage's texture part, :meth:`~bumpkit.mesh.model.MaterialDesc.alpha_map`, and not
     the texture's own alpha as well, so that alpha is applied once (the vertex part rides
     on the mesh's colours). Maps of different sizes meet at the larger size (nearest texel).
     """
+    from bumpkit.maps.color_space import srgb_decode
+
     tex = material.base_color_texture
-    rgb = as_rgba(tex.image)[..., :3] if tex is not None else np.ones((1, 1, 3), np.float32)
-    rgb = rgb * np.asarray(material.base_color[:3], np.float32)
+    stored = as_rgba(tex.image)[..., :3] if tex is not None else np.ones((1, 1, 3), np.float32)
+    factor = np.asarray(material.base_color[:3], np.float32)
     alpha = material.alpha_map()[..., None]
-    shape = (max(rgb.shape[0], alpha.shape[0]), max(rgb.shape[1], alpha.shape[1]))
-    color = np.concatenate([_resample(rgb, shape), _resample(alpha, shape)], axis=2).astype(np.float32)
+    shape = (max(stored.shape[0], alpha.shape[0]), max(stored.shape[1], alpha.shape[1]))
+    alpha = _resample(alpha, shape)
+    color = np.concatenate([_resample(stored * factor, shape), alpha], axis=2).astype(np.float32)
+    # the glTF core's: the factor times the texture decoded (the lecture's core uses the stored values)
+    decoded = srgb_decode(stored) if tex is not None and tex.srgb else stored
+    linear_color = np.concatenate([_resample(decoded * factor, shape), alpha], axis=2).astype(np.float32)
     normal = None
     if material.normal_texture is not None:
         n = material.normal_texture.image[..., :3] * 2.0 - 1.0
@@ -72,7 +79,7 @@ def material_maps(material) -> SurfaceMaps:
     if tex is not None:
         wrap_s, wrap_t, filt = tex.wrap_s, tex.wrap_t, tex.mag_filter
     return SurfaceMaps(color=color.astype(np.float32), height=height, name=material.name, specular=specular, gloss=gloss,
-                       normal=normal, metallic_roughness=metallic_roughness, color_wrap=wrap_s, color_wrap_t=wrap_t if wrap_t != wrap_s else None, color_filter=filt)
+                       normal=normal, metallic_roughness=metallic_roughness, linear_color=linear_color, color_wrap=wrap_s, color_wrap_t=wrap_t if wrap_t != wrap_s else None, color_filter=filt)
 
 
 def material_technique(material) -> Technique:

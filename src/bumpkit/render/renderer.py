@@ -26,7 +26,7 @@ from bumpkit.render.camera import gl_matrix, normal_matrix
 from bumpkit.render.scene import Scene
 from bumpkit.render.scene_textures import SceneTextures
 
-OUTPUT_DEFINES = ("LIGHTING_PBR",)
+OUTPUT_DEFINES = ("TONE_MAP_ACES", "TONE_MAP_NEUTRAL")
 """The technique's defines the background program shares: how the picture is encoded."""
 _GL_SAMPLE_ALPHA_TO_COVERAGE = 0x809E
 _GL_SAMPLE_ALPHA_TO_ONE = 0x809F

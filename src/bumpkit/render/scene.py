@@ -33,6 +33,9 @@ class SurfaceMaps:
     decal: np.ndarray | None = None     # (H, W, 4) decal colour + alpha
     normal: np.ndarray | None = None    # (H, W, 4) signed normal + height, instead of one made from ``height``
     metallic_roughness: np.ndarray | None = None  # (H, W, 4) glTF's: G roughness, B metallic (times the factors)
+    # the colour map in linear light for the glTF core (glTF: factor x decoded texture);
+    # None: ``color`` read as sRGB and decoded exactly (README "Colour")
+    linear_color: np.ndarray | None = None
     color_wrap: str = "clamp"           # s: clamp | repeat | mirror (ggsample09 clamps; tiling materials repeat)
     color_wrap_t: str | None = None     # t, when it differs from s (glTF samplers)
     color_filter: str = "linear"        # linear | nearest (magnification and minification)

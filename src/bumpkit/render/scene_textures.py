@@ -14,7 +14,9 @@ from __future__ import annotations
 import numpy as np
 
 from bumpkit.errors import InputError
-from bumpkit.gl.textures import color_texture, color_texture_levels, cube_texture, normal_texture, scalar_texture, signed_texture
+from bumpkit.gl.textures import (
+    as_rgba, color_texture, color_texture_levels, cube_texture, normal_texture, scalar_texture, signed_texture,
+)
 from bumpkit.maps import material_normal_map
 
 
@@ -25,16 +27,16 @@ class SceneTextures:
         self.nz = nz
         self.normal_format = normal_format
         self._textures: dict[tuple, object] = {}
-        self._normal_maps: dict[str, np.ndarray] = {}
+        self._made: dict[str, np.ndarray] = {}
 
     def normal_map(self, kind: str = "up") -> np.ndarray:
         """Signed normal + height (H, W, 4): the given one, else the one of this ``kind``
         made from the height (``up`` or ``ggsample09``, see :func:`material_normal_map`)."""
         if self.maps.normal is not None:
             return self.maps.normal
-        made = self._normal_maps.get(kind)
+        made = self._made.get(kind)
         if made is None:
-            made = self._normal_maps[kind] = material_normal_map(self.maps.height, nz=self.nz, kind=kind)
+            made = self._made[kind] = material_normal_map(self.maps.height, nz=self.nz, kind=kind)
         return made
 
     def get(self, name: str, **options):
@@ -104,18 +106,36 @@ class SceneTextures:
 
         return blinn_offsets(maps.height, nz=self.nz, y="up")
 
+    def linear_color(self) -> np.ndarray:
+        """The colour map in linear light (the glTF core's): the given one, else ``color``'s
+        RGB sRGB-decoded exactly, alpha as it is."""
+        if self.maps.linear_color is not None:
+            return self.maps.linear_color
+        made = self._made.get("linear color")
+        if made is None:
+            from bumpkit.maps.color_space import srgb_decode
+
+            color = as_rgba(self.maps.color)
+            made = np.concatenate([srgb_decode(color[..., :3]), color[..., 3:]], axis=2).astype(np.float32)
+            self._made["linear color"] = made
+        return made
+
     def _color(self, options):
         ctx, maps = self.ctx, self.maps
         repeat = maps.color_wrap == "repeat"
+        # linear light in half floats: 8 bits would lose the darks that sRGB keeps
+        linear = bool(options.get("linear", 0))
+        color = self.linear_color() if linear else maps.color
+        dtype = "f2" if linear else "f1"
         if "coverage_mips" in options:
             # alpha-tested maps: mipmapped, and with coverage kept per level unless off
             if options["coverage_mips"] >= 0.5:
                 from bumpkit.maps.coverage_mips import coverage_preserving_mips
 
-                levels = coverage_preserving_mips(maps.color, threshold=float(options.get("alpha_threshold", 0.5)))
-                return color_texture_levels(ctx, levels, repeat=repeat)
-            return color_texture(ctx, maps.color, repeat=repeat, mipmaps=True)
-        return color_texture(ctx, maps.color, repeat=repeat)
+                levels = coverage_preserving_mips(color, threshold=float(options.get("alpha_threshold", 0.5)))
+                return color_texture_levels(ctx, levels, repeat=repeat, dtype=dtype)
+            return color_texture(ctx, color, repeat=repeat, mipmaps=True, dtype=dtype)
+        return color_texture(ctx, color, repeat=repeat, dtype=dtype)
 
     def release(self) -> None:
         for tex in self._textures.values():

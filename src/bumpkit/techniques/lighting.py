@@ -14,6 +14,10 @@ from bumpkit.techniques.model import Choice, Parameter
 LIGHTING_CORES = {"blinn-phong": {}, "pbr": {"LIGHTING_PBR": 1}}
 """The ``lighting`` choice's options and the defines each builds the programs with."""
 
+TONE_MAP = Choice("tone_map", {"none": {}, "aces": {"TONE_MAP_ACES": 1}, "neutral": {"TONE_MAP_NEUTRAL": 1}}, "neutral",
+                  "pbr core (and --background env): how linear light becomes the picture before sRGB encoding: "
+                  "none (clamped), aces (Hill's ACES filmic fit), neutral (Khronos PBR Neutral)")
+
 LIGHTING = Choice("lighting", LIGHTING_CORES, "blinn-phong",
                   "the lighting core: blinn-phong, the lecture's (§1); pbr, glTF 2.0's metallic-roughness BRDF "
                   "(GGX, Smith height-correlated, Schlick; the default of glTF models)")
@@ -33,6 +37,7 @@ LIGHTING_PARAMETERS = (
     Parameter("light_intensity", math.pi, 0.0, 100.0,
               "pbr core: the light's irradiance E (pi: a white matte surface facing the light reflects 1)"),
     Parameter("environment_intensity", 1.0, 0.0, 64.0, "pbr core: scales the environment's light (and the background)"),
+    TONE_MAP,
 )
 
 SHARED_UNIFORM_DEFAULTS = {p.name: p.default for p in LIGHTING_PARAMETERS if isinstance(p, Parameter) and p.uniform}

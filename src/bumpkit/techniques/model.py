@@ -130,6 +130,10 @@ class Technique:
         """Build options per sampler from the parameters that shape a texture (e.g. a cube map's size)."""
         params = dict(params or {})
         options: dict[str, dict[str, Value]] = {"normal": {"material_normal_map": self.material_normal_map}}
+        from bumpkit.techniques.lighting import LIGHTING
+
+        if LIGHTING.check(params.get("lighting", LIGHTING.default)) == "pbr":
+            options["color"] = {"linear": 1}  # the glTF core reads the colour map in linear light
         for p in self.parameters:
             if isinstance(p, Parameter) and p.texture is not None:
                 options.setdefault(p.texture, {})[p.name] = p.check(params.get(p.name, p.default))

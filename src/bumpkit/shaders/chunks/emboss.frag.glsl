@@ -6,13 +6,15 @@
 //   pass 3 (EMBOSS_PASS 3): the untextured surface with ordinary (diffuse) shading, added
 // so the result is  emboss_scale (h(p) - h(p + shift)) + K_amb L_amb + max(n.l, 0) K_diff L_diff
 // (LIGHTING_PBR: + E max(n.l, 0) / pi, the glTF core's diffuse lobe on white, and the
-// environment's E_env(n) / pi in place of the ambient term).
+// environment's E_env(n) / pi in place of the ambient term, encoded for display by pass 3
+// itself, since the height difference is added in display values).
 // Its limits are the lesson: no relief where the light is head-on (l'xy = 0, no shift),
 // diffuse only, the shift is one texel at any distance (relief fades far away), and the
 // height is read from mip level 0 only.
 #include "common/surface.glsl"
 #include "common/shading_frame.glsl"
 #include "common/samplers.glsl"
+#include "common/color.glsl"
 #ifdef LIGHTING_PBR
 #include "common/pbr.glsl"
 #endif
@@ -34,10 +36,11 @@ vec4 shade_emboss(Surface s, ShadingFrame f)
 #ifdef ENVIRONMENT_LIGHT
     color += environment_irradiance(eye_to_world * normalize(tangent_to_eye(f) * nn));
 #endif
-    return vec4(color, 0.0);
+    return vec4(display_encode(color), 0.0);  // the passes add up in display values
 #else
     return vec4((ambient_term + max(dot(nn, f.l), 0.0) * diffuse_factor).rgb, 0.0);
 #endif
 #endif
 }
 #define STAGE_SHADE shade_emboss
+#define STAGE_SHADE_ENCODED  // the heights of passes 1 and 2 are not light: pass 3 encodes itself

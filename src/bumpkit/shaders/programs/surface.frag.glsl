@@ -6,6 +6,7 @@
 #include "common/surface.glsl"
 #include "common/lighting.glsl"
 #include "common/shading_frame.glsl"
+#include "common/color.glsl"
 #pragma bumpkit chunks
 
 layout (location = 0) out vec4 fc;
@@ -48,6 +49,9 @@ void main()
     vec4 color = STAGE_SHADE(s, f);  // a technique's own shading (Gouraud, Dot3, emboss)
 #else
     vec4 color = shade_surface(s, f);
+#endif
+#if defined(LIGHTING_PBR) && !defined(STAGE_SHADE_ENCODED)
+    color.rgb = display_encode(color.rgb);  // the glTF core lights in linear light (common/color.glsl)
 #endif
 #ifdef STAGE_OUTPUT
     color = STAGE_OUTPUT(s, f, color);  // decal over the shaded polygon (§3)
