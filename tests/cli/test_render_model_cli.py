@@ -15,6 +15,7 @@ from bumpkit.cli import build_parser, main
 from tests.mesh.gltf_builder import QUAD_INDICES, QUAD_NORMALS, QUAD_POSITIONS, QUAD_UVS, GltfBuilder
 
 SIZE = "240x120"
+HEAD_ON = ("--view", "0,0")  # the quads face the camera: the checks measure them face to face
 BACKGROUND = np.array([255, 255, 255, 0])
 
 
@@ -44,7 +45,7 @@ def two_quads(tmp_path):
 
 def render(capsys, tmp_path, *settings, name="out.png"):
     out = tmp_path / name
-    code, stdout, err = run(capsys, "render", "--mesh", two_quads(tmp_path), "--size", SIZE, "-o", out, *settings)
+    code, stdout, err = run(capsys, "render", "--mesh", two_quads(tmp_path), "--size", SIZE, "-o", out, *HEAD_ON, *settings)
     assert code == 0, err
     assert stdout.strip() == str(out)
     return np.asarray(Image.open(out))
@@ -104,7 +105,7 @@ def test_scene_file_params_take_the_same_path(tmp_path, capsys):
     from_option = render(capsys, tmp_path, "--set", "alpha_threshold=0.3", name="option.png")
     np.testing.assert_array_equal(from_file, from_option)
     scene.write_text("[params]\nbogus = 1\n")
-    code, _, err = run(capsys, "render", "--mesh", two_quads(tmp_path), "--scene", scene, "--size", SIZE,
+    code, _, err = run(capsys, "render", "--mesh", two_quads(tmp_path), "--scene", scene, "--size", SIZE, *HEAD_ON,
                        "-o", tmp_path / "bad.png")
     assert code == 1 and "--set bogus: none of the techniques" in err
 
@@ -114,7 +115,7 @@ def test_technique_option_draws_the_first_mesh_and_settings_follow_it(tmp_path, 
     image = render(capsys, tmp_path, "--technique", "cutout", "--set", "alpha_threshold=0.3", name="t.png")
     width = visible_columns(image, "right")
     assert visible_columns(image, "left") / width == pytest.approx(0.7, abs=0.03)
-    code, _, err = run(capsys, "render", "--mesh", two_quads(tmp_path), "--technique", "phong", "--size", SIZE,
+    code, _, err = run(capsys, "render", "--mesh", two_quads(tmp_path), "--technique", "phong", "--size", SIZE, *HEAD_ON,
                        "-o", tmp_path / "p.png", "--set", "cube_size=8")
     assert code == 1 and "(phong, material:Glass: no own parameters;" in err  # techniques grouped by parameters
 

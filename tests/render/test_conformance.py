@@ -24,8 +24,12 @@ pytestmark = pytest.mark.skipif(not CONFORMANCE.is_dir(), reason="the shared con
 def loaded(name: str, lighting: str | None = None):
     """(scene, technique, params) of a model, loaded once per test session (with its own
     lighting core, or the one named)."""
+    from bumpkit.render.framing import ViewRequest
+
     settings = () if lighting is None else (("lighting", lighting),)
-    return model_scene(next((CONFORMANCE / name).glob("*.glb")), aspect=SIZE[0] / SIZE[1], settings=settings)
+    # head-on (--view 0,0): the checks below measure the boards face to face
+    return model_scene(next((CONFORMANCE / name).glob("*.glb")), aspect=SIZE[0] / SIZE[1], settings=settings,
+                       view=ViewRequest(azimuth=0.0, elevation=0.0))
 
 
 def render_model(renderer, name: str, *, scene_edit=None, technique=None, lighting=None):

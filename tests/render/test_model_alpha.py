@@ -85,7 +85,10 @@ def obj_quad(tmp_path: Path, mtl: str, images: dict[str, np.ndarray]) -> Path:
 
 def render(renderer, path: Path):
     """(RGBA8 picture, the quad's pixel mask) of a model drawn with its materials."""
-    scene, technique, params = model_scene(path, aspect=SIZE[0] / SIZE[1])
+    from bumpkit.render.framing import ViewRequest
+
+    # head-on (--view 0,0): the quad fills the frame face to face
+    scene, technique, params = model_scene(path, aspect=SIZE[0] / SIZE[1], view=ViewRequest(azimuth=0.0, elevation=0.0))
     renderer.resize(SIZE)
     image = renderer.render(scene, technique, 0.0, params)
     return image, quad_pixels(scene)

@@ -143,6 +143,6 @@ def test_every_bump_and_parallax_technique_draws_a_gltf_model_with_either_core(r
         scene, tech, params = model_scene(torus_model, aspect=1.0, technique=technique, settings=[("lighting", lighting)])
         assert params["lighting"] == lighting
         pictures[lighting] = renderer.render(scene, tech, 0.0, params)
-        assert (pictures[lighting][..., 3] > 0).mean() > 0.3, lighting  # the ring fills half the frame
+        assert (pictures[lighting][..., 3] > 0).mean() > 0.2, lighting  # the ring fills a good part of the frame
     difference = np.abs(pictures["pbr"].astype(int) - pictures["blinn-phong"]).max(axis=-1)
     assert (difference > 8).mean() > 0.05, "the two cores light the model differently"

@@ -5,7 +5,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from bumpkit.commands.look_options import add_look_options, apply_scene_look, environment_paths
+from bumpkit.commands.look_options import (
+    add_look_options, apply_scene_look, apply_stage_view, environment_paths, view_request, warn_if_empty,
+)
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.commands.scene_options import (
     add_map_options, add_technique_options, apply_scene_file, build_scene, check_inputs, input_paths, model_file,
@@ -62,9 +64,9 @@ def run(args: argparse.Namespace) -> int:
         from bumpkit.render.model_scene import model_scene
 
         scene, technique, params = model_scene(model, aspect=args.size[0] / args.size[1], settings=args.settings,
-                                               technique=args.technique)
+                                               technique=args.technique, view=view_request(args))
     else:
-        scene = build_scene(args, preset)
+        scene = apply_stage_view(args, build_scene(args, preset))
     scene = apply_scene_look(args, scene)
     if args.animate is not None:
         from bumpkit.commands.demo import write_animation
@@ -78,6 +80,8 @@ def run(args: argparse.Namespace) -> int:
         phase = preset.phase if args.time is None else args.time
     output = args.output or Path(f"{model.stem if model is not None else preset.name}.png")
     image = renderer.render(scene, technique, phase, params)
+    if model is not None:
+        warn_if_empty(image, scene, model)
     save_picture(output, image, background=scene.clear_color, protect=[*input_paths(args), *environment_paths(args)])
     print(output)
     return 0

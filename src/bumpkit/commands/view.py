@@ -49,7 +49,7 @@ def register(sub) -> None:
                    help="run the viewer from a command file (see bumpkit.viewer.script): for tests and recordings")
     add_force_option(p, "let the script's screenshot and save-state files replace files that exist already")
     add_map_options(p)
-    add_look_options(p)
+    add_look_options(p, camera=False)  # the viewer orbits with the mouse
     p.epilog = ("--mesh also takes primitive:NAME (a bumpkit.mesh primitive) or a .gltf/.glb/.obj file. "
                 "Keys (bumpkit.viewer.view_input): Esc quit, F12 screenshot (Shift: the view only), Space play/pause, "
                 "V split view, R reset camera, H hide the panel. Drop image or model files on the window to load them.")

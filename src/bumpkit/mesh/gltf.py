@@ -14,6 +14,9 @@ What is read:
   the tangents' w is negated, because ``cross(M n, M t) = det(M) M⁻ᵀ cross(n, t)``: the
   bitangent ``w · cross(n, t)`` must keep following the texture's up direction. Nodes with
   a singular matrix (scale 0, used to hide things) are skipped.
+* **Cameras**: the scene's camera nodes, with their world matrices, type, ``yfov``,
+  ``znear``, ``zfar`` and ``aspectRatio`` (:class:`~bumpkit.mesh.model.CameraDesc`, in
+  ``Model.cameras``; :mod:`bumpkit.render.framing` uses them).
 * **Tangents**: supplied TANGENTs are kept as given. A primitive whose material has a
   normal map and no TANGENT gets MikkTSpace tangents computed in the mesh's own space
   (before the node transform), as glTF prescribes (:mod:`bumpkit.mesh.tangents`).
@@ -37,7 +40,7 @@ import numpy as np
 
 from bumpkit.mesh.gltf_document import GltfDocument
 from bumpkit.mesh.mesh import Mesh
-from bumpkit.mesh.model import MaterialDesc, Model, TextureRef
+from bumpkit.mesh.model import CameraDesc, MaterialDesc, Model, TextureRef
 from bumpkit.mesh.pbr import roughness_to_shininess, specular_from_metallic
 from bumpkit.mesh.tangents import generate_tangents
 from bumpkit.mesh.texture_images import image_from_bytes, image_from_file
@@ -110,11 +113,44 @@ class _GltfLoader:
                 meshes.append((_to_world(local_cache[key], world), material_index))
         if not meshes:
             raise self.doc.error("no triangle meshes in the scene")
-        return Model(meshes=meshes, materials=materials, source=self.doc.path, notes=self.notes)
+        return Model(meshes=meshes, materials=materials, source=self.doc.path, notes=self.notes,
+                     cameras=self._cameras())
 
     # -- scene graph ---------------------------------------------------------------------
+    def _cameras(self) -> list[CameraDesc]:
+        """The cameras on the scene's nodes, depth first, with their nodes' world matrices."""
+        out = []
+        for index, world in self._scene_nodes():
+            node = self.gltf.nodes[index]
+            if node.camera is None:
+                continue
+            camera = self.doc.item("cameras", node.camera, f"node {index}")
+            name = camera.name or node.name or f"camera {node.camera}"
+            if camera.type == "orthographic":
+                out.append(CameraDesc(name=name, world=world, kind="orthographic"))
+                continue
+            p = camera.perspective
+            if camera.type != "perspective" or p is None or not p.yfov or p.yfov <= 0:
+                raise self.doc.error(f"camera {node.camera} ({name}): not a perspective camera with a positive yfov")
+            out.append(CameraDesc(name=name, world=world, yfov=float(p.yfov), znear=float(p.znear or 0.01),
+                                  zfar=float(p.zfar) if p.zfar else None,
+                                  aspect_ratio=float(p.aspectRatio) if p.aspectRatio else None))
+        return out
+
     def _mesh_nodes(self) -> list[tuple[int, np.ndarray]]:
         """(node, world matrix) for every node with a mesh in the scene, depth first."""
+        found = []
+        for index, world in self._scene_nodes():
+            if self.gltf.nodes[index].mesh is None:
+                continue
+            if abs(np.linalg.det(world[:3, :3])) < 1e-12:
+                self.notes.append(f"node {index} ({self.gltf.nodes[index].name or 'unnamed'}): skipped, its matrix is singular")
+            else:
+                found.append((index, world))
+        return found
+
+    def _scene_nodes(self) -> list[tuple[int, np.ndarray]]:
+        """(node, world matrix) for every node of the scene, depth first."""
         nodes = self.gltf.nodes or []
         scenes = self.gltf.scenes or []
         if scenes:
@@ -133,11 +169,7 @@ class _GltfLoader:
             if index in path:
                 raise self.doc.error(f"node {index} is its own ancestor (a cycle in the node hierarchy)")
             world = parent @ _local_matrix(node, self.doc, index)
-            if node.mesh is not None:
-                if abs(np.linalg.det(world[:3, :3])) < 1e-12:
-                    self.notes.append(f"node {index} ({node.name or 'unnamed'}): skipped, its matrix is singular")
-                else:
-                    found.append((index, world))
+            found.append((index, world))
             for child in reversed(node.children or []):
                 stack.append((child, world, path + (index,)))
         return found

@@ -194,6 +194,38 @@ class MaterialDesc:
 
 
 @dataclass(frozen=True)
+class CameraDesc:
+    """A camera of the file (glTF ``cameras`` on nodes): where it is and how it sees.
+
+    ``world`` is its node's world matrix (4, 4) float64: the camera looks down its local
+    -z with +y up (glTF). ``yfov`` in radians; ``zfar`` None means infinite;
+    ``aspect_ratio`` as the file gives it (None: the picture's). ``kind`` is
+    ``perspective`` or ``orthographic``."""
+
+    name: str
+    world: np.ndarray
+    kind: str = "perspective"
+    yfov: float = 0.5
+    znear: float = 0.01
+    zfar: float | None = None
+    aspect_ratio: float | None = None
+
+    @property
+    def eye(self) -> np.ndarray:
+        return self.world[:3, 3].astype(np.float64)
+
+    @property
+    def forward(self) -> np.ndarray:
+        f = self.world[:3, :3] @ np.array([0.0, 0.0, -1.0])
+        return f / np.linalg.norm(f)
+
+    @property
+    def up(self) -> np.ndarray:
+        u = self.world[:3, :3] @ np.array([0.0, 1.0, 0.0])
+        return u / np.linalg.norm(u)
+
+
+@dataclass(frozen=True)
 class Model:
     """A loaded file: world-space meshes (scene graph flattened), each with a material index.
 
@@ -205,6 +237,7 @@ class Model:
     materials: list[MaterialDesc]
     source: Path
     notes: list[str] = field(default_factory=list)
+    cameras: list[CameraDesc] = field(default_factory=list)  # the file's own, in scene order
 
     def __post_init__(self):
         for mesh, index in self.meshes:

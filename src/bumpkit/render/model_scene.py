@@ -15,7 +15,6 @@ ones generated).
 
 from __future__ import annotations
 
-import math
 from dataclasses import replace
 from pathlib import Path
 
@@ -135,24 +134,20 @@ def material_params(material) -> dict:
 
 
 def framing_camera(lo: np.ndarray, hi: np.ndarray, aspect: float, fovy: float = 0.5) -> Camera:
-    """A camera on +z looking at the box's centre from far enough to see all of it."""
-    centre = (lo + hi) / 2.0
-    half = (hi - lo) / 2.0
-    fit_y = half[1] / math.tan(fovy / 2.0)
-    fit_x = half[0] / (math.tan(fovy / 2.0) * aspect)
-    distance = max(fit_x, fit_y) * 1.08 + half[2]
-    eye = (float(centre[0]), float(centre[1]), float(centre[2] + distance))
-    near = max(distance - 2.0 * np.linalg.norm(half) - 1e-3, distance * 0.05)
-    far = distance + 2.0 * np.linalg.norm(half) + 1.0
-    return Camera(eye=eye, target=tuple(float(c) for c in centre), fovy=fovy, near=float(near), far=float(far))
+    """A camera on +z looking at the box's centre from far enough to see all of it (the
+    head-on orbit of :mod:`bumpkit.render.framing`, ``--view 0,0``)."""
+    from bumpkit.render.framing import frame_bounds
+
+    return frame_bounds(lo, hi, aspect, azimuth=0.0, elevation=0.0, fovy=fovy)
 
 
-def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique: str | None = None):
+def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique: str | None = None, view=None):
     """(scene, technique, params) for a model file; the first mesh is the scene's own
     object, the others static extras with their own techniques.
 
     ``technique`` (a catalogue name) draws the first mesh instead of its material's
-    technique. ``settings`` (``(NAME, VALUE)`` pairs: ``--set``, a scene file's [params])
+    technique. ``view`` (a :class:`~bumpkit.render.framing.ViewRequest`) chooses the
+    camera; by default the file's first camera or the three-quarter orbit. ``settings`` (``(NAME, VALUE)`` pairs: ``--set``, a scene file's [params])
     go to every object whose technique has the parameter (:func:`apply_settings`).
     """
     from bumpkit.mesh.load import load_model
@@ -179,8 +174,9 @@ def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique
         core = {k: v for k, v in values[0].items() if k in MATERIAL_CORE_VALUES}
         techniques[0], values[0] = get_technique(technique), core
     values = apply_settings(path, list(zip(techniques, values)), settings)
-    lo, hi = model.bounds()
-    camera = framing_camera(lo, hi, aspect)
+    from bumpkit.render.framing import model_camera
+
+    camera = model_camera(model, aspect, view)
     extras = tuple(
         SceneObject(mesh=mesh, maps=maps, technique=tech, params=tuple(params.items()), double_sided=mat.double_sided)
         for (mesh, mat, maps), tech, params in list(zip(objects, techniques, values))[1:]
