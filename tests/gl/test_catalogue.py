@@ -29,12 +29,14 @@ def glsl_files() -> dict[str, str]:
 @dataclass
 class FakeMesh:
     tangents: object
+    uvs1: object = None
 
 
 @dataclass
 class FakeMaps:
     color_wrap: str = "clamp"
     color_wrap_t: str | None = None
+    uv_transforms: dict = field(default_factory=dict)
 
 
 @dataclass
@@ -94,8 +96,11 @@ def test_every_technique_compiles_with_the_pbr_core(renderer, name):
     scenes = [scene for _, scene in itertools.islice(variants(technique), 5)]  # the first choice set's scenes
     cases = [(params, FakeScene("rgba8", FakeMesh(np.zeros((1, 4))), environment="default")) for params in one_at_a_time]
     cases += [({}, scene) for scene in scenes]  # without an environment: the directional light alone
+    model_maps = FakeMaps(uv_transforms={"color": np.zeros((2, 3, 3))})  # a second uv set, texture transforms
+    cases += [({"lighting": core}, FakeScene("rgba8", FakeMesh(np.zeros((1, 4)), uvs1=np.zeros((1, 2))), model_maps))
+              for core in ("pbr", "blinn-phong")]
     for params, scene in cases:
-        params = {**params, "lighting": "pbr"}
+        params = {"lighting": "pbr", **params}
         for extra in [{}] + [p.defines for p in technique.passes]:
             assert renderer.programs.get(technique.recipe(scene, params, extra=extra)).glo > 0
 
@@ -117,6 +122,8 @@ def test_defines_tested_in_glsl_are_produced_by_python_and_back():
                     produced |= set(defines)
         for p in t.passes:
             produced |= set(p.defines)
+    for t in material_techniques():  # a loaded model's materials
+        produced |= set(t.features)
     external = tested - defined  # what only Python can switch on
     assert external == produced - defined
 
@@ -135,14 +142,20 @@ def material_techniques():
                 maps = {"specular_texture": tex, "gloss_texture": tex} if lighting == "blinn-phong" else {}
                 yield material_technique(MaterialDesc(name=f"{lighting}-{mode}", lighting=lighting, alpha_mode=mode,
                                                       normal_texture=normal, **maps))
+    # glTF's occlusion and emission, and an unlit material
+    yield material_technique(MaterialDesc(name="glow", lighting="pbr", occlusion_texture=tex, emissive_texture=tex))
+    yield material_technique(MaterialDesc(name="flat", lighting="pbr", unlit=True, alpha_mode="MASK"))
 
 
 @pytest.mark.parametrize("lighting", ["blinn-phong", "pbr"])
 def test_every_material_technique_compiles_with_either_core(renderer, lighting):
     for technique in material_techniques():
         for tangents in (None, np.zeros((1, 4))):
-            recipe = technique.recipe(FakeScene("rgba8", FakeMesh(tangents), environment="default"), {"lighting": lighting})
-            assert renderer.programs.get(recipe).glo > 0
+            for uv_sets in (False, True):  # TEXCOORD_1 and KHR_texture_transform
+                scene = FakeScene("rgba8", FakeMesh(tangents, uvs1=np.zeros((1, 2)) if uv_sets else None),
+                                  FakeMaps(uv_transforms={"color": np.zeros((2, 3, 3))} if uv_sets else {}),
+                                  environment="default")
+                assert renderer.programs.get(technique.recipe(scene, {"lighting": lighting})).glo > 0
 
 
 def test_every_chunk_file_is_used_by_a_technique():

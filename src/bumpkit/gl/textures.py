@@ -23,6 +23,8 @@ SAMPLER_UNITS = {
     "metallic_roughness_map": 8,
     "environment_specular": 9,
     "brdf_lut": 10,
+    "occlusion_map": 11,
+    "emissive_map": 12,
 }
 """Every sampler of every shader and its unit (``shaders/common/samplers.glsl`` and, for the
 environment's, ``shaders/common/environment.glsl``): ggsample09's units 0 and 1 first."""

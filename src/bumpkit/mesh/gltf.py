@@ -2,7 +2,7 @@
 
 What is read:
 
-* **Geometry**: POSITION, NORMAL, TEXCOORD_0, TANGENT and COLOR_0; indices (u8/u16/u32, or none);
+* **Geometry**: POSITION, NORMAL, TEXCOORD_0, TEXCOORD_1, TANGENT and COLOR_0; indices (u8/u16/u32, or none);
   TRIANGLES, TRIANGLE_STRIP and TRIANGLE_FAN (strips and fans are turned into triangles,
   dropping the degenerate ones a strip uses to restart); POINTS and LINES are refused.
   A primitive without NORMAL gets flat normals (each triangle its own vertices) and its
@@ -53,7 +53,7 @@ FILTER_NAMES = {
 }
 MODE_NAMES = {0: "POINTS", 1: "LINES", 2: "LINE_LOOP", 3: "LINE_STRIP", 4: "TRIANGLES", 5: "TRIANGLE_STRIP",
               6: "TRIANGLE_FAN"}
-SUPPORTED_EXTENSIONS = frozenset()
+SUPPORTED_EXTENSIONS = frozenset({"KHR_texture_transform", "KHR_materials_emissive_strength", "KHR_materials_unlit"})
 """Extensions bumpkit implements; a file that *requires* any other is refused."""
 
 DEFAULT_MATERIAL_NAME = "glTF default material"
@@ -189,6 +189,7 @@ class _GltfLoader:
         count = len(positions)
         normals = self._attribute(attributes.NORMAL, 3, f"{where} NORMAL", count)
         uvs = self._attribute(attributes.TEXCOORD_0, 2, f"{where} TEXCOORD_0", count)
+        uvs1 = self._attribute(attributes.TEXCOORD_1, 2, f"{where} TEXCOORD_1", count)
         tangents = self._attribute(attributes.TANGENT, 4, f"{where} TANGENT", count)
         colors = self._colors(attributes.COLOR_0, f"{where} COLOR_0", count)
 
@@ -213,8 +214,9 @@ class _GltfLoader:
             positions, normals, uvs, triangles = _flat_shaded(positions, uvs, triangles)
             tangents = None
             colors = colors[corners] if colors is not None else None
+            uvs1 = uvs1[corners] if uvs1 is not None else None
         mesh = Mesh(positions=positions, normals=normals, uvs=uvs, indices=triangles.astype(np.uint32),
-                    tangents=tangents, name=name, has_uvs=has_uvs, colors=colors)
+                    tangents=tangents, name=name, has_uvs=has_uvs, colors=colors, uvs1=uvs1)
         if tangents is None and has_uvs and material.normal_texture is not None:
             mesh = generate_tangents(mesh)
         return mesh
@@ -286,7 +288,21 @@ class _GltfLoader:
             metallic_roughness_texture=self._texture(pbr.metallicRoughnessTexture if pbr else None, name,
                                                      "metallicRoughnessTexture"),
             lighting="pbr",
+            emissive_strength=self._emissive_strength(m, name),
+            unlit="KHR_materials_unlit" in (m.extensions or {}),
         )
+
+    def _emissive_strength(self, m, name: str) -> float:
+        extension = (m.extensions or {}).get("KHR_materials_emissive_strength")
+        if extension is None:
+            return 1.0
+        try:
+            strength = float(extension.get("emissiveStrength", 1.0))
+        except (TypeError, ValueError):
+            strength = -1.0
+        if not (np.isfinite(strength) and strength >= 0.0):
+            raise self.doc.error(f"material {name!r}: KHR_materials_emissive_strength must be a number >= 0")
+        return strength
 
     def _texture(self, info, material: str, slot: str, *, srgb: bool = False) -> TextureRef | None:
         if info is None or info.index is None:
@@ -305,8 +321,36 @@ class _GltfLoader:
             else "linear_mipmap_linear"
         if None in (wrap_s, wrap_t, mag, minf) or mag not in ("nearest", "linear"):
             raise self.doc.error(f"texture {info.index}: sampler {texture.sampler} has an invalid wrap or filter value")
+        texcoord, transform = int(info.texCoord or 0), None
+        extension = (info.extensions or {}).get("KHR_texture_transform")
+        if extension is not None:
+            texcoord, transform = self._texture_transform(extension, texcoord, where)
+        if texcoord not in (0, 1):
+            self.notes.append(f"{where}: TEXCOORD_{texcoord} is not read; TEXCOORD_0 is used")
+            texcoord = 0
         return TextureRef(image=image, source=self._image_label(texture.source), wrap_s=wrap_s, wrap_t=wrap_t,
-                          mag_filter=mag, min_filter=minf, texcoord=int(info.texCoord or 0), srgb=srgb)
+                          mag_filter=mag, min_filter=minf, texcoord=texcoord, srgb=srgb, uv_transform=transform)
+
+    def _texture_transform(self, extension: dict, texcoord: int, where: str):
+        """KHR_texture_transform: (texCoord, the 3 x 3 matrix T(offset) R(rotation) S(scale))
+        with R = [[cos, sin], [-sin, cos]] (row-major): the UVs turn counter-clockwise in the
+        image, whose v runs down. This is the Khronos sample viewer's matrix and what the
+        TextureTransformTest model checks (its green marker); the extension's README prints
+        the transposed GLSL mat3, which the model shows as "rotated the wrong way"."""
+        try:
+            offset = [float(v) for v in extension.get("offset", (0.0, 0.0))]
+            rotation = float(extension.get("rotation", 0.0))
+            scale = [float(v) for v in extension.get("scale", (1.0, 1.0))]
+            texcoord = int(extension.get("texCoord", texcoord))
+        except (TypeError, ValueError):
+            raise self.doc.error(f"{where}: KHR_texture_transform holds a value that is not a number") from None
+        if len(offset) != 2 or len(scale) != 2 or not np.all(np.isfinite([*offset, rotation, *scale])):
+            raise self.doc.error(f"{where}: KHR_texture_transform needs offset and scale of 2 finite numbers")
+        c, s = np.cos(rotation), np.sin(rotation)
+        translation = np.array([[1.0, 0.0, offset[0]], [0.0, 1.0, offset[1]], [0.0, 0.0, 1.0]])
+        turn = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+        stretch = np.diag([scale[0], scale[1], 1.0])
+        return texcoord, tuple(map(float, (translation @ turn @ stretch).ravel()))
 
     def _image_label(self, index: int) -> str:
         image = self.gltf.images[index]

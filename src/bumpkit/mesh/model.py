@@ -60,6 +60,9 @@ class TextureRef:
     min_filter: Filter = "linear_mipmap_linear"
     texcoord: int = 0
     srgb: bool = False
+    # KHR_texture_transform: the 3 x 3 matrix (row-major) taking (u, v, 1) of the texcoord
+    # set to the coordinate sampled; None: the identity
+    uv_transform: tuple[float, ...] | None = None
 
     def __post_init__(self):
         image = self.image
@@ -110,7 +113,8 @@ class MaterialDesc:
       ``bump_scale``. ``displacement_texture``: heights that move the geometry
       (times ``displacement_scale``).
     * ``occlusion_texture`` (first channel) scales ambient light:
-      ``1 + occlusion_strength · (ao - 1)``. ``emissive`` ⊗ ``emissive_texture`` is added.
+      ``1 + occlusion_strength · (ao - 1)``. ``emissive`` ⊗ ``emissive_texture`` ·
+      ``emissive_strength`` is added. ``unlit`` materials show their base colour.
     * ``metallic``, ``roughness`` and ``metallic_roughness_texture`` (glTF: G =
       roughness, B = metallic, both scaled by the factors) are kept as the file gives
       them; ``specular``, ``shininess`` and ``diffuse`` already hold the factors' mapping.
@@ -144,6 +148,8 @@ class MaterialDesc:
     roughness: float = 1.0
     metallic_roughness_texture: TextureRef | None = None
     lighting: str = "blinn-phong"
+    emissive_strength: float = 1.0  # KHR_materials_emissive_strength: multiplies the emission
+    unlit: bool = False             # KHR_materials_unlit: the base colour is the picture
 
     def __post_init__(self):
         if self.lighting not in ("blinn-phong", "pbr"):

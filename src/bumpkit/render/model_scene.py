@@ -39,12 +39,38 @@ def _resample(image: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
     return image[rows.astype(int)][:, cols.astype(int)]
 
 
+def texture_uv_matrices(ref) -> np.ndarray:
+    """(2, 3, 3) float32: what takes (uv0, 1) and (uv1, 1) to the coordinate the texture is
+    read at (``shaders/common/texture_coordinates.glsl``): its KHR_texture_transform on its
+    texCoord set, zero on the other."""
+    transform = np.eye(3) if ref.uv_transform is None else np.asarray(ref.uv_transform, np.float64).reshape(3, 3)
+    out = np.zeros((2, 3, 3), np.float32)
+    out[ref.texcoord] = transform
+    return out
+
+
+def _emission(material):
+    """(as stored, decoded): the emission maps, factor x strength x texture (a 1 x 1 map of
+    the factor without one), or (None, None) for a material that does not glow."""
+    from bumpkit.maps.color_space import srgb_decode
+
+    factor = np.asarray(material.emissive, np.float32) * np.float32(material.emissive_strength)
+    tex = material.emissive_texture
+    if tex is None and not factor.any():
+        return None, None
+    stored = as_rgba(tex.image)[..., :3] if tex is not None else np.ones((1, 1, 3), np.float32)
+    decoded = srgb_decode(stored) if tex is not None and tex.srgb else stored
+    one = np.ones_like(stored[..., :1])
+    return (np.concatenate([stored * factor, one], axis=2).astype(np.float32),
+            np.concatenate([decoded * factor, one], axis=2).astype(np.float32))
+
+
 def material_maps(material) -> SurfaceMaps:
     """The material's maps as SurfaceMaps; factors are multiplied into the images.
 
     The colour map's RGB is the base colour (factor ⊗ texture as stored; in
     ``linear_color`` factor ⊗ the sRGB-decoded texture, for the glTF core): K_diff's colour, or for a
-    glTF material c, which ``chunks/metallic_roughness.frag.glsl`` lights with either core
+    glTF material c, which ``chunks/gltf_material.frag.glsl`` lights with either core
     (its metallic-roughness texture goes as it is, the factors as uniforms); its alpha is the
     coverage's texture part, :meth:`~bumpkit.mesh.model.MaterialDesc.alpha_map`, and not
     the texture's own alpha as well, so that alpha is applied once (the vertex part rides
@@ -74,11 +100,22 @@ def material_maps(material) -> SurfaceMaps:
     metallic_roughness = as_rgba(mr.image).astype(np.float32) if mr is not None else None
     height = (material.bump_texture.single().astype(np.float32) if material.bump_texture is not None
               else np.zeros((1, 1), np.float32))
+    emission, linear_emission = _emission(material)
+    occlusion = None
+    if material.occlusion_texture is not None:
+        ao = as_rgba(material.occlusion_texture.image)[..., 0]
+        occlusion = (1.0 + float(material.occlusion_strength) * (ao - 1.0)).astype(np.float32)
+    uv_transforms = {sampler: texture_uv_matrices(ref) for sampler, ref in
+                     (("color", tex), ("normal", material.normal_texture), ("metallic_roughness_map", mr),
+                      ("occlusion_map", material.occlusion_texture), ("emissive_map", material.emissive_texture))
+                     if ref is not None and (ref.texcoord != 0 or ref.uv_transform is not None)}
     wrap_s, wrap_t, filt = "repeat", "repeat", "linear"
     if tex is not None:
         wrap_s, wrap_t, filt = tex.wrap_s, tex.wrap_t, tex.mag_filter
     return SurfaceMaps(color=color.astype(np.float32), height=height, name=material.name, specular=specular, gloss=gloss,
-                       normal=normal, metallic_roughness=metallic_roughness, linear_color=linear_color, color_wrap=wrap_s, color_wrap_t=wrap_t if wrap_t != wrap_s else None, color_filter=filt)
+                       normal=normal, metallic_roughness=metallic_roughness, linear_color=linear_color,
+                       uv_transforms=uv_transforms, emission=emission, linear_emission=linear_emission,
+                       occlusion=occlusion, color_wrap=wrap_s, color_wrap_t=wrap_t if wrap_t != wrap_s else None, color_filter=filt)
 
 
 def material_technique(material) -> Technique:
@@ -96,8 +133,15 @@ def material_technique(material) -> Technique:
         blend = "alpha"
     from bumpkit.techniques.materials import GLOSS_PARAMETERS
 
+    features = []
     if material.lighting == "pbr":  # glTF metallic-roughness: one chunk for either core
-        chunks.append("chunks/metallic_roughness.frag.glsl")
+        chunks.append("chunks/gltf_material.frag.glsl")
+        if material.occlusion_texture is not None:
+            features.append("MATERIAL_OCCLUSION")
+        if material.emissive_texture is not None or any(material.emissive):
+            features.append("MATERIAL_EMISSION")
+    if material.unlit:
+        features.append("MATERIAL_UNLIT")
     else:
         if material.specular_texture is not None:
             chunks.append("chunks/specular_map.frag.glsl")
@@ -109,7 +153,7 @@ def material_technique(material) -> Technique:
         parameters.append(NORMAL_SCALE)
     return Technique(name=f"material:{material.name}", title=f"material {material.name}", section="§2-§5",
                      summary="a loaded model's material", chunks=tuple(chunks), parameters=tuple(parameters),
-                     family="model", blend=blend)
+                     features=tuple(features), family="model", blend=blend)
 
 
 MATERIAL_CORE_VALUES = ("lighting", "metallic", "roughness")

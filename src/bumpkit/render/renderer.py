@@ -167,7 +167,7 @@ class Renderer:
         fmt, names, cursor = [], [], 0
         active = self.members(program)
         layout = mesh.attribute_layout()
-        for name in ("tangent", "cv"):
+        for name in ("tangent", "cv", "tv1"):
             if name in active and name not in layout:
                 raise ValueError(f"{mesh.name}: the program needs the vertex attribute {name!r}, which the mesh lacks")
         for name, (count, offset) in layout.items():
@@ -260,6 +260,10 @@ class Renderer:
                     environment[name].use(unit)
                 else:
                     item.textures.get(name, **item.texture_options.get(name, {})).use(unit)
+        for name, (from_uv0, from_uv1) in item.textures.maps.uv_transforms.items():
+            for uniform, matrix in ((f"{name}_uv0", from_uv0), (f"{name}_uv1", from_uv1)):
+                if uniform in active:
+                    program[uniform].write(np.asarray(matrix, np.float32).T.tobytes())  # column-major
         if environment is not None:
             if "sh_irradiance" in active:
                 program["sh_irradiance"].write(environment["sh_irradiance"])

@@ -36,6 +36,13 @@ class SurfaceMaps:
     # the colour map in linear light for the glTF core (glTF: factor x decoded texture);
     # None: ``color`` read as sRGB and decoded exactly (README "Colour")
     linear_color: np.ndarray | None = None
+    # per sampler ("color", "normal", ...): (2, 3, 3) float32, the matrices taking (uv0, 1)
+    # and (uv1, 1) to the coordinate sampled, summed (glTF texCoord and
+    # KHR_texture_transform); a sampler not named reads uv0 as it is
+    uv_transforms: dict = field(default_factory=dict)
+    emission: np.ndarray | None = None         # (H, W, 4) glTF emission (factor x strength x texture as stored)
+    linear_emission: np.ndarray | None = None  # the same with the texture sRGB-decoded (the glTF core's)
+    occlusion: np.ndarray | None = None        # (H, W) glTF occlusion, 1 + strength (ao - 1)
     color_wrap: str = "clamp"           # s: clamp | repeat | mirror (ggsample09 clamps; tiling materials repeat)
     color_wrap_t: str | None = None     # t, when it differs from s (glTF samplers)
     color_filter: str = "linear"        # linear | nearest (magnification and minification)

@@ -69,6 +69,15 @@ class SceneTextures:
         if name == "metallic_roughness_map":
             mr = maps.metallic_roughness if maps.metallic_roughness is not None else np.ones((1, 1, 4), np.float32)
             return color_texture(ctx, mr, repeat=True, mipmaps=True)
+        if name == "occlusion_map":
+            occlusion = maps.occlusion if maps.occlusion is not None else np.ones((1, 1), np.float32)
+            return scalar_texture(ctx, occlusion, repeat=True, mipmaps=True)
+        if name == "emissive_map":
+            linear = bool(options.get("linear", 0))
+            emission = maps.linear_emission if linear else maps.emission
+            if emission is None:
+                emission = np.zeros((1, 1, 4), np.float32)
+            return color_texture(ctx, emission, repeat=True, mipmaps=True, dtype="f2")  # strength may pass 1
         if name == "decal_map":
             decal = maps.decal if maps.decal is not None else np.zeros((1, 1, 4), np.float32)
             return color_texture(ctx, decal, repeat=False)

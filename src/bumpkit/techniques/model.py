@@ -133,7 +133,8 @@ class Technique:
         from bumpkit.techniques.lighting import LIGHTING
 
         if LIGHTING.check(params.get("lighting", LIGHTING.default)) == "pbr":
-            options["color"] = {"linear": 1}  # the glTF core reads the colour map in linear light
+            options["color"] = {"linear": 1}  # the glTF core reads colour maps in linear light
+            options["emissive_map"] = {"linear": 1}
         for p in self.parameters:
             if isinstance(p, Parameter) and p.texture is not None:
                 options.setdefault(p.texture, {})[p.name] = p.check(params.get(p.name, p.default))
@@ -182,7 +183,7 @@ RECIPE_DEFINES = ("OUTPUT_OPAQUE",)
 """Defines :meth:`Technique.recipe` adds from the technique's kind (opaque or not)."""
 
 SCENE_DEFINES = ("NORMAL_MAP_SIGNED", "USE_VERTEX_TANGENT", "USE_VERTEX_COLOR", "COLOR_MIRROR_S", "COLOR_MIRROR_T",
-                 "DOUBLE_SIDED", "ENVIRONMENT_LIGHT")
+                 "DOUBLE_SIDED", "ENVIRONMENT_LIGHT", "USE_TEXCOORD_1", "USE_UV_TRANSFORMS")
 """Every define :func:`scene_defines` can produce."""
 
 
@@ -195,6 +196,8 @@ def scene_defines(scene) -> dict[str, object]:
         defines["USE_VERTEX_TANGENT"] = 1
     if getattr(scene.mesh, "colors", None) is not None:
         defines["USE_VERTEX_COLOR"] = 1
+    if getattr(scene.mesh, "uvs1", None) is not None:
+        defines["USE_TEXCOORD_1"] = 1
     if getattr(scene, "double_sided", False):
         defines["DOUBLE_SIDED"] = 1
     if getattr(scene, "environment", None) is not None:
@@ -206,6 +209,8 @@ def scene_defines(scene) -> dict[str, object]:
             defines["COLOR_MIRROR_S"] = 1
         if (maps.color_wrap_t or maps.color_wrap) == "mirror":
             defines["COLOR_MIRROR_T"] = 1
+        if getattr(maps, "uv_transforms", None):
+            defines["USE_UV_TRANSFORMS"] = 1
     return defines
 
 

@@ -6,6 +6,7 @@
 #include "common/surface.glsl"
 #include "common/shading_frame.glsl"
 #include "common/samplers.glsl"
+#include "common/texture_coordinates.glsl"
 
 // Mirrored repeat (glTF's MIRRORED_REPEAT) done on the coordinate: 0..1 as is, 1..2 backwards.
 vec2 color_coordinate(vec2 uv)
@@ -21,7 +22,7 @@ vec2 color_coordinate(vec2 uv)
 
 void apply_albedo_map(inout Surface s, ShadingFrame f)
 {
-    s.albedo = texture(color, color_coordinate(s.uv));
+    s.albedo = texture(color, color_coordinate(COLOR_UV(s.uv)));
 #ifdef USE_VERTEX_COLOR
     s.albedo *= surface_color;
 #endif

@@ -21,7 +21,7 @@ void blinn_phong_terms(vec3 nn, vec3 nl, vec3 nh, float shininess, out vec4 diff
 vec4 shade_blinn_phong(Surface s, vec3 nl, vec3 nh)
 {
     vec3 nn = s.normal;
-    vec4 iamb = ambient_term;
+    vec4 iamb = ambient_term * s.occlusion;  // glTF occlusion (1 everywhere else)
     vec4 idiff = s.light * max(dot(nn, nl), 0.0) * diffuse_factor;
     vec4 ispec = s.light * pow(max(dot(nn, nh), 0.0), s.shininess) * specular_factor * s.specular;
     return s.albedo * (iamb + idiff) + s.specular_mask * ispec;

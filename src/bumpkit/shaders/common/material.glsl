@@ -23,7 +23,7 @@ uniform vec3 light_eye = vec3(4.0, 5.0, 6.0);               // direction towards
 
 // The glTF core (common/pbr.glsl) reads these; each is the catalogue parameter of the same
 // name (techniques/lighting.py). A glTF material's own factors arrive in metallic and
-// roughness (chunks/metallic_roughness.frag.glsl multiplies in its texture).
+// roughness (chunks/gltf_material.frag.glsl multiplies in its texture).
 uniform float metallic = 0.0;          // glTF metallicFactor: 0 dielectric, 1 metal
 uniform float roughness = 0.5;         // glTF roughnessFactor, perceptual (alpha = roughness^2)
 uniform float light_intensity = 3.14159265;  // E: the directional light's irradiance (pi: a white matte surface facing it reflects 1)

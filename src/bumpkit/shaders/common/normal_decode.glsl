@@ -7,6 +7,7 @@
 //   normal_scale scales x and y before renormalising (glTF's normalTexture.scale).
 // Every chunk that reads the normal map calls sample_normal_map().
 #include "common/samplers.glsl"
+#include "common/texture_coordinates.glsl"
 
 uniform float normal_scale = 1.0;
 
@@ -26,5 +27,5 @@ vec3 decode_normal_texel(vec4 texel)
 
 vec3 sample_normal_map(vec2 uv)
 {
-    return decode_normal_texel(texture(normal, uv));
+    return decode_normal_texel(texture(normal, NORMAL_UV(uv)));
 }

@@ -102,7 +102,8 @@ float pbr_roughness_from_shininess(float k_shi)
 //   k_S = f0 + (max(1 - r, f0) - f0) (1 - n.v)^5,  FssEss = k_S A + B,
 //   Ems = 1 - (A + B),  F_avg = f0 + (1 - f0) / 21,  FmsEms = Ems FssEss F_avg / (1 - F_avg Ems),
 //   light = FssEss prefiltered(reflect) + (FmsEms + c_diff (1 - FssEss - FmsEms)) E(n) / pi
-// so a white dielectric in a uniform white environment reflects exactly 1 (white furnace).
+// so a white dielectric in a uniform white environment reflects exactly 1 (white furnace);
+// the occlusion (glTF's occlusion texture) scales it all.
 // irradiance = E(n) / pi and prefiltered come from common/environment.glsl (per pixel) or
 // from the vertex stage (Gouraud).
 vec3 pbr_environment_terms(Surface s, float nv, vec3 irradiance, vec3 prefiltered)
@@ -116,7 +117,7 @@ vec3 pbr_environment_terms(Surface s, float nv, vec3 irradiance, vec3 prefiltere
     vec3 f_avg = f0 + (1.0 - f0) / 21.0;
     vec3 fms_ems = ems * fss_ess * f_avg / (1.0 - f_avg * ems);
     vec3 k_d = pbr_diffuse_color(s) * (1.0 - fss_ess - fms_ems);
-    return s.specular_mask * (fss_ess * prefiltered + fms_ems * irradiance) + k_d * irradiance;
+    return s.occlusion * (s.specular_mask * (fss_ess * prefiltered + fms_ems * irradiance) + k_d * irradiance);
 }
 
 vec3 pbr_environment(Surface s, vec3 n, vec3 v)

@@ -25,6 +25,9 @@ in vec4 tangent_eye;
 #ifdef USE_VERTEX_COLOR
 in vec4 surface_color;
 #endif
+#ifdef USE_TEXCOORD_1
+in vec2 tc1;  // the second texture coordinate set (glTF TEXCOORD_1), common/texture_coordinates.glsl
+#endif
 
 struct ShadingFrame {
     vec3 l;          // tangent space, unit
@@ -73,7 +76,7 @@ mat3 tangent_to_eye(ShadingFrame f)
 // LIGHTING_PBR glTF's BRDF (common/pbr.glsl) in eye space, otherwise the lecture's
 // Blinn-Phong in the frame's lighting space. A double-sided surface seen from behind is
 // lit as its back: the normal turns round (glTF doubleSided).
-vec4 shade_surface(Surface s, ShadingFrame f)
+vec4 shade_lit(Surface s, ShadingFrame f)
 {
 #ifdef DOUBLE_SIDED
     if (!gl_FrontFacing)
@@ -89,5 +92,18 @@ vec4 shade_surface(Surface s, ShadingFrame f)
     return shade_blinn_phong(s, nl, nh);
 #else
     return shade_blinn_phong(s, f.l, f.h);
+#endif
+}
+
+// The lit surface plus its emission (glTF), or, for an unlit material
+// (KHR_materials_unlit, MATERIAL_UNLIT), its base colour as it is.
+vec4 shade_surface(Surface s, ShadingFrame f)
+{
+#ifdef MATERIAL_UNLIT
+    return s.albedo;
+#else
+    vec4 color = shade_lit(s, f);
+    color.rgb += s.emission;
+    return color;
 #endif
 }

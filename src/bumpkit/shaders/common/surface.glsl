@@ -15,6 +15,8 @@ struct Surface {
     float light;         // 1 lit, 0 in the self-shadow of the height field (§7, §8)
     float metallic;      // glTF core: 0 dielectric, 1 metal
     float roughness;     // glTF core: perceptual roughness (alpha = roughness^2)
+    float occlusion;     // glTF occlusion: 1 open, 0 closed (ambient and environment light)
+    vec3 emission;       // glTF emission, added by either core
 };
 
 Surface surface_defaults(vec2 uv)
@@ -29,5 +31,7 @@ Surface surface_defaults(vec2 uv)
     s.light = 1.0;
     s.metallic = metallic;
     s.roughness = roughness;
+    s.occlusion = 1.0;
+    s.emission = vec3(0.0);
     return s;
 }

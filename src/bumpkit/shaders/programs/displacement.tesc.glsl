@@ -33,6 +33,10 @@ out vec4 patch_tangent[];
 in vec4 vertex_color[];
 out vec4 patch_color[];
 #endif
+#ifdef USE_TEXCOORD_1
+in vec2 vertex_uv1[];
+out vec2 patch_uv1[];
+#endif
 #pragma bumpkit chunks
 
 float edge_level(vec3 a, vec3 b, float focal)
@@ -70,6 +74,9 @@ void main()
     patch_tangent[gl_InvocationID] = vertex_tangent[gl_InvocationID];
 #ifdef USE_VERTEX_COLOR
     patch_color[gl_InvocationID] = vertex_color[gl_InvocationID];
+#endif
+#ifdef USE_TEXCOORD_1
+    patch_uv1[gl_InvocationID] = vertex_uv1[gl_InvocationID];
 #endif
     if (gl_InvocationID == 0) {
         if (patch_outside_view()) {

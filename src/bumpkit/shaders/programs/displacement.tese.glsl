@@ -16,6 +16,10 @@ in vec4 patch_tangent[];
 #ifdef USE_VERTEX_COLOR
 in vec4 patch_color[];
 #endif
+#ifdef USE_TEXCOORD_1
+in vec2 patch_uv1[];
+out vec2 tc1;
+#endif
 
 #pragma bumpkit chunks
 
@@ -36,5 +40,8 @@ void main()
 #endif
 #ifdef USE_VERTEX_COLOR
     surface_color = w.x * patch_color[0] + w.y * patch_color[1] + w.z * patch_color[2];
+#endif
+#ifdef USE_TEXCOORD_1
+    tc1 = w.x * patch_uv1[0] + w.y * patch_uv1[1] + w.z * patch_uv1[2];
 #endif
 }

@@ -12,6 +12,10 @@ layout (location = 3) in vec4 tangent;
 layout (location = 4) in vec4 cv;
 out vec4 vertex_color;
 #endif
+#ifdef USE_TEXCOORD_1
+layout (location = 5) in vec2 tv1;
+out vec2 vertex_uv1;
+#endif
 
 out vec3 vertex_position;
 out vec3 vertex_normal;
@@ -31,5 +35,8 @@ void main()
 #endif
 #ifdef USE_VERTEX_COLOR
     vertex_color = cv;
+#endif
+#ifdef USE_TEXCOORD_1
+    vertex_uv1 = tv1;
 #endif
 }

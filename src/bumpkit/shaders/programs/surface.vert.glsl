@@ -16,6 +16,10 @@ layout (location = 3) in vec4 tangent;
 #ifdef USE_VERTEX_COLOR
 layout (location = 4) in vec4 cv;  // vertex colour (glTF COLOR_0), a factor of the base colour
 #endif
+#ifdef USE_TEXCOORD_1
+layout (location = 5) in vec2 tv1;  // the second texture coordinate set (glTF TEXCOORD_1)
+out vec2 tc1;
+#endif
 
 #pragma bumpkit chunks
 
@@ -33,6 +37,9 @@ void main()
 #endif
 #ifdef USE_VERTEX_COLOR
     surface_color = cv;
+#endif
+#ifdef USE_TEXCOORD_1
+    tc1 = tv1;
 #endif
 #ifdef STAGE_VERTEX
     STAGE_VERTEX(l, h, tv);  // per-vertex work of a technique (Gouraud's intensities, §2)

@@ -1,0 +1,37 @@
+// glTF's material inputs beyond the base colour (glTF 2.0 §3.9), for either lighting core:
+//   metallic = metallic x texel.b, roughness = roughness x texel.g   (unit 8; white without a texture)
+//   MATERIAL_OCCLUSION: occlusion = the texel (unit 11), 1 + strength (ao - 1) made at load time
+//   MATERIAL_EMISSION: emission = the texel (unit 12), factor x strength x texture made at load
+//     time (linear light, decoded, under the glTF core; as stored under the lecture's)
+// The glTF core (common/pbr.glsl) reads metallic and roughness as they are and lets the
+// occlusion darken the environment's light. For the lecture's Blinn-Phong core they become
+// its terms by bumpkit.mesh.pbr's rule, per pixel (techniques.md §1):
+//   K_diff = c (1 - m),   K_spec = 0.04 (1 - m) + c m,   K_shi = clamp(2 / r^4 - 2, 1, 1024)
+// (the specular factor multiplies K_spec, so a glTF material's kspec is 1), and the
+// occlusion scales the ambient term. The emission is added by either core.
+#include "common/surface.glsl"
+#include "common/shading_frame.glsl"
+#include "common/samplers.glsl"
+#include "common/texture_coordinates.glsl"
+
+void apply_gltf_material(inout Surface s, ShadingFrame f)
+{
+    vec4 texel = texture(metallic_roughness_map, METALLIC_ROUGHNESS_UV(s.uv));
+    s.metallic = clamp(metallic * texel.b, 0.0, 1.0);
+    s.roughness = clamp(roughness * texel.g, 0.0, 1.0);
+#ifdef MATERIAL_OCCLUSION
+    s.occlusion = texture(occlusion_map, OCCLUSION_UV(s.uv)).r;
+#endif
+#ifdef MATERIAL_EMISSION
+    s.emission = texture(emissive_map, EMISSIVE_UV(s.uv)).rgb;
+#endif
+#ifndef LIGHTING_PBR
+    float m = s.metallic;
+    float alpha = max(s.roughness * s.roughness, 1e-6);  // as mesh/pbr.py clamps it
+    float alpha2 = alpha * alpha;
+    s.specular = vec4(mix(vec3(0.04), s.albedo.rgb, m), 1.0);
+    s.albedo.rgb *= 1.0 - m;
+    s.shininess = clamp(2.0 / alpha2 - 2.0, 1.0, 1024.0);
+#endif
+}
+#define STAGE_MATERIAL apply_gltf_material
