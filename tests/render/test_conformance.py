@@ -38,7 +38,7 @@ def render_model(renderer, name: str, *, scene_edit=None, technique=None, lighti
         scene = scene_edit(scene)
     renderer.resize(SIZE)
     if technique is not None:
-        tech, params = technique, {"light_eye": params["light_eye"]}
+        tech, params = technique, {"light_eye": params["light_eye"], "lighting": params["lighting"]}
     return renderer.render(scene, tech, 0.0, params).astype(np.float64) / 255.0, scene
 
 
@@ -77,6 +77,7 @@ def sphere_rows(name):
 @pytest.mark.parametrize("name, columns", [("NormalTangentTest", 1), ("NormalTangentMirrorTest", 3)])
 def test_normal_mapped_cells_shade_like_the_geometry(renderer, name, columns):
     # the lecture's core: its broad highlight is what the tolerances were measured with
+    # (glTF's, with the environment's reflections, tells the flat cells from the spheres less well)
     image, scene = render_model(renderer, name, lighting="blinn-phong")
     flat, _ = render_model(renderer, name, technique="phong", lighting="blinn-phong")  # without its normal map
     centres = sphere_rows(name)
