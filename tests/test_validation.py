@@ -102,7 +102,9 @@ CASES = {
         api=[lambda: get_technique("phong").resolve({"kshi": 2000})],
         viewer=[lambda s: s.set_param("left", "kshi", 2000)], script="param kshi 2000"),
     "parameter unknown": Way(
-        "technique phong has no parameter 'bogus' (parameters: lamb, ldiff, lspec, kamb, kdiff, kspec, kshi, light_eye)",
+        "technique phong has no parameter 'bogus' (parameters: "
+        + ", ".join(p.name for p in __import__("bumpkit.techniques", fromlist=["CATALOGUE"]).CATALOGUE["phong"].all_parameters())
+        + ")",
         cli=["--technique", "phong", "--set", "bogus=1"], toml='technique = "phong"\n[params]\nbogus = 1',
         api=[lambda: get_technique("phong").resolve({"bogus": 1})],
         viewer=[lambda s: s.set_param("left", "bogus", 1)], script="param bogus 1"),

@@ -5,6 +5,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from bumpkit.commands.look_options import (
+    add_look_options, apply_scene_look, apply_stage_view, environment_paths, view_request, warn_if_empty,
+)
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.commands.scene_options import (
     add_external_files_option, add_map_options, add_technique_options, apply_scene_file, build_scene, check_inputs,
@@ -32,6 +35,7 @@ def register(sub) -> None:
     add_force_option(p)
     add_map_options(p)
     add_external_files_option(p)
+    add_look_options(p)
     p.set_defaults(run=run)
 
 
@@ -56,16 +60,19 @@ def run(args: argparse.Namespace) -> int:
         animation_format(args.animate, size=args.size)
     elif args.output is not None:
         picture_format(args.output)
-    check_outputs([args.animate if args.animate is not None else args.output], force=args.force, protect=input_paths(args))
+    check_outputs([args.animate if args.animate is not None else args.output], force=args.force,
+                  protect=[*input_paths(args), *environment_paths(args)])
     renderer = Renderer(size=args.size)  # early: no OpenGL should fail before any work
     if model is not None:
-        scene, technique, params = model_scene_with_settings(args, model, aspect=args.size[0] / args.size[1])
+        scene, technique, params = model_scene_with_settings(args, model, aspect=args.size[0] / args.size[1],
+                                                             view=view_request(args))
     else:
-        scene = build_scene(args, preset)
+        scene = apply_stage_view(args, build_scene(args, preset))
+    scene = apply_scene_look(args, scene)
     if args.animate is not None:
         from bumpkit.commands.demo import write_animation
 
-        path = write_animation(renderer, scene, technique, args.animate, fps=args.fps, params=params, protect=input_paths(args))
+        path = write_animation(renderer, scene, technique, args.animate, fps=args.fps, params=params, protect=[*input_paths(args), *environment_paths(args)])
         print(path)
         return 0
     if args.seconds is not None:
@@ -74,6 +81,8 @@ def run(args: argparse.Namespace) -> int:
         phase = preset.phase if args.time is None else args.time
     output = args.output or Path(f"{model.stem if model is not None else preset.name}.png")
     image = renderer.render(scene, technique, phase, params)
-    save_picture(output, image, background=scene.clear_color, protect=input_paths(args))
+    if model is not None:
+        warn_if_empty(image, scene, model)
+    save_picture(output, image, background=scene.clear_color, protect=[*input_paths(args), *environment_paths(args)])
     print(output)
     return 0

@@ -317,7 +317,7 @@ def resolve_technique(args, preset) -> tuple[str, dict]:
     return technique.name, params
 
 
-def model_scene_with_settings(args, model: Path, *, aspect: float):
+def model_scene_with_settings(args, model: Path, *, aspect: float, view=None):
     """(scene, technique, params) for a model file, the scene file's settings then the
     command line's applied to every object whose technique has them; a refused option is
     a usage error (exit status 2), as for a preset."""
@@ -328,7 +328,7 @@ def model_scene_with_settings(args, model: Path, *, aspect: float):
     from bumpkit.techniques import get_technique
 
     scene, technique, params = model_scene(model, aspect=aspect, settings=scene_settings(args), technique=args.technique,
-                                           allow_external_files=getattr(args, "allow_external_files", False))
+                                           allow_external_files=getattr(args, "allow_external_files", False), view=view)
     if not args.settings:
         return scene, technique, params
     drawn = [(technique, params)] + [(get_technique(o.technique) if isinstance(o.technique, str) else o.technique, dict(o.params))

@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from bumpkit.commands.look_options import add_look_options, apply_scene_look
 from bumpkit.commands.outputs import add_force_option, check_outputs
 from bumpkit.commands.scene_options import (
     add_external_files_option, add_map_options, add_technique_options, apply_scene_file, build_scene, check_inputs,
@@ -50,6 +51,7 @@ def register(sub) -> None:
     add_force_option(p, "let the script's screenshot and save-state files replace files that exist already")
     add_map_options(p, primitives=True)
     add_external_files_option(p)
+    add_look_options(p, camera=False)  # the viewer orbits with the mouse
     p.epilog = ("--mesh also takes primitive:NAME (a bumpkit.mesh primitive) or a .gltf/.glb/.obj file. "
                 "Keys (bumpkit.viewer.view_input): Esc quit, F12 screenshot (Shift: the view only), Space play/pause, "
                 "V split view, R reset camera, H hide the panel. Drop image or model files on the window to load them.")
@@ -74,7 +76,7 @@ def view_options(args):
     mesh_spec = args.mesh if args.mesh is not None and args.mesh not in STAGES else None
     if mesh_spec is not None:
         args.mesh = None
-    scene = build_scene(args, preset)
+    scene = apply_scene_look(args, build_scene(args, preset))
     stage_name = args.mesh or preset.mesh
     partner = None
     if preset.compare_with is not None and args.technique in (None, preset.technique):

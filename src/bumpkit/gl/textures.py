@@ -24,8 +24,17 @@ SAMPLER_UNITS = {
     "height_map": 5,
     "offset_map": 6,
     "normalize_cube": 7,
+    "metallic_roughness_map": 8,
+    "environment_specular": 9,
+    "brdf_lut": 10,
+    "occlusion_map": 11,
+    "emissive_map": 12,
 }
-"""The same table as ``shaders/common/samplers.glsl``: ggsample09's units 0 and 1 first."""
+"""Every sampler of every shader and its unit (``shaders/common/samplers.glsl`` and, for the
+environment's, ``shaders/common/environment.glsl``): ggsample09's units 0 and 1 first."""
+
+ENVIRONMENT_SAMPLERS = frozenset({"environment_specular", "brdf_lut"})
+"""The samplers the scene's environment fills (the renderer's, not a material's)."""
 
 _FLOAT_DTYPES = {"rgba16f": "f2", "rgba32f": "f4"}
 _MIPMAP_FILTERS = {0x2700, 0x2701, 0x2702, 0x2703}  # GL_{NEAREST,LINEAR}_MIPMAP_{NEAREST,LINEAR}
@@ -83,23 +92,32 @@ def _sampling(ctx, tex, *, repeat: bool, mipmaps: bool = False):
     return tex
 
 
-def color_texture(ctx, rgba: np.ndarray, *, repeat: bool = False, mipmaps: bool = False):
-    """Colour-type map as RGBA8; defaults are ggsample09's colour map: bilinear, no
-    mipmaps, clamp-to-edge. Grey and RGB arrays are expanded (alpha 1)."""
-    texels = np.ascontiguousarray(rgba_unorm8(rgba))
+def _texels(rgba: np.ndarray, dtype: str) -> np.ndarray:
+    """RGBA pixels as texels: 8-bit unsigned normalised (``f1``, converted in row blocks) or
+    half floats (``f2``)."""
+    if dtype == "f1":
+        return np.ascontiguousarray(rgba_unorm8(rgba))
+    return np.ascontiguousarray(as_rgba(np.asarray(rgba)).astype(np.float16))
+
+
+def color_texture(ctx, rgba: np.ndarray, *, repeat: bool = False, mipmaps: bool = False, dtype: str = "f1"):
+    """Colour-type map as RGBA8 (or RGBA16F with ``dtype="f2"``: linear-light colour);
+    defaults are ggsample09's colour map: bilinear, no mipmaps, clamp-to-edge. Grey and
+    RGB arrays are expanded (alpha 1)."""
+    texels = _texels(rgba, dtype)
     h, w = texels.shape[:2]
-    tex = ctx.texture((w, h), 4, texels)
+    tex = ctx.texture((w, h), 4, texels, dtype=dtype)
     return _sampling(ctx, tex, repeat=repeat, mipmaps=mipmaps)
 
 
-def color_texture_levels(ctx, levels: list[np.ndarray], *, repeat: bool = True):
+def color_texture_levels(ctx, levels: list[np.ndarray], *, repeat: bool = True, dtype: str = "f1"):
     """A colour texture whose mip levels are given (e.g. coverage-preserving ones)."""
-    base = np.ascontiguousarray(rgba_unorm8(levels[0]))
+    base = _texels(levels[0], dtype)
     h, w = base.shape[:2]
-    tex = ctx.texture((w, h), 4, base)
+    tex = ctx.texture((w, h), 4, base, dtype=dtype)
     tex.build_mipmaps()  # allocates the chain; each level is then overwritten
     for i, level in enumerate(levels[1:], start=1):
-        tex.write(np.ascontiguousarray(rgba_unorm8(level)), level=i)
+        tex.write(_texels(level, dtype), level=i)
     tex.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR)
     tex.repeat_x = tex.repeat_y = repeat
     return tex
@@ -141,6 +159,21 @@ def normal_texture(ctx, normal_map: np.ndarray, fmt: str = "rgba8"):
         raise ValueError(f"unknown normal map format {fmt!r}")
     tex = ctx.texture((w, h), 4, np.ascontiguousarray(data), dtype=dtype)
     return _sampling(ctx, tex, repeat=True)
+
+
+def float_texture_levels(ctx, levels: list[np.ndarray], *, repeat_x: bool = True, dtype: str = "f2"):
+    """A float texture (RGB or RG) whose mip levels are given, each half the last (e.g. an
+    environment's prefiltered chain); trilinear, ``repeat_x`` wraps s, t is clamped."""
+    base = np.ascontiguousarray(levels[0], dtype=np.float32)
+    h, w, components = base.shape
+    tex = ctx.texture((w, h), components, base.astype(dtype).tobytes(), dtype=dtype)
+    tex.build_mipmaps(0, len(levels) - 1)  # allocates the chain; each level is then overwritten
+    for i, level in enumerate(levels[1:], start=1):
+        tex.write(np.ascontiguousarray(level, dtype=np.float32).astype(dtype).tobytes(), level=i)
+    tex.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR) if len(levels) > 1 else (ctx.LINEAR, ctx.LINEAR)
+    tex.repeat_x = repeat_x
+    tex.repeat_y = False
+    return tex
 
 
 def cube_texture(ctx, faces: np.ndarray):

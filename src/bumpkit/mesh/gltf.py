@@ -2,7 +2,7 @@
 
 What is read:
 
-* **Geometry**: POSITION, NORMAL, TEXCOORD_0, TANGENT and COLOR_0; indices (u8/u16/u32, or none);
+* **Geometry**: POSITION, NORMAL, TEXCOORD_0, TEXCOORD_1, TANGENT and COLOR_0; indices (u8/u16/u32, or none);
   TRIANGLES, TRIANGLE_STRIP and TRIANGLE_FAN (strips and fans are turned into triangles,
   dropping the degenerate ones a strip uses to restart); POINTS and LINES are refused.
   A primitive without NORMAL gets flat normals (each triangle its own vertices) and its
@@ -14,12 +14,15 @@ What is read:
   the tangents' w is negated, because ``cross(M n, M t) = det(M) M⁻ᵀ cross(n, t)``: the
   bitangent ``w · cross(n, t)`` must keep following the texture's up direction. Nodes with
   a singular matrix (scale 0, used to hide things) are skipped.
+* **Cameras**: the scene's camera nodes, with their world matrices, type, ``yfov``,
+  ``znear``, ``zfar`` and ``aspectRatio`` (:class:`~bumpkit.mesh.model.CameraDesc`, in
+  ``Model.cameras``; :mod:`bumpkit.render.framing` uses them).
 * **Tangents**: supplied TANGENTs are kept as given. A primitive whose material has a
   normal map and no TANGENT gets MikkTSpace tangents computed in the mesh's own space
   (before the node transform), as glTF prescribes (:mod:`bumpkit.mesh.tangents`).
 * **Materials**: base colour factor and texture (its alpha channel, where it has one, is
   the alpha map: coverage = factor alpha · texture alpha · COLOR_0 alpha, once, see
-  :class:`~bumpkit.mesh.model.MaterialDesc`), metallic-roughness (mapped onto Blinn-Phong by :mod:`bumpkit.mesh.pbr`), normal
+  :class:`~bumpkit.mesh.model.MaterialDesc`), metallic-roughness (lit by glTF's BRDF, or mapped onto Blinn-Phong by :mod:`bumpkit.mesh.pbr`), normal
   texture and scale, occlusion and strength, emissive, alphaMode / alphaCutoff,
   doubleSided, and each texture's sampler (wrapS/wrapT, magFilter/minFilter). Images are
   decoded from buffer views, data URIs or external files.
@@ -38,7 +41,7 @@ import numpy as np
 from bumpkit.mesh.gltf_document import GltfDocument
 from bumpkit.mesh.gltf_primitive import MODE_NAMES, check_mode, primitive_triangles, primitive_where, triangulate
 from bumpkit.mesh.mesh import Mesh
-from bumpkit.mesh.model import MaterialDesc, Model, TextureRef
+from bumpkit.mesh.model import CameraDesc, MaterialDesc, Model, TextureRef
 from bumpkit.mesh.pbr import roughness_to_shininess, specular_from_metallic
 from bumpkit.mesh.tangents import generate_tangents
 from bumpkit.mesh.texture_images import image_from_bytes, image_from_file
@@ -51,7 +54,7 @@ FILTER_NAMES = {
     9986: "nearest_mipmap_linear", 9987: "linear_mipmap_linear",
 }
 __all__ = ["MODE_NAMES", "load_gltf", "triangulate"]
-SUPPORTED_EXTENSIONS = frozenset()
+SUPPORTED_EXTENSIONS = frozenset({"KHR_texture_transform", "KHR_materials_emissive_strength", "KHR_materials_unlit"})
 """Extensions bumpkit implements; a file that *requires* any other is refused."""
 
 DEFAULT_MATERIAL_NAME = "glTF default material"
@@ -121,11 +124,44 @@ class _GltfLoader:
                 meshes.append((placed, material_index))
         if not meshes:
             raise self.doc.error("no triangle meshes in the scene")
-        return Model(meshes=meshes, materials=materials, source=self.doc.path, notes=self.notes)
+        return Model(meshes=meshes, materials=materials, source=self.doc.path, notes=self.notes,
+                     cameras=self._cameras())
 
     # -- scene graph ---------------------------------------------------------------------
+    def _cameras(self) -> list[CameraDesc]:
+        """The cameras on the scene's nodes, depth first, with their nodes' world matrices."""
+        out = []
+        for index, world in self._scene_nodes():
+            node = self.gltf.nodes[index]
+            if node.camera is None:
+                continue
+            camera = self.doc.item("cameras", node.camera, f"node {index}")
+            name = camera.name or node.name or f"camera {node.camera}"
+            if camera.type == "orthographic":
+                out.append(CameraDesc(name=name, world=world, kind="orthographic"))
+                continue
+            p = camera.perspective
+            if camera.type != "perspective" or p is None or not p.yfov or p.yfov <= 0:
+                raise self.doc.error(f"camera {node.camera} ({name}): not a perspective camera with a positive yfov")
+            out.append(CameraDesc(name=name, world=world, yfov=float(p.yfov), znear=float(p.znear or 0.01),
+                                  zfar=float(p.zfar) if p.zfar else None,
+                                  aspect_ratio=float(p.aspectRatio) if p.aspectRatio else None))
+        return out
+
     def _mesh_nodes(self) -> list[tuple[int, np.ndarray]]:
         """(node, world matrix) for every node with a mesh in the scene, depth first."""
+        found = []
+        for index, world in self._scene_nodes():
+            if self.gltf.nodes[index].mesh is None:
+                continue
+            if abs(np.linalg.det(world[:3, :3])) < 1e-12:
+                self.notes.append(f"node {index} ({self.gltf.nodes[index].name or 'unnamed'}): skipped, its matrix is singular")
+            else:
+                found.append((index, world))
+        return found
+
+    def _scene_nodes(self) -> list[tuple[int, np.ndarray]]:
+        """(node, world matrix) for every node of the scene, depth first."""
         nodes = self.gltf.nodes or []
         scenes = self.gltf.scenes or []
         if scenes:
@@ -144,11 +180,7 @@ class _GltfLoader:
             if index in path:
                 raise self.doc.error(f"node {index} is its own ancestor (a cycle in the node hierarchy)")
             world = parent @ _local_matrix(node, self.doc, index)
-            if node.mesh is not None:
-                if abs(np.linalg.det(world[:3, :3])) < 1e-12:
-                    self.notes.append(f"node {index} ({node.name or 'unnamed'}): skipped, its matrix is singular")
-                else:
-                    found.append((index, world))
+            found.append((index, world))
             for child in reversed(node.children or []):
                 stack.append((child, world, path + (index,)))
         return found
@@ -164,6 +196,7 @@ class _GltfLoader:
         count = len(positions)
         normals = self._attribute(attributes.NORMAL, 3, f"{where} NORMAL", count)
         uvs = self._attribute(attributes.TEXCOORD_0, 2, f"{where} TEXCOORD_0", count)
+        uvs1 = self._attribute(attributes.TEXCOORD_1, 2, f"{where} TEXCOORD_1", count)
         tangents = self._attribute(attributes.TANGENT, 4, f"{where} TANGENT", count)
         colors = self._colors(attributes.COLOR_0, f"{where} COLOR_0", count)
         triangles = primitive_triangles(doc, primitive.indices, mode, count, where)
@@ -177,10 +210,11 @@ class _GltfLoader:
             positions, normals, uvs, triangles = _flat_shaded(positions, uvs, triangles)
             tangents = None
             colors = colors[corners] if colors is not None else None
+            uvs1 = uvs1[corners] if uvs1 is not None else None
         if colors is not None:
             colors = np.ascontiguousarray(np.clip(colors, 0.0, 1.0), dtype=np.float32)
         mesh = Mesh(positions=positions, normals=normals, uvs=uvs, indices=triangles.astype(np.uint32),
-                    tangents=tangents, name=name, has_uvs=has_uvs, colors=colors)
+                    tangents=tangents, name=name, has_uvs=has_uvs, colors=colors, uvs1=uvs1)
         if tangents is None and has_uvs and material.normal_texture is not None:
             mesh = generate_tangents(mesh)
         return mesh
@@ -247,7 +281,22 @@ class _GltfLoader:
             roughness=roughness,
             metallic_roughness_texture=self._texture(pbr.metallicRoughnessTexture if pbr else None, name,
                                                      "metallicRoughnessTexture"),
+            lighting="pbr",
+            emissive_strength=self._emissive_strength(m, name),
+            unlit="KHR_materials_unlit" in (m.extensions or {}),
         )
+
+    def _emissive_strength(self, m, name: str) -> float:
+        extension = (m.extensions or {}).get("KHR_materials_emissive_strength")
+        if extension is None:
+            return 1.0
+        try:
+            strength = float(extension.get("emissiveStrength", 1.0))
+        except (TypeError, ValueError):
+            strength = -1.0
+        if not (np.isfinite(strength) and strength >= 0.0):
+            raise self.doc.error(f"material {name!r}: KHR_materials_emissive_strength must be a number >= 0")
+        return strength
 
     def _texture(self, info, material: str, slot: str, *, srgb: bool = False) -> TextureRef | None:
         if info is None or info.index is None:
@@ -266,8 +315,36 @@ class _GltfLoader:
             else "linear_mipmap_linear"
         if None in (wrap_s, wrap_t, mag, minf) or mag not in ("nearest", "linear"):
             raise self.doc.error(f"texture {info.index}: sampler {texture.sampler} has an invalid wrap or filter value")
+        texcoord, transform = int(info.texCoord or 0), None
+        extension = (info.extensions or {}).get("KHR_texture_transform")
+        if extension is not None:
+            texcoord, transform = self._texture_transform(extension, texcoord, where)
+        if texcoord not in (0, 1):
+            self.notes.append(f"{where}: TEXCOORD_{texcoord} is not read; TEXCOORD_0 is used")
+            texcoord = 0
         return TextureRef(image=image, source=self._image_label(texture.source), wrap_s=wrap_s, wrap_t=wrap_t,
-                          mag_filter=mag, min_filter=minf, texcoord=int(info.texCoord or 0), srgb=srgb)
+                          mag_filter=mag, min_filter=minf, texcoord=texcoord, srgb=srgb, uv_transform=transform)
+
+    def _texture_transform(self, extension: dict, texcoord: int, where: str):
+        """KHR_texture_transform: (texCoord, the 3 x 3 matrix T(offset) R(rotation) S(scale))
+        with R = [[cos, sin], [-sin, cos]] (row-major): the UVs turn counter-clockwise in the
+        image, whose v runs down. This is the Khronos sample viewer's matrix and what the
+        TextureTransformTest model checks (its green marker); the extension's README prints
+        the transposed GLSL mat3, which the model shows as "rotated the wrong way"."""
+        try:
+            offset = [float(v) for v in extension.get("offset", (0.0, 0.0))]
+            rotation = float(extension.get("rotation", 0.0))
+            scale = [float(v) for v in extension.get("scale", (1.0, 1.0))]
+            texcoord = int(extension.get("texCoord", texcoord))
+        except (TypeError, ValueError):
+            raise self.doc.error(f"{where}: KHR_texture_transform holds a value that is not a number") from None
+        if len(offset) != 2 or len(scale) != 2 or not np.all(np.isfinite([*offset, rotation, *scale])):
+            raise self.doc.error(f"{where}: KHR_texture_transform needs offset and scale of 2 finite numbers")
+        c, s = np.cos(rotation), np.sin(rotation)
+        translation = np.array([[1.0, 0.0, offset[0]], [0.0, 1.0, offset[1]], [0.0, 0.0, 1.0]])
+        turn = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+        stretch = np.diag([scale[0], scale[1], 1.0])
+        return texcoord, tuple(map(float, (translation @ turn @ stretch).ravel()))
 
     def _image_label(self, index: int) -> str:
         image = self.gltf.images[index]
@@ -307,7 +384,7 @@ def _default_material() -> MaterialDesc:
     """glTF's default material (base colour 1, metallic 1, roughness 1) in bumpkit terms."""
     return MaterialDesc(name=DEFAULT_MATERIAL_NAME, base_color=(1.0, 1.0, 1.0, 1.0),
                         specular=tuple(float(c) for c in specular_from_metallic((1.0, 1.0, 1.0), 1.0)),
-                        shininess=roughness_to_shininess(1.0), metallic=1.0, roughness=1.0)
+                        shininess=roughness_to_shininess(1.0), metallic=1.0, roughness=1.0, lighting="pbr")
 
 
 def _primitive_name(mesh_name: str | None, mesh_index: int, k: int, total: int) -> str:

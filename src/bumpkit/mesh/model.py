@@ -60,6 +60,9 @@ class TextureRef:
     min_filter: Filter = "linear_mipmap_linear"
     texcoord: int = 0
     srgb: bool = False
+    # KHR_texture_transform: the 3 x 3 matrix (row-major) taking (u, v, 1) of the texcoord
+    # set to the coordinate sampled; None: the identity
+    uv_transform: tuple[float, ...] | None = None
 
     def __post_init__(self):
         image = self.image
@@ -110,10 +113,14 @@ class MaterialDesc:
       ``bump_scale``. ``displacement_texture``: heights that move the geometry
       (times ``displacement_scale``).
     * ``occlusion_texture`` (first channel) scales ambient light:
-      ``1 + occlusion_strength · (ao - 1)``. ``emissive`` ⊗ ``emissive_texture`` is added.
+      ``1 + occlusion_strength · (ao - 1)``. ``emissive`` ⊗ ``emissive_texture`` ·
+      ``emissive_strength`` is added. ``unlit`` materials show their base colour.
     * ``metallic``, ``roughness`` and ``metallic_roughness_texture`` (glTF: G =
       roughness, B = metallic, both scaled by the factors) are kept as the file gives
       them; ``specular``, ``shininess`` and ``diffuse`` already hold the factors' mapping.
+    * ``lighting``: the lighting core the material is authored for, and the one it is
+      drawn with unless told otherwise: ``pbr`` (glTF's metallic-roughness BRDF) for glTF
+      materials, ``blinn-phong`` (the lecture's) for OBJ/MTL ones.
     """
 
     name: str = "default"
@@ -140,8 +147,13 @@ class MaterialDesc:
     metallic: float = 0.0
     roughness: float = 1.0
     metallic_roughness_texture: TextureRef | None = None
+    lighting: str = "blinn-phong"
+    emissive_strength: float = 1.0  # KHR_materials_emissive_strength: multiplies the emission
+    unlit: bool = False             # KHR_materials_unlit: the base colour is the picture
 
     def __post_init__(self):
+        if self.lighting not in ("blinn-phong", "pbr"):
+            raise ValueError(f"material {self.name!r}: lighting {self.lighting!r} is not blinn-phong or pbr")
         if self.alpha_mode not in ALPHA_MODES:
             raise ValueError(f"material {self.name!r}: alpha_mode {self.alpha_mode!r} is not one of {', '.join(ALPHA_MODES)}")
 
@@ -188,6 +200,38 @@ class MaterialDesc:
 
 
 @dataclass(frozen=True)
+class CameraDesc:
+    """A camera of the file (glTF ``cameras`` on nodes): where it is and how it sees.
+
+    ``world`` is its node's world matrix (4, 4) float64: the camera looks down its local
+    -z with +y up (glTF). ``yfov`` in radians; ``zfar`` None means infinite;
+    ``aspect_ratio`` as the file gives it (None: the picture's). ``kind`` is
+    ``perspective`` or ``orthographic``."""
+
+    name: str
+    world: np.ndarray
+    kind: str = "perspective"
+    yfov: float = 0.5
+    znear: float = 0.01
+    zfar: float | None = None
+    aspect_ratio: float | None = None
+
+    @property
+    def eye(self) -> np.ndarray:
+        return self.world[:3, 3].astype(np.float64)
+
+    @property
+    def forward(self) -> np.ndarray:
+        f = self.world[:3, :3] @ np.array([0.0, 0.0, -1.0])
+        return f / np.linalg.norm(f)
+
+    @property
+    def up(self) -> np.ndarray:
+        u = self.world[:3, :3] @ np.array([0.0, 1.0, 0.0])
+        return u / np.linalg.norm(u)
+
+
+@dataclass(frozen=True)
 class Model:
     """A loaded file: world-space meshes (scene graph flattened), each with a material index.
 
@@ -199,6 +243,7 @@ class Model:
     materials: list[MaterialDesc]
     source: Path
     notes: list[str] = field(default_factory=list)
+    cameras: list[CameraDesc] = field(default_factory=list)  # the file's own, in scene order
 
     def __post_init__(self):
         for mesh, index in self.meshes:

@@ -1,10 +1,12 @@
 """Scenes from model files (glTF 2.0, OBJ + MTL): each mesh with its material's maps and
 a technique assembled from the material's features, framed by the camera.
 
-Material rule (the lecture's Blinn-Phong, not glTF's PBR; the conformance checks do not
-depend on it): K_diff = base colour (times its texture), K_spec and K_shi from the
-material's specular and shininess (which ``bumpkit.mesh.pbr`` derives from metallic and
-roughness), K_diff and alpha multiplied by the vertex colours where the mesh has them
+Material rule: glTF materials are lit by glTF's own BRDF (the ``pbr`` lighting core) with
+their base colour, metallic and roughness (factors and texture); with ``lighting =
+blinn-phong`` the same chunk maps them onto the lecture's terms per pixel
+(``bumpkit.mesh.pbr``'s rule). OBJ/MTL materials are the lecture's: K_diff = base colour
+(times its texture), K_spec and K_shi from the material's specular and shininess and
+their maps. Base colour and alpha are multiplied by the vertex colours where the mesh has them
 (glTF COLOR_0), alpha mode OPAQUE / MASK (cutout at alphaCutoff) / BLEND (straight alpha)
 with the coverage ``MaterialDesc`` defines, applied once,
 normal maps in tangent space with MikkTSpace tangents (supplied ones as given, missing
@@ -13,7 +15,6 @@ ones generated).
 
 from __future__ import annotations
 
-import math
 from dataclasses import replace
 from pathlib import Path
 
@@ -29,10 +30,6 @@ _LIGHT = (0.3, 0.5, 1.0)
 """A light from the front, a little above and to the right: every cell of a test board lit."""
 
 
-GLOSS_RANGE = (1.0, 1024.0)
-"""K_shi of gloss 0 and 1 for maps made from roughness (the log gloss mapping)."""
-
-
 def _resample(image: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
     """Nearest-texel resampling of a map to another map's size (maps may differ in size)."""
     if image.shape[:2] == shape:
@@ -42,22 +39,30 @@ def _resample(image: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
     return image[rows.astype(int)][:, cols.astype(int)]
 
 
-def _metallic_roughness(material, color: np.ndarray):
-    """Per-texel K_diff colour, K_spec map and gloss map from glTF's metallic-roughness
-    texture (G roughness, B metallic, times the factors), by ``bumpkit.mesh.pbr``'s rule;
-    the gloss is K_shi on the log scale of GLOSS_RANGE."""
-    from bumpkit.mesh.pbr import diffuse_from_metallic, roughness_to_shininess, specular_from_metallic
+def texture_uv_matrices(ref) -> np.ndarray:
+    """(2, 3, 3) float32: what takes (uv0, 1) and (uv1, 1) to the coordinate the texture is
+    read at (``shaders/common/texture_coordinates.glsl``): its KHR_texture_transform on its
+    texCoord set, zero on the other."""
+    transform = np.eye(3) if ref.uv_transform is None else np.asarray(ref.uv_transform, np.float64).reshape(3, 3)
+    out = np.zeros((2, 3, 3), np.float32)
+    out[ref.texcoord] = transform
+    return out
 
-    if color.shape[:2] == (1, 1):
-        color = np.broadcast_to(color, material.metallic_roughness_texture.image.shape[:2] + (4,))
-    mr = _resample(as_rgba(material.metallic_roughness_texture.image), color.shape[:2])
-    metal = mr[..., 2] * material.metallic
-    rough = mr[..., 1] * material.roughness
-    diffuse = np.concatenate([diffuse_from_metallic(color[..., :3], metal), color[..., 3:]], axis=2)
-    specular = np.concatenate([specular_from_metallic(color[..., :3], metal), np.ones_like(color[..., 3:])], axis=2)
-    lo, hi = GLOSS_RANGE
-    gloss = np.log(roughness_to_shininess(rough) / lo) / np.log(hi / lo)
-    return diffuse.astype(np.float32), specular.astype(np.float32), gloss.astype(np.float32)
+
+def _emission(material):
+    """(as stored, decoded): the emission maps, factor x strength x texture (a 1 x 1 map of
+    the factor without one), or (None, None) for a material that does not glow."""
+    from bumpkit.maps.color_space import srgb_decode
+
+    factor = np.asarray(material.emissive, np.float32) * np.float32(material.emissive_strength)
+    tex = material.emissive_texture
+    if tex is None and not factor.any():
+        return None, None
+    stored = as_rgba(tex.image)[..., :3] if tex is not None else np.ones((1, 1, 3), np.float32)
+    decoded = srgb_decode(stored) if tex is not None and tex.srgb else stored
+    one = np.ones_like(stored[..., :1])
+    return (np.concatenate([stored * factor, one], axis=2).astype(np.float32),
+            np.concatenate([decoded * factor, one], axis=2).astype(np.float32))
 
 
 def _colour_map(image: np.ndarray | None, factor, alpha: np.ndarray) -> np.ndarray:
@@ -81,13 +86,23 @@ def _colour_map(image: np.ndarray | None, factor, alpha: np.ndarray) -> np.ndarr
 def material_maps(material) -> SurfaceMaps:
     """The material's maps as SurfaceMaps; factors are multiplied into the images.
 
-    The colour map's RGB is K_diff's colour (base colour ⊗ its texture); its alpha is the
+    The colour map's RGB is the base colour (factor ⊗ texture as stored; in
+    ``linear_color`` factor ⊗ the sRGB-decoded texture, for the glTF core): K_diff's colour, or for a
+    glTF material c, which ``chunks/gltf_material.frag.glsl`` lights with either core
+    (its metallic-roughness texture goes as it is, the factors as uniforms); its alpha is the
     coverage's texture part, :meth:`~bumpkit.mesh.model.MaterialDesc.alpha_map`, and not
     the texture's own alpha as well, so that alpha is applied once (the vertex part rides
     on the mesh's colours). Maps of different sizes meet at the larger size (nearest texel).
     """
+    from bumpkit.maps.color_space import srgb_decode
+
     tex = material.base_color_texture
     color = _colour_map(tex.image if tex is not None else None, material.base_color[:3], material.alpha_map())
+    # the glTF core's: the factor times the texture decoded (the lecture's core uses the stored values)
+    if tex is not None and tex.srgb:
+        linear_color = _colour_map(srgb_decode(as_rgba(tex.image)[..., :3]), material.base_color[:3], material.alpha_map())
+    else:
+        linear_color = color
     normal = None
     if material.normal_texture is not None:
         image = material.normal_texture.image
@@ -102,18 +117,26 @@ def material_maps(material) -> SurfaceMaps:
         specular = np.multiply(as_rgba(material.specular_texture.image),
                                np.asarray((*material.specular, 1.0), np.float32), dtype=np.float32)
     gloss = material.gloss_texture.single().astype(np.float32) if material.gloss_texture is not None else None
-    if material.metallic_roughness_texture is not None:
-        color, specular, gloss = _metallic_roughness(material, color)
-    elif material.metallic > 0.0:
-        color = color.copy()
-        color[..., :3] *= 1.0 - material.metallic
+    mr = material.metallic_roughness_texture
+    metallic_roughness = as_rgba(mr.image).astype(np.float32) if mr is not None else None
     height = (material.bump_texture.single().astype(np.float32) if material.bump_texture is not None
               else np.zeros((1, 1), np.float32))
+    emission, linear_emission = _emission(material)
+    occlusion = None
+    if material.occlusion_texture is not None:
+        ao = as_rgba(material.occlusion_texture.image)[..., 0]
+        occlusion = (1.0 + float(material.occlusion_strength) * (ao - 1.0)).astype(np.float32)
+    uv_transforms = {sampler: texture_uv_matrices(ref) for sampler, ref in
+                     (("color", tex), ("normal", material.normal_texture), ("metallic_roughness_map", mr),
+                      ("occlusion_map", material.occlusion_texture), ("emissive_map", material.emissive_texture))
+                     if ref is not None and (ref.texcoord != 0 or ref.uv_transform is not None)}
     wrap_s, wrap_t, filt = "repeat", "repeat", "linear"
     if tex is not None:
         wrap_s, wrap_t, filt = tex.wrap_s, tex.wrap_t, tex.mag_filter
     return SurfaceMaps(color=np.asarray(color, dtype=np.float32), height=height, name=material.name, specular=specular, gloss=gloss,
-                       normal=normal, color_wrap=wrap_s, color_wrap_t=wrap_t if wrap_t != wrap_s else None, color_filter=filt)
+                       normal=normal, metallic_roughness=metallic_roughness, linear_color=linear_color,
+                       uv_transforms=uv_transforms, emission=emission, linear_emission=linear_emission,
+                       occlusion=occlusion, color_wrap=wrap_s, color_wrap_t=wrap_t if wrap_t != wrap_s else None, color_filter=filt)
 
 
 def material_technique(material) -> Technique:
@@ -131,25 +154,43 @@ def material_technique(material) -> Technique:
         blend = "alpha"
     from bumpkit.techniques.materials import GLOSS_PARAMETERS
 
-    per_texel = material.metallic_roughness_texture is not None
-    if material.specular_texture is not None or per_texel:
-        chunks.append("chunks/specular_map.frag.glsl")
-    if material.gloss_texture is not None or per_texel:
-        chunks.append("chunks/gloss_map.frag.glsl")
-        parameters.extend(GLOSS_PARAMETERS)
+    features = []
+    if material.lighting == "pbr":  # glTF metallic-roughness: one chunk for either core
+        chunks.append("chunks/gltf_material.frag.glsl")
+        if material.occlusion_texture is not None:
+            features.append("MATERIAL_OCCLUSION")
+        if material.emissive_texture is not None or any(material.emissive):
+            features.append("MATERIAL_EMISSION")
+    if material.unlit:
+        features.append("MATERIAL_UNLIT")
+    else:
+        if material.specular_texture is not None:
+            chunks.append("chunks/specular_map.frag.glsl")
+        if material.gloss_texture is not None:
+            chunks.append("chunks/gloss_map.frag.glsl")
+            parameters.extend(GLOSS_PARAMETERS)
     if material.normal_texture is not None:
         chunks.append("chunks/normal_map.frag.glsl")
         parameters.append(NORMAL_SCALE)
     return Technique(name=f"material:{material.name}", title=f"material {material.name}", section="§2-§5",
                      summary="a loaded model's material", chunks=tuple(chunks), parameters=tuple(parameters),
-                     family="model", blend=blend)
+                     features=tuple(features), family="model", blend=blend)
+
+
+MATERIAL_CORE_VALUES = ("lighting", "metallic", "roughness")
+"""What a material gives a catalogue technique drawn in its place (``--technique``)."""
 
 
 def material_params(material) -> dict:
+    """The material's parameter values: its lighting core, and the Blinn-Phong or glTF
+    factors that are not maps."""
     params = {"kspec": (*material.specular, 1.0), "kshi": float(min(max(material.shininess, 1.0), 1024.0)),
-              "kdiff": (0.8, 0.8, 0.8, 1.0), "kamb": (0.35, 0.35, 0.35, 1.0), "light_eye": _LIGHT}
-    if material.metallic_roughness_texture is not None:
-        params.update(kspec=(1.0, 1.0, 1.0, 1.0), gloss_min=GLOSS_RANGE[0], gloss_max=GLOSS_RANGE[1])
+              "kdiff": (0.8, 0.8, 0.8, 1.0), "kamb": (0.35, 0.35, 0.35, 1.0), "light_eye": _LIGHT,
+              "lighting": material.lighting}
+    if material.lighting == "pbr":
+        # the chunk derives K_spec per pixel (bumpkit.mesh.pbr's rule): the factor is 1
+        params.update(kspec=(1.0, 1.0, 1.0, 1.0), metallic=float(material.metallic),
+                      roughness=float(material.roughness))
     if material.alpha_mode == "MASK":
         params["alpha_threshold"] = float(material.alpha_cutoff)
     if material.normal_texture is not None:
@@ -158,25 +199,21 @@ def material_params(material) -> dict:
 
 
 def framing_camera(lo: np.ndarray, hi: np.ndarray, aspect: float, fovy: float = 0.5) -> Camera:
-    """A camera on +z looking at the box's centre from far enough to see all of it."""
-    centre = (lo + hi) / 2.0
-    half = (hi - lo) / 2.0
-    fit_y = half[1] / math.tan(fovy / 2.0)
-    fit_x = half[0] / (math.tan(fovy / 2.0) * aspect)
-    distance = max(fit_x, fit_y) * 1.08 + half[2]
-    eye = (float(centre[0]), float(centre[1]), float(centre[2] + distance))
-    near = max(distance - 2.0 * np.linalg.norm(half) - 1e-3, distance * 0.05)
-    far = distance + 2.0 * np.linalg.norm(half) + 1.0
-    return Camera(eye=eye, target=tuple(float(c) for c in centre), fovy=fovy, near=float(near), far=float(far))
+    """A camera on +z looking at the box's centre from far enough to see all of it (the
+    head-on orbit of :mod:`bumpkit.render.framing`, ``--view 0,0``)."""
+    from bumpkit.render.framing import frame_bounds
+
+    return frame_bounds(lo, hi, aspect, azimuth=0.0, elevation=0.0, fovy=fovy)
 
 
 def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique: str | None = None,
-                allow_external_files: bool = False):
+                allow_external_files: bool = False, view=None):
     """(scene, technique, params) for a model file; the first mesh is the scene's own
     object, the others static extras with their own techniques.
 
     ``technique`` (a catalogue name) draws the first mesh instead of its material's
-    technique. ``settings`` (``(NAME, VALUE)`` pairs: ``--set``, a scene file's [params])
+    technique. ``view`` (a :class:`~bumpkit.render.framing.ViewRequest`) chooses the
+    camera; by default the file's first camera or the three-quarter orbit. ``settings`` (``(NAME, VALUE)`` pairs: ``--set``, a scene file's [params])
     go to every object whose technique has the parameter (:func:`apply_settings`).
     ``allow_external_files`` is :func:`~bumpkit.mesh.load_model`'s.
     """
@@ -200,10 +237,13 @@ def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique
     techniques = [material_technique(material) for _, material, _ in objects]
     values = [material_params(material) for _, material, _ in objects]
     if technique is not None:
-        techniques[0], values[0] = get_technique(technique), {}
+        # a catalogue technique in the material's place keeps the material's lighting core and factors
+        core = {k: v for k, v in values[0].items() if k in MATERIAL_CORE_VALUES}
+        techniques[0], values[0] = get_technique(technique), core
     values = apply_settings(path, list(zip(techniques, values)), settings)
-    lo, hi = model.bounds()
-    camera = framing_camera(lo, hi, aspect)
+    from bumpkit.render.framing import model_camera
+
+    camera = model_camera(model, aspect, view)
     extras = tuple(
         SceneObject(mesh=mesh, maps=maps, technique=tech, params=tuple(params.items()), double_sided=mat.double_sided)
         for (mesh, mat, maps), tech, params in list(zip(objects, techniques, values))[1:]

@@ -17,6 +17,7 @@ from bumpkit.validation import NORMAL_FORMATS  # noqa: F401 - the formats a Scen
 
 TWO_TURNS = 12.56637
 """ggsample09's angle for two turns (``12.56637f``, its literal for 4π, not ``4 · 3.141593``)."""
+BACKGROUNDS = ("color", "environment")
 
 
 @dataclass(frozen=True)
@@ -36,6 +37,17 @@ class SurfaceMaps:
     gloss: np.ndarray | None = None     # (H, W) gloss in [0, 1], mapped to K_shi
     decal: np.ndarray | None = None     # (H, W, 4) decal colour + alpha
     normal: np.ndarray | None = None    # (H, W, 4) signed normal + height, instead of one made from ``height``
+    metallic_roughness: np.ndarray | None = None  # (H, W, 4) glTF's: G roughness, B metallic (times the factors)
+    # the colour map in linear light for the glTF core (glTF: factor x decoded texture);
+    # None: ``color`` read as sRGB and decoded exactly (README "Colour")
+    linear_color: np.ndarray | None = None
+    # per sampler ("color", "normal", ...): (2, 3, 3) float32, the matrices taking (uv0, 1)
+    # and (uv1, 1) to the coordinate sampled, summed (glTF texCoord and
+    # KHR_texture_transform); a sampler not named reads uv0 as it is
+    uv_transforms: dict = field(default_factory=dict)
+    emission: np.ndarray | None = None         # (H, W, 4) glTF emission (factor x strength x texture as stored)
+    linear_emission: np.ndarray | None = None  # the same with the texture sRGB-decoded (the glTF core's)
+    occlusion: np.ndarray | None = None        # (H, W) glTF occlusion, 1 + strength (ao - 1)
     color_wrap: str = "clamp"           # s: clamp | repeat | mirror (ggsample09 clamps; tiling materials repeat)
     color_wrap_t: str | None = None     # t, when it differs from s (glTF samplers)
     color_filter: str = "linear"        # linear | nearest (magnification and minification)
@@ -83,9 +95,15 @@ class Scene:
     base_model: tuple = tuple(np.identity(4).ravel())  # placed before turning (a tilt)
     extras: tuple[SceneObject, ...] = ()
     double_sided: bool = False
+    # the glTF core's image-based light: "default" (the built-in studio), None (the
+    # directional light only) or a bumpkit.render.environment.Environment
+    environment: object = "default"
+    background: str = "color"  # color: the clear colour (alpha 0); environment: the environment, opaque
 
     def __post_init__(self):
         check_scene(self)
+        if self.background not in BACKGROUNDS:
+            raise InputError(f"background {self.background!r}: choose from {', '.join(BACKGROUNDS)}")
 
     def phase_at(self, seconds: float) -> float:
         """ggsample09's ``t = fmod(seconds, 5) / 5`` in [0, 1); ``seconds`` finite, >= 0."""

@@ -2,7 +2,8 @@
 first use and cached: a program binds only the samplers it declares.
 
 Missing optional maps get neutral stand-ins, so every technique runs on every map set:
-specular white (K_spec unchanged), gloss 0.5, decal fully transparent. A material without
+specular white (K_spec unchanged), gloss 0.5, decal fully transparent, metallic-roughness
+white (the factors unchanged). A material without
 a normal map gets one made from its heights: +Y up for every technique, the original
 program's own (y-down) map for the ggsample09 family (the ``material_normal_map`` build
 option, :func:`bumpkit.maps.material_normal_map`).
@@ -18,8 +19,10 @@ import weakref
 import numpy as np
 
 from bumpkit.errors import InputError
-from bumpkit.gl.textures import (color_texture, color_texture_levels, cube_texture, normal_texture, scalar_texture,
-                                 signed_texture, texture_bytes)
+from bumpkit.gl.textures import (
+    as_rgba, color_texture, color_texture_levels, cube_texture, normal_texture, scalar_texture, signed_texture,
+    texture_bytes,
+)
 from bumpkit.maps import material_normal_map
 
 
@@ -31,6 +34,7 @@ class SceneTextures:
         self.normal_format = normal_format
         self._textures: dict[tuple, object] = {}
         self._bytes: dict[tuple, int] = {}
+        self._made: dict[str, np.ndarray] = {}  # derived maps a texture is made from (linear colour)
 
     @property
     def maps(self):
@@ -78,6 +82,18 @@ class SceneTextures:
         if name == "gloss_map":
             gloss = maps.gloss if maps.gloss is not None else np.full((1, 1), 0.5, np.float32)
             return scalar_texture(ctx, gloss, repeat=True, mipmaps=False)
+        if name == "metallic_roughness_map":
+            mr = maps.metallic_roughness if maps.metallic_roughness is not None else np.ones((1, 1, 4), np.float32)
+            return color_texture(ctx, mr, repeat=True, mipmaps=True)
+        if name == "occlusion_map":
+            occlusion = maps.occlusion if maps.occlusion is not None else np.ones((1, 1), np.float32)
+            return scalar_texture(ctx, occlusion, repeat=True, mipmaps=True)
+        if name == "emissive_map":
+            linear = bool(options.get("linear", 0))
+            emission = maps.linear_emission if linear else maps.emission
+            if emission is None:
+                emission = np.zeros((1, 1, 4), np.float32)
+            return color_texture(ctx, emission, repeat=True, mipmaps=True, dtype="f2")  # strength may pass 1
         if name == "decal_map":
             decal = maps.decal if maps.decal is not None else np.zeros((1, 1, 4), np.float32)
             return color_texture(ctx, decal, repeat=False)
@@ -91,9 +107,7 @@ class SceneTextures:
                 height = gaussian_blur(height, sigma=sigma, border="wrap")
             return scalar_texture(ctx, height, repeat=True, mipmaps=True)
         if name == "offset_map":
-            from bumpkit.maps.blinn_offsets import blinn_offsets
-
-            return signed_texture(ctx, blinn_offsets(maps.height, nz=self.nz, y="up"), repeat=True)
+            return signed_texture(ctx, self._blinn_offsets(), repeat=True)
         if name == "normalize_cube":
             from bumpkit.maps.cube_map import normalization_cube_map
 
@@ -103,18 +117,50 @@ class SceneTextures:
             return cube_texture(ctx, normalization_cube_map(size, bits=None))
         raise KeyError(f"no texture for sampler {name!r}")
 
+    def _blinn_offsets(self) -> np.ndarray:
+        """Blinn's (b_u, b_v): from a given normal map n (normalize(b_u, b_v, 1) = n, so
+        b = n.xy / n.z; a loaded model's own map), else from the heights; a height map
+        smaller than 2 x 2 (a model without one) is flat: zero offsets."""
+        maps = self.maps
+        if maps.normal is not None:
+            n = maps.normal
+            return (n[..., :2] / np.maximum(n[..., 2:3], 1e-3)).astype(np.float32)
+        if min(maps.height.shape[:2]) < 2:
+            return np.zeros((1, 1, 2), np.float32)
+        from bumpkit.maps.blinn_offsets import blinn_offsets
+
+        return blinn_offsets(maps.height, nz=self.nz, y="up")
+
+    def linear_color(self) -> np.ndarray:
+        """The colour map in linear light (the glTF core's): the given one, else ``color``'s
+        RGB sRGB-decoded exactly, alpha as it is."""
+        if self.maps.linear_color is not None:
+            return self.maps.linear_color
+        made = self._made.get("linear color")
+        if made is None:
+            from bumpkit.maps.color_space import srgb_decode
+
+            color = as_rgba(self.maps.color)
+            made = np.concatenate([srgb_decode(color[..., :3]), color[..., 3:]], axis=2).astype(np.float32)
+            self._made["linear color"] = made
+        return made
+
     def _color(self, options):
         ctx, maps = self.ctx, self.maps
         repeat = maps.color_wrap == "repeat"
+        # linear light in half floats: 8 bits would lose the darks that sRGB keeps
+        linear = bool(options.get("linear", 0))
+        color = self.linear_color() if linear else maps.color
+        dtype = "f2" if linear else "f1"
         if "coverage_mips" in options:
             # alpha-tested maps: mipmapped, and with coverage kept per level unless off
             if options["coverage_mips"] >= 0.5:
                 from bumpkit.maps.coverage_mips import coverage_preserving_mips
 
-                levels = coverage_preserving_mips(maps.color, threshold=float(options.get("alpha_threshold", 0.5)))
-                return color_texture_levels(ctx, levels, repeat=repeat)
-            return color_texture(ctx, maps.color, repeat=repeat, mipmaps=True)
-        return color_texture(ctx, maps.color, repeat=repeat)
+                levels = coverage_preserving_mips(color, threshold=float(options.get("alpha_threshold", 0.5)))
+                return color_texture_levels(ctx, levels, repeat=repeat, dtype=dtype)
+            return color_texture(ctx, color, repeat=repeat, mipmaps=True, dtype=dtype)
+        return color_texture(ctx, color, repeat=repeat, dtype=dtype)
 
     def release(self) -> None:
         for tex in self._textures.values():

@@ -161,6 +161,11 @@ class Technique:
         """Build options per sampler from the parameters that shape a texture (e.g. a cube map's size)."""
         params = dict(params or {})
         options: dict[str, dict[str, Value]] = {"normal": {"material_normal_map": self.material_normal_map}}
+        from bumpkit.techniques.lighting import LIGHTING
+
+        if LIGHTING.check(params.get("lighting", LIGHTING.default)) == "pbr":
+            options["color"] = {"linear": 1}  # the glTF core reads colour maps in linear light
+            options["emissive_map"] = {"linear": 1}
         for p in self.parameters:
             if isinstance(p, Parameter) and p.texture is not None:
                 options.setdefault(p.texture, {})[p.name] = p.check(params.get(p.name, p.default))
@@ -175,6 +180,8 @@ class Technique:
             defines["OUTPUT_OPAQUE"] = 1
         if scene is not None:
             defines.update(scene_defines(scene))
+            if "LIGHTING_PBR" not in defines:
+                defines.pop("ENVIRONMENT_LIGHT", None)  # only the glTF core samples the environment
         defines.update(extra or {})
         return ProgramRecipe(vertex=self.vertex, fragment=self.fragment, tess_control=self.tess_control,
                              tess_evaluation=self.tess_evaluation, defines=tuple(sorted(defines.items())),
@@ -207,7 +214,7 @@ RECIPE_DEFINES = ("OUTPUT_OPAQUE",)
 """Defines :meth:`Technique.recipe` adds from the technique's kind (opaque or not)."""
 
 SCENE_DEFINES = ("NORMAL_MAP_SIGNED", "USE_VERTEX_TANGENT", "USE_VERTEX_COLOR", "COLOR_MIRROR_S", "COLOR_MIRROR_T",
-                 "DOUBLE_SIDED")
+                 "DOUBLE_SIDED", "ENVIRONMENT_LIGHT", "USE_TEXCOORD_1", "USE_UV_TRANSFORMS")
 """Every define :func:`scene_defines` can produce."""
 
 
@@ -220,8 +227,12 @@ def scene_defines(scene) -> dict[str, object]:
         defines["USE_VERTEX_TANGENT"] = 1
     if getattr(scene.mesh, "colors", None) is not None:
         defines["USE_VERTEX_COLOR"] = 1
+    if getattr(scene.mesh, "uvs1", None) is not None:
+        defines["USE_TEXCOORD_1"] = 1
     if getattr(scene, "double_sided", False):
         defines["DOUBLE_SIDED"] = 1
+    if getattr(scene, "environment", None) is not None:
+        defines["ENVIRONMENT_LIGHT"] = 1  # kept by Technique.recipe for the glTF core only
     maps = getattr(scene, "maps", None)
     if maps is not None:
         # GL's mirrored repeat is not in moderngl's sampler API: the colour chunk mirrors uv
@@ -229,6 +240,8 @@ def scene_defines(scene) -> dict[str, object]:
             defines["COLOR_MIRROR_S"] = 1
         if (maps.color_wrap_t or maps.color_wrap) == "mirror":
             defines["COLOR_MIRROR_T"] = 1
+        if getattr(maps, "uv_transforms", None):
+            defines["USE_UV_TRANSFORMS"] = 1
     return defines
 
 

@@ -7,6 +7,7 @@
 //   normal_scale scales x and y before renormalising (glTF's normalTexture.scale).
 // Every chunk that reads the normal map calls sample_normal_map().
 #include "common/samplers.glsl"
+#include "common/texture_coordinates.glsl"
 
 uniform float normal_scale = 1.0;
 
@@ -24,10 +25,11 @@ vec3 decode_normal_texel(vec4 texel)
     return normalize(n);
 }
 
-// The texel as stored, before decoding (explain mode shows both).
+// The texel as stored, before decoding (explain mode shows both); the normal texture's own
+// texture coordinates (glTF texCoord and KHR_texture_transform, common/texture_coordinates.glsl).
 vec4 normal_map_texel(vec2 uv)
 {
-    return texture(normal, uv);
+    return texture(normal, NORMAL_UV(uv));
 }
 
 vec3 sample_normal_map(vec2 uv)

@@ -8,6 +8,11 @@
 // n' = normalize(x t + y b + z n) is lit in eye space, as bakers that use MikkTSpace expect.
 #include "common/material.glsl"
 #include "common/surface.glsl"
+#include "common/lighting.glsl"
+#ifdef LIGHTING_PBR
+#include "common/pbr.glsl"
+#endif
+#include "common/tangent_space.glsl"
 
 in vec3 l;
 in vec3 h;
@@ -19,6 +24,9 @@ in vec3 normal_eye;
 in vec4 tangent_eye;
 #ifdef USE_VERTEX_COLOR
 in vec4 surface_color;
+#endif
+#ifdef USE_TEXCOORD_1
+in vec2 tc1;  // the second texture coordinate set (glTF TEXCOORD_1), common/texture_coordinates.glsl
 #endif
 
 struct ShadingFrame {
@@ -52,20 +60,50 @@ ShadingFrame shading_frame()
     return f;
 }
 
-// Shade a finished surface in the frame's lighting space. A double-sided surface seen
-// from behind is lit as its back: the normal turns round (glTF doubleSided).
-vec4 shade_surface(Surface s, ShadingFrame f)
+// Tangent space -> eye space at this pixel: the interpolated mesh frame (MikkTSpace), or
+// the lecture's sphere frame rebuilt from the interpolated normal (what the vertex stage
+// built per vertex, common/tangent_space.glsl).
+mat3 tangent_to_eye(ShadingFrame f)
+{
+#ifdef USE_VERTEX_TANGENT
+    return f.tbn;
+#else
+    return transpose(sphere_tangent_basis(normalize(normal_eye)));
+#endif
+}
+
+// Shade a finished surface with the lighting core the technique was built with:
+// LIGHTING_PBR glTF's BRDF (common/pbr.glsl) in eye space, otherwise the lecture's
+// Blinn-Phong in the frame's lighting space. A double-sided surface seen from behind is
+// lit as its back: the normal turns round (glTF doubleSided).
+vec4 shade_lit(Surface s, ShadingFrame f)
 {
 #ifdef DOUBLE_SIDED
     if (!gl_FrontFacing)
         s.normal = -s.normal;
 #endif
-#ifdef USE_VERTEX_TANGENT
+#ifdef LIGHTING_PBR
+    vec3 n = normalize(tangent_to_eye(f) * s.normal);
+    return shade_pbr(s, n, normalize(light_eye), normalize(-position_eye));
+#elif defined(USE_VERTEX_TANGENT)
     vec3 nl = normalize(light_eye);
     vec3 nh = normalize(nl + normalize(-position_eye));
     s.normal = normalize(f.tbn * s.normal);
     return shade_blinn_phong(s, nl, nh);
 #else
     return shade_blinn_phong(s, f.l, f.h);
+#endif
+}
+
+// The lit surface plus its emission (glTF), or, for an unlit material
+// (KHR_materials_unlit, MATERIAL_UNLIT), its base colour as it is.
+vec4 shade_surface(Surface s, ShadingFrame f)
+{
+#ifdef MATERIAL_UNLIT
+    return s.albedo;
+#else
+    vec4 color = shade_lit(s, f);
+    color.rgb += s.emission;
+    return color;
 #endif
 }
