@@ -45,6 +45,21 @@ nav:
       - guides/artist.md
       - guides/python.md
   - Conventions: conventions.md
+  - Reference:
+      - reference/commands.md
+      - reference/techniques-and-presets.md
+      - reference/ggsample09-scene.md
+      - reference/baking.md
+      - reference/parallax.md
+      - reference/explain.md
+      - reference/lighting.md
+      - reference/meshes.md
+      - reference/viewer.md
+      - reference/homework.md
+      - reference/benchmarks.md
+      - reference/reliability.md
+      - reference/library.md
+      - reference/layout.md
   - The lecture:
       - lecture/index.md
       - lecture/01-lighting.md

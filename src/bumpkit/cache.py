@@ -24,10 +24,11 @@ CACHE_VERSION = "1"
 """Part of every key: bump it when a cached computation changes."""
 
 
-def cache_dir() -> Path:
+def cache_dir() -> Path | None:
+    """The cache folder; None when ``BUMPKIT_CACHE_DIR`` is ``off`` (or empty, ``0``, ``none``)."""
     explicit = os.environ.get("BUMPKIT_CACHE_DIR")
-    if explicit:
-        return Path(explicit)
+    if explicit is not None:
+        return None if explicit.strip().lower() in ("", "off", "0", "none") else Path(explicit)
     base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
     return Path(base) / "bumpkit"
 
@@ -49,7 +50,10 @@ def cache_key(kind: str, *parts) -> str:
 
 def cached_arrays(key: str, compute: Callable[[], dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
     """The arrays stored under ``key``, or ``compute()``'s, stored for next time."""
-    path = cache_dir() / f"{key}.npz"
+    folder = cache_dir()
+    if folder is None:
+        return compute()
+    path = folder / f"{key}.npz"
     with contextlib.suppress(Exception):  # missing, partial or foreign: compute again
         with np.load(path, allow_pickle=False) as stored:
             return {name: stored[name] for name in stored.files}

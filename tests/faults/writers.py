@@ -287,6 +287,8 @@ COVERED: dict[str, tuple[str, ...]] = {
     # the disk cache of built-in materials: best effort, a failed write is skipped and its
     # temporary removed in a finally block (tests/assets/test_disk_cache.py)
     "bumpkit.assets.disk_cache": (),
+    # the environment maps' disk cache (bumpkit.cache): the same best-effort rule
+    "bumpkit.cache": (),
     # the start-up benchmark's input height map, in a temporary folder of its own
     "bumpkit.bench.startup": (),
 }

@@ -1,4 +1,4 @@
-"""Colour done right under the glTF core (README "Colour"): colour maps are sRGB-decoded,
+"""Colour done right under the glTF core (docs/reference/lighting.md#colour): colour maps are sRGB-decoded,
 light is added in linear light, the picture is tone mapped and sRGB-encoded; the lecture's
 core uses the maps' values as stored and writes what it computes."""
 

@@ -30,13 +30,7 @@ FORMAT = 1
 """Bumped when the stored layout changes."""
 
 
-def cache_dir() -> Path | None:
-    """The cache folder, or None when the cache is off."""
-    configured = os.environ.get("BUMPKIT_CACHE_DIR")
-    if configured is not None:
-        return None if configured.strip().lower() in ("", "off", "0", "none") else Path(configured)
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return Path(base) / "bumpkit"
+from bumpkit.cache import cache_dir  # noqa: E402 - the one cache folder (bumpkit.cache)
 
 
 @functools.cache

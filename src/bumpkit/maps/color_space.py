@@ -1,5 +1,5 @@
 r"""sRGB encoding and the tone mappers of the glTF core, in numpy (the shaders'
-``shaders/common/color.glsl`` computes the same; README "Colour").
+``shaders/common/color.glsl`` computes the same; docs/reference/lighting.md#colour).
 
 * :func:`srgb_decode` / :func:`srgb_encode`: the sRGB transfer function (IEC 61966-2-1),
   exactly, not a 2.2 power:

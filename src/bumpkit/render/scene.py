@@ -39,7 +39,7 @@ class SurfaceMaps:
     normal: np.ndarray | None = None    # (H, W, 4) signed normal + height, instead of one made from ``height``
     metallic_roughness: np.ndarray | None = None  # (H, W, 4) glTF's: G roughness, B metallic (times the factors)
     # the colour map in linear light for the glTF core (glTF: factor x decoded texture);
-    # None: ``color`` read as sRGB and decoded exactly (README "Colour")
+    # None: ``color`` read as sRGB and decoded exactly (docs/reference/lighting.md#colour)
     linear_color: np.ndarray | None = None
     # per sampler ("color", "normal", ...): (2, 3, 3) float32, the matrices taking (uv0, 1)
     # and (uv1, 1) to the coordinate sampled, summed (glTF texCoord and

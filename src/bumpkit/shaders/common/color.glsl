@@ -1,4 +1,4 @@
-// What the glTF core writes (README "Colour", the one place this is described): its
+// What the glTF core writes (docs/reference/lighting.md#colour, the one place this is described): its
 // lighting is in linear light, and the result is tone mapped (TONE_MAP_ACES: Hill's ACES
 // fit; TONE_MAP_NEUTRAL: Khronos PBR Neutral; neither: clamped) and sRGB-encoded with the
 // exact transfer function. bumpkit.maps.color_space computes the same in numpy. The

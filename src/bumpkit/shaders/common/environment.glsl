@@ -1,4 +1,4 @@
-// Image-based lighting of the glTF core (README "Image-based lighting"): the environment's
+// Image-based lighting of the glTF core (docs/reference/lighting.md#image-based-lighting): the environment's
 // irradiance from nine spherical-harmonic coefficients, E(n) / pi = sum c_i Y_i(n), its
 // radiance prefiltered for GGX as an equirectangular mip chain (level k: roughness
 // k / (levels - 1), unit 9), and the split-sum table (A, B) over (n.v, roughness) (unit 10);

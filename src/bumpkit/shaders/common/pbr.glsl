@@ -1,5 +1,5 @@
 // glTF 2.0's metallic-roughness BRDF, the second lighting core beside the lecture's
-// Blinn-Phong (common/lighting.glsl); README "Lighting cores". The glTF 2.0 specification,
+// Blinn-Phong (common/lighting.glsl); docs/reference/lighting.md#lighting-cores. The glTF 2.0 specification,
 // Appendix B, with base colour c, metallic m, perceptual roughness r, alpha = r^2 and unit
 // n, l, v, h = normalize(l + v), every dot product clamped to [0, 1]:
 //   c_diff = mix(c, 0, m)       f0 = mix(0.04 k_spec, c, m)   metals: no diffuse, tinted specular

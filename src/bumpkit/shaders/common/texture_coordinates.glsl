@@ -1,4 +1,4 @@
-// Texture coordinates per map, for loaded models (README "Meshes and tangents"): glTF's
+// Texture coordinates per map, for loaded models (docs/reference/meshes.md): glTF's
 // texCoord (TEXCOORD_0 or TEXCOORD_1) and KHR_texture_transform. USE_UV_TRANSFORMS: each map
 // reads at
 //   A (uv, 1) + B (uv1, 1)

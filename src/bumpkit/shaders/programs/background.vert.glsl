@@ -1,5 +1,5 @@
 #version 410 core
-// The environment as the picture's background (README "Image-based lighting"): one
+// The environment as the picture's background (docs/reference/lighting.md#image-based-lighting): one
 // triangle over the whole viewport, no vertex attributes; the fragment stage looks the
 // environment up in the direction each pixel sees (programs/background.frag.glsl).
 out vec2 ndc;
