@@ -25,12 +25,12 @@ from pathlib import Path
 import numpy as np
 
 from bumpkit.assets.noise import MaterialMaps
+from bumpkit.cache import cache_dir  # the one cache folder rule
 
 FORMAT = 1
 """Bumped when the stored layout changes."""
 
 
-from bumpkit.cache import cache_dir  # noqa: E402 - the one cache folder (bumpkit.cache)
 
 
 @functools.cache

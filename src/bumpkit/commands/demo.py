@@ -131,7 +131,7 @@ def run(args) -> int:
     return 0
 
 
-def _half(frame: np.ndarray) -> np.ndarray:
+def _half(frame):
     """2x2 box filter (GIFs are for sharing: half size keeps them a few MB)."""
     h, w = (frame.shape[0] // 2) * 2, (frame.shape[1] // 2) * 2
     if h == 0 or w == 0:
