@@ -9,7 +9,7 @@ and the CLI exits with 128 + the signal's number and one line.
 
 Only the first signal raises: the ones that follow while the command cleans up are
 ignored, so that a second Ctrl-C cannot cut the clean-up short (it is bounded: pool
-workers get a few seconds before they are killed). A signal the process inherited as
+workers get ten seconds before they are killed). A signal the process inherited as
 ignored (``nohup`` ignores SIGHUP, a shell's ``&`` SIGINT) stays ignored.
 
 :func:`deferred` holds the signals back over a few statements that must not be split
