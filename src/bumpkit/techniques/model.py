@@ -7,6 +7,7 @@ A parameter's name is the GLSL uniform it sets; its range and default serve the 
 
 from __future__ import annotations
 
+import contextlib
 import math
 from dataclasses import dataclass, field
 from typing import Mapping, Sequence
@@ -88,10 +89,8 @@ class Choice:
         from bumpkit.validation import boolean, is_number, shown
 
         if set(self.options) == {"off", "on"} and not (isinstance(value, str) and value in self.options):
-            try:
+            with contextlib.suppress(InputError):  # else refused below, with the options
                 return "on" if boolean(value, self.name) else "off"
-            except InputError:
-                pass  # refused below, with the options
         text = value if isinstance(value, str) else (f"{value:g}" if is_number(value) else None)
         if text not in self.options:
             raise InputError(f"choice {self.name}={shown(value)}: choose from {', '.join(self.options)}")
