@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from bumpkit.errors import OutputError
+from bumpkit.io.folders import prepare_output_folder
 
 FILES = {"contact_sheet": "atlas.png", "chart": "quality-vs-cost.png", "html": "index.html", "json": "atlas.json",
          "schema": "atlas.schema.json"}
@@ -19,14 +19,7 @@ FILES = {"contact_sheet": "atlas.png", "chart": "quality-vs-cost.png", "html": "
 
 def prepare_folder(folder: Path) -> Path:
     """Make ``folder`` (and its parents) unless it is there; refuse a file of that name."""
-    folder = Path(folder)
-    if folder.exists() and not folder.is_dir():
-        raise OutputError(f"{folder}: cannot write the atlas: it is a file, not a folder")
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise OutputError(f"{folder}: cannot make the folder: {(exc.strerror or str(exc)).lower()}") from None
-    return folder
+    return prepare_output_folder(folder, "the atlas")
 
 
 def write_atlas(atlas, folder: Path, *, chart_backend: str = "auto", protect=()) -> dict[str, Path]:

@@ -66,15 +66,9 @@ def default_preset(technique: str) -> str:
 
 
 def _folder(path: Path) -> Path:
-    from bumpkit.errors import OutputError
+    from bumpkit.io.folders import prepare_output_folder
 
-    if path.exists() and not path.is_dir():
-        raise OutputError(f"{path}: cannot write the explanation: it is a file, not a folder")
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise OutputError(f"{path}: cannot make the folder: {(exc.strerror or str(exc)).lower()}") from None
-    return path
+    return prepare_output_folder(path, "the explanation")
 
 
 def _scene_and_params(args, technique):
