@@ -15,7 +15,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from PIL import Image, ImageDraw, ImageFont
+from PIL import Image, ImageDraw
+
+from bumpkit.text_drawing import font as _font
 
 SIZE = (1000, 640)
 FRONT = (200, 40, 40)
@@ -70,13 +72,6 @@ def _error_ticks(hi: float) -> list[float]:
     magnitude = 10 ** math.floor(math.log10(raw)) if raw > 0 else 1
     step = next(m * magnitude for m in (1, 2, 5, 10) if m * magnitude >= raw)
     return [k * step for k in range(int(hi // step) + 1)]
-
-
-def _font(size: int):
-    try:
-        return ImageFont.load_default(size=size)
-    except TypeError:
-        return ImageFont.load_default()
 
 
 def spread_labels(anchors: list[tuple[float, float]], widths: list[float], height: float,

@@ -11,21 +11,15 @@ map's scale.
 from __future__ import annotations
 
 import numpy as np
-from PIL import Image, ImageDraw, ImageFont
+from PIL import Image, ImageDraw
 
 from bumpkit.atlas.heatmap import FULL_SCALE, heat_map, legend, shrink
 from bumpkit.atlas.metrics import error_levels
+from bumpkit.text_drawing import font as _font, wrap as _wrap
 
 BACKGROUND = (255, 255, 255)
 INK = (20, 20, 20)
 MUTED = (110, 110, 110)
-
-
-def _font(size: int):
-    try:
-        return ImageFont.load_default(size=size)
-    except TypeError:  # Pillow < 10.1: the fixed bitmap font only
-        return ImageFont.load_default()
 
 
 def _rgb(image: np.ndarray) -> Image.Image:
@@ -39,18 +33,6 @@ def _rgb(image: np.ndarray) -> Image.Image:
 
 def _db(value) -> str:
     return "inf dB" if value is None else f"{value:.1f} dB"
-
-
-def _wrap(draw, text: str, font, width: int) -> list[str]:
-    lines, line = [], ""
-    for word in text.split():
-        trial = f"{line} {word}".strip()
-        if line and draw.textlength(trial, font=font) > width:
-            lines.append(line)
-            line = word
-        else:
-            line = trial
-    return lines + ([line] if line else [])
 
 
 def angle_caption(view) -> str:

@@ -8,7 +8,9 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 
 import numpy as np
-from PIL import Image, ImageDraw, ImageFont
+from PIL import Image, ImageDraw
+
+from bumpkit.text_drawing import font
 
 INK = (30, 30, 35)
 MUTED = (110, 110, 120)
@@ -19,13 +21,6 @@ COLOURS = {"T": (215, 50, 40), "B": (40, 160, 60), "N": (40, 90, 220), "N'": (0,
            "V": (120, 120, 130), "H": (190, 60, 190)}
 KIND_COLOURS = {"layer": (40, 90, 220), "interpolated": (0, 170, 120), "binary": (235, 120, 0), "refined": (190, 40, 190),
                 "lookup": (40, 90, 220)}
-
-
-def font(size: int):
-    try:
-        return ImageFont.load_default(size=size)
-    except TypeError:  # Pillow < 10.1: the fixed bitmap font only
-        return ImageFont.load_default()
 
 
 def canvas(width: int, height: int) -> tuple[Image.Image, ImageDraw.ImageDraw]:

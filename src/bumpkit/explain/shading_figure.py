@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from bumpkit.explain.drawing import COLOURS, GRID, INK, MUTED, arrow, as_array, canvas, font, paste, title
+from bumpkit.text_drawing import wrap as _wrap
 
 PANEL = 330
 CROP = 12      # pixels each side of the explained one
@@ -153,18 +154,6 @@ def _numbers_panel(image, draw, at, shading):
         for part in _wrap(draw, line, small, PANEL - 10):
             draw.text((ox, y), part, fill=INK, font=small)
             y += 15
-
-
-def _wrap(draw, text: str, typeface, width: int) -> list[str]:
-    words, lines, line = text.split(), [], ""
-    for word in words:
-        trial = f"{line} {word}".strip()
-        if line and draw.textlength(trial, font=typeface) > width:
-            lines.append(line)
-            line = word
-        else:
-            line = trial
-    return lines + ([line] if line else [])
 
 
 def shading_figure(report: dict, picture: np.ndarray, projection: np.ndarray) -> np.ndarray:
