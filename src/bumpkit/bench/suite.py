@@ -8,6 +8,10 @@ baseline measured in the same run, as one JSON-ready report.
 ``parallax``
     the parallax family per layer count against a LearnOpenGL-style POM shader
     (:func:`bumpkit.bench.parallax.run_parallax_bench`).
+``model``
+    a 100 000-triangle normal-mapped glTF at 1280 x 720 with glTF's BRDF and image-based
+    light against the same model with Blinn-Phong, and an environment's prefilter cold and
+    from the disk cache (:func:`bumpkit.bench.model_shading.run_model_bench`).
 ``bake``
     normal-map baking throughput per method and size against the numpy reference
     (:func:`bumpkit.bench.bake_methods.time_bake_methods`), and ggsample09's own
@@ -91,6 +95,11 @@ class SuitePlan:
     tangent_sizes: tuple[int, ...] = TANGENT_SIZES
     tangent_runs: int = 3
     startup_runs: int = 5
+    model_size: tuple[int, int] = (1280, 720)
+
+    def model_frames(self) -> FramePlan:
+        """The model part's frames: the render parts' plan without the read-back loop."""
+        return replace(self.frames, readback=False)
 
     def __post_init__(self):
         unknown = [p for p in self.parts if p not in PARTS]
@@ -117,6 +126,10 @@ class SuitePlan:
         if "parallax" in self.parts:
             # run_parallax_bench reports each round-robin frame of each size
             count += len(self.render_sizes) * self.parallax_frames
+        if "model" in self.parts:
+            from bumpkit.bench.model_shading import model_steps
+
+            count += model_steps(self.model_frames())
         if "bake" in self.parts:
             count += len(self.bake_sizes) * (len(self.methods()) + 1)
         if "tangents" in self.parts:
@@ -161,6 +174,10 @@ def run_suite(plan: SuitePlan = SuitePlan(), *, progress: Callable[..., None] | 
                 report["parallax"] = run_parallax_bench(sizes=plan.render_sizes, layer_counts=plan.parallax_layers,
                                                         frames=plan.parallax_frames, warmup=plan.parallax_warmup,
                                                         renderer=renderer, progress=note)
+            if "model" in plan.parts:
+                from bumpkit.bench.model_shading import run_model_bench
+
+                report["model"] = run_model_bench(renderer, size=plan.model_size, plan=plan.model_frames(), progress=note)
         finally:
             if own:
                 renderer.release()

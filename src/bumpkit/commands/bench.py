@@ -25,7 +25,9 @@ def register(sub) -> None:
     p = sub.add_parser("bench", help="frame time and fetches of every technique, bake and tangent throughput",
                        description="Time every catalogue technique at 640x480 and 1280x720 against plain Phong (timer "
                                    "query, wall and CPU clocks, fetches per pixel), the parallax family per layer count "
-                                   "against a LearnOpenGL-style POM, map baking against the numpy reference and tangent "
+                                   "against a LearnOpenGL-style POM, a 100k-triangle glTF model with glTF's BRDF and "
+                                   "image-based light against Blinn-Phong (and the environment's prefilter, cold and "
+                                   "cached), map baking against the numpy reference and tangent "
                                    "generation per mesh size; print tables and write JSON.")
     p.add_argument("--only", choices=PARTS, default=None, help="run one part of the suite")
     p.add_argument("--frames", type=positive_int, default=60, help="most timed frames per measurement (default 60)")
@@ -167,6 +169,10 @@ def print_report(console, report: dict) -> None:
         from bumpkit.bench.parallax import format_table
 
         console.print(format_table(report["parallax"]), highlight=False, markup=False)
+    if "model" in report:
+        from bumpkit.bench.model_shading import format_table as model_table
+
+        console.print(model_table(report["model"]), highlight=False, markup=False)
     if "bake" in report:
         _bake_tables(console, report["bake"])
     if "tangents" in report:
