@@ -174,6 +174,39 @@ def test_model_file_becomes_the_mesh_and_is_framed(scene, tmp_path):
     assert state.mesh_name == "quad.obj" and state.mesh.triangle_count == 2
     assert state.mesh.tangents is not None
     np.testing.assert_allclose(state.mesh.tangents[:, :3], np.tile([1.0, 0.0, 0.0], (state.mesh.vertex_count, 1)), atol=1e-6)
-    # framed: the bounding sphere (radius sqrt 2 about the origin) fills the view's height
-    assert state.orbit.target == (0.0, 0.0, 0.0)
-    assert state.orbit.distance == pytest.approx(math.sqrt(2) / math.sin(0.25) * 1.05)
+    # framed as bumpkit render frames it: the three-quarter view of the box, at the view's aspect
+    from bumpkit.mesh.load import load_model
+    from bumpkit.render.framing import model_camera
+
+    assert state.orbit.camera() == model_camera(load_model(path), state.aspect)
+    assert state.left.technique == "model"                # drawn with its own material
+    state.set_technique("left", "normal-map")             # or a catalogue technique on its maps
+    state.set_mesh("sphere")                              # a stage again: the model's material goes
+    assert state.left.technique == "normal-map" and state.left.own is None
+
+
+def test_the_look_reaches_both_halves_and_every_object_of_a_model(scene):
+    from pathlib import Path
+
+    model = Path(__file__).resolve().parents[1] / "data" / "conformance" / "AlphaBlendModeTest" / "AlphaBlendModeTest.glb"
+    state = initial_state(scene, left=("normal-map", {}), right=("phong", {}), mesh=str(model))
+    drawn = state.scene()
+    assert drawn.extras and {dict(o.params).get("lighting") for o in drawn.extras} == {"pbr"}  # the file's own
+    assert state.left.params()["lighting"] == "pbr"
+    state.set_look("lighting", "blinn-phong")
+    state.set_look("tone_map", "aces")
+    drawn = state.scene()
+    assert {dict(o.params)["lighting"] for o in drawn.extras} == {"blinn-phong"}
+    assert {dict(o.params)["tone_map"] for o in drawn.extras} == {"aces"}
+    for side in ("left", "right"):
+        assert state.side(side).params()["lighting"] == "blinn-phong"
+    state.set_technique("left", "pom")                      # another technique gets the look too
+    assert state.left.params()["lighting"] == "blinn-phong"
+    with pytest.raises(InputError, match="tone_map"):
+        state.set_look("tone_map", "filmic")
+    state.set_background("env")
+    with pytest.raises(InputError, match="background"):
+        state.set_environment("none")                       # env background needs an environment
+    assert drawn.background == "color" and state.scene().background == "environment"
+    state.set_mesh("sphere")                                # a stage again: the model's material goes
+    assert state.left.technique == "pom" and state.right.technique == "phong" and state.scene().extras == ()

@@ -64,6 +64,7 @@ def view_options(args):
     from bumpkit.techniques import get_preset, get_technique
     from bumpkit.viewer.app import ViewerOptions
     from bumpkit.viewer.script import parse_script
+    from bumpkit.viewer.state import LOOK
 
     apply_scene_file(args)
     preset = get_preset(args.preset)
@@ -96,7 +97,8 @@ def view_options(args):
     return ViewerOptions(scene=scene, left=left, right=right, split=split, view_size=tuple(args.size),
                          stage_name=stage_name, mesh=mesh_spec, playing=not args.paused, phase=phase, script=script,
                          screenshot_dir=args.screenshot_dir, protect=tuple(input_paths(args)),
-                         allow_external_files=args.allow_external_files)
+                         allow_external_files=args.allow_external_files,
+                         look=tuple((name, value) for name, value in args.settings if name in LOOK))
 
 
 def run(args: argparse.Namespace) -> int:

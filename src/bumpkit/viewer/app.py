@@ -53,6 +53,7 @@ class ViewerOptions:
     screenshot_dir: Path = Path(".")
     protect: tuple[Path, ...] = ()
     allow_external_files: bool = False                  # models may read files outside their folder
+    look: tuple = ()                                    # (name, value): --lighting, --set tone_map=, for a model too
 
     def window_size(self) -> tuple[int, int]:
         """The window that shows a ``view_size`` frame beside the panel."""
@@ -61,8 +62,11 @@ class ViewerOptions:
     def initial_state(self) -> ViewerState:
         state = initial_state(self.scene, left=self.left, right=self.right, split=self.split,
                               stage_name=self.stage_name, mesh=self.mesh, playing=self.playing, phase=self.phase,
-                              allow_external_files=self.allow_external_files)
+                              allow_external_files=self.allow_external_files,
+                              aspect=self.view_size[0] / self.view_size[1])
         state.map_files.extend(self.protect)
+        for name, value in self.look:
+            state.set_look(name, value)
         return state
 
 
@@ -116,6 +120,8 @@ class ViewerApp:
         display = (io.display_size.x, io.display_size.y)
         scale = (io.display_framebuffer_scale.x, io.display_framebuffer_scale.y)
         self.layout = layout(display, scale, state.panel_visible)
+        view_w, view_h = self.layout.view_pixels[2:]
+        state.aspect = max(view_w, 1) / max(view_h, 1)  # framing fits the model to this view
         if state.panel_visible:
             self.panel.draw(*self.layout.panel)
         else:
@@ -165,7 +171,8 @@ class ViewerApp:
                 side = state.side(name)
                 params = side.params()
                 # what was drawn: a failed draw is retried when this changes or a file does
-                key = (name, side.technique, repr(sorted(params.items())), state.mesh_name, id(state.maps))
+                key = (name, side.technique, repr(sorted(params.items())), state.mesh_name, id(state.maps),
+                       id(state.environment), state.background)
                 self.draw_keys[name] = key
                 if not self.watcher.blocked(key):
                     try:

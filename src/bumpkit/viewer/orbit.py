@@ -8,7 +8,12 @@ pitch ``θ`` (above the horizontal plane):
 
 An orbit starts at a *home* camera (ggsample09's: eye (0, 0, 5), so ``ψ = θ = 0``,
 ``d = 5``) and gives exactly that camera back until it is moved. Near and far scale with
-``d / d_home``, so zooming keeps the same depth range around the model.
+``d / d_home``, so zooming keeps the same depth range around the model; an orbit that knows
+the model's bounding sphere (centre ``c``, radius ``r``) sets them as
+:func:`bumpkit.render.framing.frame_bounds` does, ``|e - c| ∓ 1.01 r``, so that the
+panel's azimuth, elevation, distance and field of view give ``bumpkit render``'s camera
+for ``--view``, ``--distance`` and ``--fov``. ψ and θ are that module's azimuth and
+elevation.
 """
 
 from __future__ import annotations
@@ -49,6 +54,8 @@ class Orbit:
     yaw: float | None = None
     pitch: float | None = None
     moved: bool = False
+    fovy: float | None = None        # radians; None: the home camera's
+    bounds: tuple | None = None      # ((cx, cy, cz), r): the model's bounding sphere, for near and far
 
     def __post_init__(self):
         if self.target is None:  # frozen: fill in the home position once
@@ -69,10 +76,35 @@ class Orbit:
         """The :class:`Camera` to render with: the home camera itself until moved."""
         if not self.moved:
             return self.home
-        scale = self.distance / _spherical(self.home)[0]
         home = self.home
-        return Camera(eye=self.eye(), target=tuple(self.target), up=(0.0, 1.0, 0.0), fovy=home.fovy,
-                      near=home.near * scale, far=home.far * scale)
+        eye = self.eye()
+        if self.bounds is not None:
+            centre, radius = self.bounds
+            reach = float(np.linalg.norm(np.asarray(eye) - np.asarray(centre)))
+            near = max(reach - 1.01 * radius, self.distance * 1e-3)
+            far = max(reach + 1.01 * radius + 1e-6 * max(reach, 1.0), near * 1.001)
+        else:
+            scale = self.distance / _spherical(home)[0]
+            near, far = home.near * scale, home.far * scale
+        return Camera(eye=eye, target=tuple(self.target), up=(0.0, 1.0, 0.0), fovy=self.field_of_view,
+                      near=near, far=far)
+
+    @property
+    def field_of_view(self) -> float:
+        """The vertical field of view in radians."""
+        return self.home.fovy if self.fovy is None else self.fovy
+
+    def turned_to(self, azimuth: float, elevation: float) -> "Orbit":
+        """The eye at these angles (radians; elevation short of the poles), same target and distance."""
+        return self._moved(yaw=float(azimuth), pitch=min(max(float(elevation), -PITCH_LIMIT), PITCH_LIMIT))
+
+    def at_distance(self, distance: float) -> "Orbit":
+        lo, hi = DISTANCE_RANGE
+        return self._moved(distance=min(max(float(distance), lo), hi))
+
+    def with_fov(self, fovy: float) -> "Orbit":
+        """Another vertical field of view (radians), the eye where it is (a zoom of the lens)."""
+        return self._moved(fovy=float(fovy))
 
     def _moved(self, **changes) -> "Orbit":
         return replace(self, moved=True, **changes)
@@ -89,7 +121,7 @@ class Orbit:
         depth one pixel is ``2 d tan(fovy / 2) / height`` world units)."""
         view = self.camera().view()
         right, up = view[0, :3], view[1, :3]
-        per_pixel = 2.0 * self.distance * math.tan(self.home.fovy / 2.0) / max(float(view_height), 1.0)
+        per_pixel = 2.0 * self.distance * math.tan(self.field_of_view / 2.0) / max(float(view_height), 1.0)
         shift = (-dx_pixels * right + dy_pixels * up) * per_pixel
         return self._moved(target=tuple(float(v) for v in np.asarray(self.target) + shift))
 
@@ -101,5 +133,5 @@ class Orbit:
     def framing(self, center, radius: float) -> "Orbit":
         """Look at a bounding sphere so that it fills the view's height, keeping the angles."""
         lo, hi = DISTANCE_RANGE
-        distance = min(max(float(radius) / math.sin(self.home.fovy / 2.0) * 1.05, lo), hi)
+        distance = min(max(float(radius) / math.sin(self.field_of_view / 2.0) * 1.05, lo), hi)
         return self._moved(target=tuple(float(c) for c in center), distance=distance)

@@ -7,11 +7,16 @@ Each control records where it was drawn under a stable key (:mod:`bumpkit.viewer
 ``reset-params:<half>``, ``light-azimuth``, ``light-elevation``, ``light-gizmo``,
 ``light-sides:both|left|right``, ``reset-light``, ``material``, ``load-color``,
 ``load-height``, ``drop:auto|color|height``, ``mesh``, ``load-model``, ``frame-mesh``,
+``look-lighting``, ``look-tone-map``, ``environment``, ``environment-file``,
+``load-environment``, ``background:env|color``, ``camera-azimuth``, ``camera-elevation``,
+``camera-distance``, ``camera-fov``, ``frame-model``, ``file-camera``,
 ``reset-camera``, ``hot-reload``, ``screenshot-window``, ``screenshot-view``, ``explain-mode``,
 ``show-march``, ``explain-clear``.
 """
 
 from __future__ import annotations
+
+import math
 
 from imgui_bundle import imgui
 
@@ -21,7 +26,8 @@ from bumpkit.viewer import sources
 from bumpkit.viewer.clock import SPEED_RANGE
 from bumpkit.viewer.explain_drawing import draw_section
 from bumpkit.viewer.marks import Marks
-from bumpkit.viewer.state import LIGHT
+from bumpkit.viewer.orbit import DISTANCE_RANGE
+from bumpkit.viewer.state import BACKGROUNDS, LIGHT, MODEL_TECHNIQUE
 from bumpkit.viewer.widgets import ParameterWidgets, light_gizmo, section_key
 
 LABEL_WIDTH = 110.0
@@ -32,6 +38,8 @@ RED = imgui.ImVec4(1.0, 0.45, 0.4, 1.0)
 AMBER = imgui.ImVec4(1.0, 0.8, 0.35, 1.0)
 GREY = imgui.ImVec4(0.7, 0.7, 0.7, 1.0)
 _OPEN = imgui.TreeNodeFlags_.default_open
+FOV_RANGE = (5.0, 120.0)
+"""The field of view slider's range, degrees (a script or --fov takes 0..180)."""
 
 
 class Panel:
@@ -42,6 +50,7 @@ class Panel:
         self.parameters = ParameterWidgets(self.marks)
         self._path_text = ""
         self._model_text = ""
+        self._environment_text = ""
         self._shown_selection: dict[tuple, str] = {}
         self._failure_shown = False
 
@@ -82,7 +91,7 @@ class Panel:
             imgui.text_colored(RED, f"shader: {failures[0].lines[0] if failures[0].lines else failures[0]}")
             imgui.pop_text_wrap_pos()
         sections = (("Technique", True, self._techniques), ("Compare", True, self._compare),
-                    ("Light", True, self._light), ("Animation", True, self._animation),
+                    ("Light", True, self._light), ("Look", True, self._look), ("Animation", True, self._animation),
                     ("Explain", True, self._explain), ("Maps", False, self._maps),
                     ("Mesh", False, self._mesh), ("Camera", False, self._camera), ("Shaders", False, self._shaders),
                     ("Performance", True, self._performance), ("Screenshot", True, self._screenshot))
@@ -131,6 +140,14 @@ class Panel:
         if self._shown_selection.get(shown) != side.technique:  # new or changed elsewhere: show it
             self._shown_selection[shown] = side.technique
             self.marks.reveal(f"technique:{side_name}:{side.technique}")
+        if side.own is not None:  # a model file is loaded: its own materials first
+            imgui.text_disabled("model file")
+            clicked, _ = imgui.selectable(f"Its own materials##{MODEL_TECHNIQUE}", side.technique == MODEL_TECHNIQUE)
+            self._mark(f"technique:{side_name}:{MODEL_TECHNIQUE}")
+            if imgui.is_item_hovered():
+                imgui.set_tooltip("every mesh with its file's material, as bumpkit render --mesh FILE draws it")
+            if clicked:
+                self._attempt(side.select, MODEL_TECHNIQUE)
         last_section = None
         for tech in sorted(CATALOGUE.values(), key=section_key):
             if tech.section != last_section:
@@ -211,6 +228,41 @@ class Panel:
             self.state.reset_light()
         imgui.end_group()
 
+    # --- look: lighting core, tone map, environment, background -------------------------
+    def _look(self) -> None:
+        from bumpkit.techniques.lighting import LIGHTING, TONE_MAP
+
+        state = self.state
+        for name, choice, label, key in (("lighting", LIGHTING, "Lighting core", "look-lighting"),
+                                         ("tone_map", TONE_MAP, "Tone map", "look-tone-map")):
+            options = list(choice.options)
+            current = state.left.value(name) if state.left.has(name) else state.look.get(name, choice.default)
+            changed, index = imgui.combo(label, options.index(current) if current in options else 0, options)
+            self._mark(key, framed=True)
+            if imgui.is_item_hovered():
+                imgui.set_tooltip(f"{choice.help}\n(both halves; --{name.replace('_', '-')} / --set {name}=...)")
+            if changed:
+                self._attempt(state.set_look, name, options[index])
+        kinds = ["studio (built-in)", "none", "file"]
+        current = {"default": 0, "none": 1}.get(state.environment_text, 2)
+        changed, index = imgui.combo("Environment", current, kinds)
+        self._mark("environment", framed=True)
+        if changed and index < 2:
+            self._attempt(state.set_environment, ("default", "none")[index])
+        if current == 2:
+            imgui.text_disabled(f"file: {state.environment_text}")
+        _, self._environment_text = imgui.input_text("HDR/EXR file", self._environment_text)
+        self._mark("environment-file", framed=True)
+        if self._button("Load environment", "load-environment") and self._environment_text.strip():
+            self._attempt(state.set_environment, self._environment_text.strip())
+        imgui.text("Background:")
+        for which in ("env", "color"):
+            imgui.same_line()
+            if imgui.radio_button(f"{which}##background", state.background == BACKGROUNDS[which]):
+                self._attempt(state.set_background, which)
+            self._mark(f"background:{which}")
+        imgui.text_disabled("environment and tone map: the pbr core (and env)")
+
     # --- animation -----------------------------------------------------------------------
     def _animation(self) -> None:
         clock = self.state.clock
@@ -280,9 +332,42 @@ class Panel:
             state.frame_mesh()
 
     def _camera(self) -> None:
-        orbit = self.state.orbit
+        state = self.state
+        orbit = state.orbit
+        azimuth, elevation = state.view_angles()
+        azimuth = (azimuth + 180.0) % 360.0 - 180.0
+        changed_a, azimuth = imgui.slider_float("Azimuth##camera", azimuth, -180.0, 180.0, "%.1f deg")
+        self._mark("camera-azimuth", framed=True)
+        changed_e, elevation = imgui.slider_float("Elevation##camera", elevation, -89.0, 89.0, "%.1f deg")
+        self._mark("camera-elevation", framed=True)
+        if changed_a or changed_e:
+            self._attempt(state.set_view, min(max(azimuth, -180.0), 180.0), min(max(elevation, -89.0), 89.0))
+        changed, distance = imgui.slider_float("Distance", orbit.distance, *DISTANCE_RANGE, "%.3g",
+                                               imgui.SliderFlags_.logarithmic | imgui.SliderFlags_.always_clamp)
+        self._mark("camera-distance", framed=True)
+        if changed:
+            self._attempt(state.set_distance, distance)
+        changed, fov = imgui.slider_float("Field of view", math.degrees(orbit.field_of_view), *FOV_RANGE, "%.1f deg",
+                                          imgui.SliderFlags_.always_clamp)
+        self._mark("camera-fov", framed=True)
+        if changed:
+            self._attempt(state.set_fov, min(max(fov, FOV_RANGE[0]), FOV_RANGE[1]))
+        if imgui.is_item_hovered():
+            imgui.set_tooltip("the render command's --view AZIMUTH,ELEVATION, --distance and --fov")
+        if state.model is not None:
+            if self._button("Frame model", "frame-model"):
+                self._attempt(state.frame_model)
+            if imgui.is_item_hovered():
+                imgui.set_tooltip("fit the model's box at these angles and field of view (as --view and --fov)")
+            cameras = state.model.perspective_cameras()
+            if cameras:
+                names = [f"{k}: {state.model.model.cameras[k].name or 'camera'}" for k in cameras]
+                changed, index = imgui.combo("File camera", -1, names)
+                self._mark("file-camera", framed=True)
+                if changed and 0 <= index < len(cameras):
+                    self._attempt(state.use_file_camera, cameras[index])
         x, y, z = orbit.eye()
-        imgui.text(f"eye ({x:.2f}, {y:.2f}, {z:.2f}), distance {orbit.distance:.2f}")
+        imgui.text(f"eye ({x:.2f}, {y:.2f}, {z:.2f})")
         if self._button("Reset camera (R)", "reset-camera"):
             self.state.reset_camera()
         imgui.text_disabled("left-drag: orbit; right/middle or Shift+left: pan;\nwheel: zoom; H: hide the panel")

@@ -19,6 +19,11 @@ Scene
     ``orbit DX DY``, ``pan DX DY`` (pixels), ``zoom NOTCHES``, ``reset-camera``,
     ``material NAME``, ``color PATH``, ``height PATH``, ``drop PATH`` (as a file dropped on
     the window), ``mesh NAME|PATH``, ``frame-mesh``, ``panel on|off``, ``hot-reload on|off``
+Look and camera (as ``bumpkit render``'s options of the same names)
+    ``lighting blinn-phong|pbr``, ``tone-map none|aces|neutral`` (both halves, every object
+    of a model), ``environment default|none|PATH``, ``background env|color``, ``view
+    AZIMUTH ELEVATION`` (degrees), ``distance D``, ``fov DEGREES``, ``frame-model`` (fit the
+    model at the current angles and field of view), ``file-camera N``
 The real widgets and keys
     ``click KEY`` presses a panel widget by its key (``split``, ``technique:left:NAME``,
     ``param:right:NAME``, ``tab:right``, ...: :class:`~bumpkit.viewer.panel.Panel` lists
@@ -142,6 +147,15 @@ COMMANDS: dict[str, tuple[tuple, tuple]] = {
     "drop": ((_text,), ()),
     "mesh": ((_text,), ()),
     "frame-mesh": ((), ()),
+    "lighting": ((_text,), ()),
+    "tone-map": ((_text,), ()),
+    "environment": ((_text,), ()),
+    "background": ((_text,), ()),
+    "view": ((_number, _number), ()),
+    "distance": ((_number,), ()),
+    "fov": ((_number,), ()),
+    "frame-model": ((), ()),
+    "file-camera": ((_count,), ()),
     "panel": ((_on_off,), ()),
     "hot-reload": ((_on_off,), ()),
     "click": ((_text,), ()),
@@ -372,6 +386,24 @@ class ScriptRunner:
             state.set_mesh(args[0])
         elif command == "frame-mesh":
             state.frame_mesh()
+        elif command == "lighting":
+            state.set_look("lighting", args[0])
+        elif command == "tone-map":
+            state.set_look("tone_map", args[0])
+        elif command == "environment":
+            state.set_environment(args[0])
+        elif command == "background":
+            state.set_background(args[0])
+        elif command == "view":
+            state.set_view(*args)
+        elif command == "distance":
+            state.set_distance(args[0])
+        elif command == "fov":
+            state.set_fov(args[0])
+        elif command == "frame-model":
+            state.frame_model()
+        elif command == "file-camera":
+            state.use_file_camera(args[0])
         elif command == "panel":
             state.panel_visible = args[0]
         elif command == "hot-reload":

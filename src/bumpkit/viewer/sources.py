@@ -8,9 +8,10 @@ without viewer changes:
 * the shapes of ``bumpkit.mesh.primitives`` (its ``PRIMITIVES`` mapping of names to
   functions of no arguments, or else every public function whose arguments all have
   defaults), offered as ``primitive:NAME``, turning as the sphere does;
-* model files (``.gltf``, ``.glb``, ``.obj``) through ``bumpkit.mesh.load_model(path)``
-  when that exists; a model of several meshes is shown as one mesh (its geometry: the
-  viewer draws it with the scene's maps, not the file's materials).
+* model files (``.gltf``, ``.glb``, ``.obj``) as ``bumpkit render --mesh`` draws them
+  (:func:`load_model_stage`: every mesh with its own material, the file's first camera or
+  the three-quarter view); the file's materials are the halves' technique ``model``, and a
+  catalogue technique chosen instead draws the first mesh with its maps.
 
 Primitives and models get MikkTSpace tangents (``bumpkit.mesh.tangents.ensure_tangents``,
 where present), since the sphere's tangent formula is wrong for them.
@@ -220,13 +221,60 @@ def load_model_file(path, *, allow_external_files: bool = False) -> Mesh:
     return with_tangents(merged(parts, path.name), source=path)
 
 
-def resolve_mesh(spec: str, choices: tuple[MeshChoice, ...], *, allow_external_files: bool = False) -> tuple[str, dict]:
-    """``--mesh`` / the panel / a script: a choice's name or a model file -> (name, scene fields)."""
+@dataclass(frozen=True, eq=False)
+class ModelStage:
+    """A model file as ``bumpkit render --mesh FILE`` draws it: the scene fields of its
+    first mesh (the others are ``extras`` with their own materials), its maps, the
+    technique and values of its own material, and what framing needs (bounds, cameras)."""
+
+    path: Path
+    fields: dict          # STAGE_FIELDS, and light_eye and double_sided
+    maps: SurfaceMaps
+    technique: object     # a bumpkit.techniques.Technique (not in the catalogue)
+    params: dict
+    model: object         # the loaded bumpkit.mesh.model.Model: its cameras and bounds
+
+    @property
+    def bounds(self):
+        return self.model.bounds()
+
+    def perspective_cameras(self) -> list[int]:
+        """Indices of the file's cameras bumpkit can draw with (``--camera N``)."""
+        return [k for k, c in enumerate(self.model.cameras) if c.kind == "perspective"]
+
+
+def load_model_stage(path, *, aspect: float, allow_external_files: bool = False) -> ModelStage:
+    """:func:`bumpkit.render.model_scene.model_scene` of the file (the call ``bumpkit
+    render`` makes), as a :class:`ModelStage`."""
+    from bumpkit.mesh.load import load_model
+    from bumpkit.render.model_scene import model_scene
+
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"{path}: model file not found" if not path.exists() else f"{path}: model is not a file")
+    try:
+        scene, technique, params = model_scene(path, aspect=aspect, allow_external_files=allow_external_files)
+        model = load_model(path, allow_external_files=allow_external_files)  # its cameras (model_scene keeps none)
+    except BumpkitError:
+        raise
+    except Exception as exc:
+        raise InputError(f"{path}: cannot load the model: {_one_line(exc)}") from exc
+    fields = {name: getattr(scene, name) for name in (*STAGE_FIELDS, "light_eye", "double_sided")}
+    # tangents for the catalogue's techniques too (a material without a normal map has none);
+    # the file's own material draws the same with them
+    fields["mesh"] = with_tangents(scene.mesh, source=path)
+    return ModelStage(path, fields, scene.maps, technique, dict(params), model)
+
+
+def resolve_mesh(spec: str, choices: tuple[MeshChoice, ...], *, allow_external_files: bool = False,
+                 aspect: float = 4.0 / 3.0):
+    """``--mesh`` / the panel / a script: a choice's name -> (name, scene fields); a model
+    file -> (name, :class:`ModelStage`)."""
     for choice in choices:
         if choice.name == spec:
             return choice.name, choice.make()
     if is_model_file(spec) or Path(spec).exists():
-        return Path(spec).name, free_standing(load_model_file(spec, allow_external_files=allow_external_files))
+        return Path(spec).name, load_model_stage(spec, aspect=aspect, allow_external_files=allow_external_files)
     names = ", ".join(c.name for c in choices)
     raise InputError(f"unknown mesh {spec!r}; choose from: {names}, or give a .gltf/.glb/.obj file")
 

@@ -13,6 +13,8 @@ import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+import numpy as np
+
 from bumpkit import validation
 from bumpkit.errors import InputError
 from bumpkit.mesh import Mesh
@@ -25,6 +27,13 @@ from bumpkit.viewer.clock import AnimationClock
 from bumpkit.viewer.orbit import Orbit
 
 SIDES = ("left", "right")
+MODEL_TECHNIQUE = "model"
+"""A half's technique name for a loaded model file's own materials (as ``bumpkit render
+--mesh FILE`` draws them): not in the catalogue, offered while a model is loaded."""
+LOOK = ("lighting", "tone_map")
+"""The catalogue choices the Look section sets for both halves and every object of a model
+(as ``--lighting`` / ``--set tone_map=`` do for ``bumpkit render``)."""
+BACKGROUNDS = {"color": "color", "env": "environment", "environment": "environment"}
 DROP_TARGETS = ("auto", "color", "height")
 LIGHT = "light_eye"
 """The lighting parameter the Light section edits; each half has its own (a comparison may
@@ -39,28 +48,64 @@ class Side:
     technique: str
     light: tuple[float, float, float]
     values: dict[str, dict[str, object]] = field(default_factory=dict)
+    look: dict[str, object] = field(default_factory=dict)  # the state's, shared by both halves
+    own: Technique | None = None  # a loaded model's own material (MODEL_TECHNIQUE)
 
     def __post_init__(self):
-        get_technique(self.technique)
+        self._check(self.technique)
         self.home_light = self.light
+        self._before_model = self.technique
+
+    def _check(self, name: str) -> None:
+        if name == MODEL_TECHNIQUE:
+            if self.own is None:
+                raise InputError(f"technique {MODEL_TECHNIQUE!r} (a model file's own materials): no model file is loaded")
+        else:
+            get_technique(name)
 
     @property
     def spec(self) -> Technique:
-        return get_technique(self.technique)
+        return self.own if self.technique == MODEL_TECHNIQUE else get_technique(self.technique)
+
+    def has(self, name: str) -> bool:
+        return any(p.name == name for p in self.spec.all_parameters())
 
     def value(self, name: str):
-        """The current value of a parameter (set, or its default)."""
+        """The current value of a parameter: set for this technique, else the Look
+        section's, else its default."""
         if name == LIGHT:
             return self.light
-        return self.values.get(self.technique, {}).get(name, self.spec.parameter(name).default)
+        own = self.values.get(self.technique, {})
+        if name in own:
+            return own[name]
+        return self.look[name] if name in self.look else self.spec.parameter(name).default
 
     def params(self) -> dict[str, object]:
-        """What the Renderer gets: the values set for the current technique, and the light."""
-        return {**self.values.get(self.technique, {}), LIGHT: self.light}
+        """What the Renderer gets: the Look section's values the technique has, the values
+        set for the current technique, and the light."""
+        look = {name: value for name, value in self.look.items() if self.has(name)}
+        return {**look, **self.values.get(self.technique, {}), LIGHT: self.light}
 
     def select(self, name: str) -> None:
-        get_technique(name)
+        self._check(name)
         self.technique = name
+
+    def adopt_model(self, technique: Technique, params: dict) -> None:
+        """Draw a model file's own materials, with its values and light."""
+        if self.technique != MODEL_TECHNIQUE:
+            self._before_model = self.technique
+        self.own = technique
+        values = {k: v for k, v in params.items() if k != LIGHT and k not in self.look}
+        self.values[MODEL_TECHNIQUE] = values
+        if LIGHT in params:
+            self.light = self.home_light = LIGHT_EYE.check(params[LIGHT])
+        self.technique = MODEL_TECHNIQUE
+
+    def drop_model(self) -> None:
+        if self.technique == MODEL_TECHNIQUE:
+            self.technique = self._before_model
+        self.own = None
+        self.values.pop(MODEL_TECHNIQUE, None)
 
     def set_param(self, name: str, value) -> None:
         """Set a parameter (a number, a vector or comma list, a choice's option name),
@@ -80,10 +125,10 @@ class Side:
         self.values.pop(self.technique, None)
 
 
-def make_side(technique: str, params: dict | None, light) -> Side:
+def make_side(technique: str, params: dict | None, light, look: dict | None = None) -> Side:
     """A half with a technique and parameter values (a ``light_eye`` among them lights it)."""
     params = dict(params or {})
-    side = Side(technique, LIGHT_EYE.check(light))
+    side = Side(technique, LIGHT_EYE.check(light), look=look if look is not None else {})
     if LIGHT in params:
         side.set_param(LIGHT, params.pop(LIGHT))
         side.home_light = side.light
@@ -131,12 +176,25 @@ class ViewerState:
     quit_requested: bool = False
     message: Message | None = None
     allow_external_files: bool = False  # model files may read files outside their folder
+    aspect: float = 4.0 / 3.0           # the view's width / height (the app keeps it current)
+    look: dict = field(default_factory=dict)  # LOOK values set for both halves
+    environment_text: str = "default"   # what the Look section's environment is, as given
 
     def __post_init__(self):
         self.maps: SurfaceMaps = self.base_scene.maps
         self.stage: dict = {name: getattr(self.base_scene, name) for name in sources.STAGE_FIELDS}
         self.orbit = Orbit(home=self.base_scene.camera)
         self.clock.cycle_seconds = self.base_scene.cycle_seconds
+        self.model: sources.ModelStage | None = None
+        self._maps_before_model = self.maps
+        self.environment = self.base_scene.environment
+        self.background = self.base_scene.background
+        if self.environment is None:
+            self.environment_text = "none"
+        elif self.environment != "default":
+            self.environment_text = getattr(self.environment, "name", "file")
+        for side in (self.left, self.right):
+            side.look = self.look
 
     # --- what is drawn -----------------------------------------------------------------
     @property
@@ -144,9 +202,23 @@ class ViewerState:
         return self.stage["mesh"]
 
     def scene(self) -> Scene:
-        """This frame's scene: the base scene with the chosen maps, mesh (stage) and camera
-        (the light is each half's ``light_eye`` parameter)."""
-        return replace(self.base_scene, **{**self.stage, "camera": self.orbit.camera()}, maps=self.maps)
+        """This frame's scene: the base scene with the chosen maps, mesh (stage), camera,
+        environment and background (the light is each half's ``light_eye`` parameter); a
+        model's other objects get the Look section's values, as ``bumpkit render`` gives
+        ``--lighting`` to every object that has it."""
+        stage = dict(self.stage)
+        if self.look and stage["extras"]:
+            stage["extras"] = tuple(replace(o, params=tuple({**dict(o.params), **self._look_for(o.technique)}.items()))
+                                    for o in stage["extras"])
+        extra = {"double_sided": self.model.fields["double_sided"]} if self.model is not None else {}
+        stage["camera"] = self.orbit.camera()
+        return replace(self.base_scene, **stage, **extra, maps=self.maps, environment=self.environment,
+                       background=self.background)
+
+    def _look_for(self, technique) -> dict:
+        tech = get_technique(technique) if isinstance(technique, str) else technique
+        names = {p.name for p in tech.all_parameters()}
+        return {name: value for name, value in self.look.items() if name in names}
 
     def side(self, name: str) -> Side:
         if name not in SIDES:
@@ -206,11 +278,109 @@ class ViewerState:
             side.light = side.home_light
 
     def reset_camera(self) -> None:
-        self.orbit = Orbit(home=self.stage["camera"])
+        """The stage's camera: a model's first camera or its three-quarter view."""
+        self.orbit = Orbit(home=self.stage["camera"], bounds=self._model_sphere())
+
+    def _model_sphere(self):
+        """((centre), radius) of the model's bounding box, as framing measures it; None for a stage."""
+        if self.model is None:
+            return None
+        lo, hi = (np.asarray(b, np.float64) for b in self.model.bounds)
+        return tuple(float(c) for c in (lo + hi) / 2.0), float(np.linalg.norm(hi - lo)) / 2.0
 
     def frame_mesh(self) -> None:
+        """A model: :meth:`frame_model`. A stage's mesh: its bounding sphere fills the view."""
+        if self.model is not None:
+            self.frame_model()
+            return
         center, radius = sources.bounding_sphere(self.mesh)
         self.orbit = self.orbit.framing(center, radius)
+
+    def frame_model(self) -> None:
+        """The camera ``bumpkit render --view AZIMUTH,ELEVATION --fov FOV`` uses at the
+        panel's angles and field of view: the model's box fills the view (with the 8 %
+        margin), seen from its centre's orbit."""
+        from bumpkit.render.framing import frame_bounds
+
+        if self.model is None:
+            raise InputError("frame model: no model file is loaded (use frame-mesh for a built-in mesh)")
+        azimuth, elevation = self.view_angles()
+        lo, hi = self.model.bounds
+        camera = frame_bounds(lo, hi, self.aspect, azimuth=azimuth, elevation=elevation, fovy=self.orbit.field_of_view)
+        self.orbit = Orbit(home=camera, bounds=self._model_sphere())
+
+    def view_angles(self) -> tuple[float, float]:
+        """The camera's azimuth and elevation about its target, degrees (``--view``'s)."""
+        return math.degrees(self.orbit.yaw), math.degrees(self.orbit.pitch)
+
+    def set_view(self, azimuth, elevation) -> None:
+        """Degrees, as ``--view AZIMUTH,ELEVATION``: the eye moves round the target at its distance."""
+        azimuth = validation.number(azimuth, "view azimuth")
+        elevation = validation.number(elevation, "view elevation", low=-90.0, high=90.0)
+        self.orbit = self.orbit.turned_to(math.radians(azimuth), math.radians(elevation))
+
+    def set_distance(self, distance) -> None:
+        """The eye's distance from the target (``--distance``)."""
+        self.orbit = self.orbit.at_distance(validation.positive(distance, "camera distance"))
+
+    def set_fov(self, degrees) -> None:
+        """The vertical field of view in degrees (``--fov``), within 0..180."""
+        degrees = validation.number(degrees, "field of view", low=0.0, high=180.0, low_open=True)
+        if degrees >= 180.0:
+            raise InputError(f"field of view {degrees:g}: must be between 0 and 180 degrees")
+        self.orbit = self.orbit.with_fov(math.radians(degrees))
+
+    def use_file_camera(self, index) -> None:
+        """The model file's camera ``index`` (``--camera N``)."""
+        from bumpkit.render.framing import ViewRequest, model_camera
+
+        if self.model is None:
+            raise InputError("file camera: no model file is loaded")
+        index = validation.whole_number(index, "camera")
+        camera = model_camera(self.model.model, self.aspect, ViewRequest(camera=index))
+        self.orbit = Orbit(home=camera, bounds=self._model_sphere())
+
+    # --- the look: lighting core, tone map, environment, background ---------------------
+    def set_look(self, name: str, value) -> None:
+        """``lighting`` or ``tone_map`` for both halves and every object of a model: the
+        value each half had set for it gives way."""
+        from bumpkit.techniques.lighting import LIGHTING, TONE_MAP
+
+        choices = {"lighting": LIGHTING, "tone_map": TONE_MAP}
+        if name not in choices:
+            raise InputError(f"look {name!r}: choose from {', '.join(choices)}")
+        self.look[name] = choices[name].check(value)
+        for side in (self.left, self.right):
+            for values in side.values.values():
+                values.pop(name, None)
+
+    def set_environment(self, spec) -> None:
+        """``default`` (the built-in studio), ``none`` (the directional light only) or an
+        equirectangular ``.hdr`` / ``.exr`` file, as ``--environment`` takes it."""
+        from bumpkit.render.environment import load_environment
+
+        text = str(spec).strip()
+        if text == "default":
+            environment = "default"
+        elif text == "none":
+            if self.background == "environment":
+                raise InputError("environment none: the background shows the environment; set the background to color first")
+            environment = None
+        else:
+            path = Path(text)
+            if not path.is_file():
+                raise InputError(f"{path}: environment file not found" if not path.exists() else f"{path}: not a file")
+            environment = load_environment(path)
+            self.map_files.append(path)
+        self.environment, self.environment_text = environment, text
+
+    def set_background(self, which: str) -> None:
+        """``env`` (the environment, opaque) or ``color`` (the clear colour), as ``--background``."""
+        if which not in BACKGROUNDS:
+            raise InputError(f"background {which!r}: choose env or color")
+        if BACKGROUNDS[which] == "environment" and self.environment is None:
+            raise InputError("background env needs an environment (not none)")
+        self.background = BACKGROUNDS[which]
 
     def toggle_play(self) -> None:
         self.clock.playing = not self.clock.playing
@@ -249,11 +419,23 @@ class ViewerState:
     def set_mesh(self, spec: str) -> None:
         """A mesh choice's name or a model file. The camera goes to the new stage's home; a
         model is framed (files come in any size and place)."""
-        name, stage = sources.resolve_mesh(spec, self.mesh_choices, allow_external_files=self.allow_external_files)
-        self.mesh_name, self.stage = name, stage
+        name, stage = sources.resolve_mesh(spec, self.mesh_choices, allow_external_files=self.allow_external_files,
+                                           aspect=self.aspect)
+        if isinstance(stage, sources.ModelStage):
+            if self.model is None:
+                self._maps_before_model = self.maps
+            self.model, self.maps = stage, stage.maps
+            self.stage = {name: stage.fields[name] for name in sources.STAGE_FIELDS}
+            for side in (self.left, self.right):
+                side.adopt_model(stage.technique, stage.params)
+        else:
+            if self.model is not None:
+                self.maps = self._maps_before_model
+                for side in (self.left, self.right):
+                    side.drop_model()
+            self.model, self.stage = None, stage
+        self.mesh_name = name
         self.reset_camera()
-        if name not in {c.name for c in self.mesh_choices}:
-            self.frame_mesh()
 
     def mesh_loader_available(self) -> bool:
         import bumpkit.mesh
@@ -294,7 +476,11 @@ class ViewerState:
             "speed": self.clock.speed,
             "light": list(self.light),
             "light_degrees": [math.degrees(azimuth), math.degrees(elevation)],
-            "camera": {"eye": list(self.orbit.eye()), "target": list(self.orbit.target), "distance": self.orbit.distance},
+            "camera": {"eye": list(self.orbit.eye()), "target": list(self.orbit.target), "distance": self.orbit.distance,
+                       "view_degrees": list(self.view_angles()), "fov_degrees": math.degrees(self.orbit.field_of_view)},
+            "look": dict(self.look),
+            "environment": self.environment_text,
+            "background": self.background,
             "maps": self.maps.name,
             "mesh": self.mesh_name,
             "panel": self.panel_visible,
@@ -304,7 +490,7 @@ class ViewerState:
 
 def initial_state(scene: Scene, *, left: tuple[str, dict], right: tuple[str, dict] | None = None, split: bool = False,
                   stage_name: str = "sphere", mesh: str | None = None, playing: bool = True,
-                  phase: float = 0.0, allow_external_files: bool = False) -> ViewerState:
+                  phase: float = 0.0, allow_external_files: bool = False, aspect: float = 4.0 / 3.0) -> ViewerState:
     """The state a viewer starts in: ``left`` / ``right`` are (technique, parameter values);
     without ``right`` the right half starts as another technique. ``scene`` was built on
     the stage ``stage_name``; ``mesh`` replaces it. Bad choices (technique,
@@ -314,7 +500,7 @@ def initial_state(scene: Scene, *, left: tuple[str, dict], right: tuple[str, dic
     right_side = make_side(*right, scene.light_eye) if right else Side(other_technique(left[0]), left_side.light)
     state = ViewerState(base_scene=scene, left=left_side, right=right_side, mesh_choices=choices,
                         mesh_name=stage_name, split=split, clock=AnimationClock(phase=float(phase) % 1.0, playing=playing),
-                        allow_external_files=allow_external_files)
+                        allow_external_files=allow_external_files, aspect=aspect)
     if mesh is not None:
         state.set_mesh(mesh)
     if warning:

@@ -1,0 +1,196 @@
+"""The viewer's Look and Camera controls on a model file change the picture as ``bumpkit
+render``'s options do: a viewer frame with a control set equals, within ``TOLERANCE``, the
+render command's picture with the matching option on the same model (MultiUVTest,
+tests/data/conformance, CC-BY 4.0, donated by Hilo3d; it has a camera of its own), and
+differs from the frame without it. A bad environment file is one line in the panel."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from bumpkit.cli import main
+from bumpkit.render import ggsample09_scene
+from bumpkit.render.renderer import straight_alpha
+from bumpkit.viewer.app import ViewerApp, ViewerOptions
+from bumpkit.viewer.script import parse_script
+
+from tests.io.test_radiance_hdr import write_hdr
+from tests.viewer.test_headless import run_frames
+
+MODEL = __import__("pathlib").Path(__file__).resolve().parents[1] / "data" / "conformance" / "MultiUVTest" / "MultiUVTest.glb"
+SIZE = (160, 120)
+TOLERANCE = {"mean": 0.25, "share_over_2": 0.005}
+"""Per 8-bit channel value: the mean difference, and the share more than 2 apart (a few
+silhouette pixels may flip). The viewer sends the lighting products as uniforms where
+``bumpkit render`` compiles them in (``Renderer(specialise=False)``), and its orbit builds
+the same view from another up vector, so float rounding differs a little."""
+CHANGED = 2.0
+"""Mean difference (8-bit, over the pixels either picture covers) a control must make, so
+that equality is not vacuous."""
+
+
+def change(a: np.ndarray, b: np.ndarray) -> float:
+    covered = (a[..., 3] > 0) | (b[..., 3] > 0)
+    return float(np.abs(a - b)[covered].mean())
+
+pytestmark = pytest.mark.skipif(not MODEL.is_file(), reason="the conformance model is not present")
+
+
+def sky_hdr(path):
+    """A 32 x 16 warm-sky-over-dark-ground environment (flat RGBE, exponent 128: c / 256)."""
+    pixels = np.zeros((16, 32, 4), np.uint8)
+    pixels[:8] = (250, 160, 60, 128)
+    pixels[8:] = (20, 40, 90, 128)
+    write_hdr(path, pixels, rle=False)
+    return path
+
+
+@pytest.fixture(scope="module")
+def scene():
+    return ggsample09_scene()
+
+
+@pytest.fixture
+def viewer(ctx, scene):
+    apps = []
+
+    def make():
+        ctx.__enter__()  # an in-process render made its own context current
+        app = ViewerApp(ctx, ViewerOptions(scene=scene, view_size=SIZE, playing=False, mesh=str(MODEL)))
+        apps.append(app)
+        return app
+
+    yield make
+    for app in apps:
+        app.release()
+
+
+def frame_of(app) -> np.ndarray:
+    """The view as ``bumpkit render`` writes it (straight alpha)."""
+    app.ctx.__enter__()  # an in-process render made its own context current
+    run_frames(app)
+    return straight_alpha(app.canvas.read(app.layout.view_pixels), app.state.base_scene.clear_color).astype(np.int16)
+
+
+def scene_frame(app) -> np.ndarray:
+    """The left half's frame as the Renderer drew it, under the panel's overlays (a tooltip
+    of the last widget clicked may lie over the view)."""
+    app.ctx.__enter__()
+    run_frames(app)
+    texture = app.canvas._frames["left"]
+    w, h = texture.size
+    image = np.frombuffer(texture.read(), np.uint8).reshape(h, w, 4)[::-1]
+    return straight_alpha(image, app.state.base_scene.clear_color).astype(np.int16)
+
+
+def rendered(tmp_path, *options) -> np.ndarray:
+    out = tmp_path / f"render-{abs(hash(options))}.png"
+    assert main(["render", "--mesh", str(MODEL), "--size", f"{SIZE[0]}x{SIZE[1]}", "-o", str(out), *options]) == 0
+    return np.asarray(Image.open(out).convert("RGBA")).astype(np.int16)
+
+
+def assert_same_picture(viewer_frame, render_frame, what):
+    diff = np.abs(viewer_frame - render_frame)
+    facts = f"{what}: max {diff.max()}, mean {diff.mean():.3f}, share > 2: {(diff > 2).mean():.4f}"
+    assert diff.mean() <= TOLERANCE["mean"], facts
+    assert (diff > 2).mean() <= TOLERANCE["share_over_2"], facts
+
+
+def fov(state) -> str:
+    """The viewer's field of view as ``--fov`` (it starts as the file camera's)."""
+    return repr(__import__("math").degrees(state.orbit.field_of_view))
+
+
+# (what, the viewer's actions on its state, the render command's options for that state)
+CONTROLS = [
+    ("lighting blinn-phong", lambda s, _: s.set_look("lighting", "blinn-phong"), lambda s, _: ["--lighting", "blinn-phong"]),
+    ("tone map aces", lambda s, _: s.set_look("tone_map", "aces"), lambda s, _: ["--set", "tone_map=aces"]),
+    ("tone map none", lambda s, _: s.set_look("tone_map", "none"), lambda s, _: ["--set", "tone_map=none"]),
+    ("environment none", lambda s, _: s.set_environment("none"), lambda s, _: ["--environment", "none"]),
+    ("environment file", lambda s, hdr: s.set_environment(str(hdr)), lambda s, hdr: ["--environment", str(hdr)]),
+    ("background env", lambda s, _: s.set_background("env"), lambda s, _: ["--background", "env"]),
+    ("view 60,30", lambda s, _: (s.set_view(60, 30), s.frame_model()), lambda s, _: ["--view", "60,30", "--fov", fov(s)]),
+    ("view and distance", lambda s, _: (s.set_view(-40, 10), s.frame_model(), s.set_distance(3.5)),
+     lambda s, _: ["--view=-40,10", "--distance", "3.5", "--fov", fov(s)]),
+    ("fov 50", lambda s, _: (s.set_fov(50), s.set_view(30, 20), s.frame_model()),
+     lambda s, _: ["--view", "30,20", "--fov", "50"]),
+    ("file camera after orbiting", lambda s, _: (s.set_view(100, 40), s.use_file_camera(0)), lambda s, _: ["--camera", "0"]),
+]
+
+
+def test_without_controls_the_viewer_draws_the_model_as_render_does(viewer, tmp_path):
+    expected = rendered(tmp_path)
+    app = viewer()
+    assert app.state.left.technique == "model"  # the file's own material, its own camera
+    assert_same_picture(frame_of(app), expected, "defaults")
+
+
+@pytest.mark.parametrize("what, act, options", CONTROLS, ids=[c[0] for c in CONTROLS])
+def test_each_control_changes_the_picture_as_the_option_does(viewer, tmp_path, what, act, options):
+    hdr = sky_hdr(tmp_path / "sky.hdr")
+    default = rendered(tmp_path)
+    app = viewer()
+    if what.startswith("file camera"):  # the default is the file's camera: move away first to see it come back
+        app.state.set_view(100, 40)
+        moved = frame_of(app)
+        assert change(moved, default) > CHANGED
+    act(app.state, hdr)
+    expected = rendered(tmp_path, *options(app.state, hdr))
+    frame = frame_of(app)
+    assert app.state.message is None or not app.state.message.error, app.state.message
+    assert_same_picture(frame, expected, what)
+    if not what.startswith("file camera"):
+        assert change(expected, default) > CHANGED, f"{what}: the option does not change this model's picture"
+
+
+def run_script(app, text: str, tmp_path, frames: int = 40) -> None:
+    """Run script lines on an app that is already drawing (clicks on the real widgets)."""
+    from imgui_bundle import imgui
+
+    from bumpkit.viewer.script import ScriptRunner
+
+    script = tmp_path / "steps.view"
+    script.write_text(text, encoding="utf-8")
+    app.runner = ScriptRunner(parse_script(script))
+    imgui.get_io().config_input_trickle_event_queue = False  # as a scripted app has it
+    for _ in range(frames):
+        if app.runner.finished:
+            break
+        app.frame(app.options.window_size(), 1 / 60)
+
+
+def test_panel_widgets_set_the_background_and_frame_the_model(viewer, tmp_path):
+    app = viewer()
+    run_frames(app)
+    run_script(app, "click background:env\nframes 1\nclick header:camera\nframes 2\nclick frame-model\nframes 1\n",
+               tmp_path)
+    assert app.state.background == "environment"
+    # "Frame model" at the file camera's own angles: refitted as --view does
+    azimuth, elevation = app.state.view_angles()
+    expected = rendered(tmp_path, "--background", "env", f"--view={azimuth!r},{elevation!r}", "--fov", fov(app.state))
+    assert_same_picture(scene_frame(app), expected, "panel: background env, frame model")
+
+
+def test_a_bad_environment_file_is_one_line_in_the_panel(viewer, tmp_path):
+    broken = tmp_path / "broken.hdr"
+    broken.write_bytes(b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 4 +X 8\n\x01\x02")  # cut short
+    square = tmp_path / "square.hdr"
+    write_hdr(square, np.full((8, 8, 4), 128, np.uint8), rle=False)  # 8 x 8: not 2:1
+    picture = tmp_path / "sky.png"
+    Image.new("RGB", (8, 4)).save(picture)
+    app = viewer()
+    run_frames(app)
+    before = app.state.environment
+    for path, words in ((broken, "broken.hdr"), (square, "twice as wide"), (tmp_path / "missing.hdr", "not found"),
+                        (picture, ".hdr or .exr")):
+        app.panel._environment_text = str(path)  # typed into the panel's file field
+        previous = app.state.message
+        run_script(app, "click load-environment\nframes 2\n", tmp_path)
+        message = app.state.message
+        assert message is not None and message is not previous and message.error, path
+        assert "\n" not in message.text and str(path) in message.text and words in message.text, message.text
+        assert app.state.environment is before  # the last good environment stays
+    run_frames(app)  # and the viewer goes on drawing
+    assert app.draw_failure("left") is None
