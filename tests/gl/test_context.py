@@ -1,4 +1,8 @@
-"""Headless context creation and the one-line diagnosis when OpenGL is missing."""
+"""EGL context creation and the one-line diagnosis when OpenGL is missing.
+
+Every test here is about EGL alone (``BUMPKIT_GL_BACKEND=egl``): with the automatic order a
+failed EGL is followed by the native context, which tests/gl/test_backends.py covers.
+"""
 
 import os
 import subprocess
@@ -9,7 +13,14 @@ import pytest
 
 from bumpkit.errors import GLUnavailableError
 from bumpkit.gl import query_info
+from bumpkit.gl.backends import BACKEND_VARIABLE
 from bumpkit.gl.context import _diagnose, create_headless_context
+
+
+@pytest.fixture(autouse=True)
+def egl_alone(monkeypatch):
+    """EGL only, in this process and in the commands it runs."""
+    monkeypatch.setenv(BACKEND_VARIABLE, "egl")
 
 
 def test_context_is_410_core_or_newer(ctx):

@@ -115,6 +115,7 @@ def test_compile_errors_cross_over_whole(drawing, scene, vert_file, tmp_path, sh
 
 def test_no_opengl_in_the_drawing_process_is_the_usual_error(monkeypatch, scene):
     monkeypatch.setenv("BUMPKIT_LIBEGL", "libbumpkit-no-such-egl.so")
+    monkeypatch.setenv("BUMPKIT_GL_BACKEND", "egl")  # no native context either (GLX where DISPLAY is set)
     with DrawingProcess(time_limit=LIMIT) as drawing:
         with pytest.raises(GLUnavailableError, match="no OpenGL"):
             drawing.use_scene(scene, SIZE)

@@ -4,17 +4,18 @@ from __future__ import annotations
 
 
 def register(sub) -> None:
-    p = sub.add_parser("info", help="print the OpenGL renderer, version and capabilities")
+    p = sub.add_parser("info", help="print the OpenGL context backend, renderer, version and capabilities")
     p.set_defaults(run=run)
 
 
 def run(args) -> int:
     from bumpkit import __version__
-    from bumpkit.gl import create_headless_context, query_info
+    from bumpkit.gl import query_info
+    from bumpkit.gl.context import open_context
 
-    ctx = create_headless_context()
+    ctx, report = open_context()
     info = query_info(ctx)
-    rows = [("bumpkit", __version__), ("context", "EGL, headless"), *info.rows()]
+    rows = [("bumpkit", __version__), *report.rows(), *info.rows()]
     width = max(len(k) for k, _ in rows)
     for key, value in rows:
         print(f"{key:<{width}}  {value}")

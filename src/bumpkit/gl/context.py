@@ -1,8 +1,12 @@
-"""Headless OpenGL contexts through EGL, and the one-line diagnosis when there is none.
+"""OpenGL contexts without a window: EGL first, the platform's native context if EGL fails.
 
-moderngl's default standalone backend is X11 (GLX), which fails on a machine without a
-display, so bumpkit always asks glcontext for EGL. That works on Mesa (llvmpipe, the
-software rasteriser, or a GPU's Mesa driver) and on NVIDIA's proprietary EGL.
+moderngl's default standalone backend is the platform's native one (GLX on Linux, which
+fails on a machine without a display), so bumpkit asks glcontext for EGL first. That works
+on Mesa (llvmpipe, the software rasteriser, or a GPU's Mesa driver) and on NVIDIA's
+proprietary EGL. Where it fails (Windows and macOS, where glcontext has no EGL; a Linux
+desktop without libEGL) the native context is made: WGL, CGL or GLX
+(:mod:`bumpkit.gl.backends` says which and why, ``BUMPKIT_GL_BACKEND`` forces one). The
+native backend is never probed when EGL works, so making a context costs what it did.
 """
 
 from __future__ import annotations
@@ -11,40 +15,114 @@ import os
 from dataclasses import dataclass
 
 from bumpkit.errors import GLUnavailableError
+from bumpkit.gl.backends import (BACKEND_VARIABLE, EGL, EGL_HINT, NATIVE, backend_kind, backend_label, backend_order,
+                                 egl_reason, install_hint, native_reason, refused_version)
 
 REQUIRED_GL = 410
-"""OpenGL 4.1 core: the version the lecture's ggsample09 program targets."""
+"""OpenGL 4.1 core: the version the lecture's ggsample09 program targets (and macOS's most)."""
 
-INSTALL_HINT = "install Mesa's EGL and drivers (Debian/Ubuntu: sudo apt install libegl1 libgl1-mesa-dri) or a GPU driver with EGL"
+INSTALL_HINT = EGL_HINT
 
 
 def _diagnose(exc: BaseException) -> str:
-    """Turn glcontext's loader errors into what the user must install."""
+    """Turn glcontext's EGL loader errors into what the user must install (EGL alone)."""
     text = " ".join(str(exc).split())
-    if "not loaded" in text:
-        library = text.split(" not loaded")[0].split()[-1]
-        return f"no OpenGL: {library} could not be loaded; {INSTALL_HINT}"
-    if "found 0 devices" in text or "eglQueryDevices" in text:
-        return f"no OpenGL: EGL found no device (no EGL vendor or driver); {INSTALL_HINT}"
-    if "eglInitialize" in text or "eglGetPlatformDisplay" in text:
-        return f"no OpenGL: EGL could not initialise a display ({text}); {INSTALL_HINT}"
-    if "version" in text.lower() or "require" in text.lower():
+    reason = egl_reason(text, missing_module=isinstance(exc, ImportError))
+    if reason == text and ("version" in text.lower() or "require" in text.lower()):
         return f"no OpenGL 4.1 core context: {text}; bumpkit needs a driver with OpenGL >= 4.1 core (Mesa >= 20 or a GPU driver)"
-    return f"no OpenGL: {text}; {INSTALL_HINT}"
+    return f"no OpenGL: {reason}; {INSTALL_HINT}"
+
+
+@dataclass(frozen=True)
+class Attempt:
+    """One backend's part in making the context: ``outcome`` is ``"used"``, ``"failed"``
+    or ``"not tried"``, ``detail`` why (the failure's cause, or what made it unneeded)."""
+
+    backend: str  # bumpkit.gl.backends.EGL or NATIVE
+    label: str    # EGL, GLX, WGL or CGL
+    outcome: str
+    detail: str = ""
+
+
+@dataclass(frozen=True)
+class ContextReport:
+    """Which backend made the context, and what became of the others (``bumpkit info``)."""
+
+    attempts: tuple[Attempt, ...]
+    forced: str | None = None
+
+    @property
+    def used(self) -> Attempt:
+        return next(a for a in self.attempts if a.outcome == "used")
+
+    def rows(self) -> list[tuple[str, str]]:
+        used = self.used
+        failed = [a.label for a in self.attempts if a.outcome == "failed"]
+        if self.forced:
+            why = f"forced by {BACKEND_VARIABLE}={self.forced}"
+        elif failed:
+            why = f"{' and '.join(failed)} failed"
+        else:
+            why = "first choice"
+        rows = [("context", f"{used.label} ({backend_kind(used.backend)}), {why}")]
+        rows += [(a.label, f"{a.outcome}: {a.detail}") for a in self.attempts if a is not used]
+        return rows
+
+
+@dataclass(frozen=True)
+class _Failure:
+    backend: str
+    label: str
+    reason: str
+    exc: BaseException | None = None
+    offered: tuple[int, str] | None = None  # (version code, description) of an older context
 
 
 def create_headless_context(*, require: int = REQUIRED_GL):
-    """Create a standalone (windowless) moderngl context through EGL.
+    """Create a standalone (windowless) moderngl context: EGL, else the native context.
 
-    The EGL device index can be chosen with ``BUMPKIT_EGL_DEVICE`` (default 0) on machines
-    with several GPUs, and the EGL library with ``BUMPKIT_LIBEGL`` (default libEGL.so.1). Raises :class:`GLUnavailableError` with one line saying what is
-    missing and which package provides it.
+    See :func:`open_context`; this returns the context alone.
     """
+    return open_context(require=require)[0]
+
+
+def open_context(*, require: int = REQUIRED_GL):
+    """``(context, ContextReport)``: a standalone OpenGL >= ``require`` core context.
+
+    Backends are tried in :func:`bumpkit.gl.backends.backend_order`: EGL, then the native
+    context (WGL, CGL, GLX) only if EGL failed; ``BUMPKIT_GL_BACKEND=egl|native`` tries
+    that one alone. The EGL device index can be chosen with ``BUMPKIT_EGL_DEVICE``
+    (default 0) on machines with several GPUs, and the EGL library with
+    ``BUMPKIT_LIBEGL`` (default libEGL.so.1). Raises :class:`GLUnavailableError` with one
+    line saying why each backend failed and what to install.
+    """
+    order, forced = backend_order()
     try:
         import moderngl
     except ImportError as exc:  # pragma: no cover - moderngl is a hard dependency
         raise GLUnavailableError(f"no OpenGL: the Python package moderngl is missing ({exc}); run: pip install moderngl glcontext") from exc
-    kwargs = {"backend": "egl", "require": require}
+    failures: list[_Failure] = []
+    for index, backend in enumerate(order):
+        made = _attempt(moderngl, backend, require)
+        if isinstance(made, _Failure):
+            failures.append(made)
+            continue
+        label = backend_label(backend)
+        attempts = [Attempt(f.backend, f.label, "failed", f.reason) for f in failures]
+        attempts.append(Attempt(backend, label, "used"))
+        attempts += [Attempt(b, backend_label(b), "not tried", f"{label} worked; {BACKEND_VARIABLE}={b} uses it")
+                     for b in order[index + 1:]]
+        if forced:
+            attempts += [Attempt(b, backend_label(b), "not tried", f"{BACKEND_VARIABLE}={forced}")
+                         for b in (EGL, NATIVE) if b not in order]
+        return made, ContextReport(tuple(attempts), forced)
+    raise GLUnavailableError(_unavailable(failures, require)) from failures[0].exc
+
+
+def _egl_settings() -> dict:
+    """moderngl's keyword arguments for EGL: the backend, and the library and device the
+    environment names."""
+    kwargs = {"backend": "egl"}
     if os.environ.get("BUMPKIT_LIBEGL"):
         kwargs["libegl"] = os.environ["BUMPKIT_LIBEGL"]
     device = os.environ.get("BUMPKIT_EGL_DEVICE")
@@ -53,16 +131,55 @@ def create_headless_context(*, require: int = REQUIRED_GL):
             kwargs["device_index"] = int(device)
         except ValueError:
             raise GLUnavailableError(f"BUMPKIT_EGL_DEVICE={device!r} is not an integer device index") from None
+    return kwargs
+
+
+def _attempt(moderngl, backend: str, require: int):
+    """A context of ``backend`` (EGL, or the native one: moderngl's default), or the
+    :class:`_Failure` saying why there is none."""
+    kwargs = {**(_egl_settings() if backend == EGL else {}), "require": require}
+    label = backend_label(backend)
+    if backend == NATIVE and label == "GLX" and not os.environ.get("DISPLAY"):
+        # glcontext would try ":0" then: whichever X server answers there (another user's,
+        # a test's Xvfb) is not one the user asked for
+        return _Failure(backend, label, "no X display: DISPLAY is unset")
     try:
         ctx = moderngl.create_standalone_context(**kwargs)
     except Exception as exc:  # glcontext raises bare Exception subclasses for loader failures
-        offered = _offered_version(moderngl, kwargs, exc)
-        raise GLUnavailableError(_too_old(require, *offered) if offered else _diagnose(exc)) from exc
+        text = " ".join(str(exc).split())
+        offered = _offered_version(moderngl, backend, kwargs, text)
+        if offered:
+            return _Failure(backend, label, f"offers {_dotted(offered[0])} ({offered[1]})", exc, offered)
+        if backend == EGL:
+            reason = egl_reason(text, missing_module=isinstance(exc, ImportError))
+        else:
+            reason = native_reason(text)
+        return _Failure(backend, label, reason, exc)
     if ctx.version_code < require:
         offered = _describe(ctx)
         ctx.release()
-        raise GLUnavailableError(_too_old(require, *offered))
+        return _Failure(backend, label, f"offers {_dotted(offered[0])} ({offered[1]})", None, offered)
     return ctx
+
+
+def _unavailable(failures: list[_Failure], require: int) -> str:
+    """The one line when no backend made a context.
+
+    One backend tried (forced): its own message, as it always was. Several: each one's
+    cause, then what to install on this platform, or how to get a newer OpenGL when a
+    backend offered an older one.
+    """
+    if len(failures) == 1:
+        only = failures[0]
+        if only.offered:
+            return _too_old(require, *only.offered)
+        if only.backend == EGL:
+            return _diagnose(only.exc)
+        return f"no OpenGL: {only.label} failed ({only.reason}); {install_hint((only.backend,))}"
+    causes = ", ".join(f"{f.label} {f.reason}" if f.offered else f"{f.label} failed ({f.reason})" for f in failures)
+    if any(f.offered for f in failures):
+        return f"no OpenGL {_dotted(require)}: bumpkit needs OpenGL {_dotted(require)} core; {causes}{_version_cause()}"
+    return f"no OpenGL: {causes}; {install_hint(tuple(f.backend for f in failures))}"
 
 
 PROBE_GL = 330
@@ -76,11 +193,12 @@ def _describe(ctx) -> tuple[int, str]:
     return int(ctx.version_code), f"{info.get('GL_RENDERER', '?')}, OpenGL {info.get('GL_VERSION', '?')}"
 
 
-def _offered_version(moderngl, kwargs: dict, exc: BaseException) -> tuple[int, str] | None:
-    """When EGL refused to make the context (``eglCreateContext failed``, e.g. 0x3009
-    EGL_BAD_MATCH: the driver has no context of that version), the version a
-    :data:`PROBE_GL` context gets, or None if that fails too (then the error is another)."""
-    if "eglCreateContext" not in str(exc) or kwargs["require"] <= PROBE_GL:
+def _offered_version(moderngl, backend: str, kwargs: dict, text: str) -> tuple[int, str] | None:
+    """When the driver refused to make the context (EGL: ``eglCreateContext failed``, e.g.
+    0x3009 EGL_BAD_MATCH; GLX and WGL: no context from ``*CreateContextAttribsARB``), the
+    version a :data:`PROBE_GL` context gets, or None if that fails too (then the error is
+    another)."""
+    if not refused_version(backend, text) or kwargs["require"] <= PROBE_GL:
         return None
     try:
         probe = moderngl.create_standalone_context(**{**kwargs, "require": PROBE_GL})
@@ -92,17 +210,23 @@ def _offered_version(moderngl, kwargs: dict, exc: BaseException) -> tuple[int, s
         probe.release()
 
 
+def _dotted(code: int) -> str:
+    return f"{code // 100}.{code % 100 // 10}"
+
+
+def _version_cause() -> str:
+    """Why the driver offers an older OpenGL: the environment variable that caps Mesa's
+    version when it is set, else its age."""
+    override = os.environ.get("MESA_GL_VERSION_OVERRIDE")
+    return f"; MESA_GL_VERSION_OVERRIDE={override} is set, unset it" if override else (
+        "; update the driver (Mesa >= 20, or a GPU driver with OpenGL >= 4.1 core)")
+
+
 def _too_old(require: int, version_code: int, description: str) -> str:
     """``needs OpenGL 4.1 core; this driver offers 3.3 (renderer, version)``, and the
     environment variable that caps Mesa's version when it is set."""
-    def dotted(code: int) -> str:
-        return f"{code // 100}.{code % 100 // 10}"
-
-    override = os.environ.get("MESA_GL_VERSION_OVERRIDE")
-    cause = f"; MESA_GL_VERSION_OVERRIDE={override} is set, unset it" if override else (
-        "; update the driver (Mesa >= 20, or a GPU driver with OpenGL >= 4.1 core)")
-    return f"no OpenGL {dotted(require)}: bumpkit needs OpenGL {dotted(require)} core; " \
-           f"this driver offers {dotted(version_code)} ({description}){cause}"
+    return f"no OpenGL {_dotted(require)}: bumpkit needs OpenGL {_dotted(require)} core; " \
+           f"this driver offers {_dotted(version_code)} ({description}){_version_cause()}"
 
 
 @dataclass(frozen=True)
