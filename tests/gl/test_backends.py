@@ -21,7 +21,6 @@ from bumpkit.errors import GLUnavailableError
 from bumpkit.gl import backends
 from bumpkit.gl.backends import BACKEND_VARIABLE, backend_order, install_hint
 from bumpkit.gl.context import REQUIRED_GL, open_context
-from tests.viewer.conftest import xvfb_display  # noqa: F401 - the X server fixture, one source
 
 # ---------------------------------------------------------------------------------------
 # the order and the variable
@@ -282,7 +281,7 @@ np.savez(sys.argv[1], backend=np.array(report.used.label), **pictures)
 """
 
 
-def test_glx_draws_every_preset_as_egl_does(xvfb_display, renderer, tmp_path):  # noqa: F811
+def test_glx_draws_every_preset_as_egl_does(xvfb_display, renderer, tmp_path):
     """The forced native backend (GLX with Mesa's llvmpipe under Xvfb) against the session's
     EGL context: the same driver, so bit-exact."""
     from bumpkit.presets import build_preset_scene
@@ -304,7 +303,7 @@ def test_glx_draws_every_preset_as_egl_does(xvfb_display, renderer, tmp_path):  
         assert differ == 0, f"{name}: {differ} samples differ between GLX and EGL"
 
 
-def test_info_names_glx_when_forced(xvfb_display):  # noqa: F811
+def test_info_names_glx_when_forced(xvfb_display):
     result = _cli("info", DISPLAY=xvfb_display, **{BACKEND_VARIABLE: "native"})
     assert result.returncode == 0, result.stderr
     rows = [line.split(None, 1) for line in result.stdout.splitlines()]
@@ -312,7 +311,7 @@ def test_info_names_glx_when_forced(xvfb_display):  # noqa: F811
     assert ["EGL", "not tried: BUMPKIT_GL_BACKEND=native"] in rows
 
 
-def test_info_falls_back_to_glx_when_egl_fails_and_says_why(xvfb_display):  # noqa: F811
+def test_info_falls_back_to_glx_when_egl_fails_and_says_why(xvfb_display):
     """No EGL vendor (glvnd finds none): EGL fails, GLX answers on the X display."""
     result = _cli("info", DISPLAY=xvfb_display, __EGL_VENDOR_LIBRARY_FILENAMES="/nonexistent/vendor.json")
     assert result.returncode == 0, result.stderr
@@ -322,7 +321,7 @@ def test_info_falls_back_to_glx_when_egl_fails_and_says_why(xvfb_display):  # no
     assert any(row[0] == "renderer" for row in rows)
 
 
-def test_info_says_egl_was_used_and_glx_not_tried(xvfb_display):  # noqa: F811
+def test_info_says_egl_was_used_and_glx_not_tried(xvfb_display):
     """With a display there, EGL still comes first: GLX is not even probed."""
     result = _cli("info", DISPLAY=xvfb_display)
     assert result.returncode == 0, result.stderr
