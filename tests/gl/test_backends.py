@@ -21,6 +21,7 @@ from bumpkit.errors import GLUnavailableError
 from bumpkit.gl import backends
 from bumpkit.gl.backends import BACKEND_VARIABLE, backend_order, install_hint
 from bumpkit.gl.context import REQUIRED_GL, open_context
+from tests.gl.every_preset import render_elsewhere, render_every_preset
 
 # ---------------------------------------------------------------------------------------
 # the order and the variable
@@ -264,40 +265,12 @@ def test_neither_backend_for_real_is_one_line_and_exit_3(tmp_path):
 # ---------------------------------------------------------------------------------------
 # GLX for real, under Xvfb
 
-RENDER_EVERY_PRESET = """
-import sys
-import numpy as np
-from bumpkit.gl.context import open_context
-from bumpkit.presets import build_preset_scene
-from bumpkit.render import Renderer
-from bumpkit.techniques import PRESETS
-
-ctx, report = open_context()
-pictures = {}
-with Renderer(ctx, size=(96, 72)) as renderer:
-    for name, preset in sorted(PRESETS.items()):
-        pictures[name] = renderer.render(build_preset_scene(preset), preset.technique, preset.phase, dict(preset.params))
-np.savez(sys.argv[1], backend=np.array(report.used.label), **pictures)
-"""
-
-
 def test_glx_draws_every_preset_as_egl_does(xvfb_display, renderer, tmp_path):
     """The forced native backend (GLX with Mesa's llvmpipe under Xvfb) against the session's
     EGL context: the same driver, so bit-exact."""
-    from bumpkit.presets import build_preset_scene
-    from bumpkit.techniques import PRESETS
-
-    out = tmp_path / "glx.npz"
-    script = tmp_path / "render.py"
-    script.write_text(RENDER_EVERY_PRESET)
-    env = dict(os.environ, DISPLAY=xvfb_display, **{BACKEND_VARIABLE: "native"})
-    done = subprocess.run([sys.executable, str(script), str(out)], capture_output=True, text=True, env=env, timeout=300)
-    assert done.returncode == 0, done.stderr
-    glx = np.load(out)
+    glx = render_elsewhere(tmp_path / "glx.npz", DISPLAY=xvfb_display, **{BACKEND_VARIABLE: "native"})
     assert str(glx["backend"]) == "GLX"
-    renderer.resize((96, 72))
-    for name, preset in sorted(PRESETS.items()):
-        egl = renderer.render(build_preset_scene(preset), preset.technique, preset.phase, dict(preset.params))
+    for name, egl in render_every_preset(renderer).items():
         assert glx[name].dtype == egl.dtype == np.uint8
         differ = int((glx[name] != egl).sum())
         assert differ == 0, f"{name}: {differ} samples differ between GLX and EGL"
