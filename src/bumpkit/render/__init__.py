@@ -4,9 +4,9 @@ The names below are imported on first use, so that light modules of this package
 :mod:`bumpkit.render.names`, which the CLI's parser reads) do not pull in numpy or OpenGL.
 """
 
-__all__ = ["Camera", "Lighting", "Renderer", "Scene", "SurfaceMaps", "builtin_maps", "ggsample09_scene"]
+__all__ = ["Camera", "Lighting", "Picture", "Renderer", "Scene", "SurfaceMaps", "builtin_maps", "ggsample09_scene"]
 
-_HOMES = {"Camera": "camera", "Lighting": "material", "Renderer": "renderer", "Scene": "scene",
+_HOMES = {"Camera": "camera", "Lighting": "material", "Picture": "picture", "Renderer": "renderer", "Scene": "scene",
           "SurfaceMaps": "scene", "builtin_maps": "scene", "ggsample09_scene": "scene"}
 
 

@@ -39,6 +39,7 @@ from bumpkit.gl.textures import ENVIRONMENT_SAMPLERS, SAMPLER_UNITS
 from bumpkit.gl.window_orientation import use_window_orientation
 from bumpkit.mesh import Mesh
 from bumpkit.render.camera import aspect_ratio, gl_matrix, multiply, normal_matrix
+from bumpkit.render.picture import Picture
 from bumpkit.render.scene import Scene, SurfaceMaps
 from bumpkit.render.scene_textures import SceneTextures
 from bumpkit.validation import MAX_FRAME_SIDE, frame_size
@@ -578,9 +579,11 @@ class Renderer:
             yield tech, _Draw(program, obj.mesh, textures, obj.model_matrix(), uniforms,
                               tech.texture_options(params), patches=tech.patches, double_sided=obj.double_sided)
 
-    def render(self, scene: Scene, technique, phase: float = 0.0, params: dict | None = None) -> np.ndarray:
+    def render(self, scene: Scene, technique, phase: float = 0.0, params: dict | None = None) -> Picture:
         """Draw a catalogue technique (name or :class:`~bumpkit.techniques.Technique`) at
-        animation phase ``t`` (see :class:`~bumpkit.render.scene.Scene`) and read back.
+        animation phase ``t`` (see :class:`~bumpkit.render.scene.Scene`) and read back:
+        an ``(H, W, 4)`` uint8 :class:`~bumpkit.render.picture.Picture`, a numpy array
+        that Jupyter displays (arithmetic on it gives plain arrays).
 
         The picture is straight (unassociated) alpha, as PNG stores it: alpha is the share
         of the pixel the scene covers (0 background, 1 opaque surfaces, the coverage of
@@ -592,8 +595,8 @@ class Renderer:
         tech = get_technique(technique) if isinstance(technique, str) else technique
         self.draw_technique(scene, tech, phase, params)
         if tech.writes_data(params):  # every channel is a value (output=hit-uv)
-            return self.read()
-        return straight_alpha(self.read(), scene.clear_color)
+            return Picture(self.read())
+        return Picture(straight_alpha(self.read(), scene.clear_color))
 
     def draw_technique(self, scene: Scene, technique, phase: float = 0.0, params: dict | None = None) -> None:
         """:meth:`render` without the read-back: the picture stays in :attr:`fbo` (the
