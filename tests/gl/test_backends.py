@@ -21,7 +21,7 @@ from bumpkit.errors import GLUnavailableError
 from bumpkit.gl import backends
 from bumpkit.gl.backends import BACKEND_VARIABLE, backend_order, install_hint
 from bumpkit.gl.context import REQUIRED_GL, open_context
-from tests.gl.every_preset import render_elsewhere, render_every_preset
+from tests.gl.every_preset import render_elsewhere
 
 # ---------------------------------------------------------------------------------------
 # the order and the variable
@@ -104,12 +104,16 @@ def fake(monkeypatch):
     monkeypatch.delenv(BACKEND_VARIABLE, raising=False)
     monkeypatch.delenv("MESA_GL_VERSION_OVERRIDE", raising=False)
     monkeypatch.setenv("DISPLAY", ":fake")
+    _on(monkeypatch, "linux")  # the tests that mean another platform say so
     return install
 
 
 def _on(monkeypatch, platform: str):
     """Run the backends module as if on ``platform`` (sys.platform's value there)."""
     monkeypatch.setattr(backends, "sys", types.SimpleNamespace(platform=platform))
+
+
+linux_only = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="EGL and GLX are Linux's backends")
 
 
 def test_egl_working_means_the_native_context_is_never_asked_for(fake):
@@ -249,6 +253,7 @@ def test_install_hint_names_what_provides_each_backend_tried(tried, platform, na
     assert ("apt install libegl1" in hint) == ("egl" in tried and platform == "linux")
 
 
+@linux_only
 def test_neither_backend_for_real_is_one_line_and_exit_3(tmp_path):
     """EGL's library and GLX's X11 library both missing (glcontext's own variable for
     libX11; its libGL variable would reach EGL too)."""
@@ -265,17 +270,19 @@ def test_neither_backend_for_real_is_one_line_and_exit_3(tmp_path):
 # ---------------------------------------------------------------------------------------
 # GLX for real, under Xvfb
 
-def test_glx_draws_every_preset_as_egl_does(xvfb_display, renderer, tmp_path):
+@linux_only
+def test_glx_draws_every_preset_as_egl_does(xvfb_display, every_preset_here, tmp_path):
     """The forced native backend (GLX with Mesa's llvmpipe under Xvfb) against the session's
     EGL context: the same driver, so bit-exact."""
     glx = render_elsewhere(tmp_path / "glx.npz", DISPLAY=xvfb_display, **{BACKEND_VARIABLE: "native"})
     assert str(glx["backend"]) == "GLX"
-    for name, egl in render_every_preset(renderer).items():
+    for name, egl in every_preset_here.items():
         assert glx[name].dtype == egl.dtype == np.uint8
         differ = int((glx[name] != egl).sum())
         assert differ == 0, f"{name}: {differ} samples differ between GLX and EGL"
 
 
+@linux_only
 def test_info_names_glx_when_forced(xvfb_display):
     result = _cli("info", DISPLAY=xvfb_display, **{BACKEND_VARIABLE: "native"})
     assert result.returncode == 0, result.stderr
@@ -284,6 +291,7 @@ def test_info_names_glx_when_forced(xvfb_display):
     assert ["EGL", "not tried: BUMPKIT_GL_BACKEND=native"] in rows
 
 
+@linux_only
 def test_info_falls_back_to_glx_when_egl_fails_and_says_why(xvfb_display):
     """No EGL vendor (glvnd finds none): EGL fails, GLX answers on the X display."""
     result = _cli("info", DISPLAY=xvfb_display, __EGL_VENDOR_LIBRARY_FILENAMES="/nonexistent/vendor.json")
@@ -294,6 +302,7 @@ def test_info_falls_back_to_glx_when_egl_fails_and_says_why(xvfb_display):
     assert any(row[0] == "renderer" for row in rows)
 
 
+@linux_only
 def test_info_says_egl_was_used_and_glx_not_tried(xvfb_display):
     """With a display there, EGL still comes first: GLX is not even probed."""
     result = _cli("info", DISPLAY=xvfb_display)

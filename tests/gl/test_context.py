@@ -17,6 +17,9 @@ from bumpkit.gl.backends import BACKEND_VARIABLE
 from bumpkit.gl.context import _diagnose, create_headless_context
 
 
+linux_only = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="glcontext has EGL on Linux only")
+
+
 @pytest.fixture(autouse=True)
 def egl_alone(monkeypatch):
     """EGL only, in this process and in the commands it runs."""
@@ -43,6 +46,7 @@ def _run_cli(*args, env_extra=None):
     return subprocess.run([sys.executable, "-m", "bumpkit.cli", *args], capture_output=True, text=True, env=env, timeout=120)
 
 
+@linux_only
 def test_missing_libegl_is_one_line_and_exit_3(tmp_path):
     out = tmp_path / "x.png"
     result = _run_cli("render", "-o", str(out), env_extra={"BUMPKIT_LIBEGL": "libEGL_missing_for_test.so.1"})
@@ -53,6 +57,7 @@ def test_missing_libegl_is_one_line_and_exit_3(tmp_path):
     assert not out.exists()
 
 
+@linux_only
 def test_no_egl_device_is_one_line_and_exit_3():
     result = _run_cli("info", env_extra={"__EGL_VENDOR_LIBRARY_FILENAMES": "/nonexistent/vendor.json"})
     assert result.returncode == 3
@@ -110,6 +115,7 @@ def test_other_context_failures_keep_their_diagnosis(monkeypatch):
         create_headless_context()
 
 
+@linux_only
 def test_mesa_capped_at_3_3_says_what_it_offers(ctx):
     """The real thing: Mesa honours MESA_GL_VERSION_OVERRIDE (llvmpipe here)."""
     if "mesa" not in str(ctx.info.get("GL_VERSION", "")).lower():

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import bumpkit
-from tests.gl.every_preset import render_elsewhere, render_every_preset
+from tests.gl.every_preset import render_elsewhere
 
 SOURCE = pathlib.Path(bumpkit.__file__).parent
 SHADER_SUFFIXES = {".glsl", ".vert", ".frag", ".tesc", ".tese", ".geom", ".comp"}
@@ -79,12 +79,12 @@ ANY_DIFFERENCE_SHARE = 0.01
 LARGE_DIFFERENCE_SHARE = 0.005
 
 
-def test_every_preset_draws_at_opengl_41_core(renderer, ctx, tmp_path):
+def test_every_preset_draws_at_opengl_41_core(every_preset_here, ctx, tmp_path):
     if "mesa" not in str(ctx.info.get("GL_VERSION", "")).lower():
         pytest.skip("MESA_GL_VERSION_OVERRIDE is Mesa's; this driver is another")
     capped = render_elsewhere(tmp_path / "gl41.npz", MESA_GL_VERSION_OVERRIDE="4.1", MESA_GLSL_VERSION_OVERRIDE="410")
     assert int(capped["version_code"]) == 410
-    for name, own in render_every_preset(renderer).items():
+    for name, own in every_preset_here.items():
         difference = np.abs(capped[name].astype(int) - own).max(axis=-1)
         assert (difference > 0).mean() <= ANY_DIFFERENCE_SHARE, (name, (difference > 0).mean())
         assert (difference > 1).mean() <= LARGE_DIFFERENCE_SHARE, (name, (difference > 1).mean())
