@@ -58,6 +58,7 @@ nav:
       - reference/homework.md
       - reference/benchmarks.md
       - reference/reliability.md
+      - reference/platforms.md
       - reference/library.md
       - reference/layout.md
   - The lecture:

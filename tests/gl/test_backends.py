@@ -176,8 +176,8 @@ def test_glx_without_display_is_not_guessed(fake, monkeypatch):
      "no OpenGL: EGL failed (glcontext has no EGL backend on this platform (it builds EGL on Linux only)), "
      "WGL failed (the driver offers OpenGL 1.1 only (Windows' own GDI renderer: no GPU driver installed)); "
      "install the graphics driver of the GPU's maker (Intel, AMD or NVIDIA: OpenGL 4.1 or newer); Windows' own "
-     "driver offers OpenGL 1.1 only (virtual machines, Remote Desktop): there set GLCONTEXT_WIN_LIBGL to Mesa's "
-     "llvmpipe opengl32.dll (the mesa-dist-win build)"),
+     "driver offers OpenGL 1.1 only (virtual machines, Remote Desktop): there set GLCONTEXT_WIN_LIBGL to the "
+     "opengl32.dll of Mesa's llvmpipe (mesa-dist-win, or MSYS2's mingw-w64-x86_64-mesa)"),
     ("darwin", "CGL", ModuleNotFoundError("No module named 'glcontext.egl'"),
      Exception("cannot choose pixel format"),
      "no OpenGL: EGL failed (glcontext has no EGL backend on this platform (it builds EGL on Linux only)), "

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 
 def register(sub) -> None:
-    p = sub.add_parser("info", help="print the OpenGL context backend, renderer, version and capabilities")
+    p = sub.add_parser("info", help="print the OpenGL renderer, version and capabilities")
     p.set_defaults(run=run)
 
 

@@ -74,7 +74,8 @@ NATIVE_HINTS = {
              "libglx-mesa0), or under xvfb-run",
     "windows": "install the graphics driver of the GPU's maker (Intel, AMD or NVIDIA: OpenGL 4.1 or newer); "
                "Windows' own driver offers OpenGL 1.1 only (virtual machines, Remote Desktop): there set "
-               "GLCONTEXT_WIN_LIBGL to Mesa's llvmpipe opengl32.dll (the mesa-dist-win build)",
+               "GLCONTEXT_WIN_LIBGL to the opengl32.dll of Mesa's llvmpipe (mesa-dist-win, or MSYS2's "
+               "mingw-w64-x86_64-mesa)",
     "macos": "CGL (macOS's own OpenGL, 4.1 core) is part of the system: this process was given none "
              "(some virtual machines have no OpenGL); run on a Mac with a GPU",
 }
