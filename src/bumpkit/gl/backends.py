@@ -21,7 +21,7 @@ NATIVE = "native"
 AUTOMATIC = (EGL, NATIVE)
 """The automatic order."""
 
-CHOICES = ("egl", "native", "auto")
+CHOICES = (EGL, NATIVE, "auto")
 
 
 def backend_order(environ=None) -> tuple[tuple[str, ...], str | None]:
@@ -35,10 +35,10 @@ def backend_order(environ=None) -> tuple[tuple[str, ...], str | None]:
     value = raw.strip().lower()
     if value in ("", "auto"):
         return AUTOMATIC, None
-    if value in (EGL, NATIVE):
+    if value in CHOICES:
         return (value,), value
     raise GLUnavailableError(f"{BACKEND_VARIABLE}={raw!r} is not a context backend; "
-                             f"choose egl, native or auto (or unset it)")
+                             f"choose {', '.join(CHOICES[:-1])} or {CHOICES[-1]} (or unset it)")
 
 
 def platform_key(platform: str | None = None) -> str:
