@@ -78,6 +78,24 @@ def _check_png16(path):
     assert np.array_equal(np.vstack(list(rows)).reshape(height, width, 3), _noise(3, np.uint16))
 
 
+def _png_blocks(path):
+    """The writer's threaded path: blocks of a few rows, encoded in threads, ``small``."""
+    from unittest import mock
+
+    from bumpkit.io import png_writer, write_png
+
+    with mock.patch.object(png_writer, "BLOCK_BYTES", 2048):
+        write_png(path, _noise(4, np.uint16), bits=16, compression="small")
+
+
+def _check_png_blocks(path):
+    import png
+
+    width, height, rows, info = png.Reader(filename=str(path)).read()
+    assert info["bitdepth"] == 16 and path.read_bytes().count(b"IDAT") > 8
+    assert np.array_equal(np.vstack(list(rows)).reshape(height, width, 4), _noise(4, np.uint16))
+
+
 def _picture(path):
     from bumpkit.io import write_picture
 
@@ -247,6 +265,7 @@ def _has(module: str) -> Callable[[], bool]:
 WRITERS: tuple[Writer, ...] = (
     Writer("png-8", ".png", _png8, _check_png8),
     Writer("png-16", ".png", _png16, _check_png16),
+    Writer("png-blocks", ".png", _png_blocks, _check_png_blocks),
     Writer("jpeg", ".jpg", _picture, _check_jpeg),
     Writer("webp", ".webp", _picture, _check_exact_picture),
     Writer("tiff", ".tif", _picture, _check_exact_picture),
@@ -265,7 +284,7 @@ BY_NAME = {writer.name: writer for writer in WRITERS}
 
 COVERED: dict[str, tuple[str, ...]] = {
     "bumpkit.io.atomic": ("json",),
-    "bumpkit.io.png_writer": ("png-8", "png-16"),
+    "bumpkit.io.png_writer": ("png-8", "png-16", "png-blocks"),
     "bumpkit.io.pictures": ("jpeg", "webp", "tiff"),
     "bumpkit.io.float_images": ("exr", "npy"),
     "bumpkit.animation": ("gif", "mp4"),
@@ -291,5 +310,7 @@ COVERED: dict[str, tuple[str, ...]] = {
     "bumpkit.cache": (),
     # the start-up benchmark's input height map, in a temporary folder of its own
     "bumpkit.bench.startup": (),
+    # the PNG benchmark's height map, bakes and encodings, in a temporary folder of its own
+    "bumpkit.bench.bake_methods": (),
 }
 """Module that writes files -> the writers above that exercise its way of writing."""

@@ -189,8 +189,8 @@ def test_failed_rename_is_an_output_error_and_cleans_up(tmp_path, monkeypatch):
 def test_write_png_failure_midway_leaves_nothing(tmp_path, monkeypatch):
     real_encode = png_writer.encode_png
 
-    def encode_then_fail(stream, pixels, bits):
-        real_encode(stream, pixels, bits)
+    def encode_then_fail(stream, pixels, bits, *settings):
+        real_encode(stream, pixels, bits, *settings)
         raise OSError(28, "No space left on device")
 
     monkeypatch.setattr(png_writer, "encode_png", encode_then_fail)

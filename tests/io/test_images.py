@@ -126,7 +126,12 @@ def test_all_png_filter_types_decode_exactly(tmp_path):
     repeated = np.broadcast_to(RNG.integers(0, 256, (1, 48, 3)), (16, 48, 3))
     smooth = np.cumsum(np.cumsum(RNG.integers(0, 3, (16, 48, 3)), axis=0), axis=1) % 256
     pixels = np.concatenate([noise, ramp, repeated, smooth]).astype(np.uint8)
-    out = write_png(tmp_path / "filters.png", pixels)
+    # the five-filter heuristic alone (one of the ways `small` tries) uses every type here
+    from bumpkit.io import png_writer
+
+    out = tmp_path / "filters.png"
+    with open(out, "wb") as stream:
+        png_writer.encode_png(stream, pixels, 8, png_writer.EARLIER_ENCODER)
     assert idat_filter_types(out) == {0, 1, 2, 3, 4}
     np.testing.assert_array_equal(np.asarray(Image.open(out)), pixels)
     np.testing.assert_array_equal(pypng_read(out), pixels)

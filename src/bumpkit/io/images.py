@@ -18,8 +18,9 @@ Conventions shared by every function here:
   Conversions write into their result channel by channel, in row blocks or in place, so
   that reading needs at most the decoded samples plus the float32 result (1.25 times
   the float32 result for 8-bit colour maps, at most twice it), besides the decoder's
-  own buffer: Pillow's image (up to 4 bytes a pixel); for 16-bit colour PNGs, which
-  pypng decodes, possibly the decompressed rows five times over.
+  own buffer: Pillow's image (up to 4 bytes a pixel); for 16-bit colour PNGs
+  (:mod:`bumpkit.io.png16`) the file's bytes twice and RGBA16 samples from pyspng, or,
+  where pypng decodes, possibly the decompressed rows five times over.
 """
 
 from __future__ import annotations
@@ -35,12 +36,12 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
-import png
 from PIL import Image, UnidentifiedImageError
 
 from bumpkit.budget import check_memory, row_blocks
 from bumpkit.errors import InputError
 from bumpkit.io._text import describe, one_line, show_path
+from bumpkit.io.png16 import PLANES, CorruptPng, decode_png16, fast_decoder
 
 PathLike = str | os.PathLike[str]
 
@@ -117,9 +118,10 @@ def load_image(path: PathLike, *, max_pixels: int = MAX_PIXELS) -> LoadedImage:
 
     Notes
     -----
-    16-bit grey+alpha, RGB and RGBA PNG files are decoded by pypng, in pure Python:
-    roughly a second per megapixel for typical (filtered) files. Everything else is
-    decoded by Pillow.
+    16-bit RGB and RGBA PNG files are decoded by pyspng (libspng), about 0.2 s for a
+    2048 x 2048 RGBA16 file; 16-bit grey+alpha ones, and those where pyspng is not
+    installed, by pypng in pure Python, roughly 1.5 s per megapixel
+    (:mod:`bumpkit.io.png16`). Everything else is decoded by Pillow.
     """
     return _load(pathlib.Path(path), max_pixels, float_channels=0)
 
@@ -132,15 +134,17 @@ def _load(file: pathlib.Path, max_pixels: int, *, float_channels: int | None) ->
     if head.startswith(_PNG_SIGNATURE):
         png_header = _parse_png_header(file, head)
         check_size(file, png_header.width, png_header.height, max_pixels)
-        if png_header.bit_depth == 16 and png_header.colour_type in (2, 4, 6):
-            # Pillow reads these as 8-bit (and LA as RGBA), so they go through pypng.
-            planes = {2: 3, 4: 2, 6: 4}[png_header.colour_type]
+        if png_header.bit_depth == 16 and png_header.colour_type in PLANES:
+            # Pillow reads these as 8-bit (and LA as RGBA): bumpkit.io.png16 decodes them.
+            planes = PLANES[png_header.colour_type]
             keyed = planes + (png_header.colour_type == 2)  # a tRNS colour key adds alpha
-            # pypng may hold the decompressed rows up to five times over (an IDAT chunk
-            # inflated at once, then copied into its row buffer), besides the compressed chunk
+            fast = planes in (3, 4) and fast_decoder() is not None
+            # pyspng: the file twice (bytes, and its own copy) and RGBA16 out; pypng: the
+            # file, and the decompressed rows possibly five times over
             _check_decode_memory(file, png_header.width, png_header.height, f"{planes * 16}-bit",
-                                 decoder=10 * planes, samples=2 * keyed, floats=_float_bytes(float_channels, keyed),
-                                 extra=file.stat().st_size)
+                                 decoder=8 if fast else 10 * planes, samples=2 * keyed,
+                                 floats=_float_bytes(float_channels, keyed),
+                                 extra=(2 if fast else 1) * file.stat().st_size)
             return LoadedImage(file, _decode_png16(file), 16)
     pixels = _decode_with_pillow(file, head, png_header, max_pixels, float_channels)
     return LoadedImage(file, pixels, 16 if pixels.dtype == np.uint16 else 8)
@@ -386,25 +390,16 @@ def check_size(path: pathlib.Path, width: int, height: int, max_pixels: int) -> 
 
 def _decode_png16(path: pathlib.Path) -> np.ndarray:
     try:
-        with open(path, "rb") as stream:
-            width, height, rows, info = png.Reader(file=stream).read()
-            planes = info["planes"]
-            out = np.empty((height, width * planes), dtype=np.uint16)
-            count = 0
-            for count, row in enumerate(rows, start=1):
-                out[count - 1] = row
-            if count != height:
-                raise png.FormatError(f"{count} of {height} rows present")
-    except MemoryError:
-        raise
-    except Exception as exc:
-        what = f"cannot decode 16-bit PNG: truncated or corrupt file ({describe(exc)})"
-        raise input_error(path, what) from exc
-    pixels = out.reshape(height, width, planes)
-    key = info.get("transparent")
-    if key is not None and planes in (1, 3):
-        pixels = _add_colour_key_alpha(pixels, key, 65535)
-    return pixels
+        data = path.read_bytes()
+    except OSError as exc:
+        raise input_error(path, f"cannot read: {exc.strerror or describe(exc)}") from exc
+    try:
+        decoded = decode_png16(data)
+    except CorruptPng as exc:
+        raise input_error(path, f"cannot decode 16-bit PNG: truncated or corrupt file ({exc})") from exc
+    if decoded.colour_key is not None:
+        return _add_colour_key_alpha(decoded.pixels, decoded.colour_key, 65535)
+    return decoded.pixels
 
 
 @contextlib.contextmanager
