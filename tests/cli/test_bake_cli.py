@@ -95,6 +95,32 @@ def test_sixteen_bit_png_in_and_out(tmp_path, capsys):
     assert np.array_equal(stored, encode_map(normal_from_height(fine, strength=65535, border="clamp"), bits=16))
 
 
+BAKES_TO_PNG = {
+    "normal": ("normal", "{src}", "-o", "{out}"),
+    "normal 16-bit": ("normal", "{src}", "-o", "{out}", "--bits", "16"),
+    "blinn": ("blinn", "{src}", "-o", "{out}"),
+    "cubemap cross": ("cubemap", "--size", "8", "--layout", "cross", "-o", "{out}"),
+}
+
+
+@pytest.mark.parametrize("bake", list(BAKES_TO_PNG))
+def test_compression_fast_and_small_make_the_same_pixels_small_not_larger(tmp_path, capsys, height_png, bake):
+    src, _ = height_png
+    made = {}
+    for setting in ("fast", "small", None):
+        out = tmp_path / f"{setting}.png"
+        args = [a.format(src=src, out=out) for a in BAKES_TO_PNG[bake]]
+        code, _, err = run(capsys, "bake", *args, *(("--compression", setting) if setting else ()))
+        assert code == 0, err
+        assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        with Image.open(out) as image:
+            image.verify()  # Pillow's own check of the chunks and CRCs
+        made[setting] = out
+    np.testing.assert_array_equal(pixels(made["fast"]), pixels(made["small"]))
+    assert made["small"].stat().st_size <= made["fast"].stat().st_size
+    assert made[None].read_bytes() == made["fast"].read_bytes()  # fast is the default
+
+
 def test_every_option_changes_the_file(tmp_path, capsys):
     r, x = np.mgrid[0:32, 0:32]
     rgba = np.zeros((32, 32, 4), np.uint8)
@@ -342,6 +368,9 @@ def test_not_a_normal_map_warns_and_continues(tmp_path, capsys):
     [
         (("normal", "{src}", "-o", "{tmp}/o.png", "--half"), "--half applies"),
         (("normal", "{src}", "-o", "{tmp}/o.exr", "--bits", "16"), "--bits applies"),
+        (("normal", "{src}", "-o", "{tmp}/o.npy", "--compression", "small"), "--compression applies to PNG output"),
+        (("cubemap", "--size", "4", "-o", "{tmp}/c", "--format", "exr", "--compression", "fast"),
+         "--compression applies to PNG output"),
         (("normal", "{src}", "-o", "{tmp}/o.png", "--format", "exr"), "contradicts"),
         (("normal", "{src}", "{src}", "-o", "{tmp}/o.png"), "need an output folder"),
         (("height", "{src}", "-o", "{tmp}/o.png", "--no-rescale"), "PNG cannot hold"),

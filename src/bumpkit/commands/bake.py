@@ -69,6 +69,9 @@ def _add_output_options(parser, *, default_bits: int, folder_only: bool = False)
                        help="file format in an output folder (default png; a file's suffix decides otherwise)")
     group.add_argument("--bits", type=int, choices=(8, 16), default=None,
                        help=f"PNG sample size (default {default_bits})")
+    group.add_argument("--compression", choices=("fast", "small"), default=None,
+                       help="PNG encoding: fast (default) or small (several times slower, smaller files); "
+                       "the pixels are the same")
     group.add_argument("--half", action="store_true", help="16-bit half floats in .exr/.npy instead of 32-bit")
     add_force_option(group, "replace outputs that exist already (never done otherwise; inputs never)")
     group.add_argument("--jobs", type=positive_int, default=1, metavar="N", help="files baked in parallel (default 1)")
@@ -173,6 +176,9 @@ def _register_cubemap(kinds) -> None:
     group = p.add_argument_group("output")
     group.add_argument("--format", choices=tuple(OUTPUT_FORMATS), default=None, help="face file format (default png)")
     group.add_argument("--bits", type=int, choices=(8, 16), default=None, help="PNG sample size (default 8)")
+    group.add_argument("--compression", choices=("fast", "small"), default=None,
+                       help="PNG encoding: fast (default) or small (several times slower, smaller files); "
+                       "the pixels are the same")
     group.add_argument("--half", action="store_true", help="16-bit half floats in .exr/.npy")
     add_force_option(group, "replace outputs that exist already")
     p.set_defaults(run=run_cubemap, default_bits=8, jobs=1)
@@ -202,15 +208,22 @@ def _output_format(args, *, folder_only: bool) -> tuple[str, bool]:
         if out.exists() and not out.is_dir():
             raise OutputError(f"{out}: is a file; the output must be a folder")
         chosen = OUTPUT_FORMATS[args.format or "png"]
-    if args.bits is not None and chosen != ".png":
-        raise InputError(f"--bits applies to PNG output, not {chosen}")
+    _check_png_only(args, chosen)
     if args.half and chosen == ".png":
         raise InputError("--half applies to .exr/.npy output, not PNG")
     return chosen, single
 
 
+def _check_png_only(args, suffix: str) -> None:
+    """--bits and --compression are PNG settings: refused for .exr/.npy output."""
+    for flag, value in (("--bits", args.bits), ("--compression", args.compression)):
+        if value is not None and suffix != ".png":
+            raise InputError(f"{flag} applies to PNG output, not {suffix}")
+
+
 def _write_options(args, suffix: str) -> dict:
-    return {"bits": args.bits or args.default_bits, "half": bool(args.half), "suffix": suffix}
+    return {"bits": args.bits or args.default_bits, "half": bool(args.half), "suffix": suffix,
+            "compression": args.compression or "fast"}
 
 
 def _plan(args, kind: str, options: dict, *, name: str) -> tuple[list[Task], list[Path], Path | None]:
@@ -314,8 +327,7 @@ def run_cubemap(args) -> int:
             raise OutputError(f"{out}: is a file; the faces layout writes six files into a folder")
         suffix = OUTPUT_FORMATS[args.format or "png"]
         outputs = tuple(out / f"{name}{suffix}" for name in FACE_NAMES)
-    if args.bits is not None and suffix != ".png":
-        raise InputError(f"--bits applies to PNG output, not {suffix}")
+    _check_png_only(args, suffix)
     if args.half and suffix == ".png":
         raise InputError("--half applies to .exr/.npy output, not PNG")
     task = Task("cubemap", None, outputs, {"size": args.size, "layout": args.layout, **_write_options(args, suffix)})
@@ -382,7 +394,7 @@ def _write(path: Path, payload, options: dict, *, protect) -> None:
     from bumpkit.io import write_float_image, write_png
 
     if options["suffix"] == ".png":
-        write_png(path, payload, bits=options["bits"], protect=protect)
+        write_png(path, payload, bits=options["bits"], compression=options["compression"], protect=protect)
     else:
         write_float_image(path, payload, half=options["half"], protect=protect)
 
@@ -444,7 +456,7 @@ def _bake_blinn(task: Task) -> Outcome:
     bits = o["bits"]
     samples = encode_map(offsets / np.float32(scale), bits=bits, signed=2)
     rgb = np.concatenate([samples, np.zeros(samples.shape[:2] + (1,), samples.dtype)], axis=2)
-    write_png(out, rgb, bits=bits, protect=[task.source])
+    write_png(out, rgb, bits=bits, compression=o["compression"], protect=[task.source])
     top = (1 << bits) - 1
     note = f"{out}: b = (2 c / {top} - 1) * {scale:g}  (R = b_u, G = b_v)"
     return Outcome(task, written=task.outputs, megapixels=_megapixels(height), warnings=tuple(notes_warnings),
