@@ -58,9 +58,10 @@ def test_bench_rejects_unknown_technique(capsys):
 
 def test_bake_part_has_reference_baselines():
     calls = []
-    plan = SuitePlan(parts=("bake",), bake_sizes=((64, 32), (32, 16)), bake_methods=("central", "sobel"), bake_runs=2)
+    plan = SuitePlan(parts=("bake",), bake_sizes=((64, 32), (32, 16)), bake_methods=("central", "sobel"), bake_runs=2,
+                     png_bake_size=(96, 64), png16_read_size=(40, 24), png_runs=2)
     report = run_suite(plan, progress=calls.append)
-    assert len(calls) == plan.steps() == 2 * (2 + 1)
+    assert len(calls) == plan.steps() == 2 * (2 + 1) + 2 + 1
     bake = report["bake"]
     assert bake["baseline"] == "numpy reference"
     assert [(r["method"], r["size"]) for r in bake["methods"]] == [
@@ -69,6 +70,17 @@ def test_bake_part_has_reference_baselines():
         assert row["fast_mpx_s"] > 0 and row["reference_mpx_s"] > 0
         assert row["speedup"] == pytest.approx(row["reference"]["median_ms"] / row["fast"]["median_ms"])
     assert [r["size"] for r in bake["ggsample09"]] == ["64x32", "32x16"]
+    png = bake["png"]
+    assert png["size"] == "96x64" and set(png["whole"]) == {"fast", "small", "earlier"}
+    assert set(png["encode"]) == {"fast", "small", "earlier", "pillow-1"} and png["whole"]["fast"]["count"] == 2
+    assert png["bytes"]["small"] <= png["bytes"]["fast"]
+    for name, share in png["encode_share"].items():
+        assert share == pytest.approx(png["encode"][name]["median_ms"] / png["whole"][name]["median_ms"])
+    assert png["speedup"] == pytest.approx(png["whole"]["earlier"]["median_ms"] / png["whole"]["fast"]["median_ms"])
+    read = bake["png16_read"]
+    assert read["size"] == "40x24" and read["reference"]["count"] == 1
+    if read["fast"] is not None:
+        assert read["speedup"] == pytest.approx(read["reference"]["median_ms"] / read["fast"]["median_ms"])
 
 
 def test_tangent_part_rows():

@@ -10,8 +10,11 @@ baseline measured in the same run, as one JSON-ready report.
     (:func:`bumpkit.bench.parallax.run_parallax_bench`).
 ``bake``
     normal-map baking throughput per method and size against the numpy reference
-    (:func:`bumpkit.bench.bake_methods.time_bake_methods`), and ggsample09's own
-    ``height_to_normal`` against its numpy reference (:func:`time_bake`).
+    (:func:`bumpkit.bench.bake_methods.time_bake_methods`), ggsample09's own
+    ``height_to_normal`` against its numpy reference (:func:`time_bake`), the 4096 x 4096
+    ``bake normal`` to PNG, whole and encoding, against bumpkit's earlier PNG encoder
+    (:func:`~bumpkit.bench.bake_methods.time_png_bake`), and the 2048 x 2048 RGBA16 PNG
+    read against pypng (:func:`~bumpkit.bench.bake_methods.time_png16_read`).
 ``tangents``
     MikkTSpace tangent generation per mesh size (:func:`bumpkit.bench.tangents.time_tangents`).
 
@@ -29,7 +32,7 @@ from typing import Callable
 
 import numpy as np
 
-from bumpkit.bench.bake_methods import BAKE_METHOD_SIZES
+from bumpkit.bench.bake_methods import BAKE_METHOD_SIZES, PNG16_READ_SIZE, PNG_BAKE_SIZE
 from bumpkit.bench.frame_timing import FramePlan, trusted_clock
 from bumpkit.bench.machine import machine_facts
 from bumpkit.bench.parallax import LAYER_COUNTS
@@ -88,6 +91,9 @@ class SuitePlan:
     bake_methods: tuple[str, ...] | None = None  # None: every kernel
     bake_runs: int = 5
     bake_reference_runs: int = 1
+    png_bake_size: tuple[int, int] | None = PNG_BAKE_SIZE  # None: not measured
+    png16_read_size: tuple[int, int] | None = PNG16_READ_SIZE
+    png_runs: int = 3
     tangent_sizes: tuple[int, ...] = TANGENT_SIZES
     tangent_runs: int = 3
     startup_runs: int = 5
@@ -101,7 +107,7 @@ class SuitePlan:
         """Fewer repetitions, the same sizes: every figure still has its baseline."""
         return replace(self, frames=replace(self.frames, frames=min(self.frames.frames, 15), warmup=3, budget_s=0.5),
                        parallax_layers=tuple(n for n in self.parallax_layers if n in (8, 32)) or self.parallax_layers[:1],
-                       parallax_frames=5, parallax_warmup=1, bake_runs=3, bake_reference_runs=1, tangent_runs=1,
+                       parallax_frames=5, parallax_warmup=1, bake_runs=3, bake_reference_runs=1, png_runs=1, tangent_runs=1,
                        startup_runs=2)
 
     def methods(self) -> tuple[str, ...]:
@@ -119,6 +125,7 @@ class SuitePlan:
             count += len(self.render_sizes) * self.parallax_frames
         if "bake" in self.parts:
             count += len(self.bake_sizes) * (len(self.methods()) + 1)
+            count += 2 * (self.png_bake_size is not None) + (self.png16_read_size is not None)
         if "tangents" in self.parts:
             count += len(self.tangent_sizes)
         if "startup" in self.parts:
@@ -172,6 +179,12 @@ def run_suite(plan: SuitePlan = SuitePlan(), *, progress: Callable[..., None] | 
             note(f"bake height_to_normal {size[0]}x{size[1]}")
             ggsample09.append(time_bake(size, runs=plan.bake_runs, reference_runs=plan.bake_reference_runs))
         report["bake"] = {"baseline": "numpy reference", "methods": methods, "ggsample09": ggsample09}
+        from bumpkit.bench.bake_methods import time_png16_read, time_png_bake
+
+        if plan.png_bake_size is not None:
+            report["bake"]["png"] = time_png_bake(plan.png_bake_size, runs=plan.png_runs, progress=note)
+        if plan.png16_read_size is not None:
+            report["bake"]["png16_read"] = time_png16_read(plan.png16_read_size, runs=plan.png_runs, progress=note)
     if "tangents" in plan.parts:
         report["tangents"] = {"rows": time_tangents(plan.tangent_sizes, runs=plan.tangent_runs, progress=note)}
     if "startup" in plan.parts:

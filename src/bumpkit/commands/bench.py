@@ -122,6 +122,32 @@ def _bake_tables(console, bake: dict) -> None:
                       f"{f['min_ms']:.1f}", f"{f['max_ms']:.1f}")
     console.print(table)
     console.print("wall clock, 8-bit random heights; the numpy reference is measured in the same run.")
+    if "png" in bake:
+        _png_tables(console, bake)
+
+
+def _png_tables(console, bake: dict) -> None:
+    from rich.table import Table
+
+    png = bake["png"]
+    table = Table(title=f"bake normal {png['size']} to PNG, baseline: bumpkit's earlier encoder (5 filters, zlib 6, "
+                  "1 thread)")
+    for col in ("encoder", "whole ms", "encode ms", "encode share", "MB"):
+        table.add_column(col, justify="left" if col == "encoder" else "right")
+    for name in ("fast", "small", "earlier", "pillow-1"):
+        whole = png["whole"].get(name)
+        table.add_row(name, f"{whole['median_ms']:.0f}" if whole else "-", f"{png['encode'][name]['median_ms']:.0f}",
+                      f"{png['encode_share'][name]:.0%}" if name in png["encode_share"] else "-",
+                      f"{png['bytes'][name] / 1e6:.2f}")
+    console.print(table)
+    console.print(f"fast against the earlier encoder: {png['speedup']:.2f}x the whole bake, "
+                  f"{png['encode_speedup']:.1f}x the encoding; pillow-1 = Pillow compress_level 1, 8-bit only.")
+    read = bake.get("png16_read")
+    if read:
+        fast = f"{read['fast']['median_ms']:.0f} ms (pyspng)" if read["fast"] else "pyspng not installed"
+        speedup = f", {read['speedup']:.0f}x" if read["speedup"] else ""
+        console.print(f"read {read['size']} RGBA16 PNG ({read['bytes'] / 1e6:.1f} MB): {fast}; "
+                      f"baseline pypng {read['reference']['median_ms']:.0f} ms{speedup}.")
 
 
 def _tangent_table(console, tangents: dict) -> None:
