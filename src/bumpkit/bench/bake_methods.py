@@ -5,6 +5,10 @@ strength 51, +Y up, height alpha: a ``(H, W, 4)`` float32 map) on a random 8-bit
 map, in megapixels per second of the input, wall clock, after warm-up (the numba kernels
 compiled or loaded from cache). The baseline is the same call with ``accelerated=False``,
 the plain numpy implementation of the same float32 operations, measured in the same run.
+
+The PNG figures (:func:`time_png_bake`, :func:`time_png16_read`): the 4096 x 4096
+``bake normal`` to PNG, whole and its encoding, against bumpkit's earlier PNG encoder, and
+the 2048 x 2048 RGBA16 read through pyspng against pypng, each in one run.
 """
 
 from __future__ import annotations
