@@ -323,6 +323,10 @@ def test_pillow_files_still_read_as_before(tmp_path, decoder):
 # --- damaged 16-bit files -------------------------------------------------------------------
 
 
+DAMAGE = ["cut in half", "cut inside IDAT", "no IEND", "a flipped byte in IDAT", "an IDAT whose zlib data is garbage",
+          "half the rows in a valid stream"]
+
+
 def damaged_files(data: bytes) -> dict[str, bytes]:
     idat = data.index(b"IDAT")
     return {
@@ -331,7 +335,20 @@ def damaged_files(data: bytes) -> dict[str, bytes]:
         "no IEND": data[: data.rindex(b"IEND") - 4],
         "a flipped byte in IDAT": data[: idat + 30] + bytes([data[idat + 30] ^ 0x5A]) + data[idat + 31 :],
         "an IDAT whose zlib data is garbage": spec_broken_stream(data),
+        "half the rows in a valid stream": half_the_rows(data),
     }
+
+
+def half_the_rows(data: bytes) -> bytes:
+    """The file with its image data recompressed from the first half of its rows only:
+    every chunk and the zlib stream are valid, rows are missing."""
+    start = data.index(b"IDAT") - 4
+    length = struct.unpack(">I", data[start : start + 4])[0]
+    assert data[start + 12 + length + 4 : start + 12 + length + 8] == b"IEND"  # one IDAT chunk
+    raw = zlib.decompress(data[start + 8 : start + 8 + length])
+    body = zlib.compress(raw[: len(raw) // 2])
+    return data[:start] + struct.pack(">I", len(body)) + b"IDAT" + body \
+        + struct.pack(">I", zlib.crc32(b"IDAT" + body)) + data[start + 12 + length :]
 
 
 def spec_broken_stream(data: bytes) -> bytes:
@@ -343,7 +360,7 @@ def spec_broken_stream(data: bytes) -> bytes:
 
 
 @pytest.mark.parametrize("channels", [2, 3, 4])
-@pytest.mark.parametrize("damage", list(damaged_files(b"IDAT IEND" * 20)))
+@pytest.mark.parametrize("damage", DAMAGE)
 def test_damaged_16_bit_files_give_the_one_line_error(tmp_path, decoder, channels, damage):
     good = write_png(tmp_path / "good.png", pixels_of(32, 32, channels, 16), bits=16).read_bytes()
     path = tmp_path / "bad.png"
