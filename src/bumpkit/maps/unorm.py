@@ -56,18 +56,26 @@ def encode_map(values: np.ndarray, *, bits: int = 8, signed: int = 3) -> np.ndar
     shaped = values if values.ndim == 3 else values[..., np.newaxis]
     if shaped.ndim != 3 or not 0 <= signed <= shaped.shape[2]:
         raise ValueError(f"cannot encode shape {values.shape} with {signed} signed channels")
+    channels = shaped.shape[2]
+    # per-channel factors keep every step a contiguous in-place pass; for an unsigned
+    # channel v * 1 + 0 is v, so the float32 steps stay those of (0.5 v + 0.5) T
+    scale = np.where(np.arange(channels) < signed, _HALF, _ONE).astype(np.float32)
+    offset = np.where(np.arange(channels) < signed, _HALF, np.float32(0.0)).astype(np.float32)
     out = np.empty(shaped.shape, dtype=dtype)
     rows = max(1, _BAND_TEXELS // max(1, shaped.shape[1]))
+    buffer = np.empty((min(rows, shaped.shape[0]),) + shaped.shape[1:], dtype=np.float32)
     for start in range(0, shaped.shape[0], rows):
-        band = shaped[start : start + rows].astype(np.float32)  # a copy, worked in place
-        if not np.isfinite(band).all():
-            raise ValueError("map contains non-finite values (NaN or infinity)")
-        biased = band[..., :signed]
-        biased *= _HALF
-        biased += _HALF
+        source = shaped[start : start + rows]
+        if source.size and not (np.isfinite(source.min()) and np.isfinite(source.max())):
+            raise ValueError("map contains non-finite values (NaN or infinity)")  # min/max carry NaN
+        band = buffer[: source.shape[0]]
+        band[...] = source
+        band *= scale
+        band += offset
         band *= top
         np.rint(band, out=band)
-        np.clip(band, 0.0, top, out=band)
+        if band.size and (band.min() < 0.0 or band.max() > top):
+            np.clip(band, 0.0, top, out=band)
         out[start : start + rows] = band
     return out if values.ndim == 3 else out[..., 0]
 
