@@ -372,21 +372,22 @@ def test_messages_stay_short_and_on_one_line():
 
 def test_a_scene_file_sets_time_seconds_and_nz_as_the_options_do(tmp_path):
     from bumpkit.cli import build_parser
-    from bumpkit.commands.scene_options import apply_scene_file
+    from bumpkit.commands.scene_options import scene_request
 
     scene = tmp_path / "s.toml"
-    scene.write_text('time = 0.25\nnz = 4\nnormal_format = "rgba16f"\n[params]\ndepth_write = true\n', encoding="utf-8")
-    args = build_parser().parse_args(["render", "--scene", str(scene)])
-    apply_scene_file(args)
-    assert (args.time, args.nz, args.normal_format) == (0.25, 4.0, "rgba16f")
-    assert args.scene_settings == [("depth_write", True)]
+    scene.write_text('time = 0.25\nnz = 4\nnormal_format = "rgba16f"\npreset = "pom-shadows"\n[params]\nshadow = "hard"\n',
+                     encoding="utf-8")
+    req = scene_request(build_parser().parse_args(["render", "--scene", str(scene)]))
+    assert (req.time, req.nz, req.normal_format) == (0.25, 4.0, "rgba16f")
+    assert req.file_settings == (("shadow", "hard"),) and req.params["shadow"] == "hard"
     # the command line wins, and --seconds stands for a time too
-    args = build_parser().parse_args(["render", "--scene", str(scene), "--seconds", "1", "--nz", "2"])
-    apply_scene_file(args)
-    assert (args.time, args.seconds, args.nz) == (None, 1.0, 2.0)
+    req = scene_request(build_parser().parse_args(["render", "--scene", str(scene), "--seconds", "1", "--nz", "2",
+                                                   "--set", "shadow=off"]))
+    assert (req.time, req.seconds, req.nz) == (None, 1.0, 2.0)
+    assert req.file_settings == () and req.params["shadow"] == "off"
     scene.write_text("time = 0.25\nseconds = 1\n", encoding="utf-8")
     with pytest.raises(InputError, match="s.toml: give time or seconds, not both"):
-        apply_scene_file(build_parser().parse_args(["render", "--scene", str(scene)]))
+        scene_request(build_parser().parse_args(["render", "--scene", str(scene)]))
 
 
 def test_a_texture_size_must_be_a_power_of_two_when_given():

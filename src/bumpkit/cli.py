@@ -214,14 +214,8 @@ def _stdout_to_devnull() -> None:
         pass
 
 
-def require_file(path: Path | None, what: str) -> None:
-    if path is None or path.is_file():
-        return
-    if not path.exists():
-        raise InputError(f"{path}: {what} not found")
-    from bumpkit.io.images import not_a_file
-
-    raise InputError(f"{path}: {what} {not_a_file(path) or 'is not a file'}")
+require_file = validation.require_file
+"""A map or scene file that must be there (:func:`bumpkit.validation.require_file`)."""
 
 
 if __name__ == "__main__":  # pragma: no cover

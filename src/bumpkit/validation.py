@@ -27,12 +27,22 @@ is at least this on every 4.1 driver bumpkit has met; the Renderer checks the re
 MAX_FPS = 1000.0
 """Above this an animation is a very long render of frames no display shows."""
 
+DEFAULT_NZ = 10.0
+"""ggsample09's z share of the normal made from the height map (its ``nz``)."""
+
 NZ_RANGE = (1e-3, 1e6)
 """ggsample09's "z share" of a normal made from heights: the slope scale is ``510 / nz``,
 so the range keeps the scale inside what :mod:`bumpkit.maps` accepts (and visible)."""
 
 NORMAL_FORMATS = ("rgba8", "rgba16f", "rgba32f")
 """Internal formats of the normal map texture."""
+
+MODEL_SUFFIXES = (".gltf", ".glb", ".obj")
+"""The model files bumpkit reads (``bumpkit.mesh.load_model``), by suffix: the one list
+``--mesh``, scene files, the API and the viewer go by (light to import: no numpy)."""
+
+BACKGROUNDS = {"color": "color", "env": "environment"}
+"""``--background`` / a scene file's ``background``: the words, and the Scene's values."""
 
 _SHOWN_LENGTH = 60
 
@@ -204,3 +214,75 @@ def direction(value, what: str) -> tuple[float, float, float]:
     if not any(v):
         raise InputError(f"{what} {vector_text(v)}: is a zero vector; a direction needs a non-zero component")
     return v
+
+
+def is_model_file(text) -> bool:
+    """True when ``text`` (a ``--mesh`` value, a path) names a model file by its suffix."""
+    return str(text).lower().endswith(MODEL_SUFFIXES)
+
+
+def view(value) -> tuple[float, float]:
+    """An orbit view: ``AZIMUTH,ELEVATION`` in degrees (text or a pair of numbers), the
+    elevation within -90..90."""
+    items = value.split(",") if isinstance(value, str) else (list(value) if isinstance(value, (list, tuple)) else None)
+    parsed = [parse_number(v) for v in items] if items is not None else None
+    if parsed is None or len(parsed) != 2 or any(v is None for v in parsed):
+        raise InputError(f"view {shown(value)} is not AZIMUTH,ELEVATION (degrees, e.g. 30,20)")
+    azimuth, elevation = parsed
+    if not all(map(math.isfinite, (azimuth, elevation))) or not -90.0 <= elevation <= 90.0:
+        raise InputError(f"view {shown(value)}: the elevation must be within -90..90 degrees")
+    return azimuth, elevation
+
+
+def _positive_below(value, what: str, upper: float | None = None) -> float:
+    v = parse_number(value)
+    if v is None:
+        raise InputError(f"{what} {shown(value)} is not a number")
+    if not (math.isfinite(v) and v > 0 and (upper is None or v < upper)):
+        bound = f"between 0 and {upper:g}" if upper is not None else "positive"
+        raise InputError(f"{what} {shown(value)} must be {bound}")
+    return v
+
+
+def distance(value) -> float:
+    """The camera's distance from the model's centre: a finite number > 0."""
+    return _positive_below(value, "distance")
+
+
+def field_of_view(value) -> float:
+    """A vertical field of view in degrees, 0 < fov < 180."""
+    return _positive_below(value, "field of view", 180.0)
+
+
+def camera_index(value) -> int:
+    """A model file's camera: a whole number >= 0 (0 = the first)."""
+    return whole_number(value, "camera")
+
+
+def environment(value) -> str:
+    """The glTF core's image-based light: ``default``, ``none`` or a file name (the file is
+    read when the scene is built)."""
+    return name(value, "environment")
+
+
+def background(value) -> str:
+    """What shows behind the scene, as the Scene takes it: ``color`` or ``env``
+    (``environment``)."""
+    return BACKGROUNDS[choice(value, "background", BACKGROUNDS)]
+
+
+def require_file(path, what: str) -> None:
+    """A file that must be there (a map, a scene file): missing, a folder or not a regular
+    file is a one-line :class:`InputError` naming it and ``what`` it is; None passes."""
+    from pathlib import Path
+
+    if path is None:
+        return
+    path = Path(path)
+    if path.is_file():
+        return
+    if not path.exists():
+        raise InputError(f"{path}: {what} not found")
+    from bumpkit.io.images import not_a_file
+
+    raise InputError(f"{path}: {what} {not_a_file(path) or 'is not a file'}")

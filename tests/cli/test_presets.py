@@ -8,15 +8,11 @@ from bumpkit.techniques import PRESETS, get_preset
 
 @pytest.mark.parametrize("name", sorted(PRESETS))
 def test_preset_renders(renderer, name):
-    from types import SimpleNamespace
-
-    from bumpkit.commands.scene_options import build_scene, resolve_technique
+    from bumpkit import scenes
 
     preset = get_preset(name)
-    args = SimpleNamespace(color=None, height=None, material=None, mesh=None, nz=10.0, normal_format=None,
-                           technique=None, settings=[])
-    technique, params = resolve_technique(args, preset)
-    scene = build_scene(args, preset)
+    built = scenes.build(preset=name)
+    technique, params, scene = built.technique, built.params, built.scene
     renderer.resize((64, 48))
     image = renderer.render(scene, technique, preset.phase, params)
     assert image.shape == (48, 64, 4)

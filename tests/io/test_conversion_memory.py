@@ -10,7 +10,6 @@ the memory budget's estimate is checked to cover the measured peak.
 
 from __future__ import annotations
 
-import argparse
 import tracemalloc
 
 import numpy as np
@@ -122,7 +121,7 @@ def test_colour_upload_conversion_adds_at_most_half_the_map(channels):
 
 
 def test_a_given_normal_map_needs_at_most_twice_its_size(tmp_path):
-    from bumpkit.commands.scene_options import load_maps
+    from bumpkit.scenes import surface_maps
     from bumpkit.render.library import material
 
     material("bricks")  # the built-in maps are made once and cached: not part of this
@@ -131,8 +130,7 @@ def test_a_given_normal_map_needs_at_most_twice_its_size(tmp_path):
     n /= np.linalg.norm(n, axis=2, keepdims=True)
     encoded = np.round((n * 0.5 + 0.5) * 255).astype(np.uint8)
     path = save(tmp_path, encoded, "normal.png")
-    args = argparse.Namespace(color=None, height=None, normal=path, material="bricks")
-    maps, peak = peak_of(lambda: load_maps(args))
+    maps, peak = peak_of(lambda: surface_maps("bricks", normal=path))
     assert peak <= 2 * maps.normal.nbytes, (peak, maps.normal.nbytes)
     np.testing.assert_array_equal(maps.normal[..., :3], encoded.astype(np.float32) / np.float32(255) * 2 - 1)
 

@@ -161,16 +161,10 @@ def test_presets_read_generated_normal_maps_the_right_way_up(renderer):
     """The normal map bumpkit makes from a material's heights is +Y up: the normal-map preset
     must shade the bricks like the height-field bump (which derives the slope itself), and
     reading it as a DirectX map (normal_y=down) must turn the relief upside down."""
-    from types import SimpleNamespace
+    from bumpkit import scenes
 
-    from bumpkit.commands.scene_options import build_scene, resolve_technique
-    from bumpkit.techniques import get_preset
-
-    args = SimpleNamespace(color=None, height=None, normal=None, material=None, mesh=None, nz=10.0, normal_format=None,
-                           technique=None, settings=[])
-    preset = get_preset("normal-map")
-    technique, params = resolve_technique(args, preset)
-    scene = build_scene(args, preset)
+    built = scenes.build(preset="normal-map")
+    technique, params, scene = built.technique.name, built.params, built.scene
     renderer.resize((160, 120))
     light = {"light_eye": params["light_eye"]}
     mapped = renderer.render(scene, technique, 0.0, params).astype(float)

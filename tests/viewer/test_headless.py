@@ -157,7 +157,7 @@ def test_a_half_whose_draw_fails_shows_the_background_and_says_why(app_for, monk
 
 def test_demo_viewer_is_split_without_and_with(app_for, renderer, tmp_path):
     from bumpkit.cli import build_parser
-    from bumpkit.viewer.launch import demo_viewer_options
+    from bumpkit.commands.demo import demo_viewer_options
 
     args = build_parser().parse_args(["demo", "--size", "160x120", "--output-dir", str(tmp_path)])
     options = demo_viewer_options(args)

@@ -82,10 +82,9 @@ def run(args: argparse.Namespace) -> int:
     protect = [p for p in (args.color, args.height) if p is not None]
     check_outputs([args.json], force=args.force, protect=protect)
     path = args.json if args.json is not None else Path(JSON_FILE)
-    renderer = Renderer(size=args.size)  # first: no OpenGL should fail before any work
-    maps = _maps(args)
-    report = measure(renderer, maps, angles=args.angles, height_scale=args.height_scale, layers=args.layers)
-    renderer.release()
+    with Renderer(size=args.size) as renderer:  # first: no OpenGL should fail before any work
+        maps = _maps(args)
+        report = measure(renderer, maps, angles=args.angles, height_scale=args.height_scale, layers=args.layers)
     print(format_report(report))
     with atomic_output(path, protect=protect) as tmp:
         tmp.write_text(json.dumps(report, indent=2))

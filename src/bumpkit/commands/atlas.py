@@ -128,8 +128,7 @@ def run(args: argparse.Namespace) -> int:
     surface = _surface(args)
     prepare_folder(args.output)  # a bad folder fails before minutes of drawing
     console = Console() if Console().is_terminal else Console(width=140)
-    renderer = Renderer(size=options.size)
-    try:
+    with Renderer(size=options.size) as renderer:
         columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
         with Progress(*columns, console=console, transient=True, disable=not console.is_terminal) as bar:
             total = options.steps()
@@ -142,8 +141,6 @@ def run(args: argparse.Namespace) -> int:
 
             atlas = build_atlas(renderer, surface, options, progress=progress)
             bar.update(task, completed=total)
-    finally:
-        renderer.release()
     protect = [p for p in (args.color, args.height) if p is not None]
     paths = write_atlas(atlas, args.output, chart_backend=args.chart, protect=protect)
     _print_summary(console, atlas.report, paths)

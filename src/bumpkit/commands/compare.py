@@ -4,11 +4,10 @@ settings, side by side with a caption over each."""
 from __future__ import annotations
 
 from pathlib import Path
-from types import SimpleNamespace
 
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.commands.scene_options import (
-    add_map_options, build_scene, check_inputs, input_paths, parse_setting, resolve_technique,
+    add_map_options, build_request, check_inputs, input_paths, parse_setting, scene_request,
 )
 
 
@@ -33,11 +32,9 @@ def register(sub) -> None:
 
 
 def _side(args, preset, settings):
-    side = SimpleNamespace(**vars(args))
-    side.technique = None
-    side.settings = settings
-    technique, params = resolve_technique(side, preset)
-    return technique, params
+    """One side's scene request: the preset with the maps options and its settings."""
+    return scene_request(args, preset=preset.name, technique=None, params=settings, scene_file=None, time=None,
+                         seconds=None)
 
 
 def _label(preset, technique: str, settings) -> str:
@@ -62,18 +59,18 @@ def run(args) -> int:
     else:
         left, right = first, get_preset(args.b) if args.b else first
         left_settings, right_settings = args.settings + args.set_a, args.settings + args.set_b
-    sides = [(left, *_side(args, left, left_settings), left_settings), (right, *_side(args, right, right_settings), right_settings)]
+    sides = [(_side(args, left, left_settings), left_settings), (_side(args, right, right_settings), right_settings)]
     check_inputs(args)
     if args.output is not None:
         picture_format(args.output)
     check_outputs([args.output], force=args.force, protect=input_paths(args))
-    renderer = Renderer(size=args.size)
     images, labels = [], []
     phase = first.phase if args.time is None else args.time
-    for preset, technique, params, settings in sides:
-        scene = build_scene(args, preset)
-        images.append(renderer.render(scene, technique, phase, params))
-        labels.append(_label(preset, technique, settings))
+    with Renderer(size=args.size) as renderer:
+        for req, settings in sides:
+            built = build_request(req)
+            images.append(renderer.render(built.scene, built.binding, phase))
+            labels.append(_label(req.preset, req.technique.name, settings))
     output = args.output or Path(f"compare-{left.name}-{right.name}.png")
     save_picture(output, labelled_grid(images, labels), protect=input_paths(args))
     print(output)

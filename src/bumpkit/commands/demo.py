@@ -16,7 +16,7 @@ import sys
 from pathlib import Path
 
 from bumpkit.commands.outputs import check_outputs
-from bumpkit.commands.scene_options import add_map_options, build_scene, check_inputs, input_paths
+from bumpkit.commands.scene_options import add_map_options, build_request, check_inputs, input_paths, scene_request
 
 COMPARE_PHASE = 0.125
 """A phase that shows both continents and open sea under the highlight."""
@@ -62,8 +62,10 @@ def _progress():
     return Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn(), transient=True)
 
 
-def write_animation(renderer, scene, technique: str, path: Path, *, fps: float, params=None, protect=()) -> Path:
-    """One animation cycle of ``technique`` to ``path`` (.mp4 or .gif by its name), with a progress bar."""
+def write_animation(renderer, scene, technique, path: Path, *, fps: float, params=None, protect=()) -> Path:
+    """One animation cycle of ``technique`` (a name, a Technique with ``params``, or a
+    :class:`~bumpkit.techniques.model.Binding`) to ``path`` (.mp4 or .gif by its name),
+    with a progress bar."""
     from bumpkit import validation
     from bumpkit.animation import frame_count, write_animation_file
 
@@ -77,17 +79,17 @@ def write_animation(renderer, scene, technique: str, path: Path, *, fps: float, 
 
 
 def run(args) -> int:
-    from bumpkit.animation import animation_format, frame_count, write_gif, write_mp4
-    from bumpkit.compose import labelled_grid
+    from bumpkit.animation import animation_format
     from bumpkit.errors import MissingExtraError, OutputError
-    from bumpkit.io import write_picture
     from bumpkit.render import Renderer
-
     from bumpkit.viewer import demo_opens_viewer, run_demo_viewer
 
     opens, reason = demo_opens_viewer(args.view)
     if opens:
-        return run_demo_viewer(args)
+        from bumpkit.viewer.window import require_display
+
+        require_display()  # before any work, as the other commands check OpenGL first
+        return run_demo_viewer(demo_viewer_options(args))
     if args.view is None:
         print(f"bumpkit demo: not opening the viewer ({reason}); writing files to {args.output_dir}", file=sys.stderr)
     check_inputs(args)
@@ -105,8 +107,31 @@ def run(args) -> int:
     protect = input_paths(args)
     # demo's files are its own: a second run replaces them (bumpkit.commands.outputs)
     check_outputs(own=[p for p in (sheet_path, mp4_path, gif_path) if p is not None], protect=protect)
-    renderer = Renderer(size=args.size)  # first: no OpenGL should fail before any work
-    scene = build_scene(args)
+    with Renderer(size=args.size) as renderer:  # first: no OpenGL should fail before any work
+        return _write_files(renderer, demo_scene(args), args, sheet_path, mp4_path, gif_path, protect)
+
+
+def demo_viewer_options(args):
+    """The viewer's options for ``bumpkit demo``'s arguments (maps options, ``--size``,
+    ``--output-dir`` for screenshots)."""
+    from bumpkit.viewer.launch import demo_viewer_options as options
+
+    check_inputs(args)
+    return options(scene=demo_scene(args), view_size=args.size, stage_name=getattr(args, "mesh", None) or "sphere",
+                   screenshot_dir=args.output_dir, protect=input_paths(args))
+
+
+def demo_scene(args):
+    """The ggsample09 scene with the maps options (no preset, time or parameters of its own)."""
+    return build_request(scene_request(args, preset=None, technique=None, params=(), scene_file=None, time=None,
+                                       seconds=None)).scene
+
+
+def _write_files(renderer, scene, args, sheet_path, mp4_path, gif_path, protect) -> int:
+    from bumpkit.animation import frame_count, write_gif, write_mp4
+    from bumpkit.compose import labelled_grid
+    from bumpkit.io import write_picture
+
     clear = scene.clear_color
 
     without = renderer.render(scene, "ggsample09", COMPARE_PHASE)

@@ -77,33 +77,33 @@ def _folder(path: Path) -> Path:
     return path
 
 
-def _scene_and_params(args, technique):
-    from bumpkit.commands.scene_options import _checked_settings, build_scene, model_file, scene_settings
-    from bumpkit.techniques import get_preset
+def _scene_request(args, technique):
+    from bumpkit.commands.scene_options import scene_request
 
-    preset = get_preset(args.preset or default_preset(technique.name))
-    model = model_file(args)
-    names = {p.name for p in technique.all_parameters()}
-    if model is not None:
-        from bumpkit.render.model_scene import model_scene
+    return scene_request(args, technique=technique.name, default_preset=default_preset(technique.name))
 
-        scene, _, params = model_scene(model, aspect=args.size[0] / args.size[1],
-                                       settings=[*scene_settings(args), *args.settings], technique=technique.name)
-    else:
-        scene = build_scene(args, preset)
-        params = {k: v for k, v in preset.params.items() if k in names}
-        params.update(_checked_settings(technique, args))  # the scene file's, then the command line's
-    technique.resolve(params)  # unknown names and out-of-range values fail before any drawing
-    if args.seconds is not None:
-        phase = scene.phase_at(args.seconds)
-    else:
-        phase = preset.phase if args.time is None else args.time
-    return scene, params, phase
+
+def _scene_and_params(args, req, technique):
+    from bumpkit.commands.scene_options import build_request, usage_errors
+    from bumpkit.scenes import checked_settings
+
+    built = build_request(req, aspect=args.size[0] / args.size[1])
+    params = built.params
+    if built.model is None:
+        # the preset's values that the explained technique has (a kin preset's too), then
+        # the scene file's and the command line's
+        names = {p.name for p in technique.all_parameters()}
+        params = {k: v for k, v in req.preset.params.items() if k in names}
+        with usage_errors():
+            params.update(checked_settings(technique, req.settings, file_params=req.file_settings,
+                                           scene_file=req.scene_file))
+    technique.bind(params)  # unknown names and out-of-range values fail before any drawing
+    return built.scene, params, built.phase
 
 
 def run(args: argparse.Namespace) -> int:
     from bumpkit.commands.outputs import check_outputs
-    from bumpkit.commands.scene_options import apply_scene_file, check_inputs, input_paths
+    from bumpkit.commands.scene_options import check_inputs, input_paths
     from bumpkit.errors import InputError
     from bumpkit.explain import explain, explainable_names, write_report
     from bumpkit.explain.heat_figure import FILES
@@ -112,23 +112,20 @@ def run(args: argparse.Namespace) -> int:
     from bumpkit.techniques import get_technique
     from bumpkit.techniques.outputs import explains
 
-    apply_scene_file(args)
     technique = get_technique(args.technique)
     if not explains(technique):
         raise InputError(f"technique {technique.name} has no explain output; explain one of: {', '.join(explainable_names())}")
+    req = _scene_request(args, technique)
     check_pixel(args.pixel, args.size)
     check_inputs(args)
     protect = input_paths(args) + ([args.scene] if args.scene is not None else [])
     own = [args.output / name for name in (JSON_FILE, FRAME_FILE, SHADING_FILE, MARCH_FILE, *FILES.values())]
     check_outputs(own=own, protect=protect)
-    renderer = Renderer(size=args.size)  # early: no OpenGL should fail before any work
-    try:
-        scene, params, phase = _scene_and_params(args, technique)
+    with Renderer(size=args.size) as renderer:  # early: no OpenGL should fail before any work
+        scene, params, phase = _scene_and_params(args, req, technique)
         report = explain(renderer, scene, technique, params, phase, args.pixel, heat_maps=args.heat_maps)
         folder = _folder(args.output)
         written = write_report(report, folder, protect=protect)
-    finally:
-        renderer.release()
     for stale in set(own) - set(written):  # the command's own files from an earlier run
         if stale.is_file():
             stale.unlink()

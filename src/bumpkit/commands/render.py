@@ -5,14 +5,11 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from bumpkit.commands.look_options import (
-    add_look_options, apply_scene_look, apply_stage_view, environment_paths, view_request, warn_if_empty,
-)
+from bumpkit.commands.look_options import add_look_options, warn_if_empty
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.commands.scene_options import (
-    add_external_files_option, add_map_options, add_technique_options, apply_scene_file, build_scene, check_inputs,
-    input_paths, model_file, model_scene_with_settings, print_listing, resolve_technique, warn_missing_alpha,
-    warn_y_convention,
+    add_external_files_option, add_map_options, add_technique_options, build_request, check_inputs, print_listing,
+    scene_request, warn_missing_alpha, warn_y_convention,
 )
 
 
@@ -45,44 +42,32 @@ def run(args: argparse.Namespace) -> int:
     from bumpkit.animation import animation_format
     from bumpkit.io import picture_format
     from bumpkit.render import Renderer
-    from bumpkit.techniques import get_preset
 
-    apply_scene_file(args)
-    preset = get_preset(args.preset)
-    model = model_file(args)
-    # a model's --set is checked against the techniques its materials are drawn with (below)
-    technique, params = resolve_technique(args, preset) if model is None else (None, {})
+    # every choice is checked first (a preset's --set too; a model's against the techniques
+    # its materials are drawn with, once it is read), then the files, then the outputs
+    req = scene_request(args)
     check_inputs(args)
-    if isinstance(technique, str):
-        warn_missing_alpha(args, technique)
-        warn_y_convention(args, technique, params)
+    if req.model is None:
+        warn_missing_alpha(args, req.technique.name)
+        warn_y_convention(args, req.technique.name, req.params)
     if args.animate is not None:
         animation_format(args.animate, size=args.size)
     elif args.output is not None:
         picture_format(args.output)
-    check_outputs([args.animate if args.animate is not None else args.output], force=args.force,
-                  protect=[*input_paths(args), *environment_paths(args)])
-    renderer = Renderer(size=args.size)  # early: no OpenGL should fail before any work
-    if model is not None:
-        scene, technique, params = model_scene_with_settings(args, model, aspect=args.size[0] / args.size[1],
-                                                             view=view_request(args))
-    else:
-        scene = apply_stage_view(args, build_scene(args, preset))
-    scene = apply_scene_look(args, scene)
-    if args.animate is not None:
-        from bumpkit.commands.demo import write_animation
+    protect = req.input_files
+    check_outputs([args.animate if args.animate is not None else args.output], force=args.force, protect=protect)
+    with Renderer(size=args.size) as renderer:  # early: no OpenGL should fail before any work
+        built = build_request(req, aspect=args.size[0] / args.size[1])
+        if args.animate is not None:
+            from bumpkit.commands.demo import write_animation
 
-        path = write_animation(renderer, scene, technique, args.animate, fps=args.fps, params=params, protect=[*input_paths(args), *environment_paths(args)])
-        print(path)
-        return 0
-    if args.seconds is not None:
-        phase = scene.phase_at(args.seconds)
-    else:
-        phase = preset.phase if args.time is None else args.time
-    output = args.output or Path(f"{model.stem if model is not None else preset.name}.png")
-    image = renderer.render(scene, technique, phase, params)
-    if model is not None:
-        warn_if_empty(image, scene, model)
-    save_picture(output, image, background=scene.clear_color, protect=[*input_paths(args), *environment_paths(args)])
+            path = write_animation(renderer, built.scene, built.binding, args.animate, fps=args.fps, protect=protect)
+            print(path)
+            return 0
+        output = args.output or Path(f"{built.name}.png")
+        image = built.render(renderer)
+    if built.model is not None:
+        warn_if_empty(image, built.scene, built.model)
+    save_picture(output, image, background=built.scene.clear_color, protect=protect)
     print(output)
     return 0

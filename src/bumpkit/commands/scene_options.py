@@ -1,22 +1,24 @@
-"""Options shared by the commands that draw a scene (render, compare, demo, bench).
+"""Options shared by the commands that draw a scene (render, compare, demo, view, explain):
+argparse's side of :mod:`bumpkit.scenes`, which assembles the scene.
 
 A picture is chosen by a preset (technique + built-in material + stage + parameters),
 which ``--technique``, ``--material``, ``--mesh``, ``--color`` / ``--height`` and
-``--set NAME=VALUE`` override piece by piece.
+``--set NAME=VALUE`` override piece by piece; :func:`scene_request` hands the options to
+:func:`bumpkit.scenes.request` as keywords, and a parameter value it refuses becomes a usage
+error (exit status 2).
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from bumpkit import validation
-from bumpkit.errors import InputError
-from bumpkit.validation import NORMAL_FORMATS
+from bumpkit.validation import DEFAULT_NZ, MODEL_SUFFIXES, NORMAL_FORMATS
 
 if TYPE_CHECKING:  # the CLI's parser must not import numpy: scenes are built in run()
-    from bumpkit.render.scene import Scene, SurfaceMaps
+    from bumpkit.scenes import Built, SceneRequest
 
 
 def parse_setting(text: str) -> tuple[str, str]:
@@ -30,14 +32,9 @@ def parse_setting(text: str) -> tuple[str, str]:
 def mesh_option(text: str, *, primitives: bool = False) -> str:
     """``--mesh``: a built-in stage, a model file (by suffix), or with ``primitives`` a
     ``primitive:NAME`` (the viewer's); the file itself is checked when it is read."""
-    from bumpkit.render.library import stage_name
+    from bumpkit.scenes.choices import mesh_name
 
-    if text.lower().endswith(MODEL_SUFFIXES) or (primitives and text.startswith("primitive:")):
-        return text
-    try:
-        return stage_name(text)
-    except InputError as err:
-        raise InputError(f"{err}, or a model file ({', '.join(MODEL_SUFFIXES)})") from None
+    return mesh_name(text, primitives=primitives)
 
 
 def add_map_options(parser: argparse.ArgumentParser, *, primitives: bool = False) -> None:
@@ -54,7 +51,7 @@ def add_map_options(parser: argparse.ArgumentParser, *, primitives: bool = False
     group.add_argument("--material", type=material_name, default=None, metavar="NAME", help=f"built-in maps: {', '.join(MATERIAL_NAMES)}")
     group.add_argument("--mesh", type=option_type(lambda text: mesh_option(text, primitives=primitives), "mesh"),
                        default=None, metavar="STAGE|FILE",
-                       help=f"built-in stage ({', '.join(STAGE_NAMES)}) or a model file (.gltf, .glb, .obj) framed by the camera")
+                       help=f"built-in stage ({', '.join(STAGE_NAMES)}) or a model file ({', '.join(MODEL_SUFFIXES)}) framed by the camera")
     group.add_argument("--nz", type=nz_value, default=None,
                        help=f"z share of the normal made from the height map (default {DEFAULT_NZ:g}, as ggsample09)")
     group.add_argument("--normal-format", type=normal_format, default=None, metavar="|".join(NORMAL_FORMATS),
@@ -105,240 +102,62 @@ def input_paths(args) -> list[Path]:
 
 
 def check_inputs(args) -> None:
-    from bumpkit.cli import require_file
+    from bumpkit.scenes.maps import check_map_files
 
-    for path, what in ((args.color, "colour map"), (args.height, "height map"), (getattr(args, "normal", None), "normal map")):
-        require_file(path, what)
-
-
-def load_maps(args, default_material: str = "planet") -> SurfaceMaps:
-    """The user's maps where given, the built-in material for the rest."""
-    from dataclasses import replace
-
-    import numpy as np
-
-    from bumpkit.io import load_image, read_height, read_image
-    from bumpkit.io.map_kinds import looks_like_height_map, looks_like_normal_map, preview
-    from bumpkit.render.library import material
-
-    base = material(args.material or default_material)
-    changes, names = {}, []
-    # each map is read once into its final array and converted in place: a map needs
-    # its decoded samples and itself, never a float copy of the file beside it
-    if args.color is not None:
-        changes["color"] = read_image(args.color, channels=4)
-        names.append(args.color.name)
-    if args.height is not None:
-        probe = preview(load_image(args.height))
-        if looks_like_normal_map(probe) and not looks_like_height_map(probe):
-            raise InputError(f"{args.height}: this looks like a normal map (bluish, unit vectors), not a height map; "
-                             f"give it with --normal, or make heights with: bumpkit bake height {args.height} -o HEIGHT.png")
-        changes["height"] = read_height(args.height)
-        changes["normal"] = None  # a given normal map no longer matches the new heights
-        names.append(args.height.name)
-    normal_path = getattr(args, "normal", None)
-    if normal_path is not None:
-        normal = read_image(normal_path, channels=4)  # grey files come back with R = G = B
-        if looks_like_height_map(normal):
-            raise InputError(f"{normal_path}: this is a grey image, a height map rather than a normal map; "
-                             f"give it with --height, or bake one with: bumpkit bake normal {normal_path} -o NORMAL.png")
-        rgb = normal[..., :3]
-        rgb *= np.float32(2.0)
-        rgb -= np.float32(1.0)
-        height = changes.get("height", base.height)
-        # the alpha (sea mask) only where sizes agree
-        normal[..., 3] = height if height.shape == normal.shape[:2] else 0.0
-        changes["normal"] = normal
-        names.append(normal_path.name)
-    if names:
-        changes["name"] = "+".join(names)
-    return replace(base, **changes) if changes else base
+    check_map_files(color=args.color, height=args.height, normal=getattr(args, "normal", None))
 
 
-def build_scene(args, preset=None) -> Scene:
-    """The scene for a preset (default: ggsample09's) with the command line's overrides."""
-    from bumpkit.render.library import stage
-    from bumpkit.render.scene import Scene
-
-    material_name = preset.material if preset is not None else "planet"
-    stage_name = args.mesh or (preset.mesh if preset is not None else "sphere")
-    normal_format = args.normal_format or (preset.normal_format if preset is not None else "rgba8")
-    nz = DEFAULT_NZ if getattr(args, "nz", None) is None else args.nz
-    try:
-        return Scene(maps=load_maps(args, material_name), nz=nz, normal_format=normal_format, **stage(stage_name))
-    except ValueError as exc:
-        raise InputError(str(exc)) from exc
-
-
-DEFAULT_NZ = 10.0
-"""ggsample09's z share of the normal made from the height map."""
-
-SCENE_KEYS = {"preset", "technique", "material", "mesh", "normal_format", "nz", "time", "seconds", "params"}
-
-
-def _preset(value) -> str:
-    from bumpkit.techniques import get_preset
-
-    return get_preset(value).name
-
-
-def _technique(value) -> str:
-    from bumpkit.techniques import get_technique
-
-    return get_technique(value).name
-
-
-def _material(value) -> str:
-    from bumpkit.render.library import material_name
-
-    return material_name(value)
-
-
-SCENE_CHECKS = {
-    "preset": _preset, "technique": _technique, "material": _material,
-    "normal_format": validation.normal_format, "nz": validation.nz, "time": validation.phase, "seconds": validation.seconds,
-}
-"""The scene file's keys and their checks: the ones the command line's options use."""
-
-
-def read_scene_file(path: Path, *, primitives: bool = False) -> dict:
-    """A scene file's settings, each checked as its option is (``[params]`` values are
-    checked against the technique later); a problem is one line naming the file."""
-    import tomllib
-
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise InputError(f"{path}: scene file not found") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"{path}: cannot read the scene file: {exc}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"{path}: not valid TOML: {exc}") from None
-    unknown = sorted(set(data) - SCENE_KEYS)
-    if unknown:
-        raise InputError(f"{path}: unknown key {unknown[0]!r} (keys: {', '.join(sorted(SCENE_KEYS))})")
-    if "time" in data and "seconds" in data:
-        raise InputError(f"{path}: give time or seconds, not both")
-    checked = {}
-    try:
-        for key, value in data.items():
-            if key == "params":
-                if not isinstance(value, dict):
-                    raise InputError("[params] must be a table of NAME = value")
-                checked[key] = dict(value)
-            elif key == "mesh":
-                checked[key] = mesh_option(validation.name(value, "mesh"), primitives=primitives)
-            else:
-                checked[key] = SCENE_CHECKS[key](value)
-    except InputError as err:
-        raise InputError(f"{path}: {err}") from None
-    return checked
-
-
-def apply_scene_file(args) -> None:
-    """Fill options the command line left unset from ``--scene FILE.toml``::
-
-        preset = "normal-map"
-        material = "bricks"
-        time = 0.25
-        [params]
-        normal_scale = 2.0
-        light_eye = [3.0, 3.0, 2.0]
-
-    Values are checked as the options are (:mod:`bumpkit.validation`); the ``[params]``
-    go to :attr:`scene_settings`, checked against the technique by
-    :func:`resolve_technique` with errors naming the file.
-    """
-    path = getattr(args, "scene", None)
-    if path is None:
-        return
-    data = read_scene_file(path, primitives=getattr(args, "mesh_primitives", False))
-    if "preset" in data and args.preset == getattr(args, "default_preset", args.preset):
-        args.preset = data["preset"]
-    for key in ("technique", "material", "mesh", "normal_format", "nz"):
-        if key in data and getattr(args, key, None) is None:
-            setattr(args, key, data[key])
-    if getattr(args, "time", None) is None and getattr(args, "seconds", None) is None:
-        if "time" in data:
-            args.time = data["time"]
-        elif "seconds" in data:
-            args.seconds = data["seconds"]
-    given = {name for name, _ in args.settings}
-    args.scene_settings = [(k, v) for k, v in data.get("params", {}).items() if k not in given]
-
-
-def scene_settings(args) -> list[tuple[str, object]]:
-    """The scene file's ``[params]`` the command line does not override."""
-    return list(getattr(args, "scene_settings", []))
-
-
-def _checked_settings(technique, args) -> dict:
-    """The scene file's then the command line's settings, each checked by the technique's
-    parameter: a file's bad value names the file (exit status 1), an option's is a usage
-    error (exit status 2)."""
+@contextlib.contextmanager
+def usage_errors():
+    """A parameter value from the command line that its technique refuses is a usage error
+    (exit status 2), as argparse's own; a scene file's stays an input error (1)."""
     from bumpkit.errors import UsageError
+    from bumpkit.scenes import ParameterError
 
-    out = {}
-    for name, value in scene_settings(args):
-        try:
-            out[name] = technique.parameter(name).check(value)
-        except InputError as err:
-            raise InputError(f"{args.scene}: {err}") from None
-    for name, value in args.settings:
-        try:
-            out[name] = technique.parameter(name).check(value)
-        except InputError as err:
-            raise UsageError(str(err)) from None
-    return out
-
-
-MODEL_SUFFIXES = (".gltf", ".glb", ".obj")
-
-
-def model_file(args) -> Path | None:
-    """The model file ``--mesh`` names, if it names one (else a built-in stage)."""
-    mesh = getattr(args, "mesh", None)
-    if mesh is None or not mesh.lower().endswith(MODEL_SUFFIXES):
-        return None
-    path = Path(mesh)
-    if not path.is_file():
-        raise InputError(f"{path}: model file not found")
-    return path
-
-
-def resolve_technique(args, preset) -> tuple[str, dict]:
-    """(technique name, parameter values): the preset's, overridden by the options."""
-    from bumpkit.techniques import get_technique
-
-    technique = get_technique(args.technique or preset.technique)
-    params = dict(preset.params) if args.technique in (None, preset.technique) else {}
-    params.update(_checked_settings(technique, args))  # unknown names and bad values fail here, before any work
-    technique.resolve(params)
-    return technique.name, params
-
-
-def model_scene_with_settings(args, model: Path, *, aspect: float, view=None):
-    """(scene, technique, params) for a model file, the scene file's settings then the
-    command line's applied to every object whose technique has them; a refused option is
-    a usage error (exit status 2), as for a preset."""
-    from dataclasses import replace
-
-    from bumpkit.errors import UsageError
-    from bumpkit.render.model_scene import apply_settings, model_scene
-    from bumpkit.techniques import get_technique
-
-    scene, technique, params = model_scene(model, aspect=aspect, settings=scene_settings(args), technique=args.technique,
-                                           allow_external_files=getattr(args, "allow_external_files", False), view=view)
-    if not args.settings:
-        return scene, technique, params
-    drawn = [(technique, params)] + [(get_technique(o.technique) if isinstance(o.technique, str) else o.technique, dict(o.params))
-                                     for o in scene.extras]
     try:
-        values = apply_settings(model, drawn, args.settings)
-    except InputError as err:
+        yield
+    except ParameterError as err:
         raise UsageError(str(err)) from None
-    extras = tuple(replace(o, params=tuple(v.items())) for o, v in zip(scene.extras, values[1:]))
-    return replace(scene, extras=extras), technique, values[0]
+
+
+def camera_choices(args) -> dict:
+    """The camera options (``--view``, ``--distance``, ``--fov``, ``--camera``) of a command
+    that has them (:func:`~bumpkit.commands.look_options.add_camera_options`)."""
+    if not getattr(args, "camera_options", False):
+        return {}
+    return {"view": args.view, "distance": args.distance, "fov": args.fov, "camera": args.camera}
+
+
+def scene_request(args, **overrides) -> SceneRequest:
+    """:func:`bumpkit.scenes.request` with the command's options; ``overrides`` replace
+    single keywords (compare's sides, demo's fixed scene). The preset is the scene file's
+    when the command line left it at the command's default."""
+    from bumpkit.scenes import request
+
+    default = getattr(args, "default_preset", None)
+    given = getattr(args, "preset", None)
+    choices = {
+        "preset": given if given != default else None, "technique": getattr(args, "technique", None),
+        "material": getattr(args, "material", None), "mesh": getattr(args, "mesh", None), "color": args.color,
+        "height": args.height, "normal": getattr(args, "normal", None), "nz": getattr(args, "nz", None),
+        "normal_format": getattr(args, "normal_format", None), "params": list(getattr(args, "settings", [])),
+        "scene_file": getattr(args, "scene", None), "time": getattr(args, "time", None),
+        "seconds": getattr(args, "seconds", None), "environment": getattr(args, "environment", None),
+        "background": getattr(args, "background", None),
+        "allow_external_files": getattr(args, "allow_external_files", False),
+        "primitives": getattr(args, "mesh_primitives", False), **camera_choices(args),
+    }
+    if default is not None:
+        choices["default_preset"] = default
+    choices.update(overrides)
+    with usage_errors():
+        return request(**choices)
+
+
+def build_request(req: SceneRequest, *, aspect: float = 4.0 / 3.0) -> Built:
+    """:meth:`SceneRequest.build`, a refused ``--set`` a usage error."""
+    with usage_errors():
+        return req.build(aspect=aspect)
 
 
 ALPHA_CHUNKS = ("chunks/alpha_cutout.frag.glsl",)

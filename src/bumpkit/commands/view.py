@@ -14,11 +14,11 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from bumpkit.commands.look_options import add_look_options, apply_scene_look
+from bumpkit.commands.look_options import add_look_options
 from bumpkit.commands.outputs import add_force_option, check_outputs
 from bumpkit.commands.scene_options import (
-    add_external_files_option, add_map_options, add_technique_options, apply_scene_file, build_scene, check_inputs,
-    input_paths, print_listing, resolve_technique,
+    add_external_files_option, add_map_options, add_technique_options, check_inputs, input_paths, print_listing,
+    scene_request,
 )
 
 
@@ -65,21 +65,20 @@ def view_options(args):
     from bumpkit.viewer.app import ViewerOptions
     from bumpkit.viewer.script import parse_script
 
-    apply_scene_file(args)
-    preset = get_preset(args.preset)
-    technique, params = resolve_technique(args, preset)
+    # the viewer draws a model file's geometry with the chosen technique (not its
+    # materials): --set is checked against that technique
+    req = scene_request(args, materials=False)
+    preset, technique, params = req.preset, req.technique.name, req.params
     check_inputs(args)
     script = parse_script(args.script) if args.script is not None else None
     if script is not None:
         check_outputs(script.outputs(), force=args.force, protect=[*input_paths(args), script.path])
     # a stage builds the scene; any other mesh (a primitive, a file) replaces its mesh later
-    mesh_spec = args.mesh if args.mesh is not None and args.mesh not in STAGES else None
-    if mesh_spec is not None:
-        args.mesh = None
-    scene = apply_scene_look(args, build_scene(args, preset))
-    stage_name = args.mesh or preset.mesh
+    mesh_spec = req.mesh if req.mesh is not None and req.mesh not in STAGES else None
+    scene = req.stage_scene()
+    stage_name = req.mesh if req.mesh is not None and mesh_spec is None else preset.mesh
     partner = None
-    if preset.compare_with is not None and args.technique in (None, preset.technique):
+    if preset.compare_with is not None and technique == preset.technique:
         without = get_preset(preset.compare_with)
         partner = (without.technique, dict(without.params))
     if args.compare is not None:
@@ -89,10 +88,7 @@ def view_options(args):
         left, right = partner or (technique, dict(params)), (technique, params)
     else:
         left, right = (technique, params), partner
-    if args.seconds is not None:
-        phase = scene.phase_at(args.seconds)
-    else:
-        phase = preset.phase if args.time is None else args.time
+    phase = req.phase(scene)
     return ViewerOptions(scene=scene, left=left, right=right, split=split, view_size=tuple(args.size),
                          stage_name=stage_name, mesh=mesh_spec, playing=not args.paused, phase=phase, script=script,
                          screenshot_dir=args.screenshot_dir, protect=tuple(input_paths(args)),

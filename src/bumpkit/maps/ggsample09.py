@@ -34,8 +34,7 @@ __all__ = [
     "warm_up",
 ]
 
-#: The ``nz`` the ggsample09 program uses.
-DEFAULT_NZ = 10.0
+from bumpkit.validation import DEFAULT_NZ  # noqa: E402 - the ``nz`` the ggsample09 program uses (one definition)
 
 # Outside this range nz*nz leaves float32's comfortable range (overflow to inf, or a
 # subnormal square that no longer gives a unit vector); no real map needs more.

@@ -8,8 +8,7 @@ from pathlib import Path
 from bumpkit.errors import InputError
 from bumpkit.io._text import one_line, show_path
 from bumpkit.mesh.model import Model
-
-MODEL_SUFFIXES = (".gltf", ".glb", ".obj")
+from bumpkit.validation import MODEL_SUFFIXES  # the one list (light to import)
 
 
 def load_model(path: str | os.PathLike[str], *, allow_external_files: bool = False) -> Model:

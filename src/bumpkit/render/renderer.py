@@ -291,7 +291,9 @@ class Renderer:
     def _program_state(self, program) -> _ProgramState:
         state = self._program_states.get(id(program))
         if state is None or state.program is not program:  # held, so its id is not reused
-            state = _ProgramState(program, frozenset(program))
+            members = frozenset(program)
+            check_samplers(program, members)
+            state = _ProgramState(program, members)
             self._program_states.put(id(program), state)
         return state
 
@@ -571,15 +573,16 @@ class Renderer:
 
         for obj in scene.extras:
             tech = get_technique(obj.technique) if isinstance(obj.technique, str) else obj.technique
-            params = dict(obj.params)
-            uniforms = technique_uniforms(tech, scene, params)
-            program = self.programs.get(tech.recipe(_ObjectView(obj, scene), params, extra=self._constants(uniforms)))
+            binding = tech.bind(dict(obj.params))
+            uniforms = binding_uniforms(binding, scene)
+            program = self.programs.get(binding.recipe(_ObjectView(obj, scene), extra=self._constants(uniforms)))
             textures = self.textures_for(obj.maps, nz=scene.nz, normal_format="rgba8")
             yield tech, _Draw(program, obj.mesh, textures, obj.model_matrix(), uniforms,
-                              tech.texture_options(params), patches=tech.patches, double_sided=obj.double_sided)
+                              binding.texture_options, patches=tech.patches, double_sided=obj.double_sided)
 
     def render(self, scene: Scene, technique, phase: float = 0.0, params: dict | None = None) -> np.ndarray:
-        """Draw a catalogue technique (name or :class:`~bumpkit.techniques.Technique`) at
+        """Draw a catalogue technique (name or :class:`~bumpkit.techniques.Technique`, or a
+        :class:`~bumpkit.techniques.model.Binding` of one with its parameters resolved) at
         animation phase ``t`` (see :class:`~bumpkit.render.scene.Scene`) and read back.
 
         The picture is straight (unassociated) alpha, as PNG stores it: alpha is the share
@@ -587,33 +590,30 @@ class Renderer:
         blended ones and of multisampled edges) and the colour is the scene's own, without
         the clear colour mixed in (:func:`straight_alpha`). Data outputs (``output=hit-uv``)
         are returned as drawn."""
-        from bumpkit.techniques import get_technique
-
-        tech = get_technique(technique) if isinstance(technique, str) else technique
-        self.draw_technique(scene, tech, phase, params)
-        if tech.writes_data(params):  # every channel is a value (output=hit-uv)
+        binding = bind(technique, params)
+        self.draw_technique(scene, binding, phase)
+        if binding.writes_data:  # every channel is a value (output=hit-uv)
             return self.read()
         return straight_alpha(self.read(), scene.clear_color)
 
     def draw_technique(self, scene: Scene, technique, phase: float = 0.0, params: dict | None = None) -> None:
         """:meth:`render` without the read-back: the picture stays in :attr:`fbo` (the
         viewer copies it to the window; a read-back would stall a real GPU every frame)."""
-        from bumpkit.techniques import get_technique
-
-        tech = get_technique(technique) if isinstance(technique, str) else technique
+        binding = bind(technique, params)
         with self._frame():
-            self._draw_technique(scene, tech, phase, params)
+            self._draw_binding(scene, binding, phase)
 
-    def _draw_technique(self, scene: Scene, tech, phase: float, params: dict | None) -> None:
+    def _draw_binding(self, scene: Scene, binding, phase: float) -> None:
         # the time and the parameters are checked before anything is drawn
+        tech = binding.technique
         model = scene.model(phase)
-        uniforms = technique_uniforms(tech, scene, params)
-        options = tech.texture_options(params)
+        uniforms = binding_uniforms(binding, scene)
+        options = binding.texture_options
         kind = "float" if tech.passes else ("msaa" if tech.samples else "final")
         target = self._target(kind)
         self._begin(target, scene)
         if scene.background == "environment":
-            self._draw_background(scene, tech.resolve(params)[0], technique_uniforms(tech, scene, params))
+            self._draw_background(scene, binding.defines, uniforms)
 
         statics = list(self._object_draws(scene))
         for obj_tech, item in statics:
@@ -623,12 +623,12 @@ class Renderer:
         textures = self.scene_textures(scene)
         if tech.passes:
             for p in tech.passes:
-                program = self.programs.get(tech.recipe(scene, params, extra={**p.defines, **self._constants(uniforms)}))
+                program = self.programs.get(binding.recipe(scene, extra={**p.defines, **self._constants(uniforms)}))
                 with _pass_state(self.ctx, target, p.blend):
                     self._issue(_Draw(program, scene.mesh, textures, model, uniforms, options, patches=tech.patches), scene, phase)
         else:
-            main = _Draw(self.programs.get(tech.recipe(scene, params, extra=self._constants(uniforms))), scene.mesh, textures, model, uniforms, options,
-                         patches=tech.patches, double_sided=scene.double_sided)
+            main = _Draw(self.programs.get(binding.recipe(scene, extra=self._constants(uniforms))), scene.mesh, textures, model,
+                         uniforms, options, patches=tech.patches, double_sided=scene.double_sided)
             transparent = [item for t, item in statics if t.blend != "opaque"]
             if tech.blend == "opaque":
                 with _coverage_state(self.ctx, tech.samples):
@@ -785,6 +785,26 @@ class _coverage_state:
         return False
 
 
+_SAMPLER_GL_TYPES = frozenset((*range(0x8B5D, 0x8B65), *range(0x8DC0, 0x8DC6), *range(0x8DC9, 0x8DD9),
+                                *range(0x900C, 0x9010), *range(0x9108, 0x910E)))
+"""GL's sampler types (float, int and unsigned; 1D to cube arrays, shadow, multisample)."""
+
+
+def check_samplers(program, members=None) -> None:
+    """Refuse a program that declares a sampler :data:`~bumpkit.gl.textures.SAMPLER_UNITS`
+    has no unit for: unbound, it would silently read whatever is on unit 0 (the colour
+    map). One-line :class:`InputError` naming the sampler and the table's names."""
+    import moderngl
+
+    for name in sorted(members if members is not None else frozenset(program)):
+        member = program[name]
+        if isinstance(member, moderngl.Uniform) and member.gl_type in _SAMPLER_GL_TYPES:
+            base = name.split("[", 1)[0]
+            if base not in SAMPLER_UNITS:
+                raise InputError(f"the program declares the sampler {base!r}, which has no texture unit "
+                                 f"(samplers: {', '.join(SAMPLER_UNITS)}; bumpkit.gl.textures.SAMPLER_UNITS)")
+
+
 def straight_alpha(frame: np.ndarray, clear_color) -> np.ndarray:
     r"""A frame composited over the clear colour :math:`B`, as the framebuffer holds it, as
     straight alpha: the colour the scene put there, without :math:`B`.
@@ -813,14 +833,33 @@ def straight_alpha(frame: np.ndarray, clear_color) -> np.ndarray:
     return out
 
 
+def bind(technique, params: dict | None = None):
+    """A :class:`~bumpkit.techniques.model.Binding` of ``technique`` (a catalogue name, a
+    Technique, or a Binding already, which takes no further ``params``)."""
+    from bumpkit.techniques import get_technique
+    from bumpkit.techniques.model import Binding
+
+    if isinstance(technique, Binding):
+        if params:
+            raise ValueError("a Binding has its parameters already; give params to Technique.bind instead")
+        return technique
+    tech = get_technique(technique) if isinstance(technique, str) else technique
+    return tech.bind(params)
+
+
 def technique_uniforms(tech, scene: Scene, params: dict | None = None) -> dict:
     """The scene's lighting and light, overridden by the technique's parameter values, with
     the products the shaders use (:func:`lighting_products`)."""
+    return binding_uniforms(tech.bind(params), scene)
+
+
+def binding_uniforms(binding, scene: Scene) -> dict:
+    """:func:`technique_uniforms` of a :class:`~bumpkit.techniques.model.Binding`."""
     from bumpkit.techniques.lighting import SHARED_UNIFORM_DEFAULTS
 
     uniforms = {**SHARED_UNIFORM_DEFAULTS, **scene.lighting.uniforms()}
     uniforms["light_eye"] = tuple(float(c) for c in scene.light_eye)
-    uniforms.update(tech.uniforms(params))
+    uniforms.update(binding.uniforms)
     uniforms.update(lighting_products(uniforms))
     return uniforms
 

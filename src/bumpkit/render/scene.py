@@ -12,6 +12,7 @@ from bumpkit.errors import InputError
 from bumpkit.mesh import Mesh, ggsample09_sphere
 from bumpkit.render.camera import Camera, multiply, rotate_y
 from bumpkit.render.material import Lighting
+from bumpkit.techniques.lighting import LIGHT_EYE
 
 from bumpkit.validation import NORMAL_FORMATS  # noqa: F401 - the formats a Scene takes, named here too
 
@@ -85,7 +86,7 @@ class Scene:
     mesh: Mesh
     maps: SurfaceMaps
     camera: Camera = field(default_factory=Camera)
-    light_eye: tuple[float, float, float] = (4.0, 5.0, 6.0)
+    light_eye: tuple[float, float, float] = LIGHT_EYE.default  # ggsample09's (4, 5, 6)
     lighting: Lighting = field(default_factory=Lighting)
     cycle_seconds: float = 5.0
     turns_per_cycle: float = 2.0

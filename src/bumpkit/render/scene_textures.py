@@ -18,7 +18,6 @@ import weakref
 
 import numpy as np
 
-from bumpkit.errors import InputError
 from bumpkit.gl.textures import (
     as_rgba, color_texture, color_texture_levels, cube_texture, normal_texture, scalar_texture, signed_texture,
     texture_bytes,
@@ -111,9 +110,8 @@ class SceneTextures:
         if name == "normalize_cube":
             from bumpkit.maps.cube_map import normalization_cube_map
 
+            # checked when given (Technique.bind: a power of two, 1..2048), not here
             size = int(options.get("cube_size", 32))
-            if size < 1 or size & (size - 1) or size > 2048:
-                raise InputError(f"cube map size {size}: must be a power of two from 1 to 2048")
             return cube_texture(ctx, normalization_cube_map(size, bits=None))
         raise KeyError(f"no texture for sampler {name!r}")
 

@@ -140,55 +140,48 @@ class Technique:
         names = ", ".join(p.name for p in self.all_parameters())
         raise InputError(f"technique {self.name} has no parameter {name!r} (parameters: {names})")
 
-    def resolve(self, params: Mapping[str, object] | None = None) -> tuple[dict[str, object], dict[str, Value]]:
-        """(defines, uniforms) for the given parameter values; unknown names are errors."""
-        params = dict(params or {})
-        for name in params:
-            self.parameter(name)
-        defines: dict[str, object] = {feature: 1 for feature in self.features}
-        uniforms: dict[str, Value] = {}
-        for p in self.all_parameters():
-            if isinstance(p, Choice):
-                defines.update(p.options[p.check(params.get(p.name, p.default))])
-            elif p.uniform and (p.name in params or p in self.parameters):
-                uniforms[p.name] = p.check(params.get(p.name, p.default))
-            elif p.name in params:
-                p.check(params[p.name])  # a texture option: checked when given, used when the texture is built
-        return defines, uniforms
-
-    def texture_options(self, params: Mapping[str, object] | None = None) -> dict[str, dict[str, Value]]:
-        """Build options per sampler from the parameters that shape a texture (e.g. a cube map's size)."""
-        params = dict(params or {})
-        options: dict[str, dict[str, Value]] = {"normal": {"material_normal_map": self.material_normal_map}}
+    def bind(self, params: Mapping[str, object] | None = None) -> "Binding":
+        """The parameter values resolved once into a :class:`Binding` (defines, uniforms,
+        texture options): unknown names and bad values (out of range, a zero direction, a
+        cube map size that is not a power of two) are refused here, when they are given,
+        not when something is drawn."""
         from bumpkit.techniques.lighting import LIGHTING
 
-        if LIGHTING.check(params.get("lighting", LIGHTING.default)) == "pbr":
+        given = dict(params or {})
+        values = {name: self.parameter(name).check(value) for name, value in given.items()}
+        defines: dict[str, object] = {feature: 1 for feature in self.features}
+        uniforms: dict[str, Value] = {}
+        options: dict[str, dict[str, Value]] = {"normal": {"material_normal_map": self.material_normal_map}}
+        for p in self.all_parameters():
+            value = values.get(p.name, p.default)
+            if isinstance(p, Choice):
+                defines.update(p.options[p.check(value)])
+            elif p.uniform and (p.name in values or p in self.parameters):
+                uniforms[p.name] = p.check(value) if p.name not in values else value
+        if LIGHTING.check(values.get("lighting", LIGHTING.default)) == "pbr":
             options["color"] = {"linear": 1}  # the glTF core reads colour maps in linear light
             options["emissive_map"] = {"linear": 1}
         for p in self.parameters:
             if isinstance(p, Parameter) and p.texture is not None:
-                options.setdefault(p.texture, {})[p.name] = p.check(params.get(p.name, p.default))
-        return options
+                options.setdefault(p.texture, {})[p.name] = values.get(p.name, p.default)
+        return Binding(technique=self, values=values, defines=defines, uniforms=uniforms, texture_options=options)
+
+    def resolve(self, params: Mapping[str, object] | None = None) -> tuple[dict[str, object], dict[str, Value]]:
+        """(defines, uniforms) for the given parameter values (:meth:`bind`)."""
+        binding = self.bind(params)
+        return dict(binding.defines), dict(binding.uniforms)
+
+    def texture_options(self, params: Mapping[str, object] | None = None) -> dict[str, dict[str, Value]]:
+        """Build options per sampler from the parameters that shape a texture (e.g. a cube map's size)."""
+        return {name: dict(options) for name, options in self.bind(params).texture_options.items()}
 
     def recipe(self, scene=None, params: Mapping[str, object] | None = None, extra: Mapping[str, object] | None = None) -> ProgramRecipe:
         """The program for this technique; the scene adds features its maps and mesh imply."""
-        defines, _ = self.resolve(params)
-        if self.blend == "opaque" and not self.samples and not self.passes and not DATA_OUTPUTS & set(defines):
-            # an opaque surface covers its pixel whatever alpha its maps hold (multi-pass
-            # methods write their own alpha per pass; alpha-to-coverage needs alpha)
-            defines["OUTPUT_OPAQUE"] = 1
-        if scene is not None:
-            defines.update(scene_defines(scene))
-            if "LIGHTING_PBR" not in defines:
-                defines.pop("ENVIRONMENT_LIGHT", None)  # only the glTF core samples the environment
-        defines.update(extra or {})
-        return ProgramRecipe(vertex=self.vertex, fragment=self.fragment, tess_control=self.tess_control,
-                             tess_evaluation=self.tess_evaluation, defines=tuple(sorted(defines.items())),
-                             chunks=self.chunks)
+        return self.bind(params).recipe(scene, extra)
 
     def writes_data(self, params: Mapping[str, object] | None = None) -> bool:
         """True when these parameters make the program write data (e.g. ``output=hit-uv``)."""
-        return bool(DATA_OUTPUTS & set(self.resolve(params)[0]))
+        return self.bind(params).writes_data
 
     @property
     def reads_normal_map(self) -> bool:
@@ -203,7 +196,47 @@ class Technique:
         return self.tess_evaluation is not None
 
     def uniforms(self, params: Mapping[str, object] | None = None) -> dict[str, Value]:
-        return self.resolve(params)[1]
+        return dict(self.bind(params).uniforms)
+
+
+@dataclass(frozen=True)
+class Binding:
+    """A technique with its parameter values resolved once (:meth:`Technique.bind`): the
+    checked ``values`` as given, the ``defines`` the choices and features build the
+    program with, the ``uniforms`` it is drawn with (the technique's own parameters, and
+    the shared lighting ones that were given) and the ``texture_options`` per sampler
+    (a cube map's size, a pre-blur, linear colour for the glTF core). The renderer draws a
+    binding as it is; nothing is checked or resolved again at draw time."""
+
+    technique: Technique
+    values: Mapping[str, object]
+    defines: Mapping[str, object]
+    uniforms: Mapping[str, Value]
+    texture_options: Mapping[str, Mapping[str, Value]]
+
+    @property
+    def writes_data(self) -> bool:
+        """True when the program writes data instead of a picture (``output=hit-uv``)."""
+        return bool(DATA_OUTPUTS & set(self.defines))
+
+    def recipe(self, scene=None, extra: Mapping[str, object] | None = None) -> ProgramRecipe:
+        """The program: the technique's files and chunks with these defines, plus
+        ``OUTPUT_OPAQUE`` for an opaque single-pass technique, the features the scene's
+        maps and mesh imply (:func:`scene_defines`) and ``extra``."""
+        tech = self.technique
+        defines = dict(self.defines)
+        if tech.blend == "opaque" and not tech.samples and not tech.passes and not self.writes_data:
+            # an opaque surface covers its pixel whatever alpha its maps hold (multi-pass
+            # methods write their own alpha per pass; alpha-to-coverage needs alpha)
+            defines["OUTPUT_OPAQUE"] = 1
+        if scene is not None:
+            defines.update(scene_defines(scene))
+            if "LIGHTING_PBR" not in defines:
+                defines.pop("ENVIRONMENT_LIGHT", None)  # only the glTF core samples the environment
+        defines.update(extra or {})
+        return ProgramRecipe(vertex=tech.vertex, fragment=tech.fragment, tess_control=tech.tess_control,
+                             tess_evaluation=tech.tess_evaluation, defines=tuple(sorted(defines.items())),
+                             chunks=tech.chunks)
 
 
 DATA_OUTPUTS = frozenset({"DEBUG_HIT_UV", "DEBUG_EXPLAIN"})

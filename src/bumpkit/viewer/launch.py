@@ -56,20 +56,19 @@ def run_viewer(options) -> int:
     return run_window(options)
 
 
-def demo_viewer_options(args):
-    """The demo's viewer: the ggsample09 scene split without / with bump mapping, turning;
-    ``args`` are ``bumpkit demo``'s (maps options, ``--size``, ``--output-dir`` for
-    screenshots)."""
-    from bumpkit.commands.scene_options import build_scene, check_inputs, input_paths
+def demo_viewer_options(*, scene, view_size, stage_name: str = "sphere", screenshot_dir=".", protect=()):
+    """The demo's viewer: ``scene`` (ggsample09's) split without / with bump mapping,
+    turning, in a view of ``view_size``; screenshots go to ``screenshot_dir``."""
+    from pathlib import Path
+
     from bumpkit.viewer.app import ViewerOptions
 
-    check_inputs(args)
-    return ViewerOptions(scene=build_scene(args), left=(DEMO_LEFT, {}), right=(DEMO_RIGHT, {}), split=True,
-                         view_size=tuple(args.size), stage_name=getattr(args, "mesh", None) or "sphere",
-                         screenshot_dir=args.output_dir, protect=tuple(input_paths(args)))
+    return ViewerOptions(scene=scene, left=(DEMO_LEFT, {}), right=(DEMO_RIGHT, {}), split=True,
+                         view_size=tuple(view_size), stage_name=stage_name, screenshot_dir=Path(screenshot_dir),
+                         protect=tuple(protect))
 
 
-def run_demo_viewer(args) -> int:
-    """``bumpkit demo`` in the viewer (see :func:`demo_viewer_options`)."""
-    require_display()  # before any work, as the other commands check OpenGL first
-    return run_viewer(demo_viewer_options(args))
+def run_demo_viewer(options) -> int:
+    """``bumpkit demo`` in the viewer (``options``: :func:`demo_viewer_options`)."""
+    require_display()
+    return run_viewer(options)

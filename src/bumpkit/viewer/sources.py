@@ -31,7 +31,8 @@ from bumpkit.errors import BumpkitError, InputError
 from bumpkit.mesh import Mesh
 from bumpkit.render.scene import Scene, SurfaceMaps
 
-MODEL_SUFFIXES = (".gltf", ".glb", ".obj")
+from bumpkit.validation import is_model_file as _is_model_name  # noqa: E402 - the one list of suffixes
+
 PRIMITIVE_PREFIX = "primitive:"
 STAGE_FIELDS = ("mesh", "camera", "turns_per_cycle", "base_model", "extras")
 """The scene fields a mesh choice sets; the others (maps, light, lighting) stay."""
@@ -83,9 +84,7 @@ def dropped_map_kind(path: Path) -> str:
 
 # --- meshes ----------------------------------------------------------------------------
 def is_model_file(path) -> bool:
-    import bumpkit.mesh
-
-    return Path(path).suffix.lower() in getattr(bumpkit.mesh, "MODEL_SUFFIXES", MODEL_SUFFIXES)
+    return _is_model_name(Path(path).name)
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,38 @@
+"""Scenes by keywords: the library's way to what ``bumpkit render`` draws, without the
+command line.
+
+A scene is chosen by a preset (technique + built-in material + stage + parameter values),
+which ``technique``, ``material``, ``mesh`` (a stage or a glTF / OBJ model file),
+``color`` / ``height`` / ``normal`` image files, ``params`` and a TOML ``scene_file``
+override piece by piece::
+
+    from bumpkit import scenes
+    from bumpkit.render import Renderer
+
+    built = scenes.build(preset="pom-shadows", material="bricks", params={"height_scale": 0.08})
+    wall = scenes.build(mesh="wall.glb", technique="pom", height="bricks_height.png")
+    with Renderer(size=(640, 480)) as renderer:
+        picture = built.render(renderer)           # (H, W, 4) uint8, straight alpha
+
+* :func:`request` checks every choice at once (names, values, the scene file, the
+  technique's parameters) and reads nothing else; :meth:`SceneRequest.build` reads the
+  maps or the model and returns a :class:`Built` scene: ``scene``, ``technique``,
+  ``params``, ``binding`` (the parameters resolved once), ``phase``. :func:`build` does both.
+* :func:`surface_maps` is a built-in material with image files in place of its maps;
+  :func:`read_scene_file` a checked scene file; :func:`technique_values` a preset's
+  technique and values with settings applied.
+
+Every problem is a one-line :class:`~bumpkit.errors.InputError`; a parameter value the
+caller gave that its technique refuses is a :class:`ParameterError` (the command line's
+usage error). Importing this package does not import numpy.
+"""
+
+from bumpkit.scenes.files import SCENE_KEYS, read_scene_file
+from bumpkit.scenes.maps import surface_maps
+from bumpkit.scenes.request import DEFAULT_NZ, DEFAULT_PRESET, Built, SceneRequest, build, request
+from bumpkit.scenes.settings import ParameterError, checked_settings, technique_values
+
+__all__ = [
+    "DEFAULT_NZ", "DEFAULT_PRESET", "SCENE_KEYS", "Built", "ParameterError", "SceneRequest", "build",
+    "checked_settings", "read_scene_file", "request", "surface_maps", "technique_values",
+]

@@ -1,0 +1,74 @@
+"""Scene files: a scene written down in TOML, each key the command line's option of the
+same name, checked by the same function (:mod:`bumpkit.validation`)::
+
+    preset = "normal-map"
+    material = "bricks"
+    time = 0.25
+    view = [30, 20]           # or "30,20"; with distance, fov, camera (model files)
+    environment = "none"      # default | none | FILE.hdr
+    background = "color"      # color | env
+    [params]
+    normal_scale = 2.0
+    light_eye = [3.0, 3.0, 2.0]
+
+The ``[params]`` are checked against the technique the scene is drawn with, when that is
+known (:func:`bumpkit.scenes.request`).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from bumpkit import validation
+from bumpkit.errors import InputError
+from bumpkit.scenes import choices
+
+SCENE_CHECKS = {
+    "preset": choices.preset_name, "technique": choices.technique_name, "material": choices.material_name,
+    "normal_format": validation.normal_format, "nz": validation.nz, "time": validation.phase,
+    "seconds": validation.seconds, "environment": validation.environment, "background": validation.background,
+    "view": validation.view, "distance": validation.distance, "fov": validation.field_of_view,
+    "camera": validation.camera_index,
+}
+"""The scene file's keys (besides ``mesh`` and ``[params]``) and their checks: the ones the
+command line's options use."""
+
+SCENE_KEYS = frozenset({*SCENE_CHECKS, "mesh", "params"})
+"""Every key a scene file may have."""
+
+
+def read_scene_file(path: str | Path, *, primitives: bool = False) -> dict:
+    """A scene file's settings, each checked as its option is; ``[params]`` comes back as
+    a dict, unchecked (the technique checks it). A problem is one line naming the file
+    (:class:`~bumpkit.errors.InputError`). ``primitives``: ``mesh`` may be the viewer's
+    ``primitive:NAME``."""
+    import tomllib
+
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise InputError(f"{path}: scene file not found") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"{path}: cannot read the scene file: {exc}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"{path}: not valid TOML: {exc}") from None
+    unknown = sorted(set(data) - SCENE_KEYS)
+    if unknown:
+        raise InputError(f"{path}: unknown key {unknown[0]!r} (keys: {', '.join(sorted(SCENE_KEYS))})")
+    if "time" in data and "seconds" in data:
+        raise InputError(f"{path}: give time or seconds, not both")
+    checked = {}
+    try:
+        for key, value in data.items():
+            if key == "params":
+                if not isinstance(value, dict):
+                    raise InputError("[params] must be a table of NAME = value")
+                checked[key] = dict(value)
+            elif key == "mesh":
+                checked[key] = choices.mesh_name(validation.name(value, "mesh"), primitives=primitives)
+            else:
+                checked[key] = SCENE_CHECKS[key](value)
+    except InputError as err:
+        raise InputError(f"{path}: {err}") from None
+    return checked

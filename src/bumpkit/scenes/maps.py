@@ -1,0 +1,92 @@
+"""The maps a scene is textured with: a built-in material, with any map the user gives in
+its place (``color``, ``height``, ``normal`` image files)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from bumpkit.errors import InputError
+
+if TYPE_CHECKING:
+    from bumpkit.render.scene import SurfaceMaps
+
+MAP_KINDS = (("color", "colour map"), ("height", "height map"), ("normal", "normal map"))
+"""The maps a user may give, and what a message calls each."""
+
+
+def check_map_files(*, color=None, height=None, normal=None) -> None:
+    """Each given map file exists and is a file (one line naming it otherwise)."""
+    from bumpkit.validation import require_file
+
+    given = {"color": color, "height": height, "normal": normal}
+    for key, what in MAP_KINDS:
+        require_file(given[key], what)
+
+
+def read_height_file(path: Path):
+    """(H, W) float32 heights from an image file (a colour image as its luminance, Rec.
+    709, unless R = G = B); a file that looks like a normal map is refused, naming the
+    option and the command that makes heights from it."""
+    from bumpkit.io import load_image, read_height
+    from bumpkit.io.map_kinds import looks_like_height_map, looks_like_normal_map, preview
+
+    probe = preview(load_image(path))
+    if looks_like_normal_map(probe) and not looks_like_height_map(probe):
+        raise InputError(f"{path}: this looks like a normal map (bluish, unit vectors), not a height map; "
+                         f"give it with --normal, or make heights with: bumpkit bake height {path} -o HEIGHT.png")
+    return read_height(path)
+
+
+def read_normal_file(path: Path, heights=None):
+    """(H, W, 4) float32: a tangent-space normal map file decoded to signed vectors
+    (``2 c - 1``), alpha the ``heights`` where their size agrees (else 0); a grey file
+    is refused as a height map."""
+    import numpy as np
+
+    from bumpkit.io import read_image
+    from bumpkit.io.map_kinds import looks_like_height_map
+
+    normal = read_image(path, channels=4)  # grey files come back with R = G = B
+    if looks_like_height_map(normal):
+        raise InputError(f"{path}: this is a grey image, a height map rather than a normal map; "
+                         f"give it with --height, or bake one with: bumpkit bake normal {path} -o NORMAL.png")
+    # each map is read once into its final array and converted in place: a map needs
+    # its decoded samples and itself, never a float copy of the file beside it
+    rgb = normal[..., :3]
+    rgb *= np.float32(2.0)
+    rgb -= np.float32(1.0)
+    normal[..., 3] = heights if heights is not None and heights.shape == normal.shape[:2] else 0.0
+    return normal
+
+
+def surface_maps(material: str = "planet", *, color: str | Path | None = None, height: str | Path | None = None,
+                 normal: str | Path | None = None) -> SurfaceMaps:
+    """The built-in ``material``'s maps with the given image files in their place.
+
+    ``color`` (PNG/TGA/JPEG, alpha = coverage), ``height`` (heights in 0..1; a given
+    height drops the material's normal map, which no longer matches it) and ``normal``
+    (a +Y-up tangent-space normal map; its alpha gets the heights where sizes agree). The
+    map set's name lists the files. Bad files are one-line
+    :class:`~bumpkit.errors.InputError`\\ s naming them.
+    """
+    from dataclasses import replace
+
+    from bumpkit.io import read_image
+    from bumpkit.render.library import material as builtin
+
+    base = builtin(material)
+    changes, names = {}, []
+    if color is not None:
+        changes["color"] = read_image(Path(color), channels=4)
+        names.append(Path(color).name)
+    if height is not None:
+        changes["height"] = read_height_file(Path(height))
+        changes["normal"] = None  # a given normal map no longer matches the new heights
+        names.append(Path(height).name)
+    if normal is not None:
+        changes["normal"] = read_normal_file(Path(normal), changes.get("height", base.height))
+        names.append(Path(normal).name)
+    if names:
+        changes["name"] = "+".join(names)
+    return replace(base, **changes) if changes else base
