@@ -117,7 +117,8 @@ def test_technique_option_draws_the_first_mesh_and_settings_follow_it(tmp_path, 
     assert visible_columns(image, "left") / width == pytest.approx(0.7, abs=0.03)
     code, _, err = run(capsys, "render", "--mesh", two_quads(tmp_path), "--technique", "phong", "--size", SIZE, *HEAD_ON,
                        "-o", tmp_path / "p.png", "--set", "cube_size=8")
-    assert code == 2 and "(phong, material:Glass: no own parameters;" in err  # techniques grouped by parameters
+    # techniques grouped by parameters; phong drawn on the MASK material keeps its cutout
+    assert code == 2 and "(phong: alpha_threshold; material:Glass: no own parameters;" in err
 
 
 def test_viewer_checks_settings_against_the_technique_it_draws(tmp_path):

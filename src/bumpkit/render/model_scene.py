@@ -119,8 +119,10 @@ def material_maps(material) -> SurfaceMaps:
     gloss = material.gloss_texture.single().astype(np.float32) if material.gloss_texture is not None else None
     mr = material.metallic_roughness_texture
     metallic_roughness = as_rgba(mr.image).astype(np.float32) if mr is not None else None
-    height = (material.bump_texture.single().astype(np.float32) if material.bump_texture is not None
-              else np.zeros((1, 1), np.float32))
+    # the heights the parallax family marches and the bump family derives slopes from:
+    # the displacement map (MTL disp) where there is one, else the bump map (MTL bump)
+    heights = material.displacement_texture or material.bump_texture
+    height = heights.single().astype(np.float32) if heights is not None else np.zeros((1, 1), np.float32)
     emission, linear_emission = _emission(material)
     occlusion = None
     if material.occlusion_texture is not None:
@@ -139,24 +141,21 @@ def material_maps(material) -> SurfaceMaps:
                        occlusion=occlusion, color_wrap=wrap_s, color_wrap_t=wrap_t if wrap_t != wrap_s else None, color_filter=filt)
 
 
-def material_technique(material) -> Technique:
-    """A technique made of the chunks the material's maps call for."""
+def material_parts(material) -> tuple[list[tuple[str, tuple]], tuple[str, ...], str]:
+    """(chunks with the parameters each brings, features, blend) that the material's maps
+    call for."""
     from bumpkit.techniques.ggsample09 import NORMAL_SCALE
-    from bumpkit.techniques.materials import THRESHOLD
+    from bumpkit.techniques.materials import GLOSS_PARAMETERS, THRESHOLD
 
-    chunks = ["chunks/albedo_map.frag.glsl"]
-    parameters = []
+    parts: list[tuple[str, tuple]] = [("chunks/albedo_map.frag.glsl", ())]
     blend = "opaque"
     if material.alpha_mode == "MASK":
-        chunks.append("chunks/alpha_cutout.frag.glsl")
-        parameters.append(THRESHOLD)
+        parts.append(("chunks/alpha_cutout.frag.glsl", (THRESHOLD,)))
     elif material.alpha_mode == "BLEND":
         blend = "alpha"
-    from bumpkit.techniques.materials import GLOSS_PARAMETERS
-
     features = []
     if material.lighting == "pbr":  # glTF metallic-roughness: one chunk for either core
-        chunks.append("chunks/gltf_material.frag.glsl")
+        parts.append(("chunks/gltf_material.frag.glsl", ()))
         if material.occlusion_texture is not None:
             features.append("MATERIAL_OCCLUSION")
         if material.emissive_texture is not None or any(material.emissive):
@@ -165,20 +164,66 @@ def material_technique(material) -> Technique:
         features.append("MATERIAL_UNLIT")
     else:
         if material.specular_texture is not None:
-            chunks.append("chunks/specular_map.frag.glsl")
+            parts.append(("chunks/specular_map.frag.glsl", ()))
         if material.gloss_texture is not None:
-            chunks.append("chunks/gloss_map.frag.glsl")
-            parameters.extend(GLOSS_PARAMETERS)
+            parts.append(("chunks/gloss_map.frag.glsl", GLOSS_PARAMETERS))
     if material.normal_texture is not None:
-        chunks.append("chunks/normal_map.frag.glsl")
-        parameters.append(NORMAL_SCALE)
+        parts.append(("chunks/normal_map.frag.glsl", (NORMAL_SCALE,)))
+    return parts, tuple(features), blend
+
+
+def material_technique(material) -> Technique:
+    """A technique made of the chunks the material's maps call for."""
+    parts, features, blend = material_parts(material)
     return Technique(name=f"material:{material.name}", title=f"material {material.name}", section="§2-§5",
-                     summary="a loaded model's material", chunks=tuple(chunks), parameters=tuple(parameters),
-                     features=tuple(features), family="model", blend=blend)
+                     summary="a loaded model's material", chunks=tuple(c for c, _ in parts),
+                     parameters=tuple(p for _, params in parts for p in params),
+                     features=features, family="model", blend=blend)
 
 
-MATERIAL_CORE_VALUES = ("lighting", "metallic", "roughness")
-"""What a material gives a catalogue technique drawn in its place (``--technique``)."""
+def chunk_slot(chunk: str) -> str | None:
+    """The stage slot a chunk fills (its ``#define STAGE_X function``), or None."""
+    import re
+
+    from bumpkit.gl.shader_source import package_shader_text
+
+    found = re.search(r"^#define\s+(STAGE_[A-Z_]+)\s+[A-Za-z_]", package_shader_text(chunk), re.MULTILINE)
+    return found.group(1) if found else None
+
+
+TECHNIQUE_DECIDES = ("STAGE_NORMAL",)
+"""Slots a catalogue technique keeps as it is on a model: its shading normal is the
+technique's (a normal map only where the technique reads one)."""
+
+
+def technique_on_material(technique: Technique, material) -> Technique:
+    """A catalogue technique drawing a model's material: the technique's chunks, and the
+    material's own in the stage slots the technique leaves free (glTF's metallic-roughness,
+    occlusion and emission; OBJ's specular and gloss maps; a MASK cutout), so the
+    material's maps are kept and both are lit by the one lighting core
+    (``common/shading_frame.glsl``). A BLEND material makes an opaque technique blend. The
+    name, family and parameters are the technique's, with the material chunks' own added."""
+    from dataclasses import replace as with_fields
+
+    parts, own_features, own_blend = material_parts(material)
+    taken = {chunk_slot(c) for c in technique.chunks} | set(TECHNIQUE_DECIDES)
+    added = [(c, params) for c, params in parts if c not in technique.chunks and chunk_slot(c) not in taken]
+    # before the debug outputs, which read the finished surface
+    at = next((k for k, c in enumerate(technique.chunks) if "/debug_" in c), len(technique.chunks))
+    chunks = (*technique.chunks[:at], *(c for c, _ in added), *technique.chunks[at:])
+    names = {p.name for p in technique.parameters}
+    parameters = technique.parameters + tuple(p for _, params in added for p in params if p.name not in names)
+    features = technique.features + tuple(f for f in own_features if f not in technique.features)
+    blend = technique.blend
+    if own_blend == "alpha" and blend == "opaque" and not technique.passes and not technique.samples:
+        blend = "alpha"
+    return with_fields(technique, chunks=chunks, parameters=parameters, features=features, blend=blend)
+
+
+def material_values_for(technique: Technique, material) -> dict:
+    """The material's parameter values that ``technique`` has: its lighting core, factors
+    and light (:func:`material_params`), so that the technique is lit as the material is."""
+    return {k: v for k, v in material_params(material).items() if _has_parameter(technique, k)}
 
 
 def material_params(material) -> dict:
@@ -212,7 +257,7 @@ def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique
     object, the others static extras with their own techniques.
 
     ``technique`` (a catalogue name) draws the first mesh instead of its material's
-    technique. ``view`` (a :class:`~bumpkit.render.framing.ViewRequest`) chooses the
+    technique, on its material (:func:`technique_on_material`) and with its tangent frame. ``view`` (a :class:`~bumpkit.render.framing.ViewRequest`) chooses the
     camera; by default the file's first camera or the three-quarter orbit. ``settings`` (``(NAME, VALUE)`` pairs: ``--set``, a scene file's [params])
     go to every object whose technique has the parameter (:func:`apply_settings`).
     ``allow_external_files`` is :func:`~bumpkit.mesh.load_model`'s.
@@ -222,10 +267,12 @@ def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique
     from bumpkit.techniques import get_technique
 
     model = load_model(path, allow_external_files=allow_external_files)
+    chosen = get_technique(technique) if technique is not None else None
     objects, maps_of = [], {}  # (mesh, material, maps) per object; one map set per material
-    for mesh, index in model.meshes:
+    for k, (mesh, index) in enumerate(model.meshes):
         material = model.materials[index]
-        if material.needs_tangents:
+        # the first mesh drawn with a catalogue technique gets its MikkTSpace frame too
+        if material.needs_tangents or (k == 0 and chosen is not None and chosen.needs_tangents):
             mesh = ensure_tangents(mesh, source=path)
         if mesh.colors is not None:
             mesh = replace(mesh, colors=material.vertex_alpha(mesh.colors))
@@ -236,10 +283,12 @@ def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique
         raise InputError(f"{path}: the model has no triangles to draw")
     techniques = [material_technique(material) for _, material, _ in objects]
     values = [material_params(material) for _, material, _ in objects]
-    if technique is not None:
-        # a catalogue technique in the material's place keeps the material's lighting core and factors
-        core = {k: v for k, v in values[0].items() if k in MATERIAL_CORE_VALUES}
-        techniques[0], values[0] = get_technique(technique), core
+    if chosen is not None:
+        # a catalogue technique in the material's place keeps the material's maps, lighting
+        # core and factors
+        material = objects[0][1]
+        techniques[0] = technique_on_material(chosen, material)
+        values[0] = material_values_for(techniques[0], material)
     values = apply_settings(path, list(zip(techniques, values)), settings)
     from bumpkit.render.framing import model_camera
 

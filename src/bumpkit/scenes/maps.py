@@ -60,33 +60,46 @@ def read_normal_file(path: Path, heights=None):
     return normal
 
 
-def surface_maps(material: str = "planet", *, color: str | Path | None = None, height: str | Path | None = None,
-                 normal: str | Path | None = None) -> SurfaceMaps:
-    """The built-in ``material``'s maps with the given image files in their place.
+def with_map_files(maps: SurfaceMaps, *, color: str | Path | None = None, height: str | Path | None = None,
+                   normal: str | Path | None = None) -> SurfaceMaps:
+    """``maps`` with the given image files in place of its maps.
 
-    ``color`` (PNG/TGA/JPEG, alpha = coverage), ``height`` (heights in 0..1; a given
-    height drops the material's normal map, which no longer matches it) and ``normal``
-    (a +Y-up tangent-space normal map; its alpha gets the heights where sizes agree). The
-    map set's name lists the files. Bad files are one-line
-    :class:`~bumpkit.errors.InputError`\\ s naming them.
+    ``color`` (PNG/TGA/JPEG, alpha = coverage; a model's linear-light copy goes with the
+    map it was made from), ``height`` (heights in 0..1; a given height drops the normal
+    map, which no longer matches it) and ``normal`` (a +Y-up tangent-space normal map; its
+    alpha gets the heights where sizes agree). The map set's name lists the files. Bad
+    files are one-line :class:`~bumpkit.errors.InputError` errors naming them.
     """
     from dataclasses import replace
 
     from bumpkit.io import read_image
-    from bumpkit.render.library import material as builtin
 
-    base = builtin(material)
     changes, names = {}, []
     if color is not None:
         changes["color"] = read_image(Path(color), channels=4)
+        changes["linear_color"] = None  # decoded from the new map when the glTF core needs it
+        changes["uv_transforms"] = {k: v for k, v in maps.uv_transforms.items() if k != "color"}
         names.append(Path(color).name)
     if height is not None:
         changes["height"] = read_height_file(Path(height))
         changes["normal"] = None  # a given normal map no longer matches the new heights
+        changes["uv_transforms"] = {k: v for k, v in changes.get("uv_transforms", maps.uv_transforms).items()
+                                    if k != "normal"}
         names.append(Path(height).name)
     if normal is not None:
-        changes["normal"] = read_normal_file(Path(normal), changes.get("height", base.height))
+        changes["normal"] = read_normal_file(Path(normal), changes.get("height", maps.height))
+        changes["uv_transforms"] = {k: v for k, v in changes.get("uv_transforms", maps.uv_transforms).items()
+                                    if k != "normal"}
         names.append(Path(normal).name)
     if names:
         changes["name"] = "+".join(names)
-    return replace(base, **changes) if changes else base
+    return replace(maps, **changes) if changes else maps
+
+
+def surface_maps(material: str = "planet", *, color: str | Path | None = None, height: str | Path | None = None,
+                 normal: str | Path | None = None) -> SurfaceMaps:
+    """The built-in ``material``'s maps with the given image files in their place
+    (:func:`with_map_files`)."""
+    from bumpkit.render.library import material as builtin
+
+    return with_map_files(builtin(material), color=color, height=height, normal=normal)

@@ -162,6 +162,13 @@ class SceneRequest:
             path, aspect=aspect, settings=list(self.file_settings),
             technique=self.technique.name if self.technique is not None else None,
             allow_external_files=self.allow_external_files, view=self.view)
+        if self.map_files:
+            # the files take the place of the first mesh's maps (its material's own stay on
+            # the others): a height feeds the technique drawn with --technique
+            from bumpkit.scenes.maps import with_map_files
+
+            scene = replace(scene, maps=with_map_files(scene.maps, color=self.color, height=self.height,
+                                                       normal=self.normal))
         if not self.settings:
             return scene, technique, params
         drawn = [(technique, params)] + [(get_technique(o.technique) if isinstance(o.technique, str) else o.technique,
@@ -268,6 +275,9 @@ def request(*, preset: str | None = None, technique: str | None = None, material
         view=view_value, allow_external_files=bool(allow_external_files))
     if materials and out.model is not None and not out.model.is_file():
         raise InputError(f"{out.model}: model file not found")
+    if materials and out.model is not None and out.height is not None and technique_value is None:
+        raise InputError(f"{out.height}: a model's materials read no height map; draw it with a technique that does "
+                         "(--technique pom, relief, parallax, displacement, height-bump ...)")
     if out.model is None or not materials:
         # a preset's scene: the technique and every value are checked now, before any work
         from bumpkit.scenes.settings import technique_values
