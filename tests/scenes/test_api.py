@@ -137,14 +137,20 @@ def test_the_api_and_the_command_line_draw_the_same_picture(renderer, tmp_path, 
 
 
 def test_a_sampler_without_a_unit_is_an_error_not_a_read_of_unit_0(renderer):
-    """A program declaring a sampler the unit table lacks is refused when drawn."""
+    """A program of bumpkit's declaring a sampler the unit table lacks is refused when drawn;
+    a student's program (Renderer.draw) reads unit 0 as the original program would."""
+    from bumpkit.errors import ShaderCompileError
+
     vertex = "#version 410 core\nin vec4 pv;\nuniform mat4 mc;\nvoid main() { gl_Position = mc * pv; }\n"
     fragment = ("#version 410 core\nuniform sampler2D mystery_map;\nout vec4 fc;\n"
                 "void main() { fc = texture(mystery_map, vec2(0.5)); }\n")
     program = renderer.ctx.program(vertex_shader=vertex, fragment_shader=fragment)
+    scene = scenes.build(preset="phong").scene
     try:
-        with pytest.raises(InputError, match="the program declares the sampler 'mystery_map', which has no texture unit"):
-            renderer.draw(program, scenes.build(preset="phong").scene, 0.0)
+        with pytest.raises(ShaderCompileError, match="the program declares the sampler 'mystery_map', which has no texture unit"):
+            renderer.draw_data(program, scene, 0.0)
+        renderer.draw(program, scene, 0.0)  # the student's path: unit 0, the colour map
+        assert renderer.read()[..., 3].max() > 0
     finally:
         renderer.forget(program)
         program.release()

@@ -31,7 +31,7 @@ from typing import Iterator
 
 import numpy as np
 
-from bumpkit.errors import InputError
+from bumpkit.errors import InputError, ShaderCompileError
 from bumpkit.gl.context import create_headless_context, make_current, release_context
 from bumpkit.gl.lru import DeathWatch, LruCache
 from bumpkit.gl.programs import DEFAULT_PROGRAM_BUDGET, ProgramCache
@@ -97,6 +97,7 @@ class _ProgramState:
     program: object
     members: frozenset
     vaos: dict = field(default_factory=dict)
+    samplers_checked: bool = False
 
     def drop_mesh(self, mesh_id: int) -> None:
         vao = self.vaos.pop(mesh_id, None)
@@ -120,6 +121,9 @@ class _Draw:
     uniforms: dict
     texture_options: dict
     ggsample09_only: bool = False  # bind only ggsample09's interface (a student's program)
+    # refuse a sampler without a unit (bumpkit's programs); a student's program (draw) keeps
+    # GL's default, unit 0, as the original ggsample09 would give it
+    strict_samplers: bool = True
     double_sided: bool = False     # no back-face culling (glTF doubleSided)
     patches: bool = False  # tessellated: drawn as 3-vertex patches
 
@@ -291,9 +295,7 @@ class Renderer:
     def _program_state(self, program) -> _ProgramState:
         state = self._program_states.get(id(program))
         if state is None or state.program is not program:  # held, so its id is not reused
-            members = frozenset(program)
-            check_samplers(program, members)
-            state = _ProgramState(program, members)
+            state = _ProgramState(program, frozenset(program))
             self._program_states.put(id(program), state)
         return state
 
@@ -469,7 +471,11 @@ class Renderer:
         # ggsample09's products in its order and float32: mw = mv · model, mc = mp · mw,
         # mg = mw.normal() (so a student's shader gets the original's uniforms exactly)
         model_view = multiply(scene.camera.view(), item.model)
-        active = self.members(program)
+        state = self._program_state(program)
+        active = state.members
+        if item.strict_samplers and not state.samplers_checked:
+            check_samplers(program, active)
+            state.samplers_checked = True
         matrices = {
             "mw": gl_matrix(model_view),
             "mc": gl_matrix(multiply(scene.camera.projection(self.aspect), model_view)),
@@ -521,13 +527,16 @@ class Renderer:
         framebuffer, cleared first (no static objects: ggsample09's frame exactly).
 
         Every sampler the program declares is bound to its unit (``SAMPLER_UNITS``) with
-        the scene's texture; ``texture_options`` maps a sampler name to build options.
+        the scene's texture; ``texture_options`` maps a sampler name to build options. A
+        sampler the table lacks keeps GL's default, unit 0, as in the original program (a
+        student's shader runs as it would there); :meth:`render` and :meth:`draw_data`
+        refuse one (:func:`check_samplers`).
         """
         model = scene.model(phase)  # checks the time before the frame is cleared
         with self._frame():
             self._begin(self.fbo, scene)
             item = _Draw(program, scene.mesh, self.scene_textures(scene), model, dict(uniforms or {}),
-                         dict(texture_options or {}), patches=patches)
+                         dict(texture_options or {}), patches=patches, strict_samplers=False)
             self._issue(item, scene, phase)
 
     def draw_data(self, program, scene: Scene, phase: float, uniforms: dict | None = None,
@@ -793,7 +802,8 @@ _SAMPLER_GL_TYPES = frozenset((*range(0x8B5D, 0x8B65), *range(0x8DC0, 0x8DC6), *
 def check_samplers(program, members=None) -> None:
     """Refuse a program that declares a sampler :data:`~bumpkit.gl.textures.SAMPLER_UNITS`
     has no unit for: unbound, it would silently read whatever is on unit 0 (the colour
-    map). One-line :class:`InputError` naming the sampler and the table's names."""
+    map). One-line :class:`~bumpkit.errors.ShaderCompileError` naming the sampler and the
+    table's names (a program's fault, not a value's)."""
     import moderngl
 
     for name in sorted(members if members is not None else frozenset(program)):
@@ -801,7 +811,7 @@ def check_samplers(program, members=None) -> None:
         if isinstance(member, moderngl.Uniform) and member.gl_type in _SAMPLER_GL_TYPES:
             base = name.split("[", 1)[0]
             if base not in SAMPLER_UNITS:
-                raise InputError(f"the program declares the sampler {base!r}, which has no texture unit "
+                raise ShaderCompileError(f"the program declares the sampler {base!r}, which has no texture unit "
                                  f"(samplers: {', '.join(SAMPLER_UNITS)}; bumpkit.gl.textures.SAMPLER_UNITS)")
 
 

@@ -27,12 +27,24 @@ caller gave that its technique refuses is a :class:`ParameterError` (the command
 usage error). Importing this package does not import numpy.
 """
 
-from bumpkit.scenes.files import SCENE_KEYS, read_scene_file
-from bumpkit.scenes.maps import surface_maps
-from bumpkit.scenes.request import DEFAULT_NZ, DEFAULT_PRESET, Built, SceneRequest, build, request
-from bumpkit.scenes.settings import ParameterError, checked_settings, technique_values
+import importlib
 
-__all__ = [
-    "DEFAULT_NZ", "DEFAULT_PRESET", "SCENE_KEYS", "Built", "ParameterError", "SceneRequest", "build",
-    "checked_settings", "read_scene_file", "request", "surface_maps", "technique_values",
-]
+_HOMES = {
+    "SCENE_KEYS": "files", "read_scene_file": "files", "surface_maps": "maps", "DEFAULT_NZ": "assembly",
+    "DEFAULT_PRESET": "assembly", "Built": "assembly", "SceneRequest": "assembly", "build": "assembly",
+    "request": "assembly", "ParameterError": "settings", "checked_settings": "settings", "technique_values": "settings",
+}
+"""Where each public name lives; a submodule is imported when a name of it is first used,
+so a command imports only what it needs."""
+
+__all__ = sorted(_HOMES)
+
+
+def __getattr__(name: str):
+    if name in _HOMES:
+        return getattr(importlib.import_module(f"bumpkit.scenes.{_HOMES[name]}"), name)
+    raise AttributeError(f"module 'bumpkit.scenes' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted([*globals(), *_HOMES])

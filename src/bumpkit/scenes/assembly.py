@@ -235,11 +235,14 @@ def request(*, preset: str | None = None, technique: str | None = None, material
     Every problem is a one-line :class:`~bumpkit.errors.InputError` (the scene file's name
     it); map and model files are read by :meth:`SceneRequest.build`.
     """
-    from bumpkit.scenes.files import read_scene_file
     from bumpkit.techniques import get_preset, get_technique
 
     scene_path = _path(scene_file)
-    data = read_scene_file(scene_path, primitives=primitives) if scene_path is not None else {}
+    data = {}
+    if scene_path is not None:
+        from bumpkit.scenes.files import read_scene_file
+
+        data = read_scene_file(scene_path, primitives=primitives)
 
     def chosen(key, given):
         return given if given is not None else data.get(key)
