@@ -267,7 +267,9 @@ def environment(value) -> str:
 
 def background(value) -> str:
     """What shows behind the scene, as the Scene takes it: ``color`` or ``env``
-    (``environment``)."""
+    (``environment``, also taken)."""
+    if value in BACKGROUNDS.values():  # the Scene's own word (environment) is taken as it is
+        return value
     return BACKGROUNDS[choice(value, "background", BACKGROUNDS)]
 
 

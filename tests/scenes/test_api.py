@@ -154,3 +154,25 @@ def test_a_sampler_without_a_unit_is_an_error_not_a_read_of_unit_0(renderer):
     finally:
         renderer.forget(program)
         program.release()
+
+
+def test_a_scene_files_camera_and_look_keys_are_the_options(tmp_path, capsys):
+    """``view``, ``fov``, ``distance``, ``environment`` and ``background`` in a scene file draw
+    what the options of the same names draw."""
+    from bumpkit.cli import main
+
+    scene = tmp_path / "look.toml"
+    scene.write_text('preset = "phong"\nview = "25,15"\nfov = 35\ndistance = 6\nenvironment = "default"\n'
+                     'background = "env"\n[params]\nlighting = "pbr"\n', encoding="utf-8")
+    size = ["--size", f"{SIZE[0]}x{SIZE[1]}"]
+    pictures = {}
+    for name, argv in (("file", ["--scene", str(scene)]),
+                       ("options", ["--preset", "phong", "--view", "25,15", "--fov", "35", "--distance", "6",
+                                    "--environment", "default", "--background", "env", "--lighting", "pbr"]),
+                       ("plain", ["--preset", "phong", "--lighting", "pbr"])):
+        out = tmp_path / f"{name}.png"
+        assert main(["render", *argv, *size, "-o", str(out)]) == 0, capsys.readouterr().err
+        pictures[name] = np.asarray(Image.open(out))
+    np.testing.assert_array_equal(pictures["file"], pictures["options"])
+    assert (pictures["file"][..., 3] == 255).all(), "the environment fills the background"
+    assert np.abs(pictures["file"].astype(int) - pictures["plain"]).mean() > 5, "the keys moved the camera"

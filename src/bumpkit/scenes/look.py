@@ -33,8 +33,7 @@ def with_look(scene, *, environment=None, background: str | None = None):
     from bumpkit import validation
 
     env = environment_choice(environment)
-    chosen = scene.background if background is None else (
-        background if background in validation.BACKGROUNDS.values() else validation.background(background))
+    chosen = scene.background if background is None else validation.background(background)
     if chosen == "environment" and env is None:
         raise InputError("--background env needs an environment (not --environment none)")
     return replace(scene, environment=env, background=chosen)

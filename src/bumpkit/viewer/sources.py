@@ -56,18 +56,20 @@ def builtin_material(name: str) -> SurfaceMaps:
 
 
 def with_color_file(maps: SurfaceMaps, path: Path) -> SurfaceMaps:
-    """``maps`` with its colour map read from ``path`` (grey is copied to R, G, B)."""
-    from bumpkit.io import read_image
+    """``maps`` with its colour map read from ``path`` (grey is copied to R, G, B), as
+    every way in reads one (:func:`bumpkit.scenes.maps.with_map_files`)."""
+    from bumpkit.scenes.maps import with_map_files
 
-    return replace(maps, color=read_image(path, channels=4), name=f"{maps.name} + colour {Path(path).name}")
+    return replace(with_map_files(maps, color=path), name=f"{maps.name} + colour {Path(path).name}")
 
 
 def with_height_file(maps: SurfaceMaps, path: Path) -> SurfaceMaps:
-    """``maps`` with its height map read from ``path`` (colour images as their luminance);
-    a normal map given with the old heights no longer fits and is dropped."""
-    from bumpkit.io import read_height
+    """``maps`` with its height map read from ``path`` (colour images as their luminance;
+    a normal map is refused); a normal map given with the old heights no longer fits and
+    is dropped (:func:`bumpkit.scenes.maps.with_map_files`)."""
+    from bumpkit.scenes.maps import with_map_files
 
-    return replace(maps, height=read_height(path), normal=None, name=f"{maps.name} + height {Path(path).name}")
+    return replace(with_map_files(maps, height=path), name=f"{maps.name} + height {Path(path).name}")
 
 
 def dropped_map_kind(path: Path) -> str:
