@@ -176,3 +176,13 @@ def test_a_scene_files_camera_and_look_keys_are_the_options(tmp_path, capsys):
     np.testing.assert_array_equal(pictures["file"], pictures["options"])
     assert (pictures["file"][..., 3] == 255).all(), "the environment fills the background"
     assert np.abs(pictures["file"].astype(int) - pictures["plain"]).mean() > 5, "the keys moved the camera"
+
+
+@pytest.mark.parametrize("argv", [["compare", "normal-map", "phong"], ["demo", "--no-view"]])
+def test_commands_of_presets_on_stages_refuse_a_model_in_one_line(tmp_path, capsys, argv):
+    from bumpkit.cli import main
+
+    code = main([*argv, "--mesh", str(MODEL), *(["-o", str(tmp_path / "c.png")] if argv[0] == "compare" else
+                                                ["--output-dir", str(tmp_path)])])
+    err = capsys.readouterr().err
+    assert code == 1 and "draws on a built-in stage" in err and "--technique NAME" in err and err.count("\n") == 1

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.commands.scene_options import (
-    add_map_options, build_request, check_inputs, input_paths, parse_setting, scene_request,
+    add_map_options, build_request, check_inputs, input_paths, parse_setting, scene_request, stage_only,
 )
 
 
@@ -33,8 +33,8 @@ def register(sub) -> None:
 
 def _side(args, preset, settings):
     """One side's scene request: the preset with the maps options and its settings."""
-    return scene_request(args, preset=preset.name, technique=None, params=settings, scene_file=None, time=None,
-                         seconds=None)
+    return stage_only(scene_request(args, preset=preset.name, technique=None, params=settings, scene_file=None,
+                                    time=None, seconds=None), "compare")
 
 
 def _label(preset, technique: str, settings) -> str:

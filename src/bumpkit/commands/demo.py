@@ -16,7 +16,9 @@ import sys
 from pathlib import Path
 
 from bumpkit.commands.outputs import check_outputs
-from bumpkit.commands.scene_options import add_map_options, build_request, check_inputs, input_paths, scene_request
+from bumpkit.commands.scene_options import (
+    add_map_options, build_request, check_inputs, input_paths, scene_request, stage_only,
+)
 
 COMPARE_PHASE = 0.125
 """A phase that shows both continents and open sea under the highlight."""
@@ -123,8 +125,8 @@ def demo_viewer_options(args):
 
 def demo_scene(args):
     """The ggsample09 scene with the maps options (no preset, time or parameters of its own)."""
-    return build_request(scene_request(args, preset=None, technique=None, params=(), scene_file=None, time=None,
-                                       seconds=None)).scene
+    req = scene_request(args, preset=None, technique=None, params=(), scene_file=None, time=None, seconds=None)
+    return build_request(stage_only(req, "demo")).scene
 
 
 def _write_files(renderer, scene, args, sheet_path, mp4_path, gif_path, protect) -> int:

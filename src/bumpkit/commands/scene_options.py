@@ -154,6 +154,17 @@ def scene_request(args, **overrides) -> SceneRequest:
         return request(**choices)
 
 
+def stage_only(req: SceneRequest, command: str) -> SceneRequest:
+    """Refuse a model file for a command that draws presets on the built-in stages."""
+    from bumpkit.errors import InputError
+    from bumpkit.render.library import STAGES
+
+    if req.mesh is not None and req.mesh not in STAGES:
+        raise InputError(f"{req.mesh}: bumpkit {command} draws on a built-in stage ({', '.join(STAGES)}); "
+                         f"draw a model with: bumpkit render --mesh {req.mesh} --technique NAME")
+    return req
+
+
 def build_request(req: SceneRequest, *, aspect: float = 4.0 / 3.0) -> Built:
     """:meth:`SceneRequest.build`, a refused ``--set`` a usage error."""
     with usage_errors():
