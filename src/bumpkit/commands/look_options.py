@@ -39,20 +39,14 @@ def add_look_options(parser: argparse.ArgumentParser, *, camera: bool = True) ->
 def add_scene_look_options(parser: argparse.ArgumentParser) -> None:
     """``--environment`` and ``--background``: what the glTF core's image-based light is
     and what shows behind the scene (properties of the scene, not of a technique)."""
+    from bumpkit.validation import BACKGROUNDS
+
     group = parser.add_argument_group("environment")
     group.add_argument("--environment", default=None, metavar="FILE|default|none",
                        help="the pbr core's image-based light: an equirectangular .hdr or .exr file, default (the "
                             "built-in studio) or none (the directional light only)")
-    group.add_argument("--background", choices=("color", "env"), default=None,
+    group.add_argument("--background", choices=tuple(BACKGROUNDS), default=None,
                        help="behind the scene: color (the clear colour, alpha 0; default) or env (the environment, opaque)")
-
-
-def environment_paths(args) -> list:
-    """The environment file named, as an input to protect from being overwritten."""
-    from bumpkit.scenes.look import environment_path
-
-    path = environment_path(getattr(args, "environment", None))
-    return [path] if path is not None else []
 
 
 def _checked(check, name: str):
