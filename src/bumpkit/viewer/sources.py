@@ -32,7 +32,8 @@ from bumpkit.errors import BumpkitError, InputError
 from bumpkit.mesh import Mesh
 from bumpkit.render.scene import Scene, SurfaceMaps
 
-MODEL_SUFFIXES = (".gltf", ".glb", ".obj")
+from bumpkit.validation import is_model_file as _is_model_name  # noqa: E402 - the one list of suffixes
+
 PRIMITIVE_PREFIX = "primitive:"
 STAGE_FIELDS = ("mesh", "camera", "turns_per_cycle", "base_model", "extras")
 """The scene fields a mesh choice sets; the others (maps, light, lighting) stay."""
@@ -56,18 +57,20 @@ def builtin_material(name: str) -> SurfaceMaps:
 
 
 def with_color_file(maps: SurfaceMaps, path: Path) -> SurfaceMaps:
-    """``maps`` with its colour map read from ``path`` (grey is copied to R, G, B)."""
-    from bumpkit.io import read_image
+    """``maps`` with its colour map read from ``path`` (grey is copied to R, G, B), as
+    every way in reads one (:func:`bumpkit.scenes.maps.with_map_files`)."""
+    from bumpkit.scenes.maps import with_map_files
 
-    return replace(maps, color=read_image(path, channels=4), name=f"{maps.name} + colour {Path(path).name}")
+    return replace(with_map_files(maps, color=path), name=f"{maps.name} + colour {Path(path).name}")
 
 
 def with_height_file(maps: SurfaceMaps, path: Path) -> SurfaceMaps:
-    """``maps`` with its height map read from ``path`` (colour images as their luminance);
-    a normal map given with the old heights no longer fits and is dropped."""
-    from bumpkit.io import read_height
+    """``maps`` with its height map read from ``path`` (colour images as their luminance;
+    a normal map is refused); a normal map given with the old heights no longer fits and
+    is dropped (:func:`bumpkit.scenes.maps.with_map_files`)."""
+    from bumpkit.scenes.maps import with_map_files
 
-    return replace(maps, height=read_height(path), normal=None, name=f"{maps.name} + height {Path(path).name}")
+    return replace(with_map_files(maps, height=path), name=f"{maps.name} + height {Path(path).name}")
 
 
 def dropped_map_kind(path: Path) -> str:
@@ -84,9 +87,7 @@ def dropped_map_kind(path: Path) -> str:
 
 # --- meshes ----------------------------------------------------------------------------
 def is_model_file(path) -> bool:
-    import bumpkit.mesh
-
-    return Path(path).suffix.lower() in getattr(bumpkit.mesh, "MODEL_SUFFIXES", MODEL_SUFFIXES)
+    return _is_model_name(Path(path).name)
 
 
 @dataclass(frozen=True)
