@@ -252,7 +252,7 @@ def framing_camera(lo: np.ndarray, hi: np.ndarray, aspect: float, fovy: float = 
 
 
 def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique: str | None = None,
-                allow_external_files: bool = False, view=None):
+                allow_external_files: bool = False, view=None, model=None):
     """(scene, technique, params) for a model file; the first mesh is the scene's own
     object, the others static extras with their own techniques.
 
@@ -260,13 +260,15 @@ def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique
     technique, on its material (:func:`technique_on_material`) and with its tangent frame. ``view`` (a :class:`~bumpkit.render.framing.ViewRequest`) chooses the
     camera; by default the file's first camera or the three-quarter orbit. ``settings`` (``(NAME, VALUE)`` pairs: ``--set``, a scene file's [params])
     go to every object whose technique has the parameter (:func:`apply_settings`).
-    ``allow_external_files`` is :func:`~bumpkit.mesh.load_model`'s.
+    ``allow_external_files`` is :func:`~bumpkit.mesh.load_model`'s; ``model``, the file
+    already loaded by it (the viewer keeps it for its cameras), saves reading it twice.
     """
     from bumpkit.mesh.load import load_model
     from bumpkit.mesh.tangents import ensure_tangents
     from bumpkit.techniques import get_technique
 
-    model = load_model(path, allow_external_files=allow_external_files)
+    if model is None:
+        model = load_model(path, allow_external_files=allow_external_files)
     chosen = get_technique(technique) if technique is not None else None
     objects, maps_of = [], {}  # (mesh, material, maps) per object; one map set per material
     for k, (mesh, index) in enumerate(model.meshes):

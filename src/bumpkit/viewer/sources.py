@@ -254,8 +254,9 @@ def load_model_stage(path, *, aspect: float, allow_external_files: bool = False)
     if not path.is_file():
         raise InputError(f"{path}: model file not found" if not path.exists() else f"{path}: model is not a file")
     try:
-        scene, technique, params = model_scene(path, aspect=aspect, allow_external_files=allow_external_files)
-        model = load_model(path, allow_external_files=allow_external_files)  # its cameras (model_scene keeps none)
+        model = load_model(path, allow_external_files=allow_external_files)  # kept for its cameras
+        scene, technique, params = model_scene(path, aspect=aspect, allow_external_files=allow_external_files,
+                                               model=model)
     except BumpkitError:
         raise
     except Exception as exc:
