@@ -124,27 +124,32 @@ def pom_learnopengl(heights, scale, uv0, view, *, min_layers, max_layers, surfac
 
 
 def shadow(heights, scale, bias, uv, light, *, steps, radius, hard, run_per_rise=None):
-    """Samples of the shadow ray from ``uv`` (the hit) towards the tangent-space ``light``.
-    ``run_per_rise``: 1 / tan of the lowest direction as the GPU computed it (GLSL leaves
-    tan's precision to the driver; llvmpipe's is about 1e-4 relative)."""
+    """Samples of the shadow ray from ``uv`` (the hit) towards the tangent-space ``light``:
+    n = ceil(steps (1 - h0)) samples at equal rises up to the top of the volume, stopping
+    once fully dark or once no later sample can raise the horizon (a sample rises at most
+    1 - h0 above the point). ``run_per_rise``: 1 / tan of the lowest direction as the GPU
+    computed it (float32 formulas)."""
     e_at = elevation_of(heights, scale, bias)
     theta = math.asin(min(max(light[2], -1.0), 1.0))
     e0 = e_at(uv)
-    rise = scale + bias - e0
+    h0 = (e0 - bias) / scale
+    rise = 1.0 - h0
     if theta + radius <= 0 or rise <= 0:
         return []
+    n = int(min(max(math.ceil(steps * rise - 1e-4), 1), 256))
     lowest = max(theta - radius, SHADOW_MIN_ELEVATION)
     if run_per_rise is None:
         run_per_rise = 1.0 / math.tan(lowest)
     xy = np.array(light[:2], np.float64)
     across = np.array([xy[0], -xy[1]]) / np.linalg.norm(xy)
-    step = rise / steps
-    horizon, samples = 0.0, []
-    for i in range(1, steps + 1):
-        d = i * step * run_per_rise
+    step = rise / n  # in h
+    dark = math.tan(theta if hard else min(theta + radius, 1.5707))
+    horizon, samples = 0.0, []  # tan alpha
+    for i in range(1, n + 1):
+        d = i * step * scale * run_per_rise
         surface = e_at(uv + d * across)
         horizon = max(horizon, (surface - e0) / d)
-        samples.append((uv + d * across, e0 + i * step, surface, "layer"))
-        if hard and horizon > math.tan(theta):
+        samples.append((uv + d * across, e0 + i * step * scale, surface, "layer"))
+        if horizon > dark or rise * scale <= horizon * (i + 1) * step * scale * run_per_rise:
             break
     return samples

@@ -31,6 +31,13 @@ SHADOW_PARAMETERS = (
     Parameter("shadow_steps", 16.0, 1.0, 256.0, "samples along the ray towards the light"),
     Parameter("shadow_softness", 0.05, 0.001, 0.5, "soft shadows: the light's angular radius in radians (penumbra width)"),
 )
+TANGENT_FRAME = Choice(
+    "tangent_frame", {"vertex": {"TANGENT_SPACE_SHADING": 1}, "pixel": {}}, "vertex",
+    "on a mesh with its own tangents: vertex = march and shade in the tangent space the vertex stage sets up "
+    "(light and eye vectors interpolated, as the lecture and LearnOpenGL do; cheaper), pixel = rebuild the frame "
+    "per pixel and shade in eye space (MikkTSpace's normals exactly on curved meshes)",
+    same_picture="on a flat face the interpolated vectors are the per-pixel frame's (the eye vector arrives "
+                 "unnormalised, h is formed per pixel); they differ only on curved meshes with their own tangents")
 DEPTH_WRITE = Choice("depth_write", {"off": {}, "on": {"RELIEF_DEPTH_WRITE": 1}}, "off",
                      "on: write the hit's depth (pixel depth offset) so relief meets other geometry where the displaced surface would")
 LAYERS = (
@@ -61,7 +68,7 @@ TECHNIQUES = (
             HEIGHT_SCALE, HEIGHT_BIAS,
             Choice("parallax_form", {"vz": {}, "limited": {"PARALLAX_OFFSET_LIMITED": 1}}, "vz",
                    "vz: offset = e v.xy / v.z; limited: offset = e v.xy, which cannot run away at grazing angles"),
-            Y_CONVENTION, OUTPUT,
+            TANGENT_FRAME, Y_CONVENTION, OUTPUT,
         ),
         family="parallax",
     ),
@@ -74,7 +81,7 @@ TECHNIQUES = (
         features=("LOD_FADE",),
         parameters=(HEIGHT_SCALE, HEIGHT_BIAS, *LAYERS, *LOD_FADE, LOOKUP,
                     Choice("shadow", SHADOWS, "off", "self-shadowing by marching towards the light"), *SHADOW_PARAMETERS,
-                    Y_CONVENTION, OUTPUT),
+                    TANGENT_FRAME, Y_CONVENTION, OUTPUT),
         family="parallax",
     ),
     Technique(
@@ -90,7 +97,7 @@ TECHNIQUES = (
                            "for 0.5 to 2 dB closer to the ground truth"),
                     *LOD_FADE, LOOKUP,
                     Choice("shadow", SHADOWS, "soft", "self-shadowing by marching towards the light"), *SHADOW_PARAMETERS,
-                    DEPTH_WRITE, Y_CONVENTION, OUTPUT),
+                    DEPTH_WRITE, TANGENT_FRAME, Y_CONVENTION, OUTPUT),
         family="parallax",
     ),
     Technique(
@@ -104,7 +111,7 @@ TECHNIQUES = (
             Parameter("relief_linear_steps", 32.0, 1.0, 256.0, "equal steps of the linear search"),
             Parameter("relief_binary_steps", 6.0, 0.0, 32.0, "halvings of the last step (each halves the error)"),
             LOOKUP, Choice("shadow", SHADOWS, "hard", "self-shadowing by marching towards the light"), *SHADOW_PARAMETERS,
-            DEPTH_WRITE, Y_CONVENTION, OUTPUT,
+            DEPTH_WRITE, TANGENT_FRAME, Y_CONVENTION, OUTPUT,
         ),
         family="parallax",
     ),
@@ -112,8 +119,11 @@ TECHNIQUES = (
         name="pom-learnopengl",
         title="Baseline: POM as the LearnOpenGL tutorial writes it",
         section="§8",
-        summary="the benchmark's baseline: depth 1 - h, texture() inside the loop, last two layers interpolated, no shadows",
+        summary="the benchmark's baseline, the tutorial's algorithm step for step: 8-32 layers by |v.z|, depth 1 - h, "
+                "texture() inside the loop, last two layers interpolated, uv outside [0, 1] discarded, Blinn-Phong in "
+                "tangent space, no shadows",
         chunks=("chunks/pom_learnopengl_baseline.frag.glsl", ALBEDO, NORMAL, HIT_UV_CHUNK, EXPLAIN_CHUNK),
+        features=("TANGENT_SPACE_SHADING",),
         parameters=(HEIGHT_SCALE, *LAYERS, Y_CONVENTION, OUTPUT),
         family="parallax",
     ),

@@ -44,58 +44,59 @@ void apply_parallax_occlusion(inout Surface s, ShadingFrame f)
 #endif
     if (fade < 1.0) {
         float layers = clamp(floor(mix(pom_max_layers, pom_min_layers, clamp(f.view.z, 0.0, 1.0)) + 0.5), 1.0, POM_LAYER_LIMIT);
-        float step = height_scale / layers;
+        // the march counts in layers: the ray's k = layers (e - bias) / scale is `layers` at
+        // the top of the volume and 0 at its bottom (whole numbers: no rounding drift), and
+        // the ray is above the surface where k > layers h(uv)
         vec2 per_elevation = uv_per_elevation(f.view);
-        float top = height_scale + height_bias;
-        vec2 duv = step * per_elevation;
-        float ray = top;
-        vec2 uv = s.uv + top * per_elevation;
-        float gap = ray - elevation_at(q, uv);  // > 0: above the surface
+        vec2 duv = (height_scale / layers) * per_elevation;  // uv per layer
+        vec2 bottom_uv = s.uv + height_bias * per_elevation;  // where the ray meets k = 0
+        float k = layers;
+        vec2 uv = bottom_uv + layers * duv;
+        float gap = k - layers * height_at(q, uv);  // > 0: above the surface
         float previous_gap = gap;
 #ifdef DEBUG_EXPLAIN
-        explain_march_ray = vec4(per_elevation, step, layers);
-        explain_march_sample(uv, ray, ray - gap, EXPLAIN_LAYER);
+        explain_march_ray = vec4(per_elevation, height_scale / layers, layers);
+        explain_march_sample(uv, elevation(k / layers), elevation((k - gap) / layers), EXPLAIN_LAYER);
 #endif
-        // the bottom of the volume (e = bias) is never above the surface, so the march
-        // stops there at the latest; the bound only guards against heights outside [0, 1]
-        float bottom = height_bias - 0.5 * step;
-        while (gap > 0.0 && ray > bottom) {
+        // k = 0 is the bottom of the volume, never above a height >= 0, so the march stops
+        // there at the latest (max: also for heights below 0)
+        while (gap > 0.0) {
             previous_gap = gap;
-            ray -= step;
+            k -= 1.0;
             uv -= duv;
-            gap = ray - elevation_at(q, uv);
+            gap = k - layers * max(height_at(q, uv), 0.0);
 #ifdef DEBUG_EXPLAIN
-            explain_march_sample(uv, ray, ray - gap, EXPLAIN_LAYER);
+            explain_march_sample(uv, elevation(k / layers), elevation((k - gap) / layers), EXPLAIN_LAYER);
 #endif
         }
-        float e = ray;
+        float hit = k;  // in layers above the bottom
 #ifdef POM_INTERPOLATE
-        if (previous_gap > 0.0 && gap <= 0.0) {  // else the first sample was on the surface
-            float above = ray + step;
+        if (previous_gap > 0.0) {  // else the first sample was on the surface
+            float above = k + 1.0;
             float gap_above = previous_gap;
-            float below = ray;
+            float below = k;
             float gap_below = gap;
-            e = mix(above, below, gap_above / (gap_above - gap_below));
+            hit = mix(above, below, gap_above / (gap_above - gap_below));
 #ifdef DEBUG_EXPLAIN
-            explain_march_sample(s.uv + e * per_elevation, e, elevation_at(q, s.uv + e * per_elevation), EXPLAIN_INTERPOLATED);
+            explain_march_sample(bottom_uv + hit * duv, elevation(hit / layers), elevation_at(q, bottom_uv + hit * duv), EXPLAIN_INTERPOLATED);
 #endif
 #ifdef POM_REFINE
-            float g = e - elevation_at(q, s.uv + e * per_elevation);
+            float g = hit - layers * height_at(q, bottom_uv + hit * duv);
             if (g > 0.0) {
-                above = e;
+                above = hit;
                 gap_above = g;
             } else {
-                below = e;
+                below = hit;
                 gap_below = g;
             }
-            e = mix(above, below, gap_above / (gap_above - gap_below));
+            hit = mix(above, below, gap_above / (gap_above - gap_below));
 #ifdef DEBUG_EXPLAIN
-            explain_march_sample(s.uv + e * per_elevation, e, elevation_at(q, s.uv + e * per_elevation), EXPLAIN_REFINED);
+            explain_march_sample(bottom_uv + hit * duv, elevation(hit / layers), elevation_at(q, bottom_uv + hit * duv), EXPLAIN_REFINED);
 #endif
 #endif
         }
 #endif
-        e_hit = mix(e, 0.0, fade);
+        e_hit = mix(elevation(hit / layers), 0.0, fade);
         s.uv += e_hit * per_elevation;
 #ifdef DEBUG_EXPLAIN
         explain_march_hit.xyz = vec3(s.uv, e_hit);

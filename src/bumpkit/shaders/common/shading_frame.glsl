@@ -6,6 +6,15 @@
 // MikkTSpace path (USE_VERTEX_TANGENT): the frame is rebuilt per pixel from the
 // interpolated, unnormalised normal and tangent, b = w (n x t), and the perturbed normal
 // n' = normalize(x t + y b + z n) is lit in eye space, as bakers that use MikkTSpace expect.
+// Vertex tangent space (USE_VERTEX_TANGENT with TANGENT_SPACE_SHADING, the parallax
+// family's default): the vertex stage's tangent-space light and eye vectors, taken in the
+// mesh's own frame, are interpolated and the shading stays in tangent space, as in the
+// lecture path (and the LearnOpenGL tutorial). The eye vector arrives unnormalised (the
+// vector to the eye, linear across a flat triangle) and h = normalize(l + v) is formed per
+// pixel, so on a flat face every vector is the per-pixel frame's; on a curved mesh the
+// frame is interpolated instead of rebuilt. It saves the per-pixel frame: three
+// interpolated vectors, a cross product and a matrix product per pixel (about a fifth of
+// normal mapping's frame on llvmpipe, bumpkit bench --only parallax).
 #include "common/material.glsl"
 #include "common/surface.glsl"
 #include "common/lighting.glsl"
@@ -41,7 +50,7 @@ ShadingFrame shading_frame()
 {
     ShadingFrame f;
     f.light_raw = light_ts_raw;
-#ifdef USE_VERTEX_TANGENT
+#if defined(USE_VERTEX_TANGENT) && !defined(TANGENT_SPACE_SHADING)
     vec3 n = normal_eye;
     vec3 t = tangent_eye.xyz;
     vec3 b = tangent_eye.w * cross(n, t);
@@ -50,6 +59,12 @@ ShadingFrame shading_frame()
     vec3 v = normalize(-position_eye);
     f.l = normalize(to_tangent * light_eye);
     f.view = normalize(to_tangent * v);
+    f.h = normalize(f.l + f.view);
+#elif defined(USE_VERTEX_TANGENT)
+    // TANGENT_SPACE_SHADING: the frame is built only where the glTF core needs it (eye space)
+    f.tbn = mat3(tangent_eye.xyz, tangent_eye.w * cross(normal_eye, tangent_eye.xyz), normal_eye);
+    f.l = normalize(l);
+    f.view = normalize(view_ts);
     f.h = normalize(f.l + f.view);
 #else
     f.tbn = mat3(1.0);
@@ -85,7 +100,7 @@ vec4 shade_lit(Surface s, ShadingFrame f)
 #ifdef LIGHTING_PBR
     vec3 n = normalize(tangent_to_eye(f) * s.normal);
     return shade_pbr(s, n, normalize(light_eye), normalize(-position_eye));
-#elif defined(USE_VERTEX_TANGENT)
+#elif defined(USE_VERTEX_TANGENT) && !defined(TANGENT_SPACE_SHADING)
     vec3 nl = normalize(light_eye);
     vec3 nh = normalize(nl + normalize(-position_eye));
     s.normal = normalize(f.tbn * s.normal);

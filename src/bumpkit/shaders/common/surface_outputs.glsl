@@ -11,7 +11,9 @@ uniform mat4 mg;
 
 out vec3 l;             // tangent-space light vector (unit at the vertex)
 out vec3 h;             // tangent-space half vector
-out vec3 view_ts;       // tangent-space vector from the surface to the eye (unit at the vertex)
+out vec3 view_ts;       // tangent-space vector from the surface to the eye (unit at the vertex;
+                        // with mesh tangents and TANGENT_SPACE_SHADING the vector itself, exact
+                        // when interpolated across a flat triangle)
 out vec3 light_ts_raw;  // tangent-space light vector, not normalised (Dot3's cube-map lookup)
 out vec2 tc;
 out vec3 position_eye;
@@ -37,7 +39,11 @@ void write_surface_outputs(vec4 position, vec3 n, vec4 object_tangent, vec2 uv)
     light_ts_raw = m * light_eye;
     l = normalize(m * light_eye);
     h = normalize(l + v);
+#if defined(USE_VERTEX_TANGENT) && defined(TANGENT_SPACE_SHADING)
+    view_ts = -m * (p.xyz / p.w);
+#else
     view_ts = v;
+#endif
     tc = uv;
     position_eye = p.xyz / p.w;
     normal_eye = n;
