@@ -39,7 +39,7 @@ void write_surface_outputs(vec4 position, vec3 n, vec4 object_tangent, vec2 uv)
     light_ts_raw = m * light_eye;
     l = normalize(m * light_eye);
     h = normalize(l + v);
-#if defined(USE_VERTEX_TANGENT) && defined(TANGENT_SPACE_SHADING)
+#if defined(TANGENT_SPACE_SHADING) && defined(USE_VERTEX_TANGENT)
     view_ts = -m * (p.xyz / p.w);
 #else
     view_ts = v;
