@@ -5,17 +5,22 @@ Signed channels (normal components, offsets scaled into [-1, 1]) are biased,
 alpha, Toksvig length) are stored as :math:`c = \operatorname{round}(v \cdot T)`, with
 :math:`T = 2^{\text{bits}} - 1`, rounding half to even, clipped to :math:`0 \ldots T`.
 For 8 bits and 3 signed channels of 4 this is :func:`bumpkit.maps.encode_unorm8`
-exactly (the same float32 steps). Large maps are encoded a band of rows at a time, so
-the only full-size allocation is the output.
+exactly (the same float32 steps). Large maps are encoded a band of rows at a time (bands
+in threads, up to four), so the only full-size allocation is the output.
 """
 
 from __future__ import annotations
+
+import os
+import queue
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
 __all__ = ["decode_map", "encode_map"]
 
 _BAND_TEXELS = 1 << 20
+_WORKERS = max(1, min(4, os.cpu_count() or 1))
 _HALF = np.float32(0.5)
 _ONE = np.float32(1.0)
 _TWO = np.float32(2.0)
@@ -63,11 +68,17 @@ def encode_map(values: np.ndarray, *, bits: int = 8, signed: int = 3) -> np.ndar
     offset = np.where(np.arange(channels) < signed, _HALF, np.float32(0.0)).astype(np.float32)
     out = np.empty(shaped.shape, dtype=dtype)
     rows = max(1, _BAND_TEXELS // max(1, shaped.shape[1]))
-    buffer = np.empty((min(rows, shaped.shape[0]),) + shaped.shape[1:], dtype=np.float32)
-    for start in range(0, shaped.shape[0], rows):
+    starts = range(0, shaped.shape[0], rows)
+    workers = min(len(starts), _WORKERS)
+    buffers = queue.SimpleQueue()  # one float32 band per worker, reused
+    for _ in range(workers):
+        buffers.put(np.empty((min(rows, shaped.shape[0]),) + shaped.shape[1:], dtype=np.float32))
+
+    def encode_band(start: int) -> None:
         source = shaped[start : start + rows]
         if source.size and not (np.isfinite(source.min()) and np.isfinite(source.max())):
             raise ValueError("map contains non-finite values (NaN or infinity)")  # min/max carry NaN
+        buffer = buffers.get()
         band = buffer[: source.shape[0]]
         band[...] = source
         band *= scale
@@ -77,6 +88,15 @@ def encode_map(values: np.ndarray, *, bits: int = 8, signed: int = 3) -> np.ndar
         if band.size and (band.min() < 0.0 or band.max() > top):
             np.clip(band, 0.0, top, out=band)
         out[start : start + rows] = band
+        buffers.put(buffer)
+
+    if workers <= 1:
+        for start in starts:
+            encode_band(start)
+    else:  # numpy's passes over a band release the GIL: bands go to threads
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            for done in [pool.submit(encode_band, start) for start in starts]:
+                done.result()
     return out if values.ndim == 3 else out[..., 0]
 
 
