@@ -28,6 +28,20 @@ def test_import_cli_and_help_import_neither_numpy_nor_opengl():
     assert _imported_after(code) == []
 
 
+# bake lists its kernels' names, which live with the kernels in bumpkit.maps (numpy);
+# every bake needs numpy anyway, so its parser may import it
+_PARSER_MAY_IMPORT = {"bake": ("numpy",)}
+
+
+@pytest.mark.parametrize("name", sorted(COMMANDS))
+def test_each_commands_parser_imports_nothing_heavy(name):
+    """Building one command's parser (what its start-up does before any work, and where
+    homework's drawing process is started from) imports no numpy, OpenGL or Pillow."""
+    allowed = _PARSER_MAY_IMPORT.get(name, ())
+    heavy = _imported_after(f"import bumpkit.cli\nbumpkit.cli.build_parser([{name!r}])")
+    assert [m for m in heavy if m not in allowed] == []
+
+
 def test_python_m_bumpkit_version():
     done = subprocess.run([sys.executable, "-m", "bumpkit", "--version"], capture_output=True, text=True, timeout=60)
     assert done.returncode == 0 and done.stdout.strip().startswith("bumpkit ")

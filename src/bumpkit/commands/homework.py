@@ -27,12 +27,9 @@ GRADES_FOLDER = "grades"
 
 def register(sub) -> None:
     from bumpkit.cli import frame_rate, non_negative_seconds, non_negative_time, normal_format, nz_value, parse_size, positive_float
-    from bumpkit.homework.maps import DEFAULT_COLOR, DEFAULT_HEIGHT
-    from bumpkit.homework.hints import HINT_LEVELS
-    from bumpkit.homework.program import FRAGMENT_FILE, VERTEX_FILE
-    from bumpkit.homework.settings import SETTINGS_FILE
+    from bumpkit.homework.names import DEFAULT_COLOR, DEFAULT_HEIGHT, FRAGMENT_FILE, HINT_LEVELS, SETTINGS_FILE, VERTEX_FILE
     from bumpkit.homework.watchdog import DEFAULT_TIME_LIMIT, TIME_LIMIT_ENV
-    from bumpkit.techniques.model import NORMAL_FORMATS
+    from bumpkit.validation import NORMAL_FORMATS
 
     p = sub.add_parser("homework", help="run and check a student's own ggsample09 shaders",
                        description="Homework mode: run your own ggsample09.vert / ggsample09.frag unchanged, "
@@ -144,16 +141,20 @@ def _map_path(given: Path | None, default: str, what: str) -> Path | None:
 class _Session:
     """What one command draws with: the drawing process and the scene, made once."""
 
-    def __init__(self, args: argparse.Namespace):
-        from bumpkit.homework.maps import DEFAULT_COLOR, DEFAULT_HEIGHT, homework_maps
-        from bumpkit.homework.program import read_student_source
-        from bumpkit.homework.scene import homework_scene
+    def __init__(self, args: argparse.Namespace, check_outputs):
+        """Start the drawing process, then ``check_outputs()`` (refusing the outputs before
+        any work; its imports overlap the process's start) and load the maps."""
         from bumpkit.homework.watchdog import DrawingProcess, time_limit
 
         self.args = args
         self.drawing = DrawingProcess(time_limit=time_limit(args.time_limit))
-        self.drawing.start()  # its OpenGL context is made while the maps load here
+        self.drawing.start()  # first: its OpenGL context is made while numpy and the maps load here
         try:
+            check_outputs()
+            from bumpkit.homework.maps import DEFAULT_COLOR, DEFAULT_HEIGHT, homework_maps
+            from bumpkit.homework.program import read_student_source
+            from bumpkit.homework.scene import homework_scene
+
             if not args.watch:  # a missing file is worth waiting for only when watching
                 for path in (args.vert, args.frag):
                     read_student_source(path)
@@ -212,15 +213,18 @@ def _go(args: argparse.Namespace, session: _Session, attempt) -> int:
 
 
 def run_run(args: argparse.Namespace) -> int:
-    from bumpkit.animation import animation_format
-    from bumpkit.io import picture_format
+    def refuse_outputs() -> None:
+        from bumpkit.io import picture_format
 
-    if args.animate is not None:
-        animation_format(args.animate, size=args.size)
-    if args.output is not None:
-        picture_format(args.output)
-    check_outputs([args.output, args.animate], force=args.force, protect=_given_inputs(args))
-    session = _Session(args)
+        if args.animate is not None:
+            from bumpkit.animation import animation_format
+
+            animation_format(args.animate, size=args.size)
+        if args.output is not None:
+            picture_format(args.output)
+        check_outputs([args.output, args.animate], force=args.force, protect=_given_inputs(args))
+
+    session = _Session(args, refuse_outputs)
     output = args.output if args.output is not None or args.animate is not None else Path(RUN_FILE)
     phase = session.scene.phase_at(args.seconds) if args.seconds is not None else (args.time or 0.0)
 
@@ -253,18 +257,21 @@ def _write_animation(session: _Session, drawing, args: argparse.Namespace) -> No
 
 
 def run_check(args: argparse.Namespace) -> int:
-    from bumpkit.homework.check import CHECK_PHASES
-    from bumpkit.homework.compare import Thresholds
-    from bumpkit.homework.settings import hint_level, read_settings
-    from bumpkit.io import picture_format
+    def refuse_outputs() -> None:
+        from bumpkit.io import picture_format
 
-    if args.diff is not None:
-        picture_format(args.diff)
-    check_outputs([args.diff], force=args.force, protect=_given_inputs(args))
+        if args.diff is not None:
+            picture_format(args.diff)
+        check_outputs([args.diff], force=args.force, protect=_given_inputs(args))
+
     diff = args.diff if args.diff is not None else Path(DIFF_FILE)
-    session = _Session(args)
+    session = _Session(args, refuse_outputs)
 
     def attempt() -> int:
+        from bumpkit.homework.check import CHECK_PHASES
+        from bumpkit.homework.compare import Thresholds
+        from bumpkit.homework.settings import hint_level, read_settings
+
         level, note = hint_level(args.hint, max_hint=args.max_hint, settings=read_settings(args.frag.parent))
         drawing = session.build()
         frames = [drawing.frame(phase) for phase in CHECK_PHASES]

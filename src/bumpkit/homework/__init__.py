@@ -19,16 +19,33 @@ The viewer can host this mode by building the student's program with
 ``build_student_program(ctx, vert, frag)``, drawing it with ``Renderer.draw(program,
 homework_scene(homework_maps(color, height)), t)`` and calling ``FileWatcher.poll()``
 each frame to rebuild (showing ``err.report()`` when the build fails).
+
+The names below are imported on first use (:data:`_HOMES`).
 """
 
-from bumpkit.homework.check import CHECK_PHASES, CheckResult, check_program
-from bumpkit.homework.compare import FrameComparison, Thresholds, compare_frames
-from bumpkit.homework.diagnostics import Diagnostic, StudentShaderError
-from bumpkit.homework.maps import DEFAULT_COLOR, DEFAULT_HEIGHT, homework_maps
-from bumpkit.homework.program import FRAGMENT_FILE, VERTEX_FILE, build_student_program
-from bumpkit.homework.scene import homework_scene, render_frame
-from bumpkit.homework.starter import init_folder
-from bumpkit.homework.watcher import FileWatcher, watch
+_HOMES = {
+    "CHECK_PHASES": "check", "CheckResult": "check", "check_program": "check",
+    "FrameComparison": "compare", "Thresholds": "compare", "compare_frames": "compare",
+    "Diagnostic": "diagnostics", "StudentShaderError": "diagnostics",
+    "DEFAULT_COLOR": "names", "DEFAULT_HEIGHT": "names", "homework_maps": "maps",
+    "FRAGMENT_FILE": "names", "VERTEX_FILE": "names", "build_student_program": "program",
+    "homework_scene": "scene", "render_frame": "scene",
+    "init_folder": "starter",
+    "FileWatcher": "watcher", "watch": "watcher",
+}
+"""Where each name lives: imported on first use, so that the command line's parser and the
+drawing process import only the modules they need (numpy and OpenGL are not among the
+parser's)."""
+
+
+def __getattr__(name: str):
+    home = _HOMES.get(name)
+    if home is None:
+        raise AttributeError(f"module 'bumpkit.homework' has no attribute {name!r}")
+    import importlib
+
+    return getattr(importlib.import_module(f"bumpkit.homework.{home}"), name)
+
 
 __all__ = [
     "CHECK_PHASES",

@@ -29,8 +29,7 @@ from bumpkit.homework.scene import is_blank, render_frame
 from bumpkit.homework.starter import MISTAKES_FILE, template_text
 from bumpkit.render import Renderer, Scene
 
-HINT_LEVELS = (1, 2, 3)
-"""1: what the picture shows and where; 2: the variable or step; 3: the fix."""
+from bumpkit.homework.names import HINT_LEVELS  # noqa: E402,F401 - named here too
 
 SIGNED_NORMAL_MAP = "SIGNED_NORMAL_MAP"
 """The define that tells mistakes.frag.glsl the normal map is a float one storing n."""

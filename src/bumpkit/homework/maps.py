@@ -18,9 +18,7 @@ import numpy as np
 
 from bumpkit.render import SurfaceMaps, builtin_maps
 
-DEFAULT_COLOR = "color.tga"
-DEFAULT_HEIGHT = "height.tga"
-"""The file names the original program opens in its folder."""
+from bumpkit.homework.names import DEFAULT_COLOR, DEFAULT_HEIGHT  # noqa: F401 - named here too
 
 
 def _is_tga(path: Path) -> bool:

@@ -47,8 +47,7 @@ _OUT_DECLARATION = re.compile(
     r"([A-Za-z_]\w*)\s+([A-Za-z_]\w*)\s*(?:\[[^\]]*\])?\s*;"
 )
 
-VERTEX_FILE = "ggsample09.vert"
-FRAGMENT_FILE = "ggsample09.frag"
+from bumpkit.homework.names import FRAGMENT_FILE, VERTEX_FILE  # noqa: E402 - named here too
 
 # moderngl replaces every match of this (comments included) from ctx.includes before the
 # driver sees the text, and fails on an unknown name: the original resolves no #include

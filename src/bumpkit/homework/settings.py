@@ -18,9 +18,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from bumpkit.errors import InputError
-from bumpkit.homework.hints import HINT_LEVELS
+from bumpkit.homework.names import HINT_LEVELS, SETTINGS_FILE
 
-SETTINGS_FILE = "bumpkit-homework.toml"
 _KEYS = {"max_hint": "the highest hint level homework check shows (1, 2 or 3)"}
 
 
