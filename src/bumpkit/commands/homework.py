@@ -276,20 +276,21 @@ def run_check(args: argparse.Namespace) -> int:
         drawing = session.build()
         frames = [drawing.frame(phase) for phase in CHECK_PHASES]
         result = drawing.judge(frames, CHECK_PHASES, Thresholds(), heat_map_name=str(diff))
-        save_picture(diff, result.montage, protect=session.inputs)
         print(result.table())
-        print(f"heat map: {diff} (a row per phase: yours, the answer, the difference)")
         if result.passed:
             print(f"PASS: your frames match the answer ({result.thresholds.describe()})")
-            return 0
-        print(f"FAIL: your frames differ from the answer (needed: {result.thresholds.describe()})")
-        for line in result.hint.lines(level):
-            print(line)
-        if note:
-            print(note)
-        elif level < 3:
-            print(f"(more with --hint {level + 1})")
-        return 1
+        else:
+            print(f"FAIL: your frames differ from the answer (needed: {result.thresholds.describe()})")
+            for line in result.hint.lines(level):
+                print(line)
+            if note:
+                print(note)
+            elif level < 3:
+                print(f"(more with --hint {level + 1})")
+        sys.stdout.flush()  # the verdict first: the heat map takes longer to write
+        save_picture(diff, result.montage, protect=session.inputs)
+        print(f"heat map: {diff} (a row per phase: yours, the answer, the difference)")
+        return 0 if result.passed else 1
 
     return _go(args, session, attempt)
 

@@ -13,7 +13,8 @@ import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
-POLL_SECONDS = 0.25
+POLL_SECONDS = 0.05
+"""Seconds between polls: a save is seen within this (a stat per file and poll costs microseconds)."""
 _sleep = time.sleep  # the pause between polls; tests replace it
 
 _Stamp = tuple[int, int, int] | None
