@@ -4,6 +4,8 @@ the compiled original printed."""
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 import pytest
 
@@ -139,3 +141,21 @@ def test_other_scenes_turn_and_place_as_before():
         spin[0, 0], spin[0, 2], spin[2, 0], spin[2, 2] = np.cos(angle), np.sin(angle), -np.sin(angle), np.cos(angle)
         np.testing.assert_allclose(scene.model(phase), spin @ tilt, atol=2e-6)
     assert Camera().view().dtype == np.float32
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="glibc's libm.so.6 is a Linux name")
+def test_the_c_maths_library_is_opened_without_a_search(monkeypatch):
+    """find_library runs ldconfig in a child process: start-up opens libm by its usual name."""
+    import ctypes.util
+
+    from bumpkit.render import c_float
+
+    def no_search(name):
+        raise AssertionError(f"find_library({name!r}) called")
+
+    monkeypatch.setattr(ctypes.util, "find_library", no_search)
+    c_float._library.cache_clear()
+    try:
+        assert set(c_float._library()) == {"cosf", "sinf", "tanf"}
+    finally:
+        c_float._library.cache_clear()

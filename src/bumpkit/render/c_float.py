@@ -20,10 +20,22 @@ import numpy as np
 _NAMES = ("cosf", "sinf", "tanf")
 
 
+_USUAL_NAMES = ("libm.so.6", "libm.dylib", "ucrtbase")
+"""The C maths library's file name on glibc Linux, macOS and Windows: opening one by name
+costs microseconds, where ``ctypes.util.find_library`` runs ``ldconfig -p`` (or a
+compiler) in a child process on Linux."""
+
+
+def _library_names():
+    yield from _USUAL_NAMES
+    yield ctypes.util.find_library("m")
+    yield ctypes.util.find_library("c")
+
+
 @lru_cache(maxsize=1)
 def _library() -> dict:
     """name -> ctypes function, or {} when the C maths library cannot be loaded."""
-    for name in (ctypes.util.find_library("m"), ctypes.util.find_library("c")):
+    for name in _library_names():
         if not name:
             continue
         try:
