@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import os
 import shutil
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -196,3 +199,28 @@ def test_check_hint_levels_and_the_teachers_cap(homework_dir, run):
     (homework_dir / SETTINGS_FILE).write_text("max_hint = 0\n")
     code, out, err = run("homework", "check", "--size", "96x72")
     assert code == 1 and err.startswith(f"bumpkit: {SETTINGS_FILE}: max_hint = 0: must be 1, 2 or 3")
+
+
+def test_homework_run_leaves_the_maps_and_opengl_to_the_drawing_process(starter_dir, tmp_path):
+    """This process reads no map and imports no OpenGL: the drawing process loads the
+    scene and writes the frame (only a few bytes cross between the two)."""
+    out = tmp_path / "frame.png"
+    probe = ("import sys\nfrom bumpkit.cli import main\n"
+             f"code = main(['homework', 'run', '--size', '64x48', '-o', {str(out)!r}])\n"
+             "heavy = ('moderngl', 'glcontext', 'bumpkit.homework.tga', 'bumpkit.render.renderer', 'bumpkit.render.scene')\n"
+             "print(code, [m for m in heavy if m in sys.modules])")
+    done = subprocess.run([sys.executable, "-c", probe], cwd=starter_dir, capture_output=True, text=True, timeout=120)
+    assert done.stdout.split("\n")[-2] == "0 []", done.stderr
+    assert out.is_file()
+
+
+def test_the_built_in_planet_is_made_once_then_read_from_the_disk_cache(tmp_path):
+    """A second run with nothing changed reads the planet from the disk cache: its
+    generator is not called again (counted in each process)."""
+    probe = ("import bumpkit.assets as assets\ncalls = []\nmake = assets.BUILTIN['planet']\n"
+             "assets.BUILTIN['planet'] = lambda **kw: calls.append(1) or make(**kw)\n"
+             "from bumpkit.homework.scene_files import SceneFiles\nSceneFiles(None, None).load()\nprint(len(calls))")
+    env = {**os.environ, "BUMPKIT_CACHE_DIR": str(tmp_path / "cache")}
+    runs = [subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120, env=env, check=True)
+            for _ in range(2)]
+    assert [run.stdout.strip() for run in runs] == ["1", "0"]

@@ -71,6 +71,33 @@ def test_frames_are_the_ones_drawn_in_this_process(drawing, scene, renderer, ver
     assert "llvmpipe" in drawing.renderer_name or drawing.renderer_name
 
 
+def test_scene_files_are_loaded_there_and_a_kept_frame_is_written_there(drawing, renderer, starter_dir, vert_file,
+                                                                       tmp_path):
+    """SceneFiles: the maps read in the drawing process give the scene made here; a frame
+    kept there and saved there is the frame sent here, bit for bit, and the background
+    test comes back with it."""
+    from PIL import Image
+
+    from bumpkit.homework import homework_maps
+    from bumpkit.homework.scene_files import SceneFiles
+
+    color, height = starter_dir / "color.tga", starter_dir / "height.tga"
+    here = homework_scene(homework_maps(color, height), nz=5.0)
+    facts = drawing.use_scene(SceneFiles(color, height, nz=5.0), SIZE)
+    assert facts == {"clear_color": tuple(here.clear_color), "cycle_seconds": here.cycle_seconds}
+    drawing.build(vert_file, ANSWER)
+    sent = drawing.frame(0.2)
+    renderer.resize(SIZE)
+    assert np.array_equal(sent, renderer.render(here, "ggsample09-bump", 0.2))
+    assert drawing.frame(0.2, send=False) is None
+    out = tmp_path / "frame.png"
+    note, blank = drawing.save_frame(out, protect=[color])
+    assert note is None and blank is False
+    assert np.array_equal(np.asarray(Image.open(out)), sent)
+    with pytest.raises(InputError, match="not a TGA file"):
+        drawing.use_scene(SceneFiles(write(tmp_path, "bad.tga", "garbage"), None), SIZE)  # read there, raised here
+
+
 def test_a_shader_that_never_finishes_is_stopped_and_the_next_one_draws(drawing, scene, vert_file, tmp_path, shipped_frag):
     loop = write(tmp_path, "loop.frag", with_normal(shipped_frag, ENDLESS_LOOP))
     drawing.use_scene(scene, SIZE)

@@ -11,6 +11,7 @@ shaders are drawn only in the drawing process, under a time limit per frame
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import time
 from pathlib import Path
@@ -143,28 +144,39 @@ class _Session:
 
     def __init__(self, args: argparse.Namespace, check_outputs):
         """Start the drawing process, then ``check_outputs()`` (refusing the outputs before
-        any work; its imports overlap the process's start) and load the maps."""
+        any work; its imports overlap the process's start), and have the drawing process
+        load the maps and make the scene (:class:`~bumpkit.homework.scene_files.SceneFiles`:
+        a map that cannot be read ends the command here, --watch or not)."""
+        from bumpkit.homework.names import DEFAULT_COLOR, DEFAULT_HEIGHT
+        from bumpkit.homework.scene_files import SceneFiles
         from bumpkit.homework.watchdog import DrawingProcess, time_limit
 
         self.args = args
         self.drawing = DrawingProcess(time_limit=time_limit(args.time_limit))
-        self.drawing.start()  # first: its OpenGL context is made while numpy and the maps load here
+        self.drawing.start()  # first: its OpenGL context is made while this process checks the files
         try:
             check_outputs()
-            from bumpkit.homework.maps import DEFAULT_COLOR, DEFAULT_HEIGHT, homework_maps
             from bumpkit.homework.program import read_student_source
-            from bumpkit.homework.scene import homework_scene
 
             if not args.watch:  # a missing file is worth waiting for only when watching
                 for path in (args.vert, args.frag):
                     read_student_source(path)
             self.color = _map_path(args.color, DEFAULT_COLOR, "colour map")
             self.height = _map_path(args.height, DEFAULT_HEIGHT, "height map")
-            self.scene = homework_scene(homework_maps(self.color, self.height), nz=args.nz, normal_format=args.normal_format)
+            self.scene = SceneFiles(self.color, self.height, nz=args.nz, normal_format=args.normal_format)
+            self.drawing.use_scene(self.scene, args.size)
         except BaseException:
             self.drawing.close()
             raise
         self.inputs = [p for p in (args.vert, args.frag, self.color, self.height) if p is not None]
+
+    @property
+    def clear_color(self) -> tuple[float, ...]:
+        return self.drawing.scene_facts["clear_color"]
+
+    @property
+    def cycle_seconds(self) -> float:
+        return self.drawing.scene_facts["cycle_seconds"]
 
     def build(self):
         """The drawing process with the student's program built and the scene ready."""
@@ -226,17 +238,20 @@ def run_run(args: argparse.Namespace) -> int:
 
     session = _Session(args, refuse_outputs)
     output = args.output if args.output is not None or args.animate is not None else Path(RUN_FILE)
-    phase = session.scene.phase_at(args.seconds) if args.seconds is not None else (args.time or 0.0)
+    # ggsample09's t = fmod(seconds, cycle) / cycle (Scene.phase_at; --seconds is checked)
+    phase = math.fmod(args.seconds, session.cycle_seconds) / session.cycle_seconds if args.seconds is not None \
+        else (args.time or 0.0)
 
     def attempt() -> int:
-        from bumpkit.homework.scene import is_blank
-
         drawing = session.build()
         if output is not None:
-            image = drawing.frame(phase)
-            save_picture(output, image, background=session.scene.clear_color, protect=session.inputs)
+            # drawn, kept and written there: the frame's bytes never cross to this process
+            drawing.frame(phase, send=False)
+            note, blank = drawing.save_frame(output, protect=session.inputs)
+            if note:
+                print(note, file=sys.stderr)
             print(output)
-            if is_blank(image, session.scene):
+            if blank:
                 print("warning: nothing was drawn (every pixel is the background): does the vertex shader set gl_Position = mc * pv?", file=sys.stderr)
         if args.animate is not None:
             _write_animation(session, drawing, args)
@@ -250,9 +265,9 @@ def _write_animation(session: _Session, drawing, args: argparse.Namespace) -> No
     from bumpkit.animation import write_animation_file
     from bumpkit.homework.scene import cycle_phases
 
-    phases = cycle_phases(args.fps, args.duration, session.scene.cycle_seconds)
+    phases = cycle_phases(args.fps, args.duration, session.cycle_seconds)
     stream = (drawing.frame(phase) for phase in phases)
-    write_animation_file(args.animate, stream, fps=args.fps, seconds=args.duration, background=session.scene.clear_color,
+    write_animation_file(args.animate, stream, fps=args.fps, seconds=args.duration, background=session.clear_color,
                          protect=session.inputs)
 
 

@@ -119,6 +119,8 @@ class DrawingProcess:
         self._scene = None
         self._size: tuple[int, int] | None = None
         self._scene_sent = False
+        self.scene_facts: dict | None = None
+        """The current scene's ``clear_color`` and ``cycle_seconds``, as the drawing process made it."""
 
     # --- the process ---------------------------------------------------------------
     def start(self) -> None:
@@ -195,7 +197,7 @@ class DrawingProcess:
         self.renderer_name = value
         if self._scene is not None and not self._scene_sent:
             self._scene_sent = True
-            self._call(("scene", self._scene, self._size), self.setup_limit, "preparing the scene", None)
+            self.scene_facts = self._call(("scene", self._scene, self._size), self.setup_limit, "preparing the scene", None)
 
     def _call(self, request: tuple, limit: float, during: str, student_step: str | None):
         """Send one request, wait at most ``limit`` seconds for its reply, and return it."""
@@ -214,30 +216,44 @@ class DrawingProcess:
         raise RuntimeError(f"the drawing process failed while {during}:\n{value}")
 
     # --- what it draws ---------------------------------------------------------------
-    def use_scene(self, scene, size: tuple[int, int]) -> None:
-        """Draw ``scene`` at ``size`` from now on (sent again to a restarted process)."""
+    def use_scene(self, scene, size: tuple[int, int]) -> dict:
+        """Draw ``scene`` at ``size`` from now on (sent again to a restarted process).
+
+        ``scene`` is a :class:`~bumpkit.render.Scene` or a
+        :class:`~bumpkit.homework.scene_files.SceneFiles` (loaded there; a map that cannot
+        be read is an InputError here). Returns :attr:`scene_facts`.
+        """
         size = (int(size[0]), int(size[1]))
         if scene is self._scene and size == self._size and self._scene_sent:
-            return
+            return self.scene_facts
         self._scene, self._size, self._scene_sent = scene, size, False
         try:
             self._ensure_ready()
             if not self._scene_sent:
                 self._scene_sent = True
-                self._call(("scene", scene, size), self.setup_limit, "preparing the scene", None)
+                self.scene_facts = self._call(("scene", scene, size), self.setup_limit, "preparing the scene", None)
         except BaseException:
             self._scene_sent = False  # not set up there: the next request tries again
             raise
+        return self.scene_facts
 
     def build(self, vert: Path, frag: Path) -> None:
         """Compile and link the student's files (StudentShaderError, InputError)."""
         self._need_scene()
         self._call(("build", Path(vert), Path(frag)), self.time_limit, "compiling your shaders", "compile and link")
 
-    def frame(self, phase: float):
-        """The student's frame at ggsample09's phase ``t``: (H, W, 4) uint8, row 0 = top."""
+    def frame(self, phase: float, *, send: bool = True):
+        """The student's frame at ggsample09's phase ``t``: (H, W, 4) uint8, row 0 = top.
+        With ``send`` false it stays in the drawing process (for :meth:`save_frame`): None."""
         self._need_scene()
-        return self._call(("frame", float(phase)), self.time_limit, "drawing your shaders", "finish a frame")
+        return self._call(("frame", float(phase), bool(send)), self.time_limit, "drawing your shaders", "finish a frame")
+
+    def save_frame(self, path: Path, *, protect=()) -> tuple[str | None, bool]:
+        """Write the last frame to ``path`` there (:func:`bumpkit.io.write_picture`, over
+        the scene's clear colour): (the picture's note or None, whether the frame is blank)."""
+        self._need_scene()
+        return self._call(("save", Path(path), tuple(Path(p) for p in protect)), self.setup_limit,
+                          "writing the picture", None)
 
     def judge(self, frames, phases, thresholds, heat_map_name: str | None = None):
         """:func:`bumpkit.homework.check.judge_frames` in the drawing process."""

@@ -9,9 +9,15 @@ grading draw only the student's frames again), and answers one request at a time
 =====================================================  =======================================
 request                                                reply value
 =====================================================  =======================================
-``("scene", scene, (width, height))``                  None: textures made, the answer drawn once
+``("scene", scene, (width, height))``                  the scene's clear colour and cycle length (a dict):
+                                                       textures made, the answer drawn once; ``scene``
+                                                       may be a :class:`~bumpkit.homework.scene_files.SceneFiles`,
+                                                       loaded here
 ``("build", vert_path, frag_path)``                    None (compile errors are errors)
-``("frame", phase)``                                   the student's frame, (H, W, 4) uint8
+``("frame", phase[, send])``                           the student's frame, (H, W, 4) uint8 (None
+                                                       with ``send`` false: it is kept here only)
+``("save", path, protect)``                            the last frame written to ``path``: (the
+                                                       picture's note or None, whether it is blank)
 ``("judge", frames, phases, thresholds, heat_name)``   a :class:`~bumpkit.homework.check.CheckResult`
 ``("quit",)``                                          (none: the process ends)
 =====================================================  =======================================
@@ -62,13 +68,17 @@ class _Drawing:
         self.reference: dict[tuple, list] = {}
         self.gallery = None
         self.crash_on_draw = False
+        self.last_frame = None
 
     def scene_request(self, scene, size) -> None:
         from bumpkit.errors import InputError
         from bumpkit.homework.check import REFERENCE_TECHNIQUE
         from bumpkit.homework.hints import MistakeGallery
         from bumpkit.homework.scene import ORIGINAL_MAPS
+        from bumpkit.homework.scene_files import SceneFiles
 
+        if isinstance(scene, SceneFiles):
+            scene = scene.load()
         try:
             self.renderer.resize(size)
         except ValueError as exc:
@@ -90,6 +100,7 @@ class _Drawing:
             except ValueError as exc:  # the height map or nz cannot make a normal map
                 raise InputError(f"{scene.maps.name}: {exc}") from exc
         self.renderer.render(scene, REFERENCE_TECHNIQUE, 0.0)
+        return {"clear_color": tuple(float(c) for c in scene.clear_color), "cycle_seconds": float(scene.cycle_seconds)}
 
     def build_request(self, vert: Path, frag: Path) -> None:
         from bumpkit.homework.program import build_student_program
@@ -102,14 +113,26 @@ class _Drawing:
         marker = os.environ.get(CRASH_MARKER_ENV)
         self.crash_on_draw = bool(marker) and marker in Path(frag).read_text(errors="replace")
 
-    def frame_request(self, phase: float):
+    def frame_request(self, phase: float, send: bool = True):
         from bumpkit.homework.scene import render_frame
 
         if self.program is None or self.scene is None:
             raise RuntimeError("frame requested before scene and build")
         if self.crash_on_draw:
             os.kill(os.getpid(), signal.SIGSEGV)
-        return render_frame(self.renderer, self.program, self.scene, phase)
+        self.last_frame = render_frame(self.renderer, self.program, self.scene, phase)
+        return self.last_frame if send else None
+
+    def save_request(self, path: Path, protect):
+        from bumpkit.homework.scene import is_blank
+        from bumpkit.io import picture_note, write_picture
+
+        if self.last_frame is None:
+            raise RuntimeError("save requested before a frame")
+        background = self.scene.clear_color[:3]
+        note = picture_note(path, self.last_frame, background=background)
+        write_picture(path, self.last_frame, background=background, protect=protect)
+        return note, is_blank(self.last_frame, self.scene)
 
     def judge_request(self, frames, phases, thresholds, heat_map_name):
         from bumpkit.homework.check import judge_frames, reference_frames
@@ -132,7 +155,7 @@ def serve(conn) -> None:
         return
     conn.send(("ready", drawing.renderer.ctx.info.get("GL_RENDERER", "?")))
     handlers = {"scene": drawing.scene_request, "build": drawing.build_request,
-                "frame": drawing.frame_request, "judge": drawing.judge_request}
+                "frame": drawing.frame_request, "save": drawing.save_request, "judge": drawing.judge_request}
     while True:
         try:
             request = conn.recv()
@@ -169,3 +192,7 @@ def main(argv: list[str] | None = None) -> None:
 
 if __name__ == "__main__":
     main()
+    # nothing is left to save: ending here skips the interpreter's teardown (every module,
+    # the GL context one object at a time), so the parent waiting for the end waits less
+    sys.stderr.flush()
+    os._exit(0)
