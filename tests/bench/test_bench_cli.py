@@ -2,6 +2,8 @@
 baseline measured in the same run and the ratio computed from the same rows."""
 
 import json
+import os
+import sys
 from pathlib import Path
 
 import pytest
@@ -125,14 +127,52 @@ def test_time_bake_has_reference_baseline():
     assert row["speedup"] == pytest.approx(row["reference"]["median_ms"] / row["fast"]["median_ms"])
 
 
-def test_startup_part_times_whole_processes_against_their_floors():
-    from bumpkit.bench.startup import time_startup
+def test_startup_part_times_whole_processes_against_their_floors(monkeypatch):
+    import shlex
 
-    rows = {row["case"]: row for row in time_startup(runs=1)["rows"]}
-    assert set(rows) == {"bumpkit --help", "render --preset ggsample09-bump", "first bake normal 1024x1024"}
-    for row in rows.values():
-        assert row["seconds"] > 0 and isinstance(row["meets_target"], bool)
-    assert rows["bumpkit --help"]["vs_floor"] > 0 and "floor_seconds" in rows["render --preset ggsample09-bump"]
+    from bumpkit.bench.startup import ORIGINAL_ENV, time_startup
+
+    # a stand-in for the original program: writes a "first frame" to the file it is given
+    original = shlex.join([sys.executable, "-c", "import sys; open(sys.argv[1], 'wb').write(b'frame')"])
+    monkeypatch.setenv(ORIGINAL_ENV, original)
+    rows = time_startup(runs=1, watch_saves=1)["rows"]
+    cases = [(row["case"], row.get("floor")) for row in rows]
+    assert cases == [("bumpkit --help", "python -c 'import numpy'"),
+                     ("render --preset ggsample09-bump", "numpy + moderngl + an EGL context"),
+                     ("homework run", "numpy + moderngl + an EGL context"),
+                     ("homework run", "original ggsample09, first frame to PNG"),
+                     ("first bake normal 1024x1024", None),
+                     ("check --watch: save -> verdict", None),
+                     ("check --watch: save -> heat map written", None)]
+    for row in rows:
+        assert row["seconds"] > 0 and row["min_s"] <= row["seconds"] <= row["max_s"]
+        if "floor_seconds" in row:
+            assert row["vs_floor"] == pytest.approx(row["seconds"] / row["floor_seconds"])
+    targets = {(row["case"], row.get("floor")): row.get("target") for row in rows}
+    assert targets[("homework run", "original ggsample09, first frame to PNG")] == "<= 2x floor"
+    assert targets[("check --watch: save -> verdict", None)] == "<= 0.3 s"
+    assert rows[5]["seconds"] <= rows[6]["seconds"]  # the verdict comes before the heat map
+
+
+def test_startup_without_the_original_says_so_and_a_silent_original_is_an_error(monkeypatch, tmp_path):
+    import io
+    import shlex
+
+    from rich.console import Console
+
+    from bumpkit.bench import startup
+    from bumpkit.commands.bench import _startup_table
+
+    monkeypatch.delenv(startup.ORIGINAL_ENV, raising=False)
+    assert startup.original_command() is None
+    assert startup.original_command("prog --flag") == ["prog", "--flag"]
+    silent = shlex.join([sys.executable, "-c", "pass"])
+    with pytest.raises(RuntimeError, match="without writing its first frame"):
+        startup._time_original(startup.original_command(silent), tmp_path, dict(os.environ))
+    shown = io.StringIO()
+    _startup_table(Console(file=shown, width=200), {"rows": [
+        {"case": "homework run", "floor": "original ggsample09: not present", "target": "<= 2x floor"}]})
+    assert "original ggsample09: not present" in shown.getvalue()
 
 
 def test_gpu_report_writes_json_and_a_markdown_table(tmp_path, capsys):

@@ -91,6 +91,7 @@ class SuitePlan:
     tangent_sizes: tuple[int, ...] = TANGENT_SIZES
     tangent_runs: int = 3
     startup_runs: int = 5
+    original: str | None = None  # the original ggsample09's command (bumpkit.bench.startup)
 
     def __post_init__(self):
         unknown = [p for p in self.parts if p not in PARTS]
@@ -122,7 +123,7 @@ class SuitePlan:
         if "tangents" in self.parts:
             count += len(self.tangent_sizes)
         if "startup" in self.parts:
-            count += 3 * self.startup_runs
+            count += 4 * self.startup_runs + 1
         return count
 
 
@@ -177,7 +178,7 @@ def run_suite(plan: SuitePlan = SuitePlan(), *, progress: Callable[..., None] | 
     if "startup" in plan.parts:
         from bumpkit.bench.startup import time_startup
 
-        report["startup"] = time_startup(runs=plan.startup_runs, progress=note)
+        report["startup"] = time_startup(runs=plan.startup_runs, progress=note, original=plan.original)
     return report
 
 

@@ -38,6 +38,10 @@ def register(sub) -> None:
     p.add_argument("--gpu-report", type=Path, default=None, metavar="DIR",
                    help="for a GPU machine: every technique at 1920x1080 and 3840x2160 on the timer query and wall "
                         "clocks, written to DIR/bumpkit-gpu-report.json and .md (the README's GPU column)")
+    p.add_argument("--original", default=None, metavar="CMD",
+                   help="the original ggsample09 program for the start-up part: run as `CMD OUT.png` in a folder with "
+                        "its files, it draws the first frame to OUT.png and exits (default $BUMPKIT_GGSAMPLE09; "
+                        "without one, homework run is timed against its floor only)")
     add_force_option(p)
     p.set_defaults(run=run)
 
@@ -53,6 +57,8 @@ def plan_from_args(args):
     plan = replace(plan, frames=replace(plan.frames, frames=min(plan.frames.frames, args.frames)))
     if args.only:
         plan = replace(plan, parts=(args.only,))
+    if getattr(args, "original", None):
+        plan = replace(plan, original=args.original)
     if args.sizes:
         plan = replace(plan, render_sizes=args.sizes)
     if args.techniques:
@@ -147,10 +153,14 @@ def _startup_table(console, startup: dict) -> None:
     for col in ("command", "s", "min", "max", "floor", "floor s", "ratio", "target"):
         table.add_column(col, justify="right" if col not in ("command", "floor") else "left")
     for row in startup["rows"]:
+        if "seconds" not in row:  # a baseline that is not there (the original program)
+            table.add_row(row["case"], "-", "-", "-", row["floor"], "-", "-", row.get("target", "-"))
+            continue
         ratio = f"{row['vs_floor']:.2f}x" if "vs_floor" in row else "-"
+        target = f"{row['target']}: {'yes' if row['meets_target'] else 'NO'}" if "target" in row else "-"
         table.add_row(row["case"], f"{row['seconds']:.2f}", f"{row['min_s']:.2f}", f"{row['max_s']:.2f}",
                       row.get("floor") or "-", f"{row['floor_seconds']:.2f}" if "floor_seconds" in row else "-", ratio,
-                      f"{row['target']}: {'yes' if row['meets_target'] else 'NO'}")
+                      target)
     console.print(table)
 
 
