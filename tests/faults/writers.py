@@ -284,10 +284,9 @@ COVERED: dict[str, tuple[str, ...]] = {
     # a private copy of an embedded texture in the system's temporary folder, removed in
     # a finally block: a failure to write it is an InputError about the model
     "bumpkit.mesh.texture_images": (),
-    # the disk cache of built-in materials: best effort, a failed write is skipped and its
-    # temporary removed in a finally block (tests/assets/test_disk_cache.py)
-    "bumpkit.assets.disk_cache": (),
-    # the environment maps' disk cache (bumpkit.cache): the same best-effort rule
+    # the disk cache of environments and built-in materials (bumpkit.assets.disk_cache
+    # stores through it): best effort, a failed write is skipped and its temporary removed
+    # in a finally block (tests/assets/test_disk_cache.py)
     "bumpkit.cache": (),
     # the start-up benchmark's input height map, in a temporary folder of its own
     "bumpkit.bench.startup": (),

@@ -16,21 +16,16 @@ from __future__ import annotations
 
 import functools
 import hashlib
-import os
-import secrets
-import zipfile
 from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
 from bumpkit.assets.noise import MaterialMaps
-from bumpkit.cache import cache_dir  # the one cache folder rule
+from bumpkit.cache import cache_dir, cached_arrays  # the one cache folder rule, the one atomic write
 
 FORMAT = 1
 """Bumped when the stored layout changes."""
-
-
 
 
 @functools.cache
@@ -43,12 +38,16 @@ def _generators_digest() -> str:
     return digest.hexdigest()[:16]
 
 
+def _entry_key(name: str, options: dict) -> str:
+    key = repr((FORMAT, name, sorted(options.items()), _generators_digest())).encode()
+    return f"materials/{name}-{hashlib.sha256(key).hexdigest()[:20]}"
+
+
 def entry_path(name: str, options: dict) -> Path | None:
     folder = cache_dir()
     if folder is None:
         return None
-    key = repr((FORMAT, name, sorted(options.items()), _generators_digest())).encode()
-    return folder / "materials" / f"{name}-{hashlib.sha256(key).hexdigest()[:20]}.npz"
+    return folder / f"{_entry_key(name, options)}.npz"
 
 
 def _to_u8(values: np.ndarray) -> np.ndarray:
@@ -61,41 +60,34 @@ def _from_u8(values: np.ndarray) -> np.ndarray:
     return out
 
 
-def _read(path: Path, name: str) -> MaterialMaps | None:
-    try:
-        with np.load(path, allow_pickle=False) as data:
-            return MaterialMaps(name=name, color=_from_u8(data["color"]), height=_from_u8(data["height"]))
-    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):
-        return None  # missing, truncated or from elsewhere: made again
+class _NotExact(Exception):
+    """Maps that are not exact multiples of 1/255: given back as they are, not cached."""
 
-
-def _write(path: Path, maps: MaterialMaps) -> None:
-    color, height = _to_u8(maps.color), _to_u8(maps.height)
-    if not (np.array_equal(_from_u8(color), maps.color) and np.array_equal(_from_u8(height), maps.height)):
-        return  # not exact multiples of 1/255: not cached rather than changed
-    temp = path.with_name(f".{path.stem}-{secrets.token_hex(4)}.tmp.npz")
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with open(temp, "wb") as stream:
-            np.savez(stream, color=color, height=height)
-        os.replace(temp, path)
-    except OSError:
-        pass
-    finally:
-        try:
-            temp.unlink()
-        except OSError:
-            pass
+    def __init__(self, maps: MaterialMaps):
+        self.maps = maps
 
 
 def cached_material(name: str, factory: Callable[..., MaterialMaps], **options) -> MaterialMaps:
-    """``factory(**options)``, from the disk cache when it holds it (bit for bit the same)."""
-    path = entry_path(name, options)
-    if path is not None and path.is_file():
-        maps = _read(path, name)
-        if maps is not None:
-            return maps
-    maps = factory(**options)
-    if path is not None:
-        _write(path, maps)
-    return maps
+    """``factory(**options)``, from the disk cache when it holds it (bit for bit the same).
+
+    The entry is :func:`bumpkit.cache.cached_arrays`'s (written atomically, skipped when
+    the folder cannot be used), holding the maps as 8-bit arrays; maps that 8 bits would
+    change are not cached rather than changed.
+    """
+    if cache_dir() is None:
+        return factory(**options)
+
+    def make() -> dict[str, np.ndarray]:
+        maps = factory(**options)
+        color, height = _to_u8(maps.color), _to_u8(maps.height)
+        if not (np.array_equal(_from_u8(color), maps.color) and np.array_equal(_from_u8(height), maps.height)):
+            raise _NotExact(maps)
+        return {"color": color, "height": height}
+
+    try:
+        stored = cached_arrays(_entry_key(name, options), make)
+    except _NotExact as given:
+        return given.maps
+    if set(stored) != {"color", "height"} or any(a.dtype != np.uint8 for a in stored.values()):
+        return factory(**options)  # an entry from elsewhere: made again, left alone
+    return MaterialMaps(name=name, color=_from_u8(stored["color"]), height=_from_u8(stored["height"]))
