@@ -71,6 +71,15 @@ def test_frames_are_the_ones_drawn_in_this_process(drawing, scene, renderer, ver
     assert "llvmpipe" in drawing.renderer_name or drawing.renderer_name
 
 
+def test_without_the_answer_drawn_first_the_frames_are_the_same(scene, renderer, vert_file):
+    """``answer=False`` (homework run) only skips bumpkit's first draw, not a pixel."""
+    renderer.resize(SIZE)
+    with DrawingProcess(time_limit=LIMIT, answer=False) as drawing:
+        drawing.use_scene(scene, SIZE)
+        drawing.build(vert_file, ANSWER)
+        assert np.array_equal(drawing.frame(0.1), renderer.render(scene, "ggsample09-bump", 0.1))
+
+
 def test_scene_files_are_loaded_there_and_a_kept_frame_is_written_there(drawing, renderer, starter_dir, vert_file,
                                                                        tmp_path):
     """SceneFiles: the maps read in the drawing process give the scene made here; a frame

@@ -142,17 +142,18 @@ def _map_path(given: Path | None, default: str, what: str) -> Path | None:
 class _Session:
     """What one command draws with: the drawing process and the scene, made once."""
 
-    def __init__(self, args: argparse.Namespace, check_outputs):
+    def __init__(self, args: argparse.Namespace, check_outputs, *, answer: bool = True):
         """Start the drawing process, then ``check_outputs()`` (refusing the outputs before
         any work; its imports overlap the process's start), and have the drawing process
         load the maps and make the scene (:class:`~bumpkit.homework.scene_files.SceneFiles`:
-        a map that cannot be read ends the command here, --watch or not)."""
+        a map that cannot be read ends the command here, --watch or not). ``answer``: the
+        drawing process draws the answer once first (not for run, which compares nothing)."""
         from bumpkit.homework.names import DEFAULT_COLOR, DEFAULT_HEIGHT
         from bumpkit.homework.scene_files import SceneFiles
         from bumpkit.homework.watchdog import DrawingProcess, time_limit
 
         self.args = args
-        self.drawing = DrawingProcess(time_limit=time_limit(args.time_limit))
+        self.drawing = DrawingProcess(time_limit=time_limit(args.time_limit), answer=answer)
         self.drawing.start()  # first: its OpenGL context is made while this process checks the files
         try:
             check_outputs()
@@ -236,7 +237,7 @@ def run_run(args: argparse.Namespace) -> int:
             picture_format(args.output)
         check_outputs([args.output, args.animate], force=args.force, protect=_given_inputs(args))
 
-    session = _Session(args, refuse_outputs)
+    session = _Session(args, refuse_outputs, answer=False)
     output = args.output if args.output is not None or args.animate is not None else Path(RUN_FILE)
     # ggsample09's t = fmod(seconds, cycle) / cycle (Scene.phase_at; --seconds is checked)
     phase = math.fmod(args.seconds, session.cycle_seconds) / session.cycle_seconds if args.seconds is not None \

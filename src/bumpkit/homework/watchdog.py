@@ -102,14 +102,18 @@ class DrawingProcess:
     kill or a crash (see the module notes). Use it as a context manager, or call
     :meth:`close`.
 
-    ``kills`` counts the processes killed or lost (tests read it).
+    ``kills`` counts the processes killed or lost (tests read it). With ``answer`` false
+    the scene request makes the textures only and draws no answer first (for drawing
+    without comparing: ``homework run``).
     """
 
-    def __init__(self, *, time_limit: float = DEFAULT_TIME_LIMIT, setup_limit: float = SETUP_SECONDS):
+    def __init__(self, *, time_limit: float = DEFAULT_TIME_LIMIT, setup_limit: float = SETUP_SECONDS,
+                 answer: bool = True):
         if not (math.isfinite(time_limit) and time_limit > 0):
             raise InputError(f"time limit {time_limit:g} s: must be greater than 0")
         self.time_limit = float(time_limit)
         self.setup_limit = float(setup_limit)
+        self.answer = bool(answer)  # False: the scene request draws no answer (nothing will be compared)
         self.kills = 0
         self.renderer_name: str | None = None
         self._proc: subprocess.Popen | None = None
@@ -197,7 +201,8 @@ class DrawingProcess:
         self.renderer_name = value
         if self._scene is not None and not self._scene_sent:
             self._scene_sent = True
-            self.scene_facts = self._call(("scene", self._scene, self._size), self.setup_limit, "preparing the scene", None)
+            self.scene_facts = self._call(("scene", self._scene, self._size, self.answer), self.setup_limit,
+                                          "preparing the scene", None)
 
     def _call(self, request: tuple, limit: float, during: str, student_step: str | None):
         """Send one request, wait at most ``limit`` seconds for its reply, and return it."""
@@ -231,7 +236,8 @@ class DrawingProcess:
             self._ensure_ready()
             if not self._scene_sent:
                 self._scene_sent = True
-                self.scene_facts = self._call(("scene", scene, size), self.setup_limit, "preparing the scene", None)
+                self.scene_facts = self._call(("scene", scene, size, self.answer), self.setup_limit, "preparing the scene",
+                                              None)
         except BaseException:
             self._scene_sent = False  # not set up there: the next request tries again
             raise

@@ -9,8 +9,9 @@ grading draw only the student's frames again), and answers one request at a time
 =====================================================  =======================================
 request                                                reply value
 =====================================================  =======================================
-``("scene", scene, (width, height))``                  the scene's clear colour and cycle length (a dict):
-                                                       textures made, the answer drawn once; ``scene``
+``("scene", scene, (width, height)[, answer])``        the scene's clear colour and cycle length (a dict):
+                                                       textures made, the answer drawn once (not
+                                                       with ``answer`` false); ``scene``
                                                        may be a :class:`~bumpkit.homework.scene_files.SceneFiles`,
                                                        loaded here
 ``("build", vert_path, frag_path)``                    None (compile errors are errors)
@@ -70,7 +71,7 @@ class _Drawing:
         self.crash_on_draw = False
         self.last_frame = None
 
-    def scene_request(self, scene, size) -> None:
+    def scene_request(self, scene, size, answer: bool = True) -> dict:
         from bumpkit.errors import InputError
         from bumpkit.homework.check import REFERENCE_TECHNIQUE
         from bumpkit.homework.hints import MistakeGallery
@@ -92,14 +93,17 @@ class _Drawing:
         # bumpkit's own work, done here under the generous set-up limit and not in the
         # student's time: the textures, the normal map made from the height map, and a
         # first program compiled and drawn (a fresh context's first compile and draw set
-        # up the driver's compiler, which takes a while on a busy machine)
+        # up the driver's compiler, which takes a while on a busy machine); a command that
+        # never compares with the answer (run) leaves that to the student's first frame
+        # (tens of milliseconds more, far under any time limit)
         textures = self.renderer.scene_textures(scene)
         for name in ("color", "normal"):
             try:
                 textures.get(name, **ORIGINAL_MAPS.get(name, {}))
             except ValueError as exc:  # the height map or nz cannot make a normal map
                 raise InputError(f"{scene.maps.name}: {exc}") from exc
-        self.renderer.render(scene, REFERENCE_TECHNIQUE, 0.0)
+        if answer:
+            self.renderer.render(scene, REFERENCE_TECHNIQUE, 0.0)
         return {"clear_color": tuple(float(c) for c in scene.clear_color), "cycle_seconds": float(scene.cycle_seconds)}
 
     def build_request(self, vert: Path, frag: Path) -> None:
