@@ -73,8 +73,6 @@ class _Drawing:
 
     def scene_request(self, scene, size, answer: bool = True) -> dict:
         from bumpkit.errors import InputError
-        from bumpkit.homework.check import REFERENCE_TECHNIQUE
-        from bumpkit.homework.hints import MistakeGallery
         from bumpkit.homework.scene import ORIGINAL_MAPS
         from bumpkit.homework.scene_files import SceneFiles
 
@@ -86,9 +84,8 @@ class _Drawing:
             raise InputError(f"--size {size[0]}x{size[1]}: {exc}") from None
         if self.scene is not None and self.scene.maps is not scene.maps:
             self.renderer.release_textures(self.scene.maps)
-        if self.gallery is None:
-            self.gallery = MistakeGallery(self.renderer)
-        self.gallery.drop_frames()
+        if self.gallery is not None:
+            self.gallery.drop_frames()
         self.scene, self.reference = scene, {}
         # bumpkit's own work, done here under the generous set-up limit and not in the
         # student's time: the textures, the normal map made from the height map, and a
@@ -102,7 +99,9 @@ class _Drawing:
                 textures.get(name, **ORIGINAL_MAPS.get(name, {}))
             except ValueError as exc:  # the height map or nz cannot make a normal map
                 raise InputError(f"{scene.maps.name}: {exc}") from exc
-        if answer:
+        if answer:  # (the checking modules are imported only where the answer is drawn)
+            from bumpkit.homework.check import REFERENCE_TECHNIQUE
+
             self.renderer.render(scene, REFERENCE_TECHNIQUE, 0.0)
         return {"clear_color": tuple(float(c) for c in scene.clear_color), "cycle_seconds": float(scene.cycle_seconds)}
 
@@ -140,7 +139,10 @@ class _Drawing:
 
     def judge_request(self, frames, phases, thresholds, heat_map_name):
         from bumpkit.homework.check import judge_frames, reference_frames
+        from bumpkit.homework.hints import MistakeGallery
 
+        if self.gallery is None:
+            self.gallery = MistakeGallery(self.renderer)
         key = (tuple(phases), self.renderer.size)
         if key not in self.reference:
             self.reference[key] = reference_frames(self.renderer, self.scene, phases)
