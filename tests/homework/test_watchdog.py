@@ -71,6 +71,24 @@ def test_frames_are_the_ones_drawn_in_this_process(drawing, scene, renderer, ver
     assert "llvmpipe" in drawing.renderer_name or drawing.renderer_name
 
 
+def test_judging_the_frames_kept_there_is_judging_the_frames_sent(drawing, scene, vert_file, tmp_path, shipped_frag):
+    """judge(None) uses the frames drawn there since the last build: the same result as
+    sending them back, and an error before they are drawn."""
+    from bumpkit.homework import CHECK_PHASES, Thresholds
+
+    drawing.use_scene(scene, SIZE)
+    drawing.build(vert_file, write(tmp_path, "flat.frag", shipped_frag))
+    sent = [drawing.frame(phase) for phase in CHECK_PHASES]
+    by_sending = drawing.judge(sent, CHECK_PHASES, Thresholds())
+    kept = drawing.judge(None, CHECK_PHASES, Thresholds())
+    assert kept.comparisons == by_sending.comparisons and kept.hint == by_sending.hint and not kept.passed
+    assert all(np.array_equal(a, b) for a, b in zip(kept.frames, sent))
+    drawing.build(vert_file, ANSWER)  # a new build forgets the frames
+    with pytest.raises(RuntimeError, match="before the frames"):
+        drawing.judge(None, CHECK_PHASES, Thresholds())
+    assert drawing.check(vert_file, ANSWER, phases=CHECK_PHASES, thresholds=Thresholds()).passed
+
+
 def test_without_the_answer_drawn_first_the_frames_are_the_same(scene, renderer, vert_file):
     """``answer=False`` (homework run) only skips bumpkit's first draw, not a pixel."""
     renderer.resize(SIZE)

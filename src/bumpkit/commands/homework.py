@@ -290,8 +290,9 @@ def run_check(args: argparse.Namespace) -> int:
 
         level, note = hint_level(args.hint, max_hint=args.max_hint, settings=read_settings(args.frag.parent))
         drawing = session.build()
-        frames = [drawing.frame(phase) for phase in CHECK_PHASES]
-        result = drawing.judge(frames, CHECK_PHASES, Thresholds(), heat_map_name=str(diff))
+        for phase in CHECK_PHASES:
+            drawing.frame(phase, send=False)  # kept there: only the result crosses
+        result = drawing.judge(None, CHECK_PHASES, Thresholds(), heat_map_name=str(diff))
         print(result.table())
         if result.passed:
             print(f"PASS: your frames match the answer ({result.thresholds.describe()})")

@@ -128,8 +128,9 @@ def grade_student(drawing, folder: Path, scenes: _Scenes, *, size: tuple[int, in
         drawing.use_scene(scenes.scene(color, height), size)
         drawing.build(vert, frag)
         compiled = True
-        frames = [drawing.frame(phase) for phase in CHECK_PHASES]
-        result = drawing.judge(frames, CHECK_PHASES, thresholds)
+        for phase in CHECK_PHASES:
+            drawing.frame(phase, send=False)  # kept there: only the result crosses
+        result = drawing.judge(None, CHECK_PHASES, thresholds)
     except StudentShaderError as err:
         return StudentGrade(name, folder, "compile error", str(err), compiled=False, maps=label)
     except ShaderTimeLimitError as err:

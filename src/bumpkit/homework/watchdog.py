@@ -262,16 +262,19 @@ class DrawingProcess:
                           "writing the picture", None)
 
     def judge(self, frames, phases, thresholds, heat_map_name: str | None = None):
-        """:func:`bumpkit.homework.check.judge_frames` in the drawing process."""
+        """:func:`bumpkit.homework.check.judge_frames` in the drawing process. ``frames``
+        None: the frames it drew at ``phases`` since the last :meth:`build` (none sent)."""
         self._need_scene()
-        return self._call(("judge", list(frames), tuple(phases), thresholds, heat_map_name), self.setup_limit,
+        frames = None if frames is None else list(frames)
+        return self._call(("judge", frames, tuple(float(p) for p in phases), thresholds, heat_map_name), self.setup_limit,
                           "drawing the answer and the usual mistakes", None)
 
     def check(self, vert: Path, frag: Path, *, phases, thresholds, heat_map_name: str | None = None):
         """Build, draw every phase under the time limit, then judge: a CheckResult."""
         self.build(vert, frag)
-        frames = [self.frame(phase) for phase in phases]
-        return self.judge(frames, phases, thresholds, heat_map_name)
+        for phase in phases:
+            self.frame(phase, send=False)  # kept there: only the result crosses
+        return self.judge(None, phases, thresholds, heat_map_name)
 
     def _need_scene(self) -> None:
         if self._scene is None:

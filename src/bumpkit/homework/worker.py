@@ -19,7 +19,9 @@ request                                                reply value
                                                        with ``send`` false: it is kept here only)
 ``("save", path, protect)``                            the last frame written to ``path``: (the
                                                        picture's note or None, whether it is blank)
-``("judge", frames, phases, thresholds, heat_name)``   a :class:`~bumpkit.homework.check.CheckResult`
+``("judge", frames, phases, thresholds, heat_name)``   a :class:`~bumpkit.homework.check.CheckResult`;
+                                                       ``frames`` None: the frames drawn here at
+                                                       ``phases`` since the last build
 ``("quit",)``                                          (none: the process ends)
 =====================================================  =======================================
 
@@ -70,6 +72,7 @@ class _Drawing:
         self.gallery = None
         self.crash_on_draw = False
         self.last_frame = None
+        self.drawn: dict[float, object] = {}  # phase -> the student's frame, since the last build
 
     def scene_request(self, scene, size, answer: bool = True) -> dict:
         from bumpkit.errors import InputError
@@ -112,6 +115,7 @@ class _Drawing:
             self.renderer.forget(self.program)
             self.program.release()
             self.program = None
+        self.drawn = {}
         self.program = build_student_program(self.renderer.ctx, vert, frag)
         marker = os.environ.get(CRASH_MARKER_ENV)
         self.crash_on_draw = bool(marker) and marker in Path(frag).read_text(errors="replace")
@@ -123,7 +127,7 @@ class _Drawing:
             raise RuntimeError("frame requested before scene and build")
         if self.crash_on_draw:
             os.kill(os.getpid(), signal.SIGSEGV)
-        self.last_frame = render_frame(self.renderer, self.program, self.scene, phase)
+        self.last_frame = self.drawn[phase] = render_frame(self.renderer, self.program, self.scene, phase)
         return self.last_frame if send else None
 
     def save_request(self, path: Path, protect):
@@ -143,6 +147,11 @@ class _Drawing:
 
         if self.gallery is None:
             self.gallery = MistakeGallery(self.renderer)
+        if frames is None:
+            missing = [p for p in phases if p not in self.drawn]
+            if missing:
+                raise RuntimeError(f"judge requested before the frames at {missing} were drawn")
+            frames = [self.drawn[p] for p in phases]
         key = (tuple(phases), self.renderer.size)
         if key not in self.reference:
             self.reference[key] = reference_frames(self.renderer, self.scene, phases)
