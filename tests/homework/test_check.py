@@ -32,6 +32,26 @@ def test_compare_frames_by_hand():
     assert compare_frames(within, a, tolerance=2).differing_share == 0.0
 
 
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_compare_frames_is_the_rgb_formula_on_random_frames(seed):
+    """PSNR, largest error and differing share against float64 numpy on RGB only (alpha
+    random too, never compared), for frames near each other and far apart."""
+    from bumpkit.homework.compare import max_channel_error
+
+    rng = np.random.default_rng(seed)
+    a = rng.integers(0, 256, (37, 53, 4), dtype=np.uint8)
+    near = np.clip(a.astype(int) + rng.integers(-4, 5, a.shape), 0, 255).astype(np.uint8)
+    for b in (near, rng.integers(0, 256, a.shape, dtype=np.uint8)):
+        a0, b0 = a.copy(), b.copy()
+        d = np.abs(b[..., :3].astype(np.float64) - a[..., :3])
+        largest = d.max(axis=2)
+        c = compare_frames(b, a, tolerance=2)
+        assert c.psnr == pytest.approx(10 * math.log10(255 ** 2 / np.mean(d ** 2)), rel=1e-12)
+        assert c.max_error == largest.max() and c.differing_share == np.mean(largest > 2)
+        assert np.array_equal(max_channel_error(b, a), largest)
+        assert np.array_equal(a, a0) and np.array_equal(b, b0)  # the inputs are left as they were
+
+
 def test_thresholds_decide():
     t = Thresholds()
     ok = compare_frames(np.zeros((4, 4, 4), np.uint8), np.zeros((4, 4, 4), np.uint8))

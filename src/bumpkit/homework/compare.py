@@ -53,14 +53,20 @@ class FrameComparison:
 
 def max_channel_error(frame: np.ndarray, reference: np.ndarray) -> np.ndarray:
     """(H, W) int: the largest RGB difference of each pixel, in 1/255 steps."""
-    return _largest(np.abs(_rgb_difference(frame, reference)))
+    return _largest(_rgb_abs_difference(frame, reference))
 
 
-def _rgb_difference(frame: np.ndarray, reference: np.ndarray) -> np.ndarray:
-    """(H, W, 3) int16: frame - reference on RGB."""
+def _rgb_abs_difference(frame: np.ndarray, reference: np.ndarray) -> np.ndarray:
+    """(H, W, C) int16: ``|frame - reference|`` with the alpha channel's (C = 4) set to 0.
+
+    Whole contiguous pixels are subtracted and alpha zeroed afterwards: several times
+    faster than subtracting the strided RGB views (``--watch`` compares a dozen frames a
+    round)."""
     if frame.shape != reference.shape:
         raise ValueError(f"frames differ in shape: {frame.shape} and {reference.shape}")
-    return np.subtract(frame[..., :3], reference[..., :3], dtype=np.int16)
+    diff = np.subtract(frame, reference, dtype=np.int16)
+    diff[..., 3:] = 0
+    return np.abs(diff, out=diff)
 
 
 def _largest(values: np.ndarray) -> np.ndarray:
@@ -70,10 +76,10 @@ def _largest(values: np.ndarray) -> np.ndarray:
 
 def compare_frames(frame: np.ndarray, reference: np.ndarray, *, phase: float = 0.0, tolerance: int = Thresholds.pixel_tolerance) -> FrameComparison:
     """Compare two (H, W, 4) uint8 frames on RGB."""
-    diff = _rgb_difference(frame, reference)
-    error = _largest(np.abs(diff))
-    squares = np.square(diff, dtype=np.int32)
-    mse = float(squares.sum(dtype=np.int64)) / squares.size
+    diff = _rgb_abs_difference(frame, reference)
+    error = _largest(diff)
+    samples = diff.shape[0] * diff.shape[1] * min(diff.shape[2], 3)  # the RGB ones (alpha's are 0 here)
+    mse = float(np.square(diff, dtype=np.int32).sum(dtype=np.int64)) / samples
     psnr = math.inf if mse == 0.0 else 10.0 * math.log10(255.0 ** 2 / mse)
     return FrameComparison(phase=phase, psnr=psnr, max_error=int(error.max()), differing_share=float(np.count_nonzero(error > tolerance)) / error.size)
 
