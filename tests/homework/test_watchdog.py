@@ -89,6 +89,27 @@ def test_judging_the_frames_kept_there_is_judging_the_frames_sent(drawing, scene
     assert drawing.check(vert_file, ANSWER, phases=CHECK_PHASES, thresholds=Thresholds()).passed
 
 
+def test_saving_leaves_nothing_beside_the_picture_when_the_drawing_process_dies(drawing, scene, vert_file, tmp_path,
+                                                                               monkeypatch):
+    """The picture is encoded in a private folder and moved into place here: a drawing
+    process killed before it answers leaves no temporary file beside the picture, and
+    the private folder goes too."""
+    import tempfile
+
+    drawing.use_scene(scene, SIZE)
+    drawing.build(vert_file, ANSWER)
+    drawing.frame(0.0, send=False)
+    made, real = [], tempfile.mkdtemp
+    monkeypatch.setattr(tempfile, "mkdtemp", lambda **kw: made.append(real(**kw)) or made[-1])
+    drawing._proc.kill()
+    drawing._proc.wait()
+    out = tmp_path / "out"
+    out.mkdir()
+    with pytest.raises(DrawingCrashError):
+        drawing.save_frame(out / "frame.png")
+    assert list(out.iterdir()) == [] and len(made) == 1 and not Path(made[0]).exists()
+
+
 def test_without_the_answer_drawn_first_the_frames_are_the_same(scene, renderer, vert_file):
     """``answer=False`` (homework run) only skips bumpkit's first draw, not a pixel."""
     renderer.resize(SIZE)

@@ -255,11 +255,31 @@ class DrawingProcess:
         return self._call(("frame", float(phase), bool(send)), self.time_limit, "drawing your shaders", "finish a frame")
 
     def save_frame(self, path: Path, *, protect=()) -> tuple[str | None, bool]:
-        """Write the last frame to ``path`` there (:func:`bumpkit.io.write_picture`, over
-        the scene's clear colour): (the picture's note or None, whether the frame is blank)."""
+        """Write the last frame to ``path`` (:func:`bumpkit.io.write_picture`, the format
+        by extension, over the scene's clear colour): (the picture's note or None, whether
+        the frame is blank).
+
+        The drawing process encodes the picture into a private folder of this process,
+        and this process moves it into place with :func:`bumpkit.io.atomic_output`: an
+        interrupt, or the drawing process killed while it writes, leaves nothing beside
+        ``path`` (the folder goes with this call).
+        """
+        import shutil
+        import tempfile
+
+        from bumpkit.io.atomic import atomic_output
+
         self._need_scene()
-        return self._call(("save", Path(path), tuple(Path(p) for p in protect)), self.setup_limit,
-                          "writing the picture", None)
+        path = Path(path)
+        folder = Path(tempfile.mkdtemp(prefix="bumpkit-frame-"))
+        try:
+            encoded = folder / f"frame{path.suffix}"
+            note, blank = self._call(("save", encoded, path), self.setup_limit, "writing the picture", None)
+            with atomic_output(path, protect=protect) as temp:
+                shutil.copyfile(encoded, temp)
+        finally:
+            shutil.rmtree(folder, ignore_errors=True)
+        return note, blank
 
     def judge(self, frames, phases, thresholds, heat_map_name: str | None = None):
         """:func:`bumpkit.homework.check.judge_frames` in the drawing process. ``frames``

@@ -17,8 +17,9 @@ request                                                reply value
 ``("build", vert_path, frag_path)``                    None (compile errors are errors)
 ``("frame", phase[, send])``                           the student's frame, (H, W, 4) uint8 (None
                                                        with ``send`` false: it is kept here only)
-``("save", path, protect)``                            the last frame written to ``path``: (the
-                                                       picture's note or None, whether it is blank)
+``("save", path, shown_path)``                         the last frame written to ``path`` (a private
+                                                       file the parent moves into place): (the note
+                                                       naming ``shown_path`` or None, whether it is blank)
 ``("judge", frames, phases, thresholds, heat_name)``   a :class:`~bumpkit.homework.check.CheckResult`;
                                                        ``frames`` None: the frames drawn here at
                                                        ``phases`` since the last build
@@ -130,15 +131,15 @@ class _Drawing:
         self.last_frame = self.drawn[phase] = render_frame(self.renderer, self.program, self.scene, phase)
         return self.last_frame if send else None
 
-    def save_request(self, path: Path, protect):
+    def save_request(self, path: Path, shown_path: Path):
         from bumpkit.homework.scene import is_blank
         from bumpkit.io import picture_note, write_picture
 
         if self.last_frame is None:
             raise RuntimeError("save requested before a frame")
         background = self.scene.clear_color[:3]
-        note = picture_note(path, self.last_frame, background=background)
-        write_picture(path, self.last_frame, background=background, protect=protect)
+        note = picture_note(shown_path, self.last_frame, background=background)
+        write_picture(path, self.last_frame, background=background)
         return note, is_blank(self.last_frame, self.scene)
 
     def judge_request(self, frames, phases, thresholds, heat_map_name):
