@@ -234,6 +234,8 @@ COMMANDS = {
     "tangents": (lambda d: ["tangents", REPO / "tests/data/conformance/NormalTangentTest/NormalTangentTest.glb",
                             "-o", d / "out.glb"], "out.glb"),
     "homework-init": (lambda d: ["homework", "init", d / "hw"], "hw/ggsample09.vert"),
+    "homework-run": (lambda d: ["homework", "run", "--size", "64x48", "--vert", REPO / "src/bumpkit/homework/templates/ggsample09.vert",
+                                "--frag", REPO / "src/bumpkit/homework/templates/ggsample09.frag", "-o", d / "out.png"], "out.png"),
 }
 
 
@@ -245,5 +247,6 @@ def test_a_full_disk_through_the_command_line(tmp_path, command):
     process = cli(arguments(tmp_path), cwd=tmp_path, faults={"BUMPKIT_FAULT_FREE": "0"})
     out, err = process.communicate(timeout=120)
     assert process.returncode == 1
-    assert err.decode().splitlines() == [f"bumpkit: {tmp_path / name}: cannot write: {FULL}"]
+    said = [line for line in err.decode().splitlines() if not line.startswith("note: ")]  # notes on defaults may come first
+    assert said == [f"bumpkit: {tmp_path / name}: cannot write: {FULL}"]
     assert [p for p in tmp_path.rglob("*") if p.is_file()] == []

@@ -273,6 +273,9 @@ COVERED: dict[str, tuple[str, ...]] = {
     "bumpkit.homework.tga": ("tga",),
     "bumpkit.homework.starter": ("json", "tga"),
     "bumpkit.homework.report": ("json", "png-8"),
+    # homework run's picture, encoded by the drawing process in a private folder: its
+    # bytes into atomic_output's temporary file, as the text writers do
+    "bumpkit.homework.watchdog": ("json",),
     "bumpkit.explain.report": ("json", "png-8"),
     # the docs' generated pages and pictures (a developer's command, through atomic_output)
     "bumpkit.docs_build.build": ("json", "png-8"),

@@ -267,16 +267,23 @@ class DrawingProcess:
         import shutil
         import tempfile
 
-        from bumpkit.io.atomic import atomic_output
+        from bumpkit.errors import OutputError
+        from bumpkit.io.atomic import atomic_output, cannot_write
 
         self._need_scene()
         path = Path(path)
         folder = Path(tempfile.mkdtemp(prefix="bumpkit-frame-"))
         try:
             encoded = folder / f"frame{path.suffix}"
-            note, blank = self._call(("save", encoded, path), self.setup_limit, "writing the picture", None)
+            try:
+                note, blank = self._call(("save", encoded, path), self.setup_limit, "writing the picture", None)
+            except OutputError as err:  # the private copy failed (a full disk): said of the picture
+                private = f"{encoded}: cannot write: "
+                if str(err).startswith(private):
+                    raise cannot_write(path, str(err)[len(private):]) from None
+                raise
             with atomic_output(path, protect=protect) as temp:
-                shutil.copyfile(encoded, temp)
+                temp.write_bytes(encoded.read_bytes())  # through Python's files, as every writer (tests/faults)
         finally:
             shutil.rmtree(folder, ignore_errors=True)
         return note, blank
