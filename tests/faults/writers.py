@@ -292,6 +292,9 @@ COVERED: dict[str, tuple[str, ...]] = {
     "bumpkit.homework.tga": ("tga",),
     "bumpkit.homework.starter": ("json", "tga"),
     "bumpkit.homework.report": ("json", "png-8"),
+    # homework run's picture, encoded by the drawing process in a private folder: its
+    # bytes into atomic_output's temporary file, as the text writers do
+    "bumpkit.homework.watchdog": ("json",),
     "bumpkit.explain.report": ("json", "png-8"),
     # the docs' generated pages and pictures (a developer's command, through atomic_output)
     "bumpkit.docs_build.build": ("json", "png-8"),
@@ -303,10 +306,9 @@ COVERED: dict[str, tuple[str, ...]] = {
     # a private copy of an embedded texture in the system's temporary folder, removed in
     # a finally block: a failure to write it is an InputError about the model
     "bumpkit.mesh.texture_images": (),
-    # the disk cache of built-in materials: best effort, a failed write is skipped and its
-    # temporary removed in a finally block (tests/assets/test_disk_cache.py)
-    "bumpkit.assets.disk_cache": (),
-    # the environment maps' disk cache (bumpkit.cache): the same best-effort rule
+    # the disk cache of environments and built-in materials (bumpkit.assets.disk_cache
+    # stores through it): best effort, a failed write is skipped and its temporary removed
+    # in a finally block (tests/assets/test_disk_cache.py)
     "bumpkit.cache": (),
     # the start-up benchmark's input height map, in a temporary folder of its own
     "bumpkit.bench.startup": (),

@@ -71,6 +71,81 @@ def test_frames_are_the_ones_drawn_in_this_process(drawing, scene, renderer, ver
     assert "llvmpipe" in drawing.renderer_name or drawing.renderer_name
 
 
+def test_judging_the_frames_kept_there_is_judging_the_frames_sent(drawing, scene, vert_file, tmp_path, shipped_frag):
+    """judge(None) uses the frames drawn there since the last build: the same result as
+    sending them back, and an error before they are drawn."""
+    from bumpkit.homework import CHECK_PHASES, Thresholds
+
+    drawing.use_scene(scene, SIZE)
+    drawing.build(vert_file, write(tmp_path, "flat.frag", shipped_frag))
+    sent = [drawing.frame(phase) for phase in CHECK_PHASES]
+    by_sending = drawing.judge(sent, CHECK_PHASES, Thresholds())
+    kept = drawing.judge(None, CHECK_PHASES, Thresholds())
+    assert kept.comparisons == by_sending.comparisons and kept.hint == by_sending.hint and not kept.passed
+    assert all(np.array_equal(a, b) for a, b in zip(kept.frames, sent))
+    drawing.build(vert_file, ANSWER)  # a new build forgets the frames
+    with pytest.raises(RuntimeError, match="before the frames"):
+        drawing.judge(None, CHECK_PHASES, Thresholds())
+    assert drawing.check(vert_file, ANSWER, phases=CHECK_PHASES, thresholds=Thresholds()).passed
+
+
+def test_saving_leaves_nothing_beside_the_picture_when_the_drawing_process_dies(drawing, scene, vert_file, tmp_path,
+                                                                               monkeypatch):
+    """The picture is encoded in a private folder and moved into place here: a drawing
+    process killed before it answers leaves no temporary file beside the picture, and
+    the private folder goes too."""
+    import tempfile
+
+    drawing.use_scene(scene, SIZE)
+    drawing.build(vert_file, ANSWER)
+    drawing.frame(0.0, send=False)
+    made, real = [], tempfile.mkdtemp
+    monkeypatch.setattr(tempfile, "mkdtemp", lambda **kw: made.append(real(**kw)) or made[-1])
+    drawing._proc.kill()
+    drawing._proc.wait()
+    out = tmp_path / "out"
+    out.mkdir()
+    with pytest.raises(DrawingCrashError):
+        drawing.save_frame(out / "frame.png")
+    assert list(out.iterdir()) == [] and len(made) == 1 and not Path(made[0]).exists()
+
+
+def test_without_the_answer_drawn_first_the_frames_are_the_same(scene, renderer, vert_file):
+    """``answer=False`` (homework run) only skips bumpkit's first draw, not a pixel."""
+    renderer.resize(SIZE)
+    with DrawingProcess(time_limit=LIMIT, answer=False) as drawing:
+        drawing.use_scene(scene, SIZE)
+        drawing.build(vert_file, ANSWER)
+        assert np.array_equal(drawing.frame(0.1), renderer.render(scene, "ggsample09-bump", 0.1))
+
+
+def test_scene_files_are_loaded_there_and_a_kept_frame_is_written_there(drawing, renderer, starter_dir, vert_file,
+                                                                       tmp_path):
+    """SceneFiles: the maps read in the drawing process give the scene made here; a frame
+    kept there and saved there is the frame sent here, bit for bit, and the background
+    test comes back with it."""
+    from PIL import Image
+
+    from bumpkit.homework import homework_maps
+    from bumpkit.homework.scene_files import SceneFiles
+
+    color, height = starter_dir / "color.tga", starter_dir / "height.tga"
+    here = homework_scene(homework_maps(color, height), nz=5.0)
+    facts = drawing.use_scene(SceneFiles(color, height, nz=5.0), SIZE)
+    assert facts == {"clear_color": tuple(here.clear_color), "cycle_seconds": here.cycle_seconds}
+    drawing.build(vert_file, ANSWER)
+    sent = drawing.frame(0.2)
+    renderer.resize(SIZE)
+    assert np.array_equal(sent, renderer.render(here, "ggsample09-bump", 0.2))
+    assert drawing.frame(0.2, send=False) is None
+    out = tmp_path / "frame.png"
+    note, blank = drawing.save_frame(out, protect=[color])
+    assert note is None and blank is False
+    assert np.array_equal(np.asarray(Image.open(out)), sent)
+    with pytest.raises(InputError, match="not a TGA file"):
+        drawing.use_scene(SceneFiles(write(tmp_path, "bad.tga", "garbage"), None), SIZE)  # read there, raised here
+
+
 def test_a_shader_that_never_finishes_is_stopped_and_the_next_one_draws(drawing, scene, vert_file, tmp_path, shipped_frag):
     loop = write(tmp_path, "loop.frag", with_normal(shipped_frag, ENDLESS_LOOP))
     drawing.use_scene(scene, SIZE)

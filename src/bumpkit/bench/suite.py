@@ -102,6 +102,7 @@ class SuitePlan:
     tangent_runs: int = 3
     startup_runs: int = 5
     model_size: tuple[int, int] = (1280, 720)
+    original: str | None = None  # the original ggsample09's command (bumpkit.bench.startup)
 
     def model_frames(self) -> FramePlan:
         """The model part's frames: the render parts' plan without the read-back loop."""
@@ -142,7 +143,7 @@ class SuitePlan:
         if "tangents" in self.parts:
             count += len(self.tangent_sizes)
         if "startup" in self.parts:
-            count += 3 * self.startup_runs
+            count += 4 * self.startup_runs + 1
         return count
 
 
@@ -207,7 +208,7 @@ def run_suite(plan: SuitePlan = SuitePlan(), *, progress: Callable[..., None] | 
     if "startup" in plan.parts:
         from bumpkit.bench.startup import time_startup
 
-        report["startup"] = time_startup(runs=plan.startup_runs, progress=note)
+        report["startup"] = time_startup(runs=plan.startup_runs, progress=note, original=plan.original)
     return report
 
 

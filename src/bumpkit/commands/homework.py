@@ -11,6 +11,7 @@ shaders are drawn only in the drawing process, under a time limit per frame
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import time
 from pathlib import Path
@@ -27,12 +28,9 @@ GRADES_FOLDER = "grades"
 
 def register(sub) -> None:
     from bumpkit.cli import frame_rate, non_negative_seconds, non_negative_time, normal_format, nz_value, parse_size, positive_float
-    from bumpkit.homework.maps import DEFAULT_COLOR, DEFAULT_HEIGHT
-    from bumpkit.homework.hints import HINT_LEVELS
-    from bumpkit.homework.program import FRAGMENT_FILE, VERTEX_FILE
-    from bumpkit.homework.settings import SETTINGS_FILE
+    from bumpkit.homework.names import DEFAULT_COLOR, DEFAULT_HEIGHT, FRAGMENT_FILE, HINT_LEVELS, SETTINGS_FILE, VERTEX_FILE
     from bumpkit.homework.watchdog import DEFAULT_TIME_LIMIT, TIME_LIMIT_ENV
-    from bumpkit.techniques.model import NORMAL_FORMATS
+    from bumpkit.validation import NORMAL_FORMATS
 
     p = sub.add_parser("homework", help="run and check a student's own ggsample09 shaders",
                        description="Homework mode: run your own ggsample09.vert / ggsample09.frag unchanged, "
@@ -144,26 +142,42 @@ def _map_path(given: Path | None, default: str, what: str) -> Path | None:
 class _Session:
     """What one command draws with: the drawing process and the scene, made once."""
 
-    def __init__(self, args: argparse.Namespace):
-        from bumpkit.homework.maps import DEFAULT_COLOR, DEFAULT_HEIGHT, homework_maps
-        from bumpkit.homework.program import read_student_source
-        from bumpkit.homework.scene import homework_scene
+    def __init__(self, args: argparse.Namespace, check_outputs, *, answer: bool = True):
+        """Start the drawing process, then ``check_outputs()`` (refusing the outputs before
+        any work; its imports overlap the process's start), and have the drawing process
+        load the maps and make the scene (:class:`~bumpkit.homework.scene_files.SceneFiles`:
+        a map that cannot be read ends the command here, --watch or not). ``answer``: the
+        drawing process draws the answer once first (not for run, which compares nothing)."""
+        from bumpkit.homework.names import DEFAULT_COLOR, DEFAULT_HEIGHT
+        from bumpkit.homework.scene_files import SceneFiles
         from bumpkit.homework.watchdog import DrawingProcess, time_limit
 
         self.args = args
-        self.drawing = DrawingProcess(time_limit=time_limit(args.time_limit))
-        self.drawing.start()  # its OpenGL context is made while the maps load here
+        self.drawing = DrawingProcess(time_limit=time_limit(args.time_limit), answer=answer)
+        self.drawing.start()  # first: its OpenGL context is made while this process checks the files
         try:
+            check_outputs()
+            from bumpkit.homework.program import read_student_source
+
             if not args.watch:  # a missing file is worth waiting for only when watching
                 for path in (args.vert, args.frag):
                     read_student_source(path)
             self.color = _map_path(args.color, DEFAULT_COLOR, "colour map")
             self.height = _map_path(args.height, DEFAULT_HEIGHT, "height map")
-            self.scene = homework_scene(homework_maps(self.color, self.height), nz=args.nz, normal_format=args.normal_format)
+            self.scene = SceneFiles(self.color, self.height, nz=args.nz, normal_format=args.normal_format)
+            self.drawing.use_scene(self.scene, args.size)
         except BaseException:
             self.drawing.close()
             raise
         self.inputs = [p for p in (args.vert, args.frag, self.color, self.height) if p is not None]
+
+    @property
+    def clear_color(self) -> tuple[float, ...]:
+        return self.drawing.scene_facts["clear_color"]
+
+    @property
+    def cycle_seconds(self) -> float:
+        return self.drawing.scene_facts["cycle_seconds"]
 
     def build(self):
         """The drawing process with the student's program built and the scene ready."""
@@ -212,27 +226,33 @@ def _go(args: argparse.Namespace, session: _Session, attempt) -> int:
 
 
 def run_run(args: argparse.Namespace) -> int:
-    from bumpkit.animation import animation_format
-    from bumpkit.io import picture_format
+    def refuse_outputs() -> None:
+        from bumpkit.io import picture_format
 
-    if args.animate is not None:
-        animation_format(args.animate, size=args.size)
-    if args.output is not None:
-        picture_format(args.output)
-    check_outputs([args.output, args.animate], force=args.force, protect=_given_inputs(args))
-    session = _Session(args)
+        if args.animate is not None:
+            from bumpkit.animation import animation_format
+
+            animation_format(args.animate, size=args.size)
+        if args.output is not None:
+            picture_format(args.output)
+        check_outputs([args.output, args.animate], force=args.force, protect=_given_inputs(args))
+
+    session = _Session(args, refuse_outputs, answer=False)
     output = args.output if args.output is not None or args.animate is not None else Path(RUN_FILE)
-    phase = session.scene.phase_at(args.seconds) if args.seconds is not None else (args.time or 0.0)
+    # ggsample09's t = fmod(seconds, cycle) / cycle (Scene.phase_at; --seconds is checked)
+    phase = math.fmod(args.seconds, session.cycle_seconds) / session.cycle_seconds if args.seconds is not None \
+        else (args.time or 0.0)
 
     def attempt() -> int:
-        from bumpkit.homework.scene import is_blank
-
         drawing = session.build()
         if output is not None:
-            image = drawing.frame(phase)
-            save_picture(output, image, background=session.scene.clear_color, protect=session.inputs)
+            # drawn, kept and written there: the frame's bytes never cross to this process
+            drawing.frame(phase, send=False)
+            note, blank = drawing.save_frame(output, protect=session.inputs)
+            if note:
+                print(note, file=sys.stderr)
             print(output)
-            if is_blank(image, session.scene):
+            if blank:
                 print("warning: nothing was drawn (every pixel is the background): does the vertex shader set gl_Position = mc * pv?", file=sys.stderr)
         if args.animate is not None:
             _write_animation(session, drawing, args)
@@ -246,43 +266,48 @@ def _write_animation(session: _Session, drawing, args: argparse.Namespace) -> No
     from bumpkit.animation import write_animation_file
     from bumpkit.homework.scene import cycle_phases
 
-    phases = cycle_phases(args.fps, args.duration, session.scene.cycle_seconds)
+    phases = cycle_phases(args.fps, args.duration, session.cycle_seconds)
     stream = (drawing.frame(phase) for phase in phases)
-    write_animation_file(args.animate, stream, fps=args.fps, seconds=args.duration, background=session.scene.clear_color,
+    write_animation_file(args.animate, stream, fps=args.fps, seconds=args.duration, background=session.clear_color,
                          protect=session.inputs)
 
 
 def run_check(args: argparse.Namespace) -> int:
-    from bumpkit.homework.check import CHECK_PHASES
-    from bumpkit.homework.compare import Thresholds
-    from bumpkit.homework.settings import hint_level, read_settings
-    from bumpkit.io import picture_format
+    def refuse_outputs() -> None:
+        from bumpkit.io import picture_format
 
-    if args.diff is not None:
-        picture_format(args.diff)
-    check_outputs([args.diff], force=args.force, protect=_given_inputs(args))
+        if args.diff is not None:
+            picture_format(args.diff)
+        check_outputs([args.diff], force=args.force, protect=_given_inputs(args))
+
     diff = args.diff if args.diff is not None else Path(DIFF_FILE)
-    session = _Session(args)
+    session = _Session(args, refuse_outputs)
 
     def attempt() -> int:
+        from bumpkit.homework.check import CHECK_PHASES
+        from bumpkit.homework.compare import Thresholds
+        from bumpkit.homework.settings import hint_level, read_settings
+
         level, note = hint_level(args.hint, max_hint=args.max_hint, settings=read_settings(args.frag.parent))
         drawing = session.build()
-        frames = [drawing.frame(phase) for phase in CHECK_PHASES]
-        result = drawing.judge(frames, CHECK_PHASES, Thresholds(), heat_map_name=str(diff))
-        save_picture(diff, result.montage, protect=session.inputs)
+        for phase in CHECK_PHASES:
+            drawing.frame(phase, send=False)  # kept there: only the result crosses
+        result = drawing.judge(None, CHECK_PHASES, Thresholds(), heat_map_name=str(diff))
         print(result.table())
-        print(f"heat map: {diff} (a row per phase: yours, the answer, the difference)")
         if result.passed:
             print(f"PASS: your frames match the answer ({result.thresholds.describe()})")
-            return 0
-        print(f"FAIL: your frames differ from the answer (needed: {result.thresholds.describe()})")
-        for line in result.hint.lines(level):
-            print(line)
-        if note:
-            print(note)
-        elif level < 3:
-            print(f"(more with --hint {level + 1})")
-        return 1
+        else:
+            print(f"FAIL: your frames differ from the answer (needed: {result.thresholds.describe()})")
+            for line in result.hint.lines(level):
+                print(line)
+            if note:
+                print(note)
+            elif level < 3:
+                print(f"(more with --hint {level + 1})")
+        sys.stdout.flush()  # the verdict first: the heat map takes longer to write
+        save_picture(diff, result.montage, protect=session.inputs)
+        print(f"heat map: {diff} (a row per phase: yours, the answer, the difference)")
+        return 0 if result.passed else 1
 
     return _go(args, session, attempt)
 

@@ -102,14 +102,18 @@ class DrawingProcess:
     kill or a crash (see the module notes). Use it as a context manager, or call
     :meth:`close`.
 
-    ``kills`` counts the processes killed or lost (tests read it).
+    ``kills`` counts the processes killed or lost (tests read it). With ``answer`` false
+    the scene request makes the textures only and draws no answer first (for drawing
+    without comparing: ``homework run``).
     """
 
-    def __init__(self, *, time_limit: float = DEFAULT_TIME_LIMIT, setup_limit: float = SETUP_SECONDS):
+    def __init__(self, *, time_limit: float = DEFAULT_TIME_LIMIT, setup_limit: float = SETUP_SECONDS,
+                 answer: bool = True):
         if not (math.isfinite(time_limit) and time_limit > 0):
             raise InputError(f"time limit {time_limit:g} s: must be greater than 0")
         self.time_limit = float(time_limit)
         self.setup_limit = float(setup_limit)
+        self.answer = bool(answer)  # False: the scene request draws no answer (nothing will be compared)
         self.kills = 0
         self.renderer_name: str | None = None
         self._proc: subprocess.Popen | None = None
@@ -119,6 +123,8 @@ class DrawingProcess:
         self._scene = None
         self._size: tuple[int, int] | None = None
         self._scene_sent = False
+        self.scene_facts: dict | None = None
+        """The current scene's ``clear_color`` and ``cycle_seconds``, as the drawing process made it."""
 
     # --- the process ---------------------------------------------------------------
     def start(self) -> None:
@@ -195,7 +201,8 @@ class DrawingProcess:
         self.renderer_name = value
         if self._scene is not None and not self._scene_sent:
             self._scene_sent = True
-            self._call(("scene", self._scene, self._size), self.setup_limit, "preparing the scene", None)
+            self.scene_facts = self._call(("scene", self._scene, self._size, self.answer), self.setup_limit,
+                                          "preparing the scene", None)
 
     def _call(self, request: tuple, limit: float, during: str, student_step: str | None):
         """Send one request, wait at most ``limit`` seconds for its reply, and return it."""
@@ -214,42 +221,87 @@ class DrawingProcess:
         raise RuntimeError(f"the drawing process failed while {during}:\n{value}")
 
     # --- what it draws ---------------------------------------------------------------
-    def use_scene(self, scene, size: tuple[int, int]) -> None:
-        """Draw ``scene`` at ``size`` from now on (sent again to a restarted process)."""
+    def use_scene(self, scene, size: tuple[int, int]) -> dict:
+        """Draw ``scene`` at ``size`` from now on (sent again to a restarted process).
+
+        ``scene`` is a :class:`~bumpkit.render.Scene` or a
+        :class:`~bumpkit.homework.scene_files.SceneFiles` (loaded there; a map that cannot
+        be read is an InputError here). Returns :attr:`scene_facts`.
+        """
         size = (int(size[0]), int(size[1]))
         if scene is self._scene and size == self._size and self._scene_sent:
-            return
+            return self.scene_facts
         self._scene, self._size, self._scene_sent = scene, size, False
         try:
             self._ensure_ready()
             if not self._scene_sent:
                 self._scene_sent = True
-                self._call(("scene", scene, size), self.setup_limit, "preparing the scene", None)
+                self.scene_facts = self._call(("scene", scene, size, self.answer), self.setup_limit, "preparing the scene",
+                                              None)
         except BaseException:
             self._scene_sent = False  # not set up there: the next request tries again
             raise
+        return self.scene_facts
 
     def build(self, vert: Path, frag: Path) -> None:
         """Compile and link the student's files (StudentShaderError, InputError)."""
         self._need_scene()
         self._call(("build", Path(vert), Path(frag)), self.time_limit, "compiling your shaders", "compile and link")
 
-    def frame(self, phase: float):
-        """The student's frame at ggsample09's phase ``t``: (H, W, 4) uint8, row 0 = top."""
+    def frame(self, phase: float, *, send: bool = True):
+        """The student's frame at ggsample09's phase ``t``: (H, W, 4) uint8, row 0 = top.
+        With ``send`` false it stays in the drawing process (for :meth:`save_frame`): None."""
         self._need_scene()
-        return self._call(("frame", float(phase)), self.time_limit, "drawing your shaders", "finish a frame")
+        return self._call(("frame", float(phase), bool(send)), self.time_limit, "drawing your shaders", "finish a frame")
+
+    def save_frame(self, path: Path, *, protect=()) -> tuple[str | None, bool]:
+        """Write the last frame to ``path`` (:func:`bumpkit.io.write_picture`, the format
+        by extension, over the scene's clear colour): (the picture's note or None, whether
+        the frame is blank).
+
+        The drawing process encodes the picture into a private folder of this process,
+        and this process moves it into place with :func:`bumpkit.io.atomic_output`: an
+        interrupt, or the drawing process killed while it writes, leaves nothing beside
+        ``path`` (the folder goes with this call).
+        """
+        import shutil
+        import tempfile
+
+        from bumpkit.errors import OutputError
+        from bumpkit.io.atomic import atomic_output, cannot_write
+
+        self._need_scene()
+        path = Path(path)
+        folder = Path(tempfile.mkdtemp(prefix="bumpkit-frame-"))
+        try:
+            encoded = folder / f"frame{path.suffix}"
+            try:
+                note, blank = self._call(("save", encoded, path), self.setup_limit, "writing the picture", None)
+            except OutputError as err:  # the private copy failed (a full disk): said of the picture
+                private = f"{encoded}: cannot write: "
+                if str(err).startswith(private):
+                    raise cannot_write(path, str(err)[len(private):]) from None
+                raise
+            with atomic_output(path, protect=protect) as temp:
+                temp.write_bytes(encoded.read_bytes())  # through Python's files, as every writer (tests/faults)
+        finally:
+            shutil.rmtree(folder, ignore_errors=True)
+        return note, blank
 
     def judge(self, frames, phases, thresholds, heat_map_name: str | None = None):
-        """:func:`bumpkit.homework.check.judge_frames` in the drawing process."""
+        """:func:`bumpkit.homework.check.judge_frames` in the drawing process. ``frames``
+        None: the frames it drew at ``phases`` since the last :meth:`build` (none sent)."""
         self._need_scene()
-        return self._call(("judge", list(frames), tuple(phases), thresholds, heat_map_name), self.setup_limit,
+        frames = None if frames is None else list(frames)
+        return self._call(("judge", frames, tuple(float(p) for p in phases), thresholds, heat_map_name), self.setup_limit,
                           "drawing the answer and the usual mistakes", None)
 
     def check(self, vert: Path, frag: Path, *, phases, thresholds, heat_map_name: str | None = None):
         """Build, draw every phase under the time limit, then judge: a CheckResult."""
         self.build(vert, frag)
-        frames = [self.frame(phase) for phase in phases]
-        return self.judge(frames, phases, thresholds, heat_map_name)
+        for phase in phases:
+            self.frame(phase, send=False)  # kept there: only the result crosses
+        return self.judge(None, phases, thresholds, heat_map_name)
 
     def _need_scene(self) -> None:
         if self._scene is None:

@@ -9,10 +9,20 @@ grading draw only the student's frames again), and answers one request at a time
 =====================================================  =======================================
 request                                                reply value
 =====================================================  =======================================
-``("scene", scene, (width, height))``                  None: textures made, the answer drawn once
+``("scene", scene, (width, height)[, answer])``        the scene's clear colour and cycle length (a dict):
+                                                       textures made, the answer drawn once (not
+                                                       with ``answer`` false); ``scene``
+                                                       may be a :class:`~bumpkit.homework.scene_files.SceneFiles`,
+                                                       loaded here
 ``("build", vert_path, frag_path)``                    None (compile errors are errors)
-``("frame", phase)``                                   the student's frame, (H, W, 4) uint8
-``("judge", frames, phases, thresholds, heat_name)``   a :class:`~bumpkit.homework.check.CheckResult`
+``("frame", phase[, send])``                           the student's frame, (H, W, 4) uint8 (None
+                                                       with ``send`` false: it is kept here only)
+``("save", path, shown_path)``                         the last frame written to ``path`` (a private
+                                                       file the parent moves into place): (the note
+                                                       naming ``shown_path`` or None, whether it is blank)
+``("judge", frames, phases, thresholds, heat_name)``   a :class:`~bumpkit.homework.check.CheckResult`;
+                                                       ``frames`` None: the frames drawn here at
+                                                       ``phases`` since the last build
 ``("quit",)``                                          (none: the process ends)
 =====================================================  =======================================
 
@@ -62,34 +72,42 @@ class _Drawing:
         self.reference: dict[tuple, list] = {}
         self.gallery = None
         self.crash_on_draw = False
+        self.last_frame = None
+        self.drawn: dict[float, object] = {}  # phase -> the student's frame, since the last build
 
-    def scene_request(self, scene, size) -> None:
+    def scene_request(self, scene, size, answer: bool = True) -> dict:
         from bumpkit.errors import InputError
-        from bumpkit.homework.check import REFERENCE_TECHNIQUE
-        from bumpkit.homework.hints import MistakeGallery
         from bumpkit.homework.scene import ORIGINAL_MAPS
+        from bumpkit.homework.scene_files import SceneFiles
 
+        if isinstance(scene, SceneFiles):
+            scene = scene.load()
         try:
             self.renderer.resize(size)
         except ValueError as exc:
             raise InputError(f"--size {size[0]}x{size[1]}: {exc}") from None
         if self.scene is not None and self.scene.maps is not scene.maps:
             self.renderer.release_textures(self.scene.maps)
-        if self.gallery is None:
-            self.gallery = MistakeGallery(self.renderer)
-        self.gallery.drop_frames()
+        if self.gallery is not None:
+            self.gallery.drop_frames()
         self.scene, self.reference = scene, {}
         # bumpkit's own work, done here under the generous set-up limit and not in the
         # student's time: the textures, the normal map made from the height map, and a
         # first program compiled and drawn (a fresh context's first compile and draw set
-        # up the driver's compiler, which takes a while on a busy machine)
+        # up the driver's compiler, which takes a while on a busy machine); a command that
+        # never compares with the answer (run) leaves that to the student's first frame
+        # (tens of milliseconds more, far under any time limit)
         textures = self.renderer.scene_textures(scene)
         for name in ("color", "normal"):
             try:
                 textures.get(name, **ORIGINAL_MAPS.get(name, {}))
             except ValueError as exc:  # the height map or nz cannot make a normal map
                 raise InputError(f"{scene.maps.name}: {exc}") from exc
-        self.renderer.render(scene, REFERENCE_TECHNIQUE, 0.0)
+        if answer:  # (the checking modules are imported only where the answer is drawn)
+            from bumpkit.homework.check import REFERENCE_TECHNIQUE
+
+            self.renderer.render(scene, REFERENCE_TECHNIQUE, 0.0)
+        return {"clear_color": tuple(float(c) for c in scene.clear_color), "cycle_seconds": float(scene.cycle_seconds)}
 
     def build_request(self, vert: Path, frag: Path) -> None:
         from bumpkit.homework.program import build_student_program
@@ -98,22 +116,43 @@ class _Drawing:
             self.renderer.forget(self.program)
             self.program.release()
             self.program = None
+        self.drawn = {}
         self.program = build_student_program(self.renderer.ctx, vert, frag)
         marker = os.environ.get(CRASH_MARKER_ENV)
         self.crash_on_draw = bool(marker) and marker in Path(frag).read_text(errors="replace")
 
-    def frame_request(self, phase: float):
+    def frame_request(self, phase: float, send: bool = True):
         from bumpkit.homework.scene import render_frame
 
         if self.program is None or self.scene is None:
             raise RuntimeError("frame requested before scene and build")
         if self.crash_on_draw:
             os.kill(os.getpid(), signal.SIGSEGV)
-        return render_frame(self.renderer, self.program, self.scene, phase)
+        self.last_frame = self.drawn[phase] = render_frame(self.renderer, self.program, self.scene, phase)
+        return self.last_frame if send else None
+
+    def save_request(self, path: Path, shown_path: Path):
+        from bumpkit.homework.scene import is_blank
+        from bumpkit.io import picture_note, write_picture
+
+        if self.last_frame is None:
+            raise RuntimeError("save requested before a frame")
+        background = self.scene.clear_color[:3]
+        note = picture_note(shown_path, self.last_frame, background=background)
+        write_picture(path, self.last_frame, background=background)
+        return note, is_blank(self.last_frame, self.scene)
 
     def judge_request(self, frames, phases, thresholds, heat_map_name):
         from bumpkit.homework.check import judge_frames, reference_frames
+        from bumpkit.homework.hints import MistakeGallery
 
+        if self.gallery is None:
+            self.gallery = MistakeGallery(self.renderer)
+        if frames is None:
+            missing = [p for p in phases if p not in self.drawn]
+            if missing:
+                raise RuntimeError(f"judge requested before the frames at {missing} were drawn")
+            frames = [self.drawn[p] for p in phases]
         key = (tuple(phases), self.renderer.size)
         if key not in self.reference:
             self.reference[key] = reference_frames(self.renderer, self.scene, phases)
@@ -132,7 +171,7 @@ def serve(conn) -> None:
         return
     conn.send(("ready", drawing.renderer.ctx.info.get("GL_RENDERER", "?")))
     handlers = {"scene": drawing.scene_request, "build": drawing.build_request,
-                "frame": drawing.frame_request, "judge": drawing.judge_request}
+                "frame": drawing.frame_request, "save": drawing.save_request, "judge": drawing.judge_request}
     while True:
         try:
             request = conn.recv()
@@ -169,3 +208,7 @@ def main(argv: list[str] | None = None) -> None:
 
 if __name__ == "__main__":
     main()
+    # nothing is left to save: ending here skips the interpreter's teardown (every module,
+    # the GL context one object at a time), so the parent waiting for the end waits less
+    sys.stderr.flush()
+    os._exit(0)
