@@ -202,12 +202,13 @@ def test_check_hint_levels_and_the_teachers_cap(homework_dir, run):
 
 
 def test_homework_run_leaves_the_maps_and_opengl_to_the_drawing_process(starter_dir, tmp_path):
-    """This process reads no map and imports no OpenGL: the drawing process loads the
+    """This process reads no map and imports no OpenGL, numpy or Pillow: the drawing process loads the
     scene and writes the frame (only a few bytes cross between the two)."""
     out = tmp_path / "frame.png"
     probe = ("import sys\nfrom bumpkit.cli import main\n"
              f"code = main(['homework', 'run', '--size', '64x48', '-o', {str(out)!r}])\n"
-             "heavy = ('moderngl', 'glcontext', 'bumpkit.homework.tga', 'bumpkit.render.renderer', 'bumpkit.render.scene')\n"
+             "heavy = ('moderngl', 'glcontext', 'numpy', 'PIL', 'bumpkit.homework.tga', 'bumpkit.render.renderer',\n"
+             "         'bumpkit.render.scene')\n"
              "print(code, [m for m in heavy if m in sys.modules])")
     done = subprocess.run([sys.executable, "-c", probe], cwd=starter_dir, capture_output=True, text=True, timeout=120)
     assert done.stdout.split("\n")[-2] == "0 []", done.stderr

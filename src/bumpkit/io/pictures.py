@@ -22,18 +22,11 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
-from bumpkit.errors import OutputError
 from bumpkit.io._c_output import captured_c_output
 from bumpkit.io._text import one_line, show_path
 from bumpkit.io.atomic import PathLike, atomic_output
+from bumpkit.io.picture_names import PICTURE_CHOICES, PICTURE_FORMATS, picture_format
 from bumpkit.io.png_writer import to_png_samples, write_png
-
-PICTURE_FORMATS: dict[str, str] = {
-    ".png": "PNG", ".jpg": "JPEG", ".jpeg": "JPEG", ".webp": "WEBP", ".tif": "TIFF", ".tiff": "TIFF",
-}
-"""Picture extension (lower case) -> the format written (Pillow's name for it)."""
-
-PICTURE_CHOICES = ", ".join(PICTURE_FORMATS)
 
 _PILLOW_OPTIONS = {
     "JPEG": {"quality": 95, "subsampling": 0},
@@ -41,23 +34,6 @@ _PILLOW_OPTIONS = {
     "WEBP": {"lossless": True, "exact": True, "method": 4},
     "TIFF": {"compression": "tiff_adobe_deflate"},
 }
-
-
-def picture_format(path: PathLike) -> str:
-    """The format of a picture named ``path``: ``"PNG"``, ``"JPEG"``, ``"WEBP"`` or ``"TIFF"``.
-
-    Raises
-    ------
-    OutputError
-        ``"<path>: cannot write a picture as '.xyz' (choose .png, .jpg, ...)"``: the
-        extension is none of :data:`PICTURE_FORMATS`. Commands call this before any work.
-    """
-    suffix = pathlib.Path(path).suffix
-    kind = PICTURE_FORMATS.get(suffix.lower())
-    if kind is None:
-        what = f"as {suffix!r}" if suffix else "without an extension"
-        raise OutputError(one_line(f"{show_path(path)}: cannot write a picture {what} (choose {PICTURE_CHOICES})"))
-    return kind
 
 
 def write_picture(

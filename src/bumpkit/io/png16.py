@@ -18,7 +18,6 @@ returned for :mod:`bumpkit.io.images` to turn into alpha.
 from __future__ import annotations
 
 import importlib
-import pathlib
 import struct
 import zlib
 from typing import NamedTuple

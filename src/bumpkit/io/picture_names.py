@@ -1,0 +1,35 @@
+"""Picture formats by extension, without the image libraries (a command checks its output
+names before anything heavy loads); :mod:`bumpkit.io.pictures` writes them."""
+
+from __future__ import annotations
+
+import pathlib
+
+from bumpkit.errors import OutputError
+from bumpkit.io._text import one_line, show_path
+
+__all__ = ["PICTURE_CHOICES", "PICTURE_FORMATS", "picture_format"]
+
+PICTURE_FORMATS: dict[str, str] = {
+    ".png": "PNG", ".jpg": "JPEG", ".jpeg": "JPEG", ".webp": "WEBP", ".tif": "TIFF", ".tiff": "TIFF",
+}
+"""Picture extension (lower case) -> the format written (Pillow's name for it)."""
+
+PICTURE_CHOICES = ", ".join(PICTURE_FORMATS)
+
+
+def picture_format(path) -> str:
+    """The format of a picture named ``path``: ``"PNG"``, ``"JPEG"``, ``"WEBP"`` or ``"TIFF"``.
+
+    Raises
+    ------
+    OutputError
+        ``"<path>: cannot write a picture as '.xyz' (choose .png, .jpg, ...)"``: the
+        extension is none of :data:`PICTURE_FORMATS`. Commands call this before any work.
+    """
+    suffix = pathlib.Path(path).suffix
+    kind = PICTURE_FORMATS.get(suffix.lower())
+    if kind is None:
+        what = f"as {suffix!r}" if suffix else "without an extension"
+        raise OutputError(one_line(f"{show_path(path)}: cannot write a picture {what} (choose {PICTURE_CHOICES})"))
+    return kind
