@@ -119,10 +119,33 @@ def open_context(*, require: int = REQUIRED_GL):
     raise GLUnavailableError(_unavailable(failures, require)) from failures[0].exc
 
 
+def _linux_sonames() -> dict:
+    """``libgl``/``libegl`` for glcontext by their usual sonames, where the dynamic loader
+    finds them: glcontext otherwise asks ``ctypes.util.find_library``, which runs
+    ``ldconfig`` in a child process twice per context (10-20 ms of every start-up). A name
+    the loader does not find is left to glcontext's own search and message."""
+    import sys
+
+    if not sys.platform.startswith("linux"):
+        return {}
+    import ctypes
+
+    found = {}
+    for key, soname in (("libgl", "libGL.so.1"), ("libegl", "libEGL.so.1")):
+        if os.environ.get(f"GLCONTEXT_LINUX_{key.upper()}"):
+            continue  # glcontext's own variable wins there anyway
+        try:
+            ctypes.CDLL(soname)
+        except OSError:
+            continue
+        found[key] = soname
+    return found
+
+
 def _egl_settings() -> dict:
     """moderngl's keyword arguments for EGL: the backend, and the library and device the
     environment names."""
-    kwargs = {"backend": "egl"}
+    kwargs = {"backend": "egl", **_linux_sonames()}
     if os.environ.get("BUMPKIT_LIBEGL"):
         kwargs["libegl"] = os.environ["BUMPKIT_LIBEGL"]
     device = os.environ.get("BUMPKIT_EGL_DEVICE")
