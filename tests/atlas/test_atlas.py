@@ -175,3 +175,22 @@ def test_atlas_command_errors(tmp_path, capsys):
     assert main(["atlas", "-o", str(tmp_path / "z"), "--height", str(tmp_path / "wide.png")]) == 1
     err = capsys.readouterr().err
     assert "wide.png: 32x16 texels; the atlas needs a square height map" in err and len(err.strip().splitlines()) == 1
+
+
+def test_every_row_draws_the_surface_in_every_view(renderer, steep):
+    """No technique of the atlas comes out empty on a mesh (the LearnOpenGL baseline once
+    discarded the whole sphere, whose uv repeats the map): each row covers at least half
+    of what the truth covers in every view (grazing planes differ at their far edge)."""
+    from bumpkit.atlas.entries import ENTRIES
+    from bumpkit.atlas.metrics import covered
+
+    renderer.resize(SIZE)
+    scene_set = SceneSet(steep)
+    for view in views():
+        truth = covered(renderer.render(scene_set.scene(view, "truth"), TRUTH_TECHNIQUE, 0.0,
+                                        scene_set.displacement(view)))
+        for entry in ENTRIES:
+            scene = scene_set.scene(view, entry.mesh_segments(view))
+            image = covered(renderer.render(scene, entry.technique, 0.0, entry.resolve(scene_set, view)))
+            shared = (image & truth).sum()
+            assert shared >= 0.5 * truth.sum(), (entry.label, view.key, int(shared), int(truth.sum()))

@@ -11,7 +11,9 @@
 // - after the loop one more lookup at the sample before the crossing, and the two depth
 //   differences a = d_after - depth, b = d_before - depth + layer interpolated:
 //   uv = uv_before * w + uv_after * (1 - w), w = a / (a - b);
-// - fragments whose uv leaves [0, 1] are discarded (the tutorial's single quad);
+// - fragments whose uv leaves [0, 1] are discarded (the tutorial's single quad; on a mesh
+//   whose uv repeats the map, such as the atlas's sphere, the unit square is the tile the
+//   polygon's own uv lies in, which on the tutorial's quad is its [0, 1]);
 // - shading outside the march in tangent space with the vertex stage's interpolated light
 //   and eye vectors, h = normalize(l + v) per pixel and the normal map's normal, Blinn-Phong
 //   (TANGENT_SPACE_SHADING, common/shading_frame.glsl), with bumpkit's material constants
@@ -37,6 +39,7 @@ void apply_pom_learnopengl(inout Surface s, ShadingFrame f)
     vec2 shift = vec2(v.x, -v.y) / v.z * height_scale;  // P: the uv shift at depth 1
     vec2 delta = shift / layers;
     vec2 uv = s.uv;
+    vec2 tile = floor(s.uv);
     float map_depth = 1.0 - texture(height_map, uv).r;
 #ifdef DEBUG_EXPLAIN
     // in bumpkit's height model: elevation = -depth * height_scale (bias -height_scale)
@@ -61,7 +64,8 @@ void apply_pom_learnopengl(inout Surface s, ShadingFrame f)
     explain_march_sample(s.uv, hit, (texture(height_map, s.uv).r - 1.0) * height_scale, EXPLAIN_INTERPOLATED);
     explain_march_hit = vec4(s.uv, hit, -1.0);
 #endif
-    if (s.uv.x > 1.0 || s.uv.y > 1.0 || s.uv.x < 0.0 || s.uv.y < 0.0)
+    vec2 in_tile = s.uv - tile;
+    if (in_tile.x > 1.0 || in_tile.y > 1.0 || in_tile.x < 0.0 || in_tile.y < 0.0)
         discard;
 }
 #define STAGE_PARALLAX apply_pom_learnopengl
