@@ -96,9 +96,9 @@ def readme_picture(renderer) -> np.ndarray:
 
 def write_pictures(docs: Path, renderer, *, size: tuple[int, int] = SIZE, progress=None) -> list[Path]:
     """Draw every picture into ``docs/images/presets/`` (replacing what is there, removing
-    pictures no preset shows any more) and the README's picture; returns the paths."""
-    from bumpkit.io import write_png
-
+    pictures no preset shows any more) and the README's picture; returns the paths. A
+    stored picture with exactly the new pixels is left as it is, so that a change of the
+    PNG encoder alone does not rewrite every file in the history."""
     folder = docs / FOLDER
     folder.mkdir(parents=True, exist_ok=True)
     pictures = all_pictures()
@@ -106,7 +106,7 @@ def write_pictures(docs: Path, renderer, *, size: tuple[int, int] = SIZE, progre
     written = []
     for picture in pictures:
         path = folder / picture.file_name
-        write_png(path, render_picture(renderer, picture))
+        _keep_or_write(path, render_picture(renderer, picture))
         written.append(path)
         if progress is not None:
             progress(path)
@@ -114,9 +114,23 @@ def write_pictures(docs: Path, renderer, *, size: tuple[int, int] = SIZE, progre
         stale.unlink()
     renderer.resize(README_SIZE)
     path = docs / README_PICTURE
-    write_png(path, readme_picture(renderer))
+    _keep_or_write(path, readme_picture(renderer))
     written.append(path)
     return written
+
+
+def _keep_or_write(path: Path, pixels: np.ndarray) -> None:
+    from bumpkit.errors import InputError
+    from bumpkit.io import read_image, write_png
+
+    if path.is_file():
+        try:
+            stored = np.round(read_image(path, channels=pixels.shape[2]) * 255).astype(np.uint8)
+        except InputError:  # unreadable: replaced below
+            stored = None
+        if stored is not None and stored.shape == pixels.shape and np.array_equal(stored, pixels):
+            return
+    write_png(path, pixels)
 
 
 @dataclass(frozen=True)
