@@ -331,7 +331,7 @@ def _summary_lines(context: Context) -> list[str]:
         sizes = sorted({r["size"] for r in figures.render_report()["rows"]}, key=lambda s: [int(x) for x in s.split("x")])
     head = tuple(f"{size}: ms, CPU ms (vs {figures.baseline()})" for size in sizes) + ("fetches per pixel",)
     if figures.atlas is not None:
-        head += ("atlas PSNR dB", "atlas SSIM")
+        head += ("atlas PSNR dB (plane, sphere interior)", "atlas SSIM (plane, sphere interior)")
     rows = []
     for t in CATALOGUE.values():
         bench = {r["size"]: r for r in figures.bench_rows(t.name)}
@@ -341,8 +341,8 @@ def _summary_lines(context: Context) -> list[str]:
         cells.append(f"{first['fetches']['per_pixel_mean']:.1f}" if first else "")
         if figures.atlas is not None:
             entries = figures.atlas_entries(t.name)
-            cells.append(" / ".join(db(e["summary"]["psnr_db"]) for e in entries) or "not in the atlas")
-            cells.append(" / ".join(f"{e['summary']['ssim']:.3f}" for e in entries))
+            cells.append(" / ".join(_per_mesh(e, db, "psnr_db") for e in entries) or "not in the atlas")
+            cells.append(" / ".join(_per_mesh(e, "{:.3f}".format, "ssim") for e in entries))
         rows.append(tuple(cells))
     lines = _table(("technique",) + head, rows) + [""]
     if figures.bench is not None:
@@ -351,6 +351,16 @@ def _summary_lines(context: Context) -> list[str]:
         lines += [f"Accuracy: [{figures.atlas_path}](../{figures.atlas_path}), {figures.atlas_source()}; "
                   "where a technique has two atlas rows (two settings) both are given.", ""]
     return lines
+
+
+def _per_mesh(entry: dict, show, key: str) -> str:
+    """An atlas row's figure on the plane and on the sphere's interior, apart: pooled, the
+    sphere's silhouette (which no technique without displacement can draw) would hide
+    the differences between techniques."""
+    meshes = entry.get("by_mesh") or {}
+    if not meshes:
+        return show(entry["summary"][key])
+    return ", ".join(show(meshes[m][key]) for m in ("plane", "sphere") if m in meshes)
 
 
 def _bench_cell(figures: Figures, row: dict) -> str:
