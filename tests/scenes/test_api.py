@@ -186,3 +186,26 @@ def test_commands_of_presets_on_stages_refuse_a_model_in_one_line(tmp_path, caps
                                                 ["--output-dir", str(tmp_path)])])
     err = capsys.readouterr().err
     assert code == 1 and "draws on a built-in stage" in err and "--technique NAME" in err and err.count("\n") == 1
+
+
+def test_files_a_scene_file_names_are_found_beside_it(tmp_path, monkeypatch):
+    """``mesh`` and ``environment`` in a scene file are relative to the scene file's folder,
+    not to the working directory: the scene and its files move together."""
+    import shutil
+
+    folder = tmp_path / "project"
+    folder.mkdir()
+    shutil.copy(MODEL, folder / MODEL.name)
+    scene = folder / "wall.toml"
+    scene.write_text(f'mesh = "{MODEL.name}"\nenvironment = "sky.hdr"\n', encoding="utf-8")
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    read = scenes.read_scene_file(scene)
+    assert Path(read["mesh"]) == folder / MODEL.name and Path(read["environment"]) == folder / "sky.hdr"
+    absolute = tmp_path / "abs.toml"
+    absolute.write_text(f'mesh = "{folder / MODEL.name}"\nenvironment = "none"\n', encoding="utf-8")
+    read = scenes.read_scene_file(absolute)
+    assert Path(read["mesh"]) == folder / MODEL.name and read["environment"] == "none"
+    built = scenes.build(scene_file=scene, environment="none")  # the model is read from beside the file
+    assert built.model == folder / MODEL.name

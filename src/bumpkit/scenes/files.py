@@ -12,7 +12,9 @@ same name, checked by the same function (:mod:`bumpkit.validation`)::
     light_eye = [3.0, 3.0, 2.0]
 
 The ``[params]`` are checked against the technique the scene is drawn with, when that is
-known (:func:`bumpkit.scenes.request`).
+known (:func:`bumpkit.scenes.request`). A file the scene names (``mesh = "wall.glb"``,
+``environment = "sky.hdr"``) is found relative to the scene file's own folder, as a glTF
+file's images are relative to it: a scene and its files move together.
 """
 
 from __future__ import annotations
@@ -35,6 +37,15 @@ command line's options use."""
 
 SCENE_KEYS = frozenset({*SCENE_CHECKS, "mesh", "params"})
 """Every key a scene file may have."""
+
+
+ENVIRONMENT_WORDS = ("default", "none")
+"""``environment`` values that name no file."""
+
+
+def _beside(scene_file: Path, name: str) -> str:
+    """``name`` (a file the scene file names) relative to the scene file's folder."""
+    return name if Path(name).is_absolute() else str(scene_file.parent / name)
 
 
 def read_scene_file(path: str | Path, *, primitives: bool = False) -> dict:
@@ -66,7 +77,11 @@ def read_scene_file(path: str | Path, *, primitives: bool = False) -> dict:
                     raise InputError("[params] must be a table of NAME = value")
                 checked[key] = dict(value)
             elif key == "mesh":
-                checked[key] = choices.mesh_name(validation.name(value, "mesh"), primitives=primitives)
+                mesh = choices.mesh_name(validation.name(value, "mesh"), primitives=primitives)
+                checked[key] = _beside(path, mesh) if validation.is_model_file(mesh) else mesh
+            elif key == "environment":
+                word = SCENE_CHECKS[key](value)
+                checked[key] = word if word in ENVIRONMENT_WORDS else _beside(path, word)
             else:
                 checked[key] = SCENE_CHECKS[key](value)
     except InputError as err:
