@@ -24,7 +24,6 @@ RED, BLUE = (200, 40, 40), (40, 60, 200)
 BUMP_AND_PARALLAX = sorted(name for name, t in CATALOGUE.items() if t.family in ("classic-bump", "parallax"))
 UNTEXTURED = {"emboss"}  # the lecture's emboss shades the untextured surface (§5.2)
 OWN_SHADING = {"emboss", "dot3"}  # diffuse-only shading of their own (§5.2, §5.6), not the core's
-NO_LEVEL = {"pom-learnopengl"}  # LearnOpenGL's depth convention has no bias: h = 0 is always below the polygon
 
 
 def halves_texture(size: int = 32) -> np.ndarray:
@@ -108,11 +107,10 @@ def test_every_bump_and_parallax_technique_runs_on_the_models_material(renderer,
                                  params=params)).all(), "no NaN or infinity anywhere"
     both = covered & (flat[..., 3] > 0)
     assert np.abs(image[both][:, :3].astype(int) - flat[both][:, :3]).mean() > 3, "the heights change the picture"
-    if technique not in OWN_SHADING | NO_LEVEL:
-        # without heights (and no bias: the parallax family's default puts h = 0 below the
-        # polygon) the technique is the material as its own technique draws it
-        level = {"height_bias": 0.0} if any(p.name == "height_bias" for p in CATALOGUE[technique].parameters) else {}
-        level_flat = draw(renderer, mesh=assets["wall"], technique=technique, params={**params, **level})
+    if technique not in OWN_SHADING:
+        # without heights (flat and flush with the polygon at the default bias) the
+        # technique is the material as its own technique draws it
+        level_flat = draw(renderer, mesh=assets["wall"], technique=technique, params=params)
         same = (plain[..., 3] > 0) & (level_flat[..., 3] > 0)
         difference = np.abs(level_flat[same][:, :3].astype(int) - plain[same][:, :3])
         # (a march's texture lookups differ from a plain one's in the last bits, a few
@@ -180,3 +178,26 @@ def test_an_objs_bump_or_disp_map_drives_pom_as_a_given_height_does(renderer, as
     assert covered.mean() > 0.3
     assert np.abs(from_mtl.astype(int) - flat)[covered][:, :3].mean() > 3, "the MTL's heights are marched"
     np.testing.assert_allclose(from_mtl.astype(int), from_option, atol=1)
+
+
+@pytest.mark.parametrize("technique", BUMP_AND_PARALLAX)
+def test_a_flat_model_height_lies_on_the_polygon_for_every_technique(technique):
+    """Without heights the flat field sits where the technique puts the polygon, whatever
+    its placement parameters: s h + b = 0 (parallax: h = -b / s; displacement: -b / s;
+    LearnOpenGL's depth 1 - h: h = 1)."""
+    from bumpkit.render.model_scene import flush_height
+
+    tech = CATALOGUE[technique]
+    names = {p.name for p in tech.all_parameters()}
+    h = flush_height(tech, {})
+    if {"height_scale", "height_bias"} <= names:
+        for scale, bias in ((0.05, -0.05), (0.1, -0.05), (0.08, 0.0)):
+            assert flush_height(tech, {"height_scale": scale, "height_bias": bias}) == pytest.approx(
+                min(1.0, max(0.0, -bias / scale)))
+        assert h == pytest.approx(1.0)
+    elif {"displacement_scale", "displacement_bias"} <= names:
+        assert h == 0.0 and flush_height(tech, {"displacement_scale": 0.2, "displacement_bias": -0.1}) == 0.5
+    elif "height_scale" in names:
+        assert h == 1.0
+    else:
+        assert h == 0.0

@@ -120,7 +120,9 @@ def material_maps(material) -> SurfaceMaps:
     mr = material.metallic_roughness_texture
     metallic_roughness = as_rgba(mr.image).astype(np.float32) if mr is not None else None
     # the heights the parallax family marches and the bump family derives slopes from:
-    # the displacement map (MTL disp) where there is one, else the bump map (MTL bump)
+    # the displacement map (MTL disp) where there is one, else the bump map (MTL bump);
+    # without either a flat field (model_scene levels it with the polygon for the
+    # technique drawn: flush_height)
     heights = material.displacement_texture or material.bump_texture
     height = heights.single().astype(np.float32) if heights is not None else np.zeros((1, 1), np.float32)
     emission, linear_emission = _emission(material)
@@ -300,9 +302,33 @@ def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique
         for (mesh, mat, maps), tech, params in list(zip(objects, techniques, values))[1:]
     )
     mesh, mat, maps = objects[0]
+    if chosen is not None and (mat.displacement_texture or mat.bump_texture) is None:
+        # no heights: a flat surface on the polygon, so the technique draws the material as
+        # it is until --height gives it relief
+        maps = replace(maps, height=np.full((1, 1), flush_height(techniques[0], values[0]), np.float32))
     scene = Scene(mesh=mesh, maps=maps, camera=camera, turns_per_cycle=0.0, extras=extras,
                   light_eye=_LIGHT, double_sided=mat.double_sided)
     return scene, techniques[0], values[0]
+
+
+HEIGHT_PLACEMENTS = (("height_scale", "height_bias"), ("displacement_scale", "displacement_bias"))
+"""The (scale, bias) pairs that place a height h at the elevation ``scale * h + bias``:
+the parallax family's (in texture units) and displacement's (object units)."""
+
+
+def flush_height(technique: Technique, params: dict) -> float:
+    r"""The height :math:`h` that lies on the polygon for ``technique`` with ``params``:
+    :math:`s h + b = 0`, i.e. :math:`h = -b / s` clamped to [0, 1] (1 for the parallax
+    family's default bias :math:`-s`, 0 for displacement's 0); 1 where the height is a
+    depth below the polygon without a bias (LearnOpenGL's depth 1 - h); 0 for a technique
+    that places no height (the bump family takes only slopes, which a flat field has none of)."""
+    defaults = {p.name: p.default for p in technique.all_parameters()}
+    for scale_name, bias_name in HEIGHT_PLACEMENTS:
+        if scale_name in defaults and bias_name in defaults:
+            scale = float(params.get(scale_name, defaults[scale_name]))
+            bias = float(params.get(bias_name, defaults[bias_name]))
+            return min(1.0, max(0.0, -bias / scale)) if scale > 0 else 0.0
+    return 1.0 if "height_scale" in defaults else 0.0
 
 
 def _has_parameter(technique: Technique, name: str) -> bool:
