@@ -123,15 +123,17 @@ def pom_learnopengl(heights, scale, uv0, view, *, min_layers, max_layers, surfac
     return samples, (hit_uv, hit)
 
 
-def shadow(heights, scale, bias, uv, light, *, steps, radius, hard, run_per_rise=None):
-    """Samples of the shadow ray from ``uv`` (the hit) towards the tangent-space ``light``:
-    n = ceil(steps (1 - h0)) samples at equal rises up to the top of the volume, stopping
-    once fully dark or once no later sample can raise the horizon (a sample rises at most
-    1 - h0 above the point). ``run_per_rise``: 1 / tan of the lowest direction as the GPU
-    computed it (float32 formulas)."""
+def shadow(heights, scale, bias, uv, e0, light, *, steps, radius, hard, run_per_rise=None):
+    """Samples of the shadow ray from ``uv`` (the hit), at elevation ``e0``, towards the
+    tangent-space ``light``: n = ceil(steps (1 - h0)) samples at equal rises up to the top of
+    the volume, stopping once fully dark or once no later sample can raise the horizon (a
+    sample rises at most 1 - h0 above the point). ``e0`` is the caller's: the view-ray
+    march's hit elevation where the march ends on the surface (POM's interpolation,
+    relief's bisection), the height map at ``uv`` after steep parallax's layer search.
+    ``run_per_rise``: 1 / tan of the lowest direction as the GPU computed it (float32
+    formulas)."""
     e_at = elevation_of(heights, scale, bias)
     theta = math.asin(min(max(light[2], -1.0), 1.0))
-    e0 = e_at(uv)
     h0 = (e0 - bias) / scale
     rise = 1.0 - h0
     if theta + radius <= 0 or rise <= 0:

@@ -100,8 +100,11 @@ def test_march_samples_are_the_shaders_formulas(renderer, case, field):
     assert checked == 10
 
 
-@pytest.mark.parametrize("technique, shadow", [("relief", "hard"), ("pom", "soft"), ("steep-parallax", "hard")])
-def test_shadow_samples_are_the_shaders_formulas(renderer, technique, shadow):
+@pytest.mark.parametrize("technique, shadow, starts_at_hit", [("relief", "hard", True), ("pom", "soft", True),
+                                                              ("steep-parallax", "hard", False)])
+def test_shadow_samples_are_the_shaders_formulas(renderer, technique, shadow, starts_at_hit):
+    """The shadow ray starts at the view ray's hit elevation where the march ends on the
+    surface (POM, relief), at the height map's value there after steep parallax's layers."""
     renderer.resize(SIZE)
     scene = column_scene(step_heights(), 35.0)
     scene = replace(scene, light_eye=light_towards(np.asarray(scene.base_model).reshape(4, 4), 40.0, -90.0))
@@ -120,7 +123,10 @@ def test_shadow_samples_are_the_shaders_formulas(renderer, technique, shadow):
         lowest = max(got["theta"] - radius, ref.SHADOW_MIN_ELEVATION)
         if got["samples"]:  # else the point is at the top of the volume: nothing can block the light
             assert got["run_per_rise"] == pytest.approx(1.0 / np.tan(lowest), rel=1e-3)
-        expected = ref.shadow(heights, 0.1, -0.1, np.asarray(march["hit"]["uv"]), light[:3], steps=12, radius=radius,
+        hit_uv = np.asarray(march["hit"]["uv"])
+        start = march["hit"]["elevation"] if starts_at_hit else ref.elevation_of(heights, 0.1, -0.1)(hit_uv)
+        assert got["start"] == pytest.approx(start, abs=2e-5)
+        expected = ref.shadow(heights, 0.1, -0.1, hit_uv, start, light[:3], steps=12, radius=radius,
                               hard=shadow == "hard", run_per_rise=got["run_per_rise"] or None)
         assert_same_samples([{"kind": "layer", **s} for s in got["samples"]], expected, f"{technique} shadow at {pixel}")
         if expected:

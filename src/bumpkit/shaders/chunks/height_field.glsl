@@ -94,3 +94,12 @@ float elevation_at(HeightLookup q, vec2 uv)
     return elevation(height_at(q, uv));
 }
 
+// The height h of the point a view-ray march ended on, for the self-shadow march to start
+// from (chunks/height_field_shadow.frag.glsl). A march whose hit lies on the surface to
+// within its own accuracy (POM's interpolated hit, relief's bisection) sets it and
+// defines MARCH_HIT_HEIGHT; the shadow then takes h0 from it instead of looking the height
+// map up again at the hit (one lookup fewer per pixel). Without it (steep parallax: the hit
+// is the first layer below the surface, up to a layer too deep, which would shadow the
+// point by its own surface) the shadow looks h0 up.
+float march_hit_h = 1.0;
+

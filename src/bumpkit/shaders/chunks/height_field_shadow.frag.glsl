@@ -1,5 +1,6 @@
 // Self-shadowing by the height field (docs/lecture/07-relief-mapping.md, docs/lecture/08-parallax-occlusion-mapping.md): from the visible point
-// (s.uv, on the surface at elevation e0) the surface is sampled towards the light, and the
+// (s.uv, on the surface at elevation e0 = elevation(h0): h0 the view-ray march's own hit
+// height where it defines MARCH_HIT_HEIGHT, else looked up) the surface is sampled towards the light, and the
 // highest elevation angle of the terrain seen from the point (its horizon towards the
 // light) is compared with the light's elevation theta:
 //   alpha = atan(max_i (e(uv_i) - e0) / d_i),   d_i = distance along the surface.
@@ -73,7 +74,11 @@ void apply_height_field_shadow(inout Surface s, ShadingFrame f)
     float per_flat = inversesqrt(max(dot(l.xy, l.xy), 1e-12));
     float tan_theta = l.z * per_flat;
     float tan_r = tan_radius(radius);
+#ifdef MARCH_HIT_HEIGHT
+    float h0 = march_hit_h;  // the view-ray march's hit (chunks/height_field.glsl)
+#else
     float h0 = height_at(q, s.uv);
+#endif
 #ifdef DEBUG_EXPLAIN
     explain_shadow_light = vec4(asin(clamp(l.z, -1.0, 1.0)), radius, 0.0, elevation(h0));
 #endif

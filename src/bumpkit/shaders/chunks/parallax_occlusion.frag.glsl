@@ -25,6 +25,10 @@
 #include "chunks/relief_depth.glsl"
 #endif
 
+#ifdef POM_INTERPOLATE
+#define MARCH_HIT_HEIGHT 1  // the interpolated hit is on the surface: the shadow starts from its height
+#endif
+
 uniform float pom_min_layers = 8.0;
 uniform float pom_max_layers = 32.0;
 
@@ -98,6 +102,9 @@ void apply_parallax_occlusion(inout Surface s, ShadingFrame f)
 #endif
         e_hit = mix(elevation(hit / layers), 0.0, fade);
         s.uv += e_hit * per_elevation;
+        // the shadow's start: the ray's height at the hit, exact where fade = 0 (the shadow
+        // fades out with the same weight where the uv moves towards the polygon's own)
+        march_hit_h = hit / layers;
 #ifdef DEBUG_EXPLAIN
         explain_march_hit.xyz = vec3(s.uv, e_hit);
 #endif

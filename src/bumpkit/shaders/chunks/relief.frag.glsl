@@ -15,6 +15,8 @@
 #include "chunks/relief_depth.glsl"
 #endif
 
+#define MARCH_HIT_HEIGHT 1  // the bisected hit is on the surface: the shadow starts from its height
+
 uniform float relief_linear_steps = 32.0;
 uniform float relief_binary_steps = 6.0;
 
@@ -59,6 +61,8 @@ void apply_relief(inout Surface s, ShadingFrame f)
     }
     float e_hit = 0.5 * (above + below);
     s.uv += e_hit * per_elevation;
+    // h of the hit; a flat field (scale 0) has nothing to cast a shadow: h = 1, the top
+    march_hit_h = height_scale > 0.0 ? (e_hit - height_bias) / height_scale : 1.0;
 #ifdef DEBUG_EXPLAIN
     explain_march_hit = vec4(s.uv, e_hit, q.lod);
 #endif
