@@ -67,7 +67,7 @@ def keep_reports(docs: Path, bench_json: Path, atlas_folder: Path) -> list[Path]
     if sheet.width > ATLAS_SHEET_WIDTH:
         sheet = sheet.resize((ATLAS_SHEET_WIDTH, round(sheet.height * ATLAS_SHEET_WIDTH / sheet.width)),
                              Image.Resampling.LANCZOS)
-    write_png(written[3], np.asarray(sheet))
+    write_png(written[3], np.asarray(sheet), compression="small")
     return written
 
 

@@ -130,7 +130,7 @@ def _keep_or_write(path: Path, pixels: np.ndarray) -> None:
             stored = None
         if stored is not None and stored.shape == pixels.shape and np.array_equal(stored, pixels):
             return
-    write_png(path, pixels)
+    write_png(path, pixels, compression="small")  # committed files: size over speed
 
 
 @dataclass(frozen=True)
