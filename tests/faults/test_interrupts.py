@@ -17,13 +17,21 @@ pytestmark = pytest.mark.skipif(not hasattr(signal, "SIGHUP"), reason="POSIX sig
 
 @pytest.mark.parametrize("signum, status", [(signal.SIGINT, 130), (signal.SIGTERM, 143), (signal.SIGHUP, 129)])
 def test_a_signal_raises_interrupted_and_the_old_handler_comes_back(signum, status):
-    before = signal.getsignal(signum)
-    with pytest.raises(Interrupted) as caught, interrupts.handled():
-        signal.raise_signal(signum)
-        pytest.fail("the signal must raise at once")
-    assert (caught.value.signum, caught.value.exit_code) == (signum, status)
-    assert str(caught.value) == f"interrupted by {signal.Signals(signum).name}"
-    assert signal.getsignal(signum) is before
+    # a test run under nohup or in a shell's background inherits an ignore, which bumpkit
+    # keeps (test_an_inherited_ignore_is_kept): here the signal is handled as in a terminal
+    inherited = signal.getsignal(signum)
+    if inherited is signal.SIG_IGN:
+        signal.signal(signum, signal.default_int_handler if signum == signal.SIGINT else signal.SIG_DFL)
+    try:
+        before = signal.getsignal(signum)
+        with pytest.raises(Interrupted) as caught, interrupts.handled():
+            signal.raise_signal(signum)
+            pytest.fail("the signal must raise at once")
+        assert (caught.value.signum, caught.value.exit_code) == (signum, status)
+        assert str(caught.value) == f"interrupted by {signal.Signals(signum).name}"
+        assert signal.getsignal(signum) is before
+    finally:
+        signal.signal(signum, inherited)
 
 
 def test_only_the_first_signal_raises_so_cleaning_up_is_not_cut_short():
