@@ -272,15 +272,21 @@ def run_cli(capsys, *args):
     return code, *capsys.readouterr()
 
 
-@pytest.mark.parametrize("case", ["truncated png", "random bytes", "png header then noise"])
-def test_bake_says_it_in_one_line(tmp_path, capsys, case):
-    data = SAMPLES["rgba.png"]
-    data = {"truncated png": data[: len(data) // 2], "random bytes": os.urandom(200),
-            "png header then noise": data[:33] + os.urandom(100)}[case]
-    (tmp_path / "h.png").write_bytes(data)
-    code, out, err = run_cli(capsys, "bake", "normal", tmp_path / "h.png", "-o", tmp_path / "n.png")
-    assert code == 1 and err.count("\n") == 1 and err.startswith(f"bumpkit: {tmp_path / 'h.png'}: "), err
-    assert not (tmp_path / "n.png").exists()
+@pytest.mark.parametrize("kind", ["normal", "blinn", "height", "mips"])
+@pytest.mark.parametrize("case", ["truncated png", "truncated 16-bit png", "random bytes", "png header then noise"])
+def test_bake_says_it_in_one_line(tmp_path, capsys, case, kind):
+    """Every bake of an input file: one line, naming the file once (an InputError is also a
+    ValueError, and must not be prefixed with the file a second time)."""
+    data = SAMPLES["a16.png" if "16-bit" in case else "rgba.png"]
+    data = {"truncated png": data[: len(data) // 2], "truncated 16-bit png": data[: len(data) // 2],
+            "random bytes": os.urandom(200), "png header then noise": data[:33] + os.urandom(100)}[case]
+    source = tmp_path / "h.png"
+    source.write_bytes(data)
+    out_path = tmp_path / ("mips" if kind == "mips" else "n.png")
+    code, out, err = run_cli(capsys, "bake", kind, source, "-o", out_path)
+    assert code == 1 and err.count("\n") == 1 and err.startswith(f"bumpkit: {source}: "), err
+    assert err.count(str(source)) == 1, err
+    assert not out_path.exists() or not any(out_path.iterdir())
 
 
 @pytest.mark.parametrize("case", ["count as text", "negative offset", "bad node scale", "index past the end"])

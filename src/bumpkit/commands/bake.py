@@ -343,6 +343,8 @@ def work(task: Task) -> Outcome:
             "cubemap": _bake_cubemap}[task.kind]
     try:
         return bake(task)
+    except InputError:
+        raise  # (a ValueError too) it names its file already
     except ValueError as exc:
         where = task.source if task.source is not None else task.outputs[0]
         raise InputError(f"{where}: {' '.join(str(exc).split())}") from exc

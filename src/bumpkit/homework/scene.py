@@ -31,6 +31,8 @@ def render_frame(renderer: Renderer, program, scene: Scene, phase: float) -> np.
     """
     try:
         renderer.draw(program, scene, phase, texture_options=ORIGINAL_MAPS)
+    except InputError:
+        raise  # (a ValueError too) it says what it is about already
     except ValueError as exc:  # the height map or nz cannot make a normal map
         raise InputError(f"{scene.maps.name}: {exc}") from exc
     return renderer.read()

@@ -101,6 +101,8 @@ class _Drawing:
         for name in ("color", "normal"):
             try:
                 textures.get(name, **ORIGINAL_MAPS.get(name, {}))
+            except InputError:
+                raise  # (a ValueError too) it says what it is about already
             except ValueError as exc:  # the height map or nz cannot make a normal map
                 raise InputError(f"{scene.maps.name}: {exc}") from exc
         if answer:  # (the checking modules are imported only where the answer is drawn)
