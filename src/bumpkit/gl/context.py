@@ -12,6 +12,7 @@ native backend is never probed when EGL works, so making a context costs what it
 from __future__ import annotations
 
 import os
+import sys
 from dataclasses import dataclass
 
 from bumpkit.errors import GLUnavailableError
@@ -124,8 +125,6 @@ def _linux_sonames() -> dict:
     finds them: glcontext otherwise asks ``ctypes.util.find_library``, which runs
     ``ldconfig`` in a child process twice per context (10-20 ms of every start-up). A name
     the loader does not find is left to glcontext's own search and message."""
-    import sys
-
     if not sys.platform.startswith("linux"):
         return {}
     import ctypes
