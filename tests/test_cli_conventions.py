@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from bumpkit.cli import COMMANDS, EXAMPLES, build_parser, main
+from tests.core_only import CORE_ONLY
 
 HEAVY = ("numpy", "moderngl", "glcontext", "PIL", "numba", "rich", "pygltflib", "imgui_bundle")
 
@@ -145,16 +146,6 @@ def test_bash_completion_completes_commands_and_choices(tmp_path, capsys):
     assert complete("bake", "normal", "--method", "so") == ["sobel", "sobel5"]
 
 
-CORE_ONLY = """
-import sys
-class Blocker:
-    def find_spec(self, name, path=None, target=None):
-        if name.split('.')[0] in ('numba', 'imgui_bundle', 'glfw', 'imageio_ffmpeg', 'imageio', 'matplotlib'):
-            raise ModuleNotFoundError(name)
-sys.meta_path.insert(0, Blocker())
-from bumpkit.cli import main
-sys.exit(main(sys.argv[1:]))
-"""
 
 
 @pytest.mark.parametrize("argv, code", [

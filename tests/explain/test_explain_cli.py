@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from bumpkit.cli import main
+from tests.core_only import CORE_ONLY
 
 SMALL = ["--size", "96x72"]
 
@@ -93,16 +94,6 @@ def test_a_file_for_the_folder_and_a_malformed_pixel(tmp_path, capsys):
     assert info.value.code == 2 and "is not X,Y" in capsys.readouterr().err
 
 
-CORE_ONLY = """
-import sys
-class Blocker:
-    def find_spec(self, name, path=None, target=None):
-        if name.split('.')[0] in ('numba', 'imgui_bundle', 'glfw', 'imageio_ffmpeg', 'imageio', 'matplotlib'):
-            raise ModuleNotFoundError(name)
-sys.meta_path.insert(0, Blocker())
-from bumpkit.cli import main
-sys.exit(main(sys.argv[1:]))
-"""
 
 
 @pytest.mark.gl

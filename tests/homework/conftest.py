@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 
 import pytest
@@ -20,6 +21,15 @@ def starter_dir(tmp_path_factory) -> Path:
 
     folder = tmp_path_factory.mktemp("starter")
     init_folder(folder)
+    return folder
+
+
+@pytest.fixture
+def homework_dir(tmp_path, starter_dir, monkeypatch) -> Path:
+    """A copy of the starting folder, as the current folder (where the original looks)."""
+    folder = tmp_path / "hw"
+    shutil.copytree(starter_dir, folder)
+    monkeypatch.chdir(folder)
     return folder
 
 

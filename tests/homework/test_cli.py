@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-import shutil
 import subprocess
 import sys
 
@@ -33,15 +32,6 @@ def run(capsys, request):
         return code, out, err
 
     return invoke
-
-
-@pytest.fixture
-def homework_dir(tmp_path, starter_dir, monkeypatch):
-    """A copy of the starting folder, as the current folder (where the original looks)."""
-    folder = tmp_path / "hw"
-    shutil.copytree(starter_dir, folder)
-    monkeypatch.chdir(folder)
-    return folder
 
 
 def test_init_writes_the_starting_folder_and_never_overwrites(tmp_path, run):

@@ -4,7 +4,6 @@ the same pixels as drawing in this process, and no process left behind."""
 from __future__ import annotations
 
 import os
-import shutil
 import subprocess
 import sys
 import time
@@ -229,14 +228,6 @@ def _alive(pid: int) -> bool:
             return f.read().split(")")[-1].split()[0] != "Z"  # a zombie is dead, only not reaped
     except FileNotFoundError:
         return False
-
-
-@pytest.fixture
-def homework_dir(tmp_path, starter_dir, monkeypatch):
-    folder = tmp_path / "hw"
-    shutil.copytree(starter_dir, folder)
-    monkeypatch.chdir(folder)
-    return folder
 
 
 def test_cli_check_of_an_endless_loop_exits_1_in_bounded_time(homework_dir, capsys, shipped_frag):
