@@ -104,6 +104,11 @@ class SceneTextures:
                 from bumpkit.maps.filters import gaussian_blur
 
                 height = gaussian_blur(height, sigma=sigma, border="wrap")
+            # SurfaceMaps' heights are in [0, 1]; the marches rely on it (POM's gap at the
+            # top of the volume is >= 0 and its march ends at the bottom at the latest), so
+            # a float map that strays outside is clamped here, once, not per lookup
+            if height.size and not (height.min() >= 0.0 and height.max() <= 1.0):
+                height = np.clip(height, 0.0, 1.0)  # a copy only where one is needed (big maps)
             return scalar_texture(ctx, height, repeat=True, mipmaps=True)
         if name == "offset_map":
             return signed_texture(ctx, self._blinn_offsets(), repeat=True)

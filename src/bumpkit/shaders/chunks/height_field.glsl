@@ -71,7 +71,13 @@ HeightLookup height_lookup(vec2 uv)
     vec2 b = q.dy * size;
     float xx = max(dot(a, a), 1e-20);
     float yy = max(dot(b, b), 1e-20);
-    q.lod = max(floor(0.5 * log2(min(xx, yy))), 0.0);  // log2 of the shorter length
+    // floor(log2(|shorter|)) = floor(log2(m) / 2) with m = min(xx, yy), read exactly from m's
+    // exponent bits (m >= 1e-20 is a normal float: log2(m) = e - 127 + log2(mantissa),
+    // mantissa in [1, 2)); the arithmetic shift floors the halving for negative e too.
+    // A software rasteriser evaluates log2 as a polynomial per pixel; this is two integer
+    // operations and never off by one at a power of two
+    int exponent = ((floatBitsToInt(min(xx, yy)) >> 23) & 255) - 127;
+    q.lod = float(max(exponent >> 1, 0));
 #ifndef MARCH_TEXTURE_LOD
     float texels = exp2(q.lod);
     q.dx *= texels * inversesqrt(xx);

@@ -33,84 +33,96 @@ uniform float pom_min_layers = 8.0;
 uniform float pom_max_layers = 32.0;
 
 const float POM_LAYER_LIMIT = 256.0;  // the loops' hard bound (the parameters' maximum)
+const float POM_NO_GAP = 1e30;        // the gap above the first sample, which has none
 
 void apply_parallax_occlusion(inout Surface s, ShadingFrame f)
 {
     HeightLookup q = height_lookup(s.uv);
-#ifdef RELIEF_DEPTH_WRITE
-    float world_scale = texture_world_scale();
-#endif
     float fade = lod_fade(q.lod);
-    float e_hit = 0.0;
 #ifdef DEBUG_EXPLAIN
     explain_march_hit = vec4(s.uv, 0.0, q.lod);
     explain_march_fade = fade;
 #endif
-    if (fade < 1.0) {
-        float layers = clamp(floor(mix(pom_max_layers, pom_min_layers, clamp(f.view.z, 0.0, 1.0)) + 0.5), 1.0, POM_LAYER_LIMIT);
-        // the march counts in layers: the ray's k = layers (e - bias) / scale is `layers` at
-        // the top of the volume and 0 at its bottom (whole numbers: no rounding drift), and
-        // the ray is above the surface where k > layers h(uv)
-        vec2 per_elevation = uv_per_elevation(f.view);
-        vec2 duv = (height_scale / layers) * per_elevation;  // uv per layer
-        vec2 bottom_uv = s.uv + height_bias * per_elevation;  // where the ray meets k = 0
-        float k = layers;
-        vec2 uv = bottom_uv + layers * duv;
-        float gap = k - layers * height_at(q, uv);  // > 0: above the surface
-        float previous_gap = gap;
+    float layers = clamp(floor(mix(pom_max_layers, pom_min_layers, clamp(f.view.z, 0.0, 1.0)) + 0.5), 1.0, POM_LAYER_LIMIT);
+    // the march counts in layers: the ray's k = layers (e - bias) / scale is `layers` at
+    // the top of the volume and 0 at its bottom (whole numbers: no rounding drift), and
+    // the ray is above the surface where k > layers h(uv)
+    vec2 per_elevation = uv_per_elevation(f.view);
+    vec2 duv = (height_scale / layers) * per_elevation;  // uv per layer
+    vec2 bottom_uv = s.uv + height_bias * per_elevation;  // where the ray meets k = 0
+    float k = layers;
+    vec2 uv = bottom_uv + layers * duv;
+    // > 0: above the surface. Where the fade is complete the gap is 0 (the top is the
+    // hit, no march): the far-field skip without a branch around the march, which a
+    // software rasteriser pays for on every pixel
+    float gap = fade < 1.0 ? k - layers * height_at(q, uv) : 0.0;
+    // heights are in [0, 1] (clamped on upload, render/scene_textures.py): the gap at the
+    // top is >= 0, and k = 0, the bottom, is never above the surface, so the march stops
+    // there at the latest
+    float previous_gap = POM_NO_GAP;  // no sample above yet: the interpolation keeps k
 #ifdef DEBUG_EXPLAIN
+    if (fade < 1.0) {  // the record is the march's: none where it is skipped
         explain_march_ray = vec4(per_elevation, height_scale / layers, layers);
         explain_march_sample(uv, elevation(k / layers), elevation((k - gap) / layers), EXPLAIN_LAYER);
+    }
 #endif
-        // k = 0 is the bottom of the volume, never above a height >= 0, so the march stops
-        // there at the latest (max: also for heights below 0)
-        while (gap > 0.0) {
-            previous_gap = gap;
-            k -= 1.0;
-            uv -= duv;
-            gap = k - layers * max(height_at(q, uv), 0.0);
+    while (gap > 0.0) {
+        previous_gap = gap;
+        k -= 1.0;
+        uv -= duv;
+        gap = k - layers * height_at(q, uv);
 #ifdef DEBUG_EXPLAIN
-            explain_march_sample(uv, elevation(k / layers), elevation((k - gap) / layers), EXPLAIN_LAYER);
-#endif
-        }
-        float hit = k;  // in layers above the bottom
-#ifdef POM_INTERPOLATE
-        if (previous_gap > 0.0) {  // else the first sample was on the surface
-            float above = k + 1.0;
-            float gap_above = previous_gap;
-            float below = k;
-            float gap_below = gap;
-            hit = mix(above, below, gap_above / (gap_above - gap_below));
-#ifdef DEBUG_EXPLAIN
-            explain_march_sample(bottom_uv + hit * duv, elevation(hit / layers), elevation_at(q, bottom_uv + hit * duv), EXPLAIN_INTERPOLATED);
-#endif
-#ifdef POM_REFINE
-            float g = hit - layers * height_at(q, bottom_uv + hit * duv);
-            if (g > 0.0) {
-                above = hit;
-                gap_above = g;
-            } else {
-                below = hit;
-                gap_below = g;
-            }
-            hit = mix(above, below, gap_above / (gap_above - gap_below));
-#ifdef DEBUG_EXPLAIN
-            explain_march_sample(bottom_uv + hit * duv, elevation(hit / layers), elevation_at(q, bottom_uv + hit * duv), EXPLAIN_REFINED);
-#endif
-#endif
-        }
-#endif
-        e_hit = mix(elevation(hit / layers), 0.0, fade);
-        s.uv += e_hit * per_elevation;
-        // the shadow's start: the ray's height at the hit, exact where fade = 0 (the shadow
-        // fades out with the same weight where the uv moves towards the polygon's own)
-        march_hit_h = hit / layers;
-#ifdef DEBUG_EXPLAIN
-        explain_march_hit.xyz = vec3(s.uv, e_hit);
+        explain_march_sample(uv, elevation(k / layers), elevation((k - gap) / layers), EXPLAIN_LAYER);
 #endif
     }
+    float hit = k;  // in layers above the bottom
+#ifdef POM_INTERPOLATE
+    // the gap is linear between k + 1 (previous_gap > 0) and k (gap <= 0) and vanishes at
+    //   hit = mix(k + 1, k, previous_gap / (previous_gap - gap)) = k - gap / (previous_gap - gap);
+    // where the first sample was on the surface (gap = 0, previous_gap = POM_NO_GAP) that
+    // is k, without a branch
+    hit = k - gap / (previous_gap - gap);
+#ifdef DEBUG_EXPLAIN
+    if (previous_gap < POM_NO_GAP)
+        explain_march_sample(bottom_uv + hit * duv, elevation(hit / layers), elevation_at(q, bottom_uv + hit * duv), EXPLAIN_INTERPOLATED);
+#endif
+#ifdef POM_REFINE
+    {
+        float above = k + 1.0;
+        float gap_above = previous_gap;
+        float below = k;
+        float gap_below = gap;
+        float g = hit - layers * height_at(q, bottom_uv + hit * duv);
+        if (g > 0.0) {
+            above = hit;
+            gap_above = g;
+        } else {
+            below = hit;
+            gap_below = g;
+        }
+        hit = below - gap_below * (above - below) / (gap_above - gap_below);
+#ifdef DEBUG_EXPLAIN
+        if (previous_gap < POM_NO_GAP)
+            explain_march_sample(bottom_uv + hit * duv, elevation(hit / layers), elevation_at(q, bottom_uv + hit * duv), EXPLAIN_REFINED);
+#endif
+    }
+#endif
+#endif
+    // uv(e_hit) = s.uv + e_hit per_elevation with e_hit = elevation(hit / layers) is
+    // bottom_uv + hit duv; the fade blends it back to the polygon's own uv
+    s.uv = mix(bottom_uv + hit * duv, s.uv, fade);
+    // the shadow's start: the ray's height at the hit, exact where fade = 0 (the shadow
+    // fades out with the same weight where the uv moves towards the polygon's own)
+    march_hit_h = hit / layers;
+#if defined(RELIEF_DEPTH_WRITE) || defined(DEBUG_EXPLAIN)
+    float e_hit = mix(elevation(hit / layers), 0.0, fade);
+#endif
+#ifdef DEBUG_EXPLAIN
+    if (fade < 1.0)
+        explain_march_hit.xyz = vec3(s.uv, e_hit);
+#endif
 #ifdef RELIEF_DEPTH_WRITE
-    gl_FragDepth = relief_window_depth(e_hit, world_scale, f);
+    gl_FragDepth = relief_window_depth(e_hit, texture_world_scale(), f);
 #endif
 }
 #define STAGE_PARALLAX apply_parallax_occlusion
