@@ -194,3 +194,35 @@ def test_a_bad_environment_file_is_one_line_in_the_panel(viewer, tmp_path):
         assert app.state.environment is before  # the last good environment stays
     run_frames(app)  # and the viewer goes on drawing
     assert app.draw_failure("left") is None
+
+
+# every family: the lecture's Blinn-Phong, a normal map, the parallax marches, displacement
+CATALOGUE_ON_MODEL = ["phong", "normal-map", "parallax", "pom", "relief", "displacement"]
+
+
+@pytest.mark.parametrize("technique", CATALOGUE_ON_MODEL)
+def test_a_catalogue_technique_on_a_model_draws_as_render_s_technique_option(viewer, tmp_path, technique):
+    """The viewer's half with a catalogue technique on a model draws it on the first mesh's
+    material (its maps, factors and lighting core kept) with the model's heights, or a flat
+    field on the polygon where it has none: ``bumpkit render --mesh M --technique T``."""
+    app = viewer()
+    app.state.set_technique("left", technique)
+    expected = rendered(tmp_path, "--technique", technique)
+    assert_same_picture(frame_of(app), expected, technique)
+
+
+def test_a_height_file_on_a_model_is_marched_as_render_s_height_option(viewer, tmp_path):
+    """A height file loaded in the viewer replaces the flat field: the half draws what
+    ``bumpkit render --mesh M --technique pom --height FILE`` does, and that differs from
+    the flat surface."""
+    t = np.linspace(0.0, 6.0 * np.pi, 64)
+    height = tmp_path / "waves.png"
+    Image.fromarray(np.uint8(np.round(127.5 + 127.5 * np.sin(t)[None, :] * np.cos(t)[:, None]))).save(height)
+    app = viewer()
+    app.state.set_technique("left", "pom")
+    flat = frame_of(app)
+    app.state.load_height(height)
+    expected = rendered(tmp_path, "--technique", "pom", "--height", str(height))
+    frame = frame_of(app)
+    assert_same_picture(frame, expected, "pom with a height file")
+    assert change(frame, flat) > CHANGED

@@ -11,7 +11,8 @@ without viewer changes:
 * model files (``.gltf``, ``.glb``, ``.obj``) as ``bumpkit render --mesh`` draws them
   (:func:`load_model_stage`: every mesh with its own material, the file's first camera or
   the three-quarter view); the file's materials are the halves' technique ``model``, and a
-  catalogue technique chosen instead draws the first mesh with its maps.
+  catalogue technique chosen instead draws the first mesh on its material
+  (:meth:`ModelStage.on_material`), as ``bumpkit render --technique`` does.
 
 Primitives and models get MikkTSpace tangents (``bumpkit.mesh.tangents.ensure_tangents``,
 where present), since the sphere's tangent formula is wrong for them.
@@ -23,7 +24,7 @@ import importlib
 import importlib.util
 import inspect
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -234,10 +235,31 @@ class ModelStage:
     technique: object     # a bumpkit.techniques.Technique (not in the catalogue)
     params: dict
     model: object         # the loaded bumpkit.mesh.model.Model: its cameras and bounds
+    material: object = None  # the first mesh's bumpkit.mesh.model.MaterialDesc
+    _on_material: dict = field(default_factory=dict, repr=False)  # catalogue name -> (Technique, values)
 
     @property
     def bounds(self):
         return self.model.bounds()
+
+    @property
+    def has_heights(self) -> bool:
+        """Whether the first mesh's material brings heights (glTF has none; an OBJ's
+        ``disp`` or ``bump`` map)."""
+        return self.material is not None and (self.material.displacement_texture or self.material.bump_texture) is not None
+
+    def on_material(self, name: str):
+        """(technique, values): the catalogue technique ``name`` drawing the first mesh's
+        material and the material's values for it, as ``bumpkit render --mesh FILE
+        --technique NAME`` draws it (:func:`bumpkit.render.model_scene.technique_on_material`);
+        one object per name, so programs and panels see the same technique each frame."""
+        if name not in self._on_material:
+            from bumpkit.render.model_scene import material_values_for, technique_on_material
+            from bumpkit.techniques import get_technique
+
+            technique = technique_on_material(get_technique(name), self.material)
+            self._on_material[name] = (technique, material_values_for(technique, self.material))
+        return self._on_material[name]
 
     def perspective_cameras(self) -> list[int]:
         """Indices of the file's cameras bumpkit can draw with (``--camera N``)."""
@@ -265,7 +287,8 @@ def load_model_stage(path, *, aspect: float, allow_external_files: bool = False)
     # tangents for the catalogue's techniques too (a material without a normal map has none);
     # the file's own material draws the same with them
     fields["mesh"] = with_tangents(scene.mesh, source=path)
-    return ModelStage(path, fields, scene.maps, technique, dict(params), model)
+    return ModelStage(path, fields, scene.maps, technique, dict(params), model,
+                      material=model.materials[model.meshes[0][1]])
 
 
 def resolve_mesh(spec: str, choices: tuple[MeshChoice, ...], *, allow_external_files: bool = False,

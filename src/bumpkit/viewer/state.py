@@ -50,6 +50,9 @@ class Side:
     values: dict[str, dict[str, object]] = field(default_factory=dict)
     look: dict[str, object] = field(default_factory=dict)  # the state's, shared by both halves
     own: Technique | None = None  # a loaded model's own material (MODEL_TECHNIQUE)
+    # a loaded model: a catalogue name -> (the technique on the model's material, the
+    # material's values for it) (sources.ModelStage.on_material)
+    on_model: object = None
 
     def __post_init__(self):
         self._check(self.technique)
@@ -65,7 +68,18 @@ class Side:
 
     @property
     def spec(self) -> Technique:
-        return self.own if self.technique == MODEL_TECHNIQUE else get_technique(self.technique)
+        if self.technique == MODEL_TECHNIQUE:
+            return self.own
+        if self.on_model is not None:
+            return self.on_model(self.technique)[0]
+        return get_technique(self.technique)
+
+    def _material_values(self) -> dict:
+        """A catalogue technique on a model: the material's values (its lighting core and
+        factors), under the Look section's and the half's own; else none."""
+        if self.technique == MODEL_TECHNIQUE or self.on_model is None:
+            return {}
+        return {k: v for k, v in self.on_model(self.technique)[1].items() if k != LIGHT}
 
     def has(self, name: str) -> bool:
         return any(p.name == name for p in self.spec.all_parameters())
@@ -78,23 +92,28 @@ class Side:
         own = self.values.get(self.technique, {})
         if name in own:
             return own[name]
-        return self.look[name] if name in self.look else self.spec.parameter(name).default
+        if name in self.look:
+            return self.look[name]
+        material = self._material_values()
+        return material[name] if name in material else self.spec.parameter(name).default
 
     def params(self) -> dict[str, object]:
         """What the Renderer gets: the Look section's values the technique has, the values
         set for the current technique, and the light."""
         look = {name: value for name, value in self.look.items() if self.has(name)}
-        return {**look, **self.values.get(self.technique, {}), LIGHT: self.light}
+        return {**self._material_values(), **look, **self.values.get(self.technique, {}), LIGHT: self.light}
 
     def select(self, name: str) -> None:
         self._check(name)
         self.technique = name
 
-    def adopt_model(self, technique: Technique, params: dict) -> None:
-        """Draw a model file's own materials, with its values and light."""
+    def adopt_model(self, technique: Technique, params: dict, on_model=None) -> None:
+        """Draw a model file's own materials, with its values and light; ``on_model``
+        (a catalogue name -> (technique, material values)) is what a catalogue technique
+        chosen later draws on the model."""
         if self.technique != MODEL_TECHNIQUE:
             self._before_model = self.technique
-        self.own = technique
+        self.own, self.on_model = technique, on_model
         values = {k: v for k, v in params.items() if k != LIGHT and k not in self.look}
         self.values[MODEL_TECHNIQUE] = values
         if LIGHT in params:
@@ -104,7 +123,7 @@ class Side:
     def drop_model(self) -> None:
         if self.technique == MODEL_TECHNIQUE:
             self.technique = self._before_model
-        self.own = None
+        self.own = self.on_model = None
         self.values.pop(MODEL_TECHNIQUE, None)
 
     def set_param(self, name: str, value) -> None:
@@ -187,6 +206,8 @@ class ViewerState:
         self.clock.cycle_seconds = self.base_scene.cycle_seconds
         self.model: sources.ModelStage | None = None
         self._maps_before_model = self.maps
+        self._flat: dict[float, SurfaceMaps] = {}  # flat-height variants of self.maps (side_scene)
+        self._flat_of: SurfaceMaps | None = None
         self.environment = self.base_scene.environment
         self.background = self.base_scene.background
         if self.environment is None:
@@ -214,6 +235,31 @@ class ViewerState:
         stage["camera"] = self.orbit.camera()
         return replace(self.base_scene, **stage, **extra, maps=self.maps, environment=self.environment,
                        background=self.background)
+
+    def side_scene(self, name: str, scene: Scene | None = None) -> Scene:
+        """The scene a half draws: :meth:`scene` (or ``scene``, this frame's), except where
+        it draws a catalogue technique on a model whose material brings no heights and no
+        height file was loaded: there the height is a flat field on the polygon for that
+        technique's placement (:func:`bumpkit.render.model_scene.flush_height`), as
+        ``bumpkit render --mesh FILE --technique NAME`` draws it, so a marching technique
+        shows the material as it is instead of sliding it by a depth it does not have."""
+        from bumpkit.render.model_scene import flush_height
+
+        scene = self.scene() if scene is None else scene
+        side = self.side(name)
+        if (self.model is None or side.technique == MODEL_TECHNIQUE or self.model.has_heights
+                or self.maps.height is not self.model.maps.height):
+            return scene
+        return replace(scene, maps=self._flat_maps(flush_height(side.spec, side.params())))
+
+    def _flat_maps(self, h: float) -> SurfaceMaps:
+        """``self.maps`` with a 1 x 1 height ``h``, one object per value (the renderer keeps
+        textures per map set)."""
+        if self._flat_of is not self.maps:
+            self._flat, self._flat_of = {}, self.maps
+        if h not in self._flat:
+            self._flat[h] = replace(self.maps, height=np.full((1, 1), h, np.float32))
+        return self._flat[h]
 
     def _look_for(self, technique) -> dict:
         tech = get_technique(technique) if isinstance(technique, str) else technique
@@ -427,7 +473,7 @@ class ViewerState:
             self.model, self.maps = stage, stage.maps
             self.stage = {name: stage.fields[name] for name in sources.STAGE_FIELDS}
             for side in (self.left, self.right):
-                side.adopt_model(stage.technique, stage.params)
+                side.adopt_model(stage.technique, stage.params, on_model=stage.on_material)
         else:
             if self.model is not None:
                 self.maps = self._maps_before_model
