@@ -143,12 +143,14 @@ def signed_texture(ctx, values: np.ndarray, *, repeat: bool = True, mipmaps: boo
 def normal_texture(ctx, normal_map: np.ndarray, fmt: str = "rgba8"):
     """Normal map from :func:`bumpkit.maps.material_normal_map`: bilinear, no mipmaps, repeat.
 
-    ``rgba8`` stores ``0.5 n + 0.5`` and ``height``; the float formats store the signed
-    normal as is and the height in 0..255 units, as the original does.
+    ``rgba8`` stores ``0.5 n + 0.5`` and ``height`` (a uint8 map is taken as those texels,
+    already encoded); the float formats store the signed normal as is and the height in
+    0..255 units, as the original does.
     """
     h, w = normal_map.shape[:2]
     if fmt == "rgba8":
-        data, dtype = encode_unorm8(normal_map), "f1"
+        data = normal_map if normal_map.dtype == np.uint8 else encode_unorm8(normal_map)
+        dtype = "f1"
     elif fmt in _FLOAT_DTYPES:
         data = np.array(normal_map, dtype=np.float32, copy=True)
         data[..., 3] *= 255.0

@@ -74,7 +74,14 @@ class SceneTextures:
                 tex.filter = (ctx.NEAREST, ctx.NEAREST)
             return tex
         if name == "normal":
-            return normal_texture(ctx, self.normal_map(options.get("material_normal_map", "up")), self.normal_format)
+            kind = options.get("material_normal_map", "up")
+            if kind == "ggsample09" and maps.normal is None and self.normal_format == "rgba8":
+                # the texels straight from the heights, by table where they are 8-bit levels
+                # (maps/ggsample09_unorm8.py): the same texels, without the float map
+                from bumpkit.maps.ggsample09_unorm8 import ggsample09_normal_map_unorm8
+
+                return normal_texture(ctx, ggsample09_normal_map_unorm8(maps.height, nz=self.nz), "rgba8")
+            return normal_texture(ctx, self.normal_map(kind), self.normal_format)
         if name == "specular_map":
             spec = maps.specular if maps.specular is not None else np.ones((1, 1, 4), np.float32)
             return color_texture(ctx, spec, repeat=True)
