@@ -116,7 +116,8 @@ class SceneTextures:
             # a float map that strays outside is clamped here, once, not per lookup
             if height.size and not (height.min() >= 0.0 and height.max() <= 1.0):
                 height = np.clip(height, 0.0, 1.0)  # a copy only where one is needed (big maps)
-            return scalar_texture(ctx, height, repeat=True, mipmaps=True)
+            # levels=base: a technique that reads level 0 only (Technique.height_levels)
+            return scalar_texture(ctx, height, repeat=True, mipmaps=options.get("levels", "all") != "base")
         if name == "offset_map":
             return signed_texture(ctx, self._blinn_offsets(), repeat=True)
         if name == "normalize_cube":

@@ -23,6 +23,7 @@ TECHNIQUES = (
             OUTPUT,
         ),
         family="classic-bump",
+        height_levels="base",  # textureLod(height_map, ..., 0.0) only
     ),
     Technique(
         name="emboss",
@@ -33,6 +34,7 @@ TECHNIQUES = (
         parameters=(Parameter("emboss_scale", 4.0, 0.0, 64.0, "scales the height difference"),),
         passes=(Pass({"EMBOSS_PASS": 1}), Pass({"EMBOSS_PASS": 2}, blend="subtract"), Pass({"EMBOSS_PASS": 3}, blend="add")),
         family="classic-bump",
+        height_levels="base",  # textureLod(height_map, ..., 0.0) only
     ),
     Technique(
         name="blinn",

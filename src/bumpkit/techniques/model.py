@@ -126,6 +126,11 @@ class Technique:
     # the normal map made for a material that has only heights: "up" (+Y up, what
     # normal_y=up reads) or "ggsample09" (the original program's own map, its quirk included)
     material_normal_map: str = "up"
+    # the height map's levels the technique reads: "all" (the marches pick a mip level per
+    # pixel) or "base" (it reads level 0 only, with textureLod(..., 0.0): the height
+    # texture is made without mipmaps, the same texels, which a software rasteriser
+    # samples on its cheapest path, about 40 % less per lookup on llvmpipe)
+    height_levels: str = "all"
 
     def all_parameters(self) -> tuple[Parameter | Choice, ...]:
         """The technique's own parameters, then the shared lighting/material ones."""
@@ -152,6 +157,8 @@ class Technique:
         defines: dict[str, object] = {feature: 1 for feature in self.features}
         uniforms: dict[str, Value] = {}
         options: dict[str, dict[str, Value]] = {"normal": {"material_normal_map": self.material_normal_map}}
+        if self.height_levels == "base":
+            options["height_map"] = {"levels": "base"}
         for p in self.all_parameters():
             value = values.get(p.name, p.default)
             if isinstance(p, Choice):

@@ -138,6 +138,7 @@ TECHNIQUES = (
         tess_evaluation="programs/displacement.tese.glsl",
         parameters=(*DISPLACEMENT, *TESSELLATION, Y_CONVENTION, OUTPUT),
         family="parallax",
+        height_levels="base",  # textureLod(height_map, ..., 0.0) only
     ),
     Technique(
         name="displacement-vertex",
@@ -147,6 +148,7 @@ TECHNIQUES = (
         chunks=("chunks/displacement_vertex.vert.glsl", ALBEDO, NORMAL, HIT_UV_CHUNK, EXPLAIN_CHUNK),
         parameters=(*DISPLACEMENT, Y_CONVENTION, OUTPUT),
         family="parallax",
+        height_levels="base",  # textureLod(height_map, ..., 0.0) only
     ),
 )
 
