@@ -38,6 +38,9 @@ const float POM_NO_GAP = 1e30;        // the gap above the first sample, which h
 void apply_parallax_occlusion(inout Surface s, ShadingFrame f)
 {
     HeightLookup q = height_lookup(s.uv);
+#ifdef RELIEF_DEPTH_WRITE
+    float world_scale = texture_world_scale();  // derivatives: before the loop
+#endif
     float fade = lod_fade(q.lod);
 #ifdef DEBUG_EXPLAIN
     explain_march_hit = vec4(s.uv, 0.0, q.lod);
@@ -122,7 +125,7 @@ void apply_parallax_occlusion(inout Surface s, ShadingFrame f)
         explain_march_hit.xyz = vec3(s.uv, e_hit);
 #endif
 #ifdef RELIEF_DEPTH_WRITE
-    gl_FragDepth = relief_window_depth(e_hit, texture_world_scale(), f);
+    gl_FragDepth = relief_window_depth(e_hit, world_scale, f);
 #endif
 }
 #define STAGE_PARALLAX apply_parallax_occlusion
