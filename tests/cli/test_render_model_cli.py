@@ -133,3 +133,23 @@ def test_viewer_checks_settings_against_the_technique_it_draws(tmp_path):
     opts = view_options(build_parser().parse_args(["view", "--mesh", model, "--technique", "cutout",
                                                    "--set", "alpha_threshold=0.3"]))
     assert opts.left == ("cutout", {"alpha_threshold": 0.3}) and opts.mesh == model
+
+
+MIRROR = __import__("pathlib").Path(__file__).resolve().parents[1] / "data" / "conformance" / "NormalTangentMirrorTest" / "NormalTangentMirrorTest.glb"
+
+
+@pytest.mark.parametrize("options, noted", [
+    (("--technique", "dot3"), True),                                # Lambert alone on a metal, glTF core
+    (("--technique", "dot3", "--lighting", "blinn-phong"), False),  # the lecture's core lights the base colour
+    (("--technique", "normal-map"), False),                         # a technique with the specular lobe
+    ((), False),                                                    # the file's own materials
+])
+def test_a_lambert_only_technique_on_a_metal_says_why_it_is_black(tmp_path, capsys, options, noted):
+    """NormalTangentMirrorTest (tests/data/conformance, CC-BY 4.0) is a metal: Dot3 shades
+    with the diffuse term alone, which a metal lacks under the glTF core."""
+    out = tmp_path / "m.png"
+    code, _, err = run(capsys, "render", "--mesh", MIRROR, "--size", "160x120", "-o", out, *options)
+    assert code == 0 and out.is_file()
+    assert ("reflects no diffuse light" in err) == noted, err
+    if noted:
+        assert str(MIRROR) in err and "--lighting blinn-phong" in err and len(err.strip().splitlines()) == 1

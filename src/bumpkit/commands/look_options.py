@@ -82,3 +82,20 @@ def warn_if_empty(image, scene, path) -> None:
     if scene.background == "color" and covered_share(image) == 0.0:
         print(f"bumpkit: warning: {path}: nothing covers the picture: the model is outside the view or seen from "
               "behind (single-sided); try --view AZIMUTH,ELEVATION or --distance", file=sys.stderr)
+
+
+def warn_lambert_on_metal(built) -> None:
+    """One line on stderr when a technique that shades with Lambert's share alone (Dot3)
+    draws a metal under the glTF core: a metal has no diffuse colour, so it draws black."""
+    import sys
+
+    tech = built.technique
+    if built.model is None or not tech.lambert_only:
+        return
+    values = built.binding.values
+    lighting = values.get("lighting", tech.parameter("lighting").default)
+    metallic = float(values.get("metallic", tech.parameter("metallic").default))
+    if lighting == "pbr" and metallic > 0.0:
+        print(f"bumpkit: note: {built.model}: {tech.name} shades with the diffuse term alone, and under the glTF "
+              f"core a metal (metallic {metallic:g}) reflects no diffuse light, so its metal parts draw black; "
+              "--lighting blinn-phong lights the base colour instead", file=sys.stderr)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from bumpkit.commands.look_options import add_look_options, warn_if_empty
+from bumpkit.commands.look_options import add_look_options, warn_if_empty, warn_lambert_on_metal
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.commands.scene_options import (
     add_external_files_option, add_map_options, add_technique_options, build_request, check_inputs, print_listing,
@@ -68,6 +68,7 @@ def run(args: argparse.Namespace) -> int:
         image = built.render(renderer)
     if built.model is not None:
         warn_if_empty(image, built.scene, built.model)
+        warn_lambert_on_metal(built)
     save_picture(output, image, background=built.scene.clear_color, protect=protect)
     print(output)
     return 0

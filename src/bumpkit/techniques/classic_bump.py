@@ -67,6 +67,7 @@ TECHNIQUES = (
             NORMAL_SCALE, Y_CONVENTION, OUTPUT,
         ),
         family="classic-bump",
+        lambert_only=True,  # pbr_lambert(pbr_diffuse_color(s), ...): no specular lobe
     ),
 )
 

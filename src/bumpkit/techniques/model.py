@@ -131,6 +131,9 @@ class Technique:
     # texture is made without mipmaps, the same texels, which a software rasteriser
     # samples on its cheapest path, about 40 % less per lookup on llvmpipe)
     height_levels: str = "all"
+    # shaded by Lambert's share of the material's diffuse colour alone (Dot3, §5.6): under
+    # the glTF core a metal has no diffuse colour and draws black (the render command says so)
+    lambert_only: bool = False
 
     def all_parameters(self) -> tuple[Parameter | Choice, ...]:
         """The technique's own parameters, then the shared lighting/material ones."""
