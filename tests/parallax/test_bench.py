@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from bumpkit.bench.parallax import ADAPTIVE, ANGLES, cases, format_table, ratio_cases, run_parallax_bench
+from bumpkit.bench.parallax import ADAPTIVE, ANGLES, TARGETS, cases, format_table, ratio_cases, run_parallax_bench, targets
 
 
 def test_cases_cover_each_technique_and_layer_count():
@@ -64,3 +64,20 @@ def test_bench_report(renderer):
         assert r["soft_vs_pom"]["median"] == pytest.approx(soft[1])
     text = format_table(report)
     assert "baseline: LearnOpenGL POM" in text and "wall, draw + glFinish" in text and "soft / pom" in text
+    # the targets: the largest median of each ratio against its limit, and where it is
+    for name, limit in TARGETS.items():
+        target = report["targets"][name]
+        worst = max(r[name]["median"] for r in report["ratios"])
+        assert target["limit"] == limit and target["max"] == pytest.approx(worst)
+        assert target["met"] == (worst <= limit)
+        assert f"<= {limit:g}x in every case: {'yes' if target['met'] else 'NO'}" in text
+
+
+def test_targets_name_the_case_that_misses():
+    case = {"size": "640x480", "angle": 45.0, "layers": 8}
+    rows = [{**case, "pom_vs_baseline": {"median": 0.9}, "soft_vs_pom": {"median": 1.2}},
+            {**case, "layers": 16, "pom_vs_baseline": {"median": 1.05}, "soft_vs_pom": {"median": 1.7}}]
+    got = targets(rows)
+    assert got["pom_vs_baseline"] == {"limit": 1.0, "max": 1.05, "at": "640x480, 45 deg, L=16", "met": False}
+    assert got["soft_vs_pom"]["met"] is False and targets(rows[:1])["soft_vs_pom"]["met"] is True
+    assert targets([])["pom_vs_baseline"]["met"] is None

@@ -37,6 +37,10 @@ ANGLES = (0.0, 45.0, 60.0)  # view angles of the ratio cases: head-on, 45 degree
 FAMILY_ANGLE = 45.0         # the view of the family's rows
 ADAPTIVE = "8..32"          # the tutorial's layer rule (and pom's default): 8 head-on to 32 at grazing angles
 HEIGHT = {"height_scale": 0.1, "height_bias": -0.1}
+TARGETS = {"pom_vs_baseline": 1.0, "soft_vs_pom": 1.6}
+"""The ratios the report checks at every (size, angle, layer setting), medians of the
+per-round ratios: ``pom`` at or under the LearnOpenGL baseline's cost, its soft shadows
+at most 1.6 times the shadowless ``pom``."""
 BASELINE = "baseline: LearnOpenGL POM"
 POM = "POM (textureLod)"
 POM_SOFT = "POM + soft shadows (16 steps)"
@@ -236,9 +240,22 @@ def run_parallax_bench(*, sizes=SIZES, layer_counts=LAYER_COUNTS, frames: int = 
                     if r["part"] == "family" and r["size"] == size and r["layers"] == n}
             ratios.append({"size": size, "layers": n, "pom_ms": pick[POM], "baseline_ms": pick[BASELINE],
                            "ratio": pick[POM] / pick[BASELINE]})
+    per_round = _ratios(rows, clock)
     return {"gl": {"renderer": info.renderer, "version": info.version, "software": info.software},
             "ratio_clock": clock, "frames": frames, "rows": rows, "pom_vs_baseline": ratios,
-            "ratios": _ratios(rows, clock)}
+            "ratios": per_round, "targets": targets(per_round)}
+
+
+def targets(per_round: list[dict]) -> dict:
+    """Per :data:`TARGETS` ratio: its limit, the largest median over the cases, the case it
+    is at, and whether every case is at or under the limit (``met``; None without cases)."""
+    out = {}
+    for name, limit in TARGETS.items():
+        worst = max(per_round, key=lambda r: r[name]["median"], default=None)
+        out[name] = {"limit": limit, "max": None if worst is None else worst[name]["median"],
+                     "at": None if worst is None else f"{worst['size']}, {worst['angle']:g} deg, L={worst['layers']}",
+                     "met": None if worst is None else worst[name]["median"] <= limit}
+    return out
 
 
 def format_table(report: dict) -> str:
@@ -263,9 +280,14 @@ def format_table(report: dict) -> str:
             lines.append(f"{r['size']:>9} {r['angle']:>5g} {r['layers']!s:>5}  {r['baseline_ms']:8.2f} {r['pom_ms']:8.2f} "
                          f"{r['soft_ms']:8.2f}  {a['median']:.3f} [{a['min']:.2f}..{a['max']:.2f}]"
                          f"{'':<6} {b['median']:.3f} [{b['min']:.2f}..{b['max']:.2f}]")
+    for name, what in (("pom_vs_baseline", "pom / baseline"), ("soft_vs_pom", "soft / pom")):
+        target = report.get("targets", {}).get(name)
+        if target and target["met"] is not None:
+            lines.append(f"target {what} <= {target['limit']:g}x in every case: {'yes' if target['met'] else 'NO'} "
+                         f"(largest {target['max']:.3f}x, {target['at']})")
     lines.append(f"wall = {CLOCK}; cpu = {CPU_CLOCK} (the steadier clock on a shared machine with llvmpipe).")
     return "\n".join(lines)
 
 
-__all__ = ["ADAPTIVE", "ANGLES", "CLOCK", "CPU_CLOCK", "Case", "LAYER_COUNTS", "SIZES", "cases", "format_table",
-           "ratio_cases", "ratio_layer_settings", "run_parallax_bench", "time_case", "time_cases"]
+__all__ = ["ADAPTIVE", "ANGLES", "CLOCK", "CPU_CLOCK", "Case", "LAYER_COUNTS", "SIZES", "TARGETS", "cases", "format_table",
+           "ratio_cases", "ratio_layer_settings", "run_parallax_bench", "targets", "time_case", "time_cases"]
