@@ -70,7 +70,7 @@ def test_bench_report(renderer):
         worst = max(r[name]["median"] for r in report["ratios"])
         assert target["limit"] == limit and target["max"] == pytest.approx(worst)
         assert target["met"] == (worst <= limit)
-        assert f"<= {limit:g}x in every case: {'yes' if target['met'] else 'NO'}" in text
+        assert f"<= {limit:.1f}x in every case: {'yes' if target['met'] else 'NO'}" in text
 
 
 def test_targets_name_the_case_that_misses():

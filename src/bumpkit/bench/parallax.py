@@ -283,7 +283,7 @@ def format_table(report: dict) -> str:
     for name, what in (("pom_vs_baseline", "pom / baseline"), ("soft_vs_pom", "soft / pom")):
         target = report.get("targets", {}).get(name)
         if target and target["met"] is not None:
-            lines.append(f"target {what} <= {target['limit']:g}x in every case: {'yes' if target['met'] else 'NO'} "
+            lines.append(f"target {what} <= {target['limit']:.1f}x in every case: {'yes' if target['met'] else 'NO'} "
                          f"(largest {target['max']:.3f}x, {target['at']})")
     lines.append(f"wall = {CLOCK}; cpu = {CPU_CLOCK} (the steadier clock on a shared machine with llvmpipe).")
     return "\n".join(lines)
