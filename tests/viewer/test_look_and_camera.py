@@ -226,3 +226,39 @@ def test_a_height_file_on_a_model_is_marched_as_render_s_height_option(viewer, t
     frame = frame_of(app)
     assert_same_picture(frame, expected, "pom with a height file")
     assert change(frame, flat) > CHANGED
+
+
+@pytest.mark.parametrize("argv, left, right", [
+    ([], "model", "model"),                                           # the file's own materials
+    (["--technique", "pom"], "pom", "model"),                         # the named technique, on the material
+    (["--technique", "pom", "--compare", "normal-map"], "normal-map", "pom"),
+    (["--technique", "relief", "--split"], "relief", "relief"),       # the same technique twice
+])
+def test_techniques_named_on_the_command_line_draw_on_the_model(argv, left, right):
+    """``bumpkit view --mesh MODEL --technique T`` starts with T on the model's material
+    (it used to switch every half to the file's own materials); the halves not named
+    draw the file's own materials."""
+    from bumpkit.cli import build_parser
+    from bumpkit.commands.view import view_options
+
+    state = view_options(build_parser().parse_args(["view", "--mesh", str(MODEL), *argv])).initial_state()
+    assert (state.left.technique, state.right.technique) == (left, right)
+    for side in (state.left, state.right):
+        assert side.own is not None  # the model's own materials are a choice on every half
+        if side.technique != "model":
+            assert side.spec is state.model.on_material(side.technique)[0]  # on the material, as render --technique
+
+
+def test_map_files_named_on_the_command_line_go_on_the_model(tmp_path):
+    """``bumpkit view --mesh MODEL --technique pom --height FILE`` marches the file's heights
+    on the model, as ``render`` does (the model's own maps used to replace them)."""
+    from bumpkit.cli import build_parser
+    from bumpkit.commands.view import view_options
+
+    height = tmp_path / "ramp.png"
+    Image.fromarray(np.tile(np.arange(0, 256, 4, dtype=np.uint8), (64, 1))).save(height)
+    args = build_parser().parse_args(["view", "--mesh", str(MODEL), "--technique", "pom", "--height", str(height)])
+    state = view_options(args).initial_state()
+    np.testing.assert_allclose(state.maps.height[0, :4], np.array([0, 4, 8, 12]) / 255.0, atol=1e-6)
+    assert state.maps.color is state.model.maps.color  # the material's own colour stays
+    assert state.side_scene("left").maps is state.maps  # heights given: no flat field

@@ -89,12 +89,18 @@ def view_options(args):
         left, right = partner or (technique, dict(params)), (technique, params)
     else:
         left, right = (technique, params), partner
+    # on a model file the halves draw its own materials, except a technique named here
+    named = args.technique is not None
+    keep = tuple(side for side, kept in (("left", args.compare is not None or (named and (not split or partner is None))),
+                                         ("right", named and split)) if kept)
     phase = req.phase(scene)
     return ViewerOptions(scene=scene, left=left, right=right, split=split, view_size=tuple(args.size),
                          stage_name=stage_name, mesh=mesh_spec, playing=not args.paused, phase=phase, script=script,
                          screenshot_dir=args.screenshot_dir, protect=tuple(input_paths(args)),
                          allow_external_files=args.allow_external_files,
-                         look=tuple((name, value) for name, value in args.settings if name in LOOK))
+                         look=tuple((name, value) for name, value in args.settings if name in LOOK), keep=keep,
+                         model_maps=tuple((kind, path) for kind, path in (("color", req.color), ("height", req.height),
+                                                                          ("normal", req.normal)) if path is not None))
 
 
 def run(args: argparse.Namespace) -> int:

@@ -54,6 +54,8 @@ class ViewerOptions:
     protect: tuple[Path, ...] = ()
     allow_external_files: bool = False                  # models may read files outside their folder
     look: tuple = ()                                    # (name, value): --lighting, --set tone_map=, for a model too
+    keep: tuple = ()                                    # halves whose technique was named: kept on a model file
+    model_maps: tuple = ()                              # (kind, path): --color/--height/--normal, on a model file's first mesh
 
     def window_size(self) -> tuple[int, int]:
         """The window that shows a ``view_size`` frame beside the panel."""
@@ -63,7 +65,8 @@ class ViewerOptions:
         state = initial_state(self.scene, left=self.left, right=self.right, split=self.split,
                               stage_name=self.stage_name, mesh=self.mesh, playing=self.playing, phase=self.phase,
                               allow_external_files=self.allow_external_files,
-                              aspect=self.view_size[0] / self.view_size[1])
+                              aspect=self.view_size[0] / self.view_size[1], keep=self.keep,
+                              model_maps=dict(self.model_maps))
         state.map_files.extend(self.protect)
         for name, value in self.look:
             state.set_look(name, value)

@@ -107,10 +107,11 @@ class Side:
         self._check(name)
         self.technique = name
 
-    def adopt_model(self, technique: Technique, params: dict, on_model=None) -> None:
+    def adopt_model(self, technique: Technique, params: dict, on_model=None, *, select: bool = True) -> None:
         """Draw a model file's own materials, with its values and light; ``on_model``
         (a catalogue name -> (technique, material values)) is what a catalogue technique
-        chosen later draws on the model."""
+        draws on the model. ``select=False`` keeps the half's technique (one named on the
+        command line), drawn on the model's material."""
         if self.technique != MODEL_TECHNIQUE:
             self._before_model = self.technique
         self.own, self.on_model = technique, on_model
@@ -118,7 +119,8 @@ class Side:
         self.values[MODEL_TECHNIQUE] = values
         if LIGHT in params:
             self.light = self.home_light = LIGHT_EYE.check(params[LIGHT])
-        self.technique = MODEL_TECHNIQUE
+        if select:
+            self.technique = MODEL_TECHNIQUE
 
     def drop_model(self) -> None:
         if self.technique == MODEL_TECHNIQUE:
@@ -462,9 +464,11 @@ class ViewerState:
         kind = self.drop_target if self.drop_target != "auto" else sources.dropped_map_kind(path)
         (self.load_height if kind == "height" else self.load_color)(path)
 
-    def set_mesh(self, spec: str) -> None:
+    def set_mesh(self, spec: str, *, keep: tuple[str, ...] = ()) -> None:
         """A mesh choice's name or a model file. The camera goes to the new stage's home; a
-        model is framed (files come in any size and place)."""
+        model is framed (files come in any size and place). A model's own materials become
+        both halves' technique, except on the halves in ``keep`` (``left``, ``right``: a
+        technique named on the command line), which draw theirs on the model's material."""
         name, stage = sources.resolve_mesh(spec, self.mesh_choices, allow_external_files=self.allow_external_files,
                                            aspect=self.aspect)
         if isinstance(stage, sources.ModelStage):
@@ -472,8 +476,8 @@ class ViewerState:
                 self._maps_before_model = self.maps
             self.model, self.maps = stage, stage.maps
             self.stage = {name: stage.fields[name] for name in sources.STAGE_FIELDS}
-            for side in (self.left, self.right):
-                side.adopt_model(stage.technique, stage.params, on_model=stage.on_material)
+            for side_name, side in (("left", self.left), ("right", self.right)):
+                side.adopt_model(stage.technique, stage.params, on_model=stage.on_material, select=side_name not in keep)
         else:
             if self.model is not None:
                 self.maps = self._maps_before_model
@@ -536,11 +540,15 @@ class ViewerState:
 
 def initial_state(scene: Scene, *, left: tuple[str, dict], right: tuple[str, dict] | None = None, split: bool = False,
                   stage_name: str = "sphere", mesh: str | None = None, playing: bool = True,
-                  phase: float = 0.0, allow_external_files: bool = False, aspect: float = 4.0 / 3.0) -> ViewerState:
+                  phase: float = 0.0, allow_external_files: bool = False, aspect: float = 4.0 / 3.0,
+                  keep: tuple[str, ...] = (), model_maps: dict | None = None) -> ViewerState:
     """The state a viewer starts in: ``left`` / ``right`` are (technique, parameter values);
     without ``right`` the right half starts as another technique. ``scene`` was built on
-    the stage ``stage_name``; ``mesh`` replaces it. Bad choices (technique,
-    parameter, mesh) raise :class:`InputError` before any window opens."""
+    the stage ``stage_name``; ``mesh`` replaces it (a model file: the halves in ``keep``
+    keep their technique, :meth:`ViewerState.set_mesh`, and ``model_maps``, ``{"color" |
+    "height" | "normal": path}``, take the place of its first mesh's maps, as ``bumpkit
+    render --mesh`` takes them). Bad choices (technique, parameter, mesh) raise
+    :class:`InputError` before any window opens."""
     choices, warning = sources.mesh_choices()
     left_side = make_side(*left, scene.light_eye)
     right_side = make_side(*right, scene.light_eye) if right else Side(other_technique(left[0]), left_side.light)
@@ -548,7 +556,11 @@ def initial_state(scene: Scene, *, left: tuple[str, dict], right: tuple[str, dic
                         mesh_name=stage_name, split=split, clock=AnimationClock(phase=float(phase) % 1.0, playing=playing),
                         allow_external_files=allow_external_files, aspect=aspect)
     if mesh is not None:
-        state.set_mesh(mesh)
+        state.set_mesh(mesh, keep=keep)
+        if state.model is not None and model_maps:
+            from bumpkit.scenes.maps import with_map_files
+
+            state.maps = with_map_files(state.maps, **model_maps)
     if warning:
         state.notify(warning, error=True)
     return state
