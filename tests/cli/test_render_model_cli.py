@@ -153,3 +153,28 @@ def test_a_lambert_only_technique_on_a_metal_says_why_it_is_black(tmp_path, caps
     assert ("reflects no diffuse light" in err) == noted, err
     if noted:
         assert str(MIRROR) in err and "--lighting blinn-phong" in err and len(err.strip().splitlines()) == 1
+
+
+MULTI_UV = __import__("pathlib").Path(__file__).resolve().parents[1] / "data" / "conformance" / "MultiUVTest" / "MultiUVTest.glb"
+
+
+@pytest.mark.parametrize("technique, placement", [
+    ("pom", ("height_scale=0.1",)),                          # the default bias -0.05: h = 0.5 lies on the polygon
+    ("relief", ("height_scale=0.08", "height_bias=-0.02")),
+    ("parallax", ("height_bias=-0.03",)),
+    ("displacement", ("displacement_bias=-0.1",)),
+])
+def test_without_heights_every_placement_draws_the_material_as_it_is(tmp_path, capsys, technique, placement):
+    """MultiUVTest (tests/data/conformance, CC-BY 4.0) has no heights: the flat field lies on
+    the polygon for the placement --set gives (height_scale h + height_bias = 0), so the
+    picture is the default placement's; it used to be placed for the defaults only."""
+    pictures = []
+    for settings in ((), placement):
+        out = tmp_path / f"{technique}-{len(settings)}.png"
+        code, _, err = run(capsys, "render", "--mesh", MULTI_UV, "--technique", technique, "--size", "160x120", "-o", out,
+                           *[a for s in settings for a in ("--set", s)])
+        assert code == 0, err
+        pictures.append(np.asarray(Image.open(out)).astype(int))
+    diff = np.abs(pictures[0] - pictures[1]).max(axis=-1)
+    assert diff.max() <= 8 and (diff > 2).mean() < 0.002, (diff.max(), (diff > 2).mean())  # float rounding of uv + 0
+    assert (pictures[0][..., 3] > 0).mean() > 0.1  # the model is in the picture

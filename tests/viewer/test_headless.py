@@ -139,12 +139,12 @@ def test_a_half_whose_draw_fails_shows_the_background_and_says_why(app_for, monk
     app = app_for(split=True)
     real_render = app.renderer.draw_technique
 
-    def render(scene, technique, phase, params):
-        if technique.name == "ggsample09":
+    def render(scene, binding, phase, params=None):  # the viewer draws a half's Binding
+        if binding.technique.name == "ggsample09":
             err = ShaderCompileError("chunks/x.frag.glsl:3: error: syntax error")
             err.lines = [str(err)]
             raise err
-        return real_render(scene, technique, phase, params)
+        return real_render(scene, binding, phase, params)
 
     monkeypatch.setattr(app.renderer, "draw_technique", render)
     run_frames(app)

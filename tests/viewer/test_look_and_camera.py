@@ -261,4 +261,22 @@ def test_map_files_named_on_the_command_line_go_on_the_model(tmp_path):
     state = view_options(args).initial_state()
     np.testing.assert_allclose(state.maps.height[0, :4], np.array([0, 4, 8, 12]) / 255.0, atol=1e-6)
     assert state.maps.color is state.model.maps.color  # the material's own colour stays
-    assert state.side_scene("left").maps is state.maps  # heights given: no flat field
+    assert state.flat_height("left") is None  # heights given: no flat field
+
+
+def test_moving_the_placement_on_a_flat_model_keeps_its_textures(viewer, tmp_path):
+    """On a model without heights the flat field follows the placement (height_scale here)
+    as a 1 x 1 height texture of the same map set: the model's other textures are not
+    made again for each slider step, and the picture is still render's."""
+    app = viewer()
+    app.state.set_technique("left", "pom")
+    frame_of(app)
+    textures = app.renderer.scene_textures(app.state.scene())
+    before = dict(textures._textures)
+    app.state.set_param("left", "height_scale", 0.1)
+    frame = frame_of(app)
+    assert app.renderer.scene_textures(app.state.scene()) is textures
+    kept = {key: tex for key, tex in textures._textures.items() if key in before}
+    assert kept == before  # every texture made before is still the same object
+    assert any(key[0] == "height_map" and ("flat", 0.5) in key[1:] for key in textures._textures)  # -(-0.05) / 0.1
+    assert_same_picture(frame, rendered(tmp_path, "--technique", "pom", "--set", "height_scale=0.1"), "pom, scale 0.1")

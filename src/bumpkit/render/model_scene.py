@@ -254,7 +254,7 @@ def framing_camera(lo: np.ndarray, hi: np.ndarray, aspect: float, fovy: float = 
 
 
 def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique: str | None = None,
-                allow_external_files: bool = False, view=None, model=None):
+                allow_external_files: bool = False, view=None, model=None, later_settings=()):
     """(scene, technique, params) for a model file; the first mesh is the scene's own
     object, the others static extras with their own techniques.
 
@@ -264,6 +264,9 @@ def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique
     go to every object whose technique has the parameter (:func:`apply_settings`).
     ``allow_external_files`` is :func:`~bumpkit.mesh.load_model`'s; ``model``, the file
     already loaded by it (the viewer keeps it for its cameras), saves reading it twice.
+    ``later_settings``, the caller's own (it applies them to the values returned, and
+    refuses bad ones itself), place the flat field of a material without heights
+    (:func:`flush_height`) as they will be drawn.
     """
     from bumpkit.mesh.load import load_model
     from bumpkit.mesh.tangents import ensure_tangents
@@ -305,7 +308,13 @@ def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique
     if chosen is not None and (mat.displacement_texture or mat.bump_texture) is None:
         # no heights: a flat surface on the polygon, so the technique draws the material as
         # it is until --height gives it relief
-        maps = replace(maps, height=np.full((1, 1), flush_height(techniques[0], values[0]), np.float32))
+        placed = values[0]
+        if later_settings:
+            try:
+                placed = apply_settings(path, list(zip(techniques, values)), later_settings)[0]
+            except InputError:
+                pass  # the caller refuses them with its own message
+        maps = replace(maps, height=np.full((1, 1), flush_height(techniques[0], placed), np.float32))
     scene = Scene(mesh=mesh, maps=maps, camera=camera, turns_per_cycle=0.0, extras=extras,
                   light_eye=_LIGHT, double_sided=mat.double_sided)
     return scene, techniques[0], values[0]

@@ -104,6 +104,8 @@ class SceneTextures:
             decal = maps.decal if maps.decal is not None else np.zeros((1, 1, 4), np.float32)
             return color_texture(ctx, decal, repeat=False)
         if name == "height_map":
+            if "flat" in options:  # a flat field at this height instead of the maps' (the viewer on a model)
+                return scalar_texture(ctx, np.full((1, 1), float(options["flat"]), np.float32), mipmaps=False)
             height = maps.height
             sigma = float(options.get("height_blur", 0.0))
             if sigma > 0.0:

@@ -161,7 +161,7 @@ class SceneRequest:
         scene, technique, params = model_scene(
             path, aspect=aspect, settings=list(self.file_settings),
             technique=self.technique.name if self.technique is not None else None,
-            allow_external_files=self.allow_external_files, view=self.view)
+            allow_external_files=self.allow_external_files, view=self.view, later_settings=list(self.settings))
         if self.map_files:
             # the files take the place of the first mesh's maps (its material's own stay on
             # the others): a height feeds the technique drawn with --technique

@@ -103,7 +103,7 @@ class ViewerApp:
         self.input = ViewInput(self.state, self.explain)
         self.draw_keys: dict[str, tuple] = {}
         self.frames = 0
-        self._drawn_maps: dict = {}  # id -> map set, of what the last frame drew
+        self._drawn_maps = None  # the map set the last frame drew
 
     @property
     def view_height(self) -> float:
@@ -167,20 +167,19 @@ class ViewerApp:
         state = self.state
         x, y, w, h = self.layout.view_pixels
         self.renderer.resize((w, h))
-        frame_scene = state.scene()
-        scenes = {name: state.side_scene(name, frame_scene) for name in state.visible_sides()}
-        self._forget_replaced_maps({id(s.maps): s.maps for s in scenes.values()})
+        self._forget_replaced_maps()
+        scene = state.scene()
         with self.stats.gpu_timer():
-            for name, scene in scenes.items():
+            for name in state.visible_sides():
                 side = state.side(name)
                 params = side.params()
                 # what was drawn: a failed draw is retried when this changes or a file does
-                key = (name, side.technique, repr(sorted(params.items())), state.mesh_name, id(scene.maps),
+                key = (name, side.technique, repr(sorted(params.items())), state.mesh_name, id(state.maps),
                        id(state.environment), state.background)
                 self.draw_keys[name] = key
                 if not self.watcher.blocked(key):
                     try:
-                        self.renderer.draw_technique(scene, side.spec, state.clock.phase, params)
+                        self.renderer.draw_technique(scene, state.side_binding(name), state.clock.phase)
                     except DRAW_FAILURES as exc:
                         self.watcher.record_failure(key, exc)
                     else:
@@ -191,16 +190,14 @@ class ViewerApp:
         divider = round(state.divider * w) if state.split else None
         self.canvas.composite(self.layout.view_pixels, divider)
 
-    def _forget_replaced_maps(self, drawn: dict) -> None:
-        """The user chose other maps: free the textures of the sets shown until now at once
+    def _forget_replaced_maps(self) -> None:
+        """The user chose other maps: free the textures of the set shown until now at once
         (a built-in set chosen again is uploaded again), not when the renderer's budget
-        would: a session that browses many large map files keeps only the ones shown.
-        ``drawn``: id -> map set of what this frame draws (a half's flat-height variant of a
-        model's maps is a set of its own)."""
-        for key, maps in self._drawn_maps.items():
-            if key not in drawn:
-                self.renderer.forget(maps)
-        self._drawn_maps = drawn
+        would: a session that browses many large map files keeps only the one shown."""
+        maps = self.state.maps
+        if self._drawn_maps is not None and self._drawn_maps is not maps:
+            self.renderer.forget(self._drawn_maps)
+        self._drawn_maps = maps
 
     def draw_failure(self, side: str):
         """Why a half shows nothing (its program never built, or drawing failed), or None."""
@@ -210,7 +207,7 @@ class ViewerApp:
     def recipes_of(self, side: str) -> set:
         """The programs a half draws with (one per pass for multi-pass techniques)."""
         s = self.state.side(side)
-        scene, params, tech = self.state.side_scene(side), s.params(), s.spec
+        scene, params, tech = self.state.scene(), s.params(), s.spec
         try:
             recipes = {tech.recipe(scene, params)}
             recipes.update(tech.recipe(scene, params, extra=p.defines) for p in tech.passes)

@@ -60,12 +60,12 @@ class ExplainView:
             return
         side_name = self.pick.side if state.split else "left"
         side = state.side(side_name)
-        scene = state.side_scene(side_name)
+        scene = state.scene()
         params = side.params()
         # the model matrix rather than the time: a scene standing still is not explained again
         # every frame while the clock runs
         key = (self.pick, side_name, side.technique, repr(sorted(params.items())), scene.model(state.clock.phase).tobytes(),
-               repr(scene.camera), id(scene.maps), state.mesh_name, self.renderer.size)
+               repr(scene.camera), id(state.maps), state.mesh_name, self.renderer.size)
         if key == self._key:
             if self.data is not None:
                 self.data["phase"] = float(state.clock.phase)  # the same values hold at this time
@@ -77,6 +77,9 @@ class ExplainView:
 
         try:
             probe = Probe(self.renderer, scene, side.spec, params, state.clock.phase)
+            flat = state.flat_height(side_name)
+            if flat is not None:  # as the half draws it (ViewerState.side_binding)
+                probe.options = {**probe.options, "height_map": {"flat": flat}}
             self.data = explain_pixel(probe, self.pixel())
             self.error = None
         except (BumpkitError, ValueError) as err:

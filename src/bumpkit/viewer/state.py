@@ -208,8 +208,6 @@ class ViewerState:
         self.clock.cycle_seconds = self.base_scene.cycle_seconds
         self.model: sources.ModelStage | None = None
         self._maps_before_model = self.maps
-        self._flat: dict[float, SurfaceMaps] = {}  # flat-height variants of self.maps (side_scene)
-        self._flat_of: SurfaceMaps | None = None
         self.environment = self.base_scene.environment
         self.background = self.base_scene.background
         if self.environment is None:
@@ -238,30 +236,31 @@ class ViewerState:
         return replace(self.base_scene, **stage, **extra, maps=self.maps, environment=self.environment,
                        background=self.background)
 
-    def side_scene(self, name: str, scene: Scene | None = None) -> Scene:
-        """The scene a half draws: :meth:`scene` (or ``scene``, this frame's), except where
-        it draws a catalogue technique on a model whose material brings no heights and no
-        height file was loaded: there the height is a flat field on the polygon for that
-        technique's placement (:func:`bumpkit.render.model_scene.flush_height`), as
-        ``bumpkit render --mesh FILE --technique NAME`` draws it, so a marching technique
-        shows the material as it is instead of sliding it by a depth it does not have."""
+    def flat_height(self, name: str) -> float | None:
+        """The height of the flat field a half draws, or None where it draws the maps'
+        heights: a catalogue technique on a model whose material brings no heights, no
+        height file loaded, gets a field on the polygon for its placement
+        (:func:`bumpkit.render.model_scene.flush_height`), as ``bumpkit render --mesh FILE
+        --technique NAME`` draws it, so a marching technique shows the material as it is
+        instead of sliding it by a depth it does not have."""
         from bumpkit.render.model_scene import flush_height
 
-        scene = self.scene() if scene is None else scene
         side = self.side(name)
         if (self.model is None or side.technique == MODEL_TECHNIQUE or self.model.has_heights
                 or self.maps.height is not self.model.maps.height):
-            return scene
-        return replace(scene, maps=self._flat_maps(flush_height(side.spec, side.params())))
+            return None
+        return flush_height(side.spec, side.params())
 
-    def _flat_maps(self, h: float) -> SurfaceMaps:
-        """``self.maps`` with a 1 x 1 height ``h``, one object per value (the renderer keeps
-        textures per map set)."""
-        if self._flat_of is not self.maps:
-            self._flat, self._flat_of = {}, self.maps
-        if h not in self._flat:
-            self._flat[h] = replace(self.maps, height=np.full((1, 1), h, np.float32))
-        return self._flat[h]
+    def side_binding(self, name: str):
+        """What a half draws: its technique bound to its parameters, and a flat field
+        (:meth:`flat_height`) as the height texture's build option, so the map set and
+        its textures stay the same while a slider moves the placement."""
+        side = self.side(name)
+        binding = side.spec.bind(side.params())
+        h = self.flat_height(name)
+        if h is None:
+            return binding
+        return replace(binding, texture_options={**binding.texture_options, "height_map": {"flat": h}})
 
     def _look_for(self, technique) -> dict:
         tech = get_technique(technique) if isinstance(technique, str) else technique
