@@ -14,8 +14,9 @@
 // pay for a lookup under a branch or in a loop even where no pixel takes it). The
 // gradients are taken once, before the loop (HeightLookup), so the mip level cannot jump
 // between neighbouring pixels. LOD_FADE blends to plain normal mapping (no offset) from
-// mip level lod_fade_start over lod_fade_range levels, and skips the march beyond
-// (chunks/lod_fade.glsl).
+// mip level lod_fade_start over lod_fade_range levels, and beyond it the march takes no
+// step (its first gap is 0; chunks/lod_fade.glsl). Nothing else branches: a software
+// rasteriser runs both sides of a branch whose pixels disagree.
 #include "common/surface.glsl"
 #include "common/shading_frame.glsl"
 #include "chunks/height_field.glsl"
