@@ -308,16 +308,23 @@ def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique
     if chosen is not None and (mat.displacement_texture or mat.bump_texture) is None:
         # no heights: a flat surface on the polygon, so the technique draws the material as
         # it is until --height gives it relief
-        placed = values[0]
-        if later_settings:
-            try:
-                placed = apply_settings(path, list(zip(techniques, values)), later_settings)[0]
-            except InputError:
-                pass  # the caller refuses them with its own message
+        placed = _as_drawn(path, list(zip(techniques, values)), later_settings)
         maps = replace(maps, height=np.full((1, 1), flush_height(techniques[0], placed), np.float32))
     scene = Scene(mesh=mesh, maps=maps, camera=camera, turns_per_cycle=0.0, extras=extras,
                   light_eye=_LIGHT, double_sided=mat.double_sided)
     return scene, techniques[0], values[0]
+
+
+def _as_drawn(path: Path, drawn: list[tuple[Technique, dict]], later_settings) -> dict:
+    """The first object's values once the caller's ``later_settings`` are applied; the
+    values as they are where the caller will refuse those settings (with its own
+    message) or gives none."""
+    if not later_settings:
+        return drawn[0][1]
+    try:
+        return apply_settings(path, drawn, later_settings)[0]
+    except InputError:
+        return drawn[0][1]
 
 
 HEIGHT_PLACEMENTS = (("height_scale", "height_bias"), ("displacement_scale", "displacement_bias"))

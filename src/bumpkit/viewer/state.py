@@ -236,28 +236,30 @@ class ViewerState:
         return replace(self.base_scene, **stage, **extra, maps=self.maps, environment=self.environment,
                        background=self.background)
 
-    def flat_height(self, name: str) -> float | None:
+    def flat_height(self, name: str, params: dict | None = None) -> float | None:
         """The height of the flat field a half draws, or None where it draws the maps'
         heights: a catalogue technique on a model whose material brings no heights, no
         height file loaded, gets a field on the polygon for its placement
         (:func:`bumpkit.render.model_scene.flush_height`), as ``bumpkit render --mesh FILE
         --technique NAME`` draws it, so a marching technique shows the material as it is
-        instead of sliding it by a depth it does not have."""
+        instead of sliding it by a depth it does not have. ``params``: the half's
+        :meth:`Side.params`, where the caller has them already."""
         from bumpkit.render.model_scene import flush_height
 
         side = self.side(name)
         if (self.model is None or side.technique == MODEL_TECHNIQUE or self.model.has_heights
                 or self.maps.height is not self.model.maps.height):
             return None
-        return flush_height(side.spec, side.params())
+        return flush_height(side.spec, side.params() if params is None else params)
 
     def side_binding(self, name: str):
         """What a half draws: its technique bound to its parameters, and a flat field
         (:meth:`flat_height`) as the height texture's build option, so the map set and
         its textures stay the same while a slider moves the placement."""
         side = self.side(name)
-        binding = side.spec.bind(side.params())
-        h = self.flat_height(name)
+        params = side.params()
+        binding = side.spec.bind(params)
+        h = self.flat_height(name, params)
         if h is None:
             return binding
         return replace(binding, texture_options={**binding.texture_options, "height_map": {"flat": h}})
