@@ -1,4 +1,5 @@
-"""An X server for the window tests: Xvfb on a free display number, one per test module."""
+"""What the viewer tests share: ggsample09's scene, viewer apps on the shared context, and
+an X server for the window tests (Xvfb on a free display number, one per test module)."""
 
 from __future__ import annotations
 
@@ -7,6 +8,34 @@ import shutil
 import subprocess
 
 import pytest
+
+from bumpkit.render import ggsample09_scene
+
+
+@pytest.fixture(scope="module")
+def scene():
+    """ggsample09's scene, made once per module."""
+    return ggsample09_scene()
+
+
+@pytest.fixture
+def make_app(ctx):
+    """``make_app(**options)``: a ViewerApp of ``ViewerOptions(**options)`` on the shared
+    context (made current first: an in-process render may have made its own current),
+    released after the test."""
+    from bumpkit.viewer.app import ViewerApp, ViewerOptions
+
+    apps = []
+
+    def make(**options):
+        ctx.__enter__()
+        app = ViewerApp(ctx, ViewerOptions(**options))
+        apps.append(app)
+        return app
+
+    yield make
+    for app in apps:
+        app.release()
 
 
 @pytest.fixture(scope="module")

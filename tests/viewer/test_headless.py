@@ -4,8 +4,6 @@ split view, the panel drawn by ImGui, scripted clicks on the real widgets, scree
 import numpy as np
 import pytest
 
-from bumpkit.render import ggsample09_scene
-from bumpkit.viewer.app import ViewerApp, ViewerOptions
 from bumpkit.viewer.canvas import BACKGROUND, DIVIDER_COLOR
 from bumpkit.viewer.layout import PANEL_WIDTH
 from bumpkit.viewer.script import parse_script
@@ -13,25 +11,13 @@ from bumpkit.viewer.script import parse_script
 PHASE = 0.125
 
 
-@pytest.fixture(scope="module")
-def scene():
-    return ggsample09_scene()
-
-
 @pytest.fixture
-def app_for(ctx, scene):
-    apps = []
-
+def app_for(make_app, scene):
     def make(**options):
-        options = {"scene": scene, "view_size": (160, 120), "playing": False, "phase": PHASE,
-                   "left": ("ggsample09-bump", {}), "right": ("ggsample09", {}), **options}
-        app = ViewerApp(ctx, ViewerOptions(**options))
-        apps.append(app)
-        return app
+        return make_app(**{"scene": scene, "view_size": (160, 120), "playing": False, "phase": PHASE,
+                           "left": ("ggsample09-bump", {}), "right": ("ggsample09", {}), **options})
 
-    yield make
-    for app in apps:
-        app.release()
+    return make
 
 
 def run_frames(app, count=2):

@@ -11,9 +11,7 @@ import pytest
 from PIL import Image
 
 from bumpkit.cli import main
-from bumpkit.render import ggsample09_scene
 from bumpkit.render.renderer import straight_alpha
-from bumpkit.viewer.app import ViewerApp, ViewerOptions
 from bumpkit.viewer.script import parse_script
 
 from tests.io.test_radiance_hdr import write_hdr
@@ -47,24 +45,9 @@ def sky_hdr(path):
     return path
 
 
-@pytest.fixture(scope="module")
-def scene():
-    return ggsample09_scene()
-
-
 @pytest.fixture
-def viewer(ctx, scene):
-    apps = []
-
-    def make():
-        ctx.__enter__()  # an in-process render made its own context current
-        app = ViewerApp(ctx, ViewerOptions(scene=scene, view_size=SIZE, playing=False, mesh=str(MODEL)))
-        apps.append(app)
-        return app
-
-    yield make
-    for app in apps:
-        app.release()
+def viewer(make_app, scene):
+    return lambda: make_app(scene=scene, view_size=SIZE, playing=False, mesh=str(MODEL))
 
 
 def frame_of(app) -> np.ndarray:

@@ -8,15 +8,9 @@ import pytest
 from PIL import Image
 
 from bumpkit.errors import InputError
-from bumpkit.render import ggsample09_scene
 from bumpkit.techniques import CATALOGUE
 from bumpkit.viewer import sources
 from bumpkit.viewer.state import initial_state
-
-
-@pytest.fixture(scope="module")
-def scene():
-    return ggsample09_scene()
 
 
 def test_halves_start_from_the_options(scene):
