@@ -15,7 +15,6 @@ from bumpkit.errors import InputError
 from bumpkit.explain import Probe, explain_pixel
 from bumpkit.presets import build_preset_scene
 from bumpkit.techniques import get_preset
-from bumpkit.viewer.app import ViewerApp, ViewerOptions
 from bumpkit.viewer.explain_drawing import overlay_rect
 from bumpkit.viewer.script import parse_script
 
@@ -24,22 +23,15 @@ PIXEL = (120, 400)
 
 
 @pytest.fixture
-def app_for(ctx, tmp_path):
-    apps = []
-
+def app_for(make_app, tmp_path):
     def make(lines: str, technique: str = "pom", preset: str = "pom-shadows", **options):
         script = tmp_path / "session.txt"
         script.write_text(lines, encoding="utf-8")
         chosen = get_preset(preset)
-        options = {"scene": build_preset_scene(chosen), "view_size": VIEW, "playing": False, "phase": 0.0,
-                   "left": (technique, dict(chosen.params)), "script": parse_script(script), **options}
-        app = ViewerApp(ctx, ViewerOptions(**options))
-        apps.append(app)
-        return app
+        return make_app(**{"scene": build_preset_scene(chosen), "view_size": VIEW, "playing": False, "phase": 0.0,
+                           "left": (technique, dict(chosen.params)), "script": parse_script(script), **options})
 
-    yield make
-    for app in apps:
-        app.release()
+    return make
 
 
 def run(app, limit: int = 80) -> None:
