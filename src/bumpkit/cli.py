@@ -136,10 +136,27 @@ def _chosen_command(argv: list[str]) -> str | None:
     return None
 
 
+class Parser(argparse.ArgumentParser):
+    """argparse's parser whose own messages (help, version, usage) end quietly when the
+    reader of standard output has left: the same on every 3.11 patch level (3.11.2 lets
+    the closed pipe's error through; later releases swallow it)."""
+
+    def _print_message(self, message, file=None):
+        if not message:
+            return
+        file = file or sys.stderr
+        try:
+            file.write(message)
+            file.flush()  # the closed pipe shows here, not in the flush at exit
+        except (AttributeError, OSError):
+            if file is sys.stdout:
+                _stdout_to_devnull()
+
+
 def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     """The parser; with ``argv``, only the subcommand it names is built in full (the rest
     are one-line stubs), so that start-up imports only what that command needs."""
-    parser = argparse.ArgumentParser(
+    parser = Parser(
         prog="bumpkit",
         description="Real-time surface detail: material maps, alpha, per-pixel lighting and bump mapping, rendered headless with OpenGL 4.",
         epilog="Exit status: 0 done, 1 the job failed (a bad input, a failed write), 2 usage error, "
