@@ -34,8 +34,7 @@ from bumpkit.io._text import describe, one_line, show_path
 from bumpkit.io.atomic import cannot_write
 from bumpkit.io.pictures import over_background, save_with_pillow
 
-ANIMATION_FORMATS: dict[str, str] = {".mp4": "MP4", ".gif": "GIF"}
-"""Animation extension (lower case) -> format."""
+from bumpkit.io.output_names import ANIMATION_FORMATS  # noqa: E402  (one table of output kinds)
 
 GIF_MIN_DELAY_CS = 2
 """Shortest GIF delay browsers honour (shorter ones are shown as 10 cs)."""

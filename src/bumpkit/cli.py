@@ -204,6 +204,9 @@ def _run_command(argv: list[str] | None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     args = build_parser(argv).parse_args(argv)
     try:
+        from bumpkit.io.output_names import check_output_names
+
+        check_output_names(args)  # every output's name, before any command starts its work
         return int(args.run(args) or 0)
     except BumpkitError as err:
         _say(f"bumpkit: {' '.join(str(err).split())}")

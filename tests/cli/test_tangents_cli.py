@@ -175,7 +175,7 @@ def test_bad_input_is_one_line_and_writes_nothing(tmp_path, capsys):
     code, _, err = run(capsys, "tangents", tmp_path / "none.glb", "-o", out)
     assert code == 1 and "none.glb: file not found" in err
     code, _, err = run(capsys, "tangents", broken, "-o", tmp_path / "out.png")
-    assert code == 1 and "output must end in .gltf or .glb" in err
+    assert code == 1 and "-o writes a model, not '.png' (choose .gltf, .glb)" in err
     code, _, err = run(capsys, "tangents", mirrored_pair(tmp_path), "-o", tmp_path / "missing" / "o.glb")
     assert code == 1 and "cannot write" in err and "does not exist" in err
 

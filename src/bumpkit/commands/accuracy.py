@@ -7,6 +7,7 @@ import argparse
 import json
 from pathlib import Path
 
+from bumpkit.io.output_names import add_output_option, path_argument
 from bumpkit.commands.outputs import add_force_option, check_outputs
 from bumpkit.errors import InputError
 
@@ -43,14 +44,14 @@ def register(sub) -> None:
                                    "with the truly displaced surface ray traced in numpy: PSNR of the picture and the "
                                    "distance, in texels, between the texel shown and the true hit.")
     p.add_argument("--material", default="bricks", help="built-in material whose maps are used (default bricks)")
-    p.add_argument("--height", type=Path, metavar="IMG", help="height map image instead of the material's")
-    p.add_argument("--color", type=Path, metavar="IMG", help="colour map image instead of the material's")
+    p.add_argument("--height", type=path_argument, metavar="IMG", help="height map image instead of the material's")
+    p.add_argument("--color", type=path_argument, metavar="IMG", help="colour map image instead of the material's")
     p.add_argument("--size", type=parse_size, default=(640, 480), metavar="WxH", help="frame size (default 640x480)")
     p.add_argument("--angles", type=_angles, default=(0.0, 30.0, 45.0, 60.0, 70.0), metavar="A,B,...",
                    help="view angles from the plane's normal, degrees (default 0,30,45,60,70)")
     p.add_argument("--height-scale", type=height_scale, default=0.05, help="relief depth in texture units (default 0.05)")
     p.add_argument("--layers", type=_layers, default=(8, 32), metavar="MIN,MAX", help="POM layer counts (default 8,32)")
-    p.add_argument("--json", type=Path, default=None, help=f"JSON report (default ./{JSON_FILE})")
+    add_output_option(p, "--json", kinds=("report",), default=None, help=f"JSON report (default ./{JSON_FILE})")
     add_force_option(p)
     p.set_defaults(run=run)
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import argparse
 from dataclasses import replace
-from pathlib import Path
 
+from bumpkit.io.output_names import add_output_option, path_argument
 from bumpkit.errors import InputError
 
 MATERIALS = ("bricks", "cobblestones")
@@ -32,14 +32,14 @@ def register(sub) -> None:
                                    "three view angles next to the ground truth (the height field as a finely tessellated, "
                                    "displaced mesh, same lighting); measure PSNR, SSIM, ms per frame and texture fetches; "
                                    "write a contact sheet, a quality-against-cost chart, an HTML page and JSON into DIR.")
-    p.add_argument("-o", "--output", type=Path, required=True, metavar="DIR", help="folder for the atlas's files")
+    add_output_option(p, "-o", "--output", kinds=("folder",), required=True, metavar="DIR", help="folder for the atlas's files")
     p.add_argument("--size", type=parse_size, default=(240, 180), metavar="WxH", help="pixels per view (default 240x180)")
     p.add_argument("--cost-size", type=parse_size, default=(640, 480), metavar="WxH",
                    help="frame size the cost is timed at (default 640x480)")
     p.add_argument("--material", choices=MATERIALS, default="bricks", help="built-in tileable material (default bricks)")
     p.add_argument("--texels", type=_texels, default=192, help="side of the built-in maps in texels (default 192)")
-    p.add_argument("--height", type=Path, metavar="IMG", help="a tileable height map instead of the material's")
-    p.add_argument("--color", type=Path, metavar="IMG", help="a tileable colour map instead of the material's")
+    p.add_argument("--height", type=path_argument, metavar="IMG", help="a tileable height map instead of the material's")
+    p.add_argument("--color", type=path_argument, metavar="IMG", help="a tileable colour map instead of the material's")
     p.add_argument("--height-scale", type=height_scale, default=0.05, help="relief depth in texture units (default 0.05)")
     p.add_argument("--techniques", type=technique_names, default=None, metavar="A,B,...",
                    help="only these rows (technique names or row labels)")

@@ -21,8 +21,9 @@ from pathlib import Path
 from bumpkit.commands._bake_batch import Outcome, Task, check_outputs, expand_inputs, report, run_tasks, timed
 from bumpkit.commands.outputs import add_force_option
 from bumpkit.errors import InputError, OutputError
+from bumpkit.io.output_names import MAP_FORMATS, add_output_option, path_argument
 
-OUTPUT_FORMATS = {"png": ".png", "exr": ".exr", "npy": ".npy"}
+OUTPUT_FORMATS = MAP_FORMATS
 _SUFFIX_FORMATS = {suffix: name for name, suffix in OUTPUT_FORMATS.items()}
 
 
@@ -56,14 +57,14 @@ def _non_negative_float(text: str) -> float:
 
 
 def _add_inputs(parser, what: str) -> None:
-    parser.add_argument("inputs", nargs="+", type=Path, metavar=what, help=f"{what.lower()} files or folders of them")
+    parser.add_argument("inputs", nargs="+", type=path_argument, metavar=what, help=f"{what.lower()} files or folders of them")
 
 
 def _add_output_options(parser, *, default_bits: int, folder_only: bool = False) -> None:
     from bumpkit.cli import positive_int
 
     where = "output folder" if folder_only else "output file (.png, .exr, .npy) for one input, else a folder"
-    parser.add_argument("-o", "--output", type=Path, required=True, metavar="OUT", help=where)
+    add_output_option(parser, "-o", "--output", kinds=("folder",) if folder_only else ("map", "folder"), required=True, metavar="OUT", help=where)
     group = parser.add_argument_group("output")
     group.add_argument("--format", choices=tuple(OUTPUT_FORMATS), default=None,
                        help="file format in an output folder (default png; a file's suffix decides otherwise)")
@@ -172,7 +173,7 @@ def _register_cubemap(kinds) -> None:
                          "+X -X +Y -Y +Z -Z, as posx..negz files in the folder OUT, or one horizontal cross image.")
     p.add_argument("--size", type=positive_int, required=True, metavar="N", help="face size in texels")
     p.add_argument("--layout", choices=("faces", "cross"), default="faces", help="six files (default) or one cross image")
-    p.add_argument("-o", "--output", type=Path, required=True, metavar="OUT", help="folder (faces) or file (cross)")
+    add_output_option(p, "-o", "--output", kinds=("map", "folder"), required=True, metavar="OUT", help="folder (faces) or file (cross)")
     group = p.add_argument_group("output")
     group.add_argument("--format", choices=tuple(OUTPUT_FORMATS), default=None, help="face file format (default png)")
     group.add_argument("--bits", type=int, choices=(8, 16), default=None, help="PNG sample size (default 8)")

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from bumpkit.io.output_names import add_output_option
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.commands.scene_options import (
     add_map_options, build_request, check_inputs, input_paths, parse_setting, scene_request, stage_only,
@@ -24,7 +25,7 @@ def register(sub) -> None:
     p.add_argument("--set-b", type=parse_setting, action="append", default=[], metavar="NAME=VALUE", help="a parameter for B only")
     p.add_argument("--time", type=non_negative_time, default=None, metavar="T", help="ggsample09's t for both (default: A's preset phase)")
     p.add_argument("--size", type=parse_size, default=(480, 360), metavar="WxH", help="size of each picture (default 480x360)")
-    p.add_argument("-o", "--output", type=Path, default=None, metavar="OUT",
+    add_output_option(p, "-o", "--output", kinds=("picture",), default=None, metavar="OUT",
                    help="output picture: .png, .jpg/.jpeg, .webp or .tif/.tiff (default: compare-A-B.png)")
     add_force_option(p)
     add_map_options(p)

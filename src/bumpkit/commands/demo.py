@@ -15,6 +15,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from bumpkit.io.output_names import add_output_option
 from bumpkit.commands.outputs import check_outputs
 from bumpkit.commands.scene_options import (
     add_map_options, build_request, check_inputs, input_paths, scene_request, stage_only,
@@ -33,7 +34,7 @@ def register(sub) -> None:
 
     p = sub.add_parser("demo", help="render the ggsample09 scene without/with bump mapping and a turntable animation",
                        description="Write a labelled without/with comparison and a turntable animation (MP4 + GIF) of the ggsample09 scene.")
-    p.add_argument("--output-dir", type=Path, default=Path("bumpkit-demo"), help="folder for the files (default ./bumpkit-demo)")
+    add_output_option(p, "--output-dir", kinds=("folder",), default=Path("bumpkit-demo"), help="folder for the files (default ./bumpkit-demo)")
     p.add_argument("--size", type=parse_size, default=(640, 480), metavar="WxH", help="frame size (default 640x480)")
     p.add_argument("--fps", type=frame_rate, default=30.0, help="animation frame rate (default 30)")
     p.add_argument("--seconds", type=option_type(lambda text: validation.positive(text, "seconds"), "seconds"), default=5.0,

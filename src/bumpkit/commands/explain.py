@@ -4,6 +4,7 @@ of its frame, read back from the GPU (:mod:`bumpkit.explain`), as figures and JS
 from __future__ import annotations
 
 import argparse
+from bumpkit.io.output_names import add_output_option, path_argument
 from pathlib import Path
 
 HELP = "what a technique computes at one pixel: tangent frame, lighting terms, the march (figures, JSON)"
@@ -37,13 +38,13 @@ def register(sub) -> None:
                                                           "and parallax families)")
     p.add_argument("--pixel", type=parse_pixel, required=True, metavar="X,Y",
                    help="the pixel, x from the left and y from the top of the frame (as in the written PNG)")
-    p.add_argument("-o", "--output", type=Path, required=True, metavar="DIR", help="folder for the explanation's files")
+    add_output_option(p, "-o", "--output", kinds=("folder",), required=True, metavar="DIR", help="folder for the explanation's files")
     group = p.add_argument_group("scene")
     group.add_argument("--preset", default=None, help="the preset whose material, stage and parameters are used "
                                                       "(default: the technique's own first preset, else its family's)")
     group.add_argument("--set", "--param", dest="settings", type=parse_setting, action="append", default=[],
                        metavar="NAME=VALUE", help="set a parameter (repeatable), as for bumpkit render")
-    group.add_argument("--scene", type=Path, default=None, metavar="FILE.toml",
+    group.add_argument("--scene", type=path_argument, default=None, metavar="FILE.toml",
                        help="a scene file: preset, material, mesh, and a [params] table (options given here win)")
     when = p.add_mutually_exclusive_group()
     when.add_argument("--time", type=non_negative_time, default=None, metavar="T", help="ggsample09's t (default: the preset's)")

@@ -16,6 +16,7 @@ import sys
 import time
 from pathlib import Path
 
+from bumpkit.io.output_names import add_output_option, path_argument
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.errors import BumpkitError, InputError
 
@@ -41,16 +42,16 @@ def register(sub) -> None:
     init = actions.add_parser("init", help="write the starting files into a folder",
                               description=f"Write {VERTEX_FILE}, {FRAGMENT_FILE}, {DEFAULT_COLOR} and {DEFAULT_HEIGHT} into DIR "
                                           "(made if missing), as the original program's folder has them.")
-    init.add_argument("dir", type=Path, metavar="DIR")
+    add_output_option(init, "dir", kinds=("folder",), metavar="DIR")
     add_force_option(init, "replace starting files already in DIR (your work, once you edit them)")
     init.set_defaults(run=run_init)
 
     def add_inputs(q: argparse.ArgumentParser, default_size: tuple[int, int]) -> None:
-        q.add_argument("--vert", type=Path, default=Path(VERTEX_FILE), metavar="F", help=f"vertex shader (default ./{VERTEX_FILE})")
-        q.add_argument("--frag", type=Path, default=Path(FRAGMENT_FILE), metavar="F", help=f"fragment shader (default ./{FRAGMENT_FILE})")
-        q.add_argument("--color", type=Path, default=None, metavar="IMG",
+        q.add_argument("--vert", type=path_argument, default=Path(VERTEX_FILE), metavar="F", help=f"vertex shader (default ./{VERTEX_FILE})")
+        q.add_argument("--frag", type=path_argument, default=Path(FRAGMENT_FILE), metavar="F", help=f"fragment shader (default ./{FRAGMENT_FILE})")
+        q.add_argument("--color", type=path_argument, default=None, metavar="IMG",
                        help=f"colour map (default ./{DEFAULT_COLOR}, else the built-in planet); TGA is read as the original reads it")
-        q.add_argument("--height", type=Path, default=None, metavar="IMG",
+        q.add_argument("--height", type=path_argument, default=None, metavar="IMG",
                        help=f"height map the normal map is made from (default ./{DEFAULT_HEIGHT}, else the built-in planet)")
         add_scene_options(q)
         q.add_argument("--size", type=parse_size, default=default_size, metavar="WxH", help=f"frame size (default {default_size[0]}x{default_size[1]}, the original's window)")
@@ -75,9 +76,9 @@ def register(sub) -> None:
     when.add_argument("--time", type=non_negative_time, default=None, metavar="T",
                       help="ggsample09's t: the fraction of the 5 s cycle, two turns per cycle (default 0)")
     when.add_argument("--seconds", type=non_negative_seconds, default=None, help="the time in seconds instead (t = fmod(seconds, 5) / 5)")
-    run.add_argument("-o", "--output", type=Path, default=None, metavar="OUT",
+    add_output_option(run, "-o", "--output", kinds=("picture",), default=None, metavar="OUT",
                      help="output picture: .png, .jpg/.jpeg, .webp or .tif/.tiff (default ./ggsample09.png unless --animate is given)")
-    run.add_argument("--animate", type=Path, default=None, metavar="OUT.mp4", help="write an animation (.mp4 or .gif) of the turning sphere (and the picture too if -o is given)")
+    add_output_option(run, "--animate", kinds=("animation",), default=None, metavar="OUT.mp4", help="write an animation (.mp4 or .gif) of the turning sphere (and the picture too if -o is given)")
     run.add_argument("--fps", type=frame_rate, default=30.0, help="animation frames per second (default 30)")
     run.add_argument("--duration", type=positive_float, default=5.0, metavar="SECONDS", help="animation length (default 5: one cycle, two turns)")
     run.set_defaults(run=run_run)
@@ -87,7 +88,7 @@ def register(sub) -> None:
                                            "and the share of differing pixels per phase, write a heat map, and exit 0 when they match "
                                            "(PSNR >= 40 dB and at most 0.1% of the pixels off by more than 2/255 at every phase), 1 when not.")
     add_inputs(check, _CHECK_SIZE)
-    check.add_argument("--diff", type=Path, default=None, metavar="OUT",
+    add_output_option(check, "--diff", kinds=("picture",), default=None, metavar="OUT",
                        help=f"heat map picture: one row per phase with your frame, the answer and the difference (default ./{DIFF_FILE})")
     check.add_argument("--hint", type=int, choices=HINT_LEVELS, default=1, metavar="N",
                        help="how much a failing check tells: 1 what the picture shows and where (default), "
@@ -104,8 +105,8 @@ def register(sub) -> None:
                                            "write grades.csv, grades.html and each student's frame and heat map into DIR. "
                                            "A compile error, a shader that never finishes a frame or a crash is that "
                                            "student's result. Exit 0 when every folder was graded.")
-    grade.add_argument("submissions", type=Path, metavar="SUBMISSIONS")
-    grade.add_argument("-o", "--output-dir", type=Path, default=Path(GRADES_FOLDER), metavar="DIR",
+    grade.add_argument("submissions", type=path_argument, metavar="SUBMISSIONS")
+    add_output_option(grade, "-o", "--output-dir", kinds=("folder",), default=Path(GRADES_FOLDER), metavar="DIR",
                        help=f"where the report goes (default ./{GRADES_FOLDER}; made if missing, its files replaced)")
     grade.add_argument("--builtin-maps", action="store_true",
                        help="draw every student with the built-in planet maps, ignoring maps in their folders")

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from bumpkit.io.output_names import add_output_option
 from bumpkit.commands.look_options import add_look_options, warn_if_empty, warn_lambert_on_metal
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.commands.scene_options import (
@@ -24,10 +25,10 @@ def register(sub) -> None:
                       help="ggsample09's t: the fraction of the 5 s cycle, two turns per cycle (0.5 = one full turn, same picture as 0; default: the preset's)")
     when.add_argument("--seconds", type=non_negative_seconds, default=None, help="the time in seconds instead (t = fmod(seconds, 5) / 5)")
     p.add_argument("--size", type=parse_size, default=(640, 480), metavar="WxH", help="frame size (default 640x480)")
-    p.add_argument("-o", "--output", type=Path, default=None, metavar="OUT",
+    add_output_option(p, "-o", "--output", kinds=("picture",), default=None, metavar="OUT",
                    help="output picture, format by extension: .png, .jpg/.jpeg (over the clear colour), .webp, .tif/.tiff "
                         "(default: <preset>.png)")
-    p.add_argument("--animate", type=Path, default=None, metavar="OUT.mp4|OUT.gif", help="write one animation cycle instead of a frame")
+    add_output_option(p, "--animate", kinds=("animation",), default=None, metavar="OUT.mp4|OUT.gif", help="write one animation cycle instead of a frame")
     p.add_argument("--fps", type=frame_rate, default=30.0, help="animation frame rate (default 30)")
     add_force_option(p)
     add_map_options(p)

@@ -15,6 +15,7 @@ import contextlib
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from bumpkit.io.output_names import path_argument
 from bumpkit.validation import DEFAULT_NZ, MODEL_SUFFIXES, NORMAL_FORMATS
 
 if TYPE_CHECKING:  # the CLI's parser must not import numpy: scenes are built in run()
@@ -43,10 +44,10 @@ def add_map_options(parser: argparse.ArgumentParser, *, primitives: bool = False
 
     parser.set_defaults(mesh_primitives=primitives)
     group = parser.add_argument_group("maps and mesh")
-    group.add_argument("--color", type=Path, metavar="IMG", help="colour map (PNG/TGA/JPEG) instead of the material's")
-    group.add_argument("--height", type=Path, metavar="IMG",
+    group.add_argument("--color", type=path_argument, metavar="IMG", help="colour map (PNG/TGA/JPEG) instead of the material's")
+    group.add_argument("--height", type=path_argument, metavar="IMG",
                        help="height map instead of the material's; a colour image is read as its luminance (Rec. 709) unless R = G = B")
-    group.add_argument("--normal", type=Path, metavar="IMG",
+    group.add_argument("--normal", type=path_argument, metavar="IMG",
                        help="tangent-space normal map (0.5 n + 0.5, +Y up) instead of the one made from the height map")
     group.add_argument("--material", type=material_name, default=None, metavar="NAME", help=f"built-in maps: {', '.join(MATERIAL_NAMES)}")
     group.add_argument("--mesh", type=option_type(lambda text: mesh_option(text, primitives=primitives), "mesh"),
@@ -74,7 +75,7 @@ def add_technique_options(parser: argparse.ArgumentParser, *, default_preset: st
     group.add_argument("--technique", type=technique_name, default=None, help="technique instead of the preset's (see --list-techniques)")
     group.add_argument("--set", "--param", dest="settings", type=parse_setting, action="append", default=[], metavar="NAME=VALUE",
                        help="set a parameter (repeatable); vectors as comma lists, e.g. --set light_eye=0,0,1")
-    group.add_argument("--scene", type=Path, default=None, metavar="FILE.toml",
+    group.add_argument("--scene", type=path_argument, default=None, metavar="FILE.toml",
                        help="a scene file: preset, technique, material, mesh, and a [params] table (options given here win)")
     group.add_argument("--list-presets", action="store_true", help="list the presets and exit")
     group.add_argument("--list-techniques", action="store_true", help="list the techniques with their lecture sections and exit")

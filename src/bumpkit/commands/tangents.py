@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from bumpkit.io.output_names import add_output_option, path_argument
 from bumpkit.commands.outputs import add_force_option, check_outputs
 from bumpkit.commands.scene_options import add_external_files_option
 
@@ -19,8 +20,8 @@ def register(sub) -> None:
                     "the file is kept: without a split the other attributes keep their bytes, with one they are "
                     "copied exactly. Supplied tangents are kept unless --replace is given.",
     )
-    p.add_argument("input", type=Path, help="input .gltf or .glb")
-    p.add_argument("-o", "--output", type=Path, required=True, help="output .gltf or .glb (never the input)")
+    p.add_argument("input", type=path_argument, help="input .gltf or .glb")
+    add_output_option(p, "-o", "--output", kinds=("model",), required=True, help="output .gltf or .glb (never the input)")
     p.add_argument("--replace", action="store_true", help="regenerate tangents that the file already has")
     add_external_files_option(p)
     add_force_option(p)

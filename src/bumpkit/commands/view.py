@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from bumpkit.io.output_names import add_output_option, path_argument
 from bumpkit.commands.look_options import add_look_options
 from bumpkit.commands.outputs import add_force_option, check_outputs
 from bumpkit.commands.scene_options import (
@@ -44,9 +45,9 @@ def register(sub) -> None:
                               "to compare parameter sets), the chosen technique on the right")
     compare.add_argument("--compare", type=technique_name, metavar="TECHNIQUE", default=None,
                          help="start in split view with TECHNIQUE on the left and the chosen technique on the right")
-    p.add_argument("--screenshot-dir", type=Path, default=Path("."), metavar="DIR",
+    add_output_option(p, "--screenshot-dir", kinds=("folder",), default=Path("."), metavar="DIR",
                    help="folder for screenshots (F12 / the panel's buttons; default: the current folder)")
-    p.add_argument("--script", type=Path, default=None, metavar="FILE",
+    p.add_argument("--script", type=path_argument, default=None, metavar="FILE",
                    help="run the viewer from a command file (see bumpkit.viewer.script): for tests and recordings")
     add_force_option(p, "let the script's screenshot and save-state files replace files that exist already")
     add_map_options(p, primitives=True)
