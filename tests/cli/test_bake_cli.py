@@ -360,7 +360,7 @@ def test_not_a_normal_map_warns_and_continues(tmp_path, capsys):
     grey = tmp_path / "grey.png"
     write_png(grey, np.zeros((4, 4), np.uint8))
     code, _, err = run(capsys, "bake", "height", grey, "-o", tmp_path / "g.png")
-    assert code == 1 and "a normal map needs RGB" in err
+    assert code == 1 and "a normal map needs 3 or 4 channels (RGB or RGBA), not 1 (L)" in err
 
 
 @pytest.mark.parametrize(

@@ -58,15 +58,15 @@ def register(sub) -> None:
 
 def _maps(args):
     from bumpkit.cli import require_file
-    from bumpkit.io import read_height, read_image
+    from bumpkit.io.map_files import read_color_map, read_height_map
     from bumpkit.render.library import material
     from bumpkit.render.scene import SurfaceMaps
 
     base = material(args.material)
     for path, what in ((args.color, "colour map"), (args.height, "height map")):
         require_file(path, what)
-    color = read_image(args.color, channels=4) if args.color is not None else base.color
-    height = read_height(args.height) if args.height is not None else base.height
+    color = read_color_map(args.color) if args.color is not None else base.color
+    height = read_height_map(args.height, unit=True) if args.height is not None else base.height
     if height.shape[0] < 2 or height.shape[1] < 2:
         raise InputError(f"{args.height}: a height map needs at least 2 x 2 texels")
     return SurfaceMaps(color=color, height=height, name=base.name, color_wrap="repeat")

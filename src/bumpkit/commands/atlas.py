@@ -52,7 +52,7 @@ def register(sub) -> None:
 def _surface(args):
     from bumpkit.atlas import surface
     from bumpkit.cli import require_file
-    from bumpkit.io import read_height, read_image
+    from bumpkit.io.map_files import read_color_map, read_height_map
 
     for path, what in ((args.color, "colour map"), (args.height, "height map")):
         require_file(path, what)
@@ -64,8 +64,8 @@ def _surface(args):
         from bumpkit.assets.cobblestones import cobblestones
 
         base = cobblestones(size=args.texels)
-    color = read_image(args.color, channels=4) if args.color is not None else base.color
-    height = read_height(args.height) if args.height is not None else base.height
+    color = read_color_map(args.color) if args.color is not None else base.color
+    height = read_height_map(args.height, unit=True) if args.height is not None else base.height
     if height.shape[0] != height.shape[1]:
         raise InputError(f"{args.height}: {height.shape[1]}x{height.shape[0]} texels; the atlas needs a square height map "
                          "(one height scale and one normal-map slope for both axes)")

@@ -353,11 +353,9 @@ def work(task: Task) -> Outcome:
 
 def _read_pixels(path: Path):
     """Samples as stored: integer ``(H, W, C)`` from image files, float32 from .exr/.npy."""
-    from bumpkit.io import is_float_image_path, load_image, read_float_image
+    from bumpkit.io.map_files import read_map_pixels
 
-    if is_float_image_path(path):
-        return read_float_image(path)
-    return load_image(path).pixels
+    return read_map_pixels(path)
 
 
 def _read_height(task: Task):
@@ -370,16 +368,9 @@ def _read_height(task: Task):
 
 def _read_normal_map(path: Path):
     """A normal map as signed float32 ``(H, W, 3|4)``: PNG samples decoded by 2 c / T - 1."""
-    import numpy as np
+    from bumpkit.io.map_files import read_normal_map
 
-    from bumpkit.maps import decode_map
-
-    pixels = _read_pixels(path)
-    if pixels.shape[2] < 3:
-        raise InputError(f"{path}: has {pixels.shape[2]} channel(s); a normal map needs RGB")
-    if pixels.dtype.kind == "f":
-        return np.ascontiguousarray(pixels)
-    return decode_map(pixels, signed=3)
+    return read_normal_map(path)
 
 
 def _encoded(values, options: dict, *, signed: int):

@@ -180,7 +180,7 @@ def warn_missing_alpha(args, technique_name: str) -> None:
     or blends by alpha, since nothing will be cut or blended (the documented fallback)."""
     import sys
 
-    from bumpkit.io import load_image
+    from bumpkit.io.map_files import read_map_pixels
     from bumpkit.techniques import get_technique
 
     if args.color is None:
@@ -188,7 +188,7 @@ def warn_missing_alpha(args, technique_name: str) -> None:
     tech = get_technique(technique_name)
     if tech.blend == "opaque" and not any(c in tech.chunks for c in ALPHA_CHUNKS):
         return
-    if load_image(args.color).pixels.shape[2] in (1, 3):
+    if read_map_pixels(args.color).shape[2] in (1, 3):
         print(f"bumpkit: note: {args.color} has no alpha channel; it is read as opaque (alpha 1), "
               f"so {technique_name} cuts out or blends nothing", file=sys.stderr)
 
@@ -198,8 +198,8 @@ def warn_y_convention(args, technique_name: str, params: dict) -> None:
     is read with (``normal_y``): the relief would be lit from the wrong side."""
     import sys
 
-    from bumpkit.io import read_image
     from bumpkit.maps import guess_y_convention
+    from bumpkit.scenes.maps import read_normal_file
     from bumpkit.techniques import get_technique
 
     path = getattr(args, "normal", None)
@@ -209,7 +209,7 @@ def warn_y_convention(args, technique_name: str, params: dict) -> None:
     if not tech.reads_normal_map or not any(p.name == "normal_y" for p in tech.parameters):
         return
     declared = str(params.get("normal_y", tech.parameter("normal_y").default))
-    evidence = guess_y_convention(read_image(path)[..., :3] * 2.0 - 1.0)
+    evidence = guess_y_convention(read_normal_file(path)[..., :3])
     if evidence.convention is not None and evidence.convention != declared:
         print(f"bumpkit: note: {path}: {evidence.describe()}, but it is read with normal_y={declared}; "
               f"if the relief looks lit from the wrong side, add --set normal_y={evidence.convention}", file=sys.stderr)

@@ -31,9 +31,9 @@ def read_color_map(path: Path) -> np.ndarray:
         from bumpkit.homework.tga import read_tga
 
         return read_tga(path).texture_rgba().astype(np.float32) / np.float32(255.0)
-    from bumpkit.io import read_image
+    from bumpkit.io.map_files import read_color_map
 
-    return read_image(path, channels=4)
+    return read_color_map(path)
 
 
 def read_height_map(path: Path) -> np.ndarray:
@@ -42,9 +42,9 @@ def read_height_map(path: Path) -> np.ndarray:
         from bumpkit.homework.tga import read_tga
 
         return read_tga(path).height_bytes().astype(np.float32) / np.float32(255.0)
-    from bumpkit.io import read_height
+    from bumpkit.io.map_files import read_height_map
 
-    return read_height(path)
+    return read_height_map(path, unit=True)
 
 
 def homework_maps(color: Path | None = None, height: Path | None = None) -> SurfaceMaps:

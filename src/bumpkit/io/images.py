@@ -54,8 +54,8 @@ MAX_SIDE: int = 32768
 CONVERSION_OVERHEAD: int = 1 << 20
 """Bytes the memory estimate adds for row blocks and small objects while converting."""
 
-_FORMATS = ("PNG", "JPEG", "BMP", "GIF", "WEBP", "TGA")  # TGA last: it has no magic number
-_FORMAT_NAMES = "PNG, JPEG, TGA, BMP, GIF or WebP"
+_FORMATS = ("PNG", "JPEG", "BMP", "GIF", "WEBP", "TIFF", "TGA")  # TGA last: it has no magic number
+_FORMAT_NAMES = "PNG, JPEG, TGA, BMP, GIF, WebP or TIFF"
 _MODE_NAMES = {1: "L", 2: "LA", 3: "RGB", 4: "RGBA"}
 _PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 _TGA_SUFFIXES = {".tga", ".icb", ".vda", ".vst"}
@@ -100,7 +100,7 @@ def load_image(path: PathLike, *, max_pixels: int = MAX_PIXELS) -> LoadedImage:
     Parameters
     ----------
     path
-        PNG, JPEG, TGA, BMP, GIF (first frame) or WebP file.
+        PNG, JPEG, TGA, BMP, GIF (first frame), WebP or TIFF file.
     max_pixels
         Refuse images with more pixels than this (or a side over :data:`MAX_SIDE`);
         the size is checked from the file header, before any pixel data is decoded.
@@ -126,9 +126,10 @@ def load_image(path: PathLike, *, max_pixels: int = MAX_PIXELS) -> LoadedImage:
     return _load(pathlib.Path(path), max_pixels, float_channels=0)
 
 
-def _load(file: pathlib.Path, max_pixels: int, *, float_channels: int | None) -> LoadedImage:
+def _load(file: pathlib.Path, max_pixels: int, *, float_channels: int | None, after: int = 0) -> LoadedImage:
     """:func:`load_image`, whose memory check also counts the float32 result the caller
-    makes next: ``float_channels`` channels (None: as many as the image has)."""
+    makes next: ``float_channels`` channels (None: as many as the image has), and the
+    ``after`` bytes per pixel the caller's later steps hold beside that result."""
     head = read_head(file)
     png_header = None
     if head.startswith(_PNG_SIGNATURE):
@@ -143,10 +144,10 @@ def _load(file: pathlib.Path, max_pixels: int, *, float_channels: int | None) ->
             # file, and the decompressed rows possibly five times over
             _check_decode_memory(file, png_header.width, png_header.height, f"{planes * 16}-bit",
                                  decoder=8 if fast else 10 * planes, samples=2 * keyed,
-                                 floats=_float_bytes(float_channels, keyed),
+                                 floats=_float_bytes(float_channels, keyed), after=after,
                                  extra=(2 if fast else 1) * file.stat().st_size)
             return LoadedImage(file, _decode_png16(file), 16)
-    pixels = _decode_with_pillow(file, head, png_header, max_pixels, float_channels)
+    pixels = _decode_with_pillow(file, head, png_header, max_pixels, float_channels, after)
     return LoadedImage(file, pixels, 16 if pixels.dtype == np.uint16 else 8)
 
 
@@ -155,21 +156,24 @@ def _float_bytes(float_channels: int | None, channels: int) -> int:
 
 
 def _check_decode_memory(path: pathlib.Path, width: int, height: int, mode: str, *, decoder: int, samples: int,
-                         floats: int, extra: int = 0) -> None:
+                         floats: int, after: int = 0, extra: int = 0) -> None:
     """Refuse an image whose decoding would exceed the memory budget.
 
     Bytes per pixel: ``decoder`` held by the decoder while the samples are copied out,
-    ``samples`` for the samples, ``floats`` for the caller's float32 result; ``extra``
-    bytes besides, and :data:`CONVERSION_OVERHEAD` for the row blocks. The need is the
-    larger of the two stages:
-    ``pixels * max(decoder + samples, samples + floats) + extra + overhead``.
+    ``samples`` for the samples, ``floats`` for the caller's float32 result, ``after``
+    for what the caller's next steps hold beside that result (a texture upload's copy);
+    ``extra`` bytes besides, and :data:`CONVERSION_OVERHEAD` for the row blocks. The
+    need is the largest of the three stages:
+    ``pixels * max(decoder + samples, samples + floats, floats + after) + extra + overhead``.
     """
-    need = width * height * max(decoder + samples, samples + floats) + extra + CONVERSION_OVERHEAD
-    action = f"decoding this {width}x{height} {mode} image" + (" to float32" if floats else "")
+    stages = max(decoder + samples, samples + floats, floats + after if floats else 0)
+    need = width * height * stages + extra + CONVERSION_OVERHEAD
+    action = (f"decoding this {width}x{height} {mode} image" + (" to float32" if floats else "")
+              + (" and uploading it as a texture" if floats and after else ""))
     check_memory(path, need, action)
 
 
-def read_image(path: PathLike, *, channels: int | None = None) -> np.ndarray:
+def read_image(path: PathLike, *, channels: int | None = None, after: int = 0) -> np.ndarray:
     """Read an image as float32 ``(H, W, C)`` in [0, 1].
 
     Parameters
@@ -185,6 +189,9 @@ def read_image(path: PathLike, *, channels: int | None = None) -> np.ndarray:
         * 1 (L): grey images only; alpha is dropped.
 
         Colour images are never turned grey here; use :func:`read_height` for that.
+    after
+        Bytes per pixel the caller's next steps will hold beside the result (a texture
+        upload's copy), counted in the memory check before anything is decoded.
 
     Raises
     ------
@@ -200,7 +207,7 @@ def read_image(path: PathLike, *, channels: int | None = None) -> np.ndarray:
     """
     if channels not in (None, 1, 2, 3, 4):
         raise ValueError(f"channels must be None or 1..4, not {channels!r}")
-    image = _load(pathlib.Path(path), MAX_PIXELS, float_channels=channels)
+    image = _load(pathlib.Path(path), MAX_PIXELS, float_channels=channels, after=after)
     have = image.pixels.shape[2]
     if channels is None or channels == have:
         return image.as_float()
@@ -428,6 +435,7 @@ def _decode_with_pillow(
     png_header: _PngHeader | None,
     max_pixels: int,
     float_channels: int | None,
+    after: int = 0,
 ) -> np.ndarray:
     with _pillow_limit_lifted():
         try:
@@ -444,7 +452,7 @@ def _decode_with_pillow(
         check_size(path, image.width, image.height, max_pixels)
         decoder, samples, channels = _pillow_costs(image)
         _check_decode_memory(path, image.width, image.height, image.mode, decoder=decoder, samples=samples,
-                             floats=_float_bytes(float_channels, channels))
+                             floats=_float_bytes(float_channels, channels), after=after)
         try:
             image.load()
         except Image.DecompressionBombError as exc:

@@ -28,14 +28,18 @@ def read_height_file(path: Path):
     """(H, W) float32 heights from an image file (a colour image as its luminance, Rec.
     709, unless R = G = B); a file that looks like a normal map is refused, naming the
     option and the command that makes heights from it."""
-    from bumpkit.io import load_image, read_height
+    from bumpkit.io import is_float_image_path, load_image
+    from bumpkit.io.map_files import read_height_map, read_map_pixels
     from bumpkit.io.map_kinds import looks_like_height_map, looks_like_normal_map, preview
 
-    probe = preview(load_image(path))
+    if is_float_image_path(path):  # signed vectors, as bake writes them, seen as 0.5 n + 0.5
+        probe = read_map_pixels(path) * 0.5 + 0.5
+    else:
+        probe = preview(load_image(path))
     if looks_like_normal_map(probe) and not looks_like_height_map(probe):
         raise InputError(f"{path}: this looks like a normal map (bluish, unit vectors), not a height map; "
                          f"give it with --normal, or make heights with: bumpkit bake height {path} -o HEIGHT.png")
-    return read_height(path)
+    return read_height_map(path, unit=True)
 
 
 def read_normal_file(path: Path, heights=None):
@@ -44,19 +48,24 @@ def read_normal_file(path: Path, heights=None):
     is refused as a height map."""
     import numpy as np
 
-    from bumpkit.io import read_image
+    from bumpkit.io.map_files import NotVectorsError, read_normal_map
     from bumpkit.io.map_kinds import looks_like_height_map
 
-    normal = read_image(path, channels=4)  # grey files come back with R = G = B
-    if looks_like_height_map(normal):
-        raise InputError(f"{path}: this is a grey image, a height map rather than a normal map; "
-                         f"give it with --height, or bake one with: bumpkit bake normal {path} -o NORMAL.png")
-    # each map is read once into its final array and converted in place: a map needs
-    # its decoded samples and itself, never a float copy of the file beside it
-    rgb = normal[..., :3]
-    rgb *= np.float32(2.0)
-    rgb -= np.float32(1.0)
-    normal[..., 3] = heights if heights is not None and heights.shape == normal.shape[:2] else 0.0
+    grey = (f"{path}: this is a grey image, a height map rather than a normal map; "
+            f"give it with --height, or bake one with: bumpkit bake normal {path} -o NORMAL.png")
+    try:
+        vectors = read_normal_map(path)
+    except NotVectorsError as exc:  # 1 or 2 channels
+        raise InputError(grey) from exc
+    if looks_like_height_map(vectors):  # R = G = B: a grey picture saved as RGB
+        raise InputError(grey)
+    alpha = heights if heights is not None and heights.shape == vectors.shape[:2] else np.float32(0.0)
+    if vectors.shape[2] == 4:
+        vectors[..., 3] = alpha  # in place: a map needs its samples and itself, no float copy beside it
+        return vectors
+    normal = np.empty(vectors.shape[:2] + (4,), np.float32)
+    normal[..., :3] = vectors
+    normal[..., 3] = alpha
     return normal
 
 
@@ -72,11 +81,11 @@ def with_map_files(maps: SurfaceMaps, *, color: str | Path | None = None, height
     """
     from dataclasses import replace
 
-    from bumpkit.io import read_image
+    from bumpkit.io.map_files import read_color_map
 
     changes, names = {}, []
     if color is not None:
-        changes["color"] = read_image(Path(color), channels=4)
+        changes["color"] = read_color_map(Path(color))
         changes["linear_color"] = None  # decoded from the new map when the glTF core needs it
         changes["uv_transforms"] = {k: v for k, v in maps.uv_transforms.items() if k != "color"}
         names.append(Path(color).name)

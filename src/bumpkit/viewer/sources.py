@@ -77,9 +77,9 @@ def with_height_file(maps: SurfaceMaps, path: Path) -> SurfaceMaps:
 def dropped_map_kind(path: Path) -> str:
     """``"height"`` for a grey image (L, LA, or RGB(A) with R = G = B), else ``"color"``:
     what a map dropped on the window replaces when the panel says "auto"."""
-    from bumpkit.io import load_image
+    from bumpkit.io.map_files import read_map_pixels
 
-    pixels = load_image(path).pixels
+    pixels = read_map_pixels(path)
     if pixels.shape[2] <= 2:
         return "height"
     r, g, b = pixels[..., 0], pixels[..., 1], pixels[..., 2]
