@@ -397,3 +397,52 @@ def test_a_texture_size_must_be_a_power_of_two_when_given():
     for bad in (3, 7.5, 1000):
         with pytest.raises(InputError, match="is not a power of two"):
             size.check(bad)
+
+
+# --- whole numbers written as text ---------------------------------------------------------
+
+from hypothesis import given, strategies as st  # noqa: E402
+
+WHOLE_TEXT = r" *[+-]?[0-9]+ *"
+
+
+@given(st.one_of(st.text(alphabet="0123456789+-.eExX ", max_size=7), st.from_regex(WHOLE_TEXT, fullmatch=True)))
+def test_whole_number_text_is_accepted_exactly_when_written_as_one(text):
+    """Text is a whole number only in digits ('1e3', '3.0', '0x10' are not), for every
+    option and key that takes one: sizes, counts, levels."""
+    import re
+
+    written = re.fullmatch(WHOLE_TEXT, text) is not None
+    try:
+        value = validation.whole_number(text, "count", low=-(10 ** 9))
+    except InputError:
+        assert not written or int(text) < -(10 ** 9)
+    else:
+        assert written and value == int(text)
+    try:
+        validation.frame_size(f"{text}x2")
+    except InputError:
+        assert not written or not 1 <= int(text) <= validation.MAX_FRAME_SIDE
+    else:
+        assert written
+
+
+@pytest.mark.parametrize("text", ["1e3x2", "64.0x48", "64x4.8e1", "0x40x48", " 64 x 48e0"])
+def test_every_size_option_refuses_a_size_not_in_whole_numbers(capsys, text):
+    import argparse
+
+    from bumpkit.cli import build_parser, parse_size
+
+    def parsers(parser, prog=()):
+        yield prog, parser
+        for action in parser._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                for name, child in action.choices.items():
+                    yield from parsers(child, prog + (name,))
+
+    sized = [(prog, action) for prog, parser in parsers(build_parser())
+             for action in parser._actions if action.type is parse_size]
+    assert len(sized) >= 8
+    for prog, action in sized:
+        with pytest.raises(argparse.ArgumentTypeError, match="must be WxH"):
+            action.type(text)

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import re
 from collections.abc import Iterable
 
 from bumpkit.errors import InputError
@@ -110,9 +111,23 @@ def number(value, what: str, *, low: float | None = None, high: float | None = N
     return v
 
 
+def parse_whole(value) -> int | float | None:
+    """``value`` as a number where it may be a whole number, else None: text must be
+    written as one (digits, an optional sign: ``"1e3"`` and ``"3.0"`` are not), a
+    number as such (3.0 counts, 3.5 does not; the caller checks)."""
+    if isinstance(value, str):
+        text = value.strip()
+        return int(text) if _WHOLE_TEXT.fullmatch(text) else None
+    return parse_number(value)
+
+
+_WHOLE_TEXT = re.compile(r"[+-]?[0-9]+")
+
+
 def whole_number(value, what: str, *, low: int = 0, high: int | None = None) -> int:
-    """A whole number in ``low..high`` (text is parsed; 3.0 counts, 3.5 does not)."""
-    v = parse_number(value)
+    """A whole number in ``low..high`` (text must be written as one, :func:`parse_whole`;
+    a number 3.0 counts, 3.5 does not)."""
+    v = parse_whole(value)
     if v is not None and math.isfinite(v) and v == int(v) and v >= low and (high is None or v <= high):
         return int(v)
     limit = f" in {low}..{high}" if high is not None else f" >= {low}"
@@ -152,7 +167,7 @@ def frame_size(value, *, limit: int = MAX_FRAME_SIDE) -> tuple[int, int]:
         parts = list(value)
     else:
         parts = None
-    sides = [parse_number(p) for p in parts] if parts is not None and len(parts) == 2 else None
+    sides = [parse_whole(p) for p in parts] if parts is not None and len(parts) == 2 else None
     if sides is None or any(s is None or not math.isfinite(s) or s != int(s) for s in sides):
         raise InputError(f"size {shown(value)}: must be WxH, e.g. 640x480")
     width, height = (int(s) for s in sides)

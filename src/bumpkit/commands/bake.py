@@ -238,23 +238,29 @@ def _plan(args, kind: str, options: dict, *, name: str) -> tuple[list[Task], lis
     return tasks, inputs, args.output
 
 
-def _make_folder(folder: Path) -> None:
+def _make_folder(folder: Path) -> bool:
+    """Create the output folder; whether it was made here (False: it was there)."""
     if folder.is_dir():
-        return
+        return False
     if not folder.parent.is_dir():
         raise OutputError(f"{folder}: cannot create the output folder: {folder.parent} does not exist")
     try:
         folder.mkdir()
     except OSError as exc:
         raise OutputError(f"{folder}: cannot create the output folder: {(exc.strerror or str(exc)).lower()}") from exc
+    return True
 
 
 def _execute(args, tasks: list[Task], inputs: list[Path], folder: Path | None, command: str) -> int:
-    """Check every output, create the folder, bake, report."""
+    """Check every output, create the folder, bake, report; a folder made here that no
+    file reached is removed again (a bake that failed leaves nothing behind)."""
     check_outputs(tasks, inputs, force=args.force)
-    if folder is not None:
-        _make_folder(folder)
-    outcomes, elapsed = timed(lambda: run_tasks(tasks, work, jobs=args.jobs, label=f"bake {command}"))
+    made = folder is not None and _make_folder(folder)
+    try:
+        outcomes, elapsed = timed(lambda: run_tasks(tasks, work, jobs=args.jobs, label=f"bake {command}"))
+    finally:
+        if made and not any(folder.iterdir()):
+            folder.rmdir()
     return report(outcomes, command=command, elapsed=elapsed)
 
 
