@@ -130,6 +130,7 @@ def whole_number(value, what: str, *, low: int = 0, high: int | None = None) -> 
     v = parse_whole(value)
     if v is not None and math.isfinite(v) and v == int(v) and v >= low and (high is None or v <= high):
         return int(v)
+    v = parse_number(value) if v is None else v  # the number as written, in the message
     limit = f" in {low}..{high}" if high is not None else f" >= {low}"
     raise InputError(f"{what} {shown(v) if v is not None else shown(value)}: must be a whole number{limit}")
 

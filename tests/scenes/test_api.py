@@ -76,13 +76,14 @@ def test_parameters_are_checked_once_when_given_texture_options_too():
 def test_a_scene_file_fills_what_the_keywords_leave(tmp_path):
     scene = tmp_path / "wall.toml"
     scene.write_text('preset = "pom-shadows"\nmaterial = "planet"\ntime = 0.25\nview = [30, 10]\nfov = 40\n'
-                     'environment = "none"\nbackground = "color"\n[params]\nheight_scale = 0.07\nshadow = "hard"\n',
+                     'environment = "none"\nbackground = "color"\n[params]\nheight_scale = 0.07\nshadow = "hard"\n'
+                     'lighting = "pbr"\n',
                      encoding="utf-8")
     built = scenes.build(scene_file=scene, params={"shadow": "off"})
     assert built.technique.name == "pom" and built.params["height_scale"] == 0.07 and built.params["shadow"] == "off"
     assert built.phase == 0.25 and built.scene.environment is None and built.scene.background == "color"
     same = scenes.build(preset="pom-shadows", material="planet", time=0.25, view=(30, 10), fov=40, environment="none",
-                        params={"height_scale": 0.07, "shadow": "off"})
+                        params={"height_scale": 0.07, "shadow": "off", "lighting": "pbr"})
     assert built.scene.camera == same.scene.camera and built.params == same.params
     assert built.scene.camera != scenes.build(preset="pom-shadows").scene.camera  # the view moved it
 

@@ -7,9 +7,10 @@ import argparse
 import json
 from pathlib import Path
 
-from bumpkit.io.output_names import add_output_option, path_argument
 from bumpkit.commands.outputs import add_force_option, check_outputs
 from bumpkit.errors import InputError
+from bumpkit.io.output_names import add_output_option, path_argument
+
 
 MAX_ANGLE = 85.0
 JSON_FILE = "bumpkit-accuracy.json"

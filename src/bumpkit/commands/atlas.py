@@ -6,8 +6,9 @@ from __future__ import annotations
 import argparse
 from dataclasses import replace
 
-from bumpkit.io.output_names import add_output_option, path_argument
 from bumpkit.errors import InputError
+from bumpkit.io.output_names import add_output_option, path_argument
+
 
 MATERIALS = ("bricks", "cobblestones")
 MAX_TEXELS = 384

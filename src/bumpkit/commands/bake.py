@@ -23,6 +23,7 @@ from bumpkit.commands.outputs import add_force_option
 from bumpkit.errors import InputError, OutputError
 from bumpkit.io.output_names import MAP_FORMATS, add_output_option, path_argument
 
+
 OUTPUT_FORMATS = MAP_FORMATS
 _SUFFIX_FORMATS = {suffix: name for name, suffix in OUTPUT_FORMATS.items()}
 

@@ -6,9 +6,10 @@ import json
 from dataclasses import replace
 from pathlib import Path
 
-from bumpkit.io.output_names import add_output_option
 from bumpkit.bench.parts import PARTS
 from bumpkit.commands.outputs import add_force_option, check_outputs
+from bumpkit.io.output_names import add_output_option
+
 
 JSON_FILE = "bumpkit-bench.json"
 """The default report: bench's own, replaced by the next run."""

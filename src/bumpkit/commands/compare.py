@@ -3,13 +3,14 @@ settings, side by side with a caption over each."""
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
-from bumpkit.io.output_names import add_output_option
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.commands.scene_options import (
-    add_map_options, build_request, check_inputs, input_paths, parse_setting, scene_request, stage_only,
+    add_map_options, build_request, check_inputs, input_paths, parse_setting, scene_request,
 )
+from bumpkit.io.output_names import add_output_option
 
 
 def register(sub) -> None:
@@ -34,8 +35,8 @@ def register(sub) -> None:
 
 def _side(args, preset, settings):
     """One side's scene request: the preset with the maps options and its settings."""
-    return stage_only(scene_request(args, preset=preset.name, technique=None, params=settings, scene_file=None,
-                                    time=None, seconds=None), "compare")
+    return scene_request(args, preset=preset.name, technique=None, params=settings, scene_file=None, time=None,
+                         seconds=None, stage_command="compare")
 
 
 def _label(preset, technique: str, settings) -> str:
@@ -68,8 +69,14 @@ def run(args) -> int:
     images, labels = [], []
     phase = first.phase if args.time is None else args.time
     with Renderer(size=args.size) as renderer:
-        for req, settings in sides:
-            built = build_request(req)
+        built_sides = [build_request(req) for req, _ in sides]
+        if args.time is not None and not any(renderer.reads_clock(b.scene, b.binding) or b.scene.turns_per_cycle
+                                             for b in built_sides):
+            from bumpkit.scenes.applies import check_clock
+
+            check_clock(built_sides[0], replace(sides[0][0], given=sides[0][0].given | {"time"}, time=args.time),
+                        renderer)
+        for (req, settings), built in zip(sides, built_sides):
             images.append(renderer.render(built.scene, built.binding, phase))
             labels.append(_label(req.preset, req.technique.name, settings))
     output = args.output or Path(f"compare-{left.name}-{right.name}.png")

@@ -15,11 +15,12 @@ import argparse
 import sys
 from pathlib import Path
 
-from bumpkit.io.output_names import add_output_option
 from bumpkit.commands.outputs import check_outputs
 from bumpkit.commands.scene_options import (
-    add_map_options, build_request, check_inputs, input_paths, scene_request, stage_only,
+    add_map_options, build_request, check_inputs, input_paths, scene_request,
 )
+from bumpkit.io.output_names import add_output_option
+
 
 COMPARE_PHASE = 0.125
 """A phase that shows both continents and open sea under the highlight."""
@@ -126,8 +127,9 @@ def demo_viewer_options(args):
 
 def demo_scene(args):
     """The ggsample09 scene with the maps options (no preset, time or parameters of its own)."""
-    req = scene_request(args, preset=None, technique=None, params=(), scene_file=None, time=None, seconds=None)
-    return build_request(stage_only(req, "demo")).scene
+    req = scene_request(args, preset=None, technique=None, params=(), scene_file=None, time=None, seconds=None,
+                        stage_command="demo")
+    return build_request(req).scene
 
 
 def _write_files(renderer, scene, args, sheet_path, mp4_path, gif_path, protect) -> int:

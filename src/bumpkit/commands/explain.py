@@ -4,8 +4,11 @@ of its frame, read back from the GPU (:mod:`bumpkit.explain`), as figures and JS
 from __future__ import annotations
 
 import argparse
-from bumpkit.io.output_names import add_output_option, path_argument
+from dataclasses import replace
 from pathlib import Path
+
+from bumpkit.io.output_names import add_output_option, path_argument
+
 
 HELP = "what a technique computes at one pixel: tangent frame, lighting terms, the march (figures, JSON)"
 
@@ -78,9 +81,10 @@ def _scene_request(args, technique):
     return scene_request(args, technique=technique.name, default_preset=default_preset(technique.name))
 
 
-def _scene_and_params(args, req, technique):
+def _scene_and_params(args, req, technique, renderer):
     from bumpkit.commands.scene_options import build_request, usage_errors
     from bumpkit.scenes import checked_settings
+    from bumpkit.scenes.applies import check_clock
 
     built = build_request(req, aspect=args.size[0] / args.size[1])
     params = built.params
@@ -93,6 +97,7 @@ def _scene_and_params(args, req, technique):
             params.update(checked_settings(technique, req.settings, file_params=req.file_settings,
                                            scene_file=req.scene_file))
     technique.bind(params)  # unknown names and out-of-range values fail before any drawing
+    check_clock(replace(built, technique=technique, params=params), req, renderer)
     return built.scene, params, built.phase
 
 
@@ -117,7 +122,7 @@ def run(args: argparse.Namespace) -> int:
     own = [args.output / name for name in (JSON_FILE, FRAME_FILE, SHADING_FILE, MARCH_FILE, *FILES.values())]
     check_outputs(own=own, protect=protect)
     with Renderer(size=args.size) as renderer:  # early: no OpenGL should fail before any work
-        scene, params, phase = _scene_and_params(args, req, technique)
+        scene, params, phase = _scene_and_params(args, req, technique, renderer)
         report = explain(renderer, scene, technique, params, phase, args.pixel, heat_maps=args.heat_maps)
         folder = _folder(args.output)
         written = write_report(report, folder, protect=protect)

@@ -16,9 +16,10 @@ import sys
 import time
 from pathlib import Path
 
-from bumpkit.io.output_names import add_output_option, path_argument
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.errors import BumpkitError, InputError
+from bumpkit.io.output_names import add_output_option, path_argument
+
 
 _CHECK_SIZE = (640, 480)
 RUN_FILE = "ggsample09.png"

@@ -5,13 +5,13 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from bumpkit.io.output_names import add_output_option
 from bumpkit.commands.look_options import add_look_options, warn_if_empty, warn_lambert_on_metal
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.commands.scene_options import (
     add_external_files_option, add_map_options, add_technique_options, build_request, check_inputs, print_listing,
     scene_request, warn_missing_alpha, warn_y_convention,
 )
+from bumpkit.io.output_names import add_output_option
 
 
 def register(sub) -> None:
@@ -29,12 +29,31 @@ def register(sub) -> None:
                    help="output picture, format by extension: .png, .jpg/.jpeg (over the clear colour), .webp, .tif/.tiff "
                         "(default: <preset>.png)")
     add_output_option(p, "--animate", kinds=("animation",), default=None, metavar="OUT.mp4|OUT.gif", help="write one animation cycle instead of a frame")
-    p.add_argument("--fps", type=frame_rate, default=30.0, help="animation frame rate (default 30)")
+    p.add_argument("--fps", type=frame_rate, default=None, help="animation frame rate (default 30)")
     add_force_option(p)
     add_map_options(p)
     add_external_files_option(p)
     add_look_options(p)
     p.set_defaults(run=run)
+
+
+FPS_DEFAULT = 30.0
+"""An animation's frame rate unless --fps says."""
+
+
+def refuse_unused_animation_options(args) -> None:
+    """--fps only with --animate; with --animate, no -o (the animation is the output) and
+    no --time/--seconds (it shows the whole cycle from 0)."""
+    from bumpkit.errors import UsageError
+
+    if args.animate is None:
+        if args.fps is not None:
+            raise UsageError(f"--fps {args.fps:g}: applies to --animate (a picture has no frame rate)")
+        return
+    for option, value in (("-o", args.output), ("--time", args.time), ("--seconds", args.seconds)):
+        if value is not None:
+            why = "the animation is the output" if option == "-o" else "an animation shows the whole cycle from 0"
+            raise UsageError(f"{option} {value}: does not apply with --animate ({why})")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -46,6 +65,7 @@ def run(args: argparse.Namespace) -> int:
 
     # every choice is checked first (a preset's --set too; a model's against the techniques
     # its materials are drawn with, once it is read), then the files, then the outputs
+    refuse_unused_animation_options(args)
     req = scene_request(args)
     check_inputs(args)
     if req.model is None:
@@ -62,9 +82,13 @@ def run(args: argparse.Namespace) -> int:
         if args.animate is not None:
             from bumpkit.commands.demo import write_animation
 
-            path = write_animation(renderer, built.scene, built.binding, args.animate, fps=args.fps, protect=protect)
+
+            path = write_animation(renderer, built.scene, built.binding, args.animate, fps=args.fps or FPS_DEFAULT, protect=protect)
             print(path)
             return 0
+        from bumpkit.scenes.applies import check_clock
+
+        check_clock(built, req, renderer)
         output = args.output or Path(f"{built.name}.png")
         image = built.render(renderer)
     if built.model is not None:

@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING
 from bumpkit.io.output_names import path_argument
 from bumpkit.validation import DEFAULT_NZ, MODEL_SUFFIXES, NORMAL_FORMATS
 
+
 if TYPE_CHECKING:  # the CLI's parser must not import numpy: scenes are built in run()
     from bumpkit.scenes import Built, SceneRequest
 
@@ -49,7 +50,7 @@ def add_map_options(parser: argparse.ArgumentParser, *, primitives: bool = False
                        help="height map instead of the material's; a colour image is read as its luminance (Rec. 709) unless R = G = B")
     group.add_argument("--normal", type=path_argument, metavar="IMG",
                        help="tangent-space normal map (0.5 n + 0.5, +Y up) instead of the one made from the height map")
-    group.add_argument("--material", type=material_name, default=None, metavar="NAME", help=f"built-in maps: {', '.join(MATERIAL_NAMES)}")
+    group.add_argument("--material", type=material_name, default=None, metavar="NAME", help=f"built-in maps: {', '.join(MATERIAL_NAMES)} (on a model file: its first mesh's colour, height and normal maps)")
     group.add_argument("--mesh", type=option_type(lambda text: mesh_option(text, primitives=primitives), "mesh"),
                        default=None, metavar="STAGE|FILE",
                        help=f"built-in stage ({', '.join(STAGE_NAMES)}) or a model file ({', '.join(MODEL_SUFFIXES)}) framed by the camera")
@@ -129,11 +130,15 @@ def camera_choices(args) -> dict:
     return {"view": args.view, "distance": args.distance, "fov": args.fov, "camera": args.camera}
 
 
-def scene_request(args, **overrides) -> SceneRequest:
+def scene_request(args, *, stage_command: str | None = None, **overrides) -> SceneRequest:
     """:func:`bumpkit.scenes.request` with the command's options; ``overrides`` replace
     single keywords (compare's sides, demo's fixed scene). The preset is the scene file's
-    when the command line left it at the command's default."""
+    when the command line left it at the command's default. ``stage_command``: the
+    command draws on the built-in stages only (:func:`stage_only`), checked first."""
     from bumpkit.scenes import request
+
+    if stage_command is not None and getattr(args, "mesh", None) is not None:
+        _refuse_non_stage(str(args.mesh), stage_command)
 
     default = getattr(args, "default_preset", None)
     given = getattr(args, "preset", None)
@@ -157,13 +162,18 @@ def scene_request(args, **overrides) -> SceneRequest:
 
 def stage_only(req: SceneRequest, command: str) -> SceneRequest:
     """Refuse a model file for a command that draws presets on the built-in stages."""
+    if req.mesh is not None:
+        _refuse_non_stage(req.mesh, command)
+    return req
+
+
+def _refuse_non_stage(mesh: str, command: str) -> None:
     from bumpkit.errors import InputError
     from bumpkit.render.library import STAGES
 
-    if req.mesh is not None and req.mesh not in STAGES:
-        raise InputError(f"{req.mesh}: bumpkit {command} draws on a built-in stage ({', '.join(STAGES)}); "
-                         f"draw a model with: bumpkit render --mesh {req.mesh} --technique NAME")
-    return req
+    if mesh not in STAGES:
+        raise InputError(f"{mesh}: bumpkit {command} draws on a built-in stage ({', '.join(STAGES)}); "
+                         f"draw a model with: bumpkit render --mesh {mesh} --technique NAME")
 
 
 def build_request(req: SceneRequest, *, aspect: float = 4.0 / 3.0) -> Built:

@@ -5,9 +5,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from bumpkit.io.output_names import add_output_option, path_argument
 from bumpkit.commands.outputs import add_force_option, check_outputs
 from bumpkit.commands.scene_options import add_external_files_option
+from bumpkit.io.output_names import add_output_option, path_argument
 
 
 def register(sub) -> None:

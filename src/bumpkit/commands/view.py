@@ -14,13 +14,13 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from bumpkit.io.output_names import add_output_option, path_argument
 from bumpkit.commands.look_options import add_look_options
 from bumpkit.commands.outputs import add_force_option, check_outputs
 from bumpkit.commands.scene_options import (
     add_external_files_option, add_map_options, add_technique_options, check_inputs, input_paths, print_listing,
     scene_request,
 )
+from bumpkit.io.output_names import add_output_option, path_argument
 
 
 def register(sub) -> None:

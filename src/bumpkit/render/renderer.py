@@ -590,6 +590,21 @@ class Renderer:
             yield tech, _Draw(program, obj.mesh, textures, obj.model_matrix(), uniforms,
                               binding.texture_options, patches=tech.patches, double_sided=obj.double_sided)
 
+    def reads_clock(self, scene: Scene, technique, params: dict | None = None) -> bool:
+        """Whether any program that draws ``scene`` with ``technique`` (its passes, the
+        scene's other objects) reads the animation clock (an active ``anim_phase`` or
+        ``anim_time`` uniform): asked of the compiled programs, so a chunk that declares
+        the clock but never uses it does not count."""
+        from bumpkit.scenes.applies import CLOCK_UNIFORMS
+
+        binding = bind(technique, params)
+        uniforms = binding_uniforms(binding, scene)
+        extras = [{**p.defines, **self._constants(uniforms)} for p in binding.technique.passes] or [
+            self._constants(uniforms)]
+        programs = [self.programs.get(binding.recipe(scene, extra=extra)) for extra in extras]
+        programs += [item.program for _, item in self._object_draws(scene)]
+        return any(program.get(name, None) is not None for program in programs for name in CLOCK_UNIFORMS)
+
     def render(self, scene: Scene, technique, phase: float = 0.0, params: dict | None = None) -> Picture:
         """Draw a catalogue technique (name or :class:`~bumpkit.techniques.Technique`, or a
         :class:`~bumpkit.techniques.model.Binding` of one with its parameters resolved) at

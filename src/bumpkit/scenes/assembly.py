@@ -82,6 +82,7 @@ class SceneRequest:
     background: str | None = None
     view: object = None               # a bumpkit.render.framing.ViewRequest
     allow_external_files: bool = False
+    given: frozenset = frozenset()    # the choices given (keywords, scene-file keys): scenes.applies
 
     @property
     def model(self) -> Path | None:
@@ -115,8 +116,12 @@ class SceneRequest:
         scene = with_look(scene, environment=self.environment, background=self.background)
         phase = self.phase(scene)
         name = self.model.stem if self.model is not None else self.preset.name
-        return Built(scene=scene, technique=technique, params=params, phase=phase, name=name, preset=self.preset,
-                     model=self.model)
+        built = Built(scene=scene, technique=technique, params=params, phase=phase, name=name, preset=self.preset,
+                      model=self.model)
+        from bumpkit.scenes.applies import check_built
+
+        check_built(built, self)
+        return built
 
     def phase(self, scene: Scene) -> float:
         """ggsample09's ``t`` to draw ``scene`` at: the time asked for, the seconds asked for
@@ -162,6 +167,10 @@ class SceneRequest:
             path, aspect=aspect, settings=list(self.file_settings),
             technique=self.technique.name if self.technique is not None else None,
             allow_external_files=self.allow_external_files, view=self.view, later_settings=list(self.settings))
+        if self.material is not None:
+            from bumpkit.scenes.maps import with_material
+
+            scene = replace(scene, maps=with_material(scene.maps, self.material))
         if self.map_files:
             # the files take the place of the first mesh's maps (its material's own stay on
             # the others): a height feeds the technique drawn with --technique
@@ -275,7 +284,16 @@ def request(*, preset: str | None = None, technique: str | None = None, material
         environment=_environment(chosen("environment", environment)),
         background=validation.background(chosen("background", background))
         if chosen("background", background) is not None else None,
-        view=view_value, allow_external_files=bool(allow_external_files))
+        view=view_value, allow_external_files=bool(allow_external_files),
+        given=frozenset(key for key, value in (
+            ("preset", preset if preset is not None else data.get("preset")), ("material", material_value),
+            ("nz", chosen("nz", nz)), ("normal_format", chosen("normal_format", normal_format)),
+            ("time", time), ("seconds", seconds), ("environment", chosen("environment", environment)),
+            ("camera", chosen("camera", camera)), ("allow_external_files", allow_external_files or None))
+            if value is not None))
+    from bumpkit.scenes.applies import check_request
+
+    check_request(out, materials=materials)
     if materials and out.model is not None and not out.model.is_file():
         raise InputError(f"{out.model}: model file not found")
     if materials and out.model is not None and out.height is not None and technique_value is None:

@@ -46,6 +46,4 @@ def with_stage_view(scene, request):
 
     from bumpkit.render.framing import orbit_camera
 
-    if request.camera is not None:
-        raise InputError("--camera picks a camera of a model file (--mesh MODEL.gltf)")
     return replace(scene, camera=orbit_camera(scene.camera, request)) if request.orbit else scene

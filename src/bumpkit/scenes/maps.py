@@ -105,6 +105,26 @@ def with_map_files(maps: SurfaceMaps, *, color: str | Path | None = None, height
     return replace(maps, **changes) if changes else maps
 
 
+MATERIAL_MAP_FIELDS = ("color", "linear_color", "height", "normal", "specular", "gloss", "color_wrap", "color_wrap_t",
+                       "color_filter")
+"""What a built-in material puts on a model's first mesh (``material`` with a model file):
+its maps and how they are sampled; the file's metallic-roughness, occlusion and emission stay."""
+
+
+def with_material(maps: SurfaceMaps, material: str) -> SurfaceMaps:
+    """A model mesh's ``maps`` with the built-in ``material``'s maps in their place
+    (:data:`MATERIAL_MAP_FIELDS`); the file's texture transforms of those maps are dropped."""
+    from dataclasses import replace
+
+    from bumpkit.render.library import material as builtin
+
+    source = builtin(material)
+    changes = {name: getattr(source, name) for name in MATERIAL_MAP_FIELDS}
+    changes["uv_transforms"] = {k: v for k, v in maps.uv_transforms.items() if k not in ("color", "normal")}
+    changes["name"] = f"{maps.name} + {material}"
+    return replace(maps, **changes)
+
+
 def surface_maps(material: str = "planet", *, color: str | Path | None = None, height: str | Path | None = None,
                  normal: str | Path | None = None) -> SurfaceMaps:
     """The built-in ``material``'s maps with the given image files in their place

@@ -1,0 +1,90 @@
+"""Where a scene choice applies: one table of the rules, so that no choice is silently
+ignored. A choice given where it would change nothing is refused in one line naming it
+(the command line's option and the library's keyword share the name).
+
+========================  ===================================================================
+choice                    applies when
+========================  ===================================================================
+``preset``                the scene is a built-in stage (a model file is drawn with its own
+                          materials, or with ``technique``)
+``allow_external_files``  a model file is drawn
+``camera``                a model file is drawn (it picks one of the file's cameras)
+``nz``                    the technique drawn reads a normal map made from the height map
+``normal_format``         the technique drawn reads a normal map made from the height map
+``environment``           the pbr lighting core lights the scene, or ``background = env``
+``time`` / ``seconds``    something in the scene moves: the object turns, or the technique's
+                          program reads the animation clock (checked on the GPU's program)
+========================  ===================================================================
+
+:func:`check_request` applies the rules that need nothing read (from
+:func:`bumpkit.scenes.request`), :func:`check_built` those that need the built scene
+(from :meth:`~bumpkit.scenes.SceneRequest.build`), :func:`check_clock` the time rule, with the
+renderer that compiles the program.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from bumpkit.errors import InputError
+
+if TYPE_CHECKING:
+    from bumpkit.scenes.assembly import Built, SceneRequest
+
+CLOCK_UNIFORMS = ("anim_phase", "anim_time")
+"""The uniforms through which a program reads the animation clock (the renderer sets them)."""
+
+
+def _shown(name: str, value) -> str:
+    """``nz 2 (--nz)``: the keyword, its value and the command line's option."""
+    shown = f"{value:g}" if isinstance(value, float) else value
+    option = "--" + name.replace("_", "-")
+    return f"{name} {shown} ({option})" if value not in (None, True) else f"{name} ({option})"
+
+
+def check_request(req: SceneRequest, *, materials: bool = True) -> None:
+    """The rules that need nothing read: ``preset``, ``allow_external_files``, ``camera``."""
+    given = req.given
+    model = req.model is not None and materials
+    if "preset" in given and model:
+        raise InputError(f"{_shown('preset', req.preset.name)}: a model file is drawn with its own materials; draw its "
+                         f"technique on them with technique={req.preset.technique} (--technique {req.preset.technique})")
+    if "allow_external_files" in given and req.model is None:
+        raise InputError(f"{_shown('allow_external_files', True)}: applies to a model file (mesh=FILE, "
+                         "--mesh FILE.gltf|glb|obj); a built-in stage reads no files")
+    if "camera" in given and req.model is None:
+        raise InputError(f"--camera picks a camera of a model file (--mesh MODEL.gltf); camera {req.view.camera}: "
+                         "a built-in stage has none (use view, distance, fov)")
+
+
+def check_built(built: Built, req: SceneRequest) -> None:
+    """The rules that need the built scene: ``nz``, ``normal_format``, ``environment``."""
+    given = req.given
+    made_from_heights = built.scene.maps.normal is None and built.technique.reads_normal_map
+    for name, value in (("nz", req.nz), ("normal_format", req.normal_format)):
+        if name in given and not made_from_heights:
+            why = (f"{built.technique.name} reads no normal map" if not built.technique.reads_normal_map
+                   else "this scene's normal map is given (a file or the model's own)")
+            raise InputError(f"{_shown(name, value)}: shapes a normal map made from the height map, but {why}")
+    if "environment" in given:
+        lighting = built.params.get("lighting", _default(built.technique, "lighting"))
+        if lighting != "pbr" and built.scene.background != "environment":
+            raise InputError(f"{_shown('environment', req.environment)}: lights the pbr core only, and {built.technique.name} "
+                             f"is lit by {lighting} (add lighting=pbr, --lighting pbr, or background=env)")
+
+
+def check_clock(built: Built, req: SceneRequest, renderer) -> None:
+    """The time rule: ``time`` or ``seconds`` given for a scene where nothing moves."""
+    name = "time" if "time" in req.given else "seconds" if "seconds" in req.given else None
+    if name is None or built.scene.turns_per_cycle != 0 or renderer.reads_clock(built.scene, built.binding):
+        return
+    value = req.time if name == "time" else req.seconds
+    raise InputError(f"{_shown(name, value)}: nothing in this scene moves (the object does not turn and "
+                     f"{built.technique.name} reads no clock), so every time draws the same picture")
+
+
+def _default(technique, name: str):
+    try:
+        return technique.parameter(name).default
+    except (KeyError, ValueError, LookupError):
+        return None
