@@ -10,6 +10,12 @@ import pytest
 from bumpkit.homework.starter import template_text
 
 DATA = Path(__file__).parent / "data"
+
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", "slow: a real end-to-end timing of seconds (runs in the normal suite; "
+                                       "-m 'not slow' leaves it out)")
+
 ANSWER = DATA / "ggsample09-answer.frag"
 """The homework's answer as a student writes it: test data, never shipped in the package."""
 

@@ -137,7 +137,7 @@ def test_highlight_everywhere_gets_its_hint(check, shipped_frag):
 
 
 def test_unrecognised_result_points_at_the_heat_map(check, shipped_frag):
-    result = check(with_normal(shipped_frag, "vec3 nn = normalize(texture(color, tc).xyz * 2.0 - 1.0);"))
+    result = check(with_normal(shipped_frag, "vec3 nn = normalize(texture(normal, tc).zyx * 2.0 - 1.0);"))
     assert not result.passed and result.hint.mistake is None
     assert "the heat map diff.png shows where" in result.hint.text(1)
 

@@ -91,6 +91,8 @@ def test_grading_a_class(submissions, tmp_path, capsys, monkeypatch):
     assert all(float(by_name["ben"][f"psnr_{p}"]) < 40 for p in phases)
     for name in ("cho", "dev", "eve", "fay"):
         assert all(by_name[name][f"psnr_{p}"] == "" for p in phases) and by_name[name]["thumbnail"] == ""
+    assert all(0 < float(by_name[name]["time_ratio"]) < 8 for name in ("ada", "ben", "gus"))  # timed, not too slow
+    assert all(by_name[name]["time_ratio"] == "" for name in ("cho", "dev", "eve", "fay"))
     flat = next(m for m in MISTAKES if m.name == "flat")
     assert by_name["ada"]["hint"] == ""
     assert by_name["ben"]["hint"] == flat.hint("rgba8").text(1)
@@ -190,3 +192,40 @@ def test_students_with_the_same_maps_share_one_scene(submissions):
     first = scenes.scene(submissions / "ben" / "color.tga", submissions / "ben" / "height.tga")
     assert scenes.scene(twin / "color.tga", twin / "height.tga") is first
     assert scenes.scene(submissions / "gus" / "color.tga", None) is not first
+
+
+def test_a_frame_far_slower_than_the_answers_is_its_own_result(submissions):
+    """The grade of a check whose frames match but take 50x the answer's time (a measured
+    ratio given in by a stand-in for the drawing process): "too slow", the check's hint,
+    and the ratio in the report."""
+    from bumpkit.homework.check import CheckResult
+    from bumpkit.homework.compare import FrameComparison, Thresholds
+    from bumpkit.homework.grade import _Scenes, grade_student
+    from bumpkit.homework.hints import Hint
+    from bumpkit.homework.report import csv_rows
+    from bumpkit.homework.speed import FrameSpeed
+
+    frame = np.zeros((48, 64, 4), np.uint8)
+    hint = Hint("too-slow", ("your shader takes 50x the answer's time", "the loop", "the fix"))
+
+    class Drawing:  # what grade_student asks of a DrawingProcess
+        def use_scene(self, scene, size):
+            pass
+
+        def build(self, vert, frag):
+            pass
+
+        def frame(self, phase, send=True):
+            pass
+
+        def judge(self, frames, phases, thresholds):
+            matching = tuple(FrameComparison(p, float("inf"), 0, 0.0) for p in phases)
+            return CheckResult(matching, thresholds, hint, (frame,) * 4, (frame,) * 4,
+                               speed=FrameSpeed((0.5,) * 4, (0.01,) * 4))
+
+    grade = grade_student(Drawing(), submissions / "ada", _Scenes(10.0, "rgba8"), size=(64, 48))
+    assert (grade.result, grade.message, grade.passed) == ("too slow", hint.text(1), False)
+    (row,) = csv_rows([grade])
+    assert (row["result"], row["time_ratio"], row["hint"]) == ("too slow", "50.00", hint.text(1))
+    assert row["psnr_t=0.0000"] == "inf"
+    assert Thresholds().max_time_ratio < 50

@@ -34,6 +34,8 @@ STUDENT_MISTAKES = {
     "decoded-signed": (ANSWER_LINE, "rgba16f"),
     "not-normalized": ("vec3 nn = 2.0 * texture(normal, tc).xyz - 1.0;", "rgba8"),
     "highlight-everywhere": (ANSWER_LINE, "rgba8"),  # and the step() left out, below
+    "color-as-normal": ("vec3 nn = normalize(texture(color, tc).rgb * 2.0 - 1.0);", "rgba8"),
+    "normalized-before-decode": ("vec3 nn = normalize(texture(normal, tc).xyz) * 2.0 - 1.0;", "rgba8"),
 }
 CODE_WORDS = re.compile(r"\b(nn|nl|nh|ispec|idiff|iamb|fc|tc|texel|vec[234]|texture|step|normalize|gl_Position)\b|\w\(|;")
 PLACES = ("land", "seas", "sphere", "planet")
@@ -66,7 +68,7 @@ def test_no_mistake_variant_is_the_answer(renderer, scenes, normal_format):
         reference = reference_frames(renderer, scene, CHECK_PHASES)
         for mistake in MISTAKES:
             if not mistake.applies_to(normal_format):
-                with pytest.raises(ShaderCompileError, match="is the answer, not a mistake"):
+                with pytest.raises(ShaderCompileError, match="is the answer, not a mistake|needs an 8-bit normal map"):
                     gallery.program(mistake, normal_format)
                 continue
             frames = gallery.frames(mistake, scene, CHECK_PHASES)

@@ -86,7 +86,9 @@ def register(sub) -> None:
     check = actions.add_parser("check", help="compare the student's result with bumpkit's answer",
                                description="Draw the student's shaders and bumpkit's answer at four phases, print PSNR, maximum error "
                                            "and the share of differing pixels per phase, write a heat map, and exit 0 when they match "
-                                           "(PSNR >= 40 dB and at most 0.1% of the pixels off by more than 2/255 at every phase), 1 when not.")
+                                           "(PSNR >= 40 dB and at most 0.1% of the pixels off by more than 2/255 at every phase), 1 when not. "
+                                           "A frame many times slower than the answer's fails too (a loop that may never end on a "
+                                           "GPU), and so does a value the shaders read but never write.")
     add_inputs(check, _CHECK_SIZE)
     add_output_option(check, "--diff", kinds=("picture",), default=None, metavar="OUT",
                        help=f"heat map picture: one row per phase with your frame, the answer and the difference (default ./{DIFF_FILE})")
@@ -295,10 +297,9 @@ def run_check(args: argparse.Namespace) -> int:
             drawing.frame(phase, send=False)  # kept there: only the result crosses
         result = drawing.judge(None, CHECK_PHASES, Thresholds(), heat_map_name=str(diff))
         print(result.table())
-        if result.passed:
-            print(f"PASS: your frames match the answer ({result.thresholds.describe()})")
-        else:
-            print(f"FAIL: your frames differ from the answer (needed: {result.thresholds.describe()})")
+        for line in result.verdict_lines():
+            print(line)
+        if not result.passed:
             for line in result.hint.lines(level):
                 print(line)
             if note:

@@ -27,11 +27,19 @@ class Thresholds:
     t - 1.0``, ``t - 0.5``, ``.rgb``) give identical frames; the nearest mistake, a
     decoded normal left unnormalised, is off by more than 2/255 on 0.3 to 0.8% of the
     pixels (PSNR about 50 dB), a flat normal on 9 to 16% (PSNR about 32 dB).
+
+    ``max_time_ratio`` bounds the student's frame time over the answer's
+    (:mod:`bumpkit.homework.speed`). Measured on llvmpipe at 64x48 to 640x480: the answer
+    and answers written another way take 0.7 to 1.2 times the answer's time; the loop
+    ``while (k > 0.0) { k = k * 0.5 + tc.x; }``, which never ends on a GPU, 140 to 400
+    times (llvmpipe cuts it after 65535 rounds). 8 leaves a student's honest detour
+    (a few texture reads more) far inside, and such a loop far outside.
     """
 
     pixel_tolerance: int = 2
     max_differing_share: float = 0.001
     min_psnr: float = 40.0
+    max_time_ratio: float = 8.0
 
     def describe(self) -> str:
         return (f"PSNR >= {self.min_psnr:g} dB and at most {self.max_differing_share:.1%} of the pixels "

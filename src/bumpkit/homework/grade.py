@@ -24,10 +24,13 @@ from bumpkit.homework.compare import FrameComparison, Thresholds
 from bumpkit.homework.maps import DEFAULT_COLOR, DEFAULT_HEIGHT
 from bumpkit.homework.program import FRAGMENT_FILE, VERTEX_FILE
 
-RESULTS = ("pass", "fail", "compile error", "time limit", "crash", "missing files", "bad input")
-"""A student's result: the frames match; they do not; the shaders do not build; a step
-took longer than the time limit; the drawing process died; ggsample09.vert or .frag is
-not there; a file cannot be read (an empty shader, a corrupt map)."""
+RESULTS = ("pass", "fail", "too slow", "compile error", "time limit", "crash", "missing files", "bad input")
+"""A student's result: the check passes; it fails on the frames (or a value the shaders
+never write); a frame takes more than
+:attr:`~bumpkit.homework.compare.Thresholds.max_time_ratio` times the answer's (a loop
+that may never end on a GPU, whatever the frames look like); the shaders do not build; a
+step took longer than the time limit; the drawing process died; ggsample09.vert or .frag
+is not there; a file cannot be read (an empty shader, a corrupt map)."""
 
 
 @dataclass(frozen=True)
@@ -42,6 +45,7 @@ class StudentGrade:
     message: str = ""
     compiled: bool | None = None
     maps: str = "built-in"
+    time_ratio: float | None = None  # the student's frame time over the answer's, when drawn
     comparisons: tuple[FrameComparison, ...] = ()
     frames: tuple[np.ndarray, ...] = field(default=(), repr=False)
     references: tuple[np.ndarray, ...] = field(default=(), repr=False)
@@ -141,9 +145,10 @@ def grade_student(drawing, folder: Path, scenes: _Scenes, *, size: tuple[int, in
         raise  # the grader's machine, not the student's work
     except BumpkitError as err:
         return StudentGrade(name, folder, "bad input", " ".join(str(err).split()), compiled=compiled, maps=label)
-    return StudentGrade(name, folder, "pass" if result.passed else "fail", result.hint.text(1) if result.hint else "",
-                        compiled=True, maps=label, comparisons=result.comparisons, frames=result.frames,
-                        references=result.references)
+    verdict = "pass" if result.passed else "too slow" if result.too_slow else "fail"
+    return StudentGrade(name, folder, verdict, result.hint.text(1) if result.hint else "", compiled=True, maps=label,
+                        time_ratio=result.speed.ratio if result.speed is not None else None,
+                        comparisons=result.comparisons, frames=result.frames, references=result.references)
 
 
 def grade_all(drawing, folders: list[Path], *, size: tuple[int, int], nz: float = 10.0, normal_format: str = "rgba8",

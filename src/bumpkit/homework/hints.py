@@ -146,6 +146,18 @@ MISTAKES = (
             "the specular term ispec is added everywhere: its factor step(texture(normal, tc).w, 0.0), which keeps "
             "it to height 0 (the seas), is missing",
             "fc = texture(color, tc) * (iamb + idiff) + step(texture(normal, tc).w, 0.0) * ispec;"),
+    Mistake("color-as-normal",
+            "the sphere is far too dark, the seas almost black, with bright patches where the land is pale (the "
+            "deserts): the light follows the planet's colours, not its relief",
+            "nn is read from the colour map (the sampler `color`, texture unit 0) instead of the normal map: "
+            "texture(color, tc) where texture(normal, tc) belongs",
+            "read the normal from the normal map on unit 1: {decode}"),
+    Mistake("normalized-before-decode",
+            "the whole sphere is darker than it should be, the seas too, their highlight is gone and the relief on "
+            "the land is faint",
+            "normalize() is applied to the texel, before the decode * 2.0 - 1.0: the texel 0.5 n + 0.5 is not a "
+            "direction, and what the decode makes of the normalised texel is neither n nor of length 1",
+            "decode first, then normalise: {decode}", formats=("rgba8",)),
 )
 
 NOTHING_DRAWN = Hint("nothing-drawn", (

@@ -131,7 +131,9 @@ def interface_problems(program, vertex: StudentSource, fragment: StudentSource) 
 
 
 def build_student_program(ctx, vertex: Path, fragment: Path):
-    """Compile and link a student's two files into a moderngl program.
+    """Compile and link a student's two files into a moderngl program; its ``extra`` is
+    ``{"vertex_shader": StudentSource, "fragment_shader": StudentSource}``, the files as
+    compiled.
 
     Raises
     ------
@@ -161,6 +163,9 @@ def build_student_program(ctx, vertex: Path, fragment: Path):
     if problems:
         program.release()
         raise StudentShaderError(problems, "the shaders do not fit ggsample09's interface")
+    # the files as compiled go with the program (moderngl's slot for the caller's data):
+    # the check reads them for what a picture cannot show (bumpkit.homework.unwritten)
+    program.extra = sources
     return program
 
 

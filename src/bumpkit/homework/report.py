@@ -1,7 +1,8 @@
 """The grading report: ``grades.csv``, ``grades.html`` and a picture pair per student.
 
 For each student (:class:`~bumpkit.homework.grade.StudentGrade`) the CSV has a row:
-``student, result, compiled, passed, maps``, then ``psnr_t=T`` (dB, ``inf`` when equal) and
+``student, result, compiled, passed, maps``, ``time_ratio`` (the student's frame time over
+the answer's, :mod:`bumpkit.homework.speed`; empty when nothing was drawn), then ``psnr_t=T`` (dB, ``inf`` when equal) and
 ``max_error_t=T`` (in 1/255 steps) for each phase T of the check, then ``hint`` (the
 level-1 hint, the first compile error, or what stopped the drawing) and the two
 pictures' paths, relative to the report's folder: ``grades-images/NAME-frame.png`` (the
@@ -38,7 +39,8 @@ def phase_columns(phases: Sequence[float] = CHECK_PHASES) -> list[str]:
     return [f"{what}_t={phase:.4f}" for phase in phases for what in ("psnr", "max_error")]
 
 
-CSV_COLUMNS = ["student", "result", "compiled", "passed", "maps", *phase_columns(), "hint", "thumbnail", "heat_map"]
+CSV_COLUMNS = ["student", "result", "compiled", "passed", "maps", "time_ratio", *phase_columns(), "hint", "thumbnail",
+               "heat_map"]
 
 
 def shrink(image: np.ndarray, factor: int, *, largest: bool = False) -> np.ndarray:
@@ -100,7 +102,9 @@ def csv_rows(grades: Sequence[StudentGrade]) -> list[dict]:
     for grade in grades:
         paths = grade.pictures
         row = {"student": spreadsheet_safe(grade.name), "result": grade.result, "compiled": _yes_no(grade.compiled),
-               "passed": "yes" if grade.passed else "no", "maps": grade.maps, "hint": spreadsheet_safe(grade.message),
+               "passed": "yes" if grade.passed else "no", "maps": grade.maps,
+               "time_ratio": "" if grade.time_ratio is None else f"{grade.time_ratio:.2f}",
+               "hint": spreadsheet_safe(grade.message),
                "thumbnail": paths[0] if paths else "", "heat_map": paths[1] if paths else ""}
         for column in phase_columns():
             row[column] = ""
@@ -122,7 +126,7 @@ def _html(grades: Sequence[StudentGrade], rows: Sequence[dict]) -> str:
         pictures = "".join(f'<td><img src="{e(row[key])}" alt="{e(key)}"></td>' if row[key] else "<td></td>"
                            for key in ("thumbnail", "heat_map"))
         body.append(f'<tr class="{e(grade.result.replace(" ", "-"))}"><td>{e(grade.name)}</td><td>{e(grade.result)}</td>'
-                    f"<td>{e(row['compiled'])}</td><td>{e(grade.maps)}</td>{phases}<td>{e(grade.message)}</td>{pictures}</tr>")
+                    f"<td>{e(row['compiled'])}</td><td>{e(grade.maps)}</td><td>{e(row['time_ratio'])}</td>{phases}<td>{e(grade.message)}</td>{pictures}</tr>")
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>ggsample09 grades</title>
 <style>
@@ -137,7 +141,7 @@ td:nth-last-child(3) {{ max-width: 28em; }}
 <h1>ggsample09 grades</h1>
 <p>{e(summary(list(grades)))}</p>
 <table>
-<tr><th>student</th><th>result</th><th>compiled</th><th>maps</th>{head}<th>hint</th><th>frame (t = 0)</th><th>heat map (every phase)</th></tr>
+<tr><th>student</th><th>result</th><th>compiled</th><th>maps</th><th>frame time<br>(x answer)</th>{head}<th>hint</th><th>frame (t = 0)</th><th>heat map (every phase)</th></tr>
 {chr(10).join(body)}
 </table></body></html>
 """

@@ -22,7 +22,8 @@ request                                                reply value
                                                        naming ``shown_path`` or None, whether it is blank)
 ``("judge", frames, phases, thresholds, heat_name)``   a :class:`~bumpkit.homework.check.CheckResult`;
                                                        ``frames`` None: the frames drawn here at
-                                                       ``phases`` since the last build
+                                                       ``phases`` since the last build, timed
+                                                       against the answer's (see below)
 ``("quit",)``                                          (none: the process ends)
 =====================================================  =======================================
 
@@ -31,6 +32,11 @@ A reply is ``("ok", value)``, ``("error", err)`` for a :class:`~bumpkit.errors.B
 traceback)``. The first message is ``("ready", renderer)`` or ``("error", err)`` when
 there is no OpenGL. The process ends when its socket closes, and with its parent
 (``PR_SET_PDEATHSIG`` on Linux), so a killed parent leaves no drawing process behind.
+
+Each frame of the student's is timed as it is drawn (the draw and its read-back), and the
+answer's frames when the scene comes; a judgement whose ratio is over the limit times
+the answer again first, so that both sides are timed under the same load
+(:mod:`bumpkit.homework.speed`).
 
 For tests only: with ``BUMPKIT_TEST_CRASH_MARKER`` set, a fragment shader containing
 that text makes the process die of SIGSEGV while drawing, as a driver crash would.
@@ -74,6 +80,7 @@ class _Drawing:
         self.crash_on_draw = False
         self.last_frame = None
         self.drawn: dict[float, object] = {}  # phase -> the student's frame, since the last build
+        self.seconds: dict[float, float] = {}  # phase -> the seconds that frame took
 
     def scene_request(self, scene, size, answer: bool = True) -> dict:
         from bumpkit.errors import InputError
@@ -118,19 +125,21 @@ class _Drawing:
             self.renderer.forget(self.program)
             self.program.release()
             self.program = None
-        self.drawn = {}
+        self.drawn, self.seconds = {}, {}
         self.program = build_student_program(self.renderer.ctx, vert, frag)
         marker = os.environ.get(CRASH_MARKER_ENV)
         self.crash_on_draw = bool(marker) and marker in Path(frag).read_text(errors="replace")
 
     def frame_request(self, phase: float, send: bool = True):
         from bumpkit.homework.scene import render_frame
+        from bumpkit.homework.speed import timed
 
         if self.program is None or self.scene is None:
             raise RuntimeError("frame requested before scene and build")
         if self.crash_on_draw:
             os.kill(os.getpid(), signal.SIGSEGV)
-        self.last_frame = self.drawn[phase] = render_frame(self.renderer, self.program, self.scene, phase)
+        self.last_frame, self.seconds[phase] = timed(lambda: render_frame(self.renderer, self.program, self.scene, phase))
+        self.drawn[phase] = self.last_frame
         return self.last_frame if send else None
 
     def save_request(self, path: Path, shown_path: Path):
@@ -145,21 +154,31 @@ class _Drawing:
         return note, is_blank(self.last_frame, self.scene)
 
     def judge_request(self, frames, phases, thresholds, heat_map_name):
-        from bumpkit.homework.check import judge_frames, reference_frames
+        from bumpkit.homework.check import judge_frames, timed_reference
         from bumpkit.homework.hints import MistakeGallery
+        from bumpkit.homework.speed import FrameSpeed
 
         if self.gallery is None:
             self.gallery = MistakeGallery(self.renderer)
+        seconds = None  # frames sent in were not drawn here: nothing to time
         if frames is None:
             missing = [p for p in phases if p not in self.drawn]
             if missing:
                 raise RuntimeError(f"judge requested before the frames at {missing} were drawn")
             frames = [self.drawn[p] for p in phases]
+            seconds = [self.seconds[p] for p in phases]
         key = (tuple(phases), self.renderer.size)
         if key not in self.reference:
-            self.reference[key] = reference_frames(self.renderer, self.scene, phases)
+            self.reference[key] = timed_reference(self.renderer, self.scene, phases)
+        reference, answer_seconds = self.reference[key]
+        if seconds is not None and FrameSpeed(tuple(seconds), answer_seconds).too_slow(thresholds.max_time_ratio):
+            # the answer was timed when the scene came, maybe under another load (--watch):
+            # time it again now, so that both sides are timed under the same one
+            answer_seconds = timed_reference(self.renderer, self.scene, phases)[1]
+        sources = getattr(self.program, "extra", None) if seconds is not None else None
         return judge_frames(self.renderer, list(frames), self.scene, phases=phases, thresholds=thresholds,
-                            reference=self.reference[key], gallery=self.gallery, heat_map_name=heat_map_name)
+                            reference=reference, gallery=self.gallery, heat_map_name=heat_map_name,
+                            sources=sources, seconds=seconds, answer_seconds=answer_seconds)
 
 
 def serve(conn) -> None:

@@ -14,6 +14,8 @@
 //   MISTAKE_DECODED_SIGNED        a float map's texel decoded as if it were 8-bit
 //   MISTAKE_NOT_NORMALIZED        the decoded normal used without normalize()
 //   MISTAKE_HIGHLIGHT_EVERYWHERE  no step(height, 0): highlights on land as well
+//   MISTAKE_COLOR_AS_NORMAL       the colour map read as the normal (texture(color, tc))
+//   MISTAKE_NORMALIZED_BEFORE_DECODE  normalize() of the 8-bit texel, then * 2.0 - 1.0
 
 #if defined(MISTAKE_NOT_DECODED) && defined(SIGNED_NORMAL_MAP)
 #error "MISTAKE_NOT_DECODED on a float normal map is the answer, not a mistake"
@@ -23,6 +25,10 @@
 #endif
 #if defined(MISTAKE_NOT_NORMALIZED) && defined(SIGNED_NORMAL_MAP)
 #error "MISTAKE_NOT_NORMALIZED on a float normal map (n is stored unit length) is the answer, not a mistake"
+#endif
+
+#if defined(MISTAKE_NORMALIZED_BEFORE_DECODE) && defined(SIGNED_NORMAL_MAP)
+#error "MISTAKE_NORMALIZED_BEFORE_DECODE needs an 8-bit normal map: a float one is not decoded, not a mistake of this kind"
 #endif
 
 #ifdef SIGNED_NORMAL_MAP
@@ -69,6 +75,10 @@ void main(void)
 #elif defined(MISTAKE_HIGHLIGHT_EVERYWHERE)
   vec3 nn = normalize(DECODE(texel));
   shine = 1.0;
+#elif defined(MISTAKE_COLOR_AS_NORMAL)
+  vec3 nn = normalize(DECODE(texture(color, tc).xyz));
+#elif defined(MISTAKE_NORMALIZED_BEFORE_DECODE)
+  vec3 nn = normalize(texel) * 2.0 - 1.0;
 #else
 #error "define one MISTAKE_*: this file draws the homework's mistakes, never its answer"
 #endif
