@@ -9,7 +9,8 @@ from pathlib import Path
 
 def parse_args(argv):
     p = argparse.ArgumentParser(prog="python -m bumpkit.docs_build",
-                                description="Write the technique pages and the preset pictures of bumpkit's docs.")
+                                description="Write the technique pages, the preset pictures and the student guide's "
+                                            "check output of bumpkit's docs.")
     p.add_argument("--docs", type=Path, default=Path("docs"), help="the documentation folder (default ./docs)")
     p.add_argument("--config", type=Path, default=None,
                    help="mkdocs.yml whose nav lists the technique pages (default: the one beside DOCS)")
@@ -31,11 +32,12 @@ def main(argv=None) -> int:
         return 2
     try:
         from bumpkit.docs_build.build import build, stale_pages, stale_pictures
+        from bumpkit.docs_build.student import stale_guide
         from bumpkit.render import Renderer
 
         renderer = Renderer()
         if args.check:
-            stale = stale_pages(docs, config) + stale_pictures(docs, renderer)
+            stale = stale_pages(docs, config) + stale_pictures(docs, renderer) + stale_guide(docs)
             for item in stale:
                 print(f"out of date: {item}", file=sys.stderr)
             if stale:
