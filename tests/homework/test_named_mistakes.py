@@ -147,12 +147,14 @@ def test_the_fixes_of_the_unwritten_values_pass(check):
 
 
 def test_values_written_in_other_ways_are_not_called_unwritten(check):
-    """A swizzle, a compound assignment and an out parameter all write; a comment does not read."""
+    """A swizzle, a compound assignment, an out parameter and a macro all write; a comment
+    does not read."""
     frag, vert = ANSWER.read_text(encoding="utf-8"), template_text("ggsample09.vert")
     frag = frag.replace(FC_LINE, "  fc = vec4(0.0);\n  fc.rgb = (texture(color, tc) * (iamb + idiff)).rgb;\n"
                                  "  fc += step(texture(normal, tc).w, 0.0) * ispec;\n  fc.a = 1.0;")
-    vert = vert.replace("  h = normalize(l + v);", "  half_vector(l, v, h);").replace(
-        "void main(void)", "void half_vector(vec3 a, vec3 b, out vec3 result) { result = normalize(a + b); }\n\nvoid main(void)")
+    vert = vert.replace("  h = normalize(l + v);", "  half_vector(l, v, h);").replace("  tc = tv;", "  SET_TC;").replace(
+        "void main(void)", "void half_vector(vec3 a, vec3 b, out vec3 result) { result = normalize(a + b); }\n"
+                           "#define SET_TC tc = tv\n\nvoid main(void)")
     frag = frag.replace("in vec2 tc;", "in vec2 tc;\nin vec3 unused;  // the comment names unused: not a read")
     result = check(frag, vert)
     assert result.passed, result.hint and result.hint.text(2)

@@ -55,13 +55,16 @@ class ShaderText:
 
     source: StudentSource
     declared: tuple[Declared, ...]
-    body: str  # the code inside the functions' braces; everything else blanked (offsets kept)
+    body: str  # the code inside the functions' braces, everything else blanked (offsets kept), then the #defines
     functions: frozenset[str]  # names defined or declared at global scope as functions
 
     @classmethod
     def read(cls, source: StudentSource) -> ShaderText:
-        # comments and preprocessor lines blanked: `#version 410 core` has no `;` of its own
-        code = re.sub(r"(?m)^[ \t]*#.*$", lambda m: " " * len(m.group(0)), code_only(source.text))
+        # comments and preprocessor lines blanked: `#version 410 core` has no `;` of its own;
+        # a macro may write a value, so the lines of #define count as code of the functions
+        text = code_only(source.text)
+        macros = "\n".join(re.findall(r"(?m)^[ \t]*#[ \t]*define\b.*$", text))
+        code = re.sub(r"(?m)^[ \t]*#.*$", lambda m: " " * len(m.group(0)), text)
         body, declared, functions = [], [], set()
         depth, start = 0, 0
         for i, c in enumerate(code):
@@ -85,7 +88,7 @@ class ShaderText:
                 elif "(" in statement:  # a prototype
                     functions.update(re.findall(r"([A-Za-z_]\w*)\s*\(", statement)[:1])
                 start = i + 1
-        return cls(source, tuple(declared), "".join(body), frozenset(functions))
+        return cls(source, tuple(declared), "".join(body) + "\n" + macros, frozenset(functions))
 
     def declaration(self, qualifier: str, name: str) -> Declared | None:
         return next((d for d in self.declared if d.qualifier == qualifier and d.name == name), None)
