@@ -28,18 +28,17 @@ DOCS = Path(__file__).resolve().parents[2] / "docs"
 
 
 @pytest.fixture(scope="module")
-def fresh():
-    """The parts as the generator writes them now (runs `bumpkit homework check` three times)."""
+def fresh(gl_context):
+    """The parts as the generator writes them now (runs `bumpkit homework check` three times;
+    ``gl_context``: skipped, or failed, as every OpenGL test is where there is none)."""
     return generated_blocks()
 
 
-@pytest.mark.gl
 def test_the_committed_guide_shows_what_check_prints(fresh):
     stale = stale_guide(DOCS, fresh)
     assert stale == [], "out of date (run python -m bumpkit.docs_build and commit):\n" + "\n".join(stale)
 
 
-@pytest.mark.gl
 def test_the_outputs_are_the_checks_own(fresh):
     """The shipped shader fails with the flat hint; the answer passes on every phase."""
     from bumpkit.homework.hints import MISTAKES
@@ -54,7 +53,6 @@ def test_the_outputs_are_the_checks_own(fresh):
     assert answer.count("inf        0/255    0.000%  ok") == 4 and "\nPASS: " in answer
 
 
-@pytest.mark.gl
 def test_a_stale_guide_is_found(fresh, tmp_path):
     docs = tmp_path / "docs"
     (docs / PAGE).parent.mkdir(parents=True)

@@ -229,3 +229,31 @@ def test_cli_check_fails_a_loop_that_would_hang_a_gpu(homework_dir, capsys):
     assert slow and int(slow.group(1)) > 3 * Thresholds().max_time_ratio, out
     assert f"hint: your shader takes {slow.group(1)}x the answer's time: a loop that may never end on a GPU" in out
     assert "hint 2: the loop at ggsample09.frag:" in out
+
+
+@pytest.mark.parametrize("cached, retimed", [(0.004, False), (1e-5, True)])
+def test_the_drawing_process_times_the_answer_again_before_it_believes_a_slow_frame(
+        renderer, scenes, answer_frames, tmp_path, vert_file, cached, retimed):
+    """The answer's times kept from when the scene came stand when the ratio is under the
+    limit; over it, the answer is drawn and timed again (a real frame takes far more than
+    the 10 microseconds given in)."""
+    from bumpkit.homework.worker import _Drawing
+
+    frag = tmp_path / "ggsample09.frag"
+    frag.write_text(ANSWER.read_text(encoding="utf-8"))
+    drawing = _Drawing.__new__(_Drawing)  # its state, with this session's renderer instead of a context of its own
+    drawing.renderer, drawing.scene, drawing.gallery = renderer, scenes["rgba8"], None
+    drawing.program = build_student_program(renderer.ctx, vert_file, frag)
+    try:
+        drawing.drawn = dict(zip(CHECK_PHASES, answer_frames))
+        drawing.seconds = dict.fromkeys(CHECK_PHASES, 0.005)
+        drawing.reference = {(CHECK_PHASES, renderer.size): (list(answer_frames), (cached,) * 4)}
+        result = drawing.judge_request(None, CHECK_PHASES, Thresholds(), None)
+    finally:
+        renderer.forget(drawing.program)
+        drawing.program.release()
+    assert result.speed.seconds == (0.005,) * 4
+    if retimed:
+        assert min(result.speed.answer_seconds) > 1e-4
+    else:
+        assert result.speed.answer_seconds == (cached,) * 4 and result.passed
