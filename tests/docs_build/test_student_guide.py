@@ -10,16 +10,7 @@ import pytest
 
 from bumpkit.docs_build.sections import headings
 from bumpkit.docs_build.student import (
-    BLOCKS,
-    END,
-    PAGE,
-    START,
-    example_hints,
-    generated_blocks,
-    hint_table,
-    same_but_numbers,
-    stale_guide,
-    with_blocks,
+    BLOCKS, END, PAGE, START, example_hints, generated_blocks, hint_table, same_but_numbers, stale_guide, with_blocks,
 )
 from bumpkit.errors import InputError
 from bumpkit.homework.check import NAMED_MISTAKES

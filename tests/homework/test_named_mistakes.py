@@ -9,18 +9,8 @@ from dataclasses import dataclass
 
 import pytest
 
-from bumpkit.homework import (
-    Thresholds,
-    build_student_program,
-    check_program,
-    homework_scene,
-)
-from bumpkit.homework.check import (
-    CHECK_PHASES,
-    NAMED_MISTAKES,
-    judge_frames,
-    reference_frames,
-)
+from bumpkit.homework import Thresholds, build_student_program, check_program, homework_scene
+from bumpkit.homework.check import CHECK_PHASES, NAMED_MISTAKES, judge_frames, reference_frames
 from bumpkit.homework.starter import template_text
 from bumpkit.render import builtin_maps
 

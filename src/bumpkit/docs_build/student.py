@@ -97,20 +97,11 @@ def example_hints():
     from bumpkit.homework.check import NAMED_MISTAKES
     from bumpkit.homework.compare import Thresholds
     from bumpkit.homework.diagnostics import StudentSource
-    from bumpkit.homework.hints import (
-        MISTAKES,
-        NOTHING_DRAWN,
-        correct_decode,
-        unrecognised,
-    )
+    from bumpkit.homework.hints import MISTAKES, NOTHING_DRAWN, correct_decode, unrecognised
     from bumpkit.homework.names import FRAGMENT_FILE, VERTEX_FILE
     from bumpkit.homework.speed import TOO_SLOW, FrameSpeed, too_slow_hint
     from bumpkit.homework.starter import template_text
-    from bumpkit.homework.unwritten import (
-        FC_NOT_WRITTEN,
-        INPUT_NOT_WRITTEN,
-        unwritten_hint,
-    )
+    from bumpkit.homework.unwritten import FC_NOT_WRITTEN, INPUT_NOT_WRITTEN, unwritten_hint
 
     frag, vert = template_text(FRAGMENT_FILE), template_text(VERTEX_FILE)
 

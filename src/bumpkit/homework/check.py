@@ -36,25 +36,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bumpkit.homework.compare import (
-    FrameComparison,
-    Thresholds,
-    compare_frames,
-    montage,
-)
+from bumpkit.homework.compare import FrameComparison, Thresholds, compare_frames, montage
 from bumpkit.homework.diagnostics import StudentSource
-from bumpkit.homework.hints import (
-    MISTAKES,
-    NOTHING_DRAWN,
-    Hint,
-    MistakeGallery,
-    correct_decode,
-    diagnose,
-)
+from bumpkit.homework.hints import MISTAKES, NOTHING_DRAWN, Hint, MistakeGallery, correct_decode, diagnose
 from bumpkit.homework.scene import render_frame
 from bumpkit.homework.speed import TOO_SLOW, FrameSpeed, timed, too_slow_hint
-from bumpkit.homework.unwritten import NAMES as UNWRITTEN_NAMES
-from bumpkit.homework.unwritten import unwritten_hint
+from bumpkit.homework.unwritten import NAMES as UNWRITTEN_NAMES, unwritten_hint
 from bumpkit.render import Renderer, Scene
 
 CHECK_PHASES = (0.0, 0.0625, 0.125, 0.1875)
