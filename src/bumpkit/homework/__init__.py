@@ -9,7 +9,9 @@
 * :func:`homework_maps` loads the maps as the original does (TGA rows in file order);
   :func:`homework_scene` and :func:`render_frame` draw the ggsample09 frame with them.
 * :func:`check_program` compares against bumpkit's answer and explains a failure with
-  a :class:`~bumpkit.homework.hints.Hint` in three levels.
+  a :class:`~bumpkit.homework.hints.Hint` in three levels; a frame far slower than the
+  answer's (:mod:`~bumpkit.homework.speed`) and a value the shaders read and never write
+  (:mod:`~bumpkit.homework.unwritten`) fail it too.
 * :class:`~bumpkit.homework.watchdog.DrawingProcess` does the same for untrusted shaders
   in a child process with a time limit per frame (what the command line uses), and
   :mod:`bumpkit.homework.grade` / :mod:`bumpkit.homework.report` grade a class with it.

@@ -26,6 +26,8 @@ from dataclasses import dataclass
 
 from bumpkit.homework.diagnostics import StudentSource, code_only
 from bumpkit.homework.hints import Hint
+from bumpkit.homework.names import FRAGMENT_FILE, VERTEX_FILE
+from bumpkit.homework.program import OUTPUT
 from bumpkit.homework.starter import template_text
 
 FC_NOT_WRITTEN = "fc-not-written"
@@ -133,7 +135,7 @@ def _shipped_statement(file: str, name: str) -> str | None:
 
 def _fc_hint(fragment: ShaderText, output: Declared) -> Hint:
     where = f"{fragment.source.path.name}:{output.line}"
-    statement = _shipped_statement("ggsample09.frag", output.name)
+    statement = _shipped_statement(FRAGMENT_FILE, output.name)
     look = ("the sphere shows colours that have nothing to do with the planet: the colour your fragment shader "
             "works out never reaches the screen, so each pixel shows whatever the driver leaves there (on another "
             "GPU another picture)")
@@ -151,7 +153,7 @@ def _input_hint(fragment: ShaderText, vertex: ShaderText, read: Declared, output
     else:
         step = (f"{vert} declares `out {output.type} {output.name}` but never sets it: {frag}:{read.line} reads "
                 f"{declared}, which is then undefined")
-    shipped = _shipped_statement("ggsample09.vert", read.name)
+    shipped = _shipped_statement(VERTEX_FILE, read.name)
     passed_on = ", ".join(d.name for d in vertex.declared if d.qualifier == "out" and vertex.writes(d.name))
     declare = f"declare `out {read.type} {read.name};` in {vert} and " if output is None else ""
     if shipped is not None:
@@ -170,7 +172,7 @@ def unwritten_hint(sources: Mapping[str, StudentSource]) -> Hint | None:
     :func:`~bumpkit.homework.program.build_student_program` keeps them), or None."""
     fragment = ShaderText.read(sources["fragment_shader"])
     vertex = ShaderText.read(sources["vertex_shader"])
-    output = fragment.declaration("out", "fc")
+    output = fragment.declaration("out", OUTPUT)
     if output is not None and not fragment.writes(output.name):
         return _fc_hint(fragment, output)
     for read in (d for d in fragment.declared if d.qualifier == "in"):
