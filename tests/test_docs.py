@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 from bumpkit.docs_build.sections import headings, lecture_sections, section_numbers, slugify
-from tests.doc_examples import bumpkit_shim, run_page, runnable
+from tests.doc_examples import Skip, bumpkit_shim, claims, code_blocks, recipe_problems, run_page, runnable
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
@@ -119,28 +119,68 @@ def test_slugify_is_mkdocs_rule():
     assert [t for t in texts if "`" not in t and slugify(t) != toc.slugify(t, "-")] == []
 
 
-# --- examples ----------------------------------------------------------------------------
+# --- examples ---------------------------------------------------------------------------
 
-EXAMPLE_PAGES = [p for p in PAGES if runnable(p.read_text(encoding="utf-8"))] + [ROOT / "README.md"]
+EXAMPLE_PAGES = [p for p in PAGES + [ROOT / "README.md"]
+                 if runnable(p.read_text(encoding="utf-8")) or claims(p.read_text(encoding="utf-8"))]
 
 
-@pytest.mark.parametrize("page", [p for p in EXAMPLE_PAGES if runnable(p.read_text(encoding="utf-8"))],
-                         ids=lambda p: str(p.relative_to(ROOT)))
+@pytest.mark.parametrize("page", EXAMPLE_PAGES, ids=lambda p: str(p.relative_to(ROOT)))
 def test_examples_run(page, tmp_path, gl_context):
-    """Every ``python`` and ``sh`` block of the page, in order, in a fresh folder."""
+    """Every ``python`` and ``sh`` block of the page, in order, in a fresh folder, and every
+    claim the page makes about their results (tests/doc_claims.py), each checked."""
     env = bumpkit_shim(tmp_path / "bin", ROOT / "src")
     folder = tmp_path / "work"
     folder.mkdir()
     try:
-        run_page(page, folder, env)
+        checked = run_page(page, folder, env)
     finally:
         gl_context.__enter__()  # the examples made contexts of their own; give the session's back
+    assert [c.claim for c in checked] == claims(page.read_text(encoding="utf-8"))
+    assert all(c.found for c in checked)  # each check says what it measured
 
 
 def test_the_guides_have_examples():
     """The three guides are tutorials that run, not prose about running."""
     for name in ("student", "artist", "python"):
         assert len(runnable((DOCS / "guides" / f"{name}.md").read_text(encoding="utf-8"))) >= 3, name
+
+
+# Blocks that look like recipes (or show a recipe's output) and do not run, each with why.
+NOT_RUN = [
+    Skip("about.md", "$ python -m bumpkit.docs_build          # or: scripts/run docs, which also builds the site",
+         "rewrites the committed docs/ in place (minutes); tests/docs_build runs it with --check instead"),
+    Skip("about.md", "$ scripts/run docs                 # generate, then mkdocs build --strict into site/",
+         "the same, then MkDocs; test_site_builds_strictly runs mkdocs build --strict"),
+    Skip("guides/student.md", "$ bumpkit homework check",
+         "a failing check (exit status 1: the shipped shader, a compile error) with its output; student.md is "
+         "being rewritten with that output generated from check (issue 24, item 6), not edited here"),
+    Skip("guides/student.md", " phase t  PSNR (dB)  max error  differing  result",
+         "the output of the check in the sh block above it; generated from check by its rewrite (issue 24, item 6)"),
+]
+
+
+def test_every_recipe_runs():
+    """Every block of every page that a reader would type runs in test_examples_run, and a
+    recipe's shown output is checked by a claim; the exceptions are NOT_RUN, each with a
+    reason, and every one of them still names a block."""
+    problems, used = [], set()
+    for page in PAGES + [ROOT / "README.md"]:
+        name, text = page.relative_to(DOCS if DOCS in page.parents else ROOT).as_posix(), page.read_text(encoding="utf-8")
+        problems += recipe_problems(name, text, NOT_RUN)
+        used |= {s for s in NOT_RUN for b in code_blocks(text) if s.matches(name, b)}
+    assert problems == []
+    assert [s for s in NOT_RUN if s not in used] == []  # a skip whose block is gone goes too
+    assert all(len(s.reason) > 40 for s in NOT_RUN)
+
+
+def test_claims_name_checks_and_every_check_is_claimed():
+    """A claim names a check that exists; a check no page claims is dead code."""
+    from tests.doc_claims import CHECKS
+
+    named = {c.check for page in EXAMPLE_PAGES for c in claims(page.read_text(encoding="utf-8"))}
+    assert sorted(named - set(CHECKS)) == []
+    assert sorted(set(CHECKS) - named) == []
 
 
 # --- the built site -----------------------------------------------------------------------

@@ -1,0 +1,276 @@
+"""The checks a docs page names in its claims (``<!-- claim: NAME ARGS -->``, see
+tests/doc_examples.py): each computes values from what the recipe above it wrote and
+fails, with those values, where the page's words are not true of them.
+
+A check is ``check(context, *args) -> str``: it reads files in ``context.folder`` (or the
+recipe's output, ``context.output``, or the block shown above the claim,
+``context.shown``), asserts, and returns what it measured, in words. The registry
+:data:`CHECKS` is the list of things a page may claim; tests/docs_build/test_doc_claims.py
+shows each check failing on a result that is not what the page says.
+"""
+
+from __future__ import annotations
+
+import re
+import struct
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from tests.doc_examples import Check, Context
+
+CHECKS: dict[str, Check] = {}
+
+REC709 = (0.2126, 0.7152, 0.0722)
+
+
+def check(name: str) -> Callable[[Check], Check]:
+    def register(function: Check) -> Check:
+        assert name not in CHECKS, name
+        CHECKS[name] = function
+        return function
+    return register
+
+
+def _options(args: tuple[str, ...], allowed: set[str]) -> dict[str, str]:
+    """``key=value`` arguments of a claim, only the ``allowed`` keys."""
+    options = dict(a.split("=", 1) for a in args)
+    assert set(options) <= allowed and all("=" in a for a in args), \
+        f"arguments {args} (expected key=value with keys {sorted(allowed)})"
+    return options
+
+
+def _pixels(context: Context, name: str) -> np.ndarray:
+    """A picture's samples as they are in the file, (H, W, C); EXR and .npy as float32."""
+    path = context.path(name)
+    assert path.is_file(), f"{name} was not written"
+    if path.suffix.lower() in (".exr", ".npy"):
+        from bumpkit.io.float_images import read_float_image
+
+        return read_float_image(path)
+    from bumpkit.io import load_image
+
+    pixels = load_image(path).pixels
+    return pixels if pixels.ndim == 3 else pixels[..., np.newaxis]
+
+
+def _levels(pixels: np.ndarray) -> float:
+    """The largest sample value of an integer picture's type (255, 65535)."""
+    return float(np.iinfo(pixels.dtype).max)
+
+
+def mortar_mask(shape: tuple[int, int]) -> np.ndarray:
+    """True on the mortar texels of the built-in bricks at this size (its joints, height 0)."""
+    from bumpkit.assets.bricks import bricks
+
+    return np.asarray(bricks(width=shape[1], height=shape[0]).height) == 0
+
+
+# --- pictures ----------------------------------------------------------------------------
+
+
+@check("image")
+def image(context: Context, name: str, *args: str) -> str:
+    """``image FILE size=WxH channels=N bits=B``: what the file holds (each key optional)."""
+    options = _options(args, {"size", "channels", "bits"})
+    pixels = _pixels(context, name)
+    h, w, c = pixels.shape
+    bits = 8 * pixels.dtype.itemsize if pixels.dtype.kind == "u" else f"float{8 * pixels.dtype.itemsize}"
+    found = f"{name}: {w}x{h}, {c} channel(s), {bits} bits"
+    if "size" in options:
+        assert f"{w}x{h}" == options["size"], found
+    if "channels" in options:
+        assert c == int(options["channels"]), found
+    if "bits" in options:
+        assert str(bits) == options["bits"], found
+    return found
+
+
+@check("the-bricks-colours")
+def the_bricks_colours(context: Context, name: str, within: str = "1") -> str:
+    """``the-bricks-colours FILE [MEAN]``: the file is the built-in bricks' colour map, its
+    mean difference per sample at most MEAN levels (a JPEG's loss)."""
+    from bumpkit.assets import builtin
+
+    pixels = _pixels(context, name)[..., :3].astype(np.float64)
+    expected = np.asarray(builtin("bricks").color, dtype=np.float64)[..., :3] * 255.0
+    assert pixels.shape == expected.shape, f"{name} is {pixels.shape}, the bricks {expected.shape}"
+    mean = float(np.abs(pixels - expected).mean())
+    found = f"{name} differs from the bricks' colour map by {mean:.2f} levels on average"
+    assert mean <= float(within), found
+    return found
+
+
+@check("mortar-lighter-than-bricks")
+def mortar_lighter_than_bricks(context: Context, name: str) -> str:
+    """``mortar-lighter-than-bricks PHOTO``: the Rec. 709 luminance of the bricks' mortar
+    texels is higher than that of the bricks, by at least a tenth of the range."""
+    pixels = _pixels(context, name)
+    luminance = pixels[..., :3].astype(np.float64) @ np.array(REC709) / _levels(pixels)
+    mortar = mortar_mask(luminance.shape)
+    on_mortar, on_bricks = float(luminance[mortar].mean()), float(luminance[~mortar].mean())
+    found = f"{name}: mean luminance {on_mortar * 255:.0f}/255 on the mortar, {on_bricks * 255:.0f}/255 on the bricks"
+    assert on_mortar - on_bricks > 0.1, found
+    return found
+
+
+@check("mortar-below-bricks")
+def mortar_below_bricks(context: Context, name: str, *bake_options: str) -> str:
+    """``mortar-below-bricks FILE [OPTIONS]``: on the built-in bricks' layout, the mortar
+    lies below the bricks. A one-channel FILE is a height map; any other is a normal map,
+    integrated back to heights with ``bumpkit bake height FILE OPTIONS``. The mean height
+    on the mortar must be below the mean on the bricks by at least a fifth of the height
+    range (the built-in bricks' own heights: 0 against about 0.8)."""
+    pixels = _pixels(context, name)
+    source = name
+    if pixels.shape[2] != 1:
+        with tempfile.TemporaryDirectory() as scratch:
+            out = Path(scratch) / "height.npy"
+            context.bumpkit("bake", "height", str(context.path(name)), "-o", str(out), *bake_options)
+            pixels = np.load(out)
+        pixels = pixels if pixels.ndim == 3 else pixels[..., np.newaxis]
+        source = f"bake height of {name}"
+    height = pixels[..., 0].astype(np.float64)
+    span = float(height.max() - height.min())
+    assert span > 0, f"{source} is flat"
+    height = (height - height.min()) / span
+    mortar = mortar_mask(height.shape)
+    on_mortar, on_bricks = float(height[mortar].mean()), float(height[~mortar].mean())
+    found = f"{source}: mean height {on_mortar:.2f} on the mortar, {on_bricks:.2f} on the bricks (0..1)"
+    assert on_bricks - on_mortar > 0.2, found
+    return found
+
+
+@check("green-flipped")
+def green_flipped(context: Context, name: str, other: str) -> str:
+    """``green-flipped A B``: A is B with its green channel inverted, red and blue the same,
+    each within one level."""
+    a, b = _pixels(context, name).astype(np.int64), _pixels(context, other).astype(np.int64)
+    assert a.shape == b.shape and a.dtype == b.dtype, f"{name} {a.shape} and {other} {b.shape} differ in shape"
+    top = int(_levels(_pixels(context, name)))
+    red_blue = int(np.abs(a[..., [0, 2]] - b[..., [0, 2]]).max())
+    green = int(np.abs(a[..., 1] - (top - b[..., 1])).max())
+    kept = int(np.abs(a[..., 1] - b[..., 1]).max())
+    found = (f"{name} against {other}: red and blue differ by at most {red_blue}, green from the inverted one by "
+             f"{green} (from the same one by {kept})")
+    assert red_blue <= 1 and green <= 1 and kept > 1, found
+    return found
+
+
+@check("same-pixels")
+def same_pixels(context: Context, name: str, other: str, within: str = "0") -> str:
+    """``same-pixels A B [LEVELS]``: A and B have the same samples, within LEVELS."""
+    a, b = _pixels(context, name), _pixels(context, other)
+    assert a.shape == b.shape, f"{name} is {a.shape}, {other} {b.shape}"
+    largest = float(np.abs(a.astype(np.float64) - b.astype(np.float64)).max())
+    found = f"{name} and {other} differ by at most {largest:g}"
+    assert largest <= float(within), found
+    return found
+
+
+def exr_pixel_types(path: Path) -> dict[str, str]:
+    """The channels of an OpenEXR file and how each is stored (``half``, ``float``, ``uint``),
+    from its header's ``channels`` attribute."""
+    data = path.read_bytes()
+    assert data[:4] == b"\x76\x2f\x31\x01", f"{path.name} is not an OpenEXR file"
+    at = data.index(b"channels\x00chlist\x00") + len(b"channels\x00chlist\x00")
+    (size,) = struct.unpack_from("<i", data, at)
+    listing, types = data[at + 4:at + 4 + size], {}
+    while listing and listing[0] != 0:
+        end = listing.index(b"\x00")
+        (kind,) = struct.unpack_from("<i", listing, end + 1)
+        types[listing[:end].decode()] = {0: "uint", 1: "half", 2: "float"}[kind]
+        listing = listing[end + 1 + 16:]
+    return types
+
+
+@check("signed-normals")
+def signed_normals(context: Context, name: str, stored: str) -> str:
+    """``signed-normals FILE half|float``: the file stores the signed normal, -1 to 1 with
+    negative values, unit length, its channels stored as ``half`` or ``float``."""
+    pixels = _pixels(context, name).astype(np.float64)
+    length = np.linalg.norm(pixels[..., :3], axis=-1)
+    types = exr_pixel_types(context.path(name))
+    found = (f"{name}: {', '.join(f'{c} {t}' for c, t in types.items())}; x, y, z from {pixels[..., :3].min():.3f} "
+             f"to {pixels[..., :3].max():.3f}, lengths off 1 by at most {np.abs(length - 1).max():.4f}")
+    assert set(types.values()) == {stored}, found
+    assert pixels[..., :3].min() < -0.2 and pixels[..., :3].max() <= 1.0 + 1e-6, found
+    assert np.abs(length - 1).max() < 2e-3, found  # a half float keeps 11 bits
+    return found
+
+
+@check("mip-chain")
+def mip_chain(context: Context, folder: str, base: str, levels: str) -> str:
+    """``mip-chain DIR BASE N``: DIR holds BASE_mip0.png ... BASE_mip<N-1>.png, each level half
+    the last's size; every level's RGB decodes to unit vectors that point along the mean
+    of level 0's normals over the texel's footprint, and its alpha is that mean's length
+    (Toksvig), 1 on level 0."""
+    names = sorted(p.name for p in context.path(folder).iterdir())
+    expected = sorted(f"{base}_mip{k}.png" for k in range(int(levels)))
+    assert names == expected, f"{folder} holds {names}"
+    first = _pixels(context, f"{folder}/{base}_mip0.png").astype(np.float64) / 255.0
+    vectors = first[..., :3] * 2.0 - 1.0
+    vectors /= np.linalg.norm(vectors, axis=-1, keepdims=True)
+    worst_direction = worst_length = 0.0
+    lengths = []
+    for k in range(int(levels)):
+        level = _pixels(context, f"{folder}/{base}_mip{k}.png").astype(np.float64) / 255.0
+        side = 2 ** k
+        h, w = first.shape[0] // side, first.shape[1] // side
+        assert level.shape == (h, w, 4), f"level {k} is {level.shape}, not {(h, w, 4)}"
+        mean = vectors.reshape(h, side, w, side, 3).mean(axis=(1, 3))
+        length = np.linalg.norm(mean, axis=-1)
+        decoded = level[..., :3] * 2.0 - 1.0
+        worst_direction = max(worst_direction, float(np.abs(decoded - mean / length[..., None]).max()))
+        worst_length = max(worst_length, float(np.abs(level[..., 3] - length).max()))
+        lengths.append(float(level[..., 3].mean()))
+    found = (f"{folder}: {levels} levels; directions off the footprint's mean by at most {worst_direction:.4f}, "
+             f"alpha off its length by at most {worst_length:.4f}; mean alpha from {lengths[0]:.3f} (level 0) to "
+             f"{lengths[-1]:.3f} (level {int(levels) - 1})")
+    assert worst_direction <= 2.5 / 255 and worst_length <= 2.5 / 255, found
+    assert lengths[0] == 1.0 and lengths[-1] < lengths[1] < 1.0, found
+    return found
+
+
+@check("files")
+def files(context: Context, folder: str, *names: str) -> str:
+    """``files DIR NAME...``: DIR holds these files and nothing else."""
+    held = sorted(p.name for p in context.path(folder).iterdir())
+    found = f"{folder} holds {', '.join(held) or 'nothing'}"
+    assert held == sorted(names), found
+    return found
+
+
+# --- what a recipe printed ---------------------------------------------------------------
+
+
+def _lines(text: str) -> list[str]:
+    return [line.rstrip() for line in text.splitlines() if line.strip()]
+
+
+@check("prints-above")
+def prints_above(context: Context) -> str:
+    """``prints-above``: the block shown above the claim is what the recipe before it
+    printed: each of its lines is a line of the output, in order (a line ``...`` stands
+    for any lines)."""
+    assert context.shown is not None, "no shown block between the recipe and the claim"
+    printed = _lines(context.output)
+    expected = _lines(context.shown)
+    pattern = "\n".join(".*" if line == "..." else re.escape(line) for line in expected)
+    pattern = pattern.replace("\n.*\n", "(?:\n.*)*\n")
+    found = f"printed:\n{chr(10).join(printed)}\nshown:\n{chr(10).join(expected)}"
+    assert re.search(f"(?m)^{pattern}$", "\n".join(printed)), found
+    return f"the {len(expected)} line(s) shown were printed"
+
+
+@check("prints")
+def prints(context: Context, *texts: str) -> str:
+    """``prints TEXT...``: the recipe's output has each TEXT in it."""
+    missing = [t for t in texts if t not in context.output]
+    assert not missing, f"{missing} not in what it printed:\n{context.output[-2000:]}"
+    return f"printed {', '.join(repr(t) for t in texts)}"
+
+
+__all__ = ["CHECKS", "check", "exr_pixel_types", "mortar_mask"]

@@ -1,0 +1,136 @@
+"""The checks the docs' claims name (tests/doc_claims.py) tell a true claim from a false
+one: each holds on the result its page describes and fails, with the values it measured,
+on the result a mistaken recipe gives (a check that cannot fail checks nothing)."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tests.doc_claims import CHECKS, exr_pixel_types, mortar_mask
+from tests.doc_examples import Context, bumpkit_shim
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="module")
+def wall(tmp_path_factory):
+    """The artist's guide's photo, baked the right way and inside out, in one folder."""
+    from bumpkit.assets import builtin
+    from bumpkit.io import write_picture
+
+    folder = tmp_path_factory.mktemp("claims")
+    context = Context(Path("page.md"), folder, bumpkit_shim(folder / "bin", ROOT / "src"), {})
+    write_picture(str(folder / "photo.jpg"), builtin("bricks").color)
+    bake = ("bake", "normal", "photo.jpg", "--clamp", "--method", "sobel", "--alpha", "none")
+    context.bumpkit(*bake, "-o", "right.png", "--invert-height")
+    context.bumpkit(*bake, "-o", "inside_out.png")
+    context.bumpkit(*bake, "-o", "right_down.png", "--invert-height", "--y", "down")
+    context.bumpkit("bake", "height", "inside_out.png", "-o", "inside_out_height.png", "--clamp", "--method", "sobel")
+    return context
+
+
+def run(context: Context, name: str, *args: str) -> str:
+    return CHECKS[name](context, *args)
+
+
+def fails(context: Context, name: str, *args: str) -> str:
+    with pytest.raises(AssertionError) as caught:
+        run(context, name, *args)
+    return str(caught.value)
+
+
+def test_the_mask_is_the_bricks_joints():
+    mask = mortar_mask((512, 512))
+    assert 0.12 < mask.mean() < 0.2  # the joints: about a sixth of the wall
+    assert mask[0].all() and not mask[32].all()  # row 0 runs along a bed joint, a course's middle does not
+
+
+def test_mortar_below_bricks_tells_an_inside_out_relief(wall):
+    assert re.fullmatch(r"bake height of right.png: mean height 0\.\d\d on the mortar, 0\.[5-9]\d on the bricks \(0..1\)",
+                        run(wall, "mortar-below-bricks", "right.png", "--clamp", "--method", "sobel"))
+    message = fails(wall, "mortar-below-bricks", "inside_out.png", "--clamp", "--method", "sobel")
+    on_mortar, on_bricks = map(float, re.findall(r"(\d\.\d\d) on the", message))
+    assert on_mortar > on_bricks  # the recipe without --invert-height: the mortar raised
+    assert "on the mortar" in fails(wall, "mortar-below-bricks", "inside_out_height.png")  # a height map read as it is
+    # a y-down map integrated as y-down holds, read as y-up it does not
+    run(wall, "mortar-below-bricks", "right_down.png", "--clamp", "--method", "sobel", "--y", "down")
+    with pytest.raises(AssertionError):
+        run(wall, "mortar-below-bricks", "right_down.png", "--clamp", "--method", "sobel", "--y", "up")
+
+
+def test_mortar_lighter_than_bricks(wall):
+    from bumpkit.io import load_image, write_png
+
+    assert "on the mortar" in run(wall, "mortar-lighter-than-bricks", "photo.jpg")
+    write_png(str(wall.path("negative.png")), 255 - load_image(wall.path("photo.jpg")).pixels)
+    assert "on the mortar" in fails(wall, "mortar-lighter-than-bricks", "negative.png")
+
+
+def test_image_and_colours(wall):
+    assert run(wall, "image", "right.png", "size=512x512", "channels=3", "bits=8") == \
+        "right.png: 512x512, 3 channel(s), 8 bits"
+    assert fails(wall, "image", "right.png", "channels=4") == "right.png: 512x512, 3 channel(s), 8 bits"
+    assert "size" in fails(wall, "image", "right.png", "depth=8")  # an unknown key is a mistake, not a pass
+    assert "was not written" in fails(wall, "image", "missing.png")
+    run(wall, "the-bricks-colours", "photo.jpg", "1")
+    assert "differs from the bricks' colour map" in fails(wall, "the-bricks-colours", "right.png", "1")
+
+
+def test_green_flipped_and_same_pixels(wall):
+    from bumpkit.io import load_image, write_png
+
+    run(wall, "green-flipped", "right_down.png", "right.png")
+    assert "from the same one by 0" in fails(wall, "green-flipped", "right.png", "right.png")
+    assert "red and blue differ" in fails(wall, "green-flipped", "inside_out.png", "right.png")
+    pixels = load_image(wall.path("right_down.png")).pixels
+    pixels[..., 1] = 255 - pixels[..., 1]
+    write_png(str(wall.path("flipped_back.png")), pixels)
+    assert run(wall, "same-pixels", "flipped_back.png", "right.png", "1").endswith("at most 1")
+    message = fails(wall, "same-pixels", "flipped_back.png", "inside_out.png", "1")
+    assert message.startswith("flipped_back.png and inside_out.png differ by at most ")
+    assert float(message.rsplit(" ", 1)[1]) > 100  # the slopes of an inside-out relief point the other way
+
+
+def test_signed_normals_in_an_exr(wall):
+    bake = ("bake", "normal", "photo.jpg", "--clamp", "--invert-height")
+    wall.bumpkit(*bake, "-o", "half.exr", "--half")
+    wall.bumpkit(*bake, "-o", "full.exr")
+    assert exr_pixel_types(wall.path("half.exr")) == dict.fromkeys("ABGR", "half")
+    assert exr_pixel_types(wall.path("full.exr")) == dict.fromkeys("ABGR", "float")
+    run(wall, "signed-normals", "half.exr", "half")
+    assert "A float, B float" in fails(wall, "signed-normals", "full.exr", "half")
+
+
+def test_a_mip_chain_and_a_folder(wall):
+    wall.bumpkit("bake", "mips", "right.png", "-o", "mips", "--toksvig")
+    wall.bumpkit("bake", "mips", "right.png", "-o", "plain")
+    assert "mean alpha from 1.000 (level 0)" in run(wall, "mip-chain", "mips", "right", "10")
+    assert "mips holds" in fails(wall, "mip-chain", "mips", "right", "9")
+    assert "level 0 is (512, 512, 3)" in fails(wall, "mip-chain", "plain", "right", "10")  # no lengths kept
+    names = [f"right_mip{k}.png" for k in range(10)]
+    run(wall, "files", "mips", *names)
+    assert fails(wall, "files", "mips", *names[:-1]).startswith("mips holds right_mip0.png")
+
+
+def test_what_a_recipe_printed(wall):
+    wall.output, wall.shown = "bake normal: 1 file(s) written\nnote: a\nnote: b\nlast\n", "bake normal: 1 file(s) written\n"
+    run(wall, "prints-above")
+    wall.shown = "note: a\n...\nlast\n"
+    run(wall, "prints-above")
+    wall.shown = "note: b\nnote: a\n"
+    assert "shown:\nnote: b" in fails(wall, "prints-above")
+    wall.shown = None
+    assert "no shown block" in fails(wall, "prints-above")
+    run(wall, "prints", "note: a", "last")
+    assert "['note: c'] not in" in fails(wall, "prints", "note: a", "note: c")
+    wall.output = ""
+
+
+def test_every_check_is_shown_failing_here():
+    """Each check of the registry is called in this module (by name, in a test above)."""
+    text = Path(__file__).read_text(encoding="utf-8")
+    assert [name for name in CHECKS if f'"{name}"' not in text] == []
