@@ -234,6 +234,67 @@ def mip_chain(context: Context, folder: str, base: str, levels: str) -> str:
     return found
 
 
+@check("blinn-offsets")
+def blinn_offsets(context: Context, name: str, normals: str, r: str = "smallest") -> str:
+    """``blinn-offsets BLINN NORMAL [smallest|chosen]``: BLINN holds Blinn's (b_u, b_v) in red
+    and green, decoded as the bake printed (``b = (2 c / 255 - 1) * R``), and
+    normalize(b_u, b_v, 1) is NORMAL's normal, within the two files' rounding (R/255 for b,
+    whose slope moves the normal as much at most, and 1/255 for the normal); R is the
+    smallest power of two that holds the largest offset, unless it was ``chosen``."""
+    assert r in ("smallest", "chosen"), r
+    power_of_two_of = r == "smallest"
+    printed = re.search(rf"{re.escape(name)}: b = \(2 c / 255 - 1\) \* ([0-9.]+)", context.output)
+    assert printed, f"the bake printed no decode for {name}:\n{context.output[-1000:]}"
+    scale = float(printed.group(1))
+    texels = _pixels(context, name).astype(np.float64)
+    offsets = (2.0 * texels[..., :2] / 255.0 - 1.0) * scale
+    vectors = np.concatenate([offsets, np.ones_like(offsets[..., :1])], axis=-1)
+    vectors /= np.linalg.norm(vectors, axis=-1, keepdims=True)
+    normal = _pixels(context, normals)[..., :3].astype(np.float64) / 255.0 * 2.0 - 1.0
+    largest = float(np.abs(vectors - normal).max())
+    bound = (scale + 1.5) / 255.0
+    peak = float(np.abs(offsets).max())
+    found = (f"{name} (R = {scale:g}, largest offset {peak:.2f}): normalize(b_u, b_v, 1) is {normals}'s normal "
+             f"within {largest * 255:.2f}/255 (bound {bound * 255:.2f}/255)")
+    assert largest <= bound, found
+    if not power_of_two_of:
+        return found
+    # R, unless chosen, is the smallest power of two that holds the largest offset
+    assert scale == 2.0 ** round(np.log2(scale)) and peak > scale / 2 - scale / 255, found
+    return found
+
+
+# The direction of a cube map texel (s, t in -1..1 across and down the face), face by
+# face in GL order: OpenGL 4.6 table 8.19 (major axis, then sc, tc), solved for r.
+_CUBE_FACES = {
+    "posx": lambda s, t: (1.0 + 0 * s, -t, -s), "negx": lambda s, t: (-1.0 + 0 * s, -t, s),
+    "posy": lambda s, t: (s, 1.0 + 0 * s, t), "negy": lambda s, t: (s, -1.0 + 0 * s, -t),
+    "posz": lambda s, t: (s, -t, 1.0 + 0 * s), "negz": lambda s, t: (-s, -t, -1.0 + 0 * s),
+}
+
+
+@check("normalisation-cube-map")
+def normalisation_cube_map(context: Context, folder: str, size: str) -> str:
+    """``normalisation-cube-map DIR N``: DIR holds the six N x N faces, posx ... negz, and
+    each texel encodes (0.5 v + 0.5) the unit vector v from the cube's centre through the
+    texel's centre, as OpenGL's face table lays the faces out, within 1/255."""
+    side = int(size)
+    held = sorted(p.name for p in context.path(folder).iterdir())
+    assert held == sorted(f"{face}.png" for face in _CUBE_FACES), f"{folder} holds {held}"
+    across = (np.arange(side) + 0.5) / side * 2.0 - 1.0
+    s, t = np.meshgrid(across, across)
+    largest = 0.0
+    for face, direction in _CUBE_FACES.items():
+        texels = _pixels(context, f"{folder}/{face}.png").astype(np.float64)
+        assert texels.shape == (side, side, 3), f"{face}.png is {texels.shape}"
+        expected = np.stack(direction(s, t), axis=-1)
+        expected /= np.linalg.norm(expected, axis=-1, keepdims=True)
+        largest = max(largest, float(np.abs(texels / 255.0 * 2.0 - 1.0 - expected).max()))
+    found = f"{folder}: six {side}x{side} faces, each texel its direction within {largest * 255:.2f}/255"
+    assert largest <= 1.01 / 255.0, found
+    return found
+
+
 @check("files")
 def files(context: Context, folder: str, *names: str) -> str:
     """``files DIR NAME...``: DIR holds these files and nothing else."""
@@ -271,6 +332,14 @@ def prints(context: Context, *texts: str) -> str:
     missing = [t for t in texts if t not in context.output]
     assert not missing, f"{missing} not in what it printed:\n{context.output[-2000:]}"
     return f"printed {', '.join(repr(t) for t in texts)}"
+
+
+@check("prints-no")
+def prints_no(context: Context, *texts: str) -> str:
+    """``prints-no TEXT...``: the recipe's output has none of the TEXTs in it."""
+    there = [t for t in texts if t in context.output]
+    assert not there, f"{there} in what it printed:\n{context.output[-2000:]}"
+    return f"printed no {', '.join(repr(t) for t in texts)}"
 
 
 __all__ = ["CHECKS", "check", "exr_pixel_types", "mortar_mask"]

@@ -116,6 +116,39 @@ def test_a_mip_chain_and_a_folder(wall):
     assert fails(wall, "files", "mips", *names[:-1]).startswith("mips holds right_mip0.png")
 
 
+def test_blinn_offsets_are_the_normal_maps_slopes(wall):
+    done = wall.bumpkit("bake", "blinn", "photo.jpg", "-o", "blinn.png", "--clamp", "--method", "sobel",
+                        "--invert-height")
+    wall.output = done.stdout + done.stderr
+    assert "(R = " in run(wall, "blinn-offsets", "blinn.png", "right.png")
+    assert "bound" in fails(wall, "blinn-offsets", "blinn.png", "inside_out.png")
+    done = wall.bumpkit("bake", "blinn", "photo.jpg", "-o", "blinn32.png", "--clamp", "--method", "sobel",
+                        "--invert-height", "--offset-range", "32")
+    wall.output = done.stdout + done.stderr
+    assert "(R = 32, " in run(wall, "blinn-offsets", "blinn32.png", "right.png", "chosen")
+    assert "(R = 32, " in fails(wall, "blinn-offsets", "blinn32.png", "right.png")  # not the smallest power of two
+    wall.output = wall.output.replace("blinn32.png: b =", "other.png: b =")
+    assert "printed no decode for blinn32.png" in fails(wall, "blinn-offsets", "blinn32.png", "right.png", "chosen")
+    wall.output = ""
+
+
+def test_a_normalisation_cube_map(wall):
+    from bumpkit.io import load_image, write_png
+
+    wall.bumpkit("bake", "cubemap", "--size", "16", "-o", "cube")
+    assert run(wall, "normalisation-cube-map", "cube", "16").startswith("cube: six 16x16 faces")
+    assert "posx.png is (16, 16, 3)" in fails(wall, "normalisation-cube-map", "cube", "32")
+    faces = {f: load_image(wall.path(f"cube/{f}.png")).pixels for f in ("posx", "negx", "posy", "negy", "posz", "negz")}
+    wall.path("swapped").mkdir()
+    for face, pixels in faces.items():  # +Y and -Y swapped, or a face upside down: not the cube map
+        other = {"posy": "negy", "negy": "posy"}.get(face, face)
+        write_png(str(wall.path(f"swapped/{face}.png")), faces[other])
+    assert "each texel its direction within" in fails(wall, "normalisation-cube-map", "swapped", "16")
+    write_png(str(wall.path("swapped/posy.png")), faces["posy"][::-1])
+    write_png(str(wall.path("swapped/negy.png")), faces["negy"])
+    assert "each texel its direction within" in fails(wall, "normalisation-cube-map", "swapped", "16")
+
+
 def test_what_a_recipe_printed(wall):
     wall.output, wall.shown = "bake normal: 1 file(s) written\nnote: a\nnote: b\nlast\n", "bake normal: 1 file(s) written\n"
     run(wall, "prints-above")
@@ -127,6 +160,8 @@ def test_what_a_recipe_printed(wall):
     assert "no shown block" in fails(wall, "prints-above")
     run(wall, "prints", "note: a", "last")
     assert "['note: c'] not in" in fails(wall, "prints", "note: a", "note: c")
+    run(wall, "prints-no", "note: c", "error")
+    assert "['note: b'] in" in fails(wall, "prints-no", "note: c", "note: b")
     wall.output = ""
 
 
