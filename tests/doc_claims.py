@@ -304,6 +304,76 @@ def files(context: Context, folder: str, *names: str) -> str:
     return found
 
 
+# --- the notebook's values ---------------------------------------------------------------
+
+
+def _value(context: Context, name: str):
+    assert name in context.namespace, f"the page's Python defines no {name!r}"
+    return context.namespace[name]
+
+
+@check("array")
+def array(context: Context, name: str, *args: str) -> str:
+    """``array NAME shape=H,W,C dtype=D type=CLASS``: the notebook's NAME (each key optional)."""
+    options = _options(args, {"shape", "dtype", "type"})
+    value = _value(context, name)
+    shape = ",".join(str(n) for n in np.shape(value))
+    found = f"{name}: a {type(value).__name__} of shape ({shape}), {np.asarray(value).dtype}"
+    if "shape" in options:
+        assert shape == options["shape"], found
+    if "dtype" in options:
+        assert str(np.asarray(value).dtype) == options["dtype"], found
+    if "type" in options:
+        assert type(value).__name__ == options["type"], found
+    return found
+
+
+@check("renders-as")
+def renders_as(context: Context, name: str, *render_options: str) -> str:
+    """``renders-as NAME OPTIONS``: the notebook's picture NAME is, sample for sample, the
+    PNG that ``bumpkit render OPTIONS -o OUT.png`` writes."""
+    from bumpkit.io import load_image
+
+    value = np.asarray(_value(context, name))
+    with tempfile.TemporaryDirectory() as scratch:
+        out = Path(scratch) / "render.png"
+        context.bumpkit("render", *render_options, "-o", str(out))
+        written = load_image(out).pixels
+    assert value.shape == written.shape, f"{name} is {value.shape}, bumpkit render writes {written.shape}"
+    largest = int(np.abs(value.astype(np.int64) - written).max())
+    found = f"{name} and bumpkit render {' '.join(render_options)}: the largest difference is {largest}/255"
+    assert largest == 0, found
+    return found
+
+
+@check("scene-file-above")
+def scene_file_above(context: Context, *render_options: str) -> str:
+    """``scene-file-above OPTIONS``: the TOML block shown above the claim, saved as a scene
+    file, draws with ``bumpkit render --scene`` what ``bumpkit render OPTIONS`` draws, and
+    not what its preset alone draws (so its keys are read)."""
+    import tomllib
+
+    from bumpkit.io import load_image
+
+    assert context.shown is not None, "no TOML block above the claim"
+    preset = tomllib.loads(context.shown)["preset"]
+    size = ("--size", "320x240")
+    with tempfile.TemporaryDirectory() as scratch:
+        folder = Path(scratch)
+        (folder / "scene.toml").write_text(context.shown, encoding="utf-8")
+        drawn = {}
+        for label, options in (("file", ("--scene", str(folder / "scene.toml"))), ("options", render_options),
+                               ("preset", ("--preset", preset))):
+            context.bumpkit("render", *options, *size, "-o", str(folder / f"{label}.png"))
+            drawn[label] = load_image(folder / f"{label}.png").pixels.astype(np.int64)
+    same = int(np.abs(drawn["file"] - drawn["options"]).max())
+    changed = float((drawn["file"] != drawn["preset"]).any(axis=-1).mean())
+    found = (f"the scene file and bumpkit render {' '.join(render_options)} differ by at most {same}/255; "
+             f"{changed:.1%} of the pixels differ from --preset {preset} alone")
+    assert same == 0 and changed > 0.01, found
+    return found
+
+
 # --- what a recipe printed ---------------------------------------------------------------
 
 

@@ -149,6 +149,36 @@ def test_a_normalisation_cube_map(wall):
     assert "each texel its direction within" in fails(wall, "normalisation-cube-map", "swapped", "16")
 
 
+def test_the_notebooks_values_and_renders(wall):
+    from bumpkit.io import load_image
+
+    wall.bumpkit("render", "--preset", "normal-map", "--size", "64x48", "-o", "drawn.png")
+    wall.namespace["image"] = load_image(wall.path("drawn.png")).pixels
+    assert run(wall, "array", "image", "shape=48,64,4", "dtype=uint8", "type=ndarray") == \
+        "image: a ndarray of shape (48,64,4), uint8"
+    assert fails(wall, "array", "image", "shape=480,640,4").startswith("image: a ndarray")
+    assert fails(wall, "array", "image", "type=Picture").startswith("image: a ndarray")
+    assert "defines no 'picture'" in fails(wall, "array", "picture")
+    assert run(wall, "renders-as", "image", "--preset", "normal-map", "--size", "64x48").endswith("is 0/255")
+    assert "the largest difference is" in fails(wall, "renders-as", "image", "--preset", "phong", "--size", "64x48")
+    assert "bumpkit render writes (24, 32, 4)" in fails(wall, "renders-as", "image", "--preset", "normal-map",
+                                                         "--size", "32x24")
+    wall.namespace.clear()
+
+
+def test_a_scene_file(wall):
+    wall.shown = 'preset = "normal-map"\nmaterial = "bricks"\n[params]\nnormal_scale = 2.0\n'
+    assert "0/255" in run(wall, "scene-file-above", "--preset", "normal-map", "--material", "bricks", "--set",
+                          "normal_scale=2")
+    assert "differ by at most" in fails(wall, "scene-file-above", "--preset", "normal-map", "--material", "bricks")
+    wall.shown = 'preset = "normal-map"\nmaterial = "bricks"\n'  # the same as the preset: its keys show nothing
+    assert "of the pixels differ from --preset normal-map alone" in fails(wall, "scene-file-above", "--preset",
+                                                                          "normal-map")
+    wall.shown = 'preset = "normal-map"\n[params]\ndepth_write = true\n'  # the example commands.md had
+    assert "has no parameter 'depth_write'" in fails(wall, "scene-file-above", "--preset", "normal-map")
+    wall.shown = None
+
+
 def test_what_a_recipe_printed(wall):
     wall.output, wall.shown = "bake normal: 1 file(s) written\nnote: a\nnote: b\nlast\n", "bake normal: 1 file(s) written\n"
     run(wall, "prints-above")
