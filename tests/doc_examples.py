@@ -19,7 +19,8 @@ output, the notebook's namespace); a claim that does not hold fails the page lik
 command that fails. :func:`recipe_problems` is the other half: every block that looks
 like a recipe (a ``console`` block, ``$ `` or ``>>> `` prompts, a ``bumpkit ...`` line, an
 unknown language) must be one that runs, and a shown block right after a run one (its
-output) must be checked by a claim, unless a reasoned skip entry says why not.
+output) or a file to save (``toml``) must be checked by a claim right after it, unless a
+reasoned skip entry says why not.
 """
 
 from __future__ import annotations
@@ -39,6 +40,8 @@ from pathlib import Path
 RUN = ("python", "sh")
 SHOWN = ("text", "glsl", "toml", "json", "")
 """Languages shown as they are: output, formulas, shader lines, file contents, trees."""
+FILES = ("toml",)
+"""Shown languages whose blocks are files to save (scene files): each needs a claim."""
 _OPEN = re.compile(r"^(?P<indent>[ \t]*)(?P<fence>```+|~~~+)[ \t]*(?P<info>[^\s`]*)")
 _CLAIM = re.compile(r"^[ \t]*<!--[ \t]*claim:(?P<text>.*?)-->[ \t]*$")
 _COMMAND = re.compile(r"^\s*(\$ |>>> |bumpkit [a-z])")
@@ -144,12 +147,14 @@ def recipe_problems(page: str, markdown: str, skips: list[Skip]) -> list[str]:
         elif looks_like_a_recipe(block):
             problems.append(f"{where} that looks like a recipe but does not run (make it sh or python, "
                             f"or add a reasoned skip)")
-        elif after_run:
+        elif after_run or block.language in FILES:
             following = items[index + 1:]
             until_next = following[:next((k for k, it in enumerate(following) if isinstance(it, Block)),
                                          len(following))]
             if not until_next:
-                problems.append(f"{where} shows the output of the recipe above it, and no claim checks it")
+                what = "is a file a reader would save" if block.language in FILES else \
+                    "shows the output of the recipe above it"
+                problems.append(f"{where} {what}, and no claim checks it")
     return problems
 
 
@@ -263,5 +268,5 @@ def run_page(page: Path, folder: Path, env: dict[str, str], *, timeout: float = 
     return checked
 
 
-__all__ = ["RUN", "SHOWN", "Block", "Check", "Checked", "Claim", "Context", "Skip", "bumpkit_shim", "claims",
+__all__ = ["FILES", "RUN", "SHOWN", "Block", "Check", "Checked", "Claim", "Context", "Skip", "bumpkit_shim", "claims",
            "code_blocks", "looks_like_a_recipe", "page_items", "recipe_problems", "run_page", "runnable"]

@@ -148,6 +148,8 @@ def test_a_claim_that_does_not_hold_fails_the_page(tmp_path, claim, message):
     ("```sh\necho hi\n```\n\nIt prints:\n\n```text\nhi\n```\n", "p.md:7: a text block shows the output of the recipe"),
     ("```sh\necho hi\n```\n\n```text\nhi\n```\n<!-- claim: prints hi -->\n", None),
     ("```glsl\nfc = vec4(1.0);\n```\n\n```text\nn = 2 t - 1\n```\n", None),
+    ("```toml\npreset = \"phong\"\n```\n", "p.md:1: a toml block is a file a reader would save, and no claim"),
+    ("```toml\npreset = \"phong\"\n```\n<!-- claim: scene-file-above --preset phong -->\n", None),
 ])
 def test_recipes_that_do_not_run_are_found(page, problem):
     found = recipe_problems("p.md", page, [])
