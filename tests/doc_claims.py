@@ -304,6 +304,91 @@ def files(context: Context, folder: str, *names: str) -> str:
     return found
 
 
+def _find(sheet: np.ndarray, picture: np.ndarray) -> list[tuple[int, int]]:
+    """Every (x, y) at which ``picture`` lies in ``sheet``, sample for sample."""
+    h, w = picture.shape[:2]
+    places = []
+    for y in range(sheet.shape[0] - h + 1):
+        rows = np.lib.stride_tricks.sliding_window_view(sheet[y], (w, sheet.shape[2]))[:, 0]
+        for x in np.flatnonzero((rows == picture[0]).all(axis=(1, 2))):
+            if np.array_equal(sheet[y:y + h, x:x + w], picture):
+                places.append((int(x), y))
+    return places
+
+
+@check("side-by-side")
+def side_by_side(context: Context, name: str, left: str, right: str, size: str, *render_options: str) -> str:
+    """``side-by-side SHEET LEFT RIGHT WxH [OPTIONS]``: SHEET holds the picture of preset LEFT
+    on the left and of preset RIGHT on the right, each as ``bumpkit render --preset P --size
+    WxH OPTIONS`` draws it (over a white background: the sheet has no alpha), side by side."""
+    from bumpkit.io import load_image
+
+    sheet = _pixels(context, name)
+    places = {}
+    with tempfile.TemporaryDirectory() as scratch:
+        for preset in (left, right):
+            out = Path(scratch) / f"{preset}.png"
+            context.bumpkit("render", "--preset", preset, "--size", size, *render_options, "-o", str(out))
+            rgba = load_image(out).pixels.astype(np.float32)
+            alpha = rgba[..., 3:4] / 255.0
+            flat = np.round(rgba[..., :3] * alpha + 255.0 * (1.0 - alpha)).astype(np.uint8)
+            places[preset] = _find(sheet, flat)
+    found = f"{name} ({sheet.shape[1]}x{sheet.shape[0]}): {left} at {places[left]}, {right} at {places[right]}"
+    assert len(places[left]) == 1 and len(places[right]) == 1, found
+    (lx, ly), (rx, ry) = places[left][0], places[right][0]
+    assert ly == ry and lx + int(size.split("x")[0]) <= rx, found
+    return found
+
+
+@check("animation")
+def animation(context: Context, name: str, *args: str) -> str:
+    """``animation GIF size=WxH seconds=S``: a GIF whose frames' delays add up to S seconds,
+    with more than one distinct frame (each key optional)."""
+    from PIL import Image, ImageSequence
+
+    options = _options(args, {"size", "seconds"})
+    with Image.open(context.path(name)) as gif:
+        assert gif.format == "GIF", f"{name} is {gif.format}"
+        frames = [(np.asarray(f.convert("RGB")).tobytes(), f.info.get("duration", 0)) for f in ImageSequence.Iterator(gif)]
+        w, h = gif.size
+    total = sum(d for _, d in frames) / 1000.0
+    distinct = len({f for f, _ in frames})
+    found = f"{name}: {w}x{h}, {len(frames)} frames ({distinct} distinct), {total:g} s"
+    assert distinct > 1, found
+    if "size" in options:
+        assert f"{w}x{h}" == options["size"], found
+    if "seconds" in options:
+        assert total == float(options["seconds"]), found
+    return found
+
+
+@check("explains-pixel")
+def explains_pixel(context: Context, folder: str, *render_options: str) -> str:
+    """``explains-pixel DIR OPTIONS``: DIR holds explain.json and the figures it lists
+    (frame.png and shading.png, march.png for the parallax family), nothing else; the
+    pixel it explains is the pixel ``bumpkit render OPTIONS`` draws there, at the frame
+    size it names, and its ambient, diffuse and specular terms add up to it within 2/255."""
+    import json
+
+    from bumpkit.io import load_image
+
+    explained = json.loads(context.path(f"{folder}/explain.json").read_text(encoding="utf-8"))
+    held = sorted(p.name for p in context.path(folder).iterdir())
+    figures = {"explain.json", "frame.png", "shading.png"} | ({"march.png"} if explained["family"] == "parallax" else set())
+    x, y = explained["pixel"]
+    width, height = explained["size"]
+    with tempfile.TemporaryDirectory() as scratch:
+        out = Path(scratch) / "frame.png"
+        context.bumpkit("render", *render_options, "--size", f"{width}x{height}", "-o", str(out))
+        drawn = [int(v) for v in load_image(out).pixels[y, x]]
+    picture = explained["picture"]
+    found = (f"{folder}: {explained['technique']} at {x},{y}: explained {picture['rgba8']}, drawn {drawn}, the terms "
+             f"add up to it within {picture['terms_sum_difference_levels']}/255; files {', '.join(held)}")
+    assert held == sorted(explained["files"]) and figures <= set(held), found
+    assert picture["rgba8"] == drawn and picture["terms_sum_difference_levels"] <= 2, found
+    return found
+
+
 # --- the notebook's values ---------------------------------------------------------------
 
 

@@ -44,7 +44,9 @@ FILES = ("toml",)
 """Shown languages whose blocks are files to save (scene files): each needs a claim."""
 _OPEN = re.compile(r"^(?P<indent>[ \t]*)(?P<fence>```+|~~~+)[ \t]*(?P<info>[^\s`]*)")
 _CLAIM = re.compile(r"^[ \t]*<!--[ \t]*claim:(?P<text>.*?)-->[ \t]*$")
-_COMMAND = re.compile(r"^\s*(\$ |>>> |bumpkit [a-z])")
+_COMMAND = re.compile(r"^\s*(\$ |>>> |([A-Z_]+=\S* )*bumpkit [a-z])")
+_INDENTED = re.compile(r"^(    |\t)")
+_LIST_ITEM = re.compile(r"^([*+-]|\d+[.)])\s")  # what follows it indented is the item's own text
 
 
 @dataclass(frozen=True)
@@ -106,6 +108,36 @@ def runnable(markdown: str) -> list[Block]:
     return [b for b in code_blocks(markdown) if b.language in RUN]
 
 
+def indented_blocks(markdown: str) -> list[Block]:
+    """Markdown's other code blocks: lines indented by four spaces after a blank line that
+    follows unindented text other than a list item (outside fenced blocks), language
+    ``indented``. They never run."""
+    blocks, lines, fence, i = [], markdown.splitlines(), None, 0
+    while i < len(lines):
+        m = _OPEN.match(lines[i])
+        if m and (fence is None or lines[i].strip().startswith(fence)):
+            fence = m.group("fence") if fence is None else None
+            i += 1
+            continue
+        before = next((lines[k] for k in range(i - 2, -1, -1) if lines[k].strip()), "")
+        if (fence is None and _INDENTED.match(lines[i]) and lines[i].strip() and i and not lines[i - 1].strip()
+                and not _INDENTED.match(before) and not before.startswith(" ") and not _LIST_ITEM.match(before)):
+            j = i
+            while j < len(lines) and (_INDENTED.match(lines[j]) or not lines[j].strip()):
+                j += 1
+            body = [line[4:] if line.startswith("    ") else line.lstrip("\t") for line in lines[i:j]]
+            blocks.append(Block("indented", "\n".join(body).rstrip("\n") + "\n", i + 1))
+            i = j
+            continue
+        i += 1
+    return blocks
+
+
+def _concrete(line: str) -> bool:
+    """A command to type as it is, not a synopsis (``[--option]``, ``...``)."""
+    return bool(_COMMAND.match(line)) and "[" not in line and "..." not in line
+
+
 # --- which blocks must run ---------------------------------------------------------------
 
 
@@ -155,6 +187,10 @@ def recipe_problems(page: str, markdown: str, skips: list[Skip]) -> list[str]:
                 what = "is a file a reader would save" if block.language in FILES else \
                     "shows the output of the recipe above it"
                 problems.append(f"{where} {what}, and no claim checks it")
+    for block in indented_blocks(markdown):
+        if any(_concrete(line) for line in block.code.splitlines()) and not any(s.matches(page, block) for s in skips):
+            problems.append(f"{page}:{block.line}: an indented block with a command that does not run (make it a "
+                            f"fenced sh block, or add a reasoned skip)")
     return problems
 
 
@@ -269,4 +305,4 @@ def run_page(page: Path, folder: Path, env: dict[str, str], *, timeout: float = 
 
 
 __all__ = ["FILES", "RUN", "SHOWN", "Block", "Check", "Checked", "Claim", "Context", "Skip", "bumpkit_shim", "claims",
-           "code_blocks", "looks_like_a_recipe", "page_items", "recipe_problems", "run_page", "runnable"]
+           "code_blocks", "indented_blocks", "looks_like_a_recipe", "page_items", "recipe_problems", "run_page", "runnable"]

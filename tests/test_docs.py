@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 from bumpkit.docs_build.sections import headings, lecture_sections, section_numbers, slugify
-from tests.doc_examples import Skip, bumpkit_shim, claims, code_blocks, recipe_problems, run_page, runnable
+from tests.doc_examples import Skip, bumpkit_shim, claims, code_blocks, indented_blocks, recipe_problems, run_page, runnable
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
@@ -157,6 +157,17 @@ NOT_RUN = [
          "being rewritten with that output generated from check (issue 24, item 6), not edited here"),
     Skip("guides/student.md", " phase t  PSNR (dB)  max error  differing  result",
          "the output of the check in the sh block above it; generated from check by its rewrite (issue 24, item 6)"),
+    Skip("reference/commands.md", "bumpkit demo [--output-dir DIR] [--size WxH] [--fps N]",
+         "the synopsis of every command; its one line without options, `bumpkit info`, is a synopsis line too "
+         "(tests/gl/test_context.py runs it)"),
+    Skip("reference/homework.md", "bumpkit homework init hw && cd hw   # ggsample09.vert/.frag, color.tga, height.tga",
+         "a summary of homework mode: `check --watch` runs until Ctrl-C, `check` of the shipped shader exits 1, "
+         "`grade` needs a class's submissions; guides/student.md runs init, run and check"),
+    Skip("reference/meshes.md", "bumpkit render --mesh wall.glb --technique pom --height bricks_height.png",
+         "wall.glb and bricks_height.png stand for the reader's own model and map; no such files here"),
+    Skip("reference/benchmarks.md",
+         "BUMPKIT_EGL_DEVICE=0 bumpkit bench          # pick the GPU by EGL device index on multi-GPU machines",
+         "bench and atlas take minutes, and the variable only matters on a machine with several GPUs"),
 ]
 
 
@@ -168,7 +179,7 @@ def test_every_recipe_runs():
     for page in PAGES + [ROOT / "README.md"]:
         name, text = page.relative_to(DOCS if DOCS in page.parents else ROOT).as_posix(), page.read_text(encoding="utf-8")
         problems += recipe_problems(name, text, NOT_RUN)
-        used |= {s for s in NOT_RUN for b in code_blocks(text) if s.matches(name, b)}
+        used |= {s for s in NOT_RUN for b in code_blocks(text) + indented_blocks(text) if s.matches(name, b)}
     assert problems == []
     assert [s for s in NOT_RUN if s not in used] == []  # a skip whose block is gone goes too
     assert all(len(s.reason) > 40 for s in NOT_RUN)

@@ -179,6 +179,35 @@ def test_a_scene_file(wall):
     wall.shown = None
 
 
+def test_a_comparison_sheet(wall):
+    wall.bumpkit("compare", "gouraud-vs-phong", "--size", "96x72", "-o", "sheet.png")
+    found = run(wall, "side-by-side", "sheet.png", "gouraud-low", "gouraud-vs-phong", "96x72")
+    assert found.startswith("sheet.png (") and "gouraud-low at [(" in found
+    assert "gouraud-vs-phong at [(" in fails(wall, "side-by-side", "sheet.png", "gouraud-vs-phong", "gouraud-low", "96x72")
+    assert "phong at []" in fails(wall, "side-by-side", "sheet.png", "gouraud-low", "phong", "96x72")
+
+
+def test_an_animation(wall):
+    from PIL import Image
+
+    wall.bumpkit("render", "--preset", "flames", "--animate", "flames.gif", "--size", "48x36", "--fps", "10")
+    assert run(wall, "animation", "flames.gif", "size=48x36", "seconds=5").endswith(", 5 s")
+    assert fails(wall, "animation", "flames.gif", "seconds=4").endswith(", 5 s")
+    assert fails(wall, "animation", "flames.gif", "size=640x480").startswith("flames.gif: 48x36")
+    still = [Image.new("RGB", (8, 8), (200, 10, 10)) for _ in range(3)]
+    still[0].save(wall.path("still.gif"), save_all=True, append_images=still[1:], duration=100)
+    assert "(1 distinct)" in fails(wall, "animation", "still.gif")
+
+
+def test_an_explained_pixel(wall):
+    wall.bumpkit("explain", "ggsample09-bump", "--pixel", "30,20", "--size", "64x48", "--time", "0.2", "-o", "pixel")
+    found = run(wall, "explains-pixel", "pixel", "--preset", "ggsample09-bump", "--time", "0.2")
+    assert found.startswith("pixel: ggsample09-bump at 30,20: explained [")
+    assert ", drawn [" in fails(wall, "explains-pixel", "pixel", "--preset", "ggsample09-bump", "--time", "0.45")
+    wall.path("pixel/notes.txt").write_text("mine\n")
+    assert "notes.txt" in fails(wall, "explains-pixel", "pixel", "--preset", "ggsample09-bump", "--time", "0.2")
+
+
 def test_what_a_recipe_printed(wall):
     wall.output, wall.shown = "bake normal: 1 file(s) written\nnote: a\nnote: b\nlast\n", "bake normal: 1 file(s) written\n"
     run(wall, "prints-above")

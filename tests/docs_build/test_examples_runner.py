@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.doc_examples import Skip, bumpkit_shim, claims, code_blocks, recipe_problems, run_page, runnable
+from tests.doc_examples import Skip, bumpkit_shim, claims, code_blocks, indented_blocks, recipe_problems, run_page, runnable
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -165,3 +165,16 @@ def test_a_skip_excuses_one_block_by_its_first_line():
     assert recipe_problems("p.md", page, skips) == [
         "p.md:5: a console block that looks like a recipe but does not run (make it sh or python, or add a reasoned skip)"]
     assert recipe_problems("q.md", page, skips)[0].startswith("q.md:1:")
+
+
+def test_indented_commands_must_run_too():
+    page = ("# A\n\nSynopsis:\n\n    bumpkit bake normal HEIGHT -o OUT [--clamp]\n    bumpkit render ... --size WxH\n\n"
+            "For example:\n\n    bumpkit render --preset phong -o phong.png\n    X=1 bumpkit info\n\n"
+            "* a list item\n\n    continued, with bumpkit render -o x.png in it\n\n"
+            "```text\nbefore\n\n    indented inside a fence\n```\n")
+    blocks = indented_blocks(page)
+    assert [(b.line, b.code.splitlines()[0]) for b in blocks] == [
+        (5, "bumpkit bake normal HEIGHT -o OUT [--clamp]"), (10, "bumpkit render --preset phong -o phong.png")]
+    assert recipe_problems("p.md", page, []) == [
+        "p.md:10: an indented block with a command that does not run (make it a fenced sh block, or add a reasoned skip)"]
+    assert recipe_problems("p.md", page, [Skip("p.md", "bumpkit render --preset phong -o phong.png", "a reason")]) == []
