@@ -143,6 +143,26 @@ def mortar_below_bricks(context: Context, name: str, *bake_options: str) -> str:
     return found
 
 
+@check("alpha-is-height")
+def alpha_is_height(context: Context, name: str, source: str, inverted: str = "") -> str:
+    """``alpha-is-height MAP SOURCE [inverted]``: MAP's alpha is SOURCE read as a height the
+    way ``bake`` reads it (its Rec. 709 luminance, 0..1), turned over with ``inverted``,
+    within 1/255."""
+    from bumpkit.io import read_height
+
+    assert inverted in ("", "inverted"), inverted
+    pixels = _pixels(context, name)
+    assert pixels.shape[2] == 4, f"{name} has {pixels.shape[2]} channels, no alpha"
+    alpha = pixels[..., 3].astype(np.float64)
+    alpha = alpha / _levels(pixels) if pixels.dtype.kind == "u" else alpha
+    height = read_height(context.path(source)).astype(np.float64)
+    expected = 1.0 - height if inverted else height
+    largest = float(np.abs(alpha - expected).max())
+    found = f"{name}'s alpha is {source}'s height{' turned over' if inverted else ''} within {largest * 255:.2f}/255"
+    assert largest <= 1.0 / 255.0, found
+    return found
+
+
 @check("green-flipped")
 def green_flipped(context: Context, name: str, other: str) -> str:
     """``green-flipped A B``: A is B with its green channel inverted, red and blue the same,

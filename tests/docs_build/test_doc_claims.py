@@ -102,6 +102,9 @@ def test_signed_normals_in_an_exr(wall):
     assert exr_pixel_types(wall.path("half.exr")) == dict.fromkeys("ABGR", "half")
     assert exr_pixel_types(wall.path("full.exr")) == dict.fromkeys("ABGR", "float")
     run(wall, "signed-normals", "half.exr", "half")
+    assert run(wall, "alpha-is-height", "half.exr", "photo.jpg", "inverted").startswith("half.exr's alpha is photo.jpg's")
+    assert "turned" not in fails(wall, "alpha-is-height", "half.exr", "photo.jpg")
+    assert "no alpha" in fails(wall, "alpha-is-height", "right.png", "photo.jpg")
     assert "A float, B float" in fails(wall, "signed-normals", "full.exr", "half")
 
 
