@@ -36,9 +36,10 @@ def check(name: str) -> Callable[[Check], Check]:
 
 def _options(args: tuple[str, ...], allowed: set[str]) -> dict[str, str]:
     """``key=value`` arguments of a claim, only the ``allowed`` keys."""
+    problem = f"arguments {args} (expected key=value with keys {sorted(allowed)})"
+    assert all("=" in a for a in args), problem
     options = dict(a.split("=", 1) for a in args)
-    assert set(options) <= allowed and all("=" in a for a in args), \
-        f"arguments {args} (expected key=value with keys {sorted(allowed)})"
+    assert set(options) <= allowed, problem
     return options
 
 

@@ -108,6 +108,9 @@ def runnable(markdown: str) -> list[Block]:
     return [b for b in code_blocks(markdown) if b.language in RUN]
 
 
+# --- which blocks must run ---------------------------------------------------------------
+
+
 def indented_blocks(markdown: str) -> list[Block]:
     """Markdown's other code blocks: lines indented by four spaces after a blank line that
     follows unindented text other than a list item (outside fenced blocks), language
@@ -138,9 +141,6 @@ def _concrete(line: str) -> bool:
     return bool(_COMMAND.match(line)) and "[" not in line and "..." not in line
 
 
-# --- which blocks must run ---------------------------------------------------------------
-
-
 def looks_like_a_recipe(block: Block) -> bool:
     """A block a reader would type: a shell or Python session, or a ``bumpkit`` command."""
     return block.language in ("console", "shell-session", "pycon") or any(
@@ -160,9 +160,10 @@ class Skip:
 
 
 def recipe_problems(page: str, markdown: str, skips: list[Skip]) -> list[str]:
-    """What keeps a page's recipes from being tests: a block that looks like a recipe but
-    does not run, a block in a language neither run nor known to be shown, a recipe's
-    shown output that no claim checks. ``skips`` may excuse a block (by its first line)."""
+    """What keeps a page's recipes from being tests: a fenced block that looks like a recipe
+    but does not run, a block in a language neither run nor known to be shown, a recipe's
+    shown output or a file to save that no claim checks, an indented block with a command
+    to type as it is (not a synopsis). ``skips`` may excuse a block (by its first line)."""
     problems = []
     items = page_items(markdown)
     previous_block: Block | None = None
@@ -278,6 +279,8 @@ def run_page(page: Path, folder: Path, env: dict[str, str], *, timeout: float = 
                 found = checks[item.check](context, *item.args)
             except AssertionError as exc:
                 raise AssertionError(f"{where} does not hold: {exc}") from exc
+            except Exception as exc:  # a claim the check cannot take (its arguments), or a broken check
+                raise AssertionError(f"{where} could not be checked: {exc!r}\n{traceback.format_exc()}") from exc
             checked.append(Checked(item, found))
             continue
         block = item

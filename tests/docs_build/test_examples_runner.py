@@ -132,6 +132,7 @@ def test_claims_run_after_their_recipe(tmp_path):
 @pytest.mark.parametrize("claim, message", [
     ('holds twelve.txt "13"', r"the claim at line 7 \(holds twelve.txt 13\) does not hold: twelve.txt holds '12'"),
     ("no-such-check", "no check is called 'no-such-check' \\(known: holds, printed-above\\)"),
+    ("holds twelve.txt", r"the claim at line 7 \(holds twelve.txt\) could not be checked: TypeError"),
 ])
 def test_a_claim_that_does_not_hold_fails_the_page(tmp_path, claim, message):
     page = tmp_path / "page.md"
