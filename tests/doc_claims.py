@@ -164,6 +164,30 @@ def alpha_is_height(context: Context, name: str, source: str, inverted: str = ""
     return found
 
 
+@check("keeps-16-bits")
+def keeps_16_bits(context: Context, name: str, height: str, *args: str) -> str:
+    """``keeps-16-bits NORMAL16 HEIGHT16 [border=wrap|clamp] [method=M]``: the 16-bit normal
+    map baked from a 16-bit height is, within one level of 65535, the map
+    :func:`bumpkit.maps.normal_from_height` makes from all 16 bits of that height; from the
+    height rounded to 8 bits it would be more than 256 levels off somewhere."""
+    from bumpkit.maps import encode_map, normal_from_height
+
+    options = _options(args, {"border", "method"})
+    baked, source = _pixels(context, name), _pixels(context, height)
+    for label, pixels in ((name, baked), (height, source)):
+        assert pixels.dtype == np.uint16, f"{label} is not a 16-bit picture"
+    baked = baked.astype(np.int64)
+    exact = source[..., 0].astype(np.float64) / 65535.0
+    off = []
+    for h in (exact, np.round(exact * 255.0) / 255.0):
+        normal = normal_from_height(h.astype(np.float32), alpha="none", **options)
+        off.append(int(np.abs(encode_map(normal, bits=16, signed=3).astype(np.int64) - baked[..., :3]).max()))
+    found = (f"{name} is normal_from_height of {height}'s 16 bits within {off[0]}/65535, "
+             f"of its 8-bit rounding within {off[1]}/65535")
+    assert off[0] <= 1 and off[1] > 256, found
+    return found
+
+
 @check("green-flipped")
 def green_flipped(context: Context, name: str, other: str) -> str:
     """``green-flipped A B``: A is B with its green channel inverted, red and blue the same,

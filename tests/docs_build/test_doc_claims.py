@@ -80,6 +80,21 @@ def test_image_and_colours(wall):
     assert "differs from the bricks' colour map" in fails(wall, "the-bricks-colours", "right.png", "1")
 
 
+def test_a_16_bit_height_keeps_its_bits(wall):
+    from bumpkit.io import load_image, write_png
+
+    wall.bumpkit("bake", "normal", "inside_out_height.png", "-o", "deep16.png", "--bits", "16", "--clamp", "--alpha",
+                 "none")
+    assert re.search(r"16 bits within [01]/65535, of its 8-bit rounding within \d{3,}/65535",
+                     run(wall, "keeps-16-bits", "deep16.png", "inside_out_height.png", "border=clamp"))
+    assert "is normal_from_height" in fails(wall, "keeps-16-bits", "deep16.png", "inside_out_height.png")  # wrap
+    eight = np.round(load_image(wall.path("inside_out_height.png")).pixels / 257.0).astype(np.uint16) * 257
+    write_png(str(wall.path("height8in16.png")), eight, bits=16)  # 8 bits of height in a 16-bit file
+    wall.bumpkit("bake", "normal", "height8in16.png", "-o", "deep8.png", "--bits", "16", "--clamp", "--alpha", "none")
+    assert "is normal_from_height" in fails(wall, "keeps-16-bits", "deep8.png", "inside_out_height.png", "border=clamp")
+    assert "not a 16-bit picture" in fails(wall, "keeps-16-bits", "right.png", "inside_out_height.png")
+
+
 def test_green_flipped_and_same_pixels(wall):
     from bumpkit.io import load_image, write_png
 
