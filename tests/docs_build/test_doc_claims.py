@@ -158,7 +158,7 @@ def test_a_normalisation_cube_map(wall):
     assert "posx.png is (16, 16, 3)" in fails(wall, "normalisation-cube-map", "cube", "32")
     faces = {f: load_image(wall.path(f"cube/{f}.png")).pixels for f in ("posx", "negx", "posy", "negy", "posz", "negz")}
     wall.path("swapped").mkdir()
-    for face, pixels in faces.items():  # +Y and -Y swapped, or a face upside down: not the cube map
+    for face in faces:  # +Y and -Y swapped, or a face upside down: not the cube map
         other = {"posy": "negy", "negy": "posy"}.get(face, face)
         write_png(str(wall.path(f"swapped/{face}.png")), faces[other])
     assert "each texel its direction within" in fails(wall, "normalisation-cube-map", "swapped", "16")
