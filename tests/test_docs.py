@@ -153,10 +153,11 @@ NOT_RUN = [
     Skip("about.md", "$ scripts/run docs                 # generate, then mkdocs build --strict into site/",
          "the same, then MkDocs; test_site_builds_strictly runs mkdocs build --strict"),
     Skip("guides/student.md", "$ bumpkit homework check",
-         "a failing check (exit status 1: the shipped shader, a compile error) with its output; student.md is "
-         "being rewritten with that output generated from check (issue 24, item 6), not edited here"),
-    Skip("guides/student.md", " phase t  PSNR (dB)  max error  differing  result",
-         "the output of the check in the sh block above it; generated from check by its rewrite (issue 24, item 6)"),
+         "a check's output with its exit status 1 (the shipped shader, a compile error): generated from what check "
+         "prints by docs_build.student, and tests/docs_build/test_student_guide.py fails when it is stale"),
+    Skip("guides/student.md", "$ bumpkit homework check --hint 3",
+         "the shipped shader's check at hint level 3: generated from what check prints by docs_build.student, and "
+         "tests/docs_build/test_student_guide.py fails when it is stale"),
     Skip("reference/commands.md", "bumpkit demo [--output-dir DIR] [--size WxH] [--fps N]",
          "the synopsis of every command; its one line without options, `bumpkit info`, is a synopsis line too "
          "(tests/gl/test_context.py runs it)"),
