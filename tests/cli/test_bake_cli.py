@@ -65,6 +65,23 @@ def test_ggsample09_normal_map_bit_for_bit(tmp_path, capsys, height_png):
     assert np.abs(a[..., 1] + b[..., 1] - 255).max() <= 1  # 0.5 (-g) + 0.5 after rounding
 
 
+@pytest.mark.parametrize("extra", [(), ("--method", "sobel", "--clamp"), ("--blur", "1.5", "--invert-height", "--y", "down")])
+@pytest.mark.parametrize("command", ["normal", "blinn"])
+def test_strength_and_nz_write_the_same_file(tmp_path, capsys, command, extra):
+    # Two spellings of one setting (strength = 510 / nz): the same bytes, not just close.
+    rng = np.random.default_rng(24)
+    src = tmp_path / "noise.png"
+    write_png(src, rng.integers(0, 256, (96, 128), dtype=np.uint8))
+    files = []
+    for spelling in (("--strength", "51"), ("--nz", "10"), (), ("--strength", "7.3"), ("--nz", str(510 / 7.3))):
+        files.append(tmp_path / f"{command}{len(files)}.npy")
+        code, _, err = run(capsys, "bake", command, src, "-o", files[-1], *spelling, *extra)
+        assert code == 0, err
+    first, by_nz, default, other, other_nz = (np.load(path) for path in files)
+    assert first.tobytes() == by_nz.tobytes() == default.tobytes()
+    assert other.tobytes() == other_nz.tobytes() and other.tobytes() != first.tobytes()
+
+
 def test_float_outputs_are_signed_and_exact(tmp_path, capsys, height_png):
     src, height = height_png
     want = normal_from_height(height, method="scharr", strength=20.0)

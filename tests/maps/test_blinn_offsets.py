@@ -21,8 +21,9 @@ def test_perturbed_normal_equals_the_normal_map(method, options):
     perturbed /= np.linalg.norm(perturbed, axis=-1, keepdims=True)
     normals = normal_from_height(height, method=method, **options)[..., :3]
     np.testing.assert_allclose(perturbed, normals, atol=3e-7)
-    # offsets_to_normals does the same in float32 with the normal map's operations.
-    assert np.array_equal(offsets_to_normals(offsets), normals)
+    # offsets_to_normals does the same in float32; the normal map computes that direction
+    # in ggsample09's form (x, y, 1/k), so the two agree to about an ulp of 1.
+    np.testing.assert_allclose(offsets_to_normals(offsets), normals, rtol=0, atol=2.5e-7)
     assert np.abs(offsets).max() > 0.5
 
 

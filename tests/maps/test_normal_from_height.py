@@ -167,7 +167,9 @@ def assert_bits_equal(a: np.ndarray, b: np.ndarray) -> None:
 
 @BOTH
 @pytest.mark.parametrize("dtype", [np.uint8, np.uint16, np.float32, np.float64])
-def test_central_with_nz_is_ggsample09_bit_for_bit(dtype, accelerated):
+def test_central_with_nz_is_ggsample09(dtype, accelerated):
+    # Bit for bit for 8-bit heights (the homework's), whichever spelling and border inside;
+    # ggsample09 converts other heights to 0..255 units first, so there only within rounding.
     rng = np.random.default_rng(3)
     if dtype in (np.uint8, np.uint16):
         height = rng.integers(0, np.iinfo(dtype).max + 1, (17, 29)).astype(dtype)
@@ -175,22 +177,25 @@ def test_central_with_nz_is_ggsample09_bit_for_bit(dtype, accelerated):
         height = rng.random((17, 29)).astype(dtype)
     for nz in (10.0, 2.5):
         expected = height_to_normal(height, nz=nz, accelerated=accelerated)
-        down = normal_from_height(height, method="central", nz=nz, y="down", accelerated=accelerated)
-        assert_bits_equal(down, expected)
-        up = normal_from_height(height, method="central", nz=nz, accelerated=accelerated)
         flipped = expected.copy()
         flipped[..., 1] *= -1
-        assert_bits_equal(up, flipped)
+        for spelling in ({"nz": nz}, {"strength": 510 / nz}):
+            for y, want in (("down", expected), ("up", flipped)):
+                got = normal_from_height(height, method="central", y=y, accelerated=accelerated, **spelling)
+                if dtype != np.uint8:
+                    np.testing.assert_allclose(got, want, rtol=0, atol=4e-6)
+                    continue
+                assert_bits_equal(got, want)
+                clamped = normal_from_height(height, method="central", border="clamp", y=y, **spelling)
+                assert_bits_equal(clamped[1:-1, 1:-1], want[1:-1, 1:-1])
 
 
 def test_strength_and_nz_are_the_same_slope():
     assert nz_to_strength(10) == 51.0 and strength_to_nz(51.0) == 10.0
     height = np.random.default_rng(4).integers(0, 256, (16, 16), dtype=np.uint8)
-    by_nz = normal_from_height(height, nz=4.0)
-    by_strength = normal_from_height(height, strength=510 / 4.0)
-    np.testing.assert_allclose(by_nz, by_strength, atol=2e-7)
+    assert_bits_equal(normal_from_height(height, nz=4.0), normal_from_height(height, strength=510 / 4.0))
     # The default strength is ggsample09's nz = 10 (the y convention aside).
-    np.testing.assert_allclose(normal_from_height(height, y="down"), height_to_normal(height), atol=2e-7)
+    assert_bits_equal(normal_from_height(height, y="down"), height_to_normal(height))
     with pytest.raises(ValueError, match="not both"):
         normal_from_height(height, nz=10, strength=51)
 

@@ -91,7 +91,8 @@ def _add_slope_options(parser, *, for_normals_in: bool = False) -> None:
     scale.add_argument("--strength", type=positive_float, default=None,
                        help="slope scale s: the full height range rises by s texels (default 51 = ggsample09's nz 10)")
     scale.add_argument("--nz", type=positive_float, default=None,
-                       help="ggsample09's z share instead (strength = 510 / nz); central + wrap + --y down is ggsample09 bit for bit")
+                       help="ggsample09's z share, the same setting spelled otherwise (strength = 510 / nz, same bits); "
+                       "central + wrap + --y down on an 8-bit height is ggsample09 bit for bit")
     group.add_argument("--invert-height", action="store_true", help="white is low (use 1 - h)")
     border = group.add_mutually_exclusive_group()
     border.add_argument("--wrap", dest="border", action="store_const", const="wrap", help="the map tiles (default)")

@@ -47,8 +47,8 @@ def band_count(rows: int) -> int:
 
 
 @njit_cached(inline="always")
-def _finish_row(gxr, gyr, zr, kx, ky, alpha_row, alpha_offset, alpha_scale, dst):
-    """One row of output from its gradient sums (see :func:`central_normals`).
+def _finish_row(gxr, gyr, zr, kx, ky, sign, flip, z, alpha_row, alpha_offset, alpha_sign, alpha_divisor, dst):
+    """One row of output from its gradient sums (the formulas of :mod:`bumpkit.maps.gradients`).
 
     The arithmetic runs over the contiguous row buffers (``gxr``, ``gyr`` are
     overwritten, ``zr`` is scratch), where it vectorises; only the last loop writes
@@ -56,19 +56,20 @@ def _finish_row(gxr, gyr, zr, kx, ky, alpha_row, alpha_offset, alpha_scale, dst)
     """
     cols = gxr.shape[0]
     channels = dst.shape[1]
-    one = np.float32(1.0)
     if channels == 2:
         for x in range(cols):
             dst[x, 0] = kx * gxr[x]
             dst[x, 1] = ky * gyr[x]
         return
+    zero = np.float32(0.0)
+    z2 = z * z
     for x in range(cols):
-        ax = kx * gxr[x]
-        ay = ky * gyr[x]
-        length = np.sqrt(ax * ax + ay * ay + one)
-        gxr[x] = ax / length
-        gyr[x] = ay / length
-        zr[x] = one / length
+        nx = sign * gxr[x] + zero  # + 0 makes a zero difference +0 (not foldable without fastmath)
+        ny = flip * (sign * gyr[x] + zero)
+        length = np.sqrt(nx * nx + ny * ny + z2)
+        gxr[x] = nx / length
+        gyr[x] = ny / length
+        zr[x] = z / length
     if channels == 3:
         for x in range(cols):
             dst[x, 0] = gxr[x]
@@ -79,18 +80,18 @@ def _finish_row(gxr, gyr, zr, kx, ky, alpha_row, alpha_offset, alpha_scale, dst)
         dst[x, 0] = gxr[x]
         dst[x, 1] = gyr[x]
         dst[x, 2] = zr[x]
-        dst[x, 3] = alpha_offset + alpha_scale * np.float32(alpha_row[x])
+        dst[x, 3] = (alpha_offset + alpha_sign * np.float32(alpha_row[x])) / alpha_divisor
 
 
 @njit_cached(parallel=True, nogil=True)
-def central_normals(height, wrap, bands, kx, ky, alpha, alpha_offset, alpha_scale, out):
+def central_normals(height, wrap, bands, kx, ky, sign, flip, z, alpha, alpha_offset, alpha_sign, alpha_divisor, out):
     r"""Normals (or offsets) from central differences in sample units.
 
     ``gx = h[r, x+1] - h[r, x-1]``, ``gy = h[r+1, x] - h[r-1, x]`` (float32, exact for
-    integer samples), then per texel ``ax = kx gx``, ``ay = ky gy``. ``out`` with 2
-    channels gets ``(ax, ay)``; with 3 or 4 the unit normal ``(ax, ay, 1) / l``,
-    ``l = sqrt((ax ax + ay ay) + 1)``; a 4th channel gets
-    ``alpha_offset + alpha_scale * alpha[r, x]``.
+    integer samples). ``out`` with 2 channels gets ``(kx gx, ky gy)``; with 3 or 4 the
+    unit normal ``(x, y, z) / l`` with ``x = sign gx + 0``, ``y = flip (sign gy + 0)``,
+    ``l = sqrt((x x + y y) + z z)``; a 4th channel gets
+    ``(alpha_offset + alpha_sign * alpha[r, x]) / alpha_divisor``.
     """
     rows, cols = height.shape
     for band in prange(bands):
@@ -110,7 +111,7 @@ def central_normals(height, wrap, bands, kx, ky, alpha, alpha_offset, alpha_scal
                 right = row[_source_index(x + 1, cols, wrap)]
                 left = row[_source_index(x - 1, cols, wrap)]
                 gxr[x] = np.float32(right) - np.float32(left)
-            _finish_row(gxr, gyr, zr, kx, ky, alpha[r], alpha_offset, alpha_scale, out[r])
+            _finish_row(gxr, gyr, zr, kx, ky, sign, flip, z, alpha[r], alpha_offset, alpha_sign, alpha_divisor, out[r])
 
 
 @njit_cached(inline="always")
@@ -135,7 +136,9 @@ def _filter_row(source, pad, radius, wrap, d1, d2, s0, s1, s2, dx, sx):
 
 
 @njit_cached(parallel=True, nogil=True)
-def separable_normals(height, wrap, bands, radius, d1, d2, s0, s1, s2, kx, ky, alpha, alpha_offset, alpha_scale, out):
+def separable_normals(
+    height, wrap, bands, radius, d1, d2, s0, s1, s2, kx, ky, sign, flip, z, alpha, alpha_offset, alpha_sign, alpha_divisor, out
+):
     r"""Normals (or offsets) from a separable kernel (see :mod:`bumpkit.maps.kernels`).
 
     With ``Dx`` and ``S`` the horizontal derivative and smoothing of each source row,
@@ -180,4 +183,4 @@ def separable_normals(height, wrap, bands, radius, d1, d2, s0, s1, s2, kx, ky, a
                 for x in range(cols):
                     gxr[x] = s0 * d0[x] + s1 * (dp1[x] + dm1[x]) + s2 * (dp2[x] + dm2[x])
                     gyr[x] = d1 * (sp1[x] - sm1[x]) + d2 * (sp2[x] - sm2[x])
-            _finish_row(gxr, gyr, zr, kx, ky, alpha[r], alpha_offset, alpha_scale, out[r])
+            _finish_row(gxr, gyr, zr, kx, ky, sign, flip, z, alpha[r], alpha_offset, alpha_sign, alpha_divisor, out[r])

@@ -14,8 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from bumpkit.maps.conventions import check_border, check_y
-from bumpkit.maps.gradients import SlopeScale, prepare_height, resolve_strength, slope_output
+from bumpkit.maps.conventions import check_border, check_y, slope_nz
+from bumpkit.maps.gradients import SlopeScale, prepare_height, slope_output
 from bumpkit.maps.kernels import get_kernel
 
 __all__ = ["blinn_offsets", "offsets_to_normals"]
@@ -58,15 +58,17 @@ def blinn_offsets(
         \frac{(b_u,\ b_v,\ 1)}{\lVert (b_u,\ b_v,\ 1) \rVert}
         = \texttt{normal\_from\_height}(\ldots)_{xyz}
 
-    (:math:`+` for ``y="up"``), the float32 operations being the same as there.
+    (:math:`+` for ``y="up"``), to within 2.5e-7: the normal map computes the same
+    direction in ggsample09's form (:mod:`bumpkit.maps.gradients`). ``strength=s`` and
+    ``nz=510/s`` give the same bits (one canonical setting,
+    :func:`bumpkit.maps.conventions.slope_nz`).
     """
     kernel = get_kernel(method)
     check_y(y)
     check_border(border)
+    nz32 = slope_nz(strength, nz)  # the one canonical setting, before any arithmetic
     prepared = prepare_height(height, blur=blur, border=border)
-    scale = SlopeScale.of(
-        kernel, strength=resolve_strength(strength, nz), full_scale=prepared.full_scale, y=y, invert=invert
-    )
+    scale = SlopeScale.of(kernel, nz=nz32, full_scale=prepared.full_scale, y=y, invert=invert)
     return slope_output(prepared.samples, kernel, scale, border=border, channels=2, accelerated=accelerated)
 
 

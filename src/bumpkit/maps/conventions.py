@@ -23,8 +23,8 @@ Tangent-space normals and the Y convention
 
     The ggsample09 program's own map (:func:`bumpkit.maps.ggsample09_normal_map`) computes
     :math:`n_y = h(\text{row above}) - h(\text{row below})`, which is the ``y="down"``
-    convention in these terms; ``normal_from_height(..., method="central", nz=...,
-    y="down")`` reproduces it bit for bit.
+    convention in these terms; for 8-bit heights ``normal_from_height(...,
+    method="central", nz=..., y="down")`` reproduces it bit for bit.
 
 Slope scale: ``strength`` and ``nz``
     With :math:`g_x, g_y` the kernel's estimate of the height derivative in height units
@@ -38,7 +38,10 @@ Slope scale: ``strength`` and ``nz``
 
         s = \frac{2 \cdot 255}{n_z} = \frac{510}{n_z}, \qquad n_z = \frac{510}{s},
 
-    so ggsample09's :math:`n_z = 10` is ``strength = 51`` (the default).
+    so ggsample09's :math:`n_z = 10` is ``strength = 51`` (the default). The two are
+    spellings of one setting: :func:`slope_nz` turns either into the one number every
+    baker computes from, :math:`n_z` as float32, before any arithmetic, so ``strength=s``
+    and ``nz=510/s`` give the same bits.
 
 Borders
     ``border="wrap"`` (the default) treats the map as tileable: a neighbour beyond the
@@ -51,26 +54,35 @@ from __future__ import annotations
 
 import numpy as np
 
+from bumpkit.validation import DEFAULT_NZ
+
 __all__ = [
     "BORDERS",
     "DEFAULT_STRENGTH",
+    "STRENGTH_RANGE",
     "Y_CONVENTIONS",
     "check_border",
     "check_strength",
     "check_y",
     "height_samples",
     "nz_to_strength",
+    "slope_nz",
     "strength_to_nz",
 ]
 
 BORDERS = ("wrap", "clamp")
 Y_CONVENTIONS = ("up", "down")
 
-#: 510 / 10: the slope scale of ggsample09's ``nz = 10``.
-DEFAULT_STRENGTH = 51.0
-
 _GGSAMPLE09_SCALE = 510.0  # 2 (central difference spans two texels) * 255 (its height units)
-_STRENGTH_MAX = 1e8
+
+#: 510 / 10 = 51: the slope scale of ggsample09's ``nz = 10`` (``validation.DEFAULT_NZ``).
+DEFAULT_STRENGTH = _GGSAMPLE09_SCALE / DEFAULT_NZ
+
+#: The strengths a baker accepts, ends included; ``nz`` accordingly in
+#: ``510 / STRENGTH_RANGE``. The low end is ggsample09's largest nz (1e6); the high end
+#: keeps the squares of the slopes far from float32 overflow.
+STRENGTH_RANGE = (_GGSAMPLE09_SCALE / 1e6, 1e8)
+_NZ_RANGE = (np.float32(_GGSAMPLE09_SCALE / STRENGTH_RANGE[1]), np.float32(1e6))
 
 
 def nz_to_strength(nz: float) -> float:
@@ -86,10 +98,37 @@ def strength_to_nz(strength: float) -> float:
 
 
 def check_strength(strength: float) -> float:
-    """``strength`` as a float, or ValueError when it is not finite and in (0, 1e8]."""
-    value = _finite_positive(strength, "strength")
-    if value > _STRENGTH_MAX:
-        raise ValueError(f"strength must be at most {_STRENGTH_MAX:g}, got {strength!r}")
+    """``strength`` as a float, or ValueError when it is not in :data:`STRENGTH_RANGE`."""
+    return _in_range(_finite_positive(strength, "strength"), STRENGTH_RANGE, "strength", strength)
+
+
+def slope_nz(strength: float | None = None, nz: float | None = None) -> np.float32:
+    r"""The slope setting in its one canonical form, whichever spelling gave it.
+
+    :math:`n_z` as float32: ``float32(510 / strength)`` for a strength,
+    ``float32(nz)`` for an nz, ``float32(DEFAULT_NZ)`` (10) for neither; both together
+    are refused. Every baker derives its arithmetic from this number alone (the
+    ggsample09 route uses it as its :math:`n_z`, the kernels' slope factor is
+    :math:`510 / (n_z N T)`), so ``strength=s`` and ``nz=510/s`` run the same float
+    operations. Float32 is the precision of that arithmetic, and the rounding makes the
+    other direction, ``strength = 510 / nz``, land on the same setting for every ``nz`` a
+    float32 holds.
+
+    Raises
+    ------
+    ValueError
+        Both given, or the given one not a number in its range (:data:`STRENGTH_RANGE`,
+        ``nz`` in ``510 / STRENGTH_RANGE``), naming the option as it was spelled.
+    """
+    if strength is not None and nz is not None:
+        raise ValueError("give strength or nz, not both (strength = 510 / nz)")
+    if strength is not None:
+        return np.float32(strength_to_nz(check_strength(strength)))
+    if nz is None:
+        return np.float32(DEFAULT_NZ)
+    value = np.float32(_finite_positive(nz, "nz"))
+    # Checked after the rounding, so that every nz = 510 / s of an accepted s passes.
+    _in_range(value, _NZ_RANGE, "nz", nz)
     return value
 
 
@@ -139,6 +178,13 @@ def height_samples(height: np.ndarray, *, min_side: int = 1) -> tuple[np.ndarray
             raise ValueError("height map contains non-finite values (NaN or infinity)")
         return height, 1.0
     raise ValueError(f"height map dtype {height.dtype} is not supported (use uint8, uint16 or float)")
+
+
+def _in_range(value: float, bounds: tuple[float, float], name: str, given) -> float:
+    low, high = bounds
+    if not low <= value <= high:
+        raise ValueError(f"{name} must lie in [{low:g}, {high:g}], got {given!r}")
+    return value
 
 
 def _finite_positive(value: float, name: str) -> float:

@@ -8,13 +8,28 @@ and ``strength`` :math:`s`:
 
 .. math::
 
-    a_x = k_x \Sigma_x, \quad a_y = k_y \Sigma_y, \qquad
-    k_x = -\sigma \frac{s}{N T}, \quad
-    k_y = \pm\sigma \frac{s}{N T}
+    b_x = k_x \Sigma_x, \quad b_y = k_y \Sigma_y, \qquad
+    k_x = -\sigma k, \quad k_y = \pm\sigma k, \qquad
+    k = \frac{s}{N T} = \frac{510}{n_z N T}
 
 with :math:`\sigma = -1` for an inverted height (else 1) and :math:`+` for ``y="up"``
-(the slope up the image is :math:`-\Sigma_y / N`). Offsets are :math:`(a_x, a_y)`;
-normals :math:`(a_x, a_y, 1) / \sqrt{(a_x^2 + a_y^2) + 1}`, all in float32 in that order.
+(the slope up the image is :math:`-\Sigma_y / N`). Normals are the same direction with
+:math:`1/k` as their z, the form ggsample09 computes:
+
+.. math::
+
+    x = -\sigma \Sigma_x + 0, \quad y = \mp(-\sigma \Sigma_y + 0), \quad
+    c = n_z \frac{N T}{510}, \qquad
+    \mathbf{n} = \frac{(x,\ y,\ c)}{\sqrt{(x^2 + y^2) + c^2}}
+
+all in float32 in that order (:math:`-` for ``y="up"``; the :math:`+ 0` turns a zero
+difference into :math:`+0` as ggsample09's subtraction gives it). For uint8 heights and
+the central kernel this is ggsample09's map (:mod:`bumpkit.maps.ggsample09`) bit for bit
+(:math:`c = n_z`), with either border inside the map. Everything is derived from the
+canonical float32 :math:`n_z` of :func:`bumpkit.maps.conventions.slope_nz`, never from the
+spelling that gave it, so ``strength=s`` and ``nz=510/s`` give the same bits. A height
+alpha is :math:`(o + \pm a) / T_a` in float32, :math:`o = T_a` and :math:`-` for an
+inverted height.
 
 Two implementations with the same float32 operations: numpy (the reference and the
 baseline of the benchmarks) and numba (:mod:`bumpkit.maps._gradient_accelerated`,
@@ -33,12 +48,11 @@ import numpy as np
 from bumpkit.maps.numba_policy import worth_numba
 
 from bumpkit.maps.conventions import (
-    DEFAULT_STRENGTH,
     check_border,
-    check_strength,
     check_y,
     height_samples,
     nz_to_strength,
+    slope_nz,
 )
 from bumpkit.maps.filters import check_blur_sigma, gaussian_blur
 from bumpkit.maps.kernels import GradientKernel
@@ -58,17 +72,25 @@ _F32 = np.float32
 
 @dataclass(frozen=True)
 class SlopeScale:
-    """The per-axis factors :math:`k_x, k_y` (see the module notes)."""
+    r"""The per-texel constants of the module notes: :math:`k_x, k_y` (offsets), the sign
+    :math:`-\sigma`, the flip :math:`\mp 1` of :math:`y` and :math:`c` (normals)."""
 
     kx: np.float32
     ky: np.float32
+    sign: np.float32
+    flip: np.float32
+    z: np.float32
 
     @classmethod
-    def of(cls, kernel: GradientKernel, *, strength: float, full_scale: float, y: str, invert: bool) -> SlopeScale:
+    def of(cls, kernel: GradientKernel, *, nz: np.float32, full_scale: float, y: str, invert: bool) -> SlopeScale:
+        """The constants for the canonical ``nz`` (:func:`~bumpkit.maps.conventions.slope_nz`)."""
         check_y(y)
-        k = strength / (kernel.norm * full_scale)  # float64, rounded once below
-        sign = -1.0 if invert else 1.0
-        return cls(_F32(-sign * k), _F32(sign * k if y == "up" else -sign * k))
+        k = nz_to_strength(nz) / (kernel.norm * full_scale)  # float64, rounded once below
+        sign = 1.0 if invert else -1.0  # -sigma
+        flip = -1.0 if y == "up" else 1.0
+        # N T / 510 is N / 2 for 8-bit heights (N a power of two), so c = nz exactly there.
+        z = float(nz) * (kernel.norm * full_scale / 510.0)
+        return cls(_F32(sign * k), _F32(flip * sign * k), _F32(sign), _F32(flip), _F32(z))
 
 
 @dataclass(frozen=True)
@@ -108,12 +130,9 @@ def prepare_height(height: np.ndarray, *, blur: float, border: str) -> PreparedH
 
 
 def resolve_strength(strength: float | None, nz: float | None) -> float:
-    """The slope scale from ``strength`` or ``nz`` (at most one given); the default is 51."""
-    if strength is not None and nz is not None:
-        raise ValueError("give strength or nz, not both (strength = 510 / nz)")
-    if nz is not None:
-        return check_strength(nz_to_strength(nz))
-    return check_strength(DEFAULT_STRENGTH if strength is None else strength)
+    """The strength of the canonical setting (:func:`~bumpkit.maps.conventions.slope_nz`):
+    ``510 / nz32``, the same number for either spelling; the default is 51."""
+    return nz_to_strength(slope_nz(strength, nz))
 
 
 @functools.cache
@@ -138,14 +157,16 @@ def slope_output(
     channels: int,
     alpha: np.ndarray | None = None,
     alpha_offset: float = 0.0,
-    alpha_scale: float = 1.0,
+    alpha_sign: float = 1.0,
+    alpha_divisor: float = 1.0,
     accelerated: bool | None = None,
 ) -> np.ndarray:
     """``(H, W, channels)`` float32: offsets (2), normals (3) or normals + alpha (4).
 
     ``height`` is a validated 2-D uint8, uint16 or float32 array (see
     :func:`bumpkit.maps.conventions.height_samples`); ``alpha`` (4 channels only) an
-    ``(H, W)`` array whose samples become ``alpha_offset + alpha_scale * value``.
+    ``(H, W)`` array whose samples become
+    ``(alpha_offset + alpha_sign * value) / alpha_divisor``.
     """
     wrap = check_border(border) == "wrap"
     if channels not in (2, 3, 4):
@@ -154,21 +175,22 @@ def slope_output(
         raise ValueError("a 4-channel output needs an alpha array of the height's shape")
     fast = _fast() if worth_numba(height.size, accelerated) else None
     if fast is None:
-        return _reference(height, kernel, scale, wrap, channels, alpha, alpha_offset, alpha_scale)
+        return _reference(height, kernel, scale, wrap, channels, alpha, (alpha_offset, alpha_sign, alpha_divisor))
     height = np.ascontiguousarray(height)
     # The kernels index an alpha row for every row; any array of that shape will do
     # when there is no alpha channel.
     alpha_rows = np.ascontiguousarray(alpha) if channels == 4 else height
     out = np.empty(height.shape + (channels,), dtype=np.float32)
-    offset, factor = _F32(alpha_offset), _F32(alpha_scale)
+    finish = (scale.kx, scale.ky, scale.sign, scale.flip, scale.z)
+    alpha_rule = (_F32(alpha_offset), _F32(alpha_sign), _F32(alpha_divisor))
     bands = fast.band_count(height.shape[0])
     if kernel.is_central:
-        fast.central_normals(height, wrap, bands, scale.kx, scale.ky, alpha_rows, offset, factor, out)
+        fast.central_normals(height, wrap, bands, *finish, alpha_rows, *alpha_rule, out)
     else:
         (d1, d2), (s0, s1, s2) = kernel.derivative, kernel.smoothing
         fast.separable_normals(
             height, wrap, bands, kernel.radius, _F32(d1), _F32(d2), _F32(s0), _F32(s1), _F32(s2),
-            scale.kx, scale.ky, alpha_rows, offset, factor, out,
+            *finish, alpha_rows, *alpha_rule, out,
         )
     return out
 
@@ -211,20 +233,23 @@ def _shift(a: np.ndarray, k: int, axis: int, wrap: bool) -> np.ndarray:
     return np.take(a, np.clip(np.arange(n) + k, 0, n - 1), axis=axis)
 
 
-def _reference(height, kernel, scale, wrap, channels, alpha, alpha_offset, alpha_scale) -> np.ndarray:
+def _reference(height, kernel, scale, wrap, channels, alpha, alpha_rule) -> np.ndarray:
     gx, gy = gradient_sums_reference(height, kernel, wrap=wrap)
-    ax = scale.kx * gx
-    ay = scale.ky * gy
     out = np.empty(height.shape + (channels,), dtype=np.float32)
     if channels == 2:
-        out[..., 0], out[..., 1] = ax, ay
+        out[..., 0], out[..., 1] = scale.kx * gx, scale.ky * gy
         return out
-    length = np.sqrt(ax * ax + ay * ay + _F32(1.0))
-    out[..., 0] = ax / length
-    out[..., 1] = ay / length
-    out[..., 2] = _F32(1.0) / length
+    zero = _F32(0.0)
+    x = scale.sign * gx + zero
+    y = scale.flip * (scale.sign * gy + zero)
+    z2 = scale.z * scale.z  # a float32 scalar product
+    length = np.sqrt(x * x + y * y + z2)
+    out[..., 0] = x / length
+    out[..., 1] = y / length
+    out[..., 2] = scale.z / length
     if channels == 4:
-        out[..., 3] = _F32(alpha_offset) + _F32(alpha_scale) * alpha.astype(np.float32)
+        offset, sign, divisor = (_F32(v) for v in alpha_rule)
+        out[..., 3] = (offset + sign * alpha.astype(np.float32)) / divisor
     return out
 
 
@@ -235,7 +260,7 @@ def warm_up() -> None:
     if _fast() is None:
         return
     base = np.array([[0, 64, 255], [7, 200, 3], [9, 90, 30]], dtype=np.uint8)
-    scale = SlopeScale(_F32(-0.1), _F32(0.1))
+    scale = SlopeScale(_F32(-0.1), _F32(0.1), _F32(-1.0), _F32(-1.0), _F32(10.0))
     for height in (base, base.astype(np.uint16), base.astype(np.float32)):
         for kernel in (KERNELS["central"], KERNELS["sobel"]):
             for channels in (2, 3, 4):

@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from bumpkit.maps.conventions import check_border, check_y, height_samples
+from bumpkit.maps.conventions import check_border, check_y, height_samples, slope_nz
 from bumpkit.maps.ggsample09 import ggsample09_normal_map as height_to_normal
-from bumpkit.maps.gradients import SlopeScale, prepare_height, resolve_strength, slope_output
+from bumpkit.maps.gradients import SlopeScale, prepare_height, slope_output
 from bumpkit.maps.kernels import get_kernel
 
 __all__ = ["ALPHA_POLICIES", "MATERIAL_NORMAL_MAPS", "material_normal_map", "normal_from_height"]
@@ -25,11 +25,13 @@ MATERIAL_NORMAL_MAPS = ("up", "ggsample09")
 def material_normal_map(height: np.ndarray, *, nz: float, kind: str = "up") -> np.ndarray:
     r"""The normal map a renderer makes for a material that gives only heights.
 
-    ``kind="up"`` (every technique): :func:`normal_from_height` with ggsample09's slope
-    (central differences, wrap, ``nz``) and **+Y up**, which ``normal_y=up`` reads right.
     ``kind="ggsample09"`` (only the ggsample09 techniques and homework mode): the
     original program's own map, :func:`bumpkit.maps.ggsample09_normal_map`, bit for bit
-    (y down). The two differ by the sign of the green component only:
+    (y down). ``kind="up"`` (every technique): that map with the green negated, **+Y
+    up**, which ``normal_y=up`` reads right; for 8-bit heights it is
+    :func:`normal_from_height` with ggsample09's slope (central differences, wrap,
+    ``nz``) bit for bit, for others the same within float32 rounding. The two differ by
+    the sign of the green component only:
 
     .. math::
 
@@ -37,11 +39,14 @@ def material_normal_map(height: np.ndarray, *, nz: float, kind: str = "up") -> n
 
     Returns (H, W, 4) float32: the signed unit normal and the height in alpha.
     """
-    if kind == "ggsample09":
-        return height_to_normal(height, nz=nz)
+    if kind not in MATERIAL_NORMAL_MAPS:
+        raise ValueError(f"material normal map {kind!r}: choose from {', '.join(MATERIAL_NORMAL_MAPS)}")
+    normals = height_to_normal(height, nz=nz)
     if kind == "up":
-        return normal_from_height(height, nz=nz, y="up")
-    raise ValueError(f"material normal map {kind!r}: choose from {', '.join(MATERIAL_NORMAL_MAPS)}")
+        # Multiplying by -1 is an exact negation. (np.negative with out= a strided view
+        # of its own input gives wrong values in numpy 2.4.)
+        normals[..., 1] *= np.float32(-1.0)
+    return normals
 
 
 def normal_from_height(
@@ -70,11 +75,14 @@ def normal_from_height(
         Slope scale :math:`s`: the full height range rises by :math:`s` texels. Default
         51, which is ggsample09's ``nz = 10``.
     nz : float, keyword-only
-        ggsample09's "z share" instead of ``strength`` (:math:`s = 510 / n_z`; give one
-        of the two). With ``method="central"`` and ``border="wrap"`` the normals are
-        made by :func:`bumpkit.maps.ggsample09_normal_map` itself, so that
-        ``y="down"`` reproduces it bit for bit and ``y="up"`` differs by the sign of
-        the green channel only.
+        ggsample09's "z share", the other spelling of ``strength``
+        (:math:`s = 510 / n_z`; give at most one). Either becomes the one canonical
+        float32 :math:`n_z` (:func:`bumpkit.maps.conventions.slope_nz`) before any
+        arithmetic, so ``strength=s`` and ``nz=510/s`` give the same bits. The
+        normals are computed in ggsample09's form (see the Notes), so that for uint8
+        heights ``method="central"``, ``border="wrap"``, ``y="down"`` reproduces
+        :func:`bumpkit.maps.ggsample09_normal_map` bit for bit and ``y="up"`` differs
+        by the sign of the green channel only.
     invert : bool, keyword-only
         Use :math:`1 - h` (white is low), for the normals and for a height alpha.
     border : {"wrap", "clamp"}, keyword-only
@@ -113,7 +121,10 @@ def normal_from_height(
 
         \mathbf{n} = \frac{(-s\,G_x,\ \pm s\,G_y,\ 1)}{\sqrt{s^2 G_x^2 + s^2 G_y^2 + 1}}
 
-    with :math:`+` for ``y="up"`` (the slope up the image is :math:`-G_y`). A flat map
+    with :math:`+` for ``y="up"`` (the slope up the image is :math:`-G_y`), computed as
+    ggsample09 does, in the form :math:`(-\Sigma_x, \pm\Sigma_y, c) / \lVert\cdot\rVert`
+    with the kernel's unnormalised sums and :math:`c = n_z N T / 510`
+    (:mod:`bumpkit.maps.gradients` gives the float32 operations). A flat map
     gives :math:`(0, 0, 1)`; a ramp :math:`h = a x` gives
     :math:`(-s a, 0, 1)/\sqrt{s^2 a^2 + 1}` for every kernel.
 
@@ -127,62 +138,33 @@ def normal_from_height(
     kernel = get_kernel(method)
     check_y(y)
     check_border(border)
-    if method == "central" and nz is not None and border == "wrap":
-        resolve_strength(strength, nz)  # refuses strength and nz together
-        return _ggsample09(height, nz=nz, invert=invert, y=y, blur=blur, alpha=alpha, accelerated=accelerated)
+    # The one canonical setting, before any arithmetic: every float operation below
+    # depends on it, never on which of strength and nz spelled it.
+    nz32 = slope_nz(strength, nz)
     prepared = prepare_height(height, blur=blur, border=border)
-    scale = SlopeScale.of(
-        kernel, strength=resolve_strength(strength, nz), full_scale=prepared.full_scale, y=y, invert=invert
-    )
-    channels, alpha_values, offset, factor = _alpha_plan(alpha, prepared.original, prepared.original_scale, invert)
+    scale = SlopeScale.of(kernel, nz=nz32, full_scale=prepared.full_scale, y=y, invert=invert)
+    channels, alpha_values, rule = _alpha_plan(alpha, prepared.original, prepared.original_scale, invert)
     return slope_output(
-        prepared.samples, kernel, scale, border=border, channels=channels,
-        alpha=alpha_values, alpha_offset=offset, alpha_scale=factor, accelerated=accelerated,
+        prepared.samples, kernel, scale, border=border, channels=channels, alpha=alpha_values,
+        alpha_offset=rule[0], alpha_sign=rule[1], alpha_divisor=rule[2], accelerated=accelerated,
     )
 
 
 def _alpha_plan(alpha, original: np.ndarray, full_scale: float, invert: bool):
-    """(channels, alpha samples, offset, factor) with alpha = offset + factor * samples."""
+    """(channels, alpha samples, (offset, sign, divisor)) with alpha = (offset + sign * samples) / divisor.
+
+    A height alpha of an inverted map is ``(T - v) / T``: for integer samples the
+    numerator is exact, as ggsample09's inverted grey value would be.
+    """
     if isinstance(alpha, str):
         if alpha == "none":
-            return 3, None, 0.0, 1.0
+            return 3, None, (0.0, 1.0, 1.0)
         if alpha == "height":
             if invert:
-                return 4, original, 1.0, -1.0 / full_scale
-            return 4, original, 0.0, 1.0 / full_scale
+                return 4, original, (full_scale, -1.0, full_scale)
+            return 4, original, (0.0, 1.0, full_scale)
         raise ValueError(f"alpha must be 'height', 'none' or an array, got {alpha!r}")
     values, scale = height_samples(alpha, min_side=1)
     if values.shape != original.shape:
         raise ValueError(f"alpha of shape {values.shape} does not match the height map's {original.shape}")
-    return 4, values, 0.0, 1.0 / scale
-
-
-def _inverted(samples: np.ndarray) -> np.ndarray:
-    if samples.dtype == np.uint8:
-        return np.uint8(255) - samples
-    if samples.dtype == np.uint16:
-        return np.uint16(65535) - samples
-    return samples.dtype.type(1) - samples
-
-
-def _ggsample09(height, *, nz, invert, y, blur, alpha, accelerated) -> np.ndarray:
-    """The nz route: ggsample09's own function on the (inverted, blurred) height."""
-    source = _inverted(np.asarray(height)) if invert else height
-    prepared = prepare_height(source, blur=blur, border="wrap")
-    blurred = prepared.samples is not prepared.original
-    # Unblurred, the array goes in as given (not converted), so the result is
-    # height_to_normal(source) exactly, whatever the dtype.
-    out = height_to_normal(prepared.samples if blurred else source, nz=nz, accelerated=accelerated)
-    if y == "up":
-        # Multiplying by -1 is an exact negation. (np.negative with out= a strided view
-        # of its own input gives wrong values in numpy 2.4.)
-        out[..., 1] *= np.float32(-1.0)
-    if isinstance(alpha, str) and alpha == "height":
-        if blurred:  # the alpha keeps the unblurred height
-            out[..., 3] = prepared.original.astype(np.float32) / np.float32(prepared.original_scale)
-        return out
-    channels, values, offset, factor = _alpha_plan(alpha, prepared.original, prepared.original_scale, False)
-    if channels == 3:
-        return np.ascontiguousarray(out[..., :3])
-    out[..., 3] = np.float32(offset) + np.float32(factor) * values.astype(np.float32)
-    return out
+    return 4, values, (0.0, 1.0, scale)
