@@ -8,6 +8,8 @@ import zlib
 import numpy as np
 import OpenEXR
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from PIL import Image
 
 from bumpkit.cli import main
@@ -259,6 +261,88 @@ def test_folder_batch_with_jobs_and_force(tmp_path, capsys):
     code, _, err = run(capsys, "bake", "normal", folder, "-o", out, "--force")
     assert code == 0, err
     assert (out / "a_normal.png").read_bytes() != before  # central now, sobel before
+
+
+# --- --jobs: processes and threads chosen together --------------------------------------------
+
+MPX2 = 2048 * 2048
+MPX4 = 4096 * 4096
+
+
+@pytest.mark.parametrize(
+    "jobs, cores, pixels, want",
+    [
+        ("auto", 2, [MPX2] * 6, (1, 2)),  # the issue's batch: start-up outweighs what 2 processes save
+        ("auto", 2, [MPX2], (1, 2)),  # one file
+        ("auto", 16, [64 * 64] * 6, (1, 16)),  # small files
+        ("auto", 16, [MPX2] * 2, (1, 16)),  # a small batch of large files
+        ("auto", 2, [MPX4] * 200, (2, 1)),  # many large files: one thread per process
+        ("auto", 16, [MPX4] * 64, (16, 1)),
+        ("auto", 2, [], (1, 2)),
+        (1, 16, [MPX4] * 64, (1, 16)),  # --jobs 1: this process, every core
+        (2, 2, [MPX2] * 6, (2, 1)),  # --jobs N: cores // N threads each
+        (3, 16, [MPX2] * 6, (3, 5)),
+        (16, 2, [MPX2] * 6, (6, 1)),  # no more processes than files, at least one thread
+        (4, 2, [MPX2], (1, 2)),  # one file runs here, with every core
+    ],
+)
+def test_job_plan(jobs, cores, pixels, want):
+    from bumpkit.commands._bake_batch import plan_jobs
+
+    plan = plan_jobs(jobs, cores=cores, pixels=pixels)
+    assert (plan.processes, plan.threads) == want
+    assert (plan.estimate_s is not None) == (jobs == "auto")
+
+
+@settings(max_examples=200, deadline=None)
+@given(cores=st.integers(1, 64), pixels=st.lists(st.integers(0, 1 << 26), max_size=40))
+def test_auto_never_oversubscribes_and_beats_one_process(cores, pixels):
+    from bumpkit.commands._bake_batch import COST_MODEL, plan_jobs
+
+    plan = plan_jobs("auto", cores=cores, pixels=pixels)
+    assert 1 <= plan.processes <= max(1, len(pixels)) and plan.processes * plan.threads <= cores
+    assert plan.estimate_s <= COST_MODEL.batch_cost(pixels, 1, cores)
+
+
+def test_cost_model_values():
+    from bumpkit.commands._bake_batch import CostModel
+
+    model = CostModel(start_s=1.0, file_s=0.5, serial_s_per_mpx=1.0, parallel_s_per_mpx=2.0)
+    assert model.file_cost(2_000_000, 4) == 0.5 + 2 * (1 + 2 / 4)
+    # largest first to the least loaded: 3 | 2 + 1 -> 3 Mpx of work each (+ file_s each)
+    assert model.batch_cost([1_000_000, 3_000_000, 2_000_000], 2, 1) == pytest.approx(1.0 + max(0.5 + 9, 1.0 + 9))
+
+
+@pytest.mark.parametrize("text, message", [("0", "'0' must be 'auto' or at least 1"), ("two", "neither 'auto' nor")])
+def test_jobs_option_values(tmp_path, capsys, height_png, text, message):
+    from bumpkit.commands._bake_batch import parse_jobs
+
+    assert parse_jobs("auto") == parse_jobs("AUTO") == "auto" and parse_jobs("3") == 3
+    with pytest.raises(SystemExit) as exit_info:
+        run(capsys, "bake", "normal", height_png[0], "-o", tmp_path / "n.png", "--jobs", text)
+    assert exit_info.value.code == 2 and message in capsys.readouterr().err
+    assert not (tmp_path / "n.png").exists()
+
+
+def report_threads(task):
+    """A bake task's stand-in, run in a worker: the thread caps it finds."""
+    from bumpkit.commands._bake_batch import Outcome, thread_counts
+
+    counts = thread_counts()
+    return Outcome(task, notes=(f"{counts['numba']} {counts['png']} {counts['encode']}",))
+
+
+@pytest.mark.parametrize("jobs, cores", [(2, 2), (2, 4), (3, 7)])
+def test_workers_get_the_plans_threads(monkeypatch, tmp_path, jobs, cores):
+    from bumpkit.commands import _bake_batch
+    from bumpkit.commands._bake_batch import Task, run_tasks
+
+    monkeypatch.setattr(_bake_batch, "_cores", lambda: cores)
+    tasks = [Task("probe", tmp_path / f"{i}.png", ()) for i in range(jobs)]
+    outcomes = run_tasks(tasks, report_threads, jobs=jobs, label="probe")
+    want = max(1, cores // jobs)
+    numba_max = __import__("numba").config.NUMBA_NUM_THREADS
+    assert [o.notes for o in outcomes] == [(f"{min(want, numba_max)} {want} {want}",)] * jobs
 
 
 def test_a_bad_file_in_a_batch_fails_alone(tmp_path, capsys, height_png):

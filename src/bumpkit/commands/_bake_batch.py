@@ -1,10 +1,34 @@
-"""Batch machinery behind ``bumpkit bake``: inputs to outputs, checks, jobs, progress, summary.
+r"""Batch machinery behind ``bumpkit bake``: inputs to outputs, checks, jobs, progress, summary.
 
 A batch is a list of :class:`Task` objects, each one input file and the output files it
 makes, planned and checked before anything is written: no output may be an input, two
 inputs may not make the same output, and an existing output is refused unless ``--force``
-is given. Tasks then run in this process or in ``--jobs N`` worker processes (spawned, so
-numba's thread pool is never forked), each output written atomically.
+is given. Tasks then run in this process or in worker processes (spawned, so numba's
+thread pool is never forked), each output written atomically.
+
+Processes and threads are chosen together (:func:`plan_jobs`). Every process of a batch
+runs three thread pools, numba's kernels, the PNG encoder's
+blocks and the map encoder's bands; :class:`JobPlan` sets all three to ``threads``, so
+that processes x threads never exceeds the cores. (Two processes that each run two numba
+threads on two cores made ``--jobs 2`` slower than ``--jobs 1``.)
+
+``--jobs N`` is N processes (no more than there are files) with
+:math:`\max(1, \lfloor \text{cores} / N \rfloor)` threads each; one process runs the
+batch in the command's own process with every core. ``--jobs auto`` (the default) picks
+the plan of least estimated wall time under :class:`CostModel`: a file of :math:`P`
+megapixels costs
+
+.. math::
+
+    t(P, T) = f + P \left(a + \frac{b}{T}\right)
+
+seconds with :math:`T` threads (:math:`a`: the part threads do not share, reading and
+inflating the PNG, Python; :math:`b`: kernels and encoding, which they do), files go to the
+least loaded of :math:`p` processes largest first, and :math:`p > 1` processes add their
+start-up :math:`s` (a spawned interpreter importing numpy, numba and the kernels). A plan
+with more processes must beat the best one with fewer by :data:`AUTO_MARGIN`. On 2 cores
+:math:`s` outweighs what 2 processes save on any batch of a few large files, so auto runs
+them in one process with both threads.
 
 Workers die with their parent: a signal to the parent (:mod:`bumpkit.interrupts`) stops
 them at once, each removing its task's temporary files, and a parent killed outright
@@ -15,6 +39,7 @@ resource tracker, which lives as long as one of them holds its pipe, ends as wel
 from __future__ import annotations
 
 import contextlib
+import heapq
 import multiprocessing
 import os
 import sys
@@ -27,7 +52,24 @@ from pathlib import Path
 
 from bumpkit.errors import BumpkitError, InputError, OutputError
 
-__all__ = ["IMAGE_SUFFIXES", "Outcome", "Task", "check_outputs", "expand_inputs", "report", "run_tasks", "timed"]
+__all__ = [
+    "AUTO",
+    "AUTO_MARGIN",
+    "COST_MODEL",
+    "IMAGE_SUFFIXES",
+    "CostModel",
+    "JobPlan",
+    "Outcome",
+    "Task",
+    "check_outputs",
+    "expand_inputs",
+    "parse_jobs",
+    "pixels_of",
+    "plan_jobs",
+    "report",
+    "run_tasks",
+    "timed",
+]
 
 #: Suffixes taken from an input folder.
 IMAGE_SUFFIXES = (".png", ".tga", ".jpg", ".jpeg", ".bmp", ".gif", ".webp", ".exr", ".npy")
@@ -92,15 +134,148 @@ def check_outputs(tasks: Iterable[Task], inputs: Iterable[Path], *, force: bool)
     refuse_existing(outputs, force=force)
 
 
+AUTO = "auto"
+"""The ``--jobs`` value that lets :func:`plan_jobs` choose."""
+
+AUTO_MARGIN = 0.10
+"""A plan with more processes is taken only if its estimate is this much (10 %) lower:
+processes cost memory and start-up the model does not see exactly."""
+
+
+@dataclass(frozen=True)
+class CostModel:
+    """The per-file cost estimate of the module notes (seconds, megapixels).
+
+    The defaults were measured on the 2-core VM of ``docs/reference/benchmarks.md``
+    (``bumpkit bench --only bake``): a spawned worker's start-up, and the in-process
+    ``bake normal`` of 2048 x 2048 8-bit PNGs to 8-bit PNGs with 1 and 2 threads.
+    """
+
+    start_s: float = 0.8
+    file_s: float = 0.01
+    serial_s_per_mpx: float = 0.015
+    parallel_s_per_mpx: float = 0.05
+
+    def file_cost(self, pixels: int, threads: int) -> float:
+        """:math:`t(P, T)` for one file of ``pixels`` texels."""
+        return self.file_s + pixels / 1e6 * (self.serial_s_per_mpx + self.parallel_s_per_mpx / threads)
+
+    def batch_cost(self, pixels: Sequence[int], processes: int, threads: int) -> float:
+        """Estimated wall time: files largest first to the least loaded process, plus start-up."""
+        loads = [0.0] * processes
+        for size in sorted(pixels, reverse=True):
+            heapq.heapreplace(loads, loads[0] + self.file_cost(size, threads))
+        return max(loads) + (self.start_s if processes > 1 else 0.0)
+
+
+COST_MODEL = CostModel()
+
+
+@dataclass(frozen=True)
+class JobPlan:
+    """``processes`` (1: the command's own) with ``threads`` each; ``estimate_s`` for auto."""
+
+    processes: int
+    threads: int
+    estimate_s: float | None = None
+
+    def describe(self) -> str:
+        where = "1 process" if self.processes == 1 else f"{self.processes} processes"
+        return f"{where} x {self.threads} thread{'s' if self.threads != 1 else ''}"
+
+
+def parse_jobs(text: str) -> int | str:
+    """``--jobs``: ``auto`` or a whole number >= 1 (argparse type)."""
+    import argparse
+
+    if text.strip().lower() == AUTO:
+        return AUTO
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is neither 'auto' nor a whole number") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} must be 'auto' or at least 1")
+    return value
+
+
+def plan_jobs(jobs: int | str, *, cores: int, pixels: Sequence[int], model: CostModel = COST_MODEL) -> JobPlan:
+    """The plan for ``jobs`` (``"auto"`` or N) and a batch of files of ``pixels`` texels each.
+
+    Always ``processes * threads <= max(cores, processes)``, ``1 <= processes <= files``.
+    """
+    cores = max(1, int(cores))
+    files = max(1, len(pixels))
+    if jobs != AUTO:
+        processes = max(1, min(int(jobs), files))
+        return JobPlan(processes, cores if processes == 1 else max(1, cores // int(jobs)))
+    best = JobPlan(1, cores, model.batch_cost(pixels, 1, cores))
+    for processes in range(2, min(cores, files) + 1):
+        threads = max(1, cores // processes)
+        estimate = model.batch_cost(pixels, processes, threads)
+        if estimate < best.estimate_s * (1.0 - AUTO_MARGIN):
+            best = JobPlan(processes, threads, estimate)
+    return best
+
+
+def pixels_of(path: Path | None) -> int:
+    """Texels of an input file from its header, for the cost estimate only (0 if unknown).
+
+    A file that cannot be read here is estimated from its size; the task reports its error.
+    """
+    if path is None:
+        return 0
+    from PIL import Image
+
+    try:
+        if path.suffix.lower() == ".npy":
+            import numpy as np
+
+            shape = np.load(path, mmap_mode="r").shape
+            return int(shape[0]) * int(shape[1]) if len(shape) >= 2 else 0
+        with Image.open(path) as image:  # reads the header only
+            width, height = image.size
+        return width * height
+    except (OSError, ValueError, Image.DecompressionBombError):  # unreadable, or EXR: guess from the size
+        try:
+            return path.stat().st_size // 4
+        except OSError:
+            return 0
+
+
 def _worker_init(threads: int, parent_pid: int) -> None:
     from bumpkit.interrupts import worker_handlers
 
     worker_handlers(parent_pid)  # signals end it (its task's temporary files removed), and so does its parent's end
+    limit_threads(threads)
+
+
+def limit_threads(threads: int) -> None:
+    """At most ``threads`` threads in each of this process's pools (module notes)."""
+    from bumpkit.io import png_writer
+    from bumpkit.maps import unorm
+
+    # Both read these caps when they start their pools, so a worker sets them once.
+    png_writer.MAX_THREADS = max(1, threads)
+    unorm.set_workers(threads)
     try:
         import numba
     except ImportError:
         return
     numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
+
+
+def thread_counts() -> dict[str, int]:
+    """The thread caps of this process's pools (what :func:`limit_threads` set)."""
+    from bumpkit.io import png_writer
+    from bumpkit.maps import unorm
+
+    counts = {"png": png_writer.MAX_THREADS, "encode": unorm.workers()}
+    try:
+        import numba
+    except ImportError:
+        return counts
+    return {**counts, "numba": numba.get_num_threads()}
 
 
 def _worker_run(work: Callable[[Task], Outcome], task: Task) -> Outcome:
@@ -161,27 +336,28 @@ def run_tasks(
     tasks: Sequence[Task],
     work: Callable[[Task], Outcome],
     *,
-    jobs: int,
+    jobs: int | str,
     label: str,
 ) -> list[Outcome]:
     """Run ``work`` on every task with a progress bar on stderr; outcomes in task order.
 
-    With ``jobs > 1`` tasks run in that many spawned processes, the CPU cores shared out
-    among them (each numba kernel gets ``cores // jobs`` threads). A task's
-    :class:`~bumpkit.errors.BumpkitError` becomes its outcome's error; other exceptions
-    are bugs and propagate, and so does :class:`~bumpkit.errors.Interrupted`, after the
-    workers have been stopped. A worker that dies (killed, out of memory) ends the batch
-    with a :class:`~bumpkit.errors.BumpkitError`.
+    ``jobs`` (``"auto"`` or N) becomes a :class:`JobPlan` (:func:`plan_jobs`); with more
+    than one process the tasks run in spawned workers, each with the plan's threads. A
+    task's :class:`~bumpkit.errors.BumpkitError` becomes its outcome's error; other
+    exceptions are bugs and propagate, and so does :class:`~bumpkit.errors.Interrupted`,
+    after the workers have been stopped. A worker that dies (killed, out of memory) ends
+    the batch with a :class:`~bumpkit.errors.BumpkitError`.
     """
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
+    plan = batch_plan(tasks, jobs)
     outcomes: dict[int, Outcome] = {}
     console = Console(stderr=True)
     columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn())
     with Progress(*columns, console=console, transient=True, disable=not console.is_terminal) as progress:
         bar = progress.add_task(label, total=len(tasks))
-        if jobs <= 1 or len(tasks) <= 1:
+        if plan.processes == 1:
             from bumpkit.maps.numba_policy import BATCH_TASKS, preload
 
             if len(tasks) >= BATCH_TASKS:
@@ -190,11 +366,9 @@ def run_tasks(
                 outcomes[index] = _guarded(work, task)
                 progress.advance(bar)
         else:
-            workers = min(jobs, len(tasks))
             context = multiprocessing.get_context("spawn")
-            threads = max(1, _cores() // workers)
-            pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_worker_init,
-                                       initargs=(threads, os.getpid()))
+            pool = ProcessPoolExecutor(plan.processes, mp_context=context, initializer=_worker_init,
+                                       initargs=(plan.threads, os.getpid()))
             try:
                 futures = {pool.submit(_worker_run, work, task): index for index, task in enumerate(tasks)}
                 _wake_manager(pool)
@@ -209,6 +383,15 @@ def run_tasks(
                 raise
             pool.shutdown(wait=True)
     return [outcomes[index] for index in range(len(tasks))]
+
+
+def batch_plan(tasks: Sequence[Task], jobs: int | str) -> JobPlan:
+    """The :class:`JobPlan` of ``tasks`` on this machine's cores (headers read only for auto)."""
+    if jobs == AUTO and len(tasks) > 1:
+        pixels = [pixels_of(task.source) for task in tasks]
+    else:
+        pixels = [0] * len(tasks)
+    return plan_jobs(jobs, cores=_cores(), pixels=pixels)
 
 
 def _guarded(work: Callable[[Task], Outcome], task: Task) -> Outcome:

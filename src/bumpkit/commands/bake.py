@@ -18,7 +18,17 @@ import math
 import warnings
 from pathlib import Path
 
-from bumpkit.commands._bake_batch import Outcome, Task, check_outputs, expand_inputs, report, run_tasks, timed
+from bumpkit.commands._bake_batch import (
+    AUTO,
+    Outcome,
+    Task,
+    check_outputs,
+    expand_inputs,
+    parse_jobs,
+    report,
+    run_tasks,
+    timed,
+)
 from bumpkit.commands.outputs import add_force_option
 from bumpkit.errors import InputError, OutputError
 from bumpkit.io.output_names import MAP_FORMATS, add_output_option, path_argument
@@ -61,8 +71,6 @@ def _add_inputs(parser, what: str) -> None:
 
 
 def _add_output_options(parser, *, default_bits: int, folder_only: bool = False) -> None:
-    from bumpkit.cli import positive_int
-
     where = "output folder" if folder_only else "output file (.png, .exr, .npy) for one input, else a folder"
     add_output_option(parser, "-o", "--output", kinds=("folder",) if folder_only else ("map", "folder"), required=True, metavar="OUT", help=where)
     group = parser.add_argument_group("output")
@@ -75,7 +83,9 @@ def _add_output_options(parser, *, default_bits: int, folder_only: bool = False)
                        "the pixels are the same")
     group.add_argument("--half", action="store_true", help="16-bit half floats in .exr/.npy instead of 32-bit")
     add_force_option(group, "replace outputs that exist already (never done otherwise; inputs never)")
-    group.add_argument("--jobs", type=positive_int, default=1, metavar="N", help="files baked in parallel (default 1)")
+    group.add_argument("--jobs", type=parse_jobs, default=AUTO, metavar="N|auto",
+                       help="worker processes, each with cores/N threads; auto (default) picks processes and threads "
+                       "from the files' sizes and the cores")
     parser.set_defaults(default_bits=default_bits)
 
 

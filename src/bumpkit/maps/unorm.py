@@ -17,10 +17,21 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
-__all__ = ["decode_map", "encode_map"]
+__all__ = ["decode_map", "encode_map", "set_workers", "workers"]
 
 _BAND_TEXELS = 1 << 20
-_WORKERS = max(1, min(4, os.cpu_count() or 1))
+_WORKERS = max(1, min(4, os.cpu_count() or 1))  # the default; set_workers changes it
+
+
+def workers() -> int:
+    """Most bands :func:`encode_map` converts at once (threads)."""
+    return _WORKERS
+
+
+def set_workers(count: int) -> None:
+    """At most ``count`` (>= 1) bands at once, e.g. one per thread a bake worker may use."""
+    global _WORKERS
+    _WORKERS = max(1, int(count))
 _HALF = np.float32(0.5)
 _ONE = np.float32(1.0)
 _TWO = np.float32(2.0)
