@@ -61,9 +61,9 @@ def test_bench_rejects_unknown_technique(capsys):
 def test_bake_part_has_reference_baselines():
     calls = []
     plan = SuitePlan(parts=("bake",), bake_sizes=((64, 32), (32, 16)), bake_methods=("central", "sobel"), bake_runs=2,
-                     png_bake_size=(96, 64), png16_read_size=(40, 24), png_runs=2)
+                     png_bake_size=(96, 64), png16_read_size=(40, 24), png_runs=2, jobs_size=None)
     report = run_suite(plan, progress=calls.append)
-    assert len(calls) == plan.steps() == 2 * (2 + 1) + 2 + 1
+    assert len(calls) == plan.steps() == 2 * (2 + 1) + 2 + 1 and "jobs" not in report["bake"]
     bake = report["bake"]
     assert bake["baseline"] == "numpy reference"
     assert [(r["method"], r["size"]) for r in bake["methods"]] == [

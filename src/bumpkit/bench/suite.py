@@ -18,7 +18,9 @@ baseline measured in the same run, as one JSON-ready report.
     ``height_to_normal`` against its numpy reference (:func:`time_bake`), the 4096 x 4096
     ``bake normal`` to PNG, whole and encoding, against bumpkit's earlier PNG encoder
     (:func:`~bumpkit.bench.bake_methods.time_png_bake`), and the 2048 x 2048 RGBA16 PNG
-    read against pypng (:func:`~bumpkit.bench.bake_methods.time_png16_read`).
+    read against pypng (:func:`~bumpkit.bench.bake_methods.time_png16_read`), and
+    ``bake normal --jobs auto`` against ``--jobs`` 1, 2 and the cores over six 2048 x 2048
+    files, interleaved (:func:`~bumpkit.bench.bake_jobs.time_bake_jobs`).
 ``tangents``
     MikkTSpace tangent generation per mesh size (:func:`bumpkit.bench.tangents.time_tangents`).
 
@@ -36,6 +38,7 @@ from typing import Callable
 
 import numpy as np
 
+from bumpkit.bench.bake_jobs import JOBS_FILES, JOBS_SIZE, fixed_choices
 from bumpkit.bench.bake_methods import BAKE_METHOD_SIZES, PNG16_READ_SIZE, PNG_BAKE_SIZE
 from bumpkit.bench.frame_timing import FramePlan, trusted_clock
 from bumpkit.bench.machine import machine_facts
@@ -98,6 +101,9 @@ class SuitePlan:
     png_bake_size: tuple[int, int] | None = PNG_BAKE_SIZE  # None: not measured
     png16_read_size: tuple[int, int] | None = PNG16_READ_SIZE
     png_runs: int = 3
+    jobs_size: tuple[int, int] | None = JOBS_SIZE  # None: --jobs not measured
+    jobs_files: int = JOBS_FILES
+    jobs_runs: int = 3
     tangent_sizes: tuple[int, ...] = TANGENT_SIZES
     tangent_runs: int = 3
     startup_runs: int = 5
@@ -117,7 +123,7 @@ class SuitePlan:
         """Fewer repetitions, the same sizes: every figure still has its baseline."""
         return replace(self, frames=replace(self.frames, frames=min(self.frames.frames, 15), warmup=3, budget_s=0.5),
                        parallax_layers=tuple(n for n in self.parallax_layers if n in (8, 32)) or self.parallax_layers[:1],
-                       parallax_frames=5, parallax_warmup=1, bake_runs=3, bake_reference_runs=1, png_runs=1, tangent_runs=1,
+                       parallax_frames=5, parallax_warmup=1, bake_runs=3, bake_reference_runs=1, png_runs=1, jobs_runs=1, tangent_runs=1,
                        startup_runs=2)
 
     def methods(self) -> tuple[str, ...]:
@@ -140,6 +146,8 @@ class SuitePlan:
         if "bake" in self.parts:
             count += len(self.bake_sizes) * (len(self.methods()) + 1)
             count += 2 * (self.png_bake_size is not None) + (self.png16_read_size is not None)
+            if self.jobs_size is not None:
+                count += (1 + len(fixed_choices(machine_facts()["cores"]))) * self.jobs_runs
         if "tangents" in self.parts:
             count += len(self.tangent_sizes)
         if "startup" in self.parts:
@@ -203,6 +211,11 @@ def run_suite(plan: SuitePlan = SuitePlan(), *, progress: Callable[..., None] | 
             report["bake"]["png"] = time_png_bake(plan.png_bake_size, runs=plan.png_runs, progress=note)
         if plan.png16_read_size is not None:
             report["bake"]["png16_read"] = time_png16_read(plan.png16_read_size, runs=plan.png_runs, progress=note)
+        if plan.jobs_size is not None:
+            from bumpkit.bench.bake_jobs import time_bake_jobs
+
+            report["bake"]["jobs"] = time_bake_jobs(plan.jobs_size, plan.jobs_files, runs=plan.jobs_runs,
+                                                    cores=report["machine"]["cores"], progress=note)
     if "tangents" in plan.parts:
         report["tangents"] = {"rows": time_tangents(plan.tangent_sizes, runs=plan.tangent_runs, progress=note)}
     if "startup" in plan.parts:

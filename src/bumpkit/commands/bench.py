@@ -133,6 +133,10 @@ def _bake_tables(console, bake: dict) -> None:
     console.print("wall clock, 8-bit random heights; the numpy reference is measured in the same run.")
     if "png" in bake:
         _png_tables(console, bake)
+    if "jobs" in bake:
+        from bumpkit.bench.bake_jobs import print_jobs
+
+        print_jobs(console, bake["jobs"])
 
 
 def _png_tables(console, bake: dict) -> None:
