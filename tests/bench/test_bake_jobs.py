@@ -78,3 +78,12 @@ def test_suite_runs_the_part_and_counts_its_steps(monkeypatch):
     out = io.StringIO()
     print_report(Console(file=out, width=200), report)
     assert "within noise of" in out.getvalue()
+
+
+def test_quick_keeps_the_batch_and_runs_one_round():
+    from bumpkit.bench.bake_jobs import JOBS_FILES, JOBS_SIZE
+    from bumpkit.bench.suite import SuitePlan
+
+    full, quick = SuitePlan(), SuitePlan().quick()
+    assert (full.jobs_size, full.jobs_files, full.jobs_runs) == (JOBS_SIZE, JOBS_FILES, 3) == ((2048, 2048), 6, 3)
+    assert (quick.jobs_size, quick.jobs_files, quick.jobs_runs) == (JOBS_SIZE, JOBS_FILES, 1)

@@ -146,9 +146,11 @@ processes cost memory and start-up the model does not see exactly."""
 class CostModel:
     """The per-file cost estimate of the module notes (seconds, megapixels).
 
-    The defaults were measured on the 2-core VM of ``docs/reference/benchmarks.md``
-    (``bumpkit bench --only bake``): a spawned worker's start-up, and the in-process
-    ``bake normal`` of 2048 x 2048 8-bit PNGs to 8-bit PNGs with 1 and 2 threads.
+    The defaults come from the 2-core VM of ``docs/reference/benchmarks.md``: a quiet
+    ``bake normal`` of six 2048 x 2048 8-bit PNGs in 1.6 s, start-up included, and, under
+    load, its stages per file (read 45 ms, kernel 25 ms, map encoding 135 ms, PNG
+    encoding 450 ms, only the last three shared by threads) and a spawned worker's
+    start-up (1.4 s under load). Load slows both alike; the plan depends on their ratio.
     """
 
     start_s: float = 0.8

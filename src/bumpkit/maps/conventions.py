@@ -59,6 +59,7 @@ from bumpkit.validation import DEFAULT_NZ
 __all__ = [
     "BORDERS",
     "DEFAULT_STRENGTH",
+    "GGSAMPLE09_SCALE",
     "STRENGTH_RANGE",
     "Y_CONVENTIONS",
     "check_border",
@@ -73,28 +74,29 @@ __all__ = [
 BORDERS = ("wrap", "clamp")
 Y_CONVENTIONS = ("up", "down")
 
-_GGSAMPLE09_SCALE = 510.0  # 2 (central difference spans two texels) * 255 (its height units)
+GGSAMPLE09_SCALE = 510.0
+"""``strength * nz``: 2 (a central difference spans two texels) x 255 (ggsample09's height units)."""
 
 #: 510 / 10 = 51: the slope scale of ggsample09's ``nz = 10`` (``validation.DEFAULT_NZ``).
-DEFAULT_STRENGTH = _GGSAMPLE09_SCALE / DEFAULT_NZ
+DEFAULT_STRENGTH = GGSAMPLE09_SCALE / DEFAULT_NZ
 
 #: The strengths a baker accepts, ends included; ``nz`` accordingly in
 #: ``510 / STRENGTH_RANGE``. The low end is ggsample09's largest nz (1e6); the high end
 #: keeps the squares of the slopes far from float32 overflow.
-STRENGTH_RANGE = (_GGSAMPLE09_SCALE / 1e6, 1e8)
-_NZ_RANGE = (np.float32(_GGSAMPLE09_SCALE / STRENGTH_RANGE[1]), np.float32(1e6))
+STRENGTH_RANGE = (GGSAMPLE09_SCALE / 1e6, 1e8)
+_NZ_RANGE = (np.float32(GGSAMPLE09_SCALE / STRENGTH_RANGE[1]), np.float32(1e6))
 
 
 def nz_to_strength(nz: float) -> float:
     """``strength = 510 / nz`` (see the module notes); ``nz`` must be finite and > 0."""
     value = _finite_positive(nz, "nz")
-    return _GGSAMPLE09_SCALE / value
+    return GGSAMPLE09_SCALE / value
 
 
 def strength_to_nz(strength: float) -> float:
     """``nz = 510 / strength``, the inverse of :func:`nz_to_strength`."""
     value = _finite_positive(strength, "strength")
-    return _GGSAMPLE09_SCALE / value
+    return GGSAMPLE09_SCALE / value
 
 
 def check_strength(strength: float) -> float:

@@ -48,6 +48,7 @@ import numpy as np
 from bumpkit.maps.numba_policy import worth_numba
 
 from bumpkit.maps.conventions import (
+    GGSAMPLE09_SCALE,
     check_border,
     check_y,
     height_samples,
@@ -89,7 +90,7 @@ class SlopeScale:
         sign = 1.0 if invert else -1.0  # -sigma
         flip = -1.0 if y == "up" else 1.0
         # N T / 510 is N / 2 for 8-bit heights (N a power of two), so c = nz exactly there.
-        z = float(nz) * (kernel.norm * full_scale / 510.0)
+        z = float(nz) * (kernel.norm * full_scale / GGSAMPLE09_SCALE)
         return cls(_F32(sign * k), _F32(flip * sign * k), _F32(sign), _F32(flip), _F32(z))
 
 
