@@ -324,6 +324,16 @@ def test_jobs_option_values(tmp_path, capsys, height_png, text, message):
     assert not (tmp_path / "n.png").exists()
 
 
+def test_pixels_of_reads_headers(tmp_path):
+    from bumpkit.commands._bake_batch import pixels_of
+
+    write_png(tmp_path / "a.png", np.zeros((30, 70), np.uint8))
+    np.save(tmp_path / "b.npy", np.zeros((12, 5, 3), np.float32))
+    (tmp_path / "c.exr").write_bytes(b"x" * 400)  # not read here: estimated from its size
+    assert [pixels_of(tmp_path / n) for n in ("a.png", "b.npy", "c.exr")] == [2100, 60, 100]
+    assert pixels_of(None) == 0 and pixels_of(tmp_path / "missing.png") == 0
+
+
 def report_threads(task):
     """A bake task's stand-in, run in a worker: the thread caps it finds."""
     from bumpkit.commands._bake_batch import Outcome, thread_counts

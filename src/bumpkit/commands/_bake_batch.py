@@ -44,6 +44,7 @@ import multiprocessing
 import os
 import sys
 import time
+import warnings
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
@@ -235,8 +236,10 @@ def pixels_of(path: Path | None) -> int:
 
             shape = np.load(path, mmap_mode="r").shape
             return int(shape[0]) * int(shape[1]) if len(shape) >= 2 else 0
-        with Image.open(path) as image:  # reads the header only
-            width, height = image.size
+        with warnings.catch_warnings():  # a large image is the reader's business, not the estimate's
+            warnings.simplefilter("ignore", Image.DecompressionBombWarning)
+            with Image.open(path) as image:  # reads the header only
+                width, height = image.size
         return width * height
     except (OSError, ValueError, Image.DecompressionBombError):  # unreadable, or EXR: guess from the size
         try:
