@@ -256,13 +256,16 @@ def _worker_init(threads: int, parent_pid: int) -> None:
 
 
 def limit_threads(threads: int) -> None:
-    """At most ``threads`` threads in each of this process's pools (module notes)."""
+    """At most ``threads`` threads in each of this process's pools (module notes); a pool's
+    own smaller cap (4 for both encoders) stays."""
     from bumpkit.io import png_writer
     from bumpkit.maps import unorm
 
-    # Both read these caps when they start their pools, so a worker sets them once.
-    png_writer.MAX_THREADS = max(1, threads)
-    unorm.set_workers(threads)
+    threads = max(1, int(threads))
+    # Both encoders read these caps whenever they start their pools, so setting them once
+    # in a worker's initialiser holds for all its tasks.
+    png_writer.MAX_THREADS = min(png_writer.MAX_THREADS, threads)
+    unorm.set_workers(min(unorm.workers(), threads))
     try:
         import numba
     except ImportError:
