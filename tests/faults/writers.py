@@ -298,6 +298,9 @@ COVERED: dict[str, tuple[str, ...]] = {
     "bumpkit.explain.report": ("json", "png-8"),
     # the docs' generated pages and pictures (a developer's command, through atomic_output)
     "bumpkit.docs_build.build": ("json", "png-8"),
+    # the student guide's sample answer: a shader edited in a temporary homework folder
+    # that the command's check then reads (never an output; the folder goes at the end)
+    "bumpkit.docs_build.student": (),
     "bumpkit.commands.bench": ("json",),
     "bumpkit.commands.accuracy": ("json",),
     "bumpkit.atlas.output": ("json", "png-8"),
