@@ -206,7 +206,10 @@ def _run_command(argv: list[str] | None) -> int:
     try:
         from bumpkit.io.output_names import check_output_names
 
+        from bumpkit.commands.option_rules import check_option_rules
+
         check_output_names(args)  # every output's name, before any command starts its work
+        check_option_rules(args)  # and every option that applies only beside another
         return int(args.run(args) or 0)
     except BumpkitError as err:
         _say(f"bumpkit: {' '.join(str(err).split())}")

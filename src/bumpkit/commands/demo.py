@@ -26,6 +26,8 @@ COMPARE_PHASE = 0.125
 """A phase that shows both continents and open sea under the highlight."""
 
 FILES = ("compare.png", "turntable.mp4", "turntable.gif")
+FILE_FPS, FILE_SECONDS = 30.0, 5.0
+"""The turntable's frame rate and length unless --fps and --seconds say."""
 """What the demo writes into its folder; a second run replaces them."""
 
 
@@ -37,9 +39,9 @@ def register(sub) -> None:
                        description="Write a labelled without/with comparison and a turntable animation (MP4 + GIF) of the ggsample09 scene.")
     add_output_option(p, "--output-dir", kinds=("folder",), default=Path("bumpkit-demo"), help="folder for the files (default ./bumpkit-demo)")
     p.add_argument("--size", type=parse_size, default=(640, 480), metavar="WxH", help="frame size (default 640x480)")
-    p.add_argument("--fps", type=frame_rate, default=30.0, help="animation frame rate (default 30)")
-    p.add_argument("--seconds", type=option_type(lambda text: validation.positive(text, "seconds"), "seconds"), default=5.0,
-                   help="animation length (default 5: one cycle)")
+    p.add_argument("--fps", type=frame_rate, default=None, help=f"animation frame rate (default {FILE_FPS:g})")
+    p.add_argument("--seconds", type=option_type(lambda text: validation.positive(text, "seconds"), "seconds"), default=None,
+                   help=f"animation length (default {FILE_SECONDS:g}: one cycle)")
     p.add_argument("--view", action=argparse.BooleanOptionalAction, default=None,
                    help="open the interactive viewer (default: when a display is there, the output is a terminal and CI is unset)")
     add_map_options(p)
@@ -84,7 +86,7 @@ def write_animation(renderer, scene, technique, path: Path, *, fps: float, param
 
 def run(args) -> int:
     from bumpkit.animation import animation_format
-    from bumpkit.errors import MissingExtraError, OutputError
+    from bumpkit.errors import MissingExtraError, OutputError, UsageError
     from bumpkit.render import Renderer
     from bumpkit.viewer import demo_opens_viewer, run_demo_viewer
 
@@ -93,6 +95,10 @@ def run(args) -> int:
         from bumpkit.viewer.window import require_display
 
         require_display()  # before any work, as the other commands check OpenGL first
+        for option, value in (("--fps", args.fps), ("--seconds", args.seconds)):
+            if value is not None:
+                raise UsageError(f"{option} {value:g}: shapes the files demo writes, and it opens the viewer, which "
+                                 "plays in real time (add --no-view to write the files)")
         return run_demo_viewer(demo_viewer_options(args))
     if args.view is None:
         print(f"bumpkit demo: not opening the viewer ({reason}); writing files to {args.output_dir}", file=sys.stderr)
@@ -138,6 +144,7 @@ def _write_files(renderer, scene, args, sheet_path, mp4_path, gif_path, protect)
     from bumpkit.io import write_picture
 
     clear = scene.clear_color
+    fps, seconds = args.fps or FILE_FPS, args.seconds or FILE_SECONDS
 
     without = renderer.render(scene, "ggsample09", COMPARE_PHASE)
     with_bump = renderer.render(scene, "ggsample09-bump", COMPARE_PHASE)
@@ -145,15 +152,15 @@ def _write_files(renderer, scene, args, sheet_path, mp4_path, gif_path, protect)
     written = [write_picture(sheet_path, sheet, protect=protect)]
 
     with _progress() as progress:
-        task = progress.add_task("rendering turntable", total=frame_count(args.fps, args.seconds))
-        frames = turntable_frames(renderer, scene, "ggsample09-bump", fps=args.fps, seconds=args.seconds,
+        task = progress.add_task("rendering turntable", total=frame_count(fps, seconds))
+        frames = turntable_frames(renderer, scene, "ggsample09-bump", fps=fps, seconds=seconds,
                                   progress=lambda: progress.advance(task))
         if mp4_path is not None:
             progress.update(task, description="encoding MP4")
-            written.append(write_mp4(mp4_path, frames, fps=args.fps, background=clear, protect=protect))
+            written.append(write_mp4(mp4_path, frames, fps=fps, background=clear, protect=protect))
         progress.update(task, description="encoding GIF")
         small = [_half(f) for f in frames]
-        written.append(write_gif(gif_path, small, fps=args.fps, seconds=args.seconds, background=clear,
+        written.append(write_gif(gif_path, small, fps=fps, seconds=seconds, background=clear,
                                  protect=protect))
     print("bumpkit demo wrote:")
     for path in written:

@@ -16,12 +16,15 @@ import sys
 import time
 from pathlib import Path
 
+from bumpkit.commands.option_rules import excludes, needs
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.errors import BumpkitError, InputError
 from bumpkit.io.output_names import add_output_option, path_argument
 
 
 _CHECK_SIZE = (640, 480)
+ANIMATION_FPS, ANIMATION_SECONDS = 30.0, 5.0
+"""homework run --animate's frame rate and length unless --fps and --duration say."""
 RUN_FILE = "ggsample09.png"
 DIFF_FILE = "ggsample09-diff.png"
 GRADES_FOLDER = "grades"
@@ -80,8 +83,14 @@ def register(sub) -> None:
     add_output_option(run, "-o", "--output", kinds=("picture",), default=None, metavar="OUT",
                      help="output picture: .png, .jpg/.jpeg, .webp or .tif/.tiff (default ./ggsample09.png unless --animate is given)")
     add_output_option(run, "--animate", kinds=("animation",), default=None, metavar="OUT.mp4", help="write an animation (.mp4 or .gif) of the turning sphere (and the picture too if -o is given)")
-    run.add_argument("--fps", type=frame_rate, default=30.0, help="animation frames per second (default 30)")
-    run.add_argument("--duration", type=positive_float, default=5.0, metavar="SECONDS", help="animation length (default 5: one cycle, two turns)")
+    run.add_argument("--fps", type=frame_rate, default=None, help=f"animation frames per second (default {ANIMATION_FPS:g})")
+    run.add_argument("--duration", type=positive_float, default=None, metavar="SECONDS",
+                     help=f"animation length (default {ANIMATION_SECONDS:g}: one cycle, two turns)")
+    for option in ("--fps", "--duration"):
+        needs(run, option, "--animate", "they shape the animation; a picture is one frame")
+    for option in ("--time", "--seconds"):
+        excludes(run, option, "--animate", "an animation shows the cycle from 0; the time is the -o picture's",
+                 unless="-o")
     run.set_defaults(run=run_run)
 
     check = actions.add_parser("check", help="compare the student's result with bumpkit's answer",
@@ -270,9 +279,10 @@ def _write_animation(session: _Session, drawing, args: argparse.Namespace) -> No
     from bumpkit.animation import write_animation_file
     from bumpkit.homework.scene import cycle_phases
 
-    phases = cycle_phases(args.fps, args.duration, session.cycle_seconds)
+    fps, duration = args.fps or ANIMATION_FPS, args.duration or ANIMATION_SECONDS
+    phases = cycle_phases(fps, duration, session.cycle_seconds)
     stream = (drawing.frame(phase) for phase in phases)
-    write_animation_file(args.animate, stream, fps=args.fps, seconds=args.duration, background=session.clear_color,
+    write_animation_file(args.animate, stream, fps=fps, seconds=duration, background=session.clear_color,
                          protect=session.inputs)
 
 

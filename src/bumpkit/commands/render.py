@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from bumpkit.commands.look_options import add_look_options, warn_if_empty, warn_lambert_on_metal
+from bumpkit.commands.option_rules import excludes, needs
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.commands.scene_options import (
     add_external_files_option, add_map_options, add_technique_options, build_request, check_inputs, print_listing,
@@ -30,6 +31,10 @@ def register(sub) -> None:
                         "(default: <preset>.png)")
     add_output_option(p, "--animate", kinds=("animation",), default=None, metavar="OUT.mp4|OUT.gif", help="write one animation cycle instead of a frame")
     p.add_argument("--fps", type=frame_rate, default=None, help="animation frame rate (default 30)")
+    needs(p, "--fps", "--animate", "a picture has no frame rate")
+    for option in ("-o", "--time", "--seconds"):
+        excludes(p, option, "--animate", "the animation is the output" if option == "-o"
+                 else "an animation shows the whole cycle from 0")
     add_force_option(p)
     add_map_options(p)
     add_external_files_option(p)
@@ -41,21 +46,6 @@ FPS_DEFAULT = 30.0
 """An animation's frame rate unless --fps says."""
 
 
-def refuse_unused_animation_options(args) -> None:
-    """--fps only with --animate; with --animate, no -o (the animation is the output) and
-    no --time/--seconds (it shows the whole cycle from 0)."""
-    from bumpkit.errors import UsageError
-
-    if args.animate is None:
-        if args.fps is not None:
-            raise UsageError(f"--fps {args.fps:g}: applies to --animate (a picture has no frame rate)")
-        return
-    for option, value in (("-o", args.output), ("--time", args.time), ("--seconds", args.seconds)):
-        if value is not None:
-            why = "the animation is the output" if option == "-o" else "an animation shows the whole cycle from 0"
-            raise UsageError(f"{option} {value}: does not apply with --animate ({why})")
-
-
 def run(args: argparse.Namespace) -> int:
     if print_listing(args):
         return 0
@@ -65,7 +55,6 @@ def run(args: argparse.Namespace) -> int:
 
     # every choice is checked first (a preset's --set too; a model's against the techniques
     # its materials are drawn with, once it is read), then the files, then the outputs
-    refuse_unused_animation_options(args)
     req = scene_request(args)
     check_inputs(args)
     if req.model is None:

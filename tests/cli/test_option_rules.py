@@ -1,0 +1,65 @@
+"""Options that apply only beside another (bumpkit.commands.option_rules): every declared
+rule, broken, is a usage error (status 2) in one line naming the option, before the command
+starts; kept, the command runs. Plus the picture commands' animation options, by hand."""
+
+from __future__ import annotations
+
+import argparse
+
+import pytest
+
+from bumpkit.cli import build_parser, main
+from bumpkit.commands.option_rules import rules_of
+
+VALUES = {"--fps": "10", "--duration": "2", "--time": "0.3", "--seconds": "1.5", "-o": "x.png",
+          "--animate": "x.gif"}
+"""A value for each option a rule names."""
+
+
+def declared():
+    def walk(parser, prog=()):
+        for rule in rules_of(parser):
+            yield prog, rule
+        for action in parser._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                for name, child in action.choices.items():
+                    if child is not parser:
+                        yield from walk(child, prog + (name,))
+
+    seen = set()
+    for prog, rule in walk(build_parser()):
+        if (prog, rule) not in seen:
+            seen.add((prog, rule))
+            yield prog, rule
+
+
+def test_the_picture_commands_declare_their_animation_options():
+    rules = {(prog, kind, option, other) for prog, (kind, option, other, _, _) in declared()}
+    assert (("render",), "needs", "--fps", "--animate") in rules
+    assert (("render",), "excludes", "-o", "--animate") in rules
+    assert {(("homework", "run"), "needs", o, "--animate") for o in ("--fps", "--duration")} <= rules
+    assert {(("homework", "run"), "excludes", o, "--animate") for o in ("--time", "--seconds")} <= rules
+
+
+@pytest.mark.parametrize("prog, rule", [pytest.param(p, r, id=" ".join([*p, r[1], r[0], r[2]])) for p, r in declared()])
+def test_every_rule_broken_is_one_line_naming_the_option(tmp_path, monkeypatch, capsys, prog, rule):
+    kind, option, other, why, unless = rule
+    monkeypatch.chdir(tmp_path)
+    argv = [*prog, option, VALUES[option]] + ([other, VALUES[other]] if kind == "excludes" else [])
+    started = []
+    monkeypatch.setattr("bumpkit.io.output_names.check_output_names", lambda args: started.append("names"))
+    args = build_parser(argv).parse_args(argv)
+    monkeypatch.setattr(args, "run", lambda a: started.append("run") or 0)
+    monkeypatch.setattr("bumpkit.cli.build_parser", lambda argv=None: type("P", (), {"parse_args": lambda s, a: args})())
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith(f"bumpkit: {option} {VALUES[option]}: ") and other in err
+    assert why in err and "run" not in started
+    assert list(tmp_path.iterdir()) == []
+    if unless is not None:  # with the third option the rule holds and the command starts
+        started.clear()
+        capsys.readouterr()
+        argv += [unless, VALUES[unless]]
+        args = build_parser(argv).parse_args(argv)
+        monkeypatch.setattr(args, "run", lambda a: started.append("run") or 0)
+        assert main(argv) == 0 and "run" in started
