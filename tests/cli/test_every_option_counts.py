@@ -40,7 +40,7 @@ VALUES = {
     "--color": ["--color", "{tmp}/color.png"],
     "--height": ["--height", "{tmp}/height.png"],
     "--normal": ["--normal", "{tmp}/normal.png"],
-    "--material": ["--material", "bricks"],
+    "--material": ["--material", "cobblestones"],
     "--mesh": ["--mesh", "wall"],
     "--nz": ["--nz", "2"],
     "--normal-format": ["--normal-format", "rgba32f"],
@@ -77,15 +77,40 @@ NOT_DRAWN = {
 
 
 def options_of(command: str) -> set[str]:
+    """The command's options, each by its first flag (``-o`` as ``--output``, ``--param`` as ``--set``)."""
     sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
-    return {action.option_strings[0] if action.option_strings[0] != "--param" else "--set"
+    names = {"-o": "--output", "-h": "--help", "--param": "--set"}
+    return {names.get(action.option_strings[0], action.option_strings[0])
             for action in sub.choices[command]._actions if action.option_strings}
 
 
-def test_the_table_covers_every_option():
-    options = {o if not o.startswith("-h") else "--help" for o in options_of("render")}
-    options = {"--output" if o == "-o" else o for o in options}
-    assert options - set(VALUES) - set(NOT_DRAWN) == set()
+COMMANDS = {
+    "render": ["render"],
+    "compare": ["compare", "normal-map", "relief"],
+    "explain": ["explain", "pom", "--pixel", "24,18"],
+}
+"""Each command that draws a scene, as its shortest command line."""
+
+OWN = {
+    "compare": {"--set-a": ["--set-a", "normal_scale=0.3"], "--set-b": ["--set-b", "height_scale=0.09"]},
+    "explain": {"--no-heat-maps": None, "--pixel": ["--pixel", "12,30"]},
+}
+"""The commands' own options: a value, or None where their own tests check them
+(--no-heat-maps: tests/explain)."""
+
+IN_COMMAND = {
+    ("compare", "--set"): ["--set", "kspec=0.9"], ("explain", "--set"): ["--set", "height_scale=0.09"],
+}
+"""A value the command's own techniques take."""
+
+COMMAND_CONTEXTS = {"render": tuple(CONTEXTS), "compare": ("preset", "stage"), "explain": ("preset", "stage")}
+"""compare draws presets on the built-in stages (a model file is refused by its own test)."""
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_the_table_covers_every_option(command):
+    own = {o for o, v in OWN.get(command, {}).items()}
+    assert options_of(command) - set(VALUES) - set(NOT_DRAWN) - own == set()
 
 
 @pytest.fixture(scope="module")
@@ -102,44 +127,62 @@ def files(tmp_path_factory):
     return folder
 
 
-def draw(argv, tmp_path, gl_context, capsys, name):
-    out = tmp_path / f"{name}.png"
-    code = main(["render", *argv, *SIZE, "-o", str(out)])
-    gl_context.__enter__()  # the command made its own context current
-    _, err = capsys.readouterr()
+def draw(command, argv, tmp_path, gl_context, capsys, name):
+    """(status, stderr, what the command made: the picture, or explain's report)."""
     from bumpkit.io import read_image
 
-    return code, err, (read_image(out, channels=4) if code == 0 and out.exists() else None)
+    out = tmp_path / (name if command == "explain" else f"{name}.png")
+    code = main([*COMMANDS[command], *argv, *SIZE, "-o", str(out)])
+    gl_context.__enter__()  # the command made its own context current
+    _, err = capsys.readouterr()
+    if code != 0:
+        return code, err, None
+    if command == "explain":
+        return code, err, (out / "explain.json").read_bytes() + (out / "frame.png").read_bytes()
+    return code, err, read_image(out, channels=4)
 
 
 def cases():
-    for context in CONTEXTS:
-        for option in VALUES:
-            if (context, option) not in PERMISSIONS:
-                yield pytest.param(context, option, id=f"{context} {option}")
+    for command, contexts in COMMAND_CONTEXTS.items():
+        options = options_of(command)
+        values = {**{o: v for o, v in VALUES.items() if o in options},
+                  **{o: v for o, v in OWN.get(command, {}).items() if v is not None}}
+        for context in contexts:
+            for option, value in values.items():
+                if (context, option) not in PERMISSIONS:
+                    yield pytest.param(command, context, option, value, id=f"{command} {context} {option}")
 
 
-@pytest.mark.parametrize("context, option", list(cases()))
-def test_an_option_changes_the_picture_or_is_refused_or_warned_about(gl_context, files, tmp_path, capsys,
-                                                                     context, option):
+@pytest.fixture(scope="module")
+def bases():
+    return {}
+
+
+@pytest.mark.parametrize("command, context, option, value", list(cases()))
+def test_an_option_changes_the_output_or_is_refused_or_warned_about(gl_context, files, bases, tmp_path, capsys,
+                                                                    command, context, option, value):
     def filled(args):
         return [a.format(tmp=files, model=files / MODEL.name) for a in args]
 
     base_args = filled(CONTEXTS[context])
     if option == "--mesh" and context != "preset":
         base_args = []  # --mesh is the context itself: given once
-    code, err, base = draw(base_args, tmp_path, gl_context, capsys, "base")
-    assert code == 0, err
-    given = IN_CONTEXT.get((context, option), VALUES[option])
-    code, err, picture = draw(base_args + filled(given), tmp_path, gl_context, capsys, "with")
+    key = (command, tuple(base_args))
+    if key not in bases:
+        code, err, bases[key] = draw(command, base_args, tmp_path, gl_context, capsys, "base")
+        assert code == 0, err
+    base = bases[key]
+    given = IN_CONTEXT.get((context, option), IN_COMMAND.get((command, option), value))
+    code, err, made = draw(command, base_args + filled(given), tmp_path, gl_context, capsys, "with")
     lines = [line for line in err.splitlines() if line.strip()]
-    named = [line for line in lines if option in line or option.lstrip("-") in line]
+    words = [option, option.lstrip("-").replace("-", "_"), *(v.partition("=")[0] for v in given[1:])]
+    named = [line for line in lines if any(word in line for word in words)]
     if code != 0:
         assert len(lines) >= 1 and named, f"{option} refused without naming it: {err!r}"
         return
     if named:
         assert all(line.startswith("bumpkit: ") for line in named), err
         return
-    assert picture is not None
-    assert picture.shape != base.shape or not np.array_equal(picture, base), \
-        f"{option} in the {context} context: the same picture, and no word about it"
+    assert made is not None
+    changed = made != base if isinstance(made, bytes) else made.shape != base.shape or not np.array_equal(made, base)
+    assert changed, f"bumpkit {command} {option} in the {context} context: the same output, and no word about it"
