@@ -33,11 +33,12 @@ def main(argv=None) -> int:
     try:
         from bumpkit.docs_build.build import build, stale_pages, stale_pictures
         from bumpkit.docs_build.student import stale_guide
+        from bumpkit.docs_build.tables import stale_tables
         from bumpkit.render import Renderer
 
         renderer = Renderer()
         if args.check:
-            stale = stale_pages(docs, config) + stale_pictures(docs, renderer) + stale_guide(docs)
+            stale = stale_pages(docs, config) + stale_pictures(docs, renderer) + stale_guide(docs) + stale_tables(docs)
             for item in stale:
                 print(f"out of date: {item}", file=sys.stderr)
             if stale:

@@ -130,6 +130,7 @@ def stale_pictures(docs: Path, renderer, *, only: set[str] | None = None) -> lis
 
 def build(docs: Path, config: Path, renderer, *, measured: bool = False, progress=print) -> None:
     from bumpkit.docs_build.student import write_guide
+    from bumpkit.docs_build.tables import write_tables
 
     if measured:
         for path in measure(docs):
@@ -139,6 +140,7 @@ def build(docs: Path, config: Path, renderer, *, measured: bool = False, progres
     for path in write_pages(docs, config):
         progress(path)
     progress(write_guide(docs, _write_text))
+    progress(write_tables(docs, _write_text))
 
 
 __all__ = ["ATLAS_CHART", "ATLAS_SHEET", "build", "keep_reports", "measure", "read_picture", "stale_pages", "stale_pictures",

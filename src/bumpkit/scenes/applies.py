@@ -1,25 +1,12 @@
-"""Where a scene choice applies: one table of the rules, so that no choice is silently
-ignored. A choice given where it would change nothing is refused in one line naming it
-(the command line's option and the library's keyword share the name).
-
-========================  ===================================================================
-choice                    applies when
-========================  ===================================================================
-``preset``                the scene is a built-in stage (a model file is drawn with its own
-                          materials, or with ``technique``)
-``allow_external_files``  a model file is drawn
-``camera``                a model file is drawn (it picks one of the file's cameras)
-``nz``                    the technique drawn reads a normal map made from the height map
-``normal_format``         the technique drawn reads a normal map made from the height map
-``environment``           the pbr lighting core lights the scene, or ``background = env``
-``time`` / ``seconds``    something in the scene moves: the object turns, or the technique's
-                          program reads the animation clock (checked on the GPU's program)
-========================  ===================================================================
+"""Where a scene choice applies: one table of the rules (:data:`RULES`), so that no choice
+is silently ignored. A choice given where it would change nothing is refused in one line
+naming it (the command line's option and the library's keyword share the name).
 
 :func:`check_request` applies the rules that need nothing read (from
 :func:`bumpkit.scenes.request`), :func:`check_built` those that need the built scene
 (from :meth:`~bumpkit.scenes.SceneRequest.build`), :func:`check_clock` the time rule, with the
-renderer that compiles the program.
+renderer that compiles the program. ``material`` given with a model file is not refused: it
+puts the built-in maps on the file's first mesh (:func:`bumpkit.scenes.maps.with_material`).
 """
 
 from __future__ import annotations
@@ -30,6 +17,18 @@ from bumpkit.errors import InputError
 
 if TYPE_CHECKING:
     from bumpkit.scenes.assembly import Built, SceneRequest
+
+RULES: dict[str, str] = {
+    "preset": "the scene is a built-in stage (a model file is drawn with its own materials, or with a technique)",
+    "allow_external_files": "a model file is drawn",
+    "camera": "a model file is drawn (it picks one of the file's cameras)",
+    "nz": "the technique drawn reads a normal map made from the height map",
+    "normal_format": "the technique drawn reads a normal map made from the height map",
+    "environment": "the pbr lighting core lights the scene, or the background is the environment",
+    "time, seconds": "something in the scene moves: the object turns, or a program that draws it reads the "
+                     "animation clock (asked of the compiled programs)",
+}
+"""Scene choice (keyword; the option is ``--`` and the name with dashes) -> when it applies."""
 
 CLOCK_UNIFORMS = ("anim_phase", "anim_time")
 """The uniforms through which a program reads the animation clock (the renderer sets them)."""

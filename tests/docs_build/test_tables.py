@@ -1,0 +1,38 @@
+"""The conventions page's generated tables are the code's tables (docs_build.tables): what
+every output option writes, how every map file is read, where an option applies."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from bumpkit.docs_build.markers import END, START
+from bumpkit.docs_build.tables import BLOCKS, PAGE, generated_blocks, stale_tables
+
+DOCS = Path(__file__).resolve().parents[2] / "docs"
+
+
+def test_the_page_holds_the_tables_the_code_runs_on():
+    assert stale_tables(DOCS) == []
+
+
+def test_a_stale_table_is_found(tmp_path):
+    page = tmp_path / PAGE
+    page.parent.mkdir(parents=True, exist_ok=True)
+    text = (DOCS / PAGE).read_text(encoding="utf-8")
+    name = "output-names"
+    begin = text.index(START.format(name=name)) + len(START.format(name=name))
+    end = text.index(END.format(name=name))
+    page.write_text(text[:begin] + "\n| `bumpkit render` | `-o` | a folder |\n" + text[end:], encoding="utf-8")
+    assert stale_tables(tmp_path) == [f"{page} (the generated {name})"]
+
+
+def test_every_output_option_and_every_rule_is_in_a_table():
+    from tests.cli.test_option_rules import declared
+    from tests.cli.test_output_names import declared_outputs
+
+    blocks = generated_blocks()
+    assert set(blocks) == set(BLOCKS)
+    for prog, _, option, _ in declared_outputs():
+        assert f"| `bumpkit {' '.join(prog)}` | `{option}` |" in blocks["output-names"]
+    for prog, (_, option, *_) in declared():
+        assert f"| `{option}` of `bumpkit {' '.join(prog)}` |" in blocks["option-rules"]
