@@ -431,16 +431,9 @@ def test_whole_number_text_is_accepted_exactly_when_written_as_one(text):
 def test_every_size_option_refuses_a_size_not_in_whole_numbers(capsys, text):
     import argparse
 
-    from bumpkit.cli import build_parser, parse_size
+    from bumpkit.cli import command_parsers, parse_size
 
-    def parsers(parser, prog=()):
-        yield prog, parser
-        for action in parser._actions:
-            if isinstance(action, argparse._SubParsersAction):
-                for name, child in action.choices.items():
-                    yield from parsers(child, prog + (name,))
-
-    sized = [(prog, action) for prog, parser in parsers(build_parser())
+    sized = [(prog, action) for prog, parser in command_parsers()
              for action in parser._actions if action.type is parse_size]
     assert len(sized) >= 8
     for prog, action in sized:

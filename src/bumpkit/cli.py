@@ -175,6 +175,18 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     return parser
 
 
+def command_parsers(parser: argparse.ArgumentParser | None = None, words: tuple[str, ...] = ()):
+    """(command words, parser) for every parser in the command tree, the top one first
+    (``()``, then ``("render",)``, ``("bake", "normal")``, ...): what the tables of options
+    (outputs, rules, the docs' tables) are read from."""
+    parser = parser or build_parser()
+    yield words, parser
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for name, child in action.choices.items():
+                yield from command_parsers(child, words + (name,))
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run one command; the exit status.
 

@@ -4,11 +4,9 @@ starts; kept, the command runs. Plus the picture commands' animation options, by
 
 from __future__ import annotations
 
-import argparse
-
 import pytest
 
-from bumpkit.cli import build_parser, main
+from bumpkit.cli import build_parser, command_parsers, main
 from bumpkit.commands.option_rules import rules_of
 
 VALUES = {"--fps": "10", "--duration": "2", "--time": "0.3", "--seconds": "1.5", "-o": "x.png",
@@ -17,20 +15,8 @@ VALUES = {"--fps": "10", "--duration": "2", "--time": "0.3", "--seconds": "1.5",
 
 
 def declared():
-    def walk(parser, prog=()):
-        for rule in rules_of(parser):
-            yield prog, rule
-        for action in parser._actions:
-            if isinstance(action, argparse._SubParsersAction):
-                for name, child in action.choices.items():
-                    if child is not parser:
-                        yield from walk(child, prog + (name,))
-
-    seen = set()
-    for prog, rule in walk(build_parser()):
-        if (prog, rule) not in seen:
-            seen.add((prog, rule))
-            yield prog, rule
+    """(command words, rule) for every rule a parser of the command tree declares."""
+    return [(prog, rule) for prog, parser in command_parsers() for rule in rules_of(parser)]
 
 
 def test_the_picture_commands_declare_their_animation_options():

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from bumpkit.cli import build_parser, main
+from bumpkit.cli import build_parser, command_parsers, main
 from bumpkit.errors import OutputError
 from bumpkit.io.output_names import (
     FOLDER, OUTPUT_KINDS, OUTPUT_KINDS_DEFAULT, output_choices, output_kind, path_argument,
@@ -21,19 +21,9 @@ SUFFIXES = sorted({s for _, suffixes in OUTPUT_KINDS.values() for s in suffixes}
                   | {".tga", ".bmp", ".txt", ".svg", ".pdf", ".TGA", ".PNG", ""})
 
 
-def parsers(parser=None, prog=()):
-    """(command words, parser) for every parser in the command tree."""
-    parser = parser or build_parser()
-    yield prog, parser
-    for action in parser._actions:
-        if isinstance(action, argparse._SubParsersAction):
-            for name, child in action.choices.items():
-                yield from parsers(child, prog + (name,))
-
-
 def declared_outputs():
     """(command words, dest, option, kinds) for every output option the commands declare."""
-    for prog, parser in parsers():
+    for prog, parser in command_parsers():
         for dest, (option, kinds) in (parser.get_default(OUTPUT_KINDS_DEFAULT) or {}).items():
             yield prog, dest, option, kinds
 
@@ -43,7 +33,7 @@ OUTPUT_WORDS = ("output", "json", "diff", "animate", "gpu_report", "screenshot",
 
 def test_every_option_that_names_an_output_is_declared_with_its_kinds():
     declared = {(prog, dest) for prog, dest, _, _ in declared_outputs()}
-    for prog, parser in parsers():
+    for prog, parser in command_parsers():
         for action in parser._actions:
             looks_like_output = "-o" in action.option_strings or any(w in action.dest for w in OUTPUT_WORDS)
             if looks_like_output and action.type is path_argument:
@@ -51,7 +41,7 @@ def test_every_option_that_names_an_output_is_declared_with_its_kinds():
 
 
 def test_every_path_option_refuses_an_empty_name():
-    for prog, parser in parsers():
+    for prog, parser in command_parsers():
         for action in parser._actions:
             if action.type is Path:
                 pytest.fail(f"bumpkit {' '.join(prog)} {action.dest}: type=Path takes '' as the current folder")

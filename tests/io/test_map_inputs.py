@@ -4,14 +4,13 @@ takes a map, each picture checked against the one drawn from the 16-bit PNG."""
 
 from __future__ import annotations
 
-import argparse
 import ast
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from bumpkit.cli import build_parser, main
+from bumpkit.cli import command_parsers, main
 from bumpkit.errors import InputError
 from bumpkit.io import read_image
 from bumpkit.io.map_files import MAP_INPUTS, read_color_map, read_height_map, read_normal_map
@@ -117,16 +116,8 @@ def test_no_command_reads_a_map_around_the_input_table():
 
 def map_options():
     """(command words, option) for every --color/--height/--normal in the command tree."""
-    def walk(parser, prog=()):
-        for action in parser._actions:
-            if isinstance(action, argparse._SubParsersAction):
-                for name, child in action.choices.items():
-                    yield from walk(child, prog + (name,))
-            for option in action.option_strings:
-                if option in ("--color", "--height", "--normal"):
-                    yield prog, option
-
-    return set(walk(build_parser()))
+    return {(prog, option) for prog, parser in command_parsers() for action in parser._actions
+            for option in action.option_strings if option in ("--color", "--height", "--normal")}
 
 
 # command words -> argv drawing one small picture to OUT (None: the command opens a window or

@@ -6,7 +6,6 @@ and where a scene choice or an option applies (:mod:`bumpkit.scenes.applies`,
 
 from __future__ import annotations
 
-import argparse
 from collections.abc import Callable
 from pathlib import Path
 
@@ -16,18 +15,10 @@ PAGE = "conventions.md"
 """The page, relative to ``docs/``."""
 
 
-def _parsers(parser, prog=()):
-    yield prog, parser
-    for action in parser._actions:
-        if isinstance(action, argparse._SubParsersAction):
-            for name, child in action.choices.items():
-                yield from _parsers(child, prog + (name,))
-
-
 def _commands():
-    from bumpkit.cli import build_parser
+    from bumpkit.cli import command_parsers
 
-    return list(_parsers(build_parser()))
+    return list(command_parsers())
 
 
 def output_table() -> str:
