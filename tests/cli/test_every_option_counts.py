@@ -179,6 +179,8 @@ def test_an_option_changes_the_output_or_is_refused_or_warned_about(gl_context, 
     named = [line for line in lines if any(word in line for word in words)]
     if code != 0:
         assert len(lines) >= 1 and named, f"{option} refused without naming it: {err!r}"
+        # a usage error (2), or an input's own problem naming the file (1: a model without cameras)
+        assert code in (1, 2) and len(named) == 1, f"{option}: a refusal is one line: {code} {err!r}"
         return
     if named:
         assert all(line.startswith("bumpkit: ") for line in named), err

@@ -72,10 +72,12 @@ def run(args) -> int:
         built_sides = [build_request(req) for req, _ in sides]
         if args.time is not None and not any(renderer.reads_clock(b.scene, b.binding) or b.scene.turns_per_cycle
                                              for b in built_sides):
+            from bumpkit.commands.scene_options import usage_errors
             from bumpkit.scenes.applies import check_clock
 
-            check_clock(built_sides[0], replace(sides[0][0], given=sides[0][0].given | {"time"}, time=args.time),
-                        renderer)
+            with usage_errors():
+                check_clock(built_sides[0], replace(sides[0][0], given=sides[0][0].given | {"time"}, time=args.time),
+                            renderer)
         for (req, settings), built in zip(sides, built_sides):
             images.append(renderer.render(built.scene, built.binding, phase))
             labels.append(_label(req.preset, req.technique.name, settings))

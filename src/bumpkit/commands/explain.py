@@ -97,7 +97,8 @@ def _scene_and_params(args, req, technique, renderer):
             params.update(checked_settings(technique, req.settings, file_params=req.file_settings,
                                            scene_file=req.scene_file))
     technique.bind(params)  # unknown names and out-of-range values fail before any drawing
-    check_clock(replace(built, technique=technique, params=params), req, renderer)
+    with usage_errors():
+        check_clock(replace(built, technique=technique, params=params), req, renderer)
     return built.scene, params, built.phase
 
 

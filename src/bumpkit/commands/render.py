@@ -75,9 +75,11 @@ def run(args: argparse.Namespace) -> int:
             path = write_animation(renderer, built.scene, built.binding, args.animate, fps=args.fps or FPS_DEFAULT, protect=protect)
             print(path)
             return 0
+        from bumpkit.commands.scene_options import usage_errors
         from bumpkit.scenes.applies import check_clock
 
-        check_clock(built, req, renderer)
+        with usage_errors():
+            check_clock(built, req, renderer)
         output = args.output or Path(f"{built.name}.png")
         image = built.render(renderer)
     if built.model is not None:

@@ -13,13 +13,14 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from bumpkit.errors import InputError
+from bumpkit.scenes.settings import ParameterError
 
 if TYPE_CHECKING:
     from bumpkit.scenes.assembly import Built, SceneRequest
 
 RULES: dict[str, str] = {
     "preset": "the scene is a built-in stage (a model file is drawn with its own materials, or with a technique)",
+    "height": "a built-in stage is drawn, or a model file with a technique that reads heights",
     "allow_external_files": "a model file is drawn",
     "camera": "a model file is drawn (it picks one of the file's cameras)",
     "nz": "the technique drawn reads a normal map made from the height map",
@@ -29,6 +30,11 @@ RULES: dict[str, str] = {
                      "animation clock (asked of the compiled programs)",
 }
 """Scene choice (keyword; the option is ``--`` and the name with dashes) -> when it applies."""
+
+class NotApplicable(ParameterError):
+    """A choice the caller gave where it changes nothing: on the command line a usage error
+    (exit status 2), as a refused parameter value is."""
+
 
 CLOCK_UNIFORMS = ("anim_phase", "anim_time")
 """The uniforms through which a program reads the animation clock (the renderer sets them)."""
@@ -41,18 +47,22 @@ def _shown(name: str, value) -> str:
     return f"{name} {shown} ({option})" if value not in (None, True) else f"{name} ({option})"
 
 
-def check_request(req: SceneRequest, *, materials: bool = True) -> None:
-    """The rules that need nothing read: ``preset``, ``allow_external_files``, ``camera``."""
+def check_request(req: SceneRequest, *, materials: bool = True, technique: str | None = None) -> None:
+    """The rules that need nothing read: ``preset``, ``height`` on a model, ``allow_external_files``,
+    ``camera`` (``technique``: the one asked for, if any)."""
     given = req.given
     model = req.model is not None and materials
+    if model and req.height is not None and technique is None:
+        raise NotApplicable(f"{req.height}: a model's materials read no height map; draw it with a technique that does "
+                            "(--technique pom, relief, parallax, displacement, height-bump ...)")
     if "preset" in given and model:
-        raise InputError(f"{_shown('preset', req.preset.name)}: a model file is drawn with its own materials; draw its "
+        raise NotApplicable(f"{_shown('preset', req.preset.name)}: a model file is drawn with its own materials; draw its "
                          f"technique on them with technique={req.preset.technique} (--technique {req.preset.technique})")
     if "allow_external_files" in given and req.model is None:
-        raise InputError(f"{_shown('allow_external_files', True)}: applies to a model file (mesh=FILE, "
+        raise NotApplicable(f"{_shown('allow_external_files', True)}: applies to a model file (mesh=FILE, "
                          "--mesh FILE.gltf|glb|obj); a built-in stage reads no files")
     if "camera" in given and req.model is None:
-        raise InputError(f"--camera picks a camera of a model file (--mesh MODEL.gltf); camera {req.view.camera}: "
+        raise NotApplicable(f"--camera picks a camera of a model file (--mesh MODEL.gltf); camera {req.view.camera}: "
                          "a built-in stage has none (use view, distance, fov)")
 
 
@@ -64,11 +74,11 @@ def check_built(built: Built, req: SceneRequest) -> None:
         if name in given and not made_from_heights:
             why = (f"{built.technique.name} reads no normal map" if not built.technique.reads_normal_map
                    else "this scene's normal map is given (a file or the model's own)")
-            raise InputError(f"{_shown(name, value)}: shapes a normal map made from the height map, but {why}")
+            raise NotApplicable(f"{_shown(name, value)}: shapes a normal map made from the height map, but {why}")
     if "environment" in given:
         lighting = built.params.get("lighting", _default(built.technique, "lighting"))
         if lighting != "pbr" and built.scene.background != "environment":
-            raise InputError(f"{_shown('environment', req.environment)}: lights the pbr core only, and {built.technique.name} "
+            raise NotApplicable(f"{_shown('environment', req.environment)}: lights the pbr core only, and {built.technique.name} "
                              f"is lit by {lighting} (add lighting=pbr, --lighting pbr, or background=env)")
 
 
@@ -78,7 +88,7 @@ def check_clock(built: Built, req: SceneRequest, renderer) -> None:
     if name is None or built.scene.turns_per_cycle != 0 or renderer.reads_clock(built.scene, built.binding):
         return
     value = req.time if name == "time" else req.seconds
-    raise InputError(f"{_shown(name, value)}: nothing in this scene moves (the object does not turn and "
+    raise NotApplicable(f"{_shown(name, value)}: nothing in this scene moves (the object does not turn and "
                      f"{built.technique.name} reads no clock), so every time draws the same picture")
 
 

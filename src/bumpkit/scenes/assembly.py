@@ -293,12 +293,9 @@ def request(*, preset: str | None = None, technique: str | None = None, material
             if value is not None))
     from bumpkit.scenes.applies import check_request
 
-    check_request(out, materials=materials)
+    check_request(out, materials=materials, technique=technique_value)
     if materials and out.model is not None and not out.model.is_file():
         raise InputError(f"{out.model}: model file not found")
-    if materials and out.model is not None and out.height is not None and technique_value is None:
-        raise InputError(f"{out.height}: a model's materials read no height map; draw it with a technique that does "
-                         "(--technique pom, relief, parallax, displacement, height-bump ...)")
     if out.model is None or not materials:
         # a preset's scene: the technique and every value are checked now, before any work
         from bumpkit.scenes.settings import technique_values
