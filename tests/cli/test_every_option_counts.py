@@ -88,23 +88,28 @@ COMMANDS = {
     "render": ["render"],
     "compare": ["compare", "normal-map", "relief"],
     "explain": ["explain", "pom", "--pixel", "24,18"],
+    "demo": ["demo", "--no-view", "--fps", "1", "--seconds", "1"],
 }
 """Each command that draws a scene, as its shortest command line."""
 
 OWN = {
     "compare": {"--set-a": ["--set-a", "normal_scale=0.3"], "--set-b": ["--set-b", "height_scale=0.09"]},
     "explain": {"--no-heat-maps": None, "--pixel": ["--pixel", "12,30"]},
+    "demo": {"--fps": ["--fps", "2"], "--seconds": ["--seconds", "2"], "--output-dir": None, "--view": None},
 }
 """The commands' own options: a value, or None where their own tests check them
-(--no-heat-maps: tests/explain)."""
+(--no-heat-maps: tests/explain; demo's --view: tests/cli/test_demo_cli.py, --output-dir:
+tests/cli/test_output_names.py)."""
 
 IN_COMMAND = {
     ("compare", "--set"): ["--set", "kspec=0.9"], ("explain", "--set"): ["--set", "height_scale=0.09"],
+    ("demo", "--mesh"): ["--mesh", "sphere-low"],  # a turning stage: demo's turntable on a still one is refused
 }
 """A value the command's own techniques take."""
 
-COMMAND_CONTEXTS = {"render": tuple(CONTEXTS), "compare": ("preset", "stage"), "explain": ("preset", "stage")}
-"""compare draws presets on the built-in stages (a model file is refused by its own test)."""
+COMMAND_CONTEXTS = {"render": tuple(CONTEXTS), "compare": ("preset", "stage"), "explain": ("preset", "stage"),
+                    "demo": ("preset", "stage")}
+"""compare and demo draw on the built-in stages (a model file is refused by their own tests)."""
 
 
 @pytest.mark.parametrize("command", COMMANDS)
@@ -131,22 +136,25 @@ def draw(command, argv, tmp_path, gl_context, capsys, name):
     """(status, stderr, what the command made: the picture, or explain's report)."""
     from bumpkit.io import read_image
 
-    out = tmp_path / (name if command == "explain" else f"{name}.png")
-    code = main([*COMMANDS[command], *argv, *SIZE, "-o", str(out)])
+    out = tmp_path / (name if command in ("explain", "demo") else f"{name}.png")
+    code = main([*COMMANDS[command], *argv, *SIZE, "--output-dir" if command == "demo" else "-o", str(out)])
     gl_context.__enter__()  # the command made its own context current
     _, err = capsys.readouterr()
     if code != 0:
         return code, err, None
     if command == "explain":
         return code, err, (out / "explain.json").read_bytes() + (out / "frame.png").read_bytes()
+    if command == "demo":
+        return code, err, (out / "compare.png").read_bytes() + (out / "turntable.gif").read_bytes()
     return code, err, read_image(out, channels=4)
 
 
 def cases():
     for command, contexts in COMMAND_CONTEXTS.items():
         options = options_of(command)
-        values = {**{o: v for o, v in VALUES.items() if o in options},
-                  **{o: v for o, v in OWN.get(command, {}).items() if v is not None}}
+        own = OWN.get(command, {})
+        values = {o: own[o] if o in own else VALUES[o] for o in sorted(options) if o in own or o in VALUES}
+        values = {o: v for o, v in values.items() if v is not None}
         for context in contexts:
             for option, value in values.items():
                 if (context, option) not in PERMISSIONS:
@@ -164,7 +172,7 @@ def test_an_option_changes_the_output_or_is_refused_or_warned_about(gl_context, 
     def filled(args):
         return [a.format(tmp=files, model=files / MODEL.name) for a in args]
 
-    base_args = filled(CONTEXTS[context])
+    base_args = filled(["--mesh", "sphere-dense"] if (command, context) == ("demo", "stage") else CONTEXTS[context])
     if option == "--mesh" and context != "preset":
         base_args = []  # --mesh is the context itself: given once
     key = (command, tuple(base_args))

@@ -49,3 +49,14 @@ def test_every_rule_broken_is_one_line_naming_the_option(tmp_path, monkeypatch, 
         args = build_parser(argv).parse_args(argv)
         monkeypatch.setattr(args, "run", lambda a: started.append("run") or 0)
         assert main(argv) == 0 and "run" in started
+
+
+@pytest.mark.gl
+@pytest.mark.parametrize("option", ["--fps", "--seconds"])
+def test_demo_refuses_a_turntable_rate_or_length_on_a_stage_where_nothing_moves(gl_context, tmp_path, capsys, option):
+    code = main(["demo", "--no-view", "--mesh", "plane", "--size", "32x24", option, "2",
+                 "--output-dir", str(tmp_path / "d")])
+    gl_context.__enter__()
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and err.startswith(f"bumpkit: {option} 2: nothing on this stage moves")
+    assert not (tmp_path / "d").exists()

@@ -110,15 +110,28 @@ def run(args) -> int:
     except MissingExtraError as missing:  # the core install: picture and GIF only
         print(f"bumpkit demo: no {mp4_path.name}: {missing}", file=sys.stderr)
         mp4_path = None
-    try:
-        out_dir.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise OutputError(f"{out_dir}: cannot create the output folder: {exc.strerror or exc}") from exc
     protect = input_paths(args)
-    # demo's files are its own: a second run replaces them (bumpkit.commands.outputs)
-    check_outputs(own=[p for p in (sheet_path, mp4_path, gif_path) if p is not None], protect=protect)
     with Renderer(size=args.size) as renderer:  # first: no OpenGL should fail before any work
-        return _write_files(renderer, demo_scene(args), args, sheet_path, mp4_path, gif_path, protect)
+        scene = demo_scene(args)
+        _refuse_a_still_turntable(renderer, scene, args)
+        try:
+            out_dir.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise OutputError(f"{out_dir}: cannot create the output folder: {exc.strerror or exc}") from exc
+        # demo's files are its own: a second run replaces them (bumpkit.commands.outputs)
+        check_outputs(own=[p for p in (sheet_path, mp4_path, gif_path) if p is not None], protect=protect)
+        return _write_files(renderer, scene, args, sheet_path, mp4_path, gif_path, protect)
+
+
+def _refuse_a_still_turntable(renderer, scene, args) -> None:
+    """--fps and --seconds shape the turntable: refused where nothing moves (one still frame)."""
+    given = [(o, v) for o, v in (("--fps", args.fps), ("--seconds", args.seconds)) if v is not None]
+    if given and scene.turns_per_cycle == 0 and not renderer.reads_clock(scene, "ggsample09-bump"):
+        from bumpkit.errors import UsageError
+
+        option, value = given[0]
+        raise UsageError(f"{option} {value:g}: nothing on this stage moves, so the turntable is one still frame "
+                         "whatever its rate and length")
 
 
 def demo_viewer_options(args):
