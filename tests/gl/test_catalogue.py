@@ -1,16 +1,15 @@
 """Every technique compiles with every material feature and every choice
 (docs/architecture.md#every-combination-compiles), and the defines the GLSL tests are exactly those Python can produce."""
 
-import itertools
 import re
-from dataclasses import dataclass, field
 from importlib import resources
 
-import numpy as np
 import pytest
 
 from bumpkit.errors import InputError
 from bumpkit.techniques import CATALOGUE, Choice, get_technique
+from tests.gl.recipes import (combination_recipes, constants_recipe, material_recipes, material_techniques,
+                              pbr_core_recipes)
 
 
 def glsl_files() -> dict[str, str]:
@@ -26,83 +25,22 @@ def glsl_files() -> dict[str, str]:
     return out
 
 
-@dataclass
-class FakeMesh:
-    tangents: object
-    uvs1: object = None
-
-
-@dataclass
-class FakeMaps:
-    color_wrap: str = "clamp"
-    color_wrap_t: str | None = None
-    uv_transforms: dict = field(default_factory=dict)
-
-
-@dataclass
-class FakeScene:
-    normal_format: str
-    mesh: FakeMesh
-    maps: FakeMaps = field(default_factory=FakeMaps)
-    double_sided: bool = False
-    environment: object = None
-
-
-def _tiny_maps():
-    from bumpkit.render import SurfaceMaps
-
-    return SurfaceMaps(color=np.ones((2, 2, 4), np.float32), height=np.zeros((2, 2), np.float32))
-
-
-def variants(technique):
-    """Every combination of the technique's choices x normal-map format x tangent source."""
-    choices = [p for p in technique.parameters if isinstance(p, Choice)]
-    for values in itertools.product(*[list(c.options) for c in choices]):
-        params = dict(zip([c.name for c in choices], values))
-        for fmt in ("rgba8", "rgba32f"):
-            for tangents in (None, np.zeros((1, 4))):
-                yield params, FakeScene(fmt, FakeMesh(tangents))
-        yield params, FakeScene("rgba8", FakeMesh(None), FakeMaps("mirror", "mirror"), double_sided=True)
-
-
 @pytest.mark.parametrize("name", sorted(CATALOGUE))
 def test_every_combination_compiles(renderer, name):
     technique = get_technique(name)
-    count = 0
-    for params, scene in variants(technique):
-        recipes = [technique.recipe(scene, params)] + [technique.recipe(scene, params, extra=p.defines) for p in technique.passes]
-        for recipe in recipes:
-            program = renderer.programs.get(recipe)
-            assert program.glo > 0
-            count += 1
-    assert count >= 4
+    recipes = combination_recipes(technique)
+    for recipe in recipes:
+        assert renderer.programs.get(recipe).glo > 0
+    assert len(recipes) >= 4
     # and once with the lighting compiled in, as Renderer(specialise=True) draws it
-    from bumpkit.render.renderer import lighting_constants, technique_uniforms
-    from bumpkit.render import Scene
-    from bumpkit.mesh import ggsample09_sphere
-
-    defaults = technique_uniforms(technique, Scene(mesh=ggsample09_sphere(8, 4), maps=_tiny_maps()))
-    assert renderer.programs.get(technique.recipe(None, {}, extra=lighting_constants(defaults))).glo > 0
+    assert renderer.programs.get(constants_recipe(technique)).glo > 0
 
 
 @pytest.mark.parametrize("name", sorted(CATALOGUE))
 def test_every_technique_compiles_with_the_pbr_core(renderer, name):
-    """The shared ``lighting`` choice: each option of each of the technique's choices once
-    (the others at their defaults) on the model path (mesh tangents) with the environment's
-    light, and the defaults on every kind of scene without it, with glTF's BRDF."""
-    technique = get_technique(name)
-    choices = [p for p in technique.parameters if isinstance(p, Choice)]
-    one_at_a_time = [{c.name: option} for c in choices for option in c.options] or [{}]
-    scenes = [scene for _, scene in itertools.islice(variants(technique), 5)]  # the first choice set's scenes
-    cases = [(params, FakeScene("rgba8", FakeMesh(np.zeros((1, 4))), environment="default")) for params in one_at_a_time]
-    cases += [({}, scene) for scene in scenes]  # without an environment: the directional light alone
-    model_maps = FakeMaps(uv_transforms={"color": np.zeros((2, 3, 3))})  # a second uv set, texture transforms
-    cases += [({"lighting": core}, FakeScene("rgba8", FakeMesh(np.zeros((1, 4)), uvs1=np.zeros((1, 2))), model_maps))
-              for core in ("pbr", "blinn-phong")]
-    for params, scene in cases:
-        params = {"lighting": "pbr", **params}
-        for extra in [{}] + [p.defines for p in technique.passes]:
-            assert renderer.programs.get(technique.recipe(scene, params, extra=extra)).glo > 0
+    """The shared ``lighting`` choice with glTF's BRDF (:func:`tests.gl.recipes.pbr_core_recipes`)."""
+    for recipe in pbr_core_recipes(get_technique(name)):
+        assert renderer.programs.get(recipe).glo > 0
 
 
 def test_defines_tested_in_glsl_are_produced_by_python_and_back():
@@ -128,34 +66,10 @@ def test_defines_tested_in_glsl_are_produced_by_python_and_back():
     assert external == produced - defined
 
 
-def material_techniques():
-    """The techniques loaded models are drawn with, one per kind of material: glTF
-    metallic-roughness and OBJ/MTL specular-gloss, opaque, cut out and blended, with and
-    without a normal map (render/model_scene.py assembles them)."""
-    from bumpkit.mesh.model import MaterialDesc, TextureRef
-    from bumpkit.render.model_scene import material_technique
-
-    tex = TextureRef(image=np.ones((2, 2, 4), np.float32), source="test")
-    for lighting in ("pbr", "blinn-phong"):
-        for mode in ("OPAQUE", "MASK", "BLEND"):
-            for normal in (None, tex):
-                maps = {"specular_texture": tex, "gloss_texture": tex} if lighting == "blinn-phong" else {}
-                yield material_technique(MaterialDesc(name=f"{lighting}-{mode}", lighting=lighting, alpha_mode=mode,
-                                                      normal_texture=normal, **maps))
-    # glTF's occlusion and emission, and an unlit material
-    yield material_technique(MaterialDesc(name="glow", lighting="pbr", occlusion_texture=tex, emissive_texture=tex))
-    yield material_technique(MaterialDesc(name="flat", lighting="pbr", unlit=True, alpha_mode="MASK"))
-
-
 @pytest.mark.parametrize("lighting", ["blinn-phong", "pbr"])
 def test_every_material_technique_compiles_with_either_core(renderer, lighting):
-    for technique in material_techniques():
-        for tangents in (None, np.zeros((1, 4))):
-            for uv_sets in (False, True):  # TEXCOORD_1 and KHR_texture_transform
-                scene = FakeScene("rgba8", FakeMesh(tangents, uvs1=np.zeros((1, 2)) if uv_sets else None),
-                                  FakeMaps(uv_transforms={"color": np.zeros((2, 3, 3))} if uv_sets else {}),
-                                  environment="default")
-                assert renderer.programs.get(technique.recipe(scene, {"lighting": lighting})).glo > 0
+    for recipe in material_recipes(lighting):
+        assert renderer.programs.get(recipe).glo > 0
 
 
 def test_every_chunk_file_is_used_by_a_technique():
