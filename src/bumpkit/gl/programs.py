@@ -13,7 +13,8 @@ from typing import Mapping
 from bumpkit.errors import ShaderCompileError
 from bumpkit.gl.context import make_current
 from bumpkit.gl.lru import LruCache
-from bumpkit.gl.shader_source import AssembledSource, assemble, map_driver_log, package_shader_text
+from bumpkit.gl.shader_source import (AssembledSource, assemble, forget_shader_texts, map_driver_log,
+                                      package_shader_text)
 
 _STAGE_SUFFIX = {
     "vertex_shader": ".vert.glsl",
@@ -153,7 +154,9 @@ class ProgramCache:
     def rebuild(self, recipe: ProgramRecipe):
         """Compile ``recipe`` afresh from the current files. On success the new program
         replaces the cached one (the old is released); on a compile error the cached
-        program stays and :class:`ShaderCompileError` is raised (for hot reload)."""
+        program stays and :class:`ShaderCompileError` is raised (for hot reload). The package
+        texts kept in memory are dropped first: one of them is what changed."""
+        forget_shader_texts()
         old = self._programs.pop(recipe)
         old_files = self._files.pop(recipe, ())
         try:
