@@ -3,12 +3,15 @@
 bumpkit's shaders are package data under ``bumpkit/shaders``. A program file pulls in
 chunks with ``#include "common/lighting.glsl"`` (paths relative to that folder). ``#line``
 directives number file k's line n as ``k * LINES_PER_FILE + n``, so a driver's error maps
-back to ``chunks/normal_map.frag.glsl:12``. Each file is pasted once per program, where it
-is first included in a branch the defines switch on (``#pragma once``, decided in Python:
-the chunks include what they use, so the same file is asked for dozens of times). (The line number carries the file rather than
+back to ``chunks/normal_map.frag.glsl:12``. (The line number carries the file rather than
 the GLSL source-string number because Mesa reports some errors with source string 0
-whatever ``#line`` said.) Features arrive as data (a mapping of names to
-values) and become ``#define`` lines right after ``#version``.
+whatever ``#line`` said.) Features arrive as data (a mapping of names to values) and
+become ``#define`` lines right after ``#version``.
+
+Each file is pasted once per program, where it is first included in a branch the defines
+switch on: each chunk includes what it uses, so one program asks for ``material.glsl``
+dozens of times (75 in the POM fragment stage, 9,801 lines before; 1,338 now). Package
+files are read once per process.
 """
 
 from __future__ import annotations
@@ -19,6 +22,8 @@ from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 from typing import Mapping, Sequence
+
+from bumpkit.gl.branches import Branches
 
 _INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"\s*$')
 _VERSION = re.compile(r"^\s*#\s*version\b")
@@ -92,7 +97,7 @@ def assemble(
     ``read(name) -> str`` loads a file; the default reads package data. Each included file
     is pasted once per program: a later ``#include`` of it becomes a comment line (so the
     numbering of the lines after it stays), as does an include in a branch that
-    ``defines`` switch off (:class:`_Branches`). A line ``#pragma bumpkit chunks`` is
+    ``defines`` switch off (:class:`~bumpkit.gl.branches.Branches`). A line ``#pragma bumpkit chunks`` is
     replaced by an include of each of ``chunks``, in order: that is how a technique's
     recipe (an ordered list of chunk files) enters a program.
 
@@ -105,7 +110,7 @@ def assemble(
     lines: list[str] = []
     stack: list[str] = []
     pasted: set[str] = set()  # files pasted where they are surely compiled
-    branches = _Branches(defines or {})
+    branches = Branches(defines or {})
     version_seen = False
 
     def include(fname: str, compiled: bool | None, lineno: int, number: int) -> None:
@@ -187,174 +192,6 @@ def _pieces(text: str) -> tuple[str | tuple[int, str], ...]:
     if run:
         pieces.append("\n".join(run))
     return tuple(pieces)
-
-
-_DIRECTIVE = re.compile(r"^\s*#\s*(ifdef|ifndef|if|elif|else|endif|define|undef)\b(.*)$")
-_TOKEN = re.compile(r"\s*(defined|[A-Za-z_]\w*|\d+[uU]?|&&|\|\||==|!=|<=|>=|[()!<>])")
-
-
-class _Unknown(Exception):
-    """The injector cannot decide this condition: the driver will."""
-
-
-class _Branches:
-    """Which lines the GLSL preprocessor will compile, as far as the injector can tell.
-
-    Each open ``#if``/``#ifdef``/``#ifndef`` keeps ``[state, taken, unknown]``: state
-    True (compiled), False (skipped) or None (cannot tell); ``taken`` when an earlier
-    branch of it was surely compiled, ``unknown`` when one may have been. A condition is
-    decided from ``defines`` alone (the block after ``#version``), so it is decided only
-    when none of the macros it names is ``#define``d or ``#undef``d in a file read so far,
-    anywhere (also in skipped branches: conservative). Undefined names count 0, as in C.
-    """
-
-    def __init__(self, defines: Mapping[str, object]):
-        self.defines = defines
-        self.touched: set[str] = set()
-        self.frames: list[list] = []
-        self.marks: list[tuple[int, bool | None]] = []  # per open file: (depth, state it was included in)
-
-    def enter(self, compiled: bool | None) -> None:
-        self.marks.append((len(self.frames), compiled))
-
-    def leave(self) -> None:
-        depth, _ = self.marks.pop()
-        del self.frames[depth:]  # a file that leaves an #if open: the driver reports it
-
-    def compiled(self) -> bool | None:
-        """True: the current line is compiled; False: it is not; None: cannot tell."""
-        states = [self.marks[-1][1]] + [f[0] for f in self.frames[self.marks[-1][0]:]]
-        if False in states:
-            return False
-        return None if None in states else True
-
-    def directive(self, line: str) -> None:
-        m = _DIRECTIVE.match(line)
-        if not m:
-            return
-        kind, rest = m.group(1), m.group(2).split("//", 1)[0].strip()
-        if kind in ("define", "undef"):
-            self.touched.add(rest.split("(", 1)[0].split()[0] if rest else "")
-        elif kind in ("if", "ifdef", "ifndef"):
-            state = self._decide(kind, rest)
-            self.frames.append([state, state is True, state is None])
-        elif len(self.frames) > self.marks[-1][0]:
-            frame = self.frames[-1]
-            if kind == "endif":
-                self.frames.pop()
-                return
-            if frame[1]:
-                frame[0] = False
-                return
-            state = True if kind == "else" else self._decide("if", rest)
-            if frame[2] and state is not False:
-                state = None
-            frame[0] = state
-            frame[1] = state is True
-            frame[2] = frame[2] or state is None
-
-    def _decide(self, kind: str, expression: str) -> bool | None:
-        try:
-            if kind == "if":
-                return bool(_Condition(expression, self).value())
-            return self._defined(expression.split()[0] if expression else "") == (kind == "ifdef")
-        except (_Unknown, IndexError, ValueError):
-            return None
-
-    def _defined(self, name: str) -> bool:
-        if name in self.touched or not name:
-            raise _Unknown(name)
-        return name in self.defines
-
-    def _value(self, name: str) -> int:
-        if not self._defined(name):
-            return 0
-        value = self.defines[name]
-        if value is True or value is None:
-            return 1
-        if isinstance(value, int) and not isinstance(value, bool):
-            return value
-        raise _Unknown(name)
-
-
-class _Condition:
-    """A ``#if`` expression over ``defined``, ``! && ||``, comparisons of integers and
-    parentheses; anything else raises :class:`_Unknown`."""
-
-    _COMPARE = {"==": int.__eq__, "!=": int.__ne__, "<": int.__lt__, ">": int.__gt__, "<=": int.__le__,
-                ">=": int.__ge__}
-
-    def __init__(self, text: str, branches: _Branches):
-        self.tokens, self.branches, position = [], branches, 0
-        while position < len(text):
-            m = _TOKEN.match(text, position)
-            if not m:
-                if text[position:].strip():
-                    raise _Unknown(text)
-                break
-            self.tokens.append(m.group(1))
-            position = m.end()
-        self.tokens.append("")
-
-    def value(self) -> int:
-        result = self._or()
-        if self.tokens[0]:
-            raise _Unknown(self.tokens[0])
-        return result
-
-    def _take(self, token: str | None = None) -> str:
-        if token is not None and self.tokens[0] != token:
-            raise _Unknown(self.tokens[0])
-        return self.tokens.pop(0)
-
-    def _or(self) -> int:
-        result = self._and()
-        while self.tokens[0] == "||":
-            self._take()
-            right = self._and()
-            result = int(bool(result) or bool(right))
-        return result
-
-    def _and(self) -> int:
-        result = self._compare()
-        while self.tokens[0] == "&&":
-            self._take()
-            right = self._compare()
-            result = int(bool(result) and bool(right))
-        return result
-
-    def _compare(self) -> int:
-        left = self._unary()
-        if self.tokens[0] in self._COMPARE:
-            op = self._COMPARE[self._take()]
-            return int(op(left, self._unary()))
-        return left
-
-    def _unary(self) -> int:
-        if self.tokens[0] == "!":
-            self._take()
-            return int(not self._unary())
-        return self._primary()
-
-    def _primary(self) -> int:
-        token = self._take()
-        if token == "(":
-            result = self._or()
-            self._take(")")
-            return result
-        if token == "defined":
-            parens = self.tokens[0] == "("
-            if parens:
-                self._take()
-            name = self._take()
-            if parens:
-                self._take(")")
-            return int(self.branches._defined(name))
-        if token[:1].isdigit():
-            return int(token.rstrip("uU"))
-        if token[:1].isalpha() or token[:1] == "_":
-            return self.branches._value(token)
-        raise _Unknown(token)
 
 
 def _resolve(current: str, target: str) -> str:
