@@ -5,17 +5,25 @@ chunks with ``#include "common/lighting.glsl"`` (paths relative to that folder).
 directives number file k's line n as ``k * LINES_PER_FILE + n``, so a driver's error maps
 back to ``chunks/normal_map.frag.glsl:12``. (The line number carries the file rather than
 the GLSL source-string number because Mesa reports some errors with source string 0
-whatever ``#line`` said.) Features arrive as data (a mapping of names to
-values) and become ``#define`` lines right after ``#version``.
+whatever ``#line`` said.) Features arrive as data (a mapping of names to values) and
+become ``#define`` lines right after ``#version``.
+
+Each file is pasted once per program, where it is first included in a branch the defines
+switch on: each chunk includes what it uses, so one program asks for ``material.glsl``
+dozens of times (75 in the POM fragment stage, 9,801 lines before; 1,338 now). Package
+files are read once per process.
 """
 
 from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
+from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 from typing import Mapping, Sequence
+
+from bumpkit.gl.branches import Branches
 
 _INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"\s*$')
 _VERSION = re.compile(r"^\s*#\s*version\b")
@@ -24,8 +32,26 @@ _DEFINE_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 LINES_PER_FILE = 100000
 
 
+_TEXTS: dict[str, str] = {}
+
+
 def package_shader_text(name: str) -> str:
-    """Read ``bumpkit/shaders/<name>`` from the installed package (works from a wheel)."""
+    """``bumpkit/shaders/<name>`` from the installed package (works from a wheel), read
+    once per process: every program, and every look at a chunk's text (its slot, its
+    explain groups), shares the copy. Hot reload forgets it (:func:`forget_shader_texts`)."""
+    text = _TEXTS.get(name)
+    if text is None:
+        text = _TEXTS[name] = read_package_shader(name)
+    return text
+
+
+def forget_shader_texts() -> None:
+    """Drop every kept text, so that the next :func:`package_shader_text` reads the files again."""
+    _TEXTS.clear()
+
+
+def read_package_shader(name: str) -> str:
+    """Read ``bumpkit/shaders/<name>`` from the package now (no copy kept)."""
     node = resources.files("bumpkit").joinpath("shaders")
     for part in name.split("/"):
         node = node.joinpath(part)
@@ -69,20 +95,40 @@ def assemble(
     """Assemble the shader ``name`` with its includes and the given defines.
 
     ``read(name) -> str`` loads a file; the default reads package data. Each included file
-    is wrapped in a GLSL ``#ifndef`` guard, so including it twice is harmless. A line
-    ``#pragma bumpkit chunks`` is replaced by an include of each of ``chunks``, in order:
-    that is how a technique's recipe (an ordered list of chunk files) enters a program.
+    is pasted once per program: a later ``#include`` of it becomes a comment line (so the
+    numbering of the lines after it stays), as does an include in a branch that
+    ``defines`` switch off (:class:`~bumpkit.gl.branches.Branches`). A line ``#pragma bumpkit chunks`` is
+    replaced by an include of each of ``chunks``, in order: that is how a technique's
+    recipe (an ordered list of chunk files) enters a program.
+
+    Where the injector cannot tell whether an include's branch is compiled (its condition
+    names a macro some file defines or undefines), the file is pasted there and again at
+    its next include; each paste is wrapped in a GLSL ``#ifndef`` guard, so the driver
+    keeps the first it compiles and skips the others.
     """
     out = AssembledSource(text="")
     lines: list[str] = []
     stack: list[str] = []
+    pasted: set[str] = set()  # files pasted where they are surely compiled
+    branches = Branches(defines or {})
     version_seen = False
 
-    def emit_file(fname: str) -> None:
-        nonlocal version_seen
+    def include(fname: str, compiled: bool | None, lineno: int, number: int) -> None:
+        """Paste ``fname`` for line ``lineno`` of file ``number``, or leave one comment line."""
         if fname in stack:
             raise ValueError(f"{fname}: #include cycle through {' -> '.join(stack)}")
+        if compiled is False or fname in pasted:
+            why = "included above" if fname in pasted else "in a branch these defines leave out"
+            lines.append(f"// {fname}: {why}")  # no '#include "': moderngl would resolve it
+            return
+        emit_file(fname, compiled)
+        lines.append(f"#line {number * LINES_PER_FILE + lineno + 1}")
+
+    def emit_file(fname: str, compiled: bool | None) -> None:
+        nonlocal version_seen
         stack.append(fname)
+        if compiled:
+            pasted.add(fname)
         number = len(out.files)
         out.files.append(fname)
         text = read(fname)
@@ -90,11 +136,14 @@ def assemble(
             raise ValueError(f"{fname}: more than {LINES_PER_FILE - 1} lines")
         guard = None
         if version_seen:
-            # A GLSL-level guard, not a Python "include once": a chunk may first be
-            # included inside an #ifdef that is off and needed again later.
             guard = "BUMPKIT_INCLUDED_" + re.sub(r"[^A-Za-z0-9]", "_", fname).upper()
             lines.extend([f"#ifndef {guard}", f"#define {guard}", f"#line {number * LINES_PER_FILE + 1}"])
-        for lineno, line in enumerate(text.splitlines(), start=1):
+        branches.enter(compiled)
+        for piece in _pieces(text):
+            if isinstance(piece, str):
+                lines.append(piece)
+                continue
+            lineno, line = piece
             if not version_seen and _VERSION.match(line):
                 version_seen = True
                 lines.append(line)
@@ -104,24 +153,45 @@ def assemble(
                 continue
             if _CHUNKS.match(line):
                 for chunk in chunks:
-                    emit_file(chunk)
+                    include(chunk, branches.compiled(), lineno, number)
                 lines.append(f"#line {number * LINES_PER_FILE + lineno + 1}")
                 continue
             match = _INCLUDE.match(line)
             if match:
-                emit_file(_resolve(fname, match.group(1)))
-                lines.append(f"#line {number * LINES_PER_FILE + lineno + 1}")
+                include(_resolve(fname, match.group(1)), branches.compiled(), lineno, number)
                 continue
+            branches.directive(line)
             lines.append(line)
+        branches.leave()
         if guard:
             lines.append(f"#endif // {guard}")
         stack.pop()
         if not stack and not version_seen:
             raise ValueError(f"{fname}: no #version line")
 
-    emit_file(name)
+    emit_file(name, True)
     out.text = "\n".join(lines) + "\n"
     return out
+
+
+@lru_cache(maxsize=512)
+def _pieces(text: str) -> tuple[str | tuple[int, str], ...]:
+    """``text`` as runs of plain lines (one string each) and ``(line number, line)`` for
+    each preprocessor line: only those need looking at, and the chunks of a file are
+    pasted into hundreds of programs."""
+    pieces: list = []
+    run: list[str] = []
+    for lineno, line in enumerate(text.splitlines(), start=1):
+        if line.lstrip().startswith("#"):
+            if run:
+                pieces.append("\n".join(run))
+                run = []
+            pieces.append((lineno, line))
+        else:
+            run.append(line)
+    if run:
+        pieces.append("\n".join(run))
+    return tuple(pieces)
 
 
 def _resolve(current: str, target: str) -> str:
