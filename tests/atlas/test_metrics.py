@@ -6,7 +6,7 @@ import pytest
 from bumpkit.atlas.build import pareto_front
 from bumpkit.atlas.heatmap import FULL_SCALE, OUTSIDE, STOPS, heat_map, ramp, shrink
 from bumpkit.atlas.metrics import (
-    LUMA, compare, comparison_mask, erode, error_levels, gaussian_window, psnr_from_rmse, rmse, ssim, ssim_map,
+    LUMA, compare, comparison_mask, erode, error_levels, gaussian_window, psnr_from_mse, rmse, ssim, ssim_map,
 )
 
 
@@ -23,7 +23,7 @@ def test_identical_pictures_have_infinite_psnr_and_ssim_one():
     figures = compare(a, a, None)
     assert figures["psnr_db"] is None and figures["rmse"] == 0.0 and figures["squared_error"] == 0.0
     assert figures["ssim"] == pytest.approx(1.0, abs=1e-12)
-    assert psnr_from_rmse(0.0) == float("inf")
+    assert psnr_from_mse(0.0) == float("inf")
 
 
 def test_rmse_and_psnr_by_hand():

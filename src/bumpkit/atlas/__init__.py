@@ -11,13 +11,13 @@ and what is measured, :mod:`~bumpkit.atlas.metrics` the measures, and
 
 from bumpkit.atlas.build import Atlas, AtlasOptions, build_atlas, pareto_front
 from bumpkit.atlas.entries import ENTRIES, Entry, select, skipped
-from bumpkit.atlas.metrics import compare, psnr_from_rmse, rmse, ssim
+from bumpkit.atlas.metrics import compare, psnr_from_mse, rmse, ssim
 from bumpkit.atlas.output import FILES, write_atlas
 from bumpkit.atlas.scenes import ANGLES, SceneSet, Surface, surface, views
 from bumpkit.atlas.schema import load_schema, validate
 
 __all__ = [
     "ANGLES", "Atlas", "AtlasOptions", "ENTRIES", "Entry", "FILES", "SceneSet", "Surface", "build_atlas", "compare",
-    "load_schema", "pareto_front", "psnr_from_rmse", "rmse", "select", "skipped", "ssim", "surface", "validate", "views",
+    "load_schema", "pareto_front", "psnr_from_mse", "rmse", "select", "skipped", "ssim", "surface", "validate", "views",
     "write_atlas",
 ]

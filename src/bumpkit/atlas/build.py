@@ -35,7 +35,7 @@ from typing import Callable
 import numpy as np
 
 from bumpkit.atlas.entries import ENTRIES, Entry, skipped
-from bumpkit.atlas.metrics import compare, comparison_mask, covered, erode, psnr_from_rmse
+from bumpkit.atlas.metrics import compare, comparison_mask, covered, erode, psnr_from_mse
 from bumpkit.atlas.scenes import ANGLES, TRUTH_VERTICES_PER_TEXEL, SceneSet, Surface, View, views
 from bumpkit.bench.frame_timing import FrameJob, FramePlan, time_jobs, trusted_clock
 
@@ -163,7 +163,7 @@ def build_atlas(renderer, surface: Surface, options: AtlasOptions = AtlasOptions
         total = sum(f["squared_error"] for f in figures)
         pixels = sum(f["pixels"] for f in figures)
         error = float(np.sqrt(total / (3 * pixels)))
-        psnr_db = psnr_from_rmse(error)
+        psnr_db = psnr_from_mse(total / (3 * pixels))
         rows.append({
             "label": entry.label, "technique": entry.technique, "title": tech.title, "section": tech.section,
             "family": tech.family,
@@ -230,19 +230,21 @@ def _mesh_of(figures: dict, all_views) -> str:
 def _mesh_summary(figures: list[dict], mesh: str) -> dict:
     """One mesh's figures pooled: on the sphere the interior's error is the one charted."""
     def pooled(total_key: str, pixels_key: str) -> float:
-        return float(np.sqrt(sum(f[total_key] for f in figures) / (3 * sum(f[pixels_key] for f in figures))))
+        """The mean squared error over all the figures' pixels."""
+        return sum(f[total_key] for f in figures) / (3 * sum(f[pixels_key] for f in figures))
 
     everything = pooled("squared_error", "pixels")
     summary = {"ms": float(np.mean([f["ms"] for f in figures])),
                "ssim": float(np.mean([f["ssim"] for f in figures])),
                "fetches_per_pixel": float(np.mean([f["fetches_per_pixel"] for f in figures]))}
+    charted = everything
     if mesh == "sphere":
-        interior = pooled("interior_squared_error", "interior_pixels")
-        summary.update(rmse=interior, all_pixels_rmse=everything,
+        charted = pooled("interior_squared_error", "interior_pixels")
+        summary.update(rmse=float(np.sqrt(charted)), all_pixels_rmse=float(np.sqrt(everything)),
                        silhouette_share=float(np.mean([f["silhouette_share"] for f in figures])))
     else:
-        summary["rmse"] = everything
-    p = psnr_from_rmse(summary["rmse"])
+        summary["rmse"] = float(np.sqrt(everything))
+    p = psnr_from_mse(charted)
     summary["psnr_db"] = None if p == float("inf") else p
     return summary
 

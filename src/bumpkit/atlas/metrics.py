@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from bumpkit.analysis.metrics import psnr_from_mse
+
 SSIM_WINDOW = 11
 SSIM_SIGMA = 1.5
 SSIM_K = (0.01, 0.03)
@@ -61,11 +63,6 @@ def rmse(image, truth, mask=None) -> float:
     """Root mean square RGB difference over the mask, in 8-bit levels."""
     total, pixels = squared_error(image, truth, mask)
     return float(np.sqrt(total / (3 * pixels)))
-
-
-def psnr_from_rmse(value: float) -> float:
-    """:math:`20 \\log_{10}(255 / \\mathrm{RMSE})`; ``inf`` for 0."""
-    return float("inf") if value == 0.0 else float(20.0 * np.log10(255.0 / value))
 
 
 def gaussian_window(size: int = SSIM_WINDOW, sigma: float = SSIM_SIGMA) -> np.ndarray:
@@ -141,9 +138,9 @@ def compare(image, truth, mask) -> dict:
     """JSON-ready figures of one comparison: ``psnr_db`` (None when the pictures are
     identical, i.e. infinite), ``ssim``, ``rmse``, ``pixels``, ``squared_error``."""
     total, pixels = squared_error(image, truth, mask)
-    value = float(np.sqrt(total / (3 * pixels)))
-    p = psnr_from_rmse(value)
-    return {"psnr_db": None if p == float("inf") else p, "ssim": ssim(image, truth, mask), "rmse": value,
+    mse = total / (3 * pixels)
+    p = psnr_from_mse(mse)
+    return {"psnr_db": None if p == float("inf") else p, "ssim": ssim(image, truth, mask), "rmse": float(np.sqrt(mse)),
             "pixels": pixels, "squared_error": total}
 
 
@@ -154,4 +151,4 @@ def error_levels(image, truth) -> np.ndarray:
 
 
 __all__ = ["LUMA", "SSIM_SIGMA", "SSIM_WINDOW", "compare", "comparison_mask", "covered", "erode", "error_levels",
-           "gaussian_window", "psnr_from_rmse", "rmse", "squared_error", "ssim", "ssim_map"]
+           "gaussian_window", "psnr_from_mse", "rmse", "squared_error", "ssim", "ssim_map"]

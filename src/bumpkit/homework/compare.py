@@ -2,7 +2,8 @@
 
 Frames are (H, W, 4) uint8 and compared on RGB (the original's window shows no alpha):
 
-* PSNR = 10 log10(255² / MSE) over all pixels and the three channels (inf if equal);
+* PSNR = 10 log10(255² / MSE) over all pixels and the three channels (inf if equal;
+  :func:`bumpkit.analysis.metrics.psnr_from_mse`);
 * the maximum error, in 1/255 steps;
 * the share of *differing* pixels: some channel off by more than
   :attr:`Thresholds.pixel_tolerance` steps.
@@ -13,10 +14,11 @@ its differing share at most :attr:`Thresholds.max_differing_share`.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
+
+from bumpkit.analysis.metrics import psnr_from_mse
 
 
 @dataclass(frozen=True)
@@ -88,8 +90,7 @@ def compare_frames(frame: np.ndarray, reference: np.ndarray, *, phase: float = 0
     error = _largest(diff)
     samples = diff.shape[0] * diff.shape[1] * min(diff.shape[2], 3)  # the RGB ones (alpha's are 0 here)
     mse = float(np.square(diff, dtype=np.int32).sum(dtype=np.int64)) / samples
-    psnr = math.inf if mse == 0.0 else 10.0 * math.log10(255.0 ** 2 / mse)
-    return FrameComparison(phase=phase, psnr=psnr, max_error=int(error.max()), differing_share=float(np.count_nonzero(error > tolerance)) / error.size)
+    return FrameComparison(phase=phase, psnr=psnr_from_mse(mse), max_error=int(error.max()), differing_share=float(np.count_nonzero(error > tolerance)) / error.size)
 
 
 def heat_ramp(full_scale: int = 64) -> np.ndarray:

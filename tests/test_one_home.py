@@ -1,0 +1,44 @@
+"""One fact, one home (docs/style.md): a formula or a constant the code uses in several
+places is written once under src/bumpkit and imported everywhere else. Each test scans the
+package's syntax trees for the fact spelled out and finds it in exactly one module."""
+
+from __future__ import annotations
+
+import ast
+from functools import cache
+from pathlib import Path
+
+import bumpkit
+
+PACKAGE = Path(bumpkit.__file__).parent
+
+
+@cache
+def _trees() -> dict[str, ast.Module]:
+    return {path.relative_to(PACKAGE).as_posix(): ast.parse(path.read_text(encoding="utf-8"))
+            for path in sorted(PACKAGE.rglob("*.py"))}
+
+
+def _modules_where(found) -> set[str]:
+    """The modules (relative to the package) with a node for which ``found(node)`` holds."""
+    return {name for name, tree in _trees().items() if any(found(node) for node in ast.walk(tree))}
+
+
+def _called(node: ast.AST, name: str) -> bool:
+    func = getattr(node, "func", None) if isinstance(node, ast.Call) else None
+    return (isinstance(func, ast.Name) and func.id == name) or (isinstance(func, ast.Attribute) and func.attr == name)
+
+
+def _has_number(node: ast.AST, value: float) -> bool:
+    return any(isinstance(n, ast.Constant) and type(n.value) in (int, float) and n.value == value for n in ast.walk(node))
+
+
+def test_the_psnr_formula_is_written_once():
+    """PSNR's 10 log10(255² / MSE) (or 20 log10(255 / RMSE)) stands in analysis.metrics;
+    the atlas and homework mode import it."""
+    assert _modules_where(lambda n: _called(n, "log10") and _has_number(n, 255)) == {"analysis/metrics.py"}
+    from bumpkit.analysis import metrics
+    from bumpkit.atlas import metrics as atlas_metrics
+    from bumpkit.homework import compare
+
+    assert atlas_metrics.psnr_from_mse is metrics.psnr_from_mse is compare.psnr_from_mse
