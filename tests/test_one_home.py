@@ -42,3 +42,12 @@ def test_the_psnr_formula_is_written_once():
     from bumpkit.homework import compare
 
     assert atlas_metrics.psnr_from_mse is metrics.psnr_from_mse is compare.psnr_from_mse
+
+
+def _names(node: ast.AST) -> set[str]:
+    return {n.id for n in ast.walk(node) if isinstance(n, ast.Name)}
+
+
+def test_the_gaussian_kernel_is_written_once():
+    """exp(-k² / 2σ²) stands in maps.filters; the SSIM window of the atlas is its taps."""
+    assert _modules_where(lambda n: _called(n, "exp") and _has_number(n, 2) and "sigma" in _names(n)) == {"maps/filters.py"}

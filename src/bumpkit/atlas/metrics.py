@@ -22,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from bumpkit.analysis.metrics import psnr_from_mse
+from bumpkit.maps.filters import gaussian_kernel
 
 SSIM_WINDOW = 11
 SSIM_SIGMA = 1.5
@@ -65,11 +66,9 @@ def rmse(image, truth, mask=None) -> float:
     return float(np.sqrt(total / (3 * pixels)))
 
 
-def gaussian_window(size: int = SSIM_WINDOW, sigma: float = SSIM_SIGMA) -> np.ndarray:
-    """The normalised 1-D Gaussian whose outer product is the SSIM window."""
-    x = np.arange(size) - (size - 1) / 2.0
-    g = np.exp(-(x**2) / (2.0 * sigma**2))
-    return g / g.sum()
+def gaussian_window() -> np.ndarray:
+    """The normalised 1-D Gaussian whose outer product is the SSIM window (11 taps, sigma 1.5)."""
+    return gaussian_kernel(SSIM_SIGMA, SSIM_WINDOW // 2)
 
 
 def _blur(plane: np.ndarray, g: np.ndarray) -> np.ndarray:

@@ -13,7 +13,7 @@ import numpy as np
 
 from bumpkit.maps.conventions import check_border
 
-__all__ = ["MAX_BLUR_SIGMA", "check_blur_sigma", "gaussian_blur", "gaussian_weights"]
+__all__ = ["MAX_BLUR_SIGMA", "check_blur_sigma", "gaussian_blur", "gaussian_kernel", "gaussian_weights"]
 
 #: Largest accepted sigma, in texels.
 MAX_BLUR_SIGMA = 256.0
@@ -33,13 +33,19 @@ def check_blur_sigma(sigma: float) -> float:
     return value
 
 
-def gaussian_weights(sigma: float) -> np.ndarray:
+def gaussian_kernel(sigma: float, radius: int) -> np.ndarray:
     r"""Normalised 1-D Gaussian taps :math:`w_k \propto e^{-k^2 / 2\sigma^2}`,
-    :math:`|k| \le \lceil 3\sigma \rceil`, as float32 summing to 1 (float64 sum)."""
-    radius = max(1, math.ceil(_TRUNCATE * sigma))
+    :math:`|k| \le` ``radius``, float64 summing to 1: the one Gaussian of bumpkit (the
+    height pre-blur's :func:`gaussian_weights`, the atlas's SSIM window)."""
     k = np.arange(-radius, radius + 1, dtype=np.float64)
     w = np.exp(-(k * k) / (2.0 * sigma * sigma))
-    return (w / w.sum()).astype(np.float32)
+    return w / w.sum()
+
+
+def gaussian_weights(sigma: float) -> np.ndarray:
+    r""":func:`gaussian_kernel` cut at :math:`|k| \le \lceil 3\sigma \rceil`, as float32
+    summing to 1 (float64 sum)."""
+    return gaussian_kernel(sigma, max(1, math.ceil(_TRUNCATE * sigma))).astype(np.float32)
 
 
 def gaussian_blur(image: np.ndarray, *, sigma: float, border: str = "wrap") -> np.ndarray:
