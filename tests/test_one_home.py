@@ -51,3 +51,13 @@ def _names(node: ast.AST) -> set[str]:
 def test_the_gaussian_kernel_is_written_once():
     """exp(-k² / 2σ²) stands in maps.filters; the SSIM window of the atlas is its taps."""
     assert _modules_where(lambda n: _called(n, "exp") and _has_number(n, 2) and "sigma" in _names(n)) == {"maps/filters.py"}
+
+
+def test_the_rec709_luma_weights_are_one_constant():
+    """0.2126 R + 0.7152 G + 0.0722 B: maps.color_space.REC709_LUMA, imported by the height
+    source reader, the image reader, the MTL bump map and the atlas's SSIM."""
+    for weight in (0.2126, 0.7152, 0.0722):
+        assert _modules_where(lambda n, w=weight: isinstance(n, ast.Constant) and n.value == w) == {"maps/color_space.py"}
+    from bumpkit.maps.color_space import REC709_LUMA
+
+    assert REC709_LUMA == (0.2126, 0.7152, 0.0722)

@@ -22,12 +22,13 @@ from __future__ import annotations
 import numpy as np
 
 from bumpkit.analysis.metrics import psnr_from_mse
+from bumpkit.maps.color_space import REC709_LUMA
 from bumpkit.maps.filters import gaussian_kernel
 
 SSIM_WINDOW = 11
 SSIM_SIGMA = 1.5
 SSIM_K = (0.01, 0.03)
-LUMA = np.array([0.2126, 0.7152, 0.0722])
+LUMA = np.array(REC709_LUMA)
 
 
 def _rgb(image: np.ndarray) -> np.ndarray:

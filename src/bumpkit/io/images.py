@@ -318,8 +318,10 @@ def _height_plane(pixels: np.ndarray, plane: int | None, top: float) -> np.ndarr
             values = block[:, :, plane].astype(np.float32)
             values /= scale
         else:
+            from bumpkit.maps.color_space import REC709_LUMA
+
             red, green, blue = block[:, :, 0], block[:, :, 1], block[:, :, 2]
-            luma = (0.2126 * red + 0.7152 * green + 0.0722 * blue) / top
+            luma = (REC709_LUMA[0] * red + REC709_LUMA[1] * green + REC709_LUMA[2] * blue) / top
             # The weights sum to 1 only up to rounding; white must not exceed 1.
             values = np.clip(luma, 0.0, 1.0).astype(np.float32)
         out[rows] = values

@@ -25,6 +25,10 @@ import numpy as np
 
 TONE_MAPS = ("none", "aces", "neutral")
 
+REC709_LUMA = (0.2126, 0.7152, 0.0722)
+"""Rec. 709 luma weights of R, G, B (``Y = 0.2126 R + 0.7152 G + 0.0722 B``): a height map
+read from a colour picture, an MTL bump map, the atlas's SSIM (docs/conventions.md)."""
+
 _ACES_INPUT = np.array([[0.59719, 0.35458, 0.04823],
                         [0.07600, 0.90834, 0.01566],
                         [0.02840, 0.13383, 0.83777]])

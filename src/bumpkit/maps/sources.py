@@ -10,12 +10,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from bumpkit.maps.color_space import REC709_LUMA
+
 __all__ = ["HEIGHT_CHANNELS", "alpha_samples", "height_from_pixels"]
 
 #: The accepted source channels.
 HEIGHT_CHANNELS = ("luminance", "r", "g", "b", "a")
-
-_LUMA = (0.2126, 0.7152, 0.0722)  # Rec. 709
 
 
 def _check_pixels(pixels: np.ndarray) -> np.ndarray:
@@ -70,7 +70,7 @@ def height_from_pixels(pixels: np.ndarray, *, channel: str = "luminance") -> np.
     red, green, blue = pixels[..., 0], pixels[..., 1], pixels[..., 2]
     if np.array_equal(red, green) and np.array_equal(green, blue):
         return red
-    luma = _LUMA[0] * red + _LUMA[1] * green + _LUMA[2] * blue
+    luma = REC709_LUMA[0] * red + REC709_LUMA[1] * green + REC709_LUMA[2] * blue
     if pixels.dtype.kind == "f":
         return luma.astype(np.float32)
     # The weights sum to 1 only up to rounding; white must not exceed 1.

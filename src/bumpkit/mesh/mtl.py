@@ -49,7 +49,6 @@ _OPTION_ARITY = {"-blendu": 1, "-blendv": 1, "-boost": 1, "-mm": 2, "-texres": 1
 _UP_TO_THREE = {"-o", "-s", "-t"}
 _MAP_KEYS = {"map_kd", "map_ks", "map_ns", "map_d", "bump", "map_bump", "norm", "disp", "map_ke", "map_ka",
              "map_refl", "refl"}
-_LUMA = np.array([0.2126, 0.7152, 0.0722], dtype=np.float32)
 
 
 @dataclass
@@ -268,9 +267,11 @@ def _single_channel(ref: TextureRef, tex: _TextureSpec, default: str) -> Texture
     elif channels <= 2:
         plane = image[:, :, 0]
     else:
+        from bumpkit.maps.color_space import REC709_LUMA
+
         rgb = image[:, :, :3]
         grey = np.all(rgb == rgb[:, :, :1])
-        plane = rgb[:, :, 0] if grey else rgb @ _LUMA
+        plane = rgb[:, :, 0] if grey else rgb @ np.asarray(REC709_LUMA, dtype=np.float32)
     out = np.ascontiguousarray(plane[:, :, None], dtype=np.float32)
     out.flags.writeable = False
     return replace(ref, image=out)
