@@ -61,3 +61,31 @@ def test_the_rec709_luma_weights_are_one_constant():
     from bumpkit.maps.color_space import REC709_LUMA
 
     assert REC709_LUMA == (0.2126, 0.7152, 0.0722)
+
+
+def _nz_bindings(node: ast.AST) -> list[tuple[str, ast.AST]]:
+    """(name, value) pairs of ``node`` binding a value to a name: defaults of parameters,
+    assignments, keyword arguments, a catalogue Parameter's default."""
+    if isinstance(node, ast.arguments):
+        positional = node.posonlyargs + node.args
+        pairs = list(zip(positional[len(positional) - len(node.defaults):], node.defaults))
+        pairs += [(a, d) for a, d in zip(node.kwonlyargs, node.kw_defaults) if d is not None]
+        return [(a.arg, d) for a, d in pairs]
+    if isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name) and node.value is not None:
+        return [(node.target.id, node.value)]
+    if isinstance(node, ast.Assign):
+        return [(t.id, node.value) for t in node.targets if isinstance(t, ast.Name)]
+    if isinstance(node, ast.keyword) and node.arg:
+        return [(node.arg, node.value)]
+    if _called(node, "Parameter") and len(node.args) >= 2 and isinstance(node.args[0], ast.Constant):
+        return [(str(node.args[0].value), node.args[1])]
+    return []
+
+
+def test_ggsample09s_nz_is_written_once():
+    """The default z share, 10, is validation.DEFAULT_NZ; every ``nz`` default names it."""
+    def ten_for_nz(node):
+        return any("nz" in name.lower() and isinstance(value, ast.Constant) and value.value == 10
+                   for name, value in _nz_bindings(node))
+
+    assert _modules_where(ten_for_nz) == {"validation.py"}

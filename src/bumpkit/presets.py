@@ -1,11 +1,12 @@
 """Presets by name (they live with their techniques in :mod:`bumpkit.techniques`)."""
 
 from bumpkit.techniques import PRESETS, Preset, get_preset
+from bumpkit.validation import DEFAULT_NZ
 
 __all__ = ["PRESETS", "Preset", "build_preset_scene", "get_preset"]
 
 
-def build_preset_scene(preset: Preset | str, *, nz: float = 10.0):
+def build_preset_scene(preset: Preset | str, *, nz: float = DEFAULT_NZ):
     """The scene a preset draws: its built-in material on its stage, in its normal format."""
     from bumpkit.render.library import material, stage
     from bumpkit.render.scene import Scene

@@ -65,10 +65,11 @@ def bench_model_document(segments: tuple[int, int] = TORUS_SEGMENTS, map_side: i
     from bumpkit.assets.bricks import bricks
     from bumpkit.maps import material_normal_map
     from bumpkit.mesh.primitives import torus
+    from bumpkit.validation import DEFAULT_NZ
 
     mesh = torus(segments=segments[0], tube_segments=segments[1])
     material = bricks(width=map_side, height=map_side)
-    normal = material_normal_map(np.asarray(material.height, np.float32), nz=10.0)
+    normal = material_normal_map(np.asarray(material.height, np.float32), nz=DEFAULT_NZ)
     images = [_png(_unit_bytes(np.asarray(material.color)[..., :3])), _png(_unit_bytes(normal[..., :3] * 0.5 + 0.5))]
     blob, views = bytearray(), []
 

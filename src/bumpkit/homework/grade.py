@@ -23,6 +23,7 @@ from bumpkit.errors import BumpkitError, GLUnavailableError, InputError
 from bumpkit.homework.compare import FrameComparison, Thresholds
 from bumpkit.homework.maps import DEFAULT_COLOR, DEFAULT_HEIGHT
 from bumpkit.homework.program import FRAGMENT_FILE, VERTEX_FILE
+from bumpkit.validation import DEFAULT_NZ
 
 RESULTS = ("pass", "fail", "too slow", "compile error", "time limit", "crash", "missing files", "bad input")
 """A student's result: the check passes; it fails on the frames (or a value the shaders
@@ -151,7 +152,7 @@ def grade_student(drawing, folder: Path, scenes: _Scenes, *, size: tuple[int, in
                         comparisons=result.comparisons, frames=result.frames, references=result.references)
 
 
-def grade_all(drawing, folders: list[Path], *, size: tuple[int, int], nz: float = 10.0, normal_format: str = "rgba8",
+def grade_all(drawing, folders: list[Path], *, size: tuple[int, int], nz: float = DEFAULT_NZ, normal_format: str = "rgba8",
               builtin_maps: bool = False, on_student: Callable[[str], None] | None = None) -> Iterator[StudentGrade]:
     """Grade each folder in turn (``on_student(name)`` before each); yields as it goes."""
     scenes = _Scenes(nz, normal_format)

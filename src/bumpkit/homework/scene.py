@@ -9,12 +9,13 @@ import numpy as np
 
 from bumpkit.errors import InputError
 from bumpkit.render import Renderer, Scene, SurfaceMaps, ggsample09_scene
+from bumpkit.validation import DEFAULT_NZ
 
 # the textures the original program makes: its own normal map from the height map
 ORIGINAL_MAPS = {"normal": {"material_normal_map": "ggsample09"}}
 
 
-def homework_scene(maps: SurfaceMaps, *, nz: float = 10.0, normal_format: str = "rgba8") -> Scene:
+def homework_scene(maps: SurfaceMaps, *, nz: float = DEFAULT_NZ, normal_format: str = "rgba8") -> Scene:
     """ggsample09's scene (§10) with these maps, the normal map made with ``nz``."""
     try:
         return ggsample09_scene(maps, nz=nz, normal_format=normal_format)

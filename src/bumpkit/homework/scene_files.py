@@ -10,6 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+from bumpkit.validation import DEFAULT_NZ
+
 
 @dataclass(frozen=True)
 class SceneFiles:
@@ -17,7 +19,7 @@ class SceneFiles:
 
     color: Path | None
     height: Path | None
-    nz: float = 10.0
+    nz: float = DEFAULT_NZ
     normal_format: str = "rgba8"
 
     def load(self):

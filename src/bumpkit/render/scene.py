@@ -91,7 +91,7 @@ class Scene:
     cycle_seconds: float = 5.0
     turns_per_cycle: float = 2.0
     clear_color: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 0.0)
-    nz: float = 10.0
+    nz: float = validation.DEFAULT_NZ
     normal_format: str = "rgba8"
     base_model: tuple = tuple(np.identity(4).ravel())  # placed before turning (a tilt)
     extras: tuple[SceneObject, ...] = ()

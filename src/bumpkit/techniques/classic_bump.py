@@ -2,6 +2,7 @@
 
 from bumpkit.techniques.model import Choice, Parameter, Pass, Preset, Technique
 from bumpkit.techniques.outputs import EXPLAIN, EXPLAIN_CHUNK, output_choice
+from bumpkit.validation import DEFAULT_NZ
 
 ALBEDO = "chunks/albedo_map.frag.glsl"
 Y_CONVENTION = Choice("normal_y", {"up": {}, "down": {"NORMAL_MAP_FLIP_Y": 1}}, "up",
@@ -17,7 +18,7 @@ TECHNIQUES = (
         summary="the slope from neighbouring height texels at run time, no normal map",
         chunks=(ALBEDO, "chunks/height_bump.frag.glsl", EXPLAIN_CHUNK),
         parameters=(
-            Parameter("bump_nz", 10.0, 0.1, 1000.0, "z share against height differences in 0..255 units (ggsample09's nz)"),
+            Parameter("bump_nz", DEFAULT_NZ, 0.1, 1000.0, "z share against height differences in 0..255 units (ggsample09's nz)"),
             Choice("height_y", {"up": {}, "down": {"HEIGHT_BUMP_Y_DOWN": 1}}, "up", "sign of the vertical slope: up (correct for the frame) or ggsample09's"),
             Parameter("height_blur", 0.0, 0.0, 16.0, "Gaussian pre-blur of the height map at load time, sigma in texels", texture="height_map", uniform=False),
             OUTPUT,
