@@ -89,3 +89,19 @@ def test_ggsample09s_nz_is_written_once():
                    for name, value in _nz_bindings(node))
 
     assert _modules_where(ten_for_nz) == {"validation.py"}
+
+
+def _listed_strings(node: ast.AST) -> set[str]:
+    """The strings a tuple, list or set literal holds, or a dict literal's string keys."""
+    items = node.keys if isinstance(node, ast.Dict) else getattr(node, "elts", []) if isinstance(node, (ast.Tuple, ast.List, ast.Set)) else []
+    return {i.value for i in items if isinstance(i, ast.Constant) and isinstance(i.value, str)}
+
+
+def test_the_tone_maps_are_listed_once():
+    """validation.TONE_MAPS: the catalogue's tone_map Choice and the numpy twin take it."""
+    from bumpkit import validation
+    from bumpkit.maps import color_space
+    from bumpkit.techniques.lighting import TONE_MAP
+
+    assert _modules_where(lambda n: {"aces", "neutral"} <= _listed_strings(n)) == {"validation.py"}
+    assert color_space.TONE_MAPS is validation.TONE_MAPS and tuple(TONE_MAP.options) == validation.TONE_MAPS

@@ -38,6 +38,11 @@ so the range keeps the scale inside what :mod:`bumpkit.maps` accepts (and visibl
 NORMAL_FORMATS = ("rgba8", "rgba16f", "rgba32f")
 """Internal formats of the normal map texture."""
 
+TONE_MAPS = ("none", "aces", "neutral")
+"""How the glTF core's linear light becomes the picture: clamped, Hill's ACES filmic fit, Khronos
+PBR Neutral (the ``tone_map`` choice of :mod:`bumpkit.techniques.lighting` and its numpy twin
+:func:`bumpkit.maps.color_space.display`)."""
+
 MODEL_SUFFIXES = (".gltf", ".glb", ".obj")
 """The model files bumpkit reads (``bumpkit.mesh.load_model``), by suffix: the one list
 ``--mesh``, scene files, the API and the viewer go by (light to import: no numpy)."""

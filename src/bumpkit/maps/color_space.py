@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-TONE_MAPS = ("none", "aces", "neutral")
+from bumpkit.validation import TONE_MAPS  # noqa: F401 - the tone maps, one definition (light to import)
 
 REC709_LUMA = (0.2126, 0.7152, 0.0722)
 """Rec. 709 luma weights of R, G, B (``Y = 0.2126 R + 0.7152 G + 0.0722 B``): a height map

@@ -10,11 +10,13 @@ the same name (``shaders/common/material.glsl``).
 import math
 
 from bumpkit.techniques.model import Choice, Parameter
+from bumpkit.validation import TONE_MAPS
 
 LIGHTING_CORES = {"blinn-phong": {}, "pbr": {"LIGHTING_PBR": 1}}
 """The ``lighting`` choice's options and the defines each builds the programs with."""
 
-TONE_MAP = Choice("tone_map", {"none": {}, "aces": {"TONE_MAP_ACES": 1}, "neutral": {"TONE_MAP_NEUTRAL": 1}}, "neutral",
+# each tone map but none builds the programs with TONE_MAP_<NAME> (shaders/common/color.glsl)
+TONE_MAP = Choice("tone_map", {name: {} if name == "none" else {f"TONE_MAP_{name.upper()}": 1} for name in TONE_MAPS}, "neutral",
                   "pbr core (and --background env): how linear light becomes the picture before sRGB encoding: "
                   "none (clamped), aces (Hill's ACES filmic fit), neutral (Khronos PBR Neutral)")
 
