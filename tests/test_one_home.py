@@ -105,3 +105,20 @@ def test_the_tone_maps_are_listed_once():
 
     assert _modules_where(lambda n: {"aces", "neutral"} <= _listed_strings(n)) == {"validation.py"}
     assert color_space.TONE_MAPS is validation.TONE_MAPS and tuple(TONE_MAP.options) == validation.TONE_MAPS
+
+
+def _catches_os_errors(handler: ast.ExceptHandler) -> bool:
+    kinds = handler.type.elts if isinstance(handler.type, ast.Tuple) else [handler.type]
+    return any(isinstance(k, ast.Name) and k.id == "OSError" for k in kinds)
+
+
+def test_an_os_error_becomes_an_input_error_in_one_place():
+    """An input the OS will not read is refused through io._text.cannot_read (one wording):
+    no other handler of OSError words an InputError itself."""
+    def words_it_itself(node):
+        return isinstance(node, ast.ExceptHandler) and _catches_os_errors(node) and any(
+            isinstance(n, ast.Raise) and isinstance(n.exc, ast.Call)
+            and any(_called(n.exc, name) for name in ("InputError", "input_error", "_fail"))
+            for n in ast.walk(node))
+
+    assert _modules_where(words_it_itself) == set()

@@ -23,6 +23,7 @@ from bumpkit.errors import BumpkitError, GLUnavailableError, InputError
 from bumpkit.homework.compare import FrameComparison, Thresholds
 from bumpkit.homework.maps import DEFAULT_COLOR, DEFAULT_HEIGHT
 from bumpkit.homework.program import FRAGMENT_FILE, VERTEX_FILE
+from bumpkit.io._text import cannot_read
 from bumpkit.validation import DEFAULT_NZ
 
 RESULTS = ("pass", "fail", "too slow", "compile error", "time limit", "crash", "missing files", "bad input")
@@ -87,7 +88,7 @@ def _digest(path: Path | None) -> str | None:
     try:
         return hashlib.sha256(path.read_bytes()).hexdigest()
     except OSError as exc:
-        raise InputError(f"{path}: cannot read: {(exc.strerror or str(exc)).lower()}") from exc
+        raise cannot_read(path, exc) from exc
 
 
 class _Scenes:

@@ -23,6 +23,7 @@ from bumpkit.homework.diagnostics import (
     declaration_line,
     diagnostics_from_log,
 )
+from bumpkit.io._text import cannot_read
 
 OUTPUT = "fc"
 SAMPLERS = {"color": "the colour map, on unit 0", "normal": "the normal map, on unit 1"}
@@ -70,7 +71,7 @@ def read_student_source(path: Path) -> StudentSource:
     except IsADirectoryError:
         raise InputError(f"{path}: is a folder, not a shader file") from None
     except OSError as exc:
-        raise InputError(f"{path}: cannot read: {(exc.strerror or str(exc)).lower()}") from exc
+        raise cannot_read(path, exc) from exc
     if not data.strip():
         raise InputError(f"{path}: the shader file is empty")
     for encoding in ("utf-8", "cp932"):

@@ -19,6 +19,7 @@ from pathlib import Path
 
 from bumpkit.errors import InputError
 from bumpkit.homework.names import HINT_LEVELS, SETTINGS_FILE
+from bumpkit.io._text import cannot_read
 
 _KEYS = {"max_hint": "the highest hint level homework check shows (1, 2 or 3)"}
 
@@ -42,8 +43,10 @@ def read_settings(folder: Path) -> TeacherSettings:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         return TeacherSettings()
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"{path}: cannot read: {getattr(exc, 'strerror', None) or exc}") from exc
+    except OSError as exc:
+        raise cannot_read(path, exc) from exc
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{path}: cannot read: {exc}") from exc
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"{path}: not valid TOML: {exc}") from exc
     unknown = sorted(set(data) - set(_KEYS))

@@ -39,6 +39,7 @@ import numpy as np
 
 from bumpkit.errors import InputError
 from bumpkit.io import atomic_output
+from bumpkit.io._text import cannot_read
 
 PathLike = str | os.PathLike[str]
 
@@ -122,7 +123,7 @@ def read_tga(path: PathLike) -> TgaImage:
     except IsADirectoryError:
         raise _fail(path, "is a folder, not an image file") from None
     except OSError as exc:
-        raise _fail(path, f"cannot read: {(exc.strerror or str(exc)).lower()}") from exc
+        raise cannot_read(path, exc) from exc
     if len(data) < HEADER_BYTES:
         raise _fail(path, f"not a TGA file: {len(data)} bytes, shorter than the 18-byte header")
     id_length, map_type, image_type = data[0], data[1], data[2]

@@ -9,7 +9,7 @@ import secrets
 from collections.abc import Iterable, Iterator
 
 from bumpkit.errors import Interrupted, OutputError
-from bumpkit.io._text import describe, one_line, show_path
+from bumpkit.io._text import describe, one_line, os_reason, show_path
 
 PathLike = str | os.PathLike[str]
 
@@ -50,11 +50,6 @@ def _same_file(a: pathlib.Path, b: pathlib.Path) -> bool:
 def cannot_write(path: PathLike, reason: str) -> OutputError:
     """The error for an output that cannot be written: ``"<path>: cannot write: <reason>"``."""
     return OutputError(one_line(f"{show_path(path)}: cannot write: {reason}"))
-
-
-def os_reason(exc: OSError) -> str:
-    """An OS error's text without the errno or file name, e.g. ``"no space left on device"``."""
-    return (exc.strerror or str(exc) or type(exc).__name__).lower()
 
 
 def _create_temp(target: pathlib.Path) -> pathlib.Path:

@@ -24,8 +24,8 @@ import numpy as np
 from bumpkit.budget import check_memory, row_blocks
 from bumpkit.io._arrays import image_planes
 from bumpkit.io._c_output import captured_c_output as _captured_c_output
-from bumpkit.io._text import describe, show_path
-from bumpkit.io.atomic import PathLike, atomic_output, cannot_write, os_reason
+from bumpkit.io._text import cannot_read, describe, show_path
+from bumpkit.io.atomic import PathLike, atomic_output, cannot_write
 from bumpkit.io.images import MAX_PIXELS, check_size, input_error, read_head
 
 __all__ = [
@@ -166,7 +166,7 @@ def _read_npy(path: pathlib.Path, max_pixels: int) -> np.ndarray:
     try:
         array = np.load(path, mmap_mode="r", allow_pickle=False)
     except OSError as exc:
-        raise input_error(path, f"cannot read: {os_reason(exc)}") from exc
+        raise cannot_read(path, exc) from exc
     except MemoryError:
         raise
     except Exception as exc:
@@ -187,7 +187,7 @@ def _read_npy(path: pathlib.Path, max_pixels: int) -> np.ndarray:
         # copied from the memory map: the file's own bytes are never held twice
         return np.array(array, dtype=np.float32)
     except OSError as exc:
-        raise input_error(path, f"cannot read: {os_reason(exc)}") from exc
+        raise cannot_read(path, exc) from exc
 
 
 def _float_planes(array: np.ndarray) -> np.ndarray:

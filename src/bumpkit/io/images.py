@@ -40,7 +40,7 @@ from PIL import Image, UnidentifiedImageError
 
 from bumpkit.budget import check_memory, row_blocks
 from bumpkit.errors import InputError
-from bumpkit.io._text import describe, one_line, show_path
+from bumpkit.io._text import cannot_read, describe, one_line, show_path
 from bumpkit.io.png16 import PLANES, CorruptPng, decode_png16, fast_decoder
 
 PathLike = str | os.PathLike[str]
@@ -364,10 +364,8 @@ def read_head(path: pathlib.Path, size: int = _HEAD_BYTES) -> bytes:
         raise input_error(path, "no such file") from None
     except IsADirectoryError:
         raise input_error(path, "is a folder, not an image file") from None
-    except PermissionError:
-        raise input_error(path, "cannot read: permission denied") from None
     except OSError as exc:
-        raise input_error(path, f"cannot read: {exc.strerror or describe(exc)}") from exc
+        raise cannot_read(path, exc) from exc
     if not head:
         raise input_error(path, "empty file (0 bytes), not an image")
     return head
@@ -401,7 +399,7 @@ def _decode_png16(path: pathlib.Path) -> np.ndarray:
     try:
         data = path.read_bytes()
     except OSError as exc:
-        raise input_error(path, f"cannot read: {exc.strerror or describe(exc)}") from exc
+        raise cannot_read(path, exc) from exc
     try:
         decoded = decode_png16(data)
     except CorruptPng as exc:

@@ -29,7 +29,7 @@ import pygltflib
 
 from bumpkit.budget import check_memory
 from bumpkit.errors import InputError
-from bumpkit.io._text import describe, one_line, show_path
+from bumpkit.io._text import cannot_read, describe, one_line, show_path
 from bumpkit.mesh.external_files import contained_path
 from bumpkit.mesh.gltf_types import type_problem
 
@@ -309,4 +309,4 @@ def _read_bytes(path: Path, copies: int = FILE_COPIES) -> bytes:
     except IsADirectoryError:
         raise InputError(one_line(f"{show_path(path)}: is a folder, not a file")) from None
     except OSError as exc:
-        raise InputError(one_line(f"{show_path(path)}: cannot read: {(exc.strerror or str(exc)).lower()}")) from None
+        raise cannot_read(path, exc) from None

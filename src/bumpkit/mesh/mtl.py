@@ -39,7 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from bumpkit.errors import InputError
-from bumpkit.io._text import one_line, show_path
+from bumpkit.io._text import cannot_read, one_line, show_path
 from bumpkit.mesh.external_files import refuse_outside
 from bumpkit.mesh.model import MaterialDesc, TextureRef
 from bumpkit.mesh.texture_images import image_from_file
@@ -106,7 +106,7 @@ def _parse(file: Path) -> list[_MaterialSpec]:
     except FileNotFoundError:
         raise InputError(one_line(f"{show_path(file)}: material library not found")) from None
     except OSError as exc:
-        raise InputError(one_line(f"{show_path(file)}: cannot read: {(exc.strerror or str(exc)).lower()}")) from None
+        raise cannot_read(file, exc) from None
     specs: list[_MaterialSpec] = []
     current: _MaterialSpec | None = None
     for number, raw in enumerate(text.splitlines(), start=1):

@@ -31,7 +31,7 @@ import numpy as np
 
 from bumpkit.budget import check_memory
 from bumpkit.errors import InputError
-from bumpkit.io._text import one_line, show_path
+from bumpkit.io._text import cannot_read, one_line, show_path
 from bumpkit.mesh.external_files import contained_path
 from bumpkit.mesh.mesh import Mesh
 from bumpkit.mesh.model import MaterialDesc, Model
@@ -71,7 +71,7 @@ def _lines(file: Path) -> Iterator[str]:
     except IsADirectoryError:
         raise InputError(one_line(f"{show_path(file)}: is a folder, not a file")) from None
     except OSError as exc:
-        raise InputError(one_line(f"{show_path(file)}: cannot read: {(exc.strerror or str(exc)).lower()}")) from None
+        raise cannot_read(file, exc) from None
 
 
 def _floats(values: array, width: int) -> np.ndarray:

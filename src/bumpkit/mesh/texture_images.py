@@ -37,7 +37,7 @@ def image_from_file(path: str | os.PathLike[str]) -> np.ndarray:
 
 
 def _no_copy(owner, what: str, exc: OSError) -> OutputError:
-    from bumpkit.io.atomic import os_reason
+    from bumpkit.io._text import os_reason
 
     return OutputError(one_line(f"{show_path(owner)}: {what}: cannot write the temporary copy it is decoded from "
                                 f"in {tempfile.gettempdir()}: {os_reason(exc)}"))

@@ -23,6 +23,7 @@ from pathlib import Path
 
 from bumpkit import validation
 from bumpkit.errors import InputError
+from bumpkit.io._text import cannot_read
 from bumpkit.scenes import choices
 
 SCENE_CHECKS = {
@@ -60,7 +61,9 @@ def read_scene_file(path: str | Path, *, primitives: bool = False) -> dict:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise InputError(f"{path}: scene file not found") from None
-    except (OSError, UnicodeDecodeError) as exc:
+    except OSError as exc:
+        raise cannot_read(path, exc) from None
+    except UnicodeDecodeError as exc:
         raise InputError(f"{path}: cannot read the scene file: {exc}") from None
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"{path}: not valid TOML: {exc}") from None

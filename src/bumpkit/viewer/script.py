@@ -51,6 +51,7 @@ from pathlib import Path
 
 from bumpkit import validation
 from bumpkit.errors import BumpkitError, InputError
+from bumpkit.io._text import cannot_read
 from bumpkit.techniques import get_technique
 from bumpkit.viewer.clock import SPEED_RANGE
 
@@ -192,8 +193,10 @@ def parse_script(path) -> Script:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise InputError(f"{path}: script not found") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"{path}: cannot read the script: {getattr(exc, 'strerror', None) or exc}") from None
+    except OSError as exc:
+        raise cannot_read(path, exc) from None
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{path}: cannot read the script: {exc}") from None
     steps = []
     for number, line in enumerate(text.splitlines(), start=1):
         try:
