@@ -1,4 +1,4 @@
-"""One fact, one home (docs/style.md): a formula or a constant the code uses in several
+"""One fact, one home: a formula or a constant the code uses in several
 places is written once under src/bumpkit and imported everywhere else. Each test scans the
 package's syntax trees for the fact spelled out and finds it in exactly one module."""
 
