@@ -131,19 +131,6 @@ def _resolve(current: str, target: str) -> str:
     return target
 
 
-def user_shader_reader(path: Path):
-    """A ``read`` function for a user's shader file: includes resolve next to it."""
-    base = Path(path).parent
-
-    def read(name: str) -> str:
-        candidate = Path(name) if Path(name).is_absolute() else base / name
-        if name == str(path):
-            candidate = Path(path)
-        return candidate.read_text(encoding="utf-8")
-
-    return read
-
-
 _MESA_MSG = re.compile(r"^\s*(\d+):(\d+)\((\d+)\):\s*(.*)$")
 _NVIDIA_MSG = re.compile(r"^\s*(\d+)\((\d+)\)\s*:\s*(.*)$")
 

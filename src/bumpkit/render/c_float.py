@@ -75,8 +75,3 @@ def tanf(x) -> np.float32:
 def sqrtf(x) -> np.float32:
     """``sqrtf``: IEEE 754 rounds the square root correctly, so numpy's float32 one is it."""
     return np.sqrt(np.float32(x))
-
-
-def uses_c_library() -> bool:
-    """Whether the C library's functions are in use (else the correctly rounded values)."""
-    return bool(_library())

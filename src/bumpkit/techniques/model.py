@@ -189,10 +189,6 @@ class Technique:
         """The program for this technique; the scene adds features its maps and mesh imply."""
         return self.bind(params).recipe(scene, extra)
 
-    def writes_data(self, params: Mapping[str, object] | None = None) -> bool:
-        """True when these parameters make the program write data (e.g. ``output=hit-uv``)."""
-        return self.bind(params).writes_data
-
     @property
     def reads_normal_map(self) -> bool:
         """True when one of the technique's chunks decodes the normal map."""
