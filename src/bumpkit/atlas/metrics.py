@@ -21,10 +21,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from bumpkit.analysis.metrics import psnr_from_mse
+from bumpkit.maps.color_space import REC709_LUMA
+from bumpkit.maps.filters import gaussian_kernel
+
 SSIM_WINDOW = 11
 SSIM_SIGMA = 1.5
 SSIM_K = (0.01, 0.03)
-LUMA = np.array([0.2126, 0.7152, 0.0722])
+LUMA = np.array(REC709_LUMA)
 
 
 def _rgb(image: np.ndarray) -> np.ndarray:
@@ -63,16 +67,9 @@ def rmse(image, truth, mask=None) -> float:
     return float(np.sqrt(total / (3 * pixels)))
 
 
-def psnr_from_rmse(value: float) -> float:
-    """:math:`20 \\log_{10}(255 / \\mathrm{RMSE})`; ``inf`` for 0."""
-    return float("inf") if value == 0.0 else float(20.0 * np.log10(255.0 / value))
-
-
-def gaussian_window(size: int = SSIM_WINDOW, sigma: float = SSIM_SIGMA) -> np.ndarray:
-    """The normalised 1-D Gaussian whose outer product is the SSIM window."""
-    x = np.arange(size) - (size - 1) / 2.0
-    g = np.exp(-(x**2) / (2.0 * sigma**2))
-    return g / g.sum()
+def gaussian_window() -> np.ndarray:
+    """The normalised 1-D Gaussian whose outer product is the SSIM window (11 taps, sigma 1.5)."""
+    return gaussian_kernel(SSIM_SIGMA, SSIM_WINDOW // 2)
 
 
 def _blur(plane: np.ndarray, g: np.ndarray) -> np.ndarray:
@@ -141,9 +138,9 @@ def compare(image, truth, mask) -> dict:
     """JSON-ready figures of one comparison: ``psnr_db`` (None when the pictures are
     identical, i.e. infinite), ``ssim``, ``rmse``, ``pixels``, ``squared_error``."""
     total, pixels = squared_error(image, truth, mask)
-    value = float(np.sqrt(total / (3 * pixels)))
-    p = psnr_from_rmse(value)
-    return {"psnr_db": None if p == float("inf") else p, "ssim": ssim(image, truth, mask), "rmse": value,
+    mse = total / (3 * pixels)
+    p = psnr_from_mse(mse)
+    return {"psnr_db": None if p == float("inf") else p, "ssim": ssim(image, truth, mask), "rmse": float(np.sqrt(mse)),
             "pixels": pixels, "squared_error": total}
 
 
@@ -154,4 +151,4 @@ def error_levels(image, truth) -> np.ndarray:
 
 
 __all__ = ["LUMA", "SSIM_SIGMA", "SSIM_WINDOW", "compare", "comparison_mask", "covered", "erode", "error_levels",
-           "gaussian_window", "psnr_from_rmse", "rmse", "squared_error", "ssim", "ssim_map"]
+           "gaussian_window", "psnr_from_mse", "rmse", "squared_error", "ssim", "ssim_map"]

@@ -23,6 +23,8 @@ from bumpkit.errors import BumpkitError, GLUnavailableError, InputError
 from bumpkit.homework.compare import FrameComparison, Thresholds
 from bumpkit.homework.maps import DEFAULT_COLOR, DEFAULT_HEIGHT
 from bumpkit.homework.program import FRAGMENT_FILE, VERTEX_FILE
+from bumpkit.io._text import cannot_read
+from bumpkit.validation import DEFAULT_NZ
 
 RESULTS = ("pass", "fail", "too slow", "compile error", "time limit", "crash", "missing files", "bad input")
 """A student's result: the check passes; it fails on the frames (or a value the shaders
@@ -86,7 +88,7 @@ def _digest(path: Path | None) -> str | None:
     try:
         return hashlib.sha256(path.read_bytes()).hexdigest()
     except OSError as exc:
-        raise InputError(f"{path}: cannot read: {(exc.strerror or str(exc)).lower()}") from exc
+        raise cannot_read(path, exc) from exc
 
 
 class _Scenes:
@@ -151,7 +153,7 @@ def grade_student(drawing, folder: Path, scenes: _Scenes, *, size: tuple[int, in
                         comparisons=result.comparisons, frames=result.frames, references=result.references)
 
 
-def grade_all(drawing, folders: list[Path], *, size: tuple[int, int], nz: float = 10.0, normal_format: str = "rgba8",
+def grade_all(drawing, folders: list[Path], *, size: tuple[int, int], nz: float = DEFAULT_NZ, normal_format: str = "rgba8",
               builtin_maps: bool = False, on_student: Callable[[str], None] | None = None) -> Iterator[StudentGrade]:
     """Grade each folder in turn (``on_student(name)`` before each); yields as it goes."""
     scenes = _Scenes(nz, normal_format)

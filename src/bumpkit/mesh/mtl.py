@@ -39,7 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from bumpkit.errors import InputError
-from bumpkit.io._text import one_line, show_path
+from bumpkit.io._text import cannot_read, one_line, show_path
 from bumpkit.mesh.external_files import refuse_outside
 from bumpkit.mesh.model import MaterialDesc, TextureRef
 from bumpkit.mesh.texture_images import image_from_file
@@ -49,7 +49,6 @@ _OPTION_ARITY = {"-blendu": 1, "-blendv": 1, "-boost": 1, "-mm": 2, "-texres": 1
 _UP_TO_THREE = {"-o", "-s", "-t"}
 _MAP_KEYS = {"map_kd", "map_ks", "map_ns", "map_d", "bump", "map_bump", "norm", "disp", "map_ke", "map_ka",
              "map_refl", "refl"}
-_LUMA = np.array([0.2126, 0.7152, 0.0722], dtype=np.float32)
 
 
 @dataclass
@@ -107,7 +106,7 @@ def _parse(file: Path) -> list[_MaterialSpec]:
     except FileNotFoundError:
         raise InputError(one_line(f"{show_path(file)}: material library not found")) from None
     except OSError as exc:
-        raise InputError(one_line(f"{show_path(file)}: cannot read: {(exc.strerror or str(exc)).lower()}")) from None
+        raise cannot_read(file, exc) from None
     specs: list[_MaterialSpec] = []
     current: _MaterialSpec | None = None
     for number, raw in enumerate(text.splitlines(), start=1):
@@ -268,9 +267,11 @@ def _single_channel(ref: TextureRef, tex: _TextureSpec, default: str) -> Texture
     elif channels <= 2:
         plane = image[:, :, 0]
     else:
+        from bumpkit.maps.color_space import REC709_LUMA
+
         rgb = image[:, :, :3]
         grey = np.all(rgb == rgb[:, :, :1])
-        plane = rgb[:, :, 0] if grey else rgb @ _LUMA
+        plane = rgb[:, :, 0] if grey else rgb @ np.asarray(REC709_LUMA, dtype=np.float32)
     out = np.ascontiguousarray(plane[:, :, None], dtype=np.float32)
     out.flags.writeable = False
     return replace(ref, image=out)
