@@ -35,7 +35,7 @@ def register(sub) -> None:
     from bumpkit.cli import frame_rate, non_negative_seconds, non_negative_time, normal_format, nz_value, parse_size, positive_float
     from bumpkit.homework.names import DEFAULT_COLOR, DEFAULT_HEIGHT, FRAGMENT_FILE, HINT_LEVELS, SETTINGS_FILE, VERTEX_FILE
     from bumpkit.homework.watchdog import DEFAULT_TIME_LIMIT, TIME_LIMIT_ENV
-    from bumpkit.validation import NORMAL_FORMATS
+    from bumpkit.validation import DEFAULT_NZ, NORMAL_FORMATS
 
     p = sub.add_parser("homework", help="run and check a student's own ggsample09 shaders",
                        description="Homework mode: run your own ggsample09.vert / ggsample09.frag unchanged, "
@@ -70,7 +70,8 @@ def register(sub) -> None:
                             f"(default ${TIME_LIMIT_ENV}, else {DEFAULT_TIME_LIMIT:g})")
 
     def add_scene_options(q: argparse.ArgumentParser) -> None:
-        q.add_argument("--nz", type=nz_value, default=10.0, help="z share of the normals made from the height map (default 10, as the original)")
+        q.add_argument("--nz", type=nz_value, default=DEFAULT_NZ,
+                       help=f"z share of the normals made from the height map (default {DEFAULT_NZ:g}, as the original)")
         q.add_argument("--normal-format", type=normal_format, metavar="|".join(NORMAL_FORMATS), default="rgba8", help="normal map texture format (default rgba8)")
 
     run = actions.add_parser("run", help="draw the student's shaders as the original program does",
