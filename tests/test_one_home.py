@@ -122,3 +122,9 @@ def test_an_os_error_becomes_an_input_error_in_one_place():
             for n in ast.walk(node))
 
     assert _modules_where(words_it_itself) == set()
+
+
+def test_the_progress_bar_is_set_up_once():
+    """The commands' progress bar (its columns, transient, off where the console is not a
+    terminal) stands in commands.progress; bake, demo, grade, atlas and bench take it."""
+    assert _modules_where(lambda n: _called(n, "Progress")) == {"commands/progress.py"}

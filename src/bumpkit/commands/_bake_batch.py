@@ -356,14 +356,11 @@ def run_tasks(
     after the workers have been stopped. A worker that dies (killed, out of memory) ends
     the batch with a :class:`~bumpkit.errors.BumpkitError`.
     """
-    from rich.console import Console
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+    from bumpkit.commands.progress import progress_bar
 
     plan = batch_plan(tasks, jobs)
     outcomes: dict[int, Outcome] = {}
-    console = Console(stderr=True)
-    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn())
-    with Progress(*columns, console=console, transient=True, disable=not console.is_terminal) as progress:
+    with progress_bar() as progress:
         bar = progress.add_task(label, total=len(tasks))
         if plan.processes == 1:
             from bumpkit.maps.numba_policy import BATCH_TASKS, preload

@@ -119,9 +119,9 @@ def run(args: argparse.Namespace) -> int:
 
     require_extra("numba", "atlas", "bumpkit atlas (its ray tracer)")
     from rich.console import Console
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     from bumpkit.atlas import build_atlas, write_atlas
+    from bumpkit.commands.progress import progress_bar
     from bumpkit.atlas.output import prepare_folder
     from bumpkit.render import Renderer
 
@@ -130,8 +130,7 @@ def run(args: argparse.Namespace) -> int:
     prepare_folder(args.output)  # a bad folder fails before minutes of drawing
     console = Console() if Console().is_terminal else Console(width=140)
     with Renderer(size=options.size) as renderer:
-        columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
-        with Progress(*columns, console=console, transient=True, disable=not console.is_terminal) as bar:
+        with progress_bar(console, elapsed=True) as bar:
             total = options.steps()
             task = bar.add_task("atlas", total=total)
             done = [0]

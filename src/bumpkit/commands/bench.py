@@ -225,9 +225,9 @@ def print_report(console, report: dict) -> None:
 
 def run(args) -> int:
     from rich.console import Console
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     from bumpkit.bench.suite import run_suite
+    from bumpkit.commands.progress import progress_bar
     from bumpkit.io import atomic_output
 
     console = Console() if Console().is_terminal else Console(width=160)
@@ -247,8 +247,7 @@ def run(args) -> int:
     else:
         check_outputs([args.json], force=args.force)
         path = args.json if args.json is not None else Path(JSON_FILE)
-    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
-    with Progress(*columns, console=console, transient=True, disable=not console.is_terminal) as bar:
+    with progress_bar(console, elapsed=True) as bar:
         total = plan.steps()
         task = bar.add_task("benchmarking", total=total)
         done = [0]

@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 
 from bumpkit.commands.outputs import check_outputs
+from bumpkit.commands.progress import progress_bar
 from bumpkit.commands.scene_options import (
     add_map_options, build_request, check_inputs, input_paths, scene_request,
 )
@@ -62,12 +63,6 @@ def turntable_frames(renderer, scene, technique: str, *, fps: float, seconds: fl
     return frames
 
 
-def _progress():
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
-
-    return Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn(), transient=True)
-
-
 def write_animation(renderer, scene, technique, path: Path, *, fps: float, params=None, protect=()) -> Path:
     """One animation cycle of ``technique`` (a name, a Technique with ``params``, or a
     :class:`~bumpkit.techniques.model.Binding`) to ``path`` (.mp4 or .gif by its name),
@@ -76,7 +71,7 @@ def write_animation(renderer, scene, technique, path: Path, *, fps: float, param
     from bumpkit.animation import frame_count, write_animation_file
 
     fps, seconds = validation.fps(fps), scene.cycle_seconds
-    with _progress() as progress:
+    with progress_bar() as progress:
         task = progress.add_task(f"rendering {path.name}", total=frame_count(fps, seconds))
         frames = turntable_frames(renderer, scene, technique, fps=fps, seconds=seconds, params=params,
                                   progress=lambda: progress.advance(task))
@@ -164,7 +159,7 @@ def _write_files(renderer, scene, args, sheet_path, mp4_path, gif_path, protect)
     sheet = labelled_grid([without, with_bump], ["without: ggsample09 as shipped", "with: bump mapping (normal map, nz = 10)"])
     written = [write_picture(sheet_path, sheet, protect=protect)]
 
-    with _progress() as progress:
+    with progress_bar() as progress:
         task = progress.add_task("rendering turntable", total=frame_count(fps, seconds))
         frames = turntable_frames(renderer, scene, "ggsample09-bump", fps=fps, seconds=seconds,
                                   progress=lambda: progress.advance(task))

@@ -327,9 +327,7 @@ def run_check(args: argparse.Namespace) -> int:
 
 
 def run_grade(args: argparse.Namespace) -> int:
-    from rich.console import Console
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
-
+    from bumpkit.commands.progress import progress_bar
     from bumpkit.homework.grade import grade_all, student_folders, summary
     from bumpkit.homework.report import GRADES_CSV, GRADES_HTML, ReportWriter
     from bumpkit.homework.watchdog import DrawingProcess, time_limit
@@ -340,10 +338,7 @@ def run_grade(args: argparse.Namespace) -> int:
     limit = time_limit(args.time_limit)
     report = ReportWriter(out)
     grades = []
-    console = Console(stderr=True)
-    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn())
-    with DrawingProcess(time_limit=limit) as drawing, \
-            Progress(*columns, console=console, transient=True, disable=not console.is_terminal) as progress:
+    with DrawingProcess(time_limit=limit) as drawing, progress_bar() as progress:
         drawing.start()
         bar = progress.add_task("grading", total=len(folders))
 
