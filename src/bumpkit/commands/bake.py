@@ -31,6 +31,7 @@ from bumpkit.commands._bake_batch import (
 )
 from bumpkit.commands.outputs import add_force_option
 from bumpkit.errors import InputError, OutputError
+from bumpkit.io.folders import prepare_output_folder
 from bumpkit.io.output_names import MAP_FORMATS, add_output_option, path_argument
 
 
@@ -254,12 +255,9 @@ def _make_folder(folder: Path) -> bool:
     """Create the output folder; whether it was made here (False: it was there)."""
     if folder.is_dir():
         return False
-    if not folder.parent.is_dir():
-        raise OutputError(f"{folder}: cannot create the output folder: {folder.parent} does not exist")
-    try:
-        folder.mkdir()
-    except OSError as exc:
-        raise OutputError(f"{folder}: cannot create the output folder: {(exc.strerror or str(exc)).lower()}") from exc
+    if not folder.parent.is_dir():  # bake makes the folder, not its parents: a typo stays a typo
+        raise OutputError(f"{folder}: cannot make the folder: {folder.parent} does not exist")
+    prepare_output_folder(folder, "the baked maps")
     return True
 
 

@@ -20,6 +20,7 @@ from bumpkit.commands.progress import progress_bar
 from bumpkit.commands.scene_options import (
     add_map_options, build_request, check_inputs, input_paths, scene_request,
 )
+from bumpkit.io.folders import prepare_output_folder
 from bumpkit.io.output_names import add_output_option
 
 
@@ -81,7 +82,7 @@ def write_animation(renderer, scene, technique, path: Path, *, fps: float, param
 
 def run(args) -> int:
     from bumpkit.animation import animation_format
-    from bumpkit.errors import MissingExtraError, OutputError, UsageError
+    from bumpkit.errors import MissingExtraError, UsageError
     from bumpkit.render import Renderer
     from bumpkit.viewer import demo_opens_viewer, run_demo_viewer
 
@@ -109,10 +110,7 @@ def run(args) -> int:
     with Renderer(size=args.size) as renderer:  # first: no OpenGL should fail before any work
         scene = demo_scene(args)
         _refuse_a_still_turntable(renderer, scene, args)
-        try:
-            out_dir.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise OutputError(f"{out_dir}: cannot create the output folder: {exc.strerror or exc}") from exc
+        prepare_output_folder(out_dir, "the demo's files")
         # demo's files are its own: a second run replaces them (bumpkit.commands.outputs)
         check_outputs(own=[p for p in (sheet_path, mp4_path, gif_path) if p is not None], protect=protect)
         return _write_files(renderer, scene, args, sheet_path, mp4_path, gif_path, protect)
