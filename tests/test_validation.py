@@ -156,7 +156,7 @@ CASES = {
     "fps zero": Way(
         "fps 0: must be a number > 0 and <= 1000",
         cli=["--fps", "0", "--animate", "OUT.gif"],
-        api=[lambda: __import__("bumpkit.commands.demo", fromlist=["turntable_frames"]).turntable_frames(
+        api=[lambda: __import__("bumpkit.commands.turntable", fromlist=["turntable_frames"]).turntable_frames(
             None, SCENE, "phong", fps=0, seconds=1.0)]),
     "split not on or off": Way(
         "split 'maybe': must be on or off", viewer=[lambda s: s.set_split("maybe")], script="split maybe"),

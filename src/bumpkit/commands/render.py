@@ -69,7 +69,7 @@ def run(args: argparse.Namespace) -> int:
     with Renderer(size=args.size) as renderer:  # early: no OpenGL should fail before any work
         built = build_request(req, aspect=args.size[0] / args.size[1])
         if args.animate is not None:
-            from bumpkit.commands.demo import write_animation
+            from bumpkit.commands.turntable import write_animation
 
 
             path = write_animation(renderer, built.scene, built.binding, args.animate, fps=args.fps or FPS_DEFAULT, protect=protect)

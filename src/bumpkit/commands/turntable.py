@@ -1,0 +1,38 @@
+"""A scene's turntable: the frames of one animation cycle, and the animation file made of
+them (``bumpkit render --animate`` and ``bumpkit demo``)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from bumpkit.commands.progress import progress_bar
+
+
+def turntable_frames(renderer, scene, technique: str, *, fps: float, seconds: float, params=None, progress=None):
+    """Frames at k / fps seconds for k = 0 .. round(seconds * fps) - 1 (a whole cycle loops)."""
+    from bumpkit import validation
+    from bumpkit.animation import frame_count
+
+    count = frame_count(validation.fps(fps), validation.positive(seconds, "seconds"))
+    frames = []
+    for k in range(count):
+        frames.append(renderer.render(scene, technique, scene.phase_at(k / fps), params))
+        if progress is not None:
+            progress()
+    return frames
+
+
+def write_animation(renderer, scene, technique, path: Path, *, fps: float, params=None, protect=()) -> Path:
+    """One animation cycle of ``technique`` (a name, a Technique with ``params``, or a
+    :class:`~bumpkit.techniques.model.Binding`) to ``path`` (.mp4 or .gif by its name),
+    with a progress bar."""
+    from bumpkit import validation
+    from bumpkit.animation import frame_count, write_animation_file
+
+    fps, seconds = validation.fps(fps), scene.cycle_seconds
+    with progress_bar() as progress:
+        task = progress.add_task(f"rendering {path.name}", total=frame_count(fps, seconds))
+        frames = turntable_frames(renderer, scene, technique, fps=fps, seconds=seconds, params=params,
+                                  progress=lambda: progress.advance(task))
+        progress.update(task, description=f"encoding {path.name}")
+        return write_animation_file(path, frames, fps=fps, seconds=seconds, background=scene.clear_color, protect=protect)
