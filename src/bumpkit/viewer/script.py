@@ -46,6 +46,7 @@ import math
 import shlex
 import time
 from collections import deque
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -122,53 +123,63 @@ def _kind(text: str, what: str) -> str:
     return validation.choice(text, "screenshot kind", ("window", "view"))
 
 
-# command -> (required argument parsers, optional argument parsers)
-COMMANDS: dict[str, tuple[tuple, tuple]] = {
-    "frames": ((_count,), ()),
-    "wait": ((_seconds,), ()),
-    "technique": ((_technique,), ()),
-    "right-technique": ((_technique,), ()),
-    "param": ((_text, _text), ()),      # checked by the parameter: a number, a comma list, an option
-    "right-param": ((_text, _text), ()),
-    "split": ((_on_off,), ()),
-    "divider": ((_fraction,), ()),
-    "swap": ((), ()),
-    "light": ((_number, _number), ()),
-    "phase": ((_phase,), ()),
-    "play": ((), ()),
-    "pause": ((), ()),
-    "speed": ((_speed,), ()),
-    "orbit": ((_number, _number), ()),
-    "pan": ((_number, _number), ()),
-    "zoom": ((_number,), ()),
-    "reset-camera": ((), ()),
-    "material": ((_text,), ()),
-    "color": ((_text,), ()),
-    "height": ((_text,), ()),
-    "drop": ((_text,), ()),
-    "mesh": ((_text,), ()),
-    "frame-mesh": ((), ()),
-    "lighting": ((_text,), ()),
-    "tone-map": ((_text,), ()),
-    "environment": ((_text,), ()),
-    "background": ((_text,), ()),
-    "view": ((_number, _number), ()),
-    "distance": ((_number,), ()),
-    "fov": ((_number,), ()),
-    "frame-model": ((), ()),
-    "file-camera": ((_count,), ()),
-    "panel": ((_on_off,), ()),
-    "hot-reload": ((_on_off,), ()),
-    "click": ((_text,), ()),
-    "drag": ((_text, _number), ()),
-    "key": ((_key,), ()),
-    "view-click": ((_count, _count), (_modifier,)),
-    "close": ((), ()),
-    "resize": ((_window_side, _window_side), ()),
-    "screenshot": ((_picture_path,), (_kind,)),
-    "save-state": ((_text,), ()),
-    "quit": ((), ()),
+@dataclass(frozen=True)
+class Command:
+    """A script command: the checks of its required and optional arguments, and what it does
+    (``run(runner, app, state, args)``)."""
+
+    required: tuple
+    optional: tuple
+    run: Callable
+
+
+COMMANDS: dict[str, Command] = {
+    "frames": Command((_count,), (), lambda r, app, state, args: setattr(r, "_frames_left", max(args[0] - 1, 0))),
+    "wait": Command((_seconds,), (), lambda r, app, state, args: setattr(r, "_until", r._clock() + args[0])),
+    "technique": Command((_technique,), (), lambda r, app, state, args: state.set_technique("left", args[0])),
+    "right-technique": Command((_technique,), (), lambda r, app, state, args: state.set_technique("right", args[0])),
+    "param": Command((_text, _text), (), lambda r, app, state, args: state.set_param("left", args[0], args[1])),      # checked by the parameter: a number, a comma list, an option
+    "right-param": Command((_text, _text), (), lambda r, app, state, args: state.set_param("right", args[0], args[1])),
+    "split": Command((_on_off,), (), lambda r, app, state, args: state.set_split(args[0])),
+    "divider": Command((_fraction,), (), lambda r, app, state, args: state.set_divider(args[0])),
+    "swap": Command((), (), lambda r, app, state, args: state.swap_sides()),
+    "light": Command((_number, _number), (), lambda r, app, state, args: state.set_light_angles(math.radians(args[0]), math.radians(args[1]))),
+    "phase": Command((_phase,), (), lambda r, app, state, args: state.clock.scrub(args[0])),
+    "play": Command((), (), lambda r, app, state, args: setattr(state.clock, "playing", True)),
+    "pause": Command((), (), lambda r, app, state, args: setattr(state.clock, "playing", False)),
+    "speed": Command((_speed,), (), lambda r, app, state, args: state.clock.set_speed(args[0])),
+    "orbit": Command((_number, _number), (), lambda r, app, state, args: setattr(state, "orbit", state.orbit.orbited(*args))),
+    "pan": Command((_number, _number), (), lambda r, app, state, args: setattr(state, "orbit", state.orbit.panned(*args, app.view_height))),
+    "zoom": Command((_number,), (), lambda r, app, state, args: setattr(state, "orbit", state.orbit.zoomed(args[0]))),
+    "reset-camera": Command((), (), lambda r, app, state, args: state.reset_camera()),
+    "material": Command((_text,), (), lambda r, app, state, args: state.use_material(args[0])),
+    "color": Command((_text,), (), lambda r, app, state, args: state.load_color(args[0])),
+    "height": Command((_text,), (), lambda r, app, state, args: state.load_height(args[0])),
+    "drop": Command((_text,), (), lambda r, app, state, args: state.drop(args[0])),
+    "mesh": Command((_text,), (), lambda r, app, state, args: state.set_mesh(args[0])),
+    "frame-mesh": Command((), (), lambda r, app, state, args: state.frame_mesh()),
+    "lighting": Command((_text,), (), lambda r, app, state, args: state.set_look("lighting", args[0])),
+    "tone-map": Command((_text,), (), lambda r, app, state, args: state.set_look("tone_map", args[0])),
+    "environment": Command((_text,), (), lambda r, app, state, args: state.set_environment(args[0])),
+    "background": Command((_text,), (), lambda r, app, state, args: state.set_background(args[0])),
+    "view": Command((_number, _number), (), lambda r, app, state, args: state.set_view(*args)),
+    "distance": Command((_number,), (), lambda r, app, state, args: state.set_distance(args[0])),
+    "fov": Command((_number,), (), lambda r, app, state, args: state.set_fov(args[0])),
+    "frame-model": Command((), (), lambda r, app, state, args: state.frame_model()),
+    "file-camera": Command((_count,), (), lambda r, app, state, args: state.use_file_camera(args[0])),
+    "panel": Command((_on_off,), (), lambda r, app, state, args: setattr(state, "panel_visible", args[0])),
+    "hot-reload": Command((_on_off,), (), lambda r, app, state, args: setattr(state, "watch_shaders", args[0])),
+    "click": Command((_text,), (), lambda r, app, state, args: r._press(app, args[0], 0.5)),
+    "drag": Command((_text, _number), (), lambda r, app, state, args: r._press(app, args[0], min(max(args[1], 0.0), 1.0))),
+    "key": Command((_key,), (), lambda r, app, state, args: r._press_key(args[0])),
+    "view-click": Command((_count, _count), (_modifier,), lambda r, app, state, args: r._click_view(app, args[0], args[1], ctrl=len(args) > 2)),
+    "close": Command((), (), lambda r, app, state, args: app.request_close()),
+    "resize": Command((_window_side, _window_side), (), lambda r, app, state, args: app.request_resize(*args)),
+    "screenshot": Command((_picture_path,), (_kind,), lambda r, app, state, args: state.request_screenshot(args[1] if len(args) > 1 else "window", args[0], strict=True)),
+    "save-state": Command((_text,), (), lambda r, app, state, args: write_state(app, Path(args[0]))),
+    "quit": Command((), (), lambda r, app, state, args: state.request_quit()),
 }
+"""Every script command: its arguments' checks and its action, in one table."""
 
 
 @dataclass(frozen=True)
@@ -208,7 +219,7 @@ def parse_script(path) -> Script:
         command, args = words[0], words[1:]
         if command not in COMMANDS:
             raise InputError(f"{path}:{number}: unknown command {command!r}; commands: {', '.join(COMMANDS)}")
-        required, optional = COMMANDS[command]
+        required, optional = COMMANDS[command].required, COMMANDS[command].optional
         if not (len(required) <= len(args) <= len(required) + len(optional)):
             count = f"{len(required)}" + (f" or {len(required) + len(optional)}" if optional else "")
             raise InputError(f"{path}:{number}: {command} takes {count} argument(s), got {len(args)}")
@@ -345,92 +356,13 @@ class ScriptRunner:
         self.inputs.extend([keys(True), keys(False), None])
 
     def _run(self, app, step: Step) -> None:
-        state, args, command = app.state, step.args, step.command
-        side = "right" if command.startswith("right-") else "left"
-        if command == "frames":
-            self._frames_left = max(args[0] - 1, 0)
-        elif command == "wait":
-            self._until = self._clock() + args[0]
-        elif command in ("technique", "right-technique"):
-            state.set_technique(side, args[0])
-        elif command in ("param", "right-param"):
-            state.set_param(side, args[0], args[1])
-        elif command == "split":
-            state.set_split(args[0])
-        elif command == "divider":
-            state.set_divider(args[0])
-        elif command == "swap":
-            state.swap_sides()
-        elif command == "light":
-            state.set_light_angles(math.radians(args[0]), math.radians(args[1]))
-        elif command == "phase":
-            state.clock.scrub(args[0])
-        elif command in ("play", "pause"):
-            state.clock.playing = command == "play"
-        elif command == "speed":
-            state.clock.set_speed(args[0])
-        elif command == "orbit":
-            state.orbit = state.orbit.orbited(*args)
-        elif command == "pan":
-            state.orbit = state.orbit.panned(*args, app.view_height)
-        elif command == "zoom":
-            state.orbit = state.orbit.zoomed(args[0])
-        elif command == "reset-camera":
-            state.reset_camera()
-        elif command == "material":
-            state.use_material(args[0])
-        elif command == "color":
-            state.load_color(args[0])
-        elif command == "height":
-            state.load_height(args[0])
-        elif command == "drop":
-            state.drop(args[0])
-        elif command == "mesh":
-            state.set_mesh(args[0])
-        elif command == "frame-mesh":
-            state.frame_mesh()
-        elif command == "lighting":
-            state.set_look("lighting", args[0])
-        elif command == "tone-map":
-            state.set_look("tone_map", args[0])
-        elif command == "environment":
-            state.set_environment(args[0])
-        elif command == "background":
-            state.set_background(args[0])
-        elif command == "view":
-            state.set_view(*args)
-        elif command == "distance":
-            state.set_distance(args[0])
-        elif command == "fov":
-            state.set_fov(args[0])
-        elif command == "frame-model":
-            state.frame_model()
-        elif command == "file-camera":
-            state.use_file_camera(args[0])
-        elif command == "panel":
-            state.panel_visible = args[0]
-        elif command == "hot-reload":
-            state.watch_shaders = args[0]
-        elif command == "click":
-            self._press_wanted = (step, args[0], 0.5, PRESS_PATIENCE)
-            self._try_press(app)
-        elif command == "drag":
-            self._press_wanted = (step, args[0], min(max(args[1], 0.0), 1.0), PRESS_PATIENCE)
-            self._try_press(app)
-        elif command == "key":
-            self._press_key(args[0])
-        elif command == "view-click":
-            self._click_view(app, args[0], args[1], ctrl=len(args) > 2)
-        elif command == "close":
-            app.request_close()
-        elif command == "resize":
-            app.request_resize(*args)
-        elif command == "screenshot":
-            state.request_screenshot(args[1] if len(args) > 1 else "window", args[0], strict=True)
-        elif command == "save-state":
-            write_state(app, Path(args[0]))
-        elif command == "quit":
-            state.request_quit()
+        self._step = step  # a press that waits for its control names its line
+        COMMANDS[step.command].run(self, app, app.state, step.args)
+
+    def _press(self, app, name: str, where: float) -> None:
+        """Press the panel control ``name`` at ``where`` (0..1 across it), waiting for it to show."""
+        self._press_wanted = (self._step, name, where, PRESS_PATIENCE)
+        self._try_press(app)
 
 
 def write_state(app, path: Path) -> None:
