@@ -162,3 +162,31 @@ def test_bake_writes_what_the_name_says(tmp_path, monkeypatch, name, written):
     magic = {".png": b"\x89PNG", ".exr": b"\x76\x2f\x31\x01", ".npy": b"\x93NUMPY"}
     data = (tmp_path / written).read_bytes()
     assert data.startswith(magic[(tmp_path / written).suffix])
+
+
+# every way a command with a choice of kinds can be asked for a folder: several inputs, a
+# folder of inputs, the cube map's faces, the mip chain
+FOLDER_WRITERS = {
+    "bake normal, two inputs": lambda out: ["bake", "normal", "a.png", "b.png", "-o", out],
+    "bake normal, a folder of inputs": lambda out: ["bake", "normal", "inputs", "-o", out],
+    "bake height, two inputs": lambda out: ["bake", "height", "a.png", "b.png", "-o", out],
+    "bake mips": lambda out: ["bake", "mips", "a.png", "-o", out],
+    "bake cubemap faces": lambda out: ["bake", "cubemap", "--size", "4", "-o", out],
+    "bake cubemap faces, by name": lambda out: ["bake", "cubemap", "--size", "4", "--layout", "faces", "-o", out],
+}
+
+
+@pytest.mark.parametrize("suffix", [".png", ".exr", ".npy", ".tga"])
+@pytest.mark.parametrize("command", FOLDER_WRITERS)
+def test_no_command_makes_a_folder_whose_name_has_a_suffix(tmp_path, monkeypatch, capsys, command, suffix):
+    from bumpkit.io import write_png
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "inputs").mkdir()
+    for name in ("a.png", "b.png", "inputs/c.png"):
+        write_png(tmp_path / name, np.full((8, 8, 3), (128, 128, 255), np.uint8))
+    before = sorted(p.name for p in tmp_path.iterdir())
+    assert main(FOLDER_WRITERS[command](f"out{suffix}")) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f"out{suffix}" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == before

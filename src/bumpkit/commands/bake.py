@@ -32,7 +32,7 @@ from bumpkit.commands._bake_batch import (
 from bumpkit.commands.outputs import add_force_option
 from bumpkit.errors import InputError, OutputError
 from bumpkit.io.folders import prepare_output_folder
-from bumpkit.io.output_names import MAP_FORMATS, add_output_option, path_argument
+from bumpkit.io.output_names import FOLDER, MAP_FORMATS, add_output_option, output_kind, path_argument
 
 
 OUTPUT_FORMATS = MAP_FORMATS
@@ -332,10 +332,10 @@ def run_cubemap(args) -> int:
     if args.size > MAX_CUBE_SIZE:
         raise InputError(f"--size {args.size}: a cube map face may be at most {MAX_CUBE_SIZE} texels")
     out: Path = args.output
+    # the layout decides which of -o's kinds applies: one file (cross) or a folder of six (faces)
+    output_kind(out, ("map",) if args.layout == "cross" else (FOLDER,), f"-o with --layout {args.layout}")
     if args.layout == "cross":
         suffix = out.suffix.lower()
-        if suffix not in _SUFFIX_FORMATS:
-            raise OutputError(f"{out}: the cross layout needs a file name ending in .png, .exr or .npy")
         if args.format is not None and OUTPUT_FORMATS[args.format] != suffix:
             raise InputError(f"{out}: --format {args.format} contradicts the file's suffix {suffix}")
         outputs = (out,)
