@@ -3,7 +3,6 @@ settings, side by side with a caption over each."""
 
 from __future__ import annotations
 
-from dataclasses import replace
 from pathlib import Path
 
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
@@ -47,7 +46,7 @@ def _label(preset, technique: str, settings) -> str:
 
 def run(args) -> int:
     from bumpkit.compose import labelled_grid
-    from bumpkit.errors import InputError
+    from bumpkit.errors import InputError, UsageError
     from bumpkit.io import picture_format
     from bumpkit.render import Renderer
     from bumpkit.techniques import get_preset
@@ -70,14 +69,11 @@ def run(args) -> int:
     phase = first.phase if args.time is None else args.time
     with Renderer(size=args.size) as renderer:
         built_sides = [build_request(req) for req, _ in sides]
-        if args.time is not None and not any(renderer.reads_clock(b.scene, b.binding) or b.scene.turns_per_cycle
-                                             for b in built_sides):
-            from bumpkit.commands.scene_options import usage_errors
-            from bumpkit.scenes.applies import check_clock
+        from bumpkit.scenes.applies import moves
 
-            with usage_errors():
-                check_clock(built_sides[0], replace(sides[0][0], given=sides[0][0].given | {"time"}, time=args.time),
-                            renderer)
+        if args.time is not None and not any(moves(b.scene, b.binding, renderer) for b in built_sides):
+            raise UsageError(f"time {args.time:g} (--time): nothing in either scene moves (no object turns and no "
+                             "program reads the clock), so every time draws the same pictures")
         for (req, settings), built in zip(sides, built_sides):
             images.append(renderer.render(built.scene, built.binding, phase))
             labels.append(_label(req.preset, req.technique.name, settings))

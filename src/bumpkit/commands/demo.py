@@ -90,7 +90,9 @@ def run(args) -> int:
 def _refuse_a_still_turntable(renderer, scene, args) -> None:
     """--fps and --seconds shape the turntable: refused where nothing moves (one still frame)."""
     given = [(o, v) for o, v in (("--fps", args.fps), ("--seconds", args.seconds)) if v is not None]
-    if given and scene.turns_per_cycle == 0 and not renderer.reads_clock(scene, "ggsample09-bump"):
+    from bumpkit.scenes.applies import moves
+
+    if given and not moves(scene, "ggsample09-bump", renderer):
         from bumpkit.errors import UsageError
 
         option, value = given[0]

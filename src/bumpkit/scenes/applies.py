@@ -82,10 +82,16 @@ def check_built(built: Built, req: SceneRequest) -> None:
                              f"is lit by {lighting} (add lighting=pbr, --lighting pbr, or background=env)")
 
 
+def moves(scene, technique, renderer) -> bool:
+    """Whether anything in ``scene`` drawn with ``technique`` changes with the time: the
+    object turns, or a program that draws it reads the clock (:meth:`Renderer.reads_clock`)."""
+    return scene.turns_per_cycle != 0 or renderer.reads_clock(scene, technique)
+
+
 def check_clock(built: Built, req: SceneRequest, renderer) -> None:
     """The time rule: ``time`` or ``seconds`` given for a scene where nothing moves."""
     name = "time" if "time" in req.given else "seconds" if "seconds" in req.given else None
-    if name is None or built.scene.turns_per_cycle != 0 or renderer.reads_clock(built.scene, built.binding):
+    if name is None or moves(built.scene, built.binding, renderer):
         return
     value = req.time if name == "time" else req.seconds
     raise NotApplicable(f"{_shown(name, value)}: nothing in this scene moves (the object does not turn and "

@@ -291,11 +291,11 @@ def request(*, preset: str | None = None, technique: str | None = None, material
             ("time", time), ("seconds", seconds), ("environment", chosen("environment", environment)),
             ("camera", chosen("camera", camera)), ("allow_external_files", allow_external_files or None))
             if value is not None))
+    if materials and out.model is not None and not out.model.is_file():
+        raise InputError(f"{out.model}: model file not found")
     from bumpkit.scenes.applies import check_request
 
     check_request(out, materials=materials, technique=technique_value)
-    if materials and out.model is not None and not out.model.is_file():
-        raise InputError(f"{out.model}: model file not found")
     if out.model is None or not materials:
         # a preset's scene: the technique and every value are checked now, before any work
         from bumpkit.scenes.settings import technique_values
