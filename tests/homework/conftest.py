@@ -56,6 +56,41 @@ def vert_file(tmp_path) -> Path:
     return path
 
 
+@pytest.fixture(scope="module")
+def scenes():
+    """The homework scene with the built-in planet maps, in every normal map format."""
+    from bumpkit.homework import homework_scene
+    from bumpkit.render import builtin_maps
+    from bumpkit.render.scene import NORMAL_FORMATS
+
+    maps = builtin_maps("planet")
+    return {fmt: homework_scene(maps, normal_format=fmt) for fmt in NORMAL_FORMATS}
+
+
+@pytest.fixture
+def student_check(renderer, scenes, tmp_path, vert_file):
+    """``run(frag_text, normal_format="rgba8", vert_text=None)``: the check of a student's
+    fragment shader (and vertex shader, else the shipped one); the programs go at the end."""
+    from bumpkit.homework import build_student_program, check_program
+
+    built = []
+
+    def run(frag_text: str, normal_format: str = "rgba8", *, vert_text: str | None = None):
+        frag = tmp_path / "ggsample09.frag"
+        frag.write_text(frag_text)
+        vert = vert_file
+        if vert_text is not None:
+            vert.write_text(vert_text)
+        program = build_student_program(renderer.ctx, vert, frag)
+        built.append(program)
+        return check_program(renderer, program, scenes[normal_format], heat_map_name="diff.png")
+
+    yield run
+    for program in built:
+        renderer.forget(program)
+        program.release()
+
+
 FLAT = "vec3 nn = vec3(0.0, 0.0, 1.0);"
 """The line of the shipped fragment shader the homework replaces."""
 

@@ -9,13 +9,12 @@ import numpy as np
 import pytest
 
 from bumpkit.errors import InputError, ShaderCompileError
-from bumpkit.homework import Thresholds, build_student_program, check_program, homework_scene
+from bumpkit.homework import Thresholds
 from bumpkit.homework.check import CHECK_PHASES, reference_frames
 from bumpkit.homework.compare import compare_frames
 from bumpkit.homework.hints import MISTAKES, NOTHING_DRAWN, MistakeGallery, where_it_differs
 from bumpkit.homework.settings import SETTINGS_FILE, TeacherSettings, hint_level, read_settings
 from bumpkit.homework.starter import MISTAKES_FILE, template_text
-from bumpkit.render import builtin_maps
 from bumpkit.render.scene import NORMAL_FORMATS
 
 from .conftest import with_normal
@@ -51,12 +50,6 @@ def test_mistake_defines_in_the_glsl_are_the_catalogues():
     assert glsl == {m.define for m in MISTAKES}
 
 
-@pytest.fixture(scope="module")
-def scenes():
-    maps = builtin_maps("planet")
-    return {fmt: homework_scene(maps, normal_format=fmt) for fmt in NORMAL_FORMATS}
-
-
 @pytest.mark.parametrize("normal_format", NORMAL_FORMATS)
 def test_no_mistake_variant_is_the_answer(renderer, scenes, normal_format):
     """Every variant mistakes.frag.glsl can be assembled into fails the check; the ones
@@ -80,20 +73,8 @@ def test_no_mistake_variant_is_the_answer(renderer, scenes, normal_format):
 
 
 @pytest.fixture
-def check_text(renderer, scenes, tmp_path, vert_file):
-    built = []
-
-    def run(frag_text: str, normal_format: str = "rgba8"):
-        frag = tmp_path / "ggsample09.frag"
-        frag.write_text(frag_text)
-        program = build_student_program(renderer.ctx, vert_file, frag)
-        built.append(program)
-        return check_program(renderer, program, scenes[normal_format], heat_map_name="diff.png")
-
-    yield run
-    for program in built:
-        renderer.forget(program)
-        program.release()
+def check_text(student_check):
+    return student_check
 
 
 def student_text(shipped: str, name: str) -> str:

@@ -9,10 +9,9 @@ from dataclasses import dataclass
 
 import pytest
 
-from bumpkit.homework import Thresholds, build_student_program, check_program, homework_scene
+from bumpkit.homework import Thresholds, build_student_program
 from bumpkit.homework.check import CHECK_PHASES, NAMED_MISTAKES, judge_frames, reference_frames
 from bumpkit.homework.starter import template_text
-from bumpkit.render import builtin_maps
 
 from .conftest import ANSWER
 
@@ -74,28 +73,10 @@ def test_every_named_mistake_has_a_case():
     assert len(NAMED_MISTAKES) == len(set(NAMED_MISTAKES))
 
 
-@pytest.fixture(scope="module")
-def scenes():
-    maps = builtin_maps("planet")
-    return {fmt: homework_scene(maps, normal_format=fmt) for fmt in ("rgba8", "rgba16f")}
-
-
 @pytest.fixture
-def check(renderer, scenes, tmp_path):
-    built = []
-
-    def run(frag_text: str, vert_text: str, normal_format: str = "rgba8"):
-        frag, vert = tmp_path / "ggsample09.frag", tmp_path / "ggsample09.vert"
-        frag.write_text(frag_text)
-        vert.write_text(vert_text)
-        program = build_student_program(renderer.ctx, vert, frag)
-        built.append(program)
-        return check_program(renderer, program, scenes[normal_format], heat_map_name="diff.png")
-
-    yield run
-    for program in built:
-        renderer.forget(program)
-        program.release()
+def check(student_check):
+    return lambda frag_text, vert_text, normal_format="rgba8": student_check(frag_text, normal_format,
+                                                                              vert_text=vert_text)
 
 
 @pytest.mark.parametrize("case", CASES, ids=lambda c: f"{c.name}-{len(c.frag)}{len(c.vert)}")
