@@ -129,16 +129,16 @@ CASES = {
     "material": Way(
         f"unknown built-in material 'marble'; choose from: {MATERIALS}",
         cli=["--material", "marble"], toml='material = "marble"',
-        api=[lambda: __import__("bumpkit.render.library", fromlist=["material"]).material("marble")],
+        api=[lambda: __import__("bumpkit.scenes.library", fromlist=["material"]).material("marble")],
         viewer=[lambda s: s.use_material("marble")], script="material marble"),
     "material not a name": Way(
         f"unknown built-in material 3; choose from: {MATERIALS}",
-        toml="material = 3", api=[lambda: __import__("bumpkit.render.library", fromlist=["material"]).material(3)],
+        toml="material = 3", api=[lambda: __import__("bumpkit.scenes.library", fromlist=["material"]).material(3)],
         viewer=[lambda s: s.use_material(3)]),
     "stage": Way(
         "unknown stage 'moon'; choose from: sphere, sphere-low",
         cli=["--mesh", "moon"], toml='mesh = "moon"',
-        api=[lambda: __import__("bumpkit.render.library", fromlist=["stage"]).stage("moon")]),
+        api=[lambda: __import__("bumpkit.scenes.library", fromlist=["stage"]).stage("moon")]),
     "technique": Way(
         "unknown technique 'marble'; choose from: alpha-blend, blinn",
         cli=["--technique", "marble"], toml='technique = "marble"', api=[lambda: get_technique("marble")],

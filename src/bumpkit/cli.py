@@ -52,7 +52,7 @@ positive_float = option_type(lambda text: validation.positive(text, "value"), "p
 positive_int = option_type(lambda text: validation.whole_number(text, "value", low=1), "whole number")
 preset_name = option_type(lambda text: _lazy("bumpkit.techniques", "get_preset")(text).name, "preset")
 technique_name = option_type(lambda text: _lazy("bumpkit.techniques", "get_technique")(text).name, "technique")
-material_name = option_type(_lazy("bumpkit.render.library", "material_name"), "material")
+material_name = option_type(_lazy("bumpkit.scenes.library", "material_name"), "material")
 
 
 def technique_names(text: str) -> tuple[str, ...]:

@@ -8,7 +8,7 @@ __all__ = ["PRESETS", "Preset", "build_preset_scene", "get_preset"]
 
 def build_preset_scene(preset: Preset | str, *, nz: float = DEFAULT_NZ):
     """The scene a preset draws: its built-in material on its stage, in its normal format."""
-    from bumpkit.render.library import material, stage
+    from bumpkit.scenes.library import material, stage
     from bumpkit.render.scene import Scene
 
     if isinstance(preset, str):

@@ -206,7 +206,7 @@ def test_colour_map_without_alpha_is_opaque_with_a_note(tmp_path, capsys):
 ])
 def test_a_normal_map_read_with_the_wrong_y_convention_gets_a_note(tmp_path, capsys, baked, setting, noted):
     from bumpkit.maps import encode_unorm8, normal_from_height
-    from bumpkit.render.library import material
+    from bumpkit.scenes.library import material
 
     path = tmp_path / f"bricks-{baked}.png"
     Image.fromarray(encode_unorm8(normal_from_height(material("bricks").height, y=baked))[..., :3]).save(path)

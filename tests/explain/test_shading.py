@@ -117,7 +117,7 @@ def test_the_normal_map_texel_and_its_decode(renderer, normal_format, normal_y, 
 def test_on_a_plane_the_frame_and_vectors_are_the_analytic_ones(renderer, degrees):
     from bumpkit.analysis.plane_view import plane_view
     from bumpkit.analysis.scenes import accuracy_scene
-    from bumpkit.render.library import material
+    from bumpkit.scenes.library import material
 
     renderer.resize(SIZE)
     scene = accuracy_scene(material("bricks"), degrees)

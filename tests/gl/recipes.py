@@ -90,9 +90,9 @@ def pbr_core_recipes(technique) -> list[ProgramRecipe]:
 def material_techniques():
     """The techniques loaded models are drawn with, one per kind of material: glTF
     metallic-roughness and OBJ/MTL specular-gloss, opaque, cut out and blended, with and
-    without a normal map (render/model_scene.py assembles them)."""
+    without a normal map (scenes/model_scene.py assembles them)."""
     from bumpkit.mesh.model import MaterialDesc, TextureRef
-    from bumpkit.render.model_scene import material_technique
+    from bumpkit.scenes.model_scene import material_technique
 
     tex = TextureRef(image=np.ones((2, 2, 4), np.float32), source="test")
     for lighting in ("pbr", "blinn-phong"):

@@ -122,7 +122,7 @@ def test_colour_upload_conversion_adds_at_most_half_the_map(channels):
 
 def test_a_given_normal_map_needs_at_most_twice_its_size(tmp_path):
     from bumpkit.scenes import surface_maps
-    from bumpkit.render.library import material
+    from bumpkit.scenes.library import material
 
     material("bricks")  # the built-in maps are made once and cached: not part of this
 
@@ -154,7 +154,7 @@ def test_a_model_material_becomes_maps_without_float_copies():
     """A glTF/OBJ material's colour and normal maps are filled in place from its textures:
     the textures (the inputs) plus the maps (the results) and nothing beside them."""
     from bumpkit.mesh.model import MaterialDesc, TextureRef
-    from bumpkit.render.model_scene import material_maps
+    from bumpkit.scenes.model_scene import material_maps
 
     def texture(channels):
         image = RNG.random((SIDE, SIDE, channels), dtype=np.float32)

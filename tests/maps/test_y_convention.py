@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from bumpkit.maps import encode_unorm8, decode_unorm8, guess_y_convention, normal_from_height
-from bumpkit.render.library import material
+from bumpkit.scenes.library import material
 
 
 @pytest.mark.parametrize("name", ["bricks", "cobblestones", "planet"])

@@ -108,7 +108,7 @@ def test_lod_fade_turns_pom_into_normal_mapping(renderer):
     """With the fade starting at mip level 0 a minified height map fades POM out
     completely (pixels of plain normal mapping); starting at level 16 it never fades."""
     from bumpkit.analysis.scenes import accuracy_scene
-    from bumpkit.render.library import material
+    from bumpkit.scenes.library import material
 
     renderer.resize((48, 36))  # the 512 x 512 bricks minified: height map level about 3
     scene = accuracy_scene(material("bricks"), 40.0)

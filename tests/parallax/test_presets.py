@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from bumpkit.render import Scene
-from bumpkit.render.library import STAGES, material, stage
+from bumpkit.scenes.library import STAGES, material, stage
 from bumpkit.techniques import CATALOGUE, get_preset
 from bumpkit.techniques import parallax as family
 

@@ -78,7 +78,7 @@ def test_the_lecture_core_uses_stored_values(renderer):
 def test_gltf_base_colour_is_the_factor_times_the_decoded_texture(renderer, tmp_path):
     """baseColorFactor multiplies the texture after decoding: 0.5 x decode(0.5) = 0.107,
     where decoding the stored product would give decode(0.25) = 0.051."""
-    from bumpkit.render.model_scene import material_maps
+    from bumpkit.scenes.model_scene import material_maps
     from bumpkit.mesh.model import MaterialDesc, TextureRef
 
     texture = TextureRef(image=np.full((2, 2, 3), 128 / 255, np.float32), source="grey", srgb=True)

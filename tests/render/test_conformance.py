@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from bumpkit.render.model_scene import model_scene
+from bumpkit.scenes.model_scene import model_scene
 
 CONFORMANCE = Path(os.environ.get("BUMPKIT_CONFORMANCE", Path(__file__).resolve().parents[1] / "data" / "conformance"))
 SIZE = (480, 360)
@@ -24,7 +24,7 @@ pytestmark = pytest.mark.skipif(not CONFORMANCE.is_dir(), reason="the shared con
 def loaded(name: str, lighting: str | None = None):
     """(scene, technique, params) of a model, loaded once per test session (with its own
     lighting core, or the one named)."""
-    from bumpkit.render.framing import ViewRequest
+    from bumpkit.scenes.framing import ViewRequest
 
     settings = () if lighting is None else (("lighting", lighting),)
     # head-on (--view 0,0): the checks below measure the boards face to face
@@ -166,7 +166,7 @@ def test_alpha_cutoff_bars_fill_to_their_marker(renderer, cell, cutoff):
     """MASK at alphaCutoff c keeps the ramp from the c marker down: measured per column of
     the bar, the visible part's top lies on the marker's row (within 1.5 pixels, where
     applying alpha twice would move it by a whole marker spacing, about 40 pixels)."""
-    from bumpkit.render.model_scene import framing_camera
+    from bumpkit.scenes.model_scene import framing_camera
 
     def cells_only(scene):
         # the opaque bed behind the cells would show through the cut: leave it out, so that

@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 from bumpkit.mesh.load import load_model
-from bumpkit.render.framing import ViewRequest
-from bumpkit.render.model_scene import model_scene
+from bumpkit.scenes.framing import ViewRequest
+from bumpkit.scenes.model_scene import model_scene
 
 CONFORMANCE = Path(os.environ.get("BUMPKIT_CONFORMANCE", Path(__file__).resolve().parents[1] / "data" / "conformance"))
 pytestmark = pytest.mark.skipif(not (CONFORMANCE / "OrientationTest").is_dir(), reason="conformance models not present")

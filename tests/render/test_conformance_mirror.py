@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from bumpkit.render.model_scene import model_scene
+from bumpkit.scenes.model_scene import model_scene
 
 MODEL = Path(__file__).resolve().parents[1] / "data" / "conformance" / "NormalTangentMirrorTest" / "NormalTangentMirrorTest.glb"
 SIZE = (480, 360)

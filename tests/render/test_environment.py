@@ -14,7 +14,7 @@ from bumpkit.mesh import ggsample09_sphere
 from bumpkit.mesh.model import MaterialDesc
 from bumpkit.render import Scene
 from bumpkit.render import environment as environments
-from bumpkit.render.model_scene import material_technique
+from bumpkit.scenes.model_scene import material_technique
 
 from .pbr_model import uniform_environment_light
 from .quad_scene import constant_maps, pixel_ray, quad

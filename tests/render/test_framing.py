@@ -1,4 +1,4 @@
-"""A camera that frames anything (bumpkit.render.framing): the orbit puts every corner of
+"""A camera that frames anything (bumpkit.scenes.framing): the orbit puts every corner of
 the bounds in the picture, tightly; every conformance model and a horizontal plane fill
 part of the default picture; the file's own cameras see what they look at."""
 
@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from bumpkit.errors import InputError
-from bumpkit.render.framing import ViewRequest, covered_share, frame_bounds, orbit_basis
-from bumpkit.render.model_scene import model_scene
+from bumpkit.scenes.framing import ViewRequest, covered_share, frame_bounds, orbit_basis
+from bumpkit.scenes.model_scene import model_scene
 
 from ..mesh.gltf_builder import QUAD_INDICES, QUAD_NORMALS, QUAD_POSITIONS, QUAD_UVS, GltfBuilder
 

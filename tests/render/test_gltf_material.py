@@ -15,7 +15,7 @@ from bumpkit.maps.color_space import srgb_decode, srgb_encode
 from bumpkit.mesh.model import MaterialDesc, TextureRef
 from bumpkit.render import Lighting, Scene
 from bumpkit.render import environment as environments
-from bumpkit.render.model_scene import material_maps, material_params, material_technique
+from bumpkit.scenes.model_scene import material_maps, material_params, material_technique
 
 from ..mesh.gltf_builder import QUAD_INDICES, QUAD_NORMALS, QUAD_POSITIONS, QUAD_UVS, GltfBuilder
 from .quad_scene import quad

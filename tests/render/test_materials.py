@@ -253,7 +253,7 @@ def test_threshold_outside_range_and_unknown_name_are_errors():
 
 
 def test_the_light_name_lists_are_the_librarys():
-    from bumpkit.render.library import MATERIALS, STAGES
-    from bumpkit.render.names import MATERIAL_NAMES, STAGE_NAMES
+    from bumpkit.scenes.library import MATERIALS, STAGES
+    from bumpkit.scenes.names import MATERIAL_NAMES, STAGE_NAMES
 
     assert tuple(MATERIALS) == MATERIAL_NAMES and tuple(STAGES) == STAGE_NAMES

@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from bumpkit.render.model_scene import model_scene
+from bumpkit.scenes.model_scene import model_scene
 from tests.mesh.gltf_builder import QUAD_INDICES, QUAD_NORMALS, QUAD_POSITIONS, QUAD_UVS, GltfBuilder
 
 SIZE = (200, 200)
@@ -85,7 +85,7 @@ def obj_quad(tmp_path: Path, mtl: str, images: dict[str, np.ndarray]) -> Path:
 
 def render(renderer, path: Path):
     """(RGBA8 picture, the quad's pixel mask) of a model drawn with its materials."""
-    from bumpkit.render.framing import ViewRequest
+    from bumpkit.scenes.framing import ViewRequest
 
     # head-on (--view 0,0): the quad fills the frame face to face
     scene, technique, params = model_scene(path, aspect=SIZE[0] / SIZE[1], view=ViewRequest(azimuth=0.0, elevation=0.0))

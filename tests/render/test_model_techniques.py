@@ -185,7 +185,7 @@ def test_a_flat_model_height_lies_on_the_polygon_for_every_technique(technique):
     """Without heights the flat field sits where the technique puts the polygon, whatever
     its placement parameters: s h + b = 0 (parallax: h = -b / s; displacement: -b / s;
     LearnOpenGL's depth 1 - h: h = 1)."""
-    from bumpkit.render.model_scene import flush_height
+    from bumpkit.scenes.model_scene import flush_height
 
     tech = CATALOGUE[technique]
     names = {p.name for p in tech.all_parameters()}

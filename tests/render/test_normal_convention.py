@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from bumpkit.render import Scene, SurfaceMaps
-from bumpkit.render.library import material, stage
+from bumpkit.scenes.library import material, stage
 from bumpkit.techniques import CATALOGUE
 
 # materials whose heights are distinct and not flat

@@ -81,7 +81,7 @@ SEE_THROUGH_MATERIAL = {"alpha-blend": "planet-glass", "flipbook": "flames", "cu
 @pytest.mark.parametrize("technique", see_through_techniques())
 def test_see_through_techniques_over_nothing_are_straight_alpha(renderer, technique):
     from bumpkit.render import Scene
-    from bumpkit.render.library import material, stage
+    from bumpkit.scenes.library import material, stage
 
     renderer.resize(SIZE)
     pictures = []

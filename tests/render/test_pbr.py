@@ -16,7 +16,7 @@ from bumpkit.maps.color_space import srgb_encode
 from bumpkit.mesh import pbr as pbr_rule
 from bumpkit.mesh.model import MaterialDesc, TextureRef
 from bumpkit.render import Lighting, Scene, SurfaceMaps
-from bumpkit.render.model_scene import material_technique
+from bumpkit.scenes.model_scene import material_technique
 from bumpkit.techniques import CATALOGUE
 
 from .lighting_model import blinn_phong
@@ -135,7 +135,7 @@ def torus_model(tmp_path_factory) -> Path:
 
 @pytest.mark.parametrize("technique", BUMP_AND_PARALLAX)
 def test_every_bump_and_parallax_technique_draws_a_gltf_model_with_either_core(renderer, torus_model, technique):
-    from bumpkit.render.model_scene import model_scene
+    from bumpkit.scenes.model_scene import model_scene
 
     renderer.resize(SIZE)
     pictures = {}

@@ -110,7 +110,7 @@ def test_dropped_images_go_by_content(scene, tmp_path):
 def test_mesh_choices_stages_primitives_and_files(scene, tmp_path):
     state = initial_state(scene, left=("normal-map", {}))
     names = [c.name for c in state.mesh_choices]
-    from bumpkit.render.library import STAGES
+    from bumpkit.scenes.library import STAGES
 
     assert names[:len(STAGES)] == list(STAGES)
     state.set_mesh("plane")                                    # a stage: its camera becomes home
@@ -170,7 +170,7 @@ def test_model_file_becomes_the_mesh_and_is_framed(scene, tmp_path):
     np.testing.assert_allclose(state.mesh.tangents[:, :3], np.tile([1.0, 0.0, 0.0], (state.mesh.vertex_count, 1)), atol=1e-6)
     # framed as bumpkit render frames it: the three-quarter view of the box, at the view's aspect
     from bumpkit.mesh.load import load_model
-    from bumpkit.render.framing import model_camera
+    from bumpkit.scenes.framing import model_camera
 
     assert state.orbit.camera() == model_camera(load_model(path), state.aspect)
     assert state.left.technique == "model"                # drawn with its own material

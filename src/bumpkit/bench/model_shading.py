@@ -7,7 +7,7 @@ The model is made in code on every run (deterministic, nothing committed): a tor
 built-in bricks as its base colour and normal map (512 x 512, :func:`bumpkit.maps.material_normal_map`,
 +Y up as glTF wants), metallic 1, roughness 0.35, written as a ``.glb`` with
 :func:`bumpkit.mesh.gltf_write.write_gltf` into a temporary folder and loaded back the way
-``bumpkit render --mesh`` loads a model (:func:`bumpkit.render.model_scene.model_scene`:
+``bumpkit render --mesh`` loads a model (:func:`bumpkit.scenes.model_scene.model_scene`:
 MikkTSpace tangents, the three-quarter camera). Two jobs are timed round-robin on the
 clocks of :mod:`bumpkit.bench.frame_timing` at 1280 x 720:
 
@@ -119,7 +119,7 @@ def write_bench_model(path: Path, segments: tuple[int, int] = TORUS_SEGMENTS, ma
 def time_model_shading(renderer, path: Path, *, plan, progress: Callable[..., None] | None = None) -> dict:
     """The two jobs (module notes) on the model at ``path``, at the renderer's size."""
     from bumpkit.bench.frame_timing import FrameJob, time_jobs
-    from bumpkit.render.model_scene import model_scene
+    from bumpkit.scenes.model_scene import model_scene
 
     width, height = renderer.size
     scene, technique, params = model_scene(path, aspect=width / height)

@@ -60,7 +60,7 @@ def register(sub) -> None:
 def _maps(args):
     from bumpkit.cli import require_file
     from bumpkit.io.map_files import read_color_map, read_height_map
-    from bumpkit.render.library import material
+    from bumpkit.scenes.library import material
     from bumpkit.render.scene import SurfaceMaps
 
     base = material(args.material)

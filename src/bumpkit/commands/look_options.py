@@ -77,7 +77,7 @@ def warn_if_empty(image, scene, path) -> None:
     background only: an environment behind covers every pixel)."""
     import sys
 
-    from bumpkit.render.framing import covered_share
+    from bumpkit.scenes.framing import covered_share
 
     if scene.background == "color" and covered_share(image) == 0.0:
         print(f"bumpkit: warning: {path}: nothing covers the picture: the model is outside the view or seen from "

@@ -41,7 +41,7 @@ def mesh_option(text: str, *, primitives: bool = False) -> str:
 
 def add_map_options(parser: argparse.ArgumentParser, *, primitives: bool = False) -> None:
     from bumpkit.cli import material_name, normal_format, nz_value, option_type
-    from bumpkit.render.names import MATERIAL_NAMES, STAGE_NAMES
+    from bumpkit.scenes.names import MATERIAL_NAMES, STAGE_NAMES
 
     parser.set_defaults(mesh_primitives=primitives)
     group = parser.add_argument_group("maps and mesh")
@@ -169,7 +169,7 @@ def stage_only(req: SceneRequest, command: str) -> SceneRequest:
 
 def _refuse_non_stage(mesh: str, command: str) -> None:
     from bumpkit.errors import InputError
-    from bumpkit.render.library import STAGES
+    from bumpkit.scenes.library import STAGES
 
     if mesh not in STAGES:
         raise InputError(f"{mesh}: bumpkit {command} draws on a built-in stage ({', '.join(STAGES)}); "

@@ -61,7 +61,7 @@ def register(sub) -> None:
 
 def view_options(args):
     """The :class:`~bumpkit.viewer.app.ViewerOptions` for these arguments (checks them all)."""
-    from bumpkit.render.library import STAGES
+    from bumpkit.scenes.library import STAGES
     from bumpkit.techniques import get_preset, get_technique
     from bumpkit.viewer.app import ViewerOptions
     from bumpkit.viewer.script import parse_script

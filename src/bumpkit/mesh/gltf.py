@@ -16,7 +16,7 @@ What is read:
   a singular matrix (scale 0, used to hide things) are skipped.
 * **Cameras**: the scene's camera nodes, with their world matrices, type, ``yfov``,
   ``znear``, ``zfar`` and ``aspectRatio`` (:class:`~bumpkit.mesh.model.CameraDesc`, in
-  ``Model.cameras``; :mod:`bumpkit.render.framing` uses them).
+  ``Model.cameras``; :mod:`bumpkit.scenes.framing` uses them).
 * **Tangents**: supplied TANGENTs are kept as given. A primitive whose material has a
   normal map and no TANGENT gets MikkTSpace tangents computed in the mesh's own space
   (before the node transform), as glTF prescribes (:mod:`bumpkit.mesh.tangents`).

@@ -1,7 +1,7 @@
 """Scenes, cameras, lighting and the Renderer that turns them into pixels.
 
-The names below are imported on first use, so that light modules of this package (e.g.
-:mod:`bumpkit.render.names`, which the CLI's parser reads) do not pull in numpy or OpenGL.
+The names below are imported on first use, so that importing this package does not
+pull in numpy or OpenGL.
 """
 
 __all__ = ["Camera", "Lighting", "Picture", "Renderer", "Scene", "SurfaceMaps", "builtin_maps", "ggsample09_scene"]

@@ -80,7 +80,7 @@ class SceneRequest:
     seconds: float | None = None
     environment: str | None = None
     background: str | None = None
-    view: object = None               # a bumpkit.render.framing.ViewRequest
+    view: object = None               # a bumpkit.scenes.framing.ViewRequest
     allow_external_files: bool = False
     given: frozenset = frozenset()    # the choices given (keywords, scene-file keys): scenes.applies
 
@@ -134,14 +134,14 @@ class SceneRequest:
         """The scene of the built-in stage with the maps, looked at as asked; a mesh that
         is not a stage (a model file, a primitive) is not read: the viewer places it into
         this scene itself."""
-        from bumpkit.render.library import STAGES
+        from bumpkit.scenes.library import STAGES
         from bumpkit.scenes.look import with_look
 
         scene = self._stage_scene(self.mesh if self.mesh in STAGES else None)
         return with_look(scene, environment=self.environment, background=self.background)
 
     def _stage_scene(self, stage_name: str | None) -> Scene:
-        from bumpkit.render.library import stage
+        from bumpkit.scenes.library import stage
         from bumpkit.render.scene import Scene
         from bumpkit.scenes.look import with_stage_view
         from bumpkit.scenes.maps import surface_maps
@@ -159,7 +159,7 @@ class SceneRequest:
         """(scene, technique, params) of the model file: the scene file's settings then the
         caller's go to every object whose technique has them; the caller's refused ones
         are :class:`ParameterError`\\ s."""
-        from bumpkit.render.model_scene import apply_settings, model_scene
+        from bumpkit.scenes.model_scene import apply_settings, model_scene
         from bumpkit.techniques import get_technique
 
         path = self.model
@@ -193,7 +193,7 @@ class SceneRequest:
 def _view_request(view, distance, fov, camera):
     if view is None and distance is None and fov is None and camera is None:
         return None
-    from bumpkit.render.framing import ViewRequest
+    from bumpkit.scenes.framing import ViewRequest
 
     azimuth, elevation = validation.view(view) if view is not None else (None, None)
     return ViewRequest(azimuth=azimuth, elevation=elevation,

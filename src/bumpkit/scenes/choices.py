@@ -27,7 +27,7 @@ def technique_name(value) -> str:
 
 
 def material_name(value) -> str:
-    from bumpkit.render.library import material_name as check
+    from bumpkit.scenes.library import material_name as check
 
     return check(value)
 
@@ -35,7 +35,7 @@ def material_name(value) -> str:
 def mesh_name(value, *, primitives: bool = False) -> str:
     """A mesh: a built-in stage, a model file (by suffix, :data:`MODEL_SUFFIXES`), or with
     ``primitives`` (the viewer) a ``primitive:NAME``; a file itself is checked when it is read."""
-    from bumpkit.render.library import stage_name
+    from bumpkit.scenes.library import stage_name
 
     text = validation.name(value, "mesh") if not isinstance(value, str) else value
     if validation.is_model_file(text) or (primitives and text.startswith(PRIMITIVE_PREFIX)):

@@ -1,5 +1,5 @@
 """How a scene is lit and seen beyond its technique: the glTF core's environment, what
-shows behind the scene, and the camera's orbit (:class:`~bumpkit.render.framing.ViewRequest`)."""
+shows behind the scene, and the camera's orbit (:class:`~bumpkit.scenes.framing.ViewRequest`)."""
 
 from __future__ import annotations
 
@@ -44,6 +44,6 @@ def with_stage_view(scene, request):
     (a file's camera needs a model file)."""
     from dataclasses import replace
 
-    from bumpkit.render.framing import orbit_camera
+    from bumpkit.scenes.framing import orbit_camera
 
     return replace(scene, camera=orbit_camera(scene.camera, request)) if request.orbit else scene

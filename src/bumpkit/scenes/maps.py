@@ -116,7 +116,7 @@ def with_material(maps: SurfaceMaps, material: str) -> SurfaceMaps:
     (:data:`MATERIAL_MAP_FIELDS`); the file's texture transforms of those maps are dropped."""
     from dataclasses import replace
 
-    from bumpkit.render.library import material as builtin
+    from bumpkit.scenes.library import material as builtin
 
     source = builtin(material)
     changes = {name: getattr(source, name) for name in MATERIAL_MAP_FIELDS}
@@ -129,6 +129,6 @@ def surface_maps(material: str = "planet", *, color: str | Path | None = None, h
                  normal: str | Path | None = None) -> SurfaceMaps:
     """The built-in ``material``'s maps with the given image files in their place
     (:func:`with_map_files`)."""
-    from bumpkit.render.library import material as builtin
+    from bumpkit.scenes.library import material as builtin
 
     return with_map_files(builtin(material), color=color, height=height, normal=normal)

@@ -10,7 +10,7 @@ An orbit starts at a *home* camera (ggsample09's: eye (0, 0, 5), so ``ψ = θ = 
 ``d = 5``) and gives exactly that camera back until it is moved. Near and far scale with
 ``d / d_home``, so zooming keeps the same depth range around the model; an orbit that knows
 the model's bounding sphere (centre ``c``, radius ``r``) sets them as
-:func:`bumpkit.render.framing.frame_bounds` does, ``|e - c| ∓ 1.01 r``, so that the
+:func:`bumpkit.scenes.framing.frame_bounds` does, ``|e - c| ∓ 1.01 r``, so that the
 panel's azimuth, elevation, distance and field of view give ``bumpkit render``'s camera
 for ``--view``, ``--distance`` and ``--fov``. ψ and θ are that module's azimuth and
 elevation.

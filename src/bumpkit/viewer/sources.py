@@ -3,7 +3,7 @@
 Meshes come from three places, looked up when the viewer starts so that new ones appear
 without viewer changes:
 
-* the stages of :mod:`bumpkit.render.library` (``sphere``, ``plane``, ...: a mesh with its
+* the stages of :mod:`bumpkit.scenes.library` (``sphere``, ``plane``, ...: a mesh with its
   placement, camera and any static objects), the names ``--mesh`` takes everywhere;
 * the shapes of ``bumpkit.mesh.primitives`` (its ``PRIMITIVES`` mapping of names to
   functions of no arguments, or else every public function whose arguments all have
@@ -46,13 +46,13 @@ def _one_line(exc: Exception) -> str:
 
 # --- maps ------------------------------------------------------------------------------
 def builtin_material_names() -> tuple[str, ...]:
-    from bumpkit.render.library import MATERIALS
+    from bumpkit.scenes.library import MATERIALS
 
     return tuple(MATERIALS)
 
 
 def builtin_material(name: str) -> SurfaceMaps:
-    from bumpkit.render.library import material
+    from bumpkit.scenes.library import material
 
     return material(name)
 
@@ -122,7 +122,7 @@ def with_tangents(mesh: Mesh, source=None) -> Mesh:
 
 
 def _stage_choices() -> list[MeshChoice]:
-    from bumpkit.render.library import STAGES, stage
+    from bumpkit.scenes.library import STAGES, stage
 
     return [MeshChoice(name, "stage", lambda name=name: stage_fields(**stage(name))) for name in STAGES]
 
@@ -251,10 +251,10 @@ class ModelStage:
     def on_material(self, name: str):
         """(technique, values): the catalogue technique ``name`` drawing the first mesh's
         material and the material's values for it, as ``bumpkit render --mesh FILE
-        --technique NAME`` draws it (:func:`bumpkit.render.model_scene.technique_on_material`);
+        --technique NAME`` draws it (:func:`bumpkit.scenes.model_scene.technique_on_material`);
         one object per name, so programs and panels see the same technique each frame."""
         if name not in self._on_material:
-            from bumpkit.render.model_scene import material_values_for, technique_on_material
+            from bumpkit.scenes.model_scene import material_values_for, technique_on_material
             from bumpkit.techniques import get_technique
 
             technique = technique_on_material(get_technique(name), self.material)
@@ -267,10 +267,10 @@ class ModelStage:
 
 
 def load_model_stage(path, *, aspect: float, allow_external_files: bool = False) -> ModelStage:
-    """:func:`bumpkit.render.model_scene.model_scene` of the file (the call ``bumpkit
+    """:func:`bumpkit.scenes.model_scene.model_scene` of the file (the call ``bumpkit
     render`` makes), as a :class:`ModelStage`."""
     from bumpkit.mesh.load import load_model
-    from bumpkit.render.model_scene import model_scene
+    from bumpkit.scenes.model_scene import model_scene
 
     path = Path(path)
     if not path.is_file():

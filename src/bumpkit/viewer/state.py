@@ -240,11 +240,11 @@ class ViewerState:
         """The height of the flat field a half draws, or None where it draws the maps'
         heights: a catalogue technique on a model whose material brings no heights, no
         height file loaded, gets a field on the polygon for its placement
-        (:func:`bumpkit.render.model_scene.flush_height`), as ``bumpkit render --mesh FILE
+        (:func:`bumpkit.scenes.model_scene.flush_height`), as ``bumpkit render --mesh FILE
         --technique NAME`` draws it, so a marching technique shows the material as it is
         instead of sliding it by a depth it does not have. ``params``: the half's
         :meth:`Side.params`, where the caller has them already."""
-        from bumpkit.render.model_scene import flush_height
+        from bumpkit.scenes.model_scene import flush_height
 
         side = self.side(name)
         if (self.model is None or side.technique == MODEL_TECHNIQUE or self.model.has_heights
@@ -349,7 +349,7 @@ class ViewerState:
         """The camera ``bumpkit render --view AZIMUTH,ELEVATION --fov FOV`` uses at the
         panel's angles and field of view: the model's box fills the view (with the 8 %
         margin), seen from its centre's orbit."""
-        from bumpkit.render.framing import frame_bounds
+        from bumpkit.scenes.framing import frame_bounds
 
         if self.model is None:
             raise InputError("frame model: no model file is loaded (use frame-mesh for a built-in mesh)")
@@ -381,7 +381,7 @@ class ViewerState:
 
     def use_file_camera(self, index) -> None:
         """The model file's camera ``index`` (``--camera N``)."""
-        from bumpkit.render.framing import ViewRequest, model_camera
+        from bumpkit.scenes.framing import ViewRequest, model_camera
 
         if self.model is None:
             raise InputError("file camera: no model file is loaded")

@@ -2,7 +2,7 @@
 // Reads the colour map (unit 0) at s.uv; writes s.albedo, whose alpha is the coverage.
 // USE_VERTEX_COLOR (a mesh with vertex colours, glTF COLOR_0): the interpolated colour
 // multiplies the texel, RGB and alpha, once: glTF's base colour = factor x texture x
-// COLOR_0 (the factor is already in the colour map, see render/model_scene.py).
+// COLOR_0 (the factor is already in the colour map, see scenes/model_scene.py).
 #include "common/surface.glsl"
 #include "common/shading_frame.glsl"
 #include "common/samplers.glsl"

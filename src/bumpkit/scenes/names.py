@@ -1,4 +1,4 @@
-"""The names of the built-in materials and stages (:mod:`bumpkit.render.library` makes
+"""The names of the built-in materials and stages (:mod:`bumpkit.scenes.library` makes
 them), importable without numpy: the CLI's parser lists them in its help."""
 
 MATERIAL_NAMES = ("planet", "bricks", "planet-specular", "planet-decal", "planet-glass", "planet-noise", "gloss-tiles",

@@ -247,8 +247,8 @@ def material_params(material) -> dict:
 
 def framing_camera(lo: np.ndarray, hi: np.ndarray, aspect: float, fovy: float = 0.5) -> Camera:
     """A camera on +z looking at the box's centre from far enough to see all of it (the
-    head-on orbit of :mod:`bumpkit.render.framing`, ``--view 0,0``)."""
-    from bumpkit.render.framing import frame_bounds
+    head-on orbit of :mod:`bumpkit.scenes.framing`, ``--view 0,0``)."""
+    from bumpkit.scenes.framing import frame_bounds
 
     return frame_bounds(lo, hi, aspect, azimuth=0.0, elevation=0.0, fovy=fovy)
 
@@ -259,7 +259,7 @@ def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique
     object, the others static extras with their own techniques.
 
     ``technique`` (a catalogue name) draws the first mesh instead of its material's
-    technique, on its material (:func:`technique_on_material`) and with its tangent frame. ``view`` (a :class:`~bumpkit.render.framing.ViewRequest`) chooses the
+    technique, on its material (:func:`technique_on_material`) and with its tangent frame. ``view`` (a :class:`~bumpkit.scenes.framing.ViewRequest`) chooses the
     camera; by default the file's first camera or the three-quarter orbit. ``settings`` (``(NAME, VALUE)`` pairs: ``--set``, a scene file's [params])
     go to every object whose technique has the parameter (:func:`apply_settings`).
     ``allow_external_files`` is :func:`~bumpkit.mesh.load_model`'s; ``model``, the file
@@ -297,7 +297,7 @@ def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique
         techniques[0] = technique_on_material(chosen, material)
         values[0] = material_values_for(techniques[0], material)
     values = apply_settings(path, list(zip(techniques, values)), settings)
-    from bumpkit.render.framing import model_camera
+    from bumpkit.scenes.framing import model_camera
 
     camera = model_camera(model, aspect, view)
     extras = tuple(
