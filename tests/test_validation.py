@@ -319,15 +319,13 @@ def test_bad_frame_sizes(value, message):
 
 def test_a_renderer_takes_the_drivers_limit(monkeypatch):
     """The GL limit, where there is a context, is what the size is checked against."""
-    from bumpkit.render import renderer as module
-    from bumpkit.render.renderer import Renderer
+    from bumpkit.render.targets import Targets
 
-    monkeypatch.setattr(module, "make_current", lambda ctx: None)  # a stand-in context
-    renderer = Renderer.__new__(Renderer)
-    renderer.ctx = SimpleNamespace(info={"GL_MAX_RENDERBUFFER_SIZE": 4096})
-    renderer.fbo, renderer.size = None, (0, 0)
+    targets = Targets.__new__(Targets)  # a stand-in context: the check comes before any GL call
+    targets.ctx = SimpleNamespace(info={"GL_MAX_RENDERBUFFER_SIZE": 4096})
+    targets.final, targets.size = None, (0, 0)
     with pytest.raises(InputError, match="^size 5000x10: each side must be 1..4096$"):
-        renderer.resize((5000, 10))
+        targets.resize((5000, 10))
 
 
 @pytest.mark.parametrize("value, expected", [

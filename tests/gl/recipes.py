@@ -66,7 +66,7 @@ def constants_recipe(technique) -> ProgramRecipe:
     """The lighting compiled in, as ``Renderer(specialise=True)`` draws it."""
     from bumpkit.mesh import ggsample09_sphere
     from bumpkit.render import Scene
-    from bumpkit.render.renderer import lighting_constants, technique_uniforms
+    from bumpkit.render.uniforms import lighting_constants, technique_uniforms
 
     defaults = technique_uniforms(technique, Scene(mesh=ggsample09_sphere(8, 4), maps=_tiny_maps()))
     return technique.recipe(None, {}, extra=lighting_constants(defaults))

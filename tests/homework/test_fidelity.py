@@ -101,7 +101,7 @@ def test_a_students_program_gets_the_originals_uniforms_and_vertices(renderer, s
             expected = frame_uniforms(seconds, *size)
             for name in ("mw", "mc", "mg"):
                 assert program[name].read() == expected[name], (name, size, seconds)
-    rows = np.frombuffer(renderer._gpu_mesh(scene.mesh).vbo.read(), np.float32).reshape(scene.mesh.vertex_count, -1)
+    rows = np.frombuffer(renderer.resources.gpu_mesh(scene.mesh).vbo.read(), np.float32).reshape(scene.mesh.vertex_count, -1)
     pv, nv, tv, faces = original_make_sphere(1.0, 64, 32)
     assert np.array_equal(rows[:, 0:8].view(np.uint32), np.hstack([pv, nv, tv]).view(np.uint32))
-    assert np.array_equal(np.frombuffer(renderer._gpu_mesh(scene.mesh).ibo.read(), np.uint32), faces.ravel())
+    assert np.array_equal(np.frombuffer(renderer.resources.gpu_mesh(scene.mesh).ibo.read(), np.uint32), faces.ravel())

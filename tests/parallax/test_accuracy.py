@@ -13,7 +13,7 @@ from bumpkit.analysis.reference import reference_image
 from bumpkit.analysis.scenes import accuracy_scene
 from bumpkit.analysis import HeightField
 from bumpkit.cli import main
-from bumpkit.render.renderer import technique_uniforms
+from bumpkit.render.uniforms import technique_uniforms
 from bumpkit.render.scene import SurfaceMaps
 from bumpkit.techniques import get_technique
 

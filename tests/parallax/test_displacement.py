@@ -12,7 +12,7 @@ from bumpkit.analysis.plane_view import plane_view
 from bumpkit.analysis.scenes import accuracy_scene
 from bumpkit.mesh import ggsample09_sphere
 from bumpkit.render import Scene
-from bumpkit.render.renderer import technique_uniforms
+from bumpkit.render.uniforms import technique_uniforms
 from bumpkit.render.scene import SurfaceMaps
 from bumpkit.techniques import get_technique
 

@@ -13,7 +13,7 @@ from bumpkit.analysis.height_field import bilinear
 from bumpkit.analysis.plane_view import plane_view
 from bumpkit.analysis.reference import shade
 from bumpkit.analysis.scenes import accuracy_scene
-from bumpkit.render.renderer import technique_uniforms
+from bumpkit.render.uniforms import technique_uniforms
 from bumpkit.techniques import get_technique
 
 from .scenes import SIZE, TEXELS, column_maps, column_scene, interior, ramp_heights

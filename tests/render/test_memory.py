@@ -17,7 +17,8 @@ from bumpkit.gl.programs import ProgramCache
 from bumpkit.gl.textures import color_texture, cube_texture, scalar_texture, texture_bytes
 from bumpkit.mesh import ggsample09_sphere, plane
 from bumpkit.render import Renderer, Scene, SurfaceMaps, ggsample09_scene
-from bumpkit.render.renderer import TEXTURE_BUDGET_VARIABLE, default_texture_budget, technique_uniforms
+from bumpkit.render.resources import TEXTURE_BUDGET_VARIABLE, default_texture_budget
+from bumpkit.render.uniforms import technique_uniforms
 from bumpkit.render.scene import SceneObject
 from bumpkit.techniques import get_technique
 
@@ -49,7 +50,7 @@ def normal_map_set_bytes(size: int) -> int:
 
 
 def held_maps(renderer: Renderer) -> set[int]:
-    return {key[0] for key in renderer._textures.keys()}
+    return {key[0] for key in renderer.resources.textures.keys()}
 
 
 # --- the accounting ----------------------------------------------------------------------

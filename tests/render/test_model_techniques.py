@@ -74,7 +74,7 @@ def draw(renderer, **choices) -> np.ndarray:
 def unclamped(renderer, **choices) -> np.ndarray:
     """The technique's program drawn into a float target (:meth:`Renderer.draw_data`):
     what it computes before 8 bits would clamp a NaN or an infinity away."""
-    from bumpkit.render.renderer import binding_uniforms
+    from bumpkit.render.uniforms import binding_uniforms
 
     renderer.resize(SIZE)
     built = scenes.build(view=VIEW, aspect=SIZE[0] / SIZE[1], **choices)

@@ -17,7 +17,7 @@ from PIL import Image
 from bumpkit.io.pictures import write_picture
 from bumpkit.presets import build_preset_scene
 from bumpkit.render.picture import Picture
-from bumpkit.render.renderer import straight_alpha
+from bumpkit.render.picture import straight_alpha
 from bumpkit.techniques import PRESETS
 
 SIZE = (64, 48)

@@ -221,7 +221,7 @@ def test_switching_maps_frees_the_textures_of_the_set_shown_before(app_for, scen
     """Browsing map sets keeps only the one shown (the renderer forgets the one before)."""
     app = app_for()
     run_frames(app, 1)
-    held = lambda: {key[0] for key in app.renderer._textures.keys()}  # noqa: E731
+    held = lambda: {key[0] for key in app.renderer.resources.textures.keys()}  # noqa: E731
     assert held() == {id(scene.maps)}
     before = app.renderer.usage()["texture_bytes"]
     assert before > 0

@@ -11,7 +11,7 @@ import pytest
 from PIL import Image
 
 from bumpkit.cli import main
-from bumpkit.render.renderer import straight_alpha
+from bumpkit.render.picture import straight_alpha
 from bumpkit.viewer.script import parse_script
 
 from tests.io.test_radiance_hdr import write_hdr

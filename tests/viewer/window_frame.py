@@ -28,7 +28,7 @@ def main(folder: str, width: str, height: str, phase: str, out: str) -> None:
     try:
         assert tuple(glfw.get_framebuffer_size(window)) == size
         renderer = Renderer(ctx, size=size, window_orientation=False)
-        renderer.fbo = ctx.detect_framebuffer(0)  # draw and read back the window's back buffer
+        renderer.targets.final = ctx.detect_framebuffer(0)  # draw and read back the window's back buffer
         program = build_student_program(ctx, folder / "ggsample09.vert", folder / "ggsample09.frag")
         scene = homework_scene(homework_maps(folder / "color.tga", folder / "height.tga"))
         np.save(out, render_frame(renderer, program, scene, float(phase)))

@@ -77,7 +77,7 @@ def measure(renderer, maps, *, angles=ANGLES, height_scale: float = 0.05, height
     ``height_bias`` defaults to ``-height_scale`` (h = 1 flush with the polygon), the only
     convention the LearnOpenGL baseline knows.
     """
-    from bumpkit.render.renderer import technique_uniforms
+    from bumpkit.render.uniforms import technique_uniforms
     from bumpkit.techniques import get_technique
 
     note = progress or (lambda _msg: None)

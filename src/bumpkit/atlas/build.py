@@ -84,7 +84,7 @@ def pareto_front(points: list[tuple[float, float]]) -> list[bool]:
 
 def _tracer_check(renderer, scene_set: SceneSet, view: View, truth: np.ndarray) -> dict:
     from bumpkit.analysis import HeightField, psnr, reference_image
-    from bumpkit.render.renderer import technique_uniforms
+    from bumpkit.render.uniforms import technique_uniforms
     from bumpkit.techniques import get_technique
 
     s = scene_set.surface.height_scale

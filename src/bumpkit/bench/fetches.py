@@ -114,7 +114,7 @@ class FetchCounter:
         self.programs = ProgramCache(renderer.ctx, read=lambda name: counting_source(name, read(name)))
 
     def count(self, scene, technique, params: dict | None = None, phase: float = 0.0) -> FetchCount:
-        from bumpkit.render.renderer import technique_uniforms
+        from bumpkit.render.uniforms import technique_uniforms
         from bumpkit.techniques import get_technique
 
         tech = get_technique(technique) if isinstance(technique, str) else technique

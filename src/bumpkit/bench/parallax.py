@@ -127,7 +127,7 @@ class _Timed:
     """One case ready to draw: its program, uniforms and scene; collects its samples."""
 
     def __init__(self, renderer, scene, case: Case):
-        from bumpkit.render.renderer import technique_uniforms
+        from bumpkit.render.uniforms import technique_uniforms
         from bumpkit.techniques import get_technique
 
         tech = get_technique(case.technique)

@@ -43,7 +43,7 @@ class Probe:
     ``phase``, drawn by ``renderer`` with ``output=explain``."""
 
     def __init__(self, renderer, scene, technique, params: dict | None = None, phase: float = 0.0):
-        from bumpkit.render.renderer import technique_uniforms
+        from bumpkit.render.uniforms import technique_uniforms
         from bumpkit.techniques import get_technique
         from bumpkit.techniques.outputs import explains
 

@@ -62,4 +62,32 @@ class Picture(np.ndarray):
         return stream.getvalue()
 
 
-__all__ = ["Picture"]
+__all__ = ["Picture", "straight_alpha"]
+
+
+def straight_alpha(frame: np.ndarray, clear_color) -> np.ndarray:
+    r"""A frame composited over the clear colour :math:`B`, as the framebuffer holds it, as
+    straight alpha: the colour the scene put there, without :math:`B`.
+
+    Blending "over" is associative, so whatever was drawn the framebuffer holds
+    :math:`P = C + (1 - \alpha) B` with :math:`C` the premultiplied colour of everything
+    drawn and :math:`\alpha` its coverage (the alpha channel, blended with
+    ``ONE, ONE_MINUS_SRC_ALPHA``). Hence
+
+    .. math::
+
+        S = \frac{P - (1 - \alpha) B}{\alpha}, \qquad \alpha > 0,
+
+    and :math:`S = B` where :math:`\alpha = 0`. Opaque pixels (:math:`\alpha = 1`) are
+    returned unchanged. Rounding to 8 bits grows as :math:`1/\alpha` at faint pixels.
+    """
+    alpha = frame[..., 3]
+    partial = (alpha > 0) & (alpha < 255)
+    if not partial.any():
+        return frame
+    out = frame.copy()
+    a = alpha[partial].astype(np.float32)[:, None] / np.float32(255.0)
+    background = np.asarray(clear_color[:3], np.float32) * np.float32(255.0)
+    colour = (frame[partial][:, :3].astype(np.float32) - (1.0 - a) * background) / a
+    out[partial, :3] = np.clip(np.rint(colour), 0, 255).astype(np.uint8)
+    return out

@@ -36,10 +36,6 @@ class NotApplicable(ParameterError):
     (exit status 2), as a refused parameter value is."""
 
 
-CLOCK_UNIFORMS = ("anim_phase", "anim_time")
-"""The uniforms through which a program reads the animation clock (the renderer sets them)."""
-
-
 def _shown(name: str, value) -> str:
     """``nz 2 (--nz)``: the keyword, its value and the command line's option."""
     shown = f"{value:g}" if isinstance(value, float) else value
