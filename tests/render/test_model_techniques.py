@@ -81,7 +81,7 @@ def unclamped(renderer, **choices) -> np.ndarray:
     binding = built.binding
     program = renderer.programs.get(binding.recipe(built.scene))
     return renderer.draw_data(program, built.scene, built.phase, binding_uniforms(binding, built.scene),
-                              binding.texture_options, patches=built.technique.patches)
+                              binding.draw_options(built.scene.maps), patches=built.technique.patches)
 
 
 def halves_mean(image: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -185,7 +185,7 @@ def test_a_flat_model_height_lies_on_the_polygon_for_every_technique(technique):
     """Without heights the flat field sits where the technique puts the polygon, whatever
     its placement parameters: s h + b = 0 (parallax: h = -b / s; displacement: -b / s;
     LearnOpenGL's depth 1 - h: h = 1)."""
-    from bumpkit.scenes.model_scene import flush_height
+    from bumpkit.techniques.placement import flush_height
 
     tech = CATALOGUE[technique]
     names = {p.name for p in tech.all_parameters()}
@@ -201,3 +201,43 @@ def test_a_flat_model_height_lies_on_the_polygon_for_every_technique(technique):
         assert h == 1.0
     else:
         assert h == 0.0
+
+
+def _placed(technique) -> dict:
+    """Placement values whose flush height is neither default nor an end of [0, 1]."""
+    from bumpkit.techniques.placement import HEIGHT_PLACEMENTS
+
+    names = {p.name for p in CATALOGUE[technique].all_parameters()}
+    for scale, bias in HEIGHT_PLACEMENTS:
+        if {scale, bias} <= names:
+            return {scale: 0.1, bias: -0.03}
+    return {"height_scale": 0.07} if "height_scale" in names else {}
+
+
+@pytest.mark.parametrize("technique", BUMP_AND_PARALLAX)
+def test_a_model_without_heights_is_drawn_as_a_constant_height_map_at_its_flush_height(renderer, tmp_path, technique):
+    """The one flat-field rule, for the values as drawn (given as params, placed after the
+    scene is assembled): a material without heights draws as the same model with a
+    constant height map at the technique's flush height would."""
+    from bumpkit.techniques.placement import flush_height
+
+    plain = write_obj(tmp_path, "plain", "")
+    params = _placed(technique)
+    h = flush_height(CATALOGUE[technique], params)
+    constant = tmp_path / "constant.npy"
+    np.save(constant, np.full((8, 8), h, np.float32))
+    flat = draw(renderer, mesh=plain, technique=technique, params=params)
+    given = draw(renderer, mesh=plain, technique=technique, params=params, height=constant)
+    assert (flat[..., 3] > 0).mean() > 0.3
+    assert np.abs(flat.astype(int) - given).max() <= 1
+
+
+def test_only_the_binding_decides_a_flat_field():
+    """No module makes a flat height field of its own (a 1 x 1 height map, a "flat"
+    texture option): the binding's draw_options is the one place."""
+    import re
+
+    source = Path(__file__).resolve().parents[2] / "src" / "bumpkit"
+    makers = [str(p.relative_to(source)) for p in source.rglob("*.py")
+              if re.search(r"[\"']flat[\"']\s*:", p.read_text(encoding="utf-8"))]
+    assert makers == ["techniques/model.py"]

@@ -244,7 +244,7 @@ def test_map_files_named_on_the_command_line_go_on_the_model(tmp_path):
     state = view_options(args).initial_state()
     np.testing.assert_allclose(state.maps.height[0, :4], np.array([0, 4, 8, 12]) / 255.0, atol=1e-6)
     assert state.maps.color is state.model.maps.color  # the material's own colour stays
-    assert state.flat_height("left") is None  # heights given: no flat field
+    assert not state.maps.no_heights  # heights given: no flat field
 
 
 def test_moving_the_placement_on_a_flat_model_keeps_its_textures(viewer, tmp_path):

@@ -58,7 +58,7 @@ class Probe:
         self.recipe = tech.recipe(scene, {**self.params, "output": "explain"})
         self.program = renderer.programs.get(self.recipe)
         self.uniforms = technique_uniforms(tech, scene, self.params)
-        self.options = tech.texture_options(self.params)
+        self.options = tech.bind(self.params).draw_options(scene.maps)  # as the renderer draws it
 
     def _draw(self, name: str, *, index: int = 0, switches: dict | None = None, box=None) -> np.ndarray:
         uniforms = {**self.uniforms, **(switches or {}), "explain_group": group(name).index, "explain_index": int(index)}

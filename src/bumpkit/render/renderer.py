@@ -307,7 +307,7 @@ class Renderer:
             program = self.programs.get(binding.recipe(ObjectView(obj, scene), extra=self._constants(uniforms)))
             textures = self.textures_for(obj.maps, nz=scene.nz, normal_format="rgba8")
             yield tech, Draw(program, obj.mesh, textures, obj.model_matrix(), uniforms,
-                             binding.texture_options, patches=tech.patches, double_sided=obj.double_sided)
+                             binding.draw_options(obj.maps), patches=tech.patches, double_sided=obj.double_sided)
 
     def reads_clock(self, scene: Scene, technique, params: dict | None = None) -> bool:
         """Whether any program that draws ``scene`` with ``technique`` (its passes, the
@@ -352,7 +352,7 @@ class Renderer:
         tech = binding.technique
         model = scene.model(phase)
         uniforms = binding_uniforms(binding, scene)
-        options = binding.texture_options
+        options = binding.draw_options(scene.maps)
         kind = "float" if tech.passes else ("msaa" if tech.samples else "final")
         target = self.targets.get(kind)
         begin_target(self.ctx, target, self.size, scene.clear_color)

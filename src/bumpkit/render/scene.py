@@ -20,6 +20,13 @@ TWO_TURNS = 12.56637
 """ggsample09's angle for two turns (``12.56637f``, its literal for 4π, not ``4 · 3.141593``)."""
 BACKGROUNDS = ("color", "environment")
 
+NO_HEIGHTS = np.zeros((1, 1), np.float32)
+"""The ``height`` of a map set that brings no heights (a model's material without a bump or
+displacement map): drawn as a flat field on the polygon wherever the technique places it
+(:meth:`~bumpkit.techniques.model.Binding.draw_options`). Giving the set heights
+(``replace(maps, height=...)``) ends that."""
+NO_HEIGHTS.flags.writeable = False
+
 
 @dataclass(frozen=True)
 class SurfaceMaps:
@@ -52,6 +59,11 @@ class SurfaceMaps:
     color_wrap: str = "clamp"           # s: clamp | repeat | mirror (ggsample09 clamps; tiling materials repeat)
     color_wrap_t: str | None = None     # t, when it differs from s (glTF samplers)
     color_filter: str = "linear"        # linear | nearest (magnification and minification)
+
+    @property
+    def no_heights(self) -> bool:
+        """True for a map set without heights of its own (:data:`NO_HEIGHTS`)."""
+        return self.height is NO_HEIGHTS
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 from bumpkit import validation
 from bumpkit.errors import InputError
 from bumpkit.scenes import choices
-from bumpkit.scenes.settings import ParameterError, Settings, setting_pairs
+from bumpkit.scenes.settings import Settings, setting_pairs
 
 if TYPE_CHECKING:
     from bumpkit.render.scene import Scene
@@ -157,16 +157,14 @@ class SceneRequest:
 
     def _model_scene(self, aspect: float):
         """(scene, technique, params) of the model file: the scene file's settings then the
-        caller's go to every object whose technique has them; the caller's refused ones
-        are :class:`ParameterError`\\ s."""
-        from bumpkit.scenes.model_scene import apply_settings, model_scene
-        from bumpkit.techniques import get_technique
+        caller's go to every object whose technique has them, once; the caller's refused
+        ones are :class:`ParameterError`\\ s."""
+        from bumpkit.scenes.model_scene import model_scene
 
-        path = self.model
         scene, technique, params = model_scene(
-            path, aspect=aspect, settings=list(self.file_settings),
+            self.model, aspect=aspect, settings=list(self.file_settings), given_settings=list(self.settings),
             technique=self.technique.name if self.technique is not None else None,
-            allow_external_files=self.allow_external_files, view=self.view, later_settings=list(self.settings))
+            allow_external_files=self.allow_external_files, view=self.view)
         if self.material is not None:
             from bumpkit.scenes.maps import with_material
 
@@ -178,16 +176,7 @@ class SceneRequest:
 
             scene = replace(scene, maps=with_map_files(scene.maps, color=self.color, height=self.height,
                                                        normal=self.normal))
-        if not self.settings:
-            return scene, technique, params
-        drawn = [(technique, params)] + [(get_technique(o.technique) if isinstance(o.technique, str) else o.technique,
-                                          dict(o.params)) for o in scene.extras]
-        try:
-            values = apply_settings(path, drawn, list(self.settings))
-        except InputError as err:
-            raise ParameterError(str(err)) from None
-        extras = tuple(replace(o, params=tuple(v.items())) for o, v in zip(scene.extras, values[1:]))
-        return replace(scene, extras=extras), technique, values[0]
+        return scene, technique, params
 
 
 def _view_request(view, distance, fov, camera):

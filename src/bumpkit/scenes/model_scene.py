@@ -23,7 +23,7 @@ import numpy as np
 from bumpkit.errors import InputError
 from bumpkit.gl.textures import as_rgba
 from bumpkit.render.camera import Camera
-from bumpkit.render.scene import Scene, SceneObject, SurfaceMaps
+from bumpkit.render.scene import NO_HEIGHTS, Scene, SceneObject, SurfaceMaps
 from bumpkit.techniques.model import Technique
 
 _LIGHT = (0.3, 0.5, 1.0)
@@ -121,10 +121,9 @@ def material_maps(material) -> SurfaceMaps:
     metallic_roughness = as_rgba(mr.image).astype(np.float32) if mr is not None else None
     # the heights the parallax family marches and the bump family derives slopes from:
     # the displacement map (MTL disp) where there is one, else the bump map (MTL bump);
-    # without either a flat field (model_scene levels it with the polygon for the
-    # technique drawn: flush_height)
+    # without either none (drawn as a flat field on the polygon: NO_HEIGHTS)
     heights = material.displacement_texture or material.bump_texture
-    height = heights.single().astype(np.float32) if heights is not None else np.zeros((1, 1), np.float32)
+    height = heights.single().astype(np.float32) if heights is not None else NO_HEIGHTS
     emission, linear_emission = _emission(material)
     occlusion = None
     if material.occlusion_texture is not None:
@@ -253,23 +252,27 @@ def framing_camera(lo: np.ndarray, hi: np.ndarray, aspect: float, fovy: float = 
     return frame_bounds(lo, hi, aspect, azimuth=0.0, elevation=0.0, fovy=fovy)
 
 
-def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique: str | None = None,
-                allow_external_files: bool = False, view=None, model=None, later_settings=()):
+def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), given_settings=(), technique: str | None = None,
+                allow_external_files: bool = False, view=None, model=None):
     """(scene, technique, params) for a model file; the first mesh is the scene's own
     object, the others static extras with their own techniques.
 
     ``technique`` (a catalogue name) draws the first mesh instead of its material's
-    technique, on its material (:func:`technique_on_material`) and with its tangent frame. ``view`` (a :class:`~bumpkit.scenes.framing.ViewRequest`) chooses the
-    camera; by default the file's first camera or the three-quarter orbit. ``settings`` (``(NAME, VALUE)`` pairs: ``--set``, a scene file's [params])
-    go to every object whose technique has the parameter (:func:`apply_settings`).
+    technique, on its material (:func:`technique_on_material`) and with its tangent frame.
+    ``view`` (a :class:`~bumpkit.scenes.framing.ViewRequest`) chooses the camera; by
+    default the file's first camera or the three-quarter orbit. ``settings`` (``(NAME,
+    VALUE)`` pairs: a scene file's [params]) then ``given_settings`` (the caller's own:
+    ``--set``, the library's ``params``) go to every object whose technique has the
+    parameter (:func:`apply_settings`), once; a refused given one is a
+    :class:`~bumpkit.scenes.settings.ParameterError` (the command line's usage error).
     ``allow_external_files`` is :func:`~bumpkit.mesh.load_model`'s; ``model``, the file
     already loaded by it (the viewer keeps it for its cameras), saves reading it twice.
-    ``later_settings``, the caller's own (it applies them to the values returned, and
-    refuses bad ones itself), place the flat field of a material without heights
-    (:func:`flush_height`) as they will be drawn.
+    A material without heights keeps :data:`~bumpkit.render.scene.NO_HEIGHTS`: the
+    renderer draws it flush with the polygon for the values drawn.
     """
     from bumpkit.mesh.load import load_model
     from bumpkit.mesh.tangents import ensure_tangents
+    from bumpkit.scenes.settings import ParameterError
     from bumpkit.techniques import get_technique
 
     if model is None:
@@ -297,6 +300,10 @@ def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique
         techniques[0] = technique_on_material(chosen, material)
         values[0] = material_values_for(techniques[0], material)
     values = apply_settings(path, list(zip(techniques, values)), settings)
+    try:
+        values = apply_settings(path, list(zip(techniques, values)), given_settings)
+    except InputError as err:
+        raise ParameterError(str(err)) from None
     from bumpkit.scenes.framing import model_camera
 
     camera = model_camera(model, aspect, view)
@@ -305,46 +312,9 @@ def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), technique
         for (mesh, mat, maps), tech, params in list(zip(objects, techniques, values))[1:]
     )
     mesh, mat, maps = objects[0]
-    if chosen is not None and (mat.displacement_texture or mat.bump_texture) is None:
-        # no heights: a flat surface on the polygon, so the technique draws the material as
-        # it is until --height gives it relief
-        placed = _as_drawn(path, list(zip(techniques, values)), later_settings)
-        maps = replace(maps, height=np.full((1, 1), flush_height(techniques[0], placed), np.float32))
     scene = Scene(mesh=mesh, maps=maps, camera=camera, turns_per_cycle=0.0, extras=extras,
                   light_eye=_LIGHT, double_sided=mat.double_sided)
     return scene, techniques[0], values[0]
-
-
-def _as_drawn(path: Path, drawn: list[tuple[Technique, dict]], later_settings) -> dict:
-    """The first object's values once the caller's ``later_settings`` are applied; the
-    values as they are where the caller will refuse those settings (with its own
-    message) or gives none."""
-    if not later_settings:
-        return drawn[0][1]
-    try:
-        return apply_settings(path, drawn, later_settings)[0]
-    except InputError:
-        return drawn[0][1]
-
-
-HEIGHT_PLACEMENTS = (("height_scale", "height_bias"), ("displacement_scale", "displacement_bias"))
-"""The (scale, bias) pairs that place a height h at the elevation ``scale * h + bias``:
-the parallax family's (in texture units) and displacement's (object units)."""
-
-
-def flush_height(technique: Technique, params: dict) -> float:
-    r"""The height :math:`h` that lies on the polygon for ``technique`` with ``params``:
-    :math:`s h + b = 0`, i.e. :math:`h = -b / s` clamped to [0, 1] (1 for the parallax
-    family's default bias :math:`-s`, 0 for displacement's 0); 1 where the height is a
-    depth below the polygon without a bias (LearnOpenGL's depth 1 - h); 0 for a technique
-    that places no height (the bump family takes only slopes, which a flat field has none of)."""
-    defaults = {p.name: p.default for p in technique.all_parameters()}
-    for scale_name, bias_name in HEIGHT_PLACEMENTS:
-        if scale_name in defaults and bias_name in defaults:
-            scale = float(params.get(scale_name, defaults[scale_name]))
-            bias = float(params.get(bias_name, defaults[bias_name]))
-            return min(1.0, max(0.0, -bias / scale)) if scale > 0 else 0.0
-    return 1.0 if "height_scale" in defaults else 0.0
 
 
 def _has_parameter(technique: Technique, name: str) -> bool:

@@ -220,6 +220,21 @@ class Binding:
     uniforms: Mapping[str, Value]
     texture_options: Mapping[str, Mapping[str, Value]]
 
+    def draw_options(self, maps) -> dict[str, Mapping[str, Value]]:
+        """The texture options to draw ``maps`` with: :attr:`texture_options`, and for a
+        map set without heights of its own (``maps.no_heights``: a model whose material
+        brings none) the height texture as a flat field on the polygon for these values
+        (:func:`~bumpkit.techniques.placement.flush_height`), so that a marching technique
+        shows the material as it is instead of sliding it by a depth it does not have. The
+        one place a flat field is decided: the renderer, the viewer's sliders and explain
+        all draw through it."""
+        options = dict(self.texture_options)
+        if getattr(maps, "no_heights", False):
+            from bumpkit.techniques.placement import flush_height
+
+            options["height_map"] = {**options.get("height_map", {}), "flat": flush_height(self.technique, self.values)}
+        return options
+
     @property
     def writes_data(self) -> bool:
         """True when the program writes data instead of a picture (``output=hit-uv``)."""

@@ -77,9 +77,6 @@ class ExplainView:
 
         try:
             probe = Probe(self.renderer, scene, side.spec, params, state.clock.phase)
-            flat = state.flat_height(side_name, params)
-            if flat is not None:  # as the half draws it (ViewerState.side_binding)
-                probe.options = {**probe.options, "height_map": {"flat": flat}}
             self.data = explain_pixel(probe, self.pixel())
             self.error = None
         except (BumpkitError, ValueError) as err:

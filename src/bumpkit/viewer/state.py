@@ -236,33 +236,12 @@ class ViewerState:
         return replace(self.base_scene, **stage, **extra, maps=self.maps, environment=self.environment,
                        background=self.background)
 
-    def flat_height(self, name: str, params: dict | None = None) -> float | None:
-        """The height of the flat field a half draws, or None where it draws the maps'
-        heights: a catalogue technique on a model whose material brings no heights, no
-        height file loaded, gets a field on the polygon for its placement
-        (:func:`bumpkit.scenes.model_scene.flush_height`), as ``bumpkit render --mesh FILE
-        --technique NAME`` draws it, so a marching technique shows the material as it is
-        instead of sliding it by a depth it does not have. ``params``: the half's
-        :meth:`Side.params`, where the caller has them already."""
-        from bumpkit.scenes.model_scene import flush_height
-
-        side = self.side(name)
-        if (self.model is None or side.technique == MODEL_TECHNIQUE or self.model.has_heights
-                or self.maps.height is not self.model.maps.height):
-            return None
-        return flush_height(side.spec, side.params() if params is None else params)
-
     def side_binding(self, name: str):
-        """What a half draws: its technique bound to its parameters, and a flat field
-        (:meth:`flat_height`) as the height texture's build option, so the map set and
-        its textures stay the same while a slider moves the placement."""
+        """What a half draws: its technique bound to its parameters (a model without
+        heights gets its flat field from the binding, as everywhere:
+        :meth:`~bumpkit.techniques.model.Binding.draw_options`)."""
         side = self.side(name)
-        params = side.params()
-        binding = side.spec.bind(params)
-        h = self.flat_height(name, params)
-        if h is None:
-            return binding
-        return replace(binding, texture_options={**binding.texture_options, "height_map": {"flat": h}})
+        return side.spec.bind(side.params())
 
     def _look_for(self, technique) -> dict:
         tech = get_technique(technique) if isinstance(technique, str) else technique
