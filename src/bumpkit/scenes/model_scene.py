@@ -182,16 +182,6 @@ def material_technique(material) -> Technique:
                      features=features, family="model", blend=blend)
 
 
-def chunk_slot(chunk: str) -> str | None:
-    """The stage slot a chunk fills (its ``#define STAGE_X function``), or None."""
-    import re
-
-    from bumpkit.gl.shader_source import package_shader_text
-
-    found = re.search(r"^#define\s+(STAGE_[A-Z_]+)\s+[A-Za-z_]", package_shader_text(chunk), re.MULTILINE)
-    return found.group(1) if found else None
-
-
 TECHNIQUE_DECIDES = ("STAGE_NORMAL",)
 """Slots a catalogue technique keeps as it is on a model: its shading normal is the
 technique's (a normal map only where the technique reads one)."""
@@ -207,8 +197,10 @@ def technique_on_material(technique: Technique, material) -> Technique:
     from dataclasses import replace as with_fields
 
     parts, own_features, own_blend = material_parts(material)
-    taken = {chunk_slot(c) for c in technique.chunks} | set(TECHNIQUE_DECIDES)
-    added = [(c, params) for c, params in parts if c not in technique.chunks and chunk_slot(c) not in taken]
+    from bumpkit.techniques.chunks import chunk
+
+    taken = {chunk(c).slot for c in technique.chunks} | set(TECHNIQUE_DECIDES)
+    added = [(c, params) for c, params in parts if c not in technique.chunks and chunk(c).slot not in taken]
     # before the debug outputs, which read the finished surface
     at = next((k for k, c in enumerate(technique.chunks) if "/debug_" in c), len(technique.chunks))
     chunks = (*technique.chunks[:at], *(c for c, _ in added), *technique.chunks[at:])

@@ -19,8 +19,6 @@ Value = float | tuple[float, ...]
 
 from bumpkit.validation import NORMAL_FORMATS  # noqa: E402,F401 - one definition (light to import)
 
-NORMAL_DECODE = "sample_normal_map("
-"""What a chunk that reads the normal map calls (``shaders/common/normal_decode.glsl``)."""
 
 
 @dataclass(frozen=True)
@@ -191,10 +189,11 @@ class Technique:
 
     @property
     def reads_normal_map(self) -> bool:
-        """True when one of the technique's chunks decodes the normal map."""
-        from bumpkit.gl.shader_source import package_shader_text
+        """True when one of the technique's chunks shades with the normal map's normal
+        (:attr:`bumpkit.techniques.chunks.Chunk.decodes_normals`)."""
+        from bumpkit.techniques.chunks import chunk
 
-        return any(NORMAL_DECODE in package_shader_text(chunk) for chunk in self.chunks)
+        return any(chunk(path).decodes_normals for path in self.chunks)
 
     @property
     def patches(self) -> bool:
