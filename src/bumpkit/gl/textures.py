@@ -37,6 +37,9 @@ ENVIRONMENT_SAMPLERS = frozenset({"environment_specular", "brdf_lut"})
 """The samplers the scene's environment fills (the renderer's, not a material's)."""
 
 _FLOAT_DTYPES = {"rgba16f": "f2", "rgba32f": "f4"}
+GL_SRGB8_ALPHA8 = 0x8C43
+"""8-bit sRGB-encoded RGB with linear alpha: the sampler decodes RGB to linear light
+(IEC 61966-2-1) before it filters, as glTF asks of base colour and emission maps."""
 _MIPMAP_FILTERS = {0x2700, 0x2701, 0x2702, 0x2703}  # GL_{NEAREST,LINEAR}_MIPMAP_{NEAREST,LINEAR}
 
 
@@ -52,7 +55,8 @@ def to_unorm8(pixels: np.ndarray) -> np.ndarray:
 
 
 def as_rgba(pixels: np.ndarray) -> np.ndarray:
-    """L, LA, RGB or RGBA (H, W[, C]) float pixels as RGBA: grey spread to RGB, alpha 1 where missing."""
+    """L, LA, RGB or RGBA (H, W[, C]) pixels as RGBA: grey spread to RGB, alpha opaque where
+    missing (1, or 255 for uint8 samples)."""
     if pixels.ndim == 2:
         pixels = pixels[..., None]
     channels = pixels.shape[2]
@@ -63,7 +67,7 @@ def as_rgba(pixels: np.ndarray) -> np.ndarray:
     out = np.empty(pixels.shape[:2] + (4,), dtype=pixels.dtype)
     colour = pixels[..., :1] if channels <= 2 else pixels[..., :3]
     out[..., :3] = colour
-    out[..., 3] = pixels[..., 1] if channels == 2 else 1
+    out[..., 3] = pixels[..., 1] if channels == 2 else (255 if pixels.dtype == np.uint8 else 1)
     return out
 
 
@@ -100,13 +104,23 @@ def _texels(rgba: np.ndarray, dtype: str) -> np.ndarray:
     return np.ascontiguousarray(as_rgba(np.asarray(rgba)).astype(np.float16))
 
 
-def color_texture(ctx, rgba: np.ndarray, *, repeat: bool = False, mipmaps: bool = False, dtype: str = "f1"):
+def color_texture(ctx, rgba: np.ndarray, *, repeat: bool = False, mipmaps: bool = False, dtype: str = "f1",
+                  srgb: bool = False):
     """Colour-type map as RGBA8 (or RGBA16F with ``dtype="f2"``: linear-light colour);
     defaults are ggsample09's colour map: bilinear, no mipmaps, clamp-to-edge. Grey and
-    RGB arrays are expanded (alpha 1)."""
+    RGB arrays are expanded (alpha 1).
+
+    ``srgb``: the 8-bit texels as ``GL_SRGB8_ALPHA8``, so a lookup returns
+    :func:`~bumpkit.maps.color_space.srgb_decode` of the stored RGB (alpha as stored),
+    decoded before filtering; the mipmaps are generated in linear light (Mesa decodes,
+    box-filters and re-encodes each level; tests/gl/test_srgb_textures.py holds it to the
+    numpy oracle). A uint8 RGBA array is uploaded as it is, no copy.
+    """
+    if srgb and dtype != "f1":
+        raise ValueError(f"an sRGB texture holds 8-bit texels, not {dtype}")
     texels = _texels(rgba, dtype)
     h, w = texels.shape[:2]
-    tex = ctx.texture((w, h), 4, texels, dtype=dtype)
+    tex = ctx.texture((w, h), 4, texels, dtype=dtype, internal_format=GL_SRGB8_ALPHA8 if srgb else None)
     return _sampling(ctx, tex, repeat=repeat, mipmaps=mipmaps)
 
 
