@@ -91,8 +91,9 @@ def test_a_setting_no_material_takes_is_one_line(tmp_path, capsys, setting, mess
     assert code == 2 and out == ""  # an option refused: a usage error
     assert err.count("\n") == 1 and err.startswith("bumpkit: ") and message in err, err
     if "none of" in message:
-        # it names the techniques the model is drawn with and their parameters
-        assert "material:Cut: alpha_threshold" in err and "material:Glass: no own parameters" in err
+        # it names the techniques the model is drawn with and their parameters (the base
+        # colour factor is a uniform of every material)
+        assert "material:Cut: base_color_factor, alpha_threshold" in err and "material:Glass: base_color_factor;" in err
         assert "all of them: " in err and "kshi" in err and "pair.gltf" in err
         assert "ggsample09" not in err  # not the default preset's technique
     assert set(tmp_path.iterdir()) == before  # nothing written
@@ -118,7 +119,7 @@ def test_technique_option_draws_the_first_mesh_and_settings_follow_it(tmp_path, 
     code, _, err = run(capsys, "render", "--mesh", two_quads(tmp_path), "--technique", "phong", "--size", SIZE, *HEAD_ON,
                        "-o", tmp_path / "p.png", "--set", "cube_size=8")
     # techniques grouped by parameters; phong drawn on the MASK material keeps its cutout
-    assert code == 2 and "(phong: alpha_threshold; material:Glass: no own parameters;" in err
+    assert code == 2 and "(phong: base_color_factor, alpha_threshold; material:Glass: base_color_factor;" in err
 
 
 def test_viewer_checks_settings_against_the_technique_it_draws(tmp_path):

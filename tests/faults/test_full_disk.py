@@ -21,7 +21,7 @@ from pathlib import Path
 
 import pytest
 
-from bumpkit.errors import OutputError
+from bumpkit.errors import InputError, OutputError
 from tests.faults.hooks import bumpkit_faults as faults
 from tests.faults.writers import WRITERS
 
@@ -204,7 +204,10 @@ def test_a_real_full_disk(tmpfs, writer):
         folder.rmdir()
 
 
-def test_a_full_temporary_folder_while_decoding_an_embedded_texture(tmp_path, monkeypatch):
+def test_an_embedded_texture_decodes_from_its_bytes_with_a_full_temporary_folder(tmp_path, monkeypatch):
+    """Embedded images are decoded from memory: a full temporary folder does not matter and
+    nothing is written there; the samples are the picture's, and a corrupt one is a
+    one-line error naming the model and the image."""
     import tempfile
 
     import numpy as np
@@ -217,13 +220,12 @@ def test_a_full_temporary_folder_while_decoding_an_embedded_texture(tmp_path, mo
     private = tmp_path / "tmp"
     private.mkdir()
     monkeypatch.setattr(tempfile, "tempdir", str(private))
-    with faults.full_disk(0, folder=private), pytest.raises(OutputError) as caught:
-        image_from_bytes(data, owner="model.glb", what="image 0")
-    assert str(caught.value) == (f"model.glb: image 0: cannot write the temporary copy it is decoded from in {private}: "
-                                 f"{FULL}")
-    assert list(private.iterdir()) == []
-    decoded = image_from_bytes(data, owner="model.glb", what="image 0")  # with room: as before
-    assert np.array_equal(np.rint(decoded * 255).astype(np.uint8), picture)
+    with faults.full_disk(0, folder=private):
+        decoded = image_from_bytes(data, owner="model.glb", what="image 0")
+        with pytest.raises(InputError) as caught:
+            image_from_bytes(data[:40], owner="model.glb", what="image 1")
+    np.testing.assert_array_equal(decoded, picture)
+    assert str(caught.value).startswith("model.glb: image 1: ") and "\n" not in str(caught.value)
     assert list(private.iterdir()) == []
 
 

@@ -152,9 +152,10 @@ def test_the_budget_estimate_covers_the_measured_peak(tmp_path, monkeypatch, cha
 
 def test_a_model_material_becomes_maps_without_float_copies():
     """A glTF/OBJ material's colour and normal maps are filled in place from its textures:
-    the textures (the inputs) plus the maps (the results) and nothing beside them."""
+    the textures (the inputs) plus the maps (the results) and nothing beside them. The
+    factors stay out of the texels (uniforms: material_params)."""
     from bumpkit.mesh.model import MaterialDesc, TextureRef
-    from bumpkit.scenes.model_scene import material_maps
+    from bumpkit.scenes.model_scene import material_maps, material_params
 
     def texture(channels):
         image = RNG.random((SIDE, SIDE, channels), dtype=np.float32)
@@ -167,7 +168,8 @@ def test_a_model_material_becomes_maps_without_float_copies():
     maps, peak = peak_of(lambda: material_maps(material))
     made = maps.color.nbytes + maps.normal.nbytes
     assert peak <= made + made // 8, (peak, made)
-    np.testing.assert_array_equal(maps.color[..., :3], base.image * np.float32([0.5, 1.0, 0.25]))
-    np.testing.assert_array_equal(maps.color[..., 3], np.full((SIDE, SIDE), 0.8, np.float32))
+    np.testing.assert_array_equal(maps.color[..., :3], base.image)
+    np.testing.assert_array_equal(maps.color[..., 3], np.ones((SIDE, SIDE), np.float32))  # no alpha texture
+    assert material_params(material)["base_color_factor"] == pytest.approx((0.5, 1.0, 0.25, 0.8))
     np.testing.assert_array_equal(maps.normal[..., :3], normal.image * np.float32(2) - np.float32(1))
     assert not maps.normal[..., 3].any()

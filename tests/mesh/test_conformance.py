@@ -12,6 +12,7 @@ import pytest
 
 from bumpkit.mesh import load_model
 from bumpkit.mesh.gltf_document import GltfDocument
+from bumpkit.mesh.model import unit_floats
 from bumpkit.mesh.tangents import corner_tangents
 
 ROOT = Path(os.environ.get("BUMPKIT_CONFORMANCE", Path(__file__).resolve().parents[1] / "data" / "conformance"))
@@ -86,7 +87,7 @@ def test_alpha_modes_and_cutoffs(models):
     # the alpha ramp texture carries alpha (RGBA); its alpha channel is the alpha map
     ramp = materials["MatCutoff25"].alpha_texture
     assert ramp is materials["MatCutoff25"].base_color_texture and ramp.image.shape == (1024, 1024, 4)
-    alpha = ramp.image[..., 3]
+    alpha = ramp.single()
     assert alpha.min() == 0.0 and alpha.max() == 1.0
     nodes = {m.name: m for m, _ in model.meshes}
     # node TestBlend is translated by (-1.5, 0, 0): its mesh's centre moves there
@@ -116,7 +117,7 @@ def test_texture_coordinate_orientation(models):
     """Each labelled square samples the image quadrant whose label it shows, upright: the
     uv (0, 0) corner is the image's top left (row 0), and t grows as world y falls."""
     model = models("TextureCoordinateTest")
-    image = model.materials[model.meshes[1][1]].base_color_texture.image
+    image = unit_floats(model.materials[model.meshes[1][1]].base_color_texture.image)
     h, w = image.shape[:2]
     dark = image[..., :3].mean(axis=2) < 0.5
     for mesh, _ in model.meshes:

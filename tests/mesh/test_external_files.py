@@ -127,7 +127,7 @@ def test_references_out_of_the_folder_are_refused_and_allowed_with_the_option(tm
     model = load_model(path, allow_external_files=True)
     material = model.materials[model.meshes[0][1]]
     if case in ("glTF image", "MTL map_Kd"):
-        np.testing.assert_array_equal(material.base_color_texture.image, TEXTURE / np.float32(255))
+        np.testing.assert_array_equal(material.base_color_texture.image, TEXTURE)  # the 8-bit samples as stored
     if case == "OBJ mtllib":
         assert material.base_color[:3] == (1.0, 0.0, 0.0)
 
@@ -151,7 +151,7 @@ def test_data_uris_subfolders_and_links_inside_still_load(tmp_path):
                    "f 1/1 3/3 4/4\n")
     model = load_model(obj)
     for material in model.materials:
-        np.testing.assert_array_equal(material.base_color_texture.image, TEXTURE / np.float32(255))
+        np.testing.assert_array_equal(material.base_color_texture.image, TEXTURE)  # the 8-bit samples as stored
 
 
 def test_a_model_found_through_a_link_reads_beside_the_link(tmp_path):

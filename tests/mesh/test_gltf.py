@@ -237,9 +237,10 @@ def test_materials_textures_and_samplers(tmp_path):
     assert (mat.normal_texture.wrap_s, mat.normal_texture.min_filter) == ("repeat", "linear_mipmap_linear")
     assert mat.normal_texture.source == "n.png" and base.source == "gltf image 0"
     # row 0 of the array is the top row of the image
-    np.testing.assert_allclose(base.image[0, 0], [1, 0, 0, 1])
-    np.testing.assert_allclose(base.image[0, 1], [0, 1, 0, 128 / 255], atol=1e-7)
-    np.testing.assert_allclose(base.image[1, 0], [0, 0, 1, 0])
+    assert base.image.dtype == np.uint8  # an 8-bit PNG's samples as stored
+    np.testing.assert_array_equal(base.image[0, 0], [255, 0, 0, 255])
+    np.testing.assert_array_equal(base.image[0, 1], [0, 255, 0, 128])
+    np.testing.assert_array_equal(base.image[1, 0], [0, 0, 255, 0])
     assert mat.metallic_roughness_texture.image.shape == (2, 2, 3)
     assert not base.image.flags.writeable
     # a normal map and no TANGENT: tangents generated in mesh space (upright quad: +x, w = +1)

@@ -112,11 +112,11 @@ map_Kd -clamp on kd.png
     assert brick.base_color == (0.8, 0.4, 0.2, 0.75) and brick.specular == (0.3, 0.3, 0.3)
     assert brick.shininess == 25.0 and brick.alpha_mode == "MASK"  # an alpha map is a cutout
     assert brick.base_color_texture.srgb and brick.base_color_texture.image.shape == (4, 4, 4)
-    np.testing.assert_allclose(brick.specular_texture.image[..., 0], 90 / 255)
-    np.testing.assert_allclose(brick.gloss_texture.image[..., 0], 1.0)  # -imfchan r
-    np.testing.assert_allclose(brick.alpha_texture.image[..., 0], 128 / 255)  # map_d: the alpha channel
+    np.testing.assert_array_equal(brick.specular_texture.image[..., 0], 90)  # 8-bit samples
+    np.testing.assert_array_equal(brick.gloss_texture.image[..., 0], 255)  # -imfchan r
+    np.testing.assert_array_equal(brick.alpha_texture.image[..., 0], 128)  # map_d: the alpha channel
     assert brick.bump_texture.image.shape == (4, 4, 1) and brick.bump_scale == 0.5
-    np.testing.assert_allclose(brick.bump_texture.image[0, :, 0], np.arange(4) * 60 / 255)
+    np.testing.assert_allclose(brick.bump_texture.single()[0], np.arange(4) * 60 / 255)
     assert brick.displacement_texture is not None and brick.normal_texture is None
     # a bump map that is a normal map becomes the normal texture, with -bm as its scale
     assert tile.normal_texture is not None and tile.normal_scale == 2.0 and tile.bump_texture is None

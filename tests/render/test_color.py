@@ -75,17 +75,41 @@ def test_the_lecture_core_uses_stored_values(renderer):
     np.testing.assert_allclose(image[32, 32, :3], np.round(GREY * 255) / 255, atol=1 / 255)
 
 
-def test_gltf_base_colour_is_the_factor_times_the_decoded_texture(renderer, tmp_path):
-    """baseColorFactor multiplies the texture after decoding: 0.5 x decode(0.5) = 0.107,
-    where decoding the stored product would give decode(0.25) = 0.051."""
-    from bumpkit.scenes.model_scene import material_maps
+def grey_material(factor: float, *, srgb: bool = True):
+    """A glTF material of a uniform 8-bit texture (level 128) times a grey ``factor``."""
     from bumpkit.mesh.model import MaterialDesc, TextureRef
 
-    texture = TextureRef(image=np.full((2, 2, 3), 128 / 255, np.float32), source="grey", srgb=True)
-    maps = material_maps(MaterialDesc(name="m", base_color=(0.5, 0.5, 0.5, 1.0), base_color_texture=texture,
-                                      lighting="pbr"))
-    np.testing.assert_allclose(maps.linear_color[0, 0, :3], 0.5 * srgb_decode(128 / 255), rtol=1e-6)
-    np.testing.assert_allclose(maps.color[0, 0, :3], 0.5 * 128 / 255, rtol=1e-6)  # the lecture's product
-    data = TextureRef(image=np.full((2, 2, 3), 128 / 255, np.float32), source="data", srgb=False)
-    linear = material_maps(MaterialDesc(name="d", base_color_texture=data, base_color=(1, 1, 1, 1))).linear_color
-    np.testing.assert_allclose(linear[0, 0, :3], 128 / 255, rtol=1e-6)  # a texture not marked sRGB is not decoded
+    texture = TextureRef(image=np.full((2, 2, 3), 128, np.uint8), source="grey", srgb=srgb)
+    return MaterialDesc(name="m", base_color=(factor, factor, factor, 1.0), base_color_texture=texture, lighting="pbr")
+
+
+def test_gltf_base_colour_is_the_factor_times_the_decoded_texture(renderer):
+    """baseColorFactor is a uniform (``base_color_factor``) that multiplies the texel after the
+    sampler decodes it: c = f x decode(128 / 255), so 0.5 x 0.216 = 0.108, where decoding the
+    stored product would give decode(64 / 255) = 0.051; changing it changes the pixel by the
+    formula and rebuilds no texture. A texture not marked sRGB is read as stored."""
+    from bumpkit.scenes.model_scene import material_maps, material_params, material_technique
+
+    renderer.resize(SIZE)
+    lit = {"lighting": "pbr", "roughness": 1.0, "metallic": 0.0, "light_intensity": np.pi, "tone_map": "none",
+           "light_eye": HEAD_ON}
+    for srgb in (True, False):
+        material = grey_material(0.5, srgb=srgb)
+        maps = material_maps(material)
+        assert maps.color.dtype == np.uint8 and maps.color[0, 0, 0] == 128  # the texel as stored, no factor in it
+        scene = Scene(mesh=quad(), maps=maps, light_eye=HEAD_ON, environment=None)
+        technique = material_technique(material)
+        texel = srgb_decode(128 / 255) if srgb else 128 / 255
+        made = None
+        for factor in (0.5, 0.8, 1.0):
+            params = {**material_params(material), **lit, "base_color_factor": (factor, factor, factor, 1.0)}
+            image = renderer.render(scene, technique, 0.0, params).astype(np.float64) / 255.0
+            for px, py in PIXELS:
+                v = -pixel_ray(px, py, scene, SIZE)
+                reflected = punctual(HEAD_ON, HEAD_ON, v, [factor * texel] * 3, 0.0, 1.0, np.pi)
+                np.testing.assert_allclose(image[py, px, :3], srgb_encode(reflected), atol=1.5 / 255,
+                                           err_msg=f"factor {factor}, srgb {srgb}")
+            textures = renderer.scene_textures(scene)
+            if made is None:
+                made = dict(textures._textures)
+            assert textures._textures == made  # the same texture objects: no texel was rebuilt

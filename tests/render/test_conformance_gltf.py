@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from bumpkit.mesh.load import load_model
+from bumpkit.mesh.model import unit_floats
 from bumpkit.scenes.framing import ViewRequest
 from bumpkit.scenes.model_scene import model_scene
 
@@ -173,7 +174,7 @@ def test_the_emissive_texture_on_texcoord_1_lands_where_its_coordinates_say(rend
         return replace(scene, environment=None)
 
     def no_emission(scene):
-        return replace(scene, environment=None, maps=replace(scene.maps, emission=None, linear_emission=None))
+        return replace(scene, environment=None, maps=replace(scene.maps, emission=None))
 
     lit, scene = draw(renderer, MULTI_UV, size, scene_edit=dark_room, settings=unlit)
     dark, _ = draw(renderer, MULTI_UV, size, scene_edit=no_emission, settings=unlit)
@@ -184,7 +185,7 @@ def test_the_emissive_texture_on_texcoord_1_lands_where_its_coordinates_say(rend
     # uv1 = A (x, y, 1) on the face, exact for its affine mapping
     basis = np.c_[mesh.positions[front][:, :2], np.ones(front.sum())]
     to_uv1 = np.linalg.lstsq(basis, mesh.uvs1[front], rcond=None)[0]
-    emission = model.materials[0].emissive_texture.image
+    emission = unit_floats(model.materials[0].emissive_texture.image)
     h, w = emission.shape[:2]
     expected, observed = [], []
     for x in np.linspace(-0.9, 0.9, 40):

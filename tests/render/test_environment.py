@@ -25,8 +25,7 @@ TOLERANCE = 2.0 / 255.0
 
 def sphere_scene(rgba, environment, **overrides) -> Scene:
     """The 64 x 32 sphere in a constant colour, given in linear light."""
-    linear = np.broadcast_to(np.float32(rgba), (4, 4, 4)).copy()
-    return Scene(mesh=ggsample09_sphere(), maps=constant_maps(rgba, 0.0, linear_color=linear), environment=environment,
+    return Scene(mesh=ggsample09_sphere(), maps=constant_maps(rgba, 0.0, color_srgb=False), environment=environment,
                  turns_per_cycle=0.0, **overrides)
 
 

@@ -43,8 +43,7 @@ def flat_normal_maps(rgba, normal_ts) -> SurfaceMaps:
     """Constant maps whose colour is given in linear light (the BRDF's c as it is) and a
     constant tangent-space normal."""
     n = np.broadcast_to(np.append(unit(normal_ts), 0.0).astype(np.float32), (4, 4, 4)).copy()
-    linear = np.broadcast_to(np.float32(rgba), (4, 4, 4)).copy()
-    return constant_maps(rgba, 0.0, normal=n, linear_color=linear)
+    return constant_maps(rgba, 0.0, normal=n, color_srgb=False)
 
 
 def displayed(linear):
@@ -87,8 +86,7 @@ def metallic_roughness_material(texel) -> tuple[MaterialDesc, SurfaceMaps]:
     mr = np.broadcast_to(np.float32(texel), (4, 4, 4)).copy()
     material = MaterialDesc(name="mr", lighting="pbr", metallic=0.9, roughness=0.7,
                             metallic_roughness_texture=TextureRef(image=mr, source="mr"))
-    color = np.broadcast_to(np.float32((0.9, 0.6, 0.3, 1.0)), (4, 4, 4)).copy()
-    return material, constant_maps((0.9, 0.6, 0.3, 1.0), 0.0, metallic_roughness=mr, linear_color=color)
+    return material, constant_maps((0.9, 0.6, 0.3, 1.0), 0.0, metallic_roughness=mr, color_srgb=False)
 
 
 TEXEL = (0.1, 0.6, 0.8, 1.0)  # R (occlusion) unused, G roughness, B metallic

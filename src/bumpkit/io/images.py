@@ -41,6 +41,7 @@ from PIL import Image, UnidentifiedImageError
 from bumpkit.budget import check_memory, row_blocks
 from bumpkit.errors import InputError
 from bumpkit.io._text import cannot_read, describe, one_line, show_path
+from bumpkit.io.image_bytes import ImageBytes
 from bumpkit.io.png16 import PLANES, CorruptPng, decode_png16, fast_decoder
 
 PathLike = str | os.PathLike[str]
@@ -100,7 +101,8 @@ def load_image(path: PathLike, *, max_pixels: int = MAX_PIXELS) -> LoadedImage:
     Parameters
     ----------
     path
-        PNG, JPEG, TGA, BMP, GIF (first frame), WebP or TIFF file.
+        PNG, JPEG, TGA, BMP, GIF (first frame), WebP or TIFF file, or such an image held
+        in memory (:class:`~bumpkit.io.image_bytes.ImageBytes`: decoded from its bytes).
     max_pixels
         Refuse images with more pixels than this (or a side over :data:`MAX_SIDE`);
         the size is checked from the file header, before any pixel data is decoded.
@@ -123,7 +125,7 @@ def load_image(path: PathLike, *, max_pixels: int = MAX_PIXELS) -> LoadedImage:
     installed, by pypng in pure Python, roughly 1.5 s per megapixel
     (:mod:`bumpkit.io.png16`). Everything else is decoded by Pillow.
     """
-    return _load(pathlib.Path(path), max_pixels, float_channels=0)
+    return _load(path if isinstance(path, ImageBytes) else pathlib.Path(path), max_pixels, float_channels=0)
 
 
 def _load(file: pathlib.Path, max_pixels: int, *, float_channels: int | None, after: int = 0) -> LoadedImage:
@@ -352,8 +354,13 @@ def not_a_file(path: PathLike) -> str | None:
 
 
 def read_head(path: pathlib.Path, size: int = _HEAD_BYTES) -> bytes:
-    """The first ``size`` bytes of an image file; missing, unreadable or empty files and
-    pipes raise."""
+    """The first ``size`` bytes of an image file (or :class:`~bumpkit.io.image_bytes.ImageBytes`);
+    missing, unreadable or empty files and pipes raise."""
+    if isinstance(path, ImageBytes):
+        head = path.head(size)
+        if not head:
+            raise input_error(path, "empty (0 bytes), not an image")
+        return head
     special = not_a_file(path)
     if special is not None:
         raise input_error(path, special)
@@ -439,7 +446,7 @@ def _decode_with_pillow(
 ) -> np.ndarray:
     with _pillow_limit_lifted():
         try:
-            image = Image.open(path, formats=_available_formats())
+            image = Image.open(path.stream() if isinstance(path, ImageBytes) else path, formats=_available_formats())
         except UnidentifiedImageError:
             raise _unidentified(path, head, png_header) from None
         except Image.DecompressionBombError as exc:

@@ -7,8 +7,10 @@ displacement map. glTF's metallic-roughness values land on these fields by the r
 :mod:`bumpkit.mesh.pbr`; OBJ/MTL's ``map_Kd map_Ks map_Ns map_d bump norm disp`` land on
 them directly.
 
-Texture images are float32 ``(H, W, C)`` in [0, 1] with row 0 at the top of the image,
-which is texture coordinate t = 0 (the glTF convention, and bumpkit's upload order).
+Texture images are ``(H, W, C)`` with row 0 at the top of the image, which is texture
+coordinate t = 0 (the glTF convention, and bumpkit's upload order): uint8 samples as an
+8-bit file stores them (uploaded as they are, no float copy), or float32 in [0, 1] (16-bit
+files, made images); :func:`unit_floats` reads either as float32.
 """
 
 from __future__ import annotations
@@ -40,12 +42,21 @@ FILTERS: tuple[str, ...] = (
 ALPHA_MODES: tuple[str, ...] = ("OPAQUE", "MASK", "BLEND")
 
 
+def unit_floats(image: np.ndarray) -> np.ndarray:
+    """A texture image as float32 in [0, 1]: uint8 samples ``k`` as ``k / 255``, float32 as it is."""
+    if image.dtype == np.uint8:
+        out = image.astype(np.float32)
+        out /= np.float32(255.0)
+        return out
+    return image
+
+
 @dataclass(frozen=True)
 class TextureRef:
     """An image with the sampler state it is to be read with.
 
-    ``image`` is float32 ``(H, W, C)`` in [0, 1], row 0 = top of the image = t 0, ``C`` in
-    1..4 (L, LA, RGB, RGBA). The array is read-only: textures that use the same image share
+    ``image`` is uint8 (8-bit samples as stored) or float32 in [0, 1], ``(H, W, C)``, row 0
+    = top of the image = t 0, ``C`` in 1..4 (L, LA, RGB, RGBA). The array is read-only: textures that use the same image share
     it. ``srgb`` says the samples are sRGB-encoded colour (glTF base colour and emissive
     maps; OBJ ``map_Kd``/``map_Ke``); everything else is linear data. Single-value maps
     (alpha, gloss, height) read their alpha channel when they have one (LA, RGBA), else
@@ -66,8 +77,9 @@ class TextureRef:
 
     def __post_init__(self):
         image = self.image
-        if image.dtype != np.float32 or image.ndim != 3 or not 1 <= image.shape[2] <= 4:
-            raise ValueError(f"{self.source}: texture image must be float32 (H, W, 1..4), got {image.dtype} {image.shape}")
+        if image.dtype not in (np.uint8, np.float32) or image.ndim != 3 or not 1 <= image.shape[2] <= 4:
+            raise ValueError(f"{self.source}: texture image must be uint8 or float32 (H, W, 1..4), "
+                             f"got {image.dtype} {image.shape}")
         for name in ("wrap_s", "wrap_t"):
             if getattr(self, name) not in WRAP_MODES:
                 raise ValueError(f"{self.source}: {name} {getattr(self, name)!r} is not one of {', '.join(WRAP_MODES)}")
@@ -82,11 +94,15 @@ class TextureRef:
         """(width, height) in texels."""
         return self.image.shape[1], self.image.shape[0]
 
-    def single(self) -> np.ndarray:
-        """The image as a single-value map (H, W): alpha when it has one (LA, RGBA), else
-        its first channel."""
+    def plane(self) -> np.ndarray:
+        """The channel a single-value map reads (H, W), samples as stored: alpha when it
+        has one (LA, RGBA), else its first channel."""
         image = self.image
         return image[..., -1] if image.shape[2] in (2, 4) else image[..., 0]
+
+    def single(self) -> np.ndarray:
+        """:meth:`plane` as float32 in [0, 1]."""
+        return unit_floats(self.plane())
 
 
 @dataclass(frozen=True)

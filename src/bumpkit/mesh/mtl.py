@@ -41,7 +41,7 @@ import numpy as np
 from bumpkit.errors import InputError
 from bumpkit.io._text import cannot_read, one_line, show_path
 from bumpkit.mesh.external_files import refuse_outside
-from bumpkit.mesh.model import MaterialDesc, TextureRef
+from bumpkit.mesh.model import MaterialDesc, TextureRef, unit_floats
 from bumpkit.mesh.texture_images import image_from_file
 
 _OPTION_ARITY = {"-blendu": 1, "-blendv": 1, "-boost": 1, "-mm": 2, "-texres": 1, "-clamp": 1, "-bm": 1,
@@ -261,7 +261,8 @@ def _single_channel(ref: TextureRef, tex: _TextureSpec, default: str) -> Texture
     if channels == 1:
         return ref
     if channel == "m":
-        plane = image[:, :, channels - 1] if channels in (2, 4) else np.ones(image.shape[:2], np.float32)
+        opaque = 255 if image.dtype == np.uint8 else 1
+        plane = image[:, :, channels - 1] if channels in (2, 4) else np.full(image.shape[:2], opaque, image.dtype)
     elif channel in ("r", "g", "b") and channels >= 3:
         plane = image[:, :, "rgb".index(channel)]
     elif channels <= 2:
@@ -271,8 +272,8 @@ def _single_channel(ref: TextureRef, tex: _TextureSpec, default: str) -> Texture
 
         rgb = image[:, :, :3]
         grey = np.all(rgb == rgb[:, :, :1])
-        plane = rgb[:, :, 0] if grey else rgb @ np.asarray(REC709_LUMA, dtype=np.float32)
-    out = np.ascontiguousarray(plane[:, :, None], dtype=np.float32)
+        plane = rgb[:, :, 0] if grey else unit_floats(rgb) @ np.asarray(REC709_LUMA, dtype=np.float32)
+    out = np.ascontiguousarray(plane[:, :, None])  # uint8 samples stay uint8
     out.flags.writeable = False
     return replace(ref, image=out)
 
@@ -281,7 +282,7 @@ def _looks_like_normal_map(image: np.ndarray) -> bool:
     """A tangent-space normal map: colour, mean blue near 1, mean red and green near 0.5."""
     if image.shape[2] < 3:
         return False
-    rgb = image[::max(1, image.shape[0] // 64), ::max(1, image.shape[1] // 64), :3].reshape(-1, 3)
+    rgb = unit_floats(image[::max(1, image.shape[0] // 64), ::max(1, image.shape[1] // 64), :3]).reshape(-1, 3)
     mean = rgb.mean(axis=0)
     spread = np.abs(rgb[:, 0] - rgb[:, 2]).mean()
     return bool(mean[2] > 0.7 and abs(mean[0] - 0.5) < 0.15 and abs(mean[1] - 0.5) < 0.15 and spread > 0.2)

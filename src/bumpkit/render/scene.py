@@ -23,7 +23,12 @@ BACKGROUNDS = ("color", "environment")
 
 @dataclass(frozen=True)
 class SurfaceMaps:
-    """The maps a scene is textured with; float32 arrays, row 0 = top of the image.
+    """The maps a scene is textured with; row 0 = top of the image.
+
+    Arrays are float32, except where a loaded model's 8-bit image is kept as its uint8
+    samples (``color``, ``emission``, ``metallic_roughness``: 0..255 for 0..1), uploaded
+    as they are. Colour and emission maps hold sRGB-encoded values: the glTF core reads
+    them decoded (render/scene_textures.py's colour rule), the lecture's core as stored.
 
     ``color`` and ``height`` are always there (ggsample09's two); the others are optional
     and a technique that samples a missing one gets a neutral stand-in (white specular,
@@ -31,7 +36,7 @@ class SurfaceMaps:
     own texture coordinates in [0, 1].
     """
 
-    color: np.ndarray                   # (H, W, 4) in [0, 1]: K_diff colour, alpha = coverage
+    color: np.ndarray                   # (H, W, 4) in [0, 1] (or uint8): K_diff colour, alpha = coverage
     height: np.ndarray                  # (H, W) in [0, 1]
     name: str = "maps"
     specular: np.ndarray | None = None  # (H, W, 4) K_spec colour map
@@ -39,15 +44,13 @@ class SurfaceMaps:
     decal: np.ndarray | None = None     # (H, W, 4) decal colour + alpha
     normal: np.ndarray | None = None    # (H, W, 4) signed normal + height, instead of one made from ``height``
     metallic_roughness: np.ndarray | None = None  # (H, W, 4) glTF's: G roughness, B metallic (times the factors)
-    # the colour map in linear light for the glTF core (glTF: factor x decoded texture);
-    # None: ``color`` read as sRGB and decoded exactly (docs/reference/lighting.md#colour)
-    linear_color: np.ndarray | None = None
     # per sampler ("color", "normal", ...): (2, 3, 3) float32, the matrices taking (uv0, 1)
     # and (uv1, 1) to the coordinate sampled, summed (glTF texCoord and
     # KHR_texture_transform); a sampler not named reads uv0 as it is
     uv_transforms: dict = field(default_factory=dict)
-    emission: np.ndarray | None = None         # (H, W, 4) glTF emission (factor x strength x texture as stored)
-    linear_emission: np.ndarray | None = None  # the same with the texture sRGB-decoded (the glTF core's)
+    emission: np.ndarray | None = None         # (H, W, 4) glTF emission texture as stored (times emissive_factor)
+    color_srgb: bool = True             # the glTF core decodes ``color`` (False: linear data, read as stored)
+    emission_srgb: bool = True          # the same for ``emission``
     occlusion: np.ndarray | None = None        # (H, W) glTF occlusion, 1 + strength (ao - 1)
     color_wrap: str = "clamp"           # s: clamp | repeat | mirror (ggsample09 clamps; tiling materials repeat)
     color_wrap_t: str | None = None     # t, when it differs from s (glTF samplers)

@@ -1,6 +1,15 @@
 """The textures of one :class:`~bumpkit.render.scene.SurfaceMaps` on one context, made on
 first use and cached: a program binds only the samplers it declares.
 
+Colour rule: a technique lit by the glTF core reads the colour and emission maps in linear
+light (the ``linear`` texture option), decoded unless the maps say they hold linear data
+(``color_srgb``, ``emission_srgb``). uint8 maps (8-bit files) are uploaded as they are as
+sRGB textures (``GL_SRGB8_ALPHA8``), which the sampler decodes before filtering, mipmaps
+made in linear light; float maps (16-bit files, the built-in procedural materials) take
+the float path: RGB decoded here by :func:`~bumpkit.maps.color_space.srgb_decode`, the
+GPU decode's oracle, into half floats (8 bits would lose the darks). Without ``linear``
+(the lecture's core) a colour map is read as stored.
+
 Missing optional maps get neutral stand-ins, so every technique runs on every map set:
 specular white (K_spec unchanged), gloss 0.5, decal fully transparent, metallic-roughness
 white (the factors unchanged). A material without
@@ -23,6 +32,7 @@ from bumpkit.gl.textures import (
     texture_bytes,
 )
 from bumpkit.maps import material_normal_map
+from bumpkit.mesh.model import unit_floats
 
 
 class SceneTextures:
@@ -33,7 +43,6 @@ class SceneTextures:
         self.normal_format = normal_format
         self._textures: dict[tuple, object] = {}
         self._bytes: dict[tuple, int] = {}
-        self._made: dict[str, np.ndarray] = {}  # derived maps a texture is made from (linear colour)
 
     @property
     def maps(self):
@@ -95,11 +104,9 @@ class SceneTextures:
             occlusion = maps.occlusion if maps.occlusion is not None else np.ones((1, 1), np.float32)
             return scalar_texture(ctx, occlusion, repeat=True, mipmaps=True)
         if name == "emissive_map":
-            linear = bool(options.get("linear", 0))
-            emission = maps.linear_emission if linear else maps.emission
-            if emission is None:
-                emission = np.zeros((1, 1, 4), np.float32)
-            return color_texture(ctx, emission, repeat=True, mipmaps=True, dtype="f2")  # strength may pass 1
+            emission = maps.emission if maps.emission is not None else np.zeros((1, 1, 4), np.uint8)
+            decode = bool(options.get("linear", 0)) and maps.emission_srgb
+            return self._colour_texture(emission, decode, repeat=True, mipmaps=True)
         if name == "decal_map":
             decal = maps.decal if maps.decal is not None else np.zeros((1, 1, 4), np.float32)
             return color_texture(ctx, decal, repeat=False)
@@ -144,36 +151,41 @@ class SceneTextures:
 
         return blinn_offsets(maps.height, nz=self.nz, y="up")
 
-    def linear_color(self) -> np.ndarray:
-        """The colour map in linear light (the glTF core's): the given one, else ``color``'s
-        RGB sRGB-decoded exactly, alpha as it is."""
-        if self.maps.linear_color is not None:
-            return self.maps.linear_color
-        made = self._made.get("linear color")
-        if made is None:
-            from bumpkit.maps.color_space import srgb_decode
+    @staticmethod
+    def linear_light(pixels: np.ndarray) -> np.ndarray:
+        """The float path's texels: RGBA float32 with RGB sRGB-decoded exactly, alpha as it is."""
+        from bumpkit.maps.color_space import srgb_decode
 
-            color = as_rgba(self.maps.color)
-            made = np.concatenate([srgb_decode(color[..., :3]), color[..., 3:]], axis=2).astype(np.float32)
-            self._made["linear color"] = made
-        return made
+        color = as_rgba(unit_floats(np.asarray(pixels)))
+        return np.concatenate([srgb_decode(color[..., :3]), color[..., 3:]], axis=2).astype(np.float32)
+
+    def _colour_texture(self, pixels: np.ndarray, decode: bool, **sampling):
+        """A colour-type map by the colour rule (module docstring), sRGB-decoded or as stored."""
+        if not decode:
+            return color_texture(self.ctx, pixels, **sampling, dtype="f1" if pixels.dtype == np.uint8 else "f2")
+        if pixels.dtype == np.uint8:
+            return color_texture(self.ctx, pixels, **sampling, srgb=True)
+        return color_texture(self.ctx, self.linear_light(pixels), **sampling, dtype="f2")
 
     def _color(self, options):
         ctx, maps = self.ctx, self.maps
         repeat = maps.color_wrap == "repeat"
-        # linear light in half floats: 8 bits would lose the darks that sRGB keeps
-        linear = bool(options.get("linear", 0))
-        color = self.linear_color() if linear else maps.color
-        dtype = "f2" if linear else "f1"
+        linear = bool(options.get("linear", 0))  # the glTF core's: in linear light, half floats on the float path
+        decode = linear and maps.color_srgb
         if "coverage_mips" in options:
             # alpha-tested maps: mipmapped, and with coverage kept per level unless off
+            # (on the float path: the levels are made here)
+            color = self.linear_light(maps.color) if decode else unit_floats(maps.color)
+            dtype = "f2" if linear else "f1"
             if options["coverage_mips"] >= 0.5:
                 from bumpkit.maps.coverage_mips import coverage_preserving_mips
 
                 levels = coverage_preserving_mips(color, threshold=float(options.get("alpha_threshold", 0.5)))
                 return color_texture_levels(ctx, levels, repeat=repeat, dtype=dtype)
             return color_texture(ctx, color, repeat=repeat, mipmaps=True, dtype=dtype)
-        return color_texture(ctx, color, repeat=repeat, dtype=dtype)
+        if not linear:
+            return color_texture(ctx, maps.color, repeat=repeat)  # 8-bit texels, as ggsample09's
+        return self._colour_texture(maps.color, decode, repeat=repeat)
 
     def release(self) -> None:
         for tex in self._textures.values():

@@ -73,8 +73,7 @@ def with_map_files(maps: SurfaceMaps, *, color: str | Path | None = None, height
                    normal: str | Path | None = None) -> SurfaceMaps:
     """``maps`` with the given image files in place of its maps.
 
-    ``color`` (PNG/TGA/JPEG, alpha = coverage; a model's linear-light copy goes with the
-    map it was made from), ``height`` (heights in 0..1; a given height drops the normal
+    ``color`` (PNG/TGA/JPEG, alpha = coverage), ``height`` (heights in 0..1; a given height drops the normal
     map, which no longer matches it) and ``normal`` (a +Y-up tangent-space normal map; its
     alpha gets the heights where sizes agree). The map set's name lists the files. Bad
     files are one-line :class:`~bumpkit.errors.InputError` errors naming them.
@@ -86,7 +85,6 @@ def with_map_files(maps: SurfaceMaps, *, color: str | Path | None = None, height
     changes, names = {}, []
     if color is not None:
         changes["color"] = read_color_map(Path(color))
-        changes["linear_color"] = None  # decoded from the new map when the glTF core needs it
         changes["uv_transforms"] = {k: v for k, v in maps.uv_transforms.items() if k != "color"}
         names.append(Path(color).name)
     if height is not None:
@@ -105,7 +103,7 @@ def with_map_files(maps: SurfaceMaps, *, color: str | Path | None = None, height
     return replace(maps, **changes) if changes else maps
 
 
-MATERIAL_MAP_FIELDS = ("color", "linear_color", "height", "normal", "specular", "gloss", "color_wrap", "color_wrap_t",
+MATERIAL_MAP_FIELDS = ("color", "height", "normal", "specular", "gloss", "color_wrap", "color_wrap_t",
                        "color_filter")
 """What a built-in material puts on a model's first mesh (``material`` with a model file):
 its maps and how they are sampled; the file's metallic-roughness, occlusion and emission stay."""

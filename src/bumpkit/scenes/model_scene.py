@@ -49,60 +49,78 @@ def texture_uv_matrices(ref) -> np.ndarray:
     return out
 
 
+def _glows(material) -> bool:
+    """True when the glTF core adds an emission for the material (MATERIAL_EMISSION)."""
+    return material.lighting == "pbr" and (material.emissive_texture is not None or any(material.emissive))
+
+
 def _emission(material):
-    """(as stored, decoded): the emission maps, factor x strength x texture (a 1 x 1 map of
-    the factor without one), or (None, None) for a material that does not glow."""
-    from bumpkit.maps.color_space import srgb_decode
-
-    factor = np.asarray(material.emissive, np.float32) * np.float32(material.emissive_strength)
+    """The emission map as stored, RGBA with opaque alpha (a 1 x 1 white map without a
+    texture), or None for a material that does not glow; its factor is the uniform
+    ``emissive_factor`` (:func:`material_params`)."""
     tex = material.emissive_texture
-    if tex is None and not factor.any():
-        return None, None
-    stored = as_rgba(tex.image)[..., :3] if tex is not None else np.ones((1, 1, 3), np.float32)
-    decoded = srgb_decode(stored) if tex is not None and tex.srgb else stored
-    one = np.ones_like(stored[..., :1])
-    return (np.concatenate([stored * factor, one], axis=2).astype(np.float32),
-            np.concatenate([decoded * factor, one], axis=2).astype(np.float32))
+    if tex is None:
+        return np.ones((1, 1, 4), np.float32) if any(material.emissive) else None
+    return as_rgba(tex.image)
 
 
-def _colour_map(image: np.ndarray | None, factor, alpha: np.ndarray) -> np.ndarray:
-    """float32 (H, W, 4): RGB = the image's colour (grey spread; white without an image)
-    times ``factor``, A = ``alpha``; both at the larger of their sizes (nearest texel).
-    Written into the result, so a large texture needs no float copies beside it."""
-    size = image.shape[:2] if image is not None else (1, 1)
-    shape = (max(size[0], alpha.shape[0]), max(size[1], alpha.shape[1]))
-    color = np.empty(shape + (4,), np.float32)
-    rgb = color[..., :3]
+def _fill(target: np.ndarray, source: np.ndarray) -> None:
+    """``target[...] = source``, uint8 samples scaled to [0, 1] where the target is float."""
+    target[...] = source
+    if source.dtype == np.uint8 and target.dtype != np.uint8:
+        target /= np.float32(255.0)
+
+
+def _colour_map(image: np.ndarray | None, alpha: np.ndarray | None) -> np.ndarray:
+    """(H, W, 4): RGB = the image's colour as stored (grey spread; white without an image),
+    A = ``alpha``, the coverage's texture part as stored (opaque without one); both at the
+    larger of their sizes (nearest texel). uint8 where every part is 8-bit samples (the
+    texels a texture uploads as they are, 4 bytes a texel), else float32 in [0, 1]. Written
+    into the result: no full-size temporaries beside it. No factor is in it (the uniform
+    ``base_color_factor``)."""
+    parts = [p for p in (image, alpha) if p is not None]
+    dtype = np.uint8 if all(p.dtype == np.uint8 for p in parts) else np.float32
+    opaque = 255 if dtype == np.uint8 else 1.0
+    sizes = [p.shape[:2] for p in parts] or [(1, 1)]
+    shape = (max(h for h, _ in sizes), max(w for _, w in sizes))
+    color = np.empty(shape + (4,), dtype)
     if image is None:
-        rgb[...] = 1.0
+        color[..., :3] = opaque
     else:
         source = _resample(image, shape)
-        rgb[...] = source[..., :1] if source.shape[2] <= 2 else source[..., :3]
-    rgb *= np.asarray(factor, np.float32)
-    color[..., 3] = _resample(alpha, shape)
+        _fill(color[..., :3], source[..., :1] if source.shape[2] <= 2 else source[..., :3])
+    if alpha is None:
+        color[..., 3] = opaque
+    else:
+        _fill(color[..., 3], _resample(alpha, shape))
     return color
 
 
+def coverage_factor(material) -> float:
+    """The coverage's constant part (``base_color_factor``'s alpha): the material's alpha, 1 for OPAQUE."""
+    return 1.0 if material.alpha_mode == "OPAQUE" else float(material.alpha)
+
+
 def material_maps(material) -> SurfaceMaps:
-    """The material's maps as SurfaceMaps; factors are multiplied into the images.
+    """The material's maps as SurfaceMaps: the images as stored (uint8 from 8-bit files),
+    the factors left to uniforms (:func:`material_params`).
 
-    The colour map's RGB is the base colour (factor ⊗ texture as stored; in
-    ``linear_color`` factor ⊗ the sRGB-decoded texture, for the glTF core): K_diff's colour, or for a
-    glTF material c, which ``chunks/gltf_material.frag.glsl`` lights with either core
-    (its metallic-roughness texture goes as it is, the factors as uniforms); its alpha is the
-    coverage's texture part, :meth:`~bumpkit.mesh.model.MaterialDesc.alpha_map`, and not
-    the texture's own alpha as well, so that alpha is applied once (the vertex part rides
-    on the mesh's colours). Maps of different sizes meet at the larger size (nearest texel).
+    The colour map's RGB is the base colour texture (white without one); the glTF core
+    reads it decoded (an sRGB texture, scenes' colour rule in render/scene_textures.py) and
+    ``chunks/albedo_map.frag.glsl`` multiplies ``base_color_factor``: c = factor ⊗ texture,
+    K_diff's colour, or for a glTF material c, which ``chunks/gltf_material.frag.glsl``
+    lights with either core (its metallic-roughness texture goes as it is, the factors as
+    uniforms). Its alpha is the coverage's texture part (the alpha texture's
+    :meth:`~bumpkit.mesh.model.TextureRef.plane`, :meth:`~bumpkit.mesh.model.MaterialDesc.alpha_map`
+    without the factor), not the texture's own alpha as well, so that alpha is applied
+    once (the vertex part rides on the mesh's colours). Maps of different sizes meet at the
+    larger size (nearest texel).
     """
-    from bumpkit.maps.color_space import srgb_decode
-
     tex = material.base_color_texture
-    color = _colour_map(tex.image if tex is not None else None, material.base_color[:3], material.alpha_map())
-    # the glTF core's: the factor times the texture decoded (the lecture's core uses the stored values)
-    if tex is not None and tex.srgb:
-        linear_color = _colour_map(srgb_decode(as_rgba(tex.image)[..., :3]), material.base_color[:3], material.alpha_map())
-    else:
-        linear_color = color
+    alpha = None
+    if material.alpha_mode != "OPAQUE" and material.alpha_texture is not None:
+        alpha = material.alpha_texture.plane()
+    color = _colour_map(tex.image if tex is not None else None, alpha)
     normal = None
     if material.normal_texture is not None:
         image = material.normal_texture.image
@@ -110,26 +128,32 @@ def material_maps(material) -> SurfaceMaps:
         normal = np.zeros(image.shape[:2] + (4,), np.float32)
         rgb = normal[..., :3]
         rgb[...] = image[..., :3]
-        rgb *= np.float32(2.0)
+        rgb *= np.float32(2.0 / 255.0 if image.dtype == np.uint8 else 2.0)
         rgb -= np.float32(1.0)
     specular = None
     if material.specular_texture is not None:
-        specular = np.multiply(as_rgba(material.specular_texture.image),
-                               np.asarray((*material.specular, 1.0), np.float32), dtype=np.float32)
+        image = material.specular_texture.image
+        scale = np.float32(1.0 / 255.0 if image.dtype == np.uint8 else 1.0)
+        specular = np.multiply(as_rgba(image), np.asarray((*material.specular, 1.0), np.float32) * scale,
+                               dtype=np.float32)
     gloss = material.gloss_texture.single().astype(np.float32) if material.gloss_texture is not None else None
     mr = material.metallic_roughness_texture
-    metallic_roughness = as_rgba(mr.image).astype(np.float32) if mr is not None else None
+    metallic_roughness = as_rgba(mr.image) if mr is not None else None  # uint8 texels stay uint8
     # the heights the parallax family marches and the bump family derives slopes from:
     # the displacement map (MTL disp) where there is one, else the bump map (MTL bump);
     # without either a flat field (model_scene levels it with the polygon for the
     # technique drawn: flush_height)
     heights = material.displacement_texture or material.bump_texture
     height = heights.single().astype(np.float32) if heights is not None else np.zeros((1, 1), np.float32)
-    emission, linear_emission = _emission(material)
+    emission = _emission(material) if _glows(material) else None
     occlusion = None
     if material.occlusion_texture is not None:
-        ao = as_rgba(material.occlusion_texture.image)[..., 0]
-        occlusion = (1.0 + float(material.occlusion_strength) * (ao - 1.0)).astype(np.float32)
+        # 1 + s (ao - 1) = s ao + (1 - s), in place on one float copy of the first channel
+        ao = material.occlusion_texture.image[..., 0]
+        strength = float(material.occlusion_strength)
+        occlusion = ao.astype(np.float32)
+        occlusion *= np.float32(strength / 255.0 if ao.dtype == np.uint8 else strength)
+        occlusion += np.float32(1.0 - strength)
     uv_transforms = {sampler: texture_uv_matrices(ref) for sampler, ref in
                      (("color", tex), ("normal", material.normal_texture), ("metallic_roughness_map", mr),
                       ("occlusion_map", material.occlusion_texture), ("emissive_map", material.emissive_texture))
@@ -137,30 +161,31 @@ def material_maps(material) -> SurfaceMaps:
     wrap_s, wrap_t, filt = "repeat", "repeat", "linear"
     if tex is not None:
         wrap_s, wrap_t, filt = tex.wrap_s, tex.wrap_t, tex.mag_filter
-    return SurfaceMaps(color=np.asarray(color, dtype=np.float32), height=height, name=material.name, specular=specular, gloss=gloss,
-                       normal=normal, metallic_roughness=metallic_roughness, linear_color=linear_color,
-                       uv_transforms=uv_transforms, emission=emission, linear_emission=linear_emission,
-                       occlusion=occlusion, color_wrap=wrap_s, color_wrap_t=wrap_t if wrap_t != wrap_s else None, color_filter=filt)
+    return SurfaceMaps(color=color, height=height, name=material.name, specular=specular, gloss=gloss,
+                       normal=normal, metallic_roughness=metallic_roughness,
+                       uv_transforms=uv_transforms, emission=emission,
+                       occlusion=occlusion, color_srgb=tex is None or tex.srgb,
+                       emission_srgb=material.emissive_texture is None or material.emissive_texture.srgb, color_wrap=wrap_s, color_wrap_t=wrap_t if wrap_t != wrap_s else None, color_filter=filt)
 
 
 def material_parts(material) -> tuple[list[tuple[str, tuple]], tuple[str, ...], str]:
     """(chunks with the parameters each brings, features, blend) that the material's maps
     call for."""
     from bumpkit.techniques.ggsample09 import NORMAL_SCALE
-    from bumpkit.techniques.materials import GLOSS_PARAMETERS, THRESHOLD
+    from bumpkit.techniques.materials import BASE_COLOR_FACTOR, EMISSIVE_FACTOR, GLOSS_PARAMETERS, THRESHOLD
 
-    parts: list[tuple[str, tuple]] = [("chunks/albedo_map.frag.glsl", ())]
+    parts: list[tuple[str, tuple]] = [("chunks/albedo_map.frag.glsl", (BASE_COLOR_FACTOR,))]
     blend = "opaque"
     if material.alpha_mode == "MASK":
         parts.append(("chunks/alpha_cutout.frag.glsl", (THRESHOLD,)))
     elif material.alpha_mode == "BLEND":
         blend = "alpha"
-    features = []
+    features = ["MATERIAL_COLOR_FACTOR"]
     if material.lighting == "pbr":  # glTF metallic-roughness: one chunk for either core
-        parts.append(("chunks/gltf_material.frag.glsl", ()))
+        parts.append(("chunks/gltf_material.frag.glsl", (EMISSIVE_FACTOR,) if _glows(material) else ()))
         if material.occlusion_texture is not None:
             features.append("MATERIAL_OCCLUSION")
-        if material.emissive_texture is not None or any(material.emissive):
+        if _glows(material):
             features.append("MATERIAL_EMISSION")
     if material.unlit:
         features.append("MATERIAL_UNLIT")
@@ -213,8 +238,14 @@ def technique_on_material(technique: Technique, material) -> Technique:
     # before the debug outputs, which read the finished surface
     at = next((k for k, c in enumerate(technique.chunks) if "/debug_" in c), len(technique.chunks))
     chunks = (*technique.chunks[:at], *(c for c, _ in added), *technique.chunks[at:])
+    # the material's uniforms of every chunk drawn, the technique's own included (its
+    # albedo_map chunk reads base_color_factor), each once
     names = {p.name for p in technique.parameters}
-    parameters = technique.parameters + tuple(p for _, params in added for p in params if p.name not in names)
+    parameters = technique.parameters
+    for c, params in parts:
+        if c in chunks:
+            parameters += tuple(p for p in params if p.name not in names)
+            names |= {p.name for p in params}
     features = technique.features + tuple(f for f in own_features if f not in technique.features)
     blend = technique.blend
     if own_blend == "alpha" and blend == "opaque" and not technique.passes and not technique.samples:
@@ -230,10 +261,20 @@ def material_values_for(technique: Technique, material) -> dict:
 
 def material_params(material) -> dict:
     """The material's parameter values: its lighting core, and the Blinn-Phong or glTF
-    factors that are not maps."""
+    factors: those that are not maps, and the ones that multiply the maps
+    (``base_color_factor``: glTF baseColorFactor or MTL Kd with the coverage's constant
+    part; ``emissive_factor``: emissiveFactor x KHR_materials_emissive_strength)."""
+    from bumpkit.techniques.materials import EMISSIVE_FACTOR
+
     params = {"kspec": (*material.specular, 1.0), "kshi": float(min(max(material.shininess, 1.0), 1024.0)),
               "kdiff": (0.8, 0.8, 0.8, 1.0), "kamb": (0.35, 0.35, 0.35, 1.0), "light_eye": _LIGHT,
-              "lighting": material.lighting}
+              "lighting": material.lighting,
+              # clamped to the parameters' ranges, as texels holding them were
+              "base_color_factor": tuple(min(max(float(c), 0.0), 1.0)
+                                         for c in (*material.base_color[:3], coverage_factor(material)))}
+    if _glows(material):
+        params["emissive_factor"] = tuple(min(float(c) * float(material.emissive_strength), EMISSIVE_FACTOR.maximum)
+                                          for c in material.emissive)
     if material.lighting == "pbr":
         # the chunk derives K_spec per pixel (bumpkit.mesh.pbr's rule): the factor is 1
         params.update(kspec=(1.0, 1.0, 1.0, 1.0), metallic=float(material.metallic),

@@ -12,6 +12,12 @@ GLOSS_PARAMETERS = (
 )
 THRESHOLD = Parameter("alpha_threshold", 0.5, 0.0, 1.0, "cutout threshold: texels with alpha below it are discarded",
                       texture="color")
+BASE_COLOR_FACTOR = Parameter("base_color_factor", (1.0, 1.0, 1.0, 1.0), 0.0, 1.0,
+                              "a model material's base colour factor (glTF baseColorFactor, MTL Kd and d): times the colour map",
+                              components=4)
+EMISSIVE_FACTOR = Parameter("emissive_factor", (0.0, 0.0, 0.0), 0.0, 65504.0,
+                            "a glTF material's emissiveFactor x emissive strength: times the emission map "
+                            "(65504: the largest half float, the old texels' limit)", components=3)
 COVERAGE_MIPS = Parameter("coverage_mips", 1.0, 0.0, 1.0, "1: scale each mip level's alpha to keep the coverage (no thinning at distance)",
                           texture="color", uniform=False)
 

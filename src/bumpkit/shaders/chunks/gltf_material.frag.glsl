@@ -1,8 +1,9 @@
 // glTF's material inputs beyond the base colour (glTF 2.0 §3.9), for either lighting core:
 //   metallic = metallic x texel.b, roughness = roughness x texel.g   (unit 8; white without a texture)
 //   MATERIAL_OCCLUSION: occlusion = the texel (unit 11), 1 + strength (ao - 1) made at load time
-//   MATERIAL_EMISSION: emission = the texel (unit 12), factor x strength x texture made at load
-//     time (linear light, decoded, under the glTF core; as stored under the lecture's)
+//   MATERIAL_EMISSION: emission = emissive_factor x the texel (unit 12; the factor holds
+//     glTF's emissiveFactor x KHR_materials_emissive_strength; the texel is decoded to linear
+//     light by the sampler under the glTF core, read as stored under the lecture's)
 // The glTF core (common/pbr.glsl) reads metallic and roughness as they are and lets the
 // occlusion darken the environment's light. For the lecture's Blinn-Phong core they become
 // its terms by bumpkit.mesh.pbr's rule, per pixel (docs/lecture/01-lighting.md):
@@ -14,6 +15,10 @@
 #include "common/samplers.glsl"
 #include "common/texture_coordinates.glsl"
 
+#ifdef MATERIAL_EMISSION
+uniform vec3 emissive_factor;
+#endif
+
 void apply_gltf_material(inout Surface s, ShadingFrame f)
 {
     vec4 texel = texture(metallic_roughness_map, METALLIC_ROUGHNESS_UV(s.uv));
@@ -23,7 +28,7 @@ void apply_gltf_material(inout Surface s, ShadingFrame f)
     s.occlusion = texture(occlusion_map, OCCLUSION_UV(s.uv)).r;
 #endif
 #ifdef MATERIAL_EMISSION
-    s.emission = texture(emissive_map, EMISSIVE_UV(s.uv)).rgb;
+    s.emission = emissive_factor * texture(emissive_map, EMISSIVE_UV(s.uv)).rgb;
 #endif
 #ifndef LIGHTING_PBR
     float m = s.metallic;

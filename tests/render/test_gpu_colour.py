@@ -1,0 +1,83 @@
+"""Colour on the GPU (issue #25): a loaded model's 8-bit images stay uint8 from decode to
+upload (sRGB textures for the glTF core, no float copies in its SurfaceMaps), and the
+pictures are those of the numpy decode they replace (tests/data/renders, made before)."""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bumpkit.analysis.metrics import psnr
+from bumpkit.io import read_image
+from bumpkit.mesh.load import load_model
+from bumpkit.scenes.model_scene import model_scene
+
+DATA = Path(__file__).resolve().parents[1] / "data"
+CONFORMANCE = Path(os.environ.get("BUMPKIT_CONFORMANCE", DATA / "conformance"))
+RENDERS = DATA / "renders"
+MODELS = ("TextureCoordinateTest", "MultiUVTest")  # base colour factors x textures; emission on TEXCOORD_1
+pytestmark = pytest.mark.skipif(not all((CONFORMANCE / m).is_dir() for m in MODELS), reason="conformance models not present")
+SIZE = (160, 120)
+MIN_PSNR = 40.0
+
+
+def model_path(name: str) -> Path:
+    return CONFORMANCE / name / f"{name}.glb"
+
+
+@pytest.mark.parametrize("lighting", ["pbr", "blinn-phong"])
+@pytest.mark.parametrize("name", MODELS)
+def test_renders_keep_the_picture_of_the_numpy_decode(renderer, name, lighting):
+    """The default render (glTF core with the studio environment) and the lecture's core,
+    against the reference made with the colour decoded in numpy and factors baked into
+    texels: PSNR >= 40 dB over the RGB of every pixel."""
+    settings = (("lighting", lighting),) if lighting != "pbr" else ()
+    scene, technique, params = model_scene(model_path(name), aspect=SIZE[0] / SIZE[1], settings=settings)
+    renderer.resize(SIZE)
+    image = renderer.render(scene, technique, 0.0, params).astype(np.float32) / 255.0
+    suffix = "" if lighting == "pbr" else f"-{lighting}"
+    reference = read_image(RENDERS / f"{name}{suffix}.png")
+    assert psnr(image[..., :3], reference[..., :3]) >= MIN_PSNR
+
+
+def array_fields(maps) -> dict[str, np.ndarray]:
+    return {f.name: getattr(maps, f.name) for f in dataclasses.fields(maps)
+            if isinstance(getattr(maps, f.name), np.ndarray)}
+
+
+@pytest.mark.parametrize("name", MODELS)
+def test_a_loaded_models_maps_hold_its_8bit_images_as_they_are(renderer, name):
+    """Colour, emission and metallic-roughness maps are the file's uint8 samples (4 bytes a
+    texel at most, the texels as decoded, factors not in them); nothing else in the map set
+    is a float copy of a colour image; the colour texture made from it holds 8-bit texels
+    (test_color.py checks the sampler decodes them)."""
+    from bumpkit.gl.textures import texture_bytes
+
+    model = load_model(model_path(name))
+    scene, technique, params = model_scene(model_path(name), aspect=SIZE[0] / SIZE[1], model=model)
+    drawn = [(scene.maps, model.material_of(0))] + [
+        (extra.maps, model.material_of(k)) for k, extra in enumerate(scene.extras, start=1)]
+    checked = 0
+    for maps, material in drawn:
+        for field, ref in (("color", material.base_color_texture), ("emission", material.emissive_texture),
+                           ("metallic_roughness", material.metallic_roughness_texture)):
+            if ref is None:
+                continue
+            held = getattr(maps, field)
+            h, w = ref.image.shape[:2]
+            assert held.dtype == np.uint8 and held.nbytes <= h * w * 4, (field, held.dtype, held.nbytes)
+            np.testing.assert_array_equal(held[..., :3], ref.image[..., :3] if ref.image.shape[2] >= 3
+                                          else np.repeat(ref.image[..., :1], 3, axis=2))
+            checked += 1
+        floats = {k: a.nbytes for k, a in array_fields(maps).items() if a.dtype != np.uint8 and a.shape[:2] == maps.color.shape[:2]}
+        assert not set(floats) & {"color", "emission"}, floats
+    assert checked >= 2
+    renderer.resize(SIZE)
+    renderer.render(scene, technique, 0.0, params)
+    textures = renderer.scene_textures(scene)
+    colour = textures.get("color", linear=1)  # the glTF core's key (Technique.bind)
+    assert colour.dtype == "f1" and texture_bytes(colour) == scene.maps.color.nbytes  # not half floats
