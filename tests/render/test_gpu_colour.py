@@ -19,7 +19,8 @@ from bumpkit.scenes.model_scene import model_scene
 DATA = Path(__file__).resolve().parents[1] / "data"
 CONFORMANCE = Path(os.environ.get("BUMPKIT_CONFORMANCE", DATA / "conformance"))
 RENDERS = DATA / "renders"
-MODELS = ("TextureCoordinateTest", "MultiUVTest")  # base colour factors x textures; emission on TEXCOORD_1
+# base colour factors x textures; emission on TEXCOORD_1; a normal map (2048 x 2048 colour and normals)
+MODELS = ("TextureCoordinateTest", "MultiUVTest", "NormalTangentMirrorTest")
 pytestmark = pytest.mark.skipif(not all((CONFORMANCE / m).is_dir() for m in MODELS), reason="conformance models not present")
 SIZE = (160, 120)
 MIN_PSNR = 40.0
@@ -29,8 +30,7 @@ def model_path(name: str) -> Path:
     return CONFORMANCE / name / f"{name}.glb"
 
 
-@pytest.mark.parametrize("lighting", ["pbr", "blinn-phong"])
-@pytest.mark.parametrize("name", MODELS)
+@pytest.mark.parametrize(("name", "lighting"), [(m, "pbr") for m in MODELS] + [(m, "blinn-phong") for m in MODELS[:2]])
 def test_renders_keep_the_picture_of_the_numpy_decode(renderer, name, lighting):
     """The default render (glTF core with the studio environment) and the lecture's core,
     against the reference made with the colour decoded in numpy and factors baked into
@@ -51,9 +51,9 @@ def array_fields(maps) -> dict[str, np.ndarray]:
 
 @pytest.mark.parametrize("name", MODELS)
 def test_a_loaded_models_maps_hold_its_8bit_images_as_they_are(renderer, name):
-    """Colour, emission and metallic-roughness maps are the file's uint8 samples (4 bytes a
-    texel at most, the texels as decoded, factors not in them); nothing else in the map set
-    is a float copy of a colour image; the colour texture made from it holds 8-bit texels
+    """Colour, emission, metallic-roughness and normal maps are the file's uint8 samples (4
+    bytes a texel at most, the texels as decoded, factors not in them); nothing else in the
+    map set is a float copy of a colour image; the colour texture made from it holds 8-bit texels
     (test_color.py checks the sampler decodes them)."""
     from bumpkit.gl.textures import texture_bytes
 
@@ -64,7 +64,8 @@ def test_a_loaded_models_maps_hold_its_8bit_images_as_they_are(renderer, name):
     checked = 0
     for maps, material in drawn:
         for field, ref in (("color", material.base_color_texture), ("emission", material.emissive_texture),
-                           ("metallic_roughness", material.metallic_roughness_texture)):
+                           ("metallic_roughness", material.metallic_roughness_texture),
+                           ("normal", material.normal_texture)):
             if ref is None:
                 continue
             held = getattr(maps, field)
@@ -74,10 +75,24 @@ def test_a_loaded_models_maps_hold_its_8bit_images_as_they_are(renderer, name):
                                           else np.repeat(ref.image[..., :1], 3, axis=2))
             checked += 1
         floats = {k: a.nbytes for k, a in array_fields(maps).items() if a.dtype != np.uint8 and a.shape[:2] == maps.color.shape[:2]}
-        assert not set(floats) & {"color", "emission"}, floats
+        assert not set(floats) & {"color", "emission", "normal"}, floats
     assert checked >= 2
     renderer.resize(SIZE)
     renderer.render(scene, technique, 0.0, params)
     textures = renderer.scene_textures(scene)
     colour = textures.get("color", linear=1)  # the glTF core's key (Technique.bind)
     assert colour.dtype == "f1" and texture_bytes(colour) == scene.maps.color.nbytes  # not half floats
+
+
+def test_an_8bit_normal_map_reads_alike_in_every_normal_format(renderer):
+    """The uint8 normal texels are uploaded as they are for rgba8 and decoded
+    (decode_unorm8: 2 k / 255 - 1) for the float formats: the same normals, so the same
+    picture within rounding."""
+    scene, technique, params = model_scene(model_path("NormalTangentMirrorTest"), aspect=SIZE[0] / SIZE[1])
+    assert scene.maps.normal.dtype == np.uint8
+    renderer.resize(SIZE)
+    pictures = {fmt: renderer.render(dataclasses.replace(scene, normal_format=fmt), technique, 0.0, params)
+                for fmt in ("rgba8", "rgba16f", "rgba32f")}
+    reference = pictures["rgba8"][..., :3].astype(np.float32) / 255.0
+    for fmt in ("rgba16f", "rgba32f"):
+        assert psnr(pictures[fmt][..., :3].astype(np.float32) / 255.0, reference) >= 50.0, fmt

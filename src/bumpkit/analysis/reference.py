@@ -44,10 +44,13 @@ def normal_texels(scene, kind: str = "up") -> np.ndarray:
     the scene's own, or the ``kind`` made from its heights (:func:`bumpkit.maps.material_normal_map`)."""
     from bumpkit.maps import encode_unorm8, material_normal_map
 
+    from bumpkit.render.scene_textures import signed_normals
+
     normal = scene.maps.normal if scene.maps.normal is not None else material_normal_map(scene.maps.height, nz=scene.nz, kind=kind)
     if scene.normal_format == "rgba8":
-        return encode_unorm8(normal).astype(np.float64) / 255.0
-    return np.asarray(normal, np.float64)
+        texels = normal if normal.dtype == np.uint8 else encode_unorm8(normal)
+        return texels.astype(np.float64) / 255.0
+    return np.asarray(signed_normals(normal), np.float64)
 
 
 def shade(scene, view: PlaneView, uv: np.ndarray, light: np.ndarray, uniforms: dict, *, normal_y: str = "up") -> np.ndarray:

@@ -26,8 +26,8 @@ class SurfaceMaps:
     """The maps a scene is textured with; row 0 = top of the image.
 
     Arrays are float32, except where a loaded model's 8-bit image is kept as its uint8
-    samples (``color``, ``emission``, ``metallic_roughness``: 0..255 for 0..1), uploaded
-    as they are. Colour and emission maps hold sRGB-encoded values: the glTF core reads
+    samples (``color``, ``emission``, ``metallic_roughness``: 0..255 for 0..1; ``normal``:
+    its RGBA8 texels), uploaded as they are. Colour and emission maps hold sRGB-encoded values: the glTF core reads
     them decoded (render/scene_textures.py's colour rule), the lecture's core as stored.
 
     ``color`` and ``height`` are always there (ggsample09's two); the others are optional
@@ -42,7 +42,9 @@ class SurfaceMaps:
     specular: np.ndarray | None = None  # (H, W, 4) K_spec colour map
     gloss: np.ndarray | None = None     # (H, W) gloss in [0, 1], mapped to K_shi
     decal: np.ndarray | None = None     # (H, W, 4) decal colour + alpha
-    normal: np.ndarray | None = None    # (H, W, 4) signed normal + height, instead of one made from ``height``
+    # (H, W, 4) signed normal + height, instead of one made from ``height``; or uint8, the
+    # texels 0.5 n + 0.5 and height of an 8-bit file (bumpkit.maps.decode_unorm8 reads them)
+    normal: np.ndarray | None = None
     metallic_roughness: np.ndarray | None = None  # (H, W, 4) glTF's: G roughness, B metallic (times the factors)
     # per sampler ("color", "normal", ...): (2, 3, 3) float32, the matrices taking (uv0, 1)
     # and (uv1, 1) to the coordinate sampled, summed (glTF texCoord and

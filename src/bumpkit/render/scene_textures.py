@@ -35,6 +35,14 @@ from bumpkit.maps import material_normal_map
 from bumpkit.mesh.model import unit_floats
 
 
+def signed_normals(normal: np.ndarray) -> np.ndarray:
+    """A map set's normal map as signed normal + height: uint8 texels decoded
+    (:func:`~bumpkit.maps.decode_unorm8`), float ones as they are."""
+    from bumpkit.maps import decode_unorm8
+
+    return decode_unorm8(normal) if normal.dtype == np.uint8 else normal
+
+
 class SceneTextures:
     def __init__(self, ctx, maps, *, nz: float, normal_format: str):
         self.ctx = ctx
@@ -55,11 +63,11 @@ class SceneTextures:
         return sum(self._bytes.values())
 
     def normal_map(self, kind: str = "up") -> np.ndarray:
-        """Signed normal + height (H, W, 4): the given one, else the one of this ``kind``
-        made from the height (``up`` or ``ggsample09``, see :func:`material_normal_map`).
-        Not kept: the texture made from it is."""
+        """Signed normal + height (H, W, 4): the given one (uint8 texels decoded), else the
+        one of this ``kind`` made from the height (``up`` or ``ggsample09``, see
+        :func:`material_normal_map`). Not kept: the texture made from it is."""
         if self.maps.normal is not None:
-            return self.maps.normal
+            return signed_normals(self.maps.normal)
         return material_normal_map(self.maps.height, nz=self.nz, kind=kind)
 
     def get(self, name: str, **options):
@@ -90,6 +98,8 @@ class SceneTextures:
                 from bumpkit.maps.ggsample09_unorm8 import ggsample09_normal_map_unorm8
 
                 return normal_texture(ctx, ggsample09_normal_map_unorm8(maps.height, nz=self.nz), "rgba8")
+            if maps.normal is not None and maps.normal.dtype == np.uint8 and self.normal_format == "rgba8":
+                return normal_texture(ctx, maps.normal, "rgba8")  # the texels as they are
             return normal_texture(ctx, self.normal_map(kind), self.normal_format)
         if name == "specular_map":
             spec = maps.specular if maps.specular is not None else np.ones((1, 1, 4), np.float32)
@@ -143,7 +153,7 @@ class SceneTextures:
         smaller than 2 x 2 (a model without one) is flat: zero offsets."""
         maps = self.maps
         if maps.normal is not None:
-            n = maps.normal
+            n = signed_normals(maps.normal)
             return (n[..., :2] / np.maximum(n[..., 2:3], 1e-3)).astype(np.float32)
         if min(maps.height.shape[:2]) < 2:
             return np.zeros((1, 1, 2), np.float32)

@@ -124,12 +124,15 @@ def material_maps(material) -> SurfaceMaps:
     normal = None
     if material.normal_texture is not None:
         image = material.normal_texture.image
-        # filled in place: no full-size temporaries beside the result
-        normal = np.zeros(image.shape[:2] + (4,), np.float32)
-        rgb = normal[..., :3]
-        rgb[...] = image[..., :3]
-        rgb *= np.float32(2.0 / 255.0 if image.dtype == np.uint8 else 2.0)
-        rgb -= np.float32(1.0)
+        if image.dtype == np.uint8:  # the texels as stored, 0.5 n + 0.5, height 0: the rgba8 texture's
+            normal = np.zeros(image.shape[:2] + (4,), np.uint8)
+            normal[..., :3] = image[..., :3]
+        else:  # signed, filled in place: no full-size temporaries beside the result
+            normal = np.zeros(image.shape[:2] + (4,), np.float32)
+            rgb = normal[..., :3]
+            rgb[...] = image[..., :3]
+            rgb *= np.float32(2.0)
+            rgb -= np.float32(1.0)
     specular = None
     if material.specular_texture is not None:
         image = material.specular_texture.image
