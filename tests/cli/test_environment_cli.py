@@ -67,7 +67,7 @@ def test_background_env_is_opaque_and_color_is_not(capsys, tmp_path):
 
 
 @pytest.mark.parametrize("args, message", [
-    (("--environment", "missing.hdr"), "no such file"),
+    (("--environment", "missing.hdr"), "missing.hdr: environment file not found"),
     (("--environment", "flat.png"), "must be an equirectangular .hdr or .exr"),
     (("--environment", "none", "--background", "env"), "--background env needs an environment"),
 ])

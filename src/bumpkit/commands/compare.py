@@ -7,7 +7,7 @@ from pathlib import Path
 
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.commands.scene_options import (
-    add_map_options, build_request, check_inputs, input_paths, parse_setting, scene_request,
+    add_scene_options, build_request, check_inputs, input_paths, parse_setting, scene_request,
 )
 from bumpkit.io.output_names import add_output_option
 
@@ -28,7 +28,7 @@ def register(sub) -> None:
     add_output_option(p, "-o", "--output", kinds=("picture",), default=None, metavar="OUT",
                    help="output picture: .png, .jpg/.jpeg, .webp or .tif/.tiff (default: compare-A-B.png)")
     add_force_option(p)
-    add_map_options(p)
+    add_scene_options(p, "compare")
     p.set_defaults(run=run)
 
 

@@ -19,7 +19,7 @@ from bumpkit.commands.outputs import check_outputs
 from bumpkit.commands.progress import progress_bar
 from bumpkit.commands.turntable import turntable_frames
 from bumpkit.commands.scene_options import (
-    add_map_options, build_request, check_inputs, input_paths, scene_request,
+    add_scene_options, build_request, check_inputs, input_paths, scene_request,
 )
 from bumpkit.io.folders import prepare_output_folder
 from bumpkit.io.output_names import add_output_option
@@ -47,7 +47,7 @@ def register(sub) -> None:
                    help=f"animation length (default {FILE_SECONDS:g}: one cycle)")
     p.add_argument("--view", action=argparse.BooleanOptionalAction, default=None,
                    help="open the interactive viewer (default: when a display is there, the output is a terminal and CI is unset)")
-    add_map_options(p)
+    add_scene_options(p, "demo")
     p.set_defaults(run=run)
 
 

@@ -7,7 +7,7 @@ import argparse
 from dataclasses import replace
 from pathlib import Path
 
-from bumpkit.io.output_names import add_output_option, path_argument
+from bumpkit.io.output_names import add_output_option
 
 
 HELP = "what a technique computes at one pixel: tangent frame, lighting terms, the march (figures, JSON)"
@@ -25,8 +25,8 @@ def parse_pixel(text: str) -> tuple[int, int]:
 
 
 def register(sub) -> None:
-    from bumpkit.cli import non_negative_time, parse_size
-    from bumpkit.commands.scene_options import add_map_options, parse_setting
+    from bumpkit.cli import parse_size
+    from bumpkit.commands.scene_options import add_scene_options
 
     p = sub.add_parser("explain", help=HELP,
                        description="Draw a technique's frame, then its own shader with output=explain, and write what "
@@ -42,21 +42,11 @@ def register(sub) -> None:
     p.add_argument("--pixel", type=parse_pixel, required=True, metavar="X,Y",
                    help="the pixel, x from the left and y from the top of the frame (as in the written PNG)")
     add_output_option(p, "-o", "--output", kinds=("folder",), required=True, metavar="DIR", help="folder for the explanation's files")
-    group = p.add_argument_group("scene")
-    group.add_argument("--preset", default=None, help="the preset whose material, stage and parameters are used "
-                                                      "(default: the technique's own first preset, else its family's)")
-    group.add_argument("--set", "--param", dest="settings", type=parse_setting, action="append", default=[],
-                       metavar="NAME=VALUE", help="set a parameter (repeatable), as for bumpkit render")
-    group.add_argument("--scene", type=path_argument, default=None, metavar="FILE.toml",
-                       help="a scene file: preset, material, mesh, and a [params] table (options given here win)")
-    when = p.add_mutually_exclusive_group()
-    when.add_argument("--time", type=non_negative_time, default=None, metavar="T", help="ggsample09's t (default: the preset's)")
-    when.add_argument("--seconds", type=non_negative_time, default=None, help="the time in seconds instead")
+    add_scene_options(p, "explain", default_preset=None)  # the technique's own preset: default_preset()
     p.add_argument("--size", type=parse_size, default=(640, 480), metavar="WxH", help="frame size (default 640x480)")
     p.add_argument("--no-heat-maps", dest="heat_maps", action="store_false",
                    help="skip the per-frame heat maps (the fetch count and the ray trace of every pixel)")
-    add_map_options(p)
-    p.set_defaults(run=run, default_preset=None)
+    p.set_defaults(run=run)
 
 
 def default_preset(technique: str) -> str:
@@ -119,7 +109,7 @@ def run(args: argparse.Namespace) -> int:
     req = _scene_request(args, technique)
     check_pixel(args.pixel, args.size)
     check_inputs(args)
-    protect = input_paths(args) + ([args.scene] if args.scene is not None else [])
+    protect = input_paths(args) + ([args.scene_file] if args.scene_file is not None else [])
     own = [args.output / name for name in (JSON_FILE, FRAME_FILE, SHADING_FILE, MARCH_FILE, *FILES.values())]
     check_outputs(own=own, protect=protect)
     with Renderer(size=args.size) as renderer:  # early: no OpenGL should fail before any work

@@ -1,6 +1,7 @@
-"""Options on how a scene is lit and seen (render, view): shorthands for the shared
-catalogue choices (``--lighting`` is ``--set lighting=...``), the environment and
-background, and the camera (``--view``, ``--distance``, ``--fov``, ``--camera``).
+"""Options on how a scene is lit (render, view): shorthands for the shared catalogue
+choices (``--lighting`` is ``--set lighting=...``), and the warnings about what a picture
+shows. The environment, background and camera options are scene options
+(:mod:`bumpkit.scenes.options`).
 
 A shorthand appends a ``(NAME, VALUE)`` pair to ``args.settings`` where it stands among
 the ``--set`` options, so it takes part in the usual rules: checked against the catalogue,
@@ -22,54 +23,16 @@ class _SettingShorthand(argparse.Action):
         namespace.settings = settings
 
 
-def add_look_options(parser: argparse.ArgumentParser, *, camera: bool = True) -> None:
-    """The lighting, environment and (``camera``) camera options; the viewer has its own camera."""
+def add_look_options(parser: argparse.ArgumentParser) -> None:
+    """``--lighting``, a shorthand for ``--set lighting=...`` (the environment, background
+    and camera are scene options: :mod:`bumpkit.scenes.options`)."""
     from bumpkit.techniques.lighting import LIGHTING
 
-    add_scene_look_options(parser)
-    if camera:
-        add_camera_options(parser)
     group = parser.add_argument_group("lighting")
     group.add_argument("--lighting", dest="lighting", choices=list(LIGHTING.options), action=_SettingShorthand,
                        default=argparse.SUPPRESS,
                        help="the lighting core: blinn-phong (the lecture's; presets' default) or pbr (glTF 2.0's BRDF; "
                             "glTF models' default); the same as --set lighting=...")
-
-
-def add_scene_look_options(parser: argparse.ArgumentParser) -> None:
-    """``--environment`` and ``--background``: what the glTF core's image-based light is
-    and what shows behind the scene (properties of the scene, not of a technique)."""
-    from bumpkit.validation import BACKGROUNDS
-
-    group = parser.add_argument_group("environment")
-    group.add_argument("--environment", default=None, metavar="FILE|default|none",
-                       help="the pbr core's image-based light: an equirectangular .hdr or .exr file, default (the "
-                            "built-in studio) or none (the directional light only)")
-    group.add_argument("--background", choices=tuple(BACKGROUNDS), default=None,
-                       help="behind the scene: color (the clear colour, alpha 0; default) or env (the environment, opaque)")
-
-
-def _checked(check, name: str):
-    from bumpkit.cli import option_type
-
-    return option_type(check, name)
-
-
-def add_camera_options(parser: argparse.ArgumentParser) -> None:
-    """``--view``, ``--distance``, ``--fov``, ``--camera``: checked as a scene file's keys
-    of the same names are (:mod:`bumpkit.validation`)."""
-    from bumpkit import validation
-
-    parser.set_defaults(camera_options=True)
-    group = parser.add_argument_group("camera")
-    group.add_argument("--view", type=_checked(validation.view, "view"), default=None, metavar="AZIMUTH,ELEVATION",
-                       help="orbit view in degrees: azimuth 0 from the front (+z), 90 from the right (+x); elevation 90 "
-                            "from above (models: default 30,20, or the file's first camera)")
-    group.add_argument("--distance", type=_checked(validation.distance, "distance"), default=None,
-                       help="camera distance from the model's centre (default: the nearest that shows all of it)")
-    group.add_argument("--fov", type=_checked(validation.field_of_view, "field of view"), default=None, metavar="DEGREES",
-                       help="vertical field of view (default about 28.6, ggsample09's 0.5 rad)")
-    group.add_argument("--camera", type=int, default=None, metavar="N", help="the model file's camera N (0 = the first)")
 
 
 def warn_if_empty(image, scene, path) -> None:

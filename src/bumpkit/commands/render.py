@@ -9,22 +9,18 @@ from bumpkit.commands.look_options import add_look_options, warn_if_empty, warn_
 from bumpkit.commands.option_rules import excludes, needs
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.commands.scene_options import (
-    add_external_files_option, add_map_options, add_technique_options, build_request, check_inputs, print_listing,
-    scene_request, warn_missing_alpha, warn_y_convention,
+    add_scene_options, build_request, check_inputs, print_listing, scene_request, warn_missing_alpha,
+    warn_y_convention,
 )
 from bumpkit.io.output_names import add_output_option
 
 
 def register(sub) -> None:
-    from bumpkit.cli import frame_rate, non_negative_seconds, non_negative_time, parse_size
+    from bumpkit.cli import frame_rate, parse_size
 
     p = sub.add_parser("render", help="render one frame of a preset to a picture (or an animation)",
                        description="Render one frame of a preset (default ggsample09-bump) to a picture (PNG, WebP and TIFF keep alpha; the background is the clear colour (1, 1, 1, 0)), or with --animate one animation cycle to MP4 or GIF.")
-    add_technique_options(p)
-    when = p.add_mutually_exclusive_group()
-    when.add_argument("--time", type=non_negative_time, default=None, metavar="T",
-                      help="ggsample09's t: the fraction of the 5 s cycle, two turns per cycle (0.5 = one full turn, same picture as 0; default: the preset's)")
-    when.add_argument("--seconds", type=non_negative_seconds, default=None, help="the time in seconds instead (t = fmod(seconds, 5) / 5)")
+    add_scene_options(p, "render")
     p.add_argument("--size", type=parse_size, default=(640, 480), metavar="WxH", help="frame size (default 640x480)")
     add_output_option(p, "-o", "--output", kinds=("picture",), default=None, metavar="OUT",
                    help="output picture, format by extension: .png, .jpg/.jpeg (over the clear colour), .webp, .tif/.tiff "
@@ -36,8 +32,6 @@ def register(sub) -> None:
         excludes(p, option, "--animate", "the animation is the output" if option == "-o"
                  else "an animation shows the whole cycle from 0")
     add_force_option(p)
-    add_map_options(p)
-    add_external_files_option(p)
     add_look_options(p)
     p.set_defaults(run=run)
 

@@ -1,11 +1,11 @@
 """Options shared by the commands that draw a scene (render, compare, demo, view, explain):
 argparse's side of :mod:`bumpkit.scenes`, which assembles the scene.
 
-A picture is chosen by a preset (technique + built-in material + stage + parameters),
-which ``--technique``, ``--material``, ``--mesh``, ``--color`` / ``--height`` and
-``--set NAME=VALUE`` override piece by piece; :func:`scene_request` hands the options to
-:func:`bumpkit.scenes.request` as keywords, and a parameter value it refuses becomes a usage
-error (exit status 2).
+The options are made from the scene options' declaration
+(:data:`bumpkit.scenes.options.SCENE_OPTIONS`: flag, check, help, the commands that take
+each): :func:`add_scene_options` adds a command's, :func:`scene_request` hands them to
+:func:`bumpkit.scenes.request` as keywords, and a parameter value it refuses becomes a
+usage error (exit status 2).
 """
 
 from __future__ import annotations
@@ -15,8 +15,6 @@ import contextlib
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from bumpkit.io.output_names import path_argument
-from bumpkit.validation import DEFAULT_NZ, MODEL_SUFFIXES, NORMAL_FORMATS
 
 
 if TYPE_CHECKING:  # the CLI's parser must not import numpy: scenes are built in run()
@@ -31,55 +29,58 @@ def parse_setting(text: str) -> tuple[str, str]:
     return name.strip(), value.strip()
 
 
-def mesh_option(text: str, *, primitives: bool = False) -> str:
-    """``--mesh``: a built-in stage, a model file (by suffix), or with ``primitives`` a
-    ``primitive:NAME`` (the viewer's); the file itself is checked when it is read."""
-    from bumpkit.scenes.choices import mesh_name
-
-    return mesh_name(text, primitives=primitives)
+DEFAULT_PRESET = "ggsample09-bump"
+"""A command's preset when neither the command line nor a scene file names one (the
+library's :data:`bumpkit.scenes.DEFAULT_PRESET`; here so that the parser imports no scene)."""
 
 
-def add_map_options(parser: argparse.ArgumentParser, *, primitives: bool = False) -> None:
-    from bumpkit.cli import material_name, normal_format, nz_value, option_type
-    from bumpkit.scenes.names import MATERIAL_NAMES, STAGE_NAMES
+def _option_type(option, primitives: bool):
+    """argparse's ``type`` for a scene option: its check (a refused value is argparse's
+    usage error, with the check's words)."""
+    from bumpkit.cli import option_type
 
-    parser.set_defaults(mesh_primitives=primitives)
-    group = parser.add_argument_group("maps and mesh")
-    group.add_argument("--color", type=path_argument, metavar="IMG", help="colour map (PNG/TGA/JPEG) instead of the material's")
-    group.add_argument("--height", type=path_argument, metavar="IMG",
-                       help="height map instead of the material's; a colour image is read as its luminance (Rec. 709) unless R = G = B")
-    group.add_argument("--normal", type=path_argument, metavar="IMG",
-                       help="tangent-space normal map (0.5 n + 0.5, +Y up) instead of the one made from the height map")
-    group.add_argument("--material", type=material_name, default=None, metavar="NAME", help=f"built-in maps: {', '.join(MATERIAL_NAMES)} (on a model file: its first mesh's colour, height and normal maps)")
-    group.add_argument("--mesh", type=option_type(lambda text: mesh_option(text, primitives=primitives), "mesh"),
-                       default=None, metavar="STAGE|FILE",
-                       help=f"built-in stage ({', '.join(STAGE_NAMES)}) or a model file ({', '.join(MODEL_SUFFIXES)}) framed by the camera")
-    group.add_argument("--nz", type=nz_value, default=None,
-                       help=f"z share of the normal made from the height map (default {DEFAULT_NZ:g}, as ggsample09)")
-    group.add_argument("--normal-format", type=normal_format, default=None, metavar="|".join(NORMAL_FORMATS),
-                       help="internal format of the normal map texture (default: the preset's, rgba8)")
+    if option.kind == "settings":
+        return parse_setting  # NAME=VALUE text; the pairs are checked by the option in the request
+    return option_type(lambda text: option.parse(text, primitives=primitives), option.name)
+
+
+def add_scene_option(parser, option, *, primitives: bool = False) -> argparse.Action:
+    """One scene option (:class:`~bumpkit.scenes.options.SceneOption`) as argparse's."""
+    if option.kind == "flag":
+        return parser.add_argument(*option.all_flags, dest=option.argument, action="store_true", help=option.help)
+    extra = {"action": "append", "default": []} if option.kind == "settings" else {"default": None}
+    return parser.add_argument(*option.all_flags, dest=option.argument, type=_option_type(option, primitives),
+                               metavar=option.metavar, help=option.help, **extra)
+
+
+def add_scene_options(parser: argparse.ArgumentParser, command: str, *, primitives: bool = False,
+                      default_preset: str | None = DEFAULT_PRESET) -> None:
+    """The scene options ``bumpkit COMMAND`` takes (:func:`bumpkit.scenes.options.options_of`),
+    by group; ``primitives``: ``--mesh`` takes ``primitive:NAME`` (the viewer's);
+    ``default_preset``: the preset when none is named (None: the command says later)."""
+    from bumpkit.scenes.options import GROUPS, options_of
+
+    taken = options_of(command)
+    parser.set_defaults(scene_options=tuple(o.name for o in taken), mesh_primitives=primitives,
+                        default_preset=default_preset)
+    for title in GROUPS:
+        members = [o for o in taken if o.group == title]
+        if not members:
+            continue
+        group = parser.add_mutually_exclusive_group() if members[0].exclusive else parser.add_argument_group(title)
+        for option in members:
+            add_scene_option(group, option, primitives=primitives)
+        if title == "technique" and any(o.name == "technique" for o in members):
+            group.add_argument("--list-presets", action="store_true", help="list the presets and exit")
+            group.add_argument("--list-techniques", action="store_true",
+                               help="list the techniques with their lecture sections and exit")
 
 
 def add_external_files_option(parser: argparse.ArgumentParser) -> None:
-    """``--allow-external-files``, for the commands that load model files."""
-    parser.add_argument("--allow-external-files", action="store_true",
-                        help="let a model read buffers, textures and material libraries outside its own folder "
-                             "(../ paths, absolute paths, links pointing out); refused by default")
+    """``--allow-external-files`` alone, for a command that loads model files but draws no scene."""
+    from bumpkit.scenes.options import OPTIONS
 
-
-def add_technique_options(parser: argparse.ArgumentParser, *, default_preset: str = "ggsample09-bump") -> None:
-    from bumpkit.cli import preset_name, technique_name
-
-    parser.set_defaults(default_preset=default_preset)
-    group = parser.add_argument_group("technique")
-    group.add_argument("--preset", type=preset_name, default=default_preset, help=f"preset name (default {default_preset}; see --list-presets)")
-    group.add_argument("--technique", type=technique_name, default=None, help="technique instead of the preset's (see --list-techniques)")
-    group.add_argument("--set", "--param", dest="settings", type=parse_setting, action="append", default=[], metavar="NAME=VALUE",
-                       help="set a parameter (repeatable); vectors as comma lists, e.g. --set light_eye=0,0,1")
-    group.add_argument("--scene", type=path_argument, default=None, metavar="FILE.toml",
-                       help="a scene file: preset, technique, material, mesh, and a [params] table (options given here win)")
-    group.add_argument("--list-presets", action="store_true", help="list the presets and exit")
-    group.add_argument("--list-techniques", action="store_true", help="list the techniques with their lecture sections and exit")
+    add_scene_option(parser, OPTIONS["allow_external_files"])
 
 
 def print_listing(args) -> bool:
@@ -122,40 +123,21 @@ def usage_errors():
         raise UsageError(str(err)) from None
 
 
-def camera_choices(args) -> dict:
-    """The camera options (``--view``, ``--distance``, ``--fov``, ``--camera``) of a command
-    that has them (:func:`~bumpkit.commands.look_options.add_camera_options`)."""
-    if not getattr(args, "camera_options", False):
-        return {}
-    return {"view": args.view, "distance": args.distance, "fov": args.fov, "camera": args.camera}
-
-
 def scene_request(args, *, stage_command: str | None = None, **overrides) -> SceneRequest:
-    """:func:`bumpkit.scenes.request` with the command's options; ``overrides`` replace
-    single keywords (compare's sides, demo's fixed scene). The preset is the scene file's
-    when the command line left it at the command's default. ``stage_command``: the
-    command draws on the built-in stages only (:func:`stage_only`), checked first."""
+    """:func:`bumpkit.scenes.request` with the command's scene options
+    (:func:`add_scene_options`); ``overrides`` replace single keywords (compare's sides,
+    demo's fixed scene). ``stage_command``: the command draws on the built-in stages only
+    (:func:`stage_only`), checked first."""
     from bumpkit.scenes import request
+    from bumpkit.scenes.options import OPTIONS
 
     if stage_command is not None and getattr(args, "mesh", None) is not None:
         _refuse_non_stage(str(args.mesh), stage_command)
-
-    default = getattr(args, "default_preset", None)
-    given = getattr(args, "preset", None)
-    choices = {
-        "preset": given if given != default else None, "technique": getattr(args, "technique", None),
-        "material": getattr(args, "material", None), "mesh": getattr(args, "mesh", None), "color": args.color,
-        "height": args.height, "normal": getattr(args, "normal", None), "nz": getattr(args, "nz", None),
-        "normal_format": getattr(args, "normal_format", None), "params": list(getattr(args, "settings", [])),
-        "scene_file": getattr(args, "scene", None), "time": getattr(args, "time", None),
-        "seconds": getattr(args, "seconds", None), "environment": getattr(args, "environment", None),
-        "background": getattr(args, "background", None),
-        "allow_external_files": getattr(args, "allow_external_files", False),
-        "primitives": getattr(args, "mesh_primitives", False), **camera_choices(args),
-    }
-    if default is not None:
-        choices["default_preset"] = default
+    choices = {name: getattr(args, OPTIONS[name].argument) for name in getattr(args, "scene_options", ())}
     choices.update(overrides)
+    if args.default_preset is not None:
+        choices.setdefault("default_preset", args.default_preset)
+    choices.setdefault("primitives", args.mesh_primitives)
     with usage_errors():
         return request(**choices)
 

@@ -17,25 +17,20 @@ from pathlib import Path
 from bumpkit.commands.look_options import add_look_options
 from bumpkit.commands.outputs import add_force_option, check_outputs
 from bumpkit.commands.scene_options import (
-    add_external_files_option, add_map_options, add_technique_options, check_inputs, input_paths, print_listing,
-    scene_request,
+    add_scene_options, check_inputs, input_paths, print_listing, scene_request,
 )
 from bumpkit.io.output_names import add_output_option, path_argument
 
 
 def register(sub) -> None:
-    from bumpkit.cli import non_negative_seconds, non_negative_time, parse_size, technique_name
+    from bumpkit.cli import parse_size, technique_name
 
     p = sub.add_parser(
         "view", help="open the interactive viewer: every technique live, split-view compare, hot-reloaded shaders",
         description="Open a window with the scene and a panel: technique and parameters from the catalogue, maps, mesh, "
                     "light, animation, camera (drag to orbit, right-drag to pan, wheel to zoom), split view with a "
                     "draggable divider, shader hot reload and screenshots (F12). Esc closes it.")
-    add_technique_options(p)
-    when = p.add_mutually_exclusive_group()
-    when.add_argument("--time", type=non_negative_time, default=None, metavar="T",
-                      help="start at ggsample09's t, the fraction of the 5 s cycle (default: the preset's)")
-    when.add_argument("--seconds", type=non_negative_seconds, default=None, help="start at this time in seconds instead")
+    add_scene_options(p, "view", primitives=True)  # the viewer orbits with the mouse: no camera options
     p.add_argument("--size", type=parse_size, default=(640, 480), metavar="WxH",
                    help="size of the 3D view (default 640x480; the window adds the panel beside it)")
     p.add_argument("--paused", action="store_true", help="start with the animation paused")
@@ -50,9 +45,7 @@ def register(sub) -> None:
     p.add_argument("--script", type=path_argument, default=None, metavar="FILE",
                    help="run the viewer from a command file (see bumpkit.viewer.script): for tests and recordings")
     add_force_option(p, "let the script's screenshot and save-state files replace files that exist already")
-    add_map_options(p, primitives=True)
-    add_external_files_option(p)
-    add_look_options(p, camera=False)  # the viewer orbits with the mouse
+    add_look_options(p)
     p.epilog = ("--mesh also takes primitive:NAME (a bumpkit.mesh primitive) or a .gltf/.glb/.obj file. "
                 "Keys (bumpkit.viewer.view_input): Esc quit, F12 screenshot (Shift: the view only), Space play/pause, "
                 "V split view, R reset camera, H hide the panel. Drop image or model files on the window to load them.")

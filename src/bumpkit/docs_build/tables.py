@@ -1,7 +1,7 @@
 """The conventions page's tables, written from the tables the code runs on
 (:mod:`bumpkit.docs_build.markers`): what every output option writes
 (:mod:`bumpkit.io.output_names`), how every map file is read (:mod:`bumpkit.io.map_files`),
-and where a scene choice or an option applies (:mod:`bumpkit.scenes.applies`,
+every scene option's ways in (:mod:`bumpkit.scenes.options`), and where a scene choice or an option applies (:mod:`bumpkit.scenes.applies`,
 :mod:`bumpkit.commands.option_rules`)."""
 
 from __future__ import annotations
@@ -43,6 +43,19 @@ def map_input_table() -> str:
     return "\n".join(rows)
 
 
+def scene_options_table() -> str:
+    """option | scene file | keyword | viewer | commands: every scene option, from its declaration."""
+    from bumpkit.scenes.options import SCENE_OPTIONS
+
+    rows = ["| option | scene file | `bumpkit.scenes` keyword | viewer (`--script`) | commands |", "|---|---|---|---|---|"]
+    for o in SCENE_OPTIONS:
+        key = ("`[params]`" if o.kind == "settings" else f"`{o.name}`") if o.toml else "-"
+        viewer = f"`{o.viewer.command}`" if o.viewer is not None else "-"
+        rows.append(f"| {', '.join(f'`{flag}`' for flag in o.all_flags)} | {key} | `{o.name}` | {viewer} | "
+                    f"{', '.join(o.commands)} |")
+    return "\n".join(rows)
+
+
 def rules_table() -> str:
     """Scene choices and options that apply only somewhere, and where."""
     from bumpkit.commands.option_rules import rules_of
@@ -61,7 +74,7 @@ def rules_table() -> str:
 
 
 BLOCKS: dict[str, Callable[[], str]] = {"output-names": output_table, "map-inputs": map_input_table,
-                                        "option-rules": rules_table}
+                                        "scene-options": scene_options_table, "option-rules": rules_table}
 """Each generated part of the page, by name, and what writes it."""
 
 

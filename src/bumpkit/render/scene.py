@@ -18,7 +18,6 @@ from bumpkit.validation import NORMAL_FORMATS  # noqa: F401 - the formats a Scen
 
 TWO_TURNS = 12.56637
 """ggsample09's angle for two turns (``12.56637f``, its literal for 4π, not ``4 · 3.141593``)."""
-BACKGROUNDS = ("color", "environment")
 
 
 @dataclass(frozen=True)
@@ -103,8 +102,8 @@ class Scene:
 
     def __post_init__(self):
         check_scene(self)
-        if self.background not in BACKGROUNDS:
-            raise InputError(f"background {self.background!r}: choose from {', '.join(BACKGROUNDS)}")
+        if self.background not in validation.BACKGROUNDS.values():  # the Scene's own words
+            raise InputError(f"background {self.background!r}: choose from {', '.join(validation.BACKGROUNDS.values())}")
 
     def phase_at(self, seconds: float) -> float:
         """ggsample09's ``t = fmod(seconds, 5) / 5`` in [0, 1); ``seconds`` finite, >= 0."""

@@ -9,14 +9,15 @@ wherever it comes from.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+import inspect
+from dataclasses import dataclass, field, make_dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from bumpkit import validation
 from bumpkit.errors import InputError
-from bumpkit.scenes import choices
-from bumpkit.scenes.settings import ParameterError, Settings, setting_pairs
+from bumpkit.scenes import choices, options
+from bumpkit.scenes.settings import ParameterError
 
 if TYPE_CHECKING:
     from bumpkit.render.scene import Scene
@@ -58,31 +59,28 @@ class Built:
         return renderer.render(self.scene, self.binding, self.phase)
 
 
-@dataclass(frozen=True)
-class SceneRequest:
-    """Every choice of a scene, checked (:func:`request` makes one); nothing read yet
-    but the scene file."""
+SceneChoices = make_dataclass("SceneChoices", options.request_fields(), frozen=True)
+SceneChoices.__module__ = __name__
+SceneChoices.__doc__ = """The scene options a :class:`SceneRequest` holds as they are, checked: one field per
+option declared ``stored`` in :data:`bumpkit.scenes.options.SCENE_OPTIONS`."""
 
-    preset: Preset
-    technique: Technique | None       # None: a model's own materials
-    params: dict                      # checked values (a preset's scene); a model's are checked when built
-    settings: tuple = ()              # the caller's (NAME, VALUE) pairs, for a model's objects
-    file_settings: tuple = ()         # the scene file's [params] the caller does not override
-    scene_file: Path | None = None
-    material: str | None = None
-    mesh: str | None = None           # a stage, a model file, or (viewer) primitive:NAME
-    color: Path | None = None
-    height: Path | None = None
-    normal: Path | None = None
-    nz: float = DEFAULT_NZ
-    normal_format: str | None = None
-    time: float | None = None
-    seconds: float | None = None
-    environment: str | None = None
-    background: str | None = None
+
+@dataclass(frozen=True)
+class SceneRequest(SceneChoices):
+    """Every choice of a scene, checked (:func:`request` makes one); nothing read yet
+    but the scene file. The options' own fields come from :class:`SceneChoices`; the
+    others are made of options: ``preset`` and ``technique`` (the catalogue's), the
+    caller's ``settings`` and the scene file's ``file_settings`` it does not override
+    (``params``), ``view`` (``view``, ``distance``, ``fov``, ``camera``), ``given`` (the
+    options given, by keyword or scene-file key: :mod:`bumpkit.scenes.applies`)."""
+
+    preset: Preset | None = None
+    technique: Technique | None = None  # None: a model's own materials
+    params: dict = field(default_factory=dict)  # checked values (a preset's scene); a model's are checked when built
+    settings: tuple = ()
+    file_settings: tuple = ()
     view: object = None               # a bumpkit.scenes.framing.ViewRequest
-    allow_external_files: bool = False
-    given: frozenset = frozenset()    # the choices given (keywords, scene-file keys): scenes.applies
+    given: frozenset = frozenset()
 
     @property
     def model(self) -> Path | None:
@@ -111,9 +109,7 @@ class SceneRequest:
         else:
             scene = self._stage_scene(self.mesh)
             technique, params = self.technique, dict(self.params)
-        from bumpkit.scenes.look import with_look
-
-        scene = with_look(scene, environment=self.environment, background=self.background)
+        scene = self._look(scene)
         phase = self.phase(scene)
         name = self.model.stem if self.model is not None else self.preset.name
         built = Built(scene=scene, technique=technique, params=params, phase=phase, name=name, preset=self.preset,
@@ -135,10 +131,17 @@ class SceneRequest:
         is not a stage (a model file, a primitive) is not read: the viewer places it into
         this scene itself."""
         from bumpkit.scenes.library import STAGES
+
+        return self._look(self._stage_scene(self.mesh if self.mesh in STAGES else None))
+
+    def _look(self, scene: Scene) -> Scene:
+        """``scene`` with the environment and background asked for, and the fields the
+        options given set (:attr:`~bumpkit.scenes.options.SceneOption.scene_field`)."""
         from bumpkit.scenes.look import with_look
 
-        scene = self._stage_scene(self.mesh if self.mesh in STAGES else None)
-        return with_look(scene, environment=self.environment, background=self.background)
+        scene = with_look(scene, environment=self.environment, background=self.background)
+        fields = options.scene_fields({o.name: getattr(self, o.name) for o in options.SCENE_OPTIONS if o.stored})
+        return replace(scene, **fields) if fields else scene
 
     def _stage_scene(self, stage_name: str | None) -> Scene:
         from bumpkit.scenes.library import stage
@@ -190,107 +193,74 @@ class SceneRequest:
         return replace(scene, extras=extras), technique, values[0]
 
 
-def _view_request(view, distance, fov, camera):
-    if view is None and distance is None and fov is None and camera is None:
-        return None
+def _view_request(values: dict):
+    """The camera the options ask for (``view``, ``distance``, ``fov``, ``camera``), or None."""
     from bumpkit.scenes.framing import ViewRequest
 
-    azimuth, elevation = validation.view(view) if view is not None else (None, None)
-    return ViewRequest(azimuth=azimuth, elevation=elevation,
-                       distance=validation.distance(distance) if distance is not None else None,
-                       fov=validation.field_of_view(fov) if fov is not None else None,
-                       camera=validation.camera_index(camera) if camera is not None else None)
+    azimuth, elevation = values.get("view") or (None, None)
+    view = ViewRequest(azimuth=azimuth, elevation=elevation, distance=values.get("distance"), fov=values.get("fov"),
+                       camera=values.get("camera"))
+    return None if view == ViewRequest() else view
 
 
-def _environment(value) -> str | None:
-    if value is None or isinstance(value, Path):
-        return None if value is None else str(value)
-    return validation.environment(value)
+def _given(chosen: dict, *, primitives: bool) -> dict:
+    """The caller's keywords, each checked by its option (None, or False for a flag: not given)."""
+    unknown = sorted(set(chosen) - set(options.OPTIONS))
+    if unknown:
+        raise TypeError(f"request() got an unexpected keyword argument {unknown[0]!r}; "
+                        f"the scene options: {', '.join(options.OPTIONS)}")
+    values = {}
+    for name, value in chosen.items():
+        option = options.OPTIONS[name]
+        if value is None or (option.kind == "flag" and value is False):
+            continue
+        values[name] = option.parse(value, primitives=primitives)
+    clash = options.exclusive_clash(values)
+    if clash is not None:
+        raise InputError(clash)
+    return values
 
 
-def _path(value) -> Path | None:
-    return None if value is None else Path(value)
+def request(*, default_preset: str = DEFAULT_PRESET, primitives: bool = False, materials: bool = True,
+            **chosen) -> SceneRequest:
+    """Check a scene's choices, keyword by keyword; None means "not given". The keywords
+    are the scene options (:data:`bumpkit.scenes.options.SCENE_OPTIONS`), each checked as
+    its command-line option and scene-file key are; a keyword that is none of them is a
+    :class:`TypeError` naming them:
 
+{options}
 
-def request(*, preset: str | None = None, technique: str | None = None, material: str | None = None,
-            mesh: str | Path | None = None, color: str | Path | None = None, height: str | Path | None = None,
-            normal: str | Path | None = None, nz: float | None = None, normal_format: str | None = None,
-            params: Settings | None = None, scene_file: str | Path | None = None, time: float | None = None,
-            seconds: float | None = None, environment: str | Path | None = None, background: str | None = None,
-            view=None, distance: float | None = None, fov: float | None = None, camera: int | None = None,
-            allow_external_files: bool = False, default_preset: str = DEFAULT_PRESET,
-            primitives: bool = False, materials: bool = True) -> SceneRequest:
-    """Check a scene's choices, keyword by keyword; None means "not given".
-
-    * ``preset``: technique, built-in material, stage, parameter values and phase to start
-      from (default: the scene file's, else ``default_preset``).
-    * ``technique``, ``material`` (a built-in one), ``mesh`` (a built-in stage or a
-      ``.gltf`` / ``.glb`` / ``.obj`` file; ``primitives``: also ``primitive:NAME``),
-      ``color`` / ``height`` / ``normal`` (image files), ``nz``, ``normal_format``:
-      override the preset's piece by piece.
-    * ``params``: parameter values (a mapping or ``(NAME, VALUE)`` pairs), checked by the
-      technique they are for; a refused one raises :class:`ParameterError`.
-    * ``scene_file``: a TOML scene file (:mod:`bumpkit.scenes.files`); what is given
-      here wins over the file, the file over the preset.
-    * ``time`` (ggsample09's ``t``) or ``seconds``: when to draw (default the preset's).
-    * ``environment`` (``default``, ``none``, an ``.hdr`` / ``.exr`` file), ``background``
-      (``color`` or ``env``), ``view`` (``(azimuth, elevation)`` degrees or ``"A,E"``),
-      ``distance``, ``fov`` (degrees), ``camera`` (a model file's camera index).
-    * ``allow_external_files``: a model may read files outside its folder.
-    * ``materials=False``: a model file is only a mesh for the technique (the viewer's way:
-      it reads the file itself, :meth:`SceneRequest.stage_scene`), so the technique and
-      ``params`` are checked now as for a preset.
+    What is given here wins over the ``scene_file``, the file over the preset; ``params``
+    are checked by the technique they are for (a refused one raises
+    :class:`ParameterError`). ``default_preset``: the preset when neither names one.
+    ``primitives``: ``mesh`` may be the viewer's ``primitive:NAME``. ``materials=False``:
+    a model file is only a mesh for the technique (the viewer's way: it reads the file
+    itself, :meth:`SceneRequest.stage_scene`), so the technique and ``params`` are checked
+    now as for a preset.
 
     Every problem is a one-line :class:`~bumpkit.errors.InputError` (the scene file's name
     it); map and model files are read by :meth:`SceneRequest.build`.
     """
     from bumpkit.techniques import get_preset, get_technique
 
-    scene_path = _path(scene_file)
+    values = _given(chosen, primitives=primitives)
+    scene_path = values.get("scene_file")
     data = {}
     if scene_path is not None:
         from bumpkit.scenes.files import read_scene_file
 
         data = read_scene_file(scene_path, primitives=primitives)
-
-    def chosen(key, given):
-        return given if given is not None else data.get(key)
-
-    if time is not None and seconds is not None:
-        raise InputError("give time or seconds, not both")
-    if time is None and seconds is None:
-        time, seconds = data.get("time"), data.get("seconds")
-    preset_value = preset if preset is not None else data.get("preset", default_preset)
-    the_preset = get_preset(choices.preset_name(preset_value))
-    technique_value = chosen("technique", technique)
-    material_value = chosen("material", material)
-    mesh_value = chosen("mesh", str(mesh) if mesh is not None else None)
-    mesh_value = choices.mesh_name(mesh_value, primitives=primitives) if mesh_value is not None else None
-    given = setting_pairs(params)
+    given = values.get("params", ())
     given_names = {name for name, _ in given}
-    file_settings = [(k, v) for k, v in data.get("params", {}).items() if k not in given_names]
-    view_value = _view_request(chosen("view", view), chosen("distance", distance), chosen("fov", fov),
-                               chosen("camera", camera))
-    out = SceneRequest(
-        preset=the_preset, technique=None, params={}, settings=tuple(given), file_settings=tuple(file_settings),
-        scene_file=scene_path,
-        material=choices.material_name(material_value) if material_value is not None else None,
-        mesh=mesh_value, color=_path(color), height=_path(height), normal=_path(normal),
-        nz=validation.nz(chosen("nz", nz)) if chosen("nz", nz) is not None else DEFAULT_NZ,
-        normal_format=validation.normal_format(chosen("normal_format", normal_format))
-        if chosen("normal_format", normal_format) is not None else None,
-        time=validation.phase(time) if time is not None else None,
-        seconds=validation.seconds(seconds) if seconds is not None else None,
-        environment=_environment(chosen("environment", environment)),
-        background=validation.background(chosen("background", background))
-        if chosen("background", background) is not None else None,
-        view=view_value, allow_external_files=bool(allow_external_files),
-        given=frozenset(key for key, value in (
-            ("preset", preset if preset is not None else data.get("preset")), ("material", material_value),
-            ("nz", chosen("nz", nz)), ("normal_format", chosen("normal_format", normal_format)),
-            ("time", time), ("seconds", seconds), ("environment", chosen("environment", environment)),
-            ("camera", chosen("camera", camera)), ("allow_external_files", allow_external_files or None))
-            if value is not None))
+    file_settings = tuple((k, v) for k, v in data.pop("params", ()) if k not in given_names)
+    for name, value in data.items():  # the file fills in a choice the caller left (time and seconds are one)
+        if not any(other in values for other in options.exclusive_with(name)):
+            values[name] = value
+    the_preset = get_preset(choices.preset_name(values.get("preset", default_preset)))
+    technique_value = values.get("technique")
+    stored = {o.name: values[o.name] for o in options.SCENE_OPTIONS if o.stored and o.name in values}
+    out = SceneRequest(preset=the_preset, settings=tuple(given), file_settings=file_settings,
+                       view=_view_request(values), given=frozenset(values), **stored)
     if materials and out.model is not None and not out.model.is_file():
         raise InputError(f"{out.model}: model file not found")
     from bumpkit.scenes.applies import check_request
@@ -307,6 +277,11 @@ def request(*, preset: str | None = None, technique: str | None = None, material
     return replace(out, technique=tech)
 
 
+request.__doc__ = request.__doc__.replace("{options}", options.keyword_docs())
+_MODES = [p for p in inspect.signature(request).parameters.values() if p.kind is inspect.Parameter.KEYWORD_ONLY]
+request.__signature__ = inspect.Signature([*options.keyword_parameters(), *_MODES], return_annotation="SceneRequest")
+
+
 def build(*, aspect: float = 4.0 / 3.0, **choices_) -> Built:
     """:func:`request` then :meth:`SceneRequest.build`: the keywords are :func:`request`'s,
     ``aspect`` frames a model. For example::
@@ -319,3 +294,8 @@ def build(*, aspect: float = 4.0 / 3.0, **choices_) -> Built:
             picture = built.render(renderer)
     """
     return request(**choices_).build(aspect=aspect)
+
+
+build.__signature__ = inspect.Signature(
+    [inspect.Parameter("aspect", inspect.Parameter.KEYWORD_ONLY, default=4.0 / 3.0, annotation="float"),
+     *request.__signature__.parameters.values()], return_annotation="Built")

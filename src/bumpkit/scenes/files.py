@@ -21,27 +21,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from bumpkit import validation
 from bumpkit.errors import InputError
 from bumpkit.io._text import cannot_read
-from bumpkit.scenes import choices
+from bumpkit.scenes.options import OPTIONS, SCENE_FILE_KEYS, exclusive_clash
 
-SCENE_CHECKS = {
-    "preset": choices.preset_name, "technique": choices.technique_name, "material": choices.material_name,
-    "normal_format": validation.normal_format, "nz": validation.nz, "time": validation.phase,
-    "seconds": validation.seconds, "environment": validation.environment, "background": validation.background,
-    "view": validation.view, "distance": validation.distance, "fov": validation.field_of_view,
-    "camera": validation.camera_index,
-}
-"""The scene file's keys (besides ``mesh`` and ``[params]``) and their checks: the ones the
-command line's options use."""
-
-SCENE_KEYS = frozenset({*SCENE_CHECKS, "mesh", "params"})
-"""Every key a scene file may have."""
-
-
-ENVIRONMENT_WORDS = ("default", "none")
-"""``environment`` values that name no file."""
+SCENE_KEYS = frozenset(SCENE_FILE_KEYS)
+"""Every key a scene file may have: the scene options' names (:mod:`bumpkit.scenes.options`)."""
 
 
 def _beside(scene_file: Path, name: str) -> str:
@@ -50,10 +35,10 @@ def _beside(scene_file: Path, name: str) -> str:
 
 
 def read_scene_file(path: str | Path, *, primitives: bool = False) -> dict:
-    """A scene file's settings, each checked as its option is; ``[params]`` comes back as
-    a dict, unchecked (the technique checks it). A problem is one line naming the file
-    (:class:`~bumpkit.errors.InputError`). ``primitives``: ``mesh`` may be the viewer's
-    ``primitive:NAME``."""
+    """A scene file's settings, each checked as its option is (``[params]`` as
+    ``(NAME, VALUE)`` pairs, which the technique checks). A problem is one line naming the
+    file (:class:`~bumpkit.errors.InputError`). ``primitives``: ``mesh`` may be the
+    viewer's ``primitive:NAME``."""
     import tomllib
 
     path = Path(path)
@@ -70,23 +55,16 @@ def read_scene_file(path: str | Path, *, primitives: bool = False) -> dict:
     unknown = sorted(set(data) - SCENE_KEYS)
     if unknown:
         raise InputError(f"{path}: unknown key {unknown[0]!r} (keys: {', '.join(sorted(SCENE_KEYS))})")
-    if "time" in data and "seconds" in data:
-        raise InputError(f"{path}: give time or seconds, not both")
+    clash = exclusive_clash(data)
+    if clash is not None:
+        raise InputError(f"{path}: {clash}")
     checked = {}
     try:
         for key, value in data.items():
-            if key == "params":
-                if not isinstance(value, dict):
-                    raise InputError("[params] must be a table of NAME = value")
-                checked[key] = dict(value)
-            elif key == "mesh":
-                mesh = choices.mesh_name(validation.name(value, "mesh"), primitives=primitives)
-                checked[key] = _beside(path, mesh) if validation.is_model_file(mesh) else mesh
-            elif key == "environment":
-                word = SCENE_CHECKS[key](value)
-                checked[key] = word if word in ENVIRONMENT_WORDS else _beside(path, word)
-            else:
-                checked[key] = SCENE_CHECKS[key](value)
+            option = OPTIONS[key]
+            checked[key] = option.parse(value, primitives=primitives)
+            if option.beside is not None and option.beside(checked[key]):
+                checked[key] = _beside(path, checked[key])
     except InputError as err:
         raise InputError(f"{path}: {err}") from None
     return checked

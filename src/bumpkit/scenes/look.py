@@ -16,7 +16,9 @@ def environment_choice(value: str | Path | None):
     if value == "none":
         return None
     from bumpkit.render.environment import load_environment
+    from bumpkit.validation import require_file
 
+    require_file(value, "environment file")  # the words every missing input file gets
     return load_environment(Path(value))
 
 
@@ -34,9 +36,14 @@ def with_look(scene, *, environment=None, background: str | None = None):
 
     env = environment_choice(environment)
     chosen = scene.background if background is None else validation.background(background)
-    if chosen == "environment" and env is None:
-        raise InputError("--background env needs an environment (not --environment none)")
+    check_look(env, chosen)
     return replace(scene, environment=env, background=chosen)
+
+
+def check_look(environment, background: str) -> None:
+    """Refuse a background of the environment (the Scene's ``environment``) without one to show."""
+    if background == "environment" and environment is None:
+        raise InputError("--background env needs an environment (not --environment none)")
 
 
 def with_stage_view(scene, request):

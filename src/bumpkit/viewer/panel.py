@@ -27,7 +27,8 @@ from bumpkit.viewer.clock import SPEED_RANGE
 from bumpkit.viewer.explain_drawing import draw_section
 from bumpkit.viewer.marks import Marks
 from bumpkit.viewer.orbit import DISTANCE_RANGE
-from bumpkit.viewer.state import BACKGROUNDS, LIGHT, MODEL_TECHNIQUE
+from bumpkit.scenes.options import OPTIONS
+from bumpkit.viewer.state import LIGHT, MODEL_TECHNIQUE
 from bumpkit.viewer.widgets import ParameterWidgets, light_gizmo, section_key
 
 LABEL_WIDTH = 110.0
@@ -256,9 +257,10 @@ class Panel:
         if self._button("Load environment", "load-environment") and self._environment_text.strip():
             self._attempt(state.set_environment, self._environment_text.strip())
         imgui.text("Background:")
-        for which in ("env", "color"):
+        background = OPTIONS["background"]
+        for which in background.choices:
             imgui.same_line()
-            if imgui.radio_button(f"{which}##background", state.background == BACKGROUNDS[which]):
+            if imgui.radio_button(f"{which}##background", state.background == background.parse(which)):
                 self._attempt(state.set_background, which)
             self._mark(f"background:{which}")
         imgui.text_disabled("environment and tone map: the pbr core (and env)")

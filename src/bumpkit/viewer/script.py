@@ -53,6 +53,7 @@ from pathlib import Path
 from bumpkit import validation
 from bumpkit.errors import BumpkitError, InputError
 from bumpkit.io._text import cannot_read
+from bumpkit.scenes.options import VIEWER_CONTROLS
 from bumpkit.techniques import get_technique
 from bumpkit.viewer.clock import SPEED_RANGE
 
@@ -69,10 +70,6 @@ def _number(text: str, what: str) -> float:
 
 def _seconds(text: str, what: str) -> float:
     return validation.seconds(text, what)
-
-
-def _phase(text: str, what: str) -> float:
-    return validation.phase(text)  # ggsample09's t, the CLI's --time
 
 
 def _fraction(text: str, what: str) -> float:
@@ -131,6 +128,19 @@ class Command:
     required: tuple
     optional: tuple
     run: Callable
+    check: Callable | None = None  # the arguments together, when the script is read
+
+
+def _option_command(option) -> Command:
+    """A scene option's viewer control as a command (:data:`bumpkit.scenes.options.VIEWER_CONTROLS`):
+    its arguments make the value (one, or a list), checked when the script is read as
+    ``--NAME`` checks it, and set by :meth:`~bumpkit.viewer.state.ViewerState.set_option`."""
+    def value(args):
+        return args[0] if option.viewer.arity == 1 else list(args)
+
+    return Command((_text,) * option.viewer.arity, (),
+                   lambda r, app, state, args: state.set_option(option.name, value(args)),
+                   check=lambda args: option.parse(value(args), primitives=True))
 
 
 COMMANDS: dict[str, Command] = {
@@ -144,7 +154,6 @@ COMMANDS: dict[str, Command] = {
     "divider": Command((_fraction,), (), lambda r, app, state, args: state.set_divider(args[0])),
     "swap": Command((), (), lambda r, app, state, args: state.swap_sides()),
     "light": Command((_number, _number), (), lambda r, app, state, args: state.set_light_angles(math.radians(args[0]), math.radians(args[1]))),
-    "phase": Command((_phase,), (), lambda r, app, state, args: state.clock.scrub(args[0])),
     "play": Command((), (), lambda r, app, state, args: setattr(state.clock, "playing", True)),
     "pause": Command((), (), lambda r, app, state, args: setattr(state.clock, "playing", False)),
     "speed": Command((_speed,), (), lambda r, app, state, args: state.clock.set_speed(args[0])),
@@ -152,21 +161,11 @@ COMMANDS: dict[str, Command] = {
     "pan": Command((_number, _number), (), lambda r, app, state, args: setattr(state, "orbit", state.orbit.panned(*args, app.view_height))),
     "zoom": Command((_number,), (), lambda r, app, state, args: setattr(state, "orbit", state.orbit.zoomed(args[0]))),
     "reset-camera": Command((), (), lambda r, app, state, args: state.reset_camera()),
-    "material": Command((_text,), (), lambda r, app, state, args: state.use_material(args[0])),
-    "color": Command((_text,), (), lambda r, app, state, args: state.load_color(args[0])),
-    "height": Command((_text,), (), lambda r, app, state, args: state.load_height(args[0])),
     "drop": Command((_text,), (), lambda r, app, state, args: state.drop(args[0])),
-    "mesh": Command((_text,), (), lambda r, app, state, args: state.set_mesh(args[0])),
     "frame-mesh": Command((), (), lambda r, app, state, args: state.frame_mesh()),
     "lighting": Command((_text,), (), lambda r, app, state, args: state.set_look("lighting", args[0])),
     "tone-map": Command((_text,), (), lambda r, app, state, args: state.set_look("tone_map", args[0])),
-    "environment": Command((_text,), (), lambda r, app, state, args: state.set_environment(args[0])),
-    "background": Command((_text,), (), lambda r, app, state, args: state.set_background(args[0])),
-    "view": Command((_number, _number), (), lambda r, app, state, args: state.set_view(*args)),
-    "distance": Command((_number,), (), lambda r, app, state, args: state.set_distance(args[0])),
-    "fov": Command((_number,), (), lambda r, app, state, args: state.set_fov(args[0])),
     "frame-model": Command((), (), lambda r, app, state, args: state.frame_model()),
-    "file-camera": Command((_count,), (), lambda r, app, state, args: state.use_file_camera(args[0])),
     "panel": Command((_on_off,), (), lambda r, app, state, args: setattr(state, "panel_visible", args[0])),
     "hot-reload": Command((_on_off,), (), lambda r, app, state, args: setattr(state, "watch_shaders", args[0])),
     "click": Command((_text,), (), lambda r, app, state, args: r._press(app, args[0], 0.5)),
@@ -178,8 +177,10 @@ COMMANDS: dict[str, Command] = {
     "screenshot": Command((_picture_path,), (_kind,), lambda r, app, state, args: state.request_screenshot(args[1] if len(args) > 1 else "window", args[0], strict=True)),
     "save-state": Command((_text,), (), lambda r, app, state, args: write_state(app, Path(args[0]))),
     "quit": Command((), (), lambda r, app, state, args: state.request_quit()),
+    **{command: _option_command(option) for command, option in VIEWER_CONTROLS.items()},
 }
-"""Every script command: its arguments' checks and its action, in one table."""
+"""Every script command: its arguments' checks and its action, in one table (the scene
+options' controls from their declaration)."""
 
 
 @dataclass(frozen=True)
@@ -224,11 +225,13 @@ def parse_script(path) -> Script:
             count = f"{len(required)}" + (f" or {len(required) + len(optional)}" if optional else "")
             raise InputError(f"{path}:{number}: {command} takes {count} argument(s), got {len(args)}")
         parsed = []
-        for parser, arg in zip(required + optional, args):
-            try:
+        try:
+            for parser, arg in zip(required + optional, args):
                 parsed.append(parser(arg, command))
-            except BumpkitError as exc:
-                raise InputError(f"{path}:{number}: {exc}") from None
+            if COMMANDS[command].check is not None:
+                COMMANDS[command].check(tuple(parsed))
+        except BumpkitError as exc:
+            raise InputError(f"{path}:{number}: {exc}") from None
         steps.append(Step(number, command, tuple(parsed)))
     return Script(path, tuple(steps))
 

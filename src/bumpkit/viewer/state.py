@@ -19,148 +19,20 @@ from bumpkit import validation
 from bumpkit.errors import InputError
 from bumpkit.mesh import Mesh
 from bumpkit.render.scene import Scene, SurfaceMaps
-from bumpkit.techniques import CATALOGUE, Technique, get_technique
-from bumpkit.techniques.lighting import LIGHT_EYE
+from bumpkit.scenes import look as scene_look
+from bumpkit.scenes.options import OPTIONS, scene_fields
+from bumpkit.techniques import get_technique
 from bumpkit.viewer import light as light_math
 from bumpkit.viewer import sources
+from bumpkit.viewer.sides import LIGHT, MODEL_TECHNIQUE, Side, make_side, other_technique  # noqa: F401 - the halves
 from bumpkit.viewer.clock import AnimationClock
 from bumpkit.viewer.orbit import Orbit
 
 SIDES = ("left", "right")
-MODEL_TECHNIQUE = "model"
-"""A half's technique name for a loaded model file's own materials (as ``bumpkit render
---mesh FILE`` draws them): not in the catalogue, offered while a model is loaded."""
 LOOK = ("lighting", "tone_map")
 """The catalogue choices the Look section sets for both halves and every object of a model
 (as ``--lighting`` / ``--set tone_map=`` do for ``bumpkit render``)."""
-BACKGROUNDS = {"color": "color", "env": "environment", "environment": "environment"}
 DROP_TARGETS = ("auto", "color", "height")
-LIGHT = "light_eye"
-"""The lighting parameter the Light section edits; each half has its own (a comparison may
-differ in it), and the Light section moves both unless told one."""
-
-
-@dataclass
-class Side:
-    """One half of the comparison: a technique, the parameter values set for it (kept per
-    technique, so switching away and back keeps them) and the light it is lit by."""
-
-    technique: str
-    light: tuple[float, float, float]
-    values: dict[str, dict[str, object]] = field(default_factory=dict)
-    look: dict[str, object] = field(default_factory=dict)  # the state's, shared by both halves
-    own: Technique | None = None  # a loaded model's own material (MODEL_TECHNIQUE)
-    # a loaded model: a catalogue name -> (the technique on the model's material, the
-    # material's values for it) (sources.ModelStage.on_material)
-    on_model: object = None
-
-    def __post_init__(self):
-        self._check(self.technique)
-        self.home_light = self.light
-        self._before_model = self.technique
-
-    def _check(self, name: str) -> None:
-        if name == MODEL_TECHNIQUE:
-            if self.own is None:
-                raise InputError(f"technique {MODEL_TECHNIQUE!r} (a model file's own materials): no model file is loaded")
-        else:
-            get_technique(name)
-
-    @property
-    def spec(self) -> Technique:
-        if self.technique == MODEL_TECHNIQUE:
-            return self.own
-        if self.on_model is not None:
-            return self.on_model(self.technique)[0]
-        return get_technique(self.technique)
-
-    def _material_values(self) -> dict:
-        """A catalogue technique on a model: the material's values (its lighting core and
-        factors), under the Look section's and the half's own; else none."""
-        if self.technique == MODEL_TECHNIQUE or self.on_model is None:
-            return {}
-        return {k: v for k, v in self.on_model(self.technique)[1].items() if k != LIGHT}
-
-    def has(self, name: str) -> bool:
-        return any(p.name == name for p in self.spec.all_parameters())
-
-    def value(self, name: str):
-        """The current value of a parameter: set for this technique, else the Look
-        section's, else its default."""
-        if name == LIGHT:
-            return self.light
-        own = self.values.get(self.technique, {})
-        if name in own:
-            return own[name]
-        if name in self.look:
-            return self.look[name]
-        material = self._material_values()
-        return material[name] if name in material else self.spec.parameter(name).default
-
-    def params(self) -> dict[str, object]:
-        """What the Renderer gets: the Look section's values the technique has, the values
-        set for the current technique, and the light."""
-        look = {name: value for name, value in self.look.items() if self.has(name)}
-        return {**self._material_values(), **look, **self.values.get(self.technique, {}), LIGHT: self.light}
-
-    def select(self, name: str) -> None:
-        self._check(name)
-        self.technique = name
-
-    def adopt_model(self, technique: Technique, params: dict, on_model=None, *, select: bool = True) -> None:
-        """Draw a model file's own materials, with its values and light; ``on_model``
-        (a catalogue name -> (technique, material values)) is what a catalogue technique
-        draws on the model. ``select=False`` keeps the half's technique (one named on the
-        command line), drawn on the model's material."""
-        if self.technique != MODEL_TECHNIQUE:
-            self._before_model = self.technique
-        self.own, self.on_model = technique, on_model
-        values = {k: v for k, v in params.items() if k != LIGHT and k not in self.look}
-        self.values[MODEL_TECHNIQUE] = values
-        if LIGHT in params:
-            self.light = self.home_light = LIGHT_EYE.check(params[LIGHT])
-        if select:
-            self.technique = MODEL_TECHNIQUE
-
-    def drop_model(self) -> None:
-        if self.technique == MODEL_TECHNIQUE:
-            self.technique = self._before_model
-        self.own = self.on_model = None
-        self.values.pop(MODEL_TECHNIQUE, None)
-
-    def set_param(self, name: str, value) -> None:
-        """Set a parameter (a number, a vector or comma list, a choice's option name),
-        checked against its range."""
-        checked = self.spec.parameter(name).check(value)
-        if name == LIGHT:
-            self.set_light(checked)
-        else:
-            self.values.setdefault(self.technique, {})[name] = checked
-
-    def set_light(self, direction) -> None:
-        """The light's direction, checked as every ``light_eye`` is (three finite numbers in
-        range, not all zero)."""
-        self.light = LIGHT_EYE.check(direction)
-
-    def reset_params(self) -> None:
-        self.values.pop(self.technique, None)
-
-
-def make_side(technique: str, params: dict | None, light, look: dict | None = None) -> Side:
-    """A half with a technique and parameter values (a ``light_eye`` among them lights it)."""
-    params = dict(params or {})
-    side = Side(technique, LIGHT_EYE.check(light), look=look if look is not None else {})
-    if LIGHT in params:
-        side.set_param(LIGHT, params.pop(LIGHT))
-        side.home_light = side.light
-    for name, value in params.items():
-        side.set_param(name, value)
-    return side
-
-
-def other_technique(name: str) -> str:
-    """The first catalogue technique that is not ``name`` (the split view's first partner)."""
-    return next((t for t in CATALOGUE if t != name), name)
 
 
 @dataclass(frozen=True)
@@ -200,6 +72,7 @@ class ViewerState:
     aspect: float = 4.0 / 3.0           # the view's width / height (the app keeps it current)
     look: dict = field(default_factory=dict)  # LOOK values set for both halves
     environment_text: str = "default"   # what the Look section's environment is, as given
+    chosen: dict = field(default_factory=dict)  # scene options set by their controls, checked (set_option)
 
     def __post_init__(self):
         self.maps: SurfaceMaps = self.base_scene.maps
@@ -233,8 +106,9 @@ class ViewerState:
                                     for o in stage["extras"])
         extra = {"double_sided": self.model.fields["double_sided"]} if self.model is not None else {}
         stage["camera"] = self.orbit.camera()
-        return replace(self.base_scene, **stage, **extra, maps=self.maps, environment=self.environment,
-                       background=self.background)
+        chosen = scene_fields(self.chosen)  # the options' own fields win over the stage's
+        return replace(self.base_scene, **{**stage, **extra, "maps": self.maps, "environment": self.environment,
+                                           "background": self.background, **chosen})
 
     def flat_height(self, name: str, params: dict | None = None) -> float | None:
         """The height of the flat field a half draws, or None where it draws the maps'
@@ -364,19 +238,16 @@ class ViewerState:
 
     def set_view(self, azimuth, elevation) -> None:
         """Degrees, as ``--view AZIMUTH,ELEVATION``: the eye moves round the target at its distance."""
-        azimuth = validation.number(azimuth, "view azimuth")
-        elevation = validation.number(elevation, "view elevation", low=-90.0, high=90.0)
+        azimuth, elevation = OPTIONS["view"].parse((azimuth, elevation))
         self.orbit = self.orbit.turned_to(math.radians(azimuth), math.radians(elevation))
 
     def set_distance(self, distance) -> None:
         """The eye's distance from the target (``--distance``)."""
-        self.orbit = self.orbit.at_distance(validation.positive(distance, "camera distance"))
+        self.orbit = self.orbit.at_distance(OPTIONS["distance"].parse(distance))
 
     def set_fov(self, degrees) -> None:
         """The vertical field of view in degrees (``--fov``), within 0..180."""
-        degrees = validation.number(degrees, "field of view", low=0.0, high=180.0, low_open=True)
-        if degrees >= 180.0:
-            raise InputError(f"field of view {degrees:g}: must be between 0 and 180 degrees")
+        degrees = OPTIONS["fov"].parse(degrees)
         self.orbit = self.orbit.with_fov(math.radians(degrees))
 
     def use_file_camera(self, index) -> None:
@@ -385,7 +256,7 @@ class ViewerState:
 
         if self.model is None:
             raise InputError("file camera: no model file is loaded")
-        index = validation.whole_number(index, "camera")
+        index = OPTIONS["camera"].parse(index)
         camera = model_camera(self.model.model, self.aspect, ViewRequest(camera=index))
         self.orbit = Orbit(home=camera, bounds=self._model_sphere())
 
@@ -405,31 +276,41 @@ class ViewerState:
 
     def set_environment(self, spec) -> None:
         """``default`` (the built-in studio), ``none`` (the directional light only) or an
-        equirectangular ``.hdr`` / ``.exr`` file, as ``--environment`` takes it."""
-        from bumpkit.render.environment import load_environment
-
-        text = str(spec).strip()
-        if text == "default":
-            environment = "default"
-        elif text == "none":
-            if self.background == "environment":
-                raise InputError("environment none: the background shows the environment; set the background to color first")
-            environment = None
-        else:
-            path = Path(text)
-            if not path.is_file():
-                raise InputError(f"{path}: environment file not found" if not path.exists() else f"{path}: not a file")
-            environment = load_environment(path)
+        equirectangular ``.hdr`` / ``.exr`` file, as ``--environment`` takes it
+        (:mod:`bumpkit.scenes.look`)."""
+        text = OPTIONS["environment"].parse(spec)
+        environment = scene_look.environment_choice(text)
+        scene_look.check_look(environment, self.background)
+        path = scene_look.environment_path(text)
+        if path is not None:
             self.map_files.append(path)
         self.environment, self.environment_text = environment, text
 
     def set_background(self, which: str) -> None:
         """``env`` (the environment, opaque) or ``color`` (the clear colour), as ``--background``."""
-        if which not in BACKGROUNDS:
-            raise InputError(f"background {which!r}: choose env or color")
-        if BACKGROUNDS[which] == "environment" and self.environment is None:
-            raise InputError("background env needs an environment (not none)")
-        self.background = BACKGROUNDS[which]
+        chosen = OPTIONS["background"].parse(which)
+        scene_look.check_look(self.environment, chosen)
+        self.background = chosen
+
+    def set_option(self, name: str, value) -> None:
+        """A scene option by its viewer control (:class:`~bumpkit.scenes.options.ViewerControl`):
+        the value checked as ``--NAME`` and the scene file's key check it, then given to
+        the control's method; :attr:`chosen` keeps it."""
+        option = OPTIONS[name]
+        if option.viewer is None:
+            raise InputError(f"{name}: the viewer sets it on the command line only (bumpkit view {option.flag})")
+        checked = option.parse(value, primitives=True)
+        if option.viewer.method is not None:
+            method = getattr(self, option.viewer.method)
+            if option.viewer.spread:
+                method(*checked)
+            else:
+                method(checked)
+        self.chosen[name] = checked  # and scene() sets the option's scene field, if it has one
+
+    def set_phase(self, phase) -> None:
+        """The animation at ggsample09's ``t`` (``--time``)."""
+        self.clock.scrub(OPTIONS["time"].parse(phase))
 
     def toggle_play(self) -> None:
         self.clock.playing = not self.clock.playing

@@ -1,0 +1,299 @@
+"""Scene options as data: one :class:`SceneOption` per choice of a scene, declared once in
+:data:`SCENE_OPTIONS`, from which everything else is made.
+
+* the command line's options (:func:`bumpkit.commands.scene_options.add_scene_options`:
+  flag, type = the check, help, metavar, group, the commands that take it);
+* the scene file's keys (:mod:`bumpkit.scenes.files`: ``SCENE_KEYS``, each read by the check);
+* the keywords of :func:`bumpkit.scenes.request` (its signature and docstring) and the
+  fields of :class:`~bumpkit.scenes.SceneRequest` an option lands in as it is;
+* the viewer's controls (:class:`ViewerControl`: the ``--script`` command and the
+  :class:`~bumpkit.viewer.state.ViewerState` method the panel calls);
+* the conventions page's table of scene options (:mod:`bumpkit.docs_build.tables`).
+
+Each value is checked once, by the option's :attr:`SceneOption.check` (the checks of
+:mod:`bumpkit.validation` and :mod:`bumpkit.scenes.choices`), so a bad value is refused
+with the same one-line message whichever way it comes in. Adding a scene option: a record
+here, and the code that uses its value (where it reaches the scene or a uniform); its
+option, key, keyword and viewer command follow.
+
+Light to import (no numpy): the command line's parser is built from this table.
+"""
+
+from __future__ import annotations
+
+import inspect
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from bumpkit import validation
+from bumpkit.errors import InputError
+from bumpkit.scenes import choices
+from bumpkit.scenes.names import MATERIAL_NAMES, STAGE_NAMES
+from bumpkit.validation import BACKGROUNDS, DEFAULT_NZ, MODEL_SUFFIXES, NORMAL_FORMATS
+
+DRAWING = ("render", "compare", "demo", "view", "explain")
+"""The commands that draw a scene."""
+ON_PRESETS = ("render", "view", "explain")
+"""The commands that start from a preset, a scene file and parameters of their own."""
+
+GROUPS = ("technique", "time", "maps and mesh", "environment", "camera")
+"""The command line's groups of scene options, in ``--help`` order (``time``: the
+options of which one at most may be given)."""
+
+
+@dataclass(frozen=True)
+class ViewerControl:
+    """How the viewer sets an option: the ``--script`` command (its arguments, ``arity``,
+    make the value: one, or a list of ``arity``) and the
+    :class:`~bumpkit.viewer.state.ViewerState` method the checked value goes to (``spread``:
+    a list value as separate arguments; None: the option's :attr:`SceneOption.scene_field`
+    of the scene the viewer draws)."""
+
+    command: str
+    method: str | None = None
+    arity: int = 1
+    spread: bool = False
+
+
+@dataclass(frozen=True)
+class SceneOption:
+    """One choice of a scene and every way it is given.
+
+    ``name`` is the keyword of :func:`bumpkit.scenes.request` and the scene file's key
+    (``toml``); ``flags`` the command line's (default ``--`` and the name with dashes),
+    ``dest`` its argparse destination; ``check`` takes a value of any way in (text, a TOML
+    or Python value) and returns it checked, or raises a one-line :class:`InputError`
+    (``primitives``: the check takes ``primitives=``, the viewer's ``primitive:NAME``).
+    ``kind``: ``value``, ``file`` (a path), ``flag`` (on when given) or ``settings``
+    (``NAME=VALUE`` pairs, repeatable). ``stored``: a :class:`SceneRequest` field of the
+    same name holds the checked value (``default`` when not given); else :func:`request`
+    makes it into another field, and ``of`` reads it back from a request. ``beside``: a
+    checked value for which it holds names a file, found relative to the scene file.
+    ``exclusive``: options of the same word may not be given together. ``scene_field``:
+    the :class:`~bumpkit.render.scene.Scene` field the value sets when given (by
+    :meth:`SceneRequest.build` and the viewer alike), where it reaches the renderer.
+    """
+
+    name: str
+    check: Callable
+    help: str
+    annotation: str
+    group: str
+    commands: tuple[str, ...] = DRAWING
+    flags: tuple[str, ...] = ()
+    dest: str | None = None
+    metavar: str | None = None
+    kind: str = "value"
+    toml: bool = True
+    stored: bool = True
+    default: object = None
+    primitives: bool = False
+    beside: Callable | None = None
+    exclusive: str | None = None
+    viewer: ViewerControl | None = None
+    of: Callable | None = None
+    choices: tuple[str, ...] = ()
+    scene_field: str | None = None
+
+    def __post_init__(self):
+        if self.viewer is not None and self.viewer.method is None and self.scene_field is None:
+            raise ValueError(f"scene option {self.name}: a viewer control without a method sets a scene field")
+
+    @property
+    def flag(self) -> str:
+        """The command line's first flag."""
+        return self.flags[0] if self.flags else "--" + self.name.replace("_", "-")
+
+    @property
+    def all_flags(self) -> tuple[str, ...]:
+        return self.flags or (self.flag,)
+
+    @property
+    def argument(self) -> str:
+        """The argparse destination."""
+        return self.dest or self.name
+
+    def parse(self, value, *, primitives: bool = False):
+        """``value`` checked (:attr:`check`); a one-line :class:`InputError` when refused."""
+        return self.check(value, primitives=primitives) if self.primitives else self.check(value)
+
+    def value_of(self, request):
+        """This option's value in a :class:`~bumpkit.scenes.SceneRequest` (None: not given)."""
+        return self.of(request) if self.of is not None else getattr(request, self.name)
+
+
+def file_name(what: str) -> Callable:
+    """A check for a file's name: a path, or text that is not empty."""
+    def check(value) -> Path:
+        if isinstance(value, Path):
+            return value
+        if isinstance(value, str) and value.strip():
+            return Path(value)
+        if value == "":
+            raise InputError(f"{what} '': is an empty name: give a file name")
+        raise InputError(f"{what} {validation.shown(value)}: must be a file name (text)")
+
+    check.__name__ = f"{what.replace(' ', '_')}_file"
+    return check
+
+
+def settings(value) -> tuple[tuple[str, object], ...]:
+    """Parameter values: a mapping (a TOML table), or ``(NAME, VALUE)`` pairs in order; a
+    name that is not text is a :class:`~bumpkit.scenes.ParameterError`."""
+    from bumpkit.scenes.settings import setting_pairs
+
+    pairs = isinstance(value, (list, tuple)) and all(isinstance(i, (list, tuple)) and len(i) == 2 for i in value)
+    if not (isinstance(value, Mapping) or pairs):
+        raise InputError(f"params {validation.shown(value)}: must be a table of NAME = value (or NAME, VALUE pairs)")
+    return tuple(setting_pairs(value))
+
+
+def mesh(value, *, primitives: bool = False) -> str:
+    """A built-in stage, a model file (a path, or text by its suffix) or with ``primitives``
+    the viewer's ``primitive:NAME`` (:func:`bumpkit.scenes.choices.mesh_name`)."""
+    return choices.mesh_name(str(value) if isinstance(value, Path) else value, primitives=primitives)
+
+
+def environment(value) -> str:
+    """``default``, ``none`` or an environment file (a path, or its name)."""
+    return str(value) if isinstance(value, Path) else validation.environment(value)
+
+
+def on(value) -> bool:
+    """A permission: on when given (True, or on / true / yes)."""
+    return validation.boolean(value, "allow external files")
+
+
+def _view(part: str) -> Callable:
+    def of(request):
+        view = request.view
+        if view is None:
+            return None
+        return (view.azimuth, view.elevation) if part == "view" and view.azimuth is not None else (
+            None if part == "view" else getattr(view, part))
+
+    return of
+
+
+SCENE_OPTIONS: tuple[SceneOption, ...] = (
+    SceneOption("preset", choices.preset_name, "the preset to start from: technique, built-in material, stage, "
+                "parameter values and time (default: the scene file's, else ggsample09-bump; explain: the "
+                "technique's own; see bumpkit render --list-presets)",
+                "str | None", "technique", ON_PRESETS, stored=False, of=lambda r: r.preset.name),
+    SceneOption("technique", choices.technique_name, "technique instead of the preset's (see --list-techniques)",
+                "str | None", "technique", ("render", "view"), stored=False,
+                of=lambda r: r.technique.name if r.technique is not None else None),
+    SceneOption("params", settings, "set a parameter (repeatable); vectors as comma lists, e.g. --set light_eye=0,0,1 "
+                "(a scene file's [params] table; the keyword: a mapping or (NAME, VALUE) pairs)",
+                "Mapping[str, object] | Iterable[tuple[str, object]] | None", "technique", ON_PRESETS,
+                flags=("--set", "--param"), dest="settings", metavar="NAME=VALUE", kind="settings", stored=False,
+                of=lambda r: {name: r.params.get(name, value) for name, value in r.file_settings + r.settings} or None),
+    SceneOption("scene_file", file_name("scene file"), "a scene file (TOML): its keys are these options' names, "
+                "with a [params] table; options given here win", "str | Path | None", "technique", ON_PRESETS,
+                flags=("--scene",), metavar="FILE.toml", kind="file", toml=False),
+    SceneOption("time", validation.phase, "ggsample09's t: the fraction of the 5 s cycle, two turns per cycle (0.5 = "
+                "one full turn, same picture as 0; default: the preset's)", "float | None", "time", ON_PRESETS,
+                metavar="T", exclusive="when", viewer=ViewerControl("phase", "set_phase")),
+    SceneOption("seconds", validation.seconds, "the time in seconds instead (t = fmod(seconds, 5) / 5)",
+                "float | None", "time", ON_PRESETS, exclusive="when"),
+    SceneOption("color", file_name("color"), "colour map (PNG/TGA/JPEG) instead of the material's",
+                "str | Path | None", "maps and mesh", metavar="IMG", kind="file", toml=False,
+                viewer=ViewerControl("color", "load_color")),
+    SceneOption("height", file_name("height"), "height map instead of the material's; a colour image is read as its "
+                "luminance (Rec. 709) unless R = G = B", "str | Path | None", "maps and mesh", metavar="IMG",
+                kind="file", toml=False, viewer=ViewerControl("height", "load_height")),
+    SceneOption("normal", file_name("normal"), "tangent-space normal map (0.5 n + 0.5, +Y up) instead of the one "
+                "made from the height map", "str | Path | None", "maps and mesh", metavar="IMG", kind="file",
+                toml=False),
+    SceneOption("material", choices.material_name, f"built-in maps: {', '.join(MATERIAL_NAMES)} (on a model file: its "
+                "first mesh's colour, height and normal maps)", "str | None", "maps and mesh", metavar="NAME",
+                viewer=ViewerControl("material", "use_material")),
+    SceneOption("mesh", mesh, f"built-in stage ({', '.join(STAGE_NAMES)}) or a model file ({', '.join(MODEL_SUFFIXES)}) framed by the camera "
+                "(the viewer: also primitive:NAME)", "str | Path | None", "maps and mesh", metavar="STAGE|FILE",
+                primitives=True, beside=validation.is_model_file, viewer=ViewerControl("mesh", "set_mesh")),
+    SceneOption("nz", validation.nz, f"z share of the normal made from the height map (default {DEFAULT_NZ:g}, as "
+                "ggsample09)", "float | None", "maps and mesh", default=DEFAULT_NZ),
+    SceneOption("normal_format", validation.normal_format, "internal format of the normal map texture (default: the "
+                "preset's, rgba8)", "str | None", "maps and mesh", metavar="|".join(NORMAL_FORMATS)),
+    SceneOption("allow_external_files", on, "let a model read buffers, textures and material libraries outside its "
+                "own folder (../ paths, absolute paths, links pointing out); refused by default", "bool",
+                "maps and mesh", ("render", "view"), kind="flag", toml=False, default=False),
+    SceneOption("environment", environment, "the pbr core's image-based light: an equirectangular .hdr or .exr file, "
+                "default (the built-in studio) or none (the directional light only)", "str | Path | None",
+                "environment", ("render", "view"), metavar="FILE|default|none",
+                beside=lambda word: word not in ("default", "none"),
+                viewer=ViewerControl("environment", "set_environment")),
+    SceneOption("background", validation.background, "behind the scene: color (the clear colour, alpha 0; default) "
+                "or env (the environment, opaque)", "str | None", "environment", ("render", "view"),
+                metavar="|".join(BACKGROUNDS), choices=tuple(BACKGROUNDS),
+                viewer=ViewerControl("background", "set_background")),
+    SceneOption("view", validation.view, "orbit view in degrees: azimuth 0 from the front (+z), 90 from the right "
+                "(+x); elevation 90 from above (models: default 30,20, or the file's first camera)",
+                "str | tuple[float, float] | None", "camera", ("render",), metavar="AZIMUTH,ELEVATION",
+                stored=False, of=_view("view"), viewer=ViewerControl("view", "set_view", arity=2, spread=True)),
+    SceneOption("distance", validation.distance, "camera distance from the model's centre (default: the nearest "
+                "that shows all of it)", "float | None", "camera", ("render",), stored=False, of=_view("distance"),
+                viewer=ViewerControl("distance", "set_distance")),
+    SceneOption("fov", validation.field_of_view, "vertical field of view (default about 28.6, ggsample09's 0.5 rad)",
+                "float | None", "camera", ("render",), metavar="DEGREES", stored=False, of=_view("fov"),
+                viewer=ViewerControl("fov", "set_fov")),
+    SceneOption("camera", validation.camera_index, "the model file's camera N (0 = the first)", "int | None",
+                "camera", ("render",), metavar="N", stored=False, of=_view("camera"),
+                viewer=ViewerControl("file-camera", "use_file_camera")),
+)
+"""Every scene option, in the order the command line's help and :func:`request`'s
+signature show them."""
+
+OPTIONS: dict[str, SceneOption] = {option.name: option for option in SCENE_OPTIONS}
+"""The options by name."""
+
+SCENE_FILE_KEYS = tuple(option.name for option in SCENE_OPTIONS if option.toml)
+"""The keys a scene file may have."""
+
+VIEWER_CONTROLS: dict[str, SceneOption] = {o.viewer.command: o for o in SCENE_OPTIONS if o.viewer is not None}
+"""The viewer's ``--script`` commands that set a scene option, by command."""
+
+
+def options_of(command: str) -> tuple[SceneOption, ...]:
+    """The scene options ``bumpkit COMMAND`` takes."""
+    return tuple(option for option in SCENE_OPTIONS if command in option.commands)
+
+
+def scene_fields(values: Mapping[str, object]) -> dict[str, object]:
+    """The :class:`~bumpkit.render.scene.Scene` fields that the options given in ``values``
+    (name -> checked value, None: not given) set (:attr:`SceneOption.scene_field`)."""
+    return {o.scene_field: values[o.name] for o in SCENE_OPTIONS
+            if o.scene_field is not None and values.get(o.name) is not None}
+
+
+def exclusive_clash(given) -> str | None:
+    """``give time or seconds, not both`` when ``given`` (names) holds two options that
+    exclude each other; else None."""
+    for word in {o.exclusive for o in SCENE_OPTIONS if o.exclusive}:
+        names = [o.name for o in SCENE_OPTIONS if o.exclusive == word and o.name in given]
+        if len(names) > 1:
+            return f"give {' or '.join(names)}, not both"
+    return None
+
+
+def exclusive_with(name: str) -> tuple[str, ...]:
+    """The options that stand for the same choice as ``name`` (``time``: ``time``, ``seconds``)."""
+    word = OPTIONS[name].exclusive
+    return tuple(o.name for o in SCENE_OPTIONS if word and o.exclusive == word) or (name,)
+
+
+def keyword_parameters() -> list[inspect.Parameter]:
+    """One keyword-only parameter per option (default None: not given), for signatures."""
+    return [inspect.Parameter(o.name, inspect.Parameter.KEYWORD_ONLY, default=None, annotation=o.annotation)
+            for o in SCENE_OPTIONS]
+
+
+def keyword_docs() -> str:
+    """A bullet per option: its keyword and help, for :func:`request`'s docstring."""
+    return "\n".join(f"    * ``{o.name}``: {o.help}" for o in SCENE_OPTIONS)
+
+
+def request_fields() -> list[tuple]:
+    """The :class:`SceneRequest` fields the options land in as they are (name, type, default)."""
+    return [(o.name, o.annotation, field(default=o.default)) for o in SCENE_OPTIONS if o.stored]
