@@ -157,7 +157,7 @@ def test_a_bad_value_is_refused_with_the_same_words_every_way(name, folder, caps
         with pytest.raises(SystemExit) as stop:
             main([*ARGV[command], option.flag, bad])
         last = capsys.readouterr().err.strip().splitlines()[-1]
-        assert stop.value.code == 2 and last.endswith(f"argument {', '.join(option.all_flags).replace(', ', '/')}: {words}")
+        assert stop.value.code == 2 and last.endswith(f"argument {'/'.join(option.all_flags)}: {words}")
     if option.toml:
         path = folder / "bad.toml"
         path.write_text(f"{name} = {bad!r}\n".replace("'", '"'), encoding="utf-8")
@@ -207,15 +207,16 @@ files share their names, but the kinds are their own fact."""
 
 
 def _option_lists(tree) -> list[tuple[int, list[str]]]:
-    """Literal tuples, lists, sets and dict keys of three or more scene option names (not
-    only the map kinds)."""
+    """Literal tuples, lists, sets and dict keys with three or more scene option names,
+    two thirds of their texts or more (not only the map kinds)."""
     found = []
     for node in ast.walk(tree):
         items = node.keys if isinstance(node, ast.Dict) else getattr(node, "elts", None)
         if not isinstance(node, (ast.Tuple, ast.List, ast.Set, ast.Dict)) or items is None:
             continue
         names = [n.value for n in items if isinstance(n, ast.Constant) and isinstance(n.value, str)]
-        if len([n for n in names if n in OPTIONS]) >= 3 and set(names) <= set(OPTIONS) and not set(names) <= MAP_ROLES:
+        named = [n for n in names if n in OPTIONS]
+        if len(named) >= 3 and 3 * len(named) >= 2 * len(names) and not set(named) <= MAP_ROLES:
             found.append((node.lineno, names))
     return found
 

@@ -1,8 +1,8 @@
 """The conventions page's tables, written from the tables the code runs on
 (:mod:`bumpkit.docs_build.markers`): what every output option writes
 (:mod:`bumpkit.io.output_names`), how every map file is read (:mod:`bumpkit.io.map_files`),
-every scene option's ways in (:mod:`bumpkit.scenes.options`), and where a scene choice or an option applies (:mod:`bumpkit.scenes.applies`,
-:mod:`bumpkit.commands.option_rules`)."""
+every scene option's ways in (:mod:`bumpkit.scenes.options`), and where a scene choice or
+an option applies (:mod:`bumpkit.scenes.applies`, :mod:`bumpkit.commands.option_rules`)."""
 
 from __future__ import annotations
 

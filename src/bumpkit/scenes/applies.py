@@ -18,18 +18,19 @@ from bumpkit.scenes.settings import ParameterError
 if TYPE_CHECKING:
     from bumpkit.scenes.assembly import Built, SceneRequest
 
-RULES: dict[str, str] = {
-    "preset": "the scene is a built-in stage (a model file is drawn with its own materials, or with a technique)",
-    "height": "a built-in stage is drawn, or a model file with a technique that reads heights",
-    "allow_external_files": "a model file is drawn",
-    "camera": "a model file is drawn (it picks one of the file's cameras)",
-    "nz": "the technique drawn reads a normal map made from the height map",
-    "normal_format": "the technique drawn reads a normal map made from the height map",
-    "environment": "the pbr lighting core lights the scene, or the background is the environment",
-    "time, seconds": "something in the scene moves: the object turns, or a program that draws it reads the "
-                     "animation clock (asked of the compiled programs)",
-}
-"""Scene choice (keyword; the option is ``--`` and the name with dashes) -> when it applies."""
+def _rules() -> dict[str, str]:
+    from bumpkit.scenes.options import SCENE_OPTIONS
+
+    rules: dict[str, list[str]] = {}
+    for option in SCENE_OPTIONS:
+        if option.applies is not None:
+            rules.setdefault(option.applies, []).append(option.name)
+    return {", ".join(names): when for when, names in rules.items()}
+
+
+RULES: dict[str, str] = _rules()
+"""Scene choices (keywords, those of one rule together; the option is ``--`` and the name
+with dashes) -> when they apply: each option's ``applies`` (:mod:`bumpkit.scenes.options`)."""
 
 class NotApplicable(ParameterError):
     """A choice the caller gave where it changes nothing: on the command line a usage error

@@ -37,6 +37,12 @@ DRAWING = ("render", "compare", "demo", "view", "explain")
 ON_PRESETS = ("render", "view", "explain")
 """The commands that start from a preset, a scene file and parameters of their own."""
 
+MADE_FROM_HEIGHTS = "the technique drawn reads a normal map made from the height map"
+MOVES = ("something in the scene moves: the object turns, or a program that draws it reads the animation clock "
+         "(asked of the compiled programs)")
+A_MODEL = "a model file is drawn"
+"""Where options apply (their ``applies``), said once for the options that share it."""
+
 GROUPS = ("technique", "time", "maps and mesh", "environment", "camera")
 """The command line's groups of scene options, in ``--help`` order (``time``: the
 options of which one at most may be given)."""
@@ -73,6 +79,8 @@ class SceneOption:
     ``exclusive``: options of the same word may not be given together. ``scene_field``:
     the :class:`~bumpkit.render.scene.Scene` field the value sets when given (by
     :meth:`SceneRequest.build` and the viewer alike), where it reaches the renderer.
+    ``applies``: where the option changes the picture, if not everywhere (given elsewhere
+    it is refused: :mod:`bumpkit.scenes.applies` holds the rule's test).
     """
 
     name: str
@@ -95,6 +103,7 @@ class SceneOption:
     of: Callable | None = None
     choices: tuple[str, ...] = ()
     scene_field: str | None = None
+    applies: str | None = None
 
     def __post_init__(self):
         if self.viewer is not None and self.viewer.method is None and self.scene_field is None:
@@ -180,7 +189,9 @@ SCENE_OPTIONS: tuple[SceneOption, ...] = (
     SceneOption("preset", choices.preset_name, "the preset to start from: technique, built-in material, stage, "
                 "parameter values and time (default: the scene file's, else ggsample09-bump; explain: the "
                 "technique's own; see bumpkit render --list-presets)",
-                "str | None", "technique", ON_PRESETS, stored=False, of=lambda r: r.preset.name),
+                "str | None", "technique", ON_PRESETS, stored=False, of=lambda r: r.preset.name,
+                applies="the scene is a built-in stage (a model file is drawn with its own materials, or with a "
+                        "technique)"),
     SceneOption("technique", choices.technique_name, "technique instead of the preset's (see --list-techniques)",
                 "str | None", "technique", ("render", "view"), stored=False,
                 of=lambda r: r.technique.name if r.technique is not None else None),
@@ -194,36 +205,40 @@ SCENE_OPTIONS: tuple[SceneOption, ...] = (
                 flags=("--scene",), metavar="FILE.toml", kind="file", toml=False),
     SceneOption("time", validation.phase, "ggsample09's t: the fraction of the 5 s cycle, two turns per cycle (0.5 = "
                 "one full turn, same picture as 0; default: the preset's)", "float | None", "time", ON_PRESETS,
-                metavar="T", exclusive="when", viewer=ViewerControl("phase", "set_phase")),
+                metavar="T", exclusive="when", viewer=ViewerControl("phase", "set_phase"), applies=MOVES),
     SceneOption("seconds", validation.seconds, "the time in seconds instead (t = fmod(seconds, 5) / 5)",
-                "float | None", "time", ON_PRESETS, exclusive="when"),
+                "float | None", "time", ON_PRESETS, exclusive="when", applies=MOVES),
     SceneOption("color", file_name("color"), "colour map (PNG/TGA/JPEG) instead of the material's",
                 "str | Path | None", "maps and mesh", metavar="IMG", kind="file", toml=False,
                 viewer=ViewerControl("color", "load_color")),
     SceneOption("height", file_name("height"), "height map instead of the material's; a colour image is read as its "
                 "luminance (Rec. 709) unless R = G = B", "str | Path | None", "maps and mesh", metavar="IMG",
-                kind="file", toml=False, viewer=ViewerControl("height", "load_height")),
+                kind="file", toml=False, viewer=ViewerControl("height", "load_height"),
+                applies="a built-in stage is drawn, or a model file with a technique that reads heights"),
     SceneOption("normal", file_name("normal"), "tangent-space normal map (0.5 n + 0.5, +Y up) instead of the one "
                 "made from the height map", "str | Path | None", "maps and mesh", metavar="IMG", kind="file",
                 toml=False),
     SceneOption("material", choices.material_name, f"built-in maps: {', '.join(MATERIAL_NAMES)} (on a model file: its "
                 "first mesh's colour, height and normal maps)", "str | None", "maps and mesh", metavar="NAME",
                 viewer=ViewerControl("material", "use_material")),
-    SceneOption("mesh", mesh, f"built-in stage ({', '.join(STAGE_NAMES)}) or a model file ({', '.join(MODEL_SUFFIXES)}) framed by the camera "
+    SceneOption("mesh", mesh, f"built-in stage ({', '.join(STAGE_NAMES)}) or a model file "
+                f"({', '.join(MODEL_SUFFIXES)}) framed by the camera "
                 "(the viewer: also primitive:NAME)", "str | Path | None", "maps and mesh", metavar="STAGE|FILE",
                 primitives=True, beside=validation.is_model_file, viewer=ViewerControl("mesh", "set_mesh")),
     SceneOption("nz", validation.nz, f"z share of the normal made from the height map (default {DEFAULT_NZ:g}, as "
-                "ggsample09)", "float | None", "maps and mesh", default=DEFAULT_NZ),
+                "ggsample09)", "float | None", "maps and mesh", default=DEFAULT_NZ, applies=MADE_FROM_HEIGHTS),
     SceneOption("normal_format", validation.normal_format, "internal format of the normal map texture (default: the "
-                "preset's, rgba8)", "str | None", "maps and mesh", metavar="|".join(NORMAL_FORMATS)),
+                "preset's, rgba8)", "str | None", "maps and mesh", metavar="|".join(NORMAL_FORMATS),
+                applies=MADE_FROM_HEIGHTS),
     SceneOption("allow_external_files", on, "let a model read buffers, textures and material libraries outside its "
                 "own folder (../ paths, absolute paths, links pointing out); refused by default", "bool",
-                "maps and mesh", ("render", "view"), kind="flag", toml=False, default=False),
+                "maps and mesh", ("render", "view"), kind="flag", toml=False, default=False, applies=A_MODEL),
     SceneOption("environment", environment, "the pbr core's image-based light: an equirectangular .hdr or .exr file, "
                 "default (the built-in studio) or none (the directional light only)", "str | Path | None",
                 "environment", ("render", "view"), metavar="FILE|default|none",
                 beside=lambda word: word not in ("default", "none"),
-                viewer=ViewerControl("environment", "set_environment")),
+                viewer=ViewerControl("environment", "set_environment"),
+                applies="the pbr lighting core lights the scene, or the background is the environment"),
     SceneOption("background", validation.background, "behind the scene: color (the clear colour, alpha 0; default) "
                 "or env (the environment, opaque)", "str | None", "environment", ("render", "view"),
                 metavar="|".join(BACKGROUNDS), choices=tuple(BACKGROUNDS),
@@ -240,7 +255,8 @@ SCENE_OPTIONS: tuple[SceneOption, ...] = (
                 viewer=ViewerControl("fov", "set_fov")),
     SceneOption("camera", validation.camera_index, "the model file's camera N (0 = the first)", "int | None",
                 "camera", ("render",), metavar="N", stored=False, of=_view("camera"),
-                viewer=ViewerControl("file-camera", "use_file_camera")),
+                viewer=ViewerControl("file-camera", "use_file_camera"),
+                applies=f"{A_MODEL} (it picks one of the file's cameras)"),
 )
 """Every scene option, in the order the command line's help and :func:`request`'s
 signature show them."""
