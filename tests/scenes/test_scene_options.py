@@ -185,8 +185,9 @@ def test_unknown_keywords_name_the_options_and_help_shows_them():
     assert "'colour'" in str(err.value) and all(name in str(err.value) for name in OPTIONS)
     shown = inspect.signature(scenes.request).parameters
     assert list(shown)[:len(SCENE_OPTIONS)] == list(OPTIONS)
-    assert all(shown[o.name].kind is inspect.Parameter.KEYWORD_ONLY and shown[o.name].default is None
-               for o in SCENE_OPTIONS)
+    assert all(shown[o.name].kind is inspect.Parameter.KEYWORD_ONLY
+               and shown[o.name].default is (False if o.kind == "flag" else None) for o in SCENE_OPTIONS)
+    assert str(shown["nz"]) == "nz: float | None = None"
     assert all(f"``{o.name}``" in scenes.request.__doc__ for o in SCENE_OPTIONS)
     assert set(OPTIONS) <= set(inspect.signature(scenes.build).parameters)
 

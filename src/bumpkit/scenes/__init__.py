@@ -14,6 +14,8 @@ override piece by piece::
     with Renderer(size=(640, 480)) as renderer:
         picture = built.render(renderer)           # (H, W, 4) uint8, straight alpha
 
+* The keywords are the scene options (:data:`SCENE_OPTIONS`, :mod:`bumpkit.scenes.options`):
+  each is also a command-line option, a scene file's key and, most, a viewer control.
 * :func:`request` checks every choice at once (names, values, the scene file, the
   technique's parameters) and reads nothing else; :meth:`SceneRequest.build` reads the
   maps or the model and returns a :class:`Built` scene: ``scene``, ``technique``,
@@ -33,6 +35,7 @@ _HOMES = {
     "SCENE_KEYS": "files", "read_scene_file": "files", "surface_maps": "maps", "DEFAULT_NZ": "assembly",
     "DEFAULT_PRESET": "assembly", "Built": "assembly", "SceneRequest": "assembly", "build": "assembly",
     "request": "assembly", "ParameterError": "settings", "checked_settings": "settings", "technique_values": "settings",
+    "SCENE_OPTIONS": "options",
 }
 """Where each public name lives; a submodule is imported when a name of it is first used,
 so a command imports only what it needs."""

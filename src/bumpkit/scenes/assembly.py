@@ -278,8 +278,9 @@ def request(*, default_preset: str = DEFAULT_PRESET, primitives: bool = False, m
 
 
 request.__doc__ = request.__doc__.replace("{options}", options.keyword_docs())
-_MODES = [p for p in inspect.signature(request).parameters.values() if p.kind is inspect.Parameter.KEYWORD_ONLY]
-request.__signature__ = inspect.Signature([*options.keyword_parameters(), *_MODES], return_annotation="SceneRequest")
+_MODES = [p for p in inspect.signature(request, eval_str=True).parameters.values()
+          if p.kind is inspect.Parameter.KEYWORD_ONLY]
+request.__signature__ = inspect.Signature([*options.keyword_parameters(), *_MODES], return_annotation=SceneRequest)
 
 
 def build(*, aspect: float = 4.0 / 3.0, **choices_) -> Built:
@@ -297,5 +298,5 @@ def build(*, aspect: float = 4.0 / 3.0, **choices_) -> Built:
 
 
 build.__signature__ = inspect.Signature(
-    [inspect.Parameter("aspect", inspect.Parameter.KEYWORD_ONLY, default=4.0 / 3.0, annotation="float"),
-     *request.__signature__.parameters.values()], return_annotation="Built")
+    [inspect.Parameter("aspect", inspect.Parameter.KEYWORD_ONLY, default=4.0 / 3.0, annotation=float),
+     *request.__signature__.parameters.values()], return_annotation=Built)

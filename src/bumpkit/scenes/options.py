@@ -22,7 +22,7 @@ Light to import (no numpy): the command line's parser is built from this table.
 from __future__ import annotations
 
 import inspect
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -86,7 +86,7 @@ class SceneOption:
     name: str
     check: Callable
     help: str
-    annotation: str
+    annotation: object  # the keyword's type, as signatures show it
     group: str
     commands: tuple[str, ...] = DRAWING
     flags: tuple[str, ...] = ()
@@ -189,71 +189,71 @@ SCENE_OPTIONS: tuple[SceneOption, ...] = (
     SceneOption("preset", choices.preset_name, "the preset to start from: technique, built-in material, stage, "
                 "parameter values and time (default: the scene file's, else ggsample09-bump; explain: the "
                 "technique's own; see bumpkit render --list-presets)",
-                "str | None", "technique", ON_PRESETS, stored=False, of=lambda r: r.preset.name,
+                str | None, "technique", ON_PRESETS, stored=False, of=lambda r: r.preset.name,
                 applies="the scene is a built-in stage (a model file is drawn with its own materials, or with a "
                         "technique)"),
     SceneOption("technique", choices.technique_name, "technique instead of the preset's (see --list-techniques)",
-                "str | None", "technique", ("render", "view"), stored=False,
+                str | None, "technique", ("render", "view"), stored=False,
                 of=lambda r: r.technique.name if r.technique is not None else None),
     SceneOption("params", settings, "set a parameter (repeatable); vectors as comma lists, e.g. --set light_eye=0,0,1 "
                 "(a scene file's [params] table; the keyword: a mapping or (NAME, VALUE) pairs)",
-                "Mapping[str, object] | Iterable[tuple[str, object]] | None", "technique", ON_PRESETS,
+                Mapping[str, object] | Iterable[tuple[str, object]] | None, "technique", ON_PRESETS,
                 flags=("--set", "--param"), dest="settings", metavar="NAME=VALUE", kind="settings", stored=False,
                 of=lambda r: {name: r.params.get(name, value) for name, value in r.file_settings + r.settings} or None),
     SceneOption("scene_file", file_name("scene file"), "a scene file (TOML): its keys are these options' names, "
-                "with a [params] table; options given here win", "str | Path | None", "technique", ON_PRESETS,
+                "with a [params] table; options given here win", str | Path | None, "technique", ON_PRESETS,
                 flags=("--scene",), metavar="FILE.toml", kind="file", toml=False),
     SceneOption("time", validation.phase, "ggsample09's t: the fraction of the 5 s cycle, two turns per cycle (0.5 = "
-                "one full turn, same picture as 0; default: the preset's)", "float | None", "time", ON_PRESETS,
+                "one full turn, same picture as 0; default: the preset's)", float | None, "time", ON_PRESETS,
                 metavar="T", exclusive="when", viewer=ViewerControl("phase", "set_phase"), applies=MOVES),
     SceneOption("seconds", validation.seconds, "the time in seconds instead (t = fmod(seconds, 5) / 5)",
-                "float | None", "time", ON_PRESETS, exclusive="when", applies=MOVES),
+                float | None, "time", ON_PRESETS, exclusive="when", applies=MOVES),
     SceneOption("color", file_name("color"), "colour map (PNG/TGA/JPEG) instead of the material's",
-                "str | Path | None", "maps and mesh", metavar="IMG", kind="file", toml=False,
+                str | Path | None, "maps and mesh", metavar="IMG", kind="file", toml=False,
                 viewer=ViewerControl("color", "load_color")),
     SceneOption("height", file_name("height"), "height map instead of the material's; a colour image is read as its "
-                "luminance (Rec. 709) unless R = G = B", "str | Path | None", "maps and mesh", metavar="IMG",
+                "luminance (Rec. 709) unless R = G = B", str | Path | None, "maps and mesh", metavar="IMG",
                 kind="file", toml=False, viewer=ViewerControl("height", "load_height"),
                 applies="a built-in stage is drawn, or a model file with a technique that reads heights"),
     SceneOption("normal", file_name("normal"), "tangent-space normal map (0.5 n + 0.5, +Y up) instead of the one "
-                "made from the height map", "str | Path | None", "maps and mesh", metavar="IMG", kind="file",
+                "made from the height map", str | Path | None, "maps and mesh", metavar="IMG", kind="file",
                 toml=False),
     SceneOption("material", choices.material_name, f"built-in maps: {', '.join(MATERIAL_NAMES)} (on a model file: its "
-                "first mesh's colour, height and normal maps)", "str | None", "maps and mesh", metavar="NAME",
+                "first mesh's colour, height and normal maps)", str | None, "maps and mesh", metavar="NAME",
                 viewer=ViewerControl("material", "use_material")),
     SceneOption("mesh", mesh, f"built-in stage ({', '.join(STAGE_NAMES)}) or a model file "
                 f"({', '.join(MODEL_SUFFIXES)}) framed by the camera "
-                "(the viewer: also primitive:NAME)", "str | Path | None", "maps and mesh", metavar="STAGE|FILE",
+                "(the viewer: also primitive:NAME)", str | Path | None, "maps and mesh", metavar="STAGE|FILE",
                 primitives=True, beside=validation.is_model_file, viewer=ViewerControl("mesh", "set_mesh")),
     SceneOption("nz", validation.nz, f"z share of the normal made from the height map (default {DEFAULT_NZ:g}, as "
-                "ggsample09)", "float | None", "maps and mesh", default=DEFAULT_NZ, applies=MADE_FROM_HEIGHTS),
+                "ggsample09)", float | None, "maps and mesh", default=DEFAULT_NZ, applies=MADE_FROM_HEIGHTS),
     SceneOption("normal_format", validation.normal_format, "internal format of the normal map texture (default: the "
-                "preset's, rgba8)", "str | None", "maps and mesh", metavar="|".join(NORMAL_FORMATS),
+                "preset's, rgba8)", str | None, "maps and mesh", metavar="|".join(NORMAL_FORMATS),
                 applies=MADE_FROM_HEIGHTS),
     SceneOption("allow_external_files", on, "let a model read buffers, textures and material libraries outside its "
-                "own folder (../ paths, absolute paths, links pointing out); refused by default", "bool",
+                "own folder (../ paths, absolute paths, links pointing out); refused by default", bool,
                 "maps and mesh", ("render", "view"), kind="flag", toml=False, default=False, applies=A_MODEL),
     SceneOption("environment", environment, "the pbr core's image-based light: an equirectangular .hdr or .exr file, "
-                "default (the built-in studio) or none (the directional light only)", "str | Path | None",
+                "default (the built-in studio) or none (the directional light only)", str | Path | None,
                 "environment", ("render", "view"), metavar="FILE|default|none",
                 beside=lambda word: word not in ("default", "none"),
                 viewer=ViewerControl("environment", "set_environment"),
                 applies="the pbr lighting core lights the scene, or the background is the environment"),
     SceneOption("background", validation.background, "behind the scene: color (the clear colour, alpha 0; default) "
-                "or env (the environment, opaque)", "str | None", "environment", ("render", "view"),
+                "or env (the environment, opaque)", str | None, "environment", ("render", "view"),
                 metavar="|".join(BACKGROUNDS), choices=tuple(BACKGROUNDS),
                 viewer=ViewerControl("background", "set_background")),
     SceneOption("view", validation.view, "orbit view in degrees: azimuth 0 from the front (+z), 90 from the right "
                 "(+x); elevation 90 from above (models: default 30,20, or the file's first camera)",
-                "str | tuple[float, float] | None", "camera", ("render",), metavar="AZIMUTH,ELEVATION",
+                str | tuple[float, float] | None, "camera", ("render",), metavar="AZIMUTH,ELEVATION",
                 stored=False, of=_view("view"), viewer=ViewerControl("view", "set_view", arity=2, spread=True)),
     SceneOption("distance", validation.distance, "camera distance from the model's centre (default: the nearest "
-                "that shows all of it)", "float | None", "camera", ("render",), stored=False, of=_view("distance"),
+                "that shows all of it)", float | None, "camera", ("render",), stored=False, of=_view("distance"),
                 viewer=ViewerControl("distance", "set_distance")),
     SceneOption("fov", validation.field_of_view, "vertical field of view (default about 28.6, ggsample09's 0.5 rad)",
-                "float | None", "camera", ("render",), metavar="DEGREES", stored=False, of=_view("fov"),
+                float | None, "camera", ("render",), metavar="DEGREES", stored=False, of=_view("fov"),
                 viewer=ViewerControl("fov", "set_fov")),
-    SceneOption("camera", validation.camera_index, "the model file's camera N (0 = the first)", "int | None",
+    SceneOption("camera", validation.camera_index, "the model file's camera N (0 = the first)", int | None,
                 "camera", ("render",), metavar="N", stored=False, of=_view("camera"),
                 viewer=ViewerControl("file-camera", "use_file_camera"),
                 applies=f"{A_MODEL} (it picks one of the file's cameras)"),
@@ -300,9 +300,9 @@ def exclusive_with(name: str) -> tuple[str, ...]:
 
 
 def keyword_parameters() -> list[inspect.Parameter]:
-    """One keyword-only parameter per option (default None: not given), for signatures."""
-    return [inspect.Parameter(o.name, inspect.Parameter.KEYWORD_ONLY, default=None, annotation=o.annotation)
-            for o in SCENE_OPTIONS]
+    """One keyword-only parameter per option (default None: not given; False for a flag), for signatures."""
+    return [inspect.Parameter(o.name, inspect.Parameter.KEYWORD_ONLY, default=o.default if o.kind == "flag" else None,
+                              annotation=o.annotation) for o in SCENE_OPTIONS]
 
 
 def keyword_docs() -> str:
