@@ -56,7 +56,9 @@ def default_preset(technique: str) -> str:
     family = CATALOGUE[technique].family
     own = [p.name for p in PRESETS.values() if p.technique == technique]
     kin = [p.name for p in PRESETS.values() if CATALOGUE[p.technique].family == family]
-    return (own + kin + ["ggsample09-bump"])[0]
+    from bumpkit.scenes.options import DEFAULT_PRESET
+
+    return (own + kin + [DEFAULT_PRESET])[0]
 
 
 def _folder(path: Path) -> Path:

@@ -15,7 +15,7 @@ import contextlib
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-
+from bumpkit.scenes.options import DEFAULT_PRESET, GROUPS, OPTIONS, options_of
 
 if TYPE_CHECKING:  # the CLI's parser must not import numpy: scenes are built in run()
     from bumpkit.scenes import Built, SceneRequest
@@ -27,11 +27,6 @@ def parse_setting(text: str) -> tuple[str, str]:
     if not sep or not name.strip():
         raise argparse.ArgumentTypeError(f"setting {text!r} is not NAME=VALUE")
     return name.strip(), value.strip()
-
-
-DEFAULT_PRESET = "ggsample09-bump"
-"""A command's preset when neither the command line nor a scene file names one (the
-library's :data:`bumpkit.scenes.DEFAULT_PRESET`; here so that the parser imports no scene)."""
 
 
 def _option_type(option, primitives: bool):
@@ -58,8 +53,6 @@ def add_scene_options(parser: argparse.ArgumentParser, command: str, *, primitiv
     """The scene options ``bumpkit COMMAND`` takes (:func:`bumpkit.scenes.options.options_of`),
     by group; ``primitives``: ``--mesh`` takes ``primitive:NAME`` (the viewer's);
     ``default_preset``: the preset when none is named (None: the command says later)."""
-    from bumpkit.scenes.options import GROUPS, options_of
-
     taken = options_of(command)
     parser.set_defaults(scene_options=tuple(o.name for o in taken), mesh_primitives=primitives,
                         default_preset=default_preset)
@@ -78,8 +71,6 @@ def add_scene_options(parser: argparse.ArgumentParser, command: str, *, primitiv
 
 def add_external_files_option(parser: argparse.ArgumentParser) -> None:
     """``--allow-external-files`` alone, for a command that loads model files but draws no scene."""
-    from bumpkit.scenes.options import OPTIONS
-
     add_scene_option(parser, OPTIONS["allow_external_files"])
 
 
@@ -129,7 +120,6 @@ def scene_request(args, *, stage_command: str | None = None, **overrides) -> Sce
     demo's fixed scene). ``stage_command``: the command draws on the built-in stages only
     (:func:`stage_only`), checked first."""
     from bumpkit.scenes import request
-    from bumpkit.scenes.options import OPTIONS
 
     if stage_command is not None and getattr(args, "mesh", None) is not None:
         _refuse_non_stage(str(args.mesh), stage_command)

@@ -23,7 +23,7 @@ if TYPE_CHECKING:
     from bumpkit.render.scene import Scene
     from bumpkit.techniques.model import Binding, Preset, Technique
 
-DEFAULT_PRESET = "ggsample09-bump"
+DEFAULT_PRESET = options.DEFAULT_PRESET
 """The preset a scene starts from when none is named: the lecture's homework answer."""
 
 DEFAULT_NZ = validation.DEFAULT_NZ

@@ -32,6 +32,9 @@ from bumpkit.scenes import choices
 from bumpkit.scenes.names import MATERIAL_NAMES, STAGE_NAMES
 from bumpkit.validation import BACKGROUNDS, DEFAULT_NZ, MODEL_SUFFIXES, NORMAL_FORMATS
 
+DEFAULT_PRESET = "ggsample09-bump"
+"""The preset a scene starts from when none is named: the lecture's homework answer."""
+
 DRAWING = ("render", "compare", "demo", "view", "explain")
 """The commands that draw a scene."""
 ON_PRESETS = ("render", "view", "explain")
@@ -187,7 +190,7 @@ def _view(part: str) -> Callable:
 
 SCENE_OPTIONS: tuple[SceneOption, ...] = (
     SceneOption("preset", choices.preset_name, "the preset to start from: technique, built-in material, stage, "
-                "parameter values and time (default: the scene file's, else ggsample09-bump; explain: the "
+                f"parameter values and time (default: the scene file's, else {DEFAULT_PRESET}; explain: the "
                 "technique's own; see bumpkit render --list-presets)",
                 str | None, "technique", ON_PRESETS, stored=False, of=lambda r: r.preset.name,
                 applies="the scene is a built-in stage (a model file is drawn with its own materials, or with a "
