@@ -73,7 +73,6 @@ def test_a_second_run_replaces_the_folders_files_and_drops_stale_ones(tmp_path):
     (["ggsample09-bump", "--pixel", "0,0"], "pixel 0,0 shows no surface of ggsample09-bump (background); it draws within"),
     (["phong", "--pixel", "40,40"], "technique phong has no explain output; explain one of:"),
     (["pom", "--pixel", "40,40", "--set", "layers=3"], "technique pom has no parameter 'layers'"),
-    (["pom", "--pixel", "40,40", "--preset", "nope"], "unknown preset 'nope'"),
 ])
 def test_bad_input_is_one_line_and_writes_nothing(tmp_path, capsys, args, message):
     out = tmp_path / "never"
@@ -82,6 +81,15 @@ def test_bad_input_is_one_line_and_writes_nothing(tmp_path, capsys, args, messag
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1
     assert not out.exists()
+
+
+def test_an_unknown_preset_is_a_usage_error_as_in_render(tmp_path, capsys):
+    """--preset is the scene option render's is (bumpkit.scenes.options): refused when parsed."""
+    for argv in (["explain", "pom", "--pixel", "40,40", "-o", str(tmp_path / "never")], ["render"]):
+        with pytest.raises(SystemExit) as info:
+            main([*argv, "--preset", "nope"])
+        assert info.value.code == 2 and "argument --preset: unknown preset 'nope'" in capsys.readouterr().err
+    assert not (tmp_path / "never").exists()
 
 
 def test_a_file_for_the_folder_and_a_malformed_pixel(tmp_path, capsys):

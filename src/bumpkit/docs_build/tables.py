@@ -60,10 +60,11 @@ def rules_table() -> str:
     """Scene choices and options that apply only somewhere, and where."""
     from bumpkit.commands.option_rules import rules_of
     from bumpkit.scenes.applies import RULES
+    from bumpkit.scenes.options import OPTIONS
 
     rows = ["| option | applies when |", "|---|---|"]
     for names, when in RULES.items():
-        options = ", ".join(f"`--{name.strip().replace('_', '-')}`" for name in names.split(","))
+        options = ", ".join(f"`{OPTIONS[name.strip()].flag}`" for name in names.split(","))
         rows.append(f"| {options} | {when} |")
     for prog, parser in _commands():
         for kind, option, other, why, unless in rules_of(parser):

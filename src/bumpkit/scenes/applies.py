@@ -43,8 +43,10 @@ CLOCK_UNIFORMS = ("anim_phase", "anim_time")
 
 def _shown(name: str, value) -> str:
     """``nz 2 (--nz)``: the keyword, its value and the command line's option."""
+    from bumpkit.scenes.options import OPTIONS
+
     shown = f"{value:g}" if isinstance(value, float) else value
-    option = "--" + name.replace("_", "-")
+    option = OPTIONS[name].flag
     return f"{name} {shown} ({option})" if value not in (None, True) else f"{name} ({option})"
 
 

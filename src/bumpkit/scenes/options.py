@@ -83,7 +83,8 @@ class SceneOption:
     the :class:`~bumpkit.render.scene.Scene` field the value sets when given (by
     :meth:`SceneRequest.build` and the viewer alike), where it reaches the renderer.
     ``applies``: where the option changes the picture, if not everywhere (given elsewhere
-    it is refused: :mod:`bumpkit.scenes.applies` holds the rule's test).
+    it is refused: :mod:`bumpkit.scenes.applies` holds the rule's test). ``choices``: the
+    words a control offers (the panel's buttons).
     """
 
     name: str
@@ -178,12 +179,15 @@ def on(value) -> bool:
 
 
 def _view(part: str) -> Callable:
+    """Reads ``part`` of a request's camera (:class:`~bumpkit.scenes.framing.ViewRequest`);
+    ``view`` as (azimuth, elevation)."""
     def of(request):
         view = request.view
         if view is None:
             return None
-        return (view.azimuth, view.elevation) if part == "view" and view.azimuth is not None else (
-            None if part == "view" else getattr(view, part))
+        if part == "view":
+            return None if view.azimuth is None else (view.azimuth, view.elevation)
+        return getattr(view, part)
 
     return of
 

@@ -62,6 +62,17 @@ class Panel:
     def _mark(self, key: str, *, framed: bool = False) -> None:
         self.marks.mark(key, framed=framed)
 
+    def _set_option(self, name: str, value) -> None:
+        """A scene option's control (:mod:`bumpkit.scenes.options`): checked as ``--NAME`` is."""
+        self._attempt(self.state.set_option, name, value)
+
+    @staticmethod
+    def _option_tooltip(name: str) -> None:
+        """The option's help, flag and script command, over the control last drawn."""
+        if imgui.is_item_hovered():
+            option = OPTIONS[name]
+            imgui.set_tooltip(f"{option.help}\n({option.flag}; script: {option.viewer.command})")
+
     def _attempt(self, action, *args) -> None:
         """Run an action; a bad file or value becomes the panel's message, not a crash."""
         try:
@@ -248,20 +259,22 @@ class Panel:
         current = {"default": 0, "none": 1}.get(state.environment_text, 2)
         changed, index = imgui.combo("Environment", current, kinds)
         self._mark("environment", framed=True)
+        self._option_tooltip("environment")
         if changed and index < 2:
-            self._attempt(state.set_environment, ("default", "none")[index])
+            self._set_option("environment", ("default", "none")[index])
         if current == 2:
             imgui.text_disabled(f"file: {state.environment_text}")
         _, self._environment_text = imgui.input_text("HDR/EXR file", self._environment_text)
         self._mark("environment-file", framed=True)
         if self._button("Load environment", "load-environment") and self._environment_text.strip():
-            self._attempt(state.set_environment, self._environment_text.strip())
+            self._set_option("environment", self._environment_text.strip())
         imgui.text("Background:")
         background = OPTIONS["background"]
         for which in background.choices:
             imgui.same_line()
             if imgui.radio_button(f"{which}##background", state.background == background.parse(which)):
-                self._attempt(state.set_background, which)
+                self._set_option("background", which)
+            self._option_tooltip("background")
             self._mark(f"background:{which}")
         imgui.text_disabled("environment and tone map: the pbr core (and env)")
 
@@ -299,14 +312,15 @@ class Panel:
         current = names.index(state.maps.name) if state.maps.name in names else -1
         changed, index = imgui.combo("Built-in", current, list(names))
         self._mark("material", framed=True)
+        self._option_tooltip("material")
         if changed and 0 <= index < len(names):
-            self._attempt(state.use_material, names[index])
+            self._set_option("material", names[index])
         _, self._path_text = imgui.input_text("Image file", self._path_text)
         if self._button("Load colour", "load-color") and self._path_text.strip():
-            self._attempt(state.load_color, self._path_text.strip())
+            self._set_option("color", self._path_text.strip())
         imgui.same_line()
         if self._button("Load height", "load-height") and self._path_text.strip():
-            self._attempt(state.load_height, self._path_text.strip())
+            self._set_option("height", self._path_text.strip())
         imgui.text("Dropped images:")
         for target in ("auto", "color", "height"):
             imgui.same_line()
@@ -321,13 +335,14 @@ class Panel:
         current = names.index(state.mesh_name) if state.mesh_name in names else -1
         changed, index = imgui.combo("Mesh", current, names)
         self._mark("mesh", framed=True)
+        self._option_tooltip("mesh")
         if changed and 0 <= index < len(names):
-            self._attempt(state.set_mesh, names[index])
+            self._set_option("mesh", names[index])
         imgui.text(f"{state.mesh_name}: {state.mesh.vertex_count} vertices, {state.mesh.triangle_count} triangles")
         if state.mesh_loader_available():
             _, self._model_text = imgui.input_text("Model file", self._model_text)
             if self._button("Load model", "load-model") and self._model_text.strip():
-                self._attempt(state.set_mesh, self._model_text.strip())
+                self._set_option("mesh", self._model_text.strip())
         else:
             imgui.text_disabled("glTF / OBJ files need bumpkit.mesh.load_model")
         if self._button("Frame mesh", "frame-mesh"):
@@ -342,20 +357,21 @@ class Panel:
         self._mark("camera-azimuth", framed=True)
         changed_e, elevation = imgui.slider_float("Elevation##camera", elevation, -89.0, 89.0, "%.1f deg")
         self._mark("camera-elevation", framed=True)
+        self._option_tooltip("view")
         if changed_a or changed_e:
-            self._attempt(state.set_view, min(max(azimuth, -180.0), 180.0), min(max(elevation, -89.0), 89.0))
+            self._set_option("view", (min(max(azimuth, -180.0), 180.0), min(max(elevation, -89.0), 89.0)))
         changed, distance = imgui.slider_float("Distance", orbit.distance, *DISTANCE_RANGE, "%.3g",
                                                imgui.SliderFlags_.logarithmic | imgui.SliderFlags_.always_clamp)
         self._mark("camera-distance", framed=True)
+        self._option_tooltip("distance")
         if changed:
-            self._attempt(state.set_distance, distance)
+            self._set_option("distance", distance)
         changed, fov = imgui.slider_float("Field of view", math.degrees(orbit.field_of_view), *FOV_RANGE, "%.1f deg",
                                           imgui.SliderFlags_.always_clamp)
         self._mark("camera-fov", framed=True)
         if changed:
-            self._attempt(state.set_fov, min(max(fov, FOV_RANGE[0]), FOV_RANGE[1]))
-        if imgui.is_item_hovered():
-            imgui.set_tooltip("the render command's --view AZIMUTH,ELEVATION, --distance and --fov")
+            self._set_option("fov", min(max(fov, FOV_RANGE[0]), FOV_RANGE[1]))
+        self._option_tooltip("fov")
         if state.model is not None:
             if self._button("Frame model", "frame-model"):
                 self._attempt(state.frame_model)
@@ -366,8 +382,9 @@ class Panel:
                 names = [f"{k}: {state.model.model.cameras[k].name or 'camera'}" for k in cameras]
                 changed, index = imgui.combo("File camera", -1, names)
                 self._mark("file-camera", framed=True)
+                self._option_tooltip("camera")
                 if changed and 0 <= index < len(cameras):
-                    self._attempt(state.use_file_camera, cameras[index])
+                    self._set_option("camera", cameras[index])
         x, y, z = orbit.eye()
         imgui.text(f"eye ({x:.2f}, {y:.2f}, {z:.2f})")
         if self._button("Reset camera (R)", "reset-camera"):
