@@ -29,8 +29,11 @@ def test_model_part_runs_quick_and_reports_the_ratio(tmp_path, capsys):
     assert ibl["cache_hit"] is True
     assert ibl["first_s"] > 0 and ibl["second_s"] > 0
     assert ibl["speedup"] == pytest.approx(ibl["first_s"] / ibl["second_s"])
+    whole = model["whole_process"]  # --quick: the torus stands in for the models (tests/bench/test_model_peer.py)
+    assert whole["size"] == "480x480" and whole["runs"] == 1 and [r["bumpkit"]["runs"] for r in whole["rows"]] == [1]
     printed = capsys.readouterr().out
     assert "pbr + IBL / blinn-phong" in printed and "disk cache hit" in printed
+    assert "render --mesh, whole process at 480x480" in printed
 
 
 def test_ibl_cache_hit_is_measured_not_assumed(monkeypatch):

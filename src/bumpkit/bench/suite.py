@@ -11,7 +11,9 @@ baseline measured in the same run, as one JSON-ready report.
 ``model``
     a 100 000-triangle normal-mapped glTF at 1280 x 720 with glTF's BRDF and image-based
     light against the same model with Blinn-Phong, and an environment's prefilter cold and
-    from the disk cache (:func:`bumpkit.bench.model_shading.run_model_bench`).
+    from the disk cache (:func:`bumpkit.bench.model_shading.run_model_bench`); then
+    ``render --mesh`` whole-process against pyrender on real models, time, peak memory and
+    the picture kept (``whole_process``, :func:`bumpkit.bench.model_peer.run_whole_process`).
 ``bake``
     normal-map baking throughput per method and size against the numpy reference
     (:func:`bumpkit.bench.bake_methods.time_bake_methods`), ggsample09's own
@@ -42,6 +44,7 @@ from bumpkit.bench.bake_jobs import JOBS_FILES, JOBS_SIZE, fixed_choices
 from bumpkit.bench.bake_methods import BAKE_METHOD_SIZES, PNG16_READ_SIZE, PNG_BAKE_SIZE
 from bumpkit.bench.frame_timing import FramePlan, trusted_clock
 from bumpkit.bench.machine import machine_facts
+from bumpkit.bench.model_peer import PeerPlan
 from bumpkit.bench.parallax import LAYER_COUNTS
 from bumpkit.bench.render_suite import RENDER_SIZES, render_steps
 from bumpkit.bench.stats import summarise
@@ -108,6 +111,7 @@ class SuitePlan:
     tangent_runs: int = 3
     startup_runs: int = 5
     model_size: tuple[int, int] = (1280, 720)
+    peer: PeerPlan = field(default_factory=PeerPlan)  # the model part's whole-process section
     original: str | None = None  # the original ggsample09's command (bumpkit.bench.startup)
 
     def model_frames(self) -> FramePlan:
@@ -124,7 +128,7 @@ class SuitePlan:
         return replace(self, frames=replace(self.frames, frames=min(self.frames.frames, 15), warmup=3, budget_s=0.5),
                        parallax_layers=tuple(n for n in self.parallax_layers if n in (8, 32)) or self.parallax_layers[:1],
                        parallax_frames=5, parallax_warmup=1, bake_runs=3, bake_reference_runs=1, png_runs=1, jobs_runs=1, tangent_runs=1,
-                       startup_runs=2)
+                       startup_runs=2, peer=replace(self.peer, quick=True, runs=1))
 
     def methods(self) -> tuple[str, ...]:
         from bumpkit.maps import METHODS
@@ -142,7 +146,10 @@ class SuitePlan:
         if "model" in self.parts:
             from bumpkit.bench.model_shading import model_steps
 
+            from bumpkit.bench.peer_venv import peer_python
+
             count += model_steps(self.model_frames())
+            count += self.peer.steps(peer_python(self.peer.venv()).is_file())
         if "bake" in self.parts:
             count += len(self.bake_sizes) * (len(self.methods()) + 1)
             count += 2 * (self.png_bake_size is not None) + (self.png16_read_size is not None)
@@ -197,6 +204,10 @@ def run_suite(plan: SuitePlan = SuitePlan(), *, progress: Callable[..., None] | 
         finally:
             if own:
                 renderer.release()
+        if "model" in plan.parts:
+            from bumpkit.bench.model_peer import run_whole_process
+
+            report["model"]["whole_process"] = run_whole_process(plan.peer, progress=note)
     if "bake" in plan.parts:
         methods = time_bake_methods(plan.bake_sizes, plan.methods(), runs=plan.bake_runs,
                                     reference_runs=plan.bake_reference_runs, progress=note)

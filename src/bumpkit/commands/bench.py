@@ -46,6 +46,20 @@ def register(sub) -> None:
                    help="the original ggsample09 program for the start-up part: run as `CMD OUT.png` in a folder with "
                         "its files, it draws the first frame to OUT.png and exits (default $BUMPKIT_GGSAMPLE09; "
                         "without one, homework run is timed against its floor only)")
+    models = p.add_argument_group("model part: render --mesh against pyrender, whole process")
+    models.add_argument("--models", type=Path, default=None, metavar="DIR",
+                        help="folder of the models to time (DamagedHelmet.glb, WaterBottle.glb, Avocado.glb, Duck.glb; "
+                             "default $BUMPKIT_BENCH_MODELS; without one, a small torus made in code stands in, as in "
+                             "--quick)")
+    models.add_argument("--peer-venv", type=Path, default=None, metavar="DIR",
+                        help="the venv with pyrender that runs the peer (default $BUMPKIT_PEER_VENV, else "
+                             "~/.cache/bumpkit/pyrender-venv); without it bumpkit is timed alone")
+    models.add_argument("--make-peer-venv", type=Path, nargs="?", const=True, default=None, metavar="DIR",
+                        help="build that venv (pyrender 0.1.45, numpy 1.26, PyOpenGL 3.1.7, pyglet 1.5, trimesh "
+                             "pinned; at DIR or the default) and exit")
+    models.add_argument("--save-model-references", action="store_true",
+                        help="store this run's renders as DIR/reference/NAME-480x480.png, the pictures later runs' "
+                             "PSNR is measured against")
     add_force_option(p)
     p.set_defaults(run=run)
 
@@ -65,6 +79,9 @@ def plan_from_args(args):
         plan = replace(plan, original=args.original)
     if args.sizes:
         plan = replace(plan, render_sizes=args.sizes)
+    if getattr(args, "models", None) or getattr(args, "peer_venv", None) or getattr(args, "save_model_references", False):
+        plan = replace(plan, peer=replace(plan.peer, models_dir=args.models, peer_venv=args.peer_venv,
+                                          save_references=args.save_model_references))
     if args.techniques:
         for name in args.techniques:
             get_technique(name)  # an unknown name fails before any work
@@ -212,9 +229,12 @@ def print_report(console, report: dict) -> None:
 
         console.print(format_table(report["parallax"]), highlight=False, markup=False)
     if "model" in report:
+        from bumpkit.bench.model_peer import format_whole_process
         from bumpkit.bench.model_shading import format_table as model_table
 
         console.print(model_table(report["model"]), highlight=False, markup=False)
+        if "whole_process" in report["model"]:
+            console.print(format_whole_process(report["model"]["whole_process"]), highlight=False, markup=False)
     if "bake" in report:
         _bake_tables(console, report["bake"])
     if "tangents" in report:
@@ -231,6 +251,13 @@ def run(args) -> int:
     from bumpkit.io import atomic_output
 
     console = Console() if Console().is_terminal else Console(width=160)
+    if args.make_peer_venv is not None:
+        from bumpkit.bench.peer_venv import default_peer_venv, make_peer_venv
+
+        venv = default_peer_venv() if args.make_peer_venv is True else args.make_peer_venv
+        make_peer_venv(venv, echo=lambda line: console.print(line, highlight=False, markup=False))
+        console.print(f"made the pyrender peer at {venv}")
+        return 0
     plan = plan_from_args(args)
     markdown = None
     if args.gpu_report is not None:
