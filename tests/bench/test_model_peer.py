@@ -11,6 +11,7 @@ import pytest
 from PIL import Image
 
 from bumpkit.bench import model_peer, peer_venv
+from bumpkit.errors import BumpkitError
 from bumpkit.bench.model_peer import (PeerPlan, Usage, find_models, parse_usage, picture_psnr, run_whole_process,
                                       schedule, summarise_model)
 
@@ -41,7 +42,7 @@ def test_the_launcher_measures_the_child_not_the_parent(tmp_path):
 
 
 def test_a_failing_child_is_one_line_naming_it(tmp_path):
-    with pytest.raises(RuntimeError, match=r"^the child failed: ValueError: no\.$"):
+    with pytest.raises(BumpkitError, match=r"^the child failed: ValueError: no\.$"):
         _launch(tmp_path, "raise ValueError('no.')")
 
 
@@ -138,7 +139,7 @@ STAND_IN_PEER = """
 import sys
 from PIL import Image
 out = sys.argv[2]
-assert sys.argv[3:6] == ["--size", "64", "48"] and "--eye" in sys.argv, sys.argv
+assert sys.argv[3:6] == ["--size", "64", "48"] and sys.argv[6].startswith("--eye="), sys.argv
 Image.new("RGBA", (64, 48), (10, 20, 30, 255)).save(out)
 """
 
@@ -189,3 +190,16 @@ def test_quick_without_models_or_peer_times_bumpkit_on_a_torus_and_says_so(tmp_p
         "--quick: a 4,096-triangle torus made in code stands in for DamagedHelmet, WaterBottle, Avocado, Duck"]
     text = model_peer.format_whole_process(section)
     assert "torus-quick" in text and text.count("note: ") == 2
+
+
+def test_the_peer_reads_camera_vectors_with_a_leading_minus_and_an_exponent(monkeypatch, capsys):
+    from bumpkit.bench import pyrender_peer
+
+    parser_args = ["m.glb", "o.png", "--size", "4", "4", "--eye=-1e-05,2,3", "--target=-4.77e-05,0,-0.5",
+                   "--up=0,1,0", "--yfov=0.5", "--znear=-1e-3", "--zfar=9"]
+    monkeypatch.setitem(sys.modules, "pyrender", None)  # parsing comes before any import of pyrender
+    with pytest.raises(ImportError):
+        pyrender_peer.main(parser_args)
+    with pytest.raises(SystemExit):
+        pyrender_peer.main([*parser_args[:5], "--eye=1,2", *parser_args[6:]])
+    assert "expected X,Y,Z, got '1,2'" in capsys.readouterr().err

@@ -149,21 +149,22 @@ def camera_args(path: Path, size: tuple[int, int]) -> list[str]:
     from bumpkit.scenes.framing import model_camera
 
     cam = model_camera(load_model(path), size[0] / size[1])
-    args = []
-    for name, value in (("eye", cam.eye), ("target", cam.target), ("up", cam.up)):
-        args += [f"--{name}", *(repr(float(v)) for v in value)]
-    return args + ["--yfov", repr(cam.fovy), "--znear", repr(cam.near), "--zfar", repr(cam.far)]
+    vectors = [f"--{name}={','.join(repr(float(v)) for v in value)}"
+               for name, value in (("eye", cam.eye), ("target", cam.target), ("up", cam.up))]
+    return vectors + [f"--yfov={cam.fovy!r}", f"--znear={cam.near!r}", f"--zfar={cam.far!r}"]
 
 
 def measure(argv: list[str], env: dict, record: Path, label: str) -> Usage:
-    """Run ``argv`` under the launcher; raises ``RuntimeError`` naming ``label`` with the
-    end of its standard error when it fails."""
+    """Run ``argv`` under the launcher; raises :class:`~bumpkit.errors.BumpkitError`
+    naming ``label`` with the end of its standard error when it fails."""
+    from bumpkit.errors import BumpkitError
+
     done = subprocess.run([sys.executable, "-S", str(LAUNCHER), str(record), "--", *argv], env=env,
                           stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, timeout=600)
     usage = parse_usage(record.read_text()) if done.returncode == 0 and record.is_file() else None
     if usage is None or usage.status != 0:
         tail = done.stderr.decode(errors="replace").strip().splitlines()[-1:] or ["no message"]
-        raise RuntimeError(f"{label} failed: {tail[0][:300]}")
+        raise BumpkitError(f"{label} failed: {tail[0][:300]}")
     return usage
 
 

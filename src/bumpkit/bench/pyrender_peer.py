@@ -8,8 +8,8 @@ an :class:`~pyrender.OffscreenRenderer` on EGL draws it with the camera given on
 command line (the parent computes it with bumpkit's framing, so both see the same 3/4
 view). pyrender has no image-based light: its ambient light stands in.
 
-    python pyrender_peer.py MODEL OUT.png --size W H --eye X Y Z --target X Y Z --up X Y Z
-                            --yfov RAD --znear N --zfar F
+    python pyrender_peer.py MODEL OUT.png --size W H --eye=X,Y,Z --target=X,Y,Z --up=X,Y,Z
+                            --yfov=RAD --znear=N --zfar=F
 
 This file imports nothing from bumpkit: the peer's environment has pyrender's pins
 (numpy < 2), not bumpkit's.
@@ -36,13 +36,20 @@ def look_at(eye, target, up):
     return pose
 
 
+def _vector(text: str) -> tuple[float, float, float]:
+    values = tuple(float(v) for v in text.split(","))
+    if len(values) != 3:
+        raise argparse.ArgumentTypeError(f"expected X,Y,Z, got {text!r}")
+    return values
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description="draw one model with pyrender (bumpkit bench's peer)")
     parser.add_argument("model")
     parser.add_argument("output")
     parser.add_argument("--size", type=int, nargs=2, metavar=("W", "H"), required=True)
-    for name in ("eye", "target", "up"):
-        parser.add_argument(f"--{name}", type=float, nargs=3, required=True)
+    for name in ("eye", "target", "up"):  # X,Y,Z: a leading minus is no option
+        parser.add_argument(f"--{name}", type=_vector, required=True, metavar="X,Y,Z")
     for name in ("yfov", "znear", "zfar"):
         parser.add_argument(f"--{name}", type=float, required=True)
     args = parser.parse_args(argv)

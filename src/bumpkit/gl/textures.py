@@ -165,13 +165,12 @@ def normal_texture(ctx, normal_map: np.ndarray, fmt: str = "rgba8"):
 
 def float_texture_levels(ctx, levels: list[np.ndarray], *, repeat_x: bool = True, dtype: str = "f2"):
     """A float texture (RGB or RG) whose mip levels are given, each half the last (e.g. an
-    environment's prefiltered chain); trilinear, ``repeat_x`` wraps s, t is clamped."""
-    base = np.ascontiguousarray(levels[0], dtype=np.float32)
-    h, w, components = base.shape
-    tex = ctx.texture((w, h), components, base.astype(dtype).tobytes(), dtype=dtype)
-    tex.build_mipmaps(0, len(levels) - 1)  # allocates the chain; each level is then overwritten
-    for i, level in enumerate(levels[1:], start=1):
-        tex.write(np.ascontiguousarray(level, dtype=np.float32).astype(dtype).tobytes(), level=i)
+    environment's prefiltered chain); trilinear, ``repeat_x`` wraps s, t is clamped. The
+    levels are uploaded by :func:`bumpkit.gl.mip_levels.upload_levels` (no
+    ``glGenerateMipmap`` on EGL)."""
+    from bumpkit.gl.mip_levels import upload_levels
+
+    tex = upload_levels(ctx, levels, dtype=dtype)
     tex.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR) if len(levels) > 1 else (ctx.LINEAR, ctx.LINEAR)
     tex.repeat_x = repeat_x
     tex.repeat_y = False
