@@ -138,3 +138,28 @@ def test_gouraud_evaluates_the_same_lighting_per_vertex(renderer):
     dense, coarse = differences
     assert dense.mean() < 0.5 and np.percentile(dense, 99) <= 3
     assert coarse.mean() > 4 * dense.mean()
+
+
+def test_the_studio_radiance_comes_from_the_disk_cache_as_made(tmp_path, monkeypatch):
+    """The built-in studio read back from the disk cache is the array made in code, bit for
+    bit; the first process stores it, the next reads it instead of making it."""
+    from bumpkit.maps import environment_light
+
+    monkeypatch.setenv("BUMPKIT_CACHE_DIR", str(tmp_path))
+    made = environment_light.studio_environment(environments.STUDIO_WIDTH)
+    calls = []
+    real = environment_light.studio_environment
+    monkeypatch.setattr(environment_light, "studio_environment", lambda width: calls.append(width) or real(width))
+    environments.studio.cache_clear()
+    try:
+        first = environments.studio()
+        assert calls == [environments.STUDIO_WIDTH] and len(list(tmp_path.glob("studio-*.npz"))) == 1
+        environments.studio.cache_clear()  # as a new process
+        second = environments.studio()
+        assert calls == [environments.STUDIO_WIDTH]  # read, not made again
+    finally:
+        environments.studio.cache_clear()
+    for env in (first, second):
+        assert env.radiance.dtype == np.float32 and not env.radiance.flags.writeable
+        assert np.array_equal(env.radiance, made)
+    assert environments.ibl_cache_key(second.radiance) == environments.ibl_cache_key(made)

@@ -3,8 +3,9 @@ and what the glTF core needs of them (``shaders/common/environment.glsl``).
 
 An :class:`Environment` is equirectangular linear radiance (:mod:`bumpkit.maps.environment_light`
 has the convention). Its :meth:`~Environment.lighting` (the GGX-prefiltered chain and the
-nine irradiance coefficients) and :func:`split_sum_table` are computed once per process
-and kept in the disk cache (:mod:`bumpkit.cache`), so a second run pays nothing.
+nine irradiance coefficients), :func:`split_sum_table` and the built-in studio's radiance
+are computed once per process and kept in the disk cache (:mod:`bumpkit.cache`), so a
+second run pays nothing.
 
 A scene's ``environment`` is ``"default"`` (the studio), ``None`` (punctual light only) or
 an :class:`Environment`.
@@ -96,8 +97,14 @@ def split_sum_table() -> np.ndarray:
 
 @functools.cache
 def studio() -> Environment:
-    """The built-in environment (:func:`bumpkit.maps.environment_light.studio_environment`)."""
-    return Environment(ibl.studio_environment(STUDIO_WIDTH), name="studio")
+    """The built-in environment (:func:`bumpkit.maps.environment_light.studio_environment`),
+    its radiance kept in the disk cache like its lighting: made in code it costs 50-100 ms
+    of every process on 2 shared cores, read back about 1 ms."""
+    from bumpkit.cache import cache_key
+
+    arrays = _cached(cache_key("studio", STUDIO_WIDTH),
+                     lambda: {"radiance": ibl.studio_environment(STUDIO_WIDTH)})
+    return Environment(arrays["radiance"], name="studio")
 
 
 def uniform(radiance: float = 1.0) -> Environment:
