@@ -94,3 +94,31 @@ def test_the_environment_draws_the_same_by_either_upload(ctx, monkeypatch):
             fresh.release()
     assert pictures[0][..., 3].any() and pictures[0][..., :3].std() > 10  # a lit sphere, not a blank
     assert np.array_equal(pictures[0], pictures[1])
+
+
+@pytest.mark.gl
+def test_the_direct_upload_leaves_the_units_bindings_as_they_were(ctx):
+    """The renderer binds a draw's maps before it makes the environment's textures: the
+    upload must not take a unit's texture away (it would draw the wrong map)."""
+    import ctypes
+
+    gl = mip_levels._egl_functions()[1]
+    value = ctypes.c_int()
+
+    def get(what):
+        gl["glGetIntegerv"](what, ctypes.byref(value))
+        return value.value
+
+    colour = ctx.texture((2, 2), 4)
+    colour.use(location=0)
+    alignment = get(mip_levels.GL_UNPACK_ALIGNMENT)
+    chain = mip_levels.upload_levels(ctx, _levels(3))
+    try:
+        # moderngl itself makes textures on a unit of its own (the last); unit 0 keeps the map
+        assert get(mip_levels.GL_ACTIVE_TEXTURE) != 0x84C0
+        assert get(mip_levels.GL_UNPACK_ALIGNMENT) == alignment
+        gl["glActiveTexture"](0x84C0)  # GL_TEXTURE0
+        assert get(mip_levels.GL_TEXTURE_BINDING_2D) == colour.glo
+    finally:
+        chain.release()
+        colour.release()

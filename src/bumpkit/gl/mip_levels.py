@@ -27,6 +27,7 @@ import numpy as np
 GL_TEXTURE_2D = 0x0DE1
 GL_TEXTURE_BASE_LEVEL, GL_TEXTURE_MAX_LEVEL = 0x813C, 0x813D
 GL_UNPACK_ALIGNMENT = 0x0CF5
+GL_ACTIVE_TEXTURE, GL_TEXTURE_BINDING_2D = 0x84E0, 0x8069
 _FORMATS = {  # components -> (base format), dtype -> (internal format per components, pixel type)
     2: 0x8227, 3: 0x1907, 4: 0x1908,  # GL_RG, GL_RGB, GL_RGBA
 }
@@ -38,7 +39,7 @@ _NUMPY = {"f2": np.float16, "f4": np.float32}
 
 @functools.cache
 def _egl_functions():
-    """(eglGetCurrentContext, glTexImage2D, glTexParameteri, glPixelStorei) from the EGL
+    """(eglGetCurrentContext, and the GL functions of :data:`_PROTOS` by name) from the EGL
     library bumpkit's contexts use, or None where there is none."""
     try:
         egl = ctypes.CDLL(os.environ.get("BUMPKIT_LIBEGL") or "libEGL.so.1")
@@ -48,16 +49,19 @@ def _egl_functions():
     egl.eglGetProcAddress.restype = ctypes.c_void_p
     egl.eglGetProcAddress.argtypes = [ctypes.c_char_p]
     u, i, p = ctypes.c_uint, ctypes.c_int, ctypes.c_void_p
-    protos = {b"glTexImage2D": ctypes.CFUNCTYPE(None, u, i, i, i, i, i, u, u, p),
-              b"glTexParameteri": ctypes.CFUNCTYPE(None, u, u, i),
-              b"glPixelStorei": ctypes.CFUNCTYPE(None, u, i)}
-    found = []
+    protos = {"glTexImage2D": ctypes.CFUNCTYPE(None, u, i, i, i, i, i, u, u, p),
+              "glTexParameteri": ctypes.CFUNCTYPE(None, u, u, i),
+              "glPixelStorei": ctypes.CFUNCTYPE(None, u, i),
+              "glGetIntegerv": ctypes.CFUNCTYPE(None, u, ctypes.POINTER(i)),
+              "glActiveTexture": ctypes.CFUNCTYPE(None, u),
+              "glBindTexture": ctypes.CFUNCTYPE(None, u, u)}
+    found = {}
     for name, proto in protos.items():
-        address = egl.eglGetProcAddress(name)
+        address = egl.eglGetProcAddress(name.encode())
         if not address:
             return None
-        found.append(proto(address))
-    return (egl.eglGetCurrentContext, *found)
+        found[name] = proto(address)
+    return egl.eglGetCurrentContext, found
 
 
 def direct_upload_available() -> bool:
@@ -76,19 +80,40 @@ def upload_levels(ctx, levels: list[np.ndarray], *, dtype: str = "f2"):
     if len(arrays) == 1:
         return tex
     if direct_upload_available():
-        _get_current, tex_image, tex_parameter, pixel_store = _egl_functions()
-        tex.use(location=0)  # glBindTexture on the active unit; moderngl binds again for its own calls
-        pixel_store(GL_UNPACK_ALIGNMENT, 1)
-        internal, base, kind = _INTERNAL[(dtype, components)], _FORMATS[components], _TYPES[dtype]
-        for k, level in enumerate(arrays[1:], start=1):
-            tex_image(GL_TEXTURE_2D, k, internal, level.shape[1], level.shape[0], 0, base, kind, level.ctypes.data)
-        tex_parameter(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, 0)
-        tex_parameter(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, len(arrays) - 1)
+        _direct_levels(tex.glo, arrays, dtype, components)
         return tex
     tex.build_mipmaps(0, len(arrays) - 1)  # allocates the chain; each level is then overwritten
     for k, level in enumerate(arrays[1:], start=1):
         tex.write(level.tobytes(), level=k)
     return tex
+
+
+def _direct_levels(name: int, arrays: list[np.ndarray], dtype: str, components: int) -> None:
+    """Levels 1.. of texture ``name`` by glTexImage2D, and its base and max level; the
+    active unit, its 2-D binding and the unpack alignment are left as they were (the
+    renderer binds a draw's textures to their units before it makes the environment's)."""
+    gl = _egl_functions()[1]
+    value = ctypes.c_int()
+
+    def get(what: int) -> int:
+        gl["glGetIntegerv"](what, ctypes.byref(value))
+        return value.value
+
+    active, alignment = get(GL_ACTIVE_TEXTURE), get(GL_UNPACK_ALIGNMENT)
+    bound = get(GL_TEXTURE_BINDING_2D)
+    gl["glBindTexture"](GL_TEXTURE_2D, name)
+    gl["glPixelStorei"](GL_UNPACK_ALIGNMENT, 1)
+    internal, base, kind = _INTERNAL[(dtype, components)], _FORMATS[components], _TYPES[dtype]
+    try:
+        for k, level in enumerate(arrays[1:], start=1):
+            gl["glTexImage2D"](GL_TEXTURE_2D, k, internal, level.shape[1], level.shape[0], 0, base, kind,
+                               level.ctypes.data)
+        gl["glTexParameteri"](GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, 0)
+        gl["glTexParameteri"](GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, len(arrays) - 1)
+    finally:
+        gl["glPixelStorei"](GL_UNPACK_ALIGNMENT, alignment)
+        gl["glBindTexture"](GL_TEXTURE_2D, bound)
+        gl["glActiveTexture"](active)
 
 
 __all__ = ["direct_upload_available", "upload_levels"]
