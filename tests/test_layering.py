@@ -24,7 +24,7 @@ LAYERS = (
 """Lowest first; a module may import its own layer and the ones below."""
 
 MAX_LINES = 500
-SPLIT_PENDING = {"io/images.py", "viewer/state.py"}
+SPLIT_PENDING = {"io/images.py"}
 """Files being split as this is written (strict: one that is split must leave this set)."""
 
 
