@@ -24,7 +24,7 @@ LAYERS = (
 """Lowest first; a module may import its own layer and the ones below."""
 
 MAX_LINES = 500
-SPLIT_PENDING = {"io/images.py"}
+SPLIT_PENDING: set[str] = set()
 """Files being split as this is written (strict: one that is split must leave this set)."""
 
 

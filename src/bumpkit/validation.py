@@ -306,6 +306,6 @@ def require_file(path, what: str) -> None:
         return
     if not path.exists():
         raise InputError(f"{path}: {what} not found")
-    from bumpkit.io.images import not_a_file
+    from bumpkit.io.image_files import not_a_file
 
     raise InputError(f"{path}: {what} {not_a_file(path) or 'is not a file'}")

@@ -18,7 +18,7 @@ from bumpkit import budget
 from bumpkit.errors import InputError
 from bumpkit.io import load_image, read_height, read_image
 from bumpkit.io.float_images import read_float_image, write_exr
-from bumpkit.io.images import CONVERSION_OVERHEAD
+from bumpkit.io.image_decode import CONVERSION_OVERHEAD
 from bumpkit.mesh import load_model
 
 SMALL_PEAK = 4 << 20

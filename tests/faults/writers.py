@@ -317,5 +317,8 @@ COVERED: dict[str, tuple[str, ...]] = {
     "bumpkit.bench.startup": (),
     # the PNG benchmark's height map, bakes and encodings, in a temporary folder of its own
     "bumpkit.bench.bake_methods": (),
+    # the peer's picture (pyrender, run by its own python), into the model benchmark's
+    # temporary folder: as a pyrender user writes it, not through bumpkit's writers
+    "bumpkit.bench.pyrender_peer": (),
 }
 """Module that writes files -> the writers above that exercise its way of writing."""

@@ -138,16 +138,16 @@ def test_a_given_normal_map_needs_at_most_twice_its_size(tmp_path):
 @pytest.mark.parametrize("channels, bits, want", [(1, 8, 4), (2, 8, None), (3, 8, 4), (4, 8, 4), (1, 16, 1),
                                                   (2, 16, None), (3, 16, 4), (4, 16, 4)])
 def test_the_budget_estimate_covers_the_measured_peak(tmp_path, monkeypatch, channels, bits, want):
-    import bumpkit.io.images as images
+    import bumpkit.io.image_decode as image_decode
 
     asked = []
-    monkeypatch.setattr(images, "check_memory", lambda path, need, what: asked.append(need))
+    monkeypatch.setattr(image_decode, "check_memory", lambda path, need, what: asked.append(need))
     path = save(tmp_path, samples(channels, bits))
     result, peak = peak_of(lambda: read_image(path, channels=want))
     assert len(asked) == 1 and peak <= asked[0], (peak, asked)
     # and it is an estimate, not a refusal of everything: within 3x the measured peak
     # (besides the fixed allowance for row blocks)
-    assert asked[0] <= 3 * max(peak, result.nbytes) + images.CONVERSION_OVERHEAD, (peak, asked)
+    assert asked[0] <= 3 * max(peak, result.nbytes) + image_decode.CONVERSION_OVERHEAD, (peak, asked)
 
 
 def test_a_model_material_becomes_maps_without_float_copies():

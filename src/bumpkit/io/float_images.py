@@ -26,7 +26,7 @@ from bumpkit.io._arrays import image_planes
 from bumpkit.io._c_output import captured_c_output as _captured_c_output
 from bumpkit.io._text import cannot_read, describe, show_path
 from bumpkit.io.atomic import PathLike, atomic_output, cannot_write
-from bumpkit.io.images import MAX_PIXELS, check_size, input_error, read_head
+from bumpkit.io.image_files import MAX_PIXELS, check_size, input_error, read_head
 
 __all__ = [
     "FLOAT_SUFFIXES",

@@ -29,7 +29,8 @@ import numpy as np
 
 from bumpkit.errors import InputError
 from bumpkit.io.float_images import is_float_image_path, read_float_image
-from bumpkit.io.images import input_error, load_image, read_height, read_image
+from bumpkit.io.image_files import input_error
+from bumpkit.io.images import load_image, read_height, read_image
 
 MAP_INPUTS: dict[str, dict[str, str]] = {
     "color": {"integer": "sRGB-encoded samples / full scale", "float": "linear light, encoded to sRGB"},

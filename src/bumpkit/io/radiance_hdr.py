@@ -19,7 +19,7 @@ import re
 import numpy as np
 
 from bumpkit.io.atomic import PathLike
-from bumpkit.io.images import MAX_PIXELS, check_size, input_error, read_head
+from bumpkit.io.image_files import MAX_PIXELS, check_size, input_error, read_head
 
 _RESOLUTION = re.compile(rb"^([-+])Y (\d+) \+X (\d+)$")
 

@@ -1,0 +1,241 @@
+"""Decoding an image's samples as stored, within the memory budget: 16-bit PNGs by
+:mod:`bumpkit.io.png16`, everything else by Pillow (palettes expanded, colour keys made
+alpha, bilevel to 0/255, copied out in row blocks). :func:`check_decode_memory` refuses an
+image whose decoding and float conversion would exceed :mod:`bumpkit.budget` before any
+pixel is decoded (the conventions: :mod:`bumpkit.io.images`)."""
+
+from __future__ import annotations
+
+import contextlib
+import pathlib
+import struct
+import threading
+from collections.abc import Iterator
+
+import numpy as np
+from PIL import Image, UnidentifiedImageError
+
+from bumpkit.budget import check_memory, row_blocks
+from bumpkit.errors import InputError
+from bumpkit.io._text import cannot_read, describe
+from bumpkit.io.image_bytes import ImageBytes
+from bumpkit.io.image_files import PngHeader, check_size, input_error
+from bumpkit.io.png16 import CorruptPng, decode_png16
+
+CONVERSION_OVERHEAD: int = 1 << 20
+"""Bytes the memory estimate adds for row blocks and small objects while converting."""
+
+_FORMATS = ("PNG", "JPEG", "BMP", "GIF", "WEBP", "TIFF", "TGA")  # TGA last: it has no magic number
+_FORMAT_NAMES = "PNG, JPEG, TGA, BMP, GIF, WebP or TIFF"
+_TGA_SUFFIXES = {".tga", ".icb", ".vda", ".vst"}
+_pillow_limit_lock = threading.Lock()
+
+
+def float_bytes(float_channels: int | None, channels: int) -> int:
+    return 4 * (channels if float_channels is None else float_channels)
+
+
+def check_decode_memory(path: pathlib.Path, width: int, height: int, mode: str, *, decoder: int, samples: int,
+                         floats: int, after: int = 0, extra: int = 0) -> None:
+    """Refuse an image whose decoding would exceed the memory budget.
+
+    Bytes per pixel: ``decoder`` held by the decoder while the samples are copied out,
+    ``samples`` for the samples, ``floats`` for the caller's float32 result, ``after``
+    for what the caller's next steps hold beside that result (a texture upload's copy);
+    ``extra`` bytes besides, and :data:`CONVERSION_OVERHEAD` for the row blocks. The
+    need is the largest of the three stages:
+    ``pixels * max(decoder + samples, samples + floats, floats + after) + extra + overhead``.
+    """
+    stages = max(decoder + samples, samples + floats, floats + after if floats else 0)
+    need = width * height * stages + extra + CONVERSION_OVERHEAD
+    action = (f"decoding this {width}x{height} {mode} image" + (" to float32" if floats else "")
+              + (" and uploading it as a texture" if floats and after else ""))
+    check_memory(path, need, action)
+
+
+def decode_png16_file(path: pathlib.Path) -> np.ndarray:
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise cannot_read(path, exc) from exc
+    try:
+        decoded = decode_png16(data)
+    except CorruptPng as exc:
+        raise input_error(path, f"cannot decode 16-bit PNG: truncated or corrupt file ({exc})") from exc
+    if decoded.colour_key is not None:
+        return _add_colour_key_alpha(decoded.pixels, decoded.colour_key, 65535)
+    return decoded.pixels
+
+
+@contextlib.contextmanager
+def _pillow_limit_lifted() -> Iterator[None]:
+    # bumpkit checks its own limit (max_pixels) from the header right after opening,
+    # before decoding. Pillow's default bomb limit (about 179 million pixels) is lower
+    # than bumpkit.io.image_files.MAX_PIXELS and would refuse images bumpkit accepts, so it is lifted for the
+    # open call only; the lock keeps concurrent loads from restoring the wrong value.
+    with _pillow_limit_lock:
+        saved = Image.MAX_IMAGE_PIXELS
+        Image.MAX_IMAGE_PIXELS = None
+        try:
+            yield
+        finally:
+            Image.MAX_IMAGE_PIXELS = saved
+
+
+def _available_formats() -> tuple[str, ...]:
+    Image.init()
+    return tuple(name for name in _FORMATS if name in Image.OPEN)
+
+
+def decode_with_pillow(
+    path: pathlib.Path,
+    head: bytes,
+    png_header: PngHeader | None,
+    max_pixels: int,
+    float_channels: int | None,
+    after: int = 0,
+) -> np.ndarray:
+    with _pillow_limit_lifted():
+        try:
+            image = Image.open(path.stream() if isinstance(path, ImageBytes) else path, formats=_available_formats())
+        except UnidentifiedImageError:
+            raise _unidentified(path, head, png_header) from None
+        except Image.DecompressionBombError as exc:
+            raise input_error(path, f"refused as a possible decompression bomb: {describe(exc)}") from exc
+        except MemoryError:
+            raise
+        except Exception as exc:
+            raise input_error(path, f"cannot read the image header: {describe(exc)}") from exc
+    with image:
+        check_size(path, image.width, image.height, max_pixels)
+        decoder, samples, channels = _pillow_costs(image)
+        check_decode_memory(path, image.width, image.height, image.mode, decoder=decoder, samples=samples,
+                             floats=float_bytes(float_channels, channels), after=after)
+        try:
+            image.load()
+        except Image.DecompressionBombError as exc:
+            raise input_error(path, f"refused as a possible decompression bomb: {describe(exc)}") from exc
+        except MemoryError:
+            raise
+        except Exception as exc:
+            # Covers truncation: ImageFile.LOAD_TRUNCATED_IMAGES is left False, so Pillow
+            # raises instead of handing out a partly decoded image.
+            raise input_error(path, f"cannot decode {image.format} image: {describe(exc)}") from exc
+        return _pillow_pixels(path, image, png_header)
+
+
+def _pillow_costs(image: Image.Image) -> tuple[int, int, int]:
+    """(bytes per pixel Pillow holds while the samples are copied out, bytes per pixel of
+    the samples, their channels) for an opened, not yet decoded image.
+
+    Pillow stores 1, L and P images in 1 byte per pixel, I;16 in 2, every other mode in
+    4; the samples are copied out (and converted) in row blocks. A colour key adds an
+    alpha channel.
+    """
+    mode = image.mode
+    core = 1 if mode in ("1", "L", "P") else 2 if mode.startswith("I;16") else 4
+    keyed = image.info.get("transparency") is not None
+    if mode in ("1", "L", "I") or mode.startswith("I;16"):
+        channels = 1 + keyed
+    elif mode == "LA":
+        channels = 2
+    elif mode in ("RGB", "P"):
+        channels = 3 + keyed
+    else:
+        channels = 4
+    size = 2 if mode.startswith("I") else 1
+    return core, channels * size, channels
+
+
+def _unidentified(
+    path: pathlib.Path, head: bytes, png_header: PngHeader | None
+) -> InputError:
+    if png_header is not None:
+        return input_error(path, "truncated or corrupt PNG file")
+    if path.suffix.lower() in _TGA_SUFFIXES and len(head) >= 18:
+        # Pillow rejects a zero-size TGA as "not a TGA file"; say what is actually wrong.
+        width, height = struct.unpack("<HH", head[12:16])
+        if head[1] in (0, 1) and head[2] in (1, 2, 3, 9, 10, 11) and 0 in (width, height):
+            return input_error(path, f"zero-size image ({width}x{height} pixels)")
+        return input_error(path, "not a valid TGA file")
+    return input_error(path, f"not a supported image file (expected {_FORMAT_NAMES})")
+
+
+def _pillow_pixels(
+    path: pathlib.Path,
+    image: Image.Image,
+    png_header: PngHeader | None,
+) -> np.ndarray:
+    mode = image.mode
+    key = image.info.get("transparency")
+    if mode in ("P", "PA"):
+        target = "RGBA" if mode == "PA" or key is not None else "RGB"
+        return _pillow_array(path, image, np.uint8, convert=target)
+    if mode == "1":
+        pixels = _pillow_array(path, image, np.uint8, convert="L")
+    elif mode in ("L", "LA", "RGB", "RGBA"):
+        pixels = _pillow_array(path, image, np.uint8)
+    elif mode.startswith("I;16") or mode == "I":
+        pixels = _pillow_array(path, image, np.uint16)  # native byte order
+    elif mode == "F":
+        raise input_error(path, "floating-point images are not supported")
+    else:
+        # CMYK, YCbCr, LAB, RGBX, premultiplied RGBa, ...
+        has_alpha = "A" in image.getbands() or "a" in image.getbands()
+        pixels = _pillow_array(path, image, np.uint8, convert="RGBA" if has_alpha else "RGB")
+        key = None
+    if key is not None and pixels.shape[2] in (1, 3):
+        top = 65535 if pixels.dtype == np.uint16 else 255
+        pixels = _add_colour_key_alpha(pixels, _scaled_key(key, png_header), top)
+    return pixels
+
+
+def _pillow_array(path: pathlib.Path, image: Image.Image, dtype, *, convert: str | None = None) -> np.ndarray:
+    """A decoded Pillow image's samples as ``(H, W, C)`` ``dtype``, copied out (and
+    converted to mode ``convert``) in row blocks: ``np.array(image)`` would hold a
+    second copy of the samples as bytes, a full-size conversion a second image.
+    32-bit integer samples (mode I) must lie in 0..65535."""
+    width, height = image.size
+    out = None
+    for rows in row_blocks(height, width * 8):
+        block = image.crop((0, rows.start, width, rows.stop))
+        if convert is not None:
+            block = block.convert(convert)
+        values = np.asarray(block)
+        if values.ndim == 2:
+            values = values[:, :, np.newaxis]
+        if values.dtype.kind == "i" and (values.min() < 0 or values.max() > 65535):
+            raise input_error(path, "32-bit integer samples outside 0..65535 are not supported")
+        if out is None:
+            out = np.empty((height, width, values.shape[2]), dtype=dtype)
+        out[rows] = values
+    return out
+
+
+def _scaled_key(
+    key: int | tuple[int, ...], png_header: PngHeader | None
+) -> int | tuple[int, ...]:
+    # Pillow reports a 1/2/4-bit grey PNG's colour key in file units but scales the
+    # pixels to 0..255.
+    if png_header is None or png_header.colour_type != 0 or png_header.bit_depth >= 8:
+        return key
+    if isinstance(key, int):
+        return key * (255 // ((1 << png_header.bit_depth) - 1))
+    return key
+
+
+def _add_colour_key_alpha(pixels: np.ndarray, key: int | tuple[int, ...], top: int) -> np.ndarray:
+    """Append an alpha channel: 0 where the pixel equals the colour key, ``top`` elsewhere."""
+    wanted = [int(v) for v in np.atleast_1d(key)]
+    channels = pixels.shape[2]
+    if len(wanted) != channels:
+        return pixels  # a malformed key; the pixels are still valid without it
+    out = np.empty(pixels.shape[:2] + (channels + 1,), dtype=pixels.dtype)
+    for rows in row_blocks(pixels.shape[0], pixels.shape[1] * (channels + 1) * pixels.itemsize):
+        block = pixels[rows]
+        transparent = np.ones(block.shape[:2], dtype=bool)
+        for index, value in enumerate(wanted):
+            transparent &= block[:, :, index] == value
+        out[rows, :, :channels] = block
+        out[rows, :, channels] = np.where(transparent, 0, top)
+    return out
