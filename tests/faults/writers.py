@@ -320,5 +320,8 @@ COVERED: dict[str, tuple[str, ...]] = {
     # the peer's picture (pyrender, run by its own python), into the model benchmark's
     # temporary folder: as a pyrender user writes it, not through bumpkit's writers
     "bumpkit.bench.pyrender_peer": (),
+    # the launcher's one-line record of a child's time and peak memory, into the model
+    # benchmark's temporary folder (a bare interpreter: no bumpkit writers to use)
+    "bumpkit.bench.child_usage": (),
 }
 """Module that writes files -> the writers above that exercise its way of writing."""
