@@ -306,9 +306,6 @@ COVERED: dict[str, tuple[str, ...]] = {
     "bumpkit.atlas.output": ("json", "png-8"),
     "bumpkit.atlas.chart": ("chart", "png-8"),
     "bumpkit.viewer.script": ("json",),
-    # a private copy of an embedded texture in the system's temporary folder, removed in
-    # a finally block: a failure to write it is an InputError about the model
-    "bumpkit.mesh.texture_images": (),
     # the disk cache of environments and built-in materials (bumpkit.assets.disk_cache
     # stores through it): best effort, a failed write is skipped and its temporary removed
     # in a finally block (tests/assets/test_disk_cache.py)
