@@ -1,5 +1,6 @@
-"""Environments for image-based lighting: the built-in studio, files (``.hdr``, ``.exr``),
-and what the glTF core needs of them (``shaders/common/environment.glsl``).
+"""Environments for image-based lighting: the built-in studio, an environment's radiance
+(files are read by :func:`bumpkit.scenes.look.load_environment`), and what the glTF core
+needs of them (``shaders/common/environment.glsl``).
 
 An :class:`Environment` is equirectangular linear radiance (:mod:`bumpkit.maps.environment_light`
 has the convention). Its :meth:`~Environment.lighting` (the GGX-prefiltered chain and the
@@ -16,14 +17,11 @@ from __future__ import annotations
 import functools
 import threading
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
-from bumpkit.errors import InputError
 from bumpkit.maps import environment_light as ibl
 
-ENVIRONMENT_SUFFIXES = (".hdr", ".exr")
 SPECULAR_LEVELS = 6
 """Mip levels of the prefiltered chain: level k is roughness k / (levels - 1)."""
 SPECULAR_WIDTH = 256
@@ -110,34 +108,6 @@ def studio() -> Environment:
 def uniform(radiance: float = 1.0) -> Environment:
     """The same radiance from every direction (a white furnace)."""
     return Environment(np.full((8, 16, 3), radiance, np.float32), name=f"uniform {radiance:g}")
-
-
-def load_environment(path: Path) -> Environment:
-    """An equirectangular ``.hdr`` (Radiance RGBE) or ``.exr`` (RGB or RGBA, alpha ignored)
-    file, 2:1 wide; one-line :class:`InputError` otherwise."""
-    path = Path(path)
-    suffix = path.suffix.lower()
-    if suffix == ".hdr":
-        from bumpkit.io.radiance_hdr import read_radiance_hdr
-
-        pixels = read_radiance_hdr(path)
-    elif suffix == ".exr":
-        from bumpkit.io.float_images import read_float_image
-
-        pixels = read_float_image(path)
-        if pixels.shape[2] < 3:
-            pixels = np.repeat(pixels[..., :1], 3, axis=2)
-        pixels = pixels[..., :3]
-    else:
-        raise InputError(f"{path}: an environment must be an equirectangular .hdr or .exr file")
-    height, width = pixels.shape[:2]
-    if width != 2 * height:
-        raise InputError(f"{path}: an equirectangular environment is twice as wide as high, this one is {width}x{height}")
-    if height < 2:
-        raise InputError(f"{path}: the environment is too small ({width}x{height}; at least 4x2)")
-    if not np.isfinite(pixels).all() or (pixels < 0).any():
-        raise InputError(f"{path}: the environment holds negative or non-finite radiance")
-    return Environment(np.ascontiguousarray(pixels, dtype=np.float32), name=path.name)
 
 
 def resolve(environment):

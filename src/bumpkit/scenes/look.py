@@ -22,6 +22,39 @@ def environment_choice(value: str | Path | None):
     return load_environment(Path(value))
 
 
+def load_environment(path: Path):
+    """An :class:`~bumpkit.render.environment.Environment` from an equirectangular ``.hdr``
+    (Radiance RGBE) or ``.exr`` (RGB or RGBA, alpha ignored) file, 2:1 wide; one-line
+    :class:`InputError` otherwise."""
+    import numpy as np
+
+    from bumpkit.render.environment import Environment
+
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix == ".hdr":
+        from bumpkit.io.radiance_hdr import read_radiance_hdr
+
+        pixels = read_radiance_hdr(path)
+    elif suffix == ".exr":
+        from bumpkit.io.float_images import read_float_image
+
+        pixels = read_float_image(path)
+        if pixels.shape[2] < 3:
+            pixels = np.repeat(pixels[..., :1], 3, axis=2)
+        pixels = pixels[..., :3]
+    else:
+        raise InputError(f"{path}: an environment must be an equirectangular .hdr or .exr file")
+    height, width = pixels.shape[:2]
+    if width != 2 * height:
+        raise InputError(f"{path}: an equirectangular environment is twice as wide as high, this one is {width}x{height}")
+    if height < 2:
+        raise InputError(f"{path}: the environment is too small ({width}x{height}; at least 4x2)")
+    if not np.isfinite(pixels).all() or (pixels < 0).any():
+        raise InputError(f"{path}: the environment holds negative or non-finite radiance")
+    return Environment(np.ascontiguousarray(pixels, dtype=np.float32), name=path.name)
+
+
 def environment_path(value) -> Path | None:
     """The environment file named, if one is (an input a command must not overwrite)."""
     return Path(value) if value not in (None, "default", "none") else None
