@@ -182,7 +182,7 @@ def test_a_bad_value_is_refused_with_the_same_words_every_way(name, folder, caps
 def test_unknown_keywords_name_the_options_and_help_shows_them():
     with pytest.raises(TypeError) as err:
         scenes.request(colour="x.png")
-    assert "'colour'" in str(err.value) and all(name in str(err.value) for name in OPTIONS)
+    assert "'colour' (did you mean 'color'?)" in str(err.value) and all(name in str(err.value) for name in OPTIONS)
     shown = inspect.signature(scenes.request).parameters
     assert list(shown)[:len(SCENE_OPTIONS)] == list(OPTIONS)
     assert all(shown[o.name].kind is inspect.Parameter.KEYWORD_ONLY

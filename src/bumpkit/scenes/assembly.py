@@ -207,7 +207,11 @@ def _given(chosen: dict, *, primitives: bool) -> dict:
     """The caller's keywords, each checked by its option (None, or False for a flag: not given)."""
     unknown = sorted(set(chosen) - set(options.OPTIONS))
     if unknown:
-        raise TypeError(f"request() got an unexpected keyword argument {unknown[0]!r}; "
+        import difflib
+
+        near = difflib.get_close_matches(unknown[0], options.OPTIONS, n=1)
+        hint = f" (did you mean {near[0]!r}?)" if near else ""
+        raise TypeError(f"request() got an unexpected keyword argument {unknown[0]!r}{hint}; "
                         f"the scene options: {', '.join(options.OPTIONS)}")
     values = {}
     for name, value in chosen.items():
