@@ -19,10 +19,22 @@ from bumpkit.validation import NORMAL_FORMATS  # noqa: F401 - the formats a Scen
 TWO_TURNS = 12.56637
 """ggsample09's angle for two turns (``12.56637f``, its literal for 4π, not ``4 · 3.141593``)."""
 
+NO_HEIGHTS = np.zeros((1, 1), np.float32)
+"""The ``height`` of a map set that brings no heights (a model's material without a bump or
+displacement map): drawn as a flat field on the polygon wherever the technique places it
+(:meth:`~bumpkit.techniques.model.Binding.draw_options`). Giving the set heights
+(``replace(maps, height=...)``) ends that."""
+NO_HEIGHTS.flags.writeable = False
+
 
 @dataclass(frozen=True)
 class SurfaceMaps:
-    """The maps a scene is textured with; float32 arrays, row 0 = top of the image.
+    """The maps a scene is textured with; row 0 = top of the image.
+
+    Arrays are float32, except where a loaded model's 8-bit image is kept as its uint8
+    samples (``color``, ``emission``, ``metallic_roughness``: 0..255 for 0..1; ``normal``:
+    its RGBA8 texels), uploaded as they are. Colour and emission maps hold sRGB-encoded values: the glTF core reads
+    them decoded (render/scene_textures.py's colour rule), the lecture's core as stored.
 
     ``color`` and ``height`` are always there (ggsample09's two); the others are optional
     and a technique that samples a missing one gets a neutral stand-in (white specular,
@@ -30,27 +42,32 @@ class SurfaceMaps:
     own texture coordinates in [0, 1].
     """
 
-    color: np.ndarray                   # (H, W, 4) in [0, 1]: K_diff colour, alpha = coverage
+    color: np.ndarray                   # (H, W, 4) in [0, 1] (or uint8): K_diff colour, alpha = coverage
     height: np.ndarray                  # (H, W) in [0, 1]
     name: str = "maps"
     specular: np.ndarray | None = None  # (H, W, 4) K_spec colour map
     gloss: np.ndarray | None = None     # (H, W) gloss in [0, 1], mapped to K_shi
     decal: np.ndarray | None = None     # (H, W, 4) decal colour + alpha
-    normal: np.ndarray | None = None    # (H, W, 4) signed normal + height, instead of one made from ``height``
+    # (H, W, 4) signed normal + height, instead of one made from ``height``; or uint8, the
+    # texels 0.5 n + 0.5 and height of an 8-bit file (bumpkit.maps.decode_unorm8 reads them)
+    normal: np.ndarray | None = None
     metallic_roughness: np.ndarray | None = None  # (H, W, 4) glTF's: G roughness, B metallic (times the factors)
-    # the colour map in linear light for the glTF core (glTF: factor x decoded texture);
-    # None: ``color`` read as sRGB and decoded exactly (docs/reference/lighting.md#colour)
-    linear_color: np.ndarray | None = None
     # per sampler ("color", "normal", ...): (2, 3, 3) float32, the matrices taking (uv0, 1)
     # and (uv1, 1) to the coordinate sampled, summed (glTF texCoord and
     # KHR_texture_transform); a sampler not named reads uv0 as it is
     uv_transforms: dict = field(default_factory=dict)
-    emission: np.ndarray | None = None         # (H, W, 4) glTF emission (factor x strength x texture as stored)
-    linear_emission: np.ndarray | None = None  # the same with the texture sRGB-decoded (the glTF core's)
+    emission: np.ndarray | None = None         # (H, W, 4) glTF emission texture as stored (times emissive_factor)
+    color_srgb: bool = True             # the glTF core decodes ``color`` (False: linear data, read as stored)
+    emission_srgb: bool = True          # the same for ``emission``
     occlusion: np.ndarray | None = None        # (H, W) glTF occlusion, 1 + strength (ao - 1)
     color_wrap: str = "clamp"           # s: clamp | repeat | mirror (ggsample09 clamps; tiling materials repeat)
     color_wrap_t: str | None = None     # t, when it differs from s (glTF samplers)
     color_filter: str = "linear"        # linear | nearest (magnification and minification)
+
+    @property
+    def no_heights(self) -> bool:
+        """True for a map set without heights of its own (:data:`NO_HEIGHTS`)."""
+        return self.height is NO_HEIGHTS
 
 
 @dataclass(frozen=True)
