@@ -245,7 +245,7 @@ def test_the_viewer_uses_scenes_look_for_environment_and_background():
 
 def test_the_commands_options_of_a_scene_are_the_declarations():
     """Every flag of a drawing command that is a scene option's is that option's action
-    (the same help and check), or the command's own option of another meaning."""
+    (the same help, check and choices), or the command's own option of another meaning."""
     from bumpkit.cli import command_parsers
 
     flags = {flag: o for o in SCENE_OPTIONS for flag in o.all_flags}
@@ -258,6 +258,8 @@ def test_the_commands_options_of_a_scene_are_the_declarations():
             for flag in action.option_strings:
                 if flag in flags and (prog[0], flag) not in own:
                     assert action.help == flags[flag].help and prog[0] in flags[flag].commands, (prog, flag)
+                    # the words shell completion offers (commands.completion reads argparse's choices)
+                    assert tuple(action.choices or ()) == flags[flag].choices, (prog, flag)
 
 
 # --- a new option: one record ----------------------------------------------------------------

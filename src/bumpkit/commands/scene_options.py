@@ -36,6 +36,14 @@ def _option_type(option, primitives: bool):
 
     if option.kind == "settings":
         return parse_setting  # NAME=VALUE text; the pairs are checked by the option in the request
+    if option.choices:
+        # the word as given, so that argparse's choices (shell completion offers them) hold it;
+        # the request makes it the option's value
+        def word(text: str) -> str:
+            option.parse(text)
+            return text
+
+        return option_type(word, option.name)
     return option_type(lambda text: option.parse(text, primitives=primitives), option.name)
 
 
@@ -44,6 +52,8 @@ def add_scene_option(parser, option, *, primitives: bool = False) -> argparse.Ac
     if option.kind == "flag":
         return parser.add_argument(*option.all_flags, dest=option.argument, action="store_true", help=option.help)
     extra = {"action": "append", "default": []} if option.kind == "settings" else {"default": None}
+    if option.choices:
+        extra["choices"] = option.choices
     return parser.add_argument(*option.all_flags, dest=option.argument, type=_option_type(option, primitives),
                                metavar=option.metavar, help=option.help, **extra)
 
