@@ -269,7 +269,8 @@ def request(*, default_preset: str = DEFAULT_PRESET, primitives: bool = False, m
     return replace(out, technique=tech)
 
 
-request.__doc__ = request.__doc__.replace("{options}", options.keyword_docs())
+if request.__doc__:  # None under python -OO
+    request.__doc__ = request.__doc__.replace("{options}", options.keyword_docs())
 _MODES = [p for p in inspect.signature(request, eval_str=True).parameters.values()
           if p.kind is inspect.Parameter.KEYWORD_ONLY]
 request.__signature__ = inspect.Signature([*options.keyword_parameters(), *_MODES], return_annotation=SceneRequest)
