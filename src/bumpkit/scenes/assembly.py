@@ -195,7 +195,11 @@ def _given(chosen: dict, *, primitives: bool) -> dict:
     """The caller's keywords, each checked by its option (None, or False for a flag: not given)."""
     unknown = sorted(set(chosen) - set(options.OPTIONS))
     if unknown:
-        raise TypeError(f"request() got an unexpected keyword argument {unknown[0]!r}; "
+        import difflib
+
+        near = difflib.get_close_matches(unknown[0], options.OPTIONS, n=1)
+        hint = f" (did you mean {near[0]!r}?)" if near else ""
+        raise TypeError(f"request() got an unexpected keyword argument {unknown[0]!r}{hint}; "
                         f"the scene options: {', '.join(options.OPTIONS)}")
     values = {}
     for name, value in chosen.items():
@@ -265,7 +269,8 @@ def request(*, default_preset: str = DEFAULT_PRESET, primitives: bool = False, m
     return replace(out, technique=tech)
 
 
-request.__doc__ = request.__doc__.replace("{options}", options.keyword_docs())
+if request.__doc__:  # None under python -OO
+    request.__doc__ = request.__doc__.replace("{options}", options.keyword_docs())
 _MODES = [p for p in inspect.signature(request, eval_str=True).parameters.values()
           if p.kind is inspect.Parameter.KEYWORD_ONLY]
 request.__signature__ = inspect.Signature([*options.keyword_parameters(), *_MODES], return_annotation=SceneRequest)
