@@ -8,7 +8,7 @@ from pathlib import Path
 
 from bumpkit.bench.parts import PARTS
 from bumpkit.commands.outputs import add_force_option, check_outputs
-from bumpkit.io.output_names import add_output_option
+from bumpkit.io.output_names import add_output_option, path_argument
 
 
 JSON_FILE = "bumpkit-bench.json"
@@ -47,14 +47,14 @@ def register(sub) -> None:
                         "its files, it draws the first frame to OUT.png and exits (default $BUMPKIT_GGSAMPLE09; "
                         "without one, homework run is timed against its floor only)")
     models = p.add_argument_group("model part: render --mesh against pyrender, whole process")
-    models.add_argument("--models", type=Path, default=None, metavar="DIR",
+    models.add_argument("--models", type=path_argument, default=None, metavar="DIR",
                         help="folder of the models to time (DamagedHelmet.glb, WaterBottle.glb, Avocado.glb, Duck.glb; "
                              "default $BUMPKIT_BENCH_MODELS; without one, a small torus made in code stands in, as in "
                              "--quick)")
-    models.add_argument("--peer-venv", type=Path, default=None, metavar="DIR",
+    models.add_argument("--peer-venv", type=path_argument, default=None, metavar="DIR",
                         help="the venv with pyrender that runs the peer (default $BUMPKIT_PEER_VENV, else "
                              "~/.cache/bumpkit/pyrender-venv); without it bumpkit is timed alone")
-    models.add_argument("--make-peer-venv", type=Path, nargs="?", const=True, default=None, metavar="DIR",
+    models.add_argument("--make-peer-venv", type=path_argument, nargs="?", const=True, default=None, metavar="DIR",
                         help="build that venv (pyrender 0.1.45, numpy 1.26, PyOpenGL 3.1.7, pyglet 1.5, trimesh "
                              "pinned; at DIR or the default) and exit")
     models.add_argument("--save-model-references", action="store_true",
