@@ -265,7 +265,7 @@ def run_whole_process(plan: PeerPlan = PeerPlan(), *, progress: Callable[..., No
             rows.append(row)
     if not stand_in and not any("meets_psnr" in r for r in rows):
         notes.append(f"no reference pictures in {folder / REFERENCE_FOLDER} (write them with --save-model-references)")
-    return {"size": f"{w}x{h}", "runs": plan.runs, "models": str(folder) if folder else STAND_IN, "notes": notes,
+    return {"size": f"{w}x{h}", "runs": plan.runs, "models": STAND_IN if stand_in else str(folder), "notes": notes,
             "peer": None if problem else f"{PYRENDER_PIN} at {venv}",
             "targets": {"time_ratio": f"<= {TIME_TARGET:g}", "memory_ratio": f"<= {MEMORY_TARGET:g}",
                         "psnr_db": f">= {PSNR_TARGET_DB:g}"},
