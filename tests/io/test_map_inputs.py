@@ -94,7 +94,7 @@ def test_the_table_names_every_role_and_family():
 LOW_LEVEL_READERS = {"read_image", "read_height", "load_image", "read_float_image"}
 # readers of files that are not a user's map option: glTF/OBJ textures, HDR environments,
 # the docs' own pictures, the bench's measured decode, the bakers' read-back
-NOT_USER_MAPS = {"mesh/texture_images.py", "render/environment.py", "docs_build/pictures.py", "docs_build/build.py",
+NOT_USER_MAPS = {"mesh/texture_images.py", "scenes/look.py", "docs_build/pictures.py", "docs_build/build.py",
                  "bench/bake_methods.py", "scenes/maps.py"}
 
 

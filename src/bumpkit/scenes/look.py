@@ -15,7 +15,6 @@ def environment_choice(value: str | Path | None):
         return "default"
     if value == "none":
         return None
-    from bumpkit.render.environment import load_environment
     from bumpkit.validation import require_file
 
     require_file(value, "environment file")  # the words every missing input file gets
