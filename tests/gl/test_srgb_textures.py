@@ -71,6 +71,18 @@ def test_every_8bit_level_decodes_as_the_numpy_oracle(ctx, fetch):
     np.testing.assert_allclose(got[..., 3], texels[..., 3] / 255.0, atol=1e-6)  # alpha is not decoded
 
 
+def test_an_rgb_image_decodes_alike_and_samples_alpha_1(ctx, fetch):
+    """uint8 RGB is uploaded as a 3-component sRGB texture (no RGBA copy): the same decode."""
+    texels = np.ascontiguousarray(every_level()[..., :3])
+    tex = color_texture(ctx, texels, srgb=True)
+    try:
+        got = fetch(tex, 0)
+    finally:
+        tex.release()
+    assert np.abs(got[..., :3] - srgb_decode(texels / 255.0)).max() <= DECODE_TOLERANCE
+    np.testing.assert_array_equal(got[..., 3], 1.0)
+
+
 def linear_light_mips(texels: np.ndarray, count: int) -> list[np.ndarray]:
     """The oracle's chain: each level the 2 x 2 box of the last one's decoded RGB (alpha as
     it is), stored again as 8-bit sRGB."""

@@ -19,8 +19,9 @@ from bumpkit.scenes.model_scene import model_scene
 DATA = Path(__file__).resolve().parents[1] / "data"
 CONFORMANCE = Path(os.environ.get("BUMPKIT_CONFORMANCE", DATA / "conformance"))
 RENDERS = DATA / "renders"
-# base colour factors x textures; emission on TEXCOORD_1; a normal map (2048 x 2048 colour and normals)
-MODELS = ("TextureCoordinateTest", "MultiUVTest", "NormalTangentMirrorTest")
+# base colour factors x textures; emission on TEXCOORD_1; a normal map (2048 x 2048 colour
+# and normals); RGB colour images (JPEG-like: held as they are)
+MODELS = ("TextureCoordinateTest", "MultiUVTest", "NormalTangentMirrorTest", "TextureSettingsTest")
 pytestmark = pytest.mark.skipif(not all((CONFORMANCE / m).is_dir() for m in MODELS), reason="conformance models not present")
 SIZE = (160, 120)
 MIN_PSNR = 40.0
@@ -52,7 +53,8 @@ def array_fields(maps) -> dict[str, np.ndarray]:
 @pytest.mark.parametrize("name", MODELS)
 def test_a_loaded_models_maps_hold_its_8bit_images_as_they_are(renderer, name):
     """Colour, emission, metallic-roughness and normal maps are the file's uint8 samples (4
-    bytes a texel at most, the texels as decoded, factors not in them); nothing else in the
+    bytes a texel at most, the texels as decoded, factors not in them; an RGB image is held
+    as it is, the image itself); nothing else in the
     map set is a float copy of a colour image; the colour texture made from it holds 8-bit texels
     (test_color.py checks the sampler decodes them)."""
     from bumpkit.gl.textures import texture_bytes
@@ -73,6 +75,8 @@ def test_a_loaded_models_maps_hold_its_8bit_images_as_they_are(renderer, name):
             assert held.dtype == np.uint8 and held.nbytes <= h * w * 4, (field, held.dtype, held.nbytes)
             np.testing.assert_array_equal(held[..., :3], ref.image[..., :3] if ref.image.shape[2] >= 3
                                           else np.repeat(ref.image[..., :1], 3, axis=2))
+            if ref.image.shape[2] == 3 and field != "normal":
+                assert held is ref.image  # an RGB image is its own map: not even a uint8 copy
             checked += 1
         floats = {k: a.nbytes for k, a in array_fields(maps).items() if a.dtype != np.uint8 and a.shape[:2] == maps.color.shape[:2]}
         assert not set(floats) & {"color", "emission", "normal"}, floats

@@ -56,7 +56,10 @@ def normal_texels(scene, kind: str = "up") -> np.ndarray:
 def shade(scene, view: PlaneView, uv: np.ndarray, light: np.ndarray, uniforms: dict, *, normal_y: str = "up") -> np.ndarray:
     """Blinn-Phong of the normal-mapped surface at texture coordinates ``uv`` (module docstring)."""
     maps = scene.maps
-    albedo = bilinear(_unorm8(np.asarray(maps.color, np.float64)).astype(np.float64) / 255.0, uv[..., 0], uv[..., 1],
+    from bumpkit.gl.textures import as_rgba
+
+    texels = maps.color if maps.color.dtype == np.uint8 else _unorm8(np.asarray(maps.color, np.float64))
+    albedo = bilinear(as_rgba(texels).astype(np.float64) / 255.0, uv[..., 0], uv[..., 1],
                       wrap=maps.color_wrap == "repeat")
     texel = bilinear(normal_texels(scene), uv[..., 0], uv[..., 1])[..., :3]
     n = texel * 2.0 - 1.0 if scene.normal_format == "rgba8" else texel

@@ -37,6 +37,7 @@ ENVIRONMENT_SAMPLERS = frozenset({"environment_specular", "brdf_lut"})
 """The samplers the scene's environment fills (the renderer's, not a material's)."""
 
 _FLOAT_DTYPES = {"rgba16f": "f2", "rgba32f": "f4"}
+GL_SRGB8 = 0x8C41  # the same without alpha: an RGB map read with alpha 1
 GL_SRGB8_ALPHA8 = 0x8C43
 """8-bit sRGB-encoded RGB with linear alpha: the sampler decodes RGB to linear light
 (IEC 61966-2-1) before it filters, as glTF asks of base colour and emission maps."""
@@ -98,8 +99,10 @@ def _sampling(ctx, tex, *, repeat: bool, mipmaps: bool = False):
 
 def _texels(rgba: np.ndarray, dtype: str) -> np.ndarray:
     """RGBA pixels as texels: 8-bit unsigned normalised (``f1``, converted in row blocks) or
-    half floats (``f2``)."""
+    half floats (``f2``); uint8 RGB stays RGB (a 3-component texture, alpha 1), no copy."""
     if dtype == "f1":
+        if rgba.dtype == np.uint8 and rgba.ndim == 3 and rgba.shape[2] == 3:
+            return np.ascontiguousarray(rgba)
         return np.ascontiguousarray(rgba_unorm8(rgba))
     return np.ascontiguousarray(as_rgba(np.asarray(rgba)).astype(np.float16))
 
@@ -114,13 +117,15 @@ def color_texture(ctx, rgba: np.ndarray, *, repeat: bool = False, mipmaps: bool 
     :func:`~bumpkit.maps.color_space.srgb_decode` of the stored RGB (alpha as stored),
     decoded before filtering; the mipmaps are generated in linear light (Mesa decodes,
     box-filters and re-encodes each level; tests/gl/test_srgb_textures.py holds it to the
-    numpy oracle). A uint8 RGBA array is uploaded as it is, no copy.
+    numpy oracle). A uint8 RGBA or RGB array is uploaded as it is, no copy (RGB as a
+    3-component texture, which samples alpha 1).
     """
     if srgb and dtype != "f1":
         raise ValueError(f"an sRGB texture holds 8-bit texels, not {dtype}")
     texels = _texels(rgba, dtype)
-    h, w = texels.shape[:2]
-    tex = ctx.texture((w, h), 4, texels, dtype=dtype, internal_format=GL_SRGB8_ALPHA8 if srgb else None)
+    h, w, components = texels.shape
+    internal = (GL_SRGB8_ALPHA8 if components == 4 else GL_SRGB8) if srgb else None
+    tex = ctx.texture((w, h), components, texels, dtype=dtype, internal_format=internal)
     return _sampling(ctx, tex, repeat=repeat, mipmaps=mipmaps)
 
 

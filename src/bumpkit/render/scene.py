@@ -26,8 +26,8 @@ class SurfaceMaps:
     """The maps a scene is textured with; row 0 = top of the image.
 
     Arrays are float32, except where a loaded model's 8-bit image is kept as its uint8
-    samples (``color``, ``emission``, ``metallic_roughness``: 0..255 for 0..1; ``normal``:
-    its RGBA8 texels), uploaded as they are. Colour and emission maps hold sRGB-encoded values: the glTF core reads
+    samples (``color``, ``emission``, ``metallic_roughness``: 0..255 for 0..1, RGB or RGBA,
+    often the image itself; ``normal``: its RGBA8 texels), uploaded as they are. Colour and emission maps hold sRGB-encoded values: the glTF core reads
     them decoded (render/scene_textures.py's colour rule), the lecture's core as stored.
 
     ``color`` and ``height`` are always there (ggsample09's two); the others are optional
@@ -36,7 +36,7 @@ class SurfaceMaps:
     own texture coordinates in [0, 1].
     """
 
-    color: np.ndarray                   # (H, W, 4) in [0, 1] (or uint8): K_diff colour, alpha = coverage
+    color: np.ndarray                   # (H, W, 4) in [0, 1] (or uint8; uint8 RGB: alpha 1): K_diff colour, alpha = coverage
     height: np.ndarray                  # (H, W) in [0, 1]
     name: str = "maps"
     specular: np.ndarray | None = None  # (H, W, 4) K_spec colour map

@@ -185,7 +185,7 @@ class SceneTextures:
         if "coverage_mips" in options:
             # alpha-tested maps: mipmapped, and with coverage kept per level unless off
             # (on the float path: the levels are made here)
-            color = self.linear_light(maps.color) if decode else unit_floats(maps.color)
+            color = self.linear_light(maps.color) if decode else as_rgba(unit_floats(maps.color))
             dtype = "f2" if linear else "f1"
             if options["coverage_mips"] >= 0.5:
                 from bumpkit.maps.coverage_mips import coverage_preserving_mips

@@ -61,7 +61,7 @@ def _emission(material):
     tex = material.emissive_texture
     if tex is None:
         return np.ones((1, 1, 4), np.float32) if any(material.emissive) else None
-    return as_rgba(tex.image)
+    return tex.image if tex.image.shape[2] >= 3 else as_rgba(tex.image)  # RGB(A) as it is: alpha unread
 
 
 def _fill(target: np.ndarray, source: np.ndarray) -> None:
@@ -120,7 +120,13 @@ def material_maps(material) -> SurfaceMaps:
     alpha = None
     if material.alpha_mode != "OPAQUE" and material.alpha_texture is not None:
         alpha = material.alpha_texture.plane()
-    color = _colour_map(tex.image if tex is not None else None, alpha)
+    image = tex.image if tex is not None else None
+    if image is not None and image.dtype == np.uint8 and (
+            (alpha is None and image.shape[2] == 3) or (alpha is not None and material.alpha_texture is tex
+                                                       and image.shape[2] == 4)):
+        color = image  # the texture's own samples already are the colour map: no copy
+    else:
+        color = _colour_map(image, alpha)
     normal = None
     if material.normal_texture is not None:
         image = material.normal_texture.image
@@ -141,7 +147,8 @@ def material_maps(material) -> SurfaceMaps:
                                dtype=np.float32)
     gloss = material.gloss_texture.single().astype(np.float32) if material.gloss_texture is not None else None
     mr = material.metallic_roughness_texture
-    metallic_roughness = as_rgba(mr.image) if mr is not None else None  # uint8 texels stay uint8
+    # G and B are read: RGB(A) as it is (uint8 texels stay uint8, no copy), grey spread
+    metallic_roughness = (mr.image if mr.image.shape[2] >= 3 else as_rgba(mr.image)) if mr is not None else None
     # the heights the parallax family marches and the bump family derives slopes from:
     # the displacement map (MTL disp) where there is one, else the bump map (MTL bump);
     # without either a flat field (model_scene levels it with the polygon for the
