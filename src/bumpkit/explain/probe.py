@@ -43,7 +43,7 @@ class Probe:
     ``phase``, drawn by ``renderer`` with ``output=explain``."""
 
     def __init__(self, renderer, scene, technique, params: dict | None = None, phase: float = 0.0):
-        from bumpkit.render.renderer import technique_uniforms
+        from bumpkit.render.uniforms import technique_uniforms
         from bumpkit.techniques import get_technique
         from bumpkit.techniques.outputs import explains
 
@@ -58,7 +58,7 @@ class Probe:
         self.recipe = tech.recipe(scene, {**self.params, "output": "explain"})
         self.program = renderer.programs.get(self.recipe)
         self.uniforms = technique_uniforms(tech, scene, self.params)
-        self.options = tech.texture_options(self.params)
+        self.options = tech.bind(self.params).draw_options(scene.maps)  # as the renderer draws it
 
     def _draw(self, name: str, *, index: int = 0, switches: dict | None = None, box=None) -> np.ndarray:
         uniforms = {**self.uniforms, **(switches or {}), "explain_group": group(name).index, "explain_index": int(index)}

@@ -18,7 +18,13 @@ from bumpkit.validation import NORMAL_FORMATS  # noqa: F401 - the formats a Scen
 
 TWO_TURNS = 12.56637
 """ggsample09's angle for two turns (``12.56637f``, its literal for 4π, not ``4 · 3.141593``)."""
-BACKGROUNDS = ("color", "environment")
+
+NO_HEIGHTS = np.zeros((1, 1), np.float32)
+"""The ``height`` of a map set that brings no heights (a model's material without a bump or
+displacement map): drawn as a flat field on the polygon wherever the technique places it
+(:meth:`~bumpkit.techniques.model.Binding.draw_options`). Giving the set heights
+(``replace(maps, height=...)``) ends that."""
+NO_HEIGHTS.flags.writeable = False
 
 
 @dataclass(frozen=True)
@@ -57,6 +63,11 @@ class SurfaceMaps:
     color_wrap: str = "clamp"           # s: clamp | repeat | mirror (ggsample09 clamps; tiling materials repeat)
     color_wrap_t: str | None = None     # t, when it differs from s (glTF samplers)
     color_filter: str = "linear"        # linear | nearest (magnification and minification)
+
+    @property
+    def no_heights(self) -> bool:
+        """True for a map set without heights of its own (:data:`NO_HEIGHTS`)."""
+        return self.height is NO_HEIGHTS
 
 
 @dataclass(frozen=True)
@@ -108,8 +119,8 @@ class Scene:
 
     def __post_init__(self):
         check_scene(self)
-        if self.background not in BACKGROUNDS:
-            raise InputError(f"background {self.background!r}: choose from {', '.join(BACKGROUNDS)}")
+        if self.background not in validation.BACKGROUNDS.values():  # the Scene's own words
+            raise InputError(f"background {self.background!r}: choose from {', '.join(validation.BACKGROUNDS.values())}")
 
     def phase_at(self, seconds: float) -> float:
         """ggsample09's ``t = fmod(seconds, 5) / 5`` in [0, 1); ``seconds`` finite, >= 0."""

@@ -19,8 +19,6 @@ Value = float | tuple[float, ...]
 
 from bumpkit.validation import NORMAL_FORMATS  # noqa: E402,F401 - one definition (light to import)
 
-NORMAL_DECODE = "sample_normal_map("
-"""What a chunk that reads the normal map calls (``shaders/common/normal_decode.glsl``)."""
 
 
 @dataclass(frozen=True)
@@ -191,10 +189,11 @@ class Technique:
 
     @property
     def reads_normal_map(self) -> bool:
-        """True when one of the technique's chunks decodes the normal map."""
-        from bumpkit.gl.shader_source import package_shader_text
+        """True when one of the technique's chunks shades with the normal map's normal
+        (:attr:`bumpkit.techniques.chunks.Chunk.decodes_normals`)."""
+        from bumpkit.techniques.chunks import chunk
 
-        return any(NORMAL_DECODE in package_shader_text(chunk) for chunk in self.chunks)
+        return any(chunk(path).decodes_normals for path in self.chunks)
 
     @property
     def patches(self) -> bool:
@@ -219,6 +218,21 @@ class Binding:
     defines: Mapping[str, object]
     uniforms: Mapping[str, Value]
     texture_options: Mapping[str, Mapping[str, Value]]
+
+    def draw_options(self, maps) -> dict[str, Mapping[str, Value]]:
+        """The texture options to draw ``maps`` with: :attr:`texture_options`, and for a
+        map set without heights of its own (``maps.no_heights``: a model whose material
+        brings none) the height texture as a flat field on the polygon for these values
+        (:func:`~bumpkit.techniques.placement.flush_height`), so that a marching technique
+        shows the material as it is instead of sliding it by a depth it does not have. The
+        one place a flat field is decided: the renderer, the viewer's sliders and explain
+        all draw through it."""
+        options = dict(self.texture_options)
+        if getattr(maps, "no_heights", False):
+            from bumpkit.techniques.placement import flush_height
+
+            options["height_map"] = {**options.get("height_map", {}), "flat": flush_height(self.technique, self.values)}
+        return options
 
     @property
     def writes_data(self) -> bool:
