@@ -52,7 +52,7 @@ def array_fields(maps) -> dict[str, np.ndarray]:
 
 @pytest.mark.parametrize("name", MODELS)
 def test_a_loaded_models_maps_hold_its_8bit_images_as_they_are(renderer, name):
-    """Colour, emission, metallic-roughness and normal maps are the file's uint8 samples (4
+    """Colour, emission, metallic-roughness, normal and occlusion maps are the file's uint8 samples (4
     bytes a texel at most, the texels as decoded, factors not in them; an RGB image is held
     as it is, the image itself); nothing else in the
     map set is a float copy of a colour image; the colour texture made from it holds 8-bit texels
@@ -67,7 +67,7 @@ def test_a_loaded_models_maps_hold_its_8bit_images_as_they_are(renderer, name):
     for maps, material in drawn:
         for field, ref in (("color", material.base_color_texture), ("emission", material.emissive_texture),
                            ("metallic_roughness", material.metallic_roughness_texture),
-                           ("normal", material.normal_texture)):
+                           ("normal", material.normal_texture), ("occlusion", material.occlusion_texture)):
             if ref is None:
                 continue
             held = getattr(maps, field)
@@ -75,7 +75,7 @@ def test_a_loaded_models_maps_hold_its_8bit_images_as_they_are(renderer, name):
             assert held.dtype == np.uint8 and held.nbytes <= h * w * 4, (field, held.dtype, held.nbytes)
             np.testing.assert_array_equal(held[..., :3], ref.image[..., :3] if ref.image.shape[2] >= 3
                                           else np.repeat(ref.image[..., :1], 3, axis=2))
-            if ref.image.shape[2] == 3 and field != "normal":
+            if (ref.image.shape[2] == 3 and field != "normal") or field == "occlusion":
                 assert held is ref.image  # an RGB image is its own map: not even a uint8 copy
             checked += 1
         floats = {k: a.nbytes for k, a in array_fields(maps).items() if a.dtype != np.uint8 and a.shape[:2] == maps.color.shape[:2]}
@@ -100,3 +100,22 @@ def test_an_8bit_normal_map_reads_alike_in_every_normal_format(renderer):
     reference = pictures["rgba8"][..., :3].astype(np.float32) / 255.0
     for fmt in ("rgba16f", "rgba32f"):
         assert psnr(pictures[fmt][..., :3].astype(np.float32) / 255.0, reference) >= 50.0, fmt
+
+
+def test_an_occlusion_packed_with_metallic_roughness_is_one_texture_and_its_strength_a_uniform(renderer):
+    """glTF's ORM packing (occlusion in R of the metallic-roughness image): the map set holds
+    the image once and the renderer makes one texture for both samplers. The strength is a
+    uniform: at 0 the picture is the one without occlusion (1 + 0 (ao - 1) = 1), and changing
+    it rebuilds no texture."""
+    scene, technique, params = model_scene(model_path("NormalTangentMirrorTest"), aspect=SIZE[0] / SIZE[1])
+    assert scene.maps.occlusion is scene.maps.metallic_roughness
+    renderer.resize(SIZE)
+    full = renderer.render(scene, technique, 0.0, {**params, "occlusion_strength": 1.0})
+    textures = renderer.scene_textures(scene)
+    made = dict(textures._textures)
+    assert textures.get("occlusion_map") is textures.get("metallic_roughness_map")
+    none = renderer.render(scene, technique, 0.0, {**params, "occlusion_strength": 0.0})
+    assert textures._textures == made  # the same texture objects
+    open_air = dataclasses.replace(scene, maps=dataclasses.replace(scene.maps, occlusion=None))
+    np.testing.assert_array_equal(none, renderer.render(open_air, technique, 0.0, {**params, "occlusion_strength": 0.0}))
+    assert np.abs(full.astype(int) - none.astype(int)).max() > 8  # the occlusion darkens somewhere

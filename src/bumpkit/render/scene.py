@@ -59,7 +59,7 @@ class SurfaceMaps:
     emission: np.ndarray | None = None         # (H, W, 4) glTF emission texture as stored (times emissive_factor)
     color_srgb: bool = True             # the glTF core decodes ``color`` (False: linear data, read as stored)
     emission_srgb: bool = True          # the same for ``emission``
-    occlusion: np.ndarray | None = None        # (H, W) glTF occlusion, 1 + strength (ao - 1)
+    occlusion: np.ndarray | None = None        # (H, W[, C]) glTF occlusion texture as stored, R read (strength: a uniform)
     color_wrap: str = "clamp"           # s: clamp | repeat | mirror (ggsample09 clamps; tiling materials repeat)
     color_wrap_t: str | None = None     # t, when it differs from s (glTF samplers)
     color_filter: str = "linear"        # linear | nearest (magnification and minification)

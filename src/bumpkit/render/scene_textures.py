@@ -71,6 +71,9 @@ class SceneTextures:
         return material_normal_map(self.maps.height, nz=self.nz, kind=kind)
 
     def get(self, name: str, **options):
+        maps = self.maps
+        if name == "occlusion_map" and maps.occlusion is not None and maps.occlusion is maps.metallic_roughness:
+            return self.get("metallic_roughness_map")  # one image: one texture (R occlusion, G B the rest)
         if name == "normal" and self.maps.normal is not None:
             options.pop("material_normal_map", None)  # a given map is used as it is
         key = (name, *sorted(options.items()))
@@ -111,8 +114,11 @@ class SceneTextures:
             mr = maps.metallic_roughness if maps.metallic_roughness is not None else np.ones((1, 1, 4), np.float32)
             return color_texture(ctx, mr, repeat=True, mipmaps=True)
         if name == "occlusion_map":
-            occlusion = maps.occlusion if maps.occlusion is not None else np.ones((1, 1), np.float32)
-            return scalar_texture(ctx, occlusion, repeat=True, mipmaps=True)
+            if maps.occlusion is None or maps.occlusion.ndim == 2:  # (H, W) single values
+                occlusion = maps.occlusion if maps.occlusion is not None else np.ones((1, 1), np.float32)
+                return scalar_texture(ctx, occlusion, repeat=True, mipmaps=True)
+            return color_texture(ctx, maps.occlusion, repeat=True, mipmaps=True,  # R read, as stored
+                                 dtype="f1" if maps.occlusion.dtype == np.uint8 else "f2")
         if name == "emissive_map":
             emission = maps.emission if maps.emission is not None else np.zeros((1, 1, 4), np.uint8)
             decode = bool(options.get("linear", 0)) and maps.emission_srgb

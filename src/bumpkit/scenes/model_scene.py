@@ -155,14 +155,9 @@ def material_maps(material) -> SurfaceMaps:
     heights = material.displacement_texture or material.bump_texture
     height = heights.single().astype(np.float32) if heights is not None else NO_HEIGHTS
     emission = _emission(material) if _glows(material) else None
-    occlusion = None
-    if material.occlusion_texture is not None:
-        # 1 + s (ao - 1) = s ao + (1 - s), in place on one float copy of the first channel
-        ao = material.occlusion_texture.image[..., 0]
-        strength = float(material.occlusion_strength)
-        occlusion = ao.astype(np.float32)
-        occlusion *= np.float32(strength / 255.0 if ao.dtype == np.uint8 else strength)
-        occlusion += np.float32(1.0 - strength)
+    # the image as it is (R read; the strength is a uniform): often the metallic-roughness
+    # image itself, which then makes one texture for both
+    occlusion = material.occlusion_texture.image if material.occlusion_texture is not None else None
     uv_transforms = {sampler: texture_uv_matrices(ref) for sampler, ref in
                      (("color", tex), ("normal", material.normal_texture), ("metallic_roughness_map", mr),
                       ("occlusion_map", material.occlusion_texture), ("emissive_map", material.emissive_texture))
@@ -181,7 +176,9 @@ def material_parts(material) -> tuple[list[tuple[str, tuple]], tuple[str, ...], 
     """(chunks with the parameters each brings, features, blend) that the material's maps
     call for."""
     from bumpkit.techniques.ggsample09 import NORMAL_SCALE
-    from bumpkit.techniques.materials import BASE_COLOR_FACTOR, EMISSIVE_FACTOR, GLOSS_PARAMETERS, THRESHOLD
+    from bumpkit.techniques.materials import (
+        BASE_COLOR_FACTOR, EMISSIVE_FACTOR, GLOSS_PARAMETERS, OCCLUSION_STRENGTH, THRESHOLD,
+    )
 
     parts: list[tuple[str, tuple]] = [("chunks/albedo_map.frag.glsl", (BASE_COLOR_FACTOR,))]
     blend = "opaque"
@@ -191,7 +188,8 @@ def material_parts(material) -> tuple[list[tuple[str, tuple]], tuple[str, ...], 
         blend = "alpha"
     features = ["MATERIAL_COLOR_FACTOR"]
     if material.lighting == "pbr":  # glTF metallic-roughness: one chunk for either core
-        parts.append(("chunks/gltf_material.frag.glsl", (EMISSIVE_FACTOR,) if _glows(material) else ()))
+        uniforms = (OCCLUSION_STRENGTH,) * (material.occlusion_texture is not None) + (EMISSIVE_FACTOR,) * _glows(material)
+        parts.append(("chunks/gltf_material.frag.glsl", uniforms))
         if material.occlusion_texture is not None:
             features.append("MATERIAL_OCCLUSION")
         if _glows(material):
@@ -273,6 +271,8 @@ def material_params(material) -> dict:
               # clamped to the parameters' ranges, as texels holding them were
               "base_color_factor": tuple(min(max(float(c), 0.0), 1.0)
                                          for c in (*material.base_color[:3], coverage_factor(material)))}
+    if material.lighting == "pbr" and material.occlusion_texture is not None:
+        params["occlusion_strength"] = min(max(float(material.occlusion_strength), 0.0), 1.0)
     if _glows(material):
         params["emissive_factor"] = tuple(min(float(c) * float(material.emissive_strength), EMISSIVE_FACTOR.maximum)
                                           for c in material.emissive)

@@ -18,6 +18,8 @@ BASE_COLOR_FACTOR = Parameter("base_color_factor", (1.0, 1.0, 1.0, 1.0), 0.0, 1.
 EMISSIVE_FACTOR = Parameter("emissive_factor", (0.0, 0.0, 0.0), 0.0, 65504.0,
                             "a glTF material's emissiveFactor x emissive strength: times the emission map "
                             "(65504: the largest half float, the old texels' limit)", components=3)
+OCCLUSION_STRENGTH = Parameter("occlusion_strength", 1.0, 0.0, 1.0,
+                               "a glTF material's occlusion strength: occlusion = 1 + strength (texel - 1)")
 COVERAGE_MIPS = Parameter("coverage_mips", 1.0, 0.0, 1.0, "1: scale each mip level's alpha to keep the coverage (no thinning at distance)",
                           texture="color", uniform=False)
 

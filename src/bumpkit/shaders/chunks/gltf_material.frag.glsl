@@ -1,6 +1,7 @@
 // glTF's material inputs beyond the base colour (glTF 2.0 §3.9), for either lighting core:
 //   metallic = metallic x texel.b, roughness = roughness x texel.g   (unit 8; white without a texture)
-//   MATERIAL_OCCLUSION: occlusion = the texel (unit 11), 1 + strength (ao - 1) made at load time
+//   MATERIAL_OCCLUSION: occlusion = 1 + occlusion_strength (ao - 1), ao the texel's R (unit 11;
+//     often the metallic-roughness image itself, one texture for both)
 //   MATERIAL_EMISSION: emission = emissive_factor x the texel (unit 12; the factor holds
 //     glTF's emissiveFactor x KHR_materials_emissive_strength; the texel is decoded to linear
 //     light by the sampler under the glTF core, read as stored under the lecture's)
@@ -15,6 +16,9 @@
 #include "common/samplers.glsl"
 #include "common/texture_coordinates.glsl"
 
+#ifdef MATERIAL_OCCLUSION
+uniform float occlusion_strength;
+#endif
 #ifdef MATERIAL_EMISSION
 uniform vec3 emissive_factor;
 #endif
@@ -25,7 +29,7 @@ void apply_gltf_material(inout Surface s, ShadingFrame f)
     s.metallic = clamp(metallic * texel.b, 0.0, 1.0);
     s.roughness = clamp(roughness * texel.g, 0.0, 1.0);
 #ifdef MATERIAL_OCCLUSION
-    s.occlusion = texture(occlusion_map, OCCLUSION_UV(s.uv)).r;
+    s.occlusion = 1.0 + occlusion_strength * (texture(occlusion_map, OCCLUSION_UV(s.uv)).r - 1.0);
 #endif
 #ifdef MATERIAL_EMISSION
     s.emission = emissive_factor * texture(emissive_map, EMISSIVE_UV(s.uv)).rgb;

@@ -9,5 +9,5 @@ uniform sampler2D height_map;     // unit 5: height field, red channel, mipmappe
 uniform sampler2D offset_map;     // unit 6: Blinn's (b_u, b_v), signed
 uniform samplerCube normalize_cube; // unit 7: normalisation cube map (Dot3)
 uniform sampler2D metallic_roughness_map; // unit 8: glTF metallic-roughness, G roughness, B metallic
-uniform sampler2D occlusion_map;  // unit 11: glTF occlusion (R), its strength applied
+uniform sampler2D occlusion_map;  // unit 11: glTF occlusion (R); its strength is a uniform
 uniform sampler2D emissive_map;   // unit 12: glTF emission, factor and strength applied
