@@ -75,11 +75,13 @@ def test_the_lecture_core_uses_stored_values(renderer):
     np.testing.assert_allclose(image[32, 32, :3], np.round(GREY * 255) / 255, atol=1 / 255)
 
 
-def grey_material(factor: float, *, srgb: bool = True):
-    """A glTF material of a uniform 8-bit texture (level 128) times a grey ``factor``."""
+def grey_material(factor: float, *, srgb: bool = True, bits: int = 8):
+    """A glTF material of a uniform texture (8-bit level 128, or the float 128 / 255 a
+    16-bit file would give) times a grey ``factor``."""
     from bumpkit.mesh.model import MaterialDesc, TextureRef
 
-    texture = TextureRef(image=np.full((2, 2, 3), 128, np.uint8), source="grey", srgb=srgb)
+    image = np.full((2, 2, 3), 128, np.uint8) if bits == 8 else np.full((2, 2, 3), 128 / 255, np.float32)
+    texture = TextureRef(image=image, source="grey", srgb=srgb)
     return MaterialDesc(name="m", base_color=(factor, factor, factor, 1.0), base_color_texture=texture, lighting="pbr")
 
 
@@ -87,16 +89,17 @@ def test_gltf_base_colour_is_the_factor_times_the_decoded_texture(renderer):
     """baseColorFactor is a uniform (``base_color_factor``) that multiplies the texel after the
     sampler decodes it: c = f x decode(128 / 255), so 0.5 x 0.216 = 0.108, where decoding the
     stored product would give decode(64 / 255) = 0.051; changing it changes the pixel by the
-    formula and rebuilds no texture. A texture not marked sRGB is read as stored."""
+    formula and rebuilds no texture. A texture not marked sRGB is read as stored; a float
+    one (16-bit files) takes the float path, decoded in numpy, to the same pixels."""
     from bumpkit.scenes.model_scene import material_maps, material_params, material_technique
 
     renderer.resize(SIZE)
     lit = {"lighting": "pbr", "roughness": 1.0, "metallic": 0.0, "light_intensity": np.pi, "tone_map": "none",
            "light_eye": HEAD_ON}
-    for srgb in (True, False):
-        material = grey_material(0.5, srgb=srgb)
+    for srgb, bits in ((True, 8), (False, 8), (True, 16)):
+        material = grey_material(0.5, srgb=srgb, bits=bits)
         maps = material_maps(material)
-        assert maps.color.dtype == np.uint8 and maps.color[0, 0, 0] == 128  # the texel as stored, no factor in it
+        assert maps.color[0, 0, 0] == (128 if bits == 8 else np.float32(128 / 255))  # as stored, no factor in it
         scene = Scene(mesh=quad(), maps=maps, light_eye=HEAD_ON, environment=None)
         technique = material_technique(material)
         texel = srgb_decode(128 / 255) if srgb else 128 / 255
@@ -108,7 +111,7 @@ def test_gltf_base_colour_is_the_factor_times_the_decoded_texture(renderer):
                 v = -pixel_ray(px, py, scene, SIZE)
                 reflected = punctual(HEAD_ON, HEAD_ON, v, [factor * texel] * 3, 0.0, 1.0, np.pi)
                 np.testing.assert_allclose(image[py, px, :3], srgb_encode(reflected), atol=1.5 / 255,
-                                           err_msg=f"factor {factor}, srgb {srgb}")
+                                           err_msg=f"factor {factor}, srgb {srgb}, {bits} bits")
             textures = renderer.scene_textures(scene)
             if made is None:
                 made = dict(textures._textures)
