@@ -114,3 +114,35 @@ def test_mipmaps_of_an_srgb_texture_are_made_in_linear_light(ctx, fetch):
 def test_an_srgb_texture_holds_8bit_texels(ctx):
     with pytest.raises(ValueError, match="8-bit"):
         color_texture(ctx, np.zeros((1, 1, 4), np.float32), srgb=True, dtype="f2")
+
+
+@pytest.mark.parametrize("shape", [(64, 64, 3), (32, 8, 4)])
+def test_8bit_mipmaps_made_on_the_cpu_are_the_drivers_box(ctx, fetch, shape):
+    """cpu_mips: each level is the 2 x 2 box of the last, (a + b + c + d + 2) // 4, read back
+    exactly as given, and within ``lod`` steps at level ``lod`` of what glGenerateMipmap
+    makes of the same texels."""
+    from bumpkit.gl.textures import box_mips
+
+    rng = np.random.default_rng(3)
+    texels = rng.integers(0, 256, shape, dtype=np.uint8)
+    levels = box_mips(texels)
+    assert len(levels) == 1 + int(np.log2(max(shape[:2])))
+    ours = color_texture(ctx, texels, mipmaps=True, cpu_mips=True)
+    generated = color_texture(ctx, texels, mipmaps=True)
+    try:
+        for lod in range(1, len(levels)):
+            h, w = levels[lod].shape[:2]
+            previous = levels[lod - 1].astype(int)
+            if previous.shape[0] > 1 and previous.shape[1] > 1:  # the formula, where both sides halve
+                box = (previous[0::2, 0::2] + previous[1::2, 0::2] + previous[0::2, 1::2] + previous[1::2, 1::2] + 2) // 4
+                np.testing.assert_array_equal(levels[lod], box)
+            got = np.round(fetch(ours, lod)[..., :shape[2]] * 255.0)
+            np.testing.assert_array_equal(got, levels[lod])
+            driver = np.round(fetch(generated, lod)[..., :shape[2]] * 255.0)
+            # llvmpipe's generated levels round up more often (a mean 0.37 steps above the exact
+            # box at level 1); each level may add one step to the last one's difference
+            assert np.abs(driver - levels[lod]).max() <= lod, lod
+    finally:
+        ours.release()
+        generated.release()
+    assert box_mips(np.zeros((6, 4, 3), np.uint8)) is None  # an odd side: left to the driver

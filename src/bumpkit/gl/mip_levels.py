@@ -32,9 +32,10 @@ _FORMATS = {  # components -> (base format), dtype -> (internal format per compo
     2: 0x8227, 3: 0x1907, 4: 0x1908,  # GL_RG, GL_RGB, GL_RGBA
 }
 _INTERNAL = {("f2", 2): 0x822F, ("f2", 3): 0x881B, ("f2", 4): 0x881A,  # GL_RG16F, GL_RGB16F, GL_RGBA16F
-             ("f4", 2): 0x8230, ("f4", 3): 0x8815, ("f4", 4): 0x8814}  # GL_RG32F, GL_RGB32F, GL_RGBA32F
-_TYPES = {"f2": 0x140B, "f4": 0x1406}  # GL_HALF_FLOAT, GL_FLOAT
-_NUMPY = {"f2": np.float16, "f4": np.float32}
+             ("f4", 2): 0x8230, ("f4", 3): 0x8815, ("f4", 4): 0x8814,  # GL_RG32F, GL_RGB32F, GL_RGBA32F
+             ("f1", 2): 0x822B, ("f1", 3): 0x8051, ("f1", 4): 0x8058}  # GL_RG8, GL_RGB8, GL_RGBA8
+_TYPES = {"f1": 0x1401, "f2": 0x140B, "f4": 0x1406}  # GL_UNSIGNED_BYTE, GL_HALF_FLOAT, GL_FLOAT
+_NUMPY = {"f1": np.uint8, "f2": np.float16, "f4": np.float32}
 
 
 @functools.cache
@@ -71,16 +72,21 @@ def direct_upload_available() -> bool:
 
 
 def upload_levels(ctx, levels: list[np.ndarray], *, dtype: str = "f2"):
-    """A 2-D float texture (2..4 components, ``dtype`` f2 or f4) whose mip level ``k`` is
-    ``levels[k]`` (H_k, W_k, C), each level half the last; filters and wrapping are the
-    caller's. See the module notes."""
-    arrays = [np.ascontiguousarray(level, dtype=np.float32).astype(_NUMPY[dtype]) for level in levels]
+    """A 2-D texture (2..4 components, ``dtype`` f2 or f4 from floats, or f1 from uint8
+    levels, taken as they are) whose mip level ``k`` is ``levels[k]`` (H_k, W_k, C), each
+    level half the last; filters and wrapping are the caller's. See the module notes."""
+    arrays = [np.ascontiguousarray(level) if level.dtype == _NUMPY[dtype]
+              else np.ascontiguousarray(level, dtype=np.float32).astype(_NUMPY[dtype]) for level in levels]
     h, w, components = arrays[0].shape
-    tex = ctx.texture((w, h), components, arrays[0].tobytes(), dtype=dtype)
-    if len(arrays) == 1:
-        return tex
-    if direct_upload_available():
+    if len(arrays) > 1 and direct_upload_available():
+        # level 0 written last: the driver lays the chain out again once level 1 is given,
+        # and an unwritten level 0 is not copied over (a copy the size of the texture)
+        tex = ctx.texture((w, h), components, None, dtype=dtype)
         _direct_levels(tex.glo, arrays, dtype, components)
+        tex.write(arrays[0])
+        return tex
+    tex = ctx.texture((w, h), components, arrays[0], dtype=dtype)  # the array itself: no bytes copy
+    if len(arrays) == 1:
         return tex
     tex.build_mipmaps(0, len(arrays) - 1)  # allocates the chain; each level is then overwritten
     for k, level in enumerate(arrays[1:], start=1):

@@ -107,8 +107,31 @@ def _texels(rgba: np.ndarray, dtype: str) -> np.ndarray:
     return np.ascontiguousarray(as_rgba(np.asarray(rgba)).astype(np.float16))
 
 
+def box_mips(texels: np.ndarray) -> list[np.ndarray] | None:
+    r"""The mip chain of uint8 texels (H, W, C) made by a 2 x 2 box in integers,
+    :math:`\lfloor (a + b + c + d + 2) / 4 \rfloor` (a side of 1 pairs its texel with
+    itself), down to 1 x 1; None where a level has an odd side over 1 (the driver's
+    filter for such sizes is not a box)."""
+    levels = [texels]
+    level = texels
+    while level.shape[0] > 1 or level.shape[1] > 1:
+        h, w = level.shape[:2]
+        if (h > 1 and h % 2) or (w > 1 and w % 2):
+            return None
+        rows = (slice(0, None, 2), slice(1, None, 2)) if h > 1 else (slice(None), slice(None))
+        cols = (slice(0, None, 2), slice(1, None, 2)) if w > 1 else (slice(None), slice(None))
+        total = level[rows[0], cols[0]].astype(np.uint16)
+        for r, c in ((rows[1], cols[0]), (rows[0], cols[1]), (rows[1], cols[1])):
+            total += level[r, c]
+        total += 2
+        total >>= 2
+        level = total.astype(np.uint8)
+        levels.append(level)
+    return levels
+
+
 def color_texture(ctx, rgba: np.ndarray, *, repeat: bool = False, mipmaps: bool = False, dtype: str = "f1",
-                  srgb: bool = False):
+                  srgb: bool = False, cpu_mips: bool = False):
     """Colour-type map as RGBA8 (or RGBA16F with ``dtype="f2"``: linear-light colour);
     defaults are ggsample09's colour map: bilinear, no mipmaps, clamp-to-edge. Grey and
     RGB arrays are expanded (alpha 1).
@@ -119,11 +142,24 @@ def color_texture(ctx, rgba: np.ndarray, *, repeat: bool = False, mipmaps: bool 
     box-filters and re-encodes each level; tests/gl/test_srgb_textures.py holds it to the
     numpy oracle). A uint8 RGBA or RGB array is uploaded as it is, no copy (RGB as a
     3-component texture, which samples alpha 1).
+
+    ``cpu_mips`` (linear 8-bit data): the mipmaps are :func:`box_mips`, uploaded level by
+    level (:func:`bumpkit.gl.mip_levels.upload_levels`), not generated: on llvmpipe the
+    first ``glGenerateMipmap`` of each format in a process compiles a blit shader (about
+    0.2 s; a 2048 x 2048 RGB chain then takes 0.05-0.09 s, the box here about as long).
     """
     if srgb and dtype != "f1":
         raise ValueError(f"an sRGB texture holds 8-bit texels, not {dtype}")
     texels = _texels(rgba, dtype)
     h, w, components = texels.shape
+    levels = box_mips(texels) if mipmaps and cpu_mips and dtype == "f1" and not srgb else None
+    if levels is not None:
+        from bumpkit.gl.mip_levels import upload_levels
+
+        tex = upload_levels(ctx, levels, dtype="f1")
+        tex.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR)
+        tex.repeat_x = tex.repeat_y = repeat
+        return tex
     internal = (GL_SRGB8_ALPHA8 if components == 4 else GL_SRGB8) if srgb else None
     tex = ctx.texture((w, h), components, texels, dtype=dtype, internal_format=internal)
     return _sampling(ctx, tex, repeat=repeat, mipmaps=mipmaps)

@@ -112,12 +112,12 @@ class SceneTextures:
             return scalar_texture(ctx, gloss, repeat=True, mipmaps=False)
         if name == "metallic_roughness_map":
             mr = maps.metallic_roughness if maps.metallic_roughness is not None else np.ones((1, 1, 4), np.float32)
-            return color_texture(ctx, mr, repeat=True, mipmaps=True)
+            return color_texture(ctx, mr, repeat=True, mipmaps=True, cpu_mips=True)
         if name == "occlusion_map":
             if maps.occlusion is None or maps.occlusion.ndim == 2:  # (H, W) single values
                 occlusion = maps.occlusion if maps.occlusion is not None else np.ones((1, 1), np.float32)
                 return scalar_texture(ctx, occlusion, repeat=True, mipmaps=True)
-            return color_texture(ctx, maps.occlusion, repeat=True, mipmaps=True,  # R read, as stored
+            return color_texture(ctx, maps.occlusion, repeat=True, mipmaps=True, cpu_mips=True,  # R read, as stored
                                  dtype="f1" if maps.occlusion.dtype == np.uint8 else "f2")
         if name == "emissive_map":
             emission = maps.emission if maps.emission is not None else np.zeros((1, 1, 4), np.uint8)
@@ -177,8 +177,9 @@ class SceneTextures:
 
     def _colour_texture(self, pixels: np.ndarray, decode: bool, **sampling):
         """A colour-type map by the colour rule (module docstring), sRGB-decoded or as stored."""
-        if not decode:
-            return color_texture(self.ctx, pixels, **sampling, dtype="f1" if pixels.dtype == np.uint8 else "f2")
+        if not decode:  # linear data: an 8-bit chain made here (color_texture's cpu_mips)
+            return color_texture(self.ctx, pixels, **sampling, dtype="f1" if pixels.dtype == np.uint8 else "f2",
+                                 cpu_mips=pixels.dtype == np.uint8)
         if pixels.dtype == np.uint8:
             return color_texture(self.ctx, pixels, **sampling, srgb=True)
         return color_texture(self.ctx, self.linear_light(pixels), **sampling, dtype="f2")
