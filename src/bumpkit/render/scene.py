@@ -32,8 +32,8 @@ class SurfaceMaps:
     """The maps a scene is textured with; row 0 = top of the image.
 
     Arrays are float32, except where a loaded model's 8-bit image is kept as its uint8
-    samples (``color``, ``emission``, ``metallic_roughness``: 0..255 for 0..1; ``normal``:
-    its RGBA8 texels), uploaded as they are. Colour and emission maps hold sRGB-encoded values: the glTF core reads
+    samples (``color``, ``emission``, ``metallic_roughness``: 0..255 for 0..1, RGB or RGBA,
+    often the image itself; ``normal``: its RGBA8 texels), uploaded as they are. Colour and emission maps hold sRGB-encoded values: the glTF core reads
     them decoded (render/scene_textures.py's colour rule), the lecture's core as stored.
 
     ``color`` and ``height`` are always there (ggsample09's two); the others are optional
@@ -42,7 +42,7 @@ class SurfaceMaps:
     own texture coordinates in [0, 1].
     """
 
-    color: np.ndarray                   # (H, W, 4) in [0, 1] (or uint8): K_diff colour, alpha = coverage
+    color: np.ndarray                   # (H, W, 4) in [0, 1] (or uint8; uint8 RGB: alpha 1): K_diff colour, alpha = coverage
     height: np.ndarray                  # (H, W) in [0, 1]
     name: str = "maps"
     specular: np.ndarray | None = None  # (H, W, 4) K_spec colour map
@@ -59,7 +59,7 @@ class SurfaceMaps:
     emission: np.ndarray | None = None         # (H, W, 4) glTF emission texture as stored (times emissive_factor)
     color_srgb: bool = True             # the glTF core decodes ``color`` (False: linear data, read as stored)
     emission_srgb: bool = True          # the same for ``emission``
-    occlusion: np.ndarray | None = None        # (H, W) glTF occlusion, 1 + strength (ao - 1)
+    occlusion: np.ndarray | None = None        # (H, W[, C]) glTF occlusion texture as stored, R read (strength: a uniform)
     color_wrap: str = "clamp"           # s: clamp | repeat | mirror (ggsample09 clamps; tiling materials repeat)
     color_wrap_t: str | None = None     # t, when it differs from s (glTF samplers)
     color_filter: str = "linear"        # linear | nearest (magnification and minification)
