@@ -71,6 +71,9 @@ class SceneTextures:
         return material_normal_map(self.maps.height, nz=self.nz, kind=kind)
 
     def get(self, name: str, **options):
+        maps = self.maps
+        if name == "occlusion_map" and maps.occlusion is not None and maps.occlusion is maps.metallic_roughness:
+            return self.get("metallic_roughness_map")  # one image: one texture (R occlusion, G B the rest)
         if name == "normal" and self.maps.normal is not None:
             options.pop("material_normal_map", None)  # a given map is used as it is
         key = (name, *sorted(options.items()))
@@ -109,10 +112,13 @@ class SceneTextures:
             return scalar_texture(ctx, gloss, repeat=True, mipmaps=False)
         if name == "metallic_roughness_map":
             mr = maps.metallic_roughness if maps.metallic_roughness is not None else np.ones((1, 1, 4), np.float32)
-            return color_texture(ctx, mr, repeat=True, mipmaps=True)
+            return color_texture(ctx, mr, repeat=True, mipmaps=True, cpu_mips=True)
         if name == "occlusion_map":
-            occlusion = maps.occlusion if maps.occlusion is not None else np.ones((1, 1), np.float32)
-            return scalar_texture(ctx, occlusion, repeat=True, mipmaps=True)
+            if maps.occlusion is None or maps.occlusion.ndim == 2:  # (H, W) single values
+                occlusion = maps.occlusion if maps.occlusion is not None else np.ones((1, 1), np.float32)
+                return scalar_texture(ctx, occlusion, repeat=True, mipmaps=True)
+            return color_texture(ctx, maps.occlusion, repeat=True, mipmaps=True, cpu_mips=True,  # R read, as stored
+                                 dtype="f1" if maps.occlusion.dtype == np.uint8 else "f2")
         if name == "emissive_map":
             emission = maps.emission if maps.emission is not None else np.zeros((1, 1, 4), np.uint8)
             decode = bool(options.get("linear", 0)) and maps.emission_srgb
@@ -171,8 +177,9 @@ class SceneTextures:
 
     def _colour_texture(self, pixels: np.ndarray, decode: bool, **sampling):
         """A colour-type map by the colour rule (module docstring), sRGB-decoded or as stored."""
-        if not decode:
-            return color_texture(self.ctx, pixels, **sampling, dtype="f1" if pixels.dtype == np.uint8 else "f2")
+        if not decode:  # linear data: an 8-bit chain made here (color_texture's cpu_mips)
+            return color_texture(self.ctx, pixels, **sampling, dtype="f1" if pixels.dtype == np.uint8 else "f2",
+                                 cpu_mips=pixels.dtype == np.uint8)
         if pixels.dtype == np.uint8:
             return color_texture(self.ctx, pixels, **sampling, srgb=True)
         return color_texture(self.ctx, self.linear_light(pixels), **sampling, dtype="f2")
@@ -185,7 +192,7 @@ class SceneTextures:
         if "coverage_mips" in options:
             # alpha-tested maps: mipmapped, and with coverage kept per level unless off
             # (on the float path: the levels are made here)
-            color = self.linear_light(maps.color) if decode else unit_floats(maps.color)
+            color = self.linear_light(maps.color) if decode else as_rgba(unit_floats(maps.color))
             dtype = "f2" if linear else "f1"
             if options["coverage_mips"] >= 0.5:
                 from bumpkit.maps.coverage_mips import coverage_preserving_mips
