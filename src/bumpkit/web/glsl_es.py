@@ -1,0 +1,119 @@
+"""The catalogue's programs as GLSL ES 3.00 for WebGL2, translated from the assembled
+GLSL 4.10 text when the site is written: one shader source, no hand-ported copy.
+
+:func:`es_program` assembles a :class:`~bumpkit.gl.programs.ProgramRecipe` with
+bumpkit's own injector (:func:`bumpkit.gl.shader_source.assemble`) and rewrites the few
+lines that differ between the two languages (:func:`to_es300`):
+
+* ``#version 410 core`` becomes ``#version 300 es``;
+* default precisions follow it: ``highp`` for ``float`` and ``int`` (the desktop
+  shaders assume 32-bit floats everywhere) and for ``sampler2D`` / ``samplerCube``,
+  whose ES default is ``lowp`` (a ``lowp`` sampler may return 8-bit values, which
+  would round the float height and normal maps);
+* ``precise`` (a tessellation-stage qualifier) is dropped;
+* a uniform's initialiser (``uniform float kshi = 40.0;``, which ES forbids) is cut from
+  the declaration and kept as data, :func:`uniform_defaults`, which the page sets once
+  after linking: the same value GL 4.1 gives the uniform at link time.
+
+Everything else the shaders use (``layout(location)``, ``inverse``, ``textureSize``,
+``gl_FragDepth``, ``gl_DepthRange``, ``fwidth``) is in GLSL ES 3.00, and the compile
+test (tests/web/test_glsl_es.py) holds every program of the catalogue to that with
+``glslangValidator``. What WebGL2 has no stage for (tessellation: the ``displacement``
+technique) is refused by :class:`NotDrawable` with the reason, for the site's table.
+"""
+
+from __future__ import annotations
+
+import re
+
+from bumpkit.gl.programs import ProgramRecipe
+from bumpkit.gl.shader_source import assemble
+
+ES_VERSION = "#version 300 es"
+PRECISION = ("precision highp float;", "precision highp int;", "precision highp sampler2D;",
+             "precision highp samplerCube;")
+"""The default precisions every translated stage declares (see the module's docstring)."""
+
+_VERSION = re.compile(r"^\s*#\s*version\s+410(\s+core)?\s*$")
+_PRECISE = re.compile(r"\bprecise\s+")
+_INITIALISED = re.compile(r"^(\s*uniform\s+(\w+)\s+(\w+))\s*=\s*([^;]+);")
+_CONSTRUCTOR = re.compile(r"^(float|int|vec[234]|mat[234])\s*\((.*)\)$")
+
+
+class NotDrawable(ValueError):
+    """A program WebGL2 cannot run; ``str()`` is the one-line reason for the site's table."""
+
+
+def to_es300(text: str) -> str:
+    """The assembled GLSL 4.10 ``text`` of one stage as GLSL ES 3.00 (module docstring).
+
+    The precision lines go right after ``#version``: the injector's ``#define`` block and
+    its ``#line`` directive follow them, so a compiler's line numbers still map back to
+    the chunk files (:meth:`~bumpkit.gl.shader_source.AssembledSource.locate`).
+    """
+    lines = text.split("\n")
+    for i, line in enumerate(lines):
+        if line.strip():
+            if not _VERSION.match(line):
+                raise ValueError(f"expected '#version 410 core' first, found {line.strip()!r}")
+            lines[i:i + 1] = [ES_VERSION, *PRECISION]
+            break
+    else:
+        raise ValueError("empty shader source")
+    text = _PRECISE.sub("", "\n".join(lines))
+    return "\n".join(_INITIALISED.sub(r"\1;", line) for line in text.split("\n"))
+
+
+def uniform_defaults(text: str) -> dict[str, list[float]]:
+    """The initialised uniforms of an assembled stage: name -> the value's components in
+    GL's order (a matrix column by column). Literals and constructors only (``vec4(0.12,
+    0.12, 0.12, 1.0)``, ``mat3(1.0)``: a scalar fills a vector, or a matrix's diagonal),
+    which is all the chunks write; anything else is refused, naming the uniform."""
+    sizes = {"float": 1, "int": 1, "vec2": 2, "vec3": 3, "vec4": 4, "mat2": 4, "mat3": 9, "mat4": 16}
+    out: dict[str, list[float]] = {}
+    for line in text.split("\n"):
+        match = _INITIALISED.match(line)
+        if not match:
+            continue
+        kind, name, value = match.group(2), match.group(3), match.group(4).strip()
+        if kind not in sizes:
+            raise ValueError(f"uniform {name}: cannot carry an initialiser of type {kind} to GLSL ES")
+        call = _CONSTRUCTOR.match(value)
+        try:
+            numbers = [float(v) for v in (call.group(2).split(",") if call else [value])]
+        except ValueError:
+            raise ValueError(f"uniform {name} = {value}: not a literal or a constructor of literals") from None
+        size = sizes[kind]
+        if len(numbers) == 1 and kind.startswith("mat"):
+            side = int(kind[3])
+            numbers = [numbers[0] if i % (side + 1) == 0 else 0.0 for i in range(size)]
+        elif len(numbers) == 1:
+            numbers = numbers * size
+        if len(numbers) != size:
+            raise ValueError(f"uniform {name} = {value}: {len(numbers)} numbers for a {kind}")
+        out[name] = numbers
+    return out
+
+
+def why_not_drawable(recipe: ProgramRecipe) -> str | None:
+    """The reason WebGL2 cannot draw ``recipe``, or None."""
+    if recipe.tess_control or recipe.tess_evaluation:
+        return ("WebGL2 has no tessellation stages; the displacement-vertex technique "
+                "(the vertex-stage form on a dense mesh) is drawn instead")
+    return None
+
+
+def es_program(recipe: ProgramRecipe) -> dict:
+    """``recipe`` for WebGL2: ``{"vertex": text, "fragment": text, "defaults": {uniform:
+    components}}``, the two stages in GLSL ES 3.00 and the initialisers they lost
+    (:func:`uniform_defaults` of both); or :class:`NotDrawable`."""
+    reason = why_not_drawable(recipe)
+    if reason is not None:
+        raise NotDrawable(reason)
+    defines = dict(recipe.defines)
+    out: dict = {"defaults": {}}
+    for key, stage, name in (("vertex", "vertex_shader", recipe.vertex), ("fragment", "fragment_shader", recipe.fragment)):
+        text = assemble(name, defines=defines, chunks=recipe.stage_chunks(stage)).text
+        out[key] = to_es300(text)
+        out["defaults"].update(uniform_defaults(text))
+    return out
