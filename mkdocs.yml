@@ -55,6 +55,7 @@ nav:
       - reference/lighting.md
       - reference/meshes.md
       - reference/viewer.md
+      - reference/web.md
       - reference/homework.md
       - reference/benchmarks.md
       - reference/reliability.md

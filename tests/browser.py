@@ -77,12 +77,14 @@ class PageReport:
 class Browser:
     """One headless Chromium with one page; :meth:`visit` loads a URL and reports on it."""
 
-    def __init__(self, executable: str, *, timeout: float = 20.0):
+    def __init__(self, executable: str, *, timeout: float = 20.0, webgl: bool = False):
         import websocket  # websocket-client
 
         self.timeout = timeout
         self.profile = tempfile.mkdtemp(prefix="bumpkit-chromium-")
-        args = [executable, "--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+        # webgl: WebGL2 on the CPU (SwiftShader through ANGLE), for the web site's pages
+        gpu = ["--enable-unsafe-swiftshader", "--use-angle=swiftshader"] if webgl else ["--disable-gpu"]
+        args = [executable, "--headless=new", "--no-sandbox", *gpu, "--disable-dev-shm-usage",
                 "--no-first-run", "--no-default-browser-check", "--disable-extensions", "--disable-sync",
                 "--disable-background-networking", "--disable-component-update", "--mute-audio",
                 f"--user-data-dir={self.profile}", "--remote-debugging-port=0", "about:blank"]
@@ -161,6 +163,30 @@ class Browser:
         for event in self._events:
             report.problems.extend(_event_problems(event))
         return report
+
+    def problems(self) -> list[str]:
+        """What the events since the last :meth:`visit` began report (console errors,
+        exceptions, failed loads), including those after the load event."""
+        self.call("Runtime.evaluate", session=True, expression="0")  # collects the events that came meanwhile
+        return [p for event in self._events for p in _event_problems(event)]
+
+    def evaluate(self, expression: str):
+        """The value of a JavaScript expression in the page (JSON-able)."""
+        reply = self.call("Runtime.evaluate", session=True, expression=expression, returnByValue=True,
+                          awaitPromise=True)
+        if "exceptionDetails" in reply:
+            raise RuntimeError(f"{expression[:60]}: {reply['exceptionDetails'].get('text', 'threw')}")
+        return reply["result"].get("value")
+
+    def wait_for_attribute(self, names: tuple[str, ...], *, timeout: float | None = None) -> dict:
+        """Poll ``<html>`` until one of the ``data-*`` attributes ``names`` is set; all of
+        its ``data-*`` attributes then (bounded by ``timeout``, default the browser's)."""
+        deadline = time.monotonic() + (timeout or self.timeout)
+        while True:
+            found = self.evaluate("Object.assign({}, document.documentElement.dataset)") or {}
+            if any(name in found for name in names) or time.monotonic() > deadline:
+                return found
+            time.sleep(0.05)
 
     def close(self) -> None:
         try:

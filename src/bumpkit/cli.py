@@ -80,6 +80,7 @@ COMMANDS = {
     "accuracy": "parallax family against a ray-traced height field (PSNR, hit-texel error)",
     "bench": "frame time and fetches of every technique, bake and tangent throughput",
     "atlas": "every surface-detail technique against the truly displaced surface: pictures, PSNR/SSIM, cost",
+    "web": "write the browser playground as a static site, or serve it on 127.0.0.1",
     "info": "print the OpenGL renderer, version and capabilities",
     "completion": "print a shell completion script (bash, zsh or fish)",
 }
@@ -105,6 +106,7 @@ EXAMPLES = {
     "accuracy": ["bumpkit accuracy", "bumpkit accuracy --size 320x240 --json accuracy.json"],
     "bench": ["bumpkit bench --quick", "bumpkit bench --only render --sizes 1920x1080 --json gpu.json"],
     "atlas": ["bumpkit atlas -o atlas", "bumpkit atlas -o atlas --quick --techniques normal-map,pom,relief"],
+    "web": ["bumpkit web -o site", "bumpkit web --serve --port 8080 --open"],
     "info": ["bumpkit info", "BUMPKIT_EGL_DEVICE=1 bumpkit info"],
     "completion": ["bumpkit completion bash > ~/.local/share/bash-completion/completions/bumpkit",
                    "bumpkit completion fish > ~/.config/fish/completions/bumpkit.fish"],

@@ -10,7 +10,7 @@ from bumpkit.cli import build_parser, command_parsers, main
 from bumpkit.commands.option_rules import rules_of
 
 VALUES = {"--fps": "10", "--duration": "2", "--time": "0.3", "--seconds": "1.5", "-o": "x.png",
-          "--animate": "x.gif"}
+          "--animate": "x.gif", "--port": "9"}
 """A value for each option a rule names."""
 
 

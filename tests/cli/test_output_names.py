@@ -71,6 +71,7 @@ COMMAND_LINES = {
     (("explain",), "output"): lambda out: ["explain", "pom", "--pixel", "1,1", "-o", out],
     (("accuracy",), "json"): lambda out: ["accuracy", "--json", out],
     (("atlas",), "output"): lambda out: ["atlas", "-o", out],
+    (("web",), "output"): lambda out: ["web", "-o", out],
     (("bench",), "json"): lambda out: ["bench", "--json", out],
     (("bench",), "gpu_report"): lambda out: ["bench", "--gpu-report", out],
 }

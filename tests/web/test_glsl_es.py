@@ -102,11 +102,13 @@ def test_translation_rules():
     text = ("#version 410 core\n#define USE_X 1\n#line 5\nuniform float kshi = 40.0;  // K_shi\n"
             "uniform mat3 color_uv0 = mat3(1.0);\nuniform vec4 lamb = vec4(0.2, 0.2, 0.2, 1.0);\n"
             "precise vec3 p = vec3(0.0);\n")
-    es = to_es300(text)
-    lines = es.split("\n")
+    es = to_es300(text + "/* a\nblock */ float y;\n")
+    lines = [line.rstrip() for line in es.split("\n")]
+    assert len(lines) == len((text + "/* a\nblock */ float y;\n").split("\n")) + len(PRECISION)  # #line holds
     assert lines[:1 + len(PRECISION)] == [ES_VERSION, *PRECISION]
     assert "#define USE_X 1" in lines and "#line 5" in lines
-    assert "uniform float kshi;  // K_shi" in lines and "uniform mat3 color_uv0;" in lines
+    assert "uniform float kshi;" in lines and "uniform mat3 color_uv0;" in lines
+    assert "//" not in es and "block" not in es and " float y;" in lines
     assert "vec3 p = vec3(0.0);" in lines and "precise" not in es
     assert uniform_defaults(text) == {"kshi": [40.0], "color_uv0": [1.0, 0, 0, 0, 1.0, 0, 0, 0, 1.0],
                                       "lamb": [0.2, 0.2, 0.2, 1.0]}

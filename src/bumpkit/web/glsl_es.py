@@ -11,6 +11,8 @@ lines that differ between the two languages (:func:`to_es300`):
   whose ES default is ``lowp`` (a ``lowp`` sampler may return 8-bit values, which
   would round the float height and normal maps);
 * ``precise`` (a tessellation-stage qualifier) is dropped;
+* comments are cut (a third of the text the browser parses on the first frame's path),
+  each line kept, so the ``#line`` numbering holds;
 * a uniform's initialiser (``uniform float kshi = 40.0;``, which ES forbids) is cut from
   the declaration and kept as data, :func:`uniform_defaults`, which the page sets once
   after linking: the same value GL 4.1 gives the uniform at link time.
@@ -36,6 +38,7 @@ PRECISION = ("precision highp float;", "precision highp int;", "precision highp 
 
 _VERSION = re.compile(r"^\s*#\s*version\s+410(\s+core)?\s*$")
 _PRECISE = re.compile(r"\bprecise\s+")
+_COMMENT = re.compile(r"//[^\n]*|/\*.*?\*/", re.S)
 _INITIALISED = re.compile(r"^(\s*uniform\s+(\w+)\s+(\w+))\s*=\s*([^;]+);")
 _CONSTRUCTOR = re.compile(r"^(float|int|vec[234]|mat[234])\s*\((.*)\)$")
 
@@ -60,7 +63,7 @@ def to_es300(text: str) -> str:
             break
     else:
         raise ValueError("empty shader source")
-    text = _PRECISE.sub("", "\n".join(lines))
+    text = _COMMENT.sub(lambda m: "\n" * m.group(0).count("\n"), _PRECISE.sub("", "\n".join(lines)))
     return "\n".join(_INITIALISED.sub(r"\1;", line) for line in text.split("\n"))
 
 

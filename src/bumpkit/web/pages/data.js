@@ -1,0 +1,31 @@
+// The site's binary data (bumpkit/web/blobs.py writes it): gzip-compressed, after a byte
+// shuffle of 2- and 4-byte values. A host that unpacked the file on the way (it arrives
+// with the raw length) is taken as it comes.
+export async function fetchBytes(desc) {
+  const response = await fetch(desc.file);
+  if (!response.ok) throw new Error(`${desc.file}: HTTP ${response.status}`);
+  let bytes = new Uint8Array(await response.arrayBuffer());
+  if (bytes.length === desc.packed && bytes[0] === 0x1f && bytes[1] === 0x8b) {
+    const stream = new Blob([bytes]).stream().pipeThrough(new DecompressionStream('gzip'));
+    bytes = new Uint8Array(await new Response(stream).arrayBuffer());
+  }
+  if (bytes.length !== desc.bytes) throw new Error(`${desc.file}: ${bytes.length} bytes, expected ${desc.bytes}`);
+  return unshuffle(bytes, desc.width);
+}
+
+// byte k of value i sits at k * n + i (blobs.shuffle); put it back at i * width + k
+export function unshuffle(bytes, width) {
+  if (width === 1) return bytes;
+  const n = bytes.length / width, out = new Uint8Array(bytes.length);
+  for (let k = 0; k < width; k++) {
+    const plane = bytes.subarray(k * n, (k + 1) * n);
+    for (let i = 0; i < n; i++) out[i * width + k] = plane[i];
+  }
+  return out;
+}
+
+export async function fetchJSON(path) {
+  const response = await fetch(path);
+  if (!response.ok) throw new Error(`${path}: HTTP ${response.status}`);
+  return response.json();
+}

@@ -1,0 +1,208 @@
+// One preset's frame with WebGL2, as bumpkit's Renderer draws it (render/renderer.py):
+// an RGBA8 + 24-bit depth framebuffer cleared to the scene's clear colour, depth test
+// "<", back faces culled (counter-clockwise front), the program's uniform defaults, the
+// samplers on their units, mw / mc / mg, the clock, then the technique's uniforms; an
+// alpha-blended technique with straight-alpha blending and no depth writes. The picture
+// is read back from the framebuffer (not the canvas: no colour management, no
+// premultiplication) and turned into straight alpha as Renderer.render does.
+
+import { fetchBytes } from './data.js';
+import { frameMatrices, glMatrix } from './matrices.js';
+
+const FORMATS = {  // moderngl dtype + components -> WebGL2 internal format, format, type
+  f1: [['R8', 'RED'], ['RG8', 'RG'], ['RGB8', 'RGB'], ['RGBA8', 'RGBA']],
+  f2: [['R16F', 'RED'], ['RG16F', 'RG'], ['RGB16F', 'RGB'], ['RGBA16F', 'RGBA']],
+  f4: [['R32F', 'RED'], ['RG32F', 'RG'], ['RGB32F', 'RGB'], ['RGBA32F', 'RGBA']],
+};
+const TYPES = { f1: 'UNSIGNED_BYTE', f2: 'HALF_FLOAT', f4: 'FLOAT' };
+
+export function context(canvas) {
+  const gl = canvas.getContext('webgl2', { antialias: false, premultipliedAlpha: false, preserveDrawingBuffer: true });
+  if (!gl) throw new Error('this browser has no WebGL2 (see the page: enable hardware acceleration or use a current browser)');
+  if (!gl.getExtension('OES_texture_float_linear')) throw new Error('WebGL2 lacks OES_texture_float_linear (filtered float maps)');
+  return gl;
+}
+
+function shader(gl, kind, text, what) {
+  const s = gl.createShader(kind);
+  gl.shaderSource(s, text);
+  gl.compileShader(s);
+  if (!gl.getShaderParameter(s, gl.COMPILE_STATUS)) {
+    throw new Error(`${what} shader: ${(gl.getShaderInfoLog(s) || 'does not compile').split('\n')[0]}`);
+  }
+  return s;
+}
+
+export function program(gl, source) {
+  const p = gl.createProgram();
+  gl.attachShader(p, shader(gl, gl.VERTEX_SHADER, source.vertex, 'vertex'));
+  gl.attachShader(p, shader(gl, gl.FRAGMENT_SHADER, source.fragment, 'fragment'));
+  gl.linkProgram(p);
+  if (!gl.getProgramParameter(p, gl.LINK_STATUS)) throw new Error(`link: ${gl.getProgramInfoLog(p).split('\n')[0]}`);
+  return p;
+}
+
+// every active uniform by name: location and type
+function activeUniforms(gl, p) {
+  const out = {};
+  for (let i = 0; i < gl.getProgramParameter(p, gl.ACTIVE_UNIFORMS); i++) {
+    const info = gl.getActiveUniform(p, i);
+    out[info.name.replace(/\[0\]$/, '')] = { location: gl.getUniformLocation(p, info.name), type: info.type, size: info.size };
+  }
+  return out;
+}
+
+function setUniform(gl, u, name, values) {
+  const v = Array.isArray(values) ? values : [values];
+  const setters = {
+    [gl.FLOAT]: [1, x => gl.uniform1fv(u.location, x)], [gl.FLOAT_VEC2]: [2, x => gl.uniform2fv(u.location, x)],
+    [gl.FLOAT_VEC3]: [3, x => gl.uniform3fv(u.location, x)], [gl.FLOAT_VEC4]: [4, x => gl.uniform4fv(u.location, x)],
+    [gl.INT]: [1, x => gl.uniform1iv(u.location, x)], [gl.BOOL]: [1, x => gl.uniform1iv(u.location, x)],
+    [gl.SAMPLER_2D]: [1, x => gl.uniform1iv(u.location, x)], [gl.SAMPLER_CUBE]: [1, x => gl.uniform1iv(u.location, x)],
+    [gl.FLOAT_MAT3]: [9, x => gl.uniformMatrix3fv(u.location, false, x)],
+    [gl.FLOAT_MAT4]: [16, x => gl.uniformMatrix4fv(u.location, false, x)],
+  };
+  const [count, set] = setters[u.type] || [];
+  if (!set) throw new Error(`uniform ${name}: a type the page does not set (0x${u.type.toString(16)})`);
+  if (v.length !== count * u.size) throw new Error(`uniform ${name}: ${v.length} numbers for ${count * u.size}`);
+  set(v);
+}
+
+// the texels are fetched first, then uploaded with no await between bind and upload:
+// textures are made concurrently, and GL's binding is shared state
+async function texture(gl, info, fetched) {
+  const [internal, format] = FORMATS[info.dtype][info.components - 1];
+  const type = gl[TYPES[info.dtype]];
+  const view = bytes => info.dtype === 'f4' ? new Float32Array(bytes.buffer) : info.dtype === 'f2' ? new Uint16Array(bytes.buffer) : bytes;
+  const data = await fetched;
+  const tex = gl.createTexture();
+  gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
+  if (info.kind === 'cube') {
+    gl.bindTexture(gl.TEXTURE_CUBE_MAP, tex);
+    const faces = data;
+    faces.forEach((bytes, face) => gl.texImage2D(gl.TEXTURE_CUBE_MAP_POSITIVE_X + face, 0, gl[internal], info.width,
+                                                  info.height, 0, gl[format], type, view(bytes)));
+    gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MIN_FILTER, gl[info.min]);
+    gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MAG_FILTER, gl[info.mag]);
+    return { target: gl.TEXTURE_CUBE_MAP, tex };
+  }
+  gl.bindTexture(gl.TEXTURE_2D, tex);
+  const levels = data;
+  levels.forEach((bytes, level) => gl.texImage2D(gl.TEXTURE_2D, level, gl[internal], Math.max(1, info.width >> level),
+                                                  Math.max(1, info.height >> level), 0, gl[format], type, view(bytes)));
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAX_LEVEL, levels.length - 1);
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl[info.min]);
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl[info.mag]);
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, info.repeat[0] ? gl.REPEAT : gl.CLAMP_TO_EDGE);
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, info.repeat[1] ? gl.REPEAT : gl.CLAMP_TO_EDGE);
+  return { target: gl.TEXTURE_2D, tex };
+}
+
+async function mesh(gl, p, info, fetched) {
+  const [vertices, indices] = await fetched;
+  const vao = gl.createVertexArray();
+  gl.bindVertexArray(vao);
+  gl.bindBuffer(gl.ARRAY_BUFFER, gl.createBuffer());
+  gl.bufferData(gl.ARRAY_BUFFER, vertices, gl.STATIC_DRAW);
+  for (const [name, [count, offset]] of Object.entries(info.layout)) {
+    const location = gl.getAttribLocation(p, name);
+    if (location < 0) continue;  // optimised out, as the Renderer pads over it
+    gl.enableVertexAttribArray(location);
+    gl.vertexAttribPointer(location, count, gl.FLOAT, false, info.stride * 4, offset * 4);
+  }
+  gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, gl.createBuffer());
+  gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, indices, gl.STATIC_DRAW);
+  gl.bindVertexArray(null);
+  return vao;
+}
+
+// everything a frame needs on the GPU, made once per preset
+export async function prepare(gl, frame, mark = () => {}) {
+  const texels = {};  // asked for before the compile, which blocks the page: they arrive meanwhile
+  for (const info of Object.values(frame.samplers)) texels[info.unit] = Promise.all((info.faces || info.levels).map(fetchBytes));
+  const buffers = Promise.all([fetchBytes(frame.mesh.vertices), fetchBytes(frame.mesh.indices)]);
+  const p = program(gl, frame.program);
+  mark('compiled');
+  const samplers = Object.entries(frame.samplers);
+  const [vao, ...textures] = await Promise.all([mesh(gl, p, frame.mesh, buffers),
+                                                ...samplers.map(([, info]) => texture(gl, info, texels[info.unit]))]);
+  mark('uploaded');
+  return { program: p, vao, uniforms: activeUniforms(gl, p), units: samplers.map(([name, info], i) => [name, info.unit, textures[i]]) };
+}
+
+export function framebuffer(gl, width, height) {
+  const fbo = gl.createFramebuffer();
+  gl.bindFramebuffer(gl.FRAMEBUFFER, fbo);
+  for (const [attachment, format] of [[gl.COLOR_ATTACHMENT0, gl.RGBA8], [gl.DEPTH_ATTACHMENT, gl.DEPTH_COMPONENT24]]) {
+    const rb = gl.createRenderbuffer();
+    gl.bindRenderbuffer(gl.RENDERBUFFER, rb);
+    gl.renderbufferStorage(gl.RENDERBUFFER, format, width, height);
+    gl.framebufferRenderbuffer(gl.FRAMEBUFFER, attachment, gl.RENDERBUFFER, rb);
+  }
+  return { fbo, width, height };
+}
+
+// draw at phase t with these uniform values (the frame's, changed by controls); returns
+// the picture, row 0 = top, straight alpha
+export function draw(gl, frame, state, target, phase, values, view) {
+  const { width, height } = target;
+  gl.bindFramebuffer(gl.FRAMEBUFFER, target.fbo);
+  gl.viewport(0, 0, width, height);
+  gl.disable(gl.BLEND);
+  gl.enable(gl.DEPTH_TEST);
+  gl.depthFunc(gl.LESS);
+  gl.depthMask(true);
+  gl.frontFace(gl.CCW);
+  gl.cullFace(gl.BACK);
+  frame.double_sided ? gl.disable(gl.CULL_FACE) : gl.enable(gl.CULL_FACE);
+  gl.clearColor(...frame.clear_color);
+  gl.clearDepth(1);
+  gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
+  gl.useProgram(state.program);
+  const u = state.uniforms;
+  const set = (name, v) => { if (u[name]) setUniform(gl, u[name], name, v); };
+  for (const [name, v] of Object.entries(frame.program.defaults)) set(name, v);
+  for (const [name, unit, t] of state.units) {
+    gl.activeTexture(gl.TEXTURE0 + unit);
+    gl.bindTexture(t.target, t.tex);
+    set(name, unit);
+  }
+  const m = frameMatrices(frame, phase, width, height, view);
+  for (const name of ['mw', 'mc', 'mg']) set(name, glMatrix(m[name]));
+  set('anim_phase', phase);
+  set('anim_time', phase * frame.cycle_seconds);
+  set('viewport_size', [width, height]);
+  for (const [name, v] of Object.entries(values)) set(name, v);
+  if (frame.blend === 'alpha') {
+    gl.enable(gl.BLEND);
+    gl.blendFuncSeparate(gl.SRC_ALPHA, gl.ONE_MINUS_SRC_ALPHA, gl.ONE, gl.ONE_MINUS_SRC_ALPHA);
+    gl.depthMask(false);
+  }
+  gl.bindVertexArray(state.vao);
+  gl.drawElements(gl.TRIANGLES, frame.mesh.count, gl.UNSIGNED_INT, 0);
+  gl.bindVertexArray(null);
+  const pixels = new Uint8Array(width * height * 4);
+  gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+  return straightAlpha(flipRows(pixels, width, height), frame.clear_color);
+}
+
+// glReadPixels gives the bottom row first; a picture starts at the top
+function flipRows(pixels, width, height) {
+  const out = new Uint8Array(pixels.length), row = width * 4;
+  for (let y = 0; y < height; y++) out.set(pixels.subarray((height - 1 - y) * row, (height - y) * row), y * row);
+  return out;
+}
+
+// renderer.straight_alpha: S = (P - (1 - a) B) / a where 0 < a < 1, P unchanged elsewhere
+export function straightAlpha(pixels, clear) {
+  for (let i = 0; i < pixels.length; i += 4) {
+    const alpha = pixels[i + 3];
+    if (alpha === 0 || alpha === 255) continue;
+    const a = Math.fround(alpha / 255);
+    for (let c = 0; c < 3; c++) {
+      const value = (pixels[i + c] - (1 - a) * Math.fround(clear[c] * 255)) / a;
+      pixels[i + c] = Math.min(255, Math.max(0, Math.round(value)));
+    }
+  }
+  return pixels;
+}

@@ -1,0 +1,78 @@
+// The playground page: playground.html?preset=NAME&size=WxH&time=T&set=name:value,...
+// draws exactly that frame (bumpkit render's; docs/reference/web.md), puts its PNG
+// data URL into <html data-bumpkit-frame>, or a one-line reason into data-bumpkit-error.
+// The panel's controls (controls.js) then redraw it; data-bumpkit-frames counts the
+// frames drawn, and data-bumpkit-frame is the newest still frame's.
+import { buildPanel, orbit } from './controls.js';
+import { fetchJSON } from './data.js';
+import { context, draw, framebuffer, prepare } from './draw.js';
+import { pngDataURL } from './png.js';
+import { parseQuery, uniformValues, withProducts } from './query.js';
+
+const root = document.documentElement;
+const status = document.getElementById('status');
+
+// the page's stages, milliseconds after navigation (data-bumpkit-timings: where a slow first frame goes)
+const timings = {};
+const mark = name => { timings[name] = Math.round(performance.now()); };
+
+async function main() {
+  mark('module');
+  // the site's index is in the page (bumpkit web writes it there): no round trip before the frame's
+  const site = JSON.parse(document.getElementById('bumpkit-site').textContent);
+  const query = parseQuery(new URLSearchParams(location.search), site);
+  const frame = await fetchJSON(site.presets[query.preset].frame);
+  mark('json');
+  const canvas = document.getElementById('frame');
+  [canvas.width, canvas.height] = query.size;
+  const gl = context(canvas);
+  const resources = await prepare(gl, frame, mark);
+  const target = framebuffer(gl, ...query.size);
+  const state = { phase: query.time ?? frame.phase, values: uniformValues(frame, query.set), view: frame.view };
+  let frames = 0, pending = false;
+
+  // draw, show, time it; a still frame (not the animation) is also encoded for the attribute
+  const redraw = async (animating = false) => {
+    const start = performance.now();
+    const pixels = draw(gl, frame, resources, target, state.phase, withProducts(frame, state.values), state.view);
+    const ms = performance.now() - start;
+    gl.bindFramebuffer(gl.READ_FRAMEBUFFER, target.fbo);
+    gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, null);
+    gl.blitFramebuffer(0, 0, ...query.size, 0, 0, ...query.size, gl.COLOR_BUFFER_BIT, gl.NEAREST);
+    frames += 1;
+    root.dataset.bumpkitFrameMs = ms.toFixed(1);
+    status.textContent = `${query.preset} (${frame.technique}) ${query.size.join('x')} t=${state.phase.toFixed(3)}: ` +
+      `frame ${ms.toFixed(1)} ms` + (frames === 1 ? `, first frame ${performance.now().toFixed(0)} ms after navigation` : '');
+    if (frames === 1) {
+      mark('drawn');
+      // performance.now() counts from the navigation's start: the first frame's delay as a reader waits it
+      root.dataset.bumpkitFirstFrameMs = performance.now().toFixed(1);
+    }
+    if (!animating) {
+      const png = await pngDataURL(pixels, ...query.size);
+      root.dataset.bumpkitFrame = png;
+      root.dataset.bumpkitFrames = String(frames);
+    }
+  };
+  // one redraw per animation frame however many inputs arrive
+  const changed = (animating = false) => {
+    if (animating) return redraw(true);
+    if (pending) return;
+    pending = true;
+    requestAnimationFrame(() => { pending = false; redraw().catch(fail); });
+  };
+  await redraw();
+  mark('png');
+  root.dataset.bumpkitTimings = JSON.stringify(timings);
+  buildPanel(document.getElementById('controls'), frame, state, changed);
+  orbit(canvas, frame, state, changed);
+}
+
+function fail(err) {
+  const line = String(err && err.message || err).split('\n')[0];
+  root.dataset.bumpkitError = line;
+  status.textContent = line;
+  status.className = 'error';
+}
+
+main().catch(fail);

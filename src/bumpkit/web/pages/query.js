@@ -1,0 +1,62 @@
+// The playground's URL, checked option by option; each problem is one line naming the
+// option and what is wrong (the CLI's words where it has the same option).
+const MAX_SIDE = 4096;
+
+export function parseQuery(params, site) {
+  const names = Object.keys(site.presets);
+  const preset = params.get('preset') ?? site.default_preset;
+  if (!names.includes(preset)) {
+    const why = site.not_drawn[preset];
+    throw new Error(why ? `preset=${preset}: not drawn in the browser: ${why}`
+                        : `preset=${preset}: unknown; choose from: ${names.join(', ')}`);
+  }
+  const size = (params.get('size') ?? '640x480').match(/^(\d+)x(\d+)$/);
+  if (!size || +size[1] < 1 || +size[2] < 1 || +size[1] > MAX_SIDE || +size[2] > MAX_SIDE) {
+    throw new Error(`size=${params.get('size')}: must be WxH, both sides 1..${MAX_SIDE}`);
+  }
+  let time = null;
+  if (params.has('time')) {
+    time = Number(params.get('time'));
+    if (params.get('time').trim() === '' || !Number.isFinite(time) || time < 0) {
+      throw new Error(`time=${params.get('time')}: must be a finite number >= 0`);
+    }
+  }
+  if (params.has('technique') && params.get('technique') !== site.presets[preset].technique) {
+    throw new Error(`technique=${params.get('technique')}: only the preset's own technique ` +
+                    `(${site.presets[preset].technique}) is drawn in the browser yet`);
+  }
+  const set = [];
+  for (const item of (params.get('set') ?? '').split(',').filter(s => s.trim())) {
+    const [name, ...rest] = item.split(':');
+    if (!rest.length) throw new Error(`set=${item}: must be name:value (vectors as name:x;y;z)`);
+    set.push([name.trim(), rest.join(':').split(';').map(v => v.trim())]);
+  }
+  return { preset, size: [+size[1], +size[2]], time, set };
+}
+
+// The frame's uniforms with the set= values applied: each checked against the technique's
+// parameter (its range, its number of components), then the lighting products recomputed
+// as renderer.lighting_products does, in float32.
+export function uniformValues(frame, set) {
+  const values = structuredClone(frame.uniforms);
+  for (const [name, texts] of set) {
+    const p = frame.parameters[name];
+    if (!p) throw new Error(`set=${name}: the technique ${frame.technique} has no such parameter the page can set ` +
+                            `(${Object.keys(frame.parameters).join(', ')})`);
+    let numbers = texts.map(Number);
+    if (numbers.length === 1 && p.components > 1) numbers = Array(p.components).fill(numbers[0]);
+    if (numbers.length !== p.components || numbers.some(v => !Number.isFinite(v) || v < p.minimum || v > p.maximum)) {
+      throw new Error(`set=${name}:${texts.join(';')}: takes ${p.components} number(s) in ${p.minimum}..${p.maximum}`);
+    }
+    if (p.direction && numbers.every(v => v === 0)) throw new Error(`set=${name}: a zero vector; a direction needs a non-zero component`);
+    values[name] = numbers;
+  }
+  return withProducts(frame, values);
+}
+
+export function withProducts(frame, values) {
+  for (const [product, [k, l]] of Object.entries(frame.products)) {
+    values[product] = values[k].map((v, i) => Math.fround(Math.fround(v) * Math.fround(values[l][i])));
+  }
+  return values;
+}

@@ -1,0 +1,133 @@
+"""A preset's frame as data for the page: program, mesh, textures, camera, uniforms.
+
+Everything comes from the objects ``bumpkit render`` draws with: the scene that
+:func:`bumpkit.scenes.build` assembles for the preset, the technique's
+:class:`~bumpkit.techniques.model.Binding`, its program recipe (translated by
+:mod:`bumpkit.web.glsl_es`), the uniforms :func:`~bumpkit.render.renderer.binding_uniforms`
+gives, and the textures the native :class:`~bumpkit.render.renderer.Renderer` makes for
+each sampler, read back level by level from the driver (so the mip levels are the ones
+GL built, not a second mipmap filter). The page redoes only what changes with the URL:
+the model matrix at time T and the projection of the frame's aspect
+(``pages/matrices.js``, ggsample09's float32 formulas of :mod:`bumpkit.render.camera`).
+
+What the page cannot draw yet, or WebGL2 cannot at all, is refused with a one-line
+:class:`~bumpkit.web.glsl_es.NotDrawable` reason (the site's table lists them).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from bumpkit.gl.textures import SAMPLER_UNITS
+from bumpkit.techniques.model import Choice, Parameter
+from bumpkit.web.blobs import Blobs
+from bumpkit.web.glsl_es import NotDrawable, es_program
+
+_BYTES = {"f1": 1, "f2": 2, "f4": 4}
+PRODUCTS = {"ambient_term": ("kamb", "lamb"), "diffuse_factor": ("kdiff", "ldiff"), "specular_factor": ("kspec", "lspec")}
+"""The uniforms :func:`~bumpkit.render.renderer.lighting_products` forms, K (x) L in float32,
+and their factors: the page forms them again when a factor is set (a test holds the two equal)."""
+GL_ENUMS = {0x2600: "NEAREST", 0x2601: "LINEAR", 0x2703: "LINEAR_MIPMAP_LINEAR", 0x2701: "LINEAR_MIPMAP_NEAREST",
+            0x2702: "NEAREST_MIPMAP_LINEAR", 0x2700: "NEAREST_MIPMAP_NEAREST"}
+
+
+def why_not_drawn(built) -> str | None:
+    """Why the page does not draw this built scene (None: it does)."""
+    tech, scene = built.technique, built.scene
+    try:
+        es_program(built.binding.recipe(scene))
+    except NotDrawable as reason:
+        return str(reason)
+    if tech.passes:
+        return "multi-pass (float accumulation target): not yet in the page"
+    if tech.samples:
+        return ("alpha-to-coverage needs GL_SAMPLE_ALPHA_TO_ONE, which WebGL2 lacks: the resolved alpha "
+                "(and so the straight-alpha picture) would differ")
+    if scene.extras:
+        return "a static object beside the turning one (backdrop, crossing polygon): not yet in the page"
+    if scene.background != "color":
+        return "the environment background: not yet in the page"
+    if built.binding.writes_data:
+        return "a data output (hit-uv, explain), not a picture"
+    return None
+
+
+def _matrix(m) -> list[float]:
+    """A float32 4x4 row by row (``M[row, column]``), as :mod:`bumpkit.render.camera` holds it."""
+    return [float(v) for v in np.asarray(m, np.float32).ravel()]
+
+
+def _texture(tex, blobs: Blobs) -> dict:
+    """A moderngl texture's texels, every level it samples, with its sampling state."""
+    import moderngl
+
+    width, height = tex.size
+    info = {"components": tex.components, "dtype": tex.dtype, "width": width, "height": height,
+            "min": GL_ENUMS[tex.filter[0]], "mag": GL_ENUMS[tex.filter[1]]}
+    width_bytes = _BYTES[tex.dtype]
+    if isinstance(tex, moderngl.TextureCube):
+        info["kind"] = "cube"
+        info["faces"] = [blobs.put(tex.read(face, alignment=1), width=width_bytes) for face in range(6)]
+        return info
+    info["kind"] = "2d"
+    info["repeat"] = [bool(tex.repeat_x), bool(tex.repeat_y)]
+    levels = 1
+    if "MIPMAP" in info["min"]:
+        levels = int(np.floor(np.log2(max(width, height)))) + 1
+    info["levels"] = [blobs.put(tex.read(level=level, alignment=1), width=width_bytes) for level in range(levels)]
+    return info
+
+
+def frame_data(built, renderer, blobs: Blobs) -> dict:
+    """The page's description of ``built`` (a :class:`bumpkit.scenes.assembly.Built` of a
+    preset on a built-in stage); :class:`NotDrawable` when :func:`why_not_drawn` says so."""
+    from bumpkit.render.renderer import binding_uniforms
+
+    reason = why_not_drawn(built)
+    if reason is not None:
+        raise NotDrawable(reason)
+    scene, binding = built.scene, built.binding
+    recipe = binding.recipe(scene)  # the lighting as uniforms: the viewer's way, what controls change
+    program = es_program(recipe)
+    members = renderer.members(renderer.programs.get(recipe))  # the samplers the program really reads
+    textures = renderer.scene_textures(scene)
+    samplers = {}
+    for name, unit in SAMPLER_UNITS.items():
+        if name in members:
+            tex = textures.get(name, **binding.texture_options.get(name, {}))
+            samplers[name] = {"unit": unit, **_texture(tex, blobs)}
+    mesh = scene.mesh
+    rows = mesh.interleaved()
+    layout = {name: [count, offset] for name, (count, offset) in mesh.attribute_layout().items()}
+    uniforms = {name: [float(v) for v in np.atleast_1d(np.asarray(value, np.float64))]
+                for name, value in binding_uniforms(binding, scene).items()}
+    settable = {p.name: {"components": p.components, "minimum": p.minimum, "maximum": p.maximum,
+                         "direction": p.direction, "help": p.help, "default": uniforms.get(p.name)}
+                for p in built.technique.all_parameters()
+                if isinstance(p, Parameter) and p.uniform and p.texture is None and p.name in uniforms}
+    base = np.asarray(scene.base_model, np.float64).reshape(4, 4)
+    camera = scene.camera
+    return {
+        "technique": built.technique.name,
+        "program": program,
+        "mesh": {"vertices": blobs.put(rows, width=4), "indices": blobs.put(np.asarray(mesh.indices, np.uint32), width=4),
+                 "stride": int(rows.shape[1]), "layout": layout, "count": int(np.asarray(mesh.indices).size)},
+        "samplers": samplers,
+        "uniforms": uniforms,
+        "parameters": settable,
+        "products": {name: list(pair) for name, pair in PRODUCTS.items()},
+        "view": _matrix(camera.view()),
+        "camera": {"fovy": float(camera.fovy), "near": float(camera.near), "far": float(camera.far),
+                   "eye": [float(v) for v in camera.eye], "target": [float(v) for v in camera.target],
+                   "up": [float(v) for v in camera.up]},
+        "choices": {p.name: {"options": list(p.options), "value": p.check(built.params.get(p.name, p.default)),
+                             "help": p.help}
+                    for p in built.technique.all_parameters() if isinstance(p, Choice)},
+        "base_model": None if np.array_equal(base, np.identity(4)) else _matrix(base),
+        "spin_rate": float(scene.spin_rate),
+        "cycle_seconds": float(scene.cycle_seconds),
+        "clear_color": [float(c) for c in scene.clear_color],
+        "double_sided": bool(scene.double_sided),
+        "blend": built.technique.blend,
+        "phase": float(built.phase),
+    }

@@ -1,0 +1,271 @@
+"""The site ``bumpkit web`` writes, in a real browser (headless Chromium, WebGL2 on
+SwiftShader): every preset it draws matches ``bumpkit render`` of the same preset, size
+and time at >= 40 dB PSNR; time= and set= change the frame as they change the native one;
+a bad option is one line naming it; nothing fails to load, nothing is logged as an
+error; the first frame comes within 1.5 s of navigation; the site stays small."""
+
+from __future__ import annotations
+
+import base64
+import io
+import json
+
+import numpy as np
+import pytest
+
+from bumpkit.analysis.metrics import psnr
+from bumpkit.techniques import PRESETS
+
+SIZE = (640, 480)  # bumpkit render's default; see docs/web.md for why not smaller
+MIN_PSNR = 40.0
+FIRST_FRAME_S = 1.5
+
+
+@pytest.fixture(scope="module")
+def site(tmp_path_factory):
+    from bumpkit.web.site_writer import write_site
+
+    return write_site(tmp_path_factory.mktemp("site") / "site")
+
+
+@pytest.fixture(scope="module")
+def browser(site):
+    from tests.browser import Browser, StaticServer, environment_problem, find_chromium
+
+    problem = environment_problem()
+    if problem:
+        pytest.skip(problem)
+    with StaticServer(site.folder) as server, Browser(find_chromium(), webgl=True, timeout=60) as chromium:
+        chromium.base = server.url
+        yield chromium
+
+
+def page_frame(browser, query: str) -> tuple[np.ndarray | None, dict, list[str]]:
+    """(picture or None, <html>'s data attributes, the page's problems) of playground.html?query."""
+    from PIL import Image
+
+    browser.visit(browser.base + "playground.html?" + query, settle=0)
+    data = browser.wait_for_attribute(("bumpkitFrame", "bumpkitError"))
+    problems = browser.problems()  # the load's and what the page logged while it drew
+    picture = None
+    if "bumpkitFrame" in data:
+        png = base64.b64decode(data["bumpkitFrame"].split(",", 1)[1])
+        picture = np.asarray(Image.open(io.BytesIO(png)).convert("RGBA"))
+    return picture, data, problems
+
+
+def native(renderer, preset: str, **choices) -> np.ndarray:
+    from bumpkit import scenes
+
+    renderer.resize(SIZE)
+    return np.asarray(scenes.build(preset=preset, **choices).render(renderer))
+
+
+def test_the_site_lists_every_preset_drawn_or_why_not(site):
+    assert sorted(site.drawn + list(site.not_drawn)) == sorted(PRESETS)
+    assert "no tessellation" in site.not_drawn["bump-vs-displacement"]
+    assert "displacement-vertex" in site.drawn  # the vertex form stands in for it
+    index = json.loads((site.folder / "site.json").read_text())
+    assert set(index["presets"]) == set(site.drawn) and index["not_drawn"] == site.not_drawn
+    table = (site.folder / "index.html").read_text()
+    assert all(f"preset={name}" in table for name in site.drawn)
+    assert all(why in table for why in {w.replace("'", "&#x27;") for w in site.not_drawn.values()})
+
+
+def test_the_site_is_small(site):
+    assert site.total_bytes <= 10 * 2**20, f"site {site.total_bytes / 2**20:.1f} MiB"
+    pages = sum(size for name, size in site.sizes.items() if "/" not in name)
+    for name in site.drawn:
+        frame = json.loads((site.folder / f"frames/{name}.json").read_text())
+        blobs = {d["file"]: d["packed"] for d in _descriptors(frame)}
+        page = pages + site.sizes[f"frames/{name}.json"] + sum(blobs.values())
+        assert page <= 5 * 2**20, f"{name}: the page loads {page / 2**20:.1f} MiB"
+
+
+def _descriptors(node):
+    if isinstance(node, dict):
+        if "file" in node and "packed" in node:
+            yield node
+        for value in node.values():
+            yield from _descriptors(value)
+    elif isinstance(node, list):
+        for value in node:
+            yield from _descriptors(value)
+
+
+def test_every_drawn_preset_matches_bumpkit_render(site, browser, renderer):
+    scores, failures, first_frames = {}, [], []
+    for name in site.drawn:
+        picture, data, problems = page_frame(browser, f"preset={name}&size={SIZE[0]}x{SIZE[1]}")
+        if picture is None or problems:
+            failures.append(f"{name}: {data.get('bumpkitError')} {problems}")
+            continue
+        scores[name] = psnr(picture, native(renderer, name))
+        first_frames.append(float(data["bumpkitFirstFrameMs"]) / 1000.0)
+        if scores[name] < MIN_PSNR:
+            failures.append(f"{name}: {scores[name]:.2f} dB")
+    print("PSNR (dB):", json.dumps({k: round(v, 2) for k, v in scores.items()}))
+    assert not failures, "; ".join(failures)
+    # the first page a browser opens also starts its GPU process and shader compiler
+    assert sorted(first_frames)[len(first_frames) // 2] <= FIRST_FRAME_S, first_frames
+
+
+def test_time_and_set_draw_the_native_frame_of_those_values(browser, renderer):
+    checks = [
+        ("preset=ggsample09-bump&time=0.3", dict(preset="ggsample09-bump", time=0.3)),
+        ("preset=normal-map&set=kshi:5,light_eye:-2;1;3,kdiff:0.9",
+         dict(preset="normal-map", params={"kshi": 5.0, "light_eye": "-2,1,3", "kdiff": 0.9})),
+        ("preset=pom-shadows&set=height_scale:0.08,shadow_softness:0.2",
+         dict(preset="pom-shadows", params={"height_scale": 0.08, "shadow_softness": 0.2})),
+    ]
+    for query, choices in checks:
+        picture, data, problems = page_frame(browser, f"{query}&size={SIZE[0]}x{SIZE[1]}")
+        assert picture is not None and not problems, (query, data.get("bumpkitError"), problems)
+        changed = native(renderer, choices["preset"])
+        expected = native(renderer, **choices)
+        assert psnr(picture, expected) >= MIN_PSNR, query
+        assert psnr(expected, changed) < psnr(picture, expected) - 3.0, f"{query} hardly changes the frame"
+
+
+@pytest.mark.parametrize("query, words", [
+    ("preset=nope", "preset=nope: unknown; choose from:"),
+    ("preset=bump-vs-displacement", "preset=bump-vs-displacement: not drawn in the browser: WebGL2 has no tessellation"),
+    ("preset=phong&size=0x10", "size=0x10: must be WxH, both sides 1..4096"),
+    ("preset=phong&time=-1", "time=-1: must be a finite number >= 0"),
+    ("preset=phong&set=kshi:5000", "set=kshi:5000: takes 1 number(s) in 1..1024"),
+    ("preset=phong&set=bogus:1", "set=bogus: the technique phong has no such parameter"),
+    ("preset=phong&technique=pom", "technique=pom: only the preset's own technique (phong)"),
+])
+def test_a_bad_option_is_one_line_naming_it(browser, query, words):
+    picture, data, problems = page_frame(browser, query)
+    assert picture is None and not problems
+    assert data["bumpkitError"].startswith(words) and "\n" not in data["bumpkitError"]
+
+
+def test_the_page_matrices_are_the_native_ones(site, browser):
+    """pages/matrices.js against bumpkit.render.camera, at a few times and sizes."""
+    from bumpkit import scenes
+    from bumpkit.render.camera import aspect_ratio, multiply, normal_matrix
+
+    browser.visit(browser.base + "index.html", settle=0)
+    for name, phase, size in (("ggsample09", 0.37, (640, 480)), ("parallax", 0.0, (333, 100)), ("pom-shadows", 0.9, (64, 200))):
+        scene = scenes.build(preset=name).scene
+        mw = multiply(scene.camera.view(), scene.model(phase))
+        expected = {"mw": mw, "mc": multiply(scene.camera.projection(aspect_ratio(*size)), mw), "mg": normal_matrix(mw)}
+        got = browser.evaluate(f"""(async () => {{
+            const m = await import('./matrices.js');
+            const frame = await (await fetch('frames/{name}.json')).json();
+            return m.frameMatrices(frame, {phase}, {size[0]}, {size[1]});
+        }})()""")
+        for key, matrix in expected.items():
+            # float32 step for step; the browser's cos/sin/tan may differ from the C library's in the last bit
+            np.testing.assert_allclose(np.reshape(got[key], (4, 4)), matrix, rtol=0, atol=4e-7 * max(1, np.abs(matrix).max()),
+                                       err_msg=f"{name} {key}")
+
+
+def test_the_products_the_page_forms_are_the_renderers():
+    from bumpkit.render.renderer import lighting_products
+    from bumpkit.web.scene_data import PRODUCTS
+
+    values = {"kamb": (0.3, 0.7, 0.11, 1.0), "lamb": (0.9, 0.2, 0.33, 1.0), "kdiff": (0.1, 0.2, 0.3, 1.0),
+              "ldiff": (3.0, 1.5, 0.7, 0.0), "kspec": (0.5, 0.6, 0.7, 1.0), "lspec": (0.1, 1.1, 2.1, 0.0)}
+    products = lighting_products(values)
+    assert set(products) == set(PRODUCTS)
+    for name, (k, l) in PRODUCTS.items():
+        assert products[name] == tuple(float(np.float32(a) * np.float32(b)) for a, b in zip(values[k], values[l]))
+
+
+def test_blobs_round_trip(tmp_path):
+    import gzip
+
+    from bumpkit.web.blobs import Blobs, shuffle
+
+    values = np.linspace(0, 1, 300, dtype=np.float32)
+    blobs = Blobs(tmp_path)
+    desc = blobs.put(values, width=4)
+    assert blobs.put(values.copy(), width=4) == desc and len(blobs.written) == 1  # stored once
+    packed = (tmp_path / desc["file"]).read_bytes()
+    assert desc["packed"] == len(packed) and desc["bytes"] == values.nbytes
+    planes = np.frombuffer(gzip.decompress(packed), np.uint8).reshape(4, -1)
+    assert np.array_equal(planes.T.reshape(-1).view(np.float32), values)
+    assert shuffle(b"abcdef", 2) == b"acebdf"
+    with pytest.raises(ValueError, match="not whole 4-byte values"):
+        blobs.put(b"abc", width=4)
+
+
+def test_the_docs_table_has_one_row_per_preset(site):
+    """docs/reference/web.md: each drawn preset with a PSNR of 40 dB or more (measured by
+    test_every_drawn_preset_matches_bumpkit_render), each other one with the site's reason."""
+    import re
+    from pathlib import Path
+
+    page = (Path(__file__).parents[2] / "docs/reference/web.md").read_text(encoding="utf-8")
+    rows = {m.group(1): (m.group(2), m.group(3)) for m in re.finditer(r"^\| `([a-z0-9-]+)` \| ([a-z0-9-]+) \| (.+) \|$",
+                                                                     page, re.M)}
+    assert list(rows) == list(PRESETS)
+    for name, (technique, value) in rows.items():
+        assert technique == PRESETS[name].technique
+        if name in site.drawn:
+            assert float(value) >= MIN_PSNR, name
+        else:
+            assert value == f"not drawn: {site.not_drawn[name]}", name
+
+
+def _move(browser, control: str, value: float) -> float:
+    """Move the panel's slider ``control`` to ``value`` as a person would (an input event);
+    the value it took (a slider snaps to its step), once the page has drawn it."""
+    before = int(browser.evaluate("document.documentElement.dataset.bumpkitFrames"))
+    took = browser.evaluate(f"""(() => {{
+        const input = document.querySelector('input[name="{control}"]');
+        input.value = '{value}';
+        input.dispatchEvent(new Event('input'));
+        return Number(input.value);
+    }})()""")
+    deadline = __import__("time").monotonic() + browser.timeout
+    while int(browser.evaluate("document.documentElement.dataset.bumpkitFrames")) <= before:
+        assert __import__("time").monotonic() < deadline, f"{control}: no new frame"
+    return took
+
+
+def _shown(browser) -> np.ndarray:
+    from PIL import Image
+
+    url = browser.evaluate("document.documentElement.dataset.bumpkitFrame")
+    return np.asarray(Image.open(io.BytesIO(base64.b64decode(url.split(",", 1)[1]))).convert("RGBA"))
+
+
+def test_the_generated_controls_draw_the_native_frame_of_their_values(browser, renderer):
+    """The panel is built from the catalogue (a slider per parameter component, the time);
+    moving one redraws the frame bumpkit render draws with that value."""
+    picture, data, problems = page_frame(browser, f"preset=normal-map&size={SIZE[0]}x{SIZE[1]}")
+    assert picture is not None and not problems
+    names = set(browser.evaluate("[...document.querySelectorAll('#controls input[type=range]')].map(i => i.name)"))
+    from bumpkit.techniques import get_technique
+    from bumpkit.techniques.model import Parameter
+
+    expected = {f"{p.name}.{i}" for p in get_technique("normal-map").all_parameters()
+                if isinstance(p, Parameter) and p.uniform and p.texture is None for i in range(p.components)}
+    assert names == expected | {"time"}
+    kshi = _move(browser, "kshi.0", 5.0)
+    light = [_move(browser, "light_eye.0", -2.0), *PRESETS["normal-map"].params["light_eye"][1:]]
+    shown = _shown(browser)
+    want = native(renderer, "normal-map", params={"kshi": kshi, "light_eye": light})
+    assert psnr(shown, want) >= MIN_PSNR
+    assert psnr(native(renderer, "normal-map"), want) < MIN_PSNR - 10  # the controls did change the frame
+    phase = _move(browser, "time", 0.3)
+    assert psnr(_shown(browser), native(renderer, "normal-map", time=phase,
+                                        params={"kshi": kshi, "light_eye": light})) >= MIN_PSNR
+    assert browser.problems() == []
+
+
+def test_the_orbit_view_starts_from_the_native_view(site, browser):
+    """pages/matrices.js lookAt of the exported camera is the exported (native) view, to the bit."""
+    browser.visit(browser.base + "index.html", settle=0)
+    for name in ("ggsample09", "parallax", "brick-wall" if "brick-wall" in site.drawn else "relief"):
+        same = browser.evaluate(f"""(async () => {{
+            const m = await import('./matrices.js');
+            const frame = await (await fetch('frames/{name}.json')).json();
+            const view = m.lookAt(frame.camera.eye, frame.camera.target, frame.camera.up);
+            return view.map((v, i) => v - frame.view[i]);
+        }})()""")
+        assert same == [0.0] * 16, name
