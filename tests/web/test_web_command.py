@@ -22,8 +22,9 @@ def test_web_writes_the_site_of_the_presets_asked_for(tmp_path, capsys):
     index = json.loads((out / "site.json").read_text())
     assert list(index["presets"]) == ["phong"] and index["default_preset"] == "phong"
     frame = json.loads((out / "frames/phong.json").read_text())
-    assert frame["program"]["fragment"].startswith("#version 300 es\n")
-    assert all((out / d["file"]).is_file() for d in frame["samplers"]["color"]["levels"])
+    last = frame["draws"][-1]
+    assert last["main"] and last["program"]["fragment"].startswith("#version 300 es\n")
+    assert all((out / d["file"]).is_file() for d in last["samplers"]["color"]["levels"])
     assert (out / "playground.html").is_file() and (out / "playground.js").is_file()
 
 

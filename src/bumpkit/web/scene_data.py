@@ -16,6 +16,8 @@ What the page cannot draw yet, or WebGL2 cannot at all, is refused with a one-li
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from bumpkit.gl.textures import SAMPLER_UNITS
@@ -38,13 +40,17 @@ def why_not_drawn(built) -> str | None:
         es_program(built.binding.recipe(scene))
     except NotDrawable as reason:
         return str(reason)
-    if tech.passes:
-        return "multi-pass (float accumulation target): not yet in the page"
     if tech.samples:
         return ("alpha-to-coverage needs GL_SAMPLE_ALPHA_TO_ONE, which WebGL2 lacks: the resolved alpha "
                 "(and so the straight-alpha picture) would differ")
-    if scene.extras:
-        return "a static object beside the turning one (backdrop, crossing polygon): not yet in the page"
+    for obj in scene.extras:
+        other = obj.technique if not isinstance(obj.technique, str) else None
+        if other is None:
+            from bumpkit.techniques import get_technique
+
+            other = get_technique(obj.technique)
+        if other.passes or other.samples or other.patches:
+            return f"a static object drawn with {other.name}, which the page does not draw"
     if scene.background != "color":
         return "the environment background: not yet in the page"
     if built.binding.writes_data:
@@ -78,29 +84,73 @@ def _texture(tex, blobs: Blobs) -> dict:
     return info
 
 
-def frame_data(built, renderer, blobs: Blobs) -> dict:
-    """The page's description of ``built`` (a :class:`bumpkit.scenes.assembly.Built` of a
-    preset on a built-in stage); :class:`NotDrawable` when :func:`why_not_drawn` says so."""
-    from bumpkit.render.renderer import binding_uniforms
+@dataclass(frozen=True)
+class _ObjectView:
+    """What a recipe reads of the scene for a static object (the Renderer's own view of one)."""
 
-    reason = why_not_drawn(built)
-    if reason is not None:
-        raise NotDrawable(reason)
-    scene, binding = built.scene, built.binding
-    recipe = binding.recipe(scene)  # the lighting as uniforms: the viewer's way, what controls change
-    program = es_program(recipe)
+    mesh: object
+    maps: object
+    double_sided: bool
+    environment: object
+    normal_format: str = "rgba8"
+
+
+def _draw(binding, recipe_scene, mesh, textures, renderer, blobs: Blobs, extra=None) -> dict:
+    """One object (or one pass of it, ``extra`` its defines): its program in GLSL ES 3.00
+    (the lighting as uniforms: the viewer's way, what the controls change), its mesh and
+    the textures of the samplers it reads."""
+    recipe = binding.recipe(recipe_scene, extra=extra)
     members = renderer.members(renderer.programs.get(recipe))  # the samplers the program really reads
-    textures = renderer.scene_textures(scene)
     samplers = {}
     for name, unit in SAMPLER_UNITS.items():
         if name in members:
             tex = textures.get(name, **binding.texture_options.get(name, {}))
             samplers[name] = {"unit": unit, **_texture(tex, blobs)}
-    mesh = scene.mesh
     rows = mesh.interleaved()
     layout = {name: [count, offset] for name, (count, offset) in mesh.attribute_layout().items()}
-    uniforms = {name: [float(v) for v in np.atleast_1d(np.asarray(value, np.float64))]
-                for name, value in binding_uniforms(binding, scene).items()}
+    return {"program": es_program(recipe), "samplers": samplers,
+            "mesh": {"vertices": blobs.put(rows, width=4), "indices": blobs.put(np.asarray(mesh.indices, np.uint32), width=4),
+                     "stride": int(rows.shape[1]), "layout": layout, "count": int(np.asarray(mesh.indices).size)}}
+
+
+def _numbers(uniforms: dict) -> dict:
+    return {name: [float(v) for v in np.atleast_1d(np.asarray(value, np.float64))] for name, value in uniforms.items()}
+
+
+def frame_data(built, renderer, blobs: Blobs) -> dict:
+    """The page's description of ``built`` (a :class:`bumpkit.scenes.assembly.Built` of a
+    preset on a built-in stage); :class:`NotDrawable` when :func:`why_not_drawn` says so.
+
+    ``draws`` lists the scene's static objects (each with its technique's program, mesh,
+    textures, uniforms and fixed model matrix, as the Renderer draws them) and the turning
+    object (``"main": true``: drawn with the page's uniform values at the page's time); the
+    page orders them as :meth:`~bumpkit.render.renderer.Renderer.render` does."""
+    from bumpkit.render.renderer import binding_uniforms
+    from bumpkit.techniques import get_technique
+
+    reason = why_not_drawn(built)
+    if reason is not None:
+        raise NotDrawable(reason)
+    scene, binding = built.scene, built.binding
+    draws = []
+    for obj in scene.extras:
+        tech = get_technique(obj.technique) if isinstance(obj.technique, str) else obj.technique
+        obj_binding = tech.bind(dict(obj.params))
+        view = _ObjectView(obj.mesh, obj.maps, obj.double_sided, scene.environment)
+        textures = renderer.textures_for(obj.maps, nz=scene.nz, normal_format="rgba8")
+        draws.append({**_draw(obj_binding, view, obj.mesh, textures, renderer, blobs), "main": False,
+                      "uniforms": _numbers(binding_uniforms(obj_binding, scene)), "blend": tech.blend,
+                      "double_sided": bool(obj.double_sided), "model": _matrix(obj.model_matrix())})
+    textures = renderer.scene_textures(scene)
+    if built.technique.passes:
+        # multi-pass (emboss): each pass its own program, blended into a float target in turn
+        for number, step in enumerate(built.technique.passes):
+            draws.append({**_draw(binding, scene, scene.mesh, textures, renderer, blobs, extra=step.defines),
+                          "main": True, "pass": number, "blend": step.blend, "double_sided": False})
+    else:
+        draws.append({**_draw(binding, scene, scene.mesh, textures, renderer, blobs), "main": True,
+                      "blend": built.technique.blend, "double_sided": bool(scene.double_sided)})
+    uniforms = _numbers(binding_uniforms(binding, scene))
     settable = {p.name: {"components": p.components, "minimum": p.minimum, "maximum": p.maximum,
                          "direction": p.direction, "help": p.help, "default": uniforms.get(p.name)}
                 for p in built.technique.all_parameters()
@@ -109,10 +159,7 @@ def frame_data(built, renderer, blobs: Blobs) -> dict:
     camera = scene.camera
     return {
         "technique": built.technique.name,
-        "program": program,
-        "mesh": {"vertices": blobs.put(rows, width=4), "indices": blobs.put(np.asarray(mesh.indices, np.uint32), width=4),
-                 "stride": int(rows.shape[1]), "layout": layout, "count": int(np.asarray(mesh.indices).size)},
-        "samplers": samplers,
+        "draws": draws,
         "uniforms": uniforms,
         "parameters": settable,
         "products": {name: list(pair) for name, pair in PRODUCTS.items()},
@@ -127,7 +174,6 @@ def frame_data(built, renderer, blobs: Blobs) -> dict:
         "spin_rate": float(scene.spin_rate),
         "cycle_seconds": float(scene.cycle_seconds),
         "clear_color": [float(c) for c in scene.clear_color],
-        "double_sided": bool(scene.double_sided),
-        "blend": built.technique.blend,
         "phase": float(built.phase),
+        "passes": bool(built.technique.passes),
     }

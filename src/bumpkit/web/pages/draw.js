@@ -7,7 +7,7 @@
 // premultiplication) and turned into straight alpha as Renderer.render does.
 
 import { fetchBytes } from './data.js';
-import { frameMatrices, glMatrix } from './matrices.js';
+import { glMatrix, modelMatrix, multiply, objectMatrices } from './matrices.js';
 
 const FORMATS = {  // moderngl dtype + components -> WebGL2 internal format, format, type
   f1: [['R8', 'RED'], ['RG8', 'RG'], ['RGB8', 'RGB'], ['RGBA8', 'RGBA']],
@@ -116,35 +116,66 @@ async function mesh(gl, p, info, fetched) {
   return vao;
 }
 
-// everything a frame needs on the GPU, made once per preset
-export async function prepare(gl, frame, mark = () => {}) {
+// everything one object needs on the GPU, made once per preset
+async function prepareDraw(gl, item, mark) {
   const texels = {};  // asked for before the compile, which blocks the page: they arrive meanwhile
-  for (const info of Object.values(frame.samplers)) texels[info.unit] = Promise.all((info.faces || info.levels).map(fetchBytes));
-  const buffers = Promise.all([fetchBytes(frame.mesh.vertices), fetchBytes(frame.mesh.indices)]);
-  const p = program(gl, frame.program);
+  for (const info of Object.values(item.samplers)) texels[info.unit] = Promise.all((info.faces || info.levels).map(fetchBytes));
+  const buffers = Promise.all([fetchBytes(item.mesh.vertices), fetchBytes(item.mesh.indices)]);
+  const p = program(gl, item.program);
   mark('compiled');
-  const samplers = Object.entries(frame.samplers);
-  const [vao, ...textures] = await Promise.all([mesh(gl, p, frame.mesh, buffers),
+  const samplers = Object.entries(item.samplers);
+  const [vao, ...textures] = await Promise.all([mesh(gl, p, item.mesh, buffers),
                                                 ...samplers.map(([, info]) => texture(gl, info, texels[info.unit]))]);
   mark('uploaded');
-  return { program: p, vao, uniforms: activeUniforms(gl, p), units: samplers.map(([name, info], i) => [name, info.unit, textures[i]]) };
+  return { item, program: p, vao, uniforms: activeUniforms(gl, p), units: samplers.map(([name, info], i) => [name, info.unit, textures[i]]) };
 }
 
-export function framebuffer(gl, width, height) {
+export async function prepare(gl, frame, mark = () => {}) {
+  return Promise.all(frame.draws.map(item => prepareDraw(gl, item, mark)));
+}
+
+// RGBA8 (or, for a multi-pass technique, RGBA16F: EXT_color_buffer_float) + 24-bit depth
+export function framebuffer(gl, width, height, float = false) {
+  if (float && !gl.getExtension('EXT_color_buffer_float')) throw new Error('WebGL2 lacks EXT_color_buffer_float (multi-pass float target)');
   const fbo = gl.createFramebuffer();
   gl.bindFramebuffer(gl.FRAMEBUFFER, fbo);
-  for (const [attachment, format] of [[gl.COLOR_ATTACHMENT0, gl.RGBA8], [gl.DEPTH_ATTACHMENT, gl.DEPTH_COMPONENT24]]) {
+  for (const [attachment, format] of [[gl.COLOR_ATTACHMENT0, float ? gl.RGBA16F : gl.RGBA8], [gl.DEPTH_ATTACHMENT, gl.DEPTH_COMPONENT24]]) {
     const rb = gl.createRenderbuffer();
     gl.bindRenderbuffer(gl.RENDERBUFFER, rb);
     gl.renderbufferStorage(gl.RENDERBUFFER, format, width, height);
     gl.framebufferRenderbuffer(gl.FRAMEBUFFER, attachment, gl.RENDERBUFFER, rb);
   }
-  return { fbo, width, height };
+  return { fbo, width, height, float };
 }
 
-// draw at phase t with these uniform values (the frame's, changed by controls); returns
-// the picture, row 0 = top, straight alpha
-export function draw(gl, frame, state, target, phase, values, view) {
+function issue(gl, frame, state, model, values, phase, size, view) {
+  const [width, height] = size;
+  gl.useProgram(state.program);
+  const u = state.uniforms;
+  const set = (name, v) => { if (u[name]) setUniform(gl, u[name], name, v); };
+  for (const [name, v] of Object.entries(state.item.program.defaults)) set(name, v);
+  for (const [name, unit, t] of state.units) {
+    gl.activeTexture(gl.TEXTURE0 + unit);
+    gl.bindTexture(t.target, t.tex);
+    set(name, unit);
+  }
+  const m = objectMatrices(frame, model, width, height, view);
+  for (const name of ['mw', 'mc', 'mg']) set(name, glMatrix(m[name]));
+  set('anim_phase', phase);
+  set('anim_time', phase * frame.cycle_seconds);
+  set('viewport_size', [width, height]);
+  for (const [name, v] of Object.entries(values)) set(name, v);
+  state.item.double_sided ? gl.disable(gl.CULL_FACE) : gl.enable(gl.CULL_FACE);
+  gl.bindVertexArray(state.vao);
+  gl.drawElements(gl.TRIANGLES, state.item.mesh.count, gl.UNSIGNED_INT, 0);
+  gl.bindVertexArray(null);
+}
+
+// draw at phase t with these uniform values for the turning object (the frame's, changed
+// by the controls); returns the picture, row 0 = top, straight alpha. The order is the
+// Renderer's: opaque static objects, the turning one if opaque, then the blended ones
+// back to front (farthest eye-space z of the model's origin first), depth writes off.
+export function draw(gl, frame, states, target, phase, values, view = frame.view) {
   const { width, height } = target;
   gl.bindFramebuffer(gl.FRAMEBUFFER, target.fbo);
   gl.viewport(0, 0, width, height);
@@ -154,35 +185,48 @@ export function draw(gl, frame, state, target, phase, values, view) {
   gl.depthMask(true);
   gl.frontFace(gl.CCW);
   gl.cullFace(gl.BACK);
-  frame.double_sided ? gl.disable(gl.CULL_FACE) : gl.enable(gl.CULL_FACE);
   gl.clearColor(...frame.clear_color);
   gl.clearDepth(1);
   gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
-  gl.useProgram(state.program);
-  const u = state.uniforms;
-  const set = (name, v) => { if (u[name]) setUniform(gl, u[name], name, v); };
-  for (const [name, v] of Object.entries(frame.program.defaults)) set(name, v);
-  for (const [name, unit, t] of state.units) {
-    gl.activeTexture(gl.TEXTURE0 + unit);
-    gl.bindTexture(t.target, t.tex);
-    set(name, unit);
+  const items = states.map(s => ({ s, model: s.item.main ? modelMatrix(frame, phase) : s.item.model,
+                                   values: s.item.main ? values : s.item.uniforms }));
+  const run = ({ s, model, values: v }) => issue(gl, frame, s, model, v, phase, [width, height], view);
+  if (frame.passes) {  // Renderer._pass_state: replace, then add or subtract (target - fragment) at depth <=
+    for (const i of items) {
+      if (i.s.item.blend !== 'replace') {
+        gl.enable(gl.BLEND);
+        gl.blendFunc(gl.ONE, gl.ONE);
+        gl.blendEquation(i.s.item.blend === 'subtract' ? gl.FUNC_REVERSE_SUBTRACT : gl.FUNC_ADD);
+        gl.depthFunc(gl.LEQUAL);
+        gl.depthMask(false);
+      }
+      run(i);
+      gl.disable(gl.BLEND);
+      gl.blendEquation(gl.FUNC_ADD);
+      gl.depthFunc(gl.LESS);
+      gl.depthMask(true);
+    }
   }
-  const m = frameMatrices(frame, phase, width, height, view);
-  for (const name of ['mw', 'mc', 'mg']) set(name, glMatrix(m[name]));
-  set('anim_phase', phase);
-  set('anim_time', phase * frame.cycle_seconds);
-  set('viewport_size', [width, height]);
-  for (const [name, v] of Object.entries(values)) set(name, v);
-  if (frame.blend === 'alpha') {
+  items.filter(i => !frame.passes && i.s.item.blend === 'opaque').forEach(run);
+  const blended = items.filter(i => !frame.passes && i.s.item.blend !== 'opaque');
+  const depth = i => multiply(view, i.model)[11];  // (view · model · (0, 0, 0, 1)).z
+  blended.sort((a, b) => depth(a) - depth(b));
+  if (blended.length) {
     gl.enable(gl.BLEND);
     gl.blendFuncSeparate(gl.SRC_ALPHA, gl.ONE_MINUS_SRC_ALPHA, gl.ONE, gl.ONE_MINUS_SRC_ALPHA);
     gl.depthMask(false);
+    blended.forEach(run);
+    gl.disable(gl.BLEND);
+    gl.depthMask(true);
   }
-  gl.bindVertexArray(state.vao);
-  gl.drawElements(gl.TRIANGLES, frame.mesh.count, gl.UNSIGNED_INT, 0);
-  gl.bindVertexArray(null);
-  const pixels = new Uint8Array(width * height * 4);
-  gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+  let pixels = new Uint8Array(width * height * 4);
+  if (target.float) {  // the Renderer copies the float target into its RGBA8 one: clamped, rounded
+    const values = new Float32Array(width * height * 4);
+    gl.readPixels(0, 0, width, height, gl.RGBA, gl.FLOAT, values);
+    pixels = pixels.map((_, i) => Math.round(Math.min(1, Math.max(0, values[i])) * 255));
+  } else {
+    gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+  }
   return straightAlpha(flipRows(pixels, width, height), frame.clear_color);
 }
 

@@ -72,7 +72,11 @@ export function modelMatrix(frame, phase) {
 
 // mw = view · model, mc = projection · mw, mg = normal matrix of mw (Renderer._issue)
 export function frameMatrices(frame, phase, width, height, view = frame.view) {
-  const mw = multiply(view, modelMatrix(frame, phase));
+  return objectMatrices(frame, modelMatrix(frame, phase), width, height, view);
+}
+
+export function objectMatrices(frame, model, width, height, view = frame.view) {
+  const mw = multiply(view, model);
   const cam = frame.camera;
   const mc = multiply(perspective(cam.fovy, aspectRatio(width, height), cam.near, cam.far), mw);
   return { mw, mc, mg: normalMatrix(mw) };

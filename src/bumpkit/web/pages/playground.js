@@ -21,13 +21,13 @@ async function main() {
   // the site's index is in the page (bumpkit web writes it there): no round trip before the frame's
   const site = JSON.parse(document.getElementById('bumpkit-site').textContent);
   const query = parseQuery(new URLSearchParams(location.search), site);
-  const frame = await fetchJSON(site.presets[query.preset].frame);
+  const frame = (await window.bumpkitFrameFile) ?? await fetchJSON(site.presets[query.preset].frame);
   mark('json');
   const canvas = document.getElementById('frame');
   [canvas.width, canvas.height] = query.size;
   const gl = context(canvas);
   const resources = await prepare(gl, frame, mark);
-  const target = framebuffer(gl, ...query.size);
+  const target = framebuffer(gl, ...query.size, frame.passes);
   const state = { phase: query.time ?? frame.phase, values: uniformValues(frame, query.set), view: frame.view };
   let frames = 0, pending = false;
 
