@@ -121,6 +121,22 @@ def test_the_first_frame_comes_within_1_5_s_of_navigation(browser):
     assert min(times) <= FIRST_FRAME_S, f"first frames {times} s (load average {os.getloadavg()})"
 
 
+def test_every_technique_no_preset_draws_is_drawn_on_the_planet(site, browser, renderer):
+    """technique=NAME for a technique without a drawn preset: bumpkit render --preset
+    ggsample09-bump --technique NAME; every catalogue technique is drawn or says why not."""
+    from bumpkit.techniques import CATALOGUE
+    from bumpkit.web.site_writer import TECHNIQUE_STAGE
+
+    assert sorted([*site.techniques, *site.techniques_not_drawn]) == sorted(CATALOGUE)
+    assert set(site.techniques_not_drawn) == {"displacement", "cutout-a2c"}
+    own = [name for name, entry in site.techniques.items() if "frame" in entry]
+    assert own  # gouraud-gloss, uv-scroll, pom-learnopengl have no preset of their own
+    for name in own:
+        picture, data, problems = page_frame(browser, f"technique={name}&size={SIZE[0]}x{SIZE[1]}")
+        assert picture is not None and not problems, (name, data.get("bumpkitError"), problems)
+        assert psnr(picture, native(renderer, TECHNIQUE_STAGE, technique=name)) >= MIN_PSNR, name
+
+
 def test_time_and_set_draw_the_native_frame_of_those_values(browser, renderer):
     checks = [
         ("preset=ggsample09-bump&time=0.3", dict(preset="ggsample09-bump", time=0.3)),
@@ -145,7 +161,9 @@ def test_time_and_set_draw_the_native_frame_of_those_values(browser, renderer):
     ("preset=phong&time=-1", "time=-1: must be a finite number >= 0"),
     ("preset=phong&set=kshi:5000", "set=kshi:5000: takes 1 number(s) in 1..1024"),
     ("preset=phong&set=bogus:1", "set=bogus: the technique phong has no such parameter"),
-    ("preset=phong&technique=pom", "technique=pom: only the preset's own technique (phong)"),
+    ("preset=phong&technique=pom", "technique=pom: drawn on preset=pom-shadows's scene"),
+    ("technique=displacement", "technique=displacement: not drawn in the browser: WebGL2 has no tessellation"),
+    ("technique=nope", "technique=nope: unknown; choose from:"),
 ])
 def test_a_bad_option_is_one_line_naming_it(browser, query, words):
     picture, data, problems = page_frame(browser, query)
@@ -256,7 +274,7 @@ def test_the_generated_controls_draw_the_native_frame_of_their_values(browser, r
 
     expected = {f"{p.name}.{i}" for p in get_technique("normal-map").all_parameters()
                 if isinstance(p, Parameter) and p.uniform and p.texture is None for i in range(p.components)}
-    assert names == expected | {"time"}
+    assert names == expected | {"time", "divide"}
     kshi = _move(browser, "kshi.0", 5.0)
     light = [_move(browser, "light_eye.0", -2.0), *PRESETS["normal-map"].params["light_eye"][1:]]
     shown = _shown(browser)
@@ -280,3 +298,25 @@ def test_the_orbit_view_starts_from_the_native_view(site, browser):
             return view.map((v, i) => v - frame.view[i]);
         }})()""")
         assert same == [0.0] * 16, name
+
+
+def test_the_split_view_shows_both_value_sets(browser, renderer):
+    """Split view: left of the divider the frame of the values the page opened with, right
+    of it the panel's (compared on the pixels both native frames cover)."""
+    from PIL import Image
+
+    picture, data, problems = page_frame(browser, f"preset=normal-map&size={SIZE[0]}x{SIZE[1]}")
+    assert picture is not None and not problems
+    browser.evaluate("(() => { const s = document.querySelector('input[name=split]'); s.checked = true;"
+                     " s.dispatchEvent(new Event('change')); })()")
+    kshi = _move(browser, "kshi.0", 3.0)
+    url = browser.evaluate("document.getElementById('frame').toDataURL('image/png')")
+    shown = np.asarray(Image.open(io.BytesIO(base64.b64decode(url.split(",", 1)[1]))).convert("RGBA"))
+    before, after = native(renderer, "normal-map"), native(renderer, "normal-map", params={"kshi": kshi})
+    half = SIZE[0] // 2
+    covered = (before[..., 3] == 255) & (after[..., 3] == 255)
+    left, right = np.zeros_like(covered), np.zeros_like(covered)
+    left[:, :half], right[:, half:] = covered[:, :half], covered[:, half:]
+    assert psnr(shown, before, left) >= MIN_PSNR and psnr(shown, after, right) >= MIN_PSNR
+    assert psnr(before, after, right) < MIN_PSNR - 10  # the halves do differ
+    assert psnr(_shown(browser), after) >= MIN_PSNR  # the checkable frame is the panel's

@@ -38,6 +38,8 @@ class SiteReport:
     folder: Path
     drawn: list[str] = field(default_factory=list)
     not_drawn: dict[str, str] = field(default_factory=dict)
+    techniques: dict[str, dict] = field(default_factory=dict)  # technique -> {"preset", "frame"?}
+    techniques_not_drawn: dict[str, str] = field(default_factory=dict)
     sizes: dict[str, int] = field(default_factory=dict)
 
     @property
@@ -45,10 +47,16 @@ class SiteReport:
         return sum(self.sizes.values())
 
 
+TECHNIQUE_STAGE = "ggsample09-bump"
+"""The preset whose scene draws a technique that no drawn preset draws (``technique=NAME``)."""
+
+
 def write_site(folder: Path, presets: list[str] | None = None) -> SiteReport:
     """Write the site into ``folder`` (made if missing; the site's own files in it are
     replaced, anything else there is left alone): every preset of the catalogue by
-    default, else those named."""
+    default, else those named, and (for the whole catalogue) every technique that none
+    of them draws, on :data:`TECHNIQUE_STAGE`'s scene, as ``bumpkit render --preset
+    ggsample09-bump --technique NAME`` draws it."""
     from bumpkit import scenes
     from bumpkit.render import Renderer
     from bumpkit.techniques import PRESETS
@@ -75,14 +83,18 @@ def write_site(folder: Path, presets: list[str] | None = None) -> SiteReport:
             entries[name] = {"frame": path, "technique": built.technique.name,
                              "description": PRESETS[name].description}
             report.drawn.append(name)
+        if presets is None:
+            _technique_frames(folder, entries, report, renderer, blobs)
     default = "ggsample09-bump" if "ggsample09-bump" in entries else next(iter(entries), None)
-    site = {"presets": entries, "not_drawn": report.not_drawn, "default_preset": default}
+    site = {"presets": entries, "not_drawn": report.not_drawn, "default_preset": default,
+            "techniques": report.techniques, "techniques_not_drawn": report.techniques_not_drawn}
     (folder / "site.json").write_text(json.dumps(site, indent=1), encoding="utf-8")
     pages = resources.files("bumpkit.web").joinpath("pages")
     for name in PAGE_FILES:
         text = pages.joinpath(name).read_text(encoding="utf-8")
         if name == "index.html":
-            text = text.replace("<!-- presets -->", _preset_table(entries, report.not_drawn))
+            text = text.replace("<!-- presets -->", _preset_table(entries, report.not_drawn) +
+                                _technique_table(report.techniques, report.techniques_not_drawn))
         if name == "playground.html":  # the index in the page: the frame's file is asked for at once
             text = text.replace("<!-- site -->", json.dumps(site).replace("</", "<\\/"))
         (folder / name).write_text(text, encoding="utf-8")
@@ -90,6 +102,42 @@ def write_site(folder: Path, presets: list[str] | None = None) -> SiteReport:
         if path.is_file() and (path.parent.name in ("frames", "data") or path.name in (*PAGE_FILES, "site.json")):
             report.sizes[path.relative_to(folder).as_posix()] = path.stat().st_size
     return report
+
+
+def _technique_frames(folder: Path, entries: dict, report: SiteReport, renderer, blobs: Blobs) -> None:
+    """Each catalogue technique: the first drawn preset of it, else a frame of it on
+    :data:`TECHNIQUE_STAGE`'s scene, else the reason it is not drawn."""
+    from bumpkit import scenes
+    from bumpkit.techniques import CATALOGUE
+    from bumpkit.web.scene_data import frame_data
+
+    for name in CATALOGUE:
+        own = next((p for p, entry in entries.items() if entry["technique"] == name), None)
+        if own is not None:
+            report.techniques[name] = {"preset": own}
+            continue
+        try:
+            frame = frame_data(scenes.build(preset=TECHNIQUE_STAGE, technique=name), renderer, blobs)
+        except NotDrawable as reason:
+            report.techniques_not_drawn[name] = str(reason)
+            continue
+        path = f"frames/technique-{name}.json"
+        (folder / path).write_text(json.dumps(frame, separators=(",", ":")), encoding="utf-8")
+        report.techniques[name] = {"preset": TECHNIQUE_STAGE, "frame": path}
+
+
+def _technique_table(drawn: dict, not_drawn: dict) -> str:
+    """Every catalogue technique: where the page draws it, or why it does not."""
+    if not drawn and not not_drawn:
+        return ""
+    rows = []
+    for name, entry in drawn.items():
+        query = f"preset={entry['preset']}" + (f"&amp;technique={name}" if "frame" in entry else "")
+        rows.append(f'<tr><td><a href="playground.html?{query}">{html.escape(name)}</a></td>'
+                    f"<td>{html.escape(entry['preset'])}</td></tr>")
+    rows += [f"<tr><td>{html.escape(name)}</td><td>not drawn: {html.escape(why)}</td></tr>" for name, why in not_drawn.items()]
+    return ("\n<h2>Techniques</h2>\n<table><tr><th>technique</th><th>drawn on the scene of</th></tr>\n" +
+            "\n".join(rows) + "\n</table>")
 
 
 def _preset_table(entries: dict, not_drawn: dict) -> str:

@@ -48,6 +48,13 @@ export function buildPanel(panel, frame, state, changed) {
   play.addEventListener('change', () => requestAnimationFrame(tick));
   panel.append(element('fieldset', {}, element('legend', { textContent: 'animation time t' }),
                        element('label', {}, time, shown), element('label', {}, play, ' play')));
+  const split = element('input', { type: 'checkbox', name: 'split' });
+  const divide = element('input', { type: 'range', min: 0, max: 1, step: 0.01, value: state.divide, name: 'divide' });
+  split.addEventListener('change', () => { state.split = split.checked; changed(); });
+  divide.addEventListener('input', () => { state.divide = Number(divide.value); changed(); });
+  panel.append(element('fieldset', {}, element('legend', { textContent: 'split view' }),
+                       element('label', {}, split, ' left: the values the page opened with; right: these'),
+                       element('label', {}, divide, ' divider')));
   for (const [name, p] of Object.entries(frame.parameters)) panel.append(parameterControl(name, p, state.values, changed));
   const fixed = Object.entries(frame.choices);
   if (fixed.length) {

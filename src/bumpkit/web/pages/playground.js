@@ -21,14 +21,16 @@ async function main() {
   // the site's index is in the page (bumpkit web writes it there): no round trip before the frame's
   const site = JSON.parse(document.getElementById('bumpkit-site').textContent);
   const query = parseQuery(new URLSearchParams(location.search), site);
-  const frame = (await window.bumpkitFrameFile) ?? await fetchJSON(site.presets[query.preset].frame);
+  const frame = (await window.bumpkitFrameFile) ?? await fetchJSON(query.frame);
   mark('json');
   const canvas = document.getElementById('frame');
   [canvas.width, canvas.height] = query.size;
   const gl = context(canvas);
   const resources = await prepare(gl, frame, mark);
   const target = framebuffer(gl, ...query.size, frame.passes);
-  const state = { phase: query.time ?? frame.phase, values: uniformValues(frame, query.set), view: frame.view };
+  const state = { phase: query.time ?? frame.phase, values: uniformValues(frame, query.set), view: frame.view,
+                  split: false, divide: 0.5, before: uniformValues(frame, query.set) };
+  let other = null;  // the split view's second target: the values the page opened with
   let frames = 0, pending = false;
 
   // draw, show, time it; a still frame (not the animation) is also encoded for the attribute
@@ -36,9 +38,18 @@ async function main() {
     const start = performance.now();
     const pixels = draw(gl, frame, resources, target, state.phase, withProducts(frame, state.values), state.view);
     const ms = performance.now() - start;
-    gl.bindFramebuffer(gl.READ_FRAMEBUFFER, target.fbo);
+    const [w, h] = query.size, x = Math.round(state.divide * w);
     gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, null);
-    gl.blitFramebuffer(0, 0, ...query.size, 0, 0, ...query.size, gl.COLOR_BUFFER_BIT, gl.NEAREST);
+    if (state.split) {  // left of the divider: the values the page opened with; right: the panel's
+      other = other || framebuffer(gl, w, h, frame.passes);
+      draw(gl, frame, resources, other, state.phase, withProducts(frame, state.before), state.view);
+      gl.bindFramebuffer(gl.READ_FRAMEBUFFER, other.fbo);
+      gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, null);
+      gl.blitFramebuffer(0, 0, x, h, 0, 0, x, h, gl.COLOR_BUFFER_BIT, gl.NEAREST);
+    }
+    const from = state.split ? x : 0;
+    gl.bindFramebuffer(gl.READ_FRAMEBUFFER, target.fbo);
+    gl.blitFramebuffer(from, 0, w, h, from, 0, w, h, gl.COLOR_BUFFER_BIT, gl.NEAREST);
     frames += 1;
     root.dataset.bumpkitFrameMs = ms.toFixed(1);
     status.textContent = `${query.preset} (${frame.technique}) ${query.size.join('x')} t=${state.phase.toFixed(3)}: ` +

@@ -4,7 +4,8 @@ const MAX_SIDE = 4096;
 
 export function parseQuery(params, site) {
   const names = Object.keys(site.presets);
-  const preset = params.get('preset') ?? site.default_preset;
+  const named = params.get('technique') && site.techniques[params.get('technique')];
+  const preset = params.get('preset') ?? (named ? named.preset : site.default_preset);
   if (!names.includes(preset)) {
     const why = site.not_drawn[preset];
     throw new Error(why ? `preset=${preset}: not drawn in the browser: ${why}`
@@ -21,9 +22,19 @@ export function parseQuery(params, site) {
       throw new Error(`time=${params.get('time')}: must be a finite number >= 0`);
     }
   }
+  let frame = site.presets[preset].frame;
   if (params.has('technique') && params.get('technique') !== site.presets[preset].technique) {
-    throw new Error(`technique=${params.get('technique')}: only the preset's own technique ` +
-                    `(${site.presets[preset].technique}) is drawn in the browser yet`);
+    const name = params.get('technique'), entry = site.techniques[name];
+    if (!entry) {
+      const why = site.techniques_not_drawn[name];
+      throw new Error(why ? `technique=${name}: not drawn in the browser: ${why}`
+                          : `technique=${name}: unknown; choose from: ${Object.keys(site.techniques).join(', ')}`);
+    }
+    if (!entry.frame || entry.preset !== preset) {
+      throw new Error(`technique=${name}: drawn on preset=${entry.preset}'s scene (its frame there); ` +
+                      `other pairs are not in the page yet`);
+    }
+    frame = entry.frame;
   }
   const set = [];
   for (const item of (params.get('set') ?? '').split(',').filter(s => s.trim())) {
@@ -31,7 +42,7 @@ export function parseQuery(params, site) {
     if (!rest.length) throw new Error(`set=${item}: must be name:value (vectors as name:x;y;z)`);
     set.push([name.trim(), rest.join(':').split(';').map(v => v.trim())]);
   }
-  return { preset, size: [+size[1], +size[2]], time, set };
+  return { preset, frame, size: [+size[1], +size[2]], time, set };
 }
 
 // The frame's uniforms with the set= values applied: each checked against the technique's
