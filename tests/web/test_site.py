@@ -320,3 +320,27 @@ def test_the_split_view_shows_both_value_sets(browser, renderer):
     assert psnr(shown, before, left) >= MIN_PSNR and psnr(shown, after, right) >= MIN_PSNR
     assert psnr(before, after, right) < MIN_PSNR - 10  # the halves do differ
     assert psnr(_shown(browser), after) >= MIN_PSNR  # the checkable frame is the panel's
+
+
+def test_a_choice_switches_the_program(browser, renderer):
+    """set=choice:option and the panel's select draw the native frame of that option;
+    one the site has no program for says why."""
+    picture, data, problems = page_frame(browser, f"preset=pom-shadows&set=shadow:off&size={SIZE[0]}x{SIZE[1]}")
+    assert picture is not None and not problems, data.get("bumpkitError")
+    off = native(renderer, "pom-shadows", params={"shadow": "off"})
+    assert psnr(picture, off) >= MIN_PSNR and psnr(native(renderer, "pom-shadows"), off) < MIN_PSNR - 10
+    before = int(browser.evaluate("document.documentElement.dataset.bumpkitFrames"))
+    browser.evaluate("(() => { const s = document.querySelector('select[name=shadow]'); s.value = 'hard';"
+                     " s.dispatchEvent(new Event('change')); })()")
+    import time
+
+    deadline = time.monotonic() + browser.timeout
+    while int(browser.evaluate("document.documentElement.dataset.bumpkitFrames")) <= before:
+        assert time.monotonic() < deadline, "no frame after the choice"
+    assert psnr(_shown(browser), native(renderer, "pom-shadows", params={"shadow": "hard"})) >= MIN_PSNR
+    assert browser.problems() == []
+    for query, words in (("preset=pom-shadows&set=lighting:pbr", "set=lighting:pbr: not in the page: it changes how a texture"),
+                         ("preset=pom-shadows&set=shadow:off,normal_y:down", "set=shadow:off,normal_y:down: one choice at a time"),
+                         ("preset=pom-shadows&set=shadow:wobbly", "set=shadow:wobbly: choose from off, hard, soft")):
+        picture, data, problems = page_frame(browser, query)
+        assert picture is None and data["bumpkitError"].startswith(words), (query, data)

@@ -24,6 +24,7 @@ from bumpkit.gl.textures import SAMPLER_UNITS
 from bumpkit.techniques.model import Choice, Parameter
 from bumpkit.web.blobs import Blobs
 from bumpkit.web.glsl_es import NotDrawable, es_program
+from bumpkit.web.variants import choice_variants
 
 _BYTES = {"f1": 1, "f2": 2, "f4": 4}
 PRODUCTS = {"ambient_term": ("kamb", "lamb"), "diffuse_factor": ("kdiff", "ldiff"), "specular_factor": ("kspec", "lspec")}
@@ -176,4 +177,5 @@ def frame_data(built, renderer, blobs: Blobs) -> dict:
         "clear_color": [float(c) for c in scene.clear_color],
         "phase": float(built.phase),
         "passes": bool(built.technique.passes),
+        "variants": choice_variants(built, renderer, blobs, draws[-1]["samplers"]),
     }

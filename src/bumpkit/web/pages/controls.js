@@ -29,7 +29,7 @@ function parameterControl(name, p, values, changed) {
   return box;
 }
 
-export function buildPanel(panel, frame, state, changed) {
+export function buildPanel(panel, frame, state, changed, choose) {
   panel.replaceChildren(element('h2', { textContent: `${frame.technique}` }));
   const time = element('input', { type: 'range', min: 0, max: 1, step: 0.001, value: state.phase, name: 'time' });
   const shown = element('output', { textContent: state.phase.toFixed(3) });
@@ -56,12 +56,26 @@ export function buildPanel(panel, frame, state, changed) {
                        element('label', {}, split, ' left: the values the page opened with; right: these'),
                        element('label', {}, divide, ' divider')));
   for (const [name, p] of Object.entries(frame.parameters)) panel.append(parameterControl(name, p, state.values, changed));
-  const fixed = Object.entries(frame.choices);
-  if (fixed.length) {
-    const list = element('ul');
-    for (const [name, c] of fixed) list.append(element('li', { title: c.help, textContent: `${name} = ${c.value} (${c.options.join(', ')})` }));
-    panel.append(element('fieldset', {}, element('legend', { textContent: 'choices (another program each: not switchable in the page yet)' }), list));
+  // the choices: each option another program, switched one at a time (the others go back
+  // to the frame's values); an option the site has no program for says why
+  const selects = [];
+  const box = element('fieldset', {}, element('legend', { textContent: 'choices (one at a time)' }));
+  for (const [name, c] of Object.entries(frame.choices)) {
+    const select = element('select', { name, title: c.help });
+    for (const option of c.options) {
+      const why = option === c.value ? null : frame.variants[name]?.[option]?.why ?? (frame.variants[name]?.[option] ? null : 'no program');
+      select.append(element('option', { value: option, textContent: why ? `${option} (not in the page)` : option,
+                                        disabled: Boolean(why), title: why || '' }));
+    }
+    select.value = c.shown ?? c.value;
+    select.addEventListener('change', () => {
+      for (const other of selects) if (other !== select) other.value = frame.choices[other.name].value;
+      choose(name, select.value);
+    });
+    selects.push(select);
+    box.append(element('label', {}, select, ` ${name}`));
   }
+  if (selects.length) panel.append(box);
 }
 
 // drag: orbit about the target; wheel: zoom (the distance); the first frame keeps the exported view

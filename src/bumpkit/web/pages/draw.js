@@ -117,7 +117,7 @@ async function mesh(gl, p, info, fetched) {
 }
 
 // everything one object needs on the GPU, made once per preset
-async function prepareDraw(gl, item, mark) {
+export async function prepareDraw(gl, item, mark = () => {}) {
   const texels = {};  // asked for before the compile, which blocks the page: they arrive meanwhile
   for (const info of Object.values(item.samplers)) texels[info.unit] = Promise.all((info.faces || info.levels).map(fetchBytes));
   const buffers = Promise.all([fetchBytes(item.mesh.vertices), fetchBytes(item.mesh.indices)]);

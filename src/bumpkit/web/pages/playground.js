@@ -4,10 +4,15 @@
 // The panel's controls (controls.js) then redraw it; data-bumpkit-frames counts the
 // frames drawn, and data-bumpkit-frame is the newest still frame's.
 import { buildPanel, orbit } from './controls.js';
-import { fetchJSON } from './data.js';
-import { context, draw, framebuffer, prepare } from './draw.js';
+import { fetchBytes, fetchJSON } from './data.js';
+import { context, draw, framebuffer, prepare, prepareDraw } from './draw.js';
 import { pngDataURL } from './png.js';
-import { parseQuery, uniformValues, withProducts } from './query.js';
+import { chosenVariant, parseQuery, uniformValues, withProducts } from './query.js';
+
+// a choice's program (variants.py writes it as a compressed JSON blob)
+async function variantProgram(variant) {
+  return JSON.parse(new TextDecoder().decode(await fetchBytes(variant.program)));
+}
 
 const root = document.documentElement;
 const status = document.getElementById('status');
@@ -23,6 +28,13 @@ async function main() {
   const query = parseQuery(new URLSearchParams(location.search), site);
   const frame = (await window.bumpkitFrameFile) ?? await fetchJSON(query.frame);
   mark('json');
+  const main = frame.draws.findIndex(d => d.main);
+  const original = frame.draws[main].program;
+  const chosen = chosenVariant(frame, query.set);
+  if (chosen) {
+    frame.draws[main] = { ...frame.draws[main], program: await variantProgram(chosen.variant) };
+    frame.choices[chosen.name].shown = chosen.option;
+  }
   const canvas = document.getElementById('frame');
   [canvas.width, canvas.height] = query.size;
   const gl = context(canvas);
@@ -75,7 +87,13 @@ async function main() {
   await redraw();
   mark('png');
   root.dataset.bumpkitTimings = JSON.stringify(timings);
-  buildPanel(document.getElementById('controls'), frame, state, changed);
+  // a choice from the panel: its program (the others back at the frame's values)
+  const choose = async (name, option) => {
+    const program = option === frame.choices[name].value ? original : await variantProgram(frame.variants[name][option]);
+    resources[main] = await prepareDraw(gl, { ...frame.draws[main], program });
+    changed();
+  };
+  buildPanel(document.getElementById('controls'), frame, state, changed, (name, option) => choose(name, option).catch(fail));
   orbit(canvas, frame, state, changed);
 }
 

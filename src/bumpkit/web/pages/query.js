@@ -45,12 +45,27 @@ export function parseQuery(params, site) {
   return { preset, frame, size: [+size[1], +size[2]], time, set };
 }
 
+// set='s choices (name:option): at most one away from the frame's values, and one the
+// site wrote a program for (bumpkit/web/variants.py); null when none is changed
+export function chosenVariant(frame, set) {
+  const changes = set.filter(([name]) => name in frame.choices)
+    .map(([name, [option]]) => [name, option]).filter(([name, option]) => option !== frame.choices[name].value);
+  if (changes.length > 1) throw new Error(`set=${changes.map(c => c.join(':')).join(',')}: one choice at a time in the page`);
+  if (!changes.length) return null;
+  const [name, option] = changes[0], choice = frame.choices[name];
+  if (!choice.options.includes(option)) throw new Error(`set=${name}:${option}: choose from ${choice.options.join(', ')}`);
+  const variant = frame.variants[name]?.[option];
+  if (!variant || variant.why) throw new Error(`set=${name}:${option}: not in the page: ${variant ? variant.why : 'no program'}`);
+  return { name, option, variant };
+}
+
 // The frame's uniforms with the set= values applied: each checked against the technique's
 // parameter (its range, its number of components), then the lighting products recomputed
 // as renderer.lighting_products does, in float32.
 export function uniformValues(frame, set) {
   const values = structuredClone(frame.uniforms);
   for (const [name, texts] of set) {
+    if (name in frame.choices) continue;  // chosenVariant's
     const p = frame.parameters[name];
     if (!p) throw new Error(`set=${name}: the technique ${frame.technique} has no such parameter the page can set ` +
                             `(${Object.keys(frame.parameters).join(', ')})`);
