@@ -344,3 +344,13 @@ def test_a_choice_switches_the_program(browser, renderer):
                          ("preset=pom-shadows&set=shadow:wobbly", "set=shadow:wobbly: choose from off, hard, soft")):
         picture, data, problems = page_frame(browser, query)
         assert picture is None and data["bumpkitError"].startswith(words), (query, data)
+
+
+def test_the_panel_goes_to_every_preset_and_technique_and_says_what_stands_in(site, browser):
+    picture, data, problems = page_frame(browser, "preset=displacement-vertex&size=64x48")
+    assert picture is not None and not problems
+    presets = browser.evaluate("[...document.querySelectorAll('select[name=preset] option')].map(o => o.value)")
+    techniques = browser.evaluate("[...document.querySelectorAll('select[name=technique] option')].map(o => o.value)")
+    assert presets == site.drawn and techniques == list(site.techniques)
+    notes = browser.evaluate("[...document.querySelectorAll('#controls .note')].map(n => n.textContent)")
+    assert notes == [f"displacement is not drawn in the browser: {site.techniques_not_drawn['displacement']}"]

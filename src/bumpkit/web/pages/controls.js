@@ -29,8 +29,27 @@ function parameterControl(name, p, values, changed) {
   return box;
 }
 
-export function buildPanel(panel, frame, state, changed, choose) {
-  panel.replaceChildren(element('h2', { textContent: `${frame.technique}` }));
+// where to go: every preset and technique of the site (a new page: a new program and maps)
+function navigation(site, preset, technique) {
+  const go = (select, url) => select.addEventListener('change', () => { location.search = url(select.value); });
+  const presets = element('select', { name: 'preset' });
+  for (const [name, entry] of Object.entries(site.presets)) presets.append(element('option', { value: name, textContent: name, title: entry.description }));
+  presets.value = preset;
+  go(presets, name => `?preset=${name}`);
+  const techniques = element('select', { name: 'technique' });
+  for (const [name, entry] of Object.entries(site.techniques)) {
+    techniques.append(element('option', { value: name, textContent: name }));
+    if (name === technique) techniques.value = name;
+  }
+  go(techniques, name => (site.techniques[name].frame ? `?technique=${name}` : `?preset=${site.techniques[name].preset}`));
+  const notes = Object.entries(site.techniques_not_drawn).filter(([, why]) => why.includes(technique))
+    .map(([name, why]) => element('p', { className: 'note', textContent: `${name} is not drawn in the browser: ${why}` }));
+  return element('fieldset', {}, element('legend', { textContent: 'scene' }), element('label', {}, presets, ' preset'),
+                 element('label', {}, techniques, ' technique'), ...notes);
+}
+
+export function buildPanel(panel, frame, state, changed, choose, site, preset) {
+  panel.replaceChildren(element('h2', { textContent: `${frame.technique}` }), navigation(site, preset, frame.technique));
   const time = element('input', { type: 'range', min: 0, max: 1, step: 0.001, value: state.phase, name: 'time' });
   const shown = element('output', { textContent: state.phase.toFixed(3) });
   const play = element('input', { type: 'checkbox', name: 'play' });

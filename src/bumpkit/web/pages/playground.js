@@ -93,7 +93,8 @@ async function main() {
     resources[main] = await prepareDraw(gl, { ...frame.draws[main], program });
     changed();
   };
-  buildPanel(document.getElementById('controls'), frame, state, changed, (name, option) => choose(name, option).catch(fail));
+  buildPanel(document.getElementById('controls'), frame, state, changed, (name, option) => choose(name, option).catch(fail),
+             site, query.preset);
   orbit(canvas, frame, state, changed);
 }
 
