@@ -87,3 +87,19 @@ def test_a_port_in_use_is_one_line_naming_the_port(capsys):
         assert main(["web", "--serve", "--port", str(port), "--presets", "phong"]) == 3
     err = capsys.readouterr().err
     assert err.startswith(f"bumpkit: --port {port}: cannot serve there: address already in use") and err.count("\n") == 1
+
+
+def test_every_page_file_is_package_data_and_copied():
+    """A wheel carries the pages (pyproject's package-data), and write_site copies each."""
+    import tomllib
+    from pathlib import Path
+
+    from bumpkit.web.site_writer import PAGE_FILES
+
+    root = Path(__file__).resolve().parents[2]
+    patterns = tomllib.loads((root / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]["bumpkit"]
+    package = root / "src" / "bumpkit"
+    covered = {p for pattern in patterns for p in package.glob(pattern)}
+    pages = set((package / "web" / "pages").iterdir())
+    assert pages <= covered
+    assert sorted(p.name for p in pages) == sorted(PAGE_FILES)
