@@ -128,7 +128,7 @@ def test_every_technique_no_preset_draws_is_drawn_on_the_planet(site, browser, r
     from bumpkit.web.site_writer import TECHNIQUE_STAGE
 
     assert sorted([*site.techniques, *site.techniques_not_drawn]) == sorted(CATALOGUE)
-    assert set(site.techniques_not_drawn) == {"displacement", "cutout-a2c"}
+    assert set(site.techniques_not_drawn) == {"displacement"}
     own = [name for name, entry in site.techniques.items() if "frame" in entry]
     assert own  # gouraud-gloss, uv-scroll, pom-learnopengl have no preset of their own
     for name in own:

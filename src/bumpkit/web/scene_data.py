@@ -41,9 +41,6 @@ def why_not_drawn(built) -> str | None:
         es_program(built.binding.recipe(scene))
     except NotDrawable as reason:
         return str(reason)
-    if tech.samples:
-        return ("alpha-to-coverage needs GL_SAMPLE_ALPHA_TO_ONE, which WebGL2 lacks: the resolved alpha "
-                "(and so the straight-alpha picture) would differ")
     for obj in scene.extras:
         other = obj.technique if not isinstance(obj.technique, str) else None
         if other is None:
@@ -177,5 +174,6 @@ def frame_data(built, renderer, blobs: Blobs) -> dict:
         "clear_color": [float(c) for c in scene.clear_color],
         "phase": float(built.phase),
         "passes": bool(built.technique.passes),
+        "samples": int(built.technique.samples),
         "variants": choice_variants(built, renderer, blobs, draws[-1]["samplers"]),
     }

@@ -134,18 +134,46 @@ export async function prepare(gl, frame, mark = () => {}) {
   return Promise.all(frame.draws.map(item => prepareDraw(gl, item, mark)));
 }
 
-// RGBA8 (or, for a multi-pass technique, RGBA16F: EXT_color_buffer_float) + 24-bit depth
-export function framebuffer(gl, width, height, float = false) {
+// RGBA8 (or, for a multi-pass technique, RGBA16F: EXT_color_buffer_float) + 24-bit depth;
+// samples > 0 (alpha-to-coverage): multisampled with a stencil, and an RGBA8 target to resolve into
+export function framebuffer(gl, width, height, float = false, samples = 0) {
   if (float && !gl.getExtension('EXT_color_buffer_float')) throw new Error('WebGL2 lacks EXT_color_buffer_float (multi-pass float target)');
   const fbo = gl.createFramebuffer();
   gl.bindFramebuffer(gl.FRAMEBUFFER, fbo);
-  for (const [attachment, format] of [[gl.COLOR_ATTACHMENT0, float ? gl.RGBA16F : gl.RGBA8], [gl.DEPTH_ATTACHMENT, gl.DEPTH_COMPONENT24]]) {
+  const depth = samples ? [gl.DEPTH_STENCIL_ATTACHMENT, gl.DEPTH24_STENCIL8] : [gl.DEPTH_ATTACHMENT, gl.DEPTH_COMPONENT24];
+  for (const [attachment, format] of [[gl.COLOR_ATTACHMENT0, float ? gl.RGBA16F : gl.RGBA8], depth]) {
     const rb = gl.createRenderbuffer();
     gl.bindRenderbuffer(gl.RENDERBUFFER, rb);
-    gl.renderbufferStorage(gl.RENDERBUFFER, format, width, height);
+    gl.renderbufferStorageMultisample(gl.RENDERBUFFER, samples, format, width, height);
     gl.framebufferRenderbuffer(gl.FRAMEBUFFER, attachment, gl.RENDERBUFFER, rb);
   }
-  return { fbo, width, height, float };
+  const resolved = samples ? framebuffer(gl, width, height) : null;
+  return { fbo, width, height, float, samples, resolved };
+}
+
+// GL_SAMPLE_ALPHA_TO_ONE, which WebGL2 lacks: the samples alpha-to-coverage kept (marked in
+// the stencil by the draw) get alpha 1, so that the resolved alpha is the share of the pixel
+// covered, as the Renderer's. A viewport-filling triangle writing alpha only: a stand-in
+// for fixed-function state, not a shader of the catalogue.
+let alphaToOne = null;
+function samplesAlphaToOne(gl) {
+  if (!alphaToOne) {
+    alphaToOne = program(gl, {
+      vertex: '#version 300 es\nvoid main() { vec2 c = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));' +
+              ' gl_Position = vec4(c * 2.0 - 1.0, 0.0, 1.0); }\n',
+      fragment: '#version 300 es\nprecision highp float;\nout vec4 fc;\nvoid main() { fc = vec4(0.0, 0.0, 0.0, 1.0); }\n',
+    });
+  }
+  gl.useProgram(alphaToOne);
+  gl.disable(gl.DEPTH_TEST);
+  gl.disable(gl.CULL_FACE);
+  gl.stencilFunc(gl.EQUAL, 1, 0xff);
+  gl.stencilOp(gl.KEEP, gl.KEEP, gl.KEEP);
+  gl.colorMask(false, false, false, true);
+  gl.drawArrays(gl.TRIANGLES, 0, 3);
+  gl.colorMask(true, true, true, true);
+  gl.disable(gl.STENCIL_TEST);
+  gl.enable(gl.DEPTH_TEST);
 }
 
 function issue(gl, frame, state, model, values, phase, size, view) {
@@ -187,7 +215,8 @@ export function draw(gl, frame, states, target, phase, values, view = frame.view
   gl.cullFace(gl.BACK);
   gl.clearColor(...frame.clear_color);
   gl.clearDepth(1);
-  gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
+  gl.clearStencil(0);
+  gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT | gl.STENCIL_BUFFER_BIT);
   const items = states.map(s => ({ s, model: s.item.main ? modelMatrix(frame, phase) : s.item.model,
                                    values: s.item.main ? values : s.item.uniforms }));
   const run = ({ s, model, values: v }) => issue(gl, frame, s, model, v, phase, [width, height], view);
@@ -207,7 +236,20 @@ export function draw(gl, frame, states, target, phase, values, view = frame.view
       gl.depthMask(true);
     }
   }
-  items.filter(i => !frame.passes && i.s.item.blend === 'opaque').forEach(run);
+  for (const i of items.filter(i => !frame.passes && i.s.item.blend === 'opaque')) {
+    const coverage = frame.samples && i.s.item.main;
+    if (coverage) {  // alpha-to-coverage, the covered samples marked for samplesAlphaToOne
+      gl.enable(gl.SAMPLE_ALPHA_TO_COVERAGE);
+      gl.enable(gl.STENCIL_TEST);
+      gl.stencilFunc(gl.ALWAYS, 1, 0xff);
+      gl.stencilOp(gl.KEEP, gl.KEEP, gl.REPLACE);
+    }
+    run(i);
+    if (coverage) {
+      gl.disable(gl.SAMPLE_ALPHA_TO_COVERAGE);
+      samplesAlphaToOne(gl);
+    }
+  }
   const blended = items.filter(i => !frame.passes && i.s.item.blend !== 'opaque');
   const depth = i => multiply(view, i.model)[11];  // (view · model · (0, 0, 0, 1)).z
   blended.sort((a, b) => depth(a) - depth(b));
@@ -218,6 +260,12 @@ export function draw(gl, frame, states, target, phase, values, view = frame.view
     blended.forEach(run);
     gl.disable(gl.BLEND);
     gl.depthMask(true);
+  }
+  if (target.samples) {  // resolved as the Renderer's copy_framebuffer does
+    gl.bindFramebuffer(gl.READ_FRAMEBUFFER, target.fbo);
+    gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, target.resolved.fbo);
+    gl.blitFramebuffer(0, 0, width, height, 0, 0, width, height, gl.COLOR_BUFFER_BIT, gl.NEAREST);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, target.resolved.fbo);
   }
   let pixels = new Uint8Array(width * height * 4);
   if (target.float) {  // the Renderer copies the float target into its RGBA8 one: clamped, rounded

@@ -39,7 +39,7 @@ async function main() {
   [canvas.width, canvas.height] = query.size;
   const gl = context(canvas);
   const resources = await prepare(gl, frame, mark);
-  const target = framebuffer(gl, ...query.size, frame.passes);
+  const target = framebuffer(gl, ...query.size, frame.passes, frame.samples);
   const state = { phase: query.time ?? frame.phase, values: uniformValues(frame, query.set), view: frame.view,
                   split: false, divide: 0.5, before: uniformValues(frame, query.set) };
   let other = null;  // the split view's second target: the values the page opened with
@@ -53,14 +53,14 @@ async function main() {
     const [w, h] = query.size, x = Math.round(state.divide * w);
     gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, null);
     if (state.split) {  // left of the divider: the values the page opened with; right: the panel's
-      other = other || framebuffer(gl, w, h, frame.passes);
+      other = other || framebuffer(gl, w, h, frame.passes, frame.samples);
       draw(gl, frame, resources, other, state.phase, withProducts(frame, state.before), state.view);
-      gl.bindFramebuffer(gl.READ_FRAMEBUFFER, other.fbo);
+      gl.bindFramebuffer(gl.READ_FRAMEBUFFER, (other.resolved || other).fbo);
       gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, null);
       gl.blitFramebuffer(0, 0, x, h, 0, 0, x, h, gl.COLOR_BUFFER_BIT, gl.NEAREST);
     }
     const from = state.split ? x : 0;
-    gl.bindFramebuffer(gl.READ_FRAMEBUFFER, target.fbo);
+    gl.bindFramebuffer(gl.READ_FRAMEBUFFER, (target.resolved || target).fbo);
     gl.blitFramebuffer(from, 0, w, h, from, 0, w, h, gl.COLOR_BUFFER_BIT, gl.NEAREST);
     frames += 1;
     root.dataset.bumpkitFrameMs = ms.toFixed(1);
