@@ -193,7 +193,7 @@ def test_the_page_matrices_are_the_native_ones(site, browser):
 
 
 def test_the_products_the_page_forms_are_the_renderers():
-    from bumpkit.render.renderer import lighting_products
+    from bumpkit.render.uniforms import lighting_products
     from bumpkit.web.scene_data import PRODUCTS
 
     values = {"kamb": (0.3, 0.7, 0.11, 1.0), "lamb": (0.9, 0.2, 0.33, 1.0), "kdiff": (0.1, 0.2, 0.3, 1.0),

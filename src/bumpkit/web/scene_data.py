@@ -3,7 +3,7 @@
 Everything comes from the objects ``bumpkit render`` draws with: the scene that
 :func:`bumpkit.scenes.build` assembles for the preset, the technique's
 :class:`~bumpkit.techniques.model.Binding`, its program recipe (translated by
-:mod:`bumpkit.web.glsl_es`), the uniforms :func:`~bumpkit.render.renderer.binding_uniforms`
+:mod:`bumpkit.web.glsl_es`), the uniforms :func:`~bumpkit.render.uniforms.binding_uniforms`
 gives, and the textures the native :class:`~bumpkit.render.renderer.Renderer` makes for
 each sampler, read back level by level from the driver (so the mip levels are the ones
 GL built, not a second mipmap filter). The page redoes only what changes with the URL:
@@ -16,8 +16,6 @@ What the page cannot draw yet, or WebGL2 cannot at all, is refused with a one-li
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from bumpkit.gl.textures import SAMPLER_UNITS
@@ -28,7 +26,7 @@ from bumpkit.web.variants import choice_variants
 
 _BYTES = {"f1": 1, "f2": 2, "f4": 4}
 PRODUCTS = {"ambient_term": ("kamb", "lamb"), "diffuse_factor": ("kdiff", "ldiff"), "specular_factor": ("kspec", "lspec")}
-"""The uniforms :func:`~bumpkit.render.renderer.lighting_products` forms, K (x) L in float32,
+"""The uniforms :func:`~bumpkit.render.uniforms.lighting_products` forms, K (x) L in float32,
 and their factors: the page forms them again when a factor is set (a test holds the two equal)."""
 GL_ENUMS = {0x2600: "NEAREST", 0x2601: "LINEAR", 0x2703: "LINEAR_MIPMAP_LINEAR", 0x2701: "LINEAR_MIPMAP_NEAREST",
             0x2702: "NEAREST_MIPMAP_LINEAR", 0x2700: "NEAREST_MIPMAP_NEAREST"}
@@ -82,17 +80,6 @@ def _texture(tex, blobs: Blobs) -> dict:
     return info
 
 
-@dataclass(frozen=True)
-class _ObjectView:
-    """What a recipe reads of the scene for a static object (the Renderer's own view of one)."""
-
-    mesh: object
-    maps: object
-    double_sided: bool
-    environment: object
-    normal_format: str = "rgba8"
-
-
 def _draw(binding, recipe_scene, mesh, textures, renderer, blobs: Blobs, extra=None) -> dict:
     """One object (or one pass of it, ``extra`` its defines): its program in GLSL ES 3.00
     (the lighting as uniforms: the viewer's way, what the controls change), its mesh and
@@ -123,7 +110,8 @@ def frame_data(built, renderer, blobs: Blobs) -> dict:
     textures, uniforms and fixed model matrix, as the Renderer draws them) and the turning
     object (``"main": true``: drawn with the page's uniform values at the page's time); the
     page orders them as :meth:`~bumpkit.render.renderer.Renderer.render` does."""
-    from bumpkit.render.renderer import binding_uniforms
+    from bumpkit.render.draws import ObjectView
+    from bumpkit.render.uniforms import binding_uniforms
     from bumpkit.techniques import get_technique
 
     reason = why_not_drawn(built)
@@ -134,7 +122,7 @@ def frame_data(built, renderer, blobs: Blobs) -> dict:
     for obj in scene.extras:
         tech = get_technique(obj.technique) if isinstance(obj.technique, str) else obj.technique
         obj_binding = tech.bind(dict(obj.params))
-        view = _ObjectView(obj.mesh, obj.maps, obj.double_sided, scene.environment)
+        view = ObjectView(obj, scene)  # what a recipe reads of the scene for a static object
         textures = renderer.textures_for(obj.maps, nz=scene.nz, normal_format="rgba8")
         draws.append({**_draw(obj_binding, view, obj.mesh, textures, renderer, blobs), "main": False,
                       "uniforms": _numbers(binding_uniforms(obj_binding, scene)), "blend": tech.blend,

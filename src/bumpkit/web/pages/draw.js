@@ -1,4 +1,4 @@
-// One preset's frame with WebGL2, as bumpkit's Renderer draws it (render/renderer.py):
+// One preset's frame with WebGL2, as bumpkit's Renderer draws it (render/renderer.py, render/gl_state.py):
 // an RGBA8 + 24-bit depth framebuffer cleared to the scene's clear colour, depth test
 // "<", back faces culled (counter-clockwise front), the program's uniform defaults, the
 // samplers on their units, mw / mc / mg, the clock, then the technique's uniforms; an
@@ -220,7 +220,7 @@ export function draw(gl, frame, states, target, phase, values, view = frame.view
   const items = states.map(s => ({ s, model: s.item.main ? modelMatrix(frame, phase) : s.item.model,
                                    values: s.item.main ? values : s.item.uniforms }));
   const run = ({ s, model, values: v }) => issue(gl, frame, s, model, v, phase, [width, height], view);
-  if (frame.passes) {  // Renderer._pass_state: replace, then add or subtract (target - fragment) at depth <=
+  if (frame.passes) {  // render/gl_state.pass_state: replace, then add or subtract (target - fragment) at depth <=
     for (const i of items) {
       if (i.s.item.blend !== 'replace') {
         gl.enable(gl.BLEND);
@@ -285,7 +285,7 @@ function flipRows(pixels, width, height) {
   return out;
 }
 
-// renderer.straight_alpha: S = (P - (1 - a) B) / a where 0 < a < 1, P unchanged elsewhere
+// render/picture.py's straight_alpha: S = (P - (1 - a) B) / a where 0 < a < 1, P unchanged elsewhere
 export function straightAlpha(pixels, clear) {
   for (let i = 0; i < pixels.length; i += 4) {
     const alpha = pixels[i + 3];
