@@ -1,0 +1,150 @@
+"""``bumpkit web -o DIR``: the static site, plain files any static host serves.
+
+The pages (``bumpkit/web/pages/*``: HTML, CSS, JavaScript ES modules, no framework, no
+build step) are copied as they are; the data they draw is written beside them:
+``site.json`` (the presets the page draws, and why the others are not drawn), one
+``frames/<preset>.json`` each (:func:`bumpkit.web.scene_data.frame_data`: the program in
+GLSL ES 3.00, the uniforms, the camera) and the binary data under ``data/``
+(:class:`bumpkit.web.blobs.Blobs`, each array once). Nothing is fetched from outside
+the site at run time.
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import shutil
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+from bumpkit.web.blobs import Blobs
+from bumpkit.web.glsl_es import NotDrawable
+
+PAGE_FILES = ("index.html", "playground.html", "playground.js", "draw.js", "matrices.js", "data.js", "png.js",
+              "query.js", "controls.js", "style.css")
+"""The site's own files, copied from the package (``bumpkit/web/pages``)."""
+
+FRAME_SIZE = (320, 240)
+"""The size the native renderer that reads the textures back is made at (any size: the
+textures do not depend on it)."""
+
+
+@dataclass
+class SiteReport:
+    """What :func:`write_site` wrote: the presets drawn, those not drawn with the reason,
+    the bytes of each file."""
+
+    folder: Path
+    drawn: list[str] = field(default_factory=list)
+    not_drawn: dict[str, str] = field(default_factory=dict)
+    techniques: dict[str, dict] = field(default_factory=dict)  # technique -> {"preset", "frame"?}
+    techniques_not_drawn: dict[str, str] = field(default_factory=dict)
+    sizes: dict[str, int] = field(default_factory=dict)
+
+    @property
+    def total_bytes(self) -> int:
+        return sum(self.sizes.values())
+
+
+TECHNIQUE_STAGE = "ggsample09-bump"
+"""The preset whose scene draws a technique that no drawn preset draws (``technique=NAME``)."""
+
+
+def write_site(folder: Path, presets: list[str] | None = None) -> SiteReport:
+    """Write the site into ``folder`` (made if missing; the site's own files in it are
+    replaced, anything else there is left alone): every preset of the catalogue by
+    default, else those named, and (for the whole catalogue) every technique that none
+    of them draws, on :data:`TECHNIQUE_STAGE`'s scene, as ``bumpkit render --preset
+    ggsample09-bump --technique NAME`` draws it."""
+    from bumpkit import scenes
+    from bumpkit.render import Renderer
+    from bumpkit.techniques import PRESETS
+    from bumpkit.web.scene_data import frame_data
+
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    for old in ("frames", "data"):
+        shutil.rmtree(folder / old, ignore_errors=True)
+    (folder / "frames").mkdir()
+    blobs = Blobs(folder)
+    report = SiteReport(folder)
+    entries = {}
+    with Renderer(size=FRAME_SIZE, specialise=False) as renderer:
+        for name in presets or list(PRESETS):
+            built = scenes.build(preset=name)
+            try:
+                frame = frame_data(built, renderer, blobs)
+            except NotDrawable as reason:
+                report.not_drawn[name] = str(reason)
+                continue
+            path = f"frames/{name}.json"
+            (folder / path).write_text(json.dumps(frame, separators=(",", ":")), encoding="utf-8")
+            entries[name] = {"frame": path, "technique": built.technique.name,
+                             "description": PRESETS[name].description}
+            report.drawn.append(name)
+        if presets is None:
+            _technique_frames(folder, entries, report, renderer, blobs)
+    default = "ggsample09-bump" if "ggsample09-bump" in entries else next(iter(entries), None)
+    site = {"presets": entries, "not_drawn": report.not_drawn, "default_preset": default,
+            "techniques": report.techniques, "techniques_not_drawn": report.techniques_not_drawn}
+    (folder / "site.json").write_text(json.dumps(site, indent=1), encoding="utf-8")
+    pages = resources.files("bumpkit.web").joinpath("pages")
+    for name in PAGE_FILES:
+        text = pages.joinpath(name).read_text(encoding="utf-8")
+        if name == "index.html":
+            text = text.replace("<!-- presets -->", _preset_table(entries, report.not_drawn) +
+                                _technique_table(report.techniques, report.techniques_not_drawn))
+        if name == "playground.html":  # the index in the page: the frame's file is asked for at once
+            text = text.replace("<!-- site -->", json.dumps(site).replace("</", "<\\/"))
+        (folder / name).write_text(text, encoding="utf-8")
+    for path in sorted(folder.rglob("*")):
+        if path.is_file() and (path.parent.name in ("frames", "data") or path.name in (*PAGE_FILES, "site.json")):
+            report.sizes[path.relative_to(folder).as_posix()] = path.stat().st_size
+    return report
+
+
+def _technique_frames(folder: Path, entries: dict, report: SiteReport, renderer, blobs: Blobs) -> None:
+    """Each catalogue technique: the first drawn preset of it, else a frame of it on
+    :data:`TECHNIQUE_STAGE`'s scene, else the reason it is not drawn."""
+    from bumpkit import scenes
+    from bumpkit.techniques import CATALOGUE
+    from bumpkit.web.scene_data import frame_data
+
+    for name in CATALOGUE:
+        own = next((p for p, entry in entries.items() if entry["technique"] == name), None)
+        if own is not None:
+            report.techniques[name] = {"preset": own}
+            continue
+        try:
+            frame = frame_data(scenes.build(preset=TECHNIQUE_STAGE, technique=name), renderer, blobs)
+        except NotDrawable as reason:
+            report.techniques_not_drawn[name] = str(reason)
+            continue
+        path = f"frames/technique-{name}.json"
+        (folder / path).write_text(json.dumps(frame, separators=(",", ":")), encoding="utf-8")
+        report.techniques[name] = {"preset": TECHNIQUE_STAGE, "frame": path}
+
+
+def _technique_table(drawn: dict, not_drawn: dict) -> str:
+    """Every catalogue technique: where the page draws it, or why it does not."""
+    if not drawn and not not_drawn:
+        return ""
+    rows = []
+    for name, entry in drawn.items():
+        query = f"preset={entry['preset']}" + (f"&amp;technique={name}" if "frame" in entry else "")
+        rows.append(f'<tr><td><a href="playground.html?{query}">{html.escape(name)}</a></td>'
+                    f"<td>{html.escape(entry['preset'])}</td></tr>")
+    rows += [f"<tr><td>{html.escape(name)}</td><td>not drawn: {html.escape(why)}</td></tr>" for name, why in not_drawn.items()]
+    return ("\n<h2>Techniques</h2>\n<table><tr><th>technique</th><th>drawn on the scene of</th></tr>\n" +
+            "\n".join(rows) + "\n</table>")
+
+
+def _preset_table(entries: dict, not_drawn: dict) -> str:
+    """The index page's table: each preset, a link to its frame or the reason it is not drawn."""
+    rows = [f'<tr><td><a href="playground.html?preset={html.escape(name)}">{html.escape(name)}</a></td>'
+            f"<td>{html.escape(entry['technique'])}</td><td>{html.escape(entry['description'])}</td></tr>"
+            for name, entry in entries.items()]
+    rows += [f"<tr><td>{html.escape(name)}</td><td>not drawn</td><td>{html.escape(why)}</td></tr>"
+             for name, why in not_drawn.items()]
+    return "<table><tr><th>preset</th><th>technique</th><th>what it shows</th></tr>\n" + "\n".join(rows) + "\n</table>"
