@@ -13,7 +13,7 @@ SOURCE = Path(__file__).resolve().parents[1] / "src" / "bumpkit"
 
 LAYERS = (
     # shared facts and plumbing: errors, limits, checks, files and numpy-only maps
-    {"__init__", "errors", "budget", "interrupts", "cache", "validation", "numba_cache", "io", "maps", "text_drawing",
+    {"__init__", "errors", "i18n", "budget", "interrupts", "cache", "validation", "numba_cache", "io", "maps", "text_drawing",
      "animation", "compose"},
     {"assets", "mesh", "gl"},
     {"techniques"},

@@ -41,7 +41,7 @@ def test_the_outputs_are_the_checks_own(fresh):
     levels = fresh["check-shipped-hint-3"].splitlines()
     assert [line for line in levels if line.startswith("hint")] == flat.lines(3)
     answer = fresh["check-answer"]
-    assert answer.count("inf        0/255    0.000%  ok") == 4 and "\nPASS: " in answer
+    assert answer.count("inf        0/255     0.000%  ok") == 4 and "\nPASS: " in answer
 
 
 def test_a_stale_guide_is_found(fresh, tmp_path):

@@ -18,7 +18,8 @@ from pathlib import Path
 
 from bumpkit.commands.option_rules import excludes, needs
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
-from bumpkit.errors import BumpkitError, InputError
+from bumpkit.errors import BumpkitError, GLUnavailableError, InputError
+from bumpkit.i18n import N_, tr
 from bumpkit.io.output_names import add_output_option, path_argument
 
 
@@ -35,99 +36,169 @@ def register(sub) -> None:
     from bumpkit.cli import frame_rate, non_negative_seconds, non_negative_time, normal_format, nz_value, parse_size, positive_float
     from bumpkit.homework.names import DEFAULT_COLOR, DEFAULT_HEIGHT, FRAGMENT_FILE, HINT_LEVELS, SETTINGS_FILE, VERTEX_FILE
     from bumpkit.homework.watchdog import DEFAULT_TIME_LIMIT, TIME_LIMIT_ENV
+    from bumpkit.i18n import N_, Text
+    from bumpkit.i18n.help import TranslatedHelpFormatter, add_language_option
     from bumpkit.validation import DEFAULT_NZ, NORMAL_FORMATS
 
-    p = sub.add_parser("homework", help="run and check a student's own ggsample09 shaders",
-                       description="Homework mode: run your own ggsample09.vert / ggsample09.frag unchanged, "
-                                   "with the original program's scene, textures and frame, and check the result.")
+    # the help is English Text here, translated when printed (after --lang is read)
+    files = {"vert": VERTEX_FILE, "frag": FRAGMENT_FILE, "color": DEFAULT_COLOR, "height": DEFAULT_HEIGHT}
+    p = sub.add_parser("homework", help=N_("run and check a student's own ggsample09 shaders"),
+                       formatter_class=TranslatedHelpFormatter,
+                       description=N_("Homework mode: run your own ggsample09.vert / ggsample09.frag unchanged, "
+                                      "with the original program's scene, textures and frame, and check the result."))
+    add_language_option(p)
     actions = p.add_subparsers(dest="homework_command", metavar="ACTION")
     actions.required = True
 
-    init = actions.add_parser("init", help="write the starting files into a folder",
-                              description=f"Write {VERTEX_FILE}, {FRAGMENT_FILE}, {DEFAULT_COLOR} and {DEFAULT_HEIGHT} into DIR "
-                                          "(made if missing), as the original program's folder has them.")
+    def action(name: str, **kwargs) -> argparse.ArgumentParser:
+        q = actions.add_parser(name, formatter_class=TranslatedHelpFormatter, **kwargs)
+        add_language_option(q)
+        return q
+
+    init = action("init", help=N_("write the starting files into a folder"),
+                  description=Text(N_("Write {vert}, {frag}, {color} and {height} into DIR (made if missing), as the "
+                                      "original program's folder has them."), **files))
     add_output_option(init, "dir", kinds=("folder",), metavar="DIR")
-    add_force_option(init, "replace starting files already in DIR (your work, once you edit them)")
-    init.set_defaults(run=run_init)
+    add_force_option(init, N_("replace starting files already in DIR (your work, once you edit them)"))
+    init.set_defaults(run=_speaking(run_init))
 
     def add_inputs(q: argparse.ArgumentParser, default_size: tuple[int, int]) -> None:
-        q.add_argument("--vert", type=path_argument, default=Path(VERTEX_FILE), metavar="F", help=f"vertex shader (default ./{VERTEX_FILE})")
-        q.add_argument("--frag", type=path_argument, default=Path(FRAGMENT_FILE), metavar="F", help=f"fragment shader (default ./{FRAGMENT_FILE})")
+        q.add_argument("--vert", type=path_argument, default=Path(VERTEX_FILE), metavar="F",
+                       help=Text(N_("vertex shader (default ./{file})"), file=VERTEX_FILE))
+        q.add_argument("--frag", type=path_argument, default=Path(FRAGMENT_FILE), metavar="F",
+                       help=Text(N_("fragment shader (default ./{file})"), file=FRAGMENT_FILE))
         q.add_argument("--color", type=path_argument, default=None, metavar="IMG",
-                       help=f"colour map (default ./{DEFAULT_COLOR}, else the built-in planet); TGA is read as the original reads it")
+                       help=Text(N_("colour map (default ./{file}, else the built-in planet); TGA is read as the "
+                                    "original reads it"), file=DEFAULT_COLOR))
         q.add_argument("--height", type=path_argument, default=None, metavar="IMG",
-                       help=f"height map the normal map is made from (default ./{DEFAULT_HEIGHT}, else the built-in planet)")
+                       help=Text(N_("height map the normal map is made from (default ./{file}, else the built-in "
+                                    "planet)"), file=DEFAULT_HEIGHT))
         add_scene_options(q)
-        q.add_argument("--size", type=parse_size, default=default_size, metavar="WxH", help=f"frame size (default {default_size[0]}x{default_size[1]}, the original's window)")
+        add_size(q, default_size)
         add_time_limit(q)
-        q.add_argument("--watch", action="store_true", help="go again whenever a shader file changes (Ctrl-C stops)")
+        q.add_argument("--watch", action="store_true", help=N_("go again whenever a shader file changes (Ctrl-C stops)"))
         q.add_argument("--watch-iterations", type=int, default=None, help=argparse.SUPPRESS)
         add_force_option(q)
 
+    def add_size(q: argparse.ArgumentParser, default_size: tuple[int, int]) -> None:
+        q.add_argument("--size", type=parse_size, default=default_size, metavar="WxH",
+                       help=Text(N_("frame size (default {size}, the original's window)"),
+                                 size=f"{default_size[0]}x{default_size[1]}"))
+
     def add_time_limit(q: argparse.ArgumentParser) -> None:
         q.add_argument("--time-limit", type=positive_float, default=None, metavar="S",
-                       help=f"seconds your shaders may take to build or to draw one frame before they are stopped "
-                            f"(default ${TIME_LIMIT_ENV}, else {DEFAULT_TIME_LIMIT:g})")
+                       help=Text(N_("seconds your shaders may take to build or to draw one frame before they are "
+                                    "stopped (default ${variable}, else {seconds})"),
+                                 variable=TIME_LIMIT_ENV, seconds=f"{DEFAULT_TIME_LIMIT:g}"))
 
     def add_scene_options(q: argparse.ArgumentParser) -> None:
         q.add_argument("--nz", type=nz_value, default=DEFAULT_NZ,
-                       help=f"z share of the normals made from the height map (default {DEFAULT_NZ:g}, as the original)")
-        q.add_argument("--normal-format", type=normal_format, metavar="|".join(NORMAL_FORMATS), default="rgba8", help="normal map texture format (default rgba8)")
+                       help=Text(N_("z share of the normals made from the height map (default {nz}, as the original)"),
+                                 nz=f"{DEFAULT_NZ:g}"))
+        q.add_argument("--normal-format", type=normal_format, metavar="|".join(NORMAL_FORMATS), default="rgba8",
+                       help=N_("normal map texture format (default rgba8)"))
 
-    run = actions.add_parser("run", help="draw the student's shaders as the original program does",
-                             description="Compile the shader files as they are and draw the ggsample09 frame with them.")
+    run = action("run", help=N_("draw the student's shaders as the original program does"),
+                 description=N_("Compile the shader files as they are and draw the ggsample09 frame with them."))
     add_inputs(run, (640, 480))
     when = run.add_mutually_exclusive_group()
     when.add_argument("--time", type=non_negative_time, default=None, metavar="T",
-                      help="ggsample09's t: the fraction of the 5 s cycle, two turns per cycle (default 0)")
-    when.add_argument("--seconds", type=non_negative_seconds, default=None, help="the time in seconds instead (t = fmod(seconds, 5) / 5)")
+                      help=N_("ggsample09's t: the fraction of the 5 s cycle, two turns per cycle (default 0)"))
+    when.add_argument("--seconds", type=non_negative_seconds, default=None,
+                      help=N_("the time in seconds instead (t = fmod(seconds, 5) / 5)"))
     add_output_option(run, "-o", "--output", kinds=("picture",), default=None, metavar="OUT",
-                     help="output picture: .png, .jpg/.jpeg, .webp or .tif/.tiff (default ./ggsample09.png unless --animate is given)")
-    add_output_option(run, "--animate", kinds=("animation",), default=None, metavar="OUT.mp4", help="write an animation (.mp4 or .gif) of the turning sphere (and the picture too if -o is given)")
-    run.add_argument("--fps", type=frame_rate, default=None, help=f"animation frames per second (default {ANIMATION_FPS:g})")
+                      help=N_("output picture: .png, .jpg/.jpeg, .webp or .tif/.tiff (default ./ggsample09.png unless "
+                              "--animate is given)"))
+    add_output_option(run, "--animate", kinds=("animation",), default=None, metavar="OUT.mp4",
+                      help=N_("write an animation (.mp4 or .gif) of the turning sphere (and the picture too if -o is "
+                              "given)"))
+    run.add_argument("--fps", type=frame_rate, default=None,
+                     help=Text(N_("animation frames per second (default {fps})"), fps=f"{ANIMATION_FPS:g}"))
     run.add_argument("--duration", type=positive_float, default=None, metavar="SECONDS",
-                     help=f"animation length (default {ANIMATION_SECONDS:g}: one cycle, two turns)")
+                     help=Text(N_("animation length (default {seconds}: one cycle, two turns)"),
+                               seconds=f"{ANIMATION_SECONDS:g}"))
     for option in ("--fps", "--duration"):
         needs(run, option, "--animate", "they shape the animation; a picture is one frame")
     for option in ("--time", "--seconds"):
         excludes(run, option, "--animate", "an animation shows the cycle from 0; the time is the -o picture's",
                  unless="-o")
-    run.set_defaults(run=run_run)
+    run.set_defaults(run=_speaking(run_run))
 
-    check = actions.add_parser("check", help="compare the student's result with bumpkit's answer",
-                               description="Draw the student's shaders and bumpkit's answer at four phases, print PSNR, maximum error "
-                                           "and the share of differing pixels per phase, write a heat map, and exit 0 when they match "
-                                           "(PSNR >= 40 dB and at most 0.1% of the pixels off by more than 2/255 at every phase), 1 when not. "
-                                           "A frame many times slower than the answer's fails too (a loop that may never end on a "
-                                           "GPU), and so does a value the shaders read but never write.")
+    check = action("check", help=N_("compare the student's result with bumpkit's answer"),
+                   description=N_("Draw the student's shaders and bumpkit's answer at four phases, print PSNR, maximum "
+                                  "error and the share of differing pixels per phase, write a heat map, and exit 0 when "
+                                  "they match (PSNR >= 40 dB and at most 0.1% of the pixels off by more than 2/255 at "
+                                  "every phase), 1 when not. A frame many times slower than the answer's fails too (a "
+                                  "loop that may never end on a GPU), and so does a value the shaders read but never "
+                                  "write."))
     add_inputs(check, _CHECK_SIZE)
     add_output_option(check, "--diff", kinds=("picture",), default=None, metavar="OUT",
-                       help=f"heat map picture: one row per phase with your frame, the answer and the difference (default ./{DIFF_FILE})")
+                      help=Text(N_("heat map picture: one row per phase with your frame, the answer and the difference "
+                                   "(default ./{file})"), file=DIFF_FILE))
     check.add_argument("--hint", type=int, choices=HINT_LEVELS, default=1, metavar="N",
-                       help="how much a failing check tells: 1 what the picture shows and where (default), "
-                            "2 also the variable or step, 3 also the fix")
+                       help=N_("how much a failing check tells: 1 what the picture shows and where (default), "
+                               "2 also the variable or step, 3 also the fix"))
     check.add_argument("--max-hint", type=int, choices=HINT_LEVELS, default=None, metavar="N",
-                       help=f"the highest level --hint may reach (a teacher's cap; so does max_hint = N in a "
-                            f"{SETTINGS_FILE} beside the fragment shader)")
-    check.set_defaults(run=run_check)
+                       help=Text(N_("the highest level --hint may reach (a teacher's cap; so does max_hint = N in a "
+                                    "{file} beside the fragment shader)"), file=SETTINGS_FILE))
+    check.set_defaults(run=_speaking(run_check))
 
-    grade = actions.add_parser("grade", help="check every student's folder and write grades.csv and grades.html",
-                               description=f"Check each folder in SUBMISSIONS (one per student, each with its own {VERTEX_FILE} "
-                                           f"and {FRAGMENT_FILE}, and its own {DEFAULT_COLOR} / {DEFAULT_HEIGHT} if present) "
-                                           "as `homework check` does, each in the drawing process under the time limit, and "
-                                           "write grades.csv, grades.html and each student's frame and heat map into DIR. "
-                                           "A compile error, a shader that never finishes a frame or a crash is that "
-                                           "student's result. Exit 0 when every folder was graded.")
+    grade = action("grade", help=N_("check every student's folder and write grades.csv and grades.html"),
+                   description=Text(N_("Check each folder in SUBMISSIONS (one per student, each with its own {vert} and "
+                                       "{frag}, and its own {color} / {height} if present) as `homework check` does, "
+                                       "each in the drawing process under the time limit, and write grades.csv, "
+                                       "grades.html and each student's frame and heat map into DIR. A compile error, a "
+                                       "shader that never finishes a frame or a crash is that student's result. Exit 0 "
+                                       "when every folder was graded."), **files))
     grade.add_argument("submissions", type=path_argument, metavar="SUBMISSIONS")
     add_output_option(grade, "-o", "--output-dir", kinds=("folder",), default=Path(GRADES_FOLDER), metavar="DIR",
-                       help=f"where the report goes (default ./{GRADES_FOLDER}; made if missing, its files replaced)")
+                      help=Text(N_("where the report goes (default ./{folder}; made if missing, its files replaced)"),
+                                folder=GRADES_FOLDER))
     grade.add_argument("--builtin-maps", action="store_true",
-                       help="draw every student with the built-in planet maps, ignoring maps in their folders")
+                       help=N_("draw every student with the built-in planet maps, ignoring maps in their folders"))
+    grade.add_argument("--csv-labels", action="store_true",
+                       help=N_("add a second header row to grades.csv with the columns' names in the language of "
+                               "the report (the first row keeps the English keys scripts read)"))
     add_scene_options(grade)
-    grade.add_argument("--size", type=parse_size, default=_CHECK_SIZE, metavar="WxH",
-                       help=f"frame size (default {_CHECK_SIZE[0]}x{_CHECK_SIZE[1]}, the original's window)")
+    add_size(grade, _CHECK_SIZE)
     add_time_limit(grade)
-    grade.set_defaults(run=run_grade)
+    grade.set_defaults(run=_speaking(run_grade))
+
+
+def _settings_folder(args: argparse.Namespace) -> Path | None:
+    """Where the teacher's bumpkit-homework.toml may set the language: beside the fragment
+    shader (run, check) or in the submissions folder (grade)."""
+    if getattr(args, "submissions", None) is not None:
+        return args.submissions
+    return args.frag.parent if getattr(args, "frag", None) is not None else None
+
+
+def _speaking(run):
+    """``run`` in the language chosen (:func:`bumpkit.i18n.choose`), with no OpenGL told
+    in it; the driver's and the backends' own words are kept as they are."""
+    def speaking(args: argparse.Namespace) -> int:
+        from bumpkit import i18n
+
+        folder = _settings_folder(args)
+        setting = None
+        if folder is not None and folder.is_dir():
+            from bumpkit.homework.settings import read_settings
+
+            setting = read_settings(folder).lang
+        try:
+            i18n.use(i18n.choose(args.lang, setting))
+        except i18n.LanguageError as err:
+            raise InputError(str(err)) from None
+        try:
+            return run(args)
+        except GLUnavailableError as err:
+            raise GLUnavailableError(tr(
+                "no OpenGL 4.1 to draw your shaders with: {reason} (what to do: install the packages named there, or "
+                "run on a machine with a GPU driver or Mesa; `bumpkit info` shows what was tried)",
+                reason=" ".join(str(err).split()))) from err
+
+    speaking.__name__ = speaking.__qualname__ = run.__name__
+    return speaking
 
 
 def run_init(args: argparse.Namespace) -> int:
@@ -135,7 +206,8 @@ def run_init(args: argparse.Namespace) -> int:
 
     for path in init_folder(args.dir, force=args.force):
         print(path)
-    print(f"next: cd {args.dir} && bumpkit homework run   (then edit ggsample09.frag and run bumpkit homework check)", file=sys.stderr)
+    print(tr("next: cd {folder} && bumpkit homework run   (then edit ggsample09.frag and run bumpkit homework check)",
+             folder=args.dir), file=sys.stderr)
     return 0
 
 
@@ -144,12 +216,16 @@ def _given_inputs(args: argparse.Namespace) -> list[Path]:
     return [p for p in (args.vert, args.frag, args.color, args.height) if p is not None]
 
 
+_BUILTIN_NOTES = {"colour map": N_("note: no ./{file} here: using the built-in planet colour map"),
+                  "height map": N_("note: no ./{file} here: using the built-in planet height map")}
+
+
 def _map_path(given: Path | None, default: str, what: str) -> Path | None:
     if given is not None:
         return given
     if Path(default).is_file():
         return Path(default)
-    print(f"note: no ./{default} here: using the built-in planet {what}", file=sys.stderr)
+    print(tr(_BUILTIN_NOTES[what], file=default), file=sys.stderr)
     return None
 
 
@@ -223,7 +299,8 @@ def _go(args: argparse.Namespace, session: _Session, attempt) -> int:
             print(f"bumpkit: {' '.join(str(err).split())}", file=sys.stderr)
             status["code"] = err.exit_code
         if args.watch:
-            print(f"[{time.strftime('%H:%M:%S')}] watching {args.vert} and {args.frag} (Ctrl-C stops)", file=sys.stderr)
+            print(tr("[{time}] watching {vert} and {frag} (Ctrl-C stops)", time=time.strftime("%H:%M:%S"),
+                     vert=args.vert, frag=args.frag), file=sys.stderr)
             sys.stderr.flush()
         sys.stdout.flush()
 
@@ -232,7 +309,7 @@ def _go(args: argparse.Namespace, session: _Session, attempt) -> int:
             once()
             return status["code"]
         if args.watch_iterations is not None and args.watch_iterations < 1:
-            raise InputError(f"--watch-iterations {args.watch_iterations}: must be at least 1")
+            raise InputError(f"--watch-iterations {args.watch_iterations}: must be at least 1")  # tests' option: English
         watch([args.vert, args.frag], once, max_runs=args.watch_iterations)
         return status["code"]
     finally:
@@ -267,7 +344,8 @@ def run_run(args: argparse.Namespace) -> int:
                 print(note, file=sys.stderr)
             print(output)
             if blank:
-                print("warning: nothing was drawn (every pixel is the background): does the vertex shader set gl_Position = mc * pv?", file=sys.stderr)
+                print(tr("warning: nothing was drawn (every pixel is the background): does the vertex shader set "
+                         "gl_Position = mc * pv?"), file=sys.stderr)
         if args.animate is not None:
             _write_animation(session, drawing, args)
             print(args.animate)
@@ -308,19 +386,10 @@ def run_check(args: argparse.Namespace) -> int:
         for phase in CHECK_PHASES:
             drawing.frame(phase, send=False)  # kept there: only the result crosses
         result = drawing.judge(None, CHECK_PHASES, Thresholds(), heat_map_name=str(diff))
-        print(result.table())
-        for line in result.verdict_lines():
-            print(line)
-        if not result.passed:
-            for line in result.hint.lines(level):
-                print(line)
-            if note:
-                print(note)
-            elif level < 3:
-                print(f"(more with --hint {level + 1})")
+        print("\n".join(result.report(level, note)))
         sys.stdout.flush()  # the verdict first: the heat map takes longer to write
         save_picture(diff, result.montage, protect=session.inputs)
-        print(f"heat map: {diff} (a row per phase: yours, the answer, the difference)")
+        print(tr("heat map: {file} (a row per phase: yours, the answer, the difference)", file=diff))
         return 0 if result.passed else 1
 
     return _go(args, session, attempt)
@@ -340,15 +409,16 @@ def run_grade(args: argparse.Namespace) -> int:
     grades = []
     with DrawingProcess(time_limit=limit) as drawing, progress_bar() as progress:
         drawing.start()
-        bar = progress.add_task("grading", total=len(folders))
+        bar = progress.add_task(tr("grading"), total=len(folders))
 
         def on_student(name: str) -> None:
-            progress.update(bar, description=f"grading {name}")
+            progress.update(bar, description=tr("grading {name}", name=name))
 
         for grade in grade_all(drawing, folders, size=args.size, nz=args.nz, normal_format=args.normal_format,
                                builtin_maps=args.builtin_maps, on_student=on_student):
             grades.append(report.add(grade))
             progress.advance(bar)
-    written = report.finish(grades)
-    print(f"graded {summary(grades)} (time limit {limit:g} s per frame); report: {written[0]}, {written[1]}")
+    written = report.finish(grades, labels=args.csv_labels)
+    print(tr("graded {summary} (time limit {seconds} s per frame); report: {csv}, {html}", summary=summary(grades),
+             seconds=f"{limit:g}", csv=written[0], html=written[1]))
     return 0

@@ -23,8 +23,9 @@ from collections.abc import Iterable
 from pathlib import Path
 
 from bumpkit.errors import OutputError
+from bumpkit.i18n import N_
 
-FORCE_HELP = "replace output files you named that exist already (inputs never)"
+FORCE_HELP = N_("replace output files you named that exist already (inputs never)")
 
 
 def add_force_option(parser, help: str = FORCE_HELP) -> None:

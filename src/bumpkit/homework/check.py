@@ -38,10 +38,11 @@ import numpy as np
 
 from bumpkit.homework.compare import FrameComparison, Thresholds, compare_frames, montage
 from bumpkit.homework.diagnostics import StudentSource
-from bumpkit.homework.hints import MISTAKES, NOTHING_DRAWN, Hint, MistakeGallery, correct_decode, diagnose
+from bumpkit.homework.hints import HINT_LEVELS, MISTAKES, NOTHING_DRAWN, Hint, MistakeGallery, correct_decode, diagnose
 from bumpkit.homework.scene import render_frame
 from bumpkit.homework.speed import TOO_SLOW, FrameSpeed, timed, too_slow_hint
 from bumpkit.homework.unwritten import NAMES as UNWRITTEN_NAMES, unwritten_hint
+from bumpkit.i18n import cell_width, pad, tr
 from bumpkit.render import Renderer, Scene
 
 CHECK_PHASES = (0.0, 0.0625, 0.125, 0.1875)
@@ -93,17 +94,32 @@ class CheckResult:
         return self.frames_match and not self.too_slow and self.unwritten is None
 
     def verdict_lines(self) -> list[str]:
-        """``PASS: ...``, or a ``FAIL: ...`` line for each reason (as ``homework check`` prints)."""
+        """``PASS: ...``, or a ``FAIL: ...`` line for each reason (as ``homework check``
+        prints them, in the current language)."""
+        needed = self.thresholds.describe()
         if self.passed:
-            return [f"PASS: your frames match the answer ({self.thresholds.describe()})"]
+            return [tr("PASS: your frames match the answer ({needed})", needed=needed)]
         lines = []
         if not self.frames_match:
-            lines.append(f"FAIL: your frames differ from the answer (needed: {self.thresholds.describe()})")
+            lines.append(tr("FAIL: your frames differ from the answer (needed: {needed})", needed=needed))
         if self.too_slow:
-            lines.append(f"FAIL: your shader takes {self.speed.shown()} the answer's time to draw a frame "
-                         f"(needed: at most {self.thresholds.max_time_ratio:g}x)")
+            lines.append(tr("FAIL: your shader takes {ratio} the answer's time to draw a frame (needed: at most "
+                            "{limit}x)", ratio=self.speed.shown(), limit=f"{self.thresholds.max_time_ratio:g}"))
         if self.unwritten is not None:
-            lines.append("FAIL: your shaders read a value they never write, which a GPU leaves undefined")
+            lines.append(tr("FAIL: your shaders read a value they never write, which a GPU leaves undefined"))
+        return lines
+
+    def report(self, level: int, note: str | None = None) -> list[str]:
+        """What ``homework check`` prints, in the current language: the table, the
+        verdicts, then for a failure the hints up to ``level`` and ``note`` (why the level
+        is capped) or where more is."""
+        lines = [self.table(), *self.verdict_lines()]
+        if not self.passed:
+            lines.extend(self.hint.lines(level))
+            if note:
+                lines.append(note)
+            elif level < max(HINT_LEVELS):
+                lines.append(tr("(more with --hint {level})", level=level + 1))
         return lines
 
     @property
@@ -112,12 +128,17 @@ class CheckResult:
         return montage(list(zip(self.frames, self.references)))
 
     def table(self) -> str:
-        lines = [f"{'phase t':>8}  {'PSNR (dB)':>9}  {'max error':>9}  {'differing':>9}  result"]
+        """The phase table; each cell padded to the columns a terminal shows (Japanese
+        headings are two columns a character)."""
+        heads = (tr("phase t"), tr("PSNR (dB)"), tr("max error"), tr("differing"), tr("result"))
+        rows = []
         for c in self.comparisons:
             psnr = "inf" if math.isinf(c.psnr) else f"{c.psnr:.2f}"
-            verdict = "ok" if c.passes(self.thresholds) else "DIFFERS"
-            lines.append(f"{c.phase:>8.4f}  {psnr:>9}  {c.max_error:>7}/255  {c.differing_share:>8.3%}  {verdict}")
-        return "\n".join(lines)
+            verdict = tr("ok") if c.passes(self.thresholds) else tr("DIFFERS")
+            rows.append((f"{c.phase:.4f}", psnr, f"{c.max_error}/255", f"{c.differing_share:.3%}", verdict))
+        widths = [max([least] + [cell_width(row[i]) for row in [heads, *rows]]) for i, least in enumerate((8, 9, 11, 8))]
+        return "\n".join("  ".join([*(pad(cell, widths[i], ">") for i, cell in enumerate(row[:4])), row[4]]).rstrip()
+                         for row in [heads, *rows])
 
 
 def judge_frames(renderer: Renderer, student: list[np.ndarray], scene: Scene, *, phases=CHECK_PHASES,

@@ -44,8 +44,11 @@ class Thresholds:
     max_time_ratio: float = 8.0
 
     def describe(self) -> str:
-        return (f"PSNR >= {self.min_psnr:g} dB and at most {self.max_differing_share:.1%} of the pixels "
-                f"off by more than {self.pixel_tolerance}/255")
+        """The thresholds in a clause, in the current language."""
+        from bumpkit.i18n import tr
+
+        return tr("PSNR >= {psnr} dB and at most {share} of the pixels off by more than {tolerance}/255",
+                  psnr=f"{self.min_psnr:g}", share=f"{self.max_differing_share:.1%}", tolerance=self.pixel_tolerance)
 
 
 @dataclass(frozen=True)

@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import Mapping, Sequence
 
 from bumpkit.errors import ShaderCompileError
+from bumpkit.i18n import DEFAULT, N_, Text, current, shown, tr
 
 _MESA = re.compile(r"^(\d+):(\d+)\((\d+)\):\s*(error|warning):\s?(.*)$", re.IGNORECASE)
 _NVIDIA = re.compile(r"^(\d+)\((\d+)\)\s*:\s*(error|warning)\s*(?:[A-Z]\d+)?\s*:\s*(.*)$", re.IGNORECASE)
@@ -59,9 +60,11 @@ class Diagnostic:
         return ":".join(shown)
 
     def headline(self) -> str:
-        """``file:line:column: error: message`` on one line."""
+        """``file:line:column: error: message`` on one line; ``error`` and bumpkit's own
+        messages in the current language, the driver's message as the driver wrote it."""
         where = self.location()
-        return f"{where + ': ' if where else ''}{self.severity}: {self.message}"
+        severity = tr("warning") if self.severity == "warning" else tr("error")
+        return f"{where + ': ' if where else ''}{severity}: {shown(self.message)}"
 
     def format(self) -> str:
         """The headline, then the source line with a caret under the column."""
@@ -74,7 +77,7 @@ class Diagnostic:
                 # copy tabs so the caret lines up however the terminal expands them
                 pad = "".join(c if c == "\t" else " " for c in text[: self.column - 1])
                 lines.append(" " * (len(gutter) - 2) + "| " + pad + "^")
-        lines.extend(f"      note: {note}" for note in self.notes)
+        lines.extend(f"      {tr('note')}: {shown(note)}" for note in self.notes)
         return "\n".join(lines)
 
 
@@ -86,24 +89,30 @@ class StudentShaderError(ShaderCompileError):
     multi-line account for a terminal or a viewer panel.
     """
 
-    def __init__(self, diagnostics: Sequence[Diagnostic], what: str = "the shaders do not build"):
+    def __init__(self, diagnostics: Sequence[Diagnostic], what: str = Text(N_("the shaders do not build")),
+                 driver: bool = False):
         self.diagnostics = tuple(diagnostics) or (Diagnostic(what),)
         self.what = what
+        self.driver = driver  # the messages are the OpenGL driver's (a compile or link log)
         first = next((d for d in self.diagnostics if d.severity == "error"), self.diagnostics[0])
         text = first.headline()
         if first.source_line is not None and first.source_line.strip():
-            text += f" (line {first.line}: `{first.source_line.strip()}`)"
+            text += tr(" (line {line}: `{code}`)", line=first.line, code=first.source_line.strip())
         super().__init__(" ".join(text.split()))
         self.lines = [d.headline() for d in self.diagnostics]
 
     def __reduce__(self):
         # rebuilt from its diagnostics when it crosses from the drawing process
-        return (type(self), (self.diagnostics, self.what))
+        return (type(self), (self.diagnostics, self.what, self.driver))
 
     def report(self) -> str:
         errors = sum(d.severity == "error" for d in self.diagnostics)
         body = "\n".join(d.format() for d in self.diagnostics)
-        return f"{body}\n{self.what} ({errors} error{'s' if errors != 1 else ''})"
+        if self.driver and current() != DEFAULT:  # in English the driver's words need no introduction
+            body = tr("The OpenGL driver's messages, as it wrote them:") + "\n" + body
+        what = shown(self.what)
+        counted = tr("{what} (1 error)", what=what) if errors == 1 else tr("{what} ({count} errors)", what=what, count=errors)
+        return f"{body}\n{counted}"
 
 
 def _blank_comments(text: str) -> str:
@@ -254,8 +263,9 @@ def _link_diagnostics(message: str, severity: str, sources: Mapping[str, Student
                 places.append((source, line))
     if not places:
         files = " + ".join(s.path.name for s in sources.values())
-        return [Diagnostic(message=f"link error ({files}): {message}", severity=severity)]
+        return [Diagnostic(message=Text(N_("link error ({files}): {message}"), files=files, message=message), severity=severity)]
     first_source, first_line = places[0]
-    notes = tuple(f"see {s.path.name}:{line}: {s.line(line).strip()}" for s, line in places[1:])
-    return [Diagnostic(message=f"link error: {message}", file=first_source.path, line=first_line, severity=severity,
+    notes = tuple(Text(N_("see {file}:{line}: {code}"), file=s.path.name, line=line, code=s.line(line).strip())
+                  for s, line in places[1:])
+    return [Diagnostic(message=Text(N_("link error: {message}"), message=message), file=first_source.path, line=first_line, severity=severity,
                        source_line=first_source.line(first_line), notes=notes)]

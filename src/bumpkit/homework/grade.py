@@ -23,6 +23,7 @@ from bumpkit.errors import BumpkitError, GLUnavailableError, InputError
 from bumpkit.homework.compare import FrameComparison, Thresholds
 from bumpkit.homework.maps import DEFAULT_COLOR, DEFAULT_HEIGHT
 from bumpkit.homework.program import FRAGMENT_FILE, VERTEX_FILE
+from bumpkit.i18n import N_, shown, tr
 from bumpkit.io._text import cannot_read
 from bumpkit.validation import DEFAULT_NZ
 
@@ -32,7 +33,13 @@ never write); a frame takes more than
 :attr:`~bumpkit.homework.compare.Thresholds.max_time_ratio` times the answer's (a loop
 that may never end on a GPU, whatever the frames look like); the shaders do not build; a
 step took longer than the time limit; the drawing process died; ggsample09.vert or .frag
-is not there; a file cannot be read (an empty shader, a corrupt map)."""
+is not there; a file cannot be read (an empty shader, a corrupt map). They are the CSV's
+values (scripts read them); :data:`RESULT_LABELS` are what a reader sees."""
+
+RESULT_LABELS = {"pass": N_("pass"), "fail": N_("fail"), "too slow": N_("too slow"), "compile error": N_("compile error"),
+                 "time limit": N_("time limit"), "crash": N_("crash"), "missing files": N_("missing files"),
+                 "bad input": N_("bad input")}
+"""Each result's msgid (the English is the result itself)."""
 
 
 @dataclass(frozen=True)
@@ -78,8 +85,13 @@ def _own_maps(folder: Path) -> tuple[Path | None, Path | None]:
 
 
 def maps_label(color: Path | None, height: Path | None) -> str:
+    """Which maps a student was drawn with, in the current language."""
     own = [p.name for p in (color, height) if p is not None]
-    return "built-in" if not own else "own " + " + ".join(own) + ("" if len(own) == 2 else " (the other built-in)")
+    if not own:
+        return tr("built-in")
+    if len(own) == 2:
+        return tr("own {files}", files=" + ".join(own))
+    return tr("own {file} (the other built-in)", file=own[0])
 
 
 def _digest(path: Path | None) -> str | None:
@@ -126,7 +138,9 @@ def grade_student(drawing, folder: Path, scenes: _Scenes, *, size: tuple[int, in
     vert, frag = folder / VERTEX_FILE, folder / FRAGMENT_FILE
     missing = [p.name for p in (vert, frag) if not p.is_file()]
     if missing:
-        return StudentGrade(name, folder, "missing files", f"no {' or '.join(missing)} in {folder}")
+        message = (tr("no {file} in {folder}", file=missing[0], folder=folder) if len(missing) == 1 else
+                   tr("no {vert} or {frag} in {folder}", vert=missing[0], frag=missing[1], folder=folder))
+        return StudentGrade(name, folder, "missing files", message)
     color, height = (None, None) if builtin_maps else _own_maps(folder)
     label = maps_label(color, height)
     compiled = None
@@ -148,7 +162,8 @@ def grade_student(drawing, folder: Path, scenes: _Scenes, *, size: tuple[int, in
     except BumpkitError as err:
         return StudentGrade(name, folder, "bad input", " ".join(str(err).split()), compiled=compiled, maps=label)
     verdict = "pass" if result.passed else "too slow" if result.too_slow else "fail"
-    return StudentGrade(name, folder, verdict, result.hint.text(1) if result.hint else "", compiled=True, maps=label,
+    return StudentGrade(name, folder, verdict, shown(result.hint.text(1)) if result.hint else "",
+                        compiled=True, maps=label,
                         time_ratio=result.speed.ratio if result.speed is not None else None,
                         comparisons=result.comparisons, frames=result.frames, references=result.references)
 
@@ -166,5 +181,7 @@ def grade_all(drawing, folders: list[Path], *, size: tuple[int, int], nz: float 
 def summary(grades: list[StudentGrade]) -> str:
     """``6 students: 1 pass, 1 fail, ...`` (results in :data:`RESULTS` order, zeros left out)."""
     counts = {result: sum(g.result == result for g in grades) for result in RESULTS}
-    parts = [f"{n} {result}" for result, n in counts.items() if n]
-    return f"{len(grades)} student{'s' if len(grades) != 1 else ''}: {', '.join(parts)}"
+    parts = tr(", ").join(tr("{count} {result}", count=n, result=tr(RESULT_LABELS[result])) for result, n in counts.items() if n)
+    if len(grades) == 1:
+        return tr("1 student: {results}", results=parts)
+    return tr("{count} students: {results}", count=len(grades), results=parts)

@@ -27,6 +27,7 @@ import numpy as np
 from bumpkit.homework.compare import Thresholds, compare_frames, max_channel_error
 from bumpkit.homework.scene import is_blank, render_frame
 from bumpkit.homework.starter import MISTAKES_FILE, template_text
+from bumpkit.i18n import N_, Text, shown, tr
 from bumpkit.render import Renderer, Scene
 
 from bumpkit.homework.names import HINT_LEVELS  # noqa: E402,F401 - named here too
@@ -47,7 +48,9 @@ class Hint:
     """A failing check's hint at each level (see the module notes).
 
     ``mistake`` is the recognised :class:`Mistake`'s name, ``"nothing-drawn"``, or None
-    when the result looks like no known mistake.
+    when the result looks like no known mistake. The levels are English
+    :class:`~bumpkit.i18n.Text`: a hint is made in the drawing process and shown in the
+    language of the process that prints it (:meth:`lines`).
     """
 
     mistake: str | None
@@ -60,9 +63,10 @@ class Hint:
         return self.levels[level - 1]
 
     def lines(self, level: int) -> list[str]:
-        """Every level up to ``level``, each on its line (``hint:``, ``hint 2:``, ``hint 3:``)."""
-        names = ("hint", "hint 2", "hint 3 (the fix)")
-        return [f"{names[i]}: {self.levels[i]}" for i in range(level)]
+        """Every level up to ``level``, each on its line (``hint:``, ``hint 2:``, ``hint 3:``),
+        in the current language."""
+        names = (tr("hint"), tr("hint 2"), tr("hint 3 (the fix)"))
+        return [tr("{label}: {hint}", label=names[i], hint=shown(self.levels[i])) for i in range(level)]
 
 
 @dataclass(frozen=True)
@@ -71,7 +75,8 @@ class Mistake:
 
     ``formats`` limits it to some normal map formats (``()`` = all): outside them the
     variant would be the answer, and mistakes.frag.glsl refuses to compile it. The texts
-    may use ``{decode}`` (the right decode for the format, a GLSL line) and ``{format}``.
+    are msgids (:func:`~bumpkit.i18n.N_`) and may use ``{decode}`` (the right decode for
+    the format, a GLSL line) and ``{format}``.
     """
 
     name: str
@@ -95,77 +100,77 @@ class Mistake:
         return found
 
     def hint(self, normal_format: str) -> Hint:
-        def fill(text: str) -> str:
-            return text.format(decode=correct_decode(normal_format), format=normal_format)
+        def fill(text: str) -> Text:
+            return Text(text, decode=correct_decode(normal_format), format=normal_format)
 
         return Hint(self.name, (fill(self.look), fill(self.step), fill(self.fix)))
 
 
 MISTAKES = (
     Mistake("flat",
-            "the planet looks smooth: the land shows no relief at all, the same picture as the shipped shader's",
-            "nn is still the flat vec3(0.0, 0.0, 1.0): the normal map on texture unit 1 (the sampler `normal`) is "
-            "never read; the normal must come from it at tc",
-            "replace the flat normal with the normal map's: {decode}"),
+            N_("the planet looks smooth: the land shows no relief at all, the same picture as the shipped shader's"),
+            N_("nn is still the flat vec3(0.0, 0.0, 1.0): the normal map on texture unit 1 (the sampler `normal`) is "
+            "never read; the normal must come from it at tc"),
+            N_("replace the flat normal with the normal map's: {decode}")),
     Mistake("green-inverted",
-            "the relief on the land is lit from the wrong side from north to south (east to west it is right): "
-            "your normal's green component points the other way",
-            "the y of nn (the normal map's green channel, along the bitangent b) has the wrong sign: use the map's "
-            "y as it is",
-            "take the decoded normal as it is, with no sign change of y: {decode}"),
+            N_("the relief on the land is lit from the wrong side from north to south (east to west it is right): "
+            "your normal's green component points the other way"),
+            N_("the y of nn (the normal map's green channel, along the bitangent b) has the wrong sign: use the map's "
+            "y as it is"),
+            N_("take the decoded normal as it is, with no sign change of y: {decode}")),
     Mistake("red-inverted",
-            "the relief on the land is lit from the wrong side from east to west (north to south it is right): "
-            "your normal's red component points the other way",
-            "the x of nn (the normal map's red channel, along the tangent t) has the wrong sign: use the map's x "
-            "as it is",
-            "take the decoded normal as it is, with no sign change of x: {decode}"),
+            N_("the relief on the land is lit from the wrong side from east to west (north to south it is right): "
+            "your normal's red component points the other way"),
+            N_("the x of nn (the normal map's red channel, along the tangent t) has the wrong sign: use the map's x "
+            "as it is"),
+            N_("take the decoded normal as it is, with no sign change of x: {decode}")),
     Mistake("red-green-inverted",
-            "the relief on the land is lit from the opposite side in every direction, so ridges look like valleys: "
-            "your normal's red and green components both point the other way",
-            "x and y of nn (the red and green channels) both have the wrong sign: use the map's x and y as they are",
-            "take the decoded normal as it is, with no sign change: {decode}"),
+            N_("the relief on the land is lit from the opposite side in every direction, so ridges look like valleys: "
+            "your normal's red and green components both point the other way"),
+            N_("x and y of nn (the red and green channels) both have the wrong sign: use the map's x and y as they are"),
+            N_("take the decoded normal as it is, with no sign change: {decode}")),
     Mistake("not-decoded",
-            "the whole sphere is lit wrongly, the seas too: the seas' highlight sits in the wrong place and is far "
-            "too broad, and the land looks washed out",
-            "the normal map's texel is used as nn without decoding: an 8-bit map stores 0.5 n + 0.5, so the step "
-            "texel * 2.0 - 1.0 is missing",
-            "decode the texel before normalising it: {decode}", formats=("rgba8",)),
+            N_("the whole sphere is lit wrongly, the seas too: the seas' highlight sits in the wrong place and is far "
+            "too broad, and the land looks washed out"),
+            N_("the normal map's texel is used as nn without decoding: an 8-bit map stores 0.5 n + 0.5, so the step "
+            "texel * 2.0 - 1.0 is missing"),
+            N_("decode the texel before normalising it: {decode}"), formats=("rgba8",)),
     Mistake("decoded-signed",
-            "the whole sphere is far too dark, the seas too, as if lit from behind",
-            "with --normal-format {format} the normal map stores the signed normal itself (as the original does "
-            "with a float texture): the step * 2.0 - 1.0 is one too many",
-            "use the texel as it is, normalised: {decode}", formats=("rgba16f", "rgba32f")),
+            N_("the whole sphere is far too dark, the seas too, as if lit from behind"),
+            N_("with --normal-format {format} the normal map stores the signed normal itself (as the original does "
+            "with a float texture): the step * 2.0 - 1.0 is one too many"),
+            N_("use the texel as it is, normalised: {decode}"), formats=("rgba16f", "rgba32f")),
     Mistake("not-normalized",
-            "almost right: only the steep slopes of the land (mountains, coasts) are a little too bright or too "
-            "dark, in scattered specks",
-            "the decoded normal nn is not normalised: 8-bit texels give it a length a little off 1, which the "
-            "highlight's power of 40 and the diffuse term turn into visible errors",
-            "normalise the decoded normal: {decode}", formats=("rgba8",)),
+            N_("almost right: only the steep slopes of the land (mountains, coasts) are a little too bright or too "
+            "dark, in scattered specks"),
+            N_("the decoded normal nn is not normalised: 8-bit texels give it a length a little off 1, which the "
+            "highlight's power of 40 and the diffuse term turn into visible errors"),
+            N_("normalise the decoded normal: {decode}"), formats=("rgba8",)),
     Mistake("highlight-everywhere",
-            "highlights shine on the land too, on the slopes near the lit side: only the seas should shine",
-            "the specular term ispec is added everywhere: its factor step(texture(normal, tc).w, 0.0), which keeps "
-            "it to height 0 (the seas), is missing",
-            "fc = texture(color, tc) * (iamb + idiff) + step(texture(normal, tc).w, 0.0) * ispec;"),
+            N_("highlights shine on the land too, on the slopes near the lit side: only the seas should shine"),
+            N_("the specular term ispec is added everywhere: its factor step(texture(normal, tc).w, 0.0), which keeps "
+            "it to height 0 (the seas), is missing"),
+            N_("fc = texture(color, tc) * (iamb + idiff) + step(texture(normal, tc).w, 0.0) * ispec;")),
     Mistake("color-as-normal",
-            "the sphere is far too dark, the seas almost black, with bright patches where the land is pale (the "
-            "deserts): the light follows the planet's colours, not its relief",
-            "nn is read from the colour map (the sampler `color`, texture unit 0) instead of the normal map: "
-            "texture(color, tc) where texture(normal, tc) belongs",
-            "read the normal from the normal map on unit 1: {decode}"),
+            N_("the sphere is far too dark, the seas almost black, with bright patches where the land is pale (the "
+            "deserts): the light follows the planet's colours, not its relief"),
+            N_("nn is read from the colour map (the sampler `color`, texture unit 0) instead of the normal map: "
+            "texture(color, tc) where texture(normal, tc) belongs"),
+            N_("read the normal from the normal map on unit 1: {decode}")),
     Mistake("normalized-before-decode",
-            "the whole sphere is darker than it should be, the seas too, their highlight is gone and the relief on "
-            "the land is faint",
-            "normalize() is applied to the texel, before the decode * 2.0 - 1.0: the texel 0.5 n + 0.5 is not a "
-            "direction, and what the decode makes of the normalised texel is neither n nor of length 1",
-            "decode first, then normalise: {decode}", formats=("rgba8",)),
+            N_("the whole sphere is darker than it should be, the seas too, their highlight is gone and the relief on "
+            "the land is faint"),
+            N_("normalize() is applied to the texel, before the decode * 2.0 - 1.0: the texel 0.5 n + 0.5 is not a "
+            "direction, and what the decode makes of the normalised texel is neither n nor of length 1"),
+            N_("decode first, then normalise: {decode}"), formats=("rgba8",)),
 )
 
-NOTHING_DRAWN = Hint("nothing-drawn", (
-    "nothing was drawn: every pixel is the background colour",
-    "no fragment of the sphere reaches the screen: the vertex position gl_Position (ggsample09.vert) or the "
-    "output colour fc (ggsample09.frag) is not set as ggsample09 needs",
-    "ggsample09.vert must set gl_Position = mc * pv; and ggsample09.frag must declare out vec4 fc; and write it",
-))
+NOTHING_DRAWN = Hint("nothing-drawn", tuple(Text(text) for text in (
+    N_("nothing was drawn: every pixel is the background colour"),
+    N_("no fragment of the sphere reaches the screen: the vertex position gl_Position (ggsample09.vert) or the "
+    "output colour fc (ggsample09.frag) is not set as ggsample09 needs"),
+    N_("ggsample09.vert must set gl_Position = mc * pv; and ggsample09.frag must declare out vec4 fc; and write it"),
+)))
 
 
 class MistakeGallery:
@@ -233,16 +238,16 @@ def closest_mistake(gallery: MistakeGallery, scene: Scene, student: list[np.ndar
 
 
 _CELLS = (
-    ("in the upper left", "in the upper middle", "in the upper right"),
-    ("in the left middle", "in the centre", "in the right middle"),
-    ("in the lower left", "in the lower middle", "in the lower right"),
+    (N_("in the upper left"), N_("in the upper middle"), N_("in the upper right")),
+    (N_("in the left middle"), N_("in the centre"), N_("in the right middle")),
+    (N_("in the lower left"), N_("in the lower middle"), N_("in the lower right")),
 )
-_ROWS = ("at the top", "across the middle", "at the bottom")
-_COLUMNS = ("on the left", "down the middle", "on the right")
+_ROWS = (N_("at the top"), N_("across the middle"), N_("at the bottom"))
+_COLUMNS = (N_("on the left"), N_("down the middle"), N_("on the right"))
 _MOSTLY = 0.6
 
 
-def where_it_differs(student: list[np.ndarray], reference: list[np.ndarray], tolerance: int) -> str:
+def where_it_differs(student: list[np.ndarray], reference: list[np.ndarray], tolerance: int) -> Text:
     """How and where on the sphere the frames differ, as a clause (``they are darker than
     the answer, mostly at the top of the sphere``).
 
@@ -268,33 +273,36 @@ def where_it_differs(student: list[np.ndarray], reference: list[np.ndarray], tol
         total_shift += float(diff[mask].mean(axis=1).sum())
         differing += int(mask.sum())
     if differing == 0:
-        return "they differ in a few pixels"
+        return Text(N_("they differ in a few pixels"))
     shift = total_shift / differing
-    shade = "they are darker than the answer" if shift < -2.0 else "they are brighter than the answer" if shift > 2.0 else "they differ"
+    shade = Text(N_("they are darker than the answer") if shift < -2.0 else
+                 N_("they are brighter than the answer") if shift > 2.0 else N_("they differ"))
     share = counts / differing
     row, col = np.unravel_index(int(np.argmax(share)), share.shape)
     if share[row, col] >= _MOSTLY:
-        return f"{shade}, mostly {_CELLS[row][col]} of the sphere"
+        return Text(N_("{shade}, mostly {place} of the sphere"), shade=shade, place=Text(_CELLS[row][col]))
     bands = [(share[i].sum(), _ROWS[i]) for i in range(3)] + [(share[:, j].sum(), _COLUMNS[j]) for j in range(3)]
     best, place = max(bands)
     if best >= _MOSTLY:
-        return f"{shade}, mostly {place} of the sphere"
-    return f"{shade} all over the sphere"
+        return Text(N_("{shade}, mostly {place} of the sphere"), shade=shade, place=Text(place))
+    return Text(N_("{shade} all over the sphere"), shade=shade)
 
 
 def unrecognised(student: list[np.ndarray], reference: list[np.ndarray], thresholds: Thresholds, normal_format: str,
                  heat_map_name: str | None) -> Hint:
     """The hint for frames that look like no known mistake."""
-    shown = f"the heat map {heat_map_name}" if heat_map_name else "a heat map (--diff)"
+    shown_in = (Text(N_("the heat map {file}"), file=heat_map_name) if heat_map_name
+                else Text(N_("a heat map (--diff)")))
     where = where_it_differs(student, reference, thresholds.pixel_tolerance)
     return Hint(None, (
-        f"your frames differ from the answer in a way bumpkit does not recognise: {where}; {shown} shows "
-        "where (bright = large difference)",
-        "bumpkit cannot name the step: compare yours with the lecture's, one at a time: the normal read from the "
-        "normal map and decoded, its normalisation, the light and half vectors l and h, the sum "
-        "colour * (ambient + diffuse) + highlight, and the highlight kept to the seas",
-        f"the homework's usual normal is {correct_decode(normal_format)} If yours is that, the difference is in "
-        "another line you changed: compare your file with the one `bumpkit homework init` writes",
+        Text(N_("your frames differ from the answer in a way bumpkit does not recognise: {where}; {heat_map} shows "
+                "where (bright = large difference)"), where=where, heat_map=shown_in),
+        Text(N_("bumpkit cannot name the step: compare yours with the lecture's, one at a time: the normal read from "
+                "the normal map and decoded, its normalisation, the light and half vectors l and h, the sum "
+                "colour * (ambient + diffuse) + highlight, and the highlight kept to the seas")),
+        Text(N_("the homework's usual normal is {decode} If yours is that, the difference is in another line you "
+                "changed: compare your file with the one `bumpkit homework init` writes"),
+             decode=correct_decode(normal_format)),
     ))
 
 

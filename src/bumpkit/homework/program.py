@@ -15,6 +15,7 @@ import re
 from pathlib import Path
 
 from bumpkit.errors import InputError
+from bumpkit.i18n import N_, Text, tr
 from bumpkit.homework.diagnostics import (
     Diagnostic,
     StudentShaderError,
@@ -26,9 +27,9 @@ from bumpkit.homework.diagnostics import (
 from bumpkit.io._text import cannot_read
 
 OUTPUT = "fc"
-SAMPLERS = {"color": "the colour map, on unit 0", "normal": "the normal map, on unit 1"}
-MATRICES = {"mw": "the model-view matrix", "mc": "projection * model-view", "mg": "the normal matrix"}
-ATTRIBUTES = {"pv": "the vertex position", "nv": "the vertex normal", "tv": "the texture coordinate"}
+SAMPLERS = {"color": N_("the colour map, on unit 0"), "normal": N_("the normal map, on unit 1")}
+MATRICES = {"mw": N_("the model-view matrix"), "mc": N_("projection * model-view"), "mg": N_("the normal matrix")}
+ATTRIBUTES = {"pv": N_("the vertex position"), "nv": N_("the vertex normal"), "tv": N_("the texture coordinate")}
 
 # GL type enums (glGetActiveUniform / glGetActiveAttrib) and their GLSL names
 GL_TYPE_NAMES = {
@@ -66,14 +67,16 @@ def read_student_source(path: Path) -> StudentSource:
     try:
         data = path.read_bytes()
     except FileNotFoundError:
-        hint = " (run `bumpkit homework init DIR` for the starting files, or name the file with --vert/--frag)" if path.name in (VERTEX_FILE, FRAGMENT_FILE) else ""
-        raise InputError(f"{path}: no such shader file{hint}") from None
+        if path.name in (VERTEX_FILE, FRAGMENT_FILE):
+            raise InputError(tr("{path}: no such shader file (run `bumpkit homework init DIR` for the starting files, "
+                                "or name the file with --vert/--frag)", path=path)) from None
+        raise InputError(tr("{path}: no such shader file", path=path)) from None
     except IsADirectoryError:
-        raise InputError(f"{path}: is a folder, not a shader file") from None
+        raise InputError(tr("{path}: is a folder, not a shader file", path=path)) from None
     except OSError as exc:
         raise cannot_read(path, exc) from exc
     if not data.strip():
-        raise InputError(f"{path}: the shader file is empty")
+        raise InputError(tr("{path}: the shader file is empty", path=path))
     for encoding in ("utf-8", "cp932"):
         try:
             return StudentSource(path, data.decode(encoding))
@@ -108,8 +111,10 @@ def interface_problems(program, vertex: StudentSource, fragment: StudentSource) 
         found = ", ".join(f"`out {t} {n}`" for t, n, _ in outputs)
         line = outputs[0][2] if outputs else None
         problems.append(Diagnostic(
-            message=f"no fragment output named `{OUTPUT}`: ggsample09 draws the colour written to `out vec4 {OUTPUT};`"
-            + (f" (this file declares {found})" if found else " (this file declares no output)"),
+            message=Text(N_("no fragment output named `{name}`: ggsample09 draws the colour written to `out vec4 {name};` "
+                            "(this file declares {found})"), name=OUTPUT, found=found) if found else
+            Text(N_("no fragment output named `{name}`: ggsample09 draws the colour written to `out vec4 {name};` "
+                    "(this file declares no output)"), name=OUTPUT),
             file=fragment.path, line=line, source_line=fragment.line(line) if line else None,
         ))
     members = set(program)
@@ -117,17 +122,20 @@ def interface_problems(program, vertex: StudentSource, fragment: StudentSource) 
         if name in members and program[name].gl_type != _SAMPLER_2D:
             declared = _type_name(program[name].gl_type)
             problems.append(_at_declaration(fragment if declaration_line(fragment, name, ("uniform",)) else vertex, name, ("uniform",),
-                f"uniform `{name}` is a {declared}, but ggsample09 binds a 2D texture to it ({role}): declare `uniform sampler2D {name};`"))
+                Text(N_("uniform `{name}` is a {declared}, but ggsample09 binds a 2D texture to it ({role}): declare "
+                        "`uniform sampler2D {name};`"), name=name, declared=declared, role=Text(role))))
     for name, role in MATRICES.items():
         if name in members and program[name].gl_type != _MAT4:
             declared = _type_name(program[name].gl_type)
             problems.append(_at_declaration(vertex if declaration_line(vertex, name, ("uniform",)) else fragment, name, ("uniform",),
-                f"uniform `{name}` is a {declared}, but ggsample09 sets it to a 4x4 matrix ({role}): declare `uniform mat4 {name};`"))
+                Text(N_("uniform `{name}` is a {declared}, but ggsample09 sets it to a 4x4 matrix ({role}): declare "
+                        "`uniform mat4 {name};`"), name=name, declared=declared, role=Text(role))))
     for name, role in ATTRIBUTES.items():
         if name in members and program[name].gl_type not in _FLOAT_VECTORS:
             declared = _type_name(program[name].gl_type)
             problems.append(_at_declaration(vertex, name, ("in",),
-                f"attribute `{name}` is a {declared}, but ggsample09 feeds it floats ({role}): declare it `in vec4 {name};` (or vec2 for tv)"))
+                Text(N_("attribute `{name}` is a {declared}, but ggsample09 feeds it floats ({role}): declare it "
+                        "`in vec4 {name};` (or vec2 for tv)"), name=name, declared=declared, role=Text(role))))
     return problems
 
 
@@ -147,7 +155,7 @@ def build_student_program(ctx, vertex: Path, fragment: Path):
     sources = {"vertex_shader": read_student_source(vertex), "fragment_shader": read_student_source(fragment)}
     includes = [d for source in sources.values() for d in include_problems(source)]
     if includes:
-        raise StudentShaderError(includes, "the shaders use #include")
+        raise StudentShaderError(includes, Text(N_("the shaders use #include")))
     try:
         program = ctx.program(
             vertex_shader=sources["vertex_shader"].text,
@@ -158,12 +166,13 @@ def build_student_program(ctx, vertex: Path, fragment: Path):
         if exc.__class__.__name__ != "Error":
             raise
         log = str(exc)
-        what = "the shaders do not link" if "Linker" in log else f"{_failed_file(log, sources)} does not compile"
-        raise StudentShaderError(diagnostics_from_log(log, sources), what) from None
+        what = Text(N_("the shaders do not link")) if "Linker" in log else \
+            Text(N_("{file} does not compile"), file=_failed_file(log, sources))
+        raise StudentShaderError(diagnostics_from_log(log, sources), what, driver=True) from None
     problems = interface_problems(program, sources["vertex_shader"], sources["fragment_shader"])
     if problems:
         program.release()
-        raise StudentShaderError(problems, "the shaders do not fit ggsample09's interface")
+        raise StudentShaderError(problems, Text(N_("the shaders do not fit ggsample09's interface")))
     # the files as compiled go with the program (moderngl's slot for the caller's data):
     # the check reads them for what a picture cannot show (bumpkit.homework.unwritten)
     program.extra = sources
@@ -177,10 +186,15 @@ def include_problems(source: StudentSource) -> list[Diagnostic]:
     for m in _INCLUDE.finditer(source.text):
         line = source.text.count("\n", 0, m.start()) + 1
         column = m.start() - (source.text.rfind("\n", 0, m.start()) + 1) + 1
-        where = " (even in a comment: bumpkit's OpenGL binding reads such lines itself)" if code[m.start()] == " " else ""
+        if code[m.start()] == " ":
+            message = Text(N_('#include "{name}": ggsample09 compiles each file as it is, with no #include; put that '
+                              "code in the file (even in a comment: bumpkit's OpenGL binding reads such lines itself)"),
+                           name=m.group(1))
+        else:
+            message = Text(N_('#include "{name}": ggsample09 compiles each file as it is, with no #include; put that '
+                              "code in the file"), name=m.group(1))
         found.append(Diagnostic(
-            message=f'#include "{m.group(1)}": ggsample09 compiles each file as it is, with no #include; '
-                    f"put that code in the file{where}",
+            message=message,
             file=source.path, line=line, column=column, source_line=source.line(line)))
     return found
 
@@ -189,4 +203,4 @@ def _failed_file(log: str, sources) -> str:
     for line in log.splitlines():
         if line.strip() in sources:
             return sources[line.strip()].path.name
-    return "a shader"
+    return Text(N_("a shader"))

@@ -9,8 +9,10 @@ pictures' paths, relative to the report's folder: ``grades-images/NAME-frame.png
 student's frame at t = 0, shrunk by box averaging to at most :data:`THUMBNAIL_WIDTH`
 pixels wide) and ``grades-images/NAME-heat.png`` (the heat map of every phase side by
 side, shrunk by taking the largest difference of each box, so a single wrong pixel
-still shows). ``grades.html`` is the same table with the pictures shown. Every file is
-written atomically.
+still shows). ``grades.html`` is the same table with the pictures shown, in the current
+language; the CSV's keys and result values stay English (scripts read them), and
+``labels=True`` adds a second header row naming the columns in the current language
+(:func:`column_labels`). Every file is written atomically.
 """
 
 from __future__ import annotations
@@ -27,7 +29,8 @@ import numpy as np
 
 from bumpkit.homework.check import CHECK_PHASES
 from bumpkit.homework.compare import heat_map
-from bumpkit.homework.grade import StudentGrade, summary
+from bumpkit.homework.grade import RESULT_LABELS, StudentGrade, summary
+from bumpkit.i18n import N_, current, tr, translate
 
 GRADES_CSV = "grades.csv"
 GRADES_HTML = "grades.html"
@@ -41,6 +44,20 @@ def phase_columns(phases: Sequence[float] = CHECK_PHASES) -> list[str]:
 
 CSV_COLUMNS = ["student", "result", "compiled", "passed", "maps", "time_ratio", *phase_columns(), "hint", "thumbnail",
                "heat_map"]
+
+
+_LABELS = {"student": N_("student"), "result": N_("result"), "compiled": N_("compiled"), "passed": N_("passed"),
+           "maps": N_("maps"), "time_ratio": N_("frame time (x answer)"), "hint": N_("hint"),
+           "thumbnail": N_("frame (t = 0)"), "heat_map": N_("heat map (every phase)")}
+
+
+def column_labels(phases: Sequence[float] = CHECK_PHASES) -> dict[str, str]:
+    """Each CSV column's name for a reader, in the current language."""
+    labels = {key: tr(msgid) for key, msgid in _LABELS.items()}
+    for phase in phases:
+        labels[f"psnr_t={phase:.4f}"] = tr("PSNR at t = {phase} (dB)", phase=f"{phase:g}")
+        labels[f"max_error_t={phase:.4f}"] = tr("max error at t = {phase} (/255)", phase=f"{phase:g}")
+    return labels
 
 
 def shrink(image: np.ndarray, factor: int, *, largest: bool = False) -> np.ndarray:
@@ -88,7 +105,7 @@ def _number(value: float) -> str:
 
 
 def _yes_no(value: bool | None) -> str:
-    return "" if value is None else ("yes" if value else "no")
+    return "" if value is None else ("yes" if value else "no")  # a CSV value: English, as the keys
 
 
 def spreadsheet_safe(text: str) -> str:
@@ -117,7 +134,8 @@ def csv_rows(grades: Sequence[StudentGrade]) -> list[dict]:
 
 def _html(grades: Sequence[StudentGrade], rows: Sequence[dict]) -> str:
     e = html.escape
-    head = "".join(f"<th>t = {p:g}<br>PSNR / max</th>" for p in CHECK_PHASES)
+    yes_no = {"yes": tr("yes"), "no": tr("no"), "": ""}
+    head = "".join(f"<th>t = {p:g}<br>PSNR / {e(tr('max'))}</th>" for p in CHECK_PHASES)
     body = []
     for grade, row in zip(grades, rows):
         phases = "".join(
@@ -125,10 +143,14 @@ def _html(grades: Sequence[StudentGrade], rows: Sequence[dict]) -> str:
             for p in CHECK_PHASES)
         pictures = "".join(f'<td><img src="{e(row[key])}" alt="{e(key)}"></td>' if row[key] else "<td></td>"
                            for key in ("thumbnail", "heat_map"))
-        body.append(f'<tr class="{e(grade.result.replace(" ", "-"))}"><td>{e(grade.name)}</td><td>{e(grade.result)}</td>'
-                    f"<td>{e(row['compiled'])}</td><td>{e(grade.maps)}</td><td>{e(row['time_ratio'])}</td>{phases}<td>{e(grade.message)}</td>{pictures}</tr>")
+        result = tr(RESULT_LABELS.get(grade.result, grade.result))
+        body.append(f'<tr class="{e(grade.result.replace(" ", "-"))}"><td>{e(grade.name)}</td><td>{e(result)}</td>'
+                    f"<td>{e(yes_no[row['compiled']])}</td><td>{e(translate(grade.maps))}</td><td>{e(row['time_ratio'])}</td>"
+                    f"{phases}<td>{e(grade.message)}</td>{pictures}</tr>")
+    title, label = e(tr("ggsample09 grades")), column_labels()
+    columns = "".join(f"<th>{e(label[key])}</th>" for key in ("student", "result", "compiled", "maps"))
     return f"""<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>ggsample09 grades</title>
+<html lang="{current()}"><head><meta charset="utf-8"><title>{title}</title>
 <style>
 body {{ font-family: sans-serif; margin: 1em; }}
 table {{ border-collapse: collapse; }}
@@ -138,10 +160,10 @@ tr.fail td:nth-child(2) {{ background: #fdc; }}
 tr:not(.pass):not(.fail) td:nth-child(2) {{ background: #fbb; }}
 td:nth-last-child(3) {{ max-width: 28em; }}
 </style></head><body>
-<h1>ggsample09 grades</h1>
+<h1>{title}</h1>
 <p>{e(summary(list(grades)))}</p>
 <table>
-<tr><th>student</th><th>result</th><th>compiled</th><th>maps</th><th>frame time<br>(x answer)</th>{head}<th>hint</th><th>frame (t = 0)</th><th>heat map (every phase)</th></tr>
+<tr>{columns}<th>{e(label["time_ratio"])}</th>{head}<th>{e(label["hint"])}</th><th>{e(label["thumbnail"])}</th><th>{e(label["heat_map"])}</th></tr>
 {chr(10).join(body)}
 </table></body></html>
 """
@@ -175,14 +197,17 @@ class ReportWriter:
             write_picture(self.folder / name, image)
         return replace(grade, frames=(), references=(), pictures=names)
 
-    def finish(self, grades: Sequence[StudentGrade]) -> list[Path]:
-        """Write ``grades.csv`` and ``grades.html``; returns their paths."""
+    def finish(self, grades: Sequence[StudentGrade], *, labels: bool = False) -> list[Path]:
+        """Write ``grades.csv`` (with ``labels``, a second header row of
+        :func:`column_labels`) and ``grades.html``; returns their paths."""
         from bumpkit.io import atomic_output
 
         rows = csv_rows(grades)
         text = io.StringIO()
         writer = csv.DictWriter(text, fieldnames=CSV_COLUMNS, lineterminator="\n")
         writer.writeheader()
+        if labels:
+            writer.writerow(column_labels())
         writer.writerows(rows)
         written = []
         for name, content in ((GRADES_CSV, text.getvalue()), (GRADES_HTML, _html(grades, rows))):

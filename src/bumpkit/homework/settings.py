@@ -4,11 +4,13 @@ The file sits in the folder of the student's ``ggsample09.frag``::
 
     # bumpkit-homework.toml
     max_hint = 1      # hints up to level 1 only (what the picture shows, not the fix)
+    lang = "ja"       # the class's language (bumpkit.i18n.choose: --lang and BUMPKIT_LANG win)
 
 ``max_hint`` caps the hint level of ``homework check`` (:mod:`bumpkit.homework.hints`):
 the level shown is the lowest of ``--hint``, ``--max-hint`` and ``max_hint``, so the
 teacher's file wins over a higher ``--hint``. It is a classroom convenience, not a lock:
-the student owns the folder.
+the student owns the folder. ``homework grade`` reads the file in the submissions folder
+(for ``lang``).
 """
 
 from __future__ import annotations
@@ -19,9 +21,11 @@ from pathlib import Path
 
 from bumpkit.errors import InputError
 from bumpkit.homework.names import HINT_LEVELS, SETTINGS_FILE
+from bumpkit.i18n import LanguageError, check_language, tr
 from bumpkit.io._text import cannot_read
 
-_KEYS = {"max_hint": "the highest hint level homework check shows (1, 2 or 3)"}
+_KEYS = {"max_hint": "the highest hint level homework check shows (1, 2 or 3)",
+         "lang": "the language of homework mode's messages (en or ja)"}
 
 
 @dataclass(frozen=True)
@@ -30,6 +34,7 @@ class TeacherSettings:
 
     max_hint: int = max(HINT_LEVELS)
     source: Path | None = None
+    lang: str | None = None
 
 
 def read_settings(folder: Path) -> TeacherSettings:
@@ -56,14 +61,21 @@ def read_settings(folder: Path) -> TeacherSettings:
     max_hint = data.get("max_hint", max(HINT_LEVELS))
     if isinstance(max_hint, bool) or not isinstance(max_hint, int) or max_hint not in HINT_LEVELS:
         raise InputError(f"{path}: max_hint = {max_hint!r}: must be 1, 2 or 3")
-    return TeacherSettings(max_hint=max_hint, source=path)
+    lang = data.get("lang")
+    if lang is not None:
+        try:
+            lang = check_language(lang, "lang =")
+        except LanguageError as err:
+            raise InputError(f"{path}: {err}") from None
+    return TeacherSettings(max_hint=max_hint, source=path, lang=lang)
 
 
 def hint_level(asked: int, *, max_hint: int | None = None, settings: TeacherSettings = TeacherSettings()) -> tuple[int, str | None]:
     """The level to show: the lowest of ``asked`` (``--hint``), ``max_hint``
     (``--max-hint``) and the teacher's file; and, when that is below ``asked``, a note
     saying what capped it."""
-    caps = [(settings.max_hint, f"max_hint = {settings.max_hint} in {settings.source}")] if settings.source else []
+    caps = [(settings.max_hint, tr("max_hint = {level} in {file}", level=settings.max_hint, file=settings.source))
+            ] if settings.source else []
     if max_hint is not None:
         caps.append((max_hint, f"--max-hint {max_hint}"))
     level, why = asked, None
@@ -72,4 +84,4 @@ def hint_level(asked: int, *, max_hint: int | None = None, settings: TeacherSett
             level, why = cap, reason
     if why is None:
         return level, None
-    return level, f"note: hints above level {level} are off here ({why})"
+    return level, tr("note: hints above level {level} are off here ({why})", level=level, why=why)

@@ -23,6 +23,7 @@ from typing import TypeVar
 
 from bumpkit.homework.diagnostics import StudentSource, code_only
 from bumpkit.homework.hints import Hint
+from bumpkit.i18n import N_, Text
 
 TOO_SLOW = "too-slow"
 """The ``mistake`` of the hint for a frame too slow against the answer's."""
@@ -68,16 +69,16 @@ def too_slow_hint(speed: FrameSpeed, sources: Mapping[str, StudentSource] | None
     when ``sources`` are known; ``decode`` is the homework's normal line (the fix)."""
     found = loops(sources["fragment_shader"]) if sources else []
     if found:
-        name = sources["fragment_shader"].path.name
         line, text = found[0]
-        more = f" (and {len(found) - 1} more)" if len(found) > 1 else ""
-        step = (f"the loop at {name}:{line} (`{text}`){more}: on a GPU it goes round until its condition is false, "
-                "and if nothing in it makes the condition false it never ends and hangs the GPU; llvmpipe stops "
-                "every loop after 65535 rounds, which is why the picture can still look right here")
+        more = Text(N_(" (and {count} more)"), count=len(found) - 1) if len(found) > 1 else ""
+        step = Text(N_("the loop at {file}:{line} (`{code}`){more}: on a GPU it goes round until its condition is "
+                       "false, and if nothing in it makes the condition false it never ends and hangs the GPU; "
+                       "llvmpipe stops every loop after 65535 rounds, which is why the picture can still look right "
+                       "here"), file=sources["fragment_shader"].path.name, line=line, code=text, more=more)
     else:
-        step = ("no while or for loop in the fragment shader: then each pixel does far more work than the "
-                "homework needs (many texture() reads, or a long chain of pow() and normalize())")
-    fix = ("give every loop a fixed largest number of rounds, e.g. for (int i = 0; i < 16 && k > 0.0; ++i) "
-           f"{{ ... }}; the homework needs no loop at all: {decode}")
-    return Hint(TOO_SLOW, (f"your shader takes {speed.shown()} the answer's time: a loop that may never end on a GPU",
-                           step, fix))
+        step = Text(N_("no while or for loop in the fragment shader: then each pixel does far more work than the "
+                       "homework needs (many texture() reads, or a long chain of pow() and normalize())"))
+    fix = Text(N_("give every loop a fixed largest number of rounds, e.g. for (int i = 0; i < 16 && k > 0.0; ++i) "
+                  "{{ ... }}; the homework needs no loop at all: {decode}"), decode=decode)
+    return Hint(TOO_SLOW, (Text(N_("your shader takes {ratio} the answer's time: a loop that may never end on a GPU"),
+                                ratio=speed.shown()), step, fix))

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 from bumpkit.homework.diagnostics import StudentSource, code_only
 from bumpkit.homework.hints import Hint
 from bumpkit.homework.names import FRAGMENT_FILE, VERTEX_FILE
+from bumpkit.i18n import N_, Text
 from bumpkit.homework.program import OUTPUT
 from bumpkit.homework.starter import template_text
 
@@ -136,34 +137,42 @@ def _shipped_statement(file: str, name: str) -> str | None:
 def _fc_hint(fragment: ShaderText, output: Declared) -> Hint:
     where = f"{fragment.source.path.name}:{output.line}"
     statement = _shipped_statement(FRAGMENT_FILE, output.name)
-    look = ("the sphere shows colours that have nothing to do with the planet: the colour your fragment shader "
-            "works out never reaches the screen, so each pixel shows whatever the driver leaves there (on another "
-            "GPU another picture)")
-    step = (f"the output {output.name} ({where}: `out {output.type} {output.name};`) is declared but never "
-            f"assigned in main(): ggsample09 shows only what the fragment shader writes to {output.name}")
-    return Hint(FC_NOT_WRITTEN, (look, step, f"end main() by writing the colour to the output: {statement}"))
+    look = Text(N_("the sphere shows colours that have nothing to do with the planet: the colour your fragment shader "
+                   "works out never reaches the screen, so each pixel shows whatever the driver leaves there (on "
+                   "another GPU another picture)"))
+    step = Text(N_("the output {name} ({where}: `out {type} {name};`) is declared but never assigned in main(): "
+                   "ggsample09 shows only what the fragment shader writes to {name}"),
+                name=output.name, where=where, type=output.type)
+    fix = Text(N_("end main() by writing the colour to the output: {statement}"), statement=statement)
+    return Hint(FC_NOT_WRITTEN, (look, step, fix))
 
 
 def _input_hint(fragment: ShaderText, vertex: ShaderText, read: Declared, output: Declared | None) -> Hint:
     frag, vert = fragment.source.path.name, vertex.source.path.name
-    declared = f"`in {read.type} {read.name}`"
+    names = {"frag": frag, "vert": vert, "line": read.line, "type": read.type, "name": read.name}
     if output is None:
-        step = (f"{frag}:{read.line} reads {declared}, but {vert} declares no `out {read.type} {read.name}`: "
-                f"nothing is handed over to it (Mesa links such a pair without a word), so {read.name} is undefined")
+        step = Text(N_("{frag}:{line} reads `in {type} {name}`, but {vert} declares no `out {type} {name}`: nothing "
+                       "is handed over to it (Mesa links such a pair without a word), so {name} is undefined"), **names)
     else:
-        step = (f"{vert} declares `out {output.type} {output.name}` but never sets it: {frag}:{read.line} reads "
-                f"{declared}, which is then undefined")
+        step = Text(N_("{vert} declares `out {type} {name}` but never sets it: {frag}:{line} reads `in {type} "
+                       "{name}`, which is then undefined"), **names)
     shipped = _shipped_statement(VERTEX_FILE, read.name)
     passed_on = ", ".join(d.name for d in vertex.declared if d.qualifier == "out" and vertex.writes(d.name))
-    declare = f"declare `out {read.type} {read.name};` in {vert} and " if output is None else ""
-    if shipped is not None:
-        fix = f"{declare}set it in the main() of {vert}, as the shipped file does: {shipped}"
+    if shipped is not None and output is None:
+        fix = Text(N_("declare `out {type} {name};` in {vert} and set it in the main() of {vert}, as the shipped file "
+                      "does: {statement}"), statement=shipped, **names)
+    elif shipped is not None:
+        fix = Text(N_("set it in the main() of {vert}, as the shipped file does: {statement}"), statement=shipped, **names)
+    elif output is None:
+        fix = Text(N_("declare `out {type} {name};` in {vert} and set it in the main() of {vert} (`{name} = ...;`), "
+                      "or read one of the values it does hand over instead ({names})"),
+                   names=passed_on or Text(N_("none")), **names)
     else:
-        fix = (f"{declare}set it in the main() of {vert} (`{read.name} = ...;`), or read one of the values it "
-               f"does hand over instead ({passed_on or 'none'})")
-    look = ("the sphere is lit or coloured from a value the vertex shader never hands to the fragment shader: "
-            "it holds whatever the driver leaves there, so the picture is wrong here and may be wrong in another "
-            "way on another GPU")
+        fix = Text(N_("set it in the main() of {vert} (`{name} = ...;`), or read one of the values it does hand over "
+                      "instead ({names})"), names=passed_on or Text(N_("none")), **names)
+    look = Text(N_("the sphere is lit or coloured from a value the vertex shader never hands to the fragment shader: "
+                   "it holds whatever the driver leaves there, so the picture is wrong here and may be wrong in "
+                   "another way on another GPU"))
     return Hint(INPUT_NOT_WRITTEN, (look, step, fix))
 
 

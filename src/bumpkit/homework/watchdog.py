@@ -32,6 +32,7 @@ import sys
 from pathlib import Path
 
 from bumpkit.errors import BumpkitError, InputError
+from bumpkit.i18n import N_, tr
 
 DEFAULT_TIME_LIMIT = 5.0
 """Seconds a student's shaders may take to build or to draw one frame: a frame of the
@@ -65,9 +66,14 @@ def time_limit(given: float | None = None) -> float:
 class ShaderTimeLimitError(BumpkitError):
     """A student's shaders took longer than the time limit to build or draw a frame."""
 
+    MESSAGES = {"finish a frame": N_("your shader did not finish a frame in {seconds} s: look for a loop that never ends"),
+                "compile and link": N_("your shader did not compile and link in {seconds} s: look for a loop that "
+                                       "never ends")}
+    """The message of each step timed (whole sentences: the word order differs between languages)."""
+
     def __init__(self, seconds: float, step: str = "finish a frame"):
         self.seconds = seconds
-        super().__init__(f"your shader did not {step} in {seconds:g} s: look for a loop that never ends")
+        super().__init__(tr(self.MESSAGES[step], seconds=f"{seconds:g}"))
 
 
 class DrawingCrashError(BumpkitError):
@@ -75,15 +81,16 @@ class DrawingCrashError(BumpkitError):
 
     def __init__(self, how: str, during: str):
         self.how = how
-        super().__init__(f"the drawing process crashed ({how}) while {during}: the OpenGL driver failed on "
-                         "these shaders; simplify the last thing you changed")
+        super().__init__(tr("the drawing process crashed ({how}) while {during}: the OpenGL driver failed on these "
+                            "shaders; simplify the last thing you changed", how=how, during=tr(during)))
 
 
 class DrawingStuckError(BumpkitError):
     """bumpkit's own drawing took longer than :data:`SETUP_SECONDS`."""
 
     def __init__(self, seconds: float, during: str):
-        super().__init__(f"the drawing process did not finish {during} in {seconds:g} s: the OpenGL driver seems stuck")
+        super().__init__(tr("the drawing process did not finish {during} in {seconds} s: the OpenGL driver seems stuck",
+                            during=tr(during), seconds=f"{seconds:g}"))
 
 
 def _how_it_ended(returncode: int | None) -> str:
@@ -193,7 +200,7 @@ class DrawingProcess:
         if self._ready:
             return
         self._busy = True
-        kind, value = self._receive(self.setup_limit, "starting", DrawingStuckError(self.setup_limit, "starting"))
+        kind, value = self._receive(self.setup_limit, N_("starting"), DrawingStuckError(self.setup_limit, N_("starting")))
         if kind != "ready":  # no OpenGL there: the error says what to install
             self._kill()
             raise value
@@ -202,7 +209,7 @@ class DrawingProcess:
         if self._scene is not None and not self._scene_sent:
             self._scene_sent = True
             self.scene_facts = self._call(("scene", self._scene, self._size, self.answer), self.setup_limit,
-                                          "preparing the scene", None)
+                                          N_("preparing the scene"), None)
 
     def _call(self, request: tuple, limit: float, during: str, student_step: str | None):
         """Send one request, wait at most ``limit`` seconds for its reply, and return it."""
@@ -236,7 +243,7 @@ class DrawingProcess:
             self._ensure_ready()
             if not self._scene_sent:
                 self._scene_sent = True
-                self.scene_facts = self._call(("scene", scene, size, self.answer), self.setup_limit, "preparing the scene",
+                self.scene_facts = self._call(("scene", scene, size, self.answer), self.setup_limit, N_("preparing the scene"),
                                               None)
         except BaseException:
             self._scene_sent = False  # not set up there: the next request tries again
@@ -246,13 +253,13 @@ class DrawingProcess:
     def build(self, vert: Path, frag: Path) -> None:
         """Compile and link the student's files (StudentShaderError, InputError)."""
         self._need_scene()
-        self._call(("build", Path(vert), Path(frag)), self.time_limit, "compiling your shaders", "compile and link")
+        self._call(("build", Path(vert), Path(frag)), self.time_limit, N_("compiling your shaders"), "compile and link")
 
     def frame(self, phase: float, *, send: bool = True):
         """The student's frame at ggsample09's phase ``t``: (H, W, 4) uint8, row 0 = top.
         With ``send`` false it stays in the drawing process (for :meth:`save_frame`): None."""
         self._need_scene()
-        return self._call(("frame", float(phase), bool(send)), self.time_limit, "drawing your shaders", "finish a frame")
+        return self._call(("frame", float(phase), bool(send)), self.time_limit, N_("drawing your shaders"), "finish a frame")
 
     def save_frame(self, path: Path, *, protect=()) -> tuple[str | None, bool]:
         """Write the last frame to ``path`` (:func:`bumpkit.io.write_picture`, the format
@@ -276,7 +283,7 @@ class DrawingProcess:
         try:
             encoded = folder / f"frame{path.suffix}"
             try:
-                note, blank = self._call(("save", encoded, path), self.setup_limit, "writing the picture", None)
+                note, blank = self._call(("save", encoded, path), self.setup_limit, N_("writing the picture"), None)
             except OutputError as err:  # the private copy failed (a full disk): said of the picture
                 private = f"{encoded}: cannot write: "
                 if str(err).startswith(private):
@@ -294,7 +301,7 @@ class DrawingProcess:
         self._need_scene()
         frames = None if frames is None else list(frames)
         return self._call(("judge", frames, tuple(float(p) for p in phases), thresholds, heat_map_name), self.setup_limit,
-                          "drawing the answer and the usual mistakes", None)
+                          N_("drawing the answer and the usual mistakes"), None)
 
     def check(self, vert: Path, frag: Path, *, phases, thresholds, heat_map_name: str | None = None):
         """Build, draw every phase under the time limit, then judge: a CheckResult."""

@@ -1,0 +1,75 @@
+"""argparse in the current language: ``--lang`` and a help formatter that translates.
+
+A parser's help texts are made when the parser is built, before ``--lang`` is read; they
+are kept as English (:class:`~bumpkit.i18n.Text` where they have fields) and translated
+when the help is formatted, which happens after every option before ``--help`` has been
+parsed. argparse's own words (``usage:``, ``options``, ``show this help message and
+exit``) are msgids of bumpkit's catalogue too, looked up the same way.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from bumpkit.i18n import LANGUAGES, N_, LanguageError, Text, check_language, translate, use, wrap
+
+ARGPARSE_WORDS = (N_("usage: "), N_("options"), N_("positional arguments"), N_("show this help message and exit"),
+                  N_("examples:"))
+"""argparse's and bumpkit's words of every help page (argparse's own gettext domain has
+no Japanese)."""
+
+
+def _translated(text):
+    if text is None:
+        return None
+    try:
+        return text.shown() if isinstance(text, Text) else translate(text)
+    except LanguageError:  # a bad BUMPKIT_LANG: the command itself says so, in one line
+        return str(text)
+
+
+class TranslatedHelpFormatter(argparse.HelpFormatter):
+    """Help in the current language. A text with line breaks (the examples) keeps them;
+    one without is wrapped to the terminal, as argparse's default does."""
+
+    def _expand_help(self, action):
+        return super()._expand_help(_with_help(action, _translated(action.help)))
+
+    def _fill_text(self, text, width, indent):
+        if "\n" in text:
+            return "".join(indent + _translated(line) + "\n" for line in text.splitlines()).rstrip("\n")
+        return "\n".join(indent + line for line in wrap(_translated(text), width - len(indent)))
+
+    def _split_lines(self, text, width):
+        # argparse's textwrap counts characters and breaks only at spaces: Japanese has none
+        return wrap(text, width)
+
+    def start_section(self, heading):
+        super().start_section(_translated(heading) if heading else heading)
+
+    def add_usage(self, usage, actions, groups, prefix=None):
+        super().add_usage(usage, actions, groups, _translated("usage: ") if prefix is None else prefix)
+
+
+def _with_help(action, text):
+    copy = argparse.Namespace(**vars(action))
+    copy.help = text
+    return copy
+
+
+class LanguageAction(argparse.Action):
+    """``--lang ja|en``: speaks the language at once, so that a later ``--help`` is in it."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        try:
+            setattr(namespace, self.dest, use(check_language(values, option_string or "--lang")))
+        except LanguageError as err:
+            parser.error(str(err))
+
+
+def add_language_option(parser: argparse.ArgumentParser) -> None:
+    """``--lang`` on ``parser`` (its value: None when not given)."""
+    parser.add_argument("--lang", action=LanguageAction, default=None, metavar="|".join(LANGUAGES),
+                        help=N_("the language of messages and help (default $BUMPKIT_LANG, then lang in "
+                                "bumpkit-homework.toml, then the locale: LC_ALL, LC_MESSAGES, LANG; else en)"))
+

@@ -1,0 +1,222 @@
+"""Homework mode in Japanese (BUMPKIT_LANG=ja, --lang ja, lang in bumpkit-homework.toml):
+every mistake of the gallery at every hint level, the table, the help, the errors a
+student meets and the grading report, with no English sentence left."""
+
+from __future__ import annotations
+
+import csv
+import os
+import re
+import subprocess
+import sys
+
+import pytest
+
+from bumpkit import i18n
+from bumpkit.cli import main
+from bumpkit.i18n import cell_width
+
+from .conftest import ANSWER
+from .test_named_mistakes import CASES
+
+ENGLISH = re.compile(r"[A-Za-z]{2,}(?:[ ,']+[A-Za-z]{2,}){3,}")
+"""Four English words in a row: a sentence left untranslated (GLSL, file names, options and
+backquoted code have fewer, or are taken out first: :func:`english`)."""
+
+
+def english(text: str) -> list[str]:
+    """The English word runs of ``text``, backquoted code, the driver's quoted words and
+    the answer's GLSL statements left out."""
+    text = re.sub(r"`[^`]*`", " ", text)
+    text = re.sub(r"[\w.]+ = [^;]*;", " ", text)  # a GLSL statement of a fix
+    return ENGLISH.findall(text)
+
+
+@pytest.fixture
+def japanese(monkeypatch):
+    before = os.environ.get(i18n.ENV)
+    i18n.use("ja")
+    yield
+    i18n.use(None)
+    os.environ.pop(i18n.ENV, None)
+    if before is not None:
+        os.environ[i18n.ENV] = before
+
+
+def test_the_english_finder_finds_a_sentence():
+    assert english("ヒント: the planet looks smooth") == ["the planet looks smooth"]
+    assert english("ヒント 3（直し方）: 置き換えてください: vec3 nn = normalize(texture(normal, tc).xyz * 2.0 - 1.0);") == []
+
+
+@pytest.fixture
+def check(student_check):
+    return lambda frag_text, vert_text, normal_format="rgba8": student_check(frag_text, normal_format,
+                                                                              vert_text=vert_text)
+
+
+@pytest.mark.parametrize("case", CASES, ids=lambda c: f"{c.name}-{len(c.frag)}{len(c.vert)}")
+def test_every_mistake_of_the_gallery_is_told_in_japanese_at_every_level(check, case, japanese):
+    """What `BUMPKIT_LANG=ja bumpkit homework check --hint N` prints (CheckResult.report)."""
+    frag, vert = case.texts()
+    result = check(frag, vert, case.normal_format)
+    assert result.hint.mistake == case.name
+    for level in (1, 2, 3):
+        lines = result.report(level)
+        assert [line for line in lines if english(line)] == []
+        hints = [line for line in lines if line.startswith("ヒント")]
+        assert len(hints) == level and hints[-1].startswith(("ヒント:", "ヒント 2:", "ヒント 3（直し方）:")[level - 1])
+        assert any(line.startswith("不合格: ") for line in lines)
+    assert lines[-1] == result.report(3)[-1] and "--hint" in result.report(1)[-1]
+
+
+def test_every_hint_bumpkit_can_give_is_japanese_at_every_level(japanese):
+    """The guide's table of every hint (too slow, unwritten, unrecognised too), made from data."""
+    from bumpkit.docs_build.student import example_hints
+
+    hints = example_hints()
+    assert len(hints) >= 15
+    for label, hint in hints:
+        for line in hint.lines(3):
+            assert not english(line), (label, line)
+
+
+def test_the_phase_table_lines_up_in_terminal_columns(check, answer_frag, vert_file, japanese):
+    result = check(answer_frag, vert_file.read_text())
+    lines = result.table().split("\n")
+    assert lines[0].split() == ["位相", "t", "PSNR", "(dB)", "最大誤差", "不一致の画素", "結果"]
+    ends = []
+    for line in lines:  # where each right-aligned cell ends, in terminal columns
+        cells = [m.end() for m in re.finditer(r"\S+(?: \S+)*", line)][:4]
+        ends.append([cell_width(line[:end]) for end in cells])
+    assert all(row == ends[0] for row in ends), lines
+    assert all(line.endswith("OK") for line in lines[1:])
+
+
+def _run(capsys, *args):
+    code = main(list(args))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_the_help_is_japanese(capsys, monkeypatch):
+    monkeypatch.setenv(i18n.ENV, "ja")
+    try:
+        with pytest.raises(SystemExit):
+            main(["homework", "check", "--help"])
+        out = capsys.readouterr().out
+    finally:
+        i18n.use(None)
+    assert out.startswith("使い方: bumpkit homework check")
+    assert "\nオプション:\n" in out and "このヘルプを表示して終わります" in out
+    assert "不合格のときのヒントの詳しさ" in out
+    assert [line for line in out.splitlines() if english(line)] == []
+
+
+def test_lang_on_the_command_line_sets_the_help_and_a_bad_one_is_one_line(capsys, monkeypatch):
+    monkeypatch.delenv(i18n.ENV, raising=False)
+    try:
+        with pytest.raises(SystemExit):
+            main(["homework", "--lang", "ja", "grade", "--help"])
+        out = capsys.readouterr().out
+    finally:
+        i18n.use(None)
+        os.environ.pop(i18n.ENV, None)
+    assert "学生全員のフォルダを確かめ" not in out  # that is the summary in `homework --help`
+    assert "採点結果を書き出すフォルダ" in out and "--csv-labels" in out
+    with pytest.raises(SystemExit) as info:
+        main(["homework", "check", "--lang", "fr"])
+    assert info.value.code == 2
+    assert capsys.readouterr().err.splitlines()[-1].endswith("--lang 'fr': unknown language (choose en or ja)")
+
+
+def test_a_bad_bumpkit_lang_is_one_line(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv(i18n.ENV, "fr")
+    code, out, err = _run(capsys, "homework", "init", "hw")
+    assert code == 1 and err == "bumpkit: BUMPKIT_LANG='fr': unknown language (choose en or ja)\n"
+    assert not (tmp_path / "hw").exists()
+
+
+def _cli(args, cwd, **env):
+    """``bumpkit ARGS`` in a child process (its own OpenGL context and drawing process)."""
+    environ = {**os.environ, **env}
+    return subprocess.run([sys.executable, "-m", "bumpkit", *args], cwd=cwd, env=environ,
+                          capture_output=True, text=True, timeout=300)
+
+
+@pytest.mark.gl
+def test_check_of_the_shipped_shader_end_to_end(starter_dir, tmp_path):
+    """`BUMPKIT_LANG=ja bumpkit homework check --hint 3` as a student runs it."""
+    import shutil
+
+    folder = tmp_path / "hw"
+    shutil.copytree(starter_dir, folder)
+    done = _cli(["homework", "check", "--hint", "3"], folder, BUMPKIT_LANG="ja")
+    assert done.returncode == 1, done.stderr
+    lines = done.stdout.splitlines()
+    assert lines[0].split()[:2] == ["位相", "t"]
+    assert "不合格: 答えと違う画像になっています" in done.stdout and "ヒント 3（直し方）: " in done.stdout
+    assert lines[-1].startswith("ヒートマップ: ggsample09-diff.png（")
+    assert [line for line in lines + done.stderr.splitlines() if english(line)] == []
+
+
+def test_the_errors_a_student_meets_say_what_to_do(tmp_path, capsys, monkeypatch, japanese):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = _run(capsys, "homework", "check")
+    assert code == 1
+    assert err.startswith("bumpkit: ggsample09.vert: シェーダのファイルがありません（`bumpkit homework init DIR` で")
+    monkeypatch.setenv("BUMPKIT_GL_BACKEND", "no-such-backend")
+    (tmp_path / "ggsample09.vert").write_text("x")
+    (tmp_path / "ggsample09.frag").write_text("x")
+    code, out, err = _run(capsys, "homework", "run")
+    assert code == 3
+    notes, last = err.splitlines()[:-1], err.splitlines()[-1]
+    assert notes == ["注意: ここに ./color.tga がないので、組み込みの惑星のカラーマップを使います",
+                     "注意: ここに ./height.tga がないので、組み込みの惑星の高さマップを使います"]
+    assert last.startswith("bumpkit: シェーダを描くための OpenGL 4.1 が使えません。bumpkit が試した結果: BUMPKIT_GL_BACKEND=")
+    assert "（対処: " in last
+
+
+@pytest.mark.gl
+def test_a_class_graded_in_japanese_by_the_teachers_file(tmp_path, starter_dir, monkeypatch):
+    """lang = "ja" in the submissions folder's bumpkit-homework.toml: the HTML in Japanese,
+    the CSV's keys and results in English, and with --csv-labels a Japanese second row."""
+    import shutil
+
+    monkeypatch.delenv(i18n.ENV, raising=False)
+    submissions = tmp_path / "submissions"
+    shutil.copytree(starter_dir, submissions / "alice")
+    shutil.copy(ANSWER, submissions / "alice" / "ggsample09.frag")
+    (submissions / "bob").mkdir()
+    (submissions / "bumpkit-homework.toml").write_text('lang = "ja"\n')
+    done = _cli(["homework", "grade", str(submissions), "-o", str(tmp_path / "out"), "--csv-labels"], tmp_path,
+                LANG="en_US.UTF-8")
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith("採点しました: 学生 2 人: 合格 1 人、ファイルがない 1 人（制限時間は 1 フレーム")
+    page = (tmp_path / "out" / "grades.html").read_text(encoding="utf-8")
+    assert '<html lang="ja">' in page and "<h1>ggsample09 の採点結果</h1>" in page
+    assert "<th>学生</th><th>結果</th>" in page and "<td>合格</td>" in page
+    text = re.sub(r"<[^>]+>", " ", page.split("<body>")[1])
+    assert [line for line in text.splitlines() if english(line)] == []
+    with open(tmp_path / "out" / "grades.csv", encoding="utf-8", newline="") as f:
+        rows = list(csv.reader(f))
+    assert rows[0][:3] == ["student", "result", "compiled"] and rows[1][:3] == ["学生", "結果", "コンパイル"]
+    by_name = {row[0]: dict(zip(rows[0], row)) for row in rows[2:]}
+    assert by_name["alice"]["result"] == "pass" and by_name["bob"]["result"] == "missing files"
+    assert by_name["bob"]["hint"].endswith("に ggsample09.vert も ggsample09.frag もありません")
+
+
+def test_a_compile_error_keeps_the_drivers_words_introduced_in_japanese(ctx, tmp_path, vert_file, answer_frag,
+                                                                         japanese):
+    from bumpkit.homework import StudentShaderError, build_student_program
+
+    frag = tmp_path / "ggsample09.frag"
+    frag.write_text(answer_frag.replace("vec3 nl = normalize(l);", "vec3 nl = normalise(l);"))
+    with pytest.raises(StudentShaderError) as info:
+        build_student_program(ctx, vert_file, frag)
+    lines = info.value.report().splitlines()
+    assert lines[0] == "OpenGL のドライバのメッセージ（書かれたとおりに表示します）:"
+    assert re.match(r"ggsample09\.frag:\d+:\d+: エラー: .*normalise", lines[1])  # Mesa's English, as it is
+    assert lines[-1] == "ggsample09.frag をコンパイルできません（エラー 1 件）"
+    i18n.use("en")
+    assert info.value.report().splitlines()[0].startswith("ggsample09.frag:")  # English: no introduction
