@@ -67,9 +67,12 @@ def test_the_compiled_catalogue_is_shipped_in_the_wheel():
 
 
 def test_the_catalogue_exports_as_json_for_the_web_page(japanese):
+    """From the shipped .mo (no Babel needed at run time): every translation of the .po."""
+    from bumpkit.i18n import messages
+
     data = json.loads(catalogues.as_json("ja"))
-    assert data["hint 2"] == "ヒント 2"
-    assert len(data) == sum(1 for m in japanese if m.id)
+    assert data == {m.id: m.string for m in japanese if m.id} == messages("ja")
+    assert data["hint 2"] == "ヒント 2" and messages("en") == {}
 
 
 def test_the_command_says_its_usage_in_one_line(capsys):

@@ -100,6 +100,14 @@ def catalogue(language: str):
     return _catalogues[language]
 
 
+def messages(language: str) -> dict[str, str]:
+    """Every message of ``language``'s compiled catalogue, ``{msgid: translation}`` (empty
+    for English): the catalogue as data, for a page that translates in the browser."""
+    if language == DEFAULT:
+        return {}
+    return {k: v for k, v in catalogue(check_language(language))._catalog.items() if k}
+
+
 def translate(msgid: str, language: str | None = None) -> str:
     """The message ``msgid`` in ``language`` (the current one when None), unfilled."""
     language = current() if language is None else language

@@ -135,9 +135,11 @@ def catalog_problems(template, catalog, name: str = "catalogue") -> list[str]:
 
 
 def as_json(language: str) -> str:
-    """The catalogue of ``language`` as JSON ``{msgid: translation}`` (what the web page loads)."""
-    return json.dumps({m.id: m.string for m in read_po(language) if m.id and m.string and not m.fuzzy},
-                      ensure_ascii=False, indent=1, sort_keys=True)
+    """The catalogue of ``language`` as JSON ``{msgid: translation}`` (what the web page
+    loads): read from the compiled ``.mo``, as :func:`bumpkit.i18n.messages` does at run time."""
+    from bumpkit.i18n import messages
+
+    return json.dumps(messages(language), ensure_ascii=False, indent=1, sort_keys=True)
 
 
 def main(argv: list[str] | None = None) -> int:
