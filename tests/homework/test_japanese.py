@@ -220,3 +220,29 @@ def test_a_compile_error_keeps_the_drivers_words_introduced_in_japanese(ctx, tmp
     assert lines[-1] == "ggsample09.frag をコンパイルできません（エラー 1 件）"
     i18n.use("en")
     assert info.value.report().splitlines()[0].startswith("ggsample09.frag:")  # English: no introduction
+
+
+def test_the_teachers_file_sets_the_language_and_a_bad_one_is_one_line(tmp_path):
+    from bumpkit.errors import InputError
+    from bumpkit.homework.names import SETTINGS_FILE
+    from bumpkit.homework.settings import read_settings
+
+    assert read_settings(tmp_path).lang is None
+    (tmp_path / SETTINGS_FILE).write_text('lang = "ja"\nmax_hint = 2\n')
+    assert (read_settings(tmp_path).lang, read_settings(tmp_path).max_hint) == ("ja", 2)
+    (tmp_path / SETTINGS_FILE).write_text('lang = "fr"\n')
+    with pytest.raises(InputError) as info:
+        read_settings(tmp_path)
+    assert str(info.value) == f"{tmp_path / SETTINGS_FILE}: lang = 'fr': unknown language (choose en or ja)"
+
+
+def test_a_teachers_mistake_in_the_file_is_told_in_japanese(tmp_path, japanese):
+    from bumpkit.errors import InputError
+    from bumpkit.homework.names import SETTINGS_FILE
+    from bumpkit.homework.settings import read_settings
+
+    (tmp_path / SETTINGS_FILE).write_text("hints = 1\n")
+    with pytest.raises(InputError) as info:
+        read_settings(tmp_path)
+    assert str(info.value) == (f"{tmp_path / SETTINGS_FILE}: hints という設定はありません（使える設定: max_hint: "
+                               "homework check が表示するヒントの最高レベルです（1、2、3 のどれか）; lang: 宿題モードのメッセージの言語です（en か ja））")

@@ -70,12 +70,14 @@ def student_folders(submissions: Path, *, skip: tuple[Path, ...] = ()) -> list[P
     the grader's own output folder, left out). Raises InputError when there are none."""
     submissions = Path(submissions)
     if not submissions.is_dir():
-        raise InputError(f"{submissions}: {'is a file, not' if submissions.exists() else 'no such'} folder of submissions")
+        raise InputError(tr("{path}: is a file, not a folder of submissions", path=submissions) if submissions.exists()
+                         else tr("{path}: no such folder of submissions", path=submissions))
     skipped = {p.resolve() for p in skip}
     folders = sorted((p for p in submissions.iterdir() if p.is_dir() and not p.name.startswith(".")
                       and p.resolve() not in skipped), key=lambda p: p.name)
     if not folders:
-        raise InputError(f"{submissions}: no student folders (one folder per student, each with {VERTEX_FILE} and {FRAGMENT_FILE})")
+        raise InputError(tr("{path}: no student folders (one folder per student, each with {vert} and {frag})",
+                            path=submissions, vert=VERTEX_FILE, frag=FRAGMENT_FILE))
     return folders
 
 

@@ -21,11 +21,11 @@ from pathlib import Path
 
 from bumpkit.errors import InputError
 from bumpkit.homework.names import HINT_LEVELS, SETTINGS_FILE
-from bumpkit.i18n import LanguageError, check_language, tr
+from bumpkit.i18n import N_, LanguageError, check_language, tr
 from bumpkit.io._text import cannot_read
 
-_KEYS = {"max_hint": "the highest hint level homework check shows (1, 2 or 3)",
-         "lang": "the language of homework mode's messages (en or ja)"}
+_KEYS = {"max_hint": N_("the highest hint level homework check shows (1, 2 or 3)"),
+         "lang": N_("the language of homework mode's messages (en or ja)")}
 
 
 @dataclass(frozen=True)
@@ -51,20 +51,21 @@ def read_settings(folder: Path) -> TeacherSettings:
     except OSError as exc:
         raise cannot_read(path, exc) from exc
     except UnicodeDecodeError as exc:
-        raise InputError(f"{path}: cannot read: {exc}") from exc
+        raise InputError(tr("{path}: cannot read: {error}", path=path, error=exc)) from exc
     except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"{path}: not valid TOML: {exc}") from exc
+        raise InputError(tr("{path}: not valid TOML: {error}", path=path, error=exc)) from exc
     unknown = sorted(set(data) - set(_KEYS))
     if unknown:
-        known = "; ".join(f"{k}: {v}" for k, v in _KEYS.items())
-        raise InputError(f"{path}: unknown setting {', '.join(unknown)} (known: {known})")
+        known = "; ".join(f"{k}: {tr(v)}" for k, v in _KEYS.items())
+        raise InputError(tr("{path}: unknown setting {names} (known: {known})", path=path, names=", ".join(unknown),
+                            known=known))
     max_hint = data.get("max_hint", max(HINT_LEVELS))
     if isinstance(max_hint, bool) or not isinstance(max_hint, int) or max_hint not in HINT_LEVELS:
-        raise InputError(f"{path}: max_hint = {max_hint!r}: must be 1, 2 or 3")
+        raise InputError(tr("{path}: max_hint = {value}: must be 1, 2 or 3", path=path, value=repr(max_hint)))
     lang = data.get("lang")
     if lang is not None:
         try:
-            lang = check_language(lang, "lang =")
+            lang = check_language(lang, "lang = ")
         except LanguageError as err:
             raise InputError(f"{path}: {err}") from None
     return TeacherSettings(max_hint=max_hint, source=path, lang=lang)

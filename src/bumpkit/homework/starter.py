@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from bumpkit.errors import OutputError
+from bumpkit.i18n import tr
 from bumpkit.homework.maps import DEFAULT_COLOR, DEFAULT_HEIGHT
 from bumpkit.homework.program import FRAGMENT_FILE, VERTEX_FILE
 
@@ -55,12 +56,13 @@ def init_folder(folder: Path, *, force: bool = False) -> list[Path]:
 
     folder = Path(folder)
     if folder.exists() and not folder.is_dir():
-        raise OutputError(f"{folder}: is a file, not a folder")
+        raise OutputError(tr("{path}: is a file, not a folder", path=folder))
     refuse_existing([folder / name for name in STARTER_FILES], force=force)
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise OutputError(f"{folder}: cannot make the folder: {(exc.strerror or str(exc)).lower()}") from exc
+        raise OutputError(tr("{path}: cannot make the folder: {reason}", path=folder,
+                             reason=(exc.strerror or str(exc)).lower())) from exc
     written = []
     for name in (VERTEX_FILE, FRAGMENT_FILE):
         target = folder / name

@@ -59,7 +59,8 @@ def time_limit(given: float | None = None) -> float:
     except ValueError:
         value = math.nan
     if not (math.isfinite(value) and value > 0):
-        raise InputError(f"{TIME_LIMIT_ENV}={text!r}: must be a number of seconds greater than 0")
+        raise InputError(tr("{variable}={value}: must be a number of seconds greater than 0", variable=TIME_LIMIT_ENV,
+                            value=repr(text)))
     return value
 
 
@@ -117,7 +118,7 @@ class DrawingProcess:
     def __init__(self, *, time_limit: float = DEFAULT_TIME_LIMIT, setup_limit: float = SETUP_SECONDS,
                  answer: bool = True):
         if not (math.isfinite(time_limit) and time_limit > 0):
-            raise InputError(f"time limit {time_limit:g} s: must be greater than 0")
+            raise InputError(tr("time limit {seconds} s: must be greater than 0", seconds=f"{time_limit:g}"))
         self.time_limit = float(time_limit)
         self.setup_limit = float(setup_limit)
         self.answer = bool(answer)  # False: the scene request draws no answer (nothing will be compared)

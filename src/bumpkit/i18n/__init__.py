@@ -44,7 +44,7 @@ def check_language(value: str, where: str = "--lang") -> str:
     """``value`` as a language of :data:`LANGUAGES`; LanguageError names the choices."""
     text = str(value).strip().lower()
     if text not in LANGUAGES:
-        gap = "" if where.endswith("=") else " "
+        gap = "" if where.endswith(("=", " ")) else " "  # BUMPKIT_LANG='fr', lang = 'fr', --lang 'fr'
         raise LanguageError(f"{where}{gap}{value!r}: unknown language (choose {' or '.join(LANGUAGES)})")
     return text
 
@@ -193,7 +193,7 @@ def choose(asked: str | None = None, setting: str | None = None, environ=None) -
         return check_language(asked)
     if environ.get(ENV, "").strip() or setting is None:
         return from_environment(environ)
-    return check_language(setting, "lang =")
+    return check_language(setting, "lang = ")
 
 
 _NO_LINE_START = set("、。，．）」』】〕：；！？ー")
