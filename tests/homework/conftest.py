@@ -114,3 +114,12 @@ ENDLESS_LOOP = FLAT + """
 CRASH_MARKER = "bumpkit-test: crash the drawing process here"
 """With BUMPKIT_TEST_CRASH_MARKER set to this, a fragment shader holding it crashes the
 drawing process (SIGSEGV) as a driver would."""
+
+
+@pytest.fixture(autouse=True)
+def _no_language_left_behind():
+    """A test that chose a language (``--lang`` in this process) leaves none to the next."""
+    from bumpkit import i18n
+
+    with i18n.speaking(None):
+        yield

@@ -108,3 +108,13 @@ def test_wrap_breaks_japanese_between_characters_but_not_before_punctuation():
         assert not any(line[0] in "、。" for line in lines)
     english_text = "the relief on the land is lit from the wrong side from north to south"
     assert wrap(english_text, 20) == textwrap.wrap(english_text, 20)
+
+
+def test_speaking_puts_the_language_back():
+    i18n.use("en")
+    os.environ.pop(i18n.ENV)
+    with i18n.speaking("ja") as language:
+        assert language == "ja" and tr("hint 2") == "ヒント 2" and os.environ[i18n.ENV] == "ja"
+    assert tr("hint 2") == "hint 2" and i18n.ENV not in os.environ
+    with i18n.speaking(None) as language:
+        assert language == "en"

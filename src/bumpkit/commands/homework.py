@@ -186,16 +186,17 @@ def _speaking(run):
 
             setting = read_settings(folder).lang
         try:
-            i18n.use(i18n.choose(args.lang, setting))
+            language = i18n.choose(args.lang, setting)
         except i18n.LanguageError as err:
             raise InputError(str(err)) from None
-        try:
-            return run(args)
-        except GLUnavailableError as err:
-            raise GLUnavailableError(tr(
-                "no OpenGL 4.1 to draw your shaders with: {reason} (what to do: install the packages named there, or "
-                "run on a machine with a GPU driver or Mesa; `bumpkit info` shows what was tried)",
-                reason=" ".join(str(err).split()))) from err
+        with i18n.speaking(language):  # messages are made in it; the language goes with the command
+            try:
+                return run(args)
+            except GLUnavailableError as err:
+                raise GLUnavailableError(tr(
+                    "no OpenGL 4.1 to draw your shaders with: {reason} (what to do: install the packages named there, "
+                    "or run on a machine with a GPU driver or Mesa; `bumpkit info` shows what was tried)",
+                    reason=" ".join(str(err).split()))) from err
 
     speaking.__name__ = speaking.__qualname__ = run.__name__
     return speaking

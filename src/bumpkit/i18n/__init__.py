@@ -83,6 +83,26 @@ def use(language: str | None) -> str:
     return _chosen
 
 
+class speaking:
+    """``with speaking(language):`` :func:`use` it inside, and put back the language and
+    ``BUMPKIT_LANG`` that were before (a command run in-process leaves no language behind)."""
+
+    def __init__(self, language: str | None):
+        self.language = language
+
+    def __enter__(self) -> str:
+        self._before = (_chosen, os.environ.get(ENV))
+        return use(self.language) if self.language is not None else current()
+
+    def __exit__(self, *exc) -> None:
+        global _chosen
+        _chosen, env = self._before
+        if env is None:
+            os.environ.pop(ENV, None)
+        else:
+            os.environ[ENV] = env
+
+
 def current() -> str:
     """The language in use."""
     return _chosen if _chosen is not None else from_environment()
