@@ -246,3 +246,23 @@ def test_a_teachers_mistake_in_the_file_is_told_in_japanese(tmp_path, japanese):
         read_settings(tmp_path)
     assert str(info.value) == (f"{tmp_path / SETTINGS_FILE}: hints という設定はありません（使える設定: max_hint: "
                                "homework check が表示するヒントの最高レベルです（1、2、3 のどれか）; lang: 宿題モードのメッセージの言語です（en か ja））")
+
+
+def test_a_usage_error_is_japanese_and_english_stays_argparses(capsys, monkeypatch):
+    def usage_error(*args):
+        with pytest.raises(SystemExit) as info:
+            main(list(args))
+        assert info.value.code == 2
+        return capsys.readouterr().err.splitlines()
+
+    english_lines = usage_error("homework", "check", "--hint", "5")
+    assert english_lines[-1] == "bumpkit homework check: error: argument --hint: invalid choice: 5 (choose from 1, 2, 3)"
+    monkeypatch.setenv(i18n.ENV, "ja")
+    lines = usage_error("homework", "check", "--hint", "5")
+    assert lines[-1] == "bumpkit homework check: エラー: 引数 --hint: 5 は選べる値（1, 2, 3）のどれでもありません"
+    assert lines[0].startswith("使い方: bumpkit homework check [-h]")
+    # the next usage lines start under the first option, in terminal columns
+    assert cell_width(lines[0][:lines[0].index("[")]) == len(lines[1]) - len(lines[1].lstrip())
+    assert usage_error("homework", "grade")[-1] == "bumpkit homework grade: エラー: 次の引数が必要です: SUBMISSIONS"
+    assert usage_error("homework", "run", "--time", "1", "--seconds", "2")[-1].endswith(
+        "引数 --seconds: --time と一緒には指定できません")

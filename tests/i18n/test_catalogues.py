@@ -12,7 +12,7 @@ import pytest
 
 from bumpkit.i18n import catalogues
 
-babel = pytest.importorskip("babel")  # a dev dependency: the catalogues are kept with it
+import babel  # noqa: F401,E402 - a dev dependency (pyproject): the catalogues are kept with it
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -37,7 +37,7 @@ def register(sub) -> None:
     from bumpkit.homework.names import DEFAULT_COLOR, DEFAULT_HEIGHT, FRAGMENT_FILE, HINT_LEVELS, SETTINGS_FILE, VERTEX_FILE
     from bumpkit.homework.watchdog import DEFAULT_TIME_LIMIT, TIME_LIMIT_ENV
     from bumpkit.i18n import N_, Text
-    from bumpkit.i18n.help import TranslatedHelpFormatter, add_language_option
+    from bumpkit.i18n.help import TranslatedHelpFormatter, add_language_option, translating_errors
     from bumpkit.validation import DEFAULT_NZ, NORMAL_FORMATS
 
     # the help is English Text here, translated when printed (after --lang is read)
@@ -47,7 +47,8 @@ def register(sub) -> None:
                        description=N_("Homework mode: run your own ggsample09.vert / ggsample09.frag unchanged, "
                                       "with the original program's scene, textures and frame, and check the result."))
     add_language_option(p)
-    actions = p.add_subparsers(dest="homework_command", metavar="ACTION")
+    # the actions' usage errors (a bad --hint) in the chosen language, as their help
+    actions = p.add_subparsers(dest="homework_command", metavar="ACTION", parser_class=translating_errors(type(p)))
     actions.required = True
 
     def action(name: str, **kwargs) -> argparse.ArgumentParser:

@@ -83,6 +83,9 @@ def update() -> None:
     template = extract()
     for language in TRANSLATED:
         catalog = read_po(language)
+        # the header's date stays the one written: each update would otherwise change it
+        # (a conflict whenever two branches bring messages)
+        template.creation_date = catalog.creation_date
         catalog.update(template, update_header_comment=False)
         write_po(catalog, language)
 

@@ -10,8 +10,9 @@ exit``) are msgids of bumpkit's catalogue too, looked up the same way.
 from __future__ import annotations
 
 import argparse
+import sys
 
-from bumpkit.i18n import LANGUAGES, N_, LanguageError, Text, check_language, translate, use, wrap
+from bumpkit.i18n import LANGUAGES, N_, LanguageError, Text, cell_width, check_language, translate, use, wrap
 
 ARGPARSE_WORDS = (N_("usage: "), N_("options"), N_("positional arguments"), N_("show this help message and exit"),
                   N_("examples:"))
@@ -50,6 +51,12 @@ class TranslatedHelpFormatter(argparse.HelpFormatter):
     def add_usage(self, usage, actions, groups, prefix=None):
         super().add_usage(usage, actions, groups, _translated("usage: ") if prefix is None else prefix)
 
+    def _format_usage(self, usage, actions, groups, prefix):
+        text = super()._format_usage(usage, actions, groups, prefix)
+        # argparse indents the usage's next lines by len(prefix): 使い方 takes two columns a character
+        extra = cell_width(prefix or "") - len(prefix or "")
+        return text.replace("\n ", "\n " + " " * extra) if extra > 0 else text
+
 
 def _with_help(action, text):
     copy = argparse.Namespace(**vars(action))
@@ -73,3 +80,48 @@ def add_language_option(parser: argparse.ArgumentParser) -> None:
                         help=N_("the language of messages and help (default $BUMPKIT_LANG, then lang in "
                                 "bumpkit-homework.toml, then the locale: LC_ALL, LC_MESSAGES, LANG; else en)"))
 
+
+
+_ERRORS = (
+    (r"argument (?P<argument>\S+): invalid choice: (?P<value>.+) \(choose from (?P<choices>.+)\)",
+     N_("argument {argument}: {value} is not one of the choices ({choices})")),
+    (r"argument (?P<argument>\S+): invalid (?P<type>\w+) value: (?P<value>.+)",
+     N_("argument {argument}: {value} is not a valid {type} value")),
+    (r"argument (?P<argument>\S+): expected one argument", N_("argument {argument}: give it a value")),
+    (r"argument (?P<argument>\S+): not allowed with argument (?P<other>\S+)",
+     N_("argument {argument}: cannot be given together with {other}")),
+    (r"the following arguments are required: (?P<arguments>.+)", N_("these arguments are needed: {arguments}")),
+)
+"""argparse's usual errors (3.11's wording), as templates of bumpkit's catalogue."""
+
+
+def translated_error(message: str) -> str:
+    """An argparse error in the current language (one it does not know: as it is). The
+    option names, values and a type's own message stay as they are."""
+    import re
+
+    from bumpkit.i18n import DEFAULT, current
+
+    if current() == DEFAULT:
+        return message  # argparse's own English, unchanged
+    for pattern, msgid in _ERRORS:
+        m = re.fullmatch(pattern, message, re.DOTALL)
+        if m:
+            from bumpkit.i18n import tr
+
+            return tr(msgid, **m.groupdict())
+    return message
+
+
+def translating_errors(parser_class: type) -> type:
+    """``parser_class`` whose usage errors are in the current language (a subclass)."""
+
+    class TranslatingParser(parser_class):
+        def error(self, message):
+            from bumpkit.i18n import tr
+
+            self.print_usage(sys.stderr)
+            self.exit(2, tr("{prog}: error: {message}", prog=self.prog, message=translated_error(message)) + "\n")
+
+    TranslatingParser.__name__ = TranslatingParser.__qualname__ = f"Translating{parser_class.__name__}"
+    return TranslatingParser
