@@ -13,8 +13,8 @@ SOURCE = Path(__file__).resolve().parents[1] / "src" / "bumpkit"
 
 LAYERS = (
     # shared facts and plumbing: errors, limits, checks, files and numpy-only maps
-    {"__init__", "errors", "budget", "interrupts", "cache", "validation", "numba_cache", "io", "maps", "text_drawing",
-     "animation", "compose"},
+    {"__init__", "errors", "budget", "interrupts", "cache", "validation", "numba_cache", "io", "maps", "map_kinds",
+     "text_drawing", "animation", "compose"},
     {"assets", "mesh", "gl"},
     {"techniques"},
     {"render"},                       # draws, and only draws

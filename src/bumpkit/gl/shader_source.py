@@ -28,6 +28,7 @@ from bumpkit.gl.branches import Branches
 _INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"\s*$')
 _VERSION = re.compile(r"^\s*#\s*version\b")
 _CHUNKS = re.compile(r"^\s*#\s*pragma\s+bumpkit\s+chunks\s*$")
+_SAMPLERS = re.compile(r"^\s*#\s*pragma\s+bumpkit\s+samplers\s*$")
 _DEFINE_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 LINES_PER_FILE = 100000
 
@@ -99,7 +100,8 @@ def assemble(
     numbering of the lines after it stays), as does an include in a branch that
     ``defines`` switch off (:class:`~bumpkit.gl.branches.Branches`). A line ``#pragma bumpkit chunks`` is
     replaced by an include of each of ``chunks``, in order: that is how a technique's
-    recipe (an ordered list of chunk files) enters a program.
+    recipe (an ordered list of chunk files) enters a program. A line ``#pragma bumpkit
+    samplers`` is replaced by :func:`sampler_declarations` (``common/samplers.glsl``'s).
 
     Where the injector cannot tell whether an include's branch is compiled (its condition
     names a macro some file defines or undefines), the file is pasted there and again at
@@ -156,6 +158,11 @@ def assemble(
                     include(chunk, branches.compiled(), lineno, number)
                 lines.append(f"#line {number * LINES_PER_FILE + lineno + 1}")
                 continue
+            if _SAMPLERS.match(line):
+                for declaration in sampler_declarations().splitlines():  # each at the pragma's line
+                    lines.extend([f"#line {number * LINES_PER_FILE + lineno}", declaration])
+                lines.append(f"#line {number * LINES_PER_FILE + lineno + 1}")
+                continue
             match = _INCLUDE.match(line)
             if match:
                 include(_resolve(fname, match.group(1)), branches.compiled(), lineno, number)
@@ -172,6 +179,16 @@ def assemble(
     emit_file(name, True)
     out.text = "\n".join(lines) + "\n"
     return out
+
+
+def sampler_declarations() -> str:
+    """One ``uniform <glsl> <sampler>;  // unit N: <description>`` line per material and
+    derived map kind (:data:`bumpkit.map_kinds.MAP_KINDS`), in unit order: what the
+    programs bind (the environment's are declared in ``common/environment.glsl``)."""
+    from bumpkit.map_kinds import MAP_KINDS
+
+    kinds = sorted((k for k in MAP_KINDS.values() if k.owner != "environment"), key=lambda k: k.unit)
+    return "".join(f"uniform {k.glsl} {k.sampler};  // unit {k.unit}: {k.description}\n" for k in kinds)
 
 
 @lru_cache(maxsize=512)

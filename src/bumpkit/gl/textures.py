@@ -14,26 +14,14 @@ import numpy as np
 
 from bumpkit.budget import row_blocks
 from bumpkit.maps import encode_unorm8
+from bumpkit.map_kinds import MAP_KINDS
 
-SAMPLER_UNITS = {
-    "color": 0,
-    "normal": 1,
-    "specular_map": 2,
-    "gloss_map": 3,
-    "decal_map": 4,
-    "height_map": 5,
-    "offset_map": 6,
-    "normalize_cube": 7,
-    "metallic_roughness_map": 8,
-    "environment_specular": 9,
-    "brdf_lut": 10,
-    "occlusion_map": 11,
-    "emissive_map": 12,
-}
-"""Every sampler of every shader and its unit (``shaders/common/samplers.glsl`` and, for the
-environment's, ``shaders/common/environment.glsl``): ggsample09's units 0 and 1 first."""
+SAMPLER_UNITS = {kind.sampler: kind.unit for kind in sorted(MAP_KINDS.values(), key=lambda kind: kind.unit)}
+"""Every sampler of every shader and its unit, from the map kinds (:data:`bumpkit.map_kinds.MAP_KINDS`;
+declared in ``shaders/common/samplers.glsl`` and, for the environment's,
+``shaders/common/environment.glsl``): ggsample09's units 0 and 1 first."""
 
-ENVIRONMENT_SAMPLERS = frozenset({"environment_specular", "brdf_lut"})
+ENVIRONMENT_SAMPLERS = frozenset(kind.sampler for kind in MAP_KINDS.values() if kind.owner == "environment")
 """The samplers the scene's environment fills (the renderer's, not a material's)."""
 
 _FLOAT_DTYPES = {"rgba16f": "f2", "rgba32f": "f4"}

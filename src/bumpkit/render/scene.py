@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
@@ -63,11 +64,25 @@ class SurfaceMaps:
     color_wrap: str = "clamp"           # s: clamp | repeat | mirror (ggsample09 clamps; tiling materials repeat)
     color_wrap_t: str | None = None     # t, when it differs from s (glTF samplers)
     color_filter: str = "linear"        # linear | nearest (magnification and minification)
+    # maps of kinds without a field of their own (bumpkit.map_kinds.MAP_KINDS: a kind added
+    # there needs no field here), by kind name
+    extra: dict = field(default_factory=dict)
+
+    def array(self, kind: str) -> np.ndarray | None:
+        """The map of material kind ``kind`` (its field, else :attr:`extra`), or None."""
+        return getattr(self, kind) if kind in _surface_fields() else self.extra.get(kind)
 
     @property
     def no_heights(self) -> bool:
         """True for a map set without heights of its own (:data:`NO_HEIGHTS`)."""
         return self.height is NO_HEIGHTS
+
+
+@lru_cache(maxsize=1)
+def _surface_fields() -> frozenset[str]:
+    from dataclasses import fields
+
+    return frozenset(f.name for f in fields(SurfaceMaps))
 
 
 @dataclass(frozen=True)

@@ -10,9 +10,11 @@ the float path: RGB decoded here by :func:`~bumpkit.maps.color_space.srgb_decode
 GPU decode's oracle, into half floats (8 bits would lose the darks). Without ``linear``
 (the lecture's core) a colour map is read as stored.
 
-Missing optional maps get neutral stand-ins, so every technique runs on every map set:
-specular white (K_spec unchanged), gloss 0.5, decal fully transparent, metallic-roughness
-white (the factors unchanged). A material without
+Each texture is made as its map kind's record says (:data:`bumpkit.map_kinds.MAP_KINDS`:
+format, mipmaps, colour space, wrap), or by the builder the record names (``_build_<name>``:
+the colour map with its wrap, filter and coverage mips, the normal map, the height field,
+Blinn's offsets, the normalisation cube). Missing optional maps get their kind's neutral
+stand-in, so every technique runs on every map set. A material without
 a normal map gets one made from its heights: +Y up for every technique, the original
 program's own (y-down) map for the ggsample09 family (the ``material_normal_map`` build
 option, :func:`bumpkit.maps.material_normal_map`).
@@ -32,6 +34,7 @@ from bumpkit.gl.textures import (
     texture_bytes,
 )
 from bumpkit.maps import material_normal_map
+from bumpkit.map_kinds import MAP_KINDS, PACKED, kind_of_sampler
 from bumpkit.mesh.model import unit_floats
 
 
@@ -72,8 +75,11 @@ class SceneTextures:
 
     def get(self, name: str, **options):
         maps = self.maps
-        if name == "occlusion_map" and maps.occlusion is not None and maps.occlusion is maps.metallic_roughness:
-            return self.get("metallic_roughness_map")  # one image: one texture (R occlusion, G B the rest)
+        packed = PACKED.get(kind_of_sampler(name).name)
+        if packed is not None:
+            array = maps.array(kind_of_sampler(name).name)
+            if array is not None and array is getattr(maps, packed):
+                return self.get(MAP_KINDS[packed].sampler)  # one image: one texture (R occlusion, G B the rest)
         if name == "normal" and self.maps.normal is not None:
             options.pop("material_normal_map", None)  # a given map is used as it is
         key = (name, *sorted(options.items()))
@@ -85,73 +91,81 @@ class SceneTextures:
         return tex
 
     def _build(self, name: str, **options):
+        """The texture of sampler ``name``: its kind's builder where the record names one
+        (:attr:`~bumpkit.map_kinds.MapKind.builder`), else the kind's array (or stand-in)
+        uploaded by the record (:meth:`_upload`)."""
+        kind = kind_of_sampler(name)
+        if kind.builder is not None:
+            return getattr(self, f"_build_{kind.builder}")(options)
+        return self._upload(kind, options)
+
+    def _upload(self, kind, options):
+        """A material kind's array, or its stand-in, as the record says: an sRGB kind by the
+        colour rule; one channel (``r32f``, or ``stored`` single values) as R32F; else 8-bit
+        RGBA (``stored``: half floats for float samples), mipmaps by :func:`box_mips` on the CPU."""
+        array = self.maps.array(kind.name)
+        if array is None:
+            array = kind.stand_in_array()
+        if kind.colour_space == "srgb":
+            decode = bool(options.get("linear", 0)) and getattr(self.maps, f"{kind.field}_srgb")
+            return self._colour_texture(array, decode, repeat=kind.repeat, mipmaps=kind.mips)
+        if kind.format == "r32f" or (kind.format == "stored" and array.ndim == 2):
+            return scalar_texture(self.ctx, array, repeat=kind.repeat, mipmaps=kind.mips)
+        dtype = "f1" if kind.format == "rgba8" or array.dtype == np.uint8 else "f2"
+        return color_texture(self.ctx, array, repeat=kind.repeat, mipmaps=kind.mips, cpu_mips=kind.mips, dtype=dtype)
+
+    def _build_color(self, options):
         ctx, maps = self.ctx, self.maps
-        if name == "color":
-            tex = self._color(options)
-            tex.repeat_x = maps.color_wrap != "clamp"
-            tex.repeat_y = (maps.color_wrap_t or maps.color_wrap) != "clamp"
-            if maps.color_filter == "nearest":
-                tex.filter = (ctx.NEAREST, ctx.NEAREST)
-            return tex
-        if name == "normal":
-            kind = options.get("material_normal_map", "up")
-            if kind == "ggsample09" and maps.normal is None and self.normal_format == "rgba8":
-                # the texels straight from the heights, by table where they are 8-bit levels
-                # (maps/ggsample09_unorm8.py): the same texels, without the float map
-                from bumpkit.maps.ggsample09_unorm8 import ggsample09_normal_map_unorm8
+        tex = self._color(options)
+        tex.repeat_x = maps.color_wrap != "clamp"
+        tex.repeat_y = (maps.color_wrap_t or maps.color_wrap) != "clamp"
+        if maps.color_filter == "nearest":
+            tex.filter = (ctx.NEAREST, ctx.NEAREST)
+        return tex
 
-                return normal_texture(ctx, ggsample09_normal_map_unorm8(maps.height, nz=self.nz), "rgba8")
-            if maps.normal is not None and maps.normal.dtype == np.uint8 and self.normal_format == "rgba8":
-                return normal_texture(ctx, maps.normal, "rgba8")  # the texels as they are
-            return normal_texture(ctx, self.normal_map(kind), self.normal_format)
-        if name == "specular_map":
-            spec = maps.specular if maps.specular is not None else np.ones((1, 1, 4), np.float32)
-            return color_texture(ctx, spec, repeat=True)
-        if name == "gloss_map":
-            gloss = maps.gloss if maps.gloss is not None else np.full((1, 1), 0.5, np.float32)
-            return scalar_texture(ctx, gloss, repeat=True, mipmaps=False)
-        if name == "metallic_roughness_map":
-            mr = maps.metallic_roughness if maps.metallic_roughness is not None else np.ones((1, 1, 4), np.float32)
-            return color_texture(ctx, mr, repeat=True, mipmaps=True, cpu_mips=True)
-        if name == "occlusion_map":
-            if maps.occlusion is None or maps.occlusion.ndim == 2:  # (H, W) single values
-                occlusion = maps.occlusion if maps.occlusion is not None else np.ones((1, 1), np.float32)
-                return scalar_texture(ctx, occlusion, repeat=True, mipmaps=True)
-            return color_texture(ctx, maps.occlusion, repeat=True, mipmaps=True, cpu_mips=True,  # R read, as stored
-                                 dtype="f1" if maps.occlusion.dtype == np.uint8 else "f2")
-        if name == "emissive_map":
-            emission = maps.emission if maps.emission is not None else np.zeros((1, 1, 4), np.uint8)
-            decode = bool(options.get("linear", 0)) and maps.emission_srgb
-            return self._colour_texture(emission, decode, repeat=True, mipmaps=True)
-        if name == "decal_map":
-            decal = maps.decal if maps.decal is not None else np.zeros((1, 1, 4), np.float32)
-            return color_texture(ctx, decal, repeat=False)
-        if name == "height_map":
-            if "flat" in options:  # a flat field at this height instead of the maps' (the viewer on a model)
-                return scalar_texture(ctx, np.full((1, 1), float(options["flat"]), np.float32), mipmaps=False)
-            height = maps.height
-            sigma = float(options.get("height_blur", 0.0))
-            if sigma > 0.0:
-                # the lecture's advice (§5.1): blur the height map a little first
-                from bumpkit.maps.filters import gaussian_blur
+    def _build_normal(self, options):
+        ctx, maps = self.ctx, self.maps
+        kind = options.get("material_normal_map", "up")
+        if kind == "ggsample09" and maps.normal is None and self.normal_format == "rgba8":
+            # the texels straight from the heights, by table where they are 8-bit levels
+            # (maps/ggsample09_unorm8.py): the same texels, without the float map
+            from bumpkit.maps.ggsample09_unorm8 import ggsample09_normal_map_unorm8
 
-                height = gaussian_blur(height, sigma=sigma, border="wrap")
-            # SurfaceMaps' heights are in [0, 1]; the marches rely on it (POM's gap at the
-            # top of the volume is >= 0 and its march ends at the bottom at the latest), so
-            # a float map that strays outside is clamped here, once, not per lookup
-            if height.size and not (height.min() >= 0.0 and height.max() <= 1.0):
-                height = np.clip(height, 0.0, 1.0)  # a copy only where one is needed (big maps)
-            # levels=base: a technique that reads level 0 only (Technique.height_levels)
-            return scalar_texture(ctx, height, repeat=True, mipmaps=options.get("levels", "all") != "base")
-        if name == "offset_map":
-            return signed_texture(ctx, self._blinn_offsets(), repeat=True)
-        if name == "normalize_cube":
-            from bumpkit.maps.cube_map import normalization_cube_map
+            return normal_texture(ctx, ggsample09_normal_map_unorm8(maps.height, nz=self.nz), "rgba8")
+        if maps.normal is not None and maps.normal.dtype == np.uint8 and self.normal_format == "rgba8":
+            return normal_texture(ctx, maps.normal, "rgba8")  # the texels as they are
+        return normal_texture(ctx, self.normal_map(kind), self.normal_format)
 
-            # checked when given (Technique.bind: a power of two, 1..2048), not here
-            size = int(options.get("cube_size", 32))
-            return cube_texture(ctx, normalization_cube_map(size, bits=None))
-        raise KeyError(f"no texture for sampler {name!r}")
+    def _build_height(self, options):
+        if "flat" in options:  # a flat field at this height instead of the maps' (the viewer on a model)
+            return scalar_texture(self.ctx, np.full((1, 1), float(options["flat"]), np.float32), mipmaps=False)
+        height = self.maps.height
+        sigma = float(options.get("height_blur", 0.0))
+        if sigma > 0.0:
+            # the lecture's advice (§5.1): blur the height map a little first
+            from bumpkit.maps.filters import gaussian_blur
+
+            height = gaussian_blur(height, sigma=sigma, border="wrap")
+        # SurfaceMaps' heights are in [0, 1]; the marches rely on it (POM's gap at the
+        # top of the volume is >= 0 and its march ends at the bottom at the latest), so
+        # a float map that strays outside is clamped here, once, not per lookup
+        if height.size and not (height.min() >= 0.0 and height.max() <= 1.0):
+            height = np.clip(height, 0.0, 1.0)  # a copy only where one is needed (big maps)
+        # levels=base: a technique that reads level 0 only (Technique.height_levels)
+        return scalar_texture(self.ctx, height, repeat=True, mipmaps=options.get("levels", "all") != "base")
+
+    def _build_offsets(self, options):
+        return signed_texture(self.ctx, self._blinn_offsets(), repeat=True)
+
+    def _build_normalize_cube(self, options):
+        from bumpkit.maps.cube_map import normalization_cube_map
+
+        # checked when given (Technique.bind: a power of two, 1..2048), not here
+        size = int(options.get("cube_size", 32))
+        return cube_texture(self.ctx, normalization_cube_map(size, bits=None))
+
+    def _build_environment(self, options):
+        raise KeyError("the environment's samplers are bound by bumpkit.render.environment_textures, not a map set")
 
     def _blinn_offsets(self) -> np.ndarray:
         """Blinn's (b_u, b_v): from a given normal map n (normalize(b_u, b_v, 1) = n, so

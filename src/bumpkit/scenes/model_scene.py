@@ -22,6 +22,7 @@ import numpy as np
 
 from bumpkit.errors import InputError
 from bumpkit.gl.textures import as_rgba
+from bumpkit.map_kinds import MATERIAL_KINDS
 from bumpkit.render.camera import Camera
 from bumpkit.render.scene import NO_HEIGHTS, Scene, SceneObject, SurfaceMaps
 from bumpkit.techniques.model import Technique
@@ -158,9 +159,10 @@ def material_maps(material) -> SurfaceMaps:
     # the image as it is (R read; the strength is a uniform): often the metallic-roughness
     # image itself, which then makes one texture for both
     occlusion = material.occlusion_texture.image if material.occlusion_texture is not None else None
-    uv_transforms = {sampler: texture_uv_matrices(ref) for sampler, ref in
-                     (("color", tex), ("normal", material.normal_texture), ("metallic_roughness_map", mr),
-                      ("occlusion_map", material.occlusion_texture), ("emissive_map", material.emissive_texture))
+    # the kinds whose samplers read a uv set and transform (MapKind.uv_transform), each from
+    # its first material texture
+    uv_transforms = {kind.sampler: texture_uv_matrices(ref) for kind in MATERIAL_KINDS if kind.uv_transform
+                     for ref in (getattr(material, kind.material_fields[0]),)
                      if ref is not None and (ref.texcoord != 0 or ref.uv_transform is not None)}
     wrap_s, wrap_t, filt = "repeat", "repeat", "linear"
     if tex is not None:
