@@ -15,9 +15,12 @@ without the map: white specular (K_spec unchanged), gloss 0.5, a transparent dec
 metallic-roughness and occlusion (the factors unchanged), black emission. A one-value
 stand-in makes a one-channel texture.
 
-Adding a technique with a new map kind: a record here (its unit the next free one, its
-``sampler2D`` declared in ``samplers.glsl``), the chunk that samples it and its entry in
-:data:`bumpkit.techniques.chunks.CHUNKS`. tests/render/test_map_kinds.py walks through it.
+Adding a technique with a new map kind: a record here (its unit the next free one; its
+declaration in ``samplers.glsl``, its unit binding, its texture and stand-in, its
+``--map KIND=FILE`` and the viewer's drop target follow), the chunk that samples it with its
+line in :data:`bumpkit.techniques.chunks.CHUNKS`, and the technique's catalogue entry; its
+maps come in :attr:`SurfaceMaps.extra <bumpkit.render.scene.SurfaceMaps>` until it earns a
+field. tests/render/test_map_kinds.py walks through it.
 
 numpy-free and GL-free (the command line's parser reads the kinds' names): the names of
 formats are words, the gl/ layer turns them into textures. Not to be confused with

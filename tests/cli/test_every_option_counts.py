@@ -40,6 +40,7 @@ VALUES = {
     "--color": ["--color", "{tmp}/color.png"],
     "--height": ["--height", "{tmp}/height.png"],
     "--normal": ["--normal", "{tmp}/normal.png"],
+    "--map": ["--map", "color={tmp}/color.png"],
     "--material": ["--material", "cobblestones"],
     "--mesh": ["--mesh", "wall"],
     "--nz": ["--nz", "2"],

@@ -14,6 +14,7 @@ from bumpkit.cli import command_parsers, main
 from bumpkit.errors import InputError
 from bumpkit.io import read_image
 from bumpkit.io.map_files import MAP_INPUTS, read_color_map, read_height_map, read_normal_map
+from bumpkit.map_kinds import MATERIAL_KINDS
 
 SRC = Path(__file__).resolve().parents[2] / "src" / "bumpkit"
 SIZE = "64x48"
@@ -85,7 +86,8 @@ def test_a_grey_file_is_not_a_normal_map(tmp_path, channels):
 
 
 def test_the_table_names_every_role_and_family():
-    assert set(MAP_INPUTS) == {"color", "height", "normal"}
+    assert set(MAP_INPUTS) == {"color", "height", "normal", "values"}
+    assert {kind.reads for kind in MATERIAL_KINDS} == set(MAP_INPUTS)  # every reader a kind names is here
     assert all(set(families) == {"integer", "float"} for families in MAP_INPUTS.values())
 
 

@@ -43,6 +43,7 @@ SAMPLES = {
     "color": (["{tmp}/color.png"], None, "{tmp}/color.png", "{tmp}/color.png"),
     "height": (["{tmp}/height.png"], None, "{tmp}/height.png", "{tmp}/height.png"),
     "normal": (["{tmp}/normal.png"], None, "{tmp}/normal.png", "{tmp}/normal.png"),
+    "map_files": (["specular={tmp}/color.png"], None, {"specular": "{tmp}/color.png"}, {"specular": "{tmp}/color.png"}),
     "material": (["bricks"], 'material = "bricks"', "bricks", "bricks"),
     "mesh": (["plane"], 'mesh = "plane"', "plane", "plane"),
     "nz": (["4"], "nz = 4", 4, 4.0),
@@ -72,6 +73,8 @@ def _filled(value, tmp: Path):
         return value.replace("{tmp}", str(tmp))
     if isinstance(value, list):
         return [_filled(v, tmp) for v in value]
+    if isinstance(value, dict):
+        return {k: _filled(v, tmp) for k, v in value.items()}
     return value
 
 

@@ -204,3 +204,19 @@ def test_the_look_reaches_both_halves_and_every_object_of_a_model(scene):
     assert drawn.background == "color" and state.scene().background == "environment"
     state.set_mesh("sphere")                                # a stage again: the model's material goes
     assert state.left.technique == "pom" and state.right.technique == "phong" and state.scene().extras == ()
+
+
+def test_every_map_kind_is_a_drop_target_and_a_dropped_file_fills_its_kind(scene, tmp_path):
+    from bumpkit.map_kinds import MATERIAL_KINDS
+    from bumpkit.viewer.state import DROP_TARGETS
+
+    assert DROP_TARGETS == ("auto", *(k.name for k in MATERIAL_KINDS))
+    state = initial_state(scene, left=("specular-map", {}))
+    dark = tmp_path / "dark.png"
+    Image.fromarray(np.full((4, 4, 3), 51, np.uint8)).save(dark)
+    state.set_drop_target("specular")
+    state.drop(dark)
+    np.testing.assert_allclose(state.scene().maps.specular[0, 0], (0.2, 0.2, 0.2, 1.0), atol=1e-7)
+    assert state.protected_paths() == [dark] and state.maps.name.endswith("+ specular dark.png")
+    with pytest.raises(InputError, match="drop target 'sheen': choose from auto, color, normal, specular"):
+        state.set_drop_target("sheen")

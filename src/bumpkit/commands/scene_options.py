@@ -102,13 +102,15 @@ def print_listing(args) -> bool:
 
 
 def input_paths(args) -> list[Path]:
-    return [p for p in (args.color, args.height, getattr(args, "normal", None)) if p is not None]
+    short = [p for p in (args.color, args.height, getattr(args, "normal", None)) if p is not None]
+    return short + [Path(p) for _, p in getattr(args, "map_files", None) or ()]
 
 
 def check_inputs(args) -> None:
     from bumpkit.scenes.maps import check_map_files
 
-    check_map_files(color=args.color, height=args.height, normal=getattr(args, "normal", None))
+    check_map_files(color=args.color, height=args.height, normal=getattr(args, "normal", None),
+                    files=dict(getattr(args, "map_files", None) or ()))
 
 
 @contextlib.contextmanager

@@ -93,8 +93,7 @@ def view_options(args):
                          screenshot_dir=args.screenshot_dir, protect=tuple(input_paths(args)),
                          allow_external_files=args.allow_external_files,
                          look=tuple((name, value) for name, value in args.settings if name in LOOK), keep=keep,
-                         model_maps=tuple((kind, path) for kind, path in (("color", req.color), ("height", req.height),
-                                                                          ("normal", req.normal)) if path is not None))
+                         model_maps=tuple(req.map_choice.items()))
 
 
 def run(args: argparse.Namespace) -> int:

@@ -1,4 +1,4 @@
-"""Map files in: one table of how every command reads a colour, height or normal map.
+"""Map files in: one table of how every command reads a colour, height, normal or other map.
 
 Whatever ``bumpkit bake`` writes, every command that takes a map reads (``render``,
 ``compare``, ``view``, ``explain``, ``homework``, ``accuracy``, ``atlas``, ``bake``):
@@ -13,6 +13,8 @@ height             sample / (2^bits - 1) (luminance,       the values as stored 
                    :func:`bumpkit.io.read_height`)         or the luminance of colour)
 normal             2 c / (2^bits - 1) - 1 per channel      the signed vectors as stored
                    (RGB or RGBA)                           (``bake normal -o n.exr`` writes them)
+values             sample / (2^bits - 1) (RGBA, or the     the values as stored
+                   luminance for a one-channel kind)
 =================  =====================================  =====================================
 
 A normal map needs 3 or 4 channels; a grey file given as one is a one-line error.
@@ -36,8 +38,10 @@ MAP_INPUTS: dict[str, dict[str, str]] = {
     "color": {"integer": "sRGB-encoded samples / full scale", "float": "linear light, encoded to sRGB"},
     "height": {"integer": "samples / full scale", "float": "as stored"},
     "normal": {"integer": "2 c / full scale - 1", "float": "signed vectors as stored"},
+    "values": {"integer": "samples / full scale", "float": "as stored"},
 }
-"""Map role -> sample family -> how its values become the map (the table above)."""
+"""Map role -> sample family -> how its values become the map (the table above); a map kind's
+``reads`` (:data:`bumpkit.map_kinds.MAP_KINDS`) names its role."""
 
 _MODES = {1: "L", 2: "LA", 3: "RGB", 4: "RGBA"}
 
@@ -116,6 +120,23 @@ def read_normal_map(path: str | PathLike[str]) -> np.ndarray:
     rgb *= np.float32(2.0)
     rgb -= np.float32(1.0)
     return normal
+
+
+def read_value_map(path: str | PathLike[str], *, channels: tuple[int, ...] = (1, 3, 4)) -> np.ndarray:
+    """A map of values (specular, gloss, decal, metallic-roughness, occlusion: ``--map
+    KIND=FILE``) as float32: samples / full scale from integer files, as stored from float
+    ones. A one-channel kind (``channels == (1,)``) gets ``(H, W)``, a colour image read as
+    its luminance (:func:`read_height_map`); the others ``(H, W, 4)`` RGBA (grey copied to
+    R, G, B; alpha 1 where the file has none)."""
+    if tuple(channels) == (1,):
+        return read_height_map(path)
+    if not is_float_image_path(path):
+        return read_image(path, channels=4, after=COLOR_TEXTURE_BYTES)
+    pixels = _channels_last(read_float_image(path)).astype(np.float32, copy=False)
+    have = pixels.shape[2]
+    colour = pixels[..., :3] if have >= 3 else np.repeat(pixels[..., :1], 3, axis=2)
+    alpha = pixels[..., have - 1:] if have in (2, 4) else np.ones(pixels.shape[:2] + (1,), np.float32)
+    return np.ascontiguousarray(np.concatenate([colour, alpha], axis=2), dtype=np.float32)
 
 
 class NotVectorsError(InputError):

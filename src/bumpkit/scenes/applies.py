@@ -66,7 +66,8 @@ def check_request(req: SceneRequest, *, materials: bool = True, technique: str |
 
 
 def check_built(built: Built, req: SceneRequest) -> None:
-    """The rules that need the built scene: ``nz``, ``normal_format``, ``environment``."""
+    """The rules that need the built scene: ``nz``, ``normal_format``, ``environment``, ``map_files``."""
+    check_maps(built, req)
     given = req.given
     made_from_heights = built.scene.maps.normal is None and built.technique.reads_normal_map
     for name, value in (("nz", req.nz), ("normal_format", req.normal_format)):
@@ -79,6 +80,22 @@ def check_built(built: Built, req: SceneRequest) -> None:
         if lighting != "pbr" and built.scene.background != "environment":
             raise NotApplicable(f"{_shown('environment', req.environment)}: lights the pbr core only, and {built.technique.name} "
                              f"is lit by {lighting} (add lighting=pbr, --lighting pbr, or background=env)")
+
+
+def check_maps(built: Built, req: SceneRequest) -> None:
+    """``map_files``: each kind given (``--map KIND=FILE``; its short forms ``--color``,
+    ``--height``, ``--normal`` have their own rules) is read by the technique drawn (its
+    chunks' declared maps, :attr:`~bumpkit.techniques.model.Technique.samplers`)."""
+    from bumpkit.map_kinds import MAP_KINDS
+    from bumpkit.scenes.maps import MAP_KINDS as SHORT_FORMS
+
+    reads = built.technique.samplers
+    for kind, path in req.map_files or ():
+        if kind in dict(SHORT_FORMS) or MAP_KINDS[kind].sampler in reads:
+            continue
+        readers = sorted(k.name for k in MAP_KINDS.values() if k.sampler in reads and k.owner == "material")
+        raise NotApplicable(f"map {kind}={path} (--map): {built.technique.name} reads no {kind} map (it reads "
+                            f"{', '.join(readers) or 'none'}); draw it with a technique that does")
 
 
 def moves(scene, technique, renderer) -> bool:

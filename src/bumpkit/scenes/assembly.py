@@ -87,9 +87,16 @@ class SceneRequest(SceneChoices):
         return Path(self.mesh) if self.mesh is not None and validation.is_model_file(self.mesh) else None
 
     @property
-    def map_files(self) -> list[Path]:
+    def map_choice(self) -> dict[str, Path]:
+        """The map files given, by map kind: ``map_files`` (``--map KIND=FILE``) and its short
+        forms ``color``, ``height``, ``normal``."""
+        short = {"color": self.color, "height": self.height, "normal": self.normal}
+        return {**{kind: Path(p) for kind, p in short.items() if p is not None}, **dict(self.map_files or ())}
+
+    @property
+    def map_paths(self) -> list[Path]:
         """The map files given (inputs a command must not overwrite)."""
-        return [p for p in (self.color, self.height, self.normal) if p is not None]
+        return list(self.map_choice.values())
 
     @property
     def input_files(self) -> list[Path]:
@@ -98,7 +105,7 @@ class SceneRequest(SceneChoices):
         from bumpkit.scenes.look import environment_path
 
         env = environment_path(self.environment)
-        return [*self.map_files, *([env] if env is not None else [])]
+        return [*self.map_paths, *([env] if env is not None else [])]
 
     def build(self, *, aspect: float = 4.0 / 3.0) -> Built:
         """Read the maps or the model and assemble the scene; ``aspect`` (width / height of
@@ -148,8 +155,7 @@ class SceneRequest(SceneChoices):
         from bumpkit.scenes.look import with_stage_view
         from bumpkit.scenes.maps import surface_maps
 
-        maps = surface_maps(self.material or self.preset.material, color=self.color, height=self.height,
-                            normal=self.normal)
+        maps = surface_maps(self.material or self.preset.material, files=self.map_choice)
         try:
             scene = Scene(maps=maps, nz=self.nz, normal_format=self.normal_format or self.preset.normal_format,
                           **stage(stage_name or self.preset.mesh))
@@ -171,13 +177,12 @@ class SceneRequest(SceneChoices):
             from bumpkit.scenes.maps import with_material
 
             scene = replace(scene, maps=with_material(scene.maps, self.material))
-        if self.map_files:
+        if self.map_paths:
             # the files take the place of the first mesh's maps (its material's own stay on
             # the others): a height feeds the technique drawn with --technique
             from bumpkit.scenes.maps import with_map_files
 
-            scene = replace(scene, maps=with_map_files(scene.maps, color=self.color, height=self.height,
-                                                       normal=self.normal))
+            scene = replace(scene, maps=with_map_files(scene.maps, files=self.map_choice))
         return scene, technique, params
 
 
@@ -210,6 +215,10 @@ def _given(chosen: dict, *, primitives: bool) -> dict:
     clash = options.exclusive_clash(values)
     if clash is not None:
         raise InputError(clash)
+    for kind, path in values.get("map_files", ()):  # --map KIND=FILE and its short form: one file per kind
+        if kind in values:
+            raise InputError(f"map {kind}={path}: give the {kind} map once ({kind}={values[kind]} or map "
+                             f"{kind}=FILE, --{kind} or --map {kind}=FILE)")
     return values
 
 

@@ -1,8 +1,9 @@
 """The maps a scene is textured with: a built-in material, with any map the user gives in
-its place (``color``, ``height``, ``normal`` image files)."""
+its place (image files by map kind: ``--map KIND=FILE``, ``color``, ``height``, ``normal``)."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -12,16 +13,19 @@ if TYPE_CHECKING:
     from bumpkit.render.scene import SurfaceMaps
 
 MAP_KINDS = (("color", "colour map"), ("height", "height map"), ("normal", "normal map"))
-"""The maps a user may give, and what a message calls each."""
+"""The maps of the short forms (``--color``, ``--height``, ``--normal``), and what a message calls each."""
 
 
-def check_map_files(*, color=None, height=None, normal=None) -> None:
-    """Each given map file exists and is a file (one line naming it otherwise)."""
+def check_map_files(*, color=None, height=None, normal=None, files: Mapping[str, str | Path] | None = None) -> None:
+    """Each given map file exists and is a file (one line naming it otherwise); ``files``
+    by map kind (``--map KIND=FILE``)."""
     from bumpkit.validation import require_file
 
     given = {"color": color, "height": height, "normal": normal}
     for key, what in MAP_KINDS:
         require_file(given[key], what)
+    for kind, path in (files or {}).items():
+        require_file(path, f"{kind} map")
 
 
 def read_height_file(path: Path):
@@ -70,34 +74,54 @@ def read_normal_file(path: Path, heights=None):
 
 
 def with_map_files(maps: SurfaceMaps, *, color: str | Path | None = None, height: str | Path | None = None,
-                   normal: str | Path | None = None) -> SurfaceMaps:
-    """``maps`` with the given image files in place of its maps.
+                   normal: str | Path | None = None, files: Mapping[str, str | Path] | None = None) -> SurfaceMaps:
+    """``maps`` with the given image files in place of its maps: ``files`` by map kind
+    (:data:`bumpkit.map_kinds.MAP_KINDS`, ``--map KIND=FILE``), ``color``, ``height`` and
+    ``normal`` its short forms.
 
     ``color`` (PNG/TGA/JPEG, alpha = coverage), ``height`` (heights in 0..1; a given height drops the normal
     map, which no longer matches it) and ``normal`` (a +Y-up tangent-space normal map; its
-    alpha gets the heights where sizes agree). The map set's name lists the files. Bad
-    files are one-line :class:`~bumpkit.errors.InputError` errors naming them.
+    alpha gets the heights where sizes agree); every other kind is read by its record's
+    reader (:func:`bumpkit.io.map_files.read_color_map` for sRGB colour, else
+    :func:`~bumpkit.io.map_files.read_value_map`). A given map drops the texture transform
+    of its sampler (the file's image is not the model's). The map set's name lists the
+    files. Bad files are one-line :class:`~bumpkit.errors.InputError` errors naming them.
     """
-    from dataclasses import replace
+    from dataclasses import fields, replace
 
-    from bumpkit.io.map_files import read_color_map
+    from bumpkit.io.map_files import read_color_map, read_value_map
+    from bumpkit.map_kinds import MATERIAL_KINDS
 
-    changes, names = {}, []
-    if color is not None:
-        changes["color"] = read_color_map(Path(color))
-        changes["uv_transforms"] = {k: v for k, v in maps.uv_transforms.items() if k != "color"}
-        names.append(Path(color).name)
-    if height is not None:
-        changes["height"] = read_height_file(Path(height))
-        changes["normal"] = None  # a given normal map no longer matches the new heights
-        changes["uv_transforms"] = {k: v for k, v in changes.get("uv_transforms", maps.uv_transforms).items()
-                                    if k != "normal"}
-        names.append(Path(height).name)
-    if normal is not None:
-        changes["normal"] = read_normal_file(Path(normal), changes.get("height", maps.height))
-        changes["uv_transforms"] = {k: v for k, v in changes.get("uv_transforms", maps.uv_transforms).items()
-                                    if k != "normal"}
-        names.append(Path(normal).name)
+    given = {**{k: Path(v) for k, v in (files or {}).items()},
+             **{k: Path(v) for k, v in (("color", color), ("height", height), ("normal", normal)) if v is not None}}
+    changes, names, dropped = {}, [], set()
+    own = {f.name for f in fields(maps)}
+    for kind in MATERIAL_KINDS:  # unit order: colour, normal, ..., so heights come before the normal's alpha
+        path = given.get(kind.name)
+        if path is None or kind.name == "normal":
+            continue
+        dropped.add(kind.sampler)
+        names.append(path.name)
+        if kind.name == "color":
+            changes["color"] = read_color_map(path)
+        elif kind.name == "height":
+            changes["height"] = read_height_file(path)
+            changes["normal"] = None  # a given normal map no longer matches the new heights
+            dropped.add("normal")
+        else:
+            array = read_color_map(path) if kind.reads == "color" else read_value_map(path, channels=kind.channels)
+            if kind.name in own:
+                changes[kind.name] = array
+                if f"{kind.name}_srgb" in own:
+                    changes[f"{kind.name}_srgb"] = True  # the colour reader's values are sRGB-encoded
+            else:
+                changes["extra"] = {**maps.extra, **changes.get("extra", {}), kind.name: array}
+    if "normal" in given:
+        changes["normal"] = read_normal_file(given["normal"], changes.get("height", maps.height))
+        dropped.add("normal")
+        names.append(given["normal"].name)
+    if dropped:
+        changes["uv_transforms"] = {k: v for k, v in maps.uv_transforms.items() if k not in dropped}
     if names:
         changes["name"] = "+".join(names)
     return replace(maps, **changes) if changes else maps
@@ -124,9 +148,9 @@ def with_material(maps: SurfaceMaps, material: str) -> SurfaceMaps:
 
 
 def surface_maps(material: str = "planet", *, color: str | Path | None = None, height: str | Path | None = None,
-                 normal: str | Path | None = None) -> SurfaceMaps:
+                 normal: str | Path | None = None, files: Mapping[str, str | Path] | None = None) -> SurfaceMaps:
     """The built-in ``material``'s maps with the given image files in their place
     (:func:`with_map_files`)."""
     from bumpkit.scenes.library import material as builtin
 
-    return with_map_files(builtin(material), color=color, height=height, normal=normal)
+    return with_map_files(builtin(material), color=color, height=height, normal=normal, files=files)

@@ -30,7 +30,11 @@ from bumpkit import validation
 from bumpkit.errors import InputError
 from bumpkit.scenes import choices
 from bumpkit.scenes.names import MATERIAL_NAMES, STAGE_NAMES
+from bumpkit.map_kinds import MATERIAL_KINDS
 from bumpkit.validation import BACKGROUNDS, DEFAULT_NZ, MODEL_SUFFIXES, NORMAL_FORMATS
+
+MAP_KIND_NAMES = tuple(kind.name for kind in MATERIAL_KINDS)
+"""The kinds ``--map KIND=FILE`` takes (the material map kinds)."""
 
 DEFAULT_PRESET = "ggsample09-bump"
 """The preset a scene starts from when none is named: the lecture's homework answer."""
@@ -162,6 +166,24 @@ def settings(value) -> tuple[tuple[str, object], ...]:
     return tuple(setting_pairs(value))
 
 
+def map_pairs(value) -> tuple[tuple[str, Path], ...]:
+    """Map files by kind (``--map KIND=FILE``, repeatable): a mapping (a TOML table) or
+    ``(KIND, FILE)`` pairs; each kind a material map kind of :data:`bumpkit.map_kinds.MAP_KINDS`,
+    given once."""
+    pairs = isinstance(value, (list, tuple)) and all(isinstance(i, (list, tuple)) and len(i) == 2 for i in value)
+    if not (isinstance(value, Mapping) or pairs):
+        raise InputError(f"map {validation.shown(value)}: must be KIND=FILE pairs (a table of KIND = FILE)")
+    out: dict[str, Path] = {}
+    for name, path in (value.items() if isinstance(value, Mapping) else value):
+        if name not in MAP_KIND_NAMES:
+            raise InputError(f"map {name}={path}: {validation.shown(name)} is no map kind; choose from "
+                             f"{', '.join(MAP_KIND_NAMES)}")
+        if name in out:
+            raise InputError(f"map {name}={path}: the {name} map is given twice ({out[name]} before)")
+        out[name] = file_name(f"map {name}")(path)
+    return tuple(out.items())
+
+
 def mesh(value, *, primitives: bool = False) -> str:
     """A built-in stage, a model file (a path, or text by its suffix) or with ``primitives``
     the viewer's ``primitive:NAME`` (:func:`bumpkit.scenes.choices.mesh_name`)."""
@@ -225,6 +247,13 @@ SCENE_OPTIONS: tuple[SceneOption, ...] = (
     SceneOption("normal", file_name("normal"), "tangent-space normal map (0.5 n + 0.5, +Y up) instead of the one "
                 "made from the height map", str | Path | None, "maps and mesh", metavar="IMG", kind="file",
                 toml=False),
+    SceneOption("map_files", map_pairs, "a map file of a map kind (repeatable): KIND=FILE, KIND one of "
+                f"{', '.join(MAP_KIND_NAMES)} (bumpkit.map_kinds); --color, --height and --normal are its short "
+                "forms", Mapping[str, str | Path] | Iterable[tuple[str, str | Path]] | None, "maps and mesh",
+                flags=("--map",), metavar="KIND=FILE", kind="settings", toml=False,
+                of=lambda r: {kind: str(path) for kind, path in r.map_files or ()} or None,
+                applies="the technique drawn reads a map of each kind given (its chunks' maps, "
+                        "bumpkit.techniques.chunks)"),
     SceneOption("material", choices.material_name, f"built-in maps: {', '.join(MATERIAL_NAMES)} (on a model file: its "
                 "first mesh's colour, height and normal maps)", str | None, "maps and mesh", metavar="NAME",
                 viewer=ViewerControl("material", "use_material")),

@@ -196,6 +196,16 @@ class Technique:
         return any(chunk(path).decodes_normals for path in self.chunks)
 
     @property
+    def samplers(self) -> frozenset[str]:
+        """The samplers the technique's chunks and stage programs read (their declarations,
+        :mod:`bumpkit.techniques.chunks`): the map kinds it draws with."""
+        from bumpkit.techniques.chunks import PROGRAM_MAPS, chunk
+
+        programs = (self.vertex, self.fragment, self.tess_control, self.tess_evaluation)
+        return (frozenset(m for path in self.chunks for m in chunk(path).maps)
+                | frozenset(m for p in programs if p is not None for m in PROGRAM_MAPS.get(p, ())))
+
+    @property
     def patches(self) -> bool:
         """True when the technique tessellates: its meshes are drawn as triangle patches."""
         return self.tess_evaluation is not None

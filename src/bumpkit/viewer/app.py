@@ -55,7 +55,7 @@ class ViewerOptions:
     allow_external_files: bool = False                  # models may read files outside their folder
     look: tuple = ()                                    # (name, value): --lighting, --set tone_map=, for a model too
     keep: tuple = ()                                    # halves whose technique was named: kept on a model file
-    model_maps: tuple = ()                              # (kind, path): --color/--height/--normal, on a model file's first mesh
+    model_maps: tuple = ()                              # (kind, path): --map KIND=FILE and its short forms, on a model file's first mesh
 
     def window_size(self) -> tuple[int, int]:
         """The window that shows a ``view_size`` frame beside the panel."""

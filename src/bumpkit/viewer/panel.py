@@ -6,7 +6,7 @@ Each control records where it was drawn under a stable key (:mod:`bumpkit.viewer
 ``tab:left|right``, ``technique:<half>:<name>``, ``param:<half>:<name>``,
 ``reset-params:<half>``, ``light-azimuth``, ``light-elevation``, ``light-gizmo``,
 ``light-sides:both|left|right``, ``reset-light``, ``material``, ``load-color``,
-``load-height``, ``drop:auto|color|height``, ``mesh``, ``load-model``, ``frame-mesh``,
+``load-height``, ``drop:auto|KIND`` (the map kinds), ``mesh``, ``load-model``, ``frame-mesh``,
 ``look-lighting``, ``look-tone-map``, ``environment``, ``environment-file``,
 ``load-environment``, ``background:env|color``, ``camera-azimuth``, ``camera-elevation``,
 ``camera-distance``, ``camera-fov``, ``frame-model``, ``file-camera``,
@@ -28,7 +28,7 @@ from bumpkit.viewer.explain_drawing import draw_section
 from bumpkit.viewer.marks import Marks
 from bumpkit.viewer.orbit import DISTANCE_RANGE
 from bumpkit.scenes.options import OPTIONS
-from bumpkit.viewer.state import LIGHT, MODEL_TECHNIQUE
+from bumpkit.viewer.state import DROP_TARGETS, LIGHT, MODEL_TECHNIQUE
 from bumpkit.viewer.widgets import ParameterWidgets, light_gizmo, section_key
 
 LABEL_WIDTH = 110.0
@@ -322,8 +322,9 @@ class Panel:
         if self._button("Load height", "load-height") and self._path_text.strip():
             self._set_option("height", self._path_text.strip())
         imgui.text("Dropped images:")
-        for target in ("auto", "color", "height"):
-            imgui.same_line()
+        for i, target in enumerate(DROP_TARGETS):
+            if i % 5:  # five to a row: the map kinds (bumpkit.map_kinds) and auto
+                imgui.same_line()
             if imgui.radio_button(target, state.drop_target == target):
                 state.set_drop_target(target)
             self._mark(f"drop:{target}")

@@ -57,21 +57,25 @@ def builtin_material(name: str) -> SurfaceMaps:
     return material(name)
 
 
-def with_color_file(maps: SurfaceMaps, path: Path) -> SurfaceMaps:
-    """``maps`` with its colour map read from ``path`` (grey is copied to R, G, B), as
-    every way in reads one (:func:`bumpkit.scenes.maps.with_map_files`)."""
+def with_map_file(maps: SurfaceMaps, kind: str, path: Path, word: str | None = None) -> SurfaceMaps:
+    """``maps`` with its map of ``kind`` (:data:`bumpkit.map_kinds.MAP_KINDS`) read from
+    ``path`` as every way in reads one (:func:`bumpkit.scenes.maps.with_map_files`, ``--map
+    KIND=FILE``); the set's name says so (``word``: what it calls the kind)."""
     from bumpkit.scenes.maps import with_map_files
 
-    return replace(with_map_files(maps, color=path), name=f"{maps.name} + colour {Path(path).name}")
+    return replace(with_map_files(maps, files={kind: path}), name=f"{maps.name} + {word or kind} {Path(path).name}")
+
+
+def with_color_file(maps: SurfaceMaps, path: Path) -> SurfaceMaps:
+    """``maps`` with its colour map read from ``path`` (grey is copied to R, G, B)."""
+    return with_map_file(maps, "color", path, "colour")
 
 
 def with_height_file(maps: SurfaceMaps, path: Path) -> SurfaceMaps:
     """``maps`` with its height map read from ``path`` (colour images as their luminance;
     a normal map is refused); a normal map given with the old heights no longer fits and
     is dropped (:func:`bumpkit.scenes.maps.with_map_files`)."""
-    from bumpkit.scenes.maps import with_map_files
-
-    return replace(with_map_files(maps, height=path), name=f"{maps.name} + height {Path(path).name}")
+    return with_map_file(maps, "height", path)
 
 
 def dropped_map_kind(path: Path) -> str:

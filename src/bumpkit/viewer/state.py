@@ -20,7 +20,7 @@ from bumpkit.errors import InputError
 from bumpkit.mesh import Mesh
 from bumpkit.render.scene import Scene, SurfaceMaps
 from bumpkit.scenes import look as scene_look
-from bumpkit.scenes.options import OPTIONS, scene_fields
+from bumpkit.scenes.options import MAP_KIND_NAMES, OPTIONS, scene_fields
 from bumpkit.techniques import get_technique
 from bumpkit.viewer import light as light_math
 from bumpkit.viewer import sources
@@ -32,7 +32,7 @@ SIDES = ("left", "right")
 LOOK = ("lighting", "tone_map")
 """The catalogue choices the Look section sets for both halves and every object of a model
 (as ``--lighting`` / ``--set tone_map=`` do for ``bumpkit render``)."""
-DROP_TARGETS = ("auto", "color", "height")
+DROP_TARGETS = ("auto", *MAP_KIND_NAMES)
 
 
 @dataclass(frozen=True)
@@ -310,6 +310,17 @@ class ViewerState:
         self.map_files.append(path)
         self.notify(f"height map: {path}")
 
+    def load_map(self, kind: str, path) -> None:
+        """A map file of ``kind`` (``--map KIND=FILE``) in place of the maps' own."""
+        if kind == "color":
+            return self.load_color(path)
+        if kind == "height":
+            return self.load_height(path)
+        path = Path(path)
+        self.maps = sources.with_map_file(self.maps, kind, path)
+        self.map_files.append(path)
+        self.notify(f"{kind} map: {path}")
+
     def set_drop_target(self, target: str) -> None:
         if target not in DROP_TARGETS:
             raise InputError(f"drop target {target!r}: choose from {', '.join(DROP_TARGETS)}")
@@ -322,8 +333,7 @@ class ViewerState:
         if sources.is_model_file(path):
             self.set_mesh(str(path))
             return
-        kind = self.drop_target if self.drop_target != "auto" else sources.dropped_map_kind(path)
-        (self.load_height if kind == "height" else self.load_color)(path)
+        self.load_map(self.drop_target if self.drop_target != "auto" else sources.dropped_map_kind(path), path)
 
     def set_mesh(self, spec: str, *, keep: tuple[str, ...] = ()) -> None:
         """A mesh choice's name or a model file. The camera goes to the new stage's home; a
@@ -406,9 +416,9 @@ def initial_state(scene: Scene, *, left: tuple[str, dict], right: tuple[str, dic
     """The state a viewer starts in: ``left`` / ``right`` are (technique, parameter values);
     without ``right`` the right half starts as another technique. ``scene`` was built on
     the stage ``stage_name``; ``mesh`` replaces it (a model file: the halves in ``keep``
-    keep their technique, :meth:`ViewerState.set_mesh`, and ``model_maps``, ``{"color" |
-    "height" | "normal": path}``, take the place of its first mesh's maps, as ``bumpkit
-    render --mesh`` takes them). Bad choices (technique, parameter, mesh) raise
+    keep their technique, :meth:`ViewerState.set_mesh`, and ``model_maps``, ``{kind: path}``
+    by map kind (:data:`bumpkit.map_kinds.MAP_KINDS`), take the place of its first mesh's
+    maps, as ``bumpkit render --mesh`` takes them). Bad choices (technique, parameter, mesh) raise
     :class:`InputError` before any window opens."""
     choices, warning = sources.mesh_choices()
     left_side = make_side(*left, scene.light_eye)
@@ -421,7 +431,7 @@ def initial_state(scene: Scene, *, left: tuple[str, dict], right: tuple[str, dic
         if state.model is not None and model_maps:
             from bumpkit.scenes.maps import with_map_files
 
-            state.maps = with_map_files(state.maps, **model_maps)
+            state.maps = with_map_files(state.maps, files=model_maps)
     if warning:
         state.notify(warning, error=True)
     return state
