@@ -323,7 +323,7 @@ class Panel:
             self._set_option("height", self._path_text.strip())
         imgui.text("Dropped images:")
         for i, target in enumerate(DROP_TARGETS):
-            if i % 5:  # five to a row: the map kinds (bumpkit.map_kinds) and auto
+            if i < 5 or i % 5:  # after the label, then five to a row: auto and the map kinds (bumpkit.map_kinds)
                 imgui.same_line()
             if imgui.radio_button(target, state.drop_target == target):
                 state.set_drop_target(target)
