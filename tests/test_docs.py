@@ -158,6 +158,9 @@ NOT_RUN = [
     Skip("guides/student.md", "$ bumpkit homework check --hint 3",
          "the shipped shader's check at hint level 3: generated from what check prints by docs_build.student, and "
          "tests/docs_build/test_student_guide.py fails when it is stale"),
+    Skip("guides/student.md", "BUMPKIT_LANG=ja bumpkit homework check --hint 2",
+         "a check in the student's homework folder (exit 1 on the shipped shader); the same check in Japanese, "
+         "every mistake at every hint level, runs in tests/homework/test_japanese.py"),
     Skip("reference/commands.md", "bumpkit demo [--output-dir DIR] [--size WxH] [--fps N]",
          "the synopsis of every command; its one line without options, `bumpkit info`, is a synopsis line too "
          "(tests/gl/test_context.py runs it)"),

@@ -320,5 +320,12 @@ COVERED: dict[str, tuple[str, ...]] = {
     # the launcher's one-line record of a child's time and peak memory, into the model
     # benchmark's temporary folder (a bare interpreter: no bumpkit writers to use)
     "bumpkit.bench.child_usage": (),
+    # bumpkit web's site: made in a stage folder beside the target and moved in at the end,
+    # the stage removed in a finally block (tests/web/test_web_command.py fails it half way);
+    # the blobs are written into that stage
+    "bumpkit.web.site_writer": (),
+    "bumpkit.web.blobs": (),
+    # the translators' tool: the .po and .mo catalogues in the source tree, not a user's output
+    "bumpkit.i18n.catalogues": (),
 }
 """Module that writes files -> the writers above that exercise its way of writing."""

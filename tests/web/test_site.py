@@ -16,7 +16,7 @@ import pytest
 from bumpkit.analysis.metrics import psnr
 from bumpkit.techniques import PRESETS
 
-SIZE = (640, 480)  # bumpkit render's default; see docs/web.md for why not smaller
+SIZE = (640, 480)  # bumpkit render's default; see docs/reference/web.md for why not smaller
 MIN_PSNR = 40.0
 FIRST_FRAME_S = 1.5
 

@@ -103,3 +103,29 @@ def test_every_page_file_is_package_data_and_copied():
     pages = set((package / "web" / "pages").iterdir())
     assert pages <= covered
     assert sorted(p.name for p in pages) == sorted(PAGE_FILES)
+
+
+def test_a_site_that_fails_half_way_leaves_the_folder_as_it_was(tmp_path, monkeypatch):
+    """The site is made in a stage beside the folder and moved in at the end: a failure
+    after the first preset's frame (a full disk, Ctrl-C) changes nothing in the folder
+    and leaves no stage behind."""
+    from bumpkit.web import scene_data, site_writer
+
+    out = tmp_path / "site"
+    site_writer.write_site(out, ["phong"])
+    before = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    real, calls = scene_data.frame_data, []
+
+    def fail_on_the_second(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 2:
+            raise OSError(28, "No space left on device")
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(scene_data, "frame_data", fail_on_the_second)
+    with pytest.raises(OSError):
+        site_writer.write_site(out, ["ggsample09", "decal"])
+    assert len(calls) == 2
+    after = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    assert after == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["site"]

@@ -13,7 +13,9 @@ from __future__ import annotations
 
 import html
 import json
+import os
 import shutil
+import tempfile
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -57,15 +59,32 @@ def write_site(folder: Path, presets: list[str] | None = None) -> SiteReport:
     default, else those named, and (for the whole catalogue) every technique that none
     of them draws, on :data:`TECHNIQUE_STAGE`'s scene, as ``bumpkit render --preset
     ggsample09-bump --technique NAME`` draws it."""
+    folder = Path(folder)
+    folder.parent.mkdir(parents=True, exist_ok=True)
+    # the whole site is made in a stage beside the folder and moved in at the end: a
+    # failure (a full disk, Ctrl-C) leaves the folder as it was and no stage behind
+    stage = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", dir=folder.parent))
+    try:
+        report = _write_into(stage, presets)
+        folder.mkdir(exist_ok=True)
+        for entry in sorted(stage.iterdir()):
+            target = folder / entry.name
+            if target.is_dir() and not target.is_symlink():
+                shutil.rmtree(target)
+            os.replace(entry, target)
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
+    report.folder = folder
+    return report
+
+
+def _write_into(folder: Path, presets: list[str] | None) -> SiteReport:
+    """:func:`write_site` into an empty ``folder``."""
     from bumpkit import scenes
     from bumpkit.render import Renderer
     from bumpkit.techniques import PRESETS
     from bumpkit.web.scene_data import frame_data
 
-    folder = Path(folder)
-    folder.mkdir(parents=True, exist_ok=True)
-    for old in ("frames", "data"):
-        shutil.rmtree(folder / old, ignore_errors=True)
     (folder / "frames").mkdir()
     blobs = Blobs(folder)
     report = SiteReport(folder)
