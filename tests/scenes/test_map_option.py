@@ -98,7 +98,8 @@ def test_a_bad_map_option_is_one_line_naming_it(maps, message):
 
 
 def test_a_kind_given_by_both_forms_is_refused(tmp_path):
-    with pytest.raises(InputError, match=r"^map color=b\.png: give the color map once"):
+    twice = r"^map color=b\.png: the color map is given twice \(also as color=.*, --color on the command line\); give it once$"
+    with pytest.raises(InputError, match=twice):
         scenes.request(color="a.png", map_files={"color": "b.png"})
 
 

@@ -217,8 +217,8 @@ def _given(chosen: dict, *, primitives: bool) -> dict:
         raise InputError(clash)
     for kind, path in values.get("map_files", ()):  # --map KIND=FILE and its short form: one file per kind
         if kind in values:
-            raise InputError(f"map {kind}={path}: give the {kind} map once ({kind}={values[kind]} or map "
-                             f"{kind}=FILE, --{kind} or --map {kind}=FILE)")
+            raise InputError(f"map {kind}={path}: the {kind} map is given twice (also as {kind}={values[kind]}, "
+                             f"--{kind} on the command line); give it once")
     return values
 
 
