@@ -39,7 +39,7 @@ import numpy as np
 
 from bumpkit.errors import InputError
 from bumpkit.io import atomic_output
-from bumpkit.io._text import cannot_read
+from bumpkit.io.image_files import read_image_bytes
 
 PathLike = str | os.PathLike[str]
 
@@ -115,15 +115,7 @@ def _fail(path: PathLike, what: str) -> InputError:
 
 def read_tga(path: PathLike) -> TgaImage:
     """Read a TGA file's pixels as stored (see the module notes for what is accepted)."""
-    file = pathlib.Path(path)
-    try:
-        data = file.read_bytes()
-    except FileNotFoundError:
-        raise _fail(path, "no such file") from None
-    except IsADirectoryError:
-        raise _fail(path, "is a folder, not an image file") from None
-    except OSError as exc:
-        raise cannot_read(path, exc) from exc
+    data = read_image_bytes(path)
     if len(data) < HEADER_BYTES:
         raise _fail(path, f"not a TGA file: {len(data)} bytes, shorter than the 18-byte header")
     id_length, map_type, image_type = data[0], data[1], data[2]
@@ -155,7 +147,7 @@ def read_tga(path: PathLike) -> TgaImage:
         if len(raw) < size:
             raise _fail(path, f"truncated TGA file: {len(raw)} of {size} bytes of pixel data")
     stored = np.frombuffer(raw, dtype=np.uint8).reshape(height, width, depth).copy()
-    return TgaImage(file, stored, bool(descriptor & _TOP_ORIGIN_BIT), bool(descriptor & _RIGHT_ORIGIN_BIT))
+    return TgaImage(pathlib.Path(path), stored, bool(descriptor & _TOP_ORIGIN_BIT), bool(descriptor & _RIGHT_ORIGIN_BIT))
 
 
 def _decode_rle(path: PathLike, data: bytes, offset: int, size: int, depth: int) -> bytes:

@@ -60,15 +60,7 @@ def read_head(path: pathlib.Path, size: int = HEAD_BYTES) -> bytes:
     special = not_a_file(path)
     if special is not None:
         raise input_error(path, special)
-    try:
-        with open(path, "rb") as stream:
-            head = stream.read(size)
-    except FileNotFoundError:
-        raise input_error(path, "no such file") from None
-    except IsADirectoryError:
-        raise input_error(path, "is a folder, not an image file") from None
-    except OSError as exc:
-        raise cannot_read(path, exc) from exc
+    head = read_image_bytes(path, size)
     if not head:
         raise input_error(path, "empty file (0 bytes), not an image")
     return head
@@ -96,3 +88,17 @@ def check_size(path: pathlib.Path, width: int, height: int, max_pixels: int) -> 
         raise input_error(path, f"{width}x{height} pixels exceeds the limit of {max_pixels} pixels")
     if max(width, height) > MAX_SIDE:
         raise input_error(path, f"{width}x{height} pixels: a side exceeds the limit of {MAX_SIDE} pixels")
+
+
+def read_image_bytes(path: PathLike, size: int = -1) -> bytes:
+    """The first ``size`` bytes of an image file (all of them by default), a missing file,
+    a folder or an unreadable one being a one-line :class:`InputError` naming it."""
+    try:
+        with open(path, "rb") as stream:
+            return stream.read(size)
+    except FileNotFoundError:
+        raise input_error(path, "no such file") from None
+    except IsADirectoryError:
+        raise input_error(path, "is a folder, not an image file") from None
+    except OSError as exc:
+        raise cannot_read(path, exc) from exc
