@@ -14,7 +14,7 @@ SOURCE = Path(__file__).resolve().parents[1] / "src" / "bumpkit"
 LAYERS = (
     # shared facts and plumbing: errors, limits, checks, files and numpy-only maps
     {"__init__", "errors", "i18n", "budget", "interrupts", "cache", "validation", "numba_cache", "io", "maps",
-     "map_kinds", "text_drawing", "animation", "compose"},
+     "map_kinds", "text_drawing", "animation", "compose", "wheel_platforms"},
     {"assets", "mesh", "gl"},
     {"techniques"},
     {"render"},                       # draws, and only draws

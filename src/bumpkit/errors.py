@@ -41,9 +41,17 @@ class MissingExtraError(EnvironmentProblem):
 
 
 def require_extra(module: str, extra: str, what: str) -> None:
-    """Import ``module`` or raise :class:`MissingExtraError` naming ``pip install 'bumpkit[extra]'``."""
+    """Import ``module`` or raise :class:`MissingExtraError` naming ``pip install 'bumpkit[extra]'``;
+    where the extra cannot be installed or run on this machine
+    (:func:`bumpkit.wheel_platforms.why_not_here`), the error says why instead."""
     import importlib
 
+    from bumpkit.wheel_platforms import why_not_here
+
+    reason = why_not_here(module)
+    if reason is not None:
+        raise MissingExtraError(f"{what} needs the '{extra}' extra, which cannot run here: {reason} "
+                                f"(save the file without it, or open it on a machine the extra supports)")
     try:
         importlib.import_module(module)
     except ImportError:
