@@ -108,6 +108,18 @@ def test_a_kind_given_by_both_forms_is_refused(tmp_path):
         scenes.request(color="a.png", map_files={"color": "b.png"})
 
 
+@pytest.mark.parametrize("argv", [["--map", "normal=a.png", "--map", "normal=b.png"],
+                                  ["--normal", "a.png", "--map", "normal=b.png"]])
+def test_a_map_given_twice_on_the_command_line_is_a_usage_error(argv, capsys, tmp_path):
+    """Every way of giving one kind twice is refused as argparse refuses a bad option:
+    exit status 2, one line, before any file is read (a.png and b.png do not exist)."""
+    from bumpkit.cli import main
+
+    assert main(["render", "--technique", "normal-map", *argv, "-o", str(tmp_path / "x.png")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "the normal map is given twice" in err
+
+
 def test_the_command_line_takes_map_pairs(tmp_path, capsys, gl_context):
     from bumpkit.cli import main
     from bumpkit.io import read_image

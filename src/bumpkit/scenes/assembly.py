@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from bumpkit import validation
-from bumpkit.errors import InputError
+from bumpkit.errors import InputError, UsageError
 from bumpkit.scenes import choices, options
 
 if TYPE_CHECKING:
@@ -280,7 +280,7 @@ def _given(chosen: dict, *, primitives: bool) -> dict:
         raise InputError(clash)
     for kind, path in values.get("map_files", ()):  # --map KIND=FILE and its short form: one file per kind
         if kind in values:
-            raise InputError(f"map {kind}={path}: the {kind} map is given twice (also as {kind}={values[kind]}, "
+            raise UsageError(f"map {kind}={path}: the {kind} map is given twice (also as {kind}={values[kind]}, "
                              f"--{kind} on the command line); give it once")
     return values
 

@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from bumpkit import validation
-from bumpkit.errors import InputError
+from bumpkit.errors import InputError, UsageError
 from bumpkit.scenes import choices
 from bumpkit.scenes.names import MATERIAL_NAMES, STAGE_NAMES
 from bumpkit.map_kinds import MATERIAL_KINDS
@@ -206,7 +206,7 @@ def map_pairs(value) -> tuple[tuple[str, Path], ...]:
             raise InputError(f"map {name}={path}: {validation.shown(name)} is no map kind; choose from "
                              f"{', '.join(MAP_KIND_NAMES)}")
         if name in out:
-            raise InputError(f"map {name}={path}: the {name} map is given twice ({out[name]} before)")
+            raise UsageError(f"map {name}={path}: the {name} map is given twice ({out[name]} before)")
         out[name] = file_name(f"map {name}")(path)
     return tuple(out.items())
 
