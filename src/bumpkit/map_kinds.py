@@ -49,6 +49,35 @@ render/scene_textures.py) unless the map set's ``<field>_srgb`` says it holds li
 ``linear``: read as stored."""
 
 
+CHANNELS = "rgba"
+"""A texel's channels by name, in order (GLSL's swizzle letters)."""
+
+
+@dataclass(frozen=True)
+class PackedLayer:
+    """One layer of a 2D-array kind: the material textures whose channels are packed into it.
+
+    ``name``: the layer's word (GLSL's ``<SAMPLER>_<NAME>`` is its index, e.g.
+    ``LAYER_MAP_COAT_NORMAL``); ``sources``: (MaterialDesc field, the texture's channels,
+    this layer's channels), as many of each, e.g. ``("thickness_texture", "g", "a")``;
+    ``fill``: the texel of the channels no texture gives (white: the factors unchanged; a
+    normal layer's flat (0.5, 0.5, 1): the surface's normal)."""
+
+    name: str
+    sources: tuple[tuple[str, str, str], ...]
+    fill: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0)
+
+    def __post_init__(self):
+        for field, read, into in self.sources:
+            if len(read) != len(into) or not set(read + into) <= set(CHANNELS):
+                raise ValueError(f"packed layer {self.name}: {field} reads {read!r} into {into!r}, "
+                                 f"not as many of {CHANNELS}")
+
+    def channel_text(self) -> str:
+        """The layer's channels in words, e.g. ``R clearcoat_texture.r, G clearcoat_roughness_texture.g``."""
+        return ", ".join(f"{into.upper()} {field}.{read}" for field, read, into in self.sources)
+
+
 @dataclass(frozen=True)
 class MapKind:
     """One kind of map: its sampler and every fact about how it is read.
@@ -68,6 +97,9 @@ class MapKind:
     as stored, scaled to [0, 1]). ``colour_fields``: material fields of a linear kind whose
     images are sRGB colour all the same (a packed kind's colour part, decoded as it is packed).
     A ``gltf`` slot ``EXTENSION/slot`` is a texture of the material's extension.
+    ``layers``: a ``sampler2DArray`` kind's layers (:class:`PackedLayer`), what its
+    material fields are packed into on loading (:mod:`bumpkit.scenes.layer_maps`); its
+    array comes as (layers, H, W, 4).
     """
 
     name: str
@@ -90,6 +122,7 @@ class MapKind:
     mtl: tuple[str, ...] = ()
     reads: str = "values"
     colour_fields: tuple[str, ...] = ()
+    layers: tuple[PackedLayer, ...] = ()
 
     def __post_init__(self):
         if self.owner not in OWNERS:
@@ -101,13 +134,22 @@ class MapKind:
                              f"{', '.join(COLOUR_SPACES)}")
         if (self.format == "special") != (self.builder is not None):
             raise ValueError(f"map kind {self.name}: a special format names its builder, and only it")
+        if bool(self.layers) != (self.glsl == "sampler2DArray"):
+            raise ValueError(f"map kind {self.name}: a 2D array declares its layers, and only it")
+        packed = [field for layer in self.layers for field, _, _ in layer.sources]
+        if self.layers and set(packed) != set(self.material_fields):
+            raise ValueError(f"map kind {self.name}: its layers pack {sorted(set(packed))}, "
+                             f"not its material fields {sorted(self.material_fields)}")
 
     def stand_in_array(self):
-        """The stand-in as a 1 x 1 map: (1, 1) for one value, else (1, 1, C)."""
+        """The stand-in as a 1 x 1 map: (1, 1) for one value, else (1, 1, C); a 2D array's
+        (layers, 1, 1, 4), each layer its fill."""
         import numpy as np
 
         if self.stand_in is None:
             raise ValueError(f"map kind {self.name}: has no stand-in (the map is always there)")
+        if self.layers:
+            return np.array([[[layer.fill]] for layer in self.layers], dtype=self.stand_in_dtype)
         shape = (1, 1) if len(self.stand_in) == 1 else (1, 1, len(self.stand_in))
         return np.full(shape, self.stand_in, dtype=self.stand_in_dtype)
 
@@ -157,21 +199,30 @@ _KINDS = (
             material_fields=("emissive_texture",), gltf=("emissiveTexture",), mtl=("map_ke",), reads="color"),
     MapKind("sheen_albedo", "sheen_albedo", 13, "KHR_materials_sheen's directional albedo E(n.v, roughness)",
             owner="derived", format="special", builder="sheen_albedo"),
-    # the material extensions' textures, packed on loading into two (TEXTURE_UNITS)
-    MapKind("layer", "layer_map", 14, "glTF layers: R clearcoat, G clearcoat roughness, B transmission, A thickness",
-            format="stored", mips=True, channels=(4,), stand_in=(1.0, 1.0, 1.0, 1.0), uv_transform=True,
+    # the material extensions' textures, packed on loading into the layers of two 2D arrays (TEXTURE_UNITS)
+    MapKind("layer", "layer_map", 14, "glTF layers: the coat, transmission and thickness; the coat's normal",
+            glsl="sampler2DArray", format="stored", mips=True, channels=(4,), stand_in=(1.0, 1.0, 1.0, 1.0),
+            uv_transform=True,
             material_fields=("clearcoat_texture", "clearcoat_roughness_texture", "transmission_texture",
-                             "thickness_texture"),
+                             "thickness_texture", "clearcoat_normal_texture"),
             gltf=("KHR_materials_clearcoat/clearcoatTexture", "KHR_materials_clearcoat/clearcoatRoughnessTexture",
-                  "KHR_materials_transmission/transmissionTexture", "KHR_materials_volume/thicknessTexture")),
-    MapKind("layer_color", "layer_color_map", 15,
-            "glTF layers: RGB sheen colour and A sheen roughness, or RGB specular colour and A specular",
-            format="stored", mips=True, channels=(4,), stand_in=(1.0, 1.0, 1.0, 1.0), uv_transform=True,
+                  "KHR_materials_transmission/transmissionTexture", "KHR_materials_volume/thicknessTexture",
+                  "KHR_materials_clearcoat/clearcoatNormalTexture"),
+            layers=(PackedLayer("coat", (("clearcoat_texture", "r", "r"), ("clearcoat_roughness_texture", "g", "g"),
+                                         ("transmission_texture", "r", "b"), ("thickness_texture", "g", "a"))),
+                    PackedLayer("coat_normal", (("clearcoat_normal_texture", "rgb", "rgb"),),
+                                fill=(0.5, 0.5, 1.0, 1.0)))),
+    MapKind("layer_color", "layer_color_map", 15, "glTF layers: the sheen's colour and roughness; the specular's",
+            glsl="sampler2DArray", format="stored", mips=True, channels=(4,), stand_in=(1.0, 1.0, 1.0, 1.0),
+            uv_transform=True,
             material_fields=("sheen_color_texture", "sheen_roughness_texture", "specular_color_texture",
                              "specular_weight_texture"),
             gltf=("KHR_materials_sheen/sheenColorTexture", "KHR_materials_sheen/sheenRoughnessTexture",
                   "KHR_materials_specular/specularColorTexture", "KHR_materials_specular/specularTexture"),
-            colour_fields=("sheen_color_texture", "specular_color_texture")),
+            colour_fields=("sheen_color_texture", "specular_color_texture"),
+            layers=(PackedLayer("sheen", (("sheen_color_texture", "rgb", "rgb"), ("sheen_roughness_texture", "a", "a"))),
+                    PackedLayer("specular", (("specular_color_texture", "rgb", "rgb"),
+                                             ("specular_weight_texture", "a", "a"))))),
 )
 
 MAP_KINDS: dict[str, MapKind] = {kind.name: kind for kind in _KINDS}
@@ -185,16 +236,15 @@ MATERIAL_KINDS: tuple[MapKind, ...] = tuple(kind for kind in _KINDS if kind.owne
 
 TEXTURE_UNITS = 16
 """Texture units a program may read (WebGL2's guaranteed 16 per stage, 0..15: all taken).
-The glTF material extensions' nine textures get two of them: on loading
-(:mod:`bumpkit.scenes.layer_maps`) each texture's channel goes where the ``layer`` and
-``layer_color`` records' descriptions say, at the largest of their sizes, so that
-clearcoat's R and clearcoatRoughness's G (often one image) share a texture, as do the
-sheen's colour and roughness and the specular colour and weight. ``layer_color`` holds the
-sheen's or the specular layer's, not both: a material with textures for both keeps the
-sheen's, and one note names what is left out, as it names the coat's normal texture (no unit:
-the coat keeps the surface's normal). The specular-glossiness texture needs no unit of its
-own: it is converted into the base colour, metallic-roughness and specular colour textures
-(:mod:`bumpkit.mesh.specular_glossiness`)."""
+The glTF material extensions' ten textures get two of them, each a 2D texture array
+(``sampler2DArray``, GLSL 4.1 and GLSL ES 3.00 alike): on loading
+(:mod:`bumpkit.scenes.layer_maps`) each texture's channels go where the ``layer`` and
+``layer_color`` records' :attr:`~MapKind.layers` say, every layer at the largest of the
+textures' sizes, so that clearcoat's R and clearcoatRoughness's G (often one image) share a
+texel, as do the sheen's colour and roughness and the specular colour and weight, and the
+coat's normal texture and the specular layer's have layers of their own. The
+specular-glossiness texture needs no unit of its own: it is converted into the base colour,
+metallic-roughness and specular colour textures (:mod:`bumpkit.mesh.specular_glossiness`)."""
 
 PACKED = {"occlusion": "metallic_roughness"}
 """Kinds that glTF often packs in one image (occlusion in R, metallic-roughness in G, B):

@@ -2,7 +2,7 @@
 black on the plane's left half and white on its right draws, on the right, the frame of
 the factors alone and, on the left, the frame of the factor times 0 (factor x texel,
 KHR_materials_* READMEs), through the model path as `bumpkit render --mesh` draws it; the
-layers' textures packed into two texture units (bumpkit.scenes.layer_maps)."""
+layers' textures packed into the layers of two texture arrays (bumpkit.scenes.layer_maps)."""
 
 from __future__ import annotations
 
@@ -95,10 +95,13 @@ def test_a_half_black_texture_draws_the_factor_times_its_texel(renderer, tmp_pat
     assert np.abs(textured - zero)[left].max() <= 1, f"{case}: the left half is not the frame of the factor x 0"
 
 
-def test_the_layers_textures_are_read_through_their_map_kinds_into_two_packed_maps(tmp_path):
-    """Each slot fills its channel of the packed maps from the channel its extension reads
-    (R clearcoat's R, G clearcoat roughness's G, B transmission's R, A thickness's G; RGB
-    the sheen colour's RGB decoded from sRGB, A the sheen roughness's A)."""
+def test_the_layers_textures_are_read_through_their_map_kinds_into_two_packed_arrays(tmp_path):
+    """Each slot fills its layer and channel of the packed arrays from the channel its
+    extension reads (layer 0 of ``layer``: R clearcoat's R, G clearcoat roughness's G, B
+    transmission's R, A thickness's G; layer 1: RGB the coat normal's RGB; layer 0 of
+    ``layer_color``: RGB the sheen colour's RGB decoded from sRGB, A the sheen roughness's
+    A; layer 1: the specular layer's, beside the sheen's), the channels no texture gives
+    the layer's fill; nothing is left out, so no note."""
     from bumpkit.maps.color_space import srgb_decode
     from bumpkit.scenes.layer_maps import layer_maps
 
@@ -121,14 +124,14 @@ def test_the_layers_textures_are_read_through_their_map_kinds_into_two_packed_ma
                        indices=np.uint16([0, 1, 2, 0, 2, 3]), material=material))
     model = load_model(b.write_glb(tmp_path / "all.glb"))
     packed = layer_maps(model.materials[0])
-    np.testing.assert_allclose(packed["layer"][0, 0], np.array([50, 100, 50, 100]) / 255, atol=1e-6)
+    assert packed["layer"].shape == (2, 2, 2, 4) and packed["layer_color"].shape == (2, 2, 2, 4)
+    np.testing.assert_allclose(packed["layer"][0, 0, 0], np.array([50, 100, 50, 100]) / 255, atol=1e-6)
+    np.testing.assert_allclose(packed["layer"][1, 0, 0], [50 / 255, 100 / 255, 150 / 255, 1.0], atol=1e-6)
     colour = [*srgb_decode(np.array([50, 100, 150]) / 255), 200 / 255]
-    np.testing.assert_allclose(packed["layer_color"][0, 0], colour, atol=1e-6)
-    # no unit for the coat's normal, nor for the specular layer's texture beside the sheen's: one note
-    assert model.materials[0].specular_weight_texture is None
-    assert model.notes == ["material 'all': the extensions' textures KHR_materials_clearcoat.clearcoatNormalTexture, "
-                           "KHR_materials_specular.specularTexture (the sheen's textures take its unit) are not read "
-                           "(their factors are)"]
+    np.testing.assert_allclose(packed["layer_color"][0, 0, 0], colour, atol=1e-6)
+    np.testing.assert_allclose(packed["layer_color"][1, 0, 0], [1.0, 1.0, 1.0, 200 / 255], atol=1e-6)
+    assert model.materials[0].specular_weight_texture is not None
+    assert model.notes == []
 
 
 @pytest.mark.parametrize("kind, case", [("layer", "clearcoat"), ("layer_color", "sheen colour")])

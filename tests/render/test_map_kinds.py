@@ -36,9 +36,9 @@ def test_every_material_kind_is_a_surface_maps_field_and_every_map_field_a_kind(
 
 
 def _sample_array(kind, rng):
-    """A 4 x 4 map of this kind's shape and sample type, not constant."""
+    """A 4 x 4 map of this kind's shape and sample type, not constant (a 2D array's: each layer)."""
     channels = len(kind.stand_in) if kind.stand_in else 4
-    shape = (4, 4) if channels == 1 else (4, 4, channels)
+    shape = (len(kind.layers),) * bool(kind.layers) + ((4, 4) if channels == 1 else (4, 4, channels))
     if kind.stand_in_dtype == "uint8":
         return rng.integers(0, 256, shape).astype(np.uint8)
     return rng.integers(0, 256, shape).astype(np.float32) / np.float32(255.0)
@@ -52,8 +52,8 @@ def test_a_kinds_texture_holds_the_maps_samples_and_its_stand_ins_texel(renderer
         maps = constant_maps(ALBEDO, 0.5, **{kind.field: given})
         tex = renderer.textures_for(maps, nz=0.5, normal_format="rgba8").get(kind.sampler)
         dtype = {"f1": np.uint8, "f2": np.float16, "f4": np.float32}[tex.dtype]
-        texels = np.frombuffer(tex.read(), dtype).reshape(expected.shape[:2] + (tex.components,))
-        want = expected if expected.ndim == 3 else expected[..., None]
+        want = expected if expected.ndim >= 3 else expected[..., None]  # a 2D array's layers first
+        texels = np.frombuffer(tex.read(), dtype).reshape(want.shape[:-1] + (tex.components,))
         if tex.dtype == "f1" and want.dtype != np.uint8:
             want = np.round(want * 255.0)
         np.testing.assert_array_equal(texels, want.astype(dtype), err_msg=kind.name)
@@ -112,7 +112,8 @@ def test_a_stand_in_draws_as_a_map_of_its_texel_and_another_texel_draws_otherwis
     draw = DRAWS[kind.name]
     renderer.resize((64, 64))
     texel = kind.stand_in_array()
-    same = np.broadcast_to(texel, (8, 8) + texel.shape[2:]).copy()
+    layers = texel.shape[:1] if kind.layers else ()  # a 2D array: each layer its own texel
+    same = np.broadcast_to(texel, layers + (8, 8) + texel.shape[2 + len(layers):]).copy()
     missing, given = draw(renderer, kind, None), draw(renderer, kind, same)
     np.testing.assert_array_equal(missing, given, err_msg=f"{kind.name}: the stand-in changes the picture")
     other = _sample_array(kind, np.random.default_rng(7))

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from bumpkit import scenes
-from bumpkit.map_kinds import MATERIAL_KINDS
+from bumpkit.map_kinds import MAP_KINDS, MATERIAL_KINDS, kind_of_sampler
 from bumpkit.mesh.model import TextureSampling
 from bumpkit.render import SurfaceMaps
 
@@ -35,10 +35,16 @@ def pattern(channels: int) -> np.ndarray:
     return np.repeat((values / 255.0)[..., None], channels, axis=2).astype(np.float32)
 
 
+def layered(count: int = 2) -> np.ndarray:
+    """A 2D array kind's map: layer i the pattern plus i/255 (so the layer read shows too)."""
+    return np.stack([pattern(4) + np.float32(i / 255.0) for i in range(count)])
+
+
 def surface(samplers: dict) -> SurfaceMaps:
     maps = {"color": pattern(4), "normal": np.round(pattern(4) * 255).astype(np.uint8), "specular": pattern(4),
             "gloss": pattern(0), "metallic_roughness": pattern(4), "occlusion": pattern(1), "emission": pattern(4),
-            "layer": pattern(4), "layer_color": pattern(4)}
+            "layer": layered(len(MAP_KINDS["layer"].layers)),
+            "layer_color": layered(len(MAP_KINDS["layer_color"].layers))}
     return SurfaceMaps(height=np.zeros((2, 2), np.float32), samplers=samplers, name="samplers", **maps)
 
 
@@ -54,35 +60,44 @@ def wrapped(u: np.ndarray, mode: str) -> np.ndarray:
 
 class Probe:
     """R of a texture read at the centres of a (w, h) grid spanning uv low..high both ways
-    (row 0 = v low), by a one-line program made once (a released program's name comes back
-    to the next one, which moderngl then thinks is bound already)."""
+    (row 0 = v low), by a one-line program made once per sampler type (a released program's
+    name comes back to the next one, which moderngl then thinks is bound already); a 2D
+    array read at ``layer``."""
 
     def __init__(self, ctx):
         self.ctx = ctx
-        self.program = ctx.program(
-            vertex_shader="#version 410 core\nin vec2 p;\nout vec2 uv;\nuniform vec2 span;\n"
-                          "void main() { uv = mix(vec2(span.x), vec2(span.y), p * 0.5 + 0.5); "
-                          "gl_Position = vec4(p, 0.0, 1.0); }",
-            fragment_shader="#version 410 core\nin vec2 uv;\nuniform sampler2D t;\nout vec4 c;\n"
-                            "void main() { c = vec4(texture(t, uv).r, 0.0, 0.0, 1.0); }")
+        vertex = ("#version 410 core\nin vec2 p;\nout vec2 uv;\nuniform vec2 span;\n"
+                  "void main() { uv = mix(vec2(span.x), vec2(span.y), p * 0.5 + 0.5); gl_Position = vec4(p, 0.0, 1.0); }")
         self.buffer = ctx.buffer(np.float32([-1, -1, 3, -1, -1, 3]).tobytes())
-        self.vao = ctx.vertex_array(self.program, [(self.buffer, "2f", "p")])
+        self.programs, self.vaos = {}, {}
+        for glsl, read in (("sampler2D", "texture(t, uv)"), ("sampler2DArray", "texture(t, vec3(uv, layer))")):
+            self.programs[glsl] = ctx.program(
+                vertex_shader=vertex,
+                fragment_shader=f"#version 410 core\nin vec2 uv;\nuniform {glsl} t;\nuniform float layer;\n"
+                                f"out vec4 c;\nvoid main() {{ c = vec4({read}.r + 0.0 * layer, 0.0, 0.0, 1.0); }}")
+            self.vaos[glsl] = ctx.vertex_array(self.programs[glsl], [(self.buffer, "2f", "p")])
         self.targets = {}
 
-    def __call__(self, texture, size: tuple[int, int], low: float, high: float) -> np.ndarray:
+    def __call__(self, texture, size: tuple[int, int], low: float, high: float, layer: int = 0) -> np.ndarray:
+        import moderngl
+
+        glsl = "sampler2DArray" if isinstance(texture, moderngl.TextureArray) else "sampler2D"
         target = self.targets.get(size)
         if target is None:
             target = self.targets[size] = self.ctx.simple_framebuffer(size, components=4, dtype="f4")
         target.use()
         target.clear()
-        self.program["span"].value = (low, high)
+        program = self.programs[glsl]
+        program["span"].value = (low, high)
+        if "layer" in program:
+            program["layer"].value = float(layer)
         texture.use(0)
-        self.program["t"].value = 0
-        self.vao.render()
+        program["t"].value = 0
+        self.vaos[glsl].render()
         return np.frombuffer(target.read(components=4, dtype="f4"), np.float32).reshape(size[1], size[0], 4)[..., 0]
 
     def release(self):
-        for thing in (self.vao, self.buffer, self.program, *self.targets.values()):
+        for thing in (*self.vaos.values(), self.buffer, *self.programs.values(), *self.targets.values()):
             thing.release()
 
 
@@ -110,8 +125,10 @@ def test_each_maps_texture_wraps_and_magnifies_as_its_sampler_says(renderer, pro
     row = np.minimum(np.floor(wrapped(uv, wrap_t) * 4), 3).astype(int)
     expected = (COLUMNS[column][None, :] + 2.0 * row[:, None]) / 255.0
     for name in FIELDS:
-        got = probe(textures.get(name), (WIDE, WIDE), -1.0, 2.0)
-        np.testing.assert_allclose(got, expected, atol=0.6 / 255, err_msg=f"{name} with {wrap_s}, {wrap_t}")
+        for layer in range(len(kind_of_sampler(name).layers) or 1):  # each layer of a 2D array
+            got = probe(textures.get(name), (WIDE, WIDE), -1.0, 2.0, layer)
+            np.testing.assert_allclose(got, expected + layer / 255.0, atol=0.6 / 255,
+                                       err_msg=f"{name} layer {layer} with {wrap_s}, {wrap_t}")
     renderer.release_textures(maps)
 
 

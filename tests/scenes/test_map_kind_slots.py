@@ -36,10 +36,11 @@ def _sample(i: int) -> int:
 
 def test_every_gltf_slot_read_is_a_kinds_and_fills_its_field(tmp_path, monkeypatch):
     """An ``EXTENSION/slot`` is a texture of the material's extension; the layers' kinds
-    pack their textures' channels (bumpkit.scenes.layer_maps: the specular layer's give way
-    to the sheen's)."""
+    pack their textures' channels into the layers their records declare (bumpkit.scenes.layer_maps),
+    every one of them."""
+    from bumpkit.map_kinds import CHANNELS
     from bumpkit.maps.color_space import srgb_decode
-    from bumpkit.scenes.layer_maps import SOURCES
+    from bumpkit.scenes.layer_maps import PACKED_KINDS
 
     asked = _spy(monkeypatch, gltf, gltf._GltfLoader, "_texture", 3)
     b = GltfBuilder()
@@ -63,15 +64,14 @@ def test_every_gltf_slot_read_is_a_kinds_and_fills_its_field(tmp_path, monkeypat
         (kind,) = [k for k in MATERIAL_KINDS if slot in k.gltf]
         array = getattr(maps, kind.field)
         assert array is not None, f"{slot}: kind {kind.name} got no map"
-        if kind.name in SOURCES:
+        if kind.name in PACKED_KINDS:
             field = kind.material_fields[kind.gltf.index(slot)]
-            if field.startswith("specular_"):  # no unit beside the sheen's textures
-                assert getattr(model.material_of(0), field) is None
-                continue
-            for _, channel, into in (s for s in SOURCES[kind.name] if s[0] == field):
+            (index, read, into), = [(n, r, t) for n, layer in enumerate(kind.layers) for f, r, t in layer.sources
+                                    if f == field]
+            for channel, target in zip(read, into):
                 value = _sample(i) / 255.0
-                want = srgb_decode(np.float32(value)) if kind.is_colour(field) and channel < 3 else value
-                assert array[0, 0, into] == pytest.approx(want, abs=1e-6), slot
+                want = srgb_decode(np.float32(value)) if kind.is_colour(field) and channel != "a" else value
+                assert array[index, 0, 0, CHANNELS.index(target)] == pytest.approx(want, abs=1e-6), slot
             continue
         sample = float(np.asarray(array, np.float32)[0, 0, 0]) * (255.0 if array.dtype != np.uint8 else 1.0)
         if kind.name != "emission":  # the emission map carries its factor; a normal map is stored 0.5 n + 0.5

@@ -49,9 +49,10 @@ def _model(tmp_path):
 
 
 def _texels(tex) -> np.ndarray:
+    """The texels, (H, W, C); a 2D array's layers stacked top to bottom, as its file holds them."""
     dtype = {"f1": np.uint8, "f2": np.float16, "f4": np.float32}[tex.dtype]
-    w, h = tex.size
-    return np.frombuffer(tex.read(), dtype).reshape(h, w, tex.components).astype(np.float64)
+    w, h, *layers = tex.size
+    return np.frombuffer(tex.read(), dtype).reshape(h * (layers or [1])[0], w, tex.components).astype(np.float64)
 
 
 @pytest.mark.parametrize("kind", MATERIAL_KINDS, ids=lambda k: k.name)
@@ -72,6 +73,16 @@ def test_every_material_kind_is_read_from_a_file_and_its_samples_reach_its_textu
         want = want / 255.0
     np.testing.assert_allclose(texels, want, atol=1e-3 if tex.dtype == "f2" else 1e-6, err_msg=kind.name)
     assert kind.sampler in built.technique.samplers
+    if kind.layers:  # each layer a block of the file's rows
+        assert tex.size == (4, 4 // len(kind.layers), len(kind.layers))
+
+
+@pytest.mark.parametrize("kind", [k for k in MATERIAL_KINDS if k.layers], ids=lambda k: k.name)
+def test_a_2d_array_kinds_file_needs_a_height_its_layers_divide(tmp_path, kind):
+    path = write_png(tmp_path / f"{kind.name}.png", np.zeros((3, 4, 4), np.uint8))
+    with pytest.raises(InputError, match=rf"^{tmp_path / kind.name}\.png: a map of 2 layers stacked top to bottom "
+                                         r"needs a height that is a multiple of 2, not 3$"):
+        scenes.request(map_files={kind.name: path}, mesh=str(_model(tmp_path))).build()
 
 
 @pytest.mark.parametrize("kind", ["color", "height", "normal"])

@@ -184,11 +184,25 @@ def assemble(
 def sampler_declarations() -> str:
     """One ``uniform <glsl> <sampler>;  // unit N: <description>`` line per material and
     derived map kind (:data:`bumpkit.map_kinds.MAP_KINDS`), in unit order: what the
-    programs bind (the environment's are declared in ``common/environment.glsl``)."""
+    programs bind (the environment's are declared in ``common/environment.glsl``). A 2D
+    array's layers (:attr:`~bumpkit.map_kinds.MapKind.layers`) follow it: each layer's index
+    ``<SAMPLER>_<LAYER>``, the texels read from it, ``<sampler>_texels`` (each its layer's
+    fill until the material's chunk reads it), and each packed texture's channels in them,
+    ``<FIELD>_TEXEL`` (e.g. ``CLEARCOAT_NORMAL_TEXEL`` for ``clearcoat_normal_texture``)."""
     from bumpkit.map_kinds import MAP_KINDS
 
     kinds = sorted((k for k in MAP_KINDS.values() if k.owner != "environment"), key=lambda k: k.unit)
-    return "".join(f"uniform {k.glsl} {k.sampler};  // unit {k.unit}: {k.description}\n" for k in kinds)
+    lines = []
+    for k in kinds:
+        lines.append(f"uniform {k.glsl} {k.sampler};  // unit {k.unit}: {k.description}")
+        if k.layers:
+            fills = ", ".join(f"vec4({', '.join(f'{c:.1f}' for c in layer.fill)})" for layer in k.layers)
+            lines.append(f"vec4 {k.sampler}_texels[{len(k.layers)}] = vec4[{len(k.layers)}]({fills});")
+        for index, layer in enumerate(k.layers):
+            lines.append(f"#define {k.sampler.upper()}_{layer.name.upper()} {index}  // {layer.channel_text()}")
+            lines += [f"#define {field.removesuffix('_texture').upper()}_TEXEL {k.sampler}_texels[{index}].{into}"
+                      for field, _, into in layer.sources]
+    return "".join(f"{line}\n" for line in lines)
 
 
 @lru_cache(maxsize=512)

@@ -20,6 +20,7 @@ import sys
 from functools import lru_cache
 
 GL_TEXTURE_2D = 0x0DE1
+GL_TEXTURE_2D_ARRAY = 0x8C1A
 GL_TEXTURE_WRAP_S = 0x2802
 GL_TEXTURE_WRAP_T = 0x2803
 GL_MIRRORED_REPEAT = 0x8370
@@ -58,8 +59,11 @@ def set_wrap(ctx, tex, wrap_s: str, wrap_t: str) -> None:
     if set_parameter is None:
         raise RuntimeError("mirrored repeat needs glTexParameteri, and no GL library here exports it")
     tex.use(spare_unit(ctx))  # bound (and the unit made active) where no draw binds a map
+    import moderngl
+
+    target = GL_TEXTURE_2D_ARRAY if isinstance(tex, moderngl.TextureArray) else GL_TEXTURE_2D
     for axis in mirrored:
-        set_parameter(GL_TEXTURE_2D, axis, GL_MIRRORED_REPEAT)
+        set_parameter(target, axis, GL_MIRRORED_REPEAT)
 
 
 def spare_unit(ctx) -> int:

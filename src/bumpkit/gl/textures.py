@@ -231,18 +231,30 @@ def cube_texture(ctx, faces: np.ndarray):
     return tex
 
 
+def layered_texture(ctx, layers: np.ndarray, *, repeat: bool = True, mipmaps: bool = False):
+    """A 2D texture array of (L, H, W, 4) samples, layer i the i-th (``sampler2DArray``,
+    read at ``vec3(uv, i)``): uint8 samples as RGBA8, float ones as RGBA16F; trilinear with
+    ``mipmaps`` (each layer its own chain, generated)."""
+    layers = np.asarray(layers)
+    dtype = "f1" if layers.dtype == np.uint8 else "f2"
+    texels = np.ascontiguousarray(layers if dtype == "f1" else layers.astype(np.float16))
+    count, h, w, components = texels.shape
+    tex = ctx.texture_array((w, h, count), components, texels, dtype=dtype)
+    return _sampling(ctx, tex, repeat=repeat, mipmaps=mipmaps)
+
+
 def texture_bytes(tex) -> int:
     r"""The bytes a texture's texels take: per face (6 for a cube map) and mip level
     :math:`l`, :math:`\max(1, \lfloor w / 2^l \rfloor) \cdot \max(1, \lfloor h / 2^l \rfloor)
     \cdot` components :math:`\cdot` bytes per component, summed over the levels down to
     1x1 when the texture samples with mipmaps (bumpkit builds the whole chain whenever it
-    sets a mipmap filter), else level 0 alone. What the renderer's texture budget counts;
+    sets a mipmap filter), else level 0 alone; a 2D array's layers alike. What the renderer's texture budget counts;
     a driver may pad rows or tiles."""
     import moderngl
 
-    width, height = tex.size
+    width, height = tex.size[:2]
     texel = tex.components * int(tex.dtype[1:])
-    faces = 6 if isinstance(tex, moderngl.TextureCube) else 1
+    faces = 6 if isinstance(tex, moderngl.TextureCube) else tex.size[2] if isinstance(tex, moderngl.TextureArray) else 1
     total = width * height
     if tex.filter[0] in _MIPMAP_FILTERS:
         while width > 1 or height > 1:

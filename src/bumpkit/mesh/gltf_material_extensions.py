@@ -12,9 +12,9 @@ KHR_materials_specular's F0 holds exactly:
 
 (F0 as the specular colour ``s / 0.04`` at ior 1.5). The factors are read here; the
 layers' textures are read by the importer through their map kinds (``layer`` and
-``layer_color`` in :mod:`bumpkit.map_kinds`, packed into two texture units as
-:data:`~bumpkit.map_kinds.TEXTURE_UNITS` says). What gets no unit is named in one note per
-material: the coat's normal texture and the specular layer's textures beside the sheen's.
+``layer_color`` in :mod:`bumpkit.map_kinds`, packed into the layers of two texture arrays
+as :data:`~bumpkit.map_kinds.TEXTURE_UNITS` says), the coat normal texture's ``scale``
+here (:attr:`~bumpkit.mesh.model.MaterialDesc.clearcoat_normal_scale`).
 The diffuse texture is the base colour texture; the specular-glossiness texture is
 converted texel by texel (:mod:`bumpkit.mesh.specular_glossiness`).
 """
@@ -24,7 +24,7 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
-from bumpkit.mesh.material_layers import DEFAULT_IOR, SHARES_A_UNIT, MaterialLayers, f0_from_ior, gives_way
+from bumpkit.mesh.material_layers import DEFAULT_IOR, MaterialLayers, f0_from_ior
 
 SPECULAR_GLOSSINESS = "KHR_materials_pbrSpecularGlossiness"
 
@@ -98,11 +98,11 @@ def apply_material_extensions(material, extensions: dict | None, *, where: str, 
                 fields[spec[0]] = _read(extension, name, prop, spec, lambda text: error(f"{where}: {text}"))
         unread += [f"{name}.{t}" for t in _textures_named(extension) if f"{name}/{t}" not in _read_slots()]
     out = material
-    left_out = [f for f in SHARES_A_UNIT if getattr(material, f) is not None and gives_way(material, f)]
-    if left_out:
-        out = replace(out, **{f: None for f in left_out})
-        unread += [f"KHR_materials_specular.{'specularColorTexture' if 'color' in f else 'specularTexture'} "
-                   "(the sheen's textures take its unit)" for f in left_out]
+    coat_normal = (extensions.get("KHR_materials_clearcoat") or {}).get("clearcoatNormalTexture")
+    if isinstance(coat_normal, dict) and "scale" in coat_normal:
+        out = replace(out, clearcoat_normal_scale=_read(
+            coat_normal, "KHR_materials_clearcoat.clearcoatNormalTexture", "scale", ("", 1, -math.inf, math.inf),
+            lambda text: error(f"{where}: {text}")))
     glossy = extensions.get(SPECULAR_GLOSSINESS)
     if isinstance(glossy, dict):
         out, fields = _specular_glossiness(out, glossy, fields, where, error, texture)

@@ -84,13 +84,3 @@ class MaterialLayers:
 
 LAYER_FIELDS = tuple(f.name for f in fields(MaterialLayers))
 
-
-SHARES_A_UNIT = {"specular_color_texture": ("sheen_color_texture", "sheen_roughness_texture"),
-                 "specular_weight_texture": ("sheen_color_texture", "sheen_roughness_texture")}
-"""Layer textures that share a texture unit with another layer's (bumpkit.map_kinds
-``layer_color``) and give way to it: the specular layer's, where the sheen has textures."""
-
-
-def gives_way(material, name: str) -> bool:
-    """True where the material's texture ``name`` is left out for another layer's (:data:`SHARES_A_UNIT`)."""
-    return any(getattr(material, other, None) is not None for other in SHARES_A_UNIT.get(name, ()))

@@ -189,9 +189,12 @@ class MaterialDesc:
     layers: MaterialLayers = MaterialLayers()  # ior, specular, clearcoat, sheen, transmission, volume
     # the layers' textures (glTF material extensions), each times its factor in ``layers``:
     # clearcoat R, clearcoat roughness G, transmission R, thickness G, sheen colour RGB (sRGB),
-    # sheen roughness A, specular colour RGB (sRGB), specular A
+    # sheen roughness A, specular colour RGB (sRGB), specular A; the coat's tangent-space
+    # normal RGB (+Y up, x and y times clearcoat_normal_scale)
     clearcoat_texture: TextureRef | None = None
     clearcoat_roughness_texture: TextureRef | None = None
+    clearcoat_normal_texture: TextureRef | None = None
+    clearcoat_normal_scale: float = 1.0
     transmission_texture: TextureRef | None = None
     thickness_texture: TextureRef | None = None
     sheen_color_texture: TextureRef | None = None
@@ -236,8 +239,9 @@ class MaterialDesc:
 
     @property
     def needs_tangents(self) -> bool:
-        """True when a map is expressed in tangent space (normal, bump or displacement)."""
-        return any(t is not None for t in (self.normal_texture, self.bump_texture, self.displacement_texture))
+        """True when a map is expressed in tangent space (normal, bump, displacement, the coat's normal)."""
+        return any(t is not None for t in (self.normal_texture, self.bump_texture, self.displacement_texture,
+                                           self.clearcoat_normal_texture))
 
     def textures(self) -> dict[str, TextureRef]:
         """The maps that are set, by field name."""

@@ -30,8 +30,8 @@ import weakref
 import numpy as np
 
 from bumpkit.gl.textures import (
-    as_rgba, color_texture, color_texture_levels, cube_texture, normal_texture, scalar_texture, signed_texture,
-    texture_bytes,
+    as_rgba, color_texture, color_texture_levels, cube_texture, layered_texture, normal_texture, scalar_texture,
+    signed_texture, texture_bytes,
 )
 from bumpkit.gl.texture_sampling import apply_sampling, set_wrap
 from bumpkit.maps import material_normal_map
@@ -108,11 +108,14 @@ class SceneTextures:
 
     def _upload(self, kind, options):
         """A material kind's array, or its stand-in, as the record says: an sRGB kind by the
-        colour rule; one channel (``r32f``, or ``stored`` single values) as R32F; else 8-bit
-        RGBA (``stored``: half floats for float samples), mipmaps by :func:`box_mips` on the CPU."""
+        colour rule; one channel (``r32f``, or ``stored`` single values) as R32F; a 2D array's
+        layers as one texture array; else 8-bit RGBA (``stored``: half floats for float
+        samples), mipmaps by :func:`box_mips` on the CPU."""
         array = self.maps.array(kind.name)
         if array is None:
             array = kind.stand_in_array()
+        if kind.layers:  # a 2D array: (layers, H, W, 4), packed by bumpkit.scenes.layer_maps
+            return layered_texture(self.ctx, array, repeat=kind.repeat, mipmaps=kind.mips)
         if kind.colour_space == "srgb":
             decode = bool(options.get("linear", 0)) and getattr(self.maps, f"{kind.field}_srgb")
             return self._colour_texture(array, decode, repeat=kind.repeat, mipmaps=kind.mips)

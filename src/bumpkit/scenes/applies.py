@@ -116,9 +116,9 @@ def check_maps(built: Built, req: SceneRequest) -> None:
         if kind in dict(SHORT_FORMS) or (MAP_KINDS[kind].sampler in reads and _layer_map_read(built, kind)):
             continue
         if MAP_KINDS[kind].sampler in reads:  # a packed layer map the material has no texture for
-            from bumpkit.scenes.layer_maps import SOURCES
+            from bumpkit.scenes.layer_maps import packed_textures
 
-            textures = ", ".join(dict.fromkeys(field.removesuffix("_texture") for field, _, _ in SOURCES[kind]))
+            textures = ", ".join(field.removesuffix("_texture") for field in packed_textures(kind))
             raise NotApplicable(f"map {kind}={path} (--map): stands for the textures of the material's layers "
                                 f"({textures}), and {built.technique.name} draws none of them")
         readers = sorted(k.name for k in MAP_KINDS.values()
@@ -130,13 +130,13 @@ def check_maps(built: Built, req: SceneRequest) -> None:
 def _layer_map_read(built: Built, kind: str) -> bool:
     """Whether the program drawn reads the packed layer map ``kind`` (True for any other
     kind): one of its layer textures' defines is on (bumpkit.techniques.material_layers
-    LAYER_MAPS), whose textures pack into it (bumpkit.scenes.layer_maps.SOURCES)."""
-    from bumpkit.scenes.layer_maps import SOURCES
+    LAYER_MAPS), whose textures pack into it (bumpkit.scenes.layer_maps.PACKED_KINDS)."""
+    from bumpkit.scenes.layer_maps import PACKED_KINDS, packed_textures
     from bumpkit.techniques.material_layers import LAYER_MAPS
 
-    if kind not in SOURCES:
+    if kind not in PACKED_KINDS:
         return True
-    packed = {field for field, _, _ in SOURCES[kind]}
+    packed = set(packed_textures(kind))
     defines = dict(built.binding.recipe(built.scene).defines)
     return any(define in defines and packed & set(fields) for define, (_, fields) in LAYER_MAPS.items())
 

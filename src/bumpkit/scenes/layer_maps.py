@@ -1,17 +1,20 @@
-"""The glTF material extensions' textures packed into the two texture units they have
-(:data:`bumpkit.map_kinds.TEXTURE_UNITS`): each texture's channel, as its extension puts it,
-into the channel of the ``layer`` or ``layer_color`` map its kind's description names,
-at the largest of the textures' sizes (nearest texel), the channels no texture gives white
-(the factors unchanged: each layer reads factor x texel).
+"""The glTF material extensions' textures packed into the two 2D texture arrays they have
+(:data:`bumpkit.map_kinds.TEXTURE_UNITS`): each texture's channels, as its extension puts
+them, into the layer and channels of the ``layer`` or ``layer_color`` array that the kind's
+record declares (:attr:`bumpkit.map_kinds.MapKind.layers`, the one statement of the layout;
+the shaders' layer indices and channels are generated from it too), every layer at the
+largest of the kind's textures' sizes (nearest texel), the channels no texture gives the
+layer's fill (white: the factors unchanged, each layer reads factor x texel; the coat
+normal's flat (0.5, 0.5, 1)). Today's layout:
 
-    layer:        R clearcoatTexture.r   G clearcoatRoughnessTexture.g
-                  B transmissionTexture.r   A thicknessTexture.g
-    layer_color:  RGB sheenColorTexture.rgb (or specularColorTexture.rgb), decoded to linear
-                  A sheenRoughnessTexture.a (or specularTexture.a)
+    layer        0 coat:        R clearcoatTexture.r   G clearcoatRoughnessTexture.g
+                                B transmissionTexture.r   A thicknessTexture.g
+                 1 coat_normal: RGB clearcoatNormalTexture.rgb (tangent space, as stored)
+    layer_color  0 sheen:       RGB sheenColorTexture.rgb (decoded to linear), A sheenRoughnessTexture.a
+                 1 specular:    RGB specularColorTexture.rgb (decoded to linear), A specularTexture.a
 
-A texture that shares its unit with another layer's gives way to it
-(:data:`bumpkit.mesh.material_layers.SHARES_A_UNIT`). float32 in [0, 1]. The packed texture is read with the sampler and texture coordinates of
-its first texture (:func:`first_texture`).
+float32 in [0, 1], (layers, H, W, 4). The packed array is read with the sampler and texture
+coordinates of the kind's first texture the material has (:func:`first_texture`).
 """
 
 from __future__ import annotations
@@ -19,18 +22,11 @@ from __future__ import annotations
 import numpy as np
 
 from bumpkit.gl.textures import as_rgba
-from bumpkit.mesh.material_layers import gives_way
+from bumpkit.map_kinds import CHANNELS, MATERIAL_KINDS
 from bumpkit.mesh.model import unit_floats
 
-SOURCES: dict[str, tuple[tuple[str, int, int], ...]] = {
-    "layer": (("clearcoat_texture", 0, 0), ("clearcoat_roughness_texture", 1, 1),
-              ("transmission_texture", 0, 2), ("thickness_texture", 1, 3)),
-    "layer_color": (("sheen_color_texture", 0, 0), ("sheen_color_texture", 1, 1), ("sheen_color_texture", 2, 2),
-                    ("sheen_roughness_texture", 3, 3),
-                    ("specular_color_texture", 0, 0), ("specular_color_texture", 1, 1),
-                    ("specular_color_texture", 2, 2), ("specular_weight_texture", 3, 3)),
-}
-"""(material field, the texture's channel, the packed map's channel) of each packed kind."""
+PACKED_KINDS = {kind.name: kind for kind in MATERIAL_KINDS if kind.layers}
+"""The 2D-array kinds, by name: what the material extensions' textures are packed into."""
 
 
 def first_texture(material, kind):
@@ -39,24 +35,49 @@ def first_texture(material, kind):
     return next((getattr(material, f) for f in kind.material_fields if getattr(material, f, None) is not None), None)
 
 
+def packed_textures(kind_name: str) -> tuple[str, ...]:
+    """The material fields packed into kind ``kind_name``, layer by layer."""
+    return tuple(dict.fromkeys(f for layer in PACKED_KINDS[kind_name].layers for f, _, _ in layer.sources))
+
+
 def layer_maps(material) -> dict[str, np.ndarray]:
-    """The packed maps (kind name -> (H, W, 4) float32) of the layers' textures the
-    material has; a kind without any is left out (its stand-in: white)."""
+    """The packed arrays (kind name -> (layers, H, W, 4) float32) of the layers' textures
+    the material has; a kind without any is left out (its stand-in: the layers' fills)."""
     from bumpkit.maps.color_space import srgb_decode
 
     out = {}
-    for name, sources in SOURCES.items():
-        present = [(getattr(material, f), c, into) for f, c, into in sources
-                   if getattr(material, f) is not None and not gives_way(material, f)]
+    for name, kind in PACKED_KINDS.items():
+        present = [getattr(material, f) for f in kind.material_fields if getattr(material, f) is not None]
         if not present:
             continue
-        shape = (max(ref.image.shape[0] for ref, _, _ in present), max(ref.image.shape[1] for ref, _, _ in present))
-        packed = np.ones(shape + (4,), np.float32)
-        for ref, channel, into in present:
-            image = as_rgba(unit_floats(ref.image))
-            rows = np.arange(shape[0]) * image.shape[0] // shape[0]
-            cols = np.arange(shape[1]) * image.shape[1] // shape[1]
-            values = image[rows[:, None], cols[None, :], channel]
-            packed[..., into] = srgb_decode(values) if ref.srgb and channel < 3 else values
+        shape = (max(ref.image.shape[0] for ref in present), max(ref.image.shape[1] for ref in present))
+        packed = np.empty((len(kind.layers), *shape, 4), np.float32)
+        for index, layer in enumerate(kind.layers):
+            packed[index] = layer.fill
+            for field, read, into in layer.sources:
+                ref = getattr(material, field)
+                if ref is None:
+                    continue
+                image = as_rgba(unit_floats(ref.image))
+                rows = np.arange(shape[0]) * image.shape[0] // shape[0]
+                cols = np.arange(shape[1]) * image.shape[1] // shape[1]
+                for source, target in zip(read, into):
+                    channel = CHANNELS.index(source)
+                    values = image[rows[:, None], cols[None, :], channel]
+                    packed[index, ..., CHANNELS.index(target)] = (srgb_decode(values) if ref.srgb and channel < 3
+                                                                  else values)
         out[name] = packed
     return out
+
+
+def stacked_layers(pixels: np.ndarray, count: int, path) -> np.ndarray:
+    """A 2D-array kind's map given as one image (``--map layer=FILE``): its ``count`` layers
+    stacked top to bottom, layer 0 at the top, as (count, H / count, W, C); an image whose
+    height is not a multiple of ``count`` is a one-line InputError naming the file."""
+    from bumpkit.errors import InputError
+
+    height = pixels.shape[0]
+    if height % count:
+        raise InputError(f"{path}: a map of {count} layers stacked top to bottom needs a height that is a multiple "
+                         f"of {count}, not {height}")
+    return pixels.reshape(count, height // count, *pixels.shape[1:])

@@ -83,7 +83,9 @@ def with_map_files(maps: SurfaceMaps, *, color: str | Path | None = None, height
     map, which no longer matches it) and ``normal`` (a +Y-up tangent-space normal map; its
     alpha gets the heights where sizes agree); every other kind is read by its record's
     reader (:func:`bumpkit.io.map_files.read_color_map` for sRGB colour, else
-    :func:`~bumpkit.io.map_files.read_value_map`). A given map drops the texture transform
+    :func:`~bumpkit.io.map_files.read_value_map`); a 2D-array kind's file (``layer``,
+    ``layer_color``) holds its layers stacked top to bottom, layer 0 at the top
+    (:func:`bumpkit.scenes.layer_maps.stacked_layers`). A given map drops the texture transform
     of its sampler (the file's image is not the model's). The map set's name lists the
     files. Bad files are one-line :class:`~bumpkit.errors.InputError` errors naming them.
     """
@@ -110,6 +112,10 @@ def with_map_files(maps: SurfaceMaps, *, color: str | Path | None = None, height
             dropped.add("normal")
         else:
             array = read_color_map(path) if kind.reads == "color" else read_value_map(path, channels=kind.channels)
+            if kind.layers:  # a 2D array: the image holds its layers stacked top to bottom
+                from bumpkit.scenes.layer_maps import stacked_layers
+
+                array = stacked_layers(array, len(kind.layers), path)
             if kind.name in own:
                 changes[kind.name] = array
                 if f"{kind.name}_srgb" in own:

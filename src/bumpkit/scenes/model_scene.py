@@ -23,7 +23,7 @@ import numpy as np
 from bumpkit.errors import InputError
 from bumpkit.gl.textures import as_rgba
 from bumpkit.map_kinds import MATERIAL_KINDS
-from bumpkit.scenes.layer_maps import SOURCES as LAYER_SOURCES, first_texture, layer_maps
+from bumpkit.scenes.layer_maps import PACKED_KINDS, first_texture, layer_maps
 from bumpkit.render.camera import Camera
 from bumpkit.render.scene import NO_HEIGHTS, Scene, SceneObject, SurfaceMaps
 from bumpkit.techniques.chunks import Chunk
@@ -186,7 +186,7 @@ def material_maps(material) -> SurfaceMaps:
 def _first_texture(material, kind):
     """The texture whose sampler and coordinates a kind's map is read with: its first
     field's (a packed layer map: the first texture it has)."""
-    if kind.name in LAYER_SOURCES:
+    if kind.name in PACKED_KINDS:
         return first_texture(material, kind)
     return getattr(material, kind.material_fields[0], None) if kind.material_fields else None
 
@@ -196,7 +196,7 @@ def material_parts(material) -> tuple[list[tuple[Chunk, tuple]], tuple[str, ...]
     call for."""
     from bumpkit.techniques.chunks import ALBEDO, ALPHA_CUTOUT, GLOSS_MAP, GLTF_MATERIAL, NORMAL_MAP, SPECULAR_MAP
     from bumpkit.techniques.ggsample09 import NORMAL_SCALE
-    from bumpkit.techniques.material_layers import layer_parameters, material_layer_features
+    from bumpkit.techniques.material_layers import CLEARCOAT_NORMAL_SCALE, layer_parameters, material_layer_features
     from bumpkit.techniques.materials import (
         BASE_COLOR_FACTOR, EMISSIVE_FACTOR, GLOSS_PARAMETERS, OCCLUSION_STRENGTH, THRESHOLD,
     )
@@ -213,6 +213,7 @@ def material_parts(material) -> tuple[list[tuple[Chunk, tuple]], tuple[str, ...]
         if not material.unlit:  # the extensions' layers (techniques/material_layers.py), their textures
             layer_features = material_layer_features(material)
             uniforms += layer_parameters(material.layers, layer_features)
+            uniforms += (CLEARCOAT_NORMAL_SCALE,) * ("MATERIAL_CLEARCOAT_NORMAL_MAP" in layer_features)
             features += layer_features
         parts.append((GLTF_MATERIAL, uniforms))
         if material.occlusion_texture is not None:
@@ -286,7 +287,7 @@ def material_params(material) -> dict:
     factors: those that are not maps, and the ones that multiply the maps
     (``base_color_factor``: glTF baseColorFactor or MTL Kd with the coverage's constant
     part; ``emissive_factor``: emissiveFactor x KHR_materials_emissive_strength)."""
-    from bumpkit.techniques.material_layers import layer_values, material_layer_features
+    from bumpkit.techniques.material_layers import layer_map_values, layer_values, material_layer_features
     from bumpkit.techniques.materials import EMISSIVE_FACTOR
 
     params = {"kspec": (*material.specular, 1.0), "kshi": float(min(max(material.shininess, 1.0), 1024.0)),
@@ -301,7 +302,8 @@ def material_params(material) -> dict:
         params["emissive_factor"] = tuple(min(float(c) * float(material.emissive_strength), EMISSIVE_FACTOR.maximum)
                                           for c in material.emissive)
     if material.lighting == "pbr" and not material.unlit:
-        params.update(layer_values(material.layers, material_layer_features(material)))
+        features = material_layer_features(material)
+        params.update(layer_values(material.layers, features), **layer_map_values(material, features))
     if material.lighting == "pbr":
         # the chunk derives K_spec per pixel (bumpkit.mesh.pbr's rule): the factor is 1
         params.update(kspec=(1.0, 1.0, 1.0, 1.0), metallic=float(material.metallic),

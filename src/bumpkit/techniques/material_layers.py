@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import math
 
-from bumpkit.mesh.material_layers import DEFAULT_IOR, MaterialLayers, gives_way
+from bumpkit.mesh.material_layers import DEFAULT_IOR, MaterialLayers
 from bumpkit.techniques.model import Parameter
 
 _LARGE = 65504.0  # the largest half float: a bound for factors the extensions leave open
@@ -53,6 +53,7 @@ _FIELD_OF = {"ior": "ior", "specular_weight": "specular", "specular_color_factor
 LAYER_MAPS: dict[str, tuple[str, tuple[str, ...]]] = {
     "MATERIAL_SPECULAR_MAP": ("MATERIAL_SPECULAR", ("specular_color_texture", "specular_weight_texture")),
     "MATERIAL_CLEARCOAT_MAP": ("MATERIAL_CLEARCOAT", ("clearcoat_texture", "clearcoat_roughness_texture")),
+    "MATERIAL_CLEARCOAT_NORMAL_MAP": ("MATERIAL_CLEARCOAT", ("clearcoat_normal_texture",)),
     "MATERIAL_SHEEN_MAP": ("MATERIAL_SHEEN", ("sheen_color_texture", "sheen_roughness_texture")),
     "MATERIAL_TRANSMISSION_MAP": ("MATERIAL_TRANSMISSION", ("transmission_texture",)),
     "MATERIAL_VOLUME_MAP": ("MATERIAL_VOLUME", ("thickness_texture",)),
@@ -60,6 +61,21 @@ LAYER_MAPS: dict[str, tuple[str, tuple[str, ...]]] = {
 """The defines of the layers' textures (``shaders/common/pbr_layer_inputs.glsl``): each the
 layer whose factors its texture multiplies and the :class:`~bumpkit.mesh.model.MaterialDesc`
 fields that set it (the packed maps' channels: bumpkit.scenes.layer_maps)."""
+
+CLEARCOAT_NORMAL_SCALE = Parameter("clearcoat_normal_scale", 1.0, 0.0, 8.0,
+                                   "KHR_materials_clearcoat: clearcoatNormalTexture.scale, the coat normal's x and y")
+"""The coat normal texture's scale, a uniform of ``MATERIAL_CLEARCOAT_NORMAL_MAP`` (a texture
+info's property, not a layer factor: :class:`~bumpkit.mesh.model.MaterialDesc` holds it)."""
+
+
+def layer_map_values(material, features: tuple[str, ...]) -> dict[str, float]:
+    """The uniforms of the layers' textures the material draws (``features``: its defines):
+    the coat normal's scale, clamped to its range."""
+    if "MATERIAL_CLEARCOAT_NORMAL_MAP" not in features:
+        return {}
+    scale = material.clearcoat_normal_scale
+    return {CLEARCOAT_NORMAL_SCALE.name: min(max(float(scale), CLEARCOAT_NORMAL_SCALE.minimum),
+                                             CLEARCOAT_NORMAL_SCALE.maximum)}
 
 
 def material_layer_features(material) -> tuple[str, ...]:
@@ -74,9 +90,8 @@ def material_layer_features(material) -> tuple[str, ...]:
 
 
 def _has(material, names) -> bool:
-    """True where the material draws one of these textures (one that gives way to another
-    layer's is not drawn: bumpkit.mesh.material_layers.SHARES_A_UNIT)."""
-    return any(getattr(material, name, None) is not None and not gives_way(material, name) for name in names)
+    """True where the material has one of these textures."""
+    return any(getattr(material, name, None) is not None for name in names)
 
 
 def layer_parameters(layers: MaterialLayers, features: tuple[str, ...] | None = None) -> tuple[Parameter, ...]:

@@ -8,7 +8,7 @@ lines that differ between the two languages (:func:`to_es300`):
 * ``#version 410 core`` becomes ``#version 300 es``;
 * default precisions follow it: ``highp`` for ``float`` and ``int`` (the desktop
   shaders assume 32-bit floats everywhere) and for ``sampler2D`` / ``samplerCube``,
-  whose ES default is ``lowp`` (a ``lowp`` sampler may return 8-bit values, which
+  whose ES default is ``lowp``, and ``sampler2DArray``, which has none (a ``lowp`` sampler may return 8-bit values, which
   would round the float height and normal maps);
 * ``precise`` (a tessellation-stage qualifier) is dropped;
 * comments are cut (a third of the text the browser parses on the first frame's path),
@@ -33,7 +33,7 @@ from bumpkit.gl.shader_source import assemble
 
 ES_VERSION = "#version 300 es"
 PRECISION = ("precision highp float;", "precision highp int;", "precision highp sampler2D;",
-             "precision highp samplerCube;")
+             "precision highp samplerCube;", "precision highp sampler2DArray;")
 """The default precisions every translated stage declares (see the module's docstring)."""
 
 _VERSION = re.compile(r"^\s*#\s*version\s+410(\s+core)?\s*$")

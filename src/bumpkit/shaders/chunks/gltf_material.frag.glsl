@@ -34,12 +34,21 @@ uniform vec3 emissive_factor;
 
 void apply_gltf_material(inout Surface s, ShadingFrame f)
 {
-    // the layers' textures (units 14 and 15, common/pbr_layer_inputs.glsl), for the lighting
+    // the layers' textures (the arrays on units 14 and 15, common/pbr_layer_inputs.glsl), for
+    // the lighting: each layer where a texture packed into it is drawn
 #if defined(MATERIAL_CLEARCOAT_MAP) || defined(MATERIAL_TRANSMISSION_MAP) || defined(MATERIAL_VOLUME_MAP)
-    layer_texel = texture(layer_map, LAYER_UV(s.uv));
+    layer_map_texels[LAYER_MAP_COAT] = texture(layer_map, vec3(LAYER_UV(s.uv), float(LAYER_MAP_COAT)));
 #endif
-#if defined(MATERIAL_SHEEN_MAP) || defined(MATERIAL_SPECULAR_MAP)
-    layer_color_texel = texture(layer_color_map, LAYER_COLOR_UV(s.uv));
+#ifdef MATERIAL_CLEARCOAT_NORMAL_MAP
+    layer_map_texels[LAYER_MAP_COAT_NORMAL] = texture(layer_map, vec3(LAYER_UV(s.uv), float(LAYER_MAP_COAT_NORMAL)));
+#endif
+#ifdef MATERIAL_SHEEN_MAP
+    layer_color_map_texels[LAYER_COLOR_MAP_SHEEN] =
+        texture(layer_color_map, vec3(LAYER_COLOR_UV(s.uv), float(LAYER_COLOR_MAP_SHEEN)));
+#endif
+#ifdef MATERIAL_SPECULAR_MAP
+    layer_color_map_texels[LAYER_COLOR_MAP_SPECULAR] =
+        texture(layer_color_map, vec3(LAYER_COLOR_UV(s.uv), float(LAYER_COLOR_MAP_SPECULAR)));
 #endif
     vec4 texel = texture(metallic_roughness_map, METALLIC_ROUGHNESS_UV(s.uv));
     s.metallic = clamp(metallic * texel.b, 0.0, 1.0);

@@ -14,9 +14,12 @@ uniform vec3 specular_color_factor;
 #ifdef MATERIAL_CLEARCOAT
 uniform float clearcoat_factor;
 uniform float clearcoat_roughness_factor;
-// the coat's normal, eye space: the surface's own, under the base's normal map
-// (common/shading_frame.glsl sets it before shading)
+// the coat's normal, eye space: the surface's own (not the base's normal map), or its own
+// normal texture's (common/shading_frame.glsl sets it before shading)
 vec3 pbr_coat_normal = vec3(0.0, 0.0, 1.0);
+#endif
+#ifdef MATERIAL_CLEARCOAT_NORMAL_MAP
+uniform float clearcoat_normal_scale;
 #endif
 #ifdef MATERIAL_SHEEN
 uniform vec3 sheen_color_factor;
@@ -31,20 +34,20 @@ uniform float attenuation_distance;
 uniform vec3 attenuation_color;
 #endif
 
-// The layers' textures, each factor x texel (the texels white without the texture: the
-// factors as they are). Two units hold them all (bumpkit.map_kinds.TEXTURE_UNITS,
-// bumpkit.scenes.layer_maps packs them): layer_map (unit 14) R clearcoat, G clearcoat
-// roughness, B transmission, A thickness; layer_color_map (unit 15) RGB the sheen's colour
-// and A its roughness, or RGB the specular colour and A the specular factor. Read once per
-// pixel into these by chunks/gltf_material.frag.glsl, before anything is lit.
-vec4 layer_texel = vec4(1.0);
-vec4 layer_color_texel = vec4(1.0);
+// The layers' textures, each factor x texel (the texels their layers' fills without the
+// texture: the factors as they are). Two 2D texture arrays hold them all
+// (bumpkit.map_kinds.TEXTURE_UNITS; bumpkit.scenes.layer_maps packs them): layer_map
+// (unit 14) and layer_color_map (unit 15), whose layer indices and channels
+// (LAYER_MAP_COAT, CLEARCOAT_TEXEL, ...) common/samplers.glsl declares from the map kinds'
+// records. Read once per pixel into <sampler>_texels by chunks/gltf_material.frag.glsl,
+// before anything is lit.
+#include "common/samplers.glsl"
 
 #ifdef MATERIAL_SPECULAR
 vec3 layer_specular_color()
 {
 #ifdef MATERIAL_SPECULAR_MAP
-    return specular_color_factor * layer_color_texel.rgb;
+    return specular_color_factor * SPECULAR_COLOR_TEXEL;
 #else
     return specular_color_factor;
 #endif
@@ -59,7 +62,7 @@ vec3 layer_dielectric_f0()
 float layer_specular()
 {
 #ifdef MATERIAL_SPECULAR_MAP
-    return specular_weight * layer_color_texel.a;
+    return specular_weight * SPECULAR_WEIGHT_TEXEL;
 #else
     return specular_weight;
 #endif
@@ -75,7 +78,7 @@ float layer_specular_weight(float metallic_share)
 float layer_clearcoat()
 {
 #ifdef MATERIAL_CLEARCOAT_MAP
-    return clearcoat_factor * layer_texel.r;
+    return clearcoat_factor * CLEARCOAT_TEXEL;
 #else
     return clearcoat_factor;
 #endif
@@ -84,9 +87,20 @@ float layer_clearcoat()
 float layer_clearcoat_roughness()
 {
 #ifdef MATERIAL_CLEARCOAT_MAP
-    return clearcoat_roughness_factor * layer_texel.g;
+    return clearcoat_roughness_factor * CLEARCOAT_ROUGHNESS_TEXEL;
 #else
     return clearcoat_roughness_factor;
+#endif
+}
+
+// The coat's normal in tangent space (KHR_materials_clearcoat; glTF's normalTexture rule):
+// normalize((2 texel - 1) (scale, scale, 1)), +Y up; the surface's own (0, 0, 1) without it.
+vec3 layer_clearcoat_normal()
+{
+#ifdef MATERIAL_CLEARCOAT_NORMAL_MAP
+    return normalize((2.0 * CLEARCOAT_NORMAL_TEXEL - 1.0) * vec3(clearcoat_normal_scale, clearcoat_normal_scale, 1.0));
+#else
+    return vec3(0.0, 0.0, 1.0);
 #endif
 }
 #endif
@@ -95,7 +109,7 @@ float layer_clearcoat_roughness()
 vec3 layer_sheen_color()
 {
 #ifdef MATERIAL_SHEEN_MAP
-    return sheen_color_factor * layer_color_texel.rgb;
+    return sheen_color_factor * SHEEN_COLOR_TEXEL;
 #else
     return sheen_color_factor;
 #endif
@@ -104,7 +118,7 @@ vec3 layer_sheen_color()
 float layer_sheen_roughness()
 {
 #ifdef MATERIAL_SHEEN_MAP
-    return sheen_roughness_factor * layer_color_texel.a;
+    return sheen_roughness_factor * SHEEN_ROUGHNESS_TEXEL;
 #else
     return sheen_roughness_factor;
 #endif
@@ -115,7 +129,7 @@ float layer_sheen_roughness()
 float layer_transmission()
 {
 #ifdef MATERIAL_TRANSMISSION_MAP
-    return transmission_factor * layer_texel.b;
+    return transmission_factor * TRANSMISSION_TEXEL;
 #else
     return transmission_factor;
 #endif
@@ -126,7 +140,7 @@ float layer_transmission()
 float layer_thickness()
 {
 #ifdef MATERIAL_VOLUME_MAP
-    return thickness_factor * layer_texel.a;
+    return thickness_factor * THICKNESS_TEXEL;
 #else
     return thickness_factor;
 #endif

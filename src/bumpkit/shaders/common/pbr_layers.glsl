@@ -5,7 +5,8 @@
 // (pbr_layers_environment), and lays the sums over the base's (pbr_layered): each layer
 // weighs what is below it by a factor of n.v alone, so a sum of lights layers as each would.
 // n, l, v: unit, eye space; the coat's normal n_c is the surface's own (pbr_coat_normal: a
-// normal map bends the base, not the coat).
+// normal map bends the base, not the coat), or the coat's normal texture's in the same
+// tangent frame (MATERIAL_CLEARCOAT_NORMAL_MAP), for the coat's lobe and its Fresnel.
 //   MATERIAL_TRANSMISSION (KHR_materials_transmission, the thin-walled approximation), with
 //   MATERIAL_VOLUME (KHR_materials_volume) what passes through is the environment behind:
 //     d = -v (thin walls) or refract(-v, n, 1 / ior) (a volume),  r_t = r clamp(2 ior - 2, 0, 1)

@@ -101,8 +101,9 @@ vec4 shade_lit(Surface s, ShadingFrame f)
         s.normal = -s.normal;
 #endif
 #if defined(LIGHTING_PBR) && defined(MATERIAL_CLEARCOAT)
-    // the coat lies over the base's normal map: it takes the surface's own normal (KHR_materials_clearcoat)
-    pbr_coat_normal = vec3(0.0, 0.0, 1.0);
+    // the coat lies over the base's normal map: it takes the surface's own normal, or its
+    // own normal texture's in the same tangent frame (KHR_materials_clearcoat)
+    pbr_coat_normal = layer_clearcoat_normal();
 #ifdef DOUBLE_SIDED
     if (!gl_FrontFacing)
         pbr_coat_normal = -pbr_coat_normal;
