@@ -119,15 +119,17 @@ def material_techniques():
     for layers in (every, dict(ior=2.0), dict(clearcoat=1.0), dict(sheen_color=(1.0, 1.0, 1.0)),
                    dict(transmission=1.0), dict(transmission=1.0, thickness=1.0, attenuation_distance=1.0)):
         yield material_technique(MaterialDesc(name="layered", lighting="pbr", layers=MaterialLayers(**layers)))
-    # the layers' textures (units 14 and 15): every one with every layer, and the specular
-    # layer's, which share unit 15 with the sheen's
+    # the layers' textures (the arrays on units 14 and 15): every one with every layer, and
+    # the specular layer's and the coat normal's alone
     from bumpkit.techniques.material_layers import LAYER_MAPS
 
-    every_texture = {name: tex for _, names in LAYER_MAPS.values() for name in names if not name.startswith("specular")}
+    every_texture = {name: tex for _, names in LAYER_MAPS.values() for name in names}
     yield material_technique(MaterialDesc(name="textured", lighting="pbr", layers=MaterialLayers(**every),
                                           **every_texture))
     yield material_technique(MaterialDesc(name="specular-textured", lighting="pbr", normal_texture=tex,
                                           specular_color_texture=tex, specular_weight_texture=tex))
+    yield material_technique(MaterialDesc(name="coat-normal", lighting="pbr", clearcoat_normal_texture=tex,
+                                          layers=MaterialLayers(clearcoat=1.0)))
 
 
 def material_recipes(lighting: str) -> list[ProgramRecipe]:

@@ -29,6 +29,7 @@ _INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"\s*$')
 _VERSION = re.compile(r"^\s*#\s*version\b")
 _CHUNKS = re.compile(r"^\s*#\s*pragma\s+bumpkit\s+chunks\s*$")
 _SAMPLERS = re.compile(r"^\s*#\s*pragma\s+bumpkit\s+samplers\s*$")
+_LAYERS = re.compile(r"^\s*#\s*pragma\s+bumpkit\s+layers\s*$")
 _DEFINE_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 LINES_PER_FILE = 100000
 
@@ -101,7 +102,8 @@ def assemble(
     ``defines`` switch off (:class:`~bumpkit.gl.branches.Branches`). A line ``#pragma bumpkit chunks`` is
     replaced by an include of each of ``chunks``, in order: that is how a technique's
     recipe (an ordered list of chunk files) enters a program. A line ``#pragma bumpkit
-    samplers`` is replaced by :func:`sampler_declarations` (``common/samplers.glsl``'s).
+    samplers`` is replaced by :func:`sampler_declarations` (``common/samplers.glsl``'s), a
+    line ``#pragma bumpkit layers`` by :func:`layer_declarations` (``common/layer_arrays.glsl``'s).
 
     Where the injector cannot tell whether an include's branch is compiled (its condition
     names a macro some file defines or undefines), the file is pasted there and again at
@@ -158,8 +160,9 @@ def assemble(
                     include(chunk, branches.compiled(), lineno, number)
                 lines.append(f"#line {number * LINES_PER_FILE + lineno + 1}")
                 continue
-            if _SAMPLERS.match(line):
-                for declaration in sampler_declarations().splitlines():  # each at the pragma's line
+            generated = sampler_declarations if _SAMPLERS.match(line) else layer_declarations if _LAYERS.match(line) else None
+            if generated is not None:
+                for declaration in generated().splitlines():  # each at the pragma's line
                     lines.extend([f"#line {number * LINES_PER_FILE + lineno}", declaration])
                 lines.append(f"#line {number * LINES_PER_FILE + lineno + 1}")
                 continue
@@ -184,20 +187,25 @@ def assemble(
 def sampler_declarations() -> str:
     """One ``uniform <glsl> <sampler>;  // unit N: <description>`` line per material and
     derived map kind (:data:`bumpkit.map_kinds.MAP_KINDS`), in unit order: what the
-    programs bind (the environment's are declared in ``common/environment.glsl``). A 2D
-    array's layers (:attr:`~bumpkit.map_kinds.MapKind.layers`) follow it: each layer's index
-    ``<SAMPLER>_<LAYER>``, the texels read from it, ``<sampler>_texels`` (each its layer's
-    fill until the material's chunk reads it), and each packed texture's channels in them,
-    ``<FIELD>_TEXEL`` (e.g. ``CLEARCOAT_NORMAL_TEXEL`` for ``clearcoat_normal_texture``)."""
+    programs bind (the environment's are declared in ``common/environment.glsl``)."""
     from bumpkit.map_kinds import MAP_KINDS
 
     kinds = sorted((k for k in MAP_KINDS.values() if k.owner != "environment"), key=lambda k: k.unit)
+    return "".join(f"uniform {k.glsl} {k.sampler};  // unit {k.unit}: {k.description}\n" for k in kinds)
+
+
+def layer_declarations() -> str:
+    """The layers of the 2D-array kinds (:attr:`bumpkit.map_kinds.MapKind.layers`), from
+    their records: per kind the texels read from it, ``<sampler>_texels`` (each its layer's
+    fill until the material's chunk reads it), then per layer its index ``<SAMPLER>_<LAYER>``
+    and each packed texture's channels in the texels, ``<FIELD>_TEXEL`` (e.g.
+    ``CLEARCOAT_NORMAL_TEXEL`` for ``clearcoat_normal_texture``)."""
+    from bumpkit.map_kinds import MAP_KINDS
+
     lines = []
-    for k in kinds:
-        lines.append(f"uniform {k.glsl} {k.sampler};  // unit {k.unit}: {k.description}")
-        if k.layers:
-            fills = ", ".join(f"vec4({', '.join(f'{c:.1f}' for c in layer.fill)})" for layer in k.layers)
-            lines.append(f"vec4 {k.sampler}_texels[{len(k.layers)}] = vec4[{len(k.layers)}]({fills});")
+    for k in sorted((k for k in MAP_KINDS.values() if k.layers), key=lambda k: k.unit):
+        fills = ", ".join(f"vec4({', '.join(f'{c:.1f}' for c in layer.fill)})" for layer in k.layers)
+        lines.append(f"vec4 {k.sampler}_texels[{len(k.layers)}] = vec4[{len(k.layers)}]({fills});")
         for index, layer in enumerate(k.layers):
             lines.append(f"#define {k.sampler.upper()}_{layer.name.upper()} {index}  // {layer.channel_text()}")
             lines += [f"#define {field.removesuffix('_texture').upper()}_TEXEL {k.sampler}_texels[{index}].{into}"

@@ -38,10 +38,12 @@ uniform vec3 attenuation_color;
 // texture: the factors as they are). Two 2D texture arrays hold them all
 // (bumpkit.map_kinds.TEXTURE_UNITS; bumpkit.scenes.layer_maps packs them): layer_map
 // (unit 14) and layer_color_map (unit 15), whose layer indices and channels
-// (LAYER_MAP_COAT, CLEARCOAT_TEXEL, ...) common/samplers.glsl declares from the map kinds'
-// records. Read once per pixel into <sampler>_texels by chunks/gltf_material.frag.glsl,
-// before anything is lit.
-#include "common/samplers.glsl"
+// (LAYER_MAP_COAT, CLEARCOAT_TEXEL, ...) are made from the map kinds' records
+// (common/layer_arrays.glsl). Read once per pixel into <sampler>_texels by
+// chunks/gltf_material.frag.glsl, before anything is lit.
+#if defined(MATERIAL_SPECULAR_MAP) || defined(MATERIAL_CLEARCOAT_MAP) || defined(MATERIAL_CLEARCOAT_NORMAL_MAP) || defined(MATERIAL_SHEEN_MAP) || defined(MATERIAL_TRANSMISSION_MAP) || defined(MATERIAL_VOLUME_MAP)
+#include "common/layer_arrays.glsl"
+#endif
 
 #ifdef MATERIAL_SPECULAR
 vec3 layer_specular_color()
