@@ -2,7 +2,9 @@
 (:mod:`bumpkit.docs_build.markers`): what every output option writes
 (:mod:`bumpkit.io.output_names`), how every map file is read (:mod:`bumpkit.io.map_files`),
 every scene option's ways in (:mod:`bumpkit.scenes.options`), and where a scene choice or
-an option applies (:mod:`bumpkit.scenes.applies`, :mod:`bumpkit.commands.option_rules`)."""
+an option applies (:mod:`bumpkit.scenes.applies`, :mod:`bumpkit.commands.option_rules`);
+and the lighting page's layout of the material extensions' texture arrays
+(:attr:`bumpkit.map_kinds.MapKind.layers`)."""
 
 from __future__ import annotations
 
@@ -74,21 +76,50 @@ def rules_table() -> str:
     return "\n".join(rows)
 
 
+def layer_arrays_table() -> str:
+    """unit | map kind | layer | R | G | B | A: each layer of the 2D-array kinds, each
+    channel the glTF slot packed into it and the slot's channel, or the layer's fill."""
+    from bumpkit.map_kinds import CHANNELS, MATERIAL_KINDS
+
+    rows = ["| unit | map kind | layer | R | G | B | A |", "|---|---|---|---|---|---|---|"]
+    for kind in (k for k in MATERIAL_KINDS if k.layers):
+        slot_of = dict(zip(kind.material_fields, kind.gltf))
+        for index, layer in enumerate(kind.layers):
+            cells = [f"{value:g}" for value in layer.fill]
+            for field, read, into in layer.sources:
+                linear = " (linear)" if kind.is_colour(field) else ""
+                for source, target in zip(read, into):
+                    cells[CHANNELS.index(target)] = (f"`{slot_of[field].split('/')[1]}` {source.upper()}"
+                                                     f"{linear if source != 'a' else ''}")
+            rows.append(f"| {kind.unit} | `{kind.name}` | {index} `{layer.name}` | {' | '.join(cells)} |")
+    return "\n".join(rows)
+
+
 BLOCKS: dict[str, Callable[[], str]] = {"output-names": output_table, "map-inputs": map_input_table,
                                         "scene-options": scene_options_table, "option-rules": rules_table}
 """Each generated part of the page, by name, and what writes it."""
+
+LIGHTING_PAGE = "reference/lighting.md"
+LIGHTING_BLOCKS: dict[str, Callable[[], str]] = {"layer-arrays": layer_arrays_table}
+"""The lighting page's generated parts."""
 
 
 def generated_blocks() -> dict[str, str]:
     return {name: make() for name, make in BLOCKS.items()}
 
 
+def _pages() -> dict[str, dict[str, str]]:
+    return {PAGE: generated_blocks(), LIGHTING_PAGE: {name: make() for name, make in LIGHTING_BLOCKS.items()}}
+
+
 def stale_tables(docs: Path) -> list[str]:
-    """The page's generated tables that differ from the code's."""
-    return stale_parts(docs / PAGE, PAGE, generated_blocks())
+    """The pages' generated tables that differ from the code's."""
+    return [item for page, blocks in _pages().items() for item in stale_parts(docs / page, page, blocks)]
 
 
 def write_tables(docs: Path, write: Callable[[Path, str], None]) -> Path:
-    page = docs / PAGE
-    write(page, with_blocks(page.read_text(encoding="utf-8"), generated_blocks(), PAGE))
-    return page
+    """Writes the pages' generated tables; the conventions page's path."""
+    for page, blocks in _pages().items():
+        path = docs / page
+        write(path, with_blocks(path.read_text(encoding="utf-8"), blocks, page))
+    return docs / PAGE

@@ -61,9 +61,10 @@ class SurfaceMaps:
     color_srgb: bool = True             # the glTF core decodes ``color`` (False: linear data, read as stored)
     emission_srgb: bool = True          # the same for ``emission``
     occlusion: np.ndarray | None = None        # (H, W[, C]) glTF occlusion texture as stored, R read (strength: a uniform)
-    # (H, W, 4) float32: the glTF material extensions' textures, packed (bumpkit.scenes.layer_maps)
-    layer: np.ndarray | None = None            # R clearcoat, G clearcoat roughness, B transmission, A thickness
-    layer_color: np.ndarray | None = None      # RGB sheen or specular colour (linear), A sheen roughness or specular
+    # (layers, H, W, 4) float32: the glTF material extensions' textures packed into the layers
+    # of a 2D texture array each, as the map kinds' records say (bumpkit.scenes.layer_maps)
+    layer: np.ndarray | None = None            # the coat, transmission and thickness; the coat's normal
+    layer_color: np.ndarray | None = None      # the sheen's colour (linear) and roughness; the specular layer's
     color_wrap: str = "clamp"           # s: clamp | repeat | mirror (ggsample09 clamps; tiling materials repeat)
     color_wrap_t: str | None = None     # t, when it differs from s (glTF samplers)
     color_filter: str = "linear"        # linear | nearest (magnification and minification)
