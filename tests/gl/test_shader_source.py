@@ -9,7 +9,9 @@ import pytest
 from bumpkit.errors import ShaderCompileError
 from bumpkit.gl import shader_source
 from bumpkit.gl.programs import build_program
-from bumpkit.gl.shader_source import assemble, map_driver_log, package_shader_text, sampler_declarations
+from bumpkit.gl.shader_source import (
+    assemble, layer_declarations, map_driver_log, package_shader_text, sampler_declarations,
+)
 from bumpkit.techniques import CATALOGUE, get_technique
 from tests.gl.recipes import every_recipe, material_recipes, pbr_core_recipes
 
@@ -207,6 +209,8 @@ def test_every_line_maps_back_to_its_file(name):
                     assert re.match(r'\s*#\s*(include\s+"|pragma\s+bumpkit\s+chunks)', original), (fname, local, line)
                 elif re.match(r"\s*#\s*pragma\s+bumpkit\s+samplers\s*$", original):  # made from the map kinds
                     assert line in sampler_declarations().splitlines(), (fname, local, line)
+                elif re.match(r"\s*#\s*pragma\s+bumpkit\s+layers\s*$", original):  # the arrays' layers, likewise
+                    assert line in layer_declarations().splitlines(), (fname, local, line)
                 else:
                     assert original == line, (recipe, stage, fname, local)
 
