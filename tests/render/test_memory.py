@@ -14,7 +14,7 @@ import pytest
 
 from bumpkit.errors import InputError
 from bumpkit.gl.programs import ProgramCache
-from bumpkit.gl.textures import color_texture, cube_texture, scalar_texture, texture_bytes
+from bumpkit.gl.textures import color_texture, cube_texture, layered_texture, scalar_texture, texture_bytes
 from bumpkit.mesh import ggsample09_sphere, plane
 from bumpkit.render import Renderer, Scene, SurfaceMaps, ggsample09_scene
 from bumpkit.render.resources import TEXTURE_BUDGET_VARIABLE, default_texture_budget
@@ -58,13 +58,16 @@ def test_texture_bytes_is_texels_times_texel_size_over_the_mip_chain(ctx):
     rgba = color_texture(ctx, np.zeros((128, 256, 4), np.float32))
     heights = scalar_texture(ctx, np.zeros((5, 12), np.float32), mipmaps=True)
     cube = cube_texture(ctx, np.zeros((6, 8, 8, 3), np.float32))
+    layers = layered_texture(ctx, np.zeros((2, 4, 8, 4), np.float32), mipmaps=True)
     try:
         assert texture_bytes(rgba) == 256 * 128 * 4
         # 12x5, 6x2, 3x1, 1x1 (each side halved and floored, at least 1), R32F
         assert texture_bytes(heights) == (12 * 5 + 6 * 2 + 3 * 1 + 1 * 1) * 4
         assert texture_bytes(cube) == 6 * 8 * 8 * 3 * 4
+        # a 2D array: each of its 2 layers 8x4, 4x2, 2x1, 1x1, RGBA16F
+        assert texture_bytes(layers) == 2 * (8 * 4 + 4 * 2 + 2 * 1 + 1 * 1) * 4 * 2
     finally:
-        for tex in (rgba, heights, cube):
+        for tex in (rgba, heights, cube, layers):
             tex.release()
 
 
