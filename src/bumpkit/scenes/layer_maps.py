@@ -5,13 +5,9 @@ record declares (:attr:`bumpkit.map_kinds.MapKind.layers`, the one statement of 
 the shaders' layer indices and channels are generated from it too), every layer at the
 largest of the kind's textures' sizes (nearest texel), the channels no texture gives the
 layer's fill (white: the factors unchanged, each layer reads factor x texel; the coat
-normal's flat (0.5, 0.5, 1)). Today's layout:
-
-    layer        0 coat:        R clearcoatTexture.r   G clearcoatRoughnessTexture.g
-                                B transmissionTexture.r   A thicknessTexture.g
-                 1 coat_normal: RGB clearcoatNormalTexture.rgb (tangent space, as stored)
-    layer_color  0 sheen:       RGB sheenColorTexture.rgb (decoded to linear), A sheenRoughnessTexture.a
-                 1 specular:    RGB specularColorTexture.rgb (decoded to linear), A specularTexture.a
+normal's flat (0.5, 0.5, 1)). The layout, as the records have it, is the table in
+docs/reference/lighting.md#material-extensions (generated from them); colour channels
+(the kind's ``colour_fields``, sRGB images) are decoded to linear as they are packed.
 
 float32 in [0, 1], (layers, H, W, 4). The packed array is read with the sampler and texture
 coordinates of the kind's first texture the material has (:func:`first_texture`).
