@@ -32,10 +32,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-OWNERS = ("material", "derived", "environment")
+OWNERS = ("material", "derived", "environment", "frame")
 """Who fills a kind's sampler: the map set (a :class:`SurfaceMaps` field), the renderer
-from the map set's other maps (Blinn's offsets, the normalisation cube), or the scene's
-environment (:mod:`bumpkit.render.environment_textures`)."""
+from the map set's other maps (Blinn's offsets, the normalisation cube), the scene's
+environment and the renderer's tables (:mod:`bumpkit.render.environment_textures`), or the
+frame being drawn (:mod:`bumpkit.render.scene_behind`: what lies behind a transmissive
+surface; the stand-in, nothing behind, where a frame has no such pass)."""
 
 FORMATS = ("rgba8", "r32f", "stored", "special")
 """How a material kind's array becomes texels (bumpkit.gl.textures): ``rgba8`` 8-bit RGBA
@@ -147,16 +149,17 @@ _KINDS = (
             material_fields=("metallic_roughness_texture",), gltf=("metallicRoughnessTexture",)),
     MapKind("environment_specular", "environment_specular", 9, "the environment's prefiltered radiance",
             owner="environment", format="special", builder="environment"),
-    MapKind("brdf_lut", "brdf_lut", 10, "the split-sum table (A, B)", owner="environment", format="special",
-            builder="environment"),
+    MapKind("brdf_lut", "brdf_lut", 10, "the split-sum table (A, B) and the sheen's albedo E (B), over (n.v, roughness)",
+            owner="environment", format="special", builder="environment"),
     MapKind("occlusion", "occlusion_map", 11, "glTF occlusion (R); its strength is a uniform", format="stored",
             mips=True, stand_in=(1.0,), uv_transform=True, material_fields=("occlusion_texture",),
             gltf=("occlusionTexture",)),
     MapKind("emission", "emissive_map", 12, "glTF emission, factor and strength applied", mips=True,
             colour_space="srgb", stand_in=(0.0, 0.0, 0.0, 0.0), stand_in_dtype="uint8", uv_transform=True,
             material_fields=("emissive_texture",), gltf=("emissiveTexture",), mtl=("map_ke",), reads="color"),
-    MapKind("sheen_albedo", "sheen_albedo", 13, "KHR_materials_sheen's directional albedo E(n.v, roughness)",
-            owner="derived", format="special", builder="sheen_albedo"),
+    MapKind("scene_behind", "scene_behind", 13,
+            "KHR_materials_transmission: the frame's opaque objects and background, linear light, mipmapped",
+            owner="frame", format="special", builder="scene_behind", repeat=False, stand_in=(0.0, 0.0, 0.0, 0.0)),
     # the material extensions' textures, packed on loading into two (TEXTURE_UNITS)
     MapKind("layer", "layer_map", 14, "glTF layers: R clearcoat, G clearcoat roughness, B transmission, A thickness",
             format="stored", mips=True, channels=(4,), stand_in=(1.0, 1.0, 1.0, 1.0), uv_transform=True,

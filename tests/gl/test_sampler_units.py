@@ -58,7 +58,7 @@ def test_an_assembled_program_declares_each_sampler_once_as_its_kind_says(progra
 
 def test_every_sampler_a_file_declares_is_a_kind_with_that_unit_and_type_and_every_kind_is_declared():
     found = list(file_declarations())
-    environment = {(t, n, int(u)) for f, t, n, u in found if f == "environment.glsl"}
+    environment = {(t, n, int(u)) for f, t, n, u in found if f in ("environment.glsl", "brdf_lut.glsl")}
     assert environment == {(k.glsl, k.sampler, k.unit) for k in MAP_KINDS.values() if k.owner == "environment"}
     for file, glsl, name, unit in found:
         assert name in BY_SAMPLER, f"{file}: sampler {name} is no map kind (bumpkit.map_kinds.MAP_KINDS)"

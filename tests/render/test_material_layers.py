@@ -211,6 +211,28 @@ def test_the_sheen_albedo_table_is_the_lobes_integral():
         np.testing.assert_allclose(sheen_albedo(nv, r), direct, rtol=0.01, err_msg=f"n.v {nv}, r {r}")
 
 
+def test_the_sheen_albedo_rides_in_the_split_sum_tables_third_channel():
+    """unit 13 went to the scene behind a transmissive surface: the brdf_lut texture holds
+    (A, B) as computed and, in B, the sheen's 16 x 16 table at the split sum's 64 x 64
+    texel centres, read as the shader reads the small one (bilinear, clamped) within float
+    rounding; between centres the two reads differ by far less than a level."""
+    from bumpkit.maps.sheen_albedo import resample_table
+    from bumpkit.render.environment import LUT_SIZE, brdf_table, sheen_albedo_table
+
+    from .pbr_model import split_sum_lookup
+
+    packed = brdf_table()
+    assert packed.shape == (LUT_SIZE, LUT_SIZE, 3) and packed.dtype == np.float32
+    np.testing.assert_array_equal(packed[..., :2], environments.split_sum_table())
+    centres = (np.arange(LUT_SIZE) + 0.5) / LUT_SIZE
+    small = sheen_albedo_table()
+    expected = np.array([[table_albedo(nv, r) for nv in centres] for r in centres])
+    np.testing.assert_allclose(packed[..., 2], expected, atol=1e-6)
+    np.testing.assert_array_equal(resample_table(small, small.shape[0]), small)  # its own size: itself
+    for nv, r in ((0.93, 0.41), (0.31, 0.77), (0.05, 0.02), (0.5, 1.0)):
+        assert abs(float(split_sum_lookup(packed[..., 2:], nv, r)[0]) - table_albedo(nv, r)) < 2e-3, (nv, r)
+
+
 def assembled_files(material) -> list[str]:
     from bumpkit.gl.shader_source import assemble
 

@@ -19,10 +19,14 @@ from bumpkit.map_kinds import MAP_KINDS
 SAMPLER_UNITS = {kind.sampler: kind.unit for kind in sorted(MAP_KINDS.values(), key=lambda kind: kind.unit)}
 """Every sampler of every shader and its unit, from the map kinds (:data:`bumpkit.map_kinds.MAP_KINDS`;
 declared in ``shaders/common/samplers.glsl`` and, for the environment's,
-``shaders/common/environment.glsl``): ggsample09's units 0 and 1 first."""
+``shaders/common/environment.glsl`` and ``shaders/common/brdf_lut.glsl``): ggsample09's units 0 and 1 first."""
 
 ENVIRONMENT_SAMPLERS = frozenset(kind.sampler for kind in MAP_KINDS.values() if kind.owner == "environment")
 """The samplers the scene's environment fills (the renderer's, not a material's)."""
+
+FRAME_SAMPLERS = frozenset(kind.sampler for kind in MAP_KINDS.values() if kind.owner == "frame")
+"""The samplers the frame being drawn fills (:mod:`bumpkit.render.scene_behind`); a map set
+gives their stand-ins where a frame has no such pass."""
 
 _FLOAT_DTYPES = {"rgba16f": "f2", "rgba32f": "f4"}
 GL_SRGB8 = 0x8C41  # the same without alpha: an RGB map read with alpha 1

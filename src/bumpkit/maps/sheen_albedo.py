@@ -87,3 +87,18 @@ def sheen_albedo_table(size: int = 16, *, steps: int = 128) -> np.ndarray:
     nv = (np.arange(size) + 0.5) / size
     rows = [sheen_albedo(nv, (j + 0.5) / size, steps=steps) for j in range(size)]
     return np.minimum(np.array(rows), 1.0).astype(np.float32)
+
+
+def resample_table(table: np.ndarray, size: int) -> np.ndarray:
+    """A (n, n) table over (n.v, roughness) at another size: texel (row j, column i) of the
+    (size, size) result is the table read as a shader's bilinear ``texture()`` reads it
+    (clamped to the edge) at n.v = (i + 1/2) / size, roughness = (j + 1/2) / size. The
+    sheen's 16 x 16 albedo goes into a channel of the 64 x 64 split-sum table this way."""
+    table = np.asarray(table, np.float64)
+    n = table.shape[0]
+    at = np.clip((np.arange(size) + 0.5) / size * n - 0.5, 0.0, n - 1.0)
+    low = np.floor(at).astype(int)
+    high = np.minimum(low + 1, n - 1)
+    f = at - low
+    rows = table[low] * (1.0 - f)[:, None] + table[high] * f[:, None]  # along roughness
+    return (rows[:, low] * (1.0 - f) + rows[:, high] * f).astype(np.float32)  # along n.v

@@ -105,6 +105,19 @@ def sheen_albedo_table() -> np.ndarray:
 
 
 @functools.cache
+def brdf_table() -> np.ndarray:
+    """(LUT_SIZE, LUT_SIZE, 3) float32 over (n.v, roughness), the texels of the ``brdf_lut``
+    map kind: R, G the split sum's (A, B) (:func:`split_sum_table`), B the sheen's albedo
+    E(n.v, sheen roughness) (:func:`sheen_albedo_table`, resampled by
+    :func:`bumpkit.maps.sheen_albedo.resample_table`): one texture unit for both tables."""
+    from bumpkit.maps.sheen_albedo import resample_table
+
+    table = np.dstack([split_sum_table(), resample_table(sheen_albedo_table(), LUT_SIZE)]).astype(np.float32)
+    table.flags.writeable = False
+    return table
+
+
+@functools.cache
 def studio() -> Environment:
     """The built-in environment (:func:`bumpkit.maps.environment_light.studio_environment`),
     its radiance kept in the disk cache like its lighting: made in code it costs 50-100 ms

@@ -39,6 +39,7 @@ from bumpkit.render.pose_uniforms import write_pose
 from bumpkit.render.punctual_lights import punctual_uniforms
 from bumpkit.render.resources import DEFAULT_MESH_BUDGET, GpuResources, default_texture_budget
 from bumpkit.render.scene import Scene, SurfaceMaps
+from bumpkit.render.scene_behind import LINEAR_OUTPUT, SceneBehind, behind_draws, reads_behind
 from bumpkit.render.scene_textures import SceneTextures
 from bumpkit.render.targets import Targets
 from bumpkit.render.uniforms import CLOCK_UNIFORMS, bind, binding_uniforms, clock_uniforms, lighting_constants
@@ -81,6 +82,8 @@ class Renderer:
                                       program_budget=program_budget)
         self.programs = ProgramCache(self.ctx, budget=program_budget)
         self._environments = EnvironmentTextures(self.ctx)
+        self._behind = SceneBehind(self.ctx)
+        self._frame_textures: dict = {}  # this frame's scene behind (FRAME_SAMPLERS), while it is drawn
         self._released = False
         # rasterise as into a window (gl/window_orientation.py): ggsample09 draws into its
         # window, and on Mesa that gives other last bits than a plain framebuffer object
@@ -229,13 +232,18 @@ class Renderer:
             "mc": gl_matrix(multiply(scene.camera.projection(self.aspect), model_view)),
             "mg": gl_matrix(normal_matrix(model_view)),
         }
+        if "eye_to_clip" in active:  # a volume's exit point behind a transmissive surface
+            matrices["eye_to_clip"] = gl_matrix(scene.camera.projection(self.aspect))
         for name, data in matrices.items():
             if name in active:
                 program[name].write(data)
         for name, unit in SAMPLER_UNITS.items():
             if name in active and name not in ENVIRONMENT_SAMPLERS:
                 program[name].value = unit
-                item.textures.get(name, **item.texture_options.get(name, {})).use(unit)
+                texture = self._frame_textures.get(name)
+                if texture is None:  # the map set's (a frame kind's stand-in: nothing behind)
+                    texture = item.textures.get(name, **item.texture_options.get(name, {}))
+                texture.use(unit)
         if ENVIRONMENT_SAMPLERS & active:
             bind_environment(program, active, self._environments.get(scene), scene.camera.view())
         for name, (from_uv0, from_uv1) in item.textures.maps.uv_transforms.items():
@@ -303,14 +311,15 @@ class Renderer:
             data = fbo.read(viewport=gl_box, components=4, alignment=1, dtype="f4")
         return np.frombuffer(data, dtype=np.float32).reshape(int(h), int(w), 4)[::-1].copy()
 
-    def _object_draws(self, scene: Scene):
+    def _object_draws(self, scene: Scene, extra: dict | None = None):
         from bumpkit.techniques import get_technique
 
         for obj in scene.extras:
             tech = get_technique(obj.technique) if isinstance(obj.technique, str) else obj.technique
             binding = tech.bind(dict(obj.params))
             uniforms = binding_uniforms(binding, scene)
-            program = self.programs.get(binding.recipe(ObjectView(obj, scene), extra=self._constants(uniforms)))
+            program = self.programs.get(binding.recipe(ObjectView(obj, scene),
+                                                       extra={**self._constants(uniforms), **(extra or {})}))
             textures = self.textures_for(obj.maps, nz=scene.nz, normal_format="rgba8")
             yield tech, Draw(program, obj.mesh, textures, obj.model_matrix(), uniforms,
                              binding.draw_options(obj.maps), patches=tech.patches, double_sided=obj.double_sided,
@@ -352,7 +361,10 @@ class Renderer:
         viewer copies it to the window; a read-back would stall a real GPU every frame)."""
         binding = bind(technique, params)
         with self._frame():
-            self._draw_binding(scene, binding, phase)
+            try:
+                self._draw_binding(scene, binding, phase)
+            finally:
+                self._frame_textures = {}
 
     def _draw_binding(self, scene: Scene, binding, phase: float) -> None:
         # the time and the parameters are checked before anything is drawn
@@ -362,16 +374,20 @@ class Renderer:
         options = binding.draw_options(scene.maps)
         kind = "float" if tech.passes else ("msaa" if tech.samples else "final")
         target = self.targets.get(kind)
+        statics = list(self._object_draws(scene))
+        textures = self.scene_textures(scene)
+        main = None if tech.passes else Draw(
+            self.programs.get(binding.recipe(scene, extra=self._constants(uniforms))), scene.mesh, textures, model,
+            uniforms, options, patches=tech.patches, double_sided=scene.double_sided, pose=scene.pose)
+        self._frame_textures = self._scene_behind(scene, binding, uniforms, statics, main, phase)
         begin_target(self.ctx, target, self.size, scene.clear_color)
         if scene.background == "environment":
             self._draw_background(scene, binding.defines, uniforms)
 
-        statics = list(self._object_draws(scene))
         for obj_tech, item in statics:
             if obj_tech.blend == "opaque":
                 self._issue(item, scene, phase)
 
-        textures = self.scene_textures(scene)
         if tech.passes:
             for p in tech.passes:
                 program = self.programs.get(binding.recipe(scene, extra={**p.defines, **self._constants(uniforms)}))
@@ -379,9 +395,6 @@ class Renderer:
                     self._issue(Draw(program, scene.mesh, textures, model, uniforms, options, patches=tech.patches,
                                      pose=scene.pose), scene, phase)
         else:
-            main = Draw(self.programs.get(binding.recipe(scene, extra=self._constants(uniforms))), scene.mesh, textures,
-                        model, uniforms, options, patches=tech.patches, double_sided=scene.double_sided,
-                        pose=scene.pose)
             transparent = [item for t, item in statics if t.blend != "opaque"]
             if tech.blend == "opaque":
                 with coverage_state(self.ctx, tech.samples):
@@ -394,15 +407,32 @@ class Renderer:
         if target is not self.fbo:
             self.ctx.copy_framebuffer(self.fbo, target)
 
+    def _scene_behind(self, scene: Scene, binding, uniforms: dict, statics: list, main, phase: float) -> dict:
+        """What lies behind the frame's transmissive surfaces, where a program reads it
+        (:mod:`bumpkit.render.scene_behind`): ``{sampler: texture}``, else ``{}``."""
+        drawn = [(tech, item) for tech, item in statics] + ([(binding.technique, main)] if main is not None else [])
+        reading = [reads_behind(self.members(item.program)) for _, item in drawn]
+        if not any(reading):
+            return {}
+        linear = [item.program for _, item in self._object_draws(scene, LINEAR_OUTPUT)]
+        if main is not None:
+            linear.append(self.programs.get(binding.recipe(scene, extra={**self._constants(uniforms), **LINEAR_OUTPUT})))
+        items = behind_draws((tech, item, program, reads) for (tech, item), program, reads in zip(drawn, linear, reading))
+        background = None
+        if scene.background == "environment":
+            background = lambda: self._draw_background(scene, {**binding.defines, **LINEAR_OUTPUT}, uniforms)
+        return self._behind.draw(self.size, items, lambda item: self._issue(item, scene, phase), background)
+
     def _draw_background(self, scene: Scene, technique_defines: dict, technique_values: dict) -> None:
         """The environment behind everything: a viewport-filling triangle at the far plane,
-        no depth test or writes, output encoded as the technique's (its tone map)."""
+        no depth test or writes, output encoded as the technique's (its tone map), or in
+        linear light (behind a transmissive surface)."""
         from bumpkit.gl.programs import ProgramRecipe
         from bumpkit.render.environment import resolve
 
         if resolve(scene.environment) is None:
             raise ValueError("background 'environment' needs an environment (the scene has none)")
-        defines = {k: v for k, v in technique_defines.items() if k in OUTPUT_DEFINES}
+        defines = {k: v for k, v in technique_defines.items() if k in (*OUTPUT_DEFINES, *LINEAR_OUTPUT)}
         program = self.programs.get(ProgramRecipe(vertex="programs/background.vert.glsl",
                                                   fragment="programs/background.frag.glsl",
                                                   defines=tuple(sorted({**defines, "ENVIRONMENT_LIGHT": 1}.items()))))
@@ -431,6 +461,7 @@ class Renderer:
         self._released = True
         make_current(self.ctx)
         self._environments.release()
+        self._behind.release()
         self.resources.release()
         self.programs.release()
         self.targets.release()

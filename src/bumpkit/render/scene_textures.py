@@ -170,10 +170,11 @@ class SceneTextures:
         size = int(options.get("cube_size", 32))
         return cube_texture(self.ctx, normalization_cube_map(size, bits=None))
 
-    def _build_sheen_albedo(self, options):
-        from bumpkit.render.environment import sheen_albedo_table
-
-        return scalar_texture(self.ctx, sheen_albedo_table(), repeat=False, mipmaps=False)
+    def _build_scene_behind(self, options):
+        # a frame drawn without the pass behind (Renderer.draw, the web page's stand-in):
+        # nothing behind, so the environment shows through as before
+        kind = MAP_KINDS["scene_behind"]
+        return color_texture(self.ctx, kind.stand_in_array(), repeat=kind.repeat, dtype="f2")
 
     def _build_environment(self, options):
         raise KeyError("the environment's samplers are bound by bumpkit.render.environment_textures, not a map set")

@@ -83,7 +83,7 @@ NORMAL_MAP = Chunk("chunks/normal_map.frag.glsl", "STAGE_NORMAL", ("normal",), d
 SPECULAR_MAP = Chunk("chunks/specular_map.frag.glsl", "STAGE_SPECULAR", ("specular_map",))
 GLOSS_MAP = Chunk("chunks/gloss_map.frag.glsl", "STAGE_GLOSS", ("gloss_map",))
 GLTF_MATERIAL = Chunk("chunks/gltf_material.frag.glsl", "STAGE_MATERIAL",
-                      ("metallic_roughness_map", "occlusion_map", "emissive_map", "sheen_albedo", "layer_map",
+                      ("metallic_roughness_map", "occlusion_map", "emissive_map", "scene_behind", "layer_map",
                        "layer_color_map"))
 HEIGHT_SHADOW = Chunk("chunks/height_field_shadow.frag.glsl", "STAGE_SHADOW", ("height_map",))
 HIT_UV = Chunk("chunks/debug_hit_uv.frag.glsl", "STAGE_OUTPUT")

@@ -1,12 +1,13 @@
 // Image-based lighting of the glTF core (docs/reference/lighting.md#image-based-lighting): the environment's
 // irradiance from nine spherical-harmonic coefficients, E(n) / pi = sum c_i Y_i(n), its
 // radiance prefiltered for GGX as an equirectangular mip chain (level k: roughness
-// k / (levels - 1), unit 9), and the split-sum table (A, B) over (n.v, roughness) (unit 10);
-// bumpkit.maps.environment_light computes all three. Directions are world space, +y up;
+// k / (levels - 1), unit 9), and the split-sum table (A, B) over (n.v, roughness) (unit 10,
+// common/brdf_lut.glsl); bumpkit.maps.environment_light computes all three. Directions are world space, +y up;
 // eye_to_world turns the eye-space vectors round. Equirect: u = 1/2 + atan(x, -z) / (2 pi),
 // v = acos(y) / pi (row 0 at the top).
+#include "common/brdf_lut.glsl"
+
 uniform sampler2D environment_specular;  // unit 9
-uniform sampler2D brdf_lut;              // unit 10
 uniform vec3 sh_irradiance[9];
 uniform mat3 eye_to_world = mat3(1.0);
 uniform float environment_levels = 6.0;
@@ -35,9 +36,4 @@ vec3 environment_radiance(vec3 d, float perceptual_roughness)
 {
     float lod = clamp(perceptual_roughness, 0.0, 1.0) * (environment_levels - 1.0);
     return environment_intensity * textureLod(environment_specular, environment_uv(d), lod).rgb;
-}
-
-vec2 environment_split_sum(float nv, float perceptual_roughness)
-{
-    return texture(brdf_lut, vec2(nv, perceptual_roughness)).rg;
 }

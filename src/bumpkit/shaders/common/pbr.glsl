@@ -189,7 +189,7 @@ vec3 pbr_environment(Surface s, vec3 n, vec3 v)
 #endif
 
 // Adds the environment's light (ENVIRONMENT_LIGHT; none without it), to the base and to
-// every layer.
+// every layer, and what shows through a transmissive surface (the scene behind).
 void pbr_add_environment(inout PbrShares shares, Surface s, vec3 n, vec3 v)
 {
 #ifdef ENVIRONMENT_LIGHT
@@ -197,6 +197,9 @@ void pbr_add_environment(inout PbrShares shares, Surface s, vec3 n, vec3 v)
 #if defined(MATERIAL_CLEARCOAT) || defined(MATERIAL_SHEEN) || defined(MATERIAL_TRANSMISSION)
     pbr_layers_environment(shares, s, n, v);
 #endif
+#endif
+#ifdef MATERIAL_TRANSMISSION
+    shares.through += pbr_transmitted_behind(s, n, v);  // the frame's objects, the environment
 #endif
 }
 

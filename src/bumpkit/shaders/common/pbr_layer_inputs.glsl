@@ -24,8 +24,13 @@ uniform float sheen_roughness_factor;
 #endif
 #ifdef MATERIAL_TRANSMISSION
 uniform float transmission_factor;
+// where the scene behind is read (common/pbr_layers.glsl): this fragment's window position
+// and eye-space point, set by common/shading_frame.glsl before shading
+vec2 pbr_fragment_xy = vec2(0.0);
+vec3 pbr_surface_eye = vec3(0.0);
 #endif
 #ifdef MATERIAL_VOLUME
+uniform mat4 eye_to_clip;  // the camera's projection: a volume's exit point is projected
 uniform float thickness_factor;
 uniform float attenuation_distance;
 uniform vec3 attenuation_color;

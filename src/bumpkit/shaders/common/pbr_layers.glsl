@@ -7,17 +7,22 @@
 // n, l, v: unit, eye space; the coat's normal n_c is the surface's own (pbr_coat_normal: a
 // normal map bends the base, not the coat).
 //   MATERIAL_TRANSMISSION (KHR_materials_transmission, the thin-walled approximation), with
-//   MATERIAL_VOLUME (KHR_materials_volume) what passes through is the environment behind:
+//   MATERIAL_VOLUME (KHR_materials_volume) what passes through is the scene behind, as the
+//   Khronos sample viewer reads it: the frame's opaque objects and background drawn first
+//   (scene_behind, unit 13: linear light, premultiplied, a mip chain; bumpkit.render.scene_behind)
+//   at the pixel where the ray leaves (this one for thin walls; a volume's exit point
+//   p + thickness normalize(d) projected), and the environment where nothing was drawn:
 //     d = -v (thin walls) or refract(-v, n, 1 / ior) (a volume),  r_t = r clamp(2 ior - 2, 0, 1)
+//     behind = textureLod(scene_behind, uv, log2(width) r_t)          (rougher: a blurrier level)
 //     T = attenuation_color ^ (thickness / attenuation_distance)   (Beer-Lambert; 1 without a volume)
-//     f_t = (1 - (f0 A + B)) c T radiance(d, r_t),  added as transmission (1 - metallic) f_t
-//     (pbr_diffuse_color keeps the rest of the diffuse lobe, 1 - transmission); no environment:
-//     nothing behind. A light behind the surface shines through a thin wall by the GGX lobe
+//     f_t = (1 - (f0 A + B)) c T (behind.rgb + (1 - behind.a) radiance(d, r_t)),  added as
+//     transmission (1 - metallic) f_t (pbr_diffuse_color keeps the rest of the diffuse lobe,
+//     1 - transmission); no environment: the objects alone. A light behind the surface shines through a thin wall by the GGX lobe
 //     about its direction mirrored to the front, l' = l - 2 (n.l) n (alpha_t = alpha clamp(2 ior - 2, 0, 1)):
 //     (1 - F(v.h')) c D(n.h') Vis(n.l', n.v) T E |n.l|,  h' = normalize(l' + v)
 //   MATERIAL_SHEEN (KHR_materials_sheen): the Charlie fibre lobe (bumpkit.maps.sheen_albedo
 //   has it in numpy), alpha = max(r_s, 0.07)^2, over the base scaled by its albedo E(n.v, r_s)
-//   (the table on unit 13, the simplified n.v form of the extension):
+//   (channel B of the brdf_lut table on unit 10, common/brdf_lut.glsl; the simplified n.v form of the extension):
 //     D = (2 + 1/alpha) sin(theta_h)^(1/alpha) / (2 pi),  V = 1 / ((1 + L(n.v) + L(n.l)) 4 n.v n.l)
 //     colour = c_s D V n.l E + c_s E(n.v) E(n) / pi + colour (1 - max(c_s) E(n.v))
 //     (the environment's share through the irradiance: what a uniform light gives exactly)
@@ -26,8 +31,9 @@
 //     F_c = F0 + (1 - F0) (1 - n_c.v)^5,  f_c = F D Vis n_c.l E (alpha = r_c^2) + the environment's
 //     split sum at r_c,   colour = colour (1 - k F_c) + k f_c
 #include "common/pbr_layer_inputs.glsl"
-#ifdef MATERIAL_SHEEN
+#if defined(MATERIAL_SHEEN) || defined(MATERIAL_TRANSMISSION)
 #include "common/samplers.glsl"
+#include "common/brdf_lut.glsl"
 #endif
 
 const float PBR_COAT_F0 = 0.04;
@@ -70,21 +76,29 @@ vec3 pbr_transmitted_light(Surface s, vec3 n, vec3 l, vec3 v, vec3 irradiance)
            * pbr_visibility(clamp(dot(n, mirrored), 0.0, 1.0), nv, alpha);
 }
 
-#ifdef ENVIRONMENT_LIGHT
-// The environment behind, along -v (thin walls) or refracted into the volume.
-vec3 pbr_transmitted_environment(Surface s, vec3 n, vec3 v)
+// The scene behind, along -v (thin walls) or refracted into the volume: the frame's objects
+// where they were drawn, the environment through the rest, less what the surface reflects.
+vec3 pbr_transmitted_behind(Surface s, vec3 n, vec3 v)
 {
     float nv = clamp(dot(n, v), 0.0, 1.0);
+    float blur = clamp(s.roughness, 0.0, 1.0) * pbr_transmission_blur();
+    vec2 size = vec2(textureSize(scene_behind, 0));
 #ifdef MATERIAL_VOLUME
     vec3 d = refract(-v, n, 1.0 / pbr_layer_ior());
+    vec4 exit = eye_to_clip * vec4(pbr_surface_eye + layer_thickness() * normalize(d), 1.0);
+    vec2 uv = 0.5 * exit.xy / exit.w + 0.5;
 #else
     vec3 d = -v;
+    vec2 uv = pbr_fragment_xy / size;
+#endif
+    vec4 behind = textureLod(scene_behind, uv, log2(size.x) * blur);
+    vec3 through = behind.rgb;
+#ifdef ENVIRONMENT_LIGHT
+    through += (1.0 - behind.a) * environment_radiance(eye_to_world * d, blur);
 #endif
     vec2 ab = environment_split_sum(nv, s.roughness);
-    vec3 reflected = pbr_f0(s) * ab.x + ab.y;
-    return (1.0 - reflected) * environment_radiance(eye_to_world * d, clamp(s.roughness, 0.0, 1.0) * pbr_transmission_blur());
+    return (1.0 - (pbr_f0(s) * ab.x + ab.y)) * through;
 }
-#endif
 
 // What passed through, weighed: transmission (1 - metallic) c T.
 vec3 pbr_transmission(Surface s, vec3 through)
@@ -114,10 +128,10 @@ float pbr_sheen_lambda(float cos_theta, float alpha)
                    : exp(2.0 * pbr_sheen_lambda_exponent(0.5, alpha) - pbr_sheen_lambda_exponent(1.0 - x, alpha));
 }
 
-// The sheen's directional albedo E(n.v, r_s) (the table on unit 13).
+// The sheen's directional albedo E(n.v, r_s) (the brdf_lut table's B).
 float pbr_sheen_albedo(vec3 n, vec3 v)
 {
-    return texture(sheen_albedo, vec2(clamp(dot(n, v), 0.0, 1.0), layer_sheen_roughness())).r;
+    return sheen_directional_albedo(clamp(dot(n, v), 0.0, 1.0), layer_sheen_roughness());
 }
 
 // The fibres' lobe for one light: c_s D V n.l E.
@@ -181,13 +195,11 @@ void pbr_layers_light(inout PbrShares shares, Surface s, vec3 n, vec3 l, vec3 v,
 }
 
 #ifdef ENVIRONMENT_LIGHT
-// Adds the environment's share of each layer: what shows through, the sheen's by the
-// irradiance (what a uniform light gives exactly), the coat's split sum at r_c.
+// Adds the environment's share of each layer: the sheen's by the irradiance (what a
+// uniform light gives exactly), the coat's split sum at r_c (what shows through:
+// pbr_transmitted_behind, with or without an environment).
 void pbr_layers_environment(inout PbrShares shares, Surface s, vec3 n, vec3 v)
 {
-#ifdef MATERIAL_TRANSMISSION
-    shares.through += pbr_transmitted_environment(s, n, v);
-#endif
 #ifdef MATERIAL_SHEEN
     shares.sheen += s.occlusion * s.specular_mask * layer_sheen_color() * pbr_sheen_albedo(n, v)
                     * environment_irradiance(eye_to_world * n);

@@ -14,5 +14,9 @@ void main()
 {
     vec4 eye = inverse_projection * vec4(ndc, 1.0, 1.0);
     vec3 d = eye_to_world * normalize(eye.xyz / eye.w);
+#ifdef OUTPUT_LINEAR_LIGHT
+    fc = vec4(environment_radiance(normalize(d), 0.0), 1.0);  // behind a transmissive surface
+#else
     fc = vec4(display_encode(environment_radiance(normalize(d), 0.0)), 1.0);
+#endif
 }

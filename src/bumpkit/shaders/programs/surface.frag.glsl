@@ -8,6 +8,8 @@
 #include "common/shading_frame.glsl"
 #include "common/color.glsl"
 #pragma bumpkit chunks
+// OUTPUT_LINEAR_LIGHT: the glTF core's light as it is, not encoded (what lies behind a
+// transmissive surface, bumpkit.render.scene_behind)
 
 layout (location = 0) out vec4 fc;
 
@@ -50,7 +52,7 @@ void main()
 #else
     vec4 color = shade_surface(s, f);
 #endif
-#if defined(LIGHTING_PBR) && !defined(STAGE_SHADE_ENCODED)
+#if defined(LIGHTING_PBR) && !defined(STAGE_SHADE_ENCODED) && !defined(OUTPUT_LINEAR_LIGHT)
     color.rgb = display_encode(color.rgb);  // the glTF core lights in linear light (common/color.glsl)
 #endif
 #ifdef STAGE_OUTPUT
