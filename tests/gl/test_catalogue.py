@@ -51,7 +51,10 @@ def test_defines_tested_in_glsl_are_produced_by_python_and_back():
         defined |= set(re.findall(r"#\s*define\s+([A-Z][A-Z0-9_]+)", text))
     from bumpkit.techniques.model import RECIPE_DEFINES, SCENE_DEFINES
 
-    produced = set(SCENE_DEFINES) | set(RECIPE_DEFINES) | {"LIGHTING_CONSTANTS"}  # the renderer's, see render/renderer.py
+    from bumpkit.render.scene_behind import LINEAR_OUTPUT
+
+    # the renderer's, see render/renderer.py (and the pass behind transmissive surfaces)
+    produced = set(SCENE_DEFINES) | set(RECIPE_DEFINES) | {"LIGHTING_CONSTANTS"} | set(LINEAR_OUTPUT)
     for t in CATALOGUE.values():
         produced |= set(t.features)
         for p in t.all_parameters():  # the shared lighting choices too

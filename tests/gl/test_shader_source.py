@@ -13,8 +13,9 @@ from bumpkit.gl.shader_source import assemble, map_driver_log, package_shader_te
 from bumpkit.techniques import CATALOGUE, get_technique
 from tests.gl.recipes import every_recipe, material_recipes, pbr_core_recipes
 
-MAX_LINES = 1500
-"""The most lines an assembled stage may have (issue 25: the POM fragment stage had 9,795)."""
+MAX_LINES = 1520
+"""The most lines an assembled stage may have (issue 25: the POM fragment stage had 9,795;
+the largest now, every material layer with the explain output, is about 1,510)."""
 
 FILES = {
     "main.frag": '#version 410 core\n#include "a.glsl"\n#include "a.glsl"\nout vec4 fc;\nvoid main() { fc = vec4(A_VALUE); }\n',

@@ -384,8 +384,10 @@ def gltf_data(renderer, blobs: Blobs) -> dict:
     classes, members = text_classes(table)
     scene, binding, _ = probe()
     scene = with_look(scene, environment="default", background="color")
-    glowing, sheen = probe(("emission",)), probe(("sheen",))  # the emission map's stand-in; the sheen's albedo table
-    stand_ins = {**_sampler_data(renderer, blobs, glowing[0], glowing[1]), **_sampler_data(renderer, blobs, sheen[0], sheen[1]),
+    # the emission map's stand-in; the scene behind a transmissive surface's (nothing behind:
+    # the page draws no pass behind, so the environment shows through)
+    glowing, clear = probe(("emission",)), probe(("transmission",))
+    stand_ins = {**_sampler_data(renderer, blobs, glowing[0], glowing[1]), **_sampler_data(renderer, blobs, clear[0], clear[1]),
                  **_sampler_data(renderer, blobs, scene, binding)}
     sampling = _sampler_data(renderer, blobs, *_with_textures(), state_only=True)
 

@@ -6,7 +6,6 @@
 // eye_to_world turns the eye-space vectors round. Equirect: u = 1/2 + atan(x, -z) / (2 pi),
 // v = acos(y) / pi (row 0 at the top).
 #include "common/brdf_lut.glsl"
-
 uniform sampler2D environment_specular;  // unit 9
 uniform vec3 sh_irradiance[9];
 uniform mat3 eye_to_world = mat3(1.0);

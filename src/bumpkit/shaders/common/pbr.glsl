@@ -199,7 +199,7 @@ void pbr_add_environment(inout PbrShares shares, Surface s, vec3 n, vec3 v)
 #endif
 #endif
 #ifdef MATERIAL_TRANSMISSION
-    shares.through += pbr_transmitted_behind(s, n, v);  // the frame's objects, the environment
+    shares.through += pbr_transmitted_behind(s, n, v);
 #endif
 }
 

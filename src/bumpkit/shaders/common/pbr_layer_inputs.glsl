@@ -24,8 +24,7 @@ uniform float sheen_roughness_factor;
 #endif
 #ifdef MATERIAL_TRANSMISSION
 uniform float transmission_factor;
-// where the scene behind is read (common/pbr_layers.glsl): this fragment's window position
-// and eye-space point, set by common/shading_frame.glsl before shading
+// where the scene behind is read: gl_FragCoord.xy and the eye-space point (common/shading_frame.glsl)
 vec2 pbr_fragment_xy = vec2(0.0);
 vec3 pbr_surface_eye = vec3(0.0);
 #endif

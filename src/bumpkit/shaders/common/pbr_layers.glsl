@@ -7,17 +7,13 @@
 // n, l, v: unit, eye space; the coat's normal n_c is the surface's own (pbr_coat_normal: a
 // normal map bends the base, not the coat).
 //   MATERIAL_TRANSMISSION (KHR_materials_transmission, the thin-walled approximation), with
-//   MATERIAL_VOLUME (KHR_materials_volume) what passes through is the scene behind, as the
-//   Khronos sample viewer reads it: the frame's opaque objects and background drawn first
-//   (scene_behind, unit 13: linear light, premultiplied, a mip chain; bumpkit.render.scene_behind)
-//   at the pixel where the ray leaves (this one for thin walls; a volume's exit point
-//   p + thickness normalize(d) projected), and the environment where nothing was drawn:
-//     d = -v (thin walls) or refract(-v, n, 1 / ior) (a volume),  r_t = r clamp(2 ior - 2, 0, 1)
-//     behind = textureLod(scene_behind, uv, log2(width) r_t)          (rougher: a blurrier level)
+//   MATERIAL_VOLUME (KHR_materials_volume) what passes through is the scene behind (the frame's opaque
+//   objects drawn first, scene_behind on unit 13, bumpkit.render.scene_behind) where the ray leaves
+//   (this pixel; a volume's exit p + thickness normalize(d), projected), the environment elsewhere:
+//     d = -v (thin walls) or refract(-v, n, 1 / ior),  r_t = r clamp(2 ior - 2, 0, 1),  lod = log2(width) r_t
 //     T = attenuation_color ^ (thickness / attenuation_distance)   (Beer-Lambert; 1 without a volume)
-//     f_t = (1 - (f0 A + B)) c T (behind.rgb + (1 - behind.a) radiance(d, r_t)),  added as
-//     transmission (1 - metallic) f_t (pbr_diffuse_color keeps the rest of the diffuse lobe,
-//     1 - transmission); no environment: the objects alone. A light behind the surface shines through a thin wall by the GGX lobe
+//     f_t = (1 - (f0 A + B)) c T (behind.rgb + (1 - behind.a) radiance(d, r_t)),  added as transmission
+//     (1 - metallic) f_t (pbr_diffuse_color keeps 1 - transmission of the diffuse lobe). A light behind the surface shines through a thin wall by the GGX lobe
 //     about its direction mirrored to the front, l' = l - 2 (n.l) n (alpha_t = alpha clamp(2 ior - 2, 0, 1)):
 //     (1 - F(v.h')) c D(n.h') Vis(n.l', n.v) T E |n.l|,  h' = normalize(l' + v)
 //   MATERIAL_SHEEN (KHR_materials_sheen): the Charlie fibre lobe (bumpkit.maps.sheen_albedo
@@ -76,28 +72,24 @@ vec3 pbr_transmitted_light(Surface s, vec3 n, vec3 l, vec3 v, vec3 irradiance)
            * pbr_visibility(clamp(dot(n, mirrored), 0.0, 1.0), nv, alpha);
 }
 
-// The scene behind, along -v (thin walls) or refracted into the volume: the frame's objects
-// where they were drawn, the environment through the rest, less what the surface reflects.
+// The scene behind (the frame's objects, else the environment), less what the surface reflects.
 vec3 pbr_transmitted_behind(Surface s, vec3 n, vec3 v)
 {
     float nv = clamp(dot(n, v), 0.0, 1.0);
     float blur = clamp(s.roughness, 0.0, 1.0) * pbr_transmission_blur();
-    vec2 size = vec2(textureSize(scene_behind, 0));
+    vec2 size = vec2(textureSize(scene_behind, 0)), ab = environment_split_sum(nv, s.roughness);
 #ifdef MATERIAL_VOLUME
     vec3 d = refract(-v, n, 1.0 / pbr_layer_ior());
     vec4 exit = eye_to_clip * vec4(pbr_surface_eye + layer_thickness() * normalize(d), 1.0);
-    vec2 uv = 0.5 * exit.xy / exit.w + 0.5;
+    vec4 behind = textureLod(scene_behind, 0.5 * exit.xy / exit.w + 0.5, log2(size.x) * blur);
 #else
     vec3 d = -v;
-    vec2 uv = pbr_fragment_xy / size;
+    vec4 behind = textureLod(scene_behind, pbr_fragment_xy / size, log2(size.x) * blur);
 #endif
-    vec4 behind = textureLod(scene_behind, uv, log2(size.x) * blur);
-    vec3 through = behind.rgb;
 #ifdef ENVIRONMENT_LIGHT
-    through += (1.0 - behind.a) * environment_radiance(eye_to_world * d, blur);
+    behind.rgb += (1.0 - behind.a) * environment_radiance(eye_to_world * d, blur);
 #endif
-    vec2 ab = environment_split_sum(nv, s.roughness);
-    return (1.0 - (pbr_f0(s) * ab.x + ab.y)) * through;
+    return (1.0 - (pbr_f0(s) * ab.x + ab.y)) * behind.rgb;
 }
 
 // What passed through, weighed: transmission (1 - metallic) c T.

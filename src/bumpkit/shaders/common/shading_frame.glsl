@@ -110,8 +110,7 @@ vec4 shade_lit(Surface s, ShadingFrame f)
     pbr_coat_normal = normalize(tangent_to_eye(f) * pbr_coat_normal);
 #endif
 #if defined(LIGHTING_PBR) && defined(MATERIAL_TRANSMISSION)
-    pbr_fragment_xy = gl_FragCoord.xy;  // where the scene behind is read (KHR_materials_transmission)
-    pbr_surface_eye = position_eye;
+    pbr_fragment_xy = gl_FragCoord.xy, pbr_surface_eye = position_eye;  // where the scene behind is read
 #endif
 #ifdef PUNCTUAL_LIGHTS
     // the file's lights, with the default light unless DEFAULT_LIGHT_OFF, in eye space

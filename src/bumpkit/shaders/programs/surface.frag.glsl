@@ -8,8 +8,7 @@
 #include "common/shading_frame.glsl"
 #include "common/color.glsl"
 #pragma bumpkit chunks
-// OUTPUT_LINEAR_LIGHT: the glTF core's light as it is, not encoded (what lies behind a
-// transmissive surface, bumpkit.render.scene_behind)
+// OUTPUT_LINEAR_LIGHT: the glTF core's light unencoded (behind a transmissive surface, render/scene_behind.py)
 
 layout (location = 0) out vec4 fc;
 

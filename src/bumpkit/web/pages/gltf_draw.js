@@ -275,7 +275,7 @@ export async function prepareModel(gl, data, model, aspect, framed = model) {
       units.push([sampler, unit, t]);
     }
     for (const [name, [unit, t]] of Object.entries(environment)) if (uniforms[name]) units.push([name, unit, t]);
-    for (const [name, info] of Object.entries(data.samplers)) {  // the derived tables (the sheen's albedo)
+    for (const [name, info] of Object.entries(data.samplers)) {  // the renderer's stand-ins (nothing behind a transmissive surface)
       if (uniforms[name] && !(name in data.sampler_units)) units.push([name, info.unit, standIns[name]]);
     }
     const item = { main: k === 0, program: source, model: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1],
