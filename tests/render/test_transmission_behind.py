@@ -45,13 +45,13 @@ def transmissive_file(tmp_path, *, roughness=0.0, ior=1.0, volume=None, name="gl
     return b.write_glb(tmp_path / name)
 
 
-def render(renderer, path, environment=None):
+def render(renderer, path, environment=None, **scene_fields):
     """The picture (straight alpha), tone mapping off and bumpkit's light off: the red
     quad's own radiance is its colour (unlit)."""
     settings = (("tone_map", "none"), ("light_intensity", 0.0))
     scene, technique, params = model_scene(path, aspect=SIZE[0] / SIZE[1], given_settings=settings)
     renderer.resize(SIZE)
-    return renderer.render(replace(scene, environment=environment), technique, 0.0, params)
+    return renderer.render(replace(scene, environment=environment, **scene_fields), technique, 0.0, params)
 
 
 def pixel_of(x, y, z=0.0):
@@ -90,6 +90,19 @@ def test_clear_thin_glass_shows_the_red_quad_behind_it_as_it_is(renderer, clear_
             np.testing.assert_allclose(seen, 0.0, atol=2 / 255)
         else:
             assert np.abs(seen - expected).max() > 0.1, seen
+
+
+def test_the_files_own_lights_shade_it_through_the_same_layers(renderer, clear_plane):
+    """Lit by a file's light (KHR_lights_punctual: common/punctual_lights.glsl's loop, a
+    dark one here, so the picture is the red quad's) the plane shows the quad as under
+    bumpkit's directional light."""
+    from bumpkit.mesh.gltf_lights import PunctualLight
+
+    dark = PunctualLight(name="dark", kind="directional", position=(0.0, 0.0, 5.0), direction=(0.0, 0.0, -1.0),
+                         intensity=0.0)
+    image = render(renderer, clear_plane, lights=(dark,), default_light=False)
+    np.testing.assert_allclose(colour(image, UPPER_LEFT), srgb_encode(RED), atol=3 / 255)
+    np.testing.assert_allclose(colour(image, LOWER_LEFT), 0.0, atol=2 / 255)
 
 
 def test_without_the_pass_behind_the_plane_shows_the_environment_only(renderer, clear_plane):

@@ -432,6 +432,25 @@ def test_a_files_material_layers_are_drawn_as_bumpkit_render_draws_them(page, re
     assert psnr(native(renderer, _layered_spheres(folder, layers=False))[0], want) < MIN_PSNR - 10  # the layers show
 
 
+def test_the_page_draws_the_scene_behind_a_transmissive_surface(page, renderer, folder):
+    """The clear plane in front of the red quad (tests/render/test_transmission_behind.py):
+    the page draws the quad behind first (pages/gltf_behind.js), as bumpkit render does, and
+    reads it through the plane: the frame within MIN_PSNR of the native one, red through
+    the plane where the quad is behind it."""
+    from tests.render.test_transmission_behind import SIZE as SMALL, UPPER_LEFT, transmissive_file
+
+    path = transmissive_file(folder, roughness=0.3, ior=1.5)
+    picture, data, problems = page_frame(page, f"model={path.name}&size={SIZE[0]}x{SIZE[1]}")
+    assert "bumpkitError" not in data, data["bumpkitError"]
+    assert problems == []
+    want, defines = native(renderer, path)
+    assert json.loads(data["bumpkitDefines"]) == defines
+    assert _scored(path.name, picture, want) >= MIN_PSNR
+    x, y = (int(c * SIZE[0] / SMALL[0]) for c in UPPER_LEFT)  # the same view, 4:3 both
+    red, green = picture[y, x, :2].astype(int)
+    assert red > green + 60, (red, green)  # the quad, not the environment
+
+
 def test_a_layer_factor_out_of_range_is_the_importers_one_line(page, folder):
     """... and what the page would draw otherwise is refused in one line: a layer's texture
     (bumpkit render packs them into its layer maps), a specular-glossiness material."""

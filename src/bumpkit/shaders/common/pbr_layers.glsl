@@ -13,8 +13,9 @@
 //     d = -v (thin walls) or refract(-v, n, 1 / ior),  r_t = r clamp(2 ior - 2, 0, 1),  lod = log2(width) r_t
 //     T = attenuation_color ^ (thickness / attenuation_distance)   (Beer-Lambert; 1 without a volume)
 //     f_t = (1 - (f0 A + B)) c T (behind.rgb + (1 - behind.a) radiance(d, r_t)),  added as transmission
-//     (1 - metallic) f_t (pbr_diffuse_color keeps 1 - transmission of the diffuse lobe). A light behind the surface shines through a thin wall by the GGX lobe
-//     about its direction mirrored to the front, l' = l - 2 (n.l) n (alpha_t = alpha clamp(2 ior - 2, 0, 1)):
+//     (1 - metallic) f_t (pbr_diffuse_color keeps 1 - transmission of the diffuse lobe). A light behind
+//     shines through a thin wall by the GGX lobe about its direction mirrored to the front,
+//     l' = l - 2 (n.l) n (alpha_t = alpha clamp(2 ior - 2, 0, 1)):
 //     (1 - F(v.h')) c D(n.h') Vis(n.l', n.v) T E |n.l|,  h' = normalize(l' + v)
 //   MATERIAL_SHEEN (KHR_materials_sheen): the Charlie fibre lobe (bumpkit.maps.sheen_albedo
 //   has it in numpy), alpha = max(r_s, 0.07)^2, over the base scaled by its albedo E(n.v, r_s)

@@ -7,6 +7,7 @@
 // Python rules); what is read off the file here is which of those properties it has.
 import { fetchBytes, fetchJSON } from './data.js';
 import { activeUniforms, program, texture } from './draw.js';
+import { behindTexture } from './gltf_behind.js';
 import { lookAt } from './matrices.js';
 import { withProducts } from './query.js';
 
@@ -84,8 +85,9 @@ export function properties(data, material, mesh) {
 // the define block of the plain probe's defines changed by each property's; a mesh posed in
 // the vertex stage adds its deformation's (gltf_pose.js: its properties' defines, those
 // that take the mesh's numbers given them; gltf_programs.deformation_features)
-// a scene lit by lightCount lights of its file adds their defines (gltf_programs.light_features)
-export function programFor(data, props, deformation = null, lightCount = 0) {
+// a scene lit by lightCount lights of its file adds their defines (gltf_programs.light_features);
+// extra: defines of the renderer's own (linear_output: the objects behind a transmissive one)
+export function programFor(data, props, deformation = null, lightCount = 0, extra = {}) {
   const defines = { ...data.base_defines };
   for (const p of props) for (const name of data.features[p].drop) delete defines[name];
   for (const p of props) Object.assign(defines, data.features[p].defines);
@@ -98,6 +100,7 @@ export function programFor(data, props, deformation = null, lightCount = 0) {
     Object.assign(defines, data.light_features.defines);
     for (const name of Object.keys(data.light_features.counts)) defines[name] = lightCount;
   }
+  Object.assign(defines, extra);
   // the text: the chunk list's, and the class of the properties that change it otherwise (gltf_programs.text_key)
   const deformed = (deformation ? deformation.props : []).some(p => data.deformation_features[p].deformed);
   const texts = [...props.filter(p => data.features[p].text).sort(), ...(deformed ? [data.deformed] : []),
@@ -252,11 +255,12 @@ export async function prepareModel(gl, data, model, aspect, framed = model) {
     standIns[name] = await texture(gl, info, Promise.all(info.levels.map(fetchBytes)));
   }
   const textures = new Map();  // one texture per (sampler, image)
-  const states = [];
+  const states = [], sources = [];
   for (const [k, { material: index, ...raw }] of model.meshes.entries()) {
     const material = model.materials[index];
     const mesh = vertexColours(raw, material);
-    const source = programFor(data, properties(data, material, mesh), mesh.deformation, framed.lights.length);
+    const props = properties(data, material, mesh);
+    const source = programFor(data, props, mesh.deformation, framed.lights.length);
     const p = program(gl, source);
     const uniforms = activeUniforms(gl, p);
     const units = [];
@@ -275,7 +279,7 @@ export async function prepareModel(gl, data, model, aspect, framed = model) {
       units.push([sampler, unit, t]);
     }
     for (const [name, [unit, t]] of Object.entries(environment)) if (uniforms[name]) units.push([name, unit, t]);
-    for (const [name, info] of Object.entries(data.samplers)) {  // the renderer's stand-ins (nothing behind a transmissive surface)
+    for (const [name, info] of Object.entries(data.samplers)) {  // the renderer's stand-ins (scene_behind: nothing behind)
       if (uniforms[name] && !(name in data.sampler_units)) units.push([name, info.unit, standIns[name]]);
     }
     const item = { main: k === 0, program: source, model: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1],
@@ -283,6 +287,21 @@ export async function prepareModel(gl, data, model, aspect, framed = model) {
                    double_sided: material.double_sided, mesh: { count: mesh.indices.length },
                    environment: { sh_irradiance: data.environment.sh_irradiance, environment_levels: data.environment.environment_levels } };
     states.push({ item, program: p, vao: vertexArray(gl, p, mesh), uniforms, units });
+    sources.push({ props, mesh });
+  }
+  // the scene behind the transmissive objects (gltf_behind.js): the other opaque ones again, in linear light
+  const reading = states.filter(s => s.uniforms.scene_behind);
+  if (reading.length) {
+    const behind = { texture: behindTexture(gl), reading, states: [] };
+    for (const s of reading) s.units = s.units.map(([name, unit, t]) => [name, unit, name === 'scene_behind' ? behind.texture : t]);
+    states.forEach((s, k) => {
+      if (s.item.blend !== 'opaque' || s.uniforms.scene_behind) return;
+      const source = programFor(data, sources[k].props, sources[k].mesh.deformation, framed.lights.length, data.linear_output);
+      const p = program(gl, source);
+      behind.states.push({ ...s, item: { ...s.item, program: source }, program: p, uniforms: activeUniforms(gl, p),
+                           vao: vertexArray(gl, p, sources[k].mesh) });
+    });
+    frame.behind = behind;
   }
   states.push(states.shift());
   return { frame, states, values: states[states.length - 1].item.uniforms };

@@ -10,6 +10,7 @@
 // render --animate draws it, and the panel's time and play move through its first clip.
 import { orbit } from './controls.js';
 import { draw, framebuffer } from './draw.js';
+import { drawBehind } from './gltf_behind.js';
 import { pngDataURL } from './png.js';
 
 const root = document.documentElement;
@@ -63,6 +64,7 @@ export async function showModel(source, [width, height], seconds = null, words =
     // the file's lights (bumpkit render's default: each object lit by them) in eye space for this view
     const lit = punctualUniforms(state.lights, state.view);
     for (const s of states) Object.assign(s.item.uniforms, lit);
+    if (frame.behind) drawBehind(gl, frame, frame.behind, [width, height], values, state.view);
     const pixels = draw(gl, frame, states, target, 0, values, state.view);
     gl.bindFramebuffer(gl.READ_FRAMEBUFFER, target.fbo);
     gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, null);
