@@ -105,6 +105,17 @@ def test_the_files_own_lights_shade_it_through_the_same_layers(renderer, clear_p
     np.testing.assert_allclose(colour(image, LOWER_LEFT), 0.0, atol=2 / 255)
 
 
+def test_an_environment_background_is_behind_in_linear_light(renderer, clear_plane):
+    """--background env: the environment drawn first into the texture behind (alpha 1, not
+    encoded) is what the plane shows where the quad is not behind it, the environment it
+    showed there without the background (within 2 levels: the same radiance, read from the
+    picture behind rather than the chain)."""
+    on_env = render(renderer, clear_plane, "default", background="environment")
+    on_colour = render(renderer, clear_plane, "default")
+    np.testing.assert_allclose(colour(on_env, LOWER_LEFT), colour(on_colour, LOWER_LEFT), atol=2 / 255)
+    np.testing.assert_allclose(colour(on_env, UPPER_LEFT), srgb_encode(RED), atol=3 / 255)
+
+
 def test_without_the_pass_behind_the_plane_shows_the_environment_only(renderer, clear_plane):
     """The stand-in (nothing behind) is today's picture: the plane drawn alone (its own
     file, the red quad left out) gives the same pixels where the quad is not behind it."""
