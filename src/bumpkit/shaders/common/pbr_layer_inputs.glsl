@@ -27,8 +27,12 @@ uniform float sheen_roughness_factor;
 #endif
 #ifdef MATERIAL_TRANSMISSION
 uniform float transmission_factor;
+// where the scene behind is read: gl_FragCoord.xy and the eye-space point (common/shading_frame.glsl)
+vec2 pbr_fragment_xy = vec2(0.0);
+vec3 pbr_surface_eye = vec3(0.0);
 #endif
 #ifdef MATERIAL_VOLUME
+uniform mat4 eye_to_clip;  // the camera's projection: a volume's exit point is projected
 uniform float thickness_factor;
 uniform float attenuation_distance;
 uniform vec3 attenuation_color;

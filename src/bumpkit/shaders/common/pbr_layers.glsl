@@ -8,17 +8,19 @@
 // normal map bends the base, not the coat), or the coat's normal texture's in the same
 // tangent frame (MATERIAL_CLEARCOAT_NORMAL_MAP), for the coat's lobe and its Fresnel.
 //   MATERIAL_TRANSMISSION (KHR_materials_transmission, the thin-walled approximation), with
-//   MATERIAL_VOLUME (KHR_materials_volume) what passes through is the environment behind:
-//     d = -v (thin walls) or refract(-v, n, 1 / ior) (a volume),  r_t = r clamp(2 ior - 2, 0, 1)
+//   MATERIAL_VOLUME (KHR_materials_volume) what passes through is the scene behind (the frame's opaque
+//   objects drawn first, scene_behind on unit 13, bumpkit.render.scene_behind) where the ray leaves
+//   (this pixel; a volume's exit p + thickness normalize(d), projected), the environment elsewhere:
+//     d = -v (thin walls) or refract(-v, n, 1 / ior),  r_t = r clamp(2 ior - 2, 0, 1),  lod = log2(width) r_t
 //     T = attenuation_color ^ (thickness / attenuation_distance)   (Beer-Lambert; 1 without a volume)
-//     f_t = (1 - (f0 A + B)) c T radiance(d, r_t),  added as transmission (1 - metallic) f_t
-//     (pbr_diffuse_color keeps the rest of the diffuse lobe, 1 - transmission); no environment:
-//     nothing behind. A light behind the surface shines through a thin wall by the GGX lobe
-//     about its direction mirrored to the front, l' = l - 2 (n.l) n (alpha_t = alpha clamp(2 ior - 2, 0, 1)):
+//     f_t = (1 - (f0 A + B)) c T (behind.rgb + (1 - behind.a) radiance(d, r_t)),  added as transmission
+//     (1 - metallic) f_t (pbr_diffuse_color keeps 1 - transmission of the diffuse lobe). A light behind
+//     shines through a thin wall by the GGX lobe about its direction mirrored to the front,
+//     l' = l - 2 (n.l) n (alpha_t = alpha clamp(2 ior - 2, 0, 1)):
 //     (1 - F(v.h')) c D(n.h') Vis(n.l', n.v) T E |n.l|,  h' = normalize(l' + v)
 //   MATERIAL_SHEEN (KHR_materials_sheen): the Charlie fibre lobe (bumpkit.maps.sheen_albedo
 //   has it in numpy), alpha = max(r_s, 0.07)^2, over the base scaled by its albedo E(n.v, r_s)
-//   (the table on unit 13, the simplified n.v form of the extension):
+//   (channel B of the brdf_lut table on unit 10, common/brdf_lut.glsl; the simplified n.v form of the extension):
 //     D = (2 + 1/alpha) sin(theta_h)^(1/alpha) / (2 pi),  V = 1 / ((1 + L(n.v) + L(n.l)) 4 n.v n.l)
 //     colour = c_s D V n.l E + c_s E(n.v) E(n) / pi + colour (1 - max(c_s) E(n.v))
 //     (the environment's share through the irradiance: what a uniform light gives exactly)
@@ -27,8 +29,9 @@
 //     F_c = F0 + (1 - F0) (1 - n_c.v)^5,  f_c = F D Vis n_c.l E (alpha = r_c^2) + the environment's
 //     split sum at r_c,   colour = colour (1 - k F_c) + k f_c
 #include "common/pbr_layer_inputs.glsl"
-#ifdef MATERIAL_SHEEN
+#if defined(MATERIAL_SHEEN) || defined(MATERIAL_TRANSMISSION)
 #include "common/samplers.glsl"
+#include "common/brdf_lut.glsl"
 #endif
 
 const float PBR_COAT_F0 = 0.04;
@@ -71,21 +74,25 @@ vec3 pbr_transmitted_light(Surface s, vec3 n, vec3 l, vec3 v, vec3 irradiance)
            * pbr_visibility(clamp(dot(n, mirrored), 0.0, 1.0), nv, alpha);
 }
 
-#ifdef ENVIRONMENT_LIGHT
-// The environment behind, along -v (thin walls) or refracted into the volume.
-vec3 pbr_transmitted_environment(Surface s, vec3 n, vec3 v)
+// The scene behind (the frame's objects, else the environment), less what the surface reflects.
+vec3 pbr_transmitted_behind(Surface s, vec3 n, vec3 v)
 {
     float nv = clamp(dot(n, v), 0.0, 1.0);
+    float blur = clamp(s.roughness, 0.0, 1.0) * pbr_transmission_blur();
+    vec2 size = vec2(textureSize(scene_behind, 0)), ab = environment_split_sum(nv, s.roughness);
 #ifdef MATERIAL_VOLUME
     vec3 d = refract(-v, n, 1.0 / pbr_layer_ior());
+    vec4 exit = eye_to_clip * vec4(pbr_surface_eye + layer_thickness() * normalize(d), 1.0);
+    vec4 behind = textureLod(scene_behind, 0.5 * exit.xy / exit.w + 0.5, log2(size.x) * blur);
 #else
     vec3 d = -v;
+    vec4 behind = textureLod(scene_behind, pbr_fragment_xy / size, log2(size.x) * blur);
 #endif
-    vec2 ab = environment_split_sum(nv, s.roughness);
-    vec3 reflected = pbr_f0(s) * ab.x + ab.y;
-    return (1.0 - reflected) * environment_radiance(eye_to_world * d, clamp(s.roughness, 0.0, 1.0) * pbr_transmission_blur());
+#ifdef ENVIRONMENT_LIGHT
+    behind.rgb += (1.0 - behind.a) * environment_radiance(eye_to_world * d, blur);
+#endif
+    return (1.0 - (pbr_f0(s) * ab.x + ab.y)) * behind.rgb;
 }
-#endif
 
 // What passed through, weighed: transmission (1 - metallic) c T.
 vec3 pbr_transmission(Surface s, vec3 through)
@@ -115,10 +122,10 @@ float pbr_sheen_lambda(float cos_theta, float alpha)
                    : exp(2.0 * pbr_sheen_lambda_exponent(0.5, alpha) - pbr_sheen_lambda_exponent(1.0 - x, alpha));
 }
 
-// The sheen's directional albedo E(n.v, r_s) (the table on unit 13).
+// The sheen's directional albedo E(n.v, r_s) (the brdf_lut table's B).
 float pbr_sheen_albedo(vec3 n, vec3 v)
 {
-    return texture(sheen_albedo, vec2(clamp(dot(n, v), 0.0, 1.0), layer_sheen_roughness())).r;
+    return sheen_directional_albedo(clamp(dot(n, v), 0.0, 1.0), layer_sheen_roughness());
 }
 
 // The fibres' lobe for one light: c_s D V n.l E.
@@ -182,13 +189,11 @@ void pbr_layers_light(inout PbrShares shares, Surface s, vec3 n, vec3 l, vec3 v,
 }
 
 #ifdef ENVIRONMENT_LIGHT
-// Adds the environment's share of each layer: what shows through, the sheen's by the
-// irradiance (what a uniform light gives exactly), the coat's split sum at r_c.
+// Adds the environment's share of each layer: the sheen's by the irradiance (what a
+// uniform light gives exactly), the coat's split sum at r_c (what shows through:
+// pbr_transmitted_behind, with or without an environment).
 void pbr_layers_environment(inout PbrShares shares, Surface s, vec3 n, vec3 v)
 {
-#ifdef MATERIAL_TRANSMISSION
-    shares.through += pbr_transmitted_environment(s, n, v);
-#endif
 #ifdef MATERIAL_SHEEN
     shares.sheen += s.occlusion * s.specular_mask * layer_sheen_color() * pbr_sheen_albedo(n, v)
                     * environment_irradiance(eye_to_world * n);

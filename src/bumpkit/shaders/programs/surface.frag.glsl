@@ -8,6 +8,7 @@
 #include "common/shading_frame.glsl"
 #include "common/color.glsl"
 #pragma bumpkit chunks
+// OUTPUT_LINEAR_LIGHT: the glTF core's light unencoded (behind a transmissive surface, render/scene_behind.py)
 
 layout (location = 0) out vec4 fc;
 
@@ -50,7 +51,7 @@ void main()
 #else
     vec4 color = shade_surface(s, f);
 #endif
-#if defined(LIGHTING_PBR) && !defined(STAGE_SHADE_ENCODED)
+#if defined(LIGHTING_PBR) && !defined(STAGE_SHADE_ENCODED) && !defined(OUTPUT_LINEAR_LIGHT)
     color.rgb = display_encode(color.rgb);  // the glTF core lights in linear light (common/color.glsl)
 #endif
 #ifdef STAGE_OUTPUT
