@@ -1,9 +1,11 @@
 """homework.html in a real browser (headless Chromium, WebGL2 on SwiftShader): the verdict
 and hint of ``bumpkit homework check`` for the shipped shader, the answer and the
 gallery's mistakes as students make them; a syntax error named at the student's file and
-line; an endless loop stopped and the page usable after it; a loop that ends, but too slowly,
-failed as too slow with the check's hint (both ratios printed); Japanese with ?lang=ja; the
-page's translation equal to glsl_es.student_to_es300; no answer shader in the site."""
+line; an endless loop stopped and the page usable after it; Japanese with ?lang=ja; the
+page's translation equal to glsl_es.student_to_es300; no answer shader in the site; the page's
+too-slow verdict the check's, from a shader as fast as the answer to a loop that never ends
+on a GPU (both ratios printed); a vertex shader's loop past the page's bound said; the page's
+own time limit named when it ends a check."""
 
 from __future__ import annotations
 
@@ -15,10 +17,9 @@ from pathlib import Path
 import pytest
 
 from bumpkit.homework.compare import Thresholds
-from bumpkit.homework.speed import FrameSpeed
 from bumpkit.homework.starter import template_text
 from tests.homework.conftest import ANSWER, ENDLESS_LOOP, FLAT, with_normal
-from tests.homework.test_named_mistakes import CASES
+from tests.homework.test_named_mistakes import CASES, ISSUE_LOOP
 from bumpkit.i18n import speaking, tr
 from bumpkit.web.homework_page import LABELS
 from tests.web.conftest import browser_on
@@ -206,6 +207,53 @@ def test_an_endless_loop_is_stopped_and_the_page_recovers(page):
     assert browser.problems() == []
 
 
+VERTEX_POSITION = "  gl_Position = mc * pv;"
+
+
+def vertex_loop(rounds: int) -> str:
+    """The shipped vertex shader with a loop of ``rounds`` rounds that moves no vertex (its sum
+    times 0): the desktop draws the shipped frame whatever ``rounds``."""
+    vert = template_text("ggsample09.vert")
+    assert VERTEX_POSITION in vert
+    loop = f"\n  float acc = 0.0;\n  for (int i = 0; i < {rounds}; ++i) {{ acc += 1e-3; }}\n  gl_Position.x += acc * 0.0;"
+    return vert.replace(VERTEX_POSITION, VERTEX_POSITION + loop)
+
+
+def test_a_vertex_shader_loop_past_the_pages_bound_is_said(page):
+    """The page bounds the vertex shader's loops at MAX_ROUNDS: one that runs past is said,
+    in the page's language, and no verdict is given on frames that are not the student's;
+    one within the bound is drawn and judged."""
+    browser, _ = page
+    max_rounds = browser.evaluate("import('./homework_es.js').then(m => m.MAX_ROUNDS)")
+    answer = ANSWER.read_text(encoding="utf-8")
+    assert submit(browser, answer, vertex_loop(max_rounds // 2))["bumpkitVerdict"] == "pass"
+    found = submit(browser, answer, vertex_loop(2 * max_rounds))
+    with speaking(browser.evaluate("document.documentElement.lang")):
+        said = tr(LABELS["vertex_rounds"], rounds=max_rounds)
+    assert (found["bumpkitVerdict"], found["bumpkitHint"]) == ("timeout", said), found
+    assert said in browser.evaluate("document.getElementById('verdict').textContent")
+
+
+def test_the_pages_time_limit_says_what_ended_the_check(page):
+    """When the page's own timer ends the worker, the words name that limit (the delay the
+    timer was set with), not rounds the page never counted; the next check draws again."""
+    browser, _ = page
+    # every long timer fires at once, and is recorded: the check then outlasts it
+    browser.evaluate("window.bumpkitLimits = []; window.bumpkitSetTimeout = window.setTimeout;"
+                     "window.setTimeout = (f, ms, ...rest) => { if (ms >= 1000) { bumpkitLimits.push(ms); ms = 0; }"
+                     " return bumpkitSetTimeout(f, ms, ...rest); }; 0")
+    try:
+        found = submit(browser, ANSWER.read_text(encoding="utf-8"))
+        limits = browser.evaluate("bumpkitLimits")
+    finally:
+        browser.evaluate("window.setTimeout = window.bumpkitSetTimeout; 0")
+    assert len(limits) == 1 and found["bumpkitVerdict"] == "timeout", (limits, found)
+    with speaking(browser.evaluate("document.documentElement.lang")):
+        said = tr(LABELS["timer"], seconds=f"{limits[0] / 1000:g}")
+    assert found["bumpkitHint"] == said, found
+    assert submit(browser, ANSWER.read_text(encoding="utf-8"))["bumpkitVerdict"] == "pass"
+
+
 ANSWER_NN = "vec3 nn = normalize(texture(normal, tc).xyz * 2.0 - 1.0);"
 
 
@@ -222,32 +270,53 @@ def finite_loop(rounds: int, body: str = SINES) -> str:
     return answer.replace(ANSWER_NN, ANSWER_NN + loop)
 
 
-def page_ratio(seconds: dict) -> FrameSpeed:
-    return FrameSpeed(tuple(seconds["student"]), tuple(seconds["answer"]))
+def page_ratio(seconds: dict) -> float:
+    """homework_check.js's frameRatio, as its notes write it: each side less the base, the
+    base at most half the answer's frame."""
+    answer = min(seconds["answer"])
+    base = min(min(seconds["base"]), answer / 2)
+    return max(min(seconds["student"]) - base, 0) / (answer - base)
 
 
-SLOW_ROUNDS = 2000
-"""A loop that ends, but after so many rounds that the native check calls the frame too slow
-(40 to 105 times the answer's on llvmpipe at 160x120, 15 to 30 on SwiftShader in headless Chromium)."""
+SPEED_CASES = {
+    "answer": ANSWER.read_text(encoding="utf-8"),
+    "loop-30": finite_loop(30),
+    "loop-2000": finite_loop(2000),
+    "issue-loop": ANSWER.read_text(encoding="utf-8").replace(ANSWER_NN, ANSWER_NN + ISSUE_LOOP),
+}
+"""Shaders whose frames match the answer's, from as fast as it to a loop that never ends on a
+GPU (llvmpipe cuts it at 65535 rounds), each far from the too-slow limit on both renderers
+(docs/reference/web.md's table: on a busy machine a loop of 100 rounds comes near the limit
+on llvmpipe itself, one of 500 near it here)."""
 
 
-def test_a_finite_loop_too_slow_for_the_check_is_too_slow_on_the_page(page, native):
-    """Drawn whole (its loop's rounds bounded far past MAX_ROUNDS), timed as a draw, it fails
-    as natively: the too-slow hint, with the page's own ratio, and the loop named at its line."""
+@pytest.mark.parametrize("name", sorted(SPEED_CASES))
+def test_the_pages_speed_verdict_is_the_checks(page, native, name):
+    """The native check's verdict, hint name and level-1 hint (with the page's own ratio); the
+    page's ratio is frameRatio's of the times it reports; a loop cut before its end is said."""
     browser, _ = page
-    frag = finite_loop(SLOW_ROUNDS)
+    frag = SPEED_CASES[name]
     result = native(frag, timed=True)
-    assert result.frames_match and result.too_slow and result.hint.mistake == "too-slow"
+    assert result.frames_match
     found = submit(browser, frag)
     seconds = json.loads(found["bumpkitSeconds"])
-    speed = page_ratio(seconds)
-    print(f"{SLOW_ROUNDS} rounds: native {result.speed.ratio:.1f}x, page {speed.ratio:.1f}x (bounded at {seconds['rounds']})")
-    assert (found["bumpkitVerdict"], found["bumpkitMistake"]) == ("fail", "too-slow"), found
-    assert seconds["rounds"] > SLOW_ROUNDS and speed.too_slow(Thresholds().max_time_ratio)
-    assert found["bumpkitHint"] == result.hint.text(1).replace(result.speed.shown(), speed.shown())
+    ratio = page_ratio(seconds)
+    print(f"{name}: native {result.speed.ratio:.1f}x, page {ratio:.1f}x (whole frames {min(seconds['student']) / min(seconds['answer']):.1f}x, "
+          f"base {min(seconds['base']) * 1e3:.2f} ms, answer {min(seconds['answer']) * 1e3:.2f} ms, rounds {seconds['rounds']}, "
+          f"ended {seconds['ended']})")
+    assert seconds["ratio"] == pytest.approx(ratio)
+    expected = ("pass", "") if result.passed else ("fail", result.hint.mistake)
+    assert (found["bumpkitVerdict"], found["bumpkitMistake"]) == expected, found
+    if result.passed:
+        return
+    shown = f"{ratio:.0f}x" if ratio >= 10 else f"{ratio:.1f}x"
+    assert found["bumpkitHint"] == result.hint.text(1).replace(result.speed.shown(), shown)
     browser.evaluate("document.getElementById('level').value = '3'; document.getElementById('level').onchange(); 0")
-    shown = browser.evaluate("document.getElementById('verdict').textContent")
-    assert result.hint.text(2) in shown and result.hint.text(3) in shown, shown
+    said = browser.evaluate("document.getElementById('verdict').textContent")
+    assert result.hint.text(2) in said and result.hint.text(3) in said, said
+    with speaking(browser.evaluate("document.documentElement.lang")):
+        cut = tr(LABELS["cut"], rounds=seconds["rounds"])
+    assert (cut in said) is (not seconds["ended"]), said
 
 
 def test_a_finite_loop_past_max_rounds_that_is_fast_enough_passes(page, native):
@@ -259,7 +328,7 @@ def test_a_finite_loop_past_max_rounds_that_is_fast_enough_passes(page, native):
     result = native(frag, timed=True)
     found = submit(browser, frag)
     seconds = json.loads(found["bumpkitSeconds"])
-    print(f"{2 * max_rounds} rounds: native {result.speed.ratio:.1f}x, page {page_ratio(seconds).ratio:.1f}x")
+    print(f"{2 * max_rounds} rounds: native {result.speed.ratio:.1f}x, page {page_ratio(seconds):.1f}x")
     assert result.passed and found["bumpkitVerdict"] == "pass", found
     assert seconds["rounds"] > max_rounds
 

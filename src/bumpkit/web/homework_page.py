@@ -19,7 +19,10 @@ what draws them, and no answer shader:
   program's normal map, the camera), in :func:`~bumpkit.web.scene_data.frame_data`'s shape
   with no program: the page puts the student's there;
 * the thresholds (:class:`~bumpkit.homework.compare.Thresholds`), the check's phases and
-  the turning planets' (:data:`TURN_PHASES`), at :data:`PAGE_SIZE`;
+  the turning planets' (:data:`TURN_PHASES`), at :data:`PAGE_SIZE`; the drawing process's
+  time limit per frame (:data:`~bumpkit.homework.watchdog.DEFAULT_TIME_LIMIT`), past which a
+  frame whose loops never end is stopped; the base program (:func:`base_program`) whose frame
+  time the page takes from both sides of its time ratio;
 * every text the page shows, rendered here from the homework catalogues in each language
   of :data:`bumpkit.i18n.LANGUAGES`; what only the page knows (a ratio, a file's line) is
   a slot ``\\u0001name\\u0001`` that the page fills;
@@ -67,6 +70,13 @@ LABELS = {
     "no_webgl2": NO_WEBGL2,
     "timeout": N_("your shader did not finish a frame: a loop in it ran past {rounds} rounds and was stopped. "
                   "The page goes on; change the shader and check again."),
+    "timer": N_("your shader did not finish a frame within {seconds} s, so the page stopped drawing it. "
+                "The page goes on; change the shader and check again."),
+    "cut": N_("(a loop in your fragment shader had not ended after {rounds} rounds, where the page stopped it: "
+              "the whole frame takes longer still)"),
+    "vertex_rounds": N_("a loop in your vertex shader ran past {rounds} rounds, where this page stops the vertex "
+                        "shader's loops, so the planet drawn here is not yours and the page gives no verdict. "
+                        "The homework needs no loop; bumpkit homework check runs such a loop to its end."),
     "loading": N_("loading…"),
     "initialiser": N_("uniform {name} = {value}: this page can set a uniform's first value only when it is written "
                       "as numbers (a literal, or a constructor of literals); bumpkit homework check takes any constant"),
@@ -123,7 +133,7 @@ def texts() -> dict:
     loop_hint = too_slow_hint(_SlotSpeed(), {"fragment_shader": loop}, decode)
 
     def labels():
-        slots = {"rounds": _slot("rounds"), "name": _slot("name"), "value": _slot("value")}
+        slots = {"rounds": _slot("rounds"), "name": _slot("name"), "value": _slot("value"), "seconds": _slot("seconds")}
         out = {key: tr(msgid, **slots) for key, msgid in LABELS.items()}
         out.update(error=tr("error"), note=tr("note"), hint_names=[tr("hint"), tr("hint 2"), tr("hint 3 (the fix)")],
                    hint=tr("{label}: {hint}", label=_slot("label"), hint=_slot("hint")),
@@ -290,6 +300,38 @@ def mistake_program(mistake, normal_format: str) -> dict:
             "defaults": {}}
 
 
+BASE_FRAGMENT = "#version 300 es\nprecision highp float;\nout vec4 fc;\nvoid main() { fc = vec4(0.5, 0.5, 0.5, 1.0); }\n"
+"""The base's fragment shader: one constant colour, no texture read, no lighting."""
+
+
+def base_program() -> dict:
+    """The base the page's frame times are measured from: the shipped vertex shader and
+    :data:`BASE_FRAGMENT`, drawn in the homework scene (``pages/homework_worker.js``)."""
+    from bumpkit.gl.shader_source import assemble
+    from bumpkit.homework.starter import template_text
+    from bumpkit.web.glsl_es import to_es300
+
+    return {"vertex": to_es300(assemble("ggsample09.vert", read=template_text).text), "fragment": BASE_FRAGMENT,
+            "defaults": {}}
+
+
+BASE_FRAGMENT = "#version 300 es\nprecision highp float;\nout vec4 fc;\nvoid main() { fc = vec4(0.5, 0.5, 0.5, 1.0); }\n"
+"""The base's fragment shader: one constant colour, no texture read, no lighting (a
+stand-in for the fixed cost of a frame, not a shader of the catalogue)."""
+
+
+def base_program() -> dict:
+    """The base the page's frame times are taken less (``pages/homework_check.js``'s
+    ``frameRatio``): the shipped vertex shader and :data:`BASE_FRAGMENT`, drawn in the
+    homework scene as the student's program is."""
+    from bumpkit.gl.shader_source import assemble
+    from bumpkit.homework.starter import template_text
+    from bumpkit.web.glsl_es import to_es300
+
+    return {"vertex": to_es300(assemble("ggsample09.vert", read=template_text).text), "fragment": BASE_FRAGMENT,
+            "defaults": {}}
+
+
 def homework_data(blobs: Blobs) -> dict:
     """The page's data (module notes); the scene's arrays go into ``blobs``."""
     from dataclasses import asdict
@@ -301,6 +343,7 @@ def homework_data(blobs: Blobs) -> dict:
     from bumpkit.homework.hints import MISTAKES, NOTHING_DRAWN
     from bumpkit.homework.names import FRAGMENT_FILE, VERTEX_FILE
     from bumpkit.homework.starter import template_text
+    from bumpkit.homework.watchdog import DEFAULT_TIME_LIMIT
     from bumpkit.render import Renderer, builtin_maps
     from bumpkit.web.glsl_es import rules
     from bumpkit.web.scene_data import frame_data
@@ -316,7 +359,7 @@ def homework_data(blobs: Blobs) -> dict:
     return {
         "size": list(PAGE_SIZE), "check_phases": list(CHECK_PHASES), "turn_phases": list(TURN_PHASES),
         "thresholds": asdict(Thresholds()), "normal_format": scene.normal_format,
-        "reference": reference, "mistakes": mistakes,
+        "reference": reference, "mistakes": mistakes, "base": base_program(), "time_limit": DEFAULT_TIME_LIMIT, "base": base_program(),
         "nothing_drawn": {"name": NOTHING_DRAWN.mistake, "hint": _hint_levels(NOTHING_DRAWN)},
         "scene": description, "rules": rules(),
         "files": {"vertex": VERTEX_FILE, "fragment": FRAGMENT_FILE},

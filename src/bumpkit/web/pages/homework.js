@@ -5,12 +5,13 @@
 // (pass, fail, compile-error, timeout), data-bumpkit-hint (the level-1 hint, or the
 // first error), data-bumpkit-mistake (the hint's name) and data-bumpkit-comparisons (each
 // phase's PSNR, largest error and differing share against the answer), data-bumpkit-seconds
-// (the check frames' draw times, the student's and the answer's, and the rounds the
-// student's loops were bounded at); data-bumpkit-error for a page that cannot check at all.
+// (the check frames' draw times, the student's, the answer's and the base's, the ratio
+// judged, the rounds the student's loops were bounded at and whether they had ended by
+// then); data-bumpkit-error for a page that cannot check at all.
 
 import { fetchJSON } from './data.js';
-import { diagnostics, formatDiagnostic, guardLoops, MAX_ROUNDS, toEs300, uniformDefaults } from './homework_es.js';
-import { judge, loops, slots } from './homework_check.js';
+import { diagnostics, formatDiagnostic, guardLoops, toEs300, uniformDefaults } from './homework_es.js';
+import { frameRatio, judge, loops, slots } from './homework_check.js';
 import { codeOnly, unwrittenHint } from './homework_unwritten.js';
 
 const TIME_LIMIT_MS = 20000;  // a check that draws no answer by then is ended with its worker
@@ -102,7 +103,7 @@ async function main() {
     if (!turning) return;
     tick = (tick + 1) % turning.reference.length;
     show($('answer'), turning.reference[tick], data.size);
-    if (turning.student) show($('student'), turning.student[tick], data.size);
+    if (turning.student) show($('student'), turning.student[tick % turning.student.length], data.size);
   }, 150);
 
   const render = () => {
@@ -163,12 +164,13 @@ async function checkOnce(data, lang, words, source, checks) {
     }
   }
   if (problems.length) return compileError(problems, words);
-  // the fragment's loops are bounded by the worker, at as many rounds as they need (homework_worker.js)
-  const student = { vertex: guardLoops(es.vertex, { fragment: false }).text, fragment: es.fragment,
-                    loops: guardLoops(es.fragment).loops, defaults };
-  const reply = await drawInWorker({ scene: data.scene, reference: data.reference, size: data.size, checks,
+  // the fragment's loops are bounded by the worker, at as many rounds as they need, the vertex's at
+  // MAX_ROUNDS (homework_worker.js)
+  const student = { vertex: es.vertex, fragment: es.fragment, loops: guardLoops(es.fragment).loops,
+                    vertexLoops: guardLoops(es.vertex, { fragment: false }).loops, defaults };
+  const reply = await drawInWorker({ scene: data.scene, reference: data.reference, base: data.base, size: data.size, checks,
                                      mistakes: data.mistakes.map(m => m.program), phases: data.turn_phases, student,
-                                     maxTimeRatio: data.thresholds.max_time_ratio });
+                                     maxTimeRatio: data.thresholds.max_time_ratio, timeLimit: data.time_limit });
   if (reply.kind === 'compile-error' && !reply.logs.vertex && !reply.logs.fragment) {
     // WebGL refuses to link an `in` of the fragment shader that the vertex shader does not
     // declare, which the desktop links (and the check then names as unwritten): named so here too
@@ -184,9 +186,15 @@ async function checkOnce(data, lang, words, source, checks) {
     if (reply.logs.link) problems.push({ headline: `${words.do_not_link}: ${reply.logs.link.trim()}`, line: null, source: null });
     return compileError(problems, words);
   }
+  if (reply.kind === 'vertex-rounds') {  // the frames would not be the student's: no verdict on them
+    const text = slots(words.vertex_rounds, { rounds: String(reply.rounds) });
+    return { verdict: 'timeout', mistake: null, hint: [text], first: text, lines: [] };
+  }
   if (reply.kind === 'endless' || reply.kind === 'timeout') {
-    // the too-slow hint's loop and fix after the page's words (no ratio: the frame never ended)
-    const text = slots(words.timeout, { rounds: String(reply.rounds ?? MAX_ROUNDS) });
+    // the too-slow hint's loop and fix after the page's words (no ratio: the frame never ended;
+    // 'timeout': the page's own time limit ended the worker, at rounds it does not know)
+    const text = reply.kind === 'timeout' ? slots(words.timer, { seconds: String(TIME_LIMIT_MS / 1000) })
+      : slots(words.timeout, { rounds: String(reply.rounds) });
     const [line, code] = loops(source.fragment)[0] ?? [];
     const levels = line ? data.texts.too_slow_loop[lang] : data.texts.too_slow[lang];
     const hint = [text, ...levels.slice(1).map(t => slots(t, { line: String(line), code }))];
@@ -201,13 +209,15 @@ async function checkOnce(data, lang, words, source, checks) {
   const output = outputProblem(data, lang, words, names.fragment, source.fragment);
   if (output) return compileError([output], words);
   const gallery = data.mistakes.map((m, i) => ({ name: m.name, hint: m.hint, frames: reply.mistakes[i] }));
-  // speed.FrameSpeed.ratio: the least of each side's times
-  const speed = { ratio: Math.min(...reply.seconds) / Math.max(Math.min(...reply.answerSeconds), 1e-9) };
+  const speed = { ratio: frameRatio(reply.seconds, reply.answerSeconds, reply.baseSeconds) };
   const unwritten = unwrittenHint(source.vertex, source.fragment, data, lang);
   const verdict = judge(data, lang, reply.student.slice(0, checks), reply.reference, gallery,
                         { speed, fragment: source.fragment, unwritten });
-  return { ...verdict, turning: { student: reply.student, reference: reply.reference },
-           seconds: { student: reply.seconds, answer: reply.answerSeconds, rounds: reply.rounds } };
+  // loops cut where they had not ended (the frame was already too slow there): said after the verdict
+  const lines = reply.ended ? verdict.lines : [...verdict.lines, slots(words.cut, { rounds: String(reply.rounds) })];
+  return { ...verdict, lines, turning: { student: reply.student, reference: reply.reference },
+           seconds: { student: reply.seconds, answer: reply.answerSeconds, base: reply.baseSeconds, ratio: speed.ratio,
+                      rounds: reply.rounds, ended: reply.ended } };
 }
 
 // program.interface_problems' first check, after a program that builds: ggsample09 draws

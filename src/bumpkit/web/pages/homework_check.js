@@ -94,6 +94,24 @@ export function judge(data, lang, student, answer, gallery, { speed = null, frag
   return { verdict: 'fail', mistake: null, hint: [u.first[key][lang], ...u.later[lang]], comparisons, lines };
 }
 
+// The page's time ratio of the student's frame to the answer's, each less the base's (a
+// constant colour on the same sphere, in the same target: the clear, the vertices, the
+// draw and the wait, none of it the fragment shader's work), the least of each side's
+// times over the check's phases (speed.FrameSpeed.ratio's least, for its reason):
+//     ratio = (min student - b) / (min answer - b),   b = min(min base, min answer / 2)
+// speed.FrameSpeed.ratio compares whole frames on llvmpipe, where the answer's fragment work
+// is about half its frame; SwiftShader's answer costs several times llvmpipe's (its texture
+// reads) while a loop's round costs about the same, so whole frames here put a slow loop 2 to
+// 3 times nearer the limit than llvmpipe does; less the base, the shaders the desktop check
+// calls too slow are too slow here (docs/reference/web.md has the table). `b` is at most
+// half the answer's frame: the answer draws what the base draws and reads two textures and
+// lights each fragment besides (measured: a third of it), so a larger base is a busy
+// machine's noise, which must not make the ratio's divisor vanish.
+export function frameRatio(seconds, answerSeconds, baseSeconds) {
+  const answer = Math.min(...answerSeconds), base = Math.min(Math.min(...baseSeconds), answer / 2);
+  return Math.max(Math.min(...seconds) - base, 0) / Math.max(answer - base, 1e-9);
+}
+
 // speed.FrameSpeed.shown: 402x, 8.1x
 export function shownRatio(ratio) {
   return ratio >= 10 ? `${ratio.toFixed(0)}x` : `${ratio.toFixed(1)}x`;

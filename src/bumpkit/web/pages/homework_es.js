@@ -72,9 +72,11 @@ function closing(text, open) {  // the index of the ')' that closes the '(' at o
 
 // Every while / do-while / for condition made `bumpkit_more() && (condition)`, in place (the
 // lines stay where they are); bumpkit_more counts the rounds and ends the loop after
-// `rounds` (all loops together). `probe` also renames the student's main and calls it from a main that
-// discards the fragment whose loops ran out, so that a frame drawn both ways shows where
-// (a discard inside bumpkit_more hangs SwiftShader: it is only in main, after the loops).
+// `rounds` (all loops together). `probe` also renames the student's main and calls it from a
+// main that marks the invocations whose loops ran out, so that a frame drawn both ways shows
+// where: a fragment shader's discards the fragment (a discard inside bumpkit_more hangs
+// SwiftShader: it is only in main, after the loops), a vertex shader's (fragment: false)
+// moves the vertex past the far plane (z > w), which clips its triangles.
 // The counter and the function go in the header, before the #line that gives the
 // student's lines their numbers; the probe's main after the last line.
 export function guardLoops(es, { probe = false, fragment = true, rounds = MAX_ROUNDS } = {}) {
@@ -100,11 +102,12 @@ export function guardLoops(es, { probe = false, fragment = true, rounds = MAX_RO
   if (!found) return { text: es, loops: 0 };
   out += es.slice(at);
   const header = [`int bumpkit_rounds = 0; bool ${GUARD}() { return ++bumpkit_rounds <= ${rounds}; }`];
-  if (probe && fragment) header.push('#define main bumpkit_student_main');
+  if (probe) header.push('#define main bumpkit_student_main');
   const lines = out.split('\n');
   const line = lines.findIndex(l => /^#line\s/.test(l));
   lines.splice(line, 0, ...header);
-  if (probe && fragment) lines.push('#undef main', `void main() { bumpkit_student_main(); if (bumpkit_rounds > ${rounds}) discard; }`);
+  const mark = fragment ? 'discard' : 'gl_Position = vec4(0.0, 0.0, 2.0, 1.0)';
+  if (probe) lines.push('#undef main', `void main() { bumpkit_student_main(); if (bumpkit_rounds > ${rounds}) ${mark}; }`);
   return { text: lines.join('\n'), loops: found };
 }
 

@@ -5,27 +5,40 @@
 // module and calls answer() with a canvas of its own. Frames are drawn as draw.js draws a
 // preset's (the Renderer's state), the student's program in the scene's one object.
 //
-// A message {scene, reference, mistakes, size, phases, checks, student, maxTimeRatio}
-// (answer(data, canvas)) answers with
+// A message {scene, reference, base, mistakes, size, phases, checks, student, maxTimeRatio,
+// timeLimit} (answer(data, canvas)) answers with
 //   {kind: 'compile-error', logs: {vertex, fragment, link}}       the driver's logs
-//   {kind: 'endless', rounds}  the fragment's loops had not ended after `rounds` (bounded)
-//   {kind: 'frames', student, reference, mistakes, seconds, answerSeconds, rounds}
-// the student's and the reference's frames at `phases` (the first `checks` are the
-// check's), each mistake's at the check's phases; `seconds` are the student's check
-// frames' draw times (frameSeconds), `answerSeconds` the reference's, drawn the same way
-// (check.timed_reference: the time the student's is measured against); `rounds` the
-// bound the student's loops were drawn with (null: no loop). `student` is {vertex (its
-// loops bounded), fragment (not yet), loops (the fragment's count), defaults}.
+//   {kind: 'endless', rounds}  the fragment's loops had not ended after `rounds`, and run to
+//                              llvmpipe's end the frame would take past `timeLimit` seconds
+//   {kind: 'vertex-rounds', rounds}  the vertex shader's loops had not ended after `rounds`
+//   {kind: 'frames', student, reference, mistakes, seconds, answerSeconds, baseSeconds,
+//    rounds, ended}
+// the student's (at the check's phases only where `ended` is false) and the reference's
+// frames at `phases` (the first `checks` are the check's), each mistake's at the check's
+// phases; `seconds` are the student's check
+// frames' draw times (frameSeconds), `answerSeconds` the reference's and `baseSeconds` the
+// base's (`base`: a constant colour on the scene's sphere; the first phase's alone where
+// `ended` is false), each phase's drawn in turn
+// (homework_check.js's frameRatio takes the three); `rounds` the bound the student's
+// fragment loops were drawn with (null: no loop), `ended` false where they had not ended
+// by then (the frames and times are then those of the loops cut there). `student` is
+// {vertex, fragment (both translated, their loops not yet bounded), loops (the fragment's
+// count), vertexLoops (the vertex's), defaults}.
 //
 // The fragment's loops are bounded (bounded()): MAX_ROUNDS at first, then more, up to
 // LOOP_LIMIT (llvmpipe's), while the fragments whose loops ran out show in the frame (the
 // probe): ROUND_STEP times more, or as many more as keep the next frame, predicted from
 // this one, within ROUND_STEP * maxTimeRatio (the check's limit) answer frames. A loop that
 // ends within that is so drawn whole and timed as the desktop check times it (llvmpipe
-// runs a loop of thousands of rounds to its end); one still running when the rounds can no
-// longer be doubled within it is 'endless' (the desktop check's drawing process stops a
-// frame that never ends at its time limit). No frame is drawn much longer than that, so
-// the GPU process, which every page shares, is never held long.
+// runs a loop of thousands of rounds to its end). One still running when the rounds can no
+// longer be doubled within it is timed cut there: its frame already takes more than
+// ROUND_STEP * maxTimeRatio / 2 answer frames, too slow whatever the rest; its whole frame
+// is predicted (loopFrameSeconds) and past `timeLimit` (the desktop check's time limit per
+// frame, at which its drawing process stops the frame) it is 'endless'. No frame is drawn
+// much longer than that, so the GPU process, which every page shares, is never held long.
+// The vertex shader's loops are bounded at MAX_ROUNDS (the sphere's every vertex runs
+// them; the homework needs none): where a probe shows that they ran out, the frame is not
+// the student's and the page says so ('vertex-rounds').
 
 import { context, draw, framebuffer, prepare, prepareDraw, render } from './draw.js';
 import { guardLoops, LOOP_LIMIT, MAX_ROUNDS } from './homework_es.js';
@@ -103,24 +116,49 @@ function frameSeconds(frame, states, target, phase, values = {}) {
 }
 
 // The student's program with its fragment's loops bounded (see the module notes): {state,
-// rounds} to draw, or {rounds} where the loops had not ended after `rounds`, and twice the
-// rounds would take more than `limitSeconds`. Each program made is put in `own` (released
-// by the caller).
+// rounds, ended}; ended is false where the loops had not ended after
+// `rounds` and twice the rounds would take more than `limitSeconds()` (the answer's time
+// taken again beside each of the student's, the least so far counting; `seconds`: the
+// frame's time at `rounds`). Each program made is put in `own` (released by
+// the caller).
 async function bounded(scene, student, target, phase, limitSeconds, own) {
-  const made = async text => { const s = await prepared(scene, { ...student, fragment: text }); own.push(s); return s; };
-  if (!student.loops) return { state: await made(student.fragment), rounds: null };
+  const vertex = guardLoops(student.vertex, { fragment: false }).text;
+  const made = async text => { const s = await prepared(scene, { ...student, vertex, fragment: text }); own.push(s); return s; };
+  if (!student.loops) return { state: await made(student.fragment), rounds: null, ended: true };
   for (let rounds = MAX_ROUNDS; ;) {
     const state = await made(guardLoops(student.fragment, { rounds }).text);
     const probe = await made(guardLoops(student.fragment, { rounds, probe: true }).text);
     const ended = !differ(drawn(scene, [state], target, [phase])[0], drawn(scene, [probe], target, [phase])[0]);
-    if (ended || rounds === LOOP_LIMIT) return { state, rounds };
+    // llvmpipe ends a loop at LOOP_LIMIT rounds: one cut there is drawn as it draws it
+    if (ended || rounds === LOOP_LIMIT) return { state, rounds, ended: true };
     // the least of two (a busy machine does not end a loop early); the rounds' share of the
     // frame grows at most in proportion to them
     const seconds = Math.min(frameSeconds(scene, [state], target, phase), frameSeconds(scene, [state], target, phase));
-    const step = Math.min(ROUND_STEP, limitSeconds / seconds);
-    if (step < 2) return { rounds };
+    const step = Math.min(ROUND_STEP, limitSeconds() / seconds);
+    if (step < 2) return { state, rounds, ended: false, seconds };
     rounds = Math.min(Math.floor(rounds * step), LOOP_LIMIT);
   }
+}
+
+// Whether the vertex shader's loops, bounded at MAX_ROUNDS, had not ended at `phase`: the
+// frame differs from one whose vertices that ran out are moved past the far plane (the
+// probe of guardLoops), both drawn with the fragment's loops bounded at MAX_ROUNDS.
+async function vertexCut(scene, student, target, phase, own) {
+  if (!student.vertexLoops) return false;
+  const fragment = guardLoops(student.fragment).text;
+  const made = async vertex => { const s = await prepared(scene, { ...student, vertex, fragment }); own.push(s); return s; };
+  const state = await made(guardLoops(student.vertex, { fragment: false }).text);
+  const probe = await made(guardLoops(student.vertex, { fragment: false, probe: true }).text);
+  return differ(drawn(scene, [state], target, [phase])[0], drawn(scene, [probe], target, [phase])[0]);
+}
+
+// The seconds of a frame whose every fragment runs its loops to llvmpipe's end (LOOP_LIMIT
+// rounds), from the frame cut at `rounds` (`seconds`) and the base's (`base`): the loops'
+// share of the frame, seconds - base, grows in proportion to the rounds,
+//     base + (seconds - base) * LOOP_LIMIT / rounds
+// (an upper bound: a fragment whose loops end sooner costs less).
+export function loopFrameSeconds(seconds, base, rounds) {
+  return base + Math.max(seconds - base, 0) * (LOOP_LIMIT / rounds);
 }
 
 function differ(a, b) {
@@ -144,7 +182,8 @@ export async function answer(data, canvas) {
     const [width, height] = data.size;
     if (!gl) gl = context(canvas(width, height));
     const student = data.student;
-    const logs = compileLogs({ ...student, fragment: guardLoops(student.fragment).text });
+    const logs = compileLogs({ ...student, vertex: guardLoops(student.vertex, { fragment: false }).text,
+                               fragment: guardLoops(student.fragment).text });
     if (logs) return { kind: 'compile-error', logs };
     const scene = data.scene, checks = data.phases.slice(0, data.checks);
     if (!kept) {
@@ -156,22 +195,31 @@ export async function answer(data, canvas) {
         mistakes.push(drawn(scene, [state], target, checks));
         release(state);
       }
-      kept = { target, reference, mistakes, frames: drawn(data.reference, reference, target, data.phases, data.reference.uniforms) };
+      const base = await prepared(scene, data.base);
+      kept = { target, reference, mistakes, base, frames: drawn(data.reference, reference, target, data.phases, data.reference.uniforms) };
     }
     const target = kept.target;
     const timeAnswer = phase => frameSeconds(data.reference, kept.reference, target, phase, data.reference.uniforms);
-    const limitSeconds = ROUND_STEP * data.maxTimeRatio * Math.min(...checks.map(timeAnswer));
-    const { state, rounds } = await bounded(scene, student, target, data.phases[0], limitSeconds, own);
-    if (!state) return { kind: 'endless', rounds };
-    const frames = drawn(scene, [state], target, data.phases);
-    // each phase's answer again, then the student's: a load on the machine that comes and goes
-    // (SwiftShader draws on the CPU) then weighs on both sides alike
-    const answerSeconds = [], seconds = [];
-    for (const phase of checks) {
+    let fastest = Infinity;  // the answer's least time so far: a moment of load does not raise the bound
+    const limitSeconds = () => ROUND_STEP * data.maxTimeRatio * (fastest = Math.min(fastest, timeAnswer(data.phases[0])));
+    const timeBase = phase => frameSeconds(scene, [kept.base], target, phase);
+    if (await vertexCut(scene, student, target, data.phases[0], own)) return { kind: 'vertex-rounds', rounds: MAX_ROUNDS };
+    const { state, rounds, ended, seconds: cut } = await bounded(scene, student, target, data.phases[0], limitSeconds, own);
+    if (!ended && loopFrameSeconds(cut, timeBase(data.phases[0]), rounds) > data.timeLimit) return { kind: 'endless', rounds };
+    // loops cut where their frame is already far too slow: the check's phases only, the
+    // student's timed at the first (its ratio only says how far past the limit it is at
+    // least), so that a check of such a shader ends well within the page's time limit
+    const frames = drawn(scene, [state], target, ended ? data.phases : checks);
+    // each phase's base, answer and student's in turn: a load on the machine that comes and
+    // goes (SwiftShader draws on the CPU) then weighs on the three alike
+    const baseSeconds = [], answerSeconds = [], seconds = [];
+    for (const phase of ended ? checks : checks.slice(0, 1)) {
+      baseSeconds.push(timeBase(phase));
       answerSeconds.push(timeAnswer(phase));
       seconds.push(frameSeconds(scene, [state], target, phase));
     }
-    return { kind: 'frames', student: frames, reference: kept.frames, mistakes: kept.mistakes, seconds, answerSeconds, rounds };
+    return { kind: 'frames', student: frames, reference: kept.frames, mistakes: kept.mistakes, seconds, answerSeconds,
+             baseSeconds, rounds, ended };
   } catch (error) {
     return { kind: 'error', message: String(error && error.message || error) };
   } finally {
