@@ -99,14 +99,15 @@ export function judge(data, lang, student, answer, gallery, { speed = null, frag
 // draw and the wait, none of it the fragment shader's work), the least of each side's
 // times over the check's phases (speed.FrameSpeed.ratio's least, for its reason):
 //     ratio = (min student - b) / (min answer - b),   b = min(min base, min answer / 2)
-// speed.FrameSpeed.ratio compares whole frames on llvmpipe, where the answer's fragment work
-// is about half its frame; SwiftShader's answer costs several times llvmpipe's (its texture
-// reads) while a loop's round costs about the same, so whole frames here put a slow loop 2 to
-// 3 times nearer the limit than llvmpipe does; less the base, the shaders the desktop check
-// calls too slow are too slow here (docs/reference/web.md has the table). `b` is at most
-// half the answer's frame: the answer draws what the base draws and reads two textures and
-// lights each fragment besides (measured: a third of it), so a larger base is a busy
-// machine's noise, which must not make the ratio's divisor vanish.
+// speed.FrameSpeed.ratio compares whole frames on llvmpipe (the base there is about 0.7 ms
+// of the answer's 1.7 at 160x120); SwiftShader's answer costs 1.5 to 3 times llvmpipe's while
+// a loop's round costs about as much or less, so whole frames here put a slow loop two to
+// three times nearer the limit than the check does. Less the base, the part of the frame the
+// two renderers disagree on least, the ratio comes nearer the check's (docs/reference/web.md
+// has the table). `b` is at most half the answer's frame: the answer draws what the base
+// draws and reads two textures and lights each fragment besides (the base measures a third
+// to a half of it), so a larger base is a busy machine's noise, which must not make the
+// ratio's divisor vanish.
 export function frameRatio(seconds, answerSeconds, baseSeconds) {
   const answer = Math.min(...answerSeconds), base = Math.min(Math.min(...baseSeconds), answer / 2);
   return Math.max(Math.min(...seconds) - base, 0) / Math.max(answer - base, 1e-9);

@@ -117,14 +117,16 @@ function frameSeconds(frame, states, target, phase, values = {}) {
 
 // The student's program with its fragment's loops bounded (see the module notes): {state,
 // rounds, ended}; ended is false where the loops had not ended after
-// `rounds` and twice the rounds would take more than `limitSeconds()` (the answer's time
-// taken again beside each of the student's, the least so far counting; `seconds`: the
-// frame's time at `rounds`). Each program made is put in `own` (released by
+// `rounds` and twice the rounds would take more than ROUND_STEP * maxRatio answer frames
+// (`seconds`: the frame's time at `rounds`, `answer` the answer's timed right after it,
+// `fastest` the least of the answer's so far, which counts for the bound: a moment of load
+// on the machine does not raise it). Each program made is put in `own` (released by
 // the caller).
-async function bounded(scene, student, target, phase, limitSeconds, own) {
+async function bounded(scene, student, target, phase, timeAnswer, maxRatio, own) {
   const vertex = guardLoops(student.vertex, { fragment: false }).text;
   const made = async text => { const s = await prepared(scene, { ...student, vertex, fragment: text }); own.push(s); return s; };
   if (!student.loops) return { state: await made(student.fragment), rounds: null, ended: true };
+  let fastest = Infinity;
   for (let rounds = MAX_ROUNDS; ;) {
     const state = await made(guardLoops(student.fragment, { rounds }).text);
     const probe = await made(guardLoops(student.fragment, { rounds, probe: true }).text);
@@ -134,8 +136,10 @@ async function bounded(scene, student, target, phase, limitSeconds, own) {
     // the least of two (a busy machine does not end a loop early); the rounds' share of the
     // frame grows at most in proportion to them
     const seconds = Math.min(frameSeconds(scene, [state], target, phase), frameSeconds(scene, [state], target, phase));
-    const step = Math.min(ROUND_STEP, limitSeconds() / seconds);
-    if (step < 2) return { state, rounds, ended: false, seconds };
+    const answer = timeAnswer(phase);
+    fastest = Math.min(fastest, answer);
+    const step = Math.min(ROUND_STEP, (ROUND_STEP * maxRatio * fastest) / seconds);
+    if (step < 2) return { state, rounds, ended: false, seconds, answer, fastest };
     rounds = Math.min(Math.floor(rounds * step), LOOP_LIMIT);
   }
 }
@@ -200,12 +204,14 @@ export async function answer(data, canvas) {
     }
     const target = kept.target;
     const timeAnswer = phase => frameSeconds(data.reference, kept.reference, target, phase, data.reference.uniforms);
-    let fastest = Infinity;  // the answer's least time so far: a moment of load does not raise the bound
-    const limitSeconds = () => ROUND_STEP * data.maxTimeRatio * (fastest = Math.min(fastest, timeAnswer(data.phases[0])));
     const timeBase = phase => frameSeconds(scene, [kept.base], target, phase);
     if (await vertexCut(scene, student, target, data.phases[0], own)) return { kind: 'vertex-rounds', rounds: MAX_ROUNDS };
-    const { state, rounds, ended, seconds: cut } = await bounded(scene, student, target, data.phases[0], limitSeconds, own);
-    if (!ended && loopFrameSeconds(cut, timeBase(data.phases[0]), rounds) > data.timeLimit) return { kind: 'endless', rounds };
+    const { state, rounds, ended, ...cut } = await bounded(scene, student, target, data.phases[0], timeAnswer, data.maxTimeRatio, own);
+    // the whole frame on this machine unloaded: predicted from the cut one, scaled by the
+    // answer's least time over its time beside it (a load slows both alike)
+    if (!ended && loopFrameSeconds(cut.seconds, timeBase(data.phases[0]), rounds) * (cut.fastest / cut.answer) > data.timeLimit) {
+      return { kind: 'endless', rounds };
+    }
     // loops cut where their frame is already far too slow: the check's phases only, the
     // student's timed at the first (its ratio only says how far past the limit it is at
     // least), so that a check of such a shader ends well within the page's time limit
