@@ -17,8 +17,8 @@
 // frames at `phases` (the first `checks` are the check's), each mistake's at the check's
 // phases; `seconds` are the student's check
 // frames' draw times (frameSeconds), `answerSeconds` the reference's and `baseSeconds` the
-// base's (`base`: a constant colour on the scene's sphere; the first phase's alone where
-// `ended` is false), each phase's drawn in turn
+// base's (`base`: a constant colour on the scene's sphere), each phase's drawn in turn (where
+// `ended` is false: the times the loops were cut by, the answer's beside it and its least)
 // (homework_check.js's frameRatio takes the three); `rounds` the bound the student's
 // fragment loops were drawn with (null: no loop), `ended` false where they had not ended
 // by then (the frames and times are then those of the loops cut there). `student` is
@@ -207,19 +207,22 @@ export async function answer(data, canvas) {
     const timeBase = phase => frameSeconds(scene, [kept.base], target, phase);
     if (await vertexCut(scene, student, target, data.phases[0], own)) return { kind: 'vertex-rounds', rounds: MAX_ROUNDS };
     const { state, rounds, ended, ...cut } = await bounded(scene, student, target, data.phases[0], timeAnswer, data.maxTimeRatio, own);
-    // the whole frame on this machine unloaded: predicted from the cut one, scaled by the
-    // answer's least time over its time beside it (a load slows both alike)
-    if (!ended && loopFrameSeconds(cut.seconds, timeBase(data.phases[0]), rounds) * (cut.fastest / cut.answer) > data.timeLimit) {
-      return { kind: 'endless', rounds };
+    if (!ended) {
+      // the whole frame on this machine unloaded: predicted from the cut one, scaled by the
+      // answer's least time over its time beside it (a load slows both alike)
+      const base = timeBase(data.phases[0]);
+      if (loopFrameSeconds(cut.seconds, base, rounds) * (cut.fastest / cut.answer) > data.timeLimit) return { kind: 'endless', rounds };
+      // else too slow whatever the rest (past ROUND_STEP * maxTimeRatio / 2 of the fastest
+      // answer's frames): the times it was cut by, and the check's phases drawn, no more, so
+      // that a check of such a shader ends well within the page's time limit
+      return { kind: 'frames', student: drawn(scene, [state], target, checks), reference: kept.frames, mistakes: kept.mistakes,
+               seconds: [cut.seconds], answerSeconds: [cut.answer, cut.fastest], baseSeconds: [base], rounds, ended };
     }
-    // loops cut where their frame is already far too slow: the check's phases only, the
-    // student's timed at the first (its ratio only says how far past the limit it is at
-    // least), so that a check of such a shader ends well within the page's time limit
-    const frames = drawn(scene, [state], target, ended ? data.phases : checks);
+    const frames = drawn(scene, [state], target, data.phases);
     // each phase's base, answer and student's in turn: a load on the machine that comes and
     // goes (SwiftShader draws on the CPU) then weighs on the three alike
     const baseSeconds = [], answerSeconds = [], seconds = [];
-    for (const phase of ended ? checks : checks.slice(0, 1)) {
+    for (const phase of checks) {
       baseSeconds.push(timeBase(phase));
       answerSeconds.push(timeAnswer(phase));
       seconds.push(frameSeconds(scene, [state], target, phase));
