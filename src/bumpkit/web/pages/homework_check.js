@@ -102,9 +102,10 @@ export function judge(data, lang, student, answer, gallery, { speed = null, frag
 // speed.FrameSpeed.ratio compares whole frames on llvmpipe (the base there is about 0.7 ms
 // of the answer's 1.7 at 160x120); SwiftShader's answer costs 1.5 to 3 times llvmpipe's while
 // a loop's round costs about as much or less, so whole frames here put a slow loop two to
-// three times nearer the limit than the check does. Less the base, the part of the frame the
-// two renderers disagree on least, the ratio comes nearer the check's (docs/reference/web.md
-// has the table). `b` is at most half the answer's frame: the answer draws what the base
+// three times nearer the limit than the check does. The two ratios are not of one kind (the
+// check keeps the base in): less the base, which makes up for SwiftShader's dearer answer,
+// the page's comes near the check's where the verdict is decided (docs/reference/web.md has
+// the table; in Firefox, on llvmpipe as the check, it overshoots it). `b` is at most half the answer's frame: the answer draws what the base
 // draws and reads two textures and lights each fragment besides (the base measures a third
 // to a half of it), so a larger base is a busy machine's noise, which must not make the
 // ratio's divisor vanish.
