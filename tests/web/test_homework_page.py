@@ -271,9 +271,12 @@ def finite_loop(rounds: int, body: str = SINES) -> str:
 
 
 def page_ratio(seconds: dict) -> float:
-    """homework_check.js's frameRatio, as its notes write it: each side less the base, the
-    base at most half the answer's frame."""
+    """homework_check.js's frameRatio, as its notes write it: on the check's renderer
+    (llvmpipe) whole frames, as speed.FrameSpeed.ratio; elsewhere each side less the base,
+    the base at most half the answer's frame."""
     answer = min(seconds["answer"])
+    if "llvmpipe" in seconds["renderer"].lower():
+        return min(seconds["student"]) / answer
     base = min(min(seconds["base"]), answer / 2)
     return max(min(seconds["student"]) - base, 0) / (answer - base)
 
@@ -294,11 +297,18 @@ on llvmpipe itself, one of 500 near it here)."""
 def test_the_pages_speed_verdict_is_the_checks(page, native, name):
     """The native check's verdict, hint name and level-1 hint (with the page's own ratio); the
     page's ratio is frameRatio's of the times it reports; a loop cut before its end is said."""
+    seconds = speed_verdict_is_the_checks(page, native, name)
+    assert "swiftshader" in seconds["renderer"].lower()  # Chromium's: the ratio less the base
+
+
+def speed_verdict_is_the_checks(page, native, name) -> dict:
+    """test_the_pages_speed_verdict_is_the_checks in the page's browser; the times the page reported."""
     browser, _ = page
     frag = SPEED_CASES[name]
     result = native(frag, timed=True)
     assert result.frames_match
     found = submit(browser, frag)
+    assert "bumpkitSeconds" in found, found
     seconds = json.loads(found["bumpkitSeconds"])
     ratio = page_ratio(seconds)
     print(f"{name}: native {result.speed.ratio:.1f}x, page {ratio:.1f}x (whole frames {min(seconds['student']) / min(seconds['answer']):.1f}x, "
@@ -308,7 +318,7 @@ def test_the_pages_speed_verdict_is_the_checks(page, native, name):
     expected = ("pass", "") if result.passed else ("fail", result.hint.mistake)
     assert (found["bumpkitVerdict"], found["bumpkitMistake"]) == expected, found
     if result.passed:
-        return
+        return seconds
     shown = f"{ratio:.0f}x" if ratio >= 10 else f"{ratio:.1f}x"
     assert found["bumpkitHint"] == result.hint.text(1).replace(result.speed.shown(), shown)
     browser.evaluate("document.getElementById('level').value = '3'; document.getElementById('level').onchange(); 0")
@@ -317,6 +327,7 @@ def test_the_pages_speed_verdict_is_the_checks(page, native, name):
     with speaking(browser.evaluate("document.documentElement.lang")):
         cut = tr(LABELS["cut"], rounds=seconds["rounds"])
     assert (cut in said) is (not seconds["ended"]), said
+    return seconds
 
 
 def test_a_finite_loop_past_max_rounds_that_is_fast_enough_passes(page, native):
@@ -360,7 +371,9 @@ def test_the_pages_translation_is_glsl_es_student_to_es300(page, site):
                            f" return {json.dumps(texts)}.map(t => m.toEs300(t, d.rules)); }})")
     assert got == [student_to_es300(t) for t in texts]
     assert got[-1].split("\n")[3:6] == ["#version 300 es", "precision highp float;", "precision highp int;"]
-    assert got[-1].split("\n")[7:10] == ["precision highp samplerCube;", "#line 5", "out vec4 fc;"]  # line 5 of the file
+    lines = got[-1].split("\n")
+    after = lines.index("#line 5")  # line 5 of the file, after the precision of each sampler type
+    assert lines[after + 1] == "out vec4 fc;" and all(line.startswith("precision highp ") for line in lines[4:after])
 
 
 INITIALISED = ["uniform float k = 40.0;\nuniform vec3 c = vec3(0.5, 1, 2e-1);\n", "uniform vec4 c = vec4(0.25);\n",

@@ -154,6 +154,18 @@ def test_homework_an_endless_loop_is_stopped_and_the_page_recovers(homework_page
     homework.test_an_endless_loop_is_stopped_and_the_page_recovers(homework_page)
 
 
+@pytest.mark.parametrize("name", ["loop-30", "loop-2000"])
+def test_homework_the_pages_speed_verdict_is_the_checks(homework_page, native, name):  # noqa: F811
+    """The check's speed verdict (a loop of 30 rounds passes, one of 2000 is too slow, as
+    natively). Firefox names its renderer, llvmpipe, the check's: the page judges whole frames
+    there, as the check does; WebKit names none ("Apple GPU"), so there the ratio is less the
+    base, as on any other renderer."""
+    engine, _ = homework_page
+    seconds = homework.speed_verdict_is_the_checks(homework_page, native, name)
+    named = "llvmpipe" in seconds["renderer"].lower()
+    assert named is (type(engine).__name__ == "FirefoxBrowser"), seconds["renderer"]
+
+
 @pytest.fixture(scope="module")
 def bake_page(engine):
     engine.visit(engine.base + "bake.html", settle=0)

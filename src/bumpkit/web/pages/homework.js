@@ -209,7 +209,7 @@ async function checkOnce(data, lang, words, source, checks) {
   const output = outputProblem(data, lang, words, names.fragment, source.fragment);
   if (output) return compileError([output], words);
   const gallery = data.mistakes.map((m, i) => ({ name: m.name, hint: m.hint, frames: reply.mistakes[i] }));
-  const speed = { ratio: frameRatio(reply.seconds, reply.answerSeconds, reply.baseSeconds) };
+  const speed = { ratio: frameRatio(reply.seconds, reply.answerSeconds, reply.baseSeconds, reply.renderer) };
   const unwritten = unwrittenHint(source.vertex, source.fragment, data, lang);
   const verdict = judge(data, lang, reply.student.slice(0, checks), reply.reference, gallery,
                         { speed, fragment: source.fragment, unwritten });
@@ -217,7 +217,7 @@ async function checkOnce(data, lang, words, source, checks) {
   const lines = reply.ended ? verdict.lines : [...verdict.lines, slots(words.cut, { rounds: String(reply.rounds) })];
   return { ...verdict, lines, turning: { student: reply.student, reference: reply.reference },
            seconds: { student: reply.seconds, answer: reply.answerSeconds, base: reply.baseSeconds, ratio: speed.ratio,
-                      rounds: reply.rounds, ended: reply.ended } };
+                      rounds: reply.rounds, ended: reply.ended, renderer: reply.renderer } };
 }
 
 // program.interface_problems' first check, after a program that builds: ggsample09 draws

@@ -94,23 +94,28 @@ export function judge(data, lang, student, answer, gallery, { speed = null, frag
   return { verdict: 'fail', mistake: null, hint: [u.first[key][lang], ...u.later[lang]], comparisons, lines };
 }
 
-// The page's time ratio of the student's frame to the answer's, each less the base's (a
-// constant colour on the same sphere, in the same target: the clear, the vertices, the
-// draw and the wait, none of it the fragment shader's work), the least of each side's
-// times over the check's phases (speed.FrameSpeed.ratio's least, for its reason):
+// The page's time ratio of the student's frame to the answer's, the least of each side's
+// times over the check's phases (speed.FrameSpeed.ratio's least, for its reason). Where the
+// page draws on the check's own renderer (Mesa's llvmpipe: Firefox and WebKitGTK here), the
+// check's ratio of whole frames, speed.FrameSpeed.ratio:
+//     ratio = min student / min answer
+// Elsewhere (SwiftShader in Chromium; a GPU), each side less the base's (a constant colour
+// on the same sphere, in the same target: the clear, the vertices, the draw and the wait,
+// none of it the fragment shader's work):
 //     ratio = (min student - b) / (min answer - b),   b = min(min base, min answer / 2)
-// speed.FrameSpeed.ratio compares whole frames on llvmpipe (the base there is about 0.7 ms
-// of the answer's 1.7 at 160x120); SwiftShader's answer costs 1.5 to 3 times llvmpipe's while
-// a loop's round costs about as much or less, so whole frames here put a slow loop two to
-// three times nearer the limit than the check does. The two ratios are not of one kind (the
-// check keeps the base in): less the base, which makes up for SwiftShader's dearer answer,
-// the page's comes near the check's where the verdict is decided (docs/reference/web.md has
-// the table; in Firefox, on llvmpipe as the check, it overshoots it). `b` is at most half the answer's frame: the answer draws what the base
-// draws and reads two textures and lights each fragment besides (the base measures a third
-// to a half of it), so a larger base is a busy machine's noise, which must not make the
-// ratio's divisor vanish.
-export function frameRatio(seconds, answerSeconds, baseSeconds) {
-  const answer = Math.min(...answerSeconds), base = Math.min(Math.min(...baseSeconds), answer / 2);
+// SwiftShader's answer costs 1.5 to 3 times llvmpipe's while a loop's round costs about as
+// much or less, so whole frames there put a slow loop two to three times nearer the limit
+// than the check does; less the base, the page's ratio comes near the check's where the
+// verdict is decided (docs/reference/web.md has the table). On llvmpipe the same correction
+// overshoots (the check keeps the base in), hence whole frames there. `b` is at most half
+// the answer's frame: the answer draws what the base draws and reads two textures and lights
+// each fragment besides (the base measures a third to a half of it), so a larger base is a
+// busy machine's noise, which must not make the ratio's divisor vanish.
+export const CHECK_RENDERER = /llvmpipe/i;
+export function frameRatio(seconds, answerSeconds, baseSeconds, renderer = '') {
+  const answer = Math.min(...answerSeconds);
+  if (CHECK_RENDERER.test(renderer)) return Math.min(...seconds) / Math.max(answer, 1e-9);
+  const base = Math.min(Math.min(...baseSeconds), answer / 2);
   return Math.max(Math.min(...seconds) - base, 0) / Math.max(answer - base, 1e-9);
 }
 

@@ -28,7 +28,10 @@
 // The fragment's loops are bounded (bounded()): MAX_ROUNDS at first, then more, up to
 // LOOP_LIMIT (llvmpipe's), while the fragments whose loops ran out show in the frame (the
 // probe): ROUND_STEP times more, or as many more as keep the next frame, predicted from
-// this one, within ROUND_STEP * maxTimeRatio (the check's limit) answer frames. A loop that
+// this one, within ROUND_STEP * maxTimeRatio (the check's limit) answer frames or within
+// FRAME_S seconds, whichever allows more (a frame still short on a fast renderer: where an
+// answer frame takes 1.7 ms, as on llvmpipe, a loop of 2000 rounds passes the first long
+// before it ends, and would otherwise be predicted as if it ran to LOOP_LIMIT). A loop that
 // ends within that is so drawn whole and timed as the desktop check times it (llvmpipe
 // runs a loop of thousands of rounds to its end). One still running when the rounds can no
 // longer be doubled within it is timed cut there: its frame already takes more than
@@ -47,6 +50,7 @@ const ROUND_STEP = 8;  // each bound of the loops' rounds is at most this times 
 const BATCH_S = 0.03;  // a timed batch of frames lasts at least this: the wait for the GPU is lost in it
 const BATCHES_S = 0.1;  // batches are timed until they have lasted this together
 const MAX_BATCH = 64;
+const FRAME_S = 0.5;  // the rounds are raised while a frame is shorter than this, whatever the answer's
 
 let gl = null;
 
@@ -138,7 +142,7 @@ async function bounded(scene, student, target, phase, timeAnswer, maxRatio, own)
     const seconds = Math.min(frameSeconds(scene, [state], target, phase), frameSeconds(scene, [state], target, phase));
     const answer = timeAnswer(phase);
     fastest = Math.min(fastest, answer);
-    const step = Math.min(ROUND_STEP, (ROUND_STEP * maxRatio * fastest) / seconds);
+    const step = Math.min(ROUND_STEP, Math.max(ROUND_STEP * maxRatio * fastest, FRAME_S) / seconds);
     if (step < 2) return { state, rounds, ended: false, seconds, answer, fastest };
     rounds = Math.min(Math.floor(rounds * step), LOOP_LIMIT);
   }
@@ -180,6 +184,14 @@ function release(state) {
   for (const [, , t] of state.units) gl.deleteTexture(t.tex);
 }
 
+// The drawing renderer's name (the unmasked one where the browser tells it: Chromium's is
+// "ANGLE (... SwiftShader ...)", Firefox's "llvmpipe, or similar"): homework_check.js's
+// frameRatio takes the check's own ratio where it is the check's renderer
+function rendererName(gl) {
+  const info = gl.getExtension('WEBGL_debug_renderer_info');
+  return String((info && gl.getParameter(info.UNMASKED_RENDERER_WEBGL)) || gl.getParameter(gl.RENDERER) || '');
+}
+
 export async function answer(data, canvas) {
   const own = [];
   try {
@@ -216,7 +228,8 @@ export async function answer(data, canvas) {
       // answer's frames): the times it was cut by, and the check's phases drawn, no more, so
       // that a check of such a shader ends well within the page's time limit
       return { kind: 'frames', student: drawn(scene, [state], target, checks), reference: kept.frames, mistakes: kept.mistakes,
-               seconds: [cut.seconds], answerSeconds: [cut.answer, cut.fastest], baseSeconds: [base], rounds, ended };
+               seconds: [cut.seconds], answerSeconds: [cut.answer, cut.fastest], baseSeconds: [base], rounds, ended,
+               renderer: rendererName(gl) };
     }
     const frames = drawn(scene, [state], target, data.phases);
     // each phase's base, answer and student's in turn: a load on the machine that comes and
@@ -228,7 +241,7 @@ export async function answer(data, canvas) {
       seconds.push(frameSeconds(scene, [state], target, phase));
     }
     return { kind: 'frames', student: frames, reference: kept.frames, mistakes: kept.mistakes, seconds, answerSeconds,
-             baseSeconds, rounds, ended };
+             baseSeconds, rounds, ended, renderer: rendererName(gl) };
   } catch (error) {
     return { kind: 'error', message: String(error && error.message || error) };
   } finally {
