@@ -219,3 +219,53 @@ def test_a_model_beyond_the_limits_is_posed_on_the_cpu(monkeypatch):
     posed = built.scene_at(1.0)
     assert posed.mesh.deformation is None and posed.pose is None
     np.testing.assert_array_equal(posed.mesh.positions, built.cpu_scene_at(1.0).mesh.positions)
+
+
+# -- what a frame costs: only what the time changes ---------------------------------------
+def test_check_scene_reads_no_pose_field_so_a_posed_frame_need_not_be_checked_again():
+    """Scene.posed skips check_scene; sound only while check_scene reads none of POSE_FIELDS."""
+    from bumpkit.render.scene import POSE_FIELDS, check_scene, ggsample09_scene
+
+    scene, read = ggsample09_scene(), set()
+
+    class Recording:
+        def __getattr__(self, name):
+            read.add(name)
+            return getattr(scene, name)
+
+    check_scene(Recording())
+    assert {"camera", "lighting"} <= read and not read & set(POSE_FIELDS)
+
+
+def test_a_posed_scene_is_the_scene_with_those_fields_replaced():
+    from dataclasses import fields, replace
+
+    from bumpkit.render.scene import ggsample09_scene
+
+    scene, pose, extras = ggsample09_scene(), object(), (object(),)
+    posed = scene.posed(pose=pose, extras=extras)
+    expected = replace(scene, pose=pose, extras=extras)
+    assert all(getattr(posed, f.name) is getattr(expected, f.name) for f in fields(scene))
+    assert scene.pose is None and scene.extras == ()  # the scene it was made from is as it was
+    with pytest.raises(TypeError, match="not camera"):
+        scene.posed(camera=scene.camera)
+
+
+def test_a_frame_of_the_clip_reads_and_checks_nothing_that_its_rest_did(monkeypatch):
+    """After the first frame, ``scene_at`` neither reads the file's accessors (the inverse
+    bind matrices are constant per clip) nor checks the scene again: only the pose moves."""
+    from bumpkit import scenes
+    from bumpkit.mesh.gltf_document import GltfDocument
+    from bumpkit.render import scene as scene_module
+
+    built = scenes.build(mesh=ROOT / "RiggedSimple" / "RiggedSimple.glb")
+    rest = built.scene_at(0.0)
+
+    def refused(*args, **kwargs):
+        raise AssertionError("done again for a frame")
+
+    monkeypatch.setattr(GltfDocument, "read_accessor", refused)
+    monkeypatch.setattr(scene_module, "check_scene", refused)
+    early, late = built.scene_at(0.2), built.scene_at(1.0)
+    assert early.mesh is late.mesh is rest.mesh and early.camera is rest.camera
+    assert np.abs(early.pose.joint_matrices - late.pose.joint_matrices).max() > 0.1

@@ -63,25 +63,31 @@ def morphed(doc, primitive, where: str, weights: np.ndarray, positions, normals,
     return positions.astype(np.float32), _f32(normals), _f32(tangents)
 
 
-def joint_matrices(doc, skin_index: int, world_of) -> np.ndarray:
-    """``(J, 4, 4)``: each joint's world matrix times its inverse bind matrix."""
+def inverse_binds(doc, skin_index: int) -> tuple[list[int], np.ndarray]:
+    """The skin's joint nodes and ``(J, 4, 4)`` inverse bind matrices (identity where the
+    skin gives none), checked: the part of :func:`joint_matrices` that no pose changes."""
     skin = doc.item("skins", skin_index, f"skin {skin_index}")
     joints = list(skin.joints or [])
     if not joints:
         raise doc.error(f"skin {skin_index}: has no joints")
-    if skin.inverseBindMatrices is not None:
-        inverse_binds = doc.read_accessor(skin.inverseBindMatrices).astype(np.float64)
-        if inverse_binds.shape != (len(joints), 16):
-            raise doc.error(f"skin {skin_index}: {len(inverse_binds)} inverse bind matrices for {len(joints)} joints")
-        inverse_binds = inverse_binds.reshape(-1, 4, 4).transpose(0, 2, 1)  # column-major
-    else:
-        inverse_binds = np.broadcast_to(np.eye(4), (len(joints), 4, 4))
+    if skin.inverseBindMatrices is None:
+        return joints, np.broadcast_to(np.eye(4), (len(joints), 4, 4))
+    matrices = doc.read_accessor(skin.inverseBindMatrices).astype(np.float64)
+    if matrices.shape != (len(joints), 16):
+        raise doc.error(f"skin {skin_index}: {len(matrices)} inverse bind matrices for {len(joints)} joints")
+    return joints, matrices.reshape(-1, 4, 4).transpose(0, 2, 1)  # column-major
+
+
+def joint_matrices(doc, skin_index: int, world_of, binds: tuple[list[int], np.ndarray] | None = None) -> np.ndarray:
+    """``(J, 4, 4)``: each joint's world matrix times its inverse bind matrix, ``G_j · IBM_j``
+    (``binds``: :func:`inverse_binds` of the skin, read beforehand where it is drawn often)."""
+    joints, matrices = binds if binds is not None else inverse_binds(doc, skin_index)
     out = []
-    for j, node in enumerate(joints):
+    for node, inverse_bind in zip(joints, matrices):
         world = world_of(node)
         if world is None:
             raise doc.error(f"skin {skin_index}: joint {node} is not in the scene")
-        out.append(world @ inverse_binds[j])
+        out.append(world @ inverse_bind)
     return np.stack(out)
 
 

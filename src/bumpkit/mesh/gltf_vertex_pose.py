@@ -22,7 +22,7 @@ from dataclasses import replace
 import numpy as np
 
 from bumpkit.mesh.deformation import Pose, build_deformation, fits_the_gpu
-from bumpkit.mesh.gltf_deform import joint_matrices, morph_weights
+from bumpkit.mesh.gltf_deform import inverse_binds, joint_matrices, morph_weights
 from bumpkit.mesh.gltf_primitive import check_mode, primitive_triangles, primitive_where
 from bumpkit.mesh.model import Model
 
@@ -31,8 +31,10 @@ _MOVES = ("translation", "rotation", "scale")
 
 class VertexStagePoser:
     """``poser`` (a :class:`~bumpkit.mesh.gltf.GltfPoser`) posed in the vertex stage:
-    :meth:`rest_model` once, then :meth:`poses` per time (one per mesh of the model, in
-    its order; None for a mesh that does not move)."""
+    :meth:`rest_model` once, then :meth:`frame` per time (the poses, one per mesh of the
+    model in its order, None for a mesh that does not move; and the file's lights). What
+    no time changes (which nodes deform, their skins' inverse bind matrices, their morph
+    target counts) is read once, with the rest model."""
 
     def __init__(self, poser):
         self.clip = poser.clip
@@ -40,6 +42,7 @@ class VertexStagePoser:
         self._doc = self._loader.doc
         self._deformed = self._deformed_nodes()
         self._drawn: list[tuple[int, int]] = []
+        self._posed: list[tuple[int, int, tuple | None] | None] = []  # per drawn mesh: (node, targets, binds)
         self._model: Model | None = None
         self.why_not: str | None = None
 
@@ -70,6 +73,8 @@ class VertexStagePoser:
                 mesh = replace(mesh, deformation=deformation)
             meshes.append((mesh, material))
         self._model = replace(model, meshes=meshes)
+        self._posed = [self._pose_plan(node_index) if node_index in self._deformed else None
+                       for node_index, _ in self._drawn]
         rest = self.poses(None)
         for pose, (mesh, _) in zip(rest, meshes):
             rigid = mesh.deformation is not None and mesh.deformation.rigid
@@ -87,32 +92,49 @@ class VertexStagePoser:
         finally:
             loader.pose = saved
 
-    def lights(self, seconds: float | None) -> list:
-        """The file's lights at ``seconds`` of the clip, placed by the same node matrices as
-        the poses (:func:`bumpkit.mesh.gltf_lights.scene_lights`)."""
+    def frame(self, seconds: float | None) -> tuple[list[Pose | None], list]:
+        """At ``seconds`` of the clip (None: the nodes as stored): each mesh's pose and the
+        file's lights (:func:`bumpkit.mesh.gltf_lights.scene_lights`), both placed by one
+        sampling of the clip and one set of node matrices."""
         from bumpkit.mesh.gltf_lights import scene_lights
 
-        return scene_lights(self._doc, self._worlds(seconds)[1].items())
+        self.rest_model()
+        pose, worlds = self._worlds(seconds)
+        return self._poses(pose, worlds), scene_lights(self._doc, worlds.items())
 
     def poses(self, seconds: float | None) -> list[Pose | None]:
         """Each mesh's pose at ``seconds`` of the clip (None: the nodes as stored)."""
         self.rest_model()
+        return self._poses(*self._worlds(seconds))
+
+    def lights(self, seconds: float | None) -> list:
+        """The file's lights at ``seconds`` of the clip, placed by the same node matrices as
+        the poses."""
+        return self.frame(seconds)[1]
+
+    def _poses(self, pose: dict, worlds: dict) -> list[Pose | None]:
         doc = self._doc
-        pose, worlds = self._worlds(seconds)
         out = []
-        for node_index, k in self._drawn:
-            if node_index not in self._deformed:
+        for plan in self._posed:
+            if plan is None:
                 out.append(None)
                 continue
-            node = doc.gltf.nodes[node_index]
-            count = _target_count(doc, node.mesh)
-            weights = morph_weights(doc, node_index, node.mesh, pose.get(node_index, {}).get("weights"),
-                                    count) if count else None
-            if node.skin is not None:
-                out.append(Pose(joint_matrices=joint_matrices(doc, node.skin, worlds.get), morph_weights=weights))
+            node_index, count, binds = plan
+            weights = morph_weights(doc, node_index, doc.gltf.nodes[node_index].mesh,
+                                    pose.get(node_index, {}).get("weights"), count) if count else None
+            if binds is not None:
+                skin = doc.gltf.nodes[node_index].skin
+                out.append(Pose(joint_matrices=joint_matrices(doc, skin, worlds.get, binds), morph_weights=weights))
             else:  # a skin of one joint: the node's world matrix
                 out.append(Pose(joint_matrices=worlds[node_index][None], morph_weights=weights))
         return out
+
+    def _pose_plan(self, node_index: int) -> tuple[int, int, tuple | None]:
+        """What posing the node reads that no time changes: (node, its mesh's morph target
+        count, its skin's :func:`~bumpkit.mesh.gltf_deform.inverse_binds` or None)."""
+        node = self._doc.gltf.nodes[node_index]
+        binds = inverse_binds(self._doc, node.skin) if node.skin is not None else None
+        return node_index, _target_count(self._doc, node.mesh), binds
 
     # -- which nodes, what they upload ----------------------------------------------------
     def _deformed_nodes(self) -> frozenset[int]:

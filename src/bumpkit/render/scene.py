@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -150,6 +151,18 @@ class Scene:
         if self.background not in validation.BACKGROUNDS.values():  # the Scene's own words
             raise InputError(f"background {self.background!r}: choose from {', '.join(validation.BACKGROUNDS.values())}")
 
+    def posed(self, **changes) -> Scene:
+        """This scene with only :data:`POSE_FIELDS` changed (a model's animation, frame by
+        frame): made without :func:`check_scene`, which reads none of them, so the frame
+        does not check again the camera and lighting it was built with."""
+        others = sorted(set(changes) - set(POSE_FIELDS))
+        if others:
+            raise TypeError(f"Scene.posed changes only {', '.join(POSE_FIELDS)}, not {', '.join(others)}")
+        out = copy.copy(self)
+        for name, value in changes.items():
+            object.__setattr__(out, name, value)  # frozen: set once, on the new copy
+        return out
+
     def phase_at(self, seconds: float) -> float:
         """ggsample09's ``t = fmod(seconds, 5) / 5`` in [0, 1); ``seconds`` finite, >= 0."""
         return math.fmod(validation.seconds(seconds), self.cycle_seconds) / self.cycle_seconds
@@ -175,6 +188,12 @@ class Scene:
         if np.array_equal(base, np.identity(4)):
             return spin
         return multiply(spin, base)
+
+
+POSE_FIELDS = ("pose", "lights", "extras")
+"""The :class:`Scene` fields a model's animation changes per frame (the meshes' poses, the
+file's lights, the other objects); :func:`check_scene` reads none of them
+(:meth:`Scene.posed`)."""
 
 
 def check_scene(scene: Scene) -> None:

@@ -32,12 +32,12 @@ class VertexPosedScenes:
         self._prepare()
         if self._stage.why_not is not None:
             return None
-        poses = self._stage.poses(seconds)
+        poses, lights = self._stage.frame(seconds)
         rest = self._rest
-        # the lights the scene shines from the file move with their nodes, as the meshes do
-        lights = tuple(self._stage.lights(seconds)) if rest.lights else ()
-        return replace(rest, pose=poses[0], lights=lights,
-                       extras=tuple(replace(obj, pose=pose) for obj, pose in zip(rest.extras, poses[1:])))
+        # the lights the scene shines from the file move with their nodes, as the meshes do;
+        # only the pose fields change, so the frame is not checked again (Scene.posed)
+        return rest.posed(pose=poses[0], lights=tuple(lights) if rest.lights else (),
+                          extras=tuple(replace(obj, pose=pose) for obj, pose in zip(rest.extras, poses[1:])))
 
     def _prepare(self) -> None:
         if self._stage is not None:

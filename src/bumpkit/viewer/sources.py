@@ -287,9 +287,9 @@ class ModelStage:
         stage, meshes = self._vertex["stage"], self._vertex["meshes"]
         if stage.why_not is not None:
             return None
-        poses = stage.poses(seconds)
+        poses, lights = stage.frame(seconds)
         extras = tuple(replace(o, mesh=m, pose=p) for o, m, p in zip(self.fields["extras"], meshes[1:], poses[1:]))
-        return {"mesh": meshes[0], "extras": extras, "pose": poses[0], "lights": tuple(stage.lights(seconds))}
+        return {"mesh": meshes[0], "extras": extras, "pose": poses[0], "lights": tuple(lights)}
 
     @property
     def bounds(self):
