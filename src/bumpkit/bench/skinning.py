@@ -6,11 +6,15 @@ The model is made in code on every run: a cylinder of ``rings x segments`` verti
 (``101 x 100 = 10 100``) along +y, skinned to a chain of :data:`JOINTS` joints (each vertex
 to the two joints nearest its height, linearly), the joints bending about z over a
 two-second clip, written as a ``.glb`` into a temporary folder and loaded as
-``render --mesh`` loads it (:func:`bumpkit.scenes.build`). Three jobs, one frame each in
+``render --mesh`` loads it (:func:`bumpkit.scenes.build`). Five jobs, one frame each in
 turn (round-robin, so the machine's load falls on all of them alike), each frame at the
 clip's next time (1/30 s apart), which job goes first turning round each round:
 
 * ``turntable``: the model as built (posed at rest, one mesh), drawn at the next phase;
+* ``rest_skinned``: the rest mesh posed in the vertex stage by the skin's joints as the
+  file stores them (at their bind pose: identity matrices), made once: the turntable's
+  picture (within one 8-bit level) with the skin's vertex work, so its ratio is what the
+  vertex stage itself costs;
 * ``animate``: :meth:`~bumpkit.scenes.Built.scene_at` (the pose: joint matrices only) and
   the draw, as ``--animate`` does;
 * ``preposed``: the mesh posed on the CPU at every frame's time and uploaded before the
@@ -20,13 +24,17 @@ clip's next time (1/30 s apart), which job goes first turning round each round:
   uploaded) and the draw: the path before the vertex stage posed skins.
 
 Each frame is timed on the wall clock from the pose to ``glFinish`` (no read-back: it is
-the same for all). ``ratios``: each job's median over the turntable's (``min_ratios``: the
-fastest frames', steadier on a loaded machine), and ``animate_vs_preposed``: what posing
-in the vertex stage adds to drawing the moving shape; printed, not asserted.
+the same for all), and the pose alone (``pose_ms``: the median of the step before the
+draw). ``ratios``: each job's median over the turntable's (``min_ratios``: the fastest
+frames', steadier on a loaded machine), and ``animate_vs_preposed``: what posing in the
+vertex stage adds to drawing the moving shape. So ``animate / turntable`` is roughly the
+product of three factors: the moving shape's own cost to draw (``preposed``), the vertex
+stage's (``rest_skinned``) and the pose (``pose_ms``); printed, not asserted.
 """
 
 from __future__ import annotations
 
+import statistics
 import tempfile
 import time
 from collections.abc import Callable
@@ -39,7 +47,7 @@ RINGS, SEGMENTS = 101, 100
 JOINTS = 3
 CLIP_SECONDS = 2.0
 FRAME_SECONDS = 1.0 / 30.0
-JOBS = ("turntable", "animate", "preposed", "cpu")
+JOBS = ("turntable", "rest_skinned", "animate", "preposed", "cpu")
 SIZE = (640, 480)
 
 
@@ -117,9 +125,10 @@ def time_skinned_animation(renderer, *, frames: int = 30, warmup: int = 3, rings
                            segments: int = SEGMENTS, progress: Callable[..., None] | None = None) -> dict:
     """The entry, JSON-ready: ``model``, ``vertices``, ``joints``, ``size``, ``clock``,
     ``posed_on`` (where ``animate`` posed the skin: ``vertex stage``, or why not),
-    ``timings`` ({job: median/min/max ms}), ``ratios`` ({job: its median over the
-    turntable's}), ``min_ratios`` (the fastest frames', steadier on a loaded machine) and
-    ``animate_vs_preposed`` (animate's median over preposed's)."""
+    ``timings`` ({job: median/min/max ms}), ``pose_ms`` ({job: the median of its pose
+    step}), ``ratios`` ({job: its median over the turntable's}), ``min_ratios`` (the
+    fastest frames', steadier on a loaded machine) and ``animate_vs_preposed`` (animate's
+    median over preposed's)."""
     from bumpkit import scenes
     from bumpkit.bench.stats import summarise
     from bumpkit.mesh.gltf_write import write_gltf
@@ -138,26 +147,39 @@ def time_skinned_animation(renderer, *, frames: int = 30, warmup: int = 3, rings
     preposed = {seconds: built.cpu_scene_at(seconds) for seconds in times}
     for scene in preposed.values():  # uploaded now, outside the timing
         renderer.draw_technique(scene, binding, 0.0)
-    pose = {"turntable": lambda seconds: built.scene, "animate": built.scene_at, "preposed": preposed.__getitem__,
-            "cpu": built.cpu_scene_at}
+    rest_skinned = rest_skinned_scene(built)
+    pose = {"turntable": lambda seconds: built.scene, "rest_skinned": lambda seconds: rest_skinned,
+            "animate": built.scene_at, "preposed": preposed.__getitem__, "cpu": built.cpu_scene_at}
     samples: dict[str, list[float]] = {job: [] for job in JOBS}
-    note("skinning: turntable, animate, preposed and cpu frames, round-robin")
+    posing: dict[str, list[float]] = {job: [] for job in JOBS}
+    note(f"skinning: {', '.join(JOBS)} frames, round-robin")
     for k, seconds in enumerate(times):
         for job in JOBS[k % len(JOBS):] + JOBS[:k % len(JOBS)]:  # each job first in turn
             start = time.perf_counter()
             scene = pose[job](seconds)
+            posed = time.perf_counter()
             renderer.draw_technique(scene, binding, scene.phase_at(seconds))
             renderer.ctx.finish()
             if k >= warmup:
                 samples[job].append(time.perf_counter() - start)
+                posing[job].append(posed - start)
     timings = {job: summarise(samples[job], "wall").as_dict() for job in JOBS}
     base, fastest = timings["turntable"]["median_ms"], timings["turntable"]["min_ms"]
     return {"model": f"cylinder {rings} x {segments} vertices, {JOINTS} joints bending over {CLIP_SECONDS:g} s",
             "vertices": int(built.scene.mesh.vertex_count), "joints": JOINTS, "size": f"{width}x{height}",
             "clock": "wall, pose + draw + glFinish", "posed_on": "vertex stage" if why_not is None else why_not,
-            "timings": timings, "ratios": {job: timings[job]["median_ms"] / base for job in JOBS},
+            "timings": timings, "pose_ms": {job: 1000.0 * statistics.median(posing[job]) for job in JOBS},
+            "ratios": {job: timings[job]["median_ms"] / base for job in JOBS},
             "min_ratios": {job: timings[job]["min_ms"] / fastest for job in JOBS},
             "animate_vs_preposed": timings["animate"]["median_ms"] / timings["preposed"]["median_ms"]}
+
+
+def rest_skinned_scene(built):
+    """``built``'s model at rest posed in the vertex stage (its nodes as the file stores
+    them: the cylinder's joints at their bind pose, identity matrices), or its turntable
+    scene where the vertex stage cannot pose it."""
+    posed = built.vertex_posed.at(None) if built.vertex_posed.why_not is None else None
+    return built.scene if posed is None else posed
 
 
 def format_lines(entry: dict) -> list[str]:
@@ -165,15 +187,17 @@ def format_lines(entry: dict) -> list[str]:
     where = "in the vertex stage" if entry["posed_on"] == "vertex stage" else f"on the CPU: {entry['posed_on']}"
     lines = [(f"skinned animation at {entry['size']}: {entry['vertices']:,} vertices, {entry['joints']} joints "
               f"(--animate posed {where})"),
-             f"  {'job':<26} {'ms (wall)':>10} {'min':>8} {'max':>8} {'/ turntable':>12} {'(min)':>7}"]
-    for job, label in zip(JOBS, ("turntable (static mesh)", "--animate (vertex stage)", "posed shapes, pre-uploaded",
-                                 "posed on the CPU")):
+             f"  {'job':<28} {'ms (wall)':>10} {'min':>8} {'max':>8} {'pose':>6} {'/ turntable':>12} {'(min)':>7}"]
+    for job, label in zip(JOBS, ("turntable (static mesh)", "rest skinned (vertex stage)", "--animate (vertex stage)",
+                                 "posed shapes, pre-uploaded", "posed on the CPU")):
         t = entry["timings"][job]
-        lines.append(f"  {label:<26} {t['median_ms']:10.2f} {t['min_ms']:8.2f} {t['max_ms']:8.2f} "
-                     f"{entry['ratios'][job]:11.2f}x {entry['min_ratios'][job]:6.2f}x")
+        lines.append(f"  {label:<28} {t['median_ms']:10.2f} {t['min_ms']:8.2f} {t['max_ms']:8.2f} "
+                     f"{entry['pose_ms'][job]:6.2f} {entry['ratios'][job]:11.2f}x {entry['min_ratios'][job]:6.2f}x")
     lines.append(f"  --animate / the posed shapes drawn alone: {entry['animate_vs_preposed']:.2f}x "
                  "(what posing in the vertex stage adds)")
+    lines.append(f"  rest skinned / turntable: {entry['ratios']['rest_skinned']:.2f}x "
+                 "(the same picture: the vertex stage's own cost)")
     return lines
 
 
-__all__ = ["JOBS", "format_lines", "skinned_cylinder_document", "time_skinned_animation"]
+__all__ = ["JOBS", "format_lines", "rest_skinned_scene", "skinned_cylinder_document", "time_skinned_animation"]
