@@ -229,3 +229,29 @@ def test_seconds_on_a_model_that_does_not_move_runs_the_clock(tmp_path, suffix):
         assert main(argv) == 0, suffix
         pictures.append(np.asarray(Image.open(out)).astype(int))
     assert np.abs(pictures[0] - pictures[1]).max() > 8
+
+
+def test_a_nodes_local_matrix_is_t_r_s_multiplied_out():
+    """local_matrix writes T · R · S out (no products, as a pose asks for it every frame):
+    the same numbers as the three matrices multiplied, a pose's rotation replacing the node's."""
+    from types import SimpleNamespace
+
+    from bumpkit.mesh.gltf_nodes import local_matrix
+
+    rng = np.random.default_rng(7)
+    for _ in range(50):
+        t, q, s = rng.normal(size=3) * 5, rng.normal(size=4), rng.normal(size=3) * 3
+        node = SimpleNamespace(matrix=None, translation=list(t), rotation=list(q), scale=list(s))
+        posed_q = rng.normal(size=4)
+        for rotation, posed in ((q, None), (posed_q, {"rotation": posed_q, "weights": np.ones(2)})):
+            x, y, z, w = rotation / np.linalg.norm(rotation)
+            r = np.eye(4)
+            r[:3, :3] = [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                         [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                         [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+            moved = np.eye(4)
+            moved[:3, 3] = t
+            np.testing.assert_allclose(local_matrix(node, None, 0, posed), moved @ r @ np.diag([*s, 1.0]),
+                                       rtol=1e-14, atol=1e-14)
+    bare = SimpleNamespace(matrix=None, translation=None, rotation=None, scale=[2.0, 3.0, 4.0])
+    np.testing.assert_array_equal(local_matrix(bare, None, 0), np.diag([2.0, 3.0, 4.0, 1.0]))

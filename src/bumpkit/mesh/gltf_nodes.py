@@ -36,7 +36,9 @@ def node_numbers(doc: GltfDocument, index: int, name: str, value, count: int) ->
 
 def local_matrix(node, doc: GltfDocument, index: int, posed: dict | None = None) -> np.ndarray:
     """A node's local matrix: ``matrix`` (column-major), or T · R · S, each of T, R, S the
-    animation's (``posed``: path -> value) where it moves it, else the node's."""
+    animation's (``posed``: path -> value) where it moves it, else the node's. T · R · S is
+    written out, not multiplied (a pose asks for it every frame): the rotation's columns
+    times the scale, the translation as the last column."""
     posed = {path: value for path, value in (posed or {}).items() if path != "weights"}
     if node.matrix is not None and not posed:
         return np.asarray(node_numbers(doc, index, "matrix", node.matrix, 16), dtype=np.float64).reshape(4, 4).T
@@ -44,23 +46,19 @@ def local_matrix(node, doc: GltfDocument, index: int, posed: dict | None = None)
     rotation = posed.get("rotation", node.rotation)
     translation = posed.get("translation", node.translation)
     out = np.eye(4)
-    if scale is not None:
-        out = np.diag([*node_numbers(doc, index, "scale", scale, 3), 1.0]) @ out
     if rotation is not None:
         x, y, z, w = node_numbers(doc, index, "rotation", rotation, 4)
         norm = np.sqrt(x * x + y * y + z * z + w * w) or 1.0
         x, y, z, w = x / norm, y / norm, z / norm, w / norm
-        rotation = np.eye(4)
-        rotation[:3, :3] = [
+        out[:3, :3] = [
             [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
             [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
             [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
         ]
-        out = rotation @ out
+    if scale is not None:
+        out[:3, :3] *= node_numbers(doc, index, "scale", scale, 3)  # R · S: column j times s_j
     if translation is not None:
-        moved = np.eye(4)
-        moved[:3, 3] = node_numbers(doc, index, "translation", translation, 3)
-        out = moved @ out
+        out[:3, 3] = node_numbers(doc, index, "translation", translation, 3)
     return out
 
 
