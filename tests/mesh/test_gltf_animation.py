@@ -255,3 +255,23 @@ def test_a_nodes_local_matrix_is_t_r_s_multiplied_out():
                                        rtol=1e-14, atol=1e-14)
     bare = SimpleNamespace(matrix=None, translation=None, rotation=None, scale=[2.0, 3.0, 4.0])
     np.testing.assert_array_equal(local_matrix(bare, None, 0), np.diag([2.0, 3.0, 4.0, 1.0]))
+
+
+def test_world_matrices_walk_the_tree_depth_first_and_refuse_a_cycle():
+    from types import SimpleNamespace
+
+    from bumpkit.mesh.gltf_nodes import world_matrices
+
+    def document(children):
+        nodes = [SimpleNamespace(children=c) for c in children]
+        return SimpleNamespace(item=lambda collection, index, what: nodes[index],
+                               error=lambda message: InputError(f"file.gltf: {message}"))
+
+    shift = {i: np.diag([1.0, 1.0, 1.0, 1.0]) for i in range(4)}
+    for i in shift:
+        shift[i][0, 3] = 10.0 ** i  # node i moves x by 10^i: a world's x sums its ancestors'
+    found = world_matrices(document([[1, 3], [2], None, None]), [0], lambda index, node: shift[index])
+    assert [index for index, _ in found] == [0, 1, 2, 3]
+    assert [world[0, 3] for _, world in found] == [1.0, 11.0, 111.0, 1001.0]
+    with pytest.raises(InputError, match="node 0 is its own ancestor"):
+        world_matrices(document([[1], [0]]), [0], lambda index, node: shift[index])

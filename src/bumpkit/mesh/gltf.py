@@ -56,7 +56,7 @@ from bumpkit.map_kinds import gltf_texture_slots
 from bumpkit.mesh.gltf_document import GltfDocument
 from bumpkit.mesh.gltf_lights import scene_lights
 from bumpkit.mesh.gltf_material_extensions import DRAWN_EXTENSIONS, apply_material_extensions, extension_texture_info
-from bumpkit.mesh.gltf_nodes import local_matrix, to_world
+from bumpkit.mesh.gltf_nodes import local_matrix, to_world, world_matrices
 from bumpkit.mesh.gltf_draco import decode_primitive, needs_decoding
 from bumpkit.mesh.gltf_primitive import MODE_NAMES, check_mode, primitive_triangles, primitive_where, triangulate
 from bumpkit.mesh.mesh import Mesh
@@ -228,34 +228,25 @@ class _GltfLoader:
         return found
 
     def _scene_nodes(self) -> list[tuple[int, np.ndarray]]:
-        """(node, world matrix) for every node of the scene, depth first."""
+        """(node, world matrix) for every node of the scene, depth first, posed by :attr:`pose`."""
+        return world_matrices(self.doc, self.scene_roots(),
+                              lambda index, node: local_matrix(node, self.doc, index, self.pose.get(index)))
+
+    def scene_roots(self) -> list[int]:
+        """The root nodes of the scene drawn: the one asked for, else the default, else the first,
+        else every node that is no node's child."""
         nodes = self.gltf.nodes or []
         scenes = self.gltf.scenes or []
         if self.scene is not None:
             if not 0 <= self.scene < len(scenes):
                 raise self.doc.error(f"has no scene {self.scene} (it has {len(scenes)}: 0..{len(scenes) - 1})"
                                      if scenes else f"has no scene {self.scene} (it has none)")
-            roots = list(scenes[self.scene].nodes or [])
-        elif scenes:
+            return list(scenes[self.scene].nodes or [])
+        if scenes:
             scene_index = self.gltf.scene if self.gltf.scene is not None else 0
-            roots = list(self.doc.item("scenes", scene_index, "the default scene").nodes or [])
-        elif nodes:
-            children = {c for n in nodes for c in (n.children or [])}
-            roots = [i for i in range(len(nodes)) if i not in children]
-        else:
-            return []
-        found: list[tuple[int, np.ndarray]] = []
-        stack = [(r, np.eye(4), ()) for r in reversed(roots)]
-        while stack:
-            index, parent, path = stack.pop()
-            node = self.doc.item("nodes", index, "the scene")
-            if index in path:
-                raise self.doc.error(f"node {index} is its own ancestor (a cycle in the node hierarchy)")
-            world = parent @ local_matrix(node, self.doc, index, self.pose.get(index))
-            found.append((index, world))
-            for child in reversed(node.children or []):
-                stack.append((child, world, path + (index,)))
-        return found
+            return list(self.doc.item("scenes", scene_index, "the default scene").nodes or [])
+        children = {c for n in nodes for c in (n.children or [])}
+        return [i for i in range(len(nodes)) if i not in children]
 
     # -- geometry ------------------------------------------------------------------------
     def _primitive(self, primitive, name: str, where: str, material: MaterialDesc, *, weights=None,

@@ -62,6 +62,24 @@ def local_matrix(node, doc: GltfDocument, index: int, posed: dict | None = None)
     return out
 
 
+def world_matrices(doc: GltfDocument, roots: list[int], local_of) -> list[tuple[int, np.ndarray]]:
+    """(node, world matrix) for every node below ``roots``, depth first: each node's world
+    matrix is its parent's times ``local_of(index, node)`` (a root's parent: the identity).
+    A node that is its own ancestor is a one-line error."""
+    found: list[tuple[int, np.ndarray]] = []
+    stack = [(r, np.eye(4), ()) for r in reversed(roots)]
+    while stack:
+        index, parent, path = stack.pop()
+        node = doc.item("nodes", index, "the scene")
+        if index in path:
+            raise doc.error(f"node {index} is its own ancestor (a cycle in the node hierarchy)")
+        world = parent @ local_of(index, node)
+        found.append((index, world))
+        for child in reversed(node.children or []):
+            stack.append((child, world, path + (index,)))
+    return found
+
+
 def to_world(mesh: Mesh, world: np.ndarray) -> Mesh:
     """The mesh moved by a node's world matrix (see the module notes)."""
     if np.array_equal(world, np.eye(4)):

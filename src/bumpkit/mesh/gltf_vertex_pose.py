@@ -23,6 +23,7 @@ import numpy as np
 
 from bumpkit.mesh.deformation import Pose, build_deformation, fits_the_gpu
 from bumpkit.mesh.gltf_deform import inverse_binds, joint_matrices, morph_weights
+from bumpkit.mesh.gltf_nodes import local_matrix, world_matrices
 from bumpkit.mesh.gltf_primitive import check_mode, primitive_triangles, primitive_where
 from bumpkit.mesh.model import Model
 
@@ -34,15 +35,19 @@ class VertexStagePoser:
     :meth:`rest_model` once, then :meth:`frame` per time (the poses, one per mesh of the
     model in its order, None for a mesh that does not move; and the file's lights). What
     no time changes (which nodes deform, their skins' inverse bind matrices, their morph
-    target counts) is read once, with the rest model."""
+    target counts, the scene's roots, the local matrices of the nodes no track moves) is
+    read once, with the rest model."""
 
     def __init__(self, poser):
         self.clip = poser.clip
         self._loader = poser._loader
         self._doc = self._loader.doc
-        self._deformed = self._deformed_nodes()
         self._drawn: list[tuple[int, int]] = []
         self._posed: list[tuple[int, int, tuple | None] | None] = []  # per drawn mesh: (node, targets, binds)
+        self._moved = frozenset(t.node for t in (self.clip.tracks if self.clip is not None else ()) if t.path in _MOVES)
+        self._still: dict[int, np.ndarray] = {}  # the local matrices of the nodes no track moves
+        self._roots: list[int] = []
+        self._deformed = self._deformed_nodes()
         self._model: Model | None = None
         self.why_not: str | None = None
 
@@ -58,6 +63,7 @@ class VertexStagePoser:
         try:
             model = loader.load()
             self._drawn = list(loader.drawn)
+            self._roots = loader.scene_roots()
         finally:
             loader.pose, loader.rest_nodes, loader.notes = saved
         meshes = []
@@ -83,14 +89,20 @@ class VertexStagePoser:
         return self._model
 
     def _worlds(self, seconds: float | None) -> tuple[dict, dict]:
-        """The clip's pose at ``seconds`` (None: none) and each scene node's world matrix in it."""
-        loader = self._loader
-        saved = loader.pose
-        loader.pose = self.clip.pose(seconds) if self.clip is not None and seconds is not None else {}
-        try:
-            return loader.pose, dict(loader._scene_nodes())
-        finally:
-            loader.pose = saved
+        """The clip's pose at ``seconds`` (None: none) and each scene node's world matrix in
+        it, as the loader places them (:func:`~bumpkit.mesh.gltf_nodes.world_matrices`)."""
+        pose = self.clip.pose(seconds) if self.clip is not None and seconds is not None else {}
+        doc, still = self._doc, self._still
+
+        def local_of(index: int, node) -> np.ndarray:
+            if index in self._moved:
+                return local_matrix(node, doc, index, pose.get(index))
+            if index not in still:
+                still[index] = local_matrix(node, doc, index)
+                still[index].flags.writeable = False
+            return still[index]
+
+        return pose, dict(world_matrices(doc, self._roots, local_of))
 
     def frame(self, seconds: float | None) -> tuple[list[Pose | None], list]:
         """At ``seconds`` of the clip (None: the nodes as stored): each mesh's pose and the
@@ -141,7 +153,7 @@ class VertexStagePoser:
         """Nodes with a mesh that a skin, morph targets or the clip moves."""
         nodes = self._doc.gltf.nodes or []
         parent = {child: index for index, node in enumerate(nodes) for child in (node.children or [])}
-        moved = {t.node for t in (self.clip.tracks if self.clip is not None else ()) if t.path in _MOVES}
+        moved = self._moved
         out = set()
         for index, node in enumerate(nodes):
             if node.mesh is None:
