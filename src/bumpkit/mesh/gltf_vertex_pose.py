@@ -119,11 +119,6 @@ class VertexStagePoser:
         self.rest_model()
         return self._poses(*self._worlds(seconds))
 
-    def lights(self, seconds: float | None) -> list:
-        """The file's lights at ``seconds`` of the clip, placed by the same node matrices as
-        the poses."""
-        return self.frame(seconds)[1]
-
     def _poses(self, pose: dict, worlds: dict) -> list[Pose | None]:
         doc = self._doc
         out = []
