@@ -102,6 +102,9 @@ def test_the_page_puts_each_program_together_as_the_python_injector_does(page, f
     sets = [()] + [(p,) for p in table] + [pair for pair in itertools.combinations(table, 2) if together(pair)]
     sets += [tuple(p for p in table if p not in leave) for leave in ({"alpha_mode=MASK", "unlit"}, {"alpha_mode=BLEND", "unlit"},
                                                                      {"alpha_mode=MASK", *layers})]  # all at once
+    # a layer's texture comes with its layer (gltf_draw.js's layerProperties)
+    sets = list(dict.fromkeys(tuple(dict.fromkeys([*(table[p]["under"] for p in props if "under" in table[p]), *props]))
+                              for props in sets))
     assert all(together(props) for props in sets)
     page.visit(page.base + "index.html")
     made = page.evaluate("import('./gltf_draw.js').then(async m => { const d = await m.gltfData(); "
@@ -372,6 +375,10 @@ def test_the_panel_plays_the_clip_as_bumpkit_render_animate_does(page, renderer)
     built = scenes.build(mesh=str(MODELS / model), aspect=SIZE[0] / SIZE[1])
     _, data, _ = page_frame(page, f"model=models/{model}&size={SIZE[0]}x{SIZE[1]}")
     frames = int(data["bumpkitFrames"])
+    from bumpkit.web.playground_labels import LABELS
+
+    legend = page.evaluate("document.querySelector('input[name=time]').closest('fieldset').querySelector('legend').textContent")
+    assert legend.startswith(LABELS["clip_time"] + ": ") and LABELS["clip_time"] != LABELS["time"], legend  # seconds, not t
     page.evaluate("(() => { const t = document.querySelector('input[name=time]'); t.value = '1.6'; "
                   "t.dispatchEvent(new Event('input')); })()")
     data = _wait(page, lambda d: int(d.get("bumpkitFrames", 0)) > frames, "no frame of the time")
@@ -432,9 +439,94 @@ def test_a_files_material_layers_are_drawn_as_bumpkit_render_draws_them(page, re
     assert psnr(native(renderer, _layered_spheres(folder, layers=False))[0], want) < MIN_PSNR - 10  # the layers show
 
 
+def _textured_layers(folder: Path, textures: bool = True) -> Path:
+    """Spheres whose layers are drawn through their textures: a clearcoat (R) with its
+    roughness (G) in one image and a coat normal; a sheen colour (sRGB) with its roughness
+    (A) at another size; a specular colour and weight; a transmission with a volume's
+    thickness (G): each image a pattern of stripes and rings, of its own size (``textures``
+    false: the same factors without them)."""
+    from bumpkit.mesh.sphere import ggsample09_sphere
+    from tests.mesh.gltf_builder import GltfBuilder
+
+    sphere, b = ggsample09_sphere(slices=32, stacks=16), GltfBuilder()
+    attributes = {"POSITION": sphere.positions, "NORMAL": sphere.normals, "TEXCOORD_0": sphere.uvs}
+    rng = np.random.default_rng(5)
+
+    def image(size):
+        v, u = np.mgrid[0:size[0], 0:size[1]] / np.float32(size)[:, None, None]
+        bands = [np.sin(u * 12 * np.pi), np.cos(v * 8 * np.pi), np.sin((u + v) * 6 * np.pi), np.cos(u * 4 * np.pi)]
+        pixels = np.stack([0.5 + 0.45 * c for c in bands], axis=2) * 255
+        return b.texture(b.png_image((pixels + rng.uniform(-6, 6, pixels.shape)).clip(0, 255).astype(np.uint8)))
+
+    coat, normal, sheen, specular, glass = image((32, 32)), image((16, 32)), image((24, 24)), image((32, 16)), image((16, 16))
+    materials = {
+        "coat": {"KHR_materials_clearcoat": {"clearcoatFactor": 1.0, "clearcoatTexture": {"index": coat},
+                                             "clearcoatRoughnessFactor": 0.6, "clearcoatRoughnessTexture": {"index": coat},
+                                             "clearcoatNormalTexture": {"index": normal, "scale": 0.8}}},
+        "sheen": {"KHR_materials_sheen": {"sheenColorFactor": [1.0, 0.8, 0.6], "sheenColorTexture": {"index": sheen},
+                                          "sheenRoughnessFactor": 0.8, "sheenRoughnessTexture": {"index": sheen}}},
+        "specular": {"KHR_materials_specular": {"specularTexture": {"index": specular},
+                                                "specularColorTexture": {"index": specular}}},
+        "glass": {"KHR_materials_transmission": {"transmissionFactor": 0.9, "transmissionTexture": {"index": glass}},
+                  "KHR_materials_volume": {"thicknessFactor": 0.8, "thicknessTexture": {"index": glass},
+                                           "attenuationColor": [0.9, 0.5, 0.3], "attenuationDistance": 0.7}}}
+    if not textures:
+        materials = {name: {e: {k: v for k, v in props.items() if not isinstance(v, dict)} for e, props in extensions.items()}
+                     for name, extensions in materials.items()}
+    for k, (name, extensions) in enumerate(materials.items()):
+        material = b.material(name=name, extensions=extensions, pbrMetallicRoughness={
+            "baseColorFactor": [0.5, 0.55, 0.7, 1.0], "metallicFactor": 0.0, "roughnessFactor": 0.55})
+        b.node(mesh=b.mesh(attributes, indices=sphere.indices.astype(np.uint32).ravel(), material=material),
+               translation=[2.2 * (k % 2) - 1.1, 1.1 - 2.2 * (k // 2), 0.0])
+    b.json["extensionsUsed"] = sorted({k for e in materials.values() for k in e})
+    return b.write_glb(folder / ("layer_maps.glb" if textures else "layer_factors.glb"))
+
+
+def test_a_files_layer_textures_are_packed_and_drawn_as_bumpkit_render_draws_them(page, renderer, folder):
+    """The extensions' textures (every one a layer map reads) packed by the page as
+    bumpkit render packs them: the defines of their maps, and the frame; without their
+    textures the frame differs."""
+    path = _textured_layers(folder)
+    picture, data, problems = page_frame(page, f"model=layer_maps.glb&size={SIZE[0]}x{SIZE[1]}")
+    assert "bumpkitError" not in data, data["bumpkitError"]
+    assert problems == []
+    want, defines = native(renderer, path)
+    assert json.loads(data["bumpkitDefines"]) == defines
+    from bumpkit.techniques.material_layers import LAYER_MAPS
+
+    assert set(LAYER_MAPS) <= set().union(*defines)  # every layer texture is drawn
+    assert _scored("layer_maps.glb", picture, want) >= MIN_PSNR
+    assert psnr(native(renderer, _textured_layers(folder, textures=False))[0], want) < MIN_PSNR - 10  # the textures show
+
+
+def test_the_page_packs_the_layer_textures_as_layer_maps_does(page):
+    """packLayers (gltf_layers.js) against :func:`bumpkit.scenes.layer_maps.layer_maps` on
+    random images of different sizes in every slot: the same (layers, H, W, 4) floats (the
+    sRGB colour decoded alike), each layer's fill where no texture gives a channel."""
+    from bumpkit.mesh.model import MaterialDesc, TextureRef
+    from bumpkit.scenes.layer_maps import PACKED_KINDS, layer_maps
+
+    rng = np.random.default_rng(11)
+    for drop in ((), ("clearcoat_roughness_texture", "sheen_color_texture", "specular_weight_texture")):
+        fields = [f for kind in PACKED_KINDS.values() for f in kind.material_fields if f not in drop]
+        images = {f: rng.integers(0, 256, (int(rng.integers(1, 7)), int(rng.integers(1, 7)), 4), dtype=np.uint8) for f in fields}
+        refs = {f: TextureRef(image=im, source=f, srgb=any(k.is_colour(f) for k in PACKED_KINDS.values())) for f, im in images.items()}
+        want = layer_maps(MaterialDesc(name="packed", **refs))
+        page.visit(page.base + "index.html")
+        asked = {f: {"width": im.shape[1], "height": im.shape[0], "texels": im.ravel().tolist()} for f, im in images.items()}
+        made = page.evaluate("Promise.all([import('./gltf_layers.js'), import('./gltf_draw.js')]).then(async ([l, d]) => { "
+                             "const data = await d.gltfData(); const images = " + json.dumps(asked) + "; "
+                             "return data.layers.packed.map(k => { const p = l.packLayers(k, images); "
+                             "return [k.sampler, p.layers, p.height, p.width, Array.from(p.data)]; }); })")
+        for sampler, layers, height, width, values in made:
+            name = next(k.name for k in PACKED_KINDS.values() if k.sampler == sampler)
+            got = np.float32(values).reshape(layers, height, width, 4)
+            assert got.shape == want[name].shape, sampler
+            np.testing.assert_allclose(got, want[name], rtol=0, atol=2e-7, err_msg=f"{sampler} {drop}")
+
+
 def test_a_layer_factor_out_of_range_is_the_importers_one_line(page, folder):
-    """... and what the page would draw otherwise is refused in one line: a layer's texture
-    (bumpkit render packs them into its layer maps), a specular-glossiness material."""
+    """... and what the page would draw otherwise is refused in one line: a specular-glossiness material."""
     from tests.mesh.gltf_builder import quad_builder
 
     b = quad_builder()
@@ -443,11 +535,6 @@ def test_a_layer_factor_out_of_range_is_the_importers_one_line(page, folder):
     path = b.write_glb(folder / "bad_coat.glb")
     _, data, _ = page_frame(page, "model=bad_coat.glb&size=64x48")
     assert data["bumpkitError"] == "model=bad_coat.glb: bad_coat.glb: " + _native_error(path)
-    b.json["materials"][0]["extensions"] = {"KHR_materials_sheen": {"sheenColorFactor": [1, 1, 1], "sheenColorTexture": {"index": 0}}}
-    b.write_glb(folder / "sheen_map.glb")
-    _, data, _ = page_frame(page, "model=sheen_map.glb&size=64x48")
-    assert data["bumpkitError"] == ("model=sheen_map.glb: sheen_map.glb: material 'coated': the page does not read the "
-                                    "extensions' textures KHR_materials_sheen.sheenColorTexture (bumpkit render does)")
     b.json["materials"][0]["extensions"] = {"KHR_materials_pbrSpecularGlossiness": {"glossinessFactor": 0.5}}
     b.write_glb(folder / "glossy.glb")
     _, data, _ = page_frame(page, "model=glossy.glb&size=64x48")

@@ -37,15 +37,14 @@ def layer_data() -> dict:
     (``extensions``: MaterialLayers field, components, range; an open end null), the
     layers' defaults (``defaults``; a clear volume's infinite distance null), and each
     layer define's uniforms (``uniforms``: name, field, range, components) that
-    :func:`~bumpkit.techniques.material_layers.layer_values` clamps to, and the extensions'
-    textures the importer draws (``textures``: ``EXTENSION/slot``, which the page refuses:
-    it does not pack them)."""
+    :func:`~bumpkit.techniques.material_layers.layer_values` clamps to, the 2D arrays the
+    extensions' textures are packed into (``packed``: :func:`packed_layout`), and the coat
+    normal texture's scale uniform (``coat_normal_scale``)."""
     from dataclasses import asdict
 
-    from bumpkit.map_kinds import gltf_texture_slots
     from bumpkit.mesh.gltf_material_extensions import LAYER_EXTENSIONS
     from bumpkit.mesh.material_layers import MaterialLayers
-    from bumpkit.techniques.material_layers import LAYER_PARAMETERS
+    from bumpkit.techniques.material_layers import CLEARCOAT_NORMAL_SCALE, LAYER_PARAMETERS
 
     def finite(value):
         if isinstance(value, (tuple, list)):
@@ -58,4 +57,24 @@ def layer_data() -> dict:
             "defaults": {k: finite(v) for k, v in asdict(MaterialLayers()).items()},
             "uniforms": {define: [[p.name, field_of[p.name], p.minimum, p.maximum, p.components] for p in parameters]
                          for define, parameters in LAYER_PARAMETERS.items()},
-            "textures": [slot for _, _, slot in gltf_texture_slots() if "/" in slot]}
+            "packed": packed_layout(),
+            "coat_normal_scale": {"name": CLEARCOAT_NORMAL_SCALE.name, "define": "MATERIAL_CLEARCOAT_NORMAL_MAP",
+                                  "low": CLEARCOAT_NORMAL_SCALE.minimum, "high": CLEARCOAT_NORMAL_SCALE.maximum,
+                                  "field": "clearcoat_normal_texture"}}
+
+
+def packed_layout() -> list[dict]:
+    """The packed kinds' records (:attr:`bumpkit.map_kinds.MapKind.layers`) as the page packs
+    them (``pages/gltf_layers.js``, as :func:`bumpkit.scenes.layer_maps.layer_maps` does):
+    each kind's sampler, its material fields in order (the first the material has gives the
+    sampler and coordinates), the glTF slot of each field, its sRGB colour fields, and each
+    layer's fill and sources (field, the texture's channels, the layer's)."""
+    from bumpkit.map_kinds import gltf_texture_slots
+    from bumpkit.scenes.layer_maps import PACKED_KINDS
+
+    slots = {field: slot for _, field, slot in gltf_texture_slots()}
+    return [{"sampler": kind.sampler, "fields": list(kind.material_fields),
+             "slots": {field: slots[field] for field in kind.material_fields},
+             "colour_fields": [f for f in kind.material_fields if kind.is_colour(f)],
+             "layers": [{"name": layer.name, "fill": list(layer.fill), "sources": [list(s) for s in layer.sources]}
+                        for layer in kind.layers]} for kind in PACKED_KINDS.values()]

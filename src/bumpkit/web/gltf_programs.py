@@ -38,7 +38,7 @@ from bumpkit.web.scene_data import GL_ENUMS as GL_NAMES
 
 GLTF_DATA = "gltf/materials.json"
 """The file the page reads (site-relative)."""
-GLTF_PAGE_FILES = ("gltf_animation.js", "gltf_read.js", "gltf_deform.js", "gltf_lights.js", "gltf_pose.js", "gltf_tangents.js", "gltf_draw.js", "gltf_view.js")
+GLTF_PAGE_FILES = ("gltf_animation.js", "gltf_layers.js", "gltf_read.js", "gltf_deform.js", "gltf_lights.js", "gltf_pose.js", "gltf_tangents.js", "gltf_draw.js", "gltf_view.js")
 """The playground's modules that read, draw and show a dropped glTF file."""
 
 _IMAGE = np.full((2, 2, 4), 200, np.uint8)
@@ -62,6 +62,27 @@ _MATERIAL_CHANGES = {
 """Each material property of the probe: a MaterialDesc field's value, or a texture's
 fields (a dict) for a texture field, or the extension layers' fields (``layers``, a
 :class:`~bumpkit.mesh.material_layers.MaterialLayers`)."""
+
+
+def _layer_map_changes() -> tuple[dict, dict]:
+    """(property -> change, property -> (the layer property it comes under, the MaterialDesc
+    fields any of which it is the texture of)): one property per
+    define of the layers' textures (:data:`~bumpkit.techniques.material_layers.LAYER_MAPS`,
+    ``MATERIAL_CLEARCOAT_MAP`` -> ``clearcoat_map``), its layer on and its first texture set."""
+    from bumpkit.techniques.material_layers import LAYER_MAPS
+
+    changes, under = {}, {}
+    for define, (layer, fields) in LAYER_MAPS.items():
+        prop, owner = define.removeprefix("MATERIAL_").lower(), layer.removeprefix("MATERIAL_").lower()
+        changes[prop], under[prop] = {**_MATERIAL_CHANGES[owner], fields[0]: {}}, (owner, fields)
+    return changes, under
+
+
+_MAP_CHANGES, MAP_UNDER = _layer_map_changes()
+_MATERIAL_CHANGES.update(_MAP_CHANGES)
+LAYER_MAPS_TEXT = "layer_maps"
+"""The name :func:`text_key` gives the layers' textures (the properties of :data:`MAP_UNDER`):
+any of them pastes the packed arrays' declarations, the same text whichever they are."""
 
 
 def _probe_material(props):
@@ -207,6 +228,8 @@ def features() -> tuple[dict, dict]:
         out[prop] = {"defines": {k: v for k, v in defines.items() if base.get(k) != v},
                      "drop": sorted(set(base) - set(defines)), "chunks": added,
                      "text": not added and _texts((prop,)) != plain}
+        if prop in MAP_UNDER:  # a layer's textures: the page reads which it has
+            out[prop]["under"], out[prop]["fields"] = MAP_UNDER[prop][0], list(MAP_UNDER[prop][1])
     return base, out
 
 
@@ -263,28 +286,32 @@ def text_key(props, table: dict, scene_parts=()) -> str:
     include in a branch their defines switch on), and the scene's parts among
     :data:`SCENE_TEXTS` in its order, as one name (``gltf_draw.js``'s ``programFor`` names
     them the same way)."""
-    changing = sorted(p for p in props if table[p].get("text"))
-    return ",".join([*changing, *(part for part in SCENE_TEXTS if part in scene_parts)])
+    changing = sorted(p for p in props if table[p].get("text") and "under" not in table[p])
+    maps = [LAYER_MAPS_TEXT] * any("under" in table[p] for p in props)
+    return ",".join([*changing, *maps, *(part for part in SCENE_TEXTS if part in scene_parts)])
 
 
 def text_classes(table: dict) -> tuple[dict, list]:
     """(``{text key: class}``, each class's properties): every set of the text-changing
     properties, with and without each of :data:`SCENE_TEXTS`, by the text of the plain probe it makes;
     one program is written per chunk list and class."""
-    changing = [p for p in table if table[p].get("text")]
+    changing = [p for p in table if table[p].get("text") and "under" not in table[p]]
     classes: dict = {}
     names, members = {}, []
     parts = list(SCENE_TEXTS)
     for count in range(len(changing) + 1):
-        for props in itertools.combinations(changing, count):
-            for scene_count in range(len(parts) + 1):
-                for scene_parts in itertools.combinations(parts, scene_count):
-                    probed = [*props, *(SCENE_TEXTS[part] for part in scene_parts)]
-                    text = _texts(probed)
-                    if text not in classes:
-                        classes[text] = len(members)
-                        members.append(probed)
-                    names[text_key(props, table, scene_parts)] = classes[text]
+        for layers in itertools.combinations(changing, count):
+            # the layers' textures: any of them (those of these layers), or none
+            textured = [p for p in table if table[p].get("under") in layers]
+            for props in ([*layers], [*layers, *textured]) if textured else ([*layers],):
+                for scene_count in range(len(parts) + 1):
+                    for scene_parts in itertools.combinations(parts, scene_count):
+                        probed = [*props, *(SCENE_TEXTS[part] for part in scene_parts)]
+                        text = _texts(probed)
+                        if text not in classes:
+                            classes[text] = len(members)
+                            members.append(probed)
+                        names[text_key(props, table, scene_parts)] = classes[text]
     return names, members
 
 
@@ -404,13 +431,15 @@ def gltf_data(renderer, blobs: Blobs) -> dict:
     return {"base_defines": base, "features": table, "deformation_features": deformation_features(),
             "deformation_limits": {"joints": JOINT_LIMIT, "morph_slots": MORPH_SLOT_LIMIT}, "text_classes": classes, "light_features": light_features(), "lit": FILE_LIGHTS,
             "layers": layer_data(),
-            "deformed": DEFORMED,
+            "deformed": DEFORMED, "layer_maps": LAYER_MAPS_TEXT,
             "programs": programs_blob,
             "uniforms": _numbers(binding_uniforms(binding, scene)), "products": {k: list(v) for k, v in PRODUCTS.items()},
             "samplers": stand_ins, "sampling": sampling,
             "sampler_units": {kind.sampler: SAMPLER_UNITS[kind.sampler] for kind in gltf_kinds},
             "sampler_fields": {kind.sampler: kind.material_fields[0] for kind in gltf_kinds},
-            "uv_fields": {kind.sampler: kind.material_fields[0] for kind in gltf_kinds if kind.uv_transform},
+            # the fields whose first the material has gives the coordinates (a packed kind: any of its own)
+            "uv_fields": {kind.sampler: list(kind.material_fields if kind.layers else kind.material_fields[:1])
+                          for kind in gltf_kinds if kind.uv_transform},
             "srgb_samplers": [kind.sampler for kind in gltf_kinds if kind.colour_space == "srgb"],
             "file_sampled": [kind.sampler for kind in gltf_kinds if file_sampled(kind)],
             "emissive_maximum": EMISSIVE_FACTOR.maximum,

@@ -24,6 +24,7 @@ LABELS = {
     "opened_with": N_("the values the page opened with"),
     "left_technique": N_("left: this technique"),
     "time": N_("animation time t"),
+    "clip_time": N_("time in the clip (seconds)"),
     "play": N_("play"),
     "choices": N_("choices (one at a time)"),
     "model_file": N_("open a glTF or GLB file (or drop it onto the page, a .gltf with its .bin and images)"),

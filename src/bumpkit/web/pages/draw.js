@@ -62,6 +62,7 @@ function setUniform(gl, u, name, values) {
     [gl.FLOAT_VEC3]: [3, x => gl.uniform3fv(u.location, x)], [gl.FLOAT_VEC4]: [4, x => gl.uniform4fv(u.location, x)],
     [gl.INT]: [1, x => gl.uniform1iv(u.location, x)], [gl.BOOL]: [1, x => gl.uniform1iv(u.location, x)],
     [gl.SAMPLER_2D]: [1, x => gl.uniform1iv(u.location, x)], [gl.SAMPLER_CUBE]: [1, x => gl.uniform1iv(u.location, x)],
+    [gl.SAMPLER_2D_ARRAY]: [1, x => gl.uniform1iv(u.location, x)],
     [gl.FLOAT_MAT3]: [9, x => gl.uniformMatrix3fv(u.location, false, x)],
     [gl.FLOAT_MAT4]: [16, x => gl.uniformMatrix4fv(u.location, false, x)],
   };

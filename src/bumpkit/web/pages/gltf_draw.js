@@ -7,6 +7,7 @@
 // Python rules); what is read off the file here is which of those properties it has.
 import { fetchBytes, fetchJSON } from './data.js';
 import { activeUniforms, program, texture } from './draw.js';
+import { layerTextures, withLayerTextures } from './gltf_layers.js';
 import { lookAt } from './matrices.js';
 import { withProducts } from './query.js';
 
@@ -26,16 +27,8 @@ const glows = m => Boolean(m.emissive_texture) || m.emissive.some(c => c !== 0);
 
 // the material's extension layers (gltf_material_extensions.apply_material_extensions's
 // factors, data.layers from Python): each extension's properties checked against their
-// ranges, the others the defaults (an open end, a clear volume's distance: infinity); a
-// texture of theirs that bumpkit render draws is refused (the page does not pack them)
+// ranges, the others the defaults (an open end, a clear volume's distance: infinity)
 export function materialLayers(data, material) {
-  const textures = data.layers.textures.filter(slot => {
-    const [name, field] = slot.split('/');
-    return material.extensions[name]?.[field] && typeof material.extensions[name][field] === 'object';
-  });
-  if (textures.length) {
-    throw new Error(`${material.where}: the page does not read the extensions' textures ${textures.map(t => t.replace('/', '.')).join(', ')} (bumpkit render does)`);
-  }
   const open = v => (v === null ? Infinity : v);
   const layers = Object.fromEntries(Object.entries(data.layers.defaults).map(([k, v]) => [k, Array.isArray(v) ? v : open(v)]));
   for (const [name, props] of Object.entries(data.layers.extensions)) {
@@ -56,23 +49,31 @@ export function materialLayers(data, material) {
   return layers;
 }
 
-// MaterialLayers.features's rule: which layers differ from nothing added
-function layerProperties(data, layers) {
+// MaterialLayers.features's rule: which layers differ from nothing added (the specular one
+// also where only its textures do: material_layer_features), then the textures each layer
+// drawn has (the properties of gltf_programs.MAP_UNDER, data.features' under and fields)
+function layerProperties(data, layers, material) {
   const differs = name => JSON.stringify(layers[name]) !== JSON.stringify(data.layers.defaults[name]);
-  return { specular: ['ior', 'specular', 'specular_color'].some(differs), clearcoat: layers.clearcoat > 0,
-           sheen: layers.sheen_color.some(c => c !== 0), transmission: layers.transmission > 0,
-           volume: layers.transmission > 0 && layers.thickness > 0 };
+  const textured = p => data.features[p].fields.some(f => material[f]);
+  const has = { specular: ['ior', 'specular', 'specular_color'].some(differs) || textured('specular_map'),
+                clearcoat: layers.clearcoat > 0, sheen: layers.sheen_color.some(c => c !== 0),
+                transmission: layers.transmission > 0, volume: layers.transmission > 0 && layers.thickness > 0 };
+  for (const [p, { under }] of Object.entries(data.features)) if (under) has[p] = has[under] && textured(p);
+  return has;
 }
+
+// the first of the fields the material has a texture in (a packed kind's: any of its own)
+const firstRef = (material, fields) => fields.map(f => material[f]).find(Boolean) || null;
 
 // the properties of gltf_programs.py's MATERIAL_PROPERTIES and MESH_PROPERTIES a primitive has
 export function properties(data, material, mesh) {
-  const layers = layerProperties(data, materialLayers(data, material));
+  const layers = layerProperties(data, materialLayers(data, material), material);
   if (material.unlit) for (const p of Object.keys(layers)) layers[p] = false;  // unlit: no layers
   const has = { ...layers,
     'alpha_mode=MASK': material.alpha_mode === 'MASK', 'alpha_mode=BLEND': material.alpha_mode === 'BLEND',
     occlusion: Boolean(material.occlusion_texture), emission: glows(material), unlit: material.unlit,
     normal_map: Boolean(material.normal_texture), double_sided: material.double_sided,
-    uv_transforms: Object.values(data.uv_fields).some(f => material[f] && (material[f].texcoord !== 0 || material[f].uv_transform)),
+    uv_transforms: Object.values(data.uv_fields).map(f => firstRef(material, f)).some(r => r && (r.texcoord !== 0 || r.uv_transform)),
     tangents: Boolean(mesh.tangents), vertex_colors: Boolean(mesh.colors), texcoord_1: Boolean(mesh.uvs1),
   };
   const unknown = Object.keys(data.features).filter(p => !(p in has));
@@ -100,7 +101,8 @@ export function programFor(data, props, deformation = null, lightCount = 0) {
   }
   // the text: the chunk list's, and the class of the properties that change it otherwise (gltf_programs.text_key)
   const deformed = (deformation ? deformation.props : []).some(p => data.deformation_features[p].deformed);
-  const texts = [...props.filter(p => data.features[p].text).sort(), ...(deformed ? [data.deformed] : []),
+  const maps = props.some(p => data.features[p].under) ? [data.layer_maps] : [];  // any layer texture: one text
+  const texts = [...props.filter(p => data.features[p].text && !data.features[p].under).sort(), ...maps, ...(deformed ? [data.deformed] : []),
                  ...(lightCount ? [data.lit] : [])].join(',');
   const key = `${props.filter(p => data.features[p].chunks.length).sort().join(',') || 'plain'}#${data.text_classes[texts]}`;
   const source = data.programs[key];
@@ -122,7 +124,7 @@ export function materialUniforms(data, material) {
   if (material.alpha_mode === 'MASK') out.alpha_threshold = material.alpha_cutoff;
   if (material.normal_texture) out.normal_scale = material.normal_scale;
   if (!material.unlit) {  // material_layers.layer_values: each layer's uniforms clamped to their ranges
-    const layers = materialLayers(data, material), has = layerProperties(data, layers);
+    const layers = materialLayers(data, material), has = layerProperties(data, layers, material);
     const defines = new Set(Object.keys(has).filter(p => has[p]).flatMap(p => Object.keys(data.features[p].defines)));
     for (const [define, uniforms] of Object.entries(data.layers.uniforms)) {
       if (!defines.has(define)) continue;
@@ -131,9 +133,11 @@ export function materialUniforms(data, material) {
         out[name] = components > 1 ? layers[field].map(one) : one(layers[field]);
       }
     }
+    const coat = data.layers.coat_normal_scale;  // material_layers.layer_map_values
+    if (defines.has(coat.define)) out[coat.name] = clamp(material[coat.field].scale, coat.low, coat.high);
   }
-  for (const [sampler, field] of Object.entries(data.uv_fields)) {  // model_scene.texture_uv_matrices, column-major
-    const ref = material[field];
+  for (const [sampler, fields] of Object.entries(data.uv_fields)) {  // model_scene.texture_uv_matrices, column-major
+    const ref = firstRef(material, fields);
     if (!ref || (ref.texcoord === 0 && !ref.uv_transform)) continue;
     const t = ref.uv_transform || [1, 0, 0, 0, 1, 0, 0, 0, 1], zero = new Array(9).fill(0);
     const columns = [0, 3, 6, 1, 4, 7, 2, 5, 8].map(i => t[i]);
@@ -253,8 +257,10 @@ export async function prepareModel(gl, data, model, aspect, framed = model) {
   }
   const textures = new Map();  // one texture per (sampler, image)
   const states = [];
+  const materials = model.materials.map(m => withLayerTextures(data, m)), packed = new Map();
   for (const [k, { material: index, ...raw }] of model.meshes.entries()) {
-    const material = model.materials[index];
+    const material = materials[index];
+    if (!packed.has(index)) packed.set(index, await layerTextures(gl, data, material));
     const mesh = vertexColours(raw, material);
     const source = programFor(data, properties(data, material, mesh), mesh.deformation, framed.lights.length);
     const p = program(gl, source);
@@ -263,8 +269,8 @@ export async function prepareModel(gl, data, model, aspect, framed = model) {
     for (const [sampler, unit] of Object.entries(data.sampler_units)) {
       if (!uniforms[sampler]) continue;
       const ref = material[data.sampler_fields[sampler]];
-      let t = standIns[sampler];
-      if (ref) {
+      let t = packed.get(index)[sampler] || standIns[sampler];
+      if (ref && !packed.get(index)[sampler]) {
         // a texture per image, sampler and sampling state: materials share images with other samplers
         if (!textures.has(ref.image)) textures.set(ref.image, new Map());
         const own = textures.get(ref.image), key = [sampler, ref.wrap_s, ref.wrap_t, ref.mag_filter, ref.srgb].join();

@@ -280,7 +280,10 @@ class Document {
         }
         const where = `mesh '${mesh.name || `mesh ${node.mesh}`}' primitive ${k}`;  // gltf_primitive.primitive_where's words
         const local = this.primitive(primitive, where, materials[index], weights, joints);
-        meshes.push({ ...toWorld(local, joints || atRest ? IDENTITY : world), material: index });
+        const placed = toWorld(local, joints || atRest ? IDENTITY : world);
+        // the coat's normal texture needs a tangent frame too, made once placed (model_scene.drawn_meshes)
+        const coated = materials[index].layer_textures?.['KHR_materials_clearcoat/clearcoatNormalTexture'];
+        meshes.push({ ...(coated && !placed.tangents && placed.hasUvs ? generateTangents(placed) : placed), material: index });
         this.drawn.push([nodeIndex, k]);
       }
     }
@@ -337,13 +340,24 @@ class Document {
     if (m.extensions?.KHR_materials_pbrSpecularGlossiness) {  // drawn another way than the file asks: refused
       throw this.error(`material ${pyRepr(name)} is KHR_materials_pbrSpecularGlossiness, which the page does not convert (bumpkit render does)`);
     }
+    // the layer extensions' textures by slot (EXTENSION/property), read as stored: gltf_layers.js
+    // packs them as the site's layout says (which are colour, which channels go where)
+    const layerTextures = {};
+    for (const [extension, props] of Object.entries(m.extensions || {})) {
+      if (!SUPPORTED.includes(extension) || !props || typeof props !== 'object') continue;
+      for (const [prop, info] of Object.entries(props)) {
+        if (info && typeof info === 'object' && info.index !== undefined) {
+          layerTextures[`${extension}/${prop}`] = { ...await this.texture(info, `material ${JSON.stringify(name)}`, false), scale: info.scale ?? 1 };
+        }
+      }
+    }
     const strength = m.extensions?.KHR_materials_emissive_strength?.emissiveStrength ?? 1;
     return { ...textures, name, base_color: pbr.baseColorFactor || [1, 1, 1, 1], metallic: pbr.metallicFactor ?? 1,
              roughness: pbr.roughnessFactor ?? 1, alpha_mode: alphaMode, alpha_cutoff: m.alphaCutoff ?? 0.5,
              double_sided: Boolean(m.doubleSided), normal_scale: m.normalTexture?.scale ?? 1,
              occlusion_strength: m.occlusionTexture?.strength ?? 1, emissive: m.emissiveFactor || [0, 0, 0],
              emissive_strength: strength, unlit: Boolean(m.extensions?.KHR_materials_unlit),
-             extensions: m.extensions || {}, where: `${this.name}: material ${pyRepr(name)}` };  // the file and material, for the layers' errors
+             extensions: m.extensions || {}, layer_textures: layerTextures, where: `${this.name}: material ${pyRepr(name)}` };  // the file and material, for the layers' errors
   }
 
   async texture(info, where, srgb) {
@@ -401,7 +415,7 @@ export const targetCount = mesh => Math.max(0, ...(mesh.primitives || []).map(p 
 function defaultMaterial() {
   return { name: 'glTF default material', base_color: [1, 1, 1, 1], metallic: 1, roughness: 1, alpha_mode: 'OPAQUE',
            alpha_cutoff: 0.5, double_sided: false, normal_scale: 1, occlusion_strength: 1, emissive: [0, 0, 0],
-           emissive_strength: 1, unlit: false, extensions: {}, where: "material 'glTF default material'", base_color_texture: null, metallic_roughness_texture: null,
+           emissive_strength: 1, unlit: false, extensions: {}, layer_textures: {}, where: "material 'glTF default material'", base_color_texture: null, metallic_roughness_texture: null,
            normal_texture: null, occlusion_texture: null, emissive_texture: null };
 }
 

@@ -124,7 +124,7 @@ function clock(clip, state, words, changed) {
     if (play.checked) requestAnimationFrame(tick);
     else changed(false);  // the still frame where it stopped
   });
-  return element('fieldset', {}, element('legend', { textContent: `${words.time || 'time'}: ${clip.name}` }),
+  return element('fieldset', {}, element('legend', { textContent: `${words.clip_time || 'time (s)'}: ${clip.name}` }),
                  element('label', {}, time, shown), element('label', {}, play, ` ${words.play || 'play'}`));
 }
 
