@@ -525,8 +525,73 @@ def test_the_page_packs_the_layer_textures_as_layer_maps_does(page):
             np.testing.assert_allclose(got, want[name], rtol=0, atol=2e-7, err_msg=f"{sampler} {drop}")
 
 
+def _specular_glossy(folder: Path) -> Path:
+    """Spheres of KHR_materials_pbrSpecularGlossiness: factors alone; a diffuse texture with
+    a specular-glossiness texture of another size (the glossiness in A)."""
+    from bumpkit.mesh.sphere import ggsample09_sphere
+    from tests.mesh.gltf_builder import GltfBuilder
+
+    sphere, b = ggsample09_sphere(slices=32, stacks=16), GltfBuilder()
+    attributes = {"POSITION": sphere.positions, "NORMAL": sphere.normals, "TEXCOORD_0": sphere.uvs}
+    v, u = np.mgrid[0:32, 0:32] / np.float32(32)
+    diffuse = np.stack([0.5 + 0.4 * np.sin(u * 8 * np.pi), 0.4 + 0.3 * np.cos(v * 6 * np.pi), 0.6 + 0.3 * np.sin((u + v) * 4 * np.pi),
+                        np.ones_like(u)], axis=2)
+    v, u = np.mgrid[0:16, 0:24] / np.float32([16, 24])[:, None, None]
+    glossy = np.stack([0.3 + 0.25 * np.sin(u * 6 * np.pi), 0.3 + 0.25 * np.cos(v * 4 * np.pi), 0.2 + 0.1 * u, 0.2 + 0.7 * v], axis=2)
+    textures = [b.texture(b.png_image((image * 255).round().astype(np.uint8))) for image in (diffuse, glossy)]
+    extension = "KHR_materials_pbrSpecularGlossiness"
+    materials = {"factors": {"diffuseFactor": [0.6, 0.3, 0.2, 1.0], "specularFactor": [0.5, 0.4, 0.2], "glossinessFactor": 0.7},
+                 "textured": {"diffuseFactor": [1.0, 0.9, 0.8, 1.0], "specularFactor": [0.9, 0.8, 1.0], "glossinessFactor": 0.9,
+                              "diffuseTexture": {"index": textures[0]}, "specularGlossinessTexture": {"index": textures[1]}}}
+    for k, (name, glossy_props) in enumerate(materials.items()):
+        material = b.material(name=name, extensions={extension: glossy_props})
+        b.node(mesh=b.mesh(attributes, indices=sphere.indices.astype(np.uint32).ravel(), material=material),
+               translation=[2.2 * k - 1.1, 0.0, 0.0])
+    b.json["extensionsUsed"] = [extension]
+    return b.write_glb(folder / "glossy_spheres.glb")
+
+
+def test_a_specular_glossiness_file_is_converted_and_drawn_as_bumpkit_render_draws_it(page, renderer, folder):
+    """Specular-glossiness converted by the page (gltf_specgloss.js) as the importer
+    converts it: the defines (the specular layer and its texture) and the frame."""
+    path = _specular_glossy(folder)
+    picture, data, problems = page_frame(page, f"model=glossy_spheres.glb&size={SIZE[0]}x{SIZE[1]}")
+    assert "bumpkitError" not in data, data["bumpkitError"]
+    assert problems == []
+    want, defines = native(renderer, path)
+    assert json.loads(data["bumpkitDefines"]) == defines
+    assert any("MATERIAL_SPECULAR_MAP" in d for d in defines)
+    assert _scored("glossy_spheres.glb", picture, want) >= MIN_PSNR
+
+
+def test_the_page_converts_specular_glossiness_texels_as_the_importer_does(page):
+    """convertedTexels (gltf_specgloss.js) against
+    :func:`bumpkit.mesh.specular_glossiness.converted_textures` on random images of
+    different sizes, with and without a diffuse texture: the same base colour and
+    roughness floats."""
+    from bumpkit.mesh.model import TextureRef
+    from bumpkit.mesh.specular_glossiness import converted_textures
+
+    rng = np.random.default_rng(3)
+    page.visit(page.base + "index.html")
+    for with_diffuse in (True, False):
+        images = [rng.integers(0, 256, (int(rng.integers(1, 6)), int(rng.integers(1, 6)), 4), dtype=np.uint8) for _ in range(2)]
+        specular, glossiness = [0.9, 0.5, 0.7], 0.8
+        refs = [TextureRef(image=im, source="random", srgb=True) for im in images]
+        base, rough = converted_textures(refs[0] if with_diffuse else None, refs[1], specular, glossiness)
+        asked = [{"width": im.shape[1], "height": im.shape[0], "srgb": True, "texels": im.ravel().tolist()} for im in images]
+        made = page.evaluate("import('./gltf_specgloss.js').then(m => { const [d, g] = " + json.dumps(asked) + "; "
+                             f"const r = m.convertedTexels({'d' if with_diffuse else 'null'}, g, {specular}, {glossiness}); "
+                             "return [r.base.height, r.base.width, Array.from(r.base.data), Array.from(r.roughness.data)]; })")
+        height, width, got_base, got_rough = made
+        want_base = np.concatenate([base.image, np.ones(base.image.shape[:2] + (1,), np.float32)], axis=2) \
+            if base.image.shape[2] == 3 else base.image
+        np.testing.assert_allclose(np.float32(got_base).reshape(height, width, 4), want_base, rtol=0, atol=3e-7)
+        np.testing.assert_allclose(np.float32(got_rough).reshape(height, width, 4), rough.image, rtol=0, atol=3e-7)
+
+
 def test_a_layer_factor_out_of_range_is_the_importers_one_line(page, folder):
-    """... and what the page would draw otherwise is refused in one line: a specular-glossiness material."""
+    """... a specular-glossiness factor out of range too."""
     from tests.mesh.gltf_builder import quad_builder
 
     b = quad_builder()
@@ -535,11 +600,10 @@ def test_a_layer_factor_out_of_range_is_the_importers_one_line(page, folder):
     path = b.write_glb(folder / "bad_coat.glb")
     _, data, _ = page_frame(page, "model=bad_coat.glb&size=64x48")
     assert data["bumpkitError"] == "model=bad_coat.glb: bad_coat.glb: " + _native_error(path)
-    b.json["materials"][0]["extensions"] = {"KHR_materials_pbrSpecularGlossiness": {"glossinessFactor": 0.5}}
-    b.write_glb(folder / "glossy.glb")
+    b.json["materials"][0]["extensions"] = {"KHR_materials_pbrSpecularGlossiness": {"glossinessFactor": 1.5}}
+    path = b.write_glb(folder / "glossy.glb")
     _, data, _ = page_frame(page, "model=glossy.glb&size=64x48")
-    assert data["bumpkitError"] == ("model=glossy.glb: glossy.glb: material 'coated' is KHR_materials_pbrSpecularGlossiness, "
-                                    "which the page does not convert (bumpkit render does)")
+    assert data["bumpkitError"] == "model=glossy.glb: glossy.glb: " + _native_error(path)
 
 
 def _lit_sphere(folder: Path) -> Path:

@@ -78,3 +78,16 @@ def packed_layout() -> list[dict]:
              "colour_fields": [f for f in kind.material_fields if kind.is_colour(f)],
              "layers": [{"name": layer.name, "fill": list(layer.fill), "sources": [list(s) for s in layer.sources]}
                         for layer in kind.layers]} for kind in PACKED_KINDS.values()]
+
+
+def specular_glossiness_data() -> dict:
+    """What ``pages/gltf_specgloss.js`` converts KHR_materials_pbrSpecularGlossiness with
+    (:mod:`bumpkit.mesh.gltf_material_extensions`' numbers): the extension's name, the ior
+    and F0 its specular colour is relative to, and the slot the specular colour texture is
+    read from (the converted material's: the specular-glossiness texture itself)."""
+    from bumpkit.map_kinds import gltf_texture_slots
+    from bumpkit.mesh.gltf_material_extensions import SPECULAR_GLOSSINESS
+    from bumpkit.mesh.material_layers import DEFAULT_IOR, f0_from_ior
+
+    slot = next(slot for _, field, slot in gltf_texture_slots() if field == "specular_color_texture")
+    return {"extension": SPECULAR_GLOSSINESS, "ior": DEFAULT_IOR, "f0": f0_from_ior(DEFAULT_IOR), "specular_slot": slot}

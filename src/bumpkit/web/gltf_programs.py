@@ -38,7 +38,7 @@ from bumpkit.web.scene_data import GL_ENUMS as GL_NAMES
 
 GLTF_DATA = "gltf/materials.json"
 """The file the page reads (site-relative)."""
-GLTF_PAGE_FILES = ("gltf_animation.js", "gltf_layers.js", "gltf_read.js", "gltf_deform.js", "gltf_lights.js", "gltf_pose.js", "gltf_tangents.js", "gltf_draw.js", "gltf_view.js")
+GLTF_PAGE_FILES = ("gltf_animation.js", "gltf_layers.js", "gltf_specgloss.js", "gltf_read.js", "gltf_deform.js", "gltf_lights.js", "gltf_pose.js", "gltf_tangents.js", "gltf_draw.js", "gltf_view.js")
 """The playground's modules that read, draw and show a dropped glTF file."""
 
 _IMAGE = np.full((2, 2, 4), 200, np.uint8)
@@ -426,11 +426,11 @@ def gltf_data(renderer, blobs: Blobs) -> dict:
     gltf_kinds = [kind for kind in MATERIAL_KINDS if kind.gltf]
     programs_blob = blobs.put(json.dumps(programs(table, members), separators=(",", ":")).encode(), width=1)
     from bumpkit.mesh.deformation import JOINT_LIMIT, MORPH_SLOT_LIMIT
-    from bumpkit.web.gltf_layer_data import layer_data
+    from bumpkit.web.gltf_layer_data import layer_data, specular_glossiness_data
 
     return {"base_defines": base, "features": table, "deformation_features": deformation_features(),
             "deformation_limits": {"joints": JOINT_LIMIT, "morph_slots": MORPH_SLOT_LIMIT}, "text_classes": classes, "light_features": light_features(), "lit": FILE_LIGHTS,
-            "layers": layer_data(),
+            "layers": layer_data(), "specular_glossiness": specular_glossiness_data(),
             "deformed": DEFORMED, "layer_maps": LAYER_MAPS_TEXT,
             "programs": programs_blob,
             "uniforms": _numbers(binding_uniforms(binding, scene)), "products": {k: list(v) for k, v in PRODUCTS.items()},

@@ -8,6 +8,7 @@
 import { fetchBytes, fetchJSON } from './data.js';
 import { activeUniforms, program, texture } from './draw.js';
 import { layerTextures, withLayerTextures } from './gltf_layers.js';
+import { convertSpecularGlossiness } from './gltf_specgloss.js';
 import { lookAt } from './matrices.js';
 import { withProducts } from './query.js';
 
@@ -46,7 +47,7 @@ export function materialLayers(data, material) {
       layers[field] = components > 1 ? items : items[0];
     }
   }
-  return layers;
+  return { ...layers, ...material.specular_layer };  // specular-glossiness's F0 (gltf_specgloss.js)
 }
 
 // MaterialLayers.features's rule: which layers differ from nothing added (the specular one
@@ -195,8 +196,14 @@ function imageTexture(gl, data, sampler, ref, bitmap) {
   gl.pixelStorei(gl.UNPACK_FLIP_Y_WEBGL, false);
   gl.pixelStorei(gl.UNPACK_PREMULTIPLY_ALPHA_WEBGL, false);
   gl.pixelStorei(gl.UNPACK_COLORSPACE_CONVERSION_WEBGL, gl.NONE);
-  const srgb = data.srgb_samplers.includes(sampler) && ref.srgb;
-  gl.texImage2D(gl.TEXTURE_2D, 0, srgb ? gl.SRGB8_ALPHA8 : gl.RGBA8, gl.RGBA, gl.UNSIGNED_BYTE, bitmap);
+  const srgb = data.srgb_samplers.includes(sampler) && ref.srgb, made = ref.texels;  // texels made here (gltf_specgloss.js)
+  if (made) {
+    if (made.float && !gl.getExtension('EXT_color_buffer_float')) throw new Error('WebGL2 lacks EXT_color_buffer_float (float maps\' mipmaps)');
+    gl.texImage2D(gl.TEXTURE_2D, 0, made.float ? gl.RGBA16F : gl.RGBA8, made.width, made.height, 0, gl.RGBA,
+                  made.float ? gl.FLOAT : gl.UNSIGNED_BYTE, made.data);
+  } else {
+    gl.texImage2D(gl.TEXTURE_2D, 0, srgb ? gl.SRGB8_ALPHA8 : gl.RGBA8, gl.RGBA, gl.UNSIGNED_BYTE, bitmap);
+  }
   // a map of a kind the file samples (model_scene.file_sampled) as its texture's sampler says, the
   // others as the native renderer's state for their kind
   const own = data.file_sampled.includes(sampler);
@@ -257,7 +264,8 @@ export async function prepareModel(gl, data, model, aspect, framed = model) {
   }
   const textures = new Map();  // one texture per (sampler, image)
   const states = [];
-  const materials = model.materials.map(m => withLayerTextures(data, m)), packed = new Map();
+  const materials = await Promise.all(model.materials.map(async m => withLayerTextures(data, await convertSpecularGlossiness(gl, data, m))));
+  const packed = new Map();
   for (const [k, { material: index, ...raw }] of model.meshes.entries()) {
     const material = materials[index];
     if (!packed.has(index)) packed.set(index, await layerTextures(gl, data, material));

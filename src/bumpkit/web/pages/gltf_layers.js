@@ -54,7 +54,7 @@ export function packLayers(kind, images) {
 
 // an image's RGBA bytes as stored (top row first): drawn into a texture and read back, so
 // that no canvas premultiplies or converts them
-function imageTexels(gl, bitmap) {
+export function imageTexels(gl, bitmap) {
   const tex = gl.createTexture(), fbo = gl.createFramebuffer();
   gl.bindTexture(gl.TEXTURE_2D, tex);
   gl.pixelStorei(gl.UNPACK_FLIP_Y_WEBGL, false);

@@ -18,10 +18,11 @@ const FILTERS = { 9728: 'nearest', 9729: 'linear', 9984: 'nearest_mipmap_nearest
                   9986: 'nearest_mipmap_linear', 9987: 'linear_mipmap_linear' };
 const MODES = { 0: 'POINTS', 1: 'LINES', 2: 'LINE_LOOP', 3: 'LINE_STRIP', 4: 'TRIANGLES', 5: 'TRIANGLE_STRIP', 6: 'TRIANGLE_FAN' };
 // what the page reads (bumpkit's SUPPORTED_EXTENSIONS less Draco, which it does not decode;
-// the material layers' factors are read by gltf_draw.js)
+// the material layers' factors are read by gltf_draw.js, their textures packed by gltf_layers.js)
 const SUPPORTED = ['KHR_texture_transform', 'KHR_materials_emissive_strength', 'KHR_materials_unlit', 'KHR_mesh_quantization',
                    'EXT_texture_webp', 'KHR_materials_ior', 'KHR_materials_specular', 'KHR_materials_clearcoat',
-                   'KHR_materials_sheen', 'KHR_materials_transmission', 'KHR_materials_volume'];
+                   'KHR_materials_sheen', 'KHR_materials_transmission', 'KHR_materials_volume',
+                   'KHR_materials_pbrSpecularGlossiness'];  // converted by gltf_specgloss.js
 
 // the GLB container: a 12-byte header, a JSON chunk, an optional BIN chunk
 function glb(bytes, name) {
@@ -337,9 +338,6 @@ class Document {
     }
     const alphaMode = m.alphaMode || 'OPAQUE';
     if (!['OPAQUE', 'MASK', 'BLEND'].includes(alphaMode)) throw this.error(`material ${JSON.stringify(name)}: alphaMode ${JSON.stringify(alphaMode)} is not OPAQUE, MASK or BLEND`);
-    if (m.extensions?.KHR_materials_pbrSpecularGlossiness) {  // drawn another way than the file asks: refused
-      throw this.error(`material ${pyRepr(name)} is KHR_materials_pbrSpecularGlossiness, which the page does not convert (bumpkit render does)`);
-    }
     // the layer extensions' textures by slot (EXTENSION/property), read as stored: gltf_layers.js
     // packs them as the site's layout says (which are colour, which channels go where)
     const layerTextures = {};
