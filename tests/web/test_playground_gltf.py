@@ -452,13 +452,16 @@ def _textured_layers(folder: Path, textures: bool = True) -> Path:
     attributes = {"POSITION": sphere.positions, "NORMAL": sphere.normals, "TEXCOORD_0": sphere.uvs}
     rng = np.random.default_rng(5)
 
-    def image(size):
+    def image(size, sampler=None):
         v, u = np.mgrid[0:size[0], 0:size[1]] / np.float32(size)[:, None, None]
         bands = [np.sin(u * 12 * np.pi), np.cos(v * 8 * np.pi), np.sin((u + v) * 6 * np.pi), np.cos(u * 4 * np.pi)]
         pixels = np.stack([0.5 + 0.45 * c for c in bands], axis=2) * 255
-        return b.texture(b.png_image((pixels + rng.uniform(-6, 6, pixels.shape)).clip(0, 255).astype(np.uint8)))
+        return b.texture(b.png_image((pixels + rng.uniform(-6, 6, pixels.shape)).clip(0, 255).astype(np.uint8)), sampler=sampler)
 
-    coat, normal, sheen, specular, glass = image((32, 32)), image((16, 32)), image((24, 24)), image((32, 16)), image((16, 16))
+    coat, normal, sheen, specular = image((32, 32)), image((16, 32)), image((24, 24)), image((32, 16))
+    # the packed map is read with its first texture's sampler and coordinates: nearest, mirrored, moved
+    glass = image((16, 16), {"magFilter": 9728, "minFilter": 9728, "wrapS": 33648, "wrapT": 33071})
+    moved = {"KHR_texture_transform": {"offset": [0.25, 0.1], "scale": [2.0, 1.5], "rotation": 0.3}}
     materials = {
         "coat": {"KHR_materials_clearcoat": {"clearcoatFactor": 1.0, "clearcoatTexture": {"index": coat},
                                              "clearcoatRoughnessFactor": 0.6, "clearcoatRoughnessTexture": {"index": coat},
@@ -467,7 +470,7 @@ def _textured_layers(folder: Path, textures: bool = True) -> Path:
                                           "sheenRoughnessFactor": 0.8, "sheenRoughnessTexture": {"index": sheen}}},
         "specular": {"KHR_materials_specular": {"specularTexture": {"index": specular},
                                                 "specularColorTexture": {"index": specular}}},
-        "glass": {"KHR_materials_transmission": {"transmissionFactor": 0.9, "transmissionTexture": {"index": glass}},
+        "glass": {"KHR_materials_transmission": {"transmissionFactor": 0.9, "transmissionTexture": {"index": glass, "extensions": moved}},
                   "KHR_materials_volume": {"thicknessFactor": 0.8, "thicknessTexture": {"index": glass},
                                            "attenuationColor": [0.9, 0.5, 0.3], "attenuationDistance": 0.7}}}
     if not textures:
@@ -478,7 +481,7 @@ def _textured_layers(folder: Path, textures: bool = True) -> Path:
             "baseColorFactor": [0.5, 0.55, 0.7, 1.0], "metallicFactor": 0.0, "roughnessFactor": 0.55})
         b.node(mesh=b.mesh(attributes, indices=sphere.indices.astype(np.uint32).ravel(), material=material),
                translation=[2.2 * (k % 2) - 1.1, 1.1 - 2.2 * (k // 2), 0.0])
-    b.json["extensionsUsed"] = sorted({k for e in materials.values() for k in e})
+    b.json["extensionsUsed"] = sorted({"KHR_texture_transform", *(k for e in materials.values() for k in e)})
     return b.write_glb(folder / ("layer_maps.glb" if textures else "layer_factors.glb"))
 
 
