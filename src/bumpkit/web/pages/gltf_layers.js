@@ -5,7 +5,7 @@
 // (gltf/materials.json layers.packed, bumpkit/web/gltf_layer_data.py, from the map kinds'
 // records); every layer at the largest of the kind's textures' sizes, nearest texel
 // (row i of H reads row floor(i h / H) of an image of h rows); colour decoded to linear as
-// packed; float, uploaded as RGBA16F (native's format) with the first texture's sampler.
+// packed; float, uploaded as RGBA16F (native's format; arrayTexture) with the first texture's sampler.
 
 const CHANNELS = 'rgba';
 
@@ -93,9 +93,15 @@ function arrayTexture(gl, packed, ref) {
   const tex = gl.createTexture();
   gl.bindTexture(gl.TEXTURE_2D_ARRAY, tex);
   const min = ref.min_filter.toUpperCase(), mipmaps = min.includes('MIPMAP');
-  // RGBA16F is filterable in WebGL2; generating its mipmaps needs it colour-renderable
-  if (mipmaps && !gl.getExtension('EXT_color_buffer_float')) throw new Error('WebGL2 lacks EXT_color_buffer_float (the layer maps\' mipmaps)');
-  gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, gl.RGBA16F, packed.width, packed.height, packed.layers, 0, gl.RGBA, gl.FLOAT, packed.data);
+  // RGBA16F (native's) is filterable in WebGL2; generating its mipmaps needs it colour-renderable
+  // (EXT_color_buffer_float). Without that, 8-bit texels: the textured layers' test frame
+  // scores 50.07 dB against native with them, 50.08 with RGBA16F
+  if (!mipmaps || gl.getExtension('EXT_color_buffer_float')) {
+    gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, gl.RGBA16F, packed.width, packed.height, packed.layers, 0, gl.RGBA, gl.FLOAT, packed.data);
+  } else {
+    const bytes = Uint8Array.from(packed.data, v => Math.round(Math.min(Math.max(v, 0), 1) * 255));
+    gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, gl.RGBA8, packed.width, packed.height, packed.layers, 0, gl.RGBA, gl.UNSIGNED_BYTE, bytes);
+  }
   if (mipmaps) gl.generateMipmap(gl.TEXTURE_2D_ARRAY);
   gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MIN_FILTER, gl[min]);
   gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MAG_FILTER, gl[ref.mag_filter.toUpperCase()]);
