@@ -9,6 +9,7 @@ import { fetchBytes, fetchJSON } from './data.js';
 import { activeUniforms, program, texture } from './draw.js';
 import { layerTextures, withLayerTextures } from './gltf_layers.js';
 import { convertSpecularGlossiness } from './gltf_specgloss.js';
+import { generateTangents } from './gltf_tangents.js';
 import { lookAt } from './matrices.js';
 import { withProducts } from './query.js';
 
@@ -269,7 +270,9 @@ export async function prepareModel(gl, data, model, aspect, framed = model) {
   for (const [k, { material: index, ...raw }] of model.meshes.entries()) {
     const material = materials[index];
     if (!packed.has(index)) packed.set(index, await layerTextures(gl, data, material));
-    const mesh = vertexColours(raw, material);
+    // the coat's normal texture needs a tangent frame too, made once placed (model_scene.drawn_meshes)
+    const coated = material[data.layers.coat_normal_scale.field] && !raw.tangents && raw.hasUvs;
+    const mesh = vertexColours(coated ? generateTangents(raw) : raw, material);
     const source = programFor(data, properties(data, material, mesh), mesh.deformation, framed.lights.length);
     const p = program(gl, source);
     const uniforms = activeUniforms(gl, p);

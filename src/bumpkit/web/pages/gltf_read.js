@@ -281,10 +281,7 @@ class Document {
         }
         const where = `mesh '${mesh.name || `mesh ${node.mesh}`}' primitive ${k}`;  // gltf_primitive.primitive_where's words
         const local = this.primitive(primitive, where, materials[index], weights, joints);
-        const placed = toWorld(local, joints || atRest ? IDENTITY : world);
-        // the coat's normal texture needs a tangent frame too, made once placed (model_scene.drawn_meshes)
-        const coated = materials[index].layer_textures?.['KHR_materials_clearcoat/clearcoatNormalTexture'];
-        meshes.push({ ...(coated && !placed.tangents && placed.hasUvs ? generateTangents(placed) : placed), material: index });
+        meshes.push({ ...toWorld(local, joints || atRest ? IDENTITY : world), material: index });
         this.drawn.push([nodeIndex, k]);
       }
     }
