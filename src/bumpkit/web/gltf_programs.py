@@ -294,7 +294,9 @@ def text_key(props, table: dict, scene_parts=()) -> str:
 def text_classes(table: dict) -> tuple[dict, list]:
     """(``{text key: class}``, each class's properties): every set of the text-changing
     properties, with and without each of :data:`SCENE_TEXTS`, by the text of the plain probe it makes;
-    one program is written per chunk list and class."""
+    the layers' textures (:data:`MAP_UNDER`) come only with their layers, as all of those
+    layers' textures or none (any of them is one text: :data:`LAYER_MAPS_TEXT`, which the
+    page's program test holds for every pair); one program is written per chunk list and class."""
     changing = [p for p in table if table[p].get("text") and "under" not in table[p]]
     classes: dict = {}
     names, members = {}, []
