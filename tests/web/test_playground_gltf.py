@@ -102,6 +102,9 @@ def test_the_page_puts_each_program_together_as_the_python_injector_does(page, f
     sets = [()] + [(p,) for p in table] + [pair for pair in itertools.combinations(table, 2) if together(pair)]
     sets += [tuple(p for p in table if p not in leave) for leave in ({"alpha_mode=MASK", "unlit"}, {"alpha_mode=BLEND", "unlit"},
                                                                      {"alpha_mode=MASK", *layers})]  # all at once
+    # a layer's texture comes with its layer (gltf_draw.js's layerProperties)
+    sets = list(dict.fromkeys(tuple(dict.fromkeys([*(table[p]["under"] for p in props if "under" in table[p]), *props]))
+                              for props in sets))
     assert all(together(props) for props in sets)
     page.visit(page.base + "index.html")
     made = page.evaluate("import('./gltf_draw.js').then(async m => { const d = await m.gltfData(); "
@@ -372,6 +375,10 @@ def test_the_panel_plays_the_clip_as_bumpkit_render_animate_does(page, renderer)
     built = scenes.build(mesh=str(MODELS / model), aspect=SIZE[0] / SIZE[1])
     _, data, _ = page_frame(page, f"model=models/{model}&size={SIZE[0]}x{SIZE[1]}")
     frames = int(data["bumpkitFrames"])
+    from bumpkit.web.playground_labels import LABELS
+
+    legend = page.evaluate("document.querySelector('input[name=time]').closest('fieldset').querySelector('legend').textContent")
+    assert legend.startswith(LABELS["clip_time"] + ": ") and LABELS["clip_time"] != LABELS["time"], legend  # seconds, not t
     page.evaluate("(() => { const t = document.querySelector('input[name=time]'); t.value = '1.6'; "
                   "t.dispatchEvent(new Event('input')); })()")
     data = _wait(page, lambda d: int(d.get("bumpkitFrames", 0)) > frames, "no frame of the time")
@@ -451,9 +458,162 @@ def test_the_page_draws_the_scene_behind_a_transmissive_surface(page, renderer, 
     assert red > green + 60, (red, green)  # the quad, not the environment
 
 
+def _textured_layers(folder: Path, textures: bool = True) -> Path:
+    """Spheres whose layers are drawn through their textures: a clearcoat (R) with its
+    roughness (G) in one image and a coat normal; a sheen colour (sRGB) with its roughness
+    (A) at another size; a specular colour and weight; a transmission with a volume's
+    thickness (G): each image a pattern of stripes and rings, of its own size (``textures``
+    false: the same factors without them)."""
+    from bumpkit.mesh.sphere import ggsample09_sphere
+    from tests.mesh.gltf_builder import GltfBuilder
+
+    sphere, b = ggsample09_sphere(slices=32, stacks=16), GltfBuilder()
+    attributes = {"POSITION": sphere.positions, "NORMAL": sphere.normals, "TEXCOORD_0": sphere.uvs}
+    rng = np.random.default_rng(5)
+
+    def image(size, sampler=None):
+        v, u = np.mgrid[0:size[0], 0:size[1]] / np.float32(size)[:, None, None]
+        bands = [np.sin(u * 12 * np.pi), np.cos(v * 8 * np.pi), np.sin((u + v) * 6 * np.pi), np.cos(u * 4 * np.pi)]
+        pixels = np.stack([0.5 + 0.45 * c for c in bands], axis=2) * 255
+        return b.texture(b.png_image((pixels + rng.uniform(-6, 6, pixels.shape)).clip(0, 255).astype(np.uint8)), sampler=sampler)
+
+    coat, normal, sheen, specular = image((32, 32)), image((16, 32)), image((24, 24)), image((32, 16))
+    # the packed map is read with its first texture's sampler and coordinates: nearest, mirrored, moved
+    glass = image((16, 16), {"magFilter": 9728, "minFilter": 9728, "wrapS": 33648, "wrapT": 33071})
+    moved = {"KHR_texture_transform": {"offset": [0.25, 0.1], "scale": [2.0, 1.5], "rotation": 0.3}}
+    materials = {
+        "coat": {"KHR_materials_clearcoat": {"clearcoatFactor": 1.0, "clearcoatTexture": {"index": coat},
+                                             "clearcoatRoughnessFactor": 0.6, "clearcoatRoughnessTexture": {"index": coat},
+                                             "clearcoatNormalTexture": {"index": normal, "scale": 0.8}}},
+        "sheen": {"KHR_materials_sheen": {"sheenColorFactor": [1.0, 0.8, 0.6], "sheenColorTexture": {"index": sheen},
+                                          "sheenRoughnessFactor": 0.8, "sheenRoughnessTexture": {"index": sheen}}},
+        "specular": {"KHR_materials_specular": {"specularTexture": {"index": specular},
+                                                "specularColorTexture": {"index": specular}}},
+        "glass": {"KHR_materials_transmission": {"transmissionFactor": 0.9, "transmissionTexture": {"index": glass, "extensions": moved}},
+                  "KHR_materials_volume": {"thicknessFactor": 0.8, "thicknessTexture": {"index": glass},
+                                           "attenuationColor": [0.9, 0.5, 0.3], "attenuationDistance": 0.7}}}
+    if not textures:
+        materials = {name: {e: {k: v for k, v in props.items() if not isinstance(v, dict)} for e, props in extensions.items()}
+                     for name, extensions in materials.items()}
+    for k, (name, extensions) in enumerate(materials.items()):
+        material = b.material(name=name, extensions=extensions, pbrMetallicRoughness={
+            "baseColorFactor": [0.5, 0.55, 0.7, 1.0], "metallicFactor": 0.0, "roughnessFactor": 0.55})
+        b.node(mesh=b.mesh(attributes, indices=sphere.indices.astype(np.uint32).ravel(), material=material),
+               translation=[2.2 * (k % 2) - 1.1, 1.1 - 2.2 * (k // 2), 0.0])
+    b.json["extensionsUsed"] = sorted({"KHR_texture_transform", *(k for e in materials.values() for k in e)})
+    return b.write_glb(folder / ("layer_maps.glb" if textures else "layer_factors.glb"))
+
+
+def test_a_files_layer_textures_are_packed_and_drawn_as_bumpkit_render_draws_them(page, renderer, folder):
+    """The extensions' textures (every one a layer map reads) packed by the page as
+    bumpkit render packs them: the defines of their maps, and the frame; without their
+    textures the frame differs."""
+    path = _textured_layers(folder)
+    picture, data, problems = page_frame(page, f"model=layer_maps.glb&size={SIZE[0]}x{SIZE[1]}")
+    assert "bumpkitError" not in data, data["bumpkitError"]
+    assert problems == []
+    want, defines = native(renderer, path)
+    assert json.loads(data["bumpkitDefines"]) == defines
+    from bumpkit.techniques.material_layers import LAYER_MAPS
+
+    assert set(LAYER_MAPS) <= set().union(*defines)  # every layer texture is drawn
+    assert _scored("layer_maps.glb", picture, want) >= MIN_PSNR
+    assert psnr(native(renderer, _textured_layers(folder, textures=False))[0], want) < MIN_PSNR - 10  # the textures show
+
+
+def test_the_page_packs_the_layer_textures_as_layer_maps_does(page):
+    """packLayers (gltf_layers.js) against :func:`bumpkit.scenes.layer_maps.layer_maps` on
+    random images of different sizes in every slot: the same (layers, H, W, 4) floats (the
+    sRGB colour decoded alike), each layer's fill where no texture gives a channel."""
+    from bumpkit.mesh.model import MaterialDesc, TextureRef
+    from bumpkit.scenes.layer_maps import PACKED_KINDS, layer_maps
+
+    rng = np.random.default_rng(11)
+    for drop in ((), ("clearcoat_roughness_texture", "sheen_color_texture", "specular_weight_texture")):
+        fields = [f for kind in PACKED_KINDS.values() for f in kind.material_fields if f not in drop]
+        images = {f: rng.integers(0, 256, (int(rng.integers(1, 7)), int(rng.integers(1, 7)), 4), dtype=np.uint8) for f in fields}
+        refs = {f: TextureRef(image=im, source=f, srgb=any(k.is_colour(f) for k in PACKED_KINDS.values())) for f, im in images.items()}
+        want = layer_maps(MaterialDesc(name="packed", **refs))
+        page.visit(page.base + "index.html")
+        asked = {f: {"width": im.shape[1], "height": im.shape[0], "texels": im.ravel().tolist()} for f, im in images.items()}
+        made = page.evaluate("Promise.all([import('./gltf_layers.js'), import('./gltf_draw.js')]).then(async ([l, d]) => { "
+                             "const data = await d.gltfData(); const images = " + json.dumps(asked) + "; "
+                             "return data.layers.packed.map(k => { const p = l.packLayers(k, images); "
+                             "return [k.sampler, p.layers, p.height, p.width, Array.from(p.data)]; }); })")
+        for sampler, layers, height, width, values in made:
+            name = next(k.name for k in PACKED_KINDS.values() if k.sampler == sampler)
+            got = np.float32(values).reshape(layers, height, width, 4)
+            assert got.shape == want[name].shape, sampler
+            np.testing.assert_allclose(got, want[name], rtol=0, atol=2e-7, err_msg=f"{sampler} {drop}")
+
+
+def _specular_glossy(folder: Path) -> Path:
+    """Spheres of KHR_materials_pbrSpecularGlossiness: factors alone; a diffuse texture with
+    a specular-glossiness texture of another size (the glossiness in A)."""
+    from bumpkit.mesh.sphere import ggsample09_sphere
+    from tests.mesh.gltf_builder import GltfBuilder
+
+    sphere, b = ggsample09_sphere(slices=32, stacks=16), GltfBuilder()
+    attributes = {"POSITION": sphere.positions, "NORMAL": sphere.normals, "TEXCOORD_0": sphere.uvs}
+    v, u = np.mgrid[0:32, 0:32] / np.float32(32)
+    diffuse = np.stack([0.5 + 0.4 * np.sin(u * 8 * np.pi), 0.4 + 0.3 * np.cos(v * 6 * np.pi), 0.6 + 0.3 * np.sin((u + v) * 4 * np.pi),
+                        np.ones_like(u)], axis=2)
+    v, u = np.mgrid[0:16, 0:24] / np.float32([16, 24])[:, None, None]
+    glossy = np.stack([0.3 + 0.25 * np.sin(u * 6 * np.pi), 0.3 + 0.25 * np.cos(v * 4 * np.pi), 0.2 + 0.1 * u, 0.2 + 0.7 * v], axis=2)
+    textures = [b.texture(b.png_image((image * 255).round().astype(np.uint8))) for image in (diffuse, glossy)]
+    extension = "KHR_materials_pbrSpecularGlossiness"
+    materials = {"factors": {"diffuseFactor": [0.6, 0.3, 0.2, 1.0], "specularFactor": [0.5, 0.4, 0.2], "glossinessFactor": 0.7},
+                 "textured": {"diffuseFactor": [1.0, 0.9, 0.8, 1.0], "specularFactor": [0.9, 0.8, 1.0], "glossinessFactor": 0.9,
+                              "diffuseTexture": {"index": textures[0]}, "specularGlossinessTexture": {"index": textures[1]}}}
+    for k, (name, glossy_props) in enumerate(materials.items()):
+        material = b.material(name=name, extensions={extension: glossy_props})
+        b.node(mesh=b.mesh(attributes, indices=sphere.indices.astype(np.uint32).ravel(), material=material),
+               translation=[2.2 * k - 1.1, 0.0, 0.0])
+    b.json["extensionsUsed"] = [extension]
+    return b.write_glb(folder / "glossy_spheres.glb")
+
+
+def test_a_specular_glossiness_file_is_converted_and_drawn_as_bumpkit_render_draws_it(page, renderer, folder):
+    """Specular-glossiness converted by the page (gltf_specgloss.js) as the importer
+    converts it: the defines (the specular layer and its texture) and the frame."""
+    path = _specular_glossy(folder)
+    picture, data, problems = page_frame(page, f"model=glossy_spheres.glb&size={SIZE[0]}x{SIZE[1]}")
+    assert "bumpkitError" not in data, data["bumpkitError"]
+    assert problems == []
+    want, defines = native(renderer, path)
+    assert json.loads(data["bumpkitDefines"]) == defines
+    assert any("MATERIAL_SPECULAR_MAP" in d for d in defines)
+    assert _scored("glossy_spheres.glb", picture, want) >= MIN_PSNR
+
+
+def test_the_page_converts_specular_glossiness_texels_as_the_importer_does(page):
+    """convertedTexels (gltf_specgloss.js) against
+    :func:`bumpkit.mesh.specular_glossiness.converted_textures` on random images of
+    different sizes, with and without a diffuse texture: the same base colour and
+    roughness floats."""
+    from bumpkit.mesh.model import TextureRef
+    from bumpkit.mesh.specular_glossiness import converted_textures
+
+    rng = np.random.default_rng(3)
+    page.visit(page.base + "index.html")
+    for with_diffuse in (True, False):
+        images = [rng.integers(0, 256, (int(rng.integers(1, 6)), int(rng.integers(1, 6)), 4), dtype=np.uint8) for _ in range(2)]
+        specular, glossiness = [0.9, 0.5, 0.7], 0.8
+        refs = [TextureRef(image=im, source="random", srgb=True) for im in images]
+        base, rough = converted_textures(refs[0] if with_diffuse else None, refs[1], specular, glossiness)
+        asked = [{"width": im.shape[1], "height": im.shape[0], "srgb": True, "texels": im.ravel().tolist()} for im in images]
+        made = page.evaluate("import('./gltf_specgloss.js').then(m => { const [d, g] = " + json.dumps(asked) + "; "
+                             f"const r = m.convertedTexels({'d' if with_diffuse else 'null'}, g, {specular}, {glossiness}); "
+                             "return [r.base.height, r.base.width, Array.from(r.base.data), Array.from(r.roughness.data)]; })")
+        height, width, got_base, got_rough = made
+        want_base = np.concatenate([base.image, np.ones(base.image.shape[:2] + (1,), np.float32)], axis=2) \
+            if base.image.shape[2] == 3 else base.image
+        np.testing.assert_allclose(np.float32(got_base).reshape(height, width, 4), want_base, rtol=0, atol=3e-7)
+        np.testing.assert_allclose(np.float32(got_rough).reshape(height, width, 4), rough.image, rtol=0, atol=3e-7)
+
+
 def test_a_layer_factor_out_of_range_is_the_importers_one_line(page, folder):
-    """... and what the page would draw otherwise is refused in one line: a layer's texture
-    (bumpkit render packs them into its layer maps), a specular-glossiness material."""
+    """... a specular-glossiness factor out of range too."""
     from tests.mesh.gltf_builder import quad_builder
 
     b = quad_builder()
@@ -462,16 +622,10 @@ def test_a_layer_factor_out_of_range_is_the_importers_one_line(page, folder):
     path = b.write_glb(folder / "bad_coat.glb")
     _, data, _ = page_frame(page, "model=bad_coat.glb&size=64x48")
     assert data["bumpkitError"] == "model=bad_coat.glb: bad_coat.glb: " + _native_error(path)
-    b.json["materials"][0]["extensions"] = {"KHR_materials_sheen": {"sheenColorFactor": [1, 1, 1], "sheenColorTexture": {"index": 0}}}
-    b.write_glb(folder / "sheen_map.glb")
-    _, data, _ = page_frame(page, "model=sheen_map.glb&size=64x48")
-    assert data["bumpkitError"] == ("model=sheen_map.glb: sheen_map.glb: material 'coated': the page does not read the "
-                                    "extensions' textures KHR_materials_sheen.sheenColorTexture (bumpkit render does)")
-    b.json["materials"][0]["extensions"] = {"KHR_materials_pbrSpecularGlossiness": {"glossinessFactor": 0.5}}
-    b.write_glb(folder / "glossy.glb")
+    b.json["materials"][0]["extensions"] = {"KHR_materials_pbrSpecularGlossiness": {"glossinessFactor": 1.5}}
+    path = b.write_glb(folder / "glossy.glb")
     _, data, _ = page_frame(page, "model=glossy.glb&size=64x48")
-    assert data["bumpkitError"] == ("model=glossy.glb: glossy.glb: material 'coated' is KHR_materials_pbrSpecularGlossiness, "
-                                    "which the page does not convert (bumpkit render does)")
+    assert data["bumpkitError"] == "model=glossy.glb: glossy.glb: " + _native_error(path)
 
 
 def _lit_sphere(folder: Path) -> Path:

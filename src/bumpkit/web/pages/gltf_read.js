@@ -18,10 +18,11 @@ const FILTERS = { 9728: 'nearest', 9729: 'linear', 9984: 'nearest_mipmap_nearest
                   9986: 'nearest_mipmap_linear', 9987: 'linear_mipmap_linear' };
 const MODES = { 0: 'POINTS', 1: 'LINES', 2: 'LINE_LOOP', 3: 'LINE_STRIP', 4: 'TRIANGLES', 5: 'TRIANGLE_STRIP', 6: 'TRIANGLE_FAN' };
 // what the page reads (bumpkit's SUPPORTED_EXTENSIONS less Draco, which it does not decode;
-// the material layers' factors are read by gltf_draw.js)
+// the material layers' factors are read by gltf_draw.js, their textures packed by gltf_layers.js)
 const SUPPORTED = ['KHR_texture_transform', 'KHR_materials_emissive_strength', 'KHR_materials_unlit', 'KHR_mesh_quantization',
                    'EXT_texture_webp', 'KHR_materials_ior', 'KHR_materials_specular', 'KHR_materials_clearcoat',
-                   'KHR_materials_sheen', 'KHR_materials_transmission', 'KHR_materials_volume'];
+                   'KHR_materials_sheen', 'KHR_materials_transmission', 'KHR_materials_volume',
+                   'KHR_materials_pbrSpecularGlossiness'];  // converted by gltf_specgloss.js
 
 // the GLB container: a 12-byte header, a JSON chunk, an optional BIN chunk
 function glb(bytes, name) {
@@ -334,8 +335,16 @@ class Document {
     }
     const alphaMode = m.alphaMode || 'OPAQUE';
     if (!['OPAQUE', 'MASK', 'BLEND'].includes(alphaMode)) throw this.error(`material ${JSON.stringify(name)}: alphaMode ${JSON.stringify(alphaMode)} is not OPAQUE, MASK or BLEND`);
-    if (m.extensions?.KHR_materials_pbrSpecularGlossiness) {  // drawn another way than the file asks: refused
-      throw this.error(`material ${pyRepr(name)} is KHR_materials_pbrSpecularGlossiness, which the page does not convert (bumpkit render does)`);
+    // the layer extensions' textures by slot (EXTENSION/property), read as stored: gltf_layers.js
+    // packs them as the site's layout says (which are colour, which channels go where)
+    const layerTextures = {};
+    for (const [extension, props] of Object.entries(m.extensions || {})) {
+      if (!SUPPORTED.includes(extension) || !props || typeof props !== 'object') continue;
+      for (const [prop, info] of Object.entries(props)) {
+        if (info && typeof info === 'object' && info.index !== undefined) {
+          layerTextures[`${extension}/${prop}`] = { ...await this.texture(info, `material ${JSON.stringify(name)}`, false), scale: info.scale ?? 1 };
+        }
+      }
     }
     const strength = m.extensions?.KHR_materials_emissive_strength?.emissiveStrength ?? 1;
     return { ...textures, name, base_color: pbr.baseColorFactor || [1, 1, 1, 1], metallic: pbr.metallicFactor ?? 1,
@@ -343,7 +352,7 @@ class Document {
              double_sided: Boolean(m.doubleSided), normal_scale: m.normalTexture?.scale ?? 1,
              occlusion_strength: m.occlusionTexture?.strength ?? 1, emissive: m.emissiveFactor || [0, 0, 0],
              emissive_strength: strength, unlit: Boolean(m.extensions?.KHR_materials_unlit),
-             extensions: m.extensions || {}, where: `${this.name}: material ${pyRepr(name)}` };  // the file and material, for the layers' errors
+             extensions: m.extensions || {}, layer_textures: layerTextures, where: `${this.name}: material ${pyRepr(name)}` };  // the file and material, for the layers' errors
   }
 
   async texture(info, where, srgb) {
@@ -401,7 +410,7 @@ export const targetCount = mesh => Math.max(0, ...(mesh.primitives || []).map(p 
 function defaultMaterial() {
   return { name: 'glTF default material', base_color: [1, 1, 1, 1], metallic: 1, roughness: 1, alpha_mode: 'OPAQUE',
            alpha_cutoff: 0.5, double_sided: false, normal_scale: 1, occlusion_strength: 1, emissive: [0, 0, 0],
-           emissive_strength: 1, unlit: false, extensions: {}, where: "material 'glTF default material'", base_color_texture: null, metallic_roughness_texture: null,
+           emissive_strength: 1, unlit: false, extensions: {}, layer_textures: {}, where: "material 'glTF default material'", base_color_texture: null, metallic_roughness_texture: null,
            normal_texture: null, occlusion_texture: null, emissive_texture: null };
 }
 
