@@ -47,8 +47,16 @@ def require_extra(module: str, extra: str, what: str) -> None:
     try:
         importlib.import_module(module)
     except ImportError:
-        raise MissingExtraError(f"{what} needs the '{extra}' extra ({module} is not installed): "
-                                f"pip install 'bumpkit[{extra}]'") from None
+        from bumpkit.i18n import N_, Text
+
+        raise MissingExtraError(Text(N_("{what} needs the '{extra}' extra ({module} is not installed): "
+                                        "pip install 'bumpkit[{extra}]'"), what=what, extra=extra, module=module)) from None
+
+
+def message(error: BaseException):
+    """The message ``error`` was raised with, as it was: a :class:`~bumpkit.i18n.Text` keeps
+    its msgid (an error raised again as another kind is still translated where it is shown)."""
+    return error.args[0] if len(error.args) == 1 and isinstance(error.args[0], str) else str(error)
 
 
 class ShaderCompileError(BumpkitError):

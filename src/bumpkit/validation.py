@@ -208,7 +208,7 @@ def boolean(value, what: str) -> bool:
             return True
         if word in ("off", "false", "no"):
             return False
-    raise InputError(f"{what} {shown(value)}: must be on or off")
+    raise InputError(Text(N_("{what} {value}: must be on or off"), what=what, value=shown(value)))
 
 
 def choice(value, what: str, options: Iterable[str]) -> str:
@@ -229,7 +229,7 @@ def name(value, what: str) -> str:
     """A name (a preset, technique, material, stage): text, not a number or a list."""
     if isinstance(value, str) and value.strip():
         return value.strip()
-    raise InputError(f"{what} {shown(value)}: must be a name (text)")
+    raise InputError(Text(N_("{what} {value}: must be a name (text)"), what=what, value=shown(value)))
 
 
 def vector(value, what: str, components: int) -> tuple[float, ...]:
@@ -265,59 +265,61 @@ def view(value) -> tuple[float, float]:
     items = value.split(",") if isinstance(value, str) else (list(value) if isinstance(value, (list, tuple)) else None)
     parsed = [parse_number(v) for v in items] if items is not None else None
     if parsed is None or len(parsed) != 2 or any(v is None for v in parsed):
-        raise InputError(f"view {shown(value)} is not AZIMUTH,ELEVATION (degrees, e.g. 30,20)")
+        raise InputError(Text(N_("view {value} is not AZIMUTH,ELEVATION (degrees, e.g. 30,20)"), value=shown(value)))
     azimuth, elevation = parsed
     if not all(map(math.isfinite, (azimuth, elevation))) or not -90.0 <= elevation <= 90.0:
-        raise InputError(f"view {shown(value)}: the elevation must be within -90..90 degrees")
+        raise InputError(Text(N_("view {value}: the elevation must be within -90..90 degrees"), value=shown(value)))
     return azimuth, elevation
 
 
 def _positive_below(value, what: str, upper: float | None = None) -> float:
     v = parse_number(value)
     if v is None:
-        raise InputError(f"{what} {shown(value)} is not a number")
+        raise InputError(Text(N_("{what} {value} is not a number"), what=what, value=shown(value)))
     if not (math.isfinite(v) and v > 0 and (upper is None or v < upper)):
-        bound = f"between 0 and {upper:g}" if upper is not None else "positive"
-        raise InputError(f"{what} {shown(value)} must be {bound}")
+        if upper is None:
+            raise InputError(Text(N_("{what} {value} must be positive"), what=what, value=shown(value)))
+        raise InputError(Text(N_("{what} {value} must be between 0 and {upper}"), what=what, value=shown(value),
+                              upper=f"{upper:g}"))
     return v
 
 
 def distance(value) -> float:
     """The camera's distance from the model's centre: a finite number > 0."""
-    return _positive_below(value, "distance")
+    return _positive_below(value, Text(N_("distance")))
 
 
 def field_of_view(value) -> float:
     """A vertical field of view in degrees, 0 < fov < 180."""
-    return _positive_below(value, "field of view", 180.0)
+    return _positive_below(value, Text(N_("field of view")), 180.0)
 
 
 def scene_index(value) -> int:
     """A model file's scene: a whole number >= 0 (0 = the first)."""
-    return whole_number(value, "file scene")
+    return whole_number(value, Text(N_("file scene")))
 
 
 def lights_choice(value) -> str:
     """Which lights light a model file: one of :data:`LIGHT_CHOICES`."""
-    return choice(value, "lights", LIGHT_CHOICES)
+    return choice(value, Text(N_("lights")), LIGHT_CHOICES)
 
 
 def camera_index(value) -> int:
     """A model file's camera: a whole number >= 0 (0 = the first)."""
-    return whole_number(value, "camera")
+    return whole_number(value, Text(N_("camera")))
 
 
 def animation_choice(value) -> str | int:
     """A model file's animation: its number (a whole number >= 0) or its name (text)."""
     if isinstance(value, int) and not isinstance(value, bool) or (isinstance(value, str) and value.strip().isdigit()):
-        return whole_number(value, "animation")
-    return name(value, "animation")
+        return whole_number(value, Text(N_("animation")))
+    return name(value, Text(N_("animation")))
 
 
 def environment(value) -> str:
     """The glTF core's image-based light: ``default``, ``none`` or a file name (the file is
     read when the scene is built)."""
-    return name(value, "environment")
+    return name(value, Text(N_("environment")))
 
 
 def background(value) -> str:
@@ -325,7 +327,7 @@ def background(value) -> str:
     (``environment``, also taken)."""
     if value in BACKGROUNDS.values():  # the Scene's own word (environment) is taken as it is
         return value
-    return BACKGROUNDS[choice(value, "background", BACKGROUNDS)]
+    return BACKGROUNDS[choice(value, Text(N_("background")), BACKGROUNDS)]
 
 
 def require_file(path, what: str) -> None:
@@ -339,10 +341,10 @@ def require_file(path, what: str) -> None:
     if path.is_file():
         return
     if not path.exists():
-        raise InputError(f"{path}: {what} not found")
+        raise InputError(Text(N_("{path}: {what} not found"), path=path, what=what))
     from bumpkit.io.image_files import not_a_file
 
-    raise InputError(f"{path}: {what} {not_a_file(path) or 'is not a file'}")
+    raise InputError(Text(N_("{path}: {what} {why}"), path=path, what=what, why=not_a_file(path) or Text(N_("is not a file"))))
 
 
 DEFORMATION_DEFINES = ("USE_SKINNING", "JOINT_COUNT", "SKIN_INFLUENCES", "SKIN_RIGID", "USE_MORPH_TARGETS",

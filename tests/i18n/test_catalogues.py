@@ -99,9 +99,10 @@ def test_the_lectures_terms_are_used(japanese):
 
 
 def test_code_numbers_and_file_names_are_kept_as_they_are(japanese):
-    """Every `quoted` span, GLSL expression, number and file name of a msgid is in its translation."""
+    """Every `quoted` span, GLSL expression, number and file name of a msgid is in its translation
+    (English's plural in brackets, extension(s), is no call: a language without plurals drops it)."""
     kept = re.compile(r"`[^`]+`|\b[\w.]+\.(?:vert|frag|tga|png|csv|html|toml)\b|\d+(?:\.\d+)?"
-                      r"|\w+\([^()]*(?:\([^()]*\))?[^()]*\)(?:\.\w+)?|--[a-z-]+")
+                      r"|\w+\((?!e?s\))[^()]*(?:\([^()]*\))?[^()]*\)(?:\.\w+)?|--[a-z-]+")
     lost = [(msgid[:50], piece) for msgid, text in _messages(japanese) for piece in kept.findall(msgid)
             if piece not in text]
     assert lost == []

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import argparse
 
+from bumpkit.i18n import tr
+
 
 class _SettingShorthand(argparse.Action):
     """``--NAME VALUE`` as ``--set NAME=VALUE``."""
@@ -43,8 +45,9 @@ def warn_if_empty(image, scene, path) -> None:
     from bumpkit.scenes.framing import covered_share
 
     if scene.background == "color" and covered_share(image) == 0.0:
-        print(f"bumpkit: warning: {path}: nothing covers the picture: the model is outside the view or seen from "
-              "behind (single-sided); try --view AZIMUTH,ELEVATION or --distance", file=sys.stderr)
+        said = tr("warning: {path}: nothing covers the picture: the model is outside the view or seen from behind "
+                  "(single-sided); try --view AZIMUTH,ELEVATION or --distance", path=path)
+        print(f"bumpkit: {said}", file=sys.stderr)
 
 
 def warn_lambert_on_metal(built) -> None:
@@ -59,6 +62,7 @@ def warn_lambert_on_metal(built) -> None:
     lighting = values.get("lighting", tech.parameter("lighting").default)
     metallic = float(values.get("metallic", tech.parameter("metallic").default))
     if lighting == "pbr" and metallic > 0.0:
-        print(f"bumpkit: note: {built.model}: {tech.name} shades with the diffuse term alone, and under the glTF "
-              f"core a metal (metallic {metallic:g}) reflects no diffuse light, so its metal parts draw black; "
-              "--lighting blinn-phong lights the base colour instead", file=sys.stderr)
+        said = tr("note: {model}: {technique} shades with the diffuse term alone, and under the glTF core a metal "
+                  "(metallic {metallic}) reflects no diffuse light, so its metal parts draw black; --lighting blinn-phong "
+                  "lights the base colour instead", model=built.model, technique=tech.name, metallic=f"{metallic:g}")
+        print(f"bumpkit: {said}", file=sys.stderr)

@@ -13,6 +13,7 @@ from bumpkit.commands.scene_options import (
     add_scene_options, build_request, check_inputs, print_listing, scene_request, warn_missing_alpha,
     warn_y_convention,
 )
+from bumpkit.i18n import N_, Text, tr
 from bumpkit.io.output_names import add_output_option
 
 
@@ -28,10 +29,10 @@ def register(sub) -> None:
                         "(default: <preset>.png)")
     add_output_option(p, "--animate", kinds=("animation",), default=None, metavar="OUT.mp4|OUT.gif", help="write one animation cycle instead of a frame")
     p.add_argument("--fps", type=frame_rate, default=None, help="animation frame rate (default 30)")
-    needs(p, "--fps", "--animate", "a picture has no frame rate")
+    needs(p, "--fps", "--animate", Text(N_("a picture has no frame rate")))
     for option in ("-o", "--time", "--seconds"):
-        excludes(p, option, "--animate", "the animation is the output" if option == "-o"
-                 else "an animation shows the whole cycle from 0")
+        excludes(p, option, "--animate", Text(N_("the animation is the output")) if option == "-o"
+                 else Text(N_("an animation shows the whole cycle from 0")))
     add_force_option(p)
     add_look_options(p)
     p.set_defaults(run=run)
@@ -65,7 +66,8 @@ def run(args: argparse.Namespace) -> int:
         built = build_request(req, aspect=args.size[0] / args.size[1])
         pose = built.pose_note(playing=args.animate is not None)
         for note in (*built.notes, *([pose] if pose else [])):  # the loader's (extensions not drawn), the pose
-            print(f"bumpkit: note: {built.model.name}: {note}", file=sys.stderr)
+            said = tr("note: {file}: {note}", file=built.model.name, note=note)
+            print(f"bumpkit: {said}", file=sys.stderr)
         if args.animate is not None:
             from bumpkit.commands.turntable import write_animation
 

@@ -15,6 +15,7 @@ import contextlib
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from bumpkit.i18n import tr
 from bumpkit.scenes.options import DEFAULT_PRESET, GROUPS, OPTIONS, options_of
 
 if TYPE_CHECKING:  # the CLI's parser must not import numpy: scenes are built in run()
@@ -25,7 +26,7 @@ def parse_setting(text: str) -> tuple[str, str]:
     """``NAME=VALUE``; the value is checked against the parameter's range later."""
     name, sep, value = text.partition("=")
     if not sep or not name.strip():
-        raise argparse.ArgumentTypeError(f"setting {text!r} is not NAME=VALUE")
+        raise argparse.ArgumentTypeError(tr("setting {text} is not NAME=VALUE", text=repr(text)))
     return name.strip(), value.strip()
 
 
@@ -119,13 +120,13 @@ def check_inputs(args) -> None:
 def usage_errors():
     """A parameter value from the command line that its technique refuses is a usage error
     (exit status 2), as argparse's own; a scene file's stays an input error (1)."""
-    from bumpkit.errors import UsageError
+    from bumpkit.errors import UsageError, message
     from bumpkit.scenes import ParameterError
 
     try:
         yield
     except ParameterError as err:
-        raise UsageError(str(err)) from None
+        raise UsageError(message(err)) from None
 
 
 def scene_request(args, *, stage_command: str | None = None, **overrides) -> SceneRequest:
@@ -183,8 +184,9 @@ def warn_missing_alpha(args, technique_name: str) -> None:
     if tech.blend == "opaque" and ALPHA_CUTOUT not in tech.chunks:
         return
     if read_map_pixels(args.color).shape[2] in (1, 3):
-        print(f"bumpkit: note: {args.color} has no alpha channel; it is read as opaque (alpha 1), "
-              f"so {technique_name} cuts out or blends nothing", file=sys.stderr)
+        said = tr("note: {path} has no alpha channel; it is read as opaque (alpha 1), so {technique} cuts out or "
+                  "blends nothing", path=args.color, technique=technique_name)
+        print(f"bumpkit: {said}", file=sys.stderr)
 
 
 def warn_y_convention(args, technique_name: str, params: dict) -> None:

@@ -31,8 +31,16 @@ SOURCES = ("homework", "commands/homework.py", "commands/outputs.py", "i18n", "w
            # the modules below the commands whose messages homework mode shows (its options'
            # values, output names, overwriting, the rules of its options, JPEG's note)
            "validation.py", "io/output_names.py", "io/atomic.py", "io/pictures.py", "io/image_files.py",
-           "io/image_decode.py", "io/_text.py", "commands/option_rules.py")
-"""What homework mode says, relative to the package: every message a student or teacher reads."""
+           "io/image_decode.py", "io/_text.py", "commands/option_rules.py",
+           # what bumpkit render says about its scene and its model file (a student draws a
+           # glTF model with the lecture's techniques): its options' refusals, the notes of the
+           # model drawn, a bad model file, a missing extra
+           "errors.py", "commands/render.py", "commands/scene_options.py", "commands/look_options.py",
+           "techniques/__init__.py", "scenes", "mesh/load.py", "mesh/gltf.py", "mesh/gltf_document.py",
+           "mesh/gltf_animation.py", "mesh/external_files.py", "mesh/obj.py", "mesh/gltf_draco.py",
+           "mesh/gltf_meshopt.py", "mesh/gltf_ktx2.py")
+"""What bumpkit says to a student or teacher, relative to the package: every message of
+homework mode, and what `bumpkit render` says about a scene or a model."""
 KEYWORDS = {"tr": None, "Text": None, "N_": None}
 TRANSLATED = tuple(language for language in LANGUAGES[1:])
 """The languages with a catalogue (English is the msgids)."""

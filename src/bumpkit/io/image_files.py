@@ -46,9 +46,9 @@ def not_a_file(path: PathLike) -> str | None:
     except OSError:
         return None  # missing or unreadable: the open that follows says which
     if stat.S_ISFIFO(mode):
-        return "is a pipe, not a file: bumpkit reads its inputs more than once, so save it to a file first"
+        return Text(N_("is a pipe, not a file: bumpkit reads its inputs more than once, so save it to a file first"))
     if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) or stat.S_ISSOCK(mode):
-        return "is a device or socket, not a file"
+        return Text(N_("is a device or socket, not a file"))
     return None
 
 

@@ -16,6 +16,7 @@ import os
 from pathlib import Path
 
 from bumpkit.errors import InputError
+from bumpkit.i18n import N_, Text
 from bumpkit.io._text import one_line, show_path
 
 OPTION = "--allow-external-files"
@@ -46,8 +47,8 @@ def refuse_outside(folder: str | os.PathLike[str], path: str | os.PathLike[str],
     """
     base, target = Path(folder), Path(path)
     if not allow and not is_inside(base, target):
-        raise InputError(one_line(
-            f"{show_path(owner)}: {what} {reference!r} lies outside the model's folder {show_path(base)}; "
-            f"bumpkit reads files under that folder only, unless you give {OPTION} "
-            f"({KEYWORD} in bumpkit.mesh.load_model)"))
+        raise InputError(Text(N_("{owner}: {what} {reference} lies outside the model's folder {folder}; bumpkit reads "
+                                 "files under that folder only, unless you give {option} ({keyword} in "
+                                 "bumpkit.mesh.load_model)"), owner=show_path(owner), what=what,
+                              reference=one_line(repr(reference)), folder=show_path(base), option=OPTION, keyword=KEYWORD))
     return target

@@ -49,6 +49,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from bumpkit.i18n import N_, Text
 from bumpkit.io._text import show_path
 from bumpkit.mesh.gltf_animation import pick_clip, read_clips
 from bumpkit.mesh.gltf_deform import joint_matrices, morph_weights, morphed, skinned
@@ -147,11 +148,11 @@ class _GltfLoader:
     def load(self) -> Model:
         required = set(self.gltf.extensionsRequired or []) - SUPPORTED_EXTENSIONS
         if required:
-            raise self.doc.error(f"requires the glTF extension(s) {', '.join(sorted(required))}, "
-                                 "which bumpkit does not support")
+            raise self.doc.error(Text(N_("requires the glTF extension(s) {extensions}, which bumpkit does not support"),
+                                      extensions=", ".join(sorted(required))))
         unsupported = set(self.gltf.extensionsUsed or []) - SUPPORTED_EXTENSIONS
         if unsupported:
-            self.notes.append(f"ignored optional extension(s): {', '.join(sorted(unsupported))}")
+            self.notes.append(Text(N_("ignored optional extension(s): {extensions}"), extensions=", ".join(sorted(unsupported))))
         materials = [self._material(i, m) for i, m in enumerate(self.gltf.materials or [])]
         default_index = None
         meshes: list[tuple[Mesh, int]] = []
@@ -190,7 +191,7 @@ class _GltfLoader:
                 meshes.append((placed, material_index))
                 self.drawn.append((node_index, k))
         if not meshes:
-            raise self.doc.error("no triangle meshes in the scene")
+            raise self.doc.error(Text(N_("no triangle meshes in the scene")))
         return Model(meshes=meshes, materials=materials, source=self.doc.path, notes=self.notes,
                      cameras=self._cameras(), lights=scene_lights(self.doc, worlds.items()))
 
@@ -233,8 +234,9 @@ class _GltfLoader:
         scenes = self.gltf.scenes or []
         if self.scene is not None:
             if not 0 <= self.scene < len(scenes):
-                raise self.doc.error(f"has no scene {self.scene} (it has {len(scenes)}: 0..{len(scenes) - 1})"
-                                     if scenes else f"has no scene {self.scene} (it has none)")
+                raise self.doc.error(Text(N_("has no scene {scene} (it has {count}: 0..{last})"), scene=self.scene,
+                                          count=len(scenes), last=len(scenes) - 1)
+                                     if scenes else Text(N_("has no scene {scene} (it has none)"), scene=self.scene))
             roots = list(scenes[self.scene].nodes or [])
         elif scenes:
             scene_index = self.gltf.scene if self.gltf.scene is not None else 0

@@ -151,7 +151,9 @@ def pick_clip(clips: list[Clip], choice: str | int | None, source) -> Clip | Non
 
     if not clips:
         if choice is not None:
-            raise InputError(f"{source}: has no animation to pick {choice!r} from")
+            from bumpkit.i18n import N_, Text
+
+            raise InputError(Text(N_("{path}: has no animation to pick {choice} from"), path=source, choice=repr(choice)))
         return None
     if choice is None:
         return clips[0]

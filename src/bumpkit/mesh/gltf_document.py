@@ -29,7 +29,9 @@ import pygltflib
 
 from bumpkit.budget import check_memory
 from bumpkit.errors import InputError
+from bumpkit.i18n import N_, Text
 from bumpkit.io._text import cannot_read, describe, one_line, show_path
+from bumpkit.io.image_files import input_error
 from bumpkit.mesh.external_files import contained_path
 from bumpkit.mesh.gltf_meshopt import compression, decode_view, fallback_buffers
 from bumpkit.mesh.gltf_types import type_problem
@@ -104,7 +106,7 @@ class GltfDocument:
         self.json = self._raw_json(data)
         problem = type_problem(self.json)
         if problem:
-            raise self.error(f"not a valid glTF 2.0 file: {problem}")
+            raise self.error(Text(N_("not a valid glTF 2.0 file: {problem}"), problem=problem))
         self.fallback_buffers = fallback_buffers(self.json, self.is_glb)
         self.buffers = [b"" if i in self.fallback_buffers else self._load_buffer(i)
                         for i in range(len(self.gltf.buffers or []))]
@@ -113,34 +115,36 @@ class GltfDocument:
 
     # -- errors ------------------------------------------------------------------------
     def error(self, message: str) -> InputError:
-        """An InputError ``"<file>: <message>"`` on one line."""
-        return InputError(one_line(f"{show_path(self.path)}: {message}"))
+        """An InputError ``"<file>: <message>"`` on one line (``message`` a
+        :class:`~bumpkit.i18n.Text` where it is shown in the user's language)."""
+        return input_error(self.path, message)
 
     # -- parsing -----------------------------------------------------------------------
     def _parse(self, data: bytes) -> pygltflib.GLTF2:
         if self.is_glb:
             if len(data) < 20:
-                raise self.error("truncated GLB file (no header and JSON chunk)")
+                raise self.error(Text(N_("truncated GLB file (no header and JSON chunk)")))
             _, version, length = struct.unpack_from("<4sII", data, 0)
             if version != 2:
-                raise self.error(f"GLB container version {version}, bumpkit reads glTF 2.0 (version 2)")
+                raise self.error(Text(N_("GLB container version {version}, bumpkit reads glTF 2.0 (version 2)"), version=version))
             if length > len(data):
-                raise self.error(f"truncated GLB file: the header says {length} bytes, the file has {len(data)}")
+                raise self.error(Text(N_("truncated GLB file: the header says {length} bytes, the file has {size}"), length=length,
+                                      size=len(data)))
             chunk_length, chunk_type = struct.unpack_from("<I4s", data, 12)
             if chunk_type != b"JSON" or 20 + chunk_length > len(data):
-                raise self.error("GLB file without a complete JSON chunk")
+                raise self.error(Text(N_("GLB file without a complete JSON chunk")))
         try:
             if self.is_glb:
                 gltf = pygltflib.GLTF2.load_from_bytes(data)
             else:
                 gltf = pygltflib.GLTF2.from_json(data.decode("utf-8-sig"))
         except UnicodeDecodeError:
-            raise self.error("not a glTF file (neither GLB nor UTF-8 JSON)") from None
+            raise self.error(Text(N_("not a glTF file (neither GLB nor UTF-8 JSON)"))) from None
         except Exception as exc:  # pygltflib raises whatever json/dataclasses raise
-            raise self.error(f"not a valid glTF 2.0 file: {describe(exc)}") from None
+            raise self.error(Text(N_("not a valid glTF 2.0 file: {problem}"), problem=describe(exc))) from None
         if gltf is None or gltf.asset is None or not str(gltf.asset.version or "").startswith("2"):
             version = getattr(getattr(gltf, "asset", None), "version", None)
-            raise self.error(f"not a glTF 2.0 file (asset.version is {version!r})")
+            raise self.error(Text(N_("not a glTF 2.0 file (asset.version is {version})"), version=repr(version)))
         return gltf
 
     def _raw_json(self, data: bytes) -> dict:
@@ -151,7 +155,7 @@ class GltfDocument:
             text = data.decode("utf-8-sig")
         value = json.loads(text)
         if not isinstance(value, dict):
-            raise self.error("not a valid glTF 2.0 file: the JSON is not an object")
+            raise self.error(Text(N_("not a valid glTF 2.0 file: the JSON is not an object")))
         return value
 
     def _load_buffer(self, index: int) -> bytes:
@@ -168,7 +172,7 @@ class GltfDocument:
         else:
             file = self.resolve_uri(uri, f"buffer {index} uri")
             if not file.is_file():
-                raise self.error(f"buffer {index}: file {uri!r} not found")
+                raise self.error(Text(N_("buffer {index}: file {uri} not found"), index=index, uri=repr(uri)))
             data = _read_bytes(file, copies=1)
             what = f"buffer {index} ({uri})"
         length = buffer.byteLength or 0

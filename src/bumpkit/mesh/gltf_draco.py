@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from bumpkit.i18n import N_, Text
+
 EXTENSION = "KHR_draco_mesh_compression"
 
 
@@ -42,7 +44,8 @@ def decode_primitive(doc, primitive, where: str) -> None:
     component type. Problems are one line naming the file and the primitive."""
     from bumpkit.errors import require_extra
 
-    require_extra("DracoPy", "draco", f"{doc.path}: its Draco-compressed meshes ({EXTENSION})")
+    require_extra("DracoPy", "draco", Text(N_("{path}: its Draco-compressed meshes ({extension})"), path=doc.path,
+                                            extension=EXTENSION))
     import DracoPy
 
     extension = draco_extension(primitive)

@@ -22,6 +22,7 @@ import numpy as np
 
 from bumpkit.budget import check_memory
 from bumpkit.errors import InputError, require_extra
+from bumpkit.i18n import N_, Text
 from bumpkit.io import load_image
 from bumpkit.io._text import one_line
 from bumpkit.io.image_bytes import ImageBytes
@@ -47,7 +48,7 @@ def decode_ktx2(data: bytes, label: str) -> np.ndarray:
     at the top. ``label`` (``"<file>: <image>"``) names it in errors."""
     width, height, orientation = _header(data, label)
     check_memory(label, width * height * 4 * DECODE_COPIES, f"decoding its {width} x {height} KTX2 image")
-    require_extra("alktx2", "ktx2", f"{label}: its KTX2 texture ({EXTENSION})")
+    require_extra("alktx2", "ktx2", Text(N_("{label}: its KTX2 texture ({extension})"), label=label, extension=EXTENSION))
     import alktx2
 
     try:

@@ -37,6 +37,8 @@ import functools
 
 import numpy as np
 
+from bumpkit.i18n import N_, Text
+
 EXTENSION = "EXT_meshopt_compression"
 MODES = ("ATTRIBUTES", "TRIANGLES", "INDICES")
 FILTERS = ("NONE", "OCTAHEDRAL", "QUATERNION", "EXPONENTIAL")
@@ -77,7 +79,8 @@ def decode_view(doc, index: int, view, extension: dict) -> bytes:
     mode, name, count, stride = _checked(doc, where, view, extension)
     check_memory(doc.path, count * stride, f"{where}: {count} x {stride} bytes decoded")
     try:
-        require_extra("almeshopt", "meshopt", f"{doc.path}: its meshopt-compressed buffer views ({EXTENSION})")
+        require_extra("almeshopt", "meshopt", Text(N_("{path}: its meshopt-compressed buffer views ({extension})"),
+                                                    path=doc.path, extension=EXTENSION))
     except MissingExtraError:
         doc.item("buffers", view.buffer, where)
         fallback = doc.fallback_data(view.buffer) if view.buffer in doc.fallback_buffers else doc.buffers[view.buffer]

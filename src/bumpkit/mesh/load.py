@@ -6,7 +6,9 @@ import os
 from pathlib import Path
 
 from bumpkit.errors import InputError
+from bumpkit.i18n import N_, Text
 from bumpkit.io._text import one_line, show_path
+from bumpkit.io.image_files import input_error
 from bumpkit.mesh.model import Model
 from bumpkit.validation import MODEL_SUFFIXES  # the one list (light to import)
 
@@ -48,9 +50,9 @@ def model_poser(path: str | os.PathLike[str], *, allow_external_files: bool = Fa
     bumpkit does not read) come first."""
     file = Path(path)
     if not file.exists():
-        raise InputError(one_line(f"{show_path(file)}: model file not found"))
+        raise input_error(file, Text(N_("model file not found")))
     if not file.is_file():
-        raise InputError(one_line(f"{show_path(file)}: is not a file"))
+        raise input_error(file, Text(N_("is not a file")))
     suffix = file.suffix.lower()
     if suffix in (".gltf", ".glb"):
         from bumpkit.mesh.gltf import GltfPoser
@@ -58,12 +60,13 @@ def model_poser(path: str | os.PathLike[str], *, allow_external_files: bool = Fa
         return GltfPoser(file, allow_external_files=allow_external_files, animation=animation, scene=scene)
     if suffix == ".obj":
         if animation is not None:
-            raise InputError(one_line(f"{show_path(file)}: an OBJ file has no animation to pose"))
+            raise input_error(file, Text(N_("an OBJ file has no animation to pose")))
         if scene is not None:
-            raise InputError(one_line(f"{show_path(file)}: an OBJ file has no scenes to pick from"))
+            raise input_error(file, Text(N_("an OBJ file has no scenes to pick from")))
         return _StillModel(file, allow_external_files)
-    raise InputError(one_line(f"{show_path(file)}: unsupported model format {file.suffix or '(no suffix)'!r} "
-                              f"(bumpkit reads {', '.join(MODEL_SUFFIXES)})"))
+    raise input_error(file, Text(N_("unsupported model format {suffix} (bumpkit reads {suffixes})"),
+                                 suffix=repr(file.suffix) if file.suffix else Text(N_("(no suffix)")),
+                                 suffixes=", ".join(MODEL_SUFFIXES)))
 
 
 class _StillModel:

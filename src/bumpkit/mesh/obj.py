@@ -31,7 +31,9 @@ import numpy as np
 
 from bumpkit.budget import check_memory
 from bumpkit.errors import InputError
-from bumpkit.io._text import cannot_read, one_line, show_path
+from bumpkit.i18n import N_, Text
+from bumpkit.io._text import cannot_read, show_path
+from bumpkit.io.image_files import input_error
 from bumpkit.mesh.external_files import contained_path
 from bumpkit.mesh.mesh import Mesh
 from bumpkit.mesh.model import MaterialDesc, Model
@@ -67,9 +69,9 @@ def _lines(file: Path) -> Iterator[str]:
         with open(file, encoding="utf-8", errors="replace") as stream:
             yield from stream
     except FileNotFoundError:
-        raise InputError(one_line(f"{show_path(file)}: file not found")) from None
+        raise input_error(file, Text(N_("file not found"))) from None
     except IsADirectoryError:
-        raise InputError(one_line(f"{show_path(file)}: is a folder, not a file")) from None
+        raise input_error(file, Text(N_("is a folder, not a file"))) from None
     except OSError as exc:
         raise cannot_read(file, exc) from None
 
@@ -110,25 +112,28 @@ def load_obj(path: str | os.PathLike[str], *, allow_external_files: bool = False
     smoothing = 0
 
     def fail(number: int, message: str) -> InputError:
-        return InputError(one_line(f"{show_path(file)}:{number}: {message}"))
+        return input_error(f"{file}:{number}", message)
 
     def numbers(number: int, parts: list[str], least: int, keyword: str) -> list[float]:
         try:
             values = [float(p) for p in parts]
         except ValueError:
-            raise fail(number, f"{keyword} with a value that is not a number: {' '.join(parts)!r}") from None
+            raise fail(number, Text(N_("{keyword} with a value that is not a number: {values}"), keyword=keyword,
+                                        values=repr(" ".join(parts)))) from None
         if len(values) < least:
-            raise fail(number, f"{keyword} needs at least {least} numbers, got {len(values)}")
+            raise fail(number, Text(N_("{keyword} needs at least {least} numbers, got {count}"), keyword=keyword, least=least,
+                                    count=len(values)))
         return values
 
     def resolve(number: int, text: str, count: int, what: str) -> int:
         try:
             value = int(text)
         except ValueError:
-            raise fail(number, f"face {what} index {text!r} is not an integer") from None
+            raise fail(number, Text(N_("face {what} index {text} is not an integer"), what=what, text=repr(text))) from None
         index = value - 1 if value > 0 else count + value
         if value == 0 or not 0 <= index < count:
-            raise fail(number, f"face {what} index {value} is out of range ({count} defined so far)")
+            raise fail(number, Text(N_("face {what} index {value} is out of range ({count} defined so far)"), what=what,
+                                    value=value, count=count))
         return index
 
     def check_growth() -> None:
@@ -154,7 +159,7 @@ def load_obj(path: str | os.PathLike[str], *, allow_external_files: bool = False
         elif keyword == "f":
             corners = parts[1:]
             if len(corners) < 3:
-                raise fail(number, f"a face needs at least 3 corners, got {len(corners)}")
+                raise fail(number, Text(N_("a face needs at least 3 corners, got {count}"), count=len(corners)))
             key = (obj_name, material)
             if key not in group_index:
                 group_index[key] = len(groups)
@@ -162,11 +167,11 @@ def load_obj(path: str | os.PathLike[str], *, allow_external_files: bool = False
             for corner in corners:
                 fields = corner.split("/")
                 if len(fields) > 3:
-                    raise fail(number, f"face corner {corner!r} is not v, v/vt, v//vn or v/vt/vn")
-                faces.v.append(resolve(number, fields[0], len(positions) // 3, "vertex"))
-                faces.vt.append(resolve(number, fields[1], len(texcoords) // 2, "texture coordinate")
+                    raise fail(number, Text(N_("face corner {corner} is not v, v/vt, v//vn or v/vt/vn"), corner=repr(corner)))
+                faces.v.append(resolve(number, fields[0], len(positions) // 3, Text(N_("vertex"))))
+                faces.vt.append(resolve(number, fields[1], len(texcoords) // 2, Text(N_("texture coordinate")))
                                 if len(fields) > 1 and fields[1] else -1)
-                faces.vn.append(resolve(number, fields[2], len(normals) // 3, "normal")
+                faces.vn.append(resolve(number, fields[2], len(normals) // 3, Text(N_("normal")))
                                 if len(fields) > 2 and fields[2] else -1)
             faces.sizes.append(len(corners))
             faces.group.append(group_index[key])
@@ -175,7 +180,8 @@ def load_obj(path: str | os.PathLike[str], *, allow_external_files: bool = False
         elif keyword == "usemtl":
             material = " ".join(parts[1:]) or None
             if material is not None and libraries and material not in libraries:
-                raise fail(number, f"material {material!r} is not defined in the material libraries")
+                raise fail(number, Text(N_("material {material} is not defined in the material libraries"),
+                                        material=repr(material)))
         elif keyword == "mtllib":
             for name in _library_names(line):
                 library = contained_path(file.parent, name, owner=f"{show_path(file)}:{number}", what="mtllib",
@@ -189,11 +195,11 @@ def load_obj(path: str | os.PathLike[str], *, allow_external_files: bool = False
             group = int(value) if value.isdigit() else 1
             smoothing = 0 if value == "off" or group == 0 else smoothing_ids.setdefault(group, len(smoothing_ids) + 1)
     if not faces.sizes:
-        raise InputError(one_line(f"{show_path(file)}: no faces (f statements) in the file"))
+        raise input_error(file, Text(N_("no faces (f statements) in the file")))
     for name, mat in groups:
         if mat is not None and mat not in libraries:
-            raise InputError(one_line(f"{show_path(file)}: material {mat!r} is used but no material library "
-                                      "defines it"))
+            raise input_error(file, Text(N_("material {material} is used but no material library defines it"),
+                                         material=repr(mat)))
     check_growth()
     return _build_model(file, _floats(positions, 3), _floats(texcoords, 2), _floats(normals, 3), faces, groups,
                         libraries)

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from bumpkit.i18n import N_, Text
 from bumpkit.scenes.settings import ParameterError
 
 if TYPE_CHECKING:
@@ -53,31 +54,32 @@ def check_request(req: SceneRequest, *, materials: bool = True, technique: str |
     given = req.given
     model = req.model is not None and materials
     if model and req.height is not None and technique is None:
-        raise NotApplicable(f"{req.height}: a model's materials read no height map; draw it with a technique that does "
-                            "(--technique pom, relief, parallax, displacement, height-bump ...)")
+        raise NotApplicable(Text(N_("{path}: a model's materials read no height map; draw it with a technique that does "
+                                    "(--technique pom, relief, parallax, displacement, height-bump ...)"), path=req.height))
     if "preset" in given and model:
-        raise NotApplicable(f"{_shown('preset', req.preset.name)}: a model file is drawn with its own materials; draw its "
-                         f"technique on them with technique={req.preset.technique} (--technique {req.preset.technique})")
+        raise NotApplicable(Text(N_("{option}: a model file is drawn with its own materials; draw its technique on them "
+                                    "with technique={technique} (--technique {technique})"),
+                                 option=_shown("preset", req.preset.name), technique=req.preset.technique))
     if "allow_external_files" in given and req.model is None:
-        raise NotApplicable(f"{_shown('allow_external_files', True)}: applies to a model file (mesh=FILE, "
-                         "--mesh FILE.gltf|glb|obj); a built-in stage reads no files")
+        raise NotApplicable(Text(N_("{option}: applies to a model file (mesh=FILE, --mesh FILE.gltf|glb|obj); a built-in "
+                                    "stage reads no files"), option=_shown("allow_external_files", True)))
     if "file_scene" in given and req.model is None:
-        raise NotApplicable(f"{_shown('file_scene', req.file_scene)}: picks a scene of a model file "
-                            "(--mesh MODEL.gltf); a built-in stage has none")
+        raise NotApplicable(Text(N_("{option}: picks a scene of a model file (--mesh MODEL.gltf); a built-in stage has "
+                                    "none"), option=_shown("file_scene", req.file_scene)))
     if "lights" in given and req.model is None:
         raise lights_without_model(req.lights)
     if "animation" in given and req.model is None:
-        raise NotApplicable(f"{_shown('animation', req.animation)}: picks an animation of a model file "
-                            "(--mesh MODEL.gltf); a built-in stage has none")
+        raise NotApplicable(Text(N_("{option}: picks an animation of a model file (--mesh MODEL.gltf); a built-in stage "
+                                    "has none"), option=_shown("animation", req.animation)))
     if "camera" in given and req.model is None:
-        raise NotApplicable(f"--camera picks a camera of a model file (--mesh MODEL.gltf); camera {req.view.camera}: "
-                         "a built-in stage has none (use view, distance, fov)")
+        raise NotApplicable(Text(N_("--camera picks a camera of a model file (--mesh MODEL.gltf); camera {camera}: a "
+                                    "built-in stage has none (use view, distance, fov)"), camera=req.view.camera))
 
 
 def lights_without_model(choice: str) -> NotApplicable:
     """``lights`` where no model file is drawn (a request's, the viewer's on a stage)."""
-    return NotApplicable(f"{_shown('lights', choice)}: chooses the lights of a model file "
-                         "(--mesh MODEL.gltf); a built-in stage has bumpkit's directional light only")
+    return NotApplicable(Text(N_("{option}: chooses the lights of a model file (--mesh MODEL.gltf); a built-in stage "
+                                 "has bumpkit's directional light only"), option=_shown("lights", choice)))
 
 
 def check_built(built: Built, req: SceneRequest) -> None:
@@ -88,20 +90,25 @@ def check_built(built: Built, req: SceneRequest) -> None:
     made_from_heights = built.scene.maps.normal is None and built.technique.reads_normal_map
     for name, value in (("nz", req.nz), ("normal_format", req.normal_format)):
         if name in given and not made_from_heights:
-            why = (f"{built.technique.name} reads no normal map" if not built.technique.reads_normal_map
-                   else "this scene's normal map is given (a file or the model's own)")
-            raise NotApplicable(f"{_shown(name, value)}: shapes a normal map made from the height map, but {why}")
+            why = (Text(N_("{technique} reads no normal map"), technique=built.technique.name)
+                   if not built.technique.reads_normal_map
+                   else Text(N_("this scene's normal map is given (a file or the model's own)")))
+            raise NotApplicable(Text(N_("{option}: shapes a normal map made from the height map, but {why}"),
+                                     option=_shown(name, value), why=why))
     if "environment" in given:
         lighting = built.params.get("lighting", _default(built.technique, "lighting"))
         if lighting != "pbr" and built.scene.background != "environment":
-            raise NotApplicable(f"{_shown('environment', req.environment)}: lights the pbr core only, and {built.technique.name} "
-                             f"is lit by {lighting} (add lighting=pbr, --lighting pbr, or background=env)")
+            raise NotApplicable(Text(N_("{option}: lights the pbr core only, and {technique} is lit by {lighting} (add "
+                                        "lighting=pbr, --lighting pbr, or background=env)"),
+                                     option=_shown("environment", req.environment), technique=built.technique.name,
+                                     lighting=lighting))
 
 
 def check_animation(built: Built, req: SceneRequest) -> None:
     """``animation`` on a model file without animations."""
     if "animation" in req.given and not built.animations:
-        raise NotApplicable(f"{_shown('animation', req.animation)}: {built.model} has no animation")
+        raise NotApplicable(Text(N_("{option}: {model} has no animation"), option=_shown("animation", req.animation),
+                                 model=built.model))
 
 
 def check_maps(built: Built, req: SceneRequest) -> None:
@@ -119,12 +126,14 @@ def check_maps(built: Built, req: SceneRequest) -> None:
             from bumpkit.scenes.layer_maps import SOURCES
 
             textures = ", ".join(dict.fromkeys(field.removesuffix("_texture") for field, _, _ in SOURCES[kind]))
-            raise NotApplicable(f"map {kind}={path} (--map): stands for the textures of the material's layers "
-                                f"({textures}), and {built.technique.name} draws none of them")
+            raise NotApplicable(Text(N_("map {kind}={path} (--map): stands for the textures of the material's layers "
+                                        "({textures}), and {technique} draws none of them"), kind=kind, path=path,
+                                     textures=textures, technique=built.technique.name))
         readers = sorted(k.name for k in MAP_KINDS.values()
                          if k.sampler in reads and k.owner == "material" and _layer_map_read(built, k.name))
-        raise NotApplicable(f"map {kind}={path} (--map): {built.technique.name} reads no {kind} map (it reads "
-                            f"{', '.join(readers) or 'none'}); draw it with a technique that does")
+        raise NotApplicable(Text(N_("map {kind}={path} (--map): {technique} reads no {kind} map (it reads {kinds}); draw "
+                                    "it with a technique that does"), kind=kind, path=path, technique=built.technique.name,
+                                 kinds=", ".join(readers) if readers else Text(N_("none"))))
 
 
 def _layer_map_read(built: Built, kind: str) -> bool:
@@ -154,11 +163,12 @@ def check_clock(built: Built, req: SceneRequest, renderer) -> None:
     if name is None or (name == "seconds" and built.animations) or moves(built.scene, built.binding, renderer):
         return
     if built.animations:
-        raise NotApplicable(f"{_shown('time', req.time)}: is the fraction of the 5 s cycle, and nothing in this scene "
-                            f"reads it; pose the model's animation with seconds (--seconds SECONDS)")
+        raise NotApplicable(Text(N_("{option}: is the fraction of the 5 s cycle, and nothing in this scene reads it; pose "
+                                    "the model's animation with seconds (--seconds SECONDS)"), option=_shown("time", req.time)))
     value = req.time if name == "time" else req.seconds
-    raise NotApplicable(f"{_shown(name, value)}: nothing in this scene moves (the object does not turn and "
-                     f"{built.technique.name} reads no clock), so every time draws the same picture")
+    raise NotApplicable(Text(N_("{option}: nothing in this scene moves (the object does not turn and {technique} reads "
+                                "no clock), so every time draws the same picture"), option=_shown(name, value),
+                             technique=built.technique.name))
 
 
 def _default(technique, name: str):

@@ -15,7 +15,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from bumpkit import validation
-from bumpkit.errors import InputError
+from bumpkit.errors import InputError, message
+from bumpkit.i18n import N_, Text
 from bumpkit.scenes import choices, options
 
 if TYPE_CHECKING:
@@ -60,13 +61,16 @@ class Built:
         if not self.animations:
             return None
         if playing and self.poser is not None:
-            return f"plays animation {self.poser.clip.name!r} ({self.poser.clip.duration:g} s)"
+            return Text(N_("plays animation {name} ({seconds} s)"), name=repr(self.poser.clip.name),
+                        seconds=f"{self.poser.clip.duration:g}")
         if self.posed is not None:
             name, seconds = self.posed
             length = dict(self.animations)[name]
-            return f"posed by animation {name!r} at {seconds:g} s (of {length:g} s)"
+            return Text(N_("posed by animation {name} at {seconds} s (of {length} s)"), name=repr(name),
+                        seconds=f"{seconds:g}", length=f"{length:g}")
         listed = ", ".join(f"{name} ({length:g} s)" for name, length in self.animations)
-        return f"drawn at rest; the file's animation(s): {listed}: --seconds S poses it, --animate plays it"
+        return Text(N_("drawn at rest; the file's animation(s): {animations}: --seconds S poses it, --animate plays it"),
+                    animations=listed)
 
     @property
     def clip_seconds(self) -> float | None:
@@ -216,7 +220,7 @@ class SceneRequest(SceneChoices):
             scene = Scene(maps=maps, nz=self.nz, normal_format=self.normal_format or self.preset.normal_format,
                           **stage(stage_name or self.preset.mesh))
         except ValueError as exc:
-            raise InputError(str(exc)) from exc
+            raise InputError(message(exc)) from exc
         return with_stage_view(scene, self.view) if self.view is not None else scene
 
     def _model_scene(self, aspect: float):
@@ -326,7 +330,7 @@ def request(*, default_preset: str = DEFAULT_PRESET, primitives: bool = False, m
     out = SceneRequest(preset=the_preset, settings=tuple(given), file_settings=file_settings,
                        view=_view_request(values), given=frozenset(values), **stored)
     if materials and out.model is not None and not out.model.is_file():
-        raise InputError(f"{out.model}: model file not found")
+        raise InputError(Text(N_("{path}: model file not found"), path=out.model))
     from bumpkit.scenes.applies import check_request
 
     check_request(out, materials=materials, technique=technique_value)

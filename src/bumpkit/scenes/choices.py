@@ -7,7 +7,8 @@ Light to import (no numpy): the command line's parser uses these as option types
 from __future__ import annotations
 
 from bumpkit import validation
-from bumpkit.errors import InputError
+from bumpkit.errors import InputError, message
+from bumpkit.i18n import N_, Text
 from bumpkit.validation import MODEL_SUFFIXES
 
 PRIMITIVE_PREFIX = "primitive:"
@@ -43,4 +44,5 @@ def mesh_name(value, *, primitives: bool = False) -> str:
     try:
         return stage_name(text)
     except InputError as err:
-        raise InputError(f"{err}, or a model file ({', '.join(MODEL_SUFFIXES)})") from None
+        raise InputError(Text(N_("{error}, or a model file ({suffixes})"), error=message(err),
+                              suffixes=", ".join(MODEL_SUFFIXES))) from None

@@ -14,6 +14,8 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+from bumpkit.i18n import N_, Text
+
 
 def shades_with_core(technique) -> bool:
     """Whether ``technique``'s programs light the surface with the lighting core
@@ -29,21 +31,23 @@ def with_file_lights(scene, lights, choice: str | None, technique, source) -> tu
     count = _count(lights)
     if choice is not None:
         if not lights:
-            raise NotApplicable(f"lights {choice} (--lights): {source.name} has no lights (KHR_lights_punctual); "
-                                "it is lit by bumpkit's directional light")
+            raise NotApplicable(Text(N_("lights {choice} (--lights): {model} has no lights (KHR_lights_punctual); it is "
+                                        "lit by bumpkit's directional light"), choice=choice, model=source.name))
         if choice != "default" and not shades_with_core(technique):
-            raise NotApplicable(f"lights {choice} (--lights): {technique.name} shades by its own rule from the "
-                                f"directional light only; draw {source.name}'s {count} with a technique that "
-                                "shades with the lighting core (its own materials, phong, normal-map, pom ...)")
+            raise NotApplicable(Text(N_("lights {choice} (--lights): {technique} shades by its own rule from the directional "
+                                        "light only; draw the {count} of {model} with a technique that shades with the "
+                                        "lighting core (its own materials, phong, normal-map, pom ...)"),
+                                     choice=choice, technique=technique.name, count=count, model=source.name))
         return _lit(scene, lights, choice), None
     if not lights:
         return scene, None
     names = _names(lights)
     if not shades_with_core(technique):
-        return scene, (f"lit by bumpkit's directional light: {technique.name} shades by its own rule, without "
-                       f"the file's {count} ({names})")
-    return _lit(scene, lights, "file"), (f"lit by the file's {count} (KHR_lights_punctual: {names}); "
-                                         "--lights default|both for bumpkit's directional light instead or beside")
+        return scene, Text(N_("lit by bumpkit's directional light: {technique} shades by its own rule, without the "
+                              "file's {count} ({names})"), technique=technique.name, count=count, names=names)
+    return _lit(scene, lights, "file"), Text(N_("lit by the file's {count} (KHR_lights_punctual: {names}); --lights "
+                                                "default|both for bumpkit's directional light instead or beside"),
+                                             count=count, names=names)
 
 
 def chosen_lights(scene) -> str:
@@ -62,8 +66,8 @@ def lights_used(scene) -> str:
     return f"{theirs} and {own}" if scene.default_light else theirs
 
 
-def _count(lights) -> str:
-    return f"{len(lights)} light{'s' if len(lights) != 1 else ''}"
+def _count(lights) -> Text:
+    return Text(N_("1 light")) if len(lights) == 1 else Text(N_("{count} lights"), count=len(lights))
 
 
 def _names(lights) -> str:

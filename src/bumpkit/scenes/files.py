@@ -24,7 +24,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from bumpkit.errors import InputError
+from bumpkit.errors import InputError, message
+from bumpkit.i18n import N_, Text
 from bumpkit.io._text import cannot_read
 from bumpkit.scenes.options import BY_TOML_KEY, SCENE_FILE_KEYS, exclusive_clash
 
@@ -48,19 +49,20 @@ def read_scene_file(path: str | Path, *, primitives: bool = False) -> dict:
     try:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
-        raise InputError(f"{path}: scene file not found") from None
+        raise InputError(Text(N_("{path}: scene file not found"), path=path)) from None
     except OSError as exc:
         raise cannot_read(path, exc) from None
     except UnicodeDecodeError as exc:
-        raise InputError(f"{path}: cannot read the scene file: {exc}") from None
+        raise InputError(Text(N_("{path}: cannot read the scene file: {error}"), path=path, error=exc)) from None
     except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"{path}: not valid TOML: {exc}") from None
+        raise InputError(Text(N_("{path}: not valid TOML: {error}"), path=path, error=exc)) from None
     unknown = sorted(set(data) - SCENE_KEYS)
     if unknown:
-        raise InputError(f"{path}: unknown key {unknown[0]!r} (keys: {', '.join(sorted(SCENE_KEYS))})")
+        raise InputError(Text(N_("{path}: unknown key {key} (keys: {keys})"), path=path, key=repr(unknown[0]),
+                              keys=", ".join(sorted(SCENE_KEYS))))
     clash = exclusive_clash({BY_TOML_KEY[key].name for key in data})
     if clash is not None:
-        raise InputError(f"{path}: {clash}")
+        raise InputError(Text(N_("{path}: {error}"), path=path, error=clash))
     checked = {}
     try:
         for key, value in data.items():
@@ -69,5 +71,5 @@ def read_scene_file(path: str | Path, *, primitives: bool = False) -> dict:
             if option.beside is not None:
                 checked[option.name] = option.beside(checked[option.name], lambda name: _beside(path, name))
     except InputError as err:
-        raise InputError(f"{path}: {err}") from None
+        raise InputError(Text(N_("{path}: {error}"), path=path, error=message(err))) from None
     return checked

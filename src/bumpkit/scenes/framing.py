@@ -103,8 +103,11 @@ def file_camera(model, index: int, lo, hi) -> Camera:
     where the file gives none (infinite), just beyond the model."""
     cameras = model.cameras
     if not 0 <= index < len(cameras):
-        have = f"cameras 0..{len(cameras) - 1}" if cameras else "no cameras"
-        raise InputError(f"{model.source}: --camera {index}: the file has {have}")
+        from bumpkit.i18n import N_, Text
+
+        have = Text(N_("cameras 0..{last}"), last=len(cameras) - 1) if cameras else Text(N_("no cameras"))
+        raise InputError(Text(N_("{path}: --camera {index}: the file has {cameras}"), path=model.source, index=index,
+                              cameras=have))
     cam = cameras[index]
     if cam.kind != "perspective":
         raise InputError(f"{model.source}: camera {index} ({cam.name}) is {cam.kind}; bumpkit draws perspective cameras only")

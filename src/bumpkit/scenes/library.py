@@ -13,6 +13,7 @@ from functools import lru_cache
 import numpy as np
 
 from bumpkit.errors import InputError
+from bumpkit.i18n import N_, Text
 from bumpkit.mesh import ggsample09_sphere
 from bumpkit.render.camera import Camera
 from bumpkit.render.scene import SceneObject, SurfaceMaps
@@ -121,7 +122,8 @@ MATERIALS = {
 def material_name(name) -> str:
     """``name`` if it names a built-in material; the one check for every way in."""
     if not isinstance(name, str) or name not in MATERIALS:
-        raise InputError(f"unknown built-in material {shown(name)}; choose from: {', '.join(sorted(MATERIALS))}")
+        raise InputError(Text(N_("unknown built-in material {name}; choose from: {choices}"), name=shown(name),
+                              choices=", ".join(sorted(MATERIALS))))
     return name
 
 
@@ -229,7 +231,7 @@ STAGES = tuple(_STAGES)
 def stage_name(name) -> str:
     """``name`` if it names a built-in stage; the one check for every way in."""
     if not isinstance(name, str) or name not in _STAGES:
-        raise InputError(f"unknown stage {shown(name)}; choose from: {', '.join(STAGES)}")
+        raise InputError(Text(N_("unknown stage {name}; choose from: {choices}"), name=shown(name), choices=", ".join(STAGES)))
     return name
 
 

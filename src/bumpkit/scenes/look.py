@@ -6,6 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from bumpkit.errors import InputError
+from bumpkit.i18n import N_, Text
 
 
 def environment_choice(value: str | Path | None):
@@ -17,7 +18,7 @@ def environment_choice(value: str | Path | None):
         return None
     from bumpkit.validation import require_file
 
-    require_file(value, "environment file")  # the words every missing input file gets
+    require_file(value, Text(N_("environment file")))  # the words every missing input file gets
     return load_environment(Path(value))
 
 

@@ -8,11 +8,12 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from bumpkit.errors import InputError
+from bumpkit.i18n import N_, Text
 
 if TYPE_CHECKING:
     from bumpkit.render.scene import SurfaceMaps
 
-MAP_KINDS = (("color", "colour map"), ("height", "height map"), ("normal", "normal map"))
+MAP_KINDS = (("color", Text(N_("colour map"))), ("height", Text(N_("height map"))), ("normal", Text(N_("normal map"))))
 """The maps of the short forms (``--color``, ``--height``, ``--normal``), and what a message calls each."""
 
 
@@ -25,7 +26,7 @@ def check_map_files(*, color=None, height=None, normal=None, files: Mapping[str,
     for key, what in MAP_KINDS:
         require_file(given[key], what)
     for kind, path in (files or {}).items():
-        require_file(path, f"{kind} map")
+        require_file(path, Text(N_("{kind} map"), kind=kind))
 
 
 def read_height_file(path: Path):
@@ -41,8 +42,9 @@ def read_height_file(path: Path):
     else:
         probe = preview(load_image(path))
     if looks_like_normal_map(probe) and not looks_like_height_map(probe):
-        raise InputError(f"{path}: this looks like a normal map (bluish, unit vectors), not a height map; "
-                         f"give it with --normal, or make heights with: bumpkit bake height {path} -o HEIGHT.png")
+        raise InputError(Text(N_("{path}: this looks like a normal map (bluish, unit vectors), not a height map; "
+                                 "give it with --normal, or make heights with: bumpkit bake height {path} -o HEIGHT.png"),
+                              path=path))
     return read_height_map(path, unit=True)
 
 
@@ -55,8 +57,8 @@ def read_normal_file(path: Path, heights=None):
     from bumpkit.io.map_files import NotVectorsError, read_normal_map
     from bumpkit.io.map_kinds import looks_like_height_map
 
-    grey = (f"{path}: this is a grey image, a height map rather than a normal map; "
-            f"give it with --height, or bake one with: bumpkit bake normal {path} -o NORMAL.png")
+    grey = Text(N_("{path}: this is a grey image, a height map rather than a normal map; "
+                   "give it with --height, or bake one with: bumpkit bake normal {path} -o NORMAL.png"), path=path)
     try:
         vectors = read_normal_map(path)
     except NotVectorsError as exc:  # 1 or 2 channels

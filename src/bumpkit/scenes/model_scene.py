@@ -20,7 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
-from bumpkit.errors import InputError
+from bumpkit.errors import InputError, message
+from bumpkit.i18n import N_, Text, shown
 from bumpkit.gl.textures import as_rgba
 from bumpkit.map_kinds import MATERIAL_KINDS
 from bumpkit.scenes.layer_maps import SOURCES as LAYER_SOURCES, first_texture, layer_maps
@@ -366,7 +367,7 @@ def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), given_set
     try:
         values = apply_settings(path, list(zip(techniques, values)), given_settings)
     except InputError as err:
-        raise ParameterError(str(err)) from None
+        raise ParameterError(message(err)) from None
     from bumpkit.scenes.framing import model_camera
 
     camera = model_camera(model, aspect, view)
@@ -435,11 +436,12 @@ def apply_settings(path: Path, drawn: list[tuple[Technique, dict]], settings) ->
                 names = tuple(p.name for p in tech.parameters)
                 if tech.name not in own.setdefault(names, []):
                     own[names].append(tech.name)
-            listing = "; ".join(f"{', '.join(techs)}: {', '.join(names) or 'no own parameters'}"
-                                for names, techs in own.items())
+            none = shown(Text(N_("no own parameters")))
+            listing = "; ".join(f"{', '.join(techs)}: {', '.join(names) or none}" for names, techs in own.items())
             shared = ", ".join(p.name for p in LIGHTING_PARAMETERS)
-            raise InputError(f"{path}: --set {name}: none of the techniques the model is drawn with has this parameter "
-                             f"({listing}; all of them: {shared})")
+            raise InputError(Text(N_("{path}: --set {name}: none of the techniques the model is drawn with has this "
+                                     "parameter ({listing}; all of them: {shared})"), path=path, name=name,
+                                  listing=listing, shared=shared))
         for k in takers:
             out[k][name] = value
     for (tech, _), params in zip(drawn, out):

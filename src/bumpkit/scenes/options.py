@@ -28,6 +28,7 @@ from pathlib import Path
 
 from bumpkit import validation
 from bumpkit.errors import InputError
+from bumpkit.i18n import N_, Text
 from bumpkit.scenes import choices
 from bumpkit.scenes.names import MATERIAL_NAMES, STAGE_NAMES
 from bumpkit.map_kinds import MATERIAL_KINDS
@@ -157,8 +158,8 @@ def file_name(what: str) -> Callable:
         if isinstance(value, str) and value.strip():
             return Path(value)
         if value == "":
-            raise InputError(f"{what} '': is an empty name: give a file name")
-        raise InputError(f"{what} {validation.shown(value)}: must be a file name (text)")
+            raise InputError(Text(N_("{what} '': is an empty name: give a file name"), what=what))
+        raise InputError(Text(N_("{what} {value}: must be a file name (text)"), what=what, value=validation.shown(value)))
 
     check.__name__ = f"{what.replace(' ', '_')}_file"
     return check
@@ -182,7 +183,8 @@ def settings(value) -> tuple[tuple[str, object], ...]:
 
     pairs = isinstance(value, (list, tuple)) and all(isinstance(i, (list, tuple)) and len(i) == 2 for i in value)
     if not (isinstance(value, Mapping) or pairs):
-        raise InputError(f"params {validation.shown(value)}: must be a table of NAME = value (or NAME, VALUE pairs)")
+        raise InputError(Text(N_("params {value}: must be a table of NAME = value (or NAME, VALUE pairs)"),
+                              value=validation.shown(value)))
     return tuple(setting_pairs(value))
 
 
@@ -195,18 +197,21 @@ def map_pairs(value) -> tuple[tuple[str, Path], ...]:
         texts = [value] if isinstance(value, str) else value
         if not all("=" in text for text in texts):
             bad = next(text for text in texts if "=" not in text)
-            raise InputError(f"map {validation.shown(bad)}: must be KIND=FILE pairs (a table of KIND = FILE)")
+            raise InputError(Text(N_("map {value}: must be KIND=FILE pairs (a table of KIND = FILE)"),
+                                  value=validation.shown(bad)))
         value = [tuple(text.split("=", 1)) for text in texts]
     pairs = isinstance(value, (list, tuple)) and all(isinstance(i, (list, tuple)) and len(i) == 2 for i in value)
     if not (isinstance(value, Mapping) or pairs):
-        raise InputError(f"map {validation.shown(value)}: must be KIND=FILE pairs (a table of KIND = FILE)")
+        raise InputError(Text(N_("map {value}: must be KIND=FILE pairs (a table of KIND = FILE)"),
+                              value=validation.shown(value)))
     out: dict[str, Path] = {}
     for name, path in (value.items() if isinstance(value, Mapping) else value):
         if name not in MAP_KIND_NAMES:
-            raise InputError(f"map {name}={path}: {validation.shown(name)} is no map kind; choose from "
-                             f"{', '.join(MAP_KIND_NAMES)}")
+            raise InputError(Text(N_("map {kind}={path}: {name} is no map kind; choose from {kinds}"), kind=name, path=path,
+                                  name=validation.shown(name), kinds=", ".join(MAP_KIND_NAMES)))
         if name in out:
-            raise InputError(f"map {name}={path}: the {name} map is given twice ({out[name]} before)")
+            raise InputError(Text(N_("map {kind}={path}: the {kind} map is given twice ({before} before)"), kind=name,
+                                  path=path, before=out[name]))
         out[name] = file_name(f"map {name}")(path)
     return tuple(out.items())
 

@@ -7,7 +7,8 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 
-from bumpkit.errors import InputError
+from bumpkit.errors import InputError, message
+from bumpkit.i18n import N_, Text
 
 Settings = Mapping[str, object] | Iterable[tuple[str, object]]
 """Parameter values: a mapping, or ``(NAME, VALUE)`` pairs in order (later ones win)."""
@@ -27,7 +28,7 @@ def setting_pairs(settings: Settings | None) -> list[tuple[str, object]]:
     for item in items:
         name, value = item
         if not isinstance(name, str):
-            raise ParameterError(f"parameter name {name!r}: must be text")
+            raise ParameterError(Text(N_("parameter name {name}: must be text"), name=repr(name)))
         pairs.append((name, value))
     return pairs
 
@@ -42,12 +43,13 @@ def checked_settings(technique, params: Settings | None = None, *, file_params: 
         try:
             out[name] = technique.parameter(name).check(value)
         except InputError as err:
-            raise InputError(f"{scene_file}: {err}" if scene_file is not None else str(err)) from None
+            raise InputError(Text(N_("{path}: {error}"), path=scene_file, error=message(err)) if scene_file is not None
+                             else message(err)) from None
     for name, value in setting_pairs(params):
         try:
             out[name] = technique.parameter(name).check(value)
         except InputError as err:
-            raise ParameterError(str(err)) from None
+            raise ParameterError(message(err)) from None
     return out
 
 

@@ -13,6 +13,7 @@ from bumpkit.techniques import classic_bump, ggsample09, materials, parallax
 from bumpkit.techniques.lighting import LIGHTING_PARAMETERS
 from bumpkit.techniques.model import Choice, Parameter, Pass, Preset, Technique, index, scene_defines
 from bumpkit.validation import shown
+from bumpkit.i18n import N_, Text
 
 FAMILIES = (ggsample09, materials, classic_bump, parallax)
 
@@ -23,14 +24,16 @@ PRESETS: dict[str, Preset] = index([p for f in FAMILIES for p in f.PRESETS], "pr
 def get_technique(name: str) -> Technique:
     """The catalogue's technique of that name; anything else (a non-name too) is refused."""
     if not isinstance(name, str) or name not in CATALOGUE:
-        raise InputError(f"unknown technique {shown(name)}; choose from: {', '.join(sorted(CATALOGUE))}")
+        raise InputError(Text(N_("unknown technique {name}; choose from: {choices}"), name=shown(name),
+                              choices=", ".join(sorted(CATALOGUE))))
     return CATALOGUE[name]
 
 
 def get_preset(name: str) -> Preset:
     """The preset of that name; anything else is refused."""
     if not isinstance(name, str) or name not in PRESETS:
-        raise InputError(f"unknown preset {shown(name)}; choose from: {', '.join(sorted(PRESETS))} (or see --list-presets)")
+        raise InputError(Text(N_("unknown preset {name}; choose from: {choices} (or see --list-presets)"), name=shown(name),
+                              choices=", ".join(sorted(PRESETS))))
     return PRESETS[name]
 
 
