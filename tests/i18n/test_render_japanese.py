@@ -27,9 +27,10 @@ GLTF_NAMES = re.compile(r"\b\w+=\S+|\bbumpkit(?:\.\w+)+|\b(?:KHR|EXT)_\w+|\b[a-z
                         r"|\b[a-z]+[A-Z]\w*\b|\b[a-z]+\.[a-z]\w*\b|\bglTF(?: 2\.0)?\b|\bGLB\b|\bOBJ\b|\bJSON\b|\bTOML\b"
                         r"|\bglTF default material\b|\bmaterial:[^;:,)（）、。]+"
                         r"|\b(?:buffer|mesh|node|accessor|texture|image|material|camera|skin|animation) \d+|\buri\b"
+                        r"|\bmesh '[^']*' primitive \d+"
                         r"|\((?:directional|point|spot)\)|\bDraco(?:Py)?\b|\bmeshopt\b|\bbumpkit(?: \w+)?\b|\bpip install\b")
 """What a model's message keeps as it is besides :func:`english_words`'s: glTF's names
-(extensionsUsed, KHR_lights_punctual, asset.version, buffer 0, uri, a light's type), a material's name and
+(extensionsUsed, KHR_lights_punctual, asset.version, buffer 0, mesh 'a' primitive 0, uri, a light's type), a material's name and
 its parameters (base_color_factor), keyword=value, alternatives (default|both), bumpkit's
 modules and commands."""
 

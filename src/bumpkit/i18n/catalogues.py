@@ -27,7 +27,7 @@ from bumpkit.i18n import DOMAIN, LANGUAGES, LOCALE_FOLDER, placeholders
 
 PACKAGE = Path(__file__).resolve().parents[1]
 SOURCES = ("homework", "commands/homework.py", "commands/outputs.py", "i18n", "web/homework_page.py", "web/playground_labels.py",
-           "web/page_texts.py",
+           "web/page_texts.py", "web/playground_status.py",
            # the modules below the commands whose messages homework mode shows (its options'
            # values, output names, overwriting, the rules of its options, JPEG's note)
            "validation.py", "io/output_names.py", "io/atomic.py", "io/pictures.py", "io/image_files.py",
@@ -37,7 +37,7 @@ SOURCES = ("homework", "commands/homework.py", "commands/outputs.py", "i18n", "w
            # model drawn, a bad model file, a missing extra
            "errors.py", "commands/render.py", "commands/scene_options.py", "commands/look_options.py",
            "techniques/__init__.py", "scenes", "mesh/load.py", "mesh/gltf.py", "mesh/gltf_document.py",
-           "mesh/gltf_animation.py", "mesh/external_files.py", "mesh/obj.py", "mesh/gltf_draco.py",
+           "mesh/gltf_animation.py", "mesh/gltf_primitive.py", "mesh/external_files.py", "mesh/obj.py", "mesh/gltf_draco.py",
            "mesh/gltf_meshopt.py", "mesh/gltf_ktx2.py")
 """What bumpkit says to a student or teacher, relative to the package: every message of
 homework mode, and what `bumpkit render` says about a scene or a model."""

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from bumpkit.i18n import N_, Text
+
 MODE_NAMES = {0: "POINTS", 1: "LINES", 2: "LINE_LOOP", 3: "LINE_STRIP", 4: "TRIANGLES", 5: "TRIANGLE_STRIP",
               6: "TRIANGLE_FAN"}
 TRIANGLE_MODES = (4, 5, 6)
@@ -26,8 +28,8 @@ def check_mode(doc, mode, where: str) -> int:
     mode = 4 if mode is None else mode
     if not isinstance(mode, int) or mode not in TRIANGLE_MODES:
         name = MODE_NAMES.get(mode) if isinstance(mode, int) else None
-        raise doc.error(f"{where} is drawn as {name or f'mode {mode!r}'}: "
-                        "bumpkit draws triangles only (TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN)")
+        raise doc.error(Text(N_("{where} is drawn as {mode}: bumpkit draws triangles only (TRIANGLES, TRIANGLE_STRIP, "
+                                "TRIANGLE_FAN)"), where=where, mode=name or f"mode {mode!r}"))
     return mode
 
 

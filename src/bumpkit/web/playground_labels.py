@@ -1,11 +1,13 @@
 """The playground's own words (its panel's legends and labels), as msgids the gettext
-catalogues translate: :func:`playground_texts` makes them in every language for the site
-(``site.json``), and ``pages/words.js`` picks the page's."""
+catalogues translate: :func:`playground_texts` makes them, and its status line's texts
+(:mod:`bumpkit.web.playground_status`), in every language for the site (``site.json``),
+and ``pages/words.js`` picks the page's."""
 
 from __future__ import annotations
 
-from bumpkit.i18n import N_, tr
+from bumpkit.i18n import N_, placeholders, tr
 from bumpkit.web.page_texts import NO_WEBGL2, in_languages, slot
+from bumpkit.web.playground_status import STATUS
 
 LABELS = {
     "title": N_("bumpkit playground"),
@@ -39,7 +41,9 @@ def playground_texts() -> dict[str, dict[str, str]]:
     """Language -> key -> the words, for every language of the catalogues."""
     def words():
         out = {key: tr(msgid) for key, msgid in LABELS.items()}
-        out.update({key: tr(msgid, name=slot("name"), why=slot("why")) for key, msgid in SLOTTED.items()})
+        # each {placeholder} a slot the page fills (words.js)
+        out.update({key: tr(msgid, **{name: slot(name) for name in placeholders(msgid)})
+                    for key, msgid in {**SLOTTED, **STATUS}.items()})
         return out
 
     return in_languages(words)

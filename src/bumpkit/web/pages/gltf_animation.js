@@ -5,6 +5,8 @@
 // Δ = t_{k+1} - t_k and u = (t - t_k) / Δ: STEP v_k; LINEAR (1 - u) v_k + u v_{k+1}, a
 // rotation by slerp on the shorter arc; CUBICSPLINE the Hermite form of (in-tangent a,
 // value v, out-tangent b) keys, a rotation normalised after.
+import { say } from './words.js';
+
 export const PATH_WIDTHS = { translation: 3, rotation: 4, scale: 3, weights: null };
 export const INTERPOLATIONS = ['LINEAR', 'STEP', 'CUBICSPLINE'];
 
@@ -66,11 +68,11 @@ export function readClips(doc) {
       if (!target || target.node === undefined) return;  // a channel for an extension: nothing to move
       doc.item('nodes', target.node, `${where} channel ${c}`);
       if (!(target.path in PATH_WIDTHS)) {
-        throw doc.error(`${where} channel ${c}: path ${JSON.stringify(target.path)} is none of ${Object.keys(PATH_WIDTHS).join(', ')}`);
+        throw doc.error(say('anim_path', { where, channel: c, path: JSON.stringify(target.path), paths: Object.keys(PATH_WIDTHS).join(', ') }));
       }
       const samplers = animation.samplers || [];
       if (!Number.isInteger(channel.sampler) || channel.sampler < 0 || channel.sampler >= samplers.length) {
-        throw doc.error(`${where} channel ${c} refers to sampler ${channel.sampler}, but the animation has ${samplers.length}`);
+        throw doc.error(say('anim_sampler', { where, channel: c, sampler: channel.sampler, count: samplers.length }));
       }
       tracks.push(track(doc, samplers[channel.sampler], target, `${where} channel ${c}`));
     });
@@ -81,20 +83,20 @@ export function readClips(doc) {
 
 function track(doc, sampler, target, where) {
   const interpolation = sampler.interpolation || 'LINEAR';
-  if (!INTERPOLATIONS.includes(interpolation)) throw doc.error(`${where}: interpolation ${JSON.stringify(interpolation)} is none of ${INTERPOLATIONS.join(', ')}`);
+  if (!INTERPOLATIONS.includes(interpolation)) throw doc.error(say('anim_interpolation', { where, interpolation: JSON.stringify(interpolation), choices: INTERPOLATIONS.join(', ') }));
   const times = Array.from(doc.accessor(sampler.input).values);
   if (!times.length || !times.every(Number.isFinite) || times.some((t, i) => i > 0 && t <= times[i - 1])) {
-    throw doc.error(`${where}: key times (accessor ${sampler.input}) must be finite and rise`);
+    throw doc.error(say('anim_times', { where, accessor: sampler.input }));
   }
   const values = Array.from(doc.accessor(sampler.output).values);
   const perKey = interpolation === 'CUBICSPLINE' ? 3 : 1;
   let width = PATH_WIDTHS[target.path];
   if (width === null) {  // weights: the output holds every target's weight per key
-    if (values.length % (times.length * perKey)) throw doc.error(`${where}: ${values.length} weights do not divide into ${times.length} keys`);
+    if (values.length % (times.length * perKey)) throw doc.error(say('anim_weights', { where, count: values.length, keys: times.length }));
     width = values.length / (times.length * perKey);
   }
   if (values.length !== times.length * perKey * width) {
-    throw doc.error(`${where}: ${values.length} values for ${times.length} keys of ${target.path} (${perKey * width} each)`);
+    throw doc.error(say('anim_values', { where, count: values.length, keys: times.length, path: target.path, each: perKey * width }));
   }
   const row = i => values.slice(i * width, (i + 1) * width);
   const keys = times.map((_, k) => (perKey === 3 ? [0, 1, 2].map(j => row(3 * k + j)) : row(k)));

@@ -2,14 +2,17 @@
 // gltf_deform.py, ported; its docstring has the formulas): a vertex p + Σ w_i Δp_i with the
 // node's weights (else the mesh's, else none), its normal and tangent renormalised; a
 // skinned vertex placed by M = Σ w_i J_{j_i}, J = joint world matrix · inverse bind matrix.
+import { say } from './words.js';
+
 const unit = v => { const l = Math.max(Math.hypot(...v), 1e-30); return v.map(x => x / l); };
 
 // the weights a node draws its mesh with: the animation's, the node's, the mesh's, else zeros
 export function morphWeights(doc, nodeIndex, mesh, animated, count) {
   const node = doc.json.nodes[nodeIndex];
-  for (const [source, what] of [[animated, 'the animation'], [node.weights, `node ${nodeIndex} weights`], [mesh.weights, `mesh ${node.mesh} weights`]]) {
+  for (const [source, what] of [[animated, say('the_animation')], [node.weights, say('node_weights', { node: nodeIndex })],
+                                  [mesh.weights, say('mesh_weights', { mesh: node.mesh })]]) {
     if (source === undefined) continue;
-    if (source.length !== count || !source.every(Number.isFinite)) throw doc.error(`${what}: ${source.length} weights for ${count} morph targets`);
+    if (source.length !== count || !source.every(Number.isFinite)) throw doc.error(say('morph_weights', { what, count: source.length, targets: count }));
     return source;
   }
   return new Array(count).fill(0);
@@ -26,7 +29,7 @@ export function morphed(doc, primitive, where, weights, attributes) {
       if (target[semantic] === undefined || !out[name]) continue;
       const delta = doc.accessor(target[semantic]);
       if (delta.width !== 3 || delta.count !== out[name].length / width) {
-        throw doc.error(`${where} target ${k} ${semantic} (accessor ${target[semantic]}) does not match the primitive's ${delta.count} x 3`);
+        throw doc.error(say('morph_target', { where, target: k, semantic, accessor: target[semantic], count: delta.count }));
       }
       for (let i = 0; i < delta.count; i++) for (let c = 0; c < 3; c++) out[name][i * width + c] += weights[k] * delta.values[i * 3 + c];
     }
@@ -43,11 +46,11 @@ export function morphed(doc, primitive, where, weights, attributes) {
 export function jointMatrices(doc, skinIndex, worlds, mul) {
   const skin = doc.item('skins', skinIndex, `skin ${skinIndex}`);
   const joints = skin.joints || [];
-  if (!joints.length) throw doc.error(`skin ${skinIndex}: has no joints`);
+  if (!joints.length) throw doc.error(say('skin_no_joints', { skin: skinIndex }));
   const binds = skin.inverseBindMatrices !== undefined ? doc.accessor(skin.inverseBindMatrices) : null;
-  if (binds && binds.count !== joints.length) throw doc.error(`skin ${skinIndex}: ${binds.count} inverse bind matrices for ${joints.length} joints`);
+  if (binds && binds.count !== joints.length) throw doc.error(say('skin_binds', { skin: skinIndex, count: binds.count, joints: joints.length }));
   return joints.map((node, j) => {
-    if (!worlds.has(node)) throw doc.error(`skin ${skinIndex}: joint ${node} is not in the scene`);
+    if (!worlds.has(node)) throw doc.error(say('skin_joint', { skin: skinIndex, node }));
     const bind = binds ? [0, 1, 2, 3].flatMap(r => [0, 1, 2, 3].map(c => binds.values[j * 16 + c * 4 + r])) : [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1];
     return mul(worlds.get(node), bind);
   });
@@ -55,10 +58,10 @@ export function jointMatrices(doc, skinIndex, worlds, mul) {
 
 export function skinned(doc, primitive, where, joints, attributes) {
   const a = primitive.attributes;
-  if (a.JOINTS_0 === undefined || a.WEIGHTS_0 === undefined) throw doc.error(`${where}: its node has a skin, but it has no JOINTS_0 and WEIGHTS_0`);
+  if (a.JOINTS_0 === undefined || a.WEIGHTS_0 === undefined) throw doc.error(say('skin_no_attributes', { where }));
   const which = doc.accessor(a.JOINTS_0, false), weights = doc.accessor(a.WEIGHTS_0);
   const count = attributes.positions.length / 3;
-  if (which.width !== 4 || weights.width !== 4 || which.count !== count || weights.count !== count) throw doc.error(`${where}: JOINTS_0 and WEIGHTS_0 must be 4 values per vertex`);
+  if (which.width !== 4 || weights.width !== 4 || which.count !== count || weights.count !== count) throw doc.error(say('skin_attribute_width', { where }));
   const out = { ...attributes, positions: new Float32Array(count * 3) };
   if (attributes.normals) out.normals = new Float32Array(count * 3);
   if (attributes.tangents) out.tangents = Float32Array.from(attributes.tangents);
@@ -68,7 +71,7 @@ export function skinned(doc, primitive, where, joints, attributes) {
     const m = new Array(16).fill(0);
     for (let i = 0; i < 4; i++) {
       const j = which.values[4 * v + i];
-      if (j >= joints.length) throw doc.error(`${where}: JOINTS_0 names joint ${j}, the skin has ${joints.length}`);
+      if (j >= joints.length) throw doc.error(say('skin_joint_range', { where, joint: j, count: joints.length }));
       for (let k = 0; k < 16; k++) m[k] += w[i] * joints[j][k];
     }
     const apply = (x, t) => [0, 1, 2].map(r => m[r * 4] * x[0] + m[r * 4 + 1] * x[1] + m[r * 4 + 2] * x[2] + (t ? m[r * 4 + 3] : 0));

@@ -9,6 +9,7 @@ import { fetchBytes, fetchJSON } from './data.js';
 import { activeUniforms, program, texture } from './draw.js';
 import { lookAt } from './matrices.js';
 import { withProducts } from './query.js';
+import { say } from './words.js';
 
 let DATA = null;
 export function gltfData() {
@@ -34,7 +35,7 @@ export function materialLayers(data, material) {
     return material.extensions[name]?.[field] && typeof material.extensions[name][field] === 'object';
   });
   if (textures.length) {
-    throw new Error(`${material.where}: the page does not read the extensions' textures ${textures.map(t => t.replace('/', '.')).join(', ')} (bumpkit render does)`);
+    throw new Error(say('layer_textures', { where: material.where, textures: textures.map(t => t.replace('/', '.')).join(', ') }));
   }
   const open = v => (v === null ? Infinity : v);
   const layers = Object.fromEntries(Object.entries(data.layers.defaults).map(([k, v]) => [k, Array.isArray(v) ? v : open(v)]));
@@ -47,8 +48,9 @@ export function materialLayers(data, material) {
       const fine = Array.isArray(items) && items.length === components &&
         items.every(v => typeof v === 'number' && v >= low && v <= open(high));
       if (!fine) {
-        const span = components > 1 ? `${components} numbers` : 'a number';
-        throw new Error(`${material.where}: ${name}.${prop} must be ${span} in ${low}..${high === null ? 'inf' : high}`);
+        const span = components > 1 ? say('numbers', { count: components }) : say('a_number');
+        throw new Error(say('layer_range', { where: material.where, property: `${name}.${prop}`, span, low,
+                                             high: high === null ? 'inf' : high }));
       }
       layers[field] = components > 1 ? items : items[0];
     }
@@ -76,7 +78,7 @@ export function properties(data, material, mesh) {
     tangents: Boolean(mesh.tangents), vertex_colors: Boolean(mesh.colors), texcoord_1: Boolean(mesh.uvs1),
   };
   const unknown = Object.keys(data.features).filter(p => !(p in has));
-  if (unknown.length) throw new Error(`the site names properties this page does not read: ${unknown.join(', ')}`);
+  if (unknown.length) throw new Error(say('site_properties', { properties: unknown.join(', ') }));
   return Object.keys(data.features).filter(p => has[p]);
 }
 
@@ -271,7 +273,7 @@ export async function prepareModel(gl, data, model, aspect, framed = model) {
         if (!own.has(key)) own.set(key, imageTexture(gl, data, sampler, ref, await ref.image));
         t = own.get(key);
       }
-      if (!t) throw new Error(`${model.name}: the site has no texture for the sampler ${sampler}`);
+      if (!t) throw new Error(say('site_texture', { name: model.name, sampler }));
       units.push([sampler, unit, t]);
     }
     for (const [name, [unit, t]] of Object.entries(environment)) if (uniforms[name]) units.push([name, unit, t]);

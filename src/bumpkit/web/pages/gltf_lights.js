@@ -3,39 +3,41 @@
 // each light at its node's world position, shining down the node's -Z, checked as the
 // importer checks it; and the lights as common/punctual_lights.glsl's uniform arrays in eye
 // space (positions by the view matrix, directions by its rotation).
+import { say } from './words.js';
+
 const EXTENSION = 'KHR_lights_punctual';
 const TYPES = ['directional', 'point', 'spot'];
 const g = v => String(v);  // Python's {:g} for the numbers these messages show
 
 function numbers(doc, where, name, value, count) {
   const list = Array.isArray(value) ? value : null;
-  if (!list || !list.every(v => typeof v === 'number')) throw doc.error(`${where}: ${name} must be ${count} number(s)`);
-  if (list.length !== count || !list.every(v => Number.isFinite(v) && v >= 0)) throw doc.error(`${where}: ${name} must be ${count} finite number(s) >= 0`);
+  if (!list || !list.every(v => typeof v === 'number')) throw doc.error(say('light_numbers', { where, name, count }));
+  if (list.length !== count || !list.every(v => Number.isFinite(v) && v >= 0)) throw doc.error(say('light_finite', { where, name, count }));
   return list;
 }
 
 function light(doc, data, number, world) {
   const where = `${EXTENSION} light ${number}`;
-  if (!data || typeof data !== 'object' || Array.isArray(data)) throw doc.error(`${where}: must be an object`);
+  if (!data || typeof data !== 'object' || Array.isArray(data)) throw doc.error(say('light_object', { where }));
   const kind = data.type;
-  if (!TYPES.includes(kind)) throw doc.error(`${where}: type ${kind === undefined ? 'None' : `'${kind}'`} is none of ${TYPES.join(', ')}`);
+  if (!TYPES.includes(kind)) throw doc.error(say('light_type', { where, type: kind === undefined ? 'None' : `'${kind}'`, types: TYPES.join(', ') }));
   const colour = numbers(doc, where, 'color', data.color ?? [1, 1, 1], 3);
   const [intensity] = numbers(doc, where, 'intensity', [data.intensity ?? 1], 1);
   let range = data.range ?? null;
   if (range !== null) {
     [range] = numbers(doc, where, 'range', [range], 1);
-    if (range <= 0) throw doc.error(`${where}: range must be > 0`);
+    if (range <= 0) throw doc.error(say('light_range', { where }));
   }
   let [inner, outer] = [0, Math.PI / 4];
   if (kind === 'spot') {
     const spot = data.spot || {};
-    [inner, outer] = numbers(doc, where, 'spot cone angles', [spot.innerConeAngle ?? 0, spot.outerConeAngle ?? Math.PI / 4], 2);
+    [inner, outer] = numbers(doc, where, say('spot_angles'), [spot.innerConeAngle ?? 0, spot.outerConeAngle ?? Math.PI / 4], 2);
     if (!(inner < outer && outer <= Math.PI / 2)) {
-      throw doc.error(`${where}: spot cone angles need 0 <= innerConeAngle < outerConeAngle <= pi/2 (got ${g(inner)}, ${g(outer)})`);
+      throw doc.error(say('light_spot', { where, inner: g(inner), outer: g(outer) }));
     }
   }
   const axis = [-world[2], -world[6], -world[10]], length = Math.hypot(...axis);  // the node's -Z
-  if (kind !== 'point' && !(length > 1e-12)) throw doc.error(`${where}: its node's matrix is singular, so the light points nowhere`);
+  if (kind !== 'point' && !(length > 1e-12)) throw doc.error(say('light_singular', { where }));
   const direction = length > 1e-12 ? axis.map(v => v / length) : [0, 0, -1];
   return { name: typeof data.name === 'string' ? data.name : `light ${number}`, kind, position: [world[3], world[7], world[11]],
            direction, radiance: colour.map(c => c * intensity), range,
@@ -45,14 +47,14 @@ function light(doc, data, number, world) {
 // the lights the scene's nodes hold (nodes: [index, world matrix row by row], depth first)
 export function sceneLights(doc, nodes) {
   const lights = doc.json.extensions?.[EXTENSION]?.lights ?? [];
-  if (!Array.isArray(lights)) throw doc.error(`${EXTENSION}: lights must be a list`);
+  if (!Array.isArray(lights)) throw doc.error(say('lights_list', { extension: EXTENSION }));
   const out = [];
   for (const [index, world] of nodes) {
     const ref = doc.json.nodes[index].extensions?.[EXTENSION];
     if (ref === undefined) continue;
     const number = ref && typeof ref === 'object' ? ref.light : undefined;
     if (!Number.isInteger(number) || number < 0 || number >= lights.length) {
-      throw doc.error(`node ${index}: ${EXTENSION} light ${number ?? 'None'} does not exist (the file has ${lights.length})`);
+      throw doc.error(say('light_missing', { node: index, extension: EXTENSION, light: number ?? 'None', count: lights.length }));
     }
     out.push(light(doc, lights[number], number, world));
   }

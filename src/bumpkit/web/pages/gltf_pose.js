@@ -9,6 +9,7 @@ import { pose } from './gltf_animation.js';
 import { jointMatrices, morphWeights } from './gltf_deform.js';
 import { sceneLights } from './gltf_lights.js';
 import { det3, mul, targetCount } from './gltf_read.js';
+import { say } from './words.js';
 
 const MOVES = ['translation', 'rotation', 'scale'];
 
@@ -79,7 +80,7 @@ function deformation(doc, nodeIndex, k) {
         let delta = new Float32Array(count * 3);
         if (target[semantic] !== undefined) {
           const read = doc.accessor(target[semantic]);
-          if (read.width !== 3 || read.count !== count) throw doc.error(`${where} target ${n} ${semantic} (accessor ${target[semantic]}) does not match the primitive's ${count} x 3`);
+          if (read.width !== 3 || read.count !== count) throw doc.error(say('morph_target', { where, target: n, semantic, accessor: target[semantic], count }));
           delta = read.values;
         }
         slots.push(take(delta, 3));
@@ -96,9 +97,9 @@ function deformation(doc, nodeIndex, k) {
 
 // deformation.fits_the_gpu: why the vertex stage cannot pose it (null: it can)
 function fits(d, limits) {
-  if (d.numbers.joint_count > limits.joints) return `its skin has ${d.numbers.joint_count} joints (the vertex stage takes ${limits.joints})`;
-  if (d.numbers.slots > limits.morph_slots) return `its ${d.numbers.targets} morph targets need ${d.numbers.slots} vertex attributes (the vertex stage takes ${limits.morph_slots})`;
-  if (d.flat && d.props.includes('skin')) return 'it is skinned and has no normals (its face normals need the other corners\' joints)';
+  if (d.numbers.joint_count > limits.joints) return say('pose_joints', { joints: d.numbers.joint_count, limit: limits.joints });
+  if (d.numbers.slots > limits.morph_slots) return say('pose_slots', { targets: d.numbers.targets, slots: d.numbers.slots, limit: limits.morph_slots });
+  if (d.flat && d.props.includes('skin')) return say('pose_flat');
   return null;
 }
 
@@ -116,7 +117,7 @@ export async function vertexStage(doc, limits) {
     if (!deformed.has(node)) return mesh;
     const d = deformation(doc, ...drawn[i]);
     if (d.attributes.some(([, array, width]) => array.length / width !== mesh.positions.length / 3)) {
-      whyNot = whyNot || `${model.name}: its tangents are made after posing`;  // split for MikkTSpace
+      whyNot = whyNot || say('pose_tangents', { name: model.name });  // split for MikkTSpace
       return mesh;
     }
     const reason = fits(d, limits);
@@ -138,7 +139,7 @@ export async function vertexStage(doc, limits) {
   };
   poses(null).forEach((p, i) => {
     if (p && meshes[i].deformation.props.includes('rigid') && det3(p.joint_matrices[0]) < 0) {
-      whyNot = whyNot || `${model.name}: its node mirrors (the CPU path turns its triangles round)`;
+      whyNot = whyNot || say('pose_mirrors', { name: model.name });
     }
   });
   return { model: { ...model, meshes }, whyNot, poses, lights: seconds => sceneLights(doc, worldsAt(seconds)) };

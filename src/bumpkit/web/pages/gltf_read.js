@@ -9,6 +9,7 @@ import { pose, readClips } from './gltf_animation.js';
 import { jointMatrices, morphed, morphWeights, skinned } from './gltf_deform.js';
 import { sceneLights } from './gltf_lights.js';
 import { generateTangents } from './gltf_tangents.js';
+import { say } from './words.js';
 
 const COMPONENTS = { 5120: Int8Array, 5121: Uint8Array, 5122: Int16Array, 5123: Uint16Array, 5125: Uint32Array, 5126: Float32Array };
 const NORMALISED = { 5120: 127, 5121: 255, 5122: 32767, 5123: 65535 };  // c / (2^bits - 1), signed: max(., -1)
@@ -26,20 +27,20 @@ const SUPPORTED = ['KHR_texture_transform', 'KHR_materials_emissive_strength', '
 // the GLB container: a 12-byte header, a JSON chunk, an optional BIN chunk
 function glb(bytes, name) {
   const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
-  const bad = why => new Error(`${name}: not a valid GLB file: ${why}`);
-  if (bytes.length < 20 || view.getUint32(0, true) !== 0x46546c67) throw bad("it does not start with 'glTF'");
-  if (view.getUint32(4, true) !== 2) throw bad(`version ${view.getUint32(4, true)}, not 2`);
-  if (view.getUint32(8, true) > bytes.length) throw bad(`its header says ${view.getUint32(8, true)} bytes, the file has ${bytes.length}`);
+  const bad = why => new Error(say('not_glb', { name, why }));
+  if (bytes.length < 20 || view.getUint32(0, true) !== 0x46546c67) throw bad(say('glb_magic'));
+  if (view.getUint32(4, true) !== 2) throw bad(say('glb_version', { version: view.getUint32(4, true) }));
+  if (view.getUint32(8, true) > bytes.length) throw bad(say('glb_length', { length: view.getUint32(8, true), size: bytes.length }));
   let json = null, bin = null;
   for (let at = 12; at + 8 <= view.getUint32(8, true);) {
     const length = view.getUint32(at, true), type = view.getUint32(at + 4, true);
-    if (at + 8 + length > bytes.length) throw bad(`a chunk runs past the end of the file`);
+    if (at + 8 + length > bytes.length) throw bad(say('glb_chunk'));
     const body = bytes.subarray(at + 8, at + 8 + length);
     if (type === 0x4e4f534a && json === null) json = body;
     else if (type === 0x004e4942 && bin === null) bin = body;
     at += 8 + length;
   }
-  if (json === null) throw bad('no JSON chunk');
+  if (json === null) throw bad(say('glb_no_json'));
   return { json: parseJSON(new TextDecoder().decode(json), name), bin };
 }
 
@@ -47,7 +48,7 @@ function parseJSON(text, name) {
   try {
     return JSON.parse(text);
   } catch (err) {
-    throw new Error(`${name}: not valid glTF JSON (${err.message.split('\n')[0]})`);
+    throw new Error(say('not_json', { name, problem: err.message.split('\n')[0] }));
   }
 }
 
@@ -57,7 +58,7 @@ function dataURI(uri, name) {
   try {
     return Uint8Array.from(atob(uri.slice(comma + 1)), c => c.charCodeAt(0));
   } catch {
-    throw new Error(`${name}: a data URI that is not valid base64`);
+    throw new Error(say('bad_base64', { name }));
   }
 }
 
@@ -72,14 +73,14 @@ export async function readGltf(source, seconds = null) {
 export async function openGltf(source) {
   const files = Array.isArray(source) ? source : null;
   const main = files ? files.find(f => /\.(gltf|glb)$/i.test(f.name)) : null;
-  if (files && !main) throw new Error(`${files.map(f => f.name).join(', ')}: no .gltf or .glb file among them`);
+  if (files && !main) throw new Error(say('no_main_file', { files: files.map(f => f.name).join(', ') }));
   const base = files ? null : new URL(source, location.href).href;
   const name = files ? main.name : decodeURIComponent(new URL(base).pathname.split('/').pop());
   const fetchURI = async uri => {
     if (uri.startsWith('data:')) return dataURI(uri, name);
     if (files) {
       const file = files.find(f => f.name === decodeURIComponent(uri.split('/').pop()));
-      if (!file) throw new Error(`${name}: it refers to ${uri}, which was not dropped with it (drop its files together)`);
+      if (!file) throw new Error(say('not_dropped', { name, uri }));
       return new Uint8Array(await file.arrayBuffer());
     }
     const response = await fetch(new URL(uri, base));
@@ -91,17 +92,17 @@ export async function openGltf(source) {
   if (/\.glb$/i.test(name) && !isGlb) glb(bytes, name);  // the GLB's own error
   const { json, bin } = isGlb ? glb(bytes, name) : { json: parseJSON(new TextDecoder().decode(bytes), name), bin: null };
   if (!json.asset || typeof json.asset.version !== 'string' || !json.asset.version.startsWith('2.')) {
-    throw new Error(`${name}: not a glTF 2.0 file (asset.version ${json.asset?.version ?? 'missing'})`);
+    throw new Error(say('not_gltf2', { name, version: json.asset?.version ?? say('missing') }));
   }
   const required = (json.extensionsRequired || []).filter(e => !SUPPORTED.includes(e));
   if (required.length) {
-    throw new Error(`${name}: requires the glTF extension(s) ${required.sort().join(', ')}, which the page does not read` +
-                    (required.includes('KHR_draco_mesh_compression') ? ' (bumpkit render decodes Draco)' : ''));
+    throw new Error(say(required.includes('KHR_draco_mesh_compression') ? 'requires_draco' : 'requires',
+                        { name, extensions: required.sort().join(', ') }));
   }
   const buffers = await Promise.all((json.buffers || []).map((b, i) => (b.uri === undefined ? Promise.resolve(bin) : fetchURI(b.uri))
     .then(data => {
-      if (!data) throw new Error(`${name}: buffer ${i} has no uri and the file no BIN chunk`);
-      if (data.length < b.byteLength) throw new Error(`${name}: buffer ${i} has ${data.length} bytes, byteLength says ${b.byteLength}`);
+      if (!data) throw new Error(say('buffer_no_bin', { name, index: i }));
+      if (data.length < b.byteLength) throw new Error(say('buffer_short', { name, index: i, size: data.length, length: b.byteLength }));
       return data;
     })));
   return new Document(json, buffers, name, fetchURI);
@@ -118,7 +119,7 @@ class Document {
 
   item(kind, index, what) {
     const list = this.json[kind] || [];
-    if (!Number.isInteger(index) || index < 0 || index >= list.length) throw this.error(`${what} refers to ${kind} ${index}, which the file does not have`);
+    if (!Number.isInteger(index) || index < 0 || index >= list.length) throw this.error(say('no_such_item', { what, kind, index }));
     return list[index];
   }
 
@@ -126,11 +127,11 @@ class Document {
   block(viewIndex, offset, count, elementSize, what) {
     const view = this.item('bufferViews', viewIndex, what);
     const data = this.buffers[view.buffer];
-    if (!data) throw this.error(`bufferView ${viewIndex} refers to buffer ${view.buffer}, which the file does not have`);
+    if (!data) throw this.error(say('view_no_buffer', { view: viewIndex, buffer: view.buffer }));
     const stride = view.byteStride || elementSize;
     const start = (view.byteOffset || 0) + (offset || 0);
     const need = count ? (count - 1) * stride + elementSize : 0;
-    if (offset + need > view.byteLength || start + need > data.length) throw this.error(`${what} runs past the end of bufferView ${viewIndex}`);
+    if (offset + need > view.byteLength || start + need > data.length) throw this.error(say('past_view', { what, view: viewIndex }));
     return { data, start, stride };
   }
 
@@ -139,7 +140,7 @@ class Document {
   accessor(index, asFloat = true) {
     const acc = this.item('accessors', index, 'a primitive');
     const Type = COMPONENTS[acc.componentType], width = WIDTHS[acc.type];
-    if (!Type || !width) throw this.error(`accessor ${index}: componentType ${acc.componentType} / type ${acc.type} is not glTF's`);
+    if (!Type || !width) throw this.error(say('not_gltf_type', { index, component: acc.componentType, type: acc.type }));
     const size = Type.BYTES_PER_ELEMENT, count = acc.count;
     const out = new Type(count * width);
     const copy = (target, at, block, n) => {
@@ -152,13 +153,13 @@ class Document {
     const sparse = acc.sparse;
     if (sparse && sparse.count > 0) {
       const IndexType = COMPONENTS[sparse.indices.componentType];
-      if (![Uint8Array, Uint16Array, Uint32Array].includes(IndexType)) throw this.error(`accessor ${index} (sparse): indices are not unsigned integers`);
+      if (![Uint8Array, Uint16Array, Uint32Array].includes(IndexType)) throw this.error(say('sparse_not_unsigned', { index }));
       const at = new IndexType(sparse.count);
       const block = this.block(sparse.indices.bufferView, sparse.indices.byteOffset || 0, sparse.count, IndexType.BYTES_PER_ELEMENT, `accessor ${index} (sparse)`);
       const view = new DataView(block.data.buffer, block.data.byteOffset);
       for (let i = 0; i < sparse.count; i++) {
         at[i] = [0, view.getUint8, view.getUint16, 0, view.getUint32][IndexType.BYTES_PER_ELEMENT].call(view, block.start + i * IndexType.BYTES_PER_ELEMENT, true);
-        if (at[i] >= count) throw this.error(`accessor ${index} (sparse): index ${at[i]} is out of range (${count} elements)`);
+        if (at[i] >= count) throw this.error(say('sparse_range', { index, at: at[i], count }));
       }
       const values = new Type(sparse.count * width);
       copy(values, 0, { ...this.block(sparse.values.bufferView, sparse.values.byteOffset || 0, sparse.count, size * width, `accessor ${index} (sparse)`), stride: size * width }, sparse.count);
@@ -181,24 +182,24 @@ class Document {
       for (let i = 0; i < a.count; i++) for (let c = 0; c < 4; c++) out[i * 4 + c] = c < a.width ? Math.min(1, Math.max(0, a.values[i * a.width + c])) : 1;
       return out;
     }
-    if (a.width !== width) throw this.error(`${what} (accessor ${index}) has ${a.width} components, expected ${width}`);
-    if (count !== undefined && a.count !== count) throw this.error(`${what} (accessor ${index}) has ${a.count} elements, POSITION has ${count}`);
+    if (a.width !== width) throw this.error(say('components', { what, index, width: a.width, expected: width }));
+    if (count !== undefined && a.count !== count) throw this.error(say('elements', { what, index, count: a.count, positions: count }));
     return a.values;
   }
 
   triangles(primitive, count, where) {
     const mode = primitive.mode ?? 4;
-    if (![4, 5, 6].includes(mode)) throw this.error(`${where} is drawn as ${MODES[mode] || `mode ${mode}`}: bumpkit draws triangles only (TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN)`);
+    if (![4, 5, 6].includes(mode)) throw this.error(say('not_triangles', { where, mode: MODES[mode] || `mode ${mode}` }));
     let list;
     if (primitive.indices !== undefined) {
       list = this.accessor(primitive.indices, false).values;
-      if (list instanceof Float32Array || list instanceof Int8Array || list instanceof Int16Array) throw this.error(`${where}: indices must be unsigned integer scalars`);
-      for (const v of list) if (v >= count) throw this.error(`${where}: index ${v} is out of range, the primitive has ${count} vertices`);
+      if (list instanceof Float32Array || list instanceof Int8Array || list instanceof Int16Array) throw this.error(say('indices_unsigned', { where }));
+      for (const v of list) if (v >= count) throw this.error(say('index_range', { where, index: v, count }));
     } else {
       list = Uint32Array.from({ length: count }, (_, i) => i);
     }
     if (mode === 4) {
-      if (list.length % 3) throw this.error(`${where}: ${list.length} indices is not a whole number of triangles`);
+      if (list.length % 3) throw this.error(say('not_whole_triangles', { where, count: list.length }));
       return Uint32Array.from(list);
     }
     const out = [];  // strip: (i, i+1, i+2), odd ones (i+1, i, i+2); fan: (i+1, i+2, 0); repeated vertices dropped
@@ -211,8 +212,8 @@ class Document {
 
   primitive(primitive, where, material, weights, joints) {
     const a = primitive.attributes || {};
-    if (a.POSITION === undefined) throw this.error(`${where} has no POSITION attribute`);
-    if (primitive.extensions?.KHR_draco_mesh_compression) throw this.error(`${where} is Draco-compressed, which the page does not decode (bumpkit render does)`);
+    if (a.POSITION === undefined) throw this.error(say('no_position', { where }));
+    if (primitive.extensions?.KHR_draco_mesh_compression) throw this.error(say('draco', { where }));
     let positions = this.attribute(a.POSITION, 3, `${where} POSITION`);
     const count = positions.length / 3;
     let normals = this.attribute(a.NORMAL, 3, `${where} NORMAL`, count);
@@ -244,7 +245,7 @@ class Document {
     const mesh = { positions, normals, uvs, uvs1, tangents, colors, indices, hasUvs };
     if (!material.normal_texture || tangents) return mesh;
     // MikkTSpace in the mesh's own space, before the node moves it, as glTF prescribes
-    if (!hasUvs) throw this.error(`${where} has a normal map and no TEXCOORD_0 (texture coordinates), so it has no tangent frame`);
+    if (!hasUvs) throw this.error(say('no_uvs', { where }));
     return generateTangents(mesh);
   }
 
@@ -276,7 +277,7 @@ class Document {
           if (defaultIndex === null) { defaultIndex = materials.length; materials.push(defaultMaterial()); }
           index = defaultIndex;
         } else if (!materials[index]) {
-          throw this.error(`mesh ${node.mesh} primitive ${k} uses material ${index}, but the file has ${materials.length}`);
+          throw this.error(say('bad_material', { mesh: node.mesh, primitive: k, index, count: materials.length }));
         }
         const where = `mesh '${mesh.name || `mesh ${node.mesh}`}' primitive ${k}`;  // gltf_primitive.primitive_where's words
         const local = this.primitive(primitive, where, materials[index], weights, joints);
@@ -284,7 +285,7 @@ class Document {
         this.drawn.push([nodeIndex, k]);
       }
     }
-    if (!meshes.length) throw this.error('no triangle meshes in the scene');
+    if (!meshes.length) throw this.error(say('no_triangles'));
     return { meshes, materials, cameras: this.cameras(), lights: sceneLights(this, worlds), name: this.name, animations: this.clips.length,
              clip: this.clips[0] ? { name: this.clips[0].name, duration: this.clips[0].duration } : null,
              posed: clip ? seconds : null };
@@ -294,7 +295,7 @@ class Document {
   sceneNodes() {
     const json = this.json, nodes = json.nodes || [], scenes = json.scenes || [];
     let roots;
-    if (scenes.length) roots = this.item('scenes', json.scene ?? 0, 'the default scene').nodes || [];
+    if (scenes.length) roots = this.item('scenes', json.scene ?? 0, say('the_default_scene')).nodes || [];
     else {
       const children = new Set(nodes.flatMap(n => n.children || []));
       roots = nodes.map((_, i) => i).filter(i => !children.has(i));
@@ -302,8 +303,8 @@ class Document {
     const found = [], stack = roots.slice().reverse().map(r => [r, IDENTITY, []]);
     while (stack.length) {
       const [index, parent, path] = stack.pop();
-      const node = this.item('nodes', index, 'the scene');
-      if (path.includes(index)) throw this.error(`node ${index} is its own ancestor (a cycle in the node hierarchy)`);
+      const node = this.item('nodes', index, say('the_scene'));
+      if (path.includes(index)) throw this.error(say('cycle', { index }));
       const world = mul(parent, localMatrix(node, this.pose.get(index)));
       found.push([index, world]);
       for (const child of (node.children || []).slice().reverse()) stack.push([child, world, [...path, index]]);
@@ -333,9 +334,9 @@ class Document {
       textures[field] = slot && slot.index !== undefined ? await this.texture(slot, `material ${JSON.stringify(name)}`, srgb) : null;
     }
     const alphaMode = m.alphaMode || 'OPAQUE';
-    if (!['OPAQUE', 'MASK', 'BLEND'].includes(alphaMode)) throw this.error(`material ${JSON.stringify(name)}: alphaMode ${JSON.stringify(alphaMode)} is not OPAQUE, MASK or BLEND`);
+    if (!['OPAQUE', 'MASK', 'BLEND'].includes(alphaMode)) throw this.error(say('alpha_mode', { name: JSON.stringify(name), mode: JSON.stringify(alphaMode) }));
     if (m.extensions?.KHR_materials_pbrSpecularGlossiness) {  // drawn another way than the file asks: refused
-      throw this.error(`material ${pyRepr(name)} is KHR_materials_pbrSpecularGlossiness, which the page does not convert (bumpkit render does)`);
+      throw this.error(say('spec_gloss', { name: pyRepr(name) }));
     }
     const strength = m.extensions?.KHR_materials_emissive_strength?.emissiveStrength ?? 1;
     return { ...textures, name, base_color: pbr.baseColorFactor || [1, 1, 1, 1], metallic: pbr.metallicFactor ?? 1,
@@ -350,7 +351,7 @@ class Document {
     const texture = this.item('textures', info.index, where);
     // EXT_texture_webp names a WebP image beside (or instead of) the PNG/JPEG source: the browser reads it
     const source = texture.extensions?.EXT_texture_webp?.source ?? texture.source;
-    if (source === undefined) throw this.error(`${where}: texture ${info.index} has no image source the page can read`);
+    if (source === undefined) throw this.error(say('no_image_source', { where, index: info.index }));
     const sampler = texture.sampler !== undefined ? this.item('samplers', texture.sampler, `texture ${info.index}`) : {};
     const ref = { image: await this.image(source, where), srgb,
                   wrap_s: WRAPS[sampler.wrapS ?? 10497], wrap_t: WRAPS[sampler.wrapT ?? 10497],
@@ -358,7 +359,7 @@ class Document {
                   min_filter: sampler.minFilter === undefined ? 'linear_mipmap_linear' : FILTERS[sampler.minFilter],
                   texcoord: info.texCoord || 0, uv_transform: null };
     if (!ref.wrap_s || !ref.wrap_t || !ref.min_filter || !['nearest', 'linear'].includes(ref.mag_filter)) {
-      throw this.error(`texture ${info.index}: sampler ${texture.sampler} has an invalid wrap or filter value`);
+      throw this.error(say('bad_sampler', { index: info.index, sampler: texture.sampler }));
     }
     const transform = info.extensions?.KHR_texture_transform;
     if (transform) {  // T(offset) R(rotation) S(scale), R = [[cos, sin], [-sin, cos]] (gltf.py's _texture_transform)
@@ -383,11 +384,11 @@ class Document {
       } else if (image.uri) {
         bytes = await this.fetchURI(image.uri);
       } else {
-        throw this.error(`image ${index} has neither a uri nor a bufferView`);
+        throw this.error(say('image_no_source', { index }));
       }
       this.images[index] = createImageBitmap(new Blob([bytes], image.mimeType ? { type: image.mimeType } : {}),
                                              { colorSpaceConversion: 'none', premultiplyAlpha: 'none' })
-        .catch(() => { throw this.error(`${where}: image ${index} cannot be decoded (PNG, JPEG or WebP expected)`); });
+        .catch(() => { throw this.error(say('image_undecodable', { where, index })); });
     }
     return this.images[index];
   }

@@ -11,6 +11,7 @@
 import { orbit } from './controls.js';
 import { draw, framebuffer } from './draw.js';
 import { pngDataURL } from './png.js';
+import { say } from './words.js';
 
 const root = document.documentElement;
 
@@ -34,7 +35,7 @@ export async function showModel(source, [width, height], seconds = null, words =
   const [data, doc] = await Promise.all([gltfData(), openGltf(source)]);
   const model = await doc.model(seconds);  // posed on the CPU: what bumpkit render --seconds frames
   if (seconds !== null && !model.clip) {
-    throw new Error(`time=${seconds}: ${model.name} has no animation, so every time draws the same picture`);
+    throw new Error(say('time_still', { time: seconds, name: model.name }));
   }
   const staged = model.clip ? await vertexStage(doc, data.deformation_limits) : null;
   const posable = staged && !staged.whyNot;
@@ -42,7 +43,7 @@ export async function showModel(source, [width, height], seconds = null, words =
   canvas.id = 'frame';
   [canvas.width, canvas.height] = [width, height];
   const gl = canvas.getContext('webgl2', { antialias: false, premultipliedAlpha: false, preserveDrawingBuffer: true });
-  if (!gl) throw new Error('this browser has no WebGL2');
+  if (!gl) throw new Error(say('no_webgl2_short'));
   gl.getExtension('OES_texture_float_linear');
   const { frame, states, values } = await prepareModel(gl, data, posable ? staged.model : model, Math.fround(width / height), model);
   const target = framebuffer(gl, width, height);
@@ -68,11 +69,11 @@ export async function showModel(source, [width, height], seconds = null, words =
     gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, null);
     gl.blitFramebuffer(0, 0, width, height, 0, 0, width, height, gl.COLOR_BUFFER_BIT, gl.NEAREST);
     const ms = performance.now() - start;
-    report(`${model.name}: ${model.meshes.length} mesh(es), ${model.meshes.reduce((n, m) => n + m.indices.length / 3, 0)} triangles, ` +
-           `${width}x${height}, frame ${ms.toFixed(1)} ms` +
-           (model.posed !== null ? `; posed by animation '${model.clip.name}' at ${model.posed} s (of ${model.clip.duration} s)`
-              : model.clip ? `; drawn at rest (time=S poses its animation '${model.clip.name}', ${model.clip.duration} s)` : '') +
-           (staged?.whyNot ? `; not played (the vertex stage cannot pose it: ${staged.whyNot})` : ''), false);
+    const clip = model.clip && { clip: model.clip.name, duration: model.clip.duration };
+    report([say('model_frame', { name: model.name, meshes: model.meshes.length, size: `${width}x${height}`, ms: ms.toFixed(1),
+                                 triangles: model.meshes.reduce((n, m) => n + m.indices.length / 3, 0) }),
+            ...(model.posed !== null ? [say('posed', { ...clip, seconds: model.posed })] : clip ? [say('at_rest', clip)] : []),
+            ...(staged?.whyNot ? [say('not_played', { why: staged.whyNot })] : [])].join('; '), false);
     if (animating) return;
     const png = await pngDataURL(pixels, width, height);
     if (number !== shown) return;  // a newer model took its place meanwhile
@@ -151,7 +152,7 @@ export function attachModelInput(label, size, seconds = null, words = {}) {
   const url = new URLSearchParams(location.search).get('model');
   if (url !== null) {
     if (new URL(url, location.href).origin !== location.origin) {
-      report(`model=${url}: the page reads files of its own site only (same origin)`, true);
+      report(say('same_origin', { url }), true);
     } else {
       showModel(url, size, seconds, words).catch(err => report(`model=${url}: ${oneLine(err)}`, true));
     }

@@ -10,7 +10,7 @@ import { attachModelInput } from './gltf_view.js';
 import { libraryFrame } from './library.js';
 import { pngDataURL } from './png.js';
 import { chosenVariant, parseQuery, uniformValues, withProducts } from './query.js';
-import { pageWords } from './words.js';
+import { pageWords, say } from './words.js';
 
 // the turning object drawn with a choice's program (variants.py writes them all in one
 // compressed JSON blob): its maps read in linear light decoded on the GPU (srgb), the environment's
@@ -105,8 +105,9 @@ async function main() {
     gl.blitFramebuffer(from, 0, w, h, from, 0, w, h, gl.COLOR_BUFFER_BIT, gl.NEAREST);
     frames += 1;
     root.dataset.bumpkitFrameMs = ms.toFixed(1);
-    status.textContent = (state.split && state.compare ? `${state.compare.name} | ` : '') + `${title} (${frame.technique}) ${query.size.join('x')} t=${state.phase.toFixed(3)}: ` +
-      `frame ${ms.toFixed(1)} ms` + (frames === 1 ? `, first frame ${performance.now().toFixed(0)} ms after navigation` : '');
+    const line = { title, technique: frame.technique, size: query.size.join('x'), phase: state.phase.toFixed(3), ms: ms.toFixed(1),
+                   after: performance.now().toFixed(0) };
+    status.textContent = (state.split && state.compare ? `${state.compare.name} | ` : '') + say(frames === 1 ? 'first_frame' : 'preset_frame', line);
     if (frames === 1) {
       mark('drawn');
       // performance.now() counts from the navigation's start: the first frame's delay as a reader waits it

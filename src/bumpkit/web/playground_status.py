@@ -1,0 +1,116 @@
+"""What the playground's status line says of a glTF file (dropped, opened, or
+``?model=URL``) and of the frame it draws: the line under a drawn model and each reason the
+page cannot read or draw a file, as msgids the gettext catalogues translate.
+
+The page's scripts (``pages/gltf_*.js``, ``pages/playground.js``) say them by key
+(``say(key, values)`` of ``pages/words.js``), each ``{placeholder}`` a slot the page fills;
+:func:`bumpkit.web.playground_labels.playground_texts` puts them in ``site.json`` beside the
+panel's words, in every language. Where the page says what bumpkit's importer says (a
+primitive that is not triangles, no triangle meshes), the msgid is the importer's own.
+"""
+
+from __future__ import annotations
+
+from bumpkit.i18n import N_
+
+STATUS = {
+    # the frame drawn
+    "preset_frame": N_("{title} ({technique}) {size} t={phase}: frame {ms} ms"),
+    "first_frame": N_("{title} ({technique}) {size} t={phase}: frame {ms} ms, first frame {after} ms after navigation"),
+    "model_frame": N_("{name}: {meshes} mesh(es), {triangles} triangles, {size}, frame {ms} ms"),
+    "posed": N_("posed by animation '{clip}' at {seconds} s (of {duration} s)"),
+    "at_rest": N_("drawn at rest (time=S poses its animation '{clip}', {duration} s)"),
+    "not_played": N_("not played (the vertex stage cannot pose it: {why})"),
+    # the file and the page
+    "same_origin": N_("model={url}: the page reads files of its own site only (same origin)"),
+    "time_still": N_("time={time}: {name} has no animation, so every time draws the same picture"),
+    "no_webgl2_short": N_("this browser has no WebGL2"),
+    "no_main_file": N_("{files}: no .gltf or .glb file among them"),
+    "not_dropped": N_("{name}: it refers to {uri}, which was not dropped with it (drop its files together)"),
+    # the container and the JSON
+    "not_glb": N_("{name}: not a valid GLB file: {why}"),
+    "glb_magic": N_("it does not start with 'glTF'"),
+    "glb_version": N_("version {version}, not 2"),
+    "glb_length": N_("its header says {length} bytes, the file has {size}"),
+    "glb_chunk": N_("a chunk runs past the end of the file"),
+    "glb_no_json": N_("no JSON chunk"),
+    "not_json": N_("{name}: not valid glTF JSON ({problem})"),
+    "bad_base64": N_("{name}: a data URI that is not valid base64"),
+    "not_gltf2": N_("{name}: not a glTF 2.0 file (asset.version {version})"),
+    "missing": N_("missing"),
+    "requires": N_("{name}: requires the glTF extension(s) {extensions}, which the page does not read"),
+    "requires_draco": N_("{name}: requires the glTF extension(s) {extensions}, which the page does not read "
+                         "(bumpkit render decodes Draco)"),
+    # buffers and accessors
+    "buffer_no_bin": N_("{name}: buffer {index} has no uri and the file no BIN chunk"),
+    "buffer_short": N_("{name}: buffer {index} has {size} bytes, byteLength says {length}"),
+    "no_such_item": N_("{what} refers to {kind} {index}, which the file does not have"),
+    "view_no_buffer": N_("bufferView {view} refers to buffer {buffer}, which the file does not have"),
+    "past_view": N_("{what} runs past the end of bufferView {view}"),
+    "not_gltf_type": N_("accessor {index}: componentType {component} / type {type} is not glTF's"),
+    "sparse_not_unsigned": N_("accessor {index} (sparse): indices are not unsigned integers"),
+    "sparse_range": N_("accessor {index} (sparse): index {at} is out of range ({count} elements)"),
+    "components": N_("{what} (accessor {index}) has {width} components, expected {expected}"),
+    "elements": N_("{what} (accessor {index}) has {count} elements, POSITION has {positions}"),
+    # primitives, the scene, materials, textures
+    "not_triangles": N_("{where} is drawn as {mode}: bumpkit draws triangles only (TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN)"),
+    "indices_unsigned": N_("{where}: indices must be unsigned integer scalars"),
+    "index_range": N_("{where}: index {index} is out of range, the primitive has {count} vertices"),
+    "not_whole_triangles": N_("{where}: {count} indices is not a whole number of triangles"),
+    "no_position": N_("{where} has no POSITION attribute"),
+    "draco": N_("{where} is Draco-compressed, which the page does not decode (bumpkit render does)"),
+    "no_uvs": N_("{where} has a normal map and no TEXCOORD_0 (texture coordinates), so it has no tangent frame"),
+    "bad_material": N_("mesh {mesh} primitive {primitive} uses material {index}, but the file has {count}"),
+    "no_triangles": N_("no triangle meshes in the scene"),
+    "the_default_scene": N_("the default scene"),
+    "the_scene": N_("the scene"),
+    "cycle": N_("node {index} is its own ancestor (a cycle in the node hierarchy)"),
+    "alpha_mode": N_("material {name}: alphaMode {mode} is not OPAQUE, MASK or BLEND"),
+    "spec_gloss": N_("material {name} is KHR_materials_pbrSpecularGlossiness, which the page does not convert "
+                     "(bumpkit render does)"),
+    "no_image_source": N_("{where}: texture {index} has no image source the page can read"),
+    "bad_sampler": N_("texture {index}: sampler {sampler} has an invalid wrap or filter value"),
+    "image_no_source": N_("image {index} has neither a uri nor a bufferView"),
+    "image_undecodable": N_("{where}: image {index} cannot be decoded (PNG, JPEG or WebP expected)"),
+    "layer_textures": N_("{where}: the page does not read the extensions' textures {textures} (bumpkit render does)"),
+    "layer_range": N_("{where}: {property} must be {span} in {low}..{high}"),
+    "numbers": N_("{count} numbers"),
+    "a_number": N_("a number"),
+    "site_properties": N_("the site names properties this page does not read: {properties}"),
+    "site_texture": N_("{name}: the site has no texture for the sampler {sampler}"),
+    # animations, morph targets, skins
+    "anim_path": N_("{where} channel {channel}: path {path} is none of {paths}"),
+    "anim_sampler": N_("{where} channel {channel} refers to sampler {sampler}, but the animation has {count}"),
+    "anim_interpolation": N_("{where}: interpolation {interpolation} is none of {choices}"),
+    "anim_times": N_("{where}: key times (accessor {accessor}) must be finite and rise"),
+    "anim_weights": N_("{where}: {count} weights do not divide into {keys} keys"),
+    "anim_values": N_("{where}: {count} values for {keys} keys of {path} ({each} each)"),
+    "the_animation": N_("the animation"),
+    "node_weights": N_("node {node} weights"),
+    "mesh_weights": N_("mesh {mesh} weights"),
+    "morph_weights": N_("{what}: {count} weights for {targets} morph targets"),
+    "morph_target": N_("{where} target {target} {semantic} (accessor {accessor}) does not match the primitive's {count} x 3"),
+    "skin_no_joints": N_("skin {skin}: has no joints"),
+    "skin_binds": N_("skin {skin}: {count} inverse bind matrices for {joints} joints"),
+    "skin_joint": N_("skin {skin}: joint {node} is not in the scene"),
+    "skin_no_attributes": N_("{where}: its node has a skin, but it has no JOINTS_0 and WEIGHTS_0"),
+    "skin_attribute_width": N_("{where}: JOINTS_0 and WEIGHTS_0 must be 4 values per vertex"),
+    "skin_joint_range": N_("{where}: JOINTS_0 names joint {joint}, the skin has {count}"),
+    "pose_joints": N_("its skin has {joints} joints (the vertex stage takes {limit})"),
+    "pose_slots": N_("its {targets} morph targets need {slots} vertex attributes (the vertex stage takes {limit})"),
+    "pose_flat": N_("it is skinned and has no normals (its face normals need the other corners' joints)"),
+    "pose_tangents": N_("{name}: its tangents are made after posing"),
+    "pose_mirrors": N_("{name}: its node mirrors (the CPU path turns its triangles round)"),
+    # lights (KHR_lights_punctual)
+    "light_numbers": N_("{where}: {name} must be {count} number(s)"),
+    "light_finite": N_("{where}: {name} must be {count} finite number(s) >= 0"),
+    "light_object": N_("{where}: must be an object"),
+    "light_type": N_("{where}: type {type} is none of {types}"),
+    "light_range": N_("{where}: range must be > 0"),
+    "spot_angles": N_("spot cone angles"),
+    "light_spot": N_("{where}: spot cone angles need 0 <= innerConeAngle < outerConeAngle <= pi/2 (got {inner}, {outer})"),
+    "light_singular": N_("{where}: its node's matrix is singular, so the light points nowhere"),
+    "lights_list": N_("{extension}: lights must be a list"),
+    "light_missing": N_("node {node}: {extension} light {light} does not exist (the file has {count})"),
+}
+"""The status line's texts by key (what the page's scripts ask ``say()`` for)."""
