@@ -149,7 +149,8 @@ def whole_number(value, what: str, *, low: int = 0, high: int | None = None) -> 
     if high is not None:
         raise InputError(Text(N_("{what} {value}: must be a whole number in {low}..{high}"), what=what, value=written,
                               low=str(low), high=str(high)))
-    raise InputError(Text(N_("{what} {value}: must be a whole number >= {low}"), what=what, value=written, low=str(low)))
+    raise InputError(Text(N_("{what} {value}: must be a whole number >= {low}"),
+                          what=what, value=written, low=str(low)))
 
 
 def seconds(value, what: str = Text(N_("seconds"))) -> float:
@@ -344,7 +345,8 @@ def require_file(path, what: str) -> None:
         raise InputError(Text(N_("{path}: {what} not found"), path=path, what=what))
     from bumpkit.io.image_files import not_a_file
 
-    raise InputError(Text(N_("{path}: {what} {why}"), path=path, what=what, why=not_a_file(path) or Text(N_("is not a file"))))
+    raise InputError(Text(N_("{path}: {what} {why}"),
+                          path=path, what=what, why=not_a_file(path) or Text(N_("is not a file"))))
 
 
 DEFORMATION_DEFINES = ("USE_SKINNING", "JOINT_COUNT", "SKIN_INFLUENCES", "SKIN_RIGID", "USE_MORPH_TARGETS",

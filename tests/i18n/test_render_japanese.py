@@ -4,7 +4,7 @@ Every kind of message the render command prints about its scene and its model fi
 value each of its options refuses and every option rule (read from the parser itself, so
 that a new option is covered as it comes); a scene option given where it changes nothing;
 each kind of bad model file (missing, a folder, not a model, a broken GLB, broken JSON, a
-required extension, a missing buffer, a bad OBJ line); an extra that is not installed
+required extension, a missing buffer or texture, a bad OBJ line); an extra that is not installed
 (exit status 3); and the notes of a drawn model (an extension in extensionsUsed that
 bumpkit does not draw, which lights light it). Each line is told without an English
 sentence left: the option names, values, file names and glTF's own names stay as they are
@@ -124,6 +124,7 @@ FILE_CASES = [
     ("a required extension", ["render", "--mesh", "required.glb"]),
     ("a buffer file that is not there", ["render", "--mesh", "nobin.gltf"]),
     ("a file outside the model's folder", ["render", "--mesh", "outside.gltf"]),
+    ("a texture file that is not there", ["render", "--mesh", "notexture.gltf"]),
     ("an OBJ with a bad line", ["render", "--mesh", "bad.obj"]),
     ("an OBJ without faces", ["render", "--mesh", "empty.obj"]),
     ("a Draco model without DracoPy", ["render", "--mesh", "draco.glb"]),
@@ -178,6 +179,11 @@ def _write_models(folder) -> None:
     b.write_gltf(folder / "outside.gltf")
     text = (folder / "outside.gltf").read_text().replace('"outside.bin"', '"../outside.bin"')
     (folder / "outside.gltf").write_text(text)
+    b = quad_builder(material=0)
+    b.material(pbrMetallicRoughness={"baseColorTexture": {"index": b.texture(b.png_image(np.zeros((2, 2, 3), np.uint8),
+                                                                                      uri="gone.png"))}})
+    b.write_gltf(folder / "notexture.gltf")
+    (folder / "gone.png").unlink()
     (folder / "bad.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 nine\n")
     (folder / "empty.obj").write_text("v 0 0 0\n")
 

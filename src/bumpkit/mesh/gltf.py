@@ -152,7 +152,8 @@ class _GltfLoader:
                                       extensions=", ".join(sorted(required))))
         unsupported = set(self.gltf.extensionsUsed or []) - SUPPORTED_EXTENSIONS
         if unsupported:
-            self.notes.append(Text(N_("ignored optional extension(s): {extensions}"), extensions=", ".join(sorted(unsupported))))
+            self.notes.append(Text(N_("ignored optional extension(s): {extensions}"),
+                                   extensions=", ".join(sorted(unsupported))))
         materials = [self._material(i, m) for i, m in enumerate(self.gltf.materials or [])]
         default_index = None
         meshes: list[tuple[Mesh, int]] = []
@@ -175,8 +176,10 @@ class _GltfLoader:
                         materials.append(_default_material())
                     material_index = default_index
                 elif not isinstance(material_index, int) or not 0 <= material_index < len(materials):
-                    raise self.doc.error(f"mesh {node.mesh} primitive {k} uses material {material_index!r}, "
-                                         f"but the file has {len(materials)}")
+                    raise self.doc.error(Text(N_("mesh {mesh} primitive {primitive} uses material {index}, but the "
+                                                 "file has {count}"),
+                                              mesh=node.mesh, primitive=k, index=repr(material_index),
+                                              count=len(materials)))
                 # a skinned mesh is placed by its joints (the node's own transform is ignored)
                 key = (node.mesh, k, None if rest else weights.tobytes(), node_index if joints is not None else None)
                 where = primitive_where(mesh_def.name, node.mesh, k)
@@ -210,7 +213,8 @@ class _GltfLoader:
                 continue
             p = camera.perspective
             if camera.type != "perspective" or p is None or not p.yfov or p.yfov <= 0:
-                raise self.doc.error(f"camera {node.camera} ({name}): not a perspective camera with a positive yfov")
+                raise self.doc.error(Text(N_("camera {camera} ({name}): not a perspective camera with a positive yfov"),
+                                          camera=node.camera, name=name))
             out.append(CameraDesc(name=name, world=world, yfov=float(p.yfov), znear=float(p.znear or 0.01),
                                   zfar=float(p.zfar) if p.zfar else None,
                                   aspect_ratio=float(p.aspectRatio) if p.aspectRatio else None))
@@ -223,7 +227,8 @@ class _GltfLoader:
             if self.gltf.nodes[index].mesh is None:
                 continue
             if abs(np.linalg.det(world[:3, :3])) < 1e-12:
-                self.notes.append(f"node {index} ({self.gltf.nodes[index].name or 'unnamed'}): skipped, its matrix is singular")
+                self.notes.append(Text(N_("node {index} ({name}): skipped, its matrix is singular"),
+                                       index=index, name=self.gltf.nodes[index].name or Text(N_("unnamed"))))
             else:
                 found.append((index, world))
         return found
@@ -252,7 +257,8 @@ class _GltfLoader:
             index, parent, path = stack.pop()
             node = self.doc.item("nodes", index, "the scene")
             if index in path:
-                raise self.doc.error(f"node {index} is its own ancestor (a cycle in the node hierarchy)")
+                raise self.doc.error(Text(N_("node {index} is its own ancestor (a cycle in the node hierarchy)"),
+                                          index=index))
             world = parent @ local_matrix(node, self.doc, index, self.pose.get(index))
             found.append((index, world))
             for child in reversed(node.children or []):
@@ -266,7 +272,7 @@ class _GltfLoader:
         mode = check_mode(doc, primitive.mode, where)
         attributes = primitive.attributes
         if attributes is None or attributes.POSITION is None:
-            raise doc.error(f"{where} has no POSITION attribute")
+            raise doc.error(Text(N_("{where} has no POSITION attribute"), where=where))
         if needs_decoding(doc, primitive):
             decode_primitive(doc, primitive, where)
         positions = self._attribute(attributes.POSITION, 3, f"{where} POSITION")
@@ -305,9 +311,11 @@ class _GltfLoader:
             return None
         values = self.doc.read_accessor(accessor)
         if values.shape[1] != width:
-            raise self.doc.error(f"{what} (accessor {accessor}) has {values.shape[1]} components, expected {width}")
+            raise self.doc.error(Text(N_("{what} (accessor {accessor}) has {components} components, expected {width}"),
+                                      what=what, accessor=accessor, components=values.shape[1], width=width))
         if count is not None and len(values) != count:
-            raise self.doc.error(f"{what} (accessor {accessor}) has {len(values)} elements, POSITION has {count}")
+            raise self.doc.error(Text(N_("{what} (accessor {accessor}) has {count} elements, POSITION has {positions}"),
+                                      what=what, accessor=accessor, count=len(values), positions=count))
         return np.ascontiguousarray(values, dtype=np.float32)
 
     def _colors(self, accessor, what: str, count: int) -> np.ndarray | None:
@@ -317,12 +325,15 @@ class _GltfLoader:
             return None
         acc = self.doc.item("accessors", accessor, what)
         if acc.componentType != 5126 and not (acc.componentType in (5121, 5123) and acc.normalized):
-            raise self.doc.error(f"{what} (accessor {accessor}) must be float or normalized unsigned byte/short")
+            raise self.doc.error(Text(N_("{what} (accessor {accessor}) must be float or normalized unsigned byte/short"),
+                                      what=what, accessor=accessor))
         values = self.doc.read_accessor(accessor)
         if values.shape[1] not in (3, 4):
-            raise self.doc.error(f"{what} (accessor {accessor}) has {values.shape[1]} components, expected 3 or 4")
+            raise self.doc.error(Text(N_("{what} (accessor {accessor}) has {components} components, expected 3 or 4"),
+                                      what=what, accessor=accessor, components=values.shape[1]))
         if len(values) != count:
-            raise self.doc.error(f"{what} (accessor {accessor}) has {len(values)} elements, POSITION has {count}")
+            raise self.doc.error(Text(N_("{what} (accessor {accessor}) has {count} elements, POSITION has {positions}"),
+                                      what=what, accessor=accessor, count=len(values), positions=count))
         if values.shape[1] == 3:
             values = np.hstack([values, np.ones((count, 1), np.float32)])
         return np.ascontiguousarray(values, dtype=np.float32)  # clipped once validated: clip hides infinity
@@ -342,7 +353,8 @@ class _GltfLoader:
         occlusion = m.occlusionTexture
         alpha_mode = m.alphaMode or "OPAQUE"
         if alpha_mode not in ("OPAQUE", "MASK", "BLEND"):
-            raise self.doc.error(f"material {name!r}: alphaMode {alpha_mode!r} is not OPAQUE, MASK or BLEND")
+            raise self.doc.error(Text(N_("material {name}: alphaMode {mode} is not OPAQUE, MASK or BLEND"),
+                                      name=repr(name), mode=repr(alpha_mode)))
         has_alpha_channel = base_texture is not None and base_texture.image.shape[2] in (2, 4)
         material = MaterialDesc(
             **textures,
@@ -378,7 +390,8 @@ class _GltfLoader:
         except (TypeError, ValueError):
             strength = -1.0
         if not (np.isfinite(strength) and strength >= 0.0):
-            raise self.doc.error(f"material {name!r}: KHR_materials_emissive_strength must be a number >= 0")
+            raise self.doc.error(Text(N_("material {name}: KHR_materials_emissive_strength must be a number >= 0"),
+                                      name=repr(name)))
         return strength
 
     def _texture(self, info, material: str, slot: str, *, srgb: bool = False) -> TextureRef | None:
@@ -391,7 +404,8 @@ class _GltfLoader:
         named = [(extensions.get(name) or {}).get("source") for name in ("EXT_texture_webp", "KHR_texture_basisu")]
         source = next((index for index in named if index is not None), texture.source)
         if source is None:
-            raise self.doc.error(f"{where}: texture {info.index} has no image source bumpkit can read")
+            raise self.doc.error(Text(N_("{where}: texture {index} has no image source bumpkit can read"),
+                                      where=where, index=info.index))
         sampler = self.doc.item("samplers", texture.sampler, f"texture {info.index}") \
             if texture.sampler is not None else None
         image = self._image(source, where)
@@ -401,13 +415,15 @@ class _GltfLoader:
         minf = FILTER_NAMES.get(sampler.minFilter) if sampler and sampler.minFilter is not None \
             else "linear_mipmap_linear"
         if None in (wrap_s, wrap_t, mag, minf) or mag not in ("nearest", "linear"):
-            raise self.doc.error(f"texture {info.index}: sampler {texture.sampler} has an invalid wrap or filter value")
+            raise self.doc.error(Text(N_("texture {index}: sampler {sampler} has an invalid wrap or filter value"),
+                                      index=info.index, sampler=texture.sampler))
         texcoord, transform = int(info.texCoord or 0), None
         extension = (info.extensions or {}).get("KHR_texture_transform")
         if extension is not None:
             texcoord, transform = self._texture_transform(extension, texcoord, where)
         if texcoord not in (0, 1):
-            self.notes.append(f"{where}: TEXCOORD_{texcoord} is not read; TEXCOORD_0 is used")
+            self.notes.append(Text(N_("{where}: TEXCOORD_{texcoord} is not read; TEXCOORD_0 is used"),
+                                   where=where, texcoord=texcoord))
             texcoord = 0
         return TextureRef(image=image, source=self._image_label(source), wrap_s=wrap_s, wrap_t=wrap_t,
                           mag_filter=mag, min_filter=minf, texcoord=texcoord, srgb=srgb, uv_transform=transform)
@@ -424,9 +440,11 @@ class _GltfLoader:
             scale = [float(v) for v in extension.get("scale", (1.0, 1.0))]
             texcoord = int(extension.get("texCoord", texcoord))
         except (TypeError, ValueError):
-            raise self.doc.error(f"{where}: KHR_texture_transform holds a value that is not a number") from None
+            raise self.doc.error(Text(N_("{where}: KHR_texture_transform holds a value that is not a number"),
+                                      where=where)) from None
         if len(offset) != 2 or len(scale) != 2 or not np.all(np.isfinite([*offset, rotation, *scale])):
-            raise self.doc.error(f"{where}: KHR_texture_transform needs offset and scale of 2 finite numbers")
+            raise self.doc.error(Text(N_("{where}: KHR_texture_transform needs offset and scale of 2 finite numbers"),
+                                      where=where))
         c, s = np.cos(rotation), np.sin(rotation)
         translation = np.array([[1.0, 0.0, offset[0]], [0.0, 1.0, offset[1]], [0.0, 0.0, 1.0]])
         turn = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
@@ -454,10 +472,10 @@ class _GltfLoader:
         elif image.uri:
             file = self.doc.resolve_uri(image.uri, f"{what} uri")
             if not file.is_file():
-                raise self.doc.error(f"{what}: texture file {image.uri!r} not found")
+                raise self.doc.error(Text(N_("{what}: texture file {uri} not found"), what=what, uri=repr(image.uri)))
             pixels = image_from_file(file)
         else:
-            raise self.doc.error(f"{what} has neither a uri nor a bufferView")
+            raise self.doc.error(Text(N_("{what} has neither a uri nor a bufferView"), what=what))
         self._images[index] = pixels
         return pixels
 

@@ -22,6 +22,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bumpkit.i18n import N_, Text
+
 PATH_WIDTHS = {"translation": 3, "rotation": 4, "scale": 3, "weights": None}
 INTERPOLATIONS = ("LINEAR", "STEP", "CUBICSPLINE")
 
@@ -112,11 +114,13 @@ def read_clips(doc) -> list[Clip]:
                 continue  # a channel without a node is for an extension: nothing to move
             doc.item("nodes", target.node, f"{where} channel {c}")
             if target.path not in PATH_WIDTHS:
-                raise doc.error(f"{where} channel {c}: path {target.path!r} is none of {', '.join(PATH_WIDTHS)}")
+                raise doc.error(Text(N_("{where} channel {channel}: path {path} is none of {paths}"),
+                                     where=where, channel=c, path=repr(target.path), paths=', '.join(PATH_WIDTHS)))
             samplers = animation.samplers or []
             if not isinstance(channel.sampler, int) or not 0 <= channel.sampler < len(samplers):
-                raise doc.error(f"{where} channel {c} refers to sampler {channel.sampler!r}, but the animation "
-                                f"has {len(samplers)}")
+                raise doc.error(Text(N_("{where} channel {channel} refers to sampler {sampler}, but the animation has "
+                                        "{count}"),
+                                     where=where, channel=c, sampler=repr(channel.sampler), count=len(samplers)))
             sampler = samplers[channel.sampler]
             tracks.append(_track(doc, sampler, target, f"{where} channel {c}"))
         clips.append(Clip(name=name, tracks=tuple(tracks)))
@@ -126,20 +130,23 @@ def read_clips(doc) -> list[Clip]:
 def _track(doc, sampler, target, where: str) -> Track:
     interpolation = sampler.interpolation or "LINEAR"
     if interpolation not in INTERPOLATIONS:
-        raise doc.error(f"{where}: interpolation {interpolation!r} is none of {', '.join(INTERPOLATIONS)}")
+        raise doc.error(Text(N_("{where}: interpolation {interpolation} is none of {choices}"),
+                             where=where, interpolation=repr(interpolation), choices=', '.join(INTERPOLATIONS)))
     times = doc.read_accessor(sampler.input).reshape(-1).astype(np.float64)
     if not len(times) or not np.all(np.isfinite(times)) or np.any(np.diff(times) <= 0):
-        raise doc.error(f"{where}: key times (accessor {sampler.input}) must be finite and rise")
+        raise doc.error(Text(N_("{where}: key times (accessor {accessor}) must be finite and rise"),
+                             where=where, accessor=sampler.input))
     values = doc.read_accessor(sampler.output).astype(np.float64)
     per_key = 3 if interpolation == "CUBICSPLINE" else 1
     width = PATH_WIDTHS[target.path]
     if width is None:  # weights: the output holds every target's weight per key
         if values.size % (len(times) * per_key):
-            raise doc.error(f"{where}: {values.size} weights do not divide into {len(times)} keys")
+            raise doc.error(Text(N_("{where}: {count} weights do not divide into {keys} keys"),
+                                 where=where, count=values.size, keys=len(times)))
         width = values.size // (len(times) * per_key)
     if values.size != len(times) * per_key * width:
-        raise doc.error(f"{where}: {values.size} values for {len(times)} keys of {target.path} "
-                        f"({per_key * width} each)")
+        raise doc.error(Text(N_("{where}: {count} values for {keys} keys of {path} ({each} each)"),
+                             where=where, count=values.size, keys=len(times), path=target.path, each=per_key * width))
     values = values.reshape(len(times), per_key, width) if per_key == 3 else values.reshape(len(times), width)
     return Track(node=target.node, path=target.path, times=times, values=values, interpolation=interpolation)
 
@@ -151,9 +158,8 @@ def pick_clip(clips: list[Clip], choice: str | int | None, source) -> Clip | Non
 
     if not clips:
         if choice is not None:
-            from bumpkit.i18n import N_, Text
-
-            raise InputError(Text(N_("{path}: has no animation to pick {choice} from"), path=source, choice=repr(choice)))
+            raise InputError(Text(N_("{path}: has no animation to pick {choice} from"),
+                                  path=source, choice=repr(choice)))
         return None
     if choice is None:
         return clips[0]
@@ -165,4 +171,5 @@ def pick_clip(clips: list[Clip], choice: str | int | None, source) -> Clip | Non
         if clip.name == choice:
             return clip
     listed = ", ".join(f"{k} ({clip.name})" for k, clip in enumerate(clips))
-    raise InputError(f"{source}: no animation {choice!r}; the file's: {listed}")
+    raise InputError(Text(N_("{path}: no animation {choice}; the file's: {listed}"),
+                          path=source, choice=repr(choice), listed=listed))

@@ -126,10 +126,11 @@ class GltfDocument:
                 raise self.error(Text(N_("truncated GLB file (no header and JSON chunk)")))
             _, version, length = struct.unpack_from("<4sII", data, 0)
             if version != 2:
-                raise self.error(Text(N_("GLB container version {version}, bumpkit reads glTF 2.0 (version 2)"), version=version))
+                raise self.error(Text(N_("GLB container version {version}, bumpkit reads glTF 2.0 (version 2)"),
+                                      version=version))
             if length > len(data):
-                raise self.error(Text(N_("truncated GLB file: the header says {length} bytes, the file has {size}"), length=length,
-                                      size=len(data)))
+                raise self.error(Text(N_("truncated GLB file: the header says {length} bytes, the file has {size}"),
+                                      length=length, size=len(data)))
             chunk_length, chunk_type = struct.unpack_from("<I4s", data, 12)
             if chunk_type != b"JSON" or 20 + chunk_length > len(data):
                 raise self.error(Text(N_("GLB file without a complete JSON chunk")))
@@ -163,7 +164,9 @@ class GltfDocument:
         uri = buffer.uri
         if uri is None:
             if not self.is_glb or index != 0:
-                raise self.error(f"buffer {index} has no uri (only a GLB file's first buffer may be its binary chunk)")
+                raise self.error(Text(N_("buffer {index} has no uri (only a GLB file's first buffer may be its binary "
+                                         "chunk)"),
+                                      index=index))
             data = self.gltf.binary_blob() or b""
             what = "the GLB binary chunk"
         elif uri.startswith("data:"):
@@ -177,7 +180,8 @@ class GltfDocument:
             what = f"buffer {index} ({uri})"
         length = buffer.byteLength or 0
         if len(data) < length:
-            raise self.error(f"{what} has {len(data)} bytes, but the file says byteLength {length}")
+            raise self.error(Text(N_("{what} has {size} bytes, but the file says byteLength {length}"),
+                                  what=what, size=len(data), length=length))
         return data
 
     def fallback_data(self, index: int) -> bytes | None:
@@ -197,13 +201,14 @@ class GltfDocument:
         """The bytes of a ``data:[<type>][;base64],<data>`` URI."""
         head, sep, payload = uri.partition(",")
         if not sep:
-            raise self.error(f"{what}: malformed data URI (no comma)")
+            raise self.error(Text(N_("{what}: malformed data URI (no comma)"), what=what))
         try:
             if head.endswith(";base64"):
                 return base64.b64decode(payload, validate=False)
             return urllib.parse.unquote_to_bytes(payload)
         except (binascii.Error, ValueError) as exc:
-            raise self.error(f"{what}: bad base64 in data URI ({describe(exc)})") from None
+            raise self.error(Text(N_("{what}: bad base64 in data URI ({problem})"),
+                                  what=what, problem=describe(exc))) from None
 
     def uri_path(self, uri: str) -> Path:
         """An external file's path: relative to the glTF file, percent-decoded (unchecked)."""
@@ -222,7 +227,8 @@ class GltfDocument:
         missing one."""
         items = getattr(self.gltf, collection) or []
         if not isinstance(index, int) or not 0 <= index < len(items):
-            raise self.error(f"{what} refers to {collection[:-1]} {index!r}, but the file has {len(items)}")
+            raise self.error(Text(N_("{what} refers to {kind} {index}, but the file has {count}"),
+                                  what=what, kind=collection[:-1], index=repr(index), count=len(items)))
         return items[index]
 
     def view_data(self, index, what: str) -> tuple[bytes, int, int]:
@@ -238,13 +244,14 @@ class GltfDocument:
             return data, 0, len(data)
         self.item("buffers", view.buffer, f"bufferView {index}")
         if view.buffer in self.fallback_buffers:
-            raise self.error(f"bufferView {index} lies in buffer {view.buffer}, a fallback buffer of "
-                             "EXT_meshopt_compression, which holds no data")
+            raise self.error(Text(N_("bufferView {index} lies in buffer {buffer}, a fallback buffer of "
+                                     "EXT_meshopt_compression, which holds no data"), index=index, buffer=view.buffer))
         data = self.buffers[view.buffer]
         offset, length = view.byteOffset or 0, view.byteLength or 0
         if offset + length > len(data):
-            raise self.error(f"bufferView {index} (bytes {offset}..{offset + length}) "
-                             f"runs past the end of buffer {view.buffer} ({len(data)} bytes)")
+            raise self.error(Text(N_("bufferView {index} (bytes {offset}..{end}) runs past the end of buffer {buffer} ({size} "
+                                     "bytes)"),
+                                  index=index, offset=offset, end=offset + length, buffer=view.buffer, size=len(data)))
         return data, offset, length
 
     def accessor_layout(self, index: int) -> AccessorLayout:
@@ -253,13 +260,15 @@ class GltfDocument:
         name = f"accessor {index}"
         dtype = COMPONENT_DTYPES.get(acc.componentType)
         if dtype is None:
-            raise self.error(f"{name}: unknown componentType {acc.componentType}")
+            raise self.error(Text(N_("{name}: unknown componentType {component}"),
+                                  name=name, component=acc.componentType))
         width = TYPE_WIDTHS.get(acc.type)
         if width is None:
-            raise self.error(f"{name}: unknown type {acc.type!r}")
+            raise self.error(Text(N_("{name}: unknown type {type}"), name=name, type=repr(acc.type)))
         count = acc.count
         if not isinstance(count, int) or count < 0:
-            raise self.error(f"{name}: count {count!r} is not a non-negative integer")
+            raise self.error(Text(N_("{name}: count {count} is not a non-negative integer"),
+                                  name=name, count=repr(count)))
         check_memory(self.path, count * width * ACCESSOR_BYTES_PER_VALUE,
                      f"{name} ({count} x {acc.type}{'' if acc.bufferView is not None else ', no bufferView'})")
         element = width * dtype.itemsize
@@ -269,13 +278,15 @@ class GltfDocument:
         data, view_offset, view_length = self.view_data(acc.bufferView, name)
         stride = view.byteStride or element
         if stride < element:
-            raise self.error(f"bufferView {acc.bufferView}: byteStride {stride} is smaller than {name}'s "
-                             f"{element}-byte elements")
+            raise self.error(Text(N_("bufferView {view}: byteStride {stride} is smaller than {name}'s {element}-byte "
+                                     "elements"),
+                                  view=acc.bufferView, stride=stride, name=name, element=element))
         offset = acc.byteOffset or 0
         needed = offset + (stride * (count - 1) + element if count else 0)
         if needed > view_length:
-            raise self.error(f"{name} needs {needed} bytes of bufferView {acc.bufferView}, which has {view_length}: "
-                             "the buffer is shorter than its accessors")
+            raise self.error(Text(N_("{name} needs {needed} bytes of bufferView {view}, which has {view_length}: the buffer "
+                                     "is shorter than its accessors"),
+                                  name=name, needed=needed, view=acc.bufferView, view_length=view_length))
         return AccessorLayout(data, view_offset + offset, stride, count, width, dtype)
 
     def accessor_bytes(self, index: int) -> np.ndarray:
@@ -317,7 +328,7 @@ class GltfDocument:
         if acc.normalized and values.dtype.kind in "iu":
             divisor = _NORMALISED_DIVISORS.get(acc.componentType)
             if divisor is None:
-                raise self.error(f"accessor {index}: 32-bit integers cannot be normalized")
+                raise self.error(Text(N_("accessor {index}: 32-bit integers cannot be normalized"), index=index))
             return np.maximum(values.astype(np.float32) / np.float32(divisor), np.float32(-1.0))
         return values.astype(np.float32, copy=False)
 
@@ -326,16 +337,19 @@ class GltfDocument:
         name = f"accessor {index} (sparse)"
         count = sparse.count
         if count > layout.count:
-            raise self.error(f"{name}: {count} substitutions for {layout.count} elements")
+            raise self.error(Text(N_("{name}: {count} substitutions for {elements} elements"),
+                                  name=name, count=count, elements=layout.count))
         if sparse.indices is None or sparse.values is None:
-            raise self.error(f"{name}: needs both indices and values")
+            raise self.error(Text(N_("{name}: needs both indices and values"), name=name))
         idx_dtype = COMPONENT_DTYPES.get(sparse.indices.componentType)
         if idx_dtype is None or idx_dtype.kind != "u":
-            raise self.error(f"{name}: indices componentType {sparse.indices.componentType} is not unsigned")
+            raise self.error(Text(N_("{name}: indices componentType {component} is not unsigned"),
+                                  name=name, component=sparse.indices.componentType))
         positions = self._sparse_block(sparse.indices.bufferView, sparse.indices.byteOffset, count, 1, idx_dtype, name)
         positions = positions.reshape(-1).astype(np.int64)
         if positions.size and positions.max() >= layout.count:
-            raise self.error(f"{name}: index {int(positions.max())} is out of range ({layout.count} elements)")
+            raise self.error(Text(N_("{name}: index {index} is out of range ({elements} elements)"),
+                                  name=name, index=int(positions.max()), elements=layout.count))
         values = self._sparse_block(sparse.values.bufferView, sparse.values.byteOffset, count, layout.width,
                                     layout.dtype, name)
         return positions, values
@@ -345,7 +359,8 @@ class GltfDocument:
         start = view_offset + (offset or 0)
         size = count * width * dtype.itemsize
         if start + size > view_offset + view_length:
-            raise self.error(f"{name} needs {size} bytes at bufferView {view_index}, which is shorter")
+            raise self.error(Text(N_("{name} needs {size} bytes at bufferView {view_index}, which is shorter"),
+                                  name=name, size=size, view_index=view_index))
         return np.frombuffer(data, dtype=dtype, count=count * width, offset=start).reshape(count, width)
 
 

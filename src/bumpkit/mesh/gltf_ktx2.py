@@ -48,7 +48,8 @@ def decode_ktx2(data: bytes, label: str) -> np.ndarray:
     at the top. ``label`` (``"<file>: <image>"``) names it in errors."""
     width, height, orientation = _header(data, label)
     check_memory(label, width * height * 4 * DECODE_COPIES, f"decoding its {width} x {height} KTX2 image")
-    require_extra("alktx2", "ktx2", Text(N_("{label}: its KTX2 texture ({extension})"), label=label, extension=EXTENSION))
+    require_extra("alktx2", "ktx2", Text(N_("{label}: its KTX2 texture ({extension})"),
+                                         label=label, extension=EXTENSION))
     import alktx2
 
     try:

@@ -43,15 +43,18 @@ def primitive_triangles(doc, indices, mode, count: int, where: str) -> np.ndarra
     if indices is not None:
         raw = doc.read_accessor(indices, as_float=False)
         if raw.dtype.kind != "u" or raw.shape[1] != 1:
-            raise doc.error(f"{where}: indices (accessor {indices}) must be unsigned integer scalars")
+            raise doc.error(Text(N_("{where}: indices (accessor {indices}) must be unsigned integer scalars"),
+                                 where=where, indices=indices))
         vertex_list = raw.reshape(-1).astype(np.int64)
         if vertex_list.size and vertex_list.max() >= count:
-            raise doc.error(f"{where}: index {int(vertex_list.max())} (accessor {indices}) is out of range, "
-                            f"the primitive has {count} vertices")
+            raise doc.error(Text(N_("{where}: index {index} (accessor {indices}) is out of range, the primitive has {count} "
+                                    "vertices"),
+                             where=where, index=int(vertex_list.max()), indices=indices, count=count))
     else:
         vertex_list = np.arange(count, dtype=np.int64)
     if mode == 4 and len(vertex_list) % 3:
-        raise doc.error(f"{where}: {len(vertex_list)} indices is not a whole number of triangles")
+        raise doc.error(Text(N_("{where}: {count} indices is not a whole number of triangles"),
+                             where=where, count=len(vertex_list)))
     return triangulate(vertex_list, mode)
 
 

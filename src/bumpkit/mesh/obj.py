@@ -121,7 +121,8 @@ def load_obj(path: str | os.PathLike[str], *, allow_external_files: bool = False
             raise fail(number, Text(N_("{keyword} with a value that is not a number: {values}"), keyword=keyword,
                                         values=repr(" ".join(parts)))) from None
         if len(values) < least:
-            raise fail(number, Text(N_("{keyword} needs at least {least} numbers, got {count}"), keyword=keyword, least=least,
+            raise fail(number, Text(N_("{keyword} needs at least {least} numbers, got {count}"),
+                                    keyword=keyword, least=least,
                                     count=len(values)))
         return values
 
@@ -129,7 +130,8 @@ def load_obj(path: str | os.PathLike[str], *, allow_external_files: bool = False
         try:
             value = int(text)
         except ValueError:
-            raise fail(number, Text(N_("face {what} index {text} is not an integer"), what=what, text=repr(text))) from None
+            raise fail(number, Text(N_("face {what} index {text} is not an integer"),
+                                    what=what, text=repr(text))) from None
         index = value - 1 if value > 0 else count + value
         if value == 0 or not 0 <= index < count:
             raise fail(number, Text(N_("face {what} index {value} is out of range ({count} defined so far)"), what=what,
@@ -167,7 +169,8 @@ def load_obj(path: str | os.PathLike[str], *, allow_external_files: bool = False
             for corner in corners:
                 fields = corner.split("/")
                 if len(fields) > 3:
-                    raise fail(number, Text(N_("face corner {corner} is not v, v/vt, v//vn or v/vt/vn"), corner=repr(corner)))
+                    raise fail(number, Text(N_("face corner {corner} is not v, v/vt, v//vn or v/vt/vn"),
+                                            corner=repr(corner)))
                 faces.v.append(resolve(number, fields[0], len(positions) // 3, Text(N_("vertex"))))
                 faces.vt.append(resolve(number, fields[1], len(texcoords) // 2, Text(N_("texture coordinate")))
                                 if len(fields) > 1 and fields[1] else -1)

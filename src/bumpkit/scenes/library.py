@@ -231,7 +231,8 @@ STAGES = tuple(_STAGES)
 def stage_name(name) -> str:
     """``name`` if it names a built-in stage; the one check for every way in."""
     if not isinstance(name, str) or name not in _STAGES:
-        raise InputError(Text(N_("unknown stage {name}; choose from: {choices}"), name=shown(name), choices=", ".join(STAGES)))
+        raise InputError(Text(N_("unknown stage {name}; choose from: {choices}"),
+                              name=shown(name), choices=", ".join(STAGES)))
     return name
 
 

@@ -159,7 +159,8 @@ def file_name(what: str) -> Callable:
             return Path(value)
         if value == "":
             raise InputError(Text(N_("{what} '': is an empty name: give a file name"), what=what))
-        raise InputError(Text(N_("{what} {value}: must be a file name (text)"), what=what, value=validation.shown(value)))
+        raise InputError(Text(N_("{what} {value}: must be a file name (text)"),
+                              what=what, value=validation.shown(value)))
 
     check.__name__ = f"{what.replace(' ', '_')}_file"
     return check
@@ -207,7 +208,8 @@ def map_pairs(value) -> tuple[tuple[str, Path], ...]:
     out: dict[str, Path] = {}
     for name, path in (value.items() if isinstance(value, Mapping) else value):
         if name not in MAP_KIND_NAMES:
-            raise InputError(Text(N_("map {kind}={path}: {name} is no map kind; choose from {kinds}"), kind=name, path=path,
+            raise InputError(Text(N_("map {kind}={path}: {name} is no map kind; choose from {kinds}"),
+                                  kind=name, path=path,
                                   name=validation.shown(name), kinds=", ".join(MAP_KIND_NAMES)))
         if name in out:
             raise InputError(Text(N_("map {kind}={path}: the {kind} map is given twice ({before} before)"), kind=name,

@@ -32,7 +32,8 @@ def get_technique(name: str) -> Technique:
 def get_preset(name: str) -> Preset:
     """The preset of that name; anything else is refused."""
     if not isinstance(name, str) or name not in PRESETS:
-        raise InputError(Text(N_("unknown preset {name}; choose from: {choices} (or see --list-presets)"), name=shown(name),
+        raise InputError(Text(N_("unknown preset {name}; choose from: {choices} (or see --list-presets)"),
+                              name=shown(name),
                               choices=", ".join(sorted(PRESETS))))
     return PRESETS[name]
 

@@ -6,7 +6,8 @@ The page's scripts (``pages/gltf_*.js``, ``pages/playground.js``) say them by ke
 (``say(key, values)`` of ``pages/words.js``), each ``{placeholder}`` a slot the page fills;
 :func:`bumpkit.web.playground_labels.playground_texts` puts them in ``site.json`` beside the
 panel's words, in every language. Where the page says what bumpkit's importer says (a
-primitive that is not triangles, no triangle meshes), the msgid is the importer's own.
+primitive that is not triangles, an accessor of the wrong width, an animation's channel),
+the msgid is the importer's own: one translation for both.
 """
 
 from __future__ import annotations
@@ -50,8 +51,8 @@ STATUS = {
     "not_gltf_type": N_("accessor {index}: componentType {component} / type {type} is not glTF's"),
     "sparse_not_unsigned": N_("accessor {index} (sparse): indices are not unsigned integers"),
     "sparse_range": N_("accessor {index} (sparse): index {at} is out of range ({count} elements)"),
-    "components": N_("{what} (accessor {index}) has {width} components, expected {expected}"),
-    "elements": N_("{what} (accessor {index}) has {count} elements, POSITION has {positions}"),
+    "components": N_("{what} (accessor {accessor}) has {components} components, expected {width}"),
+    "elements": N_("{what} (accessor {accessor}) has {count} elements, POSITION has {positions}"),
     # primitives, the scene, materials, textures
     "not_triangles": N_("{where} is drawn as {mode}: bumpkit draws triangles only (TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN)"),
     "indices_unsigned": N_("{where}: indices must be unsigned integer scalars"),

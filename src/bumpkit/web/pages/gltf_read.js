@@ -182,8 +182,8 @@ class Document {
       for (let i = 0; i < a.count; i++) for (let c = 0; c < 4; c++) out[i * 4 + c] = c < a.width ? Math.min(1, Math.max(0, a.values[i * a.width + c])) : 1;
       return out;
     }
-    if (a.width !== width) throw this.error(say('components', { what, index, width: a.width, expected: width }));
-    if (count !== undefined && a.count !== count) throw this.error(say('elements', { what, index, count: a.count, positions: count }));
+    if (a.width !== width) throw this.error(say('components', { what, accessor: index, components: a.width, width }));
+    if (count !== undefined && a.count !== count) throw this.error(say('elements', { what, accessor: index, count: a.count, positions: count }));
     return a.values;
   }
 
