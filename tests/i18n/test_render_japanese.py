@@ -266,3 +266,74 @@ def test_the_notes_of_a_drawn_model_are_japanese(case, japanese, capsys):
 def test_the_english_finder_keeps_gltf_names_and_finds_sentences():
     assert english("bumpkit: 注意: a.glb: extensionsUsed の EXT_foo は描きません") == []
     assert english("bumpkit: 注意: a.glb: ignored optional extension(s): EXT_foo") == ["ignored", "optional", "extension"]
+
+
+# --- every error of the render modules is a message ------------------------------------------
+
+def _unmarked(tree, module) -> list[tuple[int, str]]:
+    """(line, message) of each error ``tree`` raises with a text that is not a message: a
+    bumpkit error (InputError, UsageError, a scene's NotApplicable ...), a document's
+    ``.error()``, ``input_error``/``fail`` (a path, then the message), a model's note, a
+    missing extra's ``what``. A message is a ``Text(...)``/``tr(...)``, an error's own
+    message raised again (``message(err)``), or a name (a message made before); a
+    document's ``.error()`` also takes a marked msgid and its fields (``N_("...")``)."""
+    import ast
+
+    from bumpkit.errors import BumpkitError
+
+    def is_message(node, makers=("Text", "tr", "message", "said")) -> bool:
+        return (isinstance(node, ast.Name) or (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
+                and node.func.id in makers) or isinstance(node, ast.IfExp)
+                and is_message(node.body, makers) and is_message(node.orelse, makers))
+
+    def bumpkit_error(name: str) -> bool:
+        kind = getattr(module, name, None)
+        return isinstance(kind, type) and issubclass(kind, BumpkitError)
+
+    found = []
+    for node in ast.walk(tree):
+        call = node.exc if isinstance(node, ast.Raise) and isinstance(node.exc, ast.Call) else node
+        if not isinstance(call, ast.Call) or not call.args:
+            continue
+        func = call.func
+        name = func.id if isinstance(func, ast.Name) else func.attr if isinstance(func, ast.Attribute) else ""
+        if isinstance(node, ast.Raise) and (name in ("error", "input_error", "fail") or bumpkit_error(name)):
+            text = call.args[-1] if name in ("input_error", "fail") else call.args[0]
+        elif name == "append" and isinstance(func.value, ast.Attribute) and func.value.attr == "notes":
+            text = call.args[0]
+        elif name == "require_extra" and len(call.args) == 3:
+            text = call.args[2]
+        else:
+            continue
+        # a document's error() makes the Text of a marked msgid and its fields
+        if not is_message(text, ("Text", "tr", "message", "said", *(("N_",) if name == "error" else ()))):
+            found.append((text.lineno, ast.unparse(text)[:80]))
+    return found
+
+
+def test_every_error_the_render_modules_raise_is_a_message():
+    """A message written as an f-string or a plain string stays English in every language:
+    none of the render path's modules (bumpkit.i18n.catalogues.RENDER_SOURCES) may raise one."""
+    import ast
+    import importlib
+
+    from bumpkit.i18n import catalogues
+
+    unmarked = []
+    for path in catalogues.source_files(catalogues.RENDER_SOURCES):
+        module = importlib.import_module("bumpkit." + ".".join(path.relative_to(catalogues.PACKAGE).with_suffix("").parts)
+                                         .removesuffix(".__init__"))
+        unmarked += [f"{path.relative_to(catalogues.PACKAGE)}:{line}: {text}"
+                     for line, text in _unmarked(ast.parse(path.read_text(encoding="utf-8")), module)]
+    assert unmarked == []
+
+
+def test_the_check_of_raised_messages_finds_an_f_string():
+    import ast
+
+    import bumpkit.scenes.applies as module
+
+    source = ('def f(doc, path, exc):\n    raise doc.error(f"{path}: broken")\n    raise InputError(Text(N_("ok")))\n'
+              '    raise input_error(path, "not a file")\n    raise NotApplicable(message(exc))\n'
+              '    raise doc.error(N_("{n} accessors"), n=2)\n    raise NotApplicable(N_("not a Text"))\n')
+    assert _unmarked(ast.parse(source), module) == [(2, "f'{path}: broken'"), (4, "'not a file'"), (7, "N_('not a Text')")]

@@ -15,7 +15,7 @@ import contextlib
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from bumpkit.i18n import tr
+from bumpkit.i18n import N_, Text, tr
 from bumpkit.scenes.options import DEFAULT_PRESET, GROUPS, OPTIONS, options_of
 
 if TYPE_CHECKING:  # the CLI's parser must not import numpy: scenes are built in run()
@@ -159,8 +159,9 @@ def _refuse_non_stage(mesh: str, command: str) -> None:
     from bumpkit.scenes.library import STAGES
 
     if mesh not in STAGES:
-        raise InputError(f"{mesh}: bumpkit {command} draws on a built-in stage ({', '.join(STAGES)}); "
-                         f"draw a model with: bumpkit render --mesh {mesh} --technique NAME")
+        raise InputError(Text(N_("{mesh}: bumpkit {command} draws on a built-in stage ({stages}); draw a model with: "
+                                 "bumpkit render --mesh {mesh} --technique NAME"),
+                              mesh=mesh, command=command, stages=', '.join(STAGES)))
 
 
 def build_request(req: SceneRequest, *, aspect: float = 4.0 / 3.0) -> Built:

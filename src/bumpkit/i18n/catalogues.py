@@ -26,21 +26,22 @@ from pathlib import Path
 from bumpkit.i18n import DOMAIN, LANGUAGES, LOCALE_FOLDER, placeholders
 
 PACKAGE = Path(__file__).resolve().parents[1]
+RENDER_SOURCES = ("errors.py", "commands/render.py", "commands/scene_options.py", "commands/look_options.py",
+                  "techniques/__init__.py", "scenes", "mesh/load.py", "mesh/gltf.py", "mesh/gltf_document.py",
+                  "mesh/gltf_animation.py", "mesh/gltf_primitive.py", "mesh/external_files.py", "mesh/obj.py",
+                  "mesh/gltf_draco.py", "mesh/gltf_meshopt.py", "mesh/gltf_ktx2.py", "mesh/gltf_texture_transform.py")
+"""What ``bumpkit render`` says about its scene and its model file (a student draws a glTF
+model with the lecture's techniques): its options' refusals, the notes of the model drawn,
+a bad model file, a missing extra. Every error these modules raise is a message
+(tests/i18n/test_render_japanese.py holds them to it)."""
 SOURCES = ("homework", "commands/homework.py", "commands/outputs.py", "i18n", "web/homework_page.py", "web/playground_labels.py",
            "web/page_texts.py", "web/playground_status.py",
            # the modules below the commands whose messages homework mode shows (its options'
            # values, output names, overwriting, the rules of its options, JPEG's note)
            "validation.py", "io/output_names.py", "io/atomic.py", "io/pictures.py", "io/image_files.py",
-           "io/image_decode.py", "io/_text.py", "commands/option_rules.py",
-           # what bumpkit render says about its scene and its model file (a student draws a
-           # glTF model with the lecture's techniques): its options' refusals, the notes of the
-           # model drawn, a bad model file, a missing extra
-           "errors.py", "commands/render.py", "commands/scene_options.py", "commands/look_options.py",
-           "techniques/__init__.py", "scenes", "mesh/load.py", "mesh/gltf.py", "mesh/gltf_document.py",
-           "mesh/gltf_animation.py", "mesh/gltf_primitive.py", "mesh/external_files.py", "mesh/obj.py", "mesh/gltf_draco.py",
-           "mesh/gltf_meshopt.py", "mesh/gltf_ktx2.py")
+           "io/image_decode.py", "io/_text.py", "commands/option_rules.py", *RENDER_SOURCES)
 """What bumpkit says to a student or teacher, relative to the package: every message of
-homework mode, and what `bumpkit render` says about a scene or a model."""
+homework mode and the playground, and what `bumpkit render` says (:data:`RENDER_SOURCES`)."""
 KEYWORDS = {"tr": None, "Text": None, "N_": None}
 TRANSLATED = tuple(language for language in LANGUAGES[1:])
 """The languages with a catalogue (English is the msgids)."""
@@ -50,9 +51,9 @@ def po_path(language: str) -> Path:
     return Path(LOCALE_FOLDER) / language / "LC_MESSAGES" / f"{DOMAIN}.po"
 
 
-def source_files() -> list[Path]:
+def source_files(sources: tuple[str, ...] = SOURCES) -> list[Path]:
     files = []
-    for name in SOURCES:
+    for name in sources:
         path = PACKAGE / name
         files.extend(sorted(path.rglob("*.py")) if path.is_dir() else [path])
     return files

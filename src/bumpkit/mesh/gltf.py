@@ -59,6 +59,7 @@ from bumpkit.mesh.gltf_lights import scene_lights
 from bumpkit.mesh.gltf_material_extensions import DRAWN_EXTENSIONS, apply_material_extensions, extension_texture_info
 from bumpkit.mesh.gltf_nodes import local_matrix, to_world
 from bumpkit.mesh.gltf_draco import decode_primitive, needs_decoding
+from bumpkit.mesh.gltf_texture_transform import texture_transform
 from bumpkit.mesh.gltf_primitive import MODE_NAMES, check_mode, primitive_triangles, primitive_where, triangulate
 from bumpkit.mesh.mesh import Mesh
 from bumpkit.mesh.model import CameraDesc, MaterialDesc, Model, TextureRef
@@ -148,8 +149,8 @@ class _GltfLoader:
     def load(self) -> Model:
         required = set(self.gltf.extensionsRequired or []) - SUPPORTED_EXTENSIONS
         if required:
-            raise self.doc.error(Text(N_("requires the glTF extension(s) {extensions}, which bumpkit does not support"),
-                                      extensions=", ".join(sorted(required))))
+            raise self.doc.error(N_("requires the glTF extension(s) {extensions}, which bumpkit does not support"),
+                                 extensions=', '.join(sorted(required)))
         unsupported = set(self.gltf.extensionsUsed or []) - SUPPORTED_EXTENSIONS
         if unsupported:
             self.notes.append(Text(N_("ignored optional extension(s): {extensions}"),
@@ -176,10 +177,9 @@ class _GltfLoader:
                         materials.append(_default_material())
                     material_index = default_index
                 elif not isinstance(material_index, int) or not 0 <= material_index < len(materials):
-                    raise self.doc.error(Text(N_("mesh {mesh} primitive {primitive} uses material {index}, but the "
-                                                 "file has {count}"),
-                                              mesh=node.mesh, primitive=k, index=repr(material_index),
-                                              count=len(materials)))
+                    raise self.doc.error(N_("mesh {mesh} primitive {primitive} uses material {index}, but the file "
+                                            "has {count}"),
+                                         mesh=node.mesh, primitive=k, index=repr(material_index), count=len(materials))
                 # a skinned mesh is placed by its joints (the node's own transform is ignored)
                 key = (node.mesh, k, None if rest else weights.tobytes(), node_index if joints is not None else None)
                 where = primitive_where(mesh_def.name, node.mesh, k)
@@ -194,7 +194,7 @@ class _GltfLoader:
                 meshes.append((placed, material_index))
                 self.drawn.append((node_index, k))
         if not meshes:
-            raise self.doc.error(Text(N_("no triangle meshes in the scene")))
+            raise self.doc.error(N_("no triangle meshes in the scene"))
         return Model(meshes=meshes, materials=materials, source=self.doc.path, notes=self.notes,
                      cameras=self._cameras(), lights=scene_lights(self.doc, worlds.items()))
 
@@ -213,8 +213,8 @@ class _GltfLoader:
                 continue
             p = camera.perspective
             if camera.type != "perspective" or p is None or not p.yfov or p.yfov <= 0:
-                raise self.doc.error(Text(N_("camera {camera} ({name}): not a perspective camera with a positive yfov"),
-                                          camera=node.camera, name=name))
+                raise self.doc.error(N_("camera {camera} ({name}): not a perspective camera with a positive yfov"),
+                                     camera=node.camera, name=name)
             out.append(CameraDesc(name=name, world=world, yfov=float(p.yfov), znear=float(p.znear or 0.01),
                                   zfar=float(p.zfar) if p.zfar else None,
                                   aspect_ratio=float(p.aspectRatio) if p.aspectRatio else None))
@@ -257,8 +257,8 @@ class _GltfLoader:
             index, parent, path = stack.pop()
             node = self.doc.item("nodes", index, "the scene")
             if index in path:
-                raise self.doc.error(Text(N_("node {index} is its own ancestor (a cycle in the node hierarchy)"),
-                                          index=index))
+                raise self.doc.error(N_("node {index} is its own ancestor (a cycle in the node hierarchy)"),
+                                     index=index)
             world = parent @ local_matrix(node, self.doc, index, self.pose.get(index))
             found.append((index, world))
             for child in reversed(node.children or []):
@@ -272,7 +272,7 @@ class _GltfLoader:
         mode = check_mode(doc, primitive.mode, where)
         attributes = primitive.attributes
         if attributes is None or attributes.POSITION is None:
-            raise doc.error(Text(N_("{where} has no POSITION attribute"), where=where))
+            raise doc.error(N_("{where} has no POSITION attribute"), where=where)
         if needs_decoding(doc, primitive):
             decode_primitive(doc, primitive, where)
         positions = self._attribute(attributes.POSITION, 3, f"{where} POSITION")
@@ -311,11 +311,11 @@ class _GltfLoader:
             return None
         values = self.doc.read_accessor(accessor)
         if values.shape[1] != width:
-            raise self.doc.error(Text(N_("{what} (accessor {accessor}) has {components} components, expected {width}"),
-                                      what=what, accessor=accessor, components=values.shape[1], width=width))
+            raise self.doc.error(N_("{what} (accessor {accessor}) has {components} components, expected {width}"),
+                                 what=what, accessor=accessor, components=values.shape[1], width=width)
         if count is not None and len(values) != count:
-            raise self.doc.error(Text(N_("{what} (accessor {accessor}) has {count} elements, POSITION has {positions}"),
-                                      what=what, accessor=accessor, count=len(values), positions=count))
+            raise self.doc.error(N_("{what} (accessor {accessor}) has {count} elements, POSITION has {positions}"),
+                                 what=what, accessor=accessor, count=len(values), positions=count)
         return np.ascontiguousarray(values, dtype=np.float32)
 
     def _colors(self, accessor, what: str, count: int) -> np.ndarray | None:
@@ -325,15 +325,15 @@ class _GltfLoader:
             return None
         acc = self.doc.item("accessors", accessor, what)
         if acc.componentType != 5126 and not (acc.componentType in (5121, 5123) and acc.normalized):
-            raise self.doc.error(Text(N_("{what} (accessor {accessor}) must be float or normalized unsigned byte/short"),
-                                      what=what, accessor=accessor))
+            raise self.doc.error(N_("{what} (accessor {accessor}) must be float or normalized unsigned byte/short"),
+                                 what=what, accessor=accessor)
         values = self.doc.read_accessor(accessor)
         if values.shape[1] not in (3, 4):
-            raise self.doc.error(Text(N_("{what} (accessor {accessor}) has {components} components, expected 3 or 4"),
-                                      what=what, accessor=accessor, components=values.shape[1]))
+            raise self.doc.error(N_("{what} (accessor {accessor}) has {components} components, expected 3 or 4"),
+                                 what=what, accessor=accessor, components=values.shape[1])
         if len(values) != count:
-            raise self.doc.error(Text(N_("{what} (accessor {accessor}) has {count} elements, POSITION has {positions}"),
-                                      what=what, accessor=accessor, count=len(values), positions=count))
+            raise self.doc.error(N_("{what} (accessor {accessor}) has {count} elements, POSITION has {positions}"),
+                                 what=what, accessor=accessor, count=len(values), positions=count)
         if values.shape[1] == 3:
             values = np.hstack([values, np.ones((count, 1), np.float32)])
         return np.ascontiguousarray(values, dtype=np.float32)  # clipped once validated: clip hides infinity
@@ -353,8 +353,8 @@ class _GltfLoader:
         occlusion = m.occlusionTexture
         alpha_mode = m.alphaMode or "OPAQUE"
         if alpha_mode not in ("OPAQUE", "MASK", "BLEND"):
-            raise self.doc.error(Text(N_("material {name}: alphaMode {mode} is not OPAQUE, MASK or BLEND"),
-                                      name=repr(name), mode=repr(alpha_mode)))
+            raise self.doc.error(N_("material {name}: alphaMode {mode} is not OPAQUE, MASK or BLEND"),
+                                 name=repr(name), mode=repr(alpha_mode))
         has_alpha_channel = base_texture is not None and base_texture.image.shape[2] in (2, 4)
         material = MaterialDesc(
             **textures,
@@ -390,8 +390,8 @@ class _GltfLoader:
         except (TypeError, ValueError):
             strength = -1.0
         if not (np.isfinite(strength) and strength >= 0.0):
-            raise self.doc.error(Text(N_("material {name}: KHR_materials_emissive_strength must be a number >= 0"),
-                                      name=repr(name)))
+            raise self.doc.error(N_("material {name}: KHR_materials_emissive_strength must be a number >= 0"),
+                                 name=repr(name))
         return strength
 
     def _texture(self, info, material: str, slot: str, *, srgb: bool = False) -> TextureRef | None:
@@ -404,8 +404,8 @@ class _GltfLoader:
         named = [(extensions.get(name) or {}).get("source") for name in ("EXT_texture_webp", "KHR_texture_basisu")]
         source = next((index for index in named if index is not None), texture.source)
         if source is None:
-            raise self.doc.error(Text(N_("{where}: texture {index} has no image source bumpkit can read"),
-                                      where=where, index=info.index))
+            raise self.doc.error(N_("{where}: texture {index} has no image source bumpkit can read"),
+                                 where=where, index=info.index)
         sampler = self.doc.item("samplers", texture.sampler, f"texture {info.index}") \
             if texture.sampler is not None else None
         image = self._image(source, where)
@@ -415,41 +415,18 @@ class _GltfLoader:
         minf = FILTER_NAMES.get(sampler.minFilter) if sampler and sampler.minFilter is not None \
             else "linear_mipmap_linear"
         if None in (wrap_s, wrap_t, mag, minf) or mag not in ("nearest", "linear"):
-            raise self.doc.error(Text(N_("texture {index}: sampler {sampler} has an invalid wrap or filter value"),
-                                      index=info.index, sampler=texture.sampler))
+            raise self.doc.error(N_("texture {index}: sampler {sampler} has an invalid wrap or filter value"),
+                                 index=info.index, sampler=texture.sampler)
         texcoord, transform = int(info.texCoord or 0), None
         extension = (info.extensions or {}).get("KHR_texture_transform")
         if extension is not None:
-            texcoord, transform = self._texture_transform(extension, texcoord, where)
+            texcoord, transform = texture_transform(self.doc, extension, texcoord, where)
         if texcoord not in (0, 1):
             self.notes.append(Text(N_("{where}: TEXCOORD_{texcoord} is not read; TEXCOORD_0 is used"),
                                    where=where, texcoord=texcoord))
             texcoord = 0
         return TextureRef(image=image, source=self._image_label(source), wrap_s=wrap_s, wrap_t=wrap_t,
                           mag_filter=mag, min_filter=minf, texcoord=texcoord, srgb=srgb, uv_transform=transform)
-
-    def _texture_transform(self, extension: dict, texcoord: int, where: str):
-        """KHR_texture_transform: (texCoord, the 3 x 3 matrix T(offset) R(rotation) S(scale))
-        with R = [[cos, sin], [-sin, cos]] (row-major): the UVs turn counter-clockwise in the
-        image, whose v runs down. This is the Khronos sample viewer's matrix and what the
-        TextureTransformTest model checks (its green marker); the extension's README prints
-        the transposed GLSL mat3, which the model shows as "rotated the wrong way"."""
-        try:
-            offset = [float(v) for v in extension.get("offset", (0.0, 0.0))]
-            rotation = float(extension.get("rotation", 0.0))
-            scale = [float(v) for v in extension.get("scale", (1.0, 1.0))]
-            texcoord = int(extension.get("texCoord", texcoord))
-        except (TypeError, ValueError):
-            raise self.doc.error(Text(N_("{where}: KHR_texture_transform holds a value that is not a number"),
-                                      where=where)) from None
-        if len(offset) != 2 or len(scale) != 2 or not np.all(np.isfinite([*offset, rotation, *scale])):
-            raise self.doc.error(Text(N_("{where}: KHR_texture_transform needs offset and scale of 2 finite numbers"),
-                                      where=where))
-        c, s = np.cos(rotation), np.sin(rotation)
-        translation = np.array([[1.0, 0.0, offset[0]], [0.0, 1.0, offset[1]], [0.0, 0.0, 1.0]])
-        turn = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
-        stretch = np.diag([scale[0], scale[1], 1.0])
-        return texcoord, tuple(map(float, (translation @ turn @ stretch).ravel()))
 
     def _image_label(self, index: int) -> str:
         image = self.gltf.images[index]
@@ -472,10 +449,10 @@ class _GltfLoader:
         elif image.uri:
             file = self.doc.resolve_uri(image.uri, f"{what} uri")
             if not file.is_file():
-                raise self.doc.error(Text(N_("{what}: texture file {uri} not found"), what=what, uri=repr(image.uri)))
+                raise self.doc.error(N_("{what}: texture file {uri} not found"), what=what, uri=repr(image.uri))
             pixels = image_from_file(file)
         else:
-            raise self.doc.error(Text(N_("{what} has neither a uri nor a bufferView"), what=what))
+            raise self.doc.error(N_("{what} has neither a uri nor a bufferView"), what=what)
         self._images[index] = pixels
         return pixels
 

@@ -30,7 +30,7 @@ import pygltflib
 from bumpkit.budget import check_memory
 from bumpkit.errors import InputError
 from bumpkit.i18n import N_, Text
-from bumpkit.io._text import cannot_read, describe, one_line, show_path
+from bumpkit.io._text import cannot_read, describe, show_path
 from bumpkit.io.image_files import input_error
 from bumpkit.mesh.external_files import contained_path
 from bumpkit.mesh.gltf_meshopt import compression, decode_view, fallback_buffers
@@ -114,10 +114,11 @@ class GltfDocument:
         self._decoded_views: dict[int, bytes] = {}
 
     # -- errors ------------------------------------------------------------------------
-    def error(self, message: str) -> InputError:
-        """An InputError ``"<file>: <message>"`` on one line (``message`` a
-        :class:`~bumpkit.i18n.Text` where it is shown in the user's language)."""
-        return input_error(self.path, message)
+    def error(self, message: str, **fields) -> InputError:
+        """An InputError ``"<file>: <message>"`` on one line: ``message`` a
+        :class:`~bumpkit.i18n.Text`, or a msgid (``N_``) filled with ``fields`` into one, shown in
+        the user's language."""
+        return input_error(self.path, message if isinstance(message, Text) else Text(message, **fields))
 
     # -- parsing -----------------------------------------------------------------------
     def _parse(self, data: bytes) -> pygltflib.GLTF2:
@@ -370,8 +371,8 @@ def _read_bytes(path: Path, copies: int = FILE_COPIES) -> bytes:
         check_memory(path, path.stat().st_size * copies, "reading this file")
         return path.read_bytes()
     except FileNotFoundError:
-        raise InputError(one_line(f"{show_path(path)}: file not found")) from None
+        raise InputError(Text(N_("{path}: file not found"), path=show_path(path))) from None
     except IsADirectoryError:
-        raise InputError(one_line(f"{show_path(path)}: is a folder, not a file")) from None
+        raise InputError(Text(N_("{path}: is a folder, not a file"), path=show_path(path))) from None
     except OSError as exc:
         raise cannot_read(path, exc) from None

@@ -55,18 +55,21 @@ def decode_primitive(doc, primitive, where: str) -> None:
     data = doc.buffers[view.buffer]
     start = view.byteOffset or 0
     if data is None or start + view.byteLength > len(data):
-        raise doc.error(f"{where}: {EXTENSION} bufferView {view_index} lies outside its buffer")
+        raise doc.error(Text(N_("{where}: {extension} bufferView {view_index} lies outside its buffer"),
+                             where=where, extension=EXTENSION, view_index=view_index))
     try:
         mesh = DracoPy.decode(bytes(data[start:start + view.byteLength]))
     except Exception as exc:  # DracoPy raises plain Exceptions with Draco's own words
-        raise doc.error(f"{where}: cannot decode its Draco bitstream (bufferView {view_index}): {exc}") from None
+        raise doc.error(Text(N_("{where}: cannot decode its Draco bitstream (bufferView {view_index}): {exc}"),
+                             where=where, view_index=view_index, exc=exc)) from None
     by_id = {attribute["unique_id"]: attribute for attribute in getattr(mesh, "attributes", None) or []}
     ids = extension.get("attributes") or {}
     for semantic, accessor in _semantics(primitive).items():
         if semantic not in ids:
             continue  # the accessor has data of its own (the extension compresses the others)
         if ids[semantic] not in by_id:
-            raise doc.error(f"{where}: {semantic} is Draco attribute {ids[semantic]!r}, which the bitstream lacks")
+            raise doc.error(Text(N_("{where}: {semantic} is Draco attribute {attribute}, which the bitstream lacks"),
+                                 where=where, semantic=semantic, attribute=repr(ids[semantic])))
         _hand_over(doc, accessor, np.asarray(by_id[ids[semantic]]["data"]), f"{where} {semantic}")
     if primitive.indices is not None:
         faces = np.asarray(mesh.faces)
@@ -88,9 +91,12 @@ def _hand_over(doc, accessor: int, values: np.ndarray, what: str) -> None:
     values = values.reshape(len(values), -1)
     width = TYPE_WIDTHS.get(acc.type)
     if len(values) != acc.count or values.shape[1] != width:
-        raise doc.error(f"{what}: the Draco bitstream decodes {len(values)} x {values.shape[1]} values, accessor "
-                        f"{accessor} says {acc.count} x {width}")
+        raise doc.error(Text(N_("{what}: the Draco bitstream decodes {count} x {components} values, accessor {accessor} "
+                                "says {elements} x {width}"),
+                             what=what, count=len(values), components=values.shape[1], accessor=accessor,
+                             elements=acc.count, width=width))
     dtype = COMPONENT_DTYPES.get(acc.componentType)
     if dtype is None:
-        raise doc.error(f"accessor {accessor}: unknown componentType {acc.componentType}")
+        raise doc.error(Text(N_("accessor {accessor}: unknown componentType {component}"),
+                             accessor=accessor, component=acc.componentType))
     doc.decoded[accessor] = np.ascontiguousarray(values.astype(dtype, copy=False))

@@ -24,7 +24,6 @@ from bumpkit.budget import check_memory
 from bumpkit.errors import InputError, require_extra
 from bumpkit.i18n import N_, Text
 from bumpkit.io import load_image
-from bumpkit.io._text import one_line
 from bumpkit.io.image_bytes import ImageBytes
 
 EXTENSION = "KHR_texture_basisu"
@@ -55,11 +54,13 @@ def decode_ktx2(data: bytes, label: str) -> np.ndarray:
     try:
         png, _ = alktx2.decode_ktx2_to_bytes(bytes(data), format="png")
     except (RuntimeError, ValueError) as exc:  # alktx2 raises RuntimeError subclasses with basisu's words
-        raise InputError(one_line(f"{label}: cannot decode its KTX2 image: {exc}")) from None
+        raise InputError(Text(N_("{label}: cannot decode its KTX2 image: {exc}"), label=label, exc=exc)) from None
     pixels = load_image(ImageBytes(png, label, ".png")).pixels  # RGBA8, as alktx2 writes it
     if pixels.shape[:2] != (height, width):
-        raise InputError(one_line(f"{label}: the KTX2 image decodes to {pixels.shape[1]} x {pixels.shape[0]}, "
-                                  f"its header says {width} x {height}"))
+        raise InputError(Text(N_("{label}: the KTX2 image decodes to {decoded_width} x {decoded_height}, its header says "
+                                          "{width} x {height}"),
+                              label=label, decoded_width=pixels.shape[1], decoded_height=pixels.shape[0], width=width,
+                              height=height))
     if "u" in orientation[1:2]:
         pixels = pixels[::-1]
     if "l" in orientation[:1]:
@@ -70,13 +71,15 @@ def decode_ktx2(data: bytes, label: str) -> np.ndarray:
 def _header(data: bytes, label: str) -> tuple[int, int, str]:
     """(width, height, KTXorientation or "rd") from the header and the key/value data."""
     if len(data) < _HEADER.size or not is_ktx2(data):
-        raise InputError(one_line(f"{label}: not a KTX2 file (no KTX 2.0 identifier)"))
+        raise InputError(Text(N_("{label}: not a KTX2 file (no KTX 2.0 identifier)"), label=label))
     fields = _HEADER.unpack_from(data)
     width, height = fields[3], fields[4]
     kvd_offset, kvd_length = fields[12], fields[13]
     if width == 0 or height == 0 or kvd_offset + kvd_length > len(data):
-        raise InputError(one_line(f"{label}: a broken KTX2 header ({width} x {height}, key/value data at "
-                                  f"{kvd_offset}..{kvd_offset + kvd_length} of {len(data)} bytes)"))
+        raise InputError(Text(N_("{label}: a broken KTX2 header ({width} x {height}, key/value data at "
+                                          "{kvd_offset}..{kvd_end} of {size} bytes)"),
+                              label=label, width=width, height=height, kvd_offset=kvd_offset,
+                              kvd_end=kvd_offset + kvd_length, size=len(data)))
     return width, height, _orientation(data[kvd_offset:kvd_offset + kvd_length])
 
 

@@ -102,8 +102,8 @@ def decode_view(doc, index: int, view, extension: dict) -> bytes:
         indices = almeshopt.decode_index_buffer(source, count)
         return (indices.astype(np.uint16) if stride == 2 else indices).tobytes()  # astype: the low 16 bits
     except (RuntimeError, ValueError, IndexError):  # almeshopt: "Failed to decode ..." for a malformed stream
-        raise doc.error(f"{where}: cannot decode its {mode} data ({len(source)} bytes): the stream is corrupt "
-                        "or not meshoptimizer's") from None
+        raise doc.error(Text(N_("{where}: cannot decode its {mode} data ({size} bytes): the stream is corrupt or not "
+                                "meshoptimizer's"), where=where, mode=mode, size=len(source))) from None
 
 
 def decode_index_sequence(source: bytes, count: int, stride: int) -> bytes:
@@ -144,26 +144,34 @@ def _checked(doc, where: str, view, extension: dict) -> tuple[str, str, int, int
     mode, name = extension.get("mode"), extension.get("filter", "NONE")
     count, stride = extension.get("count"), extension.get("byteStride")
     if mode not in MODES:
-        raise doc.error(f"{where}: mode {mode!r} is not one of {', '.join(MODES)}")
+        raise doc.error(Text(N_("{where}: mode {mode} is not one of {modes}"),
+                             where=where, mode=repr(mode), modes=', '.join(MODES)))
     if name not in FILTERS:
-        raise doc.error(f"{where}: filter {name!r} is not one of {', '.join(FILTERS)}")
+        raise doc.error(Text(N_("{where}: filter {name} is not one of {filters}"),
+                             where=where, name=repr(name), filters=', '.join(FILTERS)))
     if not all(isinstance(v, int) and not isinstance(v, bool) and v >= 0 for v in (count, stride)) or stride == 0:
-        raise doc.error(f"{where}: count {count!r} and byteStride {stride!r} must be integers (byteStride > 0)")
+        raise doc.error(Text(N_("{where}: count {count} and byteStride {stride} must be integers (byteStride > 0)"),
+                             where=where, count=repr(count), stride=repr(stride)))
     if view.byteStride is not None and view.byteStride != stride:
-        raise doc.error(f"{where}: byteStride {stride} differs from the bufferView's {view.byteStride}")
+        raise doc.error(Text(N_("{where}: byteStride {stride} differs from the bufferView's {view_stride}"),
+                             where=where, stride=stride, view_stride=view.byteStride))
     if (view.byteLength or 0) != count * stride:
-        raise doc.error(f"{where}: the bufferView's byteLength {view.byteLength} is not count x byteStride "
-                        f"({count} x {stride})")
+        raise doc.error(Text(N_("{where}: the bufferView's byteLength {length} is not count x byteStride ({count} x "
+                                "{stride})"), where=where, length=view.byteLength, count=count, stride=stride))
     if mode == "INDICES" and (stride not in (2, 4) or name != "NONE"):
-        raise doc.error(f"{where}: INDICES needs byteStride 2 or 4 and no filter (byteStride {stride}, filter {name})")
+        raise doc.error(Text(N_("{where}: INDICES needs byteStride 2 or 4 and no filter (byteStride {stride}, filter "
+                                "{name})"), where=where, stride=stride, name=name))
     if mode == "ATTRIBUTES" and (stride % 4 or stride > 256):
-        raise doc.error(f"{where}: ATTRIBUTES needs a byteStride that is a multiple of 4, at most 256 (not {stride})")
+        raise doc.error(Text(N_("{where}: ATTRIBUTES needs a byteStride that is a multiple of 4, at most 256 (not "
+                                "{stride})"), where=where, stride=stride))
     if mode == "TRIANGLES" and (stride not in (2, 4) or count % 3 or name != "NONE"):
-        raise doc.error(f"{where}: TRIANGLES needs byteStride 2 or 4, a count divisible by 3 and no filter "
-                        f"(byteStride {stride}, count {count}, filter {name})")
+        raise doc.error(Text(N_("{where}: TRIANGLES needs byteStride 2 or 4, a count divisible by 3 and no filter "
+                                "(byteStride {stride}, count {count}, filter {name})"),
+                             where=where, stride=stride, count=count, name=name))
     if stride not in FILTER_STRIDES.get(name, (stride,)):
-        raise doc.error(f"{where}: filter {name} needs byteStride {' or '.join(map(str, FILTER_STRIDES[name]))}, "
-                        f"not {stride}")
+        raise doc.error(Text(N_("{where}: filter {name} needs byteStride {strides}, not {stride}"),
+                             where=where, name=name, strides=' or '.join(map(str, FILTER_STRIDES[name])),
+                             stride=stride))
     return mode, name, count, stride
 
 
@@ -171,14 +179,17 @@ def _source(doc, where: str, extension: dict) -> bytes:
     buffer = extension.get("buffer")
     doc.item("buffers", buffer, where)
     if buffer in doc.fallback_buffers:
-        raise doc.error(f"{where}: its compressed data lies in buffer {buffer}, a fallback buffer, which holds none")
+        raise doc.error(Text(N_("{where}: its compressed data lies in buffer {buffer}, a fallback buffer, which holds "
+                                "none"), where=where, buffer=buffer))
     data = doc.buffers[buffer]
     start, length = extension.get("byteOffset", 0), extension.get("byteLength")
     if not (isinstance(start, int) and isinstance(length, int) and start >= 0 and length > 0):
-        raise doc.error(f"{where}: byteOffset {start!r} and byteLength {length!r} must be integers (byteLength > 0)")
+        raise doc.error(Text(N_("{where}: byteOffset {start} and byteLength {length} must be integers (byteLength > 0)"),
+                             where=where, start=repr(start), length=repr(length)))
     if start + length > len(data):
-        raise doc.error(f"{where}: its compressed bytes {start}..{start + length} run past the end of buffer {buffer} "
-                        f"({len(data)} bytes)")
+        raise doc.error(Text(N_("{where}: its compressed bytes {start}..{end} run past the end of buffer {buffer} "
+                                "({size} bytes)"),
+                             where=where, start=start, end=start + length, buffer=buffer, size=len(data)))
     return bytes(data[start:start + length])
 
 

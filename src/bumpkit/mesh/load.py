@@ -7,7 +7,7 @@ from pathlib import Path
 
 from bumpkit.errors import InputError
 from bumpkit.i18n import N_, Text
-from bumpkit.io._text import one_line, show_path
+from bumpkit.io._text import show_path
 from bumpkit.io.image_files import input_error
 from bumpkit.mesh.model import Model
 from bumpkit.validation import MODEL_SUFFIXES  # the one list (light to import)
@@ -36,7 +36,7 @@ def load_model(path: str | os.PathLike[str], *, allow_external_files: bool = Fal
     """
     poser = model_poser(path, allow_external_files=allow_external_files, animation=animation, scene=scene)
     if seconds is not None and isinstance(poser, _StillModel):
-        raise InputError(one_line(f"{show_path(path)}: an OBJ file has no animation to pose"))
+        raise InputError(Text(N_("{path}: an OBJ file has no animation to pose"), path=show_path(path)))
     return poser.model(0.0 if seconds is None and animation is not None else seconds)
 
 

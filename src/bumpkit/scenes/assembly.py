@@ -284,8 +284,8 @@ def _given(chosen: dict, *, primitives: bool) -> dict:
         raise InputError(clash)
     for kind, path in values.get("map_files", ()):  # --map KIND=FILE and its short form: one file per kind
         if kind in values:
-            raise InputError(f"map {kind}={path}: the {kind} map is given twice (also as {kind}={values[kind]}, "
-                             f"--{kind} on the command line); give it once")
+            raise InputError(Text(N_("map {kind}={path}: the {kind} map is given twice (also as {kind}={before}, --{kind} on "
+                                     "the command line); give it once"), kind=kind, path=path, before=values[kind]))
     return values
 
 

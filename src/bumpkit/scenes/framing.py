@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bumpkit.errors import InputError
+from bumpkit.i18n import N_, Text
 from bumpkit.render.camera import Camera
 
 DEFAULT_AZIMUTH = 30.0
@@ -103,14 +104,13 @@ def file_camera(model, index: int, lo, hi) -> Camera:
     where the file gives none (infinite), just beyond the model."""
     cameras = model.cameras
     if not 0 <= index < len(cameras):
-        from bumpkit.i18n import N_, Text
-
         have = Text(N_("cameras 0..{last}"), last=len(cameras) - 1) if cameras else Text(N_("no cameras"))
         raise InputError(Text(N_("{path}: --camera {index}: the file has {cameras}"), path=model.source, index=index,
                               cameras=have))
     cam = cameras[index]
     if cam.kind != "perspective":
-        raise InputError(f"{model.source}: camera {index} ({cam.name}) is {cam.kind}; bumpkit draws perspective cameras only")
+        raise InputError(Text(N_("{path}: camera {index} ({name}) is {kind}; bumpkit draws perspective cameras only"),
+                              path=model.source, index=index, name=cam.name, kind=cam.kind))
     corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
     reach = float(np.max(np.linalg.norm(corners - cam.eye, axis=1)))
     far = cam.zfar if cam.zfar is not None else max(reach * 1.05, cam.znear * 10.0)
@@ -125,7 +125,8 @@ def model_camera(model, aspect: float, request: ViewRequest | None = None) -> Ca
     lo, hi = model.bounds()
     if request.camera is not None:
         if request.orbit:
-            raise InputError("--camera takes the file's camera: it does not combine with --view, --distance or --fov")
+            raise InputError(Text(N_("--camera takes the file's camera: it does not combine with --view, --distance "
+                                     "or --fov")))
         return file_camera(model, request.camera, lo, hi)
     if not request.orbit and any(c.kind == "perspective" for c in model.cameras):
         first = next(k for k, c in enumerate(model.cameras) if c.kind == "perspective")

@@ -44,14 +44,16 @@ def load_environment(path: Path):
             pixels = np.repeat(pixels[..., :1], 3, axis=2)
         pixels = pixels[..., :3]
     else:
-        raise InputError(f"{path}: an environment must be an equirectangular .hdr or .exr file")
+        raise InputError(Text(N_("{path}: an environment must be an equirectangular .hdr or .exr file"), path=path))
     height, width = pixels.shape[:2]
     if width != 2 * height:
-        raise InputError(f"{path}: an equirectangular environment is twice as wide as high, this one is {width}x{height}")
+        raise InputError(Text(N_("{path}: an equirectangular environment is twice as wide as high, this one is "
+                                 "{width}x{height}"), path=path, width=width, height=height))
     if height < 2:
-        raise InputError(f"{path}: the environment is too small ({width}x{height}; at least 4x2)")
+        raise InputError(Text(N_("{path}: the environment is too small ({width}x{height}; at least 4x2)"),
+                              path=path, width=width, height=height))
     if not np.isfinite(pixels).all() or (pixels < 0).any():
-        raise InputError(f"{path}: the environment holds negative or non-finite radiance")
+        raise InputError(Text(N_("{path}: the environment holds negative or non-finite radiance"), path=path))
     return Environment(np.ascontiguousarray(pixels, dtype=np.float32), name=path.name)
 
 
@@ -76,7 +78,7 @@ def with_look(scene, *, environment=None, background: str | None = None):
 def check_look(environment, background: str) -> None:
     """Refuse a background of the environment (the Scene's ``environment``) without one to show."""
     if background == "environment" and environment is None:
-        raise InputError("--background env needs an environment (not --environment none)")
+        raise InputError(Text(N_("--background env needs an environment (not --environment none)")))
 
 
 def with_stage_view(scene, request):

@@ -354,7 +354,7 @@ def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), given_set
             maps_of[index] = material_maps(material)
         objects.append((mesh, material, maps_of[index]))
     if not objects:
-        raise InputError(f"{path}: the model has no triangles to draw")
+        raise InputError(Text(N_("{path}: the model has no triangles to draw"), path=path))
     techniques = [material_technique(material) for _, material, _ in objects]
     values = [material_params(material) for _, material, _ in objects]
     if chosen is not None:
