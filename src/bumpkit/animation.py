@@ -29,8 +29,9 @@ from typing import Iterable, Sequence
 import numpy as np
 
 from bumpkit.errors import OutputError
+from bumpkit.i18n import N_, Text
 from bumpkit.io import atomic_output
-from bumpkit.io._text import describe, one_line, show_path
+from bumpkit.io._text import describe, show_path
 from bumpkit.io.atomic import cannot_write
 from bumpkit.io.pictures import over_background, save_with_pillow
 
@@ -58,16 +59,18 @@ def animation_format(path, *, size: tuple[int, int] | None = None) -> str:
     suffix = Path(path).suffix
     kind = ANIMATION_FORMATS.get(suffix.lower())
     if kind is None:
-        what = f"as {suffix!r}" if suffix else "without an extension"
+        what = Text(N_("as {suffix}"), suffix=repr(suffix)) if suffix else Text(N_("without an extension"))
         choices = ", ".join(ANIMATION_FORMATS)
-        raise OutputError(one_line(f"{show_path(path)}: cannot write an animation {what} (choose {choices})"))
+        raise OutputError(Text(N_("{path}: cannot write an animation {what} (choose {choices})"),
+                               path=show_path(path), what=what, choices=choices))
     if kind == "MP4":
         from bumpkit.errors import require_extra
 
-        require_extra("imageio_ffmpeg", "video", f"{show_path(path)}: writing MP4")
+        require_extra("imageio_ffmpeg", "video", Text(N_("{path}: writing MP4"), path=show_path(path)))
     if kind == "MP4" and size is not None and (size[0] % 2 or size[1] % 2):
-        raise OutputError(one_line(f"{show_path(path)}: an MP4 (H.264, yuv420p) needs an even width and height, "
-                                   f"not {size[0]}x{size[1]}"))
+        raise OutputError(Text(N_("{path}: an MP4 (H.264, yuv420p) needs an even width and height, not "
+                                  "{width}x{height}"),
+                               path=show_path(path), width=size[0], height=size[1]))
     return kind
 
 
@@ -211,7 +214,8 @@ def _encode(path: Path, tmp: Path, first: np.ndarray, rest, size, fps: float, ba
     try:
         process = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=messages)
     except OSError as exc:
-        raise OutputError(one_line(f"{show_path(path)}: cannot start the MP4 encoder: {describe(exc)}")) from exc
+        raise OutputError(Text(N_("{path}: cannot start the MP4 encoder: {problem}"),
+                               path=show_path(path), problem=describe(exc))) from exc
     written, stopped = 0, False
     try:
         frame = first
@@ -241,9 +245,11 @@ def _encode(path: Path, tmp: Path, first: np.ndarray, rest, size, fps: float, ba
         cause = _os_cause(said)
         if cause is not None:  # ffmpeg's own words for a full disk, a quota, ...
             raise cannot_write(path, cause)
-        raise OutputError(one_line(f"{show_path(path)}: the MP4 encoder failed (ffmpeg exit status {status}): {said}"))
+        raise OutputError(Text(N_("{path}: the MP4 encoder failed (ffmpeg exit status {status}): {said}"),
+                               path=show_path(path), status=status, said=said))
     if stopped:
-        raise OutputError(one_line(f"{show_path(path)}: the MP4 encoder stopped reading after {written} frames"))
+        raise OutputError(Text(N_("{path}: the MP4 encoder stopped reading after {written} frames"),
+                               path=show_path(path), written=written))
     return written
 
 
@@ -253,6 +259,8 @@ def _check_frame_count(path: Path, tmp: Path, written: int) -> None:
     try:
         found = imageio_ffmpeg.count_frames_and_secs(str(tmp))[0]
     except (RuntimeError, OSError, ValueError) as exc:
-        raise OutputError(one_line(f"{show_path(path)}: the MP4 encoder wrote an unreadable file: {describe(exc)}")) from exc
+        raise OutputError(Text(N_("{path}: the MP4 encoder wrote an unreadable file: {problem}"),
+                               path=show_path(path), problem=describe(exc))) from exc
     if found != written:
-        raise OutputError(one_line(f"{show_path(path)}: the MP4 encoder wrote {found} of {written} frames"))
+        raise OutputError(Text(N_("{path}: the MP4 encoder wrote {found} of {written} frames"),
+                               path=show_path(path), found=found, written=written))

@@ -109,6 +109,9 @@ SCENE_CASES = [
     ("--set a parameter no material takes", ["render", "--mesh", "ok.glb", "--set", "nope=1"]),
     ("--map a kind the technique does not read", ["render", "--map", "emission=ok.png"]),
     ("--camera a model does not have", ["render", "--mesh", "ok.glb", "--camera", "3"]),
+    ("--camera with --view", ["render", "--mesh", "ok.glb", "--camera", "0", "--view", "30,20"]),
+    ("--animate to a format bumpkit does not write", ["render", "--animate", "out.avi"]),
+    ("--background env without an environment", ["render", "--background", "env", "--environment", "none"]),
     ("--file-scene a model does not have", ["render", "--mesh", "ok.glb", "--file-scene", "4"]),
 ]
 """A scene choice where it changes nothing (bumpkit.scenes.applies), and what a model has not."""

@@ -19,6 +19,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from bumpkit.i18n import N_, Text
+
 
 def morph_weights(doc, node_index: int, mesh_index: int, animated: np.ndarray | None, count: int) -> np.ndarray:
     """The ``count`` target weights the node draws its mesh with: the animation's, the
@@ -31,7 +33,8 @@ def morph_weights(doc, node_index: int, mesh_index: int, animated: np.ndarray | 
             continue
         weights = np.asarray(source, dtype=np.float64).reshape(-1)
         if len(weights) != count or not np.all(np.isfinite(weights)):
-            raise doc.error(f"{what}: {len(weights)} weights for {count} morph targets")
+            raise doc.error(Text(N_("{what}: {count} weights for {targets} morph targets"),
+                                 what=what, count=len(weights), targets=count))
         return weights
     return np.zeros(count)
 
@@ -53,8 +56,10 @@ def morphed(doc, primitive, where: str, weights: np.ndarray, positions, normals,
                 continue
             delta = doc.read_accessor(accessor)
             if delta.shape != (len(base), 3):
-                raise doc.error(f"{where} target {k} {semantic} (accessor {accessor}) has {delta.shape[0]} x "
-                                f"{delta.shape[1]} values, the primitive {len(base)} x 3")
+                raise doc.error(Text(N_("{where} target {target} {semantic} (accessor {accessor}) has {rows} x {columns} "
+                                        "values, the primitive {positions} x 3"),
+                                     where=where, target=k, semantic=semantic, accessor=accessor, rows=delta.shape[0],
+                                     columns=delta.shape[1], positions=len(base)))
             base[:, :3] += weight * delta
     if normals is not None:
         normals = _normalised(normals)
@@ -68,11 +73,12 @@ def joint_matrices(doc, skin_index: int, world_of) -> np.ndarray:
     skin = doc.item("skins", skin_index, f"skin {skin_index}")
     joints = list(skin.joints or [])
     if not joints:
-        raise doc.error(f"skin {skin_index}: has no joints")
+        raise doc.error(Text(N_("skin {skin}: has no joints"), skin=skin_index))
     if skin.inverseBindMatrices is not None:
         inverse_binds = doc.read_accessor(skin.inverseBindMatrices).astype(np.float64)
         if inverse_binds.shape != (len(joints), 16):
-            raise doc.error(f"skin {skin_index}: {len(inverse_binds)} inverse bind matrices for {len(joints)} joints")
+            raise doc.error(Text(N_("skin {skin}: {count} inverse bind matrices for {joints} joints"),
+                                 skin=skin_index, count=len(inverse_binds), joints=len(joints)))
         inverse_binds = inverse_binds.reshape(-1, 4, 4).transpose(0, 2, 1)  # column-major
     else:
         inverse_binds = np.broadcast_to(np.eye(4), (len(joints), 4, 4))
@@ -80,7 +86,7 @@ def joint_matrices(doc, skin_index: int, world_of) -> np.ndarray:
     for j, node in enumerate(joints):
         world = world_of(node)
         if world is None:
-            raise doc.error(f"skin {skin_index}: joint {node} is not in the scene")
+            raise doc.error(Text(N_("skin {skin}: joint {node} is not in the scene"), skin=skin_index, node=node))
         out.append(world @ inverse_binds[j])
     return np.stack(out)
 
@@ -89,13 +95,14 @@ def skinned(doc, primitive, where: str, joints: np.ndarray, positions, normals, 
     """(positions, normals, tangents) placed by the skin's ``joints`` (see the module notes)."""
     attributes = primitive.attributes
     if attributes.JOINTS_0 is None or attributes.WEIGHTS_0 is None:
-        raise doc.error(f"{where}: its node has a skin, but it has no JOINTS_0 and WEIGHTS_0")
+        raise doc.error(Text(N_("{where}: its node has a skin, but it has no JOINTS_0 and WEIGHTS_0"), where=where))
     which = doc.read_accessor(attributes.JOINTS_0, as_float=False).astype(np.int64)
     weights = doc.read_accessor(attributes.WEIGHTS_0).astype(np.float64)
     if which.shape != (len(positions), 4) or weights.shape != (len(positions), 4):
-        raise doc.error(f"{where}: JOINTS_0 and WEIGHTS_0 must be 4 values per vertex")
+        raise doc.error(Text(N_("{where}: JOINTS_0 and WEIGHTS_0 must be 4 values per vertex"), where=where))
     if which.max() >= len(joints) or which.min() < 0:
-        raise doc.error(f"{where}: JOINTS_0 names joint {int(which.max())}, the skin has {len(joints)}")
+        raise doc.error(Text(N_("{where}: JOINTS_0 names joint {joint}, the skin has {count}"),
+                             where=where, joint=int(which.max()), count=len(joints)))
     total = weights.sum(axis=1, keepdims=True)
     weights = np.where(total > 0, weights / np.where(total > 0, total, 1), [[1.0, 0.0, 0.0, 0.0]])
     blended = np.einsum("vi,vijk->vjk", weights, joints[which])  # (V, 4, 4)

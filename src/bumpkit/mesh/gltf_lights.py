@@ -22,6 +22,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from bumpkit.i18n import N_, Text
+
 if TYPE_CHECKING:
     from bumpkit.mesh.gltf_document import GltfDocument
 
@@ -83,7 +85,7 @@ def scene_lights(doc: GltfDocument, nodes) -> list[PunctualLight]:
     if lights is None:
         lights = []
     if not isinstance(lights, list):
-        raise doc.error(f"{EXTENSION}: lights must be a list")
+        raise doc.error(Text(N_("{extension}: lights must be a list"), extension=EXTENSION))
     out = []
     for index, world in nodes:
         node = doc.gltf.nodes[index]
@@ -92,7 +94,8 @@ def scene_lights(doc: GltfDocument, nodes) -> list[PunctualLight]:
             continue
         number = ref.get("light") if isinstance(ref, dict) else None
         if not isinstance(number, int) or isinstance(number, bool) or not 0 <= number < len(lights):
-            raise doc.error(f"node {index}: {EXTENSION} light {number!r} does not exist (the file has {len(lights)})")
+            raise doc.error(Text(N_("node {node}: {extension} light {light} does not exist (the file has {count})"),
+                                 node=index, extension=EXTENSION, light=repr(number), count=len(lights)))
         out.append(_light(doc, lights[number], number, world))
     return out
 
@@ -100,17 +103,18 @@ def scene_lights(doc: GltfDocument, nodes) -> list[PunctualLight]:
 def _light(doc: GltfDocument, data, number: int, world: np.ndarray) -> PunctualLight:
     where = f"{EXTENSION} light {number}"
     if not isinstance(data, dict):
-        raise doc.error(f"{where}: must be an object")
+        raise doc.error(Text(N_("{where}: must be an object"), where=where))
     kind = data.get("type")
     if kind not in LIGHT_TYPES:
-        raise doc.error(f"{where}: type {kind!r} is none of {', '.join(LIGHT_TYPES)}")
+        raise doc.error(Text(N_("{where}: type {type} is none of {types}"),
+                             where=where, type=repr(kind), types=', '.join(LIGHT_TYPES)))
     colour = _numbers(doc, where, "color", data.get("color", [1.0, 1.0, 1.0]), 3, low=0.0)
     (intensity,) = _numbers(doc, where, "intensity", [data.get("intensity", 1.0)], 1, low=0.0)
     light_range = data.get("range")
     if light_range is not None:
         (light_range,) = _numbers(doc, where, "range", [light_range], 1, low=0.0)
         if light_range <= 0.0:
-            raise doc.error(f"{where}: range must be > 0")
+            raise doc.error(Text(N_("{where}: range must be > 0"), where=where))
     inner, outer = 0.0, math.pi / 4.0
     if kind == "spot":
         spot = data.get("spot") or {}
@@ -118,12 +122,12 @@ def _light(doc: GltfDocument, data, number: int, world: np.ndarray) -> PunctualL
                                 [spot.get("innerConeAngle", 0.0), spot.get("outerConeAngle", math.pi / 4.0)], 2,
                                 low=0.0)
         if not (inner < outer <= math.pi / 2.0):
-            raise doc.error(f"{where}: spot cone angles need 0 <= innerConeAngle < outerConeAngle <= pi/2 "
-                            f"(got {inner:g}, {outer:g})")
+            raise doc.error(Text(N_("{where}: spot cone angles need 0 <= innerConeAngle < outerConeAngle <= pi/2 (got "
+                                    "{inner}, {outer})"), where=where, inner=f"{inner:g}", outer=f"{outer:g}"))
     axis = world[:3, :3] @ np.array([0.0, 0.0, -1.0])
     length = float(np.linalg.norm(axis))
     if kind != "point" and not length > 1e-12:
-        raise doc.error(f"{where}: its node's matrix is singular, so the light points nowhere")
+        raise doc.error(Text(N_("{where}: its node's matrix is singular, so the light points nowhere"), where=where))
     direction = axis / length if length > 1e-12 else np.array([0.0, 0.0, -1.0])
     name = data.get("name") if isinstance(data.get("name"), str) else f"light {number}"
     return PunctualLight(name=name, kind=kind, position=tuple(float(c) for c in world[:3, 3]),
@@ -135,7 +139,9 @@ def _numbers(doc: GltfDocument, where: str, name: str, value, count: int, *, low
     try:
         numbers = [float(c) for c in value]
     except (TypeError, ValueError):
-        raise doc.error(f"{where}: {name} must be {count} number(s)") from None
+        raise doc.error(Text(N_("{where}: {name} must be {count} number(s)"),
+                             where=where, name=name, count=count)) from None
     if len(numbers) != count or not all(math.isfinite(c) and c >= low for c in numbers):
-        raise doc.error(f"{where}: {name} must be {count} finite number(s) >= {low:g}")
+        raise doc.error(Text(N_("{where}: {name} must be {count} finite number(s) >= {low}"),
+                             where=where, name=name, count=count, low=f"{low:g}"))
     return numbers

@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
+from bumpkit.i18n import N_, Text
 from bumpkit.mesh.material_layers import DEFAULT_IOR, SHARES_A_UNIT, MaterialLayers, f0_from_ior, gives_way
 
 SPECULAR_GLOSSINESS = "KHR_materials_pbrSpecularGlossiness"
@@ -65,8 +66,9 @@ def _read(extension, name: str, prop: str, spec: tuple[str, int, float, float], 
     _, components, low, high = spec
     value = _number(extension[prop], components, low, high)
     if value is None:
-        span = f"{components} numbers" if components > 1 else "a number"
-        raise error(f"{name}.{prop} must be {span} in {low:g}..{high:g}")
+        span = Text(N_("{count} numbers"), count=components) if components > 1 else Text(N_("a number"))
+        raise error(Text(N_("{property} must be {span} in {low}..{high}"), property=f"{name}.{prop}", span=span,
+                         low=f"{low:g}", high=f"{high:g}"))
     return value
 
 
@@ -95,7 +97,8 @@ def apply_material_extensions(material, extensions: dict | None, *, where: str, 
             continue
         for prop, spec in properties.items():
             if prop in extension:
-                fields[spec[0]] = _read(extension, name, prop, spec, lambda text: error(f"{where}: {text}"))
+                fields[spec[0]] = _read(extension, name, prop, spec,
+                                        lambda text: error(Text(N_("{path}: {error}"), path=where, error=text)))
         unread += [f"{name}.{t}" for t in _textures_named(extension) if f"{name}/{t}" not in _read_slots()]
     out = material
     left_out = [f for f in SHARES_A_UNIT if getattr(material, f) is not None and gives_way(material, f)]
@@ -120,8 +123,9 @@ def _specular_glossiness(material, glossy: dict, fields: dict, where: str, error
             return default
         value = _number(glossy[prop], components, 0.0, 1.0)
         if value is None:
-            raise error(f"{where}: {SPECULAR_GLOSSINESS}.{prop} must be "
-                        f"{f'{components} numbers' if components > 1 else 'a number'} in 0..1")
+            span = Text(N_("{count} numbers"), count=components) if components > 1 else Text(N_("a number"))
+            raise error(Text(N_("{where}: {property} must be {span} in {low}..{high}"), where=where,
+                             property=f"{SPECULAR_GLOSSINESS}.{prop}", span=span, low="0", high="1"))
         return value
 
     diffuse = get("diffuseFactor", 4, (1.0, 1.0, 1.0, 1.0))

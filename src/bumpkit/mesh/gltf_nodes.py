@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from bumpkit.i18n import N_, Text
 from bumpkit.mesh.mesh import Mesh
 
 if TYPE_CHECKING:
@@ -26,11 +27,13 @@ def node_numbers(doc: GltfDocument, index: int, name: str, value, count: int) ->
     try:
         numbers = [float(c) for c in value]
     except (TypeError, ValueError):
-        raise doc.error(f"node {index}: {name} must be a list of {count} numbers") from None
+        raise doc.error(Text(N_("node {index}: {name} must be a list of {count} numbers"),
+                             index=index, name=name, count=count)) from None
     if len(numbers) != count:
-        raise doc.error(f"node {index}: {name} has {len(numbers)} numbers, expected {count}")
+        raise doc.error(Text(N_("node {index}: {name} has {found} numbers, expected {count}"),
+                             index=index, name=name, found=len(numbers), count=count))
     if not all(np.isfinite(numbers)):
-        raise doc.error(f"node {index}: {name} holds NaN or infinite values")
+        raise doc.error(Text(N_("node {index}: {name} holds NaN or infinite values"), index=index, name=name))
     return numbers
 
 

@@ -21,6 +21,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from bumpkit.i18n import N_, Text
 from bumpkit.mesh.deformation import Pose, build_deformation, fits_the_gpu
 from bumpkit.mesh.gltf_deform import joint_matrices, morph_weights
 from bumpkit.mesh.gltf_primitive import check_mode, primitive_triangles, primitive_where
@@ -145,14 +146,16 @@ class VertexStagePoser:
         joint_count = 0
         if node.skin is not None:
             if attributes.JOINTS_0 is None or attributes.WEIGHTS_0 is None:
-                raise doc.error(f"{where}: its node has a skin, but it has no JOINTS_0 and WEIGHTS_0")
+                raise doc.error(Text(N_("{where}: its node has a skin, but it has no JOINTS_0 and WEIGHTS_0"),
+                                     where=where))
             joints = doc.read_accessor(attributes.JOINTS_0, as_float=False).astype(np.int64)
             weights = doc.read_accessor(attributes.WEIGHTS_0).astype(np.float64)
             joint_count = len(doc.item("skins", node.skin, f"node {node_index}").joints or [])
             if joints.shape != (count, 4) or weights.shape != (count, 4):
-                raise doc.error(f"{where}: JOINTS_0 and WEIGHTS_0 must be 4 values per vertex")
+                raise doc.error(Text(N_("{where}: JOINTS_0 and WEIGHTS_0 must be 4 values per vertex"), where=where))
             if joints.max() >= joint_count or joints.min() < 0:
-                raise doc.error(f"{where}: JOINTS_0 names joint {int(joints.max())}, the skin has {joint_count}")
+                raise doc.error(Text(N_("{where}: JOINTS_0 names joint {joint}, the skin has {count}"),
+                                     where=where, joint=int(joints.max()), count=joint_count))
         targets = [_target_deltas(doc, target, where, n, count) for n, target in enumerate(primitive.targets or [])]
         flat = attributes.NORMAL is None
         corners = None
@@ -179,8 +182,10 @@ def _target_deltas(doc, target, where: str, n: int, count: int) -> dict[str, np.
             continue
         delta = doc.read_accessor(accessor)
         if delta.shape != (count, 3):
-            raise doc.error(f"{where} target {n} {semantic} (accessor {accessor}) has {delta.shape[0]} x "
-                            f"{delta.shape[1]} values, the primitive {count} x 3")
+            raise doc.error(Text(N_("{where} target {target} {semantic} (accessor {accessor}) has {rows} x {columns} "
+                                    "values, the primitive {positions} x 3"),
+                                 where=where, target=n, semantic=semantic, accessor=accessor, rows=delta.shape[0],
+                                 columns=delta.shape[1], positions=count))
         out[semantic] = delta
     return out
 

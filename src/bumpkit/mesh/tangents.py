@@ -50,6 +50,7 @@ from pathlib import Path
 import numpy as np
 
 from bumpkit.errors import InputError
+from bumpkit.i18n import N_, Text
 from bumpkit.mesh.mesh import Mesh
 from bumpkit.mesh.topology import connected_components, pair_edges, weld
 
@@ -406,8 +407,8 @@ def ensure_tangents(mesh: Mesh, *, source: str | os.PathLike[str] | None = None)
         return mesh
     if not mesh.has_uvs:
         where = os.fspath(source) if source is not None else "mesh"
-        what = "texture coordinates (no vt in the faces)" if Path(where).suffix.lower() == ".obj" else \
-            "TEXCOORD_0 (texture coordinates)"
-        raise InputError(f"{where}: mesh {mesh.name!r} has no {what}, "
-                         "so it has no tangent frame for normal, bump or parallax mapping")
+        what = (Text(N_("texture coordinates (no vt in the faces)")) if Path(where).suffix.lower() == ".obj"
+                else Text(N_("TEXCOORD_0 (texture coordinates)")))
+        raise InputError(Text(N_("{where}: mesh {mesh} has no {what}, so it has no tangent frame for normal, bump or "
+                                 "parallax mapping"), where=where, mesh=repr(mesh.name), what=what))
     return generate_tangents(mesh)
