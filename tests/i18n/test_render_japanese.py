@@ -27,12 +27,13 @@ GLTF_NAMES = re.compile(r"\b\w+=\S+|\bbumpkit(?:\.\w+)+|\b(?:KHR|EXT)_\w+|\b[a-z
                         r"|\b[a-z]+[A-Z]\w*\b|\b[a-z]+\.[a-z]\w*\b|\bglTF(?: 2\.0)?\b|\bGLB\b|\bOBJ\b|\bJSON\b|\bTOML\b"
                         r"|\bglTF default material\b|\bmaterial:[^;:,)（）、。]+"
                         r"|\b(?:buffer|mesh|node|accessor|texture|image|material|camera|skin|animation) \d+|\buri\b"
-                        r"|\bmesh '[^']*' primitive \d+"
+                        r"|\bmesh '[^']*' primitive \d+|\b[a-z]+:[a-z]+(?:;[a-z]+)*\b"
                         r"|\((?:directional|point|spot)\)|\bDraco(?:Py)?\b|\bmeshopt\b|\bbumpkit(?: \w+)?\b|\bpip install\b")
 """What a model's message keeps as it is besides :func:`english_words`'s: glTF's names
-(extensionsUsed, KHR_lights_punctual, asset.version, buffer 0, mesh 'a' primitive 0, uri, a light's type), a material's name and
-its parameters (base_color_factor), keyword=value, alternatives (default|both), bumpkit's
-modules and commands."""
+(extensionsUsed, KHR_lights_punctual, asset.version, buffer 0, mesh 'a' primitive 0, uri,
+a light's type), a URL's syntax (name:x;y;z), a material's name and its parameters
+(base_color_factor), keyword=value, alternatives (default|both), bumpkit's modules and
+commands."""
 
 
 def bumpkit_names() -> set[str]:

@@ -1,5 +1,5 @@
-"""The playground's status line speaks the page's language: every text its glTF flow can
-show (playground.js, gltf_*.js) comes from the translated texts of site.json (the msgids of
+"""The playground's status line speaks the page's language: every text its glTF flow and
+its URL's checks can show (playground.js, query.js, library.js, gltf_*.js) comes from the translated texts of site.json (the msgids of
 bumpkit/web/playground_status.py), none is written in a script; and in headless Chromium
 with ?lang=ja a dropped file the page cannot draw, and a drawn one, are told in Japanese,
 the importer's own reason in the importer's words."""
@@ -18,8 +18,9 @@ from tests.i18n.test_render_japanese import english
 from tests.web.test_playground_gltf import MODELS, _choose, _points, _wait
 
 PAGES = Path(__file__).resolve().parents[2] / "src" / "bumpkit" / "web" / "pages"
-FLOW = ["playground.js", *sorted(p.name for p in PAGES.glob("gltf_*.js"))]
-"""The playground's scripts that write its status line: the page, and the glTF flow's."""
+FLOW = ["playground.js", "query.js", "library.js", *sorted(p.name for p in PAGES.glob("gltf_*.js"))]
+"""The playground's scripts that write its status line: the page, its URL's checks, and the
+glTF flow's."""
 
 PROSE = re.compile(r"[A-Za-z]{2,}[,;:]? [A-Za-z]{2,}|[a-z]{2,}[,;:]? \x01|\x01 [a-z]{2,}")
 """Words of a sentence: two words in a row, or a word beside a value (``${n} triangles``)."""
@@ -169,3 +170,18 @@ def test_a_dropped_file_is_told_in_japanese_with_lang_ja(browser, tmp_path):
     line = browser.evaluate("document.getElementById('status').textContent")
     assert re.fullmatch(r"Box\.gltf: メッシュ 1 個、三角形 12 個、160x120、1 フレーム [\d.]+ ms です", line), line
     assert browser.problems() == []
+
+
+def test_a_refused_option_of_the_url_is_told_in_japanese_with_lang_ja(browser):
+    """The URL's checks (query.js, library.js) in the page's language: a bad size, time and
+    set=, an unknown preset and stage; English with no lang=."""
+    from tests.web.frames import page_frame
+
+    for query, start in (("size=nope", "size=nope: WxH の形で"), ("time=-1", "time=-1: 0 以上の有限の数"),
+                         ("set=kshi", "set=kshi: name:value の形で"), ("preset=nope", "preset=nope: ありません。"),
+                         ("stage=nope", "stage=nope: ありません。")):
+        _, data, _ = page_frame(browser, f"lang=ja&{query}&size=160x120" if "size" not in query else f"lang=ja&{query}")
+        line = data.get("bumpkitError", "")
+        assert line.startswith(start) and english(line, [query]) == [], line
+    _, data, _ = page_frame(browser, "size=nope")
+    assert data["bumpkitError"] == "size=nope: must be WxH, both sides 1..4096"

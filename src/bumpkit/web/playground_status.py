@@ -1,8 +1,10 @@
 """What the playground's status line says of a glTF file (dropped, opened, or
-``?model=URL``) and of the frame it draws: the line under a drawn model and each reason the
-page cannot read or draw a file, as msgids the gettext catalogues translate.
+``?model=URL``), of its URL's options and of the frame it draws: the line under a drawn
+frame and each reason the page cannot read or draw what it is asked for, as msgids the
+gettext catalogues translate.
 
-The page's scripts (``pages/gltf_*.js``, ``pages/playground.js``) say them by key
+The page's scripts (``pages/gltf_*.js``, ``pages/playground.js``, its URL's ``query.js``
+and ``library.js``) say them by key
 (``say(key, values)`` of ``pages/words.js``), each ``{placeholder}`` a slot the page fills;
 :func:`bumpkit.web.playground_labels.playground_texts` puts them in ``site.json`` beside the
 panel's words, in every language. Where the page says what bumpkit's importer says (a
@@ -15,6 +17,25 @@ from __future__ import annotations
 from bumpkit.i18n import N_
 
 STATUS = {
+    # the page's URL (query.js) and the library's names (library.js)
+    "presets_only": N_("{option}={value}: this site was written for some presets only (bumpkit web --presets)"),
+    "preset_with_library": N_("preset={preset}: stage= and material= draw with preset={library}'s settings (bumpkit render "
+                              "--mesh S --material M); leave preset= out"),
+    "not_in_browser_option": N_("{option}={value}: not drawn in the browser: {why}"),
+    "unknown_name": N_("{option}={value}: unknown; choose from: {choices}"),
+    "technique_elsewhere": N_("technique={name}: drawn on preset={preset}'s scene (its frame there); on another stage or "
+                              "material: stage=S&material=M&technique={name}"),
+    "not_on_material": N_("{option}={technique}: not drawn on material={material}: {why}"),
+    "bad_size": N_("size={size}: must be WxH, both sides 1..{limit}"),
+    "bad_time": N_("time={time}: must be a finite number >= 0"),
+    "bad_set": N_("set={item}: must be name:value (vectors as name:x;y;z)"),
+    "one_choice": N_("set={changes}: one choice at a time in the page"),
+    "choose_option": N_("set={name}:{option}: choose from {choices}"),
+    "set_not_in_page": N_("set={name}:{option}: not in the page: {why}"),
+    "no_program": N_("no program"),
+    "no_parameter": N_("set={name}: the technique {technique} has no such parameter the page can set ({parameters})"),
+    "parameter_numbers": N_("set={name}:{values}: takes {count} number(s) in {low}..{high}"),
+    "zero_direction": N_("set={name}: a zero vector; a direction needs a non-zero component"),
     # the frame drawn
     "preset_frame": N_("{title} ({technique}) {size} t={phase}: frame {ms} ms"),
     "first_frame": N_("{title} ({technique}) {size} t={phase}: frame {ms} ms, first frame {after} ms after navigation"),

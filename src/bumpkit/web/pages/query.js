@@ -1,6 +1,7 @@
 // The playground's URL, checked option by option; each problem is one line naming the
 // option and what is wrong (the CLI's words where it has the same option).
 import { checkLibraryName } from './library.js';
+import { say } from './words.js';
 
 const MAX_SIDE = 4096;
 
@@ -10,10 +11,9 @@ function libraryChoice(params, site) {
   const given = ['stage', 'material'].filter(name => params.has(name));
   if (!given.length) return null;
   const library = site.library;
-  if (!library) throw new Error(`${given[0]}=${params.get(given[0])}: this site was written for some presets only (bumpkit web --presets)`);
+  if (!library) throw new Error(say('presets_only', { option: given[0], value: params.get(given[0]) }));
   if (params.has('preset')) {
-    throw new Error(`preset=${params.get('preset')}: stage= and material= draw with preset=${library.preset}'s settings ` +
-                    '(bumpkit render --mesh S --material M); leave preset= out');
+    throw new Error(say('preset_with_library', { preset: params.get('preset'), library: library.preset }));
   }
   const choice = { stage: params.get('stage') ?? library.stage, material: params.get('material') ?? library.material,
                    technique: params.get('technique') ?? library.technique };
@@ -29,20 +29,19 @@ export function parseQuery(params, site) {
   const preset = params.get('preset') ?? (named ? named.preset : site.default_preset);
   if (!names.includes(preset)) {
     const why = site.not_drawn[preset];
-    throw new Error(why ? `preset=${preset}: not drawn in the browser: ${why}`
-                        : `preset=${preset}: unknown; choose from: ${names.join(', ')}`);
+    throw new Error(why ? say('not_in_browser_option', { option: 'preset', value: preset, why })
+                        : say('unknown_name', { option: 'preset', value: preset, choices: names.join(', ') }));
   }
   let frame = site.presets[preset].frame;
   if (params.has('technique') && params.get('technique') !== site.presets[preset].technique) {
     const name = params.get('technique'), entry = site.techniques[name];
     if (!entry) {
       const why = site.techniques_not_drawn[name];
-      throw new Error(why ? `technique=${name}: not drawn in the browser: ${why}`
-                          : `technique=${name}: unknown; choose from: ${Object.keys(site.techniques).join(', ')}`);
+      throw new Error(why ? say('not_in_browser_option', { option: 'technique', value: name, why })
+                          : say('unknown_name', { option: 'technique', value: name, choices: Object.keys(site.techniques).join(', ') }));
     }
     if (!entry.frame || entry.preset !== preset) {
-      throw new Error(`technique=${name}: drawn on preset=${entry.preset}'s scene (its frame there); ` +
-                      `on another stage or material: stage=S&material=M&technique=${name}`);
+      throw new Error(say('technique_elsewhere', { name, preset: entry.preset }));
     }
     frame = entry.frame;
   }
@@ -53,24 +52,24 @@ export function parseQuery(params, site) {
 function common(params, site) {
   const size = (params.get('size') ?? '640x480').match(/^(\d+)x(\d+)$/);
   if (!size || +size[1] < 1 || +size[2] < 1 || +size[1] > MAX_SIDE || +size[2] > MAX_SIDE) {
-    throw new Error(`size=${params.get('size')}: must be WxH, both sides 1..${MAX_SIDE}`);
+    throw new Error(say('bad_size', { size: params.get('size'), limit: MAX_SIDE }));
   }
   let time = null;
   if (params.has('time')) {
     time = Number(params.get('time'));
     if (params.get('time').trim() === '' || !Number.isFinite(time) || time < 0) {
-      throw new Error(`time=${params.get('time')}: must be a finite number >= 0`);
+      throw new Error(say('bad_time', { time: params.get('time') }));
     }
   }
   const set = [];
   for (const item of (params.get('set') ?? '').split(',').filter(s => s.trim())) {
     const [name, ...rest] = item.split(':');
-    if (!rest.length) throw new Error(`set=${item}: must be name:value (vectors as name:x;y;z)`);
+    if (!rest.length) throw new Error(say('bad_set', { item }));
     set.push([name.trim(), rest.join(':').split(';').map(v => v.trim())]);
   }
   const compare = params.get('compare');
   if (compare !== null) {
-    if (!site.library) throw new Error(`compare=${compare}: this site was written for some presets only (bumpkit web --presets)`);
+    if (!site.library) throw new Error(say('presets_only', { option: 'compare', value: compare }));
     checkLibraryName(site.library, 'compare', compare);
   }
   return { size: [+size[1], +size[2]], time, set, compare };
@@ -81,12 +80,12 @@ function common(params, site) {
 export function chosenVariant(frame, set) {
   const changes = set.filter(([name]) => name in frame.choices)
     .map(([name, [option]]) => [name, option]).filter(([name, option]) => option !== frame.choices[name].value);
-  if (changes.length > 1) throw new Error(`set=${changes.map(c => c.join(':')).join(',')}: one choice at a time in the page`);
+  if (changes.length > 1) throw new Error(say('one_choice', { changes: changes.map(c => c.join(':')).join(',') }));
   if (!changes.length) return null;
   const [name, option] = changes[0], choice = frame.choices[name];
-  if (!choice.options.includes(option)) throw new Error(`set=${name}:${option}: choose from ${choice.options.join(', ')}`);
+  if (!choice.options.includes(option)) throw new Error(say('choose_option', { name, option, choices: choice.options.join(', ') }));
   const variant = frame.variants[name]?.[option];
-  if (!variant || variant.why) throw new Error(`set=${name}:${option}: not in the page: ${variant ? variant.why : 'no program'}`);
+  if (!variant || variant.why) throw new Error(say('set_not_in_page', { name, option, why: variant ? variant.why : say('no_program') }));
   return { name, option, variant };
 }
 
@@ -98,14 +97,13 @@ export function uniformValues(frame, set) {
   for (const [name, texts] of set) {
     if (name in frame.choices) continue;  // chosenVariant's
     const p = frame.parameters[name];
-    if (!p) throw new Error(`set=${name}: the technique ${frame.technique} has no such parameter the page can set ` +
-                            `(${Object.keys(frame.parameters).join(', ')})`);
+    if (!p) throw new Error(say('no_parameter', { name, technique: frame.technique, parameters: Object.keys(frame.parameters).join(', ') }));
     let numbers = texts.map(Number);
     if (numbers.length === 1 && p.components > 1) numbers = Array(p.components).fill(numbers[0]);
     if (numbers.length !== p.components || numbers.some(v => !Number.isFinite(v) || v < p.minimum || v > p.maximum)) {
-      throw new Error(`set=${name}:${texts.join(';')}: takes ${p.components} number(s) in ${p.minimum}..${p.maximum}`);
+      throw new Error(say('parameter_numbers', { name, values: texts.join(';'), count: p.components, low: p.minimum, high: p.maximum }));
     }
-    if (p.direction && numbers.every(v => v === 0)) throw new Error(`set=${name}: a zero vector; a direction needs a non-zero component`);
+    if (p.direction && numbers.every(v => v === 0)) throw new Error(say('zero_direction', { name }));
     values[name] = numbers;
   }
   return withProducts(frame, values);
