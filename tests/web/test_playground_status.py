@@ -150,6 +150,9 @@ def test_a_dropped_file_is_told_in_japanese_with_lang_ja(browser, tmp_path):
 
     _, first, _ = page_frame(browser, "lang=ja&preset=ggsample09-bump&size=160x120")
     assert "bumpkitFrame" in first
+    line = browser.evaluate("document.getElementById('status').textContent")  # the preset's frame
+    assert re.fullmatch(r"ggsample09-bump（ggsample09-bump）160x120 t=[\d.]+: 1 フレーム [\d.]+ ms です"
+                        r"（最初のフレームはページを開いてから \d+ ms で描きました）", line), line
     bad = tmp_path / "bad.glb"
     bad.write_bytes((MODELS / "OrientationTest/OrientationTest.glb").read_bytes()[:100])
     points = _points(tmp_path)
