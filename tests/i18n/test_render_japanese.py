@@ -28,12 +28,13 @@ GLTF_NAMES = re.compile(r"\b\w+=\S+|\bbumpkit(?:\.\w+)+|\b(?:KHR|EXT)_\w+|\b[a-z
                         r"|\bglTF default material\b|\bmaterial:[^;:,)（）、。]+"
                         r"|\b(?:buffer|mesh|node|accessor|texture|image|material|camera|skin|animation) \d+|\buri\b"
                         r"|\bmesh '[^']*' primitive \d+|\b[a-z]+:[a-z]+(?:;[a-z]+)*\b"
-                        r"|\((?:directional|point|spot)\)|\bDraco(?:Py)?\b|\bmeshopt\b|\bbumpkit(?: \w+)?\b|\bpip install\b")
+                        r"|\((?:directional|point|spot)\)|\bDraco(?:Py)?\b|\bmeshopt\b|\bbumpkit(?: \w+)?\b|\bpip install\b"
+                        r"|\by-(?:up|down)\b|\b(?:OpenGL|DirectX|Blender)\b")
 """What a model's message keeps as it is besides :func:`english_words`'s: glTF's names
 (extensionsUsed, KHR_lights_punctual, asset.version, buffer 0, mesh 'a' primitive 0, uri,
 a light's type), a URL's syntax (name:x;y;z), a material's name and its parameters
 (base_color_factor), keyword=value, alternatives (default|both), bumpkit's modules and
-commands."""
+commands, a normal map's Y conventions (y-up, DirectX)."""
 
 
 def bumpkit_names() -> set[str]:
@@ -138,6 +139,10 @@ FILE_CASES = [
 NOTE_CASES = [
     ("an extension bumpkit does not draw", ["render", "--mesh", "optional.glb", "-o", "out.png", "--size", "32x24"]),
     ("the lights a model is lit by", ["render", "--mesh", "lit.glb", "-o", "lit.png", "--size", "32x24"]),
+    ("a colour map without alpha for a cutout", ["render", "--preset", "cutout", "--color", "ok.png", "-o", "cut.png",
+                                                  "--size", "32x24"]),
+    ("a normal map of the other Y convention", ["render", "--preset", "normal-map", "--normal", "ydown.png", "-o", "y.png",
+                                                "--size", "32x24"]),
     ("the lights a technique leaves out", ["render", "--mesh", "lit.glb", "--technique", "gouraud", "-o", "lit2.png",
                                            "--size", "32x24"]),
 ]
@@ -188,6 +193,11 @@ def _write_models(folder) -> None:
                                                                                       uri="gone.png"))}})
     b.write_gltf(folder / "notexture.gltf")
     (folder / "gone.png").unlink()
+    from bumpkit.maps import encode_unorm8, normal_from_height
+    from bumpkit.scenes.library import material
+
+    ydown = normal_from_height(material("bricks").height, y="down")
+    Image.fromarray(encode_unorm8(ydown)[..., :3]).save(folder / "ydown.png")
     (folder / "bad.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 nine\n")
     (folder / "empty.obj").write_text("v 0 0 0\n")
 

@@ -208,5 +208,7 @@ def warn_y_convention(args, technique_name: str, params: dict) -> None:
     declared = str(params.get("normal_y", tech.parameter("normal_y").default))
     evidence = guess_y_convention(read_normal_file(path)[..., :3])
     if evidence.convention is not None and evidence.convention != declared:
-        print(f"bumpkit: note: {path}: {evidence.describe()}, but it is read with normal_y={declared}; "
-              f"if the relief looks lit from the wrong side, add --set normal_y={evidence.convention}", file=sys.stderr)
+        said = tr("note: {path}: {evidence}, but it is read with normal_y={declared}; if the relief looks lit from the "
+                  "wrong side, add --set normal_y={convention}", path=path, evidence=evidence.describe(), declared=declared,
+                  convention=evidence.convention)
+        print(f"bumpkit: {said}", file=sys.stderr)

@@ -31,7 +31,8 @@ RENDER_SOURCES = ("errors.py", "commands/render.py", "commands/scene_options.py"
                   "mesh/gltf_animation.py", "mesh/gltf_primitive.py", "mesh/external_files.py", "mesh/obj.py",
                   "mesh/gltf_draco.py", "mesh/gltf_meshopt.py", "mesh/gltf_ktx2.py", "mesh/gltf_texture_transform.py",
                   "mesh/gltf_material_extensions.py", "mesh/gltf_deform.py", "mesh/gltf_lights.py",
-                  "mesh/gltf_vertex_pose.py", "mesh/gltf_nodes.py", "mesh/tangents.py", "animation.py")
+                  "mesh/gltf_vertex_pose.py", "mesh/gltf_nodes.py", "mesh/tangents.py", "animation.py",
+                  "maps/y_convention.py")
 """What ``bumpkit render`` says about its scene and its model file (a student draws a glTF
 model with the lecture's techniques): its options' refusals, the notes of the model drawn,
 a bad model file, a missing extra. Every error these modules raise is a message

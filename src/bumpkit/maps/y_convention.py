@@ -44,11 +44,15 @@ class YConventionEvidence:
         return hi / lo if lo > 0 else (float("inf") if hi > 0 else 1.0)
 
     def describe(self) -> str:
+        """One line on the evidence (a :class:`~bumpkit.i18n.Text`: shown in the user's language)."""
+        from bumpkit.i18n import N_, Text
+
         if self.convention is None:
-            return "no evidence of its Y convention"
+            return Text(N_("no evidence of its Y convention"))
         other = "down" if self.convention == "up" else "up"
-        return (f"its slopes fit a y-{self.convention} map ({'OpenGL, glTF, Blender' if self.convention == 'up' else 'DirectX'}) "
-                f"{self.ratio:.0f}x better than a y-{other} one")
+        return Text(N_("its slopes fit a y-{convention} map ({software}) {ratio}x better than a y-{other} one"),
+                    convention=self.convention, software="OpenGL, glTF, Blender" if self.convention == "up" else "DirectX",
+                    ratio=f"{self.ratio:.0f}", other=other)
 
 
 def _d(a: np.ndarray, axis: int) -> np.ndarray:
