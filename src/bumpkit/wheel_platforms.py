@@ -14,6 +14,8 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+from bumpkit.i18n import N_, Text
+
 
 @dataclass(frozen=True)
 class Wheels:
@@ -36,7 +38,7 @@ PLATFORM_NAMES = {"linux": "Linux", "win32": "Windows", "darwin": "macOS"}
 
 
 def why_not_here(module: str, *, system: str | None = None, machine: str | None = None,
-                 cpu_flags: frozenset[str] | None = None) -> str | None:
+                 cpu_flags: frozenset[str] | None = None) -> Text | None:
     """None where ``module`` can be installed and run on this machine, else the reason in
     words (this platform has no wheel; this CPU lacks the flag its build needs).
     ``system``, ``machine``, ``cpu_flags``: this machine's unless given."""
@@ -47,10 +49,12 @@ def why_not_here(module: str, *, system: str | None = None, machine: str | None 
     machine = platform.machine() if machine is None else machine
     if (system, machine) not in wheels.platforms:
         where = ", ".join(f"{PLATFORM_NAMES.get(s, s)} {m}" for s, m in wheels.platforms)
-        return f"{module} has wheels only for {where}, not {PLATFORM_NAMES.get(system, system)} {machine}"
+        return Text(N_("{module} has wheels only for {where}, not {system} {machine}"), module=module, where=where,
+                    system=PLATFORM_NAMES.get(system, system), machine=machine)
     flags = _cpu_flags() if cpu_flags is None else cpu_flags
     if wheels.cpu_flag and flags is not None and wheels.cpu_flag not in flags:
-        return f"{module}'s build needs a CPU with {wheels.cpu_flag.upper()}, which this one lacks"
+        return Text(N_("{module}'s build needs a CPU with {flag}, which this one lacks"), module=module,
+                    flag=wheels.cpu_flag.upper())
     return None
 
 

@@ -15,6 +15,7 @@ import contextlib
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from bumpkit.i18n import N_, Text, tr
 from bumpkit.scenes.options import DEFAULT_PRESET, GROUPS, OPTIONS, options_of
 
 if TYPE_CHECKING:  # the CLI's parser must not import numpy: scenes are built in run()
@@ -25,7 +26,7 @@ def parse_setting(text: str) -> tuple[str, str]:
     """``NAME=VALUE``; the value is checked against the parameter's range later."""
     name, sep, value = text.partition("=")
     if not sep or not name.strip():
-        raise argparse.ArgumentTypeError(f"setting {text!r} is not NAME=VALUE")
+        raise argparse.ArgumentTypeError(tr("setting {text} is not NAME=VALUE", text=repr(text)))
     return name.strip(), value.strip()
 
 
@@ -119,13 +120,13 @@ def check_inputs(args) -> None:
 def usage_errors():
     """A parameter value from the command line that its technique refuses is a usage error
     (exit status 2), as argparse's own; a scene file's stays an input error (1)."""
-    from bumpkit.errors import UsageError
+    from bumpkit.errors import UsageError, message
     from bumpkit.scenes import ParameterError
 
     try:
         yield
     except ParameterError as err:
-        raise UsageError(str(err)) from None
+        raise UsageError(message(err)) from None
 
 
 def scene_request(args, *, stage_command: str | None = None, **overrides) -> SceneRequest:
@@ -158,8 +159,9 @@ def _refuse_non_stage(mesh: str, command: str) -> None:
     from bumpkit.scenes.library import STAGES
 
     if mesh not in STAGES:
-        raise InputError(f"{mesh}: bumpkit {command} draws on a built-in stage ({', '.join(STAGES)}); "
-                         f"draw a model with: bumpkit render --mesh {mesh} --technique NAME")
+        raise InputError(Text(N_("{mesh}: bumpkit {command} draws on a built-in stage ({stages}); draw a model with: "
+                                 "bumpkit render --mesh {mesh} --technique NAME"),
+                              mesh=mesh, command=command, stages=', '.join(STAGES)))
 
 
 def build_request(req: SceneRequest, *, aspect: float = 4.0 / 3.0) -> Built:
@@ -183,8 +185,9 @@ def warn_missing_alpha(args, technique_name: str) -> None:
     if tech.blend == "opaque" and ALPHA_CUTOUT not in tech.chunks:
         return
     if read_map_pixels(args.color).shape[2] in (1, 3):
-        print(f"bumpkit: note: {args.color} has no alpha channel; it is read as opaque (alpha 1), "
-              f"so {technique_name} cuts out or blends nothing", file=sys.stderr)
+        said = tr("note: {path} has no alpha channel; it is read as opaque (alpha 1), so {technique} cuts out or "
+                  "blends nothing", path=args.color, technique=technique_name)
+        print(f"bumpkit: {said}", file=sys.stderr)
 
 
 def warn_y_convention(args, technique_name: str, params: dict) -> None:
@@ -205,5 +208,7 @@ def warn_y_convention(args, technique_name: str, params: dict) -> None:
     declared = str(params.get("normal_y", tech.parameter("normal_y").default))
     evidence = guess_y_convention(read_normal_file(path)[..., :3])
     if evidence.convention is not None and evidence.convention != declared:
-        print(f"bumpkit: note: {path}: {evidence.describe()}, but it is read with normal_y={declared}; "
-              f"if the relief looks lit from the wrong side, add --set normal_y={evidence.convention}", file=sys.stderr)
+        said = tr("note: {path}: {evidence}, but it is read with normal_y={declared}; if the relief looks lit from the "
+                  "wrong side, add --set normal_y={convention}", path=path, evidence=evidence.describe(), declared=declared,
+                  convention=evidence.convention)
+        print(f"bumpkit: {said}", file=sys.stderr)

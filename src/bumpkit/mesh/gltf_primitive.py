@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from bumpkit.i18n import N_, Text
+
 MODE_NAMES = {0: "POINTS", 1: "LINES", 2: "LINE_LOOP", 3: "LINE_STRIP", 4: "TRIANGLES", 5: "TRIANGLE_STRIP",
               6: "TRIANGLE_FAN"}
 TRIANGLE_MODES = (4, 5, 6)
@@ -26,8 +28,8 @@ def check_mode(doc, mode, where: str) -> int:
     mode = 4 if mode is None else mode
     if not isinstance(mode, int) or mode not in TRIANGLE_MODES:
         name = MODE_NAMES.get(mode) if isinstance(mode, int) else None
-        raise doc.error(f"{where} is drawn as {name or f'mode {mode!r}'}: "
-                        "bumpkit draws triangles only (TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN)")
+        raise doc.error(Text(N_("{where} is drawn as {mode}: bumpkit draws triangles only (TRIANGLES, TRIANGLE_STRIP, "
+                                "TRIANGLE_FAN)"), where=where, mode=name or f"mode {mode!r}"))
     return mode
 
 
@@ -41,15 +43,18 @@ def primitive_triangles(doc, indices, mode, count: int, where: str) -> np.ndarra
     if indices is not None:
         raw = doc.read_accessor(indices, as_float=False)
         if raw.dtype.kind != "u" or raw.shape[1] != 1:
-            raise doc.error(f"{where}: indices (accessor {indices}) must be unsigned integer scalars")
+            raise doc.error(Text(N_("{where}: indices (accessor {indices}) must be unsigned integer scalars"),
+                                 where=where, indices=indices))
         vertex_list = raw.reshape(-1).astype(np.int64)
         if vertex_list.size and vertex_list.max() >= count:
-            raise doc.error(f"{where}: index {int(vertex_list.max())} (accessor {indices}) is out of range, "
-                            f"the primitive has {count} vertices")
+            raise doc.error(Text(N_("{where}: index {index} (accessor {indices}) is out of range, the primitive has {count} "
+                                    "vertices"),
+                             where=where, index=int(vertex_list.max()), indices=indices, count=count))
     else:
         vertex_list = np.arange(count, dtype=np.int64)
     if mode == 4 and len(vertex_list) % 3:
-        raise doc.error(f"{where}: {len(vertex_list)} indices is not a whole number of triangles")
+        raise doc.error(Text(N_("{where}: {count} indices is not a whole number of triangles"),
+                             where=where, count=len(vertex_list)))
     return triangulate(vertex_list, mode)
 
 

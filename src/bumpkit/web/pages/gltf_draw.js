@@ -13,6 +13,7 @@ import { convertSpecularGlossiness } from './gltf_specgloss.js';
 import { generateTangents } from './gltf_tangents.js';
 import { lookAt } from './matrices.js';
 import { withProducts } from './query.js';
+import { say } from './words.js';
 
 let DATA = null;
 export function gltfData() {
@@ -43,8 +44,9 @@ export function materialLayers(data, material) {
       const fine = Array.isArray(items) && items.length === components &&
         items.every(v => typeof v === 'number' && v >= low && v <= open(high));
       if (!fine) {
-        const span = components > 1 ? `${components} numbers` : 'a number';
-        throw new Error(`${material.where}: ${name}.${prop} must be ${span} in ${low}..${high === null ? 'inf' : high}`);
+        const span = components > 1 ? say('numbers', { count: components }) : say('a_number');
+        throw new Error(say('layer_range', { where: material.where, property: `${name}.${prop}`, span, low,
+                                             high: high === null ? 'inf' : high }));
       }
       layers[field] = components > 1 ? items : items[0];
     }
@@ -80,7 +82,7 @@ export function properties(data, material, mesh) {
     tangents: Boolean(mesh.tangents), vertex_colors: Boolean(mesh.colors), texcoord_1: Boolean(mesh.uvs1),
   };
   const unknown = Object.keys(data.features).filter(p => !(p in has));
-  if (unknown.length) throw new Error(`the site names properties this page does not read: ${unknown.join(', ')}`);
+  if (unknown.length) throw new Error(say('site_properties', { properties: unknown.join(', ') }));
   return Object.keys(data.features).filter(p => has[p]);
 }
 
@@ -292,7 +294,7 @@ export async function prepareModel(gl, data, model, aspect, framed = model) {
         if (!own.has(key)) own.set(key, imageTexture(gl, data, sampler, ref, await ref.image));
         t = own.get(key);
       }
-      if (!t) throw new Error(`${model.name}: the site has no texture for the sampler ${sampler}`);
+      if (!t) throw new Error(say('site_texture', { name: model.name, sampler }));
       units.push([sampler, unit, t]);
     }
     for (const [name, [unit, t]] of Object.entries(environment)) if (uniforms[name]) units.push([name, unit, t]);
