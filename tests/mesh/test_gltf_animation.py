@@ -265,7 +265,7 @@ def test_world_matrices_walk_the_tree_depth_first_and_refuse_a_cycle():
     def document(children):
         nodes = [SimpleNamespace(children=c) for c in children]
         return SimpleNamespace(item=lambda collection, index, what: nodes[index],
-                               error=lambda message: InputError(f"file.gltf: {message}"))
+                               error=lambda message, **fields: InputError(f"file.gltf: {message.format(**fields)}"))
 
     shift = {i: np.diag([1.0, 1.0, 1.0, 1.0]) for i in range(4)}
     for i in shift:

@@ -131,5 +131,9 @@ STATUS = {
     "light_singular": N_("{where}: its node's matrix is singular, so the light points nowhere"),
     "lights_list": N_("{extension}: lights must be a list"),
     "light_missing": N_("node {node}: {extension} light {light} does not exist (the file has {count})"),
+    # what the page's WebGL2 lacks for a model (gltf_behind.js, gltf_draw.js)
+    "float_behind": N_("WebGL2 lacks EXT_color_buffer_float (the scene behind a transmissive surface)"),
+    "float_mipmaps": N_("WebGL2 lacks EXT_color_buffer_float (float maps' mipmaps)"),
+    "frame_resized": N_("the frame changed its size"),
 }
 """The status line's texts by key (what the page's scripts ask ``say()`` for)."""

@@ -5,6 +5,7 @@
 // their scene_behind unit, a volume's exit point projected by eye_to_clip.
 import { render } from './draw.js';
 import { aspectRatio, glMatrix, perspective } from './matrices.js';
+import { say } from './words.js';
 
 // the texture the transmissive objects' units name, storage made by drawBehind
 export function behindTexture(gl) {
@@ -15,7 +16,7 @@ export function behindTexture(gl) {
 export function drawBehind(gl, frame, behind, size, values, view) {
   const [width, height] = size;
   if (!behind.target) {
-    if (!gl.getExtension('EXT_color_buffer_float')) throw new Error('WebGL2 lacks EXT_color_buffer_float (the scene behind a transmissive surface)');
+    if (!gl.getExtension('EXT_color_buffer_float')) throw new Error(say('float_behind'));
     gl.bindTexture(gl.TEXTURE_2D, behind.texture.tex);
     gl.texStorage2D(gl.TEXTURE_2D, Math.floor(Math.log2(Math.max(width, height))) + 1, gl.RGBA16F, width, height);
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.LINEAR_MIPMAP_LINEAR);
@@ -31,7 +32,7 @@ export function drawBehind(gl, frame, behind, size, values, view) {
     gl.framebufferRenderbuffer(gl.FRAMEBUFFER, gl.DEPTH_ATTACHMENT, gl.RENDERBUFFER, depth);
     behind.target = { fbo, width, height };
   }
-  if (behind.target.width !== width || behind.target.height !== height) throw new Error('the frame changed its size');
+  if (behind.target.width !== width || behind.target.height !== height) throw new Error(say('frame_resized'));
   const cam = frame.camera;
   const eyeToClip = glMatrix(perspective(cam.fovy, aspectRatio(width, height), cam.near, cam.far));
   for (const s of behind.reading) s.item.uniforms.eye_to_clip = eyeToClip;

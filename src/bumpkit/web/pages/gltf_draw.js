@@ -204,7 +204,7 @@ function imageTexture(gl, data, sampler, ref, bitmap) {
   gl.pixelStorei(gl.UNPACK_COLORSPACE_CONVERSION_WEBGL, gl.NONE);
   const srgb = data.srgb_samplers.includes(sampler) && ref.srgb, made = ref.texels;  // texels made here (gltf_specgloss.js)
   if (made) {
-    if (made.float && !gl.getExtension('EXT_color_buffer_float')) throw new Error('WebGL2 lacks EXT_color_buffer_float (float maps\' mipmaps)');
+    if (made.float && !gl.getExtension('EXT_color_buffer_float')) throw new Error(say('float_mipmaps'));
     gl.texImage2D(gl.TEXTURE_2D, 0, made.float ? gl.RGBA16F : gl.RGBA8, made.width, made.height, 0, gl.RGBA,
                   made.float ? gl.FLOAT : gl.UNSIGNED_BYTE, made.data);
   } else {

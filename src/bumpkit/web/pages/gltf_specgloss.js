@@ -6,6 +6,7 @@
 //   c = d (1 - max(s)),  metallic 0,  roughness 1 - g,  F0 = s (the specular colour s / F0(ior))
 // at ior, F0(ior) and the extension's name from the site (data.specular_glossiness).
 import { imageTexels, srgbDecode } from './gltf_layers.js';
+import { say } from './words.js';
 
 // bumpkit.maps.color_space.srgb_encode, clamped to [0, 1] first
 const srgbEncode = v => {
@@ -49,7 +50,8 @@ function factors(glossy, where, name) {
     if (!(prop in glossy)) return fallback;
     const items = components > 1 ? glossy[prop] : [glossy[prop]];
     if (!Array.isArray(items) || items.length !== components || !items.every(v => typeof v === 'number' && v >= 0 && v <= 1)) {
-      throw new Error(`${where}: ${name}.${prop} must be ${components > 1 ? `${components} numbers` : 'a number'} in 0..1`);
+      const span = components > 1 ? say('numbers', { count: components }) : say('a_number');
+      throw new Error(say('layer_range', { where, property: `${name}.${prop}`, span, low: 0, high: 1 }));
     }
     return components > 1 ? items : items[0];
   };
