@@ -103,6 +103,21 @@ def test_clearcoat_adds_the_coats_fresnel_weighted_lobe(renderer, light, factor,
         assert np.abs(srgb_encode(got) - srgb_encode(plain)).max() > 3 / 255
 
 
+@pytest.mark.parametrize("factor", [1.0, 0.5])
+def test_the_coat_lies_over_the_emission(renderer, factor):
+    """KHR_materials_clearcoat layers the coat over the emission too: the emission shows
+    through it as the base does, E (1 - k F_c(n_c.v)), on top of the coated frame."""
+    import dataclasses
+
+    emission = (0.7, 0.6, 0.5)  # bright on a dark base: the coat's 4 % head on is 4 to 7 levels
+    material = gltf(base=(0.05, 0.05, 0.05), roughness=0.8, clearcoat=factor, clearcoat_roughness=0.5)
+    dark, v = draw(renderer, material, light=OBLIQUE)
+    lit, _ = draw(renderer, dataclasses.replace(material, emissive=emission), light=OBLIQUE)
+    nv = float(np.clip(np.dot(HEAD_ON, v), 0.0, 1.0))
+    fresnel = 0.04 + 0.96 * (1.0 - nv) ** 5
+    assert_radiance(lit, dark + np.float64(emission) * (1.0 - factor * fresnel))
+
+
 @pytest.mark.parametrize("light", [HEAD_ON, OBLIQUE])
 def test_specular_glossiness_is_lit_as_its_own_brdf(renderer, tmp_path, light):
     """KHR_materials_pbrSpecularGlossiness, loaded from a file, against its own BRDF:

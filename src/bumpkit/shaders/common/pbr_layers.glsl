@@ -210,7 +210,8 @@ void pbr_layers_environment(inout PbrShares shares, Surface s, vec3 n, vec3 v)
 }
 #endif
 
-// The layers over the gathered base: transmission added, the sheen over it, the coat over all.
+// The layers over the gathered base: transmission added, the sheen over it, the coat over all
+// (the emission too: shading_frame.glsl's shade_surface leaves it to the coat).
 vec3 pbr_layered(PbrShares shares, Surface s, vec3 n, vec3 v)
 {
     vec3 color = shares.base;
@@ -221,7 +222,8 @@ vec3 pbr_layered(PbrShares shares, Surface s, vec3 n, vec3 v)
     color = pbr_sheen_over(n, v, shares.sheen, color);
 #endif
 #ifdef MATERIAL_CLEARCOAT
-    color = pbr_clearcoat_over(pbr_coat_normal, v, shares.coat, color);
+    // the coat over everything below it, the emission too (KHR_materials_clearcoat)
+    color = pbr_clearcoat_over(pbr_coat_normal, v, shares.coat, color + s.emission);
 #endif
     return color;
 }

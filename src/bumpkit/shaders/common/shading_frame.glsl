@@ -130,7 +130,7 @@ vec4 shade_lit(Surface s, ShadingFrame f)
 #endif
 }
 
-// The lit surface plus its emission (glTF), or, for an unlit material
+// The lit surface plus its emission (glTF; under a coat, the coat lies over it), or, for an unlit material
 // (KHR_materials_unlit, MATERIAL_UNLIT), its base colour as it is.
 vec4 shade_surface(Surface s, ShadingFrame f)
 {
@@ -138,7 +138,9 @@ vec4 shade_surface(Surface s, ShadingFrame f)
     return s.albedo;
 #else
     vec4 color = shade_lit(s, f);
-    color.rgb += s.emission;
+#if !(defined(LIGHTING_PBR) && defined(MATERIAL_CLEARCOAT))
+    color.rgb += s.emission;  // under a coat, pbr_layered adds it below the coat
+#endif
     return color;
 #endif
 }
