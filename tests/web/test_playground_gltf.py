@@ -425,15 +425,22 @@ def _layered_spheres(folder: Path, layers: bool = True) -> Path:
     return b.write_glb(folder / ("layers.glb" if layers else "plain.glb"))
 
 
-def test_a_files_material_layers_are_drawn_as_bumpkit_render_draws_them(page, renderer, folder):
-    """Each extension layer (ior and specular, clearcoat, sheen with its albedo table,
-    transmission, volume) and all at once: the native programs' defines, and the frame."""
-    path = _layered_spheres(folder)
-    picture, data, problems = page_frame(page, f"model=layers.glb&size={SIZE[0]}x{SIZE[1]}")
+def _page_and_native(page, renderer, path: Path):
+    """The page's frame of the model file ``path`` (no error, nothing logged) and native's,
+    the page's programs' defines checked equal to native's: (picture, want, defines)."""
+    picture, data, problems = page_frame(page, f"model={path.name}&size={SIZE[0]}x{SIZE[1]}")
     assert "bumpkitError" not in data, data["bumpkitError"]
     assert problems == []
     want, defines = native(renderer, path)
     assert json.loads(data["bumpkitDefines"]) == defines
+    return picture, want, defines
+
+
+def test_a_files_material_layers_are_drawn_as_bumpkit_render_draws_them(page, renderer, folder):
+    """Each extension layer (ior and specular, clearcoat, sheen with its albedo table,
+    transmission, volume) and all at once: the native programs' defines, and the frame."""
+    path = _layered_spheres(folder)
+    picture, want, defines = _page_and_native(page, renderer, path)
     assert {"MATERIAL_SPECULAR", "MATERIAL_CLEARCOAT", "MATERIAL_SHEEN", "MATERIAL_VOLUME"} <= set().union(*defines)
     assert _scored("layers.glb", picture, want) >= MIN_PSNR
     assert psnr(native(renderer, _layered_spheres(folder, layers=False))[0], want) < MIN_PSNR - 10  # the layers show
@@ -447,11 +454,7 @@ def test_the_page_draws_the_scene_behind_a_transmissive_surface(page, renderer, 
     from tests.render.test_transmission_behind import SIZE as SMALL, UPPER_LEFT, transmissive_file
 
     path = transmissive_file(folder, roughness=0.3, ior=1.5)
-    picture, data, problems = page_frame(page, f"model={path.name}&size={SIZE[0]}x{SIZE[1]}")
-    assert "bumpkitError" not in data, data["bumpkitError"]
-    assert problems == []
-    want, defines = native(renderer, path)
-    assert json.loads(data["bumpkitDefines"]) == defines
+    picture, want, defines = _page_and_native(page, renderer, path)
     assert _scored(path.name, picture, want) >= MIN_PSNR
     x, y = (int(c * SIZE[0] / SMALL[0]) for c in UPPER_LEFT)  # the same view, 4:3 both
     red, green = picture[y, x, :2].astype(int)
@@ -509,11 +512,7 @@ def test_a_files_layer_textures_are_packed_and_drawn_as_bumpkit_render_draws_the
     bumpkit render packs them: the defines of their maps, and the frame; without their
     textures the frame differs."""
     path = _textured_layers(folder)
-    picture, data, problems = page_frame(page, f"model=layer_maps.glb&size={SIZE[0]}x{SIZE[1]}")
-    assert "bumpkitError" not in data, data["bumpkitError"]
-    assert problems == []
-    want, defines = native(renderer, path)
-    assert json.loads(data["bumpkitDefines"]) == defines
+    picture, want, defines = _page_and_native(page, renderer, path)
     from bumpkit.techniques.material_layers import LAYER_MAPS
 
     assert set(LAYER_MAPS) <= set().union(*defines)  # every layer texture is drawn
@@ -577,11 +576,7 @@ def test_a_specular_glossiness_file_is_converted_and_drawn_as_bumpkit_render_dra
     """Specular-glossiness converted by the page (gltf_specgloss.js) as the importer
     converts it: the defines (the specular layer and its texture) and the frame."""
     path = _specular_glossy(folder)
-    picture, data, problems = page_frame(page, f"model=glossy_spheres.glb&size={SIZE[0]}x{SIZE[1]}")
-    assert "bumpkitError" not in data, data["bumpkitError"]
-    assert problems == []
-    want, defines = native(renderer, path)
-    assert json.loads(data["bumpkitDefines"]) == defines
+    picture, want, defines = _page_and_native(page, renderer, path)
     assert any("MATERIAL_SPECULAR_MAP" in d for d in defines)
     assert _scored("glossy_spheres.glb", picture, want) >= MIN_PSNR
 
@@ -669,11 +664,7 @@ def test_a_file_with_lights_is_lit_by_them_as_bumpkit_render_lights_it(page, ren
     from bumpkit import scenes
 
     path = _lit_sphere(folder)
-    picture, data, problems = page_frame(page, f"model=lit.glb&size={SIZE[0]}x{SIZE[1]}")
-    assert "bumpkitError" not in data, data["bumpkitError"]
-    assert problems == []
-    want, defines = native(renderer, path)
-    assert json.loads(data["bumpkitDefines"]) == defines
+    picture, want, defines = _page_and_native(page, renderer, path)
     assert all(d.get("PUNCTUAL_LIGHTS") == 2 and "DEFAULT_LIGHT_OFF" in d for d in defines)
     assert _scored("lit.glb", picture, want) >= MIN_PSNR
     default = np.asarray(scenes.build(mesh=str(path), aspect=SIZE[0] / SIZE[1], lights="default").render(renderer))
