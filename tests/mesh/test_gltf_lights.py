@@ -53,3 +53,85 @@ def test_a_bad_light_is_one_line_naming_the_file_and_the_light(tmp_path, light, 
     with pytest.raises(InputError, match=r"bad\.glb: .*" + words) as caught:
         load_model(b.write_glb(tmp_path / "bad.glb"))
     assert "\n" not in str(caught.value)
+
+
+QUARTER_X = [math.sqrt(0.5), 0.0, 0.0, math.sqrt(0.5)]  # takes -Z to +Y
+QUARTER_Y = [0.0, math.sqrt(0.5), 0.0, math.sqrt(0.5)]  # takes -Z to -X
+
+
+def _quarter_turns() -> tuple[np.ndarray, np.ndarray]:
+    """The two quarter turns above as matrices, written out (not through bumpkit)."""
+    about_x = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
+    about_y = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
+    return about_x, about_y
+
+
+def hidden_light_file(path, kind: str, scale, *, animated: bool = False):
+    """A ``kind`` light on a node turned a quarter about +y and scaled by ``scale`` (or, with
+    ``animated``, by a clip going from 1 at 0 s to ``scale`` at 1 s), below a parent turned
+    a quarter about +x, scaled by 2 and moved to (1, 0, 0); the light's node sits at (0, 0, 0.5)."""
+    b = with_lights([{"type": kind}], [])
+    stored = [1.0, 1.0, 1.0] if animated else scale
+    light = b.node(root=False, extensions={"KHR_lights_punctual": {"light": 0}}, rotation=QUARTER_Y,
+                   translation=[0.0, 0.0, 0.5], scale=stored)
+    b.node(children=[light], rotation=QUARTER_X, translation=[1.0, 0.0, 0.0], scale=[2.0, 2.0, 2.0])
+    if animated:
+        times = b.accessor(np.float32([0.0, 1.0]), minmax=True)
+        scales = b.accessor(np.float32([[1.0, 1.0, 1.0], scale]))
+        b.json["animations"] = [{"name": "hide", "samplers": [{"input": times, "output": scales}],
+                                 "channels": [{"sampler": 0, "target": {"node": light, "path": "scale"}}]}]
+    return b.write_glb(path)
+
+
+HIDDEN_AT = np.array([1.0, 0.0, 0.0]) + _quarter_turns()[0] @ (2.0 * np.array([0.0, 0.0, 0.5]))
+"""The hidden light's world position: the parent's T · R · S of the node's translation."""
+HIDDEN_POINTING = _quarter_turns()[0] @ _quarter_turns()[1] @ np.array([0.0, 0.0, -1.0])
+"""Its direction: the chain's rotations of -Z (the scales, 0 among them, play no part)."""
+
+
+@pytest.mark.parametrize("kind", ["directional", "spot"])
+@pytest.mark.parametrize("scale", [[0.0, 0.0, 0.0], [1.0, 1.0, 0.0]], ids=["all-zero", "zero-along-the-axis"])
+def test_a_light_on_a_node_scaled_to_zero_points_as_its_nodes_rotations_say(tmp_path, kind, scale):
+    (light,) = load_model(hidden_light_file(tmp_path / "hidden.glb", kind, scale)).lights
+    np.testing.assert_allclose(light.position, HIDDEN_AT, atol=1e-12)
+    np.testing.assert_allclose(light.direction, HIDDEN_POINTING, atol=1e-12)
+    assert (light.kind, light.intensity, light.range) == (kind, 1.0, None)  # scale leaves the light's properties
+
+
+def test_a_light_animated_to_scale_zero_keeps_its_direction_and_renders(tmp_path, capsys):
+    """At 0 s (scale 1) and at 1 s (scale 0) the spot points the same way, through the loader
+    (``--seconds``) and through the vertex-stage poser (``--animate``); both commands succeed."""
+    from bumpkit.cli import main
+
+    path = hidden_light_file(tmp_path / "hiding.glb", "spot", [0.0, 0.0, 0.0], animated=True)
+    for seconds in (0.0, 1.0):
+        (light,) = load_model(path, seconds=seconds).lights
+        np.testing.assert_allclose(light.direction, HIDDEN_POINTING, atol=1e-6)
+        np.testing.assert_allclose(light.position, HIDDEN_AT, atol=1e-6)
+    assert main(["render", "--mesh", str(path), "--size", "32x24", "--seconds", "1",
+                 "-o", str(tmp_path / "still.png")]) == 0
+    assert main(["render", "--mesh", str(path), "--size", "32x24", "--animate", str(tmp_path / "clip.gif"),
+                 "--fps", "2"]) == 0
+    assert "singular" not in capsys.readouterr().err
+
+
+def test_the_vertex_stage_poser_places_a_hidden_light_as_the_loader_does(tmp_path):
+    """``--animate``'s per-frame lights (:meth:`VertexStagePoser.frame`) follow the same rule."""
+    from bumpkit.mesh.gltf import GltfPoser
+    from bumpkit.mesh.gltf_vertex_pose import VertexStagePoser
+
+    path = hidden_light_file(tmp_path / "hiding.glb", "directional", [0.0, 0.0, 0.0], animated=True)
+    stage = VertexStagePoser(GltfPoser(path))
+    for seconds in (0.0, 0.5, 1.0):
+        _, (light,) = stage.frame(seconds)
+        np.testing.assert_allclose(light.direction, HIDDEN_POINTING, atol=1e-6)
+        np.testing.assert_allclose(light.position, HIDDEN_AT, atol=1e-6)
+
+
+def test_a_singular_matrix_node_still_gives_no_direction(tmp_path):
+    """A node's ``matrix`` holds no rotation apart from its scale: flattened to 0 it gives
+    the light no direction, the one case left for the one-line error."""
+    b = with_lights([{"type": "directional"}], [{"extensions": {"KHR_lights_punctual": {"light": 0}},
+                                                  "matrix": [0.0] * 15 + [1.0]}])
+    with pytest.raises(InputError, match=r"flat\.glb: KHR_lights_punctual light 0: its node's matrix is singular"):
+        load_model(b.write_glb(tmp_path / "flat.glb"))

@@ -196,7 +196,7 @@ class _GltfLoader:
         if not meshes:
             raise self.doc.error(N_("no triangle meshes in the scene"))
         return Model(meshes=meshes, materials=materials, source=self.doc.path, notes=self.notes,
-                     cameras=self._cameras(), lights=scene_lights(self.doc, worlds.items()))
+                     cameras=self._cameras(), lights=scene_lights(self.doc, worlds.items(), self.pose))
 
     # -- scene graph ---------------------------------------------------------------------
     def _cameras(self) -> list[CameraDesc]:

@@ -2,7 +2,8 @@
 nodes that hold them (docs/reference/lighting.md#the-files-lights).
 
 Each light shines from its node's world position down the node's local -Z (directional
-and spot lights; a point light shines every way). The units are the extension's: a
+and spot lights; a point light shines every way); on a node scaled to 0 along that axis,
+down -Z turned by the node chain's rotations alone (:func:`_direction`). The units are the extension's: a
 directional light's ``intensity`` is an illuminance in lux (lm/m²), a point or spot light's
 a luminous intensity in candela (lm/sr), so at distance ``d`` it gives
 
@@ -23,6 +24,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from bumpkit.i18n import N_, Text
+from bumpkit.mesh.gltf_nodes import world_orientation
 
 if TYPE_CHECKING:
     from bumpkit.mesh.gltf_document import GltfDocument
@@ -78,9 +80,10 @@ class PunctualLight:
         return radiance * window / (d * d) * (t * t * (3.0 - 2.0 * t)), l
 
 
-def scene_lights(doc: GltfDocument, nodes) -> list[PunctualLight]:
-    """The lights the scene's nodes hold (``nodes``: (index, world matrix), depth first),
-    checked: a bad light is a one-line error naming the file and the light."""
+def scene_lights(doc: GltfDocument, nodes, pose: dict | None = None) -> list[PunctualLight]:
+    """The lights the scene's nodes hold (``nodes``: (index, world matrix), depth first,
+    posed by ``pose``: node -> {path: value}), checked: a bad light is a one-line error
+    naming the file and the light."""
     lights = ((doc.gltf.extensions or {}).get(EXTENSION) or {}).get("lights")
     if lights is None:
         lights = []
@@ -96,11 +99,11 @@ def scene_lights(doc: GltfDocument, nodes) -> list[PunctualLight]:
         if not isinstance(number, int) or isinstance(number, bool) or not 0 <= number < len(lights):
             raise doc.error(Text(N_("node {node}: {extension} light {light} does not exist (the file has {count})"),
                                  node=index, extension=EXTENSION, light=repr(number), count=len(lights)))
-        out.append(_light(doc, lights[number], number, world))
+        out.append(_light(doc, lights[number], number, world, index, pose))
     return out
 
 
-def _light(doc: GltfDocument, data, number: int, world: np.ndarray) -> PunctualLight:
+def _light(doc: GltfDocument, data, number: int, world: np.ndarray, node: int, pose: dict | None) -> PunctualLight:
     where = f"{EXTENSION} light {number}"
     if not isinstance(data, dict):
         raise doc.error(Text(N_("{where}: must be an object"), where=where))
@@ -124,15 +127,30 @@ def _light(doc: GltfDocument, data, number: int, world: np.ndarray) -> PunctualL
         if not (inner < outer <= math.pi / 2.0):
             raise doc.error(Text(N_("{where}: spot cone angles need 0 <= innerConeAngle < outerConeAngle <= pi/2 (got "
                                     "{inner}, {outer})"), where=where, inner=f"{inner:g}", outer=f"{outer:g}"))
-    axis = world[:3, :3] @ np.array([0.0, 0.0, -1.0])
-    length = float(np.linalg.norm(axis))
-    if kind != "point" and not length > 1e-12:
-        raise doc.error(Text(N_("{where}: its node's matrix is singular, so the light points nowhere"), where=where))
-    direction = axis / length if length > 1e-12 else np.array([0.0, 0.0, -1.0])
+    direction = _direction(doc, where, kind, world, node, pose)
     name = data.get("name") if isinstance(data.get("name"), str) else f"light {number}"
     return PunctualLight(name=name, kind=kind, position=tuple(float(c) for c in world[:3, 3]),
                          direction=tuple(float(c) for c in direction), colour=tuple(colour),
                          intensity=intensity, range=light_range, inner_cone=inner, outer_cone=outer)
+
+
+def _direction(doc: GltfDocument, where: str, kind: str, world: np.ndarray, node: int, pose: dict | None):
+    """The way the light shines: ``normalize(M · (0, 0, -1))``, ``M`` the node's world 3×3;
+    where ``M`` flattens that axis to nothing (a scale of 0 on the node or a parent), the
+    node's world orientation (:func:`~bumpkit.mesh.gltf_nodes.world_orientation`: its
+    rotations, the scales' sizes left out) of -Z instead; only a ``matrix`` node flattened
+    to nothing leaves none, a one-line error. A point light's is unused: -Z."""
+    minus_z = np.array([0.0, 0.0, -1.0])
+    axis = world[:3, :3] @ minus_z
+    length = float(np.linalg.norm(axis))
+    if length > 1e-12:
+        return axis / length
+    if kind == "point":
+        return minus_z
+    orientation = world_orientation(doc, node, pose)
+    if orientation is None:
+        raise doc.error(Text(N_("{where}: its node's matrix is singular, so the light points nowhere"), where=where))
+    return orientation @ minus_z
 
 
 def _numbers(doc: GltfDocument, where: str, name: str, value, count: int, *, low: float) -> list[float]:

@@ -50,18 +50,59 @@ def local_matrix(node, doc: GltfDocument, index: int, posed: dict | None = None)
     translation = posed.get("translation", node.translation)
     out = np.eye(4)
     if rotation is not None:
-        x, y, z, w = node_numbers(doc, index, "rotation", rotation, 4)
-        norm = np.sqrt(x * x + y * y + z * z + w * w) or 1.0
-        x, y, z, w = x / norm, y / norm, z / norm, w / norm
-        out[:3, :3] = [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-        ]
+        out[:3, :3] = rotation_matrix(doc, index, rotation)
     if scale is not None:
         out[:3, :3] *= node_numbers(doc, index, "scale", scale, 3)  # R · S: column j times s_j
     if translation is not None:
         out[:3, 3] = node_numbers(doc, index, "translation", translation, 3)
+    return out
+
+
+def rotation_matrix(doc: GltfDocument, index: int, rotation) -> np.ndarray:
+    """Node ``index``'s unit quaternion ``rotation`` (x, y, z, w; normalised here) as a 3×3 matrix."""
+    x, y, z, w = node_numbers(doc, index, "rotation", rotation, 4)
+    norm = np.sqrt(x * x + y * y + z * z + w * w) or 1.0
+    x, y, z, w = x / norm, y / norm, z / norm, w / norm
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+def world_orientation(doc: GltfDocument, index: int, pose: dict | None = None) -> np.ndarray | None:
+    """Node ``index``'s orientation in world space without its scales' sizes: the product,
+    root first, of each node's ``R · sign(S)`` on its path (``R`` its rotation, posed by
+    ``pose``, node -> {path: value}, where a track moves it; ``sign(S)`` the signs of its
+    scale, 0 counting as +1, so a mirror stays a mirror). A node given by ``matrix`` adds
+    the orthogonal factor ``U Vᵀ`` of its 3×3's polar decomposition (SVD ``U Σ Vᵀ``); where
+    that 3×3 is singular the node holds no orientation apart from its scale: None.
+
+    It is what a light needs where the world matrix flattens its axis to nothing (a scale
+    of 0, used to hide things): the Khronos Sample Viewer, too, points a light by the node's
+    world rotation, not by its scaled matrix."""
+    parents = {child: parent for parent, node in enumerate(doc.gltf.nodes or [])
+               for child in (node.children or [])}
+    path = [index]
+    while path[-1] in parents and len(path) <= len(doc.gltf.nodes):  # a cycle is refused before this
+        path.append(parents[path[-1]])
+    out = np.eye(3)
+    for node_index in path:  # leaf first: each parent multiplies on the left
+        node = doc.gltf.nodes[node_index]
+        posed = {p: v for p, v in ((pose or {}).get(node_index) or {}).items() if p != "weights"}
+        if node.matrix is not None and not posed:
+            linear = local_matrix(node, doc, node_index)[:3, :3]
+            if abs(np.linalg.det(linear)) < 1e-12:
+                return None
+            u, _, vt = np.linalg.svd(linear)
+            out = u @ vt @ out
+            continue
+        rotation = posed.get("rotation", node.rotation)
+        scale = posed.get("scale", node.scale)
+        own = rotation_matrix(doc, node_index, rotation) if rotation is not None else np.eye(3)
+        if scale is not None:
+            own = own * np.where(np.asarray(node_numbers(doc, node_index, "scale", scale, 3)) < 0, -1.0, 1.0)
+        out = own @ out
     return out
 
 

@@ -113,7 +113,7 @@ class VertexStagePoser:
 
         self.rest_model()
         pose, worlds = self._worlds(seconds)
-        return self._poses(pose, worlds), scene_lights(self._doc, worlds.items())
+        return self._poses(pose, worlds), scene_lights(self._doc, worlds.items(), pose)
 
     def poses(self, seconds: float | None) -> list[Pose | None]:
         """Each mesh's pose at ``seconds`` of the clip (None: the nodes as stored)."""
