@@ -25,9 +25,11 @@ GLASS_HALF = 0.6  # the plane at z = 0; the red quad spans x in [-1.9, 0.1], y i
 RED_EDGE = 0.1
 
 
-def transmissive_file(tmp_path, *, roughness=0.0, ior=1.0, volume=None, name="glass.glb"):
-    """The clear plane (white, metallic 0, transmission 1, KHR_materials_ior) first, the
-    unlit red quad behind it second, and a camera on +z looking down -z."""
+def transmissive_file(tmp_path, *, roughness=0.0, ior=1.0, volume=None, name="glass.glb",
+                      glass_scale=(GLASS_HALF, GLASS_HALF, 1.0)):
+    """The clear plane (white, metallic 0, transmission 1, KHR_materials_ior; its node
+    scaled by ``glass_scale``) first, the unlit red quad behind it second, and a camera on
+    +z looking down -z."""
     b = GltfBuilder()
     quad = {"POSITION": QUAD_POSITIONS, "NORMAL": QUAD_NORMALS, "TEXCOORD_0": QUAD_UVS}
     extensions = {"KHR_materials_transmission": {"transmissionFactor": 1.0}, "KHR_materials_ior": {"ior": ior}}
@@ -37,7 +39,7 @@ def transmissive_file(tmp_path, *, roughness=0.0, ior=1.0, volume=None, name="gl
                                                             "roughnessFactor": roughness}, extensions=extensions)
     red = b.material(name="red", pbrMetallicRoughness={"baseColorFactor": [*RED, 1.0]},
                      extensions={"KHR_materials_unlit": {}})
-    b.node(mesh=b.mesh(quad, indices=QUAD_INDICES, material=glass), scale=[GLASS_HALF, GLASS_HALF, 1.0])
+    b.node(mesh=b.mesh(quad, indices=QUAD_INDICES, material=glass), scale=list(glass_scale))
     b.node(mesh=b.mesh(quad, indices=QUAD_INDICES, material=red), translation=[RED_EDGE - 1.0, 1.0, -1.0])
     b.json["cameras"] = [{"type": "perspective", "perspective": {"yfov": FOVY, "znear": 0.1, "zfar": 50.0}}]
     b.node(camera=0, translation=[0.0, 0.0, CAMERA_Z])
@@ -150,10 +152,17 @@ def test_a_rougher_plane_reads_a_blurrier_level(renderer, tmp_path):
     assert spread(render(renderer, transmissive_file(tmp_path, roughness=0.6, ior=1.0, name="ior1.glb"))) == 0
 
 
-def test_a_volume_attenuates_what_it_shows_by_beer_lambert(renderer, tmp_path):
-    """T = attenuation_color ^ (thickness / distance) = (0.25, 1, 1) over the red quad, at
-    the pixel where the (here unbent, ior 1) ray leaves the thin volume: (0.2, 0.2, 0.1)."""
-    volume = {"thicknessFactor": 0.01, "attenuationDistance": 0.01, "attenuationColor": [0.25, 1.0, 1.0]}
-    image = render(renderer, transmissive_file(tmp_path, volume=volume))
+@pytest.mark.parametrize("z_scale, thickness", [(1.8, 0.01), (4.8, 0.005)], ids=["scale-1", "scale-2"])
+def test_a_volume_attenuates_what_it_shows_by_beer_lambert(renderer, tmp_path, z_scale, thickness):
+    """T = attenuation_color ^ (thickness s / distance) = (0.25, 1, 1) over the red quad, at
+    the pixel where the (here unbent, ior 1) ray leaves the thin volume: (0.2, 0.2, 0.1).
+    s is the node's scale (mean column length, bumpkit.mesh.gltf_volume_scale): the flat
+    plane scaled (0.6, 0.6, 1.8) has s = 1, scaled (0.6, 0.6, 4.8) s = 2, so half the
+    thickness there attenuates as the whole here; z scales nothing else of a flat plane."""
+    volume = {"thicknessFactor": thickness, "attenuationDistance": 0.01, "attenuationColor": [0.25, 1.0, 1.0]}
+    image = render(renderer, transmissive_file(tmp_path, volume=volume, glass_scale=(GLASS_HALF, GLASS_HALF, z_scale)))
+    s = (2 * GLASS_HALF + z_scale) / 3
+    expected = RED * np.array([0.25, 1.0, 1.0]) ** (thickness * s / 0.01 / 1.0)
+    np.testing.assert_allclose(colour(image, UPPER_LEFT), srgb_encode(expected), atol=3 / 255)
     np.testing.assert_allclose(colour(image, UPPER_LEFT), srgb_encode(RED * [0.25, 1.0, 1.0]), atol=3 / 255)
     np.testing.assert_allclose(colour(image, LOWER_LEFT), 0.0, atol=2 / 255)

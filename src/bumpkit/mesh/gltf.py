@@ -60,6 +60,7 @@ from bumpkit.mesh.gltf_material_extensions import DRAWN_EXTENSIONS, apply_materi
 from bumpkit.mesh.gltf_nodes import local_matrix, to_world, world_matrices
 from bumpkit.mesh.gltf_draco import decode_primitive, needs_decoding
 from bumpkit.mesh.gltf_texture_transform import texture_transform
+from bumpkit.mesh.gltf_volume_scale import scaled_volume_material
 from bumpkit.mesh.gltf_primitive import MODE_NAMES, check_mode, primitive_triangles, primitive_where, triangulate
 from bumpkit.mesh.mesh import Mesh
 from bumpkit.mesh.model import CameraDesc, MaterialDesc, Model, TextureRef
@@ -159,6 +160,7 @@ class _GltfLoader:
         default_index = None
         meshes: list[tuple[Mesh, int]] = []
         local_cache: dict[tuple, Mesh] = {}
+        scaled_materials: dict[tuple, int] = {}
         worlds = dict(self._scene_nodes())
         self.drawn = []
         for node_index, world in self._mesh_nodes():
@@ -180,6 +182,8 @@ class _GltfLoader:
                     raise self.doc.error(N_("mesh {mesh} primitive {primitive} uses material {index}, but the file "
                                             "has {count}"),
                                          mesh=node.mesh, primitive=k, index=repr(material_index), count=len(materials))
+                if node.skin is None:  # a volume's thickness scales with its node (gltf_volume_scale)
+                    material_index = scaled_volume_material(materials, material_index, world, scaled_materials)
                 # a skinned mesh is placed by its joints (the node's own transform is ignored)
                 key = (node.mesh, k, None if rest else weights.tobytes(), node_index if joints is not None else None)
                 where = primitive_where(mesh_def.name, node.mesh, k)

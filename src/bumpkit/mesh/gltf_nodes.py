@@ -70,6 +70,15 @@ def rotation_matrix(doc: GltfDocument, index: int, rotation) -> np.ndarray:
     ])
 
 
+def node_path(doc: GltfDocument, index: int) -> list[int]:
+    """Node ``index`` and its ancestors, leaf first, up to its root."""
+    parents = {child: parent for parent, node in enumerate(doc.gltf.nodes or []) for child in (node.children or [])}
+    path = [index]
+    while path[-1] in parents and len(path) <= len(doc.gltf.nodes):  # a cycle is refused before this
+        path.append(parents[path[-1]])
+    return path
+
+
 def world_orientation(doc: GltfDocument, index: int, pose: dict | None = None) -> np.ndarray | None:
     """Node ``index``'s orientation in world space without its scales' sizes: the product,
     root first, of each node's ``R · sign(S)`` on its path (``R`` its rotation, posed by
@@ -81,13 +90,8 @@ def world_orientation(doc: GltfDocument, index: int, pose: dict | None = None) -
     It is what a light needs where the world matrix flattens its axis to nothing (a scale
     of 0, used to hide things): the Khronos Sample Viewer, too, points a light by the node's
     world rotation, not by its scaled matrix."""
-    parents = {child: parent for parent, node in enumerate(doc.gltf.nodes or [])
-               for child in (node.children or [])}
-    path = [index]
-    while path[-1] in parents and len(path) <= len(doc.gltf.nodes):  # a cycle is refused before this
-        path.append(parents[path[-1]])
     out = np.eye(3)
-    for node_index in path:  # leaf first: each parent multiplies on the left
+    for node_index in node_path(doc, index):  # leaf first: each parent multiplies on the left
         node = doc.gltf.nodes[node_index]
         posed = {p: v for p, v in ((pose or {}).get(node_index) or {}).items() if p != "weights"}
         if node.matrix is not None and not posed:

@@ -80,6 +80,7 @@ class VertexStagePoser:
                 mesh = replace(mesh, deformation=deformation)
             meshes.append((mesh, material))
         self._model = replace(model, meshes=meshes)
+        self.why_not = self.why_not or self._scaled_volume(model)
         self._posed = [self._pose_plan(node_index) if node_index in self._deformed else None
                        for node_index, _ in self._drawn]
         rest = self.poses(None)
@@ -88,6 +89,19 @@ class VertexStagePoser:
             if rigid and np.linalg.det(pose.joint_matrices[0, :3, :3]) < 0:
                 self.why_not = self.why_not or f"{mesh.name}: its node mirrors (the CPU path turns its triangles round)"
         return self._model
+
+    def _scaled_volume(self, model: Model) -> str | None:
+        """Why not, where a track scales a volume's node or a parent: the thickness follows
+        the node's scale (:mod:`bumpkit.mesh.gltf_volume_scale`), and the vertex stage keeps
+        the materials of the rest model."""
+        from bumpkit.mesh.gltf_nodes import node_path
+
+        scaled = {t.node for t in (self.clip.tracks if self.clip is not None else ()) if t.path == "scale"}
+        for (mesh, material), (node_index, _) in zip(model.meshes, self._drawn):
+            if model.materials[material].layers.thickness > 0.0 and self._doc.gltf.nodes[node_index].skin is None \
+                    and scaled.intersection(node_path(self._doc, node_index)):
+                return f"{mesh.name}: an animated scale changes its volume's thickness"
+        return None
 
     def _worlds(self, seconds: float | None) -> tuple[dict, dict]:
         """The clip's pose at ``seconds`` (None: none) and each scene node's world matrix in
