@@ -409,7 +409,8 @@ LAYERS = {"specular": {"KHR_materials_ior": {"ior": 1.8}, "KHR_materials_specula
 
 def _layered_spheres(folder: Path, layers: bool = True) -> Path:
     """A row of spheres, each a material of :data:`LAYERS` over the same rough dielectric,
-    and one with every layer (``layers`` false: the dielectric alone)."""
+    and one with every layer (``layers`` false: the dielectric alone); their nodes scaled by
+    0.8, which scales the volumes' thickness (bumpkit.mesh.gltf_volume_scale) on both sides."""
     from bumpkit.mesh.sphere import ggsample09_sphere
     from tests.mesh.gltf_builder import GltfBuilder
 
@@ -420,7 +421,7 @@ def _layered_spheres(folder: Path, layers: bool = True) -> Path:
         material = b.material(name=name, extensions=extensions if layers else {}, pbrMetallicRoughness={
             "baseColorFactor": [0.5, 0.55, 0.7, 1.0], "metallicFactor": 0.0, "roughnessFactor": 0.55})
         b.node(mesh=b.mesh(attributes, indices=sphere.indices.astype(np.uint32).ravel(), material=material),
-               translation=[2.2 * (k % 3) - 2.2, 1.1 - 2.2 * (k // 3), 0.0])
+               translation=[2.2 * (k % 3) - 2.2, 1.1 - 2.2 * (k // 3), 0.0], scale=[0.8, 0.8, 0.8])
     b.json["extensionsUsed"] = sorted({k for layer in LAYERS.values() for k in layer})
     return b.write_glb(folder / ("layers.glb" if layers else "plain.glb"))
 
@@ -437,6 +438,30 @@ def test_a_files_material_layers_are_drawn_as_bumpkit_render_draws_them(page, re
     assert {"MATERIAL_SPECULAR", "MATERIAL_CLEARCOAT", "MATERIAL_SHEEN", "MATERIAL_VOLUME"} <= set().union(*defines)
     assert _scored("layers.glb", picture, want) >= MIN_PSNR
     assert psnr(native(renderer, _layered_spheres(folder, layers=False))[0], want) < MIN_PSNR - 10  # the layers show
+
+
+def test_the_page_scales_a_volumes_thickness_by_its_node_as_the_importer_does(page, folder):
+    """gltf_read.js's scaledVolume and gltf_draw.js's materialLayers against the importer:
+    each mesh's thickness under nodes of scales 1, 2, (1, 2, 3) and a mirror
+    (bumpkit.mesh.gltf_volume_scale: the mean column length)."""
+    from bumpkit.mesh import load_model
+    from tests.mesh.test_gltf_volume_scale import SCALES, expected_thickness, thicknesses, volume_file
+
+    path = volume_file(folder / "volumes.glb", SCALES)
+    page.visit(page.base + "index.html")
+    got = page.evaluate("Promise.all([import('./gltf_read.js'), import('./gltf_draw.js')]).then(async ([r, d]) => { "
+                        "const data = await d.gltfData(), model = await r.readGltf('volumes.glb'); "
+                        "return model.meshes.map(m => d.materialLayers(data, model.materials[m.material]).thickness); })")
+    assert got == pytest.approx(thicknesses(load_model(path)), rel=1e-12)
+    assert got == pytest.approx([expected_thickness(s) for s in SCALES], rel=1e-12)
+    # a clip that scales a volume's node: the vertex stage gives way to the CPU, as natively
+    volume_file(folder / "grow.glb", [(1.0, 1.0, 1.0)], animated=True)
+    why = page.evaluate("Promise.all([import('./gltf_read.js'), import('./gltf_draw.js'), import('./gltf_pose.js'), "
+                        "import('./words.js')]).then(async ([r, d, p, w]) => { "
+                        "w.pageWords(await (await fetch('site.json')).json()); "
+                        "const data = await d.gltfData(), doc = await r.openGltf('grow.glb'); "
+                        "return (await p.vertexStage(doc, data.deformation_limits)).whyNot; })")
+    assert why == "grow.glb: an animated scale changes its volume's thickness"
 
 
 def test_the_page_draws_the_scene_behind_a_transmissive_surface(page, renderer, folder):

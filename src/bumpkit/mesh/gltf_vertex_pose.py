@@ -100,7 +100,7 @@ class VertexStagePoser:
         for (mesh, material), (node_index, _) in zip(model.meshes, self._drawn):
             if model.materials[material].layers.thickness > 0.0 and self._doc.gltf.nodes[node_index].skin is None \
                     and scaled.intersection(node_path(self._doc, node_index)):
-                return f"{mesh.name}: an animated scale changes its volume's thickness"
+                return str(Text(N_("{name}: an animated scale changes its volume's thickness"), name=mesh.name))
         return None
 
     def _worlds(self, seconds: float | None) -> tuple[dict, dict]:

@@ -120,6 +120,7 @@ STATUS = {
     "pose_flat": N_("it is skinned and has no normals (its face normals need the other corners' joints)"),
     "pose_tangents": N_("{name}: its tangents are made after posing"),
     "pose_mirrors": N_("{name}: its node mirrors (the CPU path turns its triangles round)"),
+    "pose_volume_scale": N_("{name}: an animated scale changes its volume's thickness"),
     # lights (KHR_lights_punctual)
     "light_numbers": N_("{where}: {name} must be {count} number(s)"),
     "light_finite": N_("{where}: {name} must be {count} finite number(s) >= 0"),

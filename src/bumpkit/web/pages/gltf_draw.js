@@ -51,6 +51,7 @@ export function materialLayers(data, material) {
       layers[field] = components > 1 ? items : items[0];
     }
   }
+  layers.thickness *= material.thickness_scale ?? 1;  // its node's scale (gltf_read.js scaledVolume)
   return { ...layers, ...material.specular_layer };  // specular-glossiness's F0 (gltf_specgloss.js)
 }
 

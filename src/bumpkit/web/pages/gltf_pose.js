@@ -137,6 +137,17 @@ export async function vertexStage(doc, limits) {
                morph_weights: count ? morphWeights(doc, index, mesh, doc.pose.get(index)?.weights, count) : null };
     });
   };
+  const scaled = new Set((clip ? clip.tracks : []).filter(t => t.path === 'scale').map(t => t.node));
+  const parent = new Map();
+  (doc.json.nodes || []).forEach((node, index) => (node.children || []).forEach(child => parent.set(child, index)));
+  drawn.forEach(([index], i) => {  // VertexStagePoser._scaled_volume: the thickness follows an animated scale
+    const volume = (model.materials[model.meshes[i].material].extensions?.KHR_materials_volume?.thicknessFactor ?? 0) > 0;
+    const chain = [];
+    for (let at = index; at !== undefined && !chain.includes(at); at = parent.get(at)) chain.push(at);
+    if (volume && doc.json.nodes[index].skin === undefined && chain.some(n => scaled.has(n))) {
+      whyNot = whyNot || say('pose_volume_scale', { name: model.name });
+    }
+  });
   poses(null).forEach((p, i) => {
     if (p && meshes[i].deformation.props.includes('rigid') && det3(p.joint_matrices[0]) < 0) {
       whyNot = whyNot || say('pose_mirrors', { name: model.name });

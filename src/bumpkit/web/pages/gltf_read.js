@@ -262,7 +262,7 @@ class Document {
     const meshes = [];
     this.drawn = [];
     let defaultIndex = null;
-    const worlds = new Map(this.sceneNodes());
+    const worlds = new Map(this.sceneNodes()), scaled = new Map();
     for (const [nodeIndex, world] of worlds) {
       const node = json.nodes[nodeIndex];
       if (node.mesh === undefined) continue;
@@ -281,6 +281,7 @@ class Document {
           throw this.error(say('bad_material', { mesh: node.mesh, primitive: k, index, count: materials.length }));
         }
         const where = `mesh '${mesh.name || `mesh ${node.mesh}`}' primitive ${k}`;  // gltf_primitive.primitive_where's words
+        if (node.skin === undefined) index = scaledVolume(materials, index, world, scaled);  // gltf_volume_scale
         const local = this.primitive(primitive, where, materials[index], weights, joints);
         meshes.push({ ...toWorld(local, joints || atRest ? IDENTITY : world), material: index });
         this.drawn.push([nodeIndex, k]);
@@ -417,6 +418,17 @@ function defaultMaterial() {
 
 // 4x4 matrices row by row (M[row][column]), float64, as numpy holds them in gltf_nodes.py
 const IDENTITY = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1];
+
+// a volume's thickness under its node (bumpkit/mesh/gltf_volume_scale.py): a copy of the
+// material with thickness_scale s = the mean length of the world matrix's first three
+// columns (m row by row), appended once per (material, s); materialLayers multiplies by it
+export function scaledVolume(materials, index, m, made) {
+  const s = [0, 1, 2].reduce((sum, c) => sum + Math.hypot(m[c], m[4 + c], m[8 + c]), 0) / 3;
+  if (!((materials[index].extensions?.KHR_materials_volume?.thicknessFactor ?? 0) > 0) || Math.abs(s - 1) < 1e-12) return index;
+  const key = `${index} ${s}`;
+  if (!made.has(key)) made.set(key, materials.push({ ...materials[index], thickness_scale: s }) - 1);
+  return made.get(key);
+}
 export function mul(a, b) {
   const c = new Array(16).fill(0);
   for (let r = 0; r < 4; r++) for (let k = 0; k < 4; k++) for (let i = 0; i < 4; i++) c[r * 4 + k] += a[r * 4 + i] * b[i * 4 + k];
