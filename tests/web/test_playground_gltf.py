@@ -464,6 +464,29 @@ def test_the_page_scales_a_volumes_thickness_by_its_node_as_the_importer_does(pa
     assert why == "grow.glb: an animated scale changes its volume's thickness"
 
 
+def test_the_page_points_a_light_on_a_node_scaled_to_zero_as_the_importer_does(page, folder):
+    """gltf_lights.js against bumpkit.mesh.gltf_lights: a spot on a node scaled to 0 (as
+    stored, and by a clip at 1 s) shines down its node chain's rotations of -Z; a flattened
+    ``matrix`` node is still the importer's one line."""
+    from bumpkit.mesh import load_model
+    from tests.mesh.test_gltf_lights import HIDDEN_POINTING, hidden_light_file, with_lights
+
+    cases = {"hidden.glb": (hidden_light_file(folder / "hidden.glb", "spot", [1.0, 1.0, 0.0]), None),
+             "hiding.glb": (hidden_light_file(folder / "hiding.glb", "spot", [0.0, 0.0, 0.0], animated=True), 1)}
+    page.visit(page.base + "index.html")
+    for name, (path, seconds) in cases.items():
+        got = page.evaluate(f"import('./gltf_read.js').then(r => r.readGltf('{name}', {json.dumps(seconds)}))"
+                            ".then(m => m.lights.map(l => ({ position: l.position, direction: l.direction })))")
+        (light,) = load_model(path, seconds=seconds).lights
+        np.testing.assert_allclose(got[0]["direction"], light.direction, atol=1e-12)
+        np.testing.assert_allclose(got[0]["direction"], HIDDEN_POINTING, atol=1e-12)
+        np.testing.assert_allclose(got[0]["position"], light.position, atol=1e-12)
+    flat = with_lights([{"type": "directional"}], [{"extensions": {"KHR_lights_punctual": {"light": 0}},
+                                                    "matrix": [0.0] * 15 + [1.0]}]).write_glb(folder / "flat.glb")
+    _, data, _ = page_frame(page, "model=flat.glb&size=64x48")
+    assert data["bumpkitError"] == "model=flat.glb: flat.glb: " + _native_error(flat)
+
+
 def test_the_page_draws_the_scene_behind_a_transmissive_surface(page, renderer, folder):
     """The clear plane in front of the red quad (tests/render/test_transmission_behind.py):
     the page draws the quad behind first (pages/gltf_behind.js), as bumpkit render does, and

@@ -1,6 +1,7 @@
 // KHR_lights_punctual as bumpkit reads and shines it (bumpkit/mesh/gltf_lights.py and
 // render/punctual_lights.py, ported; their docstrings have the units and the formulas):
-// each light at its node's world position, shining down the node's -Z, checked as the
+// each light at its node's world position, shining down the node's -Z (on a node scaled to
+// 0 along it, down -Z turned by the node chain's rotations), checked as the
 // importer checks it; and the lights as common/punctual_lights.glsl's uniform arrays in eye
 // space (positions by the view matrix, directions by its rotation).
 import { say } from './words.js';
@@ -16,7 +17,7 @@ function numbers(doc, where, name, value, count) {
   return list;
 }
 
-function light(doc, data, number, world) {
+function light(doc, data, number, world, index) {
   const where = `${EXTENSION} light ${number}`;
   if (!data || typeof data !== 'object' || Array.isArray(data)) throw doc.error(say('light_object', { where }));
   const kind = data.type;
@@ -37,11 +38,56 @@ function light(doc, data, number, world) {
     }
   }
   const axis = [-world[2], -world[6], -world[10]], length = Math.hypot(...axis);  // the node's -Z
-  if (kind !== 'point' && !(length > 1e-12)) throw doc.error(say('light_singular', { where }));
-  const direction = length > 1e-12 ? axis.map(v => v / length) : [0, 0, -1];
+  let direction = length > 1e-12 ? axis.map(v => v / length) : [0, 0, -1];
+  if (kind !== 'point' && !(length > 1e-12)) {  // flattened by a scale of 0: the chain's rotations of -Z
+    const turned = worldOrientation(doc, index);
+    if (!turned) throw doc.error(say('light_singular', { where }));
+    direction = [-turned[2], -turned[5], -turned[8]];
+  }
   return { name: typeof data.name === 'string' ? data.name : `light ${number}`, kind, position: [world[3], world[7], world[11]],
            direction, radiance: colour.map(c => c * intensity), range,
            cone: kind === 'spot' ? [Math.cos(outer), Math.cos(inner)] : [-2, -1] };
+}
+
+// 3x3 matrices row by row: a · b, and a's inverse transposed (its cofactors over det a)
+const mul3 = (a, b) => [0, 1, 2].flatMap(r => [0, 1, 2].map(c => a[r * 3] * b[c] + a[r * 3 + 1] * b[3 + c] + a[r * 3 + 2] * b[6 + c]));
+const det3x3 = m => m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) + m[2] * (m[3] * m[7] - m[4] * m[6]);
+function inverseTransposed(m) {
+  const d = det3x3(m);
+  return [m[4] * m[8] - m[5] * m[7], m[5] * m[6] - m[3] * m[8], m[3] * m[7] - m[4] * m[6],
+          m[2] * m[7] - m[1] * m[8], m[0] * m[8] - m[2] * m[6], m[1] * m[6] - m[0] * m[7],
+          m[1] * m[5] - m[2] * m[4], m[2] * m[3] - m[0] * m[5], m[0] * m[4] - m[1] * m[3]].map(v => v / d);
+}
+
+// node index's world orientation, its scales' sizes left out (gltf_nodes.world_orientation):
+// the product, root first, of each node's R · sign(S) (posed by doc.pose), a matrix node's
+// orthogonal polar factor (Newton's X <- (X + X^-T) / 2, which converges to SVD's U V^T);
+// null where a matrix node is itself flattened
+function worldOrientation(doc, index) {
+  const nodes = doc.json.nodes, parent = new Map(), seen = new Set();
+  nodes.forEach((node, i) => (node.children || []).forEach(child => parent.set(child, i)));
+  let out = [1, 0, 0, 0, 1, 0, 0, 0, 1];
+  for (let at = index; at !== undefined && !seen.has(at); at = parent.get(at)) {
+    seen.add(at);
+    const node = nodes[at], posed = Object.fromEntries(Object.entries(doc.pose?.get(at) || {}).filter(([p]) => p !== 'weights'));
+    let own = [1, 0, 0, 0, 1, 0, 0, 0, 1];
+    if (node.matrix && !Object.keys(posed).length) {
+      own = [0, 1, 2].flatMap(r => [0, 1, 2].map(c => node.matrix[c * 4 + r]));
+      if (!(Math.abs(det3x3(own)) >= 1e-12)) return null;
+      for (let k = 0; k < 40; k++) { const t = inverseTransposed(own); own = own.map((v, i) => (v + t[i]) / 2); }
+    } else {
+      const rotation = posed.rotation ?? node.rotation, scale = posed.scale ?? node.scale;
+      if (rotation) {
+        const n = Math.hypot(...rotation) || 1, [x, y, z, w] = rotation.map(v => v / n);
+        own = [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
+               2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
+               2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)];
+      }
+      if (scale) own = own.map((v, i) => (scale[i % 3] < 0 ? -v : v));  // column c times sign(s_c)
+    }
+    out = mul3(own, out);
+  }
+  return out;
 }
 
 // the lights the scene's nodes hold (nodes: [index, world matrix row by row], depth first)
@@ -56,7 +102,7 @@ export function sceneLights(doc, nodes) {
     if (!Number.isInteger(number) || number < 0 || number >= lights.length) {
       throw doc.error(say('light_missing', { node: index, extension: EXTENSION, light: number ?? 'None', count: lights.length }));
     }
-    out.push(light(doc, lights[number], number, world));
+    out.push(light(doc, lights[number], number, world, index));
   }
   return out;
 }
