@@ -271,6 +271,10 @@ def test_the_split_view_shows_both_value_sets(browser, renderer):
     assert picture is not None and not problems
     browser.evaluate("(() => { const s = document.querySelector('input[name=split]'); s.checked = true;"
                      " s.dispatchEvent(new Event('change')); })()")
+    # the split's own frame first (its redraw ends by saying so): else _move may take it for the slider's
+    deadline = __import__("time").monotonic() + browser.timeout
+    while browser.evaluate("document.documentElement.dataset.bumpkitSplit") != "values":
+        assert __import__("time").monotonic() < deadline, "the split view was never drawn"
     kshi = _move(browser, "kshi.0", 3.0)
     url = browser.evaluate("document.getElementById('frame').toDataURL('image/png')")
     shown = np.asarray(Image.open(io.BytesIO(base64.b64decode(url.split(",", 1)[1]))).convert("RGBA"))
