@@ -18,11 +18,13 @@ import pytest
 
 from bumpkit.homework.compare import Thresholds
 from bumpkit.homework.starter import template_text
+from bumpkit.i18n import speaking, tr
+from bumpkit.web.blobs import read_json
+from bumpkit.web.homework_page import HOMEWORK_DATA, LABELS
 from tests.homework.conftest import ANSWER, ENDLESS_LOOP, FLAT, with_normal
 from tests.homework.test_named_mistakes import CASES, ISSUE_LOOP
-from bumpkit.i18n import speaking, tr
-from bumpkit.web.homework_page import LABELS
 from tests.web.conftest import browser_on
+from tests.web.site_contents import site_texts
 
 PAGE_MISTAKES = [c for c in CASES if c.normal_format == "rgba8"]
 """The gallery's mistakes as students make them, on the RGBA8 normal map the page draws."""
@@ -367,7 +369,7 @@ def test_the_pages_translation_is_glsl_es_student_to_es300(page, site):
     texts = [template_text("ggsample09.vert"), template_text("ggsample09.frag"), ANSWER.read_text(encoding="utf-8"),
              "\n\n#version 150 core\n/* a\n comment */ precise vec4 x; // more\n",
              "// ggsample09.frag: my header\n/* over\n   lines */\n#version 410 core\nout vec4 fc;\n"]
-    got = browser.evaluate("import('./homework_es.js').then(async m => { const d = await (await fetch('homework.json')).json();"
+    got = browser.evaluate("import('./homework_es.js').then(async m => { const d = await (await import('./data.js')).fetchJSON('homework.json.gz');"
                            f" return {json.dumps(texts)}.map(t => m.toEs300(t, d.rules)); }})")
     assert got == [student_to_es300(t) for t in texts]
     assert got[-1].split("\n")[3:6] == ["#version 300 es", "precision highp float;", "precision highp int;"]
@@ -388,7 +390,7 @@ def test_the_pages_uniform_defaults_are_glsl_es_uniform_defaults(page):
     from bumpkit.web.glsl_es import uniform_defaults
 
     browser, _ = page
-    got = browser.evaluate("import('./homework_es.js').then(async m => { const d = await (await fetch('homework.json')).json();"
+    got = browser.evaluate("import('./homework_es.js').then(async m => { const d = await (await import('./data.js')).fetchJSON('homework.json.gz');"
                            f" return {json.dumps(INITIALISED + REFUSED)}.map(t => {{ try {{ return m.uniformDefaults(t, d.rules); }}"
                            " catch (e) { return [e.message, e.line]; } }); })")
     assert got[:len(INITIALISED)] == [uniform_defaults(t) for t in INITIALISED]
@@ -429,10 +431,12 @@ def test_no_answer_shader_is_in_the_site(site):
     body = answer[answer.index("void main"):]
     translated = student_to_es300(answer)
     needles = [answer, body, translated[translated.index("void main"):], json.dumps(body)[1:-1]]
-    for path in sorted(p for p in site.rglob("*") if p.is_file() and "submissions" not in p.parts):
-        text = path.read_bytes().decode("utf-8", errors="replace")
-        assert not any(n in text for n in needles), f"{path.name} holds the answer"
-    data = json.loads((site / "homework.json").read_text(encoding="utf-8"))
+    texts = site_texts(site)
+    assert any(name.endswith(".json.gz") for name in texts) and any(name.startswith("data/") for name in texts)
+    for name, text in texts.items():
+        if not name.startswith("submissions/"):
+            assert not any(n in text for n in needles), f"{name} holds the answer"
+    data = read_json(site, HOMEWORK_DATA)
     assert data["starter"]["fragment"] == template_text("ggsample09.frag") and FLAT in data["starter"]["fragment"]
     assert all("#error" in m["program"]["fragment"] for m in data["mistakes"])  # mistakes.frag.glsl, never an answer
 
@@ -464,7 +468,7 @@ def test_the_pages_numbers_are_the_checks(site):
     from bumpkit.homework.compare import Thresholds
     from bumpkit.homework.hints import MISTAKES
 
-    data = json.loads((site / "homework.json").read_text(encoding="utf-8"))
+    data = read_json(site, HOMEWORK_DATA)
     assert data["check_phases"] == list(CHECK_PHASES) == data["turn_phases"][:len(CHECK_PHASES)]
     assert data["thresholds"] == asdict(Thresholds())
     assert [m["name"] for m in data["mistakes"]] == [m.name for m in MISTAKES if m.applies_to("rgba8")]

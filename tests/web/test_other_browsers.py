@@ -20,6 +20,8 @@ from bumpkit.analysis.metrics import psnr
 from bumpkit.homework.starter import template_text
 from bumpkit.maps.kernels import METHODS
 from bumpkit.techniques import CATALOGUE, PRESETS
+from bumpkit.web.blobs import read_json
+from bumpkit.web.homework_page import HOMEWORK_DATA
 from tests.browser import crawl
 from tests.web import test_bake_page as bake
 from tests.web import test_homework_page as homework
@@ -208,7 +210,7 @@ def no_webgl(request):
 
 
 def test_every_page_says_what_to_do_without_webgl2(no_webgl, site):
-    words = json.loads((site.folder / "homework.json").read_text(encoding="utf-8"))["texts"]["labels"]
+    words = read_json(site.folder, HOMEWORK_DATA)["texts"]["labels"]
     no_webgl.visit(no_webgl.base + "index.html", settle=0)
     assert WHAT_TO_DO in no_webgl.evaluate("document.querySelector('main').textContent.replace(/\\s+/g, ' ')")
 

@@ -14,6 +14,7 @@ import pytest
 from bumpkit.analysis.metrics import psnr
 from bumpkit.scenes.names import MATERIAL_NAMES, STAGE_NAMES
 from bumpkit.techniques import CATALOGUE
+from bumpkit.web.blobs import read_json
 from tests.web.frames import canvas, decode, page_frame, pick
 
 SIZE = (640, 480)  # at 320x240 a few pairs score 37-39 dB (docs/reference/web.md: minified maps alias)
@@ -158,7 +159,7 @@ def test_every_library_page_loads_at_most_5_mb(site):
 
     index, folder = library(site), site.folder
     def part(path):
-        return json.loads((folder / path).read_text())
+        return read_json(folder, path)
 
     def size(files):
         return sum(site.sizes[f] for f in files)

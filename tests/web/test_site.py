@@ -15,7 +15,9 @@ import pytest
 
 from bumpkit.analysis.metrics import psnr
 from bumpkit.techniques import PRESETS
+from bumpkit.web.blobs import read_json
 from tests.web.frames import page_frame
+from tests.web.site_contents import descriptors
 
 SIZE = (640, 480)  # bumpkit render's default; see docs/reference/web.md for why not smaller
 MIN_PSNR = 40.0
@@ -43,21 +45,10 @@ def test_the_site_is_small(site):
     assert site.total_bytes <= 10 * 2**20, f"site {site.total_bytes / 2**20:.1f} MiB"
     pages = sum(size for name, size in site.sizes.items() if "/" not in name)
     for name in site.drawn:
-        frame = json.loads((site.folder / f"frames/{name}.json").read_text())
-        blobs = {d["file"]: d["packed"] for d in _descriptors(frame)}
-        page = pages + site.sizes[f"frames/{name}.json"] + sum(blobs.values())
+        frame = read_json(site.folder, f"frames/{name}.json.gz")
+        blobs = {d["file"]: d["packed"] for d in descriptors(frame)}
+        page = pages + site.sizes[f"frames/{name}.json.gz"] + sum(blobs.values())
         assert page <= 5 * 2**20, f"{name}: the page loads {page / 2**20:.1f} MiB"
-
-
-def _descriptors(node):
-    if isinstance(node, dict):
-        if "file" in node and "packed" in node:
-            yield node
-        for value in node.values():
-            yield from _descriptors(value)
-    elif isinstance(node, list):
-        for value in node:
-            yield from _descriptors(value)
 
 
 def test_every_drawn_preset_matches_bumpkit_render(site, browser, renderer):
@@ -145,7 +136,7 @@ def test_the_page_matrices_are_the_native_ones(site, browser):
         expected = {"mw": mw, "mc": multiply(scene.camera.projection(aspect_ratio(*size)), mw), "mg": normal_matrix(mw)}
         got = browser.evaluate(f"""(async () => {{
             const m = await import('./matrices.js');
-            const frame = await (await fetch('frames/{name}.json')).json();
+            const frame = await (await import('./data.js')).fetchJSON('frames/{name}.json.gz');
             return m.frameMatrices(frame, {phase}, {size[0]}, {size[1]});
         }})()""")
         for key, matrix in expected.items():
@@ -167,21 +158,51 @@ def test_the_products_the_page_forms_are_the_renderers():
 
 
 def test_blobs_round_trip(tmp_path):
+    """What Blobs.put writes, unpacked by its descriptor, is the array's bytes: a smooth RGBA8
+    map takes the delta of one texel (and packs smaller for it), noise none; stored once."""
     import gzip
 
-    from bumpkit.web.blobs import Blobs, shuffle
+    from bumpkit.web.blobs import Blobs, delta, shuffle, undelta, unpack
 
-    values = np.linspace(0, 1, 300, dtype=np.float32)
+    y, x = np.mgrid[0:64, 0:64]
+    ramp = np.stack([x * 4, y * 4, (x + y) * 2, np.full_like(x, 255)], axis=-1).astype(np.uint8)  # RGBA8 gradients
+    noise = np.random.default_rng(1).integers(0, 256, 5000, dtype=np.uint8)
+    floats = np.linspace(0, 1, 300, dtype=np.float32)
     blobs = Blobs(tmp_path)
-    desc = blobs.put(values, width=4)
-    assert blobs.put(values.copy(), width=4) == desc and len(blobs.written) == 1  # stored once
-    packed = (tmp_path / desc["file"]).read_bytes()
-    assert desc["packed"] == len(packed) and desc["bytes"] == values.nbytes
-    planes = np.frombuffer(gzip.decompress(packed), np.uint8).reshape(4, -1)
-    assert np.array_equal(planes.T.reshape(-1).view(np.float32), values)
-    assert shuffle(b"abcdef", 2) == b"acebdf"
+    for array, width in ((ramp, 1), (noise, 1), (floats, 4), (floats.astype(np.float16), 2)):
+        desc = blobs.put(array, width=width)
+        packed = (tmp_path / desc["file"]).read_bytes()
+        assert desc["packed"] == len(packed) and desc["bytes"] == array.nbytes
+        assert unpack(packed, desc) == array.tobytes()
+    assert blobs.put(floats.copy(), width=4)["file"] == blobs.put(floats, width=4)["file"] and len(blobs.written) == 4
+    ramp_desc, noise_desc = blobs.put(ramp, width=1), blobs.put(noise, width=1)
+    assert ramp_desc["delta"] == 4 and "delta" not in noise_desc
+    assert ramp_desc["packed"] < len(gzip.compress(ramp.tobytes(), 9, mtime=0))
+    assert shuffle(b"abcdef", 2) == b"acebdf" and delta(bytes([5, 7, 2, 1, 0]), 2) == bytes([5, 7, 253, 250, 254])
+    rng = np.random.default_rng(2)
+    for length, stride in ((0, 1), (1, 4), (7, 4), (4096, 8), (999, 2)):
+        data = rng.integers(0, 256, length, dtype=np.uint8).tobytes()
+        assert undelta(delta(data, stride), stride) == data
     with pytest.raises(ValueError, match="not whole 4-byte values"):
         blobs.put(b"abc", width=4)
+
+
+def test_the_page_unpacks_every_blob_to_its_bytes(site, browser):
+    """pages/data.js's fetchBytes of each blob of a frame (deltas of every stride, shuffles of
+    every width) gives the bytes whose SHA-1 names the file; fetchJSON reads the frame."""
+    name = "brick-wall" if "brick-wall" in site.drawn else site.drawn[0]
+    frame = read_json(site.folder, f"frames/{name}.json.gz")
+    blobs = list({d["file"]: d for d in descriptors(frame)}.values())
+    assert {d.get("delta", 0) for d in blobs} >= {0, 1, 4} and {d["width"] for d in blobs} >= {1, 4}
+    browser.visit(browser.base + "index.html", settle=0)
+    got = browser.evaluate(f"""(async () => {{
+        const data = await import('./data.js');
+        const frame = await data.fetchJSON('frames/{name}.json.gz');
+        const hex = async d => [...new Uint8Array(await crypto.subtle.digest('SHA-1', await data.fetchBytes(d)))]
+            .map(b => b.toString(16).padStart(2, '0')).join('');
+        return [frame.technique, await Promise.all({json.dumps(blobs)}.map(hex))];
+    }})()""")
+    assert got == [frame["technique"], [d["file"][len("data/"):-len(".bin")] for d in blobs]]
 
 
 def test_the_docs_table_has_one_row_per_preset(site):
@@ -255,7 +276,7 @@ def test_the_orbit_view_starts_from_the_native_view(site, browser):
     for name in ("ggsample09", "parallax", "brick-wall" if "brick-wall" in site.drawn else "relief"):
         same = browser.evaluate(f"""(async () => {{
             const m = await import('./matrices.js');
-            const frame = await (await fetch('frames/{name}.json')).json();
+            const frame = await (await import('./data.js')).fetchJSON('frames/{name}.json.gz');
             const view = m.lookAt(frame.camera.eye, frame.camera.target, frame.camera.up);
             return view.map((v, i) => v - frame.view[i]);
         }})()""")

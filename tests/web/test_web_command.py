@@ -12,6 +12,7 @@ import urllib.request
 import pytest
 
 from bumpkit.cli import main
+from bumpkit.web.blobs import read_json
 
 
 def test_web_writes_the_site_of_the_presets_asked_for(tmp_path, capsys):
@@ -21,7 +22,7 @@ def test_web_writes_the_site_of_the_presets_asked_for(tmp_path, capsys):
     assert "1 presets drawn in the browser, 1 not" in said and "not drawn: bump-vs-displacement: WebGL2 has no" in said
     index = json.loads((out / "site.json").read_text())
     assert list(index["presets"]) == ["phong"] and index["default_preset"] == "phong"
-    frame = json.loads((out / "frames/phong.json").read_text())
+    frame = read_json(out, index["presets"]["phong"]["frame"])
     last = frame["draws"][-1]
     assert last["main"] and last["program"]["fragment"].startswith("#version 300 es\n")
     assert all((out / d["file"]).is_file() for d in last["samplers"]["color"]["levels"])

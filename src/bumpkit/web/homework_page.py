@@ -1,4 +1,4 @@
-"""The homework page's data (``homework.json``): ``bumpkit homework check`` as programs,
+"""The homework page's data (``homework.json.gz``): ``bumpkit homework check`` as programs,
 numbers and texts, for ``pages/homework.*`` to check a student's shaders in the browser.
 
 The page draws every frame it compares in the browser, with the browser's one renderer:
@@ -32,7 +32,6 @@ what draws them, and no answer shader:
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 
@@ -40,7 +39,7 @@ import numpy as np
 
 from bumpkit.homework.starter import template_text
 from bumpkit.i18n import LANGUAGES, N_, shown, tr
-from bumpkit.web.blobs import Blobs
+from bumpkit.web.blobs import JSON_SUFFIX, Blobs, write_json
 from bumpkit.web.page_texts import NO_WEBGL2, SLOT, in_languages, shown_all, slot  # noqa: F401 - SLOT: the page's
 
 PAGE_SIZE = (160, 120)
@@ -51,6 +50,9 @@ TURN_FRAMES = 8
 TURN_PHASES = tuple(k / (2 * TURN_FRAMES) for k in range(TURN_FRAMES))
 """Phases of the turning planets: half a ggsample09 cycle (one full turn, 4π t), in
 steps of 1/16, so the check's phases (0, 1/16, 2/16, 3/16) are the first four."""
+
+HOMEWORK_DATA = "homework" + JSON_SUFFIX
+"""The page's data, as ``pages/homework.js`` fetches it."""
 
 HOMEWORK_FILES = ("homework.html", "homework.js", "homework_es.js", "homework_check.js", "homework_worker.js",
                   "homework_unwritten.js")
@@ -111,9 +113,8 @@ def texts() -> dict:
     from bumpkit.homework.compare import FrameComparison, Thresholds
     from bumpkit.homework.diagnostics import StudentSource
     from bumpkit.homework.hints import HINT_LEVELS, correct_decode
-    from bumpkit.homework.speed import too_slow_hint
-
     from bumpkit.homework.hints import NOTHING_DRAWN as NOTHING
+    from bumpkit.homework.speed import too_slow_hint
 
     thresholds = Thresholds()
     passing = FrameComparison(0.0, math.inf, 0, 0.0)
@@ -369,7 +370,6 @@ def homework_data(blobs: Blobs) -> dict:
 
 
 def write_homework_data(folder: Path, blobs: Blobs) -> Path:
-    """``folder/homework.json`` (the site's stage: site_writer moves it in with the rest)."""
-    path = Path(folder) / "homework.json"
-    path.write_text(json.dumps(homework_data(blobs), ensure_ascii=False, separators=(",", ":")), encoding="utf-8")
-    return path
+    """``folder/homework.json.gz`` (:data:`HOMEWORK_DATA`; the site's stage: site_writer moves
+    it in with the rest)."""
+    return Path(folder) / write_json(folder, HOMEWORK_DATA.removesuffix(JSON_SUFFIX), homework_data(blobs))

@@ -5,11 +5,11 @@
 Every one of the 10 x 12 x 40 combinations as a frame of its own would be thousands of
 files; the frame is made of three parts instead, each written once:
 
-- ``library/stage-S.json``: the stage's mesh, camera, placement, clear colour and static
+- ``library/stage-S.json.gz``: the stage's mesh, camera, placement, clear colour and static
   objects (each drawn in full, as a preset's frame draws them);
-- ``library/material-M.json``: the material's textures, one per sampler and texture
+- ``library/material-M.json.gz``: the material's textures, one per sampler and texture
   options (``texture_key``), read back from the native renderer as a preset's are;
-- ``library/technique-T-K.json``: the technique's frame (:func:`bumpkit.web.scene_data.frame_data`:
+- ``library/technique-T-K.json.gz``: the technique's frame (:func:`bumpkit.web.scene_data.frame_data`:
   programs, uniforms, parameters, choices and their programs) for the scene features ``K``
   that change its program (:func:`bumpkit.techniques.model.scene_defines`: a mesh with
   tangents or not), each sampler of its object naming the texture it reads by key.
@@ -26,7 +26,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from bumpkit.web.blobs import Blobs
+from bumpkit.web.blobs import Blobs, write_json
 from bumpkit.web.glsl_es import NotDrawable
 
 LIBRARY_PRESET = "ggsample09-bump"
@@ -63,7 +63,7 @@ def write_library(folder: Path, renderer, blobs: Blobs) -> dict:
     features = _write_stages(folder, index, renderer, blobs, referred)
     wanted, reads = _write_techniques(folder, index, features, renderer, blobs, referred)
     for material, part in _material_parts(wanted, renderer, blobs, before | referred).items():
-        index["materials"][material] = _write(folder, f"library/material-{material}.json", part)
+        index["materials"][material] = write_json(folder, f"library/material-{material}", part)
         referred |= blob_files(part)
         for name, keys in reads.items():
             why = next((part["textures"][k]["why"] for k in sorted(keys) if "why" in part["textures"][k]), None)
@@ -90,7 +90,7 @@ def _write_stages(folder: Path, index: dict, renderer, blobs: Blobs, referred: s
         except NotDrawable as reason:
             index["not_drawn"][f"stage={stage}"] = str(reason)
             continue
-        index["stages"][stage] = _write(folder, f"library/stage-{stage}.json", {**part, "features": features[stage]})
+        index["stages"][stage] = write_json(folder, f"library/stage-{stage}", {**part, "features": features[stage]})
         referred |= blob_files(part)
     return features
 
@@ -116,7 +116,7 @@ def _write_techniques(folder: Path, index: dict, features: dict, renderer, blobs
             wanted.update(textures)
             reads.setdefault(name, set()).update(textures)
             referred |= blob_files(frame)
-            files[key] = _write(folder, f"library/technique-{name}-{key}.json", frame)
+            files[key] = write_json(folder, f"library/technique-{name}-{key}", frame)
         else:
             index["techniques"][name] = files
     return wanted, {name: keys for name, keys in reads.items() if name in index["techniques"]}
@@ -181,11 +181,6 @@ def _material_texture(textures, sampler: str, options: dict, blobs: Blobs) -> di
         return texture_data(textures.get(sampler, **options), blobs)
     except moderngl.Error as exc:
         return {"why": f"bumpkit render fails on it too ({sampler}: {exc})"}
-
-
-def _write(folder: Path, path: str, data: dict) -> str:
-    (folder / path).write_text(json.dumps(data, separators=(",", ":")), encoding="utf-8")
-    return path
 
 
 def _stage_part(built, renderer, blobs: Blobs) -> dict:

@@ -3,7 +3,7 @@
 The pages (``bumpkit/web/pages/*``: HTML, CSS, JavaScript ES modules, no framework, no
 build step) are copied as they are; the data they draw is written beside them:
 ``site.json`` (the presets the page draws, and why the others are not drawn), one
-``frames/<preset>.json`` each (:func:`bumpkit.web.scene_data.frame_data`: the program in
+``frames/<preset>.json.gz`` each (:func:`bumpkit.web.scene_data.frame_data`: the program in
 GLSL ES 3.00, the uniforms, the camera) and the binary data under ``data/``
 (:class:`bumpkit.web.blobs.Blobs`, each array once). Nothing is fetched from outside
 the site at run time.
@@ -21,10 +21,10 @@ from importlib import resources
 from pathlib import Path
 
 from bumpkit.web.bake_controls import BAKE_PAGE_FILES, bake_page_data
-from bumpkit.web.blobs import Blobs
+from bumpkit.web.blobs import Blobs, write_json
 from bumpkit.web.glsl_es import NotDrawable
 from bumpkit.web.gltf_programs import GLTF_PAGE_FILES, write_gltf_data
-from bumpkit.web.homework_page import HOMEWORK_FILES, write_homework_data
+from bumpkit.web.homework_page import HOMEWORK_DATA, HOMEWORK_FILES, write_homework_data
 from bumpkit.web.playground_labels import playground_texts
 
 PAGE_FILES = ("index.html", "playground.html", "playground.js", "draw.js", "matrices.js", "data.js", "png.js",
@@ -102,8 +102,7 @@ def _write_into(folder: Path, presets: list[str] | None) -> SiteReport:
             except NotDrawable as reason:
                 report.not_drawn[name] = str(reason)
                 continue
-            path = f"frames/{name}.json"
-            (folder / path).write_text(json.dumps(frame, separators=(",", ":")), encoding="utf-8")
+            path = write_json(folder, f"frames/{name}", frame)
             entries[name] = {"frame": path, "technique": built.technique.name,
                              "description": PRESETS[name].description}
             report.drawn.append(name)
@@ -133,7 +132,7 @@ def _write_into(folder: Path, presets: list[str] | None) -> SiteReport:
         (folder / name).write_text(text, encoding="utf-8")
     for path in sorted(folder.rglob("*")):
         if path.is_file() and (path.parent.name in ("frames", "data", "library", "gltf")
-                               or path.name in (*PAGE_FILES, "site.json", "homework.json")):
+                               or path.name in (*PAGE_FILES, "site.json", HOMEWORK_DATA)):
             report.sizes[path.relative_to(folder).as_posix()] = path.stat().st_size
     return report
 
@@ -155,8 +154,7 @@ def _technique_frames(folder: Path, entries: dict, report: SiteReport, renderer,
         except NotDrawable as reason:
             report.techniques_not_drawn[name] = str(reason)
             continue
-        path = f"frames/technique-{name}.json"
-        (folder / path).write_text(json.dumps(frame, separators=(",", ":")), encoding="utf-8")
+        path = write_json(folder, f"frames/technique-{name}", frame)
         report.techniques[name] = {"preset": TECHNIQUE_STAGE, "frame": path}
 
 

@@ -89,7 +89,7 @@ function drawInOwnWorker(message) {
 }
 
 async function main() {
-  const data = await fetchJSON('homework.json');
+  const data = await fetchJSON('homework.json.gz');
   const lang = language(data);
   const words = label(data, lang);
   const [width, height] = data.size;

@@ -1,5 +1,5 @@
 // `bumpkit homework check`'s judgement of a student's frames, in the browser, on the
-// numbers homework.json carries (bumpkit/web/homework_page.py writes it): the same
+// numbers homework.json.gz carries (bumpkit/web/homework_page.py writes it): the same
 // comparison (bumpkit/homework/compare.py), the same order of hints (check.judge_frames:
 // too slow, a value read and never written, nothing drawn, the closest mistake of the
 // gallery, else unrecognised), the

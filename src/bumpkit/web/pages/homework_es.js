@@ -1,5 +1,5 @@
 // A student's ggsample09.vert / .frag as GLSL ES 3.00, in the browser, with the rules
-// bumpkit/web/glsl_es.py writes into homework.json (student_to_es300 there: the same
+// bumpkit/web/glsl_es.py writes into homework.json.gz (student_to_es300 there: the same
 // steps in the same order; tests/web/test_homework_page.py holds the two equal), then
 // every loop bounded (guardLoops): a loop that never ends would hang the browser's GPU
 // process, and with it every page that draws.

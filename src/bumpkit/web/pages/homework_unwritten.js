@@ -1,7 +1,7 @@
 // Values a student's shaders read but never write, found in the source text: a port of
 // bumpkit/homework/unwritten.py (its module notes say what counts as a read and a write),
 // on its own patterns and hints as homework_page.unwritten_texts writes them into
-// homework.json. tests/web/test_homework_page.py holds the two equal on the gallery's cases.
+// homework.json.gz. tests/web/test_homework_page.py holds the two equal on the gallery's cases.
 
 import { slots } from './homework_check.js';
 
