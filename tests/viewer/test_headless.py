@@ -77,7 +77,7 @@ def test_script_clicks_the_real_widgets_and_keys(app_for, tmp_path):
     assert app.state.left.technique == "phong"
     assert app.state.split is False                      # on by the checkbox, off by V
     assert app.state.right.technique == "normal-map"
-    assert app.state.right.value("normal_scale") == 0.0  # the slider pressed at its left end
+    assert app.state.right.value("normal_scale") == -10.0  # the slider pressed at its left end
 
 
 def test_texture_parameter_applies_when_the_slider_is_let_go(app_for, tmp_path):

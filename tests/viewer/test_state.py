@@ -31,8 +31,8 @@ def test_parameters_are_checked_and_kept_per_technique(scene):
     state.set_param("left", "normal_y", "down")           # a choice takes an option name
     state.set_param("left", "kspec", "0.1,0.2,0.3,1")     # a vector as a comma list
     assert state.left.value("kspec") == (0.1, 0.2, 0.3, 1.0)
-    with pytest.raises(InputError, match="normal_scale=9 is outside 0..8"):
-        state.set_param("left", "normal_scale", 9)
+    with pytest.raises(InputError, match="normal_scale=11 is outside -10..10"):
+        state.set_param("left", "normal_scale", 11)
     with pytest.raises(InputError, match="no parameter 'bogus'"):
         state.set_param("left", "bogus", 1)
     state.set_technique("left", "phong")

@@ -55,7 +55,7 @@ def test_scripted_session_in_a_window(xvfb_display, tmp_path, gl_context):
     assert state["split"] is True and state["divider"] == 0.5
     left, right = state["sides"]["left"], state["sides"]["right"]
     assert left["technique"] == "normal-map" and right["technique"] == "ggsample09"
-    assert 5.5 < left["params"]["normal_scale"] < 6.5      # 0.75 of the slider's 0..8
+    assert 4.5 < left["params"]["normal_scale"] < 5.5      # 0.75 of the slider's -10..10
     window, view = read_png(tmp_path / "window.png"), read_png(tmp_path / "view.png")
     assert window.shape == (VIEW[1], PANEL_WIDTH + VIEW[0], 4) and view.shape == (VIEW[1], VIEW[0], 4)
     # the view in the window is the view screenshot (alpha aside: the window's is opaque)

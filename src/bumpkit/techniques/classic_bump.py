@@ -1,5 +1,6 @@
 """The classic bump-mapping family (docs/lecture/05-bump-mapping.md): each method is the method named."""
 
+from bumpkit.mesh.model import TEXTURE_SCALE_LIMIT
 from bumpkit.techniques.chunks import ALBEDO, NORMAL_MAP, Chunk
 from bumpkit.techniques.model import Choice, Parameter, Pass, Preset, Technique
 from bumpkit.techniques.outputs import EXPLAIN, EXPLAIN_CHUNK, output_choice
@@ -7,7 +8,8 @@ from bumpkit.validation import DEFAULT_NZ
 
 Y_CONVENTION = Choice("normal_y", {"up": {}, "down": {"NORMAL_MAP_FLIP_Y": 1}}, "up",
                       "up: green points up the image (OpenGL, glTF, Blender, and every map bumpkit makes); down: DirectX")
-NORMAL_SCALE = Parameter("normal_scale", 1.0, 0.0, 8.0, "scales the normal map's x and y before renormalising (strength)")
+NORMAL_SCALE = Parameter("normal_scale", 1.0, -TEXTURE_SCALE_LIMIT, TEXTURE_SCALE_LIMIT,
+                         "scales the normal map's x and y before renormalising (strength; negative: the relief inside out)")
 OUTPUT = output_choice(EXPLAIN)
 
 TECHNIQUES = (

@@ -1,10 +1,12 @@
 """The homework program's two techniques (docs/lecture/10-ggsample09.md)."""
 
+from bumpkit.mesh.model import TEXTURE_SCALE_LIMIT
 from bumpkit.techniques.chunks import ALBEDO, NORMAL_MAP, Chunk
 from bumpkit.techniques.model import Parameter, Preset, Technique
 from bumpkit.techniques.outputs import EXPLAIN, EXPLAIN_CHUNK, output_choice
 
-NORMAL_SCALE = Parameter("normal_scale", 1.0, 0.0, 8.0, "scales the normal map's x and y before renormalising")
+NORMAL_SCALE = Parameter("normal_scale", 1.0, -TEXTURE_SCALE_LIMIT, TEXTURE_SCALE_LIMIT,
+                         "scales the normal map's x and y before renormalising; negative: the relief inside out")
 OUTPUT = output_choice(EXPLAIN)
 SEA_HIGHLIGHT = Chunk("chunks/sea_highlight.frag.glsl", "STAGE_HIGHLIGHT", ("normal",))  # the height in its alpha
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 
 from bumpkit.mesh.material_layers import DEFAULT_IOR, MaterialLayers
+from bumpkit.mesh.model import TEXTURE_SCALE_LIMIT
 from bumpkit.techniques.model import Parameter
 
 _LARGE = 65504.0  # the largest half float: a bound for factors the extensions leave open
@@ -62,7 +63,7 @@ LAYER_MAPS: dict[str, tuple[str, tuple[str, ...]]] = {
 layer whose factors its texture multiplies and the :class:`~bumpkit.mesh.model.MaterialDesc`
 fields that set it (the packed maps' channels: bumpkit.scenes.layer_maps)."""
 
-CLEARCOAT_NORMAL_SCALE = Parameter("clearcoat_normal_scale", 1.0, 0.0, 8.0,
+CLEARCOAT_NORMAL_SCALE = Parameter("clearcoat_normal_scale", 1.0, -TEXTURE_SCALE_LIMIT, TEXTURE_SCALE_LIMIT,
                                    "KHR_materials_clearcoat: clearcoatNormalTexture.scale, the coat normal's x and y")
 """The coat normal texture's scale, a uniform of ``MATERIAL_CLEARCOAT_NORMAL_MAP`` (a texture
 info's property, not a layer factor: :class:`~bumpkit.mesh.model.MaterialDesc` holds it)."""
