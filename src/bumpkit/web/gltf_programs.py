@@ -39,6 +39,7 @@ from bumpkit.web.scene_data import GL_ENUMS as GL_NAMES
 GLTF_DATA = "gltf/materials.json"
 """The file the page reads (site-relative)."""
 GLTF_PAGE_FILES = ("gltf_animation.js", "gltf_behind.js", "gltf_layers.js", "gltf_specgloss.js", "gltf_read.js",
+                   "gltf_container.js", "gltf_meshopt.js", "gltf_draco.js", "gltf_ktx2.js", "gltf_vendor.js",
                    "gltf_deform.js", "gltf_lights.js", "gltf_pose.js", "gltf_tangents.js", "gltf_draw.js", "gltf_view.js")
 """The playground's modules that read, draw and show a dropped glTF file."""
 

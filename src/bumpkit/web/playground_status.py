@@ -61,8 +61,6 @@ STATUS = {
     "not_gltf2": N_("{name}: not a glTF 2.0 file (asset.version {version})"),
     "missing": N_("missing"),
     "requires": N_("{name}: requires the glTF extension(s) {extensions}, which the page does not read"),
-    "requires_draco": N_("{name}: requires the glTF extension(s) {extensions}, which the page does not read "
-                         "(bumpkit render decodes Draco)"),
     # buffers and accessors
     "buffer_no_bin": N_("{name}: buffer {index} has no uri and the file no BIN chunk"),
     "buffer_short": N_("{name}: buffer {index} has {size} bytes, byteLength says {length}"),
@@ -74,13 +72,48 @@ STATUS = {
     "sparse_range": N_("accessor {index} (sparse): index {at} is out of range ({count} elements)"),
     "components": N_("{what} (accessor {accessor}) has {components} components, expected {width}"),
     "elements": N_("{what} (accessor {accessor}) has {count} elements, POSITION has {positions}"),
+    # compressed data (gltf_meshopt.js, gltf_draco.js, gltf_ktx2.js: the importer's words) and its decoders
+    "decoder_failed": N_("{name}: the page cannot load its decoder {decoder} ({why})"),
+    "fallback_view": N_("bufferView {index} lies in buffer {buffer}, a fallback buffer of EXT_meshopt_compression, "
+                        "which holds no data"),
+    "meshopt_corrupt": N_("{where}: cannot decode its {mode} data ({size} bytes): the stream is corrupt or not "
+                          "meshoptimizer's"),
+    "meshopt_mode": N_("{where}: mode {mode} is not one of {modes}"),
+    "meshopt_filter": N_("{where}: filter {name} is not one of {filters}"),
+    "meshopt_count": N_("{where}: count {count} and byteStride {stride} must be integers (byteStride > 0)"),
+    "meshopt_view_stride": N_("{where}: byteStride {stride} differs from the bufferView's {view_stride}"),
+    "meshopt_length": N_("{where}: the bufferView's byteLength {length} is not count x byteStride ({count} x "
+                         "{stride})"),
+    "meshopt_indices": N_("{where}: INDICES needs byteStride 2 or 4 and no filter (byteStride {stride}, filter "
+                          "{name})"),
+    "meshopt_attributes": N_("{where}: ATTRIBUTES needs a byteStride that is a multiple of 4, at most 256 (not "
+                             "{stride})"),
+    "meshopt_triangles": N_("{where}: TRIANGLES needs byteStride 2 or 4, a count divisible by 3 and no filter "
+                            "(byteStride {stride}, count {count}, filter {name})"),
+    "meshopt_filter_stride": N_("{where}: filter {name} needs byteStride {strides}, not {stride}"),
+    "meshopt_in_fallback": N_("{where}: its compressed data lies in buffer {buffer}, a fallback buffer, which holds "
+                              "none"),
+    "meshopt_range": N_("{where}: byteOffset {start} and byteLength {length} must be integers (byteLength > 0)"),
+    "meshopt_past": N_("{where}: its compressed bytes {start}..{end} run past the end of buffer {buffer} "
+                       "({size} bytes)"),
+    "draco_outside": N_("{where}: {extension} bufferView {view_index} lies outside its buffer"),
+    "draco_undecodable": N_("{where}: cannot decode its Draco bitstream (bufferView {view_index}): {exc}"),
+    "draco_no_attribute": N_("{where}: {semantic} is Draco attribute {attribute}, which the bitstream lacks"),
+    "draco_component": N_("accessor {accessor}: unknown componentType {component}"),
+    "draco_count": N_("{what}: the Draco bitstream decodes {count} x {components} values, accessor {accessor} "
+                      "says {elements} x {width}"),
+    "not_ktx2": N_("{label}: not a KTX2 file (no KTX 2.0 identifier)"),
+    "ktx2_header": N_("{label}: a broken KTX2 header ({width} x {height}, key/value data at "
+                      "{kvd_offset}..{kvd_end} of {size} bytes)"),
+    "ktx2_undecodable": N_("{label}: cannot decode its KTX2 image: {exc}"),
+    "ktx2_size": N_("{label}: the KTX2 image decodes to {decoded_width} x {decoded_height}, its header says "
+                    "{width} x {height}"),
     # primitives, the scene, materials, textures
     "not_triangles": N_("{where} is drawn as {mode}: bumpkit draws triangles only (TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN)"),
     "indices_unsigned": N_("{where}: indices must be unsigned integer scalars"),
     "index_range": N_("{where}: index {index} is out of range, the primitive has {count} vertices"),
     "not_whole_triangles": N_("{where}: {count} indices is not a whole number of triangles"),
     "no_position": N_("{where} has no POSITION attribute"),
-    "draco": N_("{where} is Draco-compressed, which the page does not decode (bumpkit render does)"),
     "no_uvs": N_("{where} has a normal map and no TEXCOORD_0 (texture coordinates), so it has no tangent frame"),
     "bad_material": N_("mesh {mesh} primitive {primitive} uses material {index}, but the file has {count}"),
     "no_triangles": N_("no triangle meshes in the scene"),

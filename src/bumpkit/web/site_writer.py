@@ -5,8 +5,10 @@ build step) are copied as they are; the data they draw is written beside them:
 ``site.json`` (the presets the page draws, and why the others are not drawn), one
 ``frames/<preset>.json`` each (:func:`bumpkit.web.scene_data.frame_data`: the program in
 GLSL ES 3.00, the uniforms, the camera) and the binary data under ``data/``
-(:class:`bumpkit.web.blobs.Blobs`, each array once). Nothing is fetched from outside
-the site at run time.
+(:class:`bumpkit.web.blobs.Blobs`, each array once). The decoders a compressed glTF file
+needs are copied under ``vendor/`` as they are vendored in the package (``bumpkit/web/vendor``,
+its ``manifest.json``: each file's sha256, each package's licence files), loaded by the page
+only for a file that needs them. Nothing is fetched from outside the site at run time.
 """
 
 from __future__ import annotations
@@ -131,11 +133,29 @@ def _write_into(folder: Path, presets: list[str] | None) -> SiteReport:
         if name == "bake.html":
             text = text.replace("<!-- bake controls -->", bake_page_data())
         (folder / name).write_text(text, encoding="utf-8")
+    _copy_vendored(folder / "vendor")
     for path in sorted(folder.rglob("*")):
         if path.is_file() and (path.parent.name in ("frames", "data", "library", "gltf")
+                               or path.relative_to(folder).parts[0] == "vendor"
                                or path.name in (*PAGE_FILES, "site.json", "homework.json")):
             report.sizes[path.relative_to(folder).as_posix()] = path.stat().st_size
     return report
+
+
+def vendored_files() -> dict[str, str]:
+    """The vendored decoders' files (paths under ``bumpkit/web/vendor``, licences included)
+    and their sha256, as its ``manifest.json`` (written by ``scripts/vendor-web``) lists them."""
+    manifest = resources.files("bumpkit.web").joinpath("vendor", "manifest.json").read_text(encoding="utf-8")
+    return json.loads(manifest)["files"]
+
+
+def _copy_vendored(folder: Path) -> None:
+    """Every vendored file into ``folder`` at its path in the package's vendor folder."""
+    vendor = resources.files("bumpkit.web").joinpath("vendor")
+    for name in vendored_files():
+        target = folder / name
+        target.parent.mkdir(parents=True, exist_ok=True)
+        target.write_bytes(vendor.joinpath(*name.split("/")).read_bytes())
 
 
 def _technique_frames(folder: Path, entries: dict, report: SiteReport, renderer, blobs: Blobs) -> None:

@@ -2,11 +2,17 @@
 // browser as bumpkit's importer reads it (bumpkit/mesh/gltf.py, gltf_document.py,
 // gltf_nodes.py, gltf_primitive.py, ported): the default scene's node tree flattened into
 // world-space meshes, each with its material's factors and textures, posed by its first
-// animation at a time where one is asked for (gltf_animation.js). What it cannot read is
-// one line naming the file and what is wrong (thrown as an Error).
+// animation at a time where one is asked for (gltf_animation.js). Compressed data is decoded
+// as natively, by decoders loaded only for a file that needs them: meshopt buffer views
+// (gltf_meshopt.js), Draco primitives (gltf_draco.js), KTX2 images (gltf_ktx2.js). What it
+// cannot read is one line naming the file and what is wrong (thrown as an Error).
 
 import { pose, readClips } from './gltf_animation.js';
 import { jointMatrices, morphed, morphWeights, skinned } from './gltf_deform.js';
+import { decodePrimitives } from './gltf_draco.js';
+import { decodeKtx2, isKtx2 } from './gltf_ktx2.js';
+import { dataURI, glb, parseJSON } from './gltf_container.js';
+import { decodeViews, fallbackBuffers } from './gltf_meshopt.js';
 import { sceneLights } from './gltf_lights.js';
 import { generateTangents } from './gltf_tangents.js';
 import { say } from './words.js';
@@ -18,50 +24,12 @@ const WRAPS = { 10497: 'repeat', 33071: 'clamp', 33648: 'mirror' };
 const FILTERS = { 9728: 'nearest', 9729: 'linear', 9984: 'nearest_mipmap_nearest', 9985: 'linear_mipmap_nearest',
                   9986: 'nearest_mipmap_linear', 9987: 'linear_mipmap_linear' };
 const MODES = { 0: 'POINTS', 1: 'LINES', 2: 'LINE_LOOP', 3: 'LINE_STRIP', 4: 'TRIANGLES', 5: 'TRIANGLE_STRIP', 6: 'TRIANGLE_FAN' };
-// what the page reads (bumpkit's SUPPORTED_EXTENSIONS less Draco, which it does not decode;
-// the material layers' factors are read by gltf_draw.js, their textures packed by gltf_layers.js)
+// what the page reads (the material layers' factors are read by gltf_draw.js, their textures
+// packed by gltf_layers.js)
 const SUPPORTED = ['KHR_texture_transform', 'KHR_materials_emissive_strength', 'KHR_materials_unlit', 'KHR_mesh_quantization',
-                   'EXT_texture_webp', 'KHR_materials_ior', 'KHR_materials_specular', 'KHR_materials_clearcoat',
+                   'EXT_texture_webp', 'KHR_draco_mesh_compression', 'EXT_meshopt_compression', 'KHR_texture_basisu', 'KHR_materials_ior', 'KHR_materials_specular', 'KHR_materials_clearcoat',
                    'KHR_materials_sheen', 'KHR_materials_transmission', 'KHR_materials_volume',
                    'KHR_materials_pbrSpecularGlossiness'];  // converted by gltf_specgloss.js
-
-// the GLB container: a 12-byte header, a JSON chunk, an optional BIN chunk
-function glb(bytes, name) {
-  const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
-  const bad = why => new Error(say('not_glb', { name, why }));
-  if (bytes.length < 20 || view.getUint32(0, true) !== 0x46546c67) throw bad(say('glb_magic'));
-  if (view.getUint32(4, true) !== 2) throw bad(say('glb_version', { version: view.getUint32(4, true) }));
-  if (view.getUint32(8, true) > bytes.length) throw bad(say('glb_length', { length: view.getUint32(8, true), size: bytes.length }));
-  let json = null, bin = null;
-  for (let at = 12; at + 8 <= view.getUint32(8, true);) {
-    const length = view.getUint32(at, true), type = view.getUint32(at + 4, true);
-    if (at + 8 + length > bytes.length) throw bad(say('glb_chunk'));
-    const body = bytes.subarray(at + 8, at + 8 + length);
-    if (type === 0x4e4f534a && json === null) json = body;
-    else if (type === 0x004e4942 && bin === null) bin = body;
-    at += 8 + length;
-  }
-  if (json === null) throw bad(say('glb_no_json'));
-  return { json: parseJSON(new TextDecoder().decode(json), name), bin };
-}
-
-function parseJSON(text, name) {
-  try {
-    return JSON.parse(text);
-  } catch (err) {
-    throw new Error(say('not_json', { name, problem: err.message.split('\n')[0] }));
-  }
-}
-
-function dataURI(uri, name) {
-  const comma = uri.indexOf(',');
-  if (!/;base64$/.test(uri.slice(0, comma))) return new TextEncoder().encode(decodeURIComponent(uri.slice(comma + 1)));
-  try {
-    return Uint8Array.from(atob(uri.slice(comma + 1)), c => c.charCodeAt(0));
-  } catch {
-    throw new Error(say('bad_base64', { name }));
-  }
-}
 
 // the model of source (openGltf's) posed at seconds of its first animation (null: as stored)
 export async function readGltf(source, seconds = null) {
@@ -97,23 +65,44 @@ export async function openGltf(source) {
   }
   const required = (json.extensionsRequired || []).filter(e => !SUPPORTED.includes(e));
   if (required.length) {
-    throw new Error(say(required.includes('KHR_draco_mesh_compression') ? 'requires_draco' : 'requires',
-                        { name, extensions: required.sort().join(', ') }));
+    throw new Error(say('requires', { name, extensions: required.sort().join(', ') }));
   }
-  const buffers = await Promise.all((json.buffers || []).map((b, i) => (b.uri === undefined ? Promise.resolve(bin) : fetchURI(b.uri))
+  // EXT_meshopt_compression's fallback buffers are neither fetched nor read (gltf_meshopt.js)
+  const fallback = fallbackBuffers(json, isGlb);
+  const buffers = await Promise.all((json.buffers || []).map((b, i) => (fallback.has(i) ? Promise.resolve(new Uint8Array(0))
+    : b.uri === undefined ? Promise.resolve(bin) : fetchURI(b.uri))
     .then(data => {
+      if (fallback.has(i)) return data;
       if (!data) throw new Error(say('buffer_no_bin', { name, index: i }));
       if (data.length < b.byteLength) throw new Error(say('buffer_short', { name, index: i, size: data.length, length: b.byteLength }));
       return data;
     })));
-  return new Document(json, buffers, name, fetchURI);
+  const doc = new Document(json, buffers, name, fetchURI, fallback);
+  await doc.decode();
+  return doc;
 }
 
 class Document {
-  constructor(json, buffers, name, fetchURI) {
-    Object.assign(this, { json, buffers, name, fetchURI });
-    this.clips = readClips(this);
+  constructor(json, buffers, name, fetchURI, fallback) {
+    Object.assign(this, { json, buffers, name, fetchURI, fallback });
     this.pose = new Map();  // node -> { path: value } of the animation at the time posed
+  }
+
+  // the compressed views and primitives decoded (before anything reads an accessor), then the clips read
+  async decode() {
+    this.views = await decodeViews(this);  // bufferView -> its decoded bytes
+    this.decoded = await decodePrimitives(this);  // accessor -> its values decoded from a Draco bitstream
+    this.clips = readClips(this);
+  }
+
+  // (bytes, offset, length) of a buffer view's contents: its buffer's, or its decoded ones
+  viewBytes(index, what) {
+    const view = this.item('bufferViews', index, what);
+    if (this.views.has(index)) return { data: this.views.get(index), offset: 0, length: this.views.get(index).length, view };
+    if (this.fallback.has(view.buffer)) throw this.error(say('fallback_view', { index, buffer: view.buffer }));
+    const data = this.buffers[view.buffer];
+    if (!data) throw this.error(say('view_no_buffer', { view: index, buffer: view.buffer }));
+    return { data, offset: view.byteOffset || 0, length: view.byteLength, view };
   }
 
   error(why) { return new Error(`${this.name}: ${why}`); }
@@ -126,13 +115,11 @@ class Document {
 
   // (bytes of a view, its stride) for count elements of size bytes at offset
   block(viewIndex, offset, count, elementSize, what) {
-    const view = this.item('bufferViews', viewIndex, what);
-    const data = this.buffers[view.buffer];
-    if (!data) throw this.error(say('view_no_buffer', { view: viewIndex, buffer: view.buffer }));
+    const { data, offset: at, length, view } = this.viewBytes(viewIndex, what);
     const stride = view.byteStride || elementSize;
-    const start = (view.byteOffset || 0) + (offset || 0);
+    const start = at + (offset || 0);
     const need = count ? (count - 1) * stride + elementSize : 0;
-    if (offset + need > view.byteLength || start + need > data.length) throw this.error(say('past_view', { what, view: viewIndex }));
+    if (offset + need > length || start + need > data.length) throw this.error(say('past_view', { what, view: viewIndex }));
     return { data, start, stride };
   }
 
@@ -150,7 +137,8 @@ class Document {
                     4: Type === Float32Array ? 'getFloat32' : 'getUint32' }[size];
       for (let i = 0; i < n; i++) for (let c = 0; c < width; c++) target[(at + i) * width + c] = view[get](block.start + i * block.stride + c * size, true);
     };
-    if (acc.bufferView !== undefined) copy(out, 0, this.block(acc.bufferView, acc.byteOffset || 0, count, size * width, `accessor ${index}`), count);
+    if (this.decoded.has(index)) out.set(this.decoded.get(index));
+    else if (acc.bufferView !== undefined) copy(out, 0, this.block(acc.bufferView, acc.byteOffset || 0, count, size * width, `accessor ${index}`), count);
     const sparse = acc.sparse;
     if (sparse && sparse.count > 0) {
       const IndexType = COMPONENTS[sparse.indices.componentType];
@@ -214,7 +202,6 @@ class Document {
   primitive(primitive, where, material, weights, joints) {
     const a = primitive.attributes || {};
     if (a.POSITION === undefined) throw this.error(say('no_position', { where }));
-    if (primitive.extensions?.KHR_draco_mesh_compression) throw this.error(say('draco', { where }));
     let positions = this.attribute(a.POSITION, 3, `${where} POSITION`);
     const count = positions.length / 3;
     let normals = this.attribute(a.NORMAL, 3, `${where} NORMAL`, count);
@@ -359,8 +346,9 @@ class Document {
 
   async texture(info, where, srgb) {
     const texture = this.item('textures', info.index, where);
-    // EXT_texture_webp names a WebP image beside (or instead of) the PNG/JPEG source: the browser reads it
-    const source = texture.extensions?.EXT_texture_webp?.source ?? texture.source;
+    // EXT_texture_webp and KHR_texture_basisu name a WebP or KTX2 image beside (or instead of) the
+    // PNG/JPEG source: the browser reads WebP, gltf_ktx2.js transcodes KTX2
+    const source = texture.extensions?.EXT_texture_webp?.source ?? texture.extensions?.KHR_texture_basisu?.source ?? texture.source;
     if (source === undefined) throw this.error(say('no_image_source', { where, index: info.index }));
     const sampler = texture.sampler !== undefined ? this.item('samplers', texture.sampler, `texture ${info.index}`) : {};
     const ref = { image: await this.image(source, where), srgb,
@@ -389,14 +377,14 @@ class Document {
       const image = this.item('images', index, where);
       let bytes;
       if (image.bufferView !== undefined) {
-        const view = this.item('bufferViews', image.bufferView, `image ${index}`);
-        bytes = this.buffers[view.buffer].subarray(view.byteOffset || 0, (view.byteOffset || 0) + view.byteLength);
+        const { data, offset, length } = this.viewBytes(image.bufferView, `image ${index}`);
+        bytes = data.subarray(offset, offset + length);
       } else if (image.uri) {
         bytes = await this.fetchURI(image.uri);
       } else {
         throw this.error(say('image_no_source', { index }));
       }
-      this.images[index] = createImageBitmap(new Blob([bytes], image.mimeType ? { type: image.mimeType } : {}),
+      this.images[index] = isKtx2(bytes) ? decodeKtx2(bytes, this.name, `${this.name}: ${where}: image ${index}`) : createImageBitmap(new Blob([bytes], image.mimeType ? { type: image.mimeType } : {}),
                                              { colorSpaceConversion: 'none', premultiplyAlpha: 'none' })
         .catch(() => { throw this.error(say('image_undecodable', { where, index })); });
     }

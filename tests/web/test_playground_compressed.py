@@ -1,0 +1,134 @@
+"""Compressed glTF files in the playground: Draco primitives, meshopt buffer views (every mode
+and filter of the conformance files, KHR_mesh_quantization's integers, the fallback buffers
+left unread), KTX2 textures (UASTC, Zstandard) and WebP ones, each drawn in headless Chromium
+as ``bumpkit render --mesh FILE`` draws it (>= 40 dB PSNR, the model visibly there), by
+decoders loaded from the site itself only when a file needs them; a corrupt stream, a broken
+rule of an extension or a decoder that cannot load is one line (the importer's words where
+it has them) that leaves the previous frame."""
+
+from __future__ import annotations
+
+import io
+import json
+import shutil
+import struct
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bumpkit.analysis.metrics import psnr
+from tests.web.frames import page_frame
+from tests.web.test_playground_gltf import MIN_PSNR, MODELS, SIZE, native
+
+COMPRESSED = {  # the file: its uncompressed original (the same picture, give or take quantisation)
+    "Box/glTF-Draco/Box.gltf": "Box/Box.gltf",
+    "RiggedSimple/glTF-meshopt/RiggedSimple.glb": "RiggedSimple/RiggedSimple.glb",  # octahedral, quaternion filters
+    "TextureCoordinateTest/glTF-meshopt/TextureCoordinateTest.glb": "TextureCoordinateTest/TextureCoordinateTest.glb",
+    "TextureCoordinateTest/glTF-meshopt/TextureCoordinateTest-float.glb":  # the exponential filter
+        "TextureCoordinateTest/TextureCoordinateTest.glb",
+    "TextureCoordinateTest/glTF-meshopt-fallback/TextureCoordinateTest.glb":  # its fallback .bin not fetched
+        "TextureCoordinateTest/TextureCoordinateTest.glb",
+    "TextureCoordinateTest/glTF-meshopt-fallback/TextureCoordinateTest-unquantised.glb":
+        "TextureCoordinateTest/TextureCoordinateTest.glb",
+    "TextureCoordinateTest/glTF-KTX2/TextureCoordinateTest.glb": "TextureCoordinateTest/TextureCoordinateTest.glb",
+    "webp/TextureCoordinateTest-webp.glb": "TextureCoordinateTest/TextureCoordinateTest.glb",  # made below
+}
+LINES = Path(__file__).resolve().parents[1] / "data" / "meshopt" / "lines-meshopt.glb"
+
+
+@pytest.fixture(scope="module")
+def folder(site, tmp_path_factory):
+    """The site with the conformance models under ``models/``, a WebP variant of one and the
+    meshopt LINES file beside them."""
+    out = tmp_path_factory.mktemp("compressed") / "site"
+    shutil.copytree(site.folder, out)
+    shutil.copytree(MODELS, out / "models")
+    (out / "models" / "webp").mkdir()
+    _as_webp(MODELS / "TextureCoordinateTest/TextureCoordinateTest.glb", out / "models/webp/TextureCoordinateTest-webp.glb")
+    shutil.copy2(LINES, out / "models" / LINES.name)
+    return out
+
+
+@pytest.fixture(scope="module")
+def page(folder):
+    from tests.web.conftest import browser_on
+
+    with browser_on(folder) as chromium:
+        chromium.folder = folder
+        yield chromium
+
+
+@pytest.fixture(scope="module")
+def renderer():
+    from bumpkit.render import Renderer
+
+    with Renderer(size=SIZE) as r:
+        yield r
+
+
+def _glb_parts(path: Path) -> tuple[dict, bytes]:
+    data = path.read_bytes()
+    length = struct.unpack_from("<I", data, 12)[0]
+    json_part = json.loads(data[20:20 + length])
+    rest = data[20 + length:]
+    return json_part, rest[8:8 + struct.unpack_from("<I", rest, 0)[0]] if rest else b""
+
+
+def _write_glb(path: Path, document: dict, binary: bytes) -> Path:
+    text = json.dumps(document).encode()
+    text += b" " * (-len(text) % 4)
+    binary += b"\0" * (-len(binary) % 4)
+    chunks = struct.pack("<II", len(text), 0x4E4F534A) + text + struct.pack("<II", len(binary), 0x004E4942) + binary
+    path.write_bytes(struct.pack("<III", 0x46546C67, 2, 12 + len(chunks)) + chunks)
+    return path
+
+
+def _as_webp(source: Path, target: Path) -> Path:
+    """``source`` with each PNG image also stored as a lossless WebP (Pillow), each texture
+    naming it by EXT_texture_webp (required), so that only a reader of WebP draws it."""
+    from PIL import Image
+
+    document, binary = _glb_parts(source)
+    binary = bytearray(binary)
+    first_webp = len(document["images"])
+    for image in list(document["images"]):
+        view = document["bufferViews"][image["bufferView"]]
+        png = bytes(binary[view.get("byteOffset", 0):view.get("byteOffset", 0) + view["byteLength"]])
+        webp = io.BytesIO()
+        Image.open(io.BytesIO(png)).save(webp, "WEBP", lossless=True, exact=True)
+        binary += b"\0" * (-len(binary) % 4)
+        document["bufferViews"].append({"buffer": 0, "byteOffset": len(binary), "byteLength": len(webp.getvalue())})
+        binary += webp.getvalue()
+        document["images"].append({"bufferView": len(document["bufferViews"]) - 1, "mimeType": "image/webp"})
+    for texture in document["textures"]:
+        texture.setdefault("extensions", {})["EXT_texture_webp"] = {"source": first_webp + texture["source"]}
+    for key in ("extensionsUsed", "extensionsRequired"):
+        document[key] = sorted(set(document.get(key, [])) | {"EXT_texture_webp"})
+    document["buffers"][0]["byteLength"] = len(binary) + (-len(binary) % 4)
+    return _write_glb(target, document, bytes(binary))
+
+
+def _resources(page) -> list[str]:
+    return page.evaluate("performance.getEntriesByType('resource').map(e => e.name)")
+
+
+@pytest.mark.parametrize("model", COMPRESSED)
+def test_a_compressed_file_is_drawn_as_bumpkit_render_draws_it(page, renderer, model):
+    picture, data, problems = page_frame(page, f"model=models/{model}&size={SIZE[0]}x{SIZE[1]}")
+    assert "bumpkitError" not in data, data["bumpkitError"]
+    assert problems == []
+    path = page.folder / "models" / model
+    want, defines = native(renderer, path)
+    assert json.loads(data["bumpkitDefines"]) == defines
+    score = psnr(picture, want)
+    print(f"{model}: {score:.2f} dB")
+    assert score >= MIN_PSNR
+    # the model is there: the frame is its uncompressed original's, not the empty stage's
+    original = native(renderer, MODELS / COMPRESSED[model])[0]
+    empty = np.broadcast_to(want[:1, :1], want.shape)  # the background's corner colour everywhere
+    assert psnr(picture, original) > psnr(picture, empty) + 10
+    # nothing fetched from outside the site; the fallback buffers (with or without a file) not at all
+    origin = page.evaluate("location.origin")
+    assert all(url.startswith(origin + "/") for url in _resources(page))
+    assert not any(url.endswith(".fallback.bin") for url in _resources(page))
