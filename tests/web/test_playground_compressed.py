@@ -132,3 +132,61 @@ def test_a_compressed_file_is_drawn_as_bumpkit_render_draws_it(page, renderer, m
     origin = page.evaluate("location.origin")
     assert all(url.startswith(origin + "/") for url in _resources(page))
     assert not any(url.endswith(".fallback.bin") for url in _resources(page))
+
+
+def _broken_files(folder: Path) -> dict[str, list[Path]]:
+    """Files whose compressed data the decoders refuse: a Draco bitstream cut short, a meshopt
+    view whose mode is none of the three."""
+    out = folder / "broken"
+    out.mkdir(exist_ok=True)
+    shutil.copy2(MODELS / "Box/glTF-Draco/Box.gltf", out / "Box.gltf")
+    stream = (MODELS / "Box/glTF-Draco/0.bin").read_bytes()
+    (out / "0.bin").write_bytes(stream[:20] + bytes(len(stream) - 20))  # the header kept, the rest zeros
+    document, binary = _glb_parts(MODELS / "RiggedSimple/glTF-meshopt/RiggedSimple.glb")
+    view = next(v for v in document["bufferViews"] if "EXT_meshopt_compression" in v.get("extensions", {}))
+    view["extensions"]["EXT_meshopt_compression"]["mode"] = "VERTICES"
+    return {"Draco": [out / "Box.gltf", out / "0.bin"],
+            "meshopt": [_write_glb(out / "RiggedSimple-mode.glb", document, binary)]}
+
+
+def _vendor_loads(page) -> list[str]:
+    return [url for url in _resources(page) if "/vendor/" in url]
+
+
+def test_decoders_load_only_for_a_file_that_needs_them_and_a_failure_is_one_line(page, renderer, tmp_path):
+    """A preset and a plain .gltf load no decoder; a corrupt Draco stream and a meshopt view of
+    an unknown mode are the importer's words, a decoder that cannot start (its WebAssembly
+    refused) one line naming it, each leaving the frame; the meshopt LINES file is decoded,
+    then refused as the importer refuses it; the Draco file is drawn after all that."""
+    from tests.web.frames import decode
+    from tests.web.test_playground_gltf import _choose, _native_error, _wait
+
+    _, first, _ = page_frame(page, f"preset=ggsample09-bump&size={SIZE[0]}x{SIZE[1]}")
+    box = MODELS / "Box"
+    _choose(page, [box / "Box.gltf", box / "Box0.bin"])
+    plain = _wait(page, lambda d: d.get("bumpkitModel") == "Box.gltf", "no frame of Box.gltf")
+    assert first["bumpkitFrame"] != plain["bumpkitFrame"] and _vendor_loads(page) == []
+    broken = _broken_files(tmp_path)
+    cases = [(broken["Draco"], "", "Box.gltf: " + _native_error(broken["Draco"][0]).split("): ")[0] + "): "),
+             (broken["meshopt"], "", "RiggedSimple-mode.glb: " + _native_error(broken["meshopt"][0])),
+             ([page.folder / "models" / LINES.name], "", f"{LINES.name}: " + _native_error(LINES)),
+             ([MODELS / "TextureCoordinateTest/glTF-KTX2/TextureCoordinateTest.glb"],
+              "WebAssembly.instantiate = () => Promise.reject(new Error('out of memory'))",
+              "TextureCoordinateTest.glb: the page cannot load its decoder Basis Universal (KHR_texture_basisu) (")]
+    page.evaluate("window.realInstantiate = WebAssembly.instantiate")
+    for files, before, reason in cases:
+        page.evaluate(f"delete document.documentElement.dataset.bumpkitError; {before}")
+        _choose(page, files)
+        data = _wait(page, lambda d: "bumpkitError" in d, f"no error for {files}")
+        assert data["bumpkitError"].startswith(reason) and "\n" not in data["bumpkitError"], (data["bumpkitError"], reason)
+        assert page.evaluate("document.getElementById('status').textContent") == data["bumpkitError"]
+        assert data["bumpkitFrame"] == plain["bumpkitFrame"]
+    assert "out of memory" in data["bumpkitError"]  # the transcoder's own reason, last
+    assert any(url.endswith("/meshopt_decoder.mjs") for url in _vendor_loads(page))
+    page.evaluate("WebAssembly.instantiate = window.realInstantiate")
+    page.evaluate("delete document.documentElement.dataset.bumpkitModel")
+    _choose(page, [box / "glTF-Draco/Box.gltf", box / "glTF-Draco/0.bin"])
+    data = _wait(page, lambda d: d.get("bumpkitModel") == "Box.gltf", "no frame of the Draco file")
+    assert psnr(decode(data["bumpkitFrame"]), native(renderer, box / "glTF-Draco/Box.gltf")[0]) >= MIN_PSNR
+    # what was logged: only the transcoder's own words as its WebAssembly was refused
+    assert [p for p in page.problems() if "out of memory" not in p] == []

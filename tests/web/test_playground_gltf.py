@@ -163,17 +163,21 @@ def _wait(page, check, what: str):
 
 def test_a_dropped_glb_or_opened_gltf_replaces_the_frame_and_a_bad_file_leaves_it(page, renderer, folder, tmp_path):
     """On a preset's page: files the page cannot draw (a cut GLB, a .gltf without its .bin,
-    a Draco one, points: the importer's words) each give one line and leave the frame;
+    one that requires an extension the page does not read, points: the importer's words)
+    each give one line and leave the frame;
     a drag orbits as ``--view`` does; a real drop of a .glb and the file
     button given a .gltf and its .bin each draw the model as bumpkit render does."""
     _, first, _ = page_frame(page, f"preset=ggsample09-bump&size={SIZE[0]}x{SIZE[1]}")
     bad = tmp_path / "bad.glb"
     bad.write_bytes((folder / "models" / DROPPED).read_bytes()[:100])
     box = folder / "models/Box"
+    unread = tmp_path / "unread.gltf"  # an extension neither the page nor bumpkit render reads
+    unread.write_text(json.dumps({**json.loads((box / "Box.gltf").read_text()),
+                                  "extensionsRequired": ["EXT_lights_image_based"]}), encoding="utf-8")
     for files, reason in (([bad], "bad.glb: not a valid GLB file: its header says"),
                           ([box / "Box.gltf"], "Box.gltf: it refers to Box0.bin, which was not dropped with it"),
-                          ([box / "glTF-Draco/Box.gltf", box / "glTF-Draco/0.bin"],
-                           "Box.gltf: requires the glTF extension(s) KHR_draco_mesh_compression, which the page"),
+                          ([unread, box / "Box0.bin"],
+                           "unread.gltf: requires the glTF extension(s) EXT_lights_image_based, which the page"),
                           ([_points(tmp_path)], "points.gltf: " + _native_error(tmp_path / "points.gltf"))):
         page.evaluate("delete document.documentElement.dataset.bumpkitError")
         _choose(page, files)

@@ -6,6 +6,7 @@ the importer's own reason in the importer's words."""
 
 from __future__ import annotations
 
+import json
 import re
 from pathlib import Path
 
@@ -143,7 +144,8 @@ def _native(path: Path) -> str:
 
 
 def test_a_dropped_file_is_told_in_japanese_with_lang_ja(browser, tmp_path):
-    """Files the page cannot draw (a cut GLB, a .gltf without its .bin, a Draco one, points)
+    """Files the page cannot draw (a cut GLB, a .gltf without its .bin, one requiring an
+    extension the page does not read, points)
     each give one Japanese line naming the file; points in the importer's Japanese words;
     then a .gltf with its .bin is drawn, its line Japanese too."""
     from tests.web.frames import page_frame
@@ -157,9 +159,12 @@ def test_a_dropped_file_is_told_in_japanese_with_lang_ja(browser, tmp_path):
     bad.write_bytes((MODELS / "OrientationTest/OrientationTest.glb").read_bytes()[:100])
     points = _points(tmp_path)
     box = MODELS / "Box"
+    unread = tmp_path / "unread.gltf"
+    unread.write_text(json.dumps({**json.loads((box / "Box.gltf").read_text()),
+                                  "extensionsRequired": ["EXT_lights_image_based"]}), encoding="utf-8")
     cases = (([bad], "bad.glb: 正しい GLB ファイルではありません: ヘッダでは "),
              ([box / "Box.gltf"], "Box.gltf: Box0.bin を参照していますが、一緒にドロップされていません"),
-             ([box / "glTF-Draco/Box.gltf", box / "glTF-Draco/0.bin"], "Box.gltf: glTF の拡張 KHR_draco_mesh_compression が必要です"),
+             ([unread, box / "Box0.bin"], "unread.gltf: glTF の拡張 EXT_lights_image_based が必要です"),
              ([points], "points.gltf: " + _native(points)))
     for files, start in cases:
         browser.evaluate("delete document.documentElement.dataset.bumpkitError")

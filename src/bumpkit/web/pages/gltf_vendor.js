@@ -19,13 +19,11 @@ const NAMES = { meshopt: 'meshoptimizer (EXT_meshopt_compression)', draco: 'Drac
 
 const loading = {};
 
-// the decoder of kind (a key of DECODER_FILES), loaded once, for the file name; a failed load
-// is tried again next time
+// the decoder of kind (a key of DECODER_FILES), loaded once, for the file name; one that fails
+// to load stays failed until the page is loaded again (an ES module's failure is cached by
+// the browser too)
 export function decoder(kind, name) {
-  if (!loading[kind]) {
-    loading[kind] = LOADERS[kind]();
-    loading[kind].catch(() => delete loading[kind]);
-  }
+  loading[kind] = loading[kind] || LOADERS[kind]();
   return loading[kind].catch(err => {
     throw new Error(say('decoder_failed', { name, decoder: NAMES[kind], why: String(err?.message || err).split('\n')[0] }));
   });
