@@ -70,3 +70,17 @@ def test_an_extra_that_cannot_run_here_says_why(monkeypatch):
         raise AssertionError("require_extra passed on a CPU without AVX2")
     assert message.startswith("m.glb: its meshopt-compressed buffer views needs the 'meshopt' extra")
     assert "AVX2" in message and "pip install" not in message and "\n" not in message
+
+
+def test_package_data_covers_the_site_pages_and_the_vendored_decoders():
+    """Every file the site is written from (bumpkit/web/pages, bumpkit/web/vendor: the
+    decoders, their licences, the lockfile and manifest) is in the wheel and the sdist."""
+    config = tomllib.loads((ROOT / "pyproject.toml").read_text())
+    patterns = config["tool"]["setuptools"]["package-data"]["bumpkit"]
+    package = ROOT / "src" / "bumpkit"
+    covered = {p for pattern in patterns for p in package.glob(pattern) if p.is_file()}
+    site_files = {p for folder in ("web/pages", "web/vendor") for p in (package / folder).rglob("*")
+                  if p.is_file() and "__pycache__" not in p.parts}
+    assert (package / "web/vendor/manifest.json") in site_files
+    assert site_files <= covered, sorted(str(p.relative_to(package)) for p in site_files - covered)
+    assert "graft src/bumpkit/web/vendor" in (ROOT / "MANIFEST.in").read_text().splitlines()

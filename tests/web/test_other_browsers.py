@@ -98,12 +98,13 @@ def test_a_preset_of_every_family_matches_bumpkit_render(engine, site, renderer)
 
 GLTF_FRAMES = {"RiggedSimple/RiggedSimple.glb": "&time=1.6",  # the animation sampled, posed in the vertex stage
                "NormalTangentTest/NormalTangentTest.glb": "",  # MikkTSpace tangents made by the page
+               "TextureCoordinateTest/glTF-KTX2/TextureCoordinateTest.glb": "",  # a KTX2 texture, transcoded
                "lit.glb": "", "layers.glb": ""}  # KHR_lights_punctual; the material extension layers
 """glTF files the playground draws in each engine (``model=URL``), with the query's rest."""
 
 
 def test_the_playground_draws_gltf_files_as_bumpkit_render(engine, site, renderer):
-    """A skinned file posed at a time, made tangents, file lights and the extension layers
+    """A skinned file posed at a time, made tangents, a KTX2 texture, file lights and the extension layers
     (tests/web/test_playground_gltf.py's files) against ``bumpkit render --mesh``, as Chromium draws them."""
     import shutil
 
