@@ -121,13 +121,13 @@ def test_a_compressed_file_is_drawn_as_bumpkit_render_draws_it(page, renderer, m
     path = page.folder / "models" / model
     want, defines = native(renderer, path)
     assert json.loads(data["bumpkitDefines"]) == defines
-    score = psnr(picture, want)
-    print(f"{model}: {score:.2f} dB")
-    assert score >= MIN_PSNR
     # the model is there: the frame is its uncompressed original's, not the empty stage's
     original = native(renderer, MODELS / COMPRESSED[model])[0]
     empty = np.broadcast_to(want[:1, :1], want.shape)  # the background's corner colour everywhere
-    assert psnr(picture, original) > psnr(picture, empty) + 10
+    scores = [psnr(picture, want), psnr(picture, original), psnr(picture, empty)]
+    print(f"{model}: {scores[0]:.2f} dB (the original's frame {scores[1]:.2f} dB, the empty stage {scores[2]:.2f} dB)")
+    assert scores[0] >= MIN_PSNR
+    assert scores[1] > scores[2] + 10
     # nothing fetched from outside the site; the fallback buffers (with or without a file) not at all
     origin = page.evaluate("location.origin")
     assert all(url.startswith(origin + "/") for url in _resources(page))
@@ -172,7 +172,7 @@ def test_decoders_load_only_for_a_file_that_needs_them_and_a_failure_is_one_line
              ([page.folder / "models" / LINES.name], "", f"{LINES.name}: " + _native_error(LINES)),
              ([MODELS / "TextureCoordinateTest/glTF-KTX2/TextureCoordinateTest.glb"],
               "WebAssembly.instantiate = () => Promise.reject(new Error('out of memory'))",
-              "TextureCoordinateTest.glb: the page cannot load its decoder Basis Universal (KHR_texture_basisu) (")]
+              "TextureCoordinateTest.glb: the page cannot load its decoder basis_transcoder (KHR_texture_basisu) (")]
     page.evaluate("window.realInstantiate = WebAssembly.instantiate")
     for files, before, reason in cases:
         page.evaluate(f"delete document.documentElement.dataset.bumpkitError; {before}")
@@ -190,3 +190,32 @@ def test_decoders_load_only_for_a_file_that_needs_them_and_a_failure_is_one_line
     assert psnr(decode(data["bumpkitFrame"]), native(renderer, box / "glTF-Draco/Box.gltf")[0]) >= MIN_PSNR
     # what was logged: only the transcoder's own words as its WebAssembly was refused
     assert [p for p in page.problems() if "out of memory" not in p] == []
+
+
+def test_the_page_transcodes_a_ktx2_image_to_the_importers_rgba8(page):
+    """The page's KTX2 picture (UASTC, Zstandard) is the importer's (alktx2), texel for texel:
+    the same transcoder (another build), the same rows."""
+    import base64
+
+    from bumpkit.mesh.gltf_ktx2 import decode_ktx2
+
+    document, binary = _glb_parts(MODELS / "TextureCoordinateTest/glTF-KTX2/TextureCoordinateTest.glb")
+    image = next(i for i in document["images"] if i.get("mimeType") == "image/ktx2")
+    view = document["bufferViews"][image["bufferView"]]
+    ktx2 = binary[view.get("byteOffset", 0):view.get("byteOffset", 0) + view["byteLength"]]
+    want = decode_ktx2(ktx2, "ktx2")
+    page_frame(page, "preset=ggsample09-bump&size=64x48")
+    texels = page.evaluate(f"""(async () => {{
+        const {{ decodeKtx2 }} = await import('./gltf_ktx2.js');
+        const bytes = Uint8Array.from(atob('{base64.b64encode(ktx2).decode()}'), c => c.charCodeAt(0));
+        const bitmap = await decodeKtx2(bytes, 'ktx2', 'ktx2');
+        const context = new OffscreenCanvas(bitmap.width, bitmap.height).getContext('2d');
+        context.drawImage(bitmap, 0, 0);
+        const rgba = context.getImageData(0, 0, bitmap.width, bitmap.height).data;
+        let text = '';
+        for (let i = 0; i < rgba.length; i += 8192) text += String.fromCharCode(...rgba.subarray(i, i + 8192));
+        return [bitmap.width, bitmap.height, btoa(text)];
+    }})()""")
+    got = np.frombuffer(base64.b64decode(texels[2]), np.uint8).reshape(texels[1], texels[0], 4)
+    assert want[..., 3].min() == 255  # opaque: the canvas's premultiplied storage changes nothing
+    assert np.array_equal(got, want)

@@ -14,6 +14,7 @@ export const EXTENSION = 'KHR_draco_mesh_compression';
 const WIDTHS = { SCALAR: 1, VEC2: 2, VEC3: 3, VEC4: 4, MAT2: 4, MAT3: 9, MAT4: 16 };
 const TYPES = { 5120: ['DT_INT8', Int8Array], 5121: ['DT_UINT8', Uint8Array], 5122: ['DT_INT16', Int16Array],
                 5123: ['DT_UINT16', Uint16Array], 5125: ['DT_UINT32', Uint32Array], 5126: ['DT_FLOAT32', Float32Array] };
+const INDICES = 'indices';  // the primitive's property, as the importer names it in {what}
 
 // (primitive, where) of each primitive of the file that needs its bitstream decoded (gltf_draco.needs_decoding)
 function compressed(json) {
@@ -67,8 +68,8 @@ function decodeOne(doc, draco, primitive, where, decoded) {
       draco._free(pointer);
     }
     if (primitive.indices !== undefined) {
-      const acc = doc.item('accessors', primitive.indices, `${where} indices`), count = mesh.num_faces() * 3;
-      check(doc, acc, primitive.indices, count, 1, `${where} indices`);
+      const acc = doc.item('accessors', primitive.indices, `${where} ${INDICES}`), count = mesh.num_faces() * 3;
+      check(doc, acc, primitive.indices, count, 1, `${where} ${INDICES}`);
       const Type = TYPES[acc.componentType]?.[1];
       if (!Type) throw doc.error(say('draco_component', { accessor: primitive.indices, component: acc.componentType }));
       const pointer = draco._malloc(count * 4);

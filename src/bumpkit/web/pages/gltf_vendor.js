@@ -14,8 +14,8 @@ export const DECODER_FILES = {
   draco: ['three/examples/jsm/libs/draco/gltf/draco_wasm_wrapper.js', 'three/examples/jsm/libs/draco/gltf/draco_decoder.wasm'],
   basis: ['three/examples/jsm/libs/basis/basis_transcoder.js', 'three/examples/jsm/libs/basis/basis_transcoder.wasm'],
 };
-const NAMES = { meshopt: 'meshoptimizer (EXT_meshopt_compression)', draco: 'Draco (KHR_draco_mesh_compression)',
-                basis: 'Basis Universal (KHR_texture_basisu)' };
+const NAMES = { meshopt: 'meshopt_decoder (EXT_meshopt_compression)', draco: 'draco_decoder (KHR_draco_mesh_compression)',
+                basis: 'basis_transcoder (KHR_texture_basisu)' };  // the status line's {decoder}: its file, its extension
 
 const loading = {};
 
@@ -62,8 +62,8 @@ function script(path, global) {
   return new Promise((resolve, reject) => {
     const element = document.createElement('script');
     element.src = new URL(path, VENDOR).href;
-    element.onload = () => (globalThis[global] ? resolve(globalThis[global]) : reject(new Error(`${path} defines no ${global}`)));
-    element.onerror = () => { element.remove(); reject(new Error(`${path}: not loaded`)); };
+    element.onload = () => (globalThis[global] ? resolve(globalThis[global]) : reject(new Error(`${path}: ${global}`)));
+    element.onerror = () => { element.remove(); reject(new Error(path)); };
     document.head.append(element);
   });
 }
