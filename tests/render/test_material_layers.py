@@ -322,8 +322,8 @@ def test_the_layers_values_are_the_uniforms_in_their_ranges():
     from bumpkit.techniques.material_layers import LAYER_PARAMETERS, layer_values
 
     layers = MaterialLayers(ior=20.0, transmission=0.5, thickness=2.0, attenuation_color=(0.5, 0.25, 1.0))
-    values = layer_values(layers)
-    assert values == {"ior": 10.0, "specular_weight": 1.0, "specular_color_factor": (1.0, 1.0, 1.0),
+    values = layer_values(layers)  # the file's ior: scenes.file_values moves it into range, with a note
+    assert values == {"ior": 20.0, "specular_weight": 1.0, "specular_color_factor": (1.0, 1.0, 1.0),
                       "transmission_factor": 0.5, "thickness_factor": 2.0, "attenuation_distance": 65504.0,
                       "attenuation_color": (0.5, 0.25, 1.0)}
     from bumpkit.gl.shader_source import package_shader_text

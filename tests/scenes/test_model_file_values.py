@@ -1,8 +1,9 @@
 """A value a glTF file may hold is drawn as the file says, whatever bumpkit's sliders offer:
-every texture-info scale the spec allows (any number; negative turns the relief inside out)
-reaches the shader's uniform unchanged within bumpkit's range, and beyond it is drawn at the
-range's end with a note naming the material and the property; never an error about a
-parameter the user did not set."""
+every number the spec allows for a material property bumpkit draws (a texture-info scale,
+negative turning the relief inside out; an alphaCutoff above 1; an ior of 20) reaches the
+shader's uniform unchanged within its parameter's range, and beyond it is drawn at the
+range's end with a note naming the material and the parameter; never an error about a
+parameter the user did not set, never a silent change (bumpkit.scenes.file_values)."""
 
 from __future__ import annotations
 
@@ -26,10 +27,23 @@ def _coat_normal_scale(b, texture, scale):
                                                        "clearcoatNormalTexture": {"index": texture, "scale": scale}}}}
 
 
-TEXTURE_SCALES = {  # property: (how the material says it, the uniform it sets)
-    "normalTexture.scale": (_normal_scale, "normal_scale"),
-    "KHR_materials_clearcoat.clearcoatNormalTexture.scale": (_coat_normal_scale, "clearcoat_normal_scale"),
+def _alpha_cutoff(b, texture, cutoff):
+    return {"alphaMode": "MASK", "alphaCutoff": cutoff}
+
+
+def _ior(b, texture, ior):
+    b.json.setdefault("extensionsUsed", []).append("KHR_materials_ior")
+    return {"extensions": {"KHR_materials_ior": {"ior": ior}}}
+
+
+SCALE_VALUES = [-1.0, 0.0, 0.5, 9.5, -TEXTURE_SCALE_LIMIT, 12.0, -40.0]
+PROPERTIES = {  # property: (how the material says it, the uniform it sets, values the spec allows)
+    "normalTexture.scale": (_normal_scale, "normal_scale", SCALE_VALUES),
+    "KHR_materials_clearcoat.clearcoatNormalTexture.scale": (_coat_normal_scale, "clearcoat_normal_scale", SCALE_VALUES),
+    "alphaCutoff": (_alpha_cutoff, "alpha_threshold", [0.0, 0.25, 1.0, 1.5]),
+    "KHR_materials_ior.ior": (_ior, "ior", [1.0, 2.4, 10.0, 20.0]),
 }
+CASES = [(prop, value) for prop, (_, _, values) in PROPERTIES.items() for value in values]
 
 
 def _model(tmp_path, material_of, scale):
@@ -41,19 +55,19 @@ def _model(tmp_path, material_of, scale):
     return b.write_glb(tmp_path / f"scale{scale:g}.glb")
 
 
-@pytest.mark.parametrize("prop", TEXTURE_SCALES)
-@pytest.mark.parametrize("scale", [-1.0, 0.0, 0.5, 9.5, -TEXTURE_SCALE_LIMIT, 12.0, -40.0])
-def test_a_files_texture_scale_is_drawn_as_it_says(tmp_path, prop, scale):
-    material_of, uniform = TEXTURE_SCALES[prop]
-    built = scenes.build(mesh=_model(tmp_path, material_of, scale))
-    drawn = float(np.clip(scale, -TEXTURE_SCALE_LIMIT, TEXTURE_SCALE_LIMIT))
+@pytest.mark.parametrize(("prop", "value"), CASES)
+def test_a_files_material_value_is_drawn_as_it_says(tmp_path, prop, value):
+    material_of, uniform, _ = PROPERTIES[prop]
+    built = scenes.build(mesh=_model(tmp_path, material_of, value))
+    parameter = next(p for p in built.binding.technique.all_parameters() if p.name == uniform)
+    drawn = float(np.clip(value, parameter.minimum, parameter.maximum))
     assert built.binding.values[uniform] == pytest.approx(drawn)
-    said = [str(n) for n in built.notes if prop in str(n)]
-    if drawn == scale:
+    said = [str(n) for n in built.notes if uniform in str(n)]
+    if drawn == value:
         assert not said, said
     else:
-        assert said == [f"material 'bumpy': {prop} {scale:g} is drawn as {drawn:g} "
-                        f"(bumpkit draws -{TEXTURE_SCALE_LIMIT:g}..{TEXTURE_SCALE_LIMIT:g})"]
+        assert said == [f"material 'bumpy': {uniform} {value:g} is drawn as {drawn:g} "
+                        f"(bumpkit draws {parameter.minimum:g}..{parameter.maximum:g})"]
 
 
 def test_the_sliders_span_what_a_file_may_say():

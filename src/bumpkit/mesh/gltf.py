@@ -56,8 +56,7 @@ from bumpkit.mesh.gltf_deform import joint_matrices, morph_weights, morphed, ski
 from bumpkit.map_kinds import gltf_texture_slots
 from bumpkit.mesh.gltf_document import GltfDocument
 from bumpkit.mesh.gltf_lights import scene_lights
-from bumpkit.mesh.gltf_material_extensions import (DRAWN_EXTENSIONS, apply_material_extensions,
-                                                  extension_texture_info, texture_scale)
+from bumpkit.mesh.gltf_material_extensions import DRAWN_EXTENSIONS, apply_material_extensions, extension_texture_info
 from bumpkit.mesh.gltf_nodes import local_matrix, to_world, world_matrices
 from bumpkit.mesh.gltf_draco import decode_primitive, needs_decoding
 from bumpkit.mesh.gltf_texture_transform import texture_transform
@@ -361,8 +360,7 @@ class _GltfLoader:
             alpha_mode=alpha_mode,
             alpha_cutoff=float(m.alphaCutoff) if m.alphaCutoff is not None else 0.5,
             double_sided=bool(m.doubleSided),
-            normal_scale=texture_scale(normal.scale, where=f"material {name!r}", prop="normalTexture.scale",
-                                       notes=self.notes) if normal is not None and normal.scale is not None else 1.0,
+            normal_scale=float(normal.scale) if normal is not None and normal.scale is not None else 1.0,
             occlusion_strength=float(occlusion.strength) if occlusion is not None and occlusion.strength is not None
             else 1.0,
             emissive=tuple(float(c) for c in (m.emissiveFactor or (0.0, 0.0, 0.0))),

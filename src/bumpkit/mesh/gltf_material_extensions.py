@@ -26,7 +26,6 @@ from dataclasses import replace
 
 from bumpkit.i18n import N_, Text
 from bumpkit.mesh.material_layers import DEFAULT_IOR, MaterialLayers, f0_from_ior
-from bumpkit.mesh.model import TEXTURE_SCALE_LIMIT
 
 SPECULAR_GLOSSINESS = "KHR_materials_pbrSpecularGlossiness"
 
@@ -61,20 +60,6 @@ def _number(value, components: int, low: float, high: float):
     if not all(low <= v <= high or (v == math.inf and high == math.inf) for v in numbers):
         return None
     return tuple(numbers) if components > 1 else numbers[0]
-
-
-def texture_scale(value, *, where: str, prop: str, notes: list) -> float:
-    """A normal texture's ``scale`` as drawn: the file's number within
-    :data:`~bumpkit.mesh.model.TEXTURE_SCALE_LIMIT` of 0, else the range's end and a note
-    naming ``where`` and ``prop``. (The number has been read as a number: not one is the
-    loader's error.)"""
-    scale = float(value)
-    drawn = min(max(scale, -TEXTURE_SCALE_LIMIT), TEXTURE_SCALE_LIMIT)
-    if drawn != scale:
-        notes.append(Text(N_("{where}: {property} {value} is drawn as {drawn} (bumpkit draws -{limit}..{limit})"),
-                          where=where, property=prop, value=f"{scale:g}", drawn=f"{drawn:g}",
-                          limit=f"{TEXTURE_SCALE_LIMIT:g}"))
-    return drawn
 
 
 def _read(extension, name: str, prop: str, spec: tuple[str, int, float, float], error):
@@ -118,9 +103,9 @@ def apply_material_extensions(material, extensions: dict | None, *, where: str, 
     out = material
     coat_normal = (extensions.get("KHR_materials_clearcoat") or {}).get("clearcoatNormalTexture")
     if isinstance(coat_normal, dict) and "scale" in coat_normal:
-        prop = "KHR_materials_clearcoat.clearcoatNormalTexture"
-        scale = _read(coat_normal, prop, "scale", ("", 1, -math.inf, math.inf), lambda text: error(f"{where}: {text}"))
-        out = replace(out, clearcoat_normal_scale=texture_scale(scale, where=where, prop=f"{prop}.scale", notes=notes))
+        out = replace(out, clearcoat_normal_scale=_read(
+            coat_normal, "KHR_materials_clearcoat.clearcoatNormalTexture", "scale", ("", 1, -math.inf, math.inf),
+            lambda text: error(f"{where}: {text}")))
     glossy = extensions.get(SPECULAR_GLOSSINESS)
     if isinstance(glossy, dict):
         out, fields = _specular_glossiness(out, glossy, fields, where, error, texture)

@@ -236,10 +236,12 @@ class SceneRequest(SceneChoices):
                             scene=self.file_scene)
         loaded = poser.model(0.0 if self.seconds is None and self.animation is not None else self.seconds)
         poser = poser if poser.clip is not None else None
+        drawn_as = []  # the material values drawn at their range's end
         scene, technique, params = model_scene(
             self.model, aspect=aspect, settings=list(self.file_settings), given_settings=list(self.settings),
             technique=self.technique.name if self.technique is not None else None,
-            allow_external_files=self.allow_external_files, view=self.view, model=loaded)
+            allow_external_files=self.allow_external_files, view=self.view, model=loaded, notes=drawn_as)
+        loaded = replace(loaded, notes=[*loaded.notes, *drawn_as])
         if self.material is not None:
             from bumpkit.scenes.maps import with_material
 

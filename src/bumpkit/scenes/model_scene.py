@@ -325,7 +325,7 @@ def framing_camera(lo: np.ndarray, hi: np.ndarray, aspect: float, fovy: float = 
 
 
 def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), given_settings=(), technique: str | None = None,
-                allow_external_files: bool = False, view=None, model=None):
+                allow_external_files: bool = False, view=None, model=None, notes: list | None = None):
     """(scene, technique, params) for a model file; the first mesh is the scene's own
     object, the others static extras with their own techniques.
 
@@ -339,10 +339,13 @@ def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), given_set
     :class:`~bumpkit.scenes.settings.ParameterError` (the command line's usage error).
     ``allow_external_files`` is :func:`~bumpkit.mesh.load_model`'s; ``model``, the file
     already loaded by it (the viewer keeps it for its cameras), saves reading it twice.
+    A material's value beyond its parameter's range is drawn at the range's end, with a
+    note appended to ``notes`` (:func:`~bumpkit.scenes.file_values.within_ranges`).
     A material without heights keeps :data:`~bumpkit.render.scene.NO_HEIGHTS`: the
     renderer draws it flush with the polygon for the values drawn.
     """
     from bumpkit.mesh.load import load_model
+    from bumpkit.scenes.file_values import within_ranges
     from bumpkit.scenes.settings import ParameterError
     from bumpkit.techniques import get_technique
 
@@ -365,6 +368,12 @@ def model_scene(path: Path, *, aspect: float = 4.0 / 3.0, settings=(), given_set
         material = objects[0][1]
         techniques[0] = technique_on_material(chosen, material)
         values[0] = material_values_for(techniques[0], material)
+    said = {}  # one note per material and value, however many objects share it
+    for k, (technique_k, (_, material, _)) in enumerate(zip(techniques, objects)):
+        values[k], moved = within_ranges(technique_k, values[k], f"material {material.name!r}")
+        said.update((str(note), note) for note in moved)
+    if notes is not None:
+        notes.extend(said.values())
     values = apply_settings(path, list(zip(techniques, values)), settings)
     try:
         values = apply_settings(path, list(zip(techniques, values)), given_settings)

@@ -71,12 +71,10 @@ info's property, not a layer factor: :class:`~bumpkit.mesh.model.MaterialDesc` h
 
 def layer_map_values(material, features: tuple[str, ...]) -> dict[str, float]:
     """The uniforms of the layers' textures the material draws (``features``: its defines):
-    the coat normal's scale, clamped to its range."""
+    the coat normal's scale."""
     if "MATERIAL_CLEARCOAT_NORMAL_MAP" not in features:
         return {}
-    scale = material.clearcoat_normal_scale
-    return {CLEARCOAT_NORMAL_SCALE.name: min(max(float(scale), CLEARCOAT_NORMAL_SCALE.minimum),
-                                             CLEARCOAT_NORMAL_SCALE.maximum)}
+    return {CLEARCOAT_NORMAL_SCALE.name: float(material.clearcoat_normal_scale)}
 
 
 def material_layer_features(material) -> tuple[str, ...]:
@@ -102,19 +100,20 @@ def layer_parameters(layers: MaterialLayers, features: tuple[str, ...] | None = 
     return tuple(p for feature in features if feature in LAYER_PARAMETERS for p in LAYER_PARAMETERS[feature])
 
 
-def _in_range(parameter: Parameter, value: float) -> float:
-    """``value`` clamped to the parameter's range; infinity (a clear volume's distance) is its maximum."""
+def _as_uniform(parameter: Parameter, value: float) -> float:
+    """``value``, infinity (a clear volume's distance) as the parameter's maximum; a finite
+    value outside the range is moved, and said, by bumpkit.scenes.file_values."""
     if not math.isfinite(value):
         return parameter.maximum
-    return min(max(float(value), parameter.minimum), parameter.maximum)
+    return float(value)
 
 
 def layer_values(layers: MaterialLayers, features: tuple[str, ...] | None = None) -> dict[str, object]:
     """The uniforms' values for the layers this material has (``features`` as
-    :func:`layer_parameters` takes them), clamped to their ranges (an infinite attenuation
-    distance is the largest half float: clear for any thickness)."""
+    :func:`layer_parameters` takes them; an infinite attenuation distance is the largest
+    half float: clear for any thickness)."""
     out: dict[str, object] = {}
     for p in layer_parameters(layers, features):
         value = getattr(layers, _FIELD_OF[p.name])
-        out[p.name] = tuple(_in_range(p, v) for v in value) if p.components > 1 else _in_range(p, value)
+        out[p.name] = tuple(_as_uniform(p, v) for v in value) if p.components > 1 else _as_uniform(p, value)
     return out
