@@ -36,8 +36,8 @@ def layer_data() -> dict:
     """What the page reads a material's extension layers with: each extension's properties
     (``extensions``: MaterialLayers field, components, range; an open end null), the
     layers' defaults (``defaults``; a clear volume's infinite distance null), and each
-    layer define's uniforms (``uniforms``: name, field, range, components) that
-    :func:`~bumpkit.techniques.material_layers.layer_values` clamps to, the 2D arrays the
+    layer define's uniforms (``uniforms``: name, field, range, components) whose ranges
+    :func:`~bumpkit.scenes.file_values.within_ranges` draws a file's values within, the 2D arrays the
     extensions' textures are packed into (``packed``: :func:`packed_layout`), and the coat
     normal texture's scale uniform (``coat_normal_scale``)."""
     from dataclasses import asdict
