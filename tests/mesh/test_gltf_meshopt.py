@@ -10,7 +10,6 @@ fallback buffer) and RiggedSimple (``-cc``: QUATERNION animation rotations).
 
 from __future__ import annotations
 
-import ctypes
 import shutil
 import sys
 from dataclasses import replace
@@ -24,6 +23,7 @@ from bumpkit.errors import InputError, MissingExtraError
 from bumpkit.mesh import load_model
 from bumpkit.mesh.gltf_meshopt import exponential, octahedral, quaternion
 from tests.mesh.ktx2_models import glb_parts, write_glb
+from tests.mesh.meshopt_reference import meshoptimizer
 from tests.mesh.test_conformance import ROOT
 
 PLAIN = ROOT / "TextureCoordinateTest" / "TextureCoordinateTest.glb"
@@ -119,23 +119,6 @@ def test_quaternion_keys_pose_the_skin_as_the_plain_file_does():
     assert max(gaps.min(0).max(), gaps.min(1).max()) <= 4 * extent / 16383  # each vertex has its twin
 
 
-def _meshopt_c():
-    """meshoptimizer's C functions in almeshopt's extension module: the reference decoder."""
-    import almeshopt.almeshopt_avx2 as native
-
-    library = ctypes.CDLL(native.__file__)
-    for name in ("meshopt_encodeFilterOct", "meshopt_encodeFilterQuat"):
-        getattr(library, name).argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.c_size_t, ctypes.c_int,
-                                           ctypes.c_void_p]
-    library.meshopt_encodeFilterExp.argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.c_size_t, ctypes.c_int,
-                                                ctypes.c_void_p, ctypes.c_int]
-    for name in ("meshopt_decodeFilterOct", "meshopt_decodeFilterQuat", "meshopt_decodeFilterExp"):
-        getattr(library, name).argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.c_size_t]
-    library.meshopt_decodeIndexBuffer.argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.c_size_t,
-                                                  ctypes.c_char_p, ctypes.c_size_t]
-    return library
-
-
 def _reference(encode, decode, data: np.ndarray, dtype, stride: int, bits: int, *extra) -> tuple[np.ndarray, np.ndarray]:
     """(encoded, decoded by meshoptimizer) of float32 ``data`` for one filter."""
     data = np.ascontiguousarray(data, np.float32)
@@ -148,7 +131,7 @@ def _reference(encode, decode, data: np.ndarray, dtype, stride: int, bits: int, 
 
 @pytest.mark.parametrize("stride, bits", [(4, 8), (8, 12), (8, 16)])
 def test_octahedral_agrees_with_meshoptimizer(stride, bits):
-    c = _meshopt_c()
+    c = meshoptimizer()
     rng = np.random.default_rng(bits)
     vectors = rng.normal(size=(500, 3))
     vectors /= np.linalg.norm(vectors, axis=1, keepdims=True)
@@ -164,7 +147,7 @@ def test_octahedral_agrees_with_meshoptimizer(stride, bits):
 
 @pytest.mark.parametrize("bits", [12, 16])
 def test_quaternion_agrees_with_meshoptimizer(bits):
-    c = _meshopt_c()
+    c = meshoptimizer()
     rng = np.random.default_rng(bits)
     quats = rng.normal(size=(500, 4))
     quats /= np.linalg.norm(quats, axis=1, keepdims=True)
@@ -176,7 +159,7 @@ def test_quaternion_agrees_with_meshoptimizer(bits):
 
 
 def test_exponential_agrees_with_meshoptimizer():
-    c = _meshopt_c()
+    c = meshoptimizer()
     rng = np.random.default_rng(3)
     values = rng.normal(size=(400, 3)) * 10.0 ** rng.integers(-6, 6, size=(400, 1))
     encoded, expected = _reference(c.meshopt_encodeFilterExp, c.meshopt_decodeFilterExp, values, np.int32, 12, 23, 0)
@@ -192,7 +175,7 @@ def test_triangles_are_what_meshoptimizer_writes_for_each_index_size(size, dtype
     which is what meshoptimizer writes when asked for 2-byte indices."""
     import almeshopt
 
-    c = _meshopt_c()
+    c = meshoptimizer()
     rng = np.random.default_rng(5)
     indices = rng.integers(0, top, size=3 * 400).astype(np.uint32)
     stream = almeshopt.encode_index_buffer(indices, top)

@@ -1,12 +1,17 @@
-"""EXT_meshopt_compression's INDICES mode (meshoptimizer's index-sequence codec): sequences
-encoded by meshoptimizer's own encoder decode to themselves, 2- and 4-byte; gltfpack's
-LINES file (tests/data/meshopt, README there) decodes to the original file's segments; a
-TRIANGLE_STRIP whose indices are stored so draws the plain file's triangles; a broken
-stream or view is one line naming the file and the view."""
+"""EXT_meshopt_compression's INDICES mode (meshoptimizer's index-sequence codec, decoded by
+bumpkit in numpy; its known answers: tests/mesh/test_meshopt_index_sequence.py): bumpkit's decoder
+gives meshoptimizer's own decoder's bytes, and refuses what it refuses, for sequences its
+encoder wrote, for gltfpack's file and for random and damaged streams; gltfpack's LINES
+file (tests/data/meshopt, README there) decodes to the original file's segments, also
+where almeshopt's compiled module exports no C function but its module init (as its
+Windows wheel does); a TRIANGLE_STRIP whose indices are stored so draws the plain file's
+triangles; a broken stream or view is one line naming the file and the view."""
 
 from __future__ import annotations
 
 import ctypes
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -15,33 +20,27 @@ import pytest
 from bumpkit.errors import InputError
 from bumpkit.mesh import load_model
 from bumpkit.mesh.gltf_document import GltfDocument
-from bumpkit.mesh.gltf_meshopt import EXTENSION, decode_index_sequence
+from bumpkit.mesh.gltf_meshopt import EXTENSION
 from bumpkit.mesh.gltf_nodes import local_matrix
+from bumpkit.mesh.meshopt_index_sequence import decode_index_sequence
 from tests.mesh.gltf_builder import GltfBuilder
 from tests.mesh.ktx2_models import glb_parts, write_glb
+from tests.mesh.meshopt_reference import WindowsExports, encode_sequence, meshoptimizer, native_decode
+from tests.mesh.test_meshopt_index_sequence import VARINT_EXAMPLES
 
 pytest.importorskip("almeshopt")
 
-DATA = Path(__file__).resolve().parents[1] / "data" / "meshopt"
+REPO = Path(__file__).resolve().parents[2]
+DATA = REPO / "tests" / "data" / "meshopt"
 LINES = DATA / "lines.glb"
 LINES_PACKED = DATA / "lines-meshopt.glb"
 
 
-def encode_sequence(indices: np.ndarray) -> bytes:
-    """``indices`` (any order, repeats, jumps) by meshoptimizer's encoder,
-    ``meshopt_encodeIndexSequence``, in almeshopt's compiled module (the C library)."""
-    import almeshopt.almeshopt_avx2 as native
-
-    c = ctypes.CDLL(native.__file__)
-    c.meshopt_encodeIndexSequenceBound.argtypes = [ctypes.c_size_t, ctypes.c_size_t]
-    c.meshopt_encodeIndexSequenceBound.restype = ctypes.c_size_t
-    c.meshopt_encodeIndexSequence.argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p, ctypes.c_size_t]
-    c.meshopt_encodeIndexSequence.restype = ctypes.c_size_t
-    indices = np.ascontiguousarray(indices, np.uint32)
-    buffer = np.zeros(c.meshopt_encodeIndexSequenceBound(len(indices), int(indices.max()) + 1), np.uint8)
-    size = c.meshopt_encodeIndexSequence(buffer.ctypes.data, len(buffer), indices.ctypes.data, len(indices))
-    assert 0 < size <= len(buffer)
-    return buffer[:size].tobytes()
+def bumpkit_decode(source: bytes, count: int, stride: int) -> bytes | str:
+    try:
+        return decode_index_sequence(source, count, stride)
+    except ValueError as error:
+        return str(error)
 
 
 @pytest.mark.parametrize("size, dtype, top", [(2, np.uint16, 65535), (4, np.uint32, 2**30)])
@@ -59,12 +58,73 @@ def test_a_sequence_decodes_to_what_meshoptimizer_encoded(size, dtype, top):
     np.testing.assert_array_equal(decoded, indices)
 
 
-def test_a_broken_sequence_is_a_value_error():
+def test_a_broken_sequence_is_a_value_error_saying_how():
     stream = encode_sequence(np.arange(100, dtype=np.uint32) * 7)
-    with pytest.raises(ValueError, match="returned -1"):  # meshoptimizer's status for an unknown header
-        decode_index_sequence(b"\x55" + stream[1:], 100, 4)
-    with pytest.raises(ValueError, match="returned -2"):  # and for a stream that ends early
-        decode_index_sequence(stream[:len(stream) // 2], 100, 4)
+    cases = {"is not an index sequence's": (b"\x55" + stream[1:], 100),
+             "cannot hold 100 indices": (stream[:len(stream) // 2], 100),
+             "holds 100 indices, not 99": (stream, 99),
+             "runs into the stream's 4-byte tail": (stream[:-5] + b"\x80" + stream[-4:], 100)}
+    for words, (broken, count) in cases.items():
+        with pytest.raises(ValueError, match=words):
+            decode_index_sequence(broken, count, 4)
+        assert isinstance(native_decode(broken, count, 4), int)  # meshoptimizer refuses it too
+
+
+def random_streams(rng, trials: int):
+    """(stream, count) pairs: random bytes after a header (most refused), high-bit-heavy
+    bodies (5-byte varints), sequences meshoptimizer encoded, some with a byte or the
+    count changed; every header byte once."""
+    for header in range(256):
+        yield bytes([header, 2, 4, 6, 0, 0, 0, 0]), 3
+    for trial in range(trials):
+        count = int(rng.integers(0, 40))
+        if trial % 4 == 0:
+            yield b"\xd1" + rng.integers(0, 256, int(rng.integers(0, 60)), dtype=np.uint8).tobytes(), count
+        elif trial % 4 == 1:
+            body = rng.integers(0, 256, count + int(rng.integers(0, 40)), dtype=np.uint8)
+            body[rng.random(len(body)) < 0.7] |= 0x80
+            yield b"\xd1" + body.tobytes() + bytes(4), count
+        else:
+            top = 2**32 if trial % 4 == 2 else 300
+            stream = bytearray(encode_sequence(rng.integers(0, top, count, dtype=np.uint64).astype(np.uint32)))
+            if rng.random() < 0.3:
+                stream[int(rng.integers(0, len(stream)))] = int(rng.integers(0, 256))
+            yield bytes(stream), max(0, count + int(rng.integers(-2, 3))) if rng.random() < 0.2 else count
+
+
+def test_bumpkits_decoder_gives_meshoptimizers_bytes_and_refusals():
+    rng = np.random.default_rng(11)
+    decoded = refused = 0
+    for stream, count in random_streams(rng, 2000):
+        for stride in (2, 4):
+            want, found = native_decode(stream, count, stride), bumpkit_decode(stream, count, stride)
+            if isinstance(want, int):
+                assert isinstance(found, str), (stream.hex(), count, stride, want)
+                refused += 1
+            else:
+                assert found == want, (stream.hex(), count, stride)
+                decoded += 1
+    assert decoded > 1000 and refused > 1000  # both sides of the comparison were exercised
+
+
+def test_the_varint_examples_are_meshoptimizers_values():
+    """One index each, on baseline 1 where the value is odd: meshoptimizer's index is the
+    zig-zag delta of ``value >> 1`` from 0."""
+    for body, value in VARINT_EXAMPLES.items():
+        step = value >> 1
+        index = (~(step >> 1) if step & 1 else step >> 1) & 0xFFFFFFFF
+        assert native_decode(b"\xd1" + body + bytes(4), 1, 4) == index.to_bytes(4, "little")
+
+
+def test_gltfpacks_indices_stream_decodes_to_meshoptimizers_bytes():
+    document, blob = glb_parts(LINES_PACKED)
+    compressed = [v["extensions"][EXTENSION] for v in document["bufferViews"] if EXTENSION in v.get("extensions", {})]
+    (extension,) = [e for e in compressed if e["mode"] == "INDICES"]
+    start = extension.get("byteOffset", 0)
+    stream = blob[start:start + extension["byteLength"]]
+    decoded = decode_index_sequence(stream, extension["count"], extension["byteStride"])
+    assert decoded == native_decode(stream, extension["count"], extension["byteStride"])
+    assert len(decoded) == 180 * extension["byteStride"]  # 90 segments
 
 
 def segments(path: Path) -> np.ndarray:
@@ -93,6 +153,35 @@ def test_gltfpacks_lines_decode_to_the_original_segments():
     gaps = np.minimum(np.abs(original[:, None] - packed[None]).max(axis=(2, 3)),  # a segment either way round
                       np.abs(original[:, None] - packed[None, :, ::-1]).max(axis=(2, 3)))
     assert gaps.min(axis=1).max() <= step and gaps.min(axis=0).max() <= step
+
+
+WINDOWS_RUN = """
+import ctypes, sys
+import numpy as np
+from tests.mesh.meshopt_reference import WindowsExports
+from tests.mesh.test_gltf_meshopt_indices import LINES_PACKED, segments
+ctypes.CDLL = ctypes.PyDLL = WindowsExports
+import almeshopt.almeshopt_avx2 as native
+assert not hasattr(ctypes.CDLL(native.__file__), "meshopt_decodeIndexSequence")
+np.save(sys.argv[1], segments(LINES_PACKED))
+"""
+
+
+def test_gltfpacks_lines_decode_the_same_where_almeshopt_exports_only_its_init(tmp_path):
+    """Under the Windows wheel's exports (:class:`WindowsExports`, from the start of a fresh
+    interpreter, so that nothing loaded under Linux's is reused), the INDICES file decodes
+    to the same segments: bumpkit's decoder needs no meshopt_* C function."""
+    out = tmp_path / "segments.npy"
+    run = subprocess.run([sys.executable, "-c", WINDOWS_RUN, str(out)], cwd=REPO, capture_output=True, text=True,
+                         timeout=120)
+    assert run.returncode == 0, run.stderr
+    np.testing.assert_array_equal(np.load(out), segments(LINES_PACKED))
+
+
+def test_the_reference_tests_are_skipped_under_the_windows_exports(monkeypatch):
+    monkeypatch.setattr(ctypes, "CDLL", WindowsExports)
+    with pytest.raises(pytest.skip.Exception, match="exports no meshopt_"):
+        meshoptimizer()
 
 
 def strip_file(path: Path, dtype, *, compressed: bool) -> Path:

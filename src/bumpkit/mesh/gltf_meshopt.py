@@ -1,6 +1,7 @@
 """``EXT_meshopt_compression``: buffer views stored compressed by meshoptimizer's codecs,
-decoded with meshoptimizer itself (through almeshopt, the ``meshopt`` extra), then passed
-through the extension's filters, which are written here in numpy.
+decoded with meshoptimizer itself (through almeshopt, the ``meshopt`` extra; INDICES in
+numpy, below), then passed through the extension's filters, which are written here in
+numpy.
 
 The extension works on buffer views, not on primitives: a view that carries it names a
 byte range of another buffer holding ``count`` elements of ``byteStride`` bytes,
@@ -14,13 +15,11 @@ its accessors (vertex attributes, indices, animation keys, sparse data) as any o
   decodes to 32-bit indices; a 2-byte view keeps their low 16 bits, which is what
   meshoptimizer writes when asked for 2-byte indices (its state is 32-bit either way).
 * ``INDICES``: the index-sequence codec (any index list: points, lines, strips, fans;
-  2- or 4-byte indices, no filter), decoded by meshoptimizer's own
-  ``meshopt_decodeIndexSequence`` (:func:`decode_index_sequence`). almeshopt has no Python
-  wrapper for it, but its compiled module is the meshoptimizer library and exports the C
-  function, so it is called there through ctypes: the same build decodes every mode, and
-  the stream's checks (its header, its length) are meshoptimizer's. A numpy port of the
-  codec would loop in Python over every index (each is a delta from one of two baselines
-  that the previous one moved), for no gain in correctness.
+  2- or 4-byte indices, no filter), decoded in numpy
+  (:func:`bumpkit.mesh.meshopt_index_sequence.decode_index_sequence`): almeshopt has no
+  Python wrapper for it, and the C function is exported by its Linux build only, not by
+  its Windows one (the export tables are in that module's docstring), so one decoder
+  serves both platforms.
 
 Fallback buffers: the view's own ``buffer`` holds the uncompressed data for readers
 without the extension, or nothing (a buffer with no ``uri``, or one marked
@@ -33,11 +32,10 @@ Every problem is one line naming the file and the buffer view.
 
 from __future__ import annotations
 
-import functools
-
 import numpy as np
 
 from bumpkit.i18n import N_, Text
+from bumpkit.mesh.meshopt_index_sequence import decode_index_sequence
 
 EXTENSION = "EXT_meshopt_compression"
 MODES = ("ATTRIBUTES", "TRIANGLES", "INDICES")
@@ -104,39 +102,6 @@ def decode_view(doc, index: int, view, extension: dict) -> bytes:
     except (RuntimeError, ValueError, IndexError):  # almeshopt: "Failed to decode ..." for a malformed stream
         raise doc.error(Text(N_("{where}: cannot decode its {mode} data ({size} bytes): the stream is corrupt or not "
                                 "meshoptimizer's"), where=where, mode=mode, size=len(source))) from None
-
-
-def decode_index_sequence(source: bytes, count: int, stride: int) -> bytes:
-    """``count`` indices of ``stride`` bytes (2 or 4, little-endian) from an INDICES
-    stream, by meshoptimizer's ``meshopt_decodeIndexSequence``; a malformed stream is a
-    :class:`ValueError` (the function's status: -1 an unknown header, -2 a stream that
-    ends early or runs on)."""
-    out = np.empty(count * stride, np.uint8)
-    status = _native().meshopt_decodeIndexSequence(out.ctypes.data, count, stride, source, len(source))
-    if status != 0:
-        raise ValueError(f"meshopt_decodeIndexSequence returned {status}")
-    return out.tobytes()
-
-
-@functools.cache
-def _native():
-    """almeshopt's compiled module as a C library (the AVX2 build first, as almeshopt
-    itself picks), with ``meshopt_decodeIndexSequence``'s signature: (destination,
-    index_count, index_size, buffer, buffer_size) -> int."""
-    import ctypes
-    import importlib
-
-    for name in ("almeshopt.almeshopt_avx2", "almeshopt.almeshopt"):
-        try:
-            module = importlib.import_module(name)
-        except ImportError:
-            continue
-        library = ctypes.CDLL(module.__file__)
-        decode = library.meshopt_decodeIndexSequence
-        decode.argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.c_size_t, ctypes.c_char_p, ctypes.c_size_t]
-        decode.restype = ctypes.c_int
-        return library
-    raise ImportError("almeshopt has no compiled module (almeshopt_avx2 or almeshopt)")
 
 
 def _checked(doc, where: str, view, extension: dict) -> tuple[str, str, int, int]:
