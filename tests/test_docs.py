@@ -28,7 +28,9 @@ CITED_IN = [ROOT / "src", ROOT / "tests", ROOT / "README.md"]
 TEXT_SUFFIXES = {".py", ".glsl", ".frag", ".vert", ".json", ".md", ".toml", ".txt"}
 SKIPPED_DIRS = {"__pycache__", "data"}
 # modules whose Markdown names are data (paths they write), not citations
-NOT_CITATIONS = {ROOT / "src" / "bumpkit" / "docs_build", ROOT / "tests" / "docs_build", Path(__file__)}
+NOT_CITATIONS = {ROOT / "src" / "bumpkit" / "docs_build", ROOT / "tests" / "docs_build", Path(__file__),
+                 # third-party files as their packages ship them (a manifest naming their own READMEs)
+                 ROOT / "src" / "bumpkit" / "web" / "vendor"}
 MENTION = re.compile(r"(?<![\w./-])([\w./-]*[\w-]\.md)(#[\w-]+)?(?![\w])")
 
 

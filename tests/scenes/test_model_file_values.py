@@ -11,8 +11,14 @@ import numpy as np
 import pytest
 
 from bumpkit import scenes
-from bumpkit.mesh.model import TEXTURE_SCALE_LIMIT
-from tests.mesh.gltf_builder import QUAD_INDICES, QUAD_NORMALS, QUAD_POSITIONS, QUAD_UVS, GltfBuilder
+from bumpkit.techniques.classic_bump import TEXTURE_SCALE_LIMIT
+from tests.mesh.gltf_builder import (
+    QUAD_INDICES,
+    QUAD_NORMALS,
+    QUAD_POSITIONS,
+    QUAD_UVS,
+    GltfBuilder,
+)
 
 FLAT_NORMAL = np.full((4, 4, 3), (128, 128, 255), np.uint8)
 

@@ -34,12 +34,6 @@ AlphaMode = Literal["OPAQUE", "MASK", "BLEND"]
 RGB = tuple[float, float, float]
 RGBA = tuple[float, float, float, float]
 
-TEXTURE_SCALE_LIMIT = 10.0
-"""The largest ``|scale|`` of a normal texture bumpkit draws (``normal_scale``,
-``clearcoat_normal_scale``): glTF allows any number, negative turning the relief inside
-out; Blender's Normal Map strength, which its exporter writes there, goes to 10. A file's
-scale beyond it is drawn at the end of the range, with a note (bumpkit.scenes.file_values)."""
-
 WRAP_MODES: tuple[str, ...] = ("repeat", "clamp", "mirror")
 FILTERS: tuple[str, ...] = (
     "nearest", "linear",

@@ -1,6 +1,5 @@
 """The classic bump-mapping family (docs/lecture/05-bump-mapping.md): each method is the method named."""
 
-from bumpkit.mesh.model import TEXTURE_SCALE_LIMIT
 from bumpkit.techniques.chunks import ALBEDO, NORMAL_MAP, Chunk
 from bumpkit.techniques.model import Choice, Parameter, Pass, Preset, Technique
 from bumpkit.techniques.outputs import EXPLAIN, EXPLAIN_CHUNK, output_choice
@@ -8,6 +7,12 @@ from bumpkit.validation import DEFAULT_NZ
 
 Y_CONVENTION = Choice("normal_y", {"up": {}, "down": {"NORMAL_MAP_FLIP_Y": 1}}, "up",
                       "up: green points up the image (OpenGL, glTF, Blender, and every map bumpkit makes); down: DirectX")
+TEXTURE_SCALE_LIMIT = 10.0
+"""The largest ``|scale|`` of a normal texture bumpkit draws (``normal_scale``,
+``clearcoat_normal_scale``): glTF allows any number, negative turning the relief inside
+out; Blender's Normal Map strength, which its exporter writes there, goes to 10. A file's
+scale beyond it is drawn at the end of the range, with a note (bumpkit.scenes.file_values).
+Here, not beside the loader, so that a command's parser reads it without numpy."""
 NORMAL_SCALE = Parameter("normal_scale", 1.0, -TEXTURE_SCALE_LIMIT, TEXTURE_SCALE_LIMIT,
                          "scales the normal map's x and y before renormalising (strength; negative: the relief inside out)")
 OUTPUT = output_choice(EXPLAIN)

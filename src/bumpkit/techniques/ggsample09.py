@@ -1,7 +1,7 @@
 """The homework program's two techniques (docs/lecture/10-ggsample09.md)."""
 
-from bumpkit.mesh.model import TEXTURE_SCALE_LIMIT
 from bumpkit.techniques.chunks import ALBEDO, NORMAL_MAP, Chunk
+from bumpkit.techniques.classic_bump import TEXTURE_SCALE_LIMIT
 from bumpkit.techniques.model import Parameter, Preset, Technique
 from bumpkit.techniques.outputs import EXPLAIN, EXPLAIN_CHUNK, output_choice
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 
 from bumpkit.mesh.material_layers import DEFAULT_IOR, MaterialLayers
-from bumpkit.mesh.model import TEXTURE_SCALE_LIMIT
+from bumpkit.techniques.classic_bump import TEXTURE_SCALE_LIMIT
 from bumpkit.techniques.model import Parameter
 
 _LARGE = 65504.0  # the largest half float: a bound for factors the extensions leave open
