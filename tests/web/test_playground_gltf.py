@@ -63,14 +63,14 @@ def renderer():
 
 
 def native(renderer, path: Path, seconds: float | None = None):
-    """``bumpkit render --mesh PATH [--seconds SECONDS]`` at SIZE, and the defines of its
+    """``bumpkit render --mesh PATH [--seconds SECONDS]`` at the renderer's size, and the defines of its
     objects' programs in the order the page lists them (the static objects, then the scene's
     own): a file with an animation posed in the vertex stage as ``--animate`` poses it
     (:meth:`~bumpkit.scenes.Built.scene_at`), as the page plays it."""
     from bumpkit import scenes
     from bumpkit.render.draws import ObjectView
 
-    built = scenes.build(mesh=str(path), aspect=SIZE[0] / SIZE[1], seconds=seconds)
+    built = scenes.build(mesh=str(path), aspect=renderer.size[0] / renderer.size[1], seconds=seconds)
     scene = built.scene_at(seconds or 0.0)
     defines = [dict(o.technique.bind(dict(o.params)).recipe(ObjectView(o, scene)).defines) for o in scene.extras]
     defines.append(dict(built.binding.recipe(scene).defines))

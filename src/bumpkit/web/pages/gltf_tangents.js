@@ -165,6 +165,11 @@ function split(mesh, cornerTangents) {
     indices[c] = own[v].get(key);
   }
   const gather = (array, width) => array && Float32Array.from({ length: source.length * width }, (_, k) => array[source[Math.floor(k / width)] * width + k % width]);
+  // every per-vertex array goes with its vertex, those that deform it in the vertex stage
+  // too (gltf_pose.js's joints, weights, morph displacements: Deformation.rows natively)
+  const deformation = mesh.deformation && { ...mesh.deformation,
+                                            attributes: mesh.deformation.attributes.map(([name, array, width]) => [name, gather(array, width), width]) };
   return { ...mesh, positions: gather(mesh.positions, 3), normals: gather(mesh.normals, 3), uvs: gather(mesh.uvs, 2),
-           uvs1: gather(mesh.uvs1, 2), colors: gather(mesh.colors, 4), tangents: Float32Array.from(tangents.flat()), indices };
+           uvs1: gather(mesh.uvs1, 2), colors: gather(mesh.colors, 4), tangents: Float32Array.from(tangents.flat()), indices,
+           ...(deformation ? { deformation } : {}) };
 }
