@@ -513,12 +513,12 @@ def test_the_page_draws_the_scene_behind_a_transmissive_surface(page, renderer, 
     assert red > green + 60, (red, green)  # the quad, not the environment
 
 
-def _textured_layers(folder: Path, textures: bool = True) -> Path:
+def _textured_layers(folder: Path, textures: bool = True, only: tuple[str, ...] | None = None) -> Path:
     """Spheres whose layers are drawn through their textures: a clearcoat (R) with its
     roughness (G) in one image and a coat normal; a sheen colour (sRGB) with its roughness
     (A) at another size; a specular colour and weight; a transmission with a volume's
     thickness (G): each image a pattern of stripes and rings, of its own size (``textures``
-    false: the same factors without them)."""
+    false: the same factors without them; ``only``: those of the materials named)."""
     from bumpkit.mesh.sphere import ggsample09_sphere
     from tests.mesh.gltf_builder import GltfBuilder
 
@@ -547,6 +547,8 @@ def _textured_layers(folder: Path, textures: bool = True) -> Path:
         "glass": {"KHR_materials_transmission": {"transmissionFactor": 0.9, "transmissionTexture": {"index": glass, "extensions": moved}},
                   "KHR_materials_volume": {"thicknessFactor": 0.8, "thicknessTexture": {"index": glass},
                                            "attenuationColor": [0.9, 0.5, 0.3], "attenuationDistance": 0.7}}}
+    if only is not None:
+        materials = {name: extensions for name, extensions in materials.items() if name in only}
     if not textures:
         materials = {name: {e: {k: v for k, v in props.items() if not isinstance(v, dict)} for e, props in extensions.items()}
                      for name, extensions in materials.items()}
@@ -598,9 +600,10 @@ def test_the_page_packs_the_layer_textures_as_layer_maps_does(page):
             np.testing.assert_allclose(got, want[name], rtol=0, atol=2e-7, err_msg=f"{sampler} {drop}")
 
 
-def _specular_glossy(folder: Path) -> Path:
+def _specular_glossy(folder: Path, sampler: dict | None = None, file_name: str = "glossy_spheres.glb") -> Path:
     """Spheres of KHR_materials_pbrSpecularGlossiness: factors alone; a diffuse texture with
-    a specular-glossiness texture of another size (the glossiness in A)."""
+    a specular-glossiness texture of another size (the glossiness in A), each read with
+    ``sampler`` (None: the default, trilinear)."""
     from bumpkit.mesh.sphere import ggsample09_sphere
     from tests.mesh.gltf_builder import GltfBuilder
 
@@ -611,7 +614,7 @@ def _specular_glossy(folder: Path) -> Path:
                         np.ones_like(u)], axis=2)
     v, u = np.mgrid[0:16, 0:24] / np.float32([16, 24])[:, None, None]
     glossy = np.stack([0.3 + 0.25 * np.sin(u * 6 * np.pi), 0.3 + 0.25 * np.cos(v * 4 * np.pi), 0.2 + 0.1 * u, 0.2 + 0.7 * v], axis=2)
-    textures = [b.texture(b.png_image((image * 255).round().astype(np.uint8))) for image in (diffuse, glossy)]
+    textures = [b.texture(b.png_image((image * 255).round().astype(np.uint8)), sampler=sampler) for image in (diffuse, glossy)]
     extension = "KHR_materials_pbrSpecularGlossiness"
     materials = {"factors": {"diffuseFactor": [0.6, 0.3, 0.2, 1.0], "specularFactor": [0.5, 0.4, 0.2], "glossinessFactor": 0.7},
                  "textured": {"diffuseFactor": [1.0, 0.9, 0.8, 1.0], "specularFactor": [0.9, 0.8, 1.0], "glossinessFactor": 0.9,
@@ -621,7 +624,7 @@ def _specular_glossy(folder: Path) -> Path:
         b.node(mesh=b.mesh(attributes, indices=sphere.indices.astype(np.uint32).ravel(), material=material),
                translation=[2.2 * k - 1.1, 0.0, 0.0])
     b.json["extensionsUsed"] = [extension]
-    return b.write_glb(folder / "glossy_spheres.glb")
+    return b.write_glb(folder / file_name)
 
 
 def test_a_specular_glossiness_file_is_converted_and_drawn_as_bumpkit_render_draws_it(page, renderer, folder):

@@ -167,7 +167,6 @@ STATUS = {
     "light_missing": N_("node {node}: {extension} light {light} does not exist (the file has {count})"),
     # what the page's WebGL2 lacks for a model (gltf_behind.js, gltf_draw.js)
     "float_behind": N_("WebGL2 lacks EXT_color_buffer_float (the scene behind a transmissive surface)"),
-    "float_mipmaps": N_("WebGL2 lacks EXT_color_buffer_float (float maps' mipmaps)"),
     "frame_resized": N_("the frame changed its size"),
 }
 """The status line's texts by key (what the page's scripts ask ``say()`` for)."""

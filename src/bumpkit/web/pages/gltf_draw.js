@@ -204,18 +204,23 @@ function imageTexture(gl, data, sampler, ref, bitmap) {
   gl.pixelStorei(gl.UNPACK_PREMULTIPLY_ALPHA_WEBGL, false);
   gl.pixelStorei(gl.UNPACK_COLORSPACE_CONVERSION_WEBGL, gl.NONE);
   const srgb = data.srgb_samplers.includes(sampler) && ref.srgb, made = ref.texels;  // texels made here (gltf_specgloss.js)
-  if (made) {
-    if (made.float && !gl.getExtension('EXT_color_buffer_float')) throw new Error(say('float_mipmaps'));
-    gl.texImage2D(gl.TEXTURE_2D, 0, made.float ? gl.RGBA16F : gl.RGBA8, made.width, made.height, 0, gl.RGBA,
-                  made.float ? gl.FLOAT : gl.UNSIGNED_BYTE, made.data);
-  } else {
-    gl.texImage2D(gl.TEXTURE_2D, 0, srgb ? gl.SRGB8_ALPHA8 : gl.RGBA8, gl.RGBA, gl.UNSIGNED_BYTE, bitmap);
-  }
   // a map of a kind the file samples (model_scene.file_sampled) as its texture's sampler says, the
   // others as the native renderer's state for their kind
   const own = data.file_sampled.includes(sampler);
   const [min, mag] = own ? [ref.min_filter.toUpperCase(), ref.mag_filter.toUpperCase()] : [state.min, state.mag];
-  if (min.includes('MIPMAP')) gl.generateMipmap(gl.TEXTURE_2D);
+  const mipmaps = min.includes('MIPMAP');
+  // half floats (native's) filter in every WebGL2; making their mipmaps needs them colour-renderable
+  // (EXT_color_buffer_float). Without it the made texels' 8-bit form (made.bytes), as a file's
+  // 8-bit texels are drawn: sRGB-encoded colour decoded by the sampler
+  if (made && made.float && (!mipmaps || gl.getExtension('EXT_color_buffer_float'))) {
+    gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA16F, made.width, made.height, 0, gl.RGBA, gl.FLOAT, made.data);
+  } else if (made) {
+    gl.texImage2D(gl.TEXTURE_2D, 0, srgb ? gl.SRGB8_ALPHA8 : gl.RGBA8, made.width, made.height, 0, gl.RGBA,
+                  gl.UNSIGNED_BYTE, made.float ? made.bytes : made.data);
+  } else {
+    gl.texImage2D(gl.TEXTURE_2D, 0, srgb ? gl.SRGB8_ALPHA8 : gl.RGBA8, gl.RGBA, gl.UNSIGNED_BYTE, bitmap);
+  }
+  if (mipmaps) gl.generateMipmap(gl.TEXTURE_2D);
   gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl[min]);
   gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl[mag]);
   const wraps = { repeat: gl.REPEAT, clamp: gl.CLAMP_TO_EDGE, mirror: gl.MIRRORED_REPEAT };

@@ -77,12 +77,14 @@ export async function convertSpecularGlossiness(gl, data, material) {
     const texels = async ref => ref && { ...imageTexels(gl, await ref.image), srgb: true };
     const made = convertedTexels(await texels(diffuseRef), await texels(glossyRef), specular, glossiness);
     const rgba8 = values => Uint8Array.from(values, v => roundEven(Math.fround(Math.min(Math.max(v, 0), 1) * 255)));
-    // the base colour decoded to linear light as the float path uploads it (RGBA16F), the roughness as 8-bit texels
+    // the base colour decoded to linear light as the float path uploads it (RGBA16F), with its
+    // sRGB-encoded 8-bit texels for a WebGL2 that cannot make half floats' mipmaps; the roughness as 8-bit texels
     const linear = made.base.data.map((v, i) => (i % 4 === 3 ? v : srgbDecode(v)));
     out.base_color = diffuse;
     out.roughness = 1;
     out.base_color_texture = { ...(diffuseRef || glossyRef), srgb: true,
-                               texels: { width: made.base.width, height: made.base.height, float: true, data: linear } };
+                               texels: { width: made.base.width, height: made.base.height, float: true, data: linear,
+                                         bytes: rgba8(made.base.data) } };
     out.metallic_roughness_texture = { ...glossyRef, srgb: false, texels: { ...made.roughness, float: false, data: rgba8(made.roughness.data) } };
     out.layer_textures = { ...material.layer_textures, [data.specular_glossiness.specular_slot]: { ...glossyRef, srgb: true } };
     for (const ref of [out.base_color_texture, out.metallic_roughness_texture]) ref.image = ref.texels;  // its own texture
