@@ -128,3 +128,35 @@ def test_the_specular_glossiness_base_colour_falls_back_where_it_needs_mipmaps(p
     score = psnr(picture, want)
     print(f"{name} without float targets: {score:.2f} dB")
     assert score >= MIN_PSNR
+
+
+def test_the_8_bit_layers_hold_their_textures_own_bytes(page):
+    """eightBitLayers (gltf_layers.js) of packLayers of random 8-bit images (of one size, so
+    no texel is resampled): each channel a texture gives is that texture's byte exactly (the
+    colour kind sRGB-encoded, SRGB8_ALPHA8, the other RGBA8), each other channel its layer's
+    fill, encoded alike and rounded."""
+    from bumpkit.maps.color_space import srgb_encode
+    from bumpkit.web.gltf_layer_data import packed_layout
+
+    rng, kinds = np.random.default_rng(7), packed_layout()
+    images = {f: rng.integers(0, 256, (3, 5, 4), dtype=np.uint8) for kind in kinds for f in kind["fields"]}
+    asked = {f: {"width": 5, "height": 3, "texels": im.ravel().tolist()} for f, im in images.items()}
+    page.visit(page.base + "index.html")
+    made = page.evaluate("Promise.all([import('./gltf_layers.js'), import('./gltf_draw.js')]).then(async ([l, d]) => { "
+                         "const data = await d.gltfData(), images = " + json.dumps(asked) + "; "
+                         "return data.layers.packed.map(k => { const e = l.eightBitLayers(k, l.packLayers(k, images)); "
+                         "return [k.sampler, e.format, Array.from(e.bytes)]; }); })")
+    assert [sampler for sampler, _, _ in made] == [kind["sampler"] for kind in kinds]
+    for kind, (sampler, format_, values) in zip(kinds, made):
+        colour = bool(kind["colour_fields"])
+        assert format_ == ("SRGB8_ALPHA8" if colour else "RGBA8"), sampler
+        got = np.uint8(values).reshape(len(kind["layers"]), 3, 5, 4)
+        for index, layer in enumerate(kind["layers"]):
+            fill = np.float32(layer["fill"])
+            if colour:
+                fill[:3] = srgb_encode(fill[:3])
+            want = np.broadcast_to(np.round(fill * 255).astype(np.uint8), (3, 5, 4)).copy()
+            for field, read, into in layer["sources"]:
+                for r, i in zip(read, into):
+                    want[..., "rgba".index(i)] = images[field][..., "rgba".index(r)]
+            np.testing.assert_array_equal(got[index], want, err_msg=f"{sampler} {layer['name']}")

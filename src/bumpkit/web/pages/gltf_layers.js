@@ -12,6 +12,18 @@ const CHANNELS = 'rgba';
 // bumpkit.maps.color_space.srgb_decode: c <= 0.04045 ? c / 12.92 : ((c + 0.055) / 1.055)^2.4
 export const srgbDecode = c => (c <= 0.04045 ? c / 12.92 : ((Math.max(c, 0.04045) + 0.055) / 1.055) ** 2.4);
 
+// bumpkit.maps.color_space.srgb_encode, clamped to [0, 1] first
+export const srgbEncode = v => {
+  const c = Math.min(Math.max(v, 0), 1);
+  return c <= 0.0031308 ? 12.92 * c : 1.055 * Math.max(c, 0.0031308) ** (1 / 2.4) - 0.055;
+};
+
+// numpy's round (half to even) of x >= 0
+const roundEven = x => (x % 1 === 0.5 ? 2 * Math.round(x / 2) : Math.round(x));
+
+// gl.textures.to_unorm8: round(clip(v, 0, 1) * 255), each value in float32 as numpy does
+export const unorm8 = values => Uint8Array.from(values, v => roundEven(Math.fround(Math.min(Math.max(v, 0), 1) * 255)));
+
 // the material with its layer textures under their MaterialDesc fields (the site's slots)
 export function withLayerTextures(data, material) {
   const out = { ...material };
@@ -82,25 +94,35 @@ export async function layerTextures(gl, data, material) {
     // without any: the stand-in, each layer its fill (MapKind.stand_in_array)
     const packed = packLayers(kind, images) || packLayers(kind, { [kind.fields[0]]: { width: 1, height: 1, texels: null } });
     const ref = material[kind.fields.find(f => material[f])] || STAND_IN;
-    out[kind.sampler] = arrayTexture(gl, packed, ref);
+    out[kind.sampler] = arrayTexture(gl, kind, packed, ref);
   }
   return out;
 }
 
 const STAND_IN = { min_filter: 'linear', mag_filter: 'linear', wrap_s: 'repeat', wrap_t: 'repeat' };
 
-function arrayTexture(gl, packed, ref) {
+// the kind's packed texels as 8-bit ones, { format, bytes }: where every RGB channel its
+// layers take from a texture is a colour texture's, sRGB-encoded (SRGB8_ALPHA8, the sampler
+// decodes it), so that they are that texture's own bytes; else round(255 v) (RGBA8), the
+// bytes of the linear textures' too. Only each layer's fill may round (0.5: 128 / 255)
+export function eightBitLayers(kind, packed) {
+  const colour = kind.colour_fields.length > 0 && kind.layers.every(layer => layer.sources.every(
+    ([field, , into]) => kind.colour_fields.includes(field) || ![...into].some(c => c !== 'a')));
+  const bytes = unorm8(colour ? packed.data.map((v, i) => (i % 4 < 3 ? srgbEncode(v) : v)) : packed.data);
+  return { format: colour ? 'SRGB8_ALPHA8' : 'RGBA8', bytes };
+}
+
+function arrayTexture(gl, kind, packed, ref) {
   const tex = gl.createTexture();
   gl.bindTexture(gl.TEXTURE_2D_ARRAY, tex);
   const min = ref.min_filter.toUpperCase(), mipmaps = min.includes('MIPMAP');
   // RGBA16F (native's) is filterable in WebGL2; generating its mipmaps needs it colour-renderable
-  // (EXT_color_buffer_float). Without that, 8-bit texels: the textured layers' test frame
-  // scores 50.07 dB against native with them, 50.08 with RGBA16F
+  // (EXT_color_buffer_float). Without that, 8-bit texels (tests/web/test_playground_8bit_fallbacks.py)
   if (!mipmaps || gl.getExtension('EXT_color_buffer_float')) {
     gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, gl.RGBA16F, packed.width, packed.height, packed.layers, 0, gl.RGBA, gl.FLOAT, packed.data);
   } else {
-    const bytes = Uint8Array.from(packed.data, v => Math.round(Math.min(Math.max(v, 0), 1) * 255));
-    gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, gl.RGBA8, packed.width, packed.height, packed.layers, 0, gl.RGBA, gl.UNSIGNED_BYTE, bytes);
+    const { format, bytes } = eightBitLayers(kind, packed);
+    gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, gl[format], packed.width, packed.height, packed.layers, 0, gl.RGBA, gl.UNSIGNED_BYTE, bytes);
   }
   if (mipmaps) gl.generateMipmap(gl.TEXTURE_2D_ARRAY);
   gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MIN_FILTER, gl[min]);

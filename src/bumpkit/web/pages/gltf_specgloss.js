@@ -5,17 +5,8 @@
 // decoded), the glossiness g = glossinessFactor x its A and the diffuse d,
 //   c = d (1 - max(s)),  metallic 0,  roughness 1 - g,  F0 = s (the specular colour s / F0(ior))
 // at ior, F0(ior) and the extension's name from the site (data.specular_glossiness).
-import { imageTexels, srgbDecode } from './gltf_layers.js';
+import { imageTexels, srgbDecode, srgbEncode, unorm8 } from './gltf_layers.js';
 import { say } from './words.js';
-
-// bumpkit.maps.color_space.srgb_encode, clamped to [0, 1] first
-const srgbEncode = v => {
-  const c = Math.min(Math.max(v, 0), 1);
-  return c <= 0.0031308 ? 12.92 * c : 1.055 * Math.max(c, 0.0031308) ** (1 / 2.4) - 0.055;
-};
-
-// numpy's round (half to even) of x >= 0
-const roundEven = x => (x % 1 === 0.5 ? 2 * Math.round(x / 2) : Math.round(x));
 
 // (base colour texels, roughness texels) of converted_textures: diffuse (or null) and glossy
 // are { width, height, texels: RGBA bytes }; the base sRGB-encoded RGBA float32 (alpha the
@@ -76,7 +67,6 @@ export async function convertSpecularGlossiness(gl, data, material) {
   if (glossyRef) {
     const texels = async ref => ref && { ...imageTexels(gl, await ref.image), srgb: true };
     const made = convertedTexels(await texels(diffuseRef), await texels(glossyRef), specular, glossiness);
-    const rgba8 = values => Uint8Array.from(values, v => roundEven(Math.fround(Math.min(Math.max(v, 0), 1) * 255)));
     // the base colour decoded to linear light as the float path uploads it (RGBA16F), with its
     // sRGB-encoded 8-bit texels for a WebGL2 that cannot make half floats' mipmaps; the roughness as 8-bit texels
     const linear = made.base.data.map((v, i) => (i % 4 === 3 ? v : srgbDecode(v)));
@@ -84,8 +74,8 @@ export async function convertSpecularGlossiness(gl, data, material) {
     out.roughness = 1;
     out.base_color_texture = { ...(diffuseRef || glossyRef), srgb: true,
                                texels: { width: made.base.width, height: made.base.height, float: true, data: linear,
-                                         bytes: rgba8(made.base.data) } };
-    out.metallic_roughness_texture = { ...glossyRef, srgb: false, texels: { ...made.roughness, float: false, data: rgba8(made.roughness.data) } };
+                                         bytes: unorm8(made.base.data) } };
+    out.metallic_roughness_texture = { ...glossyRef, srgb: false, texels: { ...made.roughness, float: false, data: unorm8(made.roughness.data) } };
     out.layer_textures = { ...material.layer_textures, [data.specular_glossiness.specular_slot]: { ...glossyRef, srgb: true } };
     for (const ref of [out.base_color_texture, out.metallic_roughness_texture]) ref.image = ref.texels;  // its own texture
   }
