@@ -66,3 +66,29 @@ def other_browser_on(kind: str, folder, *, webgl: bool = True):
 def browser(site):
     with browser_on(site.folder) as chromium:
         yield chromium
+
+
+@pytest.fixture(scope="module")
+def own_site(site, tmp_path_factory):
+    """The site copied for one test module, whose tests write model files beside its pages (same origin)."""
+    import shutil
+
+    out = tmp_path_factory.mktemp("own") / "site"
+    shutil.copytree(site.folder, out)
+    return out
+
+
+@pytest.fixture(scope="module")
+def own_page(own_site):
+    """One headless Chromium on the module's :func:`own_site`."""
+    with browser_on(own_site) as chromium:
+        yield chromium
+
+
+@pytest.fixture(scope="module")
+def module_renderer(request):
+    """One :class:`~bumpkit.render.Renderer` per test module at the module's ``SIZE``."""
+    from bumpkit.render import Renderer
+
+    with Renderer(size=request.module.SIZE) as r:
+        yield r

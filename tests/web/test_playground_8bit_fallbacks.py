@@ -18,16 +18,20 @@ from __future__ import annotations
 
 import contextlib
 import json
-import shutil
 
 import numpy as np
 import pytest
 
 from bumpkit.analysis.metrics import psnr
 from tests.web.frames import page_frame
-from tests.web.test_playground_gltf import MIN_PSNR, _specular_glossy, _textured_layers, native
+from tests.web.test_playground_gltf import (
+    MIN_PSNR,
+    _specular_glossy,
+    _textured_layers,
+    native,
+)
 
-SMALL = (256, 192)  # 4:3 as bumpkit render's default, each sphere ~60 pixels across
+SIZE = (256, 192)  # 4:3 as bumpkit render's default, each sphere ~60 pixels across
 GL = {"RGBA8": 0x8058, "SRGB8_ALPHA8": 0x8C43, "RGBA16F": 0x881A, "TEXTURE_2D": 0x0DE1, "TEXTURE_2D_ARRAY": 0x8C1A}
 
 WITHOUT_FLOAT_TARGETS = """(() => {
@@ -43,29 +47,6 @@ WITHOUT_FLOAT_TARGETS = """(() => {
 format, width) of each upload."""
 
 
-@pytest.fixture(scope="module")
-def folder(site, tmp_path_factory):
-    out = tmp_path_factory.mktemp("eight_bit") / "site"
-    shutil.copytree(site.folder, out)
-    return out
-
-
-@pytest.fixture(scope="module")
-def page(folder):
-    from tests.web.conftest import browser_on
-
-    with browser_on(folder) as chromium:
-        yield chromium
-
-
-@pytest.fixture(scope="module")
-def renderer():
-    from bumpkit.render import Renderer
-
-    with Renderer(size=SMALL) as r:
-        yield r
-
-
 @contextlib.contextmanager
 def without_float_targets(page):
     """The pages visited inside see a WebGL2 without EXT_color_buffer_float."""
@@ -79,7 +60,7 @@ def without_float_targets(page):
 def _frame(page, name: str):
     """(picture, the internal formats uploaded by target) of the playground on ``name``,
     nothing logged; the stand-ins (one texel wide, no mipmaps) left out."""
-    picture, data, problems = page_frame(page, f"model={name}&size={SMALL[0]}x{SMALL[1]}")
+    picture, data, problems = page_frame(page, f"model={name}&size={SIZE[0]}x{SIZE[1]}")
     assert "bumpkitError" not in data, data["bumpkitError"]
     assert problems == []
     uploads = page.evaluate("window.bumpkitUploads || null")
@@ -91,20 +72,20 @@ def _frame(page, name: str):
     return picture, formats
 
 
-def test_the_layer_arrays_fall_back_to_8_bit_texels_and_draw_as_bumpkit_render_does(page, renderer, folder):
+def test_the_layer_arrays_fall_back_to_8_bit_texels_and_draw_as_bumpkit_render_does(own_page, module_renderer, own_site):
     """The coat (its normal too), sheen and specular textures, trilinear (mipmaps): packed
     into 8-bit arrays, the frame within MIN_PSNR of native's; the same factors without the
     textures would not pass (the layers' texels do show)."""
-    path = _textured_layers(folder, only=("coat", "sheen", "specular"))
-    with without_float_targets(page):
-        picture, formats = _frame(page, path.name)
+    path = _textured_layers(own_site, only=("coat", "sheen", "specular"))
+    with without_float_targets(own_page):
+        picture, formats = _frame(own_page, path.name)
     arrays = formats[GL["TEXTURE_2D_ARRAY"]]
     assert GL["RGBA16F"] not in arrays and arrays <= {GL["RGBA8"], GL["SRGB8_ALPHA8"]}, arrays
-    want = native(renderer, path)[0]
+    want = native(module_renderer, path)[0]
     score = psnr(picture, want)
     print(f"{path.name} in 8 bits: {score:.2f} dB")
     assert score >= MIN_PSNR
-    plain = native(renderer, _textured_layers(folder, textures=False, only=("coat", "sheen", "specular")))[0]
+    plain = native(module_renderer, _textured_layers(own_site, textures=False, only=("coat", "sheen", "specular")))[0]
     assert psnr(plain, want) < MIN_PSNR - 5
 
 
@@ -113,24 +94,24 @@ TRILINEAR, LINEAR = None, {"magFilter": 9729, "minFilter": 9729}
 
 
 @pytest.mark.parametrize("sampler", (TRILINEAR, LINEAR), ids=("mipmaps", "no-mipmaps"))
-def test_the_specular_glossiness_base_colour_falls_back_where_it_needs_mipmaps(page, renderer, folder, sampler):
+def test_the_specular_glossiness_base_colour_falls_back_where_it_needs_mipmaps(own_page, module_renderer, own_site, sampler):
     """The converted base colour (float texels): with mipmaps 8-bit sRGB texels, without them
     half floats still (filterable in every WebGL2); the frame within MIN_PSNR of native's
     either way, the specular layer (its texture) drawn as native draws it."""
     name = f"glossy_{'linear' if sampler else 'trilinear'}.glb"
-    path = _specular_glossy(folder, sampler=sampler, file_name=name)
-    with without_float_targets(page):
-        picture, formats = _frame(page, name)
+    path = _specular_glossy(own_site, sampler=sampler, file_name=name)
+    with without_float_targets(own_page):
+        picture, formats = _frame(own_page, name)
     flat = formats[GL["TEXTURE_2D"]]
     assert (GL["RGBA16F"] in flat) == (sampler is LINEAR), flat
-    want, defines = native(renderer, path)
+    want, defines = native(module_renderer, path)
     assert any("MATERIAL_SPECULAR_MAP" in d for d in defines)
     score = psnr(picture, want)
     print(f"{name} without float targets: {score:.2f} dB")
     assert score >= MIN_PSNR
 
 
-def test_the_8_bit_layers_hold_their_textures_own_bytes(page):
+def test_the_8_bit_layers_hold_their_textures_own_bytes(own_page):
     """eightBitLayers (gltf_layers.js) of packLayers of random 8-bit images (of one size, so
     no texel is resampled): each channel a texture gives is that texture's byte exactly (the
     colour kind sRGB-encoded, SRGB8_ALPHA8, the other RGBA8), each other channel its layer's
@@ -141,8 +122,8 @@ def test_the_8_bit_layers_hold_their_textures_own_bytes(page):
     rng, kinds = np.random.default_rng(7), packed_layout()
     images = {f: rng.integers(0, 256, (3, 5, 4), dtype=np.uint8) for kind in kinds for f in kind["fields"]}
     asked = {f: {"width": 5, "height": 3, "texels": im.ravel().tolist()} for f, im in images.items()}
-    page.visit(page.base + "index.html")
-    made = page.evaluate("Promise.all([import('./gltf_layers.js'), import('./gltf_draw.js')]).then(async ([l, d]) => { "
+    own_page.visit(own_page.base + "index.html")
+    made = own_page.evaluate("Promise.all([import('./gltf_layers.js'), import('./gltf_draw.js')]).then(async ([l, d]) => { "
                          "const data = await d.gltfData(), images = " + json.dumps(asked) + "; "
                          "return data.layers.packed.map(k => { const e = l.eightBitLayers(k, l.packLayers(k, images)); "
                          "return [k.sampler, e.format, Array.from(e.bytes)]; }); })")

@@ -8,7 +8,6 @@ carries a mesh's :class:`~bumpkit.mesh.deformation.Deformation` (``rows``)."""
 from __future__ import annotations
 
 import json
-import shutil
 from pathlib import Path
 
 import numpy as np
@@ -18,32 +17,9 @@ from bumpkit.analysis.metrics import psnr
 from tests.web.frames import page_frame
 from tests.web.test_playground_gltf import MIN_PSNR, _awkward_mesh, native
 
-SMALL = (256, 192)  # 4:3 as bumpkit render's default; the deformed sphere covers a third of it
+SIZE = (256, 192)  # 4:3 as bumpkit render's default; the deformed sphere covers a third of it
 SECONDS = 1.0
 """Where both clips are furthest from rest (the joint turned 50 degrees, the bulge at its full weight)."""
-
-
-@pytest.fixture(scope="module")
-def folder(site, tmp_path_factory):
-    out = tmp_path_factory.mktemp("posed") / "site"
-    shutil.copytree(site.folder, out)
-    return out
-
-
-@pytest.fixture(scope="module")
-def page(folder):
-    from tests.web.conftest import browser_on
-
-    with browser_on(folder) as chromium:
-        yield chromium
-
-
-@pytest.fixture(scope="module")
-def renderer():
-    from bumpkit.render import Renderer
-
-    with Renderer(size=SMALL) as r:
-        yield r
 
 
 def _bumps(b) -> int:
@@ -107,24 +83,24 @@ def _deformed(folder: Path, deform: str, material: str) -> Path:
 
 @pytest.mark.parametrize("material", MATERIALS)
 @pytest.mark.parametrize("deform", ("skin", "morph"))
-def test_a_deformed_mesh_with_a_tangent_frame_is_posed_as_bumpkit_render_poses_it(page, renderer, folder, deform, material):
+def test_a_deformed_mesh_with_a_tangent_frame_is_posed_as_bumpkit_render_poses_it(own_page, module_renderer, own_site, deform, material):
     """The page's frame at SECONDS against native's (>= MIN_PSNR), which the frame at rest
     would not pass, with the programs' defines native's (the vertex stage for the coat, the
     CPU path for the normal texture, as natively)."""
-    path = _deformed(folder, deform, material)
-    picture, data, problems = page_frame(page, f"model={path.name}&size={SMALL[0]}x{SMALL[1]}&time={SECONDS}")
+    path = _deformed(own_site, deform, material)
+    picture, data, problems = page_frame(own_page, f"model={path.name}&size={SIZE[0]}x{SIZE[1]}&time={SECONDS}")
     assert "bumpkitError" not in data, data["bumpkitError"]
     assert problems == []
-    want, defines = native(renderer, path, SECONDS)
+    want, defines = native(module_renderer, path, SECONDS)
     assert json.loads(data["bumpkitDefines"]) == defines
     assert ("USE_SKINNING" in defines[-1]) == (material == "coat")  # the loader's split sends the normal texture's to the CPU
     score = psnr(picture, want)
     print(f"{path.name} at {SECONDS} s: {score:.2f} dB")
     assert score >= MIN_PSNR
-    assert psnr(want, native(renderer, path)[0]) < MIN_PSNR - 5  # the pose does show
+    assert psnr(want, native(module_renderer, path)[0]) < MIN_PSNR - 5  # the pose does show
 
 
-def test_the_page_splits_the_deforming_arrays_with_their_vertices_as_bumpkit_does(page):
+def test_the_page_splits_the_deforming_arrays_with_their_vertices_as_bumpkit_does(own_page):
     """generateTangents (gltf_tangents.js) given a mesh with joints, weights and morph
     displacements (gltf_pose.js's attributes) against generate_tangents of the same mesh
     with its :class:`~bumpkit.mesh.deformation.Deformation`: every array's rows equal."""
@@ -142,8 +118,8 @@ def test_the_page_splits_the_deforming_arrays_with_their_vertices_as_bumpkit_doe
     assert want.vertex_count > n  # the mesh does split
     arrays = {name: np.asarray(getattr(mesh, name)).ravel().tolist() for name in ("positions", "normals", "uvs", "indices")}
     arrays["deformation"] = [[name, array.ravel().tolist(), array.shape[1]] for name, array in deformation.attributes()]
-    page.visit(page.base + "index.html")
-    made = page.evaluate("import('./gltf_tangents.js').then(m => { const a = " + json.dumps(arrays) + "; const out = "
+    own_page.visit(own_page.base + "index.html")
+    made = own_page.evaluate("import('./gltf_tangents.js').then(m => { const a = " + json.dumps(arrays) + "; const out = "
                          "m.generateTangents({ positions: Float32Array.from(a.positions), normals: Float32Array.from(a.normals), "
                          "uvs: Float32Array.from(a.uvs), indices: Uint32Array.from(a.indices), uvs1: null, colors: null, "
                          "deformation: { props: ['skin'], attributes: a.deformation.map(([n, v, w]) => [n, Float32Array.from(v), w]) } }); "
