@@ -5,8 +5,9 @@ filterable, not colour-renderable, so no mipmaps made of them): the layer textur
 still matches ``bumpkit render``'s (half floats) within :data:`MIN_PSNR`.
 
 Why the same bar: each fallback holds what 8-bit texels hold of the texture's values (linear
-data as ``round(255 v)``, colour sRGB-encoded as the file's own 8-bit texels were), at most
-half a step of 1/255 off per texel, the step the frame itself is written in; a texture read
+data as ``round(255 v)``, colour sRGB-encoded as a file's 8-bit colour texels are; the layers'
+are their textures' own bytes), at most half a step of 1/255 off per texel in the space it is
+stored in, the step the frame itself is written in (measured: 45 dB); a texture read
 wrongly (unconverted, undecoded, a missing layer) costs 10 dB and more (the tests beside
 these in test_playground_gltf.py).
 
