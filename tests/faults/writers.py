@@ -338,8 +338,6 @@ COVERED: dict[str, tuple[str, ...]] = {
     "bumpkit.web.site_writer": (),
     "bumpkit.web.gltf_programs": (),
     "bumpkit.web.blobs": (),
-    "bumpkit.web.library_data": (),
-    "bumpkit.web.homework_page": (),
     # the test browser's profile settings (Firefox's user.js), in a temporary profile of its
     # own that goes when the browser closes: never an output
     "bumpkit.web.bidi": (),
