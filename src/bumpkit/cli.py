@@ -13,6 +13,7 @@ import sys
 
 from bumpkit import __version__, validation
 from bumpkit.errors import BumpkitError, InputError, Interrupted
+from bumpkit.i18n import N_
 
 
 def option_type(check, name: str):
@@ -70,20 +71,20 @@ height_scale = option_type(lambda text: validation.number(text, "height scale", 
 
 
 COMMANDS = {
-    "demo": "render the ggsample09 scene without/with bump mapping and a turntable animation",
-    "render": "render one frame of a preset to a picture (or an animation)",
-    "compare": "render two presets (or two settings of one) side by side, labelled",
-    "view": "open the interactive viewer: every technique live, split-view compare, hot-reloaded shaders",
-    "bake": "bake normal, Blinn offset, height, mip and cube maps",
-    "tangents": "add MikkTSpace tangents to a glTF file",
-    "homework": "run and check a student's own ggsample09 shaders",
-    "explain": "what a technique computes at one pixel: tangent frame, lighting terms, the march (figures, JSON)",
-    "accuracy": "parallax family against a ray-traced height field (PSNR, hit-texel error)",
-    "bench": "frame time and fetches of every technique, bake and tangent throughput",
-    "atlas": "every surface-detail technique against the truly displaced surface: pictures, PSNR/SSIM, cost",
-    "web": "write the browser playground as a static site, or serve it on 127.0.0.1",
-    "info": "print the OpenGL renderer, version and capabilities",
-    "completion": "print a shell completion script (bash, zsh or fish)",
+    "demo": N_("render the ggsample09 scene without/with bump mapping and a turntable animation"),
+    "render": N_("render one frame of a preset to a picture (or an animation)"),
+    "compare": N_("render two presets (or two settings of one) side by side, labelled"),
+    "view": N_("open the interactive viewer: every technique live, split-view compare, hot-reloaded shaders"),
+    "bake": N_("bake normal, Blinn offset, height, mip and cube maps"),
+    "tangents": N_("add MikkTSpace tangents to a glTF file"),
+    "homework": N_("run and check a student's own ggsample09 shaders"),
+    "explain": N_("what a technique computes at one pixel: tangent frame, lighting terms, the march (figures, JSON)"),
+    "accuracy": N_("parallax family against a ray-traced height field (PSNR, hit-texel error)"),
+    "bench": N_("frame time and fetches of every technique, bake and tangent throughput"),
+    "atlas": N_("every surface-detail technique against the truly displaced surface: pictures, PSNR/SSIM, cost"),
+    "web": N_("write the browser playground as a static site, or serve it on 127.0.0.1"),
+    "info": N_("print the OpenGL renderer, version and capabilities"),
+    "completion": N_("print a shell completion script (bash, zsh or fish)"),
 }
 """The subcommands in ``--help`` order with their one-line summaries; each is the module
 ``bumpkit.commands.<name>`` with ``register(subparsers)``. The summaries are here so that
@@ -117,9 +118,8 @@ EXAMPLES = {
 
 def _add_examples(parser: argparse.ArgumentParser, name: str) -> None:
     examples = "examples:\n" + "\n".join(f"  {line}" for line in EXAMPLES.get(name, ()))
+    # the translated formatter keeps the examples' line breaks
     parser.epilog = f"{parser.epilog}\n\n{examples}" if parser.epilog else examples
-    if parser.formatter_class is argparse.HelpFormatter:  # keep the examples' line breaks
-        parser.formatter_class = argparse.RawDescriptionHelpFormatter
 
 
 def command_modules(names=None) -> list:
@@ -144,7 +144,14 @@ class Parser(argparse.ArgumentParser):
     reader of standard output has left: the same on every 3.11 patch level (3.11.2 lets
     the closed pipe's error through; later releases swallow it). Its usage errors are in
     the current language (``bumpkit homework check --nope`` under ``BUMPKIT_LANG=ja``: the
-    top parser finds the unknown option), argparse's own words in English."""
+    top parser finds the unknown option), argparse's own words in English. Its help is in
+    the current language too (:class:`~bumpkit.i18n.help.TranslatedHelpFormatter`, for
+    every command: the subcommands' parsers are of this class)."""
+
+    def __init__(self, *args, formatter_class=None, **kwargs):
+        from bumpkit.i18n.help import TranslatedHelpFormatter
+
+        super().__init__(*args, formatter_class=formatter_class or TranslatedHelpFormatter, **kwargs)
 
     def error(self, message):
         from bumpkit.i18n.help import usage_error

@@ -10,6 +10,7 @@ from pathlib import Path
 from bumpkit.commands.outputs import add_force_option, check_outputs
 from bumpkit.errors import InputError
 from bumpkit.io.output_names import add_output_option, path_argument
+from bumpkit.i18n import N_, Text
 
 
 MAX_ANGLE = 85.0
@@ -52,7 +53,7 @@ def register(sub) -> None:
                    help="view angles from the plane's normal, degrees (default 0,30,45,60,70)")
     p.add_argument("--height-scale", type=height_scale, default=0.05, help="relief depth in texture units (default 0.05)")
     p.add_argument("--layers", type=_layers, default=(8, 32), metavar="MIN,MAX", help="POM layer counts (default 8,32)")
-    add_output_option(p, "--json", kinds=("report",), default=None, help=f"JSON report (default ./{JSON_FILE})")
+    add_output_option(p, "--json", kinds=("report",), default=None, help=Text(N_("JSON report (default ./{json_file})"), json_file=JSON_FILE))
     add_force_option(p)
     p.set_defaults(run=run)
 

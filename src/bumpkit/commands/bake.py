@@ -33,6 +33,7 @@ from bumpkit.commands.outputs import add_force_option
 from bumpkit.errors import InputError, OutputError
 from bumpkit.io.folders import prepare_output_folder
 from bumpkit.io.output_names import FOLDER, MAP_FORMATS, add_output_option, output_kind, path_argument
+from bumpkit.i18n import N_, Text
 
 
 OUTPUT_FORMATS = MAP_FORMATS
@@ -68,23 +69,26 @@ def _non_negative_float(text: str) -> float:
     return value
 
 
+INPUT_HELP = {"HEIGHT": N_("height map files or folders of them"), "NORMAL": N_("normal map files or folders of them")}
+
+
 def _add_inputs(parser, what: str) -> None:
-    parser.add_argument("inputs", nargs="+", type=path_argument, metavar=what, help=f"{what.lower()} files or folders of them")
+    parser.add_argument("inputs", nargs="+", type=path_argument, metavar=what, help=INPUT_HELP[what])
 
 
 def _add_output_options(parser, *, default_bits: int, folder_only: bool = False) -> None:
-    where = "output folder" if folder_only else "output file (.png, .exr, .npy) for one input, else a folder"
+    where = N_("output folder") if folder_only else N_("output file (.png, .exr, .npy) for one input, else a folder")
     add_output_option(parser, "-o", "--output", kinds=("folder",) if folder_only else ("map", "folder"), required=True, metavar="OUT", help=where)
     group = parser.add_argument_group("output")
     group.add_argument("--format", choices=tuple(OUTPUT_FORMATS), default=None,
                        help="file format in an output folder (default png; a file's suffix decides otherwise)")
     group.add_argument("--bits", type=int, choices=(8, 16), default=None,
-                       help=f"PNG sample size (default {default_bits})")
+                       help=Text(N_("PNG sample size (default {default_bits})"), default_bits=default_bits))
     group.add_argument("--compression", choices=("fast", "small"), default=None,
                        help="PNG encoding: fast (default) or small (several times slower, smaller files); "
                        "the pixels are the same")
     group.add_argument("--half", action="store_true", help="16-bit half floats in .exr/.npy instead of 32-bit")
-    add_force_option(group, "replace outputs that exist already (never done otherwise; inputs never)")
+    add_force_option(group, N_("replace outputs that exist already (never done otherwise; inputs never)"))
     group.add_argument("--jobs", type=parse_jobs, default=AUTO, metavar="N|auto",
                        help="worker processes, each with cores/N threads; auto (default) picks processes and threads "
                        "from the files' sizes and the cores")
@@ -96,9 +100,10 @@ def _add_slope_options(parser, *, for_normals_in: bool = False) -> None:
     from bumpkit.maps.kernels import METHODS
 
     group = parser.add_argument_group("slopes")
-    made = " the map was made with" if for_normals_in else ""
     group.add_argument("--method", choices=METHODS, default="central",
-                       help=f"derivative kernel{made}: central (ggsample09), sobel, scharr (3x3), sobel5 (5x5); default central")
+                       help=N_("derivative kernel the map was made with: central (ggsample09), sobel, scharr (3x3), "
+                               "sobel5 (5x5); default central") if for_normals_in else
+                       N_("derivative kernel: central (ggsample09), sobel, scharr (3x3), sobel5 (5x5); default central"))
     scale = group.add_mutually_exclusive_group()
     scale.add_argument("--strength", type=positive_float, default=None,
                        help="slope scale s: the full height range rises by s texels (default 51 = ggsample09's nz 10)")
@@ -194,7 +199,7 @@ def _register_cubemap(kinds) -> None:
                        help="PNG encoding: fast (default) or small (several times slower, smaller files); "
                        "the pixels are the same")
     group.add_argument("--half", action="store_true", help="16-bit half floats in .exr/.npy")
-    add_force_option(group, "replace outputs that exist already")
+    add_force_option(group, N_("replace outputs that exist already"))
     p.set_defaults(run=run_cubemap, default_bits=8, jobs=1)
 
 

@@ -9,6 +9,7 @@ from pathlib import Path
 from bumpkit.bench.parts import PARTS
 from bumpkit.commands.outputs import add_force_option, check_outputs
 from bumpkit.io.output_names import add_output_option, path_argument
+from bumpkit.i18n import N_, Text
 
 
 JSON_FILE = "bumpkit-bench.json"
@@ -39,7 +40,7 @@ def register(sub) -> None:
     p.add_argument("--techniques", type=technique_names, default=None, metavar="A,B,...",
                    help="time only these techniques (phong, the baseline, is always timed)")
     p.add_argument("--quick", action="store_true", help="fewer repetitions (for CI); the same sizes and baselines")
-    add_output_option(p, "--json", kinds=("report",), default=None, help=f"JSON report (default ./{JSON_FILE})")
+    add_output_option(p, "--json", kinds=("report",), default=None, help=Text(N_("JSON report (default ./{json_file})"), json_file=JSON_FILE))
     add_output_option(p, "--gpu-report", kinds=("folder",), default=None, metavar="DIR",
                    help="for a GPU machine: every technique at 1920x1080 and 3840x2160 on the timer query and wall "
                         "clocks, written to DIR/bumpkit-gpu-report.json and .md (the README's GPU column)")

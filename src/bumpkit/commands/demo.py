@@ -23,6 +23,7 @@ from bumpkit.commands.scene_options import (
 )
 from bumpkit.io.folders import prepare_output_folder
 from bumpkit.io.output_names import add_output_option
+from bumpkit.i18n import N_, Text
 
 
 COMPARE_PHASE = 0.125
@@ -42,9 +43,9 @@ def register(sub) -> None:
                        description="Write a labelled without/with comparison and a turntable animation (MP4 + GIF) of the ggsample09 scene.")
     add_output_option(p, "--output-dir", kinds=("folder",), default=Path("bumpkit-demo"), help="folder for the files (default ./bumpkit-demo)")
     p.add_argument("--size", type=parse_size, default=(640, 480), metavar="WxH", help="frame size (default 640x480)")
-    p.add_argument("--fps", type=frame_rate, default=None, help=f"animation frame rate (default {FILE_FPS:g})")
+    p.add_argument("--fps", type=frame_rate, default=None, help=Text(N_("animation frame rate (default {file_fps})"), file_fps=format(FILE_FPS, "g")))
     p.add_argument("--seconds", type=option_type(lambda text: validation.positive(text, "seconds"), "seconds"), default=None,
-                   help=f"animation length (default {FILE_SECONDS:g}: one cycle)")
+                   help=Text(N_("animation length (default {file_seconds}: one cycle)"), file_seconds=format(FILE_SECONDS, "g")))
     p.add_argument("--view", action=argparse.BooleanOptionalAction, default=None,
                    help="open the interactive viewer (default: when a display is there, the output is a terminal and CI is unset)")
     add_scene_options(p, "demo")

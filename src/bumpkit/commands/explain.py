@@ -8,9 +8,10 @@ from dataclasses import replace
 from pathlib import Path
 
 from bumpkit.io.output_names import add_output_option
+from bumpkit.i18n import N_
 
 
-HELP = "what a technique computes at one pixel: tangent frame, lighting terms, the march (figures, JSON)"
+HELP = N_("what a technique computes at one pixel: tangent frame, lighting terms, the march (figures, JSON)")
 
 
 def parse_pixel(text: str) -> tuple[int, int]:

@@ -38,13 +38,12 @@ def register(sub) -> None:
     from bumpkit.homework.names import DEFAULT_COLOR, DEFAULT_HEIGHT, FRAGMENT_FILE, HINT_LEVELS, SETTINGS_FILE, VERTEX_FILE
     from bumpkit.homework.watchdog import DEFAULT_TIME_LIMIT, TIME_LIMIT_ENV
     from bumpkit.i18n import N_, Text
-    from bumpkit.i18n.help import TranslatedHelpFormatter, add_language_option, translating_errors
+    from bumpkit.i18n.help import add_language_option, translating_errors
     from bumpkit.validation import DEFAULT_NZ, NORMAL_FORMATS
 
     # the help is English Text here, translated when printed (after --lang is read)
     files = {"vert": VERTEX_FILE, "frag": FRAGMENT_FILE, "color": DEFAULT_COLOR, "height": DEFAULT_HEIGHT}
     p = sub.add_parser("homework", help=N_("run and check a student's own ggsample09 shaders"),
-                       formatter_class=TranslatedHelpFormatter,
                        description=N_("Homework mode: run your own ggsample09.vert / ggsample09.frag unchanged, "
                                       "with the original program's scene, textures and frame, and check the result."))
     add_language_option(p)
@@ -53,7 +52,7 @@ def register(sub) -> None:
     actions.required = True
 
     def action(name: str, **kwargs) -> argparse.ArgumentParser:
-        q = actions.add_parser(name, formatter_class=TranslatedHelpFormatter, **kwargs)
+        q = actions.add_parser(name, **kwargs)
         add_language_option(q)
         return q
 

@@ -16,6 +16,7 @@ from pathlib import Path
 
 from bumpkit.commands.look_options import add_look_options
 from bumpkit.commands.outputs import add_force_option, check_outputs
+from bumpkit.i18n import N_
 from bumpkit.commands.scene_options import (
     add_scene_options, check_inputs, input_paths, print_listing, scene_request, usage_errors,
 )
@@ -44,11 +45,12 @@ def register(sub) -> None:
                    help="folder for screenshots (F12 / the panel's buttons; default: the current folder)")
     p.add_argument("--script", type=path_argument, default=None, metavar="FILE",
                    help="run the viewer from a command file (see bumpkit.viewer.script): for tests and recordings")
-    add_force_option(p, "let the script's screenshot and save-state files replace files that exist already")
+    add_force_option(p, N_("let the script's screenshot and save-state files replace files that exist already"))
     add_look_options(p)
-    p.epilog = ("--mesh also takes primitive:NAME (a bumpkit.mesh primitive) or a .gltf/.glb/.obj file. "
-                "Keys (bumpkit.viewer.view_input): Esc quit, F12 screenshot (Shift: the view only), Space play/pause, "
-                "V split view, R reset camera, H hide the panel. Drop image or model files on the window to load them.")
+    p.epilog = N_("--mesh also takes primitive:NAME (a bumpkit.mesh primitive) or a .gltf/.glb/.obj file. "
+                  "Keys (bumpkit.viewer.view_input): Esc quit, F12 screenshot (Shift: the view only), Space play/pause, "
+                  "V split view, R reset camera, H hide the panel. Drop image or model files on the window to load "
+                  "them.")
     p.set_defaults(run=run)
 
 

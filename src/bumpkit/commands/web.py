@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from bumpkit.commands.option_rules import needs
 from bumpkit.io.output_names import add_output_option
+from bumpkit.i18n import N_, Text
 
 DEFAULT_PORT = 8000
 
@@ -19,7 +20,7 @@ def register(sub) -> None:
                       help="folder to write the site into (static files: any web host serves them)")
     p.add_argument("--serve", action="store_true", default=False,
                    help="serve the site on 127.0.0.1 until Ctrl-C (-o's folder, else a temporary one)")
-    p.add_argument("--port", type=_port, default=None, help=f"--serve's port (default {DEFAULT_PORT}; 0: any free one)")
+    p.add_argument("--port", type=_port, default=None, help=Text(N_("--serve's port (default {default_port}; 0: any free one)"), default_port=DEFAULT_PORT))
     p.add_argument("--open", action="store_true", default=False, help="--serve: open the playground in the default browser")
     p.add_argument("--presets", type=_names, default=None, metavar="A,B,...",
                    help="only these presets (default: every one the browser can draw)")

@@ -12,11 +12,13 @@ not needed to run bumpkit):
 * ``json LANG``: the catalogue as JSON ``{msgid: translation}`` (for the web page).
 
 A message is a string literal given to :func:`~bumpkit.i18n.tr`, :class:`~bumpkit.i18n.Text`
-or :func:`~bumpkit.i18n.N_` in :data:`SOURCES`.
+or :func:`~bumpkit.i18n.N_` in :data:`SOURCES`, or a help text of argparse's calls there
+(:func:`bumpkit.i18n.help.help_messages`: ``help="..."``, ``description="..."``).
 """
 
 from __future__ import annotations
 
+import ast
 import contextlib
 import io
 import json
@@ -24,6 +26,7 @@ import sys
 from pathlib import Path
 
 from bumpkit.i18n import DOMAIN, LANGUAGES, LOCALE_FOLDER, placeholders
+from bumpkit.i18n.help import help_messages
 
 PACKAGE = Path(__file__).resolve().parents[1]
 RENDER_SOURCES = ("errors.py", "commands/render.py", "commands/scene_options.py", "commands/look_options.py",
@@ -37,12 +40,23 @@ RENDER_SOURCES = ("errors.py", "commands/render.py", "commands/scene_options.py"
 model with the lecture's techniques): its options' refusals, the notes of the model drawn,
 a bad model file, a missing extra. Every error these modules raise is a message
 (tests/i18n/test_render_japanese.py holds them to it)."""
-SOURCES = ("homework", "commands/homework.py", "commands/outputs.py", "i18n", "web/homework_page.py", "web/playground_labels.py",
+NOT_SAID_TO_USERS = ("docs_build", "__main__.py")
+"""What no command says to a user: the docs' builder (its errors are the maintainers')."""
+ERROR_SOURCES = tuple(sorted(
+    str(path.relative_to(PACKAGE)) for path in PACKAGE.rglob("*.py")
+    if "__pycache__" not in path.parts and not any(path.relative_to(PACKAGE).is_relative_to(name)
+                                                   for name in NOT_SAID_TO_USERS)))
+"""Every module a command runs, whose errors a user reads: each error raised there is a
+message (tests/i18n/test_error_messages.py holds them to it), and a source of the catalogue."""
+COMMAND_SOURCES = ("cli.py", "commands")
+"""Every command's own words: its ``--help`` (the help texts of argparse's calls are
+messages: :func:`bumpkit.i18n.help.help_messages`), its refusals, notes and progress lines."""
+SOURCES = ("homework", *COMMAND_SOURCES, "i18n", "web/homework_page.py", "web/playground_labels.py",
            "web/page_texts.py", "web/playground_status.py",
            # the modules below the commands whose messages homework mode shows (its options'
            # values, output names, overwriting, the rules of its options, JPEG's note)
            "validation.py", "io/output_names.py", "io/atomic.py", "io/pictures.py", "io/image_files.py",
-           "io/image_decode.py", "io/_text.py", "commands/option_rules.py", *RENDER_SOURCES)
+           "io/image_decode.py", "io/_text.py", "commands/option_rules.py", *RENDER_SOURCES, *ERROR_SOURCES)
 """What bumpkit says to a student or teacher, relative to the package: every message of
 homework mode and the playground, and what `bumpkit render` says (:data:`RENDER_SOURCES`)."""
 KEYWORDS = {"tr": None, "Text": None, "N_": None}
@@ -55,11 +69,12 @@ def po_path(language: str) -> Path:
 
 
 def source_files(sources: tuple[str, ...] = SOURCES) -> list[Path]:
-    files = []
+    files = {}  # in the order named, each once (a folder and a module in it)
     for name in sources:
         path = PACKAGE / name
-        files.extend(sorted(path.rglob("*.py")) if path.is_dir() else [path])
-    return files
+        files.update(dict.fromkeys(sorted(p for p in path.rglob("*.py") if "__pycache__" not in p.parts)
+                                   if path.is_dir() else [path]))
+    return list(files)
 
 
 def extract():
@@ -72,9 +87,10 @@ def extract():
         # Babel warns of f-strings in the calls: they are fields (numbers), not messages
         with contextlib.redirect_stderr(io.StringIO()):
             found = extract_from_file("python", path, keywords=KEYWORDS)
-        for line, message, comments, context in found:
-            if isinstance(message, tuple):
-                message = message[0]
+        found = [(line, message[0] if isinstance(message, tuple) else message, context)
+                 for line, message, _, context in found]
+        found += [(line, message, None) for line, message in help_messages(ast.parse(path.read_bytes()))]
+        for line, message, context in found:
             if message:
                 catalog.add(message, locations=[(str(path.relative_to(PACKAGE)), line)], context=context)
     return catalog

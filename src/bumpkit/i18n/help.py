@@ -15,6 +15,7 @@ import sys
 from bumpkit.i18n import LANGUAGES, N_, LanguageError, Text, cell_width, check_language, translate, use, wrap
 
 ARGPARSE_WORDS = (N_("usage: "), N_("options"), N_("positional arguments"), N_("show this help message and exit"),
+                  N_("show program's version number and exit"),
                   N_("examples:"))
 """argparse's and bumpkit's words of every help page (argparse's own gettext domain has
 no Japanese)."""
@@ -38,7 +39,8 @@ class TranslatedHelpFormatter(argparse.HelpFormatter):
 
     def _fill_text(self, text, width, indent):
         if "\n" in text:
-            return "".join(indent + _translated(line) + "\n" for line in text.splitlines()).rstrip("\n")
+            return "".join(indent + (_translated(line) if line in help_lines(text) else line) + "\n"
+                           for line in text.splitlines()).rstrip("\n")
         return "\n".join(indent + line for line in wrap(_translated(text), width - len(indent)))
 
     def _split_lines(self, text, width):
@@ -56,6 +58,42 @@ class TranslatedHelpFormatter(argparse.HelpFormatter):
         # argparse indents the usage's next lines by len(prefix): 使い方 takes two columns a character
         extra = cell_width(prefix or "") - len(prefix or "")
         return text.replace("\n ", "\n " + " " * extra) if extra > 0 else text
+
+
+HELP_KEYWORDS = ("help", "description", "epilog")
+"""The keywords of argparse's calls whose text is help: a string literal given to one is a
+msgid, as a literal given to :func:`~bumpkit.i18n.tr` is (:func:`help_messages`)."""
+GROUP_CALLS = ("add_argument_group",)
+"""argparse's calls whose first argument is a help heading."""
+
+
+def help_lines(text: str) -> list[str]:
+    """The lines of a help text with line breaks (the examples) that are messages: each
+    line that is not indented; an indented one (a command line, ``  bumpkit bake ...``)
+    is shown as it is."""
+    return [line for line in text.splitlines() if line.strip() and not line[0].isspace()]
+
+
+def help_messages(tree) -> list[tuple[int, str]]:
+    """(line, msgid) of every help text written as a string literal in a module's syntax
+    tree (``help="..."``, ``description="..."``, ``add_argument_group("...")``): what
+    :class:`TranslatedHelpFormatter` translates, so that a command's help needs no marks.
+    A help built at run time (an f-string) is not found: it must be a :class:`Text`."""
+    import ast
+
+    found = []
+    for node in ast.walk(tree):
+        if not isinstance(node, ast.Call):
+            continue
+        texts = [k.value for k in node.keywords if k.arg in HELP_KEYWORDS]
+        name = node.func.attr if isinstance(node.func, ast.Attribute) else getattr(node.func, "id", "")
+        if name in GROUP_CALLS and node.args:
+            texts.append(node.args[0])
+        for text in texts:
+            if isinstance(text, ast.Constant) and isinstance(text.value, str) and text.value:
+                found += [(text.lineno, line) for line in help_lines(text.value)] if "\n" in text.value \
+                    else [(text.lineno, text.value)]
+    return found
 
 
 def _with_help(action, text):

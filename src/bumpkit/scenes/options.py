@@ -51,7 +51,7 @@ MOVES = ("something in the scene moves: the object turns, or a program that draw
 A_MODEL = "a model file is drawn"
 """Where options apply (their ``applies``), said once for the options that share it."""
 
-GROUPS = ("technique", "time", "maps and mesh", "environment", "camera")
+GROUPS = (N_("technique"), N_("time"), N_("maps and mesh"), N_("environment"), N_("camera"))
 """The command line's groups of scene options, in ``--help`` order (``time``: the
 options of which one at most may be given)."""
 
@@ -254,95 +254,103 @@ def _view(part: str) -> Callable:
 
 
 SCENE_OPTIONS: tuple[SceneOption, ...] = (
-    SceneOption("preset", choices.preset_name, "the preset to start from: technique, built-in material, stage, "
-                f"parameter values and time (default: the scene file's, else {DEFAULT_PRESET}; explain: the "
-                "technique's own; see bumpkit render --list-presets)",
+    SceneOption("preset", choices.preset_name, Text(N_("the preset to start from: technique, built-in material, "
+                                                         "stage, parameter values and time (default: the scene "
+                                                         "file's, else {default_preset}; explain: the technique's "
+                                                         "own; see bumpkit render --list-presets)"), default_preset=DEFAULT_PRESET),
                 str | None, "technique", ON_PRESETS, stored=False, of=lambda r: r.preset.name,
                 applies="the scene is a built-in stage (a model file is drawn with its own materials, or with a "
                         "technique)"),
-    SceneOption("technique", choices.technique_name, "technique instead of the preset's (see --list-techniques)",
+    SceneOption("technique", choices.technique_name, Text(N_("technique instead of the preset's (see --list-techniques)")),
                 str | None, "technique", ("render", "view"), stored=False,
                 of=lambda r: r.technique.name if r.technique is not None else None),
-    SceneOption("params", settings, "set a parameter (repeatable); vectors as comma lists, e.g. --set light_eye=0,0,1 "
-                "(a scene file's [params] table; the keyword: a mapping or (NAME, VALUE) pairs)",
+    SceneOption("params", settings, Text(N_("set a parameter (repeatable); vectors as comma lists, e.g. --set "
+                                              "light_eye=0,0,1 (a scene file's [params] table; the keyword: a "
+                                              "mapping or (NAME, VALUE) pairs)")),
                 Mapping[str, object] | Iterable[tuple[str, object]] | None, "technique", ON_PRESETS,
                 flags=("--set", "--param"), dest="settings", metavar="NAME=VALUE", kind="settings", stored=False,
                 of=lambda r: {name: r.params.get(name, value) for name, value in r.file_settings + r.settings} or None),
-    SceneOption("scene_file", file_name("scene file"), "a scene file (TOML): its keys are these options' names, "
-                "with a [params] table; options given here win", str | Path | None, "technique", ON_PRESETS,
+    SceneOption("scene_file", file_name("scene file"), Text(N_("a scene file (TOML): its keys are these options' names, "
+                                                                 "with a [params] table; options given here win")), str | Path | None, "technique", ON_PRESETS,
                 flags=("--scene",), metavar="FILE.toml", kind="file", toml=False),
-    SceneOption("time", validation.phase, "ggsample09's t: the fraction of the 5 s cycle, two turns per cycle (0.5 = "
-                "one full turn, same picture as 0; default: the preset's)", float | None, "time", ON_PRESETS,
+    SceneOption("time", validation.phase, Text(N_("ggsample09's t: the fraction of the 5 s cycle, two turns "
+                                                    "per cycle (0.5 = one full turn, same picture as 0; default: "
+                                                    "the preset's)")), float | None, "time", ON_PRESETS,
                 metavar="T", exclusive="when", viewer=ViewerControl("phase", "set_phase"), applies=MOVES),
-    SceneOption("seconds", validation.seconds, "the time in seconds instead (t = fmod(seconds, 5) / 5); on a model "
-                "file with an animation, the time of the animation it is posed at", float | None, "time", ON_PRESETS,
+    SceneOption("seconds", validation.seconds, Text(N_("the time in seconds instead (t = fmod(seconds, 5) / 5); on "
+                                                         "a model file with an animation, the time of the animation "
+                                                         "it is posed at")), float | None, "time", ON_PRESETS,
                 exclusive="when", applies=f"{MOVES}, or a model file is posed by its animation"),
-    SceneOption("color", file_name("color"), "colour map (PNG/TGA/JPEG) instead of the material's",
+    SceneOption("color", file_name("color"), Text(N_("colour map (PNG/TGA/JPEG) instead of the material's")),
                 str | Path | None, "maps and mesh", metavar="IMG", kind="file", beside=a_file,
                 viewer=ViewerControl("color", "load_color")),
-    SceneOption("height", file_name("height"), "height map instead of the material's; a colour image is read as its "
-                "luminance (Rec. 709) unless R = G = B", str | Path | None, "maps and mesh", metavar="IMG",
+    SceneOption("height", file_name("height"), Text(N_("height map instead of the material's; a colour image is "
+                                                         "read as its luminance (Rec. 709) unless R = G = B")), str | Path | None, "maps and mesh", metavar="IMG",
                 kind="file", beside=a_file, viewer=ViewerControl("height", "load_height"),
                 applies="a built-in stage is drawn, or a model file with a technique that reads heights"),
-    SceneOption("normal", file_name("normal"), "tangent-space normal map (0.5 n + 0.5, +Y up) instead of the one "
-                "made from the height map", str | Path | None, "maps and mesh", metavar="IMG", kind="file",
+    SceneOption("normal", file_name("normal"), Text(N_("tangent-space normal map (0.5 n + 0.5, +Y up) instead of "
+                                                         "the one made from the height map")), str | Path | None, "maps and mesh", metavar="IMG", kind="file",
                 beside=a_file),
-    SceneOption("map_files", map_pairs, "a map file of a map kind (repeatable): KIND=FILE, KIND one of "
-                f"{', '.join(MAP_KIND_NAMES)} (bumpkit.map_kinds); --color, --height and --normal are its short "
-                "forms", Mapping[str, str | Path] | Iterable[tuple[str, str | Path]] | None, "maps and mesh",
+    SceneOption("map_files", map_pairs, Text(N_("a map file of a map kind (repeatable): KIND=FILE, KIND one of "
+                                                  "{kinds} (bumpkit.map_kinds); --color, --height and --normal "
+                                                  "are its short forms"), kinds=', '.join(MAP_KIND_NAMES)), Mapping[str, str | Path] | Iterable[tuple[str, str | Path]] | None, "maps and mesh",
                 flags=("--map",), metavar="KIND=FILE", kind="settings", each=True, toml="maps", beside=map_files_beside,
                 of=lambda r: {kind: str(path) for kind, path in r.map_files or ()} or None,
                 viewer=ViewerControl("map", "load_maps"),
                 applies="the technique drawn reads a map of each kind given (its chunks' maps, "
                         "bumpkit.techniques.chunks)"),
-    SceneOption("material", choices.material_name, f"built-in maps: {', '.join(MATERIAL_NAMES)} (on a model file: its "
-                "first mesh's colour, height and normal maps)", str | None, "maps and mesh", metavar="NAME",
+    SceneOption("material", choices.material_name, Text(N_("built-in maps: {materials} (on a model file: its first mesh's "
+                                                             "colour, height and normal maps)"), materials=', '.join(MATERIAL_NAMES)), str | None, "maps and mesh", metavar="NAME",
                 viewer=ViewerControl("material", "use_material")),
-    SceneOption("mesh", mesh, f"built-in stage ({', '.join(STAGE_NAMES)}) or a model file "
-                f"({', '.join(MODEL_SUFFIXES)}) framed by the camera "
-                "(the viewer: also primitive:NAME)", str | Path | None, "maps and mesh", metavar="STAGE|FILE",
+    SceneOption("mesh", mesh, Text(N_("built-in stage ({stages}) or a model file ({suffixes}) framed by the "
+                                        "camera (the viewer: also primitive:NAME)"), stages=', '.join(STAGE_NAMES), suffixes=', '.join(MODEL_SUFFIXES)), str | Path | None, "maps and mesh", metavar="STAGE|FILE",
                 primitives=True, beside=when(validation.is_model_file), viewer=ViewerControl("mesh", "set_mesh")),
-    SceneOption("animation", validation.animation_choice, "the model file's animation to pose it by, by name or "
-                "number (0 = the first, the default)", str | int | None, "maps and mesh", ("render",), metavar="NAME|N",
+    SceneOption("animation", validation.animation_choice, Text(N_("the model file's animation to pose it by, by name or number "
+                                                                    "(0 = the first, the default)")), str | int | None, "maps and mesh", ("render",), metavar="NAME|N",
                 applies=f"{A_MODEL} with animations (it picks one)"),
-    SceneOption("file_scene", validation.scene_index, "the model file's scene N (0 = the first; default: the "
-                "file's own default scene)", int | None, "maps and mesh", ("render",), metavar="N",
+    SceneOption("file_scene", validation.scene_index, Text(N_("the model file's scene N (0 = the first; default: the "
+                                                                "file's own default scene)")), int | None, "maps and mesh", ("render",), metavar="N",
                 applies=f"{A_MODEL} (it picks one of a glTF file's scenes)"),
-    SceneOption("nz", validation.nz, f"z share of the normal made from the height map (default {DEFAULT_NZ:g}, as "
-                "ggsample09)", float | None, "maps and mesh", default=DEFAULT_NZ, applies=MADE_FROM_HEIGHTS),
-    SceneOption("normal_format", validation.normal_format, "internal format of the normal map texture (default: the "
-                "preset's, rgba8)", str | None, "maps and mesh", metavar="|".join(NORMAL_FORMATS),
+    SceneOption("nz", validation.nz, Text(N_("z share of the normal made from the height map (default "
+                                               "{default_nz}, as ggsample09)"), default_nz=format(DEFAULT_NZ, "g")), float | None, "maps and mesh", default=DEFAULT_NZ, applies=MADE_FROM_HEIGHTS),
+    SceneOption("normal_format", validation.normal_format, Text(N_("internal format of the normal map texture (default: the "
+                                                                     "preset's, rgba8)")), str | None, "maps and mesh", metavar="|".join(NORMAL_FORMATS),
                 applies=MADE_FROM_HEIGHTS),
-    SceneOption("allow_external_files", on, "let a model read buffers, textures and material libraries outside its "
-                "own folder (../ paths, absolute paths, links pointing out); refused by default", bool,
+    SceneOption("allow_external_files", on, Text(N_("let a model read buffers, textures and material libraries "
+                                                      "outside its own folder (../ paths, absolute paths, links "
+                                                      "pointing out); refused by default")), bool,
                 "maps and mesh", ("render", "view"), kind="flag", toml=False, default=False, applies=A_MODEL),
-    SceneOption("environment", environment, "the pbr core's image-based light: an equirectangular .hdr or .exr file, "
-                "default (the built-in studio) or none (the directional light only)", str | Path | None,
+    SceneOption("environment", environment, Text(N_("the pbr core's image-based light: an equirectangular .hdr "
+                                                      "or .exr file, default (the built-in studio) or none (the "
+                                                      "directional light only)")), str | Path | None,
                 "environment", ("render", "view"), metavar="FILE|default|none",
                 beside=when(lambda word: word not in ("default", "none")),
                 viewer=ViewerControl("environment", "set_environment"),
                 applies="the pbr lighting core lights the scene, or the background is the environment"),
-    SceneOption("lights", validation.lights_choice, "a model file's lights: file (its KHR_lights_punctual "
-                "lights), default (bumpkit's directional light) or both (default: file where the file has lights, "
-                "else default; a note says which)", str | None, "environment", ("render", "view"),
+    SceneOption("lights", validation.lights_choice, Text(N_("a model file's lights: file (its KHR_lights_punctual "
+                                                              "lights), default (bumpkit's directional light) or both "
+                                                              "(default: file where the file has lights, else default; a "
+                                                              "note says which)")), str | None, "environment", ("render", "view"),
                 metavar="|".join(LIGHT_CHOICES), choices=LIGHT_CHOICES, viewer=ViewerControl("lights", "set_lights"),
                 applies="a model file with lights (KHR_lights_punctual) is drawn by a technique that shades "
                         "with the lighting core (not by a shading rule of its own)"),
-    SceneOption("background", validation.background, "behind the scene: color (the clear colour, alpha 0; default) "
-                "or env (the environment, opaque)", str | None, "environment", ("render", "view"),
+    SceneOption("background", validation.background, Text(N_("behind the scene: color (the clear colour, alpha 0; "
+                                                               "default) or env (the environment, opaque)")), str | None, "environment", ("render", "view"),
                 metavar="|".join(BACKGROUNDS), choices=tuple(BACKGROUNDS),
                 viewer=ViewerControl("background", "set_background")),
-    SceneOption("view", validation.view, "orbit view in degrees: azimuth 0 from the front (+z), 90 from the right "
-                "(+x); elevation 90 from above (models: default 30,20, or the file's first camera)",
+    SceneOption("view", validation.view, Text(N_("orbit view in degrees: azimuth 0 from the front (+z), 90 "
+                                                   "from the right (+x); elevation 90 from above (models: "
+                                                   "default 30,20, or the file's first camera)")),
                 str | tuple[float, float] | None, "camera", ("render",), metavar="AZIMUTH,ELEVATION",
                 stored=False, of=_view("view"), viewer=ViewerControl("view", "set_view", arity=2, spread=True)),
-    SceneOption("distance", validation.distance, "camera distance from the model's centre (default: the nearest "
-                "that shows all of it)", float | None, "camera", ("render",), stored=False, of=_view("distance"),
+    SceneOption("distance", validation.distance, Text(N_("camera distance from the model's centre (default: the "
+                                                           "nearest that shows all of it)")), float | None, "camera", ("render",), stored=False, of=_view("distance"),
                 viewer=ViewerControl("distance", "set_distance")),
-    SceneOption("fov", validation.field_of_view, "vertical field of view (default about 28.6, ggsample09's 0.5 rad)",
+    SceneOption("fov", validation.field_of_view, Text(N_("vertical field of view (default about 28.6, ggsample09's "
+                                                           "0.5 rad)")),
                 float | None, "camera", ("render",), metavar="DEGREES", stored=False, of=_view("fov"),
                 viewer=ViewerControl("fov", "set_fov")),
-    SceneOption("camera", validation.camera_index, "the model file's camera N (0 = the first)", int | None,
+    SceneOption("camera", validation.camera_index, Text(N_("the model file's camera N (0 = the first)")), int | None,
                 "camera", ("render",), metavar="N", stored=False, of=_view("camera"),
                 viewer=ViewerControl("file-camera", "use_file_camera"),
                 applies=f"{A_MODEL} (it picks one of the file's cameras)"),
