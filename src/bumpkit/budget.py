@@ -23,6 +23,7 @@ import re
 from collections.abc import Iterator
 
 from bumpkit.errors import InputError
+from bumpkit.i18n import N_, Text
 
 ENV_VARIABLE = "BUMPKIT_MAX_MEMORY"
 FALLBACK_BUDGET = 4 << 30
@@ -82,14 +83,14 @@ def memory_budget() -> tuple[int, str]:
     text = os.environ.get(ENV_VARIABLE)
     if text is not None and text.strip():
         try:
-            return parse_size(text), f"set by {ENV_VARIABLE}"
+            return parse_size(text), Text(N_("set by {variable}"), variable=ENV_VARIABLE)
         except ValueError:
-            raise InputError(_one_line(f"{ENV_VARIABLE}={text!r} is not a memory size (give bytes, or a number "
-                                      "with K, M, G or T, e.g. 4G)")) from None
+            raise InputError(Text(N_("{variable}={text} is not a memory size (give bytes, or a number with K, M, G "
+                                     "or T, e.g. 4G)"), variable=ENV_VARIABLE, text=_one_line(repr(text)))) from None
     available = available_memory()
     if available:
-        return available // 2, f"half the available memory; set {ENV_VARIABLE} to change it"
-    return FALLBACK_BUDGET, f"the default; set {ENV_VARIABLE} to change it"
+        return available // 2, Text(N_("half the available memory; set {variable} to change it"), variable=ENV_VARIABLE)
+    return FALLBACK_BUDGET, Text(N_("the default; set {variable} to change it"), variable=ENV_VARIABLE)
 
 
 def format_bytes(count: int) -> str:
@@ -112,9 +113,10 @@ def check_memory(source, need: int, what: str) -> None:
     """
     budget, origin = memory_budget()
     if need > budget:
-        where = f"{os.fspath(source)}: " if source is not None else ""
-        raise InputError(_one_line(f"{where}{what} would need {format_bytes(need)} of memory, more than the "
-                                  f"budget of {format_bytes(budget)} ({origin})"))
+        where = f"{_one_line(os.fspath(source))}: " if source is not None else ""
+        raise InputError(Text(N_("{where}{what} would need {need} of memory, more than the budget of {budget} "
+                                 "({origin})"), where=where, what=_one_line(what), need=format_bytes(need),
+                              budget=format_bytes(budget), origin=origin))
 
 
 def row_blocks(rows: int, row_bytes: int) -> Iterator[slice]:

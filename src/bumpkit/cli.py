@@ -13,7 +13,7 @@ import sys
 
 from bumpkit import __version__, validation
 from bumpkit.errors import BumpkitError, InputError, Interrupted
-from bumpkit.i18n import N_
+from bumpkit.i18n import N_, shown, Text
 
 
 def option_type(check, name: str):
@@ -61,7 +61,7 @@ def technique_names(text: str) -> tuple[str, ...]:
     """``A,B,...`` -> the non-empty names, stripped; at least one."""
     names = tuple(part.strip() for part in text.split(",") if part.strip())
     if not names:
-        raise argparse.ArgumentTypeError(f"{text!r} names no technique")
+        raise argparse.ArgumentTypeError(shown(Text(N_("{text} names no technique"), text=repr(text))))
     return names
 
 

@@ -243,7 +243,7 @@ def vector(value, what: str, components: int) -> tuple[float, ...]:
         items = None
     parsed = [parse_number(v) for v in items] if items is not None else None
     if parsed is None or len(parsed) != components or any(v is None or not math.isfinite(v) for v in parsed):
-        raise InputError(f"{what} {shown(value)}: must be {components} finite numbers")
+        raise InputError(Text(N_("{what} {value}: must be {components} finite numbers"), what=what, value=shown(value), components=components))
     return tuple(parsed)
 
 
@@ -251,7 +251,8 @@ def direction(value, what: str) -> tuple[float, float, float]:
     """A direction: three finite numbers, not all zero (a zero vector points nowhere)."""
     v = vector(value, what, 3)
     if not any(v):
-        raise InputError(f"{what} {vector_text(v)}: is a zero vector; a direction needs a non-zero component")
+        raise InputError(Text(N_("{what} {vector_text}: is a zero vector; a direction needs a non-zero "
+                                   "component"), what=what, vector_text=vector_text(v)))
     return v
 
 

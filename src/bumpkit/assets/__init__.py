@@ -23,6 +23,7 @@ from bumpkit.assets.disk_cache import cached_material
 from bumpkit.assets.noise import MaterialMaps
 from bumpkit.assets.planet import planet
 from bumpkit.errors import InputError
+from bumpkit.i18n import N_, Text
 
 __all__ = ["BUILTIN", "MaterialMaps", "bricks", "builtin", "cobblestones", "planet"]
 
@@ -42,5 +43,5 @@ def builtin(name: str) -> MaterialMaps:
     factory = BUILTIN.get(name)
     if factory is None:
         choices = ", ".join(sorted(BUILTIN))
-        raise InputError(f"unknown built-in material {name!r}; choose from: {choices}")
+        raise InputError(Text(N_("unknown built-in material {name}; choose from: {choices}"), name=repr(name), choices=choices))
     return cached_material(name, factory)

@@ -21,6 +21,7 @@ from bumpkit.assets.noise import (
     tileable_fbm,
 )
 from bumpkit.errors import InputError
+from bumpkit.i18n import N_, Text
 
 __all__ = ["bricks"]
 
@@ -139,8 +140,8 @@ def _brick_palette(rng: np.random.Generator, count: int) -> np.ndarray:
 
 def _check_args(seed: int, width: int, height: int) -> None:
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise InputError(f"bricks seed must be a non-negative integer, got {seed!r}")
+        raise InputError(Text(N_("bricks seed must be a non-negative integer, got {seed}"), seed=repr(seed)))
     for label, value in (("width", width), ("height", height)):
         integral = isinstance(value, (int, np.integer)) and not isinstance(value, bool)
         if not integral or not 16 <= value <= 16384:
-            raise InputError(f"bricks {label} must be an integer in 16..16384, got {value!r}")
+            raise InputError(Text(N_("bricks {label} must be an integer in 16..16384, got {value}"), label=label, value=repr(value)))

@@ -20,6 +20,7 @@ import numpy as np
 
 from bumpkit.assets.noise import GradientNoise3, MaterialMaps, frozen, levels_to_float, quantise_levels, tileable_fbm
 from bumpkit.errors import InputError
+from bumpkit.i18n import N_, Text
 
 __all__ = ["cobblestones"]
 
@@ -105,8 +106,8 @@ def _stone_palette(rng: np.random.Generator, count: int) -> np.ndarray:
 
 def _check_args(seed: int, size: int, stones: int) -> None:
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise InputError(f"cobblestones seed must be a non-negative integer, got {seed!r}")
+        raise InputError(Text(N_("cobblestones seed must be a non-negative integer, got {seed}"), seed=repr(seed)))
     for label, value, low, high in (("size", size, 16, 8192), ("stones", stones, 2, 64)):
         integral = isinstance(value, (int, np.integer)) and not isinstance(value, bool)
         if not integral or not low <= value <= high:
-            raise InputError(f"cobblestones {label} must be an integer in {low}..{high}, got {value!r}")
+            raise InputError(Text(N_("cobblestones {label} must be an integer in {low}..{high}, got {value}"), label=label, low=low, high=high, value=repr(value)))

@@ -29,6 +29,7 @@ from bumpkit.assets.noise import (
     smoothstep,
 )
 from bumpkit.errors import InputError
+from bumpkit.i18n import N_, Text
 
 __all__ = ["planet"]
 
@@ -169,11 +170,11 @@ def _continents(grid: _SphereGrid, source: GradientNoise3) -> np.ndarray:
 
 def _check_args(seed: int, width: int, height: int) -> None:
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise InputError(f"planet seed must be a non-negative integer, got {seed!r}")
+        raise InputError(Text(N_("planet seed must be a non-negative integer, got {seed}"), seed=repr(seed)))
     for label, value in (("width", width), ("height", height)):
         integral = isinstance(value, (int, np.integer)) and not isinstance(value, bool)
         if not integral or not 8 <= value <= 16384:
-            raise InputError(f"planet {label} must be an integer in 8..16384, got {value!r}")
+            raise InputError(Text(N_("planet {label} must be an integer in 8..16384, got {value}"), label=label, value=repr(value)))
 
 
 def _sin_cos_turns(turns: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

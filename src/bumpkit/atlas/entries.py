@@ -14,6 +14,7 @@ the mesh the catalogue's own presets and benchmark give it.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from bumpkit.i18n import N_, Text
 
 FLOOR = "phong"
 """Plain per-pixel Phong, no surface detail: the floor every technique should beat."""
@@ -95,8 +96,7 @@ def select(labels_or_techniques=None) -> tuple[Entry, ...]:
     if unknown:
         from bumpkit.errors import InputError
 
-        raise InputError(f"the atlas has no row {', '.join(map(repr, unknown))}; "
-                         f"choose from: {', '.join(sorted({e.technique for e in ENTRIES}))}")
+        raise InputError(Text(N_("the atlas has no row {names}; choose from: {names2}"), names=', '.join(map(repr, unknown)), names2=', '.join(sorted({e.technique for e in ENTRIES}))))
     return chosen
 
 

@@ -42,6 +42,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Sequence
+from bumpkit.i18n import N_, Text
 
 PEER_MODELS = ("DamagedHelmet", "WaterBottle", "Avocado", "Duck")
 MODELS_ENV = "BUMPKIT_BENCH_MODELS"
@@ -164,7 +165,7 @@ def measure(argv: list[str], env: dict, record: Path, label: str) -> Usage:
     usage = parse_usage(record.read_text()) if done.returncode == 0 and record.is_file() else None
     if usage is None or usage.status != 0:
         tail = done.stderr.decode(errors="replace").strip().splitlines()[-1:] or ["no message"]
-        raise BumpkitError(f"{label} failed: {tail[0][:300]}")
+        raise BumpkitError(Text(N_("{label} failed: {tail}"), label=label, tail=tail[0][:300]))
     return usage
 
 

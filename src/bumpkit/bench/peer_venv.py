@@ -15,6 +15,7 @@ import os
 import subprocess
 import sys
 from pathlib import Path
+from bumpkit.i18n import N_, Text
 
 PEER_ENV = "BUMPKIT_PEER_VENV"
 PYRENDER_PIN = "pyrender==0.1.45"
@@ -72,7 +73,7 @@ def make_peer_venv(venv: Path, *, echo=print) -> None:
         done = subprocess.run(argv, capture_output=True, text=True)
         if done.returncode != 0:
             tail = (done.stderr.strip().splitlines() or [""])[-1]
-            raise EnvironmentProblem(f"making the pyrender peer failed at `{' '.join(argv[:4])} ...`: {tail}")
+            raise EnvironmentProblem(Text(N_("making the pyrender peer failed at `{names} ...`: {tail}"), names=' '.join(argv[:4]), tail=tail))
     problem = peer_problem(venv)
     if problem:
         raise EnvironmentProblem(problem)

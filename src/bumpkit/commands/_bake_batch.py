@@ -52,6 +52,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from bumpkit.errors import BumpkitError, InputError, OutputError
+from bumpkit.i18n import N_, shown, Text
 
 __all__ = [
     "AUTO",
@@ -105,10 +106,10 @@ def expand_inputs(paths: Sequence[Path]) -> list[Path]:
         if path.is_dir():
             found = sorted(p for p in path.iterdir() if p.is_file() and p.suffix.lower() in IMAGE_SUFFIXES)
             if not found:
-                raise InputError(f"{path}: folder holds no image files ({', '.join(IMAGE_SUFFIXES)})")
+                raise InputError(Text(N_("{path}: folder holds no image files ({names})"), path=path, names=', '.join(IMAGE_SUFFIXES)))
             files.extend(found)
         elif not path.exists():
-            raise InputError(f"{path}: no such file")
+            raise InputError(Text(N_("{path}: no such file"), path=path))
         else:
             files.append(path)
     return files
@@ -127,10 +128,11 @@ def check_outputs(tasks: Iterable[Task], inputs: Iterable[Path], *, force: bool)
             check_not_protected(out, inputs)
             key = out.resolve()
             if key in seen:
-                raise OutputError(f"{out}: made from both {seen[key]} and {task.source}; give inputs distinct names")
+                raise OutputError(Text(N_("{out}: made from both {seen} and {source}; give inputs distinct "
+                                            "names"), out=out, seen=seen[key], source=task.source))
             seen[key] = task.source
             if out.is_dir():
-                raise OutputError(f"{out}: is a folder, not a file")
+                raise OutputError(Text(N_("{out}: is a folder, not a file"), out=out))
             outputs.append(out)
     refuse_existing(outputs, force=force)
 
@@ -196,9 +198,9 @@ def parse_jobs(text: str) -> int | str:
     try:
         value = int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is neither 'auto' nor a whole number") from None
+        raise argparse.ArgumentTypeError(shown(Text(N_("{text} is neither 'auto' nor a whole number"), text=repr(text)))) from None
     if value < 1:
-        raise argparse.ArgumentTypeError(f"{text!r} must be 'auto' or at least 1")
+        raise argparse.ArgumentTypeError(shown(Text(N_("{text} must be 'auto' or at least 1"), text=repr(text))))
     return value
 
 
@@ -382,7 +384,8 @@ def run_tasks(
                     progress.advance(bar)
             except BrokenProcessPool:
                 _end_workers(pool, [task for index, task in enumerate(tasks) if index not in outcomes])
-                raise BumpkitError("bake: a worker process ended unexpectedly (killed, or out of memory?)") from None
+                raise BumpkitError(Text(N_("bake: a worker process ended unexpectedly (killed, or out of "
+                                             "memory?)"))) from None
             except BaseException:  # a signal (Interrupted), a bug: the workers go too, at once
                 _end_workers(pool, [task for index, task in enumerate(tasks) if index not in outcomes])
                 raise

@@ -10,7 +10,7 @@ from pathlib import Path
 from bumpkit.commands.outputs import add_force_option, check_outputs
 from bumpkit.errors import InputError
 from bumpkit.io.output_names import add_output_option, path_argument
-from bumpkit.i18n import N_, Text
+from bumpkit.i18n import N_, shown, Text
 
 
 MAX_ANGLE = 85.0
@@ -22,9 +22,10 @@ def _angles(text: str) -> tuple[float, ...]:
     try:
         values = tuple(float(part) for part in text.split(","))
     except ValueError:
-        raise argparse.ArgumentTypeError(f"angles {text!r} are not comma-separated numbers, e.g. 0,30,60") from None
+        raise argparse.ArgumentTypeError(shown(Text(N_("angles {text} are not comma-separated numbers, e.g. 0,30,60"), text=repr(text)))) from None
     if not values or any(not 0.0 <= v <= MAX_ANGLE for v in values):
-        raise argparse.ArgumentTypeError(f"angles {text!r}: each must be 0..{MAX_ANGLE:g} degrees from the normal")
+        raise argparse.ArgumentTypeError(shown(Text(N_("angles {text}: each must be 0..{max_angle} degrees from the "
+                                                   "normal"), text=repr(text), max_angle=format(MAX_ANGLE, "g"))))
     return values
 
 
@@ -32,9 +33,9 @@ def _layers(text: str) -> tuple[int, int]:
     try:
         low, high = (int(part) for part in text.split(","))
     except ValueError:
-        raise argparse.ArgumentTypeError(f"layers {text!r} are not MIN,MAX, e.g. 8,32") from None
+        raise argparse.ArgumentTypeError(shown(Text(N_("layers {text} are not MIN,MAX, e.g. 8,32"), text=repr(text)))) from None
     if not 1 <= low <= high <= 256:
-        raise argparse.ArgumentTypeError(f"layers {text!r}: need 1 <= MIN <= MAX <= 256")
+        raise argparse.ArgumentTypeError(shown(Text(N_("layers {text}: need 1 <= MIN <= MAX <= 256"), text=repr(text))))
     return low, high
 
 
@@ -70,14 +71,14 @@ def _maps(args):
     color = read_color_map(args.color) if args.color is not None else base.color
     height = read_height_map(args.height, unit=True) if args.height is not None else base.height
     if height.shape[0] < 2 or height.shape[1] < 2:
-        raise InputError(f"{args.height}: a height map needs at least 2 x 2 texels")
+        raise InputError(Text(N_("{height}: a height map needs at least 2 x 2 texels"), height=args.height))
     return SurfaceMaps(color=color, height=height, name=base.name, color_wrap="repeat")
 
 
 def run(args: argparse.Namespace) -> int:
     from bumpkit.errors import require_extra
 
-    require_extra("numba", "atlas", "bumpkit accuracy (its ray tracer)")
+    require_extra("numba", "atlas", Text(N_("bumpkit accuracy (its ray tracer)")))
     from bumpkit.analysis.accuracy import format_report, measure
     from bumpkit.io import atomic_output
     from bumpkit.render import Renderer

@@ -8,6 +8,7 @@ from dataclasses import replace
 
 from bumpkit.errors import InputError
 from bumpkit.io.output_names import add_output_option, path_argument
+from bumpkit.i18n import N_, shown, Text
 
 
 MATERIALS = ("bricks", "cobblestones")
@@ -18,9 +19,10 @@ def _texels(text: str) -> int:
     try:
         value = int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"texels {text!r} is not a whole number") from None
+        raise argparse.ArgumentTypeError(shown(Text(N_("texels {text} is not a whole number"), text=repr(text)))) from None
     if not 16 <= value <= MAX_TEXELS:
-        raise argparse.ArgumentTypeError(f"texels {text!r} must be 16..{MAX_TEXELS} (the truth mesh grows with its square)")
+        raise argparse.ArgumentTypeError(shown(Text(N_("texels {text} must be 16..{max_texels} (the truth mesh grows "
+                                                   "with its square)"), text=repr(text), max_texels=MAX_TEXELS)))
     return value
 
 
@@ -68,13 +70,13 @@ def _surface(args):
     color = read_color_map(args.color) if args.color is not None else base.color
     height = read_height_map(args.height, unit=True) if args.height is not None else base.height
     if height.shape[0] != height.shape[1]:
-        raise InputError(f"{args.height}: {height.shape[1]}x{height.shape[0]} texels; the atlas needs a square height map "
-                         "(one height scale and one normal-map slope for both axes)")
+        raise InputError(Text(N_("{height}: {shape}x{shape2} texels; the atlas needs a square height map (one "
+                                   "height scale and one normal-map slope for both axes)"), height=args.height, shape=height.shape[1], shape2=height.shape[0]))
     if height.shape[0] < 16:
-        raise InputError(f"{args.height}: the atlas needs a height map of at least 16 x 16 texels")
+        raise InputError(Text(N_("{height}: the atlas needs a height map of at least 16 x 16 texels"), height=args.height))
     if max(height.shape) > MAX_TEXELS:
-        raise InputError(f"{args.height}: {height.shape[1]}x{height.shape[0]} texels; at most {MAX_TEXELS} a side (the "
-                         "truth sphere has 2 x 2 vertices per texel of a map repeated 4 x 2 times)")
+        raise InputError(Text(N_("{height}: {shape}x{shape2} texels; at most {max_texels} a side (the truth "
+                                   "sphere has 2 x 2 vertices per texel of a map repeated 4 x 2 times)"), height=args.height, shape=height.shape[1], shape2=height.shape[0], max_texels=MAX_TEXELS))
     name = args.height.name if args.height is not None else args.material
     return surface(color, height, args.height_scale, name=name)
 
@@ -117,7 +119,7 @@ def _print_summary(console, report: dict, paths: dict) -> None:
 def run(args: argparse.Namespace) -> int:
     from bumpkit.errors import require_extra
 
-    require_extra("numba", "atlas", "bumpkit atlas (its ray tracer)")
+    require_extra("numba", "atlas", Text(N_("bumpkit atlas (its ray tracer)")))
     from rich.console import Console
 
     from bumpkit.atlas import build_atlas, write_atlas

@@ -33,7 +33,7 @@ from bumpkit.commands.outputs import add_force_option
 from bumpkit.errors import InputError, OutputError
 from bumpkit.io.folders import prepare_output_folder
 from bumpkit.io.output_names import FOLDER, MAP_FORMATS, add_output_option, output_kind, path_argument
-from bumpkit.i18n import N_, Text
+from bumpkit.i18n import N_, shown, Text
 
 
 OUTPUT_FORMATS = MAP_FORMATS
@@ -63,9 +63,9 @@ def _non_negative_float(text: str) -> float:
     try:
         value = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+        raise argparse.ArgumentTypeError(shown(Text(N_("{text} is not a number"), text=repr(text)))) from None
     if not (0.0 <= value < float("inf")):
-        raise argparse.ArgumentTypeError(f"{text!r} must be a finite number >= 0")
+        raise argparse.ArgumentTypeError(shown(Text(N_("{text} must be a finite number >= 0"), text=repr(text))))
     return value
 
 
@@ -219,17 +219,17 @@ def _output_format(args, *, folder_only: bool) -> tuple[str, bool]:
     )
     if single:
         if args.format is not None and OUTPUT_FORMATS[args.format] != suffix:
-            raise InputError(f"{out}: --format {args.format} contradicts the file's suffix {suffix}")
+            raise InputError(Text(N_("{out}: --format {format} contradicts the file's suffix {suffix}"), out=out, format=args.format, suffix=suffix))
         chosen = suffix
     else:
         if suffix in _SUFFIX_FORMATS and not out.is_dir() and not folder_only:
-            raise OutputError(f"{out}: several inputs need an output folder, not a file name")
+            raise OutputError(Text(N_("{out}: several inputs need an output folder, not a file name"), out=out))
         if out.exists() and not out.is_dir():
-            raise OutputError(f"{out}: is a file; the output must be a folder")
+            raise OutputError(Text(N_("{out}: is a file; the output must be a folder"), out=out))
         chosen = OUTPUT_FORMATS[args.format or "png"]
     _check_png_only(args, chosen)
     if args.half and chosen == ".png":
-        raise InputError("--half applies to .exr/.npy output, not PNG")
+        raise InputError(Text(N_("--half applies to .exr/.npy output, not PNG")))
     return chosen, single
 
 
@@ -237,7 +237,7 @@ def _check_png_only(args, suffix: str) -> None:
     """--bits and --compression are PNG settings: refused for .exr/.npy output."""
     for flag, value in (("--bits", args.bits), ("--compression", args.compression)):
         if value is not None and suffix != ".png":
-            raise InputError(f"{flag} applies to PNG output, not {suffix}")
+            raise InputError(Text(N_("{flag} applies to PNG output, not {suffix}"), flag=flag, suffix=suffix))
 
 
 def _write_options(args, suffix: str) -> dict:
@@ -261,7 +261,7 @@ def _make_folder(folder: Path) -> bool:
     if folder.is_dir():
         return False
     if not folder.parent.is_dir():  # bake makes the folder, not its parents: a typo stays a typo
-        raise OutputError(f"{folder}: cannot make the folder: {folder.parent} does not exist")
+        raise OutputError(Text(N_("{folder}: cannot make the folder: {parent} does not exist"), folder=folder, parent=folder.parent))
     prepare_output_folder(folder, "the baked maps")
     return True
 
@@ -303,7 +303,8 @@ def run_blinn(args) -> int:
     options = {**_slope_options(args), "channel": args.channel, "blur": args.blur, "offset_range": args.offset_range}
     tasks, inputs, folder = _plan(args, "blinn", options, name="blinn")
     if args.offset_range is not None and tasks[0].options["suffix"] != ".png":
-        raise InputError("--offset-range applies to PNG output only (.exr/.npy store the offsets as they are)")
+        raise InputError(Text(N_("--offset-range applies to PNG output only (.exr/.npy store the offsets as "
+                                   "they are)")))
     return _execute(args, tasks, inputs, folder, "blinn")
 
 
@@ -311,13 +312,13 @@ def run_height(args) -> int:
     options = {**_slope_options(args), "rescale": bool(args.rescale)}
     tasks, inputs, folder = _plan(args, "height", options, name="height")
     if not args.rescale and tasks[0].options["suffix"] == ".png":
-        raise InputError("--no-rescale keeps signed heights, which PNG cannot hold: write .exr or .npy")
+        raise InputError(Text(N_("--no-rescale keeps signed heights, which PNG cannot hold: write .exr or .npy")))
     return _execute(args, tasks, inputs, folder, "height")
 
 
 def run_mips(args) -> int:
     if args.shininess is not None and not args.toksvig:
-        raise InputError("--shininess needs --toksvig")
+        raise InputError(Text(N_("--shininess needs --toksvig")))
     inputs = expand_inputs(args.inputs)
     suffix, _ = _output_format(args, folder_only=True)
     options = {"levels": args.levels, "toksvig": bool(args.toksvig), "shininess": args.shininess,
@@ -335,23 +336,23 @@ def run_cubemap(args) -> int:
     from bumpkit.maps.cube_map import FACE_NAMES, MAX_CUBE_SIZE
 
     if args.size > MAX_CUBE_SIZE:
-        raise InputError(f"--size {args.size}: a cube map face may be at most {MAX_CUBE_SIZE} texels")
+        raise InputError(Text(N_("--size {size}: a cube map face may be at most {max_cube_size} texels"), size=args.size, max_cube_size=MAX_CUBE_SIZE))
     out: Path = args.output
     # the layout decides which of -o's kinds applies: one file (cross) or a folder of six (faces)
     output_kind(out, ("map",) if args.layout == "cross" else (FOLDER,), f"-o with --layout {args.layout}")
     if args.layout == "cross":
         suffix = out.suffix.lower()
         if args.format is not None and OUTPUT_FORMATS[args.format] != suffix:
-            raise InputError(f"{out}: --format {args.format} contradicts the file's suffix {suffix}")
+            raise InputError(Text(N_("{out}: --format {format} contradicts the file's suffix {suffix}"), out=out, format=args.format, suffix=suffix))
         outputs = (out,)
     else:
         if out.exists() and not out.is_dir():
-            raise OutputError(f"{out}: is a file; the faces layout writes six files into a folder")
+            raise OutputError(Text(N_("{out}: is a file; the faces layout writes six files into a folder"), out=out))
         suffix = OUTPUT_FORMATS[args.format or "png"]
         outputs = tuple(out / f"{name}{suffix}" for name in FACE_NAMES)
     _check_png_only(args, suffix)
     if args.half and suffix == ".png":
-        raise InputError("--half applies to .exr/.npy output, not PNG")
+        raise InputError(Text(N_("--half applies to .exr/.npy output, not PNG")))
     task = Task("cubemap", None, outputs, {"size": args.size, "layout": args.layout, **_write_options(args, suffix)})
     return _execute(args, [task], [], out if args.layout == "faces" else None, "cubemap")
 

@@ -11,6 +11,7 @@ from pathlib import Path
 
 from bumpkit.commands._bake_batch import Outcome, Task
 from bumpkit.errors import InputError
+from bumpkit.i18n import N_, Text
 
 
 def work(task: Task) -> Outcome:
@@ -23,7 +24,7 @@ def work(task: Task) -> Outcome:
         raise  # (a ValueError too) it names its file already
     except ValueError as exc:
         where = task.source if task.source is not None else task.outputs[0]
-        raise InputError(f"{where}: {' '.join(str(exc).split())}") from exc
+        raise InputError(Text(N_("{where}: {reason}"), where=where, reason=' '.join(str(exc).split()))) from exc
 
 
 def _read_pixels(path: Path):
@@ -80,7 +81,8 @@ def _bake_normal(task: Task) -> Outcome:
     alpha = o["alpha"]
     if alpha == "keep":
         if own_alpha is None:
-            raise InputError(f"{task.source}: has no alpha channel to keep (--alpha keep); use --alpha height or none")
+            raise InputError(Text(N_("{source}: has no alpha channel to keep (--alpha keep); use --alpha "
+                                       "height or none"), source=task.source))
         alpha = own_alpha
     normal = normal_from_height(
         height, method=o["method"], strength=o["strength"], nz=o["nz"], invert=o["invert"],
@@ -171,7 +173,7 @@ def _bake_mips(task: Task) -> Outcome:
     chain = normal_mip_chain(normal, levels=o["levels"], toksvig=o["toksvig"], shininess=o["shininess"])
     if len(chain) != len(task.outputs):
         # The header gave no size (or another one) when the outputs were planned.
-        raise InputError(f"{task.source}: cannot tell the image size from its header")
+        raise InputError(Text(N_("{source}: cannot tell the image size from its header"), source=task.source))
     for level, path in zip(chain, task.outputs):
         _write(path, _encoded(level, o, signed=3), o, protect=[task.source])
     return Outcome(task, written=task.outputs, megapixels=_megapixels(normal), warnings=lines)

@@ -280,7 +280,8 @@ def run(args) -> int:
         if args.only not in (None, "render"):
             from bumpkit.errors import InputError
 
-            raise InputError("--gpu-report times the render part: leave out --only or give --only render")
+            raise InputError(Text(N_("--gpu-report times the render part: leave out --only or give --only "
+                                       "render")))
         args.gpu_report.mkdir(parents=True, exist_ok=True)
         path = args.json or args.gpu_report / gpu_report.JSON_FILE
         markdown = args.gpu_report / gpu_report.MARKDOWN_FILE

@@ -10,6 +10,7 @@ from bumpkit.commands.scene_options import (
     add_scene_options, build_request, check_inputs, input_paths, parse_setting, scene_request,
 )
 from bumpkit.io.output_names import add_output_option
+from bumpkit.i18n import N_, Text
 
 
 def register(sub) -> None:
@@ -54,7 +55,7 @@ def run(args) -> int:
     first = get_preset(args.a)
     if args.b is None and not args.set_b:
         if first.compare_with is None:
-            raise InputError(f"preset {first.name} has no comparison preset; name B, or give --set-b")
+            raise InputError(Text(N_("preset {name} has no comparison preset; name B, or give --set-b"), name=first.name))
         left, right = get_preset(first.compare_with), first
         left_settings, right_settings = args.settings + args.set_b, args.settings + args.set_a
     else:
@@ -72,8 +73,8 @@ def run(args) -> int:
         from bumpkit.scenes.applies import moves
 
         if args.time is not None and not any(moves(b.scene, b.binding, renderer) for b in built_sides):
-            raise UsageError(f"time {args.time:g} (--time): nothing in either scene moves (no object turns and no "
-                             "program reads the clock), so every time draws the same pictures")
+            raise UsageError(Text(N_("time {time} (--time): nothing in either scene moves (no object turns and "
+                                       "no program reads the clock), so every time draws the same pictures"), time=format(args.time, "g")))
         for (req, settings), built in zip(sides, built_sides):
             images.append(renderer.render(built.scene, built.binding, phase))
             labels.append(_label(req.preset, req.technique.name, settings))

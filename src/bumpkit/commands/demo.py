@@ -65,8 +65,8 @@ def run(args) -> int:
         require_display()  # before any work, as the other commands check OpenGL first
         for option, value in (("--fps", args.fps), ("--seconds", args.seconds)):
             if value is not None:
-                raise UsageError(f"{option} {value:g}: shapes the files demo writes, and it opens the viewer, which "
-                                 "plays in real time (add --no-view to write the files)")
+                raise UsageError(Text(N_("{option} {value}: shapes the files demo writes, and it opens the "
+                                           "viewer, which plays in real time (add --no-view to write the files)"), option=option, value=format(value, "g")))
         return run_demo_viewer(demo_viewer_options(args))
     if args.view is None:
         print(f"bumpkit demo: not opening the viewer ({reason}); writing files to {args.output_dir}", file=sys.stderr)
@@ -97,8 +97,8 @@ def _refuse_a_still_turntable(renderer, scene, args) -> None:
         from bumpkit.errors import UsageError
 
         option, value = given[0]
-        raise UsageError(f"{option} {value:g}: nothing on this stage moves, so the turntable is one still frame "
-                         "whatever its rate and length")
+        raise UsageError(Text(N_("{option} {value}: nothing on this stage moves, so the turntable is one still "
+                                   "frame whatever its rate and length"), option=option, value=format(value, "g")))
 
 
 def demo_viewer_options(args):

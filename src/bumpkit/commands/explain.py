@@ -8,7 +8,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from bumpkit.io.output_names import add_output_option
-from bumpkit.i18n import N_
+from bumpkit.i18n import N_, shown, Text
 
 
 HELP = N_("what a technique computes at one pixel: tangent frame, lighting terms, the march (figures, JSON)")
@@ -19,9 +19,9 @@ def parse_pixel(text: str) -> tuple[int, int]:
     try:
         x, y = (int(part) for part in text.split(","))
     except ValueError:
-        raise argparse.ArgumentTypeError(f"pixel {text!r} is not X,Y, e.g. 320,240") from None
+        raise argparse.ArgumentTypeError(shown(Text(N_("pixel {text} is not X,Y, e.g. 320,240"), text=repr(text)))) from None
     if x < 0 or y < 0:
-        raise argparse.ArgumentTypeError(f"pixel {text!r}: x and y count from 0")
+        raise argparse.ArgumentTypeError(shown(Text(N_("pixel {text}: x and y count from 0"), text=repr(text))))
     return x, y
 
 
@@ -108,7 +108,7 @@ def run(args: argparse.Namespace) -> int:
 
     technique = get_technique(args.technique)
     if not explains(technique):
-        raise InputError(f"technique {technique.name} has no explain output; explain one of: {', '.join(explainable_names())}")
+        raise InputError(Text(N_("technique {name} has no explain output; explain one of: {names}"), name=technique.name, names=', '.join(explainable_names())))
     req = _scene_request(args, technique)
     check_pixel(args.pixel, args.size)
     check_inputs(args)

@@ -18,8 +18,8 @@ from pathlib import Path
 
 from bumpkit.commands.option_rules import excludes, needs
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
-from bumpkit.errors import BumpkitError, GLUnavailableError, InputError
-from bumpkit.i18n import N_, tr
+from bumpkit.errors import BumpkitError, GLUnavailableError, InputError, message
+from bumpkit.i18n import N_, Text, tr
 from bumpkit.io.output_names import add_output_option, path_argument
 
 
@@ -209,7 +209,7 @@ def _speaking(run):
         try:
             language = i18n.choose(args.lang, setting)
         except i18n.LanguageError as err:
-            raise InputError(str(err)) from None
+            raise InputError(message(err)) from None
         with i18n.speaking(language):  # messages are made in it; the language goes with the command
             try:
                 return run(args)
@@ -331,7 +331,7 @@ def _go(args: argparse.Namespace, session: _Session, attempt) -> int:
             once()
             return status["code"]
         if args.watch_iterations is not None and args.watch_iterations < 1:
-            raise InputError(f"--watch-iterations {args.watch_iterations}: must be at least 1")  # tests' option: English
+            raise InputError(Text(N_("--watch-iterations {watch_iterations}: must be at least 1"), watch_iterations=args.watch_iterations))  # tests' option: English
         watch([args.vert, args.frag], once, max_runs=args.watch_iterations)
         return status["code"]
     finally:

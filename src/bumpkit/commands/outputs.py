@@ -23,7 +23,7 @@ from collections.abc import Iterable
 from pathlib import Path
 
 from bumpkit.errors import OutputError
-from bumpkit.i18n import N_
+from bumpkit.i18n import N_, Text
 
 FORCE_HELP = N_("replace output files you named that exist already (inputs never)")
 
@@ -45,7 +45,7 @@ def check_outputs(named: Iterable[Path | None] = (), *, force: bool = False, own
     for path in named + [Path(p) for p in own if p is not None]:
         check_not_protected(path, protect)
         if path.is_dir():
-            raise OutputError(f"{path}: is a folder, not a file")
+            raise OutputError(Text(N_("{path}: is a folder, not a file"), path=path))
     refuse_existing(named, force=force)
 
 

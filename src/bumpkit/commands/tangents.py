@@ -8,6 +8,7 @@ from pathlib import Path
 from bumpkit.commands.outputs import add_force_option, check_outputs
 from bumpkit.commands.scene_options import add_external_files_option
 from bumpkit.io.output_names import add_output_option, path_argument
+from bumpkit.i18n import N_, Text
 
 
 def register(sub) -> None:
@@ -38,17 +39,17 @@ def run(args: argparse.Namespace) -> int:
     source: Path = args.input
     output: Path = args.output
     if output.suffix.lower() not in (".gltf", ".glb"):
-        raise OutputError(f"{output}: output must end in .gltf or .glb")
+        raise OutputError(Text(N_("{output}: output must end in .gltf or .glb"), output=output))
     if not source.exists():
-        raise InputError(f"{source}: file not found")
+        raise InputError(Text(N_("{source}: file not found"), source=source))
     if source.suffix.lower() not in (".gltf", ".glb"):
-        raise InputError(f"{source}: not a glTF file (expected .gltf or .glb)")
+        raise InputError(Text(N_("{source}: not a glTF file (expected .gltf or .glb)"), source=source))
     check_outputs([output], force=args.force, protect=[source])
     doc = GltfDocument(source, allow_external_files=args.allow_external_files)
     required = doc.json.get("extensionsRequired") or []
     if required:
-        raise InputError(f"{source}: requires the glTF extension(s) {', '.join(required)}; "
-                         "bumpkit cannot rewrite such files safely")
+        raise InputError(Text(N_("{source}: requires the glTF extension(s) {names}; bumpkit cannot rewrite "
+                                   "such files safely"), source=source, names=', '.join(required)))
     document, buffers, results = add_tangents(doc, replace=args.replace)
     write_gltf(output, document, buffers, source=source, protect=[source, *_external_files(doc)])
     if not args.quiet:

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from bumpkit.commands.option_rules import needs
 from bumpkit.io.output_names import add_output_option
-from bumpkit.i18n import N_, Text
+from bumpkit.i18n import N_, shown, Text
 
 DEFAULT_PORT = 8000
 
@@ -39,15 +39,16 @@ def _names(text: str) -> list[str]:
     import argparse
 
     from bumpkit.errors import InputError
+    from bumpkit.i18n import said
     from bumpkit.techniques import get_preset
 
     names = [part.strip() for part in text.split(",") if part.strip()]
     if not names:
-        raise argparse.ArgumentTypeError(f"{text!r} names no preset")
+        raise argparse.ArgumentTypeError(shown(Text(N_("{text} names no preset"), text=repr(text))))
     try:
         return [get_preset(name).name for name in names]
     except InputError as err:
-        raise argparse.ArgumentTypeError(str(err)) from None
+        raise argparse.ArgumentTypeError(said(err)) from None
 
 
 def run(args) -> int:
@@ -59,9 +60,9 @@ def run(args) -> int:
     from bumpkit.web.site_writer import write_site
 
     if args.output is None and not args.serve:
-        raise UsageError("give -o DIR (write the site) or --serve (serve it), or both")
+        raise UsageError(Text(N_("give -o DIR (write the site) or --serve (serve it), or both")))
     if args.open and not args.serve:  # a flag: option_rules' needs() words valued options
-        raise UsageError("--open: applies to --serve (it opens the served site)")
+        raise UsageError(Text(N_("--open: applies to --serve (it opens the served site)")))
     folder = Path(args.output) if args.output is not None else Path(tempfile.mkdtemp(prefix="bumpkit-web-"))
     try:
         report = write_site(folder, args.presets)
@@ -98,7 +99,7 @@ def serve(folder, port: int, *, open_browser: bool = False) -> None:
     try:
         httpd = ThreadingHTTPServer(("127.0.0.1", port), partial(Handler, directory=str(folder)))
     except OSError as err:
-        raise EnvironmentProblem(f"--port {port}: cannot serve there: {os_reason(err)}") from None
+        raise EnvironmentProblem(Text(N_("--port {port}: cannot serve there: {os_reason}"), port=port, os_reason=os_reason(err))) from None
     url = f"http://127.0.0.1:{httpd.server_address[1]}/playground.html"
     print(f"serving {url} (Ctrl-C stops)", flush=True)
     if open_browser:

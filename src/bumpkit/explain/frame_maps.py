@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from bumpkit.explain.march import height_level, height_model
+from bumpkit.i18n import N_, Text
 
 MIN_COS = 0.02
 """``HEIGHT_MIN_COS`` of ``shaders/chunks/height_field.glsl``: where the march took no
@@ -89,7 +90,8 @@ def frame_maps(probe, *, fetches: bool = True, errors: bool = True) -> FrameMaps
     if errors and model is not None:
         found = hit_errors(probe, drawn)
         if found is None:
-            out.notes.append("no hit-error map: the ray tracer needs numba (pip install 'bumpkit[atlas]')")
+            out.notes.append(Text(N_("no hit-error map: the ray tracer needs numba (pip install "
+                                       "'bumpkit[atlas]')")))
         else:
             out.maps["hit_error_texels"] = found
     return out

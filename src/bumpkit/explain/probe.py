@@ -19,6 +19,7 @@ import numpy as np
 
 from bumpkit.errors import InputError
 from bumpkit.explain.groups import group
+from bumpkit.i18n import N_, Text
 
 BOX = 8
 """Side of the rectangle drawn around an explained pixel (whole 2x2 quads around it)."""
@@ -49,7 +50,7 @@ class Probe:
 
         tech = get_technique(technique) if isinstance(technique, str) else technique
         if not explains(tech):
-            raise InputError(f"technique {tech.name} has no explain output; explain one of: {', '.join(explainable_names())}")
+            raise InputError(Text(N_("technique {name} has no explain output; explain one of: {names}"), name=tech.name, names=', '.join(explainable_names())))
         self.renderer = renderer
         self.scene = scene
         self.technique = tech

@@ -17,6 +17,7 @@ from bumpkit.explain.frame_maps import FrameMaps, frame_maps
 from bumpkit.explain.march import HeightModel, height_level, height_model, read_march
 from bumpkit.explain.probe import Probe
 from bumpkit.explain.shading import read_shading
+from bumpkit.i18n import N_, Text
 
 SCHEMA = "bumpkit-explain/1"
 JSON_FILE = "explain.json"
@@ -48,8 +49,8 @@ class Report:
 def check_pixel(pixel: tuple[int, int], size: tuple[int, int]) -> None:
     x, row = pixel
     if not (0 <= x < size[0] and 0 <= row < size[1]):
-        raise InputError(f"pixel {x},{row} is outside the {size[0]}x{size[1]} frame "
-                         f"(x 0..{size[0] - 1} from the left, y 0..{size[1] - 1} from the top)")
+        raise InputError(Text(N_("pixel {x},{row} is outside the {size}x{size2} frame (x 0..{value} from the "
+                                   "left, y 0..{value2} from the top)"), x=x, row=row, size=size[0], size2=size[1], value=size[0] - 1, value2=size[1] - 1))
 
 
 def _where_drawn(probe) -> str:
@@ -75,7 +76,7 @@ def explain_pixel(probe, pixel) -> dict:
     try:
         shading = read_shading(probe, pixel)
     except InputError as err:
-        raise InputError(f"{err}; {_where_drawn(probe)}") from None
+        raise InputError(Text(N_("{err}; {where_drawn}"), err=err, where_drawn=_where_drawn(probe))) from None
     return {
         "schema": SCHEMA, "technique": tech.name, "title": tech.title, "section": tech.section, "family": tech.family,
         "params": {k: _plain(tech.parameter(k).check(v)) for k, v in probe.params.items()},

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from bumpkit.errors import InputError
+from bumpkit.i18n import N_, Text
 
 GROUPS = ("uv", "position_eye", "light_ts", "half_ts", "view_ts", "normal_ts", "tangent_eye", "bitangent_eye",
           "normal_eye", "light_eye", "view_eye", "half_eye", "albedo", "specular_color")
@@ -38,7 +39,7 @@ def read_shading(probe, pixel: tuple[int, int]) -> dict:
     """The shading at ``pixel`` as JSON-ready data (module docstring)."""
     v = {name: probe.at(name, pixel).astype(np.float64) for name in GROUPS}
     if v["position_eye"][3] < 0.5:
-        raise InputError(f"pixel {pixel[0]},{pixel[1]} shows no surface of {probe.technique.name} (background)")
+        raise InputError(Text(N_("pixel {pixel},{pixel2} shows no surface of {name} (background)"), pixel=pixel[0], pixel2=pixel[1], name=probe.technique.name))
     mesh_frame = "USE_VERTEX_TANGENT" in dict(probe.recipe.defines)
     t, b, n = v["tangent_eye"][:3], v["bitangent_eye"][:3], v["normal_eye"][:3]
     normal_ts = v["normal_ts"][:3]

@@ -14,6 +14,7 @@ import os
 import sys
 
 from bumpkit.errors import GLUnavailableError
+from bumpkit.i18n import N_, Text
 
 BACKEND_VARIABLE = "BUMPKIT_GL_BACKEND"
 EGL = "egl"
@@ -37,8 +38,8 @@ def backend_order(environ=None) -> tuple[tuple[str, ...], str | None]:
         return AUTOMATIC, None
     if value in CHOICES:
         return (value,), value
-    raise GLUnavailableError(f"{BACKEND_VARIABLE}={raw!r} is not a context backend; "
-                             f"choose {', '.join(CHOICES[:-1])} or {CHOICES[-1]} (or unset it)")
+    raise GLUnavailableError(Text(N_("{backend_variable}={raw} is not a context backend; choose {names} or "
+                                       "{choices} (or unset it)"), backend_variable=BACKEND_VARIABLE, raw=repr(raw), names=', '.join(CHOICES[:-1]), choices=CHOICES[-1]))
 
 
 def platform_key(platform: str | None = None) -> str:
@@ -66,18 +67,18 @@ def backend_kind(backend: str) -> str:
     return "headless" if backend == EGL else "native"
 
 
-EGL_HINT = ("install Mesa's EGL and drivers (Debian/Ubuntu: sudo apt install libegl1 libgl1-mesa-dri) "
-            "or a GPU driver with EGL")
+EGL_HINT = Text(N_("install Mesa's EGL and drivers (Debian/Ubuntu: sudo apt install libegl1 libgl1-mesa-dri) "
+                   "or a GPU driver with EGL"))
 
 NATIVE_HINTS = {
-    "linux": "on a desktop, run inside its X session for GLX (Debian/Ubuntu: sudo apt install libgl1 "
-             "libglx-mesa0), or under xvfb-run",
-    "windows": "install the graphics driver of the GPU's maker (Intel, AMD or NVIDIA: OpenGL 4.1 or newer); "
-               "Windows' own driver offers OpenGL 1.1 only (virtual machines, Remote Desktop): there set "
-               "GLCONTEXT_WIN_LIBGL to the opengl32.dll of Mesa's llvmpipe (mesa-dist-win, or MSYS2's "
-               "mingw-w64-x86_64-mesa)",
-    "macos": "CGL (macOS's own OpenGL, 4.1 core) is part of the system: this process was given none "
-             "(some virtual machines have no OpenGL); run on a Mac with a GPU",
+    "linux": Text(N_("on a desktop, run inside its X session for GLX (Debian/Ubuntu: sudo apt install libgl1 "
+                     "libglx-mesa0), or under xvfb-run")),
+    "windows": Text(N_("install the graphics driver of the GPU's maker (Intel, AMD or NVIDIA: OpenGL 4.1 or "
+                         "newer); Windows' own driver offers OpenGL 1.1 only (virtual machines, Remote Desktop): "
+                         "there set GLCONTEXT_WIN_LIBGL to the opengl32.dll of Mesa's llvmpipe (mesa-dist-win, "
+                         "or MSYS2's mingw-w64-x86_64-mesa)")),
+    "macos": Text(N_("CGL (macOS's own OpenGL, 4.1 core) is part of the system: this process was given none "
+                     "(some virtual machines have no OpenGL); run on a Mac with a GPU")),
 }
 
 
@@ -92,20 +93,20 @@ def install_hint(tried: tuple[str, ...], platform: str | None = None) -> str:
     if NATIVE not in tried:
         return EGL_HINT
     native = NATIVE_HINTS[key]
-    return f"{EGL_HINT}; or, {native}" if egl else native
+    return Text(N_("{egl_hint}; or, {native}"), egl_hint=EGL_HINT, native=native) if egl else native
 
 
 def egl_reason(text: str, *, missing_module: bool = False) -> str:
     """Short cause of an EGL failure from glcontext's message (``text`` on one line)."""
     if missing_module:
-        return "glcontext has no EGL backend on this platform (it builds EGL on Linux only)"
+        return Text(N_("glcontext has no EGL backend on this platform (it builds EGL on Linux only)"))
     if "not loaded" in text:
         library = text.split(" not loaded")[0].split()[-1]
         return f"{library} could not be loaded"
     if "found 0 devices" in text or "eglQueryDevices" in text:
-        return "EGL found no device (no EGL vendor or driver)"
+        return Text(N_("EGL found no device (no EGL vendor or driver)"))
     if "eglInitialize" in text or "eglGetPlatformDisplay" in text:
-        return f"EGL could not initialise a display ({text})"
+        return Text(N_("EGL could not initialise a display ({text})"), text=text)
     return text
 
 
@@ -114,14 +115,14 @@ def native_reason(text: str, platform: str | None = None, environ=None) -> str:
     environ = os.environ if environ is None else environ
     key = platform_key(platform)
     if "cannot open display" in text:
-        return f"cannot open the X display {environ.get('DISPLAY', '')!r}"
+        return Text(N_("cannot open the X display {display}"), display=repr(environ.get('DISPLAY', '')))
     if "not found in /lib" in text or "not loaded" in text:
         library = text.split(" not ")[0].split()[-1]
-        return f"{library} could not be loaded"
+        return Text(N_("{library} could not be loaded"), library=library)
     if "glXCreateContextAttribsARB not found" in text:
-        return "the GLX driver cannot create core-profile contexts"
+        return Text(N_("the GLX driver cannot create core-profile contexts"))
     if key == "windows" and "wglCreateContextAttribsARB not found" in text:
-        return "the driver offers OpenGL 1.1 only (Windows' own GDI renderer: no GPU driver installed)"
+        return Text(N_("the driver offers OpenGL 1.1 only (Windows' own GDI renderer: no GPU driver installed)"))
     return text
 
 

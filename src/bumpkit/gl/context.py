@@ -11,6 +11,7 @@ native backend is never probed when EGL works, so making a context costs what it
 
 from __future__ import annotations
 
+import functools
 import os
 import sys
 from dataclasses import dataclass
@@ -18,6 +19,7 @@ from dataclasses import dataclass
 from bumpkit.errors import GLUnavailableError
 from bumpkit.gl.backends import (BACKEND_VARIABLE, EGL, EGL_HINT, NATIVE, backend_kind, backend_label, backend_order,
                                  egl_reason, install_hint, native_reason, refused_version)
+from bumpkit.i18n import N_, Text
 
 REQUIRED_GL = 410
 """OpenGL 4.1 core: the version the lecture's ggsample09 program targets (and macOS's most)."""
@@ -30,8 +32,9 @@ def _diagnose(exc: BaseException) -> str:
     text = " ".join(str(exc).split())
     reason = egl_reason(text, missing_module=isinstance(exc, ImportError))
     if reason == text and ("version" in text.lower() or "require" in text.lower()):
-        return f"no OpenGL 4.1 core context: {text}; bumpkit needs a driver with OpenGL >= 4.1 core (Mesa >= 20 or a GPU driver)"
-    return f"no OpenGL: {reason}; {INSTALL_HINT}"
+        return Text(N_("no OpenGL 4.1 core context: {text}; bumpkit needs a driver with OpenGL >= 4.1 core "
+                         "(Mesa >= 20 or a GPU driver)"), text=text)
+    return Text(N_("no OpenGL: {reason}; {install_hint}"), reason=reason, install_hint=INSTALL_HINT)
 
 
 @dataclass(frozen=True)
@@ -101,7 +104,8 @@ def open_context(*, require: int = REQUIRED_GL):
     try:
         import moderngl
     except ImportError as exc:  # pragma: no cover - moderngl is a hard dependency
-        raise GLUnavailableError(f"no OpenGL: the Python package moderngl is missing ({exc}); run: pip install moderngl glcontext") from exc
+        raise GLUnavailableError(Text(N_("no OpenGL: the Python package moderngl is missing ({exc}); run: pip "
+                                           "install moderngl glcontext"), exc=exc)) from exc
     failures: list[_Failure] = []
     for index, backend in enumerate(order):
         made = _attempt(moderngl, backend, require)
@@ -152,7 +156,7 @@ def _egl_settings() -> dict:
         try:
             kwargs["device_index"] = int(device)
         except ValueError:
-            raise GLUnavailableError(f"BUMPKIT_EGL_DEVICE={device!r} is not an integer device index") from None
+            raise GLUnavailableError(Text(N_("BUMPKIT_EGL_DEVICE={device} is not an integer device index"), device=repr(device))) from None
     return kwargs
 
 
@@ -164,14 +168,14 @@ def _attempt(moderngl, backend: str, require: int):
     if backend == NATIVE and label == "GLX" and not os.environ.get("DISPLAY"):
         # glcontext would try ":0" then: whichever X server answers there (another user's,
         # a test's Xvfb) is not one the user asked for
-        return _Failure(backend, label, "no X display: DISPLAY is unset")
+        return _Failure(backend, label, Text(N_("no X display: DISPLAY is unset")))
     try:
         ctx = moderngl.create_standalone_context(**kwargs)
     except Exception as exc:  # glcontext raises bare Exception subclasses for loader failures
         text = " ".join(str(exc).split())
         offered = _offered_version(moderngl, backend, kwargs, text)
         if offered:
-            return _Failure(backend, label, f"offers {_dotted(offered[0])} ({offered[1]})", exc, offered)
+            return _Failure(backend, label, Text(N_("offers {dotted} ({offered})"), dotted=_dotted(offered[0]), offered=offered[1]), exc, offered)
         if backend == EGL:
             reason = egl_reason(text, missing_module=isinstance(exc, ImportError))
         else:
@@ -180,7 +184,7 @@ def _attempt(moderngl, backend: str, require: int):
     if ctx.version_code < require:
         offered = _describe(ctx)
         ctx.release()
-        return _Failure(backend, label, f"offers {_dotted(offered[0])} ({offered[1]})", None, offered)
+        return _Failure(backend, label, Text(N_("offers {dotted} ({offered})"), dotted=_dotted(offered[0]), offered=offered[1]), None, offered)
     return ctx
 
 
@@ -197,11 +201,13 @@ def _unavailable(failures: list[_Failure], require: int) -> str:
             return _too_old(require, *only.offered)
         if only.backend == EGL:
             return _diagnose(only.exc)
-        return f"no OpenGL: {only.label} failed ({only.reason}); {install_hint((only.backend,))}"
-    causes = ", ".join(f"{f.label} {f.reason}" if f.offered else f"{f.label} failed ({f.reason})" for f in failures)
+        return Text(N_("no OpenGL: {label} failed ({reason}); {install_hint}"), label=only.label, reason=only.reason, install_hint=install_hint((only.backend,)))
+    causes = [Text(N_("{label} {reason}"), label=f.label, reason=f.reason) if f.offered
+              else Text(N_("{label} failed ({reason})"), label=f.label, reason=f.reason) for f in failures]
+    causes = functools.reduce(lambda first, then: Text(N_("{first}, {then}"), first=first, then=then), causes)
     if any(f.offered for f in failures):
-        return f"no OpenGL {_dotted(require)}: bumpkit needs OpenGL {_dotted(require)} core; {causes}{_version_cause()}"
-    return f"no OpenGL: {causes}; {install_hint(tuple(f.backend for f in failures))}"
+        return Text(N_("no OpenGL {dotted}: bumpkit needs OpenGL {dotted} core; {causes}{version_cause}"), dotted=_dotted(require), causes=causes, version_cause=_version_cause())
+    return Text(N_("no OpenGL: {causes}; {install_hint}"), causes=causes, install_hint=install_hint(tuple(f.backend for f in failures)))
 
 
 PROBE_GL = 330
@@ -240,15 +246,15 @@ def _version_cause() -> str:
     """Why the driver offers an older OpenGL: the environment variable that caps Mesa's
     version when it is set, else its age."""
     override = os.environ.get("MESA_GL_VERSION_OVERRIDE")
-    return f"; MESA_GL_VERSION_OVERRIDE={override} is set, unset it" if override else (
-        "; update the driver (Mesa >= 20, or a GPU driver with OpenGL >= 4.1 core)")
+    return Text(N_("; MESA_GL_VERSION_OVERRIDE={override} is set, unset it"), override=override) if override else (
+        Text(N_("; update the driver (Mesa >= 20, or a GPU driver with OpenGL >= 4.1 core)")))
 
 
 def _too_old(require: int, version_code: int, description: str) -> str:
     """``needs OpenGL 4.1 core; this driver offers 3.3 (renderer, version)``, and the
     environment variable that caps Mesa's version when it is set."""
-    return f"no OpenGL {_dotted(require)}: bumpkit needs OpenGL {_dotted(require)} core; " \
-           f"this driver offers {_dotted(version_code)} ({description}){_version_cause()}"
+    return Text(N_("no OpenGL {dotted}: bumpkit needs OpenGL {dotted} core; this driver offers {dotted2} "
+                     "({description}){version_cause}"), dotted=_dotted(require), dotted2=_dotted(version_code), description=description, version_cause=_version_cause())
 
 
 @dataclass(frozen=True)

@@ -33,7 +33,7 @@ import numpy as np
 from bumpkit.homework.check import CHECK_PHASES
 from bumpkit.homework.compare import heat_ramp, max_channel_error
 from bumpkit.homework.grade import RESULT_LABELS, StudentGrade, summary
-from bumpkit.i18n import N_, current, tr, translate
+from bumpkit.i18n import N_, Text, current, tr, translate
 
 GRADES_CSV = "grades.csv"
 GRADES_HTML = "grades.html"
@@ -228,7 +228,7 @@ class ReportWriter:
         try:
             (self.folder / IMAGES_FOLDER).mkdir(parents=True, exist_ok=True)
         except OSError as exc:
-            raise OutputError(f"{self.folder / IMAGES_FOLDER}: cannot make the folder: {(exc.strerror or str(exc)).lower()}") from exc
+            raise OutputError(Text(N_("{folder}: cannot make the folder: {reason}"), folder=self.folder / IMAGES_FOLDER, reason=(exc.strerror or str(exc)).lower())) from exc
         self._taken: set[str] = set()
 
     def stems(self, names: Sequence[str]) -> list[str]:

@@ -10,6 +10,7 @@ import numpy as np
 from bumpkit.errors import InputError
 from bumpkit.render import Renderer, Scene, SurfaceMaps, ggsample09_scene
 from bumpkit.validation import DEFAULT_NZ
+from bumpkit.i18n import N_, Text
 
 # the textures the original program makes: its own normal map from the height map
 ORIGINAL_MAPS = {"normal": {"material_normal_map": "ggsample09"}}
@@ -35,7 +36,7 @@ def render_frame(renderer: Renderer, program, scene: Scene, phase: float) -> np.
     except InputError:
         raise  # (a ValueError too) it says what it is about already
     except ValueError as exc:  # the height map or nz cannot make a normal map
-        raise InputError(f"{scene.maps.name}: {exc}") from exc
+        raise InputError(Text(N_("{name}: {exc}"), name=scene.maps.name, exc=exc)) from exc
     return renderer.read()
 
 

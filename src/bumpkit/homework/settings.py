@@ -24,7 +24,7 @@ from pathlib import Path
 
 from bumpkit.errors import InputError
 from bumpkit.homework.names import HINT_LEVELS, SETTINGS_FILE
-from bumpkit.i18n import N_, LanguageError, check_language, tr
+from bumpkit.i18n import N_, LanguageError, Text, check_language, tr
 from bumpkit.io._text import cannot_read
 
 _KEYS = {"max_hint": N_("the highest hint level homework check shows (1, 2 or 3)"),
@@ -72,7 +72,7 @@ def read_settings(folder: Path) -> TeacherSettings:
         try:
             lang = check_language(lang, "lang = ")
         except LanguageError as err:
-            raise InputError(f"{path}: {err}") from None
+            raise InputError(Text(N_("{path}: {err}"), path=path, err=err)) from None
     record_hints = data.get("record_hints", False)
     if not isinstance(record_hints, bool):
         raise InputError(tr("{path}: record_hints = {value}: must be true or false", path=path,

@@ -49,6 +49,7 @@ import signal
 import sys
 import traceback
 from pathlib import Path
+from bumpkit.i18n import N_, Text
 
 CRASH_MARKER_ENV = "BUMPKIT_TEST_CRASH_MARKER"
 
@@ -92,7 +93,7 @@ class _Drawing:
         try:
             self.renderer.resize(size)
         except ValueError as exc:
-            raise InputError(f"--size {size[0]}x{size[1]}: {exc}") from None
+            raise InputError(Text(N_("--size {size}x{size2}: {exc}"), size=size[0], size2=size[1], exc=exc)) from None
         if self.scene is not None and self.scene.maps is not scene.maps:
             self.renderer.release_textures(self.scene.maps)
         if self.gallery is not None:
@@ -111,7 +112,7 @@ class _Drawing:
             except InputError:
                 raise  # (a ValueError too) it says what it is about already
             except ValueError as exc:  # the height map or nz cannot make a normal map
-                raise InputError(f"{scene.maps.name}: {exc}") from exc
+                raise InputError(Text(N_("{name}: {exc}"), name=scene.maps.name, exc=exc)) from exc
         if answer:  # (the checking modules are imported only where the answer is drawn)
             from bumpkit.homework.check import REFERENCE_TECHNIQUE
 

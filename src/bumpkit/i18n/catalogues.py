@@ -40,8 +40,9 @@ RENDER_SOURCES = ("errors.py", "commands/render.py", "commands/scene_options.py"
 model with the lecture's techniques): its options' refusals, the notes of the model drawn,
 a bad model file, a missing extra. Every error these modules raise is a message
 (tests/i18n/test_render_japanese.py holds them to it)."""
-NOT_SAID_TO_USERS = ("docs_build", "__main__.py")
-"""What no command says to a user: the docs' builder (its errors are the maintainers')."""
+NOT_SAID_TO_USERS = ("docs_build", "__main__.py", "bench/pyrender_peer.py")
+"""What no command says to a user: the docs' builder (its errors are the maintainers'), and
+``bench``'s peer, a script run by pyrender's own Python that imports nothing of bumpkit."""
 ERROR_SOURCES = tuple(sorted(
     str(path.relative_to(PACKAGE)) for path in PACKAGE.rglob("*.py")
     if "__pycache__" not in path.parts and not any(path.relative_to(PACKAGE).is_relative_to(name)

@@ -10,6 +10,7 @@ from collections.abc import Iterable, Iterator
 
 from bumpkit.errors import Interrupted, OutputError
 from bumpkit.io._text import describe, one_line, os_reason, show_path
+from bumpkit.i18n import N_, Text
 
 PathLike = str | os.PathLike[str]
 
@@ -23,7 +24,7 @@ def check_not_protected(path: PathLike, protect: Iterable[PathLike]) -> None:
     target = pathlib.Path(path)
     for other in protect:
         if _same_file(target, pathlib.Path(other)):
-            raise OutputError(one_line(f"{show_path(path)}: refusing to overwrite an input file"))
+            raise OutputError(Text(N_("{path}: refusing to overwrite an input file"), path=show_path(path)))
 
 
 def refuse_existing(paths: Iterable[PathLike], *, force: bool) -> None:

@@ -27,6 +27,7 @@ from bumpkit.io._c_output import captured_c_output as _captured_c_output
 from bumpkit.io._text import cannot_read, describe, show_path
 from bumpkit.io.atomic import PathLike, atomic_output, cannot_write
 from bumpkit.io.image_files import MAX_PIXELS, check_size, input_error, read_head
+from bumpkit.i18n import N_, Text
 
 __all__ = [
     "FLOAT_SUFFIXES",
@@ -82,9 +83,9 @@ def read_float_image(path: PathLike, *, max_pixels: int = MAX_PIXELS) -> np.ndar
     elif suffix == ".npy":
         pixels = _read_npy(file, max_pixels)
     else:
-        raise input_error(file, f"not a float image file (expected {' or '.join(FLOAT_SUFFIXES)})")
+        raise input_error(file, Text(N_("not a float image file (expected {names})"), names=' or '.join(FLOAT_SUFFIXES)))
     if not _all_finite(pixels):
-        raise input_error(file, "contains non-finite values (NaN or infinity)")
+        raise input_error(file, Text(N_("contains non-finite values (NaN or infinity)")))
     return pixels
 
 
@@ -96,7 +97,7 @@ def _all_finite(pixels: np.ndarray) -> bool:
 
 def _read_exr(path: pathlib.Path, max_pixels: int) -> np.ndarray:
     if read_head(path, 4) != _EXR_MAGIC:
-        raise input_error(path, "not an OpenEXR file (wrong magic number)")
+        raise input_error(path, Text(N_("not an OpenEXR file (wrong magic number)")))
     import OpenEXR
 
     def header_layout():
@@ -131,9 +132,9 @@ def _read_exr(path: pathlib.Path, max_pixels: int) -> np.ndarray:
         order = ["Y", "A"] if "A" in names else ["Y"]
     else:
         listed = ", ".join(sorted(names)) or "none"
-        raise input_error(path, f"unsupported OpenEXR channels ({listed}); expected R, G, B, A or Y")
+        raise input_error(path, Text(N_("unsupported OpenEXR channels ({listed}); expected R, G, B, A or Y"), listed=listed))
     if any(channels[name].shape != (height, width) for name in order):
-        raise input_error(path, "OpenEXR channels with subsampling are not supported")
+        raise input_error(path, Text(N_("OpenEXR channels with subsampling are not supported")))
     whole = arrays.get("".join(order))
     if len(arrays) == 1 and whole is not None and whole.ndim == 3 and whole.dtype == np.float32:
         return np.ascontiguousarray(whole)
@@ -156,13 +157,13 @@ def _exr_call(path: pathlib.Path, call):
     if error is not None:
         # The library's own first line is the most specific; drop the path it repeats.
         reason = (lines[0] if lines else describe(error)).replace(f"{path}: ", "")
-        raise input_error(path, f"truncated or corrupt OpenEXR file ({reason})") from error
+        raise input_error(path, Text(N_("truncated or corrupt OpenEXR file ({reason})"), reason=reason)) from error
     return result
 
 
 def _read_npy(path: pathlib.Path, max_pixels: int) -> np.ndarray:
     if read_head(path, 6) != _NPY_MAGIC:
-        raise input_error(path, "not a numpy .npy file (wrong magic number)")
+        raise input_error(path, Text(N_("not a numpy .npy file (wrong magic number)")))
     try:
         array = np.load(path, mmap_mode="r", allow_pickle=False)
     except OSError as exc:
@@ -172,11 +173,11 @@ def _read_npy(path: pathlib.Path, max_pixels: int) -> np.ndarray:
     except Exception as exc:
         # numpy evaluates the header as a Python literal: a corrupt one raises whatever
         # its parser raises (ValueError, SyntaxError, tokenize's TokenError, ...)
-        raise input_error(path, f"truncated or corrupt .npy file ({describe(exc)})") from exc
+        raise input_error(path, Text(N_("truncated or corrupt .npy file ({describe})"), describe=describe(exc))) from exc
     if array.ndim not in (2, 3) or (array.ndim == 3 and not 1 <= array.shape[2] <= 4):
-        raise input_error(path, f"expected an array of shape (H, W) or (H, W, 1..4), got {array.shape}")
+        raise input_error(path, Text(N_("expected an array of shape (H, W) or (H, W, 1..4), got {shape}"), shape=array.shape))
     if array.dtype.kind != "f":
-        raise input_error(path, f"expected a float array, got dtype {array.dtype}")
+        raise input_error(path, Text(N_("expected a float array, got dtype {dtype}"), dtype=array.dtype))
     check_size(path, array.shape[1], array.shape[0], max_pixels)
     planes = 1 if array.ndim == 2 else array.shape[2]
     check_memory(path, array.shape[0] * array.shape[1] * planes * 4,

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from bumpkit.errors import OutputError
+from bumpkit.i18n import N_, Text
 
 __all__ = ["prepare_output_folder"]
 
@@ -15,9 +16,9 @@ def prepare_output_folder(folder: Path, what: str) -> Path:
     cannot be made."""
     folder = Path(folder)
     if folder.exists() and not folder.is_dir():
-        raise OutputError(f"{folder}: cannot write {what}: it is a file, not a folder")
+        raise OutputError(Text(N_("{folder}: cannot write {what}: it is a file, not a folder"), folder=folder, what=what))
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise OutputError(f"{folder}: cannot make the folder: {(exc.strerror or str(exc)).lower()}") from None
+        raise OutputError(Text(N_("{folder}: cannot make the folder: {reason}"), folder=folder, reason=(exc.strerror or str(exc)).lower())) from None
     return folder

@@ -62,7 +62,7 @@ def decode_png16_file(path: pathlib.Path) -> np.ndarray:
     try:
         decoded = decode_png16(data)
     except CorruptPng as exc:
-        raise input_error(path, f"cannot decode 16-bit PNG: truncated or corrupt file ({exc})") from exc
+        raise input_error(path, Text(N_("cannot decode 16-bit PNG: truncated or corrupt file ({exc})"), exc=exc)) from exc
     if decoded.colour_key is not None:
         return _add_colour_key_alpha(decoded.pixels, decoded.colour_key, 65535)
     return decoded.pixels
@@ -124,9 +124,9 @@ def _pillow_failures(path, failed: str):
     except (UnidentifiedImageError, MemoryError):
         raise
     except Image.DecompressionBombError as exc:
-        raise input_error(path, f"refused as a possible decompression bomb: {describe(exc)}") from exc
+        raise input_error(path, Text(N_("refused as a possible decompression bomb: {describe}"), describe=describe(exc))) from exc
     except Exception as exc:
-        raise input_error(path, f"{failed}: {describe(exc)}") from exc
+        raise input_error(path, Text(N_("{failed}: {describe}"), failed=failed, describe=describe(exc))) from exc
 
 
 def _pillow_costs(image: Image.Image) -> tuple[int, int, int]:
@@ -185,7 +185,7 @@ def _pillow_pixels(
     elif mode.startswith("I;16") or mode == "I":
         pixels = _pillow_array(path, image, np.uint16)  # native byte order
     elif mode == "F":
-        raise input_error(path, "floating-point images are not supported")
+        raise input_error(path, Text(N_("floating-point images are not supported")))
     else:
         # CMYK, YCbCr, LAB, RGBX, premultiplied RGBa, ...
         has_alpha = "A" in image.getbands() or "a" in image.getbands()
@@ -212,7 +212,7 @@ def _pillow_array(path: pathlib.Path, image: Image.Image, dtype, *, convert: str
         if values.ndim == 2:
             values = values[:, :, np.newaxis]
         if values.dtype.kind == "i" and (values.min() < 0 or values.max() > 65535):
-            raise input_error(path, "32-bit integer samples outside 0..65535 are not supported")
+            raise input_error(path, Text(N_("32-bit integer samples outside 0..65535 are not supported")))
         if out is None:
             out = np.empty((height, width, values.shape[2]), dtype=dtype)
         out[rows] = values

@@ -79,18 +79,18 @@ class PngHeader(NamedTuple):
 def parse_png_header(path: pathlib.Path, head: bytes) -> PngHeader:
     """The IHDR fields that matter here; IHDR must be the first chunk."""
     if len(head) < 33 or head[12:16] != b"IHDR":
-        raise input_error(path, "truncated or corrupt PNG file (no IHDR header)")
+        raise input_error(path, Text(N_("truncated or corrupt PNG file (no IHDR header)")))
     return PngHeader(*struct.unpack(">IIBB", head[16:26]))
 
 
 def check_size(path: pathlib.Path, width: int, height: int, max_pixels: int) -> None:
     """Refuse a zero-size (or, from a float header, negative-size) image, or one over the limits."""
     if width <= 0 or height <= 0:
-        raise input_error(path, f"zero-size image ({width}x{height} pixels)")
+        raise input_error(path, Text(N_("zero-size image ({width}x{height} pixels)"), width=width, height=height))
     if width * height > max_pixels:
-        raise input_error(path, f"{width}x{height} pixels exceeds the limit of {max_pixels} pixels")
+        raise input_error(path, Text(N_("{width}x{height} pixels exceeds the limit of {max_pixels} pixels"), width=width, height=height, max_pixels=max_pixels))
     if max(width, height) > MAX_SIDE:
-        raise input_error(path, f"{width}x{height} pixels: a side exceeds the limit of {MAX_SIDE} pixels")
+        raise input_error(path, Text(N_("{width}x{height} pixels: a side exceeds the limit of {max_side} pixels"), width=width, height=height, max_side=MAX_SIDE))
 
 
 def read_image_bytes(path: PathLike, size: int = -1) -> bytes:

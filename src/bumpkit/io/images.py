@@ -35,6 +35,7 @@ from bumpkit.io.image_bytes import ImageBytes
 from bumpkit.io.image_decode import check_decode_memory, decode_png16_file, decode_with_pillow, float_bytes
 from bumpkit.io.image_files import MAX_PIXELS, PNG_SIGNATURE, PathLike, check_size, input_error, parse_png_header, read_head
 from bumpkit.io.png16 import PLANES, fast_decoder
+from bumpkit.i18n import N_, Text
 
 _MODE_NAMES = {1: "L", 2: "LA", 3: "RGB", 4: "RGBA"}
 
@@ -169,8 +170,7 @@ def read_image(path: PathLike, *, channels: int | None = None, after: int = 0) -
     if channels <= 2 and have > 2:
         raise input_error(
             path,
-            f"expected a greyscale image for {channels} channel(s), "
-            f"but it is {image.mode} ({have} channels)",
+            Text(N_("expected a greyscale image for {channels} channel(s), but it is {mode} ({have} channels)"), channels=channels, mode=image.mode, have=have),
         )
     colour = [0] if channels <= 2 else ([0, 0, 0] if have <= 2 else [0, 1, 2])
     alpha = [have - 1 if have in (2, 4) else None] if channels in (2, 4) else []
@@ -227,13 +227,13 @@ def read_height(path: PathLike, *, channel: str = "luminance") -> np.ndarray:
     """
     name = channel.lower()
     if name not in ("luminance", "r", "g", "b", "a"):
-        raise input_error(path, f"unknown height channel {channel!r} (expected luminance, r, g, b or a)")
+        raise input_error(path, Text(N_("unknown height channel {channel} (expected luminance, r, g, b or a)"), channel=repr(channel)))
     image = _load(pathlib.Path(path), MAX_PIXELS, float_channels=1)
     pixels = image.pixels
     have = pixels.shape[2]
     if name == "a":
         if have not in (2, 4):
-            raise input_error(path, f"has no alpha channel (it is {image.mode})")
+            raise input_error(path, Text(N_("has no alpha channel (it is {mode})"), mode=image.mode))
         plane = have - 1
     elif have <= 2:
         plane = 0

@@ -29,10 +29,11 @@ from os import PathLike
 
 import numpy as np
 
-from bumpkit.errors import InputError
+from bumpkit.errors import InputError, message
 from bumpkit.io.float_images import is_float_image_path, read_float_image
 from bumpkit.io.image_files import input_error
 from bumpkit.io.images import load_image, read_height, read_image
+from bumpkit.i18n import N_, Text
 
 MAP_INPUTS: dict[str, dict[str, str]] = {
     "color": {"integer": "sRGB-encoded samples / full scale", "float": "linear light, encoded to sRGB"},
@@ -145,8 +146,9 @@ class NotVectorsError(InputError):
 
 def _require_vectors(path, channels: int) -> None:
     if channels not in (3, 4):
-        message = input_error(path, f"a normal map needs 3 or 4 channels (RGB or RGBA), not {channels} ({_MODES[channels]})")
-        raise NotVectorsError(str(message))
+        error = input_error(path, Text(N_("a normal map needs 3 or 4 channels (RGB or RGBA), not {channels} ({mode})"),
+                                       channels=channels, mode=_MODES[channels]))
+        raise NotVectorsError(message(error))
 
 
 def _channels_last(pixels: np.ndarray) -> np.ndarray:

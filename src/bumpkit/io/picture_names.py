@@ -7,6 +7,7 @@ import pathlib
 
 from bumpkit.errors import OutputError
 from bumpkit.io._text import one_line, show_path
+from bumpkit.i18n import N_, Text
 
 __all__ = ["PICTURE_CHOICES", "PICTURE_FORMATS", "picture_format"]
 
@@ -30,6 +31,9 @@ def picture_format(path) -> str:
     suffix = pathlib.Path(path).suffix
     kind = PICTURE_FORMATS.get(suffix.lower())
     if kind is None:
-        what = f"as {suffix!r}" if suffix else "without an extension"
-        raise OutputError(one_line(f"{show_path(path)}: cannot write a picture {what} (choose {PICTURE_CHOICES})"))
+        if suffix:
+            raise OutputError(Text(N_("{path}: cannot write a picture as {suffix} (choose {choices})"),
+                                   path=show_path(path), suffix=one_line(repr(suffix)), choices=PICTURE_CHOICES))
+        raise OutputError(Text(N_("{path}: cannot write a picture without an extension (choose {choices})"),
+                               path=show_path(path), choices=PICTURE_CHOICES))
     return kind

@@ -22,6 +22,7 @@ from bumpkit.mesh.gltf_document import GltfDocument
 from bumpkit.mesh.gltf_primitive import MODE_NAMES, TRIANGLE_MODES, primitive_triangles, primitive_where
 from bumpkit.mesh.tangents import corner_tangents, split_vertices
 from bumpkit.mesh.validate import validate_geometry
+from bumpkit.i18n import N_, Text
 
 ARRAY_BUFFER = 34962
 ELEMENT_ARRAY_BUFFER = 34963
@@ -130,11 +131,11 @@ def _primitive(doc: GltfDocument, new: _NewData, materials: list, name: str, whe
     uvs = doc.read_accessor(attributes[texcoord])
     for what, values, width in (("POSITION", positions, 3), ("NORMAL", normals, 3), (texcoord, uvs, 2)):
         if values.shape[1] != width:
-            raise doc.error(f"{where}: {what} has {values.shape[1]} components, expected {width}")
+            raise doc.error(Text(N_("{where}: {what} has {shape} components, expected {width}"), where=where, what=what, shape=values.shape[1], width=width))
     count = len(positions)
     if len(normals) != count or len(uvs) != count:
-        raise doc.error(f"{where}: attribute counts differ ({count} positions, {len(normals)} normals, "
-                        f"{len(uvs)} {texcoord})")
+        raise doc.error(Text(N_("{where}: attribute counts differ ({count} positions, {count2} normals, "
+                                  "{count3} {texcoord})"), where=where, count=count, count2=len(normals), count3=len(uvs), texcoord=texcoord))
     triangles = primitive_triangles(doc, primitive.get("indices"), mode, count, where)
     validate_geometry(positions, triangles, source=doc.path, where=where,
                       attributes={"NORMAL": normals, texcoord: uvs})

@@ -26,6 +26,7 @@ from pathlib import Path
 from bumpkit.errors import OutputError
 from bumpkit.io import atomic_output
 from bumpkit.io._text import one_line, show_path
+from bumpkit.i18n import N_, Text
 
 _GLB_HEADER = struct.Struct("<4sII")
 _CHUNK_HEADER = struct.Struct("<I4s")
@@ -59,7 +60,7 @@ def write_gltf(path: str | os.PathLike[str], document: dict, buffers: list[bytes
     target = Path(path)
     suffix = target.suffix.lower()
     if suffix not in (".glb", ".gltf"):
-        raise OutputError(one_line(f"{show_path(target)}: output must be .gltf or .glb"))
+        raise OutputError(Text(N_("{path}: output must be .gltf or .glb"), path=show_path(target)))
     doc = copy.deepcopy(document)
     source_dir = Path(source).parent
     target_dir = target.parent

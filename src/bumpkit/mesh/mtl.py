@@ -44,6 +44,7 @@ from bumpkit.map_kinds import mtl_texture_slots
 from bumpkit.mesh.external_files import refuse_outside
 from bumpkit.mesh.model import MaterialDesc, TextureRef, unit_floats
 from bumpkit.mesh.texture_images import image_from_file
+from bumpkit.i18n import N_, Text
 
 _OPTION_ARITY = {"-blendu": 1, "-blendv": 1, "-boost": 1, "-mm": 2, "-texres": 1, "-clamp": 1, "-bm": 1,
                  "-imfchan": 1, "-type": 1, "-cc": 1, "-o": 3, "-s": 3, "-t": 3}
@@ -108,7 +109,7 @@ def _parse(file: Path) -> list[_MaterialSpec]:
     try:
         text = file.read_text(encoding="utf-8", errors="replace")
     except FileNotFoundError:
-        raise InputError(one_line(f"{show_path(file)}: material library not found")) from None
+        raise InputError(Text(N_("{path}: material library not found"), path=show_path(file))) from None
     except OSError as exc:
         raise cannot_read(file, exc) from None
     specs: list[_MaterialSpec] = []

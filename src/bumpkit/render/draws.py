@@ -12,6 +12,7 @@ from bumpkit.gl.textures import SAMPLER_UNITS
 from bumpkit.mesh import Mesh
 from bumpkit.render.scene import Scene
 from bumpkit.render.scene_textures import SceneTextures
+from bumpkit.i18n import N_, Text
 
 
 @dataclass(frozen=True)
@@ -91,5 +92,6 @@ def check_samplers(program, members=None) -> None:
         if isinstance(member, moderngl.Uniform) and member.gl_type in _SAMPLER_GL_TYPES:
             base = name.split("[", 1)[0]
             if base not in SAMPLER_UNITS:
-                raise ShaderCompileError(f"the program declares the sampler {base!r}, which has no texture unit "
-                                 f"(samplers: {', '.join(SAMPLER_UNITS)}; bumpkit.gl.textures.SAMPLER_UNITS)")
+                raise ShaderCompileError(Text(N_("the program declares the sampler {base}, which has no "
+                                                   "texture unit (samplers: {names}; "
+                                                   "bumpkit.gl.textures.SAMPLER_UNITS)"), base=repr(base), names=', '.join(SAMPLER_UNITS)))

@@ -20,6 +20,7 @@ from bumpkit.errors import InputError
 from bumpkit.gl.lru import DeathWatch, LruCache
 from bumpkit.mesh import Mesh
 from bumpkit.render.scene_textures import SceneTextures
+from bumpkit.i18n import N_, Text
 
 DEFAULT_TEXTURE_BUDGET = 256 * 2**20
 """Texture bytes a renderer keeps by default (``BUMPKIT_TEXTURE_BUDGET`` in MiB overrides)."""
@@ -40,7 +41,7 @@ def default_texture_budget() -> int:
     except ValueError:
         mib = -1.0
     if not mib >= 0.0 or mib == float("inf"):
-        raise InputError(f"{TEXTURE_BUDGET_VARIABLE}={text!r}: must be a number of MiB >= 0")
+        raise InputError(Text(N_("{texture_budget_variable}={text}: must be a number of MiB >= 0"), texture_budget_variable=TEXTURE_BUDGET_VARIABLE, text=repr(text)))
     return int(mib * 2**20)
 
 

@@ -17,6 +17,7 @@ from bumpkit.render.material import Lighting
 from bumpkit.techniques.lighting import LIGHT_EYE
 
 from bumpkit.validation import NORMAL_FORMATS  # noqa: F401 - the formats a Scene takes, named here too
+from bumpkit.i18n import N_, Text
 
 TWO_TURNS = 12.56637
 """ggsample09's angle for two turns (``12.56637f``, its literal for 4π, not ``4 · 3.141593``)."""
@@ -150,7 +151,7 @@ class Scene:
     def __post_init__(self):
         check_scene(self)
         if self.background not in validation.BACKGROUNDS.values():  # the Scene's own words
-            raise InputError(f"background {self.background!r}: choose from {', '.join(validation.BACKGROUNDS.values())}")
+            raise InputError(Text(N_("background {background}: choose from {names}"), background=repr(self.background), names=', '.join(validation.BACKGROUNDS.values())))
 
     def posed(self, **changes) -> Scene:
         """This scene with only :data:`POSE_FIELDS` changed (a model's animation, frame by
@@ -213,7 +214,7 @@ def check_scene(scene: Scene) -> None:
         ranges[name].check(value)
     colour = validation.vector(scene.clear_color, "clear colour", 4)
     if not all(0.0 <= c <= 1.0 for c in colour):
-        raise InputError(f"clear colour {validation.vector_text(colour)}: must be 4 numbers in 0..1")
+        raise InputError(Text(N_("clear colour {vector_text}: must be 4 numbers in 0..1"), vector_text=validation.vector_text(colour)))
     check_camera(scene.camera)
 
 
@@ -225,15 +226,15 @@ def check_camera(camera: Camera) -> None:
     up = np.asarray(validation.direction(camera.up, "camera up"))
     sight = target - eye
     if not np.any(sight):
-        raise InputError(f"camera eye {validation.vector_text(eye)}: equals its target; the camera looks nowhere")
+        raise InputError(Text(N_("camera eye {vector_text}: equals its target; the camera looks nowhere"), vector_text=validation.vector_text(eye)))
     cross = np.cross(sight / np.linalg.norm(sight), up / np.linalg.norm(up))
     if np.linalg.norm(cross) < 1e-6:
-        raise InputError(f"camera up {validation.vector_text(up)}: is along the line of sight; it must point across it")
+        raise InputError(Text(N_("camera up {vector_text}: is along the line of sight; it must point across it"), vector_text=validation.vector_text(up)))
     validation.number(camera.fovy, "camera fovy", low=0.0, high=math.pi - 1e-6, low_open=True)
     near = validation.positive(camera.near, "camera near")
     far = validation.number(camera.far, "camera far")
     if not far > near:
-        raise InputError(f"camera far {far:g}: must be beyond near ({near:g})")
+        raise InputError(Text(N_("camera far {far}: must be beyond near ({near})"), far=format(far, "g"), near=format(near, "g")))
 
 
 def ggsample09_scene(maps: SurfaceMaps | None = None, **overrides) -> Scene:

@@ -20,6 +20,7 @@ import numpy as np
 from bumpkit.gl.textures import as_rgba
 from bumpkit.map_kinds import CHANNELS, MATERIAL_KINDS
 from bumpkit.mesh.model import unit_floats
+from bumpkit.i18n import N_, Text
 
 PACKED_KINDS = {kind.name: kind for kind in MATERIAL_KINDS if kind.layers}
 """The 2D-array kinds, by name: what the material extensions' textures are packed into."""
@@ -74,6 +75,6 @@ def stacked_layers(pixels: np.ndarray, count: int, path) -> np.ndarray:
 
     height = pixels.shape[0]
     if height % count:
-        raise InputError(f"{path}: a map of {count} layers stacked top to bottom needs a height that is a multiple "
-                         f"of {count}, not {height}")
+        raise InputError(Text(N_("{path}: a map of {count} layers stacked top to bottom needs a height that is "
+                                   "a multiple of {count}, not {height}"), path=path, count=count, height=height))
     return pixels.reshape(count, height // count, *pixels.shape[1:])

@@ -20,6 +20,7 @@ Value = float | tuple[float, ...]
 
 from bumpkit.validation import NORMAL_FORMATS  # noqa: E402,F401 - one definition (light to import)
 from bumpkit.validation import DEFORMATION_DEFINES  # noqa: E402
+from bumpkit.i18n import N_, Text
 
 
 
@@ -55,19 +56,19 @@ class Parameter:
                 items = [items]
         values = [parse_number(v) for v in items]
         if not values or any(v is None for v in values):
-            raise InputError(f"parameter {self.name}={shown(value)} is not a number or a comma-separated vector")
+            raise InputError(Text(N_("parameter {name}={value} is not a number or a comma-separated vector"), name=self.name, value=shown(value)))
         if len(values) == 1 and self.components > 1:
             values = values * self.components  # a grey shorthand: kspec=0.4 means (0.4, 0.4, 0.4, 0.4)
         if len(values) != self.components:
-            raise InputError(f"parameter {self.name} takes {self.components} numbers, got {len(values)}")
+            raise InputError(Text(N_("parameter {name} takes {components} numbers, got {count}"), name=self.name, components=self.components, count=len(values)))
         if not all(math.isfinite(v) and self.minimum <= v <= self.maximum for v in values):
-            raise InputError(f"parameter {self.name}={vector_text(values)} is outside {self.minimum:g}..{self.maximum:g}")
+            raise InputError(Text(N_("parameter {name}={vector_text} is outside {minimum}..{maximum}"), name=self.name, vector_text=vector_text(values), minimum=format(self.minimum, "g"), maximum=format(self.maximum, "g")))
         if self.direction and not any(values):
-            raise InputError(f"parameter {self.name}={vector_text(values)} is a zero vector; "
-                             f"a direction needs a non-zero component")
+            raise InputError(Text(N_("parameter {name}={vector_text} is a zero vector; a direction needs a "
+                                       "non-zero component"), name=self.name, vector_text=vector_text(values)))
         if self.power_of_two and not all(v == int(v) and int(v) & (int(v) - 1) == 0 for v in values):
-            raise InputError(f"parameter {self.name}={vector_text(values)} is not a power of two "
-                             f"(1, 2, 4 ... {self.maximum:g})")
+            raise InputError(Text(N_("parameter {name}={vector_text} is not a power of two (1, 2, 4 ... "
+                                       "{maximum})"), name=self.name, vector_text=vector_text(values), maximum=format(self.maximum, "g")))
         return values[0] if self.components == 1 else tuple(values)
 
 
@@ -93,7 +94,7 @@ class Choice:
                 return "on" if boolean(value, self.name) else "off"
         text = value if isinstance(value, str) else (f"{value:g}" if is_number(value) else None)
         if text not in self.options:
-            raise InputError(f"choice {self.name}={shown(value)}: choose from {', '.join(self.options)}")
+            raise InputError(Text(N_("choice {name}={value}: choose from {names}"), name=self.name, value=shown(value), names=', '.join(self.options)))
         return text
 
 
@@ -151,7 +152,7 @@ class Technique:
             if p.name == name:
                 return p
         names = ", ".join(p.name for p in self.all_parameters())
-        raise InputError(f"technique {self.name} has no parameter {name!r} (parameters: {names})")
+        raise InputError(Text(N_("technique {name} has no parameter {name2} (parameters: {names})"), name=self.name, name2=repr(name), names=names))
 
     def bind(self, params: Mapping[str, object] | None = None) -> "Binding":
         """The parameter values resolved once into a :class:`Binding` (defines, uniforms,

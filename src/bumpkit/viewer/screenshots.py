@@ -9,6 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from bumpkit.errors import OutputError
+from bumpkit.i18n import N_, Text
 
 PATTERN = "bumpkit-view-{:04d}.png"
 
@@ -18,7 +19,7 @@ def next_free_path(folder: Path) -> Path:
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise OutputError(f"{folder}: cannot create the screenshot folder: {exc.strerror or exc}") from exc
+        raise OutputError(Text(N_("{folder}: cannot create the screenshot folder: {value}"), folder=folder, value=exc.strerror or exc)) from exc
     number = 1
     while (folder / PATTERN.format(number)).exists():
         number += 1

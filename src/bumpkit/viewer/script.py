@@ -56,6 +56,7 @@ from bumpkit.io._text import cannot_read
 from bumpkit.scenes.options import VIEWER_CONTROLS
 from bumpkit.techniques import get_technique
 from bumpkit.viewer.clock import SPEED_RANGE
+from bumpkit.i18n import N_, Text
 
 
 # argument parsers: (text, the command's name) -> value; the checks are bumpkit.validation's,
@@ -204,26 +205,26 @@ def parse_script(path) -> Script:
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise InputError(f"{path}: script not found") from None
+        raise InputError(Text(N_("{path}: script not found"), path=path)) from None
     except OSError as exc:
         raise cannot_read(path, exc) from None
     except UnicodeDecodeError as exc:
-        raise InputError(f"{path}: cannot read the script: {exc}") from None
+        raise InputError(Text(N_("{path}: cannot read the script: {exc}"), path=path, exc=exc)) from None
     steps = []
     for number, line in enumerate(text.splitlines(), start=1):
         try:
             words = shlex.split(line, comments=True)
         except ValueError as exc:
-            raise InputError(f"{path}:{number}: {exc}") from None
+            raise InputError(Text(N_("{path}:{number}: {exc}"), path=path, number=number, exc=exc)) from None
         if not words:
             continue
         command, args = words[0], words[1:]
         if command not in COMMANDS:
-            raise InputError(f"{path}:{number}: unknown command {command!r}; commands: {', '.join(COMMANDS)}")
+            raise InputError(Text(N_("{path}:{number}: unknown command {command}; commands: {names}"), path=path, number=number, command=repr(command), names=', '.join(COMMANDS)))
         required, optional = COMMANDS[command].required, COMMANDS[command].optional
         if not (len(required) <= len(args) <= len(required) + len(optional)):
             count = f"{len(required)}" + (f" or {len(required) + len(optional)}" if optional else "")
-            raise InputError(f"{path}:{number}: {command} takes {count} argument(s), got {len(args)}")
+            raise InputError(Text(N_("{path}:{number}: {command} takes {count} argument(s), got {count2}"), path=path, number=number, command=command, count=count, count2=len(args)))
         parsed = []
         try:
             for parser, arg in zip(required + optional, args):
@@ -231,7 +232,7 @@ def parse_script(path) -> Script:
             if COMMANDS[command].check is not None:
                 COMMANDS[command].check(tuple(parsed))
         except BumpkitError as exc:
-            raise InputError(f"{path}:{number}: {exc}") from None
+            raise InputError(Text(N_("{path}:{number}: {exc}"), path=path, number=number, exc=exc)) from None
         steps.append(Step(number, command, tuple(parsed)))
     return Script(path, tuple(steps))
 
@@ -264,7 +265,7 @@ class ScriptRunner:
             try:
                 self._try_press(app)
             except BumpkitError as err:
-                raise InputError(f"{self.script.path}:{step.line}: {step.command}: {err}") from err
+                raise InputError(Text(N_("{path}:{line}: {command}: {err}"), path=self.script.path, line=step.line, command=step.command, err=err)) from err
         if self.inputs or self._press_wanted is not None:
             return
         if self._frames_left > 0:
@@ -280,7 +281,7 @@ class ScriptRunner:
             try:
                 self._run(app, step)
             except BumpkitError as err:
-                raise InputError(f"{self.script.path}:{step.line}: {step.command}: {err}") from err
+                raise InputError(Text(N_("{path}:{line}: {command}: {err}"), path=self.script.path, line=step.line, command=step.command, err=err)) from err
             if step.command in WAITS and step.args != (0,):
                 return  # "frames 0" waits for nothing
 
@@ -305,7 +306,7 @@ class ScriptRunner:
                 return
             self._press_wanted = None
             known = ", ".join(sorted(marks.boxes)) or "none (the panel is hidden)"
-            raise InputError(f"no panel widget {key!r} on screen; widgets: {known}")
+            raise InputError(Text(N_("no panel widget {key} on screen; widgets: {known}"), key=repr(key), known=known))
         self._press_wanted = None
         x, y = box.point(fraction, 0.5)
 
@@ -325,7 +326,7 @@ class ScriptRunner:
 
         width, height = app.layout.view_pixels[2:]
         if not (0 <= x < width and 0 <= row < height):
-            raise InputError(f"pixel {x},{row} is outside the {width}x{height} view")
+            raise InputError(Text(N_("pixel {x},{row} is outside the {width}x{height} view"), x=x, row=row, width=width, height=height))
         vx, vy, vw, vh = app.layout.view
         px, py = vx + (x + 0.5) * vw / width, vy + (row + 0.5) * vh / height
 

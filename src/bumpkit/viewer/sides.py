@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from bumpkit.errors import InputError
 from bumpkit.techniques import CATALOGUE, Technique, get_technique
 from bumpkit.techniques.lighting import LIGHT_EYE
+from bumpkit.i18n import N_, Text
 
 MODEL_TECHNIQUE = "model"
 """A half's technique name for a loaded model file's own materials (as ``bumpkit render
@@ -39,7 +40,8 @@ class Side:
     def _check(self, name: str) -> None:
         if name == MODEL_TECHNIQUE:
             if self.own is None:
-                raise InputError(f"technique {MODEL_TECHNIQUE!r} (a model file's own materials): no model file is loaded")
+                raise InputError(Text(N_("technique {model_technique} (a model file's own materials): no model "
+                                           "file is loaded"), model_technique=repr(MODEL_TECHNIQUE)))
         else:
             get_technique(name)
 

@@ -34,6 +34,7 @@ from bumpkit.mesh import Mesh
 from bumpkit.render.scene import Scene, SurfaceMaps
 
 from bumpkit.validation import is_model_file as _is_model_name  # noqa: E402 - the one list of suffixes
+from bumpkit.i18n import N_, Text
 
 PRIMITIVE_PREFIX = "primitive:"
 STAGE_FIELDS = ("mesh", "camera", "turns_per_cycle", "base_model", "extras")
@@ -168,9 +169,9 @@ def _call(factory, label: str) -> Mesh:
     except BumpkitError:
         raise
     except Exception as exc:
-        raise InputError(f"mesh {label}: {_one_line(exc)}") from exc
+        raise InputError(Text(N_("mesh {label}: {one_line}"), label=label, one_line=_one_line(exc))) from exc
     if not isinstance(mesh, Mesh):
-        raise InputError(f"mesh {label}: its factory returned {type(mesh).__name__}, not a Mesh")
+        raise InputError(Text(N_("mesh {label}: its factory returned {kind}, not a Mesh"), label=label, kind=type(mesh).__name__))
     return mesh
 
 
@@ -211,22 +212,23 @@ def load_model_file(path, *, allow_external_files: bool = False) -> Mesh:
 
     path = Path(path)
     if not path.is_file():
-        raise InputError(f"{path}: model file not found" if not path.exists() else f"{path}: model is not a file")
+        raise InputError(Text(N_("{path}: model file not found"), path=path) if not path.exists() else Text(N_("{path}: model is not a file"), path=path))
     loader = getattr(bumpkit.mesh, "load_model", None)
     if loader is None:
-        raise InputError(f"{path}: this bumpkit cannot load model files yet (bumpkit.mesh has no load_model)")
+        raise InputError(Text(N_("{path}: this bumpkit cannot load model files yet (bumpkit.mesh has no "
+                                   "load_model)"), path=path))
     try:
         loaded = loader(path, allow_external_files=allow_external_files)
     except BumpkitError:
         raise
     except Exception as exc:
-        raise InputError(f"{path}: cannot load the model: {_one_line(exc)}") from exc
+        raise InputError(Text(N_("{path}: cannot load the model: {one_line}"), path=path, one_line=_one_line(exc))) from exc
     if isinstance(loaded, Mesh):
         parts = [loaded]
     else:
         parts = [item[0] if isinstance(item, tuple) else item for item in getattr(loaded, "meshes", ())]
     if not parts or not all(isinstance(m, Mesh) for m in parts):
-        raise InputError(f"{path}: load_model gave no meshes")
+        raise InputError(Text(N_("{path}: load_model gave no meshes"), path=path))
     return with_tangents(merged(parts, path.name), source=path)
 
 
@@ -327,7 +329,7 @@ def load_model_stage(path, *, aspect: float, allow_external_files: bool = False)
 
     path = Path(path)
     if not path.is_file():
-        raise InputError(f"{path}: model file not found" if not path.exists() else f"{path}: model is not a file")
+        raise InputError(Text(N_("{path}: model file not found"), path=path) if not path.exists() else Text(N_("{path}: model is not a file"), path=path))
     try:
         poser = model_poser(path, allow_external_files=allow_external_files)
         model = poser.model()  # kept for its cameras; at rest, as render draws it without --seconds
@@ -337,7 +339,7 @@ def load_model_stage(path, *, aspect: float, allow_external_files: bool = False)
     except BumpkitError:
         raise
     except Exception as exc:
-        raise InputError(f"{path}: cannot load the model: {_one_line(exc)}") from exc
+        raise InputError(Text(N_("{path}: cannot load the model: {one_line}"), path=path, one_line=_one_line(exc))) from exc
     fields = {name: getattr(scene, name) for name in (*STAGE_FIELDS, "light_eye", "double_sided")}
     # tangents for the catalogue's techniques too (a material without a normal map has none);
     # the file's own material draws the same with them
@@ -357,7 +359,7 @@ def resolve_mesh(spec: str, choices: tuple[MeshChoice, ...], *, allow_external_f
     if is_model_file(spec) or Path(spec).exists():
         return Path(spec).name, load_model_stage(spec, aspect=aspect, allow_external_files=allow_external_files)
     names = ", ".join(c.name for c in choices)
-    raise InputError(f"unknown mesh {spec!r}; choose from: {names}, or give a .gltf/.glb/.obj file")
+    raise InputError(Text(N_("unknown mesh {spec}; choose from: {names}, or give a .gltf/.glb/.obj file"), spec=repr(spec), names=names))
 
 
 def bounding_sphere(mesh: Mesh) -> tuple[tuple[float, float, float], float]:

@@ -28,6 +28,7 @@ from bumpkit.viewer import sources
 from bumpkit.viewer.sides import LIGHT, MODEL_TECHNIQUE, Side, make_side, other_technique  # noqa: F401 - the halves
 from bumpkit.viewer.clock import AnimationClock
 from bumpkit.viewer.orbit import Orbit
+from bumpkit.i18n import N_, Text
 
 SIDES = ("left", "right")
 LOOK = ("lighting", "tone_map")
@@ -137,7 +138,7 @@ class ViewerState:
 
     def side(self, name: str) -> Side:
         if name not in SIDES:
-            raise InputError(f"side {name!r}: choose left or right")
+            raise InputError(Text(N_("side {name}: choose left or right"), name=repr(name)))
         return self.left if name == "left" else self.right
 
     def visible_sides(self) -> tuple[str, ...]:
@@ -169,7 +170,7 @@ class ViewerState:
 
     def set_light_sides(self, which: str) -> None:
         if which not in ("both", *SIDES):
-            raise InputError(f"light for {which!r}: choose both, left or right")
+            raise InputError(Text(N_("light for {which}: choose both, left or right"), which=repr(which)))
         self.light_sides = which
 
     @property
@@ -218,7 +219,7 @@ class ViewerState:
         from bumpkit.scenes.framing import frame_bounds
 
         if self.model is None:
-            raise InputError("frame model: no model file is loaded (use frame-mesh for a built-in mesh)")
+            raise InputError(Text(N_("frame model: no model file is loaded (use frame-mesh for a built-in mesh)")))
         azimuth, elevation = self.view_angles()
         lo, hi = self.model.bounds
         camera = frame_bounds(lo, hi, self.aspect, azimuth=azimuth, elevation=elevation, fovy=self.orbit.field_of_view)
@@ -247,7 +248,7 @@ class ViewerState:
         from bumpkit.scenes.framing import ViewRequest, model_camera
 
         if self.model is None:
-            raise InputError("file camera: no model file is loaded")
+            raise InputError(Text(N_("file camera: no model file is loaded")))
         index = OPTIONS["camera"].parse(index)
         camera = model_camera(self.model.model, self.aspect, ViewRequest(camera=index))
         self.orbit = Orbit(home=camera, bounds=self._model_sphere())
@@ -260,7 +261,7 @@ class ViewerState:
 
         choices = {"lighting": LIGHTING, "tone_map": TONE_MAP}
         if name not in choices:
-            raise InputError(f"look {name!r}: choose from {', '.join(choices)}")
+            raise InputError(Text(N_("look {name}: choose from {names}"), name=repr(name), names=', '.join(choices)))
         self.look[name] = choices[name].check(value)
         for side in (self.left, self.right):
             for values in side.values.values():
@@ -297,7 +298,7 @@ class ViewerState:
         the control's method; :attr:`chosen` keeps it."""
         option = OPTIONS[name]
         if option.viewer is None:
-            raise InputError(f"{name}: the viewer sets it on the command line only (bumpkit view {option.flag})")
+            raise InputError(Text(N_("{name}: the viewer sets it on the command line only (bumpkit view {flag})"), name=name, flag=option.flag))
         checked = option.parse(value, primitives=True)
         if option.viewer.method is not None:
             method = getattr(self, option.viewer.method)
@@ -348,7 +349,7 @@ class ViewerState:
 
     def set_drop_target(self, target: str) -> None:
         if target not in DROP_TARGETS:
-            raise InputError(f"drop target {target!r}: choose from {', '.join(DROP_TARGETS)}")
+            raise InputError(Text(N_("drop target {target}: choose from {names}"), target=repr(target), names=', '.join(DROP_TARGETS)))
         self.drop_target = target
 
     def drop(self, path) -> None:
@@ -396,7 +397,7 @@ class ViewerState:
     # --- requests the frame loop carries out -------------------------------------------
     def request_screenshot(self, kind: str = "window", path=None, *, strict: bool = False) -> None:
         if kind not in ("window", "view"):
-            raise InputError(f"screenshot kind {kind!r}: choose window or view")
+            raise InputError(Text(N_("screenshot kind {kind}: choose window or view"), kind=repr(kind)))
         self.screenshots.append(ScreenshotRequest(kind, Path(path) if path is not None else None, strict))
 
     def request_quit(self) -> None:

@@ -13,6 +13,7 @@ import sys
 import time
 
 from bumpkit.errors import BumpkitError, GLUnavailableError
+from bumpkit.i18n import N_, Text
 
 GL_VERSION = (4, 1)
 
@@ -37,8 +38,9 @@ def display_available() -> bool:
 def require_display() -> None:
     if not display_available():
         raise DisplayUnavailableError(
-            "no display: neither DISPLAY nor WAYLAND_DISPLAY is set, so no window can open "
-            "(run it in a desktop session or under xvfb-run; bumpkit render and bumpkit demo write files without a display)")
+            Text(N_("no display: neither DISPLAY nor WAYLAND_DISPLAY is set, so no window can open (run it in "
+                      "a desktop session or under xvfb-run; bumpkit render and bumpkit demo write files without "
+                      "a display)")))
 
 
 def open_window(title: str, size: tuple[int, int]):
@@ -56,7 +58,7 @@ def open_window(title: str, size: tuple[int, int]):
     glfw.set_error_callback(on_error)
     if not glfw.init():
         reason = errors[-1] if errors else "GLFW could not initialise"
-        raise DisplayUnavailableError(f"cannot open a window: {reason}")
+        raise DisplayUnavailableError(Text(N_("cannot open a window: {reason}"), reason=reason))
     glfw.window_hint(glfw.CONTEXT_VERSION_MAJOR, GL_VERSION[0])
     glfw.window_hint(glfw.CONTEXT_VERSION_MINOR, GL_VERSION[1])
     glfw.window_hint(glfw.OPENGL_PROFILE, glfw.OPENGL_CORE_PROFILE)
@@ -65,7 +67,7 @@ def open_window(title: str, size: tuple[int, int]):
     if not window:
         reason = errors[-1] if errors else "the driver refused"
         glfw.terminate()
-        raise GLUnavailableError(f"no OpenGL {GL_VERSION[0]}.{GL_VERSION[1]} core window: {reason}")
+        raise GLUnavailableError(Text(N_("no OpenGL {gl_version}.{gl_version2} core window: {reason}"), gl_version=GL_VERSION[0], gl_version2=GL_VERSION[1], reason=reason))
     glfw.make_context_current(window)
     glfw.swap_interval(1)
     try:
@@ -73,7 +75,8 @@ def open_window(title: str, size: tuple[int, int]):
     except Exception as exc:  # moderngl.Error, or glcontext's loader errors
         glfw.destroy_window(window)
         glfw.terminate()
-        raise GLUnavailableError(f"no OpenGL {GL_VERSION[0]}.{GL_VERSION[1]} core context in the window: {' '.join(str(exc).split())}") from exc
+        raise GLUnavailableError(Text(N_("no OpenGL {gl_version}.{gl_version2} core context in the window: "
+                                           "{names}"), gl_version=GL_VERSION[0], gl_version2=GL_VERSION[1], names=' '.join(str(exc).split()))) from exc
     return window, ctx
 
 
@@ -122,7 +125,7 @@ def run_window(options, *, state=None) -> int:
                 glfw.set_window_title(window, title)
         return 0
     except moderngl.Error as exc:
-        raise GLUnavailableError(f"OpenGL failed while drawing (was the context lost?): {' '.join(str(exc).split())}") from exc
+        raise GLUnavailableError(Text(N_("OpenGL failed while drawing (was the context lost?): {names}"), names=' '.join(str(exc).split()))) from exc
     finally:
         if app is not None:
             app.release()
