@@ -225,7 +225,10 @@ def main(argv: list[str] | None = None) -> int:
             _stdout_to_devnull()
             return 1
         except KeyboardInterrupt as stop:  # Interrupted (a signal) or a plain Ctrl-C
-            _say(f"bumpkit: {' '.join(str(stop).split()) if isinstance(stop, Interrupted) else 'interrupted'}")
+            from bumpkit.i18n import shown, tr
+
+            said = shown(stop.text) if isinstance(stop, Interrupted) else tr("interrupted")
+            _say(f"bumpkit: {' '.join(said.split())}")
             return getattr(stop, "exit_code", 130)
 
 

@@ -107,8 +107,15 @@ class Interrupted(KeyboardInterrupt):
         except ValueError:
             return f"signal {self.signum}"
 
-    def __str__(self) -> str:
-        message = f"interrupted by {self.signal_name}"
+    @property
+    def text(self):
+        """The message as a :class:`~bumpkit.i18n.Text` (the command prints it translated)."""
+        from bumpkit.i18n import N_, Text
+
         if self.unfinished:
-            message += f"; {self.unfinished} was not written"
-        return message
+            return Text(N_("interrupted by {signal}; {output} was not written"), signal=self.signal_name,
+                        output=self.unfinished)
+        return Text(N_("interrupted by {signal}"), signal=self.signal_name)
+
+    def __str__(self) -> str:
+        return str.__str__(self.text)

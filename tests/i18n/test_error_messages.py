@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import ast
 import importlib
+import re
 
 from bumpkit import errors
 from bumpkit.errors import BumpkitError
@@ -146,3 +147,48 @@ def test_the_check_of_raised_messages_finds_an_f_string():
     assert _unmarked(ast.parse(source), module) == [(2, "f'{path}: broken'"), (4, "'not a file'"),
                                                     (7, "N_('not a Text')"), (8, "f'{path} is bad'"), (9, "'no'"),
                                                     (16, "str(err)"), (21, "Text(N_('{text} is bad'), text=text)")]
+
+
+# --- every line a command prints is a message ---------------------------------------------
+
+PRINTS = ("print", "_say", "add_task")
+"""The calls a command says a line with (a progress bar's task too); ``description=`` of a
+progress bar's update is one as well."""
+
+
+def untranslated_lines(tree) -> list[tuple[int, str]]:
+    """(line, text) of each line ``tree`` prints whose text is English written in place: a
+    string or f-string with a word outside its fields (``f"wrote {path}"``); a line of data
+    only (``f"  {path}"``, ``f"bumpkit: {said}"``) or a message (``tr(...)``) is none."""
+    found = []
+    for node in ast.walk(tree):
+        if not isinstance(node, ast.Call):
+            continue
+        func = node.func
+        name = func.attr if isinstance(func, ast.Attribute) else getattr(func, "id", "")
+        texts = [node.args[0]] if name in PRINTS and node.args else []
+        texts += [k.value for k in node.keywords if k.arg == "description" and name == "update"]
+        for text in texts:
+            parts = [text.value] if isinstance(text, ast.Constant) and isinstance(text.value, str) else [
+                v.value for v in text.values if isinstance(v, ast.Constant)] if isinstance(text, ast.JoinedStr) else []
+            if any(re.search(r"[A-Za-z]{2,}", part.replace("bumpkit", "")) for part in parts):
+                found.append((text.lineno, ast.unparse(text)[:80]))
+    return sorted(found)
+
+
+def test_every_line_a_command_prints_is_a_message():
+    """Notes, progress lines and summaries of every command (COMMAND_SOURCES) are in the
+    catalogue: none is an English string printed as it is."""
+    found = []
+    for path in catalogues.source_files(catalogues.COMMAND_SOURCES):
+        found += [f"{path.relative_to(catalogues.PACKAGE)}:{line}: {text}"
+                  for line, text in untranslated_lines(ast.parse(path.read_text(encoding="utf-8")))]
+    assert found == []
+
+
+def test_the_check_of_printed_lines_finds_english():
+    source = ('print(f"wrote {path}")\nprint(f"  {path}")\nprint(tr("wrote {path}", path=p))\n'
+              'bar.add_task("rendering turntable", total=3)\nbar.update(t, description=f"encoding {name}")\n'
+              'print(f"bumpkit: {said}")\nsub.add_parser("x", description="help text")\n')
+    assert untranslated_lines(ast.parse(source)) == [(1, "f'wrote {path}'"), (4, "'rendering turntable'"),
+                                                     (5, "f'encoding {name}'")]

@@ -51,8 +51,8 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from bumpkit.errors import BumpkitError, InputError, OutputError
-from bumpkit.i18n import N_, shown, Text
+from bumpkit.errors import BumpkitError, InputError, OutputError, message
+from bumpkit.i18n import N_, shown, Text, tr
 
 __all__ = [
     "AUTO",
@@ -406,7 +406,7 @@ def _guarded(work: Callable[[Task], Outcome], task: Task) -> Outcome:
     try:
         return work(task)
     except BumpkitError as err:
-        return Outcome(task, error=" ".join(str(err).split()))
+        return Outcome(task, error=message(err))  # a Text, shown in the command's language
 
 
 def report(outcomes: Sequence[Outcome], *, command: str, elapsed: float, out=None, err=None) -> int:
@@ -415,17 +415,19 @@ def report(outcomes: Sequence[Outcome], *, command: str, elapsed: float, out=Non
     err = err or sys.stderr
     for outcome in outcomes:
         for warning in outcome.warnings:
-            print(f"bumpkit: warning: {warning}", file=err)
+            print(tr("bumpkit: warning: {warning}", warning=warning), file=err)
         if outcome.error:
-            print(f"bumpkit: {outcome.error}", file=err)
+            print("bumpkit: " + " ".join(shown(outcome.error).split()), file=err)
         for note in outcome.notes:
-            print(note, file=out)
+            print(shown(note), file=out)
     written = [path for outcome in outcomes for path in outcome.written]
     failed = sum(1 for outcome in outcomes if outcome.error)
     megapixels = sum(outcome.megapixels for outcome in outcomes)
-    where = f" ({written[0]})" if len(written) == 1 else (f" in {_common_folder(written)}" if written else "")
-    rate = f", {megapixels / elapsed:.3g} Mpx/s" if elapsed > 0 and megapixels else ""
-    print(f"bake {command}: {len(written)} file(s) written{where}, {failed} failed, {elapsed:.2f} s{rate}", file=out)
+    where = Text(N_(" ({path})"), path=written[0]) if len(written) == 1 else (
+        Text(N_(" in {folder}"), folder=_common_folder(written)) if written else "")
+    rate = Text(N_(", {rate} Mpx/s"), rate=f"{megapixels / elapsed:.3g}") if elapsed > 0 and megapixels else ""
+    print(tr("bake {command}: {count} file(s) written{where}, {failed} failed, {seconds} s{rate}", command=command,
+             count=len(written), where=where, failed=failed, seconds=f"{elapsed:.2f}", rate=rate), file=out)
     return 1 if failed else 0
 
 

@@ -10,7 +10,7 @@ from pathlib import Path
 from bumpkit.commands.outputs import add_force_option, check_outputs
 from bumpkit.errors import InputError
 from bumpkit.io.output_names import add_output_option, path_argument
-from bumpkit.i18n import N_, shown, Text
+from bumpkit.i18n import N_, shown, Text, tr
 
 
 MAX_ANGLE = 85.0
@@ -92,5 +92,5 @@ def run(args: argparse.Namespace) -> int:
     print(format_report(report))
     with atomic_output(path, protect=protect) as tmp:
         tmp.write_text(json.dumps(report, indent=2))
-    print(f"wrote {path}")
+    print(tr("wrote {path}", path=path))
     return 0

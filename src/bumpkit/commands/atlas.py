@@ -8,7 +8,7 @@ from dataclasses import replace
 
 from bumpkit.errors import InputError
 from bumpkit.io.output_names import add_output_option, path_argument
-from bumpkit.i18n import N_, shown, Text
+from bumpkit.i18n import N_, shown, Text, tr
 
 
 MATERIALS = ("bricks", "cobblestones")
@@ -107,13 +107,14 @@ def _print_summary(console, report: dict, paths: dict) -> None:
         table.add_row(row["label"], f"{m['rmse']:.2f}", "inf" if m["psnr_db"] is None else f"{m['psnr_db']:.1f}",
                       f"{m['ssim']:.3f}", f"{m['ms']:.2f}", f"{m['fetches_per_pixel']:.1f}", plane, sphere, silhouette)
     console.print(table)
-    console.print("per-mesh RMSE pools that mesh's views (* on its Pareto front); on the sphere the interior, "
-                  "the silhouette term apart")
+    console.print(tr("per-mesh RMSE pools that mesh's views (* on its Pareto front); on the sphere the interior, "
+                     "the silhouette term apart"))
     checks = ", ".join(f"{c['view']} {c['psnr_db']:.1f} dB" for c in report["truth"]["tracer_check"] if c["psnr_db"])
     if checks:
-        console.print(f"ground truth against the ray tracer (plane): {checks}")
-    console.print(f"wrote {paths['html']} ({paths['contact_sheet'].name}, {paths['chart'].name} via "
-                  f"{report['files']['chart_backend']}, {paths['json'].name})")
+        console.print(tr("ground truth against the ray tracer (plane): {checks}", checks=checks))
+    console.print(tr("wrote {page} ({sheet}, {chart} via {backend}, {data})", page=paths['html'],
+                     sheet=paths['contact_sheet'].name, chart=paths['chart'].name,
+                     backend=report['files']['chart_backend'], data=paths['json'].name))
 
 
 def run(args: argparse.Namespace) -> int:
@@ -134,11 +135,11 @@ def run(args: argparse.Namespace) -> int:
     with Renderer(size=options.size) as renderer:
         with progress_bar(console, elapsed=True) as bar:
             total = options.steps()
-            task = bar.add_task("atlas", total=total)
+            task = bar.add_task(tr("atlas"), total=total)
             done = [0]
 
             def progress(message: str, steps: int = 1) -> None:
-                bar.update(task, completed=min(done[0], total), description=f"atlas: {message}")
+                bar.update(task, completed=min(done[0], total), description=tr("atlas: {message}", message=message))
                 done[0] += steps
 
             atlas = build_atlas(renderer, surface, options, progress=progress)

@@ -10,7 +10,7 @@ import warnings
 from pathlib import Path
 
 from bumpkit.commands._bake_batch import Outcome, Task
-from bumpkit.errors import InputError
+from bumpkit.errors import InputError, message
 from bumpkit.i18n import N_, Text
 
 
@@ -122,14 +122,15 @@ def _bake_blinn(task: Task) -> Outcome:
     notes_warnings = []
     clipped = np.count_nonzero(np.abs(offsets) > scale)
     if clipped:
-        notes_warnings.append(f"{task.source}: {clipped / offsets.size:.1%} of the offsets exceed +-{scale:g} "
-                              "and were clipped (raise --offset-range)")
+        notes_warnings.append(Text(N_("{source}: {share} of the offsets exceed +-{scale} and were clipped (raise "
+                                      "--offset-range)"), source=task.source, share=f"{clipped / offsets.size:.1%}",
+                                   scale=f"{scale:g}"))
     bits = o["bits"]
     samples = encode_map(offsets / np.float32(scale), bits=bits, signed=2)
     rgb = np.concatenate([samples, np.zeros(samples.shape[:2] + (1,), samples.dtype)], axis=2)
     write_png(out, rgb, bits=bits, compression=o["compression"], protect=[task.source])
     top = (1 << bits) - 1
-    note = f"{out}: b = (2 c / {top} - 1) * {scale:g}  (R = b_u, G = b_v)"
+    note = Text(N_("{path}: b = (2 c / {top} - 1) * {scale}  (R = b_u, G = b_v)"), path=out, top=top, scale=f"{scale:g}")
     return Outcome(task, written=task.outputs, megapixels=_megapixels(height), warnings=tuple(notes_warnings),
                    notes=(note,))
 
@@ -141,7 +142,8 @@ def _warned(task: Task, call):
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", NormalMapWarning)
         result = call()
-    lines = tuple(f"{task.source}: {w.message}" for w in caught if issubclass(w.category, NormalMapWarning))
+    lines = tuple(Text(N_("{source}: {warning}"), source=task.source, warning=message(w.message))
+                  for w in caught if issubclass(w.category, NormalMapWarning))
     return result, lines
 
 
@@ -168,8 +170,8 @@ def _bake_mips(task: Task) -> Outcome:
     lines = ()
     fraction = not_unit_fraction(normal)
     if fraction > 0.01:
-        lines = (f"{task.source}: {fraction:.1%} of the texels are not unit normals facing out: this does not "
-                 "look like a normal map; renormalising them anyway",)
+        lines = (Text(N_("{source}: {share} of the texels are not unit normals facing out: this does not look like "
+                         "a normal map; renormalising them anyway"), source=task.source, share=f"{fraction:.1%}"),)
     chain = normal_mip_chain(normal, levels=o["levels"], toksvig=o["toksvig"], shininess=o["shininess"])
     if len(chain) != len(task.outputs):
         # The header gave no size (or another one) when the outputs were planned.

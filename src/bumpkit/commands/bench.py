@@ -9,7 +9,7 @@ from pathlib import Path
 from bumpkit.bench.parts import PARTS
 from bumpkit.commands.outputs import add_force_option, check_outputs
 from bumpkit.io.output_names import add_output_option, path_argument
-from bumpkit.i18n import N_, Text
+from bumpkit.i18n import N_, Text, tr
 
 
 JSON_FILE = "bumpkit-bench.json"
@@ -125,8 +125,8 @@ def _render_table(console, report: dict) -> None:
                   f"fetches/px: {render['fetch_method']}."
                   + (f" The original C++ ggsample09 on 2-core llvmpipe: {original}." if original else ""))
     if not render["timer_queries_reliable"]:
-        console.print(f"* timer queries are wrong on {gl['renderer']} (a software rasteriser restarts them per tile): "
-                      "trust the wall clock.")
+        console.print(tr("* timer queries are wrong on {renderer} (a software rasteriser restarts them per tile): "
+                         "trust the wall clock.", renderer=gl['renderer']))
 
 
 def _bake_tables(console, bake: dict) -> None:
@@ -150,7 +150,7 @@ def _bake_tables(console, bake: dict) -> None:
                       f"{row['reference_mpx_s']:.0f}", f"{row['speedup']:.1f}x", f"{f['median_ms']:.1f}",
                       f"{f['min_ms']:.1f}", f"{f['max_ms']:.1f}")
     console.print(table)
-    console.print("wall clock, 8-bit random heights; the numpy reference is measured in the same run.")
+    console.print(tr("wall clock, 8-bit random heights; the numpy reference is measured in the same run."))
     if "png" in bake:
         _png_tables(console, bake)
     if "jobs" in bake:
@@ -173,14 +173,14 @@ def _png_tables(console, bake: dict) -> None:
                       f"{png['encode_share'][name]:.0%}" if name in png["encode_share"] else "-",
                       f"{png['bytes'][name] / 1e6:.2f}")
     console.print(table)
-    console.print(f"fast against the earlier encoder: {png['speedup']:.2f}x the whole bake, "
-                  f"{png['encode_speedup']:.1f}x the encoding; pillow-1 = Pillow compress_level 1, 8-bit only.")
+    console.print(tr("fast against the earlier encoder: {whole}x the whole bake, {encoding}x the encoding; pillow-1 = "
+                     "Pillow compress_level 1, 8-bit only.", whole=format(png['speedup'], ".2f"), encoding=format(png['encode_speedup'], ".1f")))
     read = bake.get("png16_read")
     if read:
-        fast = f"{read['fast']['median_ms']:.0f} ms (pyspng)" if read["fast"] else "pyspng not installed"
+        fast = f"{read['fast']['median_ms']:.0f} ms (pyspng)" if read["fast"] else tr("pyspng not installed")
         speedup = f", {read['speedup']:.0f}x" if read["speedup"] else ""
-        console.print(f"read {read['size']} RGBA16 PNG ({read['bytes'] / 1e6:.1f} MB): {fast}; "
-                      f"baseline pypng {read['reference']['median_ms']:.0f} ms{speedup}.")
+        console.print(tr("read {size} RGBA16 PNG ({megabytes} MB): {fast}; baseline pypng {baseline} ms{speedup}.",
+                         size=read['size'], megabytes=format(read['bytes'] / 1e6, ".1f"), fast=fast, baseline=format(read['reference']['median_ms'], ".0f"), speedup=speedup))
 
 
 def _tangent_table(console, tangents: dict) -> None:
@@ -220,10 +220,12 @@ def _startup_table(console, startup: dict) -> None:
 def print_report(console, report: dict) -> None:
     """The report's tables, header first (machine and GL renderer)."""
     m = report["machine"]
-    console.print(f"[bold]machine[/] {m['cpu']}, {m['cores']} cores, {m['system']}, Python {m['python']}")
+    console.print(tr("[bold]machine[/] {cpu}, {cores} cores, {system}, Python {python}", cpu=m['cpu'], cores=m['cores'],
+                     system=m['system'], python=m['python']))
     if "gl" in report:
         gl = report["gl"]
-        console.print(f"[bold]OpenGL[/] {gl['renderer']} / {gl['version']}; trusted clock: {gl['trusted_clock']}")
+        console.print(tr("[bold]OpenGL[/] {renderer} / {version}; trusted clock: {clock}", renderer=gl['renderer'],
+                         version=gl['version'], clock=gl['trusted_clock']))
     if "render" in report:
         _render_table(console, report)
     if "parallax" in report:
@@ -270,7 +272,7 @@ def run(args) -> int:
 
         venv = default_peer_venv() if args.make_peer_venv is True else args.make_peer_venv
         make_peer_venv(venv, echo=lambda line: console.print(line, highlight=False, markup=False))
-        console.print(f"made the pyrender peer at {venv}")
+        console.print(tr("made the pyrender peer at {venv}", venv=venv))
         return 0
     plan = plan_from_args(args)
     markdown = None
@@ -291,12 +293,12 @@ def run(args) -> int:
         path = args.json if args.json is not None else Path(JSON_FILE)
     with progress_bar(console, elapsed=True) as bar:
         total = plan.steps()
-        task = bar.add_task("benchmarking", total=total)
+        task = bar.add_task(tr("benchmarking"), total=total)
         done = [0]
 
         def progress(message: str, steps: int = 1) -> None:
             # a step is announced before its work: the bar shows what is done so far
-            bar.update(task, completed=min(done[0], total), description=f"bench: {message}")
+            bar.update(task, completed=min(done[0], total), description=tr("bench: {message}", message=message))
             done[0] += steps
 
         report = run_suite(plan, progress=progress)
@@ -304,11 +306,11 @@ def run(args) -> int:
     print_report(console, report)
     with atomic_output(path) as tmp:
         tmp.write_text(json.dumps(report, indent=2))
-    console.print(f"wrote {path}")
+    console.print(tr("wrote {path}", path=path))
     if markdown is not None:
         from bumpkit.bench.gpu_report import markdown_table
 
         with atomic_output(markdown) as tmp:
             tmp.write_text(markdown_table(report))
-        console.print(f"wrote {markdown}")
+        console.print(tr("wrote {path}", path=markdown))
     return 0

@@ -10,7 +10,7 @@ from bumpkit.commands.scene_options import (
     add_scene_options, build_request, check_inputs, input_paths, parse_setting, scene_request,
 )
 from bumpkit.io.output_names import add_output_option
-from bumpkit.i18n import N_, Text
+from bumpkit.i18n import N_, Text, tr
 
 
 def register(sub) -> None:
@@ -94,8 +94,8 @@ def difference_line(a, b) -> str:
 
     covered = (a[..., 3] > 0) | (b[..., 3] > 0)
     if not covered.any():
-        return "difference: nothing drawn on either side"
+        return tr("difference: nothing drawn on either side")
     diff = np.abs(a[..., :3].astype(np.int16) - b[..., :3].astype(np.int16))[covered]
     value = psnr(a, b, covered)
-    return (f"difference (A vs B, {int(covered.sum())} covered pixels): mean {diff.mean():.2f}/255, max {int(diff.max())}/255, "
-            f"PSNR {value:.1f} dB")
+    return tr("difference (A vs B, {covered} covered pixels): mean {mean}/255, max {max}/255, PSNR {psnr} dB",
+              covered=int(covered.sum()), mean=f"{diff.mean():.2f}", max=int(diff.max()), psnr=f"{value:.1f}")

@@ -23,7 +23,7 @@ from bumpkit.commands.scene_options import (
 )
 from bumpkit.io.folders import prepare_output_folder
 from bumpkit.io.output_names import add_output_option
-from bumpkit.i18n import N_, Text
+from bumpkit.i18n import N_, Text, tr
 
 
 COMPARE_PHASE = 0.125
@@ -69,14 +69,14 @@ def run(args) -> int:
                                            "viewer, which plays in real time (add --no-view to write the files)"), option=option, value=format(value, "g")))
         return run_demo_viewer(demo_viewer_options(args))
     if args.view is None:
-        print(f"bumpkit demo: not opening the viewer ({reason}); writing files to {args.output_dir}", file=sys.stderr)
+        print(tr("bumpkit demo: not opening the viewer ({reason}); writing files to {output_dir}", reason=reason, output_dir=args.output_dir), file=sys.stderr)
     check_inputs(args)
     out_dir: Path = args.output_dir
     sheet_path, mp4_path, gif_path = (out_dir / name for name in FILES)
     try:
         animation_format(mp4_path, size=args.size)
     except MissingExtraError as missing:  # the core install: picture and GIF only
-        print(f"bumpkit demo: no {mp4_path.name}: {missing}", file=sys.stderr)
+        print(tr("bumpkit demo: no {name}: {missing}", name=mp4_path.name, missing=missing), file=sys.stderr)
         mp4_path = None
     protect = input_paths(args)
     with Renderer(size=args.size) as renderer:  # first: no OpenGL should fail before any work
@@ -132,17 +132,17 @@ def _write_files(renderer, scene, args, sheet_path, mp4_path, gif_path, protect)
     written = [write_picture(sheet_path, sheet, protect=protect)]
 
     with progress_bar() as progress:
-        task = progress.add_task("rendering turntable", total=frame_count(fps, seconds))
+        task = progress.add_task(tr("rendering turntable"), total=frame_count(fps, seconds))
         frames = turntable_frames(renderer, scene, "ggsample09-bump", fps=fps, seconds=seconds,
                                   progress=lambda: progress.advance(task))
         if mp4_path is not None:
-            progress.update(task, description="encoding MP4")
+            progress.update(task, description=tr("encoding MP4"))
             written.append(write_mp4(mp4_path, frames, fps=fps, background=clear, protect=protect))
-        progress.update(task, description="encoding GIF")
+        progress.update(task, description=tr("encoding GIF"))
         small = [_half(f) for f in frames]
         written.append(write_gif(gif_path, small, fps=fps, seconds=seconds, background=clear,
                                  protect=protect))
-    print("bumpkit demo wrote:")
+    print(tr("bumpkit demo wrote:"))
     for path in written:
         print(f"  {path}")
     return 0

@@ -8,7 +8,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from bumpkit.io.output_names import add_output_option
-from bumpkit.i18n import N_, shown, Text
+from bumpkit.i18n import N_, shown, Text, tr
 
 
 HELP = N_("what a technique computes at one pixel: tangent frame, lighting terms, the march (figures, JSON)")
@@ -125,8 +125,8 @@ def run(args: argparse.Namespace) -> int:
             stale.unlink()
     print(summary(report.data))
     for note in report.data["notes"]:
-        print(f"note: {note}")
-    print(f"wrote {len(written)} files into {args.output}: {', '.join(p.name for p in written)}")
+        print(tr("note: {note}", note=note))
+    print(tr("wrote {count} files into {output}: {names}", count=len(written), output=args.output, names=', '.join(p.name for p in written)))
     return 0
 
 

@@ -19,7 +19,7 @@ from pathlib import Path
 from bumpkit.commands.option_rules import excludes, needs
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
 from bumpkit.errors import BumpkitError, GLUnavailableError, InputError, message
-from bumpkit.i18n import N_, Text, tr
+from bumpkit.i18n import N_, said, Text, tr
 from bumpkit.io.output_names import add_output_option, path_argument
 
 
@@ -318,7 +318,7 @@ def _go(args: argparse.Namespace, session: _Session, attempt) -> int:
         except BumpkitError as err:
             if not args.watch:
                 raise
-            print(f"bumpkit: {' '.join(str(err).split())}", file=sys.stderr)
+            print(f"bumpkit: {' '.join(said(err).split())}", file=sys.stderr)
             status["code"] = err.exit_code
         if args.watch:
             print(tr("[{time}] watching {vert} and {frag} (Ctrl-C stops)", time=time.strftime("%H:%M:%S"),

@@ -8,7 +8,7 @@ from pathlib import Path
 from bumpkit.commands.outputs import add_force_option, check_outputs
 from bumpkit.commands.scene_options import add_external_files_option
 from bumpkit.io.output_names import add_output_option, path_argument
-from bumpkit.i18n import N_, Text
+from bumpkit.i18n import N_, shown, Text
 
 
 def register(sub) -> None:
@@ -54,7 +54,7 @@ def run(args: argparse.Namespace) -> int:
     write_gltf(output, document, buffers, source=source, protect=[source, *_external_files(doc)])
     if not args.quiet:
         for result in results:
-            print(result.describe())
+            print(shown(result.describe()))
     print(output)
     return 0
 

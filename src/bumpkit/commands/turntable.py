@@ -6,6 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from bumpkit.commands.progress import progress_bar
+from bumpkit.i18n import tr
 
 
 def turntable_frames(renderer, scene, technique: str, *, fps: float, seconds: float, params=None, progress=None,
@@ -38,8 +39,8 @@ def write_animation(renderer, scene, technique, path: Path, *, fps: float, param
     fps = validation.fps(fps)
     seconds = scene.cycle_seconds if seconds is None else seconds
     with progress_bar() as progress:
-        task = progress.add_task(f"rendering {path.name}", total=frame_count(fps, seconds))
+        task = progress.add_task(tr("rendering {name}", name=path.name), total=frame_count(fps, seconds))
         frames = turntable_frames(renderer, scene, technique, fps=fps, seconds=seconds, params=params,
                                   progress=lambda: progress.advance(task), scene_at=scene_at)
-        progress.update(task, description=f"encoding {path.name}")
+        progress.update(task, description=tr("encoding {name}", name=path.name))
         return write_animation_file(path, frames, fps=fps, seconds=seconds, background=scene.clear_color, protect=protect)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from bumpkit.commands.option_rules import needs
 from bumpkit.io.output_names import add_output_option
-from bumpkit.i18n import N_, shown, Text
+from bumpkit.i18n import N_, shown, Text, tr
 
 DEFAULT_PORT = 8000
 
@@ -66,11 +66,13 @@ def run(args) -> int:
     folder = Path(args.output) if args.output is not None else Path(tempfile.mkdtemp(prefix="bumpkit-web-"))
     try:
         report = write_site(folder, args.presets)
-        print(f"{folder}: {len(report.drawn)} presets drawn in the browser, {len(report.not_drawn)} not "
-              f"({report.total_bytes / 2**20:.1f} MiB); open playground.html" if args.output is not None else
-              f"site written ({len(report.drawn)} presets, {report.total_bytes / 2**20:.1f} MiB)")
+        size = f"{report.total_bytes / 2**20:.1f}"
+        print(tr("{folder}: {drawn} presets drawn in the browser, {not_drawn} not ({size} MiB); open playground.html",
+                 folder=folder, drawn=len(report.drawn), not_drawn=len(report.not_drawn), size=size)
+              if args.output is not None else tr("site written ({drawn} presets, {size} MiB)", drawn=len(report.drawn),
+                                                 size=size))
         for name, why in report.not_drawn.items():
-            print(f"  not drawn: {name}: {why}")
+            print(tr("  not drawn: {name}: {why}", name=name, why=why))
         if args.serve:
             serve(folder, DEFAULT_PORT if args.port is None else args.port, open_browser=args.open)
     finally:
@@ -101,7 +103,7 @@ def serve(folder, port: int, *, open_browser: bool = False) -> None:
     except OSError as err:
         raise EnvironmentProblem(Text(N_("--port {port}: cannot serve there: {os_reason}"), port=port, os_reason=os_reason(err))) from None
     url = f"http://127.0.0.1:{httpd.server_address[1]}/playground.html"
-    print(f"serving {url} (Ctrl-C stops)", flush=True)
+    print(tr("serving {url} (Ctrl-C stops)", url=url), flush=True)
     if open_browser:
         import webbrowser
 

@@ -42,10 +42,15 @@ class PrimitiveResult:
 
     def describe(self) -> str:
         where = f"mesh {self.mesh!r} primitive {self.primitive}"
+        if self.action == "generated" and self.added_vertices:
+            return Text(N_("{where}: tangents generated for {vertices} vertices, {added} vertices added by splitting"),
+                        where=where, vertices=self.vertices, added=self.added_vertices)
         if self.action == "generated":
-            extra = f", {self.added_vertices} vertices added by splitting" if self.added_vertices else ", no split"
-            return f"{where}: tangents generated for {self.vertices} vertices{extra}"
-        return f"{where}: {self.action} ({self.reason})"
+            return Text(N_("{where}: tangents generated for {vertices} vertices, no split"), where=where,
+                        vertices=self.vertices)
+        if self.action == "kept":
+            return Text(N_("{where}: kept ({reason})"), where=where, reason=self.reason)
+        return Text(N_("{where}: skipped ({reason})"), where=where, reason=self.reason)
 
 
 class _NewData:
@@ -119,13 +124,13 @@ def _primitive(doc: GltfDocument, new: _NewData, materials: list, name: str, whe
         return PrimitiveResult(name, k, "skipped", reason)
 
     if "TANGENT" in attributes and not replace:
-        return PrimitiveResult(name, k, "kept", "it has TANGENT already")
+        return PrimitiveResult(name, k, "kept", Text(N_("it has TANGENT already")))
     if not isinstance(mode, int) or mode not in TRIANGLE_MODES:
         mode_name = MODE_NAMES.get(mode) if isinstance(mode, int) else None
-        return skipped(f"drawn as {mode_name or f'mode {mode!r}'}, not triangles")
+        return skipped(Text(N_("drawn as {mode}, not triangles"), mode=mode_name or f"mode {mode!r}"))
     for needed in ("POSITION", "NORMAL", texcoord):
         if needed not in attributes:
-            return skipped(f"no {needed}")
+            return skipped(Text(N_("no {attribute}"), attribute=needed))
     positions = doc.read_accessor(attributes["POSITION"])
     normals = doc.read_accessor(attributes["NORMAL"])
     uvs = doc.read_accessor(attributes[texcoord])

@@ -12,6 +12,7 @@ import os
 import sys
 
 from bumpkit.viewer.window import display_available, require_display
+from bumpkit.i18n import N_, Text
 
 __all__ = ["demo_opens_viewer", "display_available", "run_demo_viewer", "run_viewer"]
 
@@ -39,14 +40,14 @@ def demo_opens_viewer(view: bool | None = None) -> tuple[bool, str]:
             require_extra("glfw", "viewer", "bumpkit demo --view")
         return bool(view), "--view" if view else "--no-view"
     if not _viewer_installed():
-        return False, "the viewer extra is not installed: pip install 'bumpkit[viewer]'"
+        return False, Text(N_("the viewer extra is not installed: pip install 'bumpkit[viewer]'"))
     if not display_available():
-        return False, "no display (DISPLAY / WAYLAND_DISPLAY not set)"
+        return False, Text(N_("no display (DISPLAY / WAYLAND_DISPLAY not set)"))
     if not sys.stdout.isatty():
-        return False, "standard output is not a terminal"
+        return False, Text(N_("standard output is not a terminal"))
     if os.environ.get("CI"):
-        return False, "CI is set"
-    return True, "a display is available"
+        return False, Text(N_("CI is set"))
+    return True, Text(N_("a display is available"))
 
 
 def run_viewer(options, *, state=None) -> int:
