@@ -115,7 +115,7 @@ def check_memory(source, need: int, what: str) -> None:
     if need > budget:
         where = f"{_one_line(os.fspath(source))}: " if source is not None else ""
         raise InputError(Text(N_("{where}{what} would need {need} of memory, more than the budget of {budget} "
-                                 "({origin})"), where=where, what=_one_line(what), need=format_bytes(need),
+                                 "({origin})"), where=where, what=what, need=format_bytes(need),
                               budget=format_bytes(budget), origin=origin))
 
 

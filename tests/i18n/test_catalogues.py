@@ -143,9 +143,25 @@ def test_sentences_are_polite_form(japanese):
     assert [s for s in sentences if not POLITE_END.search(s)] == []
     # a message's last sentence, with no 。 (a hint line) and before a trailing ": code" part
     # (the thresholds' clause goes inside a verdict's brackets: a noun phrase by design)
+    clauses = _clauses()
     tails = [_last_clause(m.string) for m in japanese if m.string in feedback and len(m.id.split()) >= 8
-             and not m.id.startswith("PSNR >= ")]
+             and not m.id.startswith("PSNR >= ") and m.id not in clauses]
     assert [t for t in tails if t and not re.search(r"(?:です|ます|ません|ました|でした|ください)", t)] == []
+
+
+def _clauses() -> set[str]:
+    """The msgids that are a clause of another message, not a sentence: what would need
+    the memory (``check_memory(path, need, WHAT)``, the subject of the budget's refusal)."""
+    import ast
+
+    found = set()
+    for path in catalogues.source_files():
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if (isinstance(node, ast.Call) and getattr(node.func, "id", "") == "check_memory" and len(node.args) == 3):
+                for inner in ast.walk(node.args[2]):
+                    if isinstance(inner, ast.Constant) and isinstance(inner.value, str):
+                        found.add(inner.value)
+    return found
 
 
 def _last_clause(text: str) -> str:

@@ -139,6 +139,21 @@ def test_a_shared_refusal_is_japanese(command, argv, place, capsys, monkeypatch)
     assert english(line_ja, argv) == [] and english(line_en, argv)
 
 
+def test_no_opengl_is_told_in_japanese(place, capsys, monkeypatch):
+    """No EGL library to load: the line names it and what to install, in Japanese."""
+    monkeypatch.setenv("BUMPKIT_GL_BACKEND", "egl")
+    monkeypatch.setenv("BUMPKIT_LIBEGL", str(place / "no-libEGL.so"))
+    code_en, line_en = _run(["info"], "en", capsys, monkeypatch)
+    code_ja, line_ja = _run(["info"], "ja", capsys, monkeypatch)
+    from bumpkit.gl.backends import EGL_HINT
+
+    reason = ("{library} could not be loaded", {"library": str(place / "no-libEGL.so")})
+    expected = one_line("no OpenGL: {reason}; {install_hint}", reason=reason,
+                        install_hint=(EGL_HINT.msgid, {}))
+    assert (line_en, line_ja) == (said("en", expected[0], **expected[1]), said("ja", expected[0], **expected[1]))
+    assert code_ja == code_en == 3
+
+
 @pytest.mark.gl
 def test_a_material_library_that_is_not_there_is_told_in_japanese(place, capsys, monkeypatch):
     (place / "lib.obj").write_text("mtllib gone.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvn 0 0 1\n"

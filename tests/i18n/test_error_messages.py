@@ -61,7 +61,8 @@ def unmarked_nodes(tree, module) -> list[ast.expr]:
     """The text of each error ``tree`` raises that is not a message: a bumpkit error
     (InputError, UsageError, a scene's NotApplicable ...) or argparse's type error, a
     document's ``.error()``, ``input_error``/``fail`` (a path, then the message), a model's
-    note, a missing extra's ``what``, a parser's ``.error(...)``. A document's ``.error()``
+    note, a missing extra's ``what``, what would need the memory (``check_memory``), a
+    parser's ``.error(...)``. A document's ``.error()``
     also takes a marked msgid and its fields (``N_("...")``); a function of the module that
     returns only messages makes one; a library's own words (:func:`_their_words`) and
     :data:`QUOTED` are quoted as they are."""
@@ -86,6 +87,8 @@ def unmarked_nodes(tree, module) -> list[ast.expr]:
             text = call.args[0]  # parser.error(...): argparse's usage error, exit status 2
         elif name == "append" and isinstance(func.value, ast.Attribute) and func.value.attr == "notes":
             text = call.args[0]
+        elif name == "check_memory" and len(call.args) == 3:
+            text = call.args[2]  # what would need the memory: a part of the refusal
         elif name == "require_extra" and len(call.args) == 3:
             text = call.args[2]
             if isinstance(text, ast.Constant) and str(text.value).startswith("bumpkit "):

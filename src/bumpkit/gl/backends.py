@@ -102,7 +102,7 @@ def egl_reason(text: str, *, missing_module: bool = False) -> str:
         return Text(N_("glcontext has no EGL backend on this platform (it builds EGL on Linux only)"))
     if "not loaded" in text:
         library = text.split(" not loaded")[0].split()[-1]
-        return f"{library} could not be loaded"
+        return Text(N_("{library} could not be loaded"), library=library)
     if "found 0 devices" in text or "eglQueryDevices" in text:
         return Text(N_("EGL found no device (no EGL vendor or driver)"))
     if "eglInitialize" in text or "eglGetPlatformDisplay" in text:

@@ -117,7 +117,7 @@ def _read_exr(path: pathlib.Path, max_pixels: int) -> np.ndarray:
     # the library returns every stored channel (up to 4 bytes a sample), then up to 4
     # float32 channels are filled from them
     check_memory(path, width * height * 4 * (max(len(stored), 1) + min(len(stored), 4)),
-                 f"reading this {width}x{height} OpenEXR image with {len(stored)} channel(s)")
+                 Text(N_("reading this {width}x{height} OpenEXR image with {count} channel(s)"), width=width, height=height, count=len(stored)))
     arrays = _exr_call(path, pixel_arrays)
     channels = {}
     for key, array in arrays.items():
@@ -181,7 +181,7 @@ def _read_npy(path: pathlib.Path, max_pixels: int) -> np.ndarray:
     check_size(path, array.shape[1], array.shape[0], max_pixels)
     planes = 1 if array.ndim == 2 else array.shape[2]
     check_memory(path, array.shape[0] * array.shape[1] * planes * 4,
-                 f"reading this {array.shape[1]}x{array.shape[0]} .npy image as float32")
+                 Text(N_("reading this {shape}x{shape2} .npy image as float32"), shape=array.shape[1], shape2=array.shape[0]))
     if array.ndim == 2:
         array = array[:, :, np.newaxis]
     try:

@@ -49,9 +49,11 @@ def check_decode_memory(path: pathlib.Path, width: int, height: int, mode: str, 
     """
     stages = max(decoder + samples, samples + floats, floats + after if floats else 0)
     need = width * height * stages + extra + CONVERSION_OVERHEAD
-    action = (f"decoding this {width}x{height} {mode} image" + (" to float32" if floats else "")
-              + (" and uploading it as a texture" if floats and after else ""))
-    check_memory(path, need, action)
+    size = f"{width}x{height}"
+    check_memory(path, need, Text(N_("decoding this {size} {mode} image to float32 and uploading it as a texture"),
+                                  size=size, mode=mode) if floats and after else
+                 Text(N_("decoding this {size} {mode} image to float32"), size=size, mode=mode) if floats else
+                 Text(N_("decoding this {size} {mode} image"), size=size, mode=mode))
 
 
 def decode_png16_file(path: pathlib.Path) -> np.ndarray:

@@ -271,7 +271,8 @@ class GltfDocument:
             raise self.error(Text(N_("{name}: count {count} is not a non-negative integer"),
                                   name=name, count=repr(count)))
         check_memory(self.path, count * width * ACCESSOR_BYTES_PER_VALUE,
-                     f"{name} ({count} x {acc.type}{'' if acc.bufferView is not None else ', no bufferView'})")
+                     Text(N_("{name} ({count} x {type}{sparse})"), name=name, count=count, type=acc.type,
+                          sparse="" if acc.bufferView is not None else Text(N_(", no bufferView"))))
         element = width * dtype.itemsize
         if acc.bufferView is None:
             return AccessorLayout(None, 0, element, count, width, dtype)
@@ -368,7 +369,7 @@ class GltfDocument:
 def _read_bytes(path: Path, copies: int = FILE_COPIES) -> bytes:
     """A file's bytes, once its size times ``copies`` is found within the memory budget."""
     try:
-        check_memory(path, path.stat().st_size * copies, "reading this file")
+        check_memory(path, path.stat().st_size * copies, Text(N_("reading this file")))
         return path.read_bytes()
     except FileNotFoundError:
         raise InputError(Text(N_("{path}: file not found"), path=show_path(path))) from None

@@ -46,7 +46,7 @@ def decode_ktx2(data: bytes, label: str) -> np.ndarray:
     """The RGBA8 picture ``(H, W, 4)`` of a KTX2 file's first level, layer and face, row 0
     at the top. ``label`` (``"<file>: <image>"``) names it in errors."""
     width, height, orientation = _header(data, label)
-    check_memory(label, width * height * 4 * DECODE_COPIES, f"decoding its {width} x {height} KTX2 image")
+    check_memory(label, width * height * 4 * DECODE_COPIES, Text(N_("decoding its {width} x {height} KTX2 image"), width=width, height=height))
     require_extra("alktx2", "ktx2", Text(N_("{label}: its KTX2 texture ({extension})"),
                                          label=label, extension=EXTENSION))
     import alktx2

@@ -77,7 +77,7 @@ def decode_view(doc, index: int, view, extension: dict) -> bytes:
 
     where = f"bufferView {index} ({EXTENSION})"
     mode, name, count, stride = _checked(doc, where, view, extension)
-    check_memory(doc.path, count * stride, f"{where}: {count} x {stride} bytes decoded")
+    check_memory(doc.path, count * stride, Text(N_("{where}: {count} x {stride} bytes decoded"), where=where, count=count, stride=stride))
     try:
         require_extra("almeshopt", "meshopt", Text(N_("{path}: its meshopt-compressed buffer views ({extension})"),
                                                     path=doc.path, extension=EXTENSION))

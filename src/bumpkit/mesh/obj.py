@@ -140,8 +140,8 @@ def load_obj(path: str | os.PathLike[str], *, allow_external_files: bool = False
 
     def check_growth() -> None:
         stored = 8 * (len(positions) + len(texcoords) + len(normals)) + faces.nbytes()
-        check_memory(file, stored * BUILD_COPIES, f"reading this OBJ file ({len(positions) // 3} vertices and "
-                                                  f"{len(faces.v)} face corners so far)")
+        check_memory(file, stored * BUILD_COPIES, Text(N_("reading this OBJ file ({value} vertices and {count} face "
+                                                            "corners so far)"), value=len(positions) // 3, count=len(faces.v)))
 
     for number, raw in enumerate(_lines(file), start=1):
         if number % _CHECK_EVERY == 0:
