@@ -82,6 +82,15 @@ SAME_WORDS = [("demo", ["demo", "--size", "nope"]), ("render", ["render", "--siz
 Japanese without an English word left."""
 
 
+BATCH_LINES = [
+    ("a file that is not an image", ["bake", "normal", "junk.png", "-o", "junk-normal.png", "--force"], 1, "err"),
+    ("a warning of a worker", ["bake", "mips", "noise.png", "-o", "mips", "--force"], 0, "err"),
+    ("the summary line", ["bake", "normal", "ok.png", "-o", "baked.png", "--force"], 0, "out"),
+]
+"""bake's lines made in its worker processes (an error, a warning) and its summary: the
+worker's messages come back as messages and are told in the command's language."""
+
+
 @pytest.fixture(scope="module")
 def folder(tmp_path_factory):
     import numpy as np
@@ -89,6 +98,8 @@ def folder(tmp_path_factory):
 
     folder = tmp_path_factory.mktemp("commands-ja")
     Image.fromarray(np.full((4, 4), 128, np.uint8)).save(folder / "ok.png")
+    Image.fromarray(np.random.default_rng(1).integers(0, 255, (8, 8, 3), np.uint8)).save(folder / "noise.png")
+    (folder / "junk.png").write_text("not a picture\n")
     return folder
 
 
@@ -152,6 +163,20 @@ def test_no_opengl_is_told_in_japanese(place, capsys, monkeypatch):
                         install_hint=(EGL_HINT.msgid, {}))
     assert (line_en, line_ja) == (said("en", expected[0], **expected[1]), said("ja", expected[0], **expected[1]))
     assert code_ja == code_en == 3
+
+
+@pytest.mark.parametrize("case", BATCH_LINES, ids=[name for name, *_ in BATCH_LINES])
+def test_the_lines_of_bakes_workers_are_japanese(case, place, capsys, monkeypatch):
+    _, argv, status, stream = case
+    lines = {}
+    for language in ("en", "ja"):
+        monkeypatch.setenv(i18n.ENV, language)
+        capsys.readouterr()
+        assert main(argv) == status
+        said_lines = getattr(capsys.readouterr(), stream).splitlines()
+        lines[language] = said_lines[-1] if stream == "out" else said_lines[0]
+    assert lines["ja"] != lines["en"] and english(lines["en"], argv, ["Mpx/s"])
+    assert english(lines["ja"], argv, ["Mpx/s"]) == []
 
 
 @pytest.mark.gl

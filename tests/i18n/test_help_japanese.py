@@ -107,3 +107,27 @@ def test_a_command_help_is_japanese(words, flag, ja, capsys, japanese):
     assert re.sub(r"\s+", "", first) in flat
     assert page.startswith(japanese["usage: "]) and japanese["options"] + ":" in page
     assert "usage:" not in page and "show this help message" not in page
+
+
+@pytest.mark.parametrize("argv, msgid, fields", [
+    (["--many"], "argument {argument}: give it one value or more", {"argument": "--many"}),
+    (["--pair", "1"], "argument {argument}: give it {count} values", {"argument": "--pair", "count": "2"}),
+    (["--one"], "argument {argument}: give it a value", {"argument": "--one"}),
+    (["--level", "x"], "argument {argument}: {value} is not a whole number", {"argument": "--level", "value": "'x'"}),
+    (["--kind", "x"], "argument {argument}: {value} is not one of the choices ({choices})",
+     {"argument": "--kind", "value": "'x'", "choices": "'a', 'b'"}),
+])
+def test_argparses_own_errors_are_told_in_japanese(argv, msgid, fields, ja, japanese):
+    """argparse's own words (Python's gettext domain has no Japanese): each error it says,
+    as it says it, becomes the catalogue's message with the same values."""
+    from bumpkit.i18n.help import translated_error
+
+    parser = argparse.ArgumentParser(exit_on_error=False)
+    parser.add_argument("--many", nargs="+")
+    parser.add_argument("--pair", nargs=2)
+    parser.add_argument("--one")
+    parser.add_argument("--level", type=int)
+    parser.add_argument("--kind", choices=("a", "b"))
+    with pytest.raises(argparse.ArgumentError) as raised:
+        parser.parse_args(argv)
+    assert translated_error(str(raised.value)) == japanese[msgid].format(**fields) != str(raised.value)
