@@ -85,7 +85,8 @@ def unmarked_nodes(tree, module) -> list[ast.expr]:
             text = call.args[-1] if name in ("input_error", "fail") else call.args[0]
         elif name == "error" and isinstance(func, ast.Attribute) and "parser" in ast.unparse(func.value):
             text = call.args[0]  # parser.error(...): argparse's usage error, exit status 2
-        elif name == "append" and isinstance(func.value, ast.Attribute) and func.value.attr == "notes":
+        elif name == "append" and (isinstance(func.value, ast.Attribute) and func.value.attr == "notes"
+                                   or isinstance(func.value, ast.Name) and func.value.id == "notes"):
             text = call.args[0]
         elif name == "check_memory" and len(call.args) == 3:
             text = call.args[2]  # what would need the memory: a part of the refusal

@@ -209,7 +209,7 @@ def run_whole_process(plan: PeerPlan = PeerPlan(), *, progress: Callable[..., No
     venv = plan.venv()
     problem = peer_problem(venv)
     if problem:
-        notes.append(f"{problem}: bumpkit timed alone")
+        notes.append(Text(N_("{problem}: bumpkit timed alone"), problem=problem))
     with tempfile.TemporaryDirectory(prefix="bumpkit-bench-peer-") as tmp:
         work = Path(tmp)
         stand_in = not found
@@ -217,11 +217,10 @@ def run_whole_process(plan: PeerPlan = PeerPlan(), *, progress: Callable[..., No
             from bumpkit.bench.model_shading import write_bench_model
 
             why = "--quick" if plan.quick else (f"no models in {folder}" if folder else f"no --models DIR (or ${MODELS_ENV})")
-            notes.append(f"{why}: a {2 * STAND_IN_SEGMENTS[0] * STAND_IN_SEGMENTS[1]:,}-triangle torus made in code "
-                         f"stands in for {', '.join(PEER_MODELS)}")
+            notes.append(Text(N_("{why}: a {triangles}-triangle torus made in code stands in for {names}"), why=why, triangles=format(2 * STAND_IN_SEGMENTS[0] * STAND_IN_SEGMENTS[1], ","), names=', '.join(PEER_MODELS)))
             found = [(STAND_IN, write_bench_model(work / f"{STAND_IN}.glb", STAND_IN_SEGMENTS, STAND_IN_MAP))]
         elif missing:
-            notes.append(f"not in {folder}: {', '.join(f'{m}.glb' for m in missing)}")
+            notes.append(Text(N_("not in {folder}: {names}"), folder=folder, names=', '.join(f'{m}.glb' for m in missing)))
         programs = ("bumpkit",) if problem else PROGRAMS
         env = {**os.environ, "BUMPKIT_CACHE_DIR": str(work / "cache")}
         env.pop("PYTHONDONTWRITEBYTECODE", None)  # as installed: the warm-up writes the bytecode
@@ -265,7 +264,7 @@ def run_whole_process(plan: PeerPlan = PeerPlan(), *, progress: Callable[..., No
                                meets_psnr=db >= PSNR_TARGET_DB)
             rows.append(row)
     if not stand_in and not any("meets_psnr" in r for r in rows):
-        notes.append(f"no reference pictures in {folder / REFERENCE_FOLDER} (write them with --save-model-references)")
+        notes.append(Text(N_("no reference pictures in {folder} (write them with --save-model-references)"), folder=folder / REFERENCE_FOLDER))
     return {"size": f"{w}x{h}", "runs": plan.runs, "models": STAND_IN if stand_in else str(folder), "notes": notes,
             "peer": None if problem else f"{PYRENDER_PIN} at {venv}",
             "targets": {"time_ratio": f"<= {TIME_TARGET:g}", "memory_ratio": f"<= {MEMORY_TARGET:g}",

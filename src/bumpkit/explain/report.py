@@ -106,7 +106,8 @@ def explain(renderer, scene, technique, params: dict | None = None, phase: float
         alone = renderer.render(replace(scene, extras=()), tech, phase, params)
         over = bool(np.any(alone[pixel[1], pixel[0]] != picture[pixel[1], pixel[0]]))
         if over:
-            notes.append("another object of the scene is drawn over this pixel: the picture is not this surface's alone")
+            notes.append(Text(N_("another object of the scene is drawn over this pixel: the picture is not "
+                                   "this surface's alone")))
     data["picture"] = {"rgba8": rgba8, "terms_sum_rgb8": [int(v) for v in np.round(total * 255.0)],
                        "terms_sum_difference_levels": int(np.max(np.abs(np.round(total * 255.0) - rgba8[:3]))),
                        "other_objects_over_pixel": over}
@@ -118,7 +119,8 @@ def explain(renderer, scene, technique, params: dict | None = None, phase: float
         if lod > 0:
             report.levels[lod] = height_level(probe, lod)
         if data["march"]["truth"] is None and data["march"]["samples"]:
-            notes.append("no true intersection: the ray tracer needs numba (pip install 'bumpkit[atlas]')")
+            notes.append(Text(N_("no true intersection: the ray tracer needs numba (pip install "
+                                   "'bumpkit[atlas]')")))
     if heat_maps:
         report.maps = frame_maps(probe)
         data["frame_maps"] = report.maps.summary()

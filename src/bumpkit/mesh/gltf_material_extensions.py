@@ -112,7 +112,7 @@ def apply_material_extensions(material, extensions: dict | None, *, where: str, 
         unread += [f"{SPECULAR_GLOSSINESS}.{t}" for t in _textures_named(glossy)
                    if t not in ("diffuseTexture", "specularGlossinessTexture")]
     if unread:
-        notes.append(f"{where}: the extensions' textures {', '.join(unread)} are not read (their factors are)")
+        notes.append(Text(N_("{where}: the extensions' textures {names} are not read (their factors are)"), where=where, names=', '.join(unread)))
     return replace(out, layers=MaterialLayers(**fields)) if fields else out
 
 
