@@ -29,17 +29,6 @@ from bumpkit.i18n import DOMAIN, LANGUAGES, LOCALE_FOLDER, placeholders
 from bumpkit.i18n.help import help_messages
 
 PACKAGE = Path(__file__).resolve().parents[1]
-RENDER_SOURCES = ("errors.py", "commands/render.py", "commands/scene_options.py", "commands/look_options.py",
-                  "techniques/__init__.py", "scenes", "mesh/load.py", "mesh/gltf.py", "mesh/gltf_document.py",
-                  "mesh/gltf_animation.py", "mesh/gltf_primitive.py", "mesh/external_files.py", "mesh/obj.py",
-                  "mesh/gltf_draco.py", "mesh/gltf_meshopt.py", "mesh/gltf_ktx2.py", "mesh/gltf_texture_transform.py",
-                  "mesh/gltf_material_extensions.py", "mesh/gltf_deform.py", "mesh/gltf_lights.py",
-                  "mesh/gltf_vertex_pose.py", "mesh/gltf_nodes.py", "mesh/tangents.py", "animation.py",
-                  "maps/y_convention.py", "wheel_platforms.py")
-"""What ``bumpkit render`` says about its scene and its model file (a student draws a glTF
-model with the lecture's techniques): its options' refusals, the notes of the model drawn,
-a bad model file, a missing extra. Every error these modules raise is a message
-(tests/i18n/test_render_japanese.py holds them to it)."""
 NOT_SAID_TO_USERS = ("docs_build", "__main__.py", "bench/pyrender_peer.py")
 """What no command says to a user: the docs' builder (its errors are the maintainers'), and
 ``bench``'s peer, a script run by pyrender's own Python that imports nothing of bumpkit."""
@@ -52,14 +41,25 @@ message (tests/i18n/test_error_messages.py holds them to it), and a source of th
 COMMAND_SOURCES = ("cli.py", "commands")
 """Every command's own words: its ``--help`` (the help texts of argparse's calls are
 messages: :func:`bumpkit.i18n.help.help_messages`), its refusals, notes and progress lines."""
-SOURCES = ("homework", *COMMAND_SOURCES, "i18n", "web/homework_page.py", "web/playground_labels.py",
-           "web/page_texts.py", "web/playground_status.py",
-           # the modules below the commands whose messages homework mode shows (its options'
-           # values, output names, overwriting, the rules of its options, JPEG's note)
-           "validation.py", "io/output_names.py", "io/atomic.py", "io/pictures.py", "io/image_files.py",
-           "io/image_decode.py", "io/_text.py", "commands/option_rules.py", *RENDER_SOURCES, *ERROR_SOURCES)
-"""What bumpkit says to a student or teacher, relative to the package: every message of
-homework mode and the playground, and what `bumpkit render` says (:data:`RENDER_SOURCES`)."""
+FIRST_SOURCES = ("homework", "commands/homework.py", "commands/outputs.py", "i18n", "web/homework_page.py",
+                 "web/playground_labels.py", "web/page_texts.py", "web/playground_status.py", "validation.py",
+                 "io/output_names.py", "io/atomic.py", "io/pictures.py", "io/image_files.py", "io/image_decode.py",
+                 "io/_text.py", "commands/option_rules.py", "errors.py", "commands/render.py",
+                 "commands/scene_options.py", "commands/look_options.py", "techniques/__init__.py", "scenes",
+                 "mesh/load.py", "mesh/gltf.py", "mesh/gltf_document.py", "mesh/gltf_animation.py",
+                 "mesh/gltf_primitive.py", "mesh/external_files.py", "mesh/obj.py", "mesh/gltf_draco.py",
+                 "mesh/gltf_meshopt.py", "mesh/gltf_ktx2.py", "mesh/gltf_texture_transform.py",
+                 "mesh/gltf_material_extensions.py", "mesh/gltf_deform.py", "mesh/gltf_lights.py",
+                 "mesh/gltf_vertex_pose.py", "mesh/gltf_nodes.py", "mesh/tangents.py", "animation.py",
+                 "maps/y_convention.py", "wheel_platforms.py")
+"""The modules whose messages came first (homework mode, the playground, `bumpkit render`),
+in the order the ``.po`` has them: an update writes the messages in the order of
+:data:`SOURCES`, and keeping the old ones first keeps the ``.po``'s order as new modules
+come in (a small diff, and few conflicts between branches that each add messages)."""
+SOURCES = (*FIRST_SOURCES, *COMMAND_SOURCES, *ERROR_SOURCES)
+"""What bumpkit says to a student, a teacher or any user, relative to the package: every
+message of every command (:data:`COMMAND_SOURCES`), of homework mode and the playground, and
+of the modules below them (:data:`ERROR_SOURCES`; each module once, in the first place named)."""
 KEYWORDS = {"tr": None, "Text": None, "N_": None}
 TRANSLATED = tuple(language for language in LANGUAGES[1:])
 """The languages with a catalogue (English is the msgids)."""
