@@ -29,8 +29,9 @@ def _is_message(node, makers=MAKERS) -> bool:
             and _is_message(node.body, makers) and _is_message(node.orelse, makers))
 
 
-QUOTED = ("diagnostics_from_log",)
-"""Another program's own words, quoted as they are: the GLSL compiler's log."""
+QUOTED = ("diagnostics_from_log", "os_reason", "describe")
+"""Another program's own words, quoted as they are: the GLSL compiler's log, the system's
+reason (``strerror``) and a library's exception described on one line."""
 
 
 def _their_words(node, quoting: set[str]) -> bool:
@@ -60,7 +61,7 @@ def _message_functions(tree) -> set[str]:
 def unmarked_nodes(tree, module) -> list[ast.expr]:
     """The text of each error ``tree`` raises that is not a message: a bumpkit error
     (InputError, UsageError, a scene's NotApplicable ...) or argparse's type error, a
-    document's ``.error()``, ``input_error``/``fail`` (a path, then the message), a model's
+    document's ``.error()``, ``input_error``/``fail``/``_fail``/``cannot_write`` (a path, then the message), a model's
     note, a missing extra's ``what``, what would need the memory (``check_memory``), a
     parser's ``.error(...)``. A document's ``.error()``
     also takes a marked msgid and its fields (``N_("...")``); a function of the module that
@@ -76,13 +77,20 @@ def unmarked_nodes(tree, module) -> list[ast.expr]:
                and not (isinstance(handler.type, ast.Name) and user_error(handler.type.id))}
     found = []
     for node in ast.walk(tree):
+        if isinstance(node, ast.Return) and isinstance(node.value, ast.Call):
+            node = ast.Raise(exc=node.value)  # a helper that makes the error: return InputError(...)
         call = node.exc if isinstance(node, ast.Raise) and isinstance(node.exc, ast.Call) else node
         if not isinstance(call, ast.Call) or not call.args:
             continue
         func = call.func
         name = func.id if isinstance(func, ast.Name) else func.attr if isinstance(func, ast.Attribute) else ""
-        if isinstance(node, ast.Raise) and (name in ("error", "input_error", "fail") or user_error(name)):
-            text = call.args[-1] if name in ("input_error", "fail") else call.args[0]
+        maker = name.lstrip("_")  # a module's own _fail(path, line, message) too
+        if isinstance(node, ast.Raise) and (maker in ("error", "input_error", "fail") or maker.startswith("cannot_")
+                                            or user_error(name)):
+            # a module's helper (a path, then the message) takes it last; a document's .error() first
+            helper = (maker in ("input_error", "fail") or maker.startswith("cannot_")
+                      or maker == "error" and isinstance(func, ast.Name))
+            text = call.args[-1] if helper else call.args[0]
         elif name == "error" and isinstance(func, ast.Attribute) and "parser" in ast.unparse(func.value):
             text = call.args[0]  # parser.error(...): argparse's usage error, exit status 2
         elif name == "append" and (isinstance(func.value, ast.Attribute) and func.value.attr == "notes"
@@ -147,10 +155,13 @@ def test_the_check_of_raised_messages_finds_an_f_string():
               'def g(path):\n    try:\n        pass\n    except ValueError as exc:\n        raise InputError(str(exc))\n'
               '    except InputError as err:\n        raise InputError(str(err))\n    raise InputError(h())\n'
               'def h():\n    return Text(N_("ok"))\n'
-              'def k(text):\n    raise ArgumentTypeError(Text(N_("{text} is bad"), text=text))\n')
+              'def k(text):\n    raise ArgumentTypeError(Text(N_("{text} is bad"), text=text))\n'
+              'def _fail(path, line, message):\n    return InputError(f"{path}:{line}: {message}")\n'
+              'def m(path):\n    raise _fail(path, 3, "no name")\n')
     assert _unmarked(ast.parse(source), module) == [(2, "f'{path}: broken'"), (4, "'not a file'"),
                                                     (7, "N_('not a Text')"), (8, "f'{path} is bad'"), (9, "'no'"),
-                                                    (16, "str(err)"), (21, "Text(N_('{text} is bad'), text=text)")]
+                                                    (16, "str(err)"), (21, "Text(N_('{text} is bad'), text=text)"),
+                                                    (23, "f'{path}:{line}: {message}'"), (25, "'no name'")]
 
 
 # --- every line a command prints is a message ---------------------------------------------

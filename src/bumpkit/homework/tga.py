@@ -40,6 +40,7 @@ import numpy as np
 from bumpkit.errors import InputError
 from bumpkit.io import atomic_output
 from bumpkit.io.image_files import read_image_bytes
+from bumpkit.i18n import N_, Text
 
 PathLike = str | os.PathLike[str]
 
@@ -110,34 +111,41 @@ class TgaImage:
 
 
 def _fail(path: PathLike, what: str) -> InputError:
-    return InputError(f"{path}: {what}")
+    return InputError(Text(N_("{path}: {what}"), path=path, what=what))
 
 
 def read_tga(path: PathLike) -> TgaImage:
     """Read a TGA file's pixels as stored (see the module notes for what is accepted)."""
     data = read_image_bytes(path)
     if len(data) < HEADER_BYTES:
-        raise _fail(path, f"not a TGA file: {len(data)} bytes, shorter than the 18-byte header")
+        raise _fail(path, Text(N_("not a TGA file: {count} bytes, shorter than the 18-byte header"), count=len(data)))
     id_length, map_type, image_type = data[0], data[1], data[2]
     map_length, map_depth = struct.unpack("<H", data[5:7])[0], data[7]
     width, height = struct.unpack("<HH", data[12:16])
     bits, descriptor = data[16], data[17]
     kind = image_type & ~_RLE
     if image_type in (1, 9):
-        raise _fail(path, "colour-mapped (palette) TGA: ggsample09 would upload the palette indices, not the colours; save it as truecolour or greyscale")
+        raise _fail(path, Text(N_("colour-mapped (palette) TGA: ggsample09 would upload the palette indices, "
+                                    "not the colours; save it as truecolour or greyscale")))
     if kind not in (_TRUECOLOUR, _GREY) or image_type not in (2, 3, 10, 11):
-        raise _fail(path, f"not a TGA file ggsample09 can read (image type {image_type}; expected 2, 3, 10 or 11)")
+        raise _fail(path, Text(N_("not a TGA file ggsample09 can read (image type {image_type}; expected 2, 3, "
+                                    "10 or 11)"), image_type=image_type))
     if map_type not in (0, 1):
-        raise _fail(path, f"not a valid TGA file (colour map type {map_type})")
+        raise _fail(path, Text(N_("not a valid TGA file (colour map type {map_type})"), map_type=map_type))
     depth = bits // 8
     if bits % 8 or depth not in _GL_FORMATS:
-        raise _fail(path, f"{bits} bits per pixel: ggsample09 reads 8, 16, 24 or 32")
+        raise _fail(path, Text(N_("{bits} bits per pixel: ggsample09 reads 8, 16, 24 or 32"), bits=bits))
     if kind == _TRUECOLOUR and depth < 3:
-        raise _fail(path, f"{bits}-bit colour TGA: ggsample09 would read its bytes as grey{' + alpha' if depth == 2 else ''}; save it as 24- or 32-bit")
+        if depth == 2:
+            raise _fail(path, Text(N_("{bits}-bit colour TGA: ggsample09 would read its bytes as grey + alpha; save "
+                                      "it as 24- or 32-bit"), bits=bits))
+        raise _fail(path, Text(N_("{bits}-bit colour TGA: ggsample09 would read its bytes as grey; save it as 24- or "
+                                  "32-bit"), bits=bits))
     if kind == _GREY and depth > 2:
-        raise _fail(path, f"{bits}-bit greyscale TGA: greyscale TGA files have 8 or 16 (grey + alpha) bits per pixel")
+        raise _fail(path, Text(N_("{bits}-bit greyscale TGA: greyscale TGA files have 8 or 16 (grey + alpha) "
+                                    "bits per pixel"), bits=bits))
     if width == 0 or height == 0:
-        raise _fail(path, f"zero-size image ({width}x{height} pixels)")
+        raise _fail(path, Text(N_("zero-size image ({width}x{height} pixels)"), width=width, height=height))
     offset = HEADER_BYTES + id_length + (map_length * ((map_depth + 7) // 8) if map_type == 1 else 0)
     size = width * height * depth
     if image_type & _RLE:
@@ -145,7 +153,7 @@ def read_tga(path: PathLike) -> TgaImage:
     else:
         raw = data[offset : offset + size]
         if len(raw) < size:
-            raise _fail(path, f"truncated TGA file: {len(raw)} of {size} bytes of pixel data")
+            raise _fail(path, Text(N_("truncated TGA file: {count} of {size} bytes of pixel data"), count=len(raw), size=size))
     stored = np.frombuffer(raw, dtype=np.uint8).reshape(height, width, depth).copy()
     return TgaImage(pathlib.Path(path), stored, bool(descriptor & _TOP_ORIGIN_BIT), bool(descriptor & _RIGHT_ORIGIN_BIT))
 
@@ -157,7 +165,8 @@ def _decode_rle(path: PathLike, data: bytes, offset: int, size: int, depth: int)
     filled, cursor, end = 0, offset, len(data)
     while filled < size:
         if cursor >= end:
-            raise _fail(path, f"truncated TGA file: run-length data ends after {filled // depth} of {size // depth} pixels")
+            raise _fail(path, Text(N_("truncated TGA file: run-length data ends after {done} of {total} "
+                                        "pixels"), done=filled // depth, total=size // depth))
         head = data[cursor]
         cursor += 1
         count = (head & 0x7F) + 1
@@ -168,9 +177,10 @@ def _decode_rle(path: PathLike, data: bytes, offset: int, size: int, depth: int)
             chunk = data[cursor : cursor + count * depth]
             cursor += count * depth
         if len(chunk) < count * depth:
-            raise _fail(path, f"truncated TGA file: run-length data ends after {filled // depth} of {size // depth} pixels")
+            raise _fail(path, Text(N_("truncated TGA file: run-length data ends after {done} of {total} "
+                                        "pixels"), done=filled // depth, total=size // depth))
         if filled + len(chunk) > size:
-            raise _fail(path, "corrupt TGA file: a run-length packet runs past the end of the image")
+            raise _fail(path, Text(N_("corrupt TGA file: a run-length packet runs past the end of the image")))
         out[filled : filled + len(chunk)] = chunk
         filled += len(chunk)
     return bytes(out)

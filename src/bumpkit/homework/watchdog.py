@@ -32,7 +32,7 @@ import sys
 from pathlib import Path
 
 from bumpkit.errors import BumpkitError, InputError
-from bumpkit.i18n import N_, tr
+from bumpkit.i18n import N_, Text, tr
 
 DEFAULT_TIME_LIMIT = 5.0
 """Seconds a student's shaders may take to build or to draw one frame: a frame of the
@@ -96,13 +96,13 @@ class DrawingStuckError(BumpkitError):
 
 def _how_it_ended(returncode: int | None) -> str:
     if returncode is None:
-        return "it closed its connection"
+        return Text(N_("it closed its connection"))
     if returncode < 0:
         try:
-            return f"killed by {signal.Signals(-returncode).name}"
+            return Text(N_("killed by {signal}"), signal=signal.Signals(-returncode).name)
         except ValueError:
-            return f"killed by signal {-returncode}"
-    return f"exit status {returncode}"
+            return Text(N_("killed by signal {number}"), number=-returncode)
+    return Text(N_("exit status {status}"), status=returncode)
 
 
 class DrawingProcess:
@@ -286,9 +286,13 @@ class DrawingProcess:
             try:
                 note, blank = self._call(("save", encoded, path), self.setup_limit, N_("writing the picture"), None)
             except OutputError as err:  # the private copy failed (a full disk): said of the picture
-                private = f"{encoded}: cannot write: "
-                if str(err).startswith(private):
-                    raise cannot_write(path, str(err)[len(private):]) from None
+                from bumpkit.errors import message
+                from bumpkit.io._text import show_path
+
+                said = message(err)
+                if isinstance(said, Text) and said.fields.get("path") == show_path(encoded) and "reason" in said.fields:
+                    reason = said.fields["reason"]  # the private copy's cause, said of the picture
+                    raise cannot_write(path, reason) from None
                 raise
             with atomic_output(path, protect=protect) as temp:
                 temp.write_bytes(encoded.read_bytes())  # through Python's files, as every writer (tests/faults)

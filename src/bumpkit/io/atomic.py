@@ -55,17 +55,18 @@ def _same_file(a: pathlib.Path, b: pathlib.Path) -> bool:
 
 def cannot_write(path: PathLike, reason: str) -> OutputError:
     """The error for an output that cannot be written: ``"<path>: cannot write: <reason>"``."""
-    return OutputError(one_line(f"{show_path(path)}: cannot write: {reason}"))
+    return OutputError(Text(N_("{path}: cannot write: {reason}"), path=show_path(path),
+                            reason=reason if isinstance(reason, Text) else one_line(str(reason))))
 
 
 def _create_temp(target: pathlib.Path) -> pathlib.Path:
     folder = target.parent
     if not folder.exists():
-        raise cannot_write(target, f"folder {show_path(folder)} does not exist")
+        raise cannot_write(target, Text(N_("folder {folder} does not exist"), folder=show_path(folder)))
     if not folder.is_dir():
-        raise cannot_write(target, f"{show_path(folder)} is not a folder")
+        raise cannot_write(target, Text(N_("{folder} is not a folder"), folder=show_path(folder)))
     if target.is_dir():
-        raise cannot_write(target, "it is a folder")
+        raise cannot_write(target, Text(N_("it is a folder")))
     while True:
         temp = folder / _temp_name(target, secrets.token_hex(4))
         try:

@@ -163,7 +163,7 @@ def _unidentified(
         # Pillow rejects a zero-size TGA as "not a TGA file"; say what is actually wrong.
         width, height = struct.unpack("<HH", head[12:16])
         if head[1] in (0, 1) and head[2] in (1, 2, 3, 9, 10, 11) and 0 in (width, height):
-            return input_error(path, f"zero-size image ({width}x{height} pixels)")
+            return input_error(path, Text(N_("zero-size image ({width}x{height} pixels)"), width=width, height=height))
         return input_error(path, Text(N_("not a valid TGA file")))
     *names, last = _FORMAT_NAMES.replace(" or ", ", ").split(", ")
     return input_error(path, Text(N_("not a supported image file (expected {formats})"),

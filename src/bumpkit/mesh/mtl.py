@@ -102,7 +102,7 @@ class _Place:
 
 def _fail(file: Path, line: int | None, message: str) -> InputError:
     where = f"{show_path(file)}:{line}" if line else show_path(file)
-    return InputError(one_line(f"{where}: {message}"))
+    return InputError(Text(N_("{where}: {message}"), where=where, message=message))
 
 
 def _parse(file: Path) -> list[_MaterialSpec]:
@@ -123,12 +123,12 @@ def _parse(file: Path) -> list[_MaterialSpec]:
         rest = rest.strip()
         if keyword == "newmtl":
             if not rest:
-                raise _fail(file, number, "newmtl without a name")
+                raise _fail(file, number, Text(N_("newmtl without a name")))
             current = _MaterialSpec(rest, number)
             specs.append(current)
             continue
         if current is None:
-            raise _fail(file, number, f"{keyword!r} before any newmtl")
+            raise _fail(file, number, Text(N_("{keyword} before any newmtl"), keyword=repr(keyword)))
         if keyword in _MAP_KEYS:
             current.maps[keyword if keyword != "map_bump" else "bump"] = _texture_spec(file, number, rest)
         else:
@@ -153,7 +153,7 @@ def _texture_spec(file: Path, number: int, rest: str) -> _TextureSpec:
         options[name] = args
     name = " ".join(tokens[i:])
     if not name:
-        raise _fail(file, number, "texture statement without a file name")
+        raise _fail(file, number, Text(N_("texture statement without a file name")))
     return _TextureSpec(name.replace("\\", "/"), options, number)
 
 
@@ -170,13 +170,13 @@ def _floats(file: Path, spec: _MaterialSpec, key: str, count: int) -> tuple[floa
     if values is None:
         return None
     if values and values[0].lower() in ("spectral", "xyz"):
-        raise _fail(file, spec.line, f"material {spec.name!r}: {key} {values[0]} colours are not supported")
+        raise _fail(file, spec.line, Text(N_("material {name}: {key} {values} colours are not supported"), name=repr(spec.name), key=key, values=values[0]))
     try:
         numbers = [float(v) for v in values[:count]]
     except ValueError:
-        raise _fail(file, spec.line, f"material {spec.name!r}: {key} {' '.join(values)!r} is not numeric") from None
+        raise _fail(file, spec.line, Text(N_("material {name}: {key} {values} is not numeric"), name=repr(spec.name), key=key, values=repr(' '.join(values)))) from None
     if not numbers:
-        raise _fail(file, spec.line, f"material {spec.name!r}: {key} without a value")
+        raise _fail(file, spec.line, Text(N_("material {name}: {key} without a value"), name=repr(spec.name), key=key))
     while len(numbers) < count:  # "Kd 0.5" means grey
         numbers.append(numbers[-1])
     return tuple(numbers)
@@ -237,7 +237,7 @@ def _bump_multiplier(file: Path, spec: _MaterialSpec, key: str) -> float:
     try:
         return float(args[0])
     except ValueError:
-        raise _fail(file, spec.maps[key].line, f"material {spec.name!r}: -bm {args[0]!r} is not a number") from None
+        raise _fail(file, spec.maps[key].line, Text(N_("material {name}: -bm {args} is not a number"), name=repr(spec.name), args=repr(args[0]))) from None
 
 
 def _load_texture(file: Path, material: str, key: str, tex: _TextureSpec, cache: dict, place: _Place, *,
@@ -247,7 +247,7 @@ def _load_texture(file: Path, material: str, key: str, tex: _TextureSpec, cache:
                                 owner=f"{show_path(file)}:{tex.line}", what=f"material {material!r}: {key} texture",
                                 allow=place.allow)
     if not image_path.is_file():
-        raise _fail(file, tex.line, f"material {material!r}: {key} texture {tex.file!r} not found")
+        raise _fail(file, tex.line, Text(N_("material {material}: {key} texture {file} not found"), material=repr(material), key=key, file=repr(tex.file)))
     clamp = (tex.options.get("-clamp") or ["off"])[0].lower() == "on"
     wrap = "clamp" if clamp else "repeat"
     cache_key = (str(image_path),)

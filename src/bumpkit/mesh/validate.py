@@ -24,14 +24,17 @@ import numpy as np
 
 from bumpkit.errors import InputError
 from bumpkit.io._text import one_line, show_path
+from bumpkit.i18n import N_, Text
 
 ZERO_AREA = 1e-12
 """Relative threshold of a zero-area triangle (times the bounding box's largest side squared)."""
 
 
 def _error(source, where: str, problem: str) -> InputError:
-    prefix = f"{show_path(source)}: " if source is not None else ""
-    return InputError(one_line(f"{prefix}{where}: {problem}"))
+    if source is None:
+        return InputError(Text(N_("{where}: {problem}"), where=one_line(where), problem=problem))
+    return InputError(Text(N_("{path}: {where}: {problem}"), path=show_path(source), where=one_line(where),
+                           problem=problem))
 
 
 def validate_geometry(positions: np.ndarray, triangles: np.ndarray, *, attributes: dict | None = None,
@@ -48,13 +51,13 @@ def validate_geometry(positions: np.ndarray, triangles: np.ndarray, *, attribute
     triangles = np.asarray(triangles)
     count = len(positions)
     if count == 0:
-        raise _error(source, where, "has no vertices (an empty primitive: nothing to draw)")
+        raise _error(source, where, Text(N_("has no vertices (an empty primitive: nothing to draw)")))
     if triangles.size == 0:
-        raise _error(source, where, "has no triangles (an empty primitive: nothing to draw)")
+        raise _error(source, where, Text(N_("has no triangles (an empty primitive: nothing to draw)")))
     low, high = int(triangles.min()), int(triangles.max())
     if low < 0 or high >= count:
         bad = low if low < 0 else high
-        raise _error(source, where, f"a triangle uses vertex {bad}, but there are {count} (0..{count - 1})")
+        raise _error(source, where, Text(N_("a triangle uses vertex {bad}, but there are {count} (0..{last})"), bad=bad, count=count, last=count - 1))
     for name, values in (("position", positions), *(attributes or {}).items()):
         if values is None:
             continue
@@ -62,7 +65,7 @@ def validate_geometry(positions: np.ndarray, triangles: np.ndarray, *, attribute
         if not finite.all():
             row = int(np.argmin(finite.reshape(len(values), -1).all(axis=1)))
             number = int(vertex_numbers[row]) if vertex_numbers is not None else row
-            raise _error(source, where, f"{name} of vertex {number} is NaN or infinite")
+            raise _error(source, where, Text(N_("{name} of vertex {number} is NaN or infinite"), name=name, number=number))
     _check_area(positions, triangles, source, where)
 
 
@@ -78,7 +81,7 @@ def _check_area(positions: np.ndarray, triangles: np.ndarray, source, where: str
         twice_area = np.linalg.norm(np.cross(b - a, c - a), axis=1)
         if np.any(twice_area > limit):
             return
-    raise _error(source, where, f"all {len(triangles)} triangles have zero area (nothing to draw)")
+    raise _error(source, where, Text(N_("all {count} triangles have zero area (nothing to draw)"), count=len(triangles)))
 
 
 def validate_mesh(mesh, *, source: str | os.PathLike[str] | None = None, where: str | None = None) -> None:
