@@ -42,7 +42,9 @@ STAGE_FIELDS = ("mesh", "camera", "turns_per_cycle", "base_model", "extras")
 
 
 def _one_line(exc: Exception) -> str:
-    return " ".join(str(exc).split())
+    from bumpkit.i18n import said
+
+    return " ".join(said(exc).split())  # a bumpkit error's Text in the language spoken
 
 
 # --- maps ------------------------------------------------------------------------------
