@@ -127,7 +127,8 @@ def _sentences(text: str) -> list[str]:
 
 def test_sentences_are_polite_form(japanese):
     """です/ます, as a teaching assistant writes to students: no plain or command forms. Option
-    help (any text of a ``--help`` page, and commands/, i18n/help.py) and the playground's panel labels (web/playground_labels.py)
+    help (any text of a ``--help`` page or of ``--list-presets``/``--list-techniques``, and commands/,
+    i18n/help.py) and the playground's panel labels (web/playground_labels.py)
     may name a thing without a verb, as help pages and forms do; what a check, a hint or an
     error says ends every sentence politely."""
     plain = re.compile(r"である|だ。|だ$|せよ|しなさい|すること。")
@@ -135,7 +136,10 @@ def test_sentences_are_polite_form(japanese):
     from bumpkit.cli import build_parser, command_parsers
     from tests.i18n.test_help_japanese import help_texts
 
+    from bumpkit.techniques import CATALOGUE, PRESETS
+
     help_pages = {text for _, parser in command_parsers(build_parser()) for text in help_texts(parser)}
+    help_pages |= {p.description for p in PRESETS.values()} | {t.title for t in CATALOGUE.values()}  # --list-*
     feedback = [m.string for m in japanese if m.id and m.id not in help_pages and not all(
         where.startswith(("commands/", "i18n/", "web/playground_labels.py")) for where, _ in m.locations)]
     sentences = [s for text in feedback for s in _sentences(text) if not s.startswith("例:")]

@@ -131,3 +131,15 @@ def test_argparses_own_errors_are_told_in_japanese(argv, msgid, fields, ja, japa
     with pytest.raises(argparse.ArgumentError) as raised:
         parser.parse_args(argv)
     assert translated_error(str(raised.value)) == japanese[msgid].format(**fields) != str(raised.value)
+
+
+@pytest.mark.parametrize("flag", ["--list-presets", "--list-techniques"])
+def test_the_listings_are_japanese(flag, ja, capsys, japanese):
+    """Each preset's description and each technique's title, as the catalogue translates it."""
+    from bumpkit.techniques import CATALOGUE, PRESETS
+
+    capsys.readouterr()
+    assert main(["render", flag]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    said = [p.description for p in PRESETS.values()] if flag == "--list-presets" else [t.title for t in CATALOGUE.values()]
+    assert len(lines) == len(said) and all(line.endswith(japanese[text]) for line, text in zip(lines, said))

@@ -15,7 +15,7 @@ import contextlib
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from bumpkit.i18n import N_, Text, tr
+from bumpkit.i18n import N_, Text, tr, translate
 from bumpkit.scenes.options import DEFAULT_PRESET, GROUPS, OPTIONS, options_of
 
 if TYPE_CHECKING:  # the CLI's parser must not import numpy: scenes are built in run()
@@ -94,12 +94,12 @@ def print_listing(args) -> bool:
     if getattr(args, "list_presets", False):
         width = max(len(name) for name in PRESETS)
         for preset in PRESETS.values():
-            print(f"{preset.name:<{width}}  {preset.description}")
+            print(f"{preset.name:<{width}}  {translate(preset.description)}")
         return True
     if getattr(args, "list_techniques", False):
         width = max(len(name) for name in CATALOGUE)
         for t in CATALOGUE.values():
-            print(f"{t.name:<{width}}  {t.section:<16}  {t.title}")
+            print(f"{t.name:<{width}}  {t.section:<16}  {translate(t.title)}")
         return True
     return False
 

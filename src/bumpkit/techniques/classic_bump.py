@@ -4,6 +4,7 @@ from bumpkit.techniques.chunks import ALBEDO, NORMAL_MAP, Chunk
 from bumpkit.techniques.model import Choice, Parameter, Pass, Preset, Technique
 from bumpkit.techniques.outputs import EXPLAIN, EXPLAIN_CHUNK, output_choice
 from bumpkit.validation import DEFAULT_NZ
+from bumpkit.i18n import N_
 
 Y_CONVENTION = Choice("normal_y", {"up": {}, "down": {"NORMAL_MAP_FLIP_Y": 1}}, "up",
                       "up: green points up the image (OpenGL, glTF, Blender, and every map bumpkit makes); down: DirectX")
@@ -13,7 +14,7 @@ OUTPUT = output_choice(EXPLAIN)
 TECHNIQUES = (
     Technique(
         name="height-bump",
-        title="Bump mapping from the height field",
+        title=N_("Bump mapping from the height field"),
         section="§5.1",
         summary="the slope from neighbouring height texels at run time, no normal map",
         chunks=(ALBEDO, Chunk("chunks/height_bump.frag.glsl", "STAGE_NORMAL", ("height_map",)), EXPLAIN_CHUNK),
@@ -28,7 +29,7 @@ TECHNIQUES = (
     ),
     Technique(
         name="emboss",
-        title="Emboss bump mapping (multi-pass)",
+        title=N_("Emboss bump mapping (multi-pass)"),
         section="§5.2",
         summary="height minus height shifted towards the light, plus the untextured shaded surface; diffuse only",
         chunks=(Chunk("chunks/emboss.frag.glsl", "STAGE_SHADE", ("height_map",)),),  # the untextured surface (§5.2)
@@ -39,7 +40,7 @@ TECHNIQUES = (
     ),
     Technique(
         name="blinn",
-        title="Blinn's method",
+        title=N_("Blinn's method"),
         section="§5.4",
         summary="N' = N + b_u u + b_v v from a two-channel offset map, renormalised",
         chunks=(ALBEDO, Chunk("chunks/blinn.frag.glsl", "STAGE_NORMAL", ("offset_map",)), EXPLAIN_CHUNK),
@@ -48,7 +49,7 @@ TECHNIQUES = (
     ),
     Technique(
         name="normal-map",
-        title="Normal mapping",
+        title=N_("Normal mapping"),
         section="§5.5, §5.7",
         summary="the tangent-space normal from an 8-bit (x 2 - 1) or signed float texture; L and H moved to tangent space per vertex",
         chunks=(ALBEDO, NORMAL_MAP, EXPLAIN_CHUNK),
@@ -57,7 +58,7 @@ TECHNIQUES = (
     ),
     Technique(
         name="dot3",
-        title="Dot3 bump mapping with a normalisation cube map",
+        title=N_("Dot3 bump mapping with a normalisation cube map"),
         section="§5.6",
         summary="interpolated unnormalised L normalised by a cube-map lookup, N from the normal map, one dot product (diffuse)",
         chunks=(ALBEDO, Chunk("chunks/dot3.frag.glsl", "STAGE_SHADE", ("color", "normal", "normalize_cube"), decodes_normals=True), EXPLAIN_CHUNK),
@@ -76,22 +77,22 @@ PLANE_NORMAL = (0.0, 0.479, 0.878)
 """The eye-space normal of the tilted "plane" stage: a light from there is head-on."""
 
 PRESETS = (
-    Preset("bump-none-vs-normal", "normal-map", "the planet without and with its normal map (§5.5)",
+    Preset("bump-none-vs-normal", "normal-map", N_("the planet without and with its normal map (§5.5)"),
            compare_with="phong"),
-    Preset("height-bump", "height-bump", "bumps from height differences at run time, pre-blurred (§5.1)", params={"height_blur": 1.0},
+    Preset("height-bump", "height-bump", N_("bumps from height differences at run time, pre-blurred (§5.1)"), params={"height_blur": 1.0},
            compare_with="phong"),
-    Preset("emboss", "emboss", "emboss bump mapping of the bricks under a grazing light (§5.2)", material="bricks", mesh="plane",
+    Preset("emboss", "emboss", N_("emboss bump mapping of the bricks under a grazing light (§5.2)"), material="bricks", mesh="plane",
            params={"light_eye": (6.0, 2.0, 1.5)}),
-    Preset("emboss-limits", "emboss", "emboss with the light head-on: no shift, no relief (§5.2)", material="bricks", mesh="plane",
+    Preset("emboss-limits", "emboss", N_("emboss with the light head-on: no shift, no relief (§5.2)"), material="bricks", mesh="plane",
            params={"light_eye": PLANE_NORMAL}, compare_with="emboss"),
-    Preset("blinn", "blinn", "Blinn's perturbed normals from an offset map (§5.4)", material="bricks", mesh="plane",
+    Preset("blinn", "blinn", N_("Blinn's perturbed normals from an offset map (§5.4)"), material="bricks", mesh="plane",
            params={"light_eye": (3.0, 3.0, 2.0)}),
-    Preset("normal-map", "normal-map", "an 8-bit normal map on the bricks (§5.5)", material="bricks", mesh="plane",
+    Preset("normal-map", "normal-map", N_("an 8-bit normal map on the bricks (§5.5)"), material="bricks", mesh="plane",
            params={"light_eye": (3.0, 3.0, 2.0)}),
-    Preset("normal-map-float", "normal-map", "the same with a signed RGBA32F normal map: no x 2 - 1 (§5.7)", material="bricks",
+    Preset("normal-map-float", "normal-map", N_("the same with a signed RGBA32F normal map: no x 2 - 1 (§5.7)"), material="bricks",
            mesh="plane", params={"light_eye": (3.0, 3.0, 2.0)}, compare_with="normal-map", normal_format="rgba32f"),
-    Preset("dot3", "dot3", "Dot3 with a coarse 4x4 normalisation cube map, whose lookup error shows, against the ALU path (§5.6)", material="bricks", mesh="plane",
+    Preset("dot3", "dot3", N_("Dot3 with a coarse 4x4 normalisation cube map, whose lookup error shows, against the ALU path (§5.6)"), material="bricks", mesh="plane",
            params={"cube_size": 4.0, "light_eye": (3.0, 3.0, 2.0)}),
-    Preset("sphere-tangent-poles", "normal-map", "the lecture's sphere tangent at the north pole: undefined there (§5.3)",
+    Preset("sphere-tangent-poles", "normal-map", N_("the lecture's sphere tangent at the north pole: undefined there (§5.3)"),
            mesh="sphere-pole"),
 )

@@ -3,6 +3,7 @@
 from bumpkit.techniques.chunks import ALBEDO, NORMAL_MAP, Chunk
 from bumpkit.techniques.model import Parameter, Preset, Technique
 from bumpkit.techniques.outputs import EXPLAIN, EXPLAIN_CHUNK, output_choice
+from bumpkit.i18n import N_
 
 NORMAL_SCALE = Parameter("normal_scale", 1.0, 0.0, 8.0, "scales the normal map's x and y before renormalising")
 OUTPUT = output_choice(EXPLAIN)
@@ -11,7 +12,7 @@ SEA_HIGHLIGHT = Chunk("chunks/sea_highlight.frag.glsl", "STAGE_HIGHLIGHT", ("nor
 TECHNIQUES = (
     Technique(
         name="ggsample09",
-        title="ggsample09 as shipped",
+        title=N_("ggsample09 as shipped"),
         section="§10",
         summary="the homework program before the homework: per-pixel Blinn-Phong with a flat normal, highlights only where the height is 0",
         chunks=(ALBEDO, SEA_HIGHLIGHT, EXPLAIN_CHUNK),
@@ -20,7 +21,7 @@ TECHNIQUES = (
     ),
     Technique(
         name="ggsample09-bump",
-        title="ggsample09 with bump mapping (the homework answer)",
+        title=N_("ggsample09 with bump mapping (the homework answer)"),
         section="§5.5, §5.7, §10",
         summary="the tangent-space normal from the normal map made from the height map (nz = 10), highlights only where the height is 0",
         chunks=(ALBEDO, SEA_HIGHLIGHT, NORMAL_MAP, EXPLAIN_CHUNK),
@@ -30,7 +31,7 @@ TECHNIQUES = (
 )
 
 PRESETS = (
-    Preset("ggsample09", "ggsample09", "the homework program as shipped: textured planet, flat normal, highlights on the seas"),
-    Preset("ggsample09-bump", "ggsample09-bump", "the homework answer: the planet bump-mapped from its height map (nz = 10)",
+    Preset("ggsample09", "ggsample09", N_("the homework program as shipped: textured planet, flat normal, highlights on the seas")),
+    Preset("ggsample09-bump", "ggsample09-bump", N_("the homework answer: the planet bump-mapped from its height map (nz = 10)"),
            compare_with="ggsample09"),
 )

@@ -2,6 +2,7 @@
 
 from bumpkit.techniques.chunks import ALBEDO, ALPHA_CUTOUT, GLOSS_MAP, SPECULAR_MAP, Chunk
 from bumpkit.techniques.model import Choice, Parameter, Preset, Technique
+from bumpkit.i18n import N_
 
 GOURAUD = (Chunk("chunks/gouraud.vert.glsl", "STAGE_VERTEX", ("gloss_map",)), Chunk("chunks/gouraud.frag.glsl", "STAGE_SHADE"))
 UV_ANIMATION = Chunk("chunks/uv_animation.frag.glsl", "STAGE_UV")
@@ -28,7 +29,7 @@ COVERAGE_MIPS = Parameter("coverage_mips", 1.0, 0.0, 1.0, "1: scale each mip lev
 TECHNIQUES = (
     Technique(
         name="phong",
-        title="Phong shading (per pixel)",
+        title=N_("Phong shading (per pixel)"),
         section="§4",
         summary="Blinn-Phong evaluated per fragment with the interpolated frame; colour map as K_diff",
         chunks=(ALBEDO,),
@@ -36,7 +37,7 @@ TECHNIQUES = (
     ),
     Technique(
         name="gouraud",
-        title="Gouraud shading (per vertex)",
+        title=N_("Gouraud shading (per vertex)"),
         section="§2, §4",
         summary="the vertex stage computes diffuse and specular intensities dc, sc; the fragment stage outputs texture(dmap)*dc + texture(smap)*sc",
         chunks=(ALBEDO, SPECULAR_MAP, *GOURAUD),
@@ -44,7 +45,7 @@ TECHNIQUES = (
     ),
     Technique(
         name="gouraud-gloss",
-        title="Gouraud shading with a gloss map (read per vertex)",
+        title=N_("Gouraud shading with a gloss map (read per vertex)"),
         section="§2, §4",
         summary="the gloss map sampled at the vertices only: its detail is lost, which is why gloss maps need per-pixel lighting",
         chunks=(ALBEDO, SPECULAR_MAP, *GOURAUD),
@@ -54,7 +55,7 @@ TECHNIQUES = (
     ),
     Technique(
         name="specular-map",
-        title="Specular colour map",
+        title=N_("Specular colour map"),
         section="§2",
         summary="a texture drives K_spec (grey for most materials, coloured for metals)",
         chunks=(ALBEDO, SPECULAR_MAP),
@@ -62,7 +63,7 @@ TECHNIQUES = (
     ),
     Technique(
         name="gloss-map",
-        title="Gloss (shininess) map",
+        title=N_("Gloss (shininess) map"),
         section="§2, §4",
         summary="a texture drives K_shi per pixel through a linear or logarithmic mapping",
         chunks=(ALBEDO, SPECULAR_MAP, GLOSS_MAP),
@@ -71,7 +72,7 @@ TECHNIQUES = (
     ),
     Technique(
         name="decal",
-        title="Decal by alpha",
+        title=N_("Decal by alpha"),
         section="§3",
         summary="a decal texture over the shaded polygon by its alpha (GL_DECAL meaning; the slide's operand order as an option)",
         chunks=(ALBEDO, Chunk("chunks/decal.frag.glsl", "STAGE_OUTPUT", ("decal_map",))),
@@ -81,7 +82,7 @@ TECHNIQUES = (
     ),
     Technique(
         name="cutout",
-        title="Cutout (alpha test)",
+        title=N_("Cutout (alpha test)"),
         section="§3",
         summary="discard where the colour map's alpha is below the threshold: no colour, no depth, what is behind shows",
         chunks=(ALBEDO, ALPHA_CUTOUT),
@@ -90,7 +91,7 @@ TECHNIQUES = (
     ),
     Technique(
         name="cutout-a2c",
-        title="Cutout with alpha-to-coverage (4x MSAA)",
+        title=N_("Cutout with alpha-to-coverage (4x MSAA)"),
         section="§3",
         summary="the sharpened alpha drives 4x MSAA coverage: smooth cutout edges; mip levels keep their coverage",
         chunks=(ALBEDO, ALPHA_CUTOUT),
@@ -101,7 +102,7 @@ TECHNIQUES = (
     ),
     Technique(
         name="alpha-blend",
-        title="Alpha blending",
+        title=N_("Alpha blending"),
         section="§3",
         summary="straight alpha over what is behind; transparent objects after opaque ones, back to front, no depth writes",
         chunks=(ALBEDO,),
@@ -110,7 +111,7 @@ TECHNIQUES = (
     ),
     Technique(
         name="dissolve",
-        title="Animated alpha threshold (dissolve / burn)",
+        title=N_("Animated alpha threshold (dissolve / burn)"),
         section="§3",
         summary="a noise texture against a threshold that sweeps over the cycle, with a glowing edge",
         chunks=(ALBEDO, Chunk("chunks/dissolve.frag.glsl", "STAGE_ALPHA", ("height_map",))),
@@ -124,7 +125,7 @@ TECHNIQUES = (
     ),
     Technique(
         name="flipbook",
-        title="Flip-book animation with alpha (flames, explosions)",
+        title=N_("Flip-book animation with alpha (flames, explosions)"),
         section="§3",
         summary="a sheet of rows x columns frames played at a frame rate, cut out by alpha and blended",
         chunks=(UV_ANIMATION, ALBEDO),
@@ -139,7 +140,7 @@ TECHNIQUES = (
     ),
     Technique(
         name="uv-scroll",
-        title="UV scrolling",
+        title=N_("UV scrolling"),
         section="§3",
         summary="texture coordinates move with time: flowing water, clouds, conveyor belts",
         chunks=(UV_ANIMATION, ALBEDO),
@@ -150,24 +151,24 @@ TECHNIQUES = (
 )
 
 PRESETS = (
-    Preset("phong", "phong", "per-pixel Blinn-Phong on the planet's colour map"),
-    Preset("specular-map", "specular-map", "the planet with a specular map: shiny seas, matt land (§2)", material="planet-specular",
+    Preset("phong", "phong", N_("per-pixel Blinn-Phong on the planet's colour map")),
+    Preset("specular-map", "specular-map", N_("the planet with a specular map: shiny seas, matt land (§2)"), material="planet-specular",
            compare_with="phong", phase=0.175),
-    Preset("gloss-map", "gloss-map", "glazed and matt tiles on the sphere: the gloss map makes the highlight sharp on one, broad on the other (§2)",
+    Preset("gloss-map", "gloss-map", N_("glazed and matt tiles on the sphere: the gloss map makes the highlight sharp on one, broad on the other (§2)"),
            material="gloss-tiles", compare_with="specular-map-tiles", phase=0.02),
-    Preset("specular-map-tiles", "specular-map", "the gloss-map scene with one K_shi everywhere", material="gloss-tiles", phase=0.02),
-    Preset("gouraud-vs-phong", "phong", "a low-resolution sphere: the highlight inside large triangles needs per-pixel shading (§4)",
+    Preset("specular-map-tiles", "specular-map", N_("the gloss-map scene with one K_shi everywhere"), material="gloss-tiles", phase=0.02),
+    Preset("gouraud-vs-phong", "phong", N_("a low-resolution sphere: the highlight inside large triangles needs per-pixel shading (§4)"),
            material="white", mesh="sphere-low", compare_with="gouraud-low"),
-    Preset("gouraud-low", "gouraud", "Gouraud shading on the low-resolution sphere", material="white", mesh="sphere-low"),
-    Preset("decal", "decal", "an emblem with alpha over the planet (§3)", material="planet-decal", compare_with="ggsample09", phase=0.0),
-    Preset("cutout", "cutout", "a lattice cut out by alpha in front of a backdrop: what is behind shows through (§3)",
+    Preset("gouraud-low", "gouraud", N_("Gouraud shading on the low-resolution sphere"), material="white", mesh="sphere-low"),
+    Preset("decal", "decal", N_("an emblem with alpha over the planet (§3)"), material="planet-decal", compare_with="ggsample09", phase=0.0),
+    Preset("cutout", "cutout", N_("a lattice cut out by alpha in front of a backdrop: what is behind shows through (§3)"),
            material="lattice", mesh="plane-backdrop", compare_with="lattice-opaque"),
-    Preset("lattice-opaque", "phong", "the lattice without the alpha test", material="lattice", mesh="plane-backdrop"),
-    Preset("cutout-a2c", "cutout-a2c", "the lattice cut out with alpha-to-coverage (4x MSAA): smooth edges", material="lattice",
+    Preset("lattice-opaque", "phong", N_("the lattice without the alpha test"), material="lattice", mesh="plane-backdrop"),
+    Preset("cutout-a2c", "cutout-a2c", N_("the lattice cut out with alpha-to-coverage (4x MSAA): smooth edges"), material="lattice",
            mesh="plane-backdrop", compare_with="cutout"),
-    Preset("alpha-blend", "alpha-blend", "a half-transparent glass planet in front of a backdrop (§3)", material="planet-glass",
+    Preset("alpha-blend", "alpha-blend", N_("a half-transparent glass planet in front of a backdrop (§3)"), material="planet-glass",
            mesh="sphere-backdrop"),
-    Preset("alpha-animation", "dissolve", "the planet burning away over one cycle: an animated alpha threshold (§3)",
+    Preset("alpha-animation", "dissolve", N_("the planet burning away over one cycle: an animated alpha threshold (§3)"),
            material="planet-noise", mesh="sphere-backdrop", phase=0.4),
-    Preset("flames", "flipbook", "a flip-book flame sheet on a quad, blended (§3)", material="flames", mesh="plane-backdrop", phase=0.1),
+    Preset("flames", "flipbook", N_("a flip-book flame sheet on a quad, blended (§3)"), material="flames", mesh="plane-backdrop", phase=0.1),
 )

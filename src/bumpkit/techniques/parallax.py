@@ -14,6 +14,7 @@ from bumpkit.techniques.chunks import ALBEDO, HEIGHT_SHADOW as SHADOW, NORMAL_MA
 from bumpkit.techniques.classic_bump import Y_CONVENTION
 from bumpkit.techniques.model import Choice, Parameter, Preset, Technique
 from bumpkit.techniques.outputs import EXPLAIN, EXPLAIN_CHUNK, HIT_UV, HIT_UV_CHUNK, output_choice
+from bumpkit.i18n import N_
 
 POM = Chunk("chunks/parallax_occlusion.frag.glsl", "STAGE_PARALLAX", ("height_map",))
 
@@ -59,7 +60,7 @@ TESSELLATION = (
 TECHNIQUES = (
     Technique(
         name="parallax",
-        title="Parallax mapping",
+        title=N_("Parallax mapping"),
         section="§6",
         summary="one height lookup, the sample point moved by e v.xy / v.z (or e v.xy, offset-limited) with height scale and bias",
         chunks=(Chunk("chunks/parallax.frag.glsl", "STAGE_PARALLAX", ("height_map",)), ALBEDO, NORMAL, HIT_UV_CHUNK, EXPLAIN_CHUNK),
@@ -73,7 +74,7 @@ TECHNIQUES = (
     ),
     Technique(
         name="steep-parallax",
-        title="Steep parallax mapping",
+        title=N_("Steep parallax mapping"),
         section="§8",
         summary="a linear search in layers down the view ray; the first layer below the surface is the hit",
         chunks=(POM, ALBEDO, NORMAL, SHADOW, HIT_UV_CHUNK, EXPLAIN_CHUNK),
@@ -85,7 +86,7 @@ TECHNIQUES = (
     ),
     Technique(
         name="pom",
-        title="Parallax occlusion mapping",
+        title=N_("Parallax occlusion mapping"),
         section="§8",
         summary="layers adapted to the view angle, the last two samples interpolated, soft self-shadows, LOD fade to normal mapping",
         chunks=(POM, ALBEDO, NORMAL, SHADOW, HIT_UV_CHUNK, EXPLAIN_CHUNK),
@@ -101,7 +102,7 @@ TECHNIQUES = (
     ),
     Technique(
         name="relief",
-        title="Relief mapping",
+        title=N_("Relief mapping"),
         section="§7",
         summary="linear search then binary refinement of the ray-height-field intersection, self-shadowing, optional depth write",
         chunks=(Chunk("chunks/relief.frag.glsl", "STAGE_PARALLAX", ("height_map",)), ALBEDO, NORMAL, SHADOW, HIT_UV_CHUNK, EXPLAIN_CHUNK),
@@ -116,7 +117,7 @@ TECHNIQUES = (
     ),
     Technique(
         name="pom-learnopengl",
-        title="Baseline: POM as the LearnOpenGL tutorial writes it",
+        title=N_("Baseline: POM as the LearnOpenGL tutorial writes it"),
         section="§8",
         summary="the benchmark's baseline, the tutorial's algorithm step for step: 8-32 layers by |v.z|, depth 1 - h, "
                 "texture() inside the loop, last two layers interpolated, uv outside [0, 1] discarded, Blinn-Phong in "
@@ -128,7 +129,7 @@ TECHNIQUES = (
     ),
     Technique(
         name="displacement",
-        title="Displacement mapping by tessellation",
+        title=N_("Displacement mapping by tessellation"),
         section="§9",
         summary="triangles split to about tess_edge_pixels on screen (equal levels on shared edges), vertices moved by the height map, shaded from the normal map",
         chunks=(ALBEDO, NORMAL, HIT_UV_CHUNK, EXPLAIN_CHUNK),
@@ -141,7 +142,7 @@ TECHNIQUES = (
     ),
     Technique(
         name="displacement-vertex",
-        title="Displacement mapping in the vertex stage (dense mesh)",
+        title=N_("Displacement mapping in the vertex stage (dense mesh)"),
         section="§9",
         summary="the fallback without tessellation: each vertex of a densely subdivided mesh moved by the height map",
         chunks=(Chunk("chunks/displacement_vertex.vert.glsl", "STAGE_POSITION", ("height_map",)), ALBEDO, NORMAL, HIT_UV_CHUNK, EXPLAIN_CHUNK),
@@ -157,43 +158,43 @@ _LIMITS = {"height_scale": 0.16, "height_bias": -0.16}
 _BRICKS = {"height_scale": 0.05, "height_bias": -0.05, "light_eye": _GRAZING_LIGHT}
 
 PRESETS = (
-    Preset("parallax", "parallax", "bricks at a grazing view: parallax mapping against plain bump mapping (§6)",
+    Preset("parallax", "parallax", N_("bricks at a grazing view: parallax mapping against plain bump mapping (§6)"),
            material="bricks", mesh="plane-grazing", params=_BRICKS, compare_with="parallax-bump", phase=0.0),
-    Preset("parallax-bump", "normal-map", "the same grazing view with normal mapping only: the bricks look flat (§5.5)",
+    Preset("parallax-bump", "normal-map", N_("the same grazing view with normal mapping only: the bricks look flat (§5.5)"),
            material="bricks", mesh="plane-grazing", params={"light_eye": _GRAZING_LIGHT}, phase=0.0),
-    Preset("parallax-limits", "parallax", "exaggerated height: parallax mapping's errors at steep edges and no occlusion (§6)",
+    Preset("parallax-limits", "parallax", N_("exaggerated height: parallax mapping's errors at steep edges and no occlusion (§6)"),
            material="bricks", mesh="plane-grazing", params={**_BRICKS, **_LIMITS}, compare_with="parallax-limits-relief",
            phase=0.0),
-    Preset("parallax-limits-relief", "relief", "the same exaggerated height relief-mapped: bricks hide the mortar behind them (§7)",
+    Preset("parallax-limits-relief", "relief", N_("the same exaggerated height relief-mapped: bricks hide the mortar behind them (§7)"),
            material="bricks", mesh="plane-grazing", params={**_BRICKS, **_LIMITS, "shadow": "off"}, phase=0.0),
-    Preset("parallax-forms", "parallax", "parallax with the v.z division: offsets run away towards the horizon (§6)",
+    Preset("parallax-forms", "parallax", N_("parallax with the v.z division: offsets run away towards the horizon (§6)"),
            material="bricks", mesh="plane-grazing", params={**_BRICKS, "height_scale": 0.08, "height_bias": -0.04},
            compare_with="parallax-limited", phase=0.0),
-    Preset("parallax-limited", "parallax", "the offset-limited form, e v.xy: bounded offsets, flatter at grazing angles (§6)",
+    Preset("parallax-limited", "parallax", N_("the offset-limited form, e v.xy: bounded offsets, flatter at grazing angles (§6)"),
            material="bricks", mesh="plane-grazing",
            params={**_BRICKS, "height_scale": 0.08, "height_bias": -0.04, "parallax_form": "limited"}, phase=0.0),
-    Preset("relief", "relief", "relief mapping with self-shadows against parallax mapping at the same view (§7)",
+    Preset("relief", "relief", N_("relief mapping with self-shadows against parallax mapping at the same view (§7)"),
            material="bricks", mesh="plane-grazing", params=_BRICKS, compare_with="parallax", phase=0.0),
-    Preset("steep-parallax", "steep-parallax", "steep parallax mapping: the layers show as steps at grazing angles (§8)",
+    Preset("steep-parallax", "steep-parallax", N_("steep parallax mapping: the layers show as steps at grazing angles (§8)"),
            material="bricks", mesh="plane-grazing", params={**_BRICKS, "pom_max_layers": 12.0}, compare_with="pom-no-shadows",
            phase=0.0),
-    Preset("pom-shadows", "pom", "parallax occlusion mapping with soft self-shadows under a low light (§8, the Toy Shop)",
+    Preset("pom-shadows", "pom", N_("parallax occlusion mapping with soft self-shadows under a low light (§8, the Toy Shop)"),
            material="bricks", mesh="plane-grazing", params={**_BRICKS, "shadow": "soft", "light_eye": _LOW_LIGHT}, compare_with="pom-no-shadows", phase=0.0),
-    Preset("pom-no-shadows", "pom", "parallax occlusion mapping without self-shadows", material="bricks", mesh="plane-grazing",
+    Preset("pom-no-shadows", "pom", N_("parallax occlusion mapping without self-shadows"), material="bricks", mesh="plane-grazing",
            params={**_BRICKS, "shadow": "off", "light_eye": _LOW_LIGHT}, phase=0.0),
-    Preset("relief-depth", "relief", "relief-mapped plane crossed by a polygon: with depth write they meet at the relief (§7)",
+    Preset("relief-depth", "relief", N_("relief-mapped plane crossed by a polygon: with depth write they meet at the relief (§7)"),
            material="bricks", mesh="relief-crossing",
            params={**_BRICKS, "height_scale": 0.1, "height_bias": -0.1, "depth_write": "on", "light_eye": (2.0, 3.0, 4.0)},
            compare_with="relief-depth-off", phase=0.0),
-    Preset("relief-depth-off", "relief", "the same without depth write: the polygon cuts the relief at the flat plane",
+    Preset("relief-depth-off", "relief", N_("the same without depth write: the polygon cuts the relief at the flat plane"),
            material="bricks", mesh="relief-crossing",
            params={**_BRICKS, "height_scale": 0.1, "height_bias": -0.1, "light_eye": (2.0, 3.0, 4.0)}, phase=0.0),
-    Preset("bump-vs-displacement", "displacement", "the planet displaced by tessellation: mountains on the silhouette (§9)",
+    Preset("bump-vs-displacement", "displacement", N_("the planet displaced by tessellation: mountains on the silhouette (§9)"),
            params={"displacement_scale": 0.12}, compare_with="bump-vs-displacement-bump"),
-    Preset("bump-vs-displacement-bump", "normal-map", "the planet normal-mapped: a perfectly round silhouette (§5.5)", params={}),
-    Preset("displacement-vertex", "displacement-vertex", "the planet displaced in the vertex stage of a dense 256 x 128 sphere (§9)",
+    Preset("bump-vs-displacement-bump", "normal-map", N_("the planet normal-mapped: a perfectly round silhouette (§5.5)"), params={}),
+    Preset("displacement-vertex", "displacement-vertex", N_("the planet displaced in the vertex stage of a dense 256 x 128 sphere (§9)"),
            mesh="sphere-dense", params={"displacement_scale": 0.12}, compare_with="bump-vs-displacement"),
-    Preset("brick-wall", "pom", "a brick wall over a cobblestone street, both parallax-occlusion mapped with soft shadows (§8)",
+    Preset("brick-wall", "pom", N_("a brick wall over a cobblestone street, both parallax-occlusion mapped with soft shadows (§8)"),
            material="bricks", mesh="wall", params={**_BRICKS, "light_eye": (3.0, 3.0, -1.0), "height_scale": 0.04,
                                                    "height_bias": -0.04}, phase=0.0),
 )
