@@ -190,3 +190,23 @@ def test_a_material_library_that_is_not_there_is_told_in_japanese(place, capsys,
     expected = one_line("{path}: material library not found", path="gone.mtl")
     assert (line_en, line_ja) == (said("en", *expected[:1], **expected[1]), said("ja", *expected[:1], **expected[1]))
     assert code_ja == code_en == 1
+
+
+def test_every_way_of_having_no_opengl_is_japanese(monkeypatch):
+    """The one line when no context can be made, each way it is made (bumpkit.gl.context):
+    an older OpenGL offered, every backend failing, one failing (its install hint): in
+    Japanese, the drivers' and libraries' names kept."""
+    from bumpkit.gl import context
+    from bumpkit.gl.backends import EGL, NATIVE
+
+    monkeypatch.delenv("MESA_GL_VERSION_OVERRIDE", raising=False)
+    failures = [context._Failure(EGL, "EGL", i18n.Text("EGL found no device (no EGL vendor or driver)")),
+                context._Failure(NATIVE, "GLX", i18n.Text("no X display: DISPLAY is unset"))]
+    lines = [context._too_old(410, 330, "llvmpipe, 3.3 Mesa"), context._unavailable(failures, 410),
+             context._unavailable(failures[1:], 410)]
+    with i18n.speaking("ja"):
+        said = [i18n.shown(line) for line in lines]
+    kept = ["llvmpipe", "Mesa", "OpenGL", "EGL", "GLX", "DISPLAY", "xvfb-run", "sudo apt install", "libgl1",
+            "libglx-mesa0", "libegl1", "libgl1-mesa-dri", "Debian/Ubuntu", "core", "GPU", "X"]
+    assert [english(line, kept) for line in said] == [[], [], []]
+    assert all(english(str(line), kept) for line in lines)  # the English lines are sentences
