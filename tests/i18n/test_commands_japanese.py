@@ -210,3 +210,23 @@ def test_every_way_of_having_no_opengl_is_japanese(monkeypatch):
             "libglx-mesa0", "libegl1", "libgl1-mesa-dri", "Debian/Ubuntu", "core", "GPU", "X"]
     assert [english(line, kept) for line in said] == [[], [], []]
     assert all(english(str(line), kept) for line in lines)  # the English lines are sentences
+
+
+@pytest.mark.gl
+def test_info_speaks_japanese(place, capsys, monkeypatch):
+    """``bumpkit info``'s headings and words (yes, first choice) as the catalogue has them,
+    the driver's own names as they are."""
+    monkeypatch.delenv("BUMPKIT_GL_BACKEND")
+    lines = {}
+    for language in ("en", "ja"):
+        monkeypatch.setenv(i18n.ENV, language)
+        capsys.readouterr()
+        assert main(["info"]) == 0
+        lines[language] = capsys.readouterr().out.splitlines()
+    assert len(lines["ja"]) == len(lines["en"]) > 8
+    rows = [line.split("  ", 1) for line in lines["ja"]]
+    headings, values = [key.strip() for key, _ in rows], [value.strip() for _, value in rows]
+    assert said("ja", "renderer") in headings and said("ja", "OpenGL version") in headings
+    assert [key for key in headings if english(key)] == []
+    ours = [value for key, value in zip(headings, values) if key in (said("ja", "context"), said("ja", "compute shaders"))]
+    assert len(ours) == 2 and [value for value in ours if english(value)] == []

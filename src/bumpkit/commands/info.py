@@ -12,12 +12,13 @@ def run(args) -> int:
     from bumpkit import __version__
     from bumpkit.gl import query_info
     from bumpkit.gl.context import open_context
+    from bumpkit.i18n import cell_width, pad, shown
 
     ctx, report = open_context()
     info = query_info(ctx)
-    rows = [("bumpkit", __version__), *report.rows(), *info.rows()]
-    width = max(len(k) for k, _ in rows)
+    rows = [(shown(key), shown(value)) for key, value in [("bumpkit", __version__), *report.rows(), *info.rows()]]
+    width = max(cell_width(key) for key, _ in rows)
     for key, value in rows:
-        print(f"{key:<{width}}  {value}")
+        print(f"{pad(key, width)}  {value}")  # Japanese headings take two columns a character
     ctx.release()
     return 0

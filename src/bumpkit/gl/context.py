@@ -48,6 +48,10 @@ class Attempt:
     detail: str = ""
 
 
+OUTCOMES = {"failed": Text(N_("failed")), "not tried": Text(N_("not tried"))}
+"""What became of a backend that did not make the context, as ``bumpkit info`` says it."""
+
+
 @dataclass(frozen=True)
 class ContextReport:
     """Which backend made the context, and what became of the others (``bumpkit info``)."""
@@ -63,14 +67,16 @@ class ContextReport:
         used = self.used
         failed = [a.label for a in self.attempts if a.outcome == "failed"]
         if self.forced:
-            why = f"forced by {BACKEND_VARIABLE}={self.forced}"
+            why = Text(N_("forced by {variable}={backend}"), variable=BACKEND_VARIABLE, backend=self.forced)
         elif failed:
-            why = f"{' and '.join(failed)} failed"
+            why = Text(N_("{backends} failed"), backends=" and ".join(failed))
         else:
-            why = "first choice"
-        rows = [("context", f"{used.label} ({backend_kind(used.backend)}), {why}")]
-        rows += [(a.label, f"{a.outcome}: {a.detail}") for a in self.attempts if a is not used]
-        return rows
+            why = Text(N_("first choice"))
+        kind = Text(N_("headless")) if backend_kind(used.backend) == "headless" else Text(N_("native"))
+        rows = [(Text(N_("context")), Text(N_("{backend} ({kind}), {why}"), backend=used.label, kind=kind, why=why))]
+        rows += [(a.label, Text(N_("{outcome}: {detail}"), outcome=OUTCOMES.get(a.outcome, a.outcome), detail=a.detail))
+                 for a in self.attempts if a is not used]
+        return rows  # Text: English as str (the tests' and the logs'), translated where printed
 
 
 @dataclass(frozen=True)
@@ -115,7 +121,8 @@ def open_context(*, require: int = REQUIRED_GL):
         label = backend_label(backend)
         attempts = [Attempt(f.backend, f.label, "failed", f.reason) for f in failures]
         attempts.append(Attempt(backend, label, "used"))
-        attempts += [Attempt(b, backend_label(b), "not tried", f"{label} worked; {BACKEND_VARIABLE}={b} uses it")
+        attempts += [Attempt(b, backend_label(b), "not tried", Text(N_("{label} worked; {variable}={backend} uses it"),
+                                                                    label=label, variable=BACKEND_VARIABLE, backend=b))
                      for b in order[index + 1:]]
         if forced:
             attempts += [Attempt(b, backend_label(b), "not tried", f"{BACKEND_VARIABLE}={forced}")
@@ -273,17 +280,17 @@ class GLInfo:
     software: bool
 
     def rows(self) -> list[tuple[str, str]]:
-        yes_no = {True: "yes", False: "no"}
+        yes_no = {True: Text(N_("yes")), False: Text(N_("no"))}
         return [
-            ("vendor", self.vendor),
-            ("renderer", self.renderer),
-            ("OpenGL version", self.version),
-            ("GLSL version", self.glsl_version),
-            ("max texture size", str(self.max_texture_size)),
-            ("max MSAA samples", str(self.max_samples)),
-            ("tessellation shaders", yes_no[self.tessellation]),
-            ("compute shaders", yes_no[self.compute]),
-            ("software rasteriser", yes_no[self.software]),
+            (Text(N_("vendor")), self.vendor),
+            (Text(N_("renderer")), self.renderer),
+            (Text(N_("OpenGL version")), self.version),
+            (Text(N_("GLSL version")), self.glsl_version),
+            (Text(N_("max texture size")), str(self.max_texture_size)),
+            (Text(N_("max MSAA samples")), str(self.max_samples)),
+            (Text(N_("tessellation shaders")), yes_no[self.tessellation]),
+            (Text(N_("compute shaders")), yes_no[self.compute]),
+            (Text(N_("software rasteriser")), yes_no[self.software]),
         ]
 
 
