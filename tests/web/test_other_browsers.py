@@ -20,6 +20,8 @@ from bumpkit.analysis.metrics import psnr
 from bumpkit.homework.starter import template_text
 from bumpkit.maps.kernels import METHODS
 from bumpkit.techniques import CATALOGUE, PRESETS
+from bumpkit.web.blobs import read_json
+from bumpkit.web.homework_page import HOMEWORK_DATA
 from tests.browser import crawl
 from tests.web import test_bake_page as bake
 from tests.web import test_homework_page as homework
@@ -98,12 +100,13 @@ def test_a_preset_of_every_family_matches_bumpkit_render(engine, site, renderer)
 
 GLTF_FRAMES = {"RiggedSimple/RiggedSimple.glb": "&time=1.6",  # the animation sampled, posed in the vertex stage
                "NormalTangentTest/NormalTangentTest.glb": "",  # MikkTSpace tangents made by the page
+               "TextureCoordinateTest/glTF-KTX2/TextureCoordinateTest.glb": "",  # a KTX2 texture, transcoded
                "lit.glb": "", "layers.glb": ""}  # KHR_lights_punctual; the material extension layers
 """glTF files the playground draws in each engine (``model=URL``), with the query's rest."""
 
 
 def test_the_playground_draws_gltf_files_as_bumpkit_render(engine, site, renderer):
-    """A skinned file posed at a time, made tangents, file lights and the extension layers
+    """A skinned file posed at a time, made tangents, a KTX2 texture, file lights and the extension layers
     (tests/web/test_playground_gltf.py's files) against ``bumpkit render --mesh``, as Chromium draws them."""
     import shutil
 
@@ -208,7 +211,7 @@ def no_webgl(request):
 
 
 def test_every_page_says_what_to_do_without_webgl2(no_webgl, site):
-    words = json.loads((site.folder / "homework.json").read_text(encoding="utf-8"))["texts"]["labels"]
+    words = read_json(site.folder, HOMEWORK_DATA)["texts"]["labels"]
     no_webgl.visit(no_webgl.base + "index.html", settle=0)
     assert WHAT_TO_DO in no_webgl.evaluate("document.querySelector('main').textContent.replace(/\\s+/g, ' ')")
 

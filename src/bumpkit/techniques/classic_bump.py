@@ -8,7 +8,14 @@ from bumpkit.i18n import N_
 
 Y_CONVENTION = Choice("normal_y", {"up": {}, "down": {"NORMAL_MAP_FLIP_Y": 1}}, "up",
                       "up: green points up the image (OpenGL, glTF, Blender, and every map bumpkit makes); down: DirectX")
-NORMAL_SCALE = Parameter("normal_scale", 1.0, 0.0, 8.0, "scales the normal map's x and y before renormalising (strength)")
+TEXTURE_SCALE_LIMIT = 10.0
+"""The largest ``|scale|`` of a normal texture bumpkit draws (``normal_scale``,
+``clearcoat_normal_scale``): glTF allows any number, negative turning the relief inside
+out; Blender's Normal Map strength, which its exporter writes there, goes to 10. A file's
+scale beyond it is drawn at the end of the range, with a note (bumpkit.scenes.file_values).
+Here, not beside the loader, so that a command's parser reads it without numpy."""
+NORMAL_SCALE = Parameter("normal_scale", 1.0, -TEXTURE_SCALE_LIMIT, TEXTURE_SCALE_LIMIT,
+                         "scales the normal map's x and y before renormalising (strength; negative: the relief inside out)")
 OUTPUT = output_choice(EXPLAIN)
 
 TECHNIQUES = (

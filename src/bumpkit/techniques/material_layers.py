@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 
 from bumpkit.mesh.material_layers import DEFAULT_IOR, MaterialLayers
+from bumpkit.techniques.classic_bump import TEXTURE_SCALE_LIMIT
 from bumpkit.techniques.model import Parameter
 
 _LARGE = 65504.0  # the largest half float: a bound for factors the extensions leave open
@@ -62,7 +63,7 @@ LAYER_MAPS: dict[str, tuple[str, tuple[str, ...]]] = {
 layer whose factors its texture multiplies and the :class:`~bumpkit.mesh.model.MaterialDesc`
 fields that set it (the packed maps' channels: bumpkit.scenes.layer_maps)."""
 
-CLEARCOAT_NORMAL_SCALE = Parameter("clearcoat_normal_scale", 1.0, 0.0, 8.0,
+CLEARCOAT_NORMAL_SCALE = Parameter("clearcoat_normal_scale", 1.0, -TEXTURE_SCALE_LIMIT, TEXTURE_SCALE_LIMIT,
                                    "KHR_materials_clearcoat: clearcoatNormalTexture.scale, the coat normal's x and y")
 """The coat normal texture's scale, a uniform of ``MATERIAL_CLEARCOAT_NORMAL_MAP`` (a texture
 info's property, not a layer factor: :class:`~bumpkit.mesh.model.MaterialDesc` holds it)."""
@@ -70,12 +71,10 @@ info's property, not a layer factor: :class:`~bumpkit.mesh.model.MaterialDesc` h
 
 def layer_map_values(material, features: tuple[str, ...]) -> dict[str, float]:
     """The uniforms of the layers' textures the material draws (``features``: its defines):
-    the coat normal's scale, clamped to its range."""
+    the coat normal's scale."""
     if "MATERIAL_CLEARCOAT_NORMAL_MAP" not in features:
         return {}
-    scale = material.clearcoat_normal_scale
-    return {CLEARCOAT_NORMAL_SCALE.name: min(max(float(scale), CLEARCOAT_NORMAL_SCALE.minimum),
-                                             CLEARCOAT_NORMAL_SCALE.maximum)}
+    return {CLEARCOAT_NORMAL_SCALE.name: float(material.clearcoat_normal_scale)}
 
 
 def material_layer_features(material) -> tuple[str, ...]:
@@ -101,19 +100,20 @@ def layer_parameters(layers: MaterialLayers, features: tuple[str, ...] | None = 
     return tuple(p for feature in features if feature in LAYER_PARAMETERS for p in LAYER_PARAMETERS[feature])
 
 
-def _in_range(parameter: Parameter, value: float) -> float:
-    """``value`` clamped to the parameter's range; infinity (a clear volume's distance) is its maximum."""
+def _as_uniform(parameter: Parameter, value: float) -> float:
+    """``value``, infinity (a clear volume's distance) as the parameter's maximum; a finite
+    value outside the range is moved, and said, by bumpkit.scenes.file_values."""
     if not math.isfinite(value):
         return parameter.maximum
-    return min(max(float(value), parameter.minimum), parameter.maximum)
+    return float(value)
 
 
 def layer_values(layers: MaterialLayers, features: tuple[str, ...] | None = None) -> dict[str, object]:
     """The uniforms' values for the layers this material has (``features`` as
-    :func:`layer_parameters` takes them), clamped to their ranges (an infinite attenuation
-    distance is the largest half float: clear for any thickness)."""
+    :func:`layer_parameters` takes them; an infinite attenuation distance is the largest
+    half float: clear for any thickness)."""
     out: dict[str, object] = {}
     for p in layer_parameters(layers, features):
         value = getattr(layers, _FIELD_OF[p.name])
-        out[p.name] = tuple(_in_range(p, v) for v in value) if p.components > 1 else _in_range(p, value)
+        out[p.name] = tuple(_as_uniform(p, v) for v in value) if p.components > 1 else _as_uniform(p, value)
     return out
