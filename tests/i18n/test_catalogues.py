@@ -127,21 +127,45 @@ def _sentences(text: str) -> list[str]:
 
 def test_sentences_are_polite_form(japanese):
     """です/ます, as a teaching assistant writes to students: no plain or command forms. Option
-    help (commands/, i18n/help.py) and the playground's panel labels (web/playground_labels.py)
+    help (any text of a ``--help`` page or of ``--list-presets``/``--list-techniques``, and commands/,
+    i18n/help.py) and the playground's panel labels (web/playground_labels.py)
     may name a thing without a verb, as help pages and forms do; what a check, a hint or an
     error says ends every sentence politely."""
     plain = re.compile(r"である|だ。|だ$|せよ|しなさい|すること。")
     assert [text for _, text in _messages(japanese) if plain.search(text)] == []
-    feedback = [m.string for m in japanese if m.id and not all(
+    from bumpkit.cli import build_parser, command_parsers
+    from tests.i18n.test_help_japanese import help_texts
+
+    from bumpkit.techniques import CATALOGUE, PRESETS
+
+    help_pages = {text for _, parser in command_parsers(build_parser()) for text in help_texts(parser)}
+    help_pages |= {p.description for p in PRESETS.values()} | {t.title for t in CATALOGUE.values()}  # --list-*
+    feedback = [m.string for m in japanese if m.id and m.id not in help_pages and not all(
         where.startswith(("commands/", "i18n/", "web/playground_labels.py")) for where, _ in m.locations)]
     sentences = [s for text in feedback for s in _sentences(text) if not s.startswith("例:")]
     assert len(sentences) > 40
     assert [s for s in sentences if not POLITE_END.search(s)] == []
     # a message's last sentence, with no 。 (a hint line) and before a trailing ": code" part
     # (the thresholds' clause goes inside a verdict's brackets: a noun phrase by design)
+    clauses = _clauses()
     tails = [_last_clause(m.string) for m in japanese if m.string in feedback and len(m.id.split()) >= 8
-             and not m.id.startswith("PSNR >= ")]
+             and not m.id.startswith("PSNR >= ") and m.id not in clauses]
     assert [t for t in tails if t and not re.search(r"(?:です|ます|ません|ました|でした|ください)", t)] == []
+
+
+def _clauses() -> set[str]:
+    """The msgids that are a clause of another message, not a sentence: what would need
+    the memory (``check_memory(path, need, WHAT)``, the subject of the budget's refusal)."""
+    import ast
+
+    found = set()
+    for path in catalogues.source_files():
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if (isinstance(node, ast.Call) and getattr(node.func, "id", "") == "check_memory" and len(node.args) == 3):
+                for inner in ast.walk(node.args[2]):
+                    if isinstance(inner, ast.Constant) and isinstance(inner.value, str):
+                        found.add(inner.value)
+    return found
 
 
 def _last_clause(text: str) -> str:

@@ -51,7 +51,8 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from bumpkit.errors import BumpkitError, InputError, OutputError
+from bumpkit.errors import BumpkitError, InputError, OutputError, message
+from bumpkit.i18n import N_, shown, Text, tr
 
 __all__ = [
     "AUTO",
@@ -105,10 +106,10 @@ def expand_inputs(paths: Sequence[Path]) -> list[Path]:
         if path.is_dir():
             found = sorted(p for p in path.iterdir() if p.is_file() and p.suffix.lower() in IMAGE_SUFFIXES)
             if not found:
-                raise InputError(f"{path}: folder holds no image files ({', '.join(IMAGE_SUFFIXES)})")
+                raise InputError(Text(N_("{path}: folder holds no image files ({names})"), path=path, names=', '.join(IMAGE_SUFFIXES)))
             files.extend(found)
         elif not path.exists():
-            raise InputError(f"{path}: no such file")
+            raise InputError(Text(N_("{path}: no such file"), path=path))
         else:
             files.append(path)
     return files
@@ -127,10 +128,11 @@ def check_outputs(tasks: Iterable[Task], inputs: Iterable[Path], *, force: bool)
             check_not_protected(out, inputs)
             key = out.resolve()
             if key in seen:
-                raise OutputError(f"{out}: made from both {seen[key]} and {task.source}; give inputs distinct names")
+                raise OutputError(Text(N_("{out}: made from both {seen} and {source}; give inputs distinct "
+                                            "names"), out=out, seen=seen[key], source=task.source))
             seen[key] = task.source
             if out.is_dir():
-                raise OutputError(f"{out}: is a folder, not a file")
+                raise OutputError(Text(N_("{out}: is a folder, not a file"), out=out))
             outputs.append(out)
     refuse_existing(outputs, force=force)
 
@@ -196,9 +198,9 @@ def parse_jobs(text: str) -> int | str:
     try:
         value = int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is neither 'auto' nor a whole number") from None
+        raise argparse.ArgumentTypeError(shown(Text(N_("{text} is neither 'auto' nor a whole number"), text=repr(text)))) from None
     if value < 1:
-        raise argparse.ArgumentTypeError(f"{text!r} must be 'auto' or at least 1")
+        raise argparse.ArgumentTypeError(shown(Text(N_("{text} must be 'auto' or at least 1"), text=repr(text))))
     return value
 
 
@@ -382,7 +384,8 @@ def run_tasks(
                     progress.advance(bar)
             except BrokenProcessPool:
                 _end_workers(pool, [task for index, task in enumerate(tasks) if index not in outcomes])
-                raise BumpkitError("bake: a worker process ended unexpectedly (killed, or out of memory?)") from None
+                raise BumpkitError(Text(N_("bake: a worker process ended unexpectedly (killed, or out of "
+                                             "memory?)"))) from None
             except BaseException:  # a signal (Interrupted), a bug: the workers go too, at once
                 _end_workers(pool, [task for index, task in enumerate(tasks) if index not in outcomes])
                 raise
@@ -403,7 +406,7 @@ def _guarded(work: Callable[[Task], Outcome], task: Task) -> Outcome:
     try:
         return work(task)
     except BumpkitError as err:
-        return Outcome(task, error=" ".join(str(err).split()))
+        return Outcome(task, error=message(err))  # a Text, shown in the command's language
 
 
 def report(outcomes: Sequence[Outcome], *, command: str, elapsed: float, out=None, err=None) -> int:
@@ -412,17 +415,19 @@ def report(outcomes: Sequence[Outcome], *, command: str, elapsed: float, out=Non
     err = err or sys.stderr
     for outcome in outcomes:
         for warning in outcome.warnings:
-            print(f"bumpkit: warning: {warning}", file=err)
+            print(tr("bumpkit: warning: {warning}", warning=warning), file=err)
         if outcome.error:
-            print(f"bumpkit: {outcome.error}", file=err)
+            print("bumpkit: " + " ".join(shown(outcome.error).split()), file=err)
         for note in outcome.notes:
-            print(note, file=out)
+            print(shown(note), file=out)
     written = [path for outcome in outcomes for path in outcome.written]
     failed = sum(1 for outcome in outcomes if outcome.error)
     megapixels = sum(outcome.megapixels for outcome in outcomes)
-    where = f" ({written[0]})" if len(written) == 1 else (f" in {_common_folder(written)}" if written else "")
-    rate = f", {megapixels / elapsed:.3g} Mpx/s" if elapsed > 0 and megapixels else ""
-    print(f"bake {command}: {len(written)} file(s) written{where}, {failed} failed, {elapsed:.2f} s{rate}", file=out)
+    where = Text(N_(" ({path})"), path=written[0]) if len(written) == 1 else (
+        Text(N_(" in {folder}"), folder=_common_folder(written)) if written else "")
+    rate = Text(N_(", {rate} Mpx/s"), rate=f"{megapixels / elapsed:.3g}") if elapsed > 0 and megapixels else ""
+    print(tr("bake {command}: {count} file(s) written{where}, {failed} failed, {seconds} s{rate}", command=command,
+             count=len(written), where=where, failed=failed, seconds=f"{elapsed:.2f}", rate=rate), file=out)
     return 1 if failed else 0
 
 

@@ -23,6 +23,7 @@ from bumpkit.commands.scene_options import (
 )
 from bumpkit.io.folders import prepare_output_folder
 from bumpkit.io.output_names import add_output_option
+from bumpkit.i18n import N_, Text, tr
 
 
 COMPARE_PHASE = 0.125
@@ -42,9 +43,9 @@ def register(sub) -> None:
                        description="Write a labelled without/with comparison and a turntable animation (MP4 + GIF) of the ggsample09 scene.")
     add_output_option(p, "--output-dir", kinds=("folder",), default=Path("bumpkit-demo"), help="folder for the files (default ./bumpkit-demo)")
     p.add_argument("--size", type=parse_size, default=(640, 480), metavar="WxH", help="frame size (default 640x480)")
-    p.add_argument("--fps", type=frame_rate, default=None, help=f"animation frame rate (default {FILE_FPS:g})")
+    p.add_argument("--fps", type=frame_rate, default=None, help=Text(N_("animation frame rate (default {file_fps})"), file_fps=format(FILE_FPS, "g")))
     p.add_argument("--seconds", type=option_type(lambda text: validation.positive(text, "seconds"), "seconds"), default=None,
-                   help=f"animation length (default {FILE_SECONDS:g}: one cycle)")
+                   help=Text(N_("animation length (default {file_seconds}: one cycle)"), file_seconds=format(FILE_SECONDS, "g")))
     p.add_argument("--view", action=argparse.BooleanOptionalAction, default=None,
                    help="open the interactive viewer (default: when a display is there, the output is a terminal and CI is unset)")
     add_scene_options(p, "demo")
@@ -64,18 +65,18 @@ def run(args) -> int:
         require_display()  # before any work, as the other commands check OpenGL first
         for option, value in (("--fps", args.fps), ("--seconds", args.seconds)):
             if value is not None:
-                raise UsageError(f"{option} {value:g}: shapes the files demo writes, and it opens the viewer, which "
-                                 "plays in real time (add --no-view to write the files)")
+                raise UsageError(Text(N_("{option} {value}: shapes the files demo writes, and it opens the "
+                                           "viewer, which plays in real time (add --no-view to write the files)"), option=option, value=format(value, "g")))
         return run_demo_viewer(demo_viewer_options(args))
     if args.view is None:
-        print(f"bumpkit demo: not opening the viewer ({reason}); writing files to {args.output_dir}", file=sys.stderr)
+        print(tr("bumpkit demo: not opening the viewer ({reason}); writing files to {output_dir}", reason=reason, output_dir=args.output_dir), file=sys.stderr)
     check_inputs(args)
     out_dir: Path = args.output_dir
     sheet_path, mp4_path, gif_path = (out_dir / name for name in FILES)
     try:
         animation_format(mp4_path, size=args.size)
     except MissingExtraError as missing:  # the core install: picture and GIF only
-        print(f"bumpkit demo: no {mp4_path.name}: {missing}", file=sys.stderr)
+        print(tr("bumpkit demo: no {name}: {missing}", name=mp4_path.name, missing=missing), file=sys.stderr)
         mp4_path = None
     protect = input_paths(args)
     with Renderer(size=args.size) as renderer:  # first: no OpenGL should fail before any work
@@ -96,8 +97,8 @@ def _refuse_a_still_turntable(renderer, scene, args) -> None:
         from bumpkit.errors import UsageError
 
         option, value = given[0]
-        raise UsageError(f"{option} {value:g}: nothing on this stage moves, so the turntable is one still frame "
-                         "whatever its rate and length")
+        raise UsageError(Text(N_("{option} {value}: nothing on this stage moves, so the turntable is one still "
+                                   "frame whatever its rate and length"), option=option, value=format(value, "g")))
 
 
 def demo_viewer_options(args):
@@ -131,17 +132,17 @@ def _write_files(renderer, scene, args, sheet_path, mp4_path, gif_path, protect)
     written = [write_picture(sheet_path, sheet, protect=protect)]
 
     with progress_bar() as progress:
-        task = progress.add_task("rendering turntable", total=frame_count(fps, seconds))
+        task = progress.add_task(tr("rendering turntable"), total=frame_count(fps, seconds))
         frames = turntable_frames(renderer, scene, "ggsample09-bump", fps=fps, seconds=seconds,
                                   progress=lambda: progress.advance(task))
         if mp4_path is not None:
-            progress.update(task, description="encoding MP4")
+            progress.update(task, description=tr("encoding MP4"))
             written.append(write_mp4(mp4_path, frames, fps=fps, background=clear, protect=protect))
-        progress.update(task, description="encoding GIF")
+        progress.update(task, description=tr("encoding GIF"))
         small = [_half(f) for f in frames]
         written.append(write_gif(gif_path, small, fps=fps, seconds=seconds, background=clear,
                                  protect=protect))
-    print("bumpkit demo wrote:")
+    print(tr("bumpkit demo wrote:"))
     for path in written:
         print(f"  {path}")
     return 0

@@ -18,8 +18,8 @@ from pathlib import Path
 
 from bumpkit.commands.option_rules import excludes, needs
 from bumpkit.commands.outputs import add_force_option, check_outputs, save_picture
-from bumpkit.errors import BumpkitError, GLUnavailableError, InputError
-from bumpkit.i18n import N_, tr
+from bumpkit.errors import BumpkitError, GLUnavailableError, InputError, message
+from bumpkit.i18n import N_, said, Text, tr
 from bumpkit.io.output_names import add_output_option, path_argument
 
 
@@ -38,13 +38,12 @@ def register(sub) -> None:
     from bumpkit.homework.names import DEFAULT_COLOR, DEFAULT_HEIGHT, FRAGMENT_FILE, HINT_LEVELS, SETTINGS_FILE, VERTEX_FILE
     from bumpkit.homework.watchdog import DEFAULT_TIME_LIMIT, TIME_LIMIT_ENV
     from bumpkit.i18n import N_, Text
-    from bumpkit.i18n.help import TranslatedHelpFormatter, add_language_option, translating_errors
+    from bumpkit.i18n.help import add_language_option, translating_errors
     from bumpkit.validation import DEFAULT_NZ, NORMAL_FORMATS
 
     # the help is English Text here, translated when printed (after --lang is read)
     files = {"vert": VERTEX_FILE, "frag": FRAGMENT_FILE, "color": DEFAULT_COLOR, "height": DEFAULT_HEIGHT}
     p = sub.add_parser("homework", help=N_("run and check a student's own ggsample09 shaders"),
-                       formatter_class=TranslatedHelpFormatter,
                        description=N_("Homework mode: run your own ggsample09.vert / ggsample09.frag unchanged, "
                                       "with the original program's scene, textures and frame, and check the result."))
     add_language_option(p)
@@ -53,7 +52,7 @@ def register(sub) -> None:
     actions.required = True
 
     def action(name: str, **kwargs) -> argparse.ArgumentParser:
-        q = actions.add_parser(name, formatter_class=TranslatedHelpFormatter, **kwargs)
+        q = actions.add_parser(name, **kwargs)
         add_language_option(q)
         return q
 
@@ -210,7 +209,7 @@ def _speaking(run):
         try:
             language = i18n.choose(args.lang, setting)
         except i18n.LanguageError as err:
-            raise InputError(str(err)) from None
+            raise InputError(message(err)) from None
         with i18n.speaking(language):  # messages are made in it; the language goes with the command
             try:
                 return run(args)
@@ -319,7 +318,7 @@ def _go(args: argparse.Namespace, session: _Session, attempt) -> int:
         except BumpkitError as err:
             if not args.watch:
                 raise
-            print(f"bumpkit: {' '.join(str(err).split())}", file=sys.stderr)
+            print(f"bumpkit: {' '.join(said(err).split())}", file=sys.stderr)
             status["code"] = err.exit_code
         if args.watch:
             print(tr("[{time}] watching {vert} and {frag} (Ctrl-C stops)", time=time.strftime("%H:%M:%S"),
@@ -332,7 +331,7 @@ def _go(args: argparse.Namespace, session: _Session, attempt) -> int:
             once()
             return status["code"]
         if args.watch_iterations is not None and args.watch_iterations < 1:
-            raise InputError(f"--watch-iterations {args.watch_iterations}: must be at least 1")  # tests' option: English
+            raise InputError(Text(N_("--watch-iterations {watch_iterations}: must be at least 1"), watch_iterations=args.watch_iterations))  # tests' option: English
         watch([args.vert, args.frag], once, max_runs=args.watch_iterations)
         return status["code"]
     finally:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from bumpkit.commands.option_rules import needs
 from bumpkit.io.output_names import add_output_option
+from bumpkit.i18n import N_, shown, Text, tr
 
 DEFAULT_PORT = 8000
 
@@ -19,7 +20,7 @@ def register(sub) -> None:
                       help="folder to write the site into (static files: any web host serves them)")
     p.add_argument("--serve", action="store_true", default=False,
                    help="serve the site on 127.0.0.1 until Ctrl-C (-o's folder, else a temporary one)")
-    p.add_argument("--port", type=_port, default=None, help=f"--serve's port (default {DEFAULT_PORT}; 0: any free one)")
+    p.add_argument("--port", type=_port, default=None, help=Text(N_("--serve's port (default {default_port}; 0: any free one)"), default_port=DEFAULT_PORT))
     p.add_argument("--open", action="store_true", default=False, help="--serve: open the playground in the default browser")
     p.add_argument("--presets", type=_names, default=None, metavar="A,B,...",
                    help="only these presets (default: every one the browser can draw)")
@@ -38,15 +39,16 @@ def _names(text: str) -> list[str]:
     import argparse
 
     from bumpkit.errors import InputError
+    from bumpkit.i18n import said
     from bumpkit.techniques import get_preset
 
     names = [part.strip() for part in text.split(",") if part.strip()]
     if not names:
-        raise argparse.ArgumentTypeError(f"{text!r} names no preset")
+        raise argparse.ArgumentTypeError(shown(Text(N_("{text} names no preset"), text=repr(text))))
     try:
         return [get_preset(name).name for name in names]
     except InputError as err:
-        raise argparse.ArgumentTypeError(str(err)) from None
+        raise argparse.ArgumentTypeError(said(err)) from None
 
 
 def run(args) -> int:
@@ -58,17 +60,19 @@ def run(args) -> int:
     from bumpkit.web.site_writer import write_site
 
     if args.output is None and not args.serve:
-        raise UsageError("give -o DIR (write the site) or --serve (serve it), or both")
+        raise UsageError(Text(N_("give -o DIR (write the site) or --serve (serve it), or both")))
     if args.open and not args.serve:  # a flag: option_rules' needs() words valued options
-        raise UsageError("--open: applies to --serve (it opens the served site)")
+        raise UsageError(Text(N_("--open: applies to --serve (it opens the served site)")))
     folder = Path(args.output) if args.output is not None else Path(tempfile.mkdtemp(prefix="bumpkit-web-"))
     try:
         report = write_site(folder, args.presets)
-        print(f"{folder}: {len(report.drawn)} presets drawn in the browser, {len(report.not_drawn)} not "
-              f"({report.total_bytes / 2**20:.1f} MiB); open playground.html" if args.output is not None else
-              f"site written ({len(report.drawn)} presets, {report.total_bytes / 2**20:.1f} MiB)")
+        size = f"{report.total_bytes / 2**20:.1f}"
+        print(tr("{folder}: {drawn} presets drawn in the browser, {not_drawn} not ({size} MiB); open playground.html",
+                 folder=folder, drawn=len(report.drawn), not_drawn=len(report.not_drawn), size=size)
+              if args.output is not None else tr("site written ({drawn} presets, {size} MiB)", drawn=len(report.drawn),
+                                                 size=size))
         for name, why in report.not_drawn.items():
-            print(f"  not drawn: {name}: {why}")
+            print(tr("  not drawn: {name}: {why}", name=name, why=why))
         if args.serve:
             serve(folder, DEFAULT_PORT if args.port is None else args.port, open_browser=args.open)
     finally:
@@ -97,9 +101,9 @@ def serve(folder, port: int, *, open_browser: bool = False) -> None:
     try:
         httpd = ThreadingHTTPServer(("127.0.0.1", port), partial(Handler, directory=str(folder)))
     except OSError as err:
-        raise EnvironmentProblem(f"--port {port}: cannot serve there: {os_reason(err)}") from None
+        raise EnvironmentProblem(Text(N_("--port {port}: cannot serve there: {os_reason}"), port=port, os_reason=os_reason(err))) from None
     url = f"http://127.0.0.1:{httpd.server_address[1]}/playground.html"
-    print(f"serving {url} (Ctrl-C stops)", flush=True)
+    print(tr("serving {url} (Ctrl-C stops)", url=url), flush=True)
     if open_browser:
         import webbrowser
 

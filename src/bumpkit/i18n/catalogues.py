@@ -12,11 +12,13 @@ not needed to run bumpkit):
 * ``json LANG``: the catalogue as JSON ``{msgid: translation}`` (for the web page).
 
 A message is a string literal given to :func:`~bumpkit.i18n.tr`, :class:`~bumpkit.i18n.Text`
-or :func:`~bumpkit.i18n.N_` in :data:`SOURCES`.
+or :func:`~bumpkit.i18n.N_` in :data:`SOURCES`, or a help text of argparse's calls there
+(:func:`bumpkit.i18n.help.help_messages`: ``help="..."``, ``description="..."``).
 """
 
 from __future__ import annotations
 
+import ast
 import contextlib
 import io
 import json
@@ -24,27 +26,40 @@ import sys
 from pathlib import Path
 
 from bumpkit.i18n import DOMAIN, LANGUAGES, LOCALE_FOLDER, placeholders
+from bumpkit.i18n.help import help_messages
 
 PACKAGE = Path(__file__).resolve().parents[1]
-RENDER_SOURCES = ("errors.py", "commands/render.py", "commands/scene_options.py", "commands/look_options.py",
-                  "techniques/__init__.py", "scenes", "mesh/load.py", "mesh/gltf.py", "mesh/gltf_document.py",
-                  "mesh/gltf_animation.py", "mesh/gltf_primitive.py", "mesh/external_files.py", "mesh/obj.py",
-                  "mesh/gltf_draco.py", "mesh/gltf_meshopt.py", "mesh/gltf_ktx2.py", "mesh/gltf_texture_transform.py",
-                  "mesh/gltf_material_extensions.py", "mesh/gltf_deform.py", "mesh/gltf_lights.py",
-                  "mesh/gltf_vertex_pose.py", "mesh/gltf_nodes.py", "mesh/tangents.py", "animation.py",
-                  "maps/y_convention.py", "wheel_platforms.py")
-"""What ``bumpkit render`` says about its scene and its model file (a student draws a glTF
-model with the lecture's techniques): its options' refusals, the notes of the model drawn,
-a bad model file, a missing extra. Every error these modules raise is a message
-(tests/i18n/test_render_japanese.py holds them to it)."""
-SOURCES = ("homework", "commands/homework.py", "commands/outputs.py", "i18n", "web/homework_page.py", "web/playground_labels.py",
-           "web/page_texts.py", "web/playground_status.py",
-           # the modules below the commands whose messages homework mode shows (its options'
-           # values, output names, overwriting, the rules of its options, JPEG's note)
-           "validation.py", "io/output_names.py", "io/atomic.py", "io/pictures.py", "io/image_files.py",
-           "io/image_decode.py", "io/_text.py", "commands/option_rules.py", *RENDER_SOURCES)
-"""What bumpkit says to a student or teacher, relative to the package: every message of
-homework mode and the playground, and what `bumpkit render` says (:data:`RENDER_SOURCES`)."""
+NOT_SAID_TO_USERS = ("docs_build", "__main__.py", "bench/pyrender_peer.py")
+"""What no command says to a user: the docs' builder (its errors are the maintainers'), and
+``bench``'s peer, a script run by pyrender's own Python that imports nothing of bumpkit."""
+ERROR_SOURCES = tuple(sorted(
+    str(path.relative_to(PACKAGE)) for path in PACKAGE.rglob("*.py")
+    if "__pycache__" not in path.parts and not any(path.relative_to(PACKAGE).is_relative_to(name)
+                                                   for name in NOT_SAID_TO_USERS)))
+"""Every module a command runs, whose errors a user reads: each error raised there is a
+message (tests/i18n/test_error_messages.py holds them to it), and a source of the catalogue."""
+COMMAND_SOURCES = ("cli.py", "commands")
+"""Every command's own words: its ``--help`` (the help texts of argparse's calls are
+messages: :func:`bumpkit.i18n.help.help_messages`), its refusals, notes and progress lines."""
+FIRST_SOURCES = ("homework", "commands/homework.py", "commands/outputs.py", "i18n", "web/homework_page.py",
+                 "web/playground_labels.py", "web/page_texts.py", "web/playground_status.py", "validation.py",
+                 "io/output_names.py", "io/atomic.py", "io/pictures.py", "io/image_files.py", "io/image_decode.py",
+                 "io/_text.py", "commands/option_rules.py", "errors.py", "commands/render.py",
+                 "commands/scene_options.py", "commands/look_options.py", "techniques/__init__.py", "scenes",
+                 "mesh/load.py", "mesh/gltf.py", "mesh/gltf_document.py", "mesh/gltf_animation.py",
+                 "mesh/gltf_primitive.py", "mesh/external_files.py", "mesh/obj.py", "mesh/gltf_draco.py",
+                 "mesh/gltf_meshopt.py", "mesh/gltf_ktx2.py", "mesh/gltf_texture_transform.py",
+                 "mesh/gltf_material_extensions.py", "mesh/gltf_deform.py", "mesh/gltf_lights.py",
+                 "mesh/gltf_vertex_pose.py", "mesh/gltf_nodes.py", "mesh/tangents.py", "animation.py",
+                 "maps/y_convention.py", "wheel_platforms.py")
+"""The modules whose messages came first (homework mode, the playground, `bumpkit render`),
+in the order the ``.po`` has them: an update writes the messages in the order of
+:data:`SOURCES`, and keeping the old ones first keeps the ``.po``'s order as new modules
+come in (a small diff, and few conflicts between branches that each add messages)."""
+SOURCES = (*FIRST_SOURCES, *COMMAND_SOURCES, *ERROR_SOURCES)
+"""What bumpkit says to a student, a teacher or any user, relative to the package: every
+message of every command (:data:`COMMAND_SOURCES`), of homework mode and the playground, and
+of the modules below them (:data:`ERROR_SOURCES`; each module once, in the first place named)."""
 KEYWORDS = {"tr": None, "Text": None, "N_": None}
 TRANSLATED = tuple(language for language in LANGUAGES[1:])
 """The languages with a catalogue (English is the msgids)."""
@@ -55,11 +70,12 @@ def po_path(language: str) -> Path:
 
 
 def source_files(sources: tuple[str, ...] = SOURCES) -> list[Path]:
-    files = []
+    files = {}  # in the order named, each once (a folder and a module in it)
     for name in sources:
         path = PACKAGE / name
-        files.extend(sorted(path.rglob("*.py")) if path.is_dir() else [path])
-    return files
+        files.update(dict.fromkeys(sorted(p for p in path.rglob("*.py") if "__pycache__" not in p.parts)
+                                   if path.is_dir() else [path]))
+    return list(files)
 
 
 def extract():
@@ -72,9 +88,10 @@ def extract():
         # Babel warns of f-strings in the calls: they are fields (numbers), not messages
         with contextlib.redirect_stderr(io.StringIO()):
             found = extract_from_file("python", path, keywords=KEYWORDS)
-        for line, message, comments, context in found:
-            if isinstance(message, tuple):
-                message = message[0]
+        found = [(line, message[0] if isinstance(message, tuple) else message, context)
+                 for line, message, _, context in found]
+        found += [(line, message, None) for line, message in help_messages(ast.parse(path.read_bytes()))]
+        for line, message, context in found:
             if message:
                 catalog.add(message, locations=[(str(path.relative_to(PACKAGE)), line)], context=context)
     return catalog

@@ -49,9 +49,11 @@ def check_decode_memory(path: pathlib.Path, width: int, height: int, mode: str, 
     """
     stages = max(decoder + samples, samples + floats, floats + after if floats else 0)
     need = width * height * stages + extra + CONVERSION_OVERHEAD
-    action = (f"decoding this {width}x{height} {mode} image" + (" to float32" if floats else "")
-              + (" and uploading it as a texture" if floats and after else ""))
-    check_memory(path, need, action)
+    size = f"{width}x{height}"
+    check_memory(path, need, Text(N_("decoding this {size} {mode} image to float32 and uploading it as a texture"),
+                                  size=size, mode=mode) if floats and after else
+                 Text(N_("decoding this {size} {mode} image to float32"), size=size, mode=mode) if floats else
+                 Text(N_("decoding this {size} {mode} image"), size=size, mode=mode))
 
 
 def decode_png16_file(path: pathlib.Path) -> np.ndarray:
@@ -62,7 +64,7 @@ def decode_png16_file(path: pathlib.Path) -> np.ndarray:
     try:
         decoded = decode_png16(data)
     except CorruptPng as exc:
-        raise input_error(path, f"cannot decode 16-bit PNG: truncated or corrupt file ({exc})") from exc
+        raise input_error(path, Text(N_("cannot decode 16-bit PNG: truncated or corrupt file ({exc})"), exc=exc)) from exc
     if decoded.colour_key is not None:
         return _add_colour_key_alpha(decoded.pixels, decoded.colour_key, 65535)
     return decoded.pixels
@@ -124,9 +126,9 @@ def _pillow_failures(path, failed: str):
     except (UnidentifiedImageError, MemoryError):
         raise
     except Image.DecompressionBombError as exc:
-        raise input_error(path, f"refused as a possible decompression bomb: {describe(exc)}") from exc
+        raise input_error(path, Text(N_("refused as a possible decompression bomb: {describe}"), describe=describe(exc))) from exc
     except Exception as exc:
-        raise input_error(path, f"{failed}: {describe(exc)}") from exc
+        raise input_error(path, Text(N_("{failed}: {describe}"), failed=failed, describe=describe(exc))) from exc
 
 
 def _pillow_costs(image: Image.Image) -> tuple[int, int, int]:
@@ -161,7 +163,7 @@ def _unidentified(
         # Pillow rejects a zero-size TGA as "not a TGA file"; say what is actually wrong.
         width, height = struct.unpack("<HH", head[12:16])
         if head[1] in (0, 1) and head[2] in (1, 2, 3, 9, 10, 11) and 0 in (width, height):
-            return input_error(path, f"zero-size image ({width}x{height} pixels)")
+            return input_error(path, Text(N_("zero-size image ({width}x{height} pixels)"), width=width, height=height))
         return input_error(path, Text(N_("not a valid TGA file")))
     *names, last = _FORMAT_NAMES.replace(" or ", ", ").split(", ")
     return input_error(path, Text(N_("not a supported image file (expected {formats})"),
@@ -185,7 +187,7 @@ def _pillow_pixels(
     elif mode.startswith("I;16") or mode == "I":
         pixels = _pillow_array(path, image, np.uint16)  # native byte order
     elif mode == "F":
-        raise input_error(path, "floating-point images are not supported")
+        raise input_error(path, Text(N_("floating-point images are not supported")))
     else:
         # CMYK, YCbCr, LAB, RGBX, premultiplied RGBa, ...
         has_alpha = "A" in image.getbands() or "a" in image.getbands()
@@ -212,7 +214,7 @@ def _pillow_array(path: pathlib.Path, image: Image.Image, dtype, *, convert: str
         if values.ndim == 2:
             values = values[:, :, np.newaxis]
         if values.dtype.kind == "i" and (values.min() < 0 or values.max() > 65535):
-            raise input_error(path, "32-bit integer samples outside 0..65535 are not supported")
+            raise input_error(path, Text(N_("32-bit integer samples outside 0..65535 are not supported")))
         if out is None:
             out = np.empty((height, width, values.shape[2]), dtype=dtype)
         out[rows] = values

@@ -22,6 +22,7 @@ from bumpkit.mesh.gltf_document import GltfDocument
 from bumpkit.mesh.gltf_primitive import MODE_NAMES, TRIANGLE_MODES, primitive_triangles, primitive_where
 from bumpkit.mesh.tangents import corner_tangents, split_vertices
 from bumpkit.mesh.validate import validate_geometry
+from bumpkit.i18n import N_, Text
 
 ARRAY_BUFFER = 34962
 ELEMENT_ARRAY_BUFFER = 34963
@@ -41,10 +42,15 @@ class PrimitiveResult:
 
     def describe(self) -> str:
         where = f"mesh {self.mesh!r} primitive {self.primitive}"
+        if self.action == "generated" and self.added_vertices:
+            return Text(N_("{where}: tangents generated for {vertices} vertices, {added} vertices added by splitting"),
+                        where=where, vertices=self.vertices, added=self.added_vertices)
         if self.action == "generated":
-            extra = f", {self.added_vertices} vertices added by splitting" if self.added_vertices else ", no split"
-            return f"{where}: tangents generated for {self.vertices} vertices{extra}"
-        return f"{where}: {self.action} ({self.reason})"
+            return Text(N_("{where}: tangents generated for {vertices} vertices, no split"), where=where,
+                        vertices=self.vertices)
+        if self.action == "kept":
+            return Text(N_("{where}: kept ({reason})"), where=where, reason=self.reason)
+        return Text(N_("{where}: skipped ({reason})"), where=where, reason=self.reason)
 
 
 class _NewData:
@@ -118,23 +124,23 @@ def _primitive(doc: GltfDocument, new: _NewData, materials: list, name: str, whe
         return PrimitiveResult(name, k, "skipped", reason)
 
     if "TANGENT" in attributes and not replace:
-        return PrimitiveResult(name, k, "kept", "it has TANGENT already")
+        return PrimitiveResult(name, k, "kept", Text(N_("it has TANGENT already")))
     if not isinstance(mode, int) or mode not in TRIANGLE_MODES:
         mode_name = MODE_NAMES.get(mode) if isinstance(mode, int) else None
-        return skipped(f"drawn as {mode_name or f'mode {mode!r}'}, not triangles")
+        return skipped(Text(N_("drawn as {mode}, not triangles"), mode=mode_name or f"mode {mode!r}"))
     for needed in ("POSITION", "NORMAL", texcoord):
         if needed not in attributes:
-            return skipped(f"no {needed}")
+            return skipped(Text(N_("no {attribute}"), attribute=needed))
     positions = doc.read_accessor(attributes["POSITION"])
     normals = doc.read_accessor(attributes["NORMAL"])
     uvs = doc.read_accessor(attributes[texcoord])
     for what, values, width in (("POSITION", positions, 3), ("NORMAL", normals, 3), (texcoord, uvs, 2)):
         if values.shape[1] != width:
-            raise doc.error(f"{where}: {what} has {values.shape[1]} components, expected {width}")
+            raise doc.error(Text(N_("{where}: {what} has {shape} components, expected {width}"), where=where, what=what, shape=values.shape[1], width=width))
     count = len(positions)
     if len(normals) != count or len(uvs) != count:
-        raise doc.error(f"{where}: attribute counts differ ({count} positions, {len(normals)} normals, "
-                        f"{len(uvs)} {texcoord})")
+        raise doc.error(Text(N_("{where}: attribute counts differ ({count} positions, {count2} normals, "
+                                  "{count3} {texcoord})"), where=where, count=count, count2=len(normals), count3=len(uvs), texcoord=texcoord))
     triangles = primitive_triangles(doc, primitive.get("indices"), mode, count, where)
     validate_geometry(positions, triangles, source=doc.path, where=where,
                       attributes={"NORMAL": normals, texcoord: uvs})
