@@ -1,6 +1,7 @@
 """The playground's status line speaks the page's language: every text its glTF flow and
 its URL's checks can show (playground.js, query.js, library.js, gltf_*.js) comes from the translated texts of site.json (the msgids of
-bumpkit/web/playground_status.py), none is written in a script; and in headless Chromium
+bumpkit/web/playground_status.py), and what every other page script says (draw.js, data.js, png_read.js, ...:
+bumpkit/web/page_errors.py) too: none is written in a script; and in headless Chromium
 with ?lang=ja a dropped file the page cannot draw, and a drawn one, are told in Japanese,
 the importer's own reason in the importer's words."""
 
@@ -97,11 +98,40 @@ def literals(source: str) -> list[tuple[int, str]]:
     return found
 
 
-def test_no_script_of_the_flow_writes_a_sentence_of_its_own():
-    """What the status line shows is said by key (words.js say()), never written in a script."""
-    written = [f"{name}:{line}: {text!r}" for name in FLOW for line, text in literals((PAGES / name).read_text())
-               if prose(text)]
+NOT_SHOWN = {
+    ("draw.js", "#version 300 es"): "GLSL source of the alpha-to-one pass (a stand-in for fixed-function state)",
+    ("homework_es.js", "int bumpkit_rounds"): "GLSL the loop guard writes into the student's translated shader",
+    ("homework_es.js", "#define main"): "GLSL the loop guard writes into the student's translated shader",
+    ("homework_es.js", "#undef main"): "GLSL the loop guard writes into the student's translated shader",
+    ("homework_es.js", "void main()"): "GLSL the loop guard writes into the student's translated shader",
+    ("homework_es.js", "uniform \x01"): "an initialiser refused in glsl_es.uniform_defaults' own words (a test holds the "
+                                         "two equal); the page shows its translated LABELS['initialiser'] instead",
+    ("homework.js", "\\`out "): "GLSL quoted as the student wrote it (a declaration), inside a translated sentence",
+    ("homework.js", "bumpkit: \x01"): "the tab's title: the name bumpkit and the page's translated title",
+    ("bake.js", "bumpkit: \x01"): "the tab's title: the name bumpkit and the page's translated title",
+    ("bake.js", "bumpkit bake normal"): "the command line the page shows (a command, the same in every language)",
+}
+"""What a page script may write that reads like a sentence and is never shown to a reader
+as one: (file, the literal's start) -> why. Everything else a page shows comes from the
+catalogue, said by key."""
+
+
+def _not_shown(name: str, text: str) -> bool:
+    return any(name == file and text.startswith(start) for file, start in NOT_SHOWN)
+
+
+def test_no_page_script_writes_a_sentence_of_its_own():
+    """What any page of the site shows (a status line, an error, a note, a download's name)
+    is said by key (words.js say()) in the page's language, never written in a script."""
+    written = [f"{path.name}:{line}: {text!r}" for path in sorted(PAGES.glob("*.js"))
+               for line, text in literals(path.read_text()) if prose(text) and not _not_shown(path.name, text)]
     assert written == []
+
+
+def test_what_may_be_written_is_in_the_scripts():
+    """Each allowance of :data:`NOT_SHOWN` still matches a literal (none outlives its reason)."""
+    for file, start in NOT_SHOWN:
+        assert any(text.startswith(start) for _, text in literals((PAGES / file).read_text())), (file, start)
 
 
 def test_the_finder_finds_a_sentence_in_a_script():
@@ -111,13 +141,34 @@ def test_the_finder_finds_a_sentence_in_a_script():
     assert not prose("mesh '\x01' primitive \x01") and not prose("\x01: \x01: HTTP \x01")
 
 
+def said_keys(names) -> set[str]:
+    """The keys the page scripts ``names`` ask say() for."""
+    lines = [line for name in names for line in (PAGES / name).read_text().splitlines() if "say(" in line]
+    found = {key for line in lines for key in re.findall(r"\bsay\('(\w+)'", line)}
+    return found | {key for line in lines for pair in re.findall(r"\? '(\w+)' : '(\w+)'", line) for key in pair}  # say(c ? 'a' : 'b')
+
+
 def test_every_key_a_script_says_is_a_text_of_the_site_and_every_text_is_said():
-    lines = [line for name in FLOW for line in (PAGES / name).read_text().splitlines() if "say(" in line]
-    said_keys = {key for line in lines for key in re.findall(r"\bsay\('(\w+)'", line)}
-    said_keys |= {key for line in lines for pair in re.findall(r"\? '(\w+)' : '(\w+)'", line) for key in pair}  # say(c ? 'a' : 'b')
-    assert said_keys - set(STATUS) == set()
-    assert set(STATUS) - said_keys == set()
-    assert not set(STATUS) & (set(LABELS) | set(SLOTTED))  # one table of the site's words
+    from bumpkit.web.bake_texts import BAKE_LABELS, BAKE_STATUS
+    from bumpkit.web.page_errors import PAGE_ERRORS
+
+    said = said_keys(p.name for p in PAGES.glob("*.js"))
+    assert said - set(STATUS) - set(PAGE_ERRORS) - set(BAKE_STATUS) - set(BAKE_LABELS) == set()
+    assert (set(STATUS) | set(PAGE_ERRORS) | set(BAKE_STATUS)) - said == set()
+    assert set(STATUS) - said_keys(FLOW) == set()  # the status line's texts are the playground's
+    # the bake page's words are its own and the shared scripts'
+    assert said_keys(p.name for p in PAGES.glob("bake*.js")) - set(BAKE_STATUS) - set(BAKE_LABELS) - set(PAGE_ERRORS) == set()
+    # each page's words one table, no key in two of its parts: the playground's, the bake page's
+    for parts in ([STATUS, {**LABELS, **SLOTTED}, PAGE_ERRORS], [BAKE_STATUS, BAKE_LABELS, PAGE_ERRORS]):
+        assert sum(map(len, parts)) == len(set().union(*parts))
+
+
+def test_every_label_and_note_of_the_bake_page_is_a_text_of_its_own():
+    from bumpkit.web.bake_texts import BAKE_HTML, BAKE_LABELS
+
+    page = (PAGES / "bake.html").read_text()
+    assert set(re.findall(r'data-label="(\w+)"', page)) == set(BAKE_LABELS)
+    assert set(re.findall(r'data-html="(\w+)"', page)) == set(BAKE_HTML)
 
 
 def test_the_site_carries_each_status_text_in_every_language_with_its_slots(site):
@@ -125,8 +176,10 @@ def test_the_site_carries_each_status_text_in_every_language_with_its_slots(site
 
     page = (site.folder / "playground.html").read_text()
     texts = json.loads(re.search(r'id="bumpkit-site">(.*?)</script>', page, re.DOTALL).group(1))["texts"]
+    from bumpkit.web.page_errors import PAGE_ERRORS
+
     for language, words in texts.items():
-        for key, msgid in STATUS.items():
+        for key, msgid in {**STATUS, **PAGE_ERRORS}.items():
             assert set(re.findall("\x01(\\w+)\x01", words[key])) == placeholders(msgid), (language, key)
     assert texts["en"]["glb_length"] == "its header says \x01length\x01 bytes, the file has \x01size\x01"
     assert texts["ja"]["glb_length"] == "ヘッダでは \x01length\x01 バイトですが、ファイルは \x01size\x01 バイトです"

@@ -39,6 +39,9 @@ a bad model file, a missing extra. Every error these modules raise is a message
 (tests/i18n/test_render_japanese.py holds them to it)."""
 SOURCES = ("homework", "commands/homework.py", "commands/outputs.py", "i18n", "web/homework_page.py", "web/playground_labels.py",
            "web/page_texts.py", "web/playground_status.py",
+           "web/index_page.py", "web/page_errors.py", "web/bake_texts.py",
+           # the reasons the site gives for what the browser does not draw
+           "web/glsl_es.py", "web/scene_data.py", "web/variants.py", "web/library_data.py",
            # the modules below the commands whose messages homework mode shows (its options'
            # values, output names, overwriting, the rules of its options, JPEG's note)
            "validation.py", "io/output_names.py", "io/atomic.py", "io/pictures.py", "io/image_files.py",

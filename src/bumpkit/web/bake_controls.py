@@ -102,10 +102,14 @@ def bake_controls() -> dict:
 
 
 def bake_page_data() -> str:
-    """:func:`bake_controls` as the JSON that ``bake.html`` holds (safe inside ``<script>``)."""
+    """:func:`bake_controls` and the page's words in every language
+    (:func:`bumpkit.web.bake_texts.bake_texts`) as the JSON that ``bake.html`` holds (safe
+    inside ``<script>``)."""
     import json
 
-    return json.dumps(bake_controls()).replace("</", "<\\/")
+    from bumpkit.web.bake_texts import bake_texts
+
+    return json.dumps({**bake_controls(), **bake_texts()}).replace("</", "<\\/")
 
 
 __all__ = ["BAKE_PAGE_FILES", "LEFT_OUT", "MAX_TEXELS", "bake_controls", "bake_normal_parser", "bake_page_data"]

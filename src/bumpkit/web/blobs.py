@@ -117,6 +117,9 @@ fifth of its size): ``frames/NAME.json.gz``. A host that unpacks it on the way i
 def write_json(folder: Path, stem: str, data) -> str:
     """``folder/stem.json.gz`` with ``data`` as compact JSON (UTF-8, not ASCII-escaped);
     returns the path the page fetches, relative to the site."""
+    from bumpkit.web.page_texts import written
+
+    written(data)  # its texts, for the site's reasons in every language
     path = stem + JSON_SUFFIX
     text = json.dumps(data, ensure_ascii=False, separators=(",", ":"))
     (Path(folder) / path).write_bytes(gzip.compress(text.encode("utf-8"), compresslevel=9, mtime=0))

@@ -29,6 +29,7 @@ from __future__ import annotations
 import re
 
 from bumpkit.gl.programs import ProgramRecipe
+from bumpkit.i18n import N_, Text
 from bumpkit.gl.shader_source import assemble
 
 ES_VERSION = "#version 300 es"
@@ -52,7 +53,13 @@ UNIFORM_SIZES = {"float": 1, "int": 1, "vec2": 2, "vec3": 3, "vec4": 4, "mat2": 
 
 
 class NotDrawable(ValueError):
-    """A program WebGL2 cannot run; ``str()`` is the one-line reason for the site's table."""
+    """A program (or scene) the page cannot draw; ``str()`` is the one-line reason in English
+    for the site's table, :attr:`text` the same reason as a :class:`~bumpkit.i18n.Text`, which
+    the site carries in every language (``site.json``'s ``reasons``)."""
+
+    @property
+    def text(self) -> Text:
+        return self.args[0]
 
 
 def rules() -> dict:
@@ -128,11 +135,11 @@ def uniform_defaults(text: str) -> dict[str, list[float]]:
     return out
 
 
-def why_not_drawable(recipe: ProgramRecipe) -> str | None:
+def why_not_drawable(recipe: ProgramRecipe) -> Text | None:
     """The reason WebGL2 cannot draw ``recipe``, or None."""
     if recipe.tess_control or recipe.tess_evaluation:
-        return ("WebGL2 has no tessellation stages; the displacement-vertex technique "
-                "(the vertex-stage form on a dense mesh) is drawn instead")
+        return Text(N_("WebGL2 has no tessellation stages; the displacement-vertex technique "
+                       "(the vertex-stage form on a dense mesh) is drawn instead"))
     return None
 
 

@@ -40,6 +40,7 @@ import numpy as np
 from bumpkit.homework.starter import template_text
 from bumpkit.i18n import LANGUAGES, N_, shown, tr
 from bumpkit.web.blobs import JSON_SUFFIX, Blobs, write_json
+from bumpkit.web.page_errors import page_error_texts
 from bumpkit.web.page_texts import NO_WEBGL2, SLOT, in_languages, shown_all, slot  # noqa: F401 - SLOT: the page's
 
 PAGE_SIZE = (160, 120)
@@ -145,7 +146,7 @@ def texts() -> dict:
     return {"labels": _in_languages(labels), "verdicts": _in_languages(verdicts),
             "too_slow": _hint_levels(slow_hint), "too_slow_loop": _loop_slots(_hint_levels(loop_hint)),
             "unrecognised": unrecognised_texts(), "unwritten": unwritten_texts(), "output": output_texts(),
-            "hint_levels": list(HINT_LEVELS)}
+            "hint_levels": list(HINT_LEVELS), "page": page_error_texts()}
 
 
 _NAME, _NAMES, _TYPE, _LINE = "bumpkitslotname", "bumpkitslotnames", "bumpkitslottype", 7777

@@ -26,6 +26,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from bumpkit.i18n import N_, Text
 from bumpkit.web.blobs import Blobs, write_json
 from bumpkit.web.glsl_es import NotDrawable
 
@@ -88,7 +89,7 @@ def _write_stages(folder: Path, index: dict, renderer, blobs: Blobs, referred: s
         try:
             part = _stage_part(built, renderer, blobs)
         except NotDrawable as reason:
-            index["not_drawn"][f"stage={stage}"] = str(reason)
+            index["not_drawn"][f"stage={stage}"] = reason.text
             continue
         index["stages"][stage] = write_json(folder, f"library/stage-{stage}", {**part, "features": features[stage]})
         referred |= blob_files(part)
@@ -111,7 +112,7 @@ def _write_techniques(folder: Path, index: dict, features: dict, renderer, blobs
             try:
                 frame, textures = _technique_part(built, renderer, blobs)
             except NotDrawable as reason:
-                index["not_drawn"][f"technique={name}"] = str(reason)
+                index["not_drawn"][f"technique={name}"] = reason.text
                 break
             wanted.update(textures)
             reads.setdefault(name, set()).update(textures)
@@ -165,8 +166,8 @@ def _material_parts(wanted: dict, renderer, blobs: Blobs, held: set[str]) -> dic
             kept |= files
             continue
         parts[material]["textures"][key] = {
-            "why": f"not in the site: its {key.split('{')[0]} texture ({cost // 1024} KiB) would take the site "
-                   f"past its size budget (bumpkit render draws it)"}
+            "why": Text(N_("not in the site: its {sampler} texture ({kib} KiB) would take the site past its size "
+                           "budget (bumpkit render draws it)"), sampler=key.split('{')[0], kib=cost // 1024)}
     return parts
 
 
@@ -180,7 +181,7 @@ def _material_texture(textures, sampler: str, options: dict, blobs: Blobs) -> di
     try:
         return texture_data(textures.get(sampler, **options), blobs)
     except moderngl.Error as exc:
-        return {"why": f"bumpkit render fails on it too ({sampler}: {exc})"}
+        return {"why": Text(N_("bumpkit render fails on it too ({sampler}: {error})"), sampler=sampler, error=str(exc))}
 
 
 def _stage_part(built, renderer, blobs: Blobs) -> dict:
@@ -224,17 +225,3 @@ def _technique_part(built, renderer, blobs: Blobs) -> tuple[dict, dict]:
                       "program_blob": program})
     stage = stage_fields(built.scene)
     return {**{k: v for k, v in frame.items() if k not in stage}, "draws": draws}, wanted
-
-
-def library_table(index: dict) -> str:
-    """The index page's table of what the library does not draw: a stage or technique,
-    or a technique on a material, with the reason."""
-    import html
-
-    rows = [(what, why) for what, why in index["not_drawn"].items()]
-    rows += [(f"technique={name} material={material}", why)
-             for name, materials in index["pairs_not_drawn"].items() for material, why in materials.items()]
-    cells = "\n".join(f"<tr><td>{html.escape(what)}</td><td>{html.escape(why)}</td></tr>" for what, why in rows)
-    return ("\n<h2>Stages, materials and techniques not drawn</h2>\n<p>Every other combination of a built-in stage, "
-            "material and technique is drawn: <code>playground.html?stage=S&amp;material=M&amp;technique=T</code>.</p>\n"
-            "<table><tr><th>what</th><th>why</th></tr>\n" + cells + "\n</table>")

@@ -1,11 +1,13 @@
 """The playground's own words (its panel's legends and labels), as msgids the gettext
 catalogues translate: :func:`playground_texts` makes them, and its status line's texts
-(:mod:`bumpkit.web.playground_status`), in every language for the site (``site.json``),
+(:mod:`bumpkit.web.playground_status`) and the shared scripts' errors
+(:mod:`bumpkit.web.page_errors`), in every language for the site (``site.json``),
 and ``pages/words.js`` picks the page's."""
 
 from __future__ import annotations
 
 from bumpkit.i18n import N_, placeholders, tr
+from bumpkit.web.page_errors import page_error_words
 from bumpkit.web.page_texts import NO_WEBGL2, in_languages, slot
 from bumpkit.web.playground_status import STATUS
 
@@ -45,6 +47,7 @@ def playground_texts() -> dict[str, dict[str, str]]:
         # each {placeholder} a slot the page fills (words.js)
         out.update({key: tr(msgid, **{name: slot(name) for name in placeholders(msgid)})
                     for key, msgid in {**SLOTTED, **STATUS}.items()})
+        out.update(page_error_words())  # what draw.js and data.js say
         return out
 
     return in_languages(words)

@@ -46,7 +46,6 @@ STATUS = {
     # the file and the page
     "same_origin": N_("model={url}: the page reads files of its own site only (same origin)"),
     "time_still": N_("time={time}: {name} has no animation, so every time draws the same picture"),
-    "no_webgl2_short": N_("this browser has no WebGL2"),
     "no_main_file": N_("{files}: no .gltf or .glb file among them"),
     "not_dropped": N_("{name}: it refers to {uri}, which was not dropped with it (drop its files together)"),
     # the container and the JSON

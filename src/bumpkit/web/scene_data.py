@@ -19,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from bumpkit.gl.textures import SAMPLER_UNITS
+from bumpkit.i18n import N_, Text
 from bumpkit.techniques.model import Choice, Parameter
 from bumpkit.web.blobs import Blobs
 from bumpkit.web.glsl_es import NotDrawable, es_program
@@ -32,13 +33,17 @@ GL_ENUMS = {0x2600: "NEAREST", 0x2601: "LINEAR", 0x2703: "LINEAR_MIPMAP_LINEAR",
             0x2702: "NEAREST_MIPMAP_LINEAR", 0x2700: "NEAREST_MIPMAP_NEAREST"}
 
 
-def why_not_drawn(built) -> str | None:
+DATA_OUTPUT = N_("a data output (hit-uv, explain), not a picture")
+"""Why the page draws no technique that writes data: the reason of a preset and of a choice."""
+
+
+def why_not_drawn(built) -> Text | None:
     """Why the page does not draw this built scene (None: it does)."""
     scene = built.scene
     try:
         es_program(built.binding.recipe(scene))
     except NotDrawable as reason:
-        return str(reason)
+        return reason.text
     for obj in scene.extras:
         other = obj.technique if not isinstance(obj.technique, str) else None
         if other is None:
@@ -46,11 +51,11 @@ def why_not_drawn(built) -> str | None:
 
             other = get_technique(obj.technique)
         if other.passes or other.samples or other.patches:
-            return f"a static object drawn with {other.name}, which the page does not draw"
+            return Text(N_("a static object drawn with {technique}, which the page does not draw"), technique=other.name)
     if scene.background != "color":
-        return "the environment background: not yet in the page"
+        return Text(N_("the environment background: not yet in the page"))
     if built.binding.writes_data:
-        return "a data output (hit-uv, explain), not a picture"
+        return Text(DATA_OUTPUT)
     return None
 
 

@@ -27,9 +27,11 @@ from bumpkit.web.blobs import Blobs, write_json
 from bumpkit.web.glsl_es import NotDrawable
 from bumpkit.web.gltf_programs import GLTF_PAGE_FILES, write_gltf_data
 from bumpkit.web.homework_page import HOMEWORK_DATA, HOMEWORK_FILES, write_homework_data
+from bumpkit.web.index_page import index_body
+from bumpkit.web.page_texts import texts_in, texts_written, translations
 from bumpkit.web.playground_labels import playground_texts
 
-PAGE_FILES = ("index.html", "playground.html", "playground.js", "draw.js", "matrices.js", "data.js", "png.js",
+PAGE_FILES = ("index.html", "index.js", "playground.html", "playground.js", "draw.js", "matrices.js", "data.js", "png.js",
               "query.js", "controls.js", "library.js", "words.js", "style.css", *GLTF_PAGE_FILES, *HOMEWORK_FILES, *BAKE_PAGE_FILES)
 """The site's own files, copied from the package (``bumpkit/web/pages``)."""
 
@@ -89,20 +91,20 @@ def _write_into(folder: Path, presets: list[str] | None) -> SiteReport:
     from bumpkit import scenes
     from bumpkit.render import Renderer
     from bumpkit.techniques import PRESETS
-    from bumpkit.web.library_data import library_table, write_library
+    from bumpkit.web.library_data import write_library
     from bumpkit.web.scene_data import frame_data
 
     (folder / "frames").mkdir()
     blobs = Blobs(folder)
     report = SiteReport(folder)
     entries = {}
-    with Renderer(size=FRAME_SIZE, specialise=False) as renderer:
+    with texts_written() as written, Renderer(size=FRAME_SIZE, specialise=False) as renderer:
         for name in presets or list(PRESETS):
             built = scenes.build(preset=name)
             try:
                 frame = frame_data(built, renderer, blobs)
             except NotDrawable as reason:
-                report.not_drawn[name] = str(reason)
+                report.not_drawn[name] = reason.text
                 continue
             path = write_json(folder, f"frames/{name}", frame)
             entries[name] = {"frame": path, "technique": built.technique.name,
@@ -119,14 +121,16 @@ def _write_into(folder: Path, presets: list[str] | None) -> SiteReport:
             "texts": playground_texts()}
     if presets is None:
         site["library"] = site_library
+    # every reason the site gives in English (here and in the frames' files), in the other languages
+    site["reasons"] = translations(written | texts_in(site))
     (folder / "site.json").write_text(json.dumps(site, indent=1), encoding="utf-8")
     pages = resources.files("bumpkit.web").joinpath("pages")
     for name in PAGE_FILES:
         text = pages.joinpath(name).read_text(encoding="utf-8")
         if name == "index.html":
-            text = text.replace("<!-- presets -->", _preset_table(entries, report.not_drawn) +
-                                _technique_table(report.techniques, report.techniques_not_drawn) +
-                                (library_table(site_library) if presets is None else ""))
+            text = text.replace("<!-- index -->", index_body(entries, report.not_drawn, report.techniques,
+                                                             report.techniques_not_drawn,
+                                                             site_library if presets is None else None))
         if name == "playground.html":  # the index in the page: the frame's file is asked for at once
             text = text.replace("<!-- site -->", json.dumps(site).replace("</", "<\\/"))
         if name == "bake.html":
@@ -172,31 +176,7 @@ def _technique_frames(folder: Path, entries: dict, report: SiteReport, renderer,
         try:
             frame = frame_data(scenes.build(preset=TECHNIQUE_STAGE, technique=name), renderer, blobs)
         except NotDrawable as reason:
-            report.techniques_not_drawn[name] = str(reason)
+            report.techniques_not_drawn[name] = reason.text
             continue
         path = write_json(folder, f"frames/technique-{name}", frame)
         report.techniques[name] = {"preset": TECHNIQUE_STAGE, "frame": path}
-
-
-def _technique_table(drawn: dict, not_drawn: dict) -> str:
-    """Every catalogue technique: where the page draws it, or why it does not."""
-    if not drawn and not not_drawn:
-        return ""
-    rows = []
-    for name, entry in drawn.items():
-        query = f"preset={entry['preset']}" + (f"&amp;technique={name}" if "frame" in entry else "")
-        rows.append(f'<tr><td><a href="playground.html?{query}">{html.escape(name)}</a></td>'
-                    f"<td>{html.escape(entry['preset'])}</td></tr>")
-    rows += [f"<tr><td>{html.escape(name)}</td><td>not drawn: {html.escape(why)}</td></tr>" for name, why in not_drawn.items()]
-    return ("\n<h2>Techniques</h2>\n<table><tr><th>technique</th><th>drawn on the scene of</th></tr>\n" +
-            "\n".join(rows) + "\n</table>")
-
-
-def _preset_table(entries: dict, not_drawn: dict) -> str:
-    """The index page's table: each preset, a link to its frame or the reason it is not drawn."""
-    rows = [f'<tr><td><a href="playground.html?preset={html.escape(name)}">{html.escape(name)}</a></td>'
-            f"<td>{html.escape(entry['technique'])}</td><td>{html.escape(entry['description'])}</td></tr>"
-            for name, entry in entries.items()]
-    rows += [f"<tr><td>{html.escape(name)}</td><td>not drawn</td><td>{html.escape(why)}</td></tr>"
-             for name, why in not_drawn.items()]
-    return "<table><tr><th>preset</th><th>technique</th><th>what it shows</th></tr>\n" + "\n".join(rows) + "\n</table>"

@@ -23,6 +23,7 @@ import json
 import numpy as np
 
 from bumpkit.gl.textures import ENVIRONMENT_SAMPLERS, SAMPLER_UNITS
+from bumpkit.i18n import N_, Text
 from bumpkit.techniques.model import Choice
 from bumpkit.web.blobs import Blobs
 from bumpkit.web.glsl_es import NotDrawable, es_program
@@ -56,12 +57,14 @@ def choice_variants(built, renderer, blobs: Blobs, samplers: dict) -> tuple[dict
 def _variant(built, renderer, samplers: dict, change: dict) -> dict:
     binding = built.technique.bind({**built.params, **change})
     if binding.writes_data:
-        return {"why": "a data output (hit-uv, explain), not a picture"}
+        from bumpkit.web.scene_data import DATA_OUTPUT
+
+        return {"why": Text(DATA_OUTPUT)}
     recipe = binding.recipe(built.scene)
     try:
         program = es_program(recipe)
     except NotDrawable as reason:
-        return {"why": str(reason)}
+        return {"why": reason.text}
     members = renderer.members(renderer.programs.get(recipe))
     srgb = []
     for name in sorted(SAMPLER_UNITS.keys() & members - ENVIRONMENT_SAMPLERS):
@@ -71,11 +74,11 @@ def _variant(built, renderer, samplers: dict, change: dict) -> dict:
         if _decoded_on_the_gpu(name, old, new, samplers):
             srgb.append(name)
         else:
-            return {"why": "it changes how a texture is made (the site made them for the frame's values)"}
+            return {"why": Text(N_("it changes how a texture is made (the site made them for the frame's values)"))}
     missing = sorted(name for name in SAMPLER_UNITS if name in members and name not in samplers
                      and name not in ENVIRONMENT_SAMPLERS)
     if missing:
-        return {"why": f"it reads {', '.join(missing)}, which this frame does not load"}
+        return {"why": Text(N_("it reads {samplers}, which this frame does not load"), samplers=", ".join(missing))}
     out = {"program": program}
     if srgb:
         out["srgb"] = srgb

@@ -9,6 +9,7 @@ import { alphaSamples, encodeMap, heightFromPixels, normalFromHeight } from './b
 import { pngBytes } from './png.js';
 import { decodePNG, isPNG, pngHeader } from './png_read.js';
 import { startPreview } from './bake_preview.js';
+import { chooseLanguage, say, useWords } from './words.js';
 
 const root = document.documentElement;
 const status = document.getElementById('status');
@@ -16,6 +17,21 @@ const spec = JSON.parse(document.getElementById('bumpkit-bake').textContent);
 const form = document.getElementById('controls');
 const download = document.getElementById('download');
 let image = null, done = 0, url = null;
+
+// the page's words in its language (bumpkit/web/bake_texts.py); a lang= the site lacks is
+// refused in English, and the page bakes all the same
+const languages = Object.keys(spec.texts);
+useWords(spec.texts[languages[0]]);
+let lang = languages[0], refused = null;
+try {
+  lang = chooseLanguage(languages);
+} catch (err) {
+  refused = err;
+}
+useWords(spec.texts[lang]);
+for (const el of document.querySelectorAll('[data-label]')) el.textContent = say(el.dataset.label);
+for (const el of document.querySelectorAll('[data-html]')) el.innerHTML = spec.html[lang][el.dataset.html];
+document.title = `bumpkit: ${say('heading')}`;
 const preview = startPreview(document.getElementById('preview'), document.getElementById('preview-note'));
 
 document.getElementById('max-texels').textContent = `${Math.sqrt(spec.max_texels)} x ${Math.sqrt(spec.max_texels)}`;
@@ -33,7 +49,7 @@ for (const c of spec.controls) {
     input = Object.assign(document.createElement('input'), { type: 'checkbox' });
   } else {
     input = Object.assign(document.createElement('input'), { type: 'number', step: 'any', min: c.minimum, max: c.maximum,
-                                                             placeholder: `${c.default} (default)` });
+                                                             placeholder: say('default_value', { value: c.default }) });
   }
   input.name = c.name;
   label.append(`${name} `, input);
@@ -70,7 +86,7 @@ function settings() {
       if (text === '') continue;
       const number = Number(text);
       if (!Number.isFinite(number) || number < c.minimum || number > c.maximum) {
-        throw new Error(`${c.flag}: must be a number in [${c.minimum}, ${c.maximum}], not ${JSON.stringify(text)}`);
+        throw new Error(say('not_a_number', { flag: c.flag, minimum: c.minimum, maximum: c.maximum, text: JSON.stringify(text) }));
       }
       values[c.name] = number;
       flags.push(c.flag, String(number));
@@ -79,19 +95,22 @@ function settings() {
   return { values, flags };
 }
 
+// which decoder read the image (data-bumpkit-input's decoder; the status line says it in words)
+const PAGE_DECODER = 'page (PNG)', BROWSER_DECODER = 'browser (8 bits)';
+
 async function readImage(file) {
   const bytes = new Uint8Array(await file.arrayBuffer());
   const limit = (w, h) => {
     if (w * h > spec.max_texels) {
-      throw new Error(`${file.name}: ${w}x${h} texels is more than the page bakes (${spec.max_texels}); use bumpkit bake normal`);
+      throw new Error(say('too_large', { name: file.name, width: w, height: h, limit: spec.max_texels }));
     }
   };
   if (isPNG(bytes)) {
     const header = pngHeader(bytes);
     limit(header.width, header.height);  // before anything is inflated
-    if (header.width === 0 || header.height === 0) throw new Error(`${file.name}: zero-size image`);
+    if (header.width === 0 || header.height === 0) throw new Error(say('zero_size', { name: file.name }));
     try {
-      return { ...await decodePNG(bytes), decoder: 'page (PNG)' };
+      return { ...await decodePNG(bytes), decoder: PAGE_DECODER };
     } catch (err) {
       throw new Error(`${file.name}: ${err.message}`);
     }
@@ -100,7 +119,7 @@ async function readImage(file) {
   try {
     bitmap = await createImageBitmap(new Blob([bytes]), { colorSpaceConversion: 'none', premultiplyAlpha: 'none' });
   } catch {
-    throw new Error(`${file.name}: not an image this browser decodes (PNG, JPEG, WebP, GIF, BMP)`);
+    throw new Error(say('not_decoded', { name: file.name }));
   }
   limit(bitmap.width, bitmap.height);
   const canvas = new OffscreenCanvas(bitmap.width, bitmap.height), context = canvas.getContext('2d');
@@ -109,7 +128,7 @@ async function readImage(file) {
   const opaque = rgba.every((v, i) => i % 4 !== 3 || v === 255);
   const channels = opaque ? 3 : 4, samples = new Uint8Array(bitmap.width * bitmap.height * channels);
   for (let i = 0; i < bitmap.width * bitmap.height; i++) samples.set(rgba.subarray(4 * i, 4 * i + channels), i * channels);
-  return { width: bitmap.width, height: bitmap.height, channels, bits: 8, samples, decoder: 'browser (8 bits)' };
+  return { width: bitmap.width, height: bitmap.height, channels, bits: 8, samples, decoder: BROWSER_DECODER };
 }
 
 function show(map8, width, height, channels) {
@@ -136,7 +155,7 @@ async function bake() {
     let alpha = values.alpha;
     if (alpha === 'keep') {
       alpha = alphaSamples(image);
-      if (!alpha) throw new Error(`${image.name}: has no alpha channel to keep (--alpha keep); use --alpha height or none`);
+      if (!alpha) throw new Error(say('no_alpha_to_keep', { name: image.name }));
     }
     const started = performance.now();
     const map = normalFromHeight(heights, width, height, { method: values.method, strength: values.strength, nz: values.nz,
@@ -149,7 +168,8 @@ async function bake() {
     if (url) URL.revokeObjectURL(url);
     url = URL.createObjectURL(new Blob([png], { type: 'image/png' }));
     Object.assign(download, { href: url, download: out, hidden: false });
-    download.textContent = `download ${out} (${width}x${height}, ${map.channels === 4 ? 'RGBA' : 'RGB'}, ${bits} bits)`;
+    const layout = map.channels === 4 ? 'RGBA' : 'RGB';
+    download.textContent = say('download', { file: out, width, height, layout, bits });
     document.getElementById('command').textContent = ['bumpkit bake normal', image.name, '-o', out, ...flags].join(' ');
     show(map8, width, height, map.channels);
     root.dataset.bumpkitCommand = JSON.stringify(flags);
@@ -160,8 +180,8 @@ async function bake() {
     });
     delete root.dataset.bumpkitError;
     status.className = '';
-    status.textContent = `${image.name}: ${width}x${height}, ${image.channels} channel(s), ${image.bits} bits, read by the ` +
-      `${image.decoder}; baked in ${ms.toFixed(0)} ms`;
+    status.textContent = say(image.decoder === PAGE_DECODER ? 'baked_by_page' : 'baked_by_browser',
+                             { name: image.name, width, height, channels: image.channels, bits: image.bits, ms: ms.toFixed(0) });
     done += 1;
     preview.show(map8, width, height, map.channels, values.y, done);  // drawn on the next animation frame
   } catch (err) {
@@ -205,4 +225,5 @@ document.addEventListener('drop', e => {
   const file = e.dataTransfer.files[0];
   if (file) serial(() => open(file));
 });
+if (refused) fail(refused);
 root.dataset.bumpkitReady = '1';

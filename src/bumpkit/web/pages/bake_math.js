@@ -4,6 +4,8 @@
 // A float32 sum, product, quotient or square root computed in double and rounded once is
 // the float32 result itself, so the page's map equals the command's, bit for bit but for
 // the blur's exp() (the weights may differ in the last double bit, rarely a float32 one).
+import { say } from './words.js';
+
 const f = Math.fround;
 const KERNELS = {  // bumpkit.maps.kernels: derivative (d1, d2), smoothing (s0, s1, s2)
   central: [[1, 0], [1, 0, 0]], sobel: [[1, 0], [2, 1, 0]], scharr: [[1, 0], [10, 3, 0]], sobel5: [[2, 1], [6, 4, 1]],
@@ -20,7 +22,7 @@ export function heightFromPixels(image, channel) {
   const n = width * height, top = image.bits === 16 ? 65535 : 255;
   const pick = k => { const out = new Float32Array(n); for (let i = 0; i < n; i++) out[i] = samples[i * c + k]; return out; };
   if (channel === 'a') {
-    if (c !== 2 && c !== 4) throw new Error(`the image has no alpha channel (${c} channel(s)); --channel a needs one`);
+    if (c !== 2 && c !== 4) throw new Error(say('no_alpha_channel', { channels: c }));
     return { values: pick(c - 1), scale: top };
   }
   if (c <= 2) return { values: pick(0), scale: top };
@@ -130,7 +132,7 @@ function gradientSums(p, width, height, method, wrap) {
 
 // maps.conventions.slope_nz: the one float32 nz, whichever spelling gave it
 export function slopeNz(strength, nz) {
-  if (strength != null && nz != null) throw new Error('give strength or nz, not both (strength = 510 / nz)');
+  if (strength != null && nz != null) throw new Error(say('strength_or_nz'));
   if (strength != null) return f(SCALE_510 / strength);
   return f(nz ?? DEFAULT_NZ);
 }

@@ -7,6 +7,7 @@ import { fetchBytes, fetchJSON } from './data.js';
 import { context, draw, framebuffer, NoWebGL2, prepare, prepareDraw } from './draw.js';
 import { dataURL, pngBytes } from './png.js';
 import { uniformValues } from './query.js';
+import { say } from './words.js';
 
 const TECHNIQUE = 'normal-map';
 const SAMPLER = 'normal';
@@ -14,13 +15,13 @@ const SAMPLER = 'normal';
 async function load(canvas) {
   const site = await fetchJSON('site.json');
   const preset = Object.keys(site.presets).find(name => site.presets[name].technique === TECHNIQUE);
-  if (!preset) throw new Error(`no lit preview: this site was written without a ${TECHNIQUE} preset`);
+  if (!preset) throw new Error(say('no_preview', { technique: TECHNIQUE }));
   const frame = await fetchJSON(site.presets[preset].frame);
   let gl;
   try {
     gl = context(canvas);
-  } catch (err) {  // the page is English: the site's English words for it
-    throw err instanceof NoWebGL2 ? new Error(site.texts.en.no_webgl2) : err;
+  } catch (err) {  // what a reader can do, in the page's words
+    throw err instanceof NoWebGL2 ? new Error(say('no_webgl2')) : err;
   }
   const states = await prepare(gl, frame);
   const main = states.findIndex(s => s.item.main);

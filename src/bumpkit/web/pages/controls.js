@@ -3,7 +3,7 @@
 // the animation time and orbit / zoom on the canvas. Nothing is listed by hand here.
 import { pairWhy } from './library.js';
 import { lookAt } from './matrices.js';
-import { filled } from './words.js';
+import { filled, reason, say } from './words.js';
 
 let WORDS = {};  // the panel's words in the page's language (site.words: pages/words.js)
 
@@ -38,7 +38,7 @@ function menu(name, entries, value) {
   const select = element('select', { name });
   for (const [option, { title = '', why = null } = {}] of entries) {
     select.append(element('option', { value: option, textContent: why ? `${option} ${WORDS.not_drawn}` : option,
-                                      title: why || title, disabled: Boolean(why) }));
+                                      title: why ? reason(why) : title, disabled: Boolean(why) }));
   }
   select.value = value;
   return select;
@@ -64,7 +64,7 @@ function navigation(site, where, technique) {
   go(techniques, name => (where.library ? libraryURL({ ...where.library, technique: name })
     : site.techniques[name].frame ? `?technique=${name}` : `?preset=${site.techniques[name].preset}`));
   const notes = Object.entries(site.techniques_not_drawn).filter(([, why]) => why.includes(technique))
-    .map(([name, why]) => element('p', { className: 'note', textContent: filled(WORDS.not_in_browser, { name, why }) }));
+    .map(([name, why]) => element('p', { className: 'note', textContent: filled(WORDS.not_in_browser, { name, why: reason(why) }) }));
   const box = element('fieldset', {}, element('legend', { textContent: WORDS.scene }), element('label', {}, presets, ` ${WORDS.preset}`),
                       element('label', {}, techniques, ` ${WORDS.technique}`));
   if (library && where.stage) {
@@ -135,9 +135,9 @@ export function buildPanel(panel, frame, state, changed, choose, site, where) {
   for (const [name, c] of Object.entries(frame.choices)) {
     const select = element('select', { name, title: c.help });
     for (const option of c.options) {
-      const why = option === c.value ? null : frame.variants[name]?.[option]?.why ?? (frame.variants[name]?.[option] ? null : 'no program');
+      const why = option === c.value ? null : frame.variants[name]?.[option]?.why ?? (frame.variants[name]?.[option] ? null : say('no_program'));
       select.append(element('option', { value: option, textContent: why ? `${option} ${WORDS.not_in_page}` : option,
-                                        disabled: Boolean(why), title: why || '' }));
+                                        disabled: Boolean(why), title: why ? reason(why) : '' }));
     }
     select.value = c.shown ?? c.value;
     select.addEventListener('change', () => {

@@ -2,12 +2,14 @@
 // shuffle of 2- and 4-byte values and, where the descriptor says `delta`, a byte delta.
 // A host that unpacked the file on the way (it arrives with the raw length) is taken as it
 // comes.
+import { say } from './words.js';
+
 export async function fetchBytes(desc) {
   const response = await fetch(desc.file);
-  if (!response.ok) throw new Error(`${desc.file}: HTTP ${response.status}`);
+  if (!response.ok) throw new Error(say('http', { file: desc.file, status: response.status }));
   let bytes = new Uint8Array(await response.arrayBuffer());
   if (bytes.length === desc.packed && isGzip(bytes)) bytes = await gunzip(bytes);
-  if (bytes.length !== desc.bytes) throw new Error(`${desc.file}: ${bytes.length} bytes, expected ${desc.bytes}`);
+  if (bytes.length !== desc.bytes) throw new Error(say('byte_count', { file: desc.file, count: bytes.length, expected: desc.bytes }));
   if (desc.delta) undelta(bytes, desc.delta);
   return unshuffle(bytes, desc.width);
 }
@@ -41,7 +43,7 @@ export function unshuffle(bytes, width) {
 // a JSON document of the site, gzip-compressed (blobs.write_json) or unpacked by the host
 export async function fetchJSON(path) {
   const response = await fetch(path);
-  if (!response.ok) throw new Error(`${path}: HTTP ${response.status}`);
+  if (!response.ok) throw new Error(say('http', { file: path, status: response.status }));
   let bytes = new Uint8Array(await response.arrayBuffer());
   if (isGzip(bytes)) bytes = await gunzip(bytes);
   return JSON.parse(new TextDecoder().decode(bytes));

@@ -8,6 +8,7 @@
 
 import { fetchBytes } from './data.js';
 import { glMatrix, modelMatrix, multiply, objectMatrices } from './matrices.js';
+import { say } from './words.js';
 
 const FORMATS = {  // moderngl dtype + components -> WebGL2 internal format, format, type
   f1: [['R8', 'RED'], ['RG8', 'RG'], ['RGB8', 'RGB'], ['RGBA8', 'RGBA']],
@@ -18,11 +19,13 @@ const TYPES = { f1: 'UNSIGNED_BYTE', f2: 'HALF_FLOAT', f4: 'FLOAT' };
 
 // no WebGL2 context at all: each page says, in its language, what a reader can do (page_texts.NO_WEBGL2)
 export class NoWebGL2 extends Error {}
+// a WebGL2 that lacks an extension a frame needs (the homework page then tries its own canvas)
+export class WebGL2Lacks extends Error {}
 
 export function context(canvas) {
   const gl = canvas.getContext('webgl2', { antialias: false, premultipliedAlpha: false, preserveDrawingBuffer: true });
-  if (!gl) throw new NoWebGL2('this browser has no WebGL2');
-  if (!gl.getExtension('OES_texture_float_linear')) throw new Error('WebGL2 lacks OES_texture_float_linear (filtered float maps)');
+  if (!gl) throw new NoWebGL2(say('no_webgl2_short'));
+  if (!gl.getExtension('OES_texture_float_linear')) throw new WebGL2Lacks(say('float_linear'));
   return gl;
 }
 
@@ -31,7 +34,8 @@ function shader(gl, kind, text, what) {
   gl.shaderSource(s, text);
   gl.compileShader(s);
   if (!gl.getShaderParameter(s, gl.COMPILE_STATUS)) {
-    throw new Error(`${what} shader: ${(gl.getShaderInfoLog(s) || 'does not compile').split('\n')[0]}`);
+    const log = (gl.getShaderInfoLog(s) || say('no_log')).split('\n')[0];
+    throw new Error(say(what === 'vertex' ? 'vertex_shader' : 'fragment_shader', { log }));
   }
   return s;
 }
@@ -41,7 +45,9 @@ export function program(gl, source) {
   gl.attachShader(p, shader(gl, gl.VERTEX_SHADER, source.vertex, 'vertex'));
   gl.attachShader(p, shader(gl, gl.FRAGMENT_SHADER, source.fragment, 'fragment'));
   gl.linkProgram(p);
-  if (!gl.getProgramParameter(p, gl.LINK_STATUS)) throw new Error(`link: ${gl.getProgramInfoLog(p).split('\n')[0]}`);
+  if (!gl.getProgramParameter(p, gl.LINK_STATUS)) {
+    throw new Error(say('link_failed', { log: (gl.getProgramInfoLog(p) || say('link_no_log')).split('\n')[0] }));
+  }
   return p;
 }
 
@@ -67,8 +73,8 @@ function setUniform(gl, u, name, values) {
     [gl.FLOAT_MAT4]: [16, x => gl.uniformMatrix4fv(u.location, false, x)],
   };
   const [count, set] = setters[u.type] || [];
-  if (!set) throw new Error(`uniform ${name}: a type the page does not set (0x${u.type.toString(16)})`);
-  if (v.length !== count * u.size) throw new Error(`uniform ${name}: ${v.length} numbers for ${count * u.size}`);
+  if (!set) throw new Error(say('uniform_type', { name, type: u.type.toString(16) }));
+  if (v.length !== count * u.size) throw new Error(say('uniform_count', { name, count: v.length, expected: count * u.size }));
   set(v);
 }
 
@@ -149,7 +155,7 @@ export async function prepare(gl, frame, mark = () => {}) {
 // RGBA8 (or, for a multi-pass technique, RGBA16F: EXT_color_buffer_float) + 24-bit depth;
 // samples > 0 (alpha-to-coverage): multisampled with a stencil, and an RGBA8 target to resolve into
 export function framebuffer(gl, width, height, float = false, samples = 0) {
-  if (float && !gl.getExtension('EXT_color_buffer_float')) throw new Error('WebGL2 lacks EXT_color_buffer_float (multi-pass float target)');
+  if (float && !gl.getExtension('EXT_color_buffer_float')) throw new WebGL2Lacks(say('float_target'));
   const fbo = gl.createFramebuffer();
   gl.bindFramebuffer(gl.FRAMEBUFFER, fbo);
   const depth = samples ? [gl.DEPTH_STENCIL_ATTACHMENT, gl.DEPTH24_STENCIL8] : [gl.DEPTH_ATTACHMENT, gl.DEPTH_COMPONENT24];

@@ -13,6 +13,7 @@ import { fetchJSON } from './data.js';
 import { diagnostics, formatDiagnostic, guardLoops, toEs300, uniformDefaults } from './homework_es.js';
 import { frameRatio, judge, loops, slots } from './homework_check.js';
 import { codeOnly, unwrittenHint } from './homework_unwritten.js';
+import { say, useWords } from './words.js';
 
 const TIME_LIMIT_MS = 20000;  // a check that draws no answer by then is ended with its worker
 const root = document.documentElement;
@@ -39,13 +40,13 @@ function show(canvas, frame, [width, height]) {
 
 function sameOrigin(url) {
   const u = new URL(url, location.href);
-  if (u.origin !== location.origin) throw new Error(`${url}: not on this site (${location.origin}); only files of this site are loaded`);
+  if (u.origin !== location.origin) throw new Error(say('not_this_site', { url, origin: location.origin }));
   return u;
 }
 
 async function fetchText(url) {
   const response = await fetch(sameOrigin(url));
-  if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
+  if (!response.ok) throw new Error(say('http', { file: url, status: response.status }));
   return response.text();
 }
 
@@ -70,7 +71,7 @@ async function drawInWorker(message) {
   // WebKit makes WebGL2 in workers only with AllowWebGLInWorkers (off in WebKitGTK): the page
   // then draws itself; an endless loop still ends at the guard's rounds (homework_worker.js's
   // bounded), but a slow shader holds the page until it is done
-  if (reply.kind !== 'error' || !/WebGL2/.test(reply.message) || !document.createElement('canvas').getContext('webgl2')) return reply;
+  if (reply.kind !== 'error' || !reply.webgl2 || !document.createElement('canvas').getContext('webgl2')) return reply;
   const { answer } = await import('./homework_worker.js');
   drawHere = data => answer(data, (width, height) => Object.assign(document.createElement('canvas'), { width, height }));
   return drawHere(message);
@@ -91,6 +92,7 @@ function drawInOwnWorker(message) {
 async function main() {
   const data = await fetchJSON('homework.json.gz');
   const lang = language(data);
+  useWords(data.texts.page[lang]);  // what the shared scripts say (homework_es.js, draw.js, data.js)
   const words = label(data, lang);
   const [width, height] = data.size;
   for (const id of ['student', 'answer']) Object.assign($(id), { width, height });
@@ -170,7 +172,8 @@ async function checkOnce(data, lang, words, source, checks) {
                     vertexLoops: guardLoops(es.vertex, { fragment: false }).loops, defaults };
   const reply = await drawInWorker({ scene: data.scene, reference: data.reference, base: data.base, size: data.size, checks,
                                      mistakes: data.mistakes.map(m => m.program), phases: data.turn_phases, student,
-                                     maxTimeRatio: data.thresholds.max_time_ratio, timeLimit: data.time_limit });
+                                     maxTimeRatio: data.thresholds.max_time_ratio, timeLimit: data.time_limit,
+                                     words: data.texts.page[lang] });
   if (reply.kind === 'compile-error' && !reply.logs.vertex && !reply.logs.fragment) {
     // WebGL refuses to link an `in` of the fragment shader that the vertex shader does not
     // declare, which the desktop links (and the check then names as unwritten): named so here too
@@ -202,7 +205,7 @@ async function checkOnce(data, lang, words, source, checks) {
   }
   if (reply.kind !== 'frames') {  // no WebGL2 in a worker (draw.js's context() says so), or a failure of the page
     // no context at all (draw.js's NoWebGL2): the page's words; a WebGL2 that lacks something: those words and what
-    if (/WebGL2/.test(reply.message)) reply.message = /^this browser has no WebGL2$/.test(reply.message) ? words.no_webgl2 : `${words.no_webgl2} (${reply.message})`;
+    if (reply.webgl2) reply.message = reply.webgl2 === 'none' ? words.no_webgl2 : `${words.no_webgl2} (${reply.message})`;
     root.dataset.bumpkitError = reply.message;
     return { verdict: 'error', mistake: null, hint: null, first: reply.message, lines: [reply.message] };
   }

@@ -3,15 +3,16 @@
 // steps in the same order; tests/web/test_homework_page.py holds the two equal), then
 // every loop bounded (guardLoops): a loop that never ends would hang the browser's GPU
 // process, and with it every page that draws.
+import { say } from './words.js';
 
 export function toEs300(text, rules) {
   // comments go first: GLSL allows them before #version (a file's header comment)
   const comment = new RegExp(rules.comment, rules.comment_dotall ? 'gs' : 'g');
   const lines = text.replace(comment, m => '\n'.repeat(m.split('\n').length - 1)).split('\n');
   const i = lines.findIndex(line => line.trim());
-  if (i < 0) throw new Error('empty shader source');
+  if (i < 0) throw new Error(say('empty_source'));
   if (!new RegExp(rules.student_version).test(lines[i])) {
-    throw new Error(`expected '#version 410 core' first, found '${lines[i].trim()}'`);
+    throw new Error(say('version_first', { found: lines[i].trim() }));
   }
   lines.splice(i, 1, rules.es_version, ...rules.precision, rules.student_line.replace('{next}', String(i + 2)));
   const text2 = lines.join('\n').replace(new RegExp(rules.drop, 'g'), '');

@@ -6,7 +6,9 @@
 // preset's (the Renderer's state), the student's program in the scene's one object.
 //
 // A message {scene, reference, base, mistakes, size, phases, checks, student, maxTimeRatio,
-// timeLimit} (answer(data, canvas)) answers with
+// timeLimit, words} (answer(data, canvas); words: the shared scripts' texts in the page's
+// language, bumpkit/web/page_errors.py) answers with
+//   {kind: 'error', message, webgl2?}  a failure, webgl2 'none' or 'lacks' where WebGL2 is the cause
 //   {kind: 'compile-error', logs: {vertex, fragment, link}}       the driver's logs
 //   {kind: 'endless', rounds}  the fragment's loops had not ended after `rounds`, and run to
 //                              llvmpipe's end the frame would take past `timeLimit` seconds
@@ -43,8 +45,9 @@
 // them; the homework needs none): where a probe shows that they ran out, the frame is not
 // the student's and the page says so ('vertex-rounds').
 
-import { context, draw, framebuffer, prepare, prepareDraw, render } from './draw.js';
+import { context, draw, framebuffer, NoWebGL2, prepare, prepareDraw, render, WebGL2Lacks } from './draw.js';
 import { guardLoops, LOOP_LIMIT, MAX_ROUNDS } from './homework_es.js';
+import { say, useWords } from './words.js';
 
 const ROUND_STEP = 8;  // each bound of the loops' rounds is at most this times the last
 const BATCH_S = 0.03;  // a timed batch of frames lasts at least this: the wait for the GPU is lost in it
@@ -61,7 +64,7 @@ function compileLogs(source) {
     const s = gl.createShader(kind);
     gl.shaderSource(s, source[key]);
     gl.compileShader(s);
-    if (!gl.getShaderParameter(s, gl.COMPILE_STATUS)) logs[key] = gl.getShaderInfoLog(s) || 'does not compile';
+    if (!gl.getShaderParameter(s, gl.COMPILE_STATUS)) logs[key] = gl.getShaderInfoLog(s) || say('no_log');
     shaders.push(s);
   }
   let ok = !logs.vertex && !logs.fragment;
@@ -70,7 +73,7 @@ function compileLogs(source) {
     shaders.forEach(s => gl.attachShader(p, s));
     gl.bindAttribLocation(p, 0, 'pv');
     gl.linkProgram(p);
-    if (!gl.getProgramParameter(p, gl.LINK_STATUS)) { logs.link = gl.getProgramInfoLog(p) || 'does not link'; ok = false; }
+    if (!gl.getProgramParameter(p, gl.LINK_STATUS)) { logs.link = gl.getProgramInfoLog(p) || say('link_no_log'); ok = false; }
     gl.deleteProgram(p);
   }
   shaders.forEach(s => gl.deleteShader(s));
@@ -194,6 +197,7 @@ function rendererName(gl) {
 
 export async function answer(data, canvas) {
   const own = [];
+  useWords(data.words);  // the page's language (draw.js's errors)
   try {
     const [width, height] = data.size;
     if (!gl) gl = context(canvas(width, height));
@@ -243,7 +247,9 @@ export async function answer(data, canvas) {
     return { kind: 'frames', student: frames, reference: kept.frames, mistakes: kept.mistakes, seconds, answerSeconds,
              baseSeconds, rounds, ended, renderer: rendererName(gl) };
   } catch (error) {
-    return { kind: 'error', message: String(error && error.message || error) };
+    // webgl2: 'none' (no context), 'lacks' (an extension), else absent (a failure of the page)
+    const webgl2 = error instanceof NoWebGL2 ? 'none' : error instanceof WebGL2Lacks ? 'lacks' : undefined;
+    return { kind: 'error', message: String(error && error.message || error), ...(webgl2 ? { webgl2 } : {}) };
   } finally {
     own.forEach(release);
   }

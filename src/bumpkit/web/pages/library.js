@@ -4,7 +4,7 @@
 // each sampler's texture from the material. What bumpkit render --mesh S --material M
 // --technique T draws (the default preset's settings).
 import { fetchBytes, fetchJSON } from './data.js';
-import { say } from './words.js';
+import { reason, say } from './words.js';
 
 const STAGE_FIELDS = ['view', 'camera', 'base_model', 'spin_rate', 'cycle_seconds', 'clear_color'];
 
@@ -13,7 +13,7 @@ export function checkLibraryName(library, option, value) {
   const names = Object.keys(option === 'stage' ? library.stages : option === 'material' ? library.materials : library.techniques);
   if (names.includes(value)) return;
   const why = library.not_drawn[`${option === 'compare' ? 'technique' : option}=${value}`];
-  throw new Error(why ? say('not_in_browser_option', { option, value, why })
+  throw new Error(why ? say('not_in_browser_option', { option, value, why: reason(why) })
                       : say('unknown_name', { option, value, choices: names.join(', ') }));
 }
 
@@ -27,7 +27,7 @@ export async function libraryFrame(library, stageName, materialName, techniqueNa
   checkLibraryName(library, 'material', materialName);
   checkLibraryName(library, option, techniqueName);
   const why = pairWhy(library, techniqueName, materialName);
-  if (why) throw new Error(say('not_on_material', { option, technique: techniqueName, material: materialName, why }));
+  if (why) throw new Error(say('not_on_material', { option, technique: techniqueName, material: materialName, why: reason(why) }));
   const stage = await fetchJSON(library.stages[stageName]);
   const [material, technique] = await Promise.all([fetchJSON(library.materials[materialName]),
                                                    fetchJSON(library.techniques[techniqueName][stage.features])]);

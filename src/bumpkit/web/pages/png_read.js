@@ -5,6 +5,7 @@
 // adding alpha, 1/2/4-bit grey scaled to 0..255, gAMA/iCCP ignored. Interlaced (Adam7)
 // files are refused with a line that says so.
 import { crc32 } from './png.js';
+import { say } from './words.js';
 
 export const SIGNATURE = [137, 80, 78, 71, 13, 10, 26, 10];
 const CHANNELS = { 0: 1, 2: 3, 3: 1, 4: 2, 6: 4 };  // colour type -> samples per pixel in the file
@@ -17,7 +18,7 @@ export function isPNG(bytes) {
 export function pngHeader(bytes) {
   const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
   if (!isPNG(bytes) || bytes.length < 33 || String.fromCharCode(...bytes.subarray(12, 16)) !== 'IHDR') {
-    throw new Error('not a PNG file');
+    throw new Error(say('not_png'));
   }
   return { width: view.getUint32(16), height: view.getUint32(20), bits: bytes[24], colourType: bytes[25],
            interlace: bytes[28] };
@@ -27,16 +28,16 @@ function chunks(bytes) {
   const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength), out = [];
   for (let at = 8; at + 12 <= bytes.length;) {
     const length = view.getUint32(at), type = String.fromCharCode(...bytes.subarray(at + 4, at + 8));
-    if (at + 12 + length > bytes.length) throw new Error(`truncated PNG file (the ${type} chunk runs past the end)`);
+    if (at + 12 + length > bytes.length) throw new Error(say('png_chunk_past_end', { chunk: type }));
     const data = bytes.subarray(at + 8, at + 8 + length);
     if (crc32(bytes.subarray(at + 4, at + 8 + length)) !== view.getUint32(at + 8 + length)) {
-      throw new Error(`corrupt PNG file (the ${type} chunk's CRC does not match)`);
+      throw new Error(say('png_crc', { chunk: type }));
     }
     out.push({ type, data });
     if (type === 'IEND') return out;
     at += 12 + length;
   }
-  throw new Error('truncated PNG file (no IEND chunk)');
+  throw new Error(say('png_no_iend'));
 }
 
 async function inflate(parts) {
@@ -44,7 +45,7 @@ async function inflate(parts) {
   try {
     return new Uint8Array(await new Response(stream).arrayBuffer());
   } catch {
-    throw new Error('corrupt PNG file (its image data does not inflate)');
+    throw new Error(say('png_inflate'));
   }
 }
 
@@ -65,7 +66,7 @@ function unfilter(raw, rowBytes, rows, bpp) {
         const p = a + b - c, pa = Math.abs(p - a), pb = Math.abs(p - b), pc = Math.abs(p - c);
         row[i] = line[i] + (pa <= pb && pa <= pc ? a : pb <= pc ? b : c);
       }
-    } else throw new Error(`corrupt PNG file (row ${y} has filter type ${kind})`);
+    } else throw new Error(say('png_filter', { row: y, filter: kind }));
   }
   return out;  // a Uint8Array wraps each sum to 0..255, as PNG's arithmetic modulo 256 does
 }
@@ -74,13 +75,13 @@ function unfilter(raw, rowBytes, rows, bpp) {
 export async function decodePNG(bytes) {
   const header = pngHeader(bytes), { width, height, bits, colourType } = header;
   const planes = CHANNELS[colourType];
-  if (!planes || ![1, 2, 4, 8, 16].includes(bits)) throw new Error(`not a valid PNG file (colour type ${colourType}, ${bits} bits)`);
-  if (header.interlace) throw new Error('an interlaced (Adam7) PNG: the page does not decode those; save it without interlacing or use bumpkit bake normal');
+  if (!planes || ![1, 2, 4, 8, 16].includes(bits)) throw new Error(say('png_format', { colour_type: colourType, bits }));
+  if (header.interlace) throw new Error(say('png_interlaced'));
   const all = chunks(bytes), palette = all.find(c => c.type === 'PLTE')?.data, key = all.find(c => c.type === 'tRNS')?.data;
-  if (colourType === 3 && !palette) throw new Error('corrupt PNG file (a palette image without PLTE)');
+  if (colourType === 3 && !palette) throw new Error(say('png_no_palette'));
   const rowBytes = Math.ceil(width * planes * bits / 8);
   const raw = await inflate(all.filter(c => c.type === 'IDAT').map(c => c.data));
-  if (raw.length < height * (rowBytes + 1)) throw new Error('truncated or corrupt PNG file (too little image data)');
+  if (raw.length < height * (rowBytes + 1)) throw new Error(say('png_short'));
   const data = unfilter(raw, rowBytes, height, Math.max(1, planes * bits / 8));
   const n = width * height;
   const sample = (y, i) => {  // sample i of row y, as stored
@@ -93,7 +94,7 @@ export async function decodePNG(bytes) {
     const channels = key ? 4 : 3, samples = new Uint8Array(n * channels);
     for (let y = 0; y < height; y++) for (let x = 0; x < width; x++) {
       const index = sample(y, x), at = (y * width + x) * channels;
-      if (3 * index + 2 >= palette.length) throw new Error(`corrupt PNG file (palette index ${index} out of range)`);
+      if (3 * index + 2 >= palette.length) throw new Error(say('png_palette_index', { index }));
       samples.set(palette.subarray(3 * index, 3 * index + 3), at);
       if (key) samples[at + 3] = index < key.length ? key[index] : 255;
     }

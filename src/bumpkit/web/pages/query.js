@@ -1,7 +1,7 @@
 // The playground's URL, checked option by option; each problem is one line naming the
 // option and what is wrong (the CLI's words where it has the same option).
 import { checkLibraryName } from './library.js';
-import { say } from './words.js';
+import { reason, say } from './words.js';
 
 const MAX_SIDE = 4096;
 
@@ -29,7 +29,7 @@ export function parseQuery(params, site) {
   const preset = params.get('preset') ?? (named ? named.preset : site.default_preset);
   if (!names.includes(preset)) {
     const why = site.not_drawn[preset];
-    throw new Error(why ? say('not_in_browser_option', { option: 'preset', value: preset, why })
+    throw new Error(why ? say('not_in_browser_option', { option: 'preset', value: preset, why: reason(why) })
                         : say('unknown_name', { option: 'preset', value: preset, choices: names.join(', ') }));
   }
   let frame = site.presets[preset].frame;
@@ -37,7 +37,7 @@ export function parseQuery(params, site) {
     const name = params.get('technique'), entry = site.techniques[name];
     if (!entry) {
       const why = site.techniques_not_drawn[name];
-      throw new Error(why ? say('not_in_browser_option', { option: 'technique', value: name, why })
+      throw new Error(why ? say('not_in_browser_option', { option: 'technique', value: name, why: reason(why) })
                           : say('unknown_name', { option: 'technique', value: name, choices: Object.keys(site.techniques).join(', ') }));
     }
     if (!entry.frame || entry.preset !== preset) {
@@ -85,7 +85,7 @@ export function chosenVariant(frame, set) {
   const [name, option] = changes[0], choice = frame.choices[name];
   if (!choice.options.includes(option)) throw new Error(say('choose_option', { name, option, choices: choice.options.join(', ') }));
   const variant = frame.variants[name]?.[option];
-  if (!variant || variant.why) throw new Error(say('set_not_in_page', { name, option, why: variant ? variant.why : say('no_program') }));
+  if (!variant || variant.why) throw new Error(say('set_not_in_page', { name, option, why: variant ? reason(variant.why) : say('no_program') }));
   return { name, option, variant };
 }
 

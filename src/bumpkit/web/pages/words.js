@@ -3,16 +3,38 @@
 // bumpkit/web/playground_status.py); ?lang=ja picks one, else the browser's language
 // where the site has it, else the first (English).
 let chosen = {};  // the words pageWords chose: what say() says
+let reasons = {};  // site.json's reasons in the chosen language, by their English: what reason() says
+
+// the page's language among the site's (the first is English): ?lang=, else the browser's
+// where the site has it, else English; an unknown lang= is refused in the site's words
+// where there are words yet, else with the language's English one
+export function chooseLanguage(languages) {
+  const asked = new URLSearchParams(location.search).get('lang');
+  const browser = (navigator.language || '').slice(0, 2).toLowerCase();
+  if (asked !== null && !languages.includes(asked)) throw new Error(say('unknown_language', { asked, languages: languages.join(', ') }));
+  const lang = asked ?? (languages.includes(browser) ? browser : languages[0]);
+  document.documentElement.lang = lang || 'en';
+  return lang;
+}
 
 export function pageWords(site) {
   const languages = Object.keys(site.texts || {});
-  const asked = new URLSearchParams(location.search).get('lang');
-  const browser = (navigator.language || '').slice(0, 2).toLowerCase();
-  if (asked !== null && !languages.includes(asked)) throw new Error(`lang=${asked}: choose from ${languages.join(', ')}`);
-  const lang = asked ?? (languages.includes(browser) ? browser : languages[0]);
-  document.documentElement.lang = lang || 'en';
+  chosen = (site.texts || {})[languages[0]] || {};  // a refused lang= is said in English
+  const lang = chooseLanguage(languages);
   chosen = (site.texts || {})[lang] || {};
+  reasons = (site.reasons || {})[lang] || {};
   return chosen;
+}
+
+// the words a page that has no site.json brought (the homework and bake pages' own data)
+export function useWords(words) {
+  chosen = words || {};
+}
+
+// why the site does not draw something (site.json and the frames hold it in English:
+// bumpkit.web.page_texts.translations) in the page's language
+export function reason(text) {
+  return reasons[text] ?? text;
 }
 
 // a text's slots (\u0001name\u0001) filled with the page's values
