@@ -164,3 +164,29 @@ def test_the_homework_page_refuses_an_empty_file_in_japanese(browser):
     with speaking("ja"):
         assert found.get("bumpkitHint", "").endswith(f": {tr(PAGE_ERRORS['empty_source'])}"), found
     assert re.search(r"ggsample09\.vert:1: ", found["bumpkitHint"]), found
+
+
+def test_the_bake_page_speaks_japanese_with_lang_ja(browser, tmp_path):
+    """Its labels and notes the catalogue's Japanese, and a file it cannot read refused in
+    Japanese: an interlaced PNG (png_read.js) and a file no browser decodes (bake.js)."""
+    from bumpkit.web.bake_texts import BAKE_LABELS, BAKE_STATUS, SIXTEEN_BITS
+    from bumpkit.web.page_errors import PAGE_ERRORS
+    from tests.web.test_bake_page import _open_file, _write_pypng
+
+    import numpy as np
+
+    browser.visit(browser.base + "bake.html?lang=ja", settle=0)
+    assert browser.wait_for_attribute(("bumpkitReady",)).get("bumpkitReady") == "1"
+    assert browser.evaluate("document.getElementById('status').textContent") == translate(BAKE_LABELS["no_image"], "ja")
+    assert translate(SIXTEEN_BITS, "ja") in browser.evaluate("document.getElementById('decoding').textContent")
+    words = browser.evaluate("[...document.querySelectorAll('[data-label], [data-html]')].map(e => e.textContent).join(' ')")
+    assert english(words, ["bumpkit bake normal", "JPEG", "WebP", "GIF", "BMP", "PNG", "RGB",
+                                            "JavaScript", "float32", "x", "bumpkit"]) == []
+    interlaced, notes = tmp_path / "interlaced.png", tmp_path / "notes.png"
+    _write_pypng(interlaced, np.arange(35).reshape(5, 7), greyscale=True, bitdepth=8, interlace=True)
+    notes.write_text("not an image", encoding="utf-8")
+    with speaking("ja"):
+        expected = {interlaced: f"interlaced.png: {tr(PAGE_ERRORS['png_interlaced'])}",
+                    notes: tr(BAKE_STATUS["not_decoded"], name="notes.png")}
+    for path, line in expected.items():
+        assert _open_file(browser, path).get("bumpkitError") == line
