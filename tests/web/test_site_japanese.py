@@ -169,11 +169,11 @@ def test_the_homework_page_refuses_an_empty_file_in_japanese(browser):
 def test_the_bake_page_speaks_japanese_with_lang_ja(browser, tmp_path):
     """Its labels and notes the catalogue's Japanese, and a file it cannot read refused in
     Japanese: an interlaced PNG (png_read.js) and a file no browser decodes (bake.js)."""
+    import numpy as np
+
     from bumpkit.web.bake_texts import BAKE_LABELS, BAKE_STATUS, SIXTEEN_BITS
     from bumpkit.web.page_errors import PAGE_ERRORS
     from tests.web.test_bake_page import _open_file, _write_pypng
-
-    import numpy as np
 
     browser.visit(browser.base + "bake.html?lang=ja", settle=0)
     assert browser.wait_for_attribute(("bumpkitReady",)).get("bumpkitReady") == "1"

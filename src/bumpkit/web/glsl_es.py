@@ -29,8 +29,8 @@ from __future__ import annotations
 import re
 
 from bumpkit.gl.programs import ProgramRecipe
-from bumpkit.i18n import N_, Text
 from bumpkit.gl.shader_source import assemble
+from bumpkit.i18n import N_, Text
 
 ES_VERSION = "#version 300 es"
 PRECISION = ("precision highp float;", "precision highp int;", "precision highp sampler2D;",

@@ -13,7 +13,6 @@ only for a file that needs them. Nothing is fetched from outside the site at run
 
 from __future__ import annotations
 
-import html
 import json
 import os
 import shutil
