@@ -49,7 +49,7 @@ def assert_radiance(got, expected, what=""):
 
 
 @pytest.mark.parametrize("light", [HEAD_ON, OBLIQUE])
-@pytest.mark.parametrize("layers", [dict(ior=1.0), dict(ior=2.0), dict(ior=1.5, specular=0.3),
+@pytest.mark.parametrize("layers", [dict(ior=0.0), dict(ior=1.0), dict(ior=2.0), dict(ior=1.5, specular=0.3),
                                     dict(ior=1.8, specular_color=(4.0, 1.0, 0.25)), dict(specular=0.0)])
 def test_ior_and_specular_give_the_dielectric_its_f0(renderer, light, layers):
     material = gltf(roughness=0.3, **layers)

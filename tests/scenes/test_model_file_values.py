@@ -47,7 +47,8 @@ PROPERTIES = {  # property: (how the material says it, the uniform it sets, valu
     "normalTexture.scale": (_normal_scale, "normal_scale", SCALE_VALUES),
     "KHR_materials_clearcoat.clearcoatNormalTexture.scale": (_coat_normal_scale, "clearcoat_normal_scale", SCALE_VALUES),
     "alphaCutoff": (_alpha_cutoff, "alpha_threshold", [0.0, 0.25, 1.0, 1.5]),
-    "KHR_materials_ior.ior": (_ior, "ior", [1.0, 2.4, 10.0, 20.0]),
+    # 0: the schema's own value besides 1 and above (the Fresnel term 1: a mirror)
+    "KHR_materials_ior.ior": (_ior, "ior", [0.0, 1.0, 2.4, 10.0, 20.0]),
 }
 CASES = [(prop, value) for prop, (_, _, values) in PROPERTIES.items() for value in values]
 

@@ -44,6 +44,10 @@ LAYER_EXTENSIONS: dict[str, dict[str, tuple[str, int, float, float]]] = {
 }
 """Each layer extension's properties: (MaterialLayers field, components, minimum, maximum)."""
 
+ALSO_ALLOWED: dict[str, dict[str, tuple[float, ...]]] = {"KHR_materials_ior": {"ior": (0.0,)}}
+"""The values an extension's schema allows outside its property's range: KHR_materials_ior's
+0 (``oneOf`` exactly 0 or at least 1), whose Fresnel term is 1, ((0 - 1) / (0 + 1))^2."""
+
 DRAWN_EXTENSIONS = frozenset({*LAYER_EXTENSIONS, SPECULAR_GLOSSINESS})
 """The material extensions this module draws (bumpkit.mesh.gltf adds them to the supported ones)."""
 
@@ -64,6 +68,8 @@ def _number(value, components: int, low: float, high: float):
 
 def _read(extension, name: str, prop: str, spec: tuple[str, int, float, float], error):
     _, components, low, high = spec
+    if components == 1 and _number(extension[prop], 1, -math.inf, math.inf) in ALSO_ALLOWED.get(name, {}).get(prop, ()):
+        return float(extension[prop])
     value = _number(extension[prop], components, low, high)
     if value is None:
         span = Text(N_("{count} numbers"), count=components) if components > 1 else Text(N_("a number"))

@@ -15,7 +15,8 @@ _LARGE = 65504.0  # the largest half float: a bound for factors the extensions l
 
 LAYER_PARAMETERS: dict[str, tuple[Parameter, ...]] = {
     "MATERIAL_SPECULAR": (
-        Parameter("ior", DEFAULT_IOR, 1.0, 10.0, "KHR_materials_ior: the index of refraction, F0 = ((ior - 1) / (ior + 1))^2"),
+        Parameter("ior", DEFAULT_IOR, 0.0, 10.0,
+                  "KHR_materials_ior: the index of refraction, F0 = ((ior - 1) / (ior + 1))^2 (0: F0 = 1, no refraction)"),
         Parameter("specular_weight", 1.0, 0.0, 1.0, "KHR_materials_specular: the weight of the dielectric's Fresnel term"),
         Parameter("specular_color_factor", (1.0, 1.0, 1.0), 0.0, _LARGE,
                   "KHR_materials_specular: the dielectric's F0 colour, F0 = min(F0(ior) colour, 1)", components=3),

@@ -34,7 +34,8 @@ def _layer_fields() -> dict[str, str]:
 
 def layer_data() -> dict:
     """What the page reads a material's extension layers with: each extension's properties
-    (``extensions``: MaterialLayers field, components, range; an open end null), the
+    (``extensions``: MaterialLayers field, components, range, an open end null, and the
+    values the schema allows outside it), the
     layers' defaults (``defaults``; a clear volume's infinite distance null), and each
     layer define's uniforms (``uniforms``: name, field, range, components) whose ranges
     :func:`~bumpkit.scenes.file_values.within_ranges` draws a file's values within, the 2D arrays the
@@ -42,7 +43,7 @@ def layer_data() -> dict:
     normal texture's scale uniform (``coat_normal_scale``)."""
     from dataclasses import asdict
 
-    from bumpkit.mesh.gltf_material_extensions import LAYER_EXTENSIONS
+    from bumpkit.mesh.gltf_material_extensions import ALSO_ALLOWED, LAYER_EXTENSIONS
     from bumpkit.mesh.material_layers import MaterialLayers
     from bumpkit.techniques.material_layers import CLEARCOAT_NORMAL_SCALE, LAYER_PARAMETERS
 
@@ -52,7 +53,8 @@ def layer_data() -> dict:
         return value if np.isfinite(value) else None
 
     field_of = _layer_fields()
-    return {"extensions": {name: {prop: [field, n, finite(low), finite(high)] for prop, (field, n, low, high) in props.items()}
+    return {"extensions": {name: {prop: [field, n, finite(low), finite(high), list(ALSO_ALLOWED.get(name, {}).get(prop, ()))]
+                                  for prop, (field, n, low, high) in props.items()}
                            for name, props in LAYER_EXTENSIONS.items()},
             "defaults": {k: finite(v) for k, v in asdict(MaterialLayers()).items()},
             "uniforms": {define: [[p.name, field_of[p.name], p.minimum, p.maximum, p.components] for p in parameters]

@@ -11,7 +11,7 @@
 //   MATERIAL_VOLUME (KHR_materials_volume) what passes through is the scene behind (the frame's opaque
 //   objects drawn first, scene_behind on unit 13, bumpkit.render.scene_behind) where the ray leaves
 //   (this pixel; a volume's exit p + thickness normalize(d), projected), the environment elsewhere:
-//     d = -v (thin walls) or refract(-v, n, 1 / ior),  r_t = r clamp(2 ior - 2, 0, 1),  lod = log2(width) r_t
+//     d = -v (thin walls, or ior 0) or refract(-v, n, 1 / ior),  r_t = r clamp(2 ior - 2, 0, 1),  lod = log2(width) r_t
 //     T = attenuation_color ^ (thickness / attenuation_distance)   (Beer-Lambert; 1 without a volume)
 //     f_t = (1 - (f0 A + B)) c T (behind.rgb + (1 - behind.a) radiance(d, r_t)),  added as transmission
 //     (1 - metallic) f_t (pbr_diffuse_color keeps 1 - transmission of the diffuse lobe). A light behind
@@ -81,7 +81,8 @@ vec3 pbr_transmitted_behind(Surface s, vec3 n, vec3 v)
     float blur = clamp(s.roughness, 0.0, 1.0) * pbr_transmission_blur();
     vec2 size = vec2(textureSize(scene_behind, 0)), ab = environment_split_sum(nv, s.roughness);
 #ifdef MATERIAL_VOLUME
-    vec3 d = refract(-v, n, 1.0 / pbr_layer_ior());
+    float ior_now = pbr_layer_ior();
+    vec3 d = ior_now > 0.0 ? refract(-v, n, 1.0 / ior_now) : -v;  // ior 0 (KHR_materials_ior's F0 = 1): no bend
     vec4 exit = eye_to_clip * vec4(pbr_surface_eye + layer_thickness() * normalize(d), 1.0);
     vec4 behind = textureLod(scene_behind, 0.5 * exit.xy / exit.w + 0.5, log2(size.x) * blur);
 #else

@@ -31,18 +31,18 @@ const glows = m => Boolean(m.emissive_texture) || m.emissive.some(c => c !== 0);
 
 // the material's extension layers (gltf_material_extensions.apply_material_extensions's
 // factors, data.layers from Python): each extension's properties checked against their
-// ranges, the others the defaults (an open end, a clear volume's distance: infinity)
+// ranges (or the few values a schema allows beside them), the others the defaults (an open end, a clear volume's distance: infinity)
 export function materialLayers(data, material) {
   const open = v => (v === null ? Infinity : v);
   const layers = Object.fromEntries(Object.entries(data.layers.defaults).map(([k, v]) => [k, Array.isArray(v) ? v : open(v)]));
   for (const [name, props] of Object.entries(data.layers.extensions)) {
     const extension = material.extensions[name];
     if (!extension || typeof extension !== 'object' || Array.isArray(extension)) continue;
-    for (const [prop, [field, components, low, high]] of Object.entries(props)) {
+    for (const [prop, [field, components, low, high, also]] of Object.entries(props)) {
       if (!(prop in extension)) continue;
       const items = components > 1 ? extension[prop] : [extension[prop]];
       const fine = Array.isArray(items) && items.length === components &&
-        items.every(v => typeof v === 'number' && v >= low && v <= open(high));
+        items.every(v => typeof v === 'number' && ((v >= low && v <= open(high)) || also.includes(v)));
       if (!fine) {
         const span = components > 1 ? say('numbers', { count: components }) : say('a_number');
         throw new Error(say('layer_range', { where: material.where, property: `${name}.${prop}`, span, low,
