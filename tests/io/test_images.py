@@ -638,3 +638,22 @@ def test_messages_stay_on_one_line_for_odd_names(tmp_path):
         load_image(path)
     assert "\n" not in str(excinfo.value)
     assert str(excinfo.value).endswith("two\\nlines.png: no such file")
+
+
+PILLOW_FORMATS = {"JPEG": ".jpg", "GIF": ".gif", "BMP": ".bmp", "WEBP": ".webp", "TIFF": ".tif", "PNG": ".png"}
+
+
+@pytest.mark.parametrize("cut", [6, 12, 24])
+@pytest.mark.parametrize("fmt", PILLOW_FORMATS)
+def test_a_cut_file_of_a_supported_format_is_said_to_be_cut_not_unsupported(tmp_path, fmt, cut):
+    """A file that starts as one of the formats bumpkit reads but stops early is named as
+    that format, cut or corrupt; never "not a supported image file" (which lists it)."""
+    stream = io.BytesIO()
+    Image.fromarray(random_pixels(16, 16, 3, 8)).save(stream, format=fmt)
+    path = tmp_path / f"cut{PILLOW_FORMATS[fmt]}"
+    path.write_bytes(stream.getvalue()[:cut])
+    with pytest.raises(InputError) as excinfo:
+        load_image(path)
+    said = str(excinfo.value)
+    assert "not a supported image file" not in said, said
+    assert str(path) in said and ({"WEBP": "WebP"}.get(fmt, fmt) in said or "truncated" in said), said

@@ -100,7 +100,10 @@ def decode_with_pillow(
 ) -> np.ndarray:
     with _pillow_limit_lifted():
         try:
-            with _pillow_failures(path, "cannot read the image header"):
+            started = "PNG" if png_header is not None else started_format(path, head)
+            header = (Text(N_("truncated or corrupt {format} file"), format=started) if started is not None
+                      else Text(N_("cannot read the image header")))
+            with _pillow_failures(path, header):
                 image = Image.open(path.stream() if isinstance(path, ImageBytes) else path, formats=_available_formats())
         except UnidentifiedImageError:
             raise _unidentified(path, head, png_header) from None
@@ -111,13 +114,13 @@ def decode_with_pillow(
                              floats=float_bytes(float_channels, channels), after=after)
         # Covers truncation: ImageFile.LOAD_TRUNCATED_IMAGES is left False, so Pillow
         # raises instead of handing out a partly decoded image.
-        with _pillow_failures(path, f"cannot decode {image.format} image"):
+        with _pillow_failures(path, Text(N_("cannot decode {format} image"), format=image.format)):
             image.load()
         return _pillow_pixels(path, image, png_header)
 
 
 @contextlib.contextmanager
-def _pillow_failures(path, failed: str):
+def _pillow_failures(path, failed: Text):
     """Pillow's failures while ``failed`` as the file's one-line input errors: a possible
     decompression bomb said as such, anything else after ``failed``; an unidentified file
     and memory running out stay themselves (the caller and the budget deal with them)."""
@@ -154,11 +157,30 @@ def _pillow_costs(image: Image.Image) -> tuple[int, int, int]:
     return core, channels * size, channels
 
 
+_SIGNATURES = ((b"\x89PNG", "PNG"), (b"\xff\xd8\xff", "JPEG"), (b"GIF87a", "GIF"), (b"GIF89a", "GIF"),
+               (b"II*\x00", "TIFF"), (b"MM\x00*", "TIFF"))
+"""The first bytes of the formats Pillow reads here, long enough to tell them from other
+files; BMP's two (``BM``) and WebP's RIFF container count with the file's suffix too."""
+
+
+def started_format(path: pathlib.Path, head: bytes) -> str | None:
+    """The supported format a file starts as (by its first bytes), or None: a file Pillow
+    cannot identify that starts as one was cut short or is corrupt, not of another format."""
+    found = next((name for magic, name in _SIGNATURES if head.startswith(magic)), None)
+    suffix = pathlib.Path(str(path)).suffix.lower()
+    if found is None and head.startswith(b"BM") and suffix in (".bmp", ".dib"):
+        found = "BMP"
+    if found is None and head.startswith(b"RIFF") and (head[8:12] == b"WEBP" or len(head) < 12 and suffix == ".webp"):
+        found = "WebP"
+    return found
+
+
 def _unidentified(
     path: pathlib.Path, head: bytes, png_header: PngHeader | None
 ) -> InputError:
-    if png_header is not None:
-        return input_error(path, Text(N_("truncated or corrupt PNG file")))
+    started = "PNG" if png_header is not None else started_format(path, head)
+    if started is not None:
+        return input_error(path, Text(N_("truncated or corrupt {format} file"), format=started))
     if path.suffix.lower() in _TGA_SUFFIXES and len(head) >= 18:
         # Pillow rejects a zero-size TGA as "not a TGA file"; say what is actually wrong.
         width, height = struct.unpack("<HH", head[12:16])
