@@ -8,7 +8,7 @@ import gzip
 import json
 from pathlib import Path
 
-from bumpkit.web.blobs import unpack
+from bumpkit.web.blobs import descriptors, unpack
 
 
 def _documents(site: Path) -> dict[Path, object]:
@@ -20,16 +20,6 @@ def _documents(site: Path) -> dict[Path, object]:
         elif path.name.endswith(".json.gz"):
             found[path] = json.loads(gzip.decompress(path.read_bytes()).decode("utf-8"))
     return found
-
-
-def descriptors(document) -> list[dict]:
-    """The blob descriptors (``{"file": "data/...", ...}``) anywhere in a parsed document."""
-    if isinstance(document, dict):
-        own = [document] if str(document.get("file", "")).startswith("data/") else []
-        return own + [d for value in document.values() for d in descriptors(value)]
-    if isinstance(document, list):
-        return [d for value in document for d in descriptors(value)]
-    return []
 
 
 def site_texts(site: Path) -> dict[str, str]:

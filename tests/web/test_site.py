@@ -15,9 +15,8 @@ import pytest
 
 from bumpkit.analysis.metrics import psnr
 from bumpkit.techniques import PRESETS
-from bumpkit.web.blobs import read_json
+from bumpkit.web.blobs import descriptors, read_json
 from tests.web.frames import page_frame
-from tests.web.site_contents import descriptors
 
 SIZE = (640, 480)  # bumpkit render's default; see docs/reference/web.md for why not smaller
 MIN_PSNR = 40.0

@@ -106,7 +106,7 @@ def decode_with_pillow(
             with _pillow_failures(path, header):
                 image = Image.open(path.stream() if isinstance(path, ImageBytes) else path, formats=_available_formats())
         except UnidentifiedImageError:
-            raise _unidentified(path, head, png_header) from None
+            raise _unidentified(path, head, started) from None
     with image:
         check_size(path, image.width, image.height, max_pixels)
         decoder, samples, channels = _pillow_costs(image)
@@ -175,10 +175,9 @@ def started_format(path: pathlib.Path, head: bytes) -> str | None:
     return found
 
 
-def _unidentified(
-    path: pathlib.Path, head: bytes, png_header: PngHeader | None
-) -> InputError:
-    started = "PNG" if png_header is not None else started_format(path, head)
+def _unidentified(path: pathlib.Path, head: bytes, started: str | None) -> InputError:
+    """The error for a file Pillow cannot identify; ``started``: the supported format its
+    first bytes begin (:func:`started_format`), if any."""
     if started is not None:
         return input_error(path, Text(N_("truncated or corrupt {format} file"), format=started))
     if path.suffix.lower() in _TGA_SUFFIXES and len(head) >= 18:

@@ -74,6 +74,18 @@ def unpack(packed: bytes, desc: dict) -> bytes:
     return np.frombuffer(data, np.uint8).reshape(width, -1).T.tobytes()
 
 
+def descriptors(node) -> list[dict]:
+    """The descriptors :meth:`Blobs.put` returned (``{"file", "packed", ...}``) anywhere in a
+    document made of them (a frame, a library part)."""
+    if isinstance(node, dict):
+        if "file" in node and "packed" in node:
+            return [node]
+        return [d for value in node.values() for d in descriptors(value)]
+    if isinstance(node, list):
+        return [d for value in node for d in descriptors(value)]
+    return []
+
+
 class Blobs:
     """Writes arrays into ``folder/data/``; :meth:`put` returns the descriptor the page reads."""
 

@@ -27,7 +27,7 @@ import json
 from pathlib import Path
 
 from bumpkit.i18n import N_, Text
-from bumpkit.web.blobs import Blobs, write_json
+from bumpkit.web.blobs import Blobs, descriptors, write_json
 from bumpkit.web.glsl_es import NotDrawable
 
 LIBRARY_PRESET = "ggsample09-bump"
@@ -125,13 +125,7 @@ def _write_techniques(folder: Path, index: dict, features: dict, renderer, blobs
 
 def blob_files(node) -> set[str]:
     """The blob files (``data/<sha1>.bin``) a part's descriptors name."""
-    if isinstance(node, dict):
-        if "file" in node and "packed" in node:
-            return {node["file"]}
-        return set().union(*map(blob_files, node.values())) if node else set()
-    if isinstance(node, list):
-        return set().union(*map(blob_files, node)) if node else set()
-    return set()
+    return {d["file"] for d in descriptors(node)}
 
 
 TEXTURE_BUDGET = 512 * 1024
